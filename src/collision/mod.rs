@@ -1,0 +1,7 @@
+//! The one collision rule of inelastic rough hard spheres, shared by DSMC and MD.
+//!
+//! See `derivations/production-rates.md`, §2 (eqs. 2.1-2.8).
+
+mod rule;
+
+pub use rule::{CollisionOutcome, PairRule, Vec3};

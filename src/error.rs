@@ -1,0 +1,79 @@
+//! Typed errors of the library. The CLI maps [`Error::is_usage`] errors to exit status 2.
+
+use thiserror::Error;
+
+/// Every fallible operation of `roughgas` returns this error.
+#[derive(Debug, Error)]
+pub enum Error {
+    /// A physical or numerical parameter is outside its allowed range (or not finite).
+    #[error("invalid value {value} for `{name}`: allowed {allowed}")]
+    InvalidParameter {
+        /// Name of the parameter as the user sees it (flag or scene key, e.g. `alpha12`).
+        name: String,
+        /// The offending value, as text.
+        value: String,
+        /// The allowed range, e.g. `[0, 1]`.
+        allowed: String,
+    },
+    /// Input that is malformed as a whole (a scene file with an unknown key, a bad plan, ...).
+    #[error("{0}")]
+    InvalidInput(String),
+    /// A simulation could not proceed (e.g. inelastic collapse); the message says why.
+    #[error("simulation stopped: {0}")]
+    Simulation(String),
+    /// Numerical failure of an algorithm that should not fail (reported, never a NaN).
+    #[error("numerical failure: {0}")]
+    Numerical(String),
+    /// File-system error, with the path.
+    #[error("{path}: {source}")]
+    Io {
+        /// The path involved.
+        path: String,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// JSON (de)serialisation error.
+    #[error("JSON: {0}")]
+    Json(#[from] serde_json::Error),
+}
+
+impl Error {
+    /// Build an [`Error::InvalidParameter`].
+    pub fn invalid(name: impl Into<String>, value: impl std::fmt::Display, allowed: impl Into<String>) -> Self {
+        Error::InvalidParameter { name: name.into(), value: value.to_string(), allowed: allowed.into() }
+    }
+
+    /// Wrap an I/O error with the path it concerns.
+    pub fn io(path: impl AsRef<std::path::Path>, source: std::io::Error) -> Self {
+        Error::Io { path: path.as_ref().display().to_string(), source }
+    }
+
+    /// True for errors caused by the user's input (CLI exit status 2).
+    pub fn is_usage(&self) -> bool {
+        matches!(self, Error::InvalidParameter { .. } | Error::InvalidInput(_))
+    }
+}
+
+/// Result alias of the crate.
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// Check that `value` is finite and lies in `[lo, hi]` (closed) or `(lo, hi]` when `open_lo`.
+pub fn check_range(name: &str, value: f64, lo: f64, hi: f64, open_lo: bool) -> Result<f64> {
+    let ok = value.is_finite() && if open_lo { value > lo } else { value >= lo } && value <= hi;
+    if ok {
+        Ok(value)
+    } else {
+        let allowed = if open_lo { format!("({lo}, {hi}]") } else { format!("[{lo}, {hi}]") };
+        Err(Error::invalid(name, value, allowed))
+    }
+}
+
+/// Check that `value` is finite and strictly positive.
+pub fn check_positive(name: &str, value: f64) -> Result<f64> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(Error::invalid(name, value, "a finite number > 0"))
+    }
+}

@@ -1,0 +1,9 @@
+//! Measurement shared by DSMC and MD: temperatures, cumulants, time series, stationarity and
+//! block-averaged error bars. Definitions follow `../shared/conventions.md` (see also
+//! derivations/observables.md).
+
+mod moments;
+mod stationarity;
+
+pub use moments::{Cumulants, Observation, SpeciesMoments};
+pub use stationarity::{analyze, combine_replicas, Estimate};

@@ -1,0 +1,96 @@
+//! Partial temperatures and velocity cumulants of one species (derivations/observables.md §1).
+//!
+//! `T^tr = m <V^2>/3`, `T^rot = I <omega^2>/3` (V peculiar velocity);
+//! `a20 = (3/5) <V^4>/<V^2>^2 - 1`, `a02 = (3/5) <omega^4>/<omega^2>^2 - 1`,
+//! `a11 = <V^2 omega^2>/(<V^2><omega^2>) - 1`, all zero for a Maxwellian (eqs. 1.1-1.5).
+
+use crate::collision::Vec3;
+use serde::Serialize;
+
+/// Velocity cumulants of one species.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct Cumulants {
+    /// Kurtosis-type cumulant of the translational velocity.
+    pub a20: f64,
+    /// Kurtosis-type cumulant of the angular velocity.
+    pub a02: f64,
+    /// Translational-rotational correlation.
+    pub a11: f64,
+}
+
+/// Temperatures and cumulants of one species at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct SpeciesMoments {
+    /// Number of particles.
+    pub n: usize,
+    /// T^tr.
+    pub t_tr: f64,
+    /// T^rot.
+    pub t_rot: f64,
+    /// Cumulants.
+    pub cumulants: Cumulants,
+}
+
+impl SpeciesMoments {
+    /// Moments of particles of mass `mass` and moment of inertia `inertia`; velocities are
+    /// taken relative to the flow velocity `u` (zero in a scaled HCS with zero momentum).
+    pub fn measure(mass: f64, inertia: f64, v: &[Vec3], omega: &[Vec3], u: &Vec3) -> Self {
+        debug_assert_eq!(v.len(), omega.len());
+        let n = v.len();
+        if n == 0 {
+            return SpeciesMoments::default();
+        }
+        let (mut s2, mut s4, mut w2, mut w4, mut sw) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        for (vi, wi) in v.iter().zip(omega) {
+            let c2 = (vi - u).norm_squared();
+            let o2 = wi.norm_squared();
+            s2 += c2;
+            s4 += c2 * c2;
+            w2 += o2;
+            w4 += o2 * o2;
+            sw += c2 * o2;
+        }
+        let nf = n as f64;
+        let (s2, s4, w2, w4, sw) = (s2 / nf, s4 / nf, w2 / nf, w4 / nf, sw / nf);
+        let ratio = |num: f64, den: f64| if den > 0.0 { num / den - 1.0 } else { 0.0 };
+        SpeciesMoments {
+            n,
+            t_tr: mass * s2 / 3.0,
+            t_rot: inertia * w2 / 3.0,
+            cumulants: Cumulants {
+                a20: ratio(0.6 * s4, s2 * s2),
+                a02: ratio(0.6 * w4, w2 * w2),
+                a11: ratio(sw, s2 * w2),
+            },
+        }
+    }
+}
+
+/// One sample of a scaled-HCS time series.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct Observation {
+    /// Time in collisions per host particle (conventions.md: host-host collisions / (N2/2)).
+    pub time: f64,
+    /// Host moments.
+    pub host: SpeciesMoments,
+    /// Impurity moments (n = 0 when there are no impurities).
+    pub impurity: SpeciesMoments,
+    /// Cumulative velocity rescaling factor applied so far (ln of it): the unscaled host
+    /// temperature is `host.t_tr * exp(-2 * ln_scale)`; its slope gives the cooling rate.
+    pub ln_scale: f64,
+}
+
+impl Observation {
+    /// theta = T2rot/T2tr.
+    pub fn theta(&self) -> f64 {
+        self.host.t_rot / self.host.t_tr
+    }
+    /// tau_tr = T1tr/T2tr.
+    pub fn tau_tr(&self) -> f64 {
+        self.impurity.t_tr / self.host.t_tr
+    }
+    /// tau_rot = T1rot/T2rot.
+    pub fn tau_rot(&self) -> f64 {
+        self.impurity.t_rot / self.host.t_rot
+    }
+}
