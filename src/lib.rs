@@ -15,7 +15,12 @@
 
 pub mod collision;
 pub mod counters;
+pub mod dsmc;
+pub mod cli;
 pub mod error;
+pub mod interrupt;
+pub mod io;
+pub mod md;
 pub mod model;
 pub mod observe;
 pub mod theory;

@@ -1,1 +1,19 @@
-fn main() {}
+//! The `roughgas` binary: parse, run, report errors (exit 2 for bad input, 1 otherwise).
+
+use clap::Parser;
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let cli = roughgas::cli::Cli::parse();
+    match roughgas::cli::run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("roughgas: error: {e}");
+            if e.is_usage() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::from(1)
+            }
+        }
+    }
+}

@@ -1,0 +1,7 @@
+//! placeholder
+use clap::Args;
+/// a
+#[derive(Debug, Args)]
+pub struct HcsArgs {}
+/// r
+pub fn run(_a: &HcsArgs) -> crate::Result<()> { Ok(()) }

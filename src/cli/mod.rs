@@ -1,0 +1,47 @@
+//! The `roughgas` command line: one file per subcommand.
+
+use clap::{Parser, Subcommand};
+
+pub mod dsmc;
+pub mod hcs;
+pub mod md;
+pub mod physics;
+pub mod sweep;
+
+pub use physics::PhysicsArgs;
+
+/// roughgas: kinetic theory and simulation of an impurity in a granular gas of inelastic rough
+/// hard spheres in the homogeneous cooling state (HCS).
+///
+/// Species 1 is the impurity (tracer), species 2 the host. Exit status: 0 success, 1 runtime
+/// failure, 2 invalid input (the message names the flag and its allowed range).
+#[derive(Debug, Parser)]
+#[command(name = "roughgas", version, about, long_about, propagate_version = true, max_term_width = 100)]
+pub struct Cli {
+    /// The job to run.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Theory: host HCS and impurity HCS with every root of the quartic, classified.
+    Hcs(hcs::HcsArgs),
+    /// Theory over a range of one parameter, as CSV (streamed, parallel).
+    Sweep(sweep::SweepArgs),
+    /// DSMC of the Boltzmann / Boltzmann-Lorentz equations in the scaled HCS.
+    Dsmc(dsmc::DsmcArgs),
+    /// Event-driven molecular dynamics of rough inelastic spheres in a periodic box.
+    Md(md::MdArgs),
+}
+
+/// Run a parsed command line.
+pub fn run(cli: Cli) -> crate::Result<()> {
+    match cli.command {
+        Command::Hcs(a) => hcs::run(&a),
+        Command::Sweep(a) => sweep::run(&a),
+        Command::Dsmc(a) => dsmc::run(&a),
+        Command::Md(a) => md::run(&a),
+    }
+}
