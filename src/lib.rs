@@ -23,6 +23,8 @@ pub mod io;
 pub mod md;
 pub mod model;
 pub mod observe;
+pub mod provenance;
+pub mod scene;
 pub mod theory;
 
 pub use error::{Error, Result};

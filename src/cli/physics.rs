@@ -9,6 +9,9 @@ use serde::Serialize;
 /// shorthands `--alpha`, `--beta`, `--kappa` (both pairs / both species), then the specific flags.
 #[derive(Debug, Clone, Default, Args, Serialize)]
 pub struct PhysicsArgs {
+    /// Scene file (TOML) with physical parameters and method settings; flags override it.
+    #[arg(long, value_name = "FILE.toml")]
+    pub scene: Option<std::path::PathBuf>,
     /// Normal restitution of both pairs (22 and 12), in [0, 1]. Default 0.9.
     #[arg(long, allow_negative_numbers = true)]
     pub alpha: Option<f64>,
@@ -60,8 +63,9 @@ impl PhysicsArgs {
         )
     }
 
-    /// Resolve over the built-in default scene.
+    /// Resolve over the scene file given by `--scene`, or over the built-in default scene.
     pub fn resolve(&self) -> Result<ImpurityProblem> {
-        self.resolve_over(&ImpurityProblem::seed_default())
+        let scene = crate::scene::load(self.scene.as_deref())?;
+        self.resolve_over(&scene.problem)
     }
 }
