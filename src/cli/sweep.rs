@@ -1,7 +1,247 @@
-//! placeholder
-use clap::Args;
-/// a
+//! `roughgas sweep`: the theory along one parameter, as CSV, parallel over points and streamed.
+
+use crate::cli::PhysicsArgs;
+use crate::io::AtomicFile;
+use crate::model::ImpurityProblem;
+use crate::theory::{host_hcs, impurity::impurity_hcs_with_host};
+use crate::{Error, Result};
+use clap::{Args, ValueEnum};
+use rayon::prelude::*;
+use std::fmt::Write as _;
+use std::io::Write;
+use std::path::PathBuf;
+
+/// Parameters that can be varied.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SweepParam {
+    /// Both alpha22 and alpha12.
+    Alpha,
+    /// Both beta22 and beta12.
+    Beta,
+    /// Both kappa1 and kappa2.
+    Kappa,
+    /// alpha22.
+    Alpha22,
+    /// beta22.
+    Beta22,
+    /// alpha12.
+    Alpha12,
+    /// beta12.
+    Beta12,
+    /// kappa1.
+    Kappa1,
+    /// kappa2.
+    Kappa2,
+    /// m1/m2.
+    MassRatio,
+    /// sigma1/sigma2.
+    SizeRatio,
+}
+
+/// How the mass ratio follows the size ratio.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MassLaw {
+    /// mass-ratio = size-ratio^3 (impurity of the host's material density).
+    EqualDensity,
+}
+
+/// Arguments of `roughgas sweep`.
 #[derive(Debug, Args)]
-pub struct SweepArgs {}
-/// r
-pub fn run(_a: &SweepArgs) -> crate::Result<()> { Ok(()) }
+pub struct SweepArgs {
+    /// Physical parameters (the fixed ones).
+    #[command(flatten)]
+    pub physics: PhysicsArgs,
+    /// The parameter to vary.
+    #[arg(long, value_enum)]
+    pub vary: SweepParam,
+    /// First value.
+    #[arg(long, allow_negative_numbers = true)]
+    pub from: f64,
+    /// Last value.
+    #[arg(long, allow_negative_numbers = true)]
+    pub to: f64,
+    /// Number of points, >= 1 (>= 2 unless from = to).
+    #[arg(long, default_value_t = 101)]
+    pub points: u64,
+    /// Space the points logarithmically (from, to > 0).
+    #[arg(long)]
+    pub log: bool,
+    /// Tie the mass ratio to the size ratio.
+    #[arg(long, value_enum)]
+    pub mass_law: Option<MassLaw>,
+    /// Write the CSV here (atomically) instead of stdout.
+    #[arg(long, value_name = "FILE.csv")]
+    pub out: Option<PathBuf>,
+}
+
+/// Flag name of a parameter.
+pub fn flag_name(p: SweepParam) -> &'static str {
+    match p {
+        SweepParam::Alpha => "alpha",
+        SweepParam::Beta => "beta",
+        SweepParam::Kappa => "kappa",
+        SweepParam::Alpha22 => "alpha22",
+        SweepParam::Beta22 => "beta22",
+        SweepParam::Alpha12 => "alpha12",
+        SweepParam::Beta12 => "beta12",
+        SweepParam::Kappa1 => "kappa1",
+        SweepParam::Kappa2 => "kappa2",
+        SweepParam::MassRatio => "mass-ratio",
+        SweepParam::SizeRatio => "size-ratio",
+    }
+}
+
+/// The problem at one value of the varied parameter, over an already resolved `base`.
+pub fn problem_at(base: &ImpurityProblem, fixed: &PhysicsArgs, param: SweepParam, value: f64, law: Option<MassLaw>) -> Result<ImpurityProblem> {
+    let mut a = fixed.clone();
+    a.scene = None;
+    match param {
+        SweepParam::Alpha => (a.alpha22, a.alpha12) = (Some(value), Some(value)),
+        SweepParam::Beta => (a.beta22, a.beta12) = (Some(value), Some(value)),
+        SweepParam::Kappa => (a.kappa1, a.kappa2) = (Some(value), Some(value)),
+        SweepParam::Alpha22 => a.alpha22 = Some(value),
+        SweepParam::Beta22 => a.beta22 = Some(value),
+        SweepParam::Alpha12 => a.alpha12 = Some(value),
+        SweepParam::Beta12 => a.beta12 = Some(value),
+        SweepParam::Kappa1 => a.kappa1 = Some(value),
+        SweepParam::Kappa2 => a.kappa2 = Some(value),
+        SweepParam::MassRatio => a.mass_ratio = Some(value),
+        SweepParam::SizeRatio => a.size_ratio = Some(value),
+    }
+    if law == Some(MassLaw::EqualDensity) {
+        let s = a.size_ratio.unwrap_or(base.size_ratio());
+        a.mass_ratio = Some(s * s * s);
+    }
+    a.resolve_over(base)
+}
+
+/// The values of the varied parameter.
+pub fn sweep_values(from: f64, to: f64, points: u64, log: bool) -> Result<impl Fn(u64) -> f64> {
+    for (name, v) in [("from", from), ("to", to)] {
+        if !v.is_finite() {
+            return Err(Error::invalid(name, v, "a finite number"));
+        }
+        if log && v <= 0.0 {
+            return Err(Error::invalid(name, v, "> 0 with --log"));
+        }
+    }
+    if points == 0 || points > 1_000_000_000 {
+        return Err(Error::invalid("points", points, "[1, 1e9]"));
+    }
+    if points == 1 && from != to {
+        return Err(Error::invalid("points", points, ">= 2 when from != to"));
+    }
+    let n1 = (points.max(2) - 1) as f64;
+    Ok(move |k: u64| {
+        let f = k as f64 / n1;
+        if points == 1 {
+            from
+        } else if log {
+            (from.ln() + f * (to.ln() - from.ln())).exp()
+        } else {
+            from + f * (to - from)
+        }
+    })
+}
+
+/// One CSV row (without newline) for a point; empty fields where a value does not exist.
+pub fn csv_row(out: &mut String, value: f64, p: &ImpurityProblem) {
+    let host = host_hcs(p);
+    let h = impurity_hcs_with_host(p, host);
+    let mut buf = ryu::Buffer::new();
+    let mut field = |v: Option<f64>| {
+        out.push(',');
+        if let Some(v) = v {
+            out.push_str(buf.format(v));
+        }
+    };
+    field(Some(p.mass_ratio()));
+    field(Some(p.size_ratio()));
+    field(host.theta());
+    field(Some(host.zeta()));
+    field(h.tau_tr());
+    field(h.tau_rot());
+    out.push(',');
+    out.push_str(h.status());
+    // the varied value goes first
+    let _ = value;
+}
+
+/// Run `roughgas sweep`.
+pub fn run(args: &SweepArgs) -> Result<()> {
+    if args.mass_law.is_some() && args.physics.mass_ratio.is_some() {
+        return Err(Error::invalid("mass-law", "equal-density", "not together with --mass-ratio"));
+    }
+    if args.mass_law.is_some() && args.vary == SweepParam::MassRatio {
+        return Err(Error::invalid("mass-law", "equal-density", "not together with --vary mass-ratio"));
+    }
+    let _ = sweep_values(args.from, args.to, args.points, args.log)?;
+    // validate both ends before writing anything (every parameter range is an interval)
+    let scene = crate::scene::load(args.physics.scene.as_deref())?;
+    for (end, v) in [("from", args.from), ("to", args.to)] {
+        problem_at(&scene.problem, &args.physics, args.vary, v, args.mass_law).map_err(|e| match e {
+            Error::InvalidParameter { name, value, allowed } => {
+                Error::InvalidParameter { name: format!("{end} (--vary {}, sets {name})", flag_name(args.vary)), value, allowed }
+            }
+            other => other,
+        })?;
+    }
+    match &args.out {
+        Some(path) => {
+            let mut f = AtomicFile::create(path)?;
+            write_sweep(args, &scene.problem, &mut f).map_err(|e| Error::io(path, e))?;
+            f.commit()
+        }
+        None => {
+            let mut w = std::io::BufWriter::with_capacity(1 << 20, std::io::stdout().lock());
+            match write_sweep(args, &scene.problem, &mut w).and_then(|_| w.flush()) {
+                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+                r => r.map_err(|e| Error::io("stdout", e)),
+            }
+        }
+    }
+}
+
+/// Stream the CSV: provenance comment line, header, one row per point (parallel in chunks).
+fn write_sweep(args: &SweepArgs, scene: &ImpurityProblem, sink: &mut impl Write) -> std::io::Result<()> {
+    let values = sweep_values(args.from, args.to, args.points, args.log).map_err(std::io::Error::other)?;
+    let base = problem_at(scene, &args.physics, args.vary, args.from, args.mass_law).map_err(std::io::Error::other)?;
+    let header = format!("{},mass_ratio,size_ratio,theta,zeta,tau_tr,tau_rot,status\n", flag_name(args.vary).replace('-', "_"));
+    let settings = serde_json::json!({"vary": flag_name(args.vary), "from": args.from, "to": args.to, "points": args.points,
+        "log": args.log, "mass_law": args.mass_law.map(|_| "equal-density")});
+    let prov = crate::provenance::provenance("sweep", &base, &settings, None);
+    write!(sink, "# provenance: {prov}\n{header}")?;
+    const CHUNK: u64 = 1 << 15;
+    let mut start = 0;
+    while start < args.points {
+        let end = (start + CHUNK).min(args.points);
+        const SUB: u64 = 1024;
+        let block: Vec<String> = (0..(end - start).div_ceil(SUB) as usize)
+            .into_par_iter()
+            .map(|c| {
+                let lo = start + c as u64 * SUB;
+                let hi = (lo + SUB).min(end);
+                let mut s = String::with_capacity((hi - lo) as usize * 128);
+                for k in lo..hi {
+                    let v = values(k);
+                    match problem_at(scene, &args.physics, args.vary, v, args.mass_law) {
+                        Ok(p) => {
+                            s.push_str(ryu::Buffer::new().format(v));
+                            csv_row(&mut s, v, &p);
+                        }
+                        Err(_) => {
+                            let _ = write!(s, "{v},,,,,,,invalid");
+                        }
+                    }
+                    s.push('\n');
+                }
+                s
+            })
+            .collect();
+        for part in block {
+            sink.write_all(part.as_bytes())?;
+        }
+        start = end;
+    }
+    Ok(())
+}

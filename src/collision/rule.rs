@@ -105,7 +105,9 @@ impl PairRule {
         let w_t = w - sigma_hat * w_n;
         // eq. 2.4
         let impulse = -(sigma_hat * (self.c_n * w_n)) - w_t * self.c_t;
-        let torque_dir = sigma_hat.cross(&impulse);
+        // sigma_hat x J = -m_t (1 + beta) sigma_hat x w: only the tangential impulse has a torque.
+        // Computed from w directly so that beta = -1 leaves the spins exactly unchanged.
+        let torque_dir = sigma_hat.cross(&w) * (-self.c_t);
         *v_i += impulse * self.inv_m_i;
         *v_j -= impulse * self.inv_m_j;
         *omega_i += torque_dir * self.spin_i;

@@ -18,9 +18,12 @@ pub struct PairCoefficients {
 impl PairCoefficients {
     /// Validated constructor; `label` names the pair in error messages (e.g. `"12"`, `"22"`).
     pub fn new(label: &str, alpha: f64, beta: f64) -> Result<Self> {
-        Ok(PairCoefficients {
-            alpha: check_range(&format!("alpha{label}"), alpha, 0.0, 1.0, false)?,
-            beta: check_range(&format!("beta{label}"), beta, -1.0, 1.0, false)?,
-        })
+        if !(0.0..=1.0).contains(&alpha) {
+            check_range(&format!("alpha{label}"), alpha, 0.0, 1.0, false)?;
+        }
+        if !(-1.0..=1.0).contains(&beta) {
+            check_range(&format!("beta{label}"), beta, -1.0, 1.0, false)?;
+        }
+        Ok(PairCoefficients { alpha, beta })
     }
 }

@@ -1,6 +1,6 @@
 //! A species of rough hard spheres (mass, diameter, reduced moment of inertia).
 
-use crate::error::{check_positive, check_range, Result};
+use crate::error::{check_positive, Error, Result};
 use serde::{Deserialize, Serialize};
 
 /// A species of inelastic rough hard spheres.
@@ -19,16 +19,29 @@ pub struct Species {
 impl Species {
     /// Validated constructor; `label` names the species in error messages (e.g. `"1"`, `"2"`).
     pub fn new(label: &str, mass: f64, sigma: f64, kappa: f64) -> Result<Self> {
-        Ok(Species {
-            mass: check_positive(&format!("mass{label}"), mass)?,
-            sigma: check_positive(&format!("sigma{label}"), sigma)?,
-            kappa: check_range(&format!("kappa{label}"), kappa, 0.0, 2.0 / 3.0 + 1e-15, true)?.min(2.0 / 3.0),
-        })
+        let ok = |v: f64| v.is_finite() && v > 0.0;
+        if !ok(mass) {
+            check_positive(&format!("mass{label}"), mass)?;
+        }
+        if !ok(sigma) {
+            check_positive(&format!("sigma{label}"), sigma)?;
+        }
+        Ok(Species { mass, sigma, kappa: check_kappa(label, kappa)? })
     }
 
     /// Moment of inertia I = kappa m sigma^2 / 4.
     #[inline]
     pub fn inertia(&self) -> f64 {
         0.25 * self.kappa * self.mass * self.sigma * self.sigma
+    }
+}
+
+/// kappa in (0, 2/3]; values within 1e-9 relative above 2/3 (a rounded 2/3) are taken as 2/3.
+fn check_kappa(label: &str, kappa: f64) -> Result<f64> {
+    const MAX: f64 = 2.0 / 3.0;
+    if kappa.is_finite() && kappa > 0.0 && kappa <= MAX * (1.0 + 1e-9) {
+        Ok(kappa.min(MAX))
+    } else {
+        Err(Error::invalid(format!("kappa{label}"), kappa, "(0, 2/3]"))
     }
 }

@@ -1,8 +1,21 @@
 //! Multi-temperature Maxwellian theory of the host and the impurity (derivations/).
+//!
+//! * [`rates`]: production rates of a pair (production-rates.md §3).
+//! * [`host`]: the host's HCS (production-rates.md §4).
+//! * [`poly`], [`quartic`]: the polynomial algebra and the derived impurity quartic (impurity-hcs.md §2).
+//! * [`polyroots`]: all roots, robustly (impurity-hcs.md §4).
+//! * [`impurity`]: classification, stability, the physical branch (impurity-hcs.md §3, §5).
+//! * [`evolution`]: time integration of the scaled equations (impurity-hcs.md §6).
 
+pub mod evolution;
 pub mod host;
+pub mod impurity;
 pub mod poly;
+pub mod polyroots;
+pub mod quartic;
 pub mod rates;
 
+pub use evolution::{evolve, relax, RatioState};
 pub use host::{host_hcs, HostHcs, HostState};
+pub use impurity::{impurity_hcs, Branch, ImpurityHcs, NoHcsReason, RootKind};
 pub use rates::{PairRates, Rates, Temperatures};

@@ -54,20 +54,25 @@ impl Poly {
     pub fn degree(&self) -> Option<usize> {
         (0..CAP).rev().find(|&k| self.c[k] != 0.0)
     }
+    /// Number of coefficients up to the degree.
+    #[inline]
+    fn len(&self) -> usize {
+        self.degree().map_or(0, |d| d + 1)
+    }
     /// Evaluate at real x (Horner).
     #[inline]
     pub fn eval(&self, x: f64) -> f64 {
-        self.c.iter().rev().fold(0.0, |acc, &a| acc * x + a)
+        self.c[..self.len()].iter().rev().fold(0.0, |acc, &a| acc * x + a)
     }
     /// Evaluate at complex z (Horner).
     #[inline]
     pub fn eval_c(&self, z: Complex64) -> Complex64 {
-        self.c.iter().rev().fold(Complex64::new(0.0, 0.0), |acc, &a| acc * z + a)
+        self.c[..self.len()].iter().rev().fold(Complex64::new(0.0, 0.0), |acc, &a| acc * z + a)
     }
     /// `sum_k |c_k| |z|^k`: the scale of the terms, for backward-error checks.
     #[inline]
     pub fn eval_abs(&self, r: f64) -> f64 {
-        self.c.iter().rev().fold(0.0, |acc, &a| acc * r + a.abs())
+        self.c[..self.len()].iter().rev().fold(0.0, |acc, &a| acc * r + a.abs())
     }
     /// Derivative.
     pub fn derivative(&self) -> Self {

@@ -1,0 +1,348 @@
+//! The impurity's HCS: every root of the quartic, classified, and the physical branch
+//! (derivations/impurity-hcs.md §3-§5).
+//!
+//! **Rule for the physical branch** (eq. 5.1): a root is *physical* when it is real, gives
+//! `tau_tr > 0` and `tau_rot > 0`, and is a linearly stable fixed point of the scaled evolution
+//! equations (both eigenvalues of the 2x2 Jacobian, eq. 3.3, have negative real parts). If several
+//! roots qualify, the one reached by the time integration from equal temperatures is chosen
+//! (eq. 5.2). If none qualifies, the outcome is a typed [`NoHcsReason`], never a NaN.
+
+use super::host::{host_hcs, HostState};
+use super::polyroots::{all_roots, RootMethod};
+use super::quartic::{impurity_rates, ImpurityBalance};
+use super::rates::{PairRates, Temperatures};
+use crate::model::ImpurityProblem;
+use num_complex::Complex64;
+use serde::Serialize;
+
+/// Classification of one root.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RootKind {
+    /// Complex root: no real temperatures.
+    Complex,
+    /// Real, but `tau_tr <= 0` or `tau_rot <= 0` (or x < 0: the spurious sign of the speed).
+    NonPositive,
+    /// Real, positive temperatures, linearly unstable fixed point.
+    Unstable,
+    /// Real, positive temperatures, linearly stable fixed point.
+    Stable,
+}
+
+/// One root of the impurity polynomial with what it means.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Branch {
+    /// The root x = sqrt(1 + tau_tr/mu) of the quartic (eq. 2.2).
+    pub root: Complex64,
+    /// Classification.
+    pub kind: RootKind,
+    /// tau_tr = T1tr/T2tr for real roots.
+    pub tau_tr: Option<f64>,
+    /// tau_rot = T1rot/T2rot for real roots (eq. 2.7).
+    pub tau_rot: Option<f64>,
+    /// Linear stability (real, positive roots only).
+    pub stable: Option<bool>,
+    /// Eigenvalues of the Jacobian of the scaled evolution equations (eq. 3.3), in units of
+    /// n2 sigma2^2 sqrt(T2tr/m2), real positive roots only.
+    pub eigenvalues: Option<[Complex64; 2]>,
+    /// Relative residual of the original balance equations `max |xi_12 - zeta| / zeta` after polish.
+    pub residual: Option<f64>,
+    /// The physical branch (at most one branch is marked).
+    pub physical: bool,
+}
+
+/// Why the impurity has no HCS.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NoHcsReason {
+    /// `beta22 = -1` and `beta12 > -1`: the host's spin never relaxes (theta unbounded), and it
+    /// keeps feeding the impurity's spin through the rough 12 collisions.
+    HostRotationDecoupled,
+    /// `beta12 = -1`: the impurity's spin is never touched, so T1rot stays at its initial value
+    /// while the host cools (tau_rot unbounded), or keeps its initial ratio if nothing cools.
+    ImpurityRotationDecoupled,
+    /// No real root has both temperatures positive.
+    NoPositiveRoot,
+    /// Positive roots exist, but every one is linearly unstable.
+    NoStableRoot,
+}
+
+impl NoHcsReason {
+    /// Plain-language explanation.
+    pub fn describe(&self) -> &'static str {
+        match self {
+            NoHcsReason::HostRotationDecoupled => {
+                "beta22 = -1: the host's spin is decoupled, T2rot/T2tr grows without bound (or stays at its initial value if alpha22 = 1), so there is no HCS for the impurity's rotation"
+            }
+            NoHcsReason::ImpurityRotationDecoupled => {
+                "beta12 = -1: the impurity's spin is decoupled, T1rot stays at its initial value while the host cools, so T1rot/T2rot has no HCS value (tau_tr is the smooth-sphere value)"
+            }
+            NoHcsReason::NoPositiveRoot => {
+                "no real root of the quartic has T1tr > 0 and T1rot > 0: the impurity's energy exchange with the host cannot keep pace with the host's cooling, so a temperature ratio grows without bound"
+            }
+            NoHcsReason::NoStableRoot => "every positive fixed point of the scaled equations is linearly unstable",
+        }
+    }
+}
+
+/// The impurity's HCS solution.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ImpurityHcs {
+    /// The host's state.
+    pub host: HostState,
+    /// Every root of the HCS polynomial (4 for the quartic; 3 when beta12 = -1; none if the
+    /// host has no HCS).
+    pub branches: Vec<Branch>,
+    /// Index of the physical branch.
+    pub physical: Option<usize>,
+    /// Why there is no HCS, when there is none.
+    pub reason: Option<NoHcsReason>,
+    /// Translational ratio when only translation has an HCS (beta12 = -1).
+    pub tau_tr_only: Option<f64>,
+    /// Route that produced the roots.
+    pub method: Option<RootMethod>,
+    /// Coefficients of the HCS polynomial in x, lowest degree first.
+    pub polynomial: Vec<f64>,
+    /// How many real roots have positive temperatures.
+    pub positive_roots: usize,
+}
+
+impl ImpurityHcs {
+    /// The physical branch.
+    pub fn physical_branch(&self) -> Option<&Branch> {
+        self.physical.map(|k| &self.branches[k])
+    }
+    /// T1tr/T2tr of the HCS (also when only translation has one).
+    pub fn tau_tr(&self) -> Option<f64> {
+        self.physical_branch().and_then(|b| b.tau_tr).or(self.tau_tr_only)
+    }
+    /// T1rot/T2rot of the HCS.
+    pub fn tau_rot(&self) -> Option<f64> {
+        self.physical_branch().and_then(|b| b.tau_rot)
+    }
+    /// `"hcs"` or `"no_hcs"`.
+    pub fn status(&self) -> &'static str {
+        if self.physical.is_some() {
+            "hcs"
+        } else {
+            "no_hcs"
+        }
+    }
+}
+
+/// Production rates of the impurity at ratios (theta, tau_tr, tau_rot), T2tr = 1 (eq. 3.1).
+#[inline]
+pub fn impurity_rates_at(r12: &PairRates, theta: f64, tau_tr: f64, tau_rot: f64) -> super::Rates {
+    r12.rates(Temperatures { tr: tau_tr, rot: theta * tau_rot }, Temperatures { tr: 1.0, rot: theta })
+}
+
+/// Jacobian of `F = (zeta - xi_12^tr, zeta - xi_12^rot)` with respect to `(ln tau_tr, ln tau_rot)`
+/// at fixed theta (eq. 3.3); the host block decouples and is always stable (eq. 3.4).
+pub fn jacobian(r: &PairRates, mu: f64, theta: f64, tau_tr: f64, tau_rot: f64) -> [[f64; 2]; 2] {
+    let t = [tau_tr, 1.0, theta * tau_rot, theta];
+    let s_t: f64 = (0..4).map(|k| r.tr[k] * t[k]).sum();
+    let s_r: f64 = (0..4).map(|k| r.rot[k] * t[k]).sum();
+    let x = (1.0 + tau_tr / mu).sqrt();
+    let k = r.k;
+    let t1r = theta * tau_rot;
+    let j11 = -k * (s_t / (2.0 * mu * x) + x * r.tr[0] - x * s_t / tau_tr);
+    let j12 = -k * x * r.tr[2] * t1r / tau_tr;
+    let j21 = -k * (tau_tr * s_r / (2.0 * mu * x * t1r) + x * r.rot[0] * tau_tr / t1r);
+    let j22 = -k * x * (r.rot[2] - s_r / t1r);
+    [[j11, j12], [j21, j22]]
+}
+
+fn eigen2(j: &[[f64; 2]; 2]) -> [Complex64; 2] {
+    super::polyroots::quadratic(1.0, -(j[0][0] + j[1][1]), j[0][0] * j[1][1] - j[0][1] * j[1][0])
+}
+
+/// Newton polish of (tau_tr, tau_rot) on the original balance equations, in log variables.
+/// Returns the polished pair and the relative residual.
+pub fn polish_on_balance(r: &PairRates, mu: f64, theta: f64, zeta: f64, mut tt: f64, mut tr: f64) -> (f64, f64, f64) {
+    let resid = |tt: f64, tr: f64| {
+        let x = impurity_rates_at(r, theta, tt, tr);
+        [x.tr - zeta, x.rot - zeta]
+    };
+    let scale = zeta.abs().max(r.k);
+    let mut g = resid(tt, tr);
+    let mut norm = g[0].abs().max(g[1].abs());
+    for _ in 0..4 {
+        if norm <= 4.0 * f64::EPSILON * scale {
+            break;
+        }
+        let j = jacobian(r, mu, theta, tt, tr); // dF/du with F = -g
+        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+        if det == 0.0 || !det.is_finite() {
+            break;
+        }
+        // solve J du = g  (since dg/du = -J, Newton: du = J^{-1} g)
+        let du0 = (g[0] * j[1][1] - g[1] * j[0][1]) / det;
+        let du1 = (j[0][0] * g[1] - j[1][0] * g[0]) / det;
+        let (nt, nr) = (tt * du0.clamp(-1.0, 1.0).exp(), tr * du1.clamp(-1.0, 1.0).exp());
+        let ng = resid(nt, nr);
+        let nn = ng[0].abs().max(ng[1].abs());
+        if nn.is_finite() && nn < norm {
+            tt = nt;
+            tr = nr;
+            g = ng;
+            norm = nn;
+        } else {
+            break;
+        }
+    }
+    (tt, tr, norm / scale)
+}
+
+/// Solve the impurity's HCS (host first, then the quartic, its roots, their classification).
+pub fn impurity_hcs(p: &ImpurityProblem) -> ImpurityHcs {
+    let host = host_hcs(p);
+    impurity_hcs_with_host(p, host)
+}
+
+/// As [`impurity_hcs`], with the host state given.
+pub fn impurity_hcs_with_host(p: &ImpurityProblem, host: HostState) -> ImpurityHcs {
+    let r12 = impurity_rates(p);
+    let mu = p.mass_ratio();
+    let mut out = ImpurityHcs {
+        host,
+        branches: vec![],
+        physical: None,
+        reason: None,
+        tau_tr_only: None,
+        method: None,
+        polynomial: vec![],
+        positive_roots: 0,
+    };
+    let (theta, zeta) = match host {
+        HostState::Hcs(h) => (h.theta, h.zeta),
+        HostState::RotationDecoupled { zeta } => {
+            if r12.eta != 0.0 {
+                out.reason = Some(NoHcsReason::HostRotationDecoupled);
+                return out;
+            }
+            // fully smooth: rotation irrelevant for translation; theta is arbitrary (use 1)
+            (1.0, zeta)
+        }
+    };
+    let bal = ImpurityBalance::derive(p, theta, zeta);
+    if r12.eta == 0.0 {
+        // beta12 = -1: R1 = 0 and E1 = L1(x) alone fixes tau_tr (a cubic), eq. 2.8
+        let roots = all_roots(&bal.e1.l);
+        out.method = Some(roots.method);
+        out.polynomial = bal.e1.l.coeffs()[..=bal.e1.l.degree().unwrap_or(0)].to_vec();
+        let mut best: Option<f64> = None;
+        for z in roots.roots {
+            let real = z.im.abs() <= 1e-8 * z.norm().max(1.0);
+            let (tau_tr, stable) = if real && z.re > 1.0 {
+                let tt = bal.tau_tr(z.re);
+                // 1-D stability: d(zeta - xi_tr)/d ln tau_tr < 0
+                let j = jacobian(&r12, mu, theta, tt, 1.0)[0][0];
+                (Some(tt), Some(j < 0.0))
+            } else {
+                (real.then(|| bal.tau_tr(z.re)), None)
+            };
+            if stable == Some(true) && best.is_none() {
+                best = tau_tr;
+            }
+            out.branches.push(Branch {
+                root: if real { Complex64::new(z.re, 0.0) } else { z },
+                kind: match (real, stable) {
+                    (false, _) => RootKind::Complex,
+                    (true, Some(true)) => RootKind::Stable,
+                    (true, Some(false)) => RootKind::Unstable,
+                    (true, None) => RootKind::NonPositive,
+                },
+                tau_tr,
+                tau_rot: None,
+                stable,
+                eigenvalues: None,
+                residual: None,
+                physical: false,
+            });
+        }
+        out.tau_tr_only = best;
+        out.reason = Some(NoHcsReason::ImpurityRotationDecoupled);
+        return out;
+    }
+    let roots = all_roots(&bal.quartic);
+    out.method = Some(roots.method);
+    out.polynomial = bal.quartic.coeffs()[..=bal.quartic.degree().unwrap_or(0)].to_vec();
+    for z in roots.roots {
+        out.branches.push(classify(&bal, &r12, mu, theta, zeta, z));
+    }
+    let stable: Vec<usize> = (0..out.branches.len()).filter(|&k| out.branches[k].kind == RootKind::Stable).collect();
+    out.positive_roots = out.branches.iter().filter(|b| matches!(b.kind, RootKind::Stable | RootKind::Unstable)).count();
+    let chosen = match stable.len() {
+        0 => None,
+        1 => Some(stable[0]),
+        _ => Some(select_by_evolution(p, &out.branches, &stable)),
+    };
+    match chosen {
+        Some(k) => {
+            out.branches[k].physical = true;
+            out.physical = Some(k);
+        }
+        None => {
+            out.reason = Some(if out.positive_roots > 0 { NoHcsReason::NoStableRoot } else { NoHcsReason::NoPositiveRoot });
+        }
+    }
+    out
+}
+
+fn classify(bal: &ImpurityBalance, r12: &PairRates, mu: f64, theta: f64, zeta: f64, z: Complex64) -> Branch {
+    let real = z.im.abs() <= 1e-8 * z.norm().max(1.0);
+    let mut b = Branch {
+        root: z,
+        kind: RootKind::Complex,
+        tau_tr: None,
+        tau_rot: None,
+        stable: None,
+        eigenvalues: None,
+        residual: None,
+        physical: false,
+    };
+    if !real {
+        return b;
+    }
+    let x = z.re;
+    b.root = Complex64::new(x, 0.0);
+    let tt = bal.tau_tr(x);
+    let tr = bal.tau_rot(x);
+    b.tau_tr = Some(tt);
+    b.tau_rot = tr;
+    b.kind = RootKind::NonPositive;
+    let Some(tr) = tr else { return b };
+    if !(x > 0.0 && tt > 0.0 && tr > 0.0) {
+        return b;
+    }
+    let (tt, tr, res) = polish_on_balance(r12, mu, theta, zeta, tt, tr);
+    let x = (1.0 + tt / mu).sqrt();
+    b.root = Complex64::new(x, 0.0);
+    b.tau_tr = Some(tt);
+    b.tau_rot = Some(tr);
+    b.residual = Some(res);
+    let ev = eigen2(&jacobian(r12, mu, theta, tt, tr));
+    let stable = ev.iter().all(|e| e.re < 0.0);
+    b.eigenvalues = Some(ev);
+    b.stable = Some(stable);
+    b.kind = if stable { RootKind::Stable } else { RootKind::Unstable };
+    b
+}
+
+/// Several stable positive roots: choose the one the scaled evolution reaches from equal
+/// temperatures (eq. 5.2); fall back to the one closest to equipartition in log distance.
+fn select_by_evolution(p: &ImpurityProblem, branches: &[Branch], stable: &[usize]) -> usize {
+    let dist = |b: &Branch, tt: f64, tr: f64| (b.tau_tr.unwrap_or(1.0) / tt).ln().abs() + (b.tau_rot.unwrap_or(1.0) / tr).ln().abs();
+    let closest_to = |tt: f64, tr: f64| {
+        *stable
+            .iter()
+            .min_by(|&&a, &&b| dist(&branches[a], tt, tr).total_cmp(&dist(&branches[b], tt, tr)))
+            .expect("non-empty")
+    };
+    if let Ok(end) = super::evolution::relax(p, super::evolution::RatioState::equal(), 1e4) {
+        if end.converged {
+            return closest_to(end.state.tau_tr, end.state.tau_rot);
+        }
+    }
+    closest_to(1.0, 1.0)
+}

@@ -1,0 +1,262 @@
+//! All roots (complex included) of a low-degree real polynomial, robustly
+//! (derivations/impurity-hcs.md §4).
+//!
+//! 1. **Fast path** (degree 4): `roots::find_roots_quartic` for the real roots, synthetic division
+//!    for the rest; accepted only if every root passes the backward-error check
+//!    `|p(z)| <= tol * sum_k |a_k| |z|^k` and the Vieta relations (sum and product of the roots)
+//!    hold (eq. 4.1). `roots` 0.0.8 returns real roots only and silently loses or invents roots for
+//!    tiny leading coefficients, roots spanning many decades and near double roots; those cases
+//!    fail the check and fall through.
+//! 2. **Fallback**: eigenvalues of the Parlett-Reinsch-balanced companion matrix by a real Schur
+//!    decomposition with an iteration limit (`Schur::try_new`); the 2x2 blocks are solved here
+//!    (nalgebra's `complex_eigenvalues` can return NaN for 2x2 blocks with real eigenvalues). When
+//!    the leading coefficient is tiny the reversed polynomial is used (roots 1/z) (eq. 4.2).
+//! 3. **Polish**: Newton steps on the original polynomial, kept only when they reduce |p(z)|.
+
+use super::poly::Poly;
+use nalgebra::DMatrix;
+use num_complex::Complex64;
+use serde::Serialize;
+
+/// Which route produced the roots.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RootMethod {
+    /// `roots::find_roots_quartic` + deflation, accepted by the residual check.
+    FastQuartic,
+    /// Direct formula for degree <= 2.
+    Direct,
+    /// Balanced companion matrix (real Schur).
+    Companion,
+    /// Balanced companion matrix of the reversed polynomial (tiny leading coefficient).
+    CompanionReversed,
+}
+
+/// Roots of a polynomial.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PolyRoots {
+    /// The roots (length = degree after removing exactly-zero leading coefficients).
+    pub roots: Vec<Complex64>,
+    /// Route used.
+    pub method: RootMethod,
+    /// Largest relative backward error `|p(z)| / sum |a_k||z|^k` over the roots.
+    pub backward_error: f64,
+}
+
+/// Backward-error tolerance of the fast path.
+const FAST_TOL: f64 = 1e-11;
+
+/// Relative backward error of `z` as a root of `p` (eq. 4.1).
+pub fn backward_error(p: &Poly, z: Complex64) -> f64 {
+    let scale = p.eval_abs(z.norm());
+    if scale == 0.0 {
+        0.0
+    } else {
+        p.eval_c(z).norm() / scale
+    }
+}
+
+/// Newton polish of `z` on `p` (complex), at most `iters` steps, each kept only if it helps.
+pub fn polish(p: &Poly, dp: &Poly, mut z: Complex64, iters: usize) -> Complex64 {
+    let mut r = p.eval_c(z).norm();
+    for _ in 0..iters {
+        if r == 0.0 {
+            break;
+        }
+        let d = dp.eval_c(z);
+        if d.norm() == 0.0 {
+            break;
+        }
+        let zn = z - p.eval_c(z) / d;
+        let rn = p.eval_c(zn).norm();
+        if rn.is_finite() && rn < r {
+            z = zn;
+            r = rn;
+        } else {
+            break;
+        }
+    }
+    z
+}
+
+/// All roots of `p` (degree <= 8). Exactly-zero leading coefficients lower the degree; the zero
+/// polynomial and constants have no roots.
+pub fn all_roots(p: &Poly) -> PolyRoots {
+    let deg = p.degree().unwrap_or(0);
+    if deg == 0 {
+        return PolyRoots { roots: vec![], method: RootMethod::Direct, backward_error: 0.0 };
+    }
+    let dp = p.derivative();
+    let mut out = if deg <= 2 {
+        PolyRoots { roots: direct(p, deg), method: RootMethod::Direct, backward_error: 0.0 }
+    } else if deg == 4 {
+        fast_quartic(p).unwrap_or_else(|| companion_roots(p, deg))
+    } else {
+        companion_roots(p, deg)
+    };
+    let mut worst = 0.0f64;
+    for z in out.roots.iter_mut() {
+        let mut be = backward_error(p, *z);
+        if be > 4.0 * f64::EPSILON {
+            *z = polish(p, &dp, *z, 3);
+            be = backward_error(p, *z);
+        }
+        worst = worst.max(be);
+    }
+    out.backward_error = worst;
+    out
+}
+
+/// Real-coefficient quadratic/linear roots without cancellation.
+fn direct(p: &Poly, deg: usize) -> Vec<Complex64> {
+    if deg == 1 {
+        return vec![Complex64::new(-p.coeff(0) / p.coeff(1), 0.0)];
+    }
+    quadratic(p.coeff(2), p.coeff(1), p.coeff(0)).to_vec()
+}
+
+/// Roots of `a x^2 + b x + c` (a != 0), stable in both the real and complex cases.
+pub fn quadratic(a: f64, b: f64, c: f64) -> [Complex64; 2] {
+    let disc = b * b - 4.0 * a * c;
+    if disc >= 0.0 {
+        let q = -0.5 * (b + b.signum() * disc.sqrt());
+        if q == 0.0 {
+            return [Complex64::new(0.0, 0.0); 2];
+        }
+        [Complex64::new(q / a, 0.0), Complex64::new(c / q, 0.0)]
+    } else {
+        let re = -b / (2.0 * a);
+        let im = (-disc).sqrt() / (2.0 * a).abs();
+        [Complex64::new(re, im), Complex64::new(re, -im)]
+    }
+}
+
+/// Fast path for degree 4 (eq. 4.1); `None` when the result fails the checks.
+fn fast_quartic(p: &Poly) -> Option<PolyRoots> {
+    let (a4, a3, a2, a1, a0) = (p.coeff(4), p.coeff(3), p.coeff(2), p.coeff(1), p.coeff(0));
+    let real: Vec<f64> = match roots::find_roots_quartic(a4, a3, a2, a1, a0) {
+        roots::Roots::Four(r) => r.to_vec(),
+        roots::Roots::Two(r) => r.to_vec(),
+        _ => return None,
+    };
+    let mut zs: Vec<Complex64> = real.iter().map(|&r| Complex64::new(r, 0.0)).collect();
+    if zs.len() == 2 {
+        // deflate: p / (x - r1)(x - r2) = a4 x^2 + b x + c
+        let (r1, r2) = (real[0], real[1]);
+        let (s, q) = (r1 + r2, r1 * r2);
+        let b = a3 + a4 * s;
+        let c = a2 + b * s - a4 * q;
+        zs.extend_from_slice(&quadratic(a4, b, c));
+    }
+    if !zs.iter().all(|z| z.re.is_finite() && z.im.is_finite()) {
+        return None;
+    }
+    if zs.iter().any(|&z| backward_error(p, z) > FAST_TOL) {
+        return None;
+    }
+    // Vieta: sum = -a3/a4, product = a0/a4 (relative to the scales of the terms)
+    let sum: Complex64 = zs.iter().sum();
+    let abs_sum: f64 = zs.iter().map(|z| z.norm()).sum();
+    if (sum + a3 / a4).norm() > 1e-9 * abs_sum.max(1e-300) {
+        return None;
+    }
+    let prod: Complex64 = zs.iter().product();
+    let abs_prod: f64 = zs.iter().map(|z| z.norm()).product();
+    if (prod - a0 / a4).norm() > 1e-9 * abs_prod.max(1e-300) {
+        return None;
+    }
+    Some(PolyRoots { roots: zs, method: RootMethod::FastQuartic, backward_error: 0.0 })
+}
+
+/// Fallback: balanced companion matrix, real Schur with an iteration limit (eq. 4.2).
+fn companion_roots(p: &Poly, deg: usize) -> PolyRoots {
+    let c: Vec<f64> = (0..=deg).map(|k| p.coeff(k)).collect();
+    let max = c.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+    // exact zero roots
+    let zeros = c.iter().take_while(|&&a| a == 0.0).count();
+    let c = &c[zeros..];
+    let n = c.len() - 1;
+    let reversed = n > 0 && c[n].abs() < 1e-6 * max && c[0].abs() > c[n].abs();
+    let coeffs: Vec<f64> = if reversed { c.iter().rev().copied().collect() } else { c.to_vec() };
+    let mut roots = vec![Complex64::new(0.0, 0.0); zeros];
+    if n > 0 {
+        let lead = coeffs[n];
+        let mut m = DMatrix::<f64>::zeros(n, n);
+        for k in 0..n {
+            m[(0, k)] = -coeffs[n - 1 - k] / lead;
+        }
+        for k in 1..n {
+            m[(k, k - 1)] = 1.0;
+        }
+        nalgebra::linalg::balancing::balance_parlett_reinsch(&mut m);
+        let eig = schur_eigenvalues(m).unwrap_or_else(|| durand_kerner(&coeffs));
+        for z in eig {
+            roots.push(if reversed { Complex64::new(1.0, 0.0) / z } else { z });
+        }
+    }
+    PolyRoots { roots, method: if reversed { RootMethod::CompanionReversed } else { RootMethod::Companion }, backward_error: 0.0 }
+}
+
+/// Eigenvalues from the real Schur form, solving 2x2 blocks directly.
+fn schur_eigenvalues(m: DMatrix<f64>) -> Option<Vec<Complex64>> {
+    let n = m.nrows();
+    let schur = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, 500)?;
+    let (_, t) = schur.unpack();
+    let mut out = Vec::with_capacity(n);
+    let mut i = 0;
+    while i < n {
+        if i + 1 < n && t[(i + 1, i)] != 0.0 {
+            let (a, b, c, d) = (t[(i, i)], t[(i, i + 1)], t[(i + 1, i)], t[(i + 1, i + 1)]);
+            // eigenvalues of [[a, b], [c, d]]: x^2 - (a+d) x + (ad - bc)
+            out.extend_from_slice(&quadratic(1.0, -(a + d), a * d - b * c));
+            i += 2;
+        } else {
+            out.push(Complex64::new(t[(i, i)], 0.0));
+            i += 1;
+        }
+    }
+    if out.iter().all(|z| z.re.is_finite() && z.im.is_finite()) {
+        Some(out)
+    } else {
+        None
+    }
+}
+
+/// Last resort if the Schur iteration does not converge: Durand-Kerner simultaneous iteration.
+fn durand_kerner(c: &[f64]) -> Vec<Complex64> {
+    let n = c.len() - 1;
+    let lead = c[n];
+    let p = Poly::from_coeffs(&c.iter().map(|a| a / lead).collect::<Vec<_>>());
+    let r = 1.0 + c[..n].iter().fold(0.0f64, |m, a| m.max((a / lead).abs()));
+    let mut z: Vec<Complex64> = (0..n).map(|k| Complex64::from_polar(r, 0.4 + 2.0 * std::f64::consts::PI * k as f64 / n as f64)).collect();
+    for _ in 0..500 {
+        let mut change = 0.0f64;
+        for i in 0..n {
+            let mut den = Complex64::new(1.0, 0.0);
+            for j in 0..n {
+                if i != j {
+                    den *= z[i] - z[j];
+                }
+            }
+            let dz = p.eval_c(z[i]) / den;
+            z[i] -= dz;
+            change = change.max(dz.norm() / z[i].norm().max(1e-300));
+        }
+        if change < 1e-15 {
+            break;
+        }
+    }
+    z
+}
+
+/// Force the companion route (for tests and comparisons).
+pub fn companion_only(p: &Poly) -> PolyRoots {
+    let deg = p.degree().unwrap_or(0);
+    let mut out = companion_roots(p, deg);
+    let dp = p.derivative();
+    for z in out.roots.iter_mut() {
+        *z = polish(p, &dp, *z, 3);
+    }
+    out.backward_error = out.roots.iter().map(|&z| backward_error(p, z)).fold(0.0, f64::max);
+    out
+}

@@ -1,0 +1,90 @@
+//! Derivation of the impurity's HCS polynomial from the production-rate forms
+//! (derivations/impurity-hcs.md §2, eqs. 2.1-2.7).
+//!
+//! Units `T2tr = m2 = n2 = sigma2 = 1`. Unknowns: `tau_tr = T1tr/T2tr`, `y = tau_rot = T1rot/T2rot`.
+//! The speed factor of the 12 rates is `v_12 = sqrt(T1tr/m1 + 1)`; taking it as the polynomial
+//! variable,
+//!
+//! `x = sqrt(1 + tau_tr/mu)`, `mu = m1/m2`, so `T1tr = mu (x^2 - 1)`, `T1rot = theta y`, `T2rot = theta` (eq. 2.2),
+//!
+//! makes both HCS balances `xi_12^tr = zeta`, `xi_12^rot = zeta` polynomial in x and affine in y:
+//!
+//! `E1 = K x (c . T) - zeta T1tr = L1(x) + R1(x) y`  (eq. 2.4)
+//! `E2 = K x (d . T) - zeta T1rot = L2(x) + R2(x) y` (eq. 2.5)
+//!
+//! and eliminating y gives the quartic `Q(x) = L1 R2 - L2 R1` (eq. 2.6). A physical root has x > 1
+//! (T1tr > 0) and `y = -L1/R1 = -L2/R2 > 0` (eq. 2.7).
+
+use super::poly::{AffinePoly, Poly};
+use super::rates::PairRates;
+use crate::model::ImpurityProblem;
+
+/// The impurity's HCS balance equations and their eliminant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImpurityBalance {
+    /// Rate forms of the pair 12 (impurity i = 1 with host j = 2, n2 = 1).
+    pub rates: PairRates,
+    /// Host theta = T2rot/T2tr used.
+    pub theta: f64,
+    /// Host cooling rate zeta used.
+    pub zeta: f64,
+    /// mu = m1/m2.
+    pub mu: f64,
+    /// Translational balance E1 (eq. 2.4).
+    pub e1: AffinePoly,
+    /// Rotational balance E2 (eq. 2.5).
+    pub e2: AffinePoly,
+    /// Eliminant Q(x) = L1 R2 - L2 R1 (eq. 2.6).
+    pub quartic: Poly,
+}
+
+/// Impurity-host rate forms (i = impurity, j = host, n2 = 1).
+pub fn impurity_rates(p: &ImpurityProblem) -> PairRates {
+    PairRates::new(&p.impurity, &p.host, &p.pair12, 1.0)
+}
+
+impl ImpurityBalance {
+    /// Derive E1, E2 and Q from the rate forms by substitution (eqs. 2.2-2.6).
+    pub fn derive(p: &ImpurityProblem, theta: f64, zeta: f64) -> Self {
+        let rates = impurity_rates(p);
+        let mu = p.mass_ratio();
+        let x = Poly::x();
+        // eq. 2.2: temperatures as affine forms in y with polynomial coefficients in x
+        let t1_tr = Poly::constant(mu) * (x * x - Poly::constant(1.0));
+        let t = [
+            AffinePoly::from_poly(t1_tr),                       // T_i^tr = T1tr
+            AffinePoly::from_poly(Poly::constant(1.0)),         // T_j^tr = T2tr
+            AffinePoly::times_y(Poly::constant(theta)),         // T_i^rot = theta y
+            AffinePoly::from_poly(Poly::constant(theta)),       // T_j^rot = theta
+        ];
+        let form = |c: &[f64; 4]| (0..4).fold(AffinePoly::zero(), |acc, k| acc + t[k] * c[k]);
+        let kx = x * rates.k; // K v_12 with v_12 = x (eq. 2.3)
+        let e1 = form(&rates.tr).mul_poly(kx) - t[0] * zeta;
+        let e2 = form(&rates.rot).mul_poly(kx) - t[2] * zeta;
+        let quartic = e1.eliminate(&e2);
+        ImpurityBalance { rates, theta, zeta, mu, e1, e2, quartic }
+    }
+
+    /// tau_tr = mu (x^2 - 1) for a root x.
+    #[inline]
+    pub fn tau_tr(&self, x: f64) -> f64 {
+        self.mu * (x * x - 1.0)
+    }
+
+    /// tau_rot = y from whichever balance determines it best (eq. 2.7); `None` if neither does.
+    pub fn tau_rot(&self, x: f64) -> Option<f64> {
+        let (l1, r1, l2, r2) = (self.e1.l.eval(x), self.e1.r.eval(x), self.e2.l.eval(x), self.e2.r.eval(x));
+        let (s1, s2) = (self.e1.r.eval_abs(x.abs()), self.e2.r.eval_abs(x.abs()));
+        // relative size of the y-coefficient in each equation
+        let w1 = if s1 > 0.0 { r1.abs() / (self.e1.l.eval_abs(x.abs()) + s1) } else { 0.0 };
+        let w2 = if s2 > 0.0 { r2.abs() / (self.e2.l.eval_abs(x.abs()) + s2) } else { 0.0 };
+        let y = if w1 >= w2 && r1 != 0.0 {
+            -l1 / r1
+        } else if r2 != 0.0 {
+            -l2 / r2
+        } else {
+            return None;
+        };
+        y.is_finite().then_some(y)
+    }
+}
