@@ -21,7 +21,10 @@ struct Pair {
 }
 
 fn energy(p: &Pair, vi: &Vec3, wi: &Vec3, vj: &Vec3, wj: &Vec3) -> f64 {
-    0.5 * (p.si.mass * vi.norm_squared() + p.si.inertia() * wi.norm_squared() + p.sj.mass * vj.norm_squared() + p.sj.inertia() * wj.norm_squared())
+    0.5 * (p.si.mass * vi.norm_squared()
+        + p.si.inertia() * wi.norm_squared()
+        + p.sj.mass * vj.norm_squared()
+        + p.sj.inertia() * wj.norm_squared())
 }
 
 /// Contact velocity written out from the conventions, independently of the rule's own helper.
@@ -38,11 +41,15 @@ fn check_pair(p: &Pair) -> Result<(), TestCaseError> {
     let e0 = energy(p, &vi, &wi, &vj, &wj);
     let out = rule.collide(&p.s, &mut vi, &mut wi, &mut vj, &mut wj);
     let w1 = contact(p, &vi, &wi, &vj, &wj);
-    let scale = 1.0 + p.vi.norm() + p.vj.norm() + p.wi.norm() * p.si.sigma + p.wj.norm() * p.sj.sigma;
+    let scale =
+        1.0 + p.vi.norm() + p.vj.norm() + p.wi.norm() * p.si.sigma + p.wj.norm() * p.sj.sigma;
     let tol = 1e-12 * scale;
     // linear momentum
     let dp = (vi * p.si.mass + vj * p.sj.mass) - (p.vi * p.si.mass + p.vj * p.sj.mass);
-    prop_assert!(dp.norm() < tol * (p.si.mass + p.sj.mass), "momentum change {dp:?}");
+    prop_assert!(
+        dp.norm() < tol * (p.si.mass + p.sj.mass),
+        "momentum change {dp:?}"
+    );
     // angular momentum of each particle about the contact point: I w + m (r_i - r_c) x v
     let ri = -p.s * (p.si.sigma / 2.0);
     let rj = p.s * (p.sj.sigma / 2.0);
@@ -52,7 +59,11 @@ fn check_pair(p: &Pair) -> Result<(), TestCaseError> {
     prop_assert!((lj(&vj, &wj) - lj(&p.vj, &p.wj)).norm() < tol * p.sj.mass * (1.0 + p.sj.sigma));
     // restitution conditions (conventions.md)
     let (n0, n1) = (p.s.dot(&w0), p.s.dot(&w1));
-    prop_assert!((n1 + p.pc.alpha * n0).abs() < tol, "normal: {n1} vs {}", -p.pc.alpha * n0);
+    prop_assert!(
+        (n1 + p.pc.alpha * n0).abs() < tol,
+        "normal: {n1} vs {}",
+        -p.pc.alpha * n0
+    );
     let (t0, t1) = (cross(&p.s, &w0), cross(&p.s, &w1));
     prop_assert!((t1 + t0 * p.pc.beta).norm() < tol, "tangential");
     // energy change equals the closed form (eq. 2.7) and is never positive
@@ -67,11 +78,17 @@ fn arb_vec(r: f64) -> impl Strategy<Value = Vec3> {
 }
 
 fn arb_unit() -> impl Strategy<Value = Vec3> {
-    arb_vec(1.0).prop_filter("non-zero", |v| v.norm() > 1e-3).prop_map(|v| v / v.norm())
+    arb_vec(1.0)
+        .prop_filter("non-zero", |v| v.norm() > 1e-3)
+        .prop_map(|v| v / v.norm())
 }
 
 fn arb_species() -> impl Strategy<Value = Species> {
-    (-3.0f64..3.0, -1.0f64..1.0, 1e-3f64..(2.0 / 3.0)).prop_map(|(lm, ls, k)| Species { mass: 10f64.powf(lm), sigma: 10f64.powf(ls), kappa: k })
+    (-3.0f64..3.0, -1.0f64..1.0, 1e-3f64..(2.0 / 3.0)).prop_map(|(lm, ls, k)| Species {
+        mass: 10f64.powf(lm),
+        sigma: 10f64.powf(ls),
+        kappa: k,
+    })
 }
 
 proptest! {
@@ -111,8 +128,19 @@ proptest! {
 
 #[test]
 fn head_on_collision_of_equal_spheres_reverses_normal_velocity_by_alpha() {
-    let sp = Species { mass: 1.0, sigma: 1.0, kappa: 0.4 };
-    let rule = PairRule::new(&sp, &sp, &PairCoefficients { alpha: 0.8, beta: -1.0 });
+    let sp = Species {
+        mass: 1.0,
+        sigma: 1.0,
+        kappa: 0.4,
+    };
+    let rule = PairRule::new(
+        &sp,
+        &sp,
+        &PairCoefficients {
+            alpha: 0.8,
+            beta: -1.0,
+        },
+    );
     let s = Vec3::new(1.0, 0.0, 0.0);
     let (mut vi, mut vj) = (Vec3::new(1.0, 0.0, 0.0), Vec3::new(-1.0, 0.0, 0.0));
     let (mut wi, mut wj) = (Vec3::zeros(), Vec3::zeros());
@@ -125,8 +153,19 @@ fn head_on_collision_of_equal_spheres_reverses_normal_velocity_by_alpha() {
 fn grazing_rough_collision_spins_up_both_spheres_in_the_same_sense() {
     // Sphere i slides along +y past j: friction spins both about -z... check sign via
     // the contact velocity condition: tangential contact velocity reversed (beta = 1).
-    let sp = Species { mass: 1.0, sigma: 1.0, kappa: 0.4 };
-    let rule = PairRule::new(&sp, &sp, &PairCoefficients { alpha: 1.0, beta: 1.0 });
+    let sp = Species {
+        mass: 1.0,
+        sigma: 1.0,
+        kappa: 0.4,
+    };
+    let rule = PairRule::new(
+        &sp,
+        &sp,
+        &PairCoefficients {
+            alpha: 1.0,
+            beta: 1.0,
+        },
+    );
     let s = Vec3::new(1.0, 0.0, 0.0);
     let (mut vi, mut vj) = (Vec3::new(0.1, 1.0, 0.0), Vec3::zeros());
     let (mut wi, mut wj) = (Vec3::zeros(), Vec3::zeros());

@@ -23,7 +23,11 @@ pub fn diverging_ratio(p: &ImpurityProblem, h: &ImpurityHcs) -> Option<&'static 
     match h.reason? {
         NoHcsReason::HostRotationDecoupled => Some("theta"),
         NoHcsReason::ImpurityRotationDecoupled => (h.host.zeta() > 0.0).then_some("tau_rot"),
-        NoHcsReason::NoPositiveRoot | NoHcsReason::NoStableRoot => relax(p, RatioState::equal(), 1e5).ok().and_then(|r| r.diverging),
+        NoHcsReason::NoPositiveRoot | NoHcsReason::NoStableRoot => {
+            relax(p, RatioState::equal(), 1e5)
+                .ok()
+                .and_then(|r| r.diverging)
+        }
     }
 }
 
@@ -103,14 +107,21 @@ pub fn run(args: &HcsArgs) -> crate::Result<()> {
         }
     }
     match (h.tau_tr(), h.tau_rot(), h.status()) {
-        (Some(tt), Some(tr), "hcs") => println!("impurity: HCS   tau_tr = T1tr/T2tr = {tt:.6}   tau_rot = T1rot/T2rot = {tr:.6}"),
+        (Some(tt), Some(tr), "hcs") => println!(
+            "impurity: HCS   tau_tr = T1tr/T2tr = {tt:.6}   tau_rot = T1rot/T2rot = {tr:.6}"
+        ),
         _ => {
-            println!("impurity: NO HCS. {}", h.reason.map_or("", |r| r.describe()));
+            println!(
+                "impurity: NO HCS. {}",
+                h.reason.map_or("", |r| r.describe())
+            );
             if let Some(tt) = h.tau_tr() {
                 println!("          translational ratio tau_tr = {tt:.6}");
             }
             if let Some(d) = diverging_ratio(&p, &h) {
-                println!("          time integration from equal temperatures: {d} grows without bound");
+                println!(
+                    "          time integration from equal temperatures: {d} grows without bound"
+                );
             }
         }
     }
@@ -119,9 +130,16 @@ pub fn run(args: &HcsArgs) -> crate::Result<()> {
             "roots of the HCS polynomial in x = sqrt(1 + tau_tr m2/m1) (solver: {}):",
             h.method.map_or("-".into(), |m| format!("{m:?}"))
         );
-        println!("  {:>26} {:>14} {:>14} {:>12} {:>8}", "x", "tau_tr", "tau_rot", "kind", "physical");
+        println!(
+            "  {:>26} {:>14} {:>14} {:>12} {:>8}",
+            "x", "tau_tr", "tau_rot", "kind", "physical"
+        );
         for b in &h.branches {
-            let x = if b.root.im == 0.0 { format!("{:.10e}", b.root.re) } else { format!("{:.4e}{:+.4e}i", b.root.re, b.root.im) };
+            let x = if b.root.im == 0.0 {
+                format!("{:.10e}", b.root.re)
+            } else {
+                format!("{:.4e}{:+.4e}i", b.root.re, b.root.im)
+            };
             println!(
                 "  {:>26} {:>14} {:>14} {:>12} {:>8}",
                 x,

@@ -92,7 +92,13 @@ pub fn flag_name(p: SweepParam) -> &'static str {
 }
 
 /// The problem at one value of the varied parameter, over an already resolved `base`.
-pub fn problem_at(base: &ImpurityProblem, fixed: &PhysicsArgs, param: SweepParam, value: f64, law: Option<MassLaw>) -> Result<ImpurityProblem> {
+pub fn problem_at(
+    base: &ImpurityProblem,
+    fixed: &PhysicsArgs,
+    param: SweepParam,
+    value: f64,
+    law: Option<MassLaw>,
+) -> Result<ImpurityProblem> {
     let mut a = fixed.clone();
     a.scene = None;
     match param {
@@ -170,21 +176,37 @@ pub fn csv_row(out: &mut String, value: f64, p: &ImpurityProblem) {
 /// Run `roughgas sweep`.
 pub fn run(args: &SweepArgs) -> Result<()> {
     if args.mass_law.is_some() && args.physics.mass_ratio.is_some() {
-        return Err(Error::invalid("mass-law", "equal-density", "not together with --mass-ratio"));
+        return Err(Error::invalid(
+            "mass-law",
+            "equal-density",
+            "not together with --mass-ratio",
+        ));
     }
     if args.mass_law.is_some() && args.vary == SweepParam::MassRatio {
-        return Err(Error::invalid("mass-law", "equal-density", "not together with --vary mass-ratio"));
+        return Err(Error::invalid(
+            "mass-law",
+            "equal-density",
+            "not together with --vary mass-ratio",
+        ));
     }
     let _ = sweep_values(args.from, args.to, args.points, args.log)?;
     // validate both ends before writing anything (every parameter range is an interval)
     let scene = crate::scene::load(args.physics.scene.as_deref())?;
     for (end, v) in [("from", args.from), ("to", args.to)] {
-        problem_at(&scene.problem, &args.physics, args.vary, v, args.mass_law).map_err(|e| match e {
-            Error::InvalidParameter { name, value, allowed } => {
-                Error::InvalidParameter { name: format!("{end} (--vary {}, sets {name})", flag_name(args.vary)), value, allowed }
-            }
-            other => other,
-        })?;
+        problem_at(&scene.problem, &args.physics, args.vary, v, args.mass_law).map_err(
+            |e| match e {
+                Error::InvalidParameter {
+                    name,
+                    value,
+                    allowed,
+                } => Error::InvalidParameter {
+                    name: format!("{end} (--vary {}, sets {name})", flag_name(args.vary)),
+                    value,
+                    allowed,
+                },
+                other => other,
+            },
+        )?;
     }
     match &args.out {
         Some(path) => {
@@ -203,10 +225,19 @@ pub fn run(args: &SweepArgs) -> Result<()> {
 }
 
 /// Stream the CSV: provenance comment line, header, one row per point (parallel in chunks).
-fn write_sweep(args: &SweepArgs, scene: &ImpurityProblem, sink: &mut impl Write) -> std::io::Result<()> {
-    let values = sweep_values(args.from, args.to, args.points, args.log).map_err(std::io::Error::other)?;
-    let base = problem_at(scene, &args.physics, args.vary, args.from, args.mass_law).map_err(std::io::Error::other)?;
-    let header = format!("{},mass_ratio,size_ratio,theta,zeta,tau_tr,tau_rot,status\n", flag_name(args.vary).replace('-', "_"));
+fn write_sweep(
+    args: &SweepArgs,
+    scene: &ImpurityProblem,
+    sink: &mut impl Write,
+) -> std::io::Result<()> {
+    let values =
+        sweep_values(args.from, args.to, args.points, args.log).map_err(std::io::Error::other)?;
+    let base = problem_at(scene, &args.physics, args.vary, args.from, args.mass_law)
+        .map_err(std::io::Error::other)?;
+    let header = format!(
+        "{},mass_ratio,size_ratio,theta,zeta,tau_tr,tau_rot,status\n",
+        flag_name(args.vary).replace('-', "_")
+    );
     let settings = serde_json::json!({"vary": flag_name(args.vary), "from": args.from, "to": args.to, "points": args.points,
         "log": args.log, "mass_law": args.mass_law.map(|_| "equal-density")});
     let prov = crate::provenance::provenance("sweep", &base, &settings, None);

@@ -26,7 +26,11 @@ impl Species {
         if !ok(sigma) {
             check_positive(&format!("sigma{label}"), sigma)?;
         }
-        Ok(Species { mass, sigma, kappa: check_kappa(label, kappa)? })
+        Ok(Species {
+            mass,
+            sigma,
+            kappa: check_kappa(label, kappa)?,
+        })
     }
 
     /// Moment of inertia I = kappa m sigma^2 / 4.

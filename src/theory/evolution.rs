@@ -34,18 +34,34 @@ pub struct RatioState {
 impl RatioState {
     /// Equal temperatures: all ratios 1.
     pub fn equal() -> Self {
-        RatioState { theta: 1.0, tau_tr: 1.0, tau_rot: 1.0 }
+        RatioState {
+            theta: 1.0,
+            tau_tr: 1.0,
+            tau_rot: 1.0,
+        }
     }
     fn to_log(self) -> Result<[f64; 3]> {
-        for (name, v) in [("theta", self.theta), ("tau_tr", self.tau_tr), ("tau_rot", self.tau_rot)] {
+        for (name, v) in [
+            ("theta", self.theta),
+            ("tau_tr", self.tau_tr),
+            ("tau_rot", self.tau_rot),
+        ] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(Error::invalid(format!("initial {name}"), v, "a finite number > 0"));
+                return Err(Error::invalid(
+                    format!("initial {name}"),
+                    v,
+                    "a finite number > 0",
+                ));
             }
         }
         Ok([self.theta.ln(), self.tau_tr.ln(), self.tau_rot.ln()])
     }
     fn from_log(y: &[f64; 3]) -> Self {
-        RatioState { theta: y[0].exp(), tau_tr: y[1].exp(), tau_rot: y[2].exp() }
+        RatioState {
+            theta: y[0].exp(),
+            tau_tr: y[1].exp(),
+            tau_rot: y[2].exp(),
+        }
     }
 }
 
@@ -60,15 +76,29 @@ pub struct ScaledSystem {
 impl ScaledSystem {
     /// Build for a problem.
     pub fn new(p: &ImpurityProblem) -> Self {
-        ScaledSystem { r22: host_rates(p), r12: impurity_rates(p), nu: collision_frequency(1.0, 1.0, 1.0, 1.0) }
+        ScaledSystem {
+            r22: host_rates(p),
+            r12: impurity_rates(p),
+            nu: collision_frequency(1.0, 1.0, 1.0, 1.0),
+        }
     }
     /// dy/ds (eq. 6.1).
     pub fn rhs(&self, y: &[f64; 3]) -> [f64; 3] {
         let (th, tt, tr) = (y[0].exp(), y[1].exp(), y[2].exp());
         let t2 = Temperatures { tr: 1.0, rot: th };
         let h = self.r22.rates(t2, t2);
-        let i = self.r12.rates(Temperatures { tr: tt, rot: th * tr }, t2);
-        [(h.tr - h.rot) / self.nu, (h.tr - i.tr) / self.nu, (h.rot - i.rot) / self.nu]
+        let i = self.r12.rates(
+            Temperatures {
+                tr: tt,
+                rot: th * tr,
+            },
+            t2,
+        );
+        [
+            (h.tr - h.rot) / self.nu,
+            (h.tr - i.tr) / self.nu,
+            (h.rot - i.rot) / self.nu,
+        ]
     }
 }
 
@@ -79,12 +109,57 @@ const A: [[f64; 6]; 7] = [
     [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
     [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
     [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
-    [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0, 0.0, 0.0],
-    [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0, 0.0],
-    [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0],
+    [
+        19372.0 / 6561.0,
+        -25360.0 / 2187.0,
+        64448.0 / 6561.0,
+        -212.0 / 729.0,
+        0.0,
+        0.0,
+    ],
+    [
+        9017.0 / 3168.0,
+        -355.0 / 33.0,
+        46732.0 / 5247.0,
+        49.0 / 176.0,
+        -5103.0 / 18656.0,
+        0.0,
+    ],
+    [
+        35.0 / 384.0,
+        0.0,
+        500.0 / 1113.0,
+        125.0 / 192.0,
+        -2187.0 / 6784.0,
+        11.0 / 84.0,
+    ],
 ];
-const B5: [f64; 7] = [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0, 0.0];
-const B4: [f64; 7] = [5179.0 / 57600.0, 0.0, 7571.0 / 16695.0, 393.0 / 640.0, -92097.0 / 339200.0, 187.0 / 2100.0, 1.0 / 40.0];
+const B5: [f64; 7] = [
+    35.0 / 384.0,
+    0.0,
+    500.0 / 1113.0,
+    125.0 / 192.0,
+    -2187.0 / 6784.0,
+    11.0 / 84.0,
+    0.0,
+];
+const B4: [f64; 7] = [
+    5179.0 / 57600.0,
+    0.0,
+    7571.0 / 16695.0,
+    393.0 / 640.0,
+    -92097.0 / 339200.0,
+    187.0 / 2100.0,
+    1.0 / 40.0,
+];
+
+/// `relax`: a ratio beyond e^40 that is still moving away is running away (eq. 6.3); past that
+/// the impurity equations become too stiff for an explicit method to follow anyway.
+const RUNAWAY: f64 = 40.0;
+/// `relax`: fixed point reached when max |dy/ds| is below this.
+const CONVERGED: f64 = 1e-9;
+/// Hard cap on the number of steps of one call (never hang).
+const MAX_STEPS: usize = 2_000_000;
 
 /// Tolerances of the integrator.
 const RTOL: f64 = 1e-10;
@@ -127,11 +202,17 @@ impl Stepper<'_> {
             if !err.is_finite() || y5.iter().any(|v| !v.is_finite()) {
                 self.h *= 0.1;
                 if self.h < 1e-14 {
-                    return Err(Error::Numerical("time integration: step size underflow".into()));
+                    return Err(Error::Numerical(
+                        "time integration: step size underflow".into(),
+                    ));
                 }
                 continue;
             }
-            let fac = if err == 0.0 { 5.0 } else { (0.9 * err.powf(-0.2)).clamp(0.2, 5.0) };
+            let fac = if err == 0.0 {
+                5.0
+            } else {
+                (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
+            };
             if err <= 1.0 {
                 *y = y5;
                 self.h = h * fac;
@@ -149,6 +230,7 @@ pub fn evolve(p: &ImpurityProblem, initial: RatioState, times: &[f64]) -> Result
     let mut y = initial.to_log()?;
     let mut st = Stepper { sys: &sys, h: 1e-3 };
     let mut t = 0.0;
+    let mut steps = 0usize;
     let mut out = Vec::with_capacity(times.len());
     for &target in times {
         if !(target.is_finite() && target >= t) {
@@ -156,8 +238,14 @@ pub fn evolve(p: &ImpurityProblem, initial: RatioState, times: &[f64]) -> Result
         }
         while t < target {
             t += st.step(&mut y, target - t)?;
+            steps += 1;
+            if steps > MAX_STEPS {
+                return Err(Error::Numerical(format!("time integration needed more than {MAX_STEPS} steps (stiff) at {t:.3} collisions per particle")));
+            }
             if y.iter().any(|v| v.abs() > 700.0) {
-                return Err(Error::Numerical(format!("a temperature ratio left the range of f64 at {t:.3} collisions per particle")));
+                return Err(Error::Numerical(format!(
+                    "a temperature ratio left the range of f64 at {t:.3} collisions per particle"
+                )));
             }
         }
         out.push(RatioState::from_log(&y));
@@ -172,9 +260,9 @@ pub struct Relaxation {
     pub state: RatioState,
     /// Time reached (collisions per host particle).
     pub time: f64,
-    /// `max |d y/ds| < 1e-10`: reached a fixed point.
+    /// `max |d y/ds| < 1e-9`: reached a fixed point.
     pub converged: bool,
-    /// Which ratio runs away (|ln ratio| > 100 with a persistent rate), if any.
+    /// Which ratio runs away (|ln ratio| > 40 and still moving away), if any.
     pub diverging: Option<&'static str>,
     /// d y/ds at the end.
     pub rate: [f64; 3],
@@ -188,15 +276,30 @@ pub fn relax(p: &ImpurityProblem, initial: RatioState, t_max: f64) -> Result<Rel
     let mut st = Stepper { sys: &sys, h: 1e-3 };
     let mut t = 0.0;
     let names = ["theta", "tau_tr", "tau_rot"];
+    let mut steps = 0usize;
+    let mut rate_at_20: [Option<f64>; 3] = [None; 3];
     loop {
         let f = sys.rhs(&y);
         let fmax = f.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let run = (0..3).find(|&d| y[d].abs() > 100.0 && f[d] * y[d] > 0.0);
-        if fmax < 1e-10 || run.is_some() || t >= t_max {
+        for d in 0..3 {
+            if y[d].abs() > 20.0 && rate_at_20[d].is_none() {
+                rate_at_20[d] = Some(f[d].abs());
+            }
+        }
+        // runaway (eq. 6.3): still moving away and beyond e^40, or beyond e^30 with a rate that
+        // has not decayed to half its value at e^20 (a persistent exponential growth)
+        let run = (0..3).find(|&d| {
+            let a = y[d].abs();
+            f[d] * y[d] > 0.0
+                && (a > RUNAWAY
+                    || (a > 30.0 && rate_at_20[d].is_some_and(|r0| f[d].abs() >= 0.5 * r0)))
+        });
+        steps += 1;
+        if fmax < CONVERGED || run.is_some() || t >= t_max || steps > MAX_STEPS {
             return Ok(Relaxation {
                 state: RatioState::from_log(&y),
                 time: t,
-                converged: fmax < 1e-10,
+                converged: fmax < CONVERGED,
                 diverging: run.map(|d| names[d]),
                 rate: f,
             });

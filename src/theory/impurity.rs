@@ -15,6 +15,11 @@ use crate::model::ImpurityProblem;
 use num_complex::Complex64;
 use serde::Serialize;
 
+/// A root is treated as real when `|Im z| <= REAL_TOL |z|`: near a double root (where two
+/// branches meet) the imaginary part is only determined to about sqrt(eps); the Newton polish on
+/// the original balance equations then decides (impurity-hcs.md §4.3).
+pub const REAL_TOL: f64 = 1e-7;
+
 /// Classification of one root.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -114,7 +119,9 @@ impl ImpurityHcs {
     }
     /// T1tr/T2tr of the HCS (also when only translation has one).
     pub fn tau_tr(&self) -> Option<f64> {
-        self.physical_branch().and_then(|b| b.tau_tr).or(self.tau_tr_only)
+        self.physical_branch()
+            .and_then(|b| b.tau_tr)
+            .or(self.tau_tr_only)
     }
     /// T1rot/T2rot of the HCS.
     pub fn tau_rot(&self) -> Option<f64> {
@@ -133,7 +140,16 @@ impl ImpurityHcs {
 /// Production rates of the impurity at ratios (theta, tau_tr, tau_rot), T2tr = 1 (eq. 3.1).
 #[inline]
 pub fn impurity_rates_at(r12: &PairRates, theta: f64, tau_tr: f64, tau_rot: f64) -> super::Rates {
-    r12.rates(Temperatures { tr: tau_tr, rot: theta * tau_rot }, Temperatures { tr: 1.0, rot: theta })
+    r12.rates(
+        Temperatures {
+            tr: tau_tr,
+            rot: theta * tau_rot,
+        },
+        Temperatures {
+            tr: 1.0,
+            rot: theta,
+        },
+    )
 }
 
 /// Jacobian of `F = (zeta - xi_12^tr, zeta - xi_12^rot)` with respect to `(ln tau_tr, ln tau_rot)`
@@ -153,21 +169,54 @@ pub fn jacobian(r: &PairRates, mu: f64, theta: f64, tau_tr: f64, tau_rot: f64) -
 }
 
 fn eigen2(j: &[[f64; 2]; 2]) -> [Complex64; 2] {
-    super::polyroots::quadratic(1.0, -(j[0][0] + j[1][1]), j[0][0] * j[1][1] - j[0][1] * j[1][0])
+    super::polyroots::quadratic(
+        1.0,
+        -(j[0][0] + j[1][1]),
+        j[0][0] * j[1][1] - j[0][1] * j[1][0],
+    )
 }
 
-/// Newton polish of (tau_tr, tau_rot) on the original balance equations, in log variables.
-/// Returns the polished pair and the relative residual.
-pub fn polish_on_balance(r: &PairRates, mu: f64, theta: f64, zeta: f64, mut tt: f64, mut tr: f64) -> (f64, f64, f64) {
-    let resid = |tt: f64, tr: f64| {
-        let x = impurity_rates_at(r, theta, tt, tr);
-        [x.tr - zeta, x.rot - zeta]
+/// Residual of the balance equations (1.1), each relative to the scale of its own terms,
+/// `K v sum_k |c_k T_k| / T1` (and zeta): the natural rounding floor (impurity-hcs.md §4.3).
+fn balance_residual(r: &PairRates, theta: f64, zeta: f64, tt: f64, tr: f64) -> ([f64; 2], f64) {
+    let ti = Temperatures {
+        tr: tt,
+        rot: theta * tr,
     };
-    let scale = zeta.abs().max(r.k);
-    let mut g = resid(tt, tr);
-    let mut norm = g[0].abs().max(g[1].abs());
-    for _ in 0..4 {
-        if norm <= 4.0 * f64::EPSILON * scale {
+    let tj = Temperatures {
+        tr: 1.0,
+        rot: theta,
+    };
+    let t = [ti.tr, tj.tr, ti.rot, tj.rot];
+    let kv = r.k * r.speed(ti, tj);
+    let (mut st, mut sr, mut at, mut ar) = (0.0, 0.0, 0.0, 0.0);
+    for k in 0..4 {
+        st += r.tr[k] * t[k];
+        sr += r.rot[k] * t[k];
+        at += (r.tr[k] * t[k]).abs();
+        ar += (r.rot[k] * t[k]).abs();
+    }
+    let g = [kv * st / ti.tr - zeta, kv * sr / ti.rot - zeta];
+    let rel = (g[0].abs() / (kv * at / ti.tr + zeta.abs()))
+        .max(g[1].abs() / (kv * ar / ti.rot + zeta.abs()));
+    (g, rel)
+}
+
+/// Newton polish of (tau_tr, tau_rot) on the original balance equations, in log variables,
+/// with backtracking (impurity-hcs.md §4.3). Near beta12 = -1 the value of tau_rot given by
+/// eq. 2.7 can be off by orders of magnitude (cancellation), so steps of up to e^20 are allowed.
+/// Returns the polished pair and the relative residual (see `balance_residual`).
+pub fn polish_on_balance(
+    r: &PairRates,
+    mu: f64,
+    theta: f64,
+    zeta: f64,
+    mut tt: f64,
+    mut tr: f64,
+) -> (f64, f64, f64) {
+    let (mut g, mut rel) = balance_residual(r, theta, zeta, tt, tr);
+    for _ in 0..60 {
+        if !(rel > 2.0 * f64::EPSILON) {
             break;
         }
         let j = jacobian(r, mu, theta, tt, tr); // dF/du with F = -g
@@ -175,22 +224,26 @@ pub fn polish_on_balance(r: &PairRates, mu: f64, theta: f64, zeta: f64, mut tt: 
         if det == 0.0 || !det.is_finite() {
             break;
         }
-        // solve J du = g  (since dg/du = -J, Newton: du = J^{-1} g)
-        let du0 = (g[0] * j[1][1] - g[1] * j[0][1]) / det;
-        let du1 = (j[0][0] * g[1] - j[1][0] * g[0]) / det;
-        let (nt, nr) = (tt * du0.clamp(-1.0, 1.0).exp(), tr * du1.clamp(-1.0, 1.0).exp());
-        let ng = resid(nt, nr);
-        let nn = ng[0].abs().max(ng[1].abs());
-        if nn.is_finite() && nn < norm {
-            tt = nt;
-            tr = nr;
-            g = ng;
-            norm = nn;
-        } else {
+        // Newton: dg/du = -J, so du = J^{-1} g
+        let du0 = ((g[0] * j[1][1] - g[1] * j[0][1]) / det).clamp(-20.0, 20.0);
+        let du1 = ((j[0][0] * g[1] - j[1][0] * g[0]) / det).clamp(-20.0, 20.0);
+        let mut lambda = 1.0;
+        let mut improved = false;
+        for _ in 0..30 {
+            let (nt, nr) = (tt * (lambda * du0).exp(), tr * (lambda * du1).exp());
+            let (ng, nrel) = balance_residual(r, theta, zeta, nt, nr);
+            if nrel.is_finite() && nrel < rel {
+                (tt, tr, g, rel) = (nt, nr, ng, nrel);
+                improved = true;
+                break;
+            }
+            lambda *= 0.5;
+        }
+        if !improved {
             break;
         }
     }
-    (tt, tr, norm / scale)
+    (tt, tr, rel)
 }
 
 /// Solve the impurity's HCS (host first, then the quartic, its roots, their classification).
@@ -232,7 +285,7 @@ pub fn impurity_hcs_with_host(p: &ImpurityProblem, host: HostState) -> ImpurityH
         out.polynomial = bal.e1.l.coeffs()[..=bal.e1.l.degree().unwrap_or(0)].to_vec();
         let mut best: Option<f64> = None;
         for z in roots.roots {
-            let real = z.im.abs() <= 1e-8 * z.norm().max(1.0);
+            let real = z.im.abs() <= REAL_TOL * z.norm().max(1.0);
             let (tau_tr, stable) = if real && z.re > 1.0 {
                 let tt = bal.tau_tr(z.re);
                 // 1-D stability: d(zeta - xi_tr)/d ln tau_tr < 0
@@ -270,8 +323,14 @@ pub fn impurity_hcs_with_host(p: &ImpurityProblem, host: HostState) -> ImpurityH
     for z in roots.roots {
         out.branches.push(classify(&bal, &r12, mu, theta, zeta, z));
     }
-    let stable: Vec<usize> = (0..out.branches.len()).filter(|&k| out.branches[k].kind == RootKind::Stable).collect();
-    out.positive_roots = out.branches.iter().filter(|b| matches!(b.kind, RootKind::Stable | RootKind::Unstable)).count();
+    let stable: Vec<usize> = (0..out.branches.len())
+        .filter(|&k| out.branches[k].kind == RootKind::Stable)
+        .collect();
+    out.positive_roots = out
+        .branches
+        .iter()
+        .filter(|b| matches!(b.kind, RootKind::Stable | RootKind::Unstable))
+        .count();
     let chosen = match stable.len() {
         0 => None,
         1 => Some(stable[0]),
@@ -283,14 +342,25 @@ pub fn impurity_hcs_with_host(p: &ImpurityProblem, host: HostState) -> ImpurityH
             out.physical = Some(k);
         }
         None => {
-            out.reason = Some(if out.positive_roots > 0 { NoHcsReason::NoStableRoot } else { NoHcsReason::NoPositiveRoot });
+            out.reason = Some(if out.positive_roots > 0 {
+                NoHcsReason::NoStableRoot
+            } else {
+                NoHcsReason::NoPositiveRoot
+            });
         }
     }
     out
 }
 
-fn classify(bal: &ImpurityBalance, r12: &PairRates, mu: f64, theta: f64, zeta: f64, z: Complex64) -> Branch {
-    let real = z.im.abs() <= 1e-8 * z.norm().max(1.0);
+fn classify(
+    bal: &ImpurityBalance,
+    r12: &PairRates,
+    mu: f64,
+    theta: f64,
+    zeta: f64,
+    z: Complex64,
+) -> Branch {
+    let real = z.im.abs() <= REAL_TOL * z.norm().max(1.0);
     let mut b = Branch {
         root: z,
         kind: RootKind::Complex,
@@ -311,11 +381,25 @@ fn classify(bal: &ImpurityBalance, r12: &PairRates, mu: f64, theta: f64, zeta: f
     b.tau_tr = Some(tt);
     b.tau_rot = tr;
     b.kind = RootKind::NonPositive;
-    let Some(tr) = tr else { return b };
-    if !(x > 0.0 && tt > 0.0 && tr > 0.0) {
+    if !(x > 0.0 && tt > 0.0) {
         return b;
     }
-    let (tt, tr, res) = polish_on_balance(r12, mu, theta, zeta, tt, tr);
+    // eq. 2.7 can lose tau_rot to cancellation (beta12 -> -1): then try a ladder of starts
+    let polished = match tr {
+        Some(tr) if tr > 0.0 => Some(polish_on_balance(r12, mu, theta, zeta, tt, tr)),
+        _ => [tr.map_or(1.0, f64::abs), 1e3, 1e9, 1e15, 1e21, 1e27]
+            .into_iter()
+            .map(|y0| polish_on_balance(r12, mu, theta, zeta, tt, y0))
+            .find(|&(_, _, res)| res < 1e-10),
+    };
+    let Some((tt, tr, res)) = polished else {
+        return b;
+    };
+    if res > 1e-6 {
+        // not a solution of the balance equations after all
+        b.residual = Some(res);
+        return b;
+    }
     let x = (1.0 + tt / mu).sqrt();
     b.root = Complex64::new(x, 0.0);
     b.tau_tr = Some(tt);
@@ -325,14 +409,20 @@ fn classify(bal: &ImpurityBalance, r12: &PairRates, mu: f64, theta: f64, zeta: f
     let stable = ev.iter().all(|e| e.re < 0.0);
     b.eigenvalues = Some(ev);
     b.stable = Some(stable);
-    b.kind = if stable { RootKind::Stable } else { RootKind::Unstable };
+    b.kind = if stable {
+        RootKind::Stable
+    } else {
+        RootKind::Unstable
+    };
     b
 }
 
 /// Several stable positive roots: choose the one the scaled evolution reaches from equal
 /// temperatures (eq. 5.2); fall back to the one closest to equipartition in log distance.
 fn select_by_evolution(p: &ImpurityProblem, branches: &[Branch], stable: &[usize]) -> usize {
-    let dist = |b: &Branch, tt: f64, tr: f64| (b.tau_tr.unwrap_or(1.0) / tt).ln().abs() + (b.tau_rot.unwrap_or(1.0) / tr).ln().abs();
+    let dist = |b: &Branch, tt: f64, tr: f64| {
+        (b.tau_tr.unwrap_or(1.0) / tt).ln().abs() + (b.tau_rot.unwrap_or(1.0) / tr).ln().abs()
+    };
     let closest_to = |tt: f64, tr: f64| {
         *stable
             .iter()

@@ -84,11 +84,19 @@ pub fn polish(p: &Poly, dp: &Poly, mut z: Complex64, iters: usize) -> Complex64 
 pub fn all_roots(p: &Poly) -> PolyRoots {
     let deg = p.degree().unwrap_or(0);
     if deg == 0 {
-        return PolyRoots { roots: vec![], method: RootMethod::Direct, backward_error: 0.0 };
+        return PolyRoots {
+            roots: vec![],
+            method: RootMethod::Direct,
+            backward_error: 0.0,
+        };
     }
     let dp = p.derivative();
     let mut out = if deg <= 2 {
-        PolyRoots { roots: direct(p, deg), method: RootMethod::Direct, backward_error: 0.0 }
+        PolyRoots {
+            roots: direct(p, deg),
+            method: RootMethod::Direct,
+            backward_error: 0.0,
+        }
     } else if deg == 4 {
         fast_quartic(p).unwrap_or_else(|| companion_roots(p, deg))
     } else {
@@ -165,7 +173,11 @@ fn fast_quartic(p: &Poly) -> Option<PolyRoots> {
     if (prod - a0 / a4).norm() > 1e-9 * abs_prod.max(1e-300) {
         return None;
     }
-    Some(PolyRoots { roots: zs, method: RootMethod::FastQuartic, backward_error: 0.0 })
+    Some(PolyRoots {
+        roots: zs,
+        method: RootMethod::FastQuartic,
+        backward_error: 0.0,
+    })
 }
 
 /// Fallback: balanced companion matrix, real Schur with an iteration limit (eq. 4.2).
@@ -177,7 +189,11 @@ fn companion_roots(p: &Poly, deg: usize) -> PolyRoots {
     let c = &c[zeros..];
     let n = c.len() - 1;
     let reversed = n > 0 && c[n].abs() < 1e-6 * max && c[0].abs() > c[n].abs();
-    let coeffs: Vec<f64> = if reversed { c.iter().rev().copied().collect() } else { c.to_vec() };
+    let coeffs: Vec<f64> = if reversed {
+        c.iter().rev().copied().collect()
+    } else {
+        c.to_vec()
+    };
     let mut roots = vec![Complex64::new(0.0, 0.0); zeros];
     if n > 0 {
         let lead = coeffs[n];
@@ -191,10 +207,22 @@ fn companion_roots(p: &Poly, deg: usize) -> PolyRoots {
         nalgebra::linalg::balancing::balance_parlett_reinsch(&mut m);
         let eig = schur_eigenvalues(m).unwrap_or_else(|| durand_kerner(&coeffs));
         for z in eig {
-            roots.push(if reversed { Complex64::new(1.0, 0.0) / z } else { z });
+            roots.push(if reversed {
+                Complex64::new(1.0, 0.0) / z
+            } else {
+                z
+            });
         }
     }
-    PolyRoots { roots, method: if reversed { RootMethod::CompanionReversed } else { RootMethod::Companion }, backward_error: 0.0 }
+    PolyRoots {
+        roots,
+        method: if reversed {
+            RootMethod::CompanionReversed
+        } else {
+            RootMethod::Companion
+        },
+        backward_error: 0.0,
+    }
 }
 
 /// Eigenvalues from the real Schur form, solving 2x2 blocks directly.
@@ -228,7 +256,9 @@ fn durand_kerner(c: &[f64]) -> Vec<Complex64> {
     let lead = c[n];
     let p = Poly::from_coeffs(&c.iter().map(|a| a / lead).collect::<Vec<_>>());
     let r = 1.0 + c[..n].iter().fold(0.0f64, |m, a| m.max((a / lead).abs()));
-    let mut z: Vec<Complex64> = (0..n).map(|k| Complex64::from_polar(r, 0.4 + 2.0 * std::f64::consts::PI * k as f64 / n as f64)).collect();
+    let mut z: Vec<Complex64> = (0..n)
+        .map(|k| Complex64::from_polar(r, 0.4 + 2.0 * std::f64::consts::PI * k as f64 / n as f64))
+        .collect();
     for _ in 0..500 {
         let mut change = 0.0f64;
         for i in 0..n {
@@ -257,6 +287,10 @@ pub fn companion_only(p: &Poly) -> PolyRoots {
     for z in out.roots.iter_mut() {
         *z = polish(p, &dp, *z, 3);
     }
-    out.backward_error = out.roots.iter().map(|&z| backward_error(p, z)).fold(0.0, f64::max);
+    out.backward_error = out
+        .roots
+        .iter()
+        .map(|&z| backward_error(p, z))
+        .fold(0.0, f64::max);
     out
 }

@@ -52,17 +52,25 @@ impl ImpurityBalance {
         // eq. 2.2: temperatures as affine forms in y with polynomial coefficients in x
         let t1_tr = Poly::constant(mu) * (x * x - Poly::constant(1.0));
         let t = [
-            AffinePoly::from_poly(t1_tr),                       // T_i^tr = T1tr
-            AffinePoly::from_poly(Poly::constant(1.0)),         // T_j^tr = T2tr
-            AffinePoly::times_y(Poly::constant(theta)),         // T_i^rot = theta y
-            AffinePoly::from_poly(Poly::constant(theta)),       // T_j^rot = theta
+            AffinePoly::from_poly(t1_tr),                 // T_i^tr = T1tr
+            AffinePoly::from_poly(Poly::constant(1.0)),   // T_j^tr = T2tr
+            AffinePoly::times_y(Poly::constant(theta)),   // T_i^rot = theta y
+            AffinePoly::from_poly(Poly::constant(theta)), // T_j^rot = theta
         ];
         let form = |c: &[f64; 4]| (0..4).fold(AffinePoly::zero(), |acc, k| acc + t[k] * c[k]);
         let kx = x * rates.k; // K v_12 with v_12 = x (eq. 2.3)
         let e1 = form(&rates.tr).mul_poly(kx) - t[0] * zeta;
         let e2 = form(&rates.rot).mul_poly(kx) - t[2] * zeta;
         let quartic = e1.eliminate(&e2);
-        ImpurityBalance { rates, theta, zeta, mu, e1, e2, quartic }
+        ImpurityBalance {
+            rates,
+            theta,
+            zeta,
+            mu,
+            e1,
+            e2,
+            quartic,
+        }
     }
 
     /// tau_tr = mu (x^2 - 1) for a root x.
@@ -73,11 +81,24 @@ impl ImpurityBalance {
 
     /// tau_rot = y from whichever balance determines it best (eq. 2.7); `None` if neither does.
     pub fn tau_rot(&self, x: f64) -> Option<f64> {
-        let (l1, r1, l2, r2) = (self.e1.l.eval(x), self.e1.r.eval(x), self.e2.l.eval(x), self.e2.r.eval(x));
+        let (l1, r1, l2, r2) = (
+            self.e1.l.eval(x),
+            self.e1.r.eval(x),
+            self.e2.l.eval(x),
+            self.e2.r.eval(x),
+        );
         let (s1, s2) = (self.e1.r.eval_abs(x.abs()), self.e2.r.eval_abs(x.abs()));
         // relative size of the y-coefficient in each equation
-        let w1 = if s1 > 0.0 { r1.abs() / (self.e1.l.eval_abs(x.abs()) + s1) } else { 0.0 };
-        let w2 = if s2 > 0.0 { r2.abs() / (self.e2.l.eval_abs(x.abs()) + s2) } else { 0.0 };
+        let w1 = if s1 > 0.0 {
+            r1.abs() / (self.e1.l.eval_abs(x.abs()) + s1)
+        } else {
+            0.0
+        };
+        let w2 = if s2 > 0.0 {
+            r2.abs() / (self.e2.l.eval_abs(x.abs()) + s2)
+        } else {
+            0.0
+        };
         let y = if w1 >= w2 && r1 != 0.0 {
             -l1 / r1
         } else if r2 != 0.0 {
