@@ -1,7 +1,23 @@
-//! `roughgas dsmc` (being built: see its issue).
+//! `roughgas dsmc`: DSMC of the host and tracer impurities in the scaled HCS, compared with the
+//! Maxwellian theory (derivations/dsmc.md).
 
 use crate::cli::PhysicsArgs;
-use clap::Args;
+use crate::dsmc::{self, DsmcReport, DsmcSettings, InitialState, RunOptions, Selection};
+use crate::model::ImpurityProblem;
+use crate::{Error, Result};
+use clap::{Args, ValueEnum};
+use serde_json::{json, Value};
+use std::io::Write;
+use std::path::PathBuf;
+
+/// Candidate selection flag values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SelectionArg {
+    /// Bird's no-time-counter majorant on |g| (default).
+    Ntc,
+    /// Uniform sigma_hat on the sphere with a majorant on |g.sigma_hat|.
+    Sphere,
+}
 
 /// Arguments of `roughgas dsmc`.
 #[derive(Debug, Args)]
@@ -9,9 +25,235 @@ pub struct DsmcArgs {
     /// Physical parameters.
     #[command(flatten)]
     pub physics: PhysicsArgs,
+    /// Number of host particles N2 (>= 2). Default 10000.
+    #[arg(long, value_name = "N2")]
+    pub hosts: Option<usize>,
+    /// Number of tracer impurities N1 (>= 0). Default 10000.
+    #[arg(long, value_name = "N1")]
+    pub impurities: Option<usize>,
+    /// Run length in collisions per host particle (> 0). Default 1000.
+    #[arg(long, value_name = "C", allow_negative_numbers = true)]
+    pub collisions_per_particle: Option<f64>,
+    /// Independent replicas, run in parallel (>= 1). Default 4.
+    #[arg(long, value_name = "R")]
+    pub replicas: Option<usize>,
+    /// Run seed (replica seeds are derived from it). Default 1.
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+    /// Collisions per host particle between samples (> 0). Default 0.5.
+    #[arg(long, value_name = "C", allow_negative_numbers = true)]
+    pub sample_interval: Option<f64>,
+    /// Candidate selection scheme.
+    #[arg(long, value_enum)]
+    pub selection: Option<SelectionArg>,
+    /// Initial state as ratios THETA,TAU_TR,TAU_ROT (T2rot/T2tr, T1tr/T2tr, T1rot/T2rot), e.g.
+    /// `1,1,1` (equal temperatures, the default). Use with --series for the transient.
+    #[arg(long, value_name = "THETA,TAU_TR,TAU_ROT", value_parser = parse_initial, allow_hyphen_values = true)]
+    pub initial: Option<InitialState>,
+    /// Write the replica-averaged time series to this CSV file.
+    #[arg(long, value_name = "FILE.csv")]
+    pub series: Option<PathBuf>,
+    /// Print only JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+fn parse_initial(s: &str) -> std::result::Result<InitialState, String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if parts.len() != 3 {
+        return Err("expected three numbers THETA,TAU_TR,TAU_ROT, each > 0".into());
+    }
+    let mut x = [0.0; 3];
+    for (k, p) in parts.iter().enumerate() {
+        x[k] = p.parse::<f64>().map_err(|e| format!("`{p}`: {e}"))?;
+        if !(x[k].is_finite() && x[k] > 0.0) {
+            return Err(format!("`{p}`: each ratio must be a finite number > 0"));
+        }
+    }
+    Ok(InitialState { theta: x[0], tau_tr: x[1], tau_rot: x[2] })
+}
+
+impl DsmcArgs {
+    /// The flags laid over the scene's `[dsmc]` settings, validated.
+    pub fn settings_over(&self, base: &DsmcSettings) -> Result<DsmcSettings> {
+        let mut s = base.clone();
+        if let Some(v) = self.hosts {
+            s.hosts = v;
+        }
+        if let Some(v) = self.impurities {
+            s.impurities = v;
+        }
+        if let Some(v) = self.collisions_per_particle {
+            s.collisions_per_particle = v;
+        }
+        if let Some(v) = self.replicas {
+            s.replicas = v;
+        }
+        if let Some(v) = self.seed {
+            s.seed = v;
+        }
+        if let Some(v) = self.sample_interval {
+            s.sample_interval = v;
+        }
+        if let Some(v) = self.selection {
+            s.selection = match v {
+                SelectionArg::Ntc => Selection::Ntc,
+                SelectionArg::Sphere => Selection::Sphere,
+            };
+        }
+        if let Some(v) = self.initial {
+            s.initial = Some(v);
+        }
+        s.validate()?;
+        Ok(s)
+    }
 }
 
 /// Run `roughgas dsmc`.
-pub fn run(_args: &DsmcArgs) -> crate::Result<()> {
-    Err(crate::Error::InvalidInput("roughgas dsmc is not available in this build".into()))
+pub fn run(args: &DsmcArgs) -> Result<()> {
+    let scene = crate::scene::load(args.physics.scene.as_deref())?;
+    let problem = args.physics.resolve_over(&scene.problem)?;
+    let settings = args.settings_over(&scene.dsmc)?;
+    crate::interrupt::install();
+    let opts = RunOptions { quiet: args.quiet, keep_series: args.series.is_some(), initial: None };
+    let report = dsmc::simulate(&problem, &settings, &opts)?;
+    let provenance = crate::provenance::provenance("dsmc", &problem, &settings, Some(settings.seed));
+    if let Some(path) = &args.series {
+        write_series(path, &report, &provenance)?;
+    }
+    let theory = theory_values(&problem);
+    if args.json {
+        let mut v = serde_json::to_value(&report)?;
+        if let Value::Object(m) = &mut v {
+            m.remove("series");
+            m.remove("series_rates");
+            m.insert("theory".into(), theory);
+            m.insert("provenance".into(), provenance);
+        }
+        let out = serde_json::to_string_pretty(&v)?;
+        writeln!(std::io::stdout(), "{out}").map_err(|e| Error::io("<stdout>", e))?;
+    } else {
+        print_human(&problem, &settings, &report, &theory);
+    }
+    Ok(())
+}
+
+/// Maxwellian-theory values for the same problem (host; impurity when available).
+fn theory_values(problem: &ImpurityProblem) -> Value {
+    let host = crate::theory::host_hcs(problem);
+    json!({
+        "theta": host.theta(),
+        "zeta": host.zeta(),
+        "collision_frequency_host": crate::theory::rates::collision_frequency(1.0, 1.0, 1.0, 1.0),
+    })
+}
+
+fn write_series(path: &std::path::Path, r: &DsmcReport, provenance: &Value) -> Result<()> {
+    let mut f = crate::io::AtomicFile::create(path)?;
+    let io = |e| Error::io(path, e);
+    writeln!(f, "# {provenance}").map_err(io)?;
+    writeln!(
+        f,
+        "time,theta,tau_tr,tau_rot,T2tr,T2rot,T1tr,T1rot,a20_host,a02_host,a11_host,a20_impurity,a02_impurity,a11_impurity,ln_scale,zeta,nu_host,nu_impurity"
+    )
+    .map_err(io)?;
+    for (k, o) in r.series.iter().enumerate() {
+        let (h, i) = (&o.host, &o.impurity);
+        let rates = if k == 0 {
+            ",,".to_string()
+        } else {
+            r.series_rates.get(k - 1).map_or(",,".to_string(), |x| format!("{},{},{}", x.zeta, x.nu_host, x.nu_impurity))
+        };
+        writeln!(
+            f,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            o.time,
+            o.theta(),
+            o.tau_tr(),
+            o.tau_rot(),
+            h.t_tr,
+            h.t_rot,
+            i.t_tr,
+            i.t_rot,
+            h.cumulants.a20,
+            h.cumulants.a02,
+            h.cumulants.a11,
+            i.cumulants.a20,
+            i.cumulants.a02,
+            i.cumulants.a11,
+            o.ln_scale,
+            rates
+        )
+        .map_err(io)?;
+    }
+    f.commit()
+}
+
+fn fmt_est(e: &crate::observe::Estimate) -> String {
+    if e.mean.is_nan() {
+        return "n/a".into();
+    }
+    let flag = if e.stationary { "" } else { "  (NOT STATIONARY)" };
+    format!("{:.5} +- {:.5}{flag}", e.mean, e.stderr)
+}
+
+fn print_human(problem: &ImpurityProblem, s: &DsmcSettings, r: &DsmcReport, theory: &Value) {
+    let p = problem;
+    println!(
+        "DSMC  alpha22={} beta22={} alpha12={} beta12={} kappa1={} kappa2={} m1/m2={} sigma1/sigma2={}",
+        p.pair22.alpha,
+        p.pair22.beta,
+        p.pair12.alpha,
+        p.pair12.beta,
+        p.impurity.kappa,
+        p.host.kappa,
+        p.mass_ratio(),
+        p.size_ratio()
+    );
+    println!(
+        "      N2={} N1={} replicas={} run={} collisions/particle (reached {:.1}) seed={}",
+        s.hosts, s.impurities, r.replicas, s.collisions_per_particle, r.collisions_per_particle, s.seed
+    );
+    let th = |k: &str| theory.get(k).and_then(Value::as_f64).map_or("n/a".to_string(), |x| format!("{x:.5}"));
+    println!("{:<28} {:<34} {}", "quantity", "DSMC (mean +- stderr)", "Maxwellian theory");
+    println!("{:<28} {:<34} {}", "theta = T2rot/T2tr", fmt_est(&r.theta), th("theta"));
+    println!("{:<28} {:<34} {}", "zeta* (host cooling rate)", fmt_est(&r.zeta), th("zeta"));
+    println!("{:<28} {:<34} {}", "nu* host", fmt_est(&r.collision_frequency.host), th("collision_frequency_host"));
+    println!("{:<28} {:<34} {}", "tau_tr = T1tr/T2tr", fmt_est(&r.tau_tr), "(impurity theory: see `roughgas hcs`)");
+    println!("{:<28} {:<34}", "tau_rot = T1rot/T2rot", fmt_est(&r.tau_rot));
+    println!("{:<28} {:<34}", "nu* impurity", fmt_est(&r.collision_frequency.impurity));
+    let c = &r.cumulants;
+    for (name, e) in [
+        ("host a20", &c.host.a20),
+        ("host a02", &c.host.a02),
+        ("host a11", &c.host.a11),
+        ("impurity a20", &c.impurity.a20),
+        ("impurity a02", &c.impurity.a02),
+        ("impurity a11", &c.impurity.a11),
+    ] {
+        println!("{:<28} {:<34}", name, fmt_est(e));
+    }
+    println!(
+        "collisions {} (host {}, impurity {}), acceptance {:.3}, wall {:.2} s, {:.3e} collisions/s",
+        r.collisions,
+        r.host_collisions,
+        r.impurity_collisions,
+        r.collisions as f64 / r.candidates.max(1) as f64,
+        r.wall_seconds,
+        r.collisions as f64 / r.wall_seconds.max(1e-12)
+    );
+    if r.stationary {
+        println!("stationary: yes");
+    } else {
+        println!("stationary: NO");
+        for why in &r.nonstationary {
+            println!("  {why}");
+        }
+    }
+    if r.interrupted {
+        println!("INTERRUPTED: estimates use the samples taken so far");
+    }
 }

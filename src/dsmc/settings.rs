@@ -1,6 +1,50 @@
 //! Method settings of a DSMC run (scene-file section `[dsmc]`, CLI flags override).
 
+use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
+
+/// How candidate collisions are selected (derivations/dsmc.md §2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Selection {
+    /// Bird's no-time-counter majorant on |g| (accept with `|g|/G`, eq. 2.4), then `sigma_hat`
+    /// drawn exactly from its conditional density `~ Theta(g.sigma_hat) g.sigma_hat` (eq. 2.5).
+    #[default]
+    Ntc,
+    /// Majorant on `|g.sigma_hat|` with `sigma_hat` uniform on the sphere (eq. 2.6): the
+    /// textbook form, about half as efficient; kept as an independent route for tests.
+    Sphere,
+}
+
+/// Initial state of a run, as ratios at t = 0 (Maxwellians with these temperatures;
+/// host T2tr = 1): `theta = T2rot/T2tr`, `tau_tr = T1tr/T2tr`, `tau_rot = T1rot/T2rot`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct InitialState {
+    /// T2rot/T2tr at t = 0 (> 0).
+    pub theta: f64,
+    /// T1tr/T2tr at t = 0 (> 0).
+    pub tau_tr: f64,
+    /// T1rot/T2rot at t = 0 (> 0).
+    pub tau_rot: f64,
+}
+
+impl Default for InitialState {
+    /// Equal temperatures: all ratios 1.
+    fn default() -> Self {
+        InitialState { theta: 1.0, tau_tr: 1.0, tau_rot: 1.0 }
+    }
+}
+
+impl InitialState {
+    /// Every ratio finite and > 0 (errors name `initial.<ratio>`).
+    pub fn validate(&self) -> Result<()> {
+        for (name, v) in [("initial.theta", self.theta), ("initial.tau_tr", self.tau_tr), ("initial.tau_rot", self.tau_rot)] {
+            crate::error::check_positive(name, v)?;
+        }
+        Ok(())
+    }
+}
 
 /// DSMC method settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -16,17 +60,89 @@ pub struct DsmcSettings {
     pub replicas: usize,
     /// Run seed.
     pub seed: u64,
+    /// Collisions per host particle between samples; velocities are rescaled (and the host
+    /// drift removed) right after every sample.
+    pub sample_interval: f64,
+    /// Candidate selection scheme.
+    pub selection: Selection,
+    /// Initial state (default: equal temperatures, all ratios 1).
+    pub initial: Option<InitialState>,
 }
 
 impl Default for DsmcSettings {
     fn default() -> Self {
-        DsmcSettings { hosts: 10_000, impurities: 10_000, collisions_per_particle: 200.0, replicas: 4, seed: 1 }
+        DsmcSettings {
+            hosts: 10_000,
+            impurities: 10_000,
+            collisions_per_particle: 1000.0,
+            replicas: 4,
+            seed: 1,
+            sample_interval: 0.5,
+            selection: Selection::Ntc,
+            initial: None,
+        }
     }
 }
 
+/// Largest particle count per species (indices are drawn with 32-bit arithmetic).
+pub const MAX_PARTICLES: usize = u32::MAX as usize;
+/// Largest number of samples per replica.
+pub const MAX_SAMPLES: f64 = 1e8;
+
 impl DsmcSettings {
     /// Validate ranges (errors name the flag).
-    pub fn validate(&self) -> crate::Result<()> {
+    pub fn validate(&self) -> Result<()> {
+        if self.hosts < 2 || self.hosts > MAX_PARTICLES {
+            return Err(Error::invalid("hosts", self.hosts, format!("an integer in [2, {MAX_PARTICLES}]")));
+        }
+        if self.impurities > MAX_PARTICLES {
+            return Err(Error::invalid("impurities", self.impurities, format!("an integer in [0, {MAX_PARTICLES}]")));
+        }
+        crate::error::check_positive("collisions-per-particle", self.collisions_per_particle)?;
+        if self.replicas < 1 || self.replicas > 100_000 {
+            return Err(Error::invalid("replicas", self.replicas, "an integer in [1, 100000]"));
+        }
+        crate::error::check_positive("sample-interval", self.sample_interval)?;
+        if self.collisions_per_particle / self.sample_interval > MAX_SAMPLES {
+            return Err(Error::invalid(
+                "sample-interval",
+                self.sample_interval,
+                format!("at least collisions-per-particle / {MAX_SAMPLES:e} (at most {MAX_SAMPLES:e} samples)"),
+            ));
+        }
+        if let Some(init) = &self.initial {
+            init.validate()?;
+        }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_bad_values_name_their_flag() {
+        DsmcSettings::default().validate().unwrap();
+        let bad = |s: DsmcSettings, flag: &str| {
+            let e = s.validate().unwrap_err();
+            assert!(e.is_usage() && e.to_string().contains(flag), "{e}");
+        };
+        bad(DsmcSettings { hosts: 1, ..Default::default() }, "hosts");
+        bad(DsmcSettings { collisions_per_particle: 0.0, ..Default::default() }, "collisions-per-particle");
+        bad(DsmcSettings { collisions_per_particle: f64::NAN, ..Default::default() }, "collisions-per-particle");
+        bad(DsmcSettings { replicas: 0, ..Default::default() }, "replicas");
+        bad(DsmcSettings { sample_interval: -1.0, ..Default::default() }, "sample-interval");
+        let init = InitialState { theta: 0.0, ..Default::default() };
+        bad(DsmcSettings { initial: Some(init), ..Default::default() }, "initial.theta");
+    }
+
+    #[test]
+    fn scene_section_round_trips_and_rejects_unknown_keys() {
+        let s: DsmcSettings = toml::from_str("hosts = 100\nselection = \"sphere\"\n[initial]\ntheta = 2.0\n").unwrap();
+        assert_eq!(s.hosts, 100);
+        assert_eq!(s.selection, Selection::Sphere);
+        assert_eq!(s.initial, Some(InitialState { theta: 2.0, tau_tr: 1.0, tau_rot: 1.0 }));
+        assert!(toml::from_str::<DsmcSettings>("hostz = 3").is_err());
     }
 }

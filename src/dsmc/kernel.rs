@@ -1,0 +1,193 @@
+//! The collision loops (derivations/dsmc.md §2): host-host pairs (Boltzmann) and tracer-host
+//! pairs (Boltzmann-Lorentz), majorant selection with an exact bound, the one collision rule.
+//!
+//! Time is physical time in the current velocity units with `n2 = sigma2 = m2 = 1`. A species
+//! with candidate rate `Lambda = c G` (eqs. 2.7, 2.8; `G` the current bound on relative
+//! speeds) advances by `1/Lambda` per candidate, so any change of `G` inside a step is exact.
+
+use super::gas::Particles;
+use super::rng::FastRng;
+use crate::collision::{PairRule, Vec3};
+use crate::model::ImpurityProblem;
+use std::f64::consts::PI;
+
+/// A candidate-selection scheme: which candidates collide, and along which `sigma_hat`.
+pub trait Selector {
+    /// Candidate rate per pair in units of `pi sigma_ij^2 G / V` (eq. 2.4 or 2.6).
+    const CANDIDATE_FACTOR: f64;
+    /// Given the relative velocity `g = v_i - v_j` and the bound `G >= |g|` (`g_bound2 = G^2`),
+    /// return `Some(sigma_hat)` (unit vector from i to j with `sigma_hat . g > 0`) for an
+    /// accepted collision, `None` for a rejected candidate.
+    fn select(rng: &mut FastRng, g: &Vec3, g_bound: f64, g_bound2: f64) -> Option<Vec3>;
+}
+
+/// No-time-counter selection (eqs. 2.4, 2.5): accept with probability `|g|/G` (tested as
+/// `u^2 G^2 < g^2`, no square root), then draw `sigma_hat` with density `~ Theta(g.s)(g.s)`.
+#[derive(Debug, Clone, Copy)]
+pub struct Ntc;
+
+impl Selector for Ntc {
+    const CANDIDATE_FACTOR: f64 = 1.0;
+    #[inline(always)]
+    fn select(rng: &mut FastRng, g: &Vec3, _g_bound: f64, g_bound2: f64) -> Option<Vec3> {
+        let u = rng.open01();
+        let g2 = g.norm_squared();
+        if u * u * g_bound2 >= g2 {
+            return None;
+        }
+        let g_hat = g * (1.0 / g2.sqrt());
+        Some(rng.cosine_weighted(&g_hat))
+    }
+}
+
+/// Uniform-sphere selection (eq. 2.6): `s` uniform on the sphere, accept with probability
+/// `|g.s|/G`, and use `sigma_hat = sign(g.s) s`.
+#[derive(Debug, Clone, Copy)]
+pub struct Sphere;
+
+impl Selector for Sphere {
+    const CANDIDATE_FACTOR: f64 = 2.0;
+    #[inline(always)]
+    fn select(rng: &mut FastRng, g: &Vec3, g_bound: f64, _g_bound2: f64) -> Option<Vec3> {
+        let u = rng.open01();
+        let s = rng.unit_vector();
+        let gs = g.dot(&s);
+        if gs.abs() <= u * g_bound {
+            None
+        } else if gs > 0.0 {
+            Some(s)
+        } else {
+            Some(-s)
+        }
+    }
+}
+
+/// Candidates and accepted collisions.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Tally {
+    /// Candidate pairs examined.
+    pub candidates: u64,
+    /// Collisions performed.
+    pub accepted: u64,
+}
+
+/// Host-host collisions (pair 22).
+#[derive(Debug, Clone, Copy)]
+pub struct HostKernel {
+    rule: PairRule,
+    /// `Lambda22 / G22 = c pi sigma2^2 N2/2` (eq. 2.7).
+    pub rate_per_bound: f64,
+}
+
+/// Tracer-host collisions (pair 12); hosts are left untouched.
+#[derive(Debug, Clone, Copy)]
+pub struct TracerKernel {
+    rule: PairRule,
+    /// `Lambda12 / G12 = c pi sigma12^2 N1` (eq. 2.8).
+    pub rate_per_bound: f64,
+}
+
+impl HostKernel {
+    /// Kernel for `n2` hosts with candidate factor `c` of the selector.
+    pub fn new(p: &ImpurityProblem, n2: usize, c: f64) -> Self {
+        let s = p.host.sigma;
+        HostKernel { rule: PairRule::new(&p.host, &p.host, &p.pair22), rate_per_bound: c * PI * s * s * n2 as f64 / 2.0 }
+    }
+
+    /// Bound on host relative speeds: `G22 = 2 vmax2` (eq. 2.3).
+    #[inline]
+    pub fn bound(host: &Particles) -> f64 {
+        2.0 * host.vmax2.sqrt()
+    }
+
+    /// Advance the hosts by physical time `dt` (plus the carried `budget`, eq. 2.9).
+    #[inline(never)]
+    pub fn advance<S: Selector>(&self, host: &mut Particles, rng: &mut FastRng, budget: &mut f64, dt: f64, tally: &mut Tally) {
+        let n = host.v.len() as u32;
+        debug_assert!(n >= 2);
+        let (v, w) = (&mut host.v[..], &mut host.omega[..]);
+        let mut vmax2 = host.vmax2;
+        let mut g_b = 2.0 * vmax2.sqrt();
+        let mut g_b2 = g_b * g_b;
+        let mut step = 1.0 / (self.rate_per_bound * g_b);
+        let mut b = *budget + dt;
+        let (mut cand, mut acc) = (0u64, 0u64);
+        while b > 0.0 {
+            b -= step;
+            cand += 1;
+            let (i, j) = rng.distinct_pair(n);
+            let g = v[i] - v[j];
+            if let Some(s) = S::select(rng, &g, g_b, g_b2) {
+                let (mut vi, mut vj, mut wi, mut wj) = (v[i], v[j], w[i], w[j]);
+                self.rule.collide(&s, &mut vi, &mut wi, &mut vj, &mut wj);
+                v[i] = vi;
+                v[j] = vj;
+                w[i] = wi;
+                w[j] = wj;
+                acc += 1;
+                let m = vi.norm_squared().max(vj.norm_squared());
+                if m > vmax2 {
+                    vmax2 = m;
+                    g_b = 2.0 * vmax2.sqrt();
+                    g_b2 = g_b * g_b;
+                    step = 1.0 / (self.rate_per_bound * g_b);
+                }
+            }
+        }
+        host.vmax2 = vmax2;
+        *budget = b;
+        tally.candidates += cand;
+        tally.accepted += acc;
+    }
+}
+
+impl TracerKernel {
+    /// Kernel for `n1` tracers with candidate factor `c` of the selector.
+    pub fn new(p: &ImpurityProblem, n1: usize, c: f64) -> Self {
+        let s12 = 0.5 * (p.impurity.sigma + p.host.sigma);
+        TracerKernel { rule: PairRule::new(&p.impurity, &p.host, &p.pair12), rate_per_bound: c * PI * s12 * s12 * n1 as f64 }
+    }
+
+    /// Advance the tracers by physical time `dt` against the (frozen) hosts (eq. 2.9).
+    #[inline(never)]
+    pub fn advance<S: Selector>(&self, imp: &mut Particles, host: &Particles, rng: &mut FastRng, budget: &mut f64, dt: f64, tally: &mut Tally) {
+        let (n1, n2) = (imp.v.len() as u32, host.v.len() as u32);
+        if n1 == 0 {
+            return;
+        }
+        let (v1, w1) = (&mut imp.v[..], &mut imp.omega[..]);
+        let (v2, w2) = (&host.v[..], &host.omega[..]);
+        let vh = host.vmax2.sqrt();
+        let mut vmax1 = imp.vmax2;
+        let mut g_b = vmax1.sqrt() + vh;
+        let mut g_b2 = g_b * g_b;
+        let mut step = 1.0 / (self.rate_per_bound * g_b);
+        let mut b = *budget + dt;
+        let (mut cand, mut acc) = (0u64, 0u64);
+        while b > 0.0 {
+            b -= step;
+            cand += 1;
+            let (i, j) = rng.two_indices(n1, n2);
+            let g = v1[i] - v2[j];
+            if let Some(s) = S::select(rng, &g, g_b, g_b2) {
+                // The host partner is a copy: the Boltzmann-Lorentz host never feels the tracer.
+                let (mut vi, mut wi, mut vj, mut wj) = (v1[i], w1[i], v2[j], w2[j]);
+                self.rule.collide(&s, &mut vi, &mut wi, &mut vj, &mut wj);
+                v1[i] = vi;
+                w1[i] = wi;
+                acc += 1;
+                let m = vi.norm_squared();
+                if m > vmax1 {
+                    vmax1 = m;
+                    g_b = vmax1.sqrt() + vh;
+                    g_b2 = g_b * g_b;
+                    step = 1.0 / (self.rate_per_bound * g_b);
+                }
+            }
+        }
+        imp.vmax2 = vmax1;
+        *budget = b;
+        tally.candidates += cand;
+        tally.accepted += acc;
+    }
+}

@@ -1,0 +1,197 @@
+//! One replica of the scaled-HCS run (derivations/dsmc.md §3): Strang-split steps of tracers
+//! and hosts, samples at fixed intervals of collisions per host particle, the common rescaling
+//! after each sample, and the per-interval cooling rate and collision frequencies (eqs. 3.4-3.6).
+
+use super::gas::Gas;
+use super::kernel::{HostKernel, Ntc, Selector, Sphere, Tally, TracerKernel};
+use super::rng::{replica_seed, FastRng};
+use super::settings::{DsmcSettings, InitialState, Selection};
+use crate::collision::Vec3;
+use crate::counters::Counters;
+use crate::model::ImpurityProblem;
+use crate::observe::{Observation, SpeciesMoments};
+use serde::Serialize;
+use std::time::Instant;
+
+/// Internal switches of a replica (tests use them to show what each correction is for).
+#[derive(Debug, Clone, Copy)]
+pub struct ReplicaOptions {
+    /// Remove the host's centre-of-mass velocity at start and at every rescaling (eq. 3.2).
+    /// Only tests switch this off, to show that the temperatures are corrupted without it.
+    pub remove_drift: bool,
+    /// Return the initial and final particle states (tests).
+    pub keep_state: bool,
+}
+
+impl Default for ReplicaOptions {
+    fn default() -> Self {
+        ReplicaOptions { remove_drift: true, keep_state: false }
+    }
+}
+
+/// Cooling rate and collision frequencies measured over one sampling interval, in units of
+/// `n2 sigma2^2 sqrt(T2tr/m2)` (eqs. 3.4-3.6).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct IntervalRates {
+    /// Time at the end of the interval (collisions per host particle).
+    pub time: f64,
+    /// Cooling rate of T2tr, `zeta*` (eq. 3.4).
+    pub zeta: f64,
+    /// Collisions per host particle per unit time (eq. 3.5).
+    pub nu_host: f64,
+    /// Collisions per impurity per unit time (eq. 3.6); NaN without impurities.
+    pub nu_impurity: f64,
+}
+
+/// What one replica produced.
+#[derive(Debug, Clone)]
+pub struct ReplicaRun {
+    /// Samples, the first at t = 0.
+    pub series: Vec<Observation>,
+    /// Rates over the intervals between consecutive samples (`rates[k]` ends at `series[k+1]`).
+    pub rates: Vec<IntervalRates>,
+    /// Host-host candidates and collisions.
+    pub host: Tally,
+    /// Tracer-host candidates and collisions.
+    pub tracer: Tally,
+    /// Where the time went.
+    pub counters: Counters,
+    /// Stopped by an interruption request.
+    pub interrupted: bool,
+    /// Stopped because the state became degenerate (message says why).
+    pub failure: Option<String>,
+    /// Initial and final state, when asked for.
+    pub states: Option<(Gas, Gas)>,
+}
+
+/// Number of samples after t = 0 of a run with these settings.
+pub fn sample_count(s: &DsmcSettings) -> usize {
+    ((s.collisions_per_particle / s.sample_interval + 1e-9).floor() as usize).max(1)
+}
+
+/// Run replica `r` of a run (seeded by `replica_seed(settings.seed, r)`, eq. 4.1).
+pub fn run_replica(
+    problem: &ImpurityProblem,
+    settings: &DsmcSettings,
+    init: &InitialState,
+    r: usize,
+    opts: &ReplicaOptions,
+    on_sample: &(dyn Fn() + Sync),
+) -> ReplicaRun {
+    match settings.selection {
+        Selection::Ntc => run::<Ntc>(problem, settings, init, r, opts, on_sample),
+        Selection::Sphere => run::<Sphere>(problem, settings, init, r, opts, on_sample),
+    }
+}
+
+fn measure(problem: &ImpurityProblem, gas: &Gas, time: f64) -> Observation {
+    let z = Vec3::zeros();
+    Observation {
+        time,
+        host: SpeciesMoments::measure(problem.host.mass, problem.host.inertia(), &gas.host.v, &gas.host.omega, &z),
+        impurity: SpeciesMoments::measure(problem.impurity.mass, problem.impurity.inertia(), &gas.impurity.v, &gas.impurity.omega, &z),
+        ln_scale: gas.ln_scale,
+    }
+}
+
+fn finite(o: &Observation) -> bool {
+    let h = o.host.t_tr.is_finite() && o.host.t_rot.is_finite() && o.host.t_tr > 0.0;
+    let i = o.impurity.n == 0 || (o.impurity.t_tr.is_finite() && o.impurity.t_rot.is_finite());
+    h && i
+}
+
+/// Rates over an interval of physical length `dt` in which T2tr went from `t0` to `t1`, with
+/// `ds` collisions per host and `ds1` per impurity (eqs. 3.4-3.6: exact for constant zeta*).
+fn interval_rates(time: f64, t0: f64, t1: f64, dt: f64, ds: f64, ds1: f64) -> IntervalRates {
+    let zeta = 2.0 * (1.0 / t1.sqrt() - 1.0 / t0.sqrt()) / dt;
+    let x = (t0 / t1).sqrt() - 1.0;
+    let shape = if x.abs() < 1e-12 { 1.0 - 0.5 * x } else { x.ln_1p() / x };
+    let clock = dt * t0.sqrt() * shape; // integral of sqrt(T2tr) dt
+    IntervalRates { time, zeta, nu_host: ds / clock, nu_impurity: ds1 / clock }
+}
+
+fn run<S: Selector>(
+    problem: &ImpurityProblem,
+    settings: &DsmcSettings,
+    init: &InitialState,
+    r: usize,
+    opts: &ReplicaOptions,
+    on_sample: &(dyn Fn() + Sync),
+) -> ReplicaRun {
+    let mut counters = Counters::default();
+    let t_start = Instant::now();
+    let mut rng = FastRng::new(replica_seed(settings.seed, r));
+    let (n2, n1) = (settings.hosts, settings.impurities);
+    let mut gas = Gas::new(&problem.host, &problem.impurity, n2, n1, init, opts.remove_drift, &mut rng);
+    let initial = if opts.keep_state { Some(gas.clone()) } else { None };
+    let hk = HostKernel::new(problem, n2, S::CANDIDATE_FACTOR);
+    let tk = TracerKernel::new(problem, n1, S::CANDIDATE_FACTOR);
+    let half = n2 as f64 / 2.0;
+    let n_samples = sample_count(settings);
+    let chunk = (n2 / 16).max(16) as f64; // host candidates per step
+    let mut series = Vec::with_capacity(n_samples + 1);
+    let mut rates = Vec::with_capacity(n_samples);
+    series.push(measure(problem, &gas, 0.0));
+    let (mut host, mut tracer) = (Tally::default(), Tally::default());
+    let (mut hb, mut tb) = (0.0, 0.0); // carried time budgets
+    let (mut t_host, mut t_tracer, mut t_measure, mut t_rescale) = (0.0, 0.0, 0.0, 0.0);
+    let mut t0 = series[0].host.t_tr;
+    let (mut prev_host, mut prev_tracer) = (0u64, 0u64);
+    let mut interrupted = false;
+    let mut failure = None;
+    let mut steps = 0u64;
+    counters.add("init", t_start.elapsed().as_secs_f64());
+    'samples: for k in 1..=n_samples {
+        let target = (k as f64 * settings.sample_interval * half).ceil() as u64;
+        let mut dt_interval = 0.0;
+        while host.accepted < target {
+            let dt = chunk / (hk.rate_per_bound * HostKernel::bound(&gas.host));
+            let a = Instant::now();
+            tk.advance::<S>(&mut gas.impurity, &gas.host, &mut rng, &mut tb, 0.5 * dt, &mut tracer);
+            let b = Instant::now();
+            hk.advance::<S>(&mut gas.host, &mut rng, &mut hb, dt, &mut host);
+            let c = Instant::now();
+            tk.advance::<S>(&mut gas.impurity, &gas.host, &mut rng, &mut tb, 0.5 * dt, &mut tracer);
+            let d = Instant::now();
+            t_tracer += (b - a).as_secs_f64() + (d - c).as_secs_f64();
+            t_host += (c - b).as_secs_f64();
+            dt_interval += dt;
+            steps += 1;
+            if steps % 64 == 0 && crate::interrupt::requested() {
+                interrupted = true;
+                break 'samples;
+            }
+        }
+        let a = Instant::now();
+        let obs = measure(problem, &gas, host.accepted as f64 / half);
+        t_measure += a.elapsed().as_secs_f64();
+        if !finite(&obs) {
+            failure = Some(format!(
+                "degenerate state at t = {:.3} collisions per particle (T2tr = {}, T2rot = {}, T1tr = {}, T1rot = {})",
+                obs.time, obs.host.t_tr, obs.host.t_rot, obs.impurity.t_tr, obs.impurity.t_rot
+            ));
+            break;
+        }
+        let ds = (host.accepted - prev_host) as f64 / half;
+        let ds1 = if n1 > 0 { (tracer.accepted - prev_tracer) as f64 / n1 as f64 } else { f64::NAN };
+        rates.push(interval_rates(obs.time, t0, obs.host.t_tr, dt_interval, ds, ds1));
+        series.push(obs);
+        prev_host = host.accepted;
+        prev_tracer = tracer.accepted;
+        let a = Instant::now();
+        gas.rescale(problem.host.mass, opts.remove_drift);
+        t0 = problem.host.mass * gas.host.mean_squares().0 / 3.0;
+        t_rescale += a.elapsed().as_secs_f64();
+        on_sample();
+        if crate::interrupt::requested() {
+            interrupted = k < n_samples;
+            break;
+        }
+    }
+    counters.add("host_collisions", t_host);
+    counters.add("tracer_collisions", t_tracer);
+    counters.add("measure", t_measure);
+    counters.add("rescale", t_rescale);
+    let states = initial.map(|i| (i, gas));
+    ReplicaRun { series, rates, host, tracer, counters, interrupted, failure, states }
+}

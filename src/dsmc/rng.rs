@@ -1,0 +1,177 @@
+//! Random numbers for the collision loop (derivations/dsmc.md §4): per-replica seeds, exact
+//! bounded integers, uniform and cosine-weighted unit vectors.
+
+use crate::collision::Vec3;
+use rand::{Rng, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+/// SplitMix64 finaliser (Steele, Lea, Flood 2014): a bijective mixer of 64-bit words.
+#[inline]
+pub fn splitmix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Seed of replica `r` of a run with seed `seed` (eq. 4.1): independent of thread count.
+pub fn replica_seed(seed: u64, r: usize) -> u64 {
+    splitmix64(splitmix64(seed) ^ splitmix64(0xD1B5_4A32_D192_ED03 ^ r as u64))
+}
+
+/// Xoshiro256++ with the few draws the collision loop needs.
+#[derive(Debug, Clone)]
+pub struct FastRng(Xoshiro256PlusPlus);
+
+impl FastRng {
+    /// Generator seeded from one 64-bit word.
+    pub fn new(seed: u64) -> Self {
+        FastRng(Xoshiro256PlusPlus::seed_from_u64(seed))
+    }
+
+    /// Raw 64 random bits.
+    #[inline(always)]
+    pub fn next_u64(&mut self) -> u64 {
+        self.0.next_u64()
+    }
+
+    /// Standard normal deviate (initial Maxwellians).
+    pub fn standard_normal(&mut self) -> f64 {
+        rand_distr::Distribution::sample(&rand_distr::StandardNormal, &mut self.0)
+    }
+
+    /// Uniform in (0, 1] with 53 random bits (never 0, so `u * G < g` rejects `g = 0`).
+    #[inline(always)]
+    pub fn open01(&mut self) -> f64 {
+        ((self.next_u64() >> 11) + 1) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// Uniform integer in `[0, n)` for `1 <= n < 2^32`: Lemire's multiply-shift with the
+    /// rejection step that makes it exactly uniform (eq. 4.2), from 32 random bits `x`
+    /// (redrawn only with probability < n/2^32).
+    #[inline(always)]
+    fn bounded32(&mut self, mut x: u32, n: u32) -> u32 {
+        let mut m = x as u64 * n as u64;
+        if (m as u32) < n {
+            let threshold = n.wrapping_neg() % n;
+            while (m as u32) < threshold {
+                x = self.next_u64() as u32;
+                m = x as u64 * n as u64;
+            }
+        }
+        (m >> 32) as u32
+    }
+
+    /// Independent uniform indices in `[0, n)` and `[0, k)` from one 64-bit draw.
+    #[inline(always)]
+    pub fn two_indices(&mut self, n: u32, k: u32) -> (usize, usize) {
+        let r = self.next_u64();
+        let a = self.bounded32(r as u32, n);
+        let b = self.bounded32((r >> 32) as u32, k);
+        (a as usize, b as usize)
+    }
+
+    /// A uniformly chosen unordered pair of distinct indices in `[0, n)`, `n >= 2`, returned
+    /// as an ordered (i, j) with both orders equally likely.
+    #[inline(always)]
+    pub fn distinct_pair(&mut self, n: u32) -> (usize, usize) {
+        let (i, j) = self.two_indices(n, n - 1);
+        (i, j + (j >= i) as usize)
+    }
+
+    /// Uniform unit vector on the sphere (Marsaglia 1972, eq. 4.3): `(x1, x2)` uniform in the
+    /// unit disk, `s = x1^2 + x2^2`, `n = (2 x1 sqrt(1-s), 2 x2 sqrt(1-s), 1 - 2 s)`.
+    #[inline(always)]
+    pub fn unit_vector(&mut self) -> Vec3 {
+        const SCALE: f64 = 1.0 / (1u64 << 31) as f64;
+        loop {
+            let r = self.next_u64();
+            // 32-bit signed halves, shifted by 1/2 so the disk is sampled symmetrically.
+            let x1 = ((r as u32 as i32) as f64 + 0.5) * SCALE;
+            let x2 = (((r >> 32) as u32 as i32) as f64 + 0.5) * SCALE;
+            let s = x1 * x1 + x2 * x2;
+            if s < 1.0 {
+                let f = 2.0 * (1.0 - s).sqrt();
+                return Vec3::new(x1 * f, x2 * f, 1.0 - 2.0 * s);
+            }
+        }
+    }
+
+    /// Unit vector with density `(n_hat . s)/pi` on the hemisphere around the unit vector
+    /// `n_hat` (eq. 2.5): `s = normalise(n_hat + p)` with `p` uniform on the sphere.
+    #[inline(always)]
+    pub fn cosine_weighted(&mut self, n_hat: &Vec3) -> Vec3 {
+        loop {
+            let m = n_hat + self.unit_vector();
+            let m2 = m.norm_squared();
+            if m2 > 1e-20 {
+                return m * (1.0 / m2.sqrt());
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn replica_seeds_differ_and_are_stable() {
+        let a: Vec<u64> = (0..64).map(|r| replica_seed(7, r)).collect();
+        let mut b = a.clone();
+        b.sort_unstable();
+        b.dedup();
+        assert_eq!(b.len(), 64);
+        assert_ne!(replica_seed(7, 0), replica_seed(8, 0));
+        assert_eq!(replica_seed(7, 3), a[3]);
+    }
+
+    #[test]
+    fn bounded_integers_are_uniform() {
+        // n = 3 with 3*10^5 draws: each count within 5 sd of 10^5.
+        let mut rng = FastRng::new(1);
+        let mut c = [0usize; 3];
+        for _ in 0..300_000 {
+            c[rng.two_indices(3, 1).0] += 1;
+        }
+        let sd = (300_000.0f64 * (1.0 / 3.0) * (2.0 / 3.0)).sqrt();
+        for k in c {
+            assert!((k as f64 - 1e5).abs() < 5.0 * sd, "{c:?}");
+        }
+        for _ in 0..10_000 {
+            let (i, j) = rng.distinct_pair(2);
+            assert!(i < 2 && j < 2 && i != j);
+        }
+    }
+
+    #[test]
+    fn unit_vectors_are_isotropic_and_cosine_weighted_ones_have_the_right_moments() {
+        let mut rng = FastRng::new(2);
+        let n = 400_000;
+        let (mut m, mut zz) = (Vec3::zeros(), 0.0);
+        for _ in 0..n {
+            let s = rng.unit_vector();
+            assert!((s.norm() - 1.0).abs() < 1e-12);
+            m += s;
+            zz += s.z * s.z;
+        }
+        let nf = n as f64;
+        // <s> = 0 (sd 1/sqrt(3n)), <s_z^2> = 1/3 (sd sqrt(4/45/n))
+        assert!(m.norm() / nf < 5.0 * (1.0 / (3.0 * nf)).sqrt() * 1.8);
+        assert!((zz / nf - 1.0 / 3.0).abs() < 5.0 * (4.0 / 45.0 / nf).sqrt());
+        // density cos(t)/pi on the hemisphere: <c> = 2/3, <c^2> = 1/2, transverse mean 0.
+        let nh = Vec3::new(0.3, -0.4, 0.2).normalize();
+        let (mut c1, mut c2, mut tr) = (0.0, 0.0, Vec3::zeros());
+        for _ in 0..n {
+            let s = rng.cosine_weighted(&nh);
+            let c = s.dot(&nh);
+            assert!(c > 0.0);
+            c1 += c;
+            c2 += c * c;
+            tr += s - nh * c;
+        }
+        assert!((c1 / nf - 2.0 / 3.0).abs() < 5.0 * (1.0f64 / 18.0 / nf).sqrt(), "{}", c1 / nf);
+        assert!((c2 / nf - 0.5).abs() < 5.0 * (1.0f64 / 12.0 / nf).sqrt(), "{}", c2 / nf);
+        assert!(tr.norm() / nf < 0.005);
+    }
+}
