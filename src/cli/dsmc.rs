@@ -31,7 +31,7 @@ pub struct DsmcArgs {
     /// Number of tracer impurities N1 (>= 0). Default 10000.
     #[arg(long, value_name = "N1")]
     pub impurities: Option<usize>,
-    /// Run length in collisions per host particle (> 0). Default 1000.
+    /// Run length in collisions per host particle (> 0). Default 500.
     #[arg(long, value_name = "C", allow_negative_numbers = true)]
     pub collisions_per_particle: Option<f64>,
     /// Independent replicas, run in parallel (>= 1). Default 4.

@@ -110,24 +110,37 @@ impl Gas {
         Gas { host: h, impurity: imp, ln_scale: 0.0 }
     }
 
-    /// The scaled-HCS correction (eqs. 3.2-3.3): subtract the host's mean velocity from every
-    /// particle (when `remove_drift`), then multiply every velocity and spin of both species
-    /// by the one factor `lambda = sqrt(m2 / (<v2^2> m2 / 3)) = 1/sqrt(T2tr)`, restoring
-    /// `T2tr = 1`. Returns `lambda`; refreshes the speed bounds.
-    pub fn rescale(&mut self, host_mass: f64, remove_drift: bool) -> f64 {
-        if remove_drift {
-            let u = self.host.mean_velocity();
-            self.host.shift(&u);
-            self.impurity.shift(&u);
+    /// The scaled-HCS correction (eqs. 3.2-3.3): subtract the host's mean velocity `u` from
+    /// every particle (when `remove_drift`), then multiply every velocity and spin of both
+    /// species by the one factor `lambda = 1/sqrt(T2tr)` (T2tr of the shifted hosts), restoring
+    /// `T2tr = 1`. Two passes over the hosts, one over the tracers; refreshes the speed bounds.
+    /// Returns `(lambda, T2tr after the correction)` (1 up to rounding).
+    pub fn rescale(&mut self, host_mass: f64, remove_drift: bool) -> (f64, f64) {
+        let n2 = self.host.v.len().max(1) as f64;
+        let (mut sum, mut sum2) = (Vec3::zeros(), 0.0);
+        for x in &self.host.v {
+            sum += x;
+            sum2 += x.norm_squared();
         }
-        let (v2, _) = self.host.mean_squares();
-        let t2 = host_mass * v2 / 3.0;
+        let u = if remove_drift { sum / n2 } else { Vec3::zeros() };
+        let t2 = host_mass * (sum2 / n2 - u.norm_squared()) / 3.0;
         let lambda = if t2 > 0.0 && t2.is_finite() { 1.0 / t2.sqrt() } else { 1.0 };
-        self.host.scale(lambda, lambda);
-        self.impurity.scale(lambda, lambda);
+        let fix = |p: &mut Particles| {
+            let mut vmax2 = 0.0f64;
+            let mut s2 = 0.0;
+            for x in p.v.iter_mut() {
+                *x = (*x - u) * lambda;
+                let q = x.norm_squared();
+                vmax2 = vmax2.max(q);
+                s2 += q;
+            }
+            p.omega.iter_mut().for_each(|x| *x *= lambda);
+            p.vmax2 = vmax2;
+            s2
+        };
+        let s2 = fix(&mut self.host);
+        fix(&mut self.impurity);
         self.ln_scale += lambda.ln();
-        self.host.refresh_bound();
-        self.impurity.refresh_bound();
-        lambda
+        (lambda, host_mass * s2 / n2 / 3.0)
     }
 }

@@ -35,8 +35,7 @@ impl Selector for Ntc {
         if u * u * g_bound2 >= g2 {
             return None;
         }
-        let g_hat = g * (1.0 / g2.sqrt());
-        Some(rng.cosine_weighted(&g_hat))
+        Some(rng.cosine_weighted_scaled(g, g2.sqrt()))
     }
 }
 
@@ -116,14 +115,17 @@ impl HostKernel {
             b -= step;
             cand += 1;
             let (i, j) = rng.distinct_pair(n);
-            let g = v[i] - v[j];
+            // SAFETY: distinct_pair returns indices < n = v.len() = w.len().
+            let g = unsafe { v.get_unchecked(i) - v.get_unchecked(j) };
             if let Some(s) = S::select(rng, &g, g_b, g_b2) {
-                let (mut vi, mut vj, mut wi, mut wj) = (v[i], v[j], w[i], w[j]);
+                let (mut vi, mut vj, mut wi, mut wj) = unsafe { (*v.get_unchecked(i), *v.get_unchecked(j), *w.get_unchecked(i), *w.get_unchecked(j)) };
                 self.rule.collide(&s, &mut vi, &mut wi, &mut vj, &mut wj);
-                v[i] = vi;
-                v[j] = vj;
-                w[i] = wi;
-                w[j] = wj;
+                unsafe {
+                    *v.get_unchecked_mut(i) = vi;
+                    *v.get_unchecked_mut(j) = vj;
+                    *w.get_unchecked_mut(i) = wi;
+                    *w.get_unchecked_mut(j) = wj;
+                }
                 acc += 1;
                 let m = vi.norm_squared().max(vj.norm_squared());
                 if m > vmax2 {
@@ -168,13 +170,17 @@ impl TracerKernel {
             b -= step;
             cand += 1;
             let (i, j) = rng.two_indices(n1, n2);
-            let g = v1[i] - v2[j];
+            // SAFETY: two_indices returns i < n1 = v1.len() = w1.len(), j < n2 = v2.len() = w2.len().
+            let g = unsafe { v1.get_unchecked(i) - v2.get_unchecked(j) };
             if let Some(s) = S::select(rng, &g, g_b, g_b2) {
                 // The host partner is a copy: the Boltzmann-Lorentz host never feels the tracer.
-                let (mut vi, mut wi, mut vj, mut wj) = (v1[i], w1[i], v2[j], w2[j]);
+                let (mut vi, mut wi, mut vj, mut wj) =
+                    unsafe { (*v1.get_unchecked(i), *w1.get_unchecked(i), *v2.get_unchecked(j), *w2.get_unchecked(j)) };
                 self.rule.collide(&s, &mut vi, &mut wi, &mut vj, &mut wj);
-                v1[i] = vi;
-                w1[i] = wi;
+                unsafe {
+                    *v1.get_unchecked_mut(i) = vi;
+                    *w1.get_unchecked_mut(i) = wi;
+                }
                 acc += 1;
                 let m = vi.norm_squared();
                 if m > vmax1 {

@@ -179,8 +179,7 @@ fn run<S: Selector>(
         prev_host = host.accepted;
         prev_tracer = tracer.accepted;
         let a = Instant::now();
-        gas.rescale(problem.host.mass, opts.remove_drift);
-        t0 = problem.host.mass * gas.host.mean_squares().0 / 3.0;
+        t0 = gas.rescale(problem.host.mass, opts.remove_drift).1;
         t_rescale += a.elapsed().as_secs_f64();
         on_sample();
         if crate::interrupt::requested() {

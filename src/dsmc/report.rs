@@ -1,10 +1,11 @@
 //! From replica time series to estimates (derivations/dsmc.md §5): each replica's series goes
-//! through `observe::analyze` (transient cut, blocking error, drift test), replicas are
+//! through `observe::analyze` (transient cut, blocking error, drift test) and the trend test
+//! `observe::analyze_with_trend` (eq. 5.2); replicas are
 //! combined with `observe::combine_replicas`.
 
 use super::replica::{IntervalRates, ReplicaRun};
 use crate::counters::Counters;
-use crate::observe::{analyze, combine_replicas, Cumulants, Estimate, Observation, SpeciesMoments};
+use crate::observe::{analyze_with_trend, combine_replicas, Cumulants, Estimate, Observation, SpeciesMoments};
 use serde::Serialize;
 
 /// Cumulant estimates of one species.
@@ -84,7 +85,7 @@ fn missing(why: &str) -> Estimate {
 }
 
 fn estimate(runs: &[ReplicaRun], f: impl Fn(&ReplicaRun) -> Vec<f64>) -> Estimate {
-    let per: Vec<Estimate> = runs.iter().map(|r| analyze(&f(r))).collect();
+    let per: Vec<Estimate> = runs.iter().map(|r| analyze_with_trend(&f(r))).collect();
     combine_replicas(&per)
 }
 

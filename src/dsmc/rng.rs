@@ -97,6 +97,19 @@ impl FastRng {
         }
     }
 
+    /// As [`FastRng::cosine_weighted`] around `g/|g|`, given `g` and `gn = |g| > 0`:
+    /// `s = normalise(g + gn p)` (no division by `gn`).
+    #[inline(always)]
+    pub fn cosine_weighted_scaled(&mut self, g: &Vec3, gn: f64) -> Vec3 {
+        loop {
+            let m = g + self.unit_vector() * gn;
+            let m2 = m.norm_squared();
+            if m2 > 1e-20 * gn * gn {
+                return m * (1.0 / m2.sqrt());
+            }
+        }
+    }
+
     /// Unit vector with density `(n_hat . s)/pi` on the hemisphere around the unit vector
     /// `n_hat` (eq. 2.5): `s = normalise(n_hat + p)` with `p` uniform on the sphere.
     #[inline(always)]

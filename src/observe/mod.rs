@@ -4,6 +4,8 @@
 
 mod moments;
 mod stationarity;
+mod trend;
 
 pub use moments::{Cumulants, Observation, SpeciesMoments};
 pub use stationarity::{analyze, combine_replicas, Estimate};
+pub use trend::{analyze_with_trend, trend_z};

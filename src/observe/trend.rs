@@ -1,0 +1,61 @@
+//! A rank test for a monotone trend left in the "stationary" part of a series
+//! (derivations/dsmc.md §5, eq. 5.2): Mann-Kendall on block means.
+//!
+//! The drift test of [`crate::observe::analyze`] compares the halves of the stationary part
+//! against their blocking errors; a series that grows without bound (e.g. exponentially)
+//! inflates those errors as fast as the difference and can pass. Ranks are immune to that:
+//! `S = sum_{k<l} sign(b_l - b_k)` over `B` block means, `Var S = B(B-1)(2B+5)/18` for
+//! exchangeable blocks; `|S|/sqrt(Var S) > z_max` flags a trend.
+
+use super::Estimate;
+
+/// Mann-Kendall z-score of the means of `blocks` equal blocks of `x` (0 if too short).
+pub fn trend_z(x: &[f64], blocks: usize) -> f64 {
+    let b = blocks.max(2);
+    let len = x.len() / b;
+    if len == 0 {
+        return 0.0;
+    }
+    let means: Vec<f64> = x.chunks_exact(len).take(b).map(|c| c.iter().sum::<f64>() / len as f64).collect();
+    let mut s = 0i64;
+    for k in 0..b {
+        for l in k + 1..b {
+            s += (means[l] > means[k]) as i64 - (means[l] < means[k]) as i64;
+        }
+    }
+    let bf = b as f64;
+    let var = bf * (bf - 1.0) * (2.0 * bf + 5.0) / 18.0;
+    s as f64 / var.sqrt()
+}
+
+/// [`crate::observe::analyze`], then the trend test (16 blocks, `|z| > 4`) on the part it
+/// declared stationary; a trend marks the estimate non-stationary with the reason.
+pub fn analyze_with_trend(x: &[f64]) -> Estimate {
+    let mut e = super::analyze(x);
+    if e.stationary {
+        let z = trend_z(&x[e.start..], 16);
+        if z.abs() > 4.0 {
+            e.stationary = false;
+            e.reason = Some(format!("monotone trend in the stationary part (Mann-Kendall z = {z:.1} on 16 block means)"));
+        }
+    }
+    e
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+
+    #[test]
+    fn exponential_growth_is_a_trend_and_noise_is_not() {
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(5);
+        let noise: Vec<f64> = (0..2000).map(|_| rng.random::<f64>()).collect();
+        assert!(trend_z(&noise, 16).abs() < 4.0);
+        assert!(analyze_with_trend(&noise).stationary);
+        let growth: Vec<f64> = (0..2000).map(|k| (k as f64 / 50.0).exp() * (1.0 + 0.5 * noise[k])).collect();
+        assert!(trend_z(&growth, 16) > 5.0);
+        let e = analyze_with_trend(&growth);
+        assert!(!e.stationary && e.reason.unwrap().contains("trend"));
+    }
+}
