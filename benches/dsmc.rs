@@ -8,14 +8,28 @@ use roughgas::dsmc::{simulate, DsmcSettings, RunOptions, Selection};
 use roughgas::ImpurityProblem;
 
 fn settings(n2: usize, n1: usize, cpp: f64, selection: Selection) -> DsmcSettings {
-    DsmcSettings { hosts: n2, impurities: n1, collisions_per_particle: cpp, replicas: 1, seed: 3, selection, ..Default::default() }
+    DsmcSettings {
+        hosts: n2,
+        impurities: n1,
+        collisions_per_particle: cpp,
+        replicas: 1,
+        seed: 3,
+        selection,
+        ..Default::default()
+    }
 }
 
 fn bench(c: &mut Criterion) {
     let p = ImpurityProblem::seed_default();
-    let opts = RunOptions { quiet: true, ..Default::default() };
+    let opts = RunOptions {
+        quiet: true,
+        ..Default::default()
+    };
     // one replica => one core
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
     let mut g = c.benchmark_group("dsmc_one_core");
     g.sample_size(10);
     for (name, n2, n1, sel) in [
@@ -28,7 +42,9 @@ fn bench(c: &mut Criterion) {
         // accepted collisions of one run (deterministic for the seed)
         let collisions = pool.install(|| simulate(&p, &s, &opts)).unwrap().collisions;
         g.throughput(Throughput::Elements(collisions));
-        g.bench_with_input(BenchmarkId::new(name, n2), &s, |b, s| b.iter(|| pool.install(|| simulate(&p, s, &opts)).unwrap()));
+        g.bench_with_input(BenchmarkId::new(name, n2), &s, |b, s| {
+            b.iter(|| pool.install(|| simulate(&p, s, &opts)).unwrap())
+        });
     }
     g.finish();
 }

@@ -9,10 +9,17 @@ use roughgas::ImpurityProblem;
 use std::io::Write;
 
 fn main() -> roughgas::Result<()> {
-    let out = std::env::args().nth(1).unwrap_or_else(|| "plots/data/dsmc_cost.csv".into());
+    let out = std::env::args()
+        .nth(1)
+        .unwrap_or_else(|| "plots/data/dsmc_cost.csv".into());
     let p = ImpurityProblem::seed_default();
     let base = DsmcSettings::default();
-    let sizes = [(1_000, 1_000), (10_000, 1_000), (10_000, 10_000), (30_000, 30_000)];
+    let sizes = [
+        (1_000, 1_000),
+        (10_000, 1_000),
+        (10_000, 10_000),
+        (30_000, 30_000),
+    ];
     let lengths = [100.0, 200.0, 400.0, 800.0];
     let threads = rayon::current_num_threads();
     let mut rows = Vec::new();
@@ -21,8 +28,20 @@ fn main() -> roughgas::Result<()> {
             if n2 >= 30_000 && cpp > 400.0 {
                 continue; // keeps the whole chart within a few minutes
             }
-            let s = DsmcSettings { hosts: n2, impurities: n1, collisions_per_particle: cpp, ..base.clone() };
-            let r = simulate(&p, &s, &RunOptions { quiet: true, ..Default::default() })?;
+            let s = DsmcSettings {
+                hosts: n2,
+                impurities: n1,
+                collisions_per_particle: cpp,
+                ..base.clone()
+            };
+            let r = simulate(
+                &p,
+                &s,
+                &RunOptions {
+                    quiet: true,
+                    ..Default::default()
+                },
+            )?;
             let cpu: f64 = r.timings.total();
             eprintln!(
                 "N2={n2:>6} N1={n1:>6} C={cpp:>5}: tau_tr = {:.5} +- {:.5} in {:.2} s wall ({:.3e} collisions/s)",

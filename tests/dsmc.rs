@@ -3,7 +3,8 @@
 
 use roughgas::collision::Vec3;
 use roughgas::dsmc::{
-    run_replica, simulate, DsmcReport, DsmcSettings, Gas, InitialState, ReplicaOptions, RunOptions, Selection,
+    run_replica, simulate, DsmcReport, DsmcSettings, Gas, InitialState, ReplicaOptions, RunOptions,
+    Selection,
 };
 use roughgas::observe::Estimate;
 use roughgas::theory::rates::{collision_frequency, collision_frequency_12};
@@ -11,23 +12,51 @@ use roughgas::theory::{host_hcs, PairRates, Temperatures};
 use roughgas::ImpurityProblem;
 
 fn quiet() -> RunOptions {
-    RunOptions { quiet: true, ..Default::default() }
+    RunOptions {
+        quiet: true,
+        ..Default::default()
+    }
 }
 
 fn settings(n2: usize, n1: usize, cpp: f64, replicas: usize, seed: u64) -> DsmcSettings {
-    DsmcSettings { hosts: n2, impurities: n1, collisions_per_particle: cpp, replicas, seed, ..Default::default() }
+    DsmcSettings {
+        hosts: n2,
+        impurities: n1,
+        collisions_per_particle: cpp,
+        replicas,
+        seed,
+        ..Default::default()
+    }
 }
 
 #[allow(clippy::too_many_arguments)]
-fn problem(a22: f64, b22: f64, a12: f64, b12: f64, k1: f64, k2: f64, m: f64, s: f64) -> ImpurityProblem {
+fn problem(
+    a22: f64,
+    b22: f64,
+    a12: f64,
+    b12: f64,
+    k1: f64,
+    k2: f64,
+    m: f64,
+    s: f64,
+) -> ImpurityProblem {
     ImpurityProblem::new(a22, b22, a12, b12, k1, k2, m, s).unwrap()
 }
 
 /// `|e - x| <= k stderr + abs_tol` with a stationary, precise estimate.
 fn assert_near(name: &str, e: &Estimate, x: f64, k: f64, abs_tol: f64) {
     assert!(e.stationary, "{name} not stationary: {:?}", e.reason);
-    assert!(e.stderr.is_finite() && e.stderr > 0.0, "{name}: stderr {}", e.stderr);
-    assert!((e.mean - x).abs() <= k * e.stderr + abs_tol, "{name} = {} +- {} but expected {x}", e.mean, e.stderr);
+    assert!(
+        e.stderr.is_finite() && e.stderr > 0.0,
+        "{name}: stderr {}",
+        e.stderr
+    );
+    assert!(
+        (e.mean - x).abs() <= k * e.stderr + abs_tol,
+        "{name} = {} +- {} but expected {x}",
+        e.mean,
+        e.stderr
+    );
 }
 
 #[test]
@@ -40,7 +69,10 @@ fn impurity_identical_to_the_host_has_ratios_one() {
     assert!(r.tau_tr.stderr < 0.01 && r.tau_rot.stderr < 0.01);
     // tracers and hosts see the same partners: same collision frequency
     let (a, b) = (&r.collision_frequency.host, &r.collision_frequency.impurity);
-    assert!((a.mean - b.mean).abs() < 4.0 * (a.stderr.powi(2) + b.stderr.powi(2)).sqrt(), "{a:?} {b:?}");
+    assert!(
+        (a.mean - b.mean).abs() < 4.0 * (a.stderr.powi(2) + b.stderr.powi(2)).sqrt(),
+        "{a:?} {b:?}"
+    );
 }
 
 /// Elastic perfectly rough spheres (alpha = 1, beta = 1) of different mass, size and inertia:
@@ -48,7 +80,11 @@ fn impurity_identical_to_the_host_has_ratios_one() {
 fn elastic_rough_mixture() -> (ImpurityProblem, DsmcSettings) {
     let p = problem(1.0, 1.0, 1.0, 1.0, 0.2, 0.4, 2.0, 1.5);
     let s = DsmcSettings {
-        initial: Some(InitialState { theta: 2.0, tau_tr: 0.5, tau_rot: 3.0 }),
+        initial: Some(InitialState {
+            theta: 2.0,
+            tau_tr: 0.5,
+            tau_rot: 3.0,
+        }),
         ..settings(2000, 2000, 200.0, 2, 5)
     };
     (p, s)
@@ -62,26 +98,51 @@ fn elastic_rough_spheres_reach_equipartition() {
     assert_near("tau_tr", &r.tau_tr, 1.0, 4.0, 1e-3);
     assert_near("tau_rot", &r.tau_rot, 1.0, 4.0, 1e-3);
     // nothing cools
-    assert!(r.zeta.mean.abs() < 4.0 * r.zeta.stderr + 1e-3, "zeta {:?}", r.zeta);
+    assert!(
+        r.zeta.mean.abs() < 4.0 * r.zeta.stderr + 1e-3,
+        "zeta {:?}",
+        r.zeta
+    );
 }
 
 #[test]
 fn elastic_rough_collisions_conserve_energy_exactly() {
     let (p, s) = elastic_rough_mixture();
-    let run = run_replica(&p, &DsmcSettings { collisions_per_particle: 20.0, ..s }, &s.initial.unwrap(), 0, &keep(), &|| {});
+    let run = run_replica(
+        &p,
+        &DsmcSettings {
+            collisions_per_particle: 20.0,
+            ..s
+        },
+        &s.initial.unwrap(),
+        0,
+        &keep(),
+        &|| {},
+    );
     let (a, b) = run.states.unwrap();
     let energy = |g: &Gas| {
-        let (v2, w2) = (g.host.v.iter().map(|x| x.norm_squared()).sum::<f64>(), g.host.omega.iter().map(|x| x.norm_squared()).sum::<f64>());
+        let (v2, w2) = (
+            g.host.v.iter().map(|x| x.norm_squared()).sum::<f64>(),
+            g.host.omega.iter().map(|x| x.norm_squared()).sum::<f64>(),
+        );
         0.5 * p.host.mass * v2 + 0.5 * p.host.inertia() * w2
     };
     // undo the rescaling: velocities were multiplied by exp(ln_scale)
     let e_b = energy(&b) * (-2.0 * b.ln_scale).exp();
-    assert!((e_b / energy(&a) - 1.0).abs() < 1e-9, "{} vs {}", e_b, energy(&a));
+    assert!(
+        (e_b / energy(&a) - 1.0).abs() < 1e-9,
+        "{} vs {}",
+        e_b,
+        energy(&a)
+    );
     assert!(run.host.accepted > 0);
 }
 
 fn keep() -> ReplicaOptions {
-    ReplicaOptions { keep_state: true, ..Default::default() }
+    ReplicaOptions {
+        keep_state: true,
+        ..Default::default()
+    }
 }
 
 #[test]
@@ -96,7 +157,10 @@ fn smooth_spheres_keep_their_spins() {
         let f = b.ln_scale.exp();
         let check = |w0: &[Vec3], w1: &[Vec3]| {
             for (x, y) in w0.iter().zip(w1) {
-                assert!((y - x * f).norm() <= 1e-12 * x.norm() * f, "spin changed: {x} -> {y} (scale {f})");
+                assert!(
+                    (y - x * f).norm() <= 1e-12 * x.norm() * f,
+                    "spin changed: {x} -> {y} (scale {f})"
+                );
             }
         };
         check(&a.host.omega, &b.host.omega);
@@ -118,7 +182,13 @@ fn measured_collision_frequencies_are_the_boltzmann_values() {
     let sigma12 = 0.5 * (p.impurity.sigma + p.host.sigma);
     let nu12 = collision_frequency_12(1.0, sigma12, 1.0, p.impurity.mass, 1.0, 1.0);
     assert_near("nu host", &r.collision_frequency.host, nu, 4.0, 0.0);
-    assert_near("nu impurity", &r.collision_frequency.impurity, nu12, 4.0, 0.0);
+    assert_near(
+        "nu impurity",
+        &r.collision_frequency.impurity,
+        nu12,
+        4.0,
+        0.0,
+    );
     assert!(r.collision_frequency.host.stderr < 0.003 * nu);
 }
 
@@ -130,17 +200,39 @@ fn initial_cooling_rates_are_the_maxwellian_production_rates() {
     let theta0 = 1.5;
     let s = DsmcSettings {
         sample_interval: 0.05,
-        initial: Some(InitialState { theta: theta0, ..Default::default() }),
+        initial: Some(InitialState {
+            theta: theta0,
+            ..Default::default()
+        }),
         ..settings(20_000, 0, 0.05, 8, 3)
     };
-    let r = simulate(&p, &s, &RunOptions { keep_series: true, ..quiet() }).unwrap();
-    let t = Temperatures { tr: 1.0, rot: theta0 };
+    let r = simulate(
+        &p,
+        &s,
+        &RunOptions {
+            keep_series: true,
+            ..quiet()
+        },
+    )
+    .unwrap();
+    let t = Temperatures {
+        tr: 1.0,
+        rot: theta0,
+    };
     let xi = PairRates::new(&p.host, &p.host, &p.pair22, 1.0).rates(t, t);
     let zeta0 = r.series_rates[0].zeta;
-    assert!((zeta0 / xi.tr - 1.0).abs() < 0.03, "xi_tr: DSMC {zeta0} theory {}", xi.tr);
+    assert!(
+        (zeta0 / xi.tr - 1.0).abs() < 0.03,
+        "xi_tr: DSMC {zeta0} theory {}",
+        xi.tr
+    );
     let (o0, o1) = (&r.series[0], &r.series[1]);
     let ratio = (o1.host.t_rot / o0.host.t_rot).ln() / (o1.host.t_tr / o0.host.t_tr).ln();
-    assert!((ratio / (xi.rot / xi.tr) - 1.0).abs() < 0.05, "xi_rot/xi_tr: DSMC {ratio} theory {}", xi.rot / xi.tr);
+    assert!(
+        (ratio / (xi.rot / xi.tr) - 1.0).abs() < 0.05,
+        "xi_rot/xi_tr: DSMC {ratio} theory {}",
+        xi.rot / xi.tr
+    );
 }
 
 #[test]
@@ -148,37 +240,85 @@ fn host_hcs_agrees_with_theory_and_cumulants_are_small_but_nonzero() {
     let p = ImpurityProblem::seed_default();
     let r = simulate(&p, &settings(4000, 0, 400.0, 2, 21), &quiet()).unwrap();
     let th = host_hcs(&p);
-    assert!(r.theta.stationary && r.zeta.stationary, "{:?}", r.nonstationary);
+    assert!(
+        r.theta.stationary && r.zeta.stationary,
+        "{:?}",
+        r.nonstationary
+    );
     // The Maxwellian theory misses theta by a few percent here (a02 ~ 0.27: the rotational
     // distribution is far from Maxwellian at small roughness); the cooling rate is closer.
-    let (dt, dz) = (r.theta.mean / th.theta().unwrap() - 1.0, r.zeta.mean / th.zeta() - 1.0);
-    assert!(dt.abs() < 0.08, "theta {} vs theory {}", r.theta.mean, th.theta().unwrap());
-    assert!(dz.abs() < 0.02, "zeta {} vs theory {}", r.zeta.mean, th.zeta());
+    let (dt, dz) = (
+        r.theta.mean / th.theta().unwrap() - 1.0,
+        r.zeta.mean / th.zeta() - 1.0,
+    );
+    assert!(
+        dt.abs() < 0.08,
+        "theta {} vs theory {}",
+        r.theta.mean,
+        th.theta().unwrap()
+    );
+    assert!(
+        dz.abs() < 0.02,
+        "zeta {} vs theory {}",
+        r.zeta.mean,
+        th.zeta()
+    );
     let c = &r.cumulants.host;
     for (name, e) in [("a20", &c.a20), ("a02", &c.a02), ("a11", &c.a11)] {
         assert!(e.mean.abs() < 0.5, "{name} = {} is not small", e.mean);
-        assert!(e.mean.abs() > 5.0 * e.stderr, "{name} = {} +- {} is not resolved from 0", e.mean, e.stderr);
+        assert!(
+            e.mean.abs() > 5.0 * e.stderr,
+            "{name} = {} +- {} is not resolved from 0",
+            e.mean,
+            e.stderr
+        );
     }
 }
 
 #[test]
 fn both_selection_schemes_solve_the_same_equation() {
     let p = problem(0.8, 0.0, 0.8, 0.0, 0.4, 0.4, 2.0, 1.2);
-    let run = |sel| simulate(&p, &DsmcSettings { selection: sel, ..settings(2000, 2000, 300.0, 2, 4) }, &quiet()).unwrap();
+    let run = |sel| {
+        simulate(
+            &p,
+            &DsmcSettings {
+                selection: sel,
+                ..settings(2000, 2000, 300.0, 2, 4)
+            },
+            &quiet(),
+        )
+        .unwrap()
+    };
     let (a, b) = (run(Selection::Ntc), run(Selection::Sphere));
     // acceptance of the uniform-sphere scheme is half that of NTC (eq. 2.6 vs 2.4)
     let acc = |r: &DsmcReport| r.collisions as f64 / r.candidates as f64;
-    assert!((acc(&b) / acc(&a) - 0.5).abs() < 0.02, "{} {}", acc(&a), acc(&b));
+    assert!(
+        (acc(&b) / acc(&a) - 0.5).abs() < 0.02,
+        "{} {}",
+        acc(&a),
+        acc(&b)
+    );
     for (name, x, y) in [
         ("theta", &a.theta, &b.theta),
         ("zeta", &a.zeta, &b.zeta),
         ("tau_tr", &a.tau_tr, &b.tau_tr),
         ("tau_rot", &a.tau_rot, &b.tau_rot),
         ("a20", &a.cumulants.host.a20, &b.cumulants.host.a20),
-        ("nu12", &a.collision_frequency.impurity, &b.collision_frequency.impurity),
+        (
+            "nu12",
+            &a.collision_frequency.impurity,
+            &b.collision_frequency.impurity,
+        ),
     ] {
         let comb = (x.stderr.powi(2) + y.stderr.powi(2)).sqrt();
-        assert!((x.mean - y.mean).abs() < 4.5 * comb, "{name}: {} +- {} vs {} +- {}", x.mean, x.stderr, y.mean, y.stderr);
+        assert!(
+            (x.mean - y.mean).abs() < 4.5 * comb,
+            "{name}: {} +- {} vs {} +- {}",
+            x.mean,
+            x.stderr,
+            y.mean,
+            y.stderr
+        );
     }
 }
 
@@ -190,17 +330,43 @@ fn centre_of_mass_drift_is_removed_and_would_corrupt_temperatures() {
     let s = settings(200, 50, 40.0, 1, 17);
     let init = InitialState::default();
     let with = run_replica(&p, &s, &init, 0, &keep(), &|| {});
-    let without = run_replica(&p, &s, &init, 0, &ReplicaOptions { remove_drift: false, keep_state: true }, &|| {});
+    let without = run_replica(
+        &p,
+        &s,
+        &init,
+        0,
+        &ReplicaOptions {
+            remove_drift: false,
+            keep_state: true,
+        },
+        &|| {},
+    );
     let drift_fraction = |g: &Gas| {
         let u = g.host.mean_velocity();
         let (v2, _) = g.host.mean_squares();
         u.norm_squared() / v2
     };
-    let (gw, gwo) = (&with.states.as_ref().unwrap().1, &without.states.as_ref().unwrap().1);
-    assert!(drift_fraction(gw) < 1e-20, "drift left with removal: {}", drift_fraction(gw));
-    assert!(drift_fraction(gwo) > 0.5, "drift should dominate without removal: {}", drift_fraction(gwo));
+    let (gw, gwo) = (
+        &with.states.as_ref().unwrap().1,
+        &without.states.as_ref().unwrap().1,
+    );
+    assert!(
+        drift_fraction(gw) < 1e-20,
+        "drift left with removal: {}",
+        drift_fraction(gw)
+    );
+    assert!(
+        drift_fraction(gwo) > 0.5,
+        "drift should dominate without removal: {}",
+        drift_fraction(gwo)
+    );
     let theta_end = |r: &roughgas::dsmc::ReplicaRun| r.series.last().unwrap().theta();
-    assert!(theta_end(&without) < 0.5 * theta_end(&with), "theta {} vs {}", theta_end(&without), theta_end(&with));
+    assert!(
+        theta_end(&without) < 0.5 * theta_end(&with),
+        "theta {} vs {}",
+        theta_end(&without),
+        theta_end(&with)
+    );
 }
 
 #[test]
@@ -208,21 +374,35 @@ fn same_seed_same_numbers_for_any_thread_count() {
     let p = ImpurityProblem::seed_default();
     let s = settings(500, 300, 40.0, 3, 99);
     let on = |threads| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         pool.install(|| simulate(&p, &s, &quiet()).unwrap())
     };
     let key = |r: &DsmcReport| {
         (
             r.collisions,
             r.candidates,
-            [r.theta.mean, r.tau_tr.mean, r.tau_rot.mean, r.zeta.mean, r.cumulants.impurity.a11.mean].map(f64::to_bits),
+            [
+                r.theta.mean,
+                r.tau_tr.mean,
+                r.tau_rot.mean,
+                r.zeta.mean,
+                r.cumulants.impurity.a11.mean,
+            ]
+            .map(f64::to_bits),
         )
     };
     let (a, b, c) = (on(1), on(2), on(2));
     assert_eq!(key(&a), key(&b));
     assert_eq!(key(&b), key(&c));
     let d = simulate(&p, &DsmcSettings { seed: 100, ..s }, &quiet()).unwrap();
-    assert_ne!(key(&a).2, key(&d).2, "a different seed must give different numbers");
+    assert_ne!(
+        key(&a).2,
+        key(&d).2,
+        "a different seed must give different numbers"
+    );
 }
 
 #[test]
@@ -233,24 +413,57 @@ fn a_scene_without_stationary_state_is_reported_as_such() {
     let r = simulate(&p, &settings(1000, 500, 150.0, 2, 8), &quiet()).unwrap();
     assert!(!r.stationary);
     assert!(!r.tau_rot.stationary);
-    assert!(r.nonstationary.iter().any(|w| w.starts_with("tau_rot")), "{:?}", r.nonstationary);
-    assert!(r.tau_rot.reason.as_deref().unwrap_or("").contains("trend"), "{:?}", r.tau_rot.reason);
+    assert!(
+        r.nonstationary.iter().any(|w| w.starts_with("tau_rot")),
+        "{:?}",
+        r.nonstationary
+    );
+    assert!(
+        r.tau_rot.reason.as_deref().unwrap_or("").contains("trend"),
+        "{:?}",
+        r.tau_rot.reason
+    );
 }
 
 #[test]
 fn transient_series_starts_at_the_requested_state() {
     let p = ImpurityProblem::seed_default();
-    let init = InitialState { theta: 0.2, tau_tr: 3.0, tau_rot: 0.5 };
-    let s = DsmcSettings { sample_interval: 0.25, ..settings(300, 300, 5.0, 2, 1) };
-    let r = simulate(&p, &s, &RunOptions { keep_series: true, initial: Some(init), ..quiet() }).unwrap();
+    let init = InitialState {
+        theta: 0.2,
+        tau_tr: 3.0,
+        tau_rot: 0.5,
+    };
+    let s = DsmcSettings {
+        sample_interval: 0.25,
+        ..settings(300, 300, 5.0, 2, 1)
+    };
+    let r = simulate(
+        &p,
+        &s,
+        &RunOptions {
+            keep_series: true,
+            initial: Some(init),
+            ..quiet()
+        },
+    )
+    .unwrap();
     assert_eq!(r.series.len(), 21);
     let o = &r.series[0];
     assert_eq!(o.time, 0.0);
-    for (x, y) in [(o.theta(), 0.2), (o.tau_tr(), 3.0), (o.tau_rot(), 0.5), (o.host.t_tr, 1.0)] {
+    for (x, y) in [
+        (o.theta(), 0.2),
+        (o.tau_tr(), 3.0),
+        (o.tau_rot(), 0.5),
+        (o.host.t_tr, 1.0),
+    ] {
         assert!((x - y).abs() < 1e-12, "{x} vs {y}");
     }
     for (k, o) in r.series.iter().enumerate() {
-        assert!((o.time - 0.25 * k as f64).abs() < 0.05, "sample {k} at {}", o.time);
+        assert!(
+            (o.time - 0.25 * k as f64).abs() < 0.05,
+            "sample {k} at {}",
+            o.time
+        );
     }
 }
 
@@ -271,7 +484,18 @@ fn long_default_scene_meets_the_one_percent_target_and_matches_theory() {
 #[ignore = "long: a heavy impurity relaxes over many collisions"]
 fn heavy_impurity_in_a_short_run_is_not_stationary() {
     let p = problem(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, 200.0, 1.0);
-    let s = DsmcSettings { initial: Some(InitialState { theta: 1.0, tau_tr: 20.0, tau_rot: 20.0 }), ..settings(2000, 2000, 60.0, 2, 2) };
+    let s = DsmcSettings {
+        initial: Some(InitialState {
+            theta: 1.0,
+            tau_tr: 20.0,
+            tau_rot: 20.0,
+        }),
+        ..settings(2000, 2000, 60.0, 2, 2)
+    };
     let r = simulate(&p, &s, &quiet()).unwrap();
-    assert!(!r.stationary, "heavy impurity reported stationary: {:?}", r.tau_tr);
+    assert!(
+        !r.stationary,
+        "heavy impurity reported stationary: {:?}",
+        r.tau_tr
+    );
 }

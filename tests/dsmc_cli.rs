@@ -6,20 +6,48 @@ fn roughgas() -> Command {
     Command::new(env!("CARGO_BIN_EXE_roughgas"))
 }
 
-const SMALL: [&str; 10] = ["--hosts", "400", "--impurities", "200", "--collisions-per-particle", "30", "--replicas", "2", "--seed", "5"];
+const SMALL: [&str; 10] = [
+    "--hosts",
+    "400",
+    "--impurities",
+    "200",
+    "--collisions-per-particle",
+    "30",
+    "--replicas",
+    "2",
+    "--seed",
+    "5",
+];
 
 #[test]
 fn json_stdout_is_only_json_with_the_issue_keys() {
-    let out = roughgas().arg("dsmc").args(SMALL).args(["--json", "--quiet", "--alpha", "0.8"]).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("stdout must be JSON only");
+    let out = roughgas()
+        .arg("dsmc")
+        .args(SMALL)
+        .args(["--json", "--quiet", "--alpha", "0.8"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value =
+        serde_json::from_slice(&out.stdout).expect("stdout must be JSON only");
     for k in ["tau_tr", "tau_rot", "theta", "zeta"] {
-        assert!(v[k]["mean"].is_f64() && v[k]["stderr"].is_f64(), "{k}: {}", v[k]);
+        assert!(
+            v[k]["mean"].is_f64() && v[k]["stderr"].is_f64(),
+            "{k}: {}",
+            v[k]
+        );
     }
     assert!(v["stationary"].is_boolean());
     assert!(v["collisions"].as_u64().unwrap() > 0);
     assert!(v["wall_seconds"].as_f64().unwrap() > 0.0);
-    assert!(v["cumulants"]["host"]["a20"]["mean"].is_f64() && v["cumulants"]["impurity"]["a11"]["mean"].is_f64());
+    assert!(
+        v["cumulants"]["host"]["a20"]["mean"].is_f64()
+            && v["cumulants"]["impurity"]["a11"]["mean"].is_f64()
+    );
     assert!(v["timings"]["host_collisions"].is_f64());
     assert_eq!(v["interrupted"], false);
     let prov = &v["provenance"];
@@ -28,7 +56,12 @@ fn json_stdout_is_only_json_with_the_issue_keys() {
     assert_eq!(prov["settings"]["hosts"], 400);
     assert_eq!(prov["problem"]["pair22"]["alpha"], 0.8);
     // same command, same numbers
-    let again = roughgas().arg("dsmc").args(SMALL).args(["--json", "--quiet", "--alpha", "0.8"]).output().unwrap();
+    let again = roughgas()
+        .arg("dsmc")
+        .args(SMALL)
+        .args(["--json", "--quiet", "--alpha", "0.8"])
+        .output()
+        .unwrap();
     let w: serde_json::Value = serde_json::from_slice(&again.stdout).unwrap();
     assert_eq!(v["tau_tr"], w["tau_tr"]);
     assert_eq!(v["collisions"], w["collisions"]);
@@ -41,37 +74,70 @@ fn series_file_has_provenance_header_and_one_row_per_sample() {
     let out = roughgas()
         .arg("dsmc")
         .args(SMALL)
-        .args(["--quiet", "--initial", "2,0.5,1.5", "--sample-interval", "1", "--series"])
+        .args([
+            "--quiet",
+            "--initial",
+            "2,0.5,1.5",
+            "--sample-interval",
+            "1",
+            "--series",
+        ])
         .arg(&path)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = std::fs::read_to_string(&path).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     assert!(lines[0].starts_with("# {") && lines[0].contains("\"command\":\"dsmc\""));
     assert!(lines[1].starts_with("time,theta,tau_tr,tau_rot"));
     assert_eq!(lines.len(), 2 + 31);
-    let first: Vec<f64> = lines[2].split(',').take(4).map(|x| x.parse().unwrap()).collect();
+    let first: Vec<f64> = lines[2]
+        .split(',')
+        .take(4)
+        .map(|x| x.parse().unwrap())
+        .collect();
     assert_eq!(first[0], 0.0);
-    assert!((first[1] - 2.0).abs() < 1e-12 && (first[2] - 0.5).abs() < 1e-12 && (first[3] - 1.5).abs() < 1e-12);
+    assert!(
+        (first[1] - 2.0).abs() < 1e-12
+            && (first[2] - 0.5).abs() < 1e-12
+            && (first[3] - 1.5).abs() < 1e-12
+    );
     // human-readable report on stdout compares with theory
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(stdout.contains("theta") && stdout.contains("Maxwellian theory"), "{stdout}");
+    assert!(
+        stdout.contains("theta") && stdout.contains("Maxwellian theory"),
+        "{stdout}"
+    );
 }
 
 #[test]
 fn bad_flags_exit_2_naming_the_flag() {
     for (args, flag) in [
         (vec!["--hosts", "1"], "hosts"),
-        (vec!["--collisions-per-particle", "-3"], "collisions-per-particle"),
-        (vec!["--collisions-per-particle", "inf"], "collisions-per-particle"),
+        (
+            vec!["--collisions-per-particle", "-3"],
+            "collisions-per-particle",
+        ),
+        (
+            vec!["--collisions-per-particle", "inf"],
+            "collisions-per-particle",
+        ),
         (vec!["--replicas", "0"], "replicas"),
         (vec!["--alpha12", "1.5"], "alpha12"),
         (vec!["--impurities", "-1"], "impurities"),
         (vec!["--initial", "1,0,1"], "initial"),
         (vec!["--sample-interval", "0"], "sample-interval"),
     ] {
-        let out = roughgas().arg("dsmc").args(&args).arg("--quiet").output().unwrap();
+        let out = roughgas()
+            .arg("dsmc")
+            .args(&args)
+            .arg("--quiet")
+            .output()
+            .unwrap();
         assert_eq!(out.status.code(), Some(2), "{args:?}");
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(flag), "{args:?}: {err}");

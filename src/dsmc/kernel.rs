@@ -90,7 +90,10 @@ impl HostKernel {
     /// Kernel for `n2` hosts with candidate factor `c` of the selector.
     pub fn new(p: &ImpurityProblem, n2: usize, c: f64) -> Self {
         let s = p.host.sigma;
-        HostKernel { rule: PairRule::new(&p.host, &p.host, &p.pair22), rate_per_bound: c * PI * s * s * n2 as f64 / 2.0 }
+        HostKernel {
+            rule: PairRule::new(&p.host, &p.host, &p.pair22),
+            rate_per_bound: c * PI * s * s * n2 as f64 / 2.0,
+        }
     }
 
     /// Bound on host relative speeds: `G22 = 2 vmax2` (eq. 2.3).
@@ -101,7 +104,14 @@ impl HostKernel {
 
     /// Advance the hosts by physical time `dt` (plus the carried `budget`, eq. 2.9).
     #[inline(never)]
-    pub fn advance<S: Selector>(&self, host: &mut Particles, rng: &mut FastRng, budget: &mut f64, dt: f64, tally: &mut Tally) {
+    pub fn advance<S: Selector>(
+        &self,
+        host: &mut Particles,
+        rng: &mut FastRng,
+        budget: &mut f64,
+        dt: f64,
+        tally: &mut Tally,
+    ) {
         let n = host.v.len() as u32;
         debug_assert!(n >= 2);
         let (v, w) = (&mut host.v[..], &mut host.omega[..]);
@@ -118,7 +128,14 @@ impl HostKernel {
             // SAFETY: distinct_pair returns indices < n = v.len() = w.len().
             let g = unsafe { v.get_unchecked(i) - v.get_unchecked(j) };
             if let Some(s) = S::select(rng, &g, g_b, g_b2) {
-                let (mut vi, mut vj, mut wi, mut wj) = unsafe { (*v.get_unchecked(i), *v.get_unchecked(j), *w.get_unchecked(i), *w.get_unchecked(j)) };
+                let (mut vi, mut vj, mut wi, mut wj) = unsafe {
+                    (
+                        *v.get_unchecked(i),
+                        *v.get_unchecked(j),
+                        *w.get_unchecked(i),
+                        *w.get_unchecked(j),
+                    )
+                };
                 self.rule.collide(&s, &mut vi, &mut wi, &mut vj, &mut wj);
                 unsafe {
                     *v.get_unchecked_mut(i) = vi;
@@ -147,12 +164,23 @@ impl TracerKernel {
     /// Kernel for `n1` tracers with candidate factor `c` of the selector.
     pub fn new(p: &ImpurityProblem, n1: usize, c: f64) -> Self {
         let s12 = 0.5 * (p.impurity.sigma + p.host.sigma);
-        TracerKernel { rule: PairRule::new(&p.impurity, &p.host, &p.pair12), rate_per_bound: c * PI * s12 * s12 * n1 as f64 }
+        TracerKernel {
+            rule: PairRule::new(&p.impurity, &p.host, &p.pair12),
+            rate_per_bound: c * PI * s12 * s12 * n1 as f64,
+        }
     }
 
     /// Advance the tracers by physical time `dt` against the (frozen) hosts (eq. 2.9).
     #[inline(never)]
-    pub fn advance<S: Selector>(&self, imp: &mut Particles, host: &Particles, rng: &mut FastRng, budget: &mut f64, dt: f64, tally: &mut Tally) {
+    pub fn advance<S: Selector>(
+        &self,
+        imp: &mut Particles,
+        host: &Particles,
+        rng: &mut FastRng,
+        budget: &mut f64,
+        dt: f64,
+        tally: &mut Tally,
+    ) {
         let (n1, n2) = (imp.v.len() as u32, host.v.len() as u32);
         if n1 == 0 {
             return;
@@ -174,8 +202,14 @@ impl TracerKernel {
             let g = unsafe { v1.get_unchecked(i) - v2.get_unchecked(j) };
             if let Some(s) = S::select(rng, &g, g_b, g_b2) {
                 // The host partner is a copy: the Boltzmann-Lorentz host never feels the tracer.
-                let (mut vi, mut wi, mut vj, mut wj) =
-                    unsafe { (*v1.get_unchecked(i), *w1.get_unchecked(i), *v2.get_unchecked(j), *w2.get_unchecked(j)) };
+                let (mut vi, mut wi, mut vj, mut wj) = unsafe {
+                    (
+                        *v1.get_unchecked(i),
+                        *w1.get_unchecked(i),
+                        *v2.get_unchecked(j),
+                        *w2.get_unchecked(j),
+                    )
+                };
                 self.rule.collide(&s, &mut vi, &mut wi, &mut vj, &mut wj);
                 unsafe {
                     *v1.get_unchecked_mut(i) = vi;

@@ -16,7 +16,11 @@ pub fn trend_z(x: &[f64], blocks: usize) -> f64 {
     if len == 0 {
         return 0.0;
     }
-    let means: Vec<f64> = x.chunks_exact(len).take(b).map(|c| c.iter().sum::<f64>() / len as f64).collect();
+    let means: Vec<f64> = x
+        .chunks_exact(len)
+        .take(b)
+        .map(|c| c.iter().sum::<f64>() / len as f64)
+        .collect();
     let mut s = 0i64;
     for k in 0..b {
         for l in k + 1..b {
@@ -36,7 +40,9 @@ pub fn analyze_with_trend(x: &[f64]) -> Estimate {
         let z = trend_z(&x[e.start..], 16);
         if z.abs() > 4.0 {
             e.stationary = false;
-            e.reason = Some(format!("monotone trend in the stationary part (Mann-Kendall z = {z:.1} on 16 block means)"));
+            e.reason = Some(format!(
+                "monotone trend in the stationary part (Mann-Kendall z = {z:.1} on 16 block means)"
+            ));
         }
     }
     e
@@ -53,7 +59,9 @@ mod tests {
         let noise: Vec<f64> = (0..2000).map(|_| rng.random::<f64>()).collect();
         assert!(trend_z(&noise, 16).abs() < 4.0);
         assert!(analyze_with_trend(&noise).stationary);
-        let growth: Vec<f64> = (0..2000).map(|k| (k as f64 / 50.0).exp() * (1.0 + 0.5 * noise[k])).collect();
+        let growth: Vec<f64> = (0..2000)
+            .map(|k| (k as f64 / 50.0).exp() * (1.0 + 0.5 * noise[k]))
+            .collect();
         assert!(trend_z(&growth, 16) > 5.0);
         let e = analyze_with_trend(&growth);
         assert!(!e.stationary && e.reason.unwrap().contains("trend"));
