@@ -240,7 +240,11 @@ fn run<S: Selector>(
         prev_host = host.accepted;
         prev_tracer = tracer.accepted;
         let a = Instant::now();
-        t0 = gas.rescale(problem.host.mass, opts.remove_drift).1;
+        let (lambda, t_after) = gas.rescale(problem.host.mass, opts.remove_drift);
+        t0 = t_after;
+        // carried budgets are physical times: rates scale with lambda, times with 1/lambda
+        hb /= lambda;
+        tb /= lambda;
         t_rescale += a.elapsed().as_secs_f64();
         on_sample();
         if crate::interrupt::requested() {
