@@ -31,7 +31,7 @@ pub struct DsmcArgs {
     /// Number of tracer impurities N1 (>= 0). Default 10000.
     #[arg(long, value_name = "N1", allow_negative_numbers = true)]
     pub impurities: Option<usize>,
-    /// Run length in collisions per host particle (> 0). Default 500.
+    /// Run length in collisions per host particle (> 0). Default 1000.
     #[arg(long, value_name = "C", allow_negative_numbers = true)]
     pub collisions_per_particle: Option<f64>,
     /// Independent replicas, run in parallel (>= 1). Default 4.
@@ -150,13 +150,30 @@ pub fn run(args: &DsmcArgs) -> Result<()> {
     Ok(())
 }
 
-/// Maxwellian-theory values for the same problem (host; impurity when available).
+/// Maxwellian-theory values for the same problem: host HCS and impurity HCS (physical branch).
 fn theory_values(problem: &ImpurityProblem) -> Value {
     let host = crate::theory::host_hcs(problem);
+    let imp = crate::theory::impurity_hcs(problem);
+    let p = problem;
+    let sigma12 = 0.5 * (p.impurity.sigma + p.host.sigma);
+    let nu12 = imp.tau_tr().map(|t| {
+        crate::theory::rates::collision_frequency_12(
+            1.0,
+            sigma12,
+            t,
+            p.impurity.mass,
+            1.0,
+            p.host.mass,
+        )
+    });
     json!({
         "theta": host.theta(),
         "zeta": host.zeta(),
-        "collision_frequency_host": crate::theory::rates::collision_frequency(1.0, 1.0, 1.0, 1.0),
+        "collision_frequency_host": crate::theory::rates::collision_frequency(1.0, p.host.sigma, 1.0, p.host.mass),
+        "tau_tr": imp.tau_tr(),
+        "tau_rot": imp.tau_rot(),
+        "collision_frequency_impurity": nu12,
+        "impurity_status": imp.status(),
     })
 }
 
@@ -256,16 +273,12 @@ fn print_human(problem: &ImpurityProblem, s: &DsmcSettings, r: &DsmcReport, theo
         fmt_est(&r.collision_frequency.host),
         th("collision_frequency_host"),
     );
-    row(
-        "tau_tr = T1tr/T2tr",
-        fmt_est(&r.tau_tr),
-        "(impurity theory: `roughgas hcs`)".into(),
-    );
-    row("tau_rot = T1rot/T2rot", fmt_est(&r.tau_rot), String::new());
+    row("tau_tr = T1tr/T2tr", fmt_est(&r.tau_tr), th("tau_tr"));
+    row("tau_rot = T1rot/T2rot", fmt_est(&r.tau_rot), th("tau_rot"));
     row(
         "nu* impurity",
         fmt_est(&r.collision_frequency.impurity),
-        String::new(),
+        th("collision_frequency_impurity"),
     );
     let c = &r.cumulants;
     for (name, e) in [

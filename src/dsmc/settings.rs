@@ -82,7 +82,7 @@ impl Default for DsmcSettings {
         DsmcSettings {
             hosts: 10_000,
             impurities: 10_000,
-            collisions_per_particle: 500.0,
+            collisions_per_particle: 1000.0,
             replicas: 4,
             seed: 1,
             sample_interval: 1.0,
