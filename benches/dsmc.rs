@@ -36,9 +36,10 @@ fn bench(c: &mut Criterion) {
         ("host_ntc", 10_000, 0, Selection::Ntc),
         ("host_sphere", 10_000, 0, Selection::Sphere),
         ("host+tracers_ntc", 10_000, 10_000, Selection::Ntc),
-        ("host_ntc_n2=1e6", 1_000_000, 0, Selection::Ntc),
+        ("host_ntc_n2=1e6", 1_000_000, 0, Selection::Ntc), // 2 collisions per particle: L2/L3-miss regime
     ] {
-        let s = settings(n2, n1, 20.0, sel);
+        let cpp = if n2 > 100_000 { 2.0 } else { 20.0 };
+        let s = settings(n2, n1, cpp, sel);
         // accepted collisions of one run (deterministic for the seed)
         let collisions = pool.install(|| simulate(&p, &s, &opts)).unwrap().collisions;
         g.throughput(Throughput::Elements(collisions));

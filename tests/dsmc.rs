@@ -499,3 +499,56 @@ fn heavy_impurity_in_a_short_run_is_not_stationary() {
         r.tau_tr
     );
 }
+
+#[test]
+fn early_transient_follows_the_maxwellian_time_integration() {
+    // Same initial state, same clock (collisions per host particle): at early times the
+    // distribution is still nearly Maxwellian, so the theory's evolution must be followed.
+    let p = problem(0.8, 0.2, 0.7, 0.0, 0.4, 0.3, 2.0, 1.3);
+    let init = InitialState {
+        theta: 2.0,
+        tau_tr: 0.5,
+        tau_rot: 2.0,
+    };
+    let s = DsmcSettings {
+        sample_interval: 0.25,
+        ..settings(10_000, 10_000, 3.0, 2, 6)
+    };
+    let r = simulate(
+        &p,
+        &s,
+        &RunOptions {
+            keep_series: true,
+            initial: Some(init),
+            ..quiet()
+        },
+    )
+    .unwrap();
+    let times: Vec<f64> = r.series.iter().map(|o| o.time).collect();
+    let start = roughgas::theory::RatioState {
+        theta: 2.0,
+        tau_tr: 0.5,
+        tau_rot: 2.0,
+    };
+    let th = roughgas::theory::evolve(&p, start, &times).unwrap();
+    assert_eq!(th.len(), 13);
+    // theta moves 2 -> 1.33, tau_tr 0.5 -> 0.92 in this window; the Maxwellian route stays
+    // within 1.5% of DSMC (3% allowed: sampling noise ~0.6% per sample)
+    for (o, t) in r.series.iter().zip(&th) {
+        for (name, x, y) in [
+            ("theta", o.theta(), t.theta),
+            ("tau_tr", o.tau_tr(), t.tau_tr),
+            ("tau_rot", o.tau_rot(), t.tau_rot),
+        ] {
+            assert!(
+                (x / y - 1.0).abs() < 0.03,
+                "{name} at t = {:.2}: DSMC {x} theory {y}",
+                o.time
+            );
+        }
+    }
+    assert!(
+        r.series.last().unwrap().theta() < 1.4,
+        "the window must cover a real transient"
+    );
+}
