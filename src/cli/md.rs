@@ -1,17 +1,234 @@
-//! `roughgas md` (being built: see its issue).
+//! `roughgas md`: event-driven MD of hosts and impurities in a periodic box (derivations/md.md).
 
 use crate::cli::PhysicsArgs;
+use crate::md::{self, MdReport, MdSettings, RunOptions};
+use crate::{Error, Result};
 use clap::Args;
+use std::io::Write;
+use std::path::PathBuf;
 
-/// Arguments of `roughgas md`.
+/// Arguments of `roughgas md`. Method flags override the scene's `[md]` section.
 #[derive(Debug, Args)]
 pub struct MdArgs {
     /// Physical parameters.
     #[command(flatten)]
     pub physics: PhysicsArgs,
+    /// Number of host particles N2 (>= 2). Default 4000.
+    #[arg(long)]
+    pub hosts: Option<usize>,
+    /// Number of impurities N1 (>= 0). Default 40.
+    #[arg(long)]
+    pub impurities: Option<usize>,
+    /// Volume fraction phi in (0, 0.5]. Default 0.02.
+    #[arg(long, allow_negative_numbers = true)]
+    pub packing: Option<f64>,
+    /// Run length in collisions per host particle. Default 200.
+    #[arg(long, allow_negative_numbers = true)]
+    pub collisions_per_particle: Option<f64>,
+    /// Seed of the start configuration. Default 1.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Switch impurity-impurity collisions off (they pass through each other).
+    #[arg(long)]
+    pub no_impurity_collisions: bool,
+    /// Sampling and rescaling interval in collisions per host particle. Default 0.5.
+    #[arg(long, allow_negative_numbers = true)]
+    pub sample_every: Option<f64>,
+    /// Cell edge in units of the largest contact diameter, >= 1. Default 2.
+    #[arg(long, allow_negative_numbers = true)]
+    pub cell_factor: Option<f64>,
+    /// Write the sampled time series to this CSV file.
+    #[arg(long, value_name = "FILE.csv")]
+    pub series: Option<PathBuf>,
+    /// Print only JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Write checkpoints of the full state to this file (every --every seconds and at the end).
+    #[arg(long, value_name = "FILE")]
+    pub checkpoint: Option<PathBuf>,
+    /// Seconds of wall time between checkpoints. Default 600.
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
+    pub every: Option<f64>,
+    /// Continue the trajectory stored in this checkpoint (same scene and flags; only
+    /// --collisions-per-particle may change).
+    #[arg(long, value_name = "FILE")]
+    pub resume: Option<PathBuf>,
+}
+
+impl MdArgs {
+    /// Overlay the flags on `base` and validate (errors name the flag).
+    pub fn settings_over(&self, base: &MdSettings) -> Result<MdSettings> {
+        let mut s = base.clone();
+        if let Some(x) = self.hosts {
+            s.hosts = x;
+        }
+        if let Some(x) = self.impurities {
+            s.impurities = x;
+        }
+        if let Some(x) = self.packing {
+            s.packing = x;
+        }
+        if let Some(x) = self.collisions_per_particle {
+            s.collisions_per_particle = x;
+        }
+        if let Some(x) = self.seed {
+            s.seed = x;
+        }
+        if self.no_impurity_collisions {
+            s.no_impurity_collisions = true;
+        }
+        if let Some(x) = self.sample_every {
+            s.sample_every = x;
+        }
+        if let Some(x) = self.cell_factor {
+            s.cell_factor = x;
+        }
+        s.validate()?;
+        Ok(s)
+    }
+}
+
+/// The JSON of a report (same keys as `roughgas dsmc` plus the MD ones).
+pub fn report_json(
+    r: &MdReport,
+    problem: &crate::ImpurityProblem,
+    s: &MdSettings,
+) -> serde_json::Value {
+    let mut v = serde_json::to_value(r).unwrap_or_default();
+    if let Some(o) = v.as_object_mut() {
+        o.insert(
+            "provenance".into(),
+            crate::provenance::provenance("md", problem, s, Some(s.seed)),
+        );
+    }
+    v
+}
+
+fn write_series(path: &std::path::Path, r: &MdReport, prov: &serde_json::Value) -> Result<()> {
+    let mut f = crate::io::AtomicFile::create(path)?;
+    let io = |e| Error::io(path, e);
+    writeln!(f, "# provenance: {prov}").map_err(io)?;
+    writeln!(
+        f,
+        "time,t2_tr,t2_rot,t1_tr,t1_rot,theta,tau_tr,tau_rot,a20_2,a02_2,a11_2,a20_1,a02_1,a11_1,ln_scale,flow_fraction,density_ratio,elapsed"
+    )
+    .map_err(io)?;
+    for x in &r.series {
+        let o = &x.observation;
+        let (h, i) = (&o.host, &o.impurity);
+        writeln!(
+            f,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            o.time,
+            h.t_tr,
+            h.t_rot,
+            i.t_tr,
+            i.t_rot,
+            o.theta(),
+            o.tau_tr(),
+            o.tau_rot(),
+            h.cumulants.a20,
+            h.cumulants.a02,
+            h.cumulants.a11,
+            i.cumulants.a20,
+            i.cumulants.a02,
+            i.cumulants.a11,
+            o.ln_scale,
+            x.homogeneity.flow_fraction,
+            x.homogeneity.density_ratio,
+            x.elapsed
+        )
+        .map_err(io)?;
+    }
+    f.commit()
 }
 
 /// Run `roughgas md`.
-pub fn run(_args: &MdArgs) -> crate::Result<()> {
-    Err(crate::Error::InvalidInput("roughgas md is not available in this build".into()))
+pub fn run(args: &MdArgs) -> Result<()> {
+    crate::interrupt::install();
+    let scene = crate::scene::load(args.physics.scene.as_deref())?;
+    // on resume, the checkpoint's scene is the base; flags still override it
+    let (base_problem, base_md) = match &args.resume {
+        Some(p) => {
+            let h = md::checkpoint::read_header(p)?;
+            (h.problem, h.settings)
+        }
+        None => (scene.problem, scene.md.clone()),
+    };
+    let problem = args.physics.resolve_over(&base_problem)?;
+    let settings = args.settings_over(&base_md)?;
+    let checkpoint = match (&args.checkpoint, args.every) {
+        (Some(p), every) => {
+            let every = every.unwrap_or(600.0);
+            if !(every.is_finite() && every > 0.0) {
+                return Err(Error::invalid("every", every, "a number of seconds > 0"));
+            }
+            Some((p.clone(), every))
+        }
+        (None, Some(_)) => {
+            return Err(Error::InvalidInput(
+                "--every needs --checkpoint FILE".into(),
+            ))
+        }
+        (None, None) => None,
+    };
+    let opts = RunOptions {
+        quiet: args.quiet || args.json,
+        keep_series: args.series.is_some(),
+        checkpoint,
+        resume: args.resume.clone(),
+    };
+    let report = md::simulate(&problem, &settings, &opts)?;
+    let json = report_json(&report, &problem, &settings);
+    if let Some(path) = &args.series {
+        write_series(path, &report, &json["provenance"])?;
+    }
+    if args.json {
+        let mut v = json;
+        if let Some(o) = v.as_object_mut() {
+            o.remove("series");
+        }
+        println!("{}", serde_json::to_string_pretty(&v)?);
+    } else {
+        print_human(&report);
+    }
+    if report.interrupted {
+        eprintln!("roughgas: interrupted: results so far (\"interrupted\": true)");
+    }
+    match &report.failure {
+        Some(f) => Err(Error::Simulation(f.clone())),
+        None => Ok(()),
+    }
+}
+
+fn print_human(r: &MdReport) {
+    let est = |name: &str, e: &crate::observe::Estimate| {
+        let flag = if e.stationary {
+            String::new()
+        } else {
+            format!(
+                "  (not stationary: {})",
+                e.reason.clone().unwrap_or_default()
+            )
+        };
+        println!("{name:>8} = {:.5} +- {:.5}{flag}", e.mean, e.stderr);
+    };
+    println!(
+        "MD: N2 = {}, N1 = {}, packing = {}, box = {:.3}, {}^3 cells",
+        r.hosts, r.impurities, r.packing, r.box_length, r.cells_per_side
+    );
+    est("theta", &r.theta);
+    est("tau_tr", &r.tau_tr);
+    est("tau_rot", &r.tau_rot);
+    println!(
+        "collisions {} ({:.1} per host particle), events {}, crossings {}, {:.3e} collisions/s, {:.2} s",
+        r.collisions, r.collisions_per_particle, r.events, r.crossings, r.collisions_per_second, r.wall_seconds
+    );
+    println!(
+        "homogeneous: {} (max flow fraction {:.4}, max density variance/mean {:.3})",
+        r.homogeneous, r.instability.flow_fraction_max, r.instability.density_ratio_max
+    );
 }

@@ -1,6 +1,25 @@
-//! Event-driven molecular dynamics of rough inelastic hard spheres in a periodic box.
-//! (Being built: see the MD issue.)
+//! Event-driven molecular dynamics of rough inelastic hard spheres (hosts and impurities) in a
+//! periodic box, the verifier of the kinetic theory beyond molecular chaos (derivations/md.md).
+//!
+//! * [`init`]: box, fcc start, Maxwellian velocities and spins (§1).
+//! * [`engine`]: flights, contact times, the shared collision rule, cells, calendar (§2-§4).
+//! * [`calendar`]: tournament tree with one pending event per particle (§4).
+//! * [`detector`]: flow-field energy and density fluctuations; collapse guard (§5).
+//! * [`run`]: sampling through `crate::observe`, rescaling, interruption ([`simulate`], §4, §6).
+//! * [`checkpoint`]: bit-identical resume (§6).
 
+pub mod calendar;
+pub mod checkpoint;
+pub mod detector;
+pub mod engine;
+pub mod init;
+mod report;
+pub mod run;
 mod settings;
 
-pub use settings::MdSettings;
+pub use engine::Engine;
+pub use report::{
+    CumulantEstimates, Instability, MdReport, PairCounts, RunOptions, Sample, SpeciesCumulants,
+};
+pub use run::{simulate, RunState};
+pub use settings::{MdSettings, MAX_PACKING};

@@ -1,0 +1,123 @@
+//! Where MD stops being a homogeneous gas (derivations/md.md §5): energy of the coarse-grained
+//! flow field against its value for independent particles (shear / vortex instability), and
+//! the variance of coarse-grained counts against the homogeneous value (clustering).
+
+use super::engine::Engine;
+use crate::collision::Vec3;
+use serde::Serialize;
+
+/// Coarse-grained homogeneity measures at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct Homogeneity {
+    /// Excess flow-field energy over its homogeneous value, as a fraction of the translational
+    /// kinetic energy (eq. 5.2); about 0 in a homogeneous gas.
+    pub flow_fraction: f64,
+    /// Standard deviation of `flow_fraction` for independent particles (eq. 5.3).
+    pub flow_noise: f64,
+    /// Variance over mean of the particle counts per coarse bin (eq. 5.4); about
+    /// `(1-phi)^4/(1+2 phi)^2` (Carnahan-Starling S(0)) in a homogeneous gas.
+    pub density_ratio: f64,
+    /// Its standard deviation for a homogeneous gas, `sqrt(2/bins)`.
+    pub density_noise: f64,
+    /// Coarse bins per side.
+    pub bins_per_side: usize,
+}
+
+/// Coarse bins per side: about 64 particles per bin, between 2 and 8 per side.
+pub fn bins_per_side(n: usize) -> usize {
+    ((n as f64 / 64.0).cbrt().floor() as usize).clamp(2, 8)
+}
+
+/// Measure the coarse-grained flow and density fields (eqs. 5.1-5.4).
+pub fn measure(e: &Engine) -> Homogeneity {
+    let g = bins_per_side(e.len());
+    let nb = g * g * g;
+    let mut mass = vec![0.0; nb];
+    let mut mom = vec![Vec3::zeros(); nb];
+    let mut count = vec![0u32; nb];
+    let mut e_tr = 0.0;
+    let scale = g as f64 / e.l;
+    for i in 0..e.len() {
+        let r = e.position(i);
+        let mut b = [0usize; 3];
+        for d in 0..3 {
+            let x = (r[d].rem_euclid(e.l) * scale).floor() as usize;
+            b[d] = x.min(g - 1);
+        }
+        let k = b[0] + g * (b[1] + g * b[2]);
+        let m = e.mass[e.p[i].species() as usize];
+        mass[k] += m;
+        mom[k] += e.p[i].v * m;
+        count[k] += 1;
+        e_tr += 0.5 * m * e.p[i].v.norm_squared();
+    }
+    let n = e.len() as f64;
+    let mut e_flow = 0.0;
+    let mut filled = 0usize;
+    for k in 0..nb {
+        if count[k] > 0 {
+            filled += 1;
+            e_flow += 0.5 * mom[k].norm_squared() / mass[k];
+        }
+    }
+    // homogeneous value: (3/2) T per filled bin, T = (2/3) E_tr / N  (eq. 5.2)
+    let baseline = filled as f64 * e_tr / n;
+    let flow_fraction = if e_tr > 0.0 {
+        (e_flow - baseline) / e_tr
+    } else {
+        0.0
+    };
+    let flow_noise = (2.0 * filled as f64 / 3.0).sqrt() / n;
+    let mean = n / nb as f64;
+    let var = count
+        .iter()
+        .map(|&c| (c as f64 - mean).powi(2))
+        .sum::<f64>()
+        / nb as f64;
+    Homogeneity {
+        flow_fraction,
+        flow_noise,
+        density_ratio: var / mean,
+        density_noise: (2.0 / nb as f64).sqrt(),
+        bins_per_side: g,
+    }
+}
+
+/// Thresholds of the detector.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Limits {
+    /// Largest tolerated flow fraction: `max(flow_threshold, 8 flow_noise)`.
+    pub flow: f64,
+    /// Largest tolerated density ratio: `max(density_threshold, 1 + 8 density_noise)`.
+    pub density: f64,
+}
+
+impl Homogeneity {
+    /// The thresholds applied to this measurement (eq. 5.5).
+    pub fn limits(&self, flow_threshold: f64, density_threshold: f64) -> Limits {
+        Limits {
+            flow: flow_threshold.max(8.0 * self.flow_noise),
+            density: density_threshold.max(1.0 + 8.0 * self.density_noise),
+        }
+    }
+
+    /// Why this state is not homogeneous, if it is not.
+    pub fn violation(&self, flow_threshold: f64, density_threshold: f64) -> Option<String> {
+        let lim = self.limits(flow_threshold, density_threshold);
+        if self.flow_fraction > lim.flow {
+            Some(format!(
+                "shear/vortex instability: the coarse-grained flow field holds {:.1}% of the translational energy above its homogeneous value (limit {:.1}%, {}^3 bins); the box is too large for this inelasticity",
+                100.0 * self.flow_fraction,
+                100.0 * lim.flow,
+                self.bins_per_side
+            ))
+        } else if self.density_ratio > lim.density {
+            Some(format!(
+                "clustering instability: coarse-grained density variance/mean = {:.2} (limit {:.2}, homogeneous about 1, {}^3 bins); the box is too large for this inelasticity",
+                self.density_ratio, lim.density, self.bins_per_side
+            ))
+        } else {
+            None
+        }
+    }
+}

@@ -1,0 +1,777 @@
+//! The event-driven engine: straight flights, exact contact times, cell crossings, one
+//! tournament-tree calendar with one pending event per particle (derivations/md.md §2-§4).
+//!
+//! Invariants (md.md §4): every particle `i` stores its earliest predicted collision
+//! `(coll_t, coll_j, coll_cj)` — valid only while `counter[coll_j] == coll_cj` — and its next
+//! cell crossing `cross_t`; the calendar key is the smaller of the two. When `j` changes it
+//! re-predicts against all its neighbours, so an earlier `i`-`j` collision lands in `j`'s slot;
+//! a stale slot is detected when it pops and `i` is re-predicted (lazy invalidation).
+
+use super::calendar::Calendar;
+use crate::collision::{PairRule, Vec3};
+use crate::model::ImpurityProblem;
+use std::time::Instant;
+
+/// Marks "no particle".
+pub const NONE: u32 = u32::MAX;
+/// Internal species index of the host (species 2 in the conventions).
+pub const HOST: u32 = 0;
+/// Internal species index of the impurity (species 1 in the conventions).
+pub const IMPURITY: u32 = 1;
+
+/// One sphere: position at its own local time `t`, velocity, collision counter and species
+/// packed in `tag`, and the next particle of its cell list. 64 bytes: one cache line, so a
+/// cell scan touches one line per neighbour.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[repr(C)]
+pub struct Particle {
+    /// Position at local time `t` (inside its cell up to round-off).
+    pub r: Vec3,
+    /// Velocity.
+    pub v: Vec3,
+    /// Local time of `r`.
+    pub t: f64,
+    /// Bit 31: species ([`HOST`] = 0, [`IMPURITY`] = 1); bits 0-30: collisions so far (lazy
+    /// invalidation compares the whole word).
+    pub tag: u32,
+    /// Next particle in the same cell ([`NONE`] at the end).
+    pub next: u32,
+}
+
+const COUNTER_MASK: u32 = 0x7fff_ffff;
+
+impl Particle {
+    /// Internal species index.
+    #[inline(always)]
+    pub fn species(&self) -> u32 {
+        self.tag >> 31
+    }
+    /// Collision counter.
+    #[inline(always)]
+    pub fn counter(&self) -> u32 {
+        self.tag & COUNTER_MASK
+    }
+    #[inline(always)]
+    fn bump(&mut self) {
+        self.tag = (self.tag & !COUNTER_MASK) | (self.tag.wrapping_add(1) & COUNTER_MASK);
+    }
+}
+
+/// Pending events of one particle (40 bytes, one access per event).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[repr(C)]
+pub struct Slot {
+    /// Earliest predicted collision time (`inf` if none).
+    pub coll_t: f64,
+    /// Next cell-crossing time.
+    pub cross_t: f64,
+    /// Partner of that collision ([`NONE`] if none).
+    pub coll_j: u32,
+    /// Partner's tag when predicted (valid while unchanged).
+    pub coll_tag: u32,
+    /// Cell coordinates.
+    pub cc: [u32; 3],
+    /// Crossing: `2 d + (1 if upwards)`.
+    pub cross_d: u32,
+}
+
+/// Sampled stage timers of the event loop (one event in [`TIMED_EVERY`] is timed).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StageTimes {
+    /// Collision prediction (cell scans).
+    pub predict: f64,
+    /// Calendar updates.
+    pub calendar: f64,
+    /// Collision rule and drift.
+    pub collide: f64,
+    /// Cell-list moves and crossing times.
+    pub cells: f64,
+    /// Number of timed events.
+    pub timed: u64,
+}
+
+/// One event in this many is timed stage by stage (timers cost ~20 ns each).
+pub const TIMED_EVERY: u64 = 64;
+
+/// Event counts.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct EventCounts {
+    /// Collisions of pairs 22, 12, 11.
+    pub collisions: [u64; 3],
+    /// Cell crossings.
+    pub crossings: u64,
+    /// Stale (invalidated) collision events popped.
+    pub stale: u64,
+    /// All popped events.
+    pub events: u64,
+    /// Approaching pairs found receding at contact (round-off; skipped).
+    pub grazing: u64,
+}
+
+/// The simulated system.
+#[derive(Debug, Clone)]
+pub struct Engine {
+    /// Box edge L.
+    pub l: f64,
+    /// Cells per side M.
+    pub m: usize,
+    pub(crate) bnd: Vec<f64>,
+    /// Particles (hosts first, then impurities).
+    pub p: Vec<Particle>,
+    /// Spins.
+    pub omega: Vec<Vec3>,
+    pub(crate) slot: Vec<Slot>,
+    pub(crate) head: Vec<u32>,
+    pub(crate) prev: Vec<u32>,
+    pub(crate) cal: Calendar,
+    /// Current time (reset to 0 at every rescaling, eq. 4.3).
+    pub t: f64,
+    rules: [[PairRule; 2]; 2],
+    sig2: [[f64; 2]; 2],
+    active: [[bool; 2]; 2],
+    /// Masses by internal species.
+    pub mass: [f64; 2],
+    /// Moments of inertia by internal species.
+    pub inertia: [f64; 2],
+    /// Event counts.
+    pub counts: EventCounts,
+    /// Sampled stage timers.
+    pub stage: StageTimes,
+    pub(crate) last_partner: Vec<u32>,
+    pub(crate) last_t: Vec<f64>,
+    pub(crate) streak: Vec<u32>,
+    /// Collapse guard: gap (in time units) and streak length.
+    pub(crate) gap_eps: f64,
+    pub(crate) streak_limit: u32,
+    /// Set when the collapse guard fires.
+    pub collapse: Option<String>,
+    /// Time elapsed in the current units, summed over rescaling segments.
+    pub elapsed: f64,
+    /// Measured cost of one `Instant::now()` (subtracted from the sampled stage timers).
+    timer_cost: f64,
+}
+
+/// Cost of one `Instant::now()` call, measured.
+fn timer_cost() -> f64 {
+    let t0 = Instant::now();
+    let mut last = t0;
+    for _ in 0..1000 {
+        last = std::hint::black_box(Instant::now());
+    }
+    (last - t0).as_secs_f64() / 1000.0
+}
+
+#[inline(always)]
+fn pair_index(si: u32, sj: u32) -> usize {
+    (si + sj) as usize // 0: 22, 1: 12, 2: 11
+}
+
+impl Engine {
+    /// An engine with particles placed but no events predicted; see [`Engine::predict_all`].
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        problem: &ImpurityProblem,
+        l: f64,
+        m: usize,
+        species: Vec<u32>,
+        r: Vec<Vec3>,
+        v: Vec<Vec3>,
+        omega: Vec<Vec3>,
+        impurity_collisions: bool,
+    ) -> Self {
+        let n = species.len();
+        let sp = [problem.host, problem.impurity];
+        let host_pair = problem.pair22;
+        let imp_pair = problem.pair12;
+        // 11 uses pair12's coefficients (task spec)
+        let coef = |a: usize, b: usize| {
+            if a == 0 && b == 0 {
+                host_pair
+            } else {
+                imp_pair
+            }
+        };
+        let rules = [
+            [
+                PairRule::new(&sp[0], &sp[0], &coef(0, 0)),
+                PairRule::new(&sp[0], &sp[1], &coef(0, 1)),
+            ],
+            [
+                PairRule::new(&sp[1], &sp[0], &coef(1, 0)),
+                PairRule::new(&sp[1], &sp[1], &coef(1, 1)),
+            ],
+        ];
+        let mut sig2 = [[0.0; 2]; 2];
+        for a in 0..2 {
+            for b in 0..2 {
+                let s = 0.5 * (sp[a].sigma + sp[b].sigma);
+                sig2[a][b] = s * s;
+            }
+        }
+        let active = [[true, true], [true, impurity_collisions]];
+        let w = l / m as f64;
+        let mut bnd: Vec<f64> = (0..=m).map(|k| k as f64 * w).collect();
+        bnd[m] = l;
+        let mut e = Engine {
+            l,
+            m,
+            bnd,
+            p: (0..n)
+                .map(|i| Particle {
+                    r: r[i],
+                    v: v[i],
+                    t: 0.0,
+                    tag: species[i] << 31,
+                    next: NONE,
+                })
+                .collect(),
+            omega,
+            slot: vec![
+                Slot {
+                    coll_t: f64::INFINITY,
+                    cross_t: f64::INFINITY,
+                    coll_j: NONE,
+                    coll_tag: 0,
+                    cc: [0; 3],
+                    cross_d: 0
+                };
+                n
+            ],
+            head: vec![NONE; m * m * m],
+            prev: vec![NONE; n],
+            cal: Calendar::new(n),
+            t: 0.0,
+            rules,
+            sig2,
+            active,
+            mass: [sp[0].mass, sp[1].mass],
+            inertia: [sp[0].inertia(), sp[1].inertia()],
+            counts: EventCounts::default(),
+            stage: StageTimes::default(),
+            last_partner: vec![NONE; n],
+            last_t: vec![f64::NEG_INFINITY; n],
+            streak: vec![0; n],
+            gap_eps: 0.0,
+            streak_limit: u32::MAX,
+            collapse: None,
+            elapsed: 0.0,
+            timer_cost: timer_cost(),
+        };
+        for i in 0..n {
+            let mut c = [0u32; 3];
+            for d in 0..3 {
+                let k = (e.p[i].r[d] / w).floor();
+                c[d] = (k.max(0.0) as usize).min(m - 1) as u32;
+            }
+            e.slot[i].cc = c;
+            e.link(i);
+        }
+        e
+    }
+
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.p.len()
+    }
+
+    /// True when there are no particles.
+    pub fn is_empty(&self) -> bool {
+        self.p.is_empty()
+    }
+
+    /// Set the collapse guard (eq. 5.5).
+    pub fn set_collapse_guard(&mut self, gap: f64, streak: u32) {
+        self.gap_eps = gap;
+        self.streak_limit = streak;
+    }
+
+    #[inline(always)]
+    fn cell_index(&self, c: [u32; 3]) -> usize {
+        c[0] as usize + self.m * (c[1] as usize + self.m * c[2] as usize)
+    }
+
+    #[inline(always)]
+    fn link(&mut self, i: usize) {
+        let c = self.cell_index(self.slot[i].cc);
+        let h = self.head[c];
+        self.p[i].next = h;
+        self.prev[i] = NONE;
+        if h != NONE {
+            self.prev[h as usize] = i as u32;
+        }
+        self.head[c] = i as u32;
+    }
+
+    #[inline(always)]
+    fn unlink(&mut self, i: usize) {
+        let (pv, nx) = (self.prev[i], self.p[i].next);
+        if pv != NONE {
+            self.p[pv as usize].next = nx;
+        } else {
+            let c = self.cell_index(self.slot[i].cc);
+            self.head[c] = nx;
+        }
+        if nx != NONE {
+            self.prev[nx as usize] = pv;
+        }
+    }
+
+    /// Bring particle `i` to the current time.
+    #[inline(always)]
+    pub fn drift(&mut self, i: usize) {
+        let p = &mut self.p[i];
+        p.r += p.v * (self.t - p.t);
+        p.t = self.t;
+    }
+
+    /// Position of `i` at the current time (not stored).
+    #[inline(always)]
+    pub fn position(&self, i: usize) -> Vec3 {
+        let p = &self.p[i];
+        p.r + p.v * (self.t - p.t)
+    }
+
+    /// Next cell crossing of `i` (eq. 3.2); `i` must be at the current time.
+    #[inline(always)]
+    fn predict_crossing(&mut self, i: usize) {
+        let p = &self.p[i];
+        let c = self.slot[i].cc;
+        let mut best = f64::INFINITY;
+        let mut code = 0u32;
+        for d in 0..3 {
+            let vd = p.v[d];
+            if vd > 0.0 {
+                let dt = (self.bnd[c[d] as usize + 1] - p.r[d]) / vd;
+                if dt < best {
+                    best = dt;
+                    code = (d as u32) << 1 | 1;
+                }
+            } else if vd < 0.0 {
+                let dt = (self.bnd[c[d] as usize] - p.r[d]) / vd;
+                if dt < best {
+                    best = dt;
+                    code = (d as u32) << 1;
+                }
+            }
+        }
+        self.slot[i].cross_t = self.t + best.max(0.0);
+        self.slot[i].cross_d = code;
+    }
+
+    /// Earliest contact of `i` with the particles of one cell (eq. 2.2).
+    #[inline(always)]
+    fn scan_cell(
+        &self,
+        i: usize,
+        ri: &Vec3,
+        vi: &Vec3,
+        si: usize,
+        cell: usize,
+        shift: &Vec3,
+        best: &mut (f64, u32),
+    ) {
+        let mut k = self.head[cell];
+        while k != NONE {
+            let ku = k as usize;
+            let pk = &self.p[ku];
+            let sk = pk.species() as usize;
+            if ku != i && self.active[si][sk] {
+                let dr = pk.r + pk.v * (self.t - pk.t) + shift - ri;
+                let dv = pk.v - vi;
+                let b = dr.dot(&dv);
+                if b < 0.0 {
+                    let c = dr.norm_squared() - self.sig2[si][sk];
+                    let dv2 = dv.norm_squared();
+                    let disc = b * b - dv2 * c;
+                    if disc >= 0.0 {
+                        let dt = if c <= 0.0 { 0.0 } else { c / (disc.sqrt() - b) };
+                        let te = self.t + dt;
+                        if te < best.0 {
+                            *best = (te, k);
+                        }
+                    }
+                }
+            }
+            k = pk.next;
+        }
+    }
+
+    /// Wrapped cell coordinate and image shift of `c + d` (d in -1..=1).
+    #[inline(always)]
+    fn wrap(&self, c: u32, d: i32) -> (usize, f64) {
+        let x = c as i32 + d;
+        if x < 0 {
+            (self.m - 1, -self.l)
+        } else if x as usize >= self.m {
+            (0, self.l)
+        } else {
+            (x as usize, 0.0)
+        }
+    }
+
+    /// Re-predict the earliest collision of `i` over its 27 neighbour cells.
+    fn predict_full(&mut self, i: usize) {
+        let (ri, vi, si) = (self.p[i].r, self.p[i].v, self.p[i].species() as usize);
+        let c = self.slot[i].cc;
+        let mut best = (f64::INFINITY, NONE);
+        for dz in -1..=1 {
+            let (z, sz) = self.wrap(c[2], dz);
+            for dy in -1..=1 {
+                let (y, sy) = self.wrap(c[1], dy);
+                for dx in -1..=1 {
+                    let (x, sx) = self.wrap(c[0], dx);
+                    let cell = x + self.m * (y + self.m * z);
+                    self.scan_cell(i, &ri, &vi, si, cell, &Vec3::new(sx, sy, sz), &mut best);
+                }
+            }
+        }
+        self.store_best(i, best);
+    }
+
+    #[inline(always)]
+    fn store_best(&mut self, i: usize, best: (f64, u32)) {
+        let tag = if best.1 == NONE {
+            0
+        } else {
+            self.p[best.1 as usize].tag
+        };
+        let sl = &mut self.slot[i];
+        sl.coll_t = best.0;
+        sl.coll_j = best.1;
+        sl.coll_tag = tag;
+    }
+
+    /// After `i` entered a new cell moving along `d` (`up`), scan the 9 cells that just became
+    /// neighbours (eq. 3.3) and keep the earlier of them and the stored prediction.
+    fn predict_slab(&mut self, i: usize, d: usize, up: bool) {
+        let (ri, vi, si) = (self.p[i].r, self.p[i].v, self.p[i].species() as usize);
+        let c = self.slot[i].cc;
+        let mut best = (self.slot[i].coll_t, self.slot[i].coll_j);
+        let before_t = best.0;
+        let before = best.1;
+        let (a, b) = ((d + 1) % 3, (d + 2) % 3);
+        let (xd, sd) = self.wrap(c[d], if up { 1 } else { -1 });
+        for da in -1..=1 {
+            let (xa, sa) = self.wrap(c[a], da);
+            for db in -1..=1 {
+                let (xb, sb) = self.wrap(c[b], db);
+                let mut cell3 = [0usize; 3];
+                let mut shift = Vec3::zeros();
+                cell3[d] = xd;
+                shift[d] = sd;
+                cell3[a] = xa;
+                shift[a] = sa;
+                cell3[b] = xb;
+                shift[b] = sb;
+                let cell = cell3[0] + self.m * (cell3[1] + self.m * cell3[2]);
+                self.scan_cell(i, &ri, &vi, si, cell, &shift, &mut best);
+            }
+        }
+        if best.1 != before || best.0 != before_t {
+            self.store_best(i, best);
+        }
+    }
+
+    #[inline(always)]
+    fn key(&self, i: usize) -> f64 {
+        self.slot[i].coll_t.min(self.slot[i].cross_t)
+    }
+
+    /// Predict every particle's events from scratch and rebuild the calendar.
+    pub fn predict_all(&mut self) {
+        for i in 0..self.len() {
+            self.drift(i);
+        }
+        for i in 0..self.len() {
+            self.predict_full(i);
+            self.predict_crossing(i);
+            let k = self.key(i);
+            self.cal.set_unsorted(i, k);
+        }
+        self.cal.rebuild();
+    }
+
+    /// Recompute every crossing and rebuild the calendar (after a Galilean shift, eq. 4.3).
+    pub(crate) fn recross_all(&mut self) {
+        for i in 0..self.len() {
+            self.predict_crossing(i);
+            let k = self.key(i);
+            self.cal.set_unsorted(i, k);
+        }
+        self.cal.rebuild();
+    }
+
+    /// Time of the next event.
+    pub fn next_time(&self) -> f64 {
+        self.cal.min_key()
+    }
+
+    /// Process one event. Returns false when no event is pending (everything at rest).
+    #[inline]
+    pub fn step(&mut self) -> bool {
+        self.counts.events += 1;
+        if self.counts.events % TIMED_EVERY == 0 {
+            self.step_impl::<true>()
+        } else {
+            self.step_impl::<false>()
+        }
+    }
+
+    #[inline(always)]
+    fn lap<const TIMED: bool>(clock: &mut Option<Instant>, acc: &mut f64, overhead: f64) {
+        if TIMED {
+            let now = Instant::now();
+            if let Some(t0) = clock {
+                *acc += ((now - *t0).as_secs_f64() - overhead).max(0.0);
+            }
+            *clock = Some(now);
+        }
+    }
+
+    #[inline(always)]
+    fn step_impl<const TIMED: bool>(&mut self) -> bool {
+        let mut clk: Option<Instant> = if TIMED { Some(Instant::now()) } else { None };
+        let mut st = self.stage;
+        let i = self.cal.min();
+        let te = self.cal.min_key();
+        if !te.is_finite() {
+            return false;
+        }
+        self.elapsed += te - self.t;
+        self.t = te;
+        if self.slot[i].cross_t <= self.slot[i].coll_t {
+            self.counts.crossings += 1;
+            self.drift(i);
+            let code = self.slot[i].cross_d;
+            let (d, up) = ((code >> 1) as usize, code & 1 == 1);
+            self.unlink(i);
+            let mut c = self.slot[i].cc;
+            if up {
+                c[d] += 1;
+                if c[d] as usize == self.m {
+                    c[d] = 0;
+                    self.p[i].r[d] -= self.l;
+                }
+            } else if c[d] == 0 {
+                c[d] = self.m as u32 - 1;
+                self.p[i].r[d] += self.l;
+            } else {
+                c[d] -= 1;
+            }
+            self.slot[i].cc = c;
+            self.link(i);
+            self.predict_crossing(i);
+            Self::lap::<TIMED>(&mut clk, &mut st.cells, self.timer_cost);
+            self.predict_slab(i, d, up);
+            Self::lap::<TIMED>(&mut clk, &mut st.predict, self.timer_cost);
+            let k = self.key(i);
+            self.cal.update(i, k);
+            Self::lap::<TIMED>(&mut clk, &mut st.calendar, self.timer_cost);
+        } else {
+            let j = self.slot[i].coll_j as usize;
+            if self.p[j].tag != self.slot[i].coll_tag {
+                self.counts.stale += 1;
+                self.drift(i);
+                self.predict_full(i);
+                Self::lap::<TIMED>(&mut clk, &mut st.predict, self.timer_cost);
+                let k = self.key(i);
+                self.cal.update(i, k);
+                Self::lap::<TIMED>(&mut clk, &mut st.calendar, self.timer_cost);
+            } else {
+                self.collide(i, j);
+                Self::lap::<TIMED>(&mut clk, &mut st.collide, self.timer_cost);
+                self.predict_full(i);
+                self.predict_full(j);
+                Self::lap::<TIMED>(&mut clk, &mut st.predict, self.timer_cost);
+                self.predict_crossing(i);
+                self.predict_crossing(j);
+                Self::lap::<TIMED>(&mut clk, &mut st.cells, self.timer_cost);
+                let (ki, kj) = (self.key(i), self.key(j));
+                self.cal.update(i, ki);
+                self.cal.update(j, kj);
+                Self::lap::<TIMED>(&mut clk, &mut st.calendar, self.timer_cost);
+            }
+        }
+        if TIMED {
+            st.timed += 1;
+            self.stage = st;
+        }
+        true
+    }
+
+    /// Minimum-image separation from `i` to `j` at the current time.
+    #[inline]
+    pub fn separation(&self, i: usize, j: usize) -> Vec3 {
+        let mut dr = self.position(j) - self.position(i);
+        for d in 0..3 {
+            dr[d] -= self.l * (dr[d] / self.l).round();
+        }
+        dr
+    }
+
+    /// Apply the one collision rule to the touching pair (i, j) (eq. 2.3).
+    fn collide(&mut self, i: usize, j: usize) {
+        self.drift(i);
+        self.drift(j);
+        let dr = self.separation(i, j);
+        let sigma_hat = dr / dr.norm();
+        let (si, sj) = (self.p[i].species(), self.p[j].species());
+        let (mut vi, mut vj) = (self.p[i].v, self.p[j].v);
+        let (mut wi, mut wj) = (self.omega[i], self.omega[j]);
+        if sigma_hat.dot(&(vi - vj)) <= 0.0 {
+            // receding at contact by round-off: nothing to do, but re-predict both
+            self.counts.grazing += 1;
+            self.p[i].bump();
+            self.p[j].bump();
+            return;
+        }
+        self.rules[si as usize][sj as usize]
+            .collide(&sigma_hat, &mut vi, &mut wi, &mut vj, &mut wj);
+        self.p[i].v = vi;
+        self.p[j].v = vj;
+        self.omega[i] = wi;
+        self.omega[j] = wj;
+        self.p[i].bump();
+        self.p[j].bump();
+        self.counts.collisions[pair_index(si, sj)] += 1;
+        // collapse guard (eq. 5.5)
+        if self.last_partner[i] == j as u32
+            && self.last_partner[j] == i as u32
+            && self.t - self.last_t[i] < self.gap_eps
+        {
+            self.streak[i] += 1;
+            self.streak[j] = self.streak[i];
+            if self.streak[i] >= self.streak_limit && self.collapse.is_none() {
+                self.collapse = Some(format!(
+                    "inelastic collapse: particles {i} and {j} collided {} times in a row with gaps below {:.1e} time units (collapse-gap)",
+                    self.streak[i], self.gap_eps
+                ));
+            }
+        } else {
+            self.streak[i] = 0;
+            self.streak[j] = 0;
+        }
+        self.last_partner[i] = j as u32;
+        self.last_partner[j] = i as u32;
+        self.last_t[i] = self.t;
+        self.last_t[j] = self.t;
+    }
+
+    /// Host-host collisions so far.
+    pub fn n22(&self) -> u64 {
+        self.counts.collisions[0]
+    }
+
+    /// Total collisions so far.
+    pub fn collisions(&self) -> u64 {
+        self.counts.collisions.iter().sum()
+    }
+
+    /// Total kinetic energy, translational + rotational.
+    pub fn energy(&self) -> f64 {
+        let mut e = 0.0;
+        for (p, w) in self.p.iter().zip(&self.omega) {
+            let s = p.species() as usize;
+            e += 0.5 * (self.mass[s] * p.v.norm_squared() + self.inertia[s] * w.norm_squared());
+        }
+        e
+    }
+
+    /// Total linear momentum.
+    pub fn momentum(&self) -> Vec3 {
+        self.p
+            .iter()
+            .map(|p| p.v * self.mass[p.species() as usize])
+            .sum()
+    }
+
+    /// The smallest `|r_ij| / sigma_ij` over all pairs at the current time, O(N^2) (tests).
+    pub fn min_gap_ratio(&self) -> f64 {
+        let mut best = f64::INFINITY;
+        for i in 0..self.len() {
+            for j in i + 1..self.len() {
+                let (si, sj) = (self.p[i].species() as usize, self.p[j].species() as usize);
+                if !self.active[si][sj] {
+                    continue;
+                }
+                let r2 = self.separation(i, j).norm_squared();
+                best = best.min((r2 / self.sig2[si][sj]).sqrt());
+            }
+        }
+        best
+    }
+
+    /// Renumber the particles in cell order (concatenated cell lists), so that neighbours are
+    /// close in memory (md.md §4). Pure relabelling: the trajectory is unchanged except for the
+    /// calendar's tie-breaking between exactly equal event times.
+    pub fn sort_by_cells(&mut self) {
+        let n = self.len();
+        let mut order = Vec::with_capacity(n);
+        for c in 0..self.head.len() {
+            let mut k = self.head[c];
+            while k != NONE {
+                order.push(k);
+                k = self.p[k as usize].next;
+            }
+        }
+        debug_assert_eq!(order.len(), n);
+        let mut inv = vec![NONE; n];
+        for (new, &old) in order.iter().enumerate() {
+            inv[old as usize] = new as u32;
+        }
+        let map = |x: u32| if x == NONE { NONE } else { inv[x as usize] };
+        let p: Vec<Particle> = order
+            .iter()
+            .map(|&o| {
+                let mut q = self.p[o as usize];
+                q.next = map(q.next);
+                q
+            })
+            .collect();
+        let slot: Vec<Slot> = order
+            .iter()
+            .map(|&o| {
+                let mut q = self.slot[o as usize];
+                q.coll_j = map(q.coll_j);
+                q
+            })
+            .collect();
+        self.omega = order.iter().map(|&o| self.omega[o as usize]).collect();
+        self.prev = order.iter().map(|&o| map(self.prev[o as usize])).collect();
+        self.last_partner = order
+            .iter()
+            .map(|&o| map(self.last_partner[o as usize]))
+            .collect();
+        self.last_t = order.iter().map(|&o| self.last_t[o as usize]).collect();
+        self.streak = order.iter().map(|&o| self.streak[o as usize]).collect();
+        for h in self.head.iter_mut() {
+            *h = map(*h);
+        }
+        self.p = p;
+        self.slot = slot;
+        for i in 0..n {
+            let k = self.key(i);
+            self.cal.set_unsorted(i, k);
+        }
+        self.cal.rebuild();
+    }
+
+    /// Rescale velocities and spins by `s` and subtract the mass-weighted mean velocity `u`
+    /// (applied before scaling), resetting the clock to 0 (eq. 4.3). Pair predictions depend on
+    /// relative velocities only and are mapped `t -> (t - t0)/s`; crossings are recomputed.
+    pub fn rescale(&mut self, s: f64, u: Vec3) {
+        let t0 = self.t;
+        let inv = 1.0 / s;
+        for i in 0..self.len() {
+            self.drift(i);
+            let p = &mut self.p[i];
+            p.t = 0.0;
+            p.v = (p.v - u) * s;
+            self.omega[i] *= s;
+            self.slot[i].coll_t = (self.slot[i].coll_t - t0) * inv;
+            self.last_t[i] = (self.last_t[i] - t0) * inv;
+        }
+        self.t = 0.0;
+        self.recross_all();
+    }
+}

@@ -1,0 +1,141 @@
+//! Start configuration (derivations/md.md §1): box edge from the volume fraction (eq. 1.1),
+//! spheres on randomly chosen sites of an fcc lattice (non-overlapping by construction),
+//! Maxwellian velocities and spins at T = 1, zero total momentum (eq. 1.2).
+
+use super::engine::{Engine, HOST, IMPURITY};
+use super::MdSettings;
+use crate::collision::Vec3;
+use crate::model::ImpurityProblem;
+use crate::{Error, Result};
+use rand::{RngExt, SeedableRng};
+use rand_distr::StandardNormal;
+use rand_xoshiro::Xoshiro256PlusPlus;
+use std::f64::consts::PI;
+
+/// Box edge L for N2 hosts and N1 impurities at volume fraction phi (eq. 1.1).
+pub fn box_length(problem: &ImpurityProblem, s: &MdSettings) -> f64 {
+    let vol = PI / 6.0
+        * (s.hosts as f64 * problem.host.sigma.powi(3)
+            + s.impurities as f64 * problem.impurity.sigma.powi(3));
+    (vol / s.packing).cbrt()
+}
+
+/// Largest diameter of an interacting pair: the cell edge must be at least this (eq. 3.1).
+pub fn max_contact(problem: &ImpurityProblem, s: &MdSettings) -> f64 {
+    let (s1, s2) = (problem.impurity.sigma, problem.host.sigma);
+    let mut d = s2;
+    if s.impurities > 0 {
+        d = d.max(0.5 * (s1 + s2));
+        if !s.no_impurity_collisions && s.impurities > 1 {
+            d = d.max(s1);
+        }
+    }
+    d
+}
+
+/// Cells per side (eq. 3.1): the edge is `cell_factor` contact diameters, shrunk towards one
+/// diameter when the box is small, and at least 3 cells (27 distinct neighbour cells).
+pub fn cells_per_side(l: f64, contact: f64, s: &MdSettings) -> Result<usize> {
+    let min_cells = (l / contact).floor();
+    if min_cells < 3.0 {
+        return Err(Error::invalid(
+            "hosts",
+            s.hosts,
+            format!("enough particles for a box of at least 3 contact diameters at packing {} (box edge is {l:.3})", s.packing),
+        ));
+    }
+    let m = (l / (contact * s.cell_factor))
+        .floor()
+        .max(3.0)
+        .min(min_cells);
+    if m > 1024.0 {
+        Ok(1024)
+    } else {
+        Ok(m as usize)
+    }
+}
+
+/// Build the start configuration and predict all events.
+pub fn start(problem: &ImpurityProblem, s: &MdSettings) -> Result<Engine> {
+    let n = s.hosts + s.impurities;
+    let l = box_length(problem, s);
+    let contact = max_contact(problem, s);
+    let m = cells_per_side(l, contact, s)?;
+    // fcc lattice with K^3 unit cells, 4 sites each
+    let k = ((n as f64 / 4.0).cbrt().ceil() as usize).max(1);
+    let a = l / k as f64;
+    let nearest = a / 2f64.sqrt();
+    let largest = if s.impurities > 0 {
+        problem.impurity.sigma.max(problem.host.sigma)
+    } else {
+        problem.host.sigma
+    };
+    if nearest <= largest * (1.0 + 1e-9) {
+        let only_hosts_fit = nearest > problem.host.sigma * (1.0 + 1e-9);
+        return Err(if only_hosts_fit && s.impurities > 0 {
+            Error::invalid("impurities", s.impurities, format!("fewer impurities: impurities of size ratio {} do not fit on the start lattice at packing {}", problem.size_ratio(), s.packing))
+        } else {
+            Error::invalid("packing", s.packing, format!("a lower packing: {n} spheres do not fit on the fcc start lattice (nearest distance {nearest:.3} < diameter {largest})"))
+        });
+    }
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(s.seed);
+    let sites = 4 * k * k * k;
+    let mut order: Vec<usize> = (0..sites).collect();
+    // partial Fisher-Yates: the first n entries are a uniform random subset
+    for i in 0..n {
+        let j = rng.random_range(i..sites);
+        order.swap(i, j);
+    }
+    let basis = [
+        [0.0, 0.0, 0.0],
+        [0.5, 0.5, 0.0],
+        [0.5, 0.0, 0.5],
+        [0.0, 0.5, 0.5],
+    ];
+    let site = |idx: usize| -> Vec3 {
+        let b = basis[idx % 4];
+        let c = idx / 4;
+        let (x, y, z) = (c % k, (c / k) % k, c / (k * k));
+        Vec3::new(
+            (x as f64 + b[0] + 0.25) * a,
+            (y as f64 + b[1] + 0.25) * a,
+            (z as f64 + b[2] + 0.25) * a,
+        )
+    };
+    let mut species = Vec::with_capacity(n);
+    let mut r = Vec::with_capacity(n);
+    let mut v = Vec::with_capacity(n);
+    let mut w = Vec::with_capacity(n);
+    for (i, &idx) in order.iter().take(n).enumerate() {
+        let (sp, sc) = if i < s.hosts {
+            (HOST, &problem.host)
+        } else {
+            (IMPURITY, &problem.impurity)
+        };
+        species.push(sp);
+        r.push(site(idx));
+        let (sv, sw) = ((1.0 / sc.mass).sqrt(), (1.0 / sc.inertia()).sqrt());
+        let g = |rng: &mut Xoshiro256PlusPlus| -> f64 { rng.sample(StandardNormal) };
+        v.push(Vec3::new(g(&mut rng), g(&mut rng), g(&mut rng)) * sv);
+        w.push(Vec3::new(g(&mut rng), g(&mut rng), g(&mut rng)) * sw);
+    }
+    // zero total momentum
+    let masses: Vec<f64> = species
+        .iter()
+        .map(|&sp| {
+            if sp == HOST {
+                problem.host.mass
+            } else {
+                problem.impurity.mass
+            }
+        })
+        .collect();
+    let mtot: f64 = masses.iter().sum();
+    let u: Vec3 = v.iter().zip(&masses).map(|(vi, mi)| vi * *mi).sum::<Vec3>() / mtot;
+    for vi in v.iter_mut() {
+        *vi -= u;
+    }
+    let mut e = Engine::new(problem, l, m, species, r, v, w, !s.no_impurity_collisions);
+    e.predict_all();
+    Ok(e)
+}

@@ -1,0 +1,133 @@
+//! What an MD run returns: the same estimates as DSMC (through `crate::observe`), plus event
+//! counts, homogeneity measures, the reason a run stopped early, and where the time went.
+
+use super::detector::{Homogeneity, Limits};
+use crate::counters::Counters;
+use crate::observe::{Estimate, Observation};
+use serde::Serialize;
+use std::path::PathBuf;
+
+/// How to run [`super::simulate`].
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// No progress bar.
+    pub quiet: bool,
+    /// Put the sampled time series into the report.
+    pub keep_series: bool,
+    /// Write a checkpoint to this file every so many seconds of wall time (and at the end).
+    pub checkpoint: Option<(PathBuf, f64)>,
+    /// Continue the trajectory stored in this checkpoint.
+    pub resume: Option<PathBuf>,
+}
+
+/// One sample of the run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Sample {
+    /// Temperatures and cumulants (same observer as DSMC).
+    pub observation: Observation,
+    /// Coarse-grained homogeneity measures.
+    pub homogeneity: Homogeneity,
+    /// Time elapsed (sum of the rescaled segments, in units where the energy per particle is
+    /// its initial value).
+    pub elapsed: f64,
+}
+
+/// Estimates of the three cumulants of one species.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CumulantEstimates {
+    /// a20.
+    pub a20: Estimate,
+    /// a02.
+    pub a02: Estimate,
+    /// a11.
+    pub a11: Estimate,
+}
+
+/// Cumulants of both species.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SpeciesCumulants {
+    /// Host (species 2).
+    pub host: CumulantEstimates,
+    /// Impurity (species 1); not stationary with reason "no impurities" when N1 = 0.
+    pub impurity: CumulantEstimates,
+}
+
+/// Collision counts per pair.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PairCounts {
+    /// Host-host.
+    pub n22: u64,
+    /// Impurity-host.
+    pub n12: u64,
+    /// Impurity-impurity.
+    pub n11: u64,
+}
+
+/// Homogeneity summary over the run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Instability {
+    /// Largest flow fraction seen (eq. 5.2).
+    pub flow_fraction_max: f64,
+    /// Largest density variance/mean seen (eq. 5.4).
+    pub density_ratio_max: f64,
+    /// Limits applied at the last sample (eq. 5.5).
+    pub limits: Limits,
+    /// Coarse bins per side.
+    pub bins_per_side: usize,
+}
+
+/// Result of an MD run.
+#[derive(Debug, Clone, Serialize)]
+pub struct MdReport {
+    /// T1tr/T2tr.
+    pub tau_tr: Estimate,
+    /// T1rot/T2rot.
+    pub tau_rot: Estimate,
+    /// T2rot/T2tr.
+    pub theta: Estimate,
+    /// All estimates stationary and the gas homogeneous.
+    pub stationary: bool,
+    /// Total collisions.
+    pub collisions: u64,
+    /// Collisions per pair.
+    pub collisions_by_pair: PairCounts,
+    /// Clock reached, in collisions per host particle.
+    pub collisions_per_particle: f64,
+    /// All events (collisions, cell crossings, invalidated predictions).
+    pub events: u64,
+    /// Cell crossings.
+    pub crossings: u64,
+    /// Invalidated collision predictions popped.
+    pub stale_events: u64,
+    /// Wall time of this process's part of the run.
+    pub wall_seconds: f64,
+    /// Collisions per second of wall time (event loop only).
+    pub collisions_per_second: f64,
+    /// Cumulant estimates.
+    pub cumulants: SpeciesCumulants,
+    /// Volume fraction.
+    pub packing: f64,
+    /// Box edge in host diameters.
+    pub box_length: f64,
+    /// Cells per side.
+    pub cells_per_side: usize,
+    /// N2.
+    pub hosts: usize,
+    /// N1.
+    pub impurities: usize,
+    /// False when the instability detector fired (the averages are then marked not stationary).
+    pub homogeneous: bool,
+    /// Homogeneity measures.
+    pub instability: Instability,
+    /// Why the run stopped early (instability or inelastic collapse), if it did.
+    pub failure: Option<String>,
+    /// Largest |1 - s| over the rescaling factors s applied (0 when nothing cools, eq. 4.2).
+    pub max_rescale: f64,
+    /// Where the time went (seconds per stage; `events:*` are estimated from 1 in 64 timed events).
+    pub timings: Counters,
+    /// Stopped by Ctrl-C / SIGTERM.
+    pub interrupted: bool,
+    /// Samples (only with `keep_series`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub series: Vec<Sample>,
+}

@@ -1,0 +1,350 @@
+//! The driver: events up to each sampling point, then measure (same observer as DSMC), test
+//! homogeneity, rescale (derivations/md.md §4-§6), poll interruption, write checkpoints.
+
+use super::detector::{self, Homogeneity};
+use super::engine::{Engine, HOST};
+use super::report::*;
+use super::{checkpoint, init, MdSettings};
+use crate::collision::Vec3;
+use crate::counters::Counters;
+use crate::model::ImpurityProblem;
+use crate::observe::{analyze, Estimate, Observation, SpeciesMoments};
+use crate::{interrupt, Result};
+use std::time::Instant;
+
+/// Everything needed to continue a run (what a checkpoint holds).
+#[derive(Debug, Clone)]
+pub struct RunState {
+    /// The system.
+    pub engine: Engine,
+    /// Samples so far.
+    pub samples: Vec<Sample>,
+    /// Reference total kinetic energy restored at each rescaling (eq. 4.2).
+    pub e0: f64,
+    /// ln of the product of all rescaling factors.
+    pub ln_scale: f64,
+    /// Largest |1 - s|.
+    pub max_rescale: f64,
+    /// Why the run stopped early.
+    pub failure: Option<String>,
+}
+
+/// Host collisions at which sample `k` is taken (clock = k * sample_every, eq. 4.1).
+pub fn sample_threshold(k: u64, s: &MdSettings) -> u64 {
+    (k as f64 * s.sample_every * s.hosts as f64 / 2.0).round() as u64
+}
+
+/// Number of the last sample: the first clock >= collisions_per_particle.
+pub fn last_sample(s: &MdSettings) -> u64 {
+    (s.collisions_per_particle / s.sample_every - 1e-9)
+        .ceil()
+        .max(0.0) as u64
+}
+
+impl RunState {
+    /// A fresh run: start configuration, mean free time from Enskog (eq. 2.5), sample 0.
+    pub fn new(problem: &ImpurityProblem, s: &MdSettings) -> Result<Self> {
+        let mut engine = init::start(problem, s)?;
+        let l = engine.l;
+        let n2 = s.hosts as f64 / (l * l * l);
+        let g = enskog_contact(s.packing);
+        let nu = g * crate::theory::rates::collision_frequency(
+            n2,
+            problem.host.sigma,
+            1.0,
+            problem.host.mass,
+        );
+        engine.set_collapse_guard(s.collapse_gap / nu, s.collapse_streak);
+        let e0 = engine.energy();
+        let mut st = RunState {
+            engine,
+            samples: Vec::new(),
+            e0,
+            ln_scale: 0.0,
+            max_rescale: 0.0,
+            failure: None,
+        };
+        st.sample(s);
+        Ok(st)
+    }
+
+    fn observation(&self, s: &MdSettings) -> Observation {
+        let e = &self.engine;
+        let mut hv = Vec::with_capacity(s.hosts);
+        let mut hw = Vec::with_capacity(s.hosts);
+        let mut iv = Vec::with_capacity(s.impurities);
+        let mut iw = Vec::with_capacity(s.impurities);
+        for (p, w) in e.p.iter().zip(&e.omega) {
+            if p.species() == HOST {
+                hv.push(p.v);
+                hw.push(*w);
+            } else {
+                iv.push(p.v);
+                iw.push(*w);
+            }
+        }
+        let u = Vec3::zeros();
+        Observation {
+            time: e.n22() as f64 / (s.hosts as f64 / 2.0),
+            host: SpeciesMoments::measure(e.mass[0], e.inertia[0], &hv, &hw, &u),
+            impurity: SpeciesMoments::measure(e.mass[1], e.inertia[1], &iv, &iw, &u),
+            ln_scale: self.ln_scale,
+        }
+    }
+
+    /// Take one sample, test homogeneity, rescale (eqs. 4.2, 5.5).
+    fn sample(&mut self, s: &MdSettings) -> (f64, f64, f64) {
+        let t0 = Instant::now();
+        let observation = self.observation(s);
+        let t1 = Instant::now();
+        let homogeneity: Homogeneity = detector::measure(&self.engine);
+        let t2 = Instant::now();
+        self.samples.push(Sample {
+            observation,
+            homogeneity,
+            elapsed: self.engine.elapsed,
+        });
+        // the start lattice (sample 0) is homogeneous by construction but not a fluid: skip it
+        if self.failure.is_none() && self.samples.len() > 1 {
+            self.failure = homogeneity.violation(s.flow_threshold, s.density_threshold);
+        }
+        // rescale to the initial energy, zero momentum (eq. 4.2)
+        let e = self.engine.energy();
+        let p = self.engine.momentum();
+        let mtot: f64 = self
+            .engine
+            .p
+            .iter()
+            .map(|q| self.engine.mass[q.species() as usize])
+            .sum();
+        let u = p / mtot;
+        let scale = if e > 0.0 { (self.e0 / e).sqrt() } else { 1.0 };
+        let vth = (2.0 * self.e0 / mtot).sqrt();
+        if (scale - 1.0).abs() > 1e-12 || u.norm() > 1e-12 * vth {
+            self.engine.rescale(scale, u);
+            self.ln_scale += scale.ln();
+            self.max_rescale = self.max_rescale.max((scale - 1.0).abs());
+        }
+        self.engine.sort_by_cells();
+        let t3 = Instant::now();
+        (
+            (t1 - t0).as_secs_f64(),
+            (t2 - t1).as_secs_f64(),
+            (t3 - t2).as_secs_f64(),
+        )
+    }
+}
+
+/// Carnahan-Starling contact value of the pair correlation, `g(sigma) = (1 - phi/2)/(1 - phi)^3` (eq. 2.5).
+pub fn enskog_contact(phi: f64) -> f64 {
+    (1.0 - 0.5 * phi) / (1.0 - phi).powi(3)
+}
+
+fn no_impurities() -> Estimate {
+    Estimate {
+        mean: f64::NAN,
+        stderr: f64::NAN,
+        start: 0,
+        samples: 0,
+        stationary: false,
+        reason: Some("no impurities".into()),
+    }
+}
+
+fn spoil(mut e: Estimate, why: &Option<String>) -> Estimate {
+    if let Some(w) = why {
+        e.stationary = false;
+        e.reason = Some(format!("run stopped early, averages not valid: {w}"));
+    }
+    e
+}
+
+/// Run event-driven MD of the impurity problem (derivations/md.md).
+pub fn simulate(
+    problem: &ImpurityProblem,
+    settings: &MdSettings,
+    opts: &RunOptions,
+) -> Result<MdReport> {
+    settings.validate()?;
+    let wall = Instant::now();
+    let mut counters = Counters::default();
+    let mut st = match &opts.resume {
+        Some(path) => counters.time("checkpoint", || checkpoint::load(path, problem, settings))?,
+        None => counters.time("init", || RunState::new(problem, settings))?,
+    };
+    let s = settings;
+    let last = last_sample(s);
+    let pb = crate::io::progress_bar(last, "md", opts.quiet);
+    let mut k = st.samples.len() as u64; // index of the next sample
+    pb.set_position(k.saturating_sub(1).min(last));
+    let mut last_ckpt = Instant::now();
+    let mut interrupted = false;
+    let mut loop_seconds = 0.0;
+    let mut loop_collisions = 0u64;
+    let mut stall = None;
+    while k <= last && st.failure.is_none() && st.engine.collapse.is_none() {
+        if interrupt::requested() {
+            interrupted = true;
+            break;
+        }
+        let target = sample_threshold(k, s);
+        let t0 = Instant::now();
+        let c0 = st.engine.collisions();
+        while st.engine.n22() < target {
+            if !st.engine.step() {
+                stall = Some("no pending events (all particles at rest)".to_string());
+                break;
+            }
+            if st.engine.collapse.is_some() {
+                break;
+            }
+        }
+        loop_seconds += t0.elapsed().as_secs_f64();
+        loop_collisions += st.engine.collisions() - c0;
+        if let Some(c) = &st.engine.collapse {
+            st.failure = Some(c.clone());
+            break;
+        }
+        if stall.is_some() {
+            st.failure = stall.clone();
+            break;
+        }
+        let (a, b, c) = st.sample(s);
+        counters.add("observe", a);
+        counters.add("detector", b);
+        counters.add("rescale", c);
+        k += 1;
+        pb.set_position(k - 1);
+        if let Some((path, every)) = &opts.checkpoint {
+            if last_ckpt.elapsed().as_secs_f64() >= *every && k <= last {
+                counters.time("checkpoint", || checkpoint::save(path, problem, s, &st))?;
+                last_ckpt = Instant::now();
+            }
+        }
+    }
+    pb.finish_and_clear();
+    if let Some((path, _)) = &opts.checkpoint {
+        counters.time("checkpoint", || checkpoint::save(path, problem, s, &st))?;
+    }
+    counters.add("events", loop_seconds);
+    let ev = st.engine.counts.events;
+    let stage = st.engine.stage;
+    if stage.timed > 0 {
+        let f = ev as f64 / stage.timed as f64;
+        counters.add("events:predict", stage.predict * f);
+        counters.add("events:calendar", stage.calendar * f);
+        counters.add("events:collide", stage.collide * f);
+        counters.add("events:cells", stage.cells * f);
+    }
+    Ok(report(
+        &st,
+        s,
+        counters,
+        wall.elapsed().as_secs_f64(),
+        loop_seconds,
+        loop_collisions,
+        interrupted,
+        opts.keep_series,
+    ))
+}
+
+#[allow(clippy::too_many_arguments)]
+fn report(
+    st: &RunState,
+    s: &MdSettings,
+    timings: Counters,
+    wall: f64,
+    loop_seconds: f64,
+    loop_collisions: u64,
+    interrupted: bool,
+    keep_series: bool,
+) -> MdReport {
+    let obs: Vec<&Observation> = st.samples.iter().map(|x| &x.observation).collect();
+    let series =
+        |f: &dyn Fn(&Observation) -> f64| -> Vec<f64> { obs.iter().map(|o| f(o)).collect() };
+    let fail = &st.failure;
+    let theta = spoil(analyze(&series(&|o| o.theta())), fail);
+    let has_imp = s.impurities > 0;
+    let est = |f: &dyn Fn(&Observation) -> f64| {
+        if has_imp {
+            spoil(analyze(&series(f)), fail)
+        } else {
+            no_impurities()
+        }
+    };
+    let tau_tr = est(&|o| o.tau_tr());
+    let tau_rot = est(&|o| o.tau_rot());
+    let host_c = CumulantEstimates {
+        a20: spoil(analyze(&series(&|o| o.host.cumulants.a20)), fail),
+        a02: spoil(analyze(&series(&|o| o.host.cumulants.a02)), fail),
+        a11: spoil(analyze(&series(&|o| o.host.cumulants.a11)), fail),
+    };
+    let imp_c = CumulantEstimates {
+        a20: est(&|o| o.impurity.cumulants.a20),
+        a02: est(&|o| o.impurity.cumulants.a02),
+        a11: est(&|o| o.impurity.cumulants.a11),
+    };
+    let fluid = || st.samples.iter().skip(1);
+    let homogeneous = !fluid().any(|x| {
+        x.homogeneity
+            .violation(s.flow_threshold, s.density_threshold)
+            .is_some()
+    });
+    let last = st.samples.last().map(|x| x.homogeneity).unwrap_or_default();
+    let e = &st.engine;
+    let stationary = theta.stationary
+        && (!has_imp || (tau_tr.stationary && tau_rot.stationary))
+        && homogeneous
+        && fail.is_none();
+    MdReport {
+        tau_tr,
+        tau_rot,
+        theta,
+        stationary,
+        collisions: e.collisions(),
+        collisions_by_pair: PairCounts {
+            n22: e.counts.collisions[0],
+            n12: e.counts.collisions[1],
+            n11: e.counts.collisions[2],
+        },
+        collisions_per_particle: e.n22() as f64 / (s.hosts as f64 / 2.0),
+        events: e.counts.events,
+        crossings: e.counts.crossings,
+        stale_events: e.counts.stale,
+        wall_seconds: wall,
+        collisions_per_second: if loop_seconds > 0.0 {
+            loop_collisions as f64 / loop_seconds
+        } else {
+            0.0
+        },
+        cumulants: SpeciesCumulants {
+            host: host_c,
+            impurity: imp_c,
+        },
+        packing: s.packing,
+        box_length: e.l,
+        cells_per_side: e.m,
+        hosts: s.hosts,
+        impurities: s.impurities,
+        homogeneous,
+        instability: Instability {
+            flow_fraction_max: fluid()
+                .map(|x| x.homogeneity.flow_fraction)
+                .fold(f64::NEG_INFINITY, f64::max),
+            density_ratio_max: fluid()
+                .map(|x| x.homogeneity.density_ratio)
+                .fold(f64::NEG_INFINITY, f64::max),
+            limits: last.limits(s.flow_threshold, s.density_threshold),
+            bins_per_side: last.bins_per_side,
+        },
+        failure: st.failure.clone(),
+        max_rescale: st.max_rescale,
+        timings,
+        interrupted,
+        series: if keep_series {
+            st.samples.clone()
+        } else {
+            Vec::new()
+        },
+    }
+}
