@@ -1,0 +1,164 @@
+//! `roughgas md` end to end: JSON keys, exit status 2 naming the flag for bad input,
+//! series CSV with provenance, checkpoint + resume through the command line.
+
+use std::process::Command;
+
+fn md(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_roughgas"))
+        .arg("md")
+        .args(args)
+        .output()
+        .expect("run roughgas")
+}
+
+const SMALL: &[&str] = &[
+    "--hosts",
+    "400",
+    "--impurities",
+    "8",
+    "--collisions-per-particle",
+    "4",
+    "--quiet",
+];
+
+#[test]
+fn json_has_the_dsmc_keys_and_the_md_keys() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("series.csv");
+    let mut args = SMALL.to_vec();
+    args.extend(["--json", "--seed", "3", "--series", csv.to_str().unwrap()]);
+    let out = md(&args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("stdout is only JSON");
+    for k in ["tau_tr", "tau_rot", "theta"] {
+        assert!(
+            v[k]["mean"].is_number() && v[k]["stderr"].is_number(),
+            "{k}: {}",
+            v[k]
+        );
+    }
+    for k in [
+        "stationary",
+        "collisions",
+        "wall_seconds",
+        "cumulants",
+        "packing",
+        "events",
+        "homogeneous",
+        "timings",
+        "interrupted",
+        "provenance",
+    ] {
+        assert!(v.get(k).is_some(), "missing key {k}");
+    }
+    assert_eq!(v["packing"], 0.02);
+    assert_eq!(v["homogeneous"], true);
+    assert_eq!(v["interrupted"], false);
+    assert_eq!(v["provenance"]["command"], "md");
+    assert_eq!(v["provenance"]["seed"], 3);
+    assert_eq!(v["provenance"]["settings"]["hosts"], 400);
+    assert!(v["timings"]["events"].as_f64().unwrap() > 0.0);
+    assert!(v["events"].as_u64().unwrap() > v["collisions"].as_u64().unwrap());
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.starts_with("# provenance: {"));
+    assert_eq!(text.lines().count(), 2 + 9, "samples at 0, 0.5, ..., 4");
+}
+
+#[test]
+fn bad_input_exits_2_naming_the_flag() {
+    for (flags, name) in [
+        (vec!["--packing", "0.8"], "packing"),
+        (vec!["--packing", "-0.1"], "packing"),
+        (vec!["--packing", "nan"], "packing"),
+        (vec!["--hosts", "0"], "hosts"),
+        (vec!["--hosts", "1"], "hosts"),
+        (vec!["--impurities", "-1"], "impurities"),
+        (vec!["--seed", "x"], "seed"),
+        (
+            vec!["--collisions-per-particle", "-5"],
+            "collisions-per-particle",
+        ),
+        (
+            vec![
+                "--packing",
+                "0.45",
+                "--impurities",
+                "3000",
+                "--size-ratio",
+                "3",
+            ],
+            "impurities",
+        ),
+        (vec!["--alpha", "1.5"], "alpha"),
+        (vec!["--cell-factor", "0.5"], "cell-factor"),
+        (vec!["--checkpoint", "/tmp/x.ck", "--every", "0"], "every"),
+    ] {
+        let mut args = vec!["--quiet"];
+        args.extend(flags.iter());
+        let out = md(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{flags:?}: {err}");
+        assert!(
+            err.contains(name),
+            "{flags:?}: message should name {name}: {err}"
+        );
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}
+
+#[test]
+fn checkpoint_and_resume_from_the_command_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let ck = dir.path().join("run.ck");
+    let ck = ck.to_str().unwrap();
+    let base = [
+        "--hosts",
+        "400",
+        "--impurities",
+        "8",
+        "--quiet",
+        "--json",
+        "--seed",
+        "9",
+    ];
+    let run = |extra: &[&str]| {
+        let mut a = base.to_vec();
+        a.extend(extra);
+        let out = md(&a);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
+    };
+    let straight = run(&["--collisions-per-particle", "6"]);
+    run(&[
+        "--collisions-per-particle",
+        "3",
+        "--checkpoint",
+        ck,
+        "--every",
+        "1000",
+    ]);
+    let resumed = run(&["--collisions-per-particle", "6", "--resume", ck]);
+    for k in ["collisions", "events"] {
+        assert_eq!(straight[k], resumed[k], "{k}");
+    }
+    assert_eq!(straight["theta"]["mean"], resumed["theta"]["mean"]);
+    // resuming with different physics is refused with exit 2
+    let mut a = base.to_vec();
+    a.extend([
+        "--collisions-per-particle",
+        "6",
+        "--resume",
+        ck,
+        "--alpha",
+        "0.5",
+    ]);
+    assert_eq!(md(&a).status.code(), Some(2));
+}
