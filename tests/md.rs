@@ -234,3 +234,69 @@ fn seed_scene_host_theta_matches_theory_short() {
 fn seed_scene_host_theta_matches_theory_long() {
     check_seed_scene(20000, 300.0, 0.02);
 }
+
+fn smooth(alpha: f64) -> ImpurityProblem {
+    ImpurityProblem::new(alpha, -1.0, alpha, -1.0, 0.4, 0.4, 1.0, 1.0).unwrap()
+}
+
+/// Strongly inelastic (alpha = 0.2) at phi = 0.05: a box of 8000 spheres (L = 44, ~ 20 mean free
+/// paths) becomes inhomogeneous within a few collisions per particle and the run stops with a
+/// message; 300 spheres (L = 15) stay homogeneous for 40 (md.md §5).
+#[test]
+fn instability_detector_fires_on_large_box_and_not_on_small() {
+    let opts = RunOptions {
+        quiet: true,
+        ..Default::default()
+    };
+    let big = md::simulate(&smooth(0.2), &settings(8000, 0, 0.05, 40.0, 1), &opts).unwrap();
+    assert!(!big.homogeneous);
+    let why = big.failure.clone().unwrap();
+    assert!(why.contains("instability"), "{why}");
+    assert!(
+        big.collisions_per_particle < 40.0,
+        "the run must stop early"
+    );
+    assert!(
+        !big.stationary && !big.theta.stationary,
+        "contaminated averages must not be reported as valid"
+    );
+    let small = md::simulate(&smooth(0.2), &settings(300, 0, 0.05, 40.0, 1), &opts).unwrap();
+    assert!(
+        small.homogeneous && small.failure.is_none(),
+        "{:?}",
+        small.failure
+    );
+    assert_eq!(small.collisions_per_particle, 40.0);
+}
+
+/// Nearly sticky spheres (alpha = 0.1) at phi = 0.3 collapse: the guard stops the run at once
+/// with a message instead of hanging (md.md eq. 5.5).
+#[test]
+fn inelastic_collapse_is_detected_not_hung() {
+    let opts = RunOptions {
+        quiet: true,
+        ..Default::default()
+    };
+    let r = md::simulate(&smooth(0.1), &settings(1000, 0, 0.3, 50.0, 1), &opts).unwrap();
+    let why = r.failure.clone().expect("collapse must be reported");
+    assert!(why.contains("inelastic collapse"), "{why}");
+    assert!(!r.stationary);
+}
+
+/// With impurity-impurity collisions switched off, no 11 collision ever happens; with them on,
+/// they do (same seed).
+#[test]
+fn impurity_collisions_switch() {
+    let p = problem(0.9, -0.5);
+    let opts = RunOptions {
+        quiet: true,
+        ..Default::default()
+    };
+    let mut s = settings(400, 100, 0.05, 6.0, 2);
+    let on = md::simulate(&p, &s, &opts).unwrap();
+    s.no_impurity_collisions = true;
+    let off = md::simulate(&p, &s, &opts).unwrap();
+    assert!(on.collisions_by_pair.n11 > 0);
+    assert_eq!(off.collisions_by_pair.n11, 0);
+    assert!(off.collisions_by_pair.n12 > 0);
+}

@@ -159,6 +159,7 @@ pub fn save(path: &Path, problem: &ImpurityProblem, s: &MdSettings, st: &RunStat
     w.f64(e.t);
     w.f64(e.elapsed);
     w.f64(e.gap_eps);
+    w.f64(e.gap_mft);
     w.u32(e.streak_limit);
     w.opt_str(&e.collapse);
     for c in e.counts.collisions {
@@ -309,6 +310,7 @@ pub fn load(path: &Path, problem: &ImpurityProblem, s: &MdSettings) -> Result<Ru
     let t = r.f64()?;
     let elapsed = r.f64()?;
     let gap_eps = r.f64()?;
+    let gap_mft = r.f64()?;
     let streak_limit = r.u32()?;
     let collapse = r.opt_str()?;
     let mut counts = super::engine::EventCounts::default();
@@ -367,6 +369,7 @@ pub fn load(path: &Path, problem: &ImpurityProblem, s: &MdSettings) -> Result<Ru
     e.t = t;
     e.elapsed = elapsed;
     e.gap_eps = gap_eps;
+    e.gap_mft = gap_mft;
     e.streak_limit = streak_limit;
     e.collapse = collapse;
     e.counts = counts;

@@ -143,6 +143,8 @@ pub struct Engine {
     /// Collapse guard: gap (in time units) and streak length.
     pub(crate) gap_eps: f64,
     pub(crate) streak_limit: u32,
+    /// The gap in mean free times (for messages).
+    pub(crate) gap_mft: f64,
     /// Set when the collapse guard fires.
     pub collapse: Option<String>,
     /// Time elapsed in the current units, summed over rescaling segments.
@@ -253,6 +255,7 @@ impl Engine {
             streak: vec![0; n],
             gap_eps: 0.0,
             streak_limit: u32::MAX,
+            gap_mft: 0.0,
             collapse: None,
             elapsed: 0.0,
             timer_cost: timer_cost(),
@@ -280,8 +283,9 @@ impl Engine {
     }
 
     /// Set the collapse guard (eq. 5.5).
-    pub fn set_collapse_guard(&mut self, gap: f64, streak: u32) {
-        self.gap_eps = gap;
+    pub fn set_collapse_guard(&mut self, gap: f64, mean_free_time: f64, streak: u32) {
+        self.gap_mft = gap;
+        self.gap_eps = gap * mean_free_time;
         self.streak_limit = streak;
     }
 
@@ -609,22 +613,39 @@ impl Engine {
         dr
     }
 
+    /// Separation from `i` to `j` computed exactly as the cell scan of `i` computes it (same
+    /// image shift from the cell coordinates, same operation order), so the approach test here
+    /// and in the prediction agree bit for bit; both particles must be at the current time.
+    #[inline]
+    fn contact_separation(&self, i: usize, j: usize) -> Vec3 {
+        let (ci, cj) = (self.slot[i].cc, self.slot[j].cc);
+        let mut shift = Vec3::zeros();
+        for d in 0..3 {
+            let diff = cj[d] as i64 - ci[d] as i64;
+            if diff > 1 {
+                shift[d] = -self.l;
+            } else if diff < -1 {
+                shift[d] = self.l;
+            }
+        }
+        self.p[j].r + shift - self.p[i].r
+    }
+
     /// Apply the one collision rule to the touching pair (i, j) (eq. 2.3).
     fn collide(&mut self, i: usize, j: usize) {
         self.drift(i);
         self.drift(j);
-        let dr = self.separation(i, j);
-        let sigma_hat = dr / dr.norm();
+        let dr = self.contact_separation(i, j);
         let (si, sj) = (self.p[i].species(), self.p[j].species());
         let (mut vi, mut vj) = (self.p[i].v, self.p[j].v);
         let (mut wi, mut wj) = (self.omega[i], self.omega[j]);
-        if sigma_hat.dot(&(vi - vj)) <= 0.0 {
-            // receding at contact by round-off: nothing to do, but re-predict both
+        if dr.dot(&(vj - vi)) >= 0.0 {
+            // receding at contact (a grazing prediction whose sign flipped by round-off since it
+            // was made): nothing happens; the caller re-predicts both with the same arithmetic
             self.counts.grazing += 1;
-            self.p[i].bump();
-            self.p[j].bump();
             return;
         }
+        let sigma_hat = dr / dr.norm();
         self.rules[si as usize][sj as usize]
             .collide(&sigma_hat, &mut vi, &mut wi, &mut vj, &mut wj);
         self.p[i].v = vi;
@@ -634,27 +655,23 @@ impl Engine {
         self.p[i].bump();
         self.p[j].bump();
         self.counts.collisions[pair_index(si, sj)] += 1;
-        // collapse guard (eq. 5.5)
-        if self.last_partner[i] == j as u32
-            && self.last_partner[j] == i as u32
-            && self.t - self.last_t[i] < self.gap_eps
-        {
-            self.streak[i] += 1;
-            self.streak[j] = self.streak[i];
-            if self.streak[i] >= self.streak_limit && self.collapse.is_none() {
-                self.collapse = Some(format!(
-                    "inelastic collapse: particles {i} and {j} collided {} times in a row with gaps below {:.1e} time units (collapse-gap)",
-                    self.streak[i], self.gap_eps
-                ));
+        // collapse guard (eq. 5.5): a particle taking part in many collisions in a row, each
+        // within gap_eps of its previous one (same partner or alternating partners)
+        for (a, b) in [(i, j), (j, i)] {
+            if self.t - self.last_t[a] < self.gap_eps {
+                self.streak[a] += 1;
+                if self.streak[a] >= self.streak_limit && self.collapse.is_none() {
+                    self.collapse = Some(format!(
+                        "inelastic collapse: particle {a} (last partner {b}) had {} collisions in a row with time gaps below {:.1e} (collapse-gap {} mean free times)",
+                        self.streak[a], self.gap_eps, self.gap_mft
+                    ));
+                }
+            } else {
+                self.streak[a] = 0;
             }
-        } else {
-            self.streak[i] = 0;
-            self.streak[j] = 0;
+            self.last_partner[a] = b as u32;
+            self.last_t[a] = self.t;
         }
-        self.last_partner[i] = j as u32;
-        self.last_partner[j] = i as u32;
-        self.last_t[i] = self.t;
-        self.last_t[j] = self.t;
     }
 
     /// Host-host collisions so far.

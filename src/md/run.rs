@@ -54,7 +54,7 @@ impl RunState {
             1.0,
             problem.host.mass,
         );
-        engine.set_collapse_guard(s.collapse_gap / nu, s.collapse_streak);
+        engine.set_collapse_guard(s.collapse_gap, 1.0 / nu, s.collapse_streak);
         let e0 = engine.energy();
         let mut st = RunState {
             engine,
@@ -190,6 +190,9 @@ pub fn simulate(
         let target = sample_threshold(k, s);
         let t0 = Instant::now();
         let c0 = st.engine.collisions();
+        let ev0 = st.engine.counts.events;
+        // a healthy run needs ~10-50 events per collision; allow far more before calling it a stall
+        let max_events = ev0 + 10_000 * (target - st.engine.n22()) + 10_000_000;
         while st.engine.n22() < target {
             if !st.engine.step() {
                 stall = Some("no pending events (all particles at rest)".to_string());
@@ -197,6 +200,19 @@ pub fn simulate(
             }
             if st.engine.collapse.is_some() {
                 break;
+            }
+            if st.engine.counts.events & 0xfffff == 0 {
+                if interrupt::requested() {
+                    break;
+                }
+                if st.engine.counts.events > max_events {
+                    stall = Some(format!(
+                        "stalled: {} events without reaching the next sample ({} host collisions short); likely inelastic collapse",
+                        st.engine.counts.events - ev0,
+                        target - st.engine.n22()
+                    ));
+                    break;
+                }
             }
         }
         loop_seconds += t0.elapsed().as_secs_f64();
@@ -207,6 +223,11 @@ pub fn simulate(
         }
         if stall.is_some() {
             st.failure = stall.clone();
+            break;
+        }
+        if st.engine.n22() < target {
+            // interrupted mid-interval: stop here (no sample, the state is still consistent)
+            interrupted = true;
             break;
         }
         let (a, b, c) = st.sample(s);
