@@ -20,6 +20,19 @@ fn load() -> f64 {
         .unwrap_or(f64::NAN)
 }
 
+/// User + system CPU seconds of this process so far (/proc/self/stat, 10 ms resolution).
+fn cpu_seconds() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    let after = stat.rsplit(')').next().unwrap_or("");
+    let f: Vec<&str> = after.split_whitespace().collect();
+    let tick = |k: usize| {
+        f.get(k)
+            .and_then(|x| x.parse::<f64>().ok())
+            .unwrap_or(f64::NAN)
+    };
+    (tick(11) + tick(12)) / 100.0
+}
+
 fn main() -> roughgas::Result<()> {
     let args: Vec<String> = std::env::args().collect();
     let out = args
@@ -32,10 +45,10 @@ fn main() -> roughgas::Result<()> {
         ..Default::default()
     };
     let mut rows = Vec::new();
-    let header = "kind,case,hosts,impurities,collisions_per_particle,collisions,events,crossings,wall_seconds,collisions_per_second,ns_per_collision,theta,theta_stderr,tau_tr,tau_tr_stderr,tau_rot,tau_rot_stderr,load_avg";
-    let row = |kind: &str, case: &str, s: &MdSettings, r: &md::MdReport| {
+    let header = "kind,case,hosts,impurities,collisions_per_particle,collisions,events,crossings,wall_seconds,collisions_per_second,ns_per_collision,cpu_seconds,collisions_per_cpu_second,theta,theta_stderr,tau_tr,tau_tr_stderr,tau_rot,tau_rot_stderr,load_avg";
+    let row = |kind: &str, case: &str, s: &MdSettings, r: &md::MdReport, cpu: f64| {
         format!(
-            "{kind},{case},{},{},{},{},{},{},{:.4},{:.1},{:.1},{},{},{},{},{},{},{:.2}",
+            "{kind},{case},{},{},{},{},{},{},{:.4},{:.1},{:.1},{:.2},{:.1},{},{},{},{},{},{},{:.2}",
             s.hosts,
             s.impurities,
             r.collisions_per_particle,
@@ -45,6 +58,8 @@ fn main() -> roughgas::Result<()> {
             r.wall_seconds,
             r.collisions_per_second,
             1e9 / r.collisions_per_second,
+            cpu,
+            r.collisions as f64 / cpu,
             r.theta.mean,
             r.theta.stderr,
             r.tau_tr.mean,
@@ -73,8 +88,9 @@ fn main() -> roughgas::Result<()> {
                 seed: 1,
                 ..MdSettings::default()
             };
+            let c0 = cpu_seconds();
             let r = md::simulate(p, &s, &opts)?;
-            let line = row("speed", case, &s, &r);
+            let line = row("speed", case, &s, &r, cpu_seconds() - c0);
             eprintln!("{line}");
             rows.push(line);
         }
@@ -99,8 +115,9 @@ fn main() -> roughgas::Result<()> {
             seed: 1,
             ..MdSettings::default()
         };
+        let c0 = cpu_seconds();
         let r = md::simulate(&seed, &s, &opts)?;
-        let line = row("accuracy", "seed_scene", &s, &r);
+        let line = row("accuracy", "seed_scene", &s, &r, cpu_seconds() - c0);
         eprintln!("{line}");
         rows.push(line);
     }
@@ -108,7 +125,7 @@ fn main() -> roughgas::Result<()> {
     let mut f = roughgas::io::AtomicFile::create(&out)?;
     let io = |e| roughgas::Error::io(&out, e);
     writeln!(f, "# provenance: {prov}").map_err(io)?;
-    writeln!(f, "# speed: one core, phi = 0.02, event loop only; accuracy: seed scene (alpha 0.9, beta -0.5, size ratio 1.25, mass ratio 1.25^3)").map_err(io)?;
+    writeln!(f, "# speed: one core, phi = 0.02, collisions_per_second = event loop / wall time, collisions_per_cpu_second = all collisions / process CPU time (init included); the machine was shared, see load_avg; accuracy: seed scene (alpha 0.9, beta -0.5, size ratio 1.25, mass ratio 1.25^3)").map_err(io)?;
     writeln!(f, "{header}").map_err(io)?;
     for r in rows {
         writeln!(f, "{r}").map_err(io)?;

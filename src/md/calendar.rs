@@ -1,4 +1,4 @@
-//! Event calendar: a complete binary tournament tree over one "next event time" per particle
+//! Event calendar: a complete 4-ary tournament tree over one "next event time" per particle
 //! (derivations/md.md §4). Each internal node stores the winning (time, particle) pair itself,
 //! so an update walks one cache line per level without indirection. `min()` is O(1),
 //! `update(i)` O(log N); the tree is a pure function of the keys (ties go to the lower index),
@@ -11,9 +11,29 @@ struct Entry {
     idx: u32,
 }
 
+const EMPTY: Entry = Entry {
+    key: f64::INFINITY,
+    idx: u32::MAX,
+};
+
+/// Four sibling entries in one 64-byte cache line.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(64))]
+struct Group([Entry; 4]);
+
 #[inline(always)]
-fn win(a: Entry, b: Entry) -> Entry {
-    // `a` always covers lower indices than `b`: ties go to `a`
+fn win4(g: &Group) -> Entry {
+    // entries are in index order: strict `<` sends ties to the lower index
+    let a = if g.0[1].key < g.0[0].key {
+        g.0[1]
+    } else {
+        g.0[0]
+    };
+    let b = if g.0[3].key < g.0[2].key {
+        g.0[3]
+    } else {
+        g.0[2]
+    };
     if b.key < a.key {
         b
     } else {
@@ -21,29 +41,34 @@ fn win(a: Entry, b: Entry) -> Entry {
     }
 }
 
-/// Tournament tree of `n` keys.
+/// 4-ary tournament tree of `n` keys: level 0 holds the keys, level h+1 the winners of groups
+/// of four at level h; each group of siblings is one cache line, so an update touches
+/// log4(N) lines instead of log2(N).
 #[derive(Debug, Clone)]
 pub struct Calendar {
-    size: usize,
-    /// `node[k]`, `1 <= k < 2 size`; leaves at `size + i`.
-    node: Vec<Entry>,
+    levels: Vec<Vec<Group>>,
 }
 
 impl Calendar {
     /// A calendar of `n` keys, all `+inf`.
     pub fn new(n: usize) -> Self {
-        let size = n.max(2).next_power_of_two();
-        let mut node = vec![
-            Entry {
-                key: f64::INFINITY,
-                idx: 0
-            };
-            2 * size
-        ];
-        for i in 0..size {
-            node[size + i].idx = i as u32;
+        let mut width = 4usize;
+        while width < n {
+            width *= 4;
         }
-        let mut c = Calendar { size, node };
+        let mut levels = Vec::new();
+        let mut w = width;
+        loop {
+            levels.push(vec![Group([EMPTY; 4]); w.div_ceil(4)]);
+            if w == 1 {
+                break;
+            }
+            w /= 4;
+        }
+        for i in 0..width {
+            levels[0][i / 4].0[i % 4].idx = i as u32;
+        }
+        let mut c = Calendar { levels };
         c.rebuild();
         c
     }
@@ -51,56 +76,59 @@ impl Calendar {
     /// Key of particle `i`.
     #[inline(always)]
     pub fn key(&self, i: usize) -> f64 {
-        self.node[self.size + i].key
+        self.levels[0][i >> 2].0[i & 3].key
     }
 
     /// Set the key of `i` without fixing the tree (call [`Calendar::rebuild`] afterwards).
     #[inline(always)]
     pub fn set_unsorted(&mut self, i: usize, key: f64) {
-        self.node[self.size + i].key = key;
+        self.levels[0][i >> 2].0[i & 3].key = key;
     }
 
-    /// Rebuild all internal nodes, O(N).
+    /// Rebuild all internal levels, O(N).
     pub fn rebuild(&mut self) {
-        for k in (1..self.size).rev() {
-            self.node[k] = win(self.node[2 * k], self.node[2 * k + 1]);
+        for h in 1..self.levels.len() {
+            let (lo, hi) = self.levels.split_at_mut(h);
+            let below = &lo[h - 1];
+            let this = &mut hi[0];
+            for (q, g) in below.iter().enumerate() {
+                this[q >> 2].0[q & 3] = win4(g);
+            }
         }
     }
 
-    /// Set the key of `i` and fix its path to the root, O(log N); stops early once a node is
+    /// Set the key of `i` and fix its path to the root, O(log4 N); stops early once a node is
     /// unchanged (then every node above is unchanged too).
     #[inline]
     pub fn update(&mut self, i: usize, key: f64) {
-        let mut c = self.size + i;
-        self.node[c].key = key;
-        let mut cur = self.node[c];
-        while c > 1 {
-            let sib = self.node[c ^ 1];
-            let w = if c & 1 == 0 {
-                win(cur, sib)
-            } else {
-                win(sib, cur)
-            };
-            c >>= 1;
-            let old = self.node[c];
-            if old == w && old.idx != i as u32 {
+        self.levels[0][i >> 2].0[i & 3].key = key;
+        let mut q = i;
+        for h in 1..self.levels.len() {
+            let w = win4(&self.levels[h - 1][q >> 2]);
+            q >>= 2;
+            let slot = &mut self.levels[h][q >> 2].0[q & 3];
+            if *slot == w && w.idx != i as u32 {
                 return;
             }
-            self.node[c] = w;
-            cur = w;
+            *slot = w;
         }
+    }
+
+    #[inline(always)]
+    fn root(&self) -> Entry {
+        self.levels[self.levels.len() - 1][0].0[0]
     }
 
     /// Index with the smallest key.
     #[inline(always)]
     pub fn min(&self) -> usize {
-        self.node[1].idx as usize
+        self.root().idx as usize
     }
 
     /// The smallest key.
     #[inline(always)]
     pub fn min_key(&self) -> f64 {
-        self.node[1].key
+        self.root().key
     }
 }
 
@@ -138,7 +166,7 @@ mod tests {
             }
             let mut d = c.clone();
             d.rebuild();
-            assert_eq!(d.node, c.node);
+            assert_eq!(d.levels, c.levels);
         }
     }
 }
