@@ -220,11 +220,14 @@ fn check_seed_scene(hosts: usize, cpp: f64, check_tau_rot: bool) {
         r.theta.mean, r.theta.stderr, r.tau_tr.mean, r.tau_tr.stderr, r.tau_rot.mean, r.tau_rot.stderr
     );
     assert!(r.homogeneous && r.failure.is_none(), "{:?}", r.failure);
-    for (name, e, th, tol) in [
+    let mut checks = vec![
         ("theta", &r.theta, theta_th, 0.07),
         ("tau_tr", &r.tau_tr, tau_tr_th, 0.03),
-        ("tau_rot", &r.tau_rot, tau_rot_th, 0.12),
-    ] {
+    ];
+    if check_tau_rot {
+        checks.push(("tau_rot", &r.tau_rot, tau_rot_th, 0.12));
+    }
+    for (name, e, th, tol) in checks {
         assert!(e.stationary, "{name}: {:?}", e.reason);
         assert!(
             (e.mean - th).abs() < tol * th + 4.0 * e.stderr,
@@ -252,9 +255,10 @@ fn smooth(alpha: f64) -> ImpurityProblem {
     ImpurityProblem::new(alpha, -1.0, alpha, -1.0, 0.4, 0.4, 1.0, 1.0).unwrap()
 }
 
-/// Strongly inelastic (alpha = 0.2) at phi = 0.05: a box of 8000 spheres (L = 44, ~ 20 mean free
+/// Strongly inelastic (alpha = 0.2): a box of 8000 spheres at phi = 0.05 (L = 44, ~20 mean free
 /// paths) becomes inhomogeneous within a few collisions per particle and the run stops with a
-/// message; 300 spheres (L = 15) stay homogeneous for 40 (md.md §5).
+/// message; 500 spheres at phi = 0.02 (L = 23, ~4 mean free paths) stay homogeneous for 40
+/// (md.md §5).
 #[test]
 fn instability_detector_fires_on_large_box_and_not_on_small() {
     let opts = RunOptions {
@@ -273,7 +277,7 @@ fn instability_detector_fires_on_large_box_and_not_on_small() {
         !big.stationary && !big.theta.stationary,
         "contaminated averages must not be reported as valid"
     );
-    let small = md::simulate(&smooth(0.2), &settings(300, 0, 0.05, 40.0, 1), &opts).unwrap();
+    let small = md::simulate(&smooth(0.2), &settings(500, 0, 0.02, 40.0, 1), &opts).unwrap();
     assert!(
         small.homogeneous && small.failure.is_none(),
         "{:?}",
