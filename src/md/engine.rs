@@ -170,7 +170,7 @@ fn pair_index(si: u32, sj: u32) -> usize {
 
 impl Engine {
     /// An engine with particles placed but no events predicted; see [`Engine::predict_all`].
-    #[allow(clippy::too_many_arguments)]
+    #[allow(clippy::too_many_arguments, clippy::needless_range_loop)]
     pub fn new(
         problem: &ImpurityProblem,
         l: f64,
@@ -337,6 +337,7 @@ impl Engine {
 
     /// Next cell crossing of `i` (eq. 3.2); `i` must be at the current time.
     #[inline(always)]
+    #[allow(clippy::needless_range_loop)]
     fn predict_crossing(&mut self, i: usize) {
         let p = &self.p[i];
         let c = self.slot[i].cc;
@@ -364,6 +365,7 @@ impl Engine {
 
     /// Earliest contact of `i` with the particles of one cell (eq. 2.2).
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn scan_cell(
         &self,
         i: usize,
