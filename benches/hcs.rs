@@ -12,7 +12,9 @@ fn bench(c: &mut Criterion) {
     let p = ImpurityProblem::seed_default();
     let mut g = c.benchmark_group("hcs");
     g.throughput(Throughput::Elements(1));
-    g.bench_function("seed_scene_one_point", |b| b.iter(|| impurity_hcs(black_box(&p))));
+    g.bench_function("seed_scene_one_point", |b| {
+        b.iter(|| impurity_hcs(black_box(&p)))
+    });
     // equal-density impurities, size ratio 0.5..3 (fig. 2a): mixture of fast path and fallback
     let pts: Vec<ImpurityProblem> = (0..256)
         .map(|k| {
