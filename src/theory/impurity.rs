@@ -377,20 +377,31 @@ fn classify(
     let x = z.re;
     b.root = Complex64::new(x, 0.0);
     let tt = bal.tau_tr(x);
-    let tr = bal.tau_rot(x);
     b.tau_tr = Some(tt);
-    b.tau_rot = tr;
     b.kind = RootKind::NonPositive;
+    if !(x > 0.0 && tt > 0.0) {
+        // tau_rot only for information: the root is unphysical anyway
+        b.tau_rot = bal.tau_rot_both(x).0.or(bal.tau_rot_both(x).1);
+        return b;
+    }
+    let tr = bal.tau_rot(x);
+    b.tau_rot = tr;
     if !(x > 0.0 && tt > 0.0) {
         return b;
     }
-    // eq. 2.7 can lose tau_rot to cancellation (beta12 -> -1): then try a ladder of starts
-    let polished = match tr {
-        Some(tr) if tr > 0.0 => Some(polish_on_balance(r12, mu, theta, zeta, tt, tr)),
-        _ => [tr.map_or(1.0, f64::abs), 1e3, 1e9, 1e15, 1e21, 1e27]
+    // eq. 2.7 can lose tau_rot to cancellation (beta12 -> -1): when its two determinations
+    // disagree in sign, try a ladder of starting values; a polish must stay on this root's
+    // tau_tr (else it has converged to another branch)
+    let same_root = |p: &(f64, f64, f64)| (p.0 / tt - 1.0).abs() < 1e-6;
+    let polished = match (tr, bal.tau_rot_both(x)) {
+        (Some(tr), _) if tr > 0.0 => {
+            Some(polish_on_balance(r12, mu, theta, zeta, tt, tr)).filter(same_root)
+        }
+        (_, (Some(y1), Some(y2))) if y1 <= 0.0 && y2 <= 0.0 => None,
+        _ => [1e3, 1e9, 1e15, 1e21, 1e27]
             .into_iter()
             .map(|y0| polish_on_balance(r12, mu, theta, zeta, tt, y0))
-            .find(|&(_, _, res)| res < 1e-10),
+            .find(|p| p.2 < 1e-10 && same_root(p)),
     };
     let Some((tt, tr, res)) = polished else {
         return b;

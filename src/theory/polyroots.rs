@@ -48,6 +48,14 @@ const FAST_TOL: f64 = 1e-11;
 
 /// Relative backward error of `z` as a root of `p` (eq. 4.1).
 pub fn backward_error(p: &Poly, z: Complex64) -> f64 {
+    if z.im == 0.0 {
+        let scale = p.eval_abs(z.re.abs());
+        return if scale == 0.0 {
+            0.0
+        } else {
+            p.eval(z.re).abs() / scale
+        };
+    }
     let scale = p.eval_abs(z.norm());
     if scale == 0.0 {
         0.0
@@ -58,17 +66,33 @@ pub fn backward_error(p: &Poly, z: Complex64) -> f64 {
 
 /// Newton polish of `z` on `p` (complex), at most `iters` steps, each kept only if it helps.
 pub fn polish(p: &Poly, dp: &Poly, mut z: Complex64, iters: usize) -> Complex64 {
-    let mut r = p.eval_c(z).norm();
-    for _ in 0..iters {
-        if r == 0.0 {
-            break;
+    if z.im == 0.0 {
+        // real root: real arithmetic
+        let mut x = z.re;
+        let mut r = p.eval(x).abs();
+        for _ in 0..iters {
+            let d = dp.eval(x);
+            if r == 0.0 || d == 0.0 {
+                break;
+            }
+            let xn = x - p.eval(x) / d;
+            let rn = p.eval(xn).abs();
+            if rn.is_finite() && rn < r {
+                (x, r) = (xn, rn);
+            } else {
+                break;
+            }
         }
+        return Complex64::new(x, 0.0);
+    }
+    let mut r = p.eval_c(z).norm_sqr();
+    for _ in 0..iters {
         let d = dp.eval_c(z);
-        if d.norm() == 0.0 {
+        if r == 0.0 || d.norm_sqr() == 0.0 {
             break;
         }
         let zn = z - p.eval_c(z) / d;
-        let rn = p.eval_c(zn).norm();
+        let rn = p.eval_c(zn).norm_sqr();
         if rn.is_finite() && rn < r {
             z = zn;
             r = rn;

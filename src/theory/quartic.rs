@@ -79,6 +79,15 @@ impl ImpurityBalance {
         self.mu * (x * x - 1.0)
     }
 
+    /// Both determinations of y (eq. 2.7): `-L1/R1` and `-L2/R2` (`None` where R vanishes).
+    pub fn tau_rot_both(&self, x: f64) -> (Option<f64>, Option<f64>) {
+        let q = |l: f64, r: f64| (r != 0.0).then(|| -l / r).filter(|y| y.is_finite());
+        (
+            q(self.e1.l.eval(x), self.e1.r.eval(x)),
+            q(self.e2.l.eval(x), self.e2.r.eval(x)),
+        )
+    }
+
     /// tau_rot = y from whichever balance determines it best (eq. 2.7); `None` if neither does.
     pub fn tau_rot(&self, x: f64) -> Option<f64> {
         let (l1, r1, l2, r2) = (
