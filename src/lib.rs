@@ -18,6 +18,7 @@ pub mod counters;
 pub mod dsmc;
 pub mod cli;
 pub mod error;
+pub mod figures;
 pub mod interrupt;
 pub mod io;
 pub mod md;

@@ -1,0 +1,226 @@
+//! accuracy-vs-cost — for one scene, the relative error of T1tr/T2tr and T1rot/T2rot against CPU
+//! seconds (log-log) for DSMC and MD as their sizes and run lengths vary, with the theory's cost
+//! per point and its deviation from converged DSMC marked.
+//!
+//! "Relative error" of a run is `|estimate - reference| / reference`, the reference being the
+//! largest ("converged") DSMC run; its error bar is the run's own standard error over the
+//! reference. The theory's point sits at its measured cost per evaluation, at its deviation from
+//! the reference; a dashed line carries that level across the chart.
+
+use super::chart::{palette, Axis, Figure, LegendAt, Mark, Panel, Point, Series, Shape};
+use super::sim::{RunSize, SimRequest, Simulator, Source, Value};
+use super::table::{num, Csv};
+use crate::model::ImpurityProblem;
+use crate::theory::impurity_hcs;
+use crate::Result;
+use std::time::Instant;
+
+/// One point of the chart.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CostRow {
+    /// Method.
+    pub source: Source,
+    /// `reference` for the converged DSMC run, `run` otherwise.
+    pub role: &'static str,
+    /// Host particles (0 for the theory).
+    pub hosts: usize,
+    /// Collisions per host particle (0 for the theory).
+    pub collisions_per_particle: f64,
+    /// Replicas (DSMC).
+    pub replicas: usize,
+    /// CPU seconds for this point.
+    pub cpu_seconds: f64,
+    /// T1tr/T2tr.
+    pub tau_tr: Value,
+    /// T1rot/T2rot.
+    pub tau_rot: Value,
+}
+
+/// What to run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CostSpec {
+    /// The scene.
+    pub problem: ImpurityProblem,
+    /// DSMC runs (the last one, the largest, is the reference).
+    pub dsmc: Vec<RunSize>,
+    /// MD runs.
+    pub md: Vec<RunSize>,
+}
+
+/// Measured theory cost: mean seconds per `impurity_hcs` call over at least `min_seconds`.
+pub fn theory_cost(problem: &ImpurityProblem, min_seconds: f64) -> f64 {
+    let t0 = Instant::now();
+    let mut calls = 0u64;
+    while calls < 10 || t0.elapsed().as_secs_f64() < min_seconds {
+        std::hint::black_box(impurity_hcs(std::hint::black_box(problem)));
+        calls += 1;
+    }
+    t0.elapsed().as_secs_f64() / calls as f64
+}
+
+/// Run everything (reference last among the DSMC rows).
+pub fn compute(spec: &CostSpec, dsmc: &dyn Simulator, md: Option<&dyn Simulator>, quiet: bool) -> Result<Vec<CostRow>> {
+    let mut rows = Vec::new();
+    let n = spec.dsmc.len() + if md.is_some() { spec.md.len() } else { 0 };
+    let pb = crate::io::progress_bar(n as u64, "accuracy vs cost", quiet);
+    let plan: Vec<(&dyn Simulator, RunSize)> = spec
+        .dsmc
+        .iter()
+        .map(|s| (dsmc, *s))
+        .chain(md.into_iter().flat_map(|m| spec.md.iter().map(move |s| (m, *s))))
+        .collect();
+    for (k, (sim, size)) in plan.into_iter().enumerate() {
+        let r = sim.run(&spec.problem, &SimRequest { size, keep_series: false, initial: None })?;
+        rows.push(CostRow {
+            source: r.source,
+            role: if k + 1 == spec.dsmc.len() { "reference" } else { "run" },
+            hosts: size.hosts,
+            collisions_per_particle: size.collisions_per_particle,
+            replicas: size.replicas,
+            cpu_seconds: r.cpu_seconds,
+            tau_tr: r.tau_tr,
+            tau_rot: r.tau_rot,
+        });
+        pb.inc(1);
+    }
+    pb.finish_and_clear();
+    let h = impurity_hcs(&spec.problem);
+    let nan = Value { mean: f64::NAN, stderr: 0.0, stationary: true };
+    rows.push(CostRow {
+        source: Source::Theory,
+        role: "run",
+        hosts: 0,
+        collisions_per_particle: 0.0,
+        replicas: 0,
+        cpu_seconds: theory_cost(&spec.problem, 0.05),
+        tau_tr: h.tau_tr().map_or(nan, |v| Value { mean: v, stderr: 0.0, stationary: true }),
+        tau_rot: h.tau_rot().map_or(nan, |v| Value { mean: v, stderr: 0.0, stationary: true }),
+    });
+    Ok(rows)
+}
+
+/// The reference row.
+pub fn reference(rows: &[CostRow]) -> Option<&CostRow> {
+    rows.iter().find(|r| r.role == "reference")
+}
+
+/// Relative error `|v - ref| / ref` and its bar `stderr / ref` (None without a usable reference).
+pub fn relative_error(v: &Value, reference: &Value) -> Option<(f64, f64)> {
+    if !(reference.mean.is_finite() && reference.mean != 0.0 && v.mean.is_finite()) {
+        return None;
+    }
+    Some(((v.mean - reference.mean).abs() / reference.mean.abs(), v.stderr / reference.mean.abs()))
+}
+
+/// As CSV (with the relative errors).
+pub fn to_csv(rows: &[CostRow], provenance: serde_json::Value) -> Csv {
+    let mut c = Csv::new(
+        provenance,
+        &[
+            "source", "role", "hosts", "collisions_per_particle", "replicas", "cpu_seconds", "tau_tr", "tau_tr_stderr", "tau_tr_stationary",
+            "tau_rot", "tau_rot_stderr", "tau_rot_stationary", "rel_error_tau_tr", "rel_error_tau_rot",
+        ],
+    );
+    let rf = reference(rows).cloned();
+    for r in rows {
+        let e = |v: &Value, pick: fn(&CostRow) -> &Value| rf.as_ref().and_then(|x| relative_error(v, pick(x))).map_or(String::new(), |e| num(e.0));
+        c.push(vec![
+            r.source.name().into(),
+            r.role.into(),
+            r.hosts.to_string(),
+            num(r.collisions_per_particle),
+            r.replicas.to_string(),
+            num(r.cpu_seconds),
+            num(r.tau_tr.mean),
+            num(r.tau_tr.stderr),
+            r.tau_tr.stationary.to_string(),
+            num(r.tau_rot.mean),
+            num(r.tau_rot.stderr),
+            r.tau_rot.stationary.to_string(),
+            e(&r.tau_tr, |x| &x.tau_tr),
+            e(&r.tau_rot, |x| &x.tau_rot),
+        ]);
+    }
+    c
+}
+
+/// Smallest relative error drawn (log axis floor).
+pub const FLOOR: f64 = 1e-5;
+
+/// Render: tau_tr (left) and tau_rot (right) panels.
+pub fn figure(rows: &[CostRow], title: &str) -> Figure {
+    let rf = reference(rows).cloned();
+    let mut panels = Vec::new();
+    for (name, pick) in [("T1tr/T2tr", (|r: &CostRow| r.tau_tr) as fn(&CostRow) -> Value), ("T1rot/T2rot", |r: &CostRow| r.tau_rot)] {
+        let mut series = Vec::new();
+        let mut all_x = Vec::new();
+        let mut all_y = Vec::new();
+        if let Some(rf) = &rf {
+            let refv = pick(rf);
+            for (src, mark, color) in [(Source::Dsmc, Mark::Filled(Shape::Circle), palette::BLUE), (Source::Md, Mark::Open(Shape::Square), palette::RED)] {
+                let mut good = Vec::new();
+                let mut bad = Vec::new();
+                for r in rows.iter().filter(|r| r.source == src && r.role == "run") {
+                    let v = pick(r);
+                    if let Some((e, bar)) = relative_error(&v, &refv) {
+                        let p = Point::with_err(r.cpu_seconds, e.max(FLOOR), bar);
+                        all_x.push(r.cpu_seconds);
+                        all_y.extend([e.max(FLOOR), e + bar]);
+                        if v.stationary {
+                            good.push(p)
+                        } else {
+                            bad.push(p)
+                        }
+                    }
+                }
+                if !good.is_empty() {
+                    series.push(Series::points(format!("{} runs", src.name()), mark, color, good));
+                }
+                if !bad.is_empty() {
+                    series.push(Series::points(format!("{} runs (not stationary)", src.name()), Mark::Cross, palette::GREY, bad));
+                }
+            }
+            // statistical error of the reference itself
+            all_x.push(rf.cpu_seconds);
+            let ref_bar = (refv.stderr / refv.mean.abs()).max(FLOOR);
+            all_y.push(ref_bar);
+            series.push(Series::points(
+                "converged DSMC: its own relative standard error",
+                Mark::Filled(Shape::Square),
+                palette::BLACK,
+                vec![Point::new(rf.cpu_seconds, ref_bar)],
+            ));
+            if let Some(th) = rows.iter().find(|r| r.source == Source::Theory) {
+                if let Some((e, _)) = relative_error(&pick(th), &refv) {
+                    all_x.push(th.cpu_seconds);
+                    all_y.push(e.max(FLOOR));
+                    series.push(Series::points(
+                        format!("theory: {:.1e} s per point, deviation {:.2} %", th.cpu_seconds, 100.0 * e),
+                        Mark::Filled(Shape::Triangle),
+                        palette::GREEN,
+                        vec![Point::new(th.cpu_seconds, e.max(FLOOR))],
+                    ));
+                    let (lo, hi) = super::chart::auto_range(all_x.iter().copied(), true);
+                    series.push(Series::points(
+                        "theory deviation from converged DSMC",
+                        Mark::Line { dashed: true },
+                        palette::GREEN,
+                        vec![Point::new(lo, e.max(FLOOR)), Point::new(hi, e.max(FLOOR))],
+                    ));
+                } else {
+                    series.push(Series::note("theory: no HCS at this scene"));
+                }
+            }
+        } else {
+            series.push(Series::note("no reference DSMC run"));
+        }
+        panels.push(Panel {
+            title: format!("{name}: {title}"),
+            x: Axis::log("CPU time per point (s)", super::chart::auto_range(all_x.iter().copied(), true)),
+            y: Axis::log(format!("relative error of {name} (vs converged DSMC)"), super::chart::auto_range(all_y.iter().copied(), true)),
+            series,
+            legend: LegendAt::UpperRight,
+        });
+    }
+    Figure { panels, columns: 2, panel_size: (640, 500) }
+}

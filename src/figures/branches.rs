@@ -1,0 +1,158 @@
+//! branches — all four roots x of the impurity quartic (x = sqrt(1 + tau_tr/mu), the speed
+//! variable of derivations/impurity-hcs.md eq. 2.2) against sigma1/sigma2 for the seed scene
+//! (fig2a's parameters: alpha = 0.9, beta = -0.5, kappa = 2/5, m1/m2 = (sigma1/sigma2)^3), each
+//! marked by its classification (eq. 5.1), the physical branch highlighted as a line.
+
+use super::chart::{auto_range, palette, Axis, Figure, LegendAt, Mark, Panel, Point, Series, Shape};
+use super::table::{flag, num, opt, Csv};
+use crate::theory::{impurity_hcs, RootKind};
+use crate::Result;
+
+/// One root at one size.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RootRow {
+    /// sigma1/sigma2.
+    pub size_ratio: f64,
+    /// Index of the root in the solver's list.
+    pub index: usize,
+    /// Real part of x.
+    pub re: f64,
+    /// Imaginary part of x.
+    pub im: f64,
+    /// Classification.
+    pub kind: RootKind,
+    /// tau_tr of real roots.
+    pub tau_tr: Option<f64>,
+    /// tau_rot of real roots.
+    pub tau_rot: Option<f64>,
+    /// Linear stability of positive roots.
+    pub stable: Option<bool>,
+    /// The physical branch.
+    pub physical: bool,
+}
+
+/// Name of a classification for CSV and legend.
+pub fn kind_name(k: RootKind) -> &'static str {
+    match k {
+        RootKind::Complex => "complex",
+        RootKind::NonPositive => "real, non-positive temperature",
+        RootKind::Unstable => "real, positive, unstable",
+        RootKind::Stable => "real, positive, stable",
+    }
+}
+
+/// The roots at every size of `sizes` for fig2's scene at `alpha`.
+pub fn compute(alpha: f64, sizes: &[f64]) -> Result<Vec<RootRow>> {
+    let mut rows = Vec::new();
+    for &s in sizes {
+        let h = impurity_hcs(&super::fig2::scene(alpha, s)?);
+        for (index, b) in h.branches.iter().enumerate() {
+            rows.push(RootRow {
+                size_ratio: s,
+                index,
+                re: b.root.re,
+                im: b.root.im,
+                kind: b.kind,
+                tau_tr: b.tau_tr,
+                tau_rot: b.tau_rot,
+                stable: b.stable,
+                physical: b.physical,
+            });
+        }
+    }
+    Ok(rows)
+}
+
+/// As CSV.
+pub fn to_csv(rows: &[RootRow], provenance: serde_json::Value) -> Csv {
+    let mut c = Csv::new(provenance, &["size_ratio", "root", "re_x", "im_x", "kind", "tau_tr", "tau_rot", "stable", "physical"]);
+    for r in rows {
+        c.push(vec![
+            num(r.size_ratio),
+            r.index.to_string(),
+            num(r.re),
+            num(r.im),
+            kind_name(r.kind).into(),
+            opt(r.tau_tr),
+            opt(r.tau_rot),
+            flag(r.stable),
+            r.physical.to_string(),
+        ]);
+    }
+    c
+}
+
+/// Render: real parts (left) and imaginary parts of the complex roots (right).
+pub fn figure(rows: &[RootRow], alpha: f64) -> Figure {
+    let kinds = [
+        (RootKind::Stable, palette::GREEN, Shape::Circle),
+        (RootKind::Unstable, palette::ORANGE, Shape::Triangle),
+        (RootKind::NonPositive, palette::GREY, Shape::Square),
+        (RootKind::Complex, palette::PURPLE, Shape::Circle),
+    ];
+    let mut re_series = Vec::new();
+    let mut im_series = Vec::new();
+    // Physical branch: line through the physical root's real part at each size.
+    let phys: Vec<Point> = {
+        let mut sizes: Vec<f64> = rows.iter().map(|r| r.size_ratio).collect();
+        sizes.dedup();
+        sizes
+            .iter()
+            .map(|&s| {
+                let y = rows.iter().find(|r| r.size_ratio == s && r.physical).map_or(f64::NAN, |r| r.re);
+                Point::new(s, y)
+            })
+            .collect()
+    };
+    re_series.push(Series::points("physical branch", Mark::Line { dashed: false }, palette::BLACK, phys).highlighted(3));
+    for (kind, color, shape) in kinds {
+        let sel: Vec<&RootRow> = rows.iter().filter(|r| r.kind == kind).collect();
+        if sel.is_empty() {
+            continue;
+        }
+        let mark = if kind == RootKind::Complex { Mark::Open(shape) } else { Mark::Filled(shape) };
+        re_series.push(Series::points(kind_name(kind), mark, color, sel.iter().map(|r| Point::new(r.size_ratio, r.re)).collect()).sized(3));
+        if kind == RootKind::Complex {
+            im_series.push(Series::points(
+                "complex roots (|Im x|)",
+                mark,
+                color,
+                sel.iter().map(|r| Point::new(r.size_ratio, r.im.abs())).collect(),
+            )
+            .sized(3));
+        }
+    }
+    if im_series.is_empty() {
+        im_series.push(Series::note("no complex roots in this range"));
+    }
+    let x_range = auto_range(rows.iter().map(|r| r.size_ratio), false);
+    // Real parts can be huge for spurious roots; clip the axis to a readable band around the
+    // physical roots and the bulk of the others (the CSV has every value).
+    let mut re: Vec<f64> = rows.iter().map(|r| r.re).filter(|v| v.is_finite()).collect();
+    re.sort_by(|a, b| a.total_cmp(b));
+    let q = |f: f64| if re.is_empty() { 0.0 } else { re[((re.len() - 1) as f64 * f).round() as usize] };
+    let physical = rows.iter().filter(|r| r.physical).map(|r| r.re);
+    let re_range = auto_range(physical.chain([q(0.02), q(0.98), 0.0, 1.0]), false);
+    let ims: Vec<f64> = rows.iter().filter(|r| r.kind == RootKind::Complex).map(|r| r.im.abs()).collect();
+    let im_range = if ims.is_empty() { (0.0, 1.0) } else { auto_range(ims.into_iter().chain([0.0]), false) };
+    Figure {
+        panels: vec![
+            Panel {
+                title: format!("quartic roots, real part: α = {alpha}, β = −0.5, κ = 2/5, m1/m2 = (σ1/σ2)³"),
+                x: Axis::linear("σ1/σ2 (reduced)", x_range),
+                y: Axis::linear("Re x,  x = √(1 + (T1tr/T2tr)/(m1/m2))  (reduced)", re_range),
+                series: re_series,
+                legend: LegendAt::UpperRight,
+            },
+            Panel {
+                title: "quartic roots, imaginary part (complex pairs)".into(),
+                x: Axis::linear("σ1/σ2 (reduced)", x_range),
+                y: Axis::linear("|Im x| (reduced)", im_range),
+                series: im_series,
+                legend: LegendAt::UpperRight,
+            },
+        ],
+        columns: 2,
+        panel_size: (640, 500),
+    }
+}

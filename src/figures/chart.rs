@@ -1,0 +1,500 @@
+//! The small chart layer shared by every figure: a plain description of panels, axes and
+//! series ([`Figure`]) and one renderer to SVG via plotters' `SVGBackend`.
+//!
+//! Figures build a [`Figure`] from their data; nothing here knows any physics. Visual code
+//! (kept the same in every figure so they read alike):
+//! * theory: lines ([`Mark::Line`]); DSMC: filled symbols ([`Mark::Filled`]); MD: open symbols
+//!   ([`Mark::Open`]); simulation points that did not reach a stationary state: grey crosses
+//!   ([`Mark::Cross`]), in their own legend entry;
+//! * error bars (one standard error) are drawn for every point with `err = Some(_)`;
+//! * heat maps are rectangles ([`Mark::Cells`]), one series per colour class;
+//! * [`Mark::Note`] adds a text-only legend line (e.g. "MD skipped in --quick").
+
+use crate::{Error, Result};
+use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// One data point; `err` is one standard error of `y` (drawn as a vertical bar).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Point {
+    /// Abscissa.
+    pub x: f64,
+    /// Ordinate (non-finite values break a line into segments and are not drawn as symbols).
+    pub y: f64,
+    /// One standard error of `y`, if known.
+    pub err: Option<f64>,
+}
+
+impl Point {
+    /// A point without an error bar.
+    pub fn new(x: f64, y: f64) -> Self {
+        Point { x, y, err: None }
+    }
+    /// A point with an error bar of one standard error.
+    pub fn with_err(x: f64, y: f64, err: f64) -> Self {
+        Point { x, y, err: Some(err) }
+    }
+}
+
+/// A rectangle of a heat map, in data coordinates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cell {
+    /// Left edge.
+    pub x0: f64,
+    /// Right edge.
+    pub x1: f64,
+    /// Bottom edge.
+    pub y0: f64,
+    /// Top edge.
+    pub y1: f64,
+}
+
+/// Symbol shape of a simulation series.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Shape {
+    /// Circle.
+    Circle,
+    /// Square.
+    Square,
+    /// Triangle (pointing up).
+    Triangle,
+}
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mark {
+    /// A line through the points (theory); `dashed` for secondary quantities.
+    Line {
+        /// Dashed instead of solid.
+        dashed: bool,
+    },
+    /// Filled symbols (DSMC).
+    Filled(Shape),
+    /// Open symbols (MD).
+    Open(Shape),
+    /// Crosses (non-stationary simulation points).
+    Cross,
+    /// Heat-map rectangles from [`Series::cells`].
+    Cells,
+    /// Legend text only.
+    Note,
+}
+
+/// A named data series.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Legend text.
+    pub label: String,
+    /// Drawing style.
+    pub mark: Mark,
+    /// Colour.
+    pub color: RGBColor,
+    /// Points (lines and symbols).
+    pub points: Vec<Point>,
+    /// Rectangles (heat maps only).
+    pub cells: Vec<Cell>,
+    /// Symbol half-size in pixels (default 5).
+    pub size: i32,
+    /// Line width in pixels (default 2).
+    pub width: u32,
+    /// Draw above every other series (e.g. a highlighted branch).
+    pub on_top: bool,
+}
+
+impl Series {
+    /// A series of points.
+    pub fn points(label: impl Into<String>, mark: Mark, color: RGBColor, points: Vec<Point>) -> Self {
+        Series { label: label.into(), mark, color, points, cells: Vec::new(), size: SYMBOL, width: 2, on_top: false }
+    }
+    /// A heat-map class.
+    pub fn cells(label: impl Into<String>, color: RGBColor, cells: Vec<Cell>) -> Self {
+        Series { label: label.into(), mark: Mark::Cells, color, points: Vec::new(), cells, size: SYMBOL, width: 2, on_top: false }
+    }
+    /// The same series with symbols of half-size `size` pixels.
+    pub fn sized(mut self, size: i32) -> Self {
+        self.size = size;
+        self
+    }
+    /// The same series with lines `width` pixels wide, drawn on top of the others.
+    pub fn highlighted(mut self, width: u32) -> Self {
+        self.width = width;
+        self.on_top = true;
+        self
+    }
+    /// A legend note.
+    pub fn note(label: impl Into<String>) -> Self {
+        Series { label: label.into(), mark: Mark::Note, color: BLACK, points: Vec::new(), cells: Vec::new(), size: SYMBOL, width: 2, on_top: false }
+    }
+}
+
+/// An axis: label (with units or "(reduced)"), range, and scale.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    /// Axis label.
+    pub label: String,
+    /// Lower and upper limit (both > 0 for a log axis).
+    pub range: (f64, f64),
+    /// Logarithmic scale.
+    pub log: bool,
+}
+
+impl Axis {
+    /// A linear axis.
+    pub fn linear(label: impl Into<String>, range: (f64, f64)) -> Self {
+        Axis { label: label.into(), range, log: false }
+    }
+    /// A logarithmic axis.
+    pub fn log(label: impl Into<String>, range: (f64, f64)) -> Self {
+        Axis { label: label.into(), range, log: true }
+    }
+}
+
+/// Where the legend sits in a panel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LegendAt {
+    /// Upper left corner.
+    UpperLeft,
+    /// Upper right corner.
+    UpperRight,
+    /// Lower left corner.
+    LowerLeft,
+    /// Lower right corner.
+    LowerRight,
+}
+
+/// One chart: axes and series.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Panel {
+    /// Caption above the panel.
+    pub title: String,
+    /// Horizontal axis.
+    pub x: Axis,
+    /// Vertical axis.
+    pub y: Axis,
+    /// Series in drawing order.
+    pub series: Vec<Series>,
+    /// Legend position.
+    pub legend: LegendAt,
+}
+
+/// A figure: panels on a grid of `columns` columns, each `panel_size` pixels.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Figure {
+    /// Panels, row by row.
+    pub panels: Vec<Panel>,
+    /// Number of columns of the grid.
+    pub columns: usize,
+    /// Size of one panel in pixels.
+    pub panel_size: (u32, u32),
+}
+
+/// Palette shared by the figures (colour-blind-safe Okabe-Ito).
+pub mod palette {
+    use plotters::style::RGBColor;
+    /// Blue.
+    pub const BLUE: RGBColor = RGBColor(0, 114, 178);
+    /// Vermillion.
+    pub const RED: RGBColor = RGBColor(213, 94, 0);
+    /// Bluish green.
+    pub const GREEN: RGBColor = RGBColor(0, 158, 115);
+    /// Reddish purple.
+    pub const PURPLE: RGBColor = RGBColor(204, 121, 167);
+    /// Orange.
+    pub const ORANGE: RGBColor = RGBColor(230, 159, 0);
+    /// Sky blue.
+    pub const SKY: RGBColor = RGBColor(86, 180, 233);
+    /// Yellow.
+    pub const YELLOW: RGBColor = RGBColor(240, 228, 66);
+    /// Grey: non-stationary points, regions without a solution.
+    pub const GREY: RGBColor = RGBColor(140, 140, 140);
+    /// Light grey.
+    pub const LIGHT_GREY: RGBColor = RGBColor(215, 215, 215);
+    /// Black.
+    pub const BLACK: RGBColor = RGBColor(0, 0, 0);
+}
+
+/// Symbol size in pixels.
+const SYMBOL: i32 = 5;
+
+/// Range covering `values` (finite ones; for a log axis positive ones), padded by 5 % (of the
+/// decades for a log axis). Falls back to `(1, 10)` / `(0, 1)` when nothing qualifies.
+pub fn auto_range(values: impl IntoIterator<Item = f64>, log: bool) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values {
+        if v.is_finite() && (!log || v > 0.0) {
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+    }
+    if !lo.is_finite() {
+        return if log { (1.0, 10.0) } else { (0.0, 1.0) };
+    }
+    if log {
+        let (a, b) = (lo.log10(), hi.log10());
+        let pad = ((b - a) * 0.05).max(0.05);
+        (10f64.powf(a - pad), 10f64.powf(b + pad))
+    } else {
+        let pad = ((hi - lo) * 0.05).max(1e-3 * hi.abs().max(1.0));
+        (lo - pad, hi + pad)
+    }
+}
+
+/// Values `y - err`, `y`, `y + err` of every point of `series` (for [`auto_range`]).
+pub fn y_extent(series: &[Series]) -> Vec<f64> {
+    let mut v = Vec::new();
+    for s in series {
+        for p in &s.points {
+            v.push(p.y);
+            if let Some(e) = p.err {
+                v.push(p.y - e);
+                v.push(p.y + e);
+            }
+        }
+        for c in &s.cells {
+            v.extend([c.y0, c.y1]);
+        }
+    }
+    v
+}
+
+fn render_err(e: impl std::fmt::Display) -> Error {
+    Error::Numerical(format!("SVG rendering: {e}"))
+}
+
+impl Figure {
+    /// Render to an SVG document.
+    pub fn to_svg(&self) -> Result<String> {
+        if self.panels.is_empty() || self.columns == 0 {
+            return Err(Error::InvalidInput("a figure needs at least one panel and one column".into()));
+        }
+        for p in &self.panels {
+            for (name, a) in [("x", &p.x), ("y", &p.y)] {
+                let (lo, hi) = a.range;
+                if !(lo.is_finite() && hi.is_finite() && lo < hi && (!a.log || lo > 0.0)) {
+                    return Err(Error::invalid(
+                        format!("{name} range of panel '{}'", p.title),
+                        format!("({lo}, {hi})"),
+                        if a.log { "0 < lo < hi (log axis)" } else { "lo < hi, finite" },
+                    ));
+                }
+            }
+        }
+        let rows = self.panels.len().div_ceil(self.columns);
+        let size = (self.panel_size.0 * self.columns as u32, self.panel_size.1 * rows as u32);
+        let mut out = String::new();
+        {
+            let root = SVGBackend::with_string(&mut out, size).into_drawing_area();
+            root.fill(&WHITE).map_err(render_err)?;
+            let areas = root.split_evenly((rows, self.columns));
+            for (p, area) in self.panels.iter().zip(areas.iter()) {
+                draw_panel(area, p)?;
+            }
+            root.present().map_err(render_err)?;
+        }
+        Ok(out)
+    }
+
+    /// Render and write atomically to `path`.
+    pub fn write_svg(&self, path: &std::path::Path) -> Result<()> {
+        let svg = self.to_svg()?;
+        crate::io::write_atomic(path, svg.as_bytes())
+    }
+}
+
+fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> Result<()> {
+    let (x0, x1) = p.x.range;
+    let (y0, y1) = p.y.range;
+    match (p.x.log, p.y.log) {
+        (false, false) => draw_in(area, p, x0..x1, y0..y1),
+        (true, false) => draw_in(area, p, (x0..x1).log_scale(), y0..y1),
+        (false, true) => draw_in(area, p, x0..x1, (y0..y1).log_scale()),
+        (true, true) => draw_in(area, p, (x0..x1).log_scale(), (y0..y1).log_scale()),
+    }
+}
+
+fn draw_in<DB, X, Y>(area: &DrawingArea<DB, Shift>, p: &Panel, xs: X, ys: Y) -> Result<()>
+where
+    DB: DrawingBackend,
+    X: AsRangedCoord<Value = f64>,
+    Y: AsRangedCoord<Value = f64>,
+    X::CoordDescType: ValueFormatter<f64>,
+    Y::CoordDescType: ValueFormatter<f64>,
+{
+    let mut chart = ChartBuilder::on(area)
+        .caption(&p.title, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(44)
+        .y_label_area_size(64)
+        .build_cartesian_2d(xs, ys)
+        .map_err(render_err)?;
+    chart
+        .configure_mesh()
+        .x_desc(&p.x.label)
+        .y_desc(&p.y.label)
+        .axis_desc_style(("sans-serif", 15))
+        .label_style(("sans-serif", 12))
+        .light_line_style(RGBColor(246, 246, 246))
+        .bold_line_style(RGBColor(215, 215, 215))
+        .x_label_formatter(&|v| short_number(*v))
+        .y_label_formatter(&|v| short_number(*v))
+        .draw()
+        .map_err(render_err)?;
+
+    let (ylo, yhi) = p.y.range;
+    let (xlo, xhi) = p.x.range;
+    let inside = |q: &Point| q.x.is_finite() && q.y.is_finite() && q.x >= xlo && q.x <= xhi && q.y >= ylo && q.y <= yhi;
+    let clamp_y = |v: f64| v.clamp(ylo, yhi);
+
+    // Heat-map cells under lines, lines under symbols, notes last; legend follows this order.
+    let rank = |s: &Series| match s.mark {
+        _ if s.on_top => 3,
+        Mark::Cells => 0,
+        Mark::Line { .. } => 1,
+        Mark::Note => 4,
+        _ => 2,
+    };
+    let mut ordered: Vec<&Series> = p.series.iter().collect();
+    ordered.sort_by_key(|s| rank(s));
+    for s in ordered {
+        let color = s.color;
+        match s.mark {
+            Mark::Line { dashed } => {
+                // Split at non-finite points so missing theory leaves a gap.
+                let mut segments: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+                for q in &s.points {
+                    if q.y.is_finite() && q.x.is_finite() && (!p.y.log || q.y > 0.0) {
+                        segments.last_mut().expect("non-empty").push((q.x, q.y));
+                    } else if !segments.last().expect("non-empty").is_empty() {
+                        segments.push(Vec::new());
+                    }
+                }
+                let style = ShapeStyle { color: color.to_rgba(), filled: false, stroke_width: s.width };
+                let mut first = true;
+                for seg in segments.into_iter().filter(|s| !s.is_empty()) {
+                    let anno = if dashed {
+                        chart.draw_series(DashedLineSeries::new(seg, 8, 5, style)).map_err(render_err)?
+                    } else {
+                        chart.draw_series(LineSeries::new(seg, style)).map_err(render_err)?
+                    };
+                    if first {
+                        anno.label(&s.label).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+                        first = false;
+                    }
+                }
+                if first {
+                    // No drawable point: still list the series so the legend is complete.
+                    chart
+                        .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
+                        .map_err(render_err)?
+                        .label(&s.label)
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+                }
+            }
+            Mark::Filled(_) | Mark::Open(_) | Mark::Cross => {
+                let shape = match s.mark {
+                    Mark::Filled(sh) | Mark::Open(sh) => sh,
+                    _ => Shape::Circle,
+                };
+                let filled = matches!(s.mark, Mark::Filled(_));
+                let style = ShapeStyle { color: color.to_rgba(), filled, stroke_width: if filled { 1 } else { 2 } };
+                // Error bars first, under the symbols.
+                let bars: Vec<PathElement<(f64, f64)>> = s
+                    .points
+                    .iter()
+                    .filter(|q| inside(q))
+                    .filter_map(|q| {
+                        let e = q.err.filter(|e| e.is_finite() && *e > 0.0)?;
+                        let lo = if p.y.log && q.y - e <= 0.0 { ylo } else { clamp_y(q.y - e) };
+                        Some(PathElement::new(vec![(q.x, lo), (q.x, clamp_y(q.y + e))], ShapeStyle { stroke_width: 1, ..style }))
+                    })
+                    .collect();
+                chart.draw_series(bars).map_err(render_err)?;
+                let pts: Vec<(f64, f64)> = s.points.iter().filter(|q| inside(q)).map(|q| (q.x, q.y)).collect();
+                let label = s.label.as_str();
+                let k = s.size;
+                // The same symbol expression at data points and in the legend.
+                macro_rules! symbols {
+                    (|$c:ident| $e:expr) => {{
+                        chart
+                            .draw_series(pts.into_iter().map(|$c| $e))
+                            .map_err(render_err)?
+                            .label(label)
+                            .legend(move |(x, y)| {
+                                let $c = (x + 10, y);
+                                $e
+                            });
+                    }};
+                }
+                let tri = vec![(0, -k - 1), (k, k - 1), (-k, k - 1), (0, -k - 1)];
+                match (s.mark, shape) {
+                    (Mark::Cross, _) => symbols!(|c| EmptyElement::at(c)
+                        + PathElement::new(vec![(-k, -k), (k, k)], style)
+                        + PathElement::new(vec![(-k, k), (k, -k)], style)),
+                    (_, Shape::Circle) => symbols!(|c| EmptyElement::at(c) + Circle::new((0, 0), k, style)),
+                    (_, Shape::Square) => {
+                        symbols!(|c| EmptyElement::at(c) + Rectangle::new([(-k + 1, -k + 1), (k - 1, k - 1)], style))
+                    }
+                    (Mark::Filled(_), Shape::Triangle) => symbols!(|c| EmptyElement::at(c) + Polygon::new(tri.clone(), style)),
+                    (_, Shape::Triangle) => symbols!(|c| EmptyElement::at(c) + PathElement::new(tri.clone(), style)),
+                }
+            }
+            Mark::Cells => {
+                let style = ShapeStyle { color: color.to_rgba(), filled: true, stroke_width: 0 };
+                let rects: Vec<Rectangle<(f64, f64)>> = s
+                    .cells
+                    .iter()
+                    .map(|c| Rectangle::new([(c.x0.max(xlo), clamp_y(c.y0)), (c.x1.min(xhi), clamp_y(c.y1))], style))
+                    .collect();
+                chart
+                    .draw_series(rects)
+                    .map_err(render_err)?
+                    .label(&s.label)
+                    .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 18, y + 6)], style));
+            }
+            Mark::Note => {
+                chart
+                    .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
+                    .map_err(render_err)?
+                    .label(&s.label)
+                    .legend(|(x, y)| EmptyElement::at((x, y)));
+            }
+        }
+    }
+    let pos = match p.legend {
+        LegendAt::UpperLeft => SeriesLabelPosition::UpperLeft,
+        LegendAt::UpperRight => SeriesLabelPosition::UpperRight,
+        LegendAt::LowerLeft => SeriesLabelPosition::LowerLeft,
+        LegendAt::LowerRight => SeriesLabelPosition::LowerRight,
+    };
+    chart
+        .configure_series_labels()
+        .position(pos)
+        .label_font(("sans-serif", 12))
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(120, 120, 120))
+        .draw()
+        .map_err(render_err)?;
+    Ok(())
+}
+
+/// Short tick labels: 0.001 -> "1e-3", 25000 -> "2.5e4", otherwise up to 3 significant digits.
+pub fn short_number(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if !(1e-3..1e4).contains(&a) {
+        let e = a.log10().floor() as i32;
+        let m = v / 10f64.powi(e);
+        if (m.round() - m).abs() < 1e-6 {
+            format!("{}e{}", m.round(), e)
+        } else {
+            format!("{:.1}e{}", m, e)
+        }
+    } else {
+        let s = format!("{:.3}", v);
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        s.to_string()
+    }
+}

@@ -1,0 +1,116 @@
+//! What the figures need from a simulation, independent of the method: estimates of the
+//! temperature ratios and cumulants with error bars and a stationarity flag, the CPU time spent,
+//! and optionally the time series. [`Simulator`] is implemented for DSMC and MD in
+//! [`super::runners`]; tests may supply their own.
+
+use crate::model::ImpurityProblem;
+use crate::observe::{Estimate, Observation};
+use crate::theory::evolution::RatioState;
+use crate::Result;
+
+/// Which method produced a point (drawn as: theory lines, DSMC filled, MD open symbols).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Source {
+    /// Maxwellian theory.
+    Theory,
+    /// Direct simulation Monte Carlo.
+    Dsmc,
+    /// Event-driven molecular dynamics.
+    Md,
+}
+
+impl Source {
+    /// Name used in CSVs and legends.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Source::Theory => "theory",
+            Source::Dsmc => "DSMC",
+            Source::Md => "MD",
+        }
+    }
+}
+
+/// A mean with its standard error and whether the run reached a stationary state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Value {
+    /// Mean.
+    pub mean: f64,
+    /// One standard error.
+    pub stderr: f64,
+    /// The series was stationary.
+    pub stationary: bool,
+}
+
+impl From<&Estimate> for Value {
+    fn from(e: &Estimate) -> Self {
+        Value { mean: e.mean, stderr: e.stderr, stationary: e.stationary }
+    }
+}
+
+/// Cumulants of one species with error bars.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CumulantValues {
+    /// a20.
+    pub a20: Value,
+    /// a02.
+    pub a02: Value,
+    /// a11.
+    pub a11: Value,
+}
+
+/// A simulation result as the figures see it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimPoint {
+    /// Method.
+    pub source: Source,
+    /// T1tr/T2tr.
+    pub tau_tr: Value,
+    /// T1rot/T2rot.
+    pub tau_rot: Value,
+    /// T2rot/T2tr.
+    pub theta: Value,
+    /// Host cumulants (if measured).
+    pub host: Option<CumulantValues>,
+    /// Impurity cumulants (if measured).
+    pub impurity: Option<CumulantValues>,
+    /// CPU seconds spent (wall time times the threads that worked).
+    pub cpu_seconds: f64,
+    /// Time series (when asked for).
+    pub series: Vec<Observation>,
+}
+
+/// Size and length of a run, in the method's own terms.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunSize {
+    /// Host particles.
+    pub hosts: usize,
+    /// Impurity particles.
+    pub impurities: usize,
+    /// Collisions per host particle.
+    pub collisions_per_particle: f64,
+    /// Replicas (DSMC; MD ignores it).
+    pub replicas: usize,
+    /// Seed.
+    pub seed: u64,
+}
+
+/// Run options of a figure's simulation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimRequest {
+    /// Size and length.
+    pub size: RunSize,
+    /// Keep the time series.
+    pub keep_series: bool,
+    /// Initial ratios (None: the method's default start).
+    pub initial: Option<RatioState>,
+}
+
+/// A simulation method the figures can run.
+pub trait Simulator: Sync {
+    /// The method.
+    fn source(&self) -> Source;
+    /// Run one point.
+    fn run(&self, problem: &ImpurityProblem, req: &SimRequest) -> Result<SimPoint>;
+    /// The method's settings for `req`, for provenance records.
+    fn settings_json(&self, req: &SimRequest) -> serde_json::Value;
+}

@@ -1,0 +1,288 @@
+//! stability-map — over the plane (beta, sigma1/sigma2), equal-density impurities
+//! (m1/m2 = (sigma1/sigma2)^3, beta22 = beta12 = beta, kappa = 2/5), at alpha = 0.9 and 0.7:
+//! where the impurity has an HCS in the theory, where the quartic has more than one positive
+//! root (derivations/impurity-hcs.md §5), and the relative deviation between theory and DSMC on a
+//! coarse grid — so a user sees where the Maxwellian theory can be trusted.
+
+use super::chart::{palette, Axis, Cell, Figure, LegendAt, Panel, Series};
+use super::sim::{RunSize, SimRequest, Simulator};
+use super::table::{flag, num, opt, Csv};
+use crate::model::ImpurityProblem;
+use crate::theory::impurity_hcs;
+use crate::Result;
+use plotters::style::RGBColor;
+
+/// The problem at (alpha, beta, size).
+pub fn scene(alpha: f64, beta: f64, size_ratio: f64) -> Result<ImpurityProblem> {
+    ImpurityProblem::new(alpha, beta, alpha, beta, 0.4, 0.4, size_ratio.powi(3), size_ratio)
+}
+
+/// A cell of the map, centred at (beta, size_ratio).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapCell {
+    /// alpha22 = alpha12.
+    pub alpha: f64,
+    /// beta22 = beta12 (cell centre).
+    pub beta: f64,
+    /// sigma1/sigma2 (cell centre).
+    pub size_ratio: f64,
+    /// Cell extent in beta.
+    pub beta_range: (f64, f64),
+    /// Cell extent in sigma1/sigma2.
+    pub size_range: (f64, f64),
+    /// The theory has an HCS (a physical branch).
+    pub hcs: bool,
+    /// Number of real roots with positive temperatures.
+    pub positive_roots: usize,
+    /// Theory tau_tr.
+    pub tau_tr: Option<f64>,
+    /// Theory tau_rot.
+    pub tau_rot: Option<f64>,
+    /// DSMC tau_tr (mean, stderr), when simulated.
+    pub dsmc_tau_tr: Option<(f64, f64)>,
+    /// DSMC tau_rot (mean, stderr), when simulated.
+    pub dsmc_tau_rot: Option<(f64, f64)>,
+    /// DSMC runs were stationary.
+    pub dsmc_stationary: Option<bool>,
+}
+
+impl MapCell {
+    /// max(|theory - DSMC| / DSMC) over tau_tr and tau_rot, when both exist.
+    pub fn deviation(&self) -> Option<f64> {
+        let d = |th: Option<f64>, s: Option<(f64, f64)>| Some(((th? - s?.0) / s?.0).abs());
+        match (d(self.tau_tr, self.dsmc_tau_tr), d(self.tau_rot, self.dsmc_tau_rot)) {
+            (Some(a), Some(b)) => Some(a.max(b)),
+            (a, b) => a.or(b),
+        }
+    }
+}
+
+/// Grid of the map: `n_beta` x `n_size` nodes over beta in [-1, 1] (both ends included, so the
+/// smooth limit beta = -1 has its own column) and sizes in [size_min, size_max] (log-spaced);
+/// each node stands for the cell reaching half-way to its neighbours.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Grid {
+    /// Nodes along beta (>= 2).
+    pub n_beta: usize,
+    /// Nodes along sigma1/sigma2 (>= 2).
+    pub n_size: usize,
+    /// Smallest size.
+    pub size_min: f64,
+    /// Largest size.
+    pub size_max: f64,
+}
+
+/// Nodes `a..=b` (`n` of them, log-spaced if `log`) and the cell edges around each.
+fn nodes(a: f64, b: f64, n: usize, log: bool) -> Vec<(f64, f64, f64)> {
+    let n = n.max(2);
+    let f = |k: f64| if log { a * (b / a).powf(k / (n - 1) as f64) } else { a + (b - a) * k / (n - 1) as f64 };
+    (0..n)
+        .map(|k| {
+            let kf = k as f64;
+            let lo = if k == 0 { f(0.0) } else { f(kf - 0.5) };
+            let hi = if k + 1 == n { f(kf) } else { f(kf + 0.5) };
+            (lo, hi, f(kf))
+        })
+        .collect()
+}
+
+impl Grid {
+    /// Cells `(beta extent, size extent, beta, size)`, beta fastest.
+    pub fn cells(&self) -> Vec<((f64, f64), (f64, f64), f64, f64)> {
+        let mut v = Vec::new();
+        for (s0, s1, s) in nodes(self.size_min, self.size_max, self.n_size, true) {
+            for (b0, b1, b) in nodes(-1.0, 1.0, self.n_beta, false) {
+                v.push(((b0, b1), (s0, s1), b, s));
+            }
+        }
+        v
+    }
+}
+
+/// The theory map on `grid` at `alpha`.
+pub fn theory_map(alpha: f64, grid: &Grid) -> Result<Vec<MapCell>> {
+    grid.cells()
+        .into_iter()
+        .map(|(br, sr, beta, size)| {
+            let h = impurity_hcs(&scene(alpha, beta, size)?);
+            Ok(MapCell {
+                alpha,
+                beta,
+                size_ratio: size,
+                beta_range: br,
+                size_range: sr,
+                hcs: h.physical.is_some(),
+                positive_roots: h.positive_roots,
+                tau_tr: h.tau_tr(),
+                tau_rot: h.tau_rot(),
+                dsmc_tau_tr: None,
+                dsmc_tau_rot: None,
+                dsmc_stationary: None,
+            })
+        })
+        .collect()
+}
+
+/// The coarse map with theory and DSMC at every cell centre.
+pub fn deviation_map(alpha: f64, grid: &Grid, size: RunSize, sim: &dyn Simulator, quiet: bool) -> Result<Vec<MapCell>> {
+    let mut cells = theory_map(alpha, grid)?;
+    let pb = crate::io::progress_bar(cells.len() as u64, &format!("stability map α={alpha} DSMC"), quiet);
+    for c in cells.iter_mut() {
+        let r = sim.run(&scene(alpha, c.beta, c.size_ratio)?, &SimRequest { size, keep_series: false, initial: None });
+        match r {
+            Ok(r) => {
+                c.dsmc_tau_tr = Some((r.tau_tr.mean, r.tau_tr.stderr));
+                c.dsmc_tau_rot = Some((r.tau_rot.mean, r.tau_rot.stderr));
+                c.dsmc_stationary = Some(r.tau_tr.stationary && r.tau_rot.stationary);
+            }
+            // A run that cannot reach a steady state (e.g. a ratio running away) is recorded
+            // as not stationary, not as a failure of the figure.
+            Err(crate::Error::Simulation(_)) => c.dsmc_stationary = Some(false),
+            Err(e) => return Err(e),
+        }
+        pb.inc(1);
+    }
+    pb.finish_and_clear();
+    Ok(cells)
+}
+
+/// Theory classes of the map: no HCS, several positive roots, else the HCS value of
+/// T1rot/T2rot in bins (upper limits), so the map also shows where the ratios explode.
+pub const CLASSES: [(&str, RGBColor); 8] = [
+    ("no HCS in theory", RGBColor(90, 90, 90)),
+    ("HCS, several positive roots", palette::ORANGE),
+    ("HCS, T1rot/T2rot < 0.1", RGBColor(247, 251, 255)),
+    ("0.1 – 1", RGBColor(198, 219, 239)),
+    ("1 – 10", RGBColor(107, 174, 214)),
+    ("10 – 10³", RGBColor(49, 130, 189)),
+    ("10³ – 10⁵", RGBColor(8, 81, 156)),
+    ("> 10⁵", RGBColor(8, 48, 107)),
+];
+const TAU_BINS: [f64; 5] = [0.1, 1.0, 10.0, 1e3, 1e5];
+
+/// Class index of a cell (into [`CLASSES`]).
+pub fn class_of(c: &MapCell) -> usize {
+    if !c.hcs {
+        return 0;
+    }
+    if c.positive_roots > 1 {
+        return 1;
+    }
+    let t = c.tau_rot.unwrap_or(f64::NAN);
+    2 + TAU_BINS.iter().position(|&b| t < b).unwrap_or(TAU_BINS.len())
+}
+
+/// Deviation bins: upper limits and colours (light to dark), then the special classes.
+pub const DEVIATION_BINS: [(f64, &str, RGBColor); 4] = [
+    (0.02, "theory vs DSMC < 2 %", RGBColor(199, 233, 192)),
+    (0.05, "2 – 5 %", RGBColor(116, 196, 118)),
+    (0.15, "5 – 15 %", RGBColor(253, 174, 97)),
+    (f64::INFINITY, "> 15 %", RGBColor(215, 48, 39)),
+];
+
+/// Deviation class: bin index, or 4 = no theory HCS, 5 = DSMC not stationary, 6 = not simulated.
+pub fn deviation_class(c: &MapCell) -> usize {
+    if c.dsmc_stationary.is_none() {
+        return 6;
+    }
+    if c.dsmc_stationary == Some(false) {
+        return 5;
+    }
+    match c.deviation() {
+        None => 4,
+        Some(d) => DEVIATION_BINS.iter().position(|b| d < b.0).unwrap_or(3),
+    }
+}
+
+fn rect(c: &MapCell) -> Cell {
+    Cell { x0: c.beta_range.0, x1: c.beta_range.1, y0: c.size_range.0, y1: c.size_range.1 }
+}
+
+fn axes(grid_cells: &[MapCell]) -> (Axis, Axis) {
+    let lo = grid_cells.iter().map(|c| c.size_range.0).fold(f64::INFINITY, f64::min);
+    let hi = grid_cells.iter().map(|c| c.size_range.1).fold(0.0, f64::max);
+    let (lo, hi) = if lo.is_finite() && hi > lo { (lo, hi) } else { (0.5, 2.0) };
+    (Axis::linear("β = β22 = β12 (reduced)", (-1.0, 1.0)), Axis::log("σ1/σ2 (reduced), m1/m2 = (σ1/σ2)³", (lo, hi)))
+}
+
+/// Render: per alpha, the theory classes (top) and the deviation map (bottom).
+pub fn figure(theory: &[(f64, Vec<MapCell>)], deviation: &[(f64, Vec<MapCell>)]) -> Figure {
+    let mut panels = Vec::new();
+    for (alpha, cells) in theory {
+        let (x, y) = axes(cells);
+        let mut series = Vec::new();
+        for (k, (name, color)) in CLASSES.iter().enumerate() {
+            let rects: Vec<Cell> = cells.iter().filter(|c| class_of(c) == k).map(rect).collect();
+            if !rects.is_empty() {
+                series.push(Series::cells(*name, *color, rects));
+            }
+        }
+        panels.push(Panel {
+            title: format!("theory, α = {alpha}: impurity HCS and its T1rot/T2rot"),
+            x,
+            y,
+            series,
+            legend: LegendAt::UpperRight,
+        });
+    }
+    for (alpha, cells) in deviation {
+        let (x, y) = axes(cells);
+        let mut series = Vec::new();
+        for (k, (_, name, color)) in DEVIATION_BINS.iter().enumerate() {
+            let rects: Vec<Cell> = cells.iter().filter(|c| deviation_class(c) == k).map(rect).collect();
+            if !rects.is_empty() {
+                series.push(Series::cells(*name, *color, rects));
+            }
+        }
+        for (k, name, color) in [(4, "no HCS in theory", palette::LIGHT_GREY), (5, "DSMC not stationary", palette::GREY)] {
+            let rects: Vec<Cell> = cells.iter().filter(|c| deviation_class(c) == k).map(rect).collect();
+            if !rects.is_empty() {
+                series.push(Series::cells(name, color, rects));
+            }
+        }
+        series.push(Series::note("max over T1tr/T2tr and T1rot/T2rot"));
+        panels.push(Panel {
+            title: format!("α = {alpha}: relative deviation theory vs DSMC"),
+            x,
+            y,
+            series,
+            legend: LegendAt::UpperRight,
+        });
+    }
+    let columns = theory.len().max(deviation.len()).max(1);
+    Figure { panels, columns, panel_size: (600, 500) }
+}
+
+/// CSV of all cells (theory map and deviation map, marked by `grid`).
+pub fn to_csv(theory: &[(f64, Vec<MapCell>)], deviation: &[(f64, Vec<MapCell>)], provenance: serde_json::Value) -> Csv {
+    let mut c = Csv::new(
+        provenance,
+        &[
+            "grid", "alpha", "beta", "size_ratio", "hcs", "positive_roots", "tau_tr", "tau_rot", "dsmc_tau_tr", "dsmc_tau_tr_stderr",
+            "dsmc_tau_rot", "dsmc_tau_rot_stderr", "dsmc_stationary", "deviation",
+        ],
+    );
+    for (grid, maps) in [("theory", theory), ("coarse", deviation)] {
+        for (_, cells) in maps {
+            for m in cells {
+                c.push(vec![
+                    grid.into(),
+                    num(m.alpha),
+                    num(m.beta),
+                    num(m.size_ratio),
+                    m.hcs.to_string(),
+                    m.positive_roots.to_string(),
+                    opt(m.tau_tr),
+                    opt(m.tau_rot),
+                    opt(m.dsmc_tau_tr.map(|v| v.0)),
+                    opt(m.dsmc_tau_tr.map(|v| v.1)),
+                    opt(m.dsmc_tau_rot.map(|v| v.0)),
+                    opt(m.dsmc_tau_rot.map(|v| v.1)),
+                    flag(m.dsmc_stationary),
+                    opt(m.deviation()),
+                ]);
+            }
+        }
+    }
+    c
+}
