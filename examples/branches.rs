@@ -11,7 +11,12 @@ fn main() -> roughgas::Result<()> {
     let sizes = fig2::log_grid(0.25, 4.0, 200);
     let rows = branches::compute(alpha, &sizes)?; // data
     std::fs::create_dir_all(out.join("data")).map_err(|e| roughgas::Error::io(&out, e))?;
-    let prov = roughgas::provenance::provenance("example branches", &fig2::scene(alpha, 1.0)?, &serde_json::json!({"sizes": [0.25, 4.0, 200]}), None);
+    let prov = roughgas::provenance::provenance(
+        "example branches",
+        &fig2::scene(alpha, 1.0)?,
+        &serde_json::json!({"sizes": [0.25, 4.0, 200]}),
+        None,
+    );
     branches::to_csv(&rows, prov).write(&out.join("data/branches.csv"))?;
     branches::figure(&rows, alpha).write_svg(&out.join("branches.svg"))?; // rendering
     println!("wrote {}", out.join("branches.svg").display());

@@ -5,7 +5,7 @@
 //! line) apart from its RENDERING (data -> [`chart::Figure`] -> SVG), so tests draw every figure
 //! from a small data set and check the SVG by parsing it. Visual code shared by all figures:
 //! theory as lines, DSMC as filled symbols, MD as open symbols, one-standard-error bars, and
-//! non-stationary simulation points as grey crosses with their own legend entry.
+//! non-stationary simulation points as crosses with their own legend entry.
 //!
 //! * [`fig2`]: fig2a / fig2b, T1tr/T2tr and T1rot/T2rot against sigma1/sigma2.
 //! * [`accuracy_cost`]: relative error against CPU seconds.

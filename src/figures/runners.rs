@@ -1,2 +1,146 @@
-//! The DSMC and MD implementations of [`super::sim::Simulator`] (adapters from each method's
-//! report to what the figures need).
+//! The DSMC and MD implementations of [`Simulator`]: each maps a [`RunSize`] onto the method's
+//! own settings (everything else from the base settings, e.g. a scene file's `[dsmc]` / `[md]`)
+//! and the method's report onto a [`SimPoint`].
+
+use super::sim::{CumulantValues, RunSize, SimPoint, SimRequest, Simulator, Source, Value};
+use crate::dsmc::{self, DsmcSettings, InitialState};
+use crate::md::{self, MdSettings};
+use crate::model::ImpurityProblem;
+use crate::observe::Estimate;
+use crate::Result;
+
+/// DSMC with `base` settings (sizes from each request).
+#[derive(Debug, Clone, Default)]
+pub struct DsmcRunner {
+    /// Settings not set by a request (sample interval, selection, ...).
+    pub base: DsmcSettings,
+}
+
+/// MD with `base` settings (sizes from each request).
+#[derive(Debug, Clone, Default)]
+pub struct MdRunner {
+    /// Settings not set by a request (packing, detector thresholds, ...).
+    pub base: MdSettings,
+}
+
+/// DSMC and MD with their default settings (MD at volume fraction 0.02).
+pub fn default_runners() -> (DsmcRunner, MdRunner) {
+    (DsmcRunner::default(), MdRunner::default())
+}
+
+fn cumulants(a20: &Estimate, a02: &Estimate, a11: &Estimate) -> CumulantValues {
+    CumulantValues {
+        a20: a20.into(),
+        a02: a02.into(),
+        a11: a11.into(),
+    }
+}
+
+impl DsmcRunner {
+    /// The DSMC settings of a request.
+    pub fn settings(&self, s: &RunSize) -> DsmcSettings {
+        DsmcSettings {
+            hosts: s.hosts,
+            impurities: s.impurities,
+            collisions_per_particle: s.collisions_per_particle,
+            replicas: s.replicas.max(1),
+            seed: s.seed,
+            ..self.base.clone()
+        }
+    }
+}
+
+impl Simulator for DsmcRunner {
+    fn source(&self) -> Source {
+        Source::Dsmc
+    }
+    fn run(&self, problem: &ImpurityProblem, req: &SimRequest) -> Result<SimPoint> {
+        let settings = self.settings(&req.size);
+        let initial = req.initial.map(|r| InitialState {
+            theta: r.theta,
+            tau_tr: r.tau_tr,
+            tau_rot: r.tau_rot,
+        });
+        let r = dsmc::simulate(
+            problem,
+            &settings,
+            &dsmc::RunOptions {
+                quiet: true,
+                keep_series: req.keep_series,
+                initial,
+            },
+        )?;
+        let c = &r.cumulants;
+        // core-seconds summed over replicas; fall back to wall time if nothing was timed
+        let cpu = if r.timings.total() > 0.0 {
+            r.timings.total()
+        } else {
+            r.wall_seconds
+        };
+        Ok(SimPoint {
+            source: Source::Dsmc,
+            tau_tr: (&r.tau_tr).into(),
+            tau_rot: (&r.tau_rot).into(),
+            theta: (&r.theta).into(),
+            host: Some(cumulants(&c.host.a20, &c.host.a02, &c.host.a11)),
+            impurity: Some(cumulants(&c.impurity.a20, &c.impurity.a02, &c.impurity.a11)),
+            cpu_seconds: cpu,
+            series: r.series,
+        })
+    }
+    fn settings_json(&self, req: &SimRequest) -> serde_json::Value {
+        serde_json::to_value(self.settings(&req.size)).unwrap_or_default()
+    }
+}
+
+impl MdRunner {
+    /// The MD settings of a request (replicas are ignored: one trajectory).
+    pub fn settings(&self, s: &RunSize) -> MdSettings {
+        MdSettings {
+            hosts: s.hosts,
+            impurities: s.impurities,
+            collisions_per_particle: s.collisions_per_particle,
+            seed: s.seed,
+            ..self.base.clone()
+        }
+    }
+}
+
+impl Simulator for MdRunner {
+    fn source(&self) -> Source {
+        Source::Md
+    }
+    fn run(&self, problem: &ImpurityProblem, req: &SimRequest) -> Result<SimPoint> {
+        let settings = self.settings(&req.size);
+        let r = md::simulate(
+            problem,
+            &settings,
+            &md::RunOptions {
+                quiet: true,
+                keep_series: req.keep_series,
+                ..Default::default()
+            },
+        )?;
+        // an inhomogeneous gas or a run stopped early does not give HCS values
+        let reliable = r.homogeneous && r.failure.is_none();
+        let v = |e: &Estimate| {
+            let mut v: Value = e.into();
+            v.stationary &= reliable;
+            v
+        };
+        let c = &r.cumulants;
+        Ok(SimPoint {
+            source: Source::Md,
+            tau_tr: v(&r.tau_tr),
+            tau_rot: v(&r.tau_rot),
+            theta: v(&r.theta),
+            host: Some(cumulants(&c.host.a20, &c.host.a02, &c.host.a11)),
+            impurity: Some(cumulants(&c.impurity.a20, &c.impurity.a02, &c.impurity.a11)),
+            cpu_seconds: r.wall_seconds,
+            series: r.series.iter().map(|s| s.observation).collect(),
+        })
+    }
+    fn settings_json(&self, req: &SimRequest) -> serde_json::Value {
+        serde_json::to_value(self.settings(&req.size)).unwrap_or_default()
+    }
+}

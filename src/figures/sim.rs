@@ -43,7 +43,11 @@ pub struct Value {
 
 impl From<&Estimate> for Value {
     fn from(e: &Estimate) -> Self {
-        Value { mean: e.mean, stderr: e.stderr, stationary: e.stationary }
+        Value {
+            mean: e.mean,
+            stderr: e.stderr,
+            stationary: e.stationary,
+        }
     }
 }
 
@@ -113,4 +117,58 @@ pub trait Simulator: Sync {
     fn run(&self, problem: &ImpurityProblem, req: &SimRequest) -> Result<SimPoint>;
     /// The method's settings for `req`, for provenance records.
     fn settings_json(&self, req: &SimRequest) -> serde_json::Value;
+}
+
+/// Start of the simulations of the stationary figures: the host at its theoretical HCS
+/// T2rot/T2tr (removing the host's slow rotational transient, which is not what the figures
+/// are about) and the impurity at the host's temperatures. The stationary state does not
+/// depend on the start; methods without a choice of start (MD) ignore it.
+pub fn hcs_start(problem: &ImpurityProblem) -> RatioState {
+    let theta = crate::theory::host_hcs(problem).theta().unwrap_or(1.0);
+    RatioState {
+        theta,
+        tau_tr: 1.0,
+        tau_rot: 1.0,
+    }
+}
+
+/// A [`Simulator`] that remembers its results, so figures sharing runs (fig2a and cumulants)
+/// compute them once.
+pub struct Cached<'a> {
+    inner: &'a dyn Simulator,
+    done: std::sync::Mutex<Vec<(String, SimPoint)>>,
+}
+
+impl<'a> Cached<'a> {
+    /// Wrap `inner`.
+    pub fn new(inner: &'a dyn Simulator) -> Self {
+        Cached {
+            inner,
+            done: std::sync::Mutex::new(Vec::new()),
+        }
+    }
+}
+
+impl Simulator for Cached<'_> {
+    fn source(&self) -> Source {
+        self.inner.source()
+    }
+    fn run(&self, problem: &ImpurityProblem, req: &SimRequest) -> Result<SimPoint> {
+        let key = format!("{problem:?} {req:?}");
+        if let Some((_, p)) = self
+            .done
+            .lock()
+            .expect("cache lock")
+            .iter()
+            .find(|(k, _)| *k == key)
+        {
+            return Ok(p.clone());
+        }
+        let p = self.inner.run(problem, req)?;
+        self.done.lock().expect("cache lock").push((key, p.clone()));
+        Ok(p)
+    }
+    fn settings_json(&self, req: &SimRequest) -> serde_json::Value {
+        self.inner.settings_json(req)
+    }
 }

@@ -1,0 +1,59 @@
+//! `roughgas figure NAME [--quick] [--out-dir plots]`: compute a figure's data, write
+//! `OUT/NAME.svg` and `OUT/data/NAME.csv` (see [`crate::figures`]).
+
+use crate::figures::runners::{DsmcRunner, MdRunner};
+use crate::figures::{generate, FigureName, Quality, Simulators};
+use crate::Result;
+use clap::Args;
+use std::path::PathBuf;
+
+/// Arguments of `roughgas figure`.
+#[derive(Debug, Args)]
+pub struct FigureArgs {
+    /// Which figure (`all` for every one).
+    #[arg(value_enum)]
+    pub name: FigureName,
+    /// CI-sized runs: every figure in under a minute (small DSMC, few points, MD skipped).
+    #[arg(long)]
+    pub quick: bool,
+    /// Output folder (SVGs; CSVs go to OUT/data).
+    #[arg(long, value_name = "DIR", default_value = "plots")]
+    pub out_dir: PathBuf,
+    /// Theory only: leave out DSMC and MD (figures that need DSMC are refused).
+    #[arg(long)]
+    pub theory_only: bool,
+    /// No progress bars, no summary lines.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Run `roughgas figure`.
+pub fn run(args: &FigureArgs) -> Result<()> {
+    crate::interrupt::install();
+    let quality = if args.quick {
+        Quality::Quick
+    } else {
+        Quality::Full
+    };
+    let (dsmc, md) = (DsmcRunner::default(), MdRunner::default());
+    let sims = if args.theory_only {
+        Simulators::default()
+    } else {
+        Simulators {
+            dsmc: Some(&dsmc),
+            md: Some(&md),
+        }
+    };
+    for w in generate(args.name, quality, &sims, &args.out_dir, args.quiet)? {
+        if !args.quiet {
+            eprintln!(
+                "{}: wrote {} and {} in {:.1} s",
+                w.name.stem(),
+                w.svg.display(),
+                w.csv.display(),
+                w.seconds
+            );
+        }
+    }
+    Ok(())
+}
