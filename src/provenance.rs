@@ -6,12 +6,7 @@ use serde::Serialize;
 use serde_json::{json, Value};
 
 /// Provenance record for a result of `command` (e.g. `"dsmc"`).
-pub fn provenance(
-    command: &str,
-    problem: &ImpurityProblem,
-    settings: &impl Serialize,
-    seed: Option<u64>,
-) -> Value {
+pub fn provenance(command: &str, problem: &ImpurityProblem, settings: &impl Serialize, seed: Option<u64>) -> Value {
     json!({
         "crate": "roughgas",
         "version": env!("CARGO_PKG_VERSION"),

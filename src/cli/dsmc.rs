@@ -73,11 +73,7 @@ fn parse_initial(s: &str) -> std::result::Result<InitialState, String> {
             return Err(format!("`{p}`: each ratio must be a finite number > 0"));
         }
     }
-    Ok(InitialState {
-        theta: x[0],
-        tau_tr: x[1],
-        tau_rot: x[2],
-    })
+    Ok(InitialState { theta: x[0], tau_tr: x[1], tau_rot: x[2] })
 }
 
 impl DsmcArgs {
@@ -122,14 +118,9 @@ pub fn run(args: &DsmcArgs) -> Result<()> {
     let problem = args.physics.resolve_over(&scene.problem)?;
     let settings = args.settings_over(&scene.dsmc)?;
     crate::interrupt::install();
-    let opts = RunOptions {
-        quiet: args.quiet,
-        keep_series: args.series.is_some(),
-        initial: None,
-    };
+    let opts = RunOptions { quiet: args.quiet, keep_series: args.series.is_some(), initial: None };
     let report = dsmc::simulate(&problem, &settings, &opts)?;
-    let provenance =
-        crate::provenance::provenance("dsmc", &problem, &settings, Some(settings.seed));
+    let provenance = crate::provenance::provenance("dsmc", &problem, &settings, Some(settings.seed));
     if let Some(path) = &args.series {
         write_series(path, &report, &provenance)?;
     }
@@ -174,9 +165,7 @@ fn write_series(path: &std::path::Path, r: &DsmcReport, provenance: &Value) -> R
         let rates = if k == 0 {
             ",,".to_string()
         } else {
-            r.series_rates.get(k - 1).map_or(",,".to_string(), |x| {
-                format!("{},{},{}", x.zeta, x.nu_host, x.nu_impurity)
-            })
+            r.series_rates.get(k - 1).map_or(",,".to_string(), |x| format!("{},{},{}", x.zeta, x.nu_host, x.nu_impurity))
         };
         writeln!(
             f,
@@ -207,11 +196,7 @@ fn fmt_est(e: &crate::observe::Estimate) -> String {
     if e.mean.is_nan() {
         return "n/a".into();
     }
-    let flag = if e.stationary {
-        ""
-    } else {
-        "  (NOT STATIONARY)"
-    };
+    let flag = if e.stationary { "" } else { "  (NOT STATIONARY)" };
     format!("{:.5} +- {:.5}{flag}", e.mean, e.stderr)
 }
 
@@ -230,57 +215,16 @@ fn print_human(problem: &ImpurityProblem, s: &DsmcSettings, r: &DsmcReport, theo
     );
     println!(
         "      N2={} N1={} replicas={} run={} collisions/particle (reached {:.1}) seed={}",
-        s.hosts,
-        s.impurities,
-        r.replicas,
-        s.collisions_per_particle,
-        r.collisions_per_particle,
-        s.seed
+        s.hosts, s.impurities, r.replicas, s.collisions_per_particle, r.collisions_per_particle, s.seed
     );
-    let th = |k: &str| {
-        theory
-            .get(k)
-            .and_then(Value::as_f64)
-            .map_or("n/a".to_string(), |x| format!("{x:.5}"))
-    };
-    println!(
-        "{:<28} {:<34} {}",
-        "quantity", "DSMC (mean +- stderr)", "Maxwellian theory"
-    );
-    println!(
-        "{:<28} {:<34} {}",
-        "theta = T2rot/T2tr",
-        fmt_est(&r.theta),
-        th("theta")
-    );
-    println!(
-        "{:<28} {:<34} {}",
-        "zeta* (host cooling rate)",
-        fmt_est(&r.zeta),
-        th("zeta")
-    );
-    println!(
-        "{:<28} {:<34} {}",
-        "nu* host",
-        fmt_est(&r.collision_frequency.host),
-        th("collision_frequency_host")
-    );
-    println!(
-        "{:<28} {:<34} {}",
-        "tau_tr = T1tr/T2tr",
-        fmt_est(&r.tau_tr),
-        "(impurity theory: see `roughgas hcs`)"
-    );
-    println!(
-        "{:<28} {:<34}",
-        "tau_rot = T1rot/T2rot",
-        fmt_est(&r.tau_rot)
-    );
-    println!(
-        "{:<28} {:<34}",
-        "nu* impurity",
-        fmt_est(&r.collision_frequency.impurity)
-    );
+    let th = |k: &str| theory.get(k).and_then(Value::as_f64).map_or("n/a".to_string(), |x| format!("{x:.5}"));
+    println!("{:<28} {:<34} {}", "quantity", "DSMC (mean +- stderr)", "Maxwellian theory");
+    println!("{:<28} {:<34} {}", "theta = T2rot/T2tr", fmt_est(&r.theta), th("theta"));
+    println!("{:<28} {:<34} {}", "zeta* (host cooling rate)", fmt_est(&r.zeta), th("zeta"));
+    println!("{:<28} {:<34} {}", "nu* host", fmt_est(&r.collision_frequency.host), th("collision_frequency_host"));
+    println!("{:<28} {:<34} {}", "tau_tr = T1tr/T2tr", fmt_est(&r.tau_tr), "(impurity theory: see `roughgas hcs`)");
+    println!("{:<28} {:<34}", "tau_rot = T1rot/T2rot", fmt_est(&r.tau_rot));
+    println!("{:<28} {:<34}", "nu* impurity", fmt_est(&r.collision_frequency.impurity));
     let c = &r.cumulants;
     for (name, e) in [
         ("host a20", &c.host.a20),

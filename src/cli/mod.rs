@@ -17,14 +17,7 @@ pub use physics::PhysicsArgs;
 /// Species 1 is the impurity (tracer), species 2 the host. Exit status: 0 success, 1 runtime
 /// failure, 2 invalid input (the message names the flag and its allowed range).
 #[derive(Debug, Parser)]
-#[command(
-    name = "roughgas",
-    version,
-    about,
-    long_about,
-    propagate_version = true,
-    max_term_width = 100
-)]
+#[command(name = "roughgas", version, about, long_about, propagate_version = true, max_term_width = 100)]
 pub struct Cli {
     /// The job to run.
     #[command(subcommand)]
@@ -42,7 +35,8 @@ pub enum Command {
     Dsmc(dsmc::DsmcArgs),
     /// Event-driven molecular dynamics of rough inelastic spheres in a periodic box.
     Md(md::MdArgs),
-    /// Figures: SVG plus the CSV behind it (fig2a, fig2b, accuracy-vs-cost, stability-map, branches, transient, cumulants, all).
+    /// Figures: SVG plus the CSV behind it (fig2a, fig2b, accuracy-vs-cost, stability-map,
+    /// branches, transient, cumulants, all).
     Figure(figure::FigureArgs),
 }
 

@@ -50,9 +50,7 @@ pub struct PhysicsArgs {
 impl PhysicsArgs {
     /// Resolve the flags over `base` (the default scene, or a scene file's parameters).
     pub fn resolve_over(&self, base: &ImpurityProblem) -> Result<ImpurityProblem> {
-        let pick = |specific: Option<f64>, shorthand: Option<f64>, default: f64| {
-            specific.or(shorthand).unwrap_or(default)
-        };
+        let pick = |specific: Option<f64>, shorthand: Option<f64>, default: f64| specific.or(shorthand).unwrap_or(default);
         ImpurityProblem::new(
             pick(self.alpha22, self.alpha, base.pair22.alpha),
             pick(self.beta22, self.beta, base.pair22.beta),

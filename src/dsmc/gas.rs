@@ -23,24 +23,14 @@ impl Particles {
     /// `n` Maxwellian particles with `T^tr = t_tr`, `T^rot = t_rot` (before any correction).
     fn maxwellian(n: usize, sp: &Species, t_tr: f64, t_rot: f64, rng: &mut FastRng) -> Self {
         let (sv, sw) = ((t_tr / sp.mass).sqrt(), (t_rot / sp.inertia()).sqrt());
-        let mut gauss = |s: f64| {
-            Vec3::new(
-                s * rng.standard_normal(),
-                s * rng.standard_normal(),
-                s * rng.standard_normal(),
-            )
-        };
+        let mut gauss = |s: f64| Vec3::new(s * rng.standard_normal(), s * rng.standard_normal(), s * rng.standard_normal());
         let mut v = Vec::with_capacity(n);
         let mut omega = Vec::with_capacity(n);
         for _ in 0..n {
             v.push(gauss(sv));
             omega.push(gauss(sw));
         }
-        Particles {
-            v,
-            omega,
-            vmax2: 0.0,
-        }
+        Particles { v, omega, vmax2: 0.0 }
     }
 
     /// Number of particles.
@@ -64,10 +54,7 @@ impl Particles {
     /// `<v^2>` and `<omega^2>` (about zero velocity).
     pub fn mean_squares(&self) -> (f64, f64) {
         let n = self.v.len().max(1) as f64;
-        (
-            self.v.iter().map(|x| x.norm_squared()).sum::<f64>() / n,
-            self.omega.iter().map(|x| x.norm_squared()).sum::<f64>() / n,
-        )
+        (self.v.iter().map(|x| x.norm_squared()).sum::<f64>() / n, self.omega.iter().map(|x| x.norm_squared()).sum::<f64>() / n)
     }
 
     /// Recompute the exact speed bound `vmax2 = max |v_k|^2`.
@@ -102,18 +89,9 @@ impl Gas {
     /// Maxwellian hosts and tracers at the ratios `init`, normalised exactly (eq. 3.1): zero
     /// host momentum (when `remove_drift`), `T2tr = 1`, `T2rot = theta`, `T1tr = tau_tr`,
     /// `T1rot = tau_rot theta`.
-    pub fn new(
-        host: &Species,
-        impurity: &Species,
-        n2: usize,
-        n1: usize,
-        init: &InitialState,
-        remove_drift: bool,
-        rng: &mut FastRng,
-    ) -> Self {
+    pub fn new(host: &Species, impurity: &Species, n2: usize, n1: usize, init: &InitialState, remove_drift: bool, rng: &mut FastRng) -> Self {
         let mut h = Particles::maxwellian(n2, host, 1.0, init.theta, rng);
-        let mut imp =
-            Particles::maxwellian(n1, impurity, init.tau_tr, init.tau_rot * init.theta, rng);
+        let mut imp = Particles::maxwellian(n1, impurity, init.tau_tr, init.tau_rot * init.theta, rng);
         if remove_drift {
             let u = h.mean_velocity();
             h.shift(&u);
@@ -122,26 +100,14 @@ impl Gas {
         }
         let norm = |p: &mut Particles, sp: &Species, t_tr: f64, t_rot: f64| {
             let (v2, w2) = p.mean_squares();
-            let a = if v2 > 0.0 {
-                (3.0 * t_tr / (sp.mass * v2)).sqrt()
-            } else {
-                1.0
-            };
-            let b = if w2 > 0.0 {
-                (3.0 * t_rot / (sp.inertia() * w2)).sqrt()
-            } else {
-                1.0
-            };
+            let a = if v2 > 0.0 { (3.0 * t_tr / (sp.mass * v2)).sqrt() } else { 1.0 };
+            let b = if w2 > 0.0 { (3.0 * t_rot / (sp.inertia() * w2)).sqrt() } else { 1.0 };
             p.scale(a, b);
             p.refresh_bound();
         };
         norm(&mut h, host, 1.0, init.theta);
         norm(&mut imp, impurity, init.tau_tr, init.tau_rot * init.theta);
-        Gas {
-            host: h,
-            impurity: imp,
-            ln_scale: 0.0,
-        }
+        Gas { host: h, impurity: imp, ln_scale: 0.0 }
     }
 
     /// The scaled-HCS correction (eqs. 3.2-3.3): subtract the host's mean velocity from every
@@ -156,11 +122,7 @@ impl Gas {
         }
         let (v2, _) = self.host.mean_squares();
         let t2 = host_mass * v2 / 3.0;
-        let lambda = if t2 > 0.0 && t2.is_finite() {
-            1.0 / t2.sqrt()
-        } else {
-            1.0
-        };
+        let lambda = if t2 > 0.0 && t2.is_finite() { 1.0 / t2.sqrt() } else { 1.0 };
         self.host.scale(lambda, lambda);
         self.impurity.scale(lambda, lambda);
         self.ln_scale += lambda.ln();

@@ -91,10 +91,7 @@ impl HostKernel {
     /// Kernel for `n2` hosts with candidate factor `c` of the selector.
     pub fn new(p: &ImpurityProblem, n2: usize, c: f64) -> Self {
         let s = p.host.sigma;
-        HostKernel {
-            rule: PairRule::new(&p.host, &p.host, &p.pair22),
-            rate_per_bound: c * PI * s * s * n2 as f64 / 2.0,
-        }
+        HostKernel { rule: PairRule::new(&p.host, &p.host, &p.pair22), rate_per_bound: c * PI * s * s * n2 as f64 / 2.0 }
     }
 
     /// Bound on host relative speeds: `G22 = 2 vmax2` (eq. 2.3).
@@ -105,14 +102,7 @@ impl HostKernel {
 
     /// Advance the hosts by physical time `dt` (plus the carried `budget`, eq. 2.9).
     #[inline(never)]
-    pub fn advance<S: Selector>(
-        &self,
-        host: &mut Particles,
-        rng: &mut FastRng,
-        budget: &mut f64,
-        dt: f64,
-        tally: &mut Tally,
-    ) {
+    pub fn advance<S: Selector>(&self, host: &mut Particles, rng: &mut FastRng, budget: &mut f64, dt: f64, tally: &mut Tally) {
         let n = host.v.len() as u32;
         debug_assert!(n >= 2);
         let (v, w) = (&mut host.v[..], &mut host.omega[..]);
@@ -155,23 +145,12 @@ impl TracerKernel {
     /// Kernel for `n1` tracers with candidate factor `c` of the selector.
     pub fn new(p: &ImpurityProblem, n1: usize, c: f64) -> Self {
         let s12 = 0.5 * (p.impurity.sigma + p.host.sigma);
-        TracerKernel {
-            rule: PairRule::new(&p.impurity, &p.host, &p.pair12),
-            rate_per_bound: c * PI * s12 * s12 * n1 as f64,
-        }
+        TracerKernel { rule: PairRule::new(&p.impurity, &p.host, &p.pair12), rate_per_bound: c * PI * s12 * s12 * n1 as f64 }
     }
 
     /// Advance the tracers by physical time `dt` against the (frozen) hosts (eq. 2.9).
     #[inline(never)]
-    pub fn advance<S: Selector>(
-        &self,
-        imp: &mut Particles,
-        host: &Particles,
-        rng: &mut FastRng,
-        budget: &mut f64,
-        dt: f64,
-        tally: &mut Tally,
-    ) {
+    pub fn advance<S: Selector>(&self, imp: &mut Particles, host: &Particles, rng: &mut FastRng, budget: &mut f64, dt: f64, tally: &mut Tally) {
         let (n1, n2) = (imp.v.len() as u32, host.v.len() as u32);
         if n1 == 0 {
             return;

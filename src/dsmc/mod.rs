@@ -62,11 +62,7 @@ pub fn initial_state(settings: &DsmcSettings, opts: &RunOptions) -> InitialState
 /// Errors: invalid settings (naming the flag); a degenerate state (e.g. all host velocities
 /// vanished). An interruption request ([`crate::interrupt`]) stops every replica at its next
 /// safe point; the report then holds what was sampled and `interrupted = true`.
-pub fn simulate(
-    problem: &ImpurityProblem,
-    settings: &DsmcSettings,
-    opts: &RunOptions,
-) -> Result<DsmcReport> {
+pub fn simulate(problem: &ImpurityProblem, settings: &DsmcSettings, opts: &RunOptions) -> Result<DsmcReport> {
     settings.validate()?;
     let init = initial_state(settings, opts);
     init.validate()?;
@@ -75,16 +71,10 @@ pub fn simulate(
     let pb = crate::io::progress_bar((settings.replicas * n_samples) as u64, "dsmc", opts.quiet);
     let tick = || pb.inc(1);
     let ropts = ReplicaOptions::default();
-    let runs: Vec<ReplicaRun> = (0..settings.replicas)
-        .into_par_iter()
-        .map(|r| run_replica(problem, settings, &init, r, &ropts, &tick))
-        .collect();
+    let runs: Vec<ReplicaRun> =
+        (0..settings.replicas).into_par_iter().map(|r| run_replica(problem, settings, &init, r, &ropts, &tick)).collect();
     pb.finish_and_clear();
-    if let Some((r, msg)) = runs
-        .iter()
-        .enumerate()
-        .find_map(|(r, x)| x.failure.as_ref().map(|m| (r, m)))
-    {
+    if let Some((r, msg)) = runs.iter().enumerate().find_map(|(r, x)| x.failure.as_ref().map(|m| (r, m))) {
         return Err(Error::Simulation(format!("replica {r}: {msg}")));
     }
     let mut report = report::build(&runs, settings.impurities, opts.keep_series, 0.0);

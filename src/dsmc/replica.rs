@@ -25,10 +25,7 @@ pub struct ReplicaOptions {
 
 impl Default for ReplicaOptions {
     fn default() -> Self {
-        ReplicaOptions {
-            remove_drift: true,
-            keep_state: false,
-        }
+        ReplicaOptions { remove_drift: true, keep_state: false }
     }
 }
 
@@ -91,20 +88,8 @@ fn measure(problem: &ImpurityProblem, gas: &Gas, time: f64) -> Observation {
     let z = Vec3::zeros();
     Observation {
         time,
-        host: SpeciesMoments::measure(
-            problem.host.mass,
-            problem.host.inertia(),
-            &gas.host.v,
-            &gas.host.omega,
-            &z,
-        ),
-        impurity: SpeciesMoments::measure(
-            problem.impurity.mass,
-            problem.impurity.inertia(),
-            &gas.impurity.v,
-            &gas.impurity.omega,
-            &z,
-        ),
+        host: SpeciesMoments::measure(problem.host.mass, problem.host.inertia(), &gas.host.v, &gas.host.omega, &z),
+        impurity: SpeciesMoments::measure(problem.impurity.mass, problem.impurity.inertia(), &gas.impurity.v, &gas.impurity.omega, &z),
         ln_scale: gas.ln_scale,
     }
 }
@@ -120,18 +105,9 @@ fn finite(o: &Observation) -> bool {
 fn interval_rates(time: f64, t0: f64, t1: f64, dt: f64, ds: f64, ds1: f64) -> IntervalRates {
     let zeta = 2.0 * (1.0 / t1.sqrt() - 1.0 / t0.sqrt()) / dt;
     let x = (t0 / t1).sqrt() - 1.0;
-    let shape = if x.abs() < 1e-12 {
-        1.0 - 0.5 * x
-    } else {
-        x.ln_1p() / x
-    };
+    let shape = if x.abs() < 1e-12 { 1.0 - 0.5 * x } else { x.ln_1p() / x };
     let clock = dt * t0.sqrt() * shape; // integral of sqrt(T2tr) dt
-    IntervalRates {
-        time,
-        zeta,
-        nu_host: ds / clock,
-        nu_impurity: ds1 / clock,
-    }
+    IntervalRates { time, zeta, nu_host: ds / clock, nu_impurity: ds1 / clock }
 }
 
 fn run<S: Selector>(
@@ -146,20 +122,8 @@ fn run<S: Selector>(
     let t_start = Instant::now();
     let mut rng = FastRng::new(replica_seed(settings.seed, r));
     let (n2, n1) = (settings.hosts, settings.impurities);
-    let mut gas = Gas::new(
-        &problem.host,
-        &problem.impurity,
-        n2,
-        n1,
-        init,
-        opts.remove_drift,
-        &mut rng,
-    );
-    let initial = if opts.keep_state {
-        Some(gas.clone())
-    } else {
-        None
-    };
+    let mut gas = Gas::new(&problem.host, &problem.impurity, n2, n1, init, opts.remove_drift, &mut rng);
+    let initial = if opts.keep_state { Some(gas.clone()) } else { None };
     let hk = HostKernel::new(problem, n2, S::CANDIDATE_FACTOR);
     let tk = TracerKernel::new(problem, n1, S::CANDIDATE_FACTOR);
     let half = n2 as f64 / 2.0;
@@ -183,25 +147,11 @@ fn run<S: Selector>(
         while host.accepted < target {
             let dt = chunk / (hk.rate_per_bound * HostKernel::bound(&gas.host));
             let a = Instant::now();
-            tk.advance::<S>(
-                &mut gas.impurity,
-                &gas.host,
-                &mut rng,
-                &mut tb,
-                0.5 * dt,
-                &mut tracer,
-            );
+            tk.advance::<S>(&mut gas.impurity, &gas.host, &mut rng, &mut tb, 0.5 * dt, &mut tracer);
             let b = Instant::now();
             hk.advance::<S>(&mut gas.host, &mut rng, &mut hb, dt, &mut host);
             let c = Instant::now();
-            tk.advance::<S>(
-                &mut gas.impurity,
-                &gas.host,
-                &mut rng,
-                &mut tb,
-                0.5 * dt,
-                &mut tracer,
-            );
+            tk.advance::<S>(&mut gas.impurity, &gas.host, &mut rng, &mut tb, 0.5 * dt, &mut tracer);
             let d = Instant::now();
             t_tracer += (b - a).as_secs_f64() + (d - c).as_secs_f64();
             t_host += (c - b).as_secs_f64();
@@ -223,19 +173,8 @@ fn run<S: Selector>(
             break;
         }
         let ds = (host.accepted - prev_host) as f64 / half;
-        let ds1 = if n1 > 0 {
-            (tracer.accepted - prev_tracer) as f64 / n1 as f64
-        } else {
-            f64::NAN
-        };
-        rates.push(interval_rates(
-            obs.time,
-            t0,
-            obs.host.t_tr,
-            dt_interval,
-            ds,
-            ds1,
-        ));
+        let ds1 = if n1 > 0 { (tracer.accepted - prev_tracer) as f64 / n1 as f64 } else { f64::NAN };
+        rates.push(interval_rates(obs.time, t0, obs.host.t_tr, dt_interval, ds, ds1));
         series.push(obs);
         prev_host = host.accepted;
         prev_tracer = tracer.accepted;
@@ -254,14 +193,5 @@ fn run<S: Selector>(
     counters.add("measure", t_measure);
     counters.add("rescale", t_rescale);
     let states = initial.map(|i| (i, gas));
-    ReplicaRun {
-        series,
-        rates,
-        host,
-        tracer,
-        counters,
-        interrupted,
-        failure,
-        states,
-    }
+    ReplicaRun { series, rates, host, tracer, counters, interrupted, failure, states }
 }

@@ -80,14 +80,7 @@ pub struct DsmcReport {
 }
 
 fn missing(why: &str) -> Estimate {
-    Estimate {
-        mean: f64::NAN,
-        stderr: f64::NAN,
-        start: 0,
-        samples: 0,
-        stationary: false,
-        reason: Some(why.into()),
-    }
+    Estimate { mean: f64::NAN, stderr: f64::NAN, start: 0, samples: 0, stationary: false, reason: Some(why.into()) }
 }
 
 fn estimate(runs: &[ReplicaRun], f: impl Fn(&ReplicaRun) -> Vec<f64>) -> Estimate {
@@ -96,16 +89,8 @@ fn estimate(runs: &[ReplicaRun], f: impl Fn(&ReplicaRun) -> Vec<f64>) -> Estimat
 }
 
 fn cumulants(runs: &[ReplicaRun], pick: fn(&Observation) -> &SpeciesMoments) -> CumulantEstimates {
-    let of = |g: fn(&Cumulants) -> f64| {
-        estimate(runs, |r| {
-            r.series.iter().map(|o| g(&pick(o).cumulants)).collect()
-        })
-    };
-    CumulantEstimates {
-        a20: of(|c| c.a20),
-        a02: of(|c| c.a02),
-        a11: of(|c| c.a11),
-    }
+    let of = |g: fn(&Cumulants) -> f64| estimate(runs, |r| r.series.iter().map(|o| g(&pick(o).cumulants)).collect());
+    CumulantEstimates { a20: of(|c| c.a20), a02: of(|c| c.a02), a11: of(|c| c.a11) }
 }
 
 fn mean_observation(obs: &[&Observation]) -> Observation {
@@ -121,32 +106,17 @@ fn mean_observation(obs: &[&Observation]) -> Observation {
             a11: avg(&|o| p(o).cumulants.a11),
         },
     };
-    Observation {
-        time: avg(&|o| o.time),
-        host: species(|o| &o.host),
-        impurity: species(|o| &o.impurity),
-        ln_scale: avg(&|o| o.ln_scale),
-    }
+    Observation { time: avg(&|o| o.time), host: species(|o| &o.host), impurity: species(|o| &o.impurity), ln_scale: avg(&|o| o.ln_scale) }
 }
 
 fn mean_rates(rs: &[&IntervalRates]) -> IntervalRates {
     let n = rs.len() as f64;
     let avg = |f: fn(&IntervalRates) -> f64| rs.iter().map(|r| f(r)).sum::<f64>() / n;
-    IntervalRates {
-        time: avg(|r| r.time),
-        zeta: avg(|r| r.zeta),
-        nu_host: avg(|r| r.nu_host),
-        nu_impurity: avg(|r| r.nu_impurity),
-    }
+    IntervalRates { time: avg(|r| r.time), zeta: avg(|r| r.zeta), nu_host: avg(|r| r.nu_host), nu_impurity: avg(|r| r.nu_impurity) }
 }
 
 /// Analyse the replicas of a finished (or interrupted) run.
-pub fn build(
-    runs: &[ReplicaRun],
-    impurities: usize,
-    keep_series: bool,
-    wall_seconds: f64,
-) -> DsmcReport {
+pub fn build(runs: &[ReplicaRun], impurities: usize, keep_series: bool, wall_seconds: f64) -> DsmcReport {
     let t0 = std::time::Instant::now();
     let has_imp = impurities > 0;
     let theta = estimate(runs, |r| r.series.iter().map(|o| o.theta()).collect());
@@ -159,21 +129,13 @@ pub fn build(
             estimate(runs, |r| r.rates.iter().map(|x| x.nu_impurity).collect()),
         )
     } else {
-        (
-            missing("no impurities"),
-            missing("no impurities"),
-            missing("no impurities"),
-        )
+        (missing("no impurities"), missing("no impurities"), missing("no impurities"))
     };
     let host_c = cumulants(runs, |o| &o.host);
     let imp_c = if has_imp {
         cumulants(runs, |o| &o.impurity)
     } else {
-        CumulantEstimates {
-            a20: missing("no impurities"),
-            a02: missing("no impurities"),
-            a11: missing("no impurities"),
-        }
+        CumulantEstimates { a20: missing("no impurities"), a02: missing("no impurities"), a11: missing("no impurities") }
     };
     let mut nonstationary = Vec::new();
     let mut check = |name: &str, e: &Estimate| {
@@ -189,13 +151,9 @@ pub fn build(
     }
     let (series, series_rates) = if keep_series {
         let len = runs.iter().map(|r| r.series.len()).min().unwrap_or(0);
-        let s = (0..len)
-            .map(|k| mean_observation(&runs.iter().map(|r| &r.series[k]).collect::<Vec<_>>()))
-            .collect();
+        let s = (0..len).map(|k| mean_observation(&runs.iter().map(|r| &r.series[k]).collect::<Vec<_>>())).collect();
         let lr = runs.iter().map(|r| r.rates.len()).min().unwrap_or(0);
-        let sr = (0..lr)
-            .map(|k| mean_rates(&runs.iter().map(|r| &r.rates[k]).collect::<Vec<_>>()))
-            .collect();
+        let sr = (0..lr).map(|k| mean_rates(&runs.iter().map(|r| &r.rates[k]).collect::<Vec<_>>())).collect();
         (s, sr)
     } else {
         (Vec::new(), Vec::new())
@@ -206,14 +164,8 @@ pub fn build(
     }
     let host_collisions: u64 = runs.iter().map(|r| r.host.accepted).sum();
     let impurity_collisions: u64 = runs.iter().map(|r| r.tracer.accepted).sum();
-    let candidates = runs
-        .iter()
-        .map(|r| r.host.candidates + r.tracer.candidates)
-        .sum();
-    let reached = runs
-        .iter()
-        .map(|r| r.series.last().map_or(0.0, |o| o.time))
-        .fold(f64::INFINITY, f64::min);
+    let candidates = runs.iter().map(|r| r.host.candidates + r.tracer.candidates).sum();
+    let reached = runs.iter().map(|r| r.series.last().map_or(0.0, |o| o.time)).fold(f64::INFINITY, f64::min);
     timings.add("analysis", t0.elapsed().as_secs_f64());
     DsmcReport {
         stationary: nonstationary.is_empty(),
@@ -222,14 +174,8 @@ pub fn build(
         tau_rot,
         theta,
         zeta,
-        cumulants: SpeciesCumulants {
-            host: host_c,
-            impurity: imp_c,
-        },
-        collision_frequency: CollisionFrequencies {
-            host: nu_host,
-            impurity: nu_imp,
-        },
+        cumulants: SpeciesCumulants { host: host_c, impurity: imp_c },
+        collision_frequency: CollisionFrequencies { host: nu_host, impurity: nu_imp },
         collisions: host_collisions + impurity_collisions,
         host_collisions,
         impurity_collisions,

@@ -170,16 +170,8 @@ mod tests {
             c2 += c * c;
             tr += s - nh * c;
         }
-        assert!(
-            (c1 / nf - 2.0 / 3.0).abs() < 5.0 * (1.0f64 / 18.0 / nf).sqrt(),
-            "{}",
-            c1 / nf
-        );
-        assert!(
-            (c2 / nf - 0.5).abs() < 5.0 * (1.0f64 / 12.0 / nf).sqrt(),
-            "{}",
-            c2 / nf
-        );
+        assert!((c1 / nf - 2.0 / 3.0).abs() < 5.0 * (1.0f64 / 18.0 / nf).sqrt(), "{}", c1 / nf);
+        assert!((c2 / nf - 0.5).abs() < 5.0 * (1.0f64 / 12.0 / nf).sqrt(), "{}", c2 / nf);
         assert!(tr.norm() / nf < 0.005);
     }
 }

@@ -32,22 +32,14 @@ pub struct InitialState {
 impl Default for InitialState {
     /// Equal temperatures: all ratios 1.
     fn default() -> Self {
-        InitialState {
-            theta: 1.0,
-            tau_tr: 1.0,
-            tau_rot: 1.0,
-        }
+        InitialState { theta: 1.0, tau_tr: 1.0, tau_rot: 1.0 }
     }
 }
 
 impl InitialState {
     /// Every ratio finite and > 0 (errors name `initial.<ratio>`).
     pub fn validate(&self) -> Result<()> {
-        for (name, v) in [
-            ("initial.theta", self.theta),
-            ("initial.tau_tr", self.tau_tr),
-            ("initial.tau_rot", self.tau_rot),
-        ] {
+        for (name, v) in [("initial.theta", self.theta), ("initial.tau_tr", self.tau_tr), ("initial.tau_rot", self.tau_rot)] {
             crate::error::check_positive(name, v)?;
         }
         Ok(())
@@ -101,26 +93,14 @@ impl DsmcSettings {
     /// Validate ranges (errors name the flag).
     pub fn validate(&self) -> Result<()> {
         if self.hosts < 2 || self.hosts > MAX_PARTICLES {
-            return Err(Error::invalid(
-                "hosts",
-                self.hosts,
-                format!("an integer in [2, {MAX_PARTICLES}]"),
-            ));
+            return Err(Error::invalid("hosts", self.hosts, format!("an integer in [2, {MAX_PARTICLES}]")));
         }
         if self.impurities > MAX_PARTICLES {
-            return Err(Error::invalid(
-                "impurities",
-                self.impurities,
-                format!("an integer in [0, {MAX_PARTICLES}]"),
-            ));
+            return Err(Error::invalid("impurities", self.impurities, format!("an integer in [0, {MAX_PARTICLES}]")));
         }
         crate::error::check_positive("collisions-per-particle", self.collisions_per_particle)?;
         if self.replicas < 1 || self.replicas > 100_000 {
-            return Err(Error::invalid(
-                "replicas",
-                self.replicas,
-                "an integer in [1, 100000]",
-            ));
+            return Err(Error::invalid("replicas", self.replicas, "an integer in [1, 100000]"));
         }
         crate::error::check_positive("sample-interval", self.sample_interval)?;
         if self.collisions_per_particle / self.sample_interval > MAX_SAMPLES {
@@ -148,69 +128,21 @@ mod tests {
             let e = s.validate().unwrap_err();
             assert!(e.is_usage() && e.to_string().contains(flag), "{e}");
         };
-        bad(
-            DsmcSettings {
-                hosts: 1,
-                ..Default::default()
-            },
-            "hosts",
-        );
-        bad(
-            DsmcSettings {
-                collisions_per_particle: 0.0,
-                ..Default::default()
-            },
-            "collisions-per-particle",
-        );
-        bad(
-            DsmcSettings {
-                collisions_per_particle: f64::NAN,
-                ..Default::default()
-            },
-            "collisions-per-particle",
-        );
-        bad(
-            DsmcSettings {
-                replicas: 0,
-                ..Default::default()
-            },
-            "replicas",
-        );
-        bad(
-            DsmcSettings {
-                sample_interval: -1.0,
-                ..Default::default()
-            },
-            "sample-interval",
-        );
-        let init = InitialState {
-            theta: 0.0,
-            ..Default::default()
-        };
-        bad(
-            DsmcSettings {
-                initial: Some(init),
-                ..Default::default()
-            },
-            "initial.theta",
-        );
+        bad(DsmcSettings { hosts: 1, ..Default::default() }, "hosts");
+        bad(DsmcSettings { collisions_per_particle: 0.0, ..Default::default() }, "collisions-per-particle");
+        bad(DsmcSettings { collisions_per_particle: f64::NAN, ..Default::default() }, "collisions-per-particle");
+        bad(DsmcSettings { replicas: 0, ..Default::default() }, "replicas");
+        bad(DsmcSettings { sample_interval: -1.0, ..Default::default() }, "sample-interval");
+        let init = InitialState { theta: 0.0, ..Default::default() };
+        bad(DsmcSettings { initial: Some(init), ..Default::default() }, "initial.theta");
     }
 
     #[test]
     fn scene_section_round_trips_and_rejects_unknown_keys() {
-        let s: DsmcSettings =
-            toml::from_str("hosts = 100\nselection = \"sphere\"\n[initial]\ntheta = 2.0\n")
-                .unwrap();
+        let s: DsmcSettings = toml::from_str("hosts = 100\nselection = \"sphere\"\n[initial]\ntheta = 2.0\n").unwrap();
         assert_eq!(s.hosts, 100);
         assert_eq!(s.selection, Selection::Sphere);
-        assert_eq!(
-            s.initial,
-            Some(InitialState {
-                theta: 2.0,
-                tau_tr: 1.0,
-                tau_rot: 1.0
-            })
-        );
+        assert_eq!(s.initial, Some(InitialState { theta: 2.0, tau_tr: 1.0, tau_rot: 1.0 }));
         assert!(toml::from_str::<DsmcSettings>("hostz = 3").is_err());
     }
 }

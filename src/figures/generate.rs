@@ -49,15 +49,7 @@ impl FigureName {
     /// Every single figure (not `All`).
     pub fn every() -> [FigureName; 7] {
         use FigureName::*;
-        [
-            Fig2a,
-            Fig2b,
-            Branches,
-            Transient,
-            Cumulants,
-            StabilityMap,
-            AccuracyVsCost,
-        ]
+        [Fig2a, Fig2b, Branches, Transient, Cumulants, StabilityMap, AccuracyVsCost]
     }
 }
 
@@ -108,10 +100,7 @@ pub fn fig2_sizes(alpha: f64, quality: Quality) -> (Vec<f64>, Vec<f64>) {
     let theory = fig2::log_grid(lo, hi, if quality == Quality::Quick { 60 } else { 240 });
     let sims = match quality {
         Quality::Quick => vec![0.5, 1.0, 1.25],
-        Quality::Full => vec![0.3, 0.4, 0.5, 0.7, 1.0, 1.2, 1.4, 1.7, 2.0, 2.5]
-            .into_iter()
-            .filter(|s| *s >= lo && *s <= hi)
-            .collect(),
+        Quality::Full => vec![0.3, 0.4, 0.5, 0.7, 1.0, 1.2, 1.4, 1.7, 2.0, 2.5].into_iter().filter(|s| *s >= lo && *s <= hi).collect(),
     };
     (theory, sims)
 }
@@ -124,51 +113,21 @@ pub fn fig2_range(_alpha: f64) -> (f64, f64) {
 /// DSMC run size at `quality`.
 pub fn dsmc_size(quality: Quality) -> RunSize {
     match quality {
-        Quality::Quick => RunSize {
-            hosts: 2000,
-            impurities: 1000,
-            collisions_per_particle: 200.0,
-            replicas: 2,
-            seed: 1,
-        },
-        Quality::Full => RunSize {
-            hosts: 10_000,
-            impurities: 5000,
-            collisions_per_particle: 400.0,
-            replicas: 4,
-            seed: 1,
-        },
+        Quality::Quick => RunSize { hosts: 2000, impurities: 1000, collisions_per_particle: 200.0, replicas: 2, seed: 1 },
+        Quality::Full => RunSize { hosts: 10_000, impurities: 5000, collisions_per_particle: 400.0, replicas: 4, seed: 1 },
     }
 }
 
 /// MD run size at `quality` (None: skipped, with a note in the figure).
 pub fn md_size(quality: Quality) -> Option<RunSize> {
     match quality {
-        Quality::Quick => Some(RunSize {
-            hosts: 1000,
-            impurities: 20,
-            collisions_per_particle: 100.0,
-            replicas: 1,
-            seed: 1,
-        }),
-        Quality::Full => Some(RunSize {
-            hosts: 4000,
-            impurities: 40,
-            collisions_per_particle: 300.0,
-            replicas: 1,
-            seed: 1,
-        }),
+        Quality::Quick => Some(RunSize { hosts: 1000, impurities: 20, collisions_per_particle: 100.0, replicas: 1, seed: 1 }),
+        Quality::Full => Some(RunSize { hosts: 4000, impurities: 40, collisions_per_particle: 300.0, replicas: 1, seed: 1 }),
     }
 }
 
 fn settings(quality: Quality, sims: &Simulators, extra: serde_json::Value) -> serde_json::Value {
-    let req = |size: Option<RunSize>| {
-        size.map(|s| super::sim::SimRequest {
-            size: s,
-            keep_series: false,
-            initial: None,
-        })
-    };
+    let req = |size: Option<RunSize>| size.map(|s| super::sim::SimRequest { size: s, keep_series: false, initial: None });
     json!({
         "quality": format!("{quality:?}").to_lowercase(),
         "dsmc": sims.dsmc.zip(req(Some(dsmc_size(quality)))).map(|(s, r)| s.settings_json(&r)),
@@ -192,31 +151,17 @@ fn write(out: &Path, name: FigureName, fig: &Figure, csv: &Csv, t0: Instant) -> 
     let csvp = data.join(format!("{}.csv", name.stem()));
     csv.write(&csvp)?;
     fig.write_svg(&svg)?;
-    Ok(Written {
-        name,
-        svg,
-        csv: csvp,
-        seconds: t0.elapsed().as_secs_f64(),
-    })
+    Ok(Written { name, svg, csv: csvp, seconds: t0.elapsed().as_secs_f64() })
 }
 
 /// Generate `name` (or all) into `out_dir`.
-pub fn generate(
-    name: FigureName,
-    quality: Quality,
-    sims: &Simulators,
-    out_dir: &Path,
-    quiet: bool,
-) -> Result<Vec<Written>> {
+pub fn generate(name: FigureName, quality: Quality, sims: &Simulators, out_dir: &Path, quiet: bool) -> Result<Vec<Written>> {
     std::fs::create_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
     if name == FigureName::All {
         // figures share runs (fig2a and cumulants): compute each once
         let dsmc = sims.dsmc.map(Cached::new);
         let md = sims.md.map(Cached::new);
-        let cached = Simulators {
-            dsmc: dsmc.as_ref().map(|s| s as &dyn Simulator),
-            md: md.as_ref().map(|s| s as &dyn Simulator),
-        };
+        let cached = Simulators { dsmc: dsmc.as_ref().map(|s| s as &dyn Simulator), md: md.as_ref().map(|s| s as &dyn Simulator) };
         let mut v = Vec::new();
         for n in FigureName::every() {
             v.extend(generate(n, quality, &cached, out_dir, quiet)?);
@@ -224,31 +169,12 @@ pub fn generate(
         return Ok(v);
     }
     let t0 = Instant::now();
-    let command = format!(
-        "figure {}{}",
-        name.stem(),
-        if quality == Quality::Quick {
-            " --quick"
-        } else {
-            ""
-        }
-    );
+    let command = format!("figure {}{}", name.stem(), if quality == Quality::Quick { " --quick" } else { "" });
     let prov = |problem: &ImpurityProblem, extra: serde_json::Value| {
-        crate::provenance::provenance(
-            &command,
-            problem,
-            &settings(quality, sims, extra),
-            Some(dsmc_size(quality).seed),
-        )
+        crate::provenance::provenance(&command, problem, &settings(quality, sims, extra), Some(dsmc_size(quality).seed))
     };
-    let need_dsmc = || {
-        sims.dsmc.ok_or_else(|| {
-            Error::InvalidInput(format!(
-                "figure {} needs DSMC, not available in this build",
-                name.stem()
-            ))
-        })
-    };
+    let need_dsmc =
+        || sims.dsmc.ok_or_else(|| Error::InvalidInput(format!("figure {} needs DSMC, not available in this build", name.stem())));
     let written = match name {
         FigureName::Fig2a | FigureName::Fig2b => {
             let alpha = if name == FigureName::Fig2a { 0.9 } else { 0.7 };
@@ -266,10 +192,8 @@ pub fn generate(
             }
             data.notes.extend(md_note(sims, quality));
             let fig = fig2::figure(&data, alpha, name.stem());
-            let csv = data.to_csv(prov(
-                &fig2::scene(alpha, 1.0)?,
-                json!({"alpha": alpha, "sim_sizes": sim_sizes, "mass_ratio": "size_ratio^3"}),
-            ));
+            let csv =
+                data.to_csv(prov(&fig2::scene(alpha, 1.0)?, json!({"alpha": alpha, "sim_sizes": sim_sizes, "mass_ratio": "size_ratio^3"})));
             write(out_dir, name, &fig, &csv, t0)?
         }
         FigureName::Branches => {
@@ -277,24 +201,14 @@ pub fn generate(
             let sizes = fig2::log_grid(lo, hi, if quality == Quality::Quick { 60 } else { 200 });
             let rows = branches::compute(0.9, &sizes)?;
             let fig = branches::figure(&rows, 0.9);
-            let csv = branches::to_csv(
-                &rows,
-                prov(
-                    &fig2::scene(0.9, 1.0)?,
-                    json!({"alpha": 0.9, "sizes": [lo, hi, sizes.len()]}),
-                ),
-            );
+            let csv = branches::to_csv(&rows, prov(&fig2::scene(0.9, 1.0)?, json!({"alpha": 0.9, "sizes": [lo, hi, sizes.len()]})));
             write(out_dir, name, &fig, &csv, t0)?
         }
         FigureName::Transient => {
             let problem = seed_scene();
             let spec = transient::TransientSpec {
                 problem,
-                t_max: if quality == Quality::Quick {
-                    20.0
-                } else {
-                    40.0
-                },
+                t_max: if quality == Quality::Quick { 20.0 } else { 40.0 },
                 theory_points: 400,
                 sim_points: 60,
                 dsmc: sims.dsmc.map(|_| dsmc_size(quality)),
@@ -303,7 +217,10 @@ pub fn generate(
             if sims.dsmc.is_none() {
                 data.notes.push("DSMC not available in this build".into());
             }
-            let fig = transient::figure(&data, &format!("from equal temperatures: α = 0.9, β = −0.5, κ = 2/5, σ1/σ2 = {SEED_SIZE}, m1/m2 = {}", SEED_SIZE.powi(3)));
+            let fig = transient::figure(
+                &data,
+                &format!("from equal temperatures: α = 0.9, β = −0.5, κ = 2/5, σ1/σ2 = {SEED_SIZE}, m1/m2 = {}", SEED_SIZE.powi(3)),
+            );
             let csv = data.to_csv(prov(&problem, json!({"t_max": spec.t_max})));
             write(out_dir, name, &fig, &csv, t0)?
         }
@@ -312,53 +229,29 @@ pub fn generate(
             let (_, sizes) = fig2_sizes(0.9, quality);
             let data = cumulants::compute(0.9, &sizes, dsmc_size(quality), dsmc, quiet)?;
             let fig = cumulants::figure(&data, 0.9);
-            let csv = data.to_csv(prov(
-                &fig2::scene(0.9, 1.0)?,
-                json!({"alpha": 0.9, "sizes": sizes}),
-            ));
+            let csv = data.to_csv(prov(&fig2::scene(0.9, 1.0)?, json!({"alpha": 0.9, "sizes": sizes})));
             write(out_dir, name, &fig, &csv, t0)?
         }
         FigureName::StabilityMap => {
-            let (nf, nc) = if quality == Quality::Quick {
-                (41, 3)
-            } else {
-                (121, 6)
-            };
-            let fine = stability_map::Grid {
-                n_beta: nf,
-                n_size: nf,
-                size_min: 0.1,
-                size_max: 100.0,
-            };
-            let coarse = stability_map::Grid {
-                n_beta: nc,
-                n_size: nc,
-                size_min: 0.3,
-                size_max: 3.0,
-            };
+            let (nf, nc) = if quality == Quality::Quick { (41, 3) } else { (121, 6) };
+            let fine = stability_map::Grid { n_beta: nf, n_size: nf, size_min: 0.1, size_max: 100.0 };
+            let coarse = stability_map::Grid { n_beta: nc, n_size: nc, size_min: 0.3, size_max: 3.0 };
             let mut theory = Vec::new();
             let mut deviation = Vec::new();
             for alpha in [0.9, 0.7] {
                 theory.push((alpha, stability_map::theory_map(alpha, &fine)?));
                 if let Some(d) = sims.dsmc {
-                    deviation.push((
-                        alpha,
-                        stability_map::deviation_map(alpha, &coarse, dsmc_size(quality), d, quiet)?,
-                    ));
+                    deviation.push((alpha, stability_map::deviation_map(alpha, &coarse, dsmc_size(quality), d, quiet)?));
                 }
             }
             let fig = stability_map::figure(&theory, &deviation);
             let mut csv = stability_map::to_csv(
                 &theory,
                 &deviation,
-                prov(
-                    &stability_map::scene(0.9, -0.5, 1.0)?,
-                    json!({"fine": format!("{fine:?}"), "coarse": format!("{coarse:?}")}),
-                ),
+                prov(&stability_map::scene(0.9, -0.5, 1.0)?, json!({"fine": format!("{fine:?}"), "coarse": format!("{coarse:?}")})),
             );
             if sims.dsmc.is_none() {
-                csv.notes
-                    .push("DSMC not available in this build: deviation map left out".into());
+                csv.notes.push("DSMC not available in this build: deviation map left out".into());
             }
             write(out_dir, name, &fig, &csv, t0)?
         }
@@ -366,15 +259,9 @@ pub fn generate(
             let dsmc = need_dsmc()?;
             let spec = cost_spec(quality, sims);
             let rows = accuracy_cost::compute(&spec, dsmc, sims.md, quiet)?;
-            let fig =
-                accuracy_cost::figure(&rows, &format!("σ1/σ2 = {SEED_SIZE}, α = 0.9, β = −0.5"));
-            let mut csv = accuracy_cost::to_csv(
-                &rows,
-                prov(
-                    &spec.problem,
-                    json!({"dsmc_runs": spec.dsmc.len(), "md_runs": spec.md.len()}),
-                ),
-            );
+            let fig = accuracy_cost::figure(&rows, &format!("σ1/σ2 = {SEED_SIZE}, α = 0.9, β = −0.5"));
+            let mut csv =
+                accuracy_cost::to_csv(&rows, prov(&spec.problem, json!({"dsmc_runs": spec.dsmc.len(), "md_runs": spec.md.len()})));
             csv.notes.extend(md_note(sims, quality));
             write(out_dir, name, &fig, &csv, t0)?
         }
@@ -387,50 +274,21 @@ pub fn generate(
 pub fn cost_spec(quality: Quality, sims: &Simulators) -> accuracy_cost::CostSpec {
     let base = dsmc_size(quality);
     let (sizes, lengths, reference): (&[usize], &[f64], RunSize) = match quality {
-        Quality::Quick => (
-            &[200, 1000],
-            &[50.0, 200.0],
-            RunSize {
-                hosts: 8000,
-                collisions_per_particle: 400.0,
-                ..base
-            },
-        ),
-        Quality::Full => (
-            &[300, 1000, 3000, 10_000],
-            &[50.0, 200.0, 800.0],
-            RunSize {
-                hosts: 40_000,
-                collisions_per_particle: 1500.0,
-                ..base
-            },
-        ),
+        Quality::Quick => (&[200, 1000], &[50.0, 200.0], RunSize { hosts: 8000, collisions_per_particle: 400.0, ..base }),
+        Quality::Full => {
+            (&[300, 1000, 3000, 10_000], &[50.0, 200.0, 800.0], RunSize { hosts: 40_000, collisions_per_particle: 1500.0, ..base })
+        }
     };
     let mut dsmc = Vec::new();
     for &n in sizes {
         for &l in lengths {
-            dsmc.push(RunSize {
-                hosts: n,
-                impurities: n / 2,
-                collisions_per_particle: l,
-                ..base
-            });
+            dsmc.push(RunSize { hosts: n, impurities: n / 2, collisions_per_particle: l, ..base });
         }
     }
-    dsmc.push(RunSize {
-        impurities: reference.hosts / 2,
-        ..reference
-    });
+    dsmc.push(RunSize { impurities: reference.hosts / 2, ..reference });
     let md = match (sims.md, md_size(quality)) {
-        (Some(_), Some(m)) => [500, 1000, 2000, 4000]
-            .iter()
-            .map(|&n| RunSize { hosts: n, ..m })
-            .collect(),
+        (Some(_), Some(m)) => [500, 1000, 2000, 4000].iter().map(|&n| RunSize { hosts: n, ..m }).collect(),
         _ => Vec::new(),
     };
-    accuracy_cost::CostSpec {
-        problem: seed_scene(),
-        dsmc,
-        md,
-    }
+    accuracy_cost::CostSpec { problem: seed_scene(), dsmc, md }
 }

@@ -23,9 +23,6 @@ pub struct Scene {
 pub fn load(path: Option<&Path>) -> Result<Scene> {
     match path {
         None => Ok(Scene::default()),
-        Some(p) => Err(Error::InvalidInput(format!(
-            "{}: scene files are not supported in this build",
-            p.display()
-        ))),
+        Some(p) => Err(Error::InvalidInput(format!("{}: scene files are not supported in this build", p.display()))),
     }
 }
