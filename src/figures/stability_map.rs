@@ -187,10 +187,14 @@ pub const DEVIATION_BINS: [(f64, &str, RGBColor); 4] = [
     (f64::INFINITY, "> 15 %", RGBColor(215, 48, 39)),
 ];
 
-/// Deviation class: bin index, or 4 = no theory HCS, 5 = DSMC not stationary, 6 = not simulated.
+/// Deviation class: bin index, or 4 = no HCS in the theory, 5 = DSMC not stationary,
+/// 6 = not simulated.
 pub fn deviation_class(c: &MapCell) -> usize {
     if c.dsmc_stationary.is_none() {
         return 6;
+    }
+    if !c.hcs {
+        return 4;
     }
     if c.dsmc_stationary == Some(false) {
         return 5;

@@ -79,27 +79,23 @@ impl Svg {
             })
             .collect()
     }
-    /// Vertical two-point polylines (error bars) of colour `color`.
+    /// Vertical two-point polylines (error bars; a tiny bar may round to zero length) of colour `color`.
     pub fn error_bars(&self, color: &str) -> usize {
         self.polylines()
             .iter()
-            .filter(|p| {
-                p.stroke.eq_ignore_ascii_case(color)
-                    && p.points.len() == 2
-                    && p.points[0].0 == p.points[1].0
-                    && p.points[0].1 != p.points[1].1
-            })
+            .filter(|p| p.stroke.eq_ignore_ascii_case(color) && p.points.len() == 2 && p.points[0].0 == p.points[1].0)
             .count()
     }
-    /// Crosses of colour `color`: pairs of 2-point diagonal polylines; counts the diagonals / 2.
+    /// Crosses of colour `color`: pairs of 2-point diagonals spanning 2 x 5 px (the symbol size),
+    /// which tells them from the 2-point dashes of a dashed line.
     pub fn crosses(&self, color: &str) -> usize {
         self.polylines()
             .iter()
             .filter(|p| {
                 p.stroke.eq_ignore_ascii_case(color)
                     && p.points.len() == 2
-                    && (p.points[0].0 - p.points[1].0).abs() == (p.points[0].1 - p.points[1].1).abs()
-                    && p.points[0].0 != p.points[1].0
+                    && (p.points[0].0 - p.points[1].0).abs() == 10.0
+                    && (p.points[0].1 - p.points[1].1).abs() == 10.0
             })
             .count()
             / 2

@@ -1,0 +1,272 @@
+//! Every figure renders from a small data set with its expected series, axis labels and legend
+//! entries (checked by parsing the SVG), and the figure data obey the physics they plot.
+
+mod figures_util;
+
+use figures_util::{StandIn, Svg};
+use roughgas::figures::sim::{RunSize, Source, Value};
+use roughgas::figures::{accuracy_cost, branches, cumulants, curves::Curves, fig2, stability_map, transient};
+use roughgas::theory::RootKind;
+
+const BLUE: &str = "#0072B2";
+const RED: &str = "#D55E00";
+
+fn small_run() -> RunSize {
+    RunSize { hosts: 100, impurities: 10, collisions_per_particle: 10.0, replicas: 1, seed: 1 }
+}
+
+fn dsmc_stand_in(stationary_below: f64) -> StandIn {
+    StandIn { source: Source::Dsmc, factor: 1.02, stationary_below }
+}
+
+#[test]
+fn fig2_theory_is_one_for_an_impurity_identical_to_the_host() {
+    // sigma1/sigma2 = 1 with m1/m2 = 1^3 and equal coefficients: the impurity is a host particle.
+    for alpha in [0.9, 0.7] {
+        let spec = fig2::Fig2Spec { alpha, theory_sizes: vec![0.5, 1.0, 2.0], sim_sizes: vec![], dsmc: None, md: None };
+        let d = fig2::compute(&spec, None, None, true).unwrap();
+        for q in fig2::QUANTITIES {
+            let at1 = d.select(Source::Theory, q).into_iter().find(|r| r.x == 1.0).unwrap().value;
+            assert!((at1 - 1.0).abs() < 1e-9, "alpha {alpha} {q} = {at1}");
+        }
+        // heavier (larger, equal-density) impurities are hotter than the host, lighter ones colder
+        let tr = d.select(Source::Theory, "tau_tr");
+        assert!(tr[0].value < 1.0 && tr[2].value > 1.0, "{:?}", tr);
+    }
+}
+
+#[test]
+fn fig2_renders_theory_lines_filled_dsmc_open_md_and_marks_non_stationary_points() {
+    let spec = fig2::Fig2Spec {
+        alpha: 0.9,
+        theory_sizes: fig2::log_grid(0.5, 2.0, 20),
+        sim_sizes: vec![0.5, 1.0, 1.5],
+        dsmc: Some(small_run()),
+        md: Some(small_run()),
+    };
+    let dsmc = dsmc_stand_in(1.2); // the size 1.5 point is "not stationary"
+    let md = StandIn { source: Source::Md, factor: 0.98, stationary_below: 10.0 };
+    let mut data = fig2::compute(&spec, Some(&dsmc), Some(&md), true).unwrap();
+    data.notes.push("a note for the legend".into());
+    let svg = Svg::parse(&fig2::figure(&data, 0.9, "fig2a").to_svg().unwrap());
+    svg.assert_texts(&[
+        "σ1/σ2 (reduced)",
+        "temperature ratio (reduced)",
+        "T1tr/T2tr theory",
+        "T1rot/T2rot theory",
+        "T1tr/T2tr DSMC",
+        "T1rot/T2rot DSMC",
+        "T1tr/T2tr DSMC (not stationary)",
+        "T1rot/T2rot DSMC (not stationary)",
+        "T1tr/T2tr MD",
+        "T1rot/T2rot MD",
+        "a note for the legend",
+    ]);
+    assert!(svg.has_text_containing("fig2a: α = 0.9"));
+    // theory lines: 20 points each (solid blue, dashed red)
+    assert_eq!(svg.longest_line(BLUE), 20);
+    // DSMC: 2 stationary sizes x 2 quantities filled circles + 2 legend samples
+    assert_eq!(svg.circles(true), 2 * 2 + 2);
+    // non-stationary: one cross per quantity + legend samples
+    assert_eq!(svg.crosses(BLUE), 2);
+    assert_eq!(svg.crosses(RED), 2);
+    // error bars on every simulation point in range: DSMC 3 + MD 3 per colour
+    assert_eq!(svg.error_bars(BLUE), 6);
+    // MD are open squares: rect elements without fill in blue/red, 3 points + legend each
+    let csv = data.to_csv(serde_json::json!({"test": true}));
+    let back = Curves::from_csv(&roughgas::figures::table::Csv::parse(&csv.to_text()).unwrap(), "size_ratio", &fig2::QUANTITIES).unwrap();
+    assert_eq!(back.rows.len(), data.rows.len());
+    assert_eq!(back.notes, data.notes);
+    for (a, b) in back.rows.iter().zip(&data.rows) {
+        assert_eq!((a.x, a.source, a.quantity, a.stationary), (b.x, b.source, b.quantity, b.stationary));
+        assert!(a.value == b.value || (a.value.is_nan() && b.value.is_nan()));
+    }
+}
+
+#[test]
+fn fig2_shades_sizes_without_theory_hcs() {
+    let mut d = Curves::new("size_ratio");
+    for (k, x) in [0.5, 1.0, 1.5, 2.0, 2.5].iter().enumerate() {
+        d.theory(*x, "tau_tr", if k < 3 { Some(1.0 + x) } else { None });
+        d.theory(*x, "tau_rot", if k < 3 { Some(2.0 * x) } else { None });
+    }
+    assert_eq!(fig2::no_hcs_ranges(&d), vec![(1.75, 2.5)]);
+    let svg = Svg::parse(&fig2::figure(&d, 0.7, "fig2b").to_svg().unwrap());
+    assert!(svg.has_text("no HCS in theory (σ1/σ2 > 1.75)"), "{:?}", svg.texts());
+    // the theory line stops where the HCS does: 3 points
+    assert_eq!(svg.longest_line(BLUE), 3);
+}
+
+#[test]
+fn branches_have_four_roots_one_physical_and_obey_the_speed_variable() {
+    let sizes = [0.5, 1.0, 1.4, 2.0];
+    let rows = branches::compute(0.9, &sizes).unwrap();
+    for &s in &sizes {
+        let at: Vec<_> = rows.iter().filter(|r| r.size_ratio == s).collect();
+        assert_eq!(at.len(), 4, "the quartic has four roots at size {s}");
+        let phys: Vec<_> = at.iter().filter(|r| r.physical).collect();
+        assert_eq!(phys.len(), 1, "one physical branch at size {s}");
+        let p = phys[0];
+        assert_eq!(p.kind, RootKind::Stable);
+        // x = sqrt(1 + tau_tr/mu) with mu = m1/m2 = s^3 (derivations/impurity-hcs.md eq. 2.2)
+        let mu = s * s * s;
+        assert!(p.im == 0.0 && (p.re - (1.0 + p.tau_tr.unwrap() / mu).sqrt()).abs() < 1e-9 * p.re, "{p:?}");
+        // the physical branch is the one fig2 plots
+        let h = roughgas::theory::impurity_hcs(&fig2::scene(0.9, s).unwrap());
+        assert_eq!(p.tau_tr, h.tau_tr());
+    }
+    let svg = Svg::parse(&branches::figure(&rows, 0.9).to_svg().unwrap());
+    svg.assert_texts(&["σ1/σ2 (reduced)", "physical branch", "real, positive, stable"]);
+    assert!(svg.has_text_containing("Re x"));
+    // highlighted physical line through all four sizes, in black
+    assert_eq!(svg.longest_line("#000000"), 4);
+    let csv = branches::to_csv(&rows, serde_json::json!({}));
+    assert_eq!(csv.rows.len(), 16);
+}
+
+#[test]
+fn transient_starts_at_equal_temperatures_and_relaxes_to_the_hcs() {
+    let problem = fig2::scene(0.9, 0.5).unwrap();
+    let spec = transient::TransientSpec { problem, t_max: 400.0, theory_points: 81, sim_points: 10, dsmc: Some(small_run()) };
+    let sim = dsmc_stand_in(10.0);
+    let data = transient::compute(&spec, Some(&sim)).unwrap();
+    let first = |q| data.select(Source::Theory, q)[0].value;
+    let last = |q: &str| data.select(Source::Theory, q).last().unwrap().value;
+    for q in transient::QUANTITIES {
+        assert_eq!(first(q), 1.0, "{q} starts at 1");
+    }
+    let h = roughgas::theory::impurity_hcs(&problem);
+    let host = roughgas::theory::host_hcs(&problem).theta().unwrap();
+    assert!((last("tau_tr") / h.tau_tr().unwrap() - 1.0).abs() < 1e-3, "time integration reaches the quartic's root");
+    assert!((last("tau_rot") / h.tau_rot().unwrap() - 1.0).abs() < 1e-3);
+    assert!((last("theta") / host - 1.0).abs() < 1e-3);
+    let svg = Svg::parse(&transient::figure(&data, "transient test").to_svg().unwrap());
+    svg.assert_texts(&[
+        "time (collisions per host particle)",
+        "temperature ratio (reduced)",
+        "T1tr/T2tr theory",
+        "T1rot/T2rot theory",
+        "T2rot/T2tr theory",
+        "T1tr/T2tr DSMC (replica average)",
+        "T2rot/T2tr DSMC (replica average)",
+    ]);
+    assert_eq!(svg.longest_line(BLUE), 81);
+    // the stand-in series has 41 samples at t <= 20, thinned to 10-ish symbols per quantity
+    let n = data.select(Source::Dsmc, "tau_tr").len();
+    assert!((10..=21).contains(&n), "{n}");
+    assert_eq!(svg.circles(true), 3 * n + 3);
+}
+
+#[test]
+fn cumulants_render_host_and_impurity_panels_with_the_maxwellian_reference() {
+    let sim = dsmc_stand_in(1.2);
+    let data = cumulants::compute(0.9, &[0.5, 1.0, 1.5], small_run(), &sim, true).unwrap();
+    assert_eq!(data.rows.len(), 3 * 6);
+    let svg = Svg::parse(&cumulants::figure(&data, 0.9).to_svg().unwrap());
+    svg.assert_texts(&[
+        "host cumulant (reduced)",
+        "impurity cumulant (reduced)",
+        "Maxwellian (0)",
+        "a20 DSMC",
+        "a02 DSMC",
+        "a11 DSMC",
+        "a20 DSMC (not stationary)",
+    ]);
+    // 2 panels x 3 cumulants x 2 stationary sizes, + 3 legend samples per panel
+    assert_eq!(svg.circles(true), 2 * (3 * 2 + 3));
+}
+
+#[test]
+fn stability_map_smooth_limit_has_no_hcs_and_deviation_bins_follow_the_data() {
+    let grid = stability_map::Grid { n_beta: 5, n_size: 4, size_min: 0.5, size_max: 2.0 };
+    let th = stability_map::theory_map(0.9, &grid).unwrap();
+    assert_eq!(th.len(), 20);
+    for c in &th {
+        // beta12 = -1: the impurity's spin is decoupled, no HCS for T1rot/T2rot
+        assert_eq!(c.hcs, c.beta > -1.0, "{c:?}");
+    }
+    // cell extents tile the plane
+    let area: f64 = th.iter().map(|c| (c.beta_range.1 - c.beta_range.0) * (c.size_range.1 / c.size_range.0).ln()).sum();
+    assert!((area - 2.0 * 4f64.ln()).abs() < 1e-9);
+
+    // deviation map against a stand-in that is off by exactly 3 %: every cell with an HCS in the
+    // "2 - 5 %" bin, sizes >= 1.2 flagged not stationary
+    let coarse = stability_map::Grid { n_beta: 3, n_size: 2, size_min: 0.5, size_max: 2.0 };
+    let sim = StandIn { source: Source::Dsmc, factor: 1.0 / 1.03, stationary_below: 1.2 };
+    let dev = stability_map::deviation_map(0.9, &coarse, small_run(), &sim, true).unwrap();
+    for c in &dev {
+        match stability_map::deviation_class(c) {
+            1 => assert!(c.hcs && c.size_ratio < 1.2 && (c.deviation().unwrap() - 0.03).abs() < 1e-9),
+            4 => assert!(!c.hcs),
+            5 => assert!(c.size_ratio >= 1.2),
+            k => panic!("unexpected class {k} for {c:?}"),
+        }
+    }
+    let svg = Svg::parse(&stability_map::figure(&[(0.9, th.clone())], &[(0.9, dev.clone())]).to_svg().unwrap());
+    svg.assert_texts(&[
+        "β = β22 = β12 (reduced)",
+        "σ1/σ2 (reduced), m1/m2 = (σ1/σ2)³",
+        "no HCS in theory",
+        "2 – 5 %",
+        "DSMC not stationary",
+        "max over T1tr/T2tr and T1rot/T2rot",
+    ]);
+    assert!(svg.has_text_containing("relative deviation theory vs DSMC"));
+    let csv = stability_map::to_csv(&[(0.9, th)], &[(0.9, dev)], serde_json::json!({}));
+    assert_eq!(csv.rows.len(), 20 + 6);
+}
+
+#[test]
+fn accuracy_vs_cost_measures_error_against_the_converged_run() {
+    let v = |m: f64, st: bool| Value { mean: m, stderr: 0.001, stationary: st };
+    let row = |source, role, hosts, cpu, tr, rot, st| accuracy_cost::CostRow {
+        source,
+        role,
+        hosts,
+        collisions_per_particle: 100.0,
+        replicas: 2,
+        cpu_seconds: cpu,
+        tau_tr: v(tr, st),
+        tau_rot: v(rot, st),
+    };
+    let rows = vec![
+        row(Source::Dsmc, "run", 100, 0.01, 0.55, 0.30, true),
+        row(Source::Dsmc, "run", 1000, 0.1, 0.505, 0.33, false),
+        row(Source::Dsmc, "reference", 10000, 10.0, 0.5, 0.32, true),
+        row(Source::Md, "run", 1000, 1.0, 0.52, 0.31, true),
+        row(Source::Theory, "run", 0, 1e-5, 0.49, 0.336, true),
+    ];
+    let e = accuracy_cost::relative_error(&rows[0].tau_tr, &rows[2].tau_tr).unwrap();
+    assert!((e.0 - 0.1).abs() < 1e-12 && (e.1 - 0.002).abs() < 1e-12);
+    let csv = accuracy_cost::to_csv(&rows, serde_json::json!({}));
+    assert!((csv.get(4, "rel_error_tau_rot").unwrap() - 0.05).abs() < 1e-12);
+    assert_eq!(csv.get(2, "rel_error_tau_tr"), Some(0.0));
+    let svg = Svg::parse(&accuracy_cost::figure(&rows, "test").to_svg().unwrap());
+    svg.assert_texts(&[
+        "CPU time per point (s)",
+        "relative error of T1tr/T2tr (vs converged DSMC)",
+        "relative error of T1rot/T2rot (vs converged DSMC)",
+        "DSMC runs",
+        "DSMC runs (not stationary)",
+        "MD runs",
+        "converged DSMC: its own relative standard error",
+        "theory deviation from converged DSMC",
+    ]);
+    assert!(svg.has_text("theory: 1.0e-5 s per point, deviation 2.00 %"), "{:?}", svg.texts());
+    // one stationary DSMC run per panel (+ legend)
+    assert_eq!(svg.circles(true), 2 * 2);
+    assert_eq!(svg.crosses("#8C8C8C"), 2 * 2);
+}
+
+#[test]
+fn accuracy_vs_cost_compute_runs_every_size_and_times_the_theory() {
+    let problem = fig2::scene(0.9, 0.5).unwrap();
+    let spec = accuracy_cost::CostSpec { problem, dsmc: vec![small_run(), RunSize { hosts: 1000, ..small_run() }], md: vec![small_run()] };
+    let md = StandIn { source: Source::Md, factor: 0.9, stationary_below: 10.0 };
+    let rows = accuracy_cost::compute(&spec, &dsmc_stand_in(10.0), Some(&md), true).unwrap();
+    assert_eq!(rows.len(), 4);
+    assert_eq!(rows.iter().filter(|r| r.role == "reference").count(), 1);
+    assert_eq!(accuracy_cost::reference(&rows).unwrap().hosts, 1000, "the last DSMC run is the reference");
+    let th = rows.iter().find(|r| r.source == Source::Theory).unwrap();
+    assert!(th.cpu_seconds > 0.0 && th.cpu_seconds < 0.01, "{}", th.cpu_seconds);
+}
