@@ -1,0 +1,21 @@
+//! Relative error of T1tr/T2tr and T1rot/T2rot against CPU seconds for DSMC and MD as
+//! their sizes and run lengths vary (fig2a's scene at sigma1/sigma2 = 1/2), with the theory's cost
+//! per point and its deviation from the converged DSMC run.
+//! The run sizes are in `roughgas::figures::generate` (`dsmc_size`, `md_size`, `cost_spec`).
+//!
+//! `cargo run --release --example accuracy_vs_cost [-- OUT_DIR] [--quick]`   (default OUT_DIR: plots)
+use roughgas::figures::runners::default_runners;
+use roughgas::figures::{generate, FigureName, Quality, Simulators};
+use std::path::PathBuf;
+
+fn main() -> roughgas::Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let quality = if args.iter().any(|a| a == "--quick") { Quality::Quick } else { Quality::Full };
+    let out = PathBuf::from(args.iter().find(|a| !a.starts_with("--")).cloned().unwrap_or_else(|| "plots".into()));
+    let (dsmc, md) = default_runners();
+    let sims = Simulators { dsmc: Some(&dsmc), md: Some(&md) };
+    for w in generate(FigureName::AccuracyVsCost, quality, &sims, &out, false)? {
+        println!("wrote {} and {} ({:.1} s)", w.svg.display(), w.csv.display(), w.seconds);
+    }
+    Ok(())
+}

@@ -1,0 +1,20 @@
+//! T1tr/T2tr, T1rot/T2rot and T2rot/T2tr against collisions per host particle from equal
+//! temperatures: the theory's time integration as lines, DSMC (replica average) as symbols.
+//! The run sizes are in `roughgas::figures::generate` (`dsmc_size`, `md_size`, `cost_spec`).
+//!
+//! `cargo run --release --example transient [-- OUT_DIR] [--quick]`   (default OUT_DIR: plots)
+use roughgas::figures::runners::default_runners;
+use roughgas::figures::{generate, FigureName, Quality, Simulators};
+use std::path::PathBuf;
+
+fn main() -> roughgas::Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let quality = if args.iter().any(|a| a == "--quick") { Quality::Quick } else { Quality::Full };
+    let out = PathBuf::from(args.iter().find(|a| !a.starts_with("--")).cloned().unwrap_or_else(|| "plots".into()));
+    let (dsmc, md) = default_runners();
+    let sims = Simulators { dsmc: Some(&dsmc), md: Some(&md) };
+    for w in generate(FigureName::Transient, quality, &sims, &out, false)? {
+        println!("wrote {} and {} ({:.1} s)", w.svg.display(), w.csv.display(), w.seconds);
+    }
+    Ok(())
+}
