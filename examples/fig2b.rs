@@ -15,6 +15,7 @@ fn main() -> roughgas::Result<()> {
     let spec = fig2::Fig2Spec {
         alpha,
         theory_sizes,
+        md_sizes: sim_sizes.iter().step_by(2).copied().collect(),
         sim_sizes,
         dsmc: Some(dsmc_size(Quality::Full)), // or RunSize { hosts, impurities, collisions_per_particle, replicas, seed }
         md: md_size(Quality::Full),

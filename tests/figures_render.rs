@@ -23,7 +23,7 @@ fn dsmc_stand_in(stationary_below: f64) -> StandIn {
 fn fig2_theory_is_one_for_an_impurity_identical_to_the_host() {
     // sigma1/sigma2 = 1 with m1/m2 = 1^3 and equal coefficients: the impurity is a host particle.
     for alpha in [0.9, 0.7] {
-        let spec = fig2::Fig2Spec { alpha, theory_sizes: vec![0.5, 1.0, 2.0], sim_sizes: vec![], dsmc: None, md: None };
+        let spec = fig2::Fig2Spec { alpha, theory_sizes: vec![0.5, 1.0, 2.0], sim_sizes: vec![], md_sizes: vec![], dsmc: None, md: None };
         let d = fig2::compute(&spec, None, None, true).unwrap();
         for q in fig2::QUANTITIES {
             let at1 = d.select(Source::Theory, q).into_iter().find(|r| r.x == 1.0).unwrap().value;
@@ -41,6 +41,7 @@ fn fig2_renders_theory_lines_filled_dsmc_open_md_and_marks_non_stationary_points
         alpha: 0.9,
         theory_sizes: fig2::log_grid(0.5, 2.0, 20),
         sim_sizes: vec![0.5, 1.0, 1.5],
+        md_sizes: vec![0.5, 1.0, 1.5],
         dsmc: Some(small_run()),
         md: Some(small_run()),
     };

@@ -24,8 +24,10 @@ pub struct Fig2Spec {
     pub alpha: f64,
     /// Sizes sigma1/sigma2 of the theory line.
     pub theory_sizes: Vec<f64>,
-    /// Sizes of the simulation points.
+    /// Sizes of the DSMC points.
     pub sim_sizes: Vec<f64>,
+    /// Sizes of the MD points (MD is slower: usually a subset).
+    pub md_sizes: Vec<f64>,
     /// DSMC run size (None: no DSMC).
     pub dsmc: Option<RunSize>,
     /// MD run size (None: no MD).

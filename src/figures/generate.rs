@@ -118,11 +118,19 @@ pub fn dsmc_size(quality: Quality) -> RunSize {
     }
 }
 
+/// DSMC run size of the coarse deviation grid of the stability map (many points: smaller runs).
+pub fn map_dsmc_size(quality: Quality) -> RunSize {
+    match quality {
+        Quality::Quick => dsmc_size(quality),
+        Quality::Full => RunSize { hosts: 4000, impurities: 2000, collisions_per_particle: 300.0, replicas: 2, seed: 1 },
+    }
+}
+
 /// MD run size at `quality` (None: skipped, with a note in the figure).
 pub fn md_size(quality: Quality) -> Option<RunSize> {
     match quality {
         Quality::Quick => Some(RunSize { hosts: 1000, impurities: 20, collisions_per_particle: 100.0, replicas: 1, seed: 1 }),
-        Quality::Full => Some(RunSize { hosts: 4000, impurities: 40, collisions_per_particle: 300.0, replicas: 1, seed: 1 }),
+        Quality::Full => Some(RunSize { hosts: 4000, impurities: 40, collisions_per_particle: 200.0, replicas: 1, seed: 1 }),
     }
 }
 
@@ -182,6 +190,7 @@ pub fn generate(name: FigureName, quality: Quality, sims: &Simulators, out_dir: 
             let spec = fig2::Fig2Spec {
                 alpha,
                 theory_sizes,
+                md_sizes: if quality == Quality::Quick { sim_sizes.clone() } else { sim_sizes.iter().step_by(2).copied().collect() },
                 sim_sizes: sim_sizes.clone(),
                 dsmc: sims.dsmc.map(|_| dsmc_size(quality)),
                 md: sims.md.and(md_size(quality)),
@@ -241,7 +250,7 @@ pub fn generate(name: FigureName, quality: Quality, sims: &Simulators, out_dir: 
             for alpha in [0.9, 0.7] {
                 theory.push((alpha, stability_map::theory_map(alpha, &fine)?));
                 if let Some(d) = sims.dsmc {
-                    deviation.push((alpha, stability_map::deviation_map(alpha, &coarse, dsmc_size(quality), d, quiet)?));
+                    deviation.push((alpha, stability_map::deviation_map(alpha, &coarse, map_dsmc_size(quality), d, quiet)?));
                 }
             }
             let fig = stability_map::figure(&theory, &deviation);
