@@ -179,7 +179,7 @@ fn cumulants_render_host_and_impurity_panels_with_the_maxwellian_reference() {
 
 #[test]
 fn stability_map_smooth_limit_has_no_hcs_and_deviation_bins_follow_the_data() {
-    let grid = stability_map::Grid { n_beta: 5, n_size: 4, size_min: 0.5, size_max: 2.0 };
+    let grid = stability_map::Grid { n_beta: 5, n_size: 4, size_min: 0.5, size_max: 2.0, beta_range: (-1.0, 1.0) };
     let th = stability_map::theory_map(0.9, &grid).unwrap();
     assert_eq!(th.len(), 20);
     for c in &th {
@@ -192,7 +192,7 @@ fn stability_map_smooth_limit_has_no_hcs_and_deviation_bins_follow_the_data() {
 
     // deviation map against a stand-in that is off by exactly 3 %: every cell with an HCS in the
     // "2 - 5 %" bin, sizes >= 1.2 flagged not stationary
-    let coarse = stability_map::Grid { n_beta: 3, n_size: 2, size_min: 0.5, size_max: 2.0 };
+    let coarse = stability_map::Grid { n_beta: 3, n_size: 2, size_min: 0.5, size_max: 2.0, beta_range: (-1.0, 1.0) };
     let sim = StandIn { source: Source::Dsmc, factor: 1.0 / 1.03, stationary_below: 1.2 };
     let dev = stability_map::deviation_map(0.9, &coarse, small_run(), &sim, true).unwrap();
     for c in &dev {

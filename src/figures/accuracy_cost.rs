@@ -231,7 +231,7 @@ pub fn figure(rows: &[CostRow], title: &str) -> Figure {
             x: Axis::log("CPU time per point (s)", super::chart::auto_range(all_x.iter().copied(), true)),
             y: Axis::log(format!("relative error of {name} (vs converged DSMC)"), super::chart::auto_range(all_y.iter().copied(), true)),
             series,
-            legend: LegendAt::UpperRight,
+            legend: LegendAt::LowerLeft,
         });
     }
     Figure { panels, columns: 2, panel_size: (640, 500) }

@@ -387,7 +387,16 @@ where
                         chart.draw_series(LineSeries::new(seg, style)).map_err(render_err)?
                     };
                     if first {
-                        anno.label(&s.label).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+                        let anno = anno.label(&s.label);
+                        if dashed {
+                            anno.legend(move |(x, y)| {
+                                EmptyElement::at((x, y))
+                                    + PathElement::new(vec![(0, 0), (8, 0)], style)
+                                    + PathElement::new(vec![(13, 0), (21, 0)], style)
+                            });
+                        } else {
+                            anno.legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+                        }
                         first = false;
                     }
                 }

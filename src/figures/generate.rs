@@ -243,8 +243,9 @@ pub fn generate(name: FigureName, quality: Quality, sims: &Simulators, out_dir: 
         }
         FigureName::StabilityMap => {
             let (nf, nc) = if quality == Quality::Quick { (41, 3) } else { (121, 6) };
-            let fine = stability_map::Grid { n_beta: nf, n_size: nf, size_min: 0.1, size_max: 100.0 };
-            let coarse = stability_map::Grid { n_beta: nc, n_size: nc, size_min: 0.3, size_max: 3.0 };
+            let fine = stability_map::Grid { n_beta: nf, n_size: nf, size_min: 0.1, size_max: 100.0, beta_range: (-1.0, 1.0) };
+            // interior betas only: beta = -1 (no HCS) is shown by the fine theory map
+            let coarse = stability_map::Grid { n_beta: nc, n_size: nc, size_min: 0.3, size_max: 3.0, beta_range: (-0.8, 1.0) };
             let mut theory = Vec::new();
             let mut deviation = Vec::new();
             for alpha in [0.9, 0.7] {

@@ -57,8 +57,8 @@ impl MapCell {
     }
 }
 
-/// Grid of the map: `n_beta` x `n_size` nodes over beta in [-1, 1] (both ends included, so the
-/// smooth limit beta = -1 has its own column) and sizes in [size_min, size_max] (log-spaced);
+/// Grid of the map: `n_beta` x `n_size` nodes over `beta_range` (both ends included, so with
+/// [-1, 1] the smooth limit beta = -1 has its own column) and sizes in [size_min, size_max] (log-spaced);
 /// each node stands for the cell reaching half-way to its neighbours.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Grid {
@@ -70,6 +70,8 @@ pub struct Grid {
     pub size_min: f64,
     /// Largest size.
     pub size_max: f64,
+    /// Smallest and largest beta (nodes include both).
+    pub beta_range: (f64, f64),
 }
 
 /// Nodes `a..=b` (`n` of them, log-spaced if `log`) and the cell edges around each.
@@ -97,7 +99,7 @@ impl Grid {
     pub fn cells(&self) -> Vec<((f64, f64), (f64, f64), f64, f64)> {
         let mut v = Vec::new();
         for (s0, s1, s) in nodes(self.size_min, self.size_max, self.n_size, true) {
-            for (b0, b1, b) in nodes(-1.0, 1.0, self.n_beta, false) {
+            for (b0, b1, b) in nodes(self.beta_range.0, self.beta_range.1, self.n_beta, false) {
                 v.push(((b0, b1), (s0, s1), b, s));
             }
         }
@@ -210,10 +212,13 @@ fn rect(c: &MapCell) -> Cell {
 }
 
 fn axes(grid_cells: &[MapCell]) -> (Axis, Axis) {
+    let b0 = grid_cells.iter().map(|c| c.beta_range.0).fold(f64::INFINITY, f64::min);
+    let b1 = grid_cells.iter().map(|c| c.beta_range.1).fold(f64::NEG_INFINITY, f64::max);
+    let (b0, b1) = if b0 < b1 { (b0, b1) } else { (-1.0, 1.0) };
     let lo = grid_cells.iter().map(|c| c.size_range.0).fold(f64::INFINITY, f64::min);
     let hi = grid_cells.iter().map(|c| c.size_range.1).fold(0.0, f64::max);
     let (lo, hi) = if lo.is_finite() && hi > lo { (lo, hi) } else { (0.5, 2.0) };
-    (Axis::linear("β = β22 = β12 (reduced)", (-1.0, 1.0)), Axis::log("σ1/σ2 (reduced), m1/m2 = (σ1/σ2)³", (lo, hi)))
+    (Axis::linear("β = β22 = β12 (reduced)", (b0, b1)), Axis::log("σ1/σ2 (reduced), m1/m2 = (σ1/σ2)³", (lo, hi)))
 }
 
 /// Render: per alpha, the theory classes (top) and the deviation map (bottom).
@@ -245,7 +250,7 @@ pub fn figure(theory: &[(f64, Vec<MapCell>)], deviation: &[(f64, Vec<MapCell>)])
                 series.push(Series::cells(*name, *color, rects));
             }
         }
-        for (k, name, color) in [(4, "no HCS in theory", palette::LIGHT_GREY), (5, "DSMC not stationary", palette::GREY)] {
+        for (k, name, color) in [(4, "no HCS in theory", CLASSES[0].1), (5, "DSMC not stationary", palette::LIGHT_GREY)] {
             let rects: Vec<Cell> = cells.iter().filter(|c| deviation_class(c) == k).map(rect).collect();
             if !rects.is_empty() {
                 series.push(Series::cells(name, color, rects));
