@@ -189,7 +189,8 @@ pub fn figure(rows: &[CostRow], title: &str) -> Figure {
                     series.push(Series::points(format!("{} runs", src.name()), mark, color, good));
                 }
                 if !bad.is_empty() {
-                    series.push(Series::points(format!("{} runs (not stationary)", src.name()), Mark::Cross, palette::GREY, bad));
+                    let cross = if src == Source::Md { Mark::Plus } else { Mark::Cross };
+                    series.push(Series::points(format!("{} runs (not stationary)", src.name()), cross, palette::GREY, bad));
                 }
             }
             // statistical error of the reference itself

@@ -5,7 +5,8 @@
 //! (kept the same in every figure so they read alike):
 //! * theory: lines ([`Mark::Line`]); DSMC: filled symbols ([`Mark::Filled`]); MD: open symbols
 //!   ([`Mark::Open`]); simulation points that did not reach a stationary state: crosses
-//!   ([`Mark::Cross`]), in their own legend entry "... (not stationary)";
+//!   ([`Mark::Cross`], DSMC) or plus signs ([`Mark::Plus`], MD), in their own legend entry
+//!   "... (not stationary)";
 //! * error bars (one standard error) are drawn for every point with `err = Some(_)`;
 //! * heat maps are rectangles ([`Mark::Cells`]), one series per colour class;
 //! * [`Mark::Note`] adds a text-only legend line (e.g. "MD skipped in --quick").
@@ -73,8 +74,10 @@ pub enum Mark {
     Filled(Shape),
     /// Open symbols (MD).
     Open(Shape),
-    /// Crosses (simulation points that are not stationary).
+    /// Crosses (DSMC points that are not stationary).
     Cross,
+    /// Plus signs (MD points that are not stationary).
+    Plus,
     /// Heat-map rectangles from [`Series::cells`].
     Cells,
     /// Legend text only.
@@ -409,7 +412,7 @@ where
                         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
                 }
             }
-            Mark::Filled(_) | Mark::Open(_) | Mark::Cross => {
+            Mark::Filled(_) | Mark::Open(_) | Mark::Cross | Mark::Plus => {
                 let shape = match s.mark {
                     Mark::Filled(sh) | Mark::Open(sh) => sh,
                     _ => Shape::Circle,
@@ -445,6 +448,9 @@ where
                     (Mark::Cross, _) => symbols!(|c| EmptyElement::at(c)
                         + PathElement::new(vec![(-k, -k), (k, k)], style)
                         + PathElement::new(vec![(-k, k), (k, -k)], style)),
+                    (Mark::Plus, _) => symbols!(|c| EmptyElement::at(c)
+                        + PathElement::new(vec![(-k - 1, 0), (k + 1, 0)], style)
+                        + PathElement::new(vec![(0, -k - 1), (0, k + 1)], style)),
                     (_, Shape::Circle) => {
                         symbols!(|c| EmptyElement::at(c) + Circle::new((0, 0), k, style))
                     }

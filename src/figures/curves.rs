@@ -113,7 +113,7 @@ pub fn theory_series(data: &Curves, quantity: &str, label: &str, color: RGBColor
 }
 
 /// Simulation symbols of `quantity` from `source`: stationary points filled (DSMC) or open (MD);
-/// non-stationary ones as crosses (same colour) in a separate, labelled series. Empty series are omitted.
+/// non-stationary ones as crosses (DSMC) or plus signs (MD), same colour, in a separate, labelled series. Empty series are omitted.
 pub fn sim_series(data: &Curves, source: Source, quantity: &str, label: &str, color: RGBColor) -> Vec<Series> {
     let rows = data.select(source, quantity);
     let pt = |r: &&Row| match r.stderr {
@@ -131,7 +131,8 @@ pub fn sim_series(data: &Curves, source: Source, quantity: &str, label: &str, co
         out.push(Series::points(format!("{label} {}", source.name()), mark, color, good));
     }
     if !bad.is_empty() {
-        out.push(Series::points(format!("{label} {} (not stationary)", source.name()), Mark::Cross, color, bad));
+        let cross = if source == Source::Md { Mark::Plus } else { Mark::Cross };
+        out.push(Series::points(format!("{label} {} (not stationary)", source.name()), cross, color, bad));
     }
     out
 }

@@ -242,7 +242,7 @@ pub fn generate(name: FigureName, quality: Quality, sims: &Simulators, out_dir: 
             write(out_dir, name, &fig, &csv, t0)?
         }
         FigureName::StabilityMap => {
-            let (nf, nc) = if quality == Quality::Quick { (41, 3) } else { (121, 6) };
+            let (nf, nc) = if quality == Quality::Quick { (41, 3) } else { (120, 6) }; // no node exactly at sigma1/sigma2 = 1 (ratios exactly 1 sit on a bin edge)
             let fine = stability_map::Grid { n_beta: nf, n_size: nf, size_min: 0.1, size_max: 100.0, beta_range: (-1.0, 1.0) };
             // interior betas only: beta = -1 (no HCS) is shown by the fine theory map
             let coarse = stability_map::Grid { n_beta: nc, n_size: nc, size_min: 0.3, size_max: 3.0, beta_range: (-0.8, 1.0) };
