@@ -18,6 +18,7 @@ pub mod collision;
 pub mod counters;
 pub mod dsmc;
 pub mod error;
+pub mod figures;
 pub mod interrupt;
 pub mod io;
 pub mod md;

@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 
 pub mod dsmc;
+pub mod figure;
 pub mod hcs;
 pub mod md;
 pub mod physics;
@@ -41,6 +42,9 @@ pub enum Command {
     Dsmc(dsmc::DsmcArgs),
     /// Event-driven molecular dynamics of rough inelastic spheres in a periodic box.
     Md(md::MdArgs),
+    /// Figures: SVG plus the CSV behind it (fig2a, fig2b, accuracy-vs-cost, stability-map,
+    /// branches, transient, cumulants, all).
+    Figure(figure::FigureArgs),
 }
 
 /// Run a parsed command line.
@@ -50,5 +54,6 @@ pub fn run(cli: Cli) -> crate::Result<()> {
         Command::Sweep(a) => sweep::run(&a),
         Command::Dsmc(a) => dsmc::run(&a),
         Command::Md(a) => md::run(&a),
+        Command::Figure(a) => figure::run(&a),
     }
 }
