@@ -6,12 +6,29 @@ use std::path::PathBuf;
 
 fn main() -> roughgas::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let quality = if args.iter().any(|a| a == "--quick") { Quality::Quick } else { Quality::Full };
-    let out = PathBuf::from(args.iter().find(|a| !a.starts_with("--")).cloned().unwrap_or_else(|| "plots".into()));
+    let quality = if args.iter().any(|a| a == "--quick") {
+        Quality::Quick
+    } else {
+        Quality::Full
+    };
+    let out = PathBuf::from(
+        args.iter()
+            .find(|a| !a.starts_with("--"))
+            .cloned()
+            .unwrap_or_else(|| "plots".into()),
+    );
     let (dsmc, md) = roughgas::figures::runners::default_runners();
-    let sims = roughgas::figures::Simulators { dsmc: Some(&dsmc), md: Some(&md) };
+    let sims = roughgas::figures::Simulators {
+        dsmc: Some(&dsmc),
+        md: Some(&md),
+    };
     for w in generate(FigureName::StabilityMap, quality, &sims, &out, false)? {
-        println!("wrote {} and {} ({:.1} s)", w.svg.display(), w.csv.display(), w.seconds);
+        println!(
+            "wrote {} and {} ({:.1} s)",
+            w.svg.display(),
+            w.csv.display(),
+            w.seconds
+        );
     }
     Ok(())
 }

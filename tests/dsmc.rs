@@ -62,7 +62,7 @@ fn assert_near(name: &str, e: &Estimate, x: f64, k: f64, abs_tol: f64) {
 #[test]
 fn impurity_identical_to_the_host_has_ratios_one() {
     let p = ImpurityProblem::seed_default();
-    let r = simulate(&p, &settings(2000, 2000, 300.0, 2, 11), &quiet()).unwrap();
+    let r = simulate(&p, &settings(2000, 2000, 300.0, 4, 11), &quiet()).unwrap();
     assert!(r.stationary, "{:?}", r.nonstationary);
     assert_near("tau_tr", &r.tau_tr, 1.0, 4.0, 0.0);
     assert_near("tau_rot", &r.tau_rot, 1.0, 4.0, 0.0);

@@ -9,30 +9,65 @@ use roughgas::figures::chart::*;
 fn synthetic() -> Figure {
     let xs: Vec<f64> = (0..11).map(|k| 0.5 + 0.25 * k as f64).collect();
     let theory: Vec<Point> = xs.iter().map(|&x| Point::new(x, x.powi(3))).collect();
-    let dsmc: Vec<Point> = xs.iter().step_by(2).map(|&x| Point::with_err(x, 1.05 * x.powi(3), 0.1 * x.powi(3))).collect();
-    let md: Vec<Point> = xs.iter().step_by(5).map(|&x| Point::with_err(x, 0.95 * x.powi(3), 0.2 * x.powi(3))).collect();
+    let dsmc: Vec<Point> = xs
+        .iter()
+        .step_by(2)
+        .map(|&x| Point::with_err(x, 1.05 * x.powi(3), 0.1 * x.powi(3)))
+        .collect();
+    let md: Vec<Point> = xs
+        .iter()
+        .step_by(5)
+        .map(|&x| Point::with_err(x, 0.95 * x.powi(3), 0.2 * x.powi(3)))
+        .collect();
     let bad = vec![Point::with_err(2.9, 30.0, 3.0)];
     let series = vec![
-        Series::points("theory", Mark::Line { dashed: false }, palette::BLUE, theory),
+        Series::points(
+            "theory",
+            Mark::Line { dashed: false },
+            palette::BLUE,
+            theory,
+        ),
         Series::points("DSMC", Mark::Filled(Shape::Circle), palette::BLUE, dsmc),
         Series::points("MD", Mark::Open(Shape::Circle), palette::BLUE, md),
         Series::points("not stationary", Mark::Cross, palette::GREY, bad),
-        Series::cells("no HCS", palette::LIGHT_GREY, vec![Cell { x0: 2.8, x1: 3.0, y0: 0.01, y1: 1e3 }]),
+        Series::cells(
+            "no HCS",
+            palette::LIGHT_GREY,
+            vec![Cell {
+                x0: 2.8,
+                x1: 3.0,
+                y0: 0.01,
+                y1: 1e3,
+            }],
+        ),
         Series::note("a note"),
     ];
     let y = Axis::log("T1tr/T2tr (reduced)", auto_range(y_extent(&series), true));
-    let panel =
-        Panel { title: "synthetic".into(), x: Axis::linear("σ1/σ2 (reduced)", (0.4, 3.1)), y, series, legend: LegendAt::UpperLeft };
+    let panel = Panel {
+        title: "synthetic".into(),
+        x: Axis::linear("σ1/σ2 (reduced)", (0.4, 3.1)),
+        y,
+        series,
+        legend: LegendAt::UpperLeft,
+    };
     let mut lin = panel.clone();
     lin.y = Axis::linear("linear y", (0.0, 40.0));
     lin.title = "second".into();
-    Figure { panels: vec![panel, lin], columns: 2, panel_size: (500, 400) }
+    Figure {
+        panels: vec![panel, lin],
+        columns: 2,
+        panel_size: (500, 400),
+    }
 }
 
 #[test]
 fn synthetic_figure_has_all_series_labels_and_error_bars() {
     let svg_text = synthetic().to_svg().unwrap();
-    std::fs::write(std::env::temp_dir().join("roughgas_synthetic.svg"), &svg_text).unwrap();
+    std::fs::write(
+        std::env::temp_dir().join("roughgas_synthetic.svg"),
+        &svg_text,
+    )
+    .unwrap();
     let svg = Svg::parse(&svg_text);
     for t in [
         "synthetic",
@@ -47,7 +82,11 @@ fn synthetic_figure_has_all_series_labels_and_error_bars() {
         "no HCS",
         "a note",
     ] {
-        assert!(svg.has_text(t), "missing text {t:?}; texts: {:?}", svg.texts());
+        assert!(
+            svg.has_text(t),
+            "missing text {t:?}; texts: {:?}",
+            svg.texts()
+        );
     }
     // Filled circles: 6 DSMC points + 1 legend sample, per panel.
     assert_eq!(svg.circles(true), 2 * (6 + 1));
@@ -67,19 +106,42 @@ fn error_bars_crosses_and_line_gaps_are_drawn() {
     assert_eq!(svg.longest_line("#0072B2"), 11);
 
     // a non-finite value splits a line into two segments
-    let pts: Vec<Point> = (0..10).map(|k| Point::new(k as f64, if k == 4 { f64::NAN } else { 1.0 + k as f64 })).collect();
+    let pts: Vec<Point> = (0..10)
+        .map(|k| Point::new(k as f64, if k == 4 { f64::NAN } else { 1.0 + k as f64 }))
+        .collect();
     let panel = Panel {
         title: "gap".into(),
         x: Axis::linear("x (reduced)", (0.0, 10.0)),
         y: Axis::log("y (reduced)", (0.5, 20.0)),
-        series: vec![Series::points("line", Mark::Line { dashed: false }, palette::RED, pts)],
+        series: vec![Series::points(
+            "line",
+            Mark::Line { dashed: false },
+            palette::RED,
+            pts,
+        )],
         legend: LegendAt::UpperLeft,
     };
-    let svg = Svg::parse(&Figure { panels: vec![panel], columns: 1, panel_size: (400, 300) }.to_svg().unwrap());
-    let mut lens: Vec<usize> =
-        svg.polylines().iter().filter(|p| p.stroke.eq_ignore_ascii_case("#D55E00")).map(|p| p.points.len()).collect();
+    let svg = Svg::parse(
+        &Figure {
+            panels: vec![panel],
+            columns: 1,
+            panel_size: (400, 300),
+        }
+        .to_svg()
+        .unwrap(),
+    );
+    let mut lens: Vec<usize> = svg
+        .polylines()
+        .iter()
+        .filter(|p| p.stroke.eq_ignore_ascii_case("#D55E00"))
+        .map(|p| p.points.len())
+        .collect();
     lens.sort();
-    assert_eq!(lens, vec![2, 4, 5], "two segments (4 and 5 points) plus the 2-point legend sample");
+    assert_eq!(
+        lens,
+        vec![2, 4, 5],
+        "two segments (4 and 5 points) plus the 2-point legend sample"
+    );
 }
 
 #[test]
@@ -91,7 +153,13 @@ fn bad_ranges_are_typed_errors() {
     let mut f = synthetic();
     f.panels[1].x.range = (3.0, 1.0);
     assert!(f.to_svg().unwrap_err().to_string().contains("x range"));
-    assert!(Figure { panels: vec![], columns: 1, panel_size: (10, 10) }.to_svg().is_err());
+    assert!(Figure {
+        panels: vec![],
+        columns: 1,
+        panel_size: (10, 10)
+    }
+    .to_svg()
+    .is_err());
 }
 
 #[test]

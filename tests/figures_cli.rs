@@ -10,20 +10,49 @@ fn roughgas() -> Command {
 #[test]
 fn theory_figure_writes_svg_and_csv_with_provenance() {
     let dir = tempfile::tempdir().unwrap();
-    let out = roughgas().args(["figure", "branches", "--quick", "--theory-only", "--quiet", "--out-dir"]).arg(dir.path()).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = roughgas()
+        .args([
+            "figure",
+            "branches",
+            "--quick",
+            "--theory-only",
+            "--quiet",
+            "--out-dir",
+        ])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let svg = std::fs::read_to_string(dir.path().join("branches.svg")).unwrap();
     let doc = roxmltree::Document::parse(&svg).unwrap();
-    assert!(doc.descendants().any(|n| n.has_tag_name("text") && n.text().map(str::trim) == Some("physical branch")));
+    assert!(doc
+        .descendants()
+        .any(|n| n.has_tag_name("text") && n.text().map(str::trim) == Some("physical branch")));
     let csv = std::fs::read_to_string(dir.path().join("data/branches.csv")).unwrap();
     let first = csv.lines().next().unwrap();
-    let prov: serde_json::Value = serde_json::from_str(first.strip_prefix("# provenance ").expect("provenance line first")).unwrap();
+    let prov: serde_json::Value = serde_json::from_str(
+        first
+            .strip_prefix("# provenance ")
+            .expect("provenance line first"),
+    )
+    .unwrap();
     assert_eq!(prov["command"], "figure branches --quick");
     assert_eq!(prov["problem"]["pair12"]["alpha"], 0.9);
     assert_eq!(prov["version"], env!("CARGO_PKG_VERSION"));
-    assert!(csv.lines().nth(1).unwrap().starts_with("size_ratio,root,re_x,im_x,kind"));
+    assert!(csv
+        .lines()
+        .nth(1)
+        .unwrap()
+        .starts_with("size_ratio,root,re_x,im_x,kind"));
     // nothing but the two outputs (no temporary files left behind)
-    let mut names: Vec<String> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into()).collect();
+    let mut names: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into())
+        .collect();
     names.sort();
     assert_eq!(names, vec!["branches.svg", "data"]);
 }
@@ -31,7 +60,17 @@ fn theory_figure_writes_svg_and_csv_with_provenance() {
 #[test]
 fn figures_that_need_dsmc_are_refused_in_theory_only_mode_and_bad_names_exit_2() {
     let dir = tempfile::tempdir().unwrap();
-    let out = roughgas().args(["figure", "cumulants", "--theory-only", "--quiet", "--out-dir"]).arg(dir.path()).output().unwrap();
+    let out = roughgas()
+        .args([
+            "figure",
+            "cumulants",
+            "--theory-only",
+            "--quiet",
+            "--out-dir",
+        ])
+        .arg(dir.path())
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("needs DSMC"));
     assert!(!dir.path().join("cumulants.svg").exists());

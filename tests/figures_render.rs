@@ -5,28 +5,52 @@ mod figures_util;
 
 use figures_util::{StandIn, Svg};
 use roughgas::figures::sim::{RunSize, Source, Value};
-use roughgas::figures::{accuracy_cost, branches, cumulants, curves::Curves, fig2, stability_map, transient};
+use roughgas::figures::{
+    accuracy_cost, branches, cumulants, curves::Curves, fig2, stability_map, transient,
+};
 use roughgas::theory::RootKind;
 
 const BLUE: &str = "#0072B2";
 const RED: &str = "#D55E00";
 
 fn small_run() -> RunSize {
-    RunSize { hosts: 100, impurities: 10, collisions_per_particle: 10.0, replicas: 1, seed: 1 }
+    RunSize {
+        hosts: 100,
+        impurities: 10,
+        collisions_per_particle: 10.0,
+        replicas: 1,
+        seed: 1,
+    }
 }
 
 fn dsmc_stand_in(stationary_below: f64) -> StandIn {
-    StandIn { source: Source::Dsmc, factor: 1.02, stationary_below }
+    StandIn {
+        source: Source::Dsmc,
+        factor: 1.02,
+        stationary_below,
+    }
 }
 
 #[test]
 fn fig2_theory_is_one_for_an_impurity_identical_to_the_host() {
     // sigma1/sigma2 = 1 with m1/m2 = 1^3 and equal coefficients: the impurity is a host particle.
     for alpha in [0.9, 0.7] {
-        let spec = fig2::Fig2Spec { alpha, theory_sizes: vec![0.5, 1.0, 2.0], sim_sizes: vec![], md_sizes: vec![], dsmc: None, md: None };
+        let spec = fig2::Fig2Spec {
+            alpha,
+            theory_sizes: vec![0.5, 1.0, 2.0],
+            sim_sizes: vec![],
+            md_sizes: vec![],
+            dsmc: None,
+            md: None,
+        };
         let d = fig2::compute(&spec, None, None, true).unwrap();
         for q in fig2::QUANTITIES {
-            let at1 = d.select(Source::Theory, q).into_iter().find(|r| r.x == 1.0).unwrap().value;
+            let at1 = d
+                .select(Source::Theory, q)
+                .into_iter()
+                .find(|r| r.x == 1.0)
+                .unwrap()
+                .value;
             assert!((at1 - 1.0).abs() < 1e-9, "alpha {alpha} {q} = {at1}");
         }
         // heavier (larger, equal-density) impurities are hotter than the host, lighter ones colder
@@ -46,7 +70,11 @@ fn fig2_renders_theory_lines_filled_dsmc_open_md_and_marks_non_stationary_points
         md: Some(small_run()),
     };
     let dsmc = dsmc_stand_in(1.2); // the size 1.5 point is "not stationary"
-    let md = StandIn { source: Source::Md, factor: 0.98, stationary_below: 10.0 };
+    let md = StandIn {
+        source: Source::Md,
+        factor: 0.98,
+        stationary_below: 10.0,
+    };
     let mut data = fig2::compute(&spec, Some(&dsmc), Some(&md), true).unwrap();
     data.notes.push("a note for the legend".into());
     let svg = Svg::parse(&fig2::figure(&data, 0.9, "fig2a").to_svg().unwrap());
@@ -75,11 +103,19 @@ fn fig2_renders_theory_lines_filled_dsmc_open_md_and_marks_non_stationary_points
     assert_eq!(svg.error_bars(BLUE), 6);
     // MD are open squares: rect elements without fill in blue/red, 3 points + legend each
     let csv = data.to_csv(serde_json::json!({"test": true}));
-    let back = Curves::from_csv(&roughgas::figures::table::Csv::parse(&csv.to_text()).unwrap(), "size_ratio", &fig2::QUANTITIES).unwrap();
+    let back = Curves::from_csv(
+        &roughgas::figures::table::Csv::parse(&csv.to_text()).unwrap(),
+        "size_ratio",
+        &fig2::QUANTITIES,
+    )
+    .unwrap();
     assert_eq!(back.rows.len(), data.rows.len());
     assert_eq!(back.notes, data.notes);
     for (a, b) in back.rows.iter().zip(&data.rows) {
-        assert_eq!((a.x, a.source, a.quantity, a.stationary), (b.x, b.source, b.quantity, b.stationary));
+        assert_eq!(
+            (a.x, a.source, a.quantity, a.stationary),
+            (b.x, b.source, b.quantity, b.stationary)
+        );
         assert!(a.value == b.value || (a.value.is_nan() && b.value.is_nan()));
     }
 }
@@ -93,7 +129,11 @@ fn fig2_shades_sizes_without_theory_hcs() {
     }
     assert_eq!(fig2::no_hcs_ranges(&d), vec![(1.75, 2.5)]);
     let svg = Svg::parse(&fig2::figure(&d, 0.7, "fig2b").to_svg().unwrap());
-    assert!(svg.has_text("no HCS in theory (σ1/σ2 > 1.75)"), "{:?}", svg.texts());
+    assert!(
+        svg.has_text("no HCS in theory (σ1/σ2 > 1.75)"),
+        "{:?}",
+        svg.texts()
+    );
     // the theory line stops where the HCS does: 3 points
     assert_eq!(svg.longest_line(BLUE), 3);
 }
@@ -111,13 +151,20 @@ fn branches_have_four_roots_one_physical_and_obey_the_speed_variable() {
         assert_eq!(p.kind, RootKind::Stable);
         // x = sqrt(1 + tau_tr/mu) with mu = m1/m2 = s^3 (derivations/impurity-hcs.md eq. 2.2)
         let mu = s * s * s;
-        assert!(p.im == 0.0 && (p.re - (1.0 + p.tau_tr.unwrap() / mu).sqrt()).abs() < 1e-9 * p.re, "{p:?}");
+        assert!(
+            p.im == 0.0 && (p.re - (1.0 + p.tau_tr.unwrap() / mu).sqrt()).abs() < 1e-9 * p.re,
+            "{p:?}"
+        );
         // the physical branch is the one fig2 plots
         let h = roughgas::theory::impurity_hcs(&fig2::scene(0.9, s).unwrap());
         assert_eq!(p.tau_tr, h.tau_tr());
     }
     let svg = Svg::parse(&branches::figure(&rows, 0.9).to_svg().unwrap());
-    svg.assert_texts(&["σ1/σ2 (reduced)", "physical branch", "real, positive, stable"]);
+    svg.assert_texts(&[
+        "σ1/σ2 (reduced)",
+        "physical branch",
+        "real, positive, stable",
+    ]);
     assert!(svg.has_text_containing("Re x"));
     // highlighted physical line through all four sizes, in black
     assert_eq!(svg.longest_line("#000000"), 4);
@@ -128,7 +175,13 @@ fn branches_have_four_roots_one_physical_and_obey_the_speed_variable() {
 #[test]
 fn transient_starts_at_equal_temperatures_and_relaxes_to_the_hcs() {
     let problem = fig2::scene(0.9, 0.5).unwrap();
-    let spec = transient::TransientSpec { problem, t_max: 400.0, theory_points: 81, sim_points: 10, dsmc: Some(small_run()) };
+    let spec = transient::TransientSpec {
+        problem,
+        t_max: 400.0,
+        theory_points: 81,
+        sim_points: 10,
+        dsmc: Some(small_run()),
+    };
     let sim = dsmc_stand_in(10.0);
     let data = transient::compute(&spec, Some(&sim)).unwrap();
     let first = |q| data.select(Source::Theory, q)[0].value;
@@ -138,7 +191,10 @@ fn transient_starts_at_equal_temperatures_and_relaxes_to_the_hcs() {
     }
     let h = roughgas::theory::impurity_hcs(&problem);
     let host = roughgas::theory::host_hcs(&problem).theta().unwrap();
-    assert!((last("tau_tr") / h.tau_tr().unwrap() - 1.0).abs() < 1e-3, "time integration reaches the quartic's root");
+    assert!(
+        (last("tau_tr") / h.tau_tr().unwrap() - 1.0).abs() < 1e-3,
+        "time integration reaches the quartic's root"
+    );
     assert!((last("tau_rot") / h.tau_rot().unwrap() - 1.0).abs() < 1e-3);
     assert!((last("theta") / host - 1.0).abs() < 1e-3);
     let svg = Svg::parse(&transient::figure(&data, "transient test").to_svg().unwrap());
@@ -179,7 +235,13 @@ fn cumulants_render_host_and_impurity_panels_with_the_maxwellian_reference() {
 
 #[test]
 fn stability_map_smooth_limit_has_no_hcs_and_deviation_bins_follow_the_data() {
-    let grid = stability_map::Grid { n_beta: 5, n_size: 4, size_min: 0.5, size_max: 2.0, beta_range: (-1.0, 1.0) };
+    let grid = stability_map::Grid {
+        n_beta: 5,
+        n_size: 4,
+        size_min: 0.5,
+        size_max: 2.0,
+        beta_range: (-1.0, 1.0),
+    };
     let th = stability_map::theory_map(0.9, &grid).unwrap();
     assert_eq!(th.len(), 20);
     for c in &th {
@@ -187,23 +249,42 @@ fn stability_map_smooth_limit_has_no_hcs_and_deviation_bins_follow_the_data() {
         assert_eq!(c.hcs, c.beta > -1.0, "{c:?}");
     }
     // cell extents tile the plane
-    let area: f64 = th.iter().map(|c| (c.beta_range.1 - c.beta_range.0) * (c.size_range.1 / c.size_range.0).ln()).sum();
+    let area: f64 = th
+        .iter()
+        .map(|c| (c.beta_range.1 - c.beta_range.0) * (c.size_range.1 / c.size_range.0).ln())
+        .sum();
     assert!((area - 2.0 * 4f64.ln()).abs() < 1e-9);
 
     // deviation map against a stand-in that is off by exactly 3 %: every cell with an HCS in the
     // "2 - 5 %" bin, sizes >= 1.2 flagged not stationary
-    let coarse = stability_map::Grid { n_beta: 3, n_size: 2, size_min: 0.5, size_max: 2.0, beta_range: (-1.0, 1.0) };
-    let sim = StandIn { source: Source::Dsmc, factor: 1.0 / 1.03, stationary_below: 1.2 };
+    let coarse = stability_map::Grid {
+        n_beta: 3,
+        n_size: 2,
+        size_min: 0.5,
+        size_max: 2.0,
+        beta_range: (-1.0, 1.0),
+    };
+    let sim = StandIn {
+        source: Source::Dsmc,
+        factor: 1.0 / 1.03,
+        stationary_below: 1.2,
+    };
     let dev = stability_map::deviation_map(0.9, &coarse, small_run(), &sim, true).unwrap();
     for c in &dev {
         match stability_map::deviation_class(c) {
-            1 => assert!(c.hcs && c.size_ratio < 1.2 && (c.deviation().unwrap() - 0.03).abs() < 1e-9),
+            1 => {
+                assert!(c.hcs && c.size_ratio < 1.2 && (c.deviation().unwrap() - 0.03).abs() < 1e-9)
+            }
             4 => assert!(!c.hcs),
             5 => assert!(c.size_ratio >= 1.2),
             k => panic!("unexpected class {k} for {c:?}"),
         }
     }
-    let svg = Svg::parse(&stability_map::figure(&[(0.9, th.clone())], &[(0.9, dev.clone())]).to_svg().unwrap());
+    let svg = Svg::parse(
+        &stability_map::figure(&[(0.9, th.clone())], &[(0.9, dev.clone())])
+            .to_svg()
+            .unwrap(),
+    );
     svg.assert_texts(&[
         "β = β22 = β12 (reduced)",
         "σ1/σ2 (reduced), m1/m2 = (σ1/σ2)³",
@@ -219,7 +300,11 @@ fn stability_map_smooth_limit_has_no_hcs_and_deviation_bins_follow_the_data() {
 
 #[test]
 fn accuracy_vs_cost_measures_error_against_the_converged_run() {
-    let v = |m: f64, st: bool| Value { mean: m, stderr: 0.001, stationary: st };
+    let v = |m: f64, st: bool| Value {
+        mean: m,
+        stderr: 0.001,
+        stationary: st,
+    };
     let row = |source, role, hosts, cpu, tr, rot, st| accuracy_cost::CostRow {
         source,
         role,
@@ -253,7 +338,11 @@ fn accuracy_vs_cost_measures_error_against_the_converged_run() {
         "converged DSMC: its own relative standard error",
         "theory deviation from converged DSMC",
     ]);
-    assert!(svg.has_text("theory: 1.0e-5 s per point, deviation 2.00 %"), "{:?}", svg.texts());
+    assert!(
+        svg.has_text("theory: 1.0e-5 s per point, deviation 2.00 %"),
+        "{:?}",
+        svg.texts()
+    );
     // one stationary DSMC run per panel (+ legend)
     assert_eq!(svg.circles(true), 2 * 2);
     assert_eq!(svg.crosses("#8C8C8C"), 2 * 2);
@@ -262,12 +351,34 @@ fn accuracy_vs_cost_measures_error_against_the_converged_run() {
 #[test]
 fn accuracy_vs_cost_compute_runs_every_size_and_times_the_theory() {
     let problem = fig2::scene(0.9, 0.5).unwrap();
-    let spec = accuracy_cost::CostSpec { problem, dsmc: vec![small_run(), RunSize { hosts: 1000, ..small_run() }], md: vec![small_run()] };
-    let md = StandIn { source: Source::Md, factor: 0.9, stationary_below: 10.0 };
+    let spec = accuracy_cost::CostSpec {
+        problem,
+        dsmc: vec![
+            small_run(),
+            RunSize {
+                hosts: 1000,
+                ..small_run()
+            },
+        ],
+        md: vec![small_run()],
+    };
+    let md = StandIn {
+        source: Source::Md,
+        factor: 0.9,
+        stationary_below: 10.0,
+    };
     let rows = accuracy_cost::compute(&spec, &dsmc_stand_in(10.0), Some(&md), true).unwrap();
     assert_eq!(rows.len(), 4);
     assert_eq!(rows.iter().filter(|r| r.role == "reference").count(), 1);
-    assert_eq!(accuracy_cost::reference(&rows).unwrap().hosts, 1000, "the last DSMC run is the reference");
+    assert_eq!(
+        accuracy_cost::reference(&rows).unwrap().hosts,
+        1000,
+        "the last DSMC run is the reference"
+    );
     let th = rows.iter().find(|r| r.source == Source::Theory).unwrap();
-    assert!(th.cpu_seconds > 0.0 && th.cpu_seconds < 0.01, "{}", th.cpu_seconds);
+    assert!(
+        th.cpu_seconds > 0.0 && th.cpu_seconds < 0.01,
+        "{}",
+        th.cpu_seconds
+    );
 }

@@ -30,12 +30,29 @@ pub struct FigureArgs {
 /// Run `roughgas figure`.
 pub fn run(args: &FigureArgs) -> Result<()> {
     crate::interrupt::install();
-    let quality = if args.quick { Quality::Quick } else { Quality::Full };
+    let quality = if args.quick {
+        Quality::Quick
+    } else {
+        Quality::Full
+    };
     let (dsmc, md) = (DsmcRunner::default(), MdRunner::default());
-    let sims = if args.theory_only { Simulators::default() } else { Simulators { dsmc: Some(&dsmc), md: Some(&md) } };
+    let sims = if args.theory_only {
+        Simulators::default()
+    } else {
+        Simulators {
+            dsmc: Some(&dsmc),
+            md: Some(&md),
+        }
+    };
     for w in generate(args.name, quality, &sims, &args.out_dir, args.quiet)? {
         if !args.quiet {
-            eprintln!("{}: wrote {} and {} in {:.1} s", w.name.stem(), w.svg.display(), w.csv.display(), w.seconds);
+            eprintln!(
+                "{}: wrote {} and {} in {:.1} s",
+                w.name.stem(),
+                w.svg.display(),
+                w.csv.display(),
+                w.seconds
+            );
         }
     }
     Ok(())

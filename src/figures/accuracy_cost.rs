@@ -59,17 +59,40 @@ pub fn theory_cost(problem: &ImpurityProblem, min_seconds: f64) -> f64 {
 }
 
 /// Run everything (reference last among the DSMC rows).
-pub fn compute(spec: &CostSpec, dsmc: &dyn Simulator, md: Option<&dyn Simulator>, quiet: bool) -> Result<Vec<CostRow>> {
+pub fn compute(
+    spec: &CostSpec,
+    dsmc: &dyn Simulator,
+    md: Option<&dyn Simulator>,
+    quiet: bool,
+) -> Result<Vec<CostRow>> {
     let mut rows = Vec::new();
     let n = spec.dsmc.len() + if md.is_some() { spec.md.len() } else { 0 };
     let pb = crate::io::progress_bar(n as u64, "accuracy vs cost", quiet);
-    let plan: Vec<(&dyn Simulator, RunSize)> =
-        spec.dsmc.iter().map(|s| (dsmc, *s)).chain(md.into_iter().flat_map(|m| spec.md.iter().map(move |s| (m, *s)))).collect();
+    let plan: Vec<(&dyn Simulator, RunSize)> = spec
+        .dsmc
+        .iter()
+        .map(|s| (dsmc, *s))
+        .chain(
+            md.into_iter()
+                .flat_map(|m| spec.md.iter().map(move |s| (m, *s))),
+        )
+        .collect();
     for (k, (sim, size)) in plan.into_iter().enumerate() {
-        let r = sim.run(&spec.problem, &SimRequest { size, keep_series: false, initial: Some(super::sim::hcs_start(&spec.problem)) })?;
+        let r = sim.run(
+            &spec.problem,
+            &SimRequest {
+                size,
+                keep_series: false,
+                initial: Some(super::sim::hcs_start(&spec.problem)),
+            },
+        )?;
         rows.push(CostRow {
             source: r.source,
-            role: if k + 1 == spec.dsmc.len() { "reference" } else { "run" },
+            role: if k + 1 == spec.dsmc.len() {
+                "reference"
+            } else {
+                "run"
+            },
             hosts: size.hosts,
             collisions_per_particle: size.collisions_per_particle,
             replicas: size.replicas,
@@ -81,7 +104,11 @@ pub fn compute(spec: &CostSpec, dsmc: &dyn Simulator, md: Option<&dyn Simulator>
     }
     pb.finish_and_clear();
     let h = impurity_hcs(&spec.problem);
-    let nan = Value { mean: f64::NAN, stderr: 0.0, stationary: true };
+    let nan = Value {
+        mean: f64::NAN,
+        stderr: 0.0,
+        stationary: true,
+    };
     rows.push(CostRow {
         source: Source::Theory,
         role: "run",
@@ -89,8 +116,16 @@ pub fn compute(spec: &CostSpec, dsmc: &dyn Simulator, md: Option<&dyn Simulator>
         collisions_per_particle: 0.0,
         replicas: 0,
         cpu_seconds: theory_cost(&spec.problem, 0.05),
-        tau_tr: h.tau_tr().map_or(nan, |v| Value { mean: v, stderr: 0.0, stationary: true }),
-        tau_rot: h.tau_rot().map_or(nan, |v| Value { mean: v, stderr: 0.0, stationary: true }),
+        tau_tr: h.tau_tr().map_or(nan, |v| Value {
+            mean: v,
+            stderr: 0.0,
+            stationary: true,
+        }),
+        tau_rot: h.tau_rot().map_or(nan, |v| Value {
+            mean: v,
+            stderr: 0.0,
+            stationary: true,
+        }),
     });
     Ok(rows)
 }
@@ -105,7 +140,10 @@ pub fn relative_error(v: &Value, reference: &Value) -> Option<(f64, f64)> {
     if !(reference.mean.is_finite() && reference.mean != 0.0 && v.mean.is_finite()) {
         return None;
     }
-    Some(((v.mean - reference.mean).abs() / reference.mean.abs(), v.stderr / reference.mean.abs()))
+    Some((
+        (v.mean - reference.mean).abs() / reference.mean.abs(),
+        v.stderr / reference.mean.abs(),
+    ))
 }
 
 /// As CSV (with the relative errors).
@@ -132,7 +170,9 @@ pub fn to_csv(rows: &[CostRow], provenance: serde_json::Value) -> Csv {
     let rf = reference(rows).cloned();
     for r in rows {
         let e = |v: &Value, pick: fn(&CostRow) -> &Value| {
-            rf.as_ref().and_then(|x| relative_error(v, pick(x))).map_or(String::new(), |e| num(e.0))
+            rf.as_ref()
+                .and_then(|x| relative_error(v, pick(x)))
+                .map_or(String::new(), |e| num(e.0))
         };
         c.push(vec![
             r.source.name().into(),
@@ -161,15 +201,22 @@ pub const FLOOR: f64 = 1e-5;
 pub fn figure(rows: &[CostRow], title: &str) -> Figure {
     let rf = reference(rows).cloned();
     let mut panels = Vec::new();
-    for (name, pick) in [("T1tr/T2tr", (|r: &CostRow| r.tau_tr) as fn(&CostRow) -> Value), ("T1rot/T2rot", |r: &CostRow| r.tau_rot)] {
+    for (name, pick) in [
+        (
+            "T1tr/T2tr",
+            (|r: &CostRow| r.tau_tr) as fn(&CostRow) -> Value,
+        ),
+        ("T1rot/T2rot", |r: &CostRow| r.tau_rot),
+    ] {
         let mut series = Vec::new();
         let mut all_x = Vec::new();
         let mut all_y = Vec::new();
         if let Some(rf) = &rf {
             let refv = pick(rf);
-            for (src, mark, color) in
-                [(Source::Dsmc, Mark::Filled(Shape::Circle), palette::BLUE), (Source::Md, Mark::Open(Shape::Square), palette::RED)]
-            {
+            for (src, mark, color) in [
+                (Source::Dsmc, Mark::Filled(Shape::Circle), palette::BLUE),
+                (Source::Md, Mark::Open(Shape::Square), palette::RED),
+            ] {
                 let mut good = Vec::new();
                 let mut bad = Vec::new();
                 for r in rows.iter().filter(|r| r.source == src && r.role == "run") {
@@ -186,11 +233,25 @@ pub fn figure(rows: &[CostRow], title: &str) -> Figure {
                     }
                 }
                 if !good.is_empty() {
-                    series.push(Series::points(format!("{} runs", src.name()), mark, color, good));
+                    series.push(Series::points(
+                        format!("{} runs", src.name()),
+                        mark,
+                        color,
+                        good,
+                    ));
                 }
                 if !bad.is_empty() {
-                    let cross = if src == Source::Md { Mark::Plus } else { Mark::Cross };
-                    series.push(Series::points(format!("{} runs (not stationary)", src.name()), cross, palette::GREY, bad));
+                    let cross = if src == Source::Md {
+                        Mark::Plus
+                    } else {
+                        Mark::Cross
+                    };
+                    series.push(Series::points(
+                        format!("{} runs (not stationary)", src.name()),
+                        cross,
+                        palette::GREY,
+                        bad,
+                    ));
                 }
             }
             // statistical error of the reference itself
@@ -208,7 +269,11 @@ pub fn figure(rows: &[CostRow], title: &str) -> Figure {
                     all_x.push(th.cpu_seconds);
                     all_y.push(e.max(FLOOR));
                     series.push(Series::points(
-                        format!("theory: {:.1e} s per point, deviation {:.2} %", th.cpu_seconds, 100.0 * e),
+                        format!(
+                            "theory: {:.1e} s per point, deviation {:.2} %",
+                            th.cpu_seconds,
+                            100.0 * e
+                        ),
                         Mark::Filled(Shape::Triangle),
                         palette::GREEN,
                         vec![Point::new(th.cpu_seconds, e.max(FLOOR))],
@@ -229,11 +294,21 @@ pub fn figure(rows: &[CostRow], title: &str) -> Figure {
         }
         panels.push(Panel {
             title: format!("{name}: {title}"),
-            x: Axis::log("CPU time per point (s)", super::chart::auto_range(all_x.iter().copied(), true)),
-            y: Axis::log(format!("relative error of {name} (vs converged DSMC)"), super::chart::auto_range(all_y.iter().copied(), true)),
+            x: Axis::log(
+                "CPU time per point (s)",
+                super::chart::auto_range(all_x.iter().copied(), true),
+            ),
+            y: Axis::log(
+                format!("relative error of {name} (vs converged DSMC)"),
+                super::chart::auto_range(all_y.iter().copied(), true),
+            ),
             series,
             legend: LegendAt::LowerLeft,
         });
     }
-    Figure { panels, columns: 2, panel_size: (640, 500) }
+    Figure {
+        panels,
+        columns: 2,
+        panel_size: (640, 500),
+    }
 }

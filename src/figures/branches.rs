@@ -3,7 +3,9 @@
 //! (fig2a's parameters: alpha = 0.9, beta = -0.5, kappa = 2/5, m1/m2 = (sigma1/sigma2)^3), each
 //! marked by its classification (eq. 5.1), the physical branch highlighted as a line.
 
-use super::chart::{auto_range, palette, Axis, Figure, LegendAt, Mark, Panel, Point, Series, Shape};
+use super::chart::{
+    auto_range, palette, Axis, Figure, LegendAt, Mark, Panel, Point, Series, Shape,
+};
 use super::table::{flag, num, opt, Csv};
 use crate::theory::{impurity_hcs, RootKind};
 use crate::Result;
@@ -65,7 +67,20 @@ pub fn compute(alpha: f64, sizes: &[f64]) -> Result<Vec<RootRow>> {
 
 /// As CSV.
 pub fn to_csv(rows: &[RootRow], provenance: serde_json::Value) -> Csv {
-    let mut c = Csv::new(provenance, &["size_ratio", "root", "re_x", "im_x", "kind", "tau_tr", "tau_rot", "stable", "physical"]);
+    let mut c = Csv::new(
+        provenance,
+        &[
+            "size_ratio",
+            "root",
+            "re_x",
+            "im_x",
+            "kind",
+            "tau_tr",
+            "tau_rot",
+            "stable",
+            "physical",
+        ],
+    );
     for r in rows {
         c.push(vec![
             num(r.size_ratio),
@@ -99,30 +114,64 @@ pub fn figure(rows: &[RootRow], alpha: f64) -> Figure {
         sizes
             .iter()
             .map(|&s| {
-                let y = rows.iter().find(|r| r.size_ratio == s && r.physical).map_or(f64::NAN, |r| r.re);
+                let y = rows
+                    .iter()
+                    .find(|r| r.size_ratio == s && r.physical)
+                    .map_or(f64::NAN, |r| r.re);
                 Point::new(s, y)
             })
             .collect()
     };
-    re_series.push(Series::points("physical branch", Mark::Line { dashed: false }, palette::BLACK, phys).highlighted(3));
+    re_series.push(
+        Series::points(
+            "physical branch",
+            Mark::Line { dashed: false },
+            palette::BLACK,
+            phys,
+        )
+        .highlighted(3),
+    );
     for (kind, color, shape) in kinds {
         let sel: Vec<&RootRow> = rows.iter().filter(|r| r.kind == kind).collect();
         if sel.is_empty() {
             continue;
         }
-        let mark = if kind == RootKind::Complex { Mark::Open(shape) } else { Mark::Filled(shape) };
-        re_series.push(Series::points(kind_name(kind), mark, color, sel.iter().map(|r| Point::new(r.size_ratio, r.re)).collect()).sized(3));
+        let mark = if kind == RootKind::Complex {
+            Mark::Open(shape)
+        } else {
+            Mark::Filled(shape)
+        };
+        re_series.push(
+            Series::points(
+                kind_name(kind),
+                mark,
+                color,
+                sel.iter().map(|r| Point::new(r.size_ratio, r.re)).collect(),
+            )
+            .sized(3),
+        );
         if kind == RootKind::Complex {
             im_series.push(
-                Series::points("complex roots (|Im x|)", mark, color, sel.iter().map(|r| Point::new(r.size_ratio, r.im.abs())).collect())
-                    .sized(3),
+                Series::points(
+                    "complex roots (|Im x|)",
+                    mark,
+                    color,
+                    sel.iter()
+                        .map(|r| Point::new(r.size_ratio, r.im.abs()))
+                        .collect(),
+                )
+                .sized(3),
             );
         }
     }
     let x_range = auto_range(rows.iter().map(|r| r.size_ratio), false);
     // Real parts can be huge for spurious roots; clip the axis to a readable band around the
     // physical roots and the bulk of the others (the CSV has every value).
-    let mut re: Vec<f64> = rows.iter().map(|r| r.re).filter(|v| v.is_finite()).collect();
+    let mut re: Vec<f64> = rows
+        .iter()
+        .map(|r| r.re)
+        .filter(|v| v.is_finite())
+        .collect();
     re.sort_by(|a, b| a.total_cmp(b));
     let q = |f: f64| {
         if re.is_empty() {
@@ -133,18 +182,36 @@ pub fn figure(rows: &[RootRow], alpha: f64) -> Figure {
     };
     let physical = rows.iter().filter(|r| r.physical).map(|r| r.re);
     let re_range = auto_range(physical.chain([q(0.02), q(0.98), 0.0, 1.0]), false);
-    let ims: Vec<f64> = rows.iter().filter(|r| r.kind == RootKind::Complex).map(|r| r.im.abs()).collect();
-    let im_range = if ims.is_empty() { (0.0, 1.0) } else { auto_range(ims.into_iter().chain([0.0]), false) };
-    let lo = rows.iter().map(|r| r.size_ratio).fold(f64::INFINITY, f64::min);
-    let hi = rows.iter().map(|r| r.size_ratio).fold(f64::NEG_INFINITY, f64::max);
+    let ims: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.kind == RootKind::Complex)
+        .map(|r| r.im.abs())
+        .collect();
+    let im_range = if ims.is_empty() {
+        (0.0, 1.0)
+    } else {
+        auto_range(ims.into_iter().chain([0.0]), false)
+    };
+    let lo = rows
+        .iter()
+        .map(|r| r.size_ratio)
+        .fold(f64::INFINITY, f64::min);
+    let hi = rows
+        .iter()
+        .map(|r| r.size_ratio)
+        .fold(f64::NEG_INFINITY, f64::max);
     let no_complex = im_series.is_empty();
     if no_complex {
-        re_series.push(Series::note(format!("all four roots real for {lo:.2} ≤ σ1/σ2 ≤ {hi:.2}")));
+        re_series.push(Series::note(format!(
+            "all four roots real for {lo:.2} ≤ σ1/σ2 ≤ {hi:.2}"
+        )));
     }
     let mut fig = Figure {
         panels: vec![
             Panel {
-                title: format!("quartic roots, real part: α = {alpha}, β = −0.5, κ = 2/5, m1/m2 = (σ1/σ2)³"),
+                title: format!(
+                    "quartic roots, real part: α = {alpha}, β = −0.5, κ = 2/5, m1/m2 = (σ1/σ2)³"
+                ),
                 x: Axis::linear("σ1/σ2 (reduced)", x_range),
                 y: Axis::linear("Re x,  x = √(1 + (T1tr/T2tr)/(m1/m2))  (reduced)", re_range),
                 series: re_series,

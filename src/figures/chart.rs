@@ -34,7 +34,11 @@ impl Point {
     }
     /// A point with an error bar of one standard error.
     pub fn with_err(x: f64, y: f64, err: f64) -> Self {
-        Point { x, y, err: Some(err) }
+        Point {
+            x,
+            y,
+            err: Some(err),
+        }
     }
 }
 
@@ -107,12 +111,35 @@ pub struct Series {
 
 impl Series {
     /// A series of points.
-    pub fn points(label: impl Into<String>, mark: Mark, color: RGBColor, points: Vec<Point>) -> Self {
-        Series { label: label.into(), mark, color, points, cells: Vec::new(), size: SYMBOL, width: 2, on_top: false }
+    pub fn points(
+        label: impl Into<String>,
+        mark: Mark,
+        color: RGBColor,
+        points: Vec<Point>,
+    ) -> Self {
+        Series {
+            label: label.into(),
+            mark,
+            color,
+            points,
+            cells: Vec::new(),
+            size: SYMBOL,
+            width: 2,
+            on_top: false,
+        }
     }
     /// A heat-map class.
     pub fn cells(label: impl Into<String>, color: RGBColor, cells: Vec<Cell>) -> Self {
-        Series { label: label.into(), mark: Mark::Cells, color, points: Vec::new(), cells, size: SYMBOL, width: 2, on_top: false }
+        Series {
+            label: label.into(),
+            mark: Mark::Cells,
+            color,
+            points: Vec::new(),
+            cells,
+            size: SYMBOL,
+            width: 2,
+            on_top: false,
+        }
     }
     /// The same series with symbols of half-size `size` pixels.
     pub fn sized(mut self, size: i32) -> Self {
@@ -154,11 +181,19 @@ pub struct Axis {
 impl Axis {
     /// A linear axis.
     pub fn linear(label: impl Into<String>, range: (f64, f64)) -> Self {
-        Axis { label: label.into(), range, log: false }
+        Axis {
+            label: label.into(),
+            range,
+            log: false,
+        }
     }
     /// A logarithmic axis.
     pub fn log(label: impl Into<String>, range: (f64, f64)) -> Self {
-        Axis { label: label.into(), range, log: true }
+        Axis {
+            label: label.into(),
+            range,
+            log: true,
+        }
     }
 }
 
@@ -278,7 +313,9 @@ impl Figure {
     /// Render to an SVG document.
     pub fn to_svg(&self) -> Result<String> {
         if self.panels.is_empty() || self.columns == 0 {
-            return Err(Error::InvalidInput("a figure needs at least one panel and one column".into()));
+            return Err(Error::InvalidInput(
+                "a figure needs at least one panel and one column".into(),
+            ));
         }
         for p in &self.panels {
             for (name, a) in [("x", &p.x), ("y", &p.y)] {
@@ -287,13 +324,20 @@ impl Figure {
                     return Err(Error::invalid(
                         format!("{name} range of panel '{}'", p.title),
                         format!("({lo}, {hi})"),
-                        if a.log { "0 < lo < hi (log axis)" } else { "lo < hi, finite" },
+                        if a.log {
+                            "0 < lo < hi (log axis)"
+                        } else {
+                            "lo < hi, finite"
+                        },
                     ));
                 }
             }
         }
         let rows = self.panels.len().div_ceil(self.columns);
-        let size = (self.panel_size.0 * self.columns as u32, self.panel_size.1 * rows as u32);
+        let size = (
+            self.panel_size.0 * self.columns as u32,
+            self.panel_size.1 * rows as u32,
+        );
         let mut out = String::new();
         {
             let root = SVGBackend::with_string(&mut out, size).into_drawing_area();
@@ -355,7 +399,9 @@ where
 
     let (ylo, yhi) = p.y.range;
     let (xlo, xhi) = p.x.range;
-    let inside = |q: &Point| q.x.is_finite() && q.y.is_finite() && q.x >= xlo && q.x <= xhi && q.y >= ylo && q.y <= yhi;
+    let inside = |q: &Point| {
+        q.x.is_finite() && q.y.is_finite() && q.x >= xlo && q.x <= xhi && q.y >= ylo && q.y <= yhi
+    };
     let clamp_y = |v: f64| v.clamp(ylo, yhi);
 
     // Heat-map cells under lines, lines under symbols, notes last; legend follows this order.
@@ -381,13 +427,21 @@ where
                         segments.push(Vec::new());
                     }
                 }
-                let style = ShapeStyle { color: color.to_rgba(), filled: false, stroke_width: s.width };
+                let style = ShapeStyle {
+                    color: color.to_rgba(),
+                    filled: false,
+                    stroke_width: s.width,
+                };
                 let mut first = true;
                 for seg in segments.into_iter().filter(|s| !s.is_empty()) {
                     let anno = if dashed {
-                        chart.draw_series(DashedLineSeries::new(seg, 8, 5, style)).map_err(render_err)?
+                        chart
+                            .draw_series(DashedLineSeries::new(seg, 8, 5, style))
+                            .map_err(render_err)?
                     } else {
-                        chart.draw_series(LineSeries::new(seg, style)).map_err(render_err)?
+                        chart
+                            .draw_series(LineSeries::new(seg, style))
+                            .map_err(render_err)?
                     };
                     if first {
                         let anno = anno.label(&s.label);
@@ -398,7 +452,9 @@ where
                                     + PathElement::new(vec![(13, 0), (21, 0)], style)
                             });
                         } else {
-                            anno.legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+                            anno.legend(move |(x, y)| {
+                                PathElement::new(vec![(x, y), (x + 20, y)], style)
+                            });
                         }
                         first = false;
                     }
@@ -418,7 +474,11 @@ where
                     _ => Shape::Circle,
                 };
                 let filled = matches!(s.mark, Mark::Filled(_));
-                let style = ShapeStyle { color: color.to_rgba(), filled, stroke_width: if filled { 1 } else { 2 } };
+                let style = ShapeStyle {
+                    color: color.to_rgba(),
+                    filled,
+                    stroke_width: if filled { 1 } else { 2 },
+                };
                 // Error bars first, under the symbols.
                 let bars: Vec<PathElement<(f64, f64)>> = s
                     .points
@@ -426,21 +486,40 @@ where
                     .filter(|q| inside(q))
                     .filter_map(|q| {
                         let e = q.err.filter(|e| e.is_finite() && *e > 0.0)?;
-                        let lo = if p.y.log && q.y - e <= 0.0 { ylo } else { clamp_y(q.y - e) };
-                        Some(PathElement::new(vec![(q.x, lo), (q.x, clamp_y(q.y + e))], ShapeStyle { stroke_width: 1, ..style }))
+                        let lo = if p.y.log && q.y - e <= 0.0 {
+                            ylo
+                        } else {
+                            clamp_y(q.y - e)
+                        };
+                        Some(PathElement::new(
+                            vec![(q.x, lo), (q.x, clamp_y(q.y + e))],
+                            ShapeStyle {
+                                stroke_width: 1,
+                                ..style
+                            },
+                        ))
                     })
                     .collect();
                 chart.draw_series(bars).map_err(render_err)?;
-                let pts: Vec<(f64, f64)> = s.points.iter().filter(|q| inside(q)).map(|q| (q.x, q.y)).collect();
+                let pts: Vec<(f64, f64)> = s
+                    .points
+                    .iter()
+                    .filter(|q| inside(q))
+                    .map(|q| (q.x, q.y))
+                    .collect();
                 let label = s.label.as_str();
                 let k = s.size;
                 // The same symbol expression at data points and in the legend.
                 macro_rules! symbols {
                     (|$c:ident| $e:expr) => {{
-                        chart.draw_series(pts.into_iter().map(|$c| $e)).map_err(render_err)?.label(label).legend(move |(x, y)| {
-                            let $c = (x + 10, y);
-                            $e
-                        });
+                        chart
+                            .draw_series(pts.into_iter().map(|$c| $e))
+                            .map_err(render_err)?
+                            .label(label)
+                            .legend(move |(x, y)| {
+                                let $c = (x + 10, y);
+                                $e
+                            });
                     }};
                 }
                 let tri = vec![(0, -k - 1), (k, k - 1), (-k, k - 1), (0, -k - 1)];
@@ -455,7 +534,8 @@ where
                         symbols!(|c| EmptyElement::at(c) + Circle::new((0, 0), k, style))
                     }
                     (_, Shape::Square) => {
-                        symbols!(|c| EmptyElement::at(c) + Rectangle::new([(-k + 1, -k + 1), (k - 1, k - 1)], style))
+                        symbols!(|c| EmptyElement::at(c)
+                            + Rectangle::new([(-k + 1, -k + 1), (k - 1, k - 1)], style))
                     }
                     (Mark::Filled(_), Shape::Triangle) => {
                         symbols!(|c| EmptyElement::at(c) + Polygon::new(tri.clone(), style))
@@ -466,11 +546,23 @@ where
                 }
             }
             Mark::Cells => {
-                let style = ShapeStyle { color: color.to_rgba(), filled: true, stroke_width: 0 };
+                let style = ShapeStyle {
+                    color: color.to_rgba(),
+                    filled: true,
+                    stroke_width: 0,
+                };
                 let rects: Vec<Rectangle<(f64, f64)>> = s
                     .cells
                     .iter()
-                    .map(|c| Rectangle::new([(c.x0.max(xlo), clamp_y(c.y0)), (c.x1.min(xhi), clamp_y(c.y1))], style))
+                    .map(|c| {
+                        Rectangle::new(
+                            [
+                                (c.x0.max(xlo), clamp_y(c.y0)),
+                                (c.x1.min(xhi), clamp_y(c.y1)),
+                            ],
+                            style,
+                        )
+                    })
                     .collect();
                 chart
                     .draw_series(rects)

@@ -38,37 +38,81 @@ pub struct Curves {
 impl Curves {
     /// Empty data with abscissa `x_name`.
     pub fn new(x_name: &'static str) -> Self {
-        Curves { x_name, rows: Vec::new(), notes: Vec::new() }
+        Curves {
+            x_name,
+            rows: Vec::new(),
+            notes: Vec::new(),
+        }
     }
 
     /// Add a theory value (NaN or None for "no solution here").
     pub fn theory(&mut self, x: f64, quantity: &'static str, value: Option<f64>) {
-        self.rows.push(Row { x, source: Source::Theory, quantity, value: value.unwrap_or(f64::NAN), stderr: None, stationary: None });
+        self.rows.push(Row {
+            x,
+            source: Source::Theory,
+            quantity,
+            value: value.unwrap_or(f64::NAN),
+            stderr: None,
+            stationary: None,
+        });
     }
 
     /// Add a simulation value.
     pub fn sim(&mut self, x: f64, source: Source, quantity: &'static str, v: Value) {
-        self.rows.push(Row { x, source, quantity, value: v.mean, stderr: Some(v.stderr), stationary: Some(v.stationary) });
+        self.rows.push(Row {
+            x,
+            source,
+            quantity,
+            value: v.mean,
+            stderr: Some(v.stderr),
+            stationary: Some(v.stationary),
+        });
     }
 
     /// Rows of one method and quantity, in insertion order.
     pub fn select(&self, source: Source, quantity: &str) -> Vec<&Row> {
-        self.rows.iter().filter(|r| r.source == source && r.quantity == quantity).collect()
+        self.rows
+            .iter()
+            .filter(|r| r.source == source && r.quantity == quantity)
+            .collect()
     }
 
     /// As CSV (`x_name,source,quantity,value,stderr,stationary`).
     pub fn to_csv(&self, provenance: serde_json::Value) -> Csv {
-        let mut c = Csv::new(provenance, &[self.x_name, "source", "quantity", "value", "stderr", "stationary"]);
+        let mut c = Csv::new(
+            provenance,
+            &[
+                self.x_name,
+                "source",
+                "quantity",
+                "value",
+                "stderr",
+                "stationary",
+            ],
+        );
         c.notes = self.notes.clone();
         for r in &self.rows {
-            c.push(vec![num(r.x), r.source.name().into(), r.quantity.into(), num(r.value), opt(r.stderr), flag(r.stationary)]);
+            c.push(vec![
+                num(r.x),
+                r.source.name().into(),
+                r.quantity.into(),
+                num(r.value),
+                opt(r.stderr),
+                flag(r.stationary),
+            ]);
         }
         c
     }
 
     /// Read back from CSV written by [`Curves::to_csv`] (quantity names must be in `known`).
-    pub fn from_csv(csv: &Csv, x_name: &'static str, known: &[&'static str]) -> crate::Result<Self> {
-        let bad = |what: &str, k: usize| crate::Error::InvalidInput(format!("figure CSV row {}: bad {what}", k + 1));
+    pub fn from_csv(
+        csv: &Csv,
+        x_name: &'static str,
+        known: &[&'static str],
+    ) -> crate::Result<Self> {
+        let bad = |what: &str, k: usize| {
+            crate::Error::InvalidInput(format!("figure CSV row {}: bad {what}", k + 1))
+        };
         let mut out = Curves::new(x_name);
         out.notes = csv.notes.clone();
         for k in 0..csv.rows.len() {
@@ -79,7 +123,10 @@ impl Curves {
                 _ => return Err(bad("source", k)),
             };
             let qn = csv.text(k, "quantity").ok_or_else(|| bad("quantity", k))?;
-            let quantity = *known.iter().find(|q| **q == qn).ok_or_else(|| bad("quantity", k))?;
+            let quantity = *known
+                .iter()
+                .find(|q| **q == qn)
+                .ok_or_else(|| bad("quantity", k))?;
             let stationary = match csv.text(k, "stationary") {
                 Some("true") => Some(true),
                 Some("false") => Some(false),
@@ -107,32 +154,70 @@ pub fn shape_of(source: Source) -> Shape {
 }
 
 /// The theory line of `quantity` (gaps where the theory has no value).
-pub fn theory_series(data: &Curves, quantity: &str, label: &str, color: RGBColor, dashed: bool) -> Series {
-    let pts = data.select(Source::Theory, quantity).iter().map(|r| Point::new(r.x, r.value)).collect();
+pub fn theory_series(
+    data: &Curves,
+    quantity: &str,
+    label: &str,
+    color: RGBColor,
+    dashed: bool,
+) -> Series {
+    let pts = data
+        .select(Source::Theory, quantity)
+        .iter()
+        .map(|r| Point::new(r.x, r.value))
+        .collect();
     Series::points(format!("{label} theory"), Mark::Line { dashed }, color, pts)
 }
 
 /// Simulation symbols of `quantity` from `source`: stationary points filled (DSMC) or open (MD);
 /// non-stationary ones as crosses (DSMC) or plus signs (MD), same colour, in a separate, labelled series. Empty series are omitted.
-pub fn sim_series(data: &Curves, source: Source, quantity: &str, label: &str, color: RGBColor) -> Vec<Series> {
+pub fn sim_series(
+    data: &Curves,
+    source: Source,
+    quantity: &str,
+    label: &str,
+    color: RGBColor,
+) -> Vec<Series> {
     let rows = data.select(source, quantity);
     let pt = |r: &&Row| match r.stderr {
         Some(e) => Point::with_err(r.x, r.value, e),
         None => Point::new(r.x, r.value),
     };
-    let good: Vec<Point> = rows.iter().filter(|r| r.stationary != Some(false)).map(pt).collect();
-    let bad: Vec<Point> = rows.iter().filter(|r| r.stationary == Some(false)).map(pt).collect();
+    let good: Vec<Point> = rows
+        .iter()
+        .filter(|r| r.stationary != Some(false))
+        .map(pt)
+        .collect();
+    let bad: Vec<Point> = rows
+        .iter()
+        .filter(|r| r.stationary == Some(false))
+        .map(pt)
+        .collect();
     let mark = match source {
         Source::Md => Mark::Open(shape_of(source)),
         _ => Mark::Filled(shape_of(source)),
     };
     let mut out = Vec::new();
     if !good.is_empty() {
-        out.push(Series::points(format!("{label} {}", source.name()), mark, color, good));
+        out.push(Series::points(
+            format!("{label} {}", source.name()),
+            mark,
+            color,
+            good,
+        ));
     }
     if !bad.is_empty() {
-        let cross = if source == Source::Md { Mark::Plus } else { Mark::Cross };
-        out.push(Series::points(format!("{label} {} (not stationary)", source.name()), cross, color, bad));
+        let cross = if source == Source::Md {
+            Mark::Plus
+        } else {
+            Mark::Cross
+        };
+        out.push(Series::points(
+            format!("{label} {} (not stationary)", source.name()),
+            cross,
+            color,
+            bad,
+        ));
     }
     out
 }

@@ -36,7 +36,16 @@ pub struct Fig2Spec {
 
 /// The fig2 problem: equal-density impurity of size `size_ratio`, kappa = 2/5, beta = -0.5.
 pub fn scene(alpha: f64, size_ratio: f64) -> Result<ImpurityProblem> {
-    ImpurityProblem::new(alpha, -0.5, alpha, -0.5, 0.4, 0.4, size_ratio.powi(3), size_ratio)
+    ImpurityProblem::new(
+        alpha,
+        -0.5,
+        alpha,
+        -0.5,
+        0.4,
+        0.4,
+        size_ratio.powi(3),
+        size_ratio,
+    )
 }
 
 /// `n` points from `a` to `b`, evenly spaced in log.
@@ -44,11 +53,18 @@ pub fn log_grid(a: f64, b: f64, n: usize) -> Vec<f64> {
     if n < 2 {
         return vec![a];
     }
-    (0..n).map(|k| a * (b / a).powf(k as f64 / (n - 1) as f64)).collect()
+    (0..n)
+        .map(|k| a * (b / a).powf(k as f64 / (n - 1) as f64))
+        .collect()
 }
 
 /// Compute the data (theory always; DSMC/MD when given a simulator and a run size).
-pub fn compute(spec: &Fig2Spec, dsmc: Option<&dyn Simulator>, md: Option<&dyn Simulator>, quiet: bool) -> Result<Curves> {
+pub fn compute(
+    spec: &Fig2Spec,
+    dsmc: Option<&dyn Simulator>,
+    md: Option<&dyn Simulator>,
+    quiet: bool,
+) -> Result<Curves> {
     let mut data = Curves::new("size_ratio");
     for &s in &spec.theory_sizes {
         let h = impurity_hcs(&scene(spec.alpha, s)?);
@@ -59,10 +75,21 @@ pub fn compute(spec: &Fig2Spec, dsmc: Option<&dyn Simulator>, md: Option<&dyn Si
         let (Some(sim), Some(size)) = (sim, size) else {
             continue;
         };
-        let pb = crate::io::progress_bar(spec.sim_sizes.len() as u64, &format!("fig2 {}", sim.source().name()), quiet);
+        let pb = crate::io::progress_bar(
+            spec.sim_sizes.len() as u64,
+            &format!("fig2 {}", sim.source().name()),
+            quiet,
+        );
         for &s in &spec.sim_sizes {
             let p = scene(spec.alpha, s)?;
-            let r = sim.run(&p, &SimRequest { size, keep_series: false, initial: Some(super::sim::hcs_start(&p)) })?;
+            let r = sim.run(
+                &p,
+                &SimRequest {
+                    size,
+                    keep_series: false,
+                    initial: Some(super::sim::hcs_start(&p)),
+                },
+            )?;
             data.sim(s, r.source, "tau_tr", r.tau_tr);
             data.sim(s, r.source, "tau_rot", r.tau_rot);
             pb.inc(1);
@@ -114,7 +141,13 @@ pub fn figure(data: &Curves, alpha: f64, panel_name: &str) -> Figure {
     let colors = [palette::BLUE, palette::RED];
     let labels = ["T1tr/T2tr", "T1rot/T2rot"];
     for k in 0..2 {
-        series.push(theory_series(data, QUANTITIES[k], labels[k], colors[k], k == 1));
+        series.push(theory_series(
+            data,
+            QUANTITIES[k],
+            labels[k],
+            colors[k],
+            k == 1,
+        ));
     }
     for src in [super::sim::Source::Dsmc, super::sim::Source::Md] {
         for k in 0..2 {
@@ -125,9 +158,24 @@ pub fn figure(data: &Curves, alpha: f64, panel_name: &str) -> Figure {
     let x_range = auto_range(data.rows.iter().map(|r| r.x), false);
     let gaps = no_hcs_ranges(data);
     if !gaps.is_empty() {
-        let cells = gaps.iter().map(|&(a, b)| Cell { x0: a, x1: b, y0: y_range.0, y1: y_range.1 }).collect();
+        let cells = gaps
+            .iter()
+            .map(|&(a, b)| Cell {
+                x0: a,
+                x1: b,
+                y0: y_range.0,
+                y1: y_range.1,
+            })
+            .collect();
         let from = gaps.iter().map(|g| g.0).fold(f64::INFINITY, f64::min);
-        series.insert(0, Series::cells(format!("no HCS in theory (σ1/σ2 > {from:.2})"), palette::LIGHT_GREY, cells));
+        series.insert(
+            0,
+            Series::cells(
+                format!("no HCS in theory (σ1/σ2 > {from:.2})"),
+                palette::LIGHT_GREY,
+                cells,
+            ),
+        );
     }
     for n in &data.notes {
         series.push(Series::note(n.clone()));

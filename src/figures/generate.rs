@@ -49,7 +49,15 @@ impl FigureName {
     /// Every single figure (not `All`).
     pub fn every() -> [FigureName; 7] {
         use FigureName::*;
-        [Fig2a, Fig2b, Branches, Transient, Cumulants, StabilityMap, AccuracyVsCost]
+        [
+            Fig2a,
+            Fig2b,
+            Branches,
+            Transient,
+            Cumulants,
+            StabilityMap,
+            AccuracyVsCost,
+        ]
     }
 }
 
@@ -100,7 +108,10 @@ pub fn fig2_sizes(alpha: f64, quality: Quality) -> (Vec<f64>, Vec<f64>) {
     let theory = fig2::log_grid(lo, hi, if quality == Quality::Quick { 60 } else { 240 });
     let sims = match quality {
         Quality::Quick => vec![0.5, 1.0, 1.25],
-        Quality::Full => vec![0.3, 0.4, 0.5, 0.7, 1.0, 1.2, 1.4, 1.7, 2.0, 2.5].into_iter().filter(|s| *s >= lo && *s <= hi).collect(),
+        Quality::Full => vec![0.3, 0.4, 0.5, 0.7, 1.0, 1.2, 1.4, 1.7, 2.0, 2.5]
+            .into_iter()
+            .filter(|s| *s >= lo && *s <= hi)
+            .collect(),
     };
     (theory, sims)
 }
@@ -113,8 +124,20 @@ pub fn fig2_range(_alpha: f64) -> (f64, f64) {
 /// DSMC run size at `quality`.
 pub fn dsmc_size(quality: Quality) -> RunSize {
     match quality {
-        Quality::Quick => RunSize { hosts: 2000, impurities: 1000, collisions_per_particle: 200.0, replicas: 2, seed: 1 },
-        Quality::Full => RunSize { hosts: 10_000, impurities: 5000, collisions_per_particle: 400.0, replicas: 4, seed: 1 },
+        Quality::Quick => RunSize {
+            hosts: 2000,
+            impurities: 1000,
+            collisions_per_particle: 200.0,
+            replicas: 2,
+            seed: 1,
+        },
+        Quality::Full => RunSize {
+            hosts: 10_000,
+            impurities: 5000,
+            collisions_per_particle: 400.0,
+            replicas: 4,
+            seed: 1,
+        },
     }
 }
 
@@ -122,20 +145,44 @@ pub fn dsmc_size(quality: Quality) -> RunSize {
 pub fn map_dsmc_size(quality: Quality) -> RunSize {
     match quality {
         Quality::Quick => dsmc_size(quality),
-        Quality::Full => RunSize { hosts: 4000, impurities: 2000, collisions_per_particle: 300.0, replicas: 2, seed: 1 },
+        Quality::Full => RunSize {
+            hosts: 4000,
+            impurities: 2000,
+            collisions_per_particle: 300.0,
+            replicas: 2,
+            seed: 1,
+        },
     }
 }
 
 /// MD run size at `quality` (None: skipped, with a note in the figure).
 pub fn md_size(quality: Quality) -> Option<RunSize> {
     match quality {
-        Quality::Quick => Some(RunSize { hosts: 1000, impurities: 20, collisions_per_particle: 100.0, replicas: 1, seed: 1 }),
-        Quality::Full => Some(RunSize { hosts: 4000, impurities: 40, collisions_per_particle: 200.0, replicas: 1, seed: 1 }),
+        Quality::Quick => Some(RunSize {
+            hosts: 1000,
+            impurities: 20,
+            collisions_per_particle: 100.0,
+            replicas: 1,
+            seed: 1,
+        }),
+        Quality::Full => Some(RunSize {
+            hosts: 4000,
+            impurities: 40,
+            collisions_per_particle: 200.0,
+            replicas: 1,
+            seed: 1,
+        }),
     }
 }
 
 fn settings(quality: Quality, sims: &Simulators, extra: serde_json::Value) -> serde_json::Value {
-    let req = |size: Option<RunSize>| size.map(|s| super::sim::SimRequest { size: s, keep_series: false, initial: None });
+    let req = |size: Option<RunSize>| {
+        size.map(|s| super::sim::SimRequest {
+            size: s,
+            keep_series: false,
+            initial: None,
+        })
+    };
     json!({
         "quality": format!("{quality:?}").to_lowercase(),
         "dsmc": sims.dsmc.zip(req(Some(dsmc_size(quality)))).map(|(s, r)| s.settings_json(&r)),
@@ -159,17 +206,31 @@ fn write(out: &Path, name: FigureName, fig: &Figure, csv: &Csv, t0: Instant) -> 
     let csvp = data.join(format!("{}.csv", name.stem()));
     csv.write(&csvp)?;
     fig.write_svg(&svg)?;
-    Ok(Written { name, svg, csv: csvp, seconds: t0.elapsed().as_secs_f64() })
+    Ok(Written {
+        name,
+        svg,
+        csv: csvp,
+        seconds: t0.elapsed().as_secs_f64(),
+    })
 }
 
 /// Generate `name` (or all) into `out_dir`.
-pub fn generate(name: FigureName, quality: Quality, sims: &Simulators, out_dir: &Path, quiet: bool) -> Result<Vec<Written>> {
+pub fn generate(
+    name: FigureName,
+    quality: Quality,
+    sims: &Simulators,
+    out_dir: &Path,
+    quiet: bool,
+) -> Result<Vec<Written>> {
     std::fs::create_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
     if name == FigureName::All {
         // figures share runs (fig2a and cumulants): compute each once
         let dsmc = sims.dsmc.map(Cached::new);
         let md = sims.md.map(Cached::new);
-        let cached = Simulators { dsmc: dsmc.as_ref().map(|s| s as &dyn Simulator), md: md.as_ref().map(|s| s as &dyn Simulator) };
+        let cached = Simulators {
+            dsmc: dsmc.as_ref().map(|s| s as &dyn Simulator),
+            md: md.as_ref().map(|s| s as &dyn Simulator),
+        };
         let mut v = Vec::new();
         for n in FigureName::every() {
             v.extend(generate(n, quality, &cached, out_dir, quiet)?);
@@ -177,12 +238,31 @@ pub fn generate(name: FigureName, quality: Quality, sims: &Simulators, out_dir: 
         return Ok(v);
     }
     let t0 = Instant::now();
-    let command = format!("figure {}{}", name.stem(), if quality == Quality::Quick { " --quick" } else { "" });
+    let command = format!(
+        "figure {}{}",
+        name.stem(),
+        if quality == Quality::Quick {
+            " --quick"
+        } else {
+            ""
+        }
+    );
     let prov = |problem: &ImpurityProblem, extra: serde_json::Value| {
-        crate::provenance::provenance(&command, problem, &settings(quality, sims, extra), Some(dsmc_size(quality).seed))
+        crate::provenance::provenance(
+            &command,
+            problem,
+            &settings(quality, sims, extra),
+            Some(dsmc_size(quality).seed),
+        )
     };
-    let need_dsmc =
-        || sims.dsmc.ok_or_else(|| Error::InvalidInput(format!("figure {} needs DSMC, not available in this build", name.stem())));
+    let need_dsmc = || {
+        sims.dsmc.ok_or_else(|| {
+            Error::InvalidInput(format!(
+                "figure {} needs DSMC, not available in this build",
+                name.stem()
+            ))
+        })
+    };
     let written = match name {
         FigureName::Fig2a | FigureName::Fig2b => {
             let alpha = if name == FigureName::Fig2a { 0.9 } else { 0.7 };
@@ -190,7 +270,11 @@ pub fn generate(name: FigureName, quality: Quality, sims: &Simulators, out_dir: 
             let spec = fig2::Fig2Spec {
                 alpha,
                 theory_sizes,
-                md_sizes: if quality == Quality::Quick { sim_sizes.clone() } else { sim_sizes.iter().step_by(2).copied().collect() },
+                md_sizes: if quality == Quality::Quick {
+                    sim_sizes.clone()
+                } else {
+                    sim_sizes.iter().step_by(2).copied().collect()
+                },
                 sim_sizes: sim_sizes.clone(),
                 dsmc: sims.dsmc.map(|_| dsmc_size(quality)),
                 md: sims.md.and(md_size(quality)),
@@ -201,8 +285,10 @@ pub fn generate(name: FigureName, quality: Quality, sims: &Simulators, out_dir: 
             }
             data.notes.extend(md_note(sims, quality));
             let fig = fig2::figure(&data, alpha, name.stem());
-            let csv =
-                data.to_csv(prov(&fig2::scene(alpha, 1.0)?, json!({"alpha": alpha, "sim_sizes": sim_sizes, "mass_ratio": "size_ratio^3"})));
+            let csv = data.to_csv(prov(
+                &fig2::scene(alpha, 1.0)?,
+                json!({"alpha": alpha, "sim_sizes": sim_sizes, "mass_ratio": "size_ratio^3"}),
+            ));
             write(out_dir, name, &fig, &csv, t0)?
         }
         FigureName::Branches => {
@@ -210,14 +296,24 @@ pub fn generate(name: FigureName, quality: Quality, sims: &Simulators, out_dir: 
             let sizes = fig2::log_grid(lo, hi, if quality == Quality::Quick { 60 } else { 200 });
             let rows = branches::compute(0.9, &sizes)?;
             let fig = branches::figure(&rows, 0.9);
-            let csv = branches::to_csv(&rows, prov(&fig2::scene(0.9, 1.0)?, json!({"alpha": 0.9, "sizes": [lo, hi, sizes.len()]})));
+            let csv = branches::to_csv(
+                &rows,
+                prov(
+                    &fig2::scene(0.9, 1.0)?,
+                    json!({"alpha": 0.9, "sizes": [lo, hi, sizes.len()]}),
+                ),
+            );
             write(out_dir, name, &fig, &csv, t0)?
         }
         FigureName::Transient => {
             let problem = seed_scene();
             let spec = transient::TransientSpec {
                 problem,
-                t_max: if quality == Quality::Quick { 20.0 } else { 40.0 },
+                t_max: if quality == Quality::Quick {
+                    20.0
+                } else {
+                    40.0
+                },
                 theory_points: 400,
                 sim_points: 60,
                 dsmc: sims.dsmc.map(|_| dsmc_size(quality)),
@@ -238,30 +334,62 @@ pub fn generate(name: FigureName, quality: Quality, sims: &Simulators, out_dir: 
             let (_, sizes) = fig2_sizes(0.9, quality);
             let data = cumulants::compute(0.9, &sizes, dsmc_size(quality), dsmc, quiet)?;
             let fig = cumulants::figure(&data, 0.9);
-            let csv = data.to_csv(prov(&fig2::scene(0.9, 1.0)?, json!({"alpha": 0.9, "sizes": sizes})));
+            let csv = data.to_csv(prov(
+                &fig2::scene(0.9, 1.0)?,
+                json!({"alpha": 0.9, "sizes": sizes}),
+            ));
             write(out_dir, name, &fig, &csv, t0)?
         }
         FigureName::StabilityMap => {
-            let (nf, nc) = if quality == Quality::Quick { (41, 3) } else { (120, 6) }; // no node exactly at sigma1/sigma2 = 1 (ratios exactly 1 sit on a bin edge)
-            let fine = stability_map::Grid { n_beta: nf, n_size: nf, size_min: 0.1, size_max: 100.0, beta_range: (-1.0, 1.0) };
+            let (nf, nc) = if quality == Quality::Quick {
+                (41, 3)
+            } else {
+                (120, 6)
+            }; // no node exactly at sigma1/sigma2 = 1 (ratios exactly 1 sit on a bin edge)
+            let fine = stability_map::Grid {
+                n_beta: nf,
+                n_size: nf,
+                size_min: 0.1,
+                size_max: 100.0,
+                beta_range: (-1.0, 1.0),
+            };
             // interior betas only: beta = -1 (no HCS) is shown by the fine theory map
-            let coarse = stability_map::Grid { n_beta: nc, n_size: nc, size_min: 0.3, size_max: 3.0, beta_range: (-0.8, 1.0) };
+            let coarse = stability_map::Grid {
+                n_beta: nc,
+                n_size: nc,
+                size_min: 0.3,
+                size_max: 3.0,
+                beta_range: (-0.8, 1.0),
+            };
             let mut theory = Vec::new();
             let mut deviation = Vec::new();
             for alpha in [0.9, 0.7] {
                 theory.push((alpha, stability_map::theory_map(alpha, &fine)?));
                 if let Some(d) = sims.dsmc {
-                    deviation.push((alpha, stability_map::deviation_map(alpha, &coarse, map_dsmc_size(quality), d, quiet)?));
+                    deviation.push((
+                        alpha,
+                        stability_map::deviation_map(
+                            alpha,
+                            &coarse,
+                            map_dsmc_size(quality),
+                            d,
+                            quiet,
+                        )?,
+                    ));
                 }
             }
             let fig = stability_map::figure(&theory, &deviation);
             let mut csv = stability_map::to_csv(
                 &theory,
                 &deviation,
-                prov(&stability_map::scene(0.9, -0.5, 1.0)?, json!({"fine": format!("{fine:?}"), "coarse": format!("{coarse:?}")})),
+                prov(
+                    &stability_map::scene(0.9, -0.5, 1.0)?,
+                    json!({"fine": format!("{fine:?}"), "coarse": format!("{coarse:?}")}),
+                ),
             );
             if sims.dsmc.is_none() {
-                csv.notes.push("DSMC not available in this build: deviation map left out".into());
+                csv.notes
+                    .push("DSMC not available in this build: deviation map left out".into());
             }
             write(out_dir, name, &fig, &csv, t0)?
         }
@@ -269,9 +397,15 @@ pub fn generate(name: FigureName, quality: Quality, sims: &Simulators, out_dir: 
             let dsmc = need_dsmc()?;
             let spec = cost_spec(quality, sims);
             let rows = accuracy_cost::compute(&spec, dsmc, sims.md, quiet)?;
-            let fig = accuracy_cost::figure(&rows, &format!("σ1/σ2 = {SEED_SIZE}, α = 0.9, β = −0.5"));
-            let mut csv =
-                accuracy_cost::to_csv(&rows, prov(&spec.problem, json!({"dsmc_runs": spec.dsmc.len(), "md_runs": spec.md.len()})));
+            let fig =
+                accuracy_cost::figure(&rows, &format!("σ1/σ2 = {SEED_SIZE}, α = 0.9, β = −0.5"));
+            let mut csv = accuracy_cost::to_csv(
+                &rows,
+                prov(
+                    &spec.problem,
+                    json!({"dsmc_runs": spec.dsmc.len(), "md_runs": spec.md.len()}),
+                ),
+            );
             csv.notes.extend(md_note(sims, quality));
             write(out_dir, name, &fig, &csv, t0)?
         }
@@ -284,21 +418,50 @@ pub fn generate(name: FigureName, quality: Quality, sims: &Simulators, out_dir: 
 pub fn cost_spec(quality: Quality, sims: &Simulators) -> accuracy_cost::CostSpec {
     let base = dsmc_size(quality);
     let (sizes, lengths, reference): (&[usize], &[f64], RunSize) = match quality {
-        Quality::Quick => (&[200, 1000], &[50.0, 200.0], RunSize { hosts: 8000, collisions_per_particle: 400.0, ..base }),
-        Quality::Full => {
-            (&[300, 1000, 3000, 10_000], &[50.0, 200.0, 800.0], RunSize { hosts: 40_000, collisions_per_particle: 1500.0, ..base })
-        }
+        Quality::Quick => (
+            &[200, 1000],
+            &[50.0, 200.0],
+            RunSize {
+                hosts: 8000,
+                collisions_per_particle: 400.0,
+                ..base
+            },
+        ),
+        Quality::Full => (
+            &[300, 1000, 3000, 10_000],
+            &[50.0, 200.0, 800.0],
+            RunSize {
+                hosts: 40_000,
+                collisions_per_particle: 1500.0,
+                ..base
+            },
+        ),
     };
     let mut dsmc = Vec::new();
     for &n in sizes {
         for &l in lengths {
-            dsmc.push(RunSize { hosts: n, impurities: n / 2, collisions_per_particle: l, ..base });
+            dsmc.push(RunSize {
+                hosts: n,
+                impurities: n / 2,
+                collisions_per_particle: l,
+                ..base
+            });
         }
     }
-    dsmc.push(RunSize { impurities: reference.hosts / 2, ..reference });
+    dsmc.push(RunSize {
+        impurities: reference.hosts / 2,
+        ..reference
+    });
     let md = match (sims.md, md_size(quality)) {
-        (Some(_), Some(m)) => [500, 1000, 2000, 4000].iter().map(|&n| RunSize { hosts: n, ..m }).collect(),
+        (Some(_), Some(m)) => [500, 1000, 2000, 4000]
+            .iter()
+            .map(|&n| RunSize { hosts: n, ..m })
+            .collect(),
         _ => Vec::new(),
     };
-    accuracy_cost::CostSpec { problem: seed_scene(), dsmc, md }
+    accuracy_cost::CostSpec {
+        problem: seed_scene(),
+        dsmc,
+        md,
+    }
 }

@@ -29,7 +29,11 @@ pub fn default_runners() -> (DsmcRunner, MdRunner) {
 }
 
 fn cumulants(a20: &Estimate, a02: &Estimate, a11: &Estimate) -> CumulantValues {
-    CumulantValues { a20: a20.into(), a02: a02.into(), a11: a11.into() }
+    CumulantValues {
+        a20: a20.into(),
+        a02: a02.into(),
+        a11: a11.into(),
+    }
 }
 
 impl DsmcRunner {
@@ -52,11 +56,27 @@ impl Simulator for DsmcRunner {
     }
     fn run(&self, problem: &ImpurityProblem, req: &SimRequest) -> Result<SimPoint> {
         let settings = self.settings(&req.size);
-        let initial = req.initial.map(|r| InitialState { theta: r.theta, tau_tr: r.tau_tr, tau_rot: r.tau_rot });
-        let r = dsmc::simulate(problem, &settings, &dsmc::RunOptions { quiet: true, keep_series: req.keep_series, initial })?;
+        let initial = req.initial.map(|r| InitialState {
+            theta: r.theta,
+            tau_tr: r.tau_tr,
+            tau_rot: r.tau_rot,
+        });
+        let r = dsmc::simulate(
+            problem,
+            &settings,
+            &dsmc::RunOptions {
+                quiet: true,
+                keep_series: req.keep_series,
+                initial,
+            },
+        )?;
         let c = &r.cumulants;
         // core-seconds summed over replicas; fall back to wall time if nothing was timed
-        let cpu = if r.timings.total() > 0.0 { r.timings.total() } else { r.wall_seconds };
+        let cpu = if r.timings.total() > 0.0 {
+            r.timings.total()
+        } else {
+            r.wall_seconds
+        };
         Ok(SimPoint {
             source: Source::Dsmc,
             tau_tr: (&r.tau_tr).into(),
@@ -92,7 +112,15 @@ impl Simulator for MdRunner {
     }
     fn run(&self, problem: &ImpurityProblem, req: &SimRequest) -> Result<SimPoint> {
         let settings = self.settings(&req.size);
-        let r = md::simulate(problem, &settings, &md::RunOptions { quiet: true, keep_series: req.keep_series, ..Default::default() })?;
+        let r = md::simulate(
+            problem,
+            &settings,
+            &md::RunOptions {
+                quiet: true,
+                keep_series: req.keep_series,
+                ..Default::default()
+            },
+        )?;
         // an inhomogeneous gas or a run stopped early does not give HCS values
         let reliable = r.homogeneous && r.failure.is_none();
         let v = |e: &Estimate| {

@@ -43,7 +43,11 @@ pub struct Value {
 
 impl From<&Estimate> for Value {
     fn from(e: &Estimate) -> Self {
-        Value { mean: e.mean, stderr: e.stderr, stationary: e.stationary }
+        Value {
+            mean: e.mean,
+            stderr: e.stderr,
+            stationary: e.stationary,
+        }
     }
 }
 
@@ -121,7 +125,11 @@ pub trait Simulator: Sync {
 /// depend on the start; methods without a choice of start (MD) ignore it.
 pub fn hcs_start(problem: &ImpurityProblem) -> RatioState {
     let theta = crate::theory::host_hcs(problem).theta().unwrap_or(1.0);
-    RatioState { theta, tau_tr: 1.0, tau_rot: 1.0 }
+    RatioState {
+        theta,
+        tau_tr: 1.0,
+        tau_rot: 1.0,
+    }
 }
 
 /// A [`Simulator`] that remembers its results, so figures sharing runs (fig2a and cumulants)
@@ -134,7 +142,10 @@ pub struct Cached<'a> {
 impl<'a> Cached<'a> {
     /// Wrap `inner`.
     pub fn new(inner: &'a dyn Simulator) -> Self {
-        Cached { inner, done: std::sync::Mutex::new(Vec::new()) }
+        Cached {
+            inner,
+            done: std::sync::Mutex::new(Vec::new()),
+        }
     }
 }
 
@@ -144,7 +155,13 @@ impl Simulator for Cached<'_> {
     }
     fn run(&self, problem: &ImpurityProblem, req: &SimRequest) -> Result<SimPoint> {
         let key = format!("{problem:?} {req:?}");
-        if let Some((_, p)) = self.done.lock().expect("cache lock").iter().find(|(k, _)| *k == key) {
+        if let Some((_, p)) = self
+            .done
+            .lock()
+            .expect("cache lock")
+            .iter()
+            .find(|(k, _)| *k == key)
+        {
             return Ok(p.clone());
         }
         let p = self.inner.run(problem, req)?;

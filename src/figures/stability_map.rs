@@ -14,7 +14,16 @@ use plotters::style::RGBColor;
 
 /// The problem at (alpha, beta, size).
 pub fn scene(alpha: f64, beta: f64, size_ratio: f64) -> Result<ImpurityProblem> {
-    ImpurityProblem::new(alpha, beta, alpha, beta, 0.4, 0.4, size_ratio.powi(3), size_ratio)
+    ImpurityProblem::new(
+        alpha,
+        beta,
+        alpha,
+        beta,
+        0.4,
+        0.4,
+        size_ratio.powi(3),
+        size_ratio,
+    )
 }
 
 /// A cell of the map, centred at (beta, size_ratio).
@@ -50,7 +59,10 @@ impl MapCell {
     /// max(|theory - DSMC| / DSMC) over tau_tr and tau_rot, when both exist.
     pub fn deviation(&self) -> Option<f64> {
         let d = |th: Option<f64>, s: Option<(f64, f64)>| Some(((th? - s?.0) / s?.0).abs());
-        match (d(self.tau_tr, self.dsmc_tau_tr), d(self.tau_rot, self.dsmc_tau_rot)) {
+        match (
+            d(self.tau_tr, self.dsmc_tau_tr),
+            d(self.tau_rot, self.dsmc_tau_rot),
+        ) {
             (Some(a), Some(b)) => Some(a.max(b)),
             (a, b) => a.or(b),
         }
@@ -132,12 +144,29 @@ pub fn theory_map(alpha: f64, grid: &Grid) -> Result<Vec<MapCell>> {
 }
 
 /// The coarse map with theory and DSMC at every cell centre.
-pub fn deviation_map(alpha: f64, grid: &Grid, size: RunSize, sim: &dyn Simulator, quiet: bool) -> Result<Vec<MapCell>> {
+pub fn deviation_map(
+    alpha: f64,
+    grid: &Grid,
+    size: RunSize,
+    sim: &dyn Simulator,
+    quiet: bool,
+) -> Result<Vec<MapCell>> {
     let mut cells = theory_map(alpha, grid)?;
-    let pb = crate::io::progress_bar(cells.len() as u64, &format!("stability map α={alpha} DSMC"), quiet);
+    let pb = crate::io::progress_bar(
+        cells.len() as u64,
+        &format!("stability map α={alpha} DSMC"),
+        quiet,
+    );
     for c in cells.iter_mut() {
         let p = scene(alpha, c.beta, c.size_ratio)?;
-        let r = sim.run(&p, &SimRequest { size, keep_series: false, initial: Some(super::sim::hcs_start(&p)) });
+        let r = sim.run(
+            &p,
+            &SimRequest {
+                size,
+                keep_series: false,
+                initial: Some(super::sim::hcs_start(&p)),
+            },
+        );
         match r {
             Ok(r) => {
                 c.dsmc_tau_tr = Some((r.tau_tr.mean, r.tau_tr.stderr));
@@ -178,7 +207,10 @@ pub fn class_of(c: &MapCell) -> usize {
         return 1;
     }
     let t = c.tau_rot.unwrap_or(f64::NAN);
-    2 + TAU_BINS.iter().position(|&b| t < b).unwrap_or(TAU_BINS.len())
+    2 + TAU_BINS
+        .iter()
+        .position(|&b| t < b)
+        .unwrap_or(TAU_BINS.len())
 }
 
 /// Deviation bins: upper limits and colours (light to dark), then the special classes.
@@ -208,17 +240,41 @@ pub fn deviation_class(c: &MapCell) -> usize {
 }
 
 fn rect(c: &MapCell) -> Cell {
-    Cell { x0: c.beta_range.0, x1: c.beta_range.1, y0: c.size_range.0, y1: c.size_range.1 }
+    Cell {
+        x0: c.beta_range.0,
+        x1: c.beta_range.1,
+        y0: c.size_range.0,
+        y1: c.size_range.1,
+    }
 }
 
 fn axes(grid_cells: &[MapCell]) -> (Axis, Axis) {
-    let b0 = grid_cells.iter().map(|c| c.beta_range.0).fold(f64::INFINITY, f64::min);
-    let b1 = grid_cells.iter().map(|c| c.beta_range.1).fold(f64::NEG_INFINITY, f64::max);
+    let b0 = grid_cells
+        .iter()
+        .map(|c| c.beta_range.0)
+        .fold(f64::INFINITY, f64::min);
+    let b1 = grid_cells
+        .iter()
+        .map(|c| c.beta_range.1)
+        .fold(f64::NEG_INFINITY, f64::max);
     let (b0, b1) = if b0 < b1 { (b0, b1) } else { (-1.0, 1.0) };
-    let lo = grid_cells.iter().map(|c| c.size_range.0).fold(f64::INFINITY, f64::min);
-    let hi = grid_cells.iter().map(|c| c.size_range.1).fold(0.0, f64::max);
-    let (lo, hi) = if lo.is_finite() && hi > lo { (lo, hi) } else { (0.5, 2.0) };
-    (Axis::linear("β = β22 = β12 (reduced)", (b0, b1)), Axis::log("σ1/σ2 (reduced), m1/m2 = (σ1/σ2)³", (lo, hi)))
+    let lo = grid_cells
+        .iter()
+        .map(|c| c.size_range.0)
+        .fold(f64::INFINITY, f64::min);
+    let hi = grid_cells
+        .iter()
+        .map(|c| c.size_range.1)
+        .fold(0.0, f64::max);
+    let (lo, hi) = if lo.is_finite() && hi > lo {
+        (lo, hi)
+    } else {
+        (0.5, 2.0)
+    };
+    (
+        Axis::linear("β = β22 = β12 (reduced)", (b0, b1)),
+        Axis::log("σ1/σ2 (reduced), m1/m2 = (σ1/σ2)³", (lo, hi)),
+    )
 }
 
 /// Render: per alpha, the theory classes (top) and the deviation map (bottom).
@@ -228,7 +284,11 @@ pub fn figure(theory: &[(f64, Vec<MapCell>)], deviation: &[(f64, Vec<MapCell>)])
         let (x, y) = axes(cells);
         let mut series = Vec::new();
         for (k, (name, color)) in CLASSES.iter().enumerate() {
-            let rects: Vec<Cell> = cells.iter().filter(|c| class_of(c) == k).map(rect).collect();
+            let rects: Vec<Cell> = cells
+                .iter()
+                .filter(|c| class_of(c) == k)
+                .map(rect)
+                .collect();
             if !rects.is_empty() {
                 series.push(Series::cells(*name, *color, rects));
             }
@@ -245,27 +305,51 @@ pub fn figure(theory: &[(f64, Vec<MapCell>)], deviation: &[(f64, Vec<MapCell>)])
         let (x, y) = axes(cells);
         let mut series = Vec::new();
         for (k, (_, name, color)) in DEVIATION_BINS.iter().enumerate() {
-            let rects: Vec<Cell> = cells.iter().filter(|c| deviation_class(c) == k).map(rect).collect();
+            let rects: Vec<Cell> = cells
+                .iter()
+                .filter(|c| deviation_class(c) == k)
+                .map(rect)
+                .collect();
             if !rects.is_empty() {
                 series.push(Series::cells(*name, *color, rects));
             }
         }
-        for (k, name, color) in [(4, "no HCS in theory", CLASSES[0].1), (5, "DSMC not stationary", palette::LIGHT_GREY)] {
-            let rects: Vec<Cell> = cells.iter().filter(|c| deviation_class(c) == k).map(rect).collect();
+        for (k, name, color) in [
+            (4, "no HCS in theory", CLASSES[0].1),
+            (5, "DSMC not stationary", palette::LIGHT_GREY),
+        ] {
+            let rects: Vec<Cell> = cells
+                .iter()
+                .filter(|c| deviation_class(c) == k)
+                .map(rect)
+                .collect();
             if !rects.is_empty() {
                 series.push(Series::cells(name, color, rects));
             }
         }
         series.push(Series::note("max over T1tr/T2tr and T1rot/T2rot"));
-        panels
-            .push(Panel { title: format!("α = {alpha}: relative deviation theory vs DSMC"), x, y, series, legend: LegendAt::UpperRight });
+        panels.push(Panel {
+            title: format!("α = {alpha}: relative deviation theory vs DSMC"),
+            x,
+            y,
+            series,
+            legend: LegendAt::UpperRight,
+        });
     }
     let columns = theory.len().max(deviation.len()).max(1);
-    Figure { panels, columns, panel_size: (600, 500) }
+    Figure {
+        panels,
+        columns,
+        panel_size: (600, 500),
+    }
 }
 
 /// CSV of all cells (theory map and deviation map, marked by `grid`).
-pub fn to_csv(theory: &[(f64, Vec<MapCell>)], deviation: &[(f64, Vec<MapCell>)], provenance: serde_json::Value) -> Csv {
+pub fn to_csv(
+    theory: &[(f64, Vec<MapCell>)],
+    deviation: &[(f64, Vec<MapCell>)],
+    provenance: serde_json::Value,
+) -> Csv {
     let mut c = Csv::new(
         provenance,
         &[

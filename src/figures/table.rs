@@ -40,7 +40,12 @@ pub fn flag(v: Option<bool>) -> String {
 impl Csv {
     /// A document with the given provenance and header.
     pub fn new(provenance: Value, header: &[&str]) -> Self {
-        Csv { provenance, notes: Vec::new(), header: header.iter().map(|s| s.to_string()).collect(), rows: Vec::new() }
+        Csv {
+            provenance,
+            notes: Vec::new(),
+            header: header.iter().map(|s| s.to_string()).collect(),
+            rows: Vec::new(),
+        }
     }
 
     /// Append a row (must match the header's length).
@@ -58,7 +63,16 @@ impl Csv {
         s.push_str(&self.header.join(","));
         s.push('\n');
         for r in &self.rows {
-            let cells: Vec<String> = r.iter().map(|c| if c.contains(',') { format!("\"{c}\"") } else { c.clone() }).collect();
+            let cells: Vec<String> = r
+                .iter()
+                .map(|c| {
+                    if c.contains(',') {
+                        format!("\"{c}\"")
+                    } else {
+                        c.clone()
+                    }
+                })
+                .collect();
             s.push_str(&cells.join(","));
             s.push('\n');
         }
@@ -85,9 +99,17 @@ impl Csv {
                 csv.header = line.split(',').map(|s| s.trim().to_string()).collect();
                 header_seen = true;
             } else {
-                let row: Vec<String> = line.split(',').map(|s| s.trim().trim_matches('"').to_string()).collect();
+                let row: Vec<String> = line
+                    .split(',')
+                    .map(|s| s.trim().trim_matches('"').to_string())
+                    .collect();
                 if row.len() != csv.header.len() {
-                    return Err(Error::InvalidInput(format!("CSV line {}: {} cells, header has {}", k + 1, row.len(), csv.header.len())));
+                    return Err(Error::InvalidInput(format!(
+                        "CSV line {}: {} cells, header has {}",
+                        k + 1,
+                        row.len(),
+                        csv.header.len()
+                    )));
                 }
                 csv.rows.push(row);
             }
@@ -119,7 +141,10 @@ mod tests {
 
     #[test]
     fn round_trip_keeps_provenance_notes_and_cells() {
-        let mut c = Csv::new(serde_json::json!({"command": "figure fig2a", "seed": 3}), &["x", "value", "stationary"]);
+        let mut c = Csv::new(
+            serde_json::json!({"command": "figure fig2a", "seed": 3}),
+            &["x", "value", "stationary"],
+        );
         c.notes.push("MD skipped".into());
         c.push(vec![num(0.5), num(f64::NAN), flag(Some(false))]);
         c.push(vec![num(1e-300), opt(None), flag(None)]);

@@ -2,7 +2,9 @@
 //! an equal-temperature start: the theory's time integration of the scaled equations
 //! (derivations/impurity-hcs.md §6, eq. 6.1) as lines, DSMC's time series as symbols.
 
-use super::chart::{auto_range, palette, y_extent, Axis, Figure, LegendAt, Mark, Panel, Point, Series, Shape};
+use super::chart::{
+    auto_range, palette, y_extent, Axis, Figure, LegendAt, Mark, Panel, Point, Series, Shape,
+};
 use super::curves::{theory_series, Curves};
 use super::sim::{RunSize, SimRequest, Simulator, Source};
 use crate::model::ImpurityProblem;
@@ -32,7 +34,9 @@ pub struct TransientSpec {
 pub fn compute(spec: &TransientSpec, dsmc: Option<&dyn Simulator>) -> Result<Curves> {
     let mut data = Curves::new("collisions_per_particle");
     let n = spec.theory_points.max(2);
-    let times: Vec<f64> = (0..n).map(|k| spec.t_max * k as f64 / (n - 1) as f64).collect();
+    let times: Vec<f64> = (0..n)
+        .map(|k| spec.t_max * k as f64 / (n - 1) as f64)
+        .collect();
     let states = evolve(&spec.problem, RatioState::equal(), &times)?;
     for (t, s) in times.iter().zip(&states) {
         data.theory(*t, "tau_tr", Some(s.tau_tr));
@@ -40,14 +44,35 @@ pub fn compute(spec: &TransientSpec, dsmc: Option<&dyn Simulator>) -> Result<Cur
         data.theory(*t, "theta", Some(s.theta));
     }
     if let (Some(sim), Some(size)) = (dsmc, spec.dsmc) {
-        let size = RunSize { collisions_per_particle: spec.t_max, ..size };
-        let r = sim.run(&spec.problem, &SimRequest { size, keep_series: true, initial: Some(RatioState::equal()) })?;
-        let series: Vec<_> = r.series.iter().filter(|o| o.time <= spec.t_max * (1.0 + 1e-9)).collect();
+        let size = RunSize {
+            collisions_per_particle: spec.t_max,
+            ..size
+        };
+        let r = sim.run(
+            &spec.problem,
+            &SimRequest {
+                size,
+                keep_series: true,
+                initial: Some(RatioState::equal()),
+            },
+        )?;
+        let series: Vec<_> = r
+            .series
+            .iter()
+            .filter(|o| o.time <= spec.t_max * (1.0 + 1e-9))
+            .collect();
         let step = (series.len() / spec.sim_points.max(1)).max(1);
         for o in series.iter().step_by(step) {
             for (q, v) in QUANTITIES.iter().zip([o.tau_tr(), o.tau_rot(), o.theta()]) {
                 // single-sample values: no error bar; the transient is by definition not stationary
-                data.rows.push(super::curves::Row { x: o.time, source: r.source, quantity: q, value: v, stderr: None, stationary: None });
+                data.rows.push(super::curves::Row {
+                    x: o.time,
+                    source: r.source,
+                    quantity: q,
+                    value: v,
+                    stderr: None,
+                    stationary: None,
+                });
             }
         }
         // the stationary values reached, for reference in the CSV
@@ -57,7 +82,11 @@ pub fn compute(spec: &TransientSpec, dsmc: Option<&dyn Simulator>) -> Result<Cur
                 r.source.name(),
                 v.mean,
                 v.stderr,
-                if v.stationary { "" } else { " (not stationary)" }
+                if v.stationary {
+                    ""
+                } else {
+                    " (not stationary)"
+                }
             ));
         }
     }
@@ -69,12 +98,27 @@ pub fn figure(data: &Curves, title: &str) -> Figure {
     let colors = [palette::BLUE, palette::RED, palette::GREEN];
     let mut series = Vec::new();
     for k in 0..3 {
-        series.push(theory_series(data, QUANTITIES[k], LABELS[k], colors[k], false));
+        series.push(theory_series(
+            data,
+            QUANTITIES[k],
+            LABELS[k],
+            colors[k],
+            false,
+        ));
     }
     for k in 0..3 {
-        let pts: Vec<Point> = data.select(Source::Dsmc, QUANTITIES[k]).iter().map(|r| Point::new(r.x, r.value)).collect();
+        let pts: Vec<Point> = data
+            .select(Source::Dsmc, QUANTITIES[k])
+            .iter()
+            .map(|r| Point::new(r.x, r.value))
+            .collect();
         if !pts.is_empty() {
-            series.push(Series::points(format!("{} DSMC (replica average)", LABELS[k]), Mark::Filled(Shape::Circle), colors[k], pts));
+            series.push(Series::points(
+                format!("{} DSMC (replica average)", LABELS[k]),
+                Mark::Filled(Shape::Circle),
+                colors[k],
+                pts,
+            ));
         }
     }
     let y = auto_range(y_extent(&series), false);

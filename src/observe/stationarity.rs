@@ -129,8 +129,8 @@ pub fn analyze(x: &[f64]) -> Estimate {
     }
 }
 
-/// Combine independent replica estimates: mean of means; standard error from the spread of the
-/// replica means when there are at least 4, else from the individual error bars.
+/// Combine independent replica estimates: mean of means; standard error the larger of the
+/// spread of the replica means and the combined individual error bars (observables.md §2).
 pub fn combine_replicas(est: &[Estimate]) -> Estimate {
     let r = est.len();
     assert!(r > 0, "combine_replicas needs at least one estimate");
@@ -140,12 +140,11 @@ pub fn combine_replicas(est: &[Estimate]) -> Estimate {
     let rf = r as f64;
     let m = est.iter().map(|e| e.mean).sum::<f64>() / rf;
     let from_bars = (est.iter().map(|e| e.stderr * e.stderr).sum::<f64>()).sqrt() / rf;
-    let se = if r >= 4 {
-        let var = est.iter().map(|e| (e.mean - m) * (e.mean - m)).sum::<f64>() / (rf - 1.0);
-        (var / rf).sqrt().max(from_bars * 0.5)
-    } else {
-        from_bars
-    };
+    // the spread of the replica means is the one estimate that needs no model of the correlation
+    // within a run; use the larger of the two (conservative: short runs with few replicas were
+    // seen to give blocking errors several times too small)
+    let var = est.iter().map(|e| (e.mean - m) * (e.mean - m)).sum::<f64>() / (rf - 1.0);
+    let se = (var / rf).sqrt().max(from_bars);
     let bad: Vec<&Estimate> = est.iter().filter(|e| !e.stationary).collect();
     Estimate {
         mean: m,

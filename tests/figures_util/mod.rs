@@ -21,14 +21,20 @@ impl Svg {
     pub fn parse(text: &str) -> Svg {
         let doc = roxmltree::Document::parse(text).expect("the SVG is well-formed XML");
         assert_eq!(doc.root_element().tag_name().name(), "svg");
-        Svg { text: text.to_string() }
+        Svg {
+            text: text.to_string(),
+        }
     }
     fn doc(&self) -> roxmltree::Document<'_> {
         roxmltree::Document::parse(&self.text).unwrap()
     }
     /// Text content of every `<text>` element.
     pub fn texts(&self) -> Vec<String> {
-        self.doc().descendants().filter(|n| n.has_tag_name("text")).map(|n| n.text().unwrap_or("").trim().to_string()).collect()
+        self.doc()
+            .descendants()
+            .filter(|n| n.has_tag_name("text"))
+            .map(|n| n.text().unwrap_or("").trim().to_string())
+            .collect()
     }
     pub fn has_text(&self, t: &str) -> bool {
         self.texts().iter().any(|x| x == t)
@@ -38,7 +44,11 @@ impl Svg {
     }
     pub fn assert_texts(&self, want: &[&str]) {
         for t in want {
-            assert!(self.has_text(t), "missing text {t:?}; texts: {:?}", self.texts());
+            assert!(
+                self.has_text(t),
+                "missing text {t:?}; texts: {:?}",
+                self.texts()
+            );
         }
     }
     /// Number of `<circle>` elements, filled (`fill` not none) or open, optionally of one colour.
@@ -55,8 +65,10 @@ impl Svg {
             .descendants()
             .filter(|n| n.has_tag_name(tag))
             .filter(|n| {
-                n.attribute("stroke").is_some_and(|c| c.eq_ignore_ascii_case(color))
-                    || n.attribute("fill").is_some_and(|c| c.eq_ignore_ascii_case(color))
+                n.attribute("stroke")
+                    .is_some_and(|c| c.eq_ignore_ascii_case(color))
+                    || n.attribute("fill")
+                        .is_some_and(|c| c.eq_ignore_ascii_case(color))
             })
             .count()
     }
@@ -83,7 +95,11 @@ impl Svg {
     pub fn error_bars(&self, color: &str) -> usize {
         self.polylines()
             .iter()
-            .filter(|p| p.stroke.eq_ignore_ascii_case(color) && p.points.len() == 2 && p.points[0].0 == p.points[1].0)
+            .filter(|p| {
+                p.stroke.eq_ignore_ascii_case(color)
+                    && p.points.len() == 2
+                    && p.points[0].0 == p.points[1].0
+            })
             .count()
     }
     /// Crosses of colour `color`: pairs of 2-point diagonals spanning 2 x 5 px (the symbol size),
@@ -102,7 +118,12 @@ impl Svg {
     }
     /// Longest polyline of colour `color` (number of points): a theory line.
     pub fn longest_line(&self, color: &str) -> usize {
-        self.polylines().iter().filter(|p| p.stroke.eq_ignore_ascii_case(color)).map(|p| p.points.len()).max().unwrap_or(0)
+        self.polylines()
+            .iter()
+            .filter(|p| p.stroke.eq_ignore_ascii_case(color))
+            .map(|p| p.points.len())
+            .max()
+            .unwrap_or(0)
     }
 }
 
@@ -122,14 +143,32 @@ impl Simulator for StandIn {
     fn run(&self, p: &ImpurityProblem, req: &SimRequest) -> roughgas::Result<SimPoint> {
         let h = roughgas::theory::impurity_hcs(p);
         let st = p.size_ratio() < self.stationary_below;
-        let v = |x: f64| Value { mean: x * self.factor, stderr: 0.01 * x, stationary: st };
-        let c = CumulantValues { a20: v(-0.05), a02: v(0.1), a11: v(0.02) };
+        let v = |x: f64| Value {
+            mean: x * self.factor,
+            stderr: 0.01 * x,
+            stationary: st,
+        };
+        let c = CumulantValues {
+            a20: v(-0.05),
+            a02: v(0.1),
+            a11: v(0.02),
+        };
         let series = if req.keep_series {
             (0..=40)
                 .map(|k| {
                     let t = 0.5 * k as f64;
-                    let sp = |tr: f64| SpeciesMoments { n: 10, t_tr: tr, t_rot: tr, ..Default::default() };
-                    Observation { time: t, host: sp(1.0), impurity: sp(1.0 - 0.01 * t), ln_scale: 0.0 }
+                    let sp = |tr: f64| SpeciesMoments {
+                        n: 10,
+                        t_tr: tr,
+                        t_rot: tr,
+                        ..Default::default()
+                    };
+                    Observation {
+                        time: t,
+                        host: sp(1.0),
+                        impurity: sp(1.0 - 0.01 * t),
+                        ln_scale: 0.0,
+                    }
                 })
                 .collect()
         } else {
