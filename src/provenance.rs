@@ -1,12 +1,54 @@
 //! Provenance carried by every JSON and CSV result: crate version, command, fully resolved
-//! problem and method settings, seed — enough to reproduce the number with one command.
+//! problem and method settings, seed, the resolved scene as TOML text, and a one-line shell
+//! command that reproduces the result:
+//!
+//! ```text
+//! printf '[physics]\nalpha22 = 0.9\n...' | roughgas dsmc --scene - --json
+//! ```
+//!
+//! The scene text is exactly what `roughgas scene --print` would write for the resolved scene:
+//! `[physics]` with all eight parameters spelled out, plus the method's section (`[dsmc]`,
+//! `[md]`) when the command has one. CSV results carry the same record as `# ` comment lines
+//! ([`csv_comment`]).
 
 use crate::model::ImpurityProblem;
+use crate::scene::PhysicsSection;
 use serde::Serialize;
 use serde_json::{json, Value};
 
 /// Provenance record for a result of `command` (e.g. `"dsmc"`).
-pub fn provenance(command: &str, problem: &ImpurityProblem, settings: &impl Serialize, seed: Option<u64>) -> Value {
+pub fn provenance(
+    command: &str,
+    problem: &ImpurityProblem,
+    settings: &impl Serialize,
+    seed: Option<u64>,
+) -> Value {
+    let extra: &[&str] = if matches!(command, "hcs" | "dsmc" | "md") {
+        &["--json"]
+    } else {
+        &[]
+    };
+    provenance_with_args(command, problem, settings, seed, extra)
+}
+
+/// As [`provenance`], with extra CLI arguments appended to the reproduce command (for settings
+/// that are not part of a scene, e.g. the range of a sweep: `&["--vary", "alpha", ...]`).
+pub fn provenance_with_args(
+    command: &str,
+    problem: &ImpurityProblem,
+    settings: &impl Serialize,
+    seed: Option<u64>,
+    extra_args: &[&str],
+) -> Value {
+    let scene = scene_toml(command, problem, settings);
+    let mut reproduce = format!(
+        "printf {} | roughgas {command} --scene -",
+        shell_printf_format(&scene)
+    );
+    for a in extra_args {
+        reproduce.push(' ');
+        reproduce.push_str(&shell_quote(a));
+    }
     json!({
         "crate": "roughgas",
         "version": env!("CARGO_PKG_VERSION"),
@@ -14,5 +56,84 @@ pub fn provenance(command: &str, problem: &ImpurityProblem, settings: &impl Seri
         "problem": problem,
         "settings": serde_json::to_value(settings).unwrap_or(Value::Null),
         "seed": seed,
+        "scene": scene,
+        "reproduce": reproduce,
     })
+}
+
+/// The resolved scene of a result as TOML: `[physics]` plus `[command]` when `command` is a
+/// method with a scene section (`dsmc`, `md`) and `settings` is a table.
+pub fn scene_toml(command: &str, problem: &ImpurityProblem, settings: &impl Serialize) -> String {
+    use std::collections::BTreeMap;
+    // One single-entry map per section keeps each struct's field order (as `scene --print`).
+    let physics = BTreeMap::from([("physics", PhysicsSection::from_problem(problem))]);
+    let mut text = toml::to_string(&physics).unwrap_or_default();
+    if matches!(command, "dsmc" | "md") {
+        match toml::to_string(&BTreeMap::from([(command, settings)])) {
+            Ok(t) if t.trim_start().starts_with(&format!("[{command}]")) => {
+                text.push('\n');
+                text.push_str(&t);
+            }
+            _ => text.push_str(&format!(
+                "# settings of `{command}` are not representable as a TOML table\n"
+            )),
+        }
+    }
+    text
+}
+
+/// `text` as a single-quoted `printf` format that prints `text` exactly.
+fn shell_printf_format(text: &str) -> String {
+    let fmt = text
+        .replace('\\', "\\\\")
+        .replace('%', "%%")
+        .replace('\n', "\\n");
+    shell_quote(&fmt)
+}
+
+/// Single-quote `s` for a POSIX shell.
+fn shell_quote(s: &str) -> String {
+    if !s.is_empty()
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+".contains(c))
+    {
+        return s.to_string();
+    }
+    format!("'{}'", s.replace('\'', "'\\''"))
+}
+
+/// The provenance record as CSV comment lines (`# roughgas provenance: {...}`), to put above the
+/// header row; read with e.g. `pandas.read_csv(f, comment="#")`.
+pub fn csv_comment(provenance: &Value) -> String {
+    format!("# roughgas provenance: {provenance}\n")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dsmc::DsmcSettings;
+    use crate::scene::Scene;
+
+    #[test]
+    fn scene_text_parses_back_to_the_same_problem_and_settings() {
+        let p = ImpurityProblem::new(0.7, -0.5, 0.8, 0.3, 0.4, 0.5, 1.953125, 1.25).unwrap();
+        let s = DsmcSettings {
+            seed: 77,
+            ..Default::default()
+        };
+        let v = provenance("dsmc", &p, &s, Some(77));
+        let scene = Scene::parse(v["scene"].as_str().unwrap(), "prov").unwrap();
+        assert_eq!(scene.problem, p);
+        assert_eq!(scene.dsmc, s);
+        assert!(v["reproduce"]
+            .as_str()
+            .unwrap()
+            .ends_with("| roughgas dsmc --scene - --json"));
+    }
+
+    #[test]
+    fn shell_quoting_escapes_quotes_and_percent() {
+        assert_eq!(shell_quote("a'b"), "'a'\\''b'");
+        assert_eq!(shell_printf_format("x = \"5%\"\n"), "'x = \"5%%\"\\n'");
+    }
 }

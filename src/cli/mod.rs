@@ -2,10 +2,13 @@
 
 use clap::{Parser, Subcommand};
 
+pub mod batch;
 pub mod dsmc;
 pub mod hcs;
 pub mod md;
+pub mod merge;
 pub mod physics;
+pub mod scene;
 pub mod sweep;
 
 pub use physics::PhysicsArgs;
@@ -16,7 +19,14 @@ pub use physics::PhysicsArgs;
 /// Species 1 is the impurity (tracer), species 2 the host. Exit status: 0 success, 1 runtime
 /// failure, 2 invalid input (the message names the flag and its allowed range).
 #[derive(Debug, Parser)]
-#[command(name = "roughgas", version, about, long_about, propagate_version = true, max_term_width = 100)]
+#[command(
+    name = "roughgas",
+    version,
+    about,
+    long_about,
+    propagate_version = true,
+    max_term_width = 100
+)]
 pub struct Cli {
     /// The job to run.
     #[command(subcommand)]
@@ -34,6 +44,12 @@ pub enum Command {
     Dsmc(dsmc::DsmcArgs),
     /// Event-driven molecular dynamics of rough inelastic spheres in a periodic box.
     Md(md::MdArgs),
+    /// Print the default (or resolved) scene as TOML, or check a scene file.
+    Scene(scene::SceneArgs),
+    /// Run a plan (grid or list of scenes, theory/dsmc/md) in parallel; resumable, shardable.
+    Batch(batch::BatchArgs),
+    /// Join the outputs of `batch --shard K/N` runs (dedupe by point key, sorted, atomic).
+    Merge(merge::MergeArgs),
 }
 
 /// Run a parsed command line.
@@ -43,5 +59,8 @@ pub fn run(cli: Cli) -> crate::Result<()> {
         Command::Sweep(a) => sweep::run(&a),
         Command::Dsmc(a) => dsmc::run(&a),
         Command::Md(a) => md::run(&a),
+        Command::Scene(a) => scene::run(&a),
+        Command::Batch(a) => batch::run(&a),
+        Command::Merge(a) => merge::run(&a),
     }
 }

@@ -1,6 +1,7 @@
 //! The physical flags shared by every command (`--alpha22 ... --size-ratio`).
 
 use crate::model::ImpurityProblem;
+use crate::scene::{check_key, PhysicsSection, Scene};
 use crate::Result;
 use clap::Args;
 use serde::Serialize;
@@ -48,24 +49,43 @@ pub struct PhysicsArgs {
 }
 
 impl PhysicsArgs {
+    /// The flags as a `[physics]` section (shorthands kept as shorthands).
+    pub fn section(&self) -> PhysicsSection {
+        PhysicsSection {
+            alpha: self.alpha,
+            beta: self.beta,
+            kappa: self.kappa,
+            alpha22: self.alpha22,
+            beta22: self.beta22,
+            alpha12: self.alpha12,
+            beta12: self.beta12,
+            kappa1: self.kappa1,
+            kappa2: self.kappa2,
+            mass_ratio: self.mass_ratio,
+            size_ratio: self.size_ratio,
+        }
+    }
+
     /// Resolve the flags over `base` (the default scene, or a scene file's parameters).
+    /// Each given flag is validated on its own, so errors name the flag (`--alpha`, `--mass-ratio`).
     pub fn resolve_over(&self, base: &ImpurityProblem) -> Result<ImpurityProblem> {
-        let pick = |specific: Option<f64>, shorthand: Option<f64>, default: f64| specific.or(shorthand).unwrap_or(default);
-        ImpurityProblem::new(
-            pick(self.alpha22, self.alpha, base.pair22.alpha),
-            pick(self.beta22, self.beta, base.pair22.beta),
-            pick(self.alpha12, self.alpha, base.pair12.alpha),
-            pick(self.beta12, self.beta, base.pair12.beta),
-            pick(self.kappa1, self.kappa, base.impurity.kappa),
-            pick(self.kappa2, self.kappa, base.host.kappa),
-            pick(self.mass_ratio, None, base.mass_ratio()),
-            pick(self.size_ratio, None, base.size_ratio()),
-        )
+        let section = self.section();
+        for (key, value) in section.entries() {
+            check_key(&format!("--{}", key.replace('_', "-")), key, value)?;
+        }
+        section.resolve_over(base, "--")
     }
 
     /// Resolve over the scene file given by `--scene`, or over the built-in default scene.
     pub fn resolve(&self) -> Result<ImpurityProblem> {
-        let scene = crate::scene::load(self.scene.as_deref())?;
-        self.resolve_over(&scene.problem)
+        Ok(self.scene()?.problem)
+    }
+
+    /// The scene of `--scene` (or the default scene) with the physical flags applied over it.
+    /// Method commands then apply their own flags over `scene.dsmc` / `scene.md`.
+    pub fn scene(&self) -> Result<Scene> {
+        let mut scene = crate::scene::load(self.scene.as_deref())?;
+        scene.problem = self.resolve_over(&scene.problem)?;
+        Ok(scene)
     }
 }

@@ -1,11 +1,34 @@
 //! Scene files: the physical parameters and method settings of a run, as TOML.
-//! (Scene-file parsing is being built: see the scenes issue.)
+//!
+//! ```toml
+//! [physics]          # the impurity problem (see `PhysicsSection`); shorthands alpha, beta, kappa
+//! alpha = 0.9
+//! beta = -0.5
+//! size_ratio = 1.25
+//! mass_ratio = 1.953125
+//! [dsmc]             # `DsmcSettings`
+//! hosts = 10000
+//! [md]               # `MdSettings`
+//! packing = 0.02
+//! ```
+//!
+//! Every section and key is optional (missing ones keep the default scene). Unknown keys,
+//! wrong types and out-of-range values are errors naming the key (`physics.alpha12`,
+//! `dsmc.hosts`) or the line, and the allowed range. CLI flags override the file
+//! ([`crate::cli::PhysicsArgs::scene`]). `-` as path reads the scene from standard input (used
+//! by the one-line `reproduce` command of every result's provenance).
+
+mod diagnose;
+mod physics;
+
+pub use physics::{check_key, PhysicsSection};
 
 use crate::dsmc::DsmcSettings;
 use crate::md::MdSettings;
 use crate::model::ImpurityProblem;
 use crate::{Error, Result};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
+use std::io::Read;
 use std::path::Path;
 
 /// A fully resolved scene: physics plus method settings.
@@ -19,10 +42,170 @@ pub struct Scene {
     pub md: MdSettings,
 }
 
-/// Load a scene file, or the built-in default scene when `path` is `None`.
+/// The file layout: three optional sections, nothing else.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SceneFile {
+    /// `[physics]`.
+    pub physics: PhysicsSection,
+    /// `[dsmc]`.
+    pub dsmc: DsmcSettings,
+    /// `[md]`.
+    pub md: MdSettings,
+}
+
+/// Prefix a settings error's parameter name with its section: `hosts` / `--hosts` -> `dsmc.hosts`.
+fn in_section(e: Error, section: &str) -> Error {
+    match e {
+        Error::InvalidParameter {
+            name,
+            value,
+            allowed,
+        } => {
+            let bare = name.trim_start_matches("--").replace('-', "_");
+            let name = if bare.starts_with(&format!("{section}.")) {
+                bare
+            } else {
+                format!("{section}.{bare}")
+            };
+            Error::InvalidParameter {
+                name,
+                value,
+                allowed,
+            }
+        }
+        other => other,
+    }
+}
+
+impl Scene {
+    /// Resolve a parsed file over the default scene, validating every value.
+    pub fn from_file(file: SceneFile) -> Result<Scene> {
+        let problem = file
+            .physics
+            .resolve_over(&ImpurityProblem::seed_default(), "physics.")?;
+        file.dsmc.validate().map_err(|e| in_section(e, "dsmc"))?;
+        file.md.validate().map_err(|e| in_section(e, "md"))?;
+        Ok(Scene {
+            problem,
+            dsmc: file.dsmc,
+            md: file.md,
+        })
+    }
+
+    /// Parse scene text; `origin` (a path, `<stdin>`) prefixes error messages.
+    pub fn parse(text: &str, origin: &str) -> Result<Scene> {
+        let file: SceneFile = toml::from_str(text).map_err(|e| {
+            Error::InvalidInput(diagnose::describe(origin, text, e.span(), e.message()))
+        })?;
+        Scene::from_file(file).map_err(|e| match e {
+            e @ Error::InvalidParameter { .. } => Error::InvalidInput(format!("{origin}: {e}")),
+            other => other,
+        })
+    }
+
+    /// The file form: every physics key spelled out (no shorthands), every setting.
+    pub fn to_file(&self) -> SceneFile {
+        SceneFile {
+            physics: PhysicsSection::from_problem(&self.problem),
+            dsmc: self.dsmc.clone(),
+            md: self.md.clone(),
+        }
+    }
+
+    /// The scene as TOML; [`Scene::parse`] of this text gives back `self` exactly.
+    pub fn to_toml(&self) -> String {
+        // Serialising plain numbers, bools and strings into TOML cannot fail.
+        toml::to_string(&self.to_file())
+            .unwrap_or_else(|e| format!("# scene not representable as TOML: {e}\n"))
+    }
+}
+
+/// Load a scene file (`-` reads standard input), or the built-in default scene when `path` is `None`.
 pub fn load(path: Option<&Path>) -> Result<Scene> {
-    match path {
-        None => Ok(Scene::default()),
-        Some(p) => Err(Error::InvalidInput(format!("{}: scene files are not supported in this build", p.display()))),
+    let Some(p) = path else {
+        return Ok(Scene::default());
+    };
+    let (text, origin) = if p.as_os_str() == "-" {
+        let mut s = String::new();
+        std::io::stdin().read_to_string(&mut s).map_err(|e| {
+            Error::InvalidInput(format!("--scene -: cannot read standard input: {e}"))
+        })?;
+        (s, "<stdin>".to_string())
+    } else {
+        let origin = p.display().to_string();
+        let bytes =
+            std::fs::read(p).map_err(|e| Error::InvalidInput(format!("--scene {origin}: {e}")))?;
+        let s = String::from_utf8(bytes).map_err(|e| {
+            Error::InvalidInput(format!(
+                "{origin}: not UTF-8 text (byte {}): scene files are TOML",
+                e.utf8_error().valid_up_to()
+            ))
+        })?;
+        (s, origin)
+    };
+    Scene::parse(&text, &origin)
+}
+
+/// Header written above `roughgas scene --print` output.
+pub const PRINT_HEADER: &str = "# roughgas scene (TOML). Every key is optional; flags override the file.\n\
+# [physics]: alpha22, beta22, alpha12, beta12 (alpha in [0, 1], beta in [-1, 1]: -1 smooth, +1 rough),\n\
+# kappa1, kappa2 in (0, 2/3], mass_ratio = m1/m2 > 0, size_ratio = sigma1/sigma2 > 0;\n\
+# shorthands alpha, beta, kappa set both pairs / both species. Species 1 = impurity, 2 = host.\n";
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_scene_round_trips_through_toml() {
+        let s = Scene::default();
+        let text = s.to_toml();
+        assert_eq!(Scene::parse(&text, "t").unwrap(), s);
+        let with_header = format!("{PRINT_HEADER}{text}");
+        assert_eq!(Scene::parse(&with_header, "t").unwrap(), s);
+    }
+
+    #[test]
+    fn empty_file_is_the_default_scene() {
+        assert_eq!(Scene::parse("", "t").unwrap(), Scene::default());
+    }
+
+    #[test]
+    fn unknown_keys_and_wrong_types_name_key_and_line() {
+        let e = Scene::parse("[physics]\nalpha = 0.9\nalfa = 0.8\n", "s.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("line 3") && e.contains("physics.alfa"), "{e}");
+        let e = Scene::parse("[dsmc]\nhosts = \"many\"\n", "s.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("line 2") && e.contains("dsmc.hosts"), "{e}");
+        let e = Scene::parse("[dmsc]\nhosts = 3\n", "s.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("dmsc"), "{e}");
+        let e = Scene::parse("[physics]\nalpha12 = 1.5\n", "s.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("physics.alpha12") && e.contains("[0, 1]") && e.contains("s.toml"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn integers_are_accepted_for_real_keys_and_nan_is_rejected() {
+        let s = Scene::parse("[physics]\nalpha = 1\nbeta = 1\n", "t").unwrap();
+        assert_eq!(s.problem.pair12.alpha, 1.0);
+        assert_eq!(s.problem.pair22.beta, 1.0);
+        let e = Scene::parse("[physics]\nmass_ratio = nan\n", "t")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("physics.mass_ratio"), "{e}");
+        let e = Scene::parse("[physics]\nsize_ratio = inf\n", "t")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("physics.size_ratio"), "{e}");
     }
 }

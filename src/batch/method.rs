@@ -1,0 +1,48 @@
+//! What each method computes for a point, as the JSON `result` of its output line.
+//!
+//! theory: the host HCS (theta, zeta) in the shape of `roughgas hcs --json`'s `host` object.
+//! dsmc / md: dispatched to `dsmc::simulate` / `md::simulate` once those are in the build
+//! (see [`available`]); a plan asking for a method that is not in the build is rejected before
+//! anything runs.
+
+use super::point::{Method, Point};
+use crate::theory::host_hcs;
+use crate::{Error, Result};
+use serde_json::{json, Value};
+
+/// Is `method` part of this build?
+pub fn available(method: Method) -> bool {
+    match method {
+        Method::Theory => true,
+        Method::Dsmc | Method::Md => false,
+    }
+}
+
+/// Compute `point`; the result JSON (with `"interrupted": true` if a signal cut it short).
+pub fn compute(point: &Point, _quiet: bool) -> Result<Value> {
+    let p = &point.scene.problem;
+    match point.method {
+        Method::Theory => {
+            let host = host_hcs(p);
+            Ok(json!({
+                "host": {"theta": host.theta(), "zeta": host.zeta(), "state": host},
+            }))
+        }
+        m => Err(Error::InvalidInput(format!(
+            "method `{}` is not available in this build of roughgas",
+            m.name()
+        ))),
+    }
+}
+
+/// The provenance record of a point (the same as `roughgas hcs|dsmc|md` would write).
+pub fn provenance(point: &Point) -> Value {
+    let s = &point.scene;
+    match point.method {
+        Method::Theory => crate::provenance::provenance("hcs", &s.problem, &(), None),
+        Method::Dsmc => {
+            crate::provenance::provenance("dsmc", &s.problem, &s.dsmc, Some(s.dsmc.seed))
+        }
+        Method::Md => crate::provenance::provenance("md", &s.problem, &s.md, Some(s.md.seed)),
+    }
+}

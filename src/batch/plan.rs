@@ -1,0 +1,463 @@
+//! Batch plans (TOML): a base scene, a grid (cartesian product) and/or a list of points, each
+//! computed by one or more methods.
+//!
+//! ```toml
+//! scene = "fig2a.toml"            # optional base scene file, relative to the plan's folder
+//! methods = ["theory", "dsmc"]    # methods run at every grid point (default ["theory"])
+//! mass_law = "equal-density"      # optional: mass_ratio = size_ratio^3 unless a point sets it
+//! output = "fig2.jsonl"           # optional; --out wins; default PLAN.jsonl
+//!
+//! [base.physics]                  # overrides of the base scene (scene-file layout)
+//! beta = -0.5
+//! [base.dsmc]
+//! hosts = 2000
+//!
+//! [grid]                          # every combination; first key varies slowest
+//! size_ratio = [1.0, 1.25, 1.5]
+//! alpha = [0.9, 0.7]
+//! [grid.dsmc]
+//! seed = [1, 2]
+//!
+//! [[point]]                       # explicit points (in addition to the grid)
+//! methods = ["md"]
+//! physics = { alpha = 0.8 }
+//! md = { hosts = 1000 }
+//! ```
+//! Every point is resolved and validated before anything runs: a bad value anywhere is an
+//! error naming the plan key (`grid.alpha`, `point[2].physics.kappa1`) and nothing is written.
+
+use super::point::{Method, Point};
+use crate::dsmc::DsmcSettings;
+use crate::md::MdSettings;
+use crate::scene::{PhysicsSection, Scene};
+use crate::{Error, Result};
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+use std::collections::{BTreeMap, HashSet};
+use std::path::{Path, PathBuf};
+
+/// How the impurity mass follows its size.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MassLaw {
+    /// Same material density as the host: mass_ratio = size_ratio^3.
+    EqualDensity,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct Overrides {
+    physics: PhysicsSection,
+    dsmc: toml::Table,
+    md: toml::Table,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct GridSpec {
+    alpha: Vec<f64>,
+    beta: Vec<f64>,
+    kappa: Vec<f64>,
+    alpha22: Vec<f64>,
+    beta22: Vec<f64>,
+    alpha12: Vec<f64>,
+    beta12: Vec<f64>,
+    kappa1: Vec<f64>,
+    kappa2: Vec<f64>,
+    mass_ratio: Vec<f64>,
+    size_ratio: Vec<f64>,
+    dsmc: BTreeMap<String, Vec<toml::Value>>,
+    md: BTreeMap<String, Vec<toml::Value>>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct PointSpec {
+    method: Option<Method>,
+    methods: Option<Vec<Method>>,
+    physics: PhysicsSection,
+    dsmc: toml::Table,
+    md: toml::Table,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct PlanFile {
+    scene: Option<PathBuf>,
+    methods: Option<Vec<Method>>,
+    mass_law: Option<MassLaw>,
+    output: Option<PathBuf>,
+    base: Overrides,
+    grid: Option<GridSpec>,
+    point: Vec<PointSpec>,
+}
+
+/// A parsed, fully resolved and validated plan.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    /// Every point, in plan order, duplicates (same key) removed.
+    pub points: Vec<Point>,
+    /// `output` from the plan, relative to the plan's folder.
+    pub output: Option<PathBuf>,
+}
+
+/// One dimension of the grid: a key and its values.
+struct Axis {
+    /// `alpha`, `dsmc.seed`, ...
+    name: String,
+    values: Vec<toml::Value>,
+}
+
+impl GridSpec {
+    fn axes(self) -> Result<Vec<Axis>> {
+        let phys = [
+            ("alpha", self.alpha),
+            ("beta", self.beta),
+            ("kappa", self.kappa),
+            ("alpha22", self.alpha22),
+            ("beta22", self.beta22),
+            ("alpha12", self.alpha12),
+            ("beta12", self.beta12),
+            ("kappa1", self.kappa1),
+            ("kappa2", self.kappa2),
+            ("mass_ratio", self.mass_ratio),
+            ("size_ratio", self.size_ratio),
+        ];
+        let mut axes = Vec::new();
+        let mut present = Vec::new();
+        for (k, v) in phys {
+            present.push((k.to_string(), v.is_empty()));
+            if !v.is_empty() {
+                axes.push(Axis {
+                    name: k.into(),
+                    values: v.into_iter().map(toml::Value::Float).collect(),
+                });
+            }
+        }
+        for (section, table) in [("dsmc", self.dsmc), ("md", self.md)] {
+            for (k, v) in table {
+                let name = format!("{section}.{k}");
+                if v.is_empty() {
+                    return Err(Error::invalid(
+                        format!("grid.{name}"),
+                        "[]",
+                        "a non-empty list of values",
+                    ));
+                }
+                axes.push(Axis { name, values: v });
+            }
+        }
+        Ok(axes)
+    }
+}
+
+/// Apply `over` on top of `base` settings (partial table), then validate.
+fn overlay<T: Serialize + DeserializeOwned + Clone>(
+    base: &T,
+    over: &toml::Table,
+    what: &str,
+) -> Result<T> {
+    if over.is_empty() {
+        return Ok(base.clone());
+    }
+    let mut t = match toml::Value::try_from(base) {
+        Ok(toml::Value::Table(t)) => t,
+        _ => toml::Table::new(),
+    };
+    for (k, v) in over {
+        t.insert(k.clone(), v.clone());
+    }
+    toml::Value::Table(t)
+        .try_into::<T>()
+        .map_err(|e| Error::InvalidInput(format!("{what}: {}", e.message().trim())))
+}
+
+/// Name settings errors with their plan key (`grid.dsmc.hosts`).
+fn named(e: Error, prefix: &str) -> Error {
+    match e {
+        Error::InvalidParameter {
+            name,
+            value,
+            allowed,
+        } => {
+            let bare = name.trim_start_matches("--").replace('-', "_");
+            Error::InvalidParameter {
+                name: format!("{prefix}{bare}"),
+                value,
+                allowed,
+            }
+        }
+        other => other,
+    }
+}
+
+/// Apply one layer of overrides to a scene. `prefix` names the layer in errors (`grid.`,
+/// `point[2].`); `physics_prefix` its physics keys (`grid.`, `point[2].physics.`).
+fn apply(scene: &Scene, o: &Overrides, prefix: &str, physics_prefix: &str) -> Result<Scene> {
+    let problem = o.physics.resolve_over(&scene.problem, physics_prefix)?;
+    let dsmc: DsmcSettings = overlay(&scene.dsmc, &o.dsmc, &format!("{prefix}dsmc"))?;
+    dsmc.validate()
+        .map_err(|e| named(e, &format!("{prefix}dsmc.")))?;
+    let md: MdSettings = overlay(&scene.md, &o.md, &format!("{prefix}md"))?;
+    md.validate()
+        .map_err(|e| named(e, &format!("{prefix}md.")))?;
+    Ok(Scene { problem, dsmc, md })
+}
+
+fn toml_to_json(v: &toml::Value) -> Value {
+    serde_json::to_value(v).unwrap_or(Value::Null)
+}
+
+impl Plan {
+    /// Read and resolve a plan file.
+    pub fn load(path: &Path) -> Result<Plan> {
+        let origin = path.display().to_string();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Error::InvalidInput(format!("{origin}: {e}")))?;
+        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        Plan::parse(&text, &origin, &dir)
+    }
+
+    /// Parse plan text; relative paths inside are taken relative to `dir`.
+    pub fn parse(text: &str, origin: &str, dir: &Path) -> Result<Plan> {
+        let file: PlanFile = toml::from_str(text).map_err(|e| {
+            let (line, msg) = match e.span() {
+                Some(s) => (
+                    format!(
+                        "line {}: ",
+                        text.as_bytes()[..s.start.min(text.len())]
+                            .iter()
+                            .filter(|&&b| b == b'\n')
+                            .count()
+                            + 1
+                    ),
+                    e.message().trim().to_string(),
+                ),
+                None => (String::new(), e.message().trim().to_string()),
+            };
+            Error::InvalidInput(format!("{origin}: {line}{msg}"))
+        })?;
+        let in_plan = |e: Error| Error::InvalidInput(format!("{origin}: {e}"));
+        let scene0 = match &file.scene {
+            Some(p) => crate::scene::load(Some(&dir.join(p)))?,
+            None => Scene::default(),
+        };
+        let base = apply(&scene0, &file.base, "base.", "base.physics.").map_err(in_plan)?;
+        let methods = file.methods.clone().unwrap_or_else(|| vec![Method::Theory]);
+        if methods.is_empty() {
+            return Err(Error::invalid(
+                format!("{origin}: methods"),
+                "[]",
+                "a non-empty list of theory, dsmc, md",
+            ));
+        }
+        let mut points = Vec::new();
+        let mut push = |scene: Scene,
+                        sets_mass: bool,
+                        label: BTreeMap<String, Value>,
+                        ms: &[Method],
+                        what: &str|
+         -> Result<()> {
+            let scene = match file.mass_law {
+                Some(MassLaw::EqualDensity) if !sets_mass => {
+                    let m = PhysicsSection {
+                        mass_ratio: Some(scene.problem.size_ratio().powi(3)),
+                        ..Default::default()
+                    };
+                    Scene {
+                        problem: m
+                            .resolve_over(&scene.problem, &format!("{what} mass_law: physics."))?,
+                        ..scene
+                    }
+                }
+                _ => scene,
+            };
+            for &m in ms {
+                points.push(Point::new(points.len(), m, scene.clone(), label.clone()));
+            }
+            Ok(())
+        };
+        // Grid: the cartesian product of the axes (one point without axes if no list is given).
+        let has_grid = file.grid.is_some();
+        if let Some(grid) = file.grid {
+            let axes = grid.axes().map_err(in_plan)?;
+            let total: usize = axes.iter().map(|a| a.values.len()).product();
+            if total > 10_000_000 {
+                return Err(Error::invalid(
+                    format!("{origin}: grid"),
+                    format!("{total} points"),
+                    "at most 10^7 points",
+                ));
+            }
+            for flat in 0..total {
+                let mut rest = flat;
+                let mut o = Overrides::default();
+                let mut label = BTreeMap::new();
+                let mut table = toml::Table::new();
+                for a in axes.iter().rev() {
+                    let v = &a.values[rest % a.values.len()];
+                    rest /= a.values.len();
+                    label.insert(a.name.clone(), toml_to_json(v));
+                    let (section, key) = a
+                        .name
+                        .split_once('.')
+                        .unwrap_or(("physics", a.name.as_str()));
+                    let t = table
+                        .entry(section)
+                        .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+                    if let toml::Value::Table(t) = t {
+                        t.insert(key.to_string(), v.clone());
+                    }
+                }
+                if let Some(toml::Value::Table(p)) = table.remove("physics") {
+                    o.physics = toml::Value::Table(p)
+                        .try_into()
+                        .map_err(|e| in_plan(Error::InvalidInput(format!("grid: {e}"))))?;
+                }
+                if let Some(toml::Value::Table(t)) = table.remove("dsmc") {
+                    o.dsmc = t;
+                }
+                if let Some(toml::Value::Table(t)) = table.remove("md") {
+                    o.md = t;
+                }
+                let desc = label
+                    .iter()
+                    .map(|(k, v)| format!("{k} = {v}"))
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                let scene = apply(&base, &o, "grid.", "grid.").map_err(|e| {
+                    Error::InvalidInput(format!("{origin}: grid point ({desc}): {e}"))
+                })?;
+                push(
+                    scene,
+                    o.physics.mass_ratio.is_some(),
+                    label,
+                    &methods,
+                    "grid",
+                )?;
+            }
+        }
+        for (i, p) in file.point.iter().enumerate() {
+            let prefix = format!("point[{i}].");
+            let o = Overrides {
+                physics: p.physics.clone(),
+                dsmc: p.dsmc.clone(),
+                md: p.md.clone(),
+            };
+            let scene = apply(&base, &o, &prefix, &format!("{prefix}physics.")).map_err(in_plan)?;
+            let ms = match (&p.method, &p.methods) {
+                (Some(m), None) => vec![*m],
+                (None, Some(ms)) if !ms.is_empty() => ms.clone(),
+                (None, None) => methods.clone(),
+                _ => {
+                    return Err(in_plan(Error::invalid(
+                        format!("{prefix}methods"),
+                        "[] or both method and methods",
+                        "one of `method` or a non-empty `methods`",
+                    )))
+                }
+            };
+            let mut label = BTreeMap::new();
+            label.insert("point".to_string(), Value::from(i));
+            for (k, v) in p.physics.entries() {
+                label.insert(k.to_string(), Value::from(v));
+            }
+            push(scene, p.physics.mass_ratio.is_some(), label, &ms, &prefix).map_err(in_plan)?;
+        }
+        if !has_grid && file.point.is_empty() {
+            push(base.clone(), false, BTreeMap::new(), &methods, "base").map_err(in_plan)?;
+        }
+        // Identical work once, at its first position.
+        let mut seen = HashSet::new();
+        points.retain(|p| seen.insert(p.key.clone()));
+        for (i, p) in points.iter_mut().enumerate() {
+            p.index = i;
+        }
+        Ok(Plan {
+            points,
+            output: file.output.map(|o| dir.join(o)),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(t: &str) -> Result<Plan> {
+        Plan::parse(t, "plan.toml", Path::new("."))
+    }
+
+    #[test]
+    fn grid_is_the_cartesian_product_with_methods_and_mass_law() {
+        let p = parse(
+            "methods = [\"theory\", \"dsmc\"]\nmass_law = \"equal-density\"\n[grid]\nsize_ratio = [1.0, 1.25, 2.0]\nalpha = [0.9, 0.7]\n",
+        )
+        .unwrap();
+        assert_eq!(p.points.len(), 12);
+        let mut combos = HashSet::new();
+        for pt in &p.points {
+            let s = pt.scene.problem.size_ratio();
+            assert_eq!(pt.scene.problem.mass_ratio(), s * s * s);
+            assert_eq!(pt.scene.problem.pair22.alpha, pt.scene.problem.pair12.alpha);
+            combos.insert((
+                pt.method,
+                s.to_bits(),
+                pt.scene.problem.pair12.alpha.to_bits(),
+            ));
+        }
+        assert_eq!(combos.len(), 12);
+        assert!(p.points.iter().enumerate().all(|(i, pt)| pt.index == i));
+    }
+
+    #[test]
+    fn settings_axes_and_points_overlay_the_base() {
+        let p = parse(
+            "methods = [\"dsmc\"]\n[base.dsmc]\nhosts = 500\n[grid.dsmc]\nseed = [1, 2, 3]\n[[point]]\nmethod = \"md\"\nmd = { hosts = 64 }\nphysics = { alpha = 0.5 }\n",
+        )
+        .unwrap();
+        assert_eq!(p.points.len(), 4);
+        assert!(p.points[..3].iter().all(|pt| pt.scene.dsmc.hosts == 500));
+        let seeds: Vec<u64> = p.points[..3].iter().map(|pt| pt.scene.dsmc.seed).collect();
+        assert_eq!(seeds, vec![1, 2, 3]);
+        let md = &p.points[3];
+        assert_eq!(
+            (md.method, md.scene.md.hosts, md.scene.problem.pair12.alpha),
+            (Method::Md, 64, 0.5)
+        );
+        assert_eq!(md.scene.md.packing, MdSettings::default().packing);
+    }
+
+    #[test]
+    fn duplicates_are_run_once() {
+        let p = parse("[grid]\nalpha = [0.9, 0.9, 0.8]\n").unwrap();
+        assert_eq!(p.points.len(), 2);
+    }
+
+    #[test]
+    fn bad_plans_name_the_key() {
+        for (t, key) in [
+            ("[grid]\nalpha = [0.9, 1.5]\n", "grid.alpha"),
+            ("[grid]\nalfa = [0.9]\n", "alfa"),
+            ("[grid.dsmc]\nseed = []\n", "grid.dsmc.seed"),
+            ("[grid.dsmc]\nhostz = [1]\n", "hostz"),
+            ("methods = [\"bogus\"]\n", "bogus"),
+            ("methods = []\n", "methods"),
+            (
+                "[[point]]\nphysics = { kappa1 = 0.0 }\n",
+                "point[0].physics.kappa1",
+            ),
+            (
+                "[base.physics]\nsize_ratio = -2\n",
+                "base.physics.size_ratio",
+            ),
+            ("[[point]]\nmethods = []\n", "point[0].methods"),
+            ("[grid]\nsize_ratio = [\"big\"]\n", "line 2"),
+        ] {
+            let e = parse(t).unwrap_err();
+            assert!(e.is_usage(), "{t}: {e}");
+            assert!(e.to_string().contains(key), "{t}: {e}");
+        }
+    }
+}

@@ -1,0 +1,121 @@
+//! One point of a batch plan: a method and a fully resolved scene, identified by a key that is
+//! a hash of exactly what determines its result.
+
+use crate::scene::Scene;
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+use std::collections::BTreeMap;
+
+/// How a point is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// Multi-temperature Maxwellian theory (`roughgas hcs`).
+    Theory,
+    /// DSMC (`roughgas dsmc`, settings `[dsmc]`).
+    Dsmc,
+    /// Event-driven MD (`roughgas md`, settings `[md]`).
+    Md,
+}
+
+impl Method {
+    /// Name in plans and output lines.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Theory => "theory",
+            Method::Dsmc => "dsmc",
+            Method::Md => "md",
+        }
+    }
+    /// The CLI command that computes the same thing (for the reproduce line).
+    pub fn command(self) -> &'static str {
+        match self {
+            Method::Theory => "hcs",
+            Method::Dsmc => "dsmc",
+            Method::Md => "md",
+        }
+    }
+}
+
+/// A resolved point of a plan.
+#[derive(Debug, Clone)]
+pub struct Point {
+    /// Position in the full (unsharded) plan: shards and merged output are ordered by it.
+    pub index: usize,
+    /// The method.
+    pub method: Method,
+    /// The resolved scene.
+    pub scene: Scene,
+    /// The values that vary between points (grid / list entries), for humans and plots.
+    pub label: BTreeMap<String, Value>,
+    /// `method-hash`: identical for identical work, whatever the plan's order or sharding.
+    pub key: String,
+}
+
+impl Point {
+    /// Build a point, computing its key from the method and the scene text the method reads.
+    pub fn new(index: usize, method: Method, scene: Scene, label: BTreeMap<String, Value>) -> Self {
+        let text = Self::scene_text(method, &scene);
+        let key = format!(
+            "{}-{:016x}",
+            method.name(),
+            fnv1a64(format!("{}\n{text}", method.name()).as_bytes())
+        );
+        Point {
+            index,
+            method,
+            scene,
+            label,
+            key,
+        }
+    }
+
+    /// The part of the scene that determines this point's result, as TOML (the provenance text).
+    pub fn scene_text(method: Method, scene: &Scene) -> String {
+        match method {
+            Method::Theory => crate::provenance::scene_toml("hcs", &scene.problem, &()),
+            Method::Dsmc => crate::provenance::scene_toml("dsmc", &scene.problem, &scene.dsmc),
+            Method::Md => crate::provenance::scene_toml("md", &scene.problem, &scene.md),
+        }
+    }
+}
+
+/// FNV-1a, 64 bit: a hash that is the same on every platform, compiler and run.
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fnv_matches_reference_values() {
+        // Reference values of FNV-1a 64 (from the FNV specification's test suite).
+        assert_eq!(fnv1a64(b""), 0xcbf29ce484222325);
+        assert_eq!(fnv1a64(b"a"), 0xaf63dc4c8601ec8c);
+        assert_eq!(fnv1a64(b"foobar"), 0x85944171f73967e8);
+    }
+
+    #[test]
+    fn key_depends_only_on_what_the_method_reads() {
+        let a = Scene::default();
+        let mut b = Scene::default();
+        b.dsmc.hosts += 1;
+        let ka = |s: &Scene, m| Point::new(0, m, s.clone(), BTreeMap::new()).key;
+        assert_eq!(ka(&a, Method::Theory), ka(&b, Method::Theory));
+        assert_eq!(ka(&a, Method::Md), ka(&b, Method::Md));
+        assert_ne!(ka(&a, Method::Dsmc), ka(&b, Method::Dsmc));
+        assert_ne!(ka(&a, Method::Dsmc), ka(&a, Method::Md));
+        // Index and label do not enter the key.
+        assert_eq!(
+            Point::new(5, Method::Theory, a.clone(), BTreeMap::new()).key,
+            ka(&a, Method::Theory)
+        );
+    }
+}

@@ -1,0 +1,191 @@
+//! Run a plan: skip finished points, run the rest in parallel, append one line per point.
+//!
+//! Ctrl-C / SIGTERM ([`crate::interrupt`]): no new point starts; points already running finish
+//! (DSMC/MD stop at their next safe point; a result marked `"interrupted": true` is not written,
+//! so that point runs again on resume). Every line already written stays intact.
+
+use super::log::{self, Log};
+use super::method;
+use super::plan::Plan;
+use super::point::Point;
+use super::shard::Shard;
+use crate::{Error, Result};
+use rayon::prelude::*;
+use serde_json::{json, Value};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+/// How to run a plan.
+#[derive(Debug, Clone)]
+pub struct BatchOptions {
+    /// The JSON-lines output (appended to; finished points in it are skipped).
+    pub out: PathBuf,
+    /// Which points to run.
+    pub shard: Shard,
+    /// Worker threads (0: rayon's default, one per core).
+    pub threads: usize,
+    /// Rerun points whose line says `"status": "error"`.
+    pub retry_errors: bool,
+    /// No progress bar, no summary on stderr.
+    pub quiet: bool,
+    /// Test hook: sleep this long before each point (makes interruption tests deterministic).
+    pub delay: Duration,
+}
+
+/// What a run did.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct BatchSummary {
+    /// Points of the plan in this shard.
+    pub in_shard: usize,
+    /// Of those, already finished in the output before this run.
+    pub already_done: usize,
+    /// Finished in this run (lines written).
+    pub ran: usize,
+    /// Of `ran`, lines with `"status": "error"`.
+    pub errors: usize,
+    /// True if a signal stopped the run before every point was done.
+    pub interrupted: bool,
+}
+
+/// One output line for a finished point.
+fn line(point: &Point, outcome: &Result<Value>, seconds: f64) -> Value {
+    let (status, result, error) = match outcome {
+        Ok(v) => ("ok", v.clone(), Value::Null),
+        Err(e) => ("error", Value::Null, Value::from(e.to_string())),
+    };
+    json!({
+        "key": point.key,
+        "index": point.index,
+        "method": point.method.name(),
+        "point": point.label,
+        "status": status,
+        "result": result,
+        "error": error,
+        "wall_seconds": seconds,
+        "provenance": method::provenance(point),
+    })
+}
+
+/// Run `plan` (or its shard) into `opts.out`.
+pub fn run_plan(plan: &Plan, opts: &BatchOptions) -> Result<BatchSummary> {
+    for p in &plan.points {
+        if !method::available(p.method) {
+            return Err(Error::InvalidInput(format!(
+                "point {} uses method `{}`, which is not available in this build",
+                p.index,
+                p.method.name()
+            )));
+        }
+    }
+    if opts.out.is_dir() {
+        return Err(Error::invalid(
+            "--out",
+            opts.out.display(),
+            "a file path (not a folder)",
+        ));
+    }
+    let scan = log::scan(&opts.out, opts.retry_errors)?;
+    let mine: Vec<&Point> = plan
+        .points
+        .iter()
+        .filter(|p| opts.shard.contains(p.index))
+        .collect();
+    let pending: Vec<&Point> = mine
+        .iter()
+        .copied()
+        .filter(|p| !scan.done.contains(&p.key))
+        .collect();
+    let mut summary = BatchSummary {
+        in_shard: mine.len(),
+        already_done: mine.len() - pending.len(),
+        ..Default::default()
+    };
+    if !opts.quiet {
+        eprintln!(
+            "batch: {} points in shard {}/{}, {} already in {}, {} to run{}",
+            summary.in_shard,
+            opts.shard.k,
+            opts.shard.n,
+            summary.already_done,
+            opts.out.display(),
+            pending.len(),
+            if scan.torn {
+                " (cut an incomplete last line)"
+            } else {
+                ""
+            }
+        );
+        if scan.bad > 0 {
+            eprintln!(
+                "batch: warning: {} unreadable lines in {} ignored",
+                scan.bad,
+                opts.out.display()
+            );
+        }
+    }
+    if pending.is_empty() && !scan.torn {
+        return Ok(summary);
+    }
+    let log = Mutex::new(Log::open(&opts.out, &scan)?);
+    crate::interrupt::install();
+    let pb = crate::io::progress_bar(pending.len() as u64, "batch", opts.quiet);
+    let ran = AtomicUsize::new(0);
+    let errors = AtomicUsize::new(0);
+    let stopped = AtomicBool::new(false);
+    let write_error: Mutex<Option<Error>> = Mutex::new(None);
+    let work = |p: &&Point| {
+        if crate::interrupt::requested() || stopped.load(Ordering::Relaxed) {
+            stopped.store(true, Ordering::Relaxed);
+            return;
+        }
+        if !opts.delay.is_zero() {
+            std::thread::sleep(opts.delay);
+        }
+        let t0 = Instant::now();
+        let outcome = method::compute(p, true);
+        if let Ok(v) = &outcome {
+            if v.get("interrupted").and_then(Value::as_bool) == Some(true) {
+                stopped.store(true, Ordering::Relaxed);
+                return;
+            }
+        }
+        let l = line(p, &outcome, t0.elapsed().as_secs_f64());
+        let mut guard = log.lock().unwrap_or_else(|e| e.into_inner());
+        match guard.append(&l) {
+            Ok(()) => {
+                ran.fetch_add(1, Ordering::Relaxed);
+                if outcome.is_err() {
+                    errors.fetch_add(1, Ordering::Relaxed);
+                }
+                pb.inc(1);
+            }
+            Err(e) => {
+                stopped.store(true, Ordering::Relaxed);
+                write_error
+                    .lock()
+                    .unwrap_or_else(|e| e.into_inner())
+                    .get_or_insert(e);
+            }
+        }
+    };
+    let go = || pending.par_iter().with_max_len(1).for_each(work);
+    if opts.threads > 0 {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(opts.threads)
+            .build()
+            .map_err(|e| Error::InvalidInput(format!("--threads {}: {e}", opts.threads)))?;
+        pool.install(go);
+    } else {
+        go();
+    }
+    pb.finish_and_clear();
+    if let Some(e) = write_error.into_inner().unwrap_or_else(|e| e.into_inner()) {
+        return Err(e);
+    }
+    summary.ran = ran.into_inner();
+    summary.errors = errors.into_inner();
+    summary.interrupted = summary.already_done + summary.ran < summary.in_shard;
+    Ok(summary)
+}

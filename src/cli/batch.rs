@@ -1,0 +1,89 @@
+//! `roughgas batch PLAN.toml`: run a plan of points, resumable, shardable.
+
+use crate::batch::{run_plan, BatchOptions, Plan, Shard};
+use clap::Args;
+use std::path::PathBuf;
+use std::time::Duration;
+
+/// Arguments of `roughgas batch`.
+#[derive(Debug, Args)]
+pub struct BatchArgs {
+    /// The plan (TOML): base scene, `[grid]` and/or `[[point]]` list, `methods`.
+    #[arg(value_name = "PLAN.toml")]
+    pub plan: PathBuf,
+    /// Output, JSON lines (one per finished point; rerunning skips finished points).
+    /// Default: the plan's `output`, else PLAN.jsonl (PLAN.shard-K-of-N.jsonl with --shard).
+    #[arg(long, value_name = "FILE.jsonl")]
+    pub out: Option<PathBuf>,
+    /// Run only points with index = K mod N (K = 0..N-1), e.g. `--shard $SLURM_ARRAY_TASK_ID/8`.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Worker threads (0: one per core).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+    /// Also rerun points whose line records an error.
+    #[arg(long)]
+    pub retry_errors: bool,
+    /// No progress bar or summary on stderr.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Test hook: sleep this many milliseconds before each point.
+    #[arg(long, hide = true, default_value_t = 0)]
+    pub test_delay_ms: u64,
+}
+
+/// Run `roughgas batch`.
+pub fn run(args: &BatchArgs) -> crate::Result<()> {
+    let shard: Shard = match &args.shard {
+        Some(s) => s.parse()?,
+        None => Shard::ALL,
+    };
+    if args.threads > 4096 {
+        return Err(crate::Error::invalid(
+            "--threads",
+            args.threads,
+            "0 (one per core) to 4096",
+        ));
+    }
+    let plan = Plan::load(&args.plan)?;
+    let out = match (&args.out, &plan.output) {
+        (Some(o), _) => o.clone(),
+        (None, Some(o)) if shard == Shard::ALL => o.clone(),
+        (None, o) => {
+            let base = o.clone().unwrap_or_else(|| args.plan.with_extension(""));
+            let stem = base.with_extension("").display().to_string();
+            if shard == Shard::ALL {
+                PathBuf::from(format!("{stem}.jsonl"))
+            } else {
+                PathBuf::from(format!("{stem}.shard-{}-of-{}.jsonl", shard.k, shard.n))
+            }
+        }
+    };
+    let opts = BatchOptions {
+        out: out.clone(),
+        shard,
+        threads: args.threads,
+        retry_errors: args.retry_errors,
+        quiet: args.quiet,
+        delay: Duration::from_millis(args.test_delay_ms),
+    };
+    let s = run_plan(&plan, &opts)?;
+    if s.interrupted {
+        return Err(crate::Error::Simulation(format!(
+            "interrupted: {} of {} points of this shard are in {}; rerun the same command to resume",
+            s.already_done + s.ran,
+            s.in_shard,
+            out.display()
+        )));
+    }
+    if !args.quiet {
+        eprintln!(
+            "batch: done: {} points ran ({} errors), {} total in {}",
+            s.ran,
+            s.errors,
+            s.already_done + s.ran,
+            out.display()
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,43 @@
+//! `roughgas merge OUT SHARD...`: join batch shard outputs.
+
+use clap::Args;
+use std::path::PathBuf;
+
+/// Arguments of `roughgas merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// Merged output (JSON lines, sorted by plan index; written atomically).
+    #[arg(value_name = "OUT.jsonl")]
+    pub out: PathBuf,
+    /// Shard outputs of `roughgas batch --shard K/N`.
+    #[arg(value_name = "SHARD.jsonl", required = true)]
+    pub shards: Vec<PathBuf>,
+    /// No summary on stderr.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// Run `roughgas merge`.
+pub fn run(args: &MergeArgs) -> crate::Result<()> {
+    let inputs: Vec<&std::path::Path> = args.shards.iter().map(PathBuf::as_path).collect();
+    let s = crate::batch::merge::merge(&args.out, &inputs)?;
+    if !args.quiet {
+        eprintln!(
+            "merge: {} lines read, {} distinct points written to {}{}{}",
+            s.read,
+            s.written,
+            args.out.display(),
+            if s.torn > 0 {
+                format!(", {} incomplete last lines skipped", s.torn)
+            } else {
+                String::new()
+            },
+            if s.bad > 0 {
+                format!(", {} unreadable lines skipped", s.bad)
+            } else {
+                String::new()
+            }
+        );
+    }
+    Ok(())
+}

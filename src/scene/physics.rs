@@ -1,0 +1,242 @@
+//! The `[physics]` section of a scene file: the eight reduced parameters of the impurity
+//! problem, plus the shorthands `alpha`, `beta`, `kappa` that set both pairs / both species.
+
+use crate::error::{check_positive, check_range};
+use crate::model::ImpurityProblem;
+use crate::{Error, Result};
+use serde::{Deserialize, Serialize};
+
+/// `[physics]`: every key optional; missing keys keep the base scene's value. A specific key
+/// (`alpha12`) wins over its shorthand (`alpha`), exactly like the CLI flags.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PhysicsSection {
+    /// Shorthand: normal restitution of both pairs, [0, 1].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub alpha: Option<f64>,
+    /// Shorthand: tangential restitution of both pairs, [-1, 1].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub beta: Option<f64>,
+    /// Shorthand: reduced moment of inertia of both species, (0, 2/3].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kappa: Option<f64>,
+    /// Host-host normal restitution, [0, 1].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub alpha22: Option<f64>,
+    /// Host-host tangential restitution, [-1, 1].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub beta22: Option<f64>,
+    /// Impurity-host normal restitution, [0, 1].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub alpha12: Option<f64>,
+    /// Impurity-host tangential restitution, [-1, 1].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub beta12: Option<f64>,
+    /// Impurity reduced moment of inertia, (0, 2/3].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kappa1: Option<f64>,
+    /// Host reduced moment of inertia, (0, 2/3].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kappa2: Option<f64>,
+    /// m1/m2 > 0.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mass_ratio: Option<f64>,
+    /// sigma1/sigma2 > 0.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub size_ratio: Option<f64>,
+}
+
+/// The allowed range of a physics key, as `(lo, hi, open_lo)`; `None` for "finite and > 0".
+fn range_of(key: &str) -> Option<(f64, f64, bool)> {
+    match key {
+        "alpha" | "alpha22" | "alpha12" => Some((0.0, 1.0, false)),
+        "beta" | "beta22" | "beta12" => Some((-1.0, 1.0, false)),
+        "kappa" | "kappa1" | "kappa2" => Some((0.0, 2.0 / 3.0, true)),
+        _ => None,
+    }
+}
+
+/// Validate one physics value; `name` is how the user sees the key (`physics.alpha12`,
+/// `--alpha12`), `key` its bare name (`alpha12`, `mass_ratio`).
+pub fn check_key(name: &str, key: &str, value: f64) -> Result<f64> {
+    match range_of(key) {
+        // kappa: allow 2/3 written with a rounding error, as `Species::new` does.
+        Some((lo, hi, open)) if key.starts_with("kappa") => {
+            check_range(name, value, lo, hi + 1e-15, open)
+                .map_err(|_| Error::invalid(name, value, "(0, 2/3]"))
+        }
+        Some((lo, hi, open)) => check_range(name, value, lo, hi, open),
+        None => check_positive(name, value),
+    }
+}
+
+impl PhysicsSection {
+    /// All eight specific keys of `p` (what `roughgas scene --print` writes).
+    pub fn from_problem(p: &ImpurityProblem) -> Self {
+        PhysicsSection {
+            alpha22: Some(p.pair22.alpha),
+            beta22: Some(p.pair22.beta),
+            alpha12: Some(p.pair12.alpha),
+            beta12: Some(p.pair12.beta),
+            kappa1: Some(p.impurity.kappa),
+            kappa2: Some(p.host.kappa),
+            mass_ratio: Some(p.mass_ratio()),
+            size_ratio: Some(p.size_ratio()),
+            ..Default::default()
+        }
+    }
+
+    /// `(key, value)` of every key that is set, in declaration order.
+    pub fn entries(&self) -> Vec<(&'static str, f64)> {
+        let all = [
+            ("alpha", self.alpha),
+            ("beta", self.beta),
+            ("kappa", self.kappa),
+            ("alpha22", self.alpha22),
+            ("beta22", self.beta22),
+            ("alpha12", self.alpha12),
+            ("beta12", self.beta12),
+            ("kappa1", self.kappa1),
+            ("kappa2", self.kappa2),
+            ("mass_ratio", self.mass_ratio),
+            ("size_ratio", self.size_ratio),
+        ];
+        all.into_iter()
+            .filter_map(|(k, v)| v.map(|v| (k, v)))
+            .collect()
+    }
+
+    /// Validate every set key (errors name `{prefix}{key}` and the allowed range), then resolve
+    /// over `base`: specific key, else shorthand, else `base`.
+    pub fn resolve_over(&self, base: &ImpurityProblem, prefix: &str) -> Result<ImpurityProblem> {
+        for (key, value) in self.entries() {
+            check_key(&format!("{prefix}{key}"), key, value)?;
+        }
+        let pick = |specific: Option<f64>, shorthand: Option<f64>, default: f64| {
+            specific.or(shorthand).unwrap_or(default)
+        };
+        ImpurityProblem::new(
+            pick(self.alpha22, self.alpha, base.pair22.alpha),
+            pick(self.beta22, self.beta, base.pair22.beta),
+            pick(self.alpha12, self.alpha, base.pair12.alpha),
+            pick(self.beta12, self.beta, base.pair12.beta),
+            pick(self.kappa1, self.kappa, base.impurity.kappa),
+            pick(self.kappa2, self.kappa, base.host.kappa),
+            pick(self.mass_ratio, None, base.mass_ratio()),
+            pick(self.size_ratio, None, base.size_ratio()),
+        )
+        .map_err(|e| rename_model_error(e, prefix))
+    }
+}
+
+/// The model names parameters `alpha12`, `kappa1`, `mass-ratio`; map to scene keys
+/// (`physics.alpha12`, `physics.mass_ratio`). Only reached if a check above was skipped.
+fn rename_model_error(e: Error, prefix: &str) -> Error {
+    match e {
+        Error::InvalidParameter {
+            name,
+            value,
+            allowed,
+        } => Error::InvalidParameter {
+            name: format!("{prefix}{}", name.replace('-', "_")),
+            value,
+            allowed,
+        },
+        other => other,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn specific_key_wins_over_shorthand_and_missing_keys_keep_base() {
+        let s = PhysicsSection {
+            alpha: Some(0.7),
+            alpha12: Some(0.8),
+            ..Default::default()
+        };
+        let p = s
+            .resolve_over(&ImpurityProblem::seed_default(), "physics.")
+            .unwrap();
+        assert_eq!(p.pair22.alpha, 0.7);
+        assert_eq!(p.pair12.alpha, 0.8);
+        assert_eq!(p.pair12.beta, -0.5);
+        assert_eq!(p.mass_ratio(), 1.0);
+    }
+
+    #[test]
+    fn out_of_range_names_the_key_and_range() {
+        for (s, key) in [
+            (
+                PhysicsSection {
+                    alpha: Some(1.5),
+                    ..Default::default()
+                },
+                "physics.alpha",
+            ),
+            (
+                PhysicsSection {
+                    beta12: Some(-1.01),
+                    ..Default::default()
+                },
+                "physics.beta12",
+            ),
+            (
+                PhysicsSection {
+                    kappa2: Some(0.0),
+                    ..Default::default()
+                },
+                "physics.kappa2",
+            ),
+            (
+                PhysicsSection {
+                    kappa: Some(0.7),
+                    ..Default::default()
+                },
+                "physics.kappa",
+            ),
+            (
+                PhysicsSection {
+                    mass_ratio: Some(-1.0),
+                    ..Default::default()
+                },
+                "physics.mass_ratio",
+            ),
+            (
+                PhysicsSection {
+                    size_ratio: Some(f64::NAN),
+                    ..Default::default()
+                },
+                "physics.size_ratio",
+            ),
+            (
+                PhysicsSection {
+                    alpha22: Some(f64::INFINITY),
+                    ..Default::default()
+                },
+                "physics.alpha22",
+            ),
+        ] {
+            let e = s
+                .resolve_over(&ImpurityProblem::seed_default(), "physics.")
+                .unwrap_err();
+            let msg = e.to_string();
+            assert!(msg.contains(&format!("`{key}`")), "{msg}");
+            assert!(msg.contains("allowed"), "{msg}");
+        }
+    }
+
+    #[test]
+    fn kappa_two_thirds_is_allowed() {
+        let s = PhysicsSection {
+            kappa: Some(2.0 / 3.0),
+            ..Default::default()
+        };
+        let p = s
+            .resolve_over(&ImpurityProblem::seed_default(), "physics.")
+            .unwrap();
+        assert_eq!(p.host.kappa, 2.0 / 3.0);
+    }
+}
