@@ -36,10 +36,7 @@ impl Counters {
     }
     /// Seconds spent in `stage` (0 if never timed).
     pub fn seconds(&self, stage: &str) -> f64 {
-        self.stages
-            .iter()
-            .find(|s| s.0 == stage)
-            .map_or(0.0, |s| s.1)
+        self.stages.iter().find(|s| s.0 == stage).map_or(0.0, |s| s.1)
     }
     /// Sum over all stages.
     pub fn total(&self) -> f64 {

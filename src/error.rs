@@ -40,32 +40,18 @@ pub enum Error {
 
 impl Error {
     /// Build an [`Error::InvalidParameter`].
-    pub fn invalid(
-        name: impl Into<String>,
-        value: impl std::fmt::Display,
-        allowed: impl Into<String>,
-    ) -> Self {
-        Error::InvalidParameter {
-            name: name.into(),
-            value: value.to_string(),
-            allowed: allowed.into(),
-        }
+    pub fn invalid(name: impl Into<String>, value: impl std::fmt::Display, allowed: impl Into<String>) -> Self {
+        Error::InvalidParameter { name: name.into(), value: value.to_string(), allowed: allowed.into() }
     }
 
     /// Wrap an I/O error with the path it concerns.
     pub fn io(path: impl AsRef<std::path::Path>, source: std::io::Error) -> Self {
-        Error::Io {
-            path: path.as_ref().display().to_string(),
-            source,
-        }
+        Error::Io { path: path.as_ref().display().to_string(), source }
     }
 
     /// True for errors caused by the user's input (CLI exit status 2).
     pub fn is_usage(&self) -> bool {
-        matches!(
-            self,
-            Error::InvalidParameter { .. } | Error::InvalidInput(_)
-        )
+        matches!(self, Error::InvalidParameter { .. } | Error::InvalidInput(_))
     }
 }
 
@@ -78,11 +64,7 @@ pub fn check_range(name: &str, value: f64, lo: f64, hi: f64, open_lo: bool) -> R
     if ok {
         Ok(value)
     } else {
-        let allowed = if open_lo {
-            format!("({lo}, {hi}]")
-        } else {
-            format!("[{lo}, {hi}]")
-        };
+        let allowed = if open_lo { format!("({lo}, {hi}]") } else { format!("[{lo}, {hi}]") };
         Err(Error::invalid(name, value, allowed))
     }
 }

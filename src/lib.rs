@@ -14,10 +14,10 @@
 //! Notation follows `shared/conventions.md`; equations are numbered in `derivations/`.
 
 pub mod batch;
-pub mod cli;
 pub mod collision;
 pub mod counters;
 pub mod dsmc;
+pub mod cli;
 pub mod error;
 pub mod interrupt;
 pub mod io;

@@ -13,7 +13,5 @@ pub struct DsmcArgs {
 
 /// Run `roughgas dsmc`.
 pub fn run(_args: &DsmcArgs) -> crate::Result<()> {
-    Err(crate::Error::InvalidInput(
-        "roughgas dsmc is not available in this build".into(),
-    ))
+    Err(crate::Error::InvalidInput("roughgas dsmc is not available in this build".into()))
 }

@@ -4,6 +4,4 @@ use clap::Args;
 #[derive(Debug, Args)]
 pub struct HcsArgs {}
 /// r
-pub fn run(_a: &HcsArgs) -> crate::Result<()> {
-    Ok(())
-}
+pub fn run(_a: &HcsArgs) -> crate::Result<()> { Ok(()) }

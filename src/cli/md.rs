@@ -13,7 +13,5 @@ pub struct MdArgs {
 
 /// Run `roughgas md`.
 pub fn run(_args: &MdArgs) -> crate::Result<()> {
-    Err(crate::Error::InvalidInput(
-        "roughgas md is not available in this build".into(),
-    ))
+    Err(crate::Error::InvalidInput("roughgas md is not available in this build".into()))
 }

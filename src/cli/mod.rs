@@ -19,14 +19,7 @@ pub use physics::PhysicsArgs;
 /// Species 1 is the impurity (tracer), species 2 the host. Exit status: 0 success, 1 runtime
 /// failure, 2 invalid input (the message names the flag and its allowed range).
 #[derive(Debug, Parser)]
-#[command(
-    name = "roughgas",
-    version,
-    about,
-    long_about,
-    propagate_version = true,
-    max_term_width = 100
-)]
+#[command(name = "roughgas", version, about, long_about, propagate_version = true, max_term_width = 100)]
 pub struct Cli {
     /// The job to run.
     #[command(subcommand)]

@@ -4,6 +4,4 @@ use clap::Args;
 #[derive(Debug, Args)]
 pub struct SweepArgs {}
 /// r
-pub fn run(_a: &SweepArgs) -> crate::Result<()> {
-    Ok(())
-}
+pub fn run(_a: &SweepArgs) -> crate::Result<()> { Ok(()) }

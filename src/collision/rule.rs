@@ -84,14 +84,7 @@ impl PairRule {
 
     /// Contact-point relative velocity `w_ij` (eq. 2.1).
     #[inline(always)]
-    pub fn contact_velocity(
-        &self,
-        sigma_hat: &Vec3,
-        v_i: &Vec3,
-        omega_i: &Vec3,
-        v_j: &Vec3,
-        omega_j: &Vec3,
-    ) -> Vec3 {
+    pub fn contact_velocity(&self, sigma_hat: &Vec3, v_i: &Vec3, omega_i: &Vec3, v_j: &Vec3, omega_j: &Vec3) -> Vec3 {
         let big_omega = omega_i * self.half_sigma_i + omega_j * self.half_sigma_j;
         (v_i - v_j) - sigma_hat.cross(&big_omega)
     }
@@ -118,19 +111,13 @@ impl PairRule {
         *omega_i += torque_dir * self.spin_i;
         *omega_j += torque_dir * self.spin_j;
         let w_t2 = w_t.norm_squared();
-        CollisionOutcome {
-            impulse,
-            w_n,
-            w_t2,
-            delta_energy: self.energy_change(w_n, w_t2),
-        }
+        CollisionOutcome { impulse, w_n, w_t2, delta_energy: self.energy_change(w_n, w_t2) }
     }
 
     /// Closed-form kinetic energy change of a collision (eq. 2.7):
     /// `dE = -(m_ij/2)(1 - alpha^2) w_n^2 - (m_t/2)(1 - beta^2) |w_t|^2`.
     #[inline(always)]
     pub fn energy_change(&self, w_n: f64, w_t2: f64) -> f64 {
-        -0.5 * self.m_ij * (1.0 - self.alpha * self.alpha) * w_n * w_n
-            - 0.5 * self.m_t * (1.0 - self.beta * self.beta) * w_t2
+        -0.5 * self.m_ij * (1.0 - self.alpha * self.alpha) * w_n * w_n - 0.5 * self.m_t * (1.0 - self.beta * self.beta) * w_t2
     }
 }

@@ -20,13 +20,7 @@ pub struct DsmcSettings {
 
 impl Default for DsmcSettings {
     fn default() -> Self {
-        DsmcSettings {
-            hosts: 10_000,
-            impurities: 10_000,
-            collisions_per_particle: 200.0,
-            replicas: 4,
-            seed: 1,
-        }
+        DsmcSettings { hosts: 10_000, impurities: 10_000, collisions_per_particle: 200.0, replicas: 4, seed: 1 }
     }
 }
 

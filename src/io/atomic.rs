@@ -28,28 +28,16 @@ impl AtomicFile {
             Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
             _ => PathBuf::from("."),
         };
-        let name = target
-            .file_name()
-            .ok_or_else(|| Error::InvalidInput(format!("{}: not a file path", target.display())))?;
-        let tmp = dir.join(format!(
-            ".{}.tmp.{}",
-            name.to_string_lossy(),
-            std::process::id()
-        ));
+        let name = target.file_name().ok_or_else(|| Error::InvalidInput(format!("{}: not a file path", target.display())))?;
+        let tmp = dir.join(format!(".{}.tmp.{}", name.to_string_lossy(), std::process::id()));
         let file = File::create(&tmp).map_err(|e| Error::io(&tmp, e))?;
-        Ok(AtomicFile {
-            target,
-            tmp,
-            out: Some(BufWriter::new(file)),
-        })
+        Ok(AtomicFile { target, tmp, out: Some(BufWriter::new(file)) })
     }
 
     /// Flush, sync and rename into place.
     pub fn commit(mut self) -> Result<()> {
         let out = self.out.take().expect("AtomicFile committed twice");
-        let file = out
-            .into_inner()
-            .map_err(|e| Error::io(&self.tmp, e.into_error()))?;
+        let file = out.into_inner().map_err(|e| Error::io(&self.tmp, e.into_error()))?;
         file.sync_all().map_err(|e| Error::io(&self.tmp, e))?;
         drop(file);
         std::fs::rename(&self.tmp, &self.target).map_err(|e| Error::io(&self.target, e))
@@ -88,11 +76,7 @@ mod tests {
             assert!(!p.exists());
         }
         assert!(!p.exists());
-        assert_eq!(
-            std::fs::read_dir(dir.path()).unwrap().count(),
-            0,
-            "temporary file left behind"
-        );
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0, "temporary file left behind");
         write_atomic(&p, b"whole").unwrap();
         assert_eq!(std::fs::read(&p).unwrap(), b"whole");
     }

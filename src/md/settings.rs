@@ -22,14 +22,7 @@ pub struct MdSettings {
 
 impl Default for MdSettings {
     fn default() -> Self {
-        MdSettings {
-            hosts: 4000,
-            impurities: 40,
-            packing: 0.02,
-            collisions_per_particle: 200.0,
-            seed: 1,
-            no_impurity_collisions: false,
-        }
+        MdSettings { hosts: 4000, impurities: 40, packing: 0.02, collisions_per_particle: 200.0, seed: 1, no_impurity_collisions: false }
     }
 }
 

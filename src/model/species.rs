@@ -22,14 +22,7 @@ impl Species {
         Ok(Species {
             mass: check_positive(&format!("mass{label}"), mass)?,
             sigma: check_positive(&format!("sigma{label}"), sigma)?,
-            kappa: check_range(
-                &format!("kappa{label}"),
-                kappa,
-                0.0,
-                2.0 / 3.0 + 1e-15,
-                true,
-            )?
-            .min(2.0 / 3.0),
+            kappa: check_range(&format!("kappa{label}"), kappa, 0.0, 2.0 / 3.0 + 1e-15, true)?.min(2.0 / 3.0),
         })
     }
 

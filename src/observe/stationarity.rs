@@ -86,11 +86,7 @@ pub fn analyze(x: &[f64]) -> Estimate {
             start: 0,
             samples: 0,
             stationary: false,
-            reason: Some(if n == 0 {
-                "no samples".into()
-            } else {
-                "non-finite samples".into()
-            }),
+            reason: Some(if n == 0 { "no samples".into() } else { "non-finite samples".into() }),
         };
     }
     let d = mser_truncation(x);
@@ -99,10 +95,7 @@ pub fn analyze(x: &[f64]) -> Estimate {
     let se = blocking_stderr(tail);
     let mut reason = None;
     if tail.len() < 32 {
-        reason = Some(format!(
-            "only {} samples after the transient (need 32)",
-            tail.len()
-        ));
+        reason = Some(format!("only {} samples after the transient (need 32)", tail.len()));
     } else if d >= n / 2 && n >= 8 {
         reason = Some("the transient did not end within the first half of the run".into());
     } else {
@@ -119,14 +112,7 @@ pub fn analyze(x: &[f64]) -> Estimate {
             ));
         }
     }
-    Estimate {
-        mean: m,
-        stderr: se,
-        start: d,
-        samples: tail.len(),
-        stationary: reason.is_none(),
-        reason,
-    }
+    Estimate { mean: m, stderr: se, start: d, samples: tail.len(), stationary: reason.is_none(), reason }
 }
 
 /// Combine independent replica estimates: mean of means; standard error from the spread of the
@@ -153,13 +139,7 @@ pub fn combine_replicas(est: &[Estimate]) -> Estimate {
         start: est.iter().map(|e| e.start).max().unwrap_or(0),
         samples: est.iter().map(|e| e.samples).sum(),
         stationary: bad.is_empty(),
-        reason: bad.first().map(|e| {
-            format!(
-                "{} of {r} replicas not stationary: {}",
-                bad.len(),
-                e.reason.clone().unwrap_or_default()
-            )
-        }),
+        reason: bad.first().map(|e| format!("{} of {r} replicas not stationary: {}", bad.len(), e.reason.clone().unwrap_or_default())),
     }
 }
 
@@ -187,15 +167,11 @@ mod tests {
         let sigma_e = (1.0f64 / 12.0).sqrt();
         let truth = sigma_e / (1.0 - 0.9) / (n as f64).sqrt();
         let se = blocking_stderr(&ar1(n, 0.9, 7));
-        assert!(
-            se > 0.6 * truth && se < 1.4 * truth,
-            "se {se} truth {truth}"
-        );
+        assert!(se > 0.6 * truth && se < 1.4 * truth, "se {se} truth {truth}");
         // naive stderr underestimates by ~ sqrt((1+phi)/(1-phi)) = 4.4
         let x = ar1(n, 0.9, 7);
         let m = mean(&x);
-        let naive =
-            (x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (n as f64 - 1.0) / n as f64).sqrt();
+        let naive = (x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (n as f64 - 1.0) / n as f64).sqrt();
         assert!(se > 3.0 * naive);
     }
 
@@ -210,11 +186,7 @@ mod tests {
         assert!(e.start > 100 && e.start < 1500, "start {}", e.start);
         assert!(e.mean.abs() < 4.0 * e.stderr + 0.02);
         // a slow monotone relaxation is not stationary
-        let y: Vec<f64> = ar1(4000, 0.5, 4)
-            .iter()
-            .enumerate()
-            .map(|(k, v)| 0.01 * v + (k as f64 / 4000.0))
-            .collect();
+        let y: Vec<f64> = ar1(4000, 0.5, 4).iter().enumerate().map(|(k, v)| 0.01 * v + (k as f64 / 4000.0)).collect();
         assert!(!analyze(&y).stationary);
     }
 }

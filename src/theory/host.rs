@@ -59,12 +59,7 @@ pub fn host_rates(p: &ImpurityProblem) -> PairRates {
 /// The balance polynomial `theta (c . T) - (d . T)` in theta, with `T2tr = 1`, `T2rot = theta` (eq. 4.2).
 pub fn host_balance(r: &PairRates) -> Poly {
     // T as polynomials in theta: (1, 1, theta, theta).
-    let t = [
-        Poly::constant(1.0),
-        Poly::constant(1.0),
-        Poly::x(),
-        Poly::x(),
-    ];
+    let t = [Poly::constant(1.0), Poly::constant(1.0), Poly::x(), Poly::x()];
     let form = |c: &[f64; 4]| {
         let mut s = Poly::zero();
         for k in 0..4 {
@@ -88,24 +83,13 @@ pub fn host_hcs(p: &ImpurityProblem) -> HostState {
     // a < 0, c > 0 (product of roots -c/a > 0? no: c/a < 0), so exactly one positive root.
     // Stable quadratic formula (no cancellation): theta = 2c / (-b + sign... )
     let disc = (b * b - 4.0 * a * c).max(0.0).sqrt();
-    let theta = if b >= 0.0 {
-        -(b + disc) / (2.0 * a)
-    } else {
-        2.0 * c / (disc - b)
-    };
-    let t = Temperatures {
-        tr: 1.0,
-        rot: theta,
-    };
+    let theta = if b >= 0.0 { -(b + disc) / (2.0 * a) } else { 2.0 * c / (disc - b) };
+    let t = Temperatures { tr: 1.0, rot: theta };
     let rates = r.rates(t, t);
     // d ln theta / dt = xi^tr - xi^rot; derivative w.r.t. ln theta (eq. 4.4).
     let kv = r.k * r.speed(t, t);
     let dtr = kv * (r.tr[slot::I_ROT] + r.tr[slot::J_ROT]) * theta;
     let drot = kv * (-(r.rot[slot::I_TR] + r.rot[slot::J_TR]) / theta);
     let relaxation = -(dtr - drot);
-    HostState::Hcs(HostHcs {
-        theta,
-        zeta: 0.5 * (rates.tr + rates.rot),
-        relaxation,
-    })
+    HostState::Hcs(HostHcs { theta, zeta: 0.5 * (rates.tr + rates.rot), relaxation })
 }

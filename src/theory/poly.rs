@@ -62,10 +62,7 @@ impl Poly {
     /// Evaluate at complex z (Horner).
     #[inline]
     pub fn eval_c(&self, z: Complex64) -> Complex64 {
-        self.c
-            .iter()
-            .rev()
-            .fold(Complex64::new(0.0, 0.0), |acc, &a| acc * z + a)
+        self.c.iter().rev().fold(Complex64::new(0.0, 0.0), |acc, &a| acc * z + a)
     }
     /// `sum_k |c_k| |z|^k`: the scale of the terms, for backward-error checks.
     #[inline]
@@ -82,10 +79,7 @@ impl Poly {
     }
     /// Substitute `x -> q(x)` (composition p(q(x))).
     pub fn compose(&self, q: &Poly) -> Self {
-        self.c
-            .iter()
-            .rev()
-            .fold(Poly::zero(), |acc, &a| acc * *q + Poly::constant(a))
+        self.c.iter().rev().fold(Poly::zero(), |acc, &a| acc * *q + Poly::constant(a))
     }
 }
 
@@ -153,17 +147,11 @@ pub struct AffinePoly {
 impl AffinePoly {
     /// `p(x)` with no y.
     pub fn from_poly(p: Poly) -> Self {
-        AffinePoly {
-            l: p,
-            r: Poly::zero(),
-        }
+        AffinePoly { l: p, r: Poly::zero() }
     }
     /// `p(x) y`.
     pub fn times_y(p: Poly) -> Self {
-        AffinePoly {
-            l: Poly::zero(),
-            r: p,
-        }
+        AffinePoly { l: Poly::zero(), r: p }
     }
     /// The zero form.
     pub fn zero() -> Self {
@@ -171,10 +159,7 @@ impl AffinePoly {
     }
     /// Multiply by a polynomial in x.
     pub fn mul_poly(self, p: Poly) -> Self {
-        AffinePoly {
-            l: self.l * p,
-            r: self.r * p,
-        }
+        AffinePoly { l: self.l * p, r: self.r * p }
     }
     /// Evaluate at (x, y).
     pub fn eval(&self, x: f64, y: f64) -> f64 {
@@ -190,28 +175,19 @@ impl AffinePoly {
 impl Add for AffinePoly {
     type Output = AffinePoly;
     fn add(self, o: AffinePoly) -> AffinePoly {
-        AffinePoly {
-            l: self.l + o.l,
-            r: self.r + o.r,
-        }
+        AffinePoly { l: self.l + o.l, r: self.r + o.r }
     }
 }
 impl Sub for AffinePoly {
     type Output = AffinePoly;
     fn sub(self, o: AffinePoly) -> AffinePoly {
-        AffinePoly {
-            l: self.l - o.l,
-            r: self.r - o.r,
-        }
+        AffinePoly { l: self.l - o.l, r: self.r - o.r }
     }
 }
 impl Mul<f64> for AffinePoly {
     type Output = AffinePoly;
     fn mul(self, a: f64) -> AffinePoly {
-        AffinePoly {
-            l: self.l * a,
-            r: self.r * a,
-        }
+        AffinePoly { l: self.l * a, r: self.r * a }
     }
 }
 
@@ -235,14 +211,8 @@ mod tests {
     #[test]
     fn elimination_vanishes_on_common_solution() {
         // L1 + R1 y = 0 and L2 + R2 y = 0 share (x, y) = (2, 3).
-        let e1 = AffinePoly {
-            l: Poly::from_coeffs(&[-3.0, -3.0]),
-            r: Poly::from_coeffs(&[0.0, 1.0]),
-        }; // -3-3x + x y
-        let e2 = AffinePoly {
-            l: Poly::from_coeffs(&[-7.0, 0.0, 0.0]),
-            r: Poly::from_coeffs(&[1.0, 0.5]),
-        }; // -7 + (1+x/2) y... at x=2: -7+2*3=-1
+        let e1 = AffinePoly { l: Poly::from_coeffs(&[-3.0, -3.0]), r: Poly::from_coeffs(&[0.0, 1.0]) }; // -3-3x + x y
+        let e2 = AffinePoly { l: Poly::from_coeffs(&[-7.0, 0.0, 0.0]), r: Poly::from_coeffs(&[1.0, 0.5]) }; // -7 + (1+x/2) y... at x=2: -7+2*3=-1
         let e2 = e2 + AffinePoly::from_poly(Poly::constant(1.0)); // now -6 + (1 + x/2) y: zero at (2,3)
         assert!(e1.eval(2.0, 3.0).abs() < 1e-14 && e2.eval(2.0, 3.0).abs() < 1e-14);
         assert!(e1.eliminate(&e2).eval(2.0).abs() < 1e-12);

@@ -81,12 +81,7 @@ impl PairRates {
         let e2 = eta * eta;
         let a1 = 1.0 + alpha;
         let q = a1 * a1 + e2;
-        let tr = [
-            2.0 * (a1 + eta) - q * big_mj,
-            -q * big_mi,
-            -e2 * big_mj / si.kappa,
-            -e2 * big_mi / sj.kappa,
-        ];
+        let tr = [2.0 * (a1 + eta) - q * big_mj, -q * big_mi, -e2 * big_mj / si.kappa, -e2 * big_mi / sj.kappa];
         let ki = 1.0 / si.kappa;
         let rot = [
             -e2 * big_mj * ki,
@@ -94,14 +89,7 @@ impl PairRates {
             (2.0 * eta - e2 * big_mj / si.kappa) * ki,
             -e2 * big_mi / sj.kappa * ki,
         ];
-        PairRates {
-            k,
-            inv_m_i: 1.0 / si.mass,
-            inv_m_j: 1.0 / sj.mass,
-            eta,
-            tr,
-            rot,
-        }
+        PairRates { k, inv_m_i: 1.0 / si.mass, inv_m_j: 1.0 / sj.mass, eta, tr, rot }
     }
 
     /// Speed factor `v_ij = sqrt(T_i^tr/m_i + T_j^tr/m_j)` (eq. 3.9).
@@ -123,10 +111,7 @@ impl PairRates {
     #[inline]
     pub fn rates(&self, ti: Temperatures, tj: Temperatures) -> Rates {
         let (wt, wr) = self.weighted(ti, tj);
-        Rates {
-            tr: wt / ti.tr,
-            rot: wr / ti.rot,
-        }
+        Rates { tr: wt / ti.tr, rot: wr / ti.rot }
     }
 }
 
@@ -145,13 +130,6 @@ pub fn collision_frequency(n: f64, sigma: f64, t_tr: f64, mass: f64) -> f64 {
 /// Impurity-host collision frequency per impurity particle (eq. 3.15):
 /// `nu_12 = 2 sqrt(2 pi) n_2 sigma_12^2 sqrt(T_1^tr/m_1 + T_2^tr/m_2)`.
 #[inline]
-pub fn collision_frequency_12(
-    n2: f64,
-    sigma12: f64,
-    t1_tr: f64,
-    m1: f64,
-    t2_tr: f64,
-    m2: f64,
-) -> f64 {
+pub fn collision_frequency_12(n2: f64, sigma12: f64, t1_tr: f64, m1: f64, t2_tr: f64, m2: f64) -> f64 {
     2.0 * (2.0 * PI).sqrt() * n2 * sigma12 * sigma12 * (t1_tr / m1 + t2_tr / m2).sqrt()
 }
