@@ -1,0 +1,247 @@
+//! `roughgas batch` / `roughgas merge` end to end: results equal the library's, resume after a
+//! torn line, shards + merge equal one full run, and SIGINT stops cleanly with finished lines intact.
+
+use roughgas::scene::Scene;
+use roughgas::theory::host_hcs;
+use serde_json::Value;
+use std::collections::{BTreeMap, HashSet};
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_roughgas"))
+}
+
+const PLAN: &str = r#"
+mass_law = "equal-density"
+[grid]
+alpha = [1.0, 0.9, 0.7]
+beta = [-1.0, 0.0, 1.0]
+size_ratio = [0.5, 1.0, 2.0]
+"#;
+
+fn lines(p: &Path) -> Vec<Value> {
+    std::fs::read_to_string(p)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
+}
+
+fn run_ok(c: &mut Command) -> String {
+    let o = c.output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr).to_string();
+    assert!(o.status.success(), "{c:?}: {err}");
+    assert!(!err.contains("panicked"));
+    err
+}
+
+/// key -> result (everything but the wall time, which differs between runs).
+fn results(v: &[Value]) -> BTreeMap<String, (u64, Value)> {
+    v.iter()
+        .map(|l| {
+            (
+                l["key"].as_str().unwrap().to_string(),
+                (l["index"].as_u64().unwrap(), l["result"].clone()),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn every_line_reproduces_from_its_own_provenance() {
+    let dir = tempfile::tempdir().unwrap();
+    let plan = dir.path().join("p.toml");
+    std::fs::write(&plan, PLAN).unwrap();
+    run_ok(bin().arg("batch").arg(&plan).arg("--quiet"));
+    let out = lines(&dir.path().join("p.jsonl"));
+    assert_eq!(out.len(), 27);
+    let mut equipartition = 0;
+    for l in &out {
+        assert_eq!(l["status"], "ok");
+        // Independent route: the scene text in the provenance, parsed and solved again.
+        let scene = Scene::parse(l["provenance"]["scene"].as_str().unwrap(), "prov").unwrap();
+        let p = scene.problem;
+        assert_eq!(
+            p.mass_ratio(),
+            p.size_ratio().powi(3),
+            "equal-density mass law"
+        );
+        let h = host_hcs(&p);
+        assert_eq!(l["result"]["host"]["zeta"].as_f64().unwrap(), h.zeta());
+        assert_eq!(l["result"]["host"]["theta"].as_f64(), h.theta());
+        assert_eq!(l["point"]["alpha"].as_f64().unwrap(), p.pair22.alpha);
+        if p.pair22.alpha == 1.0 && p.pair22.beta == 1.0 {
+            // Elastic, perfectly rough: equipartition, no cooling.
+            assert!((h.theta().unwrap() - 1.0).abs() < 1e-12);
+            assert!(l["result"]["host"]["zeta"].as_f64().unwrap().abs() < 1e-12);
+            equipartition += 1;
+        }
+        assert!(l["provenance"]["reproduce"]
+            .as_str()
+            .unwrap()
+            .contains("| roughgas hcs --scene - --json"));
+        assert_eq!(l["provenance"]["version"], env!("CARGO_PKG_VERSION"));
+    }
+    assert_eq!(equipartition, 3, "three size ratios at alpha = 1, beta = 1");
+}
+
+#[test]
+fn resume_after_a_torn_line_skips_finished_points_and_completes_the_rest() {
+    let dir = tempfile::tempdir().unwrap();
+    let plan = dir.path().join("p.toml");
+    std::fs::write(&plan, PLAN).unwrap();
+    let out = dir.path().join("r.jsonl");
+    run_ok(
+        bin()
+            .arg("batch")
+            .arg(&plan)
+            .arg("--out")
+            .arg(&out)
+            .arg("--quiet"),
+    );
+    let full = results(&lines(&out));
+    // Simulate a crash: keep 10 complete lines and half of the 11th.
+    let text = std::fs::read_to_string(&out).unwrap();
+    let kept: Vec<&str> = text.lines().take(11).collect();
+    let torn = format!(
+        "{}\n{}",
+        kept[..10].join("\n"),
+        &kept[10][..kept[10].len() / 2]
+    );
+    std::fs::write(&out, torn).unwrap();
+    let err = run_ok(bin().arg("batch").arg(&plan).arg("--out").arg(&out));
+    assert!(
+        err.contains("10 already in") && err.contains("17 to run"),
+        "{err}"
+    );
+    let after = lines(&out);
+    assert_eq!(after.len(), 27, "no duplicate and no torn fragment left");
+    assert_eq!(results(&after), full, "same numbers after resume");
+    // Third run: nothing to do, file untouched.
+    let before = std::fs::read(&out).unwrap();
+    let err = run_ok(bin().arg("batch").arg(&plan).arg("--out").arg(&out));
+    assert!(err.contains("0 to run"), "{err}");
+    assert_eq!(std::fs::read(&out).unwrap(), before);
+}
+
+#[test]
+fn shards_then_merge_equal_one_full_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let plan = dir.path().join("p.toml");
+    std::fs::write(&plan, PLAN).unwrap();
+    let full = dir.path().join("full.jsonl");
+    run_ok(bin().arg("batch").arg(&plan).arg("--out").arg(&full).args([
+        "--quiet",
+        "--threads",
+        "2",
+    ]));
+    let mut shard_files = Vec::new();
+    let mut seen = HashSet::new();
+    for k in 0..4 {
+        run_ok(
+            bin()
+                .arg("batch")
+                .arg(&plan)
+                .args(["--quiet", "--shard", &format!("{k}/4")]),
+        );
+        let f = dir.path().join(format!("p.shard-{k}-of-4.jsonl"));
+        for l in lines(&f) {
+            assert_eq!(
+                l["index"].as_u64().unwrap() % 4,
+                k,
+                "shard holds only its points"
+            );
+            assert!(
+                seen.insert(l["key"].as_str().unwrap().to_string()),
+                "shards overlap"
+            );
+        }
+        shard_files.push(f);
+    }
+    let merged = dir.path().join("merged.jsonl");
+    // Merging a shard twice must not duplicate its points.
+    run_ok(
+        bin()
+            .arg("merge")
+            .arg(&merged)
+            .args(&shard_files)
+            .arg(&shard_files[0]),
+    );
+    let m = lines(&merged);
+    assert_eq!(results(&m), results(&lines(&full)));
+    let idx: Vec<u64> = m.iter().map(|l| l["index"].as_u64().unwrap()).collect();
+    assert_eq!(
+        idx,
+        (0..27).collect::<Vec<_>>(),
+        "merged output sorted by plan index"
+    );
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        2 + 4 + 1,
+        "no temporary file left"
+    );
+}
+
+#[test]
+fn sigint_stops_at_the_next_point_and_rerun_completes() {
+    let dir = tempfile::tempdir().unwrap();
+    let plan = dir.path().join("p.toml");
+    std::fs::write(&plan, PLAN).unwrap();
+    let out = dir.path().join("i.jsonl");
+    let child = bin()
+        .arg("batch")
+        .arg(&plan)
+        .arg("--out")
+        .arg(&out)
+        .args(["--threads", "1", "--test-delay-ms", "100"])
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait for two finished lines, then interrupt.
+    let t0 = Instant::now();
+    while std::fs::read_to_string(&out).map_or(0, |t| t.lines().count()) < 2 {
+        assert!(
+            t0.elapsed() < Duration::from_secs(20),
+            "batch did not start"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("interrupted") && err.contains("rerun the same command"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.ends_with('\n'), "last line complete");
+    let done = lines(&out).len();
+    assert!((2..27).contains(&done), "stopped early: {done} lines");
+    run_ok(
+        bin()
+            .arg("batch")
+            .arg(&plan)
+            .arg("--out")
+            .arg(&out)
+            .arg("--quiet"),
+    );
+    let all = lines(&out);
+    assert_eq!(all.len(), 27);
+    assert_eq!(
+        all.iter()
+            .map(|l| l["key"].as_str().unwrap())
+            .collect::<HashSet<_>>()
+            .len(),
+        27
+    );
+}
