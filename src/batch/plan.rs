@@ -37,6 +37,9 @@ use serde_json::Value;
 use std::collections::{BTreeMap, HashSet};
 use std::path::{Path, PathBuf};
 
+/// Largest plan (points after the grid product): beyond this, resolving alone takes minutes.
+pub const MAX_POINTS: usize = 1_000_000;
+
 /// How the impurity mass follows its size.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -168,9 +171,21 @@ fn overlay<T: Serialize + DeserializeOwned + Clone>(
     for (k, v) in over {
         t.insert(k.clone(), v.clone());
     }
-    toml::Value::Table(t)
-        .try_into::<T>()
-        .map_err(|e| Error::InvalidInput(format!("{what}: {}", e.message().trim())))
+    toml::Value::Table(t.clone()).try_into::<T>().map_err(|e| {
+        // Name the offending key: the first one that fails on its own.
+        let culprit = over.iter().find(|(k, v)| {
+            let mut one = t.clone();
+            one.insert((*k).clone(), (*v).clone());
+            for (other, _) in over.iter().filter(|(o, _)| o != k) {
+                one.remove(other);
+            }
+            toml::Value::Table(one).try_into::<T>().is_err()
+        });
+        match culprit {
+            Some((k, _)) => Error::InvalidInput(format!("{what}.{k}: {}", e.message().trim())),
+            None => Error::InvalidInput(format!("{what}: {}", e.message().trim())),
+        }
+    })
 }
 
 /// Name settings errors with their plan key (`grid.dsmc.hosts`).
@@ -282,12 +297,15 @@ impl Plan {
         let has_grid = file.grid.is_some();
         if let Some(grid) = file.grid {
             let axes = grid.axes().map_err(in_plan)?;
-            let total: usize = axes.iter().map(|a| a.values.len()).product();
-            if total > 10_000_000 {
+            let total = axes
+                .iter()
+                .try_fold(1usize, |n, a| n.checked_mul(a.values.len()))
+                .unwrap_or(usize::MAX);
+            if total.saturating_mul(methods.len()) > MAX_POINTS {
                 return Err(Error::invalid(
                     format!("{origin}: grid"),
-                    format!("{total} points"),
-                    "at most 10^7 points",
+                    format!("{total} scenes x {} methods", methods.len()),
+                    format!("at most {MAX_POINTS} points per plan (split it into several plans)"),
                 ));
             }
             for flat in 0..total {

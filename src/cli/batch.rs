@@ -16,10 +16,10 @@ pub struct BatchArgs {
     #[arg(long, value_name = "FILE.jsonl")]
     pub out: Option<PathBuf>,
     /// Run only points with index = K mod N (K = 0..N-1), e.g. `--shard $SLURM_ARRAY_TASK_ID/8`.
-    #[arg(long, value_name = "K/N")]
+    #[arg(long, value_name = "K/N", allow_hyphen_values = true)]
     pub shard: Option<String>,
     /// Worker threads (0: one per core).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, allow_hyphen_values = true)]
     pub threads: usize,
     /// Also rerun points whose line records an error.
     #[arg(long)]

@@ -14,37 +14,37 @@ pub struct PhysicsArgs {
     #[arg(long, value_name = "FILE.toml")]
     pub scene: Option<std::path::PathBuf>,
     /// Normal restitution of both pairs (22 and 12), in [0, 1]. Default 0.9.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub alpha: Option<f64>,
     /// Tangential restitution of both pairs, in [-1, 1] (-1 smooth, +1 perfectly rough). Default -0.5.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub beta: Option<f64>,
     /// Reduced moment of inertia of both species, in (0, 2/3]. Default 0.4 (uniform sphere).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub kappa: Option<f64>,
     /// Host-host normal restitution alpha22, in [0, 1].
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub alpha22: Option<f64>,
     /// Host-host tangential restitution beta22, in [-1, 1].
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub beta22: Option<f64>,
     /// Impurity-host normal restitution alpha12, in [0, 1].
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub alpha12: Option<f64>,
     /// Impurity-host tangential restitution beta12, in [-1, 1].
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub beta12: Option<f64>,
     /// Impurity reduced moment of inertia kappa1, in (0, 2/3].
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub kappa1: Option<f64>,
     /// Host reduced moment of inertia kappa2, in (0, 2/3].
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub kappa2: Option<f64>,
     /// Mass ratio m1/m2, > 0. Default 1.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub mass_ratio: Option<f64>,
     /// Size ratio sigma1/sigma2, > 0. Default 1.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub size_ratio: Option<f64>,
 }
 
