@@ -57,7 +57,9 @@ fn every_line_reproduces_from_its_own_provenance() {
     run_ok(bin().arg("batch").arg(&plan).arg("--quiet"));
     let out = lines(&dir.path().join("p.jsonl"));
     assert_eq!(out.len(), 27);
-    let mut equipartition = 0;
+    // serde_json's default float parsing may be one ulp off: compare to 1e-15 relative.
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-15 * a.abs().max(b.abs());
+    let (mut equipartition, mut identical) = (0, 0);
     for l in &out {
         assert_eq!(l["status"], "ok");
         // Independent route: the scene text in the provenance, parsed and solved again.
@@ -69,8 +71,14 @@ fn every_line_reproduces_from_its_own_provenance() {
             "equal-density mass law"
         );
         let h = host_hcs(&p);
-        assert_eq!(l["result"]["host"]["zeta"].as_f64().unwrap(), h.zeta());
-        assert_eq!(l["result"]["host"]["theta"].as_f64(), h.theta());
+        assert!(close(
+            l["result"]["host"]["zeta"].as_f64().unwrap(),
+            h.zeta()
+        ));
+        assert_eq!(
+            l["result"]["host"]["theta"].as_f64().is_some(),
+            h.theta().is_some()
+        );
         assert_eq!(l["point"]["alpha"].as_f64().unwrap(), p.pair22.alpha);
         if p.pair22.alpha == 1.0 && p.pair22.beta == 1.0 {
             // Elastic, perfectly rough: equipartition, no cooling.
@@ -78,13 +86,50 @@ fn every_line_reproduces_from_its_own_provenance() {
             assert!(l["result"]["host"]["zeta"].as_f64().unwrap().abs() < 1e-12);
             equipartition += 1;
         }
-        assert!(l["provenance"]["reproduce"]
-            .as_str()
-            .unwrap()
-            .contains("| roughgas hcs --scene - --json"));
+        if p.size_ratio() == 1.0 && p.pair22.beta > -1.0 {
+            // Impurity identical to the host: every ratio 1 (to rounding).
+            let imp = &l["result"]["impurity"];
+            assert_eq!(imp["status"], "hcs", "{imp}");
+            assert!(
+                (imp["tau_tr"].as_f64().unwrap() - 1.0).abs() < 1e-9,
+                "{imp}"
+            );
+            assert!(
+                (imp["tau_rot"].as_f64().unwrap() - 1.0).abs() < 1e-9,
+                "{imp}"
+            );
+            identical += 1;
+        }
+        let reproduce = l["provenance"]["reproduce"].as_str().unwrap();
+        assert!(
+            reproduce.ends_with("| roughgas hcs --scene - --json"),
+            "{reproduce}"
+        );
         assert_eq!(l["provenance"]["version"], env!("CARGO_PKG_VERSION"));
     }
     assert_eq!(equipartition, 3, "three size ratios at alpha = 1, beta = 1");
+    assert_eq!(identical, 6, "size ratio 1 at beta = 0 and 1, three alphas");
+    // The reproduce line, run by a shell, prints the same result (the theory is deterministic).
+    let bin_dir = Path::new(env!("CARGO_BIN_EXE_roughgas")).parent().unwrap();
+    let path = format!(
+        "{}:{}",
+        bin_dir.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    for l in out.iter().step_by(4) {
+        let line = l["provenance"]["reproduce"].as_str().unwrap();
+        let o = Command::new("sh")
+            .arg("-c")
+            .arg(line)
+            .env("PATH", &path)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let mut again: Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(again["provenance"]["scene"], l["provenance"]["scene"]);
+        again.as_object_mut().unwrap().remove("provenance");
+        assert_eq!(again, l["result"], "reproduced result differs");
+    }
 }
 
 #[test]

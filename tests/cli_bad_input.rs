@@ -12,7 +12,15 @@ use std::path::Path;
 use std::process::Command;
 
 /// Tags of rows not yet enabled (see the module docs). LEAD: remove each tag once merged.
-const PENDING: &[&str] = &["hcs", "sweep", "dsmc", "md", "dsmc-validate", "md-validate"];
+///
+/// * `dsmc`, `md`: the command is not in this build yet.
+/// * `dsmc-validate`, `md-validate`: `DsmcSettings::validate` / `MdSettings::validate` accept everything.
+/// * `sweep-fix`: defects of `roughgas sweep` found by this table: a flag the sweep overrides
+///   (`--vary alpha --alpha22 1.5`) is silently ignored instead of rejected; `--from`, `--to`,
+///   `--points` errors say `from`/`to`/`points` instead of the flag; `--points -1` is a clap
+///   "unexpected argument" (needs `allow_hyphen_values`); `--out no/such/folder/x.csv` exits 1
+///   (I/O error) and `--out .` does not name `--out`.
+const PENDING: &[&str] = &["dsmc", "md", "dsmc-validate", "md-validate", "sweep-fix"];
 
 /// One bad invocation.
 struct Row {
@@ -76,10 +84,18 @@ fn method_base(cmd: &str, skip: &str) -> Vec<String> {
             ("--collisions-per-particle", "1"),
             ("--series", "series.csv"),
         ],
-        "sweep" => &[
+        // Vary a parameter the flag under test does not set (else the sweep overrides it).
+        "sweep" if matches!(skip, "--size-ratio" | "--mass-ratio") => &[
             ("--vary", "alpha"),
             ("--from", "0.5"),
             ("--to", "0.9"),
+            ("--points", "3"),
+            ("--out", "out.csv"),
+        ],
+        "sweep" => &[
+            ("--vary", "size-ratio"),
+            ("--from", "1"),
+            ("--to", "2"),
             ("--points", "3"),
             ("--out", "out.csv"),
         ],
@@ -182,8 +198,21 @@ fn rows() -> Vec<Row> {
         ("--out", vec!["", "no/such/folder/out.csv", "."], "--out"),
     ] {
         for v in values {
-            rows.push(with_base("sweep", "sweep", flag, v, names));
+            // --vary/--mass-law rows pass today; the others wait for the fixes listed at PENDING.
+            let tag = if matches!(flag, "--vary" | "--mass-law") {
+                "sweep"
+            } else {
+                "sweep-fix"
+            };
+            rows.push(with_base(tag, "sweep", flag, v, names));
         }
+    }
+    // A physical flag that the sweep's varied parameter overrides must still be validated.
+    for flag in ["--alpha22", "--alpha12"] {
+        let mut r = with_base("sweep-fix", "sweep", "--vary", "alpha", "--vary");
+        r.args.extend([flag.to_string(), "1.5".to_string()]);
+        r.names = flag.to_string();
+        rows.push(r);
     }
     // --log with a range that includes 0 or negatives.
     rows.push(row(
@@ -565,7 +594,8 @@ fn check(r: &Row) -> Result<(), String> {
     Ok(())
 }
 
-/// A pending tag whose command/validation now exists must be enabled (removed from `PENDING`).
+/// A pending tag whose command/validation now exists must be enabled (removed from `PENDING`):
+/// command tags are detected from `--help`, the others by all their rows passing.
 #[test]
 fn pending_tags_are_still_pending() {
     let help = |cmd: &str| {
@@ -575,6 +605,7 @@ fn pending_tags_are_still_pending() {
             .unwrap();
         String::from_utf8_lossy(&o.stdout).to_string()
     };
+    let rows = rows();
     for tag in PENDING {
         let real = match *tag {
             "hcs" => help("hcs").contains("--json"),
@@ -593,7 +624,11 @@ fn pending_tags_are_still_pending() {
             }
             .validate()
             .is_err(),
-            other => panic!("unknown tag {other}"),
+            other => {
+                let mine: Vec<&Row> = rows.iter().filter(|r| r.tag == other).collect();
+                assert!(!mine.is_empty(), "unknown tag {other}");
+                mine.iter().all(|r| check(r).is_ok())
+            }
         };
         assert!(!real, "`{tag}` now exists: remove it from PENDING in tests/cli_bad_input.rs to enable its rows");
     }

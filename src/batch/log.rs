@@ -33,8 +33,18 @@ pub struct Scan {
     pub bad: usize,
 }
 
+/// A complete result line: parsed, and its exact bytes (without `\n`). Copy the bytes, never
+/// re-serialise the value: serde_json's default float parsing may be off by one ulp.
+#[derive(Debug, Clone)]
+pub struct Line {
+    /// Parsed (has a string `key`).
+    pub value: Value,
+    /// The line as written.
+    pub raw: Vec<u8>,
+}
+
 /// Parse the complete lines of a JSON-lines file (missing file: empty).
-pub fn read(path: &Path) -> Result<(Vec<Value>, Scan)> {
+pub fn read(path: &Path) -> Result<(Vec<Line>, Scan)> {
     let bytes = match std::fs::read(path) {
         Ok(b) => b,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
@@ -56,7 +66,10 @@ pub fn read(path: &Path) -> Result<(Vec<Value>, Scan)> {
         match serde_json::from_slice::<Value>(line) {
             Ok(v) if v.get("key").and_then(Value::as_str).is_some() => {
                 scan.lines += 1;
-                values.push(v);
+                values.push(Line {
+                    value: v,
+                    raw: line.to_vec(),
+                });
             }
             _ => scan.bad += 1,
         }
@@ -67,7 +80,7 @@ pub fn read(path: &Path) -> Result<(Vec<Value>, Scan)> {
 /// Which points of an existing output are finished (`retry_errors`: error lines are not).
 pub fn scan(path: &Path, retry_errors: bool) -> Result<Scan> {
     let (values, mut scan) = read(path)?;
-    for v in values {
+    for Line { value: v, .. } in values {
         if retry_errors && v.get("status").and_then(Value::as_str) == Some("error") {
             continue;
         }

@@ -25,7 +25,7 @@ pub struct MergeSummary {
 /// Merge `inputs` into `out`.
 pub fn merge(out: &Path, inputs: &[&Path]) -> Result<MergeSummary> {
     super::run::check_output_path(out, "OUT")?;
-    let mut by_key: BTreeMap<String, Value> = BTreeMap::new();
+    let mut by_key: BTreeMap<String, log::Line> = BTreeMap::new();
     let mut s = MergeSummary::default();
     for input in inputs {
         if !input.is_file() {
@@ -34,35 +34,34 @@ pub fn merge(out: &Path, inputs: &[&Path]) -> Result<MergeSummary> {
                 input.display()
             )));
         }
-        let (values, scan) = log::read(input)?;
-        s.read += values.len();
+        let (lines, scan) = log::read(input)?;
+        s.read += lines.len();
         s.torn += usize::from(scan.torn);
         s.bad += scan.bad;
-        for v in values {
-            let key = v["key"].as_str().unwrap_or_default().to_string();
+        for l in lines {
+            let key = l.value["key"].as_str().unwrap_or_default().to_string();
             let ok = |x: &Value| x.get("status").and_then(Value::as_str) == Some("ok");
             match by_key.get(&key) {
-                Some(old) if ok(old) || !ok(&v) => {}
+                Some(old) if ok(&old.value) || !ok(&l.value) => {}
                 _ => {
-                    by_key.insert(key, v);
+                    by_key.insert(key, l);
                 }
             }
         }
     }
-    let mut lines: Vec<(u64, String, Value)> = by_key
-        .into_iter()
-        .map(|(k, v)| {
-            (
-                v.get("index").and_then(Value::as_u64).unwrap_or(u64::MAX),
-                k,
-                v,
-            )
-        })
-        .collect();
+    let index = |l: &log::Line| {
+        l.value
+            .get("index")
+            .and_then(Value::as_u64)
+            .unwrap_or(u64::MAX)
+    };
+    let mut lines: Vec<(u64, String, log::Line)> =
+        by_key.into_iter().map(|(k, l)| (index(&l), k, l)).collect();
     lines.sort_by(|a, b| (a.0, &a.1).cmp(&(b.0, &b.1)));
+    // Copy each line byte for byte (re-serialising could change a float's last digit).
     let mut text = Vec::new();
-    for (_, _, v) in &lines {
-        serde_json::to_writer(&mut text, v)?;
+    for (_, _, l) in &lines {
+        text.extend_from_slice(&l.raw);
         text.push(b'\n');
     }
     write_atomic(out, &text)?;

@@ -1,14 +1,15 @@
 //! What each method computes for a point, as the JSON `result` of its output line.
 //!
-//! theory: the host HCS (theta, zeta) in the shape of `roughgas hcs --json`'s `host` object.
+//! theory: exactly the document of `roughgas hcs --json` (host HCS, impurity HCS with every
+//! branch of the quartic), without its `provenance` (the batch line carries that).
 //! dsmc / md: dispatched to `dsmc::simulate` / `md::simulate` once those are in the build
 //! (see [`available`]); a plan asking for a method that is not in the build is rejected before
 //! anything runs.
 
 use super::point::{Method, Point};
-use crate::theory::host_hcs;
+use crate::theory::impurity_hcs;
 use crate::{Error, Result};
-use serde_json::{json, Value};
+use serde_json::Value;
 
 /// Is `method` part of this build?
 pub fn available(method: Method) -> bool {
@@ -23,10 +24,11 @@ pub fn compute(point: &Point, _quiet: bool) -> Result<Value> {
     let p = &point.scene.problem;
     match point.method {
         Method::Theory => {
-            let host = host_hcs(p);
-            Ok(json!({
-                "host": {"theta": host.theta(), "zeta": host.zeta(), "state": host},
-            }))
+            let mut doc = crate::cli::hcs::hcs_json(p, &impurity_hcs(p));
+            if let Some(o) = doc.as_object_mut() {
+                o.remove("provenance");
+            }
+            Ok(doc)
         }
         m => Err(Error::InvalidInput(format!(
             "method `{}` is not available in this build of roughgas",
