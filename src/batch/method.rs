@@ -11,12 +11,33 @@ use crate::theory::impurity_hcs;
 use crate::{Error, Result};
 use serde_json::Value;
 
+/// True once `batch/simulate.rs` is in the module tree (see its ACTIVATION note): this branch
+/// is built without the DSMC and MD branches.
+const SIMULATIONS_IN_BUILD: bool = false;
+
 /// Is `method` part of this build?
 pub fn available(method: Method) -> bool {
     match method {
         Method::Theory => true,
-        Method::Dsmc | Method::Md => false,
+        Method::Dsmc | Method::Md => SIMULATIONS_IN_BUILD,
     }
+}
+
+fn not_in_build(m: Method) -> Error {
+    Error::InvalidInput(format!(
+        "method `{}` is not available in this build of roughgas",
+        m.name()
+    ))
+}
+
+/// ACTIVATION: `super::simulate::dsmc(point)`.
+fn run_dsmc(point: &Point) -> Result<Value> {
+    Err(not_in_build(point.method))
+}
+
+/// ACTIVATION: `super::simulate::md(point)`.
+fn run_md(point: &Point) -> Result<Value> {
+    Err(not_in_build(point.method))
 }
 
 /// Compute `point`; the result JSON (with `"interrupted": true` if a signal cut it short).
@@ -30,10 +51,8 @@ pub fn compute(point: &Point, _quiet: bool) -> Result<Value> {
             }
             Ok(doc)
         }
-        m => Err(Error::InvalidInput(format!(
-            "method `{}` is not available in this build of roughgas",
-            m.name()
-        ))),
+        Method::Dsmc => run_dsmc(point),
+        Method::Md => run_md(point),
     }
 }
 
