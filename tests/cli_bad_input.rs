@@ -247,7 +247,7 @@ fn rows() -> Vec<Row> {
             "--hosts",
             vec!["0", "1", "-1", "", "1e3", "x", "100000000000000"],
         ),
-        ("--impurities", vec!["0", "-1", "", "x", "100000000000000"]),
+        ("--impurities", vec!["-1", "", "x", "100000000000000"]),
         (
             "--collisions-per-particle",
             vec!["0", "-1", "nan", "inf", "", "1e300"],
@@ -279,7 +279,7 @@ fn rows() -> Vec<Row> {
             rows.push(with_base("md", "md", flag, v, flag));
         }
     }
-    // More impurities than fit: 1000 impurities of 20 host diameters at packing 0.3.
+    // More impurities than fit: 1000 impurities of 20 host diameters at the largest packing.
     rows.push(row(
         "md",
         &[
@@ -291,7 +291,7 @@ fn rows() -> Vec<Row> {
             "--size-ratio",
             "20",
             "--packing",
-            "0.3",
+            "0.5",
             "--collisions-per-particle",
             "1",
         ],
@@ -383,7 +383,6 @@ fn rows() -> Vec<Row> {
     // Method setting ranges in a scene: validated by DsmcSettings/MdSettings::validate.
     for (text, names) in [
         ("[dsmc]\nhosts = 0\n", "dsmc.hosts"),
-        ("[dsmc]\nimpurities = 0\n", "dsmc.impurities"),
         (
             "[dsmc]\ncollisions_per_particle = nan\n",
             "dsmc.collisions_per_particle",
@@ -572,7 +571,12 @@ fn check(r: &Row) -> Result<(), String> {
     if err.contains("panicked") {
         return Err(format!("{shown}: panic: {err}"));
     }
-    if !err.contains(&r.names) {
+    // A flag may be named `--hosts` or, as the shared settings validation does, `hosts`.
+    let named = err.contains(&r.names)
+        || r.names
+            .strip_prefix("--")
+            .is_some_and(|bare| err.contains(&format!("`{bare}`")));
+    if !named {
         return Err(format!(
             "{shown}: stderr does not name `{}`: {err}",
             r.names

@@ -24,7 +24,7 @@ pub struct MergeSummary {
 
 /// Merge `inputs` into `out`.
 pub fn merge(out: &Path, inputs: &[&Path]) -> Result<MergeSummary> {
-    super::run::check_output_path(out, "OUT")?;
+    crate::io::check_output_path(out, "OUT")?;
     let mut by_key: BTreeMap<String, log::Line> = BTreeMap::new();
     let mut s = MergeSummary::default();
     for input in inputs {

@@ -79,7 +79,7 @@ pub fn run_plan(plan: &Plan, opts: &BatchOptions) -> Result<BatchSummary> {
             )));
         }
     }
-    check_output_path(&opts.out, "--out")?;
+    crate::io::check_output_path(&opts.out, "--out")?;
     let scan = log::scan(&opts.out, opts.retry_errors)?;
     let mine: Vec<&Point> = plan
         .points
@@ -182,25 +182,4 @@ pub fn run_plan(plan: &Plan, opts: &BatchOptions) -> Result<BatchSummary> {
     summary.errors = errors.into_inner();
     summary.interrupted = summary.already_done + summary.ran < summary.in_shard;
     Ok(summary)
-}
-
-/// An output path must be a file in an existing folder (checked before anything is written).
-pub fn check_output_path(out: &std::path::Path, flag: &str) -> Result<()> {
-    if out.as_os_str().is_empty() || out.is_dir() {
-        return Err(Error::invalid(
-            flag,
-            out.display(),
-            "a file path (not a folder)",
-        ));
-    }
-    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
-        if !dir.is_dir() {
-            return Err(Error::invalid(
-                flag,
-                out.display(),
-                "a path in an existing folder",
-            ));
-        }
-    }
-    Ok(())
 }

@@ -1,8 +1,11 @@
-//! Output helpers: atomic file writes (temporary file in the same folder, then rename) and
+//! Output helpers: atomic file writes (temporary file in the same folder, then rename), an early
+//! check of output paths ([`check_output_path`]), and
 //! progress bars that stay quiet when piped or with `--quiet`.
 
 mod atomic;
+mod paths;
 mod progress;
 
 pub use atomic::{write_atomic, AtomicFile};
+pub use paths::check_output_path;
 pub use progress::progress_bar;
