@@ -290,3 +290,71 @@ fn sigint_stops_at_the_next_point_and_rerun_completes() {
         27
     );
 }
+
+/// DSMC and MD points: in a build with both simulators, every line reproduces bit for bit from
+/// its provenance line (same seed, same numbers) and a rerun skips them; in a build without
+/// them, the plan is rejected before anything is written (exit 2, naming the method).
+#[test]
+fn simulation_points_reproduce_bit_for_bit_or_are_rejected_up_front() {
+    let dir = tempfile::tempdir().unwrap();
+    let plan = dir.path().join("sim.toml");
+    std::fs::write(
+        &plan,
+        "methods = [\"dsmc\", \"md\"]\n[base.dsmc]\nhosts = 300\nimpurities = 100\ncollisions_per_particle = 10\nreplicas = 2\n\
+         [base.md]\nhosts = 300\nimpurities = 3\ncollisions_per_particle = 10\n[grid]\nsize_ratio = [1.0, 1.5]\n",
+    )
+    .unwrap();
+    let out = dir.path().join("sim.jsonl");
+    let help = |cmd: &str| {
+        String::from_utf8_lossy(&bin().args([cmd, "--help"]).output().unwrap().stdout).to_string()
+    };
+    let in_build = help("dsmc").contains("--hosts") && help("md").contains("--packing");
+    let o = bin()
+        .arg("batch")
+        .arg(&plan)
+        .arg("--out")
+        .arg(&out)
+        .arg("--quiet")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    if !in_build {
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(
+            err.contains("dsmc") && err.contains("not available"),
+            "{err}"
+        );
+        assert!(!out.exists(), "nothing written for a rejected plan");
+        return;
+    }
+    assert!(o.status.success(), "{err}");
+    let got = lines(&out);
+    assert_eq!(got.len(), 4);
+    let bin_dir = Path::new(env!("CARGO_BIN_EXE_roughgas")).parent().unwrap();
+    let path = format!(
+        "{}:{}",
+        bin_dir.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    for l in &got {
+        assert_eq!(l["status"], "ok", "{l}");
+        let line = l["provenance"]["reproduce"].as_str().unwrap();
+        let o = Command::new("sh")
+            .arg("-c")
+            .arg(line)
+            .env("PATH", &path)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let again: Value = serde_json::from_slice(&o.stdout).unwrap();
+        for k in ["tau_tr", "tau_rot", "theta"] {
+            assert_eq!(
+                again[k]["mean"], l["result"][k]["mean"],
+                "{} {k} differs on rerun",
+                l["method"]
+            );
+        }
+    }
+    let err = run_ok(bin().arg("batch").arg(&plan).arg("--out").arg(&out));
+    assert!(err.contains("0 to run"), "{err}");
+}

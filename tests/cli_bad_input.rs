@@ -20,7 +20,20 @@ use std::process::Command;
 ///   `--points` errors say `from`/`to`/`points` instead of the flag; `--points -1` is a clap
 ///   "unexpected argument" (needs `allow_hyphen_values`); `--out no/such/folder/x.csv` exits 1
 ///   (I/O error) and `--out .` does not name `--out`.
-const PENDING: &[&str] = &["dsmc", "md", "dsmc-validate", "md-validate", "sweep-fix"];
+/// * `dsmc-fix`, `md-fix` (found with the dsmc/md branches merged locally): `--series
+///   no/such/folder/s.csv` exits 1 after the whole run and `--series .` does not name the flag
+///   (fix: call `crate::io::check_output_path(path, "--series")` before running);
+///   dsmc `--collisions-per-particle 1e300` blames `sample-interval`; md accepts
+///   `--collisions-per-particle 0` (DSMC rejects it).
+const PENDING: &[&str] = &[
+    "dsmc",
+    "md",
+    "dsmc-validate",
+    "md-validate",
+    "sweep-fix",
+    "dsmc-fix",
+    "md-fix",
+];
 
 /// One bad invocation.
 struct Row {
@@ -279,24 +292,8 @@ fn rows() -> Vec<Row> {
             rows.push(with_base("md", "md", flag, v, flag));
         }
     }
-    // More impurities than fit: 1000 impurities of 20 host diameters at the largest packing.
-    rows.push(row(
-        "md",
-        &[
-            "md",
-            "--hosts",
-            "200",
-            "--impurities",
-            "1000",
-            "--size-ratio",
-            "20",
-            "--packing",
-            "0.5",
-            "--collisions-per-particle",
-            "1",
-        ],
-        "--impurities",
-    ));
+    // (No "more impurities than fit" row for MD: the box is sized from the total volume of both
+    // species, so any N1 fits up to the packing cap, which the --packing rows test.)
     // 6. Scene keys: every physics key with out-of-range, non-finite, negative and wrong-typed values.
     let bad_for = |k: &str| -> Vec<&'static str> {
         match k {
@@ -499,6 +496,23 @@ fn rows() -> Vec<Row> {
     r.files
         .push(("a.jsonl", b"{\"key\":\"k\",\"index\":0}\n".to_vec()));
     rows.push(r);
+    // Rows that fail today on defects of the DSMC/MD commands (see PENDING).
+    for r in rows.iter_mut() {
+        let (cmd, last) = (
+            r.args[0].as_str(),
+            r.args.last().map(String::as_str).unwrap_or(""),
+        );
+        let fix = match (cmd, r.names.as_str(), last) {
+            ("dsmc", "--series", "no/such/folder/s.csv" | ".") => Some("dsmc-fix"),
+            ("dsmc", "--collisions-per-particle", "1e300") => Some("dsmc-fix"),
+            ("md", "--series", "no/such/folder/s.csv" | ".") => Some("md-fix"),
+            ("md", "--collisions-per-particle", "0") => Some("md-fix"),
+            _ => None,
+        };
+        if let Some(tag) = fix {
+            r.tag = tag;
+        }
+    }
     rows
 }
 
