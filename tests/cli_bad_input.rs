@@ -13,8 +13,6 @@ use std::process::Command;
 
 /// Tags of rows not yet enabled (see the module docs). LEAD: remove each tag once merged.
 ///
-/// * `dsmc`, `md`: the command is not in this build yet.
-/// * `dsmc-validate`, `md-validate`: `DsmcSettings::validate` / `MdSettings::validate` accept everything.
 /// * `sweep-fix`: defects of `roughgas sweep` found by this table: a flag the sweep overrides
 ///   (`--vary alpha --alpha22 1.5`) is silently ignored instead of rejected; `--from`, `--to`,
 ///   `--points` errors say `from`/`to`/`points` instead of the flag; `--points -1` is a clap
@@ -25,15 +23,7 @@ use std::process::Command;
 ///   (fix: call `crate::io::check_output_path(path, "--series")` before running);
 ///   dsmc `--collisions-per-particle 1e300` blames `sample-interval`; md accepts
 ///   `--collisions-per-particle 0` (DSMC rejects it).
-const PENDING: &[&str] = &[
-    "dsmc",
-    "md",
-    "dsmc-validate",
-    "md-validate",
-    "sweep-fix",
-    "dsmc-fix",
-    "md-fix",
-];
+const PENDING: &[&str] = &["sweep-fix", "dsmc-fix", "md-fix"];
 
 /// One bad invocation.
 struct Row {

@@ -2,18 +2,16 @@
 //!
 //! theory: exactly the document of `roughgas hcs --json` (host HCS, impurity HCS with every
 //! branch of the quartic), without its `provenance` (the batch line carries that).
-//! dsmc / md: dispatched to `dsmc::simulate` / `md::simulate` once those are in the build
-//! (see [`available`]); a plan asking for a method that is not in the build is rejected before
-//! anything runs.
+//! dsmc / md: `dsmc::simulate` / `md::simulate` (see `batch/simulate.rs`); [`available`] lets a
+//! build without a method reject a plan before anything runs.
 
 use super::point::{Method, Point};
 use crate::theory::impurity_hcs;
-use crate::{Error, Result};
+use crate::Result;
 use serde_json::Value;
 
-/// True once `batch/simulate.rs` is in the module tree (see its ACTIVATION note): this branch
-/// is built without the DSMC and MD branches.
-const SIMULATIONS_IN_BUILD: bool = false;
+/// DSMC and MD are in the build (`batch/simulate.rs`).
+const SIMULATIONS_IN_BUILD: bool = true;
 
 /// Is `method` part of this build?
 pub fn available(method: Method) -> bool {
@@ -23,21 +21,12 @@ pub fn available(method: Method) -> bool {
     }
 }
 
-fn not_in_build(m: Method) -> Error {
-    Error::InvalidInput(format!(
-        "method `{}` is not available in this build of roughgas",
-        m.name()
-    ))
-}
-
-/// ACTIVATION: `super::simulate::dsmc(point)`.
 fn run_dsmc(point: &Point) -> Result<Value> {
-    Err(not_in_build(point.method))
+    super::simulate::dsmc(point)
 }
 
-/// ACTIVATION: `super::simulate::md(point)`.
 fn run_md(point: &Point) -> Result<Value> {
-    Err(not_in_build(point.method))
+    super::simulate::md(point)
 }
 
 /// Compute `point`; the result JSON (with `"interrupted": true` if a signal cut it short).

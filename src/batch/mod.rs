@@ -9,6 +9,7 @@ pub mod plan;
 pub mod point;
 pub mod run;
 pub mod shard;
+mod simulate;
 
 pub use plan::Plan;
 pub use point::{Method, Point};
