@@ -13,6 +13,7 @@
 //!
 //! Notation follows `shared/conventions.md`; equations are numbered in `derivations/`.
 
+pub mod batch;
 pub mod cli;
 pub mod collision;
 pub mod counters;

@@ -2,11 +2,14 @@
 
 use clap::{Parser, Subcommand};
 
+pub mod batch;
 pub mod dsmc;
 pub mod figure;
 pub mod hcs;
 pub mod md;
+pub mod merge;
 pub mod physics;
+pub mod scene;
 pub mod sweep;
 
 pub use physics::PhysicsArgs;
@@ -45,6 +48,12 @@ pub enum Command {
     /// Figures: SVG plus the CSV behind it (fig2a, fig2b, accuracy-vs-cost, stability-map,
     /// branches, transient, cumulants, all).
     Figure(figure::FigureArgs),
+    /// Print the default (or resolved) scene as TOML, or check a scene file.
+    Scene(scene::SceneArgs),
+    /// Run a plan (grid or list of scenes, theory/dsmc/md) in parallel; resumable, shardable.
+    Batch(batch::BatchArgs),
+    /// Join the outputs of `batch --shard K/N` runs (dedupe by point key, sorted, atomic).
+    Merge(merge::MergeArgs),
 }
 
 /// Run a parsed command line.
@@ -55,5 +64,8 @@ pub fn run(cli: Cli) -> crate::Result<()> {
         Command::Dsmc(a) => dsmc::run(&a),
         Command::Md(a) => md::run(&a),
         Command::Figure(a) => figure::run(&a),
+        Command::Scene(a) => scene::run(&a),
+        Command::Batch(a) => batch::run(&a),
+        Command::Merge(a) => merge::run(&a),
     }
 }

@@ -1,6 +1,7 @@
 //! The physical flags shared by every command (`--alpha22 ... --size-ratio`).
 
 use crate::model::ImpurityProblem;
+use crate::scene::{check_key, PhysicsSection, Scene};
 use crate::Result;
 use clap::Args;
 use serde::Serialize;
@@ -13,61 +14,78 @@ pub struct PhysicsArgs {
     #[arg(long, value_name = "FILE.toml")]
     pub scene: Option<std::path::PathBuf>,
     /// Normal restitution of both pairs (22 and 12), in [0, 1]. Default 0.9.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub alpha: Option<f64>,
     /// Tangential restitution of both pairs, in [-1, 1] (-1 smooth, +1 perfectly rough). Default -0.5.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub beta: Option<f64>,
     /// Reduced moment of inertia of both species, in (0, 2/3]. Default 0.4 (uniform sphere).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub kappa: Option<f64>,
     /// Host-host normal restitution alpha22, in [0, 1].
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub alpha22: Option<f64>,
     /// Host-host tangential restitution beta22, in [-1, 1].
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub beta22: Option<f64>,
     /// Impurity-host normal restitution alpha12, in [0, 1].
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub alpha12: Option<f64>,
     /// Impurity-host tangential restitution beta12, in [-1, 1].
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub beta12: Option<f64>,
     /// Impurity reduced moment of inertia kappa1, in (0, 2/3].
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub kappa1: Option<f64>,
     /// Host reduced moment of inertia kappa2, in (0, 2/3].
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub kappa2: Option<f64>,
     /// Mass ratio m1/m2, > 0. Default 1.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub mass_ratio: Option<f64>,
     /// Size ratio sigma1/sigma2, > 0. Default 1.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub size_ratio: Option<f64>,
 }
 
 impl PhysicsArgs {
+    /// The flags as a `[physics]` section (shorthands kept as shorthands).
+    pub fn section(&self) -> PhysicsSection {
+        PhysicsSection {
+            alpha: self.alpha,
+            beta: self.beta,
+            kappa: self.kappa,
+            alpha22: self.alpha22,
+            beta22: self.beta22,
+            alpha12: self.alpha12,
+            beta12: self.beta12,
+            kappa1: self.kappa1,
+            kappa2: self.kappa2,
+            mass_ratio: self.mass_ratio,
+            size_ratio: self.size_ratio,
+        }
+    }
+
     /// Resolve the flags over `base` (the default scene, or a scene file's parameters).
+    /// Each given flag is validated on its own, so errors name the flag (`--alpha`, `--mass-ratio`).
     pub fn resolve_over(&self, base: &ImpurityProblem) -> Result<ImpurityProblem> {
-        let pick = |specific: Option<f64>, shorthand: Option<f64>, default: f64| {
-            specific.or(shorthand).unwrap_or(default)
-        };
-        ImpurityProblem::new(
-            pick(self.alpha22, self.alpha, base.pair22.alpha),
-            pick(self.beta22, self.beta, base.pair22.beta),
-            pick(self.alpha12, self.alpha, base.pair12.alpha),
-            pick(self.beta12, self.beta, base.pair12.beta),
-            pick(self.kappa1, self.kappa, base.impurity.kappa),
-            pick(self.kappa2, self.kappa, base.host.kappa),
-            pick(self.mass_ratio, None, base.mass_ratio()),
-            pick(self.size_ratio, None, base.size_ratio()),
-        )
+        let section = self.section();
+        for (key, value) in section.entries() {
+            check_key(&format!("--{}", key.replace('_', "-")), key, value)?;
+        }
+        section.resolve_over(base, "--")
     }
 
     /// Resolve over the scene file given by `--scene`, or over the built-in default scene.
     pub fn resolve(&self) -> Result<ImpurityProblem> {
-        let scene = crate::scene::load(self.scene.as_deref())?;
-        self.resolve_over(&scene.problem)
+        Ok(self.scene()?.problem)
+    }
+
+    /// The scene of `--scene` (or the default scene) with the physical flags applied over it.
+    /// Method commands then apply their own flags over `scene.dsmc` / `scene.md`.
+    pub fn scene(&self) -> Result<Scene> {
+        let mut scene = crate::scene::load(self.scene.as_deref())?;
+        scene.problem = self.resolve_over(&scene.problem)?;
+        Ok(scene)
     }
 }

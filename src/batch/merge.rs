@@ -1,0 +1,70 @@
+//! `roughgas merge OUT SHARD...`: join shard outputs into one file, one line per point key
+//! (a finished `ok` line wins over an `error` line of the same key, else the first seen), sorted
+//! by plan index then key, written atomically (temporary file, then rename).
+
+use super::log;
+use crate::io::write_atomic;
+use crate::{Error, Result};
+use serde_json::Value;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// What a merge did.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct MergeSummary {
+    /// Lines read (complete, valid) over all inputs.
+    pub read: usize,
+    /// Lines written (distinct keys).
+    pub written: usize,
+    /// Inputs that ended in an incomplete line (ignored).
+    pub torn: usize,
+    /// Invalid complete lines (ignored).
+    pub bad: usize,
+}
+
+/// Merge `inputs` into `out`.
+pub fn merge(out: &Path, inputs: &[&Path]) -> Result<MergeSummary> {
+    crate::io::check_output_path(out, "OUT")?;
+    let mut by_key: BTreeMap<String, log::Line> = BTreeMap::new();
+    let mut s = MergeSummary::default();
+    for input in inputs {
+        if !input.is_file() {
+            return Err(Error::InvalidInput(format!(
+                "{}: no such shard output file",
+                input.display()
+            )));
+        }
+        let (lines, scan) = log::read(input)?;
+        s.read += lines.len();
+        s.torn += usize::from(scan.torn);
+        s.bad += scan.bad;
+        for l in lines {
+            let key = l.value["key"].as_str().unwrap_or_default().to_string();
+            let ok = |x: &Value| x.get("status").and_then(Value::as_str) == Some("ok");
+            match by_key.get(&key) {
+                Some(old) if ok(&old.value) || !ok(&l.value) => {}
+                _ => {
+                    by_key.insert(key, l);
+                }
+            }
+        }
+    }
+    let index = |l: &log::Line| {
+        l.value
+            .get("index")
+            .and_then(Value::as_u64)
+            .unwrap_or(u64::MAX)
+    };
+    let mut lines: Vec<(u64, String, log::Line)> =
+        by_key.into_iter().map(|(k, l)| (index(&l), k, l)).collect();
+    lines.sort_by(|a, b| (a.0, &a.1).cmp(&(b.0, &b.1)));
+    // Copy each line byte for byte (re-serialising could change a float's last digit).
+    let mut text = Vec::new();
+    for (_, _, l) in &lines {
+        text.extend_from_slice(&l.raw);
+        text.push(b'\n');
+    }
+    write_atomic(out, &text)?;
+    s.written = lines.len();
+    Ok(s)
+}

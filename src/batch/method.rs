@@ -1,0 +1,58 @@
+//! What each method computes for a point, as the JSON `result` of its output line.
+//!
+//! theory: exactly the document of `roughgas hcs --json` (host HCS, impurity HCS with every
+//! branch of the quartic), without its `provenance` (the batch line carries that).
+//! dsmc / md: `dsmc::simulate` / `md::simulate` (see `batch/simulate.rs`); [`available`] lets a
+//! build without a method reject a plan before anything runs.
+
+use super::point::{Method, Point};
+use crate::theory::impurity_hcs;
+use crate::Result;
+use serde_json::Value;
+
+/// DSMC and MD are in the build (`batch/simulate.rs`).
+const SIMULATIONS_IN_BUILD: bool = true;
+
+/// Is `method` part of this build?
+pub fn available(method: Method) -> bool {
+    match method {
+        Method::Theory => true,
+        Method::Dsmc | Method::Md => SIMULATIONS_IN_BUILD,
+    }
+}
+
+fn run_dsmc(point: &Point) -> Result<Value> {
+    super::simulate::dsmc(point)
+}
+
+fn run_md(point: &Point) -> Result<Value> {
+    super::simulate::md(point)
+}
+
+/// Compute `point`; the result JSON (with `"interrupted": true` if a signal cut it short).
+pub fn compute(point: &Point, _quiet: bool) -> Result<Value> {
+    let p = &point.scene.problem;
+    match point.method {
+        Method::Theory => {
+            let mut doc = crate::cli::hcs::hcs_json(p, &impurity_hcs(p));
+            if let Some(o) = doc.as_object_mut() {
+                o.remove("provenance");
+            }
+            Ok(doc)
+        }
+        Method::Dsmc => run_dsmc(point),
+        Method::Md => run_md(point),
+    }
+}
+
+/// The provenance record of a point (the same as `roughgas hcs|dsmc|md` would write).
+pub fn provenance(point: &Point) -> Value {
+    let s = &point.scene;
+    match point.method {
+        Method::Theory => crate::provenance::provenance("hcs", &s.problem, &(), None),
+        Method::Dsmc => {
+            crate::provenance::provenance("dsmc", &s.problem, &s.dsmc, Some(s.dsmc.seed))
+        }
+        Method::Md => crate::provenance::provenance("md", &s.problem, &s.md, Some(s.md.seed)),
+    }
+}
