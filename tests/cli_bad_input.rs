@@ -23,7 +23,7 @@ use std::process::Command;
 ///   (fix: call `crate::io::check_output_path(path, "--series")` before running);
 ///   dsmc `--collisions-per-particle 1e300` blames `sample-interval`; md accepts
 ///   `--collisions-per-particle 0` (DSMC rejects it).
-const PENDING: &[&str] = &["sweep-fix", "dsmc-fix", "md-fix"];
+const PENDING: &[&str] = &[];
 
 /// One bad invocation.
 struct Row {
@@ -186,12 +186,8 @@ fn rows() -> Vec<Row> {
             vec!["bogus", "", "seed", "alpha22,alpha12"],
             "--vary",
         ),
-        (
-            "--from",
-            vec!["nan", "inf", "", "1.5", "-0.5", "x"],
-            "--from",
-        ),
-        ("--to", vec!["nan", "-inf", "", "2", "x"], "--to"),
+        ("--from", vec!["nan", "inf", "", "-0.5", "0", "x"], "--from"),
+        ("--to", vec!["nan", "-inf", "", "-2", "x"], "--to"),
         (
             "--points",
             vec!["0", "-1", "", "1.5", "1e12", "x", "18446744073709551616"],

@@ -121,6 +121,9 @@ pub fn run(args: &DsmcArgs) -> Result<()> {
     let scene = crate::scene::load(args.physics.scene.as_deref())?;
     let problem = args.physics.resolve_over(&scene.problem)?;
     let settings = args.settings_over(&scene.dsmc)?;
+    if let Some(path) = &args.series {
+        crate::io::check_output_path(path, "--series")?;
+    }
     crate::interrupt::install();
     let opts = RunOptions {
         quiet: args.quiet,

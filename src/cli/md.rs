@@ -148,6 +148,9 @@ fn write_series(path: &std::path::Path, r: &MdReport, prov: &serde_json::Value) 
 
 /// Run `roughgas md`.
 pub fn run(args: &MdArgs) -> Result<()> {
+    if let Some(path) = &args.series {
+        crate::io::check_output_path(path, "--series")?;
+    }
     crate::interrupt::install();
     let scene = crate::scene::load(args.physics.scene.as_deref())?;
     // on resume, the checkpoint's scene is the base; flags still override it

@@ -61,7 +61,7 @@ pub struct SweepArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub to: f64,
     /// Number of points, >= 1 (>= 2 unless from = to).
-    #[arg(long, default_value_t = 101)]
+    #[arg(long, default_value_t = 101, allow_hyphen_values = true)]
     pub points: u64,
     /// Space the points logarithmically (from, to > 0).
     #[arg(long)]
@@ -72,6 +72,30 @@ pub struct SweepArgs {
     /// Write the CSV here (atomically) instead of stdout.
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
+}
+
+/// A physical flag the user gave that `--vary param` would silently override.
+fn overridden_flag(a: &PhysicsArgs, param: SweepParam) -> Option<&'static str> {
+    let given = |v: Option<f64>, name: &'static str| v.map(|_| name);
+    match param {
+        SweepParam::Alpha => given(a.alpha, "--alpha")
+            .or(given(a.alpha22, "--alpha22"))
+            .or(given(a.alpha12, "--alpha12")),
+        SweepParam::Beta => given(a.beta, "--beta")
+            .or(given(a.beta22, "--beta22"))
+            .or(given(a.beta12, "--beta12")),
+        SweepParam::Kappa => given(a.kappa, "--kappa")
+            .or(given(a.kappa1, "--kappa1"))
+            .or(given(a.kappa2, "--kappa2")),
+        SweepParam::Alpha22 => given(a.alpha22, "--alpha22"),
+        SweepParam::Beta22 => given(a.beta22, "--beta22"),
+        SweepParam::Alpha12 => given(a.alpha12, "--alpha12"),
+        SweepParam::Beta12 => given(a.beta12, "--beta12"),
+        SweepParam::Kappa1 => given(a.kappa1, "--kappa1"),
+        SweepParam::Kappa2 => given(a.kappa2, "--kappa2"),
+        SweepParam::MassRatio => given(a.mass_ratio, "--mass-ratio"),
+        SweepParam::SizeRatio => given(a.size_ratio, "--size-ratio"),
+    }
 }
 
 /// Flag name of a parameter.
@@ -123,7 +147,7 @@ pub fn problem_at(
 
 /// The values of the varied parameter.
 pub fn sweep_values(from: f64, to: f64, points: u64, log: bool) -> Result<impl Fn(u64) -> f64> {
-    for (name, v) in [("from", from), ("to", to)] {
+    for (name, v) in [("--from", from), ("--to", to)] {
         if !v.is_finite() {
             return Err(Error::invalid(name, v, "a finite number"));
         }
@@ -132,10 +156,14 @@ pub fn sweep_values(from: f64, to: f64, points: u64, log: bool) -> Result<impl F
         }
     }
     if points == 0 || points > 1_000_000_000 {
-        return Err(Error::invalid("points", points, "[1, 1e9]"));
+        return Err(Error::invalid("--points", points, "[1, 1e9]"));
     }
     if points == 1 && from != to {
-        return Err(Error::invalid("points", points, ">= 2 when from != to"));
+        return Err(Error::invalid(
+            "--points",
+            points,
+            ">= 2 when --from != --to",
+        ));
     }
     let n1 = (points.max(2) - 1) as f64;
     Ok(move |k: u64| {
@@ -190,6 +218,21 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         ));
     }
     let _ = sweep_values(args.from, args.to, args.points, args.log)?;
+    // every fixed flag is validated (naming it) even where the varied parameter overrides it
+    args.physics.resolve()?;
+    if let Some(flag) = overridden_flag(&args.physics, args.vary) {
+        return Err(Error::invalid(
+            flag,
+            "given",
+            format!(
+                "not together with --vary {} (which sets it)",
+                flag_name(args.vary)
+            ),
+        ));
+    }
+    if let Some(out) = &args.out {
+        crate::io::check_output_path(out, "--out")?;
+    }
     // validate both ends before writing anything (every parameter range is an interval)
     let scene = crate::scene::load(args.physics.scene.as_deref())?;
     for (end, v) in [("from", args.from), ("to", args.to)] {
@@ -200,7 +243,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
                     value,
                     allowed,
                 } => Error::InvalidParameter {
-                    name: format!("{end} (--vary {}, sets {name})", flag_name(args.vary)),
+                    name: format!("--{end} (--vary {} sets {name})", flag_name(args.vary)),
                     value,
                     allowed,
                 },

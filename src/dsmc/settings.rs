@@ -114,7 +114,16 @@ impl DsmcSettings {
                 format!("an integer in [0, {MAX_PARTICLES}]"),
             ));
         }
-        crate::error::check_positive("collisions-per-particle", self.collisions_per_particle)?;
+        if !(self.collisions_per_particle.is_finite()
+            && self.collisions_per_particle > 0.0
+            && self.collisions_per_particle <= 1e9)
+        {
+            return Err(Error::invalid(
+                "collisions-per-particle",
+                self.collisions_per_particle,
+                "(0, 1e9]",
+            ));
+        }
         if self.replicas < 1 || self.replicas > 100_000 {
             return Err(Error::invalid(
                 "replicas",

@@ -78,13 +78,13 @@ impl MdSettings {
             ));
         }
         if !(self.collisions_per_particle.is_finite()
-            && self.collisions_per_particle >= 0.0
+            && self.collisions_per_particle > 0.0
             && self.collisions_per_particle <= 1e9)
         {
             return Err(Error::invalid(
                 "collisions-per-particle",
                 self.collisions_per_particle,
-                "[0, 1e9]",
+                "(0, 1e9]",
             ));
         }
         check_range("sample-every", self.sample_every, 0.0, 1e6, true)?;
