@@ -381,7 +381,8 @@ fn classify(
     b.kind = RootKind::NonPositive;
     if !(x > 0.0 && tt > 0.0) {
         // tau_rot only for information: the root is unphysical anyway
-        b.tau_rot = bal.tau_rot_both(x).0.or(bal.tau_rot_both(x).1);
+        let (y1, y2) = bal.tau_rot_both(x);
+        b.tau_rot = y1.or(y2);
         return b;
     }
     let tr = bal.tau_rot(x);

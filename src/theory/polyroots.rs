@@ -126,6 +126,10 @@ pub fn all_roots(p: &Poly) -> PolyRoots {
     } else {
         companion_roots(p, deg)
     };
+    if out.method == RootMethod::FastQuartic && out.backward_error <= 4.0 * f64::EPSILON {
+        // every root already checked at rounding level by the gate (eq. 4.1): nothing to polish
+        return out;
+    }
     let mut worst = 0.0f64;
     for z in out.roots.iter_mut() {
         let mut be = backward_error(p, *z);
@@ -183,7 +187,11 @@ fn fast_quartic(p: &Poly) -> Option<PolyRoots> {
     if !zs.iter().all(|z| z.re.is_finite() && z.im.is_finite()) {
         return None;
     }
-    if zs.iter().any(|&z| backward_error(p, z) > FAST_TOL) {
+    let worst = zs
+        .iter()
+        .map(|&z| backward_error(p, z))
+        .fold(0.0f64, f64::max);
+    if !(worst <= FAST_TOL) {
         return None;
     }
     // Vieta: sum = -a3/a4, product = a0/a4 (relative to the scales of the terms)
@@ -200,7 +208,7 @@ fn fast_quartic(p: &Poly) -> Option<PolyRoots> {
     Some(PolyRoots {
         roots: zs,
         method: RootMethod::FastQuartic,
-        backward_error: 0.0,
+        backward_error: worst,
     })
 }
 
