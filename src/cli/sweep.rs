@@ -178,8 +178,8 @@ pub fn sweep_values(from: f64, to: f64, points: u64, log: bool) -> Result<impl F
     })
 }
 
-/// One CSV row (without newline) for a point; empty fields where a value does not exist.
-pub fn csv_row(out: &mut String, value: f64, p: &ImpurityProblem) {
+/// The CSV fields after the varied value (without newline); empty where a value does not exist.
+pub fn csv_row(out: &mut String, p: &ImpurityProblem) {
     let host = host_hcs(p);
     let h = impurity_hcs_with_host(p, host);
     let mut buf = ryu::Buffer::new();
@@ -197,8 +197,6 @@ pub fn csv_row(out: &mut String, value: f64, p: &ImpurityProblem) {
     field(h.tau_rot());
     out.push(',');
     out.push_str(h.status());
-    // the varied value goes first
-    let _ = value;
 }
 
 /// Run `roughgas sweep`.
@@ -301,7 +299,7 @@ fn write_sweep(
                     match problem_at(scene, &args.physics, args.vary, v, args.mass_law) {
                         Ok(p) => {
                             s.push_str(ryu::Buffer::new().format(v));
-                            csv_row(&mut s, v, &p);
+                            csv_row(&mut s, &p);
                         }
                         Err(_) => {
                             let _ = write!(s, "{v},,,,,,,invalid");

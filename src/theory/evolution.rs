@@ -102,8 +102,7 @@ impl ScaledSystem {
     }
 }
 
-// Dormand-Prince 5(4) tableau
-const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
+// Dormand-Prince 5(4) tableau (the right-hand side is autonomous: the nodes c_i are not needed)
 const A: [[f64; 6]; 7] = [
     [0.0; 6],
     [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -173,7 +172,6 @@ struct Stepper<'a> {
 impl Stepper<'_> {
     /// Advance `y` from `t` by at most `hmax` with error control (eq. 6.2); returns the step taken.
     fn step(&mut self, y: &mut [f64; 3], hmax: f64) -> Result<f64> {
-        let _ = C;
         loop {
             let h = self.h.min(hmax);
             let mut k = [[0.0; 3]; 7];
