@@ -216,3 +216,30 @@ proptest! {
         assert_matches(&comp.roots, &want, 1e-8, 1e-300);
     }
 }
+
+/// The cheap modulus used by the per-point gate (`sqrt(re^2 + im^2)`, hypot fallback) agrees
+/// with `hypot` to rounding over the whole f64 range, including where the squares would over- or
+/// underflow.
+#[test]
+fn cheap_modulus_matches_hypot_over_the_whole_range() {
+    use roughgas::theory::polyroots::modulus;
+    for e in (-320..=307).step_by(3) {
+        for &(a, b) in &[(1.0, 0.0), (0.3, -0.7), (-2.5, 1e-9), (1e-20, 4.0)] {
+            let z = C::new(a * 10f64.powi(e), b * 10f64.powi(e));
+            let (m, h) = (modulus(z), z.norm());
+            assert!(m.is_finite(), "modulus overflowed at {z}");
+            assert!((m - h).abs() <= 2.0 * f64::EPSILON * h, "{z}: {m} vs {h}");
+        }
+    }
+    assert_eq!(modulus(C::new(0.0, 0.0)), 0.0);
+}
+
+/// The fixed-capacity product refuses to drop terms beyond degree 4 (it would silently change
+/// the polynomial otherwise).
+#[test]
+#[should_panic(expected = "capacity")]
+fn product_beyond_capacity_is_refused() {
+    let p = Poly::from_coeffs(&[0.0, 0.0, 1.0]); // x^2
+    let q = Poly::from_coeffs(&[0.0, 0.0, 0.0, 1.0]); // x^3
+    let _ = p * q;
+}

@@ -8,10 +8,12 @@
 //! (eq. 5.2). If none qualifies, the outcome is a typed [`NoHcsReason`], never a NaN.
 
 use super::host::{host_hcs, HostState};
-use super::polyroots::{all_roots, RootMethod};
+use super::poly::CAP;
+use super::polyroots::{all_roots, modulus, RootMethod};
 use super::quartic::{impurity_rates, ImpurityBalance};
 use super::rates::{PairRates, Temperatures};
 use crate::model::ImpurityProblem;
+use arrayvec::ArrayVec;
 use num_complex::Complex64;
 use serde::Serialize;
 
@@ -97,7 +99,7 @@ pub struct ImpurityHcs {
     pub host: HostState,
     /// Every root of the HCS polynomial (4 for the quartic; 3 when beta12 = -1; none if the
     /// host has no HCS).
-    pub branches: Vec<Branch>,
+    pub branches: ArrayVec<Branch, { CAP - 1 }>,
     /// Index of the physical branch.
     pub physical: Option<usize>,
     /// Why there is no HCS, when there is none.
@@ -107,7 +109,7 @@ pub struct ImpurityHcs {
     /// Route that produced the roots.
     pub method: Option<RootMethod>,
     /// Coefficients of the HCS polynomial in x, lowest degree first.
-    pub polynomial: Vec<f64>,
+    pub polynomial: ArrayVec<f64, CAP>,
     /// How many real roots have positive temperatures.
     pub positive_roots: usize,
 }
@@ -258,12 +260,12 @@ pub fn impurity_hcs_with_host(p: &ImpurityProblem, host: HostState) -> ImpurityH
     let mu = p.mass_ratio();
     let mut out = ImpurityHcs {
         host,
-        branches: vec![],
+        branches: ArrayVec::new(),
         physical: None,
         reason: None,
         tau_tr_only: None,
         method: None,
-        polynomial: vec![],
+        polynomial: ArrayVec::new(),
         positive_roots: 0,
     };
     let (theta, zeta) = match host {
@@ -282,10 +284,13 @@ pub fn impurity_hcs_with_host(p: &ImpurityProblem, host: HostState) -> ImpurityH
         // beta12 = -1: R1 = 0 and E1 = L1(x) alone fixes tau_tr (a cubic), eq. 2.8
         let roots = all_roots(&bal.e1.l);
         out.method = Some(roots.method);
-        out.polynomial = bal.e1.l.coeffs()[..=bal.e1.l.degree().unwrap_or(0)].to_vec();
+        out.polynomial = bal.e1.l.coeffs()[..=bal.e1.l.degree().unwrap_or(0)]
+            .iter()
+            .copied()
+            .collect();
         let mut best: Option<f64> = None;
         for z in roots.roots {
-            let real = z.im.abs() <= REAL_TOL * z.norm().max(1.0);
+            let real = z.im.abs() <= REAL_TOL * modulus(z).max(1.0);
             let (tau_tr, stable) = if real && z.re > 1.0 {
                 let tt = bal.tau_tr(z.re);
                 // 1-D stability: d(zeta - xi_tr)/d ln tau_tr < 0
@@ -319,11 +324,14 @@ pub fn impurity_hcs_with_host(p: &ImpurityProblem, host: HostState) -> ImpurityH
     }
     let roots = all_roots(&bal.quartic);
     out.method = Some(roots.method);
-    out.polynomial = bal.quartic.coeffs()[..=bal.quartic.degree().unwrap_or(0)].to_vec();
+    out.polynomial = bal.quartic.coeffs()[..=bal.quartic.degree().unwrap_or(0)]
+        .iter()
+        .copied()
+        .collect();
     for z in roots.roots {
         out.branches.push(classify(&bal, &r12, mu, theta, zeta, z));
     }
-    let stable: Vec<usize> = (0..out.branches.len())
+    let stable: ArrayVec<usize, { CAP - 1 }> = (0..out.branches.len())
         .filter(|&k| out.branches[k].kind == RootKind::Stable)
         .collect();
     out.positive_roots = out
@@ -360,7 +368,7 @@ fn classify(
     zeta: f64,
     z: Complex64,
 ) -> Branch {
-    let real = z.im.abs() <= REAL_TOL * z.norm().max(1.0);
+    let real = z.im.abs() <= REAL_TOL * modulus(z).max(1.0);
     let mut b = Branch {
         root: z,
         kind: RootKind::Complex,
@@ -385,16 +393,14 @@ fn classify(
         b.tau_rot = y1.or(y2);
         return b;
     }
-    let tr = bal.tau_rot(x);
+    let y = bal.tau_rot_all(x);
+    let tr = y.best;
     b.tau_rot = tr;
-    if !(x > 0.0 && tt > 0.0) {
-        return b;
-    }
     // eq. 2.7 can lose tau_rot to cancellation (beta12 -> -1): when its two determinations
     // disagree in sign, try a ladder of starting values; a polish must stay on this root's
     // tau_tr (else it has converged to another branch)
     let same_root = |p: &(f64, f64, f64)| (p.0 / tt - 1.0).abs() < 1e-6;
-    let polished = match (tr, bal.tau_rot_both(x)) {
+    let polished = match (tr, y.both) {
         (Some(tr), _) if tr > 0.0 => {
             Some(polish_on_balance(r12, mu, theta, zeta, tt, tr)).filter(same_root)
         }

@@ -6,8 +6,10 @@
 use num_complex::Complex64;
 use std::ops::{Add, Mul, Neg, Sub};
 
-/// Maximum number of coefficients (degree <= 8).
-pub const CAP: usize = 9;
+/// Maximum number of coefficients (degree <= 4): the impurity quartic (eq. 2.6) is the highest
+/// degree any derivation here produces. Fixed-length loops over `CAP` coefficients (no degree
+/// scans) are what make the per-point cost small (issue: <= 1 us per HCS point).
+pub const CAP: usize = 5;
 
 /// `sum_k c[k] x^k`, lowest degree first.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -54,34 +56,25 @@ impl Poly {
     pub fn degree(&self) -> Option<usize> {
         (0..CAP).rev().find(|&k| self.c[k] != 0.0)
     }
-    /// Number of coefficients up to the degree.
-    #[inline]
-    fn len(&self) -> usize {
-        self.degree().map_or(0, |d| d + 1)
-    }
-    /// Evaluate at real x (Horner).
+    /// Evaluate at real, finite x (Horner over all [`CAP`] coefficients: leading zeros add
+    /// exact zeros, so no degree scan is needed).
     #[inline]
     pub fn eval(&self, x: f64) -> f64 {
-        self.c[..self.len()]
-            .iter()
-            .rev()
-            .fold(0.0, |acc, &a| acc * x + a)
+        self.c.iter().rev().fold(0.0, |acc, &a| acc * x + a)
     }
-    /// Evaluate at complex z (Horner).
+    /// Evaluate at complex, finite z (Horner).
     #[inline]
     pub fn eval_c(&self, z: Complex64) -> Complex64 {
-        self.c[..self.len()]
-            .iter()
-            .rev()
-            .fold(Complex64::new(0.0, 0.0), |acc, &a| acc * z + a)
+        let (mut re, mut im) = (0.0, 0.0);
+        for &a in self.c.iter().rev() {
+            (re, im) = (re * z.re - im * z.im + a, re * z.im + im * z.re);
+        }
+        Complex64::new(re, im)
     }
     /// `sum_k |c_k| |z|^k`: the scale of the terms, for backward-error checks.
     #[inline]
     pub fn eval_abs(&self, r: f64) -> f64 {
-        self.c[..self.len()]
-            .iter()
-            .rev()
-            .fold(0.0, |acc, &a| acc * r + a.abs())
+        self.c.iter().rev().fold(0.0, |acc, &a| acc * r + a.abs())
     }
     /// Derivative.
     pub fn derivative(&self) -> Self {
@@ -135,19 +128,23 @@ impl Mul<f64> for Poly {
 }
 impl Mul for Poly {
     type Output = Poly;
+    /// Full product into `2 CAP - 1` slots (branch-free), then a check that nothing beyond the
+    /// capacity is non-zero.
+    #[inline]
     fn mul(self, o: Poly) -> Poly {
-        let mut p = Poly::zero();
-        let da = self.degree().unwrap_or(0);
-        let db = o.degree().unwrap_or(0);
-        assert!(da + db < CAP, "polynomial capacity exceeded in product");
-        for i in 0..=da {
-            if self.c[i] == 0.0 {
-                continue;
-            }
-            for j in 0..=db {
-                p.c[i + j] += self.c[i] * o.c[j];
+        let mut full = [0.0; 2 * CAP - 1];
+        for i in 0..CAP {
+            for j in 0..CAP {
+                full[i + j] += self.c[i] * o.c[j];
             }
         }
+        // (NaN only arises as 0 * inf, which already poisons the kept coefficients)
+        assert!(
+            full[CAP..].iter().all(|&a| a == 0.0 || a.is_nan()),
+            "polynomial capacity exceeded in product"
+        );
+        let mut p = Poly::zero();
+        p.c.copy_from_slice(&full[..CAP]);
         p
     }
 }

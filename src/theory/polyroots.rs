@@ -13,7 +13,8 @@
 //!    the leading coefficient is tiny the reversed polynomial is used (roots 1/z) (eq. 4.2).
 //! 3. **Polish**: Newton steps on the original polynomial, kept only when they reduce |p(z)|.
 
-use super::poly::Poly;
+use super::poly::{Poly, CAP};
+use arrayvec::ArrayVec;
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 use serde::Serialize;
@@ -32,11 +33,14 @@ pub enum RootMethod {
     CompanionReversed,
 }
 
+/// At most `CAP - 1` roots, stored inline (no allocation on the per-point path).
+pub type Roots = ArrayVec<Complex64, { CAP - 1 }>;
+
 /// Roots of a polynomial.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PolyRoots {
     /// The roots (length = degree after removing exactly-zero leading coefficients).
-    pub roots: Vec<Complex64>,
+    pub roots: Roots,
     /// Route used.
     pub method: RootMethod,
     /// Largest relative backward error `|p(z)| / sum |a_k||z|^k` over the roots.
@@ -56,11 +60,23 @@ pub fn backward_error(p: &Poly, z: Complex64) -> f64 {
             p.eval(z.re).abs() / scale
         };
     }
-    let scale = p.eval_abs(z.norm());
+    let scale = p.eval_abs(modulus(z));
     if scale == 0.0 {
         0.0
     } else {
-        p.eval_c(z).norm() / scale
+        modulus(p.eval_c(z)) / scale
+    }
+}
+
+/// `|z|` as `sqrt(re^2 + im^2)`, falling back to `hypot` only when the squares would over- or
+/// underflow (libm's hypot costs several times more on the per-point path).
+#[inline]
+pub fn modulus(z: Complex64) -> f64 {
+    let n2 = z.norm_sqr();
+    if n2.is_normal() && n2 < 1e300 {
+        n2.sqrt()
+    } else {
+        z.norm()
     }
 }
 
@@ -103,13 +119,13 @@ pub fn polish(p: &Poly, dp: &Poly, mut z: Complex64, iters: usize) -> Complex64 
     z
 }
 
-/// All roots of `p` (degree <= 8). Exactly-zero leading coefficients lower the degree; the zero
+/// All roots of `p` (degree <= 4 = `CAP - 1`). Exactly-zero leading coefficients lower the degree; the zero
 /// polynomial and constants have no roots.
 pub fn all_roots(p: &Poly) -> PolyRoots {
     let deg = p.degree().unwrap_or(0);
     if deg == 0 {
         return PolyRoots {
-            roots: vec![],
+            roots: Roots::new(),
             method: RootMethod::Direct,
             backward_error: 0.0,
         };
@@ -144,11 +160,14 @@ pub fn all_roots(p: &Poly) -> PolyRoots {
 }
 
 /// Real-coefficient quadratic/linear roots without cancellation.
-fn direct(p: &Poly, deg: usize) -> Vec<Complex64> {
+fn direct(p: &Poly, deg: usize) -> Roots {
+    let mut out = Roots::new();
     if deg == 1 {
-        return vec![Complex64::new(-p.coeff(0) / p.coeff(1), 0.0)];
+        out.push(Complex64::new(-p.coeff(0) / p.coeff(1), 0.0));
+    } else {
+        out.extend(quadratic(p.coeff(2), p.coeff(1), p.coeff(0)));
     }
-    quadratic(p.coeff(2), p.coeff(1), p.coeff(0)).to_vec()
+    out
 }
 
 /// Roots of `a x^2 + b x + c` (a != 0), stable in both the real and complex cases.
@@ -170,20 +189,19 @@ pub fn quadratic(a: f64, b: f64, c: f64) -> [Complex64; 2] {
 /// Fast path for degree 4 (eq. 4.1); `None` when the result fails the checks.
 fn fast_quartic(p: &Poly) -> Option<PolyRoots> {
     let (a4, a3, a2, a1, a0) = (p.coeff(4), p.coeff(3), p.coeff(2), p.coeff(1), p.coeff(0));
-    let real: Vec<f64> = match roots::find_roots_quartic(a4, a3, a2, a1, a0) {
-        roots::Roots::Four(r) => r.to_vec(),
-        roots::Roots::Two(r) => r.to_vec(),
+    let mut zs = Roots::new();
+    match roots::find_roots_quartic(a4, a3, a2, a1, a0) {
+        roots::Roots::Four(r) => zs.extend(r.map(|x| Complex64::new(x, 0.0))),
+        roots::Roots::Two([r1, r2]) => {
+            zs.extend([r1, r2].map(|x| Complex64::new(x, 0.0)));
+            // deflate: p / (x - r1)(x - r2) = a4 x^2 + b x + c
+            let (s, q) = (r1 + r2, r1 * r2);
+            let b = a3 + a4 * s;
+            let c = a2 + b * s - a4 * q;
+            zs.extend(quadratic(a4, b, c));
+        }
         _ => return None,
     };
-    let mut zs: Vec<Complex64> = real.iter().map(|&r| Complex64::new(r, 0.0)).collect();
-    if zs.len() == 2 {
-        // deflate: p / (x - r1)(x - r2) = a4 x^2 + b x + c
-        let (r1, r2) = (real[0], real[1]);
-        let (s, q) = (r1 + r2, r1 * r2);
-        let b = a3 + a4 * s;
-        let c = a2 + b * s - a4 * q;
-        zs.extend_from_slice(&quadratic(a4, b, c));
-    }
     if !zs.iter().all(|z| z.re.is_finite() && z.im.is_finite()) {
         return None;
     }
@@ -196,13 +214,13 @@ fn fast_quartic(p: &Poly) -> Option<PolyRoots> {
     }
     // Vieta: sum = -a3/a4, product = a0/a4 (relative to the scales of the terms)
     let sum: Complex64 = zs.iter().sum();
-    let abs_sum: f64 = zs.iter().map(|z| z.norm()).sum();
-    if (sum + a3 / a4).norm() > 1e-9 * abs_sum.max(1e-300) {
+    let abs_sum: f64 = zs.iter().map(|&z| modulus(z)).sum();
+    if modulus(sum + a3 / a4) > 1e-9 * abs_sum.max(1e-300) {
         return None;
     }
     let prod: Complex64 = zs.iter().product();
-    let abs_prod: f64 = zs.iter().map(|z| z.norm()).product();
-    if (prod - a0 / a4).norm() > 1e-9 * abs_prod.max(1e-300) {
+    let abs_prod: f64 = zs.iter().map(|&z| modulus(z)).product();
+    if modulus(prod - a0 / a4) > 1e-9 * abs_prod.max(1e-300) {
         return None;
     }
     Some(PolyRoots {
@@ -226,7 +244,7 @@ fn companion_roots(p: &Poly, deg: usize) -> PolyRoots {
     } else {
         c.to_vec()
     };
-    let mut roots = vec![Complex64::new(0.0, 0.0); zeros];
+    let mut roots: Roots = (0..zeros).map(|_| Complex64::new(0.0, 0.0)).collect();
     if n > 0 {
         let lead = coeffs[n];
         let mut m = DMatrix::<f64>::zeros(n, n);

@@ -38,6 +38,15 @@ pub struct ImpurityBalance {
     pub quartic: Poly,
 }
 
+/// The determinations of tau_rot = y at a root (eq. 2.7).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TauRot {
+    /// From the better-conditioned balance.
+    pub best: Option<f64>,
+    /// `(-L1/R1, -L2/R2)`.
+    pub both: (Option<f64>, Option<f64>),
+}
+
 /// Impurity-host rate forms (i = impurity, j = host, n2 = 1).
 pub fn impurity_rates(p: &ImpurityProblem) -> PairRates {
     PairRates::new(&p.impurity, &p.host, &p.pair12, 1.0)
@@ -90,31 +99,44 @@ impl ImpurityBalance {
 
     /// tau_rot = y from whichever balance determines it best (eq. 2.7); `None` if neither does.
     pub fn tau_rot(&self, x: f64) -> Option<f64> {
+        self.tau_rot_all(x).best
+    }
+
+    /// Both determinations of y at a root x and the better-conditioned one, from a single
+    /// evaluation of L1, R1, L2, R2 (eq. 2.7). "Better" = the equation whose y-coefficient is
+    /// larger relative to the scale of its terms, `|R| / (sum |l_k| |x|^k + sum |r_k| |x|^k)`.
+    pub fn tau_rot_all(&self, x: f64) -> TauRot {
         let (l1, r1, l2, r2) = (
             self.e1.l.eval(x),
             self.e1.r.eval(x),
             self.e2.l.eval(x),
             self.e2.r.eval(x),
         );
-        let (s1, s2) = (self.e1.r.eval_abs(x.abs()), self.e2.r.eval_abs(x.abs()));
+        let q = |l: f64, r: f64| (r != 0.0).then(|| -l / r).filter(|y| y.is_finite());
+        let both = (q(l1, r1), q(l2, r2));
+        let ax = x.abs();
+        let (s1, s2) = (self.e1.r.eval_abs(ax), self.e2.r.eval_abs(ax));
         // relative size of the y-coefficient in each equation
         let w1 = if s1 > 0.0 {
-            r1.abs() / (self.e1.l.eval_abs(x.abs()) + s1)
+            r1.abs() / (self.e1.l.eval_abs(ax) + s1)
         } else {
             0.0
         };
         let w2 = if s2 > 0.0 {
-            r2.abs() / (self.e2.l.eval_abs(x.abs()) + s2)
+            r2.abs() / (self.e2.l.eval_abs(ax) + s2)
         } else {
             0.0
         };
-        let y = if w1 >= w2 && r1 != 0.0 {
-            -l1 / r1
+        let best = if w1 >= w2 && r1 != 0.0 {
+            Some(-l1 / r1)
         } else if r2 != 0.0 {
-            -l2 / r2
+            Some(-l2 / r2)
         } else {
-            return None;
+            None
         };
-        y.is_finite().then_some(y)
+        TauRot {
+            best: best.filter(|y| y.is_finite()),
+            both,
+        }
     }
 }
