@@ -178,8 +178,19 @@ pub fn sweep_values(from: f64, to: f64, points: u64, log: bool) -> Result<impl F
     })
 }
 
+/// Which of the always-present `mass_ratio`, `size_ratio` columns a sweep writes after the
+/// varied value: the varied parameter itself is not repeated (a CSV header with two columns of
+/// the same name is ambiguous for every reader).
+fn ratio_columns(vary: SweepParam) -> (bool, bool) {
+    (
+        !matches!(vary, SweepParam::MassRatio),
+        !matches!(vary, SweepParam::SizeRatio),
+    )
+}
+
 /// The CSV fields after the varied value (without newline); empty where a value does not exist.
-pub fn csv_row(out: &mut String, p: &ImpurityProblem) {
+pub fn csv_row(out: &mut String, p: &ImpurityProblem, vary: SweepParam) {
+    let (with_mass, with_size) = ratio_columns(vary);
     let host = host_hcs(p);
     let h = impurity_hcs_with_host(p, host);
     let mut buf = ryu::Buffer::new();
@@ -189,8 +200,12 @@ pub fn csv_row(out: &mut String, p: &ImpurityProblem) {
             out.push_str(buf.format(v));
         }
     };
-    field(Some(p.mass_ratio()));
-    field(Some(p.size_ratio()));
+    if with_mass {
+        field(Some(p.mass_ratio()));
+    }
+    if with_size {
+        field(Some(p.size_ratio()));
+    }
     field(host.theta());
     field(Some(host.zeta()));
     field(h.tau_tr());
@@ -275,9 +290,12 @@ fn write_sweep(
         sweep_values(args.from, args.to, args.points, args.log).map_err(std::io::Error::other)?;
     let base = problem_at(scene, &args.physics, args.vary, args.from, args.mass_law)
         .map_err(std::io::Error::other)?;
+    let (with_mass, with_size) = ratio_columns(args.vary);
     let header = format!(
-        "{},mass_ratio,size_ratio,theta,zeta,tau_tr,tau_rot,status\n",
-        flag_name(args.vary).replace('-', "_")
+        "{}{}{},theta,zeta,tau_tr,tau_rot,status\n",
+        flag_name(args.vary).replace('-', "_"),
+        if with_mass { ",mass_ratio" } else { "" },
+        if with_size { ",size_ratio" } else { "" },
     );
     let settings = serde_json::json!({"vary": flag_name(args.vary), "from": args.from, "to": args.to, "points": args.points,
         "log": args.log, "mass_law": args.mass_law.map(|_| "equal-density")});
@@ -299,7 +317,7 @@ fn write_sweep(
                     match problem_at(scene, &args.physics, args.vary, v, args.mass_law) {
                         Ok(p) => {
                             s.push_str(ryu::Buffer::new().format(v));
-                            csv_row(&mut s, &p);
+                            csv_row(&mut s, &p, args.vary);
                         }
                         Err(_) => {
                             let _ = write!(s, "{v},,,,,,,invalid");

@@ -1,0 +1,183 @@
+//! `roughgas sweep`: the streamed CSV (header, provenance, rows) carries the theory's values,
+//! obeys the exact limits, and does not depend on the thread count.
+
+use std::collections::HashSet;
+use std::process::Command;
+
+fn sweep(args: &[&str], threads: Option<&str>) -> String {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_roughgas"));
+    c.arg("sweep").args(args);
+    if let Some(t) = threads {
+        c.env("RAYON_NUM_THREADS", t);
+    }
+    let out = c.output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// (header columns, rows as fields) after the provenance comment.
+fn parse(csv: &str) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut lines = csv.lines();
+    assert!(lines.next().unwrap().starts_with("# provenance: {"));
+    let header: Vec<String> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_owned)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(str::to_owned).collect())
+        .collect();
+    (header, rows)
+}
+
+fn col(header: &[String], name: &str) -> usize {
+    header
+        .iter()
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("no column {name} in {header:?}"))
+}
+
+#[test]
+fn every_header_has_unique_column_names_and_rows_match_it() {
+    for (vary, from, to) in [
+        ("alpha", "0.5", "1"),
+        ("beta", "-0.9", "1"),
+        ("kappa", "0.1", "0.6"),
+        ("alpha22", "0.5", "1"),
+        ("beta22", "-0.9", "1"),
+        ("alpha12", "0.5", "1"),
+        ("beta12", "-0.9", "1"),
+        ("kappa1", "0.1", "0.6"),
+        ("kappa2", "0.1", "0.6"),
+        ("mass-ratio", "0.5", "4"),
+        ("size-ratio", "0.5", "4"),
+    ] {
+        let csv = sweep(
+            &["--vary", vary, "--from", from, "--to", to, "--points", "7"],
+            None,
+        );
+        let (header, rows) = parse(&csv);
+        let unique: HashSet<&String> = header.iter().collect();
+        assert_eq!(unique.len(), header.len(), "{vary}: {header:?}");
+        assert_eq!(header[0], vary.replace('-', "_"));
+        for name in ["mass_ratio", "size_ratio", "theta", "tau_tr", "tau_rot"] {
+            col(&header, name);
+        }
+        assert_eq!(rows.len(), 7, "{vary}");
+        for r in &rows {
+            assert_eq!(r.len(), header.len(), "{vary}: {r:?}");
+        }
+        // the first column runs from `from` to `to` in order
+        let first: f64 = rows[0][0].parse().unwrap();
+        let last: f64 = rows[6][0].parse().unwrap();
+        assert_eq!(first, from.parse::<f64>().unwrap());
+        assert!((last - to.parse::<f64>().unwrap()).abs() < 1e-12);
+    }
+}
+
+/// An impurity identical to the host has tau_tr = tau_rot = 1 (to rounding); with the
+/// equal-density law the mass column is size^3; alpha = beta = 1 gives equipartition for any size.
+#[test]
+fn rows_obey_the_exact_limits() {
+    let csv = sweep(
+        &[
+            "--vary",
+            "size-ratio",
+            "--from",
+            "0.5",
+            "--to",
+            "1.5",
+            "--points",
+            "3",
+            "--mass-law",
+            "equal-density",
+        ],
+        None,
+    );
+    let (h, rows) = parse(&csv);
+    for r in &rows {
+        let s: f64 = r[0].parse().unwrap();
+        let m: f64 = r[col(&h, "mass_ratio")].parse().unwrap();
+        assert!((m - s * s * s).abs() < 1e-12 * m);
+    }
+    let mid = &rows[1];
+    for name in ["tau_tr", "tau_rot"] {
+        let v: f64 = mid[col(&h, name)].parse().unwrap();
+        assert!(
+            (v - 1.0).abs() < 1e-12,
+            "{name} = {v} for the identical impurity"
+        );
+    }
+    assert_eq!(mid[col(&h, "status")], "hcs");
+
+    let csv = sweep(
+        &[
+            "--vary",
+            "size-ratio",
+            "--from",
+            "0.3",
+            "--to",
+            "5",
+            "--points",
+            "9",
+            "--alpha",
+            "1",
+            "--beta",
+            "1",
+            "--mass-ratio",
+            "3",
+        ],
+        None,
+    );
+    let (h, rows) = parse(&csv);
+    for r in &rows {
+        // equipartition: T1tr = T2tr, T1rot = T2rot, and the host has theta = 1
+        for name in ["tau_tr", "tau_rot", "theta"] {
+            let v: f64 = r[col(&h, name)].parse().unwrap();
+            assert!((v - 1.0).abs() < 1e-9, "{name} = {v} in {r:?}");
+        }
+    }
+}
+
+/// beta12 = -1 has no HCS for the impurity's spin: the row says `no_hcs`, keeps tau_tr, and
+/// leaves tau_rot empty rather than printing a number.
+#[test]
+fn smooth_impurity_pair_is_reported_as_no_hcs_with_empty_tau_rot() {
+    let csv = sweep(
+        &[
+            "--vary", "beta12", "--from", "-1", "--to", "-0.5", "--points", "2",
+        ],
+        None,
+    );
+    let (h, rows) = parse(&csv);
+    let r = &rows[0];
+    assert_eq!(r[col(&h, "status")], "no_hcs");
+    assert!(r[col(&h, "tau_tr")].parse::<f64>().unwrap() > 0.0);
+    assert_eq!(r[col(&h, "tau_rot")], "");
+    assert_eq!(rows[1][col(&h, "status")], "hcs");
+}
+
+/// Rows are identical whatever the number of threads (parallel in chunks, written in order).
+#[test]
+fn output_does_not_depend_on_the_thread_count() {
+    let args = [
+        "--vary",
+        "mass-ratio",
+        "--from",
+        "0.01",
+        "--to",
+        "100",
+        "--points",
+        "5000",
+        "--log",
+    ];
+    let one = sweep(&args, Some("1"));
+    let two = sweep(&args, Some("2"));
+    assert_eq!(one, two);
+    assert_eq!(parse(&one).1.len(), 5000);
+}
