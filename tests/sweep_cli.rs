@@ -64,10 +64,25 @@ fn every_header_has_unique_column_names_and_rows_match_it() {
         let (header, rows) = parse(&csv);
         let unique: HashSet<&String> = header.iter().collect();
         assert_eq!(unique.len(), header.len(), "{vary}: {header:?}");
-        assert_eq!(header[0], vary.replace('-', "_"));
-        for name in ["mass_ratio", "size_ratio", "theta", "tau_tr", "tau_rot"] {
-            col(&header, name);
+        let name = vary.replace('-', "_");
+        if name.ends_with("_ratio") {
+            assert_eq!(header[0], format!("varied_{name}"));
+        } else {
+            assert_eq!(header[0], name);
         }
+        // the column order after the varied value
+        assert_eq!(
+            header[1..],
+            [
+                "mass_ratio",
+                "size_ratio",
+                "theta",
+                "zeta",
+                "tau_tr",
+                "tau_rot",
+                "status"
+            ]
+        );
         assert_eq!(rows.len(), 7, "{vary}");
         for r in &rows {
             assert_eq!(r.len(), header.len(), "{vary}: {r:?}");

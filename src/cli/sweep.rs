@@ -178,19 +178,20 @@ pub fn sweep_values(from: f64, to: f64, points: u64, log: bool) -> Result<impl F
     })
 }
 
-/// Which of the always-present `mass_ratio`, `size_ratio` columns a sweep writes after the
-/// varied value: the varied parameter itself is not repeated (a CSV header with two columns of
-/// the same name is ambiguous for every reader).
-fn ratio_columns(vary: SweepParam) -> (bool, bool) {
-    (
-        !matches!(vary, SweepParam::MassRatio),
-        !matches!(vary, SweepParam::SizeRatio),
-    )
+/// Header name of the first column (the varied value). The issue fixes the columns as
+/// `<varied value>,mass_ratio,size_ratio,...`; when the varied parameter is itself one of the two
+/// ratios its column is called `varied_<name>`, so that no two columns share a name.
+fn varied_column(vary: SweepParam) -> String {
+    let name = flag_name(vary).replace('-', "_");
+    if matches!(vary, SweepParam::MassRatio | SweepParam::SizeRatio) {
+        format!("varied_{name}")
+    } else {
+        name
+    }
 }
 
 /// The CSV fields after the varied value (without newline); empty where a value does not exist.
-pub fn csv_row(out: &mut String, p: &ImpurityProblem, vary: SweepParam) {
-    let (with_mass, with_size) = ratio_columns(vary);
+pub fn csv_row(out: &mut String, p: &ImpurityProblem) {
     let host = host_hcs(p);
     let h = impurity_hcs_with_host(p, host);
     let mut buf = ryu::Buffer::new();
@@ -200,12 +201,8 @@ pub fn csv_row(out: &mut String, p: &ImpurityProblem, vary: SweepParam) {
             out.push_str(buf.format(v));
         }
     };
-    if with_mass {
-        field(Some(p.mass_ratio()));
-    }
-    if with_size {
-        field(Some(p.size_ratio()));
-    }
+    field(Some(p.mass_ratio()));
+    field(Some(p.size_ratio()));
     field(host.theta());
     field(Some(host.zeta()));
     field(h.tau_tr());
@@ -290,12 +287,9 @@ fn write_sweep(
         sweep_values(args.from, args.to, args.points, args.log).map_err(std::io::Error::other)?;
     let base = problem_at(scene, &args.physics, args.vary, args.from, args.mass_law)
         .map_err(std::io::Error::other)?;
-    let (with_mass, with_size) = ratio_columns(args.vary);
     let header = format!(
-        "{}{}{},theta,zeta,tau_tr,tau_rot,status\n",
-        flag_name(args.vary).replace('-', "_"),
-        if with_mass { ",mass_ratio" } else { "" },
-        if with_size { ",size_ratio" } else { "" },
+        "{},mass_ratio,size_ratio,theta,zeta,tau_tr,tau_rot,status\n",
+        varied_column(args.vary)
     );
     let settings = serde_json::json!({"vary": flag_name(args.vary), "from": args.from, "to": args.to, "points": args.points,
         "log": args.log, "mass_law": args.mass_law.map(|_| "equal-density")});
@@ -317,7 +311,7 @@ fn write_sweep(
                     match problem_at(scene, &args.physics, args.vary, v, args.mass_law) {
                         Ok(p) => {
                             s.push_str(ryu::Buffer::new().format(v));
-                            csv_row(&mut s, &p, args.vary);
+                            csv_row(&mut s, &p);
                         }
                         Err(_) => {
                             let _ = write!(s, "{v},,,,,,,invalid");
