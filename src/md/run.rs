@@ -8,7 +8,7 @@ use super::{checkpoint, init, MdSettings};
 use crate::collision::Vec3;
 use crate::counters::Counters;
 use crate::model::ImpurityProblem;
-use crate::observe::{analyze, Estimate, Observation, SpeciesMoments};
+use crate::observe::{analyze_with_trend as analyze, Estimate, Observation, SpeciesMoments};
 use crate::{interrupt, Result};
 use std::time::Instant;
 
