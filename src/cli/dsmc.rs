@@ -13,8 +13,10 @@ use std::path::PathBuf;
 /// Candidate selection flag values.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum SelectionArg {
-    /// Bird's no-time-counter majorant on |g| (default).
+    /// Bird's no-time-counter majorant on |g| with the global bound 2 vmax (default).
     Ntc,
+    /// Speed-class majorant |g| <= b_i + b_j, host i drawn with weight b_i.
+    Classes,
     /// Uniform sigma_hat on the sphere with a majorant on |g.sigma_hat|.
     Sphere,
 }
@@ -104,6 +106,7 @@ impl DsmcArgs {
         }
         if let Some(v) = self.selection {
             s.selection = match v {
+                SelectionArg::Classes => Selection::Classes,
                 SelectionArg::Ntc => Selection::Ntc,
                 SelectionArg::Sphere => Selection::Sphere,
             };

@@ -5,6 +5,7 @@
 //! with candidate rate `Lambda = c G` (eqs. 2.7, 2.8; `G` the current bound on relative
 //! speeds) advances by `1/Lambda` per candidate, so any change of `G` inside a step is exact.
 
+use super::classes::SpeedClasses;
 use super::gas::Particles;
 use super::rng::FastRng;
 use crate::collision::{PairRule, Vec3};
@@ -154,6 +155,100 @@ impl HostKernel {
             }
         }
         host.vmax2 = vmax2;
+        *budget = b;
+        tally.candidates += cand;
+        tally.accepted += acc;
+    }
+}
+
+/// Host-host collisions with the class majorant (eqs. 2.10-2.14).
+#[derive(Debug, Clone, Copy)]
+pub struct ClassKernel {
+    rule: PairRule,
+    /// `Lambda22 / W = pi sigma2^2 N2 / (N2 - 1)` (eq. 2.12).
+    pub rate_per_weight: f64,
+}
+
+impl ClassKernel {
+    /// Kernel for `n2 >= 2` hosts.
+    pub fn new(p: &ImpurityProblem, n2: usize) -> Self {
+        let s = p.host.sigma;
+        ClassKernel {
+            rule: PairRule::new(&p.host, &p.host, &p.pair22),
+            rate_per_weight: PI * s * s * n2 as f64 / (n2 as f64 - 1.0),
+        }
+    }
+
+    /// Current candidate rate `Lambda22` (eq. 2.12).
+    #[inline]
+    pub fn rate(&self, classes: &SpeedClasses) -> f64 {
+        self.rate_per_weight * classes.weight()
+    }
+
+    /// Advance the hosts by physical time `dt` (plus the carried `budget`, eq. 2.9): draw `i`
+    /// with probability `b_i / W` and `j` uniform among all hosts (`j = i`: rejected), accept
+    /// with probability `|g| / (b_i + b_j)` (eq. 2.12), then `sigma_hat` as in eq. 2.5.
+    #[inline(never)]
+    pub fn advance(
+        &self,
+        host: &mut Particles,
+        classes: &mut SpeedClasses,
+        rng: &mut FastRng,
+        budget: &mut f64,
+        dt: f64,
+        tally: &mut Tally,
+    ) {
+        let n = host.v.len() as u32;
+        debug_assert!(n >= 2);
+        let (v, w) = (&mut host.v[..], &mut host.omega[..]);
+        let mut step = 1.0 / self.rate(classes);
+        let mut b = *budget + dt;
+        let (mut cand, mut acc) = (0u64, 0u64);
+        while b > 0.0 {
+            b -= step;
+            cand += 1;
+            let x = rng.uniform01();
+            let r = rng.next_u64();
+            let Some((i, ki)) = classes.draw(x, r as u32, rng) else {
+                continue;
+            };
+            let j = rng.below((r >> 32) as u32, n) as usize;
+            if i == j {
+                continue;
+            }
+            // SAFETY: draw returns i < n; below returns j < n; v.len() = w.len() = n.
+            let g = unsafe { v.get_unchecked(i) - v.get_unchecked(j) };
+            let bound = classes.bound(ki) + classes.bound_of(j);
+            let u = rng.open01();
+            let g2 = g.norm_squared();
+            if u * u * (bound * bound) >= g2 {
+                continue;
+            }
+            let s = rng.cosine_weighted_scaled(&g, g2.sqrt());
+            let (mut vi, mut vj, mut wi, mut wj) = unsafe {
+                (
+                    *v.get_unchecked(i),
+                    *v.get_unchecked(j),
+                    *w.get_unchecked(i),
+                    *w.get_unchecked(j),
+                )
+            };
+            self.rule.collide(&s, &mut vi, &mut wi, &mut vj, &mut wj);
+            unsafe {
+                *v.get_unchecked_mut(i) = vi;
+                *v.get_unchecked_mut(j) = vj;
+                *w.get_unchecked_mut(i) = wi;
+                *w.get_unchecked_mut(j) = wj;
+            }
+            acc += 1;
+            let ci = classes.update(i, vi.norm_squared());
+            let cj = classes.update(j, vj.norm_squared());
+            if ci | cj {
+                classes.refresh();
+                step = 1.0 / self.rate(classes);
+            }
+        }
+        host.vmax2 = host.vmax2.max(classes.vmax2());
         *budget = b;
         tally.candidates += cand;
         tally.accepted += acc;

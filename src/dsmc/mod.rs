@@ -22,6 +22,7 @@
 //! assert!(r.theta.mean > 0.0 && r.collisions > 0);
 //! ```
 
+mod classes;
 mod gas;
 mod kernel;
 mod replica;
@@ -29,8 +30,9 @@ mod report;
 mod rng;
 mod settings;
 
+pub use classes::{SpeedClasses, CLASSES, THRESHOLDS};
 pub use gas::{Gas, Particles};
-pub use kernel::{HostKernel, Ntc, Selector, Sphere, Tally, TracerKernel};
+pub use kernel::{ClassKernel, HostKernel, Ntc, Selector, Sphere, Tally, TracerKernel};
 pub use replica::{run_replica, sample_count, IntervalRates, ReplicaOptions, ReplicaRun};
 pub use report::{CollisionFrequencies, CumulantEstimates, DsmcReport, SpeciesCumulants};
 pub use rng::{replica_seed, splitmix64, FastRng};

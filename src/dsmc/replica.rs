@@ -2,8 +2,9 @@
 //! and hosts, samples at fixed intervals of collisions per host particle, the common rescaling
 //! after each sample, and the per-interval cooling rate and collision frequencies (eqs. 3.4-3.6).
 
+use super::classes::SpeedClasses;
 use super::gas::Gas;
-use super::kernel::{HostKernel, Ntc, Selector, Sphere, Tally, TracerKernel};
+use super::kernel::{ClassKernel, HostKernel, Ntc, Selector, Sphere, Tally, TracerKernel};
 use super::rng::{replica_seed, FastRng};
 use super::settings::{DsmcSettings, InitialState, Selection};
 use crate::collision::Vec3;
@@ -82,8 +83,9 @@ pub fn run_replica(
     on_sample: &(dyn Fn() + Sync),
 ) -> ReplicaRun {
     match settings.selection {
-        Selection::Ntc => run::<Ntc>(problem, settings, init, r, opts, on_sample),
-        Selection::Sphere => run::<Sphere>(problem, settings, init, r, opts, on_sample),
+        Selection::Classes => run::<Ntc>(problem, settings, init, r, opts, on_sample, true),
+        Selection::Ntc => run::<Ntc>(problem, settings, init, r, opts, on_sample, false),
+        Selection::Sphere => run::<Sphere>(problem, settings, init, r, opts, on_sample, false),
     }
 }
 
@@ -134,6 +136,24 @@ fn interval_rates(time: f64, t0: f64, t1: f64, dt: f64, ds: f64, ds1: f64) -> In
     }
 }
 
+/// The stored velocities are rescaled (eqs. 3.2-3.3) only when their host temperature has left
+/// `[RESCALE_BELOW, RESCALE_ABOVE]`; in between the rescaling is virtual (eq. 3.7).
+pub const RESCALE_BELOW: f64 = 0.5;
+/// See [`RESCALE_BELOW`].
+pub const RESCALE_ABOVE: f64 = 2.0;
+
+/// Multiply the temperatures of `o` by `phi2` (eq. 3.7: moments are homogeneous of degree 2 in
+/// the velocity scale; cumulants are invariant) and add `ln sqrt(phi2)` to its `ln_scale`.
+fn scaled(mut o: Observation, phi2: f64) -> Observation {
+    for m in [&mut o.host, &mut o.impurity] {
+        m.t_tr *= phi2;
+        m.t_rot *= phi2;
+    }
+    o.ln_scale += 0.5 * phi2.ln();
+    o
+}
+
+#[allow(clippy::too_many_arguments)]
 fn run<S: Selector>(
     problem: &ImpurityProblem,
     settings: &DsmcSettings,
@@ -141,6 +161,7 @@ fn run<S: Selector>(
     r: usize,
     opts: &ReplicaOptions,
     on_sample: &(dyn Fn() + Sync),
+    use_classes: bool,
 ) -> ReplicaRun {
     let mut counters = Counters::default();
     let t_start = Instant::now();
@@ -161,6 +182,8 @@ fn run<S: Selector>(
         None
     };
     let hk = HostKernel::new(problem, n2, S::CANDIDATE_FACTOR);
+    let ck = ClassKernel::new(problem, n2);
+    let mut classes = use_classes.then(|| SpeedClasses::new(&gas.host.v));
     let tk = TracerKernel::new(problem, n1, S::CANDIDATE_FACTOR);
     let half = n2 as f64 / 2.0;
     let n_samples = sample_count(settings);
@@ -172,6 +195,8 @@ fn run<S: Selector>(
     let (mut hb, mut tb) = (0.0, 0.0); // carried time budgets
     let (mut t_host, mut t_tracer, mut t_measure, mut t_rescale) = (0.0, 0.0, 0.0, 0.0);
     let mut t0 = series[0].host.t_tr;
+    // reported temperatures = phi2 * stored ones (eq. 3.7)
+    let mut phi2 = 1.0;
     let (mut prev_host, mut prev_tracer) = (0u64, 0u64);
     let mut interrupted = false;
     let mut failure = None;
@@ -181,7 +206,11 @@ fn run<S: Selector>(
         let target = (k as f64 * settings.sample_interval * half).ceil() as u64;
         let mut dt_interval = 0.0;
         while host.accepted < target {
-            let dt = chunk / (hk.rate_per_bound * HostKernel::bound(&gas.host));
+            let rate = match &classes {
+                Some(c) => ck.rate(c),
+                None => hk.rate_per_bound * HostKernel::bound(&gas.host),
+            };
+            let dt = chunk / rate;
             let a = Instant::now();
             tk.advance::<S>(
                 &mut gas.impurity,
@@ -192,7 +221,10 @@ fn run<S: Selector>(
                 &mut tracer,
             );
             let b = Instant::now();
-            hk.advance::<S>(&mut gas.host, &mut rng, &mut hb, dt, &mut host);
+            match &mut classes {
+                Some(c) => ck.advance(&mut gas.host, c, &mut rng, &mut hb, dt, &mut host),
+                None => hk.advance::<S>(&mut gas.host, &mut rng, &mut hb, dt, &mut host),
+            }
             let c = Instant::now();
             tk.advance::<S>(
                 &mut gas.impurity,
@@ -236,15 +268,32 @@ fn run<S: Selector>(
             ds,
             ds1,
         ));
-        series.push(obs);
+        let t1 = obs.host.t_tr;
+        series.push(scaled(obs, phi2));
         prev_host = host.accepted;
         prev_tracer = tracer.accepted;
         let a = Instant::now();
-        let (lambda, t_after) = gas.rescale(problem.host.mass, opts.remove_drift);
-        t0 = t_after;
-        // carried budgets are physical times: rates scale with lambda, times with 1/lambda
-        hb /= lambda;
-        tb /= lambda;
+        if (RESCALE_BELOW..=RESCALE_ABOVE).contains(&t1) {
+            // virtual rescaling (eq. 3.7): reported units follow T2tr = 1 after each sample;
+            // the speed bounds are re-tightened (one pass, eq. 2.3)
+            t0 = t1;
+            phi2 = 1.0 / t1;
+            gas.host.refresh_bound();
+            gas.impurity.refresh_bound();
+            if let Some(c) = &mut classes {
+                c.set_vmax2(gas.host.vmax2);
+            }
+        } else {
+            let (lambda, t_after) = gas.rescale(problem.host.mass, opts.remove_drift);
+            t0 = t_after;
+            phi2 = 1.0 / t_after;
+            // carried budgets are physical times: rates scale with lambda, times with 1/lambda
+            hb /= lambda;
+            tb /= lambda;
+            if let Some(c) = &mut classes {
+                c.sort(&gas.host.v);
+            }
+        }
         t_rescale += a.elapsed().as_secs_f64();
         on_sample();
         if crate::interrupt::requested() {

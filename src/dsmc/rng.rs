@@ -62,6 +62,19 @@ impl FastRng {
         (m >> 32) as u32
     }
 
+    /// Uniform integer in `[0, n)`, `1 <= n`, from the 32 random bits `x` (eq. 4.2; redraws
+    /// only with probability < n/2^32).
+    #[inline(always)]
+    pub fn below(&mut self, x: u32, n: u32) -> u32 {
+        self.bounded32(x, n)
+    }
+
+    /// Uniform in [0, 1) with 53 random bits.
+    #[inline(always)]
+    pub fn uniform01(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
     /// Independent uniform indices in `[0, n)` and `[0, k)` from one 64-bit draw.
     #[inline(always)]
     pub fn two_indices(&mut self, n: u32, k: u32) -> (usize, usize) {

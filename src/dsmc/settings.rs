@@ -7,10 +7,16 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum Selection {
-    /// Bird's no-time-counter majorant on |g| (accept with `|g|/G`, eq. 2.4), then `sigma_hat`
-    /// drawn exactly from its conditional density `~ Theta(g.sigma_hat) g.sigma_hat` (eq. 2.5).
+    /// Bird's no-time-counter majorant on |g| with the global bound `G22 = 2 vmax` (accept
+    /// with `|g|/G`, eq. 2.4), then `sigma_hat` drawn exactly from its conditional density
+    /// `~ Theta(g.sigma_hat) g.sigma_hat` (eq. 2.5). The fastest scheme measured (§2.4).
     #[default]
     Ntc,
+    /// Class majorant: hosts in speed classes, pair bound `b_i + b_j >= |g|`, host `i` drawn
+    /// with probability `~ b_i` (eqs. 2.10-2.14), then as [`Selection::Ntc`] (accept with
+    /// `|g|/(b_i + b_j)`, `sigma_hat` from eq. 2.5); tracers use the global majorant of
+    /// `Ntc`. 1.7 candidates per collision instead of 4.3, but slower per collision (§2.4).
+    Classes,
     /// Majorant on `|g.sigma_hat|` with `sigma_hat` uniform on the sphere (eq. 2.6): the
     /// textbook form, about half as efficient; kept as an independent route for tests.
     Sphere,
