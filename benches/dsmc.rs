@@ -35,6 +35,7 @@ fn bench(c: &mut Criterion) {
     for (name, n2, n1, sel) in [
         ("host_ntc", 10_000, 0, Selection::Ntc),
         ("host_sphere", 10_000, 0, Selection::Sphere),
+        ("host_classes", 10_000, 0, Selection::Classes),
         ("host+tracers_ntc", 10_000, 10_000, Selection::Ntc),
         ("host_ntc_n2=1e6", 1_000_000, 0, Selection::Ntc), // 2 collisions per particle: L2/L3-miss regime
     ] {

@@ -5,12 +5,15 @@
 //! * Host-host pairs by Bird's no-time-counter majorant scheme with an exact, always-valid
 //!   bound on relative speeds, and `sigma_hat` drawn from its exact conditional density
 //!   (§2, eqs. 2.3-2.5); the textbook uniform-sphere variant ([`Selection::Sphere`], eq. 2.6)
-//!   is kept as an independent route.
+//!   is kept as an independent route, and so is the exact speed-class majorant
+//!   ([`Selection::Classes`], §2.4, eqs. 2.10-2.14: 1.7 candidates per collision instead of 4.3,
+//!   but slower per collision on the machines measured, §7).
 //! * Tracers collide with copies of uniformly chosen hosts at the Boltzmann-Lorentz rate;
 //!   tracer and host candidate counts follow from the ratio of their majorants (eqs. 2.7-2.9).
 //! * Every collision goes through the one rule [`crate::collision::PairRule`].
-//! * Scaled HCS: after each sample the host drift is removed and all velocities and spins are
-//!   multiplied by one factor restoring `T2tr = 1` (§3).
+//! * Scaled HCS: after each sample all velocities and spins are rescaled by one factor
+//!   restoring `T2tr = 1` — virtually (eq. 3.7), and for real, with the host drift removed,
+//!   whenever the stored `T2tr` leaves `[1/2, 2]` (§3).
 //! * Measurement through [`crate::observe`]; replicas in parallel (rayon), seeds per replica
 //!   from the run seed, so results do not depend on the thread count (§4, §5).
 //!

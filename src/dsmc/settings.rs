@@ -74,8 +74,9 @@ pub struct DsmcSettings {
     pub replicas: usize,
     /// Run seed.
     pub seed: u64,
-    /// Collisions per host particle between samples; velocities are rescaled (and the host
-    /// drift removed) right after every sample.
+    /// Collisions per host particle between samples; velocities are rescaled right after
+    /// every sample (virtually, derivations/dsmc.md eq. 3.7; the stored ones, with the host
+    /// drift removed, when their T2tr has left [1/2, 2]).
     pub sample_interval: f64,
     /// Candidate selection scheme.
     pub selection: Selection,
