@@ -83,8 +83,8 @@ impl SpeedClasses {
             count[k] += 1;
         }
         self.start[0] = 0;
-        for k in 0..CLASSES {
-            self.start[k + 1] = self.start[k] + count[k];
+        for (k, c) in count.iter().enumerate() {
+            self.start[k + 1] = self.start[k] + c;
         }
         let mut next = self.start;
         for i in 0..n {
