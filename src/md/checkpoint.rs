@@ -179,14 +179,14 @@ pub fn save(path: &Path, problem: &ImpurityProblem, s: &MdSettings, st: &RunStat
         w.v3(&e.omega[i]);
         let sl = &e.slot[i];
         for d in 0..3 {
-            w.u32(sl.cc[d]);
+            w.u32(sl.cc[d] as u32);
         }
-        w.u32(e.prev[i]);
+        w.u32(e.prev_of(i));
         w.f64(sl.coll_t);
         w.u32(sl.coll_j);
         w.u32(sl.coll_tag);
         w.f64(sl.cross_t);
-        w.u32(sl.cross_d);
+        w.u32(sl.cross_d as u32);
         w.u32(e.last_partner[i]);
         w.f64(e.last_t[i]);
         w.u32(e.streak[i]);
@@ -342,13 +342,19 @@ pub fn load(path: &Path, problem: &ImpurityProblem, s: &MdSettings) -> Result<Ru
         omega.push(r.v3()?);
         let cc = [r.u32()?, r.u32()?, r.u32()?];
         let prev = r.u32()?;
+        if cc.iter().any(|&c| c as usize >= m) {
+            return Err(Error::InvalidInput(format!(
+                "{}: checkpoint is corrupt (cell lists)",
+                path.display()
+            )));
+        }
         let slot = Slot {
-            cc,
+            cc: cc.map(|c| c as u16),
             coll_t: r.f64()?,
             coll_j: r.u32()?,
             coll_tag: r.u32()?,
             cross_t: r.f64()?,
-            cross_d: r.u32()? % 6,
+            cross_d: (r.u32()? % 6) as u16,
         };
         rest.push((slot, prev, r.u32()?, r.f64()?, r.u32()?));
     }
@@ -373,6 +379,7 @@ pub fn load(path: &Path, problem: &ImpurityProblem, s: &MdSettings) -> Result<Ru
     e.streak_limit = streak_limit;
     e.collapse = collapse;
     e.counts = counts;
+    let mut prevs = Vec::with_capacity(n);
     for (i, (mut slot, prev, last_partner, last_t, streak)) in rest.into_iter().enumerate() {
         if slot.cc.iter().any(|&c| c as usize >= m) || (prev as usize >= n && prev != NONE) {
             return Err(Error::InvalidInput(format!(
@@ -385,7 +392,7 @@ pub fn load(path: &Path, problem: &ImpurityProblem, s: &MdSettings) -> Result<Ru
             slot.coll_t = f64::INFINITY;
         }
         e.slot[i] = slot;
-        e.prev[i] = prev;
+        prevs.push(prev);
         e.last_partner[i] = last_partner;
         e.last_t[i] = last_t;
         e.streak[i] = streak;
@@ -402,6 +409,40 @@ pub fn load(path: &Path, problem: &ImpurityProblem, s: &MdSettings) -> Result<Ru
             )));
         }
         e.head[c] = h;
+    }
+    e.rebuild_occupancy();
+    // every particle exactly once, in the list of its own cell (so list walks terminate), and
+    // the stored back links (kept in the file format) match the lists
+    let mut seen = vec![false; n];
+    let mut listed = 0usize;
+    let corrupt = || {
+        Error::InvalidInput(format!(
+            "{}: checkpoint is corrupt (cell lists)",
+            path.display()
+        ))
+    };
+    for c in 0..e.head.len() {
+        let mut k = e.head[c];
+        while k != NONE {
+            let ku = k as usize;
+            if seen[ku] || e.cell_index(e.slot[ku].cc) != c {
+                return Err(corrupt());
+            }
+            seen[ku] = true;
+            listed += 1;
+            k = e.p[ku].next;
+        }
+    }
+    if listed != n {
+        return Err(corrupt());
+    }
+    for (i, &prev) in prevs.iter().enumerate() {
+        if e.prev_of(i) != prev {
+            return Err(Error::InvalidInput(format!(
+                "{}: checkpoint is corrupt (cell lists)",
+                path.display()
+            )));
+        }
     }
     for i in 0..n {
         let k = e.slot[i].coll_t.min(e.slot[i].cross_t);

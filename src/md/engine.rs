@@ -23,7 +23,7 @@ pub const IMPURITY: u32 = 1;
 /// packed in `tag`, and the next particle of its cell list. 64 bytes: one cache line, so a
 /// cell scan touches one line per neighbour.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-#[repr(C)]
+#[repr(C, align(64))]
 pub struct Particle {
     /// Position at local time `t` (inside its cell up to round-off).
     pub r: Vec3,
@@ -57,9 +57,9 @@ impl Particle {
     }
 }
 
-/// Pending events of one particle (40 bytes, one access per event).
+/// Pending events of one particle (32 bytes, aligned: two per cache line, one access per event).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-#[repr(C)]
+#[repr(C, align(32))]
 pub struct Slot {
     /// Earliest predicted collision time (`inf` if none).
     pub coll_t: f64,
@@ -69,10 +69,10 @@ pub struct Slot {
     pub coll_j: u32,
     /// Partner's tag when predicted (valid while unchanged).
     pub coll_tag: u32,
-    /// Cell coordinates.
-    pub cc: [u32; 3],
+    /// Cell coordinates (M <= 1024 cells per side).
+    pub cc: [u16; 3],
     /// Crossing: `2 d + (1 if upwards)`.
-    pub cross_d: u32,
+    pub cross_d: u16,
 }
 
 /// Sampled stage timers of the event loop (one event in [`TIMED_EVERY`] is timed).
@@ -122,7 +122,9 @@ pub struct Engine {
     pub omega: Vec<Vec3>,
     pub(crate) slot: Vec<Slot>,
     pub(crate) head: Vec<u32>,
-    pub(crate) prev: Vec<u32>,
+    /// Occupancy bitset of the cells (bit c set iff `head[c] != NONE`), 1/32 of the heads'
+    /// size, so empty cells are skipped without loading their heads (md.md §3).
+    pub(crate) occ: Vec<u64>,
     pub(crate) cal: Calendar,
     /// Current time (reset to 0 at every rescaling, eq. 4.3).
     pub t: f64,
@@ -240,7 +242,7 @@ impl Engine {
                 n
             ],
             head: vec![NONE; m * m * m],
-            prev: vec![NONE; n],
+            occ: vec![0; (m * m * m).div_ceil(64)],
             cal: Calendar::new(n),
             t: 0.0,
             rules,
@@ -261,10 +263,10 @@ impl Engine {
             timer_cost: timer_cost(),
         };
         for i in 0..n {
-            let mut c = [0u32; 3];
+            let mut c = [0u16; 3];
             for d in 0..3 {
                 let k = (e.p[i].r[d] / w).floor();
-                c[d] = (k.max(0.0) as usize).min(m - 1) as u32;
+                c[d] = (k.max(0.0) as usize).min(m - 1) as u16;
             }
             e.slot[i].cc = c;
             e.link(i);
@@ -290,34 +292,71 @@ impl Engine {
     }
 
     #[inline(always)]
-    fn cell_index(&self, c: [u32; 3]) -> usize {
+    pub(crate) fn cell_index(&self, c: [u16; 3]) -> usize {
         c[0] as usize + self.m * (c[1] as usize + self.m * c[2] as usize)
     }
 
+    /// Put `i` at the head of the list of its cell `slot[i].cc`.
     #[inline(always)]
     fn link(&mut self, i: usize) {
         let c = self.cell_index(self.slot[i].cc);
         let h = self.head[c];
         self.p[i].next = h;
-        self.prev[i] = NONE;
-        if h != NONE {
-            self.prev[h as usize] = i as u32;
-        }
         self.head[c] = i as u32;
+        self.occ[c >> 6] |= 1 << (c & 63);
     }
 
+    /// Remove `i` from the list of its cell. The lists are singly linked: cells hold ~0.3-3
+    /// particles at low density, so walking to `i` is cheaper than keeping back links.
     #[inline(always)]
     fn unlink(&mut self, i: usize) {
-        let (pv, nx) = (self.prev[i], self.p[i].next);
-        if pv != NONE {
-            self.p[pv as usize].next = nx;
-        } else {
-            let c = self.cell_index(self.slot[i].cc);
+        let c = self.cell_index(self.slot[i].cc);
+        let nx = self.p[i].next;
+        let mut k = self.head[c];
+        if k == i as u32 {
             self.head[c] = nx;
+            if nx == NONE {
+                self.occ[c >> 6] &= !(1 << (c & 63));
+            }
+            return;
         }
-        if nx != NONE {
-            self.prev[nx as usize] = pv;
+        while k != NONE {
+            let pk = &mut self.p[k as usize];
+            if pk.next == i as u32 {
+                pk.next = nx;
+                return;
+            }
+            k = pk.next;
         }
+        debug_assert!(false, "particle {i} not in the list of its cell");
+    }
+
+    /// The particle preceding `i` in its cell list ([`NONE`] at the head); for checkpoints,
+    /// which store the lists with back links.
+    pub(crate) fn prev_of(&self, i: usize) -> u32 {
+        let mut k = self.head[self.cell_index(self.slot[i].cc)];
+        let mut prev = NONE;
+        while k != NONE && k != i as u32 {
+            prev = k;
+            k = self.p[k as usize].next;
+        }
+        prev
+    }
+
+    /// Recompute the occupancy bitset from the cell heads.
+    pub(crate) fn rebuild_occupancy(&mut self) {
+        self.occ.iter_mut().for_each(|w| *w = 0);
+        for (c, &h) in self.head.iter().enumerate() {
+            if h != NONE {
+                self.occ[c >> 6] |= 1 << (c & 63);
+            }
+        }
+    }
+
+    /// Is cell `c` occupied (0 or 1)?
+    #[inline(always)]
+    fn occupied(&self, c: usize) -> u32 {
+        ((self.occ[c >> 6] >> (c & 63)) & 1) as u32
     }
 
     /// Bring particle `i` to the current time.
@@ -342,20 +381,20 @@ impl Engine {
         let p = &self.p[i];
         let c = self.slot[i].cc;
         let mut best = f64::INFINITY;
-        let mut code = 0u32;
+        let mut code = 0u16;
         for d in 0..3 {
             let vd = p.v[d];
             if vd > 0.0 {
                 let dt = (self.bnd[c[d] as usize + 1] - p.r[d]) / vd;
                 if dt < best {
                     best = dt;
-                    code = (d as u32) << 1 | 1;
+                    code = (d as u16) << 1 | 1;
                 }
             } else if vd < 0.0 {
                 let dt = (self.bnd[c[d] as usize] - p.r[d]) / vd;
                 if dt < best {
                     best = dt;
-                    code = (d as u32) << 1;
+                    code = (d as u16) << 1;
                 }
             }
         }
@@ -404,7 +443,7 @@ impl Engine {
 
     /// Wrapped cell coordinate and image shift of `c + d` (d in -1..=1).
     #[inline(always)]
-    fn wrap(&self, c: u32, d: i32) -> (usize, f64) {
+    fn wrap(&self, c: u16, d: i32) -> (usize, f64) {
         let x = c as i32 + d;
         if x < 0 {
             (self.m - 1, -self.l)
@@ -415,21 +454,36 @@ impl Engine {
         }
     }
 
-    /// Re-predict the earliest collision of `i` over its 27 neighbour cells.
+    /// Re-predict the earliest collision of `i` over its 27 neighbour cells. The occupancy
+    /// bits of the 27 cells are gathered into one mask first and only occupied cells are
+    /// visited, in the order dz, dy, dx (outer to inner) as a plain triple loop would.
     fn predict_full(&mut self, i: usize) {
         let (ri, vi, si) = (self.p[i].r, self.p[i].v, self.p[i].species() as usize);
         let c = self.slot[i].cc;
-        let mut best = (f64::INFINITY, NONE);
-        for dz in -1..=1 {
-            let (z, sz) = self.wrap(c[2], dz);
-            for dy in -1..=1 {
-                let (y, sy) = self.wrap(c[1], dy);
-                for dx in -1..=1 {
-                    let (x, sx) = self.wrap(c[0], dx);
-                    let cell = x + self.m * (y + self.m * z);
-                    self.scan_cell(i, &ri, &vi, si, cell, &Vec3::new(sx, sy, sz), &mut best);
+        let m = self.m;
+        let x = [self.wrap(c[0], -1), self.wrap(c[0], 0), self.wrap(c[0], 1)];
+        let y = [self.wrap(c[1], -1), self.wrap(c[1], 0), self.wrap(c[1], 1)];
+        let z = [self.wrap(c[2], -1), self.wrap(c[2], 0), self.wrap(c[2], 1)];
+        let mut cells = [0usize; 27];
+        let mut mask = 0u32;
+        for kz in 0..3 {
+            for ky in 0..3 {
+                let row = m * (y[ky].0 + m * z[kz].0);
+                for kx in 0..3 {
+                    let k = kx + 3 * (ky + 3 * kz);
+                    let cell = row + x[kx].0;
+                    cells[k] = cell;
+                    mask |= self.occupied(cell) << k;
                 }
             }
+        }
+        let mut best = (f64::INFINITY, NONE);
+        while mask != 0 {
+            let k = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            let (kx, ky, kz) = (k % 3, (k / 3) % 3, k / 9);
+            let shift = Vec3::new(x[kx].1, y[ky].1, z[kz].1);
+            self.scan_cell(i, &ri, &vi, si, cells[k], &shift, &mut best);
         }
         self.store_best(i, best);
     }
@@ -457,21 +511,29 @@ impl Engine {
         let before = best.1;
         let (a, b) = ((d + 1) % 3, (d + 2) % 3);
         let (xd, sd) = self.wrap(c[d], if up { 1 } else { -1 });
-        for da in -1..=1 {
-            let (xa, sa) = self.wrap(c[a], da);
-            for db in -1..=1 {
-                let (xb, sb) = self.wrap(c[b], db);
-                let mut cell3 = [0usize; 3];
-                let mut shift = Vec3::zeros();
-                cell3[d] = xd;
-                shift[d] = sd;
-                cell3[a] = xa;
-                shift[a] = sa;
-                cell3[b] = xb;
-                shift[b] = sb;
-                let cell = cell3[0] + self.m * (cell3[1] + self.m * cell3[2]);
-                self.scan_cell(i, &ri, &vi, si, cell, &shift, &mut best);
+        let wa = [self.wrap(c[a], -1), self.wrap(c[a], 0), self.wrap(c[a], 1)];
+        let wb = [self.wrap(c[b], -1), self.wrap(c[b], 0), self.wrap(c[b], 1)];
+        // cell index strides of the three axes
+        let stride = [1, self.m, self.m * self.m];
+        let base = xd * stride[d];
+        let mut cells = [0usize; 9];
+        let mut mask = 0u32;
+        for ka in 0..3 {
+            for kb in 0..3 {
+                let k = 3 * ka + kb; // da outer, db inner
+                let cell = base + wa[ka].0 * stride[a] + wb[kb].0 * stride[b];
+                cells[k] = cell;
+                mask |= self.occupied(cell) << k;
             }
+        }
+        while mask != 0 {
+            let k = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            let mut shift = Vec3::zeros();
+            shift[d] = sd;
+            shift[a] = wa[k / 3].1;
+            shift[b] = wb[k % 3].1;
+            self.scan_cell(i, &ri, &vi, si, cells[k], &shift, &mut best);
         }
         if best.1 != before || best.0 != before_t {
             self.store_best(i, best);
@@ -559,7 +621,7 @@ impl Engine {
                     self.p[i].r[d] -= self.l;
                 }
             } else if c[d] == 0 {
-                c[d] = self.m as u32 - 1;
+                c[d] = self.m as u16 - 1;
                 self.p[i].r[d] += self.l;
             } else {
                 c[d] -= 1;
@@ -756,7 +818,6 @@ impl Engine {
             })
             .collect();
         self.omega = order.iter().map(|&o| self.omega[o as usize]).collect();
-        self.prev = order.iter().map(|&o| map(self.prev[o as usize])).collect();
         self.last_partner = order
             .iter()
             .map(|&o| map(self.last_partner[o as usize]))
