@@ -114,6 +114,16 @@ impl Calendar {
         }
     }
 
+    /// Prefetch the groups on the path of `i` below the top levels (which stay cached), ahead
+    /// of an [`Calendar::update`] of `i`.
+    #[inline(always)]
+    pub fn prefetch_path(&self, i: usize) {
+        let top = self.levels.len().saturating_sub(3);
+        for h in 0..top {
+            super::engine::prefetch(&self.levels[h][i >> (2 * h + 2)]);
+        }
+    }
+
     #[inline(always)]
     fn root(&self) -> Entry {
         self.levels[self.levels.len() - 1][0].0[0]

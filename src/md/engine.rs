@@ -165,6 +165,20 @@ fn timer_cost() -> f64 {
     (last - t0).as_secs_f64() / 1000.0
 }
 
+/// Hint the CPU to fetch the cache line of `x` (no-op off x86-64).
+#[inline(always)]
+pub(crate) fn prefetch<T>(x: &T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch has no architectural effect; `x` is a valid reference
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(
+            x as *const T as *const i8,
+        );
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = x;
+}
+
 #[inline(always)]
 fn pair_index(si: u32, sj: u32) -> usize {
     (si + sj) as usize // 0: 22, 1: 12, 2: 11
@@ -353,6 +367,26 @@ impl Engine {
         }
     }
 
+    /// Occupancy of cells `x-1, x, x+1` (wrapped) of the x-row starting at cell index `row`,
+    /// as bits 0, 1, 2. Inside the row the three bits are adjacent in the bitset and are read
+    /// with one shift (two words when they straddle one).
+    #[inline(always)]
+    fn row3(&self, row: usize, x: u16) -> u32 {
+        let x = x as usize;
+        if x >= 1 && x + 1 < self.m {
+            let p = row + x - 1;
+            let (w, o) = (p >> 6, p & 63);
+            let mut bits = self.occ[w] >> o;
+            if o > 61 {
+                bits |= self.occ[w + 1] << (64 - o);
+            }
+            (bits & 7) as u32
+        } else {
+            let (x0, x2) = if x == 0 { (self.m - 1, 1) } else { (x - 1, 0) };
+            self.occupied(row + x0) | self.occupied(row + x) << 1 | self.occupied(row + x2) << 2
+        }
+    }
+
     /// Is cell `c` occupied (0 or 1)?
     #[inline(always)]
     fn occupied(&self, c: usize) -> u32 {
@@ -382,59 +416,55 @@ impl Engine {
         let c = self.slot[i].cc;
         let mut best = f64::INFINITY;
         let mut code = 0u16;
+        // branch-free (the signs of the velocity components are random, so branches on them
+        // mispredict half the time): the wall ahead, its time, `inf` when v_d = 0
         for d in 0..3 {
             let vd = p.v[d];
-            if vd > 0.0 {
-                let dt = (self.bnd[c[d] as usize + 1] - p.r[d]) / vd;
-                if dt < best {
-                    best = dt;
-                    code = (d as u16) << 1 | 1;
-                }
-            } else if vd < 0.0 {
-                let dt = (self.bnd[c[d] as usize] - p.r[d]) / vd;
-                if dt < best {
-                    best = dt;
-                    code = (d as u16) << 1;
-                }
-            }
+            let up = vd > 0.0;
+            let dt = (self.bnd[c[d] as usize + up as usize] - p.r[d]) / vd;
+            let dt = if vd != 0.0 { dt } else { f64::INFINITY };
+            let take = dt < best;
+            best = if take { dt } else { best };
+            code = if take {
+                (d as u16) << 1 | up as u16
+            } else {
+                code
+            };
         }
         self.slot[i].cross_t = self.t + best.max(0.0);
         self.slot[i].cross_d = code;
     }
 
-    /// Earliest contact of `i` with the particles of one cell (eq. 2.2).
+    /// Earliest contact of `i` with the particles of the list starting at `k` (eq. 2.2).
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    fn scan_cell(
+    fn scan_list(
         &self,
         i: usize,
         ri: &Vec3,
         vi: &Vec3,
         si: usize,
-        cell: usize,
+        mut k: u32,
         shift: &Vec3,
         best: &mut (f64, u32),
     ) {
-        let mut k = self.head[cell];
         while k != NONE {
             let ku = k as usize;
             let pk = &self.p[ku];
             let sk = pk.species() as usize;
-            if ku != i && self.active[si][sk] {
-                let dr = pk.r + pk.v * (self.t - pk.t) + shift - ri;
-                let dv = pk.v - vi;
-                let b = dr.dot(&dv);
-                if b < 0.0 {
-                    let c = dr.norm_squared() - self.sig2[si][sk];
-                    let dv2 = dv.norm_squared();
-                    let disc = b * b - dv2 * c;
-                    if disc >= 0.0 {
-                        let dt = if c <= 0.0 { 0.0 } else { c / (disc.sqrt() - b) };
-                        let te = self.t + dt;
-                        if te < best.0 {
-                            *best = (te, k);
-                        }
-                    }
+            let dr = pk.r + pk.v * (self.t - pk.t) + shift - ri;
+            let dv = pk.v - vi;
+            let b = dr.dot(&dv);
+            let c = dr.norm_squared() - self.sig2[si][sk];
+            let dv2 = dv.norm_squared();
+            let disc = b * b - dv2 * c;
+            // one rarely taken branch instead of a 50/50 one on the sign of b: approaching
+            // (b < 0) and not missing (D >= 0), eq. 2.2
+            if (ku != i) & self.active[si][sk] & (b < 0.0) & (disc >= 0.0) {
+                let dt = if c <= 0.0 { 0.0 } else { c / (disc.sqrt() - b) };
+                let te = self.t + dt;
+                if te < best.0 {
+                    *best = (te, k);
                 }
             }
             k = pk.next;
@@ -464,26 +494,33 @@ impl Engine {
         let x = [self.wrap(c[0], -1), self.wrap(c[0], 0), self.wrap(c[0], 1)];
         let y = [self.wrap(c[1], -1), self.wrap(c[1], 0), self.wrap(c[1], 1)];
         let z = [self.wrap(c[2], -1), self.wrap(c[2], 0), self.wrap(c[2], 1)];
-        let mut cells = [0usize; 27];
+        let mut rows = [0usize; 9];
         let mut mask = 0u32;
         for kz in 0..3 {
             for ky in 0..3 {
                 let row = m * (y[ky].0 + m * z[kz].0);
-                for kx in 0..3 {
-                    let k = kx + 3 * (ky + 3 * kz);
-                    let cell = row + x[kx].0;
-                    cells[k] = cell;
-                    mask |= self.occupied(cell) << k;
-                }
+                rows[ky + 3 * kz] = row;
+                mask |= self.row3(row, c[0]) << (3 * (ky + 3 * kz));
             }
         }
-        let mut best = (f64::INFINITY, NONE);
+        // gather the heads first (independent loads) and prefetch their particles, so the
+        // cache misses of the cells overlap instead of following one another
+        let mut heads = [(NONE, 0u8); 27];
+        let mut n = 0;
         while mask != 0 {
             let k = mask.trailing_zeros() as usize;
             mask &= mask - 1;
+            let h = self.head[rows[k / 3] + x[k % 3].0];
+            prefetch(&self.p[h as usize]);
+            heads[n] = (h, k as u8);
+            n += 1;
+        }
+        let mut best = (f64::INFINITY, NONE);
+        for &(h, k) in &heads[..n] {
+            let k = k as usize;
             let (kx, ky, kz) = (k % 3, (k / 3) % 3, k / 9);
             let shift = Vec3::new(x[kx].1, y[ky].1, z[kz].1);
-            self.scan_cell(i, &ri, &vi, si, cells[k], &shift, &mut best);
+            self.scan_list(i, &ri, &vi, si, h, &shift, &mut best);
         }
         self.store_best(i, best);
     }
@@ -521,19 +558,48 @@ impl Engine {
         for ka in 0..3 {
             for kb in 0..3 {
                 let k = 3 * ka + kb; // da outer, db inner
-                let cell = base + wa[ka].0 * stride[a] + wb[kb].0 * stride[b];
-                cells[k] = cell;
-                mask |= self.occupied(cell) << k;
+                cells[k] = base + wa[ka].0 * stride[a] + wb[kb].0 * stride[b];
             }
         }
+        // occupancy bits in scan order k = 3 ka + kb: along x (d = 0) one bit per cell; for
+        // d = 1 the x axis is b (rows of three bits); for d = 2 it is a (bits spread by 3)
+        match d {
+            0 => {
+                for (k, &cell) in cells.iter().enumerate() {
+                    mask |= self.occupied(cell) << k;
+                }
+            }
+            1 => {
+                for ka in 0..3 {
+                    let row = cells[3 * ka] - wb[0].0;
+                    mask |= self.row3(row, c[0]) << (3 * ka);
+                }
+            }
+            _ => {
+                for kb in 0..3 {
+                    let row = cells[kb] - wa[0].0;
+                    let r = self.row3(row, c[0]);
+                    mask |= ((r & 1) | ((r & 2) << 2) | ((r & 4) << 4)) << kb;
+                }
+            }
+        }
+        let mut heads = [(NONE, 0u8); 9];
+        let mut n = 0;
         while mask != 0 {
             let k = mask.trailing_zeros() as usize;
             mask &= mask - 1;
+            let h = self.head[cells[k]];
+            prefetch(&self.p[h as usize]);
+            heads[n] = (h, k as u8);
+            n += 1;
+        }
+        for &(h, k) in &heads[..n] {
+            let k = k as usize;
             let mut shift = Vec3::zeros();
             shift[d] = sd;
             shift[a] = wa[k / 3].1;
             shift[b] = wb[k % 3].1;
-            self.scan_cell(i, &ri, &vi, si, cells[k], &shift, &mut best);
+            self.scan_list(i, &ri, &vi, si, h, &shift, &mut best);
         }
         if best.1 != before || best.0 != before_t {
             self.store_best(i, best);
@@ -605,6 +671,8 @@ impl Engine {
         if !te.is_finite() {
             return false;
         }
+        // i's calendar path is rewritten at the end of the event: start fetching it now
+        self.cal.prefetch_path(i);
         self.elapsed += te - self.t;
         self.t = te;
         if self.slot[i].cross_t <= self.slot[i].coll_t {
@@ -614,17 +682,16 @@ impl Engine {
             let (d, up) = ((code >> 1) as usize, code & 1 == 1);
             self.unlink(i);
             let mut c = self.slot[i].cc;
-            if up {
-                c[d] += 1;
-                if c[d] as usize == self.m {
-                    c[d] = 0;
-                    self.p[i].r[d] -= self.l;
-                }
-            } else if c[d] == 0 {
+            // the direction is random (a select, not a branch); wrapping is rare
+            let x = c[d] as i32 + if up { 1 } else { -1 };
+            if x == self.m as i32 {
+                c[d] = 0;
+                self.p[i].r[d] -= self.l;
+            } else if x < 0 {
                 c[d] = self.m as u16 - 1;
                 self.p[i].r[d] += self.l;
             } else {
-                c[d] -= 1;
+                c[d] = x as u16;
             }
             self.slot[i].cc = c;
             self.link(i);
@@ -637,6 +704,10 @@ impl Engine {
             Self::lap::<TIMED>(&mut clk, &mut st.calendar, self.timer_cost);
         } else {
             let j = self.slot[i].coll_j as usize;
+            self.cal.prefetch_path(j);
+            prefetch(&self.omega[i]);
+            prefetch(&self.omega[j]);
+            prefetch(&self.slot[j]);
             if self.p[j].tag != self.slot[i].coll_tag {
                 self.counts.stale += 1;
                 self.drift(i);
