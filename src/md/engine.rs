@@ -75,6 +75,19 @@ pub struct Slot {
     pub cross_d: u16,
 }
 
+/// The 9 cells that became neighbours after a crossing along axis `d` (eq. 3.3), in scan
+/// order `k = 3 ka + kb`, with their occupancy and image shifts.
+#[derive(Debug, Clone, Copy)]
+struct Slab {
+    cells: [usize; 9],
+    mask: u32,
+    /// Crossing axis d and the two others a = d+1, b = d+2 (mod 3).
+    axes: [usize; 3],
+    sd: f64,
+    sa: [f64; 3],
+    sb: [f64; 3],
+}
+
 /// Sampled stage timers of the event loop (one event in [`TIMED_EVERY`] is timed).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct StageTimes {
@@ -458,8 +471,7 @@ impl Engine {
             let c = dr.norm_squared() - self.sig2[si][sk];
             let dv2 = dv.norm_squared();
             let disc = b * b - dv2 * c;
-            // one rarely taken branch instead of a 50/50 one on the sign of b: approaching
-            // (b < 0) and not missing (D >= 0), eq. 2.2
+            // approaching (b < 0) and not missing (D >= 0), eq. 2.2
             if (ku != i) & self.active[si][sk] & (b < 0.0) & (disc >= 0.0) {
                 let dt = if c <= 0.0 { 0.0 } else { c / (disc.sqrt() - b) };
                 let te = self.t + dt;
@@ -538,14 +550,9 @@ impl Engine {
         sl.coll_tag = tag;
     }
 
-    /// After `i` entered a new cell moving along `d` (`up`), scan the 9 cells that just became
-    /// neighbours (eq. 3.3) and keep the earlier of them and the stored prediction.
-    fn predict_slab(&mut self, i: usize, d: usize, up: bool) {
-        let (ri, vi, si) = (self.p[i].r, self.p[i].v, self.p[i].species() as usize);
-        let c = self.slot[i].cc;
-        let mut best = (self.slot[i].coll_t, self.slot[i].coll_j);
-        let before_t = best.0;
-        let before = best.1;
+    /// The slab of 9 cells that became neighbours when a particle entered cell `c` moving
+    /// along `d` (`up`), with their occupancy (eq. 3.3).
+    fn slab(&self, c: [u16; 3], d: usize, up: bool) -> Slab {
         let (a, b) = ((d + 1) % 3, (d + 2) % 3);
         let (xd, sd) = self.wrap(c[d], if up { 1 } else { -1 });
         let wa = [self.wrap(c[a], -1), self.wrap(c[a], 0), self.wrap(c[a], 1)];
@@ -583,12 +590,43 @@ impl Engine {
                 }
             }
         }
+        Slab {
+            cells,
+            mask,
+            axes: [d, a, b],
+            sd,
+            sa: wa.map(|w| w.1),
+            sb: wb.map(|w| w.1),
+        }
+    }
+
+    /// Prefetch the heads of the occupied cells of a slab (ahead of [`Engine::predict_slab`]).
+    #[inline(always)]
+    fn prefetch_slab(&self, slab: &Slab) {
+        let mut mask = slab.mask;
+        while mask != 0 {
+            let k = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            prefetch(&self.head[slab.cells[k]]);
+        }
+    }
+
+    /// After `i` entered a new cell, scan the 9 cells of `slab` (eq. 3.3; built by
+    /// [`Engine::slab`] for the new cell before `i` moved between the lists, which does not
+    /// change the slab's occupancy) and keep the earlier of them and the stored prediction.
+    fn predict_slab(&mut self, i: usize, slab: &Slab) {
+        let (ri, vi, si) = (self.p[i].r, self.p[i].v, self.p[i].species() as usize);
+        let mut best = (self.slot[i].coll_t, self.slot[i].coll_j);
+        let before_t = best.0;
+        let before = best.1;
+        let [d, a, b] = slab.axes;
+        let mut mask = slab.mask;
         let mut heads = [(NONE, 0u8); 9];
         let mut n = 0;
         while mask != 0 {
             let k = mask.trailing_zeros() as usize;
             mask &= mask - 1;
-            let h = self.head[cells[k]];
+            let h = self.head[slab.cells[k]];
             prefetch(&self.p[h as usize]);
             heads[n] = (h, k as u8);
             n += 1;
@@ -596,9 +634,9 @@ impl Engine {
         for &(h, k) in &heads[..n] {
             let k = k as usize;
             let mut shift = Vec3::zeros();
-            shift[d] = sd;
-            shift[a] = wa[k / 3].1;
-            shift[b] = wb[k % 3].1;
+            shift[d] = slab.sd;
+            shift[a] = slab.sa[k / 3];
+            shift[b] = slab.sb[k % 3];
             self.scan_list(i, &ri, &vi, si, h, &shift, &mut best);
         }
         if best.1 != before || best.0 != before_t {
@@ -680,7 +718,6 @@ impl Engine {
             self.drift(i);
             let code = self.slot[i].cross_d;
             let (d, up) = ((code >> 1) as usize, code & 1 == 1);
-            self.unlink(i);
             let mut c = self.slot[i].cc;
             // the direction is random (a select, not a branch); wrapping is rare
             let x = c[d] as i32 + if up { 1 } else { -1 };
@@ -693,11 +730,16 @@ impl Engine {
             } else {
                 c[d] = x as u16;
             }
+            // start fetching the new cell's head and the slab's heads, then move lists
+            prefetch(&self.head[self.cell_index(c)]);
+            let slab = self.slab(c, d, up);
+            self.prefetch_slab(&slab);
+            self.unlink(i);
             self.slot[i].cc = c;
             self.link(i);
             self.predict_crossing(i);
             Self::lap::<TIMED>(&mut clk, &mut st.cells, self.timer_cost);
-            self.predict_slab(i, d, up);
+            self.predict_slab(i, &slab);
             Self::lap::<TIMED>(&mut clk, &mut st.predict, self.timer_cost);
             let k = self.key(i);
             self.cal.update(i, k);
