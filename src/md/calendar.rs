@@ -59,7 +59,7 @@ impl Calendar {
         let mut levels = Vec::new();
         let mut w = width;
         loop {
-            levels.push(vec![Group([EMPTY; 4]); w.div_ceil(4)]);
+            levels.push(super::pages::huge_vec(w.div_ceil(4), Group([EMPTY; 4])));
             if w == 1 {
                 break;
             }

@@ -8,6 +8,7 @@
 //! a stale slot is detected when it pops and `i` is re-predicted (lazy invalidation).
 
 use super::calendar::Calendar;
+use super::pages;
 use crate::collision::{PairRule, Vec3};
 use crate::model::ImpurityProblem;
 use std::time::Instant;
@@ -134,6 +135,9 @@ pub struct Engine {
     /// Spins.
     pub omega: Vec<Vec3>,
     pub(crate) slot: Vec<Slot>,
+    /// Buffers reused by [`Engine::sort_by_cells`] (kept so that they stay on huge pages).
+    spare_p: Vec<Particle>,
+    spare_slot: Vec<Slot>,
     pub(crate) head: Vec<u32>,
     /// Occupancy bitset of the cells (bit c set iff `head[c] != NONE`), 1/32 of the heads'
     /// size, so empty cells are skipped without loading their heads (md.md §3).
@@ -142,8 +146,8 @@ pub struct Engine {
     /// Current time (reset to 0 at every rescaling, eq. 4.3).
     pub t: f64,
     rules: [[PairRule; 2]; 2],
-    sig2: [[f64; 2]; 2],
-    active: [[bool; 2]; 2],
+    pub(crate) sig2: [[f64; 2]; 2],
+    pub(crate) active: [[bool; 2]; 2],
     /// Masses by internal species.
     pub mass: [f64; 2],
     /// Moments of inertia by internal species.
@@ -247,28 +251,33 @@ impl Engine {
             l,
             m,
             bnd,
-            p: (0..n)
-                .map(|i| Particle {
+            p: {
+                let mut p = Vec::with_capacity(n);
+                pages::advise(&mut p);
+                p.extend((0..n).map(|i| Particle {
                     r: r[i],
                     v: v[i],
                     t: 0.0,
                     tag: species[i] << 31,
                     next: NONE,
-                })
-                .collect(),
+                }));
+                p
+            },
             omega,
-            slot: vec![
+            slot: pages::huge_vec(
+                n,
                 Slot {
                     coll_t: f64::INFINITY,
                     cross_t: f64::INFINITY,
                     coll_j: NONE,
                     coll_tag: 0,
                     cc: [0; 3],
-                    cross_d: 0
-                };
-                n
-            ],
-            head: vec![NONE; m * m * m],
+                    cross_d: 0,
+                },
+            ),
+            spare_p: Vec::new(),
+            spare_slot: Vec::new(),
+            head: pages::huge_vec(m * m * m, NONE),
             occ: vec![0; (m * m * m).div_ceil(64)],
             cal: Calendar::new(n),
             t: 0.0,
@@ -914,22 +923,26 @@ impl Engine {
             inv[old as usize] = new as u32;
         }
         let map = |x: u32| if x == NONE { NONE } else { inv[x as usize] };
-        let p: Vec<Particle> = order
-            .iter()
-            .map(|&o| {
-                let mut q = self.p[o as usize];
-                q.next = map(q.next);
-                q
-            })
-            .collect();
-        let slot: Vec<Slot> = order
-            .iter()
-            .map(|&o| {
-                let mut q = self.slot[o as usize];
-                q.coll_j = map(q.coll_j);
-                q
-            })
-            .collect();
+        if self.spare_p.capacity() < n {
+            self.spare_p = Vec::with_capacity(n);
+            pages::advise(&mut self.spare_p);
+            self.spare_slot = Vec::with_capacity(n);
+            pages::advise(&mut self.spare_slot);
+        }
+        let mut p = std::mem::take(&mut self.spare_p);
+        p.clear();
+        p.extend(order.iter().map(|&o| {
+            let mut q = self.p[o as usize];
+            q.next = map(q.next);
+            q
+        }));
+        let mut slot = std::mem::take(&mut self.spare_slot);
+        slot.clear();
+        slot.extend(order.iter().map(|&o| {
+            let mut q = self.slot[o as usize];
+            q.coll_j = map(q.coll_j);
+            q
+        }));
         self.omega = order.iter().map(|&o| self.omega[o as usize]).collect();
         self.last_partner = order
             .iter()
@@ -940,8 +953,8 @@ impl Engine {
         for h in self.head.iter_mut() {
             *h = map(*h);
         }
-        self.p = p;
-        self.slot = slot;
+        self.spare_p = std::mem::replace(&mut self.p, p);
+        self.spare_slot = std::mem::replace(&mut self.slot, slot);
         for i in 0..n {
             let k = self.key(i);
             self.cal.set_unsorted(i, k);

@@ -12,7 +12,10 @@ pub mod calendar;
 pub mod checkpoint;
 pub mod detector;
 pub mod engine;
+#[cfg(test)]
+mod engine_tests;
 pub mod init;
+mod pages;
 mod report;
 pub mod run;
 mod settings;
