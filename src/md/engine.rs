@@ -492,17 +492,16 @@ impl Engine {
         }
     }
 
-    /// Wrapped cell coordinate and image shift of `c + d` (d in -1..=1).
+    /// Wrapped cell coordinates and image shifts of `c - 1, c, c + 1` (with selects instead of branches: coordinate -1 wraps to M-1 with shift -L, M to 0 with +L).
     #[inline(always)]
-    fn wrap(&self, c: u16, d: i32) -> (usize, f64) {
-        let x = c as i32 + d;
-        if x < 0 {
-            (self.m - 1, -self.l)
-        } else if x as usize >= self.m {
-            (0, self.l)
-        } else {
-            (x as usize, 0.0)
-        }
+    fn wrap3(&self, c: u16) -> ([usize; 3], [f64; 3]) {
+        let (c, m) = (c as usize, self.m);
+        let (first, last) = (c == 0, c + 1 == m);
+        let lo = if first { m - 1 } else { c.wrapping_sub(1) };
+        let hi = if last { 0 } else { c + 1 };
+        let slo = if first { -self.l } else { 0.0 };
+        let shi = if last { self.l } else { 0.0 };
+        ([lo, c, hi], [slo, 0.0, shi])
     }
 
     /// Re-predict the earliest collision of `i` over its 27 neighbour cells. The occupancy
@@ -512,9 +511,10 @@ impl Engine {
         let (ri, vi, si) = (self.p[i].r, self.p[i].v, self.p[i].species() as usize);
         let c = self.slot[i].cc;
         let m = self.m;
-        let x = [self.wrap(c[0], -1), self.wrap(c[0], 0), self.wrap(c[0], 1)];
-        let y = [self.wrap(c[1], -1), self.wrap(c[1], 0), self.wrap(c[1], 1)];
-        let z = [self.wrap(c[2], -1), self.wrap(c[2], 0), self.wrap(c[2], 1)];
+        let [x, y, z] = [0, 1, 2].map(|d| {
+            let (w, s) = self.wrap3(c[d]);
+            [(w[0], s[0]), (w[1], s[1]), (w[2], s[2])]
+        });
         let mut rows = [0usize; 9];
         let mut mask = 0u32;
         for kz in 0..3 {
@@ -562,10 +562,25 @@ impl Engine {
     /// The slab of 9 cells that became neighbours when a particle entered cell `c` moving
     /// along `d` (`up`), with their occupancy (eq. 3.3).
     fn slab(&self, c: [u16; 3], d: usize, up: bool) -> Slab {
-        let (a, b) = ((d + 1) % 3, (d + 2) % 3);
-        let (xd, sd) = self.wrap(c[d], if up { 1 } else { -1 });
-        let wa = [self.wrap(c[a], -1), self.wrap(c[a], 0), self.wrap(c[a], 1)];
-        let wb = [self.wrap(c[b], -1), self.wrap(c[b], 0), self.wrap(c[b], 1)];
+        match d {
+            0 => self.slab_along::<0>(c, up),
+            1 => self.slab_along::<1>(c, up),
+            _ => self.slab_along::<2>(c, up),
+        }
+    }
+
+    /// [`Engine::slab`] for a crossing along axis `D` (a constant, so that the axis
+    /// bookkeeping folds away).
+    #[inline(always)]
+    fn slab_along<const D: usize>(&self, c: [u16; 3], up: bool) -> Slab {
+        let d = D;
+        let (a, b) = ((D + 1) % 3, (D + 2) % 3);
+        let (cd, sdd) = self.wrap3(c[d]);
+        let (xd, sd) = if up { (cd[2], sdd[2]) } else { (cd[0], sdd[0]) };
+        let (ca, sa) = self.wrap3(c[a]);
+        let (cb, sb) = self.wrap3(c[b]);
+        let wa = [(ca[0], sa[0]), (ca[1], sa[1]), (ca[2], sa[2])];
+        let wb = [(cb[0], sb[0]), (cb[1], sb[1]), (cb[2], sb[2])];
         // cell index strides of the three axes
         let stride = [1, self.m, self.m * self.m];
         let base = xd * stride[d];
