@@ -1,6 +1,7 @@
 //! Cost per collision of the MD engine at phi = 0.02 (derivations/md.md §8):
 //! `cargo bench --bench md`. Throughput is in collisions; each iteration runs 10^4 collisions
-//! and then restores the initial energy by one rescaling (eq. 4.2), as the HCS driver does.
+//! and then restores the initial energy and zero momentum by one rescaling (eq. 4.2), as the
+//! HCS driver does (hosts only, mass 1).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use roughgas::md::{init, MdSettings};
@@ -34,9 +35,11 @@ fn bench(c: &mut Criterion) {
                     while e.collisions() < target {
                         e.step();
                     }
+                    // initial energy and zero momentum, as the HCS driver (eq. 4.2)
                     let sc = (e0 / e.energy()).sqrt();
-                    if (sc - 1.0).abs() > 1e-12 {
-                        e.rescale(sc, roughgas::collision::Vec3::zeros());
+                    let u = e.momentum() / hosts as f64;
+                    if (sc - 1.0).abs() > 1e-12 || u.norm() > 1e-12 {
+                        e.rescale(sc, u);
                     }
                 })
             });

@@ -2,8 +2,8 @@
 //! `cargo run --release --example md_speed -- [hosts] [collisions] [case] [cell_factor] [impurities]`
 //! with case `smooth` (elastic smooth) or `rough` (alpha 0.9, beta -0.5; impurities of the seed scene: size ratio 1.25, mass ratio 1.25^3). Prints wall-clock
 //! and CPU rates, events and crossings per collision, and the 1-minute load average.
-//! Lattice melting (2 collisions per particle) is excluded; energy is restored every
-//! collision per particle as in the HCS driver.
+//! Lattice melting (2 collisions per particle) is excluded; energy is restored and momentum
+//! removed every collision per particle as in the HCS driver.
 
 use roughgas::md::{init, MdSettings};
 use roughgas::ImpurityProblem;
@@ -37,6 +37,7 @@ fn main() {
     };
     let mut e = init::start(&p, &s).unwrap();
     let e0 = e.energy();
+    let mtot: f64 = e.p.iter().map(|q| e.mass[q.species() as usize]).sum();
     while e.collisions() < 2 * hosts as u64 {
         e.step();
     }
@@ -49,9 +50,11 @@ fn main() {
         while e.collisions() < target {
             e.step();
         }
+        // as the HCS driver (md.md eq. 4.2): initial energy, zero momentum
         let sc = (e0 / e.energy()).sqrt();
-        if (sc - 1.0).abs() > 1e-12 {
-            e.rescale(sc, roughgas::collision::Vec3::zeros());
+        let u = e.momentum() / mtot;
+        if (sc - 1.0).abs() > 1e-12 || u.norm() > 1e-12 {
+            e.rescale(sc, u);
         }
         e.sort_by_cells();
     }

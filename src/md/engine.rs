@@ -492,7 +492,8 @@ impl Engine {
         }
     }
 
-    /// Wrapped cell coordinates and image shifts of `c - 1, c, c + 1` (with selects instead of branches: coordinate -1 wraps to M-1 with shift -L, M to 0 with +L).
+    /// Wrapped cell coordinates and image shifts of `c - 1, c, c + 1`, with selects instead
+    /// of branches: coordinate -1 wraps to M - 1 with shift -L, M wraps to 0 with shift +L.
     #[inline(always)]
     fn wrap3(&self, c: u16) -> ([usize; 3], [f64; 3]) {
         let (c, m) = (c as usize, self.m);
