@@ -6,6 +6,11 @@
 //! cell crossing `cross_t`; the calendar key is the smaller of the two. When `j` changes it
 //! re-predicts against all its neighbours, so an earlier `i`-`j` collision lands in `j`'s slot;
 //! a stale slot is detected when it pops and `i` is re-predicted (lazy invalidation).
+//!
+//! Cells (md.md §3, eq. 3.1a): singly linked lists plus one occupancy bit per cell; scans
+//! visit only occupied cells, in the order of a plain loop over all of them. Memory layout and
+//! prefetching (md.md eq. 4.4) change no result: the trajectory is bit-identical to the
+//! straightforward loops (`examples/md_speed.rs` prints a fingerprint of the state).
 
 use super::calendar::Calendar;
 use super::pages;
