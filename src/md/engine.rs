@@ -578,6 +578,7 @@ impl Engine {
     /// [`Engine::slab`] for a crossing along axis `D` (a constant, so that the axis
     /// bookkeeping folds away).
     #[inline(always)]
+    #[allow(clippy::needless_range_loop)]
     fn slab_along<const D: usize>(&self, c: [u16; 3], up: bool) -> Slab {
         let d = D;
         let (a, b) = ((D + 1) % 3, (D + 2) % 3);
