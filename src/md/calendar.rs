@@ -59,7 +59,7 @@ impl Calendar {
         let mut levels = Vec::new();
         let mut w = width;
         loop {
-            levels.push(vec![Group([EMPTY; 4]); w.div_ceil(4)]);
+            levels.push(super::pages::huge_vec(w.div_ceil(4), Group([EMPTY; 4])));
             if w == 1 {
                 break;
             }
@@ -111,6 +111,16 @@ impl Calendar {
                 return;
             }
             *slot = w;
+        }
+    }
+
+    /// Prefetch the groups on the path of `i` below the top levels (which stay cached), ahead
+    /// of an [`Calendar::update`] of `i`.
+    #[inline(always)]
+    pub fn prefetch_path(&self, i: usize) {
+        let top = self.levels.len().saturating_sub(3);
+        for h in 0..top {
+            super::engine::prefetch(&self.levels[h][i >> (2 * h + 2)]);
         }
     }
 

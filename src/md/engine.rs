@@ -6,8 +6,14 @@
 //! cell crossing `cross_t`; the calendar key is the smaller of the two. When `j` changes it
 //! re-predicts against all its neighbours, so an earlier `i`-`j` collision lands in `j`'s slot;
 //! a stale slot is detected when it pops and `i` is re-predicted (lazy invalidation).
+//!
+//! Cells (md.md §3, eq. 3.1a): singly linked lists plus one occupancy bit per cell; scans
+//! visit only occupied cells, in the order of a plain loop over all of them. Memory layout and
+//! prefetching (md.md eq. 4.4) change no result: the trajectory is bit-identical to the
+//! straightforward loops (`examples/md_speed.rs` prints a fingerprint of the state).
 
 use super::calendar::Calendar;
+use super::pages;
 use crate::collision::{PairRule, Vec3};
 use crate::model::ImpurityProblem;
 use std::time::Instant;
@@ -23,7 +29,7 @@ pub const IMPURITY: u32 = 1;
 /// packed in `tag`, and the next particle of its cell list. 64 bytes: one cache line, so a
 /// cell scan touches one line per neighbour.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-#[repr(C)]
+#[repr(C, align(64))]
 pub struct Particle {
     /// Position at local time `t` (inside its cell up to round-off).
     pub r: Vec3,
@@ -57,9 +63,9 @@ impl Particle {
     }
 }
 
-/// Pending events of one particle (40 bytes, one access per event).
+/// Pending events of one particle (32 bytes, aligned: two per cache line, one access per event).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-#[repr(C)]
+#[repr(C, align(32))]
 pub struct Slot {
     /// Earliest predicted collision time (`inf` if none).
     pub coll_t: f64,
@@ -69,10 +75,23 @@ pub struct Slot {
     pub coll_j: u32,
     /// Partner's tag when predicted (valid while unchanged).
     pub coll_tag: u32,
-    /// Cell coordinates.
-    pub cc: [u32; 3],
+    /// Cell coordinates (M <= 1024 cells per side).
+    pub cc: [u16; 3],
     /// Crossing: `2 d + (1 if upwards)`.
-    pub cross_d: u32,
+    pub cross_d: u16,
+}
+
+/// The 9 cells that became neighbours after a crossing along axis `d` (eq. 3.3), in scan
+/// order `k = 3 ka + kb`, with their occupancy and image shifts.
+#[derive(Debug, Clone, Copy)]
+struct Slab {
+    cells: [usize; 9],
+    mask: u32,
+    /// Crossing axis d and the two others a = d+1, b = d+2 (mod 3).
+    axes: [usize; 3],
+    sd: f64,
+    sa: [f64; 3],
+    sb: [f64; 3],
 }
 
 /// Sampled stage timers of the event loop (one event in [`TIMED_EVERY`] is timed).
@@ -121,14 +140,19 @@ pub struct Engine {
     /// Spins.
     pub omega: Vec<Vec3>,
     pub(crate) slot: Vec<Slot>,
+    /// Buffers reused by [`Engine::sort_by_cells`] (kept so that they stay on huge pages).
+    spare_p: Vec<Particle>,
+    spare_slot: Vec<Slot>,
     pub(crate) head: Vec<u32>,
-    pub(crate) prev: Vec<u32>,
+    /// Occupancy bitset of the cells (bit c set iff `head[c] != NONE`), 1/32 of the heads'
+    /// size, so empty cells are skipped without loading their heads (md.md §3).
+    pub(crate) occ: Vec<u64>,
     pub(crate) cal: Calendar,
     /// Current time (reset to 0 at every rescaling, eq. 4.3).
     pub t: f64,
     rules: [[PairRule; 2]; 2],
-    sig2: [[f64; 2]; 2],
-    active: [[bool; 2]; 2],
+    pub(crate) sig2: [[f64; 2]; 2],
+    pub(crate) active: [[bool; 2]; 2],
     /// Masses by internal species.
     pub mass: [f64; 2],
     /// Moments of inertia by internal species.
@@ -161,6 +185,20 @@ fn timer_cost() -> f64 {
         last = std::hint::black_box(Instant::now());
     }
     (last - t0).as_secs_f64() / 1000.0
+}
+
+/// Hint the CPU to fetch the cache line of `x` (no-op off x86-64).
+#[inline(always)]
+pub(crate) fn prefetch<T>(x: &T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch has no architectural effect; `x` is a valid reference
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(
+            x as *const T as *const i8,
+        );
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = x;
 }
 
 #[inline(always)]
@@ -218,29 +256,34 @@ impl Engine {
             l,
             m,
             bnd,
-            p: (0..n)
-                .map(|i| Particle {
+            p: {
+                let mut p = Vec::with_capacity(n);
+                pages::advise(&mut p);
+                p.extend((0..n).map(|i| Particle {
                     r: r[i],
                     v: v[i],
                     t: 0.0,
                     tag: species[i] << 31,
                     next: NONE,
-                })
-                .collect(),
+                }));
+                p
+            },
             omega,
-            slot: vec![
+            slot: pages::huge_vec(
+                n,
                 Slot {
                     coll_t: f64::INFINITY,
                     cross_t: f64::INFINITY,
                     coll_j: NONE,
                     coll_tag: 0,
                     cc: [0; 3],
-                    cross_d: 0
-                };
-                n
-            ],
-            head: vec![NONE; m * m * m],
-            prev: vec![NONE; n],
+                    cross_d: 0,
+                },
+            ),
+            spare_p: Vec::new(),
+            spare_slot: Vec::new(),
+            head: pages::huge_vec(m * m * m, NONE),
+            occ: vec![0; (m * m * m).div_ceil(64)],
             cal: Calendar::new(n),
             t: 0.0,
             rules,
@@ -261,10 +304,10 @@ impl Engine {
             timer_cost: timer_cost(),
         };
         for i in 0..n {
-            let mut c = [0u32; 3];
+            let mut c = [0u16; 3];
             for d in 0..3 {
                 let k = (e.p[i].r[d] / w).floor();
-                c[d] = (k.max(0.0) as usize).min(m - 1) as u32;
+                c[d] = (k.max(0.0) as usize).min(m - 1) as u16;
             }
             e.slot[i].cc = c;
             e.link(i);
@@ -290,34 +333,91 @@ impl Engine {
     }
 
     #[inline(always)]
-    fn cell_index(&self, c: [u32; 3]) -> usize {
+    pub(crate) fn cell_index(&self, c: [u16; 3]) -> usize {
         c[0] as usize + self.m * (c[1] as usize + self.m * c[2] as usize)
     }
 
+    /// Put `i` at the head of the list of its cell `slot[i].cc`.
     #[inline(always)]
     fn link(&mut self, i: usize) {
         let c = self.cell_index(self.slot[i].cc);
         let h = self.head[c];
         self.p[i].next = h;
-        self.prev[i] = NONE;
-        if h != NONE {
-            self.prev[h as usize] = i as u32;
-        }
         self.head[c] = i as u32;
+        self.occ[c >> 6] |= 1 << (c & 63);
     }
 
+    /// Remove `i` from the list of its cell. The lists are singly linked: cells hold ~0.3-3
+    /// particles at low density, so walking to `i` is cheaper than keeping back links.
     #[inline(always)]
     fn unlink(&mut self, i: usize) {
-        let (pv, nx) = (self.prev[i], self.p[i].next);
-        if pv != NONE {
-            self.p[pv as usize].next = nx;
-        } else {
-            let c = self.cell_index(self.slot[i].cc);
+        let c = self.cell_index(self.slot[i].cc);
+        let nx = self.p[i].next;
+        let mut k = self.head[c];
+        if k == i as u32 {
             self.head[c] = nx;
+            if nx == NONE {
+                self.occ[c >> 6] &= !(1 << (c & 63));
+            }
+            return;
         }
-        if nx != NONE {
-            self.prev[nx as usize] = pv;
+        while k != NONE {
+            let pk = &mut self.p[k as usize];
+            if pk.next == i as u32 {
+                pk.next = nx;
+                return;
+            }
+            k = pk.next;
         }
+        debug_assert!(false, "particle {i} not in the list of its cell");
+    }
+
+    /// The particle preceding `i` in its cell list ([`NONE`] at the head); for checkpoints,
+    /// which store the lists with back links.
+    pub(crate) fn prev_of(&self, i: usize) -> u32 {
+        let mut k = self.head[self.cell_index(self.slot[i].cc)];
+        let mut prev = NONE;
+        while k != NONE && k != i as u32 {
+            prev = k;
+            k = self.p[k as usize].next;
+        }
+        prev
+    }
+
+    /// Recompute the occupancy bitset from the cell heads.
+    pub(crate) fn rebuild_occupancy(&mut self) {
+        self.occ.iter_mut().for_each(|w| *w = 0);
+        for (c, &h) in self.head.iter().enumerate() {
+            if h != NONE {
+                self.occ[c >> 6] |= 1 << (c & 63);
+            }
+        }
+    }
+
+    /// Occupancy of cells `x-1, x, x+1` (wrapped) of the x-row starting at cell index `row`,
+    /// as bits 0, 1, 2. Inside the row the three bits are adjacent in the bitset and are read
+    /// with one shift (two words when they straddle one).
+    #[inline(always)]
+    fn row3(&self, row: usize, x: u16) -> u32 {
+        let x = x as usize;
+        if x >= 1 && x + 1 < self.m {
+            let p = row + x - 1;
+            let (w, o) = (p >> 6, p & 63);
+            let mut bits = self.occ[w] >> o;
+            if o > 61 {
+                bits |= self.occ[w + 1] << (64 - o);
+            }
+            (bits & 7) as u32
+        } else {
+            let (x0, x2) = if x == 0 { (self.m - 1, 1) } else { (x - 1, 0) };
+            self.occupied(row + x0) | self.occupied(row + x) << 1 | self.occupied(row + x2) << 2
+        }
+    }
+
+    /// Is cell `c` occupied (0 or 1)?
+    #[inline(always)]
+    fn occupied(&self, c: usize) -> u32 {
+        ((self.occ[c >> 6] >> (c & 63)) & 1) as u32
     }
 
     /// Bring particle `i` to the current time.
@@ -342,94 +442,112 @@ impl Engine {
         let p = &self.p[i];
         let c = self.slot[i].cc;
         let mut best = f64::INFINITY;
-        let mut code = 0u32;
+        let mut code = 0u16;
+        // branch-free (the signs of the velocity components are random, so branches on them
+        // mispredict half the time): the wall ahead, its time, `inf` when v_d = 0
         for d in 0..3 {
             let vd = p.v[d];
-            if vd > 0.0 {
-                let dt = (self.bnd[c[d] as usize + 1] - p.r[d]) / vd;
-                if dt < best {
-                    best = dt;
-                    code = (d as u32) << 1 | 1;
-                }
-            } else if vd < 0.0 {
-                let dt = (self.bnd[c[d] as usize] - p.r[d]) / vd;
-                if dt < best {
-                    best = dt;
-                    code = (d as u32) << 1;
-                }
-            }
+            let up = vd > 0.0;
+            let dt = (self.bnd[c[d] as usize + up as usize] - p.r[d]) / vd;
+            let dt = if vd != 0.0 { dt } else { f64::INFINITY };
+            let take = dt < best;
+            best = if take { dt } else { best };
+            code = if take {
+                (d as u16) << 1 | up as u16
+            } else {
+                code
+            };
         }
         self.slot[i].cross_t = self.t + best.max(0.0);
         self.slot[i].cross_d = code;
     }
 
-    /// Earliest contact of `i` with the particles of one cell (eq. 2.2).
+    /// Earliest contact of `i` with the particles of the list starting at `k` (eq. 2.2).
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    fn scan_cell(
+    fn scan_list(
         &self,
         i: usize,
         ri: &Vec3,
         vi: &Vec3,
         si: usize,
-        cell: usize,
+        mut k: u32,
         shift: &Vec3,
         best: &mut (f64, u32),
     ) {
-        let mut k = self.head[cell];
         while k != NONE {
             let ku = k as usize;
             let pk = &self.p[ku];
             let sk = pk.species() as usize;
-            if ku != i && self.active[si][sk] {
-                let dr = pk.r + pk.v * (self.t - pk.t) + shift - ri;
-                let dv = pk.v - vi;
-                let b = dr.dot(&dv);
-                if b < 0.0 {
-                    let c = dr.norm_squared() - self.sig2[si][sk];
-                    let dv2 = dv.norm_squared();
-                    let disc = b * b - dv2 * c;
-                    if disc >= 0.0 {
-                        let dt = if c <= 0.0 { 0.0 } else { c / (disc.sqrt() - b) };
-                        let te = self.t + dt;
-                        if te < best.0 {
-                            *best = (te, k);
-                        }
-                    }
+            let dr = pk.r + pk.v * (self.t - pk.t) + shift - ri;
+            let dv = pk.v - vi;
+            let b = dr.dot(&dv);
+            let c = dr.norm_squared() - self.sig2[si][sk];
+            let dv2 = dv.norm_squared();
+            let disc = b * b - dv2 * c;
+            // approaching (b < 0) and not missing (D >= 0), eq. 2.2
+            if (ku != i) & self.active[si][sk] & (b < 0.0) & (disc >= 0.0) {
+                let dt = if c <= 0.0 { 0.0 } else { c / (disc.sqrt() - b) };
+                let te = self.t + dt;
+                if te < best.0 {
+                    *best = (te, k);
                 }
             }
             k = pk.next;
         }
     }
 
-    /// Wrapped cell coordinate and image shift of `c + d` (d in -1..=1).
+    /// Wrapped cell coordinates and image shifts of `c - 1, c, c + 1`, with selects instead
+    /// of branches: coordinate -1 wraps to M - 1 with shift -L, M wraps to 0 with shift +L.
     #[inline(always)]
-    fn wrap(&self, c: u32, d: i32) -> (usize, f64) {
-        let x = c as i32 + d;
-        if x < 0 {
-            (self.m - 1, -self.l)
-        } else if x as usize >= self.m {
-            (0, self.l)
-        } else {
-            (x as usize, 0.0)
-        }
+    fn wrap3(&self, c: u16) -> ([usize; 3], [f64; 3]) {
+        let (c, m) = (c as usize, self.m);
+        let (first, last) = (c == 0, c + 1 == m);
+        let lo = if first { m - 1 } else { c.wrapping_sub(1) };
+        let hi = if last { 0 } else { c + 1 };
+        let slo = if first { -self.l } else { 0.0 };
+        let shi = if last { self.l } else { 0.0 };
+        ([lo, c, hi], [slo, 0.0, shi])
     }
 
-    /// Re-predict the earliest collision of `i` over its 27 neighbour cells.
+    /// Re-predict the earliest collision of `i` over its 27 neighbour cells. The occupancy
+    /// bits of the 27 cells are gathered into one mask first and only occupied cells are
+    /// visited, in the order dz, dy, dx (outer to inner) as a plain triple loop would.
     fn predict_full(&mut self, i: usize) {
         let (ri, vi, si) = (self.p[i].r, self.p[i].v, self.p[i].species() as usize);
         let c = self.slot[i].cc;
-        let mut best = (f64::INFINITY, NONE);
-        for dz in -1..=1 {
-            let (z, sz) = self.wrap(c[2], dz);
-            for dy in -1..=1 {
-                let (y, sy) = self.wrap(c[1], dy);
-                for dx in -1..=1 {
-                    let (x, sx) = self.wrap(c[0], dx);
-                    let cell = x + self.m * (y + self.m * z);
-                    self.scan_cell(i, &ri, &vi, si, cell, &Vec3::new(sx, sy, sz), &mut best);
-                }
+        let m = self.m;
+        let [x, y, z] = [0, 1, 2].map(|d| {
+            let (w, s) = self.wrap3(c[d]);
+            [(w[0], s[0]), (w[1], s[1]), (w[2], s[2])]
+        });
+        let mut rows = [0usize; 9];
+        let mut mask = 0u32;
+        for kz in 0..3 {
+            for ky in 0..3 {
+                let row = m * (y[ky].0 + m * z[kz].0);
+                rows[ky + 3 * kz] = row;
+                mask |= self.row3(row, c[0]) << (3 * (ky + 3 * kz));
             }
+        }
+        // gather the heads first (independent loads) and prefetch their particles, so the
+        // cache misses of the cells overlap instead of following one another
+        let mut heads = [(NONE, 0u8); 27];
+        let mut n = 0;
+        while mask != 0 {
+            let k = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            let h = self.head[rows[k / 3] + x[k % 3].0];
+            prefetch(&self.p[h as usize]);
+            heads[n] = (h, k as u8);
+            n += 1;
+        }
+        let mut best = (f64::INFINITY, NONE);
+        for &(h, k) in &heads[..n] {
+            let k = k as usize;
+            let (kx, ky, kz) = (k % 3, (k / 3) % 3, k / 9);
+            let shift = Vec3::new(x[kx].1, y[ky].1, z[kz].1);
+            self.scan_list(i, &ri, &vi, si, h, &shift, &mut best);
         }
         self.store_best(i, best);
     }
@@ -447,31 +565,110 @@ impl Engine {
         sl.coll_tag = tag;
     }
 
-    /// After `i` entered a new cell moving along `d` (`up`), scan the 9 cells that just became
-    /// neighbours (eq. 3.3) and keep the earlier of them and the stored prediction.
-    fn predict_slab(&mut self, i: usize, d: usize, up: bool) {
+    /// The slab of 9 cells that became neighbours when a particle entered cell `c` moving
+    /// along `d` (`up`), with their occupancy (eq. 3.3).
+    fn slab(&self, c: [u16; 3], d: usize, up: bool) -> Slab {
+        match d {
+            0 => self.slab_along::<0>(c, up),
+            1 => self.slab_along::<1>(c, up),
+            _ => self.slab_along::<2>(c, up),
+        }
+    }
+
+    /// [`Engine::slab`] for a crossing along axis `D` (a constant, so that the axis
+    /// bookkeeping folds away).
+    #[inline(always)]
+    #[allow(clippy::needless_range_loop)]
+    fn slab_along<const D: usize>(&self, c: [u16; 3], up: bool) -> Slab {
+        let d = D;
+        let (a, b) = ((D + 1) % 3, (D + 2) % 3);
+        let (cd, sdd) = self.wrap3(c[d]);
+        let (xd, sd) = if up { (cd[2], sdd[2]) } else { (cd[0], sdd[0]) };
+        let (ca, sa) = self.wrap3(c[a]);
+        let (cb, sb) = self.wrap3(c[b]);
+        let wa = [(ca[0], sa[0]), (ca[1], sa[1]), (ca[2], sa[2])];
+        let wb = [(cb[0], sb[0]), (cb[1], sb[1]), (cb[2], sb[2])];
+        // cell index strides of the three axes
+        let stride = [1, self.m, self.m * self.m];
+        let base = xd * stride[d];
+        let mut cells = [0usize; 9];
+        let mut mask = 0u32;
+        for ka in 0..3 {
+            for kb in 0..3 {
+                let k = 3 * ka + kb; // da outer, db inner
+                cells[k] = base + wa[ka].0 * stride[a] + wb[kb].0 * stride[b];
+            }
+        }
+        // occupancy bits in scan order k = 3 ka + kb: along x (d = 0) one bit per cell; for
+        // d = 1 the x axis is b (rows of three bits); for d = 2 it is a (bits spread by 3)
+        match d {
+            0 => {
+                for (k, &cell) in cells.iter().enumerate() {
+                    mask |= self.occupied(cell) << k;
+                }
+            }
+            1 => {
+                for ka in 0..3 {
+                    let row = cells[3 * ka] - wb[0].0;
+                    mask |= self.row3(row, c[0]) << (3 * ka);
+                }
+            }
+            _ => {
+                for kb in 0..3 {
+                    let row = cells[kb] - wa[0].0;
+                    let r = self.row3(row, c[0]);
+                    mask |= ((r & 1) | ((r & 2) << 2) | ((r & 4) << 4)) << kb;
+                }
+            }
+        }
+        Slab {
+            cells,
+            mask,
+            axes: [d, a, b],
+            sd,
+            sa: wa.map(|w| w.1),
+            sb: wb.map(|w| w.1),
+        }
+    }
+
+    /// Prefetch the heads of the occupied cells of a slab (ahead of [`Engine::predict_slab`]).
+    #[inline(always)]
+    fn prefetch_slab(&self, slab: &Slab) {
+        let mut mask = slab.mask;
+        while mask != 0 {
+            let k = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            prefetch(&self.head[slab.cells[k]]);
+        }
+    }
+
+    /// After `i` entered a new cell, scan the 9 cells of `slab` (eq. 3.3; built by
+    /// [`Engine::slab`] for the new cell before `i` moved between the lists, which does not
+    /// change the slab's occupancy) and keep the earlier of them and the stored prediction.
+    fn predict_slab(&mut self, i: usize, slab: &Slab) {
         let (ri, vi, si) = (self.p[i].r, self.p[i].v, self.p[i].species() as usize);
-        let c = self.slot[i].cc;
         let mut best = (self.slot[i].coll_t, self.slot[i].coll_j);
         let before_t = best.0;
         let before = best.1;
-        let (a, b) = ((d + 1) % 3, (d + 2) % 3);
-        let (xd, sd) = self.wrap(c[d], if up { 1 } else { -1 });
-        for da in -1..=1 {
-            let (xa, sa) = self.wrap(c[a], da);
-            for db in -1..=1 {
-                let (xb, sb) = self.wrap(c[b], db);
-                let mut cell3 = [0usize; 3];
-                let mut shift = Vec3::zeros();
-                cell3[d] = xd;
-                shift[d] = sd;
-                cell3[a] = xa;
-                shift[a] = sa;
-                cell3[b] = xb;
-                shift[b] = sb;
-                let cell = cell3[0] + self.m * (cell3[1] + self.m * cell3[2]);
-                self.scan_cell(i, &ri, &vi, si, cell, &shift, &mut best);
-            }
+        let [d, a, b] = slab.axes;
+        let mut mask = slab.mask;
+        let mut heads = [(NONE, 0u8); 9];
+        let mut n = 0;
+        while mask != 0 {
+            let k = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            let h = self.head[slab.cells[k]];
+            prefetch(&self.p[h as usize]);
+            heads[n] = (h, k as u8);
+            n += 1;
+        }
+        for &(h, k) in &heads[..n] {
+            let k = k as usize;
+            let mut shift = Vec3::zeros();
+            shift[d] = slab.sd;
+            shift[a] = slab.sa[k / 3];
+            shift[b] = slab.sb[k % 3];
+            self.scan_list(i, &ri, &vi, si, h, &shift, &mut best);
         }
         if best.1 != before || best.0 != before_t {
             self.store_best(i, best);
@@ -543,6 +740,8 @@ impl Engine {
         if !te.is_finite() {
             return false;
         }
+        // i's calendar path is rewritten at the end of the event: start fetching it now
+        self.cal.prefetch_path(i);
         self.elapsed += te - self.t;
         self.t = te;
         if self.slot[i].cross_t <= self.slot[i].coll_t {
@@ -550,31 +749,38 @@ impl Engine {
             self.drift(i);
             let code = self.slot[i].cross_d;
             let (d, up) = ((code >> 1) as usize, code & 1 == 1);
-            self.unlink(i);
             let mut c = self.slot[i].cc;
-            if up {
-                c[d] += 1;
-                if c[d] as usize == self.m {
-                    c[d] = 0;
-                    self.p[i].r[d] -= self.l;
-                }
-            } else if c[d] == 0 {
-                c[d] = self.m as u32 - 1;
+            // the direction is random (a select, not a branch); wrapping is rare
+            let x = c[d] as i32 + if up { 1 } else { -1 };
+            if x == self.m as i32 {
+                c[d] = 0;
+                self.p[i].r[d] -= self.l;
+            } else if x < 0 {
+                c[d] = self.m as u16 - 1;
                 self.p[i].r[d] += self.l;
             } else {
-                c[d] -= 1;
+                c[d] = x as u16;
             }
+            // start fetching the new cell's head and the slab's heads, then move lists
+            prefetch(&self.head[self.cell_index(c)]);
+            let slab = self.slab(c, d, up);
+            self.prefetch_slab(&slab);
+            self.unlink(i);
             self.slot[i].cc = c;
             self.link(i);
             self.predict_crossing(i);
             Self::lap::<TIMED>(&mut clk, &mut st.cells, self.timer_cost);
-            self.predict_slab(i, d, up);
+            self.predict_slab(i, &slab);
             Self::lap::<TIMED>(&mut clk, &mut st.predict, self.timer_cost);
             let k = self.key(i);
             self.cal.update(i, k);
             Self::lap::<TIMED>(&mut clk, &mut st.calendar, self.timer_cost);
         } else {
             let j = self.slot[i].coll_j as usize;
+            self.cal.prefetch_path(j);
+            prefetch(&self.omega[i]);
+            prefetch(&self.omega[j]);
+            prefetch(&self.slot[j]);
             if self.p[j].tag != self.slot[i].coll_tag {
                 self.counts.stale += 1;
                 self.drift(i);
@@ -739,24 +945,27 @@ impl Engine {
             inv[old as usize] = new as u32;
         }
         let map = |x: u32| if x == NONE { NONE } else { inv[x as usize] };
-        let p: Vec<Particle> = order
-            .iter()
-            .map(|&o| {
-                let mut q = self.p[o as usize];
-                q.next = map(q.next);
-                q
-            })
-            .collect();
-        let slot: Vec<Slot> = order
-            .iter()
-            .map(|&o| {
-                let mut q = self.slot[o as usize];
-                q.coll_j = map(q.coll_j);
-                q
-            })
-            .collect();
+        if self.spare_p.capacity() < n {
+            self.spare_p = Vec::with_capacity(n);
+            pages::advise(&mut self.spare_p);
+            self.spare_slot = Vec::with_capacity(n);
+            pages::advise(&mut self.spare_slot);
+        }
+        let mut p = std::mem::take(&mut self.spare_p);
+        p.clear();
+        p.extend(order.iter().map(|&o| {
+            let mut q = self.p[o as usize];
+            q.next = map(q.next);
+            q
+        }));
+        let mut slot = std::mem::take(&mut self.spare_slot);
+        slot.clear();
+        slot.extend(order.iter().map(|&o| {
+            let mut q = self.slot[o as usize];
+            q.coll_j = map(q.coll_j);
+            q
+        }));
         self.omega = order.iter().map(|&o| self.omega[o as usize]).collect();
-        self.prev = order.iter().map(|&o| map(self.prev[o as usize])).collect();
         self.last_partner = order
             .iter()
             .map(|&o| map(self.last_partner[o as usize]))
@@ -766,8 +975,8 @@ impl Engine {
         for h in self.head.iter_mut() {
             *h = map(*h);
         }
-        self.p = p;
-        self.slot = slot;
+        self.spare_p = std::mem::replace(&mut self.p, p);
+        self.spare_slot = std::mem::replace(&mut self.slot, slot);
         for i in 0..n {
             let k = self.key(i);
             self.cal.set_unsorted(i, k);
