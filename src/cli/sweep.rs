@@ -145,6 +145,39 @@ pub fn problem_at(
     a.resolve_over(base)
 }
 
+/// The problem at one value of the varied parameter over `fixed`, the problem already resolved
+/// from the scene and every fixed flag (e.g. the sweep's first point): the varied fields are
+/// replaced, the mass law applied, and the result validated. Equivalent to [`problem_at`]
+/// (tested) without re-resolving the flags at every point.
+pub fn vary(
+    fixed: &ImpurityProblem,
+    param: SweepParam,
+    value: f64,
+    law: Option<MassLaw>,
+) -> Result<ImpurityProblem> {
+    let (mut a22, mut b22) = (fixed.pair22.alpha, fixed.pair22.beta);
+    let (mut a12, mut b12) = (fixed.pair12.alpha, fixed.pair12.beta);
+    let (mut k1, mut k2) = (fixed.impurity.kappa, fixed.host.kappa);
+    let (mut mu, mut size) = (fixed.mass_ratio(), fixed.size_ratio());
+    match param {
+        SweepParam::Alpha => (a22, a12) = (value, value),
+        SweepParam::Beta => (b22, b12) = (value, value),
+        SweepParam::Kappa => (k1, k2) = (value, value),
+        SweepParam::Alpha22 => a22 = value,
+        SweepParam::Beta22 => b22 = value,
+        SweepParam::Alpha12 => a12 = value,
+        SweepParam::Beta12 => b12 = value,
+        SweepParam::Kappa1 => k1 = value,
+        SweepParam::Kappa2 => k2 = value,
+        SweepParam::MassRatio => mu = value,
+        SweepParam::SizeRatio => size = value,
+    }
+    if law == Some(MassLaw::EqualDensity) {
+        mu = size * size * size;
+    }
+    ImpurityProblem::new(a22, b22, a12, b12, k1, k2, mu, size)
+}
+
 /// The values of the varied parameter.
 pub fn sweep_values(from: f64, to: f64, points: u64, log: bool) -> Result<impl Fn(u64) -> f64> {
     for (name, v) in [("--from", from), ("--to", to)] {
@@ -305,10 +338,10 @@ fn write_sweep(
             .map(|c| {
                 let lo = start + c as u64 * SUB;
                 let hi = (lo + SUB).min(end);
-                let mut s = String::with_capacity((hi - lo) as usize * 128);
+                let mut s = String::with_capacity((hi - lo) as usize * 192);
                 for k in lo..hi {
                     let v = values(k);
-                    match problem_at(scene, &args.physics, args.vary, v, args.mass_law) {
+                    match vary(&base, args.vary, v, args.mass_law) {
                         Ok(p) => {
                             s.push_str(ryu::Buffer::new().format(v));
                             csv_row(&mut s, &p);
@@ -328,4 +361,52 @@ fn write_sweep(
         start = end;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `vary` over the resolved first point gives exactly the problem `problem_at` resolves from
+    /// the scene and the flags, for every parameter, with fixed flags that the varied one
+    /// overrides or not, and with the equal-density law.
+    #[test]
+    fn vary_equals_problem_at_for_every_parameter() {
+        let scene = ImpurityProblem::new(0.8, 0.1, 0.7, -0.3, 0.3, 0.5, 2.0, 1.5).unwrap();
+        let flags = PhysicsArgs {
+            alpha: Some(0.85),
+            beta22: Some(0.4),
+            kappa1: Some(0.2),
+            mass_ratio: Some(3.0),
+            ..Default::default()
+        };
+        let params = [
+            (SweepParam::Alpha, 0.6),
+            (SweepParam::Beta, -0.9),
+            (SweepParam::Kappa, 0.1),
+            (SweepParam::Alpha22, 0.95),
+            (SweepParam::Beta22, 0.9),
+            (SweepParam::Alpha12, 0.5),
+            (SweepParam::Beta12, -1.0),
+            (SweepParam::Kappa1, 0.6),
+            (SweepParam::Kappa2, 0.05),
+            (SweepParam::MassRatio, 0.01),
+            (SweepParam::SizeRatio, 4.0),
+        ];
+        for law in [None, Some(MassLaw::EqualDensity)] {
+            for (param, value) in params {
+                let first = problem_at(&scene, &flags, param, 0.5, law).unwrap();
+                let want = problem_at(&scene, &flags, param, value, law).unwrap();
+                assert_eq!(
+                    vary(&first, param, value, law).unwrap(),
+                    want,
+                    "{param:?} {law:?}"
+                );
+            }
+        }
+        // out of range: both reject
+        let first = problem_at(&scene, &flags, SweepParam::Alpha12, 0.5, None).unwrap();
+        assert!(vary(&first, SweepParam::Alpha12, 1.5, None).is_err());
+        assert!(problem_at(&scene, &flags, SweepParam::Alpha12, 1.5, None).is_err());
+    }
 }
