@@ -45,7 +45,13 @@ fn main() -> roughgas::Result<()> {
         ..Default::default()
     };
     // a value that does not exist (no impurities: no tau) is an empty field, never NaN
-    let num = |x: f64| if x.is_finite() { x.to_string() } else { String::new() };
+    let num = |x: f64| {
+        if x.is_finite() {
+            x.to_string()
+        } else {
+            String::new()
+        }
+    };
     let mut rows = Vec::new();
     let header = "kind,case,hosts,impurities,collisions_per_particle,collisions,events,crossings,wall_seconds,collisions_per_second,ns_per_collision,cpu_seconds,collisions_per_cpu_second,theta,theta_stderr,tau_tr,tau_tr_stderr,tau_rot,tau_rot_stderr,load_avg";
     let row = |kind: &str, case: &str, s: &MdSettings, r: &md::MdReport, cpu: f64| {
