@@ -369,3 +369,72 @@ fn every_branch_is_reported_and_classified() {
         assert!(roughgas::theory::polyroots::backward_error(&poly, b.root) < 1e-10);
     }
 }
+
+/// Very heavy impurities (m1/m2 = 1e9..1e18, equal size): the root of the quartic gives
+/// tau_rot only to a few digits or with the wrong sign (cancellation in eq. 2.7 and in the
+/// coefficients), and the solution must come from the polish on the balance equations
+/// (impurity-hcs.md §4.4). Checked independently: the rates at the reported ratios equal zeta,
+/// and the ratios follow the heavy-impurity power laws tau_tr ~ mu^3, tau_rot ~ mu^4 (the
+/// prefactors settle to 1e-6 over six decades). The code before session 2 reported
+/// "no positive root" at 1e12, 1e14 and 1e16.
+#[test]
+fn very_heavy_impurities_are_solved_on_the_balance_equations() {
+    let mut prefactors = vec![];
+    for k in 9..=18 {
+        let mu = 10f64.powi(k);
+        let p = ImpurityProblem::new(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, mu, 1.0).unwrap();
+        let h = impurity_hcs(&p);
+        let (tt, tr) = match (h.tau_tr(), h.tau_rot()) {
+            (Some(a), Some(b)) => (a, b),
+            _ => panic!("mu = 1e{k}: {:?} ({:?})", h.status(), h.reason),
+        };
+        let (theta, zeta) = host_of(&p);
+        let x = impurity_rates_at(&impurity_rates(&p), theta, tt, tr);
+        assert_relative_eq!(x.tr, zeta, max_relative = 1e-9);
+        assert_relative_eq!(x.rot, zeta, max_relative = 1e-9);
+        prefactors.push((k, tt / mu.powi(3), tr / mu.powi(4)));
+    }
+    let (_, a, b) = *prefactors.last().unwrap();
+    for &(_, pa, pb) in prefactors.iter().filter(|q| q.0 >= 12) {
+        assert_relative_eq!(pa, a, max_relative = 1e-6);
+        assert_relative_eq!(pb, b, max_relative = 1e-6);
+    }
+}
+
+/// Beyond the representable range (sigma1/sigma2 = 1e100, 1e300: the rates overflow; m1/m2 =
+/// 1e25, 1e300: tau_rot is lost to rounding) the outcome is the typed `Unresolved`, never a
+/// panic (the code before session 2 panicked at sigma1/sigma2 = 1e300), never a NaN root, and
+/// never a physical-sounding "no positive root"; the CLI prints no NaN.
+#[test]
+fn beyond_double_precision_the_verdict_is_unresolved_not_physics() {
+    use roughgas::theory::NoHcsReason;
+    for (mu, s) in [
+        (1.0, 1e100),
+        (1.0, 1e300),
+        (1e25, 1.0),
+        (1e300, 1.0),
+        (1e300, 1e-300),
+    ] {
+        let p = ImpurityProblem::new(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, mu, s).unwrap();
+        let h = impurity_hcs(&p);
+        assert_eq!(h.reason, Some(NoHcsReason::Unresolved), "mu {mu} size {s}");
+        assert!(h.physical.is_none());
+        for b in h.branches.iter() {
+            assert!(b.root.re.is_finite() && b.root.im.is_finite(), "{b:?}");
+        }
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_roughgas"))
+            .args([
+                "hcs",
+                "--mass-ratio",
+                &mu.to_string(),
+                "--size-ratio",
+                &s.to_string(),
+            ])
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+        let text = String::from_utf8(out.stdout).unwrap();
+        assert!(!text.contains("NaN") && !text.contains("inf"), "{text}");
+        assert!(text.contains("undecided in double precision"), "{text}");
+    }
+}

@@ -23,6 +23,7 @@ pub fn diverging_ratio(p: &ImpurityProblem, h: &ImpurityHcs) -> Option<&'static 
     match h.reason? {
         NoHcsReason::HostRotationDecoupled => Some("theta"),
         NoHcsReason::ImpurityRotationDecoupled => (h.host.zeta() > 0.0).then_some("tau_rot"),
+        NoHcsReason::Unresolved => None,
         NoHcsReason::NoPositiveRoot | NoHcsReason::NoStableRoot => {
             relax(p, RatioState::equal(), 1e5)
                 .ok()

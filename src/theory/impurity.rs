@@ -22,6 +22,13 @@ use serde::Serialize;
 /// the original balance equations then decides (impurity-hcs.md §4.3).
 pub const REAL_TOL: f64 = 1e-7;
 
+/// Mass and size ratios (m1/m2, sigma1/sigma2) inside which a "no positive root" verdict is
+/// trusted: `[1/RATIO_VERIFIED, RATIO_VERIFIED]` (impurity-hcs.md §4.4). Outside, the quartic's
+/// coefficients lose tau_rot to rounding (seen from m1/m2 ~ 9e19 on), and the verdict is reported as
+/// [`NoHcsReason::Unresolved`] rather than as physics; positive roots that polish onto the
+/// balance equations are reported at any ratio.
+pub const RATIO_VERIFIED: f64 = 1e15;
+
 /// Classification of one root.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -72,6 +79,11 @@ pub enum NoHcsReason {
     NoPositiveRoot,
     /// Positive roots exist, but every one is linearly unstable.
     NoStableRoot,
+    /// Double precision cannot decide: the polynomial's coefficients or roots are not finite
+    /// (parameters so extreme that the rates overflow), or a root with `T1tr > 0` has a
+    /// `tau_rot` lost to cancellation that no polish on the balance equations recovers
+    /// (impurity-hcs.md §4.4). Not a statement about the physics.
+    Unresolved,
 }
 
 impl NoHcsReason {
@@ -88,6 +100,9 @@ impl NoHcsReason {
                 "no real root of the quartic has T1tr > 0 and T1rot > 0: the impurity's energy exchange with the host cannot keep pace with the host's cooling, so a temperature ratio grows without bound"
             }
             NoHcsReason::NoStableRoot => "every positive fixed point of the scaled equations is linearly unstable",
+            NoHcsReason::Unresolved => {
+                "undecided in double precision: the parameters are so extreme that the HCS polynomial overflows or its root loses T1rot/T2rot to cancellation (this says nothing about the physics; the theory is validated for mass ratios 1e-3..1e3)"
+            }
         }
     }
 }
@@ -322,14 +337,30 @@ pub fn impurity_hcs_with_host(p: &ImpurityProblem, host: HostState) -> ImpurityH
         out.reason = Some(NoHcsReason::ImpurityRotationDecoupled);
         return out;
     }
+    if !bal.quartic.coeffs().iter().all(|c| c.is_finite()) {
+        out.reason = Some(NoHcsReason::Unresolved);
+        return out;
+    }
     let roots = all_roots(&bal.quartic);
+    if !roots
+        .roots
+        .iter()
+        .all(|z| z.re.is_finite() && z.im.is_finite())
+    {
+        out.method = Some(roots.method);
+        out.reason = Some(NoHcsReason::Unresolved);
+        return out;
+    }
     out.method = Some(roots.method);
     out.polynomial = bal.quartic.coeffs()[..=bal.quartic.degree().unwrap_or(0)]
         .iter()
         .copied()
         .collect();
+    let mut undecided = false;
     for z in roots.roots {
-        out.branches.push(classify(&bal, &r12, mu, theta, zeta, z));
+        let (b, lost) = classify(&bal, &r12, mu, theta, zeta, z);
+        undecided |= lost;
+        out.branches.push(b);
     }
     let stable: ArrayVec<usize, { CAP - 1 }> = (0..out.branches.len())
         .filter(|&k| out.branches[k].kind == RootKind::Stable)
@@ -352,12 +383,20 @@ pub fn impurity_hcs_with_host(p: &ImpurityProblem, host: HostState) -> ImpurityH
         None => {
             out.reason = Some(if out.positive_roots > 0 {
                 NoHcsReason::NoStableRoot
+            } else if undecided || !in_verified_range(p) {
+                NoHcsReason::Unresolved
             } else {
                 NoHcsReason::NoPositiveRoot
             });
         }
     }
     out
+}
+
+/// Whether both ratios lie in `[1/RATIO_VERIFIED, RATIO_VERIFIED]`.
+fn in_verified_range(p: &ImpurityProblem) -> bool {
+    let ok = |r: f64| (1.0 / RATIO_VERIFIED..=RATIO_VERIFIED).contains(&r);
+    ok(p.mass_ratio()) && ok(p.size_ratio())
 }
 
 fn classify(
@@ -367,7 +406,7 @@ fn classify(
     theta: f64,
     zeta: f64,
     z: Complex64,
-) -> Branch {
+) -> (Branch, bool) {
     let real = z.im.abs() <= REAL_TOL * modulus(z).max(1.0);
     let mut b = Branch {
         root: z,
@@ -380,7 +419,7 @@ fn classify(
         physical: false,
     };
     if !real {
-        return b;
+        return (b, false);
     }
     let x = z.re;
     b.root = Complex64::new(x, 0.0);
@@ -391,7 +430,7 @@ fn classify(
         // tau_rot only for information: the root is unphysical anyway
         let (y1, y2) = bal.tau_rot_both(x);
         b.tau_rot = y1.or(y2);
-        return b;
+        return (b, false);
     }
     let y = bal.tau_rot_all(x);
     let tr = y.best;
@@ -400,23 +439,43 @@ fn classify(
     // disagree in sign, try a ladder of starting values; a polish must stay on this root's
     // tau_tr (else it has converged to another branch)
     let same_root = |p: &(f64, f64, f64)| (p.0 / tt - 1.0).abs() < 1e-6;
-    let polished = match (tr, y.both) {
+    let ladder = || {
+        [
+            1e3, 1e9, 1e15, 1e21, 1e27, 1e33, 1e39, 1e45, 1e51, 1e57, 1e63,
+        ]
+        .into_iter()
+        .map(|y0| polish_on_balance(r12, mu, theta, zeta, tt, y0))
+        .find(|p| p.2 < 1e-10 && same_root(p))
+    };
+    let reliable = || bal.tau_rot_reliable(x);
+    let mut laddered = false;
+    let mut polished = match (tr, y.both) {
         (Some(tr), _) if tr > 0.0 => {
             Some(polish_on_balance(r12, mu, theta, zeta, tt, tr)).filter(same_root)
         }
-        (_, (Some(y1), Some(y2))) if y1 <= 0.0 && y2 <= 0.0 => None,
-        _ => [1e3, 1e9, 1e15, 1e21, 1e27]
-            .into_iter()
-            .map(|y0| polish_on_balance(r12, mu, theta, zeta, tt, y0))
-            .find(|p| p.2 < 1e-10 && same_root(p)),
+        (_, (Some(y1), Some(y2))) if y1 <= 0.0 && y2 <= 0.0 && reliable() => None,
+        _ => {
+            laddered = true;
+            ladder()
+        }
     };
+    // a T1tr > 0 root whose tau_rot double precision may have lost (§4.4): eq. 2.7 may be
+    // wrong by orders of magnitude, so restart from the ladder; if nothing polishes, undecided
+    let mut undecided = false;
+    if !polished.is_some_and(|p| p.2 <= 1e-6) {
+        let positive = tr.is_some_and(|t| t > 0.0);
+        undecided = positive || !reliable();
+        if undecided && !laddered {
+            polished = ladder().or(polished);
+        }
+    }
     let Some((tt, tr, res)) = polished else {
-        return b;
+        return (b, undecided);
     };
     if res > 1e-6 {
         // not a solution of the balance equations after all
         b.residual = Some(res);
-        return b;
+        return (b, undecided);
     }
     let x = (1.0 + tt / mu).sqrt();
     b.root = Complex64::new(x, 0.0);
@@ -432,7 +491,7 @@ fn classify(
     } else {
         RootKind::Unstable
     };
-    b
+    (b, false)
 }
 
 /// Several stable positive roots: choose the one the scaled evolution reaches from equal
