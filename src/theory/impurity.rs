@@ -393,6 +393,25 @@ pub fn impurity_hcs_with_host(p: &ImpurityProblem, host: HostState) -> ImpurityH
     out
 }
 
+/// Polish from the ladder of starting values `y0 = 1e3, 1e9, ..., 1e63` (impurity-hcs.md §4.4);
+/// the first that solves the balance equations (residual < 1e-10) on this root's tau_tr.
+#[cold]
+#[inline(never)]
+fn polish_ladder(
+    r12: &PairRates,
+    mu: f64,
+    theta: f64,
+    zeta: f64,
+    tt: f64,
+) -> Option<(f64, f64, f64)> {
+    [
+        1e3, 1e9, 1e15, 1e21, 1e27, 1e33, 1e39, 1e45, 1e51, 1e57, 1e63,
+    ]
+    .into_iter()
+    .map(|y0| polish_on_balance(r12, mu, theta, zeta, tt, y0))
+    .find(|p| p.2 < 1e-10 && (p.0 / tt - 1.0).abs() < 1e-6)
+}
+
 /// Whether both ratios lie in `[1/RATIO_VERIFIED, RATIO_VERIFIED]`.
 fn in_verified_range(p: &ImpurityProblem) -> bool {
     let ok = |r: f64| (1.0 / RATIO_VERIFIED..=RATIO_VERIFIED).contains(&r);
@@ -439,21 +458,22 @@ fn classify(
     // disagree in sign, try a ladder of starting values; a polish must stay on this root's
     // tau_tr (else it has converged to another branch)
     let same_root = |p: &(f64, f64, f64)| (p.0 / tt - 1.0).abs() < 1e-6;
-    let ladder = || {
-        [
-            1e3, 1e9, 1e15, 1e21, 1e27, 1e33, 1e39, 1e45, 1e51, 1e57, 1e63,
-        ]
-        .into_iter()
-        .map(|y0| polish_on_balance(r12, mu, theta, zeta, tt, y0))
-        .find(|p| p.2 < 1e-10 && same_root(p))
-    };
+    let ladder = || polish_ladder(r12, mu, theta, zeta, tt);
     let reliable = || bal.tau_rot_reliable(x);
     let mut laddered = false;
     let mut polished = match (tr, y.both) {
         (Some(tr), _) if tr > 0.0 => {
             Some(polish_on_balance(r12, mu, theta, zeta, tt, tr)).filter(same_root)
         }
-        (_, (Some(y1), Some(y2))) if y1 <= 0.0 && y2 <= 0.0 && reliable() => None,
+        // both determinations negative and agreeing to 1e-6: two independent equations
+        // give the same unphysical y, so it is not rounding; otherwise the full test (§4.4)
+        (_, (Some(y1), Some(y2)))
+            if y1 <= 0.0
+                && y2 <= 0.0
+                && ((y1 - y2).abs() <= 1e-6 * y1.abs().max(y2.abs()) || reliable()) =>
+        {
+            None
+        }
         _ => {
             laddered = true;
             ladder()

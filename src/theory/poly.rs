@@ -62,6 +62,18 @@ impl Poly {
     pub fn eval(&self, x: f64) -> f64 {
         self.c.iter().rev().fold(0.0, |acc, &a| acc * x + a)
     }
+    /// `(p(x), p'(x), sum_k |c_k| |x|^k)` in one Horner pass (finite x).
+    #[inline]
+    pub fn eval_with_derivative(&self, x: f64) -> (f64, f64, f64) {
+        let (mut p, mut d, mut a) = (0.0, 0.0, 0.0);
+        let ax = x.abs();
+        for &c in self.c.iter().rev() {
+            d = d * x + p;
+            p = p * x + c;
+            a = a * ax + c.abs();
+        }
+        (p, d, a)
+    }
     /// Evaluate at complex, finite z (Horner).
     #[inline]
     pub fn eval_c(&self, z: Complex64) -> Complex64 {
@@ -238,6 +250,12 @@ mod tests {
         }
         assert_eq!((p * q).degree(), Some(4));
         assert_eq!(p.derivative().coeffs()[..2], [-2.0, 1.0]);
+        for &x in &[-1.3, 0.0, 0.7, 2.9] {
+            let (v, d, a) = (p * q).eval_with_derivative(x);
+            assert!((v - (p * q).eval(x)).abs() < 1e-12);
+            assert!((d - (p * q).derivative().eval(x)).abs() < 1e-12);
+            assert!((a - (p * q).eval_abs(x.abs())).abs() < 1e-12);
+        }
     }
 
     #[test]

@@ -144,11 +144,11 @@ impl ImpurityBalance {
     /// significant digits (impurity-hcs.md §4.4): for its L and R, the larger of the
     /// cancellation in their sums (scale / |value|) and their sensitivity to a rounding of x
     /// (|x p'(x)| / |p(x)|) stays below 1e12. Only called when a root's tau_rot is in doubt.
+    #[inline(never)]
     pub fn tau_rot_reliable(&self, x: f64) -> bool {
-        let ax = x.abs();
         let cond = |p: &Poly| {
-            let v = p.eval(x).abs();
-            (p.eval_abs(ax) / v).max((x * p.derivative().eval(x)).abs() / v)
+            let (v, d, scale) = p.eval_with_derivative(x);
+            scale.max((x * d).abs()) / v.abs()
         };
         let c1 = cond(&self.e1.l).max(cond(&self.e1.r));
         let c2 = cond(&self.e2.l).max(cond(&self.e2.r));
