@@ -101,7 +101,7 @@ impl NoHcsReason {
             }
             NoHcsReason::NoStableRoot => "every positive fixed point of the scaled equations is linearly unstable",
             NoHcsReason::Unresolved => {
-                "undecided in double precision: the parameters are so extreme that the HCS polynomial overflows or its root loses T1rot/T2rot to cancellation (this says nothing about the physics; the theory is validated for mass ratios 1e-3..1e3)"
+                "undecided in double precision: the parameters are so extreme that the HCS polynomial overflows or its root loses T1rot/T2rot to cancellation (this says nothing about the physics; see derivations/impurity-hcs.md §4.4)"
             }
         }
     }
