@@ -409,7 +409,13 @@ fn polish_ladder(
     ]
     .into_iter()
     .map(|y0| polish_on_balance(r12, mu, theta, zeta, tt, y0))
-    .find(|p| p.2 < 1e-10 && (p.0 / tt - 1.0).abs() < 1e-6)
+    .find(|p| p.2 < 1e-10 && on_root(p.0, tt))
+}
+
+/// A polish stayed on the root with `tau_tr = tt` (else it converged to another branch).
+#[inline]
+fn on_root(polished_tt: f64, tt: f64) -> bool {
+    (polished_tt / tt - 1.0).abs() < 1e-6
 }
 
 /// Whether both ratios lie in `[1/RATIO_VERIFIED, RATIO_VERIFIED]`.
@@ -457,9 +463,10 @@ fn classify(
     // eq. 2.7 can lose tau_rot to cancellation (beta12 -> -1): when its two determinations
     // disagree in sign, try a ladder of starting values; a polish must stay on this root's
     // tau_tr (else it has converged to another branch)
-    let same_root = |p: &(f64, f64, f64)| (p.0 / tt - 1.0).abs() < 1e-6;
+    let same_root = |p: &(f64, f64, f64)| on_root(p.0, tt);
     let ladder = || polish_ladder(r12, mu, theta, zeta, tt);
-    let reliable = || bal.tau_rot_reliable(x);
+    let reliability = std::cell::OnceCell::new(); // computed at most once, only when in doubt
+    let reliable = || *reliability.get_or_init(|| bal.tau_rot_reliable(x));
     let mut laddered = false;
     let mut polished = match (tr, y.both) {
         (Some(tr), _) if tr > 0.0 => {

@@ -47,6 +47,13 @@ pub struct TauRot {
     pub both: (Option<f64>, Option<f64>),
 }
 
+/// `y = -L/R` from one balance `L + R y = 0` (eq. 2.7); `None` where R vanishes or y is not
+/// finite.
+#[inline]
+fn y_from(l: f64, r: f64) -> Option<f64> {
+    (r != 0.0).then(|| -l / r).filter(|y| y.is_finite())
+}
+
 /// Impurity-host rate forms (i = impurity, j = host, n2 = 1).
 pub fn impurity_rates(p: &ImpurityProblem) -> PairRates {
     PairRates::new(&p.impurity, &p.host, &p.pair12, 1.0)
@@ -90,10 +97,9 @@ impl ImpurityBalance {
 
     /// Both determinations of y (eq. 2.7): `-L1/R1` and `-L2/R2` (`None` where R vanishes).
     pub fn tau_rot_both(&self, x: f64) -> (Option<f64>, Option<f64>) {
-        let q = |l: f64, r: f64| (r != 0.0).then(|| -l / r).filter(|y| y.is_finite());
         (
-            q(self.e1.l.eval(x), self.e1.r.eval(x)),
-            q(self.e2.l.eval(x), self.e2.r.eval(x)),
+            y_from(self.e1.l.eval(x), self.e1.r.eval(x)),
+            y_from(self.e2.l.eval(x), self.e2.r.eval(x)),
         )
     }
 
@@ -112,8 +118,7 @@ impl ImpurityBalance {
             self.e2.l.eval(x),
             self.e2.r.eval(x),
         );
-        let q = |l: f64, r: f64| (r != 0.0).then(|| -l / r).filter(|y| y.is_finite());
-        let both = (q(l1, r1), q(l2, r2));
+        let both = (y_from(l1, r1), y_from(l2, r2));
         let ax = x.abs();
         let (s1, s2) = (self.e1.r.eval_abs(ax), self.e2.r.eval_abs(ax));
         // relative size of the y-coefficient in each equation
@@ -128,16 +133,13 @@ impl ImpurityBalance {
             0.0
         };
         let best = if w1 >= w2 && r1 != 0.0 {
-            Some(-l1 / r1)
+            both.0
         } else if r2 != 0.0 {
-            Some(-l2 / r2)
+            both.1
         } else {
             None
         };
-        TauRot {
-            best: best.filter(|y| y.is_finite()),
-            both,
-        }
+        TauRot { best, both }
     }
 
     /// Whether at least one determination of y at the root x (eq. 2.7) keeps about 4
