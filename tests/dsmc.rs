@@ -451,6 +451,7 @@ fn centre_of_mass_drift_is_removed_and_would_corrupt_temperatures() {
         &ReplicaOptions {
             remove_drift: false,
             keep_state: true,
+            ..Default::default()
         },
         &|| {},
     );

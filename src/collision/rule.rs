@@ -16,6 +16,7 @@
 //! `omega_j' = omega_j + (sigma_j/2) sigma_hat x J / I_j` (eq. 2.5).
 
 use crate::model::{PairCoefficients, Species};
+use super::lanes::{Lane, V3};
 use nalgebra::Vector3;
 
 /// Three-vector used for velocities, spins and unit vectors.
@@ -107,25 +108,77 @@ impl PairRule {
         v_j: &mut Vec3,
         omega_j: &mut Vec3,
     ) -> CollisionOutcome {
-        let w = self.contact_velocity(sigma_hat, v_i, omega_i, v_j, omega_j);
-        let w_n = sigma_hat.dot(&w);
-        let w_t = w - sigma_hat * w_n;
-        // eq. 2.4
-        let impulse = -(sigma_hat * (self.c_n * w_n)) - w_t * self.c_t;
-        // sigma_hat x J = -m_t (1 + beta) sigma_hat x w: only the tangential impulse has a torque.
-        // Computed from w directly so that beta = -1 leaves the spins exactly unchanged.
-        let torque_dir = sigma_hat.cross(&w) * (-self.c_t);
-        *v_i += impulse * self.inv_m_i;
-        *v_j -= impulse * self.inv_m_j;
-        *omega_i += torque_dir * self.spin_i;
-        *omega_j += torque_dir * self.spin_j;
+        self.collide_scaled(sigma_hat, 1.0, v_i, omega_i, v_j, omega_j)
+    }
+
+    /// [`PairRule::collide`] with `sigma_hat = r m` given as a vector `m` and its inverse length
+    /// `r = 1/|m|` (derivations/production-rates.md eq. 2.9). Every product with `m` is formed
+    /// before `r` is needed, so a caller that has just started computing `r` (a square root
+    /// and a division) overlaps them with the rule's arithmetic.
+    #[inline(always)]
+    pub fn collide_scaled(
+        &self,
+        m: &Vec3,
+        r: f64,
+        v_i: &mut Vec3,
+        omega_i: &mut Vec3,
+        v_j: &mut Vec3,
+        omega_j: &mut Vec3,
+    ) -> CollisionOutcome {
+        let (mut vi, mut wi) = (V3::from(*v_i), V3::from(*omega_i));
+        let (mut vj, mut wj) = (V3::from(*v_j), V3::from(*omega_j));
+        let (impulse, w_n, w_t) =
+            self.collide_lanes(&V3::from(*m), r, &mut vi, &mut wi, &mut vj, &mut wj);
+        (*v_i, *omega_i, *v_j, *omega_j) = (vi.into(), wi.into(), vj.into(), wj.into());
         let w_t2 = w_t.norm_squared();
         CollisionOutcome {
-            impulse,
+            impulse: impulse.into(),
             w_n,
             w_t2,
             delta_energy: self.energy_change(w_n, w_t2),
         }
+    }
+
+    /// The rule of [`PairRule::collide_scaled`] (eq. 2.9) over any [`Lane`] type: `f64`, or
+    /// [`crate::collision::F64x2`] for two independent collisions at once. Returns the impulse
+    /// on i, `w_n` and `w_t` (callers that do not use them pay nothing for them).
+    #[inline(always)]
+    pub fn collide_lanes<L: Lane>(
+        &self,
+        m: &V3<L>,
+        r: L,
+        v_i: &mut V3<L>,
+        omega_i: &mut V3<L>,
+        v_j: &mut V3<L>,
+        omega_j: &mut V3<L>,
+    ) -> (V3<L>, L, V3<L>) {
+        // eq. 2.9: with g = v_i - v_j, Omega = (sigma_i omega_i + sigma_j omega_j)/2,
+        //   w   = g - r (m x Omega),          w_n = r (m . g),
+        //   w_t = g - r (m x Omega) - r^2 (m . g) m,
+        //   J   = -c_t g + c_t r (m x Omega) + (c_t - c_n) r^2 (m . g) m,
+        //   sigma_hat x w = r (m x g) - r^2 m x (m x Omega).
+        let s = L::splat;
+        let g = *v_i - *v_j;
+        let big_omega = omega_i.scale(s(self.half_sigma_i)) + omega_j.scale(s(self.half_sigma_j));
+        let m_omega = m.cross(&big_omega);
+        let mg = m.dot(&g);
+        let m_g = m.cross(&g);
+        let m_m_omega = m.cross(&m_omega);
+        let r2 = r * r;
+        let ct_r = s(self.c_t) * r;
+        let b = s(self.c_t - self.c_n) * (r2 * mg);
+        // eq. 2.4
+        let impulse = m_omega.scale(ct_r) + m.scale(b) - g.scale(s(self.c_t));
+        // sigma_hat x J = -m_t (1 + beta) sigma_hat x w: only the tangential impulse has a torque.
+        // Proportional to c_t, so that beta = -1 leaves the spins exactly unchanged.
+        let torque_dir = m_m_omega.scale(s(self.c_t) * r2) - m_g.scale(ct_r);
+        *v_i = *v_i + impulse.scale(s(self.inv_m_i));
+        *v_j = *v_j - impulse.scale(s(self.inv_m_j));
+        *omega_i = *omega_i + torque_dir.scale(s(self.spin_i));
+        *omega_j = *omega_j + torque_dir.scale(s(self.spin_j));
+        let w_n = r * mg;
+        let w_t = g - m_omega.scale(r) - m.scale(r2 * mg);
+        (impulse, w_n, w_t)
     }
 
     /// Closed-form kinetic energy change of a collision (eq. 2.7):

@@ -8,7 +8,7 @@
 use super::classes::SpeedClasses;
 use super::gas::Particles;
 use super::rng::FastRng;
-use crate::collision::{PairRule, Vec3};
+use crate::collision::{PairRule, Vec3, V3};
 use crate::model::ImpurityProblem;
 use std::f64::consts::PI;
 
@@ -17,9 +17,10 @@ pub trait Selector {
     /// Candidate rate per pair in units of `pi sigma_ij^2 G / V` (eq. 2.4 or 2.6).
     const CANDIDATE_FACTOR: f64;
     /// Given the relative velocity `g = v_i - v_j` and the bound `G >= |g|` (`g_bound2 = G^2`),
-    /// return `Some(sigma_hat)` (unit vector from i to j with `sigma_hat . g > 0`) for an
-    /// accepted collision, `None` for a rejected candidate.
-    fn select(rng: &mut FastRng, g: &Vec3, g_bound: f64, g_bound2: f64) -> Option<Vec3>;
+    /// return `Some((m, r))` with `sigma_hat = r m` (unit vector from i to j with
+    /// `sigma_hat . g > 0`, `r = 1/|m|`) for an accepted collision, `None` for a rejected
+    /// candidate.
+    fn select(rng: &mut FastRng, g: &Vec3, g_bound: f64, g_bound2: f64) -> Option<(Vec3, f64)>;
 }
 
 /// No-time-counter selection (eqs. 2.4, 2.5): accept with probability `|g|/G` (tested as
@@ -30,13 +31,13 @@ pub struct Ntc;
 impl Selector for Ntc {
     const CANDIDATE_FACTOR: f64 = 1.0;
     #[inline(always)]
-    fn select(rng: &mut FastRng, g: &Vec3, _g_bound: f64, g_bound2: f64) -> Option<Vec3> {
+    fn select(rng: &mut FastRng, g: &Vec3, _g_bound: f64, g_bound2: f64) -> Option<(Vec3, f64)> {
         let u = rng.open01();
         let g2 = g.norm_squared();
         if u * u * g_bound2 >= g2 {
             return None;
         }
-        Some(rng.cosine_weighted_scaled(g, g2.sqrt()))
+        Some(rng.cosine_weighted_unnormalised(g, g2.sqrt()))
     }
 }
 
@@ -48,16 +49,16 @@ pub struct Sphere;
 impl Selector for Sphere {
     const CANDIDATE_FACTOR: f64 = 2.0;
     #[inline(always)]
-    fn select(rng: &mut FastRng, g: &Vec3, g_bound: f64, _g_bound2: f64) -> Option<Vec3> {
+    fn select(rng: &mut FastRng, g: &Vec3, g_bound: f64, _g_bound2: f64) -> Option<(Vec3, f64)> {
         let u = rng.open01();
         let s = rng.unit_vector();
         let gs = g.dot(&s);
         if gs.abs() <= u * g_bound {
             None
         } else if gs > 0.0 {
-            Some(s)
+            Some((s, 1.0))
         } else {
-            Some(-s)
+            Some((-s, 1.0))
         }
     }
 }
@@ -69,6 +70,9 @@ pub struct Tally {
     pub candidates: u64,
     /// Collisions performed.
     pub accepted: u64,
+    /// Roll-backs of the paired kernel (eq. 2.16): slots redrawn after a held collision raised
+    /// the speed bound.
+    pub rollbacks: u64,
 }
 
 /// Host-host collisions (pair 22).
@@ -128,7 +132,7 @@ impl HostKernel {
             let (i, j) = rng.distinct_pair(n);
             // SAFETY: distinct_pair returns indices < n = v.len() = w.len().
             let g = unsafe { v.get_unchecked(i) - v.get_unchecked(j) };
-            if let Some(s) = S::select(rng, &g, g_b, g_b2) {
+            if let Some((sm, sr)) = S::select(rng, &g, g_b, g_b2) {
                 let (mut vi, mut vj, mut wi, mut wj) = unsafe {
                     (
                         *v.get_unchecked(i),
@@ -137,7 +141,8 @@ impl HostKernel {
                         *w.get_unchecked(j),
                     )
                 };
-                self.rule.collide(&s, &mut vi, &mut wi, &mut vj, &mut wj);
+                self.rule
+                    .collide_scaled(&sm, sr, &mut vi, &mut wi, &mut vj, &mut wj);
                 unsafe {
                     *v.get_unchecked_mut(i) = vi;
                     *v.get_unchecked_mut(j) = vj;
@@ -158,6 +163,262 @@ impl HostKernel {
         *budget = b;
         tally.candidates += cand;
         tally.accepted += acc;
+    }
+}
+
+/// Post-collision `(v_i, omega_i, v_j, omega_j)` of one pair.
+type Outcome = (Vec3, Vec3, Vec3, Vec3);
+
+impl HostKernel {
+    /// `sigma_hat = r m` for the pair (i, j) by eq. 2.5 (unnormalised, see
+    /// [`FastRng::cosine_weighted_unnormalised`]).
+    #[inline(always)]
+    fn direction(rng: &mut FastRng, v: &[Vec3], i: usize, j: usize) -> (Vec3, f64) {
+        // SAFETY (all unchecked accesses below): indices come from distinct_pair(n), n = len.
+        let g = unsafe { v.get_unchecked(i) - v.get_unchecked(j) };
+        rng.cosine_weighted_unnormalised(&g, g.norm_squared().sqrt())
+    }
+
+    /// The collision of (i, j) along `r m`, not yet stored.
+    #[inline(always)]
+    fn outcome(&self, v: &[Vec3], w: &[Vec3], i: usize, j: usize, m: &Vec3, r: f64) -> Outcome {
+        let (mut vi, mut vj, mut wi, mut wj) = unsafe {
+            (
+                *v.get_unchecked(i),
+                *v.get_unchecked(j),
+                *w.get_unchecked(i),
+                *w.get_unchecked(j),
+            )
+        };
+        self.rule
+            .collide_scaled(m, r, &mut vi, &mut wi, &mut vj, &mut wj);
+        (vi, wi, vj, wj)
+    }
+
+    /// Store an outcome; returns the larger squared speed it produced.
+    #[inline(always)]
+    fn store(v: &mut [Vec3], w: &mut [Vec3], i: usize, j: usize, o: &Outcome) -> f64 {
+        unsafe {
+            *v.get_unchecked_mut(i) = o.0;
+            *w.get_unchecked_mut(i) = o.1;
+            *v.get_unchecked_mut(j) = o.2;
+            *w.get_unchecked_mut(j) = o.3;
+        }
+        o.0.norm_squared().max(o.2.norm_squared())
+    }
+
+    /// One held collision carried out alone; returns the larger new squared speed.
+    #[inline(always)]
+    fn carry_out_one(
+        &self,
+        v: &mut [Vec3],
+        w: &mut [Vec3],
+        rng: &mut FastRng,
+        i: usize,
+        j: usize,
+    ) -> f64 {
+        let (m, r) = Self::direction(rng, v, i, j);
+        let o = self.outcome(v, w, i, j, &m, r);
+        Self::store(v, w, i, j, &o)
+    }
+
+    /// Two collisions on four distinct hosts, one in each lane of [`F64x2`]: the directions
+    /// are drawn in slot order (a, then b) and both rules run as one (eq. 2.16). `b` is stored
+    /// only if `a` leaves the bound `vmax2` standing. Returns the larger new squared speeds of
+    /// a and of b.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn carry_out_two(
+        &self,
+        v: &mut [Vec3],
+        w: &mut [Vec3],
+        rng: &mut FastRng,
+        a: (usize, usize),
+        b: (usize, usize),
+        vmax2: f64,
+    ) -> (f64, f64) {
+        // SAFETY (all unchecked accesses): the indices came from distinct_pair(n), n = len.
+        let at = |x: &[Vec3], k: usize| unsafe { *x.get_unchecked(k) };
+        // eq. 2.5 in both lanes: m = g + |g| p, r = 1/|m| (the unit vectors first, so that the
+        // particles are loaded after the generator's loops and stay in registers)
+        let (mut pa, mut pb) = (rng.unit_vector(), rng.unit_vector());
+        let mut vi = V3::pack(&at(v, a.0), &at(v, b.0));
+        let mut vj = V3::pack(&at(v, a.1), &at(v, b.1));
+        let g = vi - vj;
+        let gn = g.norm_squared().sqrt();
+        let (m, m2) = loop {
+            let m = g + V3::pack(&pa, &pb).scale(gn);
+            let m2 = m.norm_squared();
+            let (l2, g2) = (m2.to_array(), (gn * gn).to_array());
+            // p = -g/|g| (probability zero; rounding can come close): redraw that lane
+            let (ok_a, ok_b) = (l2[0] > 1e-20 * g2[0], l2[1] > 1e-20 * g2[1]);
+            if ok_a && ok_b {
+                break (m, m2);
+            }
+            if !ok_a {
+                pa = rng.unit_vector();
+            }
+            if !ok_b {
+                pb = rng.unit_vector();
+            }
+        };
+        let r = m2.sqrt().recip();
+        let mut wi = V3::pack(&at(w, a.0), &at(w, b.0));
+        let mut wj = V3::pack(&at(w, a.1), &at(w, b.1));
+        self.rule
+            .collide_lanes(&m, r, &mut vi, &mut wi, &mut vj, &mut wj);
+        let (via, vib) = vi.unpack();
+        let (vja, vjb) = vj.unpack();
+        let (wia, wib) = wi.unpack();
+        let (wja, wjb) = wj.unpack();
+        let put = |x: &mut [Vec3], k: usize, val: Vec3| unsafe { *x.get_unchecked_mut(k) = val };
+        put(v, a.0, via);
+        put(v, a.1, vja);
+        put(w, a.0, wia);
+        put(w, a.1, wja);
+        let m2a = via.norm_squared().max(vja.norm_squared());
+        if m2a > vmax2 {
+            return (m2a, 0.0);
+        }
+        put(v, b.0, vib);
+        put(v, b.1, vjb);
+        put(w, b.0, wib);
+        put(w, b.1, wjb);
+        (m2a, vib.norm_squared().max(vjb.norm_squared()))
+    }
+
+    /// [`HostKernel::advance`] with NTC selection, carrying out accepted collisions two at a
+    /// time (derivations/dsmc.md eq. 2.16). An accepted candidate is held until a second one on
+    /// two other hosts is accepted; the two directions are then drawn in slot order and both
+    /// rules run in one straight stretch of code, so the processor overlaps their dependency
+    /// chains. A candidate that meets a held host first carries the held collision out. A held
+    /// collision that raises the speed bound rolls the clock back to just after its own slot
+    /// (later slots were drawn with the old bound), so the result is the sequential NTC scheme.
+    #[inline(never)]
+    pub fn advance_paired(
+        &self,
+        host: &mut Particles,
+        rng_out: &mut FastRng,
+        budget: &mut f64,
+        dt: f64,
+        tally: &mut Tally,
+    ) {
+        let n = host.v.len() as u32;
+        debug_assert!(n >= 2);
+        let (v, w) = (&mut host.v[..], &mut host.omega[..]);
+        // i and j are drawn independently (i = j has g = 0 and is always rejected), so the
+        // candidate rate carries the factor n/(n-1) (eq. 2.16)
+        let rate_per_bound = self.rate_per_bound * (n as f64 / (n as f64 - 1.0));
+        // 2^-106: the acceptance test u^2 G^2 < g^2 with u = k 2^-53 is k^2 (G^2 2^-106) < g^2
+        const TWO_M106: f64 = 1.0 / (1u128 << 106) as f64;
+        let mut vmax2 = host.vmax2;
+        let mut g_b = 2.0 * vmax2.sqrt();
+        let mut g_b2 = g_b * g_b * TWO_M106;
+        let mut step = 1.0 / (rate_per_bound * g_b);
+        let mut b = *budget + dt;
+        // candidates counted in f64 (exact below 2^53) to leave the integer registers to the
+        // generator and the indices
+        let mut cand = 0.0f64;
+        let (mut acc, mut rollbacks) = (0u64, 0u64);
+        // a local copy, so that the generator's state can stay in registers between carry-outs
+        let mut local_rng = rng_out.clone();
+        let rng = &mut local_rng;
+        // the held candidate (hi = usize::MAX: none), and the clock just after its slot;
+        // `hmask` has bits hi mod 64 and hj mod 64 set (0: none held), a one-register pre-test
+        let (mut hi, mut hj, mut hb, mut hc) = (usize::MAX, usize::MAX, 0.0, 0.0f64);
+        let mut hmask = 0u64;
+        let bit = |k: usize| 1u64 << (k & 63);
+        macro_rules! raise {
+            ($m:expr) => {{
+                vmax2 = $m;
+                g_b = 2.0 * vmax2.sqrt();
+                g_b2 = g_b * g_b * TWO_M106;
+                step = 1.0 / (rate_per_bound * g_b);
+            }};
+        }
+        loop {
+            // Scan candidates until one is accepted, meets a held host, or time runs out. This
+            // inner loop makes no calls, so the generator's state and the clock stay in
+            // registers.
+            let (i, j, accepted) = loop {
+                if b <= 0.0 {
+                    break (usize::MAX, usize::MAX, false);
+                }
+                b -= step;
+                cand += 1.0;
+                let (i, j) = rng.two_indices(n, n);
+                if (hmask & (bit(i) | bit(j))) != 0
+                    && ((i == hi) | (i == hj) | (j == hi) | (j == hj))
+                {
+                    break (i, j, false);
+                }
+                // SAFETY: two_indices returns indices < n = v.len() = w.len().
+                let g = unsafe { v.get_unchecked(i) - v.get_unchecked(j) };
+                let u = rng.open01_times_2_53();
+                if u * u * g_b2 < g.norm_squared() {
+                    break (i, j, true);
+                }
+            };
+            if !accepted {
+                // out of time, or this candidate needs the held hosts' new velocities: the
+                // held collision, if any, is carried out alone
+                if hi == usize::MAX {
+                    break;
+                }
+                let m2 = self.carry_out_one(v, w, rng, hi, hj);
+                acc += 1;
+                hi = usize::MAX;
+                hj = usize::MAX;
+                hmask = 0;
+                if m2 > vmax2 {
+                    raise!(m2);
+                    if cand != hc {
+                        // later slots were drawn with the old bound: redraw them
+                        b = hb;
+                        cand = hc;
+                        rollbacks += 1;
+                        continue;
+                    }
+                }
+                if i == usize::MAX {
+                    continue;
+                }
+                // test the waiting candidate against the new velocities
+                let g = unsafe { v.get_unchecked(i) - v.get_unchecked(j) };
+                let u = rng.open01_times_2_53();
+                if u * u * g_b2 >= g.norm_squared() {
+                    continue;
+                }
+            }
+            if hi == usize::MAX {
+                (hi, hj, hb, hc) = (i, j, b, cand);
+                hmask = bit(i) | bit(j);
+                continue;
+            }
+            let (m2a, m2b) = self.carry_out_two(v, w, rng, (hi, hj), (i, j), vmax2);
+            hi = usize::MAX;
+            hj = usize::MAX;
+            hmask = 0;
+            acc += 1;
+            if m2a > vmax2 {
+                // the second slot (and those between) used the old bound: redraw them
+                raise!(m2a);
+                b = hb;
+                cand = hc;
+                rollbacks += 1;
+                continue;
+            }
+            acc += 1;
+            if m2b > vmax2 {
+                raise!(m2b);
+            }
+        }
+        host.vmax2 = vmax2;
+        *budget = b;
+        tally.candidates += cand as u64;
+        tally.accepted += acc;
+        tally.rollbacks += rollbacks;
+        *rng_out = local_rng;
     }
 }
 
@@ -224,7 +485,7 @@ impl ClassKernel {
             if u * u * (bound * bound) >= g2 {
                 continue;
             }
-            let s = rng.cosine_weighted_scaled(&g, g2.sqrt());
+            let (sm, sr) = rng.cosine_weighted_unnormalised(&g, g2.sqrt());
             let (mut vi, mut vj, mut wi, mut wj) = unsafe {
                 (
                     *v.get_unchecked(i),
@@ -233,7 +494,8 @@ impl ClassKernel {
                     *w.get_unchecked(j),
                 )
             };
-            self.rule.collide(&s, &mut vi, &mut wi, &mut vj, &mut wj);
+            self.rule
+                .collide_scaled(&sm, sr, &mut vi, &mut wi, &mut vj, &mut wj);
             unsafe {
                 *v.get_unchecked_mut(i) = vi;
                 *v.get_unchecked_mut(j) = vj;
@@ -295,7 +557,7 @@ impl TracerKernel {
             let (i, j) = rng.two_indices(n1, n2);
             // SAFETY: two_indices returns i < n1 = v1.len() = w1.len(), j < n2 = v2.len() = w2.len().
             let g = unsafe { v1.get_unchecked(i) - v2.get_unchecked(j) };
-            if let Some(s) = S::select(rng, &g, g_b, g_b2) {
+            if let Some((sm, sr)) = S::select(rng, &g, g_b, g_b2) {
                 // The host partner is a copy: the Boltzmann-Lorentz host never feels the tracer.
                 let (mut vi, mut wi, mut vj, mut wj) = unsafe {
                     (
@@ -305,7 +567,8 @@ impl TracerKernel {
                         *w2.get_unchecked(j),
                     )
                 };
-                self.rule.collide(&s, &mut vi, &mut wi, &mut vj, &mut wj);
+                self.rule
+                    .collide_scaled(&sm, sr, &mut vi, &mut wi, &mut vj, &mut wj);
                 unsafe {
                     *v1.get_unchecked_mut(i) = vi;
                     *w1.get_unchecked_mut(i) = wi;

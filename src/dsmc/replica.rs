@@ -22,6 +22,9 @@ pub struct ReplicaOptions {
     pub remove_drift: bool,
     /// Return the initial and final particle states (tests).
     pub keep_state: bool,
+    /// Carry out NTC host collisions one at a time ([`HostKernel::advance`]) instead of in
+    /// pairs ([`HostKernel::advance_paired`], eq. 2.16). Tests compare the two.
+    pub sequential_hosts: bool,
 }
 
 impl Default for ReplicaOptions {
@@ -29,6 +32,7 @@ impl Default for ReplicaOptions {
         ReplicaOptions {
             remove_drift: true,
             keep_state: false,
+            sequential_hosts: false,
         }
     }
 }
@@ -89,26 +93,30 @@ pub fn run_replica(
     }
 }
 
-fn measure(problem: &ImpurityProblem, gas: &Gas, time: f64) -> Observation {
+/// One sample, and the exact speed bounds `max |v|^2` of hosts and tracers from the same pass.
+fn measure(problem: &ImpurityProblem, gas: &Gas, time: f64) -> (Observation, f64, f64) {
     let z = Vec3::zeros();
-    Observation {
+    let (host, host_vmax2) = SpeciesMoments::measure_with_max(
+        problem.host.mass,
+        problem.host.inertia(),
+        &gas.host.v,
+        &gas.host.omega,
+        &z,
+    );
+    let (impurity, impurity_vmax2) = SpeciesMoments::measure_with_max(
+        problem.impurity.mass,
+        problem.impurity.inertia(),
+        &gas.impurity.v,
+        &gas.impurity.omega,
+        &z,
+    );
+    let obs = Observation {
         time,
-        host: SpeciesMoments::measure(
-            problem.host.mass,
-            problem.host.inertia(),
-            &gas.host.v,
-            &gas.host.omega,
-            &z,
-        ),
-        impurity: SpeciesMoments::measure(
-            problem.impurity.mass,
-            problem.impurity.inertia(),
-            &gas.impurity.v,
-            &gas.impurity.omega,
-            &z,
-        ),
+        host,
+        impurity,
         ln_scale: gas.ln_scale,
-    }
+    };
+    (obs, host_vmax2, impurity_vmax2)
 }
 
 fn finite(o: &Observation) -> bool {
@@ -185,12 +193,14 @@ fn run<S: Selector>(
     let ck = ClassKernel::new(problem, n2);
     let mut classes = use_classes.then(|| SpeedClasses::new(&gas.host.v));
     let tk = TracerKernel::new(problem, n1, S::CANDIDATE_FACTOR);
+    // the paired kernel implements NTC selection (eq. 2.16); the sphere scheme runs sequentially
+    let paired = !opts.sequential_hosts && S::CANDIDATE_FACTOR == 1.0;
     let half = n2 as f64 / 2.0;
     let n_samples = sample_count(settings);
     let chunk = (n2 / 16).max(16) as f64; // host candidates per step
     let mut series = Vec::with_capacity(n_samples + 1);
     let mut rates = Vec::with_capacity(n_samples);
-    series.push(measure(problem, &gas, 0.0));
+    series.push(measure(problem, &gas, 0.0).0);
     let (mut host, mut tracer) = (Tally::default(), Tally::default());
     let (mut hb, mut tb) = (0.0, 0.0); // carried time budgets
     let (mut t_host, mut t_tracer, mut t_measure, mut t_rescale) = (0.0, 0.0, 0.0, 0.0);
@@ -223,6 +233,7 @@ fn run<S: Selector>(
             let b = Instant::now();
             match &mut classes {
                 Some(c) => ck.advance(&mut gas.host, c, &mut rng, &mut hb, dt, &mut host),
+                None if paired => hk.advance_paired(&mut gas.host, &mut rng, &mut hb, dt, &mut host),
                 None => hk.advance::<S>(&mut gas.host, &mut rng, &mut hb, dt, &mut host),
             }
             let c = Instant::now();
@@ -245,7 +256,7 @@ fn run<S: Selector>(
             }
         }
         let a = Instant::now();
-        let obs = measure(problem, &gas, host.accepted as f64 / half);
+        let (obs, host_vmax2, impurity_vmax2) = measure(problem, &gas, host.accepted as f64 / half);
         t_measure += a.elapsed().as_secs_f64();
         if !finite(&obs) {
             failure = Some(format!(
@@ -275,11 +286,12 @@ fn run<S: Selector>(
         let a = Instant::now();
         if (RESCALE_BELOW..=RESCALE_ABOVE).contains(&t1) {
             // virtual rescaling (eq. 3.7): reported units follow T2tr = 1 after each sample;
-            // the speed bounds are re-tightened (one pass, eq. 2.3)
+            // the speed bounds are re-tightened to the exact maxima found by the sample's pass
+            // (eq. 2.3)
             t0 = t1;
             phi2 = 1.0 / t1;
-            gas.host.refresh_bound();
-            gas.impurity.refresh_bound();
+            gas.host.vmax2 = host_vmax2;
+            gas.impurity.vmax2 = impurity_vmax2;
             if let Some(c) = &mut classes {
                 c.set_vmax2(gas.host.vmax2);
             }

@@ -46,6 +46,13 @@ impl FastRng {
         ((self.next_u64() >> 11) + 1) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 
+    /// [`FastRng::open01`] times `2^53`: an integer in `[1, 2^53]` as `f64` (callers fold the
+    /// exact factor `2^-53` into a constant).
+    #[inline(always)]
+    pub fn open01_times_2_53(&mut self) -> f64 {
+        ((self.next_u64() >> 11) + 1) as f64
+    }
+
     /// Uniform integer in `[0, n)` for `1 <= n < 2^32`: Lemire's multiply-shift with the
     /// rejection step that makes it exactly uniform (eq. 4.2), from 32 random bits `x`
     /// (redrawn only with probability < n/2^32).
@@ -119,6 +126,19 @@ impl FastRng {
             let m2 = m.norm_squared();
             if m2 > 1e-20 * gn * gn {
                 return m * (1.0 / m2.sqrt());
+            }
+        }
+    }
+
+    /// As [`FastRng::cosine_weighted_scaled`], unnormalised: returns `m = g + gn p` and
+    /// `1/|m|`, so that `sigma_hat = m/|m|` (for [`crate::collision::PairRule::collide_scaled`]).
+    #[inline(always)]
+    pub fn cosine_weighted_unnormalised(&mut self, g: &Vec3, gn: f64) -> (Vec3, f64) {
+        loop {
+            let m = g + self.unit_vector() * gn;
+            let m2 = m.norm_squared();
+            if m2 > 1e-20 * gn * gn {
+                return (m, 1.0 / m2.sqrt());
             }
         }
     }

@@ -35,15 +35,29 @@ impl SpeciesMoments {
     /// Moments of particles of mass `mass` and moment of inertia `inertia`; velocities are
     /// taken relative to the flow velocity `u` (zero in a scaled HCS with zero momentum).
     pub fn measure(mass: f64, inertia: f64, v: &[Vec3], omega: &[Vec3], u: &Vec3) -> Self {
+        Self::measure_with_max(mass, inertia, v, omega, u).0
+    }
+
+    /// [`SpeciesMoments::measure`], and in the same pass `max_k |v_k - u|^2` (0 for no
+    /// particles): DSMC's speed bound (derivations/dsmc.md eq. 2.3) at no extra pass.
+    pub fn measure_with_max(
+        mass: f64,
+        inertia: f64,
+        v: &[Vec3],
+        omega: &[Vec3],
+        u: &Vec3,
+    ) -> (Self, f64) {
         debug_assert_eq!(v.len(), omega.len());
         let n = v.len();
         if n == 0 {
-            return SpeciesMoments::default();
+            return (SpeciesMoments::default(), 0.0);
         }
         let (mut s2, mut s4, mut w2, mut w4, mut sw) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        let mut c2max = 0.0f64;
         for (vi, wi) in v.iter().zip(omega) {
             let c2 = (vi - u).norm_squared();
             let o2 = wi.norm_squared();
+            c2max = if c2 > c2max { c2 } else { c2max };
             s2 += c2;
             s4 += c2 * c2;
             w2 += o2;
@@ -53,7 +67,7 @@ impl SpeciesMoments {
         let nf = n as f64;
         let (s2, s4, w2, w4, sw) = (s2 / nf, s4 / nf, w2 / nf, w4 / nf, sw / nf);
         let ratio = |num: f64, den: f64| if den > 0.0 { num / den - 1.0 } else { 0.0 };
-        SpeciesMoments {
+        let moments = SpeciesMoments {
             n,
             t_tr: mass * s2 / 3.0,
             t_rot: inertia * w2 / 3.0,
@@ -62,7 +76,8 @@ impl SpeciesMoments {
                 a02: ratio(0.6 * w4, w2 * w2),
                 a11: ratio(sw, s2 * w2),
             },
-        }
+        };
+        (moments, c2max)
     }
 }
 
