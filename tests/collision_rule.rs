@@ -2,7 +2,7 @@
 //! restitution conditions, the closed-form energy change and the exact elastic limits.
 
 use proptest::prelude::*;
-use roughgas::collision::{PairRule, Vec3};
+use roughgas::collision::{F64x2, Lane, PairRule, Vec3, V3};
 use roughgas::{PairCoefficients, Species};
 
 fn cross(a: &Vec3, b: &Vec3) -> Vec3 {
@@ -123,6 +123,67 @@ proptest! {
             prop_assert_eq!(b, wi);
             prop_assert_eq!(d, wj);
         }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(1000))]
+    /// production-rates.md eq. 2.9: the rule written with an unnormalised `m` and `r = 1/|m|`
+    /// is the rule along `sigma_hat = r m`, for any length of `m`.
+    #[test]
+    fn rule_in_terms_of_m_and_its_inverse_length_is_the_rule(
+        si in arb_species(), sj in arb_species(), alpha in 0.0f64..=1.0, beta in -1.0f64..=1.0,
+        s in arb_unit(), lg in -6.0f64..6.0, vi in arb_vec(3.0), vj in arb_vec(3.0),
+        wi in arb_vec(5.0), wj in arb_vec(5.0),
+    ) {
+        let pc = PairCoefficients { alpha, beta };
+        let s = if s.dot(&(vi - vj)) > 0.0 { s } else { -s };
+        let rule = PairRule::new(&si, &sj, &pc);
+        let m = s * 10f64.powf(lg);
+        let r = 1.0 / m.norm();
+        let (mut a, mut b, mut c, mut d) = (vi, wi, vj, wj);
+        let o1 = rule.collide(&s, &mut a, &mut b, &mut c, &mut d);
+        let (mut e, mut f, mut g, mut h) = (vi, wi, vj, wj);
+        let o2 = rule.collide_scaled(&m, r, &mut e, &mut f, &mut g, &mut h);
+        let scale = 1.0 + vi.norm() + vj.norm() + wi.norm() * si.sigma + wj.norm() * sj.sigma;
+        let tol = 1e-12 * scale;
+        prop_assert!((a - e).norm() < tol && (c - g).norm() < tol, "velocities");
+        prop_assert!((b - f).norm() * si.sigma < tol && (d - h).norm() * sj.sigma < tol, "spins");
+        prop_assert!((o1.w_n - o2.w_n).abs() < tol && (o1.w_t2 - o2.w_t2).abs() < tol * scale);
+        if beta == -1.0 {
+            // smooth: spins untouched, exactly, in the scaled form too
+            prop_assert_eq!(f, wi);
+            prop_assert_eq!(h, wj);
+        }
+    }
+
+    /// lanes.rs: the two-lane form (DSMC's paired kernel, dsmc.md eq. 2.16) performs two
+    /// independent collisions with results identical, bit for bit, to two scalar ones.
+    #[test]
+    fn two_lanes_are_two_collisions_bit_for_bit(
+        si in arb_species(), sj in arb_species(), alpha in 0.0f64..=1.0, beta in -1.0f64..=1.0,
+        sa in arb_unit(), sb in arb_unit(), la in -2.0f64..2.0, lb in -2.0f64..2.0,
+        va in arb_vec(3.0), vb in arb_vec(3.0), vc in arb_vec(3.0), vd in arb_vec(3.0),
+        wa in arb_vec(5.0), wb in arb_vec(5.0), wc in arb_vec(5.0), wd in arb_vec(5.0),
+    ) {
+        let rule = PairRule::new(&si, &sj, &PairCoefficients { alpha, beta });
+        let (ma, mb) = (sa * 10f64.powf(la), sb * 10f64.powf(lb));
+        let (ra, rb) = (1.0 / ma.norm(), 1.0 / mb.norm());
+        let mut vi = V3::pack(&va, &vb);
+        let mut vj = V3::pack(&vc, &vd);
+        let mut wi = V3::pack(&wa, &wb);
+        let mut wj = V3::pack(&wc, &wd);
+        let r2 = F64x2::new(ra, rb);
+        rule.collide_lanes(&V3::pack(&ma, &mb), r2, &mut vi, &mut wi, &mut vj, &mut wj);
+        let (mut a1, mut a2, mut a3, mut a4) = (va, wa, vc, wc);
+        rule.collide_scaled(&ma, ra, &mut a1, &mut a2, &mut a3, &mut a4);
+        let (mut b1, mut b2, mut b3, mut b4) = (vb, wb, vd, wd);
+        rule.collide_scaled(&mb, rb, &mut b1, &mut b2, &mut b3, &mut b4);
+        prop_assert_eq!(vi.unpack(), (a1, b1));
+        prop_assert_eq!(wi.unpack(), (a2, b2));
+        prop_assert_eq!(vj.unpack(), (a3, b3));
+        prop_assert_eq!(wj.unpack(), (a4, b4));
+        prop_assert_eq!(F64x2::splat(2.0).sqrt().to_array(), [2f64.sqrt(); 2]);
     }
 }
 

@@ -15,8 +15,8 @@
 //! `omega_i' = omega_i + (sigma_i/2) sigma_hat x J / I_i`,
 //! `omega_j' = omega_j + (sigma_j/2) sigma_hat x J / I_j` (eq. 2.5).
 
-use crate::model::{PairCoefficients, Species};
 use super::lanes::{Lane, V3};
+use crate::model::{PairCoefficients, Species};
 use nalgebra::Vector3;
 
 /// Three-vector used for velocities, spins and unit vectors.

@@ -589,3 +589,104 @@ impl TracerKernel {
         tally.accepted += acc;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `n` hosts with Maxwellian velocities at `T^tr = 1` and spins at `T^rot = t_rot`, zero
+    /// total momentum, and the exact speed bound.
+    fn hosts(p: &ImpurityProblem, n: usize, t_rot: f64, seed: u64) -> Particles {
+        let mut rng = FastRng::new(seed);
+        let (sv, sw) = (
+            (1.0 / p.host.mass).sqrt(),
+            (t_rot / p.host.inertia()).sqrt(),
+        );
+        let mut g = |s: f64| {
+            Vec3::new(
+                s * rng.standard_normal(),
+                s * rng.standard_normal(),
+                s * rng.standard_normal(),
+            )
+        };
+        let mut v: Vec<Vec3> = (0..n).map(|_| g(sv)).collect();
+        let omega = (0..n).map(|_| g(sw)).collect();
+        let u = v.iter().sum::<Vec3>() / n as f64;
+        v.iter_mut().for_each(|x| *x -= u);
+        let mut h = Particles {
+            v,
+            omega,
+            vmax2: 0.0,
+        };
+        h.refresh_bound();
+        h
+    }
+
+    /// Mean and standard error of the mean.
+    fn mean_se(x: &[f64]) -> (f64, f64) {
+        let n = x.len() as f64;
+        let m = x.iter().sum::<f64>() / n;
+        let var = x.iter().map(|a| (a - m).powi(2)).sum::<f64>() / (n - 1.0);
+        (m, (var / n).sqrt())
+    }
+
+    /// eq. 2.16: carrying out accepted collisions in pairs, with the roll-back, is the
+    /// sequential NTC scheme. From one fixed state with a small population (so that
+    /// candidates often meet a held host) and spins far hotter than the translation (so that
+    /// collisions keep raising the speed bound and the roll-back runs), the two kernels must
+    /// give the same distribution of the number of collisions, of the translational and
+    /// rotational energies, and of the fourth moment of the velocities after a fixed time.
+    #[test]
+    fn paired_kernel_is_the_sequential_ntc_scheme() {
+        let p = ImpurityProblem::new(0.7, 0.9, 0.7, 0.9, 0.4, 0.4, 1.0, 1.0).unwrap();
+        let n = 60;
+        let start = hosts(&p, n, 25.0, 1);
+        let k = HostKernel::new(&p, n, Ntc::CANDIDATE_FACTOR);
+        // about two collisions per host
+        let dt = 2.0 * (n as f64 / 2.0) / (k.rate_per_bound * HostKernel::bound(&start));
+        let observe = |h: &Particles, t: &Tally| {
+            let e_tr = h.v.iter().map(|x| x.norm_squared()).sum::<f64>();
+            let e_rot = h.omega.iter().map(|x| x.norm_squared()).sum::<f64>();
+            let c4 = h.v.iter().map(|x| x.norm_squared().powi(2)).sum::<f64>();
+            [t.accepted as f64, e_tr, e_rot, c4]
+        };
+        let runs = 40000;
+        let mut seq = vec![Vec::new(); 4];
+        let mut par = vec![Vec::new(); 4];
+        let mut rollbacks = 0;
+        for r in 0..runs {
+            let (mut a, mut ta, mut ba) = (start.clone(), Tally::default(), 0.0);
+            let mut rng = FastRng::new(1000 + r);
+            k.advance::<Ntc>(&mut a, &mut rng, &mut ba, dt, &mut ta);
+            let (mut b, mut tb, mut bb) = (start.clone(), Tally::default(), 0.0);
+            let mut rng = FastRng::new(900_000 + r);
+            k.advance_paired(&mut b, &mut rng, &mut bb, dt, &mut tb);
+            rollbacks += tb.rollbacks;
+            assert!(b.vmax2 >= b.v.iter().map(|x| x.norm_squared()).fold(0.0, f64::max));
+            for (q, x) in observe(&a, &ta).into_iter().enumerate() {
+                seq[q].push(x);
+            }
+            for (q, x) in observe(&b, &tb).into_iter().enumerate() {
+                par[q].push(x);
+            }
+        }
+        assert!(
+            rollbacks > runs,
+            "the roll-back must run often here: {rollbacks}"
+        );
+        for (q, name) in ["collisions", "E_tr", "E_rot", "sum v^4"]
+            .iter()
+            .enumerate()
+        {
+            let ((ms, ss), (mp, sp)) = (mean_se(&seq[q]), mean_se(&par[q]));
+            let comb = (ss * ss + sp * sp).sqrt();
+            assert!(
+                (ms - mp).abs() < 4.5 * comb,
+                "{name}: sequential {ms} +- {ss}, paired {mp} +- {sp}"
+            );
+        }
+        // energy flows from spins to translation here, so the test has power
+        let (e0, e1) = (observe(&start, &Tally::default())[1], mean_se(&par[1]).0);
+        assert!(e1 > 1.3 * e0, "{e0} -> {e1}");
+    }
+}

@@ -233,7 +233,9 @@ fn run<S: Selector>(
             let b = Instant::now();
             match &mut classes {
                 Some(c) => ck.advance(&mut gas.host, c, &mut rng, &mut hb, dt, &mut host),
-                None if paired => hk.advance_paired(&mut gas.host, &mut rng, &mut hb, dt, &mut host),
+                None if paired => {
+                    hk.advance_paired(&mut gas.host, &mut rng, &mut hb, dt, &mut host)
+                }
                 None => hk.advance::<S>(&mut gas.host, &mut rng, &mut hb, dt, &mut host),
             }
             let c = Instant::now();
