@@ -307,7 +307,7 @@ impl HostKernel {
         debug_assert!(n >= 2);
         let (v, w) = (&mut host.v[..], &mut host.omega[..]);
         // i and j are drawn independently (i = j has g = 0 and is always rejected), so the
-        // candidate rate carries the factor n/(n-1) (eq. 2.16)
+        // candidate rate carries the factor n/(n-1) (eq. 2.15)
         let rate_per_bound = self.rate_per_bound * (n as f64 / (n as f64 - 1.0));
         // 2^-106: the acceptance test u^2 G^2 < g^2 with u = k 2^-53 is k^2 (G^2 2^-106) < g^2
         const TWO_M106: f64 = 1.0 / (1u128 << 106) as f64;
