@@ -248,7 +248,7 @@ fn initial_cooling_rates_are_the_maxwellian_production_rates() {
     };
     let s = DsmcSettings {
         sample_interval: 0.05,
-        initial: Some(init.clone()),
+        initial: Some(init),
         ..settings(20_000, 0, 0.05, 1, 3)
     };
     let t = Temperatures {

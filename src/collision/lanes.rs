@@ -76,6 +76,11 @@ impl F64x2 {
     pub fn recip(self) -> F64x2 {
         F64x2(imp::div(imp::splat(1.0), self.0))
     }
+    /// Lane-wise `if self > o { self } else { o }` (so `o` when either is NaN).
+    #[inline(always)]
+    pub fn max(self, o: F64x2) -> F64x2 {
+        F64x2(imp::max(self.0, o.0))
+    }
 }
 
 // SAFETY (every `unsafe` below): these SSE2 intrinsics only need the `sse2` target feature,
@@ -116,6 +121,11 @@ mod imp {
     pub fn sqrt(a: Repr) -> Repr {
         unsafe { _mm_sqrt_pd(a) }
     }
+    #[inline(always)]
+    pub fn max(a: Repr, b: Repr) -> Repr {
+        // maxpd returns its second operand unless the first is greater: `a > b ? a : b`
+        unsafe { _mm_max_pd(a, b) }
+    }
 }
 
 #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
@@ -152,6 +162,11 @@ mod imp {
     #[inline(always)]
     pub fn sqrt(a: Repr) -> Repr {
         [a[0].sqrt(), a[1].sqrt()]
+    }
+    #[inline(always)]
+    pub fn max(a: Repr, b: Repr) -> Repr {
+        let m = |x: f64, y: f64| if x > y { x } else { y };
+        [m(a[0], b[0]), m(a[1], b[1])]
     }
 }
 

@@ -66,6 +66,9 @@ pub struct DsmcReport {
     pub impurity_collisions: u64,
     /// Candidate pairs examined.
     pub candidates: u64,
+    /// Roll-backs of the paired host kernel (derivations/dsmc.md eq. 2.16): slots redrawn
+    /// because a held collision raised the speed bound (candidates counts the kept slots).
+    pub host_rollbacks: u64,
     /// Run length reached, collisions per host particle (minimum over replicas).
     pub collisions_per_particle: f64,
     /// Replicas run.
@@ -213,6 +216,7 @@ pub fn build(
         .iter()
         .map(|r| r.host.candidates + r.tracer.candidates)
         .sum();
+    let host_rollbacks = runs.iter().map(|r| r.host.rollbacks).sum();
     let reached = runs
         .iter()
         .map(|r| r.series.last().map_or(0.0, |o| o.time))
@@ -237,6 +241,7 @@ pub fn build(
         host_collisions,
         impurity_collisions,
         candidates,
+        host_rollbacks,
         collisions_per_particle: if reached.is_finite() { reached } else { 0.0 },
         replicas: runs.len(),
         wall_seconds,

@@ -4,7 +4,7 @@
 //! `a20 = (3/5) <V^4>/<V^2>^2 - 1`, `a02 = (3/5) <omega^4>/<omega^2>^2 - 1`,
 //! `a11 = <V^2 omega^2>/(<V^2><omega^2>) - 1`, all zero for a Maxwellian (eqs. 1.1-1.5).
 
-use crate::collision::Vec3;
+use crate::collision::{F64x2, Lane, Vec3, V3};
 use serde::Serialize;
 
 /// Velocity cumulants of one species.
@@ -52,9 +52,32 @@ impl SpeciesMoments {
         if n == 0 {
             return (SpeciesMoments::default(), 0.0);
         }
-        let (mut s2, mut s4, mut w2, mut w4, mut sw) = (0.0, 0.0, 0.0, 0.0, 0.0);
-        let mut c2max = 0.0f64;
-        for (vi, wi) in v.iter().zip(omega) {
+        // two particles per step, one in each lane (the even- and odd-indexed partial sums
+        // are added at the end)
+        let z = F64x2::splat(0.0);
+        let (mut s2, mut s4, mut w2, mut w4, mut sw, mut mx) = (z, z, z, z, z, z);
+        let uu = V3::pack(u, u);
+        let (vp, wp) = (v.chunks_exact(2), omega.chunks_exact(2));
+        let (vr, wr) = (vp.remainder(), wp.remainder());
+        for (a, b) in vp.zip(wp) {
+            let c2 = (V3::pack(&a[0], &a[1]) - uu).norm_squared();
+            let o2 = V3::pack(&b[0], &b[1]).norm_squared();
+            mx = mx.max(c2);
+            s2 = s2 + c2;
+            s4 = s4 + c2 * c2;
+            w2 = w2 + o2;
+            w4 = w4 + o2 * o2;
+            sw = sw + c2 * o2;
+        }
+        let lanes = |x: F64x2| {
+            let a = x.to_array();
+            a[0] + a[1]
+        };
+        let (mut s2, mut s4, mut w2, mut w4, mut sw) =
+            (lanes(s2), lanes(s4), lanes(w2), lanes(w4), lanes(sw));
+        let m = mx.to_array();
+        let mut c2max = if m[0] > m[1] { m[0] } else { m[1] };
+        for (vi, wi) in vr.iter().zip(wr) {
             let c2 = (vi - u).norm_squared();
             let o2 = wi.norm_squared();
             c2max = if c2 > c2max { c2 } else { c2max };
