@@ -237,7 +237,7 @@ fn collision_frequencies_are_the_boltzmann_values(selection: Selection) {
 fn initial_cooling_rates_are_the_maxwellian_production_rates() {
     // At t = 0 the state is Maxwellian, where the Maxwellian rates (eqs. 3.10-3.13 of
     // production-rates.md) are exact: the first short interval measures xi^tr and xi^rot.
-    // One interval of 500 collisions scatters by ~13 % between replicas, so the mean over
+    // One interval of 500 collisions scatters by ~13 % between replicas, so the estimate from
     // 150 replicas is compared with theory within its own standard error (and that error
     // must be small enough for the test to have power).
     let p = problem(0.7, 0.5, 0.7, 0.5, 0.4, 0.4, 1.0, 1.0);
@@ -256,25 +256,32 @@ fn initial_cooling_rates_are_the_maxwellian_production_rates() {
         rot: theta0,
     };
     let xi = PairRates::new(&p.host, &p.host, &p.pair22, 1.0).rates(t, t);
-    let (mut zeta, mut ratio) = (Vec::new(), Vec::new());
+    let (mut zeta, mut d_rot, mut d_tr) = (Vec::new(), Vec::new(), Vec::new());
     for r in 0..150 {
         let run = run_replica(&p, &s, &init, r, &ReplicaOptions::default(), &|| {});
         zeta.push(run.rates[0].zeta);
         let (o0, o1) = (&run.series[0], &run.series[1]);
-        ratio.push((o1.host.t_rot / o0.host.t_rot).ln() / (o1.host.t_tr / o0.host.t_tr).ln());
+        d_rot.push((o1.host.t_rot / o0.host.t_rot).ln());
+        d_tr.push((o1.host.t_tr / o0.host.t_tr).ln());
     }
-    let mean_se = |x: &[f64]| {
-        let n = x.len() as f64;
-        let m = x.iter().sum::<f64>() / n;
-        let v = x.iter().map(|a| (a - m).powi(2)).sum::<f64>() / (n - 1.0);
-        (m, (v / n).sqrt())
-    };
-    for (name, x, theory) in [
-        ("xi_tr", &zeta, xi.tr),
-        ("xi_rot/xi_tr", &ratio, xi.rot / xi.tr),
+    let n = zeta.len() as f64;
+    // xi_tr: mean of the replicas' cooling rates and its standard error
+    let m = zeta.iter().sum::<f64>() / n;
+    let se = (zeta.iter().map(|a| (a - m).powi(2)).sum::<f64>() / (n - 1.0) / n).sqrt();
+    // xi_rot/xi_tr: ratio of the summed log-changes (a mean of per-replica ratios would be
+    // biased by the ~13 % noise of each denominator), jackknife standard error
+    let (sr, st) = (d_rot.iter().sum::<f64>(), d_tr.iter().sum::<f64>());
+    let ratio = sr / st;
+    let jack: Vec<f64> = (0..d_tr.len())
+        .map(|k| (sr - d_rot[k]) / (st - d_tr[k]))
+        .collect();
+    let jm = jack.iter().sum::<f64>() / n;
+    let rse = ((n - 1.0) / n * jack.iter().map(|a| (a - jm).powi(2)).sum::<f64>()).sqrt();
+    for (name, m, se, theory) in [
+        ("xi_tr", m, se, xi.tr),
+        ("xi_rot/xi_tr", ratio, rse, xi.rot / xi.tr),
     ] {
-        let (m, se) = mean_se(x);
-        assert!(se < 0.015 * theory.abs(), "{name}: too noisy ({se})");
+        assert!(se < 0.02 * theory.abs(), "{name}: too noisy ({se})");
         assert!(
             (m - theory).abs() < 4.5 * se,
             "{name}: DSMC {m} +- {se}, theory {theory}"

@@ -166,6 +166,23 @@ impl HostKernel {
     }
 }
 
+/// Hint the processor to fetch (the first cache line of) `v[k]` into L1.
+#[inline(always)]
+fn prefetch(v: &[Vec3], k: usize) {
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse"))]
+    {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        // SAFETY: k < v.len() (an index from two_indices); prefetching never faults and
+        // touches no data.
+        unsafe {
+            let p = v.as_ptr().add(k) as *const i8;
+            _mm_prefetch::<_MM_HINT_T0>(p);
+        }
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse")))]
+    let _ = (v, k);
+}
+
 /// Post-collision `(v_i, omega_i, v_j, omega_j)` of one pair.
 type Outcome = (Vec3, Vec3, Vec3, Vec3);
 
@@ -328,6 +345,8 @@ impl HostKernel {
         let (mut hi, mut hj, mut hb, mut hc) = (usize::MAX, usize::MAX, 0.0, 0.0f64);
         let mut hmask = 0u64;
         let bit = |k: usize| 1u64 << (k & 63);
+        // the pair of the next slot (independent of everything before it, eq. 2.16)
+        let mut next = rng.two_indices(n, n);
         macro_rules! raise {
             ($m:expr) => {{
                 vmax2 = $m;
@@ -346,7 +365,12 @@ impl HostKernel {
                 }
                 b -= step;
                 cand += 1.0;
-                let (i, j) = rng.two_indices(n, n);
+                // this slot's pair was drawn one slot ahead; draw the next slot's pair now and
+                // prefetch its velocities, so their loads overlap this slot's test
+                let (i, j) = next;
+                next = rng.two_indices(n, n);
+                prefetch(v, next.0);
+                prefetch(v, next.1);
                 if (hmask & (bit(i) | bit(j))) != 0
                     && ((i == hi) | (i == hj) | (j == hi) | (j == hj))
                 {
