@@ -121,13 +121,8 @@ impl FastRng {
     /// `s = normalise(g + gn p)` (no division by `gn`).
     #[inline(always)]
     pub fn cosine_weighted_scaled(&mut self, g: &Vec3, gn: f64) -> Vec3 {
-        loop {
-            let m = g + self.unit_vector() * gn;
-            let m2 = m.norm_squared();
-            if m2 > 1e-20 * gn * gn {
-                return m * (1.0 / m2.sqrt());
-            }
-        }
+        let (m, r) = self.cosine_weighted_unnormalised(g, gn);
+        m * r
     }
 
     /// As [`FastRng::cosine_weighted_scaled`], unnormalised: returns `m = g + gn p` and
