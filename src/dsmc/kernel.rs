@@ -133,24 +133,9 @@ impl HostKernel {
             // SAFETY: distinct_pair returns indices < n = v.len() = w.len().
             let g = unsafe { v.get_unchecked(i) - v.get_unchecked(j) };
             if let Some((sm, sr)) = S::select(rng, &g, g_b, g_b2) {
-                let (mut vi, mut vj, mut wi, mut wj) = unsafe {
-                    (
-                        *v.get_unchecked(i),
-                        *v.get_unchecked(j),
-                        *w.get_unchecked(i),
-                        *w.get_unchecked(j),
-                    )
-                };
-                self.rule
-                    .collide_scaled(&sm, sr, &mut vi, &mut wi, &mut vj, &mut wj);
-                unsafe {
-                    *v.get_unchecked_mut(i) = vi;
-                    *v.get_unchecked_mut(j) = vj;
-                    *w.get_unchecked_mut(i) = wi;
-                    *w.get_unchecked_mut(j) = wj;
-                }
+                let o = outcome(&self.rule, v, w, i, j, &sm, sr);
+                let m = store(v, w, i, j, &o);
                 acc += 1;
-                let m = vi.norm_squared().max(vj.norm_squared());
                 if m > vmax2 {
                     vmax2 = m;
                     g_b = 2.0 * vmax2.sqrt();
@@ -186,6 +171,44 @@ fn prefetch(v: &[Vec3], k: usize) {
 /// Post-collision `(v_i, omega_i, v_j, omega_j)` of one pair.
 type Outcome = (Vec3, Vec3, Vec3, Vec3);
 
+/// The collision of hosts (i, j) along `sigma_hat = r m` by `rule`, not yet stored.
+#[inline(always)]
+fn outcome(
+    rule: &PairRule,
+    v: &[Vec3],
+    w: &[Vec3],
+    i: usize,
+    j: usize,
+    m: &Vec3,
+    r: f64,
+) -> Outcome {
+    // SAFETY: callers pass indices < v.len() = w.len() (from distinct_pair / two_indices /
+    // the class draw).
+    let (mut vi, mut vj, mut wi, mut wj) = unsafe {
+        (
+            *v.get_unchecked(i),
+            *v.get_unchecked(j),
+            *w.get_unchecked(i),
+            *w.get_unchecked(j),
+        )
+    };
+    rule.collide_scaled(m, r, &mut vi, &mut wi, &mut vj, &mut wj);
+    (vi, wi, vj, wj)
+}
+
+/// Store an outcome of hosts (i, j); returns the larger squared speed it produced.
+#[inline(always)]
+fn store(v: &mut [Vec3], w: &mut [Vec3], i: usize, j: usize, o: &Outcome) -> f64 {
+    // SAFETY: as for `outcome`.
+    unsafe {
+        *v.get_unchecked_mut(i) = o.0;
+        *w.get_unchecked_mut(i) = o.1;
+        *v.get_unchecked_mut(j) = o.2;
+        *w.get_unchecked_mut(j) = o.3;
+    }
+    o.0.norm_squared().max(o.2.norm_squared())
+}
+
 impl HostKernel {
     /// `sigma_hat = r m` for the pair (i, j) by eq. 2.5 (unnormalised, see
     /// [`FastRng::cosine_weighted_unnormalised`]).
@@ -194,34 +217,6 @@ impl HostKernel {
         // SAFETY (all unchecked accesses below): indices come from distinct_pair(n), n = len.
         let g = unsafe { v.get_unchecked(i) - v.get_unchecked(j) };
         rng.cosine_weighted_unnormalised(&g, g.norm_squared().sqrt())
-    }
-
-    /// The collision of (i, j) along `r m`, not yet stored.
-    #[inline(always)]
-    fn outcome(&self, v: &[Vec3], w: &[Vec3], i: usize, j: usize, m: &Vec3, r: f64) -> Outcome {
-        let (mut vi, mut vj, mut wi, mut wj) = unsafe {
-            (
-                *v.get_unchecked(i),
-                *v.get_unchecked(j),
-                *w.get_unchecked(i),
-                *w.get_unchecked(j),
-            )
-        };
-        self.rule
-            .collide_scaled(m, r, &mut vi, &mut wi, &mut vj, &mut wj);
-        (vi, wi, vj, wj)
-    }
-
-    /// Store an outcome; returns the larger squared speed it produced.
-    #[inline(always)]
-    fn store(v: &mut [Vec3], w: &mut [Vec3], i: usize, j: usize, o: &Outcome) -> f64 {
-        unsafe {
-            *v.get_unchecked_mut(i) = o.0;
-            *w.get_unchecked_mut(i) = o.1;
-            *v.get_unchecked_mut(j) = o.2;
-            *w.get_unchecked_mut(j) = o.3;
-        }
-        o.0.norm_squared().max(o.2.norm_squared())
     }
 
     /// One held collision carried out alone; returns the larger new squared speed.
@@ -235,8 +230,8 @@ impl HostKernel {
         j: usize,
     ) -> f64 {
         let (m, r) = Self::direction(rng, v, i, j);
-        let o = self.outcome(v, w, i, j, &m, r);
-        Self::store(v, w, i, j, &o)
+        let o = outcome(&self.rule, v, w, i, j, &m, r);
+        store(v, w, i, j, &o)
     }
 
     /// Two collisions on four distinct hosts, one in each lane of [`F64x2`]: the directions
@@ -510,25 +505,11 @@ impl ClassKernel {
                 continue;
             }
             let (sm, sr) = rng.cosine_weighted_unnormalised(&g, g2.sqrt());
-            let (mut vi, mut vj, mut wi, mut wj) = unsafe {
-                (
-                    *v.get_unchecked(i),
-                    *v.get_unchecked(j),
-                    *w.get_unchecked(i),
-                    *w.get_unchecked(j),
-                )
-            };
-            self.rule
-                .collide_scaled(&sm, sr, &mut vi, &mut wi, &mut vj, &mut wj);
-            unsafe {
-                *v.get_unchecked_mut(i) = vi;
-                *v.get_unchecked_mut(j) = vj;
-                *w.get_unchecked_mut(i) = wi;
-                *w.get_unchecked_mut(j) = wj;
-            }
+            let o = outcome(&self.rule, v, w, i, j, &sm, sr);
+            store(v, w, i, j, &o);
             acc += 1;
-            let ci = classes.update(i, vi.norm_squared());
-            let cj = classes.update(j, vj.norm_squared());
+            let ci = classes.update(i, o.0.norm_squared());
+            let cj = classes.update(j, o.2.norm_squared());
             if ci | cj {
                 classes.refresh();
                 step = 1.0 / self.rate(classes);
