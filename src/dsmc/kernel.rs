@@ -355,7 +355,9 @@ impl HostKernel {
             // inner loop makes no calls, so the generator's state and the clock stay in
             // registers.
             let (i, j, accepted) = loop {
-                if b <= 0.0 {
+                // `!(b > 0)`, not `b <= 0`: a NaN clock (a degenerate state) must end the scan
+                // as in the sequential kernel, and the replica then reports the state
+                if !(b > 0.0) {
                     break (usize::MAX, usize::MAX, false);
                 }
                 b -= step;
