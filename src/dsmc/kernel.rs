@@ -597,6 +597,196 @@ impl TracerKernel {
     }
 }
 
+impl TracerKernel {
+    /// The tracer side of the collision of tracer i with (a copy of) host j along `r m`.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn outcome(
+        &self,
+        v1: &[Vec3],
+        w1: &[Vec3],
+        v2: &[Vec3],
+        w2: &[Vec3],
+        i: usize,
+        j: usize,
+        m: &Vec3,
+        r: f64,
+    ) -> (Vec3, Vec3) {
+        // SAFETY (all unchecked accesses of the paired tracer kernel): i < n1 = v1.len() =
+        // w1.len() and j < n2 = v2.len() = w2.len(), from two_indices(n1, n2).
+        let at = |x: &[Vec3], k: usize| unsafe { *x.get_unchecked(k) };
+        let (mut vi, mut wi, mut vj, mut wj) = (at(v1, i), at(w1, i), at(v2, j), at(w2, j));
+        self.rule
+            .collide_scaled(m, r, &mut vi, &mut wi, &mut vj, &mut wj);
+        (vi, wi)
+    }
+
+    /// [`TracerKernel::advance`] with NTC selection, carrying out accepted collisions two at a
+    /// time (derivations/dsmc.md §2.5, eq. 2.16, for tracers): the hosts are frozen during a
+    /// tracer step, so two collisions commute when their *tracers* differ; a candidate on the
+    /// held tracer carries the held collision out first, and a held collision that raises the
+    /// tracer speed bound rolls the clock back to just after its slot.
+    #[inline(never)]
+    pub fn advance_paired(
+        &self,
+        imp: &mut Particles,
+        host: &Particles,
+        rng_out: &mut FastRng,
+        budget: &mut f64,
+        dt: f64,
+        tally: &mut Tally,
+    ) {
+        let (n1, n2) = (imp.v.len() as u32, host.v.len() as u32);
+        if n1 == 0 {
+            return;
+        }
+        let (v1, w1) = (&mut imp.v[..], &mut imp.omega[..]);
+        let (v2, w2) = (&host.v[..], &host.omega[..]);
+        const TWO_M106: f64 = 1.0 / (1u128 << 106) as f64;
+        let vh = host.vmax2.sqrt();
+        let mut vmax1 = imp.vmax2;
+        let mut g_b = vmax1.sqrt() + vh;
+        let mut g_b2 = g_b * g_b * TWO_M106;
+        let mut step = 1.0 / (self.rate_per_bound * g_b);
+        let mut b = *budget + dt;
+        let mut cand = 0.0f64;
+        let (mut acc, mut rollbacks) = (0u64, 0u64);
+        let mut local_rng = rng_out.clone();
+        let rng = &mut local_rng;
+        // the held candidate (hi = usize::MAX: none) and the clock just after its slot
+        let (mut hi, mut hj, mut hb, mut hc) = (usize::MAX, usize::MAX, 0.0, 0.0f64);
+        let mut next = rng.two_indices(n1, n2);
+        macro_rules! raise {
+            ($m:expr) => {{
+                vmax1 = $m;
+                g_b = vmax1.sqrt() + vh;
+                g_b2 = g_b * g_b * TWO_M106;
+                step = 1.0 / (self.rate_per_bound * g_b);
+            }};
+        }
+        let carry_out_one = |v1: &mut [Vec3], w1: &mut [Vec3], rng: &mut FastRng, i, j| {
+            let g = unsafe { v1.get_unchecked(i) - v2.get_unchecked(j) };
+            let (m, r) = rng.cosine_weighted_unnormalised(&g, g.norm_squared().sqrt());
+            let (vi, wi) = self.outcome(v1, w1, v2, w2, i, j, &m, r);
+            unsafe {
+                *v1.get_unchecked_mut(i) = vi;
+                *w1.get_unchecked_mut(i) = wi;
+            }
+            vi.norm_squared()
+        };
+        loop {
+            let (i, j, accepted) = loop {
+                if !(b > 0.0) {
+                    break (usize::MAX, usize::MAX, false);
+                }
+                b -= step;
+                cand += 1.0;
+                let (i, j) = next;
+                next = rng.two_indices(n1, n2);
+                prefetch(v1, next.0);
+                prefetch(v2, next.1);
+                if i == hi {
+                    break (i, j, false);
+                }
+                let g = unsafe { v1.get_unchecked(i) - v2.get_unchecked(j) };
+                let u = rng.open01_times_2_53();
+                if u * u * g_b2 < g.norm_squared() {
+                    break (i, j, true);
+                }
+            };
+            if !accepted {
+                if hi == usize::MAX {
+                    break;
+                }
+                let m2 = carry_out_one(v1, w1, rng, hi, hj);
+                acc += 1;
+                hi = usize::MAX;
+                if m2 > vmax1 {
+                    raise!(m2);
+                    if cand != hc {
+                        b = hb;
+                        cand = hc;
+                        rollbacks += 1;
+                        continue;
+                    }
+                }
+                if i == usize::MAX {
+                    continue;
+                }
+                let g = unsafe { v1.get_unchecked(i) - v2.get_unchecked(j) };
+                let u = rng.open01_times_2_53();
+                if u * u * g_b2 >= g.norm_squared() {
+                    continue;
+                }
+            }
+            if hi == usize::MAX {
+                (hi, hj, hb, hc) = (i, j, b, cand);
+                continue;
+            }
+            // two tracer collisions on different tracers, one per lane
+            let (a, c) = ((hi, hj), (i, j));
+            hi = usize::MAX;
+            let at = |x: &[Vec3], k: usize| unsafe { *x.get_unchecked(k) };
+            let (mut pa, mut pc) = (rng.unit_vector(), rng.unit_vector());
+            let mut vi = V3::pack(&at(v1, a.0), &at(v1, c.0));
+            let mut vj = V3::pack(&at(v2, a.1), &at(v2, c.1));
+            let g = vi - vj;
+            let gn = g.norm_squared().sqrt();
+            let (m, m2) = loop {
+                let m = g + V3::pack(&pa, &pc).scale(gn);
+                let m2 = m.norm_squared();
+                let (l2, g2) = (m2.to_array(), (gn * gn).to_array());
+                let (ok_a, ok_c) = (l2[0] > 1e-20 * g2[0], l2[1] > 1e-20 * g2[1]);
+                if ok_a && ok_c {
+                    break (m, m2);
+                }
+                if !ok_a {
+                    pa = rng.unit_vector();
+                }
+                if !ok_c {
+                    pc = rng.unit_vector();
+                }
+            };
+            let r = m2.sqrt().recip();
+            let mut wi = V3::pack(&at(w1, a.0), &at(w1, c.0));
+            let mut wj = V3::pack(&at(w2, a.1), &at(w2, c.1));
+            self.rule
+                .collide_lanes(&m, r, &mut vi, &mut wi, &mut vj, &mut wj);
+            let (via, vic) = vi.unpack();
+            let (wia, wic) = wi.unpack();
+            unsafe {
+                *v1.get_unchecked_mut(a.0) = via;
+                *w1.get_unchecked_mut(a.0) = wia;
+            }
+            acc += 1;
+            let m2a = via.norm_squared();
+            if m2a > vmax1 {
+                // the second slot (and those between) used the old bound: redraw them
+                raise!(m2a);
+                b = hb;
+                cand = hc;
+                rollbacks += 1;
+                continue;
+            }
+            unsafe {
+                *v1.get_unchecked_mut(c.0) = vic;
+                *w1.get_unchecked_mut(c.0) = wic;
+            }
+            acc += 1;
+            let m2c = vic.norm_squared();
+            if m2c > vmax1 {
+                raise!(m2c);
+            }
+        }
+        imp.vmax2 = vmax1;
+        *budget = b;
+        tally.candidates += cand as u64;
+        tally.accepted += acc;
+        tally.rollbacks += rollbacks;
+        *rng_out = local_rng;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -635,6 +825,72 @@ mod tests {
         let m = x.iter().sum::<f64>() / n;
         let var = x.iter().map(|a| (a - m).powi(2)).sum::<f64>() / (n - 1.0);
         (m, (var / n).sqrt())
+    }
+
+    /// eq. 2.16 for tracers: as for the hosts, with few tracers (so that candidates often meet
+    /// the held tracer) whose spins are far hotter than their translation (so that the
+    /// roll-back runs: ~0.7 per run). A version that keeps the second collision instead of
+    /// rolling back fails by 6 standard errors at 40,000 runs.
+    #[test]
+    fn paired_tracer_kernel_is_the_sequential_ntc_scheme() {
+        let p = ImpurityProblem::new(0.7, 0.9, 0.7, 0.9, 0.4, 0.3, 2.0, 1.3).unwrap();
+        let (n1, n2) = (4, 50);
+        let host = hosts(&p, n2, 1.0, 2);
+        let mut start = hosts(&p, n1, 25.0, 3);
+        // tracer masses differ from the host's: rescale the Maxwellian to T1tr = 1, T1rot = 25
+        let (sv, sw) = (
+            (p.host.mass / p.impurity.mass).sqrt(),
+            (p.host.inertia() / p.impurity.inertia()).sqrt(),
+        );
+        start.v.iter_mut().for_each(|x| *x *= sv);
+        start.omega.iter_mut().for_each(|x| *x *= sw);
+        start.refresh_bound();
+        let k = TracerKernel::new(&p, n1, Ntc::CANDIDATE_FACTOR);
+        // about four collisions per tracer
+        let g = start.vmax2.sqrt() + host.vmax2.sqrt();
+        let dt = 4.0 * n1 as f64 / (k.rate_per_bound * g);
+        let observe = |t: &Particles, c: &Tally| {
+            let e_tr = t.v.iter().map(|x| x.norm_squared()).sum::<f64>();
+            let e_rot = t.omega.iter().map(|x| x.norm_squared()).sum::<f64>();
+            let c4 = t.v.iter().map(|x| x.norm_squared().powi(2)).sum::<f64>();
+            [c.accepted as f64, e_tr, e_rot, c4]
+        };
+        let runs = 200000;
+        let (mut seq, mut par) = (vec![Vec::new(); 4], vec![Vec::new(); 4]);
+        let mut rollbacks = 0;
+        for r in 0..runs {
+            let (mut a, mut ta, mut ba) = (start.clone(), Tally::default(), 0.0);
+            let mut rng = FastRng::new(17_000_000 + r);
+            k.advance::<Ntc>(&mut a, &host, &mut rng, &mut ba, dt, &mut ta);
+            let (mut b, mut tb, mut bb) = (start.clone(), Tally::default(), 0.0);
+            let mut rng = FastRng::new(28_000_000 + r);
+            k.advance_paired(&mut b, &host, &mut rng, &mut bb, dt, &mut tb);
+            rollbacks += tb.rollbacks;
+            assert!(b.vmax2 >= b.v.iter().map(|x| x.norm_squared()).fold(0.0, f64::max));
+            for (q, x) in observe(&a, &ta).into_iter().enumerate() {
+                seq[q].push(x);
+            }
+            for (q, x) in observe(&b, &tb).into_iter().enumerate() {
+                par[q].push(x);
+            }
+        }
+        assert!(
+            rollbacks > runs / 2,
+            "the roll-back must run often here: {rollbacks}"
+        );
+        for (q, name) in ["collisions", "E_tr", "E_rot", "sum v^4"]
+            .iter()
+            .enumerate()
+        {
+            let ((ms, ss), (mp, sp)) = (mean_se(&seq[q]), mean_se(&par[q]));
+            let comb = (ss * ss + sp * sp).sqrt();
+            assert!(
+                (ms - mp).abs() < 4.5 * comb,
+                "{name}: sequential {ms} +- {ss}, paired {mp} +- {sp}"
+            );
+        }
+        let (e0, e1) = (observe(&start, &Tally::default())[1], mean_se(&par[1]).0);
+        assert!(e1 > 1.2 * e0, "{e0} -> {e1}");
     }
 
     /// eq. 2.16: carrying out accepted collisions in pairs, with the roll-back, is the

@@ -22,9 +22,10 @@ pub struct ReplicaOptions {
     pub remove_drift: bool,
     /// Return the initial and final particle states (tests).
     pub keep_state: bool,
-    /// Carry out NTC host collisions one at a time ([`HostKernel::advance`]) instead of in
-    /// pairs ([`HostKernel::advance_paired`], eq. 2.16). Tests compare the two.
-    pub sequential_hosts: bool,
+    /// Carry out NTC collisions one at a time ([`HostKernel::advance`],
+    /// [`TracerKernel::advance`]) instead of in pairs ([`HostKernel::advance_paired`],
+    /// [`TracerKernel::advance_paired`], eq. 2.16). Tests compare the two.
+    pub sequential: bool,
 }
 
 impl Default for ReplicaOptions {
@@ -32,7 +33,7 @@ impl Default for ReplicaOptions {
         ReplicaOptions {
             remove_drift: true,
             keep_state: false,
-            sequential_hosts: false,
+            sequential: false,
         }
     }
 }
@@ -193,8 +194,15 @@ fn run<S: Selector>(
     let ck = ClassKernel::new(problem, n2);
     let mut classes = use_classes.then(|| SpeedClasses::new(&gas.host.v));
     let tk = TracerKernel::new(problem, n1, S::CANDIDATE_FACTOR);
-    // the paired kernel implements NTC selection (eq. 2.16); the sphere scheme runs sequentially
-    let paired = !opts.sequential_hosts && S::CANDIDATE_FACTOR == 1.0;
+    // the paired kernels implement NTC selection (eq. 2.16); the sphere scheme runs sequentially
+    let paired = !opts.sequential && S::CANDIDATE_FACTOR == 1.0;
+    let tracer_step = |gas: &mut Gas, rng: &mut FastRng, tb: &mut f64, h: f64, t: &mut Tally| {
+        if paired {
+            tk.advance_paired(&mut gas.impurity, &gas.host, rng, tb, h, t)
+        } else {
+            tk.advance::<S>(&mut gas.impurity, &gas.host, rng, tb, h, t)
+        }
+    };
     let half = n2 as f64 / 2.0;
     let n_samples = sample_count(settings);
     let chunk = (n2 / 16).max(16) as f64; // host candidates per step
@@ -222,14 +230,7 @@ fn run<S: Selector>(
             };
             let dt = chunk / rate;
             let a = Instant::now();
-            tk.advance::<S>(
-                &mut gas.impurity,
-                &gas.host,
-                &mut rng,
-                &mut tb,
-                0.5 * dt,
-                &mut tracer,
-            );
+            tracer_step(&mut gas, &mut rng, &mut tb, 0.5 * dt, &mut tracer);
             let b = Instant::now();
             match &mut classes {
                 Some(c) => ck.advance(&mut gas.host, c, &mut rng, &mut hb, dt, &mut host),
@@ -239,14 +240,7 @@ fn run<S: Selector>(
                 None => hk.advance::<S>(&mut gas.host, &mut rng, &mut hb, dt, &mut host),
             }
             let c = Instant::now();
-            tk.advance::<S>(
-                &mut gas.impurity,
-                &gas.host,
-                &mut rng,
-                &mut tb,
-                0.5 * dt,
-                &mut tracer,
-            );
+            tracer_step(&mut gas, &mut rng, &mut tb, 0.5 * dt, &mut tracer);
             let d = Instant::now();
             t_tracer += (b - a).as_secs_f64() + (d - c).as_secs_f64();
             t_host += (c - b).as_secs_f64();

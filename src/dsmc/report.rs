@@ -69,6 +69,8 @@ pub struct DsmcReport {
     /// Roll-backs of the paired host kernel (derivations/dsmc.md eq. 2.16): slots redrawn
     /// because a held collision raised the speed bound (candidates counts the kept slots).
     pub host_rollbacks: u64,
+    /// Roll-backs of the paired tracer kernel (the same, for tracer-host collisions).
+    pub impurity_rollbacks: u64,
     /// Run length reached, collisions per host particle (minimum over replicas).
     pub collisions_per_particle: f64,
     /// Replicas run.
@@ -217,6 +219,7 @@ pub fn build(
         .map(|r| r.host.candidates + r.tracer.candidates)
         .sum();
     let host_rollbacks = runs.iter().map(|r| r.host.rollbacks).sum();
+    let impurity_rollbacks = runs.iter().map(|r| r.tracer.rollbacks).sum();
     let reached = runs
         .iter()
         .map(|r| r.series.last().map_or(0.0, |o| o.time))
@@ -242,6 +245,7 @@ pub fn build(
         impurity_collisions,
         candidates,
         host_rollbacks,
+        impurity_rollbacks,
         collisions_per_particle: if reached.is_finite() { reached } else { 0.0 },
         replicas: runs.len(),
         wall_seconds,
