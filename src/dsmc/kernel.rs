@@ -8,7 +8,7 @@
 use super::classes::SpeedClasses;
 use super::gas::Particles;
 use super::rng::FastRng;
-use crate::collision::{PairRule, Vec3, V3};
+use crate::collision::{F64x2, PairRule, Vec3, V3};
 use crate::model::ImpurityProblem;
 use std::f64::consts::PI;
 
@@ -168,6 +168,36 @@ fn prefetch(v: &[Vec3], k: usize) {
     let _ = (v, k);
 }
 
+/// eq. 2.5 in both lanes for relative velocities `g`, given the uniform unit vectors `pa`, `pb`
+/// (drawn by the caller, before it loads the particles): `m = g + |g| p` and `r = 1/|m|`
+/// (`sigma_hat = r m`, production-rates.md eq. 2.9). A lane with `p = -g/|g|` (probability
+/// zero; rounding can come close) gets a new `p`.
+#[inline(always)]
+fn lane_directions(
+    rng: &mut FastRng,
+    g: &V3<F64x2>,
+    mut pa: Vec3,
+    mut pb: Vec3,
+) -> (V3<F64x2>, F64x2) {
+    let gn = g.norm_squared().sqrt();
+    let (m, m2) = loop {
+        let m = *g + V3::pack(&pa, &pb).scale(gn);
+        let m2 = m.norm_squared();
+        let (l2, g2) = (m2.to_array(), (gn * gn).to_array());
+        let (ok_a, ok_b) = (l2[0] > 1e-20 * g2[0], l2[1] > 1e-20 * g2[1]);
+        if ok_a && ok_b {
+            break (m, m2);
+        }
+        if !ok_a {
+            pa = rng.unit_vector();
+        }
+        if !ok_b {
+            pb = rng.unit_vector();
+        }
+    };
+    (m, m2.sqrt().recip())
+}
+
 /// Post-collision `(v_i, omega_i, v_j, omega_j)` of one pair.
 type Outcome = (Vec3, Vec3, Vec3, Vec3);
 
@@ -249,32 +279,14 @@ impl HostKernel {
         b: (usize, usize),
         vmax2: f64,
     ) -> (f64, f64) {
-        // SAFETY (all unchecked accesses): the indices came from distinct_pair(n), n = len.
+        // SAFETY (all unchecked accesses): the indices came from two_indices(n, n), n = len.
         let at = |x: &[Vec3], k: usize| unsafe { *x.get_unchecked(k) };
         // eq. 2.5 in both lanes: m = g + |g| p, r = 1/|m| (the unit vectors first, so that the
         // particles are loaded after the generator's loops and stay in registers)
-        let (mut pa, mut pb) = (rng.unit_vector(), rng.unit_vector());
+        let (pa, pb) = (rng.unit_vector(), rng.unit_vector());
         let mut vi = V3::pack(&at(v, a.0), &at(v, b.0));
         let mut vj = V3::pack(&at(v, a.1), &at(v, b.1));
-        let g = vi - vj;
-        let gn = g.norm_squared().sqrt();
-        let (m, m2) = loop {
-            let m = g + V3::pack(&pa, &pb).scale(gn);
-            let m2 = m.norm_squared();
-            let (l2, g2) = (m2.to_array(), (gn * gn).to_array());
-            // p = -g/|g| (probability zero; rounding can come close): redraw that lane
-            let (ok_a, ok_b) = (l2[0] > 1e-20 * g2[0], l2[1] > 1e-20 * g2[1]);
-            if ok_a && ok_b {
-                break (m, m2);
-            }
-            if !ok_a {
-                pa = rng.unit_vector();
-            }
-            if !ok_b {
-                pb = rng.unit_vector();
-            }
-        };
-        let r = m2.sqrt().recip();
+        let (m, r) = lane_directions(rng, &(vi - vj), pa, pb);
         let mut wi = V3::pack(&at(w, a.0), &at(w, b.0));
         let mut wj = V3::pack(&at(w, a.1), &at(w, b.1));
         self.rule
@@ -355,9 +367,9 @@ impl HostKernel {
             // inner loop makes no calls, so the generator's state and the clock stay in
             // registers.
             let (i, j, accepted) = loop {
-                // `!(b > 0)`, not `b <= 0`: a NaN clock (a degenerate state) must end the scan
-                // as in the sequential kernel, and the replica then reports the state
-                if !(b > 0.0) {
+                // a NaN clock (a degenerate state) must end the scan, as `while b > 0` does
+                // in the sequential kernel; the replica then reports the state
+                if b.is_nan() || b <= 0.0 {
                     break (usize::MAX, usize::MAX, false);
                 }
                 b -= step;
@@ -676,7 +688,7 @@ impl TracerKernel {
         };
         loop {
             let (i, j, accepted) = loop {
-                if !(b > 0.0) {
+                if b.is_nan() || b <= 0.0 {
                     break (usize::MAX, usize::MAX, false);
                 }
                 b -= step;
@@ -727,27 +739,10 @@ impl TracerKernel {
             let (a, c) = ((hi, hj), (i, j));
             hi = usize::MAX;
             let at = |x: &[Vec3], k: usize| unsafe { *x.get_unchecked(k) };
-            let (mut pa, mut pc) = (rng.unit_vector(), rng.unit_vector());
+            let (pa, pc) = (rng.unit_vector(), rng.unit_vector());
             let mut vi = V3::pack(&at(v1, a.0), &at(v1, c.0));
             let mut vj = V3::pack(&at(v2, a.1), &at(v2, c.1));
-            let g = vi - vj;
-            let gn = g.norm_squared().sqrt();
-            let (m, m2) = loop {
-                let m = g + V3::pack(&pa, &pc).scale(gn);
-                let m2 = m.norm_squared();
-                let (l2, g2) = (m2.to_array(), (gn * gn).to_array());
-                let (ok_a, ok_c) = (l2[0] > 1e-20 * g2[0], l2[1] > 1e-20 * g2[1]);
-                if ok_a && ok_c {
-                    break (m, m2);
-                }
-                if !ok_a {
-                    pa = rng.unit_vector();
-                }
-                if !ok_c {
-                    pc = rng.unit_vector();
-                }
-            };
-            let r = m2.sqrt().recip();
+            let (m, r) = lane_directions(rng, &(vi - vj), pa, pc);
             let mut wi = V3::pack(&at(w1, a.0), &at(w1, c.0));
             let mut wj = V3::pack(&at(w2, a.1), &at(w2, c.1));
             self.rule
