@@ -28,6 +28,7 @@
 mod classes;
 mod gas;
 mod kernel;
+mod paired;
 mod replica;
 mod report;
 mod rng;
