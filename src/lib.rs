@@ -11,6 +11,25 @@
 //! * [`observe`]: temperatures, cumulants, stationarity and error bars (shared by DSMC and MD).
 //! * [`counters`]: where the time went.
 //!
+//! ## Layers
+//!
+//! Modules import downward only and form no cycle (checked by `python3 .ci/layers.py`, which
+//! also checks the submodules of `md/`, `dsmc/`, `observe/` and `theory/` for cycles). From
+//! the bottom up; a module may import only from lower lines:
+//!
+//! 0. [`error`], [`counters`], [`interrupt`]: leaves (the error type, timers, Ctrl-C flag);
+//! 1. [`io`] (atomic files, formatting, progress), [`model`] (validated parameters);
+//! 2. [`collision`]: the one collision rule;
+//! 3. [`observe`]: temperatures, cumulants, stationarity, error bars;
+//! 4. [`theory`]: the Maxwellian and Sonine theories;
+//! 5. [`dsmc`], [`md`]: the verifiers (independent of each other; they use the theory only
+//!    for `--initial theory`);
+//! 6. [`scene`]: scene files (the settings of the verifiers);
+//! 7. [`provenance`]: the record of a result (holds the resolved scene);
+//! 8. [`hcs_report`]: the JSON of a theory result;
+//! 9. [`figures`], [`batch`] (independent of each other);
+//! 10. [`cli`]: one file per subcommand; then `main.rs`.
+//!
 //! Notation follows `shared/conventions.md`; equations are numbered in `derivations/`.
 
 pub mod batch;

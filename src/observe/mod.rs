@@ -16,8 +16,11 @@ pub use moments::{Cumulants, Observation, SpeciesMoments};
 pub use relaxation::{fit as fit_relaxation, Relaxation};
 pub use series::{autocorrelation_stderr, blocking_stderr, integrated_time, mser_truncation};
 pub use series_csv::{write_series, OBSERVATION_COLUMNS};
+/// [`analyze`] (which includes the trend test, observables.md eq. 2.11), kept under this name
+/// for callers; an alias here so that `trend` (a leaf) does not import `stationarity`.
+pub use stationarity::analyze as analyze_with_trend;
 pub use stationarity::{
     analyze, analyze_replicas, combine_replicas, critical_z, student_factor, FALSE_ALARM,
     MIN_CORRELATION_TIMES, MIN_CORRELATION_TIMES_POOLED, MIN_RELAXATION_TIMES, MIN_SAMPLES,
 };
-pub use trend::{analyze_with_trend, trend_z};
+pub use trend::trend_z;

@@ -7,8 +7,6 @@
 //! `S = sum_{k<l} sign(b_l - b_k)` over `B` block means, `Var S = B(B-1)(2B+5)/18` for
 //! exchangeable blocks; `|S|/sqrt(Var S) > z_max` flags a trend.
 
-use super::estimate::Estimate;
-
 /// Mann-Kendall z-score of the means of `blocks` equal blocks of `x` (0 if too short).
 pub fn trend_z(x: &[f64], blocks: usize) -> f64 {
     let b = blocks.max(2);
@@ -32,15 +30,10 @@ pub fn trend_z(x: &[f64], blocks: usize) -> f64 {
     s as f64 / var.sqrt()
 }
 
-/// [`crate::observe::analyze`] (which now includes the trend test, observables.md eq. 2.11);
-/// kept under this name for callers.
-pub fn analyze_with_trend(x: &[f64]) -> Estimate {
-    super::analyze(x)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::observe::analyze_with_trend;
     use rand::{RngExt, SeedableRng};
 
     #[test]
