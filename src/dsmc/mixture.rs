@@ -21,6 +21,7 @@
 use super::rng::{replica_seed, FastRng};
 use crate::collision::{PairRule, Vec3};
 use crate::model::{MixtureProblem, Species};
+use crate::observe::maxwellian::Maxwellian;
 use crate::observe::{analyze_replicas, Estimate, SpeciesMoments};
 use crate::{Error, Result};
 use rayon::prelude::*;
@@ -102,16 +103,13 @@ pub struct MixtureGas {
     pub time: f64,
 }
 
-fn maxwellian(rng: &mut FastRng, n: usize, var_v: f64, var_w: f64) -> (Vec<Vec3>, Vec<Vec3>) {
-    let mut d = |s: f64| {
-        Vec3::new(
-            rng.standard_normal(),
-            rng.standard_normal(),
-            rng.standard_normal(),
-        ) * s
-    };
-    let v = (0..n).map(|_| d(var_v.sqrt())).collect::<Vec<_>>();
-    let w = (0..n).map(|_| d(var_w.sqrt())).collect::<Vec<_>>();
+/// `n` particles at `T^tr = T^rot = 1` ([`Maxwellian`], dsmc.md eq. 3.1): every velocity
+/// first, then every spin.
+fn maxwellian(rng: &mut FastRng, n: usize, sp: &Species) -> (Vec<Vec3>, Vec<Vec3>) {
+    let m = Maxwellian::new(sp.mass, sp.inertia(), 1.0, 1.0);
+    let mut normal = || rng.standard_normal();
+    let v = (0..n).map(|_| m.velocity(&mut normal)).collect::<Vec<_>>();
+    let w = (0..n).map(|_| m.spin(&mut normal)).collect::<Vec<_>>();
     (v, w)
 }
 
@@ -124,8 +122,8 @@ impl MixtureGas {
     pub fn new(p: &MixtureProblem, n1: usize, n2: usize, seed: u64) -> Self {
         let (s1, s2) = (p.base.impurity, p.base.host);
         let mut rng = FastRng::new(seed);
-        let (mut v1, w1) = maxwellian(&mut rng, n1, 1.0 / s1.mass, 1.0 / s1.inertia());
-        let (mut v2, w2) = maxwellian(&mut rng, n2, 1.0 / s2.mass, 1.0 / s2.inertia());
+        let (mut v1, w1) = maxwellian(&mut rng, n1, &s1);
+        let (mut v2, w2) = maxwellian(&mut rng, n2, &s2);
         let mom: Vec3 = v1.iter().sum::<Vec3>() * s1.mass + v2.iter().sum::<Vec3>() * s2.mass;
         let u = mom / (n1 as f64 * s1.mass + n2 as f64 * s2.mass);
         v1.iter_mut().for_each(|v| *v -= u);

@@ -496,24 +496,16 @@ mod tests {
     use super::*;
     use crate::dsmc::kernel::{Ntc, Selector};
     use crate::model::ImpurityProblem;
+    use crate::observe::maxwellian::Maxwellian;
 
     /// `n` hosts with Maxwellian velocities at `T^tr = 1` and spins at `T^rot = t_rot`, zero
     /// total momentum, and the exact speed bound.
     fn hosts(p: &ImpurityProblem, n: usize, t_rot: f64, seed: u64) -> Particles {
         let mut rng = FastRng::new(seed);
-        let (sv, sw) = (
-            (1.0 / p.host.mass).sqrt(),
-            (t_rot / p.host.inertia()).sqrt(),
-        );
-        let mut g = |s: f64| {
-            Vec3::new(
-                s * rng.standard_normal(),
-                s * rng.standard_normal(),
-                s * rng.standard_normal(),
-            )
-        };
-        let mut v: Vec<Vec3> = (0..n).map(|_| g(sv)).collect();
-        let omega = (0..n).map(|_| g(sw)).collect();
+        let m = Maxwellian::new(p.host.mass, p.host.inertia(), 1.0, t_rot);
+        let mut normal = || rng.standard_normal();
+        let mut v: Vec<Vec3> = (0..n).map(|_| m.velocity(&mut normal)).collect();
+        let omega = (0..n).map(|_| m.spin(&mut normal)).collect();
         let u = v.iter().sum::<Vec3>() / n as f64;
         v.iter_mut().for_each(|x| *x -= u);
         let mut h = Particles {

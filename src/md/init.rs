@@ -6,6 +6,7 @@ use super::engine::{Engine, HOST, IMPURITY};
 use super::{ImpurityMode, Initial, MdSettings};
 use crate::collision::Vec3;
 use crate::model::ImpurityProblem;
+use crate::observe::maxwellian::Maxwellian;
 use crate::{Error, Result};
 use rand::{RngExt, SeedableRng};
 use rand_distr::StandardNormal;
@@ -172,10 +173,11 @@ fn start_configuration(problem: &ImpurityProblem, s: &MdSettings) -> Result<Conf
         };
         species.push(sp);
         r.push(site(idx));
-        let (sv, sw) = ((1.0 / sc.mass).sqrt(), (1.0 / sc.inertia()).sqrt());
-        let g = |rng: &mut Xoshiro256PlusPlus| -> f64 { rng.sample(StandardNormal) };
-        v.push(Vec3::new(g(&mut rng), g(&mut rng), g(&mut rng)) * sv);
-        w.push(Vec3::new(g(&mut rng), g(&mut rng), g(&mut rng)) * sw);
+        // T = 1 (eq. 1.2): velocity, then spin, particle by particle
+        let (vi, wi) = Maxwellian::new(sc.mass, sc.inertia(), 1.0, 1.0)
+            .particle(&mut || rng.sample(StandardNormal));
+        v.push(vi);
+        w.push(wi);
     }
     // zero total momentum
     let masses: Vec<f64> = species
@@ -214,8 +216,7 @@ fn start_tracers(problem: &ImpurityProblem, s: &MdSettings) -> Result<Engine> {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(s.seed);
     rng.long_jump();
     let sc = &problem.impurity;
-    let (sv, sw) = ((1.0 / sc.mass).sqrt(), (1.0 / sc.inertia()).sqrt());
-    let g = |rng: &mut Xoshiro256PlusPlus| -> f64 { rng.sample(StandardNormal) };
+    let maxwellian = Maxwellian::new(sc.mass, sc.inertia(), 1.0, 1.0);
     let mut tv = Vec::with_capacity(s.impurities);
     for _ in 0..s.impurities {
         species.push(IMPURITY);
@@ -224,8 +225,10 @@ fn start_tracers(problem: &ImpurityProblem, s: &MdSettings) -> Result<Engine> {
             rng.random::<f64>() * l,
             rng.random::<f64>() * l,
         ));
-        tv.push(Vec3::new(g(&mut rng), g(&mut rng), g(&mut rng)) * sv);
-        w.push(Vec3::new(g(&mut rng), g(&mut rng), g(&mut rng)) * sw);
+        // per tracer: position (3 uniforms), then velocity and spin (6 normals)
+        let (vi, wi) = maxwellian.particle(&mut || rng.sample(StandardNormal));
+        tv.push(vi);
+        w.push(wi);
     }
     if !tv.is_empty() {
         let u = tv.iter().sum::<Vec3>() / tv.len() as f64;

@@ -4,9 +4,56 @@
 
 use crate::collision::Vec3;
 
-/// `n` particles of mass `mass` and moment of inertia `inertia`: per particle the three
-/// velocity components, then the three spin components, each `sqrt(T/m) N(0, 1)` (before any
-/// exact normalisation, which the caller does).
+/// The Maxwellian of one species at `T^tr`, `T^rot`: every velocity component
+/// `sqrt(T^tr/m) N(0, 1)`, every spin component `sqrt(T^rot/I) N(0, 1)` (dsmc.md eq. 3.1,
+/// md.md eq. 1.2). The one place both simulators draw initial velocities and spins; the
+/// callers choose the order of the draws (which fixes their trajectories), not the law.
+#[derive(Debug, Clone, Copy)]
+pub struct Maxwellian {
+    /// `sqrt(T^tr / m)`.
+    sv: f64,
+    /// `sqrt(T^rot / I)`.
+    sw: f64,
+}
+
+impl Maxwellian {
+    /// The Maxwellian of particles of mass `mass` and moment of inertia `inertia`.
+    pub fn new(mass: f64, inertia: f64, t_tr: f64, t_rot: f64) -> Self {
+        Maxwellian {
+            sv: (t_tr / mass).sqrt(),
+            sw: (t_rot / inertia).sqrt(),
+        }
+    }
+
+    /// One velocity: three standard normals (x, y, z), scaled.
+    #[inline]
+    pub fn velocity(&self, normal: &mut impl FnMut() -> f64) -> Vec3 {
+        gauss(self.sv, normal)
+    }
+
+    /// One spin: three standard normals (x, y, z), scaled.
+    #[inline]
+    pub fn spin(&self, normal: &mut impl FnMut() -> f64) -> Vec3 {
+        gauss(self.sw, normal)
+    }
+
+    /// One particle: its velocity, then its spin (six draws).
+    #[inline]
+    pub fn particle(&self, normal: &mut impl FnMut() -> f64) -> (Vec3, Vec3) {
+        let v = self.velocity(normal);
+        (v, self.spin(normal))
+    }
+}
+
+#[inline]
+fn gauss(s: f64, normal: &mut impl FnMut() -> f64) -> Vec3 {
+    let (x, y, z) = (normal(), normal(), normal());
+    Vec3::new(s * x, s * y, s * z)
+}
+
+/// `n` particles of mass `mass` and moment of inertia `inertia`, drawn particle by particle
+/// ([`Maxwellian::particle`]: the three velocity components, then the three spin components),
+/// before any exact normalisation, which the caller does.
 pub fn sample(
     n: usize,
     mass: f64,
@@ -15,18 +62,8 @@ pub fn sample(
     t_rot: f64,
     normal: &mut impl FnMut() -> f64,
 ) -> (Vec<Vec3>, Vec<Vec3>) {
-    let (sv, sw) = ((t_tr / mass).sqrt(), (t_rot / inertia).sqrt());
-    let mut gauss = |s: f64| {
-        let (x, y, z) = (normal(), normal(), normal());
-        Vec3::new(s * x, s * y, s * z)
-    };
-    let mut v = Vec::with_capacity(n);
-    let mut omega = Vec::with_capacity(n);
-    for _ in 0..n {
-        v.push(gauss(sv));
-        omega.push(gauss(sw));
-    }
-    (v, omega)
+    let m = Maxwellian::new(mass, inertia, t_tr, t_rot);
+    (0..n).map(|_| m.particle(normal)).unzip()
 }
 
 #[cfg(test)]
