@@ -33,6 +33,7 @@ LAYERS = {
     "error": 0,
     "counters": 0,
     "interrupt": 0,
+    "util": 0,
     "io": 1,
     "model": 1,
     "collision": 2,

@@ -17,7 +17,8 @@
 //! also checks the submodules of `md/`, `dsmc/`, `observe/` and `theory/` for cycles). From
 //! the bottom up; a module may import only from lower lines:
 //!
-//! 0. [`error`], [`counters`], [`interrupt`]: leaves (the error type, timers, Ctrl-C flag);
+//! 0. [`error`], [`counters`], [`interrupt`], `util`: leaves (the error type, timers, Ctrl-C
+//!    flag, cache prefetch);
 //! 1. [`io`] (atomic files, formatting, progress), [`model`] (validated parameters);
 //! 2. [`collision`]: the one collision rule;
 //! 3. [`observe`]: temperatures, cumulants, stationarity, error bars;
@@ -48,6 +49,7 @@ pub mod observe;
 pub mod provenance;
 pub mod scene;
 pub mod theory;
+mod util;
 
 pub use error::{Error, Result};
 pub use model::{ImpurityProblem, PairCoefficients, Species};

@@ -10,6 +10,7 @@ use super::gas::Particles;
 use super::kernel::{outcome, store, HostKernel, Tally, TracerKernel};
 use super::rng::FastRng;
 use crate::collision::{F64x2, Vec3, V3};
+use crate::util::prefetch::prefetch_index;
 
 /// `2^-106`: the acceptance test `u^2 G^2 < g^2` with `u = k 2^-53` is `k^2 (G^2 2^-106) < g^2`.
 const TWO_M106: f64 = 1.0 / (1u128 << 106) as f64;
@@ -72,22 +73,6 @@ fn lane_directions(
         }
     };
     (m, m2.sqrt().recip())
-}
-
-/// Hint the processor to fetch (the first cache line of) `v[k]` into L1.
-#[inline(always)]
-fn prefetch(v: &[Vec3], k: usize) {
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse"))]
-    {
-        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
-        // SAFETY: k < v.len() (an index from two_indices); prefetching never faults and
-        // touches no data.
-        unsafe {
-            _mm_prefetch::<_MM_HINT_T0>(v.as_ptr().add(k) as *const i8);
-        }
-    }
-    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse")))]
-    let _ = (v, k);
 }
 
 /// The paired NTC scan (eq. 2.16) over time `dt` plus the carried `budget`, with candidate rate
@@ -232,8 +217,8 @@ impl Population for HostPairs<'_> {
     }
     #[inline(always)]
     fn prefetch(&self, pair: (usize, usize)) {
-        prefetch(self.v, pair.0);
-        prefetch(self.v, pair.1);
+        prefetch_index(self.v, pair.0);
+        prefetch_index(self.v, pair.1);
     }
     #[inline(always)]
     fn key(i: usize, j: usize) -> u64 {
@@ -344,8 +329,8 @@ impl Population for TracerPairs<'_> {
     }
     #[inline(always)]
     fn prefetch(&self, pair: (usize, usize)) {
-        prefetch(self.v1, pair.0);
-        prefetch(self.v2, pair.1);
+        prefetch_index(self.v1, pair.0);
+        prefetch_index(self.v2, pair.1);
     }
     #[inline(always)]
     fn key(i: usize, _j: usize) -> u64 {

@@ -120,7 +120,7 @@ impl Calendar {
     pub fn prefetch_path(&self, i: usize) {
         let top = self.levels.len().saturating_sub(3);
         for h in 0..top {
-            super::prefetch::prefetch(&self.levels[h][i >> (2 * h + 2)]);
+            crate::util::prefetch::prefetch(&self.levels[h][i >> (2 * h + 2)]);
         }
     }
 

@@ -18,7 +18,6 @@ pub mod engine;
 mod engine_tests;
 pub mod init;
 mod pages;
-mod prefetch;
 mod report;
 pub mod run;
 mod settings;

@@ -1,7 +1,7 @@
 //! Cell lists, occupancy bits and neighbour slabs (derivations/md.md §3, eqs. 3.1-3.3).
 
 use super::{Engine, NONE};
-use crate::md::prefetch::prefetch;
+use crate::util::prefetch::prefetch;
 
 /// The 9 cells that became neighbours after a crossing along axis `d` (eq. 3.3), in scan
 /// order `k = 3 ka + kb`, with their occupancy and image shifts.

@@ -19,9 +19,9 @@ mod predict;
 
 use super::calendar::Calendar;
 use super::pages;
-use super::prefetch::prefetch;
 use crate::collision::{PairRule, Vec3};
 use crate::model::ImpurityProblem;
+use crate::util::prefetch::prefetch;
 use std::time::Instant;
 
 /// Marks "no particle".

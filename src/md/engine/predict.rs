@@ -9,7 +9,7 @@ use super::{Engine, HOST, NONE};
 /// real approach from outside.
 pub(super) const TOUCH: f64 = 1e-9;
 use crate::collision::Vec3;
-use crate::md::prefetch::prefetch;
+use crate::util::prefetch::prefetch;
 
 impl Engine {
     /// Next cell crossing of `i` (eq. 3.2); `i` must be at the current time.

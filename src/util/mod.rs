@@ -1,0 +1,3 @@
+//! Machine-level helpers shared by the simulators (no physics): a leaf of the layering.
+
+pub(crate) mod prefetch;
