@@ -20,7 +20,7 @@ fn settings(n2: usize, n1: usize, cpp: f64, selection: Selection) -> DsmcSetting
 }
 
 fn bench(c: &mut Criterion) {
-    let p = ImpurityProblem::seed_default();
+    let p = ImpurityProblem::paper_scene();
     let opts = RunOptions {
         quiet: true,
         ..Default::default()

@@ -9,7 +9,7 @@ use roughgas::ImpurityProblem;
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
-    let p = ImpurityProblem::seed_default();
+    let p = ImpurityProblem::paper_scene();
     let mut g = c.benchmark_group("hcs");
     g.throughput(Throughput::Elements(1));
     g.bench_function("seed_scene_one_point", |b| {

@@ -13,7 +13,7 @@ fn main() -> roughgas::Result<()> {
     let out = std::env::args()
         .nth(1)
         .unwrap_or_else(|| "plots/examples/data/dsmc_cost.csv".into());
-    let p = ImpurityProblem::seed_default();
+    let p = ImpurityProblem::paper_scene();
     let base = DsmcSettings::default();
     let sizes = [
         (1_000, 1_000),

@@ -103,7 +103,7 @@ fn identical_impurity_flag_rate_over_many_seeds() {
 
 /// One run; asserts the ratios when stationary; returns the verdict.
 fn impurity_identical_to_the_host(selection: Selection, seed: u64) -> bool {
-    let p = ImpurityProblem::seed_default();
+    let p = ImpurityProblem::paper_scene();
     let s = DsmcSettings {
         selection,
         ..settings(1000, 1000, 1000.0, 4, seed)
@@ -333,7 +333,7 @@ fn host_hcs_agrees_with_theory_and_cumulants_are_small_but_nonzero() {
 }
 
 fn host_hcs_agrees_with_theory(selection: Selection) {
-    let p = ImpurityProblem::seed_default();
+    let p = ImpurityProblem::paper_scene();
     let s = DsmcSettings {
         selection,
         ..settings(4000, 0, 800.0, 4, 21)
@@ -550,7 +550,7 @@ fn centre_of_mass_drift_is_removed_and_would_corrupt_temperatures() {
 
 #[test]
 fn same_seed_same_numbers_for_any_thread_count() {
-    let p = ImpurityProblem::seed_default();
+    let p = ImpurityProblem::paper_scene();
     let s = settings(500, 300, 40.0, 3, 99);
     let on = |threads| {
         let pool = rayon::ThreadPoolBuilder::new()
@@ -608,7 +608,7 @@ fn a_scene_without_stationary_state_is_reported_as_such() {
 
 #[test]
 fn transient_series_starts_at_the_requested_state() {
-    let p = ImpurityProblem::seed_default();
+    let p = ImpurityProblem::paper_scene();
     let init = InitialState {
         theta: 0.2,
         tau_tr: 3.0,
@@ -651,7 +651,7 @@ fn transient_series_starts_at_the_requested_state() {
 #[test]
 #[ignore = "long: about a minute"]
 fn long_default_scene_meets_the_one_percent_target_and_matches_theory() {
-    let p = ImpurityProblem::seed_default();
+    let p = ImpurityProblem::paper_scene();
     let s = DsmcSettings::default();
     let r = simulate(&p, &s, &quiet()).unwrap();
     assert!(r.stationary, "{:?}", r.nonstationary);

@@ -10,7 +10,7 @@ static LOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
 #[test]
 fn interruption_stops_early_and_says_so() {
     let _g = LOCK.lock().unwrap_or_else(|e| e.into_inner());
-    let p = ImpurityProblem::seed_default();
+    let p = ImpurityProblem::paper_scene();
     roughgas::interrupt::request();
     let r = simulate(
         &p,
@@ -83,7 +83,7 @@ fn cli_interrupted_twice_writes_the_partial_result_and_exits_3() {
 fn interruption_mid_run_counts_what_was_done() {
     let _g = LOCK.lock().unwrap_or_else(|e| e.into_inner());
     use roughgas::dsmc::Stopped;
-    let p = ImpurityProblem::seed_default();
+    let p = ImpurityProblem::paper_scene();
     for until in [false, true] {
         roughgas::interrupt::reset();
         let stopper = std::thread::spawn(|| {

@@ -64,7 +64,7 @@ fn key(r: &DsmcReport) -> (u64, u64, [u64; 4]) {
 /// sigma; the same numbers on 1 and 2 threads.
 #[test]
 fn until_stationary_stops_at_the_requested_precision_reproducibly() {
-    let p = ImpurityProblem::seed_default();
+    let p = ImpurityProblem::paper_scene();
     let s = DsmcSettings {
         until_stationary: true,
         target_stderr: 0.01,
@@ -145,7 +145,7 @@ fn initial_theory_starts_at_the_theory_ratios() {
 /// agrees within 4 combined sigma with a run sampled every collision per particle.
 #[test]
 fn long_sample_interval_runs_to_its_length_with_the_same_physics() {
-    let p = ImpurityProblem::seed_default();
+    let p = ImpurityProblem::paper_scene();
     let base = settings(1000, 0, 1200.0, 4, 7);
     let long = DsmcSettings {
         sample_interval: 20.0,

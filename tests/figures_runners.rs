@@ -9,7 +9,7 @@ use roughgas::model::ImpurityProblem;
 
 #[test]
 fn dsmc_adapter_maps_the_report_and_identical_impurity_has_unit_ratios() {
-    let p = ImpurityProblem::seed_default();
+    let p = ImpurityProblem::paper_scene();
     let size = RunSize {
         hosts: 2000,
         impurities: 2000,
@@ -75,7 +75,7 @@ fn dsmc_adapter_maps_the_report_and_identical_impurity_has_unit_ratios() {
 
 #[test]
 fn md_adapter_maps_the_report_and_identical_impurity_has_unit_ratios() {
-    let p = ImpurityProblem::seed_default();
+    let p = ImpurityProblem::paper_scene();
     let size = RunSize {
         hosts: 1000,
         impurities: 200,

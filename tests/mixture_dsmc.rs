@@ -33,7 +33,7 @@ fn short(particles: usize, c: f64) -> MixtureDsmcSettings {
 /// whatever the distribution; 4 standard errors.
 #[test]
 fn identical_species_have_ratios_one() {
-    let b = ImpurityProblem::seed_default();
+    let b = ImpurityProblem::paper_scene();
     let p = MixtureProblem::new(b, None, 0.5).unwrap();
     let r = simulate_mixture(&p, &short(2000, 600.0)).unwrap();
     within(&r.tau_tr, 1.0, 4.0);

@@ -348,7 +348,7 @@ fn time_integration_diverges_where_the_theory_has_no_hcs() {
 
 #[test]
 fn every_branch_is_reported_and_classified() {
-    let p = ImpurityProblem::seed_default();
+    let p = ImpurityProblem::paper_scene();
     let h = impurity_hcs(&p);
     assert_eq!(h.branches.len(), 4);
     assert_eq!(h.branches.iter().filter(|b| b.physical).count(), 1);

@@ -19,7 +19,7 @@
 //!
 //! ```
 //! use roughgas::dsmc::{simulate, DsmcSettings, RunOptions};
-//! let p = roughgas::ImpurityProblem::seed_default();
+//! let p = roughgas::ImpurityProblem::paper_scene();
 //! let s = DsmcSettings { hosts: 200, impurities: 200, collisions_per_particle: 20.0, replicas: 1, ..Default::default() };
 //! let r = simulate(&p, &s, &RunOptions { quiet: true, ..Default::default() }).unwrap();
 //! assert!(r.theta.mean > 0.0 && r.collisions > 0);

@@ -44,9 +44,17 @@ impl ImpurityProblem {
         })
     }
 
-    /// The seed paper's default scene: alpha = 0.9, beta = -0.5, kappa = 2/5, equal masses and sizes.
-    pub fn seed_default() -> Self {
+    /// The seed paper's scene, the default of every command: alpha = 0.9, beta = -0.5, kappa = 2/5,
+    /// equal masses and sizes.
+    pub fn paper_scene() -> Self {
         Self::new(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, 1.0, 1.0).expect("default scene is valid")
+    }
+
+    /// The old name of [`ImpurityProblem::paper_scene`], kept only so that branches written
+    /// before the rename still build; remove once they are merged.
+    #[deprecated(note = "renamed to `paper_scene` (the paper's scene, not an RNG seed)")]
+    pub fn seed_default() -> Self {
+        Self::paper_scene()
     }
 
     /// m1/m2.
@@ -64,6 +72,6 @@ impl ImpurityProblem {
 
 impl Default for ImpurityProblem {
     fn default() -> Self {
-        Self::seed_default()
+        Self::paper_scene()
     }
 }

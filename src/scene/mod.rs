@@ -84,7 +84,7 @@ impl Scene {
     pub fn from_file(file: SceneFile) -> Result<Scene> {
         let problem = file
             .physics
-            .resolve_over(&ImpurityProblem::seed_default(), "physics.")?;
+            .resolve_over(&ImpurityProblem::paper_scene(), "physics.")?;
         file.dsmc.validate().map_err(|e| in_section(e, "dsmc"))?;
         file.md.validate().map_err(|e| in_section(e, "md"))?;
         Ok(Scene {

@@ -158,7 +158,7 @@ mod tests {
             ..Default::default()
         };
         let p = s
-            .resolve_over(&ImpurityProblem::seed_default(), "physics.")
+            .resolve_over(&ImpurityProblem::paper_scene(), "physics.")
             .unwrap();
         assert_eq!(p.pair22.alpha, 0.7);
         assert_eq!(p.pair12.alpha, 0.8);
@@ -220,7 +220,7 @@ mod tests {
             ),
         ] {
             let e = s
-                .resolve_over(&ImpurityProblem::seed_default(), "physics.")
+                .resolve_over(&ImpurityProblem::paper_scene(), "physics.")
                 .unwrap_err();
             let msg = e.to_string();
             assert!(msg.contains(&format!("`{key}`")), "{msg}");
@@ -235,7 +235,7 @@ mod tests {
             ..Default::default()
         };
         let p = s
-            .resolve_over(&ImpurityProblem::seed_default(), "physics.")
+            .resolve_over(&ImpurityProblem::paper_scene(), "physics.")
             .unwrap();
         assert_eq!(p.host.kappa, 2.0 / 3.0);
     }
