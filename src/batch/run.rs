@@ -117,7 +117,6 @@ pub fn run_plan(plan: &Plan, opts: &BatchOptions) -> Result<BatchSummary> {
             opts.out.display()
         );
     }
-    let plan_hash = plan.hash();
     let scan = log::scan(&opts.out, opts.retry_errors)?;
     let mine: Vec<&Point> = plan
         .points
@@ -135,32 +134,54 @@ pub fn run_plan(plan: &Plan, opts: &BatchOptions) -> Result<BatchSummary> {
         ..Default::default()
     };
     if !opts.quiet {
-        eprintln!(
-            "batch: {} points in shard {}/{}, {} already in {}, {} to run{}",
-            summary.in_shard,
-            opts.shard.k,
-            opts.shard.n,
-            summary.already_done,
-            opts.out.display(),
-            pending.len(),
-            if scan.torn {
-                " (cut an incomplete last line)"
-            } else {
-                ""
-            }
-        );
-        if scan.bad > 0 {
-            eprintln!(
-                "batch: warning: {} unreadable lines in {} ignored",
-                scan.bad,
-                opts.out.display()
-            );
-        }
+        announce(opts, &summary, &scan, pending.len());
     }
     if pending.is_empty() && !scan.torn {
         return Ok(summary);
     }
-    let log = Mutex::new(Log::open(&opts.out, &scan)?);
+    let log = Log::open(&opts.out, &scan)?;
+    (summary.ran, summary.errors) = run_pending(&pending, log, &plan.hash(), opts)?;
+    summary.interrupted = summary.already_done + summary.ran < summary.in_shard;
+    Ok(summary)
+}
+
+/// The opening summary line on stderr: points in the shard, already done, to run, and what
+/// the scan of the output repaired or ignored.
+fn announce(opts: &BatchOptions, summary: &BatchSummary, scan: &log::Scan, pending: usize) {
+    eprintln!(
+        "batch: {} points in shard {}/{}, {} already in {}, {} to run{}",
+        summary.in_shard,
+        opts.shard.k,
+        opts.shard.n,
+        summary.already_done,
+        opts.out.display(),
+        pending,
+        if scan.torn {
+            " (cut an incomplete last line)"
+        } else {
+            ""
+        }
+    );
+    if scan.bad > 0 {
+        eprintln!(
+            "batch: warning: {} unreadable lines in {} ignored",
+            scan.bad,
+            opts.out.display()
+        );
+    }
+}
+
+/// Run the `pending` points in parallel (one point per worker at a time, `opts.threads`
+/// workers), appending each finished point's line to `log`; stops starting points on a signal,
+/// on an interrupted result (not written, so it reruns on resume) or on a write error (returned).
+/// Returns the lines written and how many of them record an error.
+fn run_pending(
+    pending: &[&Point],
+    log: Log,
+    plan_hash: &str,
+    opts: &BatchOptions,
+) -> Result<(usize, usize)> {
+    let log = Mutex::new(log);
     crate::interrupt::install();
     let pb = crate::io::progress_bar(pending.len() as u64, "batch", opts.quiet);
     let ran = AtomicUsize::new(0);
@@ -183,7 +204,7 @@ pub fn run_plan(plan: &Plan, opts: &BatchOptions) -> Result<BatchSummary> {
                 return;
             }
         }
-        let l = line(p, &plan_hash, &outcome, t0.elapsed().as_secs_f64());
+        let l = line(p, plan_hash, &outcome, t0.elapsed().as_secs_f64());
         let mut guard = log.lock().unwrap_or_else(|e| e.into_inner());
         match guard.append(&l) {
             Ok(()) => {
@@ -216,8 +237,5 @@ pub fn run_plan(plan: &Plan, opts: &BatchOptions) -> Result<BatchSummary> {
     if let Some(e) = write_error.into_inner().unwrap_or_else(|e| e.into_inner()) {
         return Err(e);
     }
-    summary.ran = ran.into_inner();
-    summary.errors = errors.into_inner();
-    summary.interrupted = summary.already_done + summary.ran < summary.in_shard;
-    Ok(summary)
+    Ok((ran.into_inner(), errors.into_inner()))
 }

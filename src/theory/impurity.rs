@@ -207,11 +207,11 @@ fn balance_residual(r: &PairRates, theta: f64, zeta: f64, tt: f64, tr: f64) -> (
     let t = [ti.tr, tj.tr, ti.rot, tj.rot];
     let kv = r.k * r.speed(ti, tj);
     let (mut st, mut sr, mut at, mut ar) = (0.0, 0.0, 0.0, 0.0);
-    for k in 0..4 {
-        st += r.tr[k] * t[k];
-        sr += r.rot[k] * t[k];
-        at += (r.tr[k] * t[k]).abs();
-        ar += (r.rot[k] * t[k]).abs();
+    for ((tk, ctr), crot) in t.iter().zip(&r.tr).zip(&r.rot) {
+        st += ctr * tk;
+        sr += crot * tk;
+        at += (ctr * tk).abs();
+        ar += (crot * tk).abs();
     }
     let g = [kv * st / ti.tr - zeta, kv * sr / ti.rot - zeta];
     let rel = (g[0].abs() / (kv * at / ti.tr + zeta.abs()))
@@ -233,6 +233,8 @@ pub fn polish_on_balance(
 ) -> (f64, f64, f64) {
     let (mut g, mut rel) = balance_residual(r, theta, zeta, tt, tr);
     for _ in 0..60 {
+        // also stops on a NaN residual (a NaN compares false)
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
         if !(rel > 2.0 * f64::EPSILON) {
             break;
         }
@@ -296,45 +298,7 @@ pub fn impurity_hcs_with_host(p: &ImpurityProblem, host: HostState) -> ImpurityH
     };
     let bal = ImpurityBalance::derive(p, theta, zeta);
     if r12.eta == 0.0 {
-        // beta12 = -1: R1 = 0 and E1 = L1(x) alone fixes tau_tr (a cubic), eq. 2.8
-        let roots = all_roots(&bal.e1.l);
-        out.method = Some(roots.method);
-        out.polynomial = bal.e1.l.coeffs()[..=bal.e1.l.degree().unwrap_or(0)]
-            .iter()
-            .copied()
-            .collect();
-        let mut best: Option<f64> = None;
-        for z in roots.roots {
-            let real = z.im.abs() <= REAL_TOL * modulus(z).max(1.0);
-            let (tau_tr, stable) = if real && z.re > 1.0 {
-                let tt = bal.tau_tr(z.re);
-                // 1-D stability: d(zeta - xi_tr)/d ln tau_tr < 0
-                let j = jacobian(&r12, mu, theta, tt, 1.0)[0][0];
-                (Some(tt), Some(j < 0.0))
-            } else {
-                (real.then(|| bal.tau_tr(z.re)), None)
-            };
-            if stable == Some(true) && best.is_none() {
-                best = tau_tr;
-            }
-            out.branches.push(Branch {
-                root: if real { Complex64::new(z.re, 0.0) } else { z },
-                kind: match (real, stable) {
-                    (false, _) => RootKind::Complex,
-                    (true, Some(true)) => RootKind::Stable,
-                    (true, Some(false)) => RootKind::Unstable,
-                    (true, None) => RootKind::NonPositive,
-                },
-                tau_tr,
-                tau_rot: None,
-                stable,
-                eigenvalues: None,
-                residual: None,
-                physical: false,
-            });
-        }
-        out.tau_tr_only = best;
-        out.reason = Some(NoHcsReason::ImpurityRotationDecoupled);
+        rotation_decoupled(&mut out, &bal, &r12, mu, theta);
         return out;
     }
     if !bal.quartic.coeffs().iter().all(|c| c.is_finite()) {
@@ -342,16 +306,15 @@ pub fn impurity_hcs_with_host(p: &ImpurityProblem, host: HostState) -> ImpurityH
         return out;
     }
     let roots = all_roots(&bal.quartic);
+    out.method = Some(roots.method);
     if !roots
         .roots
         .iter()
         .all(|z| z.re.is_finite() && z.im.is_finite())
     {
-        out.method = Some(roots.method);
         out.reason = Some(NoHcsReason::Unresolved);
         return out;
     }
-    out.method = Some(roots.method);
     out.polynomial = bal.quartic.coeffs()[..=bal.quartic.degree().unwrap_or(0)]
         .iter()
         .copied()
@@ -362,6 +325,68 @@ pub fn impurity_hcs_with_host(p: &ImpurityProblem, host: HostState) -> ImpurityH
         undecided |= lost;
         out.branches.push(b);
     }
+    choose_physical(p, &mut out, undecided);
+    out
+}
+
+/// beta12 = -1 (impurity-hcs.md eq. 2.8): R1 = 0, so `E1 = L1(x)` alone fixes tau_tr (a
+/// cubic); every root is listed with its 1-D stability `d(zeta - xi_tr)/d ln tau_tr < 0`,
+/// the first stable one is the translational HCS, and the reason is
+/// [`NoHcsReason::ImpurityRotationDecoupled`] (tau_rot does not exist).
+#[inline(never)]
+fn rotation_decoupled(
+    out: &mut ImpurityHcs,
+    bal: &ImpurityBalance,
+    r12: &PairRates,
+    mu: f64,
+    theta: f64,
+) {
+    let roots = all_roots(&bal.e1.l);
+    out.method = Some(roots.method);
+    out.polynomial = bal.e1.l.coeffs()[..=bal.e1.l.degree().unwrap_or(0)]
+        .iter()
+        .copied()
+        .collect();
+    let mut best: Option<f64> = None;
+    for z in roots.roots {
+        let real = z.im.abs() <= REAL_TOL * modulus(z).max(1.0);
+        let (tau_tr, stable) = if real && z.re > 1.0 {
+            let tt = bal.tau_tr(z.re);
+            let j = jacobian(r12, mu, theta, tt, 1.0)[0][0];
+            (Some(tt), Some(j < 0.0))
+        } else {
+            (real.then(|| bal.tau_tr(z.re)), None)
+        };
+        if stable == Some(true) && best.is_none() {
+            best = tau_tr;
+        }
+        out.branches.push(Branch {
+            root: if real { Complex64::new(z.re, 0.0) } else { z },
+            kind: match (real, stable) {
+                (false, _) => RootKind::Complex,
+                (true, Some(true)) => RootKind::Stable,
+                (true, Some(false)) => RootKind::Unstable,
+                (true, None) => RootKind::NonPositive,
+            },
+            tau_tr,
+            tau_rot: None,
+            stable,
+            eigenvalues: None,
+            residual: None,
+            physical: false,
+        });
+    }
+    out.tau_tr_only = best;
+    out.reason = Some(NoHcsReason::ImpurityRotationDecoupled);
+}
+
+/// The physical branch among the classified roots (impurity-hcs.md §5): the only stable one,
+/// else (several) the one time integration reaches; with none, the reason: a positive root
+/// that is unstable ([`NoHcsReason::NoStableRoot`]), a root the polish could not decide or a
+/// point outside the verified range ([`NoHcsReason::Unresolved`]), else
+/// [`NoHcsReason::NoPositiveRoot`].
+#[inline]
+fn choose_physical(p: &ImpurityProblem, out: &mut ImpurityHcs, undecided: bool) {
     let stable: ArrayVec<usize, { CAP - 1 }> = (0..out.branches.len())
         .filter(|&k| out.branches[k].kind == RootKind::Stable)
         .collect();
@@ -390,7 +415,6 @@ pub fn impurity_hcs_with_host(p: &ImpurityProblem, host: HostState) -> ImpurityH
             });
         }
     }
-    out
 }
 
 /// Polish from the ladder of starting values `y0 = 1e3, 1e9, ..., 1e63` (impurity-hcs.md §4.4);

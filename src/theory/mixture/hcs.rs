@@ -354,20 +354,30 @@ pub fn mixture_hcs(p: &MixtureProblem) -> MixtureHcs {
         out.reason = Some(NoHcsReason::ImpurityRotationDecoupled);
         return out;
     }
-    let mut candidates: Vec<(f64, f64, f64)> = Vec::new();
-    // heavy species 1: tau_tr grows like (m1/m2)^3 (impurity-hcs.md §4.4), so the window follows
-    let mu3 = p.base.mass_ratio().powi(3);
+    let samples = sample_branches(&m, p.base.mass_ratio());
+    let candidates = bracket_roots(&m, &samples);
+    out.branches = polished_branches(&m, candidates);
+    choose_physical(p, &mut out);
+    out
+}
+
+/// A sample of `F_±` (eq. 2.5) at `ln t`: `None` where the line misses the conic.
+type Sample = (f64, [Option<f64>; 2]);
+
+/// `F_±` on the log grid of `t` (eq. 2.6), widened for a heavy species 1 (tau_tr grows like
+/// `(m1/m2)^3`, impurity-hcs.md §4.4), plus the edges where the line stops meeting the conic
+/// (the two labels merge there, so a root between an edge and the next grid point is seen as
+/// a sign change from the edge value), found by bisection on the number of intersections.
+fn sample_branches(m: &MixtureRates, mass_ratio: f64) -> Vec<Sample> {
+    let mu3 = mass_ratio.powi(3);
     let (t_lo, t_hi) = (T_MIN * mu3.min(1.0), T_MAX * mu3.max(1.0));
     let decades = (t_hi / t_lo).log10();
     let npts = (decades * PER_DECADE as f64).round() as usize + 1;
     let lt0 = t_lo.ln();
     let dlt = (t_hi / t_lo).ln() / (npts - 1) as f64;
-    // samples of F on both labels: the grid, plus the edges where the line stops meeting the
-    // conic (the two labels merge there, so a root between an edge and the next grid point is
-    // seen as a sign change from the edge value) (eq. 2.6)
-    let mut samples: Vec<(f64, [Option<f64>; 2])> = Vec::with_capacity(npts + 8);
+    let mut samples: Vec<Sample> = Vec::with_capacity(npts + 8);
     let f_of = |lt: f64| {
-        let v = branch_values(&m, lt.exp());
+        let v = branch_values(m, lt.exp());
         [v[0].map(|x| x.2), v[1].map(|x| x.2)]
     };
     let exists = |v: &[Option<f64>; 2]| v[0].is_some() as u8 + v[1].is_some() as u8;
@@ -397,27 +407,35 @@ pub fn mixture_hcs(p: &MixtureProblem) -> MixtureHcs {
         }
         samples.push((lt, v));
     }
+    samples
+}
+
+/// Candidate roots `(t, a, r)` on each label (eq. 2.6): exact zeros, bisected sign changes,
+/// and local minima of `|F|` below 1e-2 without a sign change (near-double roots, left to
+/// the polish).
+fn bracket_roots(m: &MixtureRates, samples: &[Sample]) -> Vec<(f64, f64, f64)> {
+    let mut candidates: Vec<(f64, f64, f64)> = Vec::new();
     for lab in 0..2 {
         let mut prev: Option<(f64, f64)> = None;
         let mut prev2: Option<(f64, f64)> = None;
-        for &(lt, v) in &samples {
+        for &(lt, v) in samples {
             let Some(fv) = v[lab] else {
                 (prev, prev2) = (None, None);
                 continue;
             };
             if fv == 0.0 {
-                if let Some((a, r, _)) = branch_values(&m, lt.exp())[lab] {
+                if let Some((a, r, _)) = branch_values(m, lt.exp())[lab] {
                     candidates.push((lt.exp(), a, r));
                 }
             } else if let Some((lp, fp)) = prev {
                 if fp != 0.0 && fp.signum() != fv.signum() {
-                    if let Some(c) = bisect(&m, lab, lp, fp, lt) {
+                    if let Some(c) = bisect(m, lab, lp, fp, lt) {
                         candidates.push(c);
                     }
                 } else if let Some((_, fpp)) = prev2 {
                     // local minimum of |F| without a sign change: a near-double root
                     if fp.abs() < fpp.abs() && fp.abs() < fv.abs() && fp.abs() < 1e-2 {
-                        if let Some((a, r, _)) = branch_values(&m, lp.exp())[lab] {
+                        if let Some((a, r, _)) = branch_values(m, lp.exp())[lab] {
                             candidates.push((lp.exp(), a, r));
                         }
                     }
@@ -427,16 +445,23 @@ pub fn mixture_hcs(p: &MixtureProblem) -> MixtureHcs {
             prev = Some((lt, fv));
         }
     }
+    candidates
+}
+
+/// Every candidate with positive temperatures, polished by Newton on the three balances
+/// (eq. 2.7) and kept when its residual is below [`RESIDUAL_TOL`], duplicates (1e-7) merged,
+/// with its stability (eq. 3.2); sorted by tau_tr.
+fn polished_branches(m: &MixtureRates, candidates: Vec<(f64, f64, f64)>) -> Vec<MixtureBranch> {
+    let mut branches: Vec<MixtureBranch> = Vec::new();
     for (t, a, r) in candidates {
         if !(a > 0.0 && r > 0.0) {
             continue; // non-positive temperatures: not a state of the gas (eq. 2.6)
         }
-        let (t, a, r, res) = polish(&m, t, a, r);
+        let (t, a, r, res) = polish(m, t, a, r);
         if res.is_nan() || res >= RESIDUAL_TOL {
             continue;
         }
-        let dup = out
-            .branches
+        let dup = branches
             .iter()
             .any(|b| (b.tau_tr / t - 1.0).abs() < 1e-7 && (b.theta / a - 1.0).abs() < 1e-7);
         if dup {
@@ -447,9 +472,9 @@ pub fn mixture_hcs(p: &MixtureProblem) -> MixtureHcs {
             tau_tr: t,
             tau_rot: r / a,
         };
-        let ev = eigenvalues3(&mixture_jacobian(&m, s));
+        let ev = eigenvalues3(&mixture_jacobian(m, s));
         let rates = m.rates(MixtureTemperatures::from_ratios(a, t, r / a));
-        out.branches.push(MixtureBranch {
+        branches.push(MixtureBranch {
             theta: a,
             tau_tr: t,
             tau_rot: r / a,
@@ -461,7 +486,13 @@ pub fn mixture_hcs(p: &MixtureProblem) -> MixtureHcs {
             physical: false,
         });
     }
-    out.branches.sort_by(|x, y| x.tau_tr.total_cmp(&y.tau_tr));
+    branches.sort_by(|x, y| x.tau_tr.total_cmp(&y.tau_tr));
+    branches
+}
+
+/// The physical root (eq. 3.3): the only stable one, else the one time integration reaches;
+/// with none, why: no solution at all, or none stable.
+fn choose_physical(p: &MixtureProblem, out: &mut MixtureHcs) {
     let stable: Vec<usize> = (0..out.branches.len())
         .filter(|&k| out.branches[k].stable)
         .collect();
@@ -480,7 +511,6 @@ pub fn mixture_hcs(p: &MixtureProblem) -> MixtureHcs {
             NoHcsReason::NoStableRoot
         });
     }
-    out
 }
 
 /// Bisection of F on one label between ln t = `l0` (value `f0`) and `l1` (eq. 2.6).
