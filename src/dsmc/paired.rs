@@ -75,6 +75,55 @@ fn lane_directions(
     (m, m2.sqrt().recip())
 }
 
+/// The NTC acceptance test of candidate (i, j) (eq. 2.4): `u^2 G^2 < g^2` with `u` in (0, 1]
+/// drawn as `k 2^-53`, so `g_b2 = G^2 2^-106` ([`TWO_M106`]).
+#[inline(always)]
+fn accepts<P: Population>(pop: &P, rng: &mut FastRng, g_b2: f64, i: usize, j: usize) -> bool {
+    let g = pop.g(i, j);
+    let u = rng.open01_times_2_53();
+    u * u * g_b2 < g.norm_squared()
+}
+
+/// Scan candidates (clock `b`, count `cand`, `(step, g_b2)` of the current bound) until one is
+/// accepted (`true`), meets the held pair `(hi, hj)` with pre-test bits `hmask`, or time runs
+/// out (indices `usize::MAX`). Each slot's pair was drawn one slot ahead (`next`); the next
+/// slot's pair is drawn and prefetched at once, so its loads overlap this slot's test. This
+/// loop makes no calls, so the generator's state and the clock stay in registers.
+#[inline(always)]
+fn next_event<P: Population>(
+    pop: &P,
+    rng: &mut FastRng,
+    b: &mut f64,
+    cand: &mut f64,
+    (step, g_b2): (f64, f64),
+    (hi, hj, hmask): (usize, usize, u64),
+    next: &mut (usize, usize),
+) -> (usize, usize, bool) {
+    loop {
+        // a NaN clock (a degenerate state) must end the scan, as `while b > 0` does in the
+        // sequential kernels; the replica then reports the state
+        if b.is_nan() || *b <= 0.0 {
+            return (usize::MAX, usize::MAX, false);
+        }
+        *b -= step;
+        *cand += 1.0;
+        let (i, j) = *next;
+        *next = pop.draw(rng);
+        pop.prefetch(*next);
+        let meets_held = if P::PRETEST {
+            (hmask & P::key(i, j)) != 0 && P::conflicts(i, j, hi, hj)
+        } else {
+            P::conflicts(i, j, hi, hj)
+        };
+        if meets_held {
+            return (i, j, false);
+        }
+        if accepts(pop, rng, g_b2, i, j) {
+            return (i, j, true);
+        }
+    }
+}
+
 /// The paired NTC scan (eq. 2.16) over time `dt` plus the carried `budget`, with candidate rate
 /// `rate_per_bound * G`; `vmax2` is the running speed bound of the moving particles.
 #[inline(always)]
@@ -114,35 +163,15 @@ fn scan<P: Population>(
         }};
     }
     loop {
-        // Scan candidates until one is accepted, meets the held pair, or time runs out. This
-        // inner loop makes no calls, so the generator's state and the clock stay in registers.
-        let (i, j, accepted) = loop {
-            // a NaN clock (a degenerate state) must end the scan, as `while b > 0` does in the
-            // sequential kernels; the replica then reports the state
-            if b.is_nan() || b <= 0.0 {
-                break (usize::MAX, usize::MAX, false);
-            }
-            b -= step;
-            cand += 1.0;
-            // this slot's pair was drawn one slot ahead; draw the next slot's pair now and
-            // prefetch its velocities, so their loads overlap this slot's test
-            let (i, j) = next;
-            next = pop.draw(rng);
-            pop.prefetch(next);
-            let meets_held = if P::PRETEST {
-                (hmask & P::key(i, j)) != 0 && P::conflicts(i, j, hi, hj)
-            } else {
-                P::conflicts(i, j, hi, hj)
-            };
-            if meets_held {
-                break (i, j, false);
-            }
-            let g = pop.g(i, j);
-            let u = rng.open01_times_2_53();
-            if u * u * g_b2 < g.norm_squared() {
-                break (i, j, true);
-            }
-        };
+        let (i, j, accepted) = next_event(
+            pop,
+            rng,
+            &mut b,
+            &mut cand,
+            (step, g_b2),
+            (hi, hj, hmask),
+            &mut next,
+        );
         if !accepted {
             // out of time, or this candidate needs the held pair's new velocities: the held
             // collision, if any, is carried out alone
@@ -166,9 +195,7 @@ fn scan<P: Population>(
                 continue;
             }
             // test the waiting candidate against the new velocities
-            let g = pop.g(i, j);
-            let u = rng.open01_times_2_53();
-            if u * u * g_b2 >= g.norm_squared() {
+            if !accepts(pop, rng, g_b2, i, j) {
                 continue;
             }
         }
