@@ -91,39 +91,48 @@ mod imp {
     pub type Repr = __m128d;
     #[inline(always)]
     pub fn splat(x: f64) -> Repr {
+        // SAFETY: an SSE2 intrinsic (enabled: this module's cfg) on registers only
         unsafe { _mm_set1_pd(x) }
     }
     #[inline(always)]
     pub fn new(a: f64, b: f64) -> Repr {
+        // SAFETY: an SSE2 intrinsic (enabled: this module's cfg) on registers only
         unsafe { _mm_set_pd(b, a) }
     }
     #[inline(always)]
     pub fn to_array(x: Repr) -> [f64; 2] {
+        // SAFETY: an SSE2 intrinsic (enabled: this module's cfg) on registers only
         unsafe { [_mm_cvtsd_f64(x), _mm_cvtsd_f64(_mm_unpackhi_pd(x, x))] }
     }
     #[inline(always)]
     pub fn add(a: Repr, b: Repr) -> Repr {
+        // SAFETY: an SSE2 intrinsic (enabled: this module's cfg) on registers only
         unsafe { _mm_add_pd(a, b) }
     }
     #[inline(always)]
     pub fn sub(a: Repr, b: Repr) -> Repr {
+        // SAFETY: an SSE2 intrinsic (enabled: this module's cfg) on registers only
         unsafe { _mm_sub_pd(a, b) }
     }
     #[inline(always)]
     pub fn mul(a: Repr, b: Repr) -> Repr {
+        // SAFETY: an SSE2 intrinsic (enabled: this module's cfg) on registers only
         unsafe { _mm_mul_pd(a, b) }
     }
     #[inline(always)]
     pub fn div(a: Repr, b: Repr) -> Repr {
+        // SAFETY: an SSE2 intrinsic (enabled: this module's cfg) on registers only
         unsafe { _mm_div_pd(a, b) }
     }
     #[inline(always)]
     pub fn sqrt(a: Repr) -> Repr {
+        // SAFETY: an SSE2 intrinsic (enabled: this module's cfg) on registers only
         unsafe { _mm_sqrt_pd(a) }
     }
     #[inline(always)]
     pub fn max(a: Repr, b: Repr) -> Repr {
         // maxpd returns its second operand unless the first is greater: `a > b ? a : b`
+        // SAFETY: an SSE2 intrinsic (enabled: this module's cfg) on registers only
         unsafe { _mm_max_pd(a, b) }
     }
 }

@@ -43,6 +43,11 @@ impl SpeedClasses {
     /// Classes of the velocities `v` with thresholds scaled by the thermal speed `sqrt(<v^2>/3)`.
     pub fn new(v: &[Vec3]) -> Self {
         let n = v.len();
+        // host indices and class offsets are stored as u32
+        assert!(
+            n <= u32::MAX as usize,
+            "SpeedClasses::new needs at most u32::MAX hosts"
+        );
         let mut s = SpeedClasses {
             c2: [0.0; CLASSES - 1],
             bound: [0.0; CLASSES],
@@ -59,8 +64,16 @@ impl SpeedClasses {
 
     /// Re-fit the thresholds to the current thermal speed and re-sort every host (a counting
     /// sort, O(N)); used at start and after each rescaling of the velocities.
+    ///
+    /// Panics unless `v` has as many hosts as the classes were built for (the unchecked reads
+    /// of [`SpeedClasses::draw`] rely on the class offsets staying within `perm`).
     pub fn sort(&mut self, v: &[Vec3]) {
         let n = v.len();
+        assert_eq!(
+            n,
+            self.perm.len(),
+            "SpeedClasses::sort needs the hosts it was built for"
+        );
         let mean2 = v.iter().map(|x| x.norm_squared()).sum::<f64>() / n.max(1) as f64;
         let thermal2 = if mean2 > 0.0 && mean2.is_finite() {
             mean2 / 3.0
@@ -110,9 +123,10 @@ impl SpeedClasses {
     /// Speed bound of host `i` (eq. 2.11).
     #[inline(always)]
     pub fn bound_of(&self, i: usize) -> f64 {
-        let k = self.class[i] as usize; // checked: i comes from the caller
-                                        // SAFETY: class values are < CLASSES by construction (`class` is private and only
-                                        // written by `sort`/`relocate` with values from `class_of`, which are < CLASSES).
+        // checked: i comes from the caller
+        let k = self.class[i] as usize;
+        // SAFETY: class values are < CLASSES by construction (`class` is private and only
+        // written by `sort`/`relocate` with values from `class_of`, which are < CLASSES).
         unsafe { *self.bound.get_unchecked(k) }
     }
 
@@ -175,7 +189,8 @@ impl SpeedClasses {
         for c in &self.cum[..CLASSES - 1] {
             k += (t >= *c) as usize;
         }
-        // SAFETY: k < CLASSES.
+        // SAFETY: k <= CLASSES - 1 (a count of CLASSES - 1 comparisons), and `start` has
+        // CLASSES + 1 entries.
         let (a, b) = unsafe {
             (
                 *self.start.get_unchecked(k),
@@ -187,7 +202,9 @@ impl SpeedClasses {
             return None;
         }
         let m = rng.below(r, n);
-        // SAFETY: a + m < b <= N = perm.len().
+        // SAFETY: a + m < b <= start[CLASSES] = perm.len(): the offsets are private, monotone
+        // and end at the host count (`sort` asserts it equals perm.len(); `relocate` moves
+        // only inner offsets, by one swap each).
         Some((
             unsafe { *self.perm.get_unchecked((a + m) as usize) } as usize,
             k,

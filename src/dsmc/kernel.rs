@@ -139,8 +139,11 @@ impl HostKernel {
             // SAFETY: distinct_pair returns indices < n = v.len() = w.len().
             let g = unsafe { v.get_unchecked(i) - v.get_unchecked(j) };
             if let Some((sm, sr)) = S::select(rng, &g, g_b, g_b2) {
-                let o = outcome(&self.rule, v, w, i, j, &sm, sr);
-                let m = store(v, w, i, j, &o);
+                // SAFETY: distinct_pair returns i, j < n = v.len() = w.len() (asserted above).
+                let m = unsafe {
+                    let o = outcome(&self.rule, v, w, i, j, &sm, sr);
+                    store(v, w, i, j, &o)
+                };
                 acc += 1;
                 if m > vmax2 {
                     vmax2 = m;
@@ -161,8 +164,11 @@ impl HostKernel {
 pub(super) type Outcome = (Vec3, Vec3, Vec3, Vec3);
 
 /// The collision of hosts (i, j) along `sigma_hat = r m` by `rule`, not yet stored.
+///
+/// # Safety
+/// `i` and `j` must be `< v.len()` and `< w.len()` (not checked: this is the hot loop).
 #[inline(always)]
-pub(super) fn outcome(
+pub(super) unsafe fn outcome(
     rule: &PairRule,
     v: &[Vec3],
     w: &[Vec3],
@@ -171,8 +177,7 @@ pub(super) fn outcome(
     m: &Vec3,
     r: f64,
 ) -> Outcome {
-    // SAFETY: callers pass indices < v.len() = w.len() (from distinct_pair / two_indices /
-    // the class draw).
+    // SAFETY: i, j < v.len(), w.len() (this function's contract).
     let (mut vi, mut vj, mut wi, mut wj) = unsafe {
         (
             *v.get_unchecked(i),
@@ -186,9 +191,12 @@ pub(super) fn outcome(
 }
 
 /// Store an outcome of hosts (i, j); returns the larger squared speed it produced.
+///
+/// # Safety
+/// As for [`outcome`]: `i`, `j` < `v.len()`, `w.len()`.
 #[inline(always)]
-pub(super) fn store(v: &mut [Vec3], w: &mut [Vec3], i: usize, j: usize, o: &Outcome) -> f64 {
-    // SAFETY: as for `outcome`.
+pub(super) unsafe fn store(v: &mut [Vec3], w: &mut [Vec3], i: usize, j: usize, o: &Outcome) -> f64 {
+    // SAFETY: i, j < v.len(), w.len() (this function's contract).
     unsafe {
         *v.get_unchecked_mut(i) = o.0;
         *w.get_unchecked_mut(i) = o.1;
@@ -269,8 +277,12 @@ impl ClassKernel {
                 continue;
             }
             let (sm, sr) = rng.cosine_weighted_unnormalised(&g, g2.sqrt());
-            let o = outcome(&self.rule, v, w, i, j, &sm, sr);
-            store(v, w, i, j, &o);
+            // SAFETY: as for `g` just above: i, j < n = v.len() = w.len().
+            let o = unsafe {
+                let o = outcome(&self.rule, v, w, i, j, &sm, sr);
+                store(v, w, i, j, &o);
+                o
+            };
             acc += 1;
             let ci = classes.update(i, o.0.norm_squared());
             let cj = classes.update(j, o.2.norm_squared());
@@ -336,6 +348,8 @@ impl TracerKernel {
             let g = unsafe { v1.get_unchecked(i) - v2.get_unchecked(j) };
             if let Some((sm, sr)) = S::select(rng, &g, g_b, g_b2) {
                 // The host partner is a copy: the Boltzmann-Lorentz host never feels the tracer.
+                // SAFETY: the same i < n1 = v1.len() = w1.len(), j < n2 = v2.len() = w2.len()
+                // as for `g` just above.
                 let (mut vi, mut wi, mut vj, mut wj) = unsafe {
                     (
                         *v1.get_unchecked(i),
@@ -365,5 +379,114 @@ impl TracerKernel {
         *budget = b;
         tally.candidates += cand;
         tally.accepted += acc;
+    }
+}
+
+/// The entry checks that keep the unchecked reads of the kernels in bounds: every state a safe
+/// caller can build is either valid or refused with a panic, in release builds too (these are
+/// `assert!`s, not `debug_assert!`s; the suite runs with `--release`).
+#[cfg(test)]
+mod soundness {
+    use super::*;
+    use crate::dsmc::classes::SpeedClasses;
+
+    fn hosts(n: usize, n_omega: usize) -> Particles {
+        Particles {
+            v: (0..n).map(|k| Vec3::new(k as f64, 0.5, -0.25)).collect(),
+            omega: vec![Vec3::new(0.1, 0.2, 0.3); n_omega],
+            vmax2: 4.0 * (n * n) as f64,
+        }
+    }
+
+    fn kernel_run(mut h: Particles, paired: bool) {
+        let p = ImpurityProblem::paper_scene();
+        let k = HostKernel::new(&p, h.len().max(2), Ntc::CANDIDATE_FACTOR);
+        let (mut rng, mut budget, mut t) = (FastRng::new(1), 0.0, Tally::default());
+        if paired {
+            k.advance_paired(&mut h, &mut rng, &mut budget, 5.0, &mut t);
+        } else {
+            k.advance::<Ntc>(&mut h, &mut rng, &mut budget, 5.0, &mut t);
+        }
+    }
+
+    #[test]
+    #[should_panic(expected = "distinct_pair needs n >= 2")]
+    fn distinct_pair_of_one_panics_instead_of_reading_out_of_bounds() {
+        // two_indices(1, 0) would give j = 0 and then j + (j >= i) = 1: one past the end
+        FastRng::new(7).distinct_pair(1);
+    }
+
+    #[test]
+    fn distinct_pair_of_two_stays_in_range() {
+        let mut rng = FastRng::new(7);
+        for _ in 0..1000 {
+            let (i, j) = rng.distinct_pair(2);
+            assert!(i < 2 && j < 2 && i != j);
+        }
+    }
+
+    #[test]
+    #[should_panic(expected = "HostKernel::advance needs 2 <= v.len()")]
+    fn one_host_is_refused_by_the_sequential_kernel() {
+        kernel_run(hosts(1, 1), false);
+    }
+
+    #[test]
+    #[should_panic(expected = "HostKernel::advance_paired needs 2 <= v.len()")]
+    fn one_host_is_refused_by_the_paired_kernel() {
+        kernel_run(hosts(1, 1), true);
+    }
+
+    #[test]
+    #[should_panic(expected = "omega.len()")]
+    fn fewer_spins_than_velocities_are_refused() {
+        kernel_run(hosts(10, 9), true);
+    }
+
+    #[test]
+    #[should_panic(expected = "TracerKernel::advance_paired needs")]
+    fn tracers_with_fewer_spins_are_refused() {
+        let p = ImpurityProblem::paper_scene();
+        let k = TracerKernel::new(&p, 10, Ntc::CANDIDATE_FACTOR);
+        let (mut imp, host) = (hosts(10, 3), hosts(10, 10));
+        let (mut rng, mut budget, mut t) = (FastRng::new(1), 0.0, Tally::default());
+        k.advance_paired(&mut imp, &host, &mut rng, &mut budget, 5.0, &mut t);
+    }
+
+    #[test]
+    #[should_panic(expected = "TracerKernel::advance needs hosts")]
+    fn tracers_without_hosts_are_refused() {
+        let p = ImpurityProblem::paper_scene();
+        let k = TracerKernel::new(&p, 10, Ntc::CANDIDATE_FACTOR);
+        let (mut imp, host) = (hosts(10, 10), hosts(0, 0));
+        let (mut rng, mut budget, mut t) = (FastRng::new(1), 0.0, Tally::default());
+        k.advance::<Ntc>(&mut imp, &host, &mut rng, &mut budget, 5.0, &mut t);
+    }
+
+    #[test]
+    #[should_panic(expected = "ClassKernel::advance needs")]
+    fn classes_of_another_gas_are_refused() {
+        let p = ImpurityProblem::paper_scene();
+        let mut h = hosts(10, 10);
+        let mut cl = SpeedClasses::new(&hosts(12, 12).v);
+        let k = ClassKernel::new(&p, 10);
+        let (mut rng, mut budget, mut t) = (FastRng::new(1), 0.0, Tally::default());
+        k.advance(&mut h, &mut cl, &mut rng, &mut budget, 5.0, &mut t);
+    }
+
+    #[test]
+    #[should_panic(expected = "SpeedClasses::sort needs the hosts it was built for")]
+    fn resorting_classes_on_fewer_hosts_is_refused() {
+        // a shorter re-sort would leave stale offsets beyond the new host count, which the
+        // unchecked reads of `draw` trust
+        let mut cl = SpeedClasses::new(&hosts(12, 12).v);
+        cl.sort(&hosts(8, 8).v);
+    }
+
+    #[test]
+    fn valid_small_gases_run() {
+        // the smallest valid states run without a panic, both kernels
+        kernel_run(hosts(2, 2), false);
+        kernel_run(hosts(2, 2), true);
     }
 }

@@ -257,7 +257,7 @@ impl Population for HostPairs<'_> {
     }
     #[inline(always)]
     fn g(&self, i: usize, j: usize) -> Vec3 {
-        // SAFETY (all unchecked accesses of HostPairs): indices come from two_indices(n, n),
+        // SAFETY: (all unchecked accesses of HostPairs) indices come from two_indices(n, n),
         // n = v.len() = w.len().
         unsafe { self.v.get_unchecked(i) - self.v.get_unchecked(j) }
     }
@@ -269,8 +269,12 @@ impl Population for HostPairs<'_> {
     fn carry_out_one(&mut self, rng: &mut FastRng, i: usize, j: usize) -> f64 {
         let g = self.g(i, j);
         let (m, r) = rng.cosine_weighted_unnormalised(&g, g.norm_squared().sqrt());
-        let o = outcome(&self.kernel.rule, self.v, self.w, i, j, &m, r);
-        store(self.v, self.w, i, j, &o)
+        // SAFETY: indices from two_indices(n, n), n = v.len() = w.len() (asserted in
+        // advance_paired, the only constructor of HostPairs; the fields are private).
+        unsafe {
+            let o = outcome(&self.kernel.rule, self.v, self.w, i, j, &m, r);
+            store(self.v, self.w, i, j, &o)
+        }
     }
     #[inline(always)]
     fn carry_out_two(
@@ -299,11 +303,13 @@ impl Population for HostPairs<'_> {
         let (vja, vjb) = vj.unpack();
         let (wia, wib) = wi.unpack();
         let (wja, wjb) = wj.unpack();
-        let m2a = store(v, w, a.0, a.1, &(via, wia, vja, wja));
+        // SAFETY: as for `at` above.
+        let m2a = unsafe { store(v, w, a.0, a.1, &(via, wia, vja, wja)) };
         if m2a > vmax2 {
             return (m2a, 0.0);
         }
-        (m2a, store(v, w, b.0, b.1, &(vib, wib, vjb, wjb)))
+        // SAFETY: as for `at` above.
+        (m2a, unsafe { store(v, w, b.0, b.1, &(vib, wib, vjb, wjb)) })
     }
 }
 
@@ -325,7 +331,7 @@ impl TracerPairs<'_> {
     /// The tracer side of the collision of tracer i with (a copy of) host j along `r m`.
     #[inline(always)]
     fn outcome(&self, i: usize, j: usize, m: &Vec3, r: f64) -> (Vec3, Vec3) {
-        // SAFETY (all unchecked accesses of TracerPairs): i < n1 = v1.len() = w1.len() and
+        // SAFETY: (all unchecked accesses of TracerPairs) i < n1 = v1.len() = w1.len() and
         // j < n2 = v2.len() = w2.len(), from two_indices(n1, n2).
         let at = |x: &[Vec3], k: usize| unsafe { *x.get_unchecked(k) };
         let (mut vi, mut wi) = (at(self.v1, i), at(self.w1, i));
