@@ -117,14 +117,7 @@ impl HostKernel {
         dt: f64,
         tally: &mut Tally,
     ) {
-        // the unchecked accesses below rely on these (Particles has public Vecs)
-        assert!(
-            host.v.len() >= 2
-                && host.v.len() == host.omega.len()
-                && host.v.len() <= u32::MAX as usize,
-            "HostKernel::advance needs 2 <= v.len() = omega.len() <= u32::MAX"
-        );
-        let n = host.v.len() as u32;
+        let n = host_count(host, "HostKernel::advance");
         let (v, w) = (&mut host.v[..], &mut host.omega[..]);
         let mut vmax2 = host.vmax2;
         let mut g_b = 2.0 * vmax2.sqrt();
@@ -158,6 +151,33 @@ impl HostKernel {
         tally.candidates += cand;
         tally.accepted += acc;
     }
+}
+
+/// The sizes the unchecked accesses of the host kernels rely on (`Particles` has public
+/// `Vec`s, so a caller can build any state): `2 <= v.len() = omega.len() <= u32::MAX`, else a
+/// panic naming `who` (in release builds too). Returns the host count.
+#[inline]
+pub(super) fn host_count(host: &Particles, who: &str) -> u32 {
+    assert!(
+        host.v.len() >= 2 && host.v.len() == host.omega.len() && host.v.len() <= u32::MAX as usize,
+        "{who} needs 2 <= v.len() = omega.len() <= u32::MAX"
+    );
+    host.v.len() as u32
+}
+
+/// As [`host_count`] for tracers against hosts: `v.len() = omega.len() <= u32::MAX` for both
+/// species, and at least one host when there are tracers. Returns `(n1, n2)`.
+#[inline]
+pub(super) fn tracer_counts(imp: &Particles, host: &Particles, who: &str) -> (u32, u32) {
+    assert!(
+        imp.v.len() == imp.omega.len()
+            && host.v.len() == host.omega.len()
+            && imp.v.len() <= u32::MAX as usize
+            && host.v.len() <= u32::MAX as usize,
+        "{who} needs v.len() = omega.len() <= u32::MAX for both species"
+    );
+    assert!(imp.v.is_empty() || !host.v.is_empty(), "{who} needs hosts");
+    (imp.v.len() as u32, host.v.len() as u32)
 }
 
 /// Post-collision `(v_i, omega_i, v_j, omega_j)` of one pair.
@@ -243,15 +263,12 @@ impl ClassKernel {
         dt: f64,
         tally: &mut Tally,
     ) {
-        // the unchecked accesses below rely on these (Particles has public Vecs)
-        assert!(
-            host.v.len() >= 2
-                && host.v.len() == host.omega.len()
-                && host.v.len() == classes.len()
-                && host.v.len() <= u32::MAX as usize,
-            "ClassKernel::advance needs 2 <= v.len() = omega.len() = classes.len() <= u32::MAX"
+        let n = host_count(host, "ClassKernel::advance");
+        assert_eq!(
+            host.v.len(),
+            classes.len(),
+            "ClassKernel::advance needs the classes of these hosts"
         );
-        let n = host.v.len() as u32;
         let (v, w) = (&mut host.v[..], &mut host.omega[..]);
         let mut step = 1.0 / self.rate(classes);
         let mut b = *budget + dt;
@@ -268,7 +285,8 @@ impl ClassKernel {
             if i == j {
                 continue;
             }
-            // SAFETY: draw returns i < n; below returns j < n; v.len() = w.len() = n.
+            // SAFETY: draw returns a host index i < classes.len() = n, below returns j < n, and
+            // v.len() = w.len() = n (all asserted above).
             let g = unsafe { v.get_unchecked(i) - v.get_unchecked(j) };
             let bound = classes.bound(ki) + classes.bound_of(j);
             let u = rng.open01();
@@ -319,18 +337,10 @@ impl TracerKernel {
         dt: f64,
         tally: &mut Tally,
     ) {
-        assert!(
-            imp.v.len() == imp.omega.len()
-                && host.v.len() == host.omega.len()
-                && imp.v.len() <= u32::MAX as usize
-                && host.v.len() <= u32::MAX as usize,
-            "TracerKernel::advance needs v.len() = omega.len() <= u32::MAX for both species"
-        );
-        let (n1, n2) = (imp.v.len() as u32, host.v.len() as u32);
+        let (n1, n2) = tracer_counts(imp, host, "TracerKernel::advance");
         if n1 == 0 {
             return;
         }
-        assert!(n2 >= 1, "TracerKernel::advance needs hosts");
         let (v1, w1) = (&mut imp.v[..], &mut imp.omega[..]);
         let (v2, w2) = (&host.v[..], &host.omega[..]);
         let vh = host.vmax2.sqrt();

@@ -7,7 +7,7 @@
 //! frozen hosts ([`TracerKernel::advance_paired`]).
 
 use super::gas::Particles;
-use super::kernel::{outcome, store, HostKernel, Tally, TracerKernel};
+use super::kernel::{host_count, outcome, store, tracer_counts, HostKernel, Tally, TracerKernel};
 use super::rng::FastRng;
 use crate::collision::{F64x2, Vec3, V3};
 use crate::util::prefetch::prefetch_index;
@@ -436,14 +436,8 @@ impl HostKernel {
         dt: f64,
         tally: &mut Tally,
     ) {
-        // the unchecked accesses of HostPairs rely on these (Particles has public Vecs)
-        assert!(
-            host.v.len() >= 2
-                && host.v.len() == host.omega.len()
-                && host.v.len() <= u32::MAX as usize,
-            "HostKernel::advance_paired needs 2 <= v.len() = omega.len() <= u32::MAX"
-        );
-        let n = host.v.len() as u32;
+        // the unchecked accesses of HostPairs rely on these sizes
+        let n = host_count(host, "HostKernel::advance_paired");
         // i and j are drawn independently (i = j has g = 0 and is always rejected), so the
         // candidate rate carries the factor n/(n-1) (eq. 2.15)
         let rate_per_bound = self.rate_per_bound * (n as f64 / (n as f64 - 1.0));
@@ -481,19 +475,11 @@ impl TracerKernel {
         dt: f64,
         tally: &mut Tally,
     ) {
-        // the unchecked accesses of TracerPairs rely on these (Particles has public Vecs)
-        assert!(
-            imp.v.len() == imp.omega.len()
-                && host.v.len() == host.omega.len()
-                && imp.v.len() <= u32::MAX as usize
-                && host.v.len() <= u32::MAX as usize,
-            "TracerKernel::advance_paired needs v.len() = omega.len() <= u32::MAX for both species"
-        );
-        let (n1, n2) = (imp.v.len() as u32, host.v.len() as u32);
+        // the unchecked accesses of TracerPairs rely on these sizes
+        let (n1, n2) = tracer_counts(imp, host, "TracerKernel::advance_paired");
         if n1 == 0 {
             return;
         }
-        assert!(n2 >= 1, "TracerKernel::advance_paired needs hosts");
         let mut pop = TracerPairs {
             kernel: self,
             v1: &mut imp.v[..],
