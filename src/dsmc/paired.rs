@@ -529,6 +529,51 @@ mod tests {
         (m, (var / n).sqrt())
     }
 
+    /// What the kernel comparisons look at: collisions, translational and rotational energy
+    /// and `sum v^4` of the moving particles.
+    fn observe(h: &Particles, t: &Tally) -> [f64; 4] {
+        let e_tr = h.v.iter().map(|x| x.norm_squared()).sum::<f64>();
+        let e_rot = h.omega.iter().map(|x| x.norm_squared()).sum::<f64>();
+        let c4 = h.v.iter().map(|x| x.norm_squared().powi(2)).sum::<f64>();
+        [t.accepted as f64, e_tr, e_rot, c4]
+    }
+
+    /// `runs` sequential and paired runs (`run(paired, r)`: the moving particles and tally of
+    /// run `r`) have the same distribution of [`observe`]: every mean agrees within 4.5
+    /// combined standard errors (two-sided false-alarm rate 7e-6 per observable); the paired
+    /// speed bound stays a bound. Returns the paired mean `E_tr` and the roll-backs.
+    fn assert_same_distribution(
+        runs: u64,
+        mut run: impl FnMut(bool, u64) -> (Particles, Tally),
+    ) -> (f64, u64) {
+        let (mut seq, mut par) = (vec![Vec::new(); 4], vec![Vec::new(); 4]);
+        let mut rollbacks = 0;
+        for r in 0..runs {
+            let (a, ta) = run(false, r);
+            let (b, tb) = run(true, r);
+            rollbacks += tb.rollbacks;
+            assert!(b.vmax2 >= b.v.iter().map(|x| x.norm_squared()).fold(0.0, f64::max));
+            for (q, x) in observe(&a, &ta).into_iter().enumerate() {
+                seq[q].push(x);
+            }
+            for (q, x) in observe(&b, &tb).into_iter().enumerate() {
+                par[q].push(x);
+            }
+        }
+        for (q, name) in ["collisions", "E_tr", "E_rot", "sum v^4"]
+            .iter()
+            .enumerate()
+        {
+            let ((ms, ss), (mp, sp)) = (mean_se(&seq[q]), mean_se(&par[q]));
+            let comb = (ss * ss + sp * sp).sqrt();
+            assert!(
+                (ms - mp).abs() < 4.5 * comb,
+                "{name}: sequential {ms} +- {ss}, paired {mp} +- {sp}"
+            );
+        }
+        (mean_se(&par[1]).0, rollbacks)
+    }
+
     /// eq. 2.16 for tracers: as for the hosts, with few tracers (so that candidates often meet
     /// the held tracer) whose spins are far hotter than their translation (so that the
     /// roll-back runs: ~0.7 per run). A version that keeps the second collision instead of
@@ -551,47 +596,23 @@ mod tests {
         // about four collisions per tracer
         let g = start.vmax2.sqrt() + host.vmax2.sqrt();
         let dt = 4.0 * n1 as f64 / (k.rate_per_bound * g);
-        let observe = |t: &Particles, c: &Tally| {
-            let e_tr = t.v.iter().map(|x| x.norm_squared()).sum::<f64>();
-            let e_rot = t.omega.iter().map(|x| x.norm_squared()).sum::<f64>();
-            let c4 = t.v.iter().map(|x| x.norm_squared().powi(2)).sum::<f64>();
-            [c.accepted as f64, e_tr, e_rot, c4]
-        };
         let runs = 200000;
-        let (mut seq, mut par) = (vec![Vec::new(); 4], vec![Vec::new(); 4]);
-        let mut rollbacks = 0;
-        for r in 0..runs {
-            let (mut a, mut ta, mut ba) = (start.clone(), Tally::default(), 0.0);
-            let mut rng = FastRng::new(17_000_000 + r);
-            k.advance::<Ntc>(&mut a, &host, &mut rng, &mut ba, dt, &mut ta);
-            let (mut b, mut tb, mut bb) = (start.clone(), Tally::default(), 0.0);
-            let mut rng = FastRng::new(28_000_000 + r);
-            k.advance_paired(&mut b, &host, &mut rng, &mut bb, dt, &mut tb);
-            rollbacks += tb.rollbacks;
-            assert!(b.vmax2 >= b.v.iter().map(|x| x.norm_squared()).fold(0.0, f64::max));
-            for (q, x) in observe(&a, &ta).into_iter().enumerate() {
-                seq[q].push(x);
+        let (e1, rollbacks) = assert_same_distribution(runs, |paired, r| {
+            let (mut a, mut t, mut b) = (start.clone(), Tally::default(), 0.0);
+            if paired {
+                let mut rng = FastRng::new(28_000_000 + r);
+                k.advance_paired(&mut a, &host, &mut rng, &mut b, dt, &mut t);
+            } else {
+                let mut rng = FastRng::new(17_000_000 + r);
+                k.advance::<Ntc>(&mut a, &host, &mut rng, &mut b, dt, &mut t);
             }
-            for (q, x) in observe(&b, &tb).into_iter().enumerate() {
-                par[q].push(x);
-            }
-        }
+            (a, t)
+        });
         assert!(
             rollbacks > runs / 2,
             "the roll-back must run often here: {rollbacks}"
         );
-        for (q, name) in ["collisions", "E_tr", "E_rot", "sum v^4"]
-            .iter()
-            .enumerate()
-        {
-            let ((ms, ss), (mp, sp)) = (mean_se(&seq[q]), mean_se(&par[q]));
-            let comb = (ss * ss + sp * sp).sqrt();
-            assert!(
-                (ms - mp).abs() < 4.5 * comb,
-                "{name}: sequential {ms} +- {ss}, paired {mp} +- {sp}"
-            );
-        }
-        let (e0, e1) = (observe(&start, &Tally::default())[1], mean_se(&par[1]).0);
+        let e0 = observe(&start, &Tally::default())[1];
         assert!(e1 > 1.2 * e0, "{e0} -> {e1}");
     }
 
@@ -609,49 +630,24 @@ mod tests {
         let k = HostKernel::new(&p, n, Ntc::CANDIDATE_FACTOR);
         // about two collisions per host
         let dt = 2.0 * (n as f64 / 2.0) / (k.rate_per_bound * HostKernel::bound(&start));
-        let observe = |h: &Particles, t: &Tally| {
-            let e_tr = h.v.iter().map(|x| x.norm_squared()).sum::<f64>();
-            let e_rot = h.omega.iter().map(|x| x.norm_squared()).sum::<f64>();
-            let c4 = h.v.iter().map(|x| x.norm_squared().powi(2)).sum::<f64>();
-            [t.accepted as f64, e_tr, e_rot, c4]
-        };
         let runs = 40000;
-        let mut seq = vec![Vec::new(); 4];
-        let mut par = vec![Vec::new(); 4];
-        let mut rollbacks = 0;
-        for r in 0..runs {
-            let (mut a, mut ta, mut ba) = (start.clone(), Tally::default(), 0.0);
-            let mut rng = FastRng::new(1000 + r);
-            k.advance::<Ntc>(&mut a, &mut rng, &mut ba, dt, &mut ta);
-            let (mut b, mut tb, mut bb) = (start.clone(), Tally::default(), 0.0);
-            let mut rng = FastRng::new(900_000 + r);
-            k.advance_paired(&mut b, &mut rng, &mut bb, dt, &mut tb);
-            rollbacks += tb.rollbacks;
-            assert!(b.vmax2 >= b.v.iter().map(|x| x.norm_squared()).fold(0.0, f64::max));
-            for (q, x) in observe(&a, &ta).into_iter().enumerate() {
-                seq[q].push(x);
+        let (e1, rollbacks) = assert_same_distribution(runs, |paired, r| {
+            let (mut a, mut t, mut b) = (start.clone(), Tally::default(), 0.0);
+            if paired {
+                let mut rng = FastRng::new(900_000 + r);
+                k.advance_paired(&mut a, &mut rng, &mut b, dt, &mut t);
+            } else {
+                let mut rng = FastRng::new(1000 + r);
+                k.advance::<Ntc>(&mut a, &mut rng, &mut b, dt, &mut t);
             }
-            for (q, x) in observe(&b, &tb).into_iter().enumerate() {
-                par[q].push(x);
-            }
-        }
+            (a, t)
+        });
         assert!(
             rollbacks > runs,
             "the roll-back must run often here: {rollbacks}"
         );
-        for (q, name) in ["collisions", "E_tr", "E_rot", "sum v^4"]
-            .iter()
-            .enumerate()
-        {
-            let ((ms, ss), (mp, sp)) = (mean_se(&seq[q]), mean_se(&par[q]));
-            let comb = (ss * ss + sp * sp).sqrt();
-            assert!(
-                (ms - mp).abs() < 4.5 * comb,
-                "{name}: sequential {ms} +- {ss}, paired {mp} +- {sp}"
-            );
-        }
         // energy flows from spins to translation here, so the test has power
-        let (e0, e1) = (observe(&start, &Tally::default())[1], mean_se(&par[1]).0);
+        let e0 = observe(&start, &Tally::default())[1];
         assert!(e1 > 1.3 * e0, "{e0} -> {e1}");
     }
 }
