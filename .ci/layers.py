@@ -6,9 +6,11 @@ each file names (`use crate::..`, `use super::..`, `use self::..`, `use child::.
 `crate::a::b::f()` / `super::x::y` paths, nested `use a::{b, c::{d}}` groups). Each path is
 resolved to the deepest module that exists, following re-exports (`pub use x::Y` in a
 mod.rs, and private `use` lines a child reaches with `super::Y`) to the module that defines
-the item, giving edges between modules. Code inside inline
-`#[cfg(test)] mod ... { }` blocks and in test-only files (`#[cfg(test)] mod name;`) is
-reported separately: tests may look sideways.
+the item, giving edges between modules. Code inside inline `#[cfg(test)] mod ... { }`
+blocks and in test-only files (`#[cfg(test)] mod name;`) is left out unless `--tests` is
+given: tests may look sideways (e.g. dsmc::classes's tests drive dsmc::kernel).
+`--edges` prints every edge found. A module (or util) that is new at the top level must be
+added to LAYERS, else the script reports it as an upward import.
 
 Checks:
  1. the top-level layering stated in src/lib.rs (LAYERS below must match it): every import
