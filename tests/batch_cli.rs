@@ -429,3 +429,123 @@ fn merge_warns_on_mixed_plans_and_refuses_non_outputs() {
         assert!(!d.join("x.jsonl").exists());
     }
 }
+
+/// `theory = "sonine"`: every theory line is `hcs --theory sonine --json` for its point, bit for
+/// bit (run through the line's own reproduce command), carries `"theory": "sonine"` and the
+/// cumulants; the identical impurity has ratios 1 and the host's cumulants (sonine.md eq. 6.2).
+#[test]
+fn sonine_plan_lines_are_hcs_theory_sonine_bit_for_bit() {
+    let dir = tempfile::tempdir().unwrap();
+    let plan = dir.path().join("s.toml");
+    std::fs::write(
+        &plan,
+        "theory = \"sonine\"\nmass_law = \"equal-density\"\n[grid]\nalpha = [0.9]\nsize_ratio = [0.5, 1.0]\n",
+    )
+    .unwrap();
+    run_ok(bin().arg("batch").arg(&plan).arg("--quiet"));
+    let out = lines(&dir.path().join("s.jsonl"));
+    assert_eq!(out.len(), 2);
+    let bin_dir = Path::new(env!("CARGO_BIN_EXE_roughgas")).parent().unwrap();
+    let path = format!(
+        "{}:{}",
+        bin_dir.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    for l in &out {
+        assert_eq!(l["status"], "ok", "{l}");
+        assert_eq!(l["theory"], "sonine");
+        let r = &l["result"];
+        assert_eq!(r["theory"], "sonine");
+        assert_eq!(r["sonine"]["level"], "quadratic");
+        let reproduce = l["provenance"]["reproduce"].as_str().unwrap();
+        assert!(
+            reproduce.ends_with("--json --theory sonine --sonine-level quadratic"),
+            "{reproduce}"
+        );
+        let o = Command::new("sh")
+            .arg("-c")
+            .arg(reproduce)
+            .env("PATH", &path)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let mut again: Value = serde_json::from_slice(&o.stdout).unwrap();
+        again.as_object_mut().unwrap().remove("provenance");
+        assert_eq!(
+            &again, r,
+            "batch sonine result = hcs --theory sonine --json"
+        );
+        let s = l["point"]["size_ratio"].as_f64().unwrap();
+        let imp = &r["sonine"]["impurity"];
+        assert_eq!(imp["status"], "hcs", "{imp}");
+        let (tt, tr) = (
+            imp["tau_tr"].as_f64().unwrap(),
+            imp["tau_rot"].as_f64().unwrap(),
+        );
+        if s == 1.0 {
+            assert!(
+                (tt - 1.0).abs() < 1e-10 && (tr - 1.0).abs() < 1e-10,
+                "{imp}"
+            );
+            for k in ["a20", "a02", "a11", "b"] {
+                let (h, i) = (
+                    r["cumulants"]["host"][k].as_f64().unwrap(),
+                    r["cumulants"]["impurity"][k].as_f64().unwrap(),
+                );
+                assert!((h - i).abs() < 1e-10, "{k}: host {h} impurity {i}");
+            }
+        } else {
+            // the Sonine tau_rot at S = 0.5 is 8 % below the Maxwellian one (sonine.md §8)
+            let mx = r["impurity"]["tau_rot"].as_f64().unwrap();
+            assert!(tr < 0.95 * mx, "sonine {tr} vs maxwellian {mx}");
+        }
+    }
+}
+
+/// A changed theory is a changed plan: `--theory sonine` into an output of the Maxwellian plan
+/// is refused (exit 2, naming --out); a level without the Sonine theory is exit 2.
+#[test]
+fn changed_theory_is_a_changed_plan() {
+    let dir = tempfile::tempdir().unwrap();
+    let plan = dir.path().join("p.toml");
+    std::fs::write(&plan, "[grid]\nalpha = [0.9]\n").unwrap();
+    run_ok(bin().arg("batch").arg(&plan).arg("--quiet"));
+    let first = lines(&dir.path().join("p.jsonl"));
+    assert_eq!(first[0]["theory"], "maxwellian");
+    assert!(first[0]["result"].get("cumulants").is_none());
+    let o = bin()
+        .arg("batch")
+        .arg(&plan)
+        .args(["--quiet", "--theory", "sonine"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--out"));
+    let o = bin()
+        .arg("batch")
+        .arg(&plan)
+        .args(["--quiet", "--sonine-level", "linear"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--sonine-level"));
+    // the level chosen on the command line reaches the result
+    let out2 = dir.path().join("l1.jsonl");
+    run_ok(
+        bin()
+            .arg("batch")
+            .arg(&plan)
+            .args([
+                "--quiet",
+                "--theory",
+                "sonine",
+                "--sonine-level",
+                "linear",
+                "--out",
+            ])
+            .arg(&out2),
+    );
+    let l = lines(&out2);
+    assert_eq!(l[0]["result"]["sonine"]["level"], "linear");
+    assert_ne!(l[0]["key"], first[0]["key"]);
+}

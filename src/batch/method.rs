@@ -1,11 +1,13 @@
 //! What each method computes for a point, as the JSON `result` of its output line.
 //!
 //! theory: exactly the document of `roughgas hcs --json` (host HCS, impurity HCS with every
-//! branch of the quartic), without its `provenance` (the batch line carries that).
+//! branch of the quartic), without its `provenance` (the batch line carries that); with the
+//! plan's `theory = "sonine"` that of `roughgas hcs --theory sonine --sonine-level L --json`
+//! (adds `theory`, `sonine`, `cumulants`: derivations/sonine.md §10).
 //! dsmc / md: `dsmc::simulate` / `md::simulate` (see `batch/simulate.rs`), always quiet.
 
 use super::point::{Method, Point};
-use crate::theory::impurity_hcs;
+use crate::theory::sonine::report::hcs_document;
 use crate::Result;
 use serde_json::Value;
 
@@ -14,7 +16,7 @@ pub fn compute(point: &Point) -> Result<Value> {
     let p = &point.scene.problem;
     match point.method {
         Method::Theory => {
-            let mut doc = crate::hcs_report::hcs_json(p, &impurity_hcs(p));
+            let mut doc = hcs_document(p, point.theory);
             if let Some(o) = doc.as_object_mut() {
                 o.remove("provenance");
             }
@@ -29,7 +31,11 @@ pub fn compute(point: &Point) -> Result<Value> {
 pub fn provenance(point: &Point) -> Value {
     let s = &point.scene;
     match point.method {
-        Method::Theory => crate::provenance::provenance("hcs", &s.problem, &(), None),
+        Method::Theory => {
+            let mut extra = vec!["--json"];
+            extra.extend(point.theory.cli_args());
+            crate::provenance::provenance_with_args("hcs", &s.problem, &(), None, &extra)
+        }
         Method::Dsmc => {
             crate::provenance::provenance("dsmc", &s.problem, &s.dsmc, Some(s.dsmc.seed))
         }

@@ -4,6 +4,8 @@
 //! ```toml
 //! scene = "fig2a.toml"            # optional base scene file, relative to the plan's folder
 //! methods = ["theory", "dsmc"]    # methods run at every grid point (default ["theory"])
+//! theory = "sonine"               # theory of the `theory` points: maxwellian (default) or sonine
+//! sonine_level = "quadratic"      # with theory = "sonine": linear or quadratic (default)
 //! mass_law = "equal-density"      # optional: mass_ratio = size_ratio^3 unless a point sets it
 //! output = "fig2.jsonl"           # optional; --out wins; default PLAN.jsonl
 //!
@@ -30,6 +32,7 @@ use super::point::{Method, Point};
 use crate::dsmc::DsmcSettings;
 use crate::md::MdSettings;
 use crate::scene::{PhysicsSection, Scene};
+use crate::theory::sonine::{LevelName, Theory};
 use crate::{Error, Result};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
@@ -46,6 +49,16 @@ pub const MAX_POINTS: usize = 1_000_000;
 pub enum MassLaw {
     /// Same material density as the host: mass_ratio = size_ratio^3.
     EqualDensity,
+}
+
+/// The plan key `theory`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TheoryName {
+    /// Multi-temperature Maxwellian (the default).
+    Maxwellian,
+    /// Sonine (cumulant) theory (derivations/sonine.md).
+    Sonine,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -89,6 +102,8 @@ struct PointSpec {
 struct PlanFile {
     scene: Option<PathBuf>,
     methods: Option<Vec<Method>>,
+    theory: Option<TheoryName>,
+    sonine_level: Option<LevelName>,
     mass_law: Option<MassLaw>,
     output: Option<PathBuf>,
     base: Overrides,
@@ -103,6 +118,40 @@ pub struct Plan {
     pub points: Vec<Point>,
     /// `output` from the plan, relative to the plan's folder.
     pub output: Option<PathBuf>,
+    /// The theory of its `theory` points (`theory`, `sonine_level`, or the command line's).
+    pub theory: Theory,
+}
+
+/// A choice of theory made on the command line, overriding the plan's keys.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct TheoryOverride {
+    /// `--theory`.
+    pub theory: Option<TheoryName>,
+    /// `--sonine-level`.
+    pub level: Option<LevelName>,
+}
+
+/// The theory of a plan: the command line's choice over the plan's keys. A level without the
+/// Sonine theory is an error naming the key (or flag) that gave it.
+fn resolve_theory(file: &PlanFile, cli: TheoryOverride, origin: &str) -> Result<Theory> {
+    let name = cli.theory.or(file.theory).unwrap_or(TheoryName::Maxwellian);
+    let level = cli.level.or(file.sonine_level);
+    match (name, level) {
+        (TheoryName::Sonine, l) => Ok(Theory::Sonine(l.unwrap_or_default())),
+        (TheoryName::Maxwellian, None) => Ok(Theory::Maxwellian),
+        (TheoryName::Maxwellian, Some(l)) => {
+            let what = if cli.level.is_some() {
+                "--sonine-level".to_string()
+            } else {
+                format!("{origin}: sonine_level")
+            };
+            Err(Error::invalid(
+                what,
+                l.as_str(),
+                "only with the Sonine theory (plan key `theory = \"sonine\"` or --theory sonine)",
+            ))
+        }
+    }
 }
 
 impl Plan {
@@ -255,15 +304,30 @@ fn toml_to_json(v: &toml::Value) -> Value {
 impl Plan {
     /// Read and resolve a plan file.
     pub fn load(path: &Path) -> Result<Plan> {
+        Plan::load_with(path, TheoryOverride::default())
+    }
+
+    /// As [`Plan::load`], with the theory chosen on the command line.
+    pub fn load_with(path: &Path, theory: TheoryOverride) -> Result<Plan> {
         let origin = path.display().to_string();
         let text = std::fs::read_to_string(path)
             .map_err(|e| Error::InvalidInput(format!("{origin}: {e}")))?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        Plan::parse(&text, &origin, &dir)
+        Plan::parse_with(&text, &origin, &dir, theory)
     }
 
     /// Parse plan text; relative paths inside are taken relative to `dir`.
     pub fn parse(text: &str, origin: &str, dir: &Path) -> Result<Plan> {
+        Plan::parse_with(text, origin, dir, TheoryOverride::default())
+    }
+
+    /// As [`Plan::parse`], with the theory chosen on the command line.
+    pub fn parse_with(
+        text: &str,
+        origin: &str,
+        dir: &Path,
+        cli_theory: TheoryOverride,
+    ) -> Result<Plan> {
         let file: PlanFile = toml::from_str(text).map_err(|e| {
             let line = e.span().map_or(String::new(), |s| {
                 format!("line {}: ", crate::scene::line_of(text, s.start))
@@ -271,6 +335,7 @@ impl Plan {
             Error::InvalidInput(format!("{origin}: {line}{}", e.message().trim()))
         })?;
         let in_plan = |e: Error| Error::InvalidInput(format!("{origin}: {e}"));
+        let theory = resolve_theory(&file, cli_theory, origin)?;
         let scene0 = match &file.scene {
             Some(p) => crate::scene::load(Some(&dir.join(p)))?,
             None => Scene::default(),
@@ -304,11 +369,12 @@ impl Plan {
             let scene = with_mass_law(file.mass_law, spec.scene, spec.sets_mass, &spec.what)
                 .map_err(|e| if spec.what == "grid" { e } else { in_plan(e) })?;
             for &m in &spec.methods {
-                points.push(Point::new(
+                points.push(Point::with_theory(
                     points.len(),
                     m,
                     scene.clone(),
                     spec.label.clone(),
+                    theory,
                 ));
             }
         }
@@ -321,6 +387,7 @@ impl Plan {
         Ok(Plan {
             points,
             output: file.output.map(|o| dir.join(o)),
+            theory,
         })
     }
 }
@@ -517,6 +584,32 @@ mod tests {
     }
 
     #[test]
+    fn theory_key_makes_sonine_points_with_their_own_keys() {
+        let mx = parse("methods = [\"theory\", \"dsmc\"]\n[grid]\nalpha = [0.9]\n").unwrap();
+        let so =
+            parse("methods = [\"theory\", \"dsmc\"]\ntheory = \"sonine\"\n[grid]\nalpha = [0.9]\n")
+                .unwrap();
+        assert_eq!(so.theory, Theory::Sonine(LevelName::Quadratic));
+        assert_eq!(so.points[0].theory, so.theory);
+        assert_ne!(mx.points[0].key, so.points[0].key);
+        assert_eq!(
+            mx.points[1].key, so.points[1].key,
+            "dsmc does not read the theory"
+        );
+        assert_ne!(mx.hash(), so.hash());
+        let l1 = parse("theory = \"sonine\"\nsonine_level = \"linear\"\n").unwrap();
+        assert_eq!(l1.points[0].theory, Theory::Sonine(LevelName::Linear));
+        // the command line wins over the plan
+        let cli = TheoryOverride {
+            theory: Some(TheoryName::Maxwellian),
+            level: None,
+        };
+        let back =
+            Plan::parse_with("theory = \"sonine\"\n", "plan.toml", Path::new("."), cli).unwrap();
+        assert_eq!(back.theory, Theory::Maxwellian);
+    }
+
+    #[test]
     fn duplicates_are_run_once() {
         let p = parse("[grid]\nalpha = [0.9, 0.9, 0.8]\n").unwrap();
         assert_eq!(p.points.len(), 2);
@@ -541,6 +634,9 @@ mod tests {
             ),
             ("[[point]]\nmethods = []\n", "point[0].methods"),
             ("[grid]\nsize_ratio = [\"big\"]\n", "line 2"),
+            ("theory = \"sonin\"\n", "sonin"),
+            ("sonine_level = \"linear\"\n", "sonine_level"),
+            ("theory = \"sonine\"\nsonine_level = \"cubic\"\n", "cubic"),
         ] {
             let e = parse(t).unwrap_err();
             assert!(e.is_usage(), "{t}: {e}");

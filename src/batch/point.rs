@@ -2,6 +2,7 @@
 //! a hash of exactly what determines its result.
 
 use crate::scene::Scene;
+use crate::theory::sonine::Theory;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::collections::BTreeMap;
@@ -46,6 +47,8 @@ pub struct Point {
     pub method: Method,
     /// The resolved scene.
     pub scene: Scene,
+    /// Which theory a `theory` point solves (plan key `theory`; ignored by dsmc and md).
+    pub theory: Theory,
     /// The values that vary between points (grid / list entries), for humans and plots.
     pub label: BTreeMap<String, Value>,
     /// `method-hash`: identical for identical work, whatever the plan's order or sharding.
@@ -55,16 +58,37 @@ pub struct Point {
 impl Point {
     /// Build a point, computing its key from the method and the scene text the method reads.
     pub fn new(index: usize, method: Method, scene: Scene, label: BTreeMap<String, Value>) -> Self {
-        let text = Self::scene_text(method, &scene);
-        let key = format!(
-            "{}-{:016x}",
-            method.name(),
-            fnv1a64(format!("{}\n{text}", method.name()).as_bytes())
-        );
+        Self::with_theory(index, method, scene, label, Theory::Maxwellian)
+    }
+
+    /// As [`Point::new`], for a theory point solved by `theory`. A Maxwellian point keeps the
+    /// key it always had; a Sonine point's key also hashes the theory and its level, so a plan
+    /// whose theory changed is a changed plan (its output refuses the old lines).
+    pub fn with_theory(
+        index: usize,
+        method: Method,
+        scene: Scene,
+        label: BTreeMap<String, Value>,
+        theory: Theory,
+    ) -> Self {
+        let theory = if method == Method::Theory {
+            theory
+        } else {
+            Theory::Maxwellian
+        };
+        let mut text = format!("{}\n{}", method.name(), Self::scene_text(method, &scene));
+        if let Theory::Sonine(level) = theory {
+            text.push_str(&format!(
+                "\ntheory = sonine\nsonine_level = {}\n",
+                level.as_str()
+            ));
+        }
+        let key = format!("{}-{:016x}", method.name(), fnv1a64(text.as_bytes()));
         Point {
             index,
             method,
             scene,
+            theory,
             label,
             key,
         }
@@ -116,6 +140,34 @@ mod tests {
         assert_eq!(
             Point::new(5, Method::Theory, a.clone(), BTreeMap::new()).key,
             ka(&a, Method::Theory)
+        );
+    }
+
+    #[test]
+    fn key_depends_on_the_theory_of_a_theory_point_only() {
+        use crate::theory::sonine::LevelName;
+        let a = Scene::default();
+        let k = |m, t| Point::with_theory(0, m, a.clone(), BTreeMap::new(), t).key;
+        let (mx, l1, l2) = (
+            Theory::Maxwellian,
+            Theory::Sonine(LevelName::Linear),
+            Theory::Sonine(LevelName::Quadratic),
+        );
+        assert_eq!(
+            k(Method::Theory, mx),
+            Point::new(0, Method::Theory, a.clone(), BTreeMap::new()).key
+        );
+        assert_ne!(k(Method::Theory, mx), k(Method::Theory, l2));
+        assert_ne!(k(Method::Theory, l1), k(Method::Theory, l2));
+        // a simulation does not read the theory
+        assert_eq!(k(Method::Dsmc, mx), k(Method::Dsmc, l2));
+        // the Maxwellian key is the one earlier versions wrote (resume keeps working)
+        assert_eq!(
+            k(Method::Theory, mx),
+            format!(
+                "theory-{:016x}",
+                fnv1a64(format!("theory\n{}", Point::scene_text(Method::Theory, &a)).as_bytes())
+            )
         );
     }
 }

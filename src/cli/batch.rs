@@ -27,6 +27,14 @@ pub struct BatchArgs {
     /// No progress bar or summary on stderr.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Theory of the plan's `theory` points (overrides the plan's `theory` key): maxwellian
+    /// (default) or sonine (the result adds `theory`, `sonine`, `cumulants`, as
+    /// `hcs --theory sonine --json`; derivations/sonine.md §10).
+    #[arg(long, value_enum)]
+    pub theory: Option<crate::cli::theory::TheoryKind>,
+    /// Level of the Sonine expansion (overrides the plan's `sonine_level`; needs the Sonine theory).
+    #[arg(long, value_enum)]
+    pub sonine_level: Option<crate::cli::theory::LevelArg>,
     /// Test hook: sleep this many milliseconds before each point.
     #[arg(long, hide = true, default_value_t = 0)]
     pub test_delay_ms: u64,
@@ -45,7 +53,16 @@ pub fn run(args: &BatchArgs) -> crate::Result<()> {
             "0 (one per core) to 4096",
         ));
     }
-    let plan = Plan::load(&args.plan)?;
+    let theory = crate::batch::plan::TheoryOverride {
+        theory: args.theory.map(|t| match t {
+            crate::cli::theory::TheoryKind::Maxwellian => {
+                crate::batch::plan::TheoryName::Maxwellian
+            }
+            crate::cli::theory::TheoryKind::Sonine => crate::batch::plan::TheoryName::Sonine,
+        }),
+        level: args.sonine_level.map(Into::into),
+    };
+    let plan = Plan::load_with(&args.plan, theory)?;
     let out = match (&args.out, &plan.output) {
         (Some(o), _) => o.clone(),
         (None, Some(o)) if shard == Shard::ALL => o.clone(),

@@ -4,7 +4,6 @@
 use crate::model::ImpurityProblem;
 use crate::theory::sonine::{Cumulants, Level, SonineHcs, SonineHostState, SonineImpurityState};
 use clap::ValueEnum;
-use serde_json::{json, Value};
 
 /// The theory that gives the numbers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
@@ -35,60 +34,24 @@ impl From<LevelArg> for Level {
     }
 }
 
-fn cum_json(c: &Cumulants) -> Value {
-    json!({"a20": c.a20, "a02": c.a02, "a11": c.a11, "b": c.b})
-}
-
-/// Status word of the host's Sonine outcome.
-pub fn host_status(h: &SonineHostState) -> &'static str {
-    match h {
-        SonineHostState::Hcs(_) => "hcs",
-        SonineHostState::RotationDecoupled { .. } => "rotation_decoupled",
-        SonineHostState::NoConvergence(_) => "no_convergence",
+impl From<LevelArg> for crate::theory::sonine::LevelName {
+    fn from(l: LevelArg) -> Self {
+        match l {
+            LevelArg::Linear => Self::Linear,
+            LevelArg::Quadratic => Self::Quadratic,
+        }
     }
 }
 
-/// Status word of the impurity's Sonine outcome.
-pub fn impurity_status(i: &SonineImpurityState) -> &'static str {
-    match i {
-        SonineImpurityState::Hcs(_) => "hcs",
-        SonineImpurityState::NoMaxwellianHcs => "no_maxwellian_hcs",
-        SonineImpurityState::NoHostHcs => "no_host_hcs",
-        SonineImpurityState::NoConvergence(_) => "no_convergence",
+/// The library's [`Theory`](crate::theory::sonine::Theory) of `--theory` and `--sonine-level`.
+pub fn theory_choice(kind: TheoryKind, level: LevelArg) -> crate::theory::sonine::Theory {
+    match kind {
+        TheoryKind::Maxwellian => crate::theory::sonine::Theory::Maxwellian,
+        TheoryKind::Sonine => crate::theory::sonine::Theory::Sonine(level.into()),
     }
 }
 
-/// The `"sonine"` and `"cumulants"` objects added to `hcs --theory sonine --json`.
-pub fn sonine_json(s: &SonineHcs) -> (Value, Value) {
-    let host = match &s.host {
-        SonineHostState::Hcs(h) => {
-            json!({"status": "hcs", "theta": h.theta, "zeta": h.zeta, "trust": h.trust})
-        }
-        SonineHostState::RotationDecoupled { zeta, a20 } => {
-            json!({"status": "rotation_decoupled", "theta": null, "zeta": zeta, "a20": a20})
-        }
-        SonineHostState::NoConvergence(e) => {
-            json!({"status": "no_convergence", "residual": e.residual, "lambda": e.lambda})
-        }
-    };
-    let imp = match &s.impurity {
-        SonineImpurityState::Hcs(i) => {
-            json!({"status": "hcs", "tau_tr": i.tau_tr, "tau_rot": i.tau_rot, "trust": i.trust})
-        }
-        SonineImpurityState::NoConvergence(e) => {
-            json!({"status": "no_convergence", "residual": e.residual, "lambda": e.lambda})
-        }
-        other => json!({"status": impurity_status(other)}),
-    };
-    let cumulants = json!({
-        "host": s.host.hcs().map(|h| cum_json(&h.cumulants)),
-        "impurity": match &s.impurity { SonineImpurityState::Hcs(i) => Some(cum_json(&i.cumulants)), _ => None },
-    });
-    (
-        json!({"level": s.level, "host": host, "impurity": imp}),
-        cumulants,
-    )
-}
+pub use crate::theory::sonine::report::{host_status, impurity_status, sonine_json};
 
 /// Human-readable lines of the Sonine result.
 pub fn sonine_lines(s: &SonineHcs) -> Vec<String> {

@@ -9,6 +9,7 @@
 //! * [`impurity`]: the impurity's Sonine HCS, tracer limit (§6).
 //! * [`newton`]: damped Newton and continuation (§6).
 //! * [`trust`]: where the expansion is trusted (§7).
+//! * [`report`]: the outcome as JSON, and the choice of theory (§10).
 
 pub mod balances;
 pub mod engine;
@@ -17,6 +18,7 @@ pub mod impurity;
 pub mod map;
 pub mod mpoly;
 pub mod newton;
+pub mod report;
 pub mod trust;
 
 pub use engine::{Cumulants, Level, MomentTable, PairTemps, TermValues};
@@ -25,4 +27,5 @@ pub use impurity::{
     sonine_hcs, sonine_hcs_with_host_table, sonine_hcs_with_tables, SonineHcs, SonineImpurity,
     SonineImpurityState,
 };
+pub use report::{LevelName, Theory};
 pub use trust::Trust;
