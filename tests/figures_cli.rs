@@ -132,3 +132,98 @@ fn quick_figures_go_to_plots_quick_and_the_reproduce_line_reproduces() {
     let csv2 = std::fs::read_to_string(again.path().join("plots/quick/data/branches.csv")).unwrap();
     assert_eq!(csv2, csv, "{line}");
 }
+
+/// `figure fig2a --theory maxwellian|sonine`: the CSV holds only the chosen theory's rows (the
+/// Sonine rows are the level-2 `hcs --theory sonine` values), and the provenance command
+/// carries the flag so the reproduce line makes the same figure.
+#[test]
+fn figure_theory_selects_the_theory_lines_of_fig2() {
+    let dir = tempfile::tempdir().unwrap();
+    let rows_of = |theory: &str| {
+        let d = dir.path().join(theory);
+        let out = roughgas()
+            .args(["figure", "fig2a", "--quick", "--theory-only", "--quiet"])
+            .args(["--theory", theory, "--out-dir"])
+            .arg(&d)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let csv = std::fs::read_to_string(d.join("data/fig2a.csv")).unwrap();
+        let prov: serde_json::Value = serde_json::from_str(
+            csv.lines()
+                .next()
+                .unwrap()
+                .strip_prefix("# provenance: ")
+                .unwrap(),
+        )
+        .unwrap();
+        assert_eq!(
+            prov["command"],
+            format!("figure fig2a --quick --theory {theory}")
+        );
+        let mut body = csv.lines().filter(|l| !l.starts_with('#'));
+        let header: Vec<String> = body.next().unwrap().split(',').map(String::from).collect();
+        let col = |n: &str| header.iter().position(|h| h == n).unwrap();
+        let (src, x, q, v) = (
+            col("source"),
+            col("size_ratio"),
+            col("quantity"),
+            col("value"),
+        );
+        body.map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            (
+                f[src].to_string(),
+                f[x].to_string(),
+                f[q].to_string(),
+                f[v].to_string(),
+            )
+        })
+        .collect::<Vec<_>>()
+    };
+    let mx = rows_of("maxwellian");
+    assert!(
+        !mx.is_empty() && mx.iter().all(|r| r.0 == "theory"),
+        "{:?}",
+        &mx[..3]
+    );
+    let so = rows_of("sonine");
+    assert!(!so.is_empty() && so.iter().all(|r| r.0 == "sonine"));
+    // one Sonine value checked against hcs --theory sonine at its point
+    let r = so
+        .iter()
+        .find(|r| r.2 == "tau_rot" && !r.3.is_empty() && r.1.parse::<f64>().unwrap() > 0.45)
+        .unwrap();
+    let s: f64 = r.1.parse().unwrap();
+    let out = roughgas()
+        .args([
+            "hcs", "--theory", "sonine", "--json", "--alpha", "0.9", "--beta", "-0.5",
+        ])
+        .args([
+            "--size-ratio",
+            &r.1,
+            "--mass-ratio",
+            &format!("{}", s.powi(3)),
+        ])
+        .output()
+        .unwrap();
+    let d: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let want = d["sonine"]["impurity"]["tau_rot"].as_f64().unwrap();
+    let got: f64 = r.3.parse().unwrap();
+    assert!(((got - want) / want).abs() < 1e-12, "{got} vs {want}");
+    let mxv: f64 = mx
+        .iter()
+        .find(|m| m.1 == r.1 && m.2 == "tau_rot")
+        .unwrap()
+        .3
+        .parse()
+        .unwrap();
+    assert!(
+        ((got - mxv) / mxv).abs() > 0.02,
+        "Sonine {got} vs Maxwellian {mxv}"
+    );
+}

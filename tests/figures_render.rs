@@ -7,6 +7,7 @@ use figures_util::{StandIn, Svg};
 use roughgas::figures::sim::{RunSize, Source, Value};
 use roughgas::figures::{
     accuracy_cost, branches, cumulants, curves::Curves, fig2, stability_map, transient,
+    FigureTheory,
 };
 use roughgas::theory::RootKind;
 
@@ -293,7 +294,11 @@ fn stability_map_smooth_limit_has_no_hcs_and_deviation_bins_follow_the_data() {
         "DSMC not stationary",
         "max over T1tr/T2tr and T1rot/T2rot",
     ]);
-    assert!(svg.has_text_containing("relative deviation theory vs DSMC"));
+    assert!(svg.has_text_containing("relative deviation Maxwellian theory vs DSMC"));
+    assert!(
+        !svg.has_text_containing("Sonine"),
+        "no Sonine panel without Sonine data"
+    );
     let csv = stability_map::to_csv(&[(0.9, th)], &[(0.9, dev)], serde_json::json!({}));
     assert_eq!(csv.rows.len(), 20 + 6);
 }
@@ -336,10 +341,10 @@ fn accuracy_vs_cost_measures_error_against_the_converged_run() {
         "DSMC runs (not stationary)",
         "MD runs",
         "converged DSMC: its own relative standard error",
-        "theory deviation from converged DSMC",
+        "Maxwellian theory deviation from converged DSMC",
     ]);
     assert!(
-        svg.has_text("theory: 1.0e-5 s per point, deviation 2.00 %"),
+        svg.has_text("Maxwellian theory: 1.0e-5 s per point, deviation 2.00 %"),
         "{:?}",
         svg.texts()
     );
@@ -361,6 +366,7 @@ fn accuracy_vs_cost_compute_runs_every_size_and_times_the_theory() {
             },
         ],
         md: vec![small_run()],
+        theory: FigureTheory::Maxwellian,
     };
     let md = StandIn {
         source: Source::Md,
@@ -440,4 +446,133 @@ fn mimicry_curve_is_the_closed_form_for_common_coefficients() {
     assert!((rows[1].value - 1.0).abs() < 1e-9);
     let svg = Svg::parse(&mimicry::figure(&data).to_svg().unwrap());
     svg.assert_texts(&["m1/m2", "equal density m1/m2 = (σ1/σ2)³"]);
+}
+
+/// The stability map's Sonine panel: against a stand-in DSMC exactly 3 % below the Maxwellian
+/// theory, the identical impurity (sigma1/sigma2 = 1, Sonine ratios exactly 1 = Maxwellian ones,
+/// sonine.md eq. 6.2) deviates by exactly 3 %; every solved cell carries the level-2 Sonine
+/// values of `sonine_hcs`; beta = -1 (spins decoupled, no host HCS for the cumulant theory) is
+/// marked as not converged; the SVG has the Sonine panel and its classes, the CSV the columns.
+#[test]
+fn stability_map_sonine_panel_marks_failures_and_deviates_as_the_data_say() {
+    use roughgas::theory::sonine::{sonine_hcs, Level, SonineImpurityState};
+    let coarse = stability_map::Grid {
+        n_beta: 3,
+        n_size: 3,
+        size_min: 0.5,
+        size_max: 2.0,
+        beta_range: (-1.0, 1.0),
+    };
+    let sim = StandIn {
+        source: Source::Dsmc,
+        factor: 1.0 / 1.03,
+        stationary_below: 10.0,
+    };
+    let mut dev = stability_map::deviation_map(0.9, &coarse, small_run(), &sim, true).unwrap();
+    stability_map::add_sonine(&mut dev).unwrap();
+    let mut identical = 0;
+    for c in &dev {
+        let s = c.sonine.as_ref().unwrap();
+        let p = stability_map::scene(0.9, c.beta, c.size_ratio).unwrap();
+        match sonine_hcs(&p, Level::Quadratic).impurity {
+            SonineImpurityState::Hcs(i) => {
+                assert_eq!(s.status, "hcs");
+                let rel = |a: f64, b: f64| ((a - b) / b).abs();
+                assert!(rel(s.tau_rot.unwrap(), i.tau_rot) < 1e-12, "{c:?}");
+                assert!(rel(s.tau_tr.unwrap(), i.tau_tr) < 1e-12, "{c:?}");
+            }
+            _ => assert_ne!(s.status, "hcs"),
+        }
+        if c.beta == -1.0 {
+            assert_eq!(stability_map::sonine_class(c), 7, "{c:?}");
+        }
+        if (c.size_ratio - 1.0).abs() < 1e-12 && c.beta > -1.0 {
+            assert!((s.tau_tr.unwrap() - 1.0).abs() < 1e-9, "{c:?}");
+            assert!((s.tau_rot.unwrap() - 1.0).abs() < 1e-9, "{c:?}");
+            assert!((c.sonine_deviation().unwrap() - 0.03).abs() < 1e-8, "{c:?}");
+            assert_eq!(stability_map::sonine_class(c), 1, "2 - 5 % bin");
+            identical += 1;
+        }
+    }
+    assert_eq!(identical, 2, "beta = 0 and 1 at sigma1/sigma2 = 1");
+    let th = stability_map::theory_map(0.9, &coarse).unwrap();
+    let svg = Svg::parse(
+        &stability_map::figure(&[(0.9, th.clone())], &[(0.9, dev.clone())])
+            .to_svg()
+            .unwrap(),
+    );
+    assert!(svg.has_text_containing("relative deviation Maxwellian theory vs DSMC"));
+    assert!(svg.has_text_containing("relative deviation Sonine theory vs DSMC"));
+    svg.assert_texts(&["Sonine: no convergence", "2 – 5 %"]);
+    // without the Maxwellian panels (figure --theory sonine)
+    let svg = Svg::parse(
+        &stability_map::figure_with(&[(0.9, th.clone())], &[(0.9, dev.clone())], false)
+            .to_svg()
+            .unwrap(),
+    );
+    assert!(!svg.has_text_containing("relative deviation Maxwellian theory"));
+    assert!(svg.has_text_containing("relative deviation Sonine theory vs DSMC"));
+    let csv = stability_map::to_csv(&[(0.9, th)], &[(0.9, dev.clone())], serde_json::json!({}));
+    for (k, c) in dev.iter().enumerate() {
+        let row = 9 + k;
+        assert_eq!(
+            csv.get(row, "sonine_tau_rot"),
+            c.sonine.as_ref().unwrap().tau_rot
+        );
+        assert_eq!(csv.get(row, "sonine_deviation"), c.sonine_deviation());
+    }
+}
+
+/// accuracy-vs-cost with both theories: the Sonine point is the level-2 Sonine HCS of the
+/// scene at its measured cost per whole point (tables derived), dearer than the Maxwellian
+/// point; its relative error is |Sonine - reference| / reference; `--theory sonine` drops the
+/// Maxwellian point.
+#[test]
+fn accuracy_vs_cost_has_the_sonine_point_with_its_cost_and_deviation() {
+    use roughgas::theory::sonine::{sonine_hcs, Level, SonineImpurityState};
+    let problem = fig2::scene(0.9, 0.5).unwrap();
+    let mut spec = accuracy_cost::CostSpec {
+        problem,
+        dsmc: vec![small_run()],
+        md: vec![],
+        theory: FigureTheory::Both,
+    };
+    let dsmc = dsmc_stand_in(10.0);
+    let rows = accuracy_cost::compute(&spec, &dsmc, None, true).unwrap();
+    assert_eq!(rows.len(), 3);
+    let mx = rows.iter().find(|r| r.source == Source::Theory).unwrap();
+    let so = rows.iter().find(|r| r.source == Source::Sonine).unwrap();
+    let SonineImpurityState::Hcs(i) = sonine_hcs(&problem, Level::Quadratic).impurity else {
+        panic!("the seed scene has a Sonine HCS (sonine.md §8)");
+    };
+    assert_eq!(so.tau_rot.mean, i.tau_rot);
+    assert_eq!(so.tau_tr.mean, i.tau_tr);
+    // sonine.md §8: at S = 0.5 the Sonine tau_rot is 8 % below the Maxwellian one
+    assert!(so.tau_rot.mean < 0.95 * mx.tau_rot.mean);
+    assert!(
+        so.cpu_seconds > mx.cpu_seconds,
+        "{} vs {}",
+        so.cpu_seconds,
+        mx.cpu_seconds
+    );
+    let rf = accuracy_cost::reference(&rows).unwrap();
+    let csv = accuracy_cost::to_csv(&rows, serde_json::json!({}));
+    let want = (i.tau_rot - rf.tau_rot.mean).abs() / rf.tau_rot.mean;
+    let got = csv.get(2, "rel_error_tau_rot").unwrap();
+    assert!((got - want).abs() <= 1e-12 * want, "{got} vs {want}");
+    let svg = Svg::parse(&accuracy_cost::figure(&rows, "test").to_svg().unwrap());
+    assert!(
+        svg.has_text_containing("Sonine theory: "),
+        "{:?}",
+        svg.texts()
+    );
+    assert!(svg.has_text_containing("Maxwellian theory: "));
+    svg.assert_texts(&["Sonine theory deviation from converged DSMC"]);
+    spec.theory = FigureTheory::Sonine;
+    let rows = accuracy_cost::compute(&spec, &dsmc, None, true).unwrap();
+    assert!(rows.iter().all(|r| r.source != Source::Theory));
+    assert_eq!(
+        rows.iter().filter(|r| r.source == Source::Sonine).count(),
+        1
+    );
 }

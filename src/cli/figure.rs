@@ -4,7 +4,7 @@
 //! full-quality figures.
 
 use crate::figures::runners::{DsmcRunner, MdRunner};
-use crate::figures::{generate, FigureName, Quality, Simulators};
+use crate::figures::{generate_with, FigureName, FigureTheory, Quality, Simulators};
 use crate::Result;
 use clap::Args;
 use std::path::PathBuf;
@@ -24,6 +24,12 @@ pub struct FigureArgs {
     /// Theory only: leave out DSMC and MD (figures that need DSMC are refused).
     #[arg(long)]
     pub theory_only: bool,
+    /// Which theory lines to draw: both (default), maxwellian or sonine. Honoured by fig2a,
+    /// fig2b (theory lines), cumulants (Sonine lines), stability-map (the deviation panels of
+    /// each theory against DSMC) and accuracy-vs-cost (each theory's point: cost per point and
+    /// deviation); branches, transient, mixture and mimicry are Maxwellian figures and ignore it.
+    #[arg(long, value_enum, default_value_t)]
+    pub theory: FigureTheory,
     /// No progress bars, no summary lines.
     #[arg(long)]
     pub quiet: bool,
@@ -58,7 +64,7 @@ pub fn run(args: &FigureArgs) -> Result<()> {
         .out_dir
         .clone()
         .unwrap_or_else(|| default_out_dir(quality));
-    for w in generate(args.name, quality, &sims, &out_dir, args.quiet)? {
+    for w in generate_with(args.name, quality, &sims, &out_dir, args.quiet, args.theory)? {
         if !args.quiet {
             eprintln!(
                 "{}: wrote {} and {} in {:.1} s",

@@ -4,8 +4,10 @@
 //!
 //! "Relative error" of a run is `|estimate - reference| / reference`, the reference being the
 //! largest ("converged") DSMC run; its error bar is the run's own standard error over the
-//! reference. The theory's point sits at its measured cost per evaluation, at its deviation from
-//! the reference; a dashed line carries that level across the chart.
+//! reference. Each theory's point (Maxwellian; Sonine, derivations/sonine.md level 2) sits at
+//! its measured cost per evaluation ([`cost_per_call`]: wall seconds per call of the whole
+//! point, tables derived inside, averaged over repeated calls) at its deviation from the
+//! reference; a dashed line carries that level across the chart.
 
 use super::chart::{palette, Axis, Figure, LegendAt, Mark, Panel, Point, Series, Shape};
 use super::sim::{RunSize, SimRequest, Simulator, Source, Value};
@@ -45,17 +47,83 @@ pub struct CostSpec {
     pub dsmc: Vec<RunSize>,
     /// MD runs.
     pub md: Vec<RunSize>,
+    /// Which theories get a point (`figure --theory`).
+    pub theory: super::theories::FigureTheory,
+}
+
+/// Mean seconds per call of `f`, over at least `min_calls` calls and `min_seconds`.
+pub fn cost_per_call<T>(mut f: impl FnMut() -> T, min_calls: u64, min_seconds: f64) -> f64 {
+    let t0 = Instant::now();
+    let mut calls = 0u64;
+    while calls < min_calls || t0.elapsed().as_secs_f64() < min_seconds {
+        std::hint::black_box(f());
+        calls += 1;
+    }
+    t0.elapsed().as_secs_f64() / calls as f64
 }
 
 /// Measured theory cost: mean seconds per `impurity_hcs` call over at least `min_seconds`.
 pub fn theory_cost(problem: &ImpurityProblem, min_seconds: f64) -> f64 {
-    let t0 = Instant::now();
-    let mut calls = 0u64;
-    while calls < 10 || t0.elapsed().as_secs_f64() < min_seconds {
-        std::hint::black_box(impurity_hcs(std::hint::black_box(problem)));
-        calls += 1;
+    cost_per_call(
+        || impurity_hcs(std::hint::black_box(problem)),
+        10,
+        min_seconds,
+    )
+}
+
+/// Measured Sonine cost: mean seconds per whole Sonine point (host and impurity tables derived,
+/// both solved: `sonine_hcs`, level 2), over at least 3 calls and `min_seconds`.
+pub fn sonine_cost(problem: &ImpurityProblem, min_seconds: f64) -> f64 {
+    use crate::theory::sonine::{sonine_hcs, Level};
+    cost_per_call(
+        || sonine_hcs(std::hint::black_box(problem), Level::Quadratic),
+        3,
+        min_seconds,
+    )
+}
+
+fn exact(v: Option<f64>) -> Value {
+    Value {
+        mean: v.unwrap_or(f64::NAN),
+        stderr: 0.0,
+        stationary: true,
     }
-    t0.elapsed().as_secs_f64() / calls as f64
+}
+
+/// The theory rows: Maxwellian and/or Sonine, each at its cost per point.
+pub fn theory_rows(
+    problem: &ImpurityProblem,
+    theory: super::theories::FigureTheory,
+) -> Vec<CostRow> {
+    let row = |source, cpu_seconds, tau_tr, tau_rot| CostRow {
+        source,
+        role: "run",
+        hosts: 0,
+        collisions_per_particle: 0.0,
+        replicas: 0,
+        cpu_seconds,
+        tau_tr: exact(tau_tr),
+        tau_rot: exact(tau_rot),
+    };
+    let mut rows = Vec::new();
+    if theory.maxwellian() {
+        let h = impurity_hcs(problem);
+        rows.push(row(
+            Source::Theory,
+            theory_cost(problem, 0.05),
+            h.tau_tr(),
+            h.tau_rot(),
+        ));
+    }
+    if theory.sonine() {
+        use crate::theory::sonine::{sonine_hcs, Level, SonineImpurityState};
+        let (tt, tr) = match sonine_hcs(problem, Level::Quadratic).impurity {
+            SonineImpurityState::Hcs(i) => (Some(i.tau_tr), Some(i.tau_rot)),
+            _ => (None, None),
+        };
+        rows.push(row(Source::Sonine, sonine_cost(problem, 0.05), tt, tr));
+    }
+    rows
 }
 
 /// Run everything (reference last among the DSMC rows).
@@ -104,30 +172,7 @@ pub fn compute(
         pb.inc(1);
     }
     pb.finish_and_clear();
-    let h = impurity_hcs(&spec.problem);
-    let nan = Value {
-        mean: f64::NAN,
-        stderr: 0.0,
-        stationary: true,
-    };
-    rows.push(CostRow {
-        source: Source::Theory,
-        role: "run",
-        hosts: 0,
-        collisions_per_particle: 0.0,
-        replicas: 0,
-        cpu_seconds: theory_cost(&spec.problem, 0.05),
-        tau_tr: h.tau_tr().map_or(nan, |v| Value {
-            mean: v,
-            stderr: 0.0,
-            stationary: true,
-        }),
-        tau_rot: h.tau_rot().map_or(nan, |v| Value {
-            mean: v,
-            stderr: 0.0,
-            stationary: true,
-        }),
-    });
+    rows.extend(theory_rows(&spec.problem, spec.theory));
     Ok(rows)
 }
 
@@ -265,30 +310,49 @@ pub fn figure(rows: &[CostRow], title: &str) -> Figure {
                 palette::BLACK,
                 vec![Point::new(rf.cpu_seconds, ref_bar)],
             ));
-            if let Some(th) = rows.iter().find(|r| r.source == Source::Theory) {
-                if let Some((e, _)) = relative_error(&pick(th), &refv) {
-                    all_x.push(th.cpu_seconds);
-                    all_y.push(e.max(FLOOR));
-                    series.push(Series::points(
-                        format!(
-                            "theory: {:.1e} s per point, deviation {:.2} %",
-                            th.cpu_seconds,
-                            100.0 * e
-                        ),
-                        Mark::Filled(Shape::Triangle),
-                        palette::GREEN,
-                        vec![Point::new(th.cpu_seconds, e.max(FLOOR))],
-                    ));
-                    let (lo, hi) = super::chart::auto_range(all_x.iter().copied(), true);
-                    series.push(Series::points(
-                        "theory deviation from converged DSMC",
-                        Mark::Line { dashed: true },
-                        palette::GREEN,
-                        vec![Point::new(lo, e.max(FLOOR)), Point::new(hi, e.max(FLOOR))],
-                    ));
-                } else {
-                    series.push(Series::note("theory: no HCS at this scene"));
-                }
+            for (src, label, color, shape) in [
+                (
+                    Source::Theory,
+                    "Maxwellian theory",
+                    palette::GREEN,
+                    Shape::Triangle,
+                ),
+                (
+                    Source::Sonine,
+                    "Sonine theory",
+                    palette::PURPLE,
+                    Shape::Square,
+                ),
+            ] {
+                let Some(th) = rows.iter().find(|r| r.source == src) else {
+                    continue;
+                };
+                let Some((e, _)) = relative_error(&pick(th), &refv) else {
+                    series.push(Series::note(format!(
+                        "{label}: no HCS at this scene ({:.1e} s per point)",
+                        th.cpu_seconds
+                    )));
+                    continue;
+                };
+                all_x.push(th.cpu_seconds);
+                all_y.push(e.max(FLOOR));
+                series.push(Series::points(
+                    format!(
+                        "{label}: {:.1e} s per point, deviation {:.2} %",
+                        th.cpu_seconds,
+                        100.0 * e
+                    ),
+                    Mark::Filled(shape),
+                    color,
+                    vec![Point::new(th.cpu_seconds, e.max(FLOOR))],
+                ));
+                let (lo, hi) = super::chart::auto_range(all_x.iter().copied(), true);
+                series.push(Series::points(
+                    format!("{label} deviation from converged DSMC"),
+                    Mark::Line { dashed: true },
+                    color,
+                    vec![Point::new(lo, e.max(FLOOR)), Point::new(hi, e.max(FLOOR))],
+                ));
             }
         } else {
             series.push(Series::note("no reference DSMC run"));

@@ -9,7 +9,7 @@
 
 use super::chart::{auto_range, palette, y_extent, Axis, Cell, Figure, LegendAt, Panel, Series};
 use super::curves::{sim_series, sonine_series, theory_series, Curves};
-use super::sim::{RunSize, SimRequest, Simulator, Value};
+use super::sim::{RunSize, SimRequest, Simulator, Source, Value};
 use crate::model::ImpurityProblem;
 use crate::theory::impurity_hcs;
 use crate::Result;
@@ -212,13 +212,16 @@ pub fn figure(data: &Curves, alpha: f64, panel_name: &str) -> Figure {
     let colors = [palette::BLUE, palette::RED];
     let labels = ["T1tr/T2tr", "T1rot/T2rot"];
     for k in 0..2 {
-        series.push(theory_series(
-            data,
-            QUANTITIES[k],
-            &format!("{} Maxwellian", labels[k]),
-            colors[k],
-            false,
-        ));
+        // no Maxwellian rows: `figure --theory sonine`
+        if !data.select(Source::Theory, QUANTITIES[k]).is_empty() {
+            series.push(theory_series(
+                data,
+                QUANTITIES[k],
+                &format!("{} Maxwellian", labels[k]),
+                colors[k],
+                false,
+            ));
+        }
         series.extend(sonine_series(data, QUANTITIES[k], labels[k], colors[k]));
     }
     for src in [super::sim::Source::Dsmc, super::sim::Source::Md] {

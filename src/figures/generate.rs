@@ -1,15 +1,14 @@
 //! Which figure, at which quality, with which simulators: computes the data, writes
 //! `OUT/NAME.svg` and `OUT/data/NAME.csv` (atomically), and says where the time went.
 
-use super::chart::Figure;
+use super::build;
 use super::sim::{Cached, RunSize, Simulator};
-use super::table::Csv;
-use super::{accuracy_cost, branches, cumulants, fig2, mimicry, mixture, stability_map, transient};
+pub use super::theories::FigureTheory;
+use super::{accuracy_cost, fig2, mixture};
 use crate::model::ImpurityProblem;
 use crate::{Error, Result};
 use serde_json::json;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 /// The figures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -247,7 +246,11 @@ pub fn md_size(quality: Quality) -> Option<RunSize> {
     }
 }
 
-fn settings(quality: Quality, sims: &Simulators, extra: serde_json::Value) -> serde_json::Value {
+pub(super) fn settings(
+    quality: Quality,
+    sims: &Simulators,
+    extra: serde_json::Value,
+) -> serde_json::Value {
     let req = |size: Option<RunSize>| {
         size.map(|s| super::sim::SimRequest {
             size: s,
@@ -264,12 +267,12 @@ fn settings(quality: Quality, sims: &Simulators, extra: serde_json::Value) -> se
     })
 }
 
-fn run_json(r: &RunSize) -> serde_json::Value {
+pub(super) fn run_json(r: &RunSize) -> serde_json::Value {
     json!({"hosts": r.hosts, "impurities": r.impurities, "collisions_per_particle": r.collisions_per_particle,
         "replicas": r.replicas, "seed": r.seed})
 }
 
-fn md_note(sims: &Simulators, quality: Quality) -> Option<String> {
+pub(super) fn md_note(sims: &Simulators, quality: Quality) -> Option<String> {
     match (sims.md.is_some(), md_size(quality).is_some()) {
         (false, _) => Some("MD not available in this build".into()),
         (true, false) => Some("MD skipped at this quality".into()),
@@ -277,28 +280,25 @@ fn md_note(sims: &Simulators, quality: Quality) -> Option<String> {
     }
 }
 
-fn write(out: &Path, name: FigureName, fig: &Figure, csv: &Csv, t0: Instant) -> Result<Written> {
-    let svg = out.join(format!("{}.svg", name.stem()));
-    let data = out.join("data");
-    std::fs::create_dir_all(&data).map_err(|e| Error::io(&data, e))?;
-    let csvp = data.join(format!("{}.csv", name.stem()));
-    csv.write(&csvp)?;
-    fig.write_svg(&svg)?;
-    Ok(Written {
-        name,
-        svg,
-        csv: csvp,
-        seconds: t0.elapsed().as_secs_f64(),
-    })
-}
-
-/// Generate `name` (or all) into `out_dir`.
+/// Generate `name` (or all) into `out_dir`, drawing both theories where a figure has both.
 pub fn generate(
     name: FigureName,
     quality: Quality,
     sims: &Simulators,
     out_dir: &Path,
     quiet: bool,
+) -> Result<Vec<Written>> {
+    generate_with(name, quality, sims, out_dir, quiet, FigureTheory::Both)
+}
+
+/// As [`generate`], with the theories to draw.
+pub fn generate_with(
+    name: FigureName,
+    quality: Quality,
+    sims: &Simulators,
+    out_dir: &Path,
+    quiet: bool,
+    theory: FigureTheory,
 ) -> Result<Vec<Written>> {
     std::fs::create_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
     if name == FigureName::All {
@@ -311,229 +311,20 @@ pub fn generate(
         };
         let mut v = Vec::new();
         for n in FigureName::every() {
-            v.extend(generate(n, quality, &cached, out_dir, quiet)?);
+            v.extend(generate_with(n, quality, &cached, out_dir, quiet, theory)?);
         }
         return Ok(v);
     }
-    let t0 = Instant::now();
-    let command = format!(
-        "figure {}{}",
-        name.stem(),
-        if quality == Quality::Quick {
-            " --quick"
-        } else {
-            ""
-        }
-    );
-    let prov = |problem: &ImpurityProblem, extra: serde_json::Value| {
-        crate::provenance::provenance(
-            &command,
-            problem,
-            &settings(quality, sims, extra),
-            Some(dsmc_size(quality).seed),
-        )
-    };
-    let need_dsmc = || {
-        sims.dsmc.ok_or_else(|| {
-            Error::InvalidInput(format!(
-                "figure {} needs DSMC, which --theory-only leaves out (drop --theory-only)",
-                name.stem()
-            ))
-        })
-    };
+    let ctx = build::Ctx::new(name, quality, sims, out_dir, quiet, theory);
     let written = match name {
-        FigureName::Fig2a | FigureName::Fig2b => {
-            let alpha = if name == FigureName::Fig2a { 0.9 } else { 0.7 };
-            let (theory_sizes, sim_sizes) = fig2_sizes(alpha, quality);
-            let spec = fig2::Fig2Spec {
-                alpha,
-                theory_sizes,
-                md_sizes: if quality == Quality::Quick {
-                    sim_sizes.clone()
-                } else {
-                    sim_sizes.iter().step_by(2).copied().collect()
-                },
-                sim_sizes: sim_sizes.clone(),
-                dsmc: sims.dsmc.map(|_| fig2_dsmc_size(quality)),
-                md: sims.md.and(fig2_md_size(quality)),
-                until_stationary: (quality == Quality::Full).then_some(FIG2_TARGET_STDERR),
-                sonine: true,
-            };
-            let mut data = fig2::compute(&spec, sims.dsmc, sims.md, quiet)?;
-            if sims.dsmc.is_none() {
-                data.notes.push("DSMC not available in this build".into());
-            }
-            data.notes.extend(md_note(sims, quality));
-            let fig = fig2::figure(&data, alpha, name.stem());
-            let csv = data.to_csv(prov(
-                &fig2::scene(alpha, 1.0)?,
-                json!({"alpha": alpha, "sim_sizes": sim_sizes, "md_sizes": spec.md_sizes,
-                    "mass_ratio": "size_ratio^3",
-                    "until_stationary": spec.until_stationary.map(|t| json!({"target_stderr": t})),
-                    "dsmc_run": spec.dsmc.map(|r| run_json(&r)), "md_run": spec.md.map(|r| run_json(&r)),
-                    "sonine": "level 2 (quadratic), gaps where not converged or trust poor"}),
-            ));
-            write(out_dir, name, &fig, &csv, t0)?
-        }
-        FigureName::Branches => {
-            let (lo, hi) = fig2_range(0.9);
-            let sizes = fig2::log_grid(lo, hi, if quality == Quality::Quick { 60 } else { 200 });
-            let rows = branches::compute(0.9, &sizes)?;
-            let fig = branches::figure(&rows, 0.9);
-            let csv = branches::to_csv(
-                &rows,
-                prov(
-                    &fig2::scene(0.9, 1.0)?,
-                    json!({"alpha": 0.9, "sizes": [lo, hi, sizes.len()]}),
-                ),
-            );
-            write(out_dir, name, &fig, &csv, t0)?
-        }
-        FigureName::Transient => {
-            let problem = seed_scene();
-            let spec = transient::TransientSpec {
-                problem,
-                t_max: if quality == Quality::Quick {
-                    20.0
-                } else {
-                    40.0
-                },
-                theory_points: 400,
-                sim_points: 60,
-                dsmc: sims.dsmc.map(|_| dsmc_size(quality)),
-            };
-            let mut data = transient::compute(&spec, sims.dsmc)?;
-            if sims.dsmc.is_none() {
-                data.notes.push("DSMC not available in this build".into());
-            }
-            let fig = transient::figure(
-                &data,
-                &format!("from equal temperatures: α = 0.9, β = −0.5, κ = 2/5, σ1/σ2 = {SEED_SIZE}, m1/m2 = {}", SEED_SIZE.powi(3)),
-            );
-            let csv = data.to_csv(prov(&problem, json!({"t_max": spec.t_max})));
-            write(out_dir, name, &fig, &csv, t0)?
-        }
-        FigureName::Cumulants => {
-            let dsmc = need_dsmc()?;
-            let (_, sizes) = fig2_sizes(0.9, quality);
-            let mut data = cumulants::compute(
-                0.9,
-                &sizes,
-                fig2_dsmc_size(quality),
-                (quality == Quality::Full).then_some(FIG2_TARGET_STDERR),
-                dsmc,
-                quiet,
-            )?;
-            let (theory_sizes, _) = fig2_sizes(0.9, Quality::Quick);
-            cumulants::sonine_rows(&mut data, 0.9, &theory_sizes)?;
-            let fig = cumulants::figure(&data, 0.9);
-            let csv = data.to_csv(prov(
-                &fig2::scene(0.9, 1.0)?,
-                json!({"alpha": 0.9, "sizes": sizes}),
-            ));
-            write(out_dir, name, &fig, &csv, t0)?
-        }
-        FigureName::Mixture => {
-            let spec = mixture_spec(quality, sims);
-            let mut data = mixture::compute(&spec, quiet)?;
-            if spec.dsmc.is_none() {
-                data.notes.push("DSMC left out (--theory-only)".into());
-            }
-            if spec.md.is_none() {
-                data.notes.push("MD left out (--theory-only)".into());
-            }
-            let fig = mixture::figure(&data);
-            let csv = data.to_csv(prov(
-                &mixture::scene()?,
-                json!({"dsmc_x1": spec.dsmc_x1, "md_x1": spec.md_x1, "dsmc": spec.dsmc, "md": spec.md,
-                    "pairs": "alpha = 0.9, beta = -0.5 for 11, 12 and 22"}),
-            ));
-            write(out_dir, name, &fig, &csv, t0)?
-        }
-        FigureName::Mimicry => {
-            let sizes = fig2::log_grid(0.3, 3.0, if quality == Quality::Quick { 24 } else { 80 });
-            let sim_sizes = [0.5, 1.5, 2.0, 3.0];
-            let dsmc = sims.dsmc.map(|s| (s, dsmc_size(quality)));
-            let mut data = mimicry::compute(&sizes, &sim_sizes, dsmc, quiet)?;
-            if dsmc.is_none() {
-                data.notes.push("DSMC left out (--theory-only)".into());
-            }
-            let fig = mimicry::figure(&data);
-            let csv = data.to_csv(prov(
-                &mimicry::set_a(1.0, 1.0)?,
-                json!({"sim_sizes": sim_sizes, "sets": mimicry::SET_LABELS}),
-            ));
-            write(out_dir, name, &fig, &csv, t0)?
-        }
-        FigureName::StabilityMap => {
-            let (nf, nc) = if quality == Quality::Quick {
-                (41, 3)
-            } else {
-                (120, 6)
-            }; // no node exactly at sigma1/sigma2 = 1 (ratios exactly 1 sit on a bin edge)
-            let fine = stability_map::Grid {
-                n_beta: nf,
-                n_size: nf,
-                size_min: 0.1,
-                size_max: 100.0,
-                beta_range: (-1.0, 1.0),
-            };
-            // interior betas only: beta = -1 (no HCS) is shown by the fine theory map
-            let coarse = stability_map::Grid {
-                n_beta: nc,
-                n_size: nc,
-                size_min: 0.3,
-                size_max: 3.0,
-                beta_range: (-0.8, 1.0),
-            };
-            let mut theory = Vec::new();
-            let mut deviation = Vec::new();
-            for alpha in [0.9, 0.7] {
-                theory.push((alpha, stability_map::theory_map(alpha, &fine)?));
-                if let Some(d) = sims.dsmc {
-                    deviation.push((
-                        alpha,
-                        stability_map::deviation_map(
-                            alpha,
-                            &coarse,
-                            map_dsmc_size(quality),
-                            d,
-                            quiet,
-                        )?,
-                    ));
-                }
-            }
-            let fig = stability_map::figure(&theory, &deviation);
-            let mut csv = stability_map::to_csv(
-                &theory,
-                &deviation,
-                prov(
-                    &stability_map::scene(0.9, -0.5, 1.0)?,
-                    json!({"fine": format!("{fine:?}"), "coarse": format!("{coarse:?}")}),
-                ),
-            );
-            if sims.dsmc.is_none() {
-                csv.notes
-                    .push("DSMC not available in this build: deviation map left out".into());
-            }
-            write(out_dir, name, &fig, &csv, t0)?
-        }
-        FigureName::AccuracyVsCost => {
-            let dsmc = need_dsmc()?;
-            let spec = cost_spec(quality, sims);
-            let rows = accuracy_cost::compute(&spec, dsmc, sims.md, quiet)?;
-            let fig =
-                accuracy_cost::figure(&rows, &format!("σ1/σ2 = {SEED_SIZE}, α = 0.9, β = −0.5"));
-            let mut csv = accuracy_cost::to_csv(
-                &rows,
-                prov(
-                    &spec.problem,
-                    json!({"dsmc_runs": spec.dsmc.len(), "md_runs": spec.md.len()}),
-                ),
-            );
-            csv.notes.extend(md_note(sims, quality));
-            write(out_dir, name, &fig, &csv, t0)?
-        }
+        FigureName::Fig2a | FigureName::Fig2b => build::fig2(&ctx)?,
+        FigureName::Branches => build::branches(&ctx)?,
+        FigureName::Transient => build::transient(&ctx)?,
+        FigureName::Cumulants => build::cumulants(&ctx)?,
+        FigureName::Mixture => build::mixture(&ctx)?,
+        FigureName::Mimicry => build::mimicry(&ctx)?,
+        FigureName::StabilityMap => build::stability_map(&ctx)?,
+        FigureName::AccuracyVsCost => build::accuracy_cost(&ctx)?,
         FigureName::All => unreachable!("handled above"),
     };
     Ok(vec![written])
@@ -588,5 +379,6 @@ pub fn cost_spec(quality: Quality, sims: &Simulators) -> accuracy_cost::CostSpec
         problem: seed_scene(),
         dsmc,
         md,
+        theory: super::theories::FigureTheory::Both,
     }
 }

@@ -18,6 +18,7 @@
 
 pub mod accuracy_cost;
 pub mod branches;
+mod build;
 pub mod chart;
 pub mod cumulants;
 pub mod curves;
@@ -29,6 +30,8 @@ pub mod runners;
 pub mod sim;
 pub mod stability_map;
 pub mod table;
+pub mod theories;
 pub mod transient;
 
-pub use generate::{generate, FigureName, Quality, Simulators};
+pub use generate::{generate, generate_with, FigureName, Quality, Simulators};
+pub use theories::FigureTheory;

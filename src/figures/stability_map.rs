@@ -2,7 +2,9 @@
 //! (m1/m2 = (sigma1/sigma2)^3, beta22 = beta12 = beta, kappa = 2/5), at alpha = 0.9 and 0.7:
 //! where the impurity has an HCS in the theory, where the quartic has more than one positive
 //! root (derivations/impurity-hcs.md §5), and the relative deviation between theory and DSMC on a
-//! coarse grid — so a user sees where the Maxwellian theory can be trusted.
+//! coarse grid — so a user sees where the Maxwellian theory can be trusted — and the same
+//! deviation for the Sonine theory (derivations/sonine.md, level 2), with the cells where it does
+//! not converge or its trust is poor (sonine.md §7) marked as such.
 
 use super::chart::{palette, Axis, Cell, Figure, LegendAt, Panel, Series};
 use super::sim::{RunSize, SimRequest, Simulator};
@@ -53,19 +55,52 @@ pub struct MapCell {
     pub dsmc_tau_rot: Option<(f64, f64)>,
     /// DSMC runs were stationary.
     pub dsmc_stationary: Option<bool>,
+    /// The Sonine theory at this cell, when computed ([`add_sonine`]).
+    pub sonine: Option<SonineCell>,
+}
+
+/// The Sonine theory (level 2) at a cell.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SonineCell {
+    /// Impurity status: `hcs`, `no_convergence`, `no_host_hcs`, `no_maxwellian_hcs`
+    /// (the words of `hcs --theory sonine`).
+    pub status: &'static str,
+    /// Trust of the solution (None without one).
+    pub trust: Option<crate::theory::sonine::Trust>,
+    /// tau_tr.
+    pub tau_tr: Option<f64>,
+    /// tau_rot.
+    pub tau_rot: Option<f64>,
+}
+
+/// Relative deviation `max(|th - DSMC| / DSMC)` over the ratios that exist on both sides.
+fn max_deviation(
+    tau_tr: Option<f64>,
+    tau_rot: Option<f64>,
+    dsmc_tr: Option<(f64, f64)>,
+    dsmc_rot: Option<(f64, f64)>,
+) -> Option<f64> {
+    let d = |th: Option<f64>, s: Option<(f64, f64)>| Some(((th? - s?.0) / s?.0).abs());
+    match (d(tau_tr, dsmc_tr), d(tau_rot, dsmc_rot)) {
+        (Some(a), Some(b)) => Some(a.max(b)),
+        (a, b) => a.or(b),
+    }
 }
 
 impl MapCell {
     /// max(|theory - DSMC| / DSMC) over tau_tr and tau_rot, when both exist.
     pub fn deviation(&self) -> Option<f64> {
-        let d = |th: Option<f64>, s: Option<(f64, f64)>| Some(((th? - s?.0) / s?.0).abs());
-        match (
-            d(self.tau_tr, self.dsmc_tau_tr),
-            d(self.tau_rot, self.dsmc_tau_rot),
-        ) {
-            (Some(a), Some(b)) => Some(a.max(b)),
-            (a, b) => a.or(b),
-        }
+        max_deviation(
+            self.tau_tr,
+            self.tau_rot,
+            self.dsmc_tau_tr,
+            self.dsmc_tau_rot,
+        )
+    }
+    /// The same for the Sonine theory (None where it has no solution).
+    pub fn sonine_deviation(&self) -> Option<f64> {
+        let s = self.sonine.as_ref()?;
+        max_deviation(s.tau_tr, s.tau_rot, self.dsmc_tau_tr, self.dsmc_tau_rot)
     }
 }
 
@@ -141,9 +176,40 @@ pub fn theory_map(alpha: f64, grid: &Grid) -> Result<Vec<MapCell>> {
                 dsmc_tau_tr: None,
                 dsmc_tau_rot: None,
                 dsmc_stationary: None,
+                sonine: None,
             })
         })
         .collect()
+}
+
+/// Solve the Sonine theory (level 2) at every cell (the host's table once per beta).
+pub fn add_sonine(cells: &mut [MapCell]) -> Result<()> {
+    use crate::theory::sonine::{self, report::impurity_status, Level, SonineImpurityState};
+    let mut host: Option<(u64, u64, sonine::MomentTable)> = None;
+    for c in cells.iter_mut() {
+        let p = scene(c.alpha, c.beta, c.size_ratio)?;
+        let key = (c.alpha.to_bits(), c.beta.to_bits());
+        if host.as_ref().is_none_or(|h| (h.0, h.1) != key) {
+            host = Some((key.0, key.1, sonine::host::host_table(&p)));
+        }
+        let table = &host.as_ref().expect("host table just set").2;
+        let h = sonine::sonine_hcs_with_host_table(&p, table, Level::Quadratic);
+        c.sonine = Some(match &h.impurity {
+            SonineImpurityState::Hcs(i) => SonineCell {
+                status: "hcs",
+                trust: Some(i.trust),
+                tau_tr: Some(i.tau_tr),
+                tau_rot: Some(i.tau_rot),
+            },
+            other => SonineCell {
+                status: impurity_status(other),
+                trust: None,
+                tau_tr: None,
+                tau_rot: None,
+            },
+        });
+    }
+    Ok(())
 }
 
 /// The coarse map with theory and DSMC at every cell centre.
@@ -243,6 +309,34 @@ pub fn deviation_class(c: &MapCell) -> usize {
     }
 }
 
+/// Sonine deviation class: a bin of [`DEVIATION_BINS`], or 5 = DSMC not stationary,
+/// 6 = not simulated / not solved, 7 = the Sonine theory does not converge (no HCS from the
+/// Maxwellian branch, or no host HCS), 8 = converged but trust poor (sonine.md §7).
+pub fn sonine_class(c: &MapCell) -> usize {
+    let Some(s) = &c.sonine else { return 6 };
+    if c.dsmc_stationary.is_none() {
+        return 6;
+    }
+    if s.status != "hcs" {
+        return 7;
+    }
+    if s.trust == Some(crate::theory::sonine::Trust::Poor) {
+        return 8;
+    }
+    if c.dsmc_stationary == Some(false) {
+        return 5;
+    }
+    match c.sonine_deviation() {
+        None => 7,
+        Some(d) => DEVIATION_BINS.iter().position(|b| d < b.0).unwrap_or(3),
+    }
+}
+
+/// Colours of the Sonine theory's own failure classes.
+pub const SONINE_NO_CONVERGENCE: RGBColor = RGBColor(60, 30, 90);
+/// Trust poor.
+pub const SONINE_POOR: RGBColor = RGBColor(190, 160, 220);
+
 fn rect(c: &MapCell) -> Cell {
     Cell {
         x0: c.beta_range.0,
@@ -281,8 +375,56 @@ fn axes(grid_cells: &[MapCell]) -> (Axis, Axis) {
     )
 }
 
-/// Render: per alpha, the theory classes (top) and the deviation map (bottom).
+fn cells_of(cells: &[MapCell], class: impl Fn(&MapCell) -> bool) -> Vec<Cell> {
+    cells.iter().filter(|c| class(c)).map(rect).collect()
+}
+
+/// The Sonine theory's deviation panel of one alpha.
+fn sonine_panel(alpha: f64, cells: &[MapCell]) -> Panel {
+    let (x, y) = axes(cells);
+    let mut series = Vec::new();
+    for (k, (_, name, color)) in DEVIATION_BINS.iter().enumerate() {
+        let rects = cells_of(cells, |c| sonine_class(c) == k);
+        if !rects.is_empty() {
+            series.push(Series::cells(
+                name.replace("theory", "Sonine"),
+                *color,
+                rects,
+            ));
+        }
+    }
+    for (k, name, color) in [
+        (7, "Sonine: no convergence", SONINE_NO_CONVERGENCE),
+        (8, "Sonine: trust poor (|cumulant| > 1)", SONINE_POOR),
+        (5, "DSMC not stationary", palette::LIGHT_GREY),
+    ] {
+        let rects = cells_of(cells, |c| sonine_class(c) == k);
+        if !rects.is_empty() {
+            series.push(Series::cells(name, color, rects));
+        }
+    }
+    series.push(Series::note("level 2; max over T1tr/T2tr and T1rot/T2rot"));
+    Panel {
+        title: format!("α = {alpha}: relative deviation Sonine theory vs DSMC"),
+        x,
+        y,
+        series,
+        legend: LegendAt::UpperRight,
+    }
+}
+
+/// Render: per alpha, the theory classes (top), the Maxwellian deviation map and, where the
+/// cells carry the Sonine theory, the Sonine deviation map.
 pub fn figure(theory: &[(f64, Vec<MapCell>)], deviation: &[(f64, Vec<MapCell>)]) -> Figure {
+    figure_with(theory, deviation, true)
+}
+
+/// As [`figure`]; `maxwellian = false` leaves the Maxwellian deviation panels out.
+pub fn figure_with(
+    theory: &[(f64, Vec<MapCell>)],
+    deviation: &[(f64, Vec<MapCell>)],
+    maxwellian: bool,
+) -> Figure {
     let mut panels = Vec::new();
     for (alpha, cells) in theory {
         let (x, y) = axes(cells);
@@ -305,7 +447,7 @@ pub fn figure(theory: &[(f64, Vec<MapCell>)], deviation: &[(f64, Vec<MapCell>)])
             legend: LegendAt::UpperRight,
         });
     }
-    for (alpha, cells) in deviation {
+    for (alpha, cells) in deviation.iter().filter(|_| maxwellian) {
         let (x, y) = axes(cells);
         let mut series = Vec::new();
         for (k, (_, name, color)) in DEVIATION_BINS.iter().enumerate() {
@@ -333,12 +475,17 @@ pub fn figure(theory: &[(f64, Vec<MapCell>)], deviation: &[(f64, Vec<MapCell>)])
         }
         series.push(Series::note("max over T1tr/T2tr and T1rot/T2rot"));
         panels.push(Panel {
-            title: format!("α = {alpha}: relative deviation theory vs DSMC"),
+            title: format!("α = {alpha}: relative deviation Maxwellian theory vs DSMC"),
             x,
             y,
             series,
             legend: LegendAt::UpperRight,
         });
+    }
+    for (alpha, cells) in deviation {
+        if cells.iter().any(|c| c.sonine.is_some()) {
+            panels.push(sonine_panel(*alpha, cells));
+        }
     }
     let columns = theory.len().max(deviation.len()).max(1);
     Figure {
@@ -371,6 +518,11 @@ pub fn to_csv(
             "dsmc_tau_rot_stderr",
             "dsmc_stationary",
             "deviation",
+            "sonine_status",
+            "sonine_trust",
+            "sonine_tau_tr",
+            "sonine_tau_rot",
+            "sonine_deviation",
         ],
     );
     for (grid, maps) in [("theory", theory), ("coarse", deviation)] {
@@ -391,6 +543,15 @@ pub fn to_csv(
                     opt(m.dsmc_tau_rot.map(|v| v.1)),
                     flag(m.dsmc_stationary),
                     opt(m.deviation()),
+                    m.sonine.as_ref().map_or("", |s| s.status).into(),
+                    m.sonine
+                        .as_ref()
+                        .and_then(|s| s.trust)
+                        .map_or("", |t| t.as_str())
+                        .into(),
+                    opt(m.sonine.as_ref().and_then(|s| s.tau_tr)),
+                    opt(m.sonine.as_ref().and_then(|s| s.tau_rot)),
+                    opt(m.sonine_deviation()),
                 ]);
             }
         }

@@ -1,0 +1,332 @@
+//! One builder per figure (called by [`super::generate`]): computes the figure's data at the
+//! chosen quality and theories, renders it and writes `OUT/NAME.svg` and `OUT/data/NAME.csv`.
+
+use super::chart::Figure;
+use super::generate::{
+    cost_spec, dsmc_size, fig2_dsmc_size, fig2_md_size, fig2_range, fig2_sizes, map_dsmc_size,
+    md_note, mixture_spec, run_json, seed_scene, settings, FigureName, Quality, Simulators,
+    Written, FIG2_TARGET_STDERR, SEED_SIZE,
+};
+use super::sim::{Simulator, Source};
+use super::table::Csv;
+use super::theories::FigureTheory;
+use super::{accuracy_cost, branches, cumulants, fig2, mimicry, mixture, stability_map, transient};
+use crate::model::ImpurityProblem;
+use crate::{Error, Result};
+use serde_json::json;
+use std::path::Path;
+use std::time::Instant;
+
+/// What every builder needs: the figure, quality, simulators, output folder and theories.
+pub(super) struct Ctx<'a> {
+    name: FigureName,
+    quality: Quality,
+    sims: &'a Simulators<'a>,
+    out_dir: &'a Path,
+    quiet: bool,
+    theory: FigureTheory,
+    t0: Instant,
+}
+
+/// Figures whose drawing depends on `--theory`.
+fn honours_theory(name: FigureName) -> bool {
+    matches!(
+        name,
+        FigureName::Fig2a
+            | FigureName::Fig2b
+            | FigureName::Cumulants
+            | FigureName::StabilityMap
+            | FigureName::AccuracyVsCost
+    )
+}
+
+impl<'a> Ctx<'a> {
+    pub(super) fn new(
+        name: FigureName,
+        quality: Quality,
+        sims: &'a Simulators<'a>,
+        out_dir: &'a Path,
+        quiet: bool,
+        theory: FigureTheory,
+    ) -> Self {
+        Ctx {
+            name,
+            quality,
+            sims,
+            out_dir,
+            quiet,
+            theory,
+            t0: Instant::now(),
+        }
+    }
+
+    fn quick(&self) -> bool {
+        self.quality == Quality::Quick
+    }
+
+    /// The provenance record: `roughgas figure NAME [--quick] [--theory X]` reproduces it.
+    fn prov(&self, problem: &ImpurityProblem, extra: serde_json::Value) -> serde_json::Value {
+        let theory = if honours_theory(self.name) {
+            self.theory.flag()
+        } else {
+            ""
+        };
+        let quick = if self.quick() { " --quick" } else { "" };
+        let command = format!("figure {}{quick}{theory}", self.name.stem());
+        crate::provenance::provenance(
+            &command,
+            problem,
+            &settings(self.quality, self.sims, extra),
+            Some(dsmc_size(self.quality).seed),
+        )
+    }
+
+    fn need_dsmc(&self) -> Result<&'a dyn Simulator> {
+        self.sims.dsmc.ok_or_else(|| {
+            Error::InvalidInput(format!(
+                "figure {} needs DSMC, which --theory-only leaves out (drop --theory-only)",
+                self.name.stem()
+            ))
+        })
+    }
+
+    fn write(&self, fig: &Figure, csv: &Csv) -> Result<Written> {
+        let stem = self.name.stem();
+        let svg = self.out_dir.join(format!("{stem}.svg"));
+        let data = self.out_dir.join("data");
+        std::fs::create_dir_all(&data).map_err(|e| Error::io(&data, e))?;
+        let csvp = data.join(format!("{stem}.csv"));
+        csv.write(&csvp)?;
+        fig.write_svg(&svg)?;
+        Ok(Written {
+            name: self.name,
+            svg,
+            csv: csvp,
+            seconds: self.t0.elapsed().as_secs_f64(),
+        })
+    }
+}
+
+/// fig2a / fig2b.
+pub(super) fn fig2(c: &Ctx) -> Result<Written> {
+    let alpha = if c.name == FigureName::Fig2a {
+        0.9
+    } else {
+        0.7
+    };
+    let (theory_sizes, sim_sizes) = fig2_sizes(alpha, c.quality);
+    let spec = fig2::Fig2Spec {
+        alpha,
+        theory_sizes,
+        md_sizes: if c.quick() {
+            sim_sizes.clone()
+        } else {
+            sim_sizes.iter().step_by(2).copied().collect()
+        },
+        sim_sizes: sim_sizes.clone(),
+        dsmc: c.sims.dsmc.map(|_| fig2_dsmc_size(c.quality)),
+        md: c.sims.md.and(fig2_md_size(c.quality)),
+        until_stationary: (c.quality == Quality::Full).then_some(FIG2_TARGET_STDERR),
+        sonine: c.theory.sonine(),
+    };
+    let mut data = fig2::compute(&spec, c.sims.dsmc, c.sims.md, c.quiet)?;
+    if !c.theory.maxwellian() {
+        data.rows.retain(|r| r.source != Source::Theory);
+    }
+    if c.sims.dsmc.is_none() {
+        data.notes.push("DSMC not available in this build".into());
+    }
+    data.notes.extend(md_note(c.sims, c.quality));
+    let fig = fig2::figure(&data, alpha, c.name.stem());
+    let sonine = c
+        .theory
+        .sonine()
+        .then_some("level 2 (quadratic), gaps where not converged or trust poor");
+    let csv = data.to_csv(c.prov(
+        &fig2::scene(alpha, 1.0)?,
+        json!({"alpha": alpha, "sim_sizes": sim_sizes, "md_sizes": spec.md_sizes,
+            "mass_ratio": "size_ratio^3",
+            "until_stationary": spec.until_stationary.map(|t| json!({"target_stderr": t})),
+            "dsmc_run": spec.dsmc.map(|r| run_json(&r)), "md_run": spec.md.map(|r| run_json(&r)),
+            "sonine": sonine}),
+    ));
+    c.write(&fig, &csv)
+}
+
+/// branches (Maxwellian quartic only).
+pub(super) fn branches(c: &Ctx) -> Result<Written> {
+    let (lo, hi) = fig2_range(0.9);
+    let sizes = fig2::log_grid(lo, hi, if c.quick() { 60 } else { 200 });
+    let rows = branches::compute(0.9, &sizes)?;
+    let fig = branches::figure(&rows, 0.9);
+    let csv = branches::to_csv(
+        &rows,
+        c.prov(
+            &fig2::scene(0.9, 1.0)?,
+            json!({"alpha": 0.9, "sizes": [lo, hi, sizes.len()]}),
+        ),
+    );
+    c.write(&fig, &csv)
+}
+
+/// transient (Maxwellian time integration and DSMC).
+pub(super) fn transient(c: &Ctx) -> Result<Written> {
+    let problem = seed_scene();
+    let spec = transient::TransientSpec {
+        problem,
+        t_max: if c.quick() { 20.0 } else { 40.0 },
+        theory_points: 400,
+        sim_points: 60,
+        dsmc: c.sims.dsmc.map(|_| dsmc_size(c.quality)),
+    };
+    let mut data = transient::compute(&spec, c.sims.dsmc)?;
+    if c.sims.dsmc.is_none() {
+        data.notes.push("DSMC not available in this build".into());
+    }
+    let fig = transient::figure(
+        &data,
+        &format!(
+            "from equal temperatures: α = 0.9, β = −0.5, κ = 2/5, σ1/σ2 = {SEED_SIZE}, m1/m2 = {}",
+            SEED_SIZE.powi(3)
+        ),
+    );
+    let csv = data.to_csv(c.prov(&problem, json!({"t_max": spec.t_max})));
+    c.write(&fig, &csv)
+}
+
+/// cumulants (DSMC; the Sonine theory's lines unless `--theory maxwellian`).
+pub(super) fn cumulants(c: &Ctx) -> Result<Written> {
+    let dsmc = c.need_dsmc()?;
+    let (_, sizes) = fig2_sizes(0.9, c.quality);
+    let mut data = cumulants::compute(
+        0.9,
+        &sizes,
+        fig2_dsmc_size(c.quality),
+        (c.quality == Quality::Full).then_some(FIG2_TARGET_STDERR),
+        dsmc,
+        c.quiet,
+    )?;
+    if c.theory.sonine() {
+        let (theory_sizes, _) = fig2_sizes(0.9, Quality::Quick);
+        cumulants::sonine_rows(&mut data, 0.9, &theory_sizes)?;
+    }
+    let fig = cumulants::figure(&data, 0.9);
+    let csv = data.to_csv(c.prov(
+        &fig2::scene(0.9, 1.0)?,
+        json!({"alpha": 0.9, "sizes": sizes}),
+    ));
+    c.write(&fig, &csv)
+}
+
+/// mixture (finite-concentration theory, mixture DSMC and MD).
+pub(super) fn mixture(c: &Ctx) -> Result<Written> {
+    let spec = mixture_spec(c.quality, c.sims);
+    let mut data = mixture::compute(&spec, c.quiet)?;
+    if spec.dsmc.is_none() {
+        data.notes.push("DSMC left out (--theory-only)".into());
+    }
+    if spec.md.is_none() {
+        data.notes.push("MD left out (--theory-only)".into());
+    }
+    let fig = mixture::figure(&data);
+    let csv = data.to_csv(c.prov(
+        &mixture::scene()?,
+        json!({"dsmc_x1": spec.dsmc_x1, "md_x1": spec.md_x1, "dsmc": spec.dsmc, "md": spec.md,
+            "pairs": "alpha = 0.9, beta = -0.5 for 11, 12 and 22"}),
+    ));
+    c.write(&fig, &csv)
+}
+
+/// mimicry (mimic mass ratio; DSMC at mimic points).
+pub(super) fn mimicry(c: &Ctx) -> Result<Written> {
+    let sizes = fig2::log_grid(0.3, 3.0, if c.quick() { 24 } else { 80 });
+    let sim_sizes = [0.5, 1.5, 2.0, 3.0];
+    let dsmc = c.sims.dsmc.map(|s| (s, dsmc_size(c.quality)));
+    let mut data = mimicry::compute(&sizes, &sim_sizes, dsmc, c.quiet)?;
+    if dsmc.is_none() {
+        data.notes.push("DSMC left out (--theory-only)".into());
+    }
+    let fig = mimicry::figure(&data);
+    let csv = data.to_csv(c.prov(
+        &mimicry::set_a(1.0, 1.0)?,
+        json!({"sim_sizes": sim_sizes, "sets": mimicry::SET_LABELS}),
+    ));
+    c.write(&fig, &csv)
+}
+
+/// The fine (theory) and coarse (deviation) grids of the stability map.
+fn map_grids(quality: Quality) -> (stability_map::Grid, stability_map::Grid) {
+    // no node exactly at sigma1/sigma2 = 1 (ratios exactly 1 sit on a bin edge)
+    let (nf, nc) = if quality == Quality::Quick {
+        (41, 3)
+    } else {
+        (120, 6)
+    };
+    let fine = stability_map::Grid {
+        n_beta: nf,
+        n_size: nf,
+        size_min: 0.1,
+        size_max: 100.0,
+        beta_range: (-1.0, 1.0),
+    };
+    // interior betas only: beta = -1 (no HCS) is shown by the fine theory map
+    let coarse = stability_map::Grid {
+        n_beta: nc,
+        n_size: nc,
+        size_min: 0.3,
+        size_max: 3.0,
+        beta_range: (-0.8, 1.0),
+    };
+    (fine, coarse)
+}
+
+/// stability-map: theory classes; deviation of the Maxwellian and/or Sonine theory from DSMC.
+pub(super) fn stability_map(c: &Ctx) -> Result<Written> {
+    let (fine, coarse) = map_grids(c.quality);
+    let mut theory = Vec::new();
+    let mut deviation = Vec::new();
+    for alpha in [0.9, 0.7] {
+        theory.push((alpha, stability_map::theory_map(alpha, &fine)?));
+        if let Some(d) = c.sims.dsmc {
+            let size = map_dsmc_size(c.quality);
+            let mut cells = stability_map::deviation_map(alpha, &coarse, size, d, c.quiet)?;
+            if c.theory.sonine() {
+                stability_map::add_sonine(&mut cells)?;
+            }
+            deviation.push((alpha, cells));
+        }
+    }
+    let fig = stability_map::figure_with(&theory, &deviation, c.theory.maxwellian());
+    let mut extra = json!({"fine": format!("{fine:?}"), "coarse": format!("{coarse:?}")});
+    if c.theory.sonine() {
+        extra["sonine"] = json!("level 2 (quadratic) on the coarse grid");
+    }
+    let mut csv = stability_map::to_csv(
+        &theory,
+        &deviation,
+        c.prov(&stability_map::scene(0.9, -0.5, 1.0)?, extra),
+    );
+    if c.sims.dsmc.is_none() {
+        csv.notes
+            .push("DSMC not available in this build: deviation map left out".into());
+    }
+    c.write(&fig, &csv)
+}
+
+/// accuracy-vs-cost: DSMC and MD runs; the theories' cost per point and deviation.
+pub(super) fn accuracy_cost(c: &Ctx) -> Result<Written> {
+    let dsmc = c.need_dsmc()?;
+    let mut spec = cost_spec(c.quality, c.sims);
+    spec.theory = c.theory;
+    let rows = accuracy_cost::compute(&spec, dsmc, c.sims.md, c.quiet)?;
+    let fig = accuracy_cost::figure(&rows, &format!("σ1/σ2 = {SEED_SIZE}, α = 0.9, β = −0.5"));
+    let mut csv = accuracy_cost::to_csv(
+        &rows,
+        c.prov(
+            &spec.problem,
+            json!({"dsmc_runs": spec.dsmc.len(), "md_runs": spec.md.len()}),
+        ),
+    );
+    csv.notes.extend(md_note(c.sims, c.quality));
+    c.write(&fig, &csv)
+}

@@ -1,0 +1,34 @@
+//! `figure --theory maxwellian|sonine|both`: which theory lines a figure draws.
+
+/// Which theory lines a figure draws (`figure --theory`): fig2a, fig2b, cumulants,
+/// stability-map and accuracy-vs-cost honour it; branches, transient, mixture and mimicry are
+/// Maxwellian-theory figures and draw the same for every choice.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum FigureTheory {
+    /// The multi-temperature Maxwellian theory only.
+    Maxwellian,
+    /// The Sonine (cumulant) theory only (derivations/sonine.md).
+    Sonine,
+    /// Both (the default).
+    #[default]
+    Both,
+}
+
+impl FigureTheory {
+    /// Draw the Maxwellian theory.
+    pub fn maxwellian(self) -> bool {
+        self != FigureTheory::Sonine
+    }
+    /// Draw the Sonine theory.
+    pub fn sonine(self) -> bool {
+        self != FigureTheory::Maxwellian
+    }
+    /// The flag of this choice for a figure that honours it (empty for the default).
+    pub fn flag(self) -> &'static str {
+        match self {
+            FigureTheory::Maxwellian => " --theory maxwellian",
+            FigureTheory::Sonine => " --theory sonine",
+            FigureTheory::Both => "",
+        }
+    }
+}
