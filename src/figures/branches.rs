@@ -99,38 +99,87 @@ pub fn to_csv(rows: &[RootRow], provenance: serde_json::Value) -> Csv {
 
 /// Render: real parts (left) and imaginary parts of the complex roots (right).
 pub fn figure(rows: &[RootRow], alpha: f64) -> Figure {
+    let (mut re_series, im_series) = root_series(rows);
+    let x_range = auto_range(rows.iter().map(|r| r.size_ratio), false);
+    let (re_range, im_range) = value_ranges(rows);
+    let no_complex = im_series.is_empty();
+    if no_complex {
+        let lo = rows
+            .iter()
+            .map(|r| r.size_ratio)
+            .fold(f64::INFINITY, f64::min);
+        let hi = rows
+            .iter()
+            .map(|r| r.size_ratio)
+            .fold(f64::NEG_INFINITY, f64::max);
+        re_series.push(Series::note(format!(
+            "all four roots real for {lo:.2} ≤ σ1/σ2 ≤ {hi:.2}"
+        )));
+    }
+    let mut fig = Figure {
+        panels: vec![
+            Panel {
+                title: format!(
+                    "quartic roots, real part: α = {alpha}, β = −0.5, κ = 2/5, m1/m2 = (σ1/σ2)³"
+                ),
+                x: Axis::linear("σ1/σ2", x_range),
+                y: Axis::linear("Re x,  x = √(1 + (T1tr/T2tr)/(m1/m2))", re_range),
+                series: re_series,
+                legend: LegendAt::UpperRight,
+            },
+            Panel {
+                title: "quartic roots, imaginary part (complex pairs)".into(),
+                x: Axis::linear("σ1/σ2", x_range),
+                y: Axis::linear("|Im x|", im_range),
+                series: im_series,
+                legend: LegendAt::UpperRight,
+            },
+        ],
+        columns: 2,
+        panel_size: (640, 500),
+    };
+    if no_complex {
+        fig.panels.truncate(1);
+        fig.columns = 1;
+        fig.panel_size = (760, 540);
+    }
+    fig
+}
+
+/// The physical branch as a line through the physical root at each size.
+fn physical_line(rows: &[RootRow]) -> Series {
+    let mut sizes: Vec<f64> = rows.iter().map(|r| r.size_ratio).collect();
+    sizes.dedup();
+    let phys = sizes
+        .iter()
+        .map(|&s| {
+            let y = rows
+                .iter()
+                .find(|r| r.size_ratio == s && r.physical)
+                .map_or(f64::NAN, |r| r.re);
+            Point::new(s, y)
+        })
+        .collect();
+    Series::points(
+        "physical branch",
+        Mark::Line { dashed: false },
+        palette::BLACK,
+        phys,
+    )
+    .highlighted(3)
+}
+
+/// Series of the real parts (physical branch, then every root by kind) and of the imaginary
+/// parts of the complex roots.
+fn root_series(rows: &[RootRow]) -> (Vec<Series>, Vec<Series>) {
     let kinds = [
         (RootKind::Stable, palette::GREEN, Shape::Circle),
         (RootKind::Unstable, palette::ORANGE, Shape::Triangle),
         (RootKind::NonPositive, palette::GREY, Shape::Square),
         (RootKind::Complex, palette::PURPLE, Shape::Circle),
     ];
-    let mut re_series = Vec::new();
+    let mut re_series = vec![physical_line(rows)];
     let mut im_series = Vec::new();
-    // Physical branch: line through the physical root's real part at each size.
-    let phys: Vec<Point> = {
-        let mut sizes: Vec<f64> = rows.iter().map(|r| r.size_ratio).collect();
-        sizes.dedup();
-        sizes
-            .iter()
-            .map(|&s| {
-                let y = rows
-                    .iter()
-                    .find(|r| r.size_ratio == s && r.physical)
-                    .map_or(f64::NAN, |r| r.re);
-                Point::new(s, y)
-            })
-            .collect()
-    };
-    re_series.push(
-        Series::points(
-            "physical branch",
-            Mark::Line { dashed: false },
-            palette::BLACK,
-            phys,
-        )
-        .highlighted(3),
-    );
     for (kind, color, shape) in kinds {
         let sel: Vec<&RootRow> = rows.iter().filter(|r| r.kind == kind).collect();
         if sel.is_empty() {
@@ -164,9 +213,13 @@ pub fn figure(rows: &[RootRow], alpha: f64) -> Figure {
             );
         }
     }
-    let x_range = auto_range(rows.iter().map(|r| r.size_ratio), false);
-    // Real parts can be huge for spurious roots; clip the axis to a readable band around the
-    // physical roots and the bulk of the others (the CSV has every value).
+    (re_series, im_series)
+}
+
+/// Ranges of the real-part and imaginary-part axes. Real parts can be huge for spurious roots;
+/// the axis is clipped to a readable band around the physical roots and the bulk of the others
+/// (the CSV has every value).
+fn value_ranges(rows: &[RootRow]) -> ((f64, f64), (f64, f64)) {
     let mut re: Vec<f64> = rows
         .iter()
         .map(|r| r.re)
@@ -192,46 +245,5 @@ pub fn figure(rows: &[RootRow], alpha: f64) -> Figure {
     } else {
         auto_range(ims.into_iter().chain([0.0]), false)
     };
-    let lo = rows
-        .iter()
-        .map(|r| r.size_ratio)
-        .fold(f64::INFINITY, f64::min);
-    let hi = rows
-        .iter()
-        .map(|r| r.size_ratio)
-        .fold(f64::NEG_INFINITY, f64::max);
-    let no_complex = im_series.is_empty();
-    if no_complex {
-        re_series.push(Series::note(format!(
-            "all four roots real for {lo:.2} ≤ σ1/σ2 ≤ {hi:.2}"
-        )));
-    }
-    let mut fig = Figure {
-        panels: vec![
-            Panel {
-                title: format!(
-                    "quartic roots, real part: α = {alpha}, β = −0.5, κ = 2/5, m1/m2 = (σ1/σ2)³"
-                ),
-                x: Axis::linear("σ1/σ2", x_range),
-                y: Axis::linear("Re x,  x = √(1 + (T1tr/T2tr)/(m1/m2))", re_range),
-                series: re_series,
-                legend: LegendAt::UpperRight,
-            },
-            Panel {
-                title: "quartic roots, imaginary part (complex pairs)".into(),
-                x: Axis::linear("σ1/σ2", x_range),
-                y: Axis::linear("|Im x|", im_range),
-                series: im_series,
-                legend: LegendAt::UpperRight,
-            },
-        ],
-        columns: 2,
-        panel_size: (640, 500),
-    };
-    if no_complex {
-        fig.panels.truncate(1);
-        fig.columns = 1;
-        fig.panel_size = (760, 540);
-    }
-    fig
+    (re_range, im_range)
 }
