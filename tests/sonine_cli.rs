@@ -205,3 +205,64 @@ fn sweep_over_alpha22_with_the_cached_pair_table_is_the_per_point_answer() {
         );
     }
 }
+
+/// A size-ratio sweep at a fixed mass ratio derives the pair's table once (sonine.md eq. 3.12:
+/// it does not depend on the diameters) and still gives every point's `hcs --theory sonine`
+/// answer bit for bit.
+#[test]
+fn sweep_over_size_at_fixed_mass_with_the_cached_pair_table_is_the_per_point_answer() {
+    let out = run(&[
+        "sweep",
+        "--theory",
+        "sonine",
+        "--vary",
+        "size-ratio",
+        "--from",
+        "0.6",
+        "--to",
+        "1.4",
+        "--points",
+        "3",
+        "--mass-ratio",
+        "0.5",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let rows: Vec<Vec<String>> = text
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect();
+    assert_eq!(rows.len(), 3);
+    let mut seen = Vec::new();
+    for r in &rows {
+        let d: serde_json::Value = serde_json::from_slice(
+            &run(&[
+                "hcs",
+                "--theory",
+                "sonine",
+                "--json",
+                "--size-ratio",
+                &r[0],
+                "--mass-ratio",
+                "0.5",
+            ])
+            .stdout,
+        )
+        .unwrap();
+        assert_eq!(d["sonine"]["impurity"]["status"], "hcs", "{}", r[0]);
+        for (col, key) in [(5, "tau_tr"), (6, "tau_rot")] {
+            let want = d["sonine"]["impurity"][key].as_f64().unwrap();
+            let got: f64 = r[col].parse().unwrap();
+            assert_eq!(got, want, "size {} {key}", r[0]);
+        }
+        seen.push(r[6].parse::<f64>().unwrap());
+    }
+    // the size matters (it is not one table value repeated)
+    assert!((seen[0] / seen[2] - 1.0).abs() > 0.02, "{seen:?}");
+}

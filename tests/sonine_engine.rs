@@ -104,7 +104,7 @@ fn table_exponents_fit_the_power_table() {
     let pair = PairCoefficients::new("ij", 0.7, 0.2).unwrap();
     let table = MomentTable::derive(&si, &sj, &pair, 1.0);
     let (mut lo, mut hi, mut n) = (0i8, 0i8, 0usize);
-    for row in &table.table {
+    for row in table.table.iter() {
         for p in row {
             n += p.terms.len();
             for (e, _) in &p.terms {
@@ -139,4 +139,51 @@ fn compiled_table_is_the_table() {
             );
         }
     }
+}
+
+/// sonine.md eq. 3.12: the scaled collision dynamics do not depend on the diameters, so the
+/// table of a pair at other diameters is the same polynomials with the prefactor
+/// `n_j sigma_ij^2 4 pi`: `for_sizes` of one derivation gives bit for bit what `derive` at the
+/// new diameters gives, at nonzero cumulants of both species and both levels. (That the
+/// unit-diameter derivation is right at any diameter is checked against the Maxwellian rates at
+/// random diameters above and against Monte Carlo in sonine_engine_mc.rs.)
+#[test]
+fn table_at_other_diameters_is_the_same_polynomials() {
+    let pair = PairCoefficients::new("ij", 0.8, -0.3).unwrap();
+    let a_i = Species::new("i", 2.3, 1.7, 0.3).unwrap();
+    let a_j = Species::new("j", 0.4, 0.8, 0.6).unwrap();
+    let b_i = Species { sigma: 0.55, ..a_i };
+    let b_j = Species { sigma: 2.1, ..a_j };
+    let from_a = MomentTable::derive(&a_i, &a_j, &pair, 1.3).for_sizes(b_i.sigma, b_j.sigma, 0.7);
+    let direct = MomentTable::derive(&b_i, &b_j, &pair, 0.7);
+    let t = PairTemps {
+        ti_tr: 1.7,
+        ti_rot: 0.4,
+        tj_tr: 0.9,
+        tj_rot: 2.2,
+    };
+    let ci = Cumulants {
+        a20: 0.05,
+        a02: -0.2,
+        a11: 0.1,
+        b: 0.07,
+    };
+    let cj = Cumulants {
+        a20: -0.03,
+        a02: 0.3,
+        a11: -0.05,
+        b: -0.1,
+    };
+    for level in [Level::Linear, Level::Quadratic] {
+        let p = from_a.terms(&t).productions(&ci, &cj, level);
+        let q = direct.terms(&t).productions(&ci, &cj, level);
+        assert_eq!(p, q, "{level:?}");
+        assert!(p.iter().all(|v| v.is_finite() && *v != 0.0));
+    }
+    // and the prefactor is what moves: sigma_ij^2 n_j
+    let same = MomentTable::derive(&a_i, &a_j, &pair, 1.3);
+    let r = |s: &MomentTable| s.terms(&t).productions(&ci, &cj, Level::Quadratic)[C2];
+    let ratio = r(&direct) / r(&same);
+    let want = (0.7 * (0.5f64 * (0.55 + 2.1)).powi(2)) / (1.3 * (0.5f64 * (1.7 + 0.8)).powi(2));
+    assert!((ratio / want - 1.0).abs() < 1e-13, "{ratio} vs {want}");
 }

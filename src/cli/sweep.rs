@@ -130,9 +130,12 @@ fn host_fixed(param: SweepParam) -> bool {
     )
 }
 
-/// Whether varying `param` leaves the impurity-host pair unchanged (its table derived once).
-fn pair12_fixed(param: SweepParam) -> bool {
+/// Whether varying `param` leaves the impurity-host pair's moment table unchanged (derived
+/// once): the host's coefficients, or the size ratio at a fixed mass ratio (the table does not
+/// depend on the diameters, sonine.md eq. 3.12).
+fn pair12_fixed(param: SweepParam, mass_law: bool) -> bool {
     matches!(param, SweepParam::Alpha22 | SweepParam::Beta22)
+        || (param == SweepParam::SizeRatio && !mass_law)
 }
 
 /// Extra CSV columns of `--theory sonine`.
@@ -158,7 +161,9 @@ pub fn csv_row_sonine(
             &owned
         }
     };
-    let s = crate::theory::sonine::sonine_hcs_with_tables(p, table, impurity_table, level);
+    // the pair's table holds for any diameters (sonine.md eq. 3.12): only its prefactor moves
+    let resized = impurity_table.map(|t| t.for_sizes(p.impurity.sigma, p.host.sigma, 1.0));
+    let s = crate::theory::sonine::sonine_hcs_with_tables(p, table, resized.as_ref(), level);
     let mut buf = ryu::Buffer::new();
     let mut field = |out: &mut String, v: Option<f64>| {
         out.push(',');
@@ -657,7 +662,7 @@ fn write_sweep(
     );
     let host_table =
         (sonine && host_fixed(args.vary)).then(|| crate::theory::sonine::host::host_table(&base));
-    let impurity_table = (sonine && pair12_fixed(args.vary))
+    let impurity_table = (sonine && pair12_fixed(args.vary, args.mass_law.is_some()))
         .then(|| crate::theory::sonine::impurity::impurity_table(&base));
     let mut settings = serde_json::json!({"vary": flag_name(args.vary), "from": args.from, "to": args.to, "points": args.points,
         "log": args.log, "mass_law": args.mass_law.map(|_| "equal-density")});

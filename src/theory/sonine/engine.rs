@@ -14,6 +14,7 @@ use super::mpoly::{expect_product, MPoly, Moments, ParamPoly, ParamPowers, NP, P
 use crate::collision::PairRule;
 use crate::model::{PairCoefficients, Species};
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 /// Moments psi whose productions the engine derives (eq. 2.6).
 pub const NPSI: usize = 6;
@@ -91,15 +92,18 @@ pub struct PairTemps {
     pub tj_rot: f64,
 }
 
-/// Derived production table of species i's moments by collisions with j.
+/// Derived production table of species i's moments by collisions with j. The polynomials do
+/// not depend on the sizes (eq. 3.12): they are derived at unit diameters, and the sizes enter
+/// only the prefactor, so [`MomentTable::for_sizes`] reuses them (shared, not copied) for other
+/// diameters of the same pair.
 #[derive(Debug, Clone)]
 pub struct MomentTable {
     /// `table[psi][term]`.
-    pub table: Vec<Vec<ParamPoly>>,
+    pub table: Arc<Vec<Vec<ParamPoly>>>,
     /// The distinct parameter monomials of the whole table (evaluated once per point).
-    monomials: Vec<[i8; NP]>,
+    monomials: Arc<Vec<[i8; NP]>>,
     /// `(monomial index, psi * NTERM + term, coefficient)`: the table as one sparse matrix.
-    entries: Vec<Entry>,
+    entries: Arc<Vec<Entry>>,
     /// `n_j sigma_ij^2 4 pi`.
     prefactor: f64,
     inv_m_i: f64,
@@ -181,9 +185,11 @@ pub fn scaled_state() -> [MPoly; 12] {
 }
 
 impl MomentTable {
-    /// Derive the table for species `si` colliding with `sj` at density `n_j` (eqs. 3.1-3.9).
+    /// Derive the table for species `si` colliding with `sj` at density `n_j` (eqs. 3.1-3.9),
+    /// the rule taken at unit diameters (eq. 3.12: the scaled dynamics do not depend on them).
     pub fn derive(si: &Species, sj: &Species, pair: &PairCoefficients, n_j: f64) -> Self {
-        let rule = PairRule::new(si, sj, pair);
+        let (ui, uj) = (Species { sigma: 1.0, ..*si }, Species { sigma: 1.0, ..*sj });
+        let rule = PairRule::new(&ui, &uj, pair);
         let map = CollisionMap::from_rule(&rule);
         let y = scaled_state();
         // Z = A diag(P) Y: post-collision physical state / sqrt(2 s) (eq. 3.2).
@@ -244,16 +250,28 @@ impl MomentTable {
             })
             .collect();
         let (monomials, entries) = compile(&table);
-        let sigma_ij = 0.5 * (si.sigma + sj.sigma);
         MomentTable {
-            table,
-            monomials,
-            entries,
-            prefactor: n_j * sigma_ij * sigma_ij * 4.0 * PI,
+            table: Arc::new(table),
+            monomials: Arc::new(monomials),
+            entries: Arc::new(entries),
+            prefactor: 0.0,
             inv_m_i: 1.0 / si.mass,
             inv_m_j: 1.0 / sj.mass,
-            inv_inertia_i: 1.0 / si.inertia(),
-            inv_inertia_j: 1.0 / sj.inertia(),
+            // the unit-diameter inertia: q^2 = T^rot / (I(sigma = 1) s), eq. 3.12
+            inv_inertia_i: 1.0 / ui.inertia(),
+            inv_inertia_j: 1.0 / uj.inertia(),
+        }
+        .for_sizes(si.sigma, sj.sigma, n_j)
+    }
+
+    /// The same pair (masses, kappas, alpha, beta) at diameters `sigma_i`, `sigma_j` and density
+    /// `n_j`: the polynomials are shared, only the prefactor `n_j sigma_ij^2 4 pi` changes
+    /// (eq. 3.12). Exact: `derive` at those diameters gives bit for bit the same table.
+    pub fn for_sizes(&self, sigma_i: f64, sigma_j: f64, n_j: f64) -> Self {
+        let sigma_ij = 0.5 * (sigma_i + sigma_j);
+        MomentTable {
+            prefactor: n_j * sigma_ij * sigma_ij * 4.0 * PI,
+            ..self.clone()
         }
     }
 
@@ -283,7 +301,7 @@ impl MomentTable {
         let f = self.prefactor * root2s;
         let mv: Vec<f64> = self.monomials.iter().map(|e| pw.monomial(e)).collect();
         let mut flat = [0.0; NPSI * NTERM];
-        for &(m, slot, c) in &self.entries {
+        for &(m, slot, c) in self.entries.iter() {
             flat[slot as usize] += c * mv[m as usize];
         }
         TermValues {
