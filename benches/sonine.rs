@@ -1,11 +1,14 @@
 //! Cost of the Sonine theory (derivations/sonine.md §9): table derivation, host and impurity
-//! solves, a whole point. `cargo bench --bench sonine`.
+//! solves, a whole point (table re-derived, or resized for a size sweep at fixed mass, eq. 3.12).
+//! `cargo bench --bench sonine`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use roughgas::model::ImpurityProblem;
 use roughgas::theory::sonine::host::{host_table, sonine_host_with_table};
 use roughgas::theory::sonine::impurity::{impurity_table, sonine_impurity_with_table};
-use roughgas::theory::sonine::{sonine_hcs_with_host_table, Level, PairTemps};
+use roughgas::theory::sonine::{
+    sonine_hcs_with_host_table, sonine_hcs_with_tables, Level, PairTemps,
+};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
@@ -37,6 +40,14 @@ fn bench(c: &mut Criterion) {
     }
     g.bench_function("point_cached_host_table_Quadratic", |b| {
         b.iter(|| sonine_hcs_with_host_table(black_box(&p), &ht, Level::Quadratic))
+    });
+    // a size sweep at a fixed mass ratio: both tables cached, the pair's resized (eq. 3.12)
+    g.bench_function("point_size_sweep_fixed_mass_Quadratic", |b| {
+        let q = ImpurityProblem::new(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, 0.125, 0.6).unwrap();
+        b.iter(|| {
+            let t = it.for_sizes(q.impurity.sigma, q.host.sigma, 1.0);
+            sonine_hcs_with_tables(black_box(&q), &ht, Some(&t), Level::Quadratic)
+        })
     });
     g.finish();
 }
