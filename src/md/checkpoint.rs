@@ -15,7 +15,7 @@ use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-const MAGIC: &[u8; 8] = b"RGMDCKP2";
+const MAGIC: &[u8; 8] = b"RGMDCKP3";
 const END: &[u8; 8] = b"RGMDEND1";
 
 /// The readable header of a checkpoint: the scene it belongs to.
@@ -172,6 +172,7 @@ pub fn save(path: &Path, problem: &ImpurityProblem, s: &MdSettings, st: &RunStat
     w.u64(e.counts.events);
     w.u64(e.counts.grazing);
     w.u64(e.counts.host_feedback);
+    w.u64(e.counts.squeezed);
     for i in 0..e.len() {
         let p = &e.p[i];
         w.v3(&p.r);
@@ -347,6 +348,7 @@ fn read_scalars(r: &mut R, s: &MdSettings) -> Result<EngineScalars> {
     counts.events = r.u64()?;
     counts.grazing = r.u64()?;
     counts.host_feedback = r.u64()?;
+    counts.squeezed = r.u64()?;
     Ok(EngineScalars {
         n,
         l,

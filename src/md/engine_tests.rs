@@ -125,3 +125,49 @@ fn cells_occupancy_and_next_events_agree_with_brute_force() {
         );
     }
 }
+
+/// Two hosts closing head-on on a small tracer between them: hosts do not feel tracers, so the
+/// gap closes and the tracer is squeezed in an inelastic collapse (md.md eq. 9.6). The tracer
+/// must pass through (counted as `squeezed`), the run must not stop, and the hosts must move
+/// exactly as without the tracer.
+#[test]
+fn a_squeezed_tracer_passes_through_and_the_hosts_do_not_notice() {
+    use crate::collision::Vec3;
+    let p = ImpurityProblem::new(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, 0.027, 0.3).unwrap();
+    let (l, c) = (10.0, 5.0);
+    let run = |with_tracer: bool| {
+        let mut species = vec![0, 0];
+        let mut r = vec![Vec3::new(c - 1.2, c, c), Vec3::new(c + 1.2, c, c)];
+        let mut v = vec![Vec3::new(1.0, 0.0, 0.0), Vec3::new(-1.0, 0.0, 0.0)];
+        let mut w = vec![Vec3::new(0.0, 0.3, 0.0), Vec3::new(0.0, 0.0, -0.2)];
+        if with_tracer {
+            species.push(1);
+            r.push(Vec3::new(c + 0.05, c, c));
+            v.push(Vec3::new(0.5, 0.0, 0.0));
+            w.push(Vec3::zeros());
+        }
+        let mut e = Engine::new(&p, l, 3, species, r, v, w, false, true);
+        e.set_collapse_guard(1e-6, 1.0, 100);
+        e.predict_all();
+        let mut events = 0;
+        while e.next_time() < 2.0 {
+            e.step();
+            events += 1;
+            assert!(e.collapse.is_none(), "{:?}", e.collapse);
+            assert!(events < 10_000, "no end to the squeeze: {:?}", e.counts);
+        }
+        for i in 0..e.len() {
+            e.drift(i);
+        }
+        e
+    };
+    let (bare, traced) = (run(false), run(true));
+    assert_eq!(traced.counts.collisions[0], 1, "the hosts meet once");
+    assert!(traced.counts.squeezed > 0, "{:?}", traced.counts);
+    assert!(traced.counts.collisions[1] >= super::engine::SQUEEZE_STREAK as u64 - 1);
+    for i in 0..2 {
+        assert_eq!(bare.particles()[i].v, traced.particles()[i].v);
+        assert_eq!(bare.particles()[i].r, traced.particles()[i].r);
+        assert_eq!(bare.omega[i], traced.omega[i]);
+    }
+}

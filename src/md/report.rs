@@ -59,6 +59,9 @@ pub struct PairCounts {
     pub n11: u64,
     /// Collisions in which an impurity changed a host (0 in tracer mode, md.md §9).
     pub host_feedback: u64,
+    /// Tracer collisions turned into pass-throughs in a squeeze between two hosts (md.md
+    /// eq. 9.6; 0 in mixture mode).
+    pub squeeze_passes: u64,
 }
 
 /// Homogeneity summary over the run.

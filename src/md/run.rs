@@ -340,6 +340,7 @@ fn report(
             n12: e.counts.collisions[1],
             n11: e.counts.collisions[2],
             host_feedback: e.counts.host_feedback,
+            squeeze_passes: e.counts.squeezed,
         },
         collisions_per_particle: e.n22() as f64 / (s.hosts as f64 / 2.0),
         events: e.counts.events,

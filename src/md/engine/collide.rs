@@ -80,6 +80,10 @@ impl Engine {
     }
 }
 
+/// Collisions in a row, each within the collapse gap of the one before, after which a tracer
+/// passes through the host it meets (md.md eq. 9.6).
+pub(crate) const SQUEEZE_STREAK: u32 = 20;
+
 impl Engine {
     /// A tracer event (md.md §9, eq. 9.1): impurity `i` meets host `j`; the impurity takes its
     /// half of the one two-sided rule (the rule is applied to copies of the host's velocity and
@@ -106,6 +110,28 @@ impl Engine {
             self.counts.grazing += 1;
             return;
         }
+        // a squeeze (md.md eq. 9.6): two hosts closing on the tracer, which hosts do not feel,
+        // trap it in an inelastic collapse with geometrically shrinking gaps; once
+        // SQUEEZE_STREAK such collisions have come in a row the tracer passes through the host
+        // it meets (as through any host it overlaps, eq. 9.3) until the gaps open again
+        let quick = self.t - self.last_t[i] < self.gap_eps;
+        if quick && self.streak[i] + 1 >= SQUEEZE_STREAK {
+            self.streak[i] += 1;
+            self.counts.squeezed += 1;
+            // pass-throughs that never open the gaps again are a failure, not physics
+            if self.streak[i] >= self.streak_limit.max(2 * SQUEEZE_STREAK)
+                && self.collapse.is_none()
+            {
+                self.collapse = Some(format!(
+                    "tracer squeeze not resolved: impurity {i} (last host {j}) had {} events in a row with time gaps below {:.1e} (collapse-gap {} mean free times), passing through from the {SQUEEZE_STREAK}th on",
+                    self.streak[i], self.gap_eps, self.gap_mft
+                ));
+            }
+            self.last_partner[i] = j as u32;
+            self.last_t[i] = self.t;
+            self.p[i].bump();
+            return;
+        }
         let (mut vj, mut wj) = (pj.v, self.omega[j]);
         let sigma_hat = dr / dr.norm();
         self.rules[si as usize][sj as usize]
@@ -114,14 +140,8 @@ impl Engine {
         self.omega[i] = wi;
         self.p[i].bump();
         self.counts.collisions[pair_index(si, sj)] += 1;
-        if self.t - self.last_t[i] < self.gap_eps {
+        if quick {
             self.streak[i] += 1;
-            if self.streak[i] >= self.streak_limit && self.collapse.is_none() {
-                self.collapse = Some(format!(
-                    "inelastic collapse: impurity {i} (last host {j}) had {} collisions in a row with time gaps below {:.1e} (collapse-gap {} mean free times)",
-                    self.streak[i], self.gap_eps, self.gap_mft
-                ));
-            }
         } else {
             self.streak[i] = 0;
         }

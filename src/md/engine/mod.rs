@@ -14,6 +14,7 @@
 
 mod cells;
 mod collide;
+pub(crate) use collide::SQUEEZE_STREAK;
 mod maintain;
 mod predict;
 
@@ -121,18 +122,21 @@ pub struct EventCounts {
     /// Collisions in which an impurity changed a host (two-sided impurity-host collisions;
     /// always 0 in tracer mode, md.md §9).
     pub host_feedback: u64,
+    /// Tracer collisions turned into pass-throughs because two hosts squeezed the tracer
+    /// (md.md eq. 9.6; tracer mode only).
+    pub squeezed: u64,
 }
 
 /// The simulated system.
 #[derive(Debug, Clone)]
 pub struct Engine {
-    /// Box edge L.
-    pub l: f64,
-    /// Cells per side M.
-    pub m: usize,
+    /// Box edge L (public as [`Engine::box_edge`]; short names inside the engine's hot loops).
+    pub(crate) l: f64,
+    /// Cells per side M (public as [`Engine::cells_per_side`]).
+    pub(crate) m: usize,
     pub(crate) bnd: Vec<f64>,
-    /// Particles (hosts first, then impurities).
-    pub p: Vec<Particle>,
+    /// Particles (hosts first, then impurities; public as [`Engine::particles`]).
+    pub(crate) p: Vec<Particle>,
     /// Spins.
     pub omega: Vec<Vec3>,
     pub(crate) slot: Vec<Slot>,
@@ -306,6 +310,23 @@ impl Engine {
             e.link(i);
         }
         e
+    }
+
+    /// Box edge L.
+    pub fn box_edge(&self) -> f64 {
+        self.l
+    }
+
+    /// Cells per side M.
+    pub fn cells_per_side(&self) -> usize {
+        self.m
+    }
+
+    /// Positions, velocities and bookkeeping of the particles (hosts first, then impurities);
+    /// a particle's position `r` holds at its own time `t`: at the engine's time it is
+    /// `r + v (t_now - t)`.
+    pub fn particles(&self) -> &[Particle] {
+        &self.p
     }
 
     /// Number of particles.
