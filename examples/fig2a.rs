@@ -25,6 +25,7 @@ fn main() -> roughgas::Result<()> {
         md: md_size(Quality::Full),
         until_stationary: None,
         sonine: false,
+        md_packings: None,
     };
     let (dsmc, md) = (DsmcRunner::default(), MdRunner::default()); // MD at volume fraction 0.02
     let data = fig2::compute(&spec, Some(&dsmc), Some(&md), false)?; // DATA

@@ -44,6 +44,7 @@ fn fig2_theory_is_one_for_an_impurity_identical_to_the_host() {
             md: None,
             until_stationary: None,
             sonine: false,
+            md_packings: None,
         };
         let d = fig2::compute(&spec, None, None, true).unwrap();
         for q in fig2::QUANTITIES {
@@ -72,6 +73,7 @@ fn fig2_renders_theory_lines_filled_dsmc_open_md_and_marks_non_stationary_points
         md: Some(small_run()),
         until_stationary: None,
         sonine: false,
+        md_packings: None,
     };
     let dsmc = dsmc_stand_in(1.2); // the size 1.5 point is "not stationary"
     let md = StandIn {

@@ -24,6 +24,7 @@ fn dsmc_adapter_maps_the_report_and_identical_impurity_has_unit_ratios() {
         keep_series: true,
         initial: Some(start),
         until_stationary: None,
+        md_packings: None,
     };
     let r = runner.run(&p, &req).unwrap();
     let initial = roughgas::dsmc::InitialState {
@@ -89,6 +90,7 @@ fn md_adapter_maps_the_report_and_identical_impurity_has_unit_ratios() {
         keep_series: false,
         initial: None,
         until_stationary: None,
+        md_packings: None,
     };
     let r = runner.run(&p, &req).unwrap();
     let direct = roughgas::md::simulate(

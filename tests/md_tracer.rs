@@ -110,30 +110,20 @@ fn tracer_checkpoint_resume_is_bit_identical() {
 
 /// An impurity identical to the host has T1tr/T2tr = T1rot/T2rot = 1 by symmetry in the tracer
 /// limit. Tracer MD has an O(phi) artefact (md.md §9.3: after a one-sided collision the
-/// impurity rides through the host it hit and shares its later encounters), measured at
-/// 7 % on tau_rot at phi = 0.02 and 1.7 % at 0.005, so the check runs at phi = 0.001, where it is
-/// ~0.3 % (measured: tau_tr 1.002 +- 0.003, tau_rot 0.999 +- 0.003). Tolerance: 4 standard
-/// errors plus that measured allowance.
+/// impurity rides through the host it hit and shares its later encounters), measured on
+/// tau_rot at -3.0 +- 0.4 % at phi = 0.02 and -0.8 +- 0.4 % at 0.005 (md.md Table 9.1), on tau_tr
+/// at most 0.2 %; this check of tau_tr runs at phi = 0.001 (measured there: 0.9999 +- 0.0008).
+/// Tolerance: 4 standard errors plus an allowance of 0.3 % for the artefact.
 ///
-/// At short lengths the tau_rot series is correlated over longer than the observe estimator
-/// assumes (issue 11 item 3: at 40 collisions per particle tau_rot came out 0.957 +- 0.006 and
-/// 1.056 +- 0.016 for two seeds), so the short test checks tau_tr only; the long one both.
-fn check_identical_tracers(
-    hosts: usize,
-    tracers: usize,
-    cpp: f64,
-    seed: u64,
-    with_rot: bool,
-) -> (f64, f64) {
+/// At short lengths the tau_rot series is correlated over longer than the run (at 40 collisions
+/// per particle tau_rot came out 0.957 +- 0.006 and 1.056 +- 0.016 for two seeds), so this short
+/// test checks tau_tr only; `identical_tracers_have_ratios_one_at_zero_density` checks both.
+fn check_identical_tracers(hosts: usize, tracers: usize, cpp: f64, seed: u64) {
     let p = identical(0.9, -0.5);
     let r = md::simulate(&p, &tracer(hosts, tracers, 0.001, cpp, seed), &opts(false)).unwrap();
     assert!(r.failure.is_none(), "{:?}", r.failure);
     let allowance = 0.003;
-    let checked = if with_rot { 2 } else { 1 };
-    for (name, e) in [("tau_tr", &r.tau_tr), ("tau_rot", &r.tau_rot)]
-        .into_iter()
-        .take(checked)
-    {
+    for (name, e) in [("tau_tr", &r.tau_tr)] {
         assert!(e.stderr > 0.0 && e.stderr < 0.03, "{name}: {e:?}");
         let tol = 4.0 * e.stderr + allowance;
         assert!(
@@ -143,26 +133,52 @@ fn check_identical_tracers(
             e.stderr
         );
     }
-    (r.tau_tr.stderr, r.tau_rot.stderr)
 }
 
 #[test]
 fn identical_tracers_have_ratios_one_short() {
-    check_identical_tracers(1000, 2000, 40.0, 2, false);
+    check_identical_tracers(1000, 2000, 40.0, 2);
 }
 
-/// The long version (issue 15). With 2000 hosts + 1000 tracers at 200 collisions per particle
-/// the tau_rot error bar is 0.0074 (measured), too wide to see 2 %; tracers are cheap, so this
-/// runs 4000 of them among 4000 hosts (with 2000 hosts the host spin noise left 0.0052), and
-/// asserts error bars below 0.004, so that 4 sigma plus the allowance
-/// stays below 2 %.
-///
-/// KNOWN TO FAIL at the time of writing: tau_rot = 0.9826 +- 0.0033 (5 sigma below 1; tau_tr
-/// 1.004 +- 0.002), see derivations/md.md §9.3: the tracer artefact at phi = 0.001 is larger
-/// than the 0.3 % measured with 2000 + 2000, or the error bar is too small (issue 11 item 3).
+/// Identical tracers at zero density (md.md §9.7): at a finite packing a tracer that enters
+/// the host it hit rides along with it (§9.3), which lowers an identical tracer's tau_rot by
+/// about 1.5 phi (measured, Table 9.1: 0.970 +- 0.004 at phi = 0.02, 0.992 +- 0.004 at 0.005);
+/// the linear extrapolation of runs at 0.02 and 0.005 (eq. 9.7) removes it. Both ratios must
+/// be 1 within 4 standard errors of the extrapolation, both runs stationary, and the
+/// extrapolated error bars below 0.005, so that a 2 % error cannot pass (4 x 0.005 = 2 %).
+/// About 1.5 CPU-minutes.
 #[test]
-#[ignore]
-fn identical_tracers_have_ratios_one_long() {
-    let (a, b) = check_identical_tracers(4000, 4000, 200.0, 1, true);
-    assert!(a < 0.004 && b < 0.004, "error bars {a}, {b}");
+#[ignore = "long: about 1.5 CPU-minutes"]
+fn identical_tracers_have_ratios_one_at_zero_density() {
+    let p = identical(0.9, -0.5);
+    let (pa, pb) = (0.02, 0.005);
+    let run = |phi: f64| {
+        let s = MdSettings {
+            until_stationary: true,
+            target_stderr: 0.004,
+            ..tracer(2000, 2000, phi, 6000.0, 1)
+        };
+        let r = md::simulate(&p, &s, &opts(false)).unwrap();
+        assert!(r.failure.is_none(), "{:?}", r.failure);
+        r
+    };
+    let (a, b) = (run(pa), run(pb));
+    for (name, ea, eb) in [
+        ("tau_tr", &a.tau_tr, &b.tau_tr),
+        ("tau_rot", &a.tau_rot, &b.tau_rot),
+    ] {
+        assert!(ea.stationary && eb.stationary, "{name}: {ea:?} {eb:?}");
+        let z = md::extrapolate::to_zero_packing(ea, pa, eb, pb);
+        assert!(z.stationary && z.stderr < 0.005, "{name}: {z:?}");
+        assert!(
+            (z.mean - 1.0).abs() < 4.0 * z.stderr,
+            "{name} at phi -> 0 = {} +- {} (phi {pa}: {} +- {}, phi {pb}: {} +- {})",
+            z.mean,
+            z.stderr,
+            ea.mean,
+            ea.stderr,
+            eb.mean,
+            eb.stderr
+        );
+    }
 }

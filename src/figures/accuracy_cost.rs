@@ -85,6 +85,7 @@ pub fn compute(
                 keep_series: false,
                 initial: Some(super::sim::hcs_start(&spec.problem)),
                 until_stationary: None,
+                md_packings: None,
             },
         )?;
         rows.push(CostRow {

@@ -81,6 +81,7 @@ pub fn compute(
                 keep_series: false,
                 initial: Some(super::sim::hcs_start(&p)),
                 until_stationary,
+                md_packings: None,
             },
         )?;
         let (Some(h), Some(i)) = (r.host, r.impurity) else {

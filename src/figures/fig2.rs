@@ -3,7 +3,8 @@
 //! beta22 = beta12 = -0.5, alpha22 = alpha12 = 0.9 (a) or 0.7 (b).
 //!
 //! Theory (derivations/impurity-hcs.md §5: the physical branch) as lines, DSMC filled and MD
-//! (volume fraction 0.02) open symbols with one-standard-error bars; non-stationary runs as grey
+//! (tracer MD at volume fractions 0.02 and 0.005 extrapolated to zero density, md.md §9.7) open
+//! symbols with one-standard-error bars; non-stationary runs as grey
 //! crosses. The ratios grow very fast with the impurity's size, so the ratio axis is
 //! logarithmic; sizes where the theory has no HCS are shaded.
 
@@ -49,6 +50,9 @@ pub struct Fig2Spec {
     pub until_stationary: Option<f64>,
     /// Also draw the Sonine theory (derivations/sonine.md), level 2.
     pub sonine: bool,
+    /// Tracer MD at two volume fractions, extrapolated to phi -> 0 (md.md §9.7); None: one
+    /// run at the MD runner's packing.
+    pub md_packings: Option<(f64, f64)>,
 }
 
 /// The fig2 problem: equal-density impurity of size `size_ratio`, kappa = 2/5, beta = -0.5.
@@ -103,7 +107,11 @@ pub fn compute(
             &format!("fig2 {}", sim.source().name()),
             quiet,
         );
-        for &s in sizes {
+        let md_packings = match sim.source() {
+            super::sim::Source::Md => spec.md_packings,
+            _ => None,
+        };
+        let point = |s: f64| -> Result<super::sim::SimPoint> {
             let p = scene(spec.alpha, s)?;
             let r = sim.run(
                 &p,
@@ -112,8 +120,23 @@ pub fn compute(
                     keep_series: false,
                     initial: Some(super::sim::hcs_start(&p)),
                     until_stationary: spec.until_stationary,
+                    md_packings,
                 },
             )?;
+            pb.inc(1);
+            Ok(r)
+        };
+        // MD runs are single-threaded: run the sizes side by side (each is seeded, so the
+        // results do not depend on the order); DSMC parallelises its replicas itself
+        let points: Vec<_> = match sim.source() {
+            super::sim::Source::Md => {
+                use rayon::prelude::*;
+                sizes.par_iter().map(|&s| point(s)).collect()
+            }
+            _ => sizes.iter().map(|&s| point(s)).collect(),
+        };
+        for (&s, r) in sizes.iter().zip(points) {
+            let r = r?;
             data.sim(s, r.source, "tau_tr", r.tau_tr);
             data.sim(s, r.source, "tau_rot", r.tau_rot);
             let stationary = r.tau_tr.stationary && r.tau_rot.stationary;
@@ -132,7 +155,6 @@ pub fn compute(
                     },
                 );
             }
-            pb.inc(1);
         }
         pb.finish_and_clear();
     }

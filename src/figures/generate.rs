@@ -168,15 +168,18 @@ pub fn fig2_dsmc_size(quality: Quality) -> RunSize {
     }
 }
 
-/// MD run of a fig2 point (tracer mode, volume fraction 0.02): at full quality until stationary
-/// with this length as cap, the figure's MD budget.
+/// The two volume fractions of fig2's tracer MD, extrapolated to phi -> 0 (md.md §9.7).
+pub const FIG2_MD_PACKINGS: (f64, f64) = (0.02, 0.005);
+
+/// MD run of a fig2 point (tracer mode, at each of [`FIG2_MD_PACKINGS`]): at full quality until
+/// stationary with this length as cap, the figure's MD budget.
 pub fn fig2_md_size(quality: Quality) -> Option<RunSize> {
     match quality {
         Quality::Quick => md_size(quality),
         Quality::Full => Some(RunSize {
-            hosts: 4000,
+            hosts: 2000,
             impurities: 2000,
-            collisions_per_particle: 3000.0,
+            collisions_per_particle: 8000.0,
             replicas: 1,
             seed: 1,
         }),
@@ -254,6 +257,7 @@ fn settings(quality: Quality, sims: &Simulators, extra: serde_json::Value) -> se
             keep_series: false,
             initial: None,
             until_stationary: None,
+            md_packings: None,
         })
     };
     json!({
@@ -351,13 +355,21 @@ pub fn generate(
                 md_sizes: if quality == Quality::Quick {
                     sim_sizes.clone()
                 } else {
-                    sim_sizes.iter().step_by(2).copied().collect()
+                    // every second DSMC size up to 1.5: beyond, the zero-density pair of
+                    // tracer MD runs does not reach stationarity within the MD budget
+                    sim_sizes
+                        .iter()
+                        .step_by(2)
+                        .copied()
+                        .filter(|&s| s <= 1.5)
+                        .collect()
                 },
                 sim_sizes: sim_sizes.clone(),
                 dsmc: sims.dsmc.map(|_| fig2_dsmc_size(quality)),
                 md: sims.md.and(fig2_md_size(quality)),
                 until_stationary: (quality == Quality::Full).then_some(FIG2_TARGET_STDERR),
                 sonine: true,
+                md_packings: Some(FIG2_MD_PACKINGS),
             };
             let mut data = fig2::compute(&spec, sims.dsmc, sims.md, quiet)?;
             if sims.dsmc.is_none() {
@@ -370,7 +382,7 @@ pub fn generate(
                 json!({"alpha": alpha, "sim_sizes": sim_sizes, "md_sizes": spec.md_sizes,
                     "mass_ratio": "size_ratio^3",
                     "until_stationary": spec.until_stationary.map(|t| json!({"target_stderr": t})),
-                    "dsmc_run": spec.dsmc.map(|r| run_json(&r)), "md_run": spec.md.map(|r| run_json(&r)),
+                    "dsmc_run": spec.dsmc.map(|r| run_json(&r)), "md_run": spec.md.map(|r| run_json(&r)), "md_packings_extrapolated_to_zero": spec.md_packings.map(|(a, b)| [a, b]),
                     "sonine": "level 2 (quadratic), gaps where not converged or trust poor"}),
             ));
             write(out_dir, name, &fig, &csv, t0)?

@@ -78,6 +78,7 @@ pub fn compute(
                     keep_series: false,
                     initial: Some(super::sim::hcs_start(&p)),
                     until_stationary: None,
+                    md_packings: None,
                 },
             )?;
             data.sim(s, r.source, "tau_tr", r.tau_tr);

@@ -123,9 +123,93 @@ impl Simulator for MdRunner {
     }
     fn run(&self, problem: &ImpurityProblem, req: &SimRequest) -> Result<SimPoint> {
         let settings = self.settings(req);
+        match req.md_packings {
+            Some((pa, pb)) if settings.impurity_mode == md::ImpurityMode::Tracer => {
+                let at = |packing: f64| {
+                    let s = MdSettings {
+                        packing,
+                        ..settings.clone()
+                    };
+                    self.run_one(problem, req, &s)
+                };
+                Ok(zero_packing(&at(pa)?, pa, &at(pb)?, pb))
+            }
+            _ => self.run_one(problem, req, &settings),
+        }
+    }
+    fn settings_json(&self, req: &SimRequest) -> serde_json::Value {
+        let mut v = serde_json::to_value(self.settings(req)).unwrap_or_default();
+        if let Some((pa, pb)) = req.md_packings {
+            v["packings_extrapolated_to_zero"] = serde_json::json!([pa, pb]);
+        }
+        v
+    }
+}
+
+/// The phi -> 0 point (md.md eq. 9.7) of two tracer MD points at packings `pa` and `pb`: each
+/// ratio and cumulant extrapolated, the cost and the series of both runs added up.
+fn zero_packing(a: &SimPoint, pa: f64, b: &SimPoint, pb: f64) -> SimPoint {
+    let x = |u: &Value, v: &Value| -> Value {
+        let z = md::extrapolate::to_zero_packing(&est(u), pa, &est(v), pb);
+        (&z).into()
+    };
+    let c = |u: &Option<CumulantValues>, v: &Option<CumulantValues>| match (u, v) {
+        (Some(u), Some(v)) => Some(CumulantValues {
+            a20: x(&u.a20, &v.a20),
+            a02: x(&u.a02, &v.a02),
+            a11: x(&u.a11, &v.a11),
+            b: x(&u.b, &v.b),
+        }),
+        _ => None,
+    };
+    SimPoint {
+        source: Source::Md,
+        tau_tr: x(&a.tau_tr, &b.tau_tr),
+        tau_rot: x(&a.tau_rot, &b.tau_rot),
+        theta: x(&a.theta, &b.theta),
+        host: c(&a.host, &b.host),
+        impurity: c(&a.impurity, &b.impurity),
+        cpu_seconds: a.cpu_seconds + b.cpu_seconds,
+        series: b.series.clone(),
+        collisions_per_particle: a.collisions_per_particle + b.collisions_per_particle,
+        stopped: if a.stopped == b.stopped {
+            a.stopped.clone()
+        } else {
+            Some(format!(
+                "{} / {}",
+                a.stopped.as_deref().unwrap_or("-"),
+                b.stopped.as_deref().unwrap_or("-")
+            ))
+        },
+    }
+}
+
+/// A figure value as an estimate (for eq. 9.7; only mean, error and the verdict matter).
+fn est(v: &Value) -> Estimate {
+    Estimate {
+        mean: v.mean,
+        stderr: v.stderr,
+        start: 0,
+        samples: 0,
+        stationary: v.stationary,
+        reason: None,
+        relaxation_time: 0.0,
+        correlation_time: 0.0,
+        replicas: 1,
+    }
+}
+
+impl MdRunner {
+    /// One MD run of `req` with `settings`.
+    fn run_one(
+        &self,
+        problem: &ImpurityProblem,
+        req: &SimRequest,
+        settings: &MdSettings,
+    ) -> Result<SimPoint> {
         let r = md::simulate(
             problem,
-            &settings,
+            settings,
             &md::RunOptions {
                 quiet: true,
                 keep_series: req.keep_series,
@@ -154,8 +238,5 @@ impl Simulator for MdRunner {
                 .ok()
                 .and_then(|v| v.as_str().map(String::from)),
         })
-    }
-    fn settings_json(&self, req: &SimRequest) -> serde_json::Value {
-        serde_json::to_value(self.settings(req)).unwrap_or_default()
     }
 }

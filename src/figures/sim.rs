@@ -119,6 +119,9 @@ pub struct SimRequest {
     /// Run until every reported ratio is stationary with this relative standard error, the
     /// request's `collisions_per_particle` being the cap (None: run that length).
     pub until_stationary: Option<f64>,
+    /// Tracer MD only: run at both volume fractions and report the phi -> 0 extrapolation
+    /// (md.md §9.7, eq. 9.7); None: one run at the method's packing. DSMC ignores it.
+    pub md_packings: Option<(f64, f64)>,
 }
 
 /// A simulation method the figures can run.

@@ -169,6 +169,7 @@ pub fn deviation_map(
                 keep_series: false,
                 initial: Some(super::sim::hcs_start(&p)),
                 until_stationary: None,
+                md_packings: None,
             },
         );
         match r {

@@ -55,6 +55,7 @@ pub fn compute(spec: &TransientSpec, dsmc: Option<&dyn Simulator>) -> Result<Cur
                 keep_series: true,
                 initial: Some(RatioState::equal()),
                 until_stationary: None,
+                md_packings: None,
             },
         )?;
         let series: Vec<_> = r

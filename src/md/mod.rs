@@ -9,6 +9,7 @@
 //! * [`detector`]: flow-field energy and density fluctuations; collapse guard (§5).
 //! * [`run`]: sampling through `crate::observe`, rescaling, interruption ([`simulate`], §4, §6).
 //! * [`checkpoint`]: bit-identical resume (§6).
+//! * [`extrapolate`]: tracer estimates at two packings extrapolated to phi -> 0 (§9.7).
 
 pub mod calendar;
 pub mod checkpoint;
@@ -16,6 +17,7 @@ pub mod detector;
 pub mod engine;
 #[cfg(test)]
 mod engine_tests;
+pub mod extrapolate;
 pub mod init;
 mod pages;
 mod prefetch;

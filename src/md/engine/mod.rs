@@ -14,6 +14,7 @@
 
 mod cells;
 mod collide;
+#[cfg(test)]
 pub(crate) use collide::SQUEEZE_STREAK;
 mod maintain;
 mod predict;
