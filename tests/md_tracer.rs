@@ -182,3 +182,75 @@ fn identical_tracers_have_ratios_one_at_zero_density() {
         );
     }
 }
+
+/// Tracer MD at two packings, extrapolated to phi -> 0 (md.md eq. 9.7), for the fig2 scene of
+/// size `s` (equal density, alpha = 0.9, beta = -0.5), started at the theory's HCS.
+fn zero_density(
+    s: f64,
+    hosts: usize,
+    tracers: usize,
+    cpp: f64,
+    until: Option<f64>,
+) -> (md::MdReport, md::MdReport) {
+    let p = ImpurityProblem::new(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, s.powi(3), s).unwrap();
+    let run = |phi: f64| {
+        let st = MdSettings {
+            until_stationary: until.is_some(),
+            target_stderr: until.unwrap_or(0.01),
+            initial: md::Initial::Theory,
+            ..tracer(hosts, tracers, phi, cpp, 3)
+        };
+        let r = md::simulate(&p, &st, &opts(false)).unwrap();
+        assert!(r.failure.is_none(), "{:?}", r.failure);
+        r
+    };
+    (run(0.02), run(0.005))
+}
+
+/// Assert `e` (MD at phi -> 0) agrees with a long-run DSMC value within 4 combined standard
+/// errors, and that the window is below `max_window` (relative), so a `max_window` error fails.
+fn agrees(name: &str, e: &roughgas::observe::Estimate, dsmc: (f64, f64), max_window: f64) {
+    let tol = 4.0 * (e.stderr.powi(2) + dsmc.1.powi(2)).sqrt();
+    assert!(e.stationary, "{name}: {e:?}");
+    assert!(
+        tol < max_window * dsmc.0,
+        "{name}: window {tol} too wide: {e:?}"
+    );
+    assert!(
+        (e.mean - dsmc.0).abs() < tol,
+        "{name}: MD(phi -> 0) {} +- {} vs DSMC {} +- {}",
+        e.mean,
+        e.stderr,
+        dsmc.0,
+        dsmc.1
+    );
+}
+
+/// Short version of the MD-vs-DSMC check (md.md Table 9.2): T1tr/T2tr of the seed impurity
+/// (sigma1/sigma2 = 1.25, m1/m2 = 1.953125) from tracer MD at phi -> 0 against the long-run
+/// DSMC value 1.06143 (session 4: 10^4 + 10^4 particles, 1500 collisions per particle, 4
+/// replicas; its error, below 0.001, is taken as 0.001). At phi = 0.02 alone MD is 1.5 % low
+/// (Table 9.2), which this window (< 2 %) sees: checked by hand, passing the phi = 0.02 estimate
+/// instead fails (1.0428 +- 0.0023 against the window 1.0614 +- 0.0165), and a 2 % error in the
+/// extrapolated value (measured 1.0561 +- 0.0040) falls outside it too.
+#[test]
+fn tracer_md_at_zero_density_matches_dsmc_tau_tr_short() {
+    let (a, b) = zero_density(1.25, 1000, 2000, 300.0, None);
+    let z = md::extrapolate::to_zero_packing(&a.tau_tr, 0.02, &b.tau_tr, 0.005);
+    agrees("tau_tr", &z, (1.06143, 0.001), 0.02);
+}
+
+/// Long version: the heavy impurity sigma1/sigma2 = 1.5 (m1/m2 = 3.375), where a single
+/// packing is far off (phi = 0.02: T1rot/T2rot +96 %) and the Maxwellian theory by a factor
+/// 3.4; both ratios at phi -> 0 against DSMC 1.3682 +- 0.0007 and 180.09 +- 0.44 (md.md Table
+/// 9.2), windows below 2 % and 5 %. About 7 CPU-minutes.
+#[test]
+#[ignore = "long: about 7 CPU-minutes"]
+fn tracer_md_at_zero_density_matches_dsmc_heavy_impurity() {
+    let (a, b) = zero_density(1.5, 2000, 2000, 12000.0, Some(0.01));
+    let x = |e: &roughgas::observe::Estimate, f: &roughgas::observe::Estimate| {
+        md::extrapolate::to_zero_packing(e, 0.02, f, 0.005)
+    };
+    agrees("tau_tr", &x(&a.tau_tr, &b.tau_tr), (1.3682, 0.00065), 0.02);
+    agrees("tau_rot", &x(&a.tau_rot, &b.tau_rot), (180.09, 0.44), 0.05);
+}
