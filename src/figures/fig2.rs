@@ -19,15 +19,17 @@ use crate::Result;
 pub const QUANTITIES: [&str; 2] = ["tau_tr", "tau_rot"];
 
 /// Per-point run records of the simulations (CSV only, not drawn): the run length reached in
-/// collisions per host particle and the CPU seconds it took.
-pub const RUN_RECORDS: [&str; 2] = ["collisions_per_particle", "cpu_seconds"];
+/// collisions per host particle, the CPU seconds it took and the measured relaxation time of
+/// the slower ratio (collisions per host particle).
+pub const RUN_RECORDS: [&str; 3] = ["collisions_per_particle", "cpu_seconds", "relaxation_time"];
 
 /// Every quantity of the CSV (the drawn ratios, then the run records).
-pub const CSV_QUANTITIES: [&str; 4] = [
+pub const CSV_QUANTITIES: [&str; 5] = [
     "tau_tr",
     "tau_rot",
     "collisions_per_particle",
     "cpu_seconds",
+    "relaxation_time",
 ];
 
 /// What to compute.
@@ -140,10 +142,11 @@ pub fn compute(
             data.sim(s, r.source, "tau_tr", r.tau_tr);
             data.sim(s, r.source, "tau_rot", r.tau_rot);
             let stationary = r.tau_tr.stationary && r.tau_rot.stationary;
-            for (q, v) in RUN_RECORDS
-                .iter()
-                .zip([r.collisions_per_particle, r.cpu_seconds])
-            {
+            for (q, v) in RUN_RECORDS.iter().zip([
+                r.collisions_per_particle,
+                r.cpu_seconds,
+                r.relaxation_time,
+            ]) {
                 data.sim(
                     s,
                     r.source,

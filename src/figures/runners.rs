@@ -28,6 +28,14 @@ pub fn default_runners() -> (DsmcRunner, MdRunner) {
     (DsmcRunner::default(), MdRunner::default())
 }
 
+/// The larger measured relaxation time of two estimates (0 where none is known).
+fn slower(a: &Estimate, b: &Estimate) -> f64 {
+    [a.relaxation_time, b.relaxation_time]
+        .into_iter()
+        .filter(|t| t.is_finite())
+        .fold(0.0, f64::max)
+}
+
 fn cumulants(c: &crate::observe::CumulantEstimates) -> CumulantValues {
     CumulantValues {
         a20: (&c.a20).into(),
@@ -91,6 +99,7 @@ impl Simulator for DsmcRunner {
             cpu_seconds: cpu,
             series: r.series,
             collisions_per_particle: r.collisions_per_particle,
+            relaxation_time: slower(&r.tau_tr, &r.tau_rot),
             stopped: serde_json::to_value(r.stopped)
                 .ok()
                 .and_then(|v| v.as_str().map(String::from)),
@@ -172,6 +181,7 @@ fn zero_packing(a: &SimPoint, pa: f64, b: &SimPoint, pb: f64) -> SimPoint {
         cpu_seconds: a.cpu_seconds + b.cpu_seconds,
         series: b.series.clone(),
         collisions_per_particle: a.collisions_per_particle + b.collisions_per_particle,
+        relaxation_time: a.relaxation_time.max(b.relaxation_time),
         stopped: if a.stopped == b.stopped {
             a.stopped.clone()
         } else {
@@ -234,6 +244,7 @@ impl MdRunner {
             cpu_seconds: r.wall_seconds,
             series: r.series.iter().map(|s| s.observation).collect(),
             collisions_per_particle: r.collisions_per_particle,
+            relaxation_time: slower(&r.tau_tr, &r.tau_rot),
             stopped: serde_json::to_value(r.stopped)
                 .ok()
                 .and_then(|v| v.as_str().map(String::from)),

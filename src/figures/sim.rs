@@ -88,6 +88,9 @@ pub struct SimPoint {
     pub series: Vec<Observation>,
     /// Run length reached, collisions per host particle.
     pub collisions_per_particle: f64,
+    /// Measured relaxation time of the slower impurity ratio (observables.md eq. 2.4), in
+    /// collisions per host particle; 0 when the data show no significant transient.
+    pub relaxation_time: f64,
     /// Why the run stopped (`length`, `stationary`, `cap`, `interrupted`), when the method says.
     pub stopped: Option<String>,
 }

@@ -198,6 +198,7 @@ impl Simulator for StandIn {
             cpu_seconds: 1e-3 * req.size.hosts as f64 * req.size.collisions_per_particle,
             series,
             collisions_per_particle: req.size.collisions_per_particle,
+            relaxation_time: 0.0,
             stopped: None,
         })
     }
