@@ -22,6 +22,11 @@ pub struct MdArgs {
     /// Volume fraction phi in (0, 0.5]. Default 0.02.
     #[arg(long, allow_negative_numbers = true)]
     pub packing: Option<f64>,
+    /// Tracer mode: also run at this lower volume fraction and report the ratios extrapolated
+    /// linearly to phi -> 0 (md.md §9.7; tracer MD is exact only there), e.g. 0.005 with the
+    /// default --packing 0.02. Not with --resume, --checkpoint or --series.
+    #[arg(long, value_name = "PHI", allow_negative_numbers = true)]
+    pub zero_density: Option<f64>,
     /// Run length in collisions per host particle. Default 200.
     #[arg(long, allow_negative_numbers = true)]
     pub collisions_per_particle: Option<f64>,
@@ -212,6 +217,9 @@ pub fn run(args: &MdArgs) -> Result<()> {
     };
     let problem = args.physics.resolve_over(&base_problem)?;
     let settings = args.settings_over(&base_md)?;
+    if let Some(low) = args.zero_density {
+        return super::md_zero::run(args, &problem, &settings, low);
+    }
     let checkpoint = match (&args.checkpoint, args.every) {
         (Some(p), every) => {
             let every = every.unwrap_or(600.0);
@@ -256,7 +264,7 @@ pub fn run(args: &MdArgs) -> Result<()> {
     }
 }
 
-fn fmt_est(e: &crate::observe::Estimate) -> String {
+pub(super) fn fmt_est(e: &crate::observe::Estimate) -> String {
     if !(e.mean.is_finite() && e.stderr.is_finite()) {
         return "n/a".into();
     }

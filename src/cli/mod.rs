@@ -7,6 +7,7 @@ pub mod dsmc;
 pub mod figure;
 pub mod hcs;
 pub mod md;
+mod md_zero;
 pub mod merge;
 pub mod mimic;
 pub mod physics;
