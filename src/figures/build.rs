@@ -3,7 +3,7 @@
 
 use super::chart::Figure;
 use super::generate::{
-    cost_spec, dsmc_size, fig2_dsmc_size, fig2_md_size, fig2_range, fig2_sizes, map_dsmc_size,
+    cost_spec, dsmc_size, fig2_dsmc_size, fig2_md_size, FIG2_MD_PACKINGS, fig2_range, fig2_sizes, map_dsmc_size,
     md_note, mixture_spec, run_json, seed_scene, settings, FigureName, Quality, Simulators,
     Written, FIG2_TARGET_STDERR, SEED_SIZE,
 };
@@ -121,13 +121,21 @@ pub(super) fn fig2(c: &Ctx) -> Result<Written> {
         md_sizes: if c.quick() {
             sim_sizes.clone()
         } else {
-            sim_sizes.iter().step_by(2).copied().collect()
+            // every second DSMC size up to 1.5: beyond, the zero-density pair of tracer MD
+            // runs does not reach stationarity within the MD budget
+            sim_sizes
+                .iter()
+                .step_by(2)
+                .copied()
+                .filter(|&s| s <= 1.5)
+                .collect()
         },
         sim_sizes: sim_sizes.clone(),
         dsmc: c.sims.dsmc.map(|_| fig2_dsmc_size(c.quality)),
         md: c.sims.md.and(fig2_md_size(c.quality)),
         until_stationary: (c.quality == Quality::Full).then_some(FIG2_TARGET_STDERR),
         sonine: c.theory.sonine(),
+        md_packings: Some(FIG2_MD_PACKINGS),
     };
     let mut data = fig2::compute(&spec, c.sims.dsmc, c.sims.md, c.quiet)?;
     if !c.theory.maxwellian() {
@@ -148,6 +156,7 @@ pub(super) fn fig2(c: &Ctx) -> Result<Written> {
             "mass_ratio": "size_ratio^3",
             "until_stationary": spec.until_stationary.map(|t| json!({"target_stderr": t})),
             "dsmc_run": spec.dsmc.map(|r| run_json(&r)), "md_run": spec.md.map(|r| run_json(&r)),
+            "md_packings_extrapolated_to_zero": spec.md_packings.map(|(a, b)| [a, b]),
             "sonine": sonine}),
     ));
     c.write(&fig, &csv)

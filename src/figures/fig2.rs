@@ -3,7 +3,8 @@
 //! beta22 = beta12 = -0.5, alpha22 = alpha12 = 0.9 (a) or 0.7 (b).
 //!
 //! Theory (derivations/impurity-hcs.md §5: the physical branch) as lines, DSMC filled and MD
-//! (volume fraction 0.02) open symbols with one-standard-error bars; non-stationary runs as grey
+//! (tracer MD at volume fractions 0.02 and 0.005 extrapolated to zero density, md.md §9.7) open
+//! symbols with one-standard-error bars; non-stationary runs as grey
 //! crosses. The ratios grow very fast with the impurity's size, so the ratio axis is
 //! logarithmic; sizes where the theory has no HCS are shaded.
 
@@ -18,15 +19,17 @@ use crate::Result;
 pub const QUANTITIES: [&str; 2] = ["tau_tr", "tau_rot"];
 
 /// Per-point run records of the simulations (CSV only, not drawn): the run length reached in
-/// collisions per host particle and the CPU seconds it took.
-pub const RUN_RECORDS: [&str; 2] = ["collisions_per_particle", "cpu_seconds"];
+/// collisions per host particle, the CPU seconds it took and the measured relaxation time of
+/// the slower ratio (collisions per host particle).
+pub const RUN_RECORDS: [&str; 3] = ["collisions_per_particle", "cpu_seconds", "relaxation_time"];
 
 /// Every quantity of the CSV (the drawn ratios, then the run records).
-pub const CSV_QUANTITIES: [&str; 4] = [
+pub const CSV_QUANTITIES: [&str; 5] = [
     "tau_tr",
     "tau_rot",
     "collisions_per_particle",
     "cpu_seconds",
+    "relaxation_time",
 ];
 
 /// What to compute.
@@ -49,6 +52,9 @@ pub struct Fig2Spec {
     pub until_stationary: Option<f64>,
     /// Also draw the Sonine theory (derivations/sonine.md), level 2.
     pub sonine: bool,
+    /// Tracer MD at two volume fractions, extrapolated to phi -> 0 (md.md §9.7); None: one
+    /// run at the MD runner's packing.
+    pub md_packings: Option<(f64, f64)>,
 }
 
 /// The fig2 problem: equal-density impurity of size `size_ratio`, kappa = 2/5, beta = -0.5.
@@ -103,7 +109,11 @@ pub fn compute(
             &format!("fig2 {}", sim.source().name()),
             quiet,
         );
-        for &s in sizes {
+        let md_packings = match sim.source() {
+            super::sim::Source::Md => spec.md_packings,
+            _ => None,
+        };
+        let point = |s: f64| -> Result<super::sim::SimPoint> {
             let p = scene(spec.alpha, s)?;
             let r = sim.run(
                 &p,
@@ -112,15 +122,31 @@ pub fn compute(
                     keep_series: false,
                     initial: Some(super::sim::hcs_start(&p)),
                     until_stationary: spec.until_stationary,
+                    md_packings,
                 },
             )?;
+            pb.inc(1);
+            Ok(r)
+        };
+        // MD runs are single-threaded: run the sizes side by side (each is seeded, so the
+        // results do not depend on the order); DSMC parallelises its replicas itself
+        let points: Vec<_> = match sim.source() {
+            super::sim::Source::Md => {
+                use rayon::prelude::*;
+                sizes.par_iter().map(|&s| point(s)).collect()
+            }
+            _ => sizes.iter().map(|&s| point(s)).collect(),
+        };
+        for (&s, r) in sizes.iter().zip(points) {
+            let r = r?;
             data.sim(s, r.source, "tau_tr", r.tau_tr);
             data.sim(s, r.source, "tau_rot", r.tau_rot);
             let stationary = r.tau_tr.stationary && r.tau_rot.stationary;
-            for (q, v) in RUN_RECORDS
-                .iter()
-                .zip([r.collisions_per_particle, r.cpu_seconds])
-            {
+            for (q, v) in RUN_RECORDS.iter().zip([
+                r.collisions_per_particle,
+                r.cpu_seconds,
+                r.relaxation_time,
+            ]) {
                 data.sim(
                     s,
                     r.source,
@@ -132,7 +158,6 @@ pub fn compute(
                     },
                 );
             }
-            pb.inc(1);
         }
         pb.finish_and_clear();
     }

@@ -167,15 +167,18 @@ pub fn fig2_dsmc_size(quality: Quality) -> RunSize {
     }
 }
 
-/// MD run of a fig2 point (tracer mode, volume fraction 0.02): at full quality until stationary
-/// with this length as cap, the figure's MD budget.
+/// The two volume fractions of fig2's tracer MD, extrapolated to phi -> 0 (md.md §9.7).
+pub const FIG2_MD_PACKINGS: (f64, f64) = (0.02, 0.005);
+
+/// MD run of a fig2 point (tracer mode, at each of [`FIG2_MD_PACKINGS`]): at full quality until
+/// stationary with this length as cap, the figure's MD budget.
 pub fn fig2_md_size(quality: Quality) -> Option<RunSize> {
     match quality {
         Quality::Quick => md_size(quality),
         Quality::Full => Some(RunSize {
-            hosts: 4000,
+            hosts: 2000,
             impurities: 2000,
-            collisions_per_particle: 3000.0,
+            collisions_per_particle: 8000.0,
             replicas: 1,
             seed: 1,
         }),
@@ -257,6 +260,7 @@ pub(super) fn settings(
             keep_series: false,
             initial: None,
             until_stationary: None,
+            md_packings: None,
         })
     };
     json!({

@@ -88,6 +88,9 @@ pub struct SimPoint {
     pub series: Vec<Observation>,
     /// Run length reached, collisions per host particle.
     pub collisions_per_particle: f64,
+    /// Measured relaxation time of the slower impurity ratio (observables.md eq. 2.4), in
+    /// collisions per host particle; 0 when the data show no significant transient.
+    pub relaxation_time: f64,
     /// Why the run stopped (`length`, `stationary`, `cap`, `interrupted`), when the method says.
     pub stopped: Option<String>,
 }
@@ -119,6 +122,9 @@ pub struct SimRequest {
     /// Run until every reported ratio is stationary with this relative standard error, the
     /// request's `collisions_per_particle` being the cap (None: run that length).
     pub until_stationary: Option<f64>,
+    /// Tracer MD only: run at both volume fractions and report the phi -> 0 extrapolation
+    /// (md.md §9.7, eq. 9.7); None: one run at the method's packing. DSMC ignores it.
+    pub md_packings: Option<(f64, f64)>,
 }
 
 /// A simulation method the figures can run.
