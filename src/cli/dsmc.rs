@@ -77,6 +77,17 @@ pub struct DsmcArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Write the full state of every replica to this file every --every seconds, on Ctrl-C
+    /// and at the end (not with --selection classes or --concentration).
+    #[arg(long, value_name = "FILE")]
+    pub checkpoint: Option<PathBuf>,
+    /// Seconds of wall time between checkpoints (> 0). Default 600.
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
+    pub every: Option<f64>,
+    /// Continue the run stored in this checkpoint, bit for bit (same scene and flags; only
+    /// --collisions-per-particle may change, e.g. raised to run longer).
+    #[arg(long, value_name = "FILE")]
+    pub resume: Option<PathBuf>,
 }
 
 /// `--initial` values.
@@ -227,12 +238,52 @@ fn run_mixture(
     Ok(())
 }
 
+/// `--checkpoint FILE --every SECONDS` and `--resume FILE`, checked.
+fn checkpointing(args: &DsmcArgs) -> Result<dsmc::Checkpointing> {
+    let checkpoint = match (&args.checkpoint, args.every) {
+        (Some(p), every) => {
+            let every = every.unwrap_or(600.0);
+            if !(every.is_finite() && every > 0.0) {
+                return Err(Error::invalid("--every", every, "a number of seconds > 0"));
+            }
+            crate::io::check_output_path(p, "--checkpoint")?;
+            Some((p.clone(), every))
+        }
+        (None, Some(_)) => {
+            return Err(Error::InvalidInput(
+                "--every needs --checkpoint FILE".into(),
+            ))
+        }
+        (None, None) => None,
+    };
+    Ok(dsmc::Checkpointing {
+        checkpoint,
+        resume: args.resume.clone(),
+    })
+}
+
 /// Run `roughgas dsmc`.
 pub fn run(args: &DsmcArgs) -> Result<()> {
     let scene = crate::scene::load(args.physics.scene.as_deref())?;
-    let problem = args.physics.resolve_over(&scene.problem)?;
-    let settings = args.settings_over(&scene.dsmc)?;
+    let ck = checkpointing(args)?;
+    // on resume, the checkpoint's scene is the base; flags still override it
+    let (base_problem, base_dsmc) = match &args.resume {
+        Some(p) => {
+            let h = dsmc::checkpoint::read_header(p)?;
+            (h.problem, h.settings)
+        }
+        None => (scene.problem, scene.dsmc.clone()),
+    };
+    let problem = args.physics.resolve_over(&base_problem)?;
+    let settings = args.settings_over(&base_dsmc)?;
     if let Some(m) = args.mixture.resolve(&problem)? {
+        if args.checkpoint.is_some() || args.resume.is_some() {
+            return Err(Error::invalid(
+                if args.checkpoint.is_some() { "--checkpoint" } else { "--resume" },
+                "given",
+                "not with --concentration: the mixture DSMC has no checkpoints yet (tracer mode only)",
+            ));
+        }
         return run_mixture(args, &m, &settings);
     }
     if args.particles.is_some() {
@@ -251,7 +302,7 @@ pub fn run(args: &DsmcArgs) -> Result<()> {
         keep_series: args.series.is_some(),
         initial: None,
     };
-    let report = dsmc::simulate(&problem, &settings, &opts)?;
+    let report = dsmc::simulate_checkpointed(&problem, &settings, &opts, &ck)?;
     let provenance =
         crate::provenance::provenance("dsmc", &problem, &settings, Some(settings.seed));
     if let Some(path) = &args.series {

@@ -25,6 +25,7 @@
 //! assert!(r.theta.mean > 0.0 && r.collisions > 0);
 //! ```
 
+pub mod checkpoint;
 mod classes;
 mod gas;
 mod kernel;
@@ -49,7 +50,8 @@ pub use settings::{DsmcSettings, InitialState, Selection};
 use crate::model::ImpurityProblem;
 use crate::{Error, Result};
 use rayon::prelude::*;
-use std::time::Instant;
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
 
 /// Options of a run that are not method settings.
 #[derive(Debug, Clone, Copy, Default)]
@@ -60,6 +62,16 @@ pub struct RunOptions {
     pub keep_series: bool,
     /// Initial ratios; overrides `settings.initial`; default equal temperatures (1, 1, 1).
     pub initial: Option<InitialState>,
+}
+
+/// Checkpoints of a run (dsmc.md §5.2; `--checkpoint FILE --every SECONDS`, `--resume FILE`).
+#[derive(Debug, Clone, Default)]
+pub struct Checkpointing {
+    /// Write the full state to this file every so many wall-clock seconds, on interruption
+    /// and at the end.
+    pub checkpoint: Option<(PathBuf, f64)>,
+    /// Continue the run stored in this file.
+    pub resume: Option<PathBuf>,
 }
 
 /// The initial state a run with these settings and options starts from: the options', else
@@ -126,28 +138,161 @@ pub fn simulate(
     settings: &DsmcSettings,
     opts: &RunOptions,
 ) -> Result<DsmcReport> {
-    settings.validate()?;
-    let init = initial_state(problem, settings, opts)?;
-    init.validate()?;
-    let t0 = Instant::now();
+    simulate_checkpointed(problem, settings, opts, &Checkpointing::default())
+}
+
+/// The chunk schedule and replicas of a run, fresh or from a checkpoint.
+fn begin(
+    problem: &ImpurityProblem,
+    settings: &DsmcSettings,
+    init: &InitialState,
+    ck: &Checkpointing,
+) -> Result<(usize, Vec<Option<ReplicaRun>>)> {
     let n_cap = sample_count(settings);
-    let pb = crate::io::progress_bar((settings.replicas * n_cap) as u64, "dsmc", opts.quiet);
-    let tick = || pb.inc(1);
-    let ropts = ReplicaOptions::default();
-    let mut upto = if settings.until_stationary {
-        first_chunk(settings).min(n_cap)
+    let Some(path) = &ck.resume else {
+        let upto = if settings.until_stationary {
+            first_chunk(settings).min(n_cap)
+        } else {
+            n_cap
+        };
+        return Ok((upto, (0..settings.replicas).map(|_| None).collect()));
+    };
+    let c = checkpoint::load(path, problem, settings, init)?;
+    let done = c.runs.iter().map(|r| r.series.len() - 1).max().unwrap_or(0);
+    if done > n_cap {
+        return Err(Error::invalid(
+            "collisions-per-particle",
+            settings.collisions_per_particle,
+            format!(
+                "at least the {} collisions per particle the checkpoint {} has already run",
+                done as f64 * settings.sample_interval,
+                path.display()
+            ),
+        ));
+    }
+    let upto = if settings.until_stationary {
+        c.upto.clamp(done, n_cap)
     } else {
         n_cap
     };
-    let mut runs: Vec<Option<ReplicaRun>> = (0..settings.replicas).map(|_| None).collect();
-    let report = loop {
+    Ok((upto, c.runs.into_iter().map(Some).collect()))
+}
+
+/// Every replica on to `upto` samples; with checkpoints, paused every `every` seconds to write
+/// one (dsmc.md §5.2: a paused replica continues with the same numbers).
+#[allow(clippy::too_many_arguments)]
+fn run_chunk(
+    problem: &ImpurityProblem,
+    settings: &DsmcSettings,
+    init: &InitialState,
+    ck: &Checkpointing,
+    header: &checkpoint::Header,
+    tick: &(dyn Fn() + Sync),
+    mut runs: Vec<Option<ReplicaRun>>,
+    last_ckpt: &mut Instant,
+) -> Result<Vec<ReplicaRun>> {
+    loop {
+        let ropts = ReplicaOptions {
+            pause_at: ck
+                .checkpoint
+                .as_ref()
+                .map(|(_, every)| *last_ckpt + Duration::from_secs_f64(*every)),
+            ..Default::default()
+        };
         let done: Vec<ReplicaRun> = runs
             .into_par_iter()
             .enumerate()
             .map(|(r, prev)| {
-                continue_replica(problem, settings, &init, r, &ropts, &tick, prev, upto)
+                continue_replica(problem, settings, init, r, &ropts, tick, prev, header.upto)
             })
             .collect();
+        let stopped = done.iter().any(|r| r.interrupted || r.failure.is_some());
+        match &ck.checkpoint {
+            Some((path, _)) if !stopped && done.iter().any(|r| r.paused) => {
+                checkpoint::save(path, header, &done)?;
+                *last_ckpt = Instant::now();
+                runs = done.into_iter().map(Some).collect();
+            }
+            _ => return Ok(done),
+        }
+    }
+}
+
+/// The chunk's report says whether to stop; `None`: run the next chunk.
+fn verdict(mut report: DsmcReport, settings: &DsmcSettings, upto: usize) -> Option<DsmcReport> {
+    if report.interrupted || !settings.until_stationary {
+        return Some(report);
+    }
+    if converged(&report, settings.target_stderr, settings.impurities > 0) {
+        report.stopped = Stopped::Stationary;
+        return Some(report);
+    }
+    if upto >= sample_count(settings) {
+        report.stopped = Stopped::Cap;
+        if report.stationary {
+            report.nonstationary.push(format!(
+                "cap: --collisions-per-particle {} reached before every ratio had a relative standard error <= --target-stderr {}",
+                settings.collisions_per_particle, settings.target_stderr
+            ));
+        }
+        report.stationary = false;
+        return Some(report);
+    }
+    None
+}
+
+/// [`simulate`] with checkpoints (dsmc.md §5.2): `ck.resume` continues a stored run (the same
+/// scene, settings and initial state; only `collisions_per_particle` may change), and
+/// `ck.checkpoint` writes the full state every so many seconds, on interruption and at the
+/// end. The numbers are bit-identical to an uninterrupted run.
+pub fn simulate_checkpointed(
+    problem: &ImpurityProblem,
+    settings: &DsmcSettings,
+    opts: &RunOptions,
+    ck: &Checkpointing,
+) -> Result<DsmcReport> {
+    settings.validate()?;
+    if (ck.checkpoint.is_some() || ck.resume.is_some()) && settings.selection == Selection::Classes
+    {
+        return Err(Error::invalid(
+            "--selection",
+            "classes",
+            "ntc or sphere with --checkpoint/--resume (the speed-class tables are not stored)",
+        ));
+    }
+    let init = initial_state(problem, settings, opts)?;
+    init.validate()?;
+    let t0 = Instant::now();
+    let n_cap = sample_count(settings);
+    let (mut upto, mut runs) = begin(problem, settings, &init, ck)?;
+    let pb = crate::io::progress_bar((settings.replicas * n_cap) as u64, "dsmc", opts.quiet);
+    pb.set_position(
+        runs.iter()
+            .flatten()
+            .map(|r| r.series.len() as u64 - 1)
+            .sum(),
+    );
+    let tick = || pb.inc(1);
+    let mut header = checkpoint::Header {
+        version: env!("CARGO_PKG_VERSION").into(),
+        problem: *problem,
+        settings: settings.clone(),
+        initial: init,
+        upto,
+    };
+    let mut last_ckpt = Instant::now();
+    let (report, done) = loop {
+        header.upto = upto;
+        let done = run_chunk(
+            problem,
+            settings,
+            &init,
+            ck,
+            &header,
+            &tick,
+            runs,
+            &mut last_ckpt,
+        )?;
         if let Some((r, msg)) = done
             .iter()
             .enumerate()
@@ -156,39 +301,26 @@ pub fn simulate(
             pb.finish_and_clear();
             return Err(Error::Simulation(format!("replica {r}: {msg}")));
         }
-        let mut report = report::build(
+        let report = report::build(
             &done,
             settings.impurities,
             settings.sample_interval,
             opts.keep_series,
             0.0,
         );
-        if report.interrupted {
-            break report;
-        }
-        if !settings.until_stationary {
-            break report;
-        }
-        if converged(&report, settings.target_stderr, settings.impurities > 0) {
-            report.stopped = Stopped::Stationary;
-            break report;
-        }
-        if upto >= n_cap {
-            report.stopped = Stopped::Cap;
-            if report.stationary {
-                report.nonstationary.push(format!(
-                    "cap: --collisions-per-particle {} reached before every ratio had a relative standard error <= --target-stderr {}",
-                    settings.collisions_per_particle, settings.target_stderr
-                ));
-            }
-            report.stationary = false;
-            break report;
+        if let Some(report) = verdict(report, settings, upto) {
+            break (report, done);
         }
         upto = ((upto as f64 * CHUNK_GROWTH).ceil() as usize).min(n_cap);
         runs = done.into_iter().map(Some).collect();
     };
     pb.finish_and_clear();
     let mut report = report;
+    if let Some((path, _)) = &ck.checkpoint {
+        let a = Instant::now();
+        checkpoint::save(path, &header, &done)?;
+        report.timings.add("checkpoint", a.elapsed().as_secs_f64());
+    }
     report.wall_seconds = t0.elapsed().as_secs_f64();
     Ok(report)
 }

@@ -26,6 +26,16 @@ pub struct ReplicaOptions {
     /// [`TracerKernel::advance`]) instead of in pairs ([`HostKernel::advance_paired`],
     /// [`TracerKernel::advance_paired`], eq. 2.16). Tests compare the two.
     pub sequential: bool,
+    /// Stop at the first safe point after this instant (between two steps or after a
+    /// sample), with `paused` set, so that the caller can write a checkpoint and continue
+    /// ([`continue_replica`] then gives the same numbers as an unpaused run).
+    pub pause_at: Option<Instant>,
+}
+
+impl ReplicaOptions {
+    fn pause_due(&self) -> bool {
+        self.pause_at.is_some_and(|t| Instant::now() >= t)
+    }
 }
 
 impl Default for ReplicaOptions {
@@ -34,6 +44,7 @@ impl Default for ReplicaOptions {
             remove_drift: true,
             keep_state: false,
             sequential: false,
+            pause_at: None,
         }
     }
 }
@@ -67,6 +78,8 @@ pub struct ReplicaRun {
     pub counters: Counters,
     /// Stopped by an interruption request.
     pub interrupted: bool,
+    /// Stopped at [`ReplicaOptions::pause_at`] before `upto` samples (continue it).
+    pub paused: bool,
     /// Stopped because the state became degenerate (message says why).
     pub failure: Option<String>,
     /// Initial and final state, when asked for.
@@ -74,7 +87,7 @@ pub struct ReplicaRun {
     /// Host particles N2 (for the clock).
     pub hosts: usize,
     /// State to continue from ([`continue_replica`]); dropped by [`ReplicaRun::finish`].
-    carry: Option<Box<Carry>>,
+    pub(super) carry: Option<Box<Carry>>,
 }
 
 /// Number of samples after t = 0 of a run with these settings.
@@ -177,21 +190,36 @@ fn scaled(mut o: Observation, phi2: f64) -> Observation {
 pub const MAINTENANCE_INTERVAL: f64 = 1.0;
 
 /// State a replica carries from one chunk of its run to the next (`--until-stationary`,
-/// dsmc.md §3.1): continuing gives the same numbers as running the whole length at once.
+/// dsmc.md §3.1), and what a checkpoint stores (dsmc.md §5.2): continuing gives the same
+/// numbers as running the whole length at once.
 #[derive(Debug, Clone)]
 pub struct Carry {
-    gas: Gas,
-    rng: FastRng,
-    classes: Option<SpeedClasses>,
+    pub(super) gas: Gas,
+    pub(super) rng: FastRng,
+    pub(super) classes: Option<SpeedClasses>,
     /// Carried time budgets of hosts and tracers.
-    hb: f64,
-    tb: f64,
+    pub(super) hb: f64,
+    pub(super) tb: f64,
     /// Stored T2tr at the last sample, and the virtual factor (eq. 3.7).
-    t0: f64,
-    phi2: f64,
-    prev_host: u64,
-    prev_tracer: u64,
-    steps: u64,
+    pub(super) t0: f64,
+    pub(super) phi2: f64,
+    pub(super) prev_host: u64,
+    pub(super) prev_tracer: u64,
+    pub(super) steps: u64,
+    /// A sampling interval left part-way (interruption or pause between two steps).
+    pub(super) pending: Option<Pending>,
+}
+
+/// The running sums of a sampling interval stopped between two steps: resuming it continues
+/// the same interval with the same numbers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pending {
+    /// Physical time elapsed in the interval (§3.1).
+    pub(super) dt_interval: f64,
+    /// Product of the real rescalings inside the interval.
+    pub(super) lam: f64,
+    /// Host collisions at which the next maintenance pass is due.
+    pub(super) next_maintenance: u64,
 }
 
 impl ReplicaRun {
@@ -228,6 +256,284 @@ pub fn continue_replica(
     }
 }
 
+/// A fresh replica `r` at t = 0: Maxwellian gas from `replica_seed(seed, r)` (eq. 4.1), the
+/// first sample taken.
+fn start(
+    problem: &ImpurityProblem,
+    settings: &DsmcSettings,
+    init: &InitialState,
+    r: usize,
+    opts: &ReplicaOptions,
+    use_classes: bool,
+) -> ReplicaRun {
+    let (n2, n1) = (settings.hosts, settings.impurities);
+    let mut rng = FastRng::new(replica_seed(settings.seed, r));
+    let gas = Gas::new(
+        &problem.host,
+        &problem.impurity,
+        n2,
+        n1,
+        init,
+        opts.remove_drift,
+        &mut rng,
+    );
+    let classes = use_classes.then(|| SpeedClasses::new(&gas.host.v));
+    let first = measure(problem, &gas, 0.0).0;
+    ReplicaRun {
+        series: vec![first],
+        rates: Vec::new(),
+        host: Tally::default(),
+        tracer: Tally::default(),
+        counters: Counters::default(),
+        interrupted: false,
+        paused: false,
+        failure: None,
+        states: opts.keep_state.then(|| (gas.clone(), gas.clone())),
+        hosts: n2,
+        carry: Some(Box::new(Carry {
+            t0: first.host.t_tr,
+            gas,
+            rng,
+            classes,
+            hb: 0.0,
+            tb: 0.0,
+            phi2: 1.0,
+            prev_host: 0,
+            prev_tracer: 0,
+            steps: 0,
+            pending: None,
+        })),
+    }
+}
+
+/// Seconds spent per stage inside one call of [`run`].
+#[derive(Default)]
+struct Times {
+    host: f64,
+    tracer: f64,
+    measure: f64,
+    rescale: f64,
+}
+
+/// How a sampling interval ended.
+enum IntervalEnd {
+    /// The interval's host collisions are done (or the state turned degenerate): sample.
+    Reached,
+    /// Stopped between two steps by an interruption (`true`) or a pause (`false`); the
+    /// interval's sums are in `carry.pending`.
+    Stopped(bool),
+}
+
+/// The collision kernels of a replica and the step sizes (dsmc.md §2, §3.1).
+struct Stepper<'a> {
+    problem: &'a ImpurityProblem,
+    opts: &'a ReplicaOptions,
+    hk: HostKernel,
+    ck: ClassKernel,
+    tk: TracerKernel,
+    /// The paired kernels implement NTC selection (eq. 2.16); the sphere scheme runs
+    /// sequentially.
+    paired: bool,
+    /// N2/2: host collisions per unit of the clock.
+    half: f64,
+    /// Host candidates per step.
+    chunk: f64,
+    maintain_every: u64,
+}
+
+impl Stepper<'_> {
+    fn tracer_step<S: Selector>(&self, c: &mut Carry, h: f64, t: &mut Tally) {
+        if self.paired {
+            self.tk.advance_paired(
+                &mut c.gas.impurity,
+                &c.gas.host,
+                &mut c.rng,
+                &mut c.tb,
+                h,
+                t,
+            )
+        } else {
+            self.tk.advance::<S>(
+                &mut c.gas.impurity,
+                &c.gas.host,
+                &mut c.rng,
+                &mut c.tb,
+                h,
+                t,
+            )
+        }
+    }
+
+    /// One Strang-split step: tracers for half the step, hosts, tracers again. Returns the
+    /// step's physical length.
+    fn step<S: Selector>(
+        &self,
+        c: &mut Carry,
+        host: &mut Tally,
+        tracer: &mut Tally,
+        tm: &mut Times,
+    ) -> f64 {
+        let rate = match &c.classes {
+            Some(cl) => self.ck.rate(cl),
+            None => self.hk.rate_per_bound * HostKernel::bound(&c.gas.host),
+        };
+        let dt = self.chunk / rate;
+        let a = Instant::now();
+        self.tracer_step::<S>(c, 0.5 * dt, tracer);
+        let b = Instant::now();
+        match c.classes.as_mut() {
+            Some(cl) => self
+                .ck
+                .advance(&mut c.gas.host, cl, &mut c.rng, &mut c.hb, dt, host),
+            None if self.paired => {
+                self.hk
+                    .advance_paired(&mut c.gas.host, &mut c.rng, &mut c.hb, dt, host)
+            }
+            None => self
+                .hk
+                .advance::<S>(&mut c.gas.host, &mut c.rng, &mut c.hb, dt, host),
+        }
+        let cc = Instant::now();
+        self.tracer_step::<S>(c, 0.5 * dt, tracer);
+        let d = Instant::now();
+        tm.tracer += (b - a).as_secs_f64() + (d - cc).as_secs_f64();
+        tm.host += (cc - b).as_secs_f64();
+        dt
+    }
+
+    /// §3.1: speed bounds re-tightened, and the stored velocities rescaled when their T2tr has
+    /// left `[RESCALE_BELOW, RESCALE_ABOVE]`, inside long intervals. False on a degenerate
+    /// state (the sample that follows reports it).
+    fn maintain(&self, c: &mut Carry, p: &mut Pending) -> bool {
+        let (obs, hv, iv) = measure(self.problem, &c.gas, 0.0);
+        if !finite(&obs) {
+            return false;
+        }
+        if (RESCALE_BELOW..=RESCALE_ABOVE).contains(&obs.host.t_tr) {
+            c.gas.host.vmax2 = hv;
+            c.gas.impurity.vmax2 = iv;
+            if let Some(cl) = c.classes.as_mut() {
+                cl.set_vmax2(c.gas.host.vmax2);
+            }
+        } else {
+            let (lambda, _) = c
+                .gas
+                .rescale(self.problem.host.mass, self.opts.remove_drift);
+            p.lam *= lambda;
+            c.hb /= lambda;
+            c.tb /= lambda;
+            if let Some(cl) = c.classes.as_mut() {
+                cl.sort(&c.gas.host.v);
+            }
+        }
+        true
+    }
+
+    /// Steps until `target` host collisions (sample `k`'s), continuing `carry.pending` if the
+    /// interval was left part-way; stops between steps on an interruption or a due pause.
+    fn interval<S: Selector>(
+        &self,
+        run: &mut ReplicaRun,
+        c: &mut Carry,
+        target: u64,
+        tm: &mut Times,
+    ) -> IntervalEnd {
+        let (host, tracer) = (&mut run.host, &mut run.tracer);
+        let mut p = c.pending.take().unwrap_or(Pending {
+            dt_interval: 0.0,
+            lam: 1.0,
+            next_maintenance: host.accepted + self.maintain_every,
+        });
+        while host.accepted < target {
+            let dt = self.step::<S>(c, host, tracer, tm);
+            p.dt_interval += dt * p.lam;
+            c.steps += 1;
+            if host.accepted >= p.next_maintenance && host.accepted < target {
+                let a = Instant::now();
+                p.next_maintenance = host.accepted + self.maintain_every;
+                let ok = self.maintain(c, &mut p);
+                tm.rescale += a.elapsed().as_secs_f64();
+                if !ok {
+                    break;
+                }
+            }
+            if c.steps % 64 == 0 {
+                let stop = crate::interrupt::requested();
+                if stop || self.opts.pause_due() {
+                    c.pending = Some(p);
+                    return IntervalEnd::Stopped(stop);
+                }
+            }
+        }
+        c.pending = Some(p);
+        IntervalEnd::Reached
+    }
+
+    /// Sample at the end of an interval: measure, the interval's rates (eqs. 3.4-3.6), the
+    /// common rescaling (virtual, eq. 3.7, or real, eqs. 3.2-3.3). False on a degenerate state
+    /// (`run.failure` says why).
+    fn sample(&self, run: &mut ReplicaRun, c: &mut Carry, n1: usize, tm: &mut Times) -> bool {
+        let p = c.pending.take().expect("an interval to end");
+        let a = Instant::now();
+        let (obs, host_vmax2, impurity_vmax2) =
+            measure(self.problem, &c.gas, run.host.accepted as f64 / self.half);
+        tm.measure += a.elapsed().as_secs_f64();
+        if !finite(&obs) {
+            run.failure = Some(format!(
+                "degenerate state at t = {:.3} collisions per particle (T2tr = {}, T2rot = {}, T1tr = {}, T1rot = {})",
+                obs.time, obs.host.t_tr, obs.host.t_rot, obs.impurity.t_tr, obs.impurity.t_rot
+            ));
+            return false;
+        }
+        let ds = (run.host.accepted - c.prev_host) as f64 / self.half;
+        let ds1 = if n1 > 0 {
+            (run.tracer.accepted - c.prev_tracer) as f64 / n1 as f64
+        } else {
+            f64::NAN
+        };
+        let l2 = p.lam * p.lam;
+        let t1 = obs.host.t_tr;
+        run.rates.push(interval_rates(
+            obs.time,
+            c.t0,
+            t1 / l2,
+            p.dt_interval,
+            ds,
+            ds1,
+        ));
+        run.series.push(scaled(obs, c.phi2 / l2));
+        c.prev_host = run.host.accepted;
+        c.prev_tracer = run.tracer.accepted;
+        let a = Instant::now();
+        if (RESCALE_BELOW..=RESCALE_ABOVE).contains(&t1) {
+            // virtual rescaling (eq. 3.7): reported units follow T2tr = 1 after each sample;
+            // the speed bounds are re-tightened to the exact maxima found by the sample's pass
+            // (eq. 2.3)
+            c.t0 = t1;
+            c.phi2 = 1.0 / t1;
+            c.gas.host.vmax2 = host_vmax2;
+            c.gas.impurity.vmax2 = impurity_vmax2;
+            if let Some(cl) = c.classes.as_mut() {
+                cl.set_vmax2(c.gas.host.vmax2);
+            }
+        } else {
+            let (lambda, t_after) = c
+                .gas
+                .rescale(self.problem.host.mass, self.opts.remove_drift);
+            c.t0 = t_after;
+            c.phi2 = 1.0 / t_after;
+            // carried budgets are physical times: rates scale with lambda, times with 1/lambda
+            c.hb /= lambda;
+            c.tb /= lambda;
+            if let Some(cl) = c.classes.as_mut() {
+                cl.sort(&c.gas.host.v);
+            }
+        }
+        tm.rescale += a.elapsed().as_secs_f64();
+        true
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
 fn run<S: Selector>(
     problem: &ImpurityProblem,
@@ -244,201 +550,58 @@ fn run<S: Selector>(
     let (n2, n1) = (settings.hosts, settings.impurities);
     let mut run = match prev {
         Some(p) if p.carry.is_some() => p,
-        _ => {
-            let mut rng = FastRng::new(replica_seed(settings.seed, r));
-            let gas = Gas::new(
-                &problem.host,
-                &problem.impurity,
-                n2,
-                n1,
-                init,
-                opts.remove_drift,
-                &mut rng,
-            );
-            let classes = use_classes.then(|| SpeedClasses::new(&gas.host.v));
-            let first = measure(problem, &gas, 0.0).0;
-            ReplicaRun {
-                series: vec![first],
-                rates: Vec::new(),
-                host: Tally::default(),
-                tracer: Tally::default(),
-                counters: Counters::default(),
-                interrupted: false,
-                failure: None,
-                states: opts.keep_state.then(|| (gas.clone(), gas.clone())),
-                hosts: n2,
-                carry: Some(Box::new(Carry {
-                    t0: first.host.t_tr,
-                    gas,
-                    rng,
-                    classes,
-                    hb: 0.0,
-                    tb: 0.0,
-                    phi2: 1.0,
-                    prev_host: 0,
-                    prev_tracer: 0,
-                    steps: 0,
-                })),
-            }
-        }
+        _ => start(problem, settings, init, r, opts, use_classes),
     };
-    let mut carry = *run.carry.take().expect("a carry to continue from");
+    let mut carry = run.carry.take().expect("a carry to continue from");
     run.interrupted = false;
-    let Carry {
-        gas,
-        rng,
-        classes,
-        hb,
-        tb,
-        t0,
-        phi2,
-        prev_host,
-        prev_tracer,
-        steps,
-    } = &mut carry;
-    let (host, tracer) = (&mut run.host, &mut run.tracer);
-    let hk = HostKernel::new(problem, n2, S::CANDIDATE_FACTOR);
-    let ck = ClassKernel::new(problem, n2);
-    let tk = TracerKernel::new(problem, n1, S::CANDIDATE_FACTOR);
-    // the paired kernels implement NTC selection (eq. 2.16); the sphere scheme runs sequentially
-    let paired = !opts.sequential && S::CANDIDATE_FACTOR == 1.0;
-    let tracer_step = |gas: &mut Gas, rng: &mut FastRng, tb: &mut f64, h: f64, t: &mut Tally| {
-        if paired {
-            tk.advance_paired(&mut gas.impurity, &gas.host, rng, tb, h, t)
-        } else {
-            tk.advance::<S>(&mut gas.impurity, &gas.host, rng, tb, h, t)
-        }
-    };
+    run.paused = false;
     let half = n2 as f64 / 2.0;
-    let chunk = (n2 / 16).max(16) as f64; // host candidates per step
-    let maintain_every = ((MAINTENANCE_INTERVAL * half).ceil() as u64).max(1);
+    let st = Stepper {
+        problem,
+        opts,
+        hk: HostKernel::new(problem, n2, S::CANDIDATE_FACTOR),
+        ck: ClassKernel::new(problem, n2),
+        tk: TracerKernel::new(problem, n1, S::CANDIDATE_FACTOR),
+        paired: !opts.sequential && S::CANDIDATE_FACTOR == 1.0,
+        half,
+        chunk: (n2 / 16).max(16) as f64,
+        maintain_every: ((MAINTENANCE_INTERVAL * half).ceil() as u64).max(1),
+    };
     run.series
         .reserve(upto.saturating_sub(run.series.len() - 1));
-    let (mut t_host, mut t_tracer, mut t_measure, mut t_rescale) = (0.0, 0.0, 0.0, 0.0);
+    let mut tm = Times::default();
     run.counters.add("init", t_start.elapsed().as_secs_f64());
-    'samples: for k in run.series.len()..=upto {
+    for k in run.series.len()..=upto {
         let target = (k as f64 * settings.sample_interval * half).ceil() as u64;
-        let mut dt_interval = 0.0;
-        // product of the real rescalings inside this interval (§3.1)
-        let mut lam = 1.0;
-        let mut next_maintenance = host.accepted + maintain_every;
-        while host.accepted < target {
-            let rate = match &classes {
-                Some(c) => ck.rate(c),
-                None => hk.rate_per_bound * HostKernel::bound(&gas.host),
-            };
-            let dt = chunk / rate;
-            let a = Instant::now();
-            tracer_step(gas, rng, tb, 0.5 * dt, tracer);
-            let b = Instant::now();
-            match classes {
-                Some(c) => ck.advance(&mut gas.host, c, rng, hb, dt, host),
-                None if paired => hk.advance_paired(&mut gas.host, rng, hb, dt, host),
-                None => hk.advance::<S>(&mut gas.host, rng, hb, dt, host),
-            }
-            let c = Instant::now();
-            tracer_step(gas, rng, tb, 0.5 * dt, tracer);
-            let d = Instant::now();
-            t_tracer += (b - a).as_secs_f64() + (d - c).as_secs_f64();
-            t_host += (c - b).as_secs_f64();
-            dt_interval += dt * lam;
-            *steps += 1;
-            if *steps % 64 == 0 && crate::interrupt::requested() {
-                run.interrupted = true;
-                break 'samples;
-            }
-            if host.accepted >= next_maintenance && host.accepted < target {
-                // §3.1: bounds and scale kept fresh inside long intervals
-                let a = Instant::now();
-                next_maintenance = host.accepted + maintain_every;
-                let (obs, hv, iv) = measure(problem, gas, 0.0);
-                if !finite(&obs) {
-                    break;
-                }
-                if (RESCALE_BELOW..=RESCALE_ABOVE).contains(&obs.host.t_tr) {
-                    gas.host.vmax2 = hv;
-                    gas.impurity.vmax2 = iv;
-                    if let Some(c) = classes.as_mut() {
-                        c.set_vmax2(gas.host.vmax2);
-                    }
-                } else {
-                    let (lambda, _) = gas.rescale(problem.host.mass, opts.remove_drift);
-                    lam *= lambda;
-                    *hb /= lambda;
-                    *tb /= lambda;
-                    if let Some(c) = classes.as_mut() {
-                        c.sort(&gas.host.v);
-                    }
-                }
-                t_rescale += a.elapsed().as_secs_f64();
-            }
-        }
-        let a = Instant::now();
-        let (obs, host_vmax2, impurity_vmax2) = measure(problem, gas, host.accepted as f64 / half);
-        t_measure += a.elapsed().as_secs_f64();
-        if !finite(&obs) {
-            run.failure = Some(format!(
-                "degenerate state at t = {:.3} collisions per particle (T2tr = {}, T2rot = {}, T1tr = {}, T1rot = {})",
-                obs.time, obs.host.t_tr, obs.host.t_rot, obs.impurity.t_tr, obs.impurity.t_rot
-            ));
+        if let IntervalEnd::Stopped(interrupted) =
+            st.interval::<S>(&mut run, &mut carry, target, &mut tm)
+        {
+            run.interrupted = interrupted;
+            run.paused = !interrupted;
             break;
         }
-        let ds = (host.accepted - *prev_host) as f64 / half;
-        let ds1 = if n1 > 0 {
-            (tracer.accepted - *prev_tracer) as f64 / n1 as f64
-        } else {
-            f64::NAN
-        };
-        let l2 = lam * lam;
-        run.rates.push(interval_rates(
-            obs.time,
-            *t0,
-            obs.host.t_tr / l2,
-            dt_interval,
-            ds,
-            ds1,
-        ));
-        let t1 = obs.host.t_tr;
-        run.series.push(scaled(obs, *phi2 / l2));
-        *prev_host = host.accepted;
-        *prev_tracer = tracer.accepted;
-        let a = Instant::now();
-        if (RESCALE_BELOW..=RESCALE_ABOVE).contains(&t1) {
-            // virtual rescaling (eq. 3.7): reported units follow T2tr = 1 after each sample;
-            // the speed bounds are re-tightened to the exact maxima found by the sample's pass
-            // (eq. 2.3)
-            *t0 = t1;
-            *phi2 = 1.0 / t1;
-            gas.host.vmax2 = host_vmax2;
-            gas.impurity.vmax2 = impurity_vmax2;
-            if let Some(c) = classes.as_mut() {
-                c.set_vmax2(gas.host.vmax2);
-            }
-        } else {
-            let (lambda, t_after) = gas.rescale(problem.host.mass, opts.remove_drift);
-            *t0 = t_after;
-            *phi2 = 1.0 / t_after;
-            // carried budgets are physical times: rates scale with lambda, times with 1/lambda
-            *hb /= lambda;
-            *tb /= lambda;
-            if let Some(c) = classes.as_mut() {
-                c.sort(&gas.host.v);
-            }
+        if !st.sample(&mut run, &mut carry, n1, &mut tm) {
+            break;
         }
-        t_rescale += a.elapsed().as_secs_f64();
         on_sample();
-        if crate::interrupt::requested() {
-            run.interrupted = k < upto;
-            break;
+        if k < upto {
+            if crate::interrupt::requested() {
+                run.interrupted = true;
+                break;
+            }
+            if opts.pause_due() {
+                run.paused = true;
+                break;
+            }
         }
     }
-    run.counters.add("host_collisions", t_host);
-    run.counters.add("tracer_collisions", t_tracer);
-    run.counters.add("measure", t_measure);
-    run.counters.add("rescale", t_rescale);
-    if let Some(st) = run.states.as_mut() {
-        st.1 = carry.gas.clone();
+    run.counters.add("host_collisions", tm.host);
+    run.counters.add("tracer_collisions", tm.tracer);
+    run.counters.add("measure", tm.measure);
+    run.counters.add("rescale", tm.rescale);
+    if let Some(states) = run.states.as_mut() {
+        states.1 = carry.gas.clone();
     }
-    run.carry = Some(Box::new(carry));
+    run.carry = Some(carry);
     run
 }

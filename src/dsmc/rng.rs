@@ -29,6 +29,30 @@ impl FastRng {
         FastRng(Xoshiro256PlusPlus::seed_from_u64(seed))
     }
 
+    /// The generator's full state (checkpoints, dsmc.md §5.2), through the crate's serde
+    /// representation (`{"s": [u64; 4]}`): integers, so exact.
+    pub fn state(&self) -> [u64; 4] {
+        let v = serde_json::to_value(&self.0).unwrap_or_default();
+        let mut s = [0u64; 4];
+        if let Some(a) = v.get("s").and_then(|a| a.as_array()) {
+            for (k, x) in a.iter().enumerate().take(4) {
+                s[k] = x.as_u64().unwrap_or(0);
+            }
+        }
+        s
+    }
+
+    /// The generator in state `s` ([`FastRng::state`]); `None` for the all-zero state, which
+    /// xoshiro never reaches.
+    pub fn from_state(s: [u64; 4]) -> Option<Self> {
+        if s == [0; 4] {
+            return None;
+        }
+        serde_json::from_value(serde_json::json!({ "s": s }))
+            .ok()
+            .map(FastRng)
+    }
+
     /// Raw 64 random bits.
     #[inline(always)]
     pub fn next_u64(&mut self) -> u64 {
@@ -157,6 +181,18 @@ impl FastRng {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn state_round_trips_and_continues_the_same_stream() {
+        let mut a = FastRng::new(9);
+        a.next_u64();
+        let mut b = FastRng::from_state(a.state()).unwrap();
+        assert_ne!(a.state(), [0; 4]);
+        for _ in 0..100 {
+            assert_eq!(a.next_u64(), b.next_u64());
+        }
+        assert!(FastRng::from_state([0; 4]).is_none());
+    }
 
     #[test]
     fn replica_seeds_differ_and_are_stable() {

@@ -4,6 +4,7 @@
 //! output ([`format`]).
 
 mod atomic;
+pub mod checkpoint_file;
 pub mod format;
 mod paths;
 mod progress;
