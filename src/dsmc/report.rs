@@ -150,6 +150,72 @@ fn mean_rates(rs: &[&IntervalRates]) -> IntervalRates {
     }
 }
 
+/// The replicas to pool (dsmc.md §5): an interruption may leave replicas of different
+/// lengths; those with at least half the samples of the longest are pooled, the others are
+/// reported, not averaged in.
+fn poolable(all_runs: &[ReplicaRun]) -> Vec<&ReplicaRun> {
+    let longest = all_runs.iter().map(|r| r.series.len()).max().unwrap_or(0);
+    all_runs
+        .iter()
+        .filter(|r| r.series.len() >= 2 && 2 * r.series.len() >= longest)
+        .collect()
+}
+
+/// Replica-averaged series of samples and interval rates (over the common length).
+fn averaged_series(runs: &[&ReplicaRun]) -> (Vec<Observation>, Vec<IntervalRates>) {
+    let len = runs.iter().map(|r| r.series.len()).min().unwrap_or(0);
+    let s = (0..len)
+        .map(|k| mean_observation(&runs.iter().map(|r| &r.series[k]).collect::<Vec<_>>()))
+        .collect();
+    let lr = runs.iter().map(|r| r.rates.len()).min().unwrap_or(0);
+    let sr = (0..lr)
+        .map(|k| mean_rates(&runs.iter().map(|r| &r.rates[k]).collect::<Vec<_>>()))
+        .collect();
+    (s, sr)
+}
+
+/// Sums of the tallies over all replicas.
+struct Totals {
+    host_collisions: u64,
+    impurity_collisions: u64,
+    candidates: u64,
+    host_rollbacks: u64,
+    impurity_rollbacks: u64,
+    /// Collisions per particle actually done (not the last sample's time: an interruption
+    /// stops mid-interval), least and most over replicas.
+    reached: f64,
+    max_reached: f64,
+}
+
+fn totals(all_runs: &[ReplicaRun]) -> Totals {
+    let sum = |f: fn(&ReplicaRun) -> u64| all_runs.iter().map(f).sum::<u64>();
+    let reached = all_runs
+        .iter()
+        .map(|r| r.collisions_per_particle())
+        .fold(f64::INFINITY, f64::min);
+    Totals {
+        host_collisions: sum(|r| r.host.accepted),
+        impurity_collisions: sum(|r| r.tracer.accepted),
+        candidates: sum(|r| r.host.candidates + r.tracer.candidates),
+        host_rollbacks: sum(|r| r.host.rollbacks),
+        impurity_rollbacks: sum(|r| r.tracer.rollbacks),
+        reached: if reached.is_finite() { reached } else { 0.0 },
+        max_reached: all_runs
+            .iter()
+            .map(|r| r.collisions_per_particle())
+            .fold(0.0, f64::max),
+    }
+}
+
+/// One line per quantity that is not stationary, naming it and why.
+fn nonstationary(named: &[(&str, &Estimate)]) -> Vec<String> {
+    named
+        .iter()
+        .filter(|(_, e)| !e.stationary)
+        .map(|(name, e)| format!("{name}: {}", e.reason.clone().unwrap_or_default()))
+        .collect()
+}
+
 /// Analyse the replicas of a finished (or interrupted) run.
 pub fn build(
     all_runs: &[ReplicaRun],
@@ -160,33 +226,22 @@ pub fn build(
 ) -> DsmcReport {
     let t0 = std::time::Instant::now();
     let has_imp = impurities > 0;
-    // an interruption may leave replicas of different lengths: pool those with at least half
-    // the samples of the longest (dsmc.md §5); the others are reported, not averaged in
-    let longest = all_runs.iter().map(|r| r.series.len()).max().unwrap_or(0);
-    let runs: Vec<&ReplicaRun> = all_runs
-        .iter()
-        .filter(|r| r.series.len() >= 2 && 2 * r.series.len() >= longest)
-        .collect();
+    let runs = poolable(all_runs);
     let runs = runs.as_slice();
-    let short_replicas = all_runs.len() - runs.len();
-    let theta = estimate(runs, interval, |r| {
-        r.series.iter().map(|o| o.theta()).collect()
-    });
-    let zeta = estimate(runs, interval, |r| r.rates.iter().map(|x| x.zeta).collect());
-    let nu_host = estimate(runs, interval, |r| {
-        r.rates.iter().map(|x| x.nu_host).collect()
-    });
+    let of_series = |f: fn(&Observation) -> f64| {
+        estimate(runs, interval, move |r| r.series.iter().map(f).collect())
+    };
+    let of_rates = |f: fn(&IntervalRates) -> f64| {
+        estimate(runs, interval, move |r| r.rates.iter().map(f).collect())
+    };
+    let theta = of_series(|o| o.theta());
+    let zeta = of_rates(|x| x.zeta);
+    let nu_host = of_rates(|x| x.nu_host);
     let (tau_tr, tau_rot, nu_imp) = if has_imp {
         (
-            estimate(runs, interval, |r| {
-                r.series.iter().map(|o| o.tau_tr()).collect()
-            }),
-            estimate(runs, interval, |r| {
-                r.series.iter().map(|o| o.tau_rot()).collect()
-            }),
-            estimate(runs, interval, |r| {
-                r.rates.iter().map(|x| x.nu_impurity).collect()
-            }),
+            of_series(|o| o.tau_tr()),
+            of_series(|o| o.tau_rot()),
+            of_rates(|x| x.nu_impurity),
         )
     } else {
         (
@@ -201,28 +256,13 @@ pub fn build(
     } else {
         CumulantEstimates::missing("no impurities")
     };
-    let mut nonstationary = Vec::new();
-    let mut check = |name: &str, e: &Estimate| {
-        if !e.stationary {
-            nonstationary.push(format!("{name}: {}", e.reason.clone().unwrap_or_default()));
-        }
-    };
-    check("theta", &theta);
-    check("zeta", &zeta);
+    let mut named = vec![("theta", &theta), ("zeta", &zeta)];
     if has_imp {
-        check("tau_tr", &tau_tr);
-        check("tau_rot", &tau_rot);
+        named.extend([("tau_tr", &tau_tr), ("tau_rot", &tau_rot)]);
     }
+    let nonstationary = nonstationary(&named);
     let (series, series_rates) = if keep_series {
-        let len = runs.iter().map(|r| r.series.len()).min().unwrap_or(0);
-        let s = (0..len)
-            .map(|k| mean_observation(&runs.iter().map(|r| &r.series[k]).collect::<Vec<_>>()))
-            .collect();
-        let lr = runs.iter().map(|r| r.rates.len()).min().unwrap_or(0);
-        let sr = (0..lr)
-            .map(|k| mean_rates(&runs.iter().map(|r| &r.rates[k]).collect::<Vec<_>>()))
-            .collect();
-        (s, sr)
+        averaged_series(runs)
     } else {
         (Vec::new(), Vec::new())
     };
@@ -230,23 +270,8 @@ pub fn build(
     for r in all_runs {
         timings.merge(&r.counters);
     }
-    let host_collisions: u64 = all_runs.iter().map(|r| r.host.accepted).sum();
-    let impurity_collisions: u64 = all_runs.iter().map(|r| r.tracer.accepted).sum();
-    let candidates = all_runs
-        .iter()
-        .map(|r| r.host.candidates + r.tracer.candidates)
-        .sum();
-    let host_rollbacks = all_runs.iter().map(|r| r.host.rollbacks).sum();
-    let impurity_rollbacks = all_runs.iter().map(|r| r.tracer.rollbacks).sum();
-    // collisions actually done (not the last sample's time: an interruption stops mid-interval)
-    let reached = all_runs
-        .iter()
-        .map(|r| r.collisions_per_particle())
-        .fold(f64::INFINITY, f64::min);
-    let max_reached = all_runs
-        .iter()
-        .map(|r| r.collisions_per_particle())
-        .fold(0.0, f64::max);
+    let t = totals(all_runs);
+    let interrupted = all_runs.iter().any(|r| r.interrupted);
     timings.add("analysis", t0.elapsed().as_secs_f64());
     DsmcReport {
         stationary: nonstationary.is_empty(),
@@ -263,25 +288,25 @@ pub fn build(
             host: nu_host,
             impurity: nu_imp,
         },
-        collisions: host_collisions + impurity_collisions,
-        host_collisions,
-        impurity_collisions,
-        candidates,
-        host_rollbacks,
-        impurity_rollbacks,
-        collisions_per_particle: if reached.is_finite() { reached } else { 0.0 },
+        collisions: t.host_collisions + t.impurity_collisions,
+        host_collisions: t.host_collisions,
+        impurity_collisions: t.impurity_collisions,
+        candidates: t.candidates,
+        host_rollbacks: t.host_rollbacks,
+        impurity_rollbacks: t.impurity_rollbacks,
+        collisions_per_particle: t.reached,
         replicas: all_runs.len(),
         replicas_pooled: runs.len(),
-        short_replicas,
-        max_collisions_per_particle: max_reached,
-        stopped: if all_runs.iter().any(|r| r.interrupted) {
+        short_replicas: all_runs.len() - runs.len(),
+        max_collisions_per_particle: t.max_reached,
+        stopped: if interrupted {
             Stopped::Interrupted
         } else {
             Stopped::Length
         },
         wall_seconds,
         timings,
-        interrupted: all_runs.iter().any(|r| r.interrupted),
+        interrupted,
         series,
         series_rates,
     }

@@ -96,7 +96,13 @@ pub fn corrupt(path: &Path, what: &str) -> Error {
 /// Read `path` and check its framing: kind and version, completeness, checksum. Returns the
 /// body after the magic, without checksum and end marker.
 pub fn read(path: &Path, kind: &Kind) -> Result<Vec<u8>> {
-    let b = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let b = std::fs::read(path).map_err(|e| match e.kind() {
+        std::io::ErrorKind::NotFound => Error::InvalidInput(format!(
+            "{}: no such checkpoint file (--resume FILE)",
+            path.display()
+        )),
+        _ => Error::io(path, e),
+    })?;
     let bad = |what: String| Error::InvalidInput(format!("{}: {what}", path.display()));
     if b.len() < 8 || &b[..7] != kind.prefix {
         return Err(bad(format!(
