@@ -92,7 +92,7 @@ fn series_file_has_provenance_header_and_one_row_per_sample() {
     );
     let text = std::fs::read_to_string(&path).unwrap();
     let lines: Vec<&str> = text.lines().collect();
-    assert!(lines[0].starts_with("# {") && lines[0].contains("\"command\":\"dsmc\""));
+    assert!(lines[0].starts_with("# provenance: {") && lines[0].contains("\"command\":\"dsmc\""));
     assert!(lines[1].starts_with("time,theta,tau_tr,tau_rot"));
     assert_eq!(lines.len(), 2 + 31);
     let first: Vec<f64> = lines[2]

@@ -68,6 +68,20 @@ fn json_has_the_dsmc_keys_and_the_md_keys() {
     let text = std::fs::read_to_string(&csv).unwrap();
     assert!(text.starts_with("# provenance: {"));
     assert_eq!(text.lines().count(), 2 + 9, "samples at 0, 0.5, ..., 4");
+    // the one series layout of both simulators (the observer's columns, then MD's own)
+    let header: Vec<&str> = text.lines().nth(1).unwrap().split(',').collect();
+    let observed = roughgas::observe::OBSERVATION_COLUMNS;
+    assert_eq!(&header[..observed.len()], &observed[..]);
+    assert_eq!(
+        &header[observed.len()..],
+        &["flow_fraction", "density_ratio", "elapsed"]
+    );
+    let row: Vec<&str> = text.lines().nth(2).unwrap().split(',').collect();
+    assert_eq!(row.len(), header.len());
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    assert_eq!(row[col("time")], "0");
+    assert!(row[col("T2tr")].parse::<f64>().unwrap() > 0.0);
+    assert!(!text.contains("NaN"));
 }
 
 #[test]

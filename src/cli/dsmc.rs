@@ -355,7 +355,7 @@ fn theory_values(problem: &ImpurityProblem) -> Value {
 fn write_series(path: &std::path::Path, r: &DsmcReport, provenance: &Value) -> Result<()> {
     let mut f = crate::io::AtomicFile::create(path)?;
     let io = |e| Error::io(path, e);
-    writeln!(f, "# {provenance}").map_err(io)?;
+    write!(f, "{}", crate::provenance::csv_comment(provenance)).map_err(io)?;
     crate::observe::write_series(
         &mut f,
         &r.series,

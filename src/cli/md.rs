@@ -156,42 +156,27 @@ pub fn report_json(
     v
 }
 
+/// The sampled series through the one observer writer (the DSMC layout, observables.md §3),
+/// then MD's homogeneity diagnostics and the wall seconds at each sample.
 fn write_series(path: &std::path::Path, r: &MdReport, prov: &serde_json::Value) -> Result<()> {
     let mut f = crate::io::AtomicFile::create(path)?;
     let io = |e| Error::io(path, e);
-    writeln!(f, "# provenance: {prov}").map_err(io)?;
-    writeln!(
-        f,
-        "time,t2_tr,t2_rot,t1_tr,t1_rot,theta,tau_tr,tau_rot,a20_2,a02_2,a11_2,a20_1,a02_1,a11_1,ln_scale,flow_fraction,density_ratio,elapsed"
+    write!(f, "{}", crate::provenance::csv_comment(prov)).map_err(io)?;
+    let obs: Vec<crate::observe::Observation> = r.series.iter().map(|x| x.observation).collect();
+    crate::observe::write_series(
+        &mut f,
+        &obs,
+        &["flow_fraction", "density_ratio", "elapsed"],
+        |k| {
+            let x = &r.series[k];
+            vec![
+                Some(x.homogeneity.flow_fraction),
+                Some(x.homogeneity.density_ratio),
+                Some(x.elapsed),
+            ]
+        },
     )
     .map_err(io)?;
-    for x in &r.series {
-        let o = &x.observation;
-        let (h, i) = (&o.host, &o.impurity);
-        writeln!(
-            f,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            o.time,
-            h.t_tr,
-            h.t_rot,
-            i.t_tr,
-            i.t_rot,
-            o.theta(),
-            o.tau_tr(),
-            o.tau_rot(),
-            h.cumulants.a20,
-            h.cumulants.a02,
-            h.cumulants.a11,
-            i.cumulants.a20,
-            i.cumulants.a02,
-            i.cumulants.a11,
-            o.ln_scale,
-            x.homogeneity.flow_fraction,
-            x.homogeneity.density_ratio,
-            x.elapsed
-        )
-        .map_err(io)?;
-    }
     f.commit()
 }
 

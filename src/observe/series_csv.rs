@@ -28,6 +28,16 @@ pub const OBSERVATION_COLUMNS: [&str; 18] = [
     "n_impurity",
 ];
 
+/// A value as a cell: the shortest round-trip form, empty when not finite (a ratio without
+/// impurities, `tau_rot` where it is undefined): never `NaN` in a file.
+fn cell(x: f64) -> String {
+    if x.is_finite() {
+        x.to_string()
+    } else {
+        String::new()
+    }
+}
+
 /// Write the header and one row per observation; `extra_columns` follow the observation
 /// columns and `extra(k)` gives row `k`'s values (`None`: empty cell).
 pub fn write_series<W: Write>(
@@ -61,14 +71,12 @@ pub fn write_series<W: Write>(
             o.ln_scale,
             i.n as f64,
         ];
-        let mut row: Vec<String> = c.iter().map(|x| x.to_string()).collect();
+        let mut row: Vec<String> = c.iter().map(|&x| cell(x)).collect();
         let ex = extra(k);
-        row.extend((0..extra_columns.len()).map(|j| {
-            ex.get(j)
-                .copied()
-                .flatten()
-                .map_or(String::new(), |x| x.to_string())
-        }));
+        row.extend(
+            (0..extra_columns.len())
+                .map(|j| ex.get(j).copied().flatten().map_or(String::new(), cell)),
+        );
         writeln!(w, "{}", row.join(","))?;
     }
     Ok(())
@@ -104,5 +112,10 @@ mod tests {
         assert_eq!(row0[col("b_host")], "-0.25");
         assert_eq!(row0[col("zeta")], "");
         assert_eq!(row1[col("zeta")], "3");
+        // no impurities: their ratios are empty cells, never NaN
+        let mut out = Vec::new();
+        write_series(&mut out, &[Observation::default()], &[], |_| vec![]).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        assert!(!text.contains("NaN") && !text.contains("inf"), "{text}");
     }
 }
