@@ -175,3 +175,59 @@ fn bad_flags_exit_2_naming_the_flag() {
         assert!(out.stdout.is_empty(), "{args:?} printed to stdout");
     }
 }
+
+/// The human summary prints significant digits: a huge theory ratio (tau_rot ~ 1e3 and more
+/// above sigma1/sigma2 = 2) is not a 25-digit fixed number, nothing prints as `0.000000`,
+/// missing values are `n/a`, never NaN.
+#[test]
+fn human_summary_prints_significant_digits_and_no_nan() {
+    let out = roughgas()
+        .args(["dsmc", "--hosts", "300", "--impurities", "0"])
+        .args([
+            "--collisions-per-particle",
+            "10",
+            "--replicas",
+            "1",
+            "--quiet",
+        ])
+        .args([
+            "--size-ratio",
+            "3",
+            "--mass-ratio",
+            "27",
+            "--beta12",
+            "-0.999",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("stationary: ") && text.contains("Maxwellian theory"));
+    for bad in ["NaN", "0.000000", "000000."] {
+        assert!(!text.contains(bad), "`{bad}` in:\n{text}");
+    }
+    let tau = text.lines().find(|l| l.starts_with("tau_tr")).unwrap();
+    assert!(tau.contains("n/a"), "{tau}");
+    // every number on the theory rows has at most 6 significant digits
+    for line in text
+        .lines()
+        .filter(|l| l.starts_with("tau_") || l.starts_with("theta"))
+    {
+        for w in line.split_whitespace() {
+            let digits = w
+                .split('e')
+                .next()
+                .unwrap()
+                .chars()
+                .filter(|c| c.is_ascii_digit())
+                .count();
+            if w.parse::<f64>().is_ok() {
+                assert!(digits <= 7, "{w} in {line}");
+            }
+        }
+    }
+}

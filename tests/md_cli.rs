@@ -289,3 +289,28 @@ fn mixture_concentration_sets_the_impurities() {
     assert_eq!(v["concentration"], 0.2);
     assert!(v["collisions_by_pair"]["host_feedback"].as_u64().unwrap() > 0);
 }
+
+/// The human summary (issue 14): the theory column and a `stationary:` line as in DSMC, `n/a`
+/// (never NaN) for ratios without impurities, significant digits (no `0.000000`).
+#[test]
+fn human_summary_has_theory_stationary_line_and_no_nan() {
+    let out = md(&[
+        "--hosts",
+        "400",
+        "--impurities",
+        "0",
+        "--collisions-per-particle",
+        "4",
+        "--quiet",
+    ]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("Maxwellian theory"), "{text}");
+    assert!(text.contains("stationary: "), "{text}");
+    let tau = text.lines().find(|l| l.starts_with("tau_tr")).unwrap();
+    assert!(tau.contains("n/a"), "{tau}");
+    for bad in ["NaN", "inf", "0.000000", "e+"] {
+        assert!(!text.contains(bad), "`{bad}` in:\n{text}");
+    }
+    assert!(!text.contains("tau_tr: no impurities"), "{text}");
+}

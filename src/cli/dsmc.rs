@@ -3,6 +3,7 @@
 
 use crate::cli::PhysicsArgs;
 use crate::dsmc::{self, DsmcReport, DsmcSettings, InitialState, RunOptions, Selection};
+use crate::io::format as num;
 use crate::model::ImpurityProblem;
 use crate::{Error, Result};
 use clap::{Args, ValueEnum};
@@ -224,15 +225,14 @@ fn run_mixture(
         ("tau_rot= T1rot/T2rot", &r.tau_rot, tb.map(|b| b.tau_rot)),
     ] {
         println!(
-            "{name}: {:.5} +- {:.5}{}   theory {}",
-            e.mean,
-            e.stderr,
+            "{name}: {}{}   theory {}",
+            num::pm(e.mean, e.stderr),
             if e.stationary {
                 ""
             } else {
                 " (not stationary)"
             },
-            t.map_or("-".into(), |t| format!("{t:.5}"))
+            num::or_na(t)
         );
     }
     Ok(())
@@ -370,15 +370,12 @@ fn write_series(path: &std::path::Path, r: &DsmcReport, provenance: &Value) -> R
 }
 
 fn fmt_est(e: &crate::observe::Estimate) -> String {
-    if e.mean.is_nan() {
-        return "n/a".into();
-    }
-    let flag = if e.stationary {
+    let flag = if e.stationary || !e.mean.is_finite() {
         ""
     } else {
         "  (NOT STATIONARY)"
     };
-    format!("{:.5} +- {:.5}{flag}", e.mean, e.stderr)
+    format!("{}{flag}", crate::io::format::pm(e.mean, e.stderr))
 }
 
 fn print_human(problem: &ImpurityProblem, s: &DsmcSettings, r: &DsmcReport, theory: &Value) {
@@ -395,21 +392,21 @@ fn print_human(problem: &ImpurityProblem, s: &DsmcSettings, r: &DsmcReport, theo
         p.size_ratio()
     );
     println!(
-        "      N2={} N1={} replicas={} run={} collisions/particle (reached {:.1}) seed={}",
+        "      N2={} N1={} replicas={} run={} collisions/particle (reached {}) seed={}",
         s.hosts,
         s.impurities,
         r.replicas,
-        s.collisions_per_particle,
-        r.collisions_per_particle,
+        num::num(s.collisions_per_particle),
+        num::sig(r.collisions_per_particle, 6),
         s.seed
     );
     let th = |k: &str| {
         theory
             .get(k)
             .and_then(Value::as_f64)
-            .map_or("n/a".to_string(), |x| format!("{x:.5}"))
+            .map_or("n/a".to_string(), num::num)
     };
-    let row = |name: &str, dsmc: String, theory: String| println!("{name:<28} {dsmc:<34} {theory}");
+    let row = |name: &str, dsmc: String, theory: String| println!("{name:<28} {dsmc:<42} {theory}");
     row(
         "quantity",
         "DSMC (mean +- stderr)".into(),
@@ -440,16 +437,16 @@ fn print_human(problem: &ImpurityProblem, s: &DsmcSettings, r: &DsmcReport, theo
         ("impurity a11", &c.impurity.a11),
         ("impurity b", &c.impurity.b),
     ] {
-        println!("{:<28} {:<34}", name, fmt_est(e));
+        println!("{:<28} {}", name, fmt_est(e));
     }
     println!(
-        "collisions {} (host {}, impurity {}), acceptance {:.3}, wall {:.2} s, {:.3e} collisions/s",
+        "collisions {} (host {}, impurity {}), acceptance {}, wall {} s, {} collisions/s",
         r.collisions,
         r.host_collisions,
         r.impurity_collisions,
-        r.collisions as f64 / r.candidates.max(1) as f64,
-        r.wall_seconds,
-        r.collisions as f64 / r.wall_seconds.max(1e-12)
+        num::sig(r.collisions as f64 / r.candidates.max(1) as f64, 3),
+        num::sig(r.wall_seconds, 3),
+        num::sig(r.collisions as f64 / r.wall_seconds.max(1e-12), 3)
     );
     for (name, e) in [
         ("theta", &r.theta),
@@ -458,16 +455,17 @@ fn print_human(problem: &ImpurityProblem, s: &DsmcSettings, r: &DsmcReport, theo
     ] {
         if e.mean.is_finite() {
             println!(
-                "{name:<8} relaxation time {:.4} , correlation time {:.4} collisions/particle",
-                e.relaxation_time, e.correlation_time
+                "{name:<8} relaxation time {}, correlation time {} collisions/particle",
+                num::or_na(Some(e.relaxation_time)),
+                num::or_na(Some(e.correlation_time))
             );
         }
     }
     let stopped = serde_json::to_value(r.stopped).unwrap_or(Value::Null);
     println!(
-        "stopped: {} at {:.1} collisions/particle",
+        "stopped: {} at {} collisions/particle",
         stopped.as_str().unwrap_or("?"),
-        r.collisions_per_particle
+        num::sig(r.collisions_per_particle, 6)
     );
     if r.short_replicas > 0 {
         println!(

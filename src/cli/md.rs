@@ -1,6 +1,7 @@
 //! `roughgas md`: event-driven MD of hosts and impurities in a periodic box (derivations/md.md).
 
 use crate::cli::PhysicsArgs;
+use crate::io::format as num;
 use crate::md::{self, MdReport, MdSettings, RunOptions};
 use crate::{Error, Result};
 use clap::Args;
@@ -242,36 +243,33 @@ pub fn run(args: &MdArgs) -> Result<()> {
 }
 
 fn fmt_est(e: &crate::observe::Estimate) -> String {
-    if !(e.mean.is_finite() && e.stderr.is_finite()) {
-        return "n/a".into();
-    }
-    let flag = if e.stationary {
+    let flag = if e.stationary || !e.mean.is_finite() {
         ""
     } else {
         "  (NOT STATIONARY)"
     };
-    format!("{:.5} +- {:.5}{flag}", e.mean, e.stderr)
+    format!("{}{flag}", num::pm(e.mean, e.stderr))
 }
 
 fn fmt_opt(x: Option<f64>, digits: usize) -> String {
     x.filter(|v| v.is_finite())
-        .map_or("n/a".into(), |v| format!("{v:.digits$}"))
+        .map_or("n/a".into(), |v| num::sig(v, digits))
 }
 
 fn print_human(problem: &crate::ImpurityProblem, s: &MdSettings, r: &MdReport) {
     println!(
-        "MD ({} impurities): N2 = {}, N1 = {}, packing = {}, box = {:.3}, {}^3 cells",
+        "MD ({} impurities): N2 = {}, N1 = {}, packing = {}, box = {}, {}^3 cells",
         s.impurity_mode.name(),
         r.hosts,
         r.impurities,
-        r.packing,
-        r.box_length,
+        num::num(r.packing),
+        num::sig(r.box_length, 4),
         r.cells_per_side
     );
     let host = crate::theory::host_hcs(problem);
     let imp = crate::theory::impurity_hcs(problem);
-    let th = |x: Option<f64>| fmt_opt(x, 5);
-    let row = |name: &str, md: String, theory: String| println!("{name:<24} {md:<34} {theory}");
+    let th = num::or_na;
+    let row = |name: &str, md: String, theory: String| println!("{name:<24} {md:<42} {theory}");
     row(
         "quantity",
         "MD (mean +- stderr)".into(),
@@ -285,8 +283,13 @@ fn print_human(problem: &crate::ImpurityProblem, s: &MdSettings, r: &MdReport) {
         th(imp.tau_rot()),
     );
     println!(
-        "collisions {} ({:.1} per host particle), events {}, crossings {}, {:.3e} collisions/s, {:.2} s",
-        r.collisions, r.collisions_per_particle, r.events, r.crossings, r.collisions_per_second, r.wall_seconds
+        "collisions {} ({} per host particle), events {}, crossings {}, {} collisions/s, {} s",
+        r.collisions,
+        num::sig(r.collisions_per_particle, 6),
+        r.events,
+        r.crossings,
+        num::sig(r.collisions_per_second, 3),
+        num::sig(r.wall_seconds, 3)
     );
     println!(
         "homogeneous: {} (max flow fraction {}, max density variance/mean {})",
@@ -301,11 +304,14 @@ fn print_human(problem: &crate::ImpurityProblem, s: &MdSettings, r: &MdReport) {
         println!("stationary: yes");
     } else {
         println!("stationary: NO");
-        for (name, e) in [
+        let ratios = [
             ("theta", &r.theta),
             ("tau_tr", &r.tau_tr),
             ("tau_rot", &r.tau_rot),
-        ] {
+        ];
+        // without impurities only theta is reported (tau_* are n/a, not a reason)
+        let reported = if r.impurities > 0 { 3 } else { 1 };
+        for (name, e) in ratios.into_iter().take(reported) {
             if let Some(why) = &e.reason {
                 println!("  {name}: {why}");
             }

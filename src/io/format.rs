@@ -38,6 +38,21 @@ pub fn opt(x: Option<f64>) -> String {
     x.map_or_else(|| "-".into(), num)
 }
 
+/// A mean with its standard error for people: `0.325143 +- 0.00123` (mean to 6 significant
+/// digits, error to 3), `n/a` when either is not finite.
+pub fn pm(mean: f64, stderr: f64) -> String {
+    if !(mean.is_finite() && stderr.is_finite()) {
+        return "n/a".into();
+    }
+    format!("{} +- {}", num(mean), sig(stderr, 3))
+}
+
+/// An optional value that may also be non-finite: [`num`], or `n/a`.
+pub fn or_na(x: Option<f64>) -> String {
+    x.filter(|v| v.is_finite())
+        .map_or_else(|| "n/a".into(), num)
+}
+
 /// A byte count for messages: `1.6 GB`, `512 kB`, `12 B` (decimal units).
 pub fn bytes(n: u64) -> String {
     const UNITS: [&str; 6] = ["B", "kB", "MB", "GB", "TB", "PB"];
@@ -78,6 +93,11 @@ mod tests {
         assert_eq!(num(f64::NEG_INFINITY), "-inf");
         assert_eq!(sig(2.0f64.sqrt(), 17), "1.4142135623730951");
         assert_eq!(opt(None), "-");
+        assert_eq!(pm(0.3251434, 0.0012345), "0.325143 +- 0.00123");
+        assert_eq!(pm(f64::NAN, 0.1), "n/a");
+        assert_eq!(pm(1.0, f64::INFINITY), "n/a");
+        assert_eq!(or_na(Some(f64::NAN)), "n/a");
+        assert_eq!(or_na(Some(-0.0)), "0");
         assert_eq!(bytes(1_600_000_000), "1.6 GB");
         assert_eq!(bytes(12), "12 B");
     }

@@ -154,6 +154,144 @@ fn spoil(mut e: Estimate, why: &Option<String>) -> Estimate {
     e
 }
 
+/// How the stretch of events up to one sample ended.
+enum Stretch {
+    Reached,
+    Interrupted,
+    Failed,
+}
+
+/// Events through the rescaling stops of sample `k` (eq. 4.2a), rescaling at each inner
+/// stop; stops already passed before a resume are skipped. A stop mid-interval (interruption,
+/// failure) leaves a consistent state and takes no sample.
+fn run_stops(
+    st: &mut RunState,
+    s: &MdSettings,
+    k: u64,
+    expected: f64,
+    counters: &mut Counters,
+) -> Stretch {
+    let stops = stops(k, s);
+    let n_stops = stops.len();
+    for (j, target) in stops.into_iter().enumerate() {
+        if target <= st.engine.n22() && j + 1 < n_stops {
+            continue; // done before a resume
+        }
+        if j > 0 && interrupt::requested() {
+            return Stretch::Interrupted;
+        }
+        let short = target.saturating_sub(st.engine.n22());
+        let max_events =
+            st.engine.counts.events + (100.0 * expected * short as f64) as u64 + 10_000_000;
+        match advance_to(st, target, max_events, expected) {
+            Advance::Reached => {}
+            Advance::Interrupted => return Stretch::Interrupted,
+            Advance::Failed(why) => {
+                st.failure = Some(why);
+                return Stretch::Failed;
+            }
+        }
+        if j + 1 < n_stops {
+            counters.time("rescale", || st.rescale());
+        }
+    }
+    Stretch::Reached
+}
+
+/// What the sampling loop did.
+#[derive(Default)]
+struct LoopEnd {
+    interrupted: bool,
+    reached_stationary: bool,
+    /// Wall seconds and collisions inside the event loop (the collision rate).
+    loop_seconds: f64,
+    loop_collisions: u64,
+}
+
+impl LoopEnd {
+    fn stopped(&self) -> Stopped {
+        if self.interrupted {
+            Stopped::Interrupted
+        } else if self.reached_stationary {
+            Stopped::Stationary
+        } else {
+            Stopped::Cap
+        }
+    }
+}
+
+/// Samples until the last (or stationary, interrupted, failed): events to each sample,
+/// measure, the until-stationary check, periodic checkpoints (md.md §4-§6).
+fn sample_loop(
+    problem: &ImpurityProblem,
+    st: &mut RunState,
+    s: &MdSettings,
+    opts: &RunOptions,
+    counters: &mut Counters,
+) -> Result<LoopEnd> {
+    let last = last_sample(s);
+    let pb = crate::io::progress_bar(last, "md", opts.quiet);
+    let mut k = st.samples.len() as u64; // index of the next sample
+    pb.set_position(k.saturating_sub(1).min(last));
+    let mut last_ckpt = Instant::now();
+    let mut end = LoopEnd::default();
+    let expected = expected_events_per_collision(st, s);
+    let mut next_check = 0u64;
+    while k <= last && st.failure.is_none() && st.engine.collapse.is_none() {
+        if interrupt::requested() {
+            end.interrupted = true;
+            break;
+        }
+        let t0 = Instant::now();
+        let c0 = st.engine.collisions();
+        let stretch = run_stops(st, s, k, expected, counters);
+        end.loop_seconds += t0.elapsed().as_secs_f64();
+        end.loop_collisions += st.engine.collisions() - c0;
+        match stretch {
+            Stretch::Reached => {}
+            Stretch::Interrupted => {
+                end.interrupted = true;
+                break;
+            }
+            Stretch::Failed => break,
+        }
+        let (a, b, c) = st.sample(s);
+        counters.add("observe", a);
+        counters.add("detector", b);
+        counters.add("rescale", c);
+        k += 1;
+        pb.set_position(k - 1);
+        if s.until_stationary && k >= next_check {
+            next_check = (k + (10.0 / s.sample_every).ceil() as u64).max(k + k / 10);
+            if converged(st, s) {
+                end.reached_stationary = true;
+                break;
+            }
+        }
+        if let Some((path, every)) = &opts.checkpoint {
+            if last_ckpt.elapsed().as_secs_f64() >= *every && k <= last {
+                counters.time("checkpoint", || checkpoint::save(path, problem, s, st))?;
+                last_ckpt = Instant::now();
+            }
+        }
+    }
+    pb.finish_and_clear();
+    Ok(end)
+}
+
+/// The engine's per-stage timing samples scaled to all events.
+fn add_stage_timings(st: &RunState, counters: &mut Counters) {
+    let ev = st.engine.counts.events;
+    let stage = st.engine.stage;
+    if stage.timed > 0 {
+        let f = ev as f64 / stage.timed as f64;
+        counters.add("events:predict", stage.predict * f);
+        counters.add("events:calendar", stage.calendar * f);
+        counters.add("events:collide", stage.collide * f);
+        counters.add("events:cells", stage.cells * f);
+    }
+}
+
 /// Run event-driven MD of the impurity problem (derivations/md.md).
 pub fn simulate(
     problem: &ImpurityProblem,
@@ -167,153 +305,62 @@ pub fn simulate(
         Some(path) => counters.time("checkpoint", || checkpoint::load(path, problem, settings))?,
         None => counters.time("init", || RunState::new(problem, settings))?,
     };
-    let s = settings;
-    let last = last_sample(s);
-    let pb = crate::io::progress_bar(last, "md", opts.quiet);
-    let mut k = st.samples.len() as u64; // index of the next sample
-    pb.set_position(k.saturating_sub(1).min(last));
-    let mut last_ckpt = Instant::now();
-    let mut interrupted = false;
-    let mut loop_seconds = 0.0;
-    let mut loop_collisions = 0u64;
-    let expected = expected_events_per_collision(&st, s);
-    let mut reached_stationary = false;
-    let mut next_check = 0u64;
-    'samples: while k <= last && st.failure.is_none() && st.engine.collapse.is_none() {
-        if interrupt::requested() {
-            interrupted = true;
-            break;
-        }
-        let t0 = Instant::now();
-        let c0 = st.engine.collisions();
-        let stops = stops(k, s);
-        let n_stops = stops.len();
-        for (j, target) in stops.into_iter().enumerate() {
-            if target <= st.engine.n22() && j + 1 < n_stops {
-                continue; // done before a resume
-            }
-            if j > 0 && interrupt::requested() {
-                // between two rescalings: stop here (no sample; the state is consistent)
-                interrupted = true;
-                loop_seconds += t0.elapsed().as_secs_f64();
-                loop_collisions += st.engine.collisions() - c0;
-                break 'samples;
-            }
-            let short = target.saturating_sub(st.engine.n22());
-            let max_events =
-                st.engine.counts.events + (100.0 * expected * short as f64) as u64 + 10_000_000;
-            let outcome = advance_to(&mut st, target, max_events, expected);
-            match outcome {
-                Advance::Reached => {}
-                Advance::Interrupted => {
-                    // mid-interval: stop here (no sample, the state is still consistent)
-                    interrupted = true;
-                }
-                Advance::Failed(why) => st.failure = Some(why),
-            }
-            if interrupted || st.failure.is_some() {
-                loop_seconds += t0.elapsed().as_secs_f64();
-                loop_collisions += st.engine.collisions() - c0;
-                break 'samples;
-            }
-            if j + 1 < n_stops {
-                counters.time("rescale", || st.rescale());
-            }
-        }
-        loop_seconds += t0.elapsed().as_secs_f64();
-        loop_collisions += st.engine.collisions() - c0;
-        let (a, b, c) = st.sample(s);
-        counters.add("observe", a);
-        counters.add("detector", b);
-        counters.add("rescale", c);
-        k += 1;
-        pb.set_position(k - 1);
-        if s.until_stationary && k >= next_check {
-            next_check = (k + (10.0 / s.sample_every).ceil() as u64).max(k + k / 10);
-            if converged(&st, s) {
-                reached_stationary = true;
-                break;
-            }
-        }
-        if let Some((path, every)) = &opts.checkpoint {
-            if last_ckpt.elapsed().as_secs_f64() >= *every && k <= last {
-                counters.time("checkpoint", || checkpoint::save(path, problem, s, &st))?;
-                last_ckpt = Instant::now();
-            }
-        }
-    }
-    pb.finish_and_clear();
+    let end = sample_loop(problem, &mut st, settings, opts, &mut counters)?;
     if let Some((path, _)) = &opts.checkpoint {
-        counters.time("checkpoint", || checkpoint::save(path, problem, s, &st))?;
+        counters.time("checkpoint", || {
+            checkpoint::save(path, problem, settings, &st)
+        })?;
     }
-    counters.add("events", loop_seconds);
-    let ev = st.engine.counts.events;
-    let stage = st.engine.stage;
-    if stage.timed > 0 {
-        let f = ev as f64 / stage.timed as f64;
-        counters.add("events:predict", stage.predict * f);
-        counters.add("events:calendar", stage.calendar * f);
-        counters.add("events:collide", stage.collide * f);
-        counters.add("events:cells", stage.cells * f);
-    }
+    counters.add("events", end.loop_seconds);
+    add_stage_timings(&st, &mut counters);
     Ok(report(
         &st,
-        s,
+        settings,
         counters,
         wall.elapsed().as_secs_f64(),
-        loop_seconds,
-        loop_collisions,
-        interrupted,
-        if interrupted {
-            Stopped::Interrupted
-        } else if reached_stationary {
-            Stopped::Stationary
-        } else {
-            Stopped::Cap
-        },
+        &end,
         opts.keep_series,
     ))
 }
 
-#[allow(clippy::too_many_arguments)]
-fn report(
-    st: &RunState,
-    s: &MdSettings,
-    timings: Counters,
-    wall: f64,
-    loop_seconds: f64,
-    loop_collisions: u64,
-    interrupted: bool,
-    stopped: Stopped,
-    keep_series: bool,
-) -> MdReport {
+/// The ratio estimates and cumulants of the sampled series (spoiled by a failure).
+fn estimates(st: &RunState, s: &MdSettings) -> (Estimate, Estimate, Estimate, SpeciesCumulants) {
     let obs: Vec<&Observation> = st.samples.iter().map(|x| &x.observation).collect();
     let series =
         |f: &dyn Fn(&Observation) -> f64| -> Vec<f64> { obs.iter().map(|o| f(o)).collect() };
     let fail = &st.failure;
-    let theta = spoil(analyze_series(&series(&|o| o.theta()), s), fail);
-    let has_imp = s.impurities > 0;
+    let host = |f: &dyn Fn(&Observation) -> f64| spoil(analyze_series(&series(f), s), fail);
     let est = |f: &dyn Fn(&Observation) -> f64| {
-        if has_imp {
-            spoil(analyze_series(&series(f), s), fail)
+        if s.impurities > 0 {
+            host(f)
         } else {
             no_impurities()
         }
     };
-    let tau_tr = est(&|o| o.tau_tr());
-    let tau_rot = est(&|o| o.tau_rot());
-    let host_c = CumulantEstimates {
-        a20: spoil(analyze_series(&series(&|o| o.host.cumulants.a20), s), fail),
-        a02: spoil(analyze_series(&series(&|o| o.host.cumulants.a02), s), fail),
-        a11: spoil(analyze_series(&series(&|o| o.host.cumulants.a11), s), fail),
-        b: spoil(analyze_series(&series(&|o| o.host.cumulants.b), s), fail),
+    let cumulants = SpeciesCumulants {
+        host: CumulantEstimates {
+            a20: host(&|o| o.host.cumulants.a20),
+            a02: host(&|o| o.host.cumulants.a02),
+            a11: host(&|o| o.host.cumulants.a11),
+            b: host(&|o| o.host.cumulants.b),
+        },
+        impurity: CumulantEstimates {
+            a20: est(&|o| o.impurity.cumulants.a20),
+            a02: est(&|o| o.impurity.cumulants.a02),
+            a11: est(&|o| o.impurity.cumulants.a11),
+            b: est(&|o| o.impurity.cumulants.b),
+        },
     };
-    let imp_c = CumulantEstimates {
-        a20: est(&|o| o.impurity.cumulants.a20),
-        a02: est(&|o| o.impurity.cumulants.a02),
-        a11: est(&|o| o.impurity.cumulants.a11),
-        b: est(&|o| o.impurity.cumulants.b),
-    };
+    (
+        host(&|o| o.theta()),
+        est(&|o| o.tau_tr()),
+        est(&|o| o.tau_rot()),
+        cumulants,
+    )
+}
+
+/// Whether every fluid sample passed the homogeneity test, and the detector's summary.
+fn instability(st: &RunState, s: &MdSettings) -> (bool, Instability) {
     let fluid = || st.samples.iter().skip(1);
     let homogeneous = !fluid().any(|x| {
         x.homogeneity
@@ -321,14 +368,44 @@ fn report(
             .is_some()
     });
     let last = st.samples.last().map(|x| x.homogeneity).unwrap_or_default();
+    let summary = Instability {
+        flow_fraction_max: fluid()
+            .map(|x| x.homogeneity.flow_fraction)
+            .reduce(f64::max),
+        density_ratio_max: fluid()
+            .map(|x| x.homogeneity.density_ratio)
+            .reduce(f64::max),
+        limits: last.limits(s.flow_threshold, s.density_threshold),
+        bins_per_side: last.bins_per_side,
+        warning: (last.bins_per_side <= 2).then(|| {
+            format!(
+                "only {} coarse bins per side (fewer than 512 fluid particles): the instability detector cannot tell a homogeneous gas from a flow; use more --hosts",
+                last.bins_per_side
+            )
+        }),
+    };
+    (homogeneous, summary)
+}
+
+fn report(
+    st: &RunState,
+    s: &MdSettings,
+    timings: Counters,
+    wall: f64,
+    end: &LoopEnd,
+    keep_series: bool,
+) -> MdReport {
+    let (theta, tau_tr, tau_rot, cumulants) = estimates(st, s);
+    let (homogeneous, instability) = instability(st, s);
     let e = &st.engine;
+    let stopped = end.stopped();
     // a run told to last until stationary that hit its cap is not stationary (issue 11 item 2)
     let capped = s.until_stationary && stopped != Stopped::Stationary;
     let stationary = !capped
         && theta.stationary
-        && (!has_imp || (tau_tr.stationary && tau_rot.stationary))
+        && (s.impurities == 0 || (tau_tr.stationary && tau_rot.stationary))
         && homogeneous
-        && fail.is_none();
+        && st.failure.is_none();
     MdReport {
         tau_tr,
         tau_rot,
@@ -346,41 +423,23 @@ fn report(
         crossings: e.counts.crossings,
         stale_events: e.counts.stale,
         wall_seconds: wall,
-        collisions_per_second: if loop_seconds > 0.0 {
-            loop_collisions as f64 / loop_seconds
+        collisions_per_second: if end.loop_seconds > 0.0 {
+            end.loop_collisions as f64 / end.loop_seconds
         } else {
             0.0
         },
-        cumulants: SpeciesCumulants {
-            host: host_c,
-            impurity: imp_c,
-        },
+        cumulants,
         packing: s.packing,
         box_length: e.l,
         cells_per_side: e.m,
         hosts: s.hosts,
         impurities: s.impurities,
         homogeneous,
-        instability: Instability {
-            flow_fraction_max: fluid()
-                .map(|x| x.homogeneity.flow_fraction)
-                .reduce(f64::max),
-            density_ratio_max: fluid()
-                .map(|x| x.homogeneity.density_ratio)
-                .reduce(f64::max),
-            limits: last.limits(s.flow_threshold, s.density_threshold),
-            bins_per_side: last.bins_per_side,
-            warning: (last.bins_per_side <= 2).then(|| {
-                format!(
-                    "only {} coarse bins per side (fewer than 512 fluid particles): the instability detector cannot tell a homogeneous gas from a flow; use more --hosts",
-                    last.bins_per_side
-                )
-            }),
-        },
+        instability,
         failure: st.failure.clone(),
         max_rescale: st.max_rescale,
         timings,
-        interrupted,
+        interrupted: end.interrupted,
         stopped,
         series: if keep_series {
             st.samples.clone()
