@@ -78,15 +78,18 @@ pub struct DsmcArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
-    /// Write the full state of every replica to this file every --every seconds, on Ctrl-C
-    /// and at the end (not with --selection classes or --concentration).
+    /// Write the full state of every replica to this file (atomically) every --every seconds,
+    /// on Ctrl-C/SIGTERM (the run then exits 3 with its partial result) and at the end; not
+    /// with --selection classes or --concentration. `--resume FILE` continues it: the numbers
+    /// are byte-identical to an uninterrupted run with the same seed.
     #[arg(long, value_name = "FILE")]
     pub checkpoint: Option<PathBuf>,
     /// Seconds of wall time between checkpoints (> 0). Default 600.
     #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     pub every: Option<f64>,
     /// Continue the run stored in this checkpoint, bit for bit (same scene and flags; only
-    /// --collisions-per-particle may change, e.g. raised to run longer).
+    /// --collisions-per-particle may change, e.g. raised to run longer). A checkpoint of other
+    /// physics or flags, another format version, truncated or altered is refused (exit 2).
     #[arg(long, value_name = "FILE")]
     pub resume: Option<PathBuf>,
 }
