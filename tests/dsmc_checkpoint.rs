@@ -181,6 +181,46 @@ fn interrupted_mid_interval_until_stationary_resumes_bit_identically() {
     interrupted_mid_interval_resumes_to_the_same_numbers(true);
 }
 
+/// Paused for a checkpoint every millisecond (mid-interval too: long sampling intervals), the
+/// replicas in parallel end with the numbers of an unpaused run.
+#[test]
+fn many_pauses_in_the_library_leave_the_numbers_unchanged() {
+    let _g = LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    let p = ImpurityProblem::seed_default();
+    let s = DsmcSettings {
+        hosts: 2000,
+        impurities: 200,
+        collisions_per_particle: 300.0,
+        replicas: 3,
+        sample_interval: 20.0,
+        ..Default::default()
+    };
+    let quiet = RunOptions {
+        quiet: true,
+        ..Default::default()
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let whole = simulate(&p, &s, &quiet).unwrap();
+    let paused = simulate_checkpointed(
+        &p,
+        &s,
+        &quiet,
+        &Checkpointing {
+            checkpoint: Some((dir.path().join("run.ck"), 0.001)),
+            resume: None,
+        },
+    )
+    .unwrap();
+    let saves = paused
+        .timings
+        .stages()
+        .find(|x| x.0 == "checkpoint")
+        .map_or(0, |x| x.2);
+    assert!(saves >= 5, "only {saves} checkpoints written");
+    let j = |r: &roughgas::dsmc::DsmcReport| numbers(serde_json::to_value(r).unwrap());
+    assert_eq!(j(&whole), j(&paused));
+}
+
 /// Ctrl-C with `--checkpoint`: the partial result is printed, the exit status is 3, and the
 /// checkpoint written on the way out resumes to the uninterrupted numbers.
 #[test]

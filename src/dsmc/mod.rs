@@ -190,6 +190,7 @@ fn run_chunk(
     tick: &(dyn Fn() + Sync),
     mut runs: Vec<Option<ReplicaRun>>,
     last_ckpt: &mut Instant,
+    saves: &mut crate::counters::Counters,
 ) -> Result<Vec<ReplicaRun>> {
     loop {
         let ropts = ReplicaOptions {
@@ -209,7 +210,7 @@ fn run_chunk(
         let stopped = done.iter().any(|r| r.interrupted || r.failure.is_some());
         match &ck.checkpoint {
             Some((path, _)) if !stopped && done.iter().any(|r| r.paused) => {
-                checkpoint::save(path, header, &done)?;
+                saves.time("checkpoint", || checkpoint::save(path, header, &done))?;
                 *last_ckpt = Instant::now();
                 runs = done.into_iter().map(Some).collect();
             }
@@ -281,6 +282,7 @@ pub fn simulate_checkpointed(
         upto,
     };
     let mut last_ckpt = Instant::now();
+    let mut saves = crate::counters::Counters::default();
     let (report, done) = loop {
         header.upto = upto;
         let done = run_chunk(
@@ -292,6 +294,7 @@ pub fn simulate_checkpointed(
             &tick,
             runs,
             &mut last_ckpt,
+            &mut saves,
         )?;
         if let Some((r, msg)) = done
             .iter()
@@ -317,9 +320,8 @@ pub fn simulate_checkpointed(
     pb.finish_and_clear();
     let mut report = report;
     if let Some((path, _)) = &ck.checkpoint {
-        let a = Instant::now();
-        checkpoint::save(path, &header, &done)?;
-        report.timings.add("checkpoint", a.elapsed().as_secs_f64());
+        saves.time("checkpoint", || checkpoint::save(path, &header, &done))?;
+        report.timings.merge(&saves);
     }
     report.wall_seconds = t0.elapsed().as_secs_f64();
     Ok(report)
