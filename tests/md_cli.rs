@@ -68,6 +68,20 @@ fn json_has_the_dsmc_keys_and_the_md_keys() {
     let text = std::fs::read_to_string(&csv).unwrap();
     assert!(text.starts_with("# provenance: {"));
     assert_eq!(text.lines().count(), 2 + 9, "samples at 0, 0.5, ..., 4");
+    // the one series layout of both simulators (the observer's columns, then MD's own)
+    let header: Vec<&str> = text.lines().nth(1).unwrap().split(',').collect();
+    let observed = roughgas::observe::OBSERVATION_COLUMNS;
+    assert_eq!(&header[..observed.len()], &observed[..]);
+    assert_eq!(
+        &header[observed.len()..],
+        &["flow_fraction", "density_ratio", "elapsed"]
+    );
+    let row: Vec<&str> = text.lines().nth(2).unwrap().split(',').collect();
+    assert_eq!(row.len(), header.len());
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    assert_eq!(row[col("time")], "0");
+    assert!(row[col("T2tr")].parse::<f64>().unwrap() > 0.0);
+    assert!(!text.contains("NaN"));
 }
 
 #[test]
@@ -274,4 +288,29 @@ fn mixture_concentration_sets_the_impurities() {
     assert_eq!(v["impurity_mode"], "mixture");
     assert_eq!(v["concentration"], 0.2);
     assert!(v["collisions_by_pair"]["host_feedback"].as_u64().unwrap() > 0);
+}
+
+/// The human summary (issue 14): the theory column and a `stationary:` line as in DSMC, `n/a`
+/// (never NaN) for ratios without impurities, significant digits (no `0.000000`).
+#[test]
+fn human_summary_has_theory_stationary_line_and_no_nan() {
+    let out = md(&[
+        "--hosts",
+        "400",
+        "--impurities",
+        "0",
+        "--collisions-per-particle",
+        "4",
+        "--quiet",
+    ]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("Maxwellian theory"), "{text}");
+    assert!(text.contains("stationary: "), "{text}");
+    let tau = text.lines().find(|l| l.starts_with("tau_tr")).unwrap();
+    assert!(tau.contains("n/a"), "{tau}");
+    for bad in ["NaN", "inf", "0.000000", "e+"] {
+        assert!(!text.contains(bad), "`{bad}` in:\n{text}");
+    }
+    assert!(!text.contains("tau_tr: no impurities"), "{text}");
 }

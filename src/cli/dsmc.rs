@@ -3,6 +3,7 @@
 
 use crate::cli::PhysicsArgs;
 use crate::dsmc::{self, DsmcReport, DsmcSettings, InitialState, RunOptions, Selection};
+use crate::io::format as num;
 use crate::model::ImpurityProblem;
 use crate::{Error, Result};
 use clap::{Args, ValueEnum};
@@ -77,6 +78,20 @@ pub struct DsmcArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Write the full state of every replica to this file (atomically) every --every seconds,
+    /// on Ctrl-C/SIGTERM (the run then exits 3 with its partial result) and at the end; not
+    /// with --selection classes or --concentration. `--resume FILE` continues it: the numbers
+    /// are byte-identical to an uninterrupted run with the same seed.
+    #[arg(long, value_name = "FILE")]
+    pub checkpoint: Option<PathBuf>,
+    /// Seconds of wall time between checkpoints (> 0). Default 600.
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
+    pub every: Option<f64>,
+    /// Continue the run stored in this checkpoint, bit for bit (same scene and flags; only
+    /// --collisions-per-particle may change, e.g. raised to run longer). A checkpoint of other
+    /// physics or flags, another format version, truncated or altered is refused (exit 2).
+    #[arg(long, value_name = "FILE")]
+    pub resume: Option<PathBuf>,
 }
 
 /// `--initial` values.
@@ -213,26 +228,65 @@ fn run_mixture(
         ("tau_rot= T1rot/T2rot", &r.tau_rot, tb.map(|b| b.tau_rot)),
     ] {
         println!(
-            "{name}: {:.5} +- {:.5}{}   theory {}",
-            e.mean,
-            e.stderr,
+            "{name}: {}{}   theory {}",
+            num::pm(e.mean, e.stderr),
             if e.stationary {
                 ""
             } else {
                 " (not stationary)"
             },
-            t.map_or("-".into(), |t| format!("{t:.5}"))
+            num::or_na(t)
         );
     }
     Ok(())
 }
 
+/// `--checkpoint FILE --every SECONDS` and `--resume FILE`, checked.
+fn checkpointing(args: &DsmcArgs) -> Result<dsmc::Checkpointing> {
+    let checkpoint = match (&args.checkpoint, args.every) {
+        (Some(p), every) => {
+            let every = every.unwrap_or(600.0);
+            if !(every.is_finite() && every > 0.0) {
+                return Err(Error::invalid("--every", every, "a number of seconds > 0"));
+            }
+            crate::io::check_output_path(p, "--checkpoint")?;
+            Some((p.clone(), every))
+        }
+        (None, Some(_)) => {
+            return Err(Error::InvalidInput(
+                "--every needs --checkpoint FILE".into(),
+            ))
+        }
+        (None, None) => None,
+    };
+    Ok(dsmc::Checkpointing {
+        checkpoint,
+        resume: args.resume.clone(),
+    })
+}
+
 /// Run `roughgas dsmc`.
 pub fn run(args: &DsmcArgs) -> Result<()> {
     let scene = crate::scene::load(args.physics.scene.as_deref())?;
-    let problem = args.physics.resolve_over(&scene.problem)?;
-    let settings = args.settings_over(&scene.dsmc)?;
+    let ck = checkpointing(args)?;
+    // on resume, the checkpoint's scene is the base; flags still override it
+    let (base_problem, base_dsmc) = match &args.resume {
+        Some(p) => {
+            let h = dsmc::checkpoint::read_header(p)?;
+            (h.problem, h.settings)
+        }
+        None => (scene.problem, scene.dsmc.clone()),
+    };
+    let problem = args.physics.resolve_over(&base_problem)?;
+    let settings = args.settings_over(&base_dsmc)?;
     if let Some(m) = args.mixture.resolve(&problem)? {
+        if args.checkpoint.is_some() || args.resume.is_some() {
+            return Err(Error::invalid(
+                if args.checkpoint.is_some() { "--checkpoint" } else { "--resume" },
+                "given",
+                "not with --concentration: the mixture DSMC has no checkpoints yet (tracer mode only)",
+            ));
+        }
         return run_mixture(args, &m, &settings);
     }
     if args.particles.is_some() {
@@ -251,7 +305,7 @@ pub fn run(args: &DsmcArgs) -> Result<()> {
         keep_series: args.series.is_some(),
         initial: None,
     };
-    let report = dsmc::simulate(&problem, &settings, &opts)?;
+    let report = dsmc::simulate_checkpointed(&problem, &settings, &opts, &ck)?;
     let provenance =
         crate::provenance::provenance("dsmc", &problem, &settings, Some(settings.seed));
     if let Some(path) = &args.series {
@@ -304,7 +358,7 @@ fn theory_values(problem: &ImpurityProblem) -> Value {
 fn write_series(path: &std::path::Path, r: &DsmcReport, provenance: &Value) -> Result<()> {
     let mut f = crate::io::AtomicFile::create(path)?;
     let io = |e| Error::io(path, e);
-    writeln!(f, "# {provenance}").map_err(io)?;
+    write!(f, "{}", crate::provenance::csv_comment(provenance)).map_err(io)?;
     crate::observe::write_series(
         &mut f,
         &r.series,
@@ -319,15 +373,12 @@ fn write_series(path: &std::path::Path, r: &DsmcReport, provenance: &Value) -> R
 }
 
 fn fmt_est(e: &crate::observe::Estimate) -> String {
-    if e.mean.is_nan() {
-        return "n/a".into();
-    }
-    let flag = if e.stationary {
+    let flag = if e.stationary || !e.mean.is_finite() {
         ""
     } else {
         "  (NOT STATIONARY)"
     };
-    format!("{:.5} +- {:.5}{flag}", e.mean, e.stderr)
+    format!("{}{flag}", crate::io::format::pm(e.mean, e.stderr))
 }
 
 fn print_human(problem: &ImpurityProblem, s: &DsmcSettings, r: &DsmcReport, theory: &Value) {
@@ -344,21 +395,21 @@ fn print_human(problem: &ImpurityProblem, s: &DsmcSettings, r: &DsmcReport, theo
         p.size_ratio()
     );
     println!(
-        "      N2={} N1={} replicas={} run={} collisions/particle (reached {:.1}) seed={}",
+        "      N2={} N1={} replicas={} run={} collisions/particle (reached {}) seed={}",
         s.hosts,
         s.impurities,
         r.replicas,
-        s.collisions_per_particle,
-        r.collisions_per_particle,
+        num::num(s.collisions_per_particle),
+        num::sig(r.collisions_per_particle, 6),
         s.seed
     );
     let th = |k: &str| {
         theory
             .get(k)
             .and_then(Value::as_f64)
-            .map_or("n/a".to_string(), |x| format!("{x:.5}"))
+            .map_or("n/a".to_string(), num::num)
     };
-    let row = |name: &str, dsmc: String, theory: String| println!("{name:<28} {dsmc:<34} {theory}");
+    let row = |name: &str, dsmc: String, theory: String| println!("{name:<28} {dsmc:<42} {theory}");
     row(
         "quantity",
         "DSMC (mean +- stderr)".into(),
@@ -389,16 +440,16 @@ fn print_human(problem: &ImpurityProblem, s: &DsmcSettings, r: &DsmcReport, theo
         ("impurity a11", &c.impurity.a11),
         ("impurity b", &c.impurity.b),
     ] {
-        println!("{:<28} {:<34}", name, fmt_est(e));
+        println!("{:<28} {}", name, fmt_est(e));
     }
     println!(
-        "collisions {} (host {}, impurity {}), acceptance {:.3}, wall {:.2} s, {:.3e} collisions/s",
+        "collisions {} (host {}, impurity {}), acceptance {}, wall {} s, {} collisions/s",
         r.collisions,
         r.host_collisions,
         r.impurity_collisions,
-        r.collisions as f64 / r.candidates.max(1) as f64,
-        r.wall_seconds,
-        r.collisions as f64 / r.wall_seconds.max(1e-12)
+        num::sig(r.collisions as f64 / r.candidates.max(1) as f64, 3),
+        num::sig(r.wall_seconds, 3),
+        num::sig(r.collisions as f64 / r.wall_seconds.max(1e-12), 3)
     );
     for (name, e) in [
         ("theta", &r.theta),
@@ -407,16 +458,17 @@ fn print_human(problem: &ImpurityProblem, s: &DsmcSettings, r: &DsmcReport, theo
     ] {
         if e.mean.is_finite() {
             println!(
-                "{name:<8} relaxation time {:.4} , correlation time {:.4} collisions/particle",
-                e.relaxation_time, e.correlation_time
+                "{name:<8} relaxation time {}, correlation time {} collisions/particle",
+                num::or_na(Some(e.relaxation_time)),
+                num::or_na(Some(e.correlation_time))
             );
         }
     }
     let stopped = serde_json::to_value(r.stopped).unwrap_or(Value::Null);
     println!(
-        "stopped: {} at {:.1} collisions/particle",
+        "stopped: {} at {} collisions/particle",
         stopped.as_str().unwrap_or("?"),
-        r.collisions_per_particle
+        num::sig(r.collisions_per_particle, 6)
     );
     if r.short_replicas > 0 {
         println!(

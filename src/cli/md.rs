@@ -1,6 +1,7 @@
 //! `roughgas md`: event-driven MD of hosts and impurities in a periodic box (derivations/md.md).
 
 use crate::cli::PhysicsArgs;
+use crate::io::format as num;
 use crate::md::{self, MdReport, MdSettings, RunOptions};
 use crate::{Error, Result};
 use clap::Args;
@@ -161,42 +162,27 @@ pub fn report_json(
     v
 }
 
+/// The sampled series through the one observer writer (the DSMC layout, observables.md §3),
+/// then MD's homogeneity diagnostics and the wall seconds at each sample.
 fn write_series(path: &std::path::Path, r: &MdReport, prov: &serde_json::Value) -> Result<()> {
     let mut f = crate::io::AtomicFile::create(path)?;
     let io = |e| Error::io(path, e);
-    writeln!(f, "# provenance: {prov}").map_err(io)?;
-    writeln!(
-        f,
-        "time,t2_tr,t2_rot,t1_tr,t1_rot,theta,tau_tr,tau_rot,a20_2,a02_2,a11_2,a20_1,a02_1,a11_1,ln_scale,flow_fraction,density_ratio,elapsed"
+    write!(f, "{}", crate::provenance::csv_comment(prov)).map_err(io)?;
+    let obs: Vec<crate::observe::Observation> = r.series.iter().map(|x| x.observation).collect();
+    crate::observe::write_series(
+        &mut f,
+        &obs,
+        &["flow_fraction", "density_ratio", "elapsed"],
+        |k| {
+            let x = &r.series[k];
+            vec![
+                Some(x.homogeneity.flow_fraction),
+                Some(x.homogeneity.density_ratio),
+                Some(x.elapsed),
+            ]
+        },
     )
     .map_err(io)?;
-    for x in &r.series {
-        let o = &x.observation;
-        let (h, i) = (&o.host, &o.impurity);
-        writeln!(
-            f,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            o.time,
-            h.t_tr,
-            h.t_rot,
-            i.t_tr,
-            i.t_rot,
-            o.theta(),
-            o.tau_tr(),
-            o.tau_rot(),
-            h.cumulants.a20,
-            h.cumulants.a02,
-            h.cumulants.a11,
-            i.cumulants.a20,
-            i.cumulants.a02,
-            i.cumulants.a11,
-            o.ln_scale,
-            x.homogeneity.flow_fraction,
-            x.homogeneity.density_ratio,
-            x.elapsed
-        )
-        .map_err(io)?;
-    }
     f.commit()
 }
 
@@ -265,36 +251,33 @@ pub fn run(args: &MdArgs) -> Result<()> {
 }
 
 pub(super) fn fmt_est(e: &crate::observe::Estimate) -> String {
-    if !(e.mean.is_finite() && e.stderr.is_finite()) {
-        return "n/a".into();
-    }
-    let flag = if e.stationary {
+    let flag = if e.stationary || !e.mean.is_finite() {
         ""
     } else {
         "  (NOT STATIONARY)"
     };
-    format!("{:.5} +- {:.5}{flag}", e.mean, e.stderr)
+    format!("{}{flag}", num::pm(e.mean, e.stderr))
 }
 
 fn fmt_opt(x: Option<f64>, digits: usize) -> String {
     x.filter(|v| v.is_finite())
-        .map_or("n/a".into(), |v| format!("{v:.digits$}"))
+        .map_or("n/a".into(), |v| num::sig(v, digits))
 }
 
 fn print_human(problem: &crate::ImpurityProblem, s: &MdSettings, r: &MdReport) {
     println!(
-        "MD ({} impurities): N2 = {}, N1 = {}, packing = {}, box = {:.3}, {}^3 cells",
+        "MD ({} impurities): N2 = {}, N1 = {}, packing = {}, box = {}, {}^3 cells",
         s.impurity_mode.name(),
         r.hosts,
         r.impurities,
-        r.packing,
-        r.box_length,
+        num::num(r.packing),
+        num::sig(r.box_length, 4),
         r.cells_per_side
     );
     let host = crate::theory::host_hcs(problem);
     let imp = crate::theory::impurity_hcs(problem);
-    let th = |x: Option<f64>| fmt_opt(x, 5);
-    let row = |name: &str, md: String, theory: String| println!("{name:<24} {md:<34} {theory}");
+    let th = num::or_na;
+    let row = |name: &str, md: String, theory: String| println!("{name:<24} {md:<42} {theory}");
     row(
         "quantity",
         "MD (mean +- stderr)".into(),
@@ -308,8 +291,13 @@ fn print_human(problem: &crate::ImpurityProblem, s: &MdSettings, r: &MdReport) {
         th(imp.tau_rot()),
     );
     println!(
-        "collisions {} ({:.1} per host particle), events {}, crossings {}, {:.3e} collisions/s, {:.2} s",
-        r.collisions, r.collisions_per_particle, r.events, r.crossings, r.collisions_per_second, r.wall_seconds
+        "collisions {} ({} per host particle), events {}, crossings {}, {} collisions/s, {} s",
+        r.collisions,
+        num::sig(r.collisions_per_particle, 6),
+        r.events,
+        r.crossings,
+        num::sig(r.collisions_per_second, 3),
+        num::sig(r.wall_seconds, 3)
     );
     println!(
         "homogeneous: {} (max flow fraction {}, max density variance/mean {})",
@@ -324,11 +312,14 @@ fn print_human(problem: &crate::ImpurityProblem, s: &MdSettings, r: &MdReport) {
         println!("stationary: yes");
     } else {
         println!("stationary: NO");
-        for (name, e) in [
+        let ratios = [
             ("theta", &r.theta),
             ("tau_tr", &r.tau_tr),
             ("tau_rot", &r.tau_rot),
-        ] {
+        ];
+        // without impurities only theta is reported (tau_* are n/a, not a reason)
+        let reported = if r.impurities > 0 { 3 } else { 1 };
+        for (name, e) in ratios.into_iter().take(reported) {
             if let Some(why) = &e.reason {
                 println!("  {name}: {why}");
             }
