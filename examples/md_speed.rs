@@ -37,7 +37,7 @@ fn main() {
     };
     let mut e = init::start(&p, &s).unwrap();
     let e0 = e.energy();
-    let mtot: f64 = e.p.iter().map(|q| e.mass[q.species() as usize]).sum();
+    let mtot: f64 = e.particles().iter().map(|q| e.mass[q.species() as usize]).sum();
     while e.collisions() < 2 * hosts as u64 {
         e.step();
     }
@@ -63,14 +63,14 @@ fn main() {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for i in 0..e.len() {
         let r = e.position(i);
-        for x in r.iter().chain(e.p[i].v.iter()).chain(e.omega[i].iter()) {
+        for x in r.iter().chain(e.particles()[i].v.iter()).chain(e.omega[i].iter()) {
             h = (h ^ x.to_bits()).wrapping_mul(0x0100_0000_01b3);
         }
     }
     let n = (e.collisions() - c0) as f64;
     println!(
         "md_speed,{case},hosts={hosts},cells={},coll_per_s={:.4e},ns_per_coll={:.0},events_per_coll={:.3},crossings_per_coll={:.3},load={},state={h:016x}",
-        e.m,
+        e.cells_per_side(),
         n / dt,
         1e9 * dt / n,
         (e.counts.events - ev0) as f64 / n,

@@ -133,7 +133,7 @@ fn settings(until_stationary: bool) -> DsmcSettings {
 /// of an uninterrupted one.
 fn interrupted_mid_interval_resumes_to_the_same_numbers(until_stationary: bool) {
     let _g = LOCK.lock().unwrap_or_else(|e| e.into_inner());
-    let p = ImpurityProblem::seed_default();
+    let p = ImpurityProblem::paper_scene();
     let s = settings(until_stationary);
     let quiet = RunOptions {
         quiet: true,
@@ -186,7 +186,7 @@ fn interrupted_mid_interval_until_stationary_resumes_bit_identically() {
 #[test]
 fn many_pauses_in_the_library_leave_the_numbers_unchanged() {
     let _g = LOCK.lock().unwrap_or_else(|e| e.into_inner());
-    let p = ImpurityProblem::seed_default();
+    let p = ImpurityProblem::paper_scene();
     let s = DsmcSettings {
         hosts: 2000,
         impurities: 200,
