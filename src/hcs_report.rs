@@ -71,3 +71,18 @@ pub fn hcs_json(p: &ImpurityProblem, h: &ImpurityHcs) -> Value {
 pub fn translational_only(h: &ImpurityHcs) -> bool {
     h.reason == Some(NoHcsReason::ImpurityRotationDecoupled) && h.tau_tr_only.is_some()
 }
+
+/// The document of `roughgas hcs [--theory sonine] --json` for `p` (with its provenance): every
+/// Maxwellian key, plus `theory`, `sonine` and `cumulants` for the Sonine theory.
+pub fn hcs_document(p: &ImpurityProblem, theory: crate::theory::sonine::report::Theory) -> Value {
+    let h = crate::theory::impurity_hcs(p);
+    let mut doc = hcs_json(p, &h);
+    if let crate::theory::sonine::report::Theory::Sonine(level) = theory {
+        let s = crate::theory::sonine::impurity::sonine_hcs(p, level.into());
+        let (obj, cumulants) = crate::theory::sonine::report::sonine_json(&s);
+        doc["theory"] = json!("sonine");
+        doc["sonine"] = obj;
+        doc["cumulants"] = cumulants;
+    }
+    doc
+}

@@ -7,7 +7,7 @@
 //! dsmc / md: `dsmc::simulate` / `md::simulate` (see `batch/simulate.rs`), always quiet.
 
 use super::point::{Method, Point};
-use crate::theory::sonine::report::hcs_document;
+use crate::hcs_report::hcs_document;
 use crate::Result;
 use serde_json::Value;
 

@@ -5,7 +5,6 @@
 use super::engine::{Cumulants, Level};
 use super::host::SonineHostState;
 use super::impurity::{SonineHcs, SonineImpurityState};
-use crate::model::ImpurityProblem;
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 
@@ -122,19 +121,4 @@ pub fn sonine_json(s: &SonineHcs) -> (Value, Value) {
         json!({"level": s.level, "host": host, "impurity": imp}),
         cumulants,
     )
-}
-
-/// The document of `roughgas hcs [--theory sonine] --json` for `p` (with its provenance): every
-/// Maxwellian key, plus `theory`, `sonine` and `cumulants` for the Sonine theory.
-pub fn hcs_document(p: &ImpurityProblem, theory: Theory) -> Value {
-    let h = crate::theory::impurity_hcs(p);
-    let mut doc = crate::hcs_report::hcs_json(p, &h);
-    if let Theory::Sonine(level) = theory {
-        let s = super::impurity::sonine_hcs(p, level.into());
-        let (obj, cumulants) = sonine_json(&s);
-        doc["theory"] = json!("sonine");
-        doc["sonine"] = obj;
-        doc["cumulants"] = cumulants;
-    }
-    doc
 }
