@@ -1,15 +1,15 @@
 //! Interruption of a DSMC run (own test binary: the interrupt flag is process-global, so no
 //! other test may run beside this one).
 
+mod common;
+
+use common::interrupt::{cli_interrupted_twice, lock, request_after};
 use roughgas::dsmc::{simulate, DsmcSettings, RunOptions};
 use roughgas::ImpurityProblem;
 
-/// The interrupt flag is process-global: the tests of this binary run one at a time.
-static LOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
-
 #[test]
 fn interruption_stops_early_and_says_so() {
-    let _g = LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    let _g = lock();
     let p = ImpurityProblem::seed_default();
     roughgas::interrupt::request();
     let r = simulate(
@@ -38,10 +38,9 @@ fn interruption_stops_early_and_says_so() {
 /// the grace period, the second copy exited 130 with nothing written about 1 time in 8.
 #[test]
 fn cli_interrupted_twice_writes_the_partial_result_and_exits_3() {
-    use std::process::{Command, Stdio};
     for _ in 0..3 {
-        let child = Command::new(env!("CARGO_BIN_EXE_roughgas"))
-            .args([
+        let v = cli_interrupted_twice(
+            &[
                 "dsmc",
                 "--hosts",
                 "2000",
@@ -52,26 +51,9 @@ fn cli_interrupted_twice_writes_the_partial_result_and_exits_3() {
                 "--replicas",
                 "2",
                 "--json",
-            ])
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        std::thread::sleep(std::time::Duration::from_millis(1500));
-        for _ in 0..2 {
-            let kill = Command::new("kill")
-                .args(["-INT", &child.id().to_string()])
-                .status()
-                .unwrap();
-            assert!(kill.success());
-        }
-        let o = child.wait_with_output().unwrap();
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(3), "{err}");
-        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap_or_else(|e| {
-            panic!("stdout is not one JSON document ({e}): {err}");
-        });
-        assert_eq!(v["interrupted"], true);
+            ],
+            1500,
+        );
         assert!(v["collisions_per_particle"].as_f64().unwrap() < 100000.0);
     }
 }
@@ -81,15 +63,11 @@ fn cli_interrupted_twice_writes_the_partial_result_and_exits_3() {
 /// long enough; likewise for `until_stationary`.
 #[test]
 fn interruption_mid_run_counts_what_was_done() {
-    let _g = LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    let _g = lock();
     use roughgas::dsmc::Stopped;
     let p = ImpurityProblem::seed_default();
     for until in [false, true] {
-        roughgas::interrupt::reset();
-        let stopper = std::thread::spawn(|| {
-            std::thread::sleep(std::time::Duration::from_millis(400));
-            roughgas::interrupt::request();
-        });
+        let stopper = request_after(400);
         let s = DsmcSettings {
             hosts: 20_000,
             impurities: 1000,

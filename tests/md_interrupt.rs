@@ -1,5 +1,8 @@
 //! Interruption of an MD run (own test binary: the interrupt flag is process-global).
 
+mod common;
+
+use common::interrupt::{cli_interrupted_twice, lock};
 use roughgas::md::{self, MdSettings, RunOptions};
 use roughgas::ImpurityProblem;
 
@@ -21,6 +24,7 @@ fn settings(hosts: usize, impurities: usize, packing: f64, cpp: f64, seed: u64) 
 /// An interruption request stops the run at the next safe point with `interrupted = true`.
 #[test]
 fn interruption_stops_and_reports() {
+    let _g = lock();
     let p = problem(0.9, -0.5);
     roughgas::interrupt::request();
     let r = md::simulate(
@@ -41,9 +45,8 @@ fn interruption_stops_and_reports() {
 /// signal arrives) prints its partial result as JSON marked `"interrupted": true`, exit 3.
 #[test]
 fn cli_interrupted_twice_writes_the_partial_result_and_exits_3() {
-    use std::process::{Command, Stdio};
-    let child = Command::new(env!("CARGO_BIN_EXE_roughgas"))
-        .args([
+    let v = cli_interrupted_twice(
+        &[
             "md",
             "--hosts",
             "2000",
@@ -52,24 +55,8 @@ fn cli_interrupted_twice_writes_the_partial_result_and_exits_3() {
             "--collisions-per-particle",
             "100000",
             "--json",
-        ])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(1500));
-    for _ in 0..2 {
-        let kill = Command::new("kill")
-            .args(["-INT", &child.id().to_string()])
-            .status()
-            .unwrap();
-        assert!(kill.success());
-    }
-    let o = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(3), "{err}");
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout)
-        .unwrap_or_else(|e| panic!("stdout is not one JSON document ({e}): {err}"));
-    assert_eq!(v["interrupted"], true);
+        ],
+        1500,
+    );
     assert!(v["collisions_per_particle"].as_f64().unwrap() < 100000.0);
 }

@@ -1,6 +1,9 @@
 //! Interruption in the middle of a sampling interval (own test binary: the interrupt flag is
 //! process-global).
 
+mod common;
+
+use common::interrupt::{lock, request_after};
 use roughgas::md::{self, MdSettings, RunOptions};
 use roughgas::ImpurityProblem;
 
@@ -24,6 +27,7 @@ fn settings(hosts: usize, impurities: usize, packing: f64, cpp: f64, seed: u64) 
 /// bit for bit, as one uninterrupted run of that length.
 #[test]
 fn interruption_mid_interval_checkpoints_and_resumes_bit_identically() {
+    let _g = lock();
     let dir = tempfile::tempdir().unwrap();
     let ck = dir.path().join("run.ck");
     let p = problem(0.9, -0.5);
@@ -31,10 +35,7 @@ fn interruption_mid_interval_checkpoints_and_resumes_bit_identically() {
         sample_every: 200.0,
         ..settings(4000, 400, 0.02, 1000.0, 3)
     };
-    let stopper = std::thread::spawn(|| {
-        std::thread::sleep(std::time::Duration::from_millis(400));
-        roughgas::interrupt::request();
-    });
+    let stopper = request_after(400);
     let with_ck = |resume: bool| RunOptions {
         quiet: true,
         keep_series: true,

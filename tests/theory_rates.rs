@@ -110,6 +110,19 @@ fn host_theta_is_the_closed_form_and_elastic_limits_are_exact() {
             epsilon = 1e-12
         );
         assert!(h.relaxation > 0.0);
+        // relaxation (eq. 4.4) = -d(xi^tr - xi^rot)/d ln theta at the root, with T^tr = 1:
+        // central finite difference of the published HZ rates (truncation error ~ dl^2 = 1e-10)
+        let f = |lt: f64| {
+            let (xt, xr) = hz(alpha, beta, kappa, 1.0, lt.exp());
+            xt - xr
+        };
+        let dl = 1e-5;
+        let fd = -(f(theta.ln() + dl) - f(theta.ln() - dl)) / (2.0 * dl);
+        assert_relative_eq!(h.relaxation, fd, max_relative = 1e-6);
+        assert!(
+            f(theta.ln()).abs() < 1e-9 * (1.0 + fd.abs()),
+            "theta is a root"
+        );
     }
     // elastic, perfectly rough: equipartition, no cooling
     let p = ImpurityProblem::new(1.0, 1.0, 1.0, 1.0, 0.3, 0.3, 1.0, 1.0).unwrap();

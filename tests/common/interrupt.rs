@@ -1,0 +1,52 @@
+//! Interrupting runs: a request from another thread after a delay (in-process runs), and the
+//! CLI interrupted by SIGINT delivered twice (as `timeout -s INT` delivers it: to the process
+//! and to its group).
+
+use std::process::{Command, Stdio};
+use std::thread::JoinHandle;
+use std::time::Duration;
+
+/// The interrupt flag is process-global: tests of one binary that use it take this lock.
+pub static LOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+/// The lock, also after another test panicked while holding it.
+pub fn lock() -> std::sync::MutexGuard<'static, ()> {
+    LOCK.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Clears the flag now and requests an interruption after `ms` milliseconds, from another
+/// thread (the caller joins it and calls `roughgas::interrupt::reset()` afterwards).
+pub fn request_after(ms: u64) -> JoinHandle<()> {
+    roughgas::interrupt::reset();
+    std::thread::spawn(move || {
+        std::thread::sleep(Duration::from_millis(ms));
+        roughgas::interrupt::request();
+    })
+}
+
+/// Runs `roughgas ARGS` (which must print JSON), sends SIGINT twice within a millisecond
+/// after `ms` milliseconds, and checks what every interrupted command must do: exit status 3
+/// and stdout one complete JSON document marked `"interrupted": true`. Returns that document.
+pub fn cli_interrupted_twice(args: &[&str], ms: u64) -> serde_json::Value {
+    let child = Command::new(env!("CARGO_BIN_EXE_roughgas"))
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(ms));
+    for _ in 0..2 {
+        let kill = Command::new("kill")
+            .args(["-INT", &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(kill.success());
+    }
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout)
+        .unwrap_or_else(|e| panic!("stdout is not one JSON document ({e}): {err}"));
+    assert_eq!(v["interrupted"], true, "{err}");
+    v
+}
