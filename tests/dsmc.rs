@@ -661,8 +661,9 @@ fn long_default_scene_meets_the_one_percent_target_and_matches_theory() {
     assert!((r.zeta.mean / th.zeta() - 1.0).abs() < 0.01);
 }
 
+/// A heavy impurity relaxes over many collisions: 60 collisions per particle from far off
+/// must not be called stationary (0.2 s: in the default suite).
 #[test]
-#[ignore = "long: a heavy impurity relaxes over many collisions"]
 fn heavy_impurity_in_a_short_run_is_not_stationary() {
     let p = problem(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, 200.0, 1.0);
     let s = DsmcSettings {
@@ -681,19 +682,36 @@ fn heavy_impurity_in_a_short_run_is_not_stationary() {
     );
 }
 
+/// Relative variance of a partial temperature measured on `n` particles, from the sample's own
+/// kurtosis cumulant `a` (a20 or a02): `var(c^2)/<c^2>^2 = (5/3)(1 + a) - 1` (observables.md
+/// eq. 1.3), so `2/(3n)` for a Maxwellian.
+fn temperature_rel_var(n: usize, a: f64) -> f64 {
+    ((5.0 / 3.0) * (1.0 + a) - 1.0) / n as f64
+}
+
+/// Same initial state, same clock (collisions per host particle): at early times the
+/// distribution is still nearly Maxwellian, so the theory's evolution must be followed.
+///
+/// Window per sample and ratio: `D + K sqrt(s^2 + s_D^2)`, with `s` the sampling error of that
+/// sample (temperature_rel_var of numerator and denominator, the covariance a11 for theta,
+/// divided by the replicas), `K = 4`, and `D` the Maxwellian approximation's own deviation in
+/// this window, measured with this test's settings at 10^5 hosts + 10^5 impurities, 8 replicas,
+/// seed 99: largest |DSMC/theory - 1| over the 13 samples D = 0.0036 (theta), 0.0043 (tau_tr),
+/// 0.0057 (tau_rot), each with s_D = 0.0013. The window is then 1.1-1.3 %, and
+/// `2 D + K sqrt(s^2 + s_D^2) < 2 %`: an error of 2 % fails whatever the sign of the
+/// Maxwellian deviation it adds to.
 #[test]
 fn early_transient_follows_the_maxwellian_time_integration() {
-    // Same initial state, same clock (collisions per host particle): at early times the
-    // distribution is still nearly Maxwellian, so the theory's evolution must be followed.
     let p = problem(0.8, 0.2, 0.7, 0.0, 0.4, 0.3, 2.0, 1.3);
     let init = InitialState {
         theta: 2.0,
         tau_tr: 0.5,
         tau_rot: 2.0,
     };
+    let (n, replicas) = (100_000, 8);
     let s = DsmcSettings {
         sample_interval: 0.25,
-        ..settings(10_000, 10_000, 3.0, 2, 6)
+        ..settings(n, n, 3.0, replicas, 6)
     };
     let r = simulate(
         &p,
@@ -713,17 +731,26 @@ fn early_transient_follows_the_maxwellian_time_integration() {
     };
     let th = roughgas::theory::evolve(&p, start, &times).unwrap();
     assert_eq!(th.len(), 13);
-    // theta moves 2 -> 1.33, tau_tr 0.5 -> 0.92 in this window; the Maxwellian route stays
-    // within 1.5% of DSMC (3% allowed: sampling noise ~0.6% per sample)
+    let (s_d, k) = (0.0013, 4.0);
+    let rf = replicas as f64;
     for (o, t) in r.series.iter().zip(&th) {
-        for (name, x, y) in [
-            ("theta", o.theta(), t.theta),
-            ("tau_tr", o.tau_tr(), t.tau_tr),
-            ("tau_rot", o.tau_rot(), t.tau_rot),
+        let (h, i) = (&o.host.cumulants, &o.impurity.cumulants);
+        let (h_tr, h_rot) = (temperature_rel_var(n, h.a20), temperature_rel_var(n, h.a02));
+        let (i_tr, i_rot) = (temperature_rel_var(n, i.a20), temperature_rel_var(n, i.a02));
+        let theta_var = h_tr + h_rot - 2.0 * h.a11 / n as f64;
+        for (name, x, y, var, d_max) in [
+            ("theta", o.theta(), t.theta, theta_var, 0.0036),
+            ("tau_tr", o.tau_tr(), t.tau_tr, i_tr + h_tr, 0.0043),
+            ("tau_rot", o.tau_rot(), t.tau_rot, i_rot + h_rot, 0.0057),
         ] {
+            let window = d_max + k * (var / rf + s_d * s_d).sqrt();
             assert!(
-                (x / y - 1.0).abs() < 0.03,
-                "{name} at t = {:.2}: DSMC {x} theory {y}",
+                window + d_max < 0.02,
+                "{name}: window {window} cannot see 2 %"
+            );
+            assert!(
+                (x / y - 1.0).abs() < window,
+                "{name} at t = {:.2}: DSMC {x} theory {y} (window {window:.4})",
                 o.time
             );
         }

@@ -89,14 +89,18 @@ fn initial_theory_starts_at_the_theory_ratios() {
 
 /// MD theta against a stored long-run DSMC value of the seed scene (alpha 0.9, beta -0.5,
 /// kappa 2/5; DSMC theta = 0.3247 +- 0.0003, issue 15), not against the Maxwellian theory.
-/// Allowance for finite density (phi = 0.02) and finite N: measured MD - DSMC = +0.0012 +-
-/// 0.0021 (2000 hosts until stationary at 2 %, `roughgas md --hosts 2000 --impurities 2000
-/// --until-stationary --target-stderr 0.02 --collisions-per-particle 300`), consistent with 0,
-/// so the allowance is that 0.0012. Run until the relative error is 0.35 %, so that 4 combined
-/// sigma plus the allowance (~1.6 %) is below a 2 % error in theta.
+/// MD at phi = 0.02 sits measurably above DSMC (finite density): with the sizes of this test,
+/// `roughgas md --size-ratio 1.25 --mass-ratio 1.953125 --hosts 4000 --impurities 4000
+/// --collisions-per-particle 3000 --seed 11 --initial theory --json` gives theta =
+/// 0.3286 +- 0.0007, so MD - DSMC = +0.0039 +- 0.0008 (the same DSMC at 4000 hosts, 4 x 2000
+/// collisions per particle: 0.3254 +- 0.0005; tests/cross_method.rs compares the two live).
+/// The window is 4 combined standard errors (this run's, the stored value's and the measured
+/// difference's) around that difference; run until the relative error is 0.35 %, so that the
+/// window (~1.7 %) is below a 2 % error in theta.
 #[test]
 fn md_theta_matches_long_run_dsmc() {
-    let (dsmc, dsmc_err, allowance) = (0.3247, 0.0003, 0.0012);
+    let (dsmc, dsmc_err) = (0.3247, 0.0003);
+    let (delta, delta_err) = (0.0039, 0.0008);
     let s = MdSettings {
         hosts: 4000,
         impurities: 0,
@@ -108,11 +112,11 @@ fn md_theta_matches_long_run_dsmc() {
     let r = md::simulate(&seed_scene(), &s, &quiet()).unwrap();
     assert_eq!(r.stopped, Stopped::Stationary, "{:?}", r.theta);
     let e = &r.theta;
-    let tol = 4.0 * (e.stderr * e.stderr + dsmc_err * dsmc_err).sqrt() + allowance;
+    let tol = 4.0 * (e.stderr.powi(2) + dsmc_err.powi(2) + delta_err.powi(2)).sqrt();
     assert!(tol < 0.02 * dsmc, "tolerance {tol} too wide to see 2 %");
     assert!(
-        (e.mean - dsmc).abs() < tol,
-        "MD theta {} +- {} vs DSMC {dsmc} (tolerance {tol})",
+        (e.mean - delta - dsmc).abs() < tol,
+        "MD theta {} +- {} minus the measured {delta} vs DSMC {dsmc} (tolerance {tol})",
         e.mean,
         e.stderr
     );
