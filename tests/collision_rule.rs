@@ -236,3 +236,55 @@ fn grazing_rough_collision_spins_up_both_spheres_in_the_same_sense() {
     assert!(wi.z.abs() > 0.1 && wi.z * wj.z > 0.0, "wi {wi:?} wj {wj:?}");
     assert!(wi.x.abs() < 1e-15 && wi.y.abs() < 1e-15);
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(500))]
+    /// The rule's contact velocity (eq. 2.1) is the one written out from the conventions.
+    #[test]
+    fn contact_velocity_is_eq_2_1(
+        si in arb_species(), sj in arb_species(), s in arb_unit(),
+        vi in arb_vec(3.0), vj in arb_vec(3.0), wi in arb_vec(5.0), wj in arb_vec(5.0),
+    ) {
+        let pc = PairCoefficients { alpha: 0.9, beta: 0.1 };
+        let rule = PairRule::new(&si, &sj, &pc);
+        let p = Pair { si, sj, pc, s, vi, vj, wi, wj };
+        let w = rule.contact_velocity(&s, &vi, &wi, &vj, &wj);
+        let expect = contact(&p, &vi, &wi, &vj, &wj);
+        let scale = 1.0 + vi.norm() + vj.norm() + wi.norm() * si.sigma + wj.norm() * sj.sigma;
+        prop_assert!((w - expect).norm() < 1e-13 * scale, "{w:?} vs {expect:?}");
+    }
+}
+
+/// Lane operations of `F64x2` are the IEEE operations of `f64`, lane by lane (lanes.rs), and
+/// `max` returns its second operand unless the first is greater (so the second when either is
+/// NaN): DSMC's speed bound relies on that to propagate, not drop, a NaN it is given second.
+#[test]
+fn lane_operations_are_the_f64_operations_lane_by_lane() {
+    let (a, b) = (F64x2::new(2.0, -3.0), F64x2::new(0.5, 7.0));
+    assert_eq!(a.to_array(), [2.0, -3.0]);
+    assert_eq!((a + b).to_array(), [2.5, 4.0]);
+    assert_eq!((a - b).to_array(), [1.5, -10.0]);
+    assert_eq!((a * b).to_array(), [1.0, -21.0]);
+    assert_eq!(b.recip().to_array(), [2.0, 1.0 / 7.0]);
+    assert_eq!(F64x2::new(9.0, 2.0).sqrt().to_array(), [3.0, 2f64.sqrt()]);
+    assert_eq!(a.max(b).to_array(), [2.0, 7.0]);
+    assert_eq!(b.max(a).to_array(), [2.0, 7.0]);
+    assert_eq!(F64x2::splat(-1.5).to_array(), [-1.5, -1.5]);
+    let nan = F64x2::new(f64::NAN, 1.0);
+    let m = F64x2::splat(0.0).max(nan).to_array();
+    assert!(m[0].is_nan() && m[1] == 1.0, "{m:?}");
+    let m = nan.max(F64x2::splat(0.0)).to_array();
+    assert!(m[0] == 0.0 && m[1] == 1.0, "{m:?}");
+    assert_eq!(<f64 as Lane>::splat(4.25), 4.25);
+    let (p, q) = (Vec3::new(1.0, 2.0, 3.0), Vec3::new(-4.0, 5.0, 0.5));
+    let v = V3::pack(&p, &q);
+    assert_eq!(v.unpack(), (p, q));
+    let (d, c) = (v.dot(&v).to_array(), v.cross(&V3::pack(&q, &p)).unpack());
+    assert_eq!(d, [p.dot(&p), q.dot(&q)]);
+    assert_eq!(c, (p.cross(&q), q.cross(&p)));
+    assert_eq!(
+        V3::from(p).norm_squared(),
+        p.norm_squared(),
+        "V3<f64> and Vec3 agree bit for bit"
+    );
+}
