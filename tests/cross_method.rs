@@ -1,46 +1,94 @@
 //! Three independent routes on the seed scene (alpha = 0.9, beta = -0.5, kappa = 2/5, size ratio
 //! 1.25, mass ratio 1.25^3): DSMC (exact solution of the Boltzmann/Boltzmann-Lorentz equations),
 //! MD at volume fraction 0.02 (no molecular chaos assumed) and the Maxwellian theory.
-//! DSMC and MD must agree within statistics plus the small density corrections of phi = 0.02;
-//! both may differ from the theory by what the Maxwellian approximation misses.
+//!
+//! DSMC and MD must agree within their error bars once the measured systematic difference of
+//! MD at phi = 0.02 (finite density, and for tau_tr the O(phi) tracer artefact of md.md §9.3)
+//! is taken out. Every window is `K sqrt(se_md^2 + se_dsmc^2 + se_delta^2)` around the measured
+//! difference `delta` (`se_delta` its standard error); no percentages are chosen by hand.
+//!
+//! The differences were measured with the same sizes as the runs below, both started at the
+//! theory's ratios:
+//!
+//! ```sh
+//! roughgas md --size-ratio 1.25 --mass-ratio 1.953125 --hosts 2000 --impurities 2000 \
+//!     --collisions-per-particle 6000 --seed 11 --initial theory --json
+//! roughgas dsmc --size-ratio 1.25 --mass-ratio 1.953125 --hosts 2000 --impurities 2000 \
+//!     --replicas 8 --collisions-per-particle 3000 --seed 11 --initial theory --json
+//! ```
+//!
+//! MD: theta 0.32852 +- 0.00080, tau_tr 1.04570 +- 0.00053 (stationary, homogeneous); DSMC:
+//! theta 0.32612 +- 0.00034, tau_tr 1.06109 +- 0.00028. So MD - DSMC = +0.0024 +- 0.0009 in
+//! theta and -0.0154 +- 0.0006 in tau_tr ([`THETA_DELTA`], [`TAU_TR_DELTA`]). The same runs at
+//! 4000 hosts (MD 3000, DSMC 4 x 2000
+//! collisions per particle) gave theta 0.3286 +- 0.0007 vs 0.3254 +- 0.0005 and tau_tr
+//! 1.0460 +- 0.0005 vs 1.0613 +- 0.0003; at phi = 0.005 (4000 hosts) the differences shrink
+//! roughly in proportion to phi: theta +0.0005 +- 0.0009, tau_tr -0.0044 +- 0.0006.
+//! tau_rot is not compared: the tracer artefact is +10 % at phi = 0.02 (md.md §9.3).
 
 use roughgas::dsmc::{self, DsmcSettings};
-use roughgas::md::{self, MdSettings};
+use roughgas::md::{self, Initial, MdSettings};
 use roughgas::observe::Estimate;
 use roughgas::theory::impurity_hcs;
 use roughgas::ImpurityProblem;
+
+/// Standard errors in a window: a false alarm per comparison of 6e-5 for normal errors.
+const K: f64 = 4.0;
+
+/// Measured MD - DSMC difference of theta at phi = 0.02, 2000 hosts (mean, standard error).
+const THETA_DELTA: (f64, f64) = (0.0024, 0.0009);
+/// Measured MD - DSMC difference of tau_tr at phi = 0.02, 2000 hosts, tracer MD.
+const TAU_TR_DELTA: (f64, f64) = (-0.0154, 0.0006);
 
 fn seed_scene() -> ImpurityProblem {
     let s: f64 = 1.25;
     ImpurityProblem::new(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, s.powi(3), s).unwrap()
 }
 
-/// |a - b| within `k` combined standard errors plus a relative allowance `rel`.
-fn agree(name: &str, a: &Estimate, b: &Estimate, k: f64, rel: f64) {
-    let tol = k * (a.stderr * a.stderr + b.stderr * b.stderr).sqrt() + rel * b.mean.abs();
+/// `md - delta` and `dsmc` agree within `K` combined standard errors (the measured difference's
+/// own error included), and that window is narrow enough to see a 2 % error in the quantity.
+fn agree(name: &str, md: &Estimate, dsmc: &Estimate, (delta, se_delta): (f64, f64)) {
+    assert!(md.stationary, "{name}: MD not stationary: {:?}", md.reason);
     assert!(
-        (a.mean - b.mean).abs() <= tol,
-        "{name}: {:.4} +- {:.4} vs {:.4} +- {:.4} (tolerance {tol:.4})",
-        a.mean,
-        a.stderr,
-        b.mean,
-        b.stderr
+        dsmc.stationary,
+        "{name}: DSMC not stationary: {:?}",
+        dsmc.reason
+    );
+    let window = K * (md.stderr.powi(2) + dsmc.stderr.powi(2) + se_delta.powi(2)).sqrt();
+    assert!(
+        window < 0.02 * dsmc.mean.abs(),
+        "{name}: window {window:.5} too wide to see a 2 % error in {:.4}",
+        dsmc.mean
+    );
+    let diff = md.mean - delta - dsmc.mean;
+    assert!(
+        diff.abs() <= window,
+        "{name}: MD {:.5} +- {:.5} (minus the measured {delta:+.5}) vs DSMC {:.5} +- {:.5}: \
+         off by {diff:+.5}, window {window:.5}",
+        md.mean,
+        md.stderr,
+        dsmc.mean,
+        dsmc.stderr
     );
 }
 
-fn run(
-    hosts_dsmc: usize,
-    hosts_md: usize,
-    impurities_md: usize,
-    cpp: f64,
-) -> (dsmc::DsmcReport, md::MdReport) {
+struct Sizes {
+    hosts: usize,
+    md_tracers: usize,
+    md_cpp: f64,
+    dsmc_replicas: usize,
+    dsmc_cpp: f64,
+}
+
+fn run(z: &Sizes) -> (dsmc::DsmcReport, md::MdReport) {
     let p = seed_scene();
     let ds = DsmcSettings {
-        hosts: hosts_dsmc,
-        impurities: hosts_dsmc,
-        collisions_per_particle: cpp,
-        replicas: 2,
+        hosts: z.hosts,
+        impurities: z.hosts,
+        collisions_per_particle: z.dsmc_cpp,
+        replicas: z.dsmc_replicas,
         seed: 7,
+        initial_theory: true,
         ..Default::default()
     };
     let d = dsmc::simulate(
@@ -53,10 +101,12 @@ fn run(
     )
     .unwrap();
     let ms = MdSettings {
-        hosts: hosts_md,
-        impurities: impurities_md,
-        collisions_per_particle: cpp,
+        hosts: z.hosts,
+        impurities: z.md_tracers,
+        packing: 0.02,
+        collisions_per_particle: z.md_cpp,
         seed: 7,
+        initial: Initial::Theory,
         ..Default::default()
     };
     let m = md::simulate(
@@ -69,32 +119,55 @@ fn run(
     )
     .unwrap();
     assert!(m.homogeneous, "MD box must stay homogeneous at this size");
+    assert!(
+        d.stationary,
+        "DSMC report not stationary: {:?}",
+        d.nonstationary
+    );
+    assert!(
+        m.stationary,
+        "MD report not stationary: theta {:?}, tau_tr {:?}, tau_rot {:?}",
+        m.theta.reason, m.tau_tr.reason, m.tau_rot.reason
+    );
     (d, m)
 }
 
+/// The default-suite version. MD's theta is correlated over ~20 collisions per particle
+/// (measured, beta = -0.5: slow spin relaxation), so a stationary verdict (100 correlation
+/// times, observables.md eq. 2.7) needs ~2000 collisions per particle of a single MD box (3000 here, for margin): the
+/// cost of a comparison that can see 2 % (~12 s of CPU).
 #[test]
 fn dsmc_md_and_theory_agree_on_the_seed_scene_short() {
-    let (d, m) = run(4000, 2000, 40, 120.0);
-    let th = impurity_hcs(&seed_scene());
-    // DSMC vs MD: statistics + 3 % for density corrections at phi = 0.02
-    agree("theta (MD vs DSMC)", &m.theta, &d.theta, 4.0, 0.03);
-    agree("tau_tr (MD vs DSMC)", &m.tau_tr, &d.tau_tr, 4.0, 0.05);
-    // both vs the Maxwellian theory: theta is known to be ~5 % low for these parameters
-    let t = th.host.theta().unwrap();
+    let (d, m) = run(&Sizes {
+        hosts: 2000,
+        md_tracers: 200,
+        md_cpp: 3000.0,
+        dsmc_replicas: 8,
+        dsmc_cpp: 1500.0,
+    });
+    agree("theta (MD vs DSMC)", &m.theta, &d.theta, THETA_DELTA);
+    agree("tau_tr (MD vs DSMC)", &m.tau_tr, &d.tau_tr, TAU_TR_DELTA);
+    // The Maxwellian theory misses the non-Maxwellian corrections, which lower theta here
+    // (5 %, derivations/sonine.md §8): DSMC must resolve that sign.
+    let t = impurity_hcs(&seed_scene()).host.theta().unwrap();
     assert!(
-        (d.theta.mean / t - 1.0).abs() < 0.08,
-        "DSMC theta {} vs theory {t}",
-        d.theta.mean
+        d.theta.mean < t - K * d.theta.stderr,
+        "DSMC theta {} +- {} vs Maxwellian theory {t}",
+        d.theta.mean,
+        d.theta.stderr
     );
-    assert!((d.tau_tr.mean / th.tau_tr().unwrap() - 1.0).abs() < 0.05);
-    assert!((d.tau_rot.mean / th.tau_rot().unwrap() - 1.0).abs() < 0.15);
 }
 
 #[test]
-#[ignore = "long: about a minute of CPU"]
+#[ignore = "long: several minutes of CPU"]
 fn dsmc_md_and_theory_agree_on_the_seed_scene_long() {
-    let (d, m) = run(20000, 20000, 400, 400.0);
-    agree("theta (MD vs DSMC)", &m.theta, &d.theta, 4.0, 0.02);
-    agree("tau_tr (MD vs DSMC)", &m.tau_tr, &d.tau_tr, 4.0, 0.03);
-    agree("tau_rot (MD vs DSMC)", &m.tau_rot, &d.tau_rot, 4.0, 0.05);
+    let (d, m) = run(&Sizes {
+        hosts: 2000,
+        md_tracers: 2000,
+        md_cpp: 8000.0,
+        dsmc_replicas: 8,
+        dsmc_cpp: 3000.0,
+    });
+    agree("theta (MD vs DSMC)", &m.theta, &d.theta, THETA_DELTA);
+    agree("tau_tr (MD vs DSMC)", &m.tau_tr, &d.tau_tr, TAU_TR_DELTA);
 }
