@@ -99,8 +99,8 @@ fn initial_theory_starts_at_the_theory_ratios() {
 /// window (~1.7 %) is below a 2 % error in theta.
 #[test]
 fn md_theta_matches_long_run_dsmc() {
-    let (dsmc, dsmc_err) = (0.3247, 0.0003);
-    let (delta, delta_err) = (0.0039, 0.0008);
+    let (dsmc, dsmc_err): (f64, f64) = (0.3247, 0.0003);
+    let (delta, delta_err): (f64, f64) = (0.0039, 0.0008);
     let s = MdSettings {
         hosts: 4000,
         impurities: 0,
