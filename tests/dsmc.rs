@@ -153,6 +153,30 @@ fn elastic_rough_spheres_reach_equipartition() {
         "zeta {:?}",
         r.zeta
     );
+    // Elastic equilibrium is exactly Maxwellian as N2 -> infinity: every cumulant vanishes
+    // (observables.md §1). At finite N2 the hosts are microcanonical (energy and momentum
+    // fixed): uniform on a sphere of D = 6 N2 - 3 dimensions gives a20 = a02 = a11 = -2/(D+2)
+    // and b = 0, so the allowance is 1/N2 (> 2/(D+2), room for the momentum constraint).
+    let allowance = 1.0 / s.hosts as f64;
+    for (who, c) in [
+        ("host", &r.cumulants.host),
+        ("impurity", &r.cumulants.impurity),
+    ] {
+        for (name, e) in [
+            ("a20", &c.a20),
+            ("a02", &c.a02),
+            ("a11", &c.a11),
+            ("b", &c.b),
+        ] {
+            assert_near(&format!("{who} {name}"), e, 0.0, 4.0, allowance);
+            // a 2 % error in a normalisation (e.g. 3/5 in a20) shifts the cumulant by 0.02:
+            // outside the window by another 4 sigma
+            assert!(
+                8.0 * e.stderr + allowance < 0.02,
+                "{who} {name}: too noisy to see a 2 % normalisation error: {e:?}"
+            );
+        }
+    }
 }
 
 #[test]
