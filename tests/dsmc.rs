@@ -369,24 +369,30 @@ fn host_hcs_agrees_with_theory(selection: Selection) {
         "{:?}",
         r.nonstationary
     );
-    // The Maxwellian theory misses theta by a few percent here (a02 ~ 0.27: the rotational
-    // distribution is far from Maxwellian at small roughness); the cooling rate is closer.
-    let (dt, dz) = (
-        r.theta.mean / th.theta().unwrap() - 1.0,
-        r.zeta.mean / th.zeta() - 1.0,
-    );
-    assert!(
-        dt.abs() < 0.08,
-        "theta {} vs theory {}",
-        r.theta.mean,
-        th.theta().unwrap()
-    );
-    assert!(
-        dz.abs() < 0.02,
-        "zeta {} vs theory {}",
-        r.zeta.mean,
-        th.zeta()
-    );
+    // Against a stored long-run DSMC value at the same size (not the Maxwellian theory, which
+    // misses theta by 5 % here: a02 ~ 0.27), measured with
+    // `roughgas dsmc --size-ratio 1.25 --mass-ratio 1.953125 --hosts 4000 --impurities 4000
+    // --replicas 4 --collisions-per-particle 2000 --seed 11 --initial theory --json`
+    // (the host does not feel the tracers): theta 0.32540 +- 0.00050, zeta 1.03271 +- 0.00081.
+    // Window: 4 combined standard errors, which must be below 2 % of the value.
+    for (name, e, stored, stored_se) in [
+        ("theta", &r.theta, 0.32540, 0.00050),
+        ("zeta", &r.zeta, 1.03271, 0.00081),
+    ] {
+        let window = 4.0 * (e.stderr.powi(2) + stored_se * stored_se).sqrt();
+        assert!(
+            window < 0.02 * stored,
+            "{name}: window {window} cannot see 2 %"
+        );
+        assert!(
+            (e.mean - stored).abs() < window,
+            "{name} = {} +- {} vs long-run DSMC {stored} +- {stored_se} ({selection:?})",
+            e.mean,
+            e.stderr
+        );
+    }
+    // the Maxwellian theory is high in theta, as known
+    assert!(r.theta.mean < th.theta().unwrap() - 4.0 * r.theta.stderr);
     let c = &r.cumulants.host;
     for (name, e) in [("a20", &c.a20), ("a02", &c.a02), ("a11", &c.a11)] {
         assert!(e.mean.abs() < 0.5, "{name} = {} is not small", e.mean);
