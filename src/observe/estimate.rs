@@ -87,3 +87,30 @@ pub struct SpeciesCumulants {
     /// Impurity (species 1).
     pub impurity: CumulantEstimates,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn relative_stderr_is_stderr_over_the_magnitude_and_infinite_without_a_mean() {
+        let mut e = Estimate::missing("x");
+        assert!(e.mean.is_nan() && e.stderr.is_nan() && !e.stationary);
+        assert_eq!(
+            (e.samples, e.replicas, e.reason.as_deref()),
+            (0, 0, Some("x"))
+        );
+        assert_eq!(e.relative_stderr(), f64::INFINITY);
+        e.stderr = 0.1;
+        for (mean, rel) in [(2.0, 0.05), (-2.0, 0.05), (0.0, f64::INFINITY)] {
+            e.mean = mean;
+            assert_eq!(e.relative_stderr(), rel, "mean {mean}");
+        }
+        e.mean = f64::INFINITY;
+        assert_eq!(e.relative_stderr(), f64::INFINITY);
+        let c = CumulantEstimates::missing("y");
+        for x in [&c.a20, &c.a02, &c.a11, &c.b] {
+            assert_eq!(x.reason.as_deref(), Some("y"));
+        }
+    }
+}

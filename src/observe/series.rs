@@ -169,6 +169,49 @@ mod tests {
         assert!((tau / 9.5 - 1.0).abs() < 0.32, "tau {tau}");
     }
 
+    /// White noise: tau_int = 1/2 exactly, so the autocorrelation error is the naive one
+    /// (relative spread of the estimate ~ sqrt(2(2W+1)/N) ~ 3 % at N = 10^4; 20 % allowed).
+    #[test]
+    fn white_noise_has_the_naive_error_and_short_series_are_handled() {
+        let x = ar1(10_000, 0.0, 11);
+        let n = x.len() as f64;
+        let m = mean(&x);
+        let naive = (x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (n - 1.0) / n).sqrt();
+        let (tau, c0) = integrated_time(&[&x]);
+        assert!(
+            (tau - 0.5).abs() < 0.1 && (c0 * 12.0 - 1.0).abs() < 0.05,
+            "{tau} {c0}"
+        );
+        for se in [
+            autocorrelation_stderr(&x),
+            blocking_stderr(&x),
+            stderr_of_mean(&x),
+        ] {
+            assert!((se / naive - 1.0).abs() < 0.2, "{se} vs {naive}");
+        }
+        assert_eq!(integrated_time(&[&[1.0]]), (0.5, 0.0));
+        assert_eq!(autocorrelation_stderr(&[1.0]), 0.0);
+        assert_eq!(blocking_stderr(&[3.0; 40]), 0.0);
+        // fewer than 16 samples: the naive error sqrt(var/n), var = 1 and n = 3 for {0, 1, 2}
+        let few = [0.0, 1.0, 2.0];
+        assert!((blocking_stderr(&few) - (1.0f64 / 3.0).sqrt()).abs() < 1e-15);
+    }
+
+    /// MSER cuts an initial offset: 100 samples shifted by 10 standard deviations before 900
+    /// of noise are cut (the truncation point is the end of the offset, within a few samples),
+    /// and pure noise is not cut by more than a few samples.
+    #[test]
+    fn mser_cuts_the_initial_offset() {
+        let mut x = ar1(1000, 0.0, 12);
+        for v in x.iter_mut().take(100) {
+            *v += 3.0;
+        }
+        let d = mser_truncation(&x);
+        assert!((100..110).contains(&d), "cut at {d}");
+        assert!(mser_truncation(&ar1(1000, 0.0, 13)) < 100);
+        assert_eq!(mser_truncation(&[5.0, 1.0, 1.0]), 0, "too short to cut");
+    }
+
     #[test]
     fn block_means_drop_the_partial_block() {
         assert_eq!(block_means(&[1.0, 3.0, 5.0, 7.0, 9.0], 2), vec![2.0, 6.0]);

@@ -417,6 +417,22 @@ mod tests {
     }
 
     #[test]
+    fn missing_and_non_finite_input_is_no_estimate() {
+        assert_eq!(analyze(&[]).reason.as_deref(), Some("no samples"));
+        assert_eq!(
+            analyze_replicas(&[], 1.0).reason.as_deref(),
+            Some("no samples")
+        );
+        let e = analyze(&[1.0, f64::NAN, 2.0]);
+        assert!(!e.stationary && e.mean.is_nan());
+        assert_eq!(e.reason.as_deref(), Some("non-finite samples"));
+        assert_eq!(student_factor(1), f64::INFINITY);
+        assert_eq!(student_factor(0), f64::INFINITY);
+        let short = analyze(&[1.0; 10]);
+        assert!(!short.stationary && short.reason.unwrap().starts_with("only"));
+    }
+
+    #[test]
     fn student_factor_is_t_quantile() {
         assert!((student_factor(2) - 1.8373).abs() < 1e-3);
         assert!((student_factor(1000) - 1.0).abs() < 2e-3);

@@ -43,6 +43,20 @@ mod tests {
     use super::*;
     use rand::{RngExt, SeedableRng};
 
+    /// 16 increasing block means: S = 16 * 15 / 2 = 120, Var S = 16 * 15 * 37 / 18.
+    #[test]
+    fn monotone_blocks_give_the_largest_score() {
+        let up: Vec<f64> = (0..160).map(|k| k as f64).collect();
+        let z = 120.0 / (16.0f64 * 15.0 * 37.0 / 18.0).sqrt();
+        assert!((trend_z(&up, 16) - z).abs() < 1e-12);
+        let down: Vec<f64> = up.iter().rev().copied().collect();
+        assert!((trend_z(&down, 16) + z).abs() < 1e-12);
+        assert_eq!(trend_z(&[1.0; 100], 16), 0.0, "ties count zero");
+        assert_eq!(trend_z(&up[..10], 16), 0.0, "shorter than the blocks");
+        // at least two blocks: 1 block means 2
+        assert!((trend_z(&[0.0, 1.0], 1) - 1.0).abs() < 1e-12);
+    }
+
     #[test]
     fn exponential_growth_is_a_trend_and_noise_is_not() {
         let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(5);
