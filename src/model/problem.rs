@@ -50,13 +50,6 @@ impl ImpurityProblem {
         Self::new(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, 1.0, 1.0).expect("default scene is valid")
     }
 
-    /// The old name of [`ImpurityProblem::paper_scene`], kept only so that branches written
-    /// before the rename still build; remove once they are merged.
-    #[deprecated(note = "renamed to `paper_scene` (the paper's scene, not an RNG seed)")]
-    pub fn seed_default() -> Self {
-        Self::paper_scene()
-    }
-
     /// m1/m2.
     #[inline]
     pub fn mass_ratio(&self) -> f64 {
