@@ -6,8 +6,10 @@
 //! Measured on the fig2 scenes (md.md Table 9.2) the effect is linear in phi over
 //! 0.005 <= phi <= 0.02, so two packings phi_a > phi_b give the phi -> 0 value
 //!
-//!     y_0 = (phi_a y_b - phi_b y_a) / (phi_a - phi_b),
-//!     se_0 = sqrt(phi_a^2 se_b^2 + phi_b^2 se_a^2) / (phi_a - phi_b).                (9.7)
+//! ```text
+//! y_0 = (phi_a y_b - phi_b y_a) / (phi_a - phi_b),
+//! se_0 = sqrt(phi_a^2 se_b^2 + phi_b^2 se_a^2) / (phi_a - phi_b).                    (9.7)
+//! ```
 
 use crate::observe::Estimate;
 
