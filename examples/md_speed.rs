@@ -37,7 +37,11 @@ fn main() {
     };
     let mut e = init::start(&p, &s).unwrap();
     let e0 = e.energy();
-    let mtot: f64 = e.particles().iter().map(|q| e.mass[q.species() as usize]).sum();
+    let mtot: f64 = e
+        .particles()
+        .iter()
+        .map(|q| e.mass[q.species() as usize])
+        .sum();
     while e.collisions() < 2 * hosts as u64 {
         e.step();
     }
@@ -63,7 +67,11 @@ fn main() {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for i in 0..e.len() {
         let r = e.position(i);
-        for x in r.iter().chain(e.particles()[i].v.iter()).chain(e.omega[i].iter()) {
+        for x in r
+            .iter()
+            .chain(e.particles()[i].v.iter())
+            .chain(e.omega[i].iter())
+        {
             h = (h ^ x.to_bits()).wrapping_mul(0x0100_0000_01b3);
         }
     }

@@ -124,7 +124,12 @@ fn collision_frequency_matches_enskog() {
     let (c0, t0) = (e.collisions(), e.elapsed);
     run_collisions(&mut e, c0 + 60 * n2 as u64);
     let nu = 2.0 * (e.collisions() - c0) as f64 / (n2 as f64 * (e.elapsed - t0));
-    let t_tr: f64 = e.particles().iter().map(|q| q.v.norm_squared()).sum::<f64>() / (3.0 * n2 as f64);
+    let t_tr: f64 = e
+        .particles()
+        .iter()
+        .map(|q| q.v.norm_squared())
+        .sum::<f64>()
+        / (3.0 * n2 as f64);
     let n = n2 as f64 / e.box_edge().powi(3);
     let boltzmann = roughgas::theory::rates::collision_frequency(n, 1.0, t_tr, 1.0);
     let enskog = boltzmann * md::state::enskog_contact(phi);

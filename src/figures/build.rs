@@ -3,9 +3,9 @@
 
 use super::chart::Figure;
 use super::generate::{
-    cost_spec, dsmc_size, fig2_dsmc_size, fig2_md_size, FIG2_MD_PACKINGS, fig2_range, fig2_sizes, map_dsmc_size,
+    cost_spec, dsmc_size, fig2_dsmc_size, fig2_md_size, fig2_range, fig2_sizes, map_dsmc_size,
     md_note, mixture_spec, run_json, seed_scene, settings, FigureName, Quality, Simulators,
-    Written, FIG2_TARGET_STDERR, SEED_SIZE,
+    Written, FIG2_MD_PACKINGS, FIG2_TARGET_STDERR, SEED_SIZE,
 };
 use super::sim::{Simulator, Source};
 use super::table::Csv;

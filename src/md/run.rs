@@ -379,7 +379,7 @@ fn instability(st: &RunState, s: &MdSettings) -> (bool, Instability) {
         bins_per_side: last.bins_per_side,
         warning: (last.bins_per_side <= 2).then(|| {
             format!(
-                "only {} coarse bins per side (fewer than 512 fluid particles): the instability detector cannot tell a homogeneous gas from a flow; use more --hosts",
+                "only {} coarse bins per side (fewer than 1728 = 64 x 3^3 fluid particles, md.md eq. 5.1): the instability detector cannot tell a homogeneous gas from a flow; use more --hosts",
                 last.bins_per_side
             )
         }),
