@@ -571,6 +571,43 @@ fn rows() -> Vec<Row> {
     );
     r.files.push(("e.jsonl", Vec::new()));
     rows.push(r);
+    // DSMC checkpoints (issue 14) and MD at zero density (md.md §9.7): refusals before any
+    // file is written.
+    for (args, names) in [
+        (vec!["dsmc", "--every", "5"], "--every"),
+        (
+            vec!["dsmc", "--checkpoint", "c.ck", "--every", "0"],
+            "--every",
+        ),
+        (vec!["dsmc", "--resume", "missing.ck"], "missing.ck"),
+        (
+            vec![
+                "dsmc",
+                "--concentration",
+                "0.5",
+                "--particles",
+                "1000",
+                "--checkpoint",
+                "c.ck",
+            ],
+            "--checkpoint",
+        ),
+        (
+            vec!["dsmc", "--selection", "classes", "--checkpoint", "c.ck"],
+            "--selection",
+        ),
+        (vec!["md", "--zero-density", "0.05"], "--zero-density"),
+        (vec!["md", "--zero-density", "nan"], "--zero-density"),
+        (
+            vec!["md", "--zero-density", "0.005", "--checkpoint", "c.ck"],
+            "--checkpoint",
+        ),
+    ] {
+        rows.push(row("live", &args, names));
+    }
+    let mut r = row("live", &["dsmc", "--resume", "bad.ck"], "bad.ck");
+    r.files.push(("bad.ck", b"garbage\n".to_vec()));
+    rows.push(r);
     // Rows that fail today on defects of the DSMC/MD commands (see PENDING).
     for r in rows.iter_mut() {
         let (cmd, last) = (
