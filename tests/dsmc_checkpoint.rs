@@ -190,7 +190,9 @@ fn many_pauses_in_the_library_leave_the_numbers_unchanged() {
     let s = DsmcSettings {
         hosts: 2000,
         impurities: 200,
-        collisions_per_particle: 300.0,
+        // 3e6 collisions: a few hundred milliseconds even on a fast machine, so that pauses
+        // every millisecond give far more than the 5 checkpoints asserted below
+        collisions_per_particle: 1000.0,
         replicas: 3,
         sample_interval: 20.0,
         ..Default::default()
@@ -227,16 +229,18 @@ fn many_pauses_in_the_library_leave_the_numbers_unchanged() {
 fn sigint_writes_a_checkpoint_that_resumes_to_the_same_result() {
     let dir = tempfile::tempdir().unwrap();
     let ck = dir.path().join("run.ck");
+    // long enough (about 4e7 collisions, seconds even on an idle machine) that the signal at
+    // 300 ms always lands mid-run: at 1e7 collisions the run could end first and exit 0
     let long = [
         "dsmc",
         "--hosts",
-        "4000",
+        "2000",
         "--impurities",
         "200",
         "--replicas",
         "2",
         "--collisions-per-particle",
-        "2500",
+        "20000",
         "--sample-interval",
         "25",
         "--json",
@@ -250,7 +254,7 @@ fn sigint_writes_a_checkpoint_that_resumes_to_the_same_result() {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(600));
+    std::thread::sleep(std::time::Duration::from_millis(300));
     // SAFETY: kill(2) on the pid of our own child.
     unsafe {
         libc::kill(child.id() as i32, libc::SIGINT);
@@ -264,7 +268,7 @@ fn sigint_writes_a_checkpoint_that_resumes_to_the_same_result() {
     );
     let cut = json_of(&out);
     assert_eq!(cut["interrupted"], true);
-    assert!(cut["collisions_per_particle"].as_f64().unwrap() < 2500.0);
+    assert!(cut["collisions_per_particle"].as_f64().unwrap() < 20000.0);
     let whole = json_of(&roughgas(&long));
     let mut resume = long.to_vec();
     resume.extend(["--resume", path_str(&ck)]);
