@@ -137,6 +137,57 @@ pub fn fit(y: &[f64], noise_var: f64, tau: f64, level: f64) -> Relaxation {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The bias a fitted mode leaves over `[d, n)` is the mean of the mode there, in closed form
+    /// for both a decay `a exp(-t/T)` and a runaway `a exp((t - (n-1))/T)` (found by cargo
+    /// mutants: the runaway branch was untested).
+    #[test]
+    fn bias_over_is_the_mean_of_the_mode() {
+        let (a, time, n, d) = (0.3, 7.0, 50usize, 10usize);
+        for growing in [false, true] {
+            let r = Relaxation {
+                time,
+                amplitude: a,
+                limit: 1.0,
+                growing,
+                statistic: 100.0,
+                significant: true,
+            };
+            let exact: f64 = (d..n)
+                .map(|k| {
+                    let t = k as f64;
+                    if growing {
+                        a * ((t - (n - 1) as f64) / time).exp()
+                    } else {
+                        a * (-t / time).exp()
+                    }
+                })
+                .sum::<f64>()
+                / (n - d) as f64;
+            // geometric series in closed form, an independent route
+            let q: f64 = if growing {
+                (1.0 / time).exp()
+            } else {
+                (-1.0 / time).exp()
+            };
+            let first = if growing {
+                a * ((d as f64 - (n - 1) as f64) / time).exp()
+            } else {
+                a * (-(d as f64) / time).exp()
+            };
+            let closed = first * (q.powi((n - d) as i32) - 1.0) / (q - 1.0) / (n - d) as f64;
+            assert!((exact - closed).abs() < 1e-12);
+            assert!(
+                (r.bias_over(d, n) - closed).abs() < 1e-12,
+                "growing {growing}"
+            );
+            let quiet = Relaxation {
+                significant: false,
+                ..r
+            };
+            assert_eq!(quiet.bias_over(d, n), 0.0);
+        }
+    }
     use rand::{RngExt, SeedableRng};
 
     #[test]
