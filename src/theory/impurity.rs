@@ -564,3 +564,78 @@ fn select_by_evolution(p: &ImpurityProblem, branches: &[Branch], stable: &[usize
     }
     closest_to(1.0, 1.0)
 }
+
+/// The branch-selection rule (impurity-hcs.md §5) on constructed root sets: paths that no
+/// physical scene reaches (a scan of 2e6 random points always gave exactly one stable root).
+#[cfg(test)]
+mod selection_tests {
+    use super::*;
+
+    fn branch(kind: RootKind, tau_tr: f64, tau_rot: f64) -> Branch {
+        Branch {
+            root: Complex64::new(1.5, 0.0),
+            kind,
+            tau_tr: Some(tau_tr),
+            tau_rot: Some(tau_rot),
+            stable: Some(kind == RootKind::Stable),
+            eigenvalues: None,
+            residual: Some(0.0),
+            physical: false,
+        }
+    }
+
+    /// The paper scene's real result, with its branches replaced by `bs`, re-chosen.
+    fn choose(bs: &[Branch]) -> ImpurityHcs {
+        let p = ImpurityProblem::new(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, 1.953125, 1.25).unwrap();
+        let mut out = impurity_hcs(&p);
+        out.branches.clear();
+        out.physical = None;
+        out.reason = None;
+        for b in bs {
+            out.branches.push(*b);
+        }
+        choose_physical(&p, &mut out, false);
+        out
+    }
+
+    #[test]
+    fn only_unstable_positive_roots_give_no_stable_root() {
+        let out = choose(&[
+            branch(RootKind::Unstable, 2.0, 3.0),
+            branch(RootKind::Complex, 1.0, 1.0),
+        ]);
+        assert_eq!(out.physical, None);
+        assert_eq!(out.reason, Some(NoHcsReason::NoStableRoot));
+        assert_eq!(out.positive_roots, 1);
+        assert!(out.branches.iter().all(|b| !b.physical));
+    }
+
+    #[test]
+    fn no_positive_root_is_said_so() {
+        let out = choose(&[
+            branch(RootKind::NonPositive, -1.0, 2.0),
+            branch(RootKind::Complex, 1.0, 1.0),
+        ]);
+        assert_eq!(out.physical, None);
+        assert_eq!(out.reason, Some(NoHcsReason::NoPositiveRoot));
+        assert_eq!(out.positive_roots, 0);
+    }
+
+    /// Two stable roots: the one the scaled evolution from equal temperatures reaches (the
+    /// scene's true HCS, 1.0671 / 2.624) is chosen over a decoy far from it, in either order.
+    #[test]
+    fn several_stable_roots_choose_the_one_time_integration_reaches() {
+        let p = ImpurityProblem::new(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, 1.953125, 1.25).unwrap();
+        let real = impurity_hcs(&p);
+        let (tt, tr) = (real.tau_tr().unwrap(), real.tau_rot().unwrap());
+        let truth = branch(RootKind::Stable, tt, tr);
+        let decoy = branch(RootKind::Stable, 1.05, 2.3);
+        for order in [[truth, decoy], [decoy, truth]] {
+            let out = choose(&order);
+            let k = out.physical.expect("a physical branch");
+            assert_eq!(out.branches[k].tau_tr, Some(tt), "{order:?}");
+            assert_eq!(out.branches.iter().filter(|b| b.physical).count(), 1);
+            assert_eq!(out.reason, None);
+        }
+    }
+}
