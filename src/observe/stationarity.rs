@@ -257,6 +257,78 @@ mod tests {
     use rand::{RngExt, SeedableRng};
     use statrs::distribution::{Binomial, DiscreteCDF};
 
+    /// The halves test (eq. 2.10) at its calibrated size, over 40 seeds: white noise
+    /// (tau_int = 1/2) with a bump in its third quarter (neither a trend nor an exponential)
+    /// whose halves differ by `k` combined standard errors sqrt(2 c0 / h) is flagged as a drift
+    /// with probability P(|k + N(0,1)| > z), z = 3.59: 0.92 at k = 5, 0.14 at k = 2.5. Bounds
+    /// (binomial, 40 seeds): at least 28 of 40 at k = 5 (expected 36.8, sd 1.7), at most 14 at
+    /// k = 2.5 (expected 5.5, sd 2.2). A variance inflated 2.5-fold (found by cargo mutants:
+    /// `2 tau c0` could become `(2 + tau) c0` unnoticed) flags k = 5 with probability 0.33
+    /// (expected 13, sd 3), far below 28.
+    #[test]
+    fn halves_test_flags_drifts_at_its_calibrated_rate() {
+        let n = 4000;
+        let c0 = 1.0 / 12.0;
+        let comb = (2.0 * c0 / (n / 2) as f64).sqrt();
+        let flagged = |k: f64| -> usize {
+            (0..40u64)
+                .filter(|&seed| {
+                    // the second half's mean is half the bump
+                    let total = 2.0 * k * comb;
+                    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
+                    let y: Vec<f64> = (0..n)
+                        .map(|i| {
+                            let bump = if (n / 2..3 * n / 4).contains(&i) {
+                                total
+                            } else {
+                                0.0
+                            };
+                            bump + rng.random::<f64>() - 0.5
+                        })
+                        .collect();
+                    analyze(&y)
+                        .reason
+                        .as_deref()
+                        .is_some_and(|r| r.starts_with("drift"))
+                })
+                .count()
+        };
+        let (five, half) = (flagged(5.0), flagged(2.5));
+        assert!(five >= 28, "k = 5 flagged in {five} of 40");
+        assert!(half <= 14, "k = 2.5 flagged in {half} of 40");
+    }
+
+    /// Long series are averaged in blocks of `b` samples (eq. 2.1), but `start` and `samples`
+    /// are reported in samples: the used part runs from `start` to the end of each replica, so
+    /// `start + samples / replicas` is the series length to within one block (found by cargo
+    /// mutants: `start` was never checked with blocks larger than one sample).
+    #[test]
+    fn start_and_samples_are_counted_in_samples_when_blocked() {
+        let n = 3 * MAX_POINTS + 7;
+        let b = n.div_ceil(MAX_POINTS);
+        let series = |seed: u64| -> Vec<f64> {
+            let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
+            (0..n)
+                .map(|k| {
+                    1.0 + 2.0 * (-(k as f64) / 2000.0).exp() + 0.05 * (rng.random::<f64>() - 0.5)
+                })
+                .collect()
+        };
+        let (a, c) = (series(1), series(2));
+        let e = analyze_replicas(&[&a, &c], 1.0);
+        assert!(b > 1 && e.start > 4 * b, "{e:?}");
+        assert_eq!(e.start % b, 0, "{e:?}");
+        let end = e.start + e.samples / 2;
+        assert!(
+            end <= n && n - end < b,
+            "start {} + used {} vs {n}",
+            e.start,
+            e.samples / 2
+        );
+        // the transient is cut: the mean is the limit 1 within a few errors of the tail noise
+        assert!((e.mean - 1.0).abs() < 0.01, "{e:?}");
+    }
+
     /// AR(1) noise with unit-variance-uniform innovations; starts in the stationary state.
     fn ar1(n: usize, phi: f64, seed: u64) -> Vec<f64> {
         let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
