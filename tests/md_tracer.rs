@@ -123,16 +123,15 @@ fn check_identical_tracers(hosts: usize, tracers: usize, cpp: f64, seed: u64) {
     let r = md::simulate(&p, &tracer(hosts, tracers, 0.001, cpp, seed), &opts(false)).unwrap();
     assert!(r.failure.is_none(), "{:?}", r.failure);
     let allowance = 0.003;
-    for (name, e) in [("tau_tr", &r.tau_tr)] {
-        assert!(e.stderr > 0.0 && e.stderr < 0.03, "{name}: {e:?}");
-        let tol = 4.0 * e.stderr + allowance;
-        assert!(
-            (e.mean - 1.0).abs() < tol,
-            "{name} = {} +- {} (tolerance {tol})",
-            e.mean,
-            e.stderr
-        );
-    }
+    let e = &r.tau_tr;
+    assert!(e.stderr > 0.0 && e.stderr < 0.03, "tau_tr: {e:?}");
+    let tol = 4.0 * e.stderr + allowance;
+    assert!(
+        (e.mean - 1.0).abs() < tol,
+        "tau_tr = {} +- {} (tolerance {tol})",
+        e.mean,
+        e.stderr
+    );
 }
 
 #[test]
@@ -244,10 +243,11 @@ fn tracer_md_at_zero_density_matches_dsmc_tau_tr_short() {
 /// Long version: the heavy impurity sigma1/sigma2 = 1.5 (m1/m2 = 3.375), where a single
 /// packing is far off (phi = 0.02: T1rot/T2rot +96 %) and the Maxwellian theory by a factor
 /// 3.4; both ratios at phi -> 0 against DSMC 1.3682 +- 0.0007 and 180.09 +- 0.44 (md.md Table
-/// 9.2), windows below 2 % and 6 %. The tau_rot window is wider because the linear
-/// extrapolation (eq. 9.7) is not exact here: two seeds gave 175.8 +- 2.0 and 173.5 +- 2.3,
-/// 2.4 % and 3.6 % low, a curvature in phi between 0.005 and 0.02 where tau_rot falls from 353
-/// to 220 (md.md §9.7). About 7 CPU-minutes.
+/// 9.2), windows below 2 % and 6 %. The tau_rot window is wider than 2 %: two seeds gave
+/// 175.8 +- 2.0 and 173.5 +- 2.3, 2.4 % and 3.6 % low (2.1 and 2.8 combined errors), while a
+/// third packing shows no curvature in phi (md.md §9.7), so the 6 % allows for error bars that
+/// may be 1.5 times too small at this slowest scene. Passed at the time of writing (208 s wall
+/// together with the identical-tracer test). About 7 CPU-minutes.
 #[test]
 #[ignore = "long: about 7 CPU-minutes"]
 fn tracer_md_at_zero_density_matches_dsmc_heavy_impurity() {
