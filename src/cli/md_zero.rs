@@ -58,9 +58,25 @@ pub(super) fn run(
         Some(at(low)?)
     };
     let Some(b) = b else {
-        // the first run did not finish: report it alone
-        let v = report_json(&a, problem, settings);
-        println!("{}", serde_json::to_string_pretty(&json!({"runs": [v]}))?);
+        // the first run did not finish: report it alone, without an extrapolation
+        if args.json {
+            let v = report_json(&a, problem, settings);
+            println!("{}", serde_json::to_string_pretty(&json!({"runs": [v]}))?);
+        } else {
+            println!(
+                "tracer MD at packing {high} did not finish: no run at {low}, no extrapolation"
+            );
+            for (name, x) in [
+                ("theta = T2rot/T2tr", &a.theta),
+                ("tau_tr = T1tr/T2tr", &a.tau_tr),
+                ("tau_rot = T1rot/T2rot", &a.tau_rot),
+            ] {
+                println!("{name:<24} {}", fmt_est(x));
+            }
+        }
+        if a.interrupted {
+            eprintln!("roughgas: interrupted: results so far (\"interrupted\": true)");
+        }
         return match &a.failure {
             Some(f) => Err(Error::Simulation(f.clone())),
             None => Ok(()),
