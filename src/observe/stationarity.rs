@@ -283,7 +283,8 @@ mod tests {
                             } else {
                                 0.0
                             };
-                            bump + rng.random::<f64>() - 0.5
+                            // offset 1: a relative floor on the error (`scale`) must stay negligible
+                            1.0 + bump + rng.random::<f64>() - 0.5
                         })
                         .collect();
                     analyze(&y)
