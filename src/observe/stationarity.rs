@@ -299,6 +299,43 @@ mod tests {
         assert!(half <= 14, "k = 2.5 flagged in {half} of 40");
     }
 
+    /// Replicas whose means differ by more than their noise allows: the error bar is at
+    /// least the Student-t spread of the replica means (eq. 2.6), here sd 0.129 / sqrt(4) x
+    /// t-factor, far above the 1e-3 noise of each series (found by cargo mutants: a variance
+    /// of the means summed as (v - m) + (v - m), i.e. zero, went unnoticed).
+    #[test]
+    fn the_error_bar_includes_the_spread_of_replica_means() {
+        let series: Vec<Vec<f64>> = (0..4u64)
+            .map(|k| {
+                let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(k);
+                (0..2000)
+                    .map(|_| 1.0 + 0.1 * k as f64 + 1e-3 * (rng.random::<f64>() - 0.5))
+                    .collect()
+            })
+            .collect();
+        let refs: Vec<&[f64]> = series.iter().map(|s| s.as_slice()).collect();
+        let e = analyze_replicas(&refs, 1.0);
+        let spread = (0.05f64 / 3.0).sqrt() / 2.0 * student_factor(4);
+        assert!((e.mean - 1.15).abs() < 1e-3, "{e:?}");
+        assert!(e.stderr >= spread * (1.0 - 1e-3), "{} < {spread}", e.stderr);
+    }
+
+    /// The pooled span (eq. 2.7) counts correlation times, len / tau: white noise (tau = 1/2)
+    /// of 80 samples spans about 160 > 100 and passes, in at least 17 of 20 seeds (each check
+    /// has a 0.1 % false-alarm rate; tau's estimate scatters by about 15 % at this length), and a
+    /// span counted as len x tau (40, found by cargo mutants) would fail them all.
+    #[test]
+    fn short_white_noise_spans_enough_correlation_times() {
+        let passed = (0..20u64)
+            .filter(|&seed| {
+                let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
+                let y: Vec<f64> = (0..80).map(|_| rng.random::<f64>()).collect();
+                analyze(&y).stationary
+            })
+            .count();
+        assert!(passed >= 17, "{passed} of 20");
+    }
+
     /// Long series are averaged in blocks of `b` samples (eq. 2.1), but `start` and `samples`
     /// are reported in samples: the used part runs from `start` to the end of each replica, so
     /// `start + samples / replicas` is the series length to within one block (found by cargo
