@@ -190,6 +190,28 @@ mod tests {
     }
     use rand::{RngExt, SeedableRng};
 
+    /// Calibration of the fit statistic (eq. 2.4b): for white noise of variance v (tau = 1/2)
+    /// the explained sum of squares of the best mode is of the order of a few v (a maximum over
+    /// the grid of chi-square(1)-like variables), so the statistic ESS / (2 tau v) averages a
+    /// few units over 40 seeds (3.6 measured; asserted between 1 and 10). A scale off by an order of magnitude
+    /// (found by cargo mutants: `2 tau v` as `2 tau + v`, 13 times too large) fails it.
+    #[test]
+    fn the_fit_statistic_of_white_noise_is_of_order_one() {
+        let v = 1.0 / 12.0;
+        let mean_stat = (0..40u64)
+            .map(|seed| {
+                let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
+                let y: Vec<f64> = (0..2000).map(|_| rng.random::<f64>()).collect();
+                fit(&y, v, 0.5, 1e-3).statistic
+            })
+            .sum::<f64>()
+            / 40.0;
+        assert!(
+            (1.0..10.0).contains(&mean_stat),
+            "mean statistic {mean_stat}"
+        );
+    }
+
     #[test]
     fn recovers_the_time_of_an_exponential_approach() {
         let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(3);
