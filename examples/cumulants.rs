@@ -3,35 +3,10 @@
 //! The run sizes are in `roughgas::figures::generate` (`dsmc_size`, `md_size`, `cost_spec`).
 //!
 //! `cargo run --release --example cumulants [-- OUT_DIR] [--quick]`   (default OUT_DIR: plots/examples, so that the shipped figures in plots/ stay as they are)
-use roughgas::figures::runners::default_runners;
-use roughgas::figures::{generate, FigureName, Quality, Simulators};
-use std::path::PathBuf;
+
+#[path = "common/figure_example.rs"]
+mod figure_example;
 
 fn main() -> roughgas::Result<()> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let quality = if args.iter().any(|a| a == "--quick") {
-        Quality::Quick
-    } else {
-        Quality::Full
-    };
-    let out = PathBuf::from(
-        args.iter()
-            .find(|a| !a.starts_with("--"))
-            .cloned()
-            .unwrap_or_else(|| "plots/examples".into()),
-    );
-    let (dsmc, md) = default_runners();
-    let sims = Simulators {
-        dsmc: Some(&dsmc),
-        md: Some(&md),
-    };
-    for w in generate(FigureName::Cumulants, quality, &sims, &out, false)? {
-        println!(
-            "wrote {} and {} ({:.1} s)",
-            w.svg.display(),
-            w.csv.display(),
-            w.seconds
-        );
-    }
-    Ok(())
+    figure_example::run(roughgas::figures::FigureName::Cumulants)
 }
