@@ -1,6 +1,8 @@
 //! The one collision rule (derivations/production-rates.md §2): conservation laws, the
 //! restitution conditions, the closed-form energy change and the exact elastic limits.
 
+mod common;
+
 use proptest::prelude::*;
 use roughgas::collision::{F64x2, Lane, PairRule, Vec3, V3};
 use roughgas::{PairCoefficients, Species};
@@ -92,7 +94,7 @@ fn arb_species() -> impl Strategy<Value = Species> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(2000))]
+    #![proptest_config(common::proptest_config(2000))]
     #[test]
     fn rule_conserves_momenta_and_obeys_restitution(
         si in arb_species(), sj in arb_species(), alpha in 0.0f64..=1.0, beta in -1.0f64..=1.0,
@@ -127,7 +129,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(1000))]
+    #![proptest_config(common::proptest_config(1000))]
     /// production-rates.md eq. 2.9: the rule written with an unnormalised `m` and `r = 1/|m|`
     /// is the rule along `sigma_hat = r m`, for any length of `m`.
     #[test]
@@ -238,7 +240,7 @@ fn grazing_rough_collision_spins_up_both_spheres_in_the_same_sense() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(500))]
+    #![proptest_config(common::proptest_config(500))]
     /// The rule's contact velocity (eq. 2.1) is the one written out from the conventions.
     #[test]
     fn contact_velocity_is_eq_2_1(

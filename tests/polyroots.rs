@@ -1,6 +1,8 @@
 //! The robust root finder (derivations/impurity-hcs.md §4) on polynomials with known roots,
 //! including the inputs on which `roots::find_roots_quartic` 0.0.8 silently fails.
 
+mod common;
+
 use num_complex::Complex64 as C;
 use proptest::prelude::*;
 use roughgas::theory::poly::Poly;
@@ -188,7 +190,7 @@ fn degenerate_degrees_and_zero_roots() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(3000))]
+    #![proptest_config(common::proptest_config(3000))]
     /// Random quartics with well-separated roots of random magnitude: the result (fast path or
     /// fallback) always matches, and the fast path agrees with the forced companion route.
     #[test]

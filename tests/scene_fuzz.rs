@@ -1,6 +1,8 @@
 //! Random TOML into the scene parser: it never panics, and every error names a key
 //! (`section.key` / a known key) or a line.
 
+mod common;
+
 use proptest::prelude::*;
 use roughgas::scene::Scene;
 
@@ -75,7 +77,7 @@ fn names_a_place(msg: &str) -> bool {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 1000, ..ProptestConfig::default() })]
+    #![proptest_config(common::proptest_config(1000))]
 
     #[test]
     fn structured_random_toml_never_panics_and_errors_name_a_key_or_line(doc in document()) {

@@ -75,8 +75,34 @@ fn in_section(e: Error, section: &str) -> Error {
                 allowed,
             }
         }
+        // A message that names flags (`--impurity-mode`) names the scene keys instead
+        // (`md.impurity_mode`): a scene file has no flags.
+        Error::InvalidInput(msg) => Error::InvalidInput(flags_as_keys(&msg, section)),
         other => other,
     }
+}
+
+/// Rewrite every `--flag-name` in `msg` as `section.flag_name`.
+fn flags_as_keys(msg: &str, section: &str) -> String {
+    let mut out = String::with_capacity(msg.len() + 16);
+    let mut rest = msg;
+    while let Some(i) = rest.find("--") {
+        out.push_str(&rest[..i]);
+        let tail = &rest[i + 2..];
+        let n = tail
+            .find(|c: char| !(c.is_ascii_alphanumeric() || c == '-'))
+            .unwrap_or(tail.len());
+        if n == 0 {
+            out.push_str("--");
+        } else {
+            out.push_str(section);
+            out.push('.');
+            out.push_str(&tail[..n].replace('-', "_"));
+        }
+        rest = &tail[n..];
+    }
+    out.push_str(rest);
+    out
 }
 
 impl Scene {
@@ -260,6 +286,17 @@ mod tests {
         assert_eq!(Scene::parse(&text, "t").unwrap(), s);
         let with_header = format!("{PRINT_HEADER}{text}");
         assert_eq!(Scene::parse(&with_header, "t").unwrap(), s);
+    }
+
+    #[test]
+    fn a_rule_between_keys_names_the_keys_not_the_flags() {
+        let e = Scene::parse("[md]\nno_impurity_collisions = true\n", "s.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("md.no_impurity_collisions"), "{e}");
+        assert!(e.contains("md.impurity_mode mixture"), "{e}");
+        assert!(!e.contains("--"), "{e}");
+        assert_eq!(flags_as_keys("a -- b --x-y.", "md"), "a -- b md.x_y.");
     }
 
     #[test]
