@@ -199,14 +199,21 @@ fn checkpoint_resume_is_bit_identical() {
         std::fs::read(&resumed).unwrap(),
         "final states differ"
     );
-    // corrupt files: truncated, one bit flipped in the particle data; clear errors, no panic
+    // corrupt files: truncated, one bit flipped in the particle data, another format version,
+    // another kind of file; each its own clear error, no panic (io/checkpoint_file.rs framing)
     let good = std::fs::read(&half).unwrap();
     let bad = dir.path().join("bad.ck");
     let mut flipped = good.clone();
     flipped[good.len() / 2] ^= 0x10;
+    let mut other_version = good.clone();
+    other_version[7] = b'2';
+    let mut dsmc_magic = good.clone();
+    dsmc_magic[..7].copy_from_slice(b"RGDSCKP");
     for (what, bytes, says) in [
         ("truncated", good[..good.len() / 3].to_vec(), "truncated"),
         ("bit-flipped", flipped, "checksum"),
+        ("version", other_version, "format version 2"),
+        ("magic", dsmc_magic, "not a roughgas MD checkpoint"),
     ] {
         std::fs::write(&bad, &bytes).unwrap();
         let err = md::simulate(&p, &s2, &o(&resumed, Some(&bad))).unwrap_err();

@@ -1,5 +1,5 @@
-//! Framing of binary checkpoint files (shared by DSMC; MD's `md/checkpoint.rs` uses the same
-//! layout): an 8-byte magic whose last byte is the format version, a little-endian body with
+//! Framing of binary checkpoint files (shared by DSMC's `dsmc/checkpoint.rs` and MD's
+//! `md/checkpoint.rs`): an 8-byte magic whose last byte is the format version, a little-endian body with
 //! floats stored as their bit patterns (so a resumed run is bit-identical), an FNV-1a checksum
 //! of everything before it, and an 8-byte end marker. Written atomically (temp file + rename).
 //!
@@ -44,6 +44,10 @@ impl Writer {
     /// One byte.
     pub fn u8(&mut self, x: u8) {
         self.0.push(x);
+    }
+    /// A 32-bit word.
+    pub fn u32(&mut self, x: u32) {
+        self.0.extend_from_slice(&x.to_le_bytes());
     }
     /// A 64-bit word.
     pub fn u64(&mut self, x: u64) {
@@ -157,6 +161,12 @@ impl<'a> Reader<'a> {
     /// One byte.
     pub fn u8(&mut self) -> Result<u8> {
         Ok(self.take(1)?[0])
+    }
+    /// A 32-bit word.
+    pub fn u32(&mut self) -> Result<u32> {
+        Ok(u32::from_le_bytes(
+            self.take(4)?.try_into().expect("4 bytes"),
+        ))
     }
     /// A 64-bit word.
     pub fn u64(&mut self) -> Result<u64> {

@@ -9,14 +9,20 @@ use super::report::Sample;
 use super::state::RunState;
 use super::{ImpurityMode, MdSettings};
 use crate::collision::Vec3;
+use crate::io::checkpoint_file::{self, corrupt, Kind, Reader, Writer};
 use crate::model::ImpurityProblem;
 use crate::observe::{Cumulants, Observation, SpeciesMoments};
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-const MAGIC: &[u8; 8] = b"RGMDCKP3";
-const END: &[u8; 8] = b"RGMDEND1";
+/// `RGMDCKP` + format version 3 (the layout of md.md §6; version 3 holds the squeeze counter).
+const KIND: Kind = Kind {
+    name: "MD",
+    prefix: b"RGMDCKP",
+    version: b'3',
+    end: b"RGMDEND1",
+};
 
 /// The readable header of a checkpoint: the scene it belongs to.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -29,125 +35,43 @@ pub struct Header {
     pub settings: MdSettings,
 }
 
-#[derive(Default)]
-struct W(Vec<u8>);
-impl W {
-    fn u8(&mut self, x: u8) {
-        self.0.push(x);
-    }
-    fn u32(&mut self, x: u32) {
-        self.0.extend_from_slice(&x.to_le_bytes());
-    }
-    fn u64(&mut self, x: u64) {
-        self.0.extend_from_slice(&x.to_le_bytes());
-    }
-    fn f64(&mut self, x: f64) {
-        self.u64(x.to_bits());
-    }
-    fn v3(&mut self, v: &Vec3) {
-        self.f64(v.x);
-        self.f64(v.y);
-        self.f64(v.z);
-    }
-    fn bytes(&mut self, b: &[u8]) {
-        self.u64(b.len() as u64);
-        self.0.extend_from_slice(b);
-    }
-    fn opt_str(&mut self, s: &Option<String>) {
-        match s {
-            None => self.u8(0),
-            Some(s) => {
-                self.u8(1);
-                self.bytes(s.as_bytes());
-            }
-        }
-    }
-    fn moments(&mut self, m: &SpeciesMoments) {
-        self.u64(m.n as u64);
-        self.f64(m.t_tr);
-        self.f64(m.t_rot);
-        self.f64(m.cumulants.a20);
-        self.f64(m.cumulants.a02);
-        self.f64(m.cumulants.a11);
-        self.f64(m.cumulants.b);
-    }
+fn put_v3(w: &mut Writer, v: &Vec3) {
+    w.f64(v.x);
+    w.f64(v.y);
+    w.f64(v.z);
 }
 
-struct R<'a> {
-    b: &'a [u8],
-    pos: usize,
-    path: &'a Path,
+fn put_moments(w: &mut Writer, m: &SpeciesMoments) {
+    w.u64(m.n as u64);
+    w.f64(m.t_tr);
+    w.f64(m.t_rot);
+    w.f64(m.cumulants.a20);
+    w.f64(m.cumulants.a02);
+    w.f64(m.cumulants.a11);
+    w.f64(m.cumulants.b);
 }
-impl<'a> R<'a> {
-    fn take(&mut self, n: usize) -> Result<&'a [u8]> {
-        if self.pos + n > self.b.len() {
-            return Err(Error::InvalidInput(format!(
-                "{}: checkpoint is truncated or corrupt",
-                self.path.display()
-            )));
-        }
-        let s = &self.b[self.pos..self.pos + n];
-        self.pos += n;
-        Ok(s)
-    }
-    fn u8(&mut self) -> Result<u8> {
-        Ok(self.take(1)?[0])
-    }
-    fn u32(&mut self) -> Result<u32> {
-        Ok(u32::from_le_bytes(
-            self.take(4)?.try_into().expect("4 bytes"),
-        ))
-    }
-    fn u64(&mut self) -> Result<u64> {
-        Ok(u64::from_le_bytes(
-            self.take(8)?.try_into().expect("8 bytes"),
-        ))
-    }
-    fn f64(&mut self) -> Result<f64> {
-        Ok(f64::from_bits(self.u64()?))
-    }
-    fn v3(&mut self) -> Result<Vec3> {
-        Ok(Vec3::new(self.f64()?, self.f64()?, self.f64()?))
-    }
-    fn len(&mut self, max: usize) -> Result<usize> {
-        let n = self.u64()? as usize;
-        if n > max {
-            return Err(Error::InvalidInput(format!(
-                "{}: checkpoint is corrupt (length {n})",
-                self.path.display()
-            )));
-        }
-        Ok(n)
-    }
-    fn bytes(&mut self) -> Result<&'a [u8]> {
-        let n = self.len(self.b.len())?;
-        self.take(n)
-    }
-    fn opt_str(&mut self) -> Result<Option<String>> {
-        Ok(match self.u8()? {
-            0 => None,
-            _ => Some(String::from_utf8_lossy(self.bytes()?).into_owned()),
-        })
-    }
-    fn moments(&mut self) -> Result<SpeciesMoments> {
-        Ok(SpeciesMoments {
-            n: self.u64()? as usize,
-            t_tr: self.f64()?,
-            t_rot: self.f64()?,
-            cumulants: Cumulants {
-                a20: self.f64()?,
-                a02: self.f64()?,
-                a11: self.f64()?,
-                b: self.f64()?,
-            },
-        })
-    }
+
+fn get_v3(r: &mut Reader) -> Result<Vec3> {
+    Ok(Vec3::new(r.f64()?, r.f64()?, r.f64()?))
+}
+
+fn get_moments(r: &mut Reader) -> Result<SpeciesMoments> {
+    Ok(SpeciesMoments {
+        n: r.u64()? as usize,
+        t_tr: r.f64()?,
+        t_rot: r.f64()?,
+        cumulants: Cumulants {
+            a20: r.f64()?,
+            a02: r.f64()?,
+            a11: r.f64()?,
+            b: r.f64()?,
+        },
+    })
 }
 
 /// Write the run state to `path` atomically.
 pub fn save(path: &Path, problem: &ImpurityProblem, s: &MdSettings, st: &RunState) -> Result<()> {
-    let mut w = W::default();
-    w.0.extend_from_slice(MAGIC);
+    let mut w = Writer::new(&KIND);
     let header = Header {
         version: env!("CARGO_PKG_VERSION").into(),
         problem: *problem,
@@ -175,12 +99,12 @@ pub fn save(path: &Path, problem: &ImpurityProblem, s: &MdSettings, st: &RunStat
     w.u64(e.counts.squeezed);
     for i in 0..e.len() {
         let p = &e.p[i];
-        w.v3(&p.r);
-        w.v3(&p.v);
+        put_v3(&mut w, &p.r);
+        put_v3(&mut w, &p.v);
         w.f64(p.t);
         w.u32(p.tag);
         w.u32(p.next);
-        w.v3(&e.omega[i]);
+        put_v3(&mut w, &e.omega[i]);
         let sl = &e.slot[i];
         for d in 0..3 {
             w.u32(sl.cc[d] as u32);
@@ -216,8 +140,8 @@ pub fn save(path: &Path, problem: &ImpurityProblem, s: &MdSettings, st: &RunStat
     for x in &st.samples {
         let o = &x.observation;
         w.f64(o.time);
-        w.moments(&o.host);
-        w.moments(&o.impurity);
+        put_moments(&mut w, &o.host);
+        put_moments(&mut w, &o.impurity);
         w.f64(o.ln_scale);
         let h = &x.homogeneity;
         w.f64(h.flow_fraction);
@@ -227,49 +151,13 @@ pub fn save(path: &Path, problem: &ImpurityProblem, s: &MdSettings, st: &RunStat
         w.u64(h.bins_per_side as u64);
         w.f64(x.elapsed);
     }
-    let sum = checksum(&w.0);
-    w.u64(sum);
-    w.0.extend_from_slice(END);
-    crate::io::write_atomic(path, &w.0)
-}
-
-/// FNV-1a over the file before the checksum field: any flipped bit or byte changes it.
-fn checksum(b: &[u8]) -> u64 {
-    b.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &x| {
-        (h ^ x as u64).wrapping_mul(0x0000_0100_0000_01b3)
-    })
-}
-
-/// The file's bytes without the checksum and end marker, after checking both.
-fn read_bytes(path: &Path) -> Result<Vec<u8>> {
-    let mut b = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    if b.len() < 24 || &b[..8] != MAGIC || &b[b.len() - 8..] != END {
-        return Err(Error::InvalidInput(format!(
-            "{}: not a roughgas MD checkpoint (or truncated)",
-            path.display()
-        )));
-    }
-    let body = b.len() - 16;
-    let stored = u64::from_le_bytes(b[body..body + 8].try_into().expect("8 bytes"));
-    if checksum(&b[..body]) != stored {
-        return Err(corrupt(
-            path,
-            "checksum mismatch: the file was altered or damaged",
-        ));
-    }
-    b.truncate(body);
-    b.extend_from_slice(END);
-    Ok(b)
+    w.commit(path, &KIND)
 }
 
 /// Read only the header (the scene the checkpoint belongs to).
 pub fn read_header(path: &Path) -> Result<Header> {
-    let b = read_bytes(path)?;
-    let mut r = R {
-        b: &b,
-        pos: 8,
-        path,
-    };
+    let b = checkpoint_file::read(path, &KIND)?;
+    let mut r = Reader::new(&b, path);
     let h = r.bytes()?;
     serde_json::from_slice(h)
         .map_err(|e| Error::InvalidInput(format!("{}: checkpoint header: {e}", path.display())))
@@ -305,13 +193,6 @@ fn compatible(path: &Path, h: &Header, problem: &ImpurityProblem, s: &MdSettings
     Ok(())
 }
 
-fn corrupt(path: &Path, what: &str) -> Error {
-    Error::InvalidInput(format!(
-        "{}: checkpoint is corrupt ({what})",
-        path.display()
-    ))
-}
-
 /// The engine's scalars as stored (everything before the particles).
 struct EngineScalars {
     n: usize,
@@ -326,13 +207,13 @@ struct EngineScalars {
     counts: EventCounts,
 }
 
-fn read_scalars(r: &mut R, s: &MdSettings) -> Result<EngineScalars> {
-    let n = r.len(1 << 27)?;
+fn read_scalars(r: &mut Reader, s: &MdSettings) -> Result<EngineScalars> {
+    let n = r.len(1 << 27, "particle count")?;
     if n != s.hosts + s.impurities {
         return Err(corrupt(r.path, "particle count"));
     }
     let l = r.f64()?;
-    let m = r.len(1 << 12)?;
+    let m = r.len(1 << 12, "cells per side")?;
     if m < 3 {
         return Err(corrupt(r.path, "cells"));
     }
@@ -374,7 +255,7 @@ struct Record {
 
 /// The particle records, with every index checked against `n` and every cell against `m`.
 fn read_particles(
-    r: &mut R,
+    r: &mut Reader,
     n: usize,
     m: usize,
 ) -> Result<(Vec<Particle>, Vec<Vec3>, Vec<Record>)> {
@@ -384,13 +265,13 @@ fn read_particles(
     let index_ok = |k: u32| (k as usize) < n || k == NONE;
     for _ in 0..n {
         let p = Particle {
-            r: r.v3()?,
-            v: r.v3()?,
+            r: get_v3(r)?,
+            v: get_v3(r)?,
             t: r.f64()?,
             tag: r.u32()?,
             next: r.u32()?,
         };
-        omega.push(r.v3()?);
+        omega.push(get_v3(r)?);
         let cc = [r.u32()?, r.u32()?, r.u32()?];
         let prev = r.u32()?;
         if !index_ok(p.next) || !index_ok(prev) || cc.iter().any(|&c| c as usize >= m) {
@@ -421,12 +302,12 @@ fn read_particles(
 }
 
 /// Read the heads of the non-empty cells into `e.head`.
-fn read_heads(r: &mut R, e: &mut Engine) -> Result<()> {
+fn read_heads(r: &mut Reader, e: &mut Engine) -> Result<()> {
     let cells = e.head.len();
     e.head.iter_mut().for_each(|h| *h = NONE);
-    let filled = r.len(cells)?;
+    let filled = r.len(cells, "filled cells")?;
     for _ in 0..filled {
-        let c = r.len(cells - 1)?;
+        let c = r.len(cells - 1, "cell index")?;
         let h = r.u32()?;
         if h as usize >= e.len() {
             return Err(corrupt(r.path, "cell heads"));
@@ -461,14 +342,14 @@ fn check_lists(path: &Path, e: &Engine, prevs: &[u32]) -> Result<()> {
     Ok(())
 }
 
-fn read_samples(r: &mut R) -> Result<Vec<Sample>> {
-    let ns = r.len(1 << 32)?;
+fn read_samples(r: &mut Reader) -> Result<Vec<Sample>> {
+    let ns = r.len(1 << 32, "sample count")?;
     let mut samples = Vec::with_capacity(ns.min(1 << 20));
     for _ in 0..ns {
         let observation = Observation {
             time: r.f64()?,
-            host: r.moments()?,
-            impurity: r.moments()?,
+            host: get_moments(r)?,
+            impurity: get_moments(r)?,
             ln_scale: r.f64()?,
         };
         let homogeneity = Homogeneity {
@@ -489,7 +370,7 @@ fn read_samples(r: &mut R) -> Result<Vec<Sample>> {
 
 /// The engine stored in the file: scalars, particles, cell lists (checked), calendar rebuilt
 /// from the stored keys (a pure function of them, so resume is bit-identical).
-fn read_engine(r: &mut R, problem: &ImpurityProblem, s: &MdSettings) -> Result<Engine> {
+fn read_engine(r: &mut Reader, problem: &ImpurityProblem, s: &MdSettings) -> Result<Engine> {
     let sc = read_scalars(r, s)?;
     let (parts, omega, rest) = read_particles(r, sc.n, sc.m)?;
     let species: Vec<u32> = parts.iter().map(|p| p.species()).collect();
@@ -534,12 +415,8 @@ fn read_engine(r: &mut R, problem: &ImpurityProblem, s: &MdSettings) -> Result<E
 
 /// Load a run state for `(problem, s)`.
 pub fn load(path: &Path, problem: &ImpurityProblem, s: &MdSettings) -> Result<RunState> {
-    let b = read_bytes(path)?;
-    let mut r = R {
-        b: &b,
-        pos: 8,
-        path,
-    };
+    let b = checkpoint_file::read(path, &KIND)?;
+    let mut r = Reader::new(&b, path);
     let header: Header = serde_json::from_slice(r.bytes()?)
         .map_err(|e| Error::InvalidInput(format!("{}: checkpoint header: {e}", path.display())))?;
     compatible(path, &header, problem, s)?;
@@ -549,9 +426,7 @@ pub fn load(path: &Path, problem: &ImpurityProblem, s: &MdSettings) -> Result<Ru
     let max_rescale = r.f64()?;
     let failure = r.opt_str()?;
     let samples = read_samples(&mut r)?;
-    if r.pos + 8 != b.len() {
-        return Err(corrupt(path, "trailing data"));
-    }
+    r.finish()?;
     Ok(RunState {
         engine,
         samples,
