@@ -3,9 +3,9 @@
 
 use super::chart::Figure;
 use super::generate::{
-    cost_spec, dsmc_size, fig2_dsmc_size, fig2_md_size, fig2_range, fig2_sizes, map_dsmc_size,
+    cost_spec, dsmc_size, fig2_dsmc_size, fig2_range, fig2_sizes, fig2_spec, map_dsmc_size,
     md_note, mixture_spec, run_json, seed_scene, settings, FigureName, Quality, Simulators,
-    Written, FIG2_MD_PACKINGS, FIG2_TARGET_STDERR, SEED_SIZE,
+    Written, FIG2_TARGET_STDERR, SEED_SIZE,
 };
 use super::sim::{Simulator, Source};
 use super::table::Csv;
@@ -114,29 +114,7 @@ pub(super) fn fig2(c: &Ctx) -> Result<Written> {
     } else {
         0.7
     };
-    let (theory_sizes, sim_sizes) = fig2_sizes(alpha, c.quality);
-    let spec = fig2::Fig2Spec {
-        alpha,
-        theory_sizes,
-        md_sizes: if c.quick() {
-            sim_sizes.clone()
-        } else {
-            // every second DSMC size up to 1.5: beyond, the zero-density pair of tracer MD
-            // runs does not reach stationarity within the MD budget
-            sim_sizes
-                .iter()
-                .step_by(2)
-                .copied()
-                .filter(|&s| s <= 1.5)
-                .collect()
-        },
-        sim_sizes: sim_sizes.clone(),
-        dsmc: c.sims.dsmc.map(|_| fig2_dsmc_size(c.quality)),
-        md: c.sims.md.and(fig2_md_size(c.quality)),
-        until_stationary: (c.quality == Quality::Full).then_some(FIG2_TARGET_STDERR),
-        sonine: c.theory.sonine(),
-        md_packings: Some(FIG2_MD_PACKINGS),
-    };
+    let spec = fig2_spec(alpha, c.quality, c.sims, c.theory.sonine());
     let mut data = fig2::compute(&spec, c.sims.dsmc, c.sims.md, c.quiet)?;
     if !c.theory.maxwellian() {
         data.rows.retain(|r| r.source != Source::Theory);
@@ -152,7 +130,7 @@ pub(super) fn fig2(c: &Ctx) -> Result<Written> {
         .then_some("level 2 (quadratic), gaps where not converged or trust poor");
     let csv = data.to_csv(c.prov(
         &fig2::scene(alpha, 1.0)?,
-        json!({"alpha": alpha, "sim_sizes": sim_sizes, "md_sizes": spec.md_sizes,
+        json!({"alpha": alpha, "sim_sizes": spec.sim_sizes, "md_sizes": spec.md_sizes,
             "mass_ratio": "size_ratio^3",
             "until_stationary": spec.until_stationary.map(|t| json!({"target_stderr": t})),
             "dsmc_run": spec.dsmc.map(|r| run_json(&r)), "md_run": spec.md.map(|r| run_json(&r)),

@@ -185,6 +185,36 @@ pub fn fig2_md_size(quality: Quality) -> Option<RunSize> {
     }
 }
 
+/// The fig2 panel at `alpha` as `roughgas figure fig2a|fig2b` computes it: theory sizes, DSMC
+/// and MD sizes and run sizes by `quality` (DSMC/MD left out where `sims` lacks them), runs
+/// until stationary at full quality, Sonine lines if `sonine`, tracer MD extrapolated to
+/// phi -> 0 from [`FIG2_MD_PACKINGS`] (md.md eq. 9.7).
+pub fn fig2_spec(alpha: f64, quality: Quality, sims: &Simulators, sonine: bool) -> fig2::Fig2Spec {
+    let (theory_sizes, sim_sizes) = fig2_sizes(alpha, quality);
+    fig2::Fig2Spec {
+        alpha,
+        theory_sizes,
+        md_sizes: if quality == Quality::Quick {
+            sim_sizes.clone()
+        } else {
+            // every second DSMC size up to 1.5: beyond, the zero-density pair of tracer MD
+            // runs does not reach stationarity within the MD budget
+            sim_sizes
+                .iter()
+                .step_by(2)
+                .copied()
+                .filter(|&s| s <= 1.5)
+                .collect()
+        },
+        sim_sizes,
+        dsmc: sims.dsmc.map(|_| fig2_dsmc_size(quality)),
+        md: sims.md.and(fig2_md_size(quality)),
+        until_stationary: (quality == Quality::Full).then_some(FIG2_TARGET_STDERR),
+        sonine,
+        md_packings: Some(FIG2_MD_PACKINGS),
+    }
+}
+
 /// The mixture figure's concentrations and runs (mixture.rs): DSMC at six, MD at two
 /// concentrations; the total particle number and length by quality.
 pub fn mixture_spec(quality: Quality, sims: &Simulators) -> mixture::MixtureSpec {
