@@ -30,7 +30,11 @@ fn short(particles: usize, c: f64) -> MixtureDsmcSettings {
 }
 
 /// Identical species at x1 = 0.5: by symmetry every ratio is exactly 1 and theta1 = theta,
-/// whatever the distribution; 4 standard errors.
+/// whatever the distribution; 4 standard errors. And a mixture of identical species is the
+/// one-component gas, so theta is the host's: against the stored long-run tracer-DSMC value
+/// at this scene (tests/dsmc.rs, theta 0.32540 +- 0.00050), a window of
+/// 4 sqrt(se^2 + se_stored^2), asserted below 2 % so that a 2 % error in the mixture DSMC's
+/// theta (equal in both species, invisible to the ratios) fails.
 #[test]
 fn identical_species_have_ratios_one() {
     let b = ImpurityProblem::paper_scene();
@@ -41,6 +45,16 @@ fn identical_species_have_ratios_one() {
     let d = r.theta1.mean - r.theta.mean;
     let se = (r.theta1.stderr.powi(2) + r.theta.stderr.powi(2)).sqrt();
     assert!(d.abs() <= 4.0 * se, "{d} vs {se}");
+    let (stored, stored_se) = (0.32540, 0.00050);
+    let window = 4.0 * (r.theta.stderr.powi(2) + stored_se * stored_se).sqrt();
+    assert!(window < 0.02 * stored, "window {window} too wide to see 2 %");
+    assert!(r.theta.stationary, "{:?}", r.theta);
+    assert!(
+        (r.theta.mean - stored).abs() < window,
+        "theta {} +- {} vs the one-component gas's {stored} +- {stored_se}",
+        r.theta.mean,
+        r.theta.stderr
+    );
 }
 
 /// alpha = beta = 1 (energy conserved): equipartition of all four temperatures (exact), for
