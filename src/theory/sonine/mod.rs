@@ -19,6 +19,7 @@ pub mod map;
 pub mod mpoly;
 pub mod newton;
 pub mod report;
+pub mod sixth;
 pub mod trust;
 
 pub use engine::{Cumulants, Level, MomentTable, PairTemps, TermValues};

@@ -1,0 +1,127 @@
+//! The engine of §3 for the sixth-degree form (derivations/sonine.md eq. 3.13): productions of
+//! the moments psi of eq. 2.9, linear in the cumulants of both species, derived from the rule.
+//!
+//! `P_ij[psi] = n_j sigma_ij^2 4 pi sqrt(2 s) E[u Theta(u) (psi(Y') - psi(Y)) (1 + phi_i + phi_j)]`:
+//! eq. 3.5 with the bilinear terms `phi_i phi_j` dropped (level 1, eq. 4.4), so that a row has
+//! `1 + 2 n` terms. Same map, scaled state and Gaussian moments as [`crate::theory::sonine::engine`].
+
+use super::super::engine::scaled_state;
+use super::super::map::CollisionMap;
+use super::super::mpoly::{expect_product, MPoly, Moments, ParamPoly, ParamPowers, NP, PAR};
+use super::form::{correction_polys, moment_polys, Form};
+use crate::collision::PairRule;
+use crate::model::{PairCoefficients, Species};
+use std::f64::consts::PI;
+
+/// Linear production table of species i's moments by collisions with j (eq. 3.13).
+#[derive(Debug, Clone)]
+pub struct LinearTable {
+    /// The form the table was derived for.
+    pub form: Form,
+    /// `table[psi][term]`, terms `1, phi_k^(i) (k < n), phi_l^(j) (l < n)`.
+    pub table: Vec<Vec<ParamPoly>>,
+    prefactor: f64,
+    inv_m: [f64; 2],
+    inv_inertia: [f64; 2],
+}
+
+/// Values of every term at one temperature point, `v[psi][term]` (prefactor included).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinearTerms {
+    /// Number of cumulants per species.
+    pub n: usize,
+    /// `v[psi][term]`.
+    pub v: Vec<Vec<f64>>,
+}
+
+impl LinearTable {
+    /// Derive from the rule (unit diameters, eq. 3.12), species `si` colliding with `sj` at
+    /// density `n_j`.
+    pub fn derive(
+        si: &Species,
+        sj: &Species,
+        pair: &PairCoefficients,
+        n_j: f64,
+        form: Form,
+    ) -> Self {
+        let n = form.n();
+        let (ui, uj) = (Species { sigma: 1.0, ..*si }, Species { sigma: 1.0, ..*sj });
+        let map = CollisionMap::from_rule(&PairRule::new(&ui, &uj, pair));
+        let y = scaled_state();
+        let z: Vec<MPoly> = (0..12)
+            .map(|r| {
+                let mut s = MPoly::zero();
+                for (c, yc) in y.iter().enumerate() {
+                    let a = map.a[r][c];
+                    if a != 0.0 {
+                        s.add_scaled(&yc.clone().times_param(PAR + c / 3, 1), a);
+                    }
+                }
+                s.pruned()
+            })
+            .collect();
+        let ci_post: Vec<MPoly> = (0..3).map(|k| z[k].clone().times_param(PAR, -1)).collect();
+        let wi_post: Vec<MPoly> = (6..9)
+            .map(|k| z[k].clone().times_param(PAR + 2, -1))
+            .collect();
+        let gain = moment_polys(&ci_post, &wi_post, n);
+        let loss = moment_polys(&y[0..3], &y[6..9], n);
+        let phi_i = correction_polys(&y[0..3], &y[6..9], n);
+        let phi_j = correction_polys(&y[3..6], &y[9..12], n);
+        // highest total degree of psi (6) + of phi (6) + the weight's u
+        let mom = Moments::new(6 + 6 + 4);
+        let one = MPoly::constant(1.0);
+        let table = (0..n + 2)
+            .map(|k| {
+                let d = gain[k].sub(&loss[k]).pruned();
+                std::iter::once(&one)
+                    .chain(phi_i.iter())
+                    .chain(phi_j.iter())
+                    .map(|p| expect_product(&[&d, p], &mom))
+                    .collect()
+            })
+            .collect();
+        let sigma_ij = 0.5 * (si.sigma + sj.sigma);
+        LinearTable {
+            form,
+            table,
+            prefactor: n_j * sigma_ij * sigma_ij * 4.0 * PI,
+            inv_m: [1.0 / si.mass, 1.0 / sj.mass],
+            inv_inertia: [1.0 / ui.inertia(), 1.0 / uj.inertia()],
+        }
+    }
+
+    /// Every term at temperatures `(T_i^tr, T_i^rot, T_j^tr, T_j^rot)` (eq. 3.3).
+    pub fn terms(&self, ti_tr: f64, ti_rot: f64, tj_tr: f64, tj_rot: f64) -> LinearTerms {
+        let ai = ti_tr * self.inv_m[0];
+        let aj = tj_tr * self.inv_m[1];
+        let bi = ti_rot * self.inv_inertia[0];
+        let bj = tj_rot * self.inv_inertia[1];
+        let s = ai + aj;
+        let x: [f64; NP] = [ai / s, aj / s, bi / s, bj / s].map(f64::sqrt);
+        let pw = ParamPowers::new(x);
+        let f = self.prefactor * (2.0 * s).sqrt();
+        LinearTerms {
+            n: self.form.n(),
+            v: self
+                .table
+                .iter()
+                .map(|row| row.iter().map(|p| f * p.eval(&pw)).collect())
+                .collect(),
+        }
+    }
+}
+
+impl LinearTerms {
+    /// `P[psi_r]` linear in the cumulants `ai` (species i) and `aj` (species j), scaled by
+    /// `lambda` (continuation).
+    pub fn production(&self, r: usize, ai: &[f64], aj: &[f64], lambda: f64) -> f64 {
+        let row = &self.v[r];
+        let n = self.n;
+        let mut s = 0.0;
+        for k in 0..n {
+            s += ai[k] * row[1 + k] + aj[k] * row[1 + n + k];
+        }
+        row[0] + lambda * s
+    }
+}
