@@ -8,7 +8,9 @@ use roughgas::theory::sonine::impurity::{
     impurity_table as impurity_table4, sonine_impurity_with_table,
 };
 use roughgas::theory::sonine::sixth::form::StateMoments;
-use roughgas::theory::sonine::sixth::host::{host_table, sixth_host_constrained};
+use roughgas::theory::sonine::sixth::host::{
+    host_table, host_table_quadratic, sixth_host_constrained,
+};
 use roughgas::theory::sonine::sixth::impurity::impurity_table;
 use roughgas::theory::sonine::sixth::{sixth_host, sixth_impurity_with_table, Form};
 use roughgas::theory::sonine::{sonine_host, Level, MomentTable, PairTemps, SonineImpurityState};
@@ -72,6 +74,33 @@ fn fourth_degree_part_is_todays_table() {
                 (x - y).abs() < 1e-12 * y.abs().max(1.0),
                 "psi {r} term {k}: {x} vs {y}"
             );
+        }
+    }
+}
+
+/// The bilinear terms of the quadratic table (eq. 3.14) between fourth-degree corrections are
+/// today's engine's (checked there by Monte Carlo); same code path as the sixth-degree entries.
+#[test]
+fn fourth_degree_bilinear_terms_are_todays_table() {
+    let p = ImpurityProblem::new(0.8, 0.3, 0.7, -0.4, 0.3, 0.45, 2.7, 1.4).unwrap();
+    let t6 = roughgas::theory::sonine::sixth::impurity::impurity_table_quadratic(&p, Form::Sixth);
+    let t4 = MomentTable::derive(&p.impurity, &p.host, &p.pair12, 1.0);
+    let v6 = t6.terms(1.3, 0.7, 1.0, 0.4);
+    let v4 = t4.terms(&PairTemps {
+        ti_tr: 1.3,
+        ti_rot: 0.7,
+        tj_tr: 1.0,
+        tj_rot: 0.4,
+    });
+    for r in 0..NPSI {
+        for k in 0..4 {
+            for l in 0..4 {
+                let (x, y) = (v6.v[r][21 + 10 * k + l], v4.v[r][9 + 4 * k + l]);
+                assert!(
+                    (x - y).abs() < 1e-12 * y.abs().max(1.0),
+                    "psi {r} ({k},{l}): {x} vs {y}"
+                );
+            }
         }
     }
 }
@@ -184,6 +213,35 @@ fn reduces_to_level_one_without_sixth_degree_cumulants() {
                 );
             }
             assert!(h.cumulants[4..].iter().all(|a| *a == 0.0));
+        }
+    }
+}
+
+/// Level 2 (bilinear terms kept): with the sixth-degree cumulants forced to zero the extended
+/// level is today's level 2 (to 1e-12).
+#[test]
+fn reduces_to_level_two_without_sixth_degree_cumulants() {
+    for (alpha, beta) in [(0.9, -0.5), (0.8, 0.9)] {
+        let p = problem(alpha, beta, 0.4);
+        let want = *sonine_host(&p, Level::Quadratic).hcs().unwrap();
+        for form in [Form::Fourth, Form::SixthIsotropic] {
+            let t = host_table_quadratic(&p, form);
+            let zero: Vec<usize> = (4..form.n()).collect();
+            let h = sixth_host_constrained(&p, &t, &zero).unwrap();
+            assert!(
+                (h.theta - want.theta).abs() < 1e-12,
+                "{form:?}: {} vs {}",
+                h.theta,
+                want.theta
+            );
+            for (x, y) in h.cumulants.iter().zip(want.cumulants.to_array()) {
+                assert!(
+                    (x - y).abs() < 1e-12,
+                    "{form:?}: {:?} vs {:?}",
+                    h.cumulants,
+                    want.cumulants
+                );
+            }
         }
     }
 }

@@ -78,6 +78,7 @@ struct Scene {
 }
 
 /// (mean, standard error) of every production.
+/// Weight: the linear table's `1 + phi_i + phi_j`.
 fn monte_carlo(s: &Scene, ai: &[f64; 10], aj: &[f64; 10], n: usize, seed: u64) -> Vec<(f64, f64)> {
     let rule = PairRule::new(&s.si, &s.sj, &s.pair);
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
@@ -99,7 +100,11 @@ fn monte_carlo(s: &Scene, ai: &[f64; 10], aj: &[f64; 10], n: usize, seed: u64) -
         }
         let sc = |v: &Vec3, s: f64| v / (s * 2f64.sqrt());
         let (ci, cwi) = (sc(&vi, sd[0]), sc(&wi, sd[1]));
-        let wt = gn * (1.0 + weight(&ci, &cwi, ai) + weight(&sc(&vj, sd[2]), &sc(&wj, sd[3]), aj));
+        let (fi, fj) = (
+            weight(&ci, &cwi, ai),
+            weight(&sc(&vj, sd[2]), &sc(&wj, sd[3]), aj),
+        );
+        let wt = gn * (1.0 + fi + fj);
         let before = psis(&ci, &cwi);
         rule.collide(&sh, &mut vi, &mut wi, &mut vj, &mut wj);
         let after = psis(&sc(&vi, sd[0]), &sc(&wi, sd[1]));
@@ -121,12 +126,13 @@ fn monte_carlo(s: &Scene, ai: &[f64; 10], aj: &[f64; 10], n: usize, seed: u64) -
 }
 
 /// Engine productions (and the part due to the sixth-degree cumulants alone).
+/// Engine productions (linear table) and the part due to the sixth-degree cumulants alone.
 fn engine(s: &Scene, ai: &[f64; 10], aj: &[f64; 10]) -> (Vec<f64>, Vec<f64>) {
     let table = LinearTable::derive(&s.si, &s.sj, &s.pair, 1.3, Form::Sixth);
     let tv = table.terms(s.t[0], s.t[1], s.t[2], s.t[3]);
     let six =
         |a: &[f64; 10]| -> Vec<f64> { (0..10).map(|k| if k < 4 { 0.0 } else { a[k] }).collect() };
-    let full = (0..N).map(|r| tv.production(r, ai, aj, 1.0)).collect();
+    let full: Vec<f64> = (0..N).map(|r| tv.production(r, ai, aj, 1.0)).collect();
     let sixth = (0..N)
         .map(|r| tv.production(r, &six(ai), &six(aj), 1.0) - tv.v[r][0])
         .collect();

@@ -1,5 +1,6 @@
 //! The moment balances of the scaled state for the extended form (derivations/sonine.md
-//! eq. 4.6): eq. 4.1 for every psi of eq. 2.9, linearised as level 1 (eq. 4.4).
+//! eq. 4.6): eq. 4.1 for every psi of eq. 2.9, linearised as level 1 (eq. 4.4) or, with a
+//! quadratic table, with the products `xi <psi>` kept (level 2, eq. 4.5).
 
 use super::form::{StateMoments, DEG};
 use super::table::LinearTerms;
@@ -7,7 +8,8 @@ use super::table::LinearTerms;
 /// Residuals `P[psi_r] + (n_r xi^tr + k_r xi^rot) m0_r + (n_r xi0^tr + k_r xi0^rot) sum_k m_rk a_k`
 /// for `r = 2 .. n + 2` (eq. 4.6): `xi` the decay rates of the species' temperatures (with their
 /// cumulant corrections), `xi0` their cumulant-free parts, `a` the species' cumulants, `aj` the
-/// partner's, `lambda` the continuation factor of the productions' corrections.
+/// partner's, `lambda` the continuation factor of the productions' corrections. With a quadratic
+/// table (level 2) the scaling term is `(n_r xi^tr + k_r xi^rot) <psi_r>` as it stands.
 #[allow(clippy::too_many_arguments)]
 pub fn balances(
     tv: &LinearTerms,
@@ -22,9 +24,12 @@ pub fn balances(
         .map(|r| {
             let (n, k) = (DEG[r].0 as f64, DEG[r].1 as f64);
             let corr: f64 = sm.m[r].iter().zip(a).map(|(m, a)| m * a).sum();
-            tv.production(r, a, aj, lambda)
-                + (n * xi.0 + k * xi.1) * sm.m0[r]
-                + (n * xi0.0 + k * xi0.1) * corr
+            let scaling = if tv.quadratic {
+                (n * xi.0 + k * xi.1) * (sm.m0[r] + corr)
+            } else {
+                (n * xi.0 + k * xi.1) * sm.m0[r] + (n * xi0.0 + k * xi0.1) * corr
+            };
+            tv.production(r, a, aj, lambda) + scaling
         })
         .collect()
 }

@@ -30,6 +30,11 @@ pub fn host_table(p: &ImpurityProblem, form: Form) -> LinearTable {
     LinearTable::derive(&p.host, &p.host, &p.pair22, 1.0, form)
 }
 
+/// The host's table with the bilinear terms (level 2).
+pub fn host_table_quadratic(p: &ImpurityProblem, form: Form) -> LinearTable {
+    LinearTable::derive_quadratic(&p.host, &p.host, &p.pair22, 1.0, form)
+}
+
 /// Solve with the cumulants of index `fixed_zero` held at zero (their balances dropped): the
 /// reduction check of the extended form to the fourth-degree one.
 pub fn sixth_host_constrained(

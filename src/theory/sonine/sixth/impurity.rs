@@ -41,6 +41,11 @@ pub fn impurity_table(p: &ImpurityProblem, form: Form) -> LinearTable {
     LinearTable::derive(&p.impurity, &p.host, &p.pair12, 1.0, form)
 }
 
+/// The impurity-host table with the bilinear terms (level 2).
+pub fn impurity_table_quadratic(p: &ImpurityProblem, form: Form) -> LinearTable {
+    LinearTable::derive_quadratic(&p.impurity, &p.host, &p.pair12, 1.0, form)
+}
+
 /// Solve the impurity (eqs. 6.1, 4.6) given the host's solution of the same form. Continuation
 /// as in §6: lambda scales every correction and moves theta, zeta from the Maxwellian host.
 pub fn sixth_impurity_with_table(
