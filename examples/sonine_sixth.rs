@@ -24,6 +24,14 @@ fn main() {
         diagnose(&v);
         return;
     }
+    if args.get(1).map(String::as_str) == Some("--residuals") {
+        let v: Vec<f64> = args[2..]
+            .iter()
+            .map(|s| s.parse().expect("a number"))
+            .collect();
+        residuals(&v);
+        return;
+    }
     let quadratic = std::env::args().any(|a| a == "--quadratic");
     let alphas: Vec<f64> = std::env::args()
         .skip(1)
@@ -155,6 +163,51 @@ fn diagnose(args: &[f64]) {
             let scale = (n * xi.0 + m * xi.1) * sm.m0[k + 2].max(1.0);
             println!(
                 "   balance of {name}: residual {:+.4} = {:+.3} of its scaling term",
+                r[k],
+                r[k] / scale
+            );
+        }
+    }
+}
+
+/// `--residuals ALPHA THETA A20 A02 A11 B A30 A03 A21 A12 BC BW` (measured values, e.g. by the
+/// `sonine_sixth_moments` example): every balance of the sixth-degree form (level 1 and 2) at
+/// the measured state, relative to its scaling term.
+fn residuals(args: &[f64]) {
+    use roughgas::theory::sonine::sixth::balances::{balances, rates, rates0};
+    use roughgas::theory::sonine::sixth::form::{StateMoments, DEG};
+    assert_eq!(
+        args.len(),
+        12,
+        "--residuals ALPHA THETA and the ten cumulants"
+    );
+    let (alpha, theta, a) = (args[0], args[1], &args[2..]);
+    let p = ImpurityProblem::new(alpha, -0.5, alpha, -0.5, 0.4, 0.4, 1.0, 1.0).unwrap();
+    let names = [
+        "c^4", "w^4", "c^2 w^2", "B", "c^6", "w^6", "c^4 w^2", "c^2 w^4", "B c^2", "B w^2",
+    ];
+    for quadratic in [false, true] {
+        let form = Form::Sixth;
+        let t = if quadratic {
+            host_table_quadratic(&p, form)
+        } else {
+            host_table(&p, form)
+        };
+        let sm = StateMoments::derive(form.n());
+        let tv = t.terms(1.0, theta, 1.0, theta);
+        let xi = rates(&tv, a, a, 1.0);
+        let r = balances(&tv, &sm, xi, rates0(&tv), a, a, 1.0);
+        println!(
+            "alpha {alpha} level {} at the measured state: xi_tr {:.5} xi_rot {:.5}",
+            if quadratic { 2 } else { 1 },
+            xi.0,
+            xi.1
+        );
+        for (k, name) in names.iter().enumerate() {
+            let (n, m) = (DEG[k + 2].0 as f64, DEG[k + 2].1 as f64);
+            let scale = (n * xi.0 + m * xi.1) * sm.mean(k + 2, a).abs().max(1.0);
+            println!(
+                "   balance of {name:8}: residual {:+.4} = {:+.3} of its scaling term",
                 r[k],
                 r[k] / scale
             );
