@@ -32,6 +32,14 @@ fn main() {
         residuals(&v);
         return;
     }
+    if args.get(1).map(String::as_str) == Some("--measured-host") {
+        let v: Vec<f64> = args[2..]
+            .iter()
+            .map(|s| s.parse().expect("a number"))
+            .collect();
+        measured_host(&v);
+        return;
+    }
     let quadratic = std::env::args().any(|a| a == "--quadratic");
     let alphas: Vec<f64> = std::env::args()
         .skip(1)
@@ -211,6 +219,58 @@ fn residuals(args: &[f64]) {
                 r[k],
                 r[k] / scale
             );
+        }
+    }
+}
+
+/// `--measured-host ALPHA THETA A20 A02 A11 B A30 A03 A21 A12 BC BW`: the impurity of the
+/// sixth-degree form (both levels) against a host held at a measured state (zeta = the engine's
+/// xi^tr there): how the impurity part does when the host is right (a diagnostic, no fit).
+fn measured_host(args: &[f64]) {
+    use roughgas::theory::sonine::sixth::balances::rates;
+    use roughgas::theory::sonine::sixth::SixthHost;
+    use roughgas::theory::sonine::Trust;
+    assert_eq!(
+        args.len(),
+        12,
+        "--measured-host ALPHA THETA and the ten cumulants"
+    );
+    let (alpha, theta, a) = (args[0], args[1], args[2..].to_vec());
+    let hp = ImpurityProblem::new(alpha, -0.5, alpha, -0.5, 0.4, 0.4, 1.0, 1.0).unwrap();
+    for quadratic in [false, true] {
+        let form = Form::Sixth;
+        let ht = if quadratic {
+            host_table_quadratic(&hp, form)
+        } else {
+            host_table(&hp, form)
+        };
+        let tv = ht.terms(1.0, theta, 1.0, theta);
+        let zeta = rates(&tv, &a, &a, 1.0).0;
+        let host = SixthHost {
+            theta,
+            zeta,
+            cumulants: a.clone(),
+            trust: Trust::Marginal,
+            rotation_decoupled: false,
+        };
+        println!(
+            "alpha {alpha} level {}: host at the measured state, zeta {zeta:.5}",
+            if quadratic { 2 } else { 1 }
+        );
+        for s in [0.3, 0.5, 1.25, 1.5] {
+            let p = ImpurityProblem::new(alpha, -0.5, alpha, -0.5, 0.4, 0.4, s * s * s, s).unwrap();
+            let t = if quadratic {
+                impurity_table_quadratic(&p, form)
+            } else {
+                impurity_table(&p, form)
+            };
+            match sixth_impurity_with_table(&p, &host, &t) {
+                Ok(i) => println!(
+                    "   S {s}: tau_tr {:.5} tau_rot {:.5} a20 {:.3} a02 {:.3} a11 {:.3}",
+                    i.tau_tr, i.tau_rot, i.cumulants[0], i.cumulants[1], i.cumulants[2]
+                ),
+                Err(e) => println!("   S {s}: {e:?}"),
+            }
         }
     }
 }
