@@ -11,7 +11,7 @@ use rand_distr::{Distribution, StandardNormal};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use roughgas::collision::{PairRule, Vec3};
 use roughgas::model::{PairCoefficients, Species};
-use roughgas::theory::sonine::sixth::{Form, LinearTable};
+use roughgas::theory::sonine::sixth::{Form, SixthTable};
 use std::f64::consts::PI;
 
 const N: usize = 12;
@@ -128,7 +128,7 @@ fn monte_carlo(s: &Scene, ai: &[f64; 10], aj: &[f64; 10], n: usize, seed: u64) -
 /// Engine productions (and the part due to the sixth-degree cumulants alone).
 /// Engine productions (linear table) and the part due to the sixth-degree cumulants alone.
 fn engine(s: &Scene, ai: &[f64; 10], aj: &[f64; 10]) -> (Vec<f64>, Vec<f64>) {
-    let table = LinearTable::derive(&s.si, &s.sj, &s.pair, 1.3, Form::Sixth);
+    let table = SixthTable::derive(&s.si, &s.sj, &s.pair, 1.3, Form::Sixth);
     let tv = table.terms(s.t[0], s.t[1], s.t[2], s.t[3]);
     let six =
         |a: &[f64; 10]| -> Vec<f64> { (0..10).map(|k| if k < 4 { 0.0 } else { a[k] }).collect() };

@@ -3,7 +3,7 @@
 //! quadratic table, with the products `xi <psi>` kept (level 2, eq. 4.5).
 
 use super::form::{StateMoments, DEG};
-use super::table::LinearTerms;
+use super::table::SixthTerms;
 
 /// Residuals `P[psi_r] + (n_r xi^tr + k_r xi^rot) m0_r + (n_r xi0^tr + k_r xi0^rot) sum_k m_rk a_k`
 /// for `r = 2 .. n + 2` (eq. 4.6): `xi` the decay rates of the species' temperatures (with their
@@ -12,7 +12,7 @@ use super::table::LinearTerms;
 /// table (level 2) the scaling term is `(n_r xi^tr + k_r xi^rot) <psi_r>` as it stands.
 #[allow(clippy::too_many_arguments)]
 pub fn balances(
-    tv: &LinearTerms,
+    tv: &SixthTerms,
     sm: &StateMoments,
     xi: (f64, f64),
     xi0: (f64, f64),
@@ -35,7 +35,7 @@ pub fn balances(
 }
 
 /// `(xi^tr, xi^rot) = -(2/3) (P[c^2], P[w^2])` (eq. 4.3), with the corrections.
-pub fn rates(tv: &LinearTerms, a: &[f64], aj: &[f64], lambda: f64) -> (f64, f64) {
+pub fn rates(tv: &SixthTerms, a: &[f64], aj: &[f64], lambda: f64) -> (f64, f64) {
     (
         -2.0 / 3.0 * tv.production(0, a, aj, lambda),
         -2.0 / 3.0 * tv.production(1, a, aj, lambda),
@@ -43,6 +43,6 @@ pub fn rates(tv: &LinearTerms, a: &[f64], aj: &[f64], lambda: f64) -> (f64, f64)
 }
 
 /// The cumulant-free rates (eq. 4.4's xi0).
-pub fn rates0(tv: &LinearTerms) -> (f64, f64) {
+pub fn rates0(tv: &SixthTerms) -> (f64, f64) {
     (-2.0 / 3.0 * tv.v[0][0], -2.0 / 3.0 * tv.v[1][0])
 }

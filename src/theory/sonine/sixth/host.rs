@@ -5,7 +5,7 @@ use super::super::newton::{continuation, newton, NoConvergence};
 use super::super::trust::Trust;
 use super::balances::{balances, rates, rates0};
 use super::form::{Form, StateMoments};
-use super::table::LinearTable;
+use super::table::SixthTable;
 use crate::model::ImpurityProblem;
 use crate::theory::host::{host_hcs, HostState};
 use serde::Serialize;
@@ -26,20 +26,20 @@ pub struct SixthHost {
 }
 
 /// The host's table for `form` (derive once per host).
-pub fn host_table(p: &ImpurityProblem, form: Form) -> LinearTable {
-    LinearTable::derive(&p.host, &p.host, &p.pair22, 1.0, form)
+pub fn host_table(p: &ImpurityProblem, form: Form) -> SixthTable {
+    SixthTable::derive(&p.host, &p.host, &p.pair22, 1.0, form)
 }
 
 /// The host's table with the bilinear terms (level 2).
-pub fn host_table_quadratic(p: &ImpurityProblem, form: Form) -> LinearTable {
-    LinearTable::derive_quadratic(&p.host, &p.host, &p.pair22, 1.0, form)
+pub fn host_table_quadratic(p: &ImpurityProblem, form: Form) -> SixthTable {
+    SixthTable::derive_quadratic(&p.host, &p.host, &p.pair22, 1.0, form)
 }
 
 /// Solve with the cumulants of index `fixed_zero` held at zero (their balances dropped): the
 /// reduction check of the extended form to the fourth-degree one.
 pub fn sixth_host_constrained(
     p: &ImpurityProblem,
-    table: &LinearTable,
+    table: &SixthTable,
     fixed_zero: &[usize],
 ) -> Result<SixthHost, NoConvergence> {
     let n = table.form.n();
@@ -116,7 +116,7 @@ pub fn sixth_host_constrained(
 /// Solve the host's HCS of the extended form at level 1 (eq. 5.4).
 pub fn sixth_host_with_table(
     p: &ImpurityProblem,
-    table: &LinearTable,
+    table: &SixthTable,
 ) -> Result<SixthHost, NoConvergence> {
     sixth_host_constrained(p, table, &[])
 }

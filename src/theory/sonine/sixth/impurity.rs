@@ -7,7 +7,7 @@ use super::super::trust::Trust;
 use super::balances::{balances, rates, rates0};
 use super::form::{Form, StateMoments};
 use super::host::{max_abs, SixthHost};
-use super::table::LinearTable;
+use super::table::SixthTable;
 use crate::model::ImpurityProblem;
 use crate::theory::impurity::impurity_hcs;
 use crate::theory::rates::collision_frequency_12;
@@ -37,13 +37,13 @@ pub enum SixthImpurityFailure {
 }
 
 /// The impurity-host table for `form`.
-pub fn impurity_table(p: &ImpurityProblem, form: Form) -> LinearTable {
-    LinearTable::derive(&p.impurity, &p.host, &p.pair12, 1.0, form)
+pub fn impurity_table(p: &ImpurityProblem, form: Form) -> SixthTable {
+    SixthTable::derive(&p.impurity, &p.host, &p.pair12, 1.0, form)
 }
 
 /// The impurity-host table with the bilinear terms (level 2).
-pub fn impurity_table_quadratic(p: &ImpurityProblem, form: Form) -> LinearTable {
-    LinearTable::derive_quadratic(&p.impurity, &p.host, &p.pair12, 1.0, form)
+pub fn impurity_table_quadratic(p: &ImpurityProblem, form: Form) -> SixthTable {
+    SixthTable::derive_quadratic(&p.impurity, &p.host, &p.pair12, 1.0, form)
 }
 
 /// Solve the impurity (eqs. 6.1, 4.6) given the host's solution of the same form. Continuation
@@ -51,7 +51,7 @@ pub fn impurity_table_quadratic(p: &ImpurityProblem, form: Form) -> LinearTable 
 pub fn sixth_impurity_with_table(
     p: &ImpurityProblem,
     host: &SixthHost,
-    table: &LinearTable,
+    table: &SixthTable,
 ) -> Result<SixthImpurity, SixthImpurityFailure> {
     let n = table.form.n();
     let sm = StateMoments::derive(n);

@@ -15,4 +15,4 @@ pub mod table;
 pub use form::{Form, NAMES};
 pub use host::{sixth_host, sixth_host_with_table, SixthHost};
 pub use impurity::{sixth_impurity_with_table, SixthImpurity, SixthImpurityFailure};
-pub use table::LinearTable;
+pub use table::SixthTable;

@@ -1,9 +1,10 @@
-//! The engine of §3 for the sixth-degree form (derivations/sonine.md eq. 3.13): productions of
-//! the moments psi of eq. 2.9, linear in the cumulants of both species, derived from the rule.
+//! The engine of §3 for the sixth-degree form (derivations/sonine.md eqs. 3.13-3.14): productions
+//! of the moments psi of eq. 2.9 with the cumulants of both species, derived from the rule.
 //!
 //! `P_ij[psi] = n_j sigma_ij^2 4 pi sqrt(2 s) E[u Theta(u) (psi(Y') - psi(Y)) (1 + phi_i + phi_j)]`:
 //! eq. 3.5 with the bilinear terms `phi_i phi_j` dropped (level 1, eq. 4.4), so that a row has
-//! `1 + 2 n` terms. Same map, scaled state and Gaussian moments as [`crate::theory::sonine::engine`].
+//! `1 + 2 n` terms (eq. 3.13); [`SixthTable::derive_quadratic`] adds the `n^2` bilinear ones
+//! (eq. 3.14). Same map, scaled state and Gaussian moments as [`crate::theory::sonine::engine`].
 
 use super::super::engine::scaled_state;
 use super::super::map::CollisionMap;
@@ -14,9 +15,9 @@ use crate::model::{PairCoefficients, Species};
 use std::f64::consts::PI;
 
 /// Production table of species i's moments by collisions with j (eq. 3.13): the linear terms,
-/// and with [`LinearTable::derive_quadratic`] also the bilinear ones (eq. 3.14).
+/// and with [`SixthTable::derive_quadratic`] also the bilinear ones (eq. 3.14).
 #[derive(Debug, Clone)]
-pub struct LinearTable {
+pub struct SixthTable {
     /// The form the table was derived for.
     pub form: Form,
     /// `table[psi][term]`, terms `1, phi_k^(i) (k < n), phi_l^(j) (l < n)` and, if the table is
@@ -31,7 +32,7 @@ pub struct LinearTable {
 
 /// Values of every term at one temperature point, `v[psi][term]` (prefactor included).
 #[derive(Debug, Clone, PartialEq)]
-pub struct LinearTerms {
+pub struct SixthTerms {
     /// Number of cumulants per species.
     pub n: usize,
     /// Whether the bilinear terms are present (level 2).
@@ -40,7 +41,7 @@ pub struct LinearTerms {
     pub v: Vec<Vec<f64>>,
 }
 
-impl LinearTable {
+impl SixthTable {
     /// Derive from the rule (unit diameters, eq. 3.12), species `si` colliding with `sj` at
     /// density `n_j`.
     pub fn derive(
@@ -53,7 +54,7 @@ impl LinearTable {
         Self::derive_with(si, sj, pair, n_j, form, false)
     }
 
-    /// As [`LinearTable::derive`] with the bilinear terms `E[d phi_k^(i) phi_l^(j)]` as well
+    /// As [`SixthTable::derive`] with the bilinear terms `E[d phi_k^(i) phi_l^(j)]` as well
     /// (eq. 3.14: the exact production of the form, level 2).
     pub fn derive_quadratic(
         si: &Species,
@@ -120,7 +121,7 @@ impl LinearTable {
             })
             .collect();
         let sigma_ij = 0.5 * (si.sigma + sj.sigma);
-        LinearTable {
+        SixthTable {
             form,
             table,
             quadratic,
@@ -131,7 +132,7 @@ impl LinearTable {
     }
 
     /// Every term at temperatures `(T_i^tr, T_i^rot, T_j^tr, T_j^rot)` (eq. 3.3).
-    pub fn terms(&self, ti_tr: f64, ti_rot: f64, tj_tr: f64, tj_rot: f64) -> LinearTerms {
+    pub fn terms(&self, ti_tr: f64, ti_rot: f64, tj_tr: f64, tj_rot: f64) -> SixthTerms {
         let ai = ti_tr * self.inv_m[0];
         let aj = tj_tr * self.inv_m[1];
         let bi = ti_rot * self.inv_inertia[0];
@@ -140,7 +141,7 @@ impl LinearTable {
         let x: [f64; NP] = [ai / s, aj / s, bi / s, bj / s].map(f64::sqrt);
         let pw = Powers::new(x);
         let f = self.prefactor * (2.0 * s).sqrt();
-        LinearTerms {
+        SixthTerms {
             n: self.form.n(),
             quadratic: self.quadratic,
             v: self
@@ -186,7 +187,7 @@ impl Powers {
     }
 }
 
-impl LinearTerms {
+impl SixthTerms {
     /// `P[psi_r]` with the cumulants `ai` (species i) and `aj` (species j), corrections scaled
     /// by `lambda` (continuation): linear, plus the bilinear terms if the table has them.
     pub fn production(&self, r: usize, ai: &[f64], aj: &[f64], lambda: f64) -> f64 {
