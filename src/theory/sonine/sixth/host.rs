@@ -1,4 +1,4 @@
-//! The host's HCS with the sixth-degree form, level 1 (derivations/sonine.md §5, eq. 5.4):
+//! The host's HCS with the sixth-degree form at the table's level (derivations/sonine.md §5, eq. 5.4):
 //! unknowns `ln theta` and the cumulants of the form; `xi^tr = xi^rot` and the balances (4.6).
 
 use super::super::newton::{continuation, newton, NoConvergence};
@@ -113,7 +113,7 @@ pub fn sixth_host_constrained(
     }
 }
 
-/// Solve the host's HCS of the extended form at level 1 (eq. 5.4).
+/// Solve the host's HCS of the extended form at the level of `table` (eq. 5.4).
 pub fn sixth_host_with_table(
     p: &ImpurityProblem,
     table: &SixthTable,

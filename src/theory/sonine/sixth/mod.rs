@@ -1,5 +1,6 @@
 //! The Sonine theory extended with the sixth-degree cumulants (derivations/sonine.md §2 eqs.
-//! 2.7-2.10, §3 eq. 3.13, §4 eq. 4.6, §8.2), level 1 (linear in all cumulants).
+//! 2.7-2.10, §3 eqs. 3.13-3.14, §4 eq. 4.6, §8.2): level 1 (linear in all cumulants) or level 2
+//! (bilinear terms kept), chosen by the table ([`SixthTable::derive`] or `derive_quadratic`).
 //!
 //! * [`form`]: the correction polynomials, the moments and their Maxwellian averages.
 //! * [`table`]: the linear production table, derived from the rule.
