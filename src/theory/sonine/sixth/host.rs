@@ -1,5 +1,6 @@
-//! The host's HCS with the sixth-degree form at the table's level (derivations/sonine.md §5, eq. 5.4):
-//! unknowns `ln theta` and the cumulants of the form; `xi^tr = xi^rot` and the balances (4.6).
+//! The host's HCS with the sixth-degree form at the table's level (derivations/sonine.md §5,
+//! eq. 5.4): unknowns `ln theta` and the cumulants of the form; `xi^tr = xi^rot` and the
+//! balances (4.6).
 
 use super::super::newton::{continuation, newton, NoConvergence};
 use super::super::trust::Trust;
