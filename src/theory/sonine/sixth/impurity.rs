@@ -1,6 +1,7 @@
 //! The impurity in the tracer limit with the sixth-degree form, at the table's level
-//! (derivations/sonine.md §6, eq. 6.4): unknowns `ln tau_tr, ln tau_rot` and the impurity's cumulants; equations
-//! `xi_1^tr = xi_1^rot = zeta` (eq. 6.1) and the balances (4.6) with `xi_1 = zeta`.
+//! (derivations/sonine.md §6, eq. 6.4): unknowns `ln tau_tr, ln tau_rot` and the impurity's
+//! cumulants; equations `xi_1^tr = xi_1^rot = zeta` (eq. 6.1) and the balances (4.6) with
+//! `xi_1 = zeta`.
 
 use super::super::newton::{continuation, NoConvergence};
 use super::super::trust::Trust;
