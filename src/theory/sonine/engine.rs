@@ -309,6 +309,23 @@ impl MomentTable {
         }
     }
 
+    /// The compiled table (distinct monomials, sparse entries), the prefactor `n_j sigma_ij^2 4 pi`
+    /// and the inverse scales `1/m_i, 1/m_j, 1/I_i, 1/I_j` (unit diameters) of eq. 3.3, for the
+    /// host-contracted table of `contracted.rs`.
+    pub(crate) fn compiled(&self) -> (&[[i8; NP]], &[Entry], f64, [f64; 4]) {
+        (
+            &self.monomials,
+            &self.entries,
+            self.prefactor,
+            [
+                self.inv_m_i,
+                self.inv_m_j,
+                self.inv_inertia_i,
+                self.inv_inertia_j,
+            ],
+        )
+    }
+
     /// Every term by evaluating each polynomial of the table separately (reference for
     /// [`MomentTable::terms`]).
     pub fn terms_direct(&self, t: &PairTemps) -> TermValues {
@@ -326,7 +343,7 @@ impl MomentTable {
 }
 
 /// One coefficient of the compiled table: (monomial index, psi * NTERM + term, coefficient).
-type Entry = (u32, u32, f64);
+pub(crate) type Entry = (u32, u32, f64);
 
 /// The table as distinct monomials and a sparse coefficient list sorted by monomial.
 fn compile(table: &[Vec<ParamPoly>]) -> (Vec<[i8; NP]>, Vec<Entry>) {

@@ -4,28 +4,35 @@
 //! * [`mpoly`]: sparse polynomials and Gaussian expectations (§3).
 //! * [`map`]: the collision rule as a linear map, derived from [`crate::collision::PairRule`] (eq. 3.1).
 //! * [`engine`]: the collisional-moment tables (§3).
+//! * [`contracted`]: the impurity-host table contracted with a fixed host, with exact
+//!   derivatives (§9).
 //! * [`balances`]: the moment balances of the scaled state (§4).
 //! * [`host`]: the host's Sonine HCS (§5).
 //! * [`impurity`]: the impurity's Sonine HCS, tracer limit (§6).
+//! * [`impurity_fast`]: the impurity's solve on two unknowns, cumulants eliminated (§9).
 //! * [`newton`]: damped Newton and continuation (§6).
 //! * [`trust`]: where the expansion is trusted (§7).
 //! * [`report`]: the outcome as JSON, and the choice of theory (§10).
 
 pub mod balances;
+pub mod contracted;
 pub mod engine;
 pub mod host;
 pub mod impurity;
+pub mod impurity_fast;
 pub mod map;
 pub mod mpoly;
 pub mod newton;
 pub mod report;
 pub mod trust;
 
+pub use contracted::HostContracted;
 pub use engine::{Cumulants, Level, MomentTable, PairTemps, TermValues};
 pub use host::{sonine_host, sonine_host_with_table, SonineHost, SonineHostState};
 pub use impurity::{
     sonine_hcs, sonine_hcs_with_host_table, sonine_hcs_with_tables, SonineHcs, SonineImpurity,
     SonineImpurityState,
 };
+pub use impurity_fast::{sonine_impurity_contracted, sonine_impurity_reduced};
 pub use report::{LevelName, Theory};
 pub use trust::Trust;

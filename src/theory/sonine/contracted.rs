@@ -1,0 +1,238 @@
+//! The impurity-host table contracted with a fixed host (derivations/sonine.md §9, eqs. 9.3-9.5).
+//!
+//! In a sweep the host is solved once; what the impurity's solve needs of the table is then a
+//! function of its two temperature ratios only. With the host's temperatures (`T2tr = 1`,
+//! `T2rot = theta`) and cumulants fixed, `q_j = p_j (b_j/a_j)^{1/2}` (eq. 3.3) and
+//! `sqrt(2 s) = sqrt(2 a_j)/p_j`, so every parameter monomial `p_i^a p_j^b q_i^c q_j^d` of the table
+//! times the prefactor is a constant times `p_i^a p_j^(b+d-1) q_i^c` (eq. 9.3), and the host's
+//! cumulants `a^(2)` contract the 25 terms of eq. 3.9 into the five of a function linear in the
+//! impurity's cumulants (eq. 9.4):
+//!
+//! `P[psi] = C0[psi] + sum_k a_k^(1) C1_k[psi]`, `C0 = T_0 + sum_l a_l^(2) T_l^(j)`,
+//! `C1_k = T_k^(i) + sum_l a_l^(2) T_kl^(ij)` (level 2; level 1 drops `T_kl^(ij)`).
+//!
+//! The table is polynomial in the parameters, so its derivatives in `x = ln tau_tr`,
+//! `y = ln tau_rot` are exact too (eq. 9.5): with `a_i ∝ tau_tr`, `b_i ∝ tau_rot` and
+//! `s = a_i + a_j`, `d ln(p_i^a p_j^e q_i^c)/dx = (a - (a + e + c) p_i^2)/2` and `.../dy = c/2`.
+//! One evaluation gives the values and both derivatives of all slots.
+
+use super::engine::{Level, MomentTable, NCUM, NPSI, NTERM};
+use super::engine::{C2, W2};
+use super::host::SonineHost;
+use super::mpoly::HashMap;
+
+/// Slots per moment: the constant `C0` and the four coefficients `C1_k` (eq. 9.4).
+pub const PER_PSI: usize = 1 + NCUM;
+/// Slot of the impurity's cumulant-free `P[c^2]` (level 1 linearises with it, eq. 4.4).
+pub const T0_C2: usize = NPSI * PER_PSI;
+/// Slot of the impurity's cumulant-free `P[w^2]`.
+pub const T0_W2: usize = T0_C2 + 1;
+/// Number of slots.
+pub const NSLOT: usize = T0_W2 + 1;
+
+/// Largest exponent magnitude of the reduced monomials (the table's exponents fit 20, test
+/// `table_exponents_fit_the_power_table`; `b + d - 1` stays within it).
+const EMAX: usize = 24;
+
+/// One reduced monomial `p_i^a p_j^e q_i^c` and its entries.
+#[derive(Debug, Clone)]
+struct Mono {
+    exps: [i8; 3],
+    /// `a/2`.
+    ha: f64,
+    /// `(a + e + c)/2`.
+    hd: f64,
+    /// `c/2`.
+    hc: f64,
+    /// Range of this monomial's entries in [`HostContracted::entries`].
+    start: u32,
+    end: u32,
+}
+
+/// The impurity-host table at a fixed host (eqs. 9.3-9.4), with the full table kept for the
+/// general route.
+#[derive(Debug, Clone)]
+pub struct HostContracted {
+    monos: Vec<Mono>,
+    /// `(slot, coefficient)`, grouped by monomial.
+    entries: Vec<(u32, f64)>,
+    /// `n_j sigma_ij^2 4 pi`.
+    prefactor: f64,
+    inv_m_i: f64,
+    inv_inertia_i: f64,
+    a_j: f64,
+    theta: f64,
+    /// Ranges of the exponents (lo, hi) of p_i, p_j, q_i.
+    ranges: [(i8, i8); 3],
+    /// The level the contraction was made at.
+    pub level: Level,
+    /// The host it was contracted with.
+    pub host: SonineHost,
+    /// The full table (the general route falls back to it).
+    pub table: MomentTable,
+}
+
+/// Values and derivatives in `x = ln tau_tr`, `y = ln tau_rot` of every slot at one point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlotValues {
+    /// Values.
+    pub v: [f64; NSLOT],
+    /// d/dx.
+    pub dx: [f64; NSLOT],
+    /// d/dy.
+    pub dy: [f64; NSLOT],
+}
+
+impl HostContracted {
+    /// Contract the impurity-host `table` with the host's Sonine solution at `level` (eq. 9.4).
+    pub fn new(table: &MomentTable, host: &SonineHost, level: Level) -> Self {
+        let (monomials, entries, prefactor, inv) = table.compiled();
+        let [inv_m_i, inv_m_j, inv_inertia_i, inv_inertia_j] = inv;
+        let a_j = inv_m_j;
+        let b_j = host.theta * inv_inertia_j;
+        let ratio = (b_j / a_j).sqrt();
+        let root2aj = (2.0 * a_j).sqrt();
+        let a2 = host.cumulants.to_array();
+        let mut acc: HashMap<([i8; 3], u32), f64> = HashMap::default();
+        let mut push = |key: [i8; 3], slot: usize, c: f64| {
+            if c != 0.0 {
+                *acc.entry((key, slot as u32)).or_insert(0.0) += c;
+            }
+        };
+        for &(id, flat, c) in entries {
+            let e = monomials[id as usize];
+            let key = [e[0], e[1] + e[3] - 1, e[2]];
+            let c = c * ratio.powi(e[3] as i32) * root2aj;
+            let (psi, term) = (flat as usize / NTERM, flat as usize % NTERM);
+            let base = psi * PER_PSI;
+            if term == 0 {
+                push(key, base, c);
+                if psi == C2 {
+                    push(key, T0_C2, c);
+                }
+                if psi == W2 {
+                    push(key, T0_W2, c);
+                }
+            } else if term <= NCUM {
+                push(key, base + term, c);
+            } else if term <= 2 * NCUM {
+                push(key, base, c * a2[term - 1 - NCUM]);
+            } else if level == Level::Quadratic {
+                let kl = term - 1 - 2 * NCUM;
+                push(key, base + 1 + kl / NCUM, c * a2[kl % NCUM]);
+            }
+        }
+        let mut items: Vec<(([i8; 3], u32), f64)> =
+            acc.into_iter().filter(|(_, c)| *c != 0.0).collect();
+        items.sort_by(|x, y| x.0.cmp(&y.0));
+        let mut monos: Vec<Mono> = Vec::new();
+        let mut flat = Vec::with_capacity(items.len());
+        let mut ranges = [(0i8, 0i8); 3];
+        for ((key, slot), c) in items {
+            if monos.last().map(|m| m.exps) != Some(key) {
+                let n = flat.len() as u32;
+                let (a, e, cc) = (key[0] as f64, key[1] as f64, key[2] as f64);
+                monos.push(Mono {
+                    exps: key,
+                    ha: 0.5 * a,
+                    hd: 0.5 * (a + e + cc),
+                    hc: 0.5 * cc,
+                    start: n,
+                    end: n,
+                });
+                for (r, &k) in ranges.iter_mut().zip(key.iter()) {
+                    r.0 = r.0.min(k);
+                    r.1 = r.1.max(k);
+                }
+            }
+            flat.push((slot, c));
+            monos.last_mut().expect("pushed").end = flat.len() as u32;
+        }
+        assert!(
+            ranges
+                .iter()
+                .all(|r| r.0 as isize >= -(EMAX as isize) && r.1 as usize <= EMAX),
+            "reduced exponents {ranges:?} beyond {EMAX}"
+        );
+        HostContracted {
+            monos,
+            entries: flat,
+            prefactor,
+            inv_m_i,
+            inv_inertia_i,
+            a_j,
+            theta: host.theta,
+            ranges,
+            level,
+            host: *host,
+            table: table.clone(),
+        }
+    }
+
+    /// The same contraction at other diameters (eq. 3.12: only the prefactor changes).
+    pub fn for_sizes(&self, sigma_i: f64, sigma_j: f64, n_j: f64) -> Self {
+        let table = self.table.for_sizes(sigma_i, sigma_j, n_j);
+        let prefactor = table.compiled().2;
+        HostContracted {
+            prefactor,
+            table,
+            ..self.clone()
+        }
+    }
+
+    /// Number of stored coefficients (for the note's cost accounting).
+    pub fn len(&self) -> usize {
+        self.entries.len()
+    }
+
+    /// Whether empty (never, for a derived table).
+    pub fn is_empty(&self) -> bool {
+        self.entries.is_empty()
+    }
+
+    /// Values and derivatives of every slot at `tau_tr`, `tau_rot` (eqs. 9.3-9.5).
+    pub fn eval(&self, tau_tr: f64, tau_rot: f64) -> SlotValues {
+        let a_i = tau_tr * self.inv_m_i;
+        let b_i = self.theta * tau_rot * self.inv_inertia_i;
+        let s = a_i + self.a_j;
+        let x = [(a_i / s).sqrt(), (self.a_j / s).sqrt(), (b_i / s).sqrt()];
+        let p2 = a_i / s;
+        let mut pw = [[0.0f64; 2 * EMAX + 1]; 3];
+        for k in 0..3 {
+            let (lo, hi) = self.ranges[k];
+            let t = &mut pw[k];
+            t[EMAX] = 1.0;
+            for n in 1..=hi.max(0) as usize {
+                t[EMAX + n] = t[EMAX + n - 1] * x[k];
+            }
+            let inv = 1.0 / x[k];
+            for n in 1..=(-lo).max(0) as usize {
+                t[EMAX - n] = t[EMAX - n + 1] * inv;
+            }
+        }
+        let mut out = SlotValues {
+            v: [0.0; NSLOT],
+            dx: [0.0; NSLOT],
+            dy: [0.0; NSLOT],
+        };
+        let at = |k: usize, n: i8| pw[k][(EMAX as isize + n as isize) as usize];
+        for m in &self.monos {
+            let val = at(0, m.exps[0]) * at(1, m.exps[1]) * at(2, m.exps[2]);
+            let vx = val * (m.ha - m.hd * p2);
+            let vy = val * m.hc;
+            for &(slot, c) in &self.entries[m.start as usize..m.end as usize] {
+                let slot = slot as usize;
+                out.v[slot] += c * val;
+                out.dx[slot] += c * vx;
+                out.dy[slot] += c * vy;
+            }
+        }
+        let f = self.prefactor;
+        for k in 0..NSLOT {
+            out.v[k] *= f;
+            out.dx[k] *= f;
+            out.dy[k] *= f;
+        }
+        out
+    }
+}
