@@ -7,7 +7,8 @@ use roughgas::model::ImpurityProblem;
 use roughgas::theory::sonine::host::{host_table, sonine_host_with_table};
 use roughgas::theory::sonine::impurity::{impurity_table, sonine_impurity_with_table};
 use roughgas::theory::sonine::{
-    sonine_hcs_with_host_table, sonine_hcs_with_tables, Level, PairTemps,
+    sonine_hcs_with_host_table, sonine_hcs_with_tables, sonine_impurity_contracted, HostContracted,
+    Level, PairTemps,
 };
 use std::hint::black_box;
 
@@ -36,6 +37,44 @@ fn bench(c: &mut Criterion) {
         });
         g.bench_function(format!("impurity_solve_cached_tables_{level:?}"), |b| {
             b.iter(|| sonine_impurity_with_table(black_box(&p), &host, &it, level))
+        });
+    }
+    for level in [Level::Linear, Level::Quadratic] {
+        let h = *sonine_host_with_table(&p, &ht, level).hcs().unwrap();
+        g.bench_function(format!("contract_table_{level:?}"), |b| {
+            b.iter(|| HostContracted::new(black_box(&it), &h, level))
+        });
+        let ct = HostContracted::new(&it, &h, level);
+        g.bench_function(format!("contracted_eval_{level:?}"), |b| {
+            b.iter(|| ct.eval(black_box(0.7), black_box(0.3)))
+        });
+        // the sweep case (sonine.md §9): host solution and both tables cached (the pair's
+        // contracted with the host, eq. 9.4), a new impurity solve per iteration (eqs. 9.6-9.7)
+        g.bench_function(format!("point_cached_tables_{level:?}"), |b| {
+            b.iter(|| sonine_impurity_contracted(black_box(&p), &ct, None))
+        });
+    }
+    // a size sweep at fixed mass (eq. 3.12) with warm starts: the neighbouring point's solution
+    // (S = 0.5 from S = 0.49) as the initial guess
+    {
+        let h = *sonine_host_with_table(&p, &ht, Level::Quadratic)
+            .hcs()
+            .unwrap();
+        let ct = HostContracted::new(&it, &h, Level::Quadratic);
+        let prev = ImpurityProblem::new(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, 0.125, 0.49).unwrap();
+        let cprev = ct.for_sizes(prev.impurity.sigma, prev.host.sigma, 1.0);
+        let guess = match sonine_impurity_contracted(&prev, &cprev, None) {
+            roughgas::theory::sonine::SonineImpurityState::Hcs(i) => Some((i.tau_tr, i.tau_rot)),
+            _ => None,
+        };
+        g.bench_function("sweep_point_warm", |b| {
+            b.iter(|| {
+                let c = ct.for_sizes(p.impurity.sigma, p.host.sigma, 1.0);
+                sonine_impurity_contracted(black_box(&p), &c, guess)
+            })
+        });
+        g.bench_function("maxwellian_impurity_hcs", |b| {
+            b.iter(|| roughgas::theory::impurity::impurity_hcs(black_box(&p)))
         });
     }
     g.bench_function("point_cached_host_table_Quadratic", |b| {

@@ -20,6 +20,7 @@ use super::engine::{Level, MomentTable, NCUM, NPSI, NTERM};
 use super::engine::{C2, W2};
 use super::host::SonineHost;
 use super::mpoly::HashMap;
+use std::sync::Arc;
 
 /// Slots per moment: the constant `C0` and the four coefficients `C1_k` (eq. 9.4).
 pub const PER_PSI: usize = 1 + NCUM;
@@ -53,9 +54,9 @@ struct Mono {
 /// general route.
 #[derive(Debug, Clone)]
 pub struct HostContracted {
-    monos: Vec<Mono>,
+    monos: Arc<Vec<Mono>>,
     /// `(slot, coefficient)`, grouped by monomial.
-    entries: Vec<(u32, f64)>,
+    entries: Arc<Vec<(u32, f64)>>,
     /// `n_j sigma_ij^2 4 pi`.
     prefactor: f64,
     inv_m_i: f64,
@@ -155,8 +156,8 @@ impl HostContracted {
             "reduced exponents {ranges:?} beyond {EMAX}"
         );
         HostContracted {
-            monos,
-            entries: flat,
+            monos: Arc::new(monos),
+            entries: Arc::new(flat),
             prefactor,
             inv_m_i,
             inv_inertia_i,
@@ -216,7 +217,7 @@ impl HostContracted {
             dy: [0.0; NSLOT],
         };
         let at = |k: usize, n: i8| pw[k][(EMAX as isize + n as isize) as usize];
-        for m in &self.monos {
+        for m in self.monos.iter() {
             let val = at(0, m.exps[0]) * at(1, m.exps[1]) * at(2, m.exps[2]);
             let vx = val * (m.ha - m.hd * p2);
             let vy = val * m.hc;

@@ -249,6 +249,18 @@ impl MomentTable {
                 row
             })
             .collect();
+        Self::from_polys(table, si, sj, n_j)
+    }
+
+    /// The table of species `si` colliding with `sj` at density `n_j` from its polynomials
+    /// `table[psi][term]` (unit diameters, eq. 3.12): compiled, with the scales of eq. 3.3.
+    pub(crate) fn from_polys(
+        table: Vec<Vec<ParamPoly>>,
+        si: &Species,
+        sj: &Species,
+        n_j: f64,
+    ) -> Self {
+        let (ui, uj) = (Species { sigma: 1.0, ..*si }, Species { sigma: 1.0, ..*sj });
         let (monomials, entries) = compile(&table);
         MomentTable {
             table: Arc::new(table),
@@ -307,6 +319,30 @@ impl MomentTable {
         TermValues {
             v: std::array::from_fn(|k| std::array::from_fn(|m| f * flat[k * NTERM + m])),
         }
+    }
+
+    /// The table from its polynomials and their compiled form (`monomials`; `entries`
+    /// `(monomial, psi * NTERM + term, coefficient)`), made elsewhere (`mass_symbolic.rs`).
+    pub(crate) fn from_compiled(
+        table: Vec<Vec<ParamPoly>>,
+        monomials: Arc<Vec<[i8; NP]>>,
+        entries: Vec<Entry>,
+        si: &Species,
+        sj: &Species,
+        n_j: f64,
+    ) -> Self {
+        let (ui, uj) = (Species { sigma: 1.0, ..*si }, Species { sigma: 1.0, ..*sj });
+        MomentTable {
+            table: Arc::new(table),
+            monomials,
+            entries: Arc::new(entries),
+            prefactor: 0.0,
+            inv_m_i: 1.0 / si.mass,
+            inv_m_j: 1.0 / sj.mass,
+            inv_inertia_i: 1.0 / ui.inertia(),
+            inv_inertia_j: 1.0 / uj.inertia(),
+        }
+        .for_sizes(si.sigma, sj.sigma, n_j)
     }
 
     /// The compiled table (distinct monomials, sparse entries), the prefactor `n_j sigma_ij^2 4 pi`

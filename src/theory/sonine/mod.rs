@@ -6,6 +6,7 @@
 //! * [`engine`]: the collisional-moment tables (§3).
 //! * [`contracted`]: the impurity-host table contracted with a fixed host, with exact
 //!   derivatives (§9).
+//! * [`mass_symbolic`]: the impurity-host table symbolic in the mass ratio (§9.1).
 //! * [`balances`]: the moment balances of the scaled state (§4).
 //! * [`host`]: the host's Sonine HCS (§5).
 //! * [`impurity`]: the impurity's Sonine HCS, tracer limit (§6).
@@ -21,6 +22,7 @@ pub mod host;
 pub mod impurity;
 pub mod impurity_fast;
 pub mod map;
+pub mod mass_symbolic;
 pub mod mpoly;
 pub mod newton;
 pub mod report;
@@ -34,5 +36,6 @@ pub use impurity::{
     SonineImpurityState,
 };
 pub use impurity_fast::{sonine_impurity_contracted, sonine_impurity_reduced};
+pub use mass_symbolic::MassSymbolicTable;
 pub use report::{LevelName, Theory};
 pub use trust::Trust;

@@ -1,0 +1,222 @@
+//! The impurity-host table symbolic in the mass ratio (derivations/sonine.md §9.1, eqs. 9.9-9.11).
+//!
+//! In contact-velocity variables the rule's map has the entries `M_j (1 + alpha)`,
+//! `M_j tau_t (1 + beta)`, `M_i tau_t (1 + beta)` and these over `kappa_i`, `kappa_j`
+//! (eq. 3.12), with `M_i = m_i/(m_i + m_j)`, `M_j = 1 - M_i` and
+//! `1/tau_t = L(M_i) = 1 + M_j/kappa_i + M_i/kappa_j`: every entry has degree <= 1 in `M_i` and in
+//! `tau_t`. The moments are of degree <= 4 in the post-collision state, so every coefficient of the
+//! table is a polynomial of degree <= 4 in `M_i` and <= 4 in `tau_t`, and
+//! `L(M_i)^4 x coefficient` is a polynomial of degree <= 8 in `M_i` alone (eq. 9.9; the masses
+//! enter nothing else: the scales `1/m`, `1/I` of eq. 3.3 are set per mass, outside the
+//! polynomials).
+//!
+//! Vanishing order (eq. 9.10). Every non-identity entry of the rows of species i (its velocity
+//! and spin changes, impulse over `m_i` or `I_i`) carries `m_ij/m_i = M_j` or `m_t/m_i = M_j tau_t`,
+//! so a gain moment minus its loss is a sum of `M_j^n` (n = 1..4) times one factor
+//! `Delta` per power; each `Delta` divides by one `p_i` or one `q_i` (eq. 3.2) and nothing else
+//! does. A coefficient whose monomial has `p_i^(-k) q_i^(-l)` therefore vanishes like
+//! `M_j^nu`, `nu = max(1, k + l)`. Interpolating `L^4 x coefficient / M_j^nu` instead of
+//! `L^4 x coefficient` keeps the small coefficients of a heavy impurity (`M_j -> 0`) to relative
+//! precision (otherwise they are known only to the rounding of their values at the other nodes).
+//!
+//! Derived, not typed: the table is derived from the rule (`MomentTable::derive`) at the nine
+//! Chebyshev nodes of `M_i` in (0, 1); a new mass ratio costs one barycentric interpolation of
+//! every coefficient (eq. 9.10). The degree claim is checked when the symbolic table is made: at
+//! two further masses the interpolated table must equal the derived one (eq. 9.11); if it does not,
+//! [`MassSymbolicTable::derive`] returns `None` and the caller derives per point.
+
+use super::engine::{MomentTable, NPSI, NTERM};
+use super::mpoly::{HashMap, ParamPoly, NP};
+use crate::model::{PairCoefficients, Species};
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+/// Degree in `M_i` of `L^4 x coefficient` (eq. 9.9).
+pub const DEGREE: usize = 8;
+const NODES: usize = DEGREE + 1;
+
+/// Check masses of eq. 9.11 (not nodes; the last one a heavy impurity, m_i/m_j = 999).
+const CHECK: [f64; 3] = [0.137, 0.71, 0.999];
+
+/// Relative tolerance of the check (eq. 9.11): the derivation's own rounding is ~1e-14 of a
+/// row's largest coefficient and barycentric interpolation at Chebyshev nodes amplifies it by
+/// the Lebesgue constant (< 3 for nine nodes) and by the spread of `L^4` over (0, 1); a
+/// coefficient of degree above 8 would be off at O(1).
+pub const CHECK_TOL: f64 = 1e-10;
+
+/// The impurity-host table as a function of the mass ratio, for fixed `kappa_i`, `kappa_j`,
+/// `alpha_ij`, `beta_ij` (eqs. 9.9-9.11).
+#[derive(Debug, Clone)]
+pub struct MassSymbolicTable {
+    kappa_i: f64,
+    kappa_j: f64,
+    pair: PairCoefficients,
+    nodes: [f64; NODES],
+    weights: [f64; NODES],
+    /// Distinct parameter monomials.
+    monomials: Arc<Vec<[i8; NP]>>,
+    /// `(monomial, psi * NTERM + term)`, sorted.
+    slots: Vec<(u32, u32)>,
+    /// `L(M_k)^4 x coefficient / M_j^nu` at the nodes, per slot entry (eq. 9.10).
+    values: Vec<[f64; NODES]>,
+}
+
+/// The vanishing order in `M_j` of a coefficient of the monomial `e` (eq. 9.10).
+fn nu(e: &[i8; NP]) -> i32 {
+    ((-e[0]).max(0) + (-e[2]).max(0)).max(1) as i32
+}
+
+fn big_l(m_i: f64, kappa_i: f64, kappa_j: f64) -> f64 {
+    1.0 + (1.0 - m_i) / kappa_i + m_i / kappa_j
+}
+
+impl MassSymbolicTable {
+    /// Derive the table at the nodes and check the interpolation at two further masses
+    /// (eq. 9.11); `None` if the check fails. The masses and diameters of `si`, `sj` are ignored.
+    pub fn derive(si: &Species, sj: &Species, pair: &PairCoefficients) -> Option<Self> {
+        let nodes: [f64; NODES] = std::array::from_fn(|k| {
+            0.5 - 0.5 * ((2 * k + 1) as f64 * PI / (2 * NODES) as f64).cos()
+        });
+        // barycentric weights of the Chebyshev points of the first kind
+        let weights: [f64; NODES] = std::array::from_fn(|k| {
+            let t = (2 * k + 1) as f64 * PI / (2 * NODES) as f64;
+            (if k % 2 == 0 { 1.0 } else { -1.0 }) * t.sin()
+        });
+        let at_mass = |m: f64| {
+            let a = Species {
+                mass: m,
+                sigma: 1.0,
+                ..*si
+            };
+            let b = Species {
+                mass: 1.0 - m,
+                sigma: 1.0,
+                ..*sj
+            };
+            MomentTable::derive(&a, &b, pair, 1.0)
+        };
+        let mut acc: HashMap<(u32, [i8; NP]), [f64; NODES]> = HashMap::default();
+        for (k, &m) in nodes.iter().enumerate() {
+            let l4 = big_l(m, si.kappa, sj.kappa).powi(4);
+            let t = at_mass(m);
+            for (psi, row) in t.table.iter().enumerate() {
+                for (term, p) in row.iter().enumerate() {
+                    for (e, c) in &p.terms {
+                        acc.entry(((psi * NTERM + term) as u32, *e))
+                            .or_insert([0.0; NODES])[k] = c * l4 / (1.0 - m).powi(nu(e));
+                    }
+                }
+            }
+        }
+        let mut items: Vec<((u32, [i8; NP]), [f64; NODES])> = acc.into_iter().collect();
+        items.sort_by_key(|x| (x.0 .1, x.0 .0));
+        let mut index: HashMap<[i8; NP], u32> = HashMap::default();
+        let mut monomials = Vec::new();
+        let mut slots = Vec::with_capacity(items.len());
+        let mut values = Vec::with_capacity(items.len());
+        for ((slot, e), v) in items {
+            let id = *index.entry(e).or_insert_with(|| {
+                monomials.push(e);
+                (monomials.len() - 1) as u32
+            });
+            slots.push((id, slot));
+            values.push(v);
+        }
+        let sym = MassSymbolicTable {
+            kappa_i: si.kappa,
+            kappa_j: sj.kappa,
+            pair: *pair,
+            nodes,
+            weights,
+            monomials: Arc::new(monomials),
+            slots,
+            values,
+        };
+        for m in CHECK {
+            let a = Species {
+                mass: m,
+                sigma: 1.0,
+                ..*si
+            };
+            let b = Species {
+                mass: 1.0 - m,
+                sigma: 1.0,
+                ..*sj
+            };
+            if !sym.agrees_with(&at_mass(m), &sym.table_for(&a, &b, 1.0)) {
+                return None;
+            }
+        }
+        Some(sym)
+    }
+
+    /// Whether this symbolic table serves the pair (same kappas, alpha, beta).
+    pub fn serves(&self, si: &Species, sj: &Species, pair: &PairCoefficients) -> bool {
+        self.kappa_i == si.kappa && self.kappa_j == sj.kappa && self.pair == *pair
+    }
+
+    /// Coefficients of two tables agree row by row to [`CHECK_TOL`] of the row's largest
+    /// coefficient (both tables' monomial sets: a coefficient missing from one counts as zero).
+    fn agrees_with(&self, direct: &MomentTable, interpolated: &MomentTable) -> bool {
+        for psi in 0..NPSI {
+            let mut scale = 0.0f64;
+            let mut diff: HashMap<(usize, [i8; NP]), f64> = HashMap::default();
+            for term in 0..NTERM {
+                for (e, c) in &direct.table[psi][term].terms {
+                    scale = scale.max(c.abs());
+                    *diff.entry((term, *e)).or_insert(0.0) += c;
+                }
+                for (e, c) in &interpolated.table[psi][term].terms {
+                    *diff.entry((term, *e)).or_insert(0.0) -= c;
+                }
+            }
+            if diff.values().any(|d| !(d.abs() <= CHECK_TOL * scale)) {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// The table of `si` colliding with `sj` at density `n_j` (eq. 9.10): every coefficient
+    /// interpolated at `M_i = m_i/(m_i + m_j)`; the scales and the prefactor are those of
+    /// `MomentTable::derive` (the kappas must be this table's, see [`MassSymbolicTable::serves`]).
+    pub fn table_for(&self, si: &Species, sj: &Species, n_j: f64) -> MomentTable {
+        let m = si.mass / (si.mass + sj.mass);
+        let l4 = big_l(m, self.kappa_i, self.kappa_j).powi(4);
+        // barycentric formula (second kind); at a node, that node's values
+        let exact = self.nodes.iter().position(|&x| x == m);
+        let mut w = [0.0; NODES];
+        match exact {
+            Some(k) => w[k] = 1.0 / l4,
+            None => {
+                let raw: [f64; NODES] =
+                    std::array::from_fn(|k| self.weights[k] / (m - self.nodes[k]));
+                let total: f64 = raw.iter().sum();
+                for k in 0..NODES {
+                    w[k] = raw[k] / (total * l4);
+                }
+            }
+        }
+        let m_j = 1.0 - m;
+        let pow_mj: [f64; 9] = std::array::from_fn(|n| m_j.powi(n as i32));
+        let mut table: Vec<Vec<ParamPoly>> = (0..NPSI)
+            .map(|_| (0..NTERM).map(|_| ParamPoly::default()).collect())
+            .collect();
+        let mut entries = Vec::with_capacity(self.slots.len());
+        for (&(id, slot), v) in self.slots.iter().zip(&self.values) {
+            let e = self.monomials[id as usize];
+            let c: f64 = (0..NODES).map(|k| w[k] * v[k]).sum::<f64>() * pow_mj[nu(&e) as usize];
+            entries.push((id, slot, c));
+            let (psi, term) = (slot as usize / NTERM, slot as usize % NTERM);
+            table[psi][term]
+                .terms
+                .push((self.monomials[id as usize], c));
+        }
+        for row in &mut table {
+            for p in row.iter_mut() {
+                p.terms.sort_by_key(|t| t.0);
+            }
+        }
+        MomentTable::from_compiled(table, self.monomials.clone(), entries, si, sj, n_j)
+    }
+}
