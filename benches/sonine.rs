@@ -77,6 +77,30 @@ fn bench(c: &mut Criterion) {
             b.iter(|| roughgas::theory::impurity::impurity_hcs(black_box(&p)))
         });
     }
+    // an equal-density sweep (fig2a/b, `sweep --mass-law`): the pair's table from the
+    // mass-symbolic one (sonine.md §9.1), then contracted and solved
+    {
+        let sym =
+            roughgas::theory::sonine::MassSymbolicTable::derive(&p.impurity, &p.host, &p.pair12)
+                .unwrap();
+        g.bench_function("derive_mass_symbolic_table", |b| {
+            b.iter(|| {
+                roughgas::theory::sonine::MassSymbolicTable::derive(
+                    black_box(&p.impurity),
+                    &p.host,
+                    &p.pair12,
+                )
+            })
+        });
+        g.bench_function("mass_symbolic_table_for", |b| {
+            b.iter(|| sym.table_for(black_box(&p.impurity), &p.host, 1.0))
+        });
+        let cache =
+            roughgas::theory::sonine::SweepCache::new(&p, Level::Quadratic, true, false, true);
+        g.bench_function("point_equal_density_sweep_Quadratic", |b| {
+            b.iter(|| cache.point(black_box(&p)))
+        });
+    }
     g.bench_function("point_cached_host_table_Quadratic", |b| {
         b.iter(|| sonine_hcs_with_host_table(black_box(&p), &ht, Level::Quadratic))
     });

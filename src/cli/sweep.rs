@@ -151,8 +151,7 @@ pub fn csv_row_sonine(
     impurity_table: Option<&crate::theory::sonine::MomentTable>,
     level: crate::theory::sonine::Level,
 ) {
-    use crate::cli::theory::{host_status, impurity_status};
-    use crate::theory::sonine::{host::host_table as derive_host, SonineImpurityState};
+    use crate::theory::sonine::host::host_table as derive_host;
     let owned;
     let table = match host_table {
         Some(t) => t,
@@ -164,6 +163,22 @@ pub fn csv_row_sonine(
     // the pair's table holds for any diameters (sonine.md eq. 3.12): only its prefactor moves
     let resized = impurity_table.map(|t| t.for_sizes(p.impurity.sigma, p.host.sigma, 1.0));
     let s = crate::theory::sonine::sonine_hcs_with_tables(p, table, resized.as_ref(), level);
+    sonine_fields(out, p, &s);
+}
+
+/// As [`csv_row_sonine`] from a sweep's cached tables and host (sonine.md §9: the pair's table
+/// resized or interpolated in the mass ratio, the impurity by the reduced route).
+pub fn csv_row_sonine_cached(
+    out: &mut String,
+    p: &ImpurityProblem,
+    cache: &crate::theory::sonine::SweepCache,
+) {
+    sonine_fields(out, p, &cache.point(p));
+}
+
+fn sonine_fields(out: &mut String, p: &ImpurityProblem, s: &crate::theory::sonine::SonineHcs) {
+    use crate::cli::theory::{host_status, impurity_status};
+    use crate::theory::sonine::SonineImpurityState;
     let mut buf = ryu::Buffer::new();
     let mut field = |out: &mut String, v: Option<f64>| {
         out.push(',');
@@ -660,10 +675,17 @@ fn write_sweep(
             ""
         }
     );
-    let host_table =
-        (sonine && host_fixed(args.vary)).then(|| crate::theory::sonine::host::host_table(&base));
-    let impurity_table = (sonine && pair12_fixed(args.vary, args.mass_law.is_some()))
-        .then(|| crate::theory::sonine::impurity::impurity_table(&base));
+    // sonine.md §9: the host and the pair's table derived once when the varied parameter leaves
+    // them unchanged, the pair's table symbolic in the mass ratio when the mass changes
+    let cache = sonine.then(|| {
+        crate::theory::sonine::SweepCache::new(
+            &base,
+            level,
+            host_fixed(args.vary),
+            pair12_fixed(args.vary, args.mass_law.is_some()),
+            args.mass_law.is_some() || args.vary == SweepParam::MassRatio,
+        )
+    });
     let mut settings = serde_json::json!({"vary": flag_name(args.vary), "from": args.from, "to": args.to, "points": args.points,
         "log": args.log, "mass_law": args.mass_law.map(|_| "equal-density")});
     if sonine {
@@ -704,14 +726,8 @@ fn write_sweep(
                     match vary(&base, args.vary, v, args.mass_law) {
                         Ok(p) => {
                             s.push_str(ryu::Buffer::new().format(v));
-                            if sonine {
-                                csv_row_sonine(
-                                    &mut s,
-                                    &p,
-                                    host_table.as_ref(),
-                                    impurity_table.as_ref(),
-                                    level,
-                                );
+                            if let Some(cache) = &cache {
+                                csv_row_sonine_cached(&mut s, &p, cache);
                             } else if let Some(x1) = mixture_x1(v) {
                                 mixture_csv_row(&mut s, &p, pair11, x1);
                             } else {

@@ -30,12 +30,19 @@ const PER_SPECIES: usize = 4;
 pub fn sonine_rows(data: &mut Curves, alpha: f64, sizes: &[f64]) -> Result<()> {
     use crate::theory::sonine::{self, Level, SonineImpurityState, Trust};
     use rayon::prelude::*;
-    let table = sonine::host::host_table(&super::fig2::scene(alpha, 1.0)?);
+    // host solved once, the pair's table interpolated in the mass ratio (sonine.md §9.1)
+    let cache = sonine::SweepCache::new(
+        &super::fig2::scene(alpha, 1.0)?,
+        Level::Quadratic,
+        true,
+        false,
+        true,
+    );
     let rows: Vec<(f64, [Option<f64>; 8])> = sizes
         .par_iter()
         .map(|&s| {
             let p = super::fig2::scene(alpha, s)?;
-            let h = sonine::sonine_hcs_with_host_table(&p, &table, Level::Quadratic);
+            let h = cache.point(&p);
             let mut v = [None; 8];
             if let Some(host) = h.host.hcs() {
                 for (k, a) in host.cumulants.to_array().into_iter().enumerate() {

@@ -164,20 +164,21 @@ pub fn compute(
     Ok(data)
 }
 
-/// The Sonine theory's ratios along the theory sizes (level 2; the host's moment table is
-/// derived once, the impurity's per size). Sizes where the expansion has no converged HCS, or
+/// The Sonine theory's ratios along the theory sizes (level 2; the host is solved once, the
+/// impurity's table comes from the mass-symbolic table, sonine.md §9.1). Sizes where the expansion has no converged HCS, or
 /// where its own trust flag says `poor`, are left as gaps (sonine.md §7).
 fn sonine_rows(data: &mut Curves, spec: &Fig2Spec) -> Result<()> {
     use crate::theory::sonine::{self, Level, SonineImpurityState, Trust};
     let base = scene(spec.alpha, 1.0)?;
-    let table = sonine::host::host_table(&base);
+    // host solved once, the pair's table interpolated in the mass ratio (sonine.md §9.1)
+    let cache = sonine::SweepCache::new(&base, Level::Quadratic, true, false, true);
     let rows: Vec<(f64, Option<(f64, f64)>)> = {
         use rayon::prelude::*;
         spec.theory_sizes
             .par_iter()
             .map(|&s| {
                 let p = scene(spec.alpha, s)?;
-                let h = sonine::sonine_hcs_with_host_table(&p, &table, Level::Quadratic);
+                let h = cache.point(&p);
                 let v = match &h.impurity {
                     SonineImpurityState::Hcs(i) if i.trust != Trust::Poor => {
                         Some((i.tau_tr, i.tau_rot))

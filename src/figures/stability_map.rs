@@ -182,18 +182,20 @@ pub fn theory_map(alpha: f64, grid: &Grid) -> Result<Vec<MapCell>> {
         .collect()
 }
 
-/// Solve the Sonine theory (level 2) at every cell (the host's table once per beta).
+/// Solve the Sonine theory (level 2) at every cell (the host and the mass-symbolic pair table
+/// once per (alpha, beta), sonine.md §9.1).
 pub fn add_sonine(cells: &mut [MapCell]) -> Result<()> {
     use crate::theory::sonine::{self, report::impurity_status, Level, SonineImpurityState};
-    let mut host: Option<(u64, u64, sonine::MomentTable)> = None;
+    let mut host: Option<(u64, u64, sonine::SweepCache)> = None;
     for c in cells.iter_mut() {
         let p = scene(c.alpha, c.beta, c.size_ratio)?;
         let key = (c.alpha.to_bits(), c.beta.to_bits());
         if host.as_ref().is_none_or(|h| (h.0, h.1) != key) {
-            host = Some((key.0, key.1, sonine::host::host_table(&p)));
+            let cache = sonine::SweepCache::new(&p, Level::Quadratic, true, false, true);
+            host = Some((key.0, key.1, cache));
         }
-        let table = &host.as_ref().expect("host table just set").2;
-        let h = sonine::sonine_hcs_with_host_table(&p, table, Level::Quadratic);
+        let cache = &host.as_ref().expect("host cache just set").2;
+        let h = cache.point(&p);
         c.sonine = Some(match &h.impurity {
             SonineImpurityState::Hcs(i) => SonineCell {
                 status: "hcs",

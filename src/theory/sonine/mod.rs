@@ -12,6 +12,7 @@
 //! * [`impurity`]: the impurity's Sonine HCS, tracer limit (§6).
 //! * [`impurity_fast`]: the impurity's solve on two unknowns, cumulants eliminated (§9).
 //! * [`newton`]: damped Newton and continuation (§6).
+//! * [`sweep`]: one point of a sweep from cached tables and host (§9).
 //! * [`trust`]: where the expansion is trusted (§7).
 //! * [`report`]: the outcome as JSON, and the choice of theory (§10).
 
@@ -26,6 +27,7 @@ pub mod mass_symbolic;
 pub mod mpoly;
 pub mod newton;
 pub mod report;
+pub mod sweep;
 pub mod trust;
 
 pub use contracted::HostContracted;
@@ -38,4 +40,5 @@ pub use impurity::{
 pub use impurity_fast::{sonine_impurity_contracted, sonine_impurity_reduced};
 pub use mass_symbolic::MassSymbolicTable;
 pub use report::{LevelName, Theory};
+pub use sweep::SweepCache;
 pub use trust::Trust;
