@@ -259,7 +259,13 @@ fn sweep_over_size_at_fixed_mass_with_the_cached_pair_table_is_the_per_point_ans
         for (col, key) in [(5, "tau_tr"), (6, "tau_rot")] {
             let want = d["sonine"]["impurity"][key].as_f64().unwrap();
             let got: f64 = r[col].parse().unwrap();
-            assert_eq!(got, want, "size {} {key}", r[0]);
+            // the sweep solves the impurity by the reduced route (sonine.md §9, eqs. 9.6-9.8),
+            // `hcs` by the general one: the same root to 1e-10 (tests/sonine_fast.rs)
+            assert!(
+                (got - want).abs() <= 1e-10 * want.abs(),
+                "size {} {key}: {got} vs {want}",
+                r[0]
+            );
         }
         seen.push(r[6].parse::<f64>().unwrap());
     }

@@ -9,6 +9,7 @@ use roughgas::theory::sonine::engine::{NPSI, NTERM};
 use roughgas::theory::sonine::host::host_table;
 use roughgas::theory::sonine::{
     sonine_hcs_with_tables, Level, MassSymbolicTable, MomentTable, PairTemps, SonineImpurityState,
+    SweepCache,
 };
 
 #[test]
@@ -73,27 +74,37 @@ fn equal_density_sweep_from_the_mass_symbolic_table_is_the_per_point_answer() {
     let base = ImpurityProblem::new(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, 1.0, 1.0).unwrap();
     let ht = host_table(&base);
     let sym = MassSymbolicTable::derive(&base.impurity, &base.host, &base.pair12).unwrap();
+    let caches = [Level::Linear, Level::Quadratic]
+        .map(|level| SweepCache::new(&base, level, true, false, true));
     for s in [0.3, 0.5, 0.8, 1.25, 1.5, 2.5] {
         let p = ImpurityProblem::new(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, s * s * s, s).unwrap();
         let it = sym.table_for(&p.impurity, &p.host, 1.0);
         for level in [Level::Linear, Level::Quadratic] {
             let want = roughgas::theory::sonine::sonine_hcs_with_host_table(&p, &ht, level);
             let got = sonine_hcs_with_tables(&p, &ht, Some(&it), level);
-            match (&got.impurity, &want.impurity) {
-                (SonineImpurityState::Hcs(g), SonineImpurityState::Hcs(w)) => {
-                    for (x, y) in [(g.tau_tr, w.tau_tr), (g.tau_rot, w.tau_rot)] {
-                        assert!((x - y).abs() <= 1e-10 * y.abs(), "S {s}: {g:?} vs {w:?}");
+            // and the sweep's whole route (host once, mass-symbolic table, reduced solve)
+            let cached = caches[(level == Level::Quadratic) as usize].point(&p);
+            assert_eq!(
+                cached.host, want.host,
+                "S {s}: the host is the per-point host"
+            );
+            for got in [got, cached] {
+                match (&got.impurity, &want.impurity) {
+                    (SonineImpurityState::Hcs(g), SonineImpurityState::Hcs(w)) => {
+                        for (x, y) in [(g.tau_tr, w.tau_tr), (g.tau_rot, w.tau_rot)] {
+                            assert!((x - y).abs() <= 1e-10 * y.abs(), "S {s}: {g:?} vs {w:?}");
+                        }
+                        let scale = w.cumulants.max_abs().max(1e-3);
+                        for (x, y) in g.cumulants.to_array().iter().zip(w.cumulants.to_array()) {
+                            assert!((x - y).abs() <= 1e-10 * scale, "S {s}: {g:?} vs {w:?}");
+                        }
                     }
-                    let scale = w.cumulants.max_abs().max(1e-3);
-                    for (x, y) in g.cumulants.to_array().iter().zip(w.cumulants.to_array()) {
-                        assert!((x - y).abs() <= 1e-10 * scale, "S {s}: {g:?} vs {w:?}");
-                    }
+                    (g, w) => assert_eq!(
+                        std::mem::discriminant(g),
+                        std::mem::discriminant(w),
+                        "S {s}: {g:?} vs {w:?}"
+                    ),
                 }
-                (g, w) => assert_eq!(
-                    std::mem::discriminant(g),
-                    std::mem::discriminant(w),
-                    "S {s}: {g:?} vs {w:?}"
-                ),
             }
         }
     }
