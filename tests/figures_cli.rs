@@ -214,7 +214,9 @@ fn figure_theory_selects_the_theory_lines_of_fig2() {
     let d: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let want = d["sonine"]["impurity"]["tau_rot"].as_f64().unwrap();
     let got: f64 = r.3.parse().unwrap();
-    assert!(((got - want) / want).abs() < 1e-12, "{got} vs {want}");
+    // the figure solves the impurity by the sweep route (mass-symbolic table, reduced
+    // Newton: sonine.md §9), hcs by the general one: the same root to 1e-10
+    assert!(((got - want) / want).abs() < 1e-10, "{got} vs {want}");
     let mxv: f64 = mx
         .iter()
         .find(|m| m.1 == r.1 && m.2 == "tau_rot")

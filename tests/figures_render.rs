@@ -479,9 +479,11 @@ fn stability_map_sonine_panel_marks_failures_and_deviates_as_the_data_say() {
         match sonine_hcs(&p, Level::Quadratic).impurity {
             SonineImpurityState::Hcs(i) => {
                 assert_eq!(s.status, "hcs");
+                // the map solves by the sweep route (sonine.md §9), sonine_hcs by the general
+                // one: the same root to 1e-10
                 let rel = |a: f64, b: f64| ((a - b) / b).abs();
-                assert!(rel(s.tau_rot.unwrap(), i.tau_rot) < 1e-12, "{c:?}");
-                assert!(rel(s.tau_tr.unwrap(), i.tau_tr) < 1e-12, "{c:?}");
+                assert!(rel(s.tau_rot.unwrap(), i.tau_rot) < 1e-10, "{c:?}");
+                assert!(rel(s.tau_tr.unwrap(), i.tau_tr) < 1e-10, "{c:?}");
             }
             _ => assert_ne!(s.status, "hcs"),
         }
