@@ -81,6 +81,7 @@ fn contracted_table_and_its_derivatives_are_the_tables() {
                 let want = contract(&it.terms(&temps(tt, tr)), h.cumulants.to_array(), level);
                 let got = ct.eval(tt, tr);
                 let scale = want.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                #[allow(clippy::needless_range_loop)]
                 for k in 0..want.len() {
                     // both are sums of the same ~10^3 f64 products in another order: a few
                     // 1e-16 of the largest slot each

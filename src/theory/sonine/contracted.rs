@@ -19,7 +19,7 @@
 use super::engine::{Level, MomentTable, NCUM, NPSI, NTERM};
 use super::engine::{C2, W2};
 use super::host::SonineHost;
-use super::mpoly::HashMap;
+use super::mpoly::NP;
 use std::sync::Arc;
 
 /// Slots per moment: the constant `C0` and the four coefficients `C1_k` (eq. 9.4).
@@ -94,60 +94,70 @@ impl HostContracted {
         let ratio = (b_j / a_j).sqrt();
         let root2aj = (2.0 * a_j).sqrt();
         let a2 = host.cumulants.to_array();
-        let mut acc: HashMap<([i8; 3], u32), f64> = HashMap::default();
-        let mut push = |key: [i8; 3], slot: usize, c: f64| {
-            if c != 0.0 {
-                *acc.entry((key, slot as u32)).or_insert(0.0) += c;
-            }
-        };
+        // the reduced key of every monomial of the table (eq. 9.3), and its constant factor
+        let key_of = |e: &[i8; NP]| [e[0], e[1] + e[3] - 1, e[2]];
+        let mut keys: Vec<[i8; 3]> = monomials.iter().map(key_of).collect();
+        keys.sort_unstable();
+        keys.dedup();
+        let key_id: Vec<usize> = monomials
+            .iter()
+            .map(|e| keys.binary_search(&key_of(e)).expect("key listed"))
+            .collect();
+        let factor: Vec<f64> = monomials
+            .iter()
+            .map(|e| ratio.powi(e[3] as i32) * root2aj)
+            .collect();
+        // dense accumulation key x slot, in the table's entry order (eq. 9.4)
+        let mut dense = vec![0.0f64; keys.len() * NSLOT];
         for &(id, flat, c) in entries {
-            let e = monomials[id as usize];
-            let key = [e[0], e[1] + e[3] - 1, e[2]];
-            let c = c * ratio.powi(e[3] as i32) * root2aj;
+            let row = key_id[id as usize] * NSLOT;
+            let c = c * factor[id as usize];
             let (psi, term) = (flat as usize / NTERM, flat as usize % NTERM);
-            let base = psi * PER_PSI;
+            let base = row + psi * PER_PSI;
             if term == 0 {
-                push(key, base, c);
+                dense[base] += c;
                 if psi == C2 {
-                    push(key, T0_C2, c);
+                    dense[row + T0_C2] += c;
                 }
                 if psi == W2 {
-                    push(key, T0_W2, c);
+                    dense[row + T0_W2] += c;
                 }
             } else if term <= NCUM {
-                push(key, base + term, c);
+                dense[base + term] += c;
             } else if term <= 2 * NCUM {
-                push(key, base, c * a2[term - 1 - NCUM]);
+                dense[base] += c * a2[term - 1 - NCUM];
             } else if level == Level::Quadratic {
                 let kl = term - 1 - 2 * NCUM;
-                push(key, base + 1 + kl / NCUM, c * a2[kl % NCUM]);
+                dense[base + 1 + kl / NCUM] += c * a2[kl % NCUM];
             }
         }
-        let mut items: Vec<(([i8; 3], u32), f64)> =
-            acc.into_iter().filter(|(_, c)| *c != 0.0).collect();
-        items.sort_by(|x, y| x.0.cmp(&y.0));
-        let mut monos: Vec<Mono> = Vec::new();
-        let mut flat = Vec::with_capacity(items.len());
+        let mut monos: Vec<Mono> = Vec::with_capacity(keys.len());
+        let mut flat = Vec::new();
         let mut ranges = [(0i8, 0i8); 3];
-        for ((key, slot), c) in items {
-            if monos.last().map(|m| m.exps) != Some(key) {
-                let n = flat.len() as u32;
-                let (a, e, cc) = (key[0] as f64, key[1] as f64, key[2] as f64);
-                monos.push(Mono {
-                    exps: key,
-                    ha: 0.5 * a,
-                    hd: 0.5 * (a + e + cc),
-                    hc: 0.5 * cc,
-                    start: n,
-                    end: n,
-                });
-                for (r, &k) in ranges.iter_mut().zip(key.iter()) {
-                    r.0 = r.0.min(k);
-                    r.1 = r.1.max(k);
+        for (k, key) in keys.iter().enumerate() {
+            let start = flat.len() as u32;
+            for slot in 0..NSLOT {
+                let c = dense[k * NSLOT + slot];
+                if c != 0.0 {
+                    flat.push((slot as u32, c));
                 }
             }
-            flat.push((slot, c));
-            monos.last_mut().expect("pushed").end = flat.len() as u32;
+            if flat.len() as u32 == start {
+                continue;
+            }
+            let (a, e, cc) = (key[0] as f64, key[1] as f64, key[2] as f64);
+            monos.push(Mono {
+                exps: *key,
+                ha: 0.5 * a,
+                hd: 0.5 * (a + e + cc),
+                hc: 0.5 * cc,
+                start,
+                end: flat.len() as u32,
+            });
+            for (r, &x) in ranges.iter_mut().zip(key.iter()) {
+                r.0 = r.0.min(x);
+                r.1 = r.1.max(x);
+            }
         }
         assert!(
             ranges

@@ -61,6 +61,9 @@ pub struct MassSymbolicTable {
     values: Vec<[f64; NODES]>,
 }
 
+/// `(psi * NTERM + term, monomial exponents)`.
+type SlotKey = (u32, [i8; NP]);
+
 /// The vanishing order in `M_j` of a coefficient of the monomial `e` (eq. 9.10).
 fn nu(e: &[i8; NP]) -> i32 {
     ((-e[0]).max(0) + (-e[2]).max(0)).max(1) as i32
@@ -95,7 +98,7 @@ impl MassSymbolicTable {
             };
             MomentTable::derive(&a, &b, pair, 1.0)
         };
-        let mut acc: HashMap<(u32, [i8; NP]), [f64; NODES]> = HashMap::default();
+        let mut acc: HashMap<SlotKey, [f64; NODES]> = HashMap::default();
         for (k, &m) in nodes.iter().enumerate() {
             let l4 = big_l(m, si.kappa, sj.kappa).powi(4);
             let t = at_mass(m);
@@ -108,7 +111,7 @@ impl MassSymbolicTable {
                 }
             }
         }
-        let mut items: Vec<((u32, [i8; NP]), [f64; NODES])> = acc.into_iter().collect();
+        let mut items: Vec<(SlotKey, [f64; NODES])> = acc.into_iter().collect();
         items.sort_by_key(|x| (x.0 .1, x.0 .0));
         let mut index: HashMap<[i8; NP], u32> = HashMap::default();
         let mut monomials = Vec::new();
@@ -170,7 +173,8 @@ impl MassSymbolicTable {
                     *diff.entry((term, *e)).or_insert(0.0) -= c;
                 }
             }
-            if diff.values().any(|d| !(d.abs() <= CHECK_TOL * scale)) {
+            // a NaN difference fails too
+            if !diff.values().all(|d| d.abs() <= CHECK_TOL * scale) {
                 return false;
             }
         }
