@@ -100,6 +100,14 @@ fn bench(c: &mut Criterion) {
         g.bench_function("point_equal_density_sweep_Quadratic", |b| {
             b.iter(|| cache.point(black_box(&p)))
         });
+        // a size sweep at fixed mass through the sweep's cache (host, pair table contracted
+        // once; each point rescales it, eq. 3.12, and solves by the reduced route)
+        let fixed =
+            roughgas::theory::sonine::SweepCache::new(&p, Level::Quadratic, true, true, false);
+        let q = ImpurityProblem::new(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, 0.125, 0.6).unwrap();
+        g.bench_function("point_size_sweep_fixed_mass_cache_Quadratic", |b| {
+            b.iter(|| fixed.point(black_box(&q)))
+        });
     }
     g.bench_function("point_cached_host_table_Quadratic", |b| {
         b.iter(|| sonine_hcs_with_host_table(black_box(&p), &ht, Level::Quadratic))

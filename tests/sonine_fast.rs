@@ -258,3 +258,31 @@ fn warm_started_size_sweep_is_the_cold_answer() {
         assert!(warm_used >= 14, "{warm_used}");
     }
 }
+
+#[test]
+fn sweep_cache_points_are_the_per_point_answers_and_ignore_pieces_of_other_pairs() {
+    use roughgas::theory::sonine::{sonine_hcs, SweepCache};
+    let base = ImpurityProblem::new(0.9, -0.5, 0.85, -0.3, 0.4, 0.3, 0.6, 1.0).unwrap();
+    for level in [Level::Linear, Level::Quadratic] {
+        // host and pair fixed (a size sweep at fixed mass): the contracted table is rescaled
+        let cache = SweepCache::new(&base, level, true, true, false);
+        let points = [
+            ImpurityProblem::new(0.9, -0.5, 0.85, -0.3, 0.4, 0.3, 0.6, 0.45).unwrap(),
+            ImpurityProblem::new(0.9, -0.5, 0.85, -0.3, 0.4, 0.3, 0.6, 2.2).unwrap(),
+            // another mass, another pair, another host: the cached pieces must not be used
+            ImpurityProblem::new(0.9, -0.5, 0.85, -0.3, 0.4, 0.3, 2.0, 1.3).unwrap(),
+            ImpurityProblem::new(0.9, -0.5, 0.7, 0.2, 0.4, 0.3, 0.6, 1.3).unwrap(),
+            ImpurityProblem::new(0.8, -0.5, 0.85, -0.3, 0.4, 0.3, 0.6, 1.3).unwrap(),
+        ];
+        for p in points {
+            let got = cache.point(&p);
+            let want = sonine_hcs(&p, level);
+            assert_eq!(got.host, want.host, "{p:?}");
+            assert_same(&got.impurity, &want.impurity, &format!("{level:?} {p:?}"));
+            assert!(
+                matches!(want.impurity, SonineImpurityState::Hcs(_)),
+                "{p:?}"
+            );
+        }
+    }
+}

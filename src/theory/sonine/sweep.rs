@@ -16,12 +16,17 @@ use crate::model::ImpurityProblem;
 #[derive(Debug, Clone)]
 pub struct SweepCache {
     level: Level,
-    /// The host's table and solution, with the host they belong to.
-    host: Option<(ImpurityProblem, MomentTable, SonineHostState)>,
+    /// The sweep's first point.
+    base: ImpurityProblem,
+    /// The host's solution, with the problem it belongs to.
+    host: Option<(ImpurityProblem, SonineHostState)>,
     /// The pair's table when the sweep leaves it unchanged (any diameters, eq. 3.12).
     pair: Option<MomentTable>,
     /// The pair's table symbolic in the mass ratio (eq. 3.12 and §9.1).
     mass_symbolic: Option<MassSymbolicTable>,
+    /// The pair's table contracted with the cached host (eq. 9.4), when both are fixed: a point
+    /// then only rescales it to its diameters (eq. 3.12).
+    contracted: Option<HostContracted>,
 }
 
 impl SweepCache {
@@ -37,18 +42,23 @@ impl SweepCache {
     ) -> Self {
         let host = host_fixed.then(|| {
             let t = host_table(base);
-            let h = sonine_host_with_table(base, &t, level);
-            (*base, t, h)
+            (*base, sonine_host_with_table(base, &t, level))
         });
         let pair = pair_fixed.then(|| impurity_table(base));
         let mass_symbolic = (!pair_fixed && mass_varies)
             .then(|| MassSymbolicTable::derive(&base.impurity, &base.host, &base.pair12))
             .flatten();
+        let contracted = match (&host, &pair) {
+            (Some((_, h)), Some(t)) => h.hcs().map(|h| HostContracted::new(t, h, level)),
+            _ => None,
+        };
         SweepCache {
             level,
+            base: *base,
             host,
             pair,
             mass_symbolic,
+            contracted,
         }
     }
 
@@ -56,10 +66,27 @@ impl SweepCache {
     /// `p` are not used).
     pub fn point(&self, p: &ImpurityProblem) -> SonineHcs {
         let owned;
+        // the pair's table serves every diameter (eq. 3.12), not another mass, kappa or pair
+        let (b, q) = (&self.base.impurity, &p.impurity);
+        let same_pair = b.mass / self.base.host.mass == q.mass / p.host.mass
+            && b.kappa == q.kappa
+            && self.base.host.kappa == p.host.kappa
+            && self.base.pair12 == p.pair12;
+        let same_host =
+            matches!(&self.host, Some((b, _)) if b.host == p.host && b.pair22 == p.pair22);
+        if let (true, true, Some(ct), Some((_, h))) =
+            (same_host, same_pair, &self.contracted, &self.host)
+        {
+            let ct = ct.for_sizes(p.impurity.sigma, p.host.sigma, 1.0);
+            return SonineHcs {
+                level: self.level,
+                host: *h,
+                impurity: sonine_impurity_contracted(p, &ct, None),
+            };
+        }
         let host = match &self.host {
-            Some((b, _, h)) if b.host == p.host && b.pair22 == p.pair22 => *h,
-            Some((_, t, _)) => sonine_host_with_table(p, t, self.level),
-            None => {
+            Some((_, h)) if same_host => *h,
+            _ => {
                 owned = host_table(p);
                 sonine_host_with_table(p, &owned, self.level)
             }
@@ -67,8 +94,8 @@ impl SweepCache {
         let impurity = match host.hcs() {
             Some(h) => {
                 let table = match (&self.pair, &self.mass_symbolic) {
-                    (Some(t), _) => t.for_sizes(p.impurity.sigma, p.host.sigma, 1.0),
-                    (None, Some(s)) if s.serves(&p.impurity, &p.host, &p.pair12) => {
+                    (Some(t), _) if same_pair => t.for_sizes(p.impurity.sigma, p.host.sigma, 1.0),
+                    (_, Some(s)) if s.serves(&p.impurity, &p.host, &p.pair12) => {
                         s.table_for(&p.impurity, &p.host, 1.0)
                     }
                     _ => impurity_table(p),
