@@ -202,6 +202,7 @@ fn reduced_route_is_the_general_route_on_random_scenes() {
 fn equal_density_scenes_of_the_note_are_the_general_route() {
     // the scenes of sonine.md §8 (kappa 2/5, beta -0.5, m1/m2 = S^3), including the ones where
     // the general route does not converge (S 1.5 at alpha 0.9, S 1.25 at alpha 0.7)
+    let mut no_convergence = 0;
     for (alpha, s) in [
         (0.9, 0.3),
         (0.9, 0.5),
@@ -222,8 +223,15 @@ fn equal_density_scenes_of_the_note_are_the_general_route() {
             let general = sonine_impurity_with_table(&p, &h, &it, level);
             let fast = sonine_impurity_contracted(&p, &ct, None);
             assert_same(&fast, &general, &format!("alpha {alpha} S {s} {level:?}"));
+            no_convergence += matches!(general, SonineImpurityState::NoConvergence(_)) as usize;
+            if let SonineImpurityState::NoConvergence(e) = fast {
+                // the general route's own outcome, residual and lambda included (eq. 9.8)
+                assert_eq!(SonineImpurityState::NoConvergence(e), general);
+            }
         }
     }
+    // S 1.5 at alpha 0.9 (both levels) and S 1.25 at alpha 0.7 (level 1) do not converge (§8)
+    assert!(no_convergence >= 3, "{no_convergence}");
 }
 
 #[test]
