@@ -249,6 +249,18 @@ impl MomentTable {
                 row
             })
             .collect();
+        Self::from_polys(table, si, sj, n_j)
+    }
+
+    /// The table of species `si` colliding with `sj` at density `n_j` from its polynomials
+    /// `table[psi][term]` (unit diameters, eq. 3.12): compiled, with the scales of eq. 3.3.
+    pub(crate) fn from_polys(
+        table: Vec<Vec<ParamPoly>>,
+        si: &Species,
+        sj: &Species,
+        n_j: f64,
+    ) -> Self {
+        let (ui, uj) = (Species { sigma: 1.0, ..*si }, Species { sigma: 1.0, ..*sj });
         let (monomials, entries) = compile(&table);
         MomentTable {
             table: Arc::new(table),
@@ -309,6 +321,47 @@ impl MomentTable {
         }
     }
 
+    /// The table from its polynomials and their compiled form (`monomials`; `entries`
+    /// `(monomial, psi * NTERM + term, coefficient)`), made elsewhere (`mass_symbolic.rs`).
+    pub(crate) fn from_compiled(
+        table: Vec<Vec<ParamPoly>>,
+        monomials: Arc<Vec<[i8; NP]>>,
+        entries: Vec<Entry>,
+        si: &Species,
+        sj: &Species,
+        n_j: f64,
+    ) -> Self {
+        let (ui, uj) = (Species { sigma: 1.0, ..*si }, Species { sigma: 1.0, ..*sj });
+        MomentTable {
+            table: Arc::new(table),
+            monomials,
+            entries: Arc::new(entries),
+            prefactor: 0.0,
+            inv_m_i: 1.0 / si.mass,
+            inv_m_j: 1.0 / sj.mass,
+            inv_inertia_i: 1.0 / ui.inertia(),
+            inv_inertia_j: 1.0 / uj.inertia(),
+        }
+        .for_sizes(si.sigma, sj.sigma, n_j)
+    }
+
+    /// The compiled table (distinct monomials, sparse entries), the prefactor `n_j sigma_ij^2 4 pi`
+    /// and the inverse scales `1/m_i, 1/m_j, 1/I_i, 1/I_j` (unit diameters) of eq. 3.3, for the
+    /// host-contracted table of `contracted.rs`.
+    pub(crate) fn compiled(&self) -> (&[[i8; NP]], &[Entry], f64, [f64; 4]) {
+        (
+            &self.monomials,
+            &self.entries,
+            self.prefactor,
+            [
+                self.inv_m_i,
+                self.inv_m_j,
+                self.inv_inertia_i,
+                self.inv_inertia_j,
+            ],
+        )
+    }
+
     /// Every term by evaluating each polynomial of the table separately (reference for
     /// [`MomentTable::terms`]).
     pub fn terms_direct(&self, t: &PairTemps) -> TermValues {
@@ -326,7 +379,7 @@ impl MomentTable {
 }
 
 /// One coefficient of the compiled table: (monomial index, psi * NTERM + term, coefficient).
-type Entry = (u32, u32, f64);
+pub(crate) type Entry = (u32, u32, f64);
 
 /// The table as distinct monomials and a sparse coefficient list sorted by monomial.
 fn compile(table: &[Vec<ParamPoly>]) -> (Vec<[i8; NP]>, Vec<Entry>) {
