@@ -311,3 +311,305 @@ pub fn build(
         series_rates,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! The report on synthetic replicas whose series are known: every reported quantity is
+    //! the observer's estimate of the right series (the ratio it names, not a neighbour),
+    //! within a few error bars of the value the series were drawn around; the replica
+    //! averages, pooling rule and tallies are exact.
+    use super::*;
+    use crate::dsmc::kernel::Tally;
+    use crate::observe::analyze_replicas;
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, StandardNormal};
+
+    type Rng = rand_xoshiro::Xoshiro256PlusPlus;
+
+    /// Values the synthetic series fluctuate around (all different, so a swap shows).
+    const T2TR: f64 = 1.0;
+    const THETA: f64 = 0.8;
+    const TAU_TR: f64 = 1.1;
+    const TAU_ROT: f64 = 0.9;
+    const ZETA: f64 = 0.3;
+    const NU_HOST: f64 = 7.1;
+    const NU_IMP: f64 = 5.3;
+    /// Relative noise of each sample.
+    const NOISE: f64 = 0.01;
+
+    fn cum(rng: &mut Rng, c: f64) -> Cumulants {
+        let mut g = |x: f64| {
+            x + NOISE * {
+                let z: f64 = StandardNormal.sample(rng);
+                z
+            }
+        };
+        Cumulants {
+            a20: g(c),
+            a02: g(2.0 * c),
+            a11: g(3.0 * c),
+            b: g(4.0 * c),
+        }
+    }
+
+    /// A replica of `len` samples (white noise around the constants above); `drift` adds a
+    /// ramp of that relative size to T2rot (so theta is not stationary).
+    fn replica(seed: u64, len: usize, drift: f64, imp: bool) -> ReplicaRun {
+        let mut rng = Rng::seed_from_u64(seed);
+        let mut g = |x: f64| {
+            x * (1.0
+                + NOISE * {
+                    let z: f64 = StandardNormal.sample(&mut rng);
+                    z
+                })
+        };
+        let series: Vec<Observation> = (0..len)
+            .map(|k| {
+                let ramp = 1.0 + drift * k as f64 / len as f64;
+                let t_rot = g(THETA * T2TR) * ramp;
+                let host = SpeciesMoments {
+                    n: 100,
+                    t_tr: T2TR,
+                    t_rot,
+                    cumulants: Cumulants::default(),
+                };
+                let impurity = SpeciesMoments {
+                    n: if imp { 10 } else { 0 },
+                    t_tr: if imp { g(TAU_TR * T2TR) } else { 0.0 },
+                    t_rot: if imp { g(TAU_ROT) * t_rot } else { 0.0 },
+                    cumulants: Cumulants::default(),
+                };
+                Observation {
+                    time: k as f64 * 0.5,
+                    host,
+                    impurity,
+                    ln_scale: -0.1 * k as f64,
+                }
+            })
+            .collect();
+        let mut crng = Rng::seed_from_u64(seed ^ 0xc0ffee);
+        let series = series
+            .into_iter()
+            .map(|mut o| {
+                o.host.cumulants = cum(&mut crng, 0.01);
+                if imp {
+                    o.impurity.cumulants = cum(&mut crng, -0.02);
+                }
+                o
+            })
+            .collect::<Vec<_>>();
+        let rates = (1..len)
+            .map(|k| IntervalRates {
+                time: k as f64 * 0.5,
+                zeta: g(ZETA),
+                nu_host: g(NU_HOST),
+                nu_impurity: if imp { g(NU_IMP) } else { f64::NAN },
+            })
+            .collect();
+        let s = seed;
+        ReplicaRun {
+            series,
+            rates,
+            host: Tally {
+                candidates: 1000 + s,
+                accepted: 500 + 2 * s,
+                rollbacks: 3 + s,
+            },
+            tracer: Tally {
+                candidates: 200 + 5 * s,
+                accepted: 50 + 7 * s,
+                rollbacks: 1 + 11 * s,
+            },
+            counters: Counters::default(),
+            interrupted: false,
+            paused: false,
+            failure: None,
+            states: None,
+            hosts: 100,
+            carry: None,
+        }
+    }
+
+    type Series = Box<dyn Fn(&ReplicaRun) -> Vec<f64>>;
+
+    fn ser(f: fn(&Observation) -> f64) -> Series {
+        Box::new(move |r: &ReplicaRun| r.series.iter().map(f).collect())
+    }
+
+    fn rat(f: fn(&IntervalRates) -> f64) -> Series {
+        Box::new(move |r: &ReplicaRun| r.rates.iter().map(f).collect())
+    }
+
+    /// The observer's estimate of `f` over the replicas `runs`, computed here from the series.
+    fn direct(runs: &[&ReplicaRun], f: Series) -> Estimate {
+        let xs: Vec<Vec<f64>> = runs.iter().map(|r| f(r)).collect();
+        let refs: Vec<&[f64]> = xs.iter().map(|x| x.as_slice()).collect();
+        analyze_replicas(&refs, 0.5)
+    }
+
+    /// `e` is `want` (the observer's estimate of the named series) and its mean lies within 5
+    /// standard errors `sigma / sqrt(samples)` of `truth` (white noise of `sigma` per sample).
+    /// Its reported error bar is at least 0.7 of that (the autocorrelation estimate from ~1000
+    /// samples is good to ~5 %) and below 4 times it (the error bar is the largest of three
+    /// estimates; the Student-t spread of 3 replica means, 1.32 sqrt(chi-square(2)/2) se,
+    /// exceeds 4 se with probability exp(-9.2) ~ 1e-4). With 1 % noise
+    /// per sample a 2 % error in a ratio is > 10 reported error bars.
+    fn check(name: &str, e: &Estimate, want: &Estimate, truth: f64, sigma: f64) {
+        assert_eq!(e, want, "{name}");
+        let se = sigma / (e.samples as f64).sqrt();
+        assert!(e.samples > 1000, "{name}: {e:?}");
+        assert!(
+            e.stderr > 0.7 * se && e.stderr < 4.0 * se,
+            "{name}: {e:?}, want ~{se}"
+        );
+        assert!(
+            (e.mean - truth).abs() < 5.0 * se,
+            "{name}: {e:?} vs {truth}"
+        );
+    }
+
+    #[test]
+    fn each_quantity_is_the_estimate_of_its_own_series() {
+        let all: Vec<ReplicaRun> = (0..3).map(|s| replica(s, 400, 0.0, true)).collect();
+        let runs: Vec<&ReplicaRun> = all.iter().collect();
+        let rep = build(&all, 10, 0.5, false, 1.0);
+        let d = |f| direct(&runs, f);
+        let n = NOISE;
+        let r = |name, e, f, truth: f64| check(name, e, &d(f), truth, n * truth);
+        r(
+            "theta",
+            &rep.theta,
+            ser(|o| o.host.t_rot / o.host.t_tr),
+            THETA,
+        );
+        let tau_tr = ser(|o| o.impurity.t_tr / o.host.t_tr);
+        r("tau_tr", &rep.tau_tr, tau_tr, TAU_TR);
+        let tau_rot = ser(|o| o.impurity.t_rot / o.host.t_rot);
+        r("tau_rot", &rep.tau_rot, tau_rot, TAU_ROT);
+        r("zeta", &rep.zeta, rat(|x| x.zeta), ZETA);
+        let nu = &rep.collision_frequency;
+        r("nu_host", &nu.host, rat(|x| x.nu_host), NU_HOST);
+        r("nu_imp", &nu.impurity, rat(|x| x.nu_impurity), NU_IMP);
+        let (h, i) = (&rep.cumulants.host, &rep.cumulants.impurity);
+        let c = |name, e, f, truth| check(name, e, &d(ser(f)), truth, n);
+        c("host a20", &h.a20, |o| o.host.cumulants.a20, 0.01);
+        c("host a02", &h.a02, |o| o.host.cumulants.a02, 0.02);
+        c("host a11", &h.a11, |o| o.host.cumulants.a11, 0.03);
+        c("host b", &h.b, |o| o.host.cumulants.b, 0.04);
+        c("imp a20", &i.a20, |o| o.impurity.cumulants.a20, -0.02);
+        c("imp a02", &i.a02, |o| o.impurity.cumulants.a02, -0.04);
+        c("imp a11", &i.a11, |o| o.impurity.cumulants.a11, -0.06);
+        c("imp b", &i.b, |o| o.impurity.cumulants.b, -0.08);
+        // no series asked for
+        assert!(rep.series.is_empty() && rep.series_rates.is_empty());
+    }
+
+    /// Replicas of 40, 40, 20 (half the longest: pooled), 19 and 1 samples: three pooled, two
+    /// short; the averaged series is over the common length of the pooled ones (20), each
+    /// sample the plain mean over the three; the tallies are sums (or least/most) over all five.
+    #[test]
+    fn pooling_averages_and_tallies_are_exact() {
+        let lens = [40, 40, 20, 19, 1];
+        let all: Vec<ReplicaRun> = lens
+            .iter()
+            .enumerate()
+            .map(|(s, &len)| replica(s as u64, len, 0.0, true))
+            .collect();
+        let rep = build(&all, 10, 0.5, true, 1.0);
+        assert_eq!(
+            (rep.replicas, rep.replicas_pooled, rep.short_replicas),
+            (5, 3, 2)
+        );
+        assert_eq!(rep.theta.replicas, 3);
+        assert_eq!(rep.theta.samples + 3 * rep.theta.start, 3 * 20);
+        let pooled = &all[..3];
+        assert_eq!(rep.series.len(), 20);
+        assert_eq!(rep.series_rates.len(), 19);
+        let mean = |f: &dyn Fn(&ReplicaRun) -> f64| pooled.iter().map(f).sum::<f64>() / 3.0;
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-14 * b.abs().max(1.0);
+        for (k, o) in rep.series.iter().enumerate() {
+            assert!(close(o.time, mean(&|r| r.series[k].time)));
+            assert!(close(o.ln_scale, mean(&|r| r.series[k].ln_scale)));
+            assert!(close(o.host.t_tr, mean(&|r| r.series[k].host.t_tr)));
+            assert!(close(o.host.t_rot, mean(&|r| r.series[k].host.t_rot)));
+            assert!(close(o.impurity.t_tr, mean(&|r| r.series[k].impurity.t_tr)));
+            assert!(close(
+                o.impurity.t_rot,
+                mean(&|r| r.series[k].impurity.t_rot)
+            ));
+            let (c, cs) = (&o.impurity.cumulants, |r: &ReplicaRun| {
+                r.series[k].impurity.cumulants
+            });
+            assert!(close(c.a20, mean(&|r| cs(r).a20)) && close(c.b, mean(&|r| cs(r).b)));
+            assert!(close(c.a02, mean(&|r| cs(r).a02)) && close(c.a11, mean(&|r| cs(r).a11)));
+            let c = &o.host.cumulants;
+            assert!(close(c.a20, mean(&|r| r.series[k].host.cumulants.a20)));
+            assert_eq!((o.host.n, o.impurity.n), (100, 10));
+        }
+        for (k, x) in rep.series_rates.iter().enumerate() {
+            assert!(close(x.time, mean(&|r| r.rates[k].time)));
+            assert!(close(x.zeta, mean(&|r| r.rates[k].zeta)));
+            assert!(close(x.nu_host, mean(&|r| r.rates[k].nu_host)));
+            assert!(close(x.nu_impurity, mean(&|r| r.rates[k].nu_impurity)));
+        }
+        // tallies: replica s has host (1000+s, 500+2s, 3+s), tracer (200+5s, 50+7s, 1+11s)
+        let sum = |f: fn(u64) -> u64| (0..5).map(f).sum::<u64>();
+        assert_eq!(rep.host_collisions, sum(|s| 500 + 2 * s));
+        assert_eq!(rep.impurity_collisions, sum(|s| 50 + 7 * s));
+        assert_eq!(rep.collisions, sum(|s| 550 + 9 * s));
+        assert_eq!(rep.candidates, sum(|s| 1200 + 6 * s));
+        assert_eq!(rep.host_rollbacks, sum(|s| 3 + s));
+        assert_eq!(rep.impurity_rollbacks, sum(|s| 1 + 11 * s));
+        // clock: host collisions / (N2/2), N2 = 100; least replica 0, most replica 4
+        assert_eq!(rep.collisions_per_particle, 500.0 / 50.0);
+        assert_eq!(rep.max_collisions_per_particle, 508.0 / 50.0);
+        assert_eq!(rep.stopped, Stopped::Length);
+        assert!(!rep.interrupted);
+    }
+
+    /// A replica of one sample only, alone: nothing to pool, every estimate missing.
+    #[test]
+    fn replicas_of_one_sample_are_not_pooled() {
+        let all = vec![replica(0, 1, 0.0, true)];
+        let rep = build(&all, 10, 0.5, true, 1.0);
+        assert_eq!((rep.replicas_pooled, rep.short_replicas), (0, 1));
+        assert!(rep.theta.mean.is_nan() && rep.series.is_empty());
+    }
+
+    /// Without impurities the impurity estimates are missing ("no impurities") and left out
+    /// of the verdict; `nonstationary` lists exactly the named estimates that are flagged, and
+    /// `stationary` is its emptiness. A theta drifting by 20 % over the run is flagged.
+    #[test]
+    fn verdict_lists_the_flagged_quantities() {
+        let all: Vec<ReplicaRun> = (0..2).map(|s| replica(s, 300, 0.0, false)).collect();
+        let rep = build(&all, 0, 0.5, false, 1.0);
+        for e in [&rep.tau_tr, &rep.tau_rot, &rep.collision_frequency.impurity] {
+            assert!(e.mean.is_nan() && !e.stationary);
+            assert_eq!(e.reason.as_deref(), Some("no impurities"));
+        }
+        let ic = &rep.cumulants.impurity;
+        for e in [&ic.a20, &ic.a02, &ic.a11, &ic.b] {
+            assert!(e.mean.is_nan() && e.reason.as_deref() == Some("no impurities"));
+        }
+        let flagged = |named: &[(&str, &Estimate)]| -> Vec<String> {
+            let f = named.iter().filter(|(_, e)| !e.stationary);
+            f.map(|(n, e)| format!("{n}: {}", e.reason.as_ref().unwrap()))
+                .collect()
+        };
+        let want = flagged(&[("theta", &rep.theta), ("zeta", &rep.zeta)]);
+        assert_eq!(rep.nonstationary, want);
+        assert_eq!(rep.stationary, want.is_empty());
+
+        let all: Vec<ReplicaRun> = (0..2).map(|s| replica(s, 300, 0.2, true)).collect();
+        let rep = build(&all, 10, 0.5, false, 1.0);
+        assert!(!rep.theta.stationary && !rep.stationary);
+        assert!(rep.nonstationary[0].starts_with("theta: "));
+        let want = flagged(&[
+            ("theta", &rep.theta),
+            ("zeta", &rep.zeta),
+            ("tau_tr", &rep.tau_tr),
+            ("tau_rot", &rep.tau_rot),
+        ]);
+        assert_eq!(rep.nonstationary, want);
+    }
+}

@@ -471,6 +471,58 @@ mod tests {
         assert!(flagged <= max_flags(20, 0.01));
     }
 
+    /// The transient fit sees the noise of the replica average, variance c0/R (eq. 2.4b), not
+    /// that of one replica: 16 replicas of white noise (variance 1/12) with a transient
+    /// 0.4 exp(-t/60). Its explained sum of squares ~ 0.4^2 x 60/2 = 4.8 over 2 x 1/2 x
+    /// (1/12)/16 gives a fit statistic ~ 900 (significant, chi-square(3) quantile ~ 18); with
+    /// the noise variance taken R^2 = 256 times too large (found by cargo mutants: `c0 * R`
+    /// for `c0 / R`) it is ~ 3.5, and the transient goes unseen. Relaxation time within 25 %
+    /// (grid step 18 % and noise, as above), every seed.
+    #[test]
+    fn transient_fit_uses_the_noise_of_the_replica_average() {
+        for seed in 0..6u64 {
+            let xs: Vec<Vec<f64>> = (0..16u64)
+                .map(|k| {
+                    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(100 * seed + k);
+                    (0..4000)
+                        .map(|t| rng.random::<f64>() - 0.5 + 0.4 * (-(t as f64) / 60.0).exp())
+                        .collect()
+                })
+                .collect();
+            let refs: Vec<&[f64]> = xs.iter().map(|x| x.as_slice()).collect();
+            let e = analyze_replicas(&refs, 1.0);
+            assert!((e.relaxation_time / 60.0 - 1.0).abs() < 0.25, "{e:?}");
+            assert!(e.start > 60, "{e:?}");
+        }
+    }
+
+    /// The trend test's threshold is inflated for the correlation of neighbouring block means,
+    /// sqrt(1 + 2 tau / block length) (eq. 2.11), here block length (200 / 16 = 12) ~ tau:
+    /// short replicas (8 of 200 samples of AR(1), tau_int = 9.5: 21 correlation times each,
+    /// 168 pooled, eq. 2.7). Stationary series are rarely flagged as a trend (rate < 1 %, the
+    /// bound of the false-alarm test above); without the inflation (found by cargo mutants:
+    /// block length `len * 16` for `len / 16`) XXX
+    #[test]
+    fn trend_threshold_allows_for_correlated_blocks() {
+        let trials = 300u64;
+        let (mut trend, mut any) = (0u64, 0u64);
+        for t in 0..trials {
+            let xs: Vec<Vec<f64>> = (0..8).map(|k| ar1(200, 0.9, 7000 * t + k)).collect();
+            let refs: Vec<&[f64]> = xs.iter().map(|x| x.as_slice()).collect();
+            let e = analyze_replicas(&refs, 1.0);
+            any += !e.stationary as u64;
+            trend += e
+                .reason
+                .as_deref()
+                .is_some_and(|r| r.starts_with("monotone")) as u64;
+        }
+        eprintln!("EXPERIMENT trend {trend} any {any} of {trials}");
+        assert!(
+            trend <= max_flags(trials, 0.01),
+            "{trend} of {trials} flagged as a trend"
+        );
+    }
+
     #[test]
     fn runaway_is_not_stationary() {
         let noise = ar1(2000, 0.5, 9);

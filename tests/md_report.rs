@@ -1,0 +1,141 @@
+//! What the MD report says about its own run (the reporting part of `md/run.rs`, issue 15):
+//! every estimate is the observer's estimate of the series it names (observables.md §2), the
+//! counts add up, the clock is host collisions / (N2/2) (conventions.md), the homogeneity
+//! summary is the extreme over the fluid samples (md.md §5), `stationary` is the conjunction of
+//! its parts; and an impurity identical to the host has tau_tr = tau_rot = 1 by symmetry.
+
+use roughgas::md::{self, ImpurityMode, MdSettings, RunOptions, Stopped};
+use roughgas::observe::{analyze_replicas, Estimate, Observation};
+use roughgas::ImpurityProblem;
+
+/// Impurity identical to the host (alpha = 0.9, beta = 0, kappa = 0.4: rotation and translation exchange energy fast, so tau_rot decorrelates in a few collisions): one gas of 2N
+/// particles with half of them labelled impurities.
+fn identical() -> ImpurityProblem {
+    ImpurityProblem::new(0.9, 0.0, 0.9, 0.0, 0.4, 0.4, 1.0, 1.0).unwrap()
+}
+
+fn settings(hosts: usize, impurities: usize, cpp: f64) -> MdSettings {
+    MdSettings {
+        hosts,
+        impurities,
+        packing: 0.02,
+        collisions_per_particle: cpp,
+        seed: 7,
+        impurity_mode: ImpurityMode::Mixture,
+        ..MdSettings::default()
+    }
+}
+
+fn run(s: &MdSettings) -> md::MdReport {
+    let opts = RunOptions {
+        quiet: true,
+        keep_series: true,
+        ..Default::default()
+    };
+    md::simulate(&identical(), s, &opts).unwrap()
+}
+
+/// The observer's estimate of `f` on the reported series (sampled every `sample_every`).
+fn of(r: &md::MdReport, s: &MdSettings, f: impl Fn(&Observation) -> f64) -> Estimate {
+    let x: Vec<f64> = r.series.iter().map(|x| f(&x.observation)).collect();
+    analyze_replicas(&[&x], s.sample_every)
+}
+
+/// 1500 hosts + 1500 identical impurities, 300 collisions per particle (about 1 s): the
+/// reported tau_tr and tau_rot are 1 within 4 of their error bars, and those error bars are
+/// small enough that a 2 % error in T1tr or T1rot (or T2tr, T2rot) shows: 4 sigma < 2 %
+/// (measured: sigma 0.002 for tau_tr, 0.004 for tau_rot, whose correlation time is ~2
+/// collisions per particle against ~0.6).
+/// Each reported number is the one its definition gives from the reported series and counts.
+#[test]
+fn identical_impurity_report_is_consistent_and_has_unit_ratios() {
+    let s = settings(1500, 1500, 300.0);
+    let r = run(&s);
+    assert!(r.failure.is_none() && r.homogeneous, "{:?}", r.failure);
+    for (name, e) in [("tau_tr", &r.tau_tr), ("tau_rot", &r.tau_rot)] {
+        assert!(e.stderr > 0.0 && 4.0 * e.stderr < 0.02, "{name}: {e:?}");
+        assert!((e.mean - 1.0).abs() < 4.0 * e.stderr, "{name}: {e:?}");
+    }
+    // each estimate is that of its own series (not of a neighbour's)
+    assert_eq!(r.theta, of(&r, &s, |o| o.host.t_rot / o.host.t_tr));
+    assert_eq!(r.tau_tr, of(&r, &s, |o| o.impurity.t_tr / o.host.t_tr));
+    assert_eq!(r.tau_rot, of(&r, &s, |o| o.impurity.t_rot / o.host.t_rot));
+    let (h, i) = (&r.cumulants.host, &r.cumulants.impurity);
+    assert_eq!(h.a20, of(&r, &s, |o| o.host.cumulants.a20));
+    assert_eq!(h.a02, of(&r, &s, |o| o.host.cumulants.a02));
+    assert_eq!(h.a11, of(&r, &s, |o| o.host.cumulants.a11));
+    assert_eq!(h.b, of(&r, &s, |o| o.host.cumulants.b));
+    assert_eq!(i.a20, of(&r, &s, |o| o.impurity.cumulants.a20));
+    assert_eq!(i.a02, of(&r, &s, |o| o.impurity.cumulants.a02));
+    assert_eq!(i.a11, of(&r, &s, |o| o.impurity.cumulants.a11));
+    assert_eq!(i.b, of(&r, &s, |o| o.impurity.cumulants.b));
+    // the verdict is the conjunction of its parts (not --until-stationary: no cap clause)
+    let parts = r.theta.stationary && r.tau_tr.stationary && r.tau_rot.stationary;
+    assert_eq!(r.stationary, parts && r.homogeneous);
+    assert_eq!(r.stopped, Stopped::Cap);
+    // counts and clock
+    let c = &r.collisions_by_pair;
+    assert_eq!(r.collisions, c.n22 + c.n12 + c.n11);
+    assert!(c.n12 > 0 && c.n11 > 0);
+    assert_eq!(r.collisions_per_particle, c.n22 as f64 / 750.0);
+    assert_eq!(r.collisions_per_particle, 300.0);
+    assert_eq!((r.hosts, r.impurities, r.packing), (1500, 1500, 0.02));
+    // collisions per second of the event loop: the loop's collisions over its seconds
+    let loop_s = r.timings.seconds("events");
+    assert!(loop_s > 0.0);
+    let cps = r.collisions as f64 / loop_s;
+    assert!((r.collisions_per_second - cps).abs() <= 1e-9 * cps, "{r:?}");
+    // per-stage times estimated from 1 in 64 timed events add up to the loop time within a
+    // factor 10 either way (the loop also samples and rescales; timing has overheads)
+    let stages: f64 = ["predict", "calendar", "collide", "cells"]
+        .iter()
+        .map(|k| r.timings.seconds(&format!("events:{k}")))
+        .sum();
+    assert!(
+        stages > 0.1 * loop_s && stages < 10.0 * loop_s,
+        "{stages} vs {loop_s}"
+    );
+    // homogeneity summary: extremes over the fluid samples (all but the initial one)
+    let fluid = &r.series[1..];
+    let max = |f: fn(&md::Sample) -> f64| fluid.iter().map(f).fold(f64::NEG_INFINITY, f64::max);
+    let inst = &r.instability;
+    assert_eq!(
+        inst.flow_fraction_max,
+        Some(max(|x| x.homogeneity.flow_fraction))
+    );
+    assert_eq!(
+        inst.density_ratio_max,
+        Some(max(|x| x.homogeneity.density_ratio))
+    );
+    let last = r.series.last().unwrap().homogeneity;
+    assert_eq!(
+        inst.limits,
+        last.limits(s.flow_threshold, s.density_threshold)
+    );
+    // 3000 particles: 3 coarse bins per side, no warning (md.md eq. 5.1)
+    assert_eq!(inst.bins_per_side, 3);
+    assert!(inst.warning.is_none());
+    assert_eq!(r.series.len(), 601);
+}
+
+/// Without impurities the impurity estimates are missing ("no impurities"), the verdict is
+/// theta's and the homogeneity's alone; 200 hosts have 2 bins per side and get the warning.
+#[test]
+fn no_impurities_report() {
+    let s = settings(200, 0, 20.0);
+    let r = run(&s);
+    for e in [
+        &r.tau_tr,
+        &r.tau_rot,
+        &r.cumulants.impurity.a20,
+        &r.cumulants.impurity.b,
+    ] {
+        assert!(e.mean.is_nan() && !e.stationary, "{e:?}");
+        assert_eq!(e.reason.as_deref(), Some("no impurities"));
+    }
+    assert_eq!(r.theta, of(&r, &s, |o| o.host.t_rot / o.host.t_tr));
+    assert_eq!(r.stationary, r.theta.stationary && r.homogeneous);
+    assert_eq!(r.collisions_by_pair.n12 + r.collisions_by_pair.n11, 0);
+    assert_eq!(r.instability.bins_per_side, 2);
+    assert!(r.instability.warning.is_some());
+}
