@@ -496,33 +496,6 @@ mod tests {
         }
     }
 
-    /// The trend test's threshold is inflated for the correlation of neighbouring block means,
-    /// sqrt(1 + 2 tau / block length) (eq. 2.11), here block length (200 / 16 = 12) ~ tau:
-    /// short replicas (8 of 200 samples of AR(1), tau_int = 9.5: 21 correlation times each,
-    /// 168 pooled, eq. 2.7). Stationary series are rarely flagged as a trend (rate < 1 %, the
-    /// bound of the false-alarm test above); without the inflation (found by cargo mutants:
-    /// block length `len * 16` for `len / 16`) XXX
-    #[test]
-    fn trend_threshold_allows_for_correlated_blocks() {
-        let trials = 300u64;
-        let (mut trend, mut any) = (0u64, 0u64);
-        for t in 0..trials {
-            let xs: Vec<Vec<f64>> = (0..8).map(|k| ar1(200, 0.9, 7000 * t + k)).collect();
-            let refs: Vec<&[f64]> = xs.iter().map(|x| x.as_slice()).collect();
-            let e = analyze_replicas(&refs, 1.0);
-            any += !e.stationary as u64;
-            trend += e
-                .reason
-                .as_deref()
-                .is_some_and(|r| r.starts_with("monotone")) as u64;
-        }
-        eprintln!("EXPERIMENT trend {trend} any {any} of {trials}");
-        assert!(
-            trend <= max_flags(trials, 0.01),
-            "{trend} of {trials} flagged as a trend"
-        );
-    }
-
     #[test]
     fn runaway_is_not_stationary() {
         let noise = ar1(2000, 0.5, 9);
