@@ -504,7 +504,14 @@ mod tests {
             .enumerate()
             .map(|(k, v)| (k as f64 / 50.0).exp() * (1.0 + 0.5 * v))
             .collect();
-        assert!(!analyze(&g).stationary);
+        let e = analyze(&g);
+        assert!(!e.stationary);
+        // named as what it is (eq. 2.8), and a runaway is not cut like a decaying transient
+        // (eq. 2.2 cuts only for a decay; found by cargo mutants: `significant && !growing &&
+        // |a| > se` as `(significant && !growing) || |a| > se` cut the runaway too)
+        let why = e.reason.as_deref().unwrap_or_default();
+        assert!(why.starts_with("still changing"), "{e:?}");
+        assert_eq!(e.start, mser_truncation(&g), "{e:?}");
     }
 
     fn est(mean: f64, stderr: f64, stationary: bool) -> Estimate {
