@@ -336,6 +336,28 @@ mod tests {
         assert!(passed >= 17, "{passed} of 20");
     }
 
+    /// Pooled, 8 short replicas of 40 white-noise samples span 8 x 40 / (1/2) = 640
+    /// correlation times (eq. 2.7 asks 100 pooled, 10 each): they pass as often as one series
+    /// of 80 (above), not flagged as too short (found by cargo mutants: a pooled span counted
+    /// as (R + len) / tau, here ~ 96, went unnoticed).
+    #[test]
+    fn short_replicas_pool_their_correlation_times() {
+        let passed = (0..20u64)
+            .filter(|&seed| {
+                let xs: Vec<Vec<f64>> = (0..8u64)
+                    .map(|k| {
+                        let mut rng =
+                            rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(40 * seed + k);
+                        (0..40).map(|_| rng.random::<f64>()).collect()
+                    })
+                    .collect();
+                let refs: Vec<&[f64]> = xs.iter().map(|x| x.as_slice()).collect();
+                analyze_replicas(&refs, 1.0).stationary
+            })
+            .count();
+        assert!(passed >= 17, "{passed} of 20");
+    }
+
     /// Long series are averaged in blocks of `b` samples (eq. 2.1), but `start` and `samples`
     /// are reported in samples: the used part runs from `start` to the end of each replica, so
     /// `start + samples / replicas` is the series length to within one block (found by cargo
