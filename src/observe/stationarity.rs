@@ -336,6 +336,28 @@ mod tests {
         assert!(passed >= 17, "{passed} of 20");
     }
 
+    /// Pooled, 8 short replicas of 40 white-noise samples span 8 x 40 / (1/2) = 640
+    /// correlation times (eq. 2.7 asks 100 pooled, 10 each): they pass as often as one series
+    /// of 80 (above), not flagged as too short (found by cargo mutants: a pooled span counted
+    /// as (R + len) / tau, here ~ 96, went unnoticed).
+    #[test]
+    fn short_replicas_pool_their_correlation_times() {
+        let passed = (0..20u64)
+            .filter(|&seed| {
+                let xs: Vec<Vec<f64>> = (0..8u64)
+                    .map(|k| {
+                        let mut rng =
+                            rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(40 * seed + k);
+                        (0..40).map(|_| rng.random::<f64>()).collect()
+                    })
+                    .collect();
+                let refs: Vec<&[f64]> = xs.iter().map(|x| x.as_slice()).collect();
+                analyze_replicas(&refs, 1.0).stationary
+            })
+            .count();
+        assert!(passed >= 17, "{passed} of 20");
+    }
+
     /// Long series are averaged in blocks of `b` samples (eq. 2.1), but `start` and `samples`
     /// are reported in samples: the used part runs from `start` to the end of each replica, so
     /// `start + samples / replicas` is the series length to within one block (found by cargo
@@ -471,6 +493,31 @@ mod tests {
         assert!(flagged <= max_flags(20, 0.01));
     }
 
+    /// The transient fit sees the noise of the replica average, variance c0/R (eq. 2.4b), not
+    /// that of one replica: 16 replicas of white noise (variance 1/12) with a transient
+    /// 0.4 exp(-t/60). Its explained sum of squares ~ 0.4^2 x 60/2 = 4.8 over 2 x 1/2 x
+    /// (1/12)/16 gives a fit statistic ~ 900 (significant, chi-square(3) quantile ~ 18); with
+    /// the noise variance taken R^2 = 256 times too large (found by cargo mutants: `c0 * R`
+    /// for `c0 / R`) it is ~ 3.5, and the transient goes unseen. Relaxation time within 25 %
+    /// (grid step 18 % and noise, as above), every seed.
+    #[test]
+    fn transient_fit_uses_the_noise_of_the_replica_average() {
+        for seed in 0..6u64 {
+            let xs: Vec<Vec<f64>> = (0..16u64)
+                .map(|k| {
+                    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(100 * seed + k);
+                    (0..4000)
+                        .map(|t| rng.random::<f64>() - 0.5 + 0.4 * (-(t as f64) / 60.0).exp())
+                        .collect()
+                })
+                .collect();
+            let refs: Vec<&[f64]> = xs.iter().map(|x| x.as_slice()).collect();
+            let e = analyze_replicas(&refs, 1.0);
+            assert!((e.relaxation_time / 60.0 - 1.0).abs() < 0.25, "{e:?}");
+            assert!(e.start > 60, "{e:?}");
+        }
+    }
+
     #[test]
     fn runaway_is_not_stationary() {
         let noise = ar1(2000, 0.5, 9);
@@ -479,7 +526,14 @@ mod tests {
             .enumerate()
             .map(|(k, v)| (k as f64 / 50.0).exp() * (1.0 + 0.5 * v))
             .collect();
-        assert!(!analyze(&g).stationary);
+        let e = analyze(&g);
+        assert!(!e.stationary);
+        // named as what it is (eq. 2.8), and a runaway is not cut like a decaying transient
+        // (eq. 2.2 cuts only for a decay; found by cargo mutants: `significant && !growing &&
+        // |a| > se` as `(significant && !growing) || |a| > se` cut the runaway too)
+        let why = e.reason.as_deref().unwrap_or_default();
+        assert!(why.starts_with("still changing"), "{e:?}");
+        assert_eq!(e.start, mser_truncation(&g), "{e:?}");
     }
 
     fn est(mean: f64, stderr: f64, stationary: bool) -> Estimate {
