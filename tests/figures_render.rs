@@ -529,7 +529,9 @@ fn stability_map_sonine_panel_marks_failures_and_deviates_as_the_data_say() {
 
 /// accuracy-vs-cost with both theories: the Sonine point is the level-2 Sonine HCS of the
 /// scene at its measured cost per whole point (tables derived), dearer than the Maxwellian
-/// point; its relative error is |Sonine - reference| / reference; `--theory sonine` drops the
+/// point; its relative error is |Sonine - reference| / reference; the Sonine sweep point has
+/// the same values at the cost of a point with host and tables cached (sonine.md §9: ~1e-5 s
+/// against ~1e-1 s, so a factor 10 holds under any load); `--theory sonine` drops the
 /// Maxwellian point.
 #[test]
 fn accuracy_vs_cost_has_the_sonine_point_with_its_cost_and_deviation() {
@@ -543,9 +545,26 @@ fn accuracy_vs_cost_has_the_sonine_point_with_its_cost_and_deviation() {
     };
     let dsmc = dsmc_stand_in(10.0);
     let rows = accuracy_cost::compute(&spec, &dsmc, None, true).unwrap();
-    assert_eq!(rows.len(), 3);
+    assert_eq!(rows.len(), 4);
     let mx = rows.iter().find(|r| r.source == Source::Theory).unwrap();
-    let so = rows.iter().find(|r| r.source == Source::Sonine).unwrap();
+    let so = rows
+        .iter()
+        .find(|r| r.source == Source::Sonine && r.role == "run")
+        .unwrap();
+    let sw = rows
+        .iter()
+        .find(|r| r.source == Source::Sonine && r.role == "sweep point")
+        .unwrap();
+    assert_eq!(
+        (sw.tau_tr.mean, sw.tau_rot.mean),
+        (so.tau_tr.mean, so.tau_rot.mean)
+    );
+    assert!(
+        sw.cpu_seconds < 0.1 * so.cpu_seconds,
+        "{} vs {}",
+        sw.cpu_seconds,
+        so.cpu_seconds
+    );
     let SonineImpurityState::Hcs(i) = sonine_hcs(&problem, Level::Quadratic).impurity else {
         panic!("the seed scene has a Sonine HCS (sonine.md §8)");
     };
@@ -566,7 +585,8 @@ fn accuracy_vs_cost_has_the_sonine_point_with_its_cost_and_deviation() {
     assert!((got - want).abs() <= 1e-12 * want, "{got} vs {want}");
     let svg = Svg::parse(&accuracy_cost::figure(&rows, "test").to_svg().unwrap());
     assert!(
-        svg.has_text_containing("Sonine theory: "),
+        svg.has_text_containing("Sonine theory, one point: ")
+            && svg.has_text_containing("Sonine theory, sweep point (host, tables cached): "),
         "{:?}",
         svg.texts()
     );
@@ -577,6 +597,6 @@ fn accuracy_vs_cost_has_the_sonine_point_with_its_cost_and_deviation() {
     assert!(rows.iter().all(|r| r.source != Source::Theory));
     assert_eq!(
         rows.iter().filter(|r| r.source == Source::Sonine).count(),
-        1
+        2
     );
 }

@@ -47,7 +47,10 @@ fn identical_species_have_ratios_one() {
     assert!(d.abs() <= 4.0 * se, "{d} vs {se}");
     let (stored, stored_se) = (0.32540, 0.00050);
     let window = 4.0 * (r.theta.stderr.powi(2) + stored_se * stored_se).sqrt();
-    assert!(window < 0.02 * stored, "window {window} too wide to see 2 %");
+    assert!(
+        window < 0.02 * stored,
+        "window {window} too wide to see 2 %"
+    );
     assert!(r.theta.stationary, "{:?}", r.theta);
     assert!(
         (r.theta.mean - stored).abs() < window,

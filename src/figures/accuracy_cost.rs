@@ -82,6 +82,19 @@ pub fn sonine_cost(problem: &ImpurityProblem, min_seconds: f64) -> f64 {
     )
 }
 
+/// Measured Sonine cost of one point of a sweep (sonine.md §9): the host solved once and the
+/// pair's table cached ([`crate::theory::sonine::SweepCache`], level 2), each call solving the
+/// impurity by the reduced route, as `sweep --theory sonine` does from its second point on.
+pub fn sonine_sweep_cost(problem: &ImpurityProblem, min_seconds: f64) -> f64 {
+    use crate::theory::sonine::{Level, SweepCache};
+    let cache = SweepCache::new(problem, Level::Quadratic, true, true, false);
+    cost_per_call(
+        || cache.point(std::hint::black_box(problem)),
+        10,
+        min_seconds,
+    )
+}
+
 fn exact(v: Option<f64>) -> Value {
     Value {
         mean: v.unwrap_or(f64::NAN),
@@ -122,6 +135,9 @@ pub fn theory_rows(
             _ => (None, None),
         };
         rows.push(row(Source::Sonine, sonine_cost(problem, 0.05), tt, tr));
+        let mut sweep = row(Source::Sonine, sonine_sweep_cost(problem, 0.05), tt, tr);
+        sweep.role = "sweep point";
+        rows.push(sweep);
     }
     rows
 }
@@ -311,21 +327,30 @@ pub fn figure(rows: &[CostRow], title: &str) -> Figure {
                 palette::BLACK,
                 vec![Point::new(rf.cpu_seconds, ref_bar)],
             ));
-            for (src, label, color, shape) in [
+            for (src, role, label, color, shape) in [
                 (
                     Source::Theory,
+                    "run",
                     "Maxwellian theory",
                     palette::GREEN,
                     Shape::Triangle,
                 ),
                 (
                     Source::Sonine,
-                    "Sonine theory",
+                    "run",
+                    "Sonine theory, one point",
                     palette::PURPLE,
                     Shape::Square,
                 ),
+                (
+                    Source::Sonine,
+                    "sweep point",
+                    "Sonine theory, sweep point (host, tables cached)",
+                    palette::PURPLE,
+                    Shape::Circle,
+                ),
             ] {
-                let Some(th) = rows.iter().find(|r| r.source == src) else {
+                let Some(th) = rows.iter().find(|r| r.source == src && r.role == role) else {
                     continue;
                 };
                 let Some((e, _)) = relative_error(&pick(th), &refv) else {
@@ -347,9 +372,15 @@ pub fn figure(rows: &[CostRow], title: &str) -> Figure {
                     color,
                     vec![Point::new(th.cpu_seconds, e.max(FLOOR))],
                 ));
+                if role != "run" {
+                    continue; // the same deviation as the one-point row: one line for both
+                }
                 let (lo, hi) = super::chart::auto_range(all_x.iter().copied(), true);
                 series.push(Series::points(
-                    format!("{label} deviation from converged DSMC"),
+                    format!(
+                        "{} deviation from converged DSMC",
+                        label.split(',').next().unwrap_or(label)
+                    ),
                     Mark::Line { dashed: true },
                     color,
                     vec![Point::new(lo, e.max(FLOOR)), Point::new(hi, e.max(FLOOR))],
