@@ -7,6 +7,8 @@
 
 #[path = "common/fig2_example.rs"]
 mod fig2_example;
+#[path = "common/figure_example.rs"]
+mod figure_example;
 
 fn main() -> roughgas::Result<()> {
     fig2_example::run(0.9, "fig2a")

@@ -4,24 +4,12 @@
 
 use roughgas::figures::generate::fig2_spec;
 use roughgas::figures::runners::default_runners;
-use roughgas::figures::{fig2, Quality, Simulators};
-use std::path::PathBuf;
+use roughgas::figures::{fig2, Simulators};
 
 /// Compute and write the fig2 panel at `alpha` under the name `name` (`[OUT_DIR] [--quick]`,
 /// default OUT_DIR plots/examples so that the shipped figures in plots/ stay as they are).
 pub fn run(alpha: f64, name: &str) -> roughgas::Result<()> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let quality = if args.iter().any(|a| a == "--quick") {
-        Quality::Quick
-    } else {
-        Quality::Full
-    };
-    let out = PathBuf::from(
-        args.iter()
-            .find(|a| !a.starts_with("--"))
-            .cloned()
-            .unwrap_or_else(|| "plots/examples".into()),
-    );
+    let (out, quality) = crate::figure_example::out_and_quality();
     let (dsmc, md) = default_runners(); // MD in tracer mode
     let sims = Simulators {
         dsmc: Some(&dsmc),

@@ -6,8 +6,9 @@ use roughgas::figures::runners::default_runners;
 use roughgas::figures::{generate, FigureName, Quality, Simulators};
 use std::path::PathBuf;
 
-/// Generate `name` as the command line asks.
-pub fn run(name: FigureName) -> roughgas::Result<()> {
+/// `[OUT_DIR] [--quick]` from the command line: the output folder (default plots/examples)
+/// and the quality.
+pub fn out_and_quality() -> (PathBuf, Quality) {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let quality = if args.iter().any(|a| a == "--quick") {
         Quality::Quick
@@ -20,6 +21,13 @@ pub fn run(name: FigureName) -> roughgas::Result<()> {
             .cloned()
             .unwrap_or_else(|| "plots/examples".into()),
     );
+    (out, quality)
+}
+
+/// Generate `name` as the command line asks.
+#[allow(dead_code)] // the fig2 examples use only `out_and_quality`
+pub fn run(name: FigureName) -> roughgas::Result<()> {
+    let (out, quality) = out_and_quality();
     let (dsmc, md) = default_runners();
     let sims = Simulators {
         dsmc: Some(&dsmc),

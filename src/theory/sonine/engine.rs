@@ -184,32 +184,44 @@ pub fn scaled_state() -> [MPoly; 12] {
     ]
 }
 
+/// The post-collision scaled variables of species i, `(c_i', w_i')`, as polynomials in the
+/// pre-collision scaled state `y` ([`scaled_state`]): `Z = A diag(P) Y` is the post-collision
+/// physical state over sqrt(2 s) (eq. 3.2), with A the rule at unit diameters (eqs. 3.1, 3.12),
+/// and `c_i' = Z_v_i / p_i`, `w_i' = Z_omega_i / q_i`. Shared by this table and the
+/// sixth-degree one (`sixth::table`).
+pub(crate) fn post_collision_state(
+    si: &Species,
+    sj: &Species,
+    pair: &PairCoefficients,
+    y: &[MPoly; 12],
+) -> (Vec<MPoly>, Vec<MPoly>) {
+    let (ui, uj) = (Species { sigma: 1.0, ..*si }, Species { sigma: 1.0, ..*sj });
+    let map = CollisionMap::from_rule(&PairRule::new(&ui, &uj, pair));
+    let z: Vec<MPoly> = (0..12)
+        .map(|r| {
+            let mut s = MPoly::zero();
+            for (c, yc) in y.iter().enumerate() {
+                let a = map.a[r][c];
+                if a != 0.0 {
+                    s.add_scaled(&yc.clone().times_param(PAR + c / 3, 1), a);
+                }
+            }
+            s.pruned()
+        })
+        .collect();
+    let ci_post = (0..3).map(|k| z[k].clone().times_param(PAR, -1)).collect();
+    let wi_post = (6..9)
+        .map(|k| z[k].clone().times_param(PAR + 2, -1))
+        .collect();
+    (ci_post, wi_post)
+}
+
 impl MomentTable {
     /// Derive the table for species `si` colliding with `sj` at density `n_j` (eqs. 3.1-3.9),
     /// the rule taken at unit diameters (eq. 3.12: the scaled dynamics do not depend on them).
     pub fn derive(si: &Species, sj: &Species, pair: &PairCoefficients, n_j: f64) -> Self {
-        let (ui, uj) = (Species { sigma: 1.0, ..*si }, Species { sigma: 1.0, ..*sj });
-        let rule = PairRule::new(&ui, &uj, pair);
-        let map = CollisionMap::from_rule(&rule);
         let y = scaled_state();
-        // Z = A diag(P) Y: post-collision physical state / sqrt(2 s) (eq. 3.2).
-        let z: Vec<MPoly> = (0..12)
-            .map(|r| {
-                let mut s = MPoly::zero();
-                for (c, yc) in y.iter().enumerate() {
-                    let a = map.a[r][c];
-                    if a != 0.0 {
-                        s.add_scaled(&yc.clone().times_param(PAR + c / 3, 1), a);
-                    }
-                }
-                s.pruned()
-            })
-            .collect();
-        // Post-collision scaled c_i' = Z_v_i / p_i, w_i' = Z_omega_i / q_i.
-        let ci_post: Vec<MPoly> = (0..3).map(|k| z[k].clone().times_param(PAR, -1)).collect();
-        let wi_post: Vec<MPoly> = (6..9)
-            .map(|k| z[k].clone().times_param(PAR + 2, -1))
-            .collect();
+        let (ci_post, wi_post) = post_collision_state(si, sj, pair, &y);
         let gain = moment_polys(&ci_post, &wi_post);
         let loss = moment_polys(&y[0..3], &y[6..9]);
         let phi_i = correction_polys(&y[0..3], &y[6..9]);

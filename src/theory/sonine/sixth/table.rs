@@ -6,11 +6,9 @@
 //! `1 + 2 n` terms (eq. 3.13); [`SixthTable::derive_quadratic`] adds the `n^2` bilinear ones
 //! (eq. 3.14). Same map, scaled state and Gaussian moments as [`crate::theory::sonine::engine`].
 
-use super::super::engine::scaled_state;
-use super::super::map::CollisionMap;
-use super::super::mpoly::{expect_product, MPoly, Moments, ParamPoly, NP, PAR};
+use super::super::engine::{post_collision_state, scaled_state};
+use super::super::mpoly::{expect_product, MPoly, Moments, ParamPoly, NP};
 use super::form::{correction_polys, moment_polys, Form};
-use crate::collision::PairRule;
 use crate::model::{PairCoefficients, Species};
 use std::f64::consts::PI;
 
@@ -76,24 +74,8 @@ impl SixthTable {
     ) -> Self {
         let n = form.n();
         let (ui, uj) = (Species { sigma: 1.0, ..*si }, Species { sigma: 1.0, ..*sj });
-        let map = CollisionMap::from_rule(&PairRule::new(&ui, &uj, pair));
         let y = scaled_state();
-        let z: Vec<MPoly> = (0..12)
-            .map(|r| {
-                let mut s = MPoly::zero();
-                for (c, yc) in y.iter().enumerate() {
-                    let a = map.a[r][c];
-                    if a != 0.0 {
-                        s.add_scaled(&yc.clone().times_param(PAR + c / 3, 1), a);
-                    }
-                }
-                s.pruned()
-            })
-            .collect();
-        let ci_post: Vec<MPoly> = (0..3).map(|k| z[k].clone().times_param(PAR, -1)).collect();
-        let wi_post: Vec<MPoly> = (6..9)
-            .map(|k| z[k].clone().times_param(PAR + 2, -1))
-            .collect();
+        let (ci_post, wi_post) = post_collision_state(si, sj, pair, &y);
         let gain = moment_polys(&ci_post, &wi_post, n);
         let loss = moment_polys(&y[0..3], &y[6..9], n);
         let phi_i = correction_polys(&y[0..3], &y[6..9], n);
