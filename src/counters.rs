@@ -41,9 +41,15 @@ impl Counters {
             .find(|s| s.0 == stage)
             .map_or(0.0, |s| s.1)
     }
-    /// Sum over all stages.
+    /// Sum over all top-level stages. A stage named `parent:part` (e.g. MD's
+    /// `events:predict`) is a breakdown of `parent`, already counted there, and is not added
+    /// again.
     pub fn total(&self) -> f64 {
-        self.stages.iter().map(|s| s.1).sum()
+        self.stages
+            .iter()
+            .filter(|s| !s.0.contains(':'))
+            .map(|s| s.1)
+            .sum()
     }
     /// Add every stage of `other` into `self` (e.g. over replicas).
     pub fn merge(&mut self, other: &Counters) {
@@ -71,5 +77,22 @@ impl Serialize for Counters {
             m.serialize_entry(name, secs)?;
         }
         m.end()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A breakdown (`parent:part`) is part of its parent's time: the total counts it once.
+    #[test]
+    fn total_counts_a_breakdown_once() {
+        let mut c = Counters::default();
+        c.add("init", 1.0);
+        c.add("events", 10.0);
+        c.add("events:predict", 6.0);
+        c.add("events:cells", 4.0);
+        assert_eq!(c.total(), 11.0);
+        assert_eq!(c.seconds("events:predict"), 6.0);
     }
 }

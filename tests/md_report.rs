@@ -85,10 +85,9 @@ fn identical_impurity_report_is_consistent_and_has_unit_ratios() {
     assert!(loop_s > 0.0);
     let cps = r.collisions as f64 / loop_s;
     assert!((r.collisions_per_second - cps).abs() <= 1e-9 * cps, "{r:?}");
-    // per-stage times are estimated from 1 in 64 timed events scaled by events / timed: none
-    // is negligible (each above 0.1 % of the loop time; measured 1.4 % to over 100 %, the
-    // estimates are not bounded by the loop time on a loaded machine). A scale factor
-    // inverted (~1/64^2 of the value) or missing shows.
+    // per-stage times are the sampled stages' shares of the loop time (md/run.rs
+    // add_stage_timings): they sum to the loop time (to rounding) and none is negligible (each
+    // above 0.1 % of the loop)
     let stages: Vec<f64> = ["predict", "calendar", "collide", "cells"]
         .iter()
         .map(|k| r.timings.seconds(&format!("events:{k}")))
@@ -96,6 +95,11 @@ fn identical_impurity_report_is_consistent_and_has_unit_ratios() {
     for t in &stages {
         assert!(*t > 1e-3 * loop_s, "{stages:?} vs {loop_s}");
     }
+    let sum: f64 = stages.iter().sum();
+    assert!(
+        (sum - loop_s).abs() <= 1e-9 * loop_s,
+        "{stages:?} vs {loop_s}"
+    );
     // homogeneity summary: extremes over the fluid samples (all but the initial one)
     let fluid = &r.series[1..];
     let max = |f: fn(&md::Sample) -> f64| fluid.iter().map(f).fold(f64::NEG_INFINITY, f64::max);

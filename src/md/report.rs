@@ -127,7 +127,8 @@ pub struct MdReport {
     pub failure: Option<String>,
     /// Largest |1 - s| over the rescaling factors s applied (0 when nothing cools, eq. 4.2).
     pub max_rescale: f64,
-    /// Where the time went (seconds per stage; `events:*` are estimated from 1 in 64 timed events).
+    /// Where the time went (seconds per stage; `events:*` split the event loop by the shares
+    /// of 1 in 64 timed events, md/run.rs `add_stage_timings`).
     pub timings: Counters,
     /// Stopped by Ctrl-C / SIGTERM.
     pub interrupted: bool,

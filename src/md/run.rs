@@ -279,12 +279,17 @@ fn sample_loop(
     Ok(end)
 }
 
-/// The engine's per-stage timing samples scaled to all events.
-fn add_stage_timings(st: &RunState, counters: &mut Counters) {
-    let ev = st.engine.counts.events;
+/// The engine's per-stage timing samples as a breakdown of the measured event-loop time
+/// `loop_seconds`: the sampled stages cover a timed event from its pop to its last calendar
+/// update, so their shares are the stages' shares of the loop. A timed event itself runs
+/// slower than an untimed one (the clock reads break the overlap of one event's memory
+/// accesses with the next; measured: sampled stages x 64 = 1.3 x the loop at N2 = 10^4), so
+/// the shares, not the sampled seconds scaled by events/timed, are what the samples measure.
+fn add_stage_timings(st: &RunState, loop_seconds: f64, counters: &mut Counters) {
     let stage = st.engine.stage;
-    if stage.timed > 0 {
-        let f = ev as f64 / stage.timed as f64;
+    let sampled = stage.predict + stage.calendar + stage.collide + stage.cells;
+    if stage.timed > 0 && sampled > 0.0 {
+        let f = loop_seconds / sampled;
         counters.add("events:predict", stage.predict * f);
         counters.add("events:calendar", stage.calendar * f);
         counters.add("events:collide", stage.collide * f);
@@ -312,7 +317,7 @@ pub fn simulate(
         })?;
     }
     counters.add("events", end.loop_seconds);
-    add_stage_timings(&st, &mut counters);
+    add_stage_timings(&st, end.loop_seconds, &mut counters);
     Ok(report(
         &st,
         settings,
