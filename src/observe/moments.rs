@@ -160,6 +160,26 @@ mod tests {
 
     type Rng = rand_xoshiro::Xoshiro256PlusPlus;
 
+    /// The three ratios are the ones their names say (conventions.md): theta = T2rot/T2tr,
+    /// tau_tr = T1tr/T2tr, tau_rot = T1rot/T2rot, at temperatures chosen so that each ratio
+    /// differs from the product and the swapped ratio.
+    #[test]
+    fn ratios_are_the_named_temperature_ratios() {
+        let m = |t_tr, t_rot| SpeciesMoments {
+            t_tr,
+            t_rot,
+            ..Default::default()
+        };
+        let o = Observation {
+            host: m(2.0, 0.5),
+            impurity: m(3.0, 4.0),
+            ..Default::default()
+        };
+        assert_eq!(o.theta(), 0.25);
+        assert_eq!(o.tau_tr(), 1.5);
+        assert_eq!(o.tau_rot(), 8.0);
+    }
+
     fn gauss(rng: &mut Rng, s: f64) -> Vec3 {
         let mut g = || {
             let z: f64 = StandardNormal.sample(rng);
