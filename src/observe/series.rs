@@ -208,6 +208,12 @@ mod tests {
         }
         let d = mser_truncation(&x);
         assert!((100..110).contains(&d), "cut at {d}");
+        // eq. 2.1 is a variance, so a series at an offset (as every temperature ratio is) is cut
+        // where it is cut at zero mean (found by cargo mutants: `s1 * s1 / m` as `s1 / s1 / m`
+        // passes at zero mean and cuts nothing here)
+        let shifted: Vec<f64> = x.iter().map(|v| v + 10.0).collect();
+        let ds = mser_truncation(&shifted);
+        assert!((100..110).contains(&ds) && ds.abs_diff(d) <= 2, "{ds} vs {d}");
         assert!(mser_truncation(&ar1(1000, 0.0, 13)) < 100);
         assert_eq!(mser_truncation(&[5.0, 1.0, 1.0]), 0, "too short to cut");
     }
