@@ -158,15 +158,18 @@ mod tests {
         assert!(se > 3.0 * naive);
     }
 
-    /// AR(1): tau_int = (1 + phi)/(2(1 - phi)) = 9.5 samples at phi = 0.9. Pooled over 8
-    /// series of 4000 samples the relative spread of the estimate is about
-    /// sqrt(2(2W+1)/N) = sqrt(22 tau/32000) = 8 %; 4 sigma = 32 %.
+    /// AR(1): tau_int = (1 + phi)/(2(1 - phi)) = 9.5 samples at phi = 0.9. Pooled over 32
+    /// series of 20000 samples the relative spread of the estimate is about
+    /// sqrt(2(2W+1)/N) = sqrt(22 tau/640000) = 1.8 % (W ~ 5 tau), and Sokal's window drops a
+    /// tail sum_{t>W} phi^t = 0.06 (-0.7 %): 4 sigma + the tail = 8 %. A window of 5 + tau
+    /// instead of 5 tau (a cargo-mutants survivor of the 32 % window this test had) stops at
+    /// t = 13 and gives tau = 7.2, -24 %.
     #[test]
     fn pooled_integrated_time_of_ar1_is_right() {
-        let xs: Vec<Vec<f64>> = (0..8).map(|s| ar1(4000, 0.9, 40 + s)).collect();
+        let xs: Vec<Vec<f64>> = (0..32).map(|s| ar1(20_000, 0.9, 40 + s)).collect();
         let refs: Vec<&[f64]> = xs.iter().map(|v| v.as_slice()).collect();
         let (tau, _) = integrated_time(&refs);
-        assert!((tau / 9.5 - 1.0).abs() < 0.32, "tau {tau}");
+        assert!((tau / 9.5 - 1.0).abs() < 0.08, "tau {tau}");
     }
 
     /// White noise: tau_int = 1/2 exactly, so the autocorrelation error is the naive one
