@@ -216,7 +216,10 @@ mod tests {
         // passes at zero mean and cuts nothing here)
         let shifted: Vec<f64> = x.iter().map(|v| v + 10.0).collect();
         let ds = mser_truncation(&shifted);
-        assert!((100..110).contains(&ds) && ds.abs_diff(d) <= 2, "{ds} vs {d}");
+        assert!(
+            (100..110).contains(&ds) && ds.abs_diff(d) <= 2,
+            "{ds} vs {d}"
+        );
         assert!(mser_truncation(&ar1(1000, 0.0, 13)) < 100);
         assert_eq!(mser_truncation(&[5.0, 1.0, 1.0]), 0, "too short to cut");
     }
