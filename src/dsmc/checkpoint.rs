@@ -14,7 +14,8 @@ use crate::collision::Vec3;
 use crate::counters::Counters;
 use crate::io::checkpoint_file::{self as file, corrupt, Kind, Reader, Writer};
 use crate::model::ImpurityProblem;
-use crate::observe::{Cumulants, Observation, SpeciesMoments};
+use crate::observe::record::{get_moments, put_moments};
+use crate::observe::Observation;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -63,20 +64,6 @@ fn put_particles(w: &mut Writer, p: &Particles) {
     put_v3s(w, &p.v);
     put_v3s(w, &p.omega);
     w.f64(p.vmax2);
-}
-
-fn put_moments(w: &mut Writer, m: &SpeciesMoments) {
-    w.u64(m.n as u64);
-    for x in [
-        m.t_tr,
-        m.t_rot,
-        m.cumulants.a20,
-        m.cumulants.a02,
-        m.cumulants.a11,
-        m.cumulants.b,
-    ] {
-        w.f64(x);
-    }
 }
 
 fn put_tally(w: &mut Writer, t: &Tally) {
@@ -231,20 +218,6 @@ fn get_particles(r: &mut Reader, n: usize) -> Result<Particles> {
         v: get_v3s(r, n)?,
         omega: get_v3s(r, n)?,
         vmax2: r.f64()?,
-    })
-}
-
-fn get_moments(r: &mut Reader) -> Result<SpeciesMoments> {
-    Ok(SpeciesMoments {
-        n: r.u64()? as usize,
-        t_tr: r.f64()?,
-        t_rot: r.f64()?,
-        cumulants: Cumulants {
-            a20: r.f64()?,
-            a02: r.f64()?,
-            a11: r.f64()?,
-            b: r.f64()?,
-        },
     })
 }
 

@@ -11,7 +11,8 @@ use super::{ImpurityMode, MdSettings};
 use crate::collision::Vec3;
 use crate::io::checkpoint_file::{self, corrupt, Kind, Reader, Writer};
 use crate::model::ImpurityProblem;
-use crate::observe::{Cumulants, Observation, SpeciesMoments};
+use crate::observe::record::{get_moments, put_moments};
+use crate::observe::Observation;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -41,32 +42,8 @@ fn put_v3(w: &mut Writer, v: &Vec3) {
     w.f64(v.z);
 }
 
-fn put_moments(w: &mut Writer, m: &SpeciesMoments) {
-    w.u64(m.n as u64);
-    w.f64(m.t_tr);
-    w.f64(m.t_rot);
-    w.f64(m.cumulants.a20);
-    w.f64(m.cumulants.a02);
-    w.f64(m.cumulants.a11);
-    w.f64(m.cumulants.b);
-}
-
 fn get_v3(r: &mut Reader) -> Result<Vec3> {
     Ok(Vec3::new(r.f64()?, r.f64()?, r.f64()?))
-}
-
-fn get_moments(r: &mut Reader) -> Result<SpeciesMoments> {
-    Ok(SpeciesMoments {
-        n: r.u64()? as usize,
-        t_tr: r.f64()?,
-        t_rot: r.f64()?,
-        cumulants: Cumulants {
-            a20: r.f64()?,
-            a02: r.f64()?,
-            a11: r.f64()?,
-            b: r.f64()?,
-        },
-    })
 }
 
 /// Write the run state to `path` atomically.

@@ -5,6 +5,7 @@
 mod estimate;
 pub mod maxwellian;
 mod moments;
+pub mod record;
 mod relaxation;
 mod series;
 mod series_csv;
