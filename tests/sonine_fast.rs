@@ -182,7 +182,7 @@ fn reduced_route_is_the_general_route_on_random_scenes() {
             match general {
                 SonineImpurityState::Hcs(_) => {
                     hcs += 1;
-                    if sonine_impurity_reduced(&p, &ct, None).is_some() {
+                    if sonine_impurity_reduced(&p, &ct.contracted, None).is_some() {
                         by_reduced += 1;
                     }
                 }

@@ -15,8 +15,12 @@
 //! `y = ln tau_rot` are exact too (eq. 9.5): with `a_i ∝ tau_tr`, `b_i ∝ tau_rot` and
 //! `s = a_i + a_j`, `d ln(p_i^a p_j^e q_i^c)/dx = (a - (a + e + c) p_i^2)/2` and `.../dy = c/2`.
 //! One evaluation gives the values and both derivatives of all slots.
+//!
+//! [`ContractedTable`] is what the reduced route evaluates; [`HostContracted`] adds the full
+//! table, for the general route. The contraction itself ([`contract_dense`]) is shared with the
+//! contraction of the mass-symbolic table (`mass_contracted.rs`, eqs. 9.12-9.14).
 
-use super::engine::{Level, MomentTable, NCUM, NPSI, NTERM};
+use super::engine::{Entry, Level, MomentTable, NCUM, NPSI, NTERM};
 use super::engine::{C2, W2};
 use super::host::SonineHost;
 use super::mpoly::NP;
@@ -37,38 +41,162 @@ const EMAX: usize = 24;
 
 /// One reduced monomial `p_i^a p_j^e q_i^c` and its entries.
 #[derive(Debug, Clone)]
-struct Mono {
-    exps: [i8; 3],
+pub(crate) struct Mono {
+    pub(crate) exps: [i8; 3],
     /// `a/2`.
     ha: f64,
     /// `(a + e + c)/2`.
     hd: f64,
     /// `c/2`.
     hc: f64,
-    /// Range of this monomial's entries in [`HostContracted::entries`].
-    start: u32,
-    end: u32,
+    /// Range of this monomial's entries in the entry list.
+    pub(crate) start: u32,
+    pub(crate) end: u32,
 }
 
-/// The impurity-host table at a fixed host (eqs. 9.3-9.4), with the full table kept for the
-/// general route.
+/// The distinct reduced monomials (eq. 9.3) of a table's monomials.
+pub(crate) struct ReducedKeys {
+    /// Sorted, distinct.
+    pub(crate) keys: Vec<[i8; 3]>,
+    /// The key index of every monomial of the table.
+    key_id: Vec<usize>,
+    /// `(b_j/a_j)^(d/2) x scale` of every monomial (`q_j = p_j (b_j/a_j)^{1/2}`, eq. 9.3).
+    factor: Vec<f64>,
+}
+
+impl ReducedKeys {
+    /// The reduced keys of `monomials` with the host's `ratio = (b_j/a_j)^{1/2}`, every
+    /// monomial's constant factor multiplied by `scale` (`sqrt(2 a_j)`, or 1).
+    pub(crate) fn new(monomials: &[[i8; NP]], ratio: f64, scale: f64) -> Self {
+        let key_of = |e: &[i8; NP]| [e[0], e[1] + e[3] - 1, e[2]];
+        let mut keys: Vec<[i8; 3]> = monomials.iter().map(key_of).collect();
+        keys.sort_unstable();
+        keys.dedup();
+        let key_id = monomials
+            .iter()
+            .map(|e| keys.binary_search(&key_of(e)).expect("key listed"))
+            .collect();
+        let factor = monomials
+            .iter()
+            .map(|e| ratio.powi(e[3] as i32) * scale)
+            .collect();
+        ReducedKeys {
+            keys,
+            key_id,
+            factor,
+        }
+    }
+}
+
+/// The host's `(b_j/a_j)^{1/2}` from the table's inverse scales (eq. 9.3).
+pub(crate) fn host_ratio(theta: f64, inv_m_j: f64, inv_inertia_j: f64) -> f64 {
+    (theta * inv_inertia_j / inv_m_j).sqrt()
+}
+
+/// Contract `entries` `(monomial, psi * NTERM + term, coefficient)` of a table whose monomials
+/// have the reduced keys `rk` with the host's cumulants `a2` at `level` (eq. 9.4): the dense
+/// key x slot matrix of `sum coefficient x factor x host weight`, in the entries' order.
+pub(crate) fn contract_dense(
+    rk: &ReducedKeys,
+    entries: impl Iterator<Item = Entry>,
+    a2: [f64; NCUM],
+    level: Level,
+) -> Vec<f64> {
+    let mut dense = vec![0.0f64; rk.keys.len() * NSLOT];
+    for (id, flat, c) in entries {
+        let row = rk.key_id[id as usize] * NSLOT;
+        let c = c * rk.factor[id as usize];
+        let (psi, term) = (flat as usize / NTERM, flat as usize % NTERM);
+        let base = row + psi * PER_PSI;
+        if term == 0 {
+            dense[base] += c;
+            if psi == C2 {
+                dense[row + T0_C2] += c;
+            }
+            if psi == W2 {
+                dense[row + T0_W2] += c;
+            }
+        } else if term <= NCUM {
+            dense[base + term] += c;
+        } else if term <= 2 * NCUM {
+            dense[base] += c * a2[term - 1 - NCUM];
+        } else if level == Level::Quadratic {
+            let kl = term - 1 - 2 * NCUM;
+            dense[base + 1 + kl / NCUM] += c * a2[kl % NCUM];
+        }
+    }
+    dense
+}
+
+/// The reduced monomials with at least one entry, their entries `(slot, entry(key, slot))` for
+/// the slots where `entry` gives one, and the exponent ranges of `p_i, p_j, q_i`.
+pub(crate) fn monomials_with<T>(
+    keys: &[[i8; 3]],
+    mut entry: impl FnMut(usize, usize) -> Option<T>,
+) -> (Vec<Mono>, Vec<(u32, T)>, [(i8, i8); 3]) {
+    let mut monos: Vec<Mono> = Vec::with_capacity(keys.len());
+    let mut flat = Vec::new();
+    let mut ranges = [(0i8, 0i8); 3];
+    for (k, key) in keys.iter().enumerate() {
+        let start = flat.len() as u32;
+        for slot in 0..NSLOT {
+            if let Some(c) = entry(k, slot) {
+                flat.push((slot as u32, c));
+            }
+        }
+        if flat.len() as u32 == start {
+            continue;
+        }
+        let (a, e, cc) = (key[0] as f64, key[1] as f64, key[2] as f64);
+        monos.push(Mono {
+            exps: *key,
+            ha: 0.5 * a,
+            hd: 0.5 * (a + e + cc),
+            hc: 0.5 * cc,
+            start,
+            end: flat.len() as u32,
+        });
+        for (r, &x) in ranges.iter_mut().zip(key.iter()) {
+            r.0 = r.0.min(x);
+            r.1 = r.1.max(x);
+        }
+    }
+    assert!(
+        ranges
+            .iter()
+            .all(|r| r.0 as isize >= -(EMAX as isize) && r.1 as usize <= EMAX),
+        "reduced exponents {ranges:?} beyond {EMAX}"
+    );
+    (monos, flat, ranges)
+}
+
+/// The impurity-host table at a fixed host (eqs. 9.3-9.4): what the reduced route evaluates.
 #[derive(Debug, Clone)]
-pub struct HostContracted {
-    monos: Arc<Vec<Mono>>,
-    /// `(slot, coefficient)`, grouped by monomial.
-    entries: Arc<Vec<(u32, f64)>>,
+pub struct ContractedTable {
+    pub(crate) monos: Arc<Vec<Mono>>,
+    /// The slot of every entry, grouped by monomial.
+    pub(crate) slots: Arc<Vec<u32>>,
+    /// The coefficient of every entry.
+    pub(crate) coefs: Arc<Vec<f64>>,
     /// `n_j sigma_ij^2 4 pi`.
-    prefactor: f64,
-    inv_m_i: f64,
-    inv_inertia_i: f64,
-    a_j: f64,
-    theta: f64,
+    pub(crate) prefactor: f64,
+    pub(crate) inv_m_i: f64,
+    pub(crate) inv_inertia_i: f64,
+    pub(crate) a_j: f64,
+    pub(crate) theta: f64,
     /// Ranges of the exponents (lo, hi) of p_i, p_j, q_i.
-    ranges: [(i8, i8); 3],
+    pub(crate) ranges: [(i8, i8); 3],
     /// The level the contraction was made at.
     pub level: Level,
     /// The host it was contracted with.
     pub host: SonineHost,
+}
+
+/// The contracted table with the full table kept for the general route.
+#[derive(Debug, Clone)]
+pub struct HostContracted {
+    /// The contracted table.
+    pub contracted: ContractedTable,
     /// The full table (the general route falls back to it).
     pub table: MomentTable,
 }
@@ -90,92 +218,35 @@ impl HostContracted {
         let (monomials, entries, prefactor, inv) = table.compiled();
         let [inv_m_i, inv_m_j, inv_inertia_i, inv_inertia_j] = inv;
         let a_j = inv_m_j;
-        let b_j = host.theta * inv_inertia_j;
-        let ratio = (b_j / a_j).sqrt();
         let root2aj = (2.0 * a_j).sqrt();
-        let a2 = host.cumulants.to_array();
-        // the reduced key of every monomial of the table (eq. 9.3), and its constant factor
-        let key_of = |e: &[i8; NP]| [e[0], e[1] + e[3] - 1, e[2]];
-        let mut keys: Vec<[i8; 3]> = monomials.iter().map(key_of).collect();
-        keys.sort_unstable();
-        keys.dedup();
-        let key_id: Vec<usize> = monomials
-            .iter()
-            .map(|e| keys.binary_search(&key_of(e)).expect("key listed"))
-            .collect();
-        let factor: Vec<f64> = monomials
-            .iter()
-            .map(|e| ratio.powi(e[3] as i32) * root2aj)
-            .collect();
+        let ratio = host_ratio(host.theta, inv_m_j, inv_inertia_j);
+        let rk = ReducedKeys::new(monomials, ratio, root2aj);
         // dense accumulation key x slot, in the table's entry order (eq. 9.4)
-        let mut dense = vec![0.0f64; keys.len() * NSLOT];
-        for &(id, flat, c) in entries {
-            let row = key_id[id as usize] * NSLOT;
-            let c = c * factor[id as usize];
-            let (psi, term) = (flat as usize / NTERM, flat as usize % NTERM);
-            let base = row + psi * PER_PSI;
-            if term == 0 {
-                dense[base] += c;
-                if psi == C2 {
-                    dense[row + T0_C2] += c;
-                }
-                if psi == W2 {
-                    dense[row + T0_W2] += c;
-                }
-            } else if term <= NCUM {
-                dense[base + term] += c;
-            } else if term <= 2 * NCUM {
-                dense[base] += c * a2[term - 1 - NCUM];
-            } else if level == Level::Quadratic {
-                let kl = term - 1 - 2 * NCUM;
-                dense[base + 1 + kl / NCUM] += c * a2[kl % NCUM];
-            }
-        }
-        let mut monos: Vec<Mono> = Vec::with_capacity(keys.len());
-        let mut flat = Vec::new();
-        let mut ranges = [(0i8, 0i8); 3];
-        for (k, key) in keys.iter().enumerate() {
-            let start = flat.len() as u32;
-            for slot in 0..NSLOT {
-                let c = dense[k * NSLOT + slot];
-                if c != 0.0 {
-                    flat.push((slot as u32, c));
-                }
-            }
-            if flat.len() as u32 == start {
-                continue;
-            }
-            let (a, e, cc) = (key[0] as f64, key[1] as f64, key[2] as f64);
-            monos.push(Mono {
-                exps: *key,
-                ha: 0.5 * a,
-                hd: 0.5 * (a + e + cc),
-                hc: 0.5 * cc,
-                start,
-                end: flat.len() as u32,
-            });
-            for (r, &x) in ranges.iter_mut().zip(key.iter()) {
-                r.0 = r.0.min(x);
-                r.1 = r.1.max(x);
-            }
-        }
-        assert!(
-            ranges
-                .iter()
-                .all(|r| r.0 as isize >= -(EMAX as isize) && r.1 as usize <= EMAX),
-            "reduced exponents {ranges:?} beyond {EMAX}"
-        );
-        HostContracted {
-            monos: Arc::new(monos),
-            entries: Arc::new(flat),
-            prefactor,
-            inv_m_i,
-            inv_inertia_i,
-            a_j,
-            theta: host.theta,
-            ranges,
+        let dense = contract_dense(
+            &rk,
+            entries.iter().copied(),
+            host.cumulants.to_array(),
             level,
-            host: *host,
+        );
+        let (monos, flat, ranges) = monomials_with(&rk.keys, |k, slot| {
+            let c = dense[k * NSLOT + slot];
+            (c != 0.0).then_some(c)
+        });
+        let (slots, coefs) = flat.into_iter().unzip();
+        HostContracted {
+            contracted: ContractedTable {
+                monos: Arc::new(monos),
+                slots: Arc::new(slots),
+                coefs: Arc::new(coefs),
+                prefactor,
+                inv_m_i,
+                inv_inertia_i,
+                a_j,
+                theta: host.theta,
+                ranges,
+                level,
+                host: *host,
+            },
             table: table.clone(),
         }
     }
@@ -185,20 +256,39 @@ impl HostContracted {
         let table = self.table.for_sizes(sigma_i, sigma_j, n_j);
         let prefactor = table.compiled().2;
         HostContracted {
-            prefactor,
+            contracted: ContractedTable {
+                prefactor,
+                ..self.contracted.clone()
+            },
             table,
-            ..self.clone()
         }
     }
 
     /// Number of stored coefficients (for the note's cost accounting).
     pub fn len(&self) -> usize {
-        self.entries.len()
+        self.contracted.len()
     }
 
     /// Whether empty (never, for a derived table).
     pub fn is_empty(&self) -> bool {
-        self.entries.is_empty()
+        self.contracted.is_empty()
+    }
+
+    /// Values and derivatives of every slot at `tau_tr`, `tau_rot` (eqs. 9.3-9.5).
+    pub fn eval(&self, tau_tr: f64, tau_rot: f64) -> SlotValues {
+        self.contracted.eval(tau_tr, tau_rot)
+    }
+}
+
+impl ContractedTable {
+    /// Number of stored coefficients.
+    pub fn len(&self) -> usize {
+        self.coefs.len()
+    }
+
+    /// Whether empty (never, for a derived table).
+    pub fn is_empty(&self) -> bool {
+        self.coefs.is_empty()
     }
 
     /// Values and derivatives of every slot at `tau_tr`, `tau_rot` (eqs. 9.3-9.5).
@@ -231,7 +321,8 @@ impl HostContracted {
             let val = at(0, m.exps[0]) * at(1, m.exps[1]) * at(2, m.exps[2]);
             let vx = val * (m.ha - m.hd * p2);
             let vy = val * m.hc;
-            for &(slot, c) in &self.entries[m.start as usize..m.end as usize] {
+            let range = m.start as usize..m.end as usize;
+            for (&slot, &c) in self.slots[range.clone()].iter().zip(&self.coefs[range]) {
                 let slot = slot as usize;
                 out.v[slot] += c * val;
                 out.dx[slot] += c * vx;

@@ -292,9 +292,8 @@ impl MomentTable {
     /// `n_j`: the polynomials are shared, only the prefactor `n_j sigma_ij^2 4 pi` changes
     /// (eq. 3.12). Exact: `derive` at those diameters gives bit for bit the same table.
     pub fn for_sizes(&self, sigma_i: f64, sigma_j: f64, n_j: f64) -> Self {
-        let sigma_ij = 0.5 * (sigma_i + sigma_j);
         MomentTable {
-            prefactor: n_j * sigma_ij * sigma_ij * 4.0 * PI,
+            prefactor: prefactor(sigma_i, sigma_j, n_j),
             ..self.clone()
         }
     }
@@ -388,6 +387,12 @@ impl MomentTable {
         }
         TermValues { v }
     }
+}
+
+/// The prefactor `n_j sigma_ij^2 4 pi` of eq. 3.5 (`sigma_ij = (sigma_i + sigma_j)/2`).
+pub(crate) fn prefactor(sigma_i: f64, sigma_j: f64, n_j: f64) -> f64 {
+    let sigma_ij = 0.5 * (sigma_i + sigma_j);
+    n_j * sigma_ij * sigma_ij * 4.0 * PI
 }
 
 /// One coefficient of the compiled table: (monomial index, psi * NTERM + term, coefficient).

@@ -14,7 +14,7 @@
 //! Newton, then continuation) decides, so every status (`no_convergence` included) is the one the
 //! general route gives (eq. 9.8).
 
-use super::contracted::{HostContracted, SlotValues, PER_PSI, T0_C2, T0_W2};
+use super::contracted::{ContractedTable, HostContracted, SlotValues, PER_PSI, T0_C2, T0_W2};
 use super::engine::{Cumulants, Level, B, C2, C2W2, C4, W2, W4};
 use super::impurity::{sonine_impurity_with_table, SonineImpurity, SonineImpurityState};
 use super::newton::TOL;
@@ -75,7 +75,7 @@ fn production(v: &[f64], psi: usize, a: &Vector4<f64>) -> f64 {
     v[b] + (0..4).map(|k| v[b + 1 + k] * a[k]).sum::<f64>()
 }
 
-fn reduced(ct: &HostContracted, x: &Vector2<f64>, nu_of: &dyn Fn(f64) -> f64) -> Option<Reduced> {
+fn reduced(ct: &ContractedTable, x: &Vector2<f64>, nu_of: &dyn Fn(f64) -> f64) -> Option<Reduced> {
     let (tau_tr, tau_rot) = (x[0].exp(), x[1].exp());
     let zeta = ct.host.zeta;
     let sv: SlotValues = ct.eval(tau_tr, tau_rot);
@@ -109,7 +109,7 @@ fn reduced(ct: &HostContracted, x: &Vector2<f64>, nu_of: &dyn Fn(f64) -> f64) ->
 /// Damped Newton on the reduced equations (backtracking on the six residuals' max, as
 /// [`super::newton::newton`]); `None` if it does not converge.
 fn reduced_newton(
-    ct: &HostContracted,
+    ct: &ContractedTable,
     x0: [f64; 2],
     nu_of: &dyn Fn(f64) -> f64,
 ) -> Option<(Vector2<f64>, Vector4<f64>)> {
@@ -145,14 +145,15 @@ fn reduced_newton(
 /// the reduced route of eqs. 9.6-9.7 from the Maxwellian physical branch, or from `guess`
 /// (`(tau_tr, tau_rot)` of a neighbouring point of a sweep) when given; if it does not converge,
 /// the general route decides (eq. 9.8). Same outcome as [`sonine_impurity_with_table`] with
-/// `ct.host`, `ct.table`, `ct.level` (tests/sonine_fast.rs).
+/// `ct.contracted.host`, `ct.table`, `ct.contracted.level` (tests/sonine_fast.rs).
 pub fn sonine_impurity_contracted(
     p: &ImpurityProblem,
     ct: &HostContracted,
     guess: Option<(f64, f64)>,
 ) -> SonineImpurityState {
-    sonine_impurity_reduced(p, ct, guess)
-        .unwrap_or_else(|| sonine_impurity_with_table(p, &ct.host, &ct.table, ct.level))
+    sonine_impurity_reduced(p, &ct.contracted, guess).unwrap_or_else(|| {
+        sonine_impurity_with_table(p, &ct.contracted.host, &ct.table, ct.contracted.level)
+    })
 }
 
 /// The reduced route alone: `None` when its Newton iteration does not converge (then the general
@@ -160,7 +161,7 @@ pub fn sonine_impurity_contracted(
 /// `no_host_hcs`) are those of the general route.
 pub fn sonine_impurity_reduced(
     p: &ImpurityProblem,
-    ct: &HostContracted,
+    ct: &ContractedTable,
     guess: Option<(f64, f64)>,
 ) -> Option<SonineImpurityState> {
     let maxwell = impurity_hcs(p);

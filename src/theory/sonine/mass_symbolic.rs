@@ -33,7 +33,10 @@ use std::sync::Arc;
 
 /// Degree in `M_i` of `L^4 x coefficient` (eq. 9.9).
 pub const DEGREE: usize = 8;
-const NODES: usize = DEGREE + 1;
+/// Interpolation nodes: `L^4 x coefficient / M_j^nu` has degree `<= DEGREE - nu <= DEGREE - 1`
+/// (`nu >= 1`, eq. 9.10), so `DEGREE` nodes are exact; one fewer fails the check of eq. 9.11
+/// (tests/sonine_sweep_mass.rs).
+pub const NODES: usize = DEGREE;
 
 /// Check masses of eq. 9.11 (not nodes; the last one a heavy impurity, m_i/m_j = 999).
 const CHECK: [f64; 3] = [0.137, 0.71, 0.999];
@@ -51,14 +54,16 @@ pub struct MassSymbolicTable {
     kappa_i: f64,
     kappa_j: f64,
     pair: PairCoefficients,
-    nodes: [f64; NODES],
-    weights: [f64; NODES],
+    nodes: MassNodes,
     /// Distinct parameter monomials.
     monomials: Arc<Vec<[i8; NP]>>,
     /// `(monomial, psi * NTERM + term)`, sorted.
     slots: Vec<(u32, u32)>,
     /// `L(M_k)^4 x coefficient / M_j^nu` at the nodes, per slot entry (eq. 9.10).
     values: Vec<[f64; NODES]>,
+    /// The tables derived from the rule at the check masses of eq. 9.11 (`m_i = M`,
+    /// `m_j = 1 - M`, unit diameters, `n_j = 1`), for checks of what is built from this table.
+    checks: Vec<(f64, MomentTable)>,
 }
 
 /// `(psi * NTERM + term, monomial exponents)`.
@@ -66,17 +71,41 @@ type SlotKey = (u32, [i8; NP]);
 
 /// The vanishing order in `M_j` of a coefficient of the monomial `e` (eq. 9.10).
 fn nu(e: &[i8; NP]) -> i32 {
-    ((-e[0]).max(0) + (-e[2]).max(0)).max(1) as i32
+    nu_of(e[0], e[2])
+}
+
+/// The vanishing order in `M_j` of a coefficient whose monomial has `p_i^a q_i^c` (eq. 9.10).
+pub(crate) fn nu_of(a: i8, c: i8) -> i32 {
+    ((-a).max(0) + (-c).max(0)).max(1) as i32
 }
 
 fn big_l(m_i: f64, kappa_i: f64, kappa_j: f64) -> f64 {
     1.0 + (1.0 - m_i) / kappa_i + m_i / kappa_j
 }
 
-impl MassSymbolicTable {
-    /// Derive the table at the nodes and check the interpolation at two further masses
-    /// (eq. 9.11); `None` if the check fails. The masses and diameters of `si`, `sj` are ignored.
-    pub fn derive(si: &Species, sj: &Species, pair: &PairCoefficients) -> Option<Self> {
+/// The impurity and host at unit diameters with masses `m`, `1 - m` (`M_i = m`).
+fn unit_pair(m: f64, kappa_i: f64, kappa_j: f64) -> (Species, Species) {
+    let unit = |mass: f64, kappa: f64| Species {
+        mass,
+        sigma: 1.0,
+        kappa,
+    };
+    (unit(m, kappa_i), unit(1.0 - m, kappa_j))
+}
+
+/// The interpolation in `M_i` of eq. 9.10: the Chebyshev nodes of the first kind in (0, 1), their
+/// barycentric weights, and `L(M_i)` of the pair's kappas.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct MassNodes {
+    /// The nodes `M_k`.
+    pub(crate) nodes: [f64; NODES],
+    weights: [f64; NODES],
+    kappa_i: f64,
+    kappa_j: f64,
+}
+
+impl MassNodes {
+    fn chebyshev(kappa_i: f64, kappa_j: f64) -> Self {
         let nodes: [f64; NODES] = std::array::from_fn(|k| {
             0.5 - 0.5 * ((2 * k + 1) as f64 * PI / (2 * NODES) as f64).cos()
         });
@@ -85,21 +114,46 @@ impl MassSymbolicTable {
             let t = (2 * k + 1) as f64 * PI / (2 * NODES) as f64;
             (if k % 2 == 0 { 1.0 } else { -1.0 }) * t.sin()
         });
+        MassNodes {
+            nodes,
+            weights,
+            kappa_i,
+            kappa_j,
+        }
+    }
+
+    /// Barycentric weights at `M_i = m` (second kind, divided by `L(m)^4`; at a node, that node
+    /// alone): `sum_k w_k v_k` of the node values `v_k = L^4 x coefficient / M_j^nu` is
+    /// `coefficient / M_j^nu` (eq. 9.10).
+    pub(crate) fn weights_at(&self, m: f64) -> [f64; NODES] {
+        let l4 = big_l(m, self.kappa_i, self.kappa_j).powi(4);
+        let mut w = [0.0; NODES];
+        match self.nodes.iter().position(|&x| x == m) {
+            Some(k) => w[k] = 1.0 / l4,
+            None => {
+                let raw: [f64; NODES] =
+                    std::array::from_fn(|k| self.weights[k] / (m - self.nodes[k]));
+                let total: f64 = raw.iter().sum();
+                for k in 0..NODES {
+                    w[k] = raw[k] / (total * l4);
+                }
+            }
+        }
+        w
+    }
+}
+
+impl MassSymbolicTable {
+    /// Derive the table at the nodes and check the interpolation at two further masses
+    /// (eq. 9.11); `None` if the check fails. The masses and diameters of `si`, `sj` are ignored.
+    pub fn derive(si: &Species, sj: &Species, pair: &PairCoefficients) -> Option<Self> {
+        let nodes = MassNodes::chebyshev(si.kappa, sj.kappa);
         let at_mass = |m: f64| {
-            let a = Species {
-                mass: m,
-                sigma: 1.0,
-                ..*si
-            };
-            let b = Species {
-                mass: 1.0 - m,
-                sigma: 1.0,
-                ..*sj
-            };
+            let (a, b) = unit_pair(m, si.kappa, sj.kappa);
             MomentTable::derive(&a, &b, pair, 1.0)
         };
         let mut acc: HashMap<SlotKey, [f64; NODES]> = HashMap::default();
-        for (k, &m) in nodes.iter().enumerate() {
+        for (k, &m) in nodes.nodes.iter().enumerate() {
             let l4 = big_l(m, si.kappa, sj.kappa).powi(4);
             let t = at_mass(m);
             for (psi, row) in t.table.iter().enumerate() {
@@ -130,27 +184,42 @@ impl MassSymbolicTable {
             kappa_j: sj.kappa,
             pair: *pair,
             nodes,
-            weights,
             monomials: Arc::new(monomials),
             slots,
             values,
+            checks: Vec::new(),
         };
+        let mut checks = Vec::with_capacity(CHECK.len());
         for m in CHECK {
-            let a = Species {
-                mass: m,
-                sigma: 1.0,
-                ..*si
-            };
-            let b = Species {
-                mass: 1.0 - m,
-                sigma: 1.0,
-                ..*sj
-            };
-            if !sym.agrees_with(&at_mass(m), &sym.table_for(&a, &b, 1.0)) {
+            let (a, b) = sym.check_species(m);
+            let direct = at_mass(m);
+            if !sym.agrees_with(&direct, &sym.table_for(&a, &b, 1.0)) {
                 return None;
             }
+            checks.push((m, direct));
         }
-        Some(sym)
+        Some(MassSymbolicTable { checks, ..sym })
+    }
+
+    /// The unit-diameter impurity and host of the check mass `m` (`m_i = m`, `m_j = 1 - m`).
+    pub(crate) fn check_species(&self, m: f64) -> (Species, Species) {
+        unit_pair(m, self.kappa_i, self.kappa_j)
+    }
+
+    /// The tables derived from the rule at the check masses (eq. 9.11), with their `M_i`.
+    pub(crate) fn checks(&self) -> &[(f64, MomentTable)] {
+        &self.checks
+    }
+
+    /// The interpolation in `M_i` (nodes and weights).
+    pub(crate) fn nodes(&self) -> MassNodes {
+        self.nodes
+    }
+
+    /// The distinct parameter monomials, the entries `(monomial, psi * NTERM + term)` and their
+    /// values `L^4 x coefficient / M_j^nu` at the nodes (eq. 9.10).
+    pub(crate) fn node_values(&self) -> (&[[i8; NP]], &[(u32, u32)], &[[f64; NODES]]) {
+        (&self.monomials, &self.slots, &self.values)
     }
 
     /// Whether this symbolic table serves the pair (same kappas, alpha, beta).
@@ -186,21 +255,7 @@ impl MassSymbolicTable {
     /// `MomentTable::derive` (the kappas must be this table's, see [`MassSymbolicTable::serves`]).
     pub fn table_for(&self, si: &Species, sj: &Species, n_j: f64) -> MomentTable {
         let m = si.mass / (si.mass + sj.mass);
-        let l4 = big_l(m, self.kappa_i, self.kappa_j).powi(4);
-        // barycentric formula (second kind); at a node, that node's values
-        let exact = self.nodes.iter().position(|&x| x == m);
-        let mut w = [0.0; NODES];
-        match exact {
-            Some(k) => w[k] = 1.0 / l4,
-            None => {
-                let raw: [f64; NODES] =
-                    std::array::from_fn(|k| self.weights[k] / (m - self.nodes[k]));
-                let total: f64 = raw.iter().sum();
-                for k in 0..NODES {
-                    w[k] = raw[k] / (total * l4);
-                }
-            }
-        }
+        let w = self.nodes.weights_at(m);
         let m_j = 1.0 - m;
         let pow_mj: [f64; 9] = std::array::from_fn(|n| m_j.powi(n as i32));
         let mut table: Vec<Vec<ParamPoly>> = (0..NPSI)

@@ -7,6 +7,8 @@
 //! * [`contracted`]: the impurity-host table contracted with a fixed host, with exact
 //!   derivatives (§9).
 //! * [`mass_symbolic`]: the impurity-host table symbolic in the mass ratio (§9.1).
+//! * [`mass_contracted`]: that table contracted with a fixed host, symbolic in the mass ratio
+//!   (§9, eqs. 9.12-9.14).
 //! * [`balances`]: the moment balances of the scaled state (§4).
 //! * [`host`]: the host's Sonine HCS (§5).
 //! * [`impurity`]: the impurity's Sonine HCS, tracer limit (§6).
@@ -24,6 +26,7 @@ pub mod host;
 pub mod impurity;
 pub mod impurity_fast;
 pub mod map;
+pub mod mass_contracted;
 pub mod mass_symbolic;
 pub mod mpoly;
 pub mod newton;
@@ -32,7 +35,7 @@ pub mod sixth;
 pub mod sweep;
 pub mod trust;
 
-pub use contracted::HostContracted;
+pub use contracted::{ContractedTable, HostContracted};
 pub use engine::{Cumulants, Level, MomentTable, PairTemps, TermValues};
 pub use host::{sonine_host, sonine_host_with_table, SonineHost, SonineHostState};
 pub use impurity::{
@@ -40,6 +43,7 @@ pub use impurity::{
     SonineImpurityState,
 };
 pub use impurity_fast::{sonine_impurity_contracted, sonine_impurity_reduced};
+pub use mass_contracted::MassContracted;
 pub use mass_symbolic::MassSymbolicTable;
 pub use report::{LevelName, Theory};
 pub use sweep::SweepCache;

@@ -1,14 +1,16 @@
 //! One Sonine point of a sweep from cached pieces (derivations/sonine.md §9): the host's table and
 //! solution when the host stays fixed, the pair's table when it stays fixed (a size sweep at fixed
 //! mass, eq. 3.12), or the pair's table symbolic in the mass ratio (§9.1, eq. 9.10) when the mass
-//! changes, and the impurity solved by the reduced route (eqs. 9.6-9.8). Same outcome as
+//! changes — contracted with the fixed host straight from its node values (eqs. 9.12-9.14) —
+//! and the impurity solved by the reduced route (eqs. 9.6-9.8). Same outcome as
 //! [`super::sonine_hcs`] per point (tests/sonine_fast.rs, tests/sonine_mass_symbolic.rs).
 
 use super::contracted::HostContracted;
 use super::engine::{Level, MomentTable};
 use super::host::{host_table, sonine_host_with_table, SonineHostState};
-use super::impurity::{impurity_table, SonineHcs, SonineImpurityState};
-use super::impurity_fast::sonine_impurity_contracted;
+use super::impurity::{impurity_table, sonine_impurity_with_table, SonineHcs, SonineImpurityState};
+use super::impurity_fast::{sonine_impurity_contracted, sonine_impurity_reduced};
+use super::mass_contracted::MassContracted;
 use super::mass_symbolic::MassSymbolicTable;
 use crate::model::ImpurityProblem;
 
@@ -27,12 +29,16 @@ pub struct SweepCache {
     /// The pair's table contracted with the cached host (eq. 9.4), when both are fixed: a point
     /// then only rescales it to its diameters (eq. 3.12).
     contracted: Option<HostContracted>,
+    /// The mass-symbolic table contracted with the cached host (eqs. 9.12-9.14), when the host
+    /// is fixed and the mass changes: a point interpolates the contracted coefficients.
+    mass_contracted: Option<MassContracted>,
 }
 
 impl SweepCache {
     /// Cache for a sweep from `base`: the host (table and solution) if `host_fixed`, the pair's
     /// table if `pair_fixed`, else, if `mass_varies`, the mass-symbolic table (which is derived
-    /// only if its check of eq. 9.11 passes; otherwise every point derives its own).
+    /// only if its check of eq. 9.11 passes; otherwise every point derives its own) and, with a
+    /// fixed host, its contraction with the host (only if the check of eq. 9.14 passes).
     pub fn new(
         base: &ImpurityProblem,
         level: Level,
@@ -52,6 +58,12 @@ impl SweepCache {
             (Some((_, h)), Some(t)) => h.hcs().map(|h| HostContracted::new(t, h, level)),
             _ => None,
         };
+        let mass_contracted = match (&host, &mass_symbolic) {
+            (Some((_, h)), Some(s)) => h
+                .hcs()
+                .and_then(|h| MassContracted::new(s, h, &base.host, level)),
+            _ => None,
+        };
         SweepCache {
             level,
             base: *base,
@@ -59,6 +71,7 @@ impl SweepCache {
             pair,
             mass_symbolic,
             contracted,
+            mass_contracted,
         }
     }
 
@@ -83,6 +96,26 @@ impl SweepCache {
                 host: *h,
                 impurity: sonine_impurity_contracted(p, &ct, None),
             };
+        }
+        if let (true, Some(mc), Some(s), Some((_, h))) = (
+            same_host,
+            &self.mass_contracted,
+            &self.mass_symbolic,
+            &self.host,
+        ) {
+            if s.serves(&p.impurity, &p.host, &p.pair12) {
+                let ct = mc.at(&p.impurity, &p.host, 1.0);
+                // the general route (eq. 9.8) from the interpolated full table, as below
+                let impurity = sonine_impurity_reduced(p, &ct, None).unwrap_or_else(|| {
+                    let table = s.table_for(&p.impurity, &p.host, 1.0);
+                    sonine_impurity_with_table(p, mc.host(), &table, self.level)
+                });
+                return SonineHcs {
+                    level: self.level,
+                    host: *h,
+                    impurity,
+                };
+            }
         }
         let host = match &self.host {
             Some((_, h)) if same_host => *h,
