@@ -95,11 +95,30 @@ fn bench(c: &mut Criterion) {
         g.bench_function("mass_symbolic_table_for", |b| {
             b.iter(|| sym.table_for(black_box(&p.impurity), &p.host, 1.0))
         });
-        let cache =
-            roughgas::theory::sonine::SweepCache::new(&p, Level::Quadratic, true, false, true);
-        g.bench_function("point_equal_density_sweep_Quadratic", |b| {
-            b.iter(|| cache.point(black_box(&p)))
+        // the host-contracted table symbolic in the mass ratio (eqs. 9.12-9.14): made once per
+        // host, interpolated per point
+        let mc =
+            roughgas::theory::sonine::MassContracted::new(&sym, &host, &p.host, Level::Quadratic)
+                .unwrap();
+        g.bench_function("derive_mass_contracted_Quadratic", |b| {
+            b.iter(|| {
+                roughgas::theory::sonine::MassContracted::new(
+                    black_box(&sym),
+                    &host,
+                    &p.host,
+                    Level::Quadratic,
+                )
+            })
         });
+        g.bench_function("mass_contracted_at_Quadratic", |b| {
+            b.iter(|| mc.at(black_box(&p.impurity), &p.host, 1.0))
+        });
+        for level in [Level::Linear, Level::Quadratic] {
+            let cache = roughgas::theory::sonine::SweepCache::new(&p, level, true, false, true);
+            g.bench_function(format!("point_equal_density_sweep_{level:?}"), |b| {
+                b.iter(|| cache.point(black_box(&p)))
+            });
+        }
         // a size sweep at fixed mass through the sweep's cache (host, pair table contracted
         // once; each point rescales it, eq. 3.12, and solves by the reduced route)
         let fixed =

@@ -39,7 +39,7 @@ pub const NSLOT: usize = T0_W2 + 1;
 /// `table_exponents_fit_the_power_table`; `b + d - 1` stays within it).
 const EMAX: usize = 24;
 
-/// One reduced monomial `p_i^a p_j^e q_i^c` and its entries.
+/// One reduced monomial `p_i^a p_j^e q_i^c`.
 #[derive(Debug, Clone)]
 pub(crate) struct Mono {
     pub(crate) exps: [i8; 3],
@@ -49,9 +49,23 @@ pub(crate) struct Mono {
     hd: f64,
     /// `c/2`.
     hc: f64,
-    /// Range of this monomial's entries in the entry list.
-    pub(crate) start: u32,
-    pub(crate) end: u32,
+}
+
+/// Where the entries of a contracted table are: slot by slot (each slot's entries in the order
+/// of the monomials), so that an evaluation sums each slot in registers.
+#[derive(Debug, Clone)]
+pub(crate) struct SlotMajor {
+    /// The monomial of every entry.
+    pub(crate) mono_of: Arc<Vec<u32>>,
+    /// Slot `s` has the entries `slot_start[s]..slot_start[s + 1]`.
+    pub(crate) slot_start: [u32; NSLOT + 1],
+}
+
+impl SlotMajor {
+    /// The entries of `slot`.
+    pub(crate) fn range(&self, slot: usize) -> std::ops::Range<usize> {
+        self.slot_start[slot] as usize..self.slot_start[slot + 1] as usize
+    }
 }
 
 /// The distinct reduced monomials (eq. 9.3) of a table's monomials.
@@ -128,23 +142,25 @@ pub(crate) fn contract_dense(
     dense
 }
 
-/// The reduced monomials with at least one entry, their entries `(slot, entry(key, slot))` for
-/// the slots where `entry` gives one, and the exponent ranges of `p_i, p_j, q_i`.
+/// The reduced monomials with at least one entry, their entries `entry(key, slot)` for the slots
+/// where `entry` gives one (slot-major), and the exponent ranges of `p_i, p_j, q_i`.
 pub(crate) fn monomials_with<T>(
     keys: &[[i8; 3]],
     mut entry: impl FnMut(usize, usize) -> Option<T>,
-) -> (Vec<Mono>, Vec<(u32, T)>, [(i8, i8); 3]) {
+) -> (Vec<Mono>, SlotMajor, Vec<T>, [(i8, i8); 3]) {
     let mut monos: Vec<Mono> = Vec::with_capacity(keys.len());
-    let mut flat = Vec::new();
+    let mut per_slot: Vec<Vec<(u32, T)>> = (0..NSLOT).map(|_| Vec::new()).collect();
     let mut ranges = [(0i8, 0i8); 3];
     for (k, key) in keys.iter().enumerate() {
-        let start = flat.len() as u32;
-        for slot in 0..NSLOT {
+        let id = monos.len() as u32;
+        let mut any = false;
+        for (slot, list) in per_slot.iter_mut().enumerate() {
             if let Some(c) = entry(k, slot) {
-                flat.push((slot as u32, c));
+                list.push((id, c));
+                any = true;
             }
         }
-        if flat.len() as u32 == start {
+        if !any {
             continue;
         }
         let (a, e, cc) = (key[0] as f64, key[1] as f64, key[2] as f64);
@@ -153,8 +169,6 @@ pub(crate) fn monomials_with<T>(
             ha: 0.5 * a,
             hd: 0.5 * (a + e + cc),
             hc: 0.5 * cc,
-            start,
-            end: flat.len() as u32,
         });
         for (r, &x) in ranges.iter_mut().zip(key.iter()) {
             r.0 = r.0.min(x);
@@ -167,15 +181,29 @@ pub(crate) fn monomials_with<T>(
             .all(|r| r.0 as isize >= -(EMAX as isize) && r.1 as usize <= EMAX),
         "reduced exponents {ranges:?} beyond {EMAX}"
     );
-    (monos, flat, ranges)
+    let mut slot_start = [0u32; NSLOT + 1];
+    let mut mono_of = Vec::new();
+    let mut values = Vec::new();
+    for (slot, list) in per_slot.into_iter().enumerate() {
+        for (id, c) in list {
+            mono_of.push(id);
+            values.push(c);
+        }
+        slot_start[slot + 1] = mono_of.len() as u32;
+    }
+    let layout = SlotMajor {
+        mono_of: Arc::new(mono_of),
+        slot_start,
+    };
+    (monos, layout, values, ranges)
 }
 
 /// The impurity-host table at a fixed host (eqs. 9.3-9.4): what the reduced route evaluates.
 #[derive(Debug, Clone)]
 pub struct ContractedTable {
     pub(crate) monos: Arc<Vec<Mono>>,
-    /// The slot of every entry, grouped by monomial.
-    pub(crate) slots: Arc<Vec<u32>>,
+    /// Where the entries are.
+    pub(crate) layout: SlotMajor,
     /// The coefficient of every entry.
     pub(crate) coefs: Arc<Vec<f64>>,
     /// `n_j sigma_ij^2 4 pi`.
@@ -228,15 +256,14 @@ impl HostContracted {
             host.cumulants.to_array(),
             level,
         );
-        let (monos, flat, ranges) = monomials_with(&rk.keys, |k, slot| {
+        let (monos, layout, coefs, ranges) = monomials_with(&rk.keys, |k, slot| {
             let c = dense[k * NSLOT + slot];
             (c != 0.0).then_some(c)
         });
-        let (slots, coefs) = flat.into_iter().unzip();
         HostContracted {
             contracted: ContractedTable {
                 monos: Arc::new(monos),
-                slots: Arc::new(slots),
+                layout,
                 coefs: Arc::new(coefs),
                 prefactor,
                 inv_m_i,
@@ -317,23 +344,32 @@ impl ContractedTable {
             dy: [0.0; NSLOT],
         };
         let at = |k: usize, n: i8| pw[k][(EMAX as isize + n as isize) as usize];
-        for m in self.monos.iter() {
-            let val = at(0, m.exps[0]) * at(1, m.exps[1]) * at(2, m.exps[2]);
-            let vx = val * (m.ha - m.hd * p2);
-            let vy = val * m.hc;
-            let range = m.start as usize..m.end as usize;
-            for (&slot, &c) in self.slots[range.clone()].iter().zip(&self.coefs[range]) {
-                let slot = slot as usize;
-                out.v[slot] += c * val;
-                out.dx[slot] += c * vx;
-                out.dy[slot] += c * vy;
-            }
-        }
+        // every monomial's value and derivatives once, then each slot summed in registers (in
+        // the monomials' order)
+        let vals: Vec<[f64; 3]> = self
+            .monos
+            .iter()
+            .map(|m| {
+                let val = at(0, m.exps[0]) * at(1, m.exps[1]) * at(2, m.exps[2]);
+                [val, val * (m.ha - m.hd * p2), val * m.hc]
+            })
+            .collect();
         let f = self.prefactor;
-        for k in 0..NSLOT {
-            out.v[k] *= f;
-            out.dx[k] *= f;
-            out.dy[k] *= f;
+        for slot in 0..NSLOT {
+            let range = self.layout.range(slot);
+            let (mut v, mut dx, mut dy) = (0.0, 0.0, 0.0);
+            for (&m, &c) in self.layout.mono_of[range.clone()]
+                .iter()
+                .zip(&self.coefs[range])
+            {
+                let x = &vals[m as usize];
+                v += c * x[0];
+                dx += c * x[1];
+                dy += c * x[2];
+            }
+            out.v[slot] = v * f;
+            out.dx[slot] = dx * f;
+            out.dy[slot] = dy * f;
         }
         out
     }

@@ -20,7 +20,7 @@
 
 use super::contracted::{
     contract_dense, host_ratio, monomials_with, ContractedTable, HostContracted, Mono, ReducedKeys,
-    NSLOT, PER_PSI, T0_C2, T0_W2,
+    SlotMajor, NSLOT, PER_PSI, T0_C2, T0_W2,
 };
 use super::engine::{prefactor, Level, C2, W2};
 use super::host::SonineHost;
@@ -34,12 +34,13 @@ use std::sync::Arc;
 pub struct MassContracted {
     nodes: MassNodes,
     monos: Arc<Vec<Mono>>,
-    /// `nu` of every reduced monomial (eq. 9.12).
+    /// Where the entries are.
+    layout: SlotMajor,
+    /// `nu` of every entry's monomial (eq. 9.12).
     nu: Vec<u8>,
-    /// The slot of every entry, grouped by monomial.
-    slots: Arc<Vec<u32>>,
-    /// `R` of every entry at the nodes (eq. 9.13).
-    values: Vec<[f64; NODES]>,
+    /// `R` of every entry at each node (eq. 9.13), node by node (a point's sum over the nodes
+    /// is then `NODES` passes over contiguous vectors).
+    values: [Vec<f64>; NODES],
     ranges: [(i8, i8); 3],
     level: Level,
     host: SonineHost,
@@ -72,20 +73,24 @@ impl MassContracted {
                 contract_dense(&rk, at_node, a2, level)
             })
             .collect();
-        let (monos, flat, ranges) = monomials_with(&rk.keys, |key, slot| {
+        let (monos, layout, flat, ranges) = monomials_with(&rk.keys, |key, slot| {
             let v: [f64; NODES] = std::array::from_fn(|k| dense[k][key * NSLOT + slot]);
             v.iter().any(|&x| x != 0.0).then_some(v)
         });
-        let nu = monos
+        let nu = layout
+            .mono_of
             .iter()
-            .map(|m| nu_of(m.exps[0], m.exps[2]) as u8)
+            .map(|&m| {
+                let e = monos[m as usize].exps;
+                nu_of(e[0], e[2]) as u8
+            })
             .collect();
-        let (slots, values) = flat.into_iter().unzip();
+        let values = std::array::from_fn(|k| flat.iter().map(|v| v[k]).collect());
         let mc = MassContracted {
             nodes: sym.nodes(),
             monos: Arc::new(monos),
+            layout,
             nu,
-            slots: Arc::new(slots),
             values,
             ranges,
             level,
@@ -111,12 +116,12 @@ impl MassContracted {
 
     /// Number of contracted coefficients (each `NODES` node values).
     pub fn len(&self) -> usize {
-        self.values.len()
+        self.nu.len()
     }
 
     /// Whether empty (never, for a derived table).
     pub fn is_empty(&self) -> bool {
-        self.values.is_empty()
+        self.nu.is_empty()
     }
 
     /// The contracted table of `si` colliding with the host `sj` at density `n_j` (eq. 9.12):
@@ -130,17 +135,23 @@ impl MassContracted {
         let a_j = 1.0 / sj.mass;
         let root2aj = (2.0 * a_j).sqrt();
         let scale: [f64; DEGREE + 1] = std::array::from_fn(|n| root2aj * m_j.powi(n as i32));
-        let mut coefs = Vec::with_capacity(self.values.len());
-        for (mono, &nu) in self.monos.iter().zip(&self.nu) {
-            let f = scale[nu as usize];
-            for v in &self.values[mono.start as usize..mono.end as usize] {
-                coefs.push(f * dot(&w, v));
+        // sum_k w_k R_k, node by node over contiguous vectors (vectorised), then the scale
+        let mut coefs = self.values[0]
+            .iter()
+            .map(|v| w[0] * v)
+            .collect::<Vec<f64>>();
+        for (wk, col) in w.iter().zip(&self.values).skip(1) {
+            for (c, v) in coefs.iter_mut().zip(col) {
+                *c += wk * v;
             }
+        }
+        for (c, &nu) in coefs.iter_mut().zip(&self.nu) {
+            *c *= scale[nu as usize];
         }
         let ui = Species { sigma: 1.0, ..*si };
         ContractedTable {
             monos: self.monos.clone(),
-            slots: self.slots.clone(),
+            layout: self.layout.clone(),
             coefs: Arc::new(coefs),
             prefactor: prefactor(si.sigma, sj.sigma, n_j),
             inv_m_i: 1.0 / si.mass,
@@ -154,19 +165,9 @@ impl MassContracted {
     }
 }
 
-/// `sum_k w_k v_k`, in two independent halves (vectorisable).
-#[inline]
-fn dot(w: &[f64; NODES], v: &[f64; NODES]) -> f64 {
-    let mut lanes = [0.0; 4];
-    for (k, (a, b)) in w.iter().zip(v).enumerate() {
-        lanes[k % 4] += a * b;
-    }
-    (lanes[0] + lanes[2]) + (lanes[1] + lanes[3])
-}
-
 /// The moment row of a slot (`T0_C2`, `T0_W2` belong to `c^2`, `w^2`).
-fn row_of(slot: u32) -> usize {
-    match slot as usize {
+fn row_of(slot: usize) -> usize {
+    match slot {
         T0_C2 => C2,
         T0_W2 => W2,
         s => s / PER_PSI,
@@ -181,21 +182,21 @@ fn agrees(direct: &ContractedTable, interpolated: &ContractedTable, m_j: f64) ->
     let mut diff: HashMap<([i8; 3], u32), f64> = HashMap::default();
     let mut scale = [0.0f64; NSLOT];
     let mut add = |t: &ContractedTable, sign: f64, scale: &mut [f64; NSLOT]| {
-        for mono in t.monos.iter() {
-            let inv = m_j.powi(-nu_of(mono.exps[0], mono.exps[2]));
-            let range = mono.start as usize..mono.end as usize;
-            for (&slot, &c) in t.slots[range.clone()].iter().zip(&t.coefs[range]) {
-                let r = c * inv;
+        for slot in 0..NSLOT {
+            let range = t.layout.range(slot);
+            for (&m, &c) in t.layout.mono_of[range.clone()].iter().zip(&t.coefs[range]) {
+                let e = t.monos[m as usize].exps;
+                let r = c * m_j.powi(-nu_of(e[0], e[2]));
                 if sign > 0.0 {
                     let row = &mut scale[row_of(slot)];
                     *row = row.max(r.abs());
                 }
-                *diff.entry((mono.exps, slot)).or_insert(0.0) += sign * r;
+                *diff.entry((e, slot as u32)).or_insert(0.0) += sign * r;
             }
         }
     };
     add(direct, 1.0, &mut scale);
     add(interpolated, -1.0, &mut scale);
     diff.iter()
-        .all(|((_, slot), d)| d.abs() <= CHECK_TOL * scale[row_of(*slot)])
+        .all(|((_, slot), d)| d.abs() <= CHECK_TOL * scale[row_of(*slot as usize)])
 }
