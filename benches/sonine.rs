@@ -118,6 +118,34 @@ fn bench(c: &mut Criterion) {
             g.bench_function(format!("point_equal_density_sweep_{level:?}"), |b| {
                 b.iter(|| cache.point(black_box(&p)))
             });
+            // the same in CPU seconds of this thread (the machine is shared: wall time counts
+            // the other jobs' turns too)
+            g.bench_function(format!("cpu_point_equal_density_sweep_{level:?}"), |b| {
+                b.iter_custom(|n| cpu(n, || cache.point(black_box(&p))))
+            });
+            // the route before eqs. 9.12-9.14: the full table interpolated (9.10), contracted
+            // (9.4), then the reduced route
+            let h = *sonine_host_with_table(&p, &ht, level).hcs().unwrap();
+            g.bench_function(
+                format!("cpu_point_equal_density_via_full_table_{level:?}"),
+                |b| {
+                    b.iter_custom(|n| {
+                        cpu(n, || {
+                            let t = sym.table_for(black_box(&p.impurity), &p.host, 1.0);
+                            sonine_impurity_contracted(
+                                &p,
+                                &HostContracted::new(&t, &h, level),
+                                None,
+                            )
+                        })
+                    })
+                },
+            );
+            // a size sweep at fixed mass (host and pair's table contracted once)
+            let fixed = roughgas::theory::sonine::SweepCache::new(&p, level, true, true, false);
+            g.bench_function(format!("cpu_point_size_sweep_fixed_mass_{level:?}"), |b| {
+                b.iter_custom(|n| cpu(n, || fixed.point(black_box(&p))))
+            });
         }
         // a size sweep at fixed mass through the sweep's cache (host, pair table contracted
         // once; each point rescales it, eq. 3.12, and solves by the reduced route)
@@ -140,6 +168,24 @@ fn bench(c: &mut Criterion) {
         })
     });
     g.finish();
+}
+
+/// CPU time of this thread for `n` calls of `f` (`CLOCK_THREAD_CPUTIME_ID`).
+fn cpu<T>(n: u64, mut f: impl FnMut() -> T) -> std::time::Duration {
+    let now = || {
+        let mut t = libc::timespec {
+            tv_sec: 0,
+            tv_nsec: 0,
+        };
+        // SAFETY: clock_gettime writes the timespec it is given
+        unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) };
+        std::time::Duration::new(t.tv_sec as u64, t.tv_nsec as u32)
+    };
+    let t0 = now();
+    for _ in 0..n {
+        black_box(f());
+    }
+    now() - t0
 }
 
 criterion_group!(benches, bench);

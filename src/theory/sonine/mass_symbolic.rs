@@ -43,8 +43,8 @@ const CHECK: [f64; 3] = [0.137, 0.71, 0.999];
 
 /// Relative tolerance of the check (eq. 9.11): the derivation's own rounding is ~1e-14 of a
 /// row's largest coefficient and barycentric interpolation at Chebyshev nodes amplifies it by
-/// the Lebesgue constant (< 3 for nine nodes) and by the spread of `L^4` over (0, 1); a
-/// coefficient of degree above 8 would be off at O(1).
+/// the Lebesgue constant (< 3 for eight nodes) and by the spread of `L^4` over (0, 1); with one
+/// node fewer (degree 6) the interpolation is off by ~1e-6 relative (tests/sonine_sweep_mass.rs).
 pub const CHECK_TOL: f64 = 1e-10;
 
 /// The impurity-host table as a function of the mass ratio, for fixed `kappa_i`, `kappa_j`,
