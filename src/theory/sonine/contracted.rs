@@ -142,12 +142,16 @@ pub(crate) fn contract_dense(
     dense
 }
 
+/// A contracted table's reduced monomials, where its entries are, their values, and the exponent
+/// ranges of `p_i, p_j, q_i`.
+pub(crate) type ReducedEntries<T> = (Vec<Mono>, SlotMajor, Vec<T>, [(i8, i8); 3]);
+
 /// The reduced monomials with at least one entry, their entries `entry(key, slot)` for the slots
 /// where `entry` gives one (slot-major), and the exponent ranges of `p_i, p_j, q_i`.
 pub(crate) fn monomials_with<T>(
     keys: &[[i8; 3]],
     mut entry: impl FnMut(usize, usize) -> Option<T>,
-) -> (Vec<Mono>, SlotMajor, Vec<T>, [(i8, i8); 3]) {
+) -> ReducedEntries<T> {
     let mut monos: Vec<Mono> = Vec::with_capacity(keys.len());
     let mut per_slot: Vec<Vec<(u32, T)>> = (0..NSLOT).map(|_| Vec::new()).collect();
     let mut ranges = [(0i8, 0i8); 3];

@@ -66,6 +66,9 @@ pub struct MassSymbolicTable {
     checks: Vec<(f64, MomentTable)>,
 }
 
+/// The distinct monomials, the entries `(monomial, psi * NTERM + term)` and their node values.
+pub(crate) type NodeValues<'a> = (&'a [[i8; NP]], &'a [(u32, u32)], &'a [[f64; NODES]]);
+
 /// `(psi * NTERM + term, monomial exponents)`.
 type SlotKey = (u32, [i8; NP]);
 
@@ -218,7 +221,7 @@ impl MassSymbolicTable {
 
     /// The distinct parameter monomials, the entries `(monomial, psi * NTERM + term)` and their
     /// values `L^4 x coefficient / M_j^nu` at the nodes (eq. 9.10).
-    pub(crate) fn node_values(&self) -> (&[[i8; NP]], &[(u32, u32)], &[[f64; NODES]]) {
+    pub(crate) fn node_values(&self) -> NodeValues<'_> {
         (&self.monomials, &self.slots, &self.values)
     }
 
