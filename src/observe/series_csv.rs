@@ -1,7 +1,8 @@
 //! One CSV layout for the time series of both simulators (derivations/observables.md §3):
 //! the observation columns named as in conventions.md (`T2tr`, `tau_rot`, `a20_host`,
 //! `b_impurity`, ...), then the simulator's own columns (rates, diagnostics). Empty cells for
-//! values a row does not have (e.g. rates at t = 0).
+//! values a row does not have (e.g. rates at t = 0, and every impurity column of a run without
+//! impurities: a `0` there would read as a ratio of zero).
 
 use super::moments::Observation;
 use std::io::Write;
@@ -26,6 +27,18 @@ pub const OBSERVATION_COLUMNS: [&str; 18] = [
     "b_impurity",
     "ln_scale",
     "n_impurity",
+];
+
+/// The observation columns that describe the impurities (empty when `n_impurity` is 0).
+const IMPURITY_COLUMNS: [&str; 8] = [
+    "tau_tr",
+    "tau_rot",
+    "T1tr",
+    "T1rot",
+    "a20_impurity",
+    "a02_impurity",
+    "a11_impurity",
+    "b_impurity",
 ];
 
 /// A value as a cell: the shortest round-trip form, empty when not finite (a ratio without
@@ -71,7 +84,18 @@ pub fn write_series<W: Write>(
             o.ln_scale,
             i.n as f64,
         ];
-        let mut row: Vec<String> = c.iter().map(|&x| cell(x)).collect();
+        let none = i.n == 0;
+        let mut row: Vec<String> = c
+            .iter()
+            .zip(OBSERVATION_COLUMNS)
+            .map(|(&x, name)| {
+                if none && IMPURITY_COLUMNS.contains(&name) {
+                    String::new()
+                } else {
+                    cell(x)
+                }
+            })
+            .collect();
         let ex = extra(k);
         row.extend(
             (0..extra_columns.len())
@@ -91,6 +115,7 @@ mod tests {
         let mut o = Observation::default();
         o.host.t_tr = 1.0;
         o.host.t_rot = 0.5;
+        o.impurity.n = 5;
         o.impurity.t_tr = 2.0;
         o.impurity.t_rot = 1.0;
         o.host.cumulants.b = -0.25;
@@ -117,5 +142,20 @@ mod tests {
         write_series(&mut out, &[Observation::default()], &[], |_| vec![]).unwrap();
         let text = String::from_utf8(out).unwrap();
         assert!(!text.contains("NaN") && !text.contains("inf"), "{text}");
+        // ... and never 0, even where the moments of an empty species are 0 (issue 21.4):
+        // with host moments and no impurities every impurity column is empty, n_impurity 0
+        let mut o = Observation::default();
+        o.host.t_tr = 1.0;
+        o.host.t_rot = 0.5;
+        let mut out = Vec::new();
+        write_series(&mut out, &[o], &[], |_| vec![]).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        let row: Vec<&str> = lines[1].split(',').collect();
+        for name in IMPURITY_COLUMNS {
+            assert_eq!(row[col(name)], "", "{name}: {text}");
+        }
+        assert_eq!(row[col("theta")], "0.5");
+        assert_eq!(row[col("n_impurity")], "0");
     }
 }
