@@ -7,13 +7,14 @@
 
 use super::gas::{Gas, Particles};
 use super::kernel::Tally;
-use super::replica::{Carry, IntervalRates, Pending, ReplicaRun};
+use super::replica::{Carry, IntervalRates, Pending, ReplicaRun, SpeciesTrack};
 use super::rng::FastRng;
 use super::settings::{DsmcSettings, InitialState, MAX_PARTICLES};
+use super::species::SpeciesSet;
 use crate::collision::Vec3;
 use crate::counters::Counters;
 use crate::io::checkpoint_file::{self as file, corrupt, Kind, Reader, Writer};
-use crate::model::ImpurityProblem;
+use crate::model::{ImpurityProblem, PairCoefficients};
 use crate::observe::record::{get_moments, put_moments};
 use crate::observe::Observation;
 use crate::{Error, Result};
@@ -41,6 +42,37 @@ pub struct Header {
     pub initial: InitialState,
     /// Samples per replica the current chunk runs to (the until-stationary schedule).
     pub upto: usize,
+    /// The further tracer species sharing the host (dsmc.md eq. 8.4), absent in the tracer
+    /// limit (so its header is unchanged).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub others: Vec<ImpurityProblem>,
+    /// Their initial states.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub others_initial: Vec<InitialState>,
+    /// The 11 coefficients of a back-reacting species 1 (the mixture, eq. 8.2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pair11: Option<PairCoefficients>,
+}
+
+impl Header {
+    /// The header of a run of `set` with these settings and initial states (one per species).
+    pub fn new(
+        set: &SpeciesSet,
+        settings: &DsmcSettings,
+        inits: &[InitialState],
+        upto: usize,
+    ) -> Self {
+        Header {
+            version: env!("CARGO_PKG_VERSION").into(),
+            problem: *set.first(),
+            settings: settings.clone(),
+            initial: inits[0],
+            upto,
+            others: set.problems[1..].to_vec(),
+            others_initial: inits[1..].to_vec(),
+            pair11: set.pair11,
+        }
+    }
 }
 
 /// What a checkpoint restores.
@@ -94,9 +126,16 @@ fn put_carry(w: &mut Writer, c: &Carry) {
             w.u64(p.next_maintenance);
         }
     }
+    // the further species and a back-reacting species' 11 budget follow (absent in the
+    // tracer limit, whose files are unchanged)
+    for ((p, b), prev) in c.gas.others.iter().zip(&c.others_tb).zip(&c.prev_others) {
+        put_particles(w, p);
+        w.f64(*b);
+        w.u64(*prev);
+    }
 }
 
-fn put_replica(w: &mut Writer, r: &ReplicaRun) -> Result<()> {
+fn put_replica(w: &mut Writer, r: &ReplicaRun, back_reacting: bool) -> Result<()> {
     let c = r
         .carry
         .as_ref()
@@ -126,6 +165,19 @@ fn put_replica(w: &mut Writer, r: &ReplicaRun) -> Result<()> {
         }
     }
     put_carry(w, c);
+    for t in &r.others {
+        put_tally(w, &t.tally);
+        for m in &t.moments {
+            put_moments(w, m);
+        }
+        for x in &t.nu {
+            w.f64(*x);
+        }
+    }
+    if back_reacting {
+        put_tally(w, &r.self_pairs);
+        w.f64(c.sb);
+    }
     Ok(())
 }
 
@@ -135,7 +187,7 @@ pub fn save(path: &Path, header: &Header, runs: &[ReplicaRun]) -> Result<()> {
     w.bytes(&serde_json::to_vec(header)?);
     w.u64(runs.len() as u64);
     for r in runs {
-        put_replica(&mut w, r)?;
+        put_replica(&mut w, r, header.pair11.is_some())?;
     }
     w.commit(path, &KIND)
 }
@@ -171,10 +223,11 @@ fn first_difference(a: &impl Serialize, b: &impl Serialize) -> String {
 fn compatible(
     path: &Path,
     h: &Header,
-    problem: &ImpurityProblem,
+    set: &SpeciesSet,
     s: &DsmcSettings,
-    init: &InitialState,
+    inits: &[InitialState],
 ) -> Result<()> {
+    let (problem, init) = (set.first(), &inits[0]);
     let refuse = |what: String| {
         Error::InvalidInput(format!(
             "{}: checkpoint was written with different {what}; resume with the same scene and flags (only --collisions-per-particle may change)",
@@ -200,6 +253,16 @@ fn compatible(
             "initial state: {}",
             first_difference(&h.initial, init)
         )));
+    }
+    if h.others != set.problems[1..] || h.others_initial != inits[1..] {
+        return Err(refuse(
+            "tracer species (--size-ratios, --mass-law or their initial states)".into(),
+        ));
+    }
+    if h.pair11 != set.pair11 {
+        return Err(refuse(
+            "mixture (--concentration, --alpha11, --beta11)".into(),
+        ));
     }
     Ok(())
 }
@@ -229,7 +292,7 @@ fn get_tally(r: &mut Reader) -> Result<Tally> {
     })
 }
 
-fn get_carry(r: &mut Reader, s: &DsmcSettings) -> Result<Carry> {
+fn get_carry(r: &mut Reader, s: &DsmcSettings, k: usize) -> Result<Carry> {
     let host = get_particles(r, s.hosts)?;
     let impurity = get_particles(r, s.impurities)?;
     let ln_scale = r.f64()?;
@@ -247,16 +310,26 @@ fn get_carry(r: &mut Reader, s: &DsmcSettings) -> Result<Carry> {
         }),
         _ => return Err(corrupt(r.path, "interval flag")),
     };
+    let (mut others, mut others_tb, mut prev_others) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..k {
+        others.push(get_particles(r, s.impurities)?);
+        others_tb.push(r.f64()?);
+        prev_others.push(r.u64()?);
+    }
     Ok(Carry {
         gas: Gas {
             host,
             impurity,
+            others,
             ln_scale,
         },
         rng,
         classes: None,
         hb,
         tb,
+        others_tb,
+        sb: 0.0,
+        prev_others,
         t0,
         phi2,
         prev_host,
@@ -266,7 +339,13 @@ fn get_carry(r: &mut Reader, s: &DsmcSettings) -> Result<Carry> {
     })
 }
 
-fn get_replica(r: &mut Reader, s: &DsmcSettings, max_samples: usize) -> Result<ReplicaRun> {
+fn get_replica(
+    r: &mut Reader,
+    s: &DsmcSettings,
+    max_samples: usize,
+    k: usize,
+    back_reacting: bool,
+) -> Result<ReplicaRun> {
     let hosts = r.u64()? as usize;
     if hosts != s.hosts {
         return Err(corrupt(r.path, "host count differs from the settings"));
@@ -296,12 +375,26 @@ fn get_replica(r: &mut Reader, s: &DsmcSettings, max_samples: usize) -> Result<R
             nu_impurity: r.f64()?,
         });
     }
-    let carry = get_carry(r, s)?;
+    let mut carry = get_carry(r, s, k)?;
+    let mut others = Vec::with_capacity(k);
+    for _ in 0..k {
+        let tally = get_tally(r)?;
+        let moments = (0..ns).map(|_| get_moments(r)).collect::<Result<Vec<_>>>()?;
+        let nu = (0..nr).map(|_| r.f64()).collect::<Result<Vec<_>>>()?;
+        others.push(SpeciesTrack { moments, nu, tally });
+    }
+    let mut self_pairs = Tally::default();
+    if back_reacting {
+        self_pairs = get_tally(r)?;
+        carry.sb = r.f64()?;
+    }
     Ok(ReplicaRun {
         series,
         rates,
         host,
         tracer,
+        others,
+        self_pairs,
         counters: Counters::default(),
         interrupted: false,
         paused: false,
@@ -316,21 +409,22 @@ fn get_replica(r: &mut Reader, s: &DsmcSettings, max_samples: usize) -> Result<R
 /// what differs) a checkpoint of another run, of another format, truncated or altered.
 pub fn load(
     path: &Path,
-    problem: &ImpurityProblem,
+    set: &SpeciesSet,
     s: &DsmcSettings,
-    init: &InitialState,
+    inits: &[InitialState],
 ) -> Result<Restored> {
     let body = file::read(path, &KIND)?;
     let mut r = Reader::new(&body, path);
     let h = header_of(&mut r)?;
-    compatible(path, &h, problem, s, init)?;
+    compatible(path, &h, set, s, inits)?;
+    let (k, back) = (set.len() - 1, set.back_reacting());
     let n = r.len(s.replicas, "replica count")?;
     if n != s.replicas {
         return Err(corrupt(path, "replica count differs from the settings"));
     }
     let max_samples = super::settings::MAX_SAMPLES as usize;
     let runs = (0..n)
-        .map(|_| get_replica(&mut r, s, max_samples))
+        .map(|_| get_replica(&mut r, s, max_samples, k, back))
         .collect::<Result<Vec<_>>>()?;
     r.finish()?;
     Ok(Restored { upto: h.upto, runs })

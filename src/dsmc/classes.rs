@@ -356,7 +356,7 @@ mod tests {
             assert!(gas.host.vmax2 >= cl.vmax2());
             moved += (0..300).filter(|&i| cl.class(i) != start[i]).count();
             if step % 40 == 39 {
-                gas.rescale(p.host.mass, true);
+                gas.rescale(p.host.mass, None, true);
                 cl.sort(&gas.host.v);
                 cl.check(&gas.host.v).unwrap();
                 gas.host.refresh_bound();

@@ -75,6 +75,29 @@ impl Particles {
     fn shift(&mut self, u: &Vec3) {
         self.v.iter_mut().for_each(|x| *x -= u);
     }
+
+    /// Drift removed (when `remove_drift`), then scaled to exactly `T^tr = t_tr`,
+    /// `T^rot = t_rot` (eq. 3.1), speed bound exact.
+    fn normalised(mut self, sp: &Species, t_tr: f64, t_rot: f64, remove_drift: bool) -> Self {
+        if remove_drift {
+            let u = self.mean_velocity();
+            self.shift(&u);
+        }
+        let (v2, w2) = self.mean_squares();
+        let a = if v2 > 0.0 {
+            (3.0 * t_tr / (sp.mass * v2)).sqrt()
+        } else {
+            1.0
+        };
+        let b = if w2 > 0.0 {
+            (3.0 * t_rot / (sp.inertia() * w2)).sqrt()
+        } else {
+            1.0
+        };
+        self.scale(a, b);
+        self.refresh_bound();
+        self
+    }
 }
 
 /// Hosts and tracers of one replica.
@@ -82,8 +105,10 @@ impl Particles {
 pub struct Gas {
     /// Host particles (species 2).
     pub host: Particles,
-    /// Tracer impurities (species 1).
+    /// Tracer impurities (species 1), or the back-reacting species 1 of a mixture.
     pub impurity: Particles,
+    /// Further tracer species sharing the host (dsmc.md eq. 8.4), empty in the tracer limit.
+    pub others: Vec<Particles>,
     /// Cumulative ln of the rescaling factor applied so far.
     pub ln_scale: f64,
 }
@@ -101,57 +126,84 @@ impl Gas {
         remove_drift: bool,
         rng: &mut FastRng,
     ) -> Self {
-        let mut h = Particles::maxwellian(n2, host, 1.0, init.theta, rng);
-        let mut imp =
-            Particles::maxwellian(n1, impurity, init.tau_tr, init.tau_rot * init.theta, rng);
-        if remove_drift {
-            let u = h.mean_velocity();
-            h.shift(&u);
-            let u1 = imp.mean_velocity();
-            imp.shift(&u1);
-        }
-        let norm = |p: &mut Particles, sp: &Species, t_tr: f64, t_rot: f64| {
-            let (v2, w2) = p.mean_squares();
-            let a = if v2 > 0.0 {
-                (3.0 * t_tr / (sp.mass * v2)).sqrt()
-            } else {
-                1.0
-            };
-            let b = if w2 > 0.0 {
-                (3.0 * t_rot / (sp.inertia() * w2)).sqrt()
-            } else {
-                1.0
-            };
-            p.scale(a, b);
-            p.refresh_bound();
-        };
-        norm(&mut h, host, 1.0, init.theta);
-        norm(&mut imp, impurity, init.tau_tr, init.tau_rot * init.theta);
+        let h = Particles::maxwellian(n2, host, 1.0, init.theta, rng);
+        let imp = Particles::maxwellian(n1, impurity, init.tau_tr, init.tau_rot * init.theta, rng);
         Gas {
-            host: h,
-            impurity: imp,
+            host: h.normalised(host, 1.0, init.theta, remove_drift),
+            impurity: imp.normalised(
+                impurity,
+                init.tau_tr,
+                init.tau_rot * init.theta,
+                remove_drift,
+            ),
+            others: Vec::new(),
             ln_scale: 0.0,
         }
     }
 
+    /// Add a further tracer species of `n` particles at the ratios `init` (its `tau_tr`,
+    /// `tau_rot` against the host's `theta`), drawn after every species before it (eq. 8.4).
+    pub fn add_species(
+        &mut self,
+        sp: &Species,
+        n: usize,
+        theta: f64,
+        init: &InitialState,
+        remove_drift: bool,
+        rng: &mut FastRng,
+    ) {
+        let (t_tr, t_rot) = (init.tau_tr, init.tau_rot * theta);
+        let p = Particles::maxwellian(n, sp, t_tr, t_rot, rng);
+        self.others
+            .push(p.normalised(sp, t_tr, t_rot, remove_drift));
+    }
+
+    /// Every species besides the host: the first, then the others (eq. 8.4).
+    pub fn species(&self) -> impl Iterator<Item = &Particles> {
+        std::iter::once(&self.impurity).chain(self.others.iter())
+    }
+
     /// The scaled-HCS correction (eqs. 3.2-3.3): subtract the host's mean velocity `u` from
-    /// every particle (when `remove_drift`), then multiply every velocity and spin of both
+    /// every particle (when `remove_drift`), then multiply every velocity and spin of every
     /// species by the one factor `lambda = 1/sqrt(T2tr)` (T2tr of the shifted hosts), restoring
     /// `T2tr = 1`. Two passes over the hosts, one over the tracers; refreshes the speed bounds.
+    /// With a back-reacting species 1 of mass `coupled_mass` (the mixture, eq. 8.3), `u` is the
+    /// mixture's centre-of-mass velocity instead: the host alone does not conserve momentum.
     /// Returns `(lambda, T2tr after the correction)` (1 up to rounding).
-    pub fn rescale(&mut self, host_mass: f64, remove_drift: bool) -> (f64, f64) {
+    pub fn rescale(
+        &mut self,
+        host_mass: f64,
+        coupled_mass: Option<f64>,
+        remove_drift: bool,
+    ) -> (f64, f64) {
         let n2 = self.host.v.len().max(1) as f64;
         let (mut sum, mut sum2) = (Vec3::zeros(), 0.0);
         for x in &self.host.v {
             sum += x;
             sum2 += x.norm_squared();
         }
-        let u = if remove_drift {
-            sum / n2
-        } else {
-            Vec3::zeros()
+        let (u, t2) = match coupled_mass {
+            None => {
+                let u = if remove_drift {
+                    sum / n2
+                } else {
+                    Vec3::zeros()
+                };
+                (u, host_mass * (sum2 / n2 - u.norm_squared()) / 3.0)
+            }
+            Some(m1) => {
+                let n1 = self.impurity.v.len() as f64;
+                let p1: Vec3 = self.impurity.v.iter().sum();
+                let u = if remove_drift {
+                    (sum * host_mass + p1 * m1) / (n2 * host_mass + n1 * m1)
+                } else {
+                    Vec3::zeros()
+                };
+                let mean = sum / n2;
+                let t = host_mass * (sum2 / n2 - 2.0 * u.dot(&mean) + u.norm_squared()) / 3.0;
+                (u, t)
+            }
         };
-        let t2 = host_mass * (sum2 / n2 - u.norm_squared()) / 3.0;
         let lambda = if t2 > 0.0 && t2.is_finite() {
             1.0 / t2.sqrt()
         } else {
@@ -172,6 +224,9 @@ impl Gas {
         };
         let s2 = fix(&mut self.host);
         fix(&mut self.impurity);
+        self.others.iter_mut().for_each(|p| {
+            fix(p);
+        });
         self.ln_scale += lambda.ln();
         (lambda, host_mass * s2 / n2 / 3.0)
     }

@@ -101,6 +101,22 @@ impl HostKernel {
         }
     }
 
+    /// Kernel for the pairs of a back-reacting species with itself (pair 11 of a mixture,
+    /// dsmc.md eq. 8.2): `n` particles of `sp` at number density `density` (units of n2),
+    /// `Lambda11 / G11 = c pi sigma1^2 n density / 2`, the same form as eq. 2.7.
+    pub fn self_pairs(
+        sp: &crate::model::Species,
+        pair: &crate::model::PairCoefficients,
+        n: usize,
+        density: f64,
+        c: f64,
+    ) -> Self {
+        HostKernel {
+            rule: PairRule::new(sp, sp, pair),
+            rate_per_bound: c * PI * sp.sigma * sp.sigma * n as f64 * density / 2.0,
+        }
+    }
+
     /// Bound on host relative speeds: `G22 = 2 vmax2` (eq. 2.3).
     #[inline]
     pub fn bound(host: &Particles) -> f64 {
@@ -386,6 +402,74 @@ impl TracerKernel {
             }
         }
         imp.vmax2 = vmax1;
+        *budget = b;
+        tally.candidates += cand;
+        tally.accepted += acc;
+    }
+}
+
+impl TracerKernel {
+    /// [`TracerKernel::advance`] for a back-reacting species (dsmc.md eq. 8.2): both partners
+    /// recoil, so the host's speed bound follows too and `G12 = vmax1 + vmax2` is kept valid
+    /// after every collision. The same candidate rate (eq. 2.8 with `V = N2`: per host, the
+    /// rate `n1 pi sigma12^2 |g|`, `n1 = N1/N2`).
+    #[inline(never)]
+    pub fn advance_coupled<S: Selector>(
+        &self,
+        imp: &mut Particles,
+        host: &mut Particles,
+        rng: &mut FastRng,
+        budget: &mut f64,
+        dt: f64,
+        tally: &mut Tally,
+    ) {
+        let (n1, n2) = tracer_counts(imp, host, "TracerKernel::advance_coupled");
+        if n1 == 0 {
+            return;
+        }
+        let (v1, w1) = (&mut imp.v[..], &mut imp.omega[..]);
+        let (v2, w2) = (&mut host.v[..], &mut host.omega[..]);
+        let (mut vmax1, mut vmax2) = (imp.vmax2, host.vmax2);
+        let mut g_b = vmax1.sqrt() + vmax2.sqrt();
+        let mut g_b2 = g_b * g_b;
+        let mut step = 1.0 / (self.rate_per_bound * g_b);
+        let mut b = *budget + dt;
+        let (mut cand, mut acc) = (0u64, 0u64);
+        while b > 0.0 {
+            b -= step;
+            cand += 1;
+            let (i, j) = rng.two_indices(n1, n2);
+            // SAFETY: two_indices returns i < n1 = v1.len() = w1.len(), j < n2 = v2.len() = w2.len().
+            let g = unsafe { v1.get_unchecked(i) - v2.get_unchecked(j) };
+            if let Some((sm, sr)) = S::select(rng, &g, g_b, g_b2) {
+                // SAFETY: the same i < n1, j < n2 as for `g` just above.
+                unsafe {
+                    let (mut vi, mut wi, mut vj, mut wj) = (
+                        *v1.get_unchecked(i),
+                        *w1.get_unchecked(i),
+                        *v2.get_unchecked(j),
+                        *w2.get_unchecked(j),
+                    );
+                    self.rule
+                        .collide_scaled(&sm, sr, &mut vi, &mut wi, &mut vj, &mut wj);
+                    *v1.get_unchecked_mut(i) = vi;
+                    *w1.get_unchecked_mut(i) = wi;
+                    *v2.get_unchecked_mut(j) = vj;
+                    *w2.get_unchecked_mut(j) = wj;
+                    acc += 1;
+                    let (mi, mj) = (vi.norm_squared(), vj.norm_squared());
+                    if mi > vmax1 || mj > vmax2 {
+                        vmax1 = vmax1.max(mi);
+                        vmax2 = vmax2.max(mj);
+                        g_b = vmax1.sqrt() + vmax2.sqrt();
+                        g_b2 = g_b * g_b;
+                        step = 1.0 / (self.rate_per_bound * g_b);
+                    }
+                }
+            }
+        }
+        imp.vmax2 = vmax1;
+        host.vmax2 = vmax2;
         *budget = b;
         tally.candidates += cand;
         tally.accepted += acc;

@@ -35,17 +35,21 @@ mod replica;
 mod report;
 mod rng;
 mod settings;
+mod species;
 
 pub use classes::{SpeedClasses, CLASSES, THRESHOLDS};
 pub use gas::{Gas, Particles};
 pub use kernel::{ClassKernel, HostKernel, Ntc, Selector, Sphere, Tally, TracerKernel};
 pub use replica::{
-    continue_replica, run_replica, sample_count, Carry, IntervalRates, ReplicaOptions, ReplicaRun,
-    MAINTENANCE_INTERVAL,
+    continue_replica, continue_species, run_replica, sample_count, species_view, Carry,
+    IntervalRates, ReplicaOptions, ReplicaRun, SpeciesTrack, MAINTENANCE_INTERVAL,
 };
-pub use report::{CollisionFrequencies, CumulantEstimates, DsmcReport, SpeciesCumulants, Stopped};
+pub use report::{
+    CollisionFrequencies, CumulantEstimates, DsmcReport, MixtureResults, SpeciesCumulants, Stopped,
+};
 pub use rng::{replica_seed, splitmix64, FastRng};
 pub use settings::{DsmcSettings, InitialState, Selection};
+pub use species::SpeciesSet;
 
 use crate::model::ImpurityProblem;
 use crate::{Error, Result};
@@ -110,6 +114,49 @@ pub fn initial_state(
     }
 }
 
+/// The initial state of every species of `set` (dsmc.md §3.2, §8): given ratios apply to
+/// every species; `--initial theory` takes each tracer species' Maxwellian HCS ratios, and the
+/// mixture theory's physical branch for a back-reacting species (at the run's own
+/// `x1 = N1/(N1 + N2)`). The host's theta is common to all.
+pub fn initial_states(
+    set: &SpeciesSet,
+    settings: &DsmcSettings,
+    opts: &RunOptions,
+) -> Result<Vec<InitialState>> {
+    let explicit = opts.initial.or(settings.initial);
+    let Some(x1) = set
+        .back_reacting()
+        .then(|| mixture::concentration_of(settings.hosts, settings.impurities))
+    else {
+        return set
+            .problems
+            .iter()
+            .map(|p| initial_state(p, settings, opts))
+            .collect();
+    };
+    if explicit.is_some() || !settings.initial_theory {
+        return Ok(vec![explicit.unwrap_or_default()]);
+    }
+    let m = set
+        .mixture_at(x1)
+        .expect("a back-reacting species has a mixture problem");
+    let hcs = crate::theory::mixture::mixture_hcs(&m);
+    match hcs.physical_branch() {
+        Some(b) if [b.theta, b.tau_tr, b.tau_rot].iter().all(|x| x.is_finite() && *x > 0.0) => {
+            Ok(vec![InitialState {
+                theta: b.theta,
+                tau_tr: b.tau_tr,
+                tau_rot: b.tau_rot,
+            }])
+        }
+        _ => Err(Error::invalid(
+            "initial",
+            "theory",
+            "ratios THETA,TAU_TR,TAU_ROT: the mixture theory has no physical HCS here",
+        )),
+    }
+}
+
 /// Samples of the first chunk of an `until_stationary` run (dsmc.md §5.1): 100 collisions per
 /// particle, at least 64 samples.
 fn first_chunk(settings: &DsmcSettings) -> usize {
@@ -143,9 +190,9 @@ pub fn simulate(
 
 /// The chunk schedule and replicas of a run, fresh or from a checkpoint.
 fn begin(
-    problem: &ImpurityProblem,
+    set: &SpeciesSet,
     settings: &DsmcSettings,
-    init: &InitialState,
+    inits: &[InitialState],
     ck: &Checkpointing,
 ) -> Result<(usize, Vec<Option<ReplicaRun>>)> {
     let n_cap = sample_count(settings);
@@ -157,7 +204,7 @@ fn begin(
         };
         return Ok((upto, (0..settings.replicas).map(|_| None).collect()));
     };
-    let c = checkpoint::load(path, problem, settings, init)?;
+    let c = checkpoint::load(path, set, settings, inits)?;
     let done = c.runs.iter().map(|r| r.series.len() - 1).max().unwrap_or(0);
     if done > n_cap {
         return Err(Error::invalid(
@@ -182,9 +229,9 @@ fn begin(
 /// one (dsmc.md §5.2: a paused replica continues with the same numbers).
 #[allow(clippy::too_many_arguments)]
 fn run_chunk(
-    problem: &ImpurityProblem,
+    set: &SpeciesSet,
     settings: &DsmcSettings,
-    init: &InitialState,
+    inits: &[InitialState],
     ck: &Checkpointing,
     header: &checkpoint::Header,
     tick: &(dyn Fn() + Sync),
@@ -204,7 +251,7 @@ fn run_chunk(
             .into_par_iter()
             .enumerate()
             .map(|(r, prev)| {
-                continue_replica(problem, settings, init, r, &ropts, tick, prev, header.upto)
+                continue_species(set, settings, inits, r, &ropts, tick, prev, header.upto)
             })
             .collect();
         let stopped = done.iter().any(|r| r.interrupted || r.failure.is_some());
@@ -219,16 +266,30 @@ fn run_chunk(
     }
 }
 
-/// The chunk's report says whether to stop; `None`: run the next chunk.
-fn verdict(mut report: DsmcReport, settings: &DsmcSettings, upto: usize) -> Option<DsmcReport> {
-    if report.interrupted || !settings.until_stationary {
-        return Some(report);
+/// The chunk's reports (one per species) say whether to stop; `None`: run the next chunk.
+/// The run goes on until every species has converged, or the cap (dsmc.md eq. 8.5); a
+/// species that has converged keeps being sampled and is reported `stationary`.
+fn verdict(
+    mut reports: Vec<DsmcReport>,
+    settings: &DsmcSettings,
+    upto: usize,
+) -> Option<Vec<DsmcReport>> {
+    if reports.iter().any(|r| r.interrupted) || !settings.until_stationary {
+        return Some(reports);
     }
-    if converged(&report, settings.target_stderr, settings.impurities > 0) {
-        report.stopped = Stopped::Stationary;
-        return Some(report);
+    let ok: Vec<bool> = reports
+        .iter()
+        .map(|r| converged(r, settings.target_stderr, settings.impurities > 0))
+        .collect();
+    let all = ok.iter().all(|x| *x);
+    if !all && upto < sample_count(settings) {
+        return None;
     }
-    if upto >= sample_count(settings) {
+    for (report, ok) in reports.iter_mut().zip(ok) {
+        if ok {
+            report.stopped = Stopped::Stationary;
+            continue;
+        }
         report.stopped = Stopped::Cap;
         if report.stationary {
             report.nonstationary.push(format!(
@@ -237,9 +298,45 @@ fn verdict(mut report: DsmcReport, settings: &DsmcSettings, upto: usize) -> Opti
             ));
         }
         report.stationary = false;
-        return Some(report);
     }
-    None
+    Some(reports)
+}
+
+/// One report per species of the replicas `done` (dsmc.md eq. 8.4): species `k` analysed as
+/// the tracer limit of its own view; a mixture's report carries its own results too.
+fn reports(
+    set: &SpeciesSet,
+    settings: &DsmcSettings,
+    done: &[ReplicaRun],
+    keep_series: bool,
+) -> Vec<DsmcReport> {
+    let one = |runs: &[ReplicaRun]| {
+        report::build(
+            runs,
+            settings.impurities,
+            settings.sample_interval,
+            keep_series,
+            0.0,
+        )
+    };
+    if set.len() == 1 {
+        let mut r = one(done);
+        if set.back_reacting() {
+            r.mixture = Some(report::mixture_results(
+                done,
+                settings.hosts,
+                settings.impurities,
+                settings.sample_interval,
+            ));
+        }
+        return vec![r];
+    }
+    (0..set.len())
+        .map(|k| {
+            let views: Vec<ReplicaRun> = done.iter().map(|r| species_view(r, k)).collect();
+            one(&views)
+        })
+        .collect()
 }
 
 /// [`simulate`] with checkpoints (dsmc.md §5.2): `ck.resume` continues a stored run (the same
@@ -252,7 +349,32 @@ pub fn simulate_checkpointed(
     opts: &RunOptions,
     ck: &Checkpointing,
 ) -> Result<DsmcReport> {
+    let mut r = simulate_species(&SpeciesSet::tracer(problem), settings, opts, ck)?;
+    Ok(r.remove(0))
+}
+
+/// The one driver (dsmc.md §8): the host with every species of `set` (one-sided tracers, or
+/// one back-reacting species), in chunks until every species passes its verdict with
+/// `settings.until_stationary`, with checkpoints as [`simulate_checkpointed`]. One report per
+/// species, each with the keys of the tracer limit; `settings.impurities` particles of each.
+///
+/// Errors: as [`simulate`]; a mixture needs at least 2 particles of species 1 and refuses
+/// `--selection classes` (the class tables do not follow 12 collisions).
+pub fn simulate_species(
+    set: &SpeciesSet,
+    settings: &DsmcSettings,
+    opts: &RunOptions,
+    ck: &Checkpointing,
+) -> Result<Vec<DsmcReport>> {
     settings.validate()?;
+    set.validate()?;
+    if set.len() > 1 {
+        DsmcSettings {
+            impurities: settings.impurities * set.len(),
+            ..settings.clone()
+        }
+        .validate()?;
+    }
     if (ck.checkpoint.is_some() || ck.resume.is_some()) && settings.selection == Selection::Classes
     {
         return Err(Error::invalid(
@@ -261,11 +383,29 @@ pub fn simulate_checkpointed(
             "ntc or sphere with --checkpoint/--resume (the speed-class tables are not stored)",
         ));
     }
-    let init = initial_state(problem, settings, opts)?;
-    init.validate()?;
+    if set.back_reacting() {
+        if settings.selection == Selection::Classes {
+            return Err(Error::invalid(
+                "--selection",
+                "classes",
+                "ntc or sphere with --concentration (the speed classes of the hosts do not follow their 12 collisions)",
+            ));
+        }
+        if settings.impurities < 2 {
+            return Err(Error::invalid(
+                "impurities",
+                settings.impurities,
+                "at least 2 particles of species 1 in a mixture (11 pairs)",
+            ));
+        }
+    }
+    let inits = initial_states(set, settings, opts)?;
+    for i in &inits {
+        i.validate()?;
+    }
     let t0 = Instant::now();
     let n_cap = sample_count(settings);
-    let (mut upto, mut runs) = begin(problem, settings, &init, ck)?;
+    let (mut upto, mut runs) = begin(set, settings, &inits, ck)?;
     let pb = crate::io::progress_bar((settings.replicas * n_cap) as u64, "dsmc", opts.quiet);
     pb.set_position(
         runs.iter()
@@ -274,21 +414,15 @@ pub fn simulate_checkpointed(
             .sum(),
     );
     let tick = || pb.inc(1);
-    let mut header = checkpoint::Header {
-        version: env!("CARGO_PKG_VERSION").into(),
-        problem: *problem,
-        settings: settings.clone(),
-        initial: init,
-        upto,
-    };
+    let mut header = checkpoint::Header::new(set, settings, &inits, upto);
     let mut last_ckpt = Instant::now();
     let mut saves = crate::counters::Counters::default();
-    let (report, done) = loop {
+    let (reports, done) = loop {
         header.upto = upto;
         let done = run_chunk(
-            problem,
+            set,
             settings,
-            &init,
+            &inits,
             ck,
             &header,
             &tick,
@@ -304,25 +438,24 @@ pub fn simulate_checkpointed(
             pb.finish_and_clear();
             return Err(Error::Simulation(format!("replica {r}: {msg}")));
         }
-        let report = report::build(
-            &done,
-            settings.impurities,
-            settings.sample_interval,
-            opts.keep_series,
-            0.0,
-        );
-        if let Some(report) = verdict(report, settings, upto) {
-            break (report, done);
+        let reports = reports(set, settings, &done, opts.keep_series);
+        if let Some(reports) = verdict(reports, settings, upto) {
+            break (reports, done);
         }
         upto = ((upto as f64 * CHUNK_GROWTH).ceil() as usize).min(n_cap);
         runs = done.into_iter().map(Some).collect();
     };
     pb.finish_and_clear();
-    let mut report = report;
+    let mut reports = reports;
     if let Some((path, _)) = &ck.checkpoint {
         saves.time("checkpoint", || checkpoint::save(path, &header, &done))?;
-        report.timings.merge(&saves);
+        for r in &mut reports {
+            r.timings.merge(&saves);
+        }
     }
-    report.wall_seconds = t0.elapsed().as_secs_f64();
-    Ok(report)
+    let wall = t0.elapsed().as_secs_f64();
+    for r in &mut reports {
+        r.wall_seconds = wall;
+    }
+    Ok(reports)
 }

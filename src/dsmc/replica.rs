@@ -7,6 +7,7 @@ use super::gas::Gas;
 use super::kernel::{ClassKernel, HostKernel, Ntc, Selector, Sphere, Tally, TracerKernel};
 use super::rng::{replica_seed, FastRng};
 use super::settings::{DsmcSettings, InitialState, Selection};
+use super::species::SpeciesSet;
 use crate::collision::Vec3;
 use crate::counters::Counters;
 use crate::model::ImpurityProblem;
@@ -72,8 +73,12 @@ pub struct ReplicaRun {
     pub rates: Vec<IntervalRates>,
     /// Host-host candidates and collisions.
     pub host: Tally,
-    /// Tracer-host candidates and collisions.
+    /// Tracer-host candidates and collisions (species 0; pair 12 of a mixture).
     pub tracer: Tally,
+    /// The samples, rates and tallies of the further tracer species (dsmc.md eq. 8.4).
+    pub others: Vec<SpeciesTrack>,
+    /// Collisions of a back-reacting species with itself (pair 11 of a mixture, eq. 8.2).
+    pub self_pairs: Tally,
     /// Where the time went.
     pub counters: Counters,
     /// Stopped by an interruption request.
@@ -88,6 +93,18 @@ pub struct ReplicaRun {
     pub hosts: usize,
     /// State to continue from ([`continue_replica`]); dropped by [`ReplicaRun::finish`].
     pub(super) carry: Option<Box<Carry>>,
+}
+
+/// What a further tracer species (species `k >= 1`) of a replica produced (dsmc.md eq. 8.4):
+/// its moments at every sample, its collision frequency over every interval, its tally.
+#[derive(Debug, Clone, Default)]
+pub struct SpeciesTrack {
+    /// Moments at each sample (the first at t = 0), as `Observation::impurity` of species 0.
+    pub moments: Vec<SpeciesMoments>,
+    /// Collisions per particle of the species per unit time over each interval (eq. 3.6).
+    pub nu: Vec<f64>,
+    /// Its candidates and collisions with the host.
+    pub tally: Tally,
 }
 
 /// Number of samples after t = 0 of a run with these settings.
@@ -108,6 +125,46 @@ pub fn run_replica(
     continue_replica(problem, settings, init, r, opts, on_sample, None, n).finish()
 }
 
+/// Species `k` of a replica as a replica of the tracer limit (dsmc.md eq. 8.4): the host's
+/// samples with species `k`'s moments, rates and tally in the impurity's place (no state).
+/// `k = 0` is the replica's own first species.
+pub fn species_view(run: &ReplicaRun, k: usize) -> ReplicaRun {
+    let (series, rates, tracer) = match k.checked_sub(1).map(|j| &run.others[j]) {
+        None => (run.series.clone(), run.rates.clone(), run.tracer),
+        Some(t) => (
+            run.series
+                .iter()
+                .zip(&t.moments)
+                .map(|(o, m)| Observation { impurity: *m, ..*o })
+                .collect(),
+            run.rates
+                .iter()
+                .zip(&t.nu)
+                .map(|(x, nu)| IntervalRates {
+                    nu_impurity: *nu,
+                    ..*x
+                })
+                .collect(),
+            t.tally,
+        ),
+    };
+    ReplicaRun {
+        series,
+        rates,
+        host: run.host,
+        tracer,
+        others: Vec::new(),
+        self_pairs: run.self_pairs,
+        counters: run.counters.clone(),
+        interrupted: run.interrupted,
+        paused: run.paused,
+        failure: run.failure.clone(),
+        states: None,
+        hosts: run.hosts,
+        carry: None,
+    }
+}
+
 impl ReplicaRun {
     /// Drop the state kept to continue the run (frees the particles).
     pub fn finish(mut self) -> ReplicaRun {
@@ -116,8 +173,12 @@ impl ReplicaRun {
     }
 }
 
-/// One sample, and the exact speed bounds `max |v|^2` of hosts and tracers from the same pass.
-fn measure(problem: &ImpurityProblem, gas: &Gas, time: f64) -> (Observation, f64, f64) {
+/// One sample, and the exact speed bounds `max |v|^2` of hosts and tracers from the same pass;
+/// the further species' moments and bounds.
+type Measured = (Observation, f64, f64, Vec<(SpeciesMoments, f64)>);
+
+fn measure(set: &SpeciesSet, gas: &Gas, time: f64) -> Measured {
+    let problem = set.first();
     let z = Vec3::zeros();
     let (host, host_vmax2) = SpeciesMoments::measure_with_max(
         problem.host.mass,
@@ -139,13 +200,30 @@ fn measure(problem: &ImpurityProblem, gas: &Gas, time: f64) -> (Observation, f64
         impurity,
         ln_scale: gas.ln_scale,
     };
-    (obs, host_vmax2, impurity_vmax2)
+    let others = gas
+        .others
+        .iter()
+        .zip(&set.problems[1..])
+        .map(|(g, p)| {
+            SpeciesMoments::measure_with_max(
+                p.impurity.mass,
+                p.impurity.inertia(),
+                &g.v,
+                &g.omega,
+                &z,
+            )
+        })
+        .collect();
+    (obs, host_vmax2, impurity_vmax2, others)
 }
 
-fn finite(o: &Observation) -> bool {
+fn finite_species(m: &SpeciesMoments) -> bool {
+    m.n == 0 || (m.t_tr.is_finite() && m.t_rot.is_finite())
+}
+
+fn finite(o: &Observation, others: &[(SpeciesMoments, f64)]) -> bool {
     let h = o.host.t_tr.is_finite() && o.host.t_rot.is_finite() && o.host.t_tr > 0.0;
-    let i = o.impurity.n == 0 || (o.impurity.t_tr.is_finite() && o.impurity.t_rot.is_finite());
-    h && i
+    h && finite_species(&o.impurity) && others.iter().all(|(m, _)| finite_species(m))
 }
 
 /// Rates over an interval of physical length `dt` in which T2tr went from `t0` to `t1`, with
@@ -177,11 +255,17 @@ pub const RESCALE_ABOVE: f64 = 2.0;
 /// the velocity scale; cumulants are invariant) and add `ln sqrt(phi2)` to its `ln_scale`.
 fn scaled(mut o: Observation, phi2: f64) -> Observation {
     for m in [&mut o.host, &mut o.impurity] {
-        m.t_tr *= phi2;
-        m.t_rot *= phi2;
+        *m = scaled_moments(*m, phi2);
     }
     o.ln_scale += 0.5 * phi2.ln();
     o
+}
+
+/// The temperatures of `m` multiplied by `phi2` (eq. 3.7).
+fn scaled_moments(mut m: SpeciesMoments, phi2: f64) -> SpeciesMoments {
+    m.t_tr *= phi2;
+    m.t_rot *= phi2;
+    m
 }
 
 /// Collisions per host particle between two maintenance passes inside a sampling interval
@@ -200,6 +284,12 @@ pub struct Carry {
     /// Carried time budgets of hosts and tracers.
     pub(super) hb: f64,
     pub(super) tb: f64,
+    /// Carried time budgets of the further tracer species (eq. 8.4) and of the 11 pairs of a
+    /// back-reacting species (eq. 8.2).
+    pub(super) others_tb: Vec<f64>,
+    pub(super) sb: f64,
+    /// Collisions of the further species at the last sample.
+    pub(super) prev_others: Vec<u64>,
     /// Stored T2tr at the last sample, and the virtual factor (eq. 3.7).
     pub(super) t0: f64,
     pub(super) phi2: f64,
@@ -243,32 +333,57 @@ pub fn continue_replica(
     prev: Option<ReplicaRun>,
     upto: usize,
 ) -> ReplicaRun {
+    let set = SpeciesSet::tracer(problem);
+    continue_species(
+        &set,
+        settings,
+        std::slice::from_ref(init),
+        r,
+        opts,
+        on_sample,
+        prev,
+        upto,
+    )
+}
+
+/// [`continue_replica`] for any species set (dsmc.md §8): `inits[k]` is species `k`'s initial
+/// state (the host's `theta` is `inits[0].theta`).
+#[allow(clippy::too_many_arguments)]
+pub fn continue_species(
+    set: &SpeciesSet,
+    settings: &DsmcSettings,
+    inits: &[InitialState],
+    r: usize,
+    opts: &ReplicaOptions,
+    on_sample: &(dyn Fn() + Sync),
+    prev: Option<ReplicaRun>,
+    upto: usize,
+) -> ReplicaRun {
+    assert_eq!(inits.len(), set.len(), "one initial state per species");
     match settings.selection {
-        Selection::Classes => run::<Ntc>(
-            problem, settings, init, r, opts, on_sample, true, prev, upto,
-        ),
-        Selection::Ntc => run::<Ntc>(
-            problem, settings, init, r, opts, on_sample, false, prev, upto,
-        ),
-        Selection::Sphere => run::<Sphere>(
-            problem, settings, init, r, opts, on_sample, false, prev, upto,
-        ),
+        Selection::Classes => run::<Ntc>(set, settings, inits, r, opts, on_sample, true, prev, upto),
+        Selection::Ntc => run::<Ntc>(set, settings, inits, r, opts, on_sample, false, prev, upto),
+        Selection::Sphere => {
+            run::<Sphere>(set, settings, inits, r, opts, on_sample, false, prev, upto)
+        }
     }
 }
 
 /// A fresh replica `r` at t = 0: Maxwellian gas from `replica_seed(seed, r)` (eq. 4.1), the
 /// first sample taken.
 fn start(
-    problem: &ImpurityProblem,
+    set: &SpeciesSet,
     settings: &DsmcSettings,
-    init: &InitialState,
+    inits: &[InitialState],
     r: usize,
     opts: &ReplicaOptions,
     use_classes: bool,
 ) -> ReplicaRun {
+    let problem = set.first();
     let (n2, n1) = (settings.hosts, settings.impurities);
     let mut rng = FastRng::new(replica_seed(settings.seed, r));
-    let gas = Gas::new(
+    let init = &inits[0];
+    let mut gas = Gas::new(
         &problem.host,
         &problem.impurity,
         n2,
@@ -277,13 +392,25 @@ fn start(
         opts.remove_drift,
         &mut rng,
     );
+    for (p, i) in set.problems[1..].iter().zip(&inits[1..]) {
+        gas.add_species(&p.impurity, n1, init.theta, i, opts.remove_drift, &mut rng);
+    }
     let classes = use_classes.then(|| SpeedClasses::new(&gas.host.v));
-    let first = measure(problem, &gas, 0.0).0;
+    let (first, _, _, more) = measure(set, &gas, 0.0);
+    let k = set.len() - 1;
     ReplicaRun {
         series: vec![first],
         rates: Vec::new(),
         host: Tally::default(),
         tracer: Tally::default(),
+        others: more
+            .into_iter()
+            .map(|(m, _)| SpeciesTrack {
+                moments: vec![m],
+                ..Default::default()
+            })
+            .collect(),
+        self_pairs: Tally::default(),
         counters: Counters::default(),
         interrupted: false,
         paused: false,
@@ -297,6 +424,9 @@ fn start(
             classes,
             hb: 0.0,
             tb: 0.0,
+            others_tb: vec![0.0; k],
+            sb: 0.0,
+            prev_others: vec![0; k],
             phi2: 1.0,
             prev_host: 0,
             prev_tracer: 0,
@@ -328,9 +458,14 @@ enum IntervalEnd {
 struct Stepper<'a> {
     problem: &'a ImpurityProblem,
     opts: &'a ReplicaOptions,
+    set: &'a SpeciesSet,
     hk: HostKernel,
     ck: ClassKernel,
     tk: TracerKernel,
+    /// Kernels of the further tracer species (eq. 8.4).
+    tks: Vec<TracerKernel>,
+    /// A back-reacting species 1 (eq. 8.2): its 11 kernel and its mass.
+    coupled: Option<(HostKernel, f64)>,
     /// The paired kernels implement NTC selection (eq. 2.16); the sphere scheme runs
     /// sequentially.
     paired: bool,
@@ -342,6 +477,60 @@ struct Stepper<'a> {
 }
 
 impl Stepper<'_> {
+    /// Every species but the host for time `h`: each tracer species against the frozen host,
+    /// or the 12 and 11 pairs of a back-reacting species (in the order 12, 11 on the first
+    /// half step and 11, 12 on the second, so the step stays symmetric, eq. 8.3).
+    fn species_step<S: Selector>(&self, c: &mut Carry, h: f64, run: &mut ReplicaRun, first: bool) {
+        if let Some((k11, _)) = &self.coupled {
+            let coupled = |c: &mut Carry, run: &mut ReplicaRun| {
+                self.tk.advance_coupled::<S>(
+                    &mut c.gas.impurity,
+                    &mut c.gas.host,
+                    &mut c.rng,
+                    &mut c.tb,
+                    h,
+                    &mut run.tracer,
+                )
+            };
+            let own = |c: &mut Carry, run: &mut ReplicaRun| {
+                if self.paired {
+                    k11.advance_paired(
+                        &mut c.gas.impurity,
+                        &mut c.rng,
+                        &mut c.sb,
+                        h,
+                        &mut run.self_pairs,
+                    )
+                } else {
+                    k11.advance::<S>(
+                        &mut c.gas.impurity,
+                        &mut c.rng,
+                        &mut c.sb,
+                        h,
+                        &mut run.self_pairs,
+                    )
+                }
+            };
+            if first {
+                coupled(c, run);
+                own(c, run);
+            } else {
+                own(c, run);
+                coupled(c, run);
+            }
+            return;
+        }
+        self.tracer_step::<S>(c, h, &mut run.tracer);
+        for (k, tk) in self.tks.iter().enumerate() {
+            let (p, b, t) = (&mut c.gas.others[k], &mut c.others_tb[k], &mut run.others[k].tally);
+            if self.paired {
+                tk.advance_paired(p, &c.gas.host, &mut c.rng, b, h, t)
+            } else {
+                tk.advance::<S>(p, &c.gas.host, &mut c.rng, b, h, t)
+            }
+        }
+    }
+
     fn tracer_step<S: Selector>(&self, c: &mut Carry, h: f64, t: &mut Tally) {
         if self.paired {
             self.tk.advance_paired(
@@ -366,21 +555,16 @@ impl Stepper<'_> {
 
     /// One Strang-split step: tracers for half the step, hosts, tracers again. Returns the
     /// step's physical length.
-    fn step<S: Selector>(
-        &self,
-        c: &mut Carry,
-        host: &mut Tally,
-        tracer: &mut Tally,
-        tm: &mut Times,
-    ) -> f64 {
+    fn step<S: Selector>(&self, c: &mut Carry, run: &mut ReplicaRun, tm: &mut Times) -> f64 {
         let rate = match &c.classes {
             Some(cl) => self.ck.rate(cl),
             None => self.hk.rate_per_bound * HostKernel::bound(&c.gas.host),
         };
         let dt = self.chunk / rate;
         let a = Instant::now();
-        self.tracer_step::<S>(c, 0.5 * dt, tracer);
+        self.species_step::<S>(c, 0.5 * dt, run, true);
         let b = Instant::now();
+        let host = &mut run.host;
         match c.classes.as_mut() {
             Some(cl) => self
                 .ck
@@ -394,7 +578,7 @@ impl Stepper<'_> {
                 .advance::<S>(&mut c.gas.host, &mut c.rng, &mut c.hb, dt, host),
         }
         let cc = Instant::now();
-        self.tracer_step::<S>(c, 0.5 * dt, tracer);
+        self.species_step::<S>(c, 0.5 * dt, run, false);
         let d = Instant::now();
         tm.tracer += (b - a).as_secs_f64() + (d - cc).as_secs_f64();
         tm.host += (cc - b).as_secs_f64();
@@ -405,28 +589,41 @@ impl Stepper<'_> {
     /// left `[RESCALE_BELOW, RESCALE_ABOVE]`, inside long intervals. False on a degenerate
     /// state (the sample that follows reports it).
     fn maintain(&self, c: &mut Carry, p: &mut Pending) -> bool {
-        let (obs, hv, iv) = measure(self.problem, &c.gas, 0.0);
-        if !finite(&obs) {
+        let (obs, hv, iv, more) = measure(self.set, &c.gas, 0.0);
+        if !finite(&obs, &more) {
             return false;
         }
         if (RESCALE_BELOW..=RESCALE_ABOVE).contains(&obs.host.t_tr) {
             c.gas.host.vmax2 = hv;
             c.gas.impurity.vmax2 = iv;
+            for (g, (_, v)) in c.gas.others.iter_mut().zip(&more) {
+                g.vmax2 = *v;
+            }
             if let Some(cl) = c.classes.as_mut() {
                 cl.set_vmax2(c.gas.host.vmax2);
             }
         } else {
-            let (lambda, _) = c
-                .gas
-                .rescale(self.problem.host.mass, self.opts.remove_drift);
+            let lambda = self.rescale(c).0;
             p.lam *= lambda;
-            c.hb /= lambda;
-            c.tb /= lambda;
-            if let Some(cl) = c.classes.as_mut() {
-                cl.sort(&c.gas.host.v);
-            }
         }
         true
+    }
+
+    /// The real rescaling (eqs. 3.2-3.3, 8.3) and the carried budgets with it: rates scale with
+    /// lambda, carried physical times with 1/lambda. Returns `(lambda, T2tr after)`.
+    fn rescale(&self, c: &mut Carry) -> (f64, f64) {
+        let coupled_mass = self.coupled.as_ref().map(|(_, m)| *m);
+        let (lambda, t_after) =
+            c.gas
+                .rescale(self.problem.host.mass, coupled_mass, self.opts.remove_drift);
+        c.hb /= lambda;
+        c.tb /= lambda;
+        c.sb /= lambda;
+        c.others_tb.iter_mut().for_each(|b| *b /= lambda);
+        if let Some(cl) = c.classes.as_mut() {
+            cl.sort(&c.gas.host.v);
+        }
+        (lambda, t_after)
     }
 
     /// Steps until `target` host collisions (sample `k`'s), continuing `carry.pending` if the
@@ -438,19 +635,18 @@ impl Stepper<'_> {
         target: u64,
         tm: &mut Times,
     ) -> IntervalEnd {
-        let (host, tracer) = (&mut run.host, &mut run.tracer);
         let mut p = c.pending.take().unwrap_or(Pending {
             dt_interval: 0.0,
             lam: 1.0,
-            next_maintenance: host.accepted + self.maintain_every,
+            next_maintenance: run.host.accepted + self.maintain_every,
         });
-        while host.accepted < target {
-            let dt = self.step::<S>(c, host, tracer, tm);
+        while run.host.accepted < target {
+            let dt = self.step::<S>(c, run, tm);
             p.dt_interval += dt * p.lam;
             c.steps += 1;
-            if host.accepted >= p.next_maintenance && host.accepted < target {
+            if run.host.accepted >= p.next_maintenance && run.host.accepted < target {
                 let a = Instant::now();
-                p.next_maintenance = host.accepted + self.maintain_every;
+                p.next_maintenance = run.host.accepted + self.maintain_every;
                 let ok = self.maintain(c, &mut p);
                 tm.rescale += a.elapsed().as_secs_f64();
                 if !ok {
@@ -475,10 +671,10 @@ impl Stepper<'_> {
     fn sample(&self, run: &mut ReplicaRun, c: &mut Carry, n1: usize, tm: &mut Times) -> bool {
         let p = c.pending.take().expect("an interval to end");
         let a = Instant::now();
-        let (obs, host_vmax2, impurity_vmax2) =
-            measure(self.problem, &c.gas, run.host.accepted as f64 / self.half);
+        let (obs, host_vmax2, impurity_vmax2, more) =
+            measure(self.set, &c.gas, run.host.accepted as f64 / self.half);
         tm.measure += a.elapsed().as_secs_f64();
-        if !finite(&obs) {
+        if !finite(&obs, &more) {
             run.failure = Some(format!(
                 "degenerate state at t = {:.3} collisions per particle (T2tr = {}, T2rot = {}, T1tr = {}, T1rot = {})",
                 obs.time, obs.host.t_tr, obs.host.t_rot, obs.impurity.t_tr, obs.impurity.t_rot
@@ -502,6 +698,13 @@ impl Stepper<'_> {
             ds1,
         ));
         run.series.push(scaled(obs, c.phi2 / l2));
+        for (k, (t, (m, _))) in run.others.iter_mut().zip(&more).enumerate() {
+            let ds_k = (t.tally.accepted - c.prev_others[k]) as f64 / n1 as f64;
+            let r = interval_rates(obs.time, c.t0, t1 / l2, p.dt_interval, ds, ds_k);
+            t.nu.push(r.nu_impurity);
+            t.moments.push(scaled_moments(*m, c.phi2 / l2));
+            c.prev_others[k] = t.tally.accepted;
+        }
         c.prev_host = run.host.accepted;
         c.prev_tracer = run.tracer.accepted;
         let a = Instant::now();
@@ -513,21 +716,16 @@ impl Stepper<'_> {
             c.phi2 = 1.0 / t1;
             c.gas.host.vmax2 = host_vmax2;
             c.gas.impurity.vmax2 = impurity_vmax2;
+            for (g, (_, v)) in c.gas.others.iter_mut().zip(&more) {
+                g.vmax2 = *v;
+            }
             if let Some(cl) = c.classes.as_mut() {
                 cl.set_vmax2(c.gas.host.vmax2);
             }
         } else {
-            let (lambda, t_after) = c
-                .gas
-                .rescale(self.problem.host.mass, self.opts.remove_drift);
+            let (_, t_after) = self.rescale(c);
             c.t0 = t_after;
             c.phi2 = 1.0 / t_after;
-            // carried budgets are physical times: rates scale with lambda, times with 1/lambda
-            c.hb /= lambda;
-            c.tb /= lambda;
-            if let Some(cl) = c.classes.as_mut() {
-                cl.sort(&c.gas.host.v);
-            }
         }
         tm.rescale += a.elapsed().as_secs_f64();
         true
@@ -536,9 +734,9 @@ impl Stepper<'_> {
 
 #[allow(clippy::too_many_arguments)]
 fn run<S: Selector>(
-    problem: &ImpurityProblem,
+    set: &SpeciesSet,
     settings: &DsmcSettings,
-    init: &InitialState,
+    inits: &[InitialState],
     r: usize,
     opts: &ReplicaOptions,
     on_sample: &(dyn Fn() + Sync),
@@ -547,10 +745,11 @@ fn run<S: Selector>(
     upto: usize,
 ) -> ReplicaRun {
     let t_start = Instant::now();
+    let problem = set.first();
     let (n2, n1) = (settings.hosts, settings.impurities);
     let mut run = match prev {
         Some(p) if p.carry.is_some() => p,
-        _ => start(problem, settings, init, r, opts, use_classes),
+        _ => start(set, settings, inits, r, opts, use_classes),
     };
     let mut carry = run.carry.take().expect("a carry to continue from");
     run.interrupted = false;
@@ -559,9 +758,20 @@ fn run<S: Selector>(
     let st = Stepper {
         problem,
         opts,
+        set,
         hk: HostKernel::new(problem, n2, S::CANDIDATE_FACTOR),
         ck: ClassKernel::new(problem, n2),
         tk: TracerKernel::new(problem, n1, S::CANDIDATE_FACTOR),
+        tks: set.problems[1..]
+            .iter()
+            .map(|p| TracerKernel::new(p, n1, S::CANDIDATE_FACTOR))
+            .collect(),
+        coupled: set.pair11.map(|pair11| {
+            let density = n1 as f64 / n2 as f64;
+            let k11 =
+                HostKernel::self_pairs(&problem.impurity, &pair11, n1, density, S::CANDIDATE_FACTOR);
+            (k11, problem.impurity.mass)
+        }),
         paired: !opts.sequential && S::CANDIDATE_FACTOR == 1.0,
         half,
         chunk: (n2 / 16).max(16) as f64,

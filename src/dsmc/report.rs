@@ -86,6 +86,48 @@ pub struct DsmcReport {
     pub series: Vec<Observation>,
     /// Replica-averaged interval rates (zeta, collision frequencies), when asked for.
     pub series_rates: Vec<IntervalRates>,
+    /// A binary mixture's own results (dsmc.md §8, eq. 8.2); absent in the tracer limit.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mixture: Option<MixtureResults>,
+}
+
+/// What a mixture run reports besides the tracer-limit keys (dsmc.md §8).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MixtureResults {
+    /// x1 simulated, `N1/(N1 + N2)`.
+    pub concentration: f64,
+    /// Particles of species 1.
+    pub n1: usize,
+    /// Host particles.
+    pub n2: usize,
+    /// theta1 = T1rot/T1tr.
+    pub theta1: Estimate,
+    /// Accepted 11 collisions, all replicas (12 and 22: `impurity_collisions`,
+    /// `host_collisions`).
+    pub collisions_11: u64,
+}
+
+/// The mixture's own results of the replicas `all_runs` (theta1 pooled as every ratio).
+pub fn mixture_results(
+    all_runs: &[ReplicaRun],
+    n2: usize,
+    n1: usize,
+    interval: f64,
+) -> MixtureResults {
+    let runs = poolable(all_runs);
+    let theta1 = estimate(&runs, interval, |r| {
+        r.series
+            .iter()
+            .map(|o| o.impurity.t_rot / o.impurity.t_tr)
+            .collect()
+    });
+    MixtureResults {
+        concentration: super::mixture::concentration_of(n2, n1),
+        n1,
+        n2,
+        theta1,
+        collisions_11: all_runs.iter().map(|r| r.self_pairs.accepted).sum(),
+    }
 }
 
 fn missing(why: &str) -> Estimate {
@@ -309,6 +351,7 @@ pub fn build(
         interrupted,
         series,
         series_rates,
+        mixture: None,
     }
 }
 
@@ -420,6 +463,8 @@ mod tests {
                 accepted: 50 + 7 * s,
                 rollbacks: 1 + 11 * s,
             },
+            others: Vec::new(),
+            self_pairs: Tally::default(),
             counters: Counters::default(),
             interrupted: false,
             paused: false,
