@@ -2,7 +2,10 @@
 //! Maxwellian theory (derivations/dsmc.md).
 
 use crate::cli::PhysicsArgs;
-use crate::dsmc::{self, DsmcReport, DsmcSettings, InitialState, RunOptions, Selection};
+use crate::cli::sweep::{MassLaw, SweepParam};
+use crate::dsmc::{
+    self, DsmcReport, DsmcSettings, InitialState, RunOptions, Selection, SpeciesSet,
+};
 use crate::io::format as num;
 use crate::model::ImpurityProblem;
 use crate::{Error, Result};
@@ -28,14 +31,25 @@ pub struct DsmcArgs {
     /// Physical parameters.
     #[command(flatten)]
     pub physics: PhysicsArgs,
-    /// Binary mixture (derivations/mixture.md §5): with --concentration both species are fully
-    /// coupled (11, 12, 22 collisions); the tracer mode is the default.
+    /// Binary mixture (derivations/dsmc.md §8, mixture.md §5): with --concentration species 1
+    /// is back-reacting (11, 12, 22 collisions, both partners recoil), run by the same driver
+    /// as the tracer mode (--until-stationary, --series, --initial, checkpoints); the tracer
+    /// mode is the default.
     #[command(flatten)]
     pub mixture: crate::cli::physics::MixtureArgs,
     /// Mixture only: total particles N = N1 + N2, N1 = round(x1 N). Default 20000.
     #[arg(long, value_parser = crate::cli::whole_number::<usize>, value_name = "N", allow_negative_numbers = true)]
     pub particles: Option<usize>,
-    /// Number of host particles N2 (>= 2). Default 10000.
+    /// Several tracer species in one host (derivations/dsmc.md §8): their size ratios
+    /// sigma1/sigma2, comma separated (e.g. `0.5,1.25,1.5`), each with its own estimates and
+    /// verdict; --impurities tracers of each. Not with --size-ratio or --concentration.
+    #[arg(long, value_name = "S1,S2,...", value_delimiter = ',', allow_negative_numbers = true)]
+    pub size_ratios: Option<Vec<f64>>,
+    /// How the mass ratio follows the size ratio of each tracer species: `equal-density`,
+    /// m1/m2 = (sigma1/sigma2)^3. Without it every species has the --mass-ratio.
+    #[arg(long, value_enum)]
+    pub mass_law: Option<MassLaw>,
+    /// Number of host particles N2 (>= 100). Default 10000.
     #[arg(long, value_parser = crate::cli::whole_number::<usize>, value_name = "N2", allow_negative_numbers = true)]
     pub hosts: Option<usize>,
     /// Number of tracer impurities N1 (>= 0). Default 10000.
@@ -80,7 +94,7 @@ pub struct DsmcArgs {
     pub quiet: bool,
     /// Write the full state of every replica to this file (atomically) every --every seconds,
     /// on Ctrl-C/SIGTERM (the run then exits 3 with its partial result) and at the end; not
-    /// with --selection classes or --concentration. `--resume FILE` continues it: the numbers
+    /// with --selection classes. `--resume FILE` continues it: the numbers
     /// are byte-identical to an uninterrupted run with the same seed.
     #[arg(long, value_name = "FILE")]
     pub checkpoint: Option<PathBuf>,
@@ -176,11 +190,12 @@ impl DsmcArgs {
     }
 }
 
-/// `roughgas dsmc --concentration X`: the mixture DSMC (src/dsmc/mixture.rs), JSON or text.
-fn run_mixture(
+/// The mixture's particle numbers from `--particles N` (default 20000; N1 = round(x1 N)) in
+/// `settings` (N2 hosts, N1 of species 1); `--hosts`/`--impurities` are refused.
+fn mixture_settings(
     args: &DsmcArgs,
     m: &crate::model::MixtureProblem,
-    settings: &dsmc::DsmcSettings,
+    settings: &mut DsmcSettings,
 ) -> Result<()> {
     if args.hosts.is_some() || args.impurities.is_some() {
         return Err(Error::invalid(
@@ -193,52 +208,150 @@ fn run_mixture(
             "not with --concentration: the mixture takes --particles N (N1 = round(x1 N))",
         ));
     }
-    let ms = dsmc::mixture::MixtureDsmcSettings {
-        particles: args.particles.unwrap_or(20_000),
-        collisions_per_particle: settings.collisions_per_particle,
-        replicas: settings.replicas,
-        seed: settings.seed,
-        sample_interval: settings.sample_interval,
+    for (flag, given) in [
+        ("--size-ratios", args.size_ratios.is_some()),
+        ("--mass-law", args.mass_law.is_some()),
+    ] {
+        if given {
+            return Err(Error::invalid(
+                flag,
+                "given",
+                "not with --concentration: several species share a host only in the tracer limit",
+            ));
+        }
+    }
+    let particles = args.particles.unwrap_or(20_000);
+    let (n1, n2) = dsmc::mixture::split_particles(particles, m.x1)?;
+    settings.hosts = n2;
+    settings.impurities = n1;
+    settings.validate()
+}
+
+/// The tracer species: `--size-ratios` (with `--mass-law`), or the one species of the
+/// problem (with `--mass-law` applied to its size ratio).
+fn tracer_species(args: &DsmcArgs, problem: &ImpurityProblem) -> Result<SpeciesSet> {
+    if args.particles.is_some() {
+        return Err(Error::invalid(
+            "--particles",
+            "given",
+            "only together with --concentration (the tracer mode takes --hosts and --impurities)",
+        ));
+    }
+    if args.mass_law.is_some() && args.physics.mass_ratio.is_some() {
+        return Err(Error::invalid(
+            "--mass-law",
+            "given",
+            "not with --mass-ratio (the law sets the mass ratio)",
+        ));
+    }
+    let Some(sizes) = &args.size_ratios else {
+        let p = match args.mass_law {
+            Some(law) => crate::cli::sweep::vary(
+                problem,
+                SweepParam::SizeRatio,
+                problem.size_ratio(),
+                Some(law),
+            )?,
+            None => *problem,
+        };
+        return Ok(SpeciesSet::tracer(&p));
     };
-    let r = dsmc::mixture::simulate_mixture(m, &ms)?;
+    if args.physics.size_ratio.is_some() {
+        return Err(Error::invalid(
+            "--size-ratios",
+            "given",
+            "not with --size-ratio (give every size in the list)",
+        ));
+    }
+    let problems = sizes
+        .iter()
+        .map(|&s| {
+            crate::cli::sweep::vary(problem, SweepParam::SizeRatio, s, args.mass_law).map_err(
+                |e| match e {
+                    Error::InvalidParameter { value, allowed, .. } => Error::InvalidParameter {
+                        name: "--size-ratios".into(),
+                        value,
+                        allowed,
+                    },
+                    other => other,
+                },
+            )
+        })
+        .collect::<Result<Vec<_>>>()?;
+    SpeciesSet::tracers(problems)
+}
+
+/// The extra reproduce arguments of a run of `set` (the species and the mixture are not
+/// scene keys yet: src/scene/physics.rs gains `physics.concentration`, `alpha11`, `beta11`).
+fn species_args(args: &DsmcArgs, set: &SpeciesSet, x1: Option<f64>) -> Vec<String> {
+    let mut extra = vec!["--json".to_string()];
+    if let (Some(x1), Some(p11)) = (x1, set.pair11) {
+        extra.extend([
+            "--concentration".into(),
+            num_exact(x1),
+            "--alpha11".into(),
+            num_exact(p11.alpha),
+            "--beta11".into(),
+            num_exact(p11.beta),
+            "--particles".into(),
+            args.particles.unwrap_or(20_000).to_string(),
+        ]);
+    }
+    if let Some(sizes) = &args.size_ratios {
+        let list: Vec<String> = sizes.iter().map(|s| num_exact(*s)).collect();
+        extra.extend(["--size-ratios".into(), list.join(",")]);
+    }
+    if args.mass_law.is_some() {
+        extra.extend(["--mass-law".into(), "equal-density".into()]);
+    }
+    extra
+}
+
+/// The shortest text that parses back to `x`.
+fn num_exact(x: f64) -> String {
+    x.to_string()
+}
+
+/// The provenance of a run of `set`: the first species' problem and the settings as the
+/// scene, the species and the mixture as extra arguments of the reproduce line and, for a
+/// mixture, as `problem.concentration`, `problem.alpha11`, `problem.beta11` (the names of
+/// the scene keys `physics.concentration`, ...).
+fn provenance_of(
+    args: &DsmcArgs,
+    set: &SpeciesSet,
+    settings: &DsmcSettings,
+    requested_x1: Option<f64>,
+) -> Value {
+    let extra = species_args(args, set, requested_x1);
+    let extra: Vec<&str> = extra.iter().map(String::as_str).collect();
+    let mut v = crate::provenance::provenance_with_args(
+        "dsmc",
+        set.first(),
+        settings,
+        Some(settings.seed),
+        &extra,
+    );
+    if let (Some(x1), Some(p11), Some(Value::Object(problem))) =
+        (requested_x1, set.pair11, v.get_mut("problem"))
+    {
+        problem.insert("concentration".into(), json!(x1));
+        problem.insert("alpha11".into(), json!(p11.alpha));
+        problem.insert("beta11".into(), json!(p11.beta));
+    }
+    v
+}
+
+/// The mixture theory at the run's own concentration, keyed as the tracer theory.
+fn mixture_theory(m: &crate::model::MixtureProblem) -> Value {
     let th = crate::theory::mixture::mixture_hcs(m);
     let tb = th.physical_branch();
-    if args.json {
-        let v = serde_json::json!({
-            "concentration": r.concentration,
-            "n1": r.n1, "n2": r.n2,
-            "theta": r.theta, "theta1": r.theta1, "tau_tr": r.tau_tr, "tau_rot": r.tau_rot,
-            "collisions": {"11": r.collisions[0], "12": r.collisions[1], "22": r.collisions[2]},
-            "candidates": r.candidates,
-            "theory": {"theta": tb.map(|b| b.theta), "theta1": tb.map(|b| b.theta1),
-                       "tau_tr": tb.map(|b| b.tau_tr), "tau_rot": tb.map(|b| b.tau_rot), "status": th.status()},
-            "provenance": crate::provenance::provenance("dsmc", &m.base, &serde_json::json!({"mixture": ms, "concentration": m.x1, "alpha11": m.pair11.alpha, "beta11": m.pair11.beta}), Some(ms.seed)),
-        });
-        println!("{}", serde_json::to_string_pretty(&v)?);
-        return Ok(());
-    }
-    println!(
-        "roughgas dsmc (mixture): N1 = {}, N2 = {}, x1 = {}, {} collisions per host particle x {} replicas",
-        r.n1, r.n2, r.concentration, ms.collisions_per_particle, ms.replicas
-    );
-    for (name, e, t) in [
-        ("theta  = T2rot/T2tr", &r.theta, tb.map(|b| b.theta)),
-        ("theta1 = T1rot/T1tr", &r.theta1, tb.map(|b| b.theta1)),
-        ("tau_tr = T1tr/T2tr ", &r.tau_tr, tb.map(|b| b.tau_tr)),
-        ("tau_rot= T1rot/T2rot", &r.tau_rot, tb.map(|b| b.tau_rot)),
-    ] {
-        println!(
-            "{name}: {}{}   theory {}",
-            num::pm(e.mean, e.stderr),
-            if e.stationary {
-                ""
-            } else {
-                " (not stationary)"
-            },
-            num::or_na(t)
-        );
-    }
-    Ok(())
+    json!({
+        "theta": tb.map(|b| b.theta),
+        "theta1": tb.map(|b| b.theta1),
+        "tau_tr": tb.map(|b| b.tau_tr),
+        "tau_rot": tb.map(|b| b.tau_rot),
+        "status": th.status(),
+    })
 }
 
 /// `--checkpoint FILE --every SECONDS` and `--resume FILE`, checked.
@@ -278,25 +391,23 @@ pub fn run(args: &DsmcArgs) -> Result<()> {
         None => (scene.problem, scene.dsmc.clone()),
     };
     let problem = args.physics.resolve_over(&base_problem)?;
-    let settings = args.settings_over(&base_dsmc)?;
-    if let Some(m) = args.mixture.resolve(&problem)? {
-        if args.checkpoint.is_some() || args.resume.is_some() {
+    let mut settings = args.settings_over(&base_dsmc)?;
+    let mixture = args.mixture.resolve(&problem)?;
+    let set = match &mixture {
+        Some(m) => {
+            mixture_settings(args, m, &mut settings)?;
+            SpeciesSet::mixture(m)
+        }
+        None => tracer_species(args, &problem)?,
+    };
+    if let Some(path) = &args.series {
+        if set.len() > 1 {
             return Err(Error::invalid(
-                if args.checkpoint.is_some() { "--checkpoint" } else { "--resume" },
-                "given",
-                "not with --concentration: the mixture DSMC has no checkpoints yet (tracer mode only)",
+                "--series",
+                path.display(),
+                "one tracer species (a series file holds one species: run the sizes of --size-ratios one at a time for their series)",
             ));
         }
-        return run_mixture(args, &m, &settings);
-    }
-    if args.particles.is_some() {
-        return Err(Error::invalid(
-            "--particles",
-            "given",
-            "only together with --concentration (the tracer mode takes --hosts and --impurities)",
-        ));
-    }
-    if let Some(path) = &args.series {
         crate::io::check_output_path(path, "--series")?;
     }
     crate::interrupt::install();
@@ -305,25 +416,49 @@ pub fn run(args: &DsmcArgs) -> Result<()> {
         keep_series: args.series.is_some(),
         initial: None,
     };
-    let report = dsmc::simulate_checkpointed(&problem, &settings, &opts, &ck)?;
-    let provenance =
-        crate::provenance::provenance("dsmc", &problem, &settings, Some(settings.seed));
-    if let Some(path) = &args.series {
-        write_series(path, &report, &provenance)?;
+    let reports = dsmc::simulate_species(&set, &settings, &opts, &ck)?;
+    let x1_run = set.back_reacting().then(|| {
+        dsmc::mixture::concentration_of(settings.hosts, settings.impurities)
+    });
+    let provenance = provenance_of(args, &set, &settings, mixture.map(|m| m.x1));
+    if let (Some(path), Some(report)) = (&args.series, reports.first()) {
+        write_series(path, report, &provenance)?;
     }
-    let theory = theory_values(&problem);
+    let theories: Vec<Value> = match x1_run.and_then(|x| set.mixture_at(x)) {
+        Some(m) => vec![mixture_theory(&m)],
+        None => set.problems.iter().map(theory_values).collect(),
+    };
     if args.json {
-        let mut v = serde_json::to_value(&report)?;
-        if let Value::Object(m) = &mut v {
-            m.remove("series");
-            m.remove("series_rates");
-            m.insert("theory".into(), theory);
-            m.insert("provenance".into(), provenance);
-        }
+        let entry = |report: &DsmcReport, theory: &Value, provenance: Value| -> Result<Value> {
+            let mut v = serde_json::to_value(report)?;
+            if let Value::Object(m) = &mut v {
+                m.remove("series");
+                m.remove("series_rates");
+                m.insert("theory".into(), theory.clone());
+                m.insert("provenance".into(), provenance);
+            }
+            Ok(v)
+        };
+        let v = if reports.len() == 1 {
+            entry(&reports[0], &theories[0], provenance)?
+        } else {
+            let tracers = reports
+                .iter()
+                .zip(&theories)
+                .zip(&set.problems)
+                .map(|((r, t), p)| {
+                    let prov = crate::provenance::provenance("dsmc", p, &settings, Some(settings.seed));
+                    entry(r, t, prov)
+                })
+                .collect::<Result<Vec<_>>>()?;
+            json!({ "tracers": tracers, "provenance": provenance })
+        };
         let out = serde_json::to_string_pretty(&v)?;
         writeln!(std::io::stdout(), "{out}").map_err(|e| Error::io("<stdout>", e))?;
     } else {
-        print_human(&problem, &settings, &report, &theory);
+        for ((report, theory), p) in reports.iter().zip(&theories).zip(&set.problems) {
+            print_human(p, &settings, report, theory);
+        }
     }
     Ok(())
 }
@@ -413,7 +548,11 @@ fn print_human(problem: &ImpurityProblem, s: &DsmcSettings, r: &DsmcReport, theo
     row(
         "quantity",
         "DSMC (mean +- stderr)".into(),
-        "Maxwellian theory".into(),
+        if r.mixture.is_some() {
+            "mixture theory".into()
+        } else {
+            "Maxwellian theory".into()
+        },
     );
     row("theta = T2rot/T2tr", fmt_est(&r.theta), th("theta"));
     row("zeta* (host cooling rate)", fmt_est(&r.zeta), th("zeta"));
@@ -483,6 +622,17 @@ fn print_human(problem: &ImpurityProblem, s: &DsmcSettings, r: &DsmcReport, theo
         for why in &r.nonstationary {
             println!("  {why}");
         }
+    }
+    if let Some(m) = &r.mixture {
+        println!(
+            "mixture x1 = {} (N1 = {}, N2 = {}): theta1 = T1rot/T1tr {}   theory {}; 11 collisions {}",
+            num::sig(m.concentration, 6),
+            m.n1,
+            m.n2,
+            fmt_est(&m.theta1),
+            th("theta1"),
+            m.collisions_11
+        );
     }
     if r.interrupted {
         println!("INTERRUPTED: estimates use the samples taken so far");

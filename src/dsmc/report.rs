@@ -86,8 +86,9 @@ pub struct DsmcReport {
     pub series: Vec<Observation>,
     /// Replica-averaged interval rates (zeta, collision frequencies), when asked for.
     pub series_rates: Vec<IntervalRates>,
-    /// A binary mixture's own results (dsmc.md §8, eq. 8.2); absent in the tracer limit.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    /// A binary mixture's own results (dsmc.md §8, eq. 8.2), as top-level keys; absent in the
+    /// tracer limit.
+    #[serde(flatten)]
     pub mixture: Option<MixtureResults>,
 }
 
