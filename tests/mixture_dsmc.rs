@@ -1,6 +1,6 @@
 //! DSMC of a binary mixture (src/dsmc/mixture.rs, derivations/mixture.md §5).
 
-use roughgas::dsmc::mixture::{simulate_mixture, MixtureDsmcSettings, MixtureGas};
+use roughgas::dsmc::mixture::{simulate_mixture, MixtureDsmcSettings};
 use roughgas::model::{ImpurityProblem, MixtureProblem};
 use roughgas::observe::Estimate;
 use roughgas::theory::mixture::{
@@ -75,48 +75,30 @@ fn elastic_perfectly_rough_mixture_stays_in_equipartition() {
 
 /// Measured collision counts per pair type equal the Boltzmann values (eq. 1.4) in an
 /// equilibrium mixture (elastic, perfectly rough: the Maxwellian at equal temperatures is
-/// stationary): expected counts N_i nu_ij t/(1 + delta_ij) with n_j -> (N_j - delta_ij)/V,
-/// Poisson errors, 4 sigma (at most 1 % here, so a 2 % error in a rate fails).
+/// stationary). The driver's clock is the 22 count, so the test is on the ratios
+/// C11/C22 = N1 nu11/(N2 nu22) and C12/C22 = 2 N1 nu12/(N2 nu22) (dsmc.md eq. 8.2: a particle
+/// sees partners at density N_j/V, V = N2), at T1 = T2. Error: Poisson on the counts plus the
+/// run's own tau_tr error (nu12 ~ sqrt(T1/m1 + T2/m2) moves by at most half of it), 4 sigma;
+/// at most 1 % here (asserted), so a 2 % error in a rate fails.
 #[test]
 fn collision_frequencies_per_pair_are_the_boltzmann_values() {
     let b = ImpurityProblem::new(1.0, 1.0, 1.0, 1.0, 0.4, 0.4, 2.5, 1.6).unwrap();
     let p = MixtureProblem::new(b, None, 0.4).unwrap();
-    let (n1, n2) = (800usize, 1200usize);
-    let mut gas = MixtureGas::new(&p, n1, n2, 3);
-    // the finite system's temperatures are the sampled ones (a few % from 1 at N = 2000), and
-    // constant in equilibrium up to O(1/N) fluctuations: use their mean over the run
-    let (mut s1, mut s2, mut ns) = (0.0, 0.0, 0.0);
-    while gas.collisions.iter().sum::<u64>() < 1_500_000 {
-        for _ in 0..10_000 {
-            gas.step();
-        }
-        let (m1, m2) = gas.moments();
-        (s1, s2, ns) = (s1 + m1.t_tr, s2 + m2.t_tr, ns + 1.0);
-    }
-    let t = MixtureTemperatures {
-        t1: roughgas::theory::Temperatures {
-            tr: s1 / ns,
-            rot: 1.0,
-        },
-        t2: roughgas::theory::Temperatures {
-            tr: s2 / ns,
-            rot: 1.0,
-        },
-    };
-    let q = MixtureProblem::new(b, None, n1 as f64 / (n1 + n2) as f64).unwrap();
-    let nu = pair_collision_frequencies(&q, t);
-    let v = n2 as f64; // volume (n2 = 1)
-    let expect = [
-        // 11: pairs N1 (N1 - 1)/2, nu_11 is per particle at density N1/V
-        nu[0] * (n1 as f64 - 1.0) / n1 as f64 * n1 as f64 * gas.time / 2.0,
-        nu[1] * n1 as f64 * gas.time,
-        nu[3] * (n2 as f64 - 1.0) / v * n2 as f64 * gas.time / 2.0,
-    ];
-    for (k, want) in expect.iter().enumerate() {
-        let c = gas.collisions[k] as f64;
+    let r = simulate_mixture(&p, &short(2000, 300.0)).unwrap();
+    let (n1, n2) = (r.n1 as f64, r.n2 as f64);
+    let q = MixtureProblem::new(b, None, r.concentration).unwrap();
+    let one = roughgas::theory::Temperatures { tr: 1.0, rot: 1.0 };
+    let nu = pair_collision_frequencies(&q, MixtureTemperatures { t1: one, t2: one });
+    let [c11, c12, c22] = r.collisions.map(|c| c as f64);
+    for (name, got, c, want) in [
+        ("11", c11 / c22, c11, n1 * nu[0] / (n2 * nu[3])),
+        ("12", c12 / c22, c12, 2.0 * n1 * nu[1] / (n2 * nu[3])),
+    ] {
+        let rel = 4.0 * (1.0 / c + 1.0 / c22 + (0.5 * r.tau_tr.stderr).powi(2)).sqrt();
+        assert!(rel < 0.01, "pair {name}: tolerance {rel} cannot see 2 %");
         assert!(
-            (c - want).abs() <= 4.0 * c.sqrt(),
-            "pair {k}: {c} vs {want}"
+            (got / want - 1.0).abs() <= rel,
+            "pair {name}: C/C22 = {got} vs {want} (tolerance {rel})"
         );
     }
 }
