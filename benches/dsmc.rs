@@ -1,10 +1,15 @@
 //! DSMC throughput: accepted collisions per second on one core (criterion reports it as
-//! "elem/s"). Target (issue 3): >= 1e7 accepted collisions/s per core at N2 = 1e4.
+//! "elem/s"). Target (issue 3): >= 1e7 accepted collisions/s per core at N2 = 1e4; the
+//! mixture through the one driver (issue 21.5) within a factor 2 of the tracer mode
+//! (`mixture_x1=0.5` against `host+tracers_ntc`, same particle count); three tracer species
+//! in one host (`host+3x tracers`, issue 22.3).
 //!
 //! `cargo bench --bench dsmc`
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use roughgas::dsmc::{simulate, DsmcSettings, RunOptions, Selection};
+use roughgas::dsmc::{
+    simulate, simulate_species, Checkpointing, DsmcSettings, RunOptions, Selection, SpeciesSet,
+};
 use roughgas::ImpurityProblem;
 
 fn settings(n2: usize, n1: usize, cpp: f64, selection: Selection) -> DsmcSettings {
@@ -46,6 +51,35 @@ fn bench(c: &mut Criterion) {
         g.throughput(Throughput::Elements(collisions));
         g.bench_with_input(BenchmarkId::new(name, n2), &s, |b, s| {
             b.iter(|| pool.install(|| simulate(&p, s, &opts)).unwrap())
+        });
+    }
+    // the mixture at x1 = 0.5 (N1 = N2 = 1e4, 11, 12 and 22 collisions) and three tracer
+    // species in one host: all accepted collisions (11 included) per second
+    let s = settings(10_000, 10_000, 20.0, Selection::Ntc);
+    let mixture = roughgas::model::MixtureProblem::new(p, None, 0.5).unwrap();
+    let shared = SpeciesSet::tracers(
+        [0.5, 1.0, 1.25]
+            .iter()
+            .map(|&x| ImpurityProblem::new(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, x * x * x, x).unwrap())
+            .collect(),
+    )
+    .unwrap();
+    for (name, set, n1) in [
+        ("mixture_x1=0.5_ntc", SpeciesSet::mixture(&mixture), 10_000),
+        ("host+3x tracers_ntc", shared, 10_000 / 3),
+    ] {
+        let s = DsmcSettings {
+            impurities: n1,
+            ..s.clone()
+        };
+        let go = || simulate_species(&set, &s, &opts, &Checkpointing::default()).unwrap();
+        let r = pool.install(go);
+        let collisions = r[0].host_collisions
+            + r.iter().map(|x| x.impurity_collisions).sum::<u64>()
+            + r[0].mixture.as_ref().map_or(0, |m| m.collisions_11);
+        g.throughput(Throughput::Elements(collisions));
+        g.bench_with_input(BenchmarkId::new(name, 10_000), &s, |b, _| {
+            b.iter(|| pool.install(go))
         });
     }
     g.finish();

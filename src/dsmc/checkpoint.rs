@@ -52,6 +52,9 @@ pub struct Header {
     /// The 11 coefficients of a back-reacting species 1 (the mixture, eq. 8.2).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pair11: Option<PairCoefficients>,
+    /// With several species and until-stationary: which have converged so far (eq. 8.5).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub passed: Vec<bool>,
 }
 
 impl Header {
@@ -71,6 +74,7 @@ impl Header {
             others: set.problems[1..].to_vec(),
             others_initial: inits[1..].to_vec(),
             pair11: set.pair11,
+            passed: Vec::new(),
         }
     }
 }
@@ -81,6 +85,8 @@ pub struct Restored {
     pub upto: usize,
     /// The replicas, ready to continue.
     pub runs: Vec<ReplicaRun>,
+    /// The species that had converged (several species, eq. 8.5; empty otherwise).
+    pub passed: Vec<bool>,
 }
 
 fn put_v3s(w: &mut Writer, v: &[Vec3]) {
@@ -427,5 +433,9 @@ pub fn load(
         .map(|_| get_replica(&mut r, s, max_samples, k, back))
         .collect::<Result<Vec<_>>>()?;
     r.finish()?;
-    Ok(Restored { upto: h.upto, runs })
+    Ok(Restored {
+        upto: h.upto,
+        runs,
+        passed: h.passed,
+    })
 }

@@ -194,7 +194,7 @@ fn begin(
     settings: &DsmcSettings,
     inits: &[InitialState],
     ck: &Checkpointing,
-) -> Result<(usize, Vec<Option<ReplicaRun>>)> {
+) -> Result<(usize, Vec<Option<ReplicaRun>>, Vec<bool>)> {
     let n_cap = sample_count(settings);
     let Some(path) = &ck.resume else {
         let upto = if settings.until_stationary {
@@ -202,7 +202,8 @@ fn begin(
         } else {
             n_cap
         };
-        return Ok((upto, (0..settings.replicas).map(|_| None).collect()));
+        let runs = (0..settings.replicas).map(|_| None).collect();
+        return Ok((upto, runs, vec![false; set.len()]));
     };
     let c = checkpoint::load(path, set, settings, inits)?;
     let done = c.runs.iter().map(|r| r.series.len() - 1).max().unwrap_or(0);
@@ -222,7 +223,9 @@ fn begin(
     } else {
         n_cap
     };
-    Ok((upto, c.runs.into_iter().map(Some).collect()))
+    let mut passed = c.passed;
+    passed.resize(set.len(), false);
+    Ok((upto, c.runs.into_iter().map(Some).collect(), passed))
 }
 
 /// Every replica on to `upto` samples; with checkpoints, paused every `every` seconds to write
@@ -267,25 +270,28 @@ fn run_chunk(
 }
 
 /// The chunk's reports (one per species) say whether to stop; `None`: run the next chunk.
-/// The run goes on until every species has converged, or the cap (dsmc.md eq. 8.5); a
-/// species that has converged keeps being sampled and is reported `stationary`.
+/// `passed[k]`: species `k` has converged at some chunk so far (updated here). The run goes on
+/// until every species has converged once, or the cap (dsmc.md eq. 8.5); a species that has
+/// converged keeps being sampled (its final estimates use the whole run) and is reported
+/// `stationary`. Latching the verdict keeps N species from running on by N times the false
+/// alarms of one (measured: 4 species without it ran 3.4 times longer than the slowest alone).
 fn verdict(
     mut reports: Vec<DsmcReport>,
     settings: &DsmcSettings,
     upto: usize,
+    passed: &mut [bool],
 ) -> Option<Vec<DsmcReport>> {
     if reports.iter().any(|r| r.interrupted) || !settings.until_stationary {
         return Some(reports);
     }
-    let ok: Vec<bool> = reports
-        .iter()
-        .map(|r| converged(r, settings.target_stderr, settings.impurities > 0))
-        .collect();
-    let all = ok.iter().all(|x| *x);
+    for (p, r) in passed.iter_mut().zip(&reports) {
+        *p = *p || converged(r, settings.target_stderr, settings.impurities > 0);
+    }
+    let all = passed.iter().all(|x| *x);
     if !all && upto < sample_count(settings) {
         return None;
     }
-    for (report, ok) in reports.iter_mut().zip(ok) {
+    for (report, ok) in reports.iter_mut().zip(passed.iter().copied()) {
         if ok {
             report.stopped = Stopped::Stationary;
             continue;
@@ -405,7 +411,7 @@ pub fn simulate_species(
     }
     let t0 = Instant::now();
     let n_cap = sample_count(settings);
-    let (mut upto, mut runs) = begin(set, settings, &inits, ck)?;
+    let (mut upto, mut runs, mut passed) = begin(set, settings, &inits, ck)?;
     let pb = crate::io::progress_bar((settings.replicas * n_cap) as u64, "dsmc", opts.quiet);
     pb.set_position(
         runs.iter()
@@ -419,6 +425,9 @@ pub fn simulate_species(
     let mut saves = crate::counters::Counters::default();
     let (reports, done) = loop {
         header.upto = upto;
+        if set.len() > 1 {
+            header.passed.clone_from(&passed);
+        }
         let done = run_chunk(
             set,
             settings,
@@ -439,7 +448,7 @@ pub fn simulate_species(
             return Err(Error::Simulation(format!("replica {r}: {msg}")));
         }
         let reports = reports(set, settings, &done, opts.keep_series);
-        if let Some(reports) = verdict(reports, settings, upto) {
+        if let Some(reports) = verdict(reports, settings, upto, &mut passed) {
             break (reports, done);
         }
         upto = ((upto as f64 * CHUNK_GROWTH).ceil() as usize).min(n_cap);
