@@ -14,8 +14,8 @@
 //! time does.
 
 use roughgas::dsmc::{
-    simulate, simulate_species, Checkpointing, DsmcReport, DsmcSettings, InitialState,
-    RunOptions, SpeciesSet,
+    simulate, simulate_species, Checkpointing, DsmcReport, DsmcSettings, InitialState, RunOptions,
+    SpeciesSet,
 };
 use roughgas::ImpurityProblem;
 

@@ -123,13 +123,21 @@ fn mixture_series_and_initial_state() {
     let mut lines = text.lines().filter(|l| !l.starts_with('#'));
     let head: Vec<&str> = lines.next().unwrap().split(',').collect();
     let rows: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect())
+        .map(|l| {
+            l.split(',')
+                .map(|x| x.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
         .collect();
     assert_eq!(rows.len(), 11, "samples at 0, 1, ..., 10");
     let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
     let first = &rows[0];
     for (n, want) in [("theta", 0.5), ("tau_tr", 2.0), ("tau_rot", 3.0)] {
-        assert!((first[col(n)] - want).abs() < 1e-12, "{n}: {}", first[col(n)]);
+        assert!(
+            (first[col(n)] - want).abs() < 1e-12,
+            "{n}: {}",
+            first[col(n)]
+        );
     }
     // and the ratios relax toward the HCS, away from the initial state
     assert!(rows[10][col("tau_tr")] < 1.9);
@@ -178,7 +186,12 @@ fn mixture_checkpoint_resume_is_bit_identical() {
 /// The reproduce line of a mixture run reruns the same computation (the same numbers).
 #[test]
 fn mixture_reproduce_line_reruns_the_same_numbers() {
-    let v = json_of(&mix(&["--collisions-per-particle", "12", "--alpha11", "0.7"]));
+    let v = json_of(&mix(&[
+        "--collisions-per-particle",
+        "12",
+        "--alpha11",
+        "0.7",
+    ]));
     let line = v["provenance"]["reproduce"].as_str().unwrap();
     let bin = std::path::Path::new(env!("CARGO_BIN_EXE_roughgas"))
         .parent()
@@ -225,7 +238,10 @@ fn unsupported_flags_exit_2_naming_the_flag() {
             vec!["--size-ratios", "0.5,1", "--series", csv.to_str().unwrap()],
             "--series",
         ),
-        (vec!["--size-ratios", "0.5,1", "--size-ratio", "2"], "--size-ratios"),
+        (
+            vec!["--size-ratios", "0.5,1", "--size-ratio", "2"],
+            "--size-ratios",
+        ),
         (vec!["--size-ratios", "0.5,-1"], "--size-ratios"),
         (
             vec!["--mass-law", "equal-density", "--mass-ratio", "2"],
@@ -279,7 +295,10 @@ fn size_ratios_give_one_entry_per_species_and_one_is_the_single_run() {
     for e in t {
         assert_eq!(keys(e), keys(&single));
     }
-    assert_eq!(t[1]["provenance"]["problem"], single["provenance"]["problem"]);
+    assert_eq!(
+        t[1]["provenance"]["problem"],
+        single["provenance"]["problem"]
+    );
     let one = run(&["--size-ratios", "1.5", "--mass-law", "equal-density"]);
     assert_eq!(numbers(&one), numbers(&single));
 }

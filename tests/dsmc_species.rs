@@ -72,8 +72,7 @@ fn identical_tracer_among_others_has_ratios_one_and_twins_agree_long() {
 }
 
 fn identical_tracer_case(c: f64, rot: bool) {
-    let set =
-        SpeciesSet::tracers(vec![sized(1.0), sized(0.5), sized(1.0), sized(0.5)]).unwrap();
+    let set = SpeciesSet::tracers(vec![sized(1.0), sized(0.5), sized(1.0), sized(0.5)]).unwrap();
     let r = run(&set, &settings(2000, 4000, c, 11));
     assert_eq!(r.len(), 4);
     let one = Estimate {

@@ -1,8 +1,8 @@
 //! `roughgas dsmc`: DSMC of the host and tracer impurities in the scaled HCS, compared with the
 //! Maxwellian theory (derivations/dsmc.md).
 
-use crate::cli::PhysicsArgs;
 use crate::cli::sweep::{MassLaw, SweepParam};
+use crate::cli::PhysicsArgs;
 use crate::dsmc::{
     self, DsmcReport, DsmcSettings, InitialState, RunOptions, Selection, SpeciesSet,
 };
@@ -43,7 +43,12 @@ pub struct DsmcArgs {
     /// Several tracer species in one host (derivations/dsmc.md §8): their size ratios
     /// sigma1/sigma2, comma separated (e.g. `0.5,1.25,1.5`), each with its own estimates and
     /// verdict; --impurities tracers of each. Not with --size-ratio or --concentration.
-    #[arg(long, value_name = "S1,S2,...", value_delimiter = ',', allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "S1,S2,...",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
     pub size_ratios: Option<Vec<f64>>,
     /// How the mass ratio follows the size ratio of each tracer species: `equal-density`,
     /// m1/m2 = (sigma1/sigma2)^3. Without it every species has the --mass-ratio.
@@ -266,16 +271,16 @@ fn tracer_species(args: &DsmcArgs, problem: &ImpurityProblem) -> Result<SpeciesS
     let problems = sizes
         .iter()
         .map(|&s| {
-            crate::cli::sweep::vary(problem, SweepParam::SizeRatio, s, args.mass_law).map_err(
-                |e| match e {
+            crate::cli::sweep::vary(problem, SweepParam::SizeRatio, s, args.mass_law).map_err(|e| {
+                match e {
                     Error::InvalidParameter { value, allowed, .. } => Error::InvalidParameter {
                         name: "--size-ratios".into(),
                         value,
                         allowed,
                     },
                     other => other,
-                },
-            )
+                }
+            })
         })
         .collect::<Result<Vec<_>>>()?;
     SpeciesSet::tracers(problems)
@@ -417,9 +422,9 @@ pub fn run(args: &DsmcArgs) -> Result<()> {
         initial: None,
     };
     let reports = dsmc::simulate_species(&set, &settings, &opts, &ck)?;
-    let x1_run = set.back_reacting().then(|| {
-        dsmc::mixture::concentration_of(settings.hosts, settings.impurities)
-    });
+    let x1_run = set
+        .back_reacting()
+        .then(|| dsmc::mixture::concentration_of(settings.hosts, settings.impurities));
     let provenance = provenance_of(args, &set, &settings, mixture.map(|m| m.x1));
     if let (Some(path), Some(report)) = (&args.series, reports.first()) {
         write_series(path, report, &provenance)?;
@@ -447,7 +452,8 @@ pub fn run(args: &DsmcArgs) -> Result<()> {
                 .zip(&theories)
                 .zip(&set.problems)
                 .map(|((r, t), p)| {
-                    let prov = crate::provenance::provenance("dsmc", p, &settings, Some(settings.seed));
+                    let prov =
+                        crate::provenance::provenance("dsmc", p, &settings, Some(settings.seed));
                     entry(r, t, prov)
                 })
                 .collect::<Result<Vec<_>>>()?;

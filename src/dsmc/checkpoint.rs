@@ -385,7 +385,9 @@ fn get_replica(
     let mut others = Vec::with_capacity(k);
     for _ in 0..k {
         let tally = get_tally(r)?;
-        let moments = (0..ns).map(|_| get_moments(r)).collect::<Result<Vec<_>>>()?;
+        let moments = (0..ns)
+            .map(|_| get_moments(r))
+            .collect::<Result<Vec<_>>>()?;
         let nu = (0..nr).map(|_| r.f64()).collect::<Result<Vec<_>>>()?;
         others.push(SpeciesTrack { moments, nu, tally });
     }

@@ -142,7 +142,11 @@ pub fn initial_states(
         .expect("a back-reacting species has a mixture problem");
     let hcs = crate::theory::mixture::mixture_hcs(&m);
     match hcs.physical_branch() {
-        Some(b) if [b.theta, b.tau_tr, b.tau_rot].iter().all(|x| x.is_finite() && *x > 0.0) => {
+        Some(b)
+            if [b.theta, b.tau_tr, b.tau_rot]
+                .iter()
+                .all(|x| x.is_finite() && *x > 0.0) =>
+        {
             Ok(vec![InitialState {
                 theta: b.theta,
                 tau_tr: b.tau_tr,

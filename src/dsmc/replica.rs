@@ -361,7 +361,9 @@ pub fn continue_species(
 ) -> ReplicaRun {
     assert_eq!(inits.len(), set.len(), "one initial state per species");
     match settings.selection {
-        Selection::Classes => run::<Ntc>(set, settings, inits, r, opts, on_sample, true, prev, upto),
+        Selection::Classes => {
+            run::<Ntc>(set, settings, inits, r, opts, on_sample, true, prev, upto)
+        }
         Selection::Ntc => run::<Ntc>(set, settings, inits, r, opts, on_sample, false, prev, upto),
         Selection::Sphere => {
             run::<Sphere>(set, settings, inits, r, opts, on_sample, false, prev, upto)
@@ -522,7 +524,11 @@ impl Stepper<'_> {
         }
         self.tracer_step::<S>(c, h, &mut run.tracer);
         for (k, tk) in self.tks.iter().enumerate() {
-            let (p, b, t) = (&mut c.gas.others[k], &mut c.others_tb[k], &mut run.others[k].tally);
+            let (p, b, t) = (
+                &mut c.gas.others[k],
+                &mut c.others_tb[k],
+                &mut run.others[k].tally,
+            );
             if self.paired {
                 tk.advance_paired(p, &c.gas.host, &mut c.rng, b, h, t)
             } else {
@@ -768,8 +774,13 @@ fn run<S: Selector>(
             .collect(),
         coupled: set.pair11.map(|pair11| {
             let density = n1 as f64 / n2 as f64;
-            let k11 =
-                HostKernel::self_pairs(&problem.impurity, &pair11, n1, density, S::CANDIDATE_FACTOR);
+            let k11 = HostKernel::self_pairs(
+                &problem.impurity,
+                &pair11,
+                n1,
+                density,
+                S::CANDIDATE_FACTOR,
+            );
             (k11, problem.impurity.mass)
         }),
         paired: !opts.sequential && S::CANDIDATE_FACTOR == 1.0,
