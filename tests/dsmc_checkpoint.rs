@@ -358,13 +358,11 @@ fn checkpoint_flags_are_checked() {
         &["--checkpoint", path_str(&c), "--selection", "classes"],
         "--selection",
     );
-    let out = roughgas(&[
-        "dsmc",
+    // the mixture has checkpoints now (tests/dsmc_mixture_cli.rs: resumed bit for bit, another
+    // concentration refused); a tracer run's flags do not resume as a mixture
+    let ck = written(dir.path());
+    refused(
+        &["--resume", path_str(&ck), "--concentration", "0.5"],
         "--concentration",
-        "0.5",
-        "--checkpoint",
-        path_str(&c),
-    ]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--concentration"));
+    );
 }
