@@ -587,10 +587,12 @@ fn rows() -> Vec<Row> {
                 "0.5",
                 "--particles",
                 "1000",
+                "--selection",
+                "classes",
                 "--checkpoint",
                 "c.ck",
             ],
-            "--checkpoint",
+            "--selection",
         ),
         (
             vec!["dsmc", "--selection", "classes", "--checkpoint", "c.ck"],
