@@ -2,8 +2,9 @@
 //! theory line of a batch) and the classifications the human output and `sweep` share. A
 //! library module, so that `batch` does not import `cli`.
 
-use crate::model::ImpurityProblem;
-use crate::provenance::provenance;
+use crate::model::{ImpurityProblem, MixtureProblem};
+use crate::provenance::{provenance, provenance_full};
+use crate::theory::mixture::MixtureHcs;
 use crate::theory::{relax, HostState, ImpurityHcs, NoHcsReason, RatioState};
 use serde_json::{json, Value};
 
@@ -66,23 +67,77 @@ pub fn hcs_json(p: &ImpurityProblem, h: &ImpurityHcs) -> Value {
     })
 }
 
+/// The JSON document of `roughgas hcs --concentration X --json` (the tracer's keys where they
+/// have a meaning, plus `impurity.theta` and `concentration`; derivations/mixture.md).
+pub fn mixture_json(m: &MixtureProblem, h: &MixtureHcs) -> Value {
+    let branches: Vec<Value> = h
+        .branches
+        .iter()
+        .map(|b| {
+            json!({
+                "theta": b.theta,
+                "tau_tr": b.tau_tr,
+                "tau_rot": b.tau_rot,
+                "theta1": b.theta1,
+                "zeta": b.zeta,
+                "physical": b.physical,
+                "stable": b.stable,
+                "kind": if b.stable { "stable" } else { "unstable" },
+                "eigenvalues": b.eigenvalues.iter().map(|z| json!([z.re, z.im])).collect::<Vec<_>>(),
+                "residual": b.residual,
+            })
+        })
+        .collect();
+    let ph = h.physical_branch();
+    let settings =
+        json!({"concentration": m.x1, "alpha11": m.pair11.alpha, "beta11": m.pair11.beta});
+    json!({
+        "theory": "maxwellian",
+        "host": {"theta": ph.map(|b| b.theta), "zeta": ph.map(|b| b.zeta), "status": h.status()},
+        "impurity": {
+            "status": h.status(),
+            "reason": h.reason.map(|r| r.describe()),
+            "reason_code": h.reason,
+            "tau_tr": ph.map(|b| b.tau_tr),
+            "tau_rot": ph.map(|b| b.tau_rot),
+            "theta": ph.map(|b| b.theta1),
+            "branches": branches,
+            "positive_roots": h.branches.len(),
+            "method": "bracketing in T1tr/T2tr after eliminating T2rot, T1rot (derivations/mixture.md eq. 2.6)",
+        },
+        "concentration": m.x1,
+        "pair11": {"alpha": m.pair11.alpha, "beta": m.pair11.beta},
+        "provenance": crate::provenance::provenance_mixture("hcs", m, &settings, None),
+    })
+}
+
 /// True when the impurity's rotation is decoupled (beta12 = -1) but translation has an HCS:
 /// the translational ratio is reported, the rotational one is undefined.
 pub fn translational_only(h: &ImpurityHcs) -> bool {
     h.reason == Some(NoHcsReason::ImpurityRotationDecoupled) && h.tau_tr_only.is_some()
 }
 
-/// The document of `roughgas hcs [--theory sonine] --json` for `p` (with its provenance): every
-/// Maxwellian key, plus `theory`, `sonine` and `cumulants` for the Sonine theory.
+/// The document of `roughgas hcs [--theory T] --json` for `p` (with its provenance), by one
+/// rule for every theory: the top level (`host`, `impurity`, `theory`) is the theory asked
+/// for; any other theory it builds on stays beside it under its own name. The Maxwellian
+/// document is [`hcs_json`] plus `"theory": "maxwellian"`; the Sonine one has the Sonine
+/// `host`/`impurity` (status, ratios, trust), `sonine_level`, `cumulants`, and the whole
+/// Maxwellian answer (with the quartic's `branches`) under `maxwellian` (sonine.md §10).
 pub fn hcs_document(p: &ImpurityProblem, theory: crate::theory::sonine::report::Theory) -> Value {
     let h = crate::theory::impurity_hcs(p);
     let mut doc = hcs_json(p, &h);
+    doc["theory"] = json!(theory.name());
     if let crate::theory::sonine::report::Theory::Sonine(level) = theory {
         let s = crate::theory::sonine::impurity::sonine_hcs(p, level.into());
         let (obj, cumulants) = crate::theory::sonine::report::sonine_json(&s);
-        doc["theory"] = json!("sonine");
-        doc["sonine"] = obj;
+        let maxwellian = json!({"host": doc["host"].take(), "impurity": doc["impurity"].take()});
+        doc["host"] = obj["host"].clone();
+        doc["impurity"] = obj["impurity"].clone();
+        doc["sonine_level"] = json!(level.as_str());
         doc["cumulants"] = cumulants;
+        doc["maxwellian"] = maxwellian;
+        doc["provenance"] =
+            provenance_full("hcs", p, None, theory, &Value::Null, None, &["--json"]);
     }
     doc
 }

@@ -14,8 +14,9 @@
 //! `roughgas figure NAME [--quick]` command itself, and that of an example program's data
 //! `cargo run --release --example NAME --`.
 
-use crate::model::ImpurityProblem;
-use crate::scene::PhysicsSection;
+use crate::model::{ImpurityProblem, MixtureProblem};
+use crate::scene::{PhysicsSection, TheorySection};
+use crate::theory::sonine::Theory;
 use serde::Serialize;
 use serde_json::{json, Value};
 
@@ -43,7 +44,54 @@ pub fn provenance_with_args(
     seed: Option<u64>,
     extra_args: &[&str],
 ) -> Value {
-    let scene = scene_toml(command, problem, settings);
+    provenance_full(
+        command,
+        problem,
+        None,
+        Theory::Maxwellian,
+        settings,
+        seed,
+        extra_args,
+    )
+}
+
+/// The provenance of a result of the binary mixture `m` (its scene has `physics.concentration`,
+/// `physics.alpha11`, `physics.beta11`): as [`provenance`], for every command.
+pub fn provenance_mixture(
+    command: &str,
+    m: &MixtureProblem,
+    settings: &impl Serialize,
+    seed: Option<u64>,
+) -> Value {
+    let extra: &[&str] = if matches!(command, "hcs" | "dsmc" | "md" | "mimic") {
+        &["--json"]
+    } else {
+        &[]
+    };
+    provenance_full(
+        command,
+        &m.base,
+        Some(m),
+        Theory::Maxwellian,
+        settings,
+        seed,
+        extra,
+    )
+}
+
+/// The general provenance record: the scene has `[physics]` (with the mixture keys when
+/// `mixture` is given; `mixture.base` must be `problem`), `[theory]` when `theory` is not the
+/// Maxwellian default, and the method's section; `extra_args` follow `--scene -`.
+pub fn provenance_full(
+    command: &str,
+    problem: &ImpurityProblem,
+    mixture: Option<&MixtureProblem>,
+    theory: Theory,
+    settings: &impl Serialize,
+    seed: Option<u64>,
+    extra_args: &[&str],
+) -> Value {
+    let scene = scene_toml_full(command, problem, mixture, theory, settings);
     let mut reproduce = if command.starts_with("figure") {
         format!("roughgas {command}")
     } else if let Some(example) = command.strip_prefix("example ") {
@@ -73,10 +121,26 @@ pub fn provenance_with_args(
 /// The resolved scene of a result as TOML: `[physics]` plus `[command]` when `command` is a
 /// method with a scene section (`dsmc`, `md`) and `settings` is a table.
 pub fn scene_toml(command: &str, problem: &ImpurityProblem, settings: &impl Serialize) -> String {
+    scene_toml_full(command, problem, None, Theory::Maxwellian, settings)
+}
+
+/// As [`scene_toml`], with the mixture keys and the `[theory]` section (see [`provenance_full`]).
+pub fn scene_toml_full(
+    command: &str,
+    problem: &ImpurityProblem,
+    mixture: Option<&MixtureProblem>,
+    theory: Theory,
+    settings: &impl Serialize,
+) -> String {
     use std::collections::BTreeMap;
     // One single-entry map per section keeps each struct's field order (as `scene --print`).
-    let physics = BTreeMap::from([("physics", PhysicsSection::from_problem(problem))]);
+    let physics = BTreeMap::from([("physics", PhysicsSection::from_physics(problem, mixture))]);
     let mut text = toml::to_string(&physics).unwrap_or_default();
+    let th = TheorySection::of(theory);
+    if !th.is_empty() {
+        text.push('\n');
+        text.push_str(&toml::to_string(&BTreeMap::from([("theory", th)])).unwrap_or_default());
+    }
     if matches!(command, "dsmc" | "md") {
         match toml::to_string(&BTreeMap::from([(command, settings)])) {
             Ok(t) if t.trim_start().starts_with(&format!("[{command}]")) => {

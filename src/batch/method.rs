@@ -14,9 +14,32 @@ use serde_json::Value;
 /// Compute `point`; the result JSON (with `"interrupted": true` if a signal cut it short).
 pub fn compute(point: &Point) -> Result<Value> {
     let p = &point.scene.problem;
+    let mixture = point.scene.mixture_problem();
+    if let (Some(_), Method::Dsmc | Method::Md) = (&mixture, point.method) {
+        return Err(crate::Error::invalid(
+            "physics.concentration",
+            "given",
+            format!(
+                "only for theory points in a batch (run `roughgas {}` on the mixture's scene instead)",
+                point.method.command()
+            ),
+        ));
+    }
     match point.method {
         Method::Theory => {
-            let mut doc = hcs_document(p, point.theory);
+            let mut doc = match &mixture {
+                Some(m) => {
+                    if point.theory != crate::theory::sonine::Theory::Maxwellian {
+                        return Err(crate::Error::invalid(
+                            "theory",
+                            point.theory.name(),
+                            "maxwellian with physics.concentration (the Sonine theory is built for the tracer limit)",
+                        ));
+                    }
+                    crate::hcs_report::mixture_json(m, &crate::theory::mixture::mixture_hcs(m))
+                }
+                None => hcs_document(p, point.theory),
+            };
             if let Some(o) = doc.as_object_mut() {
                 o.remove("provenance");
             }
@@ -31,11 +54,23 @@ pub fn compute(point: &Point) -> Result<Value> {
 pub fn provenance(point: &Point) -> Value {
     let s = &point.scene;
     match point.method {
-        Method::Theory => {
-            let mut extra = vec!["--json"];
-            extra.extend(point.theory.cli_args());
-            crate::provenance::provenance_with_args("hcs", &s.problem, &(), None, &extra)
-        }
+        Method::Theory => match s.mixture_problem() {
+            Some(m) => crate::provenance::provenance_mixture(
+                "hcs",
+                &m,
+                &serde_json::json!({"concentration": m.x1, "alpha11": m.pair11.alpha, "beta11": m.pair11.beta}),
+                None,
+            ),
+            None => crate::provenance::provenance_full(
+                "hcs",
+                &s.problem,
+                None,
+                point.theory,
+                &Value::Null,
+                None,
+                &["--json"],
+            ),
+        },
         Method::Dsmc => {
             crate::provenance::provenance("dsmc", &s.problem, &s.dsmc, Some(s.dsmc.seed))
         }

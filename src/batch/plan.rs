@@ -294,7 +294,14 @@ fn apply(scene: &Scene, o: &Overrides, prefix: &str, physics_prefix: &str) -> Re
     let md: MdSettings = overlay(&scene.md, &o.md, &format!("{prefix}md"))?;
     md.validate()
         .map_err(|e| named(e, &format!("{prefix}md.")))?;
-    Ok(Scene { problem, dsmc, md })
+    let mixture = o.physics.mixture_over(scene.mixture, physics_prefix)?;
+    Ok(Scene {
+        problem,
+        mixture,
+        theory: scene.theory,
+        dsmc,
+        md,
+    })
 }
 
 fn toml_to_json(v: &toml::Value) -> Value {

@@ -96,10 +96,16 @@ impl Point {
 
     /// The part of the scene that determines this point's result, as TOML (the provenance text).
     pub fn scene_text(method: Method, scene: &Scene) -> String {
+        // a tracer scene's text is what it always was (the keys of old outputs still match);
+        // a mixture adds its three keys to `[physics]`
+        let m = scene.mixture_problem();
+        use crate::provenance::scene_toml_full as text;
+        let (p, mx) = (&scene.problem, m.as_ref());
+        let t = Theory::Maxwellian;
         match method {
-            Method::Theory => crate::provenance::scene_toml("hcs", &scene.problem, &()),
-            Method::Dsmc => crate::provenance::scene_toml("dsmc", &scene.problem, &scene.dsmc),
-            Method::Md => crate::provenance::scene_toml("md", &scene.problem, &scene.md),
+            Method::Theory => text("hcs", p, mx, t, &()),
+            Method::Dsmc => text("dsmc", p, mx, t, &scene.dsmc),
+            Method::Md => text("md", p, mx, t, &scene.md),
         }
     }
 }

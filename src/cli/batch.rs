@@ -28,8 +28,8 @@ pub struct BatchArgs {
     #[arg(long, short)]
     pub quiet: bool,
     /// Theory of the plan's `theory` points (overrides the plan's `theory` key): maxwellian
-    /// (default) or sonine (the result adds `theory`, `sonine`, `cumulants`, as
-    /// `hcs --theory sonine --json`; derivations/sonine.md §10).
+    /// (default) or sonine (the result is that of `hcs --theory sonine --json`: the Sonine
+    /// `host`/`impurity` on top, the Maxwellian under `maxwellian`; derivations/sonine.md §10).
     #[arg(long, value_enum)]
     pub theory: Option<crate::cli::theory::TheoryKind>,
     /// Level of the Sonine expansion (overrides the plan's `sonine_level`; needs the Sonine theory).

@@ -2,13 +2,14 @@
 
 use crate::cli::physics::MixtureArgs;
 use crate::cli::PhysicsArgs;
-pub use crate::hcs_report::{diverging_ratio, hcs_json, translational_only};
+pub use crate::hcs_report::{
+    diverging_ratio, hcs_document, hcs_json, mixture_json, translational_only,
+};
 use crate::model::{ImpurityProblem, MixtureProblem};
-use crate::provenance::provenance;
-use crate::theory::mixture::{mixture_hcs, MixtureHcs};
+use crate::theory::mixture::mixture_hcs;
+use crate::theory::sonine::Theory;
 use crate::theory::{impurity::RootKind, impurity_hcs, HostState, ImpurityHcs};
 use clap::Args;
-use serde_json::{json, Value};
 
 /// Arguments of `roughgas hcs`.
 #[derive(Debug, Args)]
@@ -22,55 +23,9 @@ pub struct HcsArgs {
     /// Print JSON (stdout holds only the JSON document).
     #[arg(long)]
     pub json: bool,
-    /// Theory: maxwellian (default) or sonine (adds the cumulant theory, derivations/sonine.md).
-    #[arg(long, value_enum, default_value_t)]
-    pub theory: crate::cli::theory::TheoryKind,
-    /// Level of the Sonine expansion (with --theory sonine).
-    #[arg(long, value_enum, default_value_t)]
-    pub sonine_level: crate::cli::theory::LevelArg,
-}
-
-/// The JSON document of `roughgas hcs --concentration X --json` (the tracer's keys where they
-/// have a meaning, plus `impurity.theta` and `concentration`; derivations/mixture.md).
-pub fn mixture_json(m: &MixtureProblem, h: &MixtureHcs) -> Value {
-    let branches: Vec<Value> = h
-        .branches
-        .iter()
-        .map(|b| {
-            json!({
-                "theta": b.theta,
-                "tau_tr": b.tau_tr,
-                "tau_rot": b.tau_rot,
-                "theta1": b.theta1,
-                "zeta": b.zeta,
-                "physical": b.physical,
-                "stable": b.stable,
-                "kind": if b.stable { "stable" } else { "unstable" },
-                "eigenvalues": b.eigenvalues.iter().map(|z| json!([z.re, z.im])).collect::<Vec<_>>(),
-                "residual": b.residual,
-            })
-        })
-        .collect();
-    let ph = h.physical_branch();
-    let settings =
-        json!({"concentration": m.x1, "alpha11": m.pair11.alpha, "beta11": m.pair11.beta});
-    json!({
-        "host": {"theta": ph.map(|b| b.theta), "zeta": ph.map(|b| b.zeta), "status": h.status()},
-        "impurity": {
-            "status": h.status(),
-            "reason": h.reason.map(|r| r.describe()),
-            "reason_code": h.reason,
-            "tau_tr": ph.map(|b| b.tau_tr),
-            "tau_rot": ph.map(|b| b.tau_rot),
-            "theta": ph.map(|b| b.theta1),
-            "branches": branches,
-            "positive_roots": h.branches.len(),
-            "method": "bracketing in T1tr/T2tr after eliminating T2rot, T1rot (derivations/mixture.md eq. 2.6)",
-        },
-        "concentration": m.x1,
-        "pair11": {"alpha": m.pair11.alpha, "beta": m.pair11.beta},
-        "provenance": provenance("hcs", &m.base, &settings, None),
-    })
+    /// Theory choice.
+    #[command(flatten)]
+    pub theory: crate::cli::theory::TheoryArgs,
 }
 
 fn run_mixture(args: &HcsArgs, m: &MixtureProblem) -> crate::Result<()> {
@@ -123,34 +78,33 @@ fn run_mixture(args: &HcsArgs, m: &MixtureProblem) -> crate::Result<()> {
 
 /// Run `roughgas hcs`.
 pub fn run(args: &HcsArgs) -> crate::Result<()> {
-    let p = args.physics.resolve()?;
-    if let Some(m) = args.mixture.resolve(&p)? {
-        if args.theory == crate::cli::theory::TheoryKind::Sonine {
+    let (scene, mixture) = args.mixture.scene(&args.physics)?;
+    let theory = args.theory.resolve(scene.theory)?;
+    let p = scene.problem;
+    if let Some(m) = mixture {
+        if theory != Theory::Maxwellian {
             return Err(crate::Error::invalid(
-                "--theory",
-                "sonine",
+                if args.theory.theory.is_some() {
+                    "--theory"
+                } else {
+                    "theory.name"
+                },
+                theory.name(),
                 "maxwellian with --concentration (the Sonine theory is built for the tracer limit)",
             ));
         }
         return run_mixture(args, &m);
     }
-    let h = impurity_hcs(&p);
-    let sonine = (args.theory == crate::cli::theory::TheoryKind::Sonine)
-        .then(|| crate::cli::theory::solve(&p, args.sonine_level));
     if args.json {
-        let mut doc = hcs_json(&p, &h);
-        if let Some(s) = &sonine {
-            let (obj, cumulants) = crate::cli::theory::sonine_json(s);
-            doc["theory"] = serde_json::json!("sonine");
-            doc["sonine"] = obj;
-            doc["cumulants"] = cumulants;
-        }
+        let doc = hcs_document(&p, theory);
         println!("{}", serde_json::to_string_pretty(&doc)?);
         return Ok(());
     }
+    let h = impurity_hcs(&p);
     print_human(&p, &h);
-    if let Some(s) = &sonine {
-        for line in crate::cli::theory::sonine_lines(s) {
+    if let Theory::Sonine(level) = theory {
+        let s = crate::theory::sonine::sonine_hcs(&p, level.into());
+        for line in crate::cli::theory::sonine_lines(&s) {
             println!("{line}");
         }
     }

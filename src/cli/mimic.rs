@@ -3,11 +3,12 @@
 
 use crate::cli::physics::MixtureArgs;
 use crate::cli::PhysicsArgs;
+use crate::io::format::num;
 use crate::io::AtomicFile;
-use crate::model::ImpurityProblem;
+use crate::model::{ImpurityProblem, MixtureProblem};
 use crate::theory::mimic::{
-    common_coefficient_mass_ratio, common_coefficients, mimic_mass_ratios, Mimic, Setting, MU_MAX,
-    MU_MIN,
+    common_coefficient_mass_ratio, common_coefficients, mimic_checked, CrossCheck, Mimic, Setting,
+    MU_MAX, MU_MIN,
 };
 use crate::{Error, Result};
 use clap::Args;
@@ -44,14 +45,14 @@ pub struct MimicArgs {
     pub out: Option<PathBuf>,
 }
 
-fn setting(args: &MimicArgs, base: &ImpurityProblem) -> Result<Setting> {
-    Ok(match args.mixture.resolve(base)? {
+fn setting(m: Option<&MixtureProblem>) -> Setting {
+    match m {
         Some(m) => Setting::Mixture {
             x1: m.x1,
             pair11: Some(m.pair11),
         },
         None => Setting::Tracer,
-    })
+    }
 }
 
 fn x1_of(s: Setting) -> f64 {
@@ -61,8 +62,34 @@ fn x1_of(s: Setting) -> f64 {
     }
 }
 
-/// The JSON document of `roughgas mimic --json`.
-pub fn mimic_json(base: &ImpurityProblem, s: Setting, sols: &[Mimic]) -> Value {
+/// The provenance of a mimic result: the scene (with the mixture keys for a mixture) and the
+/// curve's flags after `--scene -`.
+fn mimic_provenance(
+    base: &ImpurityProblem,
+    m: Option<&MixtureProblem>,
+    settings: &Value,
+    extra: &[&str],
+) -> Value {
+    crate::provenance::provenance_full(
+        "mimic",
+        base,
+        m,
+        crate::theory::sonine::Theory::Maxwellian,
+        settings,
+        None,
+        extra,
+    )
+}
+
+/// The JSON document of `roughgas mimic --json`: the solutions, and `cross_check`, the
+/// run-time comparison of the HCS route with the closed condition (mixture.md eq. 4.3-4.5).
+pub fn mimic_json(
+    base: &ImpurityProblem,
+    m: Option<&MixtureProblem>,
+    sols: &[Mimic],
+    check: &CrossCheck,
+) -> Value {
+    let s = setting(m);
     let closed = common_coefficients(base, s)
         .then(|| common_coefficient_mass_ratio(base.size_ratio(), x1_of(s)));
     let first = sols.first();
@@ -78,19 +105,14 @@ pub fn mimic_json(base: &ImpurityProblem, s: Setting, sols: &[Mimic]) -> Value {
         ),
         "condition_code": first.map(|m| m.condition),
         "size_ratio": base.size_ratio(),
-        "concentration": match s { Setting::Tracer => None, Setting::Mixture { x1, .. } => Some(x1) },
+        "concentration": m.map(|m| m.x1),
+        "pair11": m.map(|m| json!({"alpha": m.pair11.alpha, "beta": m.pair11.beta})),
         "common_coefficients_mass_ratio": closed,
+        "cross_check": check,
         "equal_density_mass_ratio": base.size_ratio().powi(3),
         "solutions": sols,
-        "provenance": crate::provenance::provenance("mimic", base, &json!({"concentration": args_x1(s)}), None),
+        "provenance": mimic_provenance(base, m, &json!({"concentration": m.map(|m| m.x1)}), &["--json"]),
     })
-}
-
-fn args_x1(s: Setting) -> Option<f64> {
-    match s {
-        Setting::Tracer => None,
-        Setting::Mixture { x1, .. } => Some(x1),
-    }
 }
 
 /// Run `roughgas mimic`.
@@ -102,24 +124,30 @@ pub fn run(args: &MimicArgs) -> Result<()> {
             "not accepted: mimic solves for m1/m2",
         ));
     }
-    let base = args.physics.resolve()?;
-    let s = setting(args, &base)?;
+    let (scene, mixture) = args.mixture.scene(&args.physics)?;
+    let base = scene.problem;
+    let s = setting(mixture.as_ref());
     match (args.from, args.to) {
         (None, None) => {
-            let sols = mimic_mass_ratios(&base, s);
+            let (sols, check) = mimic_checked(&base, s);
             if args.json {
                 println!(
                     "{}",
-                    serde_json::to_string_pretty(&mimic_json(&base, s, &sols))?
+                    serde_json::to_string_pretty(&mimic_json(
+                        &base,
+                        mixture.as_ref(),
+                        &sols,
+                        &check
+                    ))?
                 );
                 return Ok(());
             }
             println!(
                 "roughgas mimic: m1/m2 at which species 1 has the host's temperatures, sigma1/sigma2 = {}{}",
-                base.size_ratio(),
+                num(base.size_ratio()),
                 match s {
                     Setting::Tracer => " (tracer limit)".to_string(),
-                    Setting::Mixture { x1, .. } => format!(" (mixture, x1 = {x1})"),
+                    Setting::Mixture { x1, .. } => format!(" (mixture, x1 = {})", num(x1)),
                 }
             );
             if sols.is_empty() {
@@ -134,28 +162,29 @@ pub fn run(args: &MimicArgs) -> Result<()> {
                     m.condition.describe()
                 );
             }
-            if common_coefficients(&base, s) {
-                println!(
-                    "common alpha, beta, kappa: closed condition (mixture.md eq. 4.3-4.4) gives m1/m2 = {:.10}",
-                    common_coefficient_mass_ratio(base.size_ratio(), x1_of(s))
-                );
+            if check != CrossCheck::NotApplicable {
+                println!("{}", check.describe());
             }
             Ok(())
         }
-        (Some(from), Some(to)) => curve(args, &base, s, from, to),
-        _ => Err(Error::invalid(
-            if args.from.is_none() {
-                "--from"
-            } else {
-                "--to"
-            },
-            "missing",
-            "--from and --to together (a curve over sigma1/sigma2)",
+        (Some(from), Some(to)) => curve(args, &base, mixture.as_ref(), from, to),
+        (Some(_), None) => Err(Error::InvalidInput(
+            "--to is required with --from (a curve over sigma1/sigma2 from --from to --to)".into(),
+        )),
+        (None, Some(_)) => Err(Error::InvalidInput(
+            "--from is required with --to (a curve over sigma1/sigma2 from --from to --to)".into(),
         )),
     }
 }
 
-fn curve(args: &MimicArgs, base: &ImpurityProblem, s: Setting, from: f64, to: f64) -> Result<()> {
+fn curve(
+    args: &MimicArgs,
+    base: &ImpurityProblem,
+    mixture: Option<&MixtureProblem>,
+    from: f64,
+    to: f64,
+) -> Result<()> {
+    let s = setting(mixture);
     for (name, v) in [("--from", from), ("--to", to)] {
         if !(v.is_finite() && v > 0.0) {
             return Err(Error::invalid(name, v, "a finite sigma1/sigma2 > 0"));
@@ -167,22 +196,27 @@ fn curve(args: &MimicArgs, base: &ImpurityProblem, s: Setting, from: f64, to: f6
     if let Some(out) = &args.out {
         crate::io::check_output_path(out, "--out")?;
     }
-    let n1 = (args.points - 1) as f64;
+    let sizes = crate::cli::sweep::sweep_values(from, to, args.points, args.log)?;
+    let mut extra: Vec<String> = ["--from", &fmt(from), "--to", &fmt(to), "--points"]
+        .map(String::from)
+        .to_vec();
+    extra.push(args.points.to_string());
+    if args.log {
+        extra.push("--log".into());
+    }
+    let extra: Vec<&str> = extra.iter().map(String::as_str).collect();
+    let settings = json!({"from": from, "to": to, "points": args.points, "log": args.log, "concentration": mixture.map(|m| m.x1)});
     let mut text = format!(
-        "# provenance: {}\nsize_ratio,mass_ratio,tau_tr,tau_rot,theta,condition,common_coefficients_mass_ratio,equal_density_mass_ratio\n",
-        crate::provenance::provenance("mimic", base, &json!({"from": from, "to": to, "points": args.points, "log": args.log, "concentration": args_x1(s)}), None)
+        "# provenance: {}\nsize_ratio,mass_ratio,tau_tr,tau_rot,theta,condition,common_coefficients_mass_ratio,equal_density_mass_ratio,cross_check\n",
+        mimic_provenance(base, mixture, &settings, &extra)
     );
+    let mut disagreements = 0;
     let mut buf = ryu::Buffer::new();
     for k in 0..args.points {
-        let f = k as f64 / n1;
-        let size = if args.log {
-            (from.ln() + f * (to.ln() - from.ln())).exp()
-        } else {
-            from + f * (to - from)
-        };
+        let size = sizes(k);
         let mut p = *base;
         p.impurity.sigma = size * p.host.sigma;
-        let sols = mimic_mass_ratios(&p, s);
+        let (sols, check) = mimic_checked(&p, s);
         let closed =
             common_coefficients(&p, s).then(|| common_coefficient_mass_ratio(size, x1_of(s)));
         let mut field = |t: &mut String, v: Option<f64>| {
@@ -213,7 +247,22 @@ fn curve(args: &MimicArgs, base: &ImpurityProblem, s: Setting, from: f64, to: f6
         field(&mut text, closed);
         text.push(',');
         field(&mut text, Some(size.powi(3)));
+        text.push(',');
+        text.push_str(match check {
+            CrossCheck::NotApplicable => "not_applicable",
+            CrossCheck::Agree { .. } => "agree",
+            CrossCheck::Disagree { .. } => {
+                disagreements += 1;
+                "disagree"
+            }
+        });
         text.push('\n');
+    }
+    if disagreements > 0 {
+        eprintln!(
+            "mimic: WARNING: at {disagreements} of {} size ratios the HCS route and the closed condition (mixture.md eq. 4.3-4.4) DISAGREE (column cross_check)",
+            args.points
+        );
     }
     match &args.out {
         Some(path) => {
@@ -230,4 +279,9 @@ fn curve(args: &MimicArgs, base: &ImpurityProblem, s: Setting, from: f64, to: f6
             }
         }
     }
+}
+
+/// Shortest round-trip decimal of `x` (for the reproduce line).
+fn fmt(x: f64) -> String {
+    ryu::Buffer::new().format(x).to_string()
 }

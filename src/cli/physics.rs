@@ -63,6 +63,7 @@ impl PhysicsArgs {
             kappa2: self.kappa2,
             mass_ratio: self.mass_ratio,
             size_ratio: self.size_ratio,
+            ..Default::default()
         }
     }
 
@@ -107,6 +108,34 @@ pub struct MixtureArgs {
 }
 
 impl MixtureArgs {
+    /// Apply `--concentration`, `--alpha11`, `--beta11` over the scene's mixture keys
+    /// (`physics.concentration`, ...), validated, errors naming the flags.
+    pub fn apply(&self, scene: &mut Scene) -> Result<()> {
+        let flags = PhysicsSection {
+            concentration: self.concentration,
+            alpha11: self.alpha11,
+            beta11: self.beta11,
+            ..Default::default()
+        };
+        scene.mixture = flags.mixture_over(scene.mixture, "--")?;
+        Ok(())
+    }
+
+    /// The scene of `physics` (file and flags) with these flags applied, and its mixture
+    /// (`None`: tracer limit).
+    pub fn scene(
+        &self,
+        physics: &PhysicsArgs,
+    ) -> Result<(Scene, Option<crate::model::MixtureProblem>)> {
+        let mut scene = physics.scene()?;
+        self.apply(&mut scene)?;
+        let m = match scene.mixture {
+            Some(k) => Some(k.problem(&scene.problem)?),
+            None => None,
+        };
+        Ok((scene, m))
+    }
+
     /// The 11 coefficients (each defaulting to the 12 value), validated, naming the flags.
     pub fn pair11(&self, base: &ImpurityProblem) -> Result<Option<crate::model::PairCoefficients>> {
         if self.alpha11.is_none() && self.beta11.is_none() {

@@ -10,6 +10,9 @@ pub struct SceneArgs {
     /// flags applied over it, or the built-in default scene.
     #[command(flatten)]
     pub physics: PhysicsArgs,
+    /// The binary mixture's keys (`physics.concentration`, `physics.alpha11`, `physics.beta11`).
+    #[command(flatten)]
+    pub mixture: crate::cli::physics::MixtureArgs,
     /// Print the resolved scene as TOML on stdout (parses back to the same scene). Without it,
     /// only check the scene and print a one-line summary.
     #[arg(long)]
@@ -18,7 +21,7 @@ pub struct SceneArgs {
 
 /// Run `roughgas scene`.
 pub fn run(args: &SceneArgs) -> crate::Result<()> {
-    let scene = args.physics.scene()?;
+    let (scene, mixture) = args.mixture.scene(&args.physics)?;
     if args.print {
         print!("{}{}", crate::scene::PRINT_HEADER, scene.to_toml());
     } else {
@@ -35,6 +38,15 @@ pub fn run(args: &SceneArgs) -> crate::Result<()> {
             p.mass_ratio(),
             p.size_ratio()
         );
+        if let Some(m) = mixture {
+            println!(
+                "    mixture: concentration={} alpha11={} beta11={}",
+                m.x1, m.pair11.alpha, m.pair11.beta
+            );
+        }
+        if scene.theory != crate::theory::sonine::Theory::Maxwellian {
+            println!("    theory: {}", scene.theory.name());
+        }
     }
     Ok(())
 }

@@ -48,7 +48,7 @@ pub enum MassLaw {
 }
 
 /// Arguments of `roughgas sweep`.
-#[derive(Debug, Args)]
+#[derive(Debug, Clone, Args)]
 pub struct SweepArgs {
     /// Physical parameters (the fixed ones).
     #[command(flatten)]
@@ -86,13 +86,9 @@ pub struct SweepArgs {
     /// Write outputs larger than 1 GB (estimated from --points).
     #[arg(long)]
     pub force: bool,
-    /// Theory: maxwellian (default) or sonine (the columns theta..status then come from the
-    /// Sonine theory, and the cumulant columns and trust are appended; derivations/sonine.md §10).
-    #[arg(long, value_enum, default_value_t)]
-    pub theory: crate::cli::theory::TheoryKind,
-    /// Level of the Sonine expansion (with --theory sonine).
-    #[arg(long, value_enum, default_value_t)]
-    pub sonine_level: crate::cli::theory::LevelArg,
+    /// Theory choice (the main columns are the theory asked for).
+    #[command(flatten)]
+    pub theory: crate::cli::theory::TheoryArgs,
 }
 
 /// Estimated CSV bytes per row (measured: 120-150 with every field present; an upper bound).
@@ -503,6 +499,36 @@ pub fn mixture_csv_row(
 
 /// Run `roughgas sweep`.
 pub fn run(args: &SweepArgs) -> Result<()> {
+    // the scene is loaded once (`--scene -` reads standard input, which can be read only once);
+    // its mixture keys and `[theory]` become the flags they stand for (flags win)
+    let scene = crate::scene::load(args.physics.scene.as_deref())?;
+    let mut eff = args.clone();
+    if let Some(m) = scene.mixture {
+        eff.mixture.alpha11 = args.mixture.alpha11.or(m.alpha11);
+        eff.mixture.beta11 = args.mixture.beta11.or(m.beta11);
+        if args.vary != SweepParam::Concentration {
+            eff.mixture.concentration = args.mixture.concentration.or(Some(m.concentration));
+        }
+    }
+    eff.theory = match args.theory.resolve(scene.theory)? {
+        crate::theory::sonine::Theory::Maxwellian => crate::cli::theory::TheoryArgs::default(),
+        crate::theory::sonine::Theory::Sonine(l) => crate::cli::theory::TheoryArgs {
+            theory: Some(crate::cli::theory::TheoryKind::Sonine),
+            sonine_level: Some(l.into()),
+        },
+    };
+    run_resolved(&eff, scene)
+}
+
+fn sonine_level(args: &SweepArgs) -> crate::cli::theory::LevelArg {
+    args.theory.sonine_level.unwrap_or_default()
+}
+
+fn is_sonine(args: &SweepArgs) -> bool {
+    args.theory.theory == Some(crate::cli::theory::TheoryKind::Sonine)
+}
+
+fn run_resolved(args: &SweepArgs, scene: crate::scene::Scene) -> Result<()> {
     if args.vary == SweepParam::Concentration {
         if args.mixture.concentration.is_some() {
             return Err(Error::invalid(
@@ -521,7 +547,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             }
         }
     }
-    if args.theory == crate::cli::theory::TheoryKind::Sonine
+    if is_sonine(args)
         && (args.vary == SweepParam::Concentration || args.mixture.concentration.is_some())
     {
         return Err(Error::invalid(
@@ -546,9 +572,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     }
     let _ = sweep_values(args.from, args.to, args.points, args.log)?;
     check_output_size(args.points, args.force)?;
-    // every fixed flag is validated (naming it) even where the varied parameter overrides it;
-    // the scene is loaded once (`--scene -` reads standard input, which can be read only once)
-    let scene = crate::scene::load(args.physics.scene.as_deref())?;
+    // every fixed flag is validated (naming it) even where the varied parameter overrides it
     {
         let base = args.physics.resolve_over(&scene.problem)?;
         args.mixture.pair11(&base)?;
@@ -633,11 +657,11 @@ fn reproduce_args(args: &SweepArgs) -> Vec<String> {
     }
     num("--alpha11", args.mixture.alpha11);
     num("--beta11", args.mixture.beta11);
-    if args.theory == crate::cli::theory::TheoryKind::Sonine {
+    if is_sonine(args) {
         out.extend(["--theory".into(), "sonine".into()]);
         out.push("--sonine-level".into());
         out.push(
-            clap::ValueEnum::to_possible_value(&args.sonine_level)
+            clap::ValueEnum::to_possible_value(&sonine_level(args))
                 .map_or_else(|| "quadratic".to_string(), |v| v.get_name().to_string()),
         );
     }
@@ -656,8 +680,8 @@ fn write_sweep(
         sweep_values(args.from, args.to, args.points, args.log).map_err(std::io::Error::other)?;
     let base = problem_at(scene, &args.physics, args.vary, args.from, args.mass_law)
         .map_err(std::io::Error::other)?;
-    let sonine = args.theory == crate::cli::theory::TheoryKind::Sonine;
-    let level: crate::theory::sonine::Level = args.sonine_level.into();
+    let sonine = is_sonine(args);
+    let level: crate::theory::sonine::Level = sonine_level(args).into();
     let mixture_x1 = |v: f64| match args.vary {
         SweepParam::Concentration => Some(v),
         _ => args.mixture.concentration,

@@ -34,11 +34,64 @@ impl From<LevelArg> for Level {
     }
 }
 
+impl From<crate::theory::sonine::LevelName> for LevelArg {
+    fn from(l: crate::theory::sonine::LevelName) -> Self {
+        match l {
+            crate::theory::sonine::LevelName::Linear => Self::Linear,
+            crate::theory::sonine::LevelName::Quadratic => Self::Quadratic,
+        }
+    }
+}
+
 impl From<LevelArg> for crate::theory::sonine::LevelName {
     fn from(l: LevelArg) -> Self {
         match l {
             LevelArg::Linear => Self::Linear,
             LevelArg::Quadratic => Self::Quadratic,
+        }
+    }
+}
+
+/// `--theory` and `--sonine-level` (hcs, sweep): over the scene's `[theory]`.
+#[derive(Debug, Clone, Copy, Default, clap::Args)]
+pub struct TheoryArgs {
+    /// Theory: maxwellian (default, or the scene's `[theory] name`) or sonine (the cumulant
+    /// theory, derivations/sonine.md; the JSON's top level is then the Sonine answer, the
+    /// Maxwellian one under `maxwellian`).
+    #[arg(long, value_enum)]
+    pub theory: Option<TheoryKind>,
+    /// Level of the Sonine expansion: linear or quadratic (default). Only with --theory sonine
+    /// (or a scene's `[theory] name = "sonine"`).
+    #[arg(long, value_enum)]
+    pub sonine_level: Option<LevelArg>,
+}
+
+impl TheoryArgs {
+    /// The theory: the flags over the scene's; `--sonine-level` without the Sonine theory is
+    /// an error naming it.
+    pub fn resolve(
+        &self,
+        scene: crate::theory::sonine::Theory,
+    ) -> crate::Result<crate::theory::sonine::Theory> {
+        use crate::theory::sonine::Theory;
+        let sonine = match self.theory {
+            Some(TheoryKind::Sonine) => true,
+            Some(TheoryKind::Maxwellian) => false,
+            None => matches!(scene, Theory::Sonine(_)),
+        };
+        match (sonine, self.sonine_level) {
+            (true, Some(l)) => Ok(Theory::Sonine(l.into())),
+            (true, None) => Ok(match scene {
+                Theory::Sonine(l) => Theory::Sonine(l),
+                _ => Theory::Sonine(Default::default()),
+            }),
+            (false, None) => Ok(Theory::Maxwellian),
+            (false, Some(l)) => Err(crate::Error::invalid(
+                "--sonine-level",
+                clap::ValueEnum::to_possible_value(&l)
+                    .map_or_else(String::new, |v| v.get_name().to_string()),
+                "only with --theory sonine (the Maxwellian theory has no levels)",
+            )),
         }
     }
 }

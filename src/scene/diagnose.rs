@@ -37,6 +37,25 @@ pub fn key_at(text: &str, line: usize) -> Option<String> {
     ok.then(|| k.to_string())
 }
 
+/// The line (1-based) where `key` is assigned in `[section]` (or before any section when
+/// `section` is `None`), if it is there.
+pub fn line_of_key(text: &str, section: Option<&str>, key: &str) -> Option<usize> {
+    let mut current: Option<String> = None;
+    for (i, l) in text.lines().enumerate() {
+        let t = l.trim();
+        if t.starts_with('[') && !t.starts_with("[[") {
+            if let Some(end) = t.find(']') {
+                current = Some(t[1..end].trim().to_string());
+            }
+            continue;
+        }
+        if current.as_deref() == section && key_at(text, i + 1).as_deref() == Some(key) {
+            return Some(i + 1);
+        }
+    }
+    None
+}
+
 /// `origin: line L: section.key: message` for a TOML error at `span`.
 pub fn describe(
     origin: &str,

@@ -6,6 +6,11 @@
 //! beta = -0.5
 //! size_ratio = 1.25
 //! mass_ratio = 1.953125
+//! concentration = 0.3  # binary mixture at x1 (absent: tracer); alpha11, beta11 default to the 12 values
+//! alpha11 = 0.8
+//! [theory]           # the theory of `hcs`, `sweep`, `mimic` (absent: maxwellian)
+//! name = "sonine"
+//! sonine_level = "quadratic"
 //! [dsmc]             # `DsmcSettings`
 //! hosts = 10000
 //! [md]               # `MdSettings`
@@ -22,33 +27,87 @@ mod diagnose;
 mod physics;
 
 pub use diagnose::line_of;
-pub use physics::{check_key, PhysicsSection};
+pub use physics::{check_key, PhysicsSection, SceneMixture};
 
 use crate::dsmc::DsmcSettings;
 use crate::md::MdSettings;
-use crate::model::ImpurityProblem;
+use crate::model::{ImpurityProblem, MixtureProblem};
+use crate::theory::sonine::{LevelName, Theory};
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::io::Read;
 use std::path::Path;
 
 /// A fully resolved scene: physics plus method settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Default)]
 pub struct Scene {
-    /// The impurity problem.
+    /// The impurity problem (species 1 and 2, pairs 12 and 22).
     pub problem: ImpurityProblem,
+    /// The binary mixture (`physics.concentration`, `alpha11`, `beta11`); `None`: tracer limit.
+    pub mixture: Option<SceneMixture>,
+    /// The theory (`[theory]`), for the theory commands.
+    pub theory: Theory,
     /// DSMC settings.
     pub dsmc: DsmcSettings,
     /// MD settings.
     pub md: MdSettings,
 }
 
-/// The file layout: three optional sections, nothing else.
+/// `[theory]`: which theory gives the numbers of `hcs`, `sweep`, `mimic` and batch theory
+/// points (derivations/sonine.md §10). Absent: the Maxwellian theory.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TheorySection {
+    /// `maxwellian` (default) or `sonine`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// With `name = "sonine"`: `linear` or `quadratic` (default).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sonine_level: Option<LevelName>,
+}
+
+impl TheorySection {
+    /// The section of a theory (empty for the Maxwellian default, so tracer scenes print as before).
+    pub fn of(t: Theory) -> Self {
+        match t {
+            Theory::Maxwellian => Self::default(),
+            Theory::Sonine(l) => TheorySection {
+                name: Some("sonine".into()),
+                sonine_level: Some(l),
+            },
+        }
+    }
+
+    /// The theory this section names; errors name `theory.name` / `theory.sonine_level`.
+    pub fn theory(&self) -> Result<Theory> {
+        match (self.name.as_deref(), self.sonine_level) {
+            (None | Some("maxwellian"), None) => Ok(Theory::Maxwellian),
+            (Some("sonine"), l) => Ok(Theory::Sonine(l.unwrap_or_default())),
+            (None | Some("maxwellian"), Some(l)) => Err(Error::invalid(
+                "theory.sonine_level",
+                l.as_str(),
+                "only with theory.name = \"sonine\"",
+            )),
+            (Some(other), _) => Err(Error::invalid("theory.name", other, "maxwellian or sonine")),
+        }
+    }
+
+    /// True when the section is empty (not printed).
+    pub fn is_empty(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
+/// The file layout: four optional sections, nothing else.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SceneFile {
     /// `[physics]`.
     pub physics: PhysicsSection,
+    /// `[theory]`.
+    #[serde(skip_serializing_if = "TheorySection::is_empty")]
+    pub theory: TheorySection,
     /// `[dsmc]`.
     pub dsmc: DsmcSettings,
     /// `[md]`.
@@ -56,7 +115,7 @@ pub struct SceneFile {
 }
 
 /// Prefix a settings error's parameter name with its section: `hosts` / `--hosts` -> `dsmc.hosts`.
-fn in_section(e: Error, section: &str) -> Error {
+pub fn in_section(e: Error, section: &str) -> Error {
     match e {
         Error::InvalidParameter {
             name,
@@ -111,13 +170,23 @@ impl Scene {
         let problem = file
             .physics
             .resolve_over(&ImpurityProblem::paper_scene(), "physics.")?;
+        let mixture = file.physics.mixture_over(None, "physics.")?;
+        let theory = file.theory.theory()?;
         file.dsmc.validate().map_err(|e| in_section(e, "dsmc"))?;
         file.md.validate().map_err(|e| in_section(e, "md"))?;
         Ok(Scene {
             problem,
+            mixture,
+            theory,
             dsmc: file.dsmc,
             md: file.md,
         })
+    }
+
+    /// The binary mixture of this scene (`None`: tracer limit).
+    pub fn mixture_problem(&self) -> Option<MixtureProblem> {
+        // the keys were validated when read, and the problem's 12 pair is valid
+        self.mixture.and_then(|m| m.problem(&self.problem).ok())
     }
 
     /// Parse scene text; `origin` (a path, `<stdin>`) prefixes error messages. Counts may be
@@ -141,25 +210,37 @@ impl Scene {
                     Ok(t) => t,
                     Err(_) => return Err(describe(&e)),
                 };
-                if !normalise_scene_table(&mut table) {
+                let aliased = normalise_scene_table(&mut table);
+                let Some(aliased) = aliased else {
                     return Err(describe(&e));
-                }
-                // parse the normalised text, so that the error names its key
+                };
+                // parse the normalised text; its error is reported with the key as the user
+                // wrote it (an alias stays the alias) and its line in the user's text
                 let normal = toml::to_string(&table).unwrap_or_default();
                 toml::from_str::<SceneFile>(&normal).map_err(|e2| {
-                    let line = e2.span().map(|s| diagnose::line_of(&normal, s.start));
-                    let key = line.and_then(|l| {
-                        let k = diagnose::key_at(&normal, l)?;
-                        Some(match diagnose::section_at(&normal, l) {
-                            Some(sec) => format!("`{sec}.{k}`: "),
-                            None => format!("`{k}`: "),
-                        })
+                    let at = e2.span().map(|s| diagnose::line_of(&normal, s.start));
+                    let section = at.and_then(|l| diagnose::section_at(&normal, l));
+                    let key = at.and_then(|l| diagnose::key_at(&normal, l)).map(|k| {
+                        section
+                            .as_deref()
+                            .and_then(|sec| aliased.get(&(sec.to_string(), k.clone())))
+                            .cloned()
+                            .unwrap_or(k)
                     });
-                    Error::InvalidInput(format!(
-                        "{origin}: {}{}",
-                        key.unwrap_or_default(),
-                        whole_number_message(e2.message())
-                    ))
+                    let line = key
+                        .as_deref()
+                        .and_then(|k| diagnose::line_of_key(text, section.as_deref(), k));
+                    let mut msg = format!("{origin}: ");
+                    if let Some(l) = line {
+                        msg.push_str(&format!("line {l}: "));
+                    }
+                    match (&section, &key) {
+                        (Some(sec), Some(k)) => msg.push_str(&format!("`{sec}.{k}`: ")),
+                        (None, Some(k)) => msg.push_str(&format!("`{k}`: ")),
+                        _ => {}
+                    }
+                    msg.push_str(&whole_number_message(e2.message()));
+                    Error::InvalidInput(msg)
                 })?
             }
         };
@@ -172,7 +253,8 @@ impl Scene {
     /// The file form: every physics key spelled out (no shorthands), every setting.
     pub fn to_file(&self) -> SceneFile {
         SceneFile {
-            physics: PhysicsSection::from_problem(&self.problem),
+            physics: PhysicsSection::from_physics(&self.problem, self.mixture_problem().as_ref()),
+            theory: TheorySection::of(self.theory),
             dsmc: self.dsmc.clone(),
             md: self.md.clone(),
         }
@@ -186,39 +268,69 @@ impl Scene {
     }
 }
 
-/// Normalise the `[dsmc]` and `[md]` sections of a parsed scene file; true if anything changed.
-fn normalise_scene_table(t: &mut toml::Table) -> bool {
+/// Normalise the `[dsmc]` and `[md]` sections of a parsed scene file: `None` if nothing
+/// changed, else the aliases that were renamed, as `(section, stored key) -> alias written`.
+fn normalise_scene_table(t: &mut toml::Table) -> Option<BTreeMap<(String, String), String>> {
     let mut changed = false;
-    if let Some(toml::Value::Table(d)) = t.get_mut("dsmc") {
-        changed |= normalise_settings(&DsmcSettings::default(), d);
+    let mut aliased = BTreeMap::new();
+    for (section, defaults) in [
+        ("dsmc", toml::Value::try_from(DsmcSettings::default())),
+        ("md", toml::Value::try_from(MdSettings::default())),
+    ] {
+        let (Some(toml::Value::Table(d)), Ok(toml::Value::Table(defaults))) =
+            (t.get_mut(section), defaults)
+        else {
+            continue;
+        };
+        for (alias, key) in applicable_aliases(&defaults, d) {
+            aliased.insert((section.to_string(), key.to_string()), alias.to_string());
+        }
+        changed |= normalise_settings_table(&defaults, d);
     }
-    if let Some(toml::Value::Table(m)) = t.get_mut("md") {
-        changed |= normalise_settings(&MdSettings::default(), m);
-    }
-    changed
+    changed.then_some(aliased)
 }
 
 /// Settings keys that are aliases: (alias, key). `md.sample_interval` is the name both
-/// simulators' flags use (`--sample-interval`); the stored key is `sample_every`.
+/// simulators' flags use (`--sample-interval`); the stored key is `sample_every`. An alias
+/// applies only to a settings type that has `key` and not `alias` (`[dsmc]` stores
+/// `sample_interval` itself, so there it is no alias).
 const ALIASES: [(&str, &str); 1] = [("sample_interval", "sample_every")];
+
+/// The aliases that `table` uses and the settings type with `defaults` resolves.
+fn applicable_aliases(
+    defaults: &toml::Table,
+    table: &toml::Table,
+) -> Vec<(&'static str, &'static str)> {
+    ALIASES
+        .into_iter()
+        .filter(|(alias, key)| {
+            defaults.contains_key(*key)
+                && !defaults.contains_key(*alias)
+                && table.contains_key(*alias)
+                && !table.contains_key(*key)
+        })
+        .collect()
+}
 
 /// Normalise a settings table (a scene's or a plan's `[dsmc]`/`[md]` overrides) against the
 /// settings type's `defaults`: an integral float (`1e4`, `2000.0`) where the default is an
 /// integer becomes that integer, and aliased keys get their stored name (unless both are
 /// given, which the deserialiser then reports). True if anything changed.
 pub fn normalise_settings<T: Serialize>(defaults: &T, table: &mut toml::Table) -> bool {
+    let Ok(toml::Value::Table(d)) = toml::Value::try_from(defaults) else {
+        return false;
+    };
+    normalise_settings_table(&d, table)
+}
+
+fn normalise_settings_table(d: &toml::Table, table: &mut toml::Table) -> bool {
     let mut changed = false;
-    for (alias, key) in ALIASES {
-        if table.contains_key(alias) && !table.contains_key(key) {
-            if let Some(v) = table.remove(alias) {
-                table.insert(key.to_string(), v);
-                changed = true;
-            }
+    for (alias, key) in applicable_aliases(d, table) {
+        if let Some(v) = table.remove(alias) {
+            table.insert(key.to_string(), v);
+            changed = true;
         }
     }
-    let Ok(toml::Value::Table(d)) = toml::Value::try_from(defaults) else {
-        return changed;
-    };
     for (k, v) in table.iter_mut() {
         if let (Some(toml::Value::Integer(_)), toml::Value::Float(x)) = (d.get(k), &*v) {
             // below 2^63 every integral float converts exactly

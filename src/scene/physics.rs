@@ -1,9 +1,35 @@
 //! The `[physics]` section of a scene file: the eight reduced parameters of the impurity
-//! problem, plus the shorthands `alpha`, `beta`, `kappa` that set both pairs / both species.
+//! problem, plus the shorthands `alpha`, `beta`, `kappa` that set both pairs / both species,
+//! plus the binary-mixture keys `concentration`, `alpha11`, `beta11` (derivations/mixture.md).
 
 use crate::error::{check_positive, check_range};
-use crate::model::ImpurityProblem;
+use crate::model::{ImpurityProblem, MixtureProblem, PairCoefficients};
 use crate::{Error, Result};
+
+/// The mixture keys of a resolved scene: species 1 at number fraction `concentration`, with its
+/// 11 coefficients (`None`: the 12 values, resolved when the problem is known).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SceneMixture {
+    /// x1 in (0, 1).
+    pub concentration: f64,
+    /// alpha11, if given.
+    pub alpha11: Option<f64>,
+    /// beta11, if given.
+    pub beta11: Option<f64>,
+}
+
+impl SceneMixture {
+    /// The mixture problem over `p` (the 11 coefficients default to `p`'s 12 ones); the values
+    /// were validated when the keys were read.
+    pub fn problem(&self, p: &ImpurityProblem) -> Result<MixtureProblem> {
+        let pair11 = PairCoefficients::new(
+            "11",
+            self.alpha11.unwrap_or(p.pair12.alpha),
+            self.beta11.unwrap_or(p.pair12.beta),
+        )?;
+        MixtureProblem::new(*p, Some(pair11), self.concentration)
+    }
+}
 use serde::{Deserialize, Serialize};
 
 /// `[physics]`: every key optional; missing keys keep the base scene's value. A specific key
@@ -44,13 +70,23 @@ pub struct PhysicsSection {
     /// sigma1/sigma2 > 0.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub size_ratio: Option<f64>,
+    /// Number fraction x1 = n1/(n1 + n2) of species 1, in (0, 1): the binary mixture
+    /// (absent: the tracer limit).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub concentration: Option<f64>,
+    /// Species 1 - species 1 normal restitution, [0, 1] (default: alpha12); needs `concentration`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub alpha11: Option<f64>,
+    /// Species 1 - species 1 tangential restitution, [-1, 1] (default: beta12); needs `concentration`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub beta11: Option<f64>,
 }
 
 /// The allowed range of a physics key, as `(lo, hi, open_lo)`; `None` for "finite and > 0".
 fn range_of(key: &str) -> Option<(f64, f64, bool)> {
     match key {
-        "alpha" | "alpha22" | "alpha12" => Some((0.0, 1.0, false)),
-        "beta" | "beta22" | "beta12" => Some((-1.0, 1.0, false)),
+        "alpha" | "alpha22" | "alpha12" | "alpha11" => Some((0.0, 1.0, false)),
+        "beta" | "beta22" | "beta12" | "beta11" => Some((-1.0, 1.0, false)),
         "kappa" | "kappa1" | "kappa2" => Some((0.0, 2.0 / 3.0, true)),
         _ => None,
     }
@@ -66,6 +102,13 @@ pub fn check_key(name: &str, key: &str, value: f64) -> Result<f64> {
                 .map_err(|_| Error::invalid(name, value, "(0, 2/3]"))
         }
         Some((lo, hi, open)) => check_range(name, value, lo, hi, open),
+        None if key == "concentration" => {
+            if value.is_finite() && value > 0.0 && value < 1.0 {
+                Ok(value)
+            } else {
+                Err(Error::invalid(name, value, "(0, 1) (open interval)"))
+            }
+        }
         None => check_positive(name, value),
     }
 }
@@ -86,6 +129,56 @@ impl PhysicsSection {
         }
     }
 
+    /// [`PhysicsSection::from_problem`] plus, for a mixture, its three keys spelled out
+    /// (`alpha11`, `beta11` resolved): the `[physics]` of a resolved scene.
+    pub fn from_physics(p: &ImpurityProblem, mixture: Option<&MixtureProblem>) -> Self {
+        let mut s = Self::from_problem(p);
+        if let Some(m) = mixture {
+            s.concentration = Some(m.x1);
+            s.alpha11 = Some(m.pair11.alpha);
+            s.beta11 = Some(m.pair11.beta);
+        }
+        s
+    }
+
+    /// The mixture keys of this section over `base`'s: `Ok(None)` for the tracer;
+    /// `alpha11`/`beta11` without `concentration` are an error naming `{prefix}alpha11`.
+    pub fn mixture_over(
+        &self,
+        base: Option<SceneMixture>,
+        prefix: &str,
+    ) -> Result<Option<SceneMixture>> {
+        for (key, v) in [
+            ("concentration", self.concentration),
+            ("alpha11", self.alpha11),
+            ("beta11", self.beta11),
+        ] {
+            if let Some(v) = v {
+                check_key(&format!("{prefix}{key}"), key, v)?;
+            }
+        }
+        let Some(concentration) = self.concentration.or(base.map(|b| b.concentration)) else {
+            if self.alpha11.is_some() || self.beta11.is_some() {
+                let key = if self.alpha11.is_some() {
+                    "alpha11"
+                } else {
+                    "beta11"
+                };
+                return Err(Error::invalid(
+                    format!("{prefix}{key}"),
+                    "given",
+                    format!("only together with {prefix}concentration (the tracer has no 11 collisions)"),
+                ));
+            }
+            return Ok(None);
+        };
+        Ok(Some(SceneMixture {
+            concentration,
+            alpha11: self.alpha11.or(base.and_then(|b| b.alpha11)),
+            beta11: self.beta11.or(base.and_then(|b| b.beta11)),
+        }))
+    }
+
     /// `(key, value)` of every key that is set, in declaration order.
     pub fn entries(&self) -> Vec<(&'static str, f64)> {
         let all = [
@@ -100,6 +193,9 @@ impl PhysicsSection {
             ("kappa2", self.kappa2),
             ("mass_ratio", self.mass_ratio),
             ("size_ratio", self.size_ratio),
+            ("concentration", self.concentration),
+            ("alpha11", self.alpha11),
+            ("beta11", self.beta11),
         ];
         all.into_iter()
             .filter_map(|(k, v)| v.map(|v| (k, v)))
@@ -112,6 +208,7 @@ impl PhysicsSection {
         for (key, value) in self.entries() {
             check_key(&format!("{prefix}{key}"), key, value)?;
         }
+        // the mixture keys are not part of the tracer problem (see `mixture_over`)
         let pick = |specific: Option<f64>, shorthand: Option<f64>, default: f64| {
             specific.or(shorthand).unwrap_or(default)
         };

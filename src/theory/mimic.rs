@@ -94,6 +94,13 @@ pub fn ratios_at(base: &ImpurityProblem, setting: Setting, mu: f64) -> Option<(f
 
 /// Every mimic mass ratio in [`MU_MIN`], [`MU_MAX`] (eq. 4.5), by increasing m1/m2; empty when
 /// tau_tr never crosses 1 there (no solution). `base.impurity.mass` is ignored.
+///
+/// A grid point where the HCS solver has no physical branch does not cut the scan: the sign of
+/// `ln tau_tr` is compared across it, and a bracket is kept only if its bisected point has
+/// `|ln tau_tr| <` [`ROOT_TOL`] (so a bracket across a region without HCS gives no false root).
+/// With common coefficients the closed condition (eq. 4.4) is a second route: when the scan
+/// has no root within [`CHECK_TOL`] of it, the closed form's neighbourhood is bracketed and
+/// bisected too (see [`mimic_checked`] for the run-time comparison of the two routes).
 pub fn mimic_mass_ratios(base: &ImpurityProblem, setting: Setting) -> Vec<Mimic> {
     let f = |lmu: f64| ratios_at(base, setting, lmu.exp()).map(|r| r.0.ln());
     let n = ((MU_MAX / MU_MIN).log10() * MU_PER_DECADE as f64).round() as usize;
@@ -102,40 +109,97 @@ pub fn mimic_mass_ratios(base: &ImpurityProblem, setting: Setting) -> Vec<Mimic>
     let mut prev: Option<(f64, f64)> = None;
     for k in 0..=n {
         let l = l0 + dl * k as f64;
-        let v = f(l);
-        if let (Some((lp, vp)), Some(vv)) = (prev, v) {
+        let Some(vv) = f(l) else { continue };
+        if let Some((lp, vp)) = prev {
             if vp == 0.0 || vp.signum() != vv.signum() {
-                if let Some(lm) = bisect(&f, lp, vp, l) {
-                    if let Some((tt, tr, th)) = ratios_at(base, setting, lm.exp()) {
-                        let condition = if (tr - 1.0).abs() < BOTH_TOL {
-                            MimicCondition::Both
-                        } else {
-                            MimicCondition::TauTrOnly
-                        };
-                        out.push(Mimic {
-                            mass_ratio: lm.exp(),
-                            tau_tr: tt,
-                            tau_rot: tr,
-                            theta: th,
-                            condition,
-                        });
+                push_root(base, setting, &f, lp, vp, l, &mut out);
+            }
+        }
+        prev = Some((l, vv));
+    }
+    if common_coefficients(base, setting) {
+        let closed = common_coefficient_mass_ratio(base.size_ratio(), x1_of(setting));
+        if !out.iter().any(|m| agrees(m.mass_ratio, closed)) {
+            // bracket the closed form's root by widening steps in ln mu
+            let lc = closed.ln();
+            for w in [1e-6, 1e-4, 1e-2, 0.1, dl] {
+                if let (Some(va), Some(_)) = (f(lc - w), f(lc + w)) {
+                    let before = out.len();
+                    push_root(base, setting, &f, lc - w, va, lc + w, &mut out);
+                    if out.len() > before {
+                        break;
                     }
                 }
             }
+            out.sort_by(|a, b| a.mass_ratio.total_cmp(&b.mass_ratio));
+            out.dedup_by(|a, b| agrees(a.mass_ratio, b.mass_ratio));
         }
-        prev = v.map(|vv| (l, vv));
     }
     out
 }
 
+/// Relative agreement of two mass ratios from the two routes: the bisection on the HCS is
+/// limited by the HCS solver's residual (`RESIDUAL_TOL` 1e-10 relative in tau_tr) divided by
+/// `d ln tau_tr / d ln mu` (about 0.2 at the tested points, so ~5e-10), the closed form's
+/// bisection by [`MU_TOL`]; 1e-8 leaves a factor 20.
+pub const CHECK_TOL: f64 = 1e-8;
+
+/// `|ln tau_tr|` below which a bisected bracket is a root (the solver's residual, 1e-10,
+/// times a margin of 100).
+pub const ROOT_TOL: f64 = 1e-8;
+
+fn agrees(a: f64, b: f64) -> bool {
+    (a / b - 1.0).abs() < CHECK_TOL
+}
+
+/// Bisect `f` on `[lp, l]` (sign change from `vp`) and push the root if it is one.
+fn push_root(
+    base: &ImpurityProblem,
+    setting: Setting,
+    f: &impl Fn(f64) -> Option<f64>,
+    lp: f64,
+    vp: f64,
+    l: f64,
+    out: &mut Vec<Mimic>,
+) {
+    let Some(lm) = bisect(f, lp, vp, l) else {
+        return;
+    };
+    let Some((tt, tr, th)) = ratios_at(base, setting, lm.exp()) else {
+        return;
+    };
+    if tt.ln().abs() >= ROOT_TOL {
+        return;
+    }
+    let condition = if (tr - 1.0).abs() < BOTH_TOL {
+        MimicCondition::Both
+    } else {
+        MimicCondition::TauTrOnly
+    };
+    out.push(Mimic {
+        mass_ratio: lm.exp(),
+        tau_tr: tt,
+        tau_rot: tr,
+        theta: th,
+        condition,
+    });
+}
+
+/// Bisection in ln mu; a midpoint without a physical HCS is nudged (by 1e-3 of the bracket,
+/// up to four times each way) before the bracket is given up.
 fn bisect(f: &impl Fn(f64) -> Option<f64>, mut a: f64, fa: f64, mut b: f64) -> Option<f64> {
     if fa == 0.0 {
         return Some(a);
     }
     let sa = fa.signum();
     while b - a > MU_TOL {
-        let m = 0.5 * (a + b);
-        let fm = f(m)?;
+        let mid = 0.5 * (a + b);
+        let (m, fm) = (0..=8)
+            .map(|k| {
+                let j = ((k + 1) / 2) as f64 * if k % 2 == 0 { -1.0 } else { 1.0 };
+                mid + j * 1e-3 * (b - a)
+            })
+            .find_map(|m| f(m).map(|v| (m, v)))?;
         if fm == 0.0 {
             return Some(m);
         }
@@ -146,6 +210,81 @@ fn bisect(f: &impl Fn(f64) -> Option<f64>, mut a: f64, fa: f64, mut b: f64) -> O
         }
     }
     Some(0.5 * (a + b))
+}
+
+fn x1_of(s: Setting) -> f64 {
+    match s {
+        Setting::Tracer => 0.0,
+        Setting::Mixture { x1, .. } => x1,
+    }
+}
+
+/// The two routes compared at run time (eq. 4.3-4.5): with common coefficients, the closed
+/// condition's mass ratio and whether the HCS bisection found it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case", tag = "status")]
+pub enum CrossCheck {
+    /// Coefficients not common: the closed condition does not apply.
+    NotApplicable,
+    /// A bisected root agrees with the closed form to [`CHECK_TOL`].
+    Agree {
+        /// The closed condition's m1/m2.
+        closed_form: f64,
+        /// |mu_bisected / mu_closed - 1|.
+        relative_difference: f64,
+    },
+    /// No bisected root within [`CHECK_TOL`] of the closed form: one route is wrong.
+    Disagree {
+        /// The closed condition's m1/m2.
+        closed_form: f64,
+        /// The nearest bisected root, if any.
+        nearest: Option<f64>,
+    },
+}
+
+impl CrossCheck {
+    /// One line for the human output.
+    pub fn describe(&self) -> String {
+        match *self {
+            CrossCheck::NotApplicable => "closed condition (mixture.md eq. 4.3-4.4) not applicable: coefficients differ between pairs or species".into(),
+            CrossCheck::Agree { closed_form, relative_difference } => format!(
+                "check: closed condition (mixture.md eq. 4.3-4.4) gives m1/m2 = {closed_form:.10}, agrees with the HCS route (relative difference {relative_difference:.1e} < {CHECK_TOL:e})"
+            ),
+            CrossCheck::Disagree { closed_form, nearest } => format!(
+                "WARNING: the two routes DISAGREE: closed condition (mixture.md eq. 4.3-4.4) gives m1/m2 = {closed_form:.10}, the HCS route {}",
+                nearest.map_or("found no root".to_string(), |m| format!("m1/m2 = {m:.10}"))
+            ),
+        }
+    }
+}
+
+/// The mimic mass ratios and the run-time comparison with the closed condition.
+pub fn mimic_checked(base: &ImpurityProblem, setting: Setting) -> (Vec<Mimic>, CrossCheck) {
+    let sols = mimic_mass_ratios(base, setting);
+    (sols.clone(), cross_check(base, setting, &sols))
+}
+
+/// Compare `sols` with the closed condition (common coefficients only).
+pub fn cross_check(base: &ImpurityProblem, setting: Setting, sols: &[Mimic]) -> CrossCheck {
+    if !common_coefficients(base, setting) {
+        return CrossCheck::NotApplicable;
+    }
+    let closed = common_coefficient_mass_ratio(base.size_ratio(), x1_of(setting));
+    let nearest = sols.iter().map(|m| m.mass_ratio).min_by(|a, b| {
+        (a / closed - 1.0)
+            .abs()
+            .total_cmp(&(b / closed - 1.0).abs())
+    });
+    match nearest {
+        Some(m) if agrees(m, closed) => CrossCheck::Agree {
+            closed_form: closed,
+            relative_difference: (m / closed - 1.0).abs(),
+        },
+        _ => CrossCheck::Disagree {
+            closed_form: closed,
+            nearest,
+        },
+    }
 }
 
 /// All pairs share alpha and beta and both species share kappa (mimicry conditions coincide, eq. 4.2).

@@ -357,8 +357,31 @@ pub fn mixture_hcs(p: &MixtureProblem) -> MixtureHcs {
     let samples = sample_branches(&m, p.base.mass_ratio());
     let candidates = bracket_roots(&m, &samples);
     out.branches = polished_branches(&m, candidates);
+    if !out.branches.iter().any(|b| b.stable) {
+        // second route (eq. 3.3): the state the scaled evolution reaches from equal
+        // temperatures, polished, in case the scan missed the attracting root
+        if let Some(c) = relaxed_candidate(p) {
+            out.branches = polished_branches(
+                &m,
+                out.branches
+                    .iter()
+                    .map(|b| (b.tau_tr, b.theta, b.tau_rot * b.theta))
+                    .chain(std::iter::once(c))
+                    .collect(),
+            );
+        }
+    }
     choose_physical(p, &mut out);
     out
+}
+
+/// `(t, a, r)` = (T1tr, T2rot, T1rot) at the fixed point the scaled evolution reaches from
+/// equal temperatures (eq. 3.3), if it converges.
+fn relaxed_candidate(p: &MixtureProblem) -> Option<(f64, f64, f64)> {
+    let e = relax_mixture(p, RatioState::equal(), 1e4).ok()?;
+    let s = e.state;
+    e.converged
+        .then_some((s.tau_tr, s.theta, s.tau_rot * s.theta))
 }
 
 /// A sample of `F_±` (eq. 2.5) at `ln t`: `None` where the line misses the conic.
@@ -513,7 +536,11 @@ fn choose_physical(p: &MixtureProblem, out: &mut MixtureHcs) {
     }
 }
 
-/// Bisection of F on one label between ln t = `l0` (value `f0`) and `l1` (eq. 2.6).
+/// Bisection of F on one label between ln t = `l0` (value `f0`) and `l1` (eq. 2.6). The branch
+/// is followed by continuity, not by its label: where one intersection of the line and the
+/// conic runs off to infinity (the quadratic's leading coefficient changes sign), the other
+/// one takes label 0 for a moment, so at each midpoint the point nearest in `a` to the last
+/// one on the branch is taken.
 fn bisect(
     m: &MixtureRates,
     lab: usize,
@@ -522,13 +549,18 @@ fn bisect(
     mut l1: f64,
 ) -> Option<(f64, f64, f64)> {
     let s0 = f0.signum();
+    let mut a_last = branch_values(m, l0.exp())[lab]?.0;
     let mut last = None;
     for _ in 0..64 {
         let lm = 0.5 * (l0 + l1);
         if lm == l0 || lm == l1 {
             break;
         }
-        let (a, r, fm) = branch_values(m, lm.exp())[lab]?;
+        let (a, r, fm) = branch_values(m, lm.exp())
+            .into_iter()
+            .flatten()
+            .min_by(|p, q| (p.0 - a_last).abs().total_cmp(&(q.0 - a_last).abs()))?;
+        a_last = a;
         last = Some((lm.exp(), a, r));
         if fm == 0.0 {
             break;
