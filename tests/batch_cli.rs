@@ -456,10 +456,11 @@ fn sonine_plan_lines_are_hcs_theory_sonine_bit_for_bit() {
         assert_eq!(l["theory"], "sonine");
         let r = &l["result"];
         assert_eq!(r["theory"], "sonine");
-        assert_eq!(r["sonine"]["level"], "quadratic");
+        assert_eq!(r["sonine_level"], "quadratic");
         let reproduce = l["provenance"]["reproduce"].as_str().unwrap();
         assert!(
-            reproduce.ends_with("--json --theory sonine --sonine-level quadratic"),
+            reproduce.contains("[theory]\\nname = \"sonine\"\\nsonine_level = \"quadratic\"")
+                && reproduce.ends_with("--json"),
             "{reproduce}"
         );
         let o = Command::new("sh")
@@ -476,7 +477,7 @@ fn sonine_plan_lines_are_hcs_theory_sonine_bit_for_bit() {
             "batch sonine result = hcs --theory sonine --json"
         );
         let s = l["point"]["size_ratio"].as_f64().unwrap();
-        let imp = &r["sonine"]["impurity"];
+        let imp = &r["impurity"];
         assert_eq!(imp["status"], "hcs", "{imp}");
         let (tt, tr) = (
             imp["tau_tr"].as_f64().unwrap(),
@@ -496,7 +497,7 @@ fn sonine_plan_lines_are_hcs_theory_sonine_bit_for_bit() {
             }
         } else {
             // the Sonine tau_rot at S = 0.5 is 8 % below the Maxwellian one (sonine.md §8)
-            let mx = r["impurity"]["tau_rot"].as_f64().unwrap();
+            let mx = r["maxwellian"]["impurity"]["tau_rot"].as_f64().unwrap();
             assert!(tr < 0.95 * mx, "sonine {tr} vs maxwellian {mx}");
         }
     }
@@ -546,6 +547,6 @@ fn changed_theory_is_a_changed_plan() {
             .arg(&out2),
     );
     let l = lines(&out2);
-    assert_eq!(l[0]["result"]["sonine"]["level"], "linear");
+    assert_eq!(l[0]["result"]["sonine_level"], "linear");
     assert_ne!(l[0]["key"], first[0]["key"]);
 }

@@ -212,7 +212,7 @@ fn figure_theory_selects_the_theory_lines_of_fig2() {
         .output()
         .unwrap();
     let d: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let want = d["sonine"]["impurity"]["tau_rot"].as_f64().unwrap();
+    let want = d["impurity"]["tau_rot"].as_f64().unwrap();
     let got: f64 = r.3.parse().unwrap();
     // the figure solves the impurity by the sweep route (mass-symbolic table, reduced
     // Newton: sonine.md §9), hcs by the general one: the same root to 1e-10

@@ -182,7 +182,10 @@ fn sonine_json_has_the_sonine_answer_on_top_and_the_maxwellian_beside_it() {
     ]);
     assert_eq!(code, 0, "{err}");
     let row: Vec<&str> = csv.lines().nth(2).unwrap().split(',').collect();
-    assert!((row[6].parse::<f64>().unwrap() / i.tau_rot - 1.0).abs() < 1e-12, "{csv}");
+    assert!(
+        (row[6].parse::<f64>().unwrap() / i.tau_rot - 1.0).abs() < 1e-12,
+        "{csv}"
+    );
 }
 
 /// `--sonine-level` without `--theory sonine` is refused in hcs, sweep and batch (on main hcs

@@ -24,8 +24,8 @@ fn hcs_sonine_json_adds_cumulants_status_and_level() {
     assert!(out.status.success());
     let d: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(d["theory"], "sonine");
-    assert_eq!(d["sonine"]["level"], "quadratic");
-    assert_eq!(d["sonine"]["impurity"]["status"], "hcs");
+    assert_eq!(d["sonine_level"], "quadratic");
+    assert_eq!(d["impurity"]["status"], "hcs");
     for s in ["host", "impurity"] {
         for k in ["a20", "a02", "a11", "b"] {
             assert!(
@@ -34,7 +34,7 @@ fn hcs_sonine_json_adds_cumulants_status_and_level() {
             );
         }
     }
-    // the Maxwellian keys are still there and unchanged
+    // the Maxwellian answer is under `maxwellian`, unchanged
     let m: serde_json::Value = serde_json::from_slice(
         &run(&[
             "hcs",
@@ -47,10 +47,13 @@ fn hcs_sonine_json_adds_cumulants_status_and_level() {
         .stdout,
     )
     .unwrap();
-    assert_eq!(d["impurity"]["tau_rot"], m["impurity"]["tau_rot"]);
+    assert_eq!(
+        d["maxwellian"]["impurity"]["tau_rot"],
+        m["impurity"]["tau_rot"]
+    );
     assert!(m.get("cumulants").is_none());
     // and the Sonine value differs from the Maxwellian one (0.309 vs 0.336)
-    let ts = d["sonine"]["impurity"]["tau_rot"].as_f64().unwrap();
+    let ts = d["impurity"]["tau_rot"].as_f64().unwrap();
     let tm = m["impurity"]["tau_rot"].as_f64().unwrap();
     assert!((ts / tm - 1.0).abs() > 0.05, "{ts} {tm}");
 }
@@ -69,10 +72,10 @@ fn hcs_sonine_non_convergence_is_a_status_not_a_number() {
     ]);
     assert!(out.status.success());
     let d: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let st = d["sonine"]["impurity"]["status"].as_str().unwrap();
+    let st = d["impurity"]["status"].as_str().unwrap();
     if st != "hcs" {
         assert!(d["cumulants"]["impurity"].is_null());
-        assert!(d["sonine"]["impurity"].get("tau_rot").is_none());
+        assert!(d["impurity"].get("tau_rot").is_none());
     }
 }
 
@@ -196,7 +199,7 @@ fn sweep_over_alpha22_with_the_cached_pair_table_is_the_per_point_answer() {
             .stdout,
         )
         .unwrap();
-        let want = d["sonine"]["impurity"]["tau_rot"].as_f64().unwrap();
+        let want = d["impurity"]["tau_rot"].as_f64().unwrap();
         let got: f64 = r[6].parse().unwrap();
         assert!(
             (got - want).abs() <= 1e-12 * want,
@@ -255,9 +258,9 @@ fn sweep_over_size_at_fixed_mass_with_the_cached_pair_table_is_the_per_point_ans
             .stdout,
         )
         .unwrap();
-        assert_eq!(d["sonine"]["impurity"]["status"], "hcs", "{}", r[0]);
+        assert_eq!(d["impurity"]["status"], "hcs", "{}", r[0]);
         for (col, key) in [(5, "tau_tr"), (6, "tau_rot")] {
-            let want = d["sonine"]["impurity"][key].as_f64().unwrap();
+            let want = d["impurity"][key].as_f64().unwrap();
             let got: f64 = r[col].parse().unwrap();
             // the sweep solves the impurity by the reduced route (sonine.md §9, eqs. 9.6-9.8),
             // `hcs` by the general one: the same root to 1e-10 (tests/sonine_fast.rs)
