@@ -25,6 +25,25 @@ pub fn diverging_ratio(p: &ImpurityProblem, h: &ImpurityHcs) -> Option<&'static 
     }
 }
 
+/// The size of the terms whose sum is the cooling rate zeta of `p`'s host (units
+/// n2 sigma2^2 sqrt(T2tr/m2)): the elastic collision frequency 4 sqrt(pi) of the host.
+/// A zeta below the round-off of this scale is printed as 0 (io::format::zero_below_roundoff).
+pub fn zeta_scale() -> f64 {
+    4.0 * std::f64::consts::PI.sqrt()
+}
+
+/// As [`zeta_scale`] for the mixture: the host's frequency plus that of its collisions with
+/// species 1, `4 sqrt(pi) n1 sigma12^2 sqrt((1 + m2/m1)/2)` (density n1 = x1/x2 in units of n2).
+pub fn mixture_zeta_scale(m: &MixtureProblem) -> f64 {
+    let s12 = 0.5 * (1.0 + m.base.size_ratio());
+    zeta_scale() * (1.0 + m.n1() * s12 * s12 * (0.5 * (1.0 + 1.0 / m.base.mass_ratio())).sqrt())
+}
+
+/// The host's zeta as printed: 0 below round-off ([`zeta_scale`]).
+pub fn shown_zeta(zeta: f64) -> f64 {
+    crate::io::format::zero_below_roundoff(zeta, zeta_scale())
+}
+
 /// The JSON document of `roughgas hcs --json` (issue shape plus extra keys).
 pub fn hcs_json(p: &ImpurityProblem, h: &ImpurityHcs) -> Value {
     let branches: Vec<Value> = h
@@ -49,7 +68,7 @@ pub fn hcs_json(p: &ImpurityProblem, h: &ImpurityHcs) -> Value {
         HostState::RotationDecoupled { .. } => (None, "rotation_decoupled"),
     };
     json!({
-        "host": {"theta": theta, "zeta": h.host.zeta(), "status": host_status},
+        "host": {"theta": theta, "zeta": shown_zeta(h.host.zeta()), "status": host_status},
         "impurity": {
             "status": h.status(),
             "reason": h.reason.map(|r| r.describe()),
@@ -93,7 +112,7 @@ pub fn mixture_json(m: &MixtureProblem, h: &MixtureHcs) -> Value {
         json!({"concentration": m.x1, "alpha11": m.pair11.alpha, "beta11": m.pair11.beta});
     json!({
         "theory": "maxwellian",
-        "host": {"theta": ph.map(|b| b.theta), "zeta": ph.map(|b| b.zeta), "status": h.status()},
+        "host": {"theta": ph.map(|b| b.theta), "zeta": ph.map(|b| crate::io::format::zero_below_roundoff(b.zeta, mixture_zeta_scale(m))), "status": h.status()},
         "impurity": {
             "status": h.status(),
             "reason": h.reason.map(|r| r.describe()),

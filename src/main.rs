@@ -1,7 +1,7 @@
 //! The `roughgas` binary: parse, run, report errors (exit 2 for bad input, 1 otherwise, 3 for a
 //! run stopped by Ctrl-C/SIGTERM whose output is the result so far; see [`roughgas::interrupt`]).
 
-use clap::Parser;
+use clap::Parser as _;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -12,7 +12,15 @@ fn main() -> ExitCode {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
-    let cli = roughgas::cli::Cli::parse();
+    // clap's own errors get the prefix of ours, so every error reads `roughgas: error: ...`
+    let cli = match roughgas::cli::Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) if !e.use_stderr() || e.exit_code() == 0 => e.exit(),
+        Err(e) => {
+            eprint!("roughgas: {}", e.render());
+            return ExitCode::from(2);
+        }
+    };
     match roughgas::cli::run(cli) {
         Ok(()) => ExitCode::from(roughgas::interrupt::exit_status()),
         Err(e) => {

@@ -313,3 +313,195 @@ fn counts_as_floats_are_accepted_in_printed_scenes_and_plans() {
     assert_eq!(p.points[0].scene.dsmc.sample_interval, 2.0);
     assert_eq!(p.points[0].scene.dsmc.hosts, 1000);
 }
+
+// ---- item 10: help and README claims that are checked ----------------------------------------
+
+fn help(args: &[&str]) -> String {
+    let (code, out, err) = run(args);
+    assert_eq!(code, 0, "{err}");
+    out
+}
+
+#[test]
+fn help_states_the_real_minimum_and_lists_every_figure() {
+    let h = help(&["dsmc", "--help"]);
+    let hosts = h.split("--hosts").nth(1).unwrap();
+    let want = format!("(>= {})", roughgas::dsmc::MIN_HOSTS);
+    assert!(hosts[..200.min(hosts.len())].contains(&want), "{hosts}");
+    // the minimum in help is the one enforced
+    let below = (roughgas::dsmc::MIN_HOSTS - 1).to_string();
+    let e = refused(&["dsmc", "--hosts", &below]);
+    assert!(e.contains("--hosts"), "{e}");
+    let f = help(&["figure", "--help"]);
+    assert!(!f.contains("MD skipped"), "{f}");
+    let top = help(&["--help"]);
+    for name in ["mixture", "mimicry", "cumulants", "transient"] {
+        assert!(top.contains(name), "{name}: {top}");
+    }
+    let d = help(&["dsmc", "--help"]);
+    assert!(
+        !d.contains("shortens the transient of heavy impurities"),
+        "{d}"
+    );
+}
+
+/// The README's Sonine accuracy statement names the trust the tool gives at sigma1/sigma2 =
+/// 1.25 (equal density, alpha = 0.9): `poor`.
+#[test]
+fn readme_sonine_claim_matches_the_trust_mark() {
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    assert!(
+        readme.contains("`poor` at σ1/σ2 = 1.25"),
+        "README row changed"
+    );
+    let d = json(&[
+        "hcs",
+        "--theory",
+        "sonine",
+        "--size-ratio",
+        "1.25",
+        "--mass-ratio",
+        "1.953125",
+        "--json",
+    ]);
+    assert_eq!(d["impurity"]["trust"], "poor", "{d}");
+    assert!(!readme.contains("7.8 s wall"));
+}
+
+// ---- item 11: messages ----------------------------------------------------------------------
+
+/// Range errors of settings name the flag on the command line and the key in a scene; every
+/// error (ours and clap's) has the same prefix.
+#[test]
+fn range_errors_name_flags_and_keys_in_one_style() {
+    for (args, flag) in [
+        (vec!["dsmc", "--hosts", "5"], "`--hosts`"),
+        (vec!["dsmc", "--replicas", "0"], "`--replicas`"),
+        (
+            vec!["dsmc", "--sample-interval", "-1"],
+            "`--sample-interval`",
+        ),
+        (vec!["md", "--packing", "0.9"], "`--packing`"),
+        (vec!["md", "--hosts", "3"], "`--hosts`"),
+        (
+            vec![
+                "md",
+                "--checkpoint",
+                "/nonexistent-dir/x.ck",
+                "--every",
+                "0",
+            ],
+            "`--every`",
+        ),
+        (vec!["hcs", "--alpha", "2"], "`--alpha`"),
+    ] {
+        let e = refused(&args);
+        assert!(e.contains(flag), "{args:?}: {e}");
+        assert!(e.starts_with("roughgas: error: "), "{e}");
+    }
+    let (code, e) = check_scene("[dsmc]\nhosts = 5\n");
+    assert_eq!(code, 2);
+    assert!(e.contains("`dsmc.hosts`"), "{e}");
+    // clap's errors carry the same prefix
+    let e = refused(&["hcs", "--no-such-flag"]);
+    assert!(e.starts_with("roughgas: error: "), "{e}");
+    let e = refused(&[
+        "sweep", "--vary", "alpha", "--from", "0", "--to", "1", "--points", "1.5",
+    ]);
+    assert!(e.starts_with("roughgas: error: "), "{e}");
+    let e = refused(&["mimic", "--from", "1"]);
+    assert!(e.contains("--to is required with --from"), "{e}");
+    assert!(!e.contains("missing for"), "{e}");
+}
+
+/// An elastic gas (alpha = 1, beta = +-1 conserves energy) does not cool: zeta prints 0, not
+/// the rounding residue of the gains and losses (1.3e-16 on main); the tracer and the
+/// mixture, human, JSON and CSV.
+#[test]
+fn the_elastic_gas_has_zeta_zero_and_numbers_print_as_decimals() {
+    let (_, out, _) = run(&["hcs", "--alpha", "1", "--beta", "1"]);
+    assert!(out.contains("zeta = 0 "), "{out}");
+    let d = json(&["hcs", "--alpha", "1", "--beta", "1", "--json"]);
+    assert_eq!(d["host"]["zeta"], 0.0);
+    let d = json(&[
+        "hcs",
+        "--alpha",
+        "1",
+        "--beta",
+        "1",
+        "--concentration",
+        "0.5",
+        "--json",
+    ]);
+    assert_eq!(d["host"]["zeta"], 0.0, "{d}");
+    let (_, csv, _) = run(&[
+        "sweep", "--vary", "beta", "--from", "-1", "--to", "1", "--points", "2", "--alpha", "1",
+    ]);
+    for row in csv.lines().skip(2) {
+        assert_eq!(row.split(',').nth(4), Some("0.0"), "{csv}");
+    }
+    // a dissipative gas keeps its zeta (the threshold is 1e-13, rates are O(1))
+    let d = json(&["hcs", "--alpha", "0.999", "--beta", "1", "--json"]);
+    assert!(d["host"]["zeta"].as_f64().unwrap() > 1e-3, "{d}");
+    // the mixture's human output prints decimals, not `1.000000e0`
+    let (_, out, _) = run(&["hcs", "--concentration", "0.5"]);
+    assert!(!out.contains("e0") && !out.contains("e-1"), "{out}");
+    assert!(out.contains("tau_tr = T1tr/T2tr = 1 "), "{out}");
+}
+
+/// Grid values and derived parameters are the intended decimals: 0.84 (not
+/// 0.8400000000000001), the equal-density mass 0.5375^3 = 0.155287109375 (not
+/// 0.15528710937499998), and a mimic curve's sizes.
+#[test]
+fn grids_and_derived_parameters_print_as_the_intended_decimals() {
+    let (_, csv, _) = run(&[
+        "sweep", "--vary", "alpha", "--from", "0.6", "--to", "1", "--points", "11",
+    ]);
+    assert!(csv.lines().any(|l| l.starts_with("0.84,")), "{csv}");
+    let (_, csv, _) = run(&[
+        "sweep",
+        "--vary",
+        "size-ratio",
+        "--from",
+        "0.5",
+        "--to",
+        "0.6",
+        "--points",
+        "5",
+        "--mass-law",
+        "equal-density",
+    ]);
+    assert!(csv.contains("\n0.525,0.144703125,"), "{csv}");
+    let (_, csv, _) = run(&[
+        "sweep",
+        "--vary",
+        "size-ratio",
+        "--from",
+        "0.5375",
+        "--to",
+        "0.6",
+        "--points",
+        "2",
+        "--mass-law",
+        "equal-density",
+    ]);
+    assert!(csv.contains("\n0.5375,0.155287109375,"), "{csv}");
+    let (_, csv, _) = run(&["mimic", "--from", "0.6", "--to", "1", "--points", "11"]);
+    assert!(csv.lines().any(|l| l.starts_with("0.84,")), "{csv}");
+}
+
+/// A batch cannot run DSMC or MD of a mixture yet: refused when the plan is read (exit 2),
+/// not silently run as the tracer.
+#[test]
+fn batch_refuses_simulations_of_a_mixture() {
+    let dir = tempfile::tempdir().unwrap();
+    let plan = dir.path().join("p.toml");
+    std::fs::write(
+        &plan,
+        "methods = [\"dsmc\"]\n[base.physics]\nconcentration = 0.3\n[grid]\nalpha = [0.9]\n",
+    )
+    .unwrap();
+    let e = refused(&["batch", plan.to_str().unwrap(), "--quiet"]);
+    assert!(e.contains("physics.concentration"), "{e}");
+}

@@ -376,6 +376,13 @@ impl Plan {
             let scene = with_mass_law(file.mass_law, spec.scene, spec.sets_mass, &spec.what)
                 .map_err(|e| if spec.what == "grid" { e } else { in_plan(e) })?;
             for &m in &spec.methods {
+                if m != Method::Theory && scene.mixture.is_some() {
+                    return Err(Error::invalid(
+                        format!("{origin}: {}physics.concentration", if spec.what == "base" { "base.".to_string() } else { format!("{} ", spec.what) }),
+                        "given",
+                        format!("only with methods = [\"theory\"] (a batch runs {} of the tracer only; run `roughgas {}` on the mixture instead)", m.name(), m.command()),
+                    ));
+                }
                 points.push(Point::with_theory(
                     points.len(),
                     m,
@@ -415,7 +422,7 @@ fn with_mass_law(law: Option<MassLaw>, scene: Scene, sets_mass: bool, what: &str
     match law {
         Some(MassLaw::EqualDensity) if !sets_mass => {
             let m = PhysicsSection {
-                mass_ratio: Some(scene.problem.size_ratio().powi(3)),
+                mass_ratio: Some(crate::io::format::exact_cube(scene.problem.size_ratio())),
                 ..Default::default()
             };
             Ok(Scene {

@@ -35,7 +35,7 @@ pub struct DsmcArgs {
     /// Mixture only: total particles N = N1 + N2, N1 = round(x1 N). Default 20000.
     #[arg(long, value_parser = crate::cli::whole_number::<usize>, value_name = "N", allow_negative_numbers = true)]
     pub particles: Option<usize>,
-    /// Number of host particles N2 (>= 2). Default 10000.
+    /// Number of host particles N2 (>= 100). Default 10000.
     #[arg(long, value_parser = crate::cli::whole_number::<usize>, value_name = "N2", allow_negative_numbers = true)]
     pub hosts: Option<usize>,
     /// Number of tracer impurities N1 (>= 0). Default 10000.
@@ -58,8 +58,10 @@ pub struct DsmcArgs {
     pub selection: Option<SelectionArg>,
     /// Initial state as ratios THETA,TAU_TR,TAU_ROT (T2rot/T2tr, T1tr/T2tr, T1rot/T2rot), e.g.
     /// `1,1,1` (equal temperatures, the default; each ratio in [1e-6, 1e6]), or `theory`: the
-    /// Maxwellian theory's HCS ratios (shortens the transient of heavy impurities). Use with
-    /// --series for the transient.
+    /// Maxwellian theory's HCS ratios. That shortens the run only where the Maxwellian ratios
+    /// are close to the simulated ones; where they are not it can lengthen it (issue 21:
+    /// sigma1/sigma2 = 1.5 with --until-stationary took 8675 collisions per particle from
+    /// `theory` against 5783 from equal temperatures). Use with --series for the transient.
     #[arg(long, value_name = "THETA,TAU_TR,TAU_ROT|theory", value_parser = parse_initial, allow_hyphen_values = true)]
     pub initial: Option<InitialArg>,
     /// Run in chunks until every reported ratio (theta, tau_tr, tau_rot) is stationary with

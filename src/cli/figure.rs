@@ -15,7 +15,8 @@ pub struct FigureArgs {
     /// Which figure (`all` for every one).
     #[arg(value_enum)]
     pub name: FigureName,
-    /// CI-sized runs: every figure in under a minute (small DSMC, few points, MD skipped).
+    /// CI-sized runs: fewer points, small and short DSMC and MD runs (the quick figures do
+    /// contain MD points). `figure all --quick` took 33 s on an idle machine (issue 21).
     #[arg(long)]
     pub quick: bool,
     /// Output folder (SVGs; CSVs go to OUT/data). Default: plots, or plots/quick with --quick.

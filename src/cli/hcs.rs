@@ -29,27 +29,32 @@ pub struct HcsArgs {
 }
 
 fn run_mixture(args: &HcsArgs, m: &MixtureProblem) -> crate::Result<()> {
+    use crate::io::format::{num, sig, zero_below_roundoff};
     let h = mixture_hcs(m);
     if args.json {
         println!("{}", serde_json::to_string_pretty(&mixture_json(m, &h))?);
         return Ok(());
     }
     let p = &m.base;
-    println!("roughgas hcs: binary mixture of inelastic rough spheres at x1 = n1/(n1+n2) = {}, multi-temperature Maxwellian theory", m.x1);
+    println!("roughgas hcs: binary mixture of inelastic rough spheres at x1 = n1/(n1+n2) = {}, multi-temperature Maxwellian theory", num(m.x1));
     println!(
         "scene: alpha11={} beta11={} alpha12={} beta12={} alpha22={} beta22={} kappa1={} kappa2={} m1/m2={} sigma1/sigma2={}",
-        m.pair11.alpha, m.pair11.beta, p.pair12.alpha, p.pair12.beta, p.pair22.alpha, p.pair22.beta,
-        p.impurity.kappa, p.host.kappa, p.mass_ratio(), p.size_ratio()
+        num(m.pair11.alpha), num(m.pair11.beta), num(p.pair12.alpha), num(p.pair12.beta),
+        num(p.pair22.alpha), num(p.pair22.beta), num(p.impurity.kappa), num(p.host.kappa),
+        num(p.mass_ratio()), num(p.size_ratio())
     );
     match h.physical_branch() {
         Some(b) => {
             println!(
-                "HCS:      theta2 = T2rot/T2tr = {:.6}   theta1 = T1rot/T1tr = {:.6}   zeta = {:.6} (units n2 sigma2^2 sqrt(T2tr/m2))",
-                b.theta, b.theta1, b.zeta
+                "HCS:      theta2 = T2rot/T2tr = {}   theta1 = T1rot/T1tr = {}   zeta = {} (units n2 sigma2^2 sqrt(T2tr/m2))",
+                num(b.theta),
+                num(b.theta1),
+                num(zero_below_roundoff(b.zeta, crate::hcs_report::mixture_zeta_scale(m)))
             );
             println!(
-                "          tau_tr = T1tr/T2tr = {:.6}   tau_rot = T1rot/T2rot = {:.6}",
-                b.tau_tr, b.tau_rot
+                "          tau_tr = T1tr/T2tr = {}   tau_rot = T1rot/T2rot = {}",
+                num(b.tau_tr),
+                num(b.tau_rot)
             );
         }
         None => println!("NO HCS. {}", h.reason.map_or("", |r| r.describe())),
@@ -62,11 +67,11 @@ fn run_mixture(args: &HcsArgs, m: &MixtureProblem) -> crate::Result<()> {
         );
         for b in &h.branches {
             println!(
-                "  {:>14.6e} {:>14.6e} {:>14.6e} {:>14.6e} {:>10} {:>8}",
-                b.theta,
-                b.tau_tr,
-                b.tau_rot,
-                b.theta1,
+                "  {:>14} {:>14} {:>14} {:>14} {:>10} {:>8}",
+                sig(b.theta, 7),
+                sig(b.tau_tr, 7),
+                sig(b.tau_rot, 7),
+                sig(b.theta1, 7),
                 if b.stable { "stable" } else { "unstable" },
                 if b.physical { "yes" } else { "" }
             );
@@ -144,11 +149,11 @@ fn print_human(p: &ImpurityProblem, h: &ImpurityHcs) {
         HostState::Hcs(hh) => println!(
             "host:     theta = T2rot/T2tr = {}   zeta = {} (units n2 sigma2^2 sqrt(T2tr/m2))",
             num(hh.theta),
-            num(hh.zeta)
+            num(crate::hcs_report::shown_zeta(hh.zeta))
         ),
         HostState::RotationDecoupled { zeta } => println!(
             "host:     translational HCS, zeta = {} (units n2 sigma2^2 sqrt(T2tr/m2)); theta undefined (beta22 = -1: the host's spin never changes)",
-            num(zeta)
+            num(crate::hcs_report::shown_zeta(zeta))
         ),
     }
     match (h.tau_tr(), h.tau_rot(), h.status()) {

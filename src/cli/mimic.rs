@@ -109,7 +109,7 @@ pub fn mimic_json(
         "pair11": m.map(|m| json!({"alpha": m.pair11.alpha, "beta": m.pair11.beta})),
         "common_coefficients_mass_ratio": closed,
         "cross_check": check,
-        "equal_density_mass_ratio": base.size_ratio().powi(3),
+        "equal_density_mass_ratio": crate::io::format::exact_cube(base.size_ratio()),
         "solutions": sols,
         "provenance": mimic_provenance(base, m, &json!({"concentration": m.map(|m| m.x1)}), &["--json"]),
     })
@@ -246,7 +246,7 @@ fn curve(
         text.push(',');
         field(&mut text, closed);
         text.push(',');
-        field(&mut text, Some(size.powi(3)));
+        field(&mut text, Some(crate::io::format::exact_cube(size)));
         text.push(',');
         text.push_str(match check {
             CrossCheck::NotApplicable => "not_applicable",

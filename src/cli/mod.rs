@@ -55,7 +55,7 @@ pub enum Command {
     #[command(after_help = EXIT_STATUS_HELP)]
     Md(md::MdArgs),
     /// Figures: SVG plus the CSV behind it (fig2a, fig2b, accuracy-vs-cost, stability-map,
-    /// branches, transient, cumulants, all).
+    /// branches, transient, cumulants, mixture, mimicry, all).
     #[command(after_help = EXIT_STATUS_HELP)]
     Figure(figure::FigureArgs),
     /// Print the default (or resolved) scene as TOML, or check a scene file.
@@ -66,6 +66,7 @@ pub enum Command {
     Batch(batch::BatchArgs),
     /// Mimicry: the mass ratio m1/m2 at which species 1 has the host's temperatures (tracer or
     /// mixture), at one size ratio or along a curve (CSV).
+    #[command(after_help = EXIT_STATUS_HELP)]
     Mimic(mimic::MimicArgs),
     /// Join the outputs of `batch --shard K/N` runs (dedupe by point key, sorted, atomic).
     #[command(after_help = EXIT_STATUS_HELP)]
@@ -84,6 +85,34 @@ pub fn run(cli: Cli) -> crate::Result<()> {
         Command::Batch(a) => batch::run(&a),
         Command::Merge(a) => merge::run(&a),
         Command::Mimic(a) => mimic::run(&a),
+    }
+    .map_err(as_flags)
+}
+
+/// Name a bare parameter of a range error as the flag it came from: `hosts` -> `--hosts`,
+/// `sample_interval` -> `--sample-interval`. The settings types validate themselves with bare
+/// names (a scene names them `dsmc.hosts`, see [`crate::scene::in_section`]); on the command
+/// line the user wrote a flag. Names that already say where they come from (`--x`,
+/// `physics.x`, `plan.toml: methods`, `--from (--vary ...)`) are kept.
+pub fn as_flags(e: crate::Error) -> crate::Error {
+    match e {
+        crate::Error::InvalidParameter {
+            name,
+            value,
+            allowed,
+        } if !name.is_empty()
+            && name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+            && !name.starts_with('-') =>
+        {
+            crate::Error::InvalidParameter {
+                name: format!("--{}", name.replace('_', "-")),
+                value,
+                allowed,
+            }
+        }
+        other => other,
     }
 }
 

@@ -278,7 +278,7 @@ pub fn problem_at(
     }
     if law == Some(MassLaw::EqualDensity) {
         let s = a.size_ratio.unwrap_or(base.size_ratio());
-        a.mass_ratio = Some(s * s * s);
+        a.mass_ratio = Some(crate::io::format::exact_cube(s));
     }
     a.resolve_over(base)
 }
@@ -312,7 +312,7 @@ pub fn vary(
         SweepParam::Concentration => {}
     }
     if law == Some(MassLaw::EqualDensity) {
-        mu = size * size * size;
+        mu = crate::io::format::exact_cube(size);
     }
     ImpurityProblem::new(a22, b22, a12, b12, k1, k2, mu, size)
 }
@@ -338,7 +338,6 @@ pub fn sweep_values(from: f64, to: f64, points: u64, log: bool) -> Result<impl F
         ));
     }
     let n1 = points.max(2) - 1;
-    let decimal = decimal_grid(from, to, n1);
     Ok(move |k: u64| {
         if points == 1 || k == 0 {
             from
@@ -348,78 +347,11 @@ pub fn sweep_values(from: f64, to: f64, points: u64, log: bool) -> Result<impl F
             let f = k as f64 / n1 as f64;
             (from.ln() + f * (to.ln() - from.ln())).exp()
         } else {
-            decimal
-                .as_ref()
-                .and_then(|g| g.at(k))
-                .unwrap_or_else(|| (from * (n1 - k) as f64 + to * k as f64) / n1 as f64)
+            crate::io::format::linear_point(from, to, n1, k)
         }
     })
 }
 
-/// A linear grid between two decimals, computed exactly: point k is
-/// `(A (n1 - k) + B k) / (n1 10^e)` with `from = A 10^-e`, `to = B 10^-e` (the shortest decimals
-/// that print as `from`, `to`). When that is a finite decimal it is rounded once, correctly, to
-/// the nearest float, so `--from 1 --to 2 --points 11` gives 1.6 and not 1.5999999999999999.
-struct DecimalGrid {
-    a: i128,
-    b: i128,
-    n1: i128,
-    exp: i32,
-}
-
-/// The shortest decimal of `x` as `(mantissa, exponent)`: `x = m 10^e`.
-fn decimal_parts(x: f64) -> Option<(i128, i32)> {
-    let sci = format!("{x:e}");
-    let (mant, exp) = sci.split_once('e')?;
-    let exp: i32 = exp.parse().ok()?;
-    let frac_digits = mant.split_once('.').map_or(0, |(_, f)| f.len()) as i32;
-    let m: i128 = mant.replace('.', "").parse().ok()?;
-    Some((m, exp - frac_digits))
-}
-
-fn decimal_grid(from: f64, to: f64, n1: u64) -> Option<DecimalGrid> {
-    let (ma, ea) = decimal_parts(from)?;
-    let (mb, eb) = decimal_parts(to)?;
-    let exp = ea.min(eb);
-    // mantissas have at most 17 digits; keep A n1 within i128 (about 1.7e38)
-    let scale = |m: i128, e: i32| -> Option<i128> {
-        let shift = u32::try_from(e - exp).ok().filter(|&s| s <= 18)?;
-        m.checked_mul(10i128.checked_pow(shift)?)
-    };
-    Some(DecimalGrid {
-        a: scale(ma, ea)?,
-        b: scale(mb, eb)?,
-        n1: i128::from(n1),
-        exp,
-    })
-}
-
-impl DecimalGrid {
-    /// Point k, if it is a finite decimal (else `None`: the caller interpolates in floats).
-    fn at(&self, k: u64) -> Option<f64> {
-        let k = i128::from(k);
-        let num = self
-            .a
-            .checked_mul(self.n1 - k)?
-            .checked_add(self.b.checked_mul(k)?)?;
-        // num / n1 is a finite decimal iff some num 10^j is divisible by n1
-        let mut scaled = num;
-        for j in 0..=24 {
-            if scaled % self.n1 == 0 {
-                // "M e E" parses to the correctly rounded float
-                return format!("{}e{}", scaled / self.n1, self.exp - j)
-                    .parse()
-                    .ok();
-            }
-            scaled = scaled.checked_mul(10)?;
-        }
-        None
-    }
-}
-
-/// Header name of the first column (the varied value). The issue fixes the columns as
-/// `<varied value>,mass_ratio,size_ratio,...`; when the varied parameter is itself one of the two
-/// ratios its column is called `varied_<name>`, so that no two columns share a name.
 fn varied_column(vary: SweepParam) -> String {
     let name = flag_name(vary).replace('-', "_");
     if matches!(
@@ -446,7 +378,7 @@ pub fn csv_row(out: &mut String, p: &ImpurityProblem) {
     field(Some(p.mass_ratio()));
     field(Some(p.size_ratio()));
     field(host.theta());
-    field(Some(host.zeta()));
+    field(Some(crate::hcs_report::shown_zeta(host.zeta())));
     field(h.tau_tr());
     field(h.tau_rot());
     out.push(',');
@@ -488,7 +420,15 @@ pub fn mixture_csv_row(
     field(out, Some(p.mass_ratio()));
     field(out, Some(p.size_ratio()));
     field(out, b.map(|b| b.theta));
-    field(out, b.map(|b| b.zeta));
+    field(
+        out,
+        b.map(|b| {
+            crate::io::format::zero_below_roundoff(
+                b.zeta,
+                crate::hcs_report::mixture_zeta_scale(&m),
+            )
+        }),
+    );
     field(out, b.map(|b| b.tau_tr));
     field(out, b.map(|b| b.tau_rot));
     out.push(',');

@@ -45,7 +45,7 @@ pub use replica::{
 };
 pub use report::{CollisionFrequencies, CumulantEstimates, DsmcReport, SpeciesCumulants, Stopped};
 pub use rng::{replica_seed, splitmix64, FastRng};
-pub use settings::{DsmcSettings, InitialState, Selection};
+pub use settings::{DsmcSettings, InitialState, Selection, MIN_HOSTS};
 
 use crate::model::ImpurityProblem;
 use crate::{Error, Result};
@@ -266,7 +266,12 @@ pub fn simulate_checkpointed(
     let t0 = Instant::now();
     let n_cap = sample_count(settings);
     let (mut upto, mut runs) = begin(problem, settings, &init, ck)?;
-    let pb = crate::io::progress_bar((settings.replicas * n_cap) as u64, "dsmc", opts.quiet);
+    let pb = if settings.until_stationary {
+        // the length is the cap: the time left is an upper bound
+        crate::io::progress_bar_up_to((settings.replicas * n_cap) as u64, "dsmc", opts.quiet)
+    } else {
+        crate::io::progress_bar((settings.replicas * n_cap) as u64, "dsmc", opts.quiet)
+    };
     pb.set_position(
         runs.iter()
             .flatten()

@@ -136,7 +136,13 @@ fn nodes(a: f64, b: f64, n: usize, log: bool) -> Vec<(f64, f64, f64)> {
             let kf = k as f64;
             let lo = if k == 0 { f(0.0) } else { f(kf - 0.5) };
             let hi = if k + 1 == n { f(kf) } else { f(kf + 0.5) };
-            (lo, hi, f(kf))
+            // the node itself as the exact decimal (-0.08, not -0.08000000000000007)
+            let node = if log {
+                f(kf)
+            } else {
+                crate::io::format::linear_point(a, b, (n - 1) as u64, k as u64)
+            };
+            (lo, hi, node)
         })
         .collect()
 }

@@ -65,6 +65,111 @@ pub fn bytes(n: u64) -> String {
     format!("{} {}", sig(v, 3), UNITS[u])
 }
 
+/// A rate for progress bars: three significant digits and an SI prefix, `7.79k/s`, `1.07M/s`,
+/// `12.5/s`; `-` while it is not yet known (not finite or negative).
+pub fn rate(per_sec: f64) -> String {
+    if !(per_sec.is_finite() && per_sec >= 0.0) {
+        return "-/s".into();
+    }
+    const PREFIX: [&str; 5] = ["", "k", "M", "G", "T"];
+    let mut v = per_sec;
+    let mut u = 0;
+    // round first: 999.7 at 3 digits is 1.00k
+    while sig(v, 3).parse::<f64>().unwrap_or(v) >= 1000.0 && u + 1 < PREFIX.len() {
+        v /= 1000.0;
+        u += 1;
+    }
+    format!("{}{}/s", sig(v, 3), PREFIX[u])
+}
+
+/// `x`, or 0 when `|x|` is below the round-off of a sum whose terms are at most `scale` in size
+/// (`ROUNDOFF_ULPS` units of 2^-52 of `scale`): a cooling rate of an elastic gas is a sum of
+/// gains and losses of size `scale` that cancel exactly in exact arithmetic, so what is left
+/// (`1.3e-16`) is rounding, not a rate.
+pub fn zero_below_roundoff(x: f64, scale: f64) -> f64 {
+    if x.abs() <= ROUNDOFF_ULPS * f64::EPSILON * scale.abs() {
+        0.0
+    } else {
+        x
+    }
+}
+
+/// Rounding units allowed by [`zero_below_roundoff`]: the cooling rate sums about 10 products
+/// of up to 4 factors (eq. 3.10-3.11 of production-rates.md), each rounding to 1/2 ulp, so the
+/// worst case is ~ 10 * 4 * 1/2 = 20 ulps of the largest term; 64 leaves a factor 3 while
+/// staying 10^12 below any physical cooling rate of interest (1 - alpha^2 >= 1e-3).
+pub const ROUNDOFF_ULPS: f64 = 64.0;
+
+/// The shortest decimal of `x` as an exact integer mantissa and power of ten (`0.5375` ->
+/// `(5375, -4)`), if `x` is finite.
+pub fn decimal_parts(x: f64) -> Option<(i128, i32)> {
+    if !x.is_finite() {
+        return None;
+    }
+    let sci = format!("{x:e}");
+    let (mant, exp) = sci.split_once('e')?;
+    let exp: i32 = exp.parse().ok()?;
+    let frac_digits = mant.split_once('.').map_or(0, |(_, f)| f.len()) as i32;
+    let m: i128 = mant.replace('.', "").parse().ok()?;
+    Some((m, exp - frac_digits))
+}
+
+/// `x^3` as the float nearest to the exact cube of `x`'s shortest decimal: `0.5375^3` is
+/// `0.155287109375`, not the `0.15528710937499998` of `x * x * x` (the equal-density mass law,
+/// `m1/m2 = (sigma1/sigma2)^3`, of sweeps, batches and figures). Falls back to `x.powi(3)` for
+/// decimals too long to cube in 128 bits.
+pub fn exact_cube(x: f64) -> f64 {
+    let Some((m, e)) = decimal_parts(x) else {
+        return x.powi(3);
+    };
+    match m.checked_mul(m).and_then(|mm| mm.checked_mul(m)) {
+        Some(c) => format!("{c}e{}", 3 * e).parse().unwrap_or(x.powi(3)),
+        None => x.powi(3),
+    }
+}
+
+/// Point `k` of `n1 + 1` evenly spaced points from `from` to `to` (both ends exact), as the
+/// float nearest to the exact decimal `(from (n1 - k) + to k) / n1` when that decimal is finite
+/// (`-1 + 0.92 k/... ` gives `-0.08`, not `-0.08000000000000007`), else the float formula.
+pub fn linear_point(from: f64, to: f64, n1: u64, k: u64) -> f64 {
+    if k == 0 || n1 == 0 {
+        return from;
+    }
+    if k == n1 {
+        return to;
+    }
+    exact_linear_point(from, to, n1, k)
+        .unwrap_or_else(|| (from * (n1 - k) as f64 + to * k as f64) / n1 as f64)
+}
+
+fn exact_linear_point(from: f64, to: f64, n1: u64, k: u64) -> Option<f64> {
+    let (ma, ea) = decimal_parts(from)?;
+    let (mb, eb) = decimal_parts(to)?;
+    let exp = ea.min(eb);
+    // mantissas have at most 17 digits; keep A n1 within i128 (about 1.7e38)
+    let scale = |m: i128, e: i32| -> Option<i128> {
+        let shift = u32::try_from(e - exp).ok().filter(|&s| s <= 18)?;
+        m.checked_mul(10i128.checked_pow(shift)?)
+    };
+    let (a, b, n1, k) = (
+        scale(ma, ea)?,
+        scale(mb, eb)?,
+        i128::from(n1),
+        i128::from(k),
+    );
+    let num = a.checked_mul(n1 - k)?.checked_add(b.checked_mul(k)?)?;
+    // num / n1 is a finite decimal iff some num 10^j is divisible by n1
+    let mut scaled = num;
+    for j in 0..=24 {
+        if scaled % n1 == 0 {
+            // "M e E" parses to the correctly rounded float
+            return format!("{}e{}", scaled / n1, exp - j).parse().ok();
+        }
+        scaled = scaled.checked_mul(10)?;
+    }
+    None
+}
+
 fn trim_zeros(s: &str) -> String {
     if s.contains('.') {
         s.trim_end_matches('0').trim_end_matches('.').to_string()
@@ -100,5 +205,27 @@ mod tests {
         assert_eq!(or_na(Some(-0.0)), "0");
         assert_eq!(bytes(1_600_000_000), "1.6 GB");
         assert_eq!(bytes(12), "12 B");
+    }
+
+    #[test]
+    fn rates_have_three_digits_and_a_prefix() {
+        assert_eq!(rate(7794.1583), "7.79k/s");
+        assert_eq!(rate(1.07e7), "10.7M/s");
+        assert_eq!(rate(12.5), "12.5/s");
+        assert_eq!(rate(999.7), "1k/s");
+        assert_eq!(rate(f64::NAN), "-/s");
+    }
+
+    #[test]
+    fn grid_points_and_cubes_are_the_intended_decimals() {
+        assert_eq!(exact_cube(0.5375).to_string(), "0.155287109375");
+        assert_eq!(exact_cube(1.25), 1.953125);
+        assert_eq!(exact_cube(2.0), 8.0);
+        assert_eq!(linear_point(-1.0, 1.0, 25, 12).to_string(), "-0.04");
+        assert_eq!(linear_point(-1.0, 0.84, 23, 11).to_string(), "-0.12");
+        assert_eq!(linear_point(0.6, 1.0, 10, 6).to_string(), "0.84");
+        assert_eq!(linear_point(0.0, 1.0, 3, 1), 1.0 / 3.0);
+        assert_eq!(zero_below_roundoff(1.31188e-16, 7.09), 0.0);
+        assert_eq!(zero_below_roundoff(1e-12, 7.09), 1e-12);
     }
 }

@@ -11,4 +11,4 @@ mod progress;
 
 pub use atomic::{write_atomic, AtomicFile};
 pub use paths::check_output_path;
-pub use progress::progress_bar;
+pub use progress::{progress_bar, progress_bar_up_to};

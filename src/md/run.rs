@@ -230,7 +230,12 @@ fn sample_loop(
     counters: &mut Counters,
 ) -> Result<LoopEnd> {
     let last = last_sample(s);
-    let pb = crate::io::progress_bar(last, "md", opts.quiet);
+    let pb = if s.until_stationary {
+        // the length is the cap: the time left is an upper bound
+        crate::io::progress_bar_up_to(last, "md", opts.quiet)
+    } else {
+        crate::io::progress_bar(last, "md", opts.quiet)
+    };
     let mut k = st.samples.len() as u64; // index of the next sample
     pb.set_position(k.saturating_sub(1).min(last));
     let mut last_ckpt = Instant::now();
