@@ -71,9 +71,10 @@ fn every_line_reproduces_from_its_own_provenance() {
             "equal-density mass law"
         );
         let h = host_hcs(&p);
+        // (zeta below round-off of the collision frequency is printed as 0: issue 21)
         assert!(close(
             l["result"]["host"]["zeta"].as_f64().unwrap(),
-            h.zeta()
+            roughgas::hcs_report::shown_zeta(h.zeta())
         ));
         assert_eq!(
             l["result"]["host"]["theta"].as_f64().is_some(),
