@@ -2,13 +2,14 @@
 
 use crate::cli::physics::MixtureArgs;
 use crate::cli::PhysicsArgs;
-pub use crate::hcs_report::{diverging_ratio, hcs_json, translational_only};
+pub use crate::hcs_report::{
+    diverging_ratio, hcs_document, hcs_json, mixture_json, translational_only,
+};
 use crate::model::{ImpurityProblem, MixtureProblem};
-use crate::provenance::provenance;
-use crate::theory::mixture::{mixture_hcs, MixtureHcs};
+use crate::theory::mixture::mixture_hcs;
+use crate::theory::sonine::Theory;
 use crate::theory::{impurity::RootKind, impurity_hcs, HostState, ImpurityHcs};
 use clap::Args;
-use serde_json::{json, Value};
 
 /// Arguments of `roughgas hcs`.
 #[derive(Debug, Args)]
@@ -22,79 +23,38 @@ pub struct HcsArgs {
     /// Print JSON (stdout holds only the JSON document).
     #[arg(long)]
     pub json: bool,
-    /// Theory: maxwellian (default) or sonine (adds the cumulant theory, derivations/sonine.md).
-    #[arg(long, value_enum, default_value_t)]
-    pub theory: crate::cli::theory::TheoryKind,
-    /// Level of the Sonine expansion (with --theory sonine).
-    #[arg(long, value_enum, default_value_t)]
-    pub sonine_level: crate::cli::theory::LevelArg,
-}
-
-/// The JSON document of `roughgas hcs --concentration X --json` (the tracer's keys where they
-/// have a meaning, plus `impurity.theta` and `concentration`; derivations/mixture.md).
-pub fn mixture_json(m: &MixtureProblem, h: &MixtureHcs) -> Value {
-    let branches: Vec<Value> = h
-        .branches
-        .iter()
-        .map(|b| {
-            json!({
-                "theta": b.theta,
-                "tau_tr": b.tau_tr,
-                "tau_rot": b.tau_rot,
-                "theta1": b.theta1,
-                "zeta": b.zeta,
-                "physical": b.physical,
-                "stable": b.stable,
-                "kind": if b.stable { "stable" } else { "unstable" },
-                "eigenvalues": b.eigenvalues.iter().map(|z| json!([z.re, z.im])).collect::<Vec<_>>(),
-                "residual": b.residual,
-            })
-        })
-        .collect();
-    let ph = h.physical_branch();
-    let settings =
-        json!({"concentration": m.x1, "alpha11": m.pair11.alpha, "beta11": m.pair11.beta});
-    json!({
-        "host": {"theta": ph.map(|b| b.theta), "zeta": ph.map(|b| b.zeta), "status": h.status()},
-        "impurity": {
-            "status": h.status(),
-            "reason": h.reason.map(|r| r.describe()),
-            "reason_code": h.reason,
-            "tau_tr": ph.map(|b| b.tau_tr),
-            "tau_rot": ph.map(|b| b.tau_rot),
-            "theta": ph.map(|b| b.theta1),
-            "branches": branches,
-            "positive_roots": h.branches.len(),
-            "method": "bracketing in T1tr/T2tr after eliminating T2rot, T1rot (derivations/mixture.md eq. 2.6)",
-        },
-        "concentration": m.x1,
-        "pair11": {"alpha": m.pair11.alpha, "beta": m.pair11.beta},
-        "provenance": provenance("hcs", &m.base, &settings, None),
-    })
+    /// Theory choice.
+    #[command(flatten)]
+    pub theory: crate::cli::theory::TheoryArgs,
 }
 
 fn run_mixture(args: &HcsArgs, m: &MixtureProblem) -> crate::Result<()> {
+    use crate::io::format::{num, sig, zero_below_roundoff};
     let h = mixture_hcs(m);
     if args.json {
         println!("{}", serde_json::to_string_pretty(&mixture_json(m, &h))?);
         return Ok(());
     }
     let p = &m.base;
-    println!("roughgas hcs: binary mixture of inelastic rough spheres at x1 = n1/(n1+n2) = {}, multi-temperature Maxwellian theory", m.x1);
+    println!("roughgas hcs: binary mixture of inelastic rough spheres at x1 = n1/(n1+n2) = {}, multi-temperature Maxwellian theory", num(m.x1));
     println!(
         "scene: alpha11={} beta11={} alpha12={} beta12={} alpha22={} beta22={} kappa1={} kappa2={} m1/m2={} sigma1/sigma2={}",
-        m.pair11.alpha, m.pair11.beta, p.pair12.alpha, p.pair12.beta, p.pair22.alpha, p.pair22.beta,
-        p.impurity.kappa, p.host.kappa, p.mass_ratio(), p.size_ratio()
+        num(m.pair11.alpha), num(m.pair11.beta), num(p.pair12.alpha), num(p.pair12.beta),
+        num(p.pair22.alpha), num(p.pair22.beta), num(p.impurity.kappa), num(p.host.kappa),
+        num(p.mass_ratio()), num(p.size_ratio())
     );
     match h.physical_branch() {
         Some(b) => {
             println!(
-                "HCS:      theta2 = T2rot/T2tr = {:.6}   theta1 = T1rot/T1tr = {:.6}   zeta = {:.6} (units n2 sigma2^2 sqrt(T2tr/m2))",
-                b.theta, b.theta1, b.zeta
+                "HCS:      theta2 = T2rot/T2tr = {}   theta1 = T1rot/T1tr = {}   zeta = {} (units n2 sigma2^2 sqrt(T2tr/m2))",
+                num(b.theta),
+                num(b.theta1),
+                num(zero_below_roundoff(b.zeta, crate::hcs_report::mixture_zeta_scale(m)))
             );
             println!(
-                "          tau_tr = T1tr/T2tr = {:.6}   tau_rot = T1rot/T2rot = {:.6}",
-                b.tau_tr, b.tau_rot
+                "          tau_tr = T1tr/T2tr = {}   tau_rot = T1rot/T2rot = {}",
+                num(b.tau_tr),
+                num(b.tau_rot)
             );
         }
         None => println!("NO HCS. {}", h.reason.map_or("", |r| r.describe())),
@@ -107,11 +67,11 @@ fn run_mixture(args: &HcsArgs, m: &MixtureProblem) -> crate::Result<()> {
         );
         for b in &h.branches {
             println!(
-                "  {:>14.6e} {:>14.6e} {:>14.6e} {:>14.6e} {:>10} {:>8}",
-                b.theta,
-                b.tau_tr,
-                b.tau_rot,
-                b.theta1,
+                "  {:>14} {:>14} {:>14} {:>14} {:>10} {:>8}",
+                sig(b.theta, 7),
+                sig(b.tau_tr, 7),
+                sig(b.tau_rot, 7),
+                sig(b.theta1, 7),
                 if b.stable { "stable" } else { "unstable" },
                 if b.physical { "yes" } else { "" }
             );
@@ -123,34 +83,33 @@ fn run_mixture(args: &HcsArgs, m: &MixtureProblem) -> crate::Result<()> {
 
 /// Run `roughgas hcs`.
 pub fn run(args: &HcsArgs) -> crate::Result<()> {
-    let p = args.physics.resolve()?;
-    if let Some(m) = args.mixture.resolve(&p)? {
-        if args.theory == crate::cli::theory::TheoryKind::Sonine {
+    let (scene, mixture) = args.mixture.scene(&args.physics)?;
+    let theory = args.theory.resolve(scene.theory)?;
+    let p = scene.problem;
+    if let Some(m) = mixture {
+        if theory != Theory::Maxwellian {
             return Err(crate::Error::invalid(
-                "--theory",
-                "sonine",
+                if args.theory.theory.is_some() {
+                    "--theory"
+                } else {
+                    "theory.name"
+                },
+                theory.name(),
                 "maxwellian with --concentration (the Sonine theory is built for the tracer limit)",
             ));
         }
         return run_mixture(args, &m);
     }
-    let h = impurity_hcs(&p);
-    let sonine = (args.theory == crate::cli::theory::TheoryKind::Sonine)
-        .then(|| crate::cli::theory::solve(&p, args.sonine_level));
     if args.json {
-        let mut doc = hcs_json(&p, &h);
-        if let Some(s) = &sonine {
-            let (obj, cumulants) = crate::cli::theory::sonine_json(s);
-            doc["theory"] = serde_json::json!("sonine");
-            doc["sonine"] = obj;
-            doc["cumulants"] = cumulants;
-        }
+        let doc = hcs_document(&p, theory);
         println!("{}", serde_json::to_string_pretty(&doc)?);
         return Ok(());
     }
+    let h = impurity_hcs(&p);
     print_human(&p, &h);
-    if let Some(s) = &sonine {
-        for line in crate::cli::theory::sonine_lines(s) {
+    if let Theory::Sonine(level) = theory {
+        let s = crate::theory::sonine::sonine_hcs(&p, level.into());
+        for line in crate::cli::theory::sonine_lines(&s) {
             println!("{line}");
         }
     }
@@ -190,11 +149,11 @@ fn print_human(p: &ImpurityProblem, h: &ImpurityHcs) {
         HostState::Hcs(hh) => println!(
             "host:     theta = T2rot/T2tr = {}   zeta = {} (units n2 sigma2^2 sqrt(T2tr/m2))",
             num(hh.theta),
-            num(hh.zeta)
+            num(crate::hcs_report::shown_zeta(hh.zeta))
         ),
         HostState::RotationDecoupled { zeta } => println!(
             "host:     translational HCS, zeta = {} (units n2 sigma2^2 sqrt(T2tr/m2)); theta undefined (beta22 = -1: the host's spin never changes)",
-            num(zeta)
+            num(crate::hcs_report::shown_zeta(zeta))
         ),
     }
     match (h.tau_tr(), h.tau_rot(), h.status()) {

@@ -48,7 +48,7 @@ pub enum MassLaw {
 }
 
 /// Arguments of `roughgas sweep`.
-#[derive(Debug, Args)]
+#[derive(Debug, Clone, Args)]
 pub struct SweepArgs {
     /// Physical parameters (the fixed ones).
     #[command(flatten)]
@@ -86,13 +86,9 @@ pub struct SweepArgs {
     /// Write outputs larger than 1 GB (estimated from --points).
     #[arg(long)]
     pub force: bool,
-    /// Theory: maxwellian (default) or sonine (the columns theta..status then come from the
-    /// Sonine theory, and the cumulant columns and trust are appended; derivations/sonine.md §10).
-    #[arg(long, value_enum, default_value_t)]
-    pub theory: crate::cli::theory::TheoryKind,
-    /// Level of the Sonine expansion (with --theory sonine).
-    #[arg(long, value_enum, default_value_t)]
-    pub sonine_level: crate::cli::theory::LevelArg,
+    /// Theory choice (the main columns are the theory asked for).
+    #[command(flatten)]
+    pub theory: crate::cli::theory::TheoryArgs,
 }
 
 /// Estimated CSV bytes per row (measured: 120-150 with every field present; an upper bound).
@@ -282,7 +278,7 @@ pub fn problem_at(
     }
     if law == Some(MassLaw::EqualDensity) {
         let s = a.size_ratio.unwrap_or(base.size_ratio());
-        a.mass_ratio = Some(s * s * s);
+        a.mass_ratio = Some(crate::io::format::exact_cube(s));
     }
     a.resolve_over(base)
 }
@@ -316,7 +312,7 @@ pub fn vary(
         SweepParam::Concentration => {}
     }
     if law == Some(MassLaw::EqualDensity) {
-        mu = size * size * size;
+        mu = crate::io::format::exact_cube(size);
     }
     ImpurityProblem::new(a22, b22, a12, b12, k1, k2, mu, size)
 }
@@ -342,7 +338,6 @@ pub fn sweep_values(from: f64, to: f64, points: u64, log: bool) -> Result<impl F
         ));
     }
     let n1 = points.max(2) - 1;
-    let decimal = decimal_grid(from, to, n1);
     Ok(move |k: u64| {
         if points == 1 || k == 0 {
             from
@@ -352,78 +347,11 @@ pub fn sweep_values(from: f64, to: f64, points: u64, log: bool) -> Result<impl F
             let f = k as f64 / n1 as f64;
             (from.ln() + f * (to.ln() - from.ln())).exp()
         } else {
-            decimal
-                .as_ref()
-                .and_then(|g| g.at(k))
-                .unwrap_or_else(|| (from * (n1 - k) as f64 + to * k as f64) / n1 as f64)
+            crate::io::format::linear_point(from, to, n1, k)
         }
     })
 }
 
-/// A linear grid between two decimals, computed exactly: point k is
-/// `(A (n1 - k) + B k) / (n1 10^e)` with `from = A 10^-e`, `to = B 10^-e` (the shortest decimals
-/// that print as `from`, `to`). When that is a finite decimal it is rounded once, correctly, to
-/// the nearest float, so `--from 1 --to 2 --points 11` gives 1.6 and not 1.5999999999999999.
-struct DecimalGrid {
-    a: i128,
-    b: i128,
-    n1: i128,
-    exp: i32,
-}
-
-/// The shortest decimal of `x` as `(mantissa, exponent)`: `x = m 10^e`.
-fn decimal_parts(x: f64) -> Option<(i128, i32)> {
-    let sci = format!("{x:e}");
-    let (mant, exp) = sci.split_once('e')?;
-    let exp: i32 = exp.parse().ok()?;
-    let frac_digits = mant.split_once('.').map_or(0, |(_, f)| f.len()) as i32;
-    let m: i128 = mant.replace('.', "").parse().ok()?;
-    Some((m, exp - frac_digits))
-}
-
-fn decimal_grid(from: f64, to: f64, n1: u64) -> Option<DecimalGrid> {
-    let (ma, ea) = decimal_parts(from)?;
-    let (mb, eb) = decimal_parts(to)?;
-    let exp = ea.min(eb);
-    // mantissas have at most 17 digits; keep A n1 within i128 (about 1.7e38)
-    let scale = |m: i128, e: i32| -> Option<i128> {
-        let shift = u32::try_from(e - exp).ok().filter(|&s| s <= 18)?;
-        m.checked_mul(10i128.checked_pow(shift)?)
-    };
-    Some(DecimalGrid {
-        a: scale(ma, ea)?,
-        b: scale(mb, eb)?,
-        n1: i128::from(n1),
-        exp,
-    })
-}
-
-impl DecimalGrid {
-    /// Point k, if it is a finite decimal (else `None`: the caller interpolates in floats).
-    fn at(&self, k: u64) -> Option<f64> {
-        let k = i128::from(k);
-        let num = self
-            .a
-            .checked_mul(self.n1 - k)?
-            .checked_add(self.b.checked_mul(k)?)?;
-        // num / n1 is a finite decimal iff some num 10^j is divisible by n1
-        let mut scaled = num;
-        for j in 0..=24 {
-            if scaled % self.n1 == 0 {
-                // "M e E" parses to the correctly rounded float
-                return format!("{}e{}", scaled / self.n1, self.exp - j)
-                    .parse()
-                    .ok();
-            }
-            scaled = scaled.checked_mul(10)?;
-        }
-        None
-    }
-}
-
-/// Header name of the first column (the varied value). The issue fixes the columns as
-/// `<varied value>,mass_ratio,size_ratio,...`; when the varied parameter is itself one of the two
-/// ratios its column is called `varied_<name>`, so that no two columns share a name.
 fn varied_column(vary: SweepParam) -> String {
     let name = flag_name(vary).replace('-', "_");
     if matches!(
@@ -450,7 +378,7 @@ pub fn csv_row(out: &mut String, p: &ImpurityProblem) {
     field(Some(p.mass_ratio()));
     field(Some(p.size_ratio()));
     field(host.theta());
-    field(Some(host.zeta()));
+    field(Some(crate::hcs_report::shown_zeta(host.zeta())));
     field(h.tau_tr());
     field(h.tau_rot());
     out.push(',');
@@ -492,7 +420,15 @@ pub fn mixture_csv_row(
     field(out, Some(p.mass_ratio()));
     field(out, Some(p.size_ratio()));
     field(out, b.map(|b| b.theta));
-    field(out, b.map(|b| b.zeta));
+    field(
+        out,
+        b.map(|b| {
+            crate::io::format::zero_below_roundoff(
+                b.zeta,
+                crate::hcs_report::mixture_zeta_scale(&m),
+            )
+        }),
+    );
     field(out, b.map(|b| b.tau_tr));
     field(out, b.map(|b| b.tau_rot));
     out.push(',');
@@ -503,6 +439,36 @@ pub fn mixture_csv_row(
 
 /// Run `roughgas sweep`.
 pub fn run(args: &SweepArgs) -> Result<()> {
+    // the scene is loaded once (`--scene -` reads standard input, which can be read only once);
+    // its mixture keys and `[theory]` become the flags they stand for (flags win)
+    let scene = crate::scene::load(args.physics.scene.as_deref())?;
+    let mut eff = args.clone();
+    if let Some(m) = scene.mixture {
+        eff.mixture.alpha11 = args.mixture.alpha11.or(m.alpha11);
+        eff.mixture.beta11 = args.mixture.beta11.or(m.beta11);
+        if args.vary != SweepParam::Concentration {
+            eff.mixture.concentration = args.mixture.concentration.or(Some(m.concentration));
+        }
+    }
+    eff.theory = match args.theory.resolve(scene.theory)? {
+        crate::theory::sonine::Theory::Maxwellian => crate::cli::theory::TheoryArgs::default(),
+        crate::theory::sonine::Theory::Sonine(l) => crate::cli::theory::TheoryArgs {
+            theory: Some(crate::cli::theory::TheoryKind::Sonine),
+            sonine_level: Some(l.into()),
+        },
+    };
+    run_resolved(&eff, scene)
+}
+
+fn sonine_level(args: &SweepArgs) -> crate::cli::theory::LevelArg {
+    args.theory.sonine_level.unwrap_or_default()
+}
+
+fn is_sonine(args: &SweepArgs) -> bool {
+    args.theory.theory == Some(crate::cli::theory::TheoryKind::Sonine)
+}
+
+fn run_resolved(args: &SweepArgs, scene: crate::scene::Scene) -> Result<()> {
     if args.vary == SweepParam::Concentration {
         if args.mixture.concentration.is_some() {
             return Err(Error::invalid(
@@ -521,7 +487,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             }
         }
     }
-    if args.theory == crate::cli::theory::TheoryKind::Sonine
+    if is_sonine(args)
         && (args.vary == SweepParam::Concentration || args.mixture.concentration.is_some())
     {
         return Err(Error::invalid(
@@ -546,9 +512,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     }
     let _ = sweep_values(args.from, args.to, args.points, args.log)?;
     check_output_size(args.points, args.force)?;
-    // every fixed flag is validated (naming it) even where the varied parameter overrides it;
-    // the scene is loaded once (`--scene -` reads standard input, which can be read only once)
-    let scene = crate::scene::load(args.physics.scene.as_deref())?;
+    // every fixed flag is validated (naming it) even where the varied parameter overrides it
     {
         let base = args.physics.resolve_over(&scene.problem)?;
         args.mixture.pair11(&base)?;
@@ -633,11 +597,11 @@ fn reproduce_args(args: &SweepArgs) -> Vec<String> {
     }
     num("--alpha11", args.mixture.alpha11);
     num("--beta11", args.mixture.beta11);
-    if args.theory == crate::cli::theory::TheoryKind::Sonine {
+    if is_sonine(args) {
         out.extend(["--theory".into(), "sonine".into()]);
         out.push("--sonine-level".into());
         out.push(
-            clap::ValueEnum::to_possible_value(&args.sonine_level)
+            clap::ValueEnum::to_possible_value(&sonine_level(args))
                 .map_or_else(|| "quadratic".to_string(), |v| v.get_name().to_string()),
         );
     }
@@ -656,8 +620,8 @@ fn write_sweep(
         sweep_values(args.from, args.to, args.points, args.log).map_err(std::io::Error::other)?;
     let base = problem_at(scene, &args.physics, args.vary, args.from, args.mass_law)
         .map_err(std::io::Error::other)?;
-    let sonine = args.theory == crate::cli::theory::TheoryKind::Sonine;
-    let level: crate::theory::sonine::Level = args.sonine_level.into();
+    let sonine = is_sonine(args);
+    let level: crate::theory::sonine::Level = sonine_level(args).into();
     let mixture_x1 = |v: f64| match args.vary {
         SweepParam::Concentration => Some(v),
         _ => args.mixture.concentration,

@@ -48,7 +48,7 @@ pub use report::{
     CollisionFrequencies, CumulantEstimates, DsmcReport, MixtureResults, SpeciesCumulants, Stopped,
 };
 pub use rng::{replica_seed, splitmix64, FastRng};
-pub use settings::{DsmcSettings, InitialState, Selection};
+pub use settings::{DsmcSettings, InitialState, Selection, MIN_HOSTS};
 pub use species::SpeciesSet;
 
 use crate::model::ImpurityProblem;
@@ -416,7 +416,12 @@ pub fn simulate_species(
     let t0 = Instant::now();
     let n_cap = sample_count(settings);
     let (mut upto, mut runs, mut passed) = begin(set, settings, &inits, ck)?;
-    let pb = crate::io::progress_bar((settings.replicas * n_cap) as u64, "dsmc", opts.quiet);
+    let pb = if settings.until_stationary {
+        // the length is the cap: the time left is an upper bound
+        crate::io::progress_bar_up_to((settings.replicas * n_cap) as u64, "dsmc", opts.quiet)
+    } else {
+        crate::io::progress_bar((settings.replicas * n_cap) as u64, "dsmc", opts.quiet)
+    };
     pb.set_position(
         runs.iter()
             .flatten()
