@@ -1,0 +1,76 @@
+//! Convergence table of the Galerkin theory (derivations/galerkin.md §6): host theta, zeta
+//! and the impurity's T1tr/T2tr, T1rot/T2rot against the resolution (K spin hats, Laguerre
+//! degree P, Q points per pair of hats), with the wall time of each step.
+//!
+//! `cargo run --release --example galerkin_convergence -- ALPHA SIZE_RATIO K,P,Q [K,P,Q ...]`
+//! (beta = -0.5, kappa = 2/5, equal density m1/m2 = S^3; SIZE_RATIO 0 = host only).
+
+use roughgas::model::ImpurityProblem;
+use roughgas::theory::galerkin::{galerkin_host, galerkin_impurity, Resolution};
+use std::time::Instant;
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let alpha: f64 = args[0].parse().expect("ALPHA");
+    let s: f64 = args[1].parse().expect("SIZE_RATIO");
+        let above: f64 = std::env::var("GALERKIN_ABOVE").map_or(4.0, |v| v.parse().unwrap());
+    let beta: f64 = std::env::var("GALERKIN_BETA").map_or(-0.5, |v| v.parse().unwrap());
+    let p = ImpurityProblem::new(
+        alpha,
+        beta,
+        alpha,
+        beta,
+        0.4,
+        0.4,
+        if s > 0.0 { s.powi(3) } else { 1.0 },
+        if s > 0.0 { s } else { 1.0 },
+    )
+    .unwrap();
+    println!("alpha {alpha}, beta {beta}, kappa 2/5, S {s}, s grid to y = 1e{above}");
+    println!(
+        "{:>4} {:>2} {:>7} | {:>10} {:>10} {:>8} {:>8} {:>8} {:>9} {:>8} | {:>10} {:>10} {:>8} {:>8} {:>9} {:>2} {:>8}",
+        "K", "P", "Q", "theta", "zeta", "a20", "a02", "a11", "edge", "host s",
+        "tau_tr", "tau_rot", "a11_1", "a02_1", "edge_1", "ps", "imp s"
+    );
+    for spec in &args[2..] {
+        let v: Vec<usize> = spec.split(',').map(|x| x.parse().unwrap()).collect();
+        let res = Resolution {
+            spin_nodes: v[0],
+            laguerre: v[1],
+            points: v[2],
+            decades: above,
+        };
+        let t0 = Instant::now();
+        let host = match galerkin_host(&p, res).unwrap() {
+            Ok(h) => h,
+            Err(e) => {
+                println!("{:>4} {:>2} {:>7} | host: {e:?}", v[0], v[1], v[2]);
+                continue;
+            }
+        };
+        let th = t0.elapsed().as_secs_f64();
+        print!(
+            "{:>4} {:>2} {:>7} | {:>10.6} {:>10.6} {:>8.4} {:>8.4} {:>8.4} {:>9.2e} {:>8.3} |",
+            v[0], v[1], v[2], host.theta, host.zeta, host.cumulants[0], host.cumulants[1],
+            host.cumulants[2], host.edge_share, th
+        );
+        if s > 0.0 {
+            let t1 = Instant::now();
+            match galerkin_impurity(&p, &host, res).unwrap() {
+                Ok(i) => println!(
+                    " {:>10.5} {:>10.4} {:>8.4} {:>8.3} {:>9.2e} {:>2} {:>8.4}",
+                    i.tau_tr,
+                    i.tau_rot,
+                    i.cumulants[2],
+                    i.cumulants[1],
+                    i.edge_share,
+                    i.passes,
+                    t1.elapsed().as_secs_f64()
+                ),
+                Err(e) => println!(" {e:?}"),
+            }
+        } else {
+            println!();
+        }
+    }
+}

@@ -1,0 +1,121 @@
+//! The impurity's HCS: the Boltzmann-Lorentz equation is linear in the impurity's trial
+//! coefficients once the host is solved, so its scaled HCS is the null vector of the projected
+//! operator with the rescaling drift at the host's zeta (derivations/galerkin.md §5,
+//! eqs. 5.1-5.4).
+
+use super::basis::{Basis, Resolution};
+use super::host::{cumulants, edge_share, moments, GalerkinHost};
+use super::quadrature::{point_set, Side};
+use super::solve::lu_solve;
+use super::tensor::contracted_operator;
+use crate::collision::PairRule;
+use crate::error::Result;
+use crate::model::ImpurityProblem;
+use crate::theory::impurity::impurity_hcs;
+
+/// The impurity's solved state.
+#[derive(Debug, Clone)]
+pub struct GalerkinImpurity {
+    /// T1tr/T2tr.
+    pub tau_tr: f64,
+    /// T1rot/T2rot.
+    pub tau_rot: f64,
+    /// a20, a02, a11 of the impurity.
+    pub cumulants: [f64; 3],
+    /// Rotational energy share of the last hat (eq. 2.10).
+    pub edge_share: f64,
+    /// Reference-temperature passes used (eq. 5.4).
+    pub passes: usize,
+    /// The final basis.
+    pub basis: Basis,
+    /// Trial coefficients.
+    pub a: Vec<f64>,
+}
+
+/// Why the impurity has no Galerkin HCS.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[serde(rename_all = "snake_case", tag = "reason")]
+pub enum ImpurityFailure {
+    /// The projected operator's null vector has no positive temperatures (eq. 5.3): past the
+    /// runaway.
+    NoPositiveSolution,
+    /// The linear system is singular.
+    Singular,
+}
+
+/// One solve at fixed reference temperatures (eqs. 5.1-5.3): returns the coefficients.
+pub fn null_vector(
+    p: &ImpurityProblem,
+    host: &GalerkinHost,
+    basis: &Basis,
+    points: &[super::quadrature::CanonicalPoint],
+) -> Option<Vec<f64>> {
+    let rule = PairRule::new(&p.impurity, &p.host, &p.pair12);
+    let side1 = Side {
+        basis,
+        species: &p.impurity,
+    };
+    let side2 = Side {
+        basis: &host.basis,
+        species: &p.host,
+    };
+    let l = contracted_operator(side1, side2, &rule, 1.0, &host.a, points);
+    let n = basis.n();
+    let d = basis.drift_matrix();
+    let mut m = vec![0.0; n * n];
+    for psi in 0..n {
+        for c in 0..n {
+            m[psi * n + c] = l[c * n + psi] + host.zeta * d[psi * n + c];
+        }
+    }
+    let fixed = basis.idx(0, 0);
+    let norm = basis.moment_functional(0, 0);
+    m[fixed * n..(fixed + 1) * n].copy_from_slice(&norm);
+    let mut rhs = vec![0.0; n];
+    rhs[fixed] = 1.0;
+    lu_solve(&m, n, &rhs)
+}
+
+/// Solve the impurity's HCS at resolution `res` given the solved host (eqs. 5.1-5.4). The
+/// reference temperatures start at the Maxwellian theory's ratios and are moved to the
+/// solution's until they change by less than 1e-3 (at most 6 passes; eq. 5.4).
+pub fn galerkin_impurity(
+    p: &ImpurityProblem,
+    host: &GalerkinHost,
+    res: Resolution,
+) -> Result<std::result::Result<GalerkinImpurity, ImpurityFailure>> {
+    let m = impurity_hcs(p);
+    let (mut t_tr, mut r_rot) = match (m.tau_tr(), m.tau_rot()) {
+        (Some(a), Some(b)) => (a, b),
+        _ => (1.0, 1.0),
+    };
+    let pts = point_set(res.points);
+    let mut passes = 0;
+    loop {
+        passes += 1;
+        let basis = Basis::new(res, t_tr, r_rot * host.basis.t_rot)?;
+        let Some(a) = null_vector(p, host, &basis, &pts) else {
+            return Ok(Err(ImpurityFailure::Singular));
+        };
+        let mo = moments(&basis, &a);
+        let tau_tr = 2.0 / 3.0 * mo[0] * basis.t_tr;
+        let tau_rot = 2.0 / 3.0 * mo[1] * basis.t_rot / host.theta;
+        if !(tau_tr > 0.0 && tau_rot > 0.0 && tau_tr.is_finite() && tau_rot.is_finite()) {
+            return Ok(Err(ImpurityFailure::NoPositiveSolution));
+        }
+        let change = ((tau_tr / t_tr).ln().abs()).max((tau_rot / r_rot).ln().abs());
+        if change < 1e-3 || passes >= 6 {
+            return Ok(Ok(GalerkinImpurity {
+                tau_tr,
+                tau_rot,
+                cumulants: cumulants(&mo),
+                edge_share: edge_share(&basis, &a),
+                passes,
+                basis,
+                a,
+            }));
+        }
+        t_tr = tau_tr;
+        r_rot = tau_rot;
+    }
+}
