@@ -13,7 +13,7 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let alpha: f64 = args[0].parse().expect("ALPHA");
     let s: f64 = args[1].parse().expect("SIZE_RATIO");
-        let above: f64 = std::env::var("GALERKIN_ABOVE").map_or(4.0, |v| v.parse().unwrap());
+    let above: f64 = std::env::var("GALERKIN_ABOVE").map_or(4.0, |v| v.parse().unwrap());
     let beta: f64 = std::env::var("GALERKIN_BETA").map_or(-0.5, |v| v.parse().unwrap());
     let p = ImpurityProblem::new(
         alpha,
@@ -51,8 +51,16 @@ fn main() {
         let th = t0.elapsed().as_secs_f64();
         print!(
             "{:>4} {:>2} {:>7} | {:>10.6} {:>10.6} {:>8.4} {:>8.4} {:>8.4} {:>9.2e} {:>8.3} |",
-            v[0], v[1], v[2], host.theta, host.zeta, host.cumulants[0], host.cumulants[1],
-            host.cumulants[2], host.edge_share, th
+            v[0],
+            v[1],
+            v[2],
+            host.theta,
+            host.zeta,
+            host.cumulants[0],
+            host.cumulants[1],
+            host.cumulants[2],
+            host.edge_share,
+            th
         );
         if s > 0.0 {
             let t1 = Instant::now();

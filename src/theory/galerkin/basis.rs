@@ -35,7 +35,11 @@ impl Resolution {
             ));
         }
         if !(1..=8).contains(&self.laguerre) {
-            return Err(Error::invalid("--galerkin-laguerre", self.laguerre, "[1, 8]"));
+            return Err(Error::invalid(
+                "--galerkin-laguerre",
+                self.laguerre,
+                "[1, 8]",
+            ));
         }
         if !(16..=1 << 22).contains(&self.points) {
             return Err(Error::invalid(
@@ -45,7 +49,11 @@ impl Resolution {
             ));
         }
         if !(self.decades.is_finite() && (1.0..=12.0).contains(&self.decades)) {
-            return Err(Error::invalid("--galerkin-decades", self.decades, "[1, 12]"));
+            return Err(Error::invalid(
+                "--galerkin-decades",
+                self.decades,
+                "[1, 12]",
+            ));
         }
         Ok(())
     }
@@ -216,9 +224,8 @@ impl Basis {
     /// `int Lambda_a'(s) (1 - e^{-s})/2 Lambda_b(s) ds` with the last test hat extended (eq. 2.7):
     /// the spin drift `y d_y = (1 - e^{-s})/2 d_s`.
     pub fn hat_drift(&self, a: usize, b: usize) -> f64 {
-        let w = |k: usize, right: bool| {
-            0.5 * (self.half(k, right, 0.0) - self.half(k, right, -1.0))
-        };
+        let w =
+            |k: usize, right: bool| 0.5 * (self.half(k, right, 0.0) - self.half(k, right, -1.0));
         let inv = 1.0 / self.h;
         let last = self.k() - 1;
         if a == b {
@@ -324,7 +331,10 @@ mod tests {
                 } else {
                     0.0
                 };
-                assert!((s - want).abs() < 1e-9 * want.max(1.0), "{p} {q} {s} {want}");
+                assert!(
+                    (s - want).abs() < 1e-9 * want.max(1.0),
+                    "{p} {q} {s} {want}"
+                );
             }
         }
         // E_rho[x l_1] = -3/2 (l_1 = 3/2 - x): the first moment functional
@@ -353,12 +363,7 @@ mod tests {
                 let mut s = 0.0;
                 for i in 0..n {
                     let u = lo + (i as f64 + 0.5) * d;
-                    let lam: f64 = b
-                        .hats_at(u)
-                        .iter()
-                        .filter(|h| h.0 == k)
-                        .map(|h| h.1)
-                        .sum();
+                    let lam: f64 = b.hats_at(u).iter().filter(|h| h.0 == k).map(|h| h.1).sum();
                     s += lam * (m * u).exp() * d;
                 }
                 let e = if m == 0.0 {

@@ -5,7 +5,7 @@
 
 use super::basis::{Basis, Resolution};
 use super::host::{cumulants, edge_share, moments, GalerkinHost};
-use super::quadrature::{point_set, Side};
+use super::quadrature::Side;
 use super::solve::lu_solve;
 use super::tensor::contracted_operator;
 use crate::collision::PairRule;
@@ -44,12 +44,7 @@ pub enum ImpurityFailure {
 }
 
 /// One solve at fixed reference temperatures (eqs. 5.1-5.3): returns the coefficients.
-pub fn null_vector(
-    p: &ImpurityProblem,
-    host: &GalerkinHost,
-    basis: &Basis,
-    points: &[super::quadrature::CanonicalPoint],
-) -> Option<Vec<f64>> {
+pub fn null_vector(p: &ImpurityProblem, host: &GalerkinHost, basis: &Basis) -> Option<Vec<f64>> {
     let rule = PairRule::new(&p.impurity, &p.host, &p.pair12);
     let side1 = Side {
         basis,
@@ -59,7 +54,7 @@ pub fn null_vector(
         basis: &host.basis,
         species: &p.host,
     };
-    let l = contracted_operator(side1, side2, &rule, 1.0, &host.a, points);
+    let l = contracted_operator(side1, side2, &rule, 1.0, &host.a);
     let n = basis.n();
     let d = basis.drift_matrix();
     let mut m = vec![0.0; n * n];
@@ -89,12 +84,11 @@ pub fn galerkin_impurity(
         (Some(a), Some(b)) => (a, b),
         _ => (1.0, 1.0),
     };
-    let pts = point_set(res.points);
     let mut passes = 0;
     loop {
         passes += 1;
         let basis = Basis::new(res, t_tr, r_rot * host.basis.t_rot)?;
-        let Some(a) = null_vector(p, host, &basis, &pts) else {
+        let Some(a) = null_vector(p, host, &basis) else {
             return Ok(Err(ImpurityFailure::Singular));
         };
         let mo = moments(&basis, &a);

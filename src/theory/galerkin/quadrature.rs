@@ -1,10 +1,9 @@
 //! The fixed deterministic quadrature rule of the pair collision integrals
 //! (derivations/galerkin.md §4).
 //!
-//! Points: the first Q points of the R_12 sequence (eq. 4.1), `t_n = frac(1/2 + n g)`,
-//! `g_d = phi^{-d}`, phi the positive root of `x^13 = x + 1` (a low-discrepancy sequence with
-//! no seed: the answer is a function of Q only). Each point is mapped (eq. 4.2) to two
-//! velocities (Box-Muller normals scaled by `(T_ref^tr/m)^{1/2}`), two spin magnitudes (s drawn
+//! Points: the Halton sequence in the first 12 prime bases (eq. 4.1; a low-discrepancy
+//! sequence with no seed: the answer is a function of Q only). Each point is mapped (eq. 4.2) to two
+//! velocities (normals by the inverse distribution function, scaled by `(T_ref^tr/m)^{1/2}`), two spin magnitudes (s drawn
 //! from the hat's triangular density by its inverse distribution function) and two uniform
 //! spin directions; `sigma_hat` is `sign(g_z) z` with weight `2 pi |g_z|` (eq. 4.3: the
 //! integrand is invariant under a common rotation, and the two hemispheres of `+-z` give one
@@ -13,6 +12,7 @@
 use super::basis::Basis;
 use crate::collision::{PairRule, Vec3};
 use crate::model::Species;
+use statrs::function::erf::erf_inv;
 use std::f64::consts::PI;
 
 /// Dimension of the rule: 6 normals, 2 x (hat position + 2 direction angles).
@@ -35,35 +35,41 @@ pub struct CanonicalPoint {
     pub dj: Vec3,
 }
 
-/// The first `q` points of R_12 (eq. 4.1), mapped (eq. 4.2).
-pub fn point_set(q: usize) -> Vec<CanonicalPoint> {
-    let mut phi = 1.5f64;
-    for _ in 0..200 {
-        phi = (1.0 + phi).powf(1.0 / (DIM as f64 + 1.0));
+/// Bases of the Halton sequence (eq. 4.1): the first 12 primes, the smallest (best
+/// distributed) for the velocities.
+pub const BASES: [u64; DIM] = [2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37];
+
+/// Radical inverse of `n` in base `b`.
+#[inline]
+fn radical_inverse(mut n: u64, b: u64) -> f64 {
+    let inv = 1.0 / b as f64;
+    let (mut f, mut r) = (inv, 0.0);
+    while n > 0 {
+        r += (n % b) as f64 * f;
+        n /= b;
+        f *= inv;
     }
-    let g: Vec<f64> = (1..=DIM).map(|d| phi.powi(-(d as i32))).collect();
-    let clamp = |t: f64| t.clamp(1e-300, 1.0 - 1e-16);
-    (1..=q)
+    r
+}
+
+/// Points `offset + 1 ..= offset + q` of the Halton sequence (eq. 4.1), mapped (eq. 4.2): normals by the
+/// inverse distribution function `2^{1/2} erf^{-1}(2t - 1)`, directions by `z = 2t - 1` and an
+/// azimuth. Each pair of hats takes its own consecutive segment of the one sequence (eq. 4.4),
+/// so the union over pairs is the sequence's first `K_i K_j Q` points.
+pub fn point_set(q: usize, offset: usize) -> Vec<CanonicalPoint> {
+    let clamp = |t: f64| t.clamp(1e-16, 1.0 - 1e-16);
+    (offset + 1..=offset + q)
         .map(|n| {
-            let t: Vec<f64> = g
-                .iter()
-                .map(|gd| clamp((0.5 + n as f64 * gd).fract()))
-                .collect();
-            let bm = |a: f64, b: f64| {
-                let r = (-2.0 * a.ln()).sqrt();
-                (r * (2.0 * PI * b).cos(), r * (2.0 * PI * b).sin())
-            };
-            let (a0, a1) = bm(t[0], t[1]);
-            let (a2, a3) = bm(t[2], t[3]);
-            let (a4, a5) = bm(t[4], t[5]);
+            let t: [f64; DIM] = std::array::from_fn(|d| clamp(radical_inverse(n as u64, BASES[d])));
+            let nrm = |t: f64| std::f64::consts::SQRT_2 * erf_inv(2.0 * t - 1.0);
             let dir = |a: f64, b: f64| {
                 let z = 2.0 * a - 1.0;
                 let s = (1.0 - z * z).max(0.0).sqrt();
                 Vec3::new(s * (2.0 * PI * b).cos(), s * (2.0 * PI * b).sin(), z)
             };
             CanonicalPoint {
-                ni: Vec3::new(a0, a1, a2),
-                nj: Vec3::new(a3, a4, a5),
+                ni: Vec3::new(nrm(t[0]), nrm(t[2]), nrm(t[4])),
+                nj: Vec3::new(nrm(t[1]), nrm(t[3]), nrm(t[5])),
                 ri: t[6],
                 rj: t[9],
                 di: dir(t[7], t[8]),

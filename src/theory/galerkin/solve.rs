@@ -6,7 +6,9 @@ use nalgebra::{DMatrix, DVector};
 pub fn lu_solve(j: &[f64], n: usize, r: &[f64]) -> Option<Vec<f64>> {
     let m = DMatrix::from_row_slice(n, n, j);
     let s = m.lu().solve(&DVector::from_column_slice(r))?;
-    s.iter().all(|x| x.is_finite()).then(|| s.iter().copied().collect())
+    s.iter()
+        .all(|x| x.is_finite())
+        .then(|| s.iter().copied().collect())
 }
 
 /// max |x|.

@@ -6,7 +6,7 @@
 //! species i's test functions: the production of `<psi>_i` is `sum_AB a_A b_B T[A][B][psi]`.
 
 use super::basis::Basis;
-use super::quadrature::{pair_point, point_set, test_change, CanonicalPoint, Side};
+use super::quadrature::{pair_point, point_set, test_change, Side};
 use crate::collision::PairRule;
 use rayon::prelude::*;
 
@@ -36,7 +36,6 @@ impl PairTensor {
         let (npi, npj) = (bi.np(), bj.np());
         let sigma_ij = 0.5 * (i.species.sigma + j.species.sigma);
         let q = bi.res.points;
-        let pts = point_set(q);
         let mut data = vec![0.0; ni * nj * ni];
         data.par_chunks_mut(npi * nj * ni)
             .enumerate()
@@ -46,7 +45,7 @@ impl PairTensor {
                 let mut dpsi = vec![(0usize, 0.0f64); 4 * npi];
                 for l in 0..bj.k() {
                     let pre = prefactor(i, j, k, l, n_j, sigma_ij, q);
-                    for cp in &pts {
+                    for cp in &point_set(q, (k * bj.k() + l) * q) {
                         let pt = pair_point(i, j, rule, k, l, cp);
                         bi.laguerre_at(pt.xi, &mut li);
                         bj.laguerre_at(pt.xj, &mut lj);
@@ -120,19 +119,12 @@ impl PairTensor {
 /// coefficients are `b` (eq. 5.1), computed point by point (the partner's Laguerre sum first),
 /// without forming the full tensor: cost K_i K_j Q points instead of the tensor's (P+1)^2-fold
 /// accumulation. Equals `PairTensor::derive(..).contract_partner(b)` up to rounding.
-pub fn contracted_operator(
-    i: Side,
-    j: Side,
-    rule: &PairRule,
-    n_j: f64,
-    b: &[f64],
-    pts: &[CanonicalPoint],
-) -> Vec<f64> {
+pub fn contracted_operator(i: Side, j: Side, rule: &PairRule, n_j: f64, b: &[f64]) -> Vec<f64> {
     let (bi, bj) = (i.basis, j.basis);
     let ni = bi.n();
     let (npi, npj) = (bi.np(), bj.np());
     let sigma_ij = 0.5 * (i.species.sigma + j.species.sigma);
-    let q = pts.len();
+    let q = bi.res.points;
     let mut out = vec![0.0; ni * ni];
     out.par_chunks_mut(npi * ni)
         .enumerate()
@@ -146,7 +138,7 @@ pub fn contracted_operator(
                     continue;
                 }
                 let pre = prefactor(i, j, k, l, n_j, sigma_ij, q);
-                for cp in pts {
+                for cp in &point_set(q, (k * bj.k() + l) * q) {
                     let pt = pair_point(i, j, rule, k, l, cp);
                     bi.laguerre_at(pt.xi, &mut li);
                     bj.laguerre_at(pt.xj, &mut lj);
