@@ -6,7 +6,7 @@
 //! (beta = -0.5, kappa = 2/5, equal density m1/m2 = S^3; SIZE_RATIO 0 = host only).
 
 use roughgas::model::ImpurityProblem;
-use roughgas::theory::galerkin::{galerkin_host, galerkin_impurity, Resolution};
+use roughgas::theory::galerkin::{certify, galerkin_host, galerkin_impurity, Resolution, Rung};
 use std::time::Instant;
 
 fn main() {
@@ -32,6 +32,8 @@ fn main() {
         "K", "P", "Q", "theta", "zeta", "a20", "a02", "a11", "edge", "host s",
         "tau_tr", "tau_rot", "a11_1", "a02_1", "edge_1", "ps", "imp s"
     );
+    let tolerance: f64 = std::env::var("GALERKIN_TOL").map_or(5e-3, |v| v.parse().unwrap());
+    let mut rungs = Vec::new();
     for spec in &args[2..] {
         let v: Vec<usize> = spec.split(',').map(|x| x.parse().unwrap()).collect();
         let res = Resolution {
@@ -41,14 +43,24 @@ fn main() {
             decades: above,
         };
         let t0 = Instant::now();
+        let mut rung = Rung {
+            resolution: res,
+            theta: None,
+            zeta: None,
+            tau_tr: None,
+            tau_rot: None,
+        };
         let host = match galerkin_host(&p, res).unwrap() {
             Ok(h) => h,
             Err(e) => {
+                rungs.push(rung);
                 println!("{:>4} {:>2} {:>7} | host: {e:?}", v[0], v[1], v[2]);
                 continue;
             }
         };
         let th = t0.elapsed().as_secs_f64();
+        rung.theta = Some(host.theta);
+        rung.zeta = Some(host.zeta);
         print!(
             "{:>4} {:>2} {:>7} | {:>10.6} {:>10.6} {:>8.4} {:>8.4} {:>8.4} {:>9.2e} {:>8.3} |",
             v[0],
@@ -65,20 +77,29 @@ fn main() {
         if s > 0.0 {
             let t1 = Instant::now();
             match galerkin_impurity(&p, &host, res).unwrap() {
-                Ok(i) => println!(
-                    " {:>10.5} {:>10.4} {:>8.4} {:>8.3} {:>9.2e} {:>2} {:>8.4}",
-                    i.tau_tr,
-                    i.tau_rot,
-                    i.cumulants[2],
-                    i.cumulants[1],
-                    i.edge_share,
-                    i.passes,
-                    t1.elapsed().as_secs_f64()
-                ),
+                Ok(i) => {
+                    rung.tau_tr = Some(i.tau_tr);
+                    rung.tau_rot = Some(i.tau_rot);
+                    println!(
+                        " {:>10.5} {:>10.4} {:>8.4} {:>8.3} {:>9.2e} {:>2} {:>8.4}",
+                        i.tau_tr,
+                        i.tau_rot,
+                        i.cumulants[2],
+                        i.cumulants[1],
+                        i.edge_share,
+                        i.passes,
+                        t1.elapsed().as_secs_f64()
+                    )
+                }
                 Err(e) => println!(" {e:?}"),
             }
         } else {
             println!();
         }
+        rungs.push(rung);
     }
+    println!(
+        "certificate (eq. 6.1): {}",
+        serde_json::to_string(&certify(&rungs, tolerance)).unwrap()
+    );
 }

@@ -8,9 +8,11 @@
 //! * [`tensor`]: the collision tensor and the impurity's contracted operator (§3-§5).
 //! * [`host`]: the host's HCS, Newton's method on the quadratic equations (§3).
 //! * [`impurity`]: the impurity's HCS, a null vector (§5).
+//! * [`convergence`]: the ladder of resolutions and the certificate (§6).
 //! * [`solve`]: dense linear algebra helpers.
 
 pub mod basis;
+pub mod convergence;
 pub mod host;
 pub mod impurity;
 pub mod quadrature;
@@ -18,5 +20,6 @@ pub mod solve;
 pub mod tensor;
 
 pub use basis::{Basis, Resolution};
+pub use convergence::{certify, ladder, Certificate, Rung};
 pub use host::{galerkin_host, GalerkinHost, HostFailure};
 pub use impurity::{galerkin_impurity, GalerkinImpurity, ImpurityFailure};
