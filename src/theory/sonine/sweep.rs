@@ -3,7 +3,8 @@
 //! mass, eq. 3.12), or the pair's table symbolic in the mass ratio (§9.1, eq. 9.10) when the mass
 //! changes — contracted with the fixed host straight from its node values (eqs. 9.12-9.14) —
 //! and the impurity solved by the reduced route (eqs. 9.6-9.8). Same outcome as
-//! [`super::sonine_hcs`] per point (tests/sonine_fast.rs, tests/sonine_mass_symbolic.rs).
+//! [`super::sonine_hcs`] per point (tests/sonine_fast.rs, tests/sonine_mass_symbolic.rs,
+//! tests/sonine_sweep_mass.rs).
 
 use super::contracted::HostContracted;
 use super::engine::{Level, MomentTable};
