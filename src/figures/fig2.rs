@@ -129,11 +129,32 @@ pub fn compute(
             Ok(r)
         };
         // MD runs are single-threaded: run the sizes side by side (each is seeded, so the
-        // results do not depend on the order); DSMC parallelises its replicas itself
+        // results do not depend on the order); DSMC parallelises its replicas itself, and runs
+        // the sizes of a fixed-length panel as tracer species of one host (dsmc.md §8.3: half
+        // the CPU of separate runs at the same error bars; until stationary the slowest size
+        // would set the length of all, so those stay separate)
         let points: Vec<_> = match sim.source() {
             super::sim::Source::Md => {
                 use rayon::prelude::*;
                 sizes.par_iter().map(|&s| point(s)).collect()
+            }
+            _ if spec.until_stationary.is_none() && !sizes.is_empty() => {
+                let problems = sizes
+                    .iter()
+                    .map(|&s| scene(spec.alpha, s))
+                    .collect::<Result<Vec<_>>>()?;
+                let r = sim.run_shared(
+                    &problems,
+                    &SimRequest {
+                        size,
+                        keep_series: false,
+                        initial: Some(super::sim::hcs_start(&problems[0])),
+                        until_stationary: None,
+                        md_packings,
+                    },
+                )?;
+                pb.inc(sizes.len() as u64);
+                r.into_iter().map(Ok).collect()
             }
             _ => sizes.iter().map(|&s| point(s)).collect(),
         };

@@ -82,14 +82,48 @@ impl Simulator for DsmcRunner {
                 initial,
             },
         )?;
+        Ok(dsmc_point(r, 1))
+    }
+    fn settings_json(&self, req: &SimRequest) -> serde_json::Value {
+        serde_json::to_value(self.settings(req)).unwrap_or_default()
+    }
+    /// One host gas for all `problems` (dsmc.md §8.3); each point is charged an equal share of
+    /// the run's CPU seconds.
+    fn run_shared(&self, problems: &[ImpurityProblem], req: &SimRequest) -> Result<Vec<SimPoint>> {
+        let settings = self.settings(req);
+        let initial = req.initial.map(|r| InitialState {
+            theta: r.theta,
+            tau_tr: r.tau_tr,
+            tau_rot: r.tau_rot,
+        });
+        let set = dsmc::SpeciesSet::tracers(problems.to_vec())?;
+        let reports = dsmc::simulate_species(
+            &set,
+            &settings,
+            &dsmc::RunOptions {
+                quiet: true,
+                keep_series: req.keep_series,
+                initial,
+            },
+            &dsmc::Checkpointing::default(),
+        )?;
+        let k = reports.len();
+        Ok(reports.into_iter().map(|r| dsmc_point(r, k)).collect())
+    }
+}
+
+/// The figure point of a DSMC report; `share`: the number of points one run's CPU seconds are
+/// divided among (one host for several tracer species).
+fn dsmc_point(r: dsmc::DsmcReport, share: usize) -> SimPoint {
+    {
         let c = &r.cumulants;
         // core-seconds summed over replicas; fall back to wall time if nothing was timed
         let cpu = if r.timings.total() > 0.0 {
             r.timings.total()
         } else {
             r.wall_seconds
-        };
-        Ok(SimPoint {
+        } / share as f64;
+        SimPoint {
             source: Source::Dsmc,
             tau_tr: (&r.tau_tr).into(),
             tau_rot: (&r.tau_rot).into(),
@@ -103,10 +137,7 @@ impl Simulator for DsmcRunner {
             stopped: serde_json::to_value(r.stopped)
                 .ok()
                 .and_then(|v| v.as_str().map(String::from)),
-        })
-    }
-    fn settings_json(&self, req: &SimRequest) -> serde_json::Value {
-        serde_json::to_value(self.settings(req)).unwrap_or_default()
+        }
     }
 }
 

@@ -135,6 +135,12 @@ pub trait Simulator: Sync {
     fn run(&self, problem: &ImpurityProblem, req: &SimRequest) -> Result<SimPoint>;
     /// The method's settings for `req`, for provenance records.
     fn settings_json(&self, req: &SimRequest) -> serde_json::Value;
+    /// Run several problems that share the host (species 2 and pair 22) with one request, in
+    /// order. The default runs them one by one; the DSMC runs them as tracer species of one
+    /// host gas (derivations/dsmc.md §8.3).
+    fn run_shared(&self, problems: &[ImpurityProblem], req: &SimRequest) -> Result<Vec<SimPoint>> {
+        problems.iter().map(|p| self.run(p, req)).collect()
+    }
 }
 
 /// Start of the simulations of the stationary figures: the host at its theoretical HCS
@@ -188,5 +194,35 @@ impl Simulator for Cached<'_> {
     }
     fn settings_json(&self, req: &SimRequest) -> serde_json::Value {
         self.inner.settings_json(req)
+    }
+    fn run_shared(&self, problems: &[ImpurityProblem], req: &SimRequest) -> Result<Vec<SimPoint>> {
+        let keys: Vec<String> = problems.iter().map(|p| format!("{p:?} {req:?}")).collect();
+        let cached = |k: &String| {
+            self.done
+                .lock()
+                .expect("cache lock")
+                .iter()
+                .find(|(d, _)| d == k)
+                .map(|(_, p)| p.clone())
+        };
+        let missing: Vec<ImpurityProblem> = problems
+            .iter()
+            .zip(&keys)
+            .filter(|(_, k)| cached(k).is_none())
+            .map(|(p, _)| *p)
+            .collect();
+        if !missing.is_empty() {
+            let fresh = self.inner.run_shared(&missing, req)?;
+            let mut done = self.done.lock().expect("cache lock");
+            for (p, r) in missing.iter().zip(fresh) {
+                done.push((format!("{p:?} {req:?}"), r));
+            }
+        }
+        keys.iter()
+            .map(|k| {
+                cached(k)
+                    .ok_or_else(|| crate::Error::Simulation("a shared point was not run".into()))
+            })
+            .collect()
     }
 }
