@@ -141,6 +141,32 @@ fn mixture_series_and_initial_state() {
     }
     // and the ratios relax toward the HCS, away from the initial state
     assert!(rows[10][col("tau_tr")] < 1.9);
+    // `--initial theory` starts at the mixture theory's ratios (at the run's own x1)
+    let v = json_of(&mix(&[
+        "--collisions-per-particle",
+        "2",
+        "--initial",
+        "theory",
+        "--series",
+        csv.to_str().unwrap(),
+    ]));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let row: Vec<f64> = text
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap_or(f64::NAN))
+        .collect();
+    for n in ["theta", "tau_tr", "tau_rot"] {
+        let want = v["theory"][n].as_f64().unwrap();
+        assert!(
+            (row[col(n)] / want - 1.0).abs() < 1e-12,
+            "{n}: {} vs {want}",
+            row[col(n)]
+        );
+    }
 }
 
 /// A checkpointed mixture run resumed to a longer length gives the numbers of the
@@ -246,6 +272,10 @@ fn unsupported_flags_exit_2_naming_the_flag() {
         (
             vec!["--mass-law", "equal-density", "--mass-ratio", "2"],
             "--mass-law",
+        ),
+        (
+            vec!["--concentration", "0.95", "--particles", "1000"],
+            "--particles",
         ),
     ];
     for (args, flag) in cases {

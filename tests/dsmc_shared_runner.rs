@@ -1,7 +1,6 @@
 //! The figures' DSMC adapter with one host for several points (dsmc.md §8.3): each point is
-//! exactly the driver's report of its species (same seed, same numbers), each charged an
-//! equal share of the run's CPU, and the cache serves a shared point to a later single
-//! request without running it again.
+//! exactly the driver's report of its species (same seed, same numbers), and the cache
+//! serves a shared point to a later single request without running it again.
 
 use roughgas::dsmc::{simulate_species, Checkpointing, InitialState, RunOptions, SpeciesSet};
 use roughgas::figures::runners::DsmcRunner;

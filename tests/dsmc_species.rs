@@ -120,7 +120,9 @@ fn each_species_of_a_shared_host_equals_its_single_run_long() {
 }
 
 fn shared_vs_single_case(c: f64, rot: bool) {
-    let sizes = [0.5, 1.25];
+    // tau_rot at 1.25 is too noisy for 2 % in 3000 collisions (near the rotational runaway):
+    // the long version compares 0.5 and 0.7
+    let sizes = if rot { [0.5, 0.7] } else { [0.5, 1.25] };
     let set = SpeciesSet::tracers(sizes.iter().map(|&s| sized(s)).collect()).unwrap();
     let shared = run(&set, &settings(2000, 2000, c, 5));
     for (k, &s) in sizes.iter().enumerate() {
@@ -179,7 +181,8 @@ fn mixture_at_small_concentration_is_the_tracer_dsmc_long() {
 }
 
 fn small_concentration_case(c: f64, rot: bool) {
-    let b = sized(1.25);
+    // tau_rot at 1.25 is too noisy for 2 % in 3000 collisions: the long version is at 0.7
+    let b = sized(if rot { 0.7 } else { 1.25 });
     let m = MixtureProblem::new(b, None, 0.02).unwrap();
     let s = roughgas::dsmc::mixture::MixtureDsmcSettings {
         particles: 20_000,

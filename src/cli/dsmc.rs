@@ -77,7 +77,7 @@ pub struct DsmcArgs {
     pub selection: Option<SelectionArg>,
     /// Initial state as ratios THETA,TAU_TR,TAU_ROT (T2rot/T2tr, T1tr/T2tr, T1rot/T2rot), e.g.
     /// `1,1,1` (equal temperatures, the default; each ratio in [1e-6, 1e6]), or `theory`: the
-    /// Maxwellian theory's HCS ratios (shortens the transient of heavy impurities). Use with
+    /// Maxwellian theory's HCS ratios (with --concentration, the mixture theory's) (shortens the transient of heavy impurities). Use with
     /// --series for the transient.
     #[arg(long, value_name = "THETA,TAU_TR,TAU_ROT|theory", value_parser = parse_initial, allow_hyphen_values = true)]
     pub initial: Option<InitialArg>,
@@ -227,6 +227,17 @@ fn mixture_settings(
     }
     let particles = args.particles.unwrap_or(20_000);
     let (n1, n2) = dsmc::mixture::split_particles(particles, m.x1)?;
+    if n2 < dsmc::MIN_HOSTS {
+        return Err(Error::invalid(
+            "--particles",
+            particles,
+            format!(
+                "large enough that N2 = N - round(x1 N) >= {} at --concentration {}",
+                dsmc::MIN_HOSTS,
+                m.x1
+            ),
+        ));
+    }
     settings.hosts = n2;
     settings.impurities = n1;
     settings.validate()
