@@ -77,10 +77,11 @@ pub struct DsmcArgs {
     pub selection: Option<SelectionArg>,
     /// Initial state as ratios THETA,TAU_TR,TAU_ROT (T2rot/T2tr, T1tr/T2tr, T1rot/T2rot), e.g.
     /// `1,1,1` (equal temperatures, the default; each ratio in [1e-6, 1e6]), or `theory`: the
-    /// Maxwellian theory's HCS ratios. That shortens the run only where the Maxwellian ratios
-    /// are close to the simulated ones; where they are not it can lengthen it (issue 21:
-    /// sigma1/sigma2 = 1.5 with --until-stationary took 8675 collisions per particle from
-    /// `theory` against 5783 from equal temperatures). Use with --series for the transient.
+    /// Maxwellian theory's HCS ratios (with --concentration, the mixture theory's). That shortens
+    /// the run only where the Maxwellian ratios are close to the simulated ones; where they are
+    /// not it can lengthen it (issue 21: sigma1/sigma2 = 1.5 with --until-stationary took 8675
+    /// collisions per particle from `theory` against 5783 from equal temperatures). Use with
+    /// --series for the transient.
     #[arg(long, value_name = "THETA,TAU_TR,TAU_ROT|theory", value_parser = parse_initial, allow_hyphen_values = true)]
     pub initial: Option<InitialArg>,
     /// Run in chunks until every reported ratio (theta, tau_tr, tau_rot) is stationary with
@@ -229,6 +230,17 @@ fn mixture_settings(
     }
     let particles = args.particles.unwrap_or(20_000);
     let (n1, n2) = dsmc::mixture::split_particles(particles, m.x1)?;
+    if n2 < dsmc::MIN_HOSTS {
+        return Err(Error::invalid(
+            "--particles",
+            particles,
+            format!(
+                "large enough that N2 = N - round(x1 N) >= {} at --concentration {}",
+                dsmc::MIN_HOSTS,
+                m.x1
+            ),
+        ));
+    }
     settings.hosts = n2;
     settings.impurities = n1;
     settings.validate()
