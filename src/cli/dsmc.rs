@@ -92,6 +92,12 @@ pub struct DsmcArgs {
     /// physics or flags, another format version, truncated or altered is refused (exit 2).
     #[arg(long, value_name = "FILE")]
     pub resume: Option<PathBuf>,
+    /// Add the distributions of c^2 = m v^2/(2 T_tr) and w^2 = I omega^2/(2 T_rot) of each
+    /// species to the JSON (key "distributions": densities on a log grid, survival functions,
+    /// tail exponents, <c^2|w^2>; derivations/observables.md §4). Tracer mode only; not with
+    /// --checkpoint/--resume.
+    #[arg(long)]
+    pub distributions: bool,
 }
 
 /// `--initial` values.
@@ -280,6 +286,13 @@ pub fn run(args: &DsmcArgs) -> Result<()> {
     let problem = args.physics.resolve_over(&base_problem)?;
     let settings = args.settings_over(&base_dsmc)?;
     if let Some(m) = args.mixture.resolve(&problem)? {
+        if args.distributions {
+            return Err(Error::invalid(
+                "--distributions",
+                "given",
+                "not with --concentration (tracer mode only)",
+            ));
+        }
         if args.checkpoint.is_some() || args.resume.is_some() {
             return Err(Error::invalid(
                 if args.checkpoint.is_some() { "--checkpoint" } else { "--resume" },
@@ -304,6 +317,7 @@ pub fn run(args: &DsmcArgs) -> Result<()> {
         quiet: args.quiet,
         keep_series: args.series.is_some(),
         initial: None,
+        distributions: args.distributions,
     };
     let report = dsmc::simulate_checkpointed(&problem, &settings, &opts, &ck)?;
     let provenance =

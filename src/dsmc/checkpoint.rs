@@ -307,6 +307,7 @@ fn get_replica(r: &mut Reader, s: &DsmcSettings, max_samples: usize) -> Result<R
         paused: false,
         failure,
         states: None,
+        distributions: None,
         hosts,
         carry: Some(Box::new(carry)),
     })

@@ -62,6 +62,8 @@ pub struct RunOptions {
     pub keep_series: bool,
     /// Initial ratios; overrides `settings.initial`; default equal temperatures (1, 1, 1).
     pub initial: Option<InitialState>,
+    /// Fill `DsmcReport::distributions` (histograms of c^2 and w^2, observables.md §4).
+    pub distributions: bool,
 }
 
 /// Checkpoints of a run (dsmc.md §5.2; `--checkpoint FILE --every SECONDS`, `--resume FILE`).
@@ -191,9 +193,11 @@ fn run_chunk(
     mut runs: Vec<Option<ReplicaRun>>,
     last_ckpt: &mut Instant,
     saves: &mut crate::counters::Counters,
+    distributions: bool,
 ) -> Result<Vec<ReplicaRun>> {
     loop {
         let ropts = ReplicaOptions {
+            distributions,
             pause_at: ck
                 .checkpoint
                 .as_ref()
@@ -261,6 +265,13 @@ pub fn simulate_checkpointed(
             "ntc or sphere with --checkpoint/--resume (the speed-class tables are not stored)",
         ));
     }
+    if opts.distributions && (ck.checkpoint.is_some() || ck.resume.is_some()) {
+        return Err(Error::invalid(
+            "--distributions",
+            "given",
+            "not with --checkpoint/--resume (the histograms are not stored in checkpoints)",
+        ));
+    }
     let init = initial_state(problem, settings, opts)?;
     init.validate()?;
     let t0 = Instant::now();
@@ -295,6 +306,7 @@ pub fn simulate_checkpointed(
             runs,
             &mut last_ckpt,
             &mut saves,
+            opts.distributions,
         )?;
         if let Some((r, msg)) = done
             .iter()

@@ -30,6 +30,8 @@ pub struct ReplicaOptions {
     /// sample), with `paused` set, so that the caller can write a checkpoint and continue
     /// ([`continue_replica`] then gives the same numbers as an unpaused run).
     pub pause_at: Option<Instant>,
+    /// Accumulate the histograms of c^2 and w^2 at every sample (observables.md §4).
+    pub distributions: bool,
 }
 
 impl ReplicaOptions {
@@ -45,6 +47,7 @@ impl Default for ReplicaOptions {
             keep_state: false,
             sequential: false,
             pause_at: None,
+            distributions: false,
         }
     }
 }
@@ -88,6 +91,8 @@ pub struct ReplicaRun {
     pub hosts: usize,
     /// State to continue from ([`continue_replica`]); dropped by [`ReplicaRun::finish`].
     pub(super) carry: Option<Box<Carry>>,
+    /// Histograms of the samples after t = 0, with `ReplicaOptions::distributions`.
+    pub distributions: Option<Box<crate::observe::BlockedHistograms>>,
 }
 
 /// Number of samples after t = 0 of a run with these settings.
@@ -140,6 +145,25 @@ fn measure(problem: &ImpurityProblem, gas: &Gas, time: f64) -> (Observation, f64
         ln_scale: gas.ln_scale,
     };
     (obs, host_vmax2, impurity_vmax2)
+}
+
+/// Sample `k` into the histograms (observables.md §4), normalised by the temperatures of the
+/// same snapshot (`obs`, measured on the stored velocities).
+fn add_distributions(
+    h: &mut crate::observe::BlockedHistograms,
+    problem: &ImpurityProblem,
+    gas: &Gas,
+    obs: &Observation,
+    k: usize,
+) {
+    let (hp, ip) = (&problem.host, &problem.impurity);
+    let (g2, g1) = (&gas.host, &gas.impurity);
+    let (o2, o1) = (&obs.host, &obs.impurity);
+    h.add_sample(
+        k,
+        (hp.mass, hp.inertia(), &g2.v, &g2.omega, o2.t_tr, o2.t_rot),
+        (ip.mass, ip.inertia(), &g1.v, &g1.omega, o1.t_tr, o1.t_rot),
+    );
 }
 
 fn finite(o: &Observation) -> bool {
@@ -290,6 +314,9 @@ fn start(
         failure: None,
         states: opts.keep_state.then(|| (gas.clone(), gas.clone())),
         hosts: n2,
+        distributions: opts
+            .distributions
+            .then(|| Box::new(crate::observe::BlockedHistograms::new())),
         carry: Some(Box::new(Carry {
             t0: first.host.t_tr,
             gas,
@@ -502,6 +529,9 @@ impl Stepper<'_> {
             ds1,
         ));
         run.series.push(scaled(obs, c.phi2 / l2));
+        if let Some(h) = run.distributions.as_mut() {
+            add_distributions(h, self.problem, &c.gas, &obs, run.series.len() - 1);
+        }
         c.prev_host = run.host.accepted;
         c.prev_tracer = run.tracer.accepted;
         let a = Instant::now();

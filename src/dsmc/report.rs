@@ -86,6 +86,10 @@ pub struct DsmcReport {
     pub series: Vec<Observation>,
     /// Replica-averaged interval rates (zeta, collision frequencies), when asked for.
     pub series_rates: Vec<IntervalRates>,
+    /// Distributions of c^2 and w^2 over the stationary part (`--distributions`,
+    /// observables.md §4); absent (not in the JSON) otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub distributions: Option<crate::observe::Distributions>,
 }
 
 fn missing(why: &str) -> Estimate {
@@ -266,6 +270,11 @@ pub fn build(
     } else {
         (Vec::new(), Vec::new())
     };
+    let distributions = distributions(
+        runs,
+        &[&theta, &host_c.a20, &host_c.a02, &host_c.a11],
+        &[&tau_tr, &tau_rot, &imp_c.a20, &imp_c.a02, &imp_c.a11],
+    );
     let mut timings = Counters::default();
     for r in all_runs {
         timings.merge(&r.counters);
@@ -309,7 +318,28 @@ pub fn build(
         interrupted,
         series,
         series_rates,
+        distributions,
     }
+}
+
+/// The histograms of the pooled replicas from the latest transient cut of the estimates
+/// `host` (host) and `impurity` (impurity) on: the same samples the moments use
+/// (observables.md §4); `None` when they were not accumulated.
+fn distributions(
+    runs: &[&ReplicaRun],
+    host: &[&Estimate],
+    impurity: &[&Estimate],
+) -> Option<crate::observe::Distributions> {
+    if runs.is_empty() {
+        return None;
+    }
+    let hs: Option<Vec<_>> = runs.iter().map(|r| r.distributions.as_deref()).collect();
+    let cut = |e: &[&Estimate]| e.iter().map(|e| e.start).max().unwrap_or(0);
+    Some(crate::observe::distributions::pool(
+        &hs?,
+        cut(host),
+        cut(impurity),
+    ))
 }
 
 #[cfg(test)]
@@ -423,6 +453,7 @@ mod tests {
             counters: Counters::default(),
             interrupted: false,
             paused: false,
+            distributions: None,
             failure: None,
             states: None,
             hosts: 100,

@@ -80,6 +80,7 @@ impl Simulator for DsmcRunner {
                 quiet: true,
                 keep_series: req.keep_series,
                 initial,
+                ..Default::default()
             },
         )?;
         let c = &r.cumulants;

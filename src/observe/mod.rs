@@ -2,7 +2,9 @@
 //! correlation-aware error bars. Definitions follow `../shared/conventions.md` (see also
 //! derivations/observables.md).
 
+pub mod distributions;
 mod estimate;
+pub mod histogram;
 pub mod maxwellian;
 mod moments;
 pub mod record;
@@ -10,9 +12,12 @@ mod relaxation;
 mod series;
 mod series_csv;
 mod stationarity;
+pub mod tails;
 mod trend;
 
+pub use distributions::Distributions;
 pub use estimate::{CumulantEstimates, Estimate, SpeciesCumulants};
+pub use histogram::BlockedHistograms;
 pub use moments::{Cumulants, Observation, SpeciesMoments};
 pub use relaxation::{fit as fit_relaxation, Relaxation};
 pub use series::{autocorrelation_stderr, blocking_stderr, integrated_time, mser_truncation};

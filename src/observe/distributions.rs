@@ -1,0 +1,296 @@
+//! The `"distributions"` part of a DSMC or MD report (derivations/observables.md §4): the
+//! marginal densities and survival functions of `c^2` and `w^2` of each species on the grid of
+//! eq. 4.1, their tail fits (eqs. 4.5-4.6) and the conditional mean `<c^2 | w^2>` (eq. 4.7),
+//! from the blocks of every replica that start at or after the moments' transient cut.
+
+use super::histogram::{
+    edge, BlockedHistograms, Cells, SpeciesHistogram, BINS, BINS_PER_DECADE, CELLS, LOG10_MIN,
+};
+use super::tails::{
+    larger, maxwellian_hill, maxwellian_rate, maxwellian_survival, ratio, tail_fit, TailFit,
+};
+use serde::Serialize;
+
+/// The grid of eq. 4.1.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Grid {
+    /// `log10` of the lowest edge.
+    pub log10_min: f64,
+    /// Bins per decade.
+    pub bins_per_decade: usize,
+    /// The `BINS + 1` edges `x_j`; bin `j` is `[x_j, x_{j+1})`.
+    pub edges: Vec<f64>,
+}
+
+impl Grid {
+    /// The grid of eq. 4.1.
+    pub fn new() -> Self {
+        Grid {
+            log10_min: LOG10_MIN,
+            bins_per_decade: BINS_PER_DECADE,
+            edges: (0..=BINS).map(edge).collect(),
+        }
+    }
+}
+
+impl Default for Grid {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// The measured distribution of one reduced energy (`c^2` or `w^2`) on the grid.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Marginal {
+    /// Mean of `x` over the samples in each bin (NaN, i.e. null, for an empty bin).
+    pub mean_x: Vec<f64>,
+    /// Density per bin, `n_j/(N dx_j)` (eq. 4.2).
+    pub density: Vec<f64>,
+    /// Its error: the larger of the Poisson and the batch-means errors (eq. 4.3).
+    pub density_err: Vec<f64>,
+    /// The Maxwellian's bin-averaged density, `(S_M(x_j) - S_M(x_{j+1}))/dx_j` (eq. 4.4).
+    pub maxwellian_density: Vec<f64>,
+    /// Survival function `P(x > x_j)` at every edge (eq. 4.2b).
+    pub survival: Vec<f64>,
+    /// Its error, as `density_err` (binomial instead of Poisson).
+    pub survival_err: Vec<f64>,
+    /// The Maxwellian's `S_M(x_j) = Q(3/2, x_j)` (eq. 4.4).
+    pub maxwellian_survival: Vec<f64>,
+    /// Fraction below the grid.
+    pub underflow: f64,
+    /// Fraction above the grid.
+    pub overflow: f64,
+    /// Tail fits above the grid edges nearest the top quantiles [`TAIL_QUANTILES`].
+    pub tail: Vec<Tail>,
+}
+
+/// Top fractions at which the tails are fitted (eq. 4.5c).
+pub const TAIL_QUANTILES: [f64; 2] = [1e-2, 1e-3];
+
+/// Fewest samples above a threshold for a tail fit.
+pub const MIN_TAIL: f64 = 20.0;
+
+/// The tail of one variable above one threshold (eqs. 4.5-4.6).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Tail {
+    /// Top fraction asked for.
+    pub quantile: f64,
+    /// Threshold `u`: the highest grid edge with at least that fraction above it.
+    pub threshold: f64,
+    /// Fraction of the samples above `u`.
+    pub fraction: f64,
+    /// Samples above `u`.
+    pub n_tail: f64,
+    /// Exponent `k` of `P(x > y) ~ y^-k` (Hill, eq. 4.5).
+    pub exponent: TailFit,
+    /// What `exponent` would be for a Maxwellian above the same `u` (eq. 4.5b).
+    pub maxwellian_exponent: f64,
+    /// Rate `lambda` of `P(x > y) ~ e^{-lambda y}` (eq. 4.6).
+    pub rate: TailFit,
+    /// What `rate` would be for a Maxwellian above the same `u` (eq. 4.6b).
+    pub maxwellian_rate: f64,
+}
+
+/// `<c^2 | w^2>` per `w^2` bin (eq. 4.7); 3/2 for any product distribution.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ConditionalMean {
+    /// Mean of `w^2` in each bin.
+    pub w2: Vec<f64>,
+    /// `<c^2 | w^2 in bin>`.
+    pub mean: Vec<f64>,
+    /// Its error: the larger of the independent-sample and batch-means errors (eq. 4.7b).
+    pub err: Vec<f64>,
+    /// Samples in each bin.
+    pub count: Vec<f64>,
+}
+
+/// Everything measured for one species.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SpeciesDistributions {
+    /// Particle-samples pooled (`N`).
+    pub particle_samples: f64,
+    /// Blocks pooled (over all replicas).
+    pub blocks: usize,
+    /// Snapshots pooled (over all replicas).
+    pub samples: usize,
+    /// Series index of the first sample used (the latest of the moments' cuts, rounded up
+    /// to the next block start).
+    pub cut: usize,
+    /// Distribution of `c^2`.
+    pub c2: Marginal,
+    /// Distribution of `w^2`.
+    pub w2: Marginal,
+    /// `<c^2 | w^2>`.
+    pub c2_given_w2: ConditionalMean,
+}
+
+/// The `"distributions"` key of a report.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Distributions {
+    /// The grid.
+    pub grid: Grid,
+    /// Host (species 2).
+    pub host: Option<SpeciesDistributions>,
+    /// Impurity (species 1); absent without impurities.
+    pub impurity: Option<SpeciesDistributions>,
+}
+
+/// Pool the blocks of `replicas` at or after the series index `host_cut` (host) and
+/// `impurity_cut` (impurity).
+pub fn pool(
+    replicas: &[&BlockedHistograms],
+    host_cut: usize,
+    impurity_cut: usize,
+) -> Distributions {
+    let species = |cut: usize, pick: fn(&super::histogram::Block) -> &SpeciesHistogram| {
+        let used: Vec<&super::histogram::Block> = replicas
+            .iter()
+            .flat_map(|r| r.blocks.iter())
+            .filter(|b| b.first >= cut && pick(b).n > 0.0)
+            .collect();
+        let first = used.iter().map(|b| b.first).min()?;
+        let hs: Vec<&SpeciesHistogram> = used.iter().map(|b| pick(b)).collect();
+        let mut d = summarize(&hs)?;
+        d.samples = used.iter().map(|b| b.len).sum();
+        d.cut = first;
+        Some(d)
+    };
+    Distributions {
+        grid: Grid::new(),
+        host: species(host_cut, |b| &b.host),
+        impurity: species(impurity_cut, |b| &b.impurity),
+    }
+}
+
+/// Densities, survival functions, tails and the conditional mean of blocks `hs` of one
+/// species (eqs. 4.2-4.7); `None` without samples.
+pub fn summarize(hs: &[&SpeciesHistogram]) -> Option<SpeciesDistributions> {
+    let n: f64 = hs.iter().map(|h| h.n).sum();
+    if n == 0.0 {
+        return None;
+    }
+    let cells_of = |pick: fn(&SpeciesHistogram) -> &Cells| -> Vec<&Cells> {
+        hs.iter().map(|h| pick(h)).collect()
+    };
+    let w2 = cells_of(|h| &h.w2);
+    let cond = {
+        let mut c = ConditionalMean {
+            w2: Vec::new(),
+            mean: Vec::new(),
+            err: Vec::new(),
+            count: Vec::new(),
+        };
+        for k in 1..=BINS {
+            let count: f64 = w2.iter().map(|b| b.count[k]).sum();
+            let s2: f64 = hs.iter().map(|h| h.c2_by_w2[k]).sum();
+            let s4: f64 = hs.iter().map(|h| h.c4_by_w2[k]).sum();
+            let (m, batch) = ratio(hs.iter().map(|h| (h.c2_by_w2[k], h.w2.count[k])));
+            let iid = ((s4 / count - (s2 / count).powi(2)).max(0.0) / count).sqrt();
+            c.w2.push(w2.iter().map(|b| b.sum[k]).sum::<f64>() / count);
+            c.mean.push(m);
+            c.err.push(if count > 1.0 {
+                larger(iid, batch)
+            } else {
+                f64::NAN
+            });
+            c.count.push(count);
+        }
+        c
+    };
+    Some(SpeciesDistributions {
+        particle_samples: n,
+        blocks: hs.len(),
+        samples: 0,
+        cut: 0,
+        c2: marginal(&cells_of(|h| &h.c2), hs),
+        w2: marginal(&w2, hs),
+        c2_given_w2: cond,
+    })
+}
+
+/// One variable's densities, survival function and tails (eqs. 4.2-4.6).
+fn marginal(cells: &[&Cells], hs: &[&SpeciesHistogram]) -> Marginal {
+    let n: f64 = hs.iter().map(|h| h.n).sum();
+    let total = |k: usize| cells.iter().map(|c| c.count[k]).sum::<f64>();
+    let mut m = Marginal {
+        mean_x: Vec::new(),
+        density: Vec::new(),
+        density_err: Vec::new(),
+        maxwellian_density: Vec::new(),
+        survival: Vec::new(),
+        survival_err: Vec::new(),
+        maxwellian_survival: Vec::new(),
+        underflow: total(0) / n,
+        overflow: total(CELLS - 1) / n,
+        tail: Vec::new(),
+    };
+    for j in 0..BINS {
+        let k = j + 1;
+        let (lo, hi) = (edge(j), edge(j + 1));
+        let dx = hi - lo;
+        let c = total(k);
+        let (d, batch) = ratio(cells.iter().zip(hs).map(|(b, h)| (b.count[k], h.n * dx)));
+        m.mean_x
+            .push(cells.iter().map(|b| b.sum[k]).sum::<f64>() / c);
+        m.density.push(d);
+        m.density_err
+            .push(larger(c.max(1.0).sqrt() / (n * dx), batch));
+        m.maxwellian_density
+            .push((maxwellian_survival(lo) - maxwellian_survival(hi)) / dx);
+    }
+    // above edge j: cells j + 1 ..
+    let above = |b: &Cells, j: usize| b.count[j + 1..].iter().sum::<f64>();
+    for j in 0..=BINS {
+        let s = total_above(cells, j);
+        let (_, batch) = ratio(cells.iter().zip(hs).map(|(b, h)| (above(b, j), h.n)));
+        let p = s / n;
+        m.survival.push(p);
+        m.survival_err.push(larger(
+            (p * (1.0 - p)).max(1.0 / n).sqrt() / n.sqrt(),
+            batch,
+        ));
+        m.maxwellian_survival.push(maxwellian_survival(edge(j)));
+    }
+    for q in TAIL_QUANTILES {
+        if let Some(t) = tail(cells, q, n) {
+            m.tail.push(t);
+        }
+    }
+    m
+}
+
+/// Samples above edge `j`, over all blocks.
+fn total_above(cells: &[&Cells], j: usize) -> f64 {
+    cells
+        .iter()
+        .map(|b| b.count[j + 1..].iter().sum::<f64>())
+        .sum()
+}
+
+/// Hill exponent and decay rate above the highest edge with at least the fraction `q` of
+/// the `n` samples above it (eqs. 4.5-4.6); `None` with fewer than [`MIN_TAIL`] there.
+fn tail(cells: &[&Cells], q: f64, n: f64) -> Option<Tail> {
+    let j = (0..=BINS).rev().find(|&j| total_above(cells, j) >= q * n)?;
+    let n_tail = total_above(cells, j);
+    if n_tail < MIN_TAIL {
+        return None;
+    }
+    let u = edge(j);
+    let per_block = |b: &Cells| {
+        let m: f64 = b.count[j + 1..].iter().sum();
+        let sl: f64 = b.sum_ln[j + 1..].iter().sum();
+        let sx: f64 = b.sum[j + 1..].iter().sum();
+        (m, sl - m * u.ln(), sx - m * u)
+    };
+    let stats: Vec<(f64, f64, f64)> = cells.iter().map(|b| per_block(b)).collect();
+    Some(Tail {
+        quantile: q,
+        threshold: u,
+        fraction: n_tail / n,
+        n_tail,
+        exponent: tail_fit(stats.iter().map(|s| (s.0, s.1))),
+        maxwellian_exponent: maxwellian_hill(u),
+        rate: tail_fit(stats.iter().map(|s| (s.0, s.2))),
+        maxwellian_rate: maxwellian_rate(u),
+    })
+}
