@@ -88,6 +88,11 @@ pub struct MdArgs {
     /// --collisions-per-particle may change).
     #[arg(long, value_name = "FILE")]
     pub resume: Option<PathBuf>,
+    /// Add the distributions of c^2 and w^2 of each species to the JSON (key
+    /// "distributions", as `dsmc --distributions`; derivations/observables.md §4). Not with
+    /// --checkpoint/--resume.
+    #[arg(long)]
+    pub distributions: bool,
 }
 
 impl MdArgs {
@@ -226,6 +231,7 @@ pub fn run(args: &MdArgs) -> Result<()> {
         keep_series: args.series.is_some(),
         checkpoint,
         resume: args.resume.clone(),
+        distributions: args.distributions,
     };
     let report = md::simulate(&problem, &settings, &opts)?;
     let json = report_json(&report, &problem, &settings);

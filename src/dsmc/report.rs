@@ -270,11 +270,11 @@ pub fn build(
     } else {
         (Vec::new(), Vec::new())
     };
-    let distributions = distributions(
-        runs,
-        &[&theta, &host_c.a20, &host_c.a02, &host_c.a11],
-        &[&tau_tr, &tau_rot, &imp_c.a20, &imp_c.a02, &imp_c.a11],
-    );
+    let cumulants = SpeciesCumulants {
+        host: host_c,
+        impurity: imp_c,
+    };
+    let distributions = distributions(runs, &theta, &tau_tr, &tau_rot, &cumulants);
     let mut timings = Counters::default();
     for r in all_runs {
         timings.merge(&r.counters);
@@ -289,10 +289,7 @@ pub fn build(
         tau_rot,
         theta,
         zeta,
-        cumulants: SpeciesCumulants {
-            host: host_c,
-            impurity: imp_c,
-        },
+        cumulants,
         collision_frequency: CollisionFrequencies {
             host: nu_host,
             impurity: nu_imp,
@@ -322,23 +319,21 @@ pub fn build(
     }
 }
 
-/// The histograms of the pooled replicas from the latest transient cut of the estimates
-/// `host` (host) and `impurity` (impurity) on: the same samples the moments use
-/// (observables.md §4); `None` when they were not accumulated.
+/// The histograms of the pooled replicas after the moments' transient cuts: the same samples
+/// the moments use (observables.md §4); `None` when they were not accumulated.
 fn distributions(
     runs: &[&ReplicaRun],
-    host: &[&Estimate],
-    impurity: &[&Estimate],
+    theta: &Estimate,
+    tau_tr: &Estimate,
+    tau_rot: &Estimate,
+    cumulants: &SpeciesCumulants,
 ) -> Option<crate::observe::Distributions> {
     if runs.is_empty() {
         return None;
     }
     let hs: Option<Vec<_>> = runs.iter().map(|r| r.distributions.as_deref()).collect();
-    let cut = |e: &[&Estimate]| e.iter().map(|e| e.start).max().unwrap_or(0);
-    Some(crate::observe::distributions::pool(
-        &hs?,
-        cut(host),
-        cut(impurity),
+    Some(crate::observe::distributions::after_moments(
+        &hs?, theta, tau_tr, tau_rot, cumulants,
     ))
 }
 

@@ -411,5 +411,6 @@ pub fn load(path: &Path, problem: &ImpurityProblem, s: &MdSettings) -> Result<Ru
         ln_scale,
         max_rescale,
         failure,
+        distributions: None,
     })
 }

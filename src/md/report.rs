@@ -30,6 +30,8 @@ pub struct RunOptions {
     pub checkpoint: Option<(PathBuf, f64)>,
     /// Continue the trajectory stored in this checkpoint.
     pub resume: Option<PathBuf>,
+    /// Fill `MdReport::distributions` (histograms of c^2 and w^2, observables.md §4).
+    pub distributions: bool,
 }
 
 /// One sample of the run.
@@ -138,4 +140,8 @@ pub struct MdReport {
     /// Samples (only with `keep_series`).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub series: Vec<Sample>,
+    /// Distributions of c^2 and w^2 over the stationary part (`--distributions`,
+    /// observables.md §4); absent (not in the JSON) otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub distributions: Option<crate::observe::Distributions>,
 }

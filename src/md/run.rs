@@ -306,10 +306,20 @@ pub fn simulate(
     settings.validate()?;
     let wall = Instant::now();
     let mut counters = Counters::default();
+    if opts.distributions && (opts.checkpoint.is_some() || opts.resume.is_some()) {
+        return Err(crate::Error::invalid(
+            "--distributions",
+            "given",
+            "not with --checkpoint/--resume (the histograms are not stored in checkpoints)",
+        ));
+    }
     let mut st = match &opts.resume {
         Some(path) => counters.time("checkpoint", || checkpoint::load(path, problem, settings))?,
         None => counters.time("init", || RunState::new(problem, settings))?,
     };
+    if opts.distributions {
+        st.distributions = Some(Box::default());
+    }
     let end = sample_loop(problem, &mut st, settings, opts, &mut counters)?;
     if let Some((path, _)) = &opts.checkpoint {
         counters.time("checkpoint", || {
@@ -401,6 +411,9 @@ fn report(
     keep_series: bool,
 ) -> MdReport {
     let (theta, tau_tr, tau_rot, cumulants) = estimates(st, s);
+    let distributions = st.distributions.as_deref().map(|h| {
+        crate::observe::distributions::after_moments(&[h], &theta, &tau_tr, &tau_rot, &cumulants)
+    });
     let (homogeneous, instability) = instability(st, s);
     let e = &st.engine;
     let stopped = end.stopped();
@@ -452,5 +465,6 @@ fn report(
         } else {
             Vec::new()
         },
+        distributions,
     }
 }

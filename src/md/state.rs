@@ -26,6 +26,8 @@ pub struct RunState {
     pub max_rescale: f64,
     /// Why the run stopped early.
     pub failure: Option<String>,
+    /// Histograms of c^2 and w^2 of the samples after t = 0 (observables.md §4), when asked.
+    pub distributions: Option<Box<crate::observe::BlockedHistograms>>,
 }
 
 impl RunState {
@@ -50,6 +52,7 @@ impl RunState {
             ln_scale: 0.0,
             max_rescale: 0.0,
             failure: None,
+            distributions: None,
         };
         st.sample(s);
         Ok(st)
@@ -91,6 +94,9 @@ impl RunState {
             homogeneity,
             elapsed: self.engine.elapsed,
         });
+        if let Some(h) = self.distributions.as_mut() {
+            add_distributions(h, &self.engine, &observation, self.samples.len() - 1);
+        }
         // the start lattice (sample 0) is homogeneous by construction but not a fluid: skip it
         if self.failure.is_none() && self.samples.len() > 1 {
             self.failure = homogeneity.violation(s.flow_threshold, s.density_threshold);
@@ -129,6 +135,29 @@ impl RunState {
         }
         self.engine.sort_by_cells();
     }
+}
+
+/// Sample `k` into the histograms (observables.md §4), normalised by the temperatures of the
+/// same snapshot (`obs`, before the rescaling).
+fn add_distributions(
+    h: &mut crate::observe::BlockedHistograms,
+    e: &Engine,
+    obs: &Observation,
+    k: usize,
+) {
+    let mut by = [(Vec::new(), Vec::new()), (Vec::new(), Vec::new())];
+    for (p, w) in e.p.iter().zip(&e.omega) {
+        let s = &mut by[usize::from(p.species() != HOST)];
+        s.0.push(p.v);
+        s.1.push(*w);
+    }
+    let [(hv, hw), (iv, iw)] = &by;
+    let (o2, o1) = (&obs.host, &obs.impurity);
+    h.add_sample(
+        k,
+        (e.mass[0], e.inertia[0], hv, hw, o2.t_tr, o2.t_rot),
+        (e.mass[1], e.inertia[1], iv, iw, o1.t_tr, o1.t_rot),
+    );
 }
 
 /// Carnahan-Starling contact value of the pair correlation, `g(sigma) = (1 - phi/2)/(1 - phi)^3` (eq. 2.5).

@@ -3,6 +3,7 @@
 //! eq. 4.1, their tail fits (eqs. 4.5-4.6) and the conditional mean `<c^2 | w^2>` (eq. 4.7),
 //! from the blocks of every replica that start at or after the moments' transient cut.
 
+use super::estimate::{Estimate, SpeciesCumulants};
 use super::histogram::{
     edge, BlockedHistograms, Cells, SpeciesHistogram, BINS, BINS_PER_DECADE, CELLS, LOG10_MIN,
 };
@@ -133,6 +134,25 @@ pub struct Distributions {
     pub host: Option<SpeciesDistributions>,
     /// Impurity (species 1); absent without impurities.
     pub impurity: Option<SpeciesDistributions>,
+}
+
+/// [`pool`] from the latest transient cut of the estimates the moments of each species
+/// are reported with: theta and the host's a20, a02, a11 for the host; tau_tr, tau_rot and
+/// the impurity's a20, a02, a11 for the impurity (observables.md §4: the same samples).
+pub fn after_moments(
+    replicas: &[&BlockedHistograms],
+    theta: &Estimate,
+    tau_tr: &Estimate,
+    tau_rot: &Estimate,
+    c: &SpeciesCumulants,
+) -> Distributions {
+    let cut = |e: &[&Estimate]| e.iter().map(|e| e.start).max().unwrap_or(0);
+    let (h, i) = (&c.host, &c.impurity);
+    pool(
+        replicas,
+        cut(&[theta, &h.a20, &h.a02, &h.a11]),
+        cut(&[tau_tr, tau_rot, &i.a20, &i.a02, &i.a11]),
+    )
 }
 
 /// Pool the blocks of `replicas` at or after the series index `host_cut` (host) and
