@@ -5,10 +5,11 @@
 
 use super::estimate::{Estimate, SpeciesCumulants};
 use super::histogram::{
-    edge, BlockedHistograms, Cells, SpeciesHistogram, BINS, BINS_PER_DECADE, CELLS, LOG10_MIN,
+    edge, Block, BlockedHistograms, Cells, SpeciesHistogram, BINS, BINS_PER_DECADE, CELLS,
+    LOG10_MIN,
 };
 use super::tails::{
-    larger, maxwellian_hill, maxwellian_rate, maxwellian_survival, ratio, tail_fit, TailFit,
+    larger, maxwellian_hill, maxwellian_rate, maxwellian_survival, ratio_blocked, tail_fit, TailFit,
 };
 use serde::Serialize;
 
@@ -162,16 +163,24 @@ pub fn pool(
     host_cut: usize,
     impurity_cut: usize,
 ) -> Distributions {
-    let species = |cut: usize, pick: fn(&super::histogram::Block) -> &SpeciesHistogram| {
-        let used: Vec<&super::histogram::Block> = replicas
+    let species = |cut: usize, pick: fn(&Block) -> &SpeciesHistogram| {
+        let used: Vec<Vec<&Block>> = replicas
             .iter()
-            .flat_map(|r| r.blocks.iter())
-            .filter(|b| b.first >= cut && pick(b).n > 0.0)
+            .map(|r| {
+                r.blocks
+                    .iter()
+                    .filter(|b| b.first >= cut && pick(b).n > 0.0)
+                    .collect()
+            })
             .collect();
-        let first = used.iter().map(|b| b.first).min()?;
-        let hs: Vec<&SpeciesHistogram> = used.iter().map(|b| pick(b)).collect();
-        let mut d = summarize(&hs)?;
-        d.samples = used.iter().map(|b| b.len).sum();
+        let all = || used.iter().flatten();
+        let first = all().map(|b| b.first).min()?;
+        let groups: Vec<Vec<&SpeciesHistogram>> = used
+            .iter()
+            .map(|v| v.iter().map(|b| pick(b)).collect())
+            .collect();
+        let mut d = summarize(&groups)?;
+        d.samples = all().map(|b| b.len).sum();
         d.cut = first;
         Some(d)
     };
@@ -182,56 +191,62 @@ pub fn pool(
     }
 }
 
-/// Densities, survival functions, tails and the conditional mean of blocks `hs` of one
+/// Blocks of independent runs (`groups`, each in time order) of one species.
+type Groups<'a> = [Vec<&'a SpeciesHistogram>];
+
+/// `(num, den)` of every block, grouped by run.
+fn per_block(g: &Groups, f: impl Fn(&SpeciesHistogram) -> (f64, f64)) -> Vec<Vec<(f64, f64)>> {
+    g.iter().map(|v| v.iter().map(|h| f(h)).collect()).collect()
+}
+
+/// Sum of `f` over all blocks.
+fn sum(g: &Groups, f: impl Fn(&SpeciesHistogram) -> f64) -> f64 {
+    g.iter().flatten().map(|h| f(h)).sum()
+}
+
+/// Densities, survival functions, tails and the conditional mean of the blocks `g` of one
 /// species (eqs. 4.2-4.7); `None` without samples.
-pub fn summarize(hs: &[&SpeciesHistogram]) -> Option<SpeciesDistributions> {
-    let n: f64 = hs.iter().map(|h| h.n).sum();
+pub fn summarize(g: &Groups) -> Option<SpeciesDistributions> {
+    let n = sum(g, |h| h.n);
     if n == 0.0 {
         return None;
     }
-    let cells_of = |pick: fn(&SpeciesHistogram) -> &Cells| -> Vec<&Cells> {
-        hs.iter().map(|h| pick(h)).collect()
+    let mut c = ConditionalMean {
+        w2: Vec::new(),
+        mean: Vec::new(),
+        err: Vec::new(),
+        count: Vec::new(),
     };
-    let w2 = cells_of(|h| &h.w2);
-    let cond = {
-        let mut c = ConditionalMean {
-            w2: Vec::new(),
-            mean: Vec::new(),
-            err: Vec::new(),
-            count: Vec::new(),
-        };
-        for k in 1..=BINS {
-            let count: f64 = w2.iter().map(|b| b.count[k]).sum();
-            let s2: f64 = hs.iter().map(|h| h.c2_by_w2[k]).sum();
-            let s4: f64 = hs.iter().map(|h| h.c4_by_w2[k]).sum();
-            let (m, batch) = ratio(hs.iter().map(|h| (h.c2_by_w2[k], h.w2.count[k])));
-            let iid = ((s4 / count - (s2 / count).powi(2)).max(0.0) / count).sqrt();
-            c.w2.push(w2.iter().map(|b| b.sum[k]).sum::<f64>() / count);
-            c.mean.push(m);
-            c.err.push(if count > 1.0 {
-                larger(iid, batch)
-            } else {
-                f64::NAN
-            });
-            c.count.push(count);
-        }
-        c
-    };
+    for k in 1..=BINS {
+        let count = sum(g, |h| h.w2.count[k]);
+        let s2 = sum(g, |h| h.c2_by_w2[k]);
+        let s4 = sum(g, |h| h.c4_by_w2[k]);
+        let (m, batch) = ratio_blocked(&per_block(g, |h| (h.c2_by_w2[k], h.w2.count[k])));
+        let iid = ((s4 / count - (s2 / count).powi(2)).max(0.0) / count).sqrt();
+        c.w2.push(sum(g, |h| h.w2.sum[k]) / count);
+        c.mean.push(m);
+        c.err.push(if count > 1.0 {
+            larger(iid, batch)
+        } else {
+            f64::NAN
+        });
+        c.count.push(count);
+    }
     Some(SpeciesDistributions {
         particle_samples: n,
-        blocks: hs.len(),
+        blocks: g.iter().map(Vec::len).sum(),
         samples: 0,
         cut: 0,
-        c2: marginal(&cells_of(|h| &h.c2), hs),
-        w2: marginal(&w2, hs),
-        c2_given_w2: cond,
+        c2: marginal(g, |h| &h.c2),
+        w2: marginal(g, |h| &h.w2),
+        c2_given_w2: c,
     })
 }
 
 /// One variable's densities, survival function and tails (eqs. 4.2-4.6).
-fn marginal(cells: &[&Cells], hs: &[&SpeciesHistogram]) -> Marginal {
-    let n: f64 = hs.iter().map(|h| h.n).sum();
-    let total = |k: usize| cells.iter().map(|c| c.count[k]).sum::<f64>();
+fn marginal(g: &Groups, var: fn(&SpeciesHistogram) -> &Cells) -> Marginal {
+    let n = sum(g, |h| h.n);
+    let above = |b: &Cells, j: usize| b.count[j + 1..].iter().sum::<f64>();
     let mut m = Marginal {
         mean_x: Vec::new(),
         density: Vec::new(),
@@ -240,30 +255,26 @@ fn marginal(cells: &[&Cells], hs: &[&SpeciesHistogram]) -> Marginal {
         survival: Vec::new(),
         survival_err: Vec::new(),
         maxwellian_survival: Vec::new(),
-        underflow: total(0) / n,
-        overflow: total(CELLS - 1) / n,
+        underflow: sum(g, |h| var(h).count[0]) / n,
+        overflow: sum(g, |h| var(h).count[CELLS - 1]) / n,
         tail: Vec::new(),
     };
     for j in 0..BINS {
         let k = j + 1;
         let (lo, hi) = (edge(j), edge(j + 1));
         let dx = hi - lo;
-        let c = total(k);
-        let (d, batch) = ratio(cells.iter().zip(hs).map(|(b, h)| (b.count[k], h.n * dx)));
-        m.mean_x
-            .push(cells.iter().map(|b| b.sum[k]).sum::<f64>() / c);
+        let c = sum(g, |h| var(h).count[k]);
+        let (d, batch) = ratio_blocked(&per_block(g, |h| (var(h).count[k], h.n * dx)));
+        m.mean_x.push(sum(g, |h| var(h).sum[k]) / c);
         m.density.push(d);
         m.density_err
             .push(larger(c.max(1.0).sqrt() / (n * dx), batch));
         m.maxwellian_density
             .push((maxwellian_survival(lo) - maxwellian_survival(hi)) / dx);
     }
-    // above edge j: cells j + 1 ..
-    let above = |b: &Cells, j: usize| b.count[j + 1..].iter().sum::<f64>();
     for j in 0..=BINS {
-        let s = total_above(cells, j);
-        let (_, batch) = ratio(cells.iter().zip(hs).map(|(b, h)| (above(b, j), h.n)));
-        let p = s / n;
+        let p = sum(g, |h| above(var(h), j)) / n;
+        let (_, batch) = ratio_blocked(&per_block(g, |h| (above(var(h), j), h.n)));
         m.survival.push(p);
         m.survival_err.push(larger(
             (p * (1.0 - p)).max(1.0 / n).sqrt() / n.sqrt(),
@@ -272,45 +283,41 @@ fn marginal(cells: &[&Cells], hs: &[&SpeciesHistogram]) -> Marginal {
         m.maxwellian_survival.push(maxwellian_survival(edge(j)));
     }
     for q in TAIL_QUANTILES {
-        if let Some(t) = tail(cells, q, n) {
+        if let Some(t) = tail(g, var, q, n) {
             m.tail.push(t);
         }
     }
     m
 }
 
-/// Samples above edge `j`, over all blocks.
-fn total_above(cells: &[&Cells], j: usize) -> f64 {
-    cells
-        .iter()
-        .map(|b| b.count[j + 1..].iter().sum::<f64>())
-        .sum()
-}
-
 /// Hill exponent and decay rate above the highest edge with at least the fraction `q` of
 /// the `n` samples above it (eqs. 4.5-4.6); `None` with fewer than [`MIN_TAIL`] there.
-fn tail(cells: &[&Cells], q: f64, n: f64) -> Option<Tail> {
-    let j = (0..=BINS).rev().find(|&j| total_above(cells, j) >= q * n)?;
-    let n_tail = total_above(cells, j);
+fn tail(g: &Groups, var: fn(&SpeciesHistogram) -> &Cells, q: f64, n: f64) -> Option<Tail> {
+    let above = |j: usize| sum(g, |h| var(h).count[j + 1..].iter().sum::<f64>());
+    let j = (0..=BINS).rev().find(|&j| above(j) >= q * n)?;
+    let n_tail = above(j);
     if n_tail < MIN_TAIL {
         return None;
     }
     let u = edge(j);
-    let per_block = |b: &Cells| {
+    let hill = per_block(g, |h| {
+        let b = var(h);
         let m: f64 = b.count[j + 1..].iter().sum();
-        let sl: f64 = b.sum_ln[j + 1..].iter().sum();
-        let sx: f64 = b.sum[j + 1..].iter().sum();
-        (m, sl - m * u.ln(), sx - m * u)
-    };
-    let stats: Vec<(f64, f64, f64)> = cells.iter().map(|b| per_block(b)).collect();
+        (m, b.sum_ln[j + 1..].iter().sum::<f64>() - m * u.ln())
+    });
+    let rate = per_block(g, |h| {
+        let b = var(h);
+        let m: f64 = b.count[j + 1..].iter().sum();
+        (m, b.sum[j + 1..].iter().sum::<f64>() - m * u)
+    });
     Some(Tail {
         quantile: q,
         threshold: u,
         fraction: n_tail / n,
         n_tail,
-        exponent: tail_fit(stats.iter().map(|s| (s.0, s.1))),
+        exponent: tail_fit(&hill),
         maxwellian_exponent: maxwellian_hill(u),
-        rate: tail_fit(stats.iter().map(|s| (s.0, s.2))),
+        rate: tail_fit(&rate),
         maxwellian_rate: maxwellian_rate(u),
     })
 }

@@ -29,6 +29,35 @@ pub fn ratio(blocks: impl Iterator<Item = (f64, f64)> + Clone) -> (f64, f64) {
     (r, (b / (b - 1.0) * ss).sqrt() / den.abs())
 }
 
+/// Fewest blocks a blocking level of [`ratio_blocked`] may have.
+pub const MIN_BLOCKS: usize = 16;
+
+/// [`ratio`] over the blocks of several independent runs (`groups`, each in time order), its
+/// error the largest over blocking levels (eq. 4.3b): the blocks of each run merged pairwise
+/// level after level while at least [`MIN_BLOCKS`] remain in all (Flyvbjerg-Petersen), so a
+/// correlation time longer than one block still shows.
+pub fn ratio_blocked(groups: &[Vec<(f64, f64)>]) -> (f64, f64) {
+    let mut g: Vec<Vec<(f64, f64)>> = groups.to_vec();
+    let (r, mut err) = ratio(g.iter().flatten().copied());
+    loop {
+        if g.iter().all(|v| v.len() < 2) {
+            return (r, err);
+        }
+        g = g
+            .iter()
+            .map(|v| {
+                v.chunks(2)
+                    .map(|c| c.iter().fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1)))
+                    .collect()
+            })
+            .collect();
+        if g.iter().map(Vec::len).sum::<usize>() < MIN_BLOCKS {
+            return (r, err);
+        }
+        err = larger(err, ratio(g.iter().flatten().copied()).1);
+    }
+}
+
 /// The larger of two error bars, ignoring a NaN one.
 pub fn larger(a: f64, b: f64) -> f64 {
     if a.is_nan() {
@@ -54,9 +83,9 @@ pub struct TailFit {
 
 /// Fit from per-block tail counts `m_b` and statistics `s_b` (sum of `ln(x/u)` for Hill, of
 /// `x - u` for the rate) of the samples above the threshold: `value = sum m / sum s`.
-pub fn tail_fit(blocks: impl Iterator<Item = (f64, f64)> + Clone) -> TailFit {
-    let n: f64 = blocks.clone().map(|(m, _)| m).sum();
-    let (value, batch) = ratio(blocks);
+pub fn tail_fit(groups: &[Vec<(f64, f64)>]) -> TailFit {
+    let n: f64 = groups.iter().flatten().map(|(m, _)| m).sum();
+    let (value, batch) = ratio_blocked(groups);
     let err = larger(value / n.sqrt(), batch);
     TailFit {
         value,
