@@ -205,6 +205,15 @@ pub(super) fn cumulants(c: &Ctx) -> Result<Written> {
     c.write(&fig, &csv)
 }
 
+/// tails (distributions of c^2 and w^2 from DSMC `--distributions`, observables.md §4).
+pub(super) fn tails(c: &Ctx) -> Result<Written> {
+    c.need_dsmc()?;
+    let data = super::tails::compute(c.quality, c.quiet)?;
+    let extra = super::tails::settings_json(c.quality);
+    let csv = super::tails::csv(&data, c.prov(&fig2::scene(0.9, 1.0)?, extra));
+    c.write(&super::tails::figure(&data), &csv)
+}
+
 /// mixture (finite-concentration theory, mixture DSMC and MD).
 pub(super) fn mixture(c: &Ctx) -> Result<Written> {
     let spec = mixture_spec(c.quality, c.sims);

@@ -31,6 +31,8 @@ pub enum FigureName {
     Mixture,
     /// The mimic mass ratio against sigma1/sigma2, and DSMC at mimic points.
     Mimicry,
+    /// Distributions of c^2 and w^2 from DSMC: survival functions and <c^2|w^2> (issue 19).
+    Tails,
     /// Every figure.
     All,
 }
@@ -48,11 +50,12 @@ impl FigureName {
             FigureName::Cumulants => "cumulants",
             FigureName::Mixture => "mixture",
             FigureName::Mimicry => "mimicry",
+            FigureName::Tails => "tails",
             FigureName::All => "all",
         }
     }
     /// Every single figure (not `All`).
-    pub fn every() -> [FigureName; 9] {
+    pub fn every() -> [FigureName; 10] {
         use FigureName::*;
         [
             Fig2a,
@@ -64,6 +67,7 @@ impl FigureName {
             AccuracyVsCost,
             Mixture,
             Mimicry,
+            Tails,
         ]
     }
 }
@@ -359,6 +363,7 @@ pub fn generate_with(
         FigureName::Mimicry => build::mimicry(&ctx)?,
         FigureName::StabilityMap => build::stability_map(&ctx)?,
         FigureName::AccuracyVsCost => build::accuracy_cost(&ctx)?,
+        FigureName::Tails => build::tails(&ctx)?,
         FigureName::All => unreachable!("handled above"),
     };
     Ok(vec![written])

@@ -15,6 +15,7 @@
 //! * [`cumulants`]: a20, a02, a11, b of host and impurity from DSMC, with the Sonine theory's.
 //! * [`mixture`]: a binary mixture against its concentration.
 //! * [`mimicry`]: the mimic mass ratio against sigma1/sigma2, and DSMC at mimic points.
+//! * [`tails`]: survival functions of c^2 and w^2 and <c^2|w^2> from DSMC (issue 19).
 
 pub mod accuracy_cost;
 pub mod branches;
@@ -30,6 +31,7 @@ pub mod runners;
 pub mod sim;
 pub mod stability_map;
 pub mod table;
+pub mod tails;
 pub mod theories;
 pub mod transient;
 
