@@ -4,7 +4,7 @@
 //! stays that of the initial Maxwellian sampler; and the option does not change any other
 //! number of the run.
 
-use roughgas::dsmc::{simulate, DsmcReport, DsmcSettings, RunOptions};
+use roughgas::dsmc::{simulate_sampling, Checkpointing, DsmcReport, DsmcSettings, RunOptions};
 use roughgas::observe::distributions::SpeciesDistributions;
 use roughgas::ImpurityProblem;
 use statrs::distribution::{ChiSquared, ContinuousCDF};
@@ -23,10 +23,9 @@ fn host_run(alpha: f64, beta: f64, distributions: bool) -> DsmcReport {
     };
     let opts = RunOptions {
         quiet: true,
-        distributions,
         ..Default::default()
     };
-    simulate(&p, &s, &opts).unwrap()
+    simulate_sampling(&p, &s, &opts, &Checkpointing::default(), distributions).unwrap()
 }
 
 fn host(r: &DsmcReport) -> &SpeciesDistributions {

@@ -45,11 +45,11 @@ fn gauss3(rng: &mut Rng) -> Vec3 {
 fn pearson(d: &[f64], n: f64, prob: impl Fn(usize) -> f64) -> (f64, usize) {
     let mut chi2 = 0.0;
     let mut used = 0;
-    for j in 0..BINS {
+    for (j, dj) in d.iter().enumerate().take(BINS) {
         let dx = edge(j + 1) - edge(j);
         let e = n * prob(j);
         if e >= 20.0 {
-            let o = d[j] * n * dx;
+            let o = dj * n * dx;
             chi2 += (o - e).powi(2) / e;
             used += 1;
         }

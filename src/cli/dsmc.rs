@@ -317,9 +317,8 @@ pub fn run(args: &DsmcArgs) -> Result<()> {
         quiet: args.quiet,
         keep_series: args.series.is_some(),
         initial: None,
-        distributions: args.distributions,
     };
-    let report = dsmc::simulate_checkpointed(&problem, &settings, &opts, &ck)?;
+    let report = dsmc::simulate_sampling(&problem, &settings, &opts, &ck, args.distributions)?;
     let provenance =
         crate::provenance::provenance("dsmc", &problem, &settings, Some(settings.seed));
     if let Some(path) = &args.series {

@@ -231,9 +231,8 @@ pub fn run(args: &MdArgs) -> Result<()> {
         keep_series: args.series.is_some(),
         checkpoint,
         resume: args.resume.clone(),
-        distributions: args.distributions,
     };
-    let report = md::simulate(&problem, &settings, &opts)?;
+    let report = md::simulate_sampling(&problem, &settings, &opts, args.distributions)?;
     let json = report_json(&report, &problem, &settings);
     if let Some(path) = &args.series {
         write_series(path, &report, &json["provenance"])?;

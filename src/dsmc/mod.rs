@@ -62,8 +62,6 @@ pub struct RunOptions {
     pub keep_series: bool,
     /// Initial ratios; overrides `settings.initial`; default equal temperatures (1, 1, 1).
     pub initial: Option<InitialState>,
-    /// Fill `DsmcReport::distributions` (histograms of c^2 and w^2, observables.md §4).
-    pub distributions: bool,
 }
 
 /// Checkpoints of a run (dsmc.md §5.2; `--checkpoint FILE --every SECONDS`, `--resume FILE`).
@@ -256,6 +254,20 @@ pub fn simulate_checkpointed(
     opts: &RunOptions,
     ck: &Checkpointing,
 ) -> Result<DsmcReport> {
+    simulate_sampling(problem, settings, opts, ck, false)
+}
+
+/// [`simulate_checkpointed`], with `distributions` also the histograms of c^2 and w^2 of
+/// both species at every sample, pooled after the moments' transient cuts into
+/// `DsmcReport::distributions` (`--distributions`, observables.md §4). Not with checkpoints
+/// (the histograms are not stored in them).
+pub fn simulate_sampling(
+    problem: &ImpurityProblem,
+    settings: &DsmcSettings,
+    opts: &RunOptions,
+    ck: &Checkpointing,
+    distributions: bool,
+) -> Result<DsmcReport> {
     settings.validate()?;
     if (ck.checkpoint.is_some() || ck.resume.is_some()) && settings.selection == Selection::Classes
     {
@@ -265,7 +277,7 @@ pub fn simulate_checkpointed(
             "ntc or sphere with --checkpoint/--resume (the speed-class tables are not stored)",
         ));
     }
-    if opts.distributions && (ck.checkpoint.is_some() || ck.resume.is_some()) {
+    if distributions && (ck.checkpoint.is_some() || ck.resume.is_some()) {
         return Err(Error::invalid(
             "--distributions",
             "given",
@@ -306,7 +318,7 @@ pub fn simulate_checkpointed(
             runs,
             &mut last_ckpt,
             &mut saves,
-            opts.distributions,
+            distributions,
         )?;
         if let Some((r, msg)) = done
             .iter()

@@ -80,7 +80,6 @@ impl Simulator for DsmcRunner {
                 quiet: true,
                 keep_series: req.keep_series,
                 initial,
-                ..Default::default()
             },
         )?;
         let c = &r.cumulants;

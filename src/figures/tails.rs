@@ -94,10 +94,10 @@ pub fn compute(quality: Quality, quiet: bool) -> Result<Vec<(TailScene, SpeciesD
                     tau_tr: start.tau_tr,
                     tau_rot: start.tau_rot,
                 }),
-                distributions: true,
                 ..Default::default()
             };
-            let r = crate::dsmc::simulate(&sc.problem, &s, &opts)?;
+            let ck = crate::dsmc::Checkpointing::default();
+            let r = crate::dsmc::simulate_sampling(&sc.problem, &s, &opts, &ck, true)?;
             let d = r
                 .distributions
                 .and_then(|d| if sc.impurity { d.impurity } else { d.host });
@@ -207,8 +207,8 @@ pub fn figure(data: &[(TailScene, SpeciesDistributions)]) -> Figure {
                 .first()
                 .map(|t| {
                     format!(
-                        " (k = {:.2} ± {:.2} above {:.3})",
-                        t.exponent.value, t.exponent.err, t.threshold
+                        " (k = {:.2} ± {:.2} above {:.3}; Maxwellian {:.2})",
+                        t.exponent.value, t.exponent.err, t.threshold, t.maxwellian_exponent
                     )
                 })
                 .unwrap_or_default();

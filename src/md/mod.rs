@@ -30,6 +30,6 @@ pub use report::{
     CumulantEstimates, Instability, MdReport, PairCounts, RunOptions, Sample, SpeciesCumulants,
     Stopped,
 };
-pub use run::simulate;
+pub use run::{simulate, simulate_sampling};
 pub use settings::{ImpurityMode, Initial, MdSettings, MAX_PACKING};
 pub use state::RunState;

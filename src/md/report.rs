@@ -30,8 +30,6 @@ pub struct RunOptions {
     pub checkpoint: Option<(PathBuf, f64)>,
     /// Continue the trajectory stored in this checkpoint.
     pub resume: Option<PathBuf>,
-    /// Fill `MdReport::distributions` (histograms of c^2 and w^2, observables.md §4).
-    pub distributions: bool,
 }
 
 /// One sample of the run.

@@ -303,10 +303,22 @@ pub fn simulate(
     settings: &MdSettings,
     opts: &RunOptions,
 ) -> Result<MdReport> {
+    simulate_sampling(problem, settings, opts, false)
+}
+
+/// [`simulate`], with `distributions` also the histograms of c^2 and w^2 of both species at
+/// every sample, pooled after the moments' transient cuts into `MdReport::distributions`
+/// (`--distributions`, observables.md §4). Not with checkpoints (not stored in them).
+pub fn simulate_sampling(
+    problem: &ImpurityProblem,
+    settings: &MdSettings,
+    opts: &RunOptions,
+    distributions: bool,
+) -> Result<MdReport> {
     settings.validate()?;
     let wall = Instant::now();
     let mut counters = Counters::default();
-    if opts.distributions && (opts.checkpoint.is_some() || opts.resume.is_some()) {
+    if distributions && (opts.checkpoint.is_some() || opts.resume.is_some()) {
         return Err(crate::Error::invalid(
             "--distributions",
             "given",
@@ -317,7 +329,7 @@ pub fn simulate(
         Some(path) => counters.time("checkpoint", || checkpoint::load(path, problem, settings))?,
         None => counters.time("init", || RunState::new(problem, settings))?,
     };
-    if opts.distributions {
+    if distributions {
         st.distributions = Some(Box::default());
     }
     let end = sample_loop(problem, &mut st, settings, opts, &mut counters)?;
