@@ -1,0 +1,131 @@
+//! `roughgas figure tails --quick`: the SVG (12 panels: survival functions and <c^2|w^2> for
+//! six scenes) and the CSV with its provenance line; refused with --theory-only (needs DSMC);
+//! `dsmc --distributions` JSON carries the key, refused with --checkpoint.
+
+use std::process::Command;
+
+fn roughgas() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_roughgas"))
+}
+
+#[test]
+fn tails_figure_writes_six_scenes_with_provenance() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = roughgas()
+        .args(["figure", "tails", "--quick", "--quiet", "--out-dir"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let svg = std::fs::read_to_string(dir.path().join("tails.svg")).unwrap();
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let titles = |suffix: &str| {
+        doc.descendants()
+            .filter(|n| {
+                n.has_tag_name("text") && n.text().is_some_and(|t| t.trim().ends_with(suffix))
+            })
+            .count()
+    };
+    // six scenes: a survival panel each, and a <c^2|w^2> panel each (title and y label)
+    assert_eq!(titles("survival functions"), 6);
+    assert_eq!(titles("⟨c² | w²⟩"), 12);
+    let csv = std::fs::read_to_string(dir.path().join("data/tails.csv")).unwrap();
+    let first = csv.lines().next().unwrap();
+    let prov: serde_json::Value = serde_json::from_str(
+        first
+            .strip_prefix("# provenance: ")
+            .expect("provenance line"),
+    )
+    .unwrap();
+    assert_eq!(prov["command"], "figure tails --quick");
+    assert!(csv
+        .lines()
+        .nth(1)
+        .unwrap()
+        .starts_with("scene,quantity,x,value,err,maxwellian,count"));
+    for scene in [
+        "host α = 0.9",
+        "host α = 0.7",
+        "impurity σ1/σ2 = 1.5, α = 0.9",
+    ] {
+        for q in [
+            "survival_c2",
+            "survival_w2",
+            "exponent_w2",
+            "rate_c2",
+            "c2_given_w2",
+        ] {
+            let tag = format!("{scene},{q},");
+            assert!(csv.lines().any(|l| l.starts_with(&tag)), "{tag}");
+        }
+    }
+    let refused = roughgas()
+        .args([
+            "figure",
+            "tails",
+            "--quick",
+            "--theory-only",
+            "--quiet",
+            "--out-dir",
+        ])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(refused.status.code(), Some(2));
+}
+
+#[test]
+fn dsmc_distributions_json_and_refusals() {
+    let base = [
+        "dsmc",
+        "--hosts",
+        "500",
+        "--impurities",
+        "100",
+        "--collisions-per-particle",
+        "40",
+        "--replicas",
+        "1",
+        "--quiet",
+        "--json",
+    ];
+    let out = roughgas()
+        .args(base)
+        .arg("--distributions")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let d = &v["distributions"];
+    assert_eq!(d["grid"]["edges"].as_array().unwrap().len(), 61);
+    for who in ["host", "impurity"] {
+        for k in ["c2", "w2"] {
+            assert_eq!(
+                d[who][k]["density"].as_array().unwrap().len(),
+                60,
+                "{who} {k}"
+            );
+        }
+        assert!(d[who]["c2_given_w2"]["mean"].is_array());
+    }
+    let plain = roughgas().args(base).output().unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&plain.stdout).unwrap();
+    assert!(v.get("distributions").is_none());
+    let dir = tempfile::tempdir().unwrap();
+    let refused = roughgas()
+        .args(base)
+        .args(["--distributions", "--checkpoint"])
+        .arg(dir.path().join("ck.bin"))
+        .output()
+        .unwrap();
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("--distributions"));
+}
