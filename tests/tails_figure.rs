@@ -50,7 +50,7 @@ fn tails_figure_writes_six_scenes_with_provenance() {
     for scene in [
         "host α = 0.9",
         "host α = 0.7",
-        "impurity σ1/σ2 = 1.5, α = 0.9",
+        "impurity σ1/σ2 = 1.5 (α = 0.9)",
     ] {
         for q in [
             "survival_c2",

@@ -42,7 +42,7 @@ pub fn scenes() -> Result<Vec<TailScene>> {
     }
     for s in [1.25, 1.4, 1.5, 1.7] {
         v.push(TailScene {
-            label: format!("impurity σ1/σ2 = {s}, α = 0.9"),
+            label: format!("impurity σ1/σ2 = {s} (α = 0.9)"),
             problem: super::fig2::scene(0.9, s)?,
             impurity: true,
         });
