@@ -129,3 +129,47 @@ fn dsmc_distributions_json_and_refusals() {
     assert_eq!(refused.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&refused.stderr).contains("--distributions"));
 }
+
+/// `md --distributions`: the same key from the MD sampler (host only here), absent without
+/// the flag, refused with --checkpoint.
+#[test]
+fn md_distributions_json_and_refusals() {
+    let base = [
+        "md",
+        "--hosts",
+        "500",
+        "--impurities",
+        "0",
+        "--collisions-per-particle",
+        "20",
+        "--quiet",
+        "--json",
+    ];
+    let out = roughgas()
+        .args(base)
+        .arg("--distributions")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let h = &v["distributions"]["host"];
+    assert_eq!(h["w2"]["density"].as_array().unwrap().len(), 60);
+    assert!(h["particle_samples"].as_f64().unwrap() >= 500.0);
+    assert!(v["distributions"]["impurity"].is_null());
+    let plain = roughgas().args(base).output().unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&plain.stdout).unwrap();
+    assert!(v.get("distributions").is_none());
+    let dir = tempfile::tempdir().unwrap();
+    let refused = roughgas()
+        .args(base)
+        .args(["--distributions", "--checkpoint"])
+        .arg(dir.path().join("ck.bin"))
+        .output()
+        .unwrap();
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("--distributions"));
+}
