@@ -114,6 +114,12 @@ pub struct DsmcArgs {
     /// physics or flags, another format version, truncated or altered is refused (exit 2).
     #[arg(long, value_name = "FILE")]
     pub resume: Option<PathBuf>,
+    /// Add the distributions of c^2 = m v^2/(2 T_tr) and w^2 = I omega^2/(2 T_rot) of each
+    /// species to the JSON (key "distributions": densities on a log grid, survival functions,
+    /// tail exponents, <c^2|w^2>; derivations/observables.md §4). Tracer mode only; not with
+    /// --checkpoint/--resume.
+    #[arg(long)]
+    pub distributions: bool,
 }
 
 /// `--initial` values.
@@ -435,7 +441,7 @@ pub fn run(args: &DsmcArgs) -> Result<()> {
         keep_series: args.series.is_some(),
         initial: None,
     };
-    let reports = dsmc::simulate_species(&set, &settings, &opts, &ck)?;
+    let reports = dsmc::simulate_species_sampling(&set, &settings, &opts, &ck, args.distributions)?;
     let x1_run = set
         .back_reacting()
         .then(|| dsmc::mixture::concentration_of(settings.hosts, settings.impurities));

@@ -88,6 +88,11 @@ pub struct MdArgs {
     /// --collisions-per-particle may change).
     #[arg(long, value_name = "FILE")]
     pub resume: Option<PathBuf>,
+    /// Add the distributions of c^2 and w^2 of each species to the JSON (key
+    /// "distributions", as `dsmc --distributions`; derivations/observables.md §4). Not with
+    /// --checkpoint/--resume.
+    #[arg(long)]
+    pub distributions: bool,
 }
 
 impl MdArgs {
@@ -227,7 +232,7 @@ pub fn run(args: &MdArgs) -> Result<()> {
         checkpoint,
         resume: args.resume.clone(),
     };
-    let report = md::simulate(&problem, &settings, &opts)?;
+    let report = md::simulate_sampling(&problem, &settings, &opts, args.distributions)?;
     let json = report_json(&report, &problem, &settings);
     if let Some(path) = &args.series {
         write_series(path, &report, &json["provenance"])?;

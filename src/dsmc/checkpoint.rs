@@ -408,6 +408,7 @@ fn get_replica(
         paused: false,
         failure,
         states: None,
+        distributions: None,
         hosts,
         carry: Some(Box::new(carry)),
     })

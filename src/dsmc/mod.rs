@@ -245,9 +245,11 @@ fn run_chunk(
     mut runs: Vec<Option<ReplicaRun>>,
     last_ckpt: &mut Instant,
     saves: &mut crate::counters::Counters,
+    distributions: bool,
 ) -> Result<Vec<ReplicaRun>> {
     loop {
         let ropts = ReplicaOptions {
+            distributions,
             pause_at: ck
                 .checkpoint
                 .as_ref()
@@ -359,7 +361,22 @@ pub fn simulate_checkpointed(
     opts: &RunOptions,
     ck: &Checkpointing,
 ) -> Result<DsmcReport> {
-    let mut r = simulate_species(&SpeciesSet::tracer(problem), settings, opts, ck)?;
+    simulate_sampling(problem, settings, opts, ck, false)
+}
+
+/// [`simulate_checkpointed`], with `distributions` also the histograms of c^2 and w^2 of
+/// both species at every sample, pooled after the moments' transient cuts into
+/// `DsmcReport::distributions` (`--distributions`, observables.md §4). Not with checkpoints
+/// (the histograms are not stored in them).
+pub fn simulate_sampling(
+    problem: &ImpurityProblem,
+    settings: &DsmcSettings,
+    opts: &RunOptions,
+    ck: &Checkpointing,
+    distributions: bool,
+) -> Result<DsmcReport> {
+    let mut r =
+        simulate_species_sampling(&SpeciesSet::tracer(problem), settings, opts, ck, distributions)?;
     Ok(r.remove(0))
 }
 
@@ -376,6 +393,18 @@ pub fn simulate_species(
     opts: &RunOptions,
     ck: &Checkpointing,
 ) -> Result<Vec<DsmcReport>> {
+    simulate_species_sampling(set, settings, opts, ck, false)
+}
+
+/// [`simulate_species`], with `distributions` the histograms of [`simulate_sampling`] (one
+/// tracer species only: they describe the host and species 1).
+pub fn simulate_species_sampling(
+    set: &SpeciesSet,
+    settings: &DsmcSettings,
+    opts: &RunOptions,
+    ck: &Checkpointing,
+    distributions: bool,
+) -> Result<Vec<DsmcReport>> {
     settings.validate()?;
     set.validate()?;
     if set.len() > 1 {
@@ -391,6 +420,20 @@ pub fn simulate_species(
             "--selection",
             "classes",
             "ntc or sphere with --checkpoint/--resume (the speed-class tables are not stored)",
+        ));
+    }
+    if distributions && (ck.checkpoint.is_some() || ck.resume.is_some()) {
+        return Err(Error::invalid(
+            "--distributions",
+            "given",
+            "not with --checkpoint/--resume (the histograms are not stored in checkpoints)",
+        ));
+    }
+    if distributions && (set.len() > 1 || set.back_reacting()) {
+        return Err(Error::invalid(
+            "--distributions",
+            "given",
+            "one tracer species (not with --size-ratios or --concentration)",
         ));
     }
     if set.back_reacting() {
@@ -447,6 +490,7 @@ pub fn simulate_species(
             runs,
             &mut last_ckpt,
             &mut saves,
+            distributions,
         )?;
         if let Some((r, msg)) = done
             .iter()

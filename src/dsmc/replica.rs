@@ -31,6 +31,8 @@ pub struct ReplicaOptions {
     /// sample), with `paused` set, so that the caller can write a checkpoint and continue
     /// ([`continue_replica`] then gives the same numbers as an unpaused run).
     pub pause_at: Option<Instant>,
+    /// Accumulate the histograms of c^2 and w^2 at every sample (observables.md §4).
+    pub distributions: bool,
 }
 
 impl ReplicaOptions {
@@ -46,6 +48,7 @@ impl Default for ReplicaOptions {
             keep_state: false,
             sequential: false,
             pause_at: None,
+            distributions: false,
         }
     }
 }
@@ -93,6 +96,8 @@ pub struct ReplicaRun {
     pub hosts: usize,
     /// State to continue from ([`continue_replica`]); dropped by [`ReplicaRun::finish`].
     pub(super) carry: Option<Box<Carry>>,
+    /// Histograms of the samples after t = 0, with `ReplicaOptions::distributions`.
+    pub distributions: Option<Box<crate::observe::BlockedHistograms>>,
 }
 
 /// What a further tracer species (species `k >= 1`) of a replica produced (dsmc.md eq. 8.4):
@@ -161,6 +166,8 @@ pub fn species_view(run: &ReplicaRun, k: usize) -> ReplicaRun {
         failure: run.failure.clone(),
         states: None,
         hosts: run.hosts,
+        // the histograms describe the host and species 1 only (one tracer species)
+        distributions: if k == 0 { run.distributions.clone() } else { None },
         carry: None,
     }
 }
@@ -215,6 +222,25 @@ fn measure(set: &SpeciesSet, gas: &Gas, time: f64) -> Measured {
         })
         .collect();
     (obs, host_vmax2, impurity_vmax2, others)
+}
+
+/// Sample `k` into the histograms (observables.md §4), normalised by the temperatures of the
+/// same snapshot (`obs`, measured on the stored velocities).
+fn add_distributions(
+    h: &mut crate::observe::BlockedHistograms,
+    problem: &ImpurityProblem,
+    gas: &Gas,
+    obs: &Observation,
+    k: usize,
+) {
+    let (hp, ip) = (&problem.host, &problem.impurity);
+    let (g2, g1) = (&gas.host, &gas.impurity);
+    let (o2, o1) = (&obs.host, &obs.impurity);
+    h.add_sample(
+        k,
+        (hp.mass, hp.inertia(), &g2.v, &g2.omega, o2.t_tr, o2.t_rot),
+        (ip.mass, ip.inertia(), &g1.v, &g1.omega, o1.t_tr, o1.t_rot),
+    );
 }
 
 fn finite_species(m: &SpeciesMoments) -> bool {
@@ -419,6 +445,9 @@ fn start(
         failure: None,
         states: opts.keep_state.then(|| (gas.clone(), gas.clone())),
         hosts: n2,
+        distributions: opts
+            .distributions
+            .then(|| Box::new(crate::observe::BlockedHistograms::new())),
         carry: Some(Box::new(Carry {
             t0: first.host.t_tr,
             gas,
@@ -710,6 +739,9 @@ impl Stepper<'_> {
             t.nu.push(r.nu_impurity);
             t.moments.push(scaled_moments(*m, c.phi2 / l2));
             c.prev_others[k] = t.tally.accepted;
+        }
+        if let Some(h) = run.distributions.as_mut() {
+            add_distributions(h, self.problem, &c.gas, &obs, run.series.len() - 1);
         }
         c.prev_host = run.host.accepted;
         c.prev_tracer = run.tracer.accepted;

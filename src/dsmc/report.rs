@@ -90,6 +90,10 @@ pub struct DsmcReport {
     /// tracer limit.
     #[serde(flatten)]
     pub mixture: Option<MixtureResults>,
+    /// Distributions of c^2 and w^2 over the stationary part (`--distributions`,
+    /// observables.md §4); absent (not in the JSON) otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub distributions: Option<crate::observe::Distributions>,
 }
 
 /// What a mixture run reports besides the tracer-limit keys (dsmc.md §8).
@@ -309,6 +313,11 @@ pub fn build(
     } else {
         (Vec::new(), Vec::new())
     };
+    let cumulants = SpeciesCumulants {
+        host: host_c,
+        impurity: imp_c,
+    };
+    let distributions = distributions(runs, &theta, &tau_tr, &tau_rot, &cumulants);
     let mut timings = Counters::default();
     for r in all_runs {
         timings.merge(&r.counters);
@@ -323,10 +332,7 @@ pub fn build(
         tau_rot,
         theta,
         zeta,
-        cumulants: SpeciesCumulants {
-            host: host_c,
-            impurity: imp_c,
-        },
+        cumulants,
         collision_frequency: CollisionFrequencies {
             host: nu_host,
             impurity: nu_imp,
@@ -353,7 +359,26 @@ pub fn build(
         series,
         series_rates,
         mixture: None,
+        distributions,
     }
+}
+
+/// The histograms of the pooled replicas after the moments' transient cuts: the same samples
+/// the moments use (observables.md §4); `None` when they were not accumulated.
+fn distributions(
+    runs: &[&ReplicaRun],
+    theta: &Estimate,
+    tau_tr: &Estimate,
+    tau_rot: &Estimate,
+    cumulants: &SpeciesCumulants,
+) -> Option<crate::observe::Distributions> {
+    if runs.is_empty() {
+        return None;
+    }
+    let hs: Option<Vec<_>> = runs.iter().map(|r| r.distributions.as_deref()).collect();
+    Some(crate::observe::distributions::after_moments(
+        &hs?, theta, tau_tr, tau_rot, cumulants,
+    ))
 }
 
 #[cfg(test)]
@@ -469,6 +494,7 @@ mod tests {
             counters: Counters::default(),
             interrupted: false,
             paused: false,
+            distributions: None,
             failure: None,
             states: None,
             hosts: 100,

@@ -308,13 +308,35 @@ pub fn simulate(
     settings: &MdSettings,
     opts: &RunOptions,
 ) -> Result<MdReport> {
+    simulate_sampling(problem, settings, opts, false)
+}
+
+/// [`simulate`], with `distributions` also the histograms of c^2 and w^2 of both species at
+/// every sample, pooled after the moments' transient cuts into `MdReport::distributions`
+/// (`--distributions`, observables.md §4). Not with checkpoints (not stored in them).
+pub fn simulate_sampling(
+    problem: &ImpurityProblem,
+    settings: &MdSettings,
+    opts: &RunOptions,
+    distributions: bool,
+) -> Result<MdReport> {
     settings.validate()?;
     let wall = Instant::now();
     let mut counters = Counters::default();
+    if distributions && (opts.checkpoint.is_some() || opts.resume.is_some()) {
+        return Err(crate::Error::invalid(
+            "--distributions",
+            "given",
+            "not with --checkpoint/--resume (the histograms are not stored in checkpoints)",
+        ));
+    }
     let mut st = match &opts.resume {
         Some(path) => counters.time("checkpoint", || checkpoint::load(path, problem, settings))?,
         None => counters.time("init", || RunState::new(problem, settings))?,
     };
+    if distributions {
+        st.distributions = Some(Box::default());
+    }
     let end = sample_loop(problem, &mut st, settings, opts, &mut counters)?;
     if let Some((path, _)) = &opts.checkpoint {
         counters.time("checkpoint", || {
@@ -406,6 +428,9 @@ fn report(
     keep_series: bool,
 ) -> MdReport {
     let (theta, tau_tr, tau_rot, cumulants) = estimates(st, s);
+    let distributions = st.distributions.as_deref().map(|h| {
+        crate::observe::distributions::after_moments(&[h], &theta, &tau_tr, &tau_rot, &cumulants)
+    });
     let (homogeneous, instability) = instability(st, s);
     let e = &st.engine;
     let stopped = end.stopped();
@@ -457,5 +482,6 @@ fn report(
         } else {
             Vec::new()
         },
+        distributions,
     }
 }
