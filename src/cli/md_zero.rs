@@ -1,7 +1,8 @@
 //! `roughgas md --zero-density PHI`: tracer MD at two packings, extrapolated to phi -> 0
 //! (derivations/md.md §9.7, eq. 9.7).
 
-use super::md::{fmt_est, report_json, MdArgs};
+use super::md_args::MdArgs;
+use super::md_show::{fmt_est, report_json};
 use crate::md::{self, extrapolate::to_zero_packing, ImpurityMode, MdSettings, RunOptions};
 use crate::{Error, ImpurityProblem, Result};
 use serde_json::json;

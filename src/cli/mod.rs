@@ -7,6 +7,8 @@ pub mod dsmc;
 pub mod figure;
 pub mod hcs;
 pub mod md;
+mod md_args;
+mod md_show;
 mod md_zero;
 pub mod merge;
 pub mod mimic;

@@ -5,7 +5,7 @@
 
 use super::detector::Homogeneity;
 use super::engine::{Engine, EventCounts, Particle, Slot, NONE};
-use super::report::Sample;
+use super::report::{Failure, Sample};
 use super::state::RunState;
 use super::{ImpurityMode, MdSettings};
 use crate::collision::Vec3;
@@ -112,7 +112,7 @@ pub fn save(path: &Path, problem: &ImpurityProblem, s: &MdSettings, st: &RunStat
     w.f64(st.e0);
     w.f64(st.ln_scale);
     w.f64(st.max_rescale);
-    w.opt_str(&st.failure);
+    w.opt_str(&st.failure.as_ref().map(|f| f.message.clone()));
     w.u64(st.samples.len() as u64);
     for x in &st.samples {
         let o = &x.observation;
@@ -361,7 +361,7 @@ fn read_engine(r: &mut Reader, problem: &ImpurityProblem, s: &MdSettings) -> Res
         pos,
         vel,
         omega,
-        !s.no_impurity_collisions,
+        s.pair11(problem),
         s.impurity_mode == ImpurityMode::Tracer,
     );
     e.p = parts;
@@ -401,7 +401,7 @@ pub fn load(path: &Path, problem: &ImpurityProblem, s: &MdSettings) -> Result<Ru
     let e0 = r.f64()?;
     let ln_scale = r.f64()?;
     let max_rescale = r.f64()?;
-    let failure = r.opt_str()?;
+    let failure = r.opt_str()?.map(Failure::from_message);
     let samples = read_samples(&mut r)?;
     r.finish()?;
     Ok(RunState {

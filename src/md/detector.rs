@@ -148,7 +148,7 @@ mod tests {
             .map(|x| Vec3::new(g(&mut rng), g(&mut rng), g(&mut rng)) + flow(x))
             .collect();
         let w = vec![Vec3::zeros(); N];
-        Engine::new(&p, 40.0, 10, vec![0; N], pos, vel, w, true, false)
+        Engine::new(&p, 40.0, 10, vec![0; N], pos, vel, w, Some(p.pair12), false)
     }
 
     fn uniform(rng: &mut rand_xoshiro::Xoshiro256PlusPlus) -> Vec3 {

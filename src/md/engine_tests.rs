@@ -146,7 +146,7 @@ fn a_squeezed_tracer_passes_through_and_the_hosts_do_not_notice() {
             v.push(Vec3::new(0.5, 0.0, 0.0));
             w.push(Vec3::zeros());
         }
-        let mut e = Engine::new(&p, l, 3, species, r, v, w, false, true);
+        let mut e = Engine::new(&p, l, 3, species, r, v, w, None, true);
         e.set_collapse_guard(1e-6, 1.0, 100);
         e.predict_all();
         let mut events = 0;

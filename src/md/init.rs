@@ -98,17 +98,7 @@ pub fn start(problem: &ImpurityProblem, s: &MdSettings) -> Result<Engine> {
     let m = cells_per_side(l, contact, s)?;
     let (species, r, mut v, mut w) = start_configuration(problem, s)?;
     start_temperatures(problem, s, &species, &mut v, &mut w)?;
-    let mut e = Engine::new(
-        problem,
-        l,
-        m,
-        species,
-        r,
-        v,
-        w,
-        !s.no_impurity_collisions,
-        false,
-    );
+    let mut e = Engine::new(problem, l, m, species, r, v, w, s.pair11(problem), false);
     e.predict_all();
     Ok(e)
 }
@@ -235,7 +225,7 @@ fn start_tracers(problem: &ImpurityProblem, s: &MdSettings) -> Result<Engine> {
         v.extend(tv.iter().map(|x| x - u));
     }
     start_temperatures(problem, s, &species, &mut v, &mut w)?;
-    let mut e = Engine::new(problem, l, m, species, r, v, w, false, true);
+    let mut e = Engine::new(problem, l, m, species, r, v, w, None, true);
     e.predict_all();
     Ok(e)
 }

@@ -27,8 +27,8 @@ pub mod state;
 
 pub use engine::Engine;
 pub use report::{
-    CumulantEstimates, Instability, MdReport, PairCounts, RunOptions, Sample, SpeciesCumulants,
-    Stopped,
+    CumulantEstimates, Failure, Instability, MdReport, PairCounts, RunOptions, Sample,
+    SpeciesCumulants, Stopped,
 };
 pub use run::simulate;
 pub use settings::{ImpurityMode, Initial, MdSettings, MAX_PACKING};

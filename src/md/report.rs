@@ -7,16 +7,64 @@ use crate::observe::{Estimate, Observation};
 use serde::Serialize;
 use std::path::PathBuf;
 
-/// Why a run ended.
+/// Why a run ended (the JSON's `"stopped"`, md.md §5.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
+#[serde(rename_all = "snake_case")]
 pub enum Stopped {
     /// Every ratio stationary within the target error (`--until-stationary`).
     Stationary,
-    /// Ran its full length (the cap), or stopped by a failure.
+    /// Ran its full length (the cap).
     Cap,
     /// Stopped by a signal.
     Interrupted,
+    /// Stopped early by the inelastic-collapse guard (eq. 5.5) or an unresolved tracer squeeze
+    /// (eq. 9.6).
+    Collapse,
+    /// Stopped early by the instability detector: a shear/vortex flow or clustering (eqs.
+    /// 5.2-5.4).
+    Instability,
+    /// Stopped early by the stall guard: far more events per host collision than the density
+    /// and cell size allow (eq. 4.5).
+    Stalled,
+    /// Stopped early: no event pending (every particle at rest).
+    AtRest,
+}
+
+/// What stopped a run early: the kind (the report's `stopped`) and the message (`failure`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Failure {
+    /// Which guard fired; one of the early-stop kinds of [`Stopped`].
+    pub kind: Stopped,
+    /// What it saw.
+    pub message: String,
+}
+
+impl Failure {
+    /// A failure of `kind` (an early-stop kind of [`Stopped`]).
+    pub fn new(kind: Stopped, message: impl Into<String>) -> Self {
+        Failure {
+            kind,
+            message: message.into(),
+        }
+    }
+
+    /// The failure a checkpoint's stored message describes: the checkpoint holds the message
+    /// only (md.md §6), and each guard's message begins with its own words (the instability
+    /// detector's `shear/vortex instability` / `clustering instability`, the collapse guards'
+    /// `inelastic collapse` / `tracer squeeze`, the stall guard's `stalled`).
+    pub fn from_message(message: String) -> Self {
+        let starts = |p: &str| message.starts_with(p);
+        let kind = if starts("inelastic collapse") || starts("tracer squeeze") {
+            Stopped::Collapse
+        } else if starts("shear/vortex instability") || starts("clustering instability") {
+            Stopped::Instability
+        } else if starts("stalled") {
+            Stopped::Stalled
+        } else {
+            Stopped::AtRest
+        };
+        Failure { kind, message }
+    }
 }
 
 /// How to run [`super::simulate`].
@@ -133,7 +181,8 @@ pub struct MdReport {
     /// Stopped by Ctrl-C / SIGTERM.
     pub interrupted: bool,
     /// Why the run ended: `stationary` (`--until-stationary` reached its target), `cap` (ran
-    /// its `collisions_per_particle`, or stopped by a failure) or `interrupted`.
+    /// its `collisions_per_particle`), `interrupted`, or the guard that stopped it early
+    /// (`collapse`, `instability`, `stalled`, `at_rest`; `failure` says what it saw).
     pub stopped: Stopped,
     /// Samples (only with `keep_series`).
     #[serde(skip_serializing_if = "Vec::is_empty")]

@@ -69,7 +69,7 @@ fn expected_events_per_collision(st: &RunState, s: &MdSettings) -> f64 {
 enum Advance {
     Reached,
     Interrupted,
-    Failed(String),
+    Failed(Failure),
 }
 
 /// Run events until `target` host collisions; the stall guard fires after `max_events`.
@@ -78,10 +78,13 @@ fn advance_to(st: &mut RunState, target: u64, max_events: u64, expected: f64) ->
     let n0 = st.engine.n22();
     while st.engine.n22() < target {
         if !st.engine.step() {
-            return Advance::Failed("no pending events (all particles at rest)".into());
+            return Advance::Failed(Failure::new(
+                Stopped::AtRest,
+                "no pending events (all particles at rest)",
+            ));
         }
         if let Some(c) = &st.engine.collapse {
-            return Advance::Failed(c.clone());
+            return Advance::Failed(Failure::new(Stopped::Collapse, c.clone()));
         }
         if st.engine.counts.events & 0xfffff == 0 {
             if interrupt::requested() {
@@ -89,11 +92,11 @@ fn advance_to(st: &mut RunState, target: u64, max_events: u64, expected: f64) ->
             }
             if st.engine.counts.events > max_events {
                 let done = st.engine.n22() - n0;
-                return Advance::Failed(format!(
+                return Advance::Failed(Failure::new(Stopped::Stalled, format!(
                     "stalled: {} events for {done} host collisions ({} host collisions short of the next stop), more than 100 times the ~{expected:.0} events per host collision expected at this density and cell size; likely inelastic collapse",
                     st.engine.counts.events - ev0,
                     target - st.engine.n22()
-                ));
+                )));
             }
         }
     }
@@ -146,10 +149,13 @@ fn no_impurities() -> Estimate {
     Estimate::missing("no impurities")
 }
 
-fn spoil(mut e: Estimate, why: &Option<String>) -> Estimate {
+fn spoil(mut e: Estimate, why: &Option<Failure>) -> Estimate {
     if let Some(w) = why {
         e.stationary = false;
-        e.reason = Some(format!("run stopped early, averages not valid: {w}"));
+        e.reason = Some(format!(
+            "run stopped early, averages not valid: {}",
+            w.message
+        ));
     }
     e
 }
@@ -403,7 +409,7 @@ fn report(
     let (theta, tau_tr, tau_rot, cumulants) = estimates(st, s);
     let (homogeneous, instability) = instability(st, s);
     let e = &st.engine;
-    let stopped = end.stopped();
+    let stopped = st.failure.as_ref().map_or(end.stopped(), |f| f.kind);
     // a run told to last until stationary that hit its cap is not stationary (issue 11 item 2)
     let capped = s.until_stationary && stopped != Stopped::Stationary;
     let stationary = !capped
@@ -442,7 +448,7 @@ fn report(
         impurities: s.impurities,
         homogeneous,
         instability,
-        failure: st.failure.clone(),
+        failure: st.failure.as_ref().map(|f| f.message.clone()),
         max_rescale: st.max_rescale,
         timings,
         interrupted: end.interrupted,

@@ -1,6 +1,7 @@
 //! Method settings of an MD run (scene-file section `[md]`, CLI flags override).
 
 use crate::error::{check_positive, check_range, Error, Result};
+use crate::model::{ImpurityProblem, PairCoefficients};
 use serde::{Deserialize, Serialize};
 
 /// How impurities act in MD (derivations/md.md §9).
@@ -60,6 +61,14 @@ pub struct MdSettings {
     /// Switch impurity-impurity collisions off (11 pairs pass through each other); mixture
     /// mode only.
     pub no_impurity_collisions: bool,
+    /// Mixture mode only: impurity-impurity normal restitution alpha11 in [0, 1] (absent:
+    /// alpha12, md.md §9.8).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub alpha11: Option<f64>,
+    /// Mixture mode only: impurity-impurity tangential restitution beta11 in [-1, 1] (absent:
+    /// beta12).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub beta11: Option<f64>,
     /// Run in chunks until every reported ratio is stationary with relative standard error
     /// <= `target_stderr`; `collisions_per_particle` is then the cap.
     pub until_stationary: bool,
@@ -95,6 +104,8 @@ impl Default for MdSettings {
             impurity_mode: ImpurityMode::Tracer,
             concentration: None,
             no_impurity_collisions: false,
+            alpha11: None,
+            beta11: None,
             until_stationary: false,
             target_stderr: 0.01,
             initial: Initial::Equal,
@@ -157,8 +168,38 @@ impl MdSettings {
         }
     }
 
+    /// The impurity-impurity coefficients of a mixture run whose impurities collide
+    /// (`alpha11`, `beta11`, each defaulting to the 12 value), `None` otherwise (tracer mode,
+    /// or `no_impurity_collisions`).
+    pub fn pair11(&self, problem: &ImpurityProblem) -> Option<PairCoefficients> {
+        (self.impurity_mode == ImpurityMode::Mixture && !self.no_impurity_collisions).then(|| {
+            PairCoefficients {
+                alpha: self.alpha11.unwrap_or(problem.pair12.alpha),
+                beta: self.beta11.unwrap_or(problem.pair12.beta),
+            }
+        })
+    }
+
     /// Validate ranges (errors name the flag).
     pub fn validate(&self) -> Result<()> {
+        for (flag, set) in [("alpha11", self.alpha11), ("beta11", self.beta11)] {
+            if set.is_some() && self.impurity_mode != ImpurityMode::Mixture {
+                return Err(Error::InvalidInput(format!(
+                    "--{flag} needs --impurity-mode mixture (tracers never meet each other)"
+                )));
+            }
+            if set.is_some() && self.no_impurity_collisions {
+                return Err(Error::InvalidInput(format!(
+                    "--{flag} and --no-impurity-collisions contradict each other (impurities that pass through each other have no 11 restitution)"
+                )));
+            }
+        }
+        if let Some(a) = self.alpha11 {
+            check_range("alpha11", a, 0.0, 1.0, false)?;
+        }
+        if let Some(b) = self.beta11 {
+            check_range("beta11", b, -1.0, 1.0, false)?;
+        }
         if self.no_impurity_collisions && self.impurity_mode == ImpurityMode::Tracer {
             return Err(Error::InvalidInput(
                 "--no-impurity-collisions is meaningful only with --impurity-mode mixture (tracers never collide with each other)".into(),

@@ -3,7 +3,7 @@
 
 use super::detector::{self, Homogeneity};
 use super::engine::{Engine, HOST};
-use super::report::Sample;
+use super::report::{Failure, Sample, Stopped};
 use super::{init, MdSettings};
 use crate::collision::Vec3;
 use crate::model::ImpurityProblem;
@@ -25,7 +25,7 @@ pub struct RunState {
     /// Largest |1 - s|.
     pub max_rescale: f64,
     /// Why the run stopped early.
-    pub failure: Option<String>,
+    pub failure: Option<Failure>,
 }
 
 impl RunState {
@@ -93,7 +93,9 @@ impl RunState {
         });
         // the start lattice (sample 0) is homogeneous by construction but not a fluid: skip it
         if self.failure.is_none() && self.samples.len() > 1 {
-            self.failure = homogeneity.violation(s.flow_threshold, s.density_threshold);
+            self.failure = homogeneity
+                .violation(s.flow_threshold, s.density_threshold)
+                .map(|m| Failure::new(Stopped::Instability, m));
         }
         self.rescale();
         let t3 = Instant::now();

@@ -22,7 +22,7 @@ mod predict;
 use super::calendar::Calendar;
 use super::pages;
 use crate::collision::{PairRule, Vec3};
-use crate::model::ImpurityProblem;
+use crate::model::{ImpurityProblem, PairCoefficients};
 use crate::util::prefetch::prefetch;
 use std::time::Instant;
 
@@ -198,6 +198,8 @@ fn pair_index(si: u32, sj: u32) -> usize {
 }
 impl Engine {
     /// An engine with particles placed but no events predicted; see [`Engine::predict_all`].
+    /// `pair11`: the impurity-impurity coefficients when impurities collide with each other
+    /// (mixture mode), `None` when they pass through each other.
     #[allow(clippy::too_many_arguments, clippy::needless_range_loop)]
     pub fn new(
         problem: &ImpurityProblem,
@@ -207,20 +209,18 @@ impl Engine {
         r: Vec<Vec3>,
         v: Vec<Vec3>,
         omega: Vec<Vec3>,
-        impurity_collisions: bool,
+        pair11: Option<PairCoefficients>,
         tracer: bool,
     ) -> Self {
         let n = species.len();
         let sp = [problem.host, problem.impurity];
-        let host_pair = problem.pair22;
-        let imp_pair = problem.pair12;
-        // 11 uses pair12's coefficients (task spec)
-        let coef = |a: usize, b: usize| {
-            if a == 0 && b == 0 {
-                host_pair
-            } else {
-                imp_pair
-            }
+        // pair 11 collides only when given (mixture mode with impurity collisions)
+        let impurity_collisions = pair11.is_some();
+        let pair11 = pair11.unwrap_or(problem.pair12);
+        let coef = |a: usize, b: usize| match (a, b) {
+            (0, 0) => problem.pair22,
+            (1, 1) => pair11,
+            _ => problem.pair12,
         };
         let rules = [
             [

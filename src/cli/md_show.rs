@@ -1,0 +1,200 @@
+//! What `roughgas md` shows of a report: the JSON (with provenance and the theory it is
+//! compared with) and the human table.
+
+use crate::io::format as num;
+use crate::md::{MdReport, MdSettings};
+
+/// The JSON of a report (same keys as `roughgas dsmc` plus the MD ones).
+pub fn report_json(
+    r: &MdReport,
+    problem: &crate::ImpurityProblem,
+    s: &MdSettings,
+) -> serde_json::Value {
+    let mut v = serde_json::to_value(r).unwrap_or_default();
+    if let Some(o) = v.as_object_mut() {
+        o.insert("impurity_mode".into(), s.impurity_mode.name().into());
+        o.insert("concentration".into(), s.simulated_concentration().into());
+        o.insert(
+            "provenance".into(),
+            crate::provenance::provenance("md", problem, s, Some(s.seed)),
+        );
+        o.insert("theory".into(), Comparison::of(problem, s).json());
+    }
+    v
+}
+
+/// The Maxwellian theory an MD run is compared with: the tracer theory (impurity-hcs.md) in
+/// tracer mode or without impurities, the binary-mixture theory (mixture.md) at the simulated
+/// concentration N1/(N1+N2) and the run's 11 coefficients in mixture mode.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Comparison {
+    /// What it is, for the table header and the JSON.
+    pub name: &'static str,
+    /// x1 of the mixture theory (0: the tracer limit).
+    pub concentration: f64,
+    /// theta, tau_tr, tau_rot (None: no physical HCS, or undefined).
+    pub theta: Option<f64>,
+    pub tau_tr: Option<f64>,
+    pub tau_rot: Option<f64>,
+}
+
+impl Comparison {
+    pub(super) fn of(problem: &crate::ImpurityProblem, s: &MdSettings) -> Self {
+        let x1 = s.simulated_concentration();
+        if x1 > 0.0 {
+            let pair11 = s.pair11(problem);
+            if let Ok(m) = crate::model::MixtureProblem::new(*problem, pair11, x1) {
+                let h = crate::theory::mixture::mixture_hcs(&m);
+                let b = h.physical_branch();
+                return Comparison {
+                    name: "Maxwellian mixture theory",
+                    concentration: x1,
+                    theta: b.map(|b| b.theta),
+                    tau_tr: b.map(|b| b.tau_tr),
+                    tau_rot: b.map(|b| b.tau_rot),
+                };
+            }
+        }
+        let host = crate::theory::host_hcs(problem);
+        let imp = crate::theory::impurity_hcs(problem);
+        Comparison {
+            name: "Maxwellian tracer theory",
+            concentration: 0.0,
+            theta: host.theta(),
+            tau_tr: imp.tau_tr(),
+            tau_rot: imp.tau_rot(),
+        }
+    }
+
+    /// `{"name", "concentration", "theta", "tau_tr", "tau_rot"}` (null where undefined).
+    pub(super) fn json(&self) -> serde_json::Value {
+        let f = |x: Option<f64>| x.filter(|v| v.is_finite());
+        serde_json::json!({
+            "name": self.name,
+            "concentration": self.concentration,
+            "theta": f(self.theta),
+            "tau_tr": f(self.tau_tr),
+            "tau_rot": f(self.tau_rot),
+        })
+    }
+
+    /// The header of its table column.
+    pub(super) fn header(&self) -> String {
+        if self.concentration > 0.0 {
+            format!("{} (x1 = {})", self.name, num::num(self.concentration))
+        } else {
+            self.name.into()
+        }
+    }
+}
+
+/// Print rows of cells as a table, each column as wide as its widest cell (two spaces apart).
+pub(super) fn print_table(rows: &[Vec<String>]) {
+    let cols = rows.iter().map(|r| r.len()).max().unwrap_or(0);
+    let width: Vec<usize> = (0..cols)
+        .map(|c| {
+            rows.iter()
+                .filter_map(|r| r.get(c))
+                .map(|x| x.chars().count())
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    for r in rows {
+        let mut line = String::new();
+        for (c, x) in r.iter().enumerate() {
+            if c + 1 < r.len() {
+                line.push_str(&format!("{x:<w$}  ", w = width[c]));
+            } else {
+                line.push_str(x);
+            }
+        }
+        println!("{line}");
+    }
+}
+
+/// The names of the three ratios in the tables.
+pub(super) const RATIO_NAMES: [&str; 3] = [
+    "theta = T2rot/T2tr",
+    "tau_tr = T1tr/T2tr",
+    "tau_rot = T1rot/T2rot",
+];
+
+pub(super) fn fmt_est(e: &crate::observe::Estimate) -> String {
+    let flag = if e.stationary || !e.mean.is_finite() {
+        ""
+    } else {
+        "  (NOT STATIONARY)"
+    };
+    format!("{}{flag}", num::pm(e.mean, e.stderr))
+}
+
+fn fmt_opt(x: Option<f64>, digits: usize) -> String {
+    x.filter(|v| v.is_finite())
+        .map_or("n/a".into(), |v| num::sig(v, digits))
+}
+
+pub(super) fn print_human(problem: &crate::ImpurityProblem, s: &MdSettings, r: &MdReport) {
+    println!(
+        "MD ({} impurities): N2 = {}, N1 = {}, packing = {}, box = {}, {}^3 cells",
+        s.impurity_mode.name(),
+        r.hosts,
+        r.impurities,
+        num::num(r.packing),
+        num::sig(r.box_length, 4),
+        r.cells_per_side
+    );
+    let th = Comparison::of(problem, s);
+    let mut rows = vec![vec![
+        "quantity".to_string(),
+        "MD (mean +- stderr)".into(),
+        th.header(),
+    ]];
+    for (name, e, t) in RATIO_NAMES
+        .into_iter()
+        .zip([&r.theta, &r.tau_tr, &r.tau_rot])
+        .zip([th.theta, th.tau_tr, th.tau_rot])
+        .map(|((n, e), t)| (n, e, t))
+    {
+        rows.push(vec![name.into(), fmt_est(e), num::or_na(t)]);
+    }
+    print_table(&rows);
+    println!(
+        "collisions {} ({} per host particle), events {}, crossings {}, {} collisions/s, {} s",
+        r.collisions,
+        num::sig(r.collisions_per_particle, 6),
+        r.events,
+        r.crossings,
+        num::sig(r.collisions_per_second, 3),
+        num::sig(r.wall_seconds, 3)
+    );
+    println!(
+        "homogeneous: {} (max flow fraction {}, max density variance/mean {})",
+        r.homogeneous,
+        fmt_opt(r.instability.flow_fraction_max, 4),
+        fmt_opt(r.instability.density_ratio_max, 3)
+    );
+    if let Some(w) = &r.instability.warning {
+        println!("warning: {w}");
+    }
+    if r.stationary {
+        println!("stationary: yes");
+    } else {
+        println!("stationary: NO");
+        let ratios = [
+            ("theta", &r.theta),
+            ("tau_tr", &r.tau_tr),
+            ("tau_rot", &r.tau_rot),
+        ];
+        // without impurities only theta is reported (tau_* are n/a, not a reason)
+        let reported = if r.impurities > 0 { 3 } else { 1 };
+        for (name, e) in ratios.into_iter().take(reported) {
+            if let Some(why) = &e.reason {
+                println!("  {name}: {why}");
+            }
+        }
+        if !r.homogeneous {
+            println!("  the gas did not stay homogeneous");
+        }
+    }
+}
