@@ -72,6 +72,7 @@ pub fn run(args: &MdArgs) -> Result<()> {
         keep_series: args.series.is_some(),
         checkpoint,
         resume: args.resume.clone(),
+        progress: None,
     };
     let report = md::simulate(&problem, &settings, &opts)?;
     let json = report_json(&report, &problem, &settings);

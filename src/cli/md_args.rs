@@ -33,6 +33,12 @@ pub struct MdArgs {
     /// Seed of the start configuration. Default 1.
     #[arg(long, value_parser = crate::cli::whole_number::<u64>, allow_negative_numbers = true)]
     pub seed: Option<u64>,
+    /// Independent replicas, run in parallel and pooled (as DSMC's: one stationarity verdict,
+    /// Student-t error of the replica means); replica r of R >= 2 is seeded like a DSMC
+    /// replica and equals a single run with that seed. Not with --until-stationary,
+    /// --checkpoint, --resume, --series. Default 1.
+    #[arg(long, value_parser = crate::cli::whole_number::<usize>, allow_negative_numbers = true)]
+    pub replicas: Option<usize>,
     /// How impurities act: `tracer` (default; an impurity-host collision changes only the
     /// impurity, hosts never feel impurities, impurities never meet each other: the tracer limit
     /// of the theory and DSMC) or `mixture` (every collision two-sided: a finite concentration).
@@ -108,6 +114,9 @@ impl MdArgs {
         }
         if let Some(x) = self.seed {
             s.seed = x;
+        }
+        if let Some(x) = self.replicas {
+            s.replicas = x;
         }
         if let Some(x) = self.impurity_mode {
             s.impurity_mode = x;

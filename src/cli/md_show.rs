@@ -47,7 +47,7 @@ impl Comparison {
                 let h = crate::theory::mixture::mixture_hcs(&m);
                 let b = h.physical_branch();
                 return Comparison {
-                    name: "Maxwellian mixture theory",
+                    name: "Maxwellian theory (mixture)",
                     concentration: x1,
                     theta: b.map(|b| b.theta),
                     tau_tr: b.map(|b| b.tau_tr),
@@ -58,7 +58,7 @@ impl Comparison {
         let host = crate::theory::host_hcs(problem);
         let imp = crate::theory::impurity_hcs(problem);
         Comparison {
-            name: "Maxwellian tracer theory",
+            name: "Maxwellian theory (tracer)",
             concentration: 0.0,
             theta: host.theta(),
             tau_tr: imp.tau_tr(),
@@ -81,7 +81,7 @@ impl Comparison {
     /// The header of its table column.
     pub(super) fn header(&self) -> String {
         if self.concentration > 0.0 {
-            format!("{} (x1 = {})", self.name, num::num(self.concentration))
+            format!("{} at x1 = {}", self.name, num::num(self.concentration))
         } else {
             self.name.into()
         }

@@ -2,7 +2,8 @@
 //! (derivations/md.md §9.7, eq. 9.7).
 
 use super::md_args::MdArgs;
-use super::md_show::{fmt_est, report_json};
+use super::md_show::{fmt_est, print_table, report_json, Comparison, RATIO_NAMES};
+use crate::io::format as num;
 use crate::md::{self, extrapolate::to_zero_packing, ImpurityMode, MdSettings, RunOptions};
 use crate::{Error, ImpurityProblem, Result};
 use serde_json::json;
@@ -38,8 +39,10 @@ pub(super) fn run(
             )));
         }
     }
-    let opts = RunOptions {
+    let group = indicatif::MultiProgress::new();
+    let opts = |packing: f64| RunOptions {
         quiet: args.quiet || args.json,
+        progress: Some((group.clone(), format!("md phi={packing}"))),
         ..Default::default()
     };
     let at = |packing: f64| {
@@ -49,101 +52,63 @@ pub(super) fn run(
                 packing,
                 ..settings.clone()
             },
-            &opts,
+            &opts(packing),
         )
     };
-    let a = at(high)?;
-    let b = if a.interrupted || a.failure.is_some() {
-        None
-    } else {
-        Some(at(low)?)
+    // the two packings are independent trajectories: run them side by side (md.md §9.7)
+    let (a, b) = rayon::join(|| at(high), || at(low));
+    let (a, b) = (a?, b?);
+    let low_settings = MdSettings {
+        packing: low,
+        ..settings.clone()
     };
-    let Some(b) = b else {
-        // the first run did not finish: report it alone, without an extrapolation
-        if args.json {
-            let v = report_json(&a, problem, settings);
-            println!("{}", serde_json::to_string_pretty(&json!({"runs": [v]}))?);
-        } else {
-            println!(
-                "tracer MD at packing {high} did not finish: no run at {low}, no extrapolation"
-            );
-            for (name, x) in [
-                ("theta = T2rot/T2tr", &a.theta),
-                ("tau_tr = T1tr/T2tr", &a.tau_tr),
-                ("tau_rot = T1rot/T2rot", &a.tau_rot),
-            ] {
-                println!("{name:<24} {}", fmt_est(x));
-            }
-        }
-        if a.interrupted {
-            eprintln!("roughgas: interrupted: results so far (\"interrupted\": true)");
-        }
-        return match &a.failure {
-            Some(f) => Err(Error::Simulation(f.clone())),
-            None => Ok(()),
-        };
-    };
-    let z = |x: &crate::observe::Estimate, y: &crate::observe::Estimate| {
-        to_zero_packing(x, high, y, low)
-    };
-    let (theta, tau_tr, tau_rot) = (
-        z(&a.theta, &b.theta),
-        z(&a.tau_tr, &b.tau_tr),
-        z(&a.tau_rot, &b.tau_rot),
+    let low_text = low.to_string();
+    let prov = crate::provenance::provenance_with_args(
+        "md",
+        problem,
+        settings,
+        Some(settings.seed),
+        &["--zero-density", &low_text, "--json"],
     );
-    let stationary = theta.stationary && tau_tr.stationary && tau_rot.stationary;
-    if args.json {
-        let low_settings = MdSettings {
-            packing: low,
-            ..settings.clone()
-        };
-        let mut runs = [
-            report_json(&a, problem, settings),
-            report_json(&b, problem, &low_settings),
-        ];
-        for r in runs.iter_mut() {
-            if let Some(o) = r.as_object_mut() {
-                o.remove("series");
-            }
+    let complete = |r: &md::MdReport| !r.interrupted && r.failure.is_none();
+    let mut runs = [
+        report_json(&a, problem, settings),
+        report_json(&b, problem, &low_settings),
+    ];
+    for r in runs.iter_mut() {
+        if let Some(o) = r.as_object_mut() {
+            o.remove("series");
         }
-        let v = json!({
-            "zero_density": {
+    }
+    let theory = Comparison::of(problem, settings);
+    let extrapolated = (complete(&a) && complete(&b)).then(|| {
+        let z = |x: &crate::observe::Estimate, y: &crate::observe::Estimate| {
+            to_zero_packing(x, high, y, low)
+        };
+        [
+            z(&a.theta, &b.theta),
+            z(&a.tau_tr, &b.tau_tr),
+            z(&a.tau_rot, &b.tau_rot),
+        ]
+    });
+    if args.json {
+        let zero = extrapolated.as_ref().map(|[theta, tau_tr, tau_rot]| {
+            json!({
                 "packings": [high, low],
                 "theta": theta, "tau_tr": tau_tr, "tau_rot": tau_rot,
-                "stationary": stationary,
+                "stationary": theta.stationary && tau_tr.stationary && tau_rot.stationary,
                 "method": "linear extrapolation in the packing to 0 (md.md eq. 9.7)",
-            },
+            })
+        });
+        let v = json!({
+            "zero_density": zero,
+            "theory": theory.json(),
             "runs": runs,
+            "provenance": prov,
         });
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
-        println!(
-            "tracer MD at packings {high} and {low}, extrapolated to zero density (md.md eq. 9.7)"
-        );
-        let row = |name: &str, x: String, y: String, w: String| {
-            println!("{name:<24} {x:<30} {y:<30} {w}")
-        };
-        row(
-            "quantity",
-            format!("packing {high}"),
-            format!("packing {low}"),
-            "packing -> 0".into(),
-        );
-        for (name, x, y, w) in [
-            ("theta = T2rot/T2tr", &a.theta, &b.theta, &theta),
-            ("tau_tr = T1tr/T2tr", &a.tau_tr, &b.tau_tr, &tau_tr),
-            ("tau_rot = T1rot/T2rot", &a.tau_rot, &b.tau_rot, &tau_rot),
-        ] {
-            row(name, fmt_est(x), fmt_est(y), fmt_est(w));
-        }
-        println!(
-            "collisions per particle {:.0} and {:.0}; {:.1} s and {:.1} s; stationary: {}",
-            a.collisions_per_particle,
-            b.collisions_per_particle,
-            a.wall_seconds,
-            b.wall_seconds,
-            if stationary { "yes" } else { "NO" }
-        );
+        print_human(&a, &b, extrapolated.as_ref(), &theory, (high, low));
     }
     if a.interrupted || b.interrupted {
         eprintln!("roughgas: interrupted: results so far (\"interrupted\": true)");
@@ -151,5 +116,60 @@ pub(super) fn run(
     match (&a.failure, &b.failure) {
         (Some(f), _) | (_, Some(f)) => Err(Error::Simulation(f.clone())),
         _ => Ok(()),
+    }
+}
+
+/// The table: both packings, the extrapolation (when both runs finished) and the tracer
+/// theory it is compared with.
+fn print_human(
+    a: &md::MdReport,
+    b: &md::MdReport,
+    zero: Option<&[crate::observe::Estimate; 3]>,
+    theory: &Comparison,
+    (high, low): (f64, f64),
+) {
+    match zero {
+        Some(_) => println!(
+            "tracer MD at packings {high} and {low}, extrapolated to zero density (md.md eq. 9.7)"
+        ),
+        None => println!(
+            "tracer MD at packings {high} and {low}: a run did not finish, no extrapolation"
+        ),
+    }
+    let mut rows = vec![vec![
+        "quantity".to_string(),
+        format!("packing {high}"),
+        format!("packing {low}"),
+        "packing -> 0".into(),
+        theory.header(),
+    ]];
+    let zs: [Option<&crate::observe::Estimate>; 3] = match zero {
+        Some(z) => [Some(&z[0]), Some(&z[1]), Some(&z[2])],
+        None => [None; 3],
+    };
+    for (k, name) in RATIO_NAMES.into_iter().enumerate() {
+        let pick = |r: &md::MdReport| [&r.theta, &r.tau_tr, &r.tau_rot][k].clone();
+        rows.push(vec![
+            name.into(),
+            fmt_est(&pick(a)),
+            fmt_est(&pick(b)),
+            zs[k].map_or("n/a".into(), fmt_est),
+            num::or_na([theory.theta, theory.tau_tr, theory.tau_rot][k]),
+        ]);
+    }
+    print_table(&rows);
+    let stationary = zero.is_some_and(|z| z.iter().all(|e| e.stationary));
+    println!(
+        "collisions per particle {:.0} and {:.0}; {:.1} s and {:.1} s (side by side); stationary: {}",
+        a.collisions_per_particle,
+        b.collisions_per_particle,
+        a.wall_seconds,
+        b.wall_seconds,
+        if stationary { "yes" } else { "NO" }
+    );
+    for (p, r) in [(high, a), (low, b)] {
+        if let Some(f) = &r.failure {
+            println!("packing {p} stopped early ({}): {f}", r.stopped.name());
+        }
     }
 }

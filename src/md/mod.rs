@@ -20,6 +20,7 @@ mod engine_tests;
 pub mod extrapolate;
 pub mod init;
 mod pages;
+mod pool;
 mod report;
 pub mod run;
 mod settings;

@@ -30,6 +30,21 @@ pub enum Stopped {
     AtRest,
 }
 
+impl Stopped {
+    /// The name in the JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stopped::Stationary => "stationary",
+            Stopped::Cap => "cap",
+            Stopped::Interrupted => "interrupted",
+            Stopped::Collapse => "collapse",
+            Stopped::Instability => "instability",
+            Stopped::Stalled => "stalled",
+            Stopped::AtRest => "at_rest",
+        }
+    }
+}
+
 /// What stopped a run early: the kind (the report's `stopped`) and the message (`failure`).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Failure {
@@ -78,6 +93,9 @@ pub struct RunOptions {
     pub checkpoint: Option<(PathBuf, f64)>,
     /// Continue the trajectory stored in this checkpoint.
     pub resume: Option<PathBuf>,
+    /// Show the progress bar in this group (runs side by side, e.g. `--zero-density`'s two
+    /// packings), prefixed with `label`.
+    pub progress: Option<(indicatif::MultiProgress, String)>,
 }
 
 /// One sample of the run.
@@ -167,6 +185,9 @@ pub struct MdReport {
     pub hosts: usize,
     /// N1.
     pub impurities: usize,
+    /// Independent replicas pooled (md.md §6.1): counts and timings are their sums, the
+    /// collision rate is per core (all collisions over all replicas' event-loop seconds).
+    pub replicas: usize,
     /// False when the instability detector fired (the averages are then marked not stationary).
     pub homogeneous: bool,
     /// Homogeneity measures.

@@ -141,23 +141,8 @@ fn converged(st: &RunState, s: &MdSettings) -> bool {
 /// The observer's verdict on one MD series sampled every `sample_every` collisions per
 /// particle, so relaxation and correlation times come out in collisions per particle
 /// (observables.md §2).
-fn analyze_series(x: &[f64], s: &MdSettings) -> Estimate {
+pub(super) fn analyze_series(x: &[f64], s: &MdSettings) -> Estimate {
     analyze_replicas(&[x], s.sample_every)
-}
-
-fn no_impurities() -> Estimate {
-    Estimate::missing("no impurities")
-}
-
-fn spoil(mut e: Estimate, why: &Option<Failure>) -> Estimate {
-    if let Some(w) = why {
-        e.stationary = false;
-        e.reason = Some(format!(
-            "run stopped early, averages not valid: {}",
-            w.message
-        ));
-    }
-    e
 }
 
 /// How the stretch of events up to one sample ended.
@@ -206,16 +191,16 @@ fn run_stops(
 
 /// What the sampling loop did.
 #[derive(Default)]
-struct LoopEnd {
-    interrupted: bool,
-    reached_stationary: bool,
+pub(super) struct LoopEnd {
+    pub(super) interrupted: bool,
+    pub(super) reached_stationary: bool,
     /// Wall seconds and collisions inside the event loop (the collision rate).
-    loop_seconds: f64,
-    loop_collisions: u64,
+    pub(super) loop_seconds: f64,
+    pub(super) loop_collisions: u64,
 }
 
 impl LoopEnd {
-    fn stopped(&self) -> Stopped {
+    pub(super) fn stopped(&self) -> Stopped {
         if self.interrupted {
             Stopped::Interrupted
         } else if self.reached_stationary {
@@ -236,7 +221,11 @@ fn sample_loop(
     counters: &mut Counters,
 ) -> Result<LoopEnd> {
     let last = last_sample(s);
-    let pb = crate::io::progress_bar(last, "md", opts.quiet);
+    let label = opts.progress.as_ref().map_or("md", |(_, l)| l.as_str());
+    let mut pb = crate::io::progress_bar(last, label, opts.quiet);
+    if let (Some((group, _)), false) = (&opts.progress, pb.is_hidden()) {
+        pb = group.add(pb);
+    }
     let mut k = st.samples.len() as u64; // index of the next sample
     pb.set_position(k.saturating_sub(1).min(last));
     let mut last_ckpt = Instant::now();
@@ -303,14 +292,19 @@ fn add_stage_timings(st: &RunState, loop_seconds: f64, counters: &mut Counters) 
     }
 }
 
-/// Run event-driven MD of the impurity problem (derivations/md.md).
-pub fn simulate(
+/// One finished (or stopped) trajectory: its state, how its loop ended, where its time went.
+pub(super) struct Trajectory {
+    pub(super) state: RunState,
+    pub(super) end: LoopEnd,
+    pub(super) counters: Counters,
+}
+
+/// Run one trajectory of `settings` (its own seed; a fresh start or `opts.resume`).
+fn trajectory(
     problem: &ImpurityProblem,
     settings: &MdSettings,
     opts: &RunOptions,
-) -> Result<MdReport> {
-    settings.validate()?;
-    let wall = Instant::now();
+) -> Result<Trajectory> {
     let mut counters = Counters::default();
     let mut st = match &opts.resume {
         Some(path) => counters.time("checkpoint", || checkpoint::load(path, problem, settings))?,
@@ -324,139 +318,63 @@ pub fn simulate(
     }
     counters.add("events", end.loop_seconds);
     add_stage_timings(&st, end.loop_seconds, &mut counters);
-    Ok(report(
-        &st,
-        settings,
+    Ok(Trajectory {
+        state: st,
+        end,
         counters,
+    })
+}
+
+/// The settings of replica `r` of `settings` (md.md §6.1): one replica runs with the run's
+/// seed itself; of two or more, replica `r` runs with `replica_seed(seed, r)` as DSMC's do
+/// (dsmc.md eq. 4.1), so it equals a single run with that seed.
+pub fn replica_settings(settings: &MdSettings, r: usize) -> MdSettings {
+    let seed = if settings.replicas > 1 {
+        crate::util::seed::replica_seed(settings.seed, r)
+    } else {
+        settings.seed
+    };
+    MdSettings {
+        seed,
+        replicas: 1,
+        ..settings.clone()
+    }
+}
+
+/// Run event-driven MD of the impurity problem (derivations/md.md): `settings.replicas`
+/// independent trajectories in parallel (rayon), pooled into one report (md.md §6.1).
+pub fn simulate(
+    problem: &ImpurityProblem,
+    settings: &MdSettings,
+    opts: &RunOptions,
+) -> Result<MdReport> {
+    settings.validate()?;
+    let wall = Instant::now();
+    let runs: Vec<Trajectory> = if settings.replicas <= 1 {
+        vec![trajectory(problem, settings, opts)?]
+    } else {
+        if opts.checkpoint.is_some() || opts.resume.is_some() || opts.keep_series {
+            return Err(crate::Error::InvalidInput(
+                "--replicas above 1 does not take --checkpoint, --resume or --series (each replica is its own trajectory; run one replica per seed for those)".into(),
+            ));
+        }
+        use rayon::prelude::*;
+        (0..settings.replicas)
+            .into_par_iter()
+            .map(|r| {
+                // one progress bar: replica 0's
+                let o = RunOptions {
+                    quiet: opts.quiet || r > 0,
+                    ..opts.clone()
+                };
+                trajectory(problem, &replica_settings(settings, r), &o)
+            })
+            .collect::<Result<Vec<_>>>()?
+    };
+    Ok(super::pool::report(
+        &runs,
+        settings,
         wall.elapsed().as_secs_f64(),
-        &end,
         opts.keep_series,
     ))
-}
-
-/// The ratio estimates and cumulants of the sampled series (spoiled by a failure).
-fn estimates(st: &RunState, s: &MdSettings) -> (Estimate, Estimate, Estimate, SpeciesCumulants) {
-    let obs: Vec<&Observation> = st.samples.iter().map(|x| &x.observation).collect();
-    let series =
-        |f: &dyn Fn(&Observation) -> f64| -> Vec<f64> { obs.iter().map(|o| f(o)).collect() };
-    let fail = &st.failure;
-    let host = |f: &dyn Fn(&Observation) -> f64| spoil(analyze_series(&series(f), s), fail);
-    let est = |f: &dyn Fn(&Observation) -> f64| {
-        if s.impurities > 0 {
-            host(f)
-        } else {
-            no_impurities()
-        }
-    };
-    let cumulants = SpeciesCumulants {
-        host: CumulantEstimates {
-            a20: host(&|o| o.host.cumulants.a20),
-            a02: host(&|o| o.host.cumulants.a02),
-            a11: host(&|o| o.host.cumulants.a11),
-            b: host(&|o| o.host.cumulants.b),
-        },
-        impurity: CumulantEstimates {
-            a20: est(&|o| o.impurity.cumulants.a20),
-            a02: est(&|o| o.impurity.cumulants.a02),
-            a11: est(&|o| o.impurity.cumulants.a11),
-            b: est(&|o| o.impurity.cumulants.b),
-        },
-    };
-    (
-        host(&|o| o.theta()),
-        est(&|o| o.tau_tr()),
-        est(&|o| o.tau_rot()),
-        cumulants,
-    )
-}
-
-/// Whether every fluid sample passed the homogeneity test, and the detector's summary.
-fn instability(st: &RunState, s: &MdSettings) -> (bool, Instability) {
-    let fluid = || st.samples.iter().skip(1);
-    let homogeneous = !fluid().any(|x| {
-        x.homogeneity
-            .violation(s.flow_threshold, s.density_threshold)
-            .is_some()
-    });
-    let last = st.samples.last().map(|x| x.homogeneity).unwrap_or_default();
-    let summary = Instability {
-        flow_fraction_max: fluid()
-            .map(|x| x.homogeneity.flow_fraction)
-            .reduce(f64::max),
-        density_ratio_max: fluid()
-            .map(|x| x.homogeneity.density_ratio)
-            .reduce(f64::max),
-        limits: last.limits(s.flow_threshold, s.density_threshold),
-        bins_per_side: last.bins_per_side,
-        warning: (last.bins_per_side <= 2).then(|| {
-            format!(
-                "only {} coarse bins per side (fewer than 1728 = 64 x 3^3 fluid particles, md.md eq. 5.1): the instability detector cannot tell a homogeneous gas from a flow; use more --hosts",
-                last.bins_per_side
-            )
-        }),
-    };
-    (homogeneous, summary)
-}
-
-fn report(
-    st: &RunState,
-    s: &MdSettings,
-    timings: Counters,
-    wall: f64,
-    end: &LoopEnd,
-    keep_series: bool,
-) -> MdReport {
-    let (theta, tau_tr, tau_rot, cumulants) = estimates(st, s);
-    let (homogeneous, instability) = instability(st, s);
-    let e = &st.engine;
-    let stopped = st.failure.as_ref().map_or(end.stopped(), |f| f.kind);
-    // a run told to last until stationary that hit its cap is not stationary (issue 11 item 2)
-    let capped = s.until_stationary && stopped != Stopped::Stationary;
-    let stationary = !capped
-        && theta.stationary
-        && (s.impurities == 0 || (tau_tr.stationary && tau_rot.stationary))
-        && homogeneous
-        && st.failure.is_none();
-    MdReport {
-        tau_tr,
-        tau_rot,
-        theta,
-        stationary,
-        collisions: e.collisions(),
-        collisions_by_pair: PairCounts {
-            n22: e.counts.collisions[0],
-            n12: e.counts.collisions[1],
-            n11: e.counts.collisions[2],
-            host_feedback: e.counts.host_feedback,
-            squeeze_passes: e.counts.squeezed,
-        },
-        collisions_per_particle: e.n22() as f64 / (s.hosts as f64 / 2.0),
-        events: e.counts.events,
-        crossings: e.counts.crossings,
-        stale_events: e.counts.stale,
-        wall_seconds: wall,
-        collisions_per_second: if end.loop_seconds > 0.0 {
-            end.loop_collisions as f64 / end.loop_seconds
-        } else {
-            0.0
-        },
-        cumulants,
-        packing: s.packing,
-        box_length: e.l,
-        cells_per_side: e.m,
-        hosts: s.hosts,
-        impurities: s.impurities,
-        homogeneous,
-        instability,
-        failure: st.failure.as_ref().map(|f| f.message.clone()),
-        max_rescale: st.max_rescale,
-        timings,
-        interrupted: end.interrupted,
-        stopped,
-        series: if keep_series {
-            st.samples.clone()
-        } else {
-            Vec::new()
-        },
-    }
 }

@@ -52,6 +52,9 @@ pub struct MdSettings {
     pub collisions_per_particle: f64,
     /// Run seed.
     pub seed: u64,
+    /// Independent replicas run in parallel and pooled (md.md §6.1); >= 2 seeds replica `r`
+    /// with `replica_seed(seed, r)`.
+    pub replicas: usize,
     /// Tracer limit (default) or finite-concentration mixture (md.md §9).
     pub impurity_mode: ImpurityMode,
     /// Mixture mode only: number fraction x1 = N1/(N1+N2) in (0, 1); N1 is derived from the
@@ -101,6 +104,7 @@ impl Default for MdSettings {
             packing: 0.02,
             collisions_per_particle: 200.0,
             seed: 1,
+            replicas: 1,
             impurity_mode: ImpurityMode::Tracer,
             concentration: None,
             no_impurity_collisions: false,
@@ -122,6 +126,9 @@ impl Default for MdSettings {
 /// Fewest hosts of an MD run (md.md §5): with 2 hosts the run printed `homogeneous: true` at a
 /// flow fraction of 0.13 (issue 14).
 pub const MIN_HOSTS: usize = 100;
+
+/// Most replicas of one MD run.
+pub const MAX_REPLICAS: usize = 1024;
 
 /// Most impurities per host (md.md §9.4).
 pub const MAX_IMPURITIES_PER_HOST: usize = 10;
@@ -219,6 +226,19 @@ impl MdSettings {
                         .into(),
                 ));
             }
+        }
+        if !(1..=MAX_REPLICAS).contains(&self.replicas) {
+            return Err(Error::invalid(
+                "replicas",
+                self.replicas,
+                format!("an integer in [1, {MAX_REPLICAS}]"),
+            ));
+        }
+        if self.replicas > 1 && self.until_stationary {
+            return Err(Error::InvalidInput(
+                "--until-stationary runs one trajectory: give --replicas 1 (or leave it out)"
+                    .into(),
+            ));
         }
         if self.hosts < MIN_HOSTS {
             return Err(Error::invalid(
