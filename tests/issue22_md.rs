@@ -125,7 +125,11 @@ fn replicas_flag_scene_key_and_refusals() {
     let mut a = common.to_vec();
     a.extend(["--replicas", "2"]);
     let out = md_cmd(&a);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["replicas"], 2);
     assert_eq!(v["theta"]["replicas"], 2);
@@ -142,8 +146,14 @@ fn replicas_flag_scene_key_and_refusals() {
     std::fs::remove_dir_all(&dir).ok();
     for (extra, needle) in [
         (vec!["--replicas", "0"], "replicas"),
-        (vec!["--replicas", "2", "--until-stationary"], "--until-stationary"),
-        (vec!["--replicas", "2", "--series", "/tmp/x_issue22.csv"], "--series"),
+        (
+            vec!["--replicas", "2", "--until-stationary"],
+            "--until-stationary",
+        ),
+        (
+            vec!["--replicas", "2", "--series", "/tmp/x_issue22.csv"],
+            "--series",
+        ),
     ] {
         let mut a = common.to_vec();
         a.extend(extra.iter());

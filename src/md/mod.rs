@@ -8,6 +8,8 @@
 //! * [`calendar`]: tournament tree with one pending event per particle (§4).
 //! * [`detector`]: flow-field energy and density fluctuations; collapse guard (§5).
 //! * [`run`]: sampling through `crate::observe`, rescaling, interruption ([`simulate`], §4, §6).
+//! * `pool`: from the trajectories (one, or replicas run in parallel) to the report, pooled
+//!   through `observe::analyze_replicas` (§6.1); why a run stopped (§5.1).
 //! * [`checkpoint`]: bit-identical resume (§6).
 //! * [`extrapolate`]: tracer estimates at two packings extrapolated to phi -> 0 (§9.7).
 
