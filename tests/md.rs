@@ -182,6 +182,7 @@ fn checkpoint_resume_is_bit_identical() {
         keep_series: true,
         checkpoint: Some((ck.to_path_buf(), 1e9)),
         resume: resume.map(|r| r.to_path_buf()),
+        ..Default::default()
     };
     let straight = md::simulate(&p, &s2, &o(&full, None)).unwrap();
     let first = md::simulate(&p, &s1, &o(&half, None)).unwrap();

@@ -41,6 +41,7 @@ fn interruption_mid_interval_checkpoints_and_resumes_bit_identically() {
         keep_series: true,
         checkpoint: Some((ck.clone(), 1e9)),
         resume: resume.then(|| ck.clone()),
+        ..Default::default()
     };
     let first = md::simulate(&p, &long, &with_ck(false)).unwrap();
     stopper.join().unwrap();

@@ -96,6 +96,7 @@ fn tracer_checkpoint_resume_is_bit_identical() {
         keep_series: true,
         checkpoint: Some((ck.to_path_buf(), 1e9)),
         resume: resume.then(|| ck.to_path_buf()),
+        ..Default::default()
     };
     let straight = md::simulate(&p, &s2, &o(&full, false)).unwrap();
     md::simulate(&p, &s1, &o(&half, false)).unwrap();
