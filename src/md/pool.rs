@@ -5,11 +5,39 @@
 //! the run length is the shortest replica's.
 
 use super::report::*;
-use super::run::{LoopEnd, Trajectory};
 use super::state::RunState;
 use super::MdSettings;
 use crate::counters::Counters;
 use crate::observe::{analyze_replicas, Estimate, Observation};
+
+/// What the sampling loop did.
+#[derive(Default)]
+pub(super) struct LoopEnd {
+    pub(super) interrupted: bool,
+    pub(super) reached_stationary: bool,
+    /// Wall seconds and collisions inside the event loop (the collision rate).
+    pub(super) loop_seconds: f64,
+    pub(super) loop_collisions: u64,
+}
+
+impl LoopEnd {
+    pub(super) fn stopped(&self) -> Stopped {
+        if self.interrupted {
+            Stopped::Interrupted
+        } else if self.reached_stationary {
+            Stopped::Stationary
+        } else {
+            Stopped::Cap
+        }
+    }
+}
+
+/// One finished (or stopped) trajectory: its state, how its loop ended, where its time went.
+pub(super) struct Trajectory {
+    pub(super) state: RunState,
+    pub(super) end: LoopEnd,
+    pub(super) counters: Counters,
+}
 
 fn no_impurities() -> Estimate {
     Estimate::missing("no impurities")

@@ -1,6 +1,7 @@
 //! The driver: events up to each sampling point, then measure (same observer as DSMC), test
 //! homogeneity, rescale (derivations/md.md §4-§6), poll interruption, write checkpoints.
 
+use super::pool::{LoopEnd, Trajectory};
 use super::report::*;
 use super::state::RunState;
 use super::{checkpoint, MdSettings};
@@ -189,28 +190,6 @@ fn run_stops(
     Stretch::Reached
 }
 
-/// What the sampling loop did.
-#[derive(Default)]
-pub(super) struct LoopEnd {
-    pub(super) interrupted: bool,
-    pub(super) reached_stationary: bool,
-    /// Wall seconds and collisions inside the event loop (the collision rate).
-    pub(super) loop_seconds: f64,
-    pub(super) loop_collisions: u64,
-}
-
-impl LoopEnd {
-    pub(super) fn stopped(&self) -> Stopped {
-        if self.interrupted {
-            Stopped::Interrupted
-        } else if self.reached_stationary {
-            Stopped::Stationary
-        } else {
-            Stopped::Cap
-        }
-    }
-}
-
 /// Samples until the last (or stationary, interrupted, failed): events to each sample,
 /// measure, the until-stationary check, periodic checkpoints (md.md §4-§6).
 fn sample_loop(
@@ -290,13 +269,6 @@ fn add_stage_timings(st: &RunState, loop_seconds: f64, counters: &mut Counters) 
         counters.add("events:collide", stage.collide * f);
         counters.add("events:cells", stage.cells * f);
     }
-}
-
-/// One finished (or stopped) trajectory: its state, how its loop ended, where its time went.
-pub(super) struct Trajectory {
-    pub(super) state: RunState,
-    pub(super) end: LoopEnd,
-    pub(super) counters: Counters,
 }
 
 /// Run one trajectory of `settings` (its own seed; a fresh start or `opts.resume`).
