@@ -7,16 +7,79 @@ use crate::observe::{Estimate, Observation};
 use serde::Serialize;
 use std::path::PathBuf;
 
-/// Why a run ended.
+/// Why a run ended (the JSON's `"stopped"`, md.md §5.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
+#[serde(rename_all = "snake_case")]
 pub enum Stopped {
     /// Every ratio stationary within the target error (`--until-stationary`).
     Stationary,
-    /// Ran its full length (the cap), or stopped by a failure.
+    /// Ran its full length (the cap).
     Cap,
     /// Stopped by a signal.
     Interrupted,
+    /// Stopped early by the inelastic-collapse guard (eq. 5.5) or an unresolved tracer squeeze
+    /// (eq. 9.6).
+    Collapse,
+    /// Stopped early by the instability detector: a shear/vortex flow or clustering (eqs.
+    /// 5.2-5.4).
+    Instability,
+    /// Stopped early by the stall guard: far more events per host collision than the density
+    /// and cell size allow (eq. 4.5).
+    Stalled,
+    /// Stopped early: no event pending (every particle at rest).
+    AtRest,
+}
+
+impl Stopped {
+    /// The name in the JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stopped::Stationary => "stationary",
+            Stopped::Cap => "cap",
+            Stopped::Interrupted => "interrupted",
+            Stopped::Collapse => "collapse",
+            Stopped::Instability => "instability",
+            Stopped::Stalled => "stalled",
+            Stopped::AtRest => "at_rest",
+        }
+    }
+}
+
+/// What stopped a run early: the kind (the report's `stopped`) and the message (`failure`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Failure {
+    /// Which guard fired; one of the early-stop kinds of [`Stopped`].
+    pub kind: Stopped,
+    /// What it saw.
+    pub message: String,
+}
+
+impl Failure {
+    /// A failure of `kind` (an early-stop kind of [`Stopped`]).
+    pub fn new(kind: Stopped, message: impl Into<String>) -> Self {
+        Failure {
+            kind,
+            message: message.into(),
+        }
+    }
+
+    /// The failure a checkpoint's stored message describes: the checkpoint holds the message
+    /// only (md.md §6), and each guard's message begins with its own words (the instability
+    /// detector's `shear/vortex instability` / `clustering instability`, the collapse guards'
+    /// `inelastic collapse` / `tracer squeeze`, the stall guard's `stalled`).
+    pub fn from_message(message: String) -> Self {
+        let starts = |p: &str| message.starts_with(p);
+        let kind = if starts("inelastic collapse") || starts("tracer squeeze") {
+            Stopped::Collapse
+        } else if starts("shear/vortex instability") || starts("clustering instability") {
+            Stopped::Instability
+        } else if starts("stalled") {
+            Stopped::Stalled
+        } else {
+            Stopped::AtRest
+        };
+        Failure { kind, message }
+    }
 }
 
 /// How to run [`super::simulate`].
@@ -30,6 +93,9 @@ pub struct RunOptions {
     pub checkpoint: Option<(PathBuf, f64)>,
     /// Continue the trajectory stored in this checkpoint.
     pub resume: Option<PathBuf>,
+    /// Show the progress bar in this group (runs side by side, e.g. `--zero-density`'s two
+    /// packings), prefixed with `label`.
+    pub progress: Option<(indicatif::MultiProgress, String)>,
 }
 
 /// One sample of the run.
@@ -119,6 +185,9 @@ pub struct MdReport {
     pub hosts: usize,
     /// N1.
     pub impurities: usize,
+    /// Independent replicas pooled (md.md §6.1): counts and timings are their sums, the
+    /// collision rate is per core (all collisions over all replicas' event-loop seconds).
+    pub replicas: usize,
     /// False when the instability detector fired (the averages are then marked not stationary).
     pub homogeneous: bool,
     /// Homogeneity measures.
@@ -133,7 +202,8 @@ pub struct MdReport {
     /// Stopped by Ctrl-C / SIGTERM.
     pub interrupted: bool,
     /// Why the run ended: `stationary` (`--until-stationary` reached its target), `cap` (ran
-    /// its `collisions_per_particle`, or stopped by a failure) or `interrupted`.
+    /// its `collisions_per_particle`), `interrupted`, or the guard that stopped it early
+    /// (`collapse`, `instability`, `stalled`, `at_rest`; `failure` says what it saw).
     pub stopped: Stopped,
     /// Samples (only with `keep_series`).
     #[serde(skip_serializing_if = "Vec::is_empty")]

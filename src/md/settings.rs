@@ -1,6 +1,7 @@
 //! Method settings of an MD run (scene-file section `[md]`, CLI flags override).
 
 use crate::error::{check_positive, check_range, Error, Result};
+use crate::model::{ImpurityProblem, PairCoefficients};
 use serde::{Deserialize, Serialize};
 
 /// How impurities act in MD (derivations/md.md §9).
@@ -51,6 +52,9 @@ pub struct MdSettings {
     pub collisions_per_particle: f64,
     /// Run seed.
     pub seed: u64,
+    /// Independent replicas run in parallel and pooled (md.md §6.1); >= 2 seeds replica `r`
+    /// with `replica_seed(seed, r)`.
+    pub replicas: usize,
     /// Tracer limit (default) or finite-concentration mixture (md.md §9).
     pub impurity_mode: ImpurityMode,
     /// Mixture mode only: number fraction x1 = N1/(N1+N2) in (0, 1); N1 is derived from the
@@ -60,6 +64,14 @@ pub struct MdSettings {
     /// Switch impurity-impurity collisions off (11 pairs pass through each other); mixture
     /// mode only.
     pub no_impurity_collisions: bool,
+    /// Mixture mode only: impurity-impurity normal restitution alpha11 in [0, 1] (absent:
+    /// alpha12, md.md §9.8).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub alpha11: Option<f64>,
+    /// Mixture mode only: impurity-impurity tangential restitution beta11 in [-1, 1] (absent:
+    /// beta12).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub beta11: Option<f64>,
     /// Run in chunks until every reported ratio is stationary with relative standard error
     /// <= `target_stderr`; `collisions_per_particle` is then the cap.
     pub until_stationary: bool,
@@ -92,9 +104,12 @@ impl Default for MdSettings {
             packing: 0.02,
             collisions_per_particle: 200.0,
             seed: 1,
+            replicas: 1,
             impurity_mode: ImpurityMode::Tracer,
             concentration: None,
             no_impurity_collisions: false,
+            alpha11: None,
+            beta11: None,
             until_stationary: false,
             target_stderr: 0.01,
             initial: Initial::Equal,
@@ -111,6 +126,9 @@ impl Default for MdSettings {
 /// Fewest hosts of an MD run (md.md §5): with 2 hosts the run printed `homogeneous: true` at a
 /// flow fraction of 0.13 (issue 14).
 pub const MIN_HOSTS: usize = 100;
+
+/// Most replicas of one MD run.
+pub const MAX_REPLICAS: usize = 1024;
 
 /// Most impurities per host (md.md §9.4).
 pub const MAX_IMPURITIES_PER_HOST: usize = 10;
@@ -157,8 +175,38 @@ impl MdSettings {
         }
     }
 
+    /// The impurity-impurity coefficients of a mixture run whose impurities collide
+    /// (`alpha11`, `beta11`, each defaulting to the 12 value), `None` otherwise (tracer mode,
+    /// or `no_impurity_collisions`).
+    pub fn pair11(&self, problem: &ImpurityProblem) -> Option<PairCoefficients> {
+        (self.impurity_mode == ImpurityMode::Mixture && !self.no_impurity_collisions).then(|| {
+            PairCoefficients {
+                alpha: self.alpha11.unwrap_or(problem.pair12.alpha),
+                beta: self.beta11.unwrap_or(problem.pair12.beta),
+            }
+        })
+    }
+
     /// Validate ranges (errors name the flag).
     pub fn validate(&self) -> Result<()> {
+        for (flag, set) in [("alpha11", self.alpha11), ("beta11", self.beta11)] {
+            if set.is_some() && self.impurity_mode != ImpurityMode::Mixture {
+                return Err(Error::InvalidInput(format!(
+                    "--{flag} needs --impurity-mode mixture (tracers never meet each other)"
+                )));
+            }
+            if set.is_some() && self.no_impurity_collisions {
+                return Err(Error::InvalidInput(format!(
+                    "--{flag} and --no-impurity-collisions contradict each other (impurities that pass through each other have no 11 restitution)"
+                )));
+            }
+        }
+        if let Some(a) = self.alpha11 {
+            check_range("alpha11", a, 0.0, 1.0, false)?;
+        }
+        if let Some(b) = self.beta11 {
+            check_range("beta11", b, -1.0, 1.0, false)?;
+        }
         if self.no_impurity_collisions && self.impurity_mode == ImpurityMode::Tracer {
             return Err(Error::InvalidInput(
                 "--no-impurity-collisions is meaningful only with --impurity-mode mixture (tracers never collide with each other)".into(),
@@ -178,6 +226,19 @@ impl MdSettings {
                         .into(),
                 ));
             }
+        }
+        if !(1..=MAX_REPLICAS).contains(&self.replicas) {
+            return Err(Error::invalid(
+                "replicas",
+                self.replicas,
+                format!("an integer in [1, {MAX_REPLICAS}]"),
+            ));
+        }
+        if self.replicas > 1 && self.until_stationary {
+            return Err(Error::InvalidInput(
+                "--until-stationary runs one trajectory: give --replicas 1 (or leave it out)"
+                    .into(),
+            ));
         }
         if self.hosts < MIN_HOSTS {
             return Err(Error::invalid(
