@@ -16,11 +16,15 @@ Checks:
  1. the top-level layering stated in src/lib.rs (LAYERS below must match it): every import
     goes to a strictly lower layer;
  2. no cycle between top-level modules;
- 3. no cycle between the submodules of md/, dsmc/, observe/, theory/ (and their children,
-    e.g. md::engine's parts), collapsed to the first level below the folder.
+ 3. no cycle between the submodules of md/, dsmc/, observe/, theory/, figures/ and cli/ (and
+    their children, e.g. md::engine's parts), collapsed to the first level below the folder.
+    KNOWN_CYCLES lists the one cycle that is known and being fixed elsewhere (cli::md <->
+    cli::md_zero, issue 21 item 16, fixed on the md branch): it is reported as KNOWN and not
+    counted as a problem while it exists, and reported as STALE (a problem) once it is gone,
+    so the exception is removed when the fix merges. `--strict` counts known cycles too.
 
 Exit status 0 when clean, 1 when a cycle or an upward import is found. Usage:
-    python3 .ci/layers.py [--edges] [--tests]
+    python3 .ci/layers.py [--edges] [--tests] [--strict]
 """
 
 import os
@@ -51,7 +55,12 @@ LAYERS = {
     "cli": 10,
     "main": 11,
 }
-SUBTREES = ["md", "dsmc", "observe", "theory"]
+SUBTREES = ["md", "dsmc", "observe", "theory", "figures", "cli"]
+
+# Cycles known and being fixed on another branch (subtree, sorted members): not counted unless
+# --strict. Issue 21 item 16: cli/md.rs <-> cli/md_zero.rs, broken by the md helper; remove
+# this entry when that fix is merged (the check then reports the entry as stale).
+KNOWN_CYCLES = {("cli", ("md", "md_zero"))}
 
 KEYWORDS = {"crate", "super", "self", "std", "core", "alloc"}
 
@@ -349,6 +358,8 @@ def find_cycles(nodes, adj):
 def main():
     show_edges = "--edges" in sys.argv
     include_tests = "--tests" in sys.argv
+    strict = "--strict" in sys.argv
+    seen_known = set()
     mods = collect_modules()
     edges = analyse(mods)
     problems = 0
@@ -393,12 +404,15 @@ def main():
             if show_edges:
                 print(f"        {sub}::{na} -> {sub}::{nb}: {', '.join(sorted(f for f, _ in fs))}")
         for comp in find_cycles(set(adj) | {b for s in adj.values() for b in s}, adj):
-            print(f"CYCLE ({sub}/): " + " <-> ".join(comp))
+            known = (sub, tuple(comp)) in KNOWN_CYCLES and not strict
+            if known:
+                seen_known.add((sub, tuple(comp)))
+            print(("KNOWN " if known else "") + f"CYCLE ({sub}/): " + " <-> ".join(comp))
             for x in comp:
                 for y in comp:
                     if (x, y) in why:
                         print(f"    {x} -> {y}: {', '.join(sorted(why[(x, y)]))}")
-            problems += 1
+            problems += not known
         # second level, e.g. md::engine's parts
         adj2 = {}
         for (a, b), files in edges.items():
@@ -409,6 +423,10 @@ def main():
                 adj2.setdefault(a[:3], set()).add(b[:3])
         for comp in find_cycles(set(adj2) | {b for s in adj2.values() for b in s}, adj2):
             print(f"CYCLE ({sub} second level): " + " <-> ".join("::".join(c) for c in comp))
+            problems += 1
+    for sub, comp in sorted(KNOWN_CYCLES - seen_known):
+        if not strict:
+            print(f"STALE known cycle ({sub}/): {' <-> '.join(comp)} is gone: remove it from KNOWN_CYCLES")
             problems += 1
     if problems:
         print(f"{problems} problem(s)")

@@ -14,7 +14,8 @@
 //! ## Layers
 //!
 //! Modules import downward only and form no cycle (checked by `python3 .ci/layers.py`, which
-//! also checks the submodules of `md/`, `dsmc/`, `observe/` and `theory/` for cycles). From
+//! also checks the submodules of `md/`, `dsmc/`, `observe/`, `theory/`, `figures/` and `cli/`
+//! for cycles). From
 //! the bottom up; a module may import only from lower lines:
 //!
 //! 0. [`error`], [`counters`], [`interrupt`], `util`: leaves (the error type, timers, Ctrl-C
@@ -31,14 +32,51 @@
 //! 9. [`figures`], [`batch`] (independent of each other);
 //! 10. [`cli`]: one file per subcommand; then `main.rs`.
 //!
-//! Notation follows `shared/conventions.md`; equations are numbered in `derivations/`.
+//! Notation follows `derivations/conventions.md`; equations are numbered in `derivations/`.
+//!
+//! ## Cargo features
+//!
+//! All on by default (the `roughgas` binary needs them); a program that only wants the theory
+//! and the simulations depends on `roughgas = { version = "0.1", default-features = false }`,
+//! which links none of clap, indicatif and plotters:
+//! * `cli`: the command line ([`cli`] and the binary; clap); turns on `figures` and `progress`;
+//! * `figures`: the SVG figures ([`figures`]; plotters);
+//! * `progress`: progress bars on a terminal (indicatif); without it [`io::progress_bar`] is
+//!   silent.
+//!
+//! ## Example
+//!
+//! The default scene (the seed paper's: alpha = 0.9, beta = -0.5, kappa = 2/5) has an impurity
+//! identical to the host, so both of its temperature ratios are exactly 1
+//! (derivations/impurity-hcs.md §5); a heavier, larger impurity of the same material is hotter
+//! than the host (non-equipartition):
+//!
+//! ```
+//! use roughgas::model::{ImpurityParams, ImpurityProblem};
+//! use roughgas::theory::{host_hcs, impurity_hcs};
+//!
+//! let same = ImpurityProblem::paper_scene();
+//! let hcs = impurity_hcs(&same);
+//! let (tau_tr, tau_rot) = (hcs.tau_tr().unwrap(), hcs.tau_rot().unwrap());
+//! assert!((tau_tr - 1.0).abs() < 1e-12 && (tau_rot - 1.0).abs() < 1e-12);
+//! // the host rotates colder than it translates: theta = T2rot/T2tr < 1 at beta = -0.5
+//! let theta = host_hcs(&same).theta().unwrap();
+//! assert!(theta > 0.0 && theta < 1.0);
+//!
+//! // twice the diameter at the host's density: m1/m2 = (sigma1/sigma2)^3 = 8
+//! let heavy = ImpurityParams { size_ratio: 2.0, mass_ratio: 8.0, ..Default::default() }.build()?;
+//! assert!(impurity_hcs(&heavy).tau_tr().unwrap() > 1.0);
+//! # Ok::<(), roughgas::Error>(())
+//! ```
 
 pub mod batch;
+#[cfg(feature = "cli")]
 pub mod cli;
 pub mod collision;
 pub mod counters;
 pub mod dsmc;
 pub mod error;
+#[cfg(feature = "figures")]
 pub mod figures;
 pub mod hcs_report;
 pub mod interrupt;
@@ -52,4 +90,4 @@ pub mod theory;
 mod util;
 
 pub use error::{Error, Result};
-pub use model::{ImpurityProblem, PairCoefficients, Species};
+pub use model::{ImpurityParams, ImpurityProblem, PairCoefficients, Species};

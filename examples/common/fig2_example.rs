@@ -1,8 +1,8 @@
 //! The body shared by the fig2a/fig2b examples: the panel's specification exactly as
-//! `roughgas figure fig2a|fig2b` builds it (`figures::generate::fig2_spec`), as a template to
+//! `roughgas figure fig2a|fig2b` builds it (`figures::plan::fig2_spec`), as a template to
 //! copy and change field by field, then its data, CSV and SVG.
 
-use roughgas::figures::generate::fig2_spec;
+use roughgas::figures::plan::fig2_spec;
 use roughgas::figures::runners::default_runners;
 use roughgas::figures::{fig2, Simulators};
 

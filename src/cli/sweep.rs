@@ -78,7 +78,7 @@ pub struct SweepArgs {
     pub mass_law: Option<MassLaw>,
     /// Write the CSV here (atomically) instead of stdout.
     ///
-    /// Columns: <varied>,mass_ratio,size_ratio,theta,zeta,tau_tr,tau_rot,status, where status is
+    /// Columns: `<varied>`,mass_ratio,size_ratio,theta,zeta,tau_tr,tau_rot,status, where status is
     /// `hcs`, `no_hcs`, `rotation_decoupled` (beta12 = -1: tau_tr given, tau_rot undefined) or
     /// `invalid` (a point outside the parameters' ranges); a missing value is an empty field.
     #[arg(long, value_name = "FILE.csv")]

@@ -2,10 +2,10 @@
 //! chosen quality and theories, renders it and writes `OUT/NAME.svg` and `OUT/data/NAME.csv`.
 
 use super::chart::Figure;
-use super::generate::{
+use super::plan::{
     cost_spec, dsmc_size, fig2_dsmc_size, fig2_range, fig2_sizes, fig2_spec, map_dsmc_size,
     md_note, mixture_spec, run_json, seed_scene, settings, FigureName, Quality, Simulators,
-    Written, FIG2_TARGET_STDERR, SEED_SIZE,
+    FIG2_TARGET_STDERR, SEED_SIZE,
 };
 use super::sim::{Simulator, Source};
 use super::table::Csv;
@@ -14,7 +14,7 @@ use super::{accuracy_cost, branches, cumulants, fig2, mimicry, mixture, stabilit
 use crate::model::ImpurityProblem;
 use crate::{Error, Result};
 use serde_json::json;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// What every builder needs: the figure, quality, simulators, output folder and theories.
@@ -105,6 +105,19 @@ impl<'a> Ctx<'a> {
             seconds: self.t0.elapsed().as_secs_f64(),
         })
     }
+}
+
+/// One written figure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Written {
+    /// Figure.
+    pub name: FigureName,
+    /// SVG path.
+    pub svg: PathBuf,
+    /// CSV path.
+    pub csv: PathBuf,
+    /// Wall seconds spent on it.
+    pub seconds: f64,
 }
 
 /// fig2a / fig2b.

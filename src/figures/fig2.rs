@@ -11,7 +11,7 @@
 use super::chart::{auto_range, palette, y_extent, Axis, Cell, Figure, LegendAt, Panel, Series};
 use super::curves::{sim_series, sonine_series, theory_series, Curves};
 use super::sim::{RunSize, SimRequest, Simulator, Source, Value};
-use crate::model::ImpurityProblem;
+use crate::model::{ImpurityParams, ImpurityProblem};
 use crate::theory::impurity_hcs;
 use crate::Result;
 
@@ -59,16 +59,14 @@ pub struct Fig2Spec {
 
 /// The fig2 problem: equal-density impurity of size `size_ratio`, kappa = 2/5, beta = -0.5.
 pub fn scene(alpha: f64, size_ratio: f64) -> Result<ImpurityProblem> {
-    ImpurityProblem::new(
-        alpha,
-        -0.5,
-        alpha,
-        -0.5,
-        0.4,
-        0.4,
-        size_ratio.powi(3),
+    ImpurityParams {
+        alpha22: alpha,
+        alpha12: alpha,
+        mass_ratio: size_ratio.powi(3),
         size_ratio,
-    )
+        ..ImpurityParams::default()
+    }
+    .build()
 }
 
 /// `n` points from `a` to `b`, evenly spaced in log.

@@ -26,6 +26,7 @@ pub mod fig2;
 pub mod generate;
 pub mod mimicry;
 pub mod mixture;
+pub mod plan;
 pub mod runners;
 pub mod sim;
 pub mod stability_map;
@@ -33,5 +34,6 @@ pub mod table;
 pub mod theories;
 pub mod transient;
 
-pub use generate::{generate, generate_with, FigureName, Quality, Simulators};
+pub use generate::{generate, generate_with, Written};
+pub use plan::{FigureName, Quality, Simulators};
 pub use theories::FigureTheory;

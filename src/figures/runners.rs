@@ -1,4 +1,4 @@
-//! The DSMC and MD implementations of [`Simulator`]: each maps a [`RunSize`] onto the method's
+//! The DSMC and MD implementations of [`Simulator`]: each maps a [`RunSize`](super::sim::RunSize) onto the method's
 //! own settings (everything else from the base settings, e.g. a scene file's `[dsmc]` / `[md]`)
 //! and the method's report onto a [`SimPoint`].
 

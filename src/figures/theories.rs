@@ -3,7 +3,8 @@
 /// Which theory lines a figure draws (`figure --theory`): fig2a, fig2b, cumulants,
 /// stability-map and accuracy-vs-cost honour it; branches, transient, mixture and mimicry are
 /// Maxwellian-theory figures and draw the same for every choice.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum FigureTheory {
     /// The multi-temperature Maxwellian theory only.
     Maxwellian,

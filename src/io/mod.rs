@@ -1,7 +1,7 @@
 //! Output helpers: atomic file writes (temporary file in the same folder, then rename), an early
 //! check of output paths ([`check_output_path`]), and
 //! progress bars that stay quiet when piped or with `--quiet`, and number formatting for human
-//! output ([`format`]).
+//! output ([`mod@format`]).
 
 mod atomic;
 pub mod checkpoint_file;
@@ -11,4 +11,4 @@ mod progress;
 
 pub use atomic::{write_atomic, AtomicFile};
 pub use paths::check_output_path;
-pub use progress::progress_bar;
+pub use progress::{progress_bar, ProgressBar};

@@ -4,7 +4,8 @@ use crate::error::{check_positive, check_range, Error, Result};
 use serde::{Deserialize, Serialize};
 
 /// How impurities act in MD (derivations/md.md §9).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum ImpurityMode {
     /// Tracer limit (Boltzmann-Lorentz counterpart): an impurity-host collision changes only
@@ -26,7 +27,8 @@ impl ImpurityMode {
 }
 
 /// Start temperatures of an MD run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum Initial {
     /// All temperatures 1 (the transient is part of the run).

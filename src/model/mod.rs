@@ -10,5 +10,5 @@ mod species;
 
 pub use mixture::MixtureProblem;
 pub use pair::PairCoefficients;
-pub use problem::ImpurityProblem;
+pub use problem::{ImpurityParams, ImpurityProblem};
 pub use species::Species;

@@ -21,8 +21,75 @@ pub struct ImpurityProblem {
     pub pair12: PairCoefficients,
 }
 
+/// The reduced parameters of an [`ImpurityProblem`] by name, defaulting to the seed paper's
+/// scene (alpha = 0.9, beta = -0.5, kappa = 2/5, equal masses and sizes): set the ones that
+/// differ and [`build`](ImpurityParams::build) it, which validates each one.
+///
+/// ```
+/// use roughgas::model::ImpurityParams;
+/// // fig2a's point at sigma1/sigma2 = 1/2: an equal-density impurity, m1/m2 = (sigma1/sigma2)^3
+/// let p = ImpurityParams { size_ratio: 0.5, mass_ratio: 0.125, ..ImpurityParams::default() }
+///     .build()?;
+/// assert_eq!((p.size_ratio(), p.mass_ratio()), (0.5, 0.125));
+/// assert_eq!(p.pair12.alpha, 0.9);
+/// // a value out of range is refused, naming it
+/// let bad = ImpurityParams { beta12: 1.5, ..ImpurityParams::default() }.build();
+/// assert!(bad.unwrap_err().to_string().contains("beta12"));
+/// # Ok::<(), roughgas::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ImpurityParams {
+    /// Host-host normal restitution alpha22, in [0, 1].
+    pub alpha22: f64,
+    /// Host-host tangential restitution beta22, in [-1, 1].
+    pub beta22: f64,
+    /// Impurity-host normal restitution alpha12, in [0, 1].
+    pub alpha12: f64,
+    /// Impurity-host tangential restitution beta12, in [-1, 1].
+    pub beta12: f64,
+    /// Impurity's reduced moment of inertia kappa1, in (0, 2/3].
+    pub kappa1: f64,
+    /// Host's reduced moment of inertia kappa2, in (0, 2/3].
+    pub kappa2: f64,
+    /// m1/m2 (> 0).
+    pub mass_ratio: f64,
+    /// sigma1/sigma2 (> 0).
+    pub size_ratio: f64,
+}
+
+impl Default for ImpurityParams {
+    fn default() -> Self {
+        ImpurityParams {
+            alpha22: 0.9,
+            beta22: -0.5,
+            alpha12: 0.9,
+            beta12: -0.5,
+            kappa1: 0.4,
+            kappa2: 0.4,
+            mass_ratio: 1.0,
+            size_ratio: 1.0,
+        }
+    }
+}
+
+impl ImpurityParams {
+    /// The validated problem (errors name the parameter as the CLI flag does).
+    pub fn build(&self) -> Result<ImpurityProblem> {
+        let mass_ratio = check_positive("mass-ratio", self.mass_ratio)?;
+        let size_ratio = check_positive("size-ratio", self.size_ratio)?;
+        Ok(ImpurityProblem {
+            host: Species::new("2", 1.0, 1.0, self.kappa2)?,
+            impurity: Species::new("1", mass_ratio, size_ratio, self.kappa1)?,
+            pair22: PairCoefficients::new("22", self.alpha22, self.beta22)?,
+            pair12: PairCoefficients::new("12", self.alpha12, self.beta12)?,
+        })
+    }
+}
+
 impl ImpurityProblem {
-    /// Build from reduced parameters, validating each one (errors name the CLI flag).
+    /// Build from reduced parameters, validating each one (errors name the CLI flag). The
+    /// positional form of [`ImpurityParams::build`], kept for its many call sites; new code
+    /// names the parameters with [`ImpurityParams`].
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         alpha22: f64,
@@ -34,20 +101,25 @@ impl ImpurityProblem {
         mass_ratio: f64,
         size_ratio: f64,
     ) -> Result<Self> {
-        let mass_ratio = check_positive("mass-ratio", mass_ratio)?;
-        let size_ratio = check_positive("size-ratio", size_ratio)?;
-        Ok(ImpurityProblem {
-            host: Species::new("2", 1.0, 1.0, kappa2)?,
-            impurity: Species::new("1", mass_ratio, size_ratio, kappa1)?,
-            pair22: PairCoefficients::new("22", alpha22, beta22)?,
-            pair12: PairCoefficients::new("12", alpha12, beta12)?,
-        })
+        ImpurityParams {
+            alpha22,
+            beta22,
+            alpha12,
+            beta12,
+            kappa1,
+            kappa2,
+            mass_ratio,
+            size_ratio,
+        }
+        .build()
     }
 
     /// The seed paper's scene, the default of every command: alpha = 0.9, beta = -0.5, kappa = 2/5,
     /// equal masses and sizes.
     pub fn paper_scene() -> Self {
-        Self::new(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, 1.0, 1.0).expect("default scene is valid")
+        ImpurityParams::default()
+            .build()
+            .expect("default scene is valid")
     }
 
     /// m1/m2.

@@ -1,0 +1,353 @@
+//! What each figure is made of at each quality: the figure names, the quality levels, the
+//! simulators available, and the sizes, run lengths and specs of every figure's points (read by
+//! the builders in `build.rs` and by the examples).
+
+use super::sim::{RunSize, Simulator};
+use super::{accuracy_cost, fig2, mixture};
+use crate::model::ImpurityProblem;
+use serde_json::json;
+
+/// The figures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+pub enum FigureName {
+    /// T1tr/T2tr and T1rot/T2rot vs sigma1/sigma2 at alpha = 0.9.
+    Fig2a,
+    /// The same at alpha = 0.7.
+    Fig2b,
+    /// Relative error vs CPU seconds for DSMC and MD; theory's cost and deviation.
+    AccuracyVsCost,
+    /// HCS existence / several positive roots / theory-vs-DSMC deviation over (beta, sigma1/sigma2).
+    StabilityMap,
+    /// The four roots of the quartic vs sigma1/sigma2.
+    Branches,
+    /// Ratios vs collisions per particle from equal temperatures.
+    Transient,
+    /// Cumulants a20, a02, a11, b of host and impurity from DSMC, with the Sonine theory's.
+    Cumulants,
+    /// A binary mixture against its concentration x1: theory, mixture DSMC, mixture MD.
+    Mixture,
+    /// The mimic mass ratio against sigma1/sigma2, and DSMC at mimic points.
+    Mimicry,
+    /// Every figure.
+    All,
+}
+
+impl FigureName {
+    /// File stem (`fig2a`, `accuracy-vs-cost`, ...).
+    pub fn stem(&self) -> &'static str {
+        match self {
+            FigureName::Fig2a => "fig2a",
+            FigureName::Fig2b => "fig2b",
+            FigureName::AccuracyVsCost => "accuracy-vs-cost",
+            FigureName::StabilityMap => "stability-map",
+            FigureName::Branches => "branches",
+            FigureName::Transient => "transient",
+            FigureName::Cumulants => "cumulants",
+            FigureName::Mixture => "mixture",
+            FigureName::Mimicry => "mimicry",
+            FigureName::All => "all",
+        }
+    }
+    /// Every single figure (not `All`).
+    pub fn every() -> [FigureName; 9] {
+        use FigureName::*;
+        [
+            Fig2a,
+            Fig2b,
+            Branches,
+            Transient,
+            Cumulants,
+            StabilityMap,
+            AccuracyVsCost,
+            Mixture,
+            Mimicry,
+        ]
+    }
+}
+
+/// Quick (CI-sized, all figures in under a minute) or full (publication) quality.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Quality {
+    /// Small runs, few points.
+    Quick,
+    /// Full quality.
+    Full,
+}
+
+/// The simulators available (None: that method is left out, and the figure says so).
+#[derive(Clone, Copy, Default)]
+pub struct Simulators<'a> {
+    /// DSMC.
+    pub dsmc: Option<&'a dyn Simulator>,
+    /// MD.
+    pub md: Option<&'a dyn Simulator>,
+}
+
+/// Size of the seed scene used where a single scene is needed (transient, accuracy-vs-cost):
+/// fig2a's parameters at sigma1/sigma2 = 1/2 (m1/m2 = 1/8), where both ratios differ clearly from 1
+/// (the default scene's identical impurity has all ratios exactly 1).
+pub const SEED_SIZE: f64 = 0.5;
+
+/// The single-scene problem of transient and accuracy-vs-cost.
+pub fn seed_scene() -> ImpurityProblem {
+    fig2::scene(0.9, SEED_SIZE).expect("valid seed scene")
+}
+
+/// Sizes sigma1/sigma2 of the fig2 panels: theory line and simulation points.
+pub fn fig2_sizes(alpha: f64, quality: Quality) -> (Vec<f64>, Vec<f64>) {
+    let (lo, hi) = fig2_range(alpha);
+    let theory = fig2::log_grid(lo, hi, if quality == Quality::Quick { 60 } else { 240 });
+    let sims = match quality {
+        Quality::Quick => vec![0.5, 1.0, 1.25],
+        Quality::Full => vec![0.3, 0.5, 0.7, 1.0, 1.25, 1.4, 1.5, 1.7, 2.0, 2.5]
+            .into_iter()
+            .filter(|s| *s >= lo && *s <= hi)
+            .collect(),
+    };
+    (theory, sims)
+}
+
+/// Size range of fig2 at `alpha` (chosen so the growth of the ratios stays readable).
+pub fn fig2_range(_alpha: f64) -> (f64, f64) {
+    (0.25, 3.0)
+}
+
+/// DSMC run size at `quality`.
+pub fn dsmc_size(quality: Quality) -> RunSize {
+    match quality {
+        Quality::Quick => RunSize {
+            hosts: 2000,
+            impurities: 1000,
+            collisions_per_particle: 200.0,
+            replicas: 2,
+            seed: 1,
+        },
+        Quality::Full => RunSize {
+            hosts: 10_000,
+            impurities: 5000,
+            collisions_per_particle: 400.0,
+            replicas: 4,
+            seed: 1,
+        },
+    }
+}
+
+/// Relative standard error asked of every fig2 point at full quality (run until stationary).
+pub const FIG2_TARGET_STDERR: f64 = 0.01;
+
+/// DSMC run of a fig2 point: at full quality until stationary (`FIG2_TARGET_STDERR`) with the
+/// length as cap; heavy impurities near their rotational runaway need 10^4 collisions per
+/// particle and more (issue 11), hence the cap.
+pub fn fig2_dsmc_size(quality: Quality) -> RunSize {
+    match quality {
+        Quality::Quick => dsmc_size(quality),
+        Quality::Full => RunSize {
+            hosts: 4000,
+            impurities: 4000,
+            collisions_per_particle: 40_000.0,
+            replicas: 4,
+            seed: 1,
+        },
+    }
+}
+
+/// The two volume fractions of fig2's tracer MD, extrapolated to phi -> 0 (md.md §9.7).
+pub const FIG2_MD_PACKINGS: (f64, f64) = (0.02, 0.005);
+
+/// MD run of a fig2 point (tracer mode, at each of [`FIG2_MD_PACKINGS`]): at full quality until
+/// stationary with this length as cap, the figure's MD budget.
+pub fn fig2_md_size(quality: Quality) -> Option<RunSize> {
+    match quality {
+        Quality::Quick => md_size(quality),
+        Quality::Full => Some(RunSize {
+            hosts: 2000,
+            impurities: 2000,
+            collisions_per_particle: 8000.0,
+            replicas: 1,
+            seed: 1,
+        }),
+    }
+}
+
+/// The fig2 panel at `alpha` as `roughgas figure fig2a|fig2b` computes it: theory sizes, DSMC
+/// and MD sizes and run sizes by `quality` (DSMC/MD left out where `sims` lacks them), runs
+/// until stationary at full quality, Sonine lines if `sonine`, tracer MD extrapolated to
+/// phi -> 0 from [`FIG2_MD_PACKINGS`] (md.md eq. 9.7).
+pub fn fig2_spec(alpha: f64, quality: Quality, sims: &Simulators, sonine: bool) -> fig2::Fig2Spec {
+    let (theory_sizes, sim_sizes) = fig2_sizes(alpha, quality);
+    fig2::Fig2Spec {
+        alpha,
+        theory_sizes,
+        md_sizes: if quality == Quality::Quick {
+            sim_sizes.clone()
+        } else {
+            // every second DSMC size up to 1.5: beyond, the zero-density pair of tracer MD
+            // runs does not reach stationarity within the MD budget
+            sim_sizes
+                .iter()
+                .step_by(2)
+                .copied()
+                .filter(|&s| s <= 1.5)
+                .collect()
+        },
+        sim_sizes,
+        dsmc: sims.dsmc.map(|_| fig2_dsmc_size(quality)),
+        md: sims.md.and(fig2_md_size(quality)),
+        until_stationary: (quality == Quality::Full).then_some(FIG2_TARGET_STDERR),
+        sonine,
+        md_packings: Some(FIG2_MD_PACKINGS),
+    }
+}
+
+/// The mixture figure's concentrations and runs (mixture.rs): DSMC at six, MD at two
+/// concentrations; the total particle number and length by quality.
+pub fn mixture_spec(quality: Quality, sims: &Simulators) -> mixture::MixtureSpec {
+    let quick = quality == Quality::Quick;
+    let n = if quick { 60 } else { 99 };
+    mixture::MixtureSpec {
+        theory_x1: (1..=n).map(|k| k as f64 / (n + 1) as f64).collect(),
+        dsmc_x1: if quick {
+            vec![0.1, 0.5, 0.9]
+        } else {
+            vec![0.01, 0.1, 0.25, 0.5, 0.75, 0.9]
+        },
+        md_x1: if quick { vec![0.5] } else { vec![0.1, 0.5] },
+        dsmc: sims
+            .dsmc
+            .map(|_| crate::dsmc::mixture::MixtureDsmcSettings {
+                particles: if quick { 4000 } else { 10_000 },
+                collisions_per_particle: if quick { 200.0 } else { 600.0 },
+                replicas: if quick { 2 } else { 4 },
+                seed: 1,
+                sample_interval: 1.0,
+            }),
+        md: sims.md.map(|_| crate::md::MdSettings {
+            hosts: if quick { 1000 } else { 4000 },
+            collisions_per_particle: if quick { 100.0 } else { 500.0 },
+            ..Default::default()
+        }),
+    }
+}
+
+/// DSMC run size of the coarse deviation grid of the stability map (many points: smaller runs).
+pub fn map_dsmc_size(quality: Quality) -> RunSize {
+    match quality {
+        Quality::Quick => dsmc_size(quality),
+        Quality::Full => RunSize {
+            hosts: 4000,
+            impurities: 2000,
+            collisions_per_particle: 300.0,
+            replicas: 2,
+            seed: 1,
+        },
+    }
+}
+
+/// MD run size at `quality` (None: skipped, with a note in the figure).
+pub fn md_size(quality: Quality) -> Option<RunSize> {
+    match quality {
+        Quality::Quick => Some(RunSize {
+            hosts: 1000,
+            impurities: 20,
+            collisions_per_particle: 100.0,
+            replicas: 1,
+            seed: 1,
+        }),
+        Quality::Full => Some(RunSize {
+            hosts: 4000,
+            impurities: 40,
+            collisions_per_particle: 200.0,
+            replicas: 1,
+            seed: 1,
+        }),
+    }
+}
+
+pub(super) fn settings(
+    quality: Quality,
+    sims: &Simulators,
+    extra: serde_json::Value,
+) -> serde_json::Value {
+    let req = |size: Option<RunSize>| {
+        size.map(|s| super::sim::SimRequest {
+            size: s,
+            keep_series: false,
+            initial: None,
+            until_stationary: None,
+            md_packings: None,
+        })
+    };
+    json!({
+        "quality": format!("{quality:?}").to_lowercase(),
+        "dsmc": sims.dsmc.zip(req(Some(dsmc_size(quality)))).map(|(s, r)| s.settings_json(&r)),
+        "md": sims.md.zip(req(md_size(quality))).map(|(s, r)| s.settings_json(&r)),
+        "figure": extra,
+    })
+}
+
+pub(super) fn run_json(r: &RunSize) -> serde_json::Value {
+    json!({"hosts": r.hosts, "impurities": r.impurities, "collisions_per_particle": r.collisions_per_particle,
+        "replicas": r.replicas, "seed": r.seed})
+}
+
+pub(super) fn md_note(sims: &Simulators, quality: Quality) -> Option<String> {
+    match (sims.md.is_some(), md_size(quality).is_some()) {
+        (false, _) => Some("MD not available in this build".into()),
+        (true, false) => Some("MD skipped at this quality".into()),
+        _ => None,
+    }
+}
+
+/// The runs of accuracy-vs-cost: DSMC over sizes and lengths, the largest last (reference).
+pub fn cost_spec(quality: Quality, sims: &Simulators) -> accuracy_cost::CostSpec {
+    let base = dsmc_size(quality);
+    let (sizes, lengths, reference): (&[usize], &[f64], RunSize) = match quality {
+        Quality::Quick => (
+            &[200, 1000],
+            &[50.0, 200.0],
+            RunSize {
+                hosts: 8000,
+                collisions_per_particle: 400.0,
+                ..base
+            },
+        ),
+        Quality::Full => (
+            &[300, 1000, 3000, 10_000],
+            &[50.0, 200.0, 800.0],
+            RunSize {
+                hosts: 40_000,
+                collisions_per_particle: 1500.0,
+                ..base
+            },
+        ),
+    };
+    let mut dsmc = Vec::new();
+    for &n in sizes {
+        for &l in lengths {
+            dsmc.push(RunSize {
+                hosts: n,
+                impurities: n / 2,
+                collisions_per_particle: l,
+                ..base
+            });
+        }
+    }
+    dsmc.push(RunSize {
+        impurities: reference.hosts / 2,
+        ..reference
+    });
+    let md = match (sims.md, md_size(quality)) {
+        (Some(_), Some(m)) => [500, 1000, 2000, 4000]
+            .iter()
+            .map(|&n| RunSize { hosts: n, ..m })
+            .collect(),
+        _ => Vec::new(),
+    };
+    accuracy_cost::CostSpec {
+        problem: seed_scene(),
+        dsmc,
+        md,
+        theory: super::theories::FigureTheory::Both,
+    }
+}
