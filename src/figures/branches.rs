@@ -43,6 +43,20 @@ pub fn kind_name(k: RootKind) -> &'static str {
     }
 }
 
+/// The class of the real roots with x < 0.
+pub const X_NEGATIVE: &str = "real, x < 0 (not a speed ratio)";
+
+/// Name of a root's class for CSV and legend: [`kind_name`], except that a real root with
+/// x < 0 is named as such (x = sqrt(1 + tau_tr m2/m1) is a speed ratio, so x < 0 is not a
+/// state whatever the sign of its temperatures; the same words as `roughgas hcs`).
+pub fn class_name(r: &RootRow) -> &'static str {
+    if r.kind == RootKind::NonPositive && r.im == 0.0 && r.re < 0.0 {
+        X_NEGATIVE
+    } else {
+        kind_name(r.kind)
+    }
+}
+
 /// The roots at every size of `sizes` for fig2's scene at `alpha`.
 pub fn compute(alpha: f64, sizes: &[f64]) -> Result<Vec<RootRow>> {
     let mut rows = Vec::new();
@@ -87,7 +101,7 @@ pub fn to_csv(rows: &[RootRow], provenance: serde_json::Value) -> Csv {
             r.index.to_string(),
             num(r.re),
             num(r.im),
-            kind_name(r.kind).into(),
+            class_name(r).into(),
             opt(r.tau_tr),
             opt(r.tau_rot),
             flag(r.stable),
@@ -172,16 +186,42 @@ fn physical_line(rows: &[RootRow]) -> Series {
 /// Series of the real parts (physical branch, then every root by kind) and of the imaginary
 /// parts of the complex roots.
 fn root_series(rows: &[RootRow]) -> (Vec<Series>, Vec<Series>) {
-    let kinds = [
-        (RootKind::Stable, palette::GREEN, Shape::Circle),
-        (RootKind::Unstable, palette::ORANGE, Shape::Triangle),
-        (RootKind::NonPositive, palette::GREY, Shape::Square),
-        (RootKind::Complex, palette::PURPLE, Shape::Circle),
+    let classes = [
+        (
+            RootKind::Stable,
+            kind_name(RootKind::Stable),
+            palette::GREEN,
+            Shape::Circle,
+        ),
+        (
+            RootKind::Unstable,
+            kind_name(RootKind::Unstable),
+            palette::ORANGE,
+            Shape::Triangle,
+        ),
+        (
+            RootKind::NonPositive,
+            kind_name(RootKind::NonPositive),
+            palette::GREY,
+            Shape::Square,
+        ),
+        (
+            RootKind::NonPositive,
+            X_NEGATIVE,
+            palette::SKY,
+            Shape::Triangle,
+        ),
+        (
+            RootKind::Complex,
+            kind_name(RootKind::Complex),
+            palette::PURPLE,
+            Shape::Circle,
+        ),
     ];
     let mut re_series = vec![physical_line(rows)];
     let mut im_series = Vec::new();
-    for (kind, color, shape) in kinds {
-        let sel: Vec<&RootRow> = rows.iter().filter(|r| r.kind == kind).collect();
+    for (kind, name, color, shape) in classes {
+        let sel: Vec<&RootRow> = rows.iter().filter(|r| class_name(r) == name).collect();
         if sel.is_empty() {
             continue;
         }
@@ -192,7 +232,7 @@ fn root_series(rows: &[RootRow]) -> (Vec<Series>, Vec<Series>) {
         };
         re_series.push(
             Series::points(
-                kind_name(kind),
+                name,
                 mark,
                 color,
                 sel.iter().map(|r| Point::new(r.size_ratio, r.re)).collect(),

@@ -4,7 +4,7 @@
 use super::chart::Figure;
 use super::plan::{
     cost_spec, dsmc_size, fig2_dsmc_size, fig2_range, fig2_sizes, fig2_spec, map_dsmc_size,
-    md_note, mixture_spec, run_json, seed_scene, settings, FigureName, Quality, Simulators,
+    md_note, mixture_spec, run_json, seed_scene, settings, FigureName, Quality, Simulators, Used,
     FIG2_TARGET_STDERR, SEED_SIZE,
 };
 use super::sim::{Simulator, Source};
@@ -65,7 +65,12 @@ impl<'a> Ctx<'a> {
     }
 
     /// The provenance record: `roughgas figure NAME [--quick] [--theory X]` reproduces it.
-    fn prov(&self, problem: &ImpurityProblem, extra: serde_json::Value) -> serde_json::Value {
+    fn prov(
+        &self,
+        problem: &ImpurityProblem,
+        used: Used,
+        extra: serde_json::Value,
+    ) -> serde_json::Value {
         let theory = if honours_theory(self.name) {
             self.theory.flag()
         } else {
@@ -76,7 +81,7 @@ impl<'a> Ctx<'a> {
         crate::provenance::provenance(
             &command,
             problem,
-            &settings(self.quality, self.sims, extra),
+            &settings(self.quality, self.sims, used, extra),
             Some(dsmc_size(self.quality).seed),
         )
     }
@@ -141,12 +146,17 @@ pub(super) fn fig2(c: &Ctx) -> Result<Written> {
         .theory
         .sonine()
         .then_some("level 2 (quadratic), gaps where not converged or trust poor");
+    let used = Used::default().dsmc(spec.dsmc, spec.until_stationary).md(
+        spec.md,
+        spec.until_stationary,
+        spec.md_packings,
+    );
     let csv = data.to_csv(c.prov(
         &fig2::scene(alpha, 1.0)?,
+        used,
         json!({"alpha": alpha, "sim_sizes": spec.sim_sizes, "md_sizes": spec.md_sizes,
             "mass_ratio": "size_ratio^3",
             "until_stationary": spec.until_stationary.map(|t| json!({"target_stderr": t})),
-            "dsmc_run": spec.dsmc.map(|r| run_json(&r)), "md_run": spec.md.map(|r| run_json(&r)),
             "md_packings_extrapolated_to_zero": spec.md_packings.map(|(a, b)| [a, b]),
             "sonine": sonine}),
     ));
@@ -163,6 +173,7 @@ pub(super) fn branches(c: &Ctx) -> Result<Written> {
         &rows,
         c.prov(
             &fig2::scene(0.9, 1.0)?,
+            Used::default(),
             json!({"alpha": 0.9, "sizes": [lo, hi, sizes.len()]}),
         ),
     );
@@ -190,7 +201,8 @@ pub(super) fn transient(c: &Ctx) -> Result<Written> {
             SEED_SIZE.powi(3)
         ),
     );
-    let csv = data.to_csv(c.prov(&problem, json!({"t_max": spec.t_max})));
+    let used = Used::default().dsmc(spec.dsmc, None);
+    let csv = data.to_csv(c.prov(&problem, used, json!({"t_max": spec.t_max})));
     c.write(&fig, &csv)
 }
 
@@ -211,8 +223,13 @@ pub(super) fn cumulants(c: &Ctx) -> Result<Written> {
         cumulants::sonine_rows(&mut data, 0.9, &theory_sizes)?;
     }
     let fig = cumulants::figure(&data, 0.9);
+    let used = Used::default().dsmc(
+        Some(fig2_dsmc_size(c.quality)),
+        (c.quality == Quality::Full).then_some(FIG2_TARGET_STDERR),
+    );
     let csv = data.to_csv(c.prov(
         &fig2::scene(0.9, 1.0)?,
+        used,
         json!({"alpha": 0.9, "sizes": sizes}),
     ));
     c.write(&fig, &csv)
@@ -229,8 +246,10 @@ pub(super) fn mixture(c: &Ctx) -> Result<Written> {
         data.notes.push("MD left out (--theory-only)".into());
     }
     let fig = mixture::figure(&data);
+    // the mixture's own DSMC and MD settings are in the figure's record
     let csv = data.to_csv(c.prov(
         &mixture::scene()?,
+        Used::default(),
         json!({"dsmc_x1": spec.dsmc_x1, "md_x1": spec.md_x1, "dsmc": spec.dsmc, "md": spec.md,
             "pairs": "alpha = 0.9, beta = -0.5 for 11, 12 and 22"}),
     ));
@@ -247,8 +266,10 @@ pub(super) fn mimicry(c: &Ctx) -> Result<Written> {
         data.notes.push("DSMC left out (--theory-only)".into());
     }
     let fig = mimicry::figure(&data);
+    let used = Used::default().dsmc(dsmc.map(|d| d.1), None);
     let csv = data.to_csv(c.prov(
         &mimicry::set_a(1.0, 1.0)?,
+        used,
         json!({"sim_sizes": sim_sizes, "sets": mimicry::SET_LABELS}),
     ));
     c.write(&fig, &csv)
@@ -304,7 +325,11 @@ pub(super) fn stability_map(c: &Ctx) -> Result<Written> {
     let mut csv = stability_map::to_csv(
         &theory,
         &deviation,
-        c.prov(&stability_map::scene(0.9, -0.5, 1.0)?, extra),
+        c.prov(
+            &stability_map::scene(0.9, -0.5, 1.0)?,
+            Used::default().dsmc(c.sims.dsmc.map(|_| map_dsmc_size(c.quality)), None),
+            extra,
+        ),
     );
     if c.sims.dsmc.is_none() {
         csv.notes
@@ -324,7 +349,10 @@ pub(super) fn accuracy_cost(c: &Ctx) -> Result<Written> {
         &rows,
         c.prov(
             &spec.problem,
-            json!({"dsmc_runs": spec.dsmc.len(), "md_runs": spec.md.len()}),
+            // the method settings of the reference (longest) DSMC run; every run's size below
+            Used::default().dsmc(spec.dsmc.last().copied(), None),
+            json!({"dsmc_runs": spec.dsmc.iter().map(run_json).collect::<Vec<_>>(),
+                "md_runs": spec.md.iter().map(run_json).collect::<Vec<_>>()}),
         ),
     );
     csv.notes.extend(md_note(c.sims, c.quality));

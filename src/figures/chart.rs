@@ -14,7 +14,9 @@
 use crate::{Error, Result};
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::Shift;
+use plotters::element::MultiLineText;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// One data point; `err` is one standard error of `y` (drawn as a vertical bar).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -384,32 +386,355 @@ impl Figure {
     }
 }
 
-fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> Result<()> {
-    let (x0, x1) = p.x.range;
-    let (y0, y1) = p.y.range;
-    match (p.x.log, p.y.log) {
-        (false, false) => draw_in(area, p, x0..x1, y0..y1),
-        (true, false) => draw_in(area, p, (x0..x1).log_scale(), y0..y1),
-        (false, true) => draw_in(area, p, x0..x1, (y0..y1).log_scale()),
-        (true, true) => draw_in(area, p, (x0..x1).log_scale(), (y0..y1).log_scale()),
+/// Caption font size, px.
+const TITLE_FONT: i32 = 18;
+
+/// Height of one caption line, px.
+const TITLE_LINE: i32 = 23;
+
+/// Width in px a line of `text` in sans-serif of `size` px takes at most: 0.62 em per
+/// character (the widest common glyphs of DejaVu Sans and Helvetica average below that).
+pub fn text_width(text: &str, size: i32) -> i32 {
+    (text.chars().count() as f64 * 0.62 * size as f64).ceil() as i32
+}
+
+/// The caption split into lines of at most `width` px (at word boundaries; a single word wider
+/// than `width` stays whole).
+pub fn title_lines(title: &str, width: i32) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    for word in title.split(' ') {
+        match lines.last_mut() {
+            Some(l) if text_width(&format!("{l} {word}"), TITLE_FONT) <= width => {
+                l.push(' ');
+                l.push_str(word);
+            }
+            _ => lines.push(word.to_string()),
+        }
     }
+    lines
+}
+
+fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> Result<()> {
+    // the caption, wrapped to the panel's width so neighbouring captions never overlap
+    let (w, _) = area.dim_in_pixel();
+    let lines = title_lines(&p.title, w as i32 / RESOLUTION - 2 * 12);
+    let (top, body) = area.split_vertically(px(TITLE_LINE * lines.len() as i32 + 6));
+    let style = TextStyle::from(("sans-serif", px(TITLE_FONT)).into_font())
+        .pos(Pos::new(HPos::Center, VPos::Top));
+    for (k, line) in lines.iter().enumerate() {
+        top.draw(&Text::new(
+            line.as_str(),
+            (w as i32 / 2, px(6 + TITLE_LINE * k as i32)),
+            style.clone(),
+        ))
+        .map_err(render_err)?;
+    }
+    let (x0, x1) = widened(&p.x);
+    let (y0, y1) = widened(&p.y);
+    match (p.x.log, p.y.log) {
+        (false, false) => draw_in(&body, p, x0..x1, y0..y1),
+        (true, false) => draw_in(&body, p, (x0..x1).log_scale(), y0..y1),
+        (false, true) => draw_in(&body, p, x0..x1, (y0..y1).log_scale()),
+        (true, true) => draw_in(&body, p, (x0..x1).log_scale(), (y0..y1).log_scale()),
+    }
+}
+
+/// An axis' range, a log axis' widened by 1e-9 of a decade each side: plotters places the
+/// decades of a log axis from `10^ceil(log10(lo))` by repeated products, so a limit that is
+/// exactly a decade (0.1, 100) would lose its tick to rounding.
+fn widened(a: &Axis) -> (f64, f64) {
+    let (lo, hi) = a.range;
+    if a.log {
+        (lo * (1.0 - 1e-9), hi * (1.0 + 1e-9))
+    } else {
+        (lo, hi)
+    }
+}
+
+/// How tick labels of one axis are written: every label of an axis the same way.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TickFormat {
+    /// Decimals (0.25, 3, 1000): every tick value of the axis is 0 or in [1e-3, 1e4).
+    Plain,
+    /// Powers of ten (10⁻³, 2.5×10⁴): the axis reaches outside [1e-3, 1e4).
+    Scientific,
+}
+
+impl TickFormat {
+    /// The format of axis `a`.
+    pub fn of(a: &Axis) -> Self {
+        let (lo, hi) = a.range;
+        let plain = if a.log {
+            lo >= 1e-3 * (1.0 - 1e-6) && hi < 1e4
+        } else {
+            let m = lo.abs().max(hi.abs());
+            (1e-2..1e4).contains(&m)
+        };
+        if plain {
+            TickFormat::Plain
+        } else {
+            TickFormat::Scientific
+        }
+    }
+    /// The label of tick value `v`.
+    pub fn label(self, v: f64) -> String {
+        match self {
+            TickFormat::Plain => {
+                let s = format!("{:.3}", v);
+                let s = s.trim_end_matches('0').trim_end_matches('.');
+                if s == "-0" {
+                    "0".into()
+                } else {
+                    s.to_string()
+                }
+            }
+            TickFormat::Scientific => scientific(v),
+        }
+    }
+}
+
+/// `v` as `m×10ⁿ` with up to 3 significant digits, `10ⁿ` when m = 1, `0` for zero.
+pub fn scientific(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let s = format!("{:.2e}", v);
+    let (m, e) = s.split_once('e').expect("exponent form");
+    let m = m.trim_end_matches('0').trim_end_matches('.');
+    let sup: String = e
+        .chars()
+        .map(|c| match c {
+            '-' => '⁻',
+            d => ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'][d as usize - '0' as usize],
+        })
+        .collect();
+    match m {
+        "1" => format!("10{sup}"),
+        "-1" => format!("-10{sup}"),
+        _ => format!("{m}×10{sup}"),
+    }
+}
+
+/// Where a legend goes: inside the plotting area at a position (plotting-area pixels) where
+/// it covers no data, or outside it, right of the plot (the plot narrowed by the legend).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Placement {
+    Inside(i32, i32),
+    Outside { width: i32 },
+}
+
+/// Legend font size, swatch area and margin (px).
+const LEGEND_FONT: i32 = 12;
+const LEGEND_SWATCH: i32 = 30;
+const LEGEND_MARGIN: i32 = 5;
+
+fn build_chart<'a, DB, X, Y>(
+    area: &DrawingArea<DB, Shift>,
+    xs: X,
+    ys: Y,
+    right: i32,
+) -> Result<ChartContext<'a, DB, Cartesian2d<X::CoordDescType, Y::CoordDescType>>>
+where
+    DB: DrawingBackend + 'a,
+    X: AsRangedCoord<Value = f64>,
+    Y: AsRangedCoord<Value = f64>,
+{
+    ChartBuilder::on(area)
+        .margin(px(12))
+        .margin_top(px(4))
+        .margin_right(px(12) + right)
+        .x_label_area_size(px(44))
+        .y_label_area_size(px(64))
+        .build_cartesian_2d(xs, ys)
+        .map_err(render_err)
+}
+
+/// The legend's labels (series that draw something, notes), in drawing order.
+fn listed<'s>(p: &Panel, ordered: &[&'s Series]) -> Vec<&'s str> {
+    ordered
+        .iter()
+        .filter(|s| s.mark == Mark::Note || drawn(s, p))
+        .map(|s| s.label.as_str())
+        .collect()
+}
+
+/// Whether a series draws anything in panel `p` (a legend lists only what is drawn).
+fn drawn(s: &Series, p: &Panel) -> bool {
+    match s.mark {
+        Mark::Note => false,
+        Mark::Cells => !s.cells.is_empty(),
+        Mark::Line { .. } => s
+            .points
+            .iter()
+            .any(|q| q.x.is_finite() && q.y.is_finite() && (!p.y.log || q.y > 0.0)),
+        _ => s.points.iter().any(|q| inside(p, q)),
+    }
+}
+
+/// A symbol's point lies inside the panel's ranges.
+fn inside(p: &Panel, q: &Point) -> bool {
+    let (xlo, xhi) = p.x.range;
+    let (ylo, yhi) = p.y.range;
+    q.x.is_finite() && q.y.is_finite() && q.x >= xlo && q.x <= xhi && q.y >= ylo && q.y <= yhi
+}
+
+/// The legend box size in drawing units (as plotters lays it out).
+fn legend_size(labels: &[&str]) -> Result<(i32, i32)> {
+    let font: TextStyle = ("sans-serif", px(LEGEND_FONT)).into_font().into();
+    let mut text = MultiLineText::<_, &str>::new((0, 0), &font);
+    for l in labels {
+        text.push_line(*l);
+    }
+    let (w, h) = text.estimate_dimension().map_err(render_err)?;
+    Ok((
+        w + px(LEGEND_SWATCH) + 2 * px(LEGEND_MARGIN),
+        h + 2 * px(LEGEND_MARGIN),
+    ))
+}
+
+/// What the data cover, in plotting-area drawing units: segments (lines, error bars) and boxes
+/// (symbols, heat-map cells).
+fn covered<DB, CT>(chart: &ChartContext<'_, DB, CT>, p: &Panel) -> Vec<[(i32, i32); 2]>
+where
+    DB: DrawingBackend,
+    CT: CoordTranslate<From = (f64, f64)>,
+{
+    let (bx, by) = chart.plotting_area().get_base_pixel();
+    let at = |x: f64, y: f64| {
+        let (u, v) = chart.plotting_area().map_coordinate(&(x, y));
+        (u - bx, v - by)
+    };
+    let (ylo, yhi) = p.y.range;
+    let mut out = Vec::new();
+    for s in &p.series {
+        match s.mark {
+            Mark::Note => {}
+            Mark::Cells => {
+                for c in &s.cells {
+                    let a = at(c.x0, c.y0.clamp(ylo, yhi));
+                    let b = at(c.x1, c.y1.clamp(ylo, yhi));
+                    out.push([a, b]);
+                }
+            }
+            Mark::Line { .. } => {
+                let ok = |q: &Point| q.x.is_finite() && q.y.is_finite() && (!p.y.log || q.y > 0.0);
+                for w in s.points.windows(2) {
+                    if ok(&w[0]) && ok(&w[1]) {
+                        let (a, b) = (at(w[0].x, w[0].y), at(w[1].x, w[1].y));
+                        // a segment as the thin box around it is enough for short segments;
+                        // split long ones so the box stays close to the line
+                        let n = ((a.0 - b.0).abs().max((a.1 - b.1).abs()) / px(4)).max(1);
+                        for k in 0..n {
+                            let f = |t: i32| (a.0 + (b.0 - a.0) * t / n, a.1 + (b.1 - a.1) * t / n);
+                            out.push([f(k), f(k + 1)]);
+                        }
+                    }
+                }
+            }
+            _ => {
+                let k = px(symbol_half_size(s));
+                for q in s.points.iter().filter(|q| inside(p, q)) {
+                    let (u, v) = at(q.x, q.y);
+                    out.push([(u - k, v - k), (u + k, v + k)]);
+                    if let Some(e) = q.err.filter(|e| e.is_finite() && *e > 0.0) {
+                        let lo = if p.y.log && q.y - e <= 0.0 {
+                            ylo
+                        } else {
+                            (q.y - e).clamp(ylo, yhi)
+                        };
+                        out.push([at(q.x, lo), at(q.x, (q.y + e).clamp(ylo, yhi))]);
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Whether two boxes (corners in any order) overlap.
+fn overlaps(a: [(i32, i32); 2], b: [(i32, i32); 2]) -> bool {
+    let span = |u: i32, v: i32| (u.min(v), u.max(v));
+    let (ax, ay) = (span(a[0].0, a[1].0), span(a[0].1, a[1].1));
+    let (bx, by) = (span(b[0].0, b[1].0), span(b[0].1, b[1].1));
+    ax.0 <= bx.1 && bx.0 <= ax.1 && ay.0 <= by.1 && by.0 <= ay.1
+}
+
+/// The legend's place: the panel's preferred corner if it covers no data, else the first free
+/// corner or edge middle, else outside the plot.
+fn place_legend(
+    p: &Panel,
+    covered: &[[(i32, i32); 2]],
+    area: (i32, i32),
+    size: (i32, i32),
+) -> Placement {
+    let (aw, ah) = area;
+    let (w, h) = size;
+    let inset = px(5);
+    let (l, r, t, b) = (inset, aw - w - inset, inset, ah - h - inset);
+    let mid = (aw - w) / 2;
+    let preferred = match p.legend {
+        LegendAt::UpperLeft => (l, t),
+        LegendAt::UpperRight => (r, t),
+        LegendAt::LowerLeft => (l, b),
+        LegendAt::LowerRight => (r, b),
+    };
+    if w + 2 * inset <= aw && h + 2 * inset <= ah {
+        let candidates = [
+            preferred,
+            (l, t),
+            (r, t),
+            (l, b),
+            (r, b),
+            (mid, t),
+            (mid, b),
+        ];
+        let pad = px(3);
+        for (x, y) in candidates {
+            let bx = [(x - pad, y - pad), (x + w + pad, y + h + pad)];
+            if !covered.iter().any(|c| overlaps(*c, bx)) {
+                return Placement::Inside(x, y);
+            }
+        }
+    }
+    Placement::Outside { width: w }
 }
 
 fn draw_in<DB, X, Y>(area: &DrawingArea<DB, Shift>, p: &Panel, xs: X, ys: Y) -> Result<()>
 where
     DB: DrawingBackend,
-    X: AsRangedCoord<Value = f64>,
-    Y: AsRangedCoord<Value = f64>,
+    X: AsRangedCoord<Value = f64> + Clone,
+    Y: AsRangedCoord<Value = f64> + Clone,
     X::CoordDescType: ValueFormatter<f64>,
     Y::CoordDescType: ValueFormatter<f64>,
 {
-    let mut chart = ChartBuilder::on(area)
-        .caption(&p.title, ("sans-serif", px(18)))
-        .margin(px(12))
-        .x_label_area_size(px(44))
-        .y_label_area_size(px(64))
-        .build_cartesian_2d(xs, ys)
-        .map_err(render_err)?;
+    // Heat-map cells under lines, lines under filled symbols, open symbols above the filled
+    // ones (an MD point on a DSMC point stays visible), notes last; the legend follows.
+    let rank = |s: &Series| match s.mark {
+        _ if s.on_top => 4,
+        Mark::Cells => 0,
+        Mark::Line { .. } => 1,
+        Mark::Filled(_) | Mark::Cross => 2,
+        Mark::Note => 5,
+        _ => 3,
+    };
+    let mut ordered: Vec<&Series> = p.series.iter().collect();
+    ordered.sort_by_key(|s| rank(s));
+    let labels = listed(p, &ordered);
+    // a first chart (nothing drawn) gives the data's pixels, where the legend must not go
+    let placement = if labels.is_empty() {
+        Placement::Inside(0, 0)
+    } else {
+        let probe = build_chart(area, xs.clone(), ys.clone(), 0)?;
+        let (aw, ah) = probe.plotting_area().dim_in_pixel();
+        let size = legend_size(&labels)?;
+        place_legend(p, &covered(&probe, p), (aw as i32, ah as i32), size)
+    };
+    let right = match placement {
+        Placement::Outside { width } => width + px(8),
+        Placement::Inside(..) => 0,
+    };
+    let mut chart = build_chart(area, xs, ys, right)?;
+    let (fx, fy) = (TickFormat::of(&p.x), TickFormat::of(&p.y));
     chart
         .configure_mesh()
         .x_desc(&p.x.label)
@@ -420,21 +745,11 @@ where
         .bold_line_style(RGBColor(215, 215, 215).stroke_width(pxu(1)))
         .axis_style(BLACK.stroke_width(pxu(1)))
         .set_all_tick_mark_size(px(5))
-        .x_label_formatter(&|v| short_number(*v))
-        .y_label_formatter(&|v| short_number(*v))
+        .x_label_formatter(&|v| fx.label(*v))
+        .y_label_formatter(&|v| fy.label(*v))
         .draw()
         .map_err(render_err)?;
 
-    // Heat-map cells under lines, lines under symbols, notes last; legend follows this order.
-    let rank = |s: &Series| match s.mark {
-        _ if s.on_top => 3,
-        Mark::Cells => 0,
-        Mark::Line { .. } => 1,
-        Mark::Note => 4,
-        _ => 2,
-    };
-    let mut ordered: Vec<&Series> = p.series.iter().collect();
-    ordered.sort_by_key(|s| rank(s));
     for s in ordered {
         match s.mark {
             Mark::Line { dashed } => draw_line(&mut chart, s, dashed, p.y.log)?,
@@ -451,24 +766,40 @@ where
             }
         }
     }
-    let pos = match p.legend {
-        LegendAt::UpperLeft => SeriesLabelPosition::UpperLeft,
-        LegendAt::UpperRight => SeriesLabelPosition::UpperRight,
-        LegendAt::LowerLeft => SeriesLabelPosition::LowerLeft,
-        LegendAt::LowerRight => SeriesLabelPosition::LowerRight,
+    if labels.is_empty() {
+        return Ok(());
+    }
+    let pos = match placement {
+        Placement::Inside(x, y) => SeriesLabelPosition::Coordinate(x, y),
+        Placement::Outside { .. } => {
+            let (aw, _) = chart.plotting_area().dim_in_pixel();
+            SeriesLabelPosition::Coordinate(aw as i32 + px(8), 0)
+        }
     };
     chart
         .configure_series_labels()
         .position(pos)
-        .label_font(("sans-serif", px(12)))
-        .legend_area_size(px(30))
-        .margin(px(5))
+        .label_font(("sans-serif", px(LEGEND_FONT)))
+        .legend_area_size(px(LEGEND_SWATCH))
+        .margin(px(LEGEND_MARGIN))
         .background_style(WHITE.mix(0.85))
         .border_style(RGBColor(120, 120, 120).stroke_width(pxu(1)))
         .draw()
         .map_err(render_err)?;
     Ok(())
 }
+
+/// Displayed half-size in px of a series' symbols: open symbols (MD) 2 px larger than filled
+/// ones of the same nominal size, so an open symbol on a filled one rings it.
+fn symbol_half_size(s: &Series) -> i32 {
+    match s.mark {
+        Mark::Open(_) | Mark::Plus => s.size + 2,
+        _ => s.size,
+    }
+}
+
+/// Stroke width in px of open symbols (and crosses, pluses): a line a reader sees.
+pub const OPEN_STROKE: u32 = 2;
 
 /// A line series: split at non-finite points (missing theory leaves a gap), dashed or solid.
 fn draw_line<'a, DB, CT>(
@@ -521,15 +852,7 @@ where
             first = false;
         }
     }
-    if first {
-        // No drawable point: still list the series so the legend is complete.
-        chart
-            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
-            .map_err(render_err)?
-            .label(&s.label)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + px(20), y)], style));
-    }
-
+    // no drawable point: nothing drawn, nothing listed (the figure says why in a note)
     Ok(())
 }
 
@@ -546,10 +869,7 @@ where
 {
     let color = s.color;
     let (ylo, yhi) = p.y.range;
-    let (xlo, xhi) = p.x.range;
-    let inside = |q: &Point| {
-        q.x.is_finite() && q.y.is_finite() && q.x >= xlo && q.x <= xhi && q.y >= ylo && q.y <= yhi
-    };
+    let inside = |q: &Point| inside(p, q);
     let clamp_y = |v: f64| v.clamp(ylo, yhi);
     let shape = match s.mark {
         Mark::Filled(sh) | Mark::Open(sh) => sh,
@@ -559,7 +879,7 @@ where
     let style = ShapeStyle {
         color: color.to_rgba(),
         filled,
-        stroke_width: if filled { pxu(1) } else { pxu(2) },
+        stroke_width: if filled { pxu(1) } else { pxu(OPEN_STROKE) },
     };
     // Error bars first, under the symbols.
     let bars: Vec<PathElement<(f64, f64)>> = s
@@ -589,8 +909,11 @@ where
         .filter(|q| inside(q))
         .map(|q| (q.x, q.y))
         .collect();
+    if pts.is_empty() {
+        return Ok(()); // nothing drawn, nothing listed
+    }
     let label = s.label.as_str();
-    let k = px(s.size);
+    let k = px(symbol_half_size(s));
     // The same symbol expression at data points and in the legend.
     macro_rules! symbols {
         (|$c:ident| $e:expr) => {{
@@ -616,9 +939,15 @@ where
         (_, Shape::Circle) => {
             symbols!(|c| EmptyElement::at(c) + Circle::new((0, 0), k, style))
         }
-        (_, Shape::Square) => {
+        (Mark::Filled(_), Shape::Square) => {
             symbols!(|c| EmptyElement::at(c)
                 + Rectangle::new([(-k + one, -k + one), (k - one, k - one)], style))
+        }
+        // an open square as a closed path: the SVG backend gives rectangles no stroke width
+        (_, Shape::Square) => {
+            let q = k - one;
+            symbols!(|c| EmptyElement::at(c)
+                + PathElement::new(vec![(-q, -q), (q, -q), (q, q), (-q, q), (-q, -q)], style))
         }
         (Mark::Filled(_), Shape::Triangle) => {
             symbols!(|c| EmptyElement::at(c) + Polygon::new(tri.clone(), style))

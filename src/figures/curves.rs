@@ -183,7 +183,7 @@ pub fn theory_series(
 }
 
 /// The Sonine theory line of `quantity` (dashed; gaps where it has no converged, trusted
-/// value), or None when the data hold no Sonine rows.
+/// value), or None when the data hold no Sonine value of it.
 pub fn sonine_series(
     data: &Curves,
     quantity: &str,
@@ -191,8 +191,8 @@ pub fn sonine_series(
     color: RGBColor,
 ) -> Option<Series> {
     let rows = data.select(Source::Sonine, quantity);
-    if rows.is_empty() {
-        return None;
+    if !rows.iter().any(|r| r.value.is_finite()) {
+        return None; // nothing to draw: see [`sonine_has_no_answer`]
     }
     let pts = rows.iter().map(|r| Point::new(r.x, r.value)).collect();
     Some(Series::points(
@@ -201,6 +201,13 @@ pub fn sonine_series(
         color,
         pts,
     ))
+}
+
+/// The data hold Sonine rows of `quantity` but not one value: the Sonine theory was asked for
+/// and has no converged, trusted answer anywhere in the panel (the figure says so in a note).
+pub fn sonine_has_no_answer(data: &Curves, quantity: &str) -> bool {
+    let rows = data.select(Source::Sonine, quantity);
+    !rows.is_empty() && rows.iter().all(|r| !r.value.is_finite())
 }
 
 /// Simulation symbols of `quantity` from `source`: stationary points filled (DSMC) or open (MD);

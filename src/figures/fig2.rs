@@ -9,7 +9,7 @@
 //! logarithmic; sizes where the theory has no HCS are shaded.
 
 use super::chart::{auto_range, palette, y_extent, Axis, Cell, Figure, LegendAt, Panel, Series};
-use super::curves::{sim_series, sonine_series, theory_series, Curves};
+use super::curves::{sim_series, sonine_has_no_answer, sonine_series, theory_series, Curves};
 use super::sim::{RunSize, SimRequest, Simulator, Source, Value};
 use crate::model::{ImpurityParams, ImpurityProblem};
 use crate::theory::impurity_hcs;
@@ -275,6 +275,11 @@ pub fn figure(data: &Curves, alpha: f64, panel_name: &str) -> Figure {
                 cells,
             ),
         );
+    }
+    if QUANTITIES.iter().any(|q| sonine_has_no_answer(data, q)) {
+        series.push(Series::note(format!(
+            "Sonine theory: no converged, trusted HCS at α = {alpha} (sonine.md §7)"
+        )));
     }
     for n in &data.notes {
         series.push(Series::note(n.clone()));

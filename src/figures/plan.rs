@@ -264,24 +264,60 @@ pub fn md_size(quality: Quality) -> Option<RunSize> {
     }
 }
 
+/// The runs a figure made, by method, for its provenance record: only the settings that were
+/// used (None: the method did not run, or its runs are listed in the figure's own record).
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct Used {
+    /// The DSMC runs' request.
+    pub dsmc: Option<super::sim::SimRequest>,
+    /// The MD runs' request.
+    pub md: Option<super::sim::SimRequest>,
+}
+
+impl Used {
+    /// DSMC runs of `size` (until stationary with `target` if given).
+    pub fn dsmc(mut self, size: Option<RunSize>, target: Option<f64>) -> Self {
+        self.dsmc = size.map(|size| request(size, target, None));
+        self
+    }
+    /// MD runs of `size` (until stationary with `target`, at `packings` extrapolated to 0).
+    pub fn md(
+        mut self,
+        size: Option<RunSize>,
+        target: Option<f64>,
+        packings: Option<(f64, f64)>,
+    ) -> Self {
+        self.md = size.map(|size| request(size, target, packings));
+        self
+    }
+}
+
+fn request(
+    size: RunSize,
+    until_stationary: Option<f64>,
+    md_packings: Option<(f64, f64)>,
+) -> super::sim::SimRequest {
+    super::sim::SimRequest {
+        size,
+        keep_series: false,
+        initial: None,
+        until_stationary,
+        md_packings,
+    }
+}
+
+/// The settings record of a figure: its quality, the method settings of the runs it made
+/// (`used`; a method that did not run is null) and the figure's own parameters.
 pub(super) fn settings(
     quality: Quality,
     sims: &Simulators,
+    used: Used,
     extra: serde_json::Value,
 ) -> serde_json::Value {
-    let req = |size: Option<RunSize>| {
-        size.map(|s| super::sim::SimRequest {
-            size: s,
-            keep_series: false,
-            initial: None,
-            until_stationary: None,
-            md_packings: None,
-        })
-    };
     json!({
         "quality": format!("{quality:?}").to_lowercase(),
-        "dsmc": sims.dsmc.zip(req(Some(dsmc_size(quality)))).map(|(s, r)| s.settings_json(&r)),
-        "md": sims.md.zip(req(md_size(quality))).map(|(s, r)| s.settings_json(&r)),
+        "dsmc": sims.dsmc.zip(used.dsmc).map(|(s, r)| s.settings_json(&r)),
+        "md": sims.md.zip(used.md).map(|(s, r)| s.settings_json(&r)),
         "figure": extra,
     })
 }
