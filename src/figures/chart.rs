@@ -515,12 +515,28 @@ pub fn scientific(v: f64) -> String {
     }
 }
 
+/// How many tick labels plotters may place on an axis: 10 on a linear axis; on a log axis
+/// spanning more than 1.3 decades, one per decade (plotters would otherwise label 9
+/// intermediate values per decade, which crowd at its top), else 10.
+fn label_count(a: &Axis) -> usize {
+    let span = if a.log {
+        (a.range.1 / a.range.0).log10()
+    } else {
+        0.0
+    };
+    if span > 1.3 {
+        span.floor() as usize + 2
+    } else {
+        10
+    }
+}
+
 /// Where a legend goes: inside the plotting area at a position (plotting-area pixels) where
 /// it covers no data, or outside it, right of the plot (the plot narrowed by the legend).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Placement {
     Inside(i32, i32),
-    Outside { width: i32 },
+    Outside { width: i32, height: i32 },
 }
 
 /// Legend font size, swatch area and margin (px).
@@ -696,7 +712,10 @@ fn place_legend(
             }
         }
     }
-    Placement::Outside { width: w }
+    Placement::Outside {
+        width: w,
+        height: h,
+    }
 }
 
 fn draw_in<DB, X, Y>(area: &DrawingArea<DB, Shift>, p: &Panel, xs: X, ys: Y) -> Result<()>
@@ -729,11 +748,20 @@ where
         let size = legend_size(&labels)?;
         place_legend(p, &covered(&probe, p), (aw as i32, ah as i32), size)
     };
-    let right = match placement {
-        Placement::Outside { width } => width + px(8),
-        Placement::Inside(..) => 0,
+    let (plot_area, legend_area) = match placement {
+        Placement::Outside { width, height } => {
+            // right of the plot if the legend is narrow, else below it
+            let (w, h) = area.dim_in_pixel();
+            let (a, b) = if 3 * width <= w as i32 {
+                area.split_horizontally(w as i32 - width - px(12))
+            } else {
+                area.split_vertically(h as i32 - height - px(12))
+            };
+            (a, Some(b))
+        }
+        Placement::Inside(..) => (area.clone(), None),
     };
-    let mut chart = build_chart(area, xs, ys, right)?;
+    let mut chart = build_chart(&plot_area, xs, ys, 0)?;
     let (fx, fy) = (TickFormat::of(&p.x), TickFormat::of(&p.y));
     chart
         .configure_mesh()
@@ -747,16 +775,50 @@ where
         .set_all_tick_mark_size(px(5))
         .x_label_formatter(&|v| fx.label(*v))
         .y_label_formatter(&|v| fy.label(*v))
+        .x_labels(label_count(&p.x))
+        .y_labels(label_count(&p.y))
         .draw()
         .map_err(render_err)?;
+    draw_all(&mut chart, &ordered, p, false)?;
+    if labels.is_empty() {
+        return Ok(());
+    }
+    match (placement, legend_area) {
+        (Placement::Inside(x, y), _) => {
+            draw_legend(&mut chart, SeriesLabelPosition::Coordinate(x, y))
+        }
+        (_, Some(legend_area)) => {
+            // the legend's own chart right of the plot: the series registered, nothing drawn
+            let mut side = ChartBuilder::on(&legend_area)
+                .margin_top(px(4))
+                .build_cartesian_2d(0f64..1f64, 0f64..1f64)
+                .map_err(render_err)?;
+            draw_all(&mut side, &ordered, p, true)?;
+            draw_legend(&mut side, SeriesLabelPosition::UpperLeft)
+        }
+        _ => Ok(()),
+    }
+}
 
+/// Draw every series of `ordered` (`legend_only`: register the legend entries of the series
+/// that draw something, drawing nothing).
+fn draw_all<'a, DB, CT>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    ordered: &[&Series],
+    p: &Panel,
+    legend_only: bool,
+) -> Result<()>
+where
+    DB: DrawingBackend + 'a,
+    CT: CoordTranslate<From = (f64, f64)>,
+{
     for s in ordered {
         match s.mark {
-            Mark::Line { dashed } => draw_line(&mut chart, s, dashed, p.y.log)?,
+            Mark::Line { dashed } => draw_line(chart, s, dashed, p.y.log, legend_only)?,
             Mark::Filled(_) | Mark::Open(_) | Mark::Cross | Mark::Plus => {
-                draw_symbols(&mut chart, s, p)?
+                draw_symbols(chart, s, p, legend_only)?
             }
-            Mark::Cells => draw_cells(&mut chart, s, p)?,
+            Mark::Cells => draw_cells(chart, s, p, legend_only)?,
             Mark::Note => {
                 chart
                     .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
@@ -766,16 +828,18 @@ where
             }
         }
     }
-    if labels.is_empty() {
-        return Ok(());
-    }
-    let pos = match placement {
-        Placement::Inside(x, y) => SeriesLabelPosition::Coordinate(x, y),
-        Placement::Outside { .. } => {
-            let (aw, _) = chart.plotting_area().dim_in_pixel();
-            SeriesLabelPosition::Coordinate(aw as i32 + px(8), 0)
-        }
-    };
+    Ok(())
+}
+
+/// The legend box of `chart`'s registered series at `pos`.
+fn draw_legend<'a, DB, CT>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    pos: SeriesLabelPosition,
+) -> Result<()>
+where
+    DB: DrawingBackend + 'a,
+    CT: CoordTranslate<From = (f64, f64)>,
+{
     chart
         .configure_series_labels()
         .position(pos)
@@ -807,6 +871,7 @@ fn draw_line<'a, DB, CT>(
     s: &Series,
     dashed: bool,
     log_y: bool,
+    legend_only: bool,
 ) -> Result<()>
 where
     DB: DrawingBackend + 'a,
@@ -827,8 +892,15 @@ where
         filled: false,
         stroke_width: pxu(s.width),
     };
+    let mut segments: Vec<_> = segments.into_iter().filter(|s| !s.is_empty()).collect();
+    if segments.is_empty() {
+        return Ok(()); // nothing drawn, nothing listed (the figure says why in a note)
+    }
+    if legend_only {
+        segments = vec![Vec::new()];
+    }
     let mut first = true;
-    for seg in segments.into_iter().filter(|s| !s.is_empty()) {
+    for seg in segments {
         let anno = if dashed {
             chart
                 .draw_series(DashedLineSeries::new(seg, pxu(8), pxu(5), style))
@@ -852,7 +924,6 @@ where
             first = false;
         }
     }
-    // no drawable point: nothing drawn, nothing listed (the figure says why in a note)
     Ok(())
 }
 
@@ -862,6 +933,7 @@ fn draw_symbols<'a, DB, CT>(
     chart: &mut ChartContext<'a, DB, CT>,
     s: &Series,
     p: &Panel,
+    legend_only: bool,
 ) -> Result<()>
 where
     DB: DrawingBackend + 'a,
@@ -902,8 +974,7 @@ where
             ))
         })
         .collect();
-    chart.draw_series(bars).map_err(render_err)?;
-    let pts: Vec<(f64, f64)> = s
+    let mut pts: Vec<(f64, f64)> = s
         .points
         .iter()
         .filter(|q| inside(q))
@@ -911,6 +982,11 @@ where
         .collect();
     if pts.is_empty() {
         return Ok(()); // nothing drawn, nothing listed
+    }
+    if legend_only {
+        pts.clear();
+    } else {
+        chart.draw_series(bars).map_err(render_err)?;
     }
     let label = s.label.as_str();
     let k = px(symbol_half_size(s));
@@ -961,7 +1037,12 @@ where
 }
 
 /// Heat-map cells, clipped to the panel's range.
-fn draw_cells<'a, DB, CT>(chart: &mut ChartContext<'a, DB, CT>, s: &Series, p: &Panel) -> Result<()>
+fn draw_cells<'a, DB, CT>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    s: &Series,
+    p: &Panel,
+    legend_only: bool,
+) -> Result<()>
 where
     DB: DrawingBackend + 'a,
     CT: CoordTranslate<From = (f64, f64)>,
@@ -975,9 +1056,13 @@ where
         filled: true,
         stroke_width: 0,
     };
+    if s.cells.is_empty() {
+        return Ok(());
+    }
     let rects: Vec<Rectangle<(f64, f64)>> = s
         .cells
         .iter()
+        .filter(|_| !legend_only)
         .map(|c| {
             Rectangle::new(
                 [

@@ -494,7 +494,7 @@ pub fn figure_with(
     Figure {
         panels,
         columns,
-        panel_size: (600, 500),
+        panel_size: (820, 500),
     }
 }
 
