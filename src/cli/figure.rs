@@ -64,16 +64,35 @@ pub fn run(args: &FigureArgs) -> Result<()> {
         .out_dir
         .clone()
         .unwrap_or_else(|| default_out_dir(quality));
-    for w in generate_with(args.name, quality, &sims, &out_dir, args.quiet, args.theory)? {
-        if !args.quiet {
+    let written = generate_with(args.name, quality, &sims, &out_dir, args.quiet, args.theory)?;
+    if args.quiet {
+        return Ok(());
+    }
+    let cpu = |c: Option<f64>| c.map_or("?".to_string(), |c| format!("{c:.1}"));
+    for w in &written {
+        eprintln!(
+            "{}: wrote {} and {} in {:.1} s wall, {} s CPU",
+            w.name.stem(),
+            w.svg.display(),
+            w.csv.display(),
+            w.seconds,
+            cpu(w.cpu_seconds)
+        );
+    }
+    if args.name == FigureName::All {
+        // per-figure time, also in OUT/data/timings.csv
+        eprintln!("{:<18} {:>10} {:>10}", "figure", "wall s", "CPU s");
+        for w in &written {
             eprintln!(
-                "{}: wrote {} and {} in {:.1} s",
+                "{:<18} {:>10.1} {:>10}",
                 w.name.stem(),
-                w.svg.display(),
-                w.csv.display(),
-                w.seconds
+                w.seconds,
+                cpu(w.cpu_seconds)
             );
         }
+        let wall: f64 = written.iter().map(|w| w.seconds).sum();
+        let total: Option<f64> = written.iter().map(|w| w.cpu_seconds).sum();
+        eprintln!("{:<18} {:>10.1} {:>10}", "total", wall, cpu(total));
     }
     Ok(())
 }

@@ -10,12 +10,12 @@ use super::plan::{
 use super::sim::{Simulator, Source};
 use super::table::Csv;
 use super::theories::FigureTheory;
+use super::timing::Clock;
 use super::{accuracy_cost, branches, cumulants, fig2, mimicry, mixture, stability_map, transient};
 use crate::model::ImpurityProblem;
 use crate::{Error, Result};
 use serde_json::json;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 /// What every builder needs: the figure, quality, simulators, output folder and theories.
 pub(super) struct Ctx<'a> {
@@ -25,7 +25,7 @@ pub(super) struct Ctx<'a> {
     out_dir: &'a Path,
     quiet: bool,
     theory: FigureTheory,
-    t0: Instant,
+    t0: Clock,
 }
 
 /// Figures whose drawing depends on `--theory`.
@@ -56,7 +56,7 @@ impl<'a> Ctx<'a> {
             out_dir,
             quiet,
             theory,
-            t0: Instant::now(),
+            t0: Clock::start(),
         }
     }
 
@@ -107,7 +107,8 @@ impl<'a> Ctx<'a> {
             name: self.name,
             svg,
             csv: csvp,
-            seconds: self.t0.elapsed().as_secs_f64(),
+            seconds: self.t0.elapsed().0,
+            cpu_seconds: self.t0.elapsed().1,
         })
     }
 }
@@ -123,6 +124,8 @@ pub struct Written {
     pub csv: PathBuf,
     /// Wall seconds spent on it.
     pub seconds: f64,
+    /// CPU seconds of the process over it (every thread; None where not measurable).
+    pub cpu_seconds: Option<f64>,
 }
 
 /// fig2a / fig2b.

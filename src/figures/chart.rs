@@ -853,11 +853,11 @@ where
     Ok(())
 }
 
-/// Displayed half-size in px of a series' symbols: open symbols (MD) 2 px larger than filled
-/// ones of the same nominal size, so an open symbol on a filled one rings it.
+/// Displayed half-size in px of a series' symbols: open symbols (MD) 3 px larger than filled
+/// ones of the same nominal size, so an open symbol on a filled one rings it with a gap.
 fn symbol_half_size(s: &Series) -> i32 {
     match s.mark {
-        Mark::Open(_) | Mark::Plus => s.size + 2,
+        Mark::Open(_) | Mark::Plus => s.size + 3,
         _ => s.size,
     }
 }

@@ -79,7 +79,7 @@ pub fn compute(
 ) -> Result<Curves> {
     let mut data = Curves::new("size_ratio");
     let pb = crate::io::progress_bar(sizes.len() as u64, "cumulants", quiet);
-    for &s in sizes {
+    let runs = super::sim::par_points(sizes, |&s| {
         let p = super::fig2::scene(alpha, s)?;
         let r = sim.run(
             &p,
@@ -90,7 +90,11 @@ pub fn compute(
                 until_stationary,
                 md_packings: None,
             },
-        )?;
+        );
+        pb.inc(1);
+        r
+    })?;
+    for (&s, r) in sizes.iter().zip(runs) {
         let (Some(h), Some(i)) = (r.host, r.impurity) else {
             return Err(crate::Error::Simulation(format!(
                 "{} did not report cumulants",
@@ -103,7 +107,6 @@ pub fn compute(
         {
             data.sim(s, r.source, q, v);
         }
-        pb.inc(1);
     }
     pb.finish_and_clear();
     Ok(data)

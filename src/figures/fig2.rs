@@ -126,17 +126,10 @@ pub fn compute(
             pb.inc(1);
             Ok(r)
         };
-        // MD runs are single-threaded: run the sizes side by side (each is seeded, so the
-        // results do not depend on the order); DSMC parallelises its replicas itself
-        let points: Vec<_> = match sim.source() {
-            super::sim::Source::Md => {
-                use rayon::prelude::*;
-                sizes.par_iter().map(|&s| point(s)).collect()
-            }
-            _ => sizes.iter().map(|&s| point(s)).collect(),
-        };
+        // the sizes side by side (each run is seeded, so the results do not depend on the
+        // order or the thread count; DSMC's replicas share the same pool)
+        let points = super::sim::par_points(sizes, |&s| point(s))?;
         for (&s, r) in sizes.iter().zip(points) {
-            let r = r?;
             data.sim(s, r.source, "tau_tr", r.tau_tr);
             data.sim(s, r.source, "tau_rot", r.tau_rot);
             let stationary = r.tau_tr.stationary && r.tau_rot.stationary;

@@ -42,6 +42,16 @@ pub fn generate_with(
         for n in FigureName::every() {
             v.extend(generate_with(n, quality, &cached, out_dir, quiet, theory)?);
         }
+        // where the time went, per figure (issue 22 item 5)
+        let rows: Vec<_> = v
+            .iter()
+            .map(|w| (w.name, w.seconds, w.cpu_seconds))
+            .collect();
+        let threads = rayon::current_num_threads();
+        let prov = serde_json::json!({"command": "figure all", "quality": format!("{quality:?}").to_lowercase(),
+            "threads": threads, "version": env!("CARGO_PKG_VERSION")});
+        let path = out_dir.join("data").join("timings.csv");
+        super::timing::timings_csv(&rows, prov).write(&path)?;
         return Ok(v);
     }
     let ctx = build::Ctx::new(name, quality, sims, out_dir, quiet, theory);

@@ -64,11 +64,9 @@ pub fn compute(
     }
     if let Some((sim, size)) = dsmc {
         let pb = crate::io::progress_bar(sim_sizes.len() as u64, "mimicry DSMC", quiet);
-        for &s in sim_sizes {
+        let runs = super::sim::par_points(sim_sizes, |&s| {
             let Some(mu) = mimic(&set_a(s, 1.0)?) else {
-                data.notes
-                    .push(format!("no mimic mass ratio at σ1/σ2 = {s}"));
-                continue;
+                return Ok(None);
             };
             let p = set_a(s, mu)?;
             let r = sim.run(
@@ -81,9 +79,17 @@ pub fn compute(
                     md_packings: None,
                 },
             )?;
+            pb.inc(1);
+            Ok(Some(r))
+        })?;
+        for (&s, r) in sim_sizes.iter().zip(runs) {
+            let Some(r) = r else {
+                data.notes
+                    .push(format!("no mimic mass ratio at σ1/σ2 = {s}"));
+                continue;
+            };
             data.sim(s, r.source, "tau_tr", r.tau_tr);
             data.sim(s, r.source, "tau_rot", r.tau_rot);
-            pb.inc(1);
         }
         pb.finish_and_clear();
     }

@@ -82,21 +82,25 @@ pub fn compute(spec: &MixtureSpec, quiet: bool) -> Result<Curves> {
     }
     if let Some(s) = spec.dsmc {
         let pb = crate::io::progress_bar(spec.dsmc_x1.len() as u64, "mixture DSMC", quiet);
-        for &x1 in &spec.dsmc_x1 {
+        // the concentrations side by side: seeded runs, independent of order and threads
+        let runs = super::sim::par_points(&spec.dsmc_x1, |&x1| {
             let m = MixtureProblem::new(base, None, x1)?;
-            let r = simulate_mixture(&m, &s)?;
+            let r = simulate_mixture(&m, &s);
+            pb.inc(1);
+            r
+        })?;
+        for r in runs {
             let x = r.concentration;
             data.sim(x, Source::Dsmc, "tau_tr", value(&r.tau_tr));
             data.sim(x, Source::Dsmc, "tau_rot", value(&r.tau_rot));
             data.sim(x, Source::Dsmc, "theta", value(&r.theta));
             data.sim(x, Source::Dsmc, "theta1", value(&r.theta1));
-            pb.inc(1);
         }
         pb.finish_and_clear();
     }
     if let Some(s) = &spec.md {
         let pb = crate::io::progress_bar(spec.md_x1.len() as u64, "mixture MD", quiet);
-        for &x1 in &spec.md_x1 {
+        let runs = super::sim::par_points(&spec.md_x1, |&x1| {
             let mut settings = MdSettings {
                 impurity_mode: ImpurityMode::Mixture,
                 concentration: Some(x1),
@@ -113,6 +117,10 @@ pub fn compute(spec: &MixtureSpec, quiet: bool) -> Result<Curves> {
                     ..Default::default()
                 },
             )?;
+            pb.inc(1);
+            Ok((x, r))
+        })?;
+        for (x, r) in runs {
             let reliable = r.homogeneous && r.failure.is_none();
             let v = |e: &Estimate| {
                 let mut v = value(e);
@@ -125,7 +133,6 @@ pub fn compute(spec: &MixtureSpec, quiet: bool) -> Result<Curves> {
             let mut t1 = theta1_of(&r.tau_tr, &r.tau_rot, &r.theta);
             t1.stationary &= reliable;
             data.sim(x, Source::Md, "theta1", t1);
-            pb.inc(1);
         }
         pb.finish_and_clear();
     }

@@ -32,6 +32,7 @@ pub mod sim;
 pub mod stability_map;
 pub mod table;
 pub mod theories;
+pub mod timing;
 pub mod transient;
 
 pub use generate::{generate, generate_with, Written};

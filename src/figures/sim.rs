@@ -137,6 +137,22 @@ pub trait Simulator: Sync {
     fn settings_json(&self, req: &SimRequest) -> serde_json::Value;
 }
 
+/// `f` at every item, in parallel on the rayon pool (issue 22 item 2), results in the items'
+/// order. Each figure point is a seeded run independent of the others, so the results do not
+/// depend on the order or the number of threads; the first error (in item order) is returned.
+pub fn par_points<T: Sync, R: Send>(
+    items: &[T],
+    f: impl Fn(&T) -> Result<R> + Sync + Send,
+) -> Result<Vec<R>> {
+    use rayon::prelude::*;
+    items
+        .par_iter()
+        .map(f)
+        .collect::<Vec<Result<R>>>()
+        .into_iter()
+        .collect()
+}
+
 /// Start of the simulations of the stationary figures: the host at its theoretical HCS
 /// T2rot/T2tr (removing the host's slow rotational transient, which is not what the figures
 /// are about) and the impurity at the host's temperatures. The stationary state does not

@@ -228,7 +228,7 @@ pub fn deviation_map(
         &format!("stability map α={alpha} DSMC"),
         quiet,
     );
-    for c in cells.iter_mut() {
+    let runs = super::sim::par_points(&cells, |c| {
         let p = scene(alpha, c.beta, c.size_ratio)?;
         let r = sim.run(
             &p,
@@ -240,6 +240,10 @@ pub fn deviation_map(
                 md_packings: None,
             },
         );
+        pb.inc(1);
+        Ok(r)
+    })?;
+    for (c, r) in cells.iter_mut().zip(runs) {
         match r {
             Ok(r) => {
                 c.dsmc_tau_tr = Some((r.tau_tr.mean, r.tau_tr.stderr));
@@ -251,7 +255,6 @@ pub fn deviation_map(
             Err(crate::Error::Simulation(_)) => c.dsmc_stationary = Some(false),
             Err(e) => return Err(e),
         }
-        pb.inc(1);
     }
     pb.finish_and_clear();
     Ok(cells)
