@@ -544,12 +544,19 @@ const LEGEND_FONT: i32 = 12;
 const LEGEND_SWATCH: i32 = 30;
 const LEGEND_MARGIN: i32 = 5;
 
+/// The chart of a panel with ranges of types `X`, `Y`.
+type Chart<'a, DB, X, Y> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<<X as AsRangedCoord>::CoordDescType, <Y as AsRangedCoord>::CoordDescType>,
+>;
+
 fn build_chart<'a, DB, X, Y>(
     area: &DrawingArea<DB, Shift>,
     xs: X,
     ys: Y,
     right: i32,
-) -> Result<ChartContext<'a, DB, Cartesian2d<X::CoordDescType, Y::CoordDescType>>>
+) -> Result<Chart<'a, DB, X, Y>>
 where
     DB: DrawingBackend + 'a,
     X: AsRangedCoord<Value = f64>,

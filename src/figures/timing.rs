@@ -16,7 +16,7 @@ pub fn process_cpu_seconds() -> Option<f64> {
         };
         // SAFETY: clock_gettime writes one timespec into the valid `t`.
         let rc = unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut t) };
-        (rc == 0).then(|| t.tv_sec as f64 + 1e-9 * t.tv_nsec as f64)
+        (rc == 0).then_some(t.tv_sec as f64 + 1e-9 * t.tv_nsec as f64)
     }
     #[cfg(not(target_os = "linux"))]
     {
