@@ -39,7 +39,7 @@ pub(super) fn run(
             )));
         }
     }
-    let group = indicatif::MultiProgress::new();
+    let group = crate::io::MultiProgress::new();
     let opts = |packing: f64| RunOptions {
         quiet: args.quiet || args.json,
         progress: Some((group.clone(), format!("md phi={packing}"))),

@@ -9,9 +9,9 @@
 //! logarithmic; sizes where the theory has no HCS are shaded.
 
 use super::chart::{auto_range, palette, y_extent, Axis, Cell, Figure, LegendAt, Panel, Series};
-use super::curves::{sim_series, sonine_series, theory_series, Curves};
+use super::curves::{sim_series, sonine_has_no_answer, sonine_series, theory_series, Curves};
 use super::sim::{RunSize, SimRequest, Simulator, Source, Value};
-use crate::model::ImpurityProblem;
+use crate::model::{ImpurityParams, ImpurityProblem};
 use crate::theory::impurity_hcs;
 use crate::Result;
 
@@ -59,16 +59,14 @@ pub struct Fig2Spec {
 
 /// The fig2 problem: equal-density impurity of size `size_ratio`, kappa = 2/5, beta = -0.5.
 pub fn scene(alpha: f64, size_ratio: f64) -> Result<ImpurityProblem> {
-    ImpurityProblem::new(
-        alpha,
-        -0.5,
-        alpha,
-        -0.5,
-        0.4,
-        0.4,
-        size_ratio.powi(3),
+    ImpurityParams {
+        alpha22: alpha,
+        alpha12: alpha,
+        mass_ratio: size_ratio.powi(3),
         size_ratio,
-    )
+        ..ImpurityParams::default()
+    }
+    .build()
 }
 
 /// `n` points from `a` to `b`, evenly spaced in log.
@@ -128,16 +126,13 @@ pub fn compute(
             pb.inc(1);
             Ok(r)
         };
-        // MD runs are single-threaded: run the sizes side by side (each is seeded, so the
-        // results do not depend on the order); DSMC parallelises its replicas itself, and runs
-        // the sizes of a fixed-length panel as tracer species of one host (dsmc.md §8.3: half
-        // the CPU of separate runs at the same error bars; until stationary the slowest size
-        // would set the length of all, so those stay separate)
+        // the sizes side by side (each run is seeded, so the results do not depend on the
+        // order or the thread count; DSMC's replicas share the same pool); DSMC runs the sizes
+        // of a fixed-length panel as tracer species of one host (dsmc.md §8.3: half the CPU of
+        // separate runs at the same error bars; until stationary the slowest size would set the
+        // length of all, so those stay separate runs)
         let points: Vec<_> = match sim.source() {
-            super::sim::Source::Md => {
-                use rayon::prelude::*;
-                sizes.par_iter().map(|&s| point(s)).collect()
-            }
+            super::sim::Source::Md => super::sim::par_points(sizes, |&s| point(s))?,
             _ if spec.until_stationary.is_none() && !sizes.is_empty() => {
                 let problems = sizes
                     .iter()
@@ -154,12 +149,11 @@ pub fn compute(
                     },
                 )?;
                 pb.inc(sizes.len() as u64);
-                r.into_iter().map(Ok).collect()
+                r
             }
-            _ => sizes.iter().map(|&s| point(s)).collect(),
+            _ => super::sim::par_points(sizes, |&s| point(s))?,
         };
         for (&s, r) in sizes.iter().zip(points) {
-            let r = r?;
             data.sim(s, r.source, "tau_tr", r.tau_tr);
             data.sim(s, r.source, "tau_rot", r.tau_rot);
             let stationary = r.tau_tr.stationary && r.tau_rot.stationary;
@@ -298,6 +292,11 @@ pub fn figure(data: &Curves, alpha: f64, panel_name: &str) -> Figure {
                 cells,
             ),
         );
+    }
+    if QUANTITIES.iter().any(|q| sonine_has_no_answer(data, q)) {
+        series.push(Series::note(format!(
+            "Sonine theory: no converged, trusted HCS at α = {alpha} (sonine.md §7)"
+        )));
     }
     for n in &data.notes {
         series.push(Series::note(n.clone()));

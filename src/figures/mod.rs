@@ -27,13 +27,16 @@ pub mod fig2;
 pub mod generate;
 pub mod mimicry;
 pub mod mixture;
+pub mod plan;
 pub mod runners;
 pub mod sim;
 pub mod stability_map;
 pub mod table;
 pub mod tails;
 pub mod theories;
+pub mod timing;
 pub mod transient;
 
-pub use generate::{generate, generate_with, FigureName, Quality, Simulators};
+pub use generate::{generate, generate_with, Written};
+pub use plan::{FigureName, Quality, Simulators};
 pub use theories::FigureTheory;

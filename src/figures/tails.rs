@@ -59,14 +59,14 @@ pub fn run_size(quality: Quality) -> RunSize {
             impurities: 500,
             collisions_per_particle: 60.0,
             replicas: 2,
-            seed: super::generate::dsmc_size(quality).seed,
+            seed: super::plan::dsmc_size(quality).seed,
         },
         Quality::Full => RunSize {
             hosts: 10_000,
             impurities: 10_000,
             collisions_per_particle: 2000.0,
             replicas: 2,
-            seed: super::generate::dsmc_size(quality).seed,
+            seed: super::plan::dsmc_size(quality).seed,
         },
     }
 }
@@ -281,7 +281,7 @@ pub fn settings_json(quality: Quality) -> serde_json::Value {
     let r = run_size(quality);
     serde_json::json!({
         "scenes": "host alpha 0.9 and 0.7; impurity sigma1/sigma2 1.25, 1.4, 1.5, 1.7 at alpha 0.9; beta -0.5, kappa 2/5, m1/m2 = (sigma1/sigma2)^3",
-        "dsmc_run": super::generate::run_json(&r),
+        "dsmc_run": super::plan::run_json(&r),
         "initial": "theta from the Maxwellian theory, tau_tr = tau_rot = 1",
         "grid": "x_j = 10^(-3 + j/10), j = 0..60 (observables.md eq. 4.1)",
     })

@@ -95,7 +95,7 @@ pub struct RunOptions {
     pub resume: Option<PathBuf>,
     /// Show the progress bar in this group (runs side by side, e.g. `--zero-density`'s two
     /// packings), prefixed with `label`.
-    pub progress: Option<(indicatif::MultiProgress, String)>,
+    pub progress: Option<(crate::io::MultiProgress, String)>,
 }
 
 /// One sample of the run.
