@@ -375,8 +375,13 @@ pub fn simulate_sampling(
     ck: &Checkpointing,
     distributions: bool,
 ) -> Result<DsmcReport> {
-    let mut r =
-        simulate_species_sampling(&SpeciesSet::tracer(problem), settings, opts, ck, distributions)?;
+    let mut r = simulate_species_sampling(
+        &SpeciesSet::tracer(problem),
+        settings,
+        opts,
+        ck,
+        distributions,
+    )?;
     Ok(r.remove(0))
 }
 

@@ -167,7 +167,11 @@ pub fn species_view(run: &ReplicaRun, k: usize) -> ReplicaRun {
         states: None,
         hosts: run.hosts,
         // the histograms describe the host and species 1 only (one tracer species)
-        distributions: if k == 0 { run.distributions.clone() } else { None },
+        distributions: if k == 0 {
+            run.distributions.clone()
+        } else {
+            None
+        },
         carry: None,
     }
 }

@@ -64,7 +64,10 @@ pub struct DsmcReport {
     pub host_rollbacks: u64,
     /// Roll-backs of the paired tracer kernel (the same, for tracer-host collisions).
     pub impurity_rollbacks: u64,
-    /// Run length reached, collisions per host particle (minimum over replicas).
+    /// Run length reached, collisions per host particle: the least over the replicas pooled
+    /// into the estimates (an interruption can leave replicas too short to pool; they are
+    /// counted in `short_replicas`, and would otherwise make a run of thousands of
+    /// collisions per particle report a handful: issue 21 item 11).
     pub collisions_per_particle: f64,
     /// Replicas run.
     pub replicas: usize,
@@ -229,17 +232,22 @@ struct Totals {
     host_rollbacks: u64,
     impurity_rollbacks: u64,
     /// Collisions per particle actually done (not the last sample's time: an interruption
-    /// stops mid-interval), least and most over replicas.
+    /// stops mid-interval), least over the pooled replicas and most over all.
     reached: f64,
     max_reached: f64,
 }
 
 fn totals(all_runs: &[ReplicaRun]) -> Totals {
     let sum = |f: fn(&ReplicaRun) -> u64| all_runs.iter().map(f).sum::<u64>();
-    let reached = all_runs
-        .iter()
-        .map(|r| r.collisions_per_particle())
-        .fold(f64::INFINITY, f64::min);
+    let pooled = poolable(all_runs);
+    let reached = if pooled.is_empty() {
+        all_runs.iter().collect()
+    } else {
+        pooled
+    }
+    .iter()
+    .map(|r| r.collisions_per_particle())
+    .fold(f64::INFINITY, f64::min);
     Totals {
         host_collisions: sum(|r| r.host.accepted),
         impurity_collisions: sum(|r| r.tracer.accepted),
@@ -683,5 +691,28 @@ mod tests {
             ("tau_rot", &rep.tau_rot),
         ]);
         assert_eq!(rep.nonstationary, want);
+    }
+
+    /// The run length is the least of the pooled replicas', not of the short ones an
+    /// interruption left out (issue 21 item 11: an interrupted run reported 2 collisions per
+    /// particle when the pooled replicas had done 3700).
+    #[test]
+    fn run_length_is_that_of_the_pooled_replicas() {
+        let lens = [40, 40, 20, 19, 1];
+        let all: Vec<ReplicaRun> = lens
+            .iter()
+            .enumerate()
+            .map(|(s, &len)| {
+                // host collisions in proportion to the samples done, as in a real run
+                let mut r = replica(s as u64, len, 0.0, true);
+                r.host.accepted = 25 * len as u64;
+                r
+            })
+            .collect();
+        let rep = build(&all, 10, 0.5, false, 1.0);
+        assert_eq!((rep.replicas_pooled, rep.short_replicas), (3, 2));
+        // 25 * 20 host collisions over 100/2 hosts: the shortest pooled replica's length
+        assert_eq!(rep.collisions_per_particle, 10.0);
+        assert_eq!(rep.max_collisions_per_particle, 20.0);
     }
 }

@@ -243,7 +243,10 @@ pub(super) fn tails(c: &Ctx) -> Result<Written> {
     c.need_dsmc()?;
     let data = super::tails::compute(c.quality, c.quiet)?;
     let extra = super::tails::settings_json(c.quality);
-    let csv = super::tails::csv(&data, c.prov(&fig2::scene(0.9, 1.0)?, Used::default(), extra));
+    let csv = super::tails::csv(
+        &data,
+        c.prov(&fig2::scene(0.9, 1.0)?, Used::default(), extra),
+    );
     c.write(&super::tails::figure(&data), &csv)
 }
 

@@ -172,7 +172,10 @@ pub(super) fn report(
     let ends: Vec<&LoopEnd> = runs.iter().map(|r| &r.end).collect();
     let fail = first_failure(&states);
     let (theta, tau_tr, tau_rot, cumulants) = estimates(&states, s, &fail);
-    let hists: Option<Vec<_>> = states.iter().map(|st| st.distributions.as_deref()).collect();
+    let hists: Option<Vec<_>> = states
+        .iter()
+        .map(|st| st.distributions.as_deref())
+        .collect();
     let distributions = hists.map(|h| {
         crate::observe::distributions::after_moments(&h, &theta, &tau_tr, &tau_rot, &cumulants)
     });
