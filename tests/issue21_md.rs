@@ -383,3 +383,42 @@ fn alpha11_flags_parse_and_are_refused_for_tracers() {
         assert!(err.contains(needle), "{args:?}: {err}");
     }
 }
+
+/// A scene's mixture keys (`physics.concentration`, `physics.alpha11`) reach MD as they reach
+/// `hcs` and `dsmc` (issue 21 item 2; they were silently ignored): N1 follows x1 from the
+/// hosts, the 11 coefficient is the scene's, and the theory compared with is the mixture's at
+/// the simulated x1; an `md.` key that disagrees is refused.
+#[test]
+fn scene_mixture_keys_reach_md() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("mix.toml");
+    std::fs::write(
+        &scene,
+        "[physics]\nconcentration = 0.1\nalpha11 = 0.8\n[md]\nhosts = 500\nimpurity_mode = \"mixture\"\ncollisions_per_particle = 1\n",
+    )
+    .unwrap();
+    let s = scene.to_str().unwrap();
+    let out = md_cmd(&["--scene", s, "--json", "--quiet"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = stdout_json(&out);
+    // N1 = round(x1/(1 - x1) N2) = round(55.6) = 56
+    assert_eq!(v["impurities"].as_u64(), Some(56));
+    let sc = v["provenance"]["scene"].as_str().unwrap();
+    assert!(sc.contains("alpha11 = 0.8"), "{sc}");
+    assert!(sc.contains("concentration = 0.1"), "{sc}");
+    let x_run = v["theory"]["concentration"].as_f64().unwrap();
+    // to 1 ulp: serde_json's default float parser may round the last bit differently
+    assert!((x_run - 56.0 / 556.0).abs() <= 2.0 * f64::EPSILON * x_run, "{x_run}");
+    std::fs::write(
+        &scene,
+        "[physics]\nconcentration = 0.1\n[md]\nhosts = 500\nimpurity_mode = \"mixture\"\nconcentration = 0.2\n",
+    )
+    .unwrap();
+    let out = md_cmd(&["--scene", s, "--json", "--quiet"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("physics.concentration") && err.contains("md.concentration"),
+        "{err}"
+    );
+}

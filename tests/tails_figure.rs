@@ -30,8 +30,13 @@ fn tails_figure_writes_six_scenes_with_provenance() {
             })
             .count()
     };
-    // six scenes: a survival panel each, and a <c^2|w^2> panel each (title and y label)
-    assert_eq!(titles("survival functions"), 6);
+    // six scenes: a survival panel each (its title may wrap after "survival"), and a
+    // <c^2|w^2> panel each (title and y label)
+    let survival = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text") && n.text().is_some_and(|t| t.contains(": survival")))
+        .count();
+    assert_eq!(survival, 6);
     assert_eq!(titles("⟨c² | w²⟩"), 12);
     let csv = std::fs::read_to_string(dir.path().join("data/tails.csv")).unwrap();
     let first = csv.lines().next().unwrap();

@@ -32,6 +32,34 @@ fn write_series(path: &std::path::Path, r: &MdReport, prov: &serde_json::Value) 
     f.commit()
 }
 
+/// The scene's `[md]` settings with its mixture keys `physics.concentration`,
+/// `physics.alpha11`, `physics.beta11` folded in (the same keys `hcs` and `dsmc` read), so a
+/// scene that states a mixture is simulated as one; the `md.` spellings of the same settings
+/// may not disagree with them.
+fn with_scene_mixture(scene: &crate::scene::Scene) -> Result<md::MdSettings> {
+    let mut s = scene.md.clone();
+    let Some(m) = &scene.mixture else {
+        return Ok(s);
+    };
+    let pairs = [
+        ("concentration", &mut s.concentration, Some(m.concentration)),
+        ("alpha11", &mut s.alpha11, m.alpha11),
+        ("beta11", &mut s.beta11, m.beta11),
+    ];
+    for (key, slot, value) in pairs {
+        match (*slot, value) {
+            (Some(a), Some(b)) if a != b => {
+                return Err(Error::InvalidInput(format!(
+                    "physics.{key} = {b} and md.{key} = {a} disagree: give one of them"
+                )))
+            }
+            (_, Some(b)) => *slot = Some(b),
+            _ => {}
+        }
+    }
+    Ok(s)
+}
+
 /// Run `roughgas md`.
 pub fn run(args: &MdArgs) -> Result<()> {
     if let Some(path) = &args.series {
@@ -45,7 +73,7 @@ pub fn run(args: &MdArgs) -> Result<()> {
             let h = md::checkpoint::read_header(p)?;
             (h.problem, h.settings)
         }
-        None => (scene.problem, scene.md.clone()),
+        None => (scene.problem, with_scene_mixture(&scene)?),
     };
     let problem = args.physics.resolve_over(&base_problem)?;
     let settings = args.settings_over(&base_md)?;
