@@ -399,7 +399,11 @@ fn scene_mixture_keys_reach_md() {
     .unwrap();
     let s = scene.to_str().unwrap();
     let out = md_cmd(&["--scene", s, "--json", "--quiet"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v = stdout_json(&out);
     // N1 = round(x1/(1 - x1) N2) = round(55.6) = 56
     assert_eq!(v["impurities"].as_u64(), Some(56));
@@ -408,7 +412,10 @@ fn scene_mixture_keys_reach_md() {
     assert!(sc.contains("concentration = 0.1"), "{sc}");
     let x_run = v["theory"]["concentration"].as_f64().unwrap();
     // to 1 ulp: serde_json's default float parser may round the last bit differently
-    assert!((x_run - 56.0 / 556.0).abs() <= 2.0 * f64::EPSILON * x_run, "{x_run}");
+    assert!(
+        (x_run - 56.0 / 556.0).abs() <= 2.0 * f64::EPSILON * x_run,
+        "{x_run}"
+    );
     std::fs::write(
         &scene,
         "[physics]\nconcentration = 0.1\n[md]\nhosts = 500\nimpurity_mode = \"mixture\"\nconcentration = 0.2\n",
