@@ -30,6 +30,22 @@ fn stdout_json(out: &Output) -> Value {
 
 // ---- item 3: mixture mode compares with the mixture theory at the simulated x1 ----
 
+/// A mixture-mode run with N1 = 50, N2 = 450 (x1 = 0.1), size ratio 1.25, mass ratio 2.
+const MIXTURE_RUN: [&str; 12] = [
+    "--impurity-mode",
+    "mixture",
+    "--hosts",
+    "450",
+    "--impurities",
+    "50",
+    "--size-ratio",
+    "1.25",
+    "--mass-ratio",
+    "2",
+    "--collisions-per-particle",
+    "1",
+];
+
 /// `md --impurity-mode mixture` with N1 = 50, N2 = 450 (x1 = 0.1, size ratio 1.25, mass
 /// ratio 2): the JSON's theory is the mixture theory of mixture.md at x1 = N1/(N1+N2) = 0.1,
 /// computed here through the library; at this x1 it differs from the tracer limit by more
@@ -37,21 +53,7 @@ fn stdout_json(out: &Output) -> Value {
 /// so a run still compared with the tracer theory, or at x1 = N1/N2 = 0.111, fails.
 #[test]
 fn mixture_run_carries_the_mixture_theory_at_its_concentration() {
-    let out = md_cmd(&[
-        "--impurity-mode",
-        "mixture",
-        "--hosts",
-        "450",
-        "--impurities",
-        "50",
-        "--size-ratio",
-        "1.25",
-        "--mass-ratio",
-        "2",
-        "--collisions-per-particle",
-        "1",
-        "--json",
-    ]);
+    let out = md_cmd(&[&MIXTURE_RUN[..], &["--json"]].concat());
     let v = stdout_json(&out);
     let p = ImpurityProblem::new(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, 2.0, 1.25).unwrap();
     let m = MixtureProblem::new(p, None, 0.1).unwrap();
@@ -75,21 +77,7 @@ fn mixture_run_carries_the_mixture_theory_at_its_concentration() {
         b.tau_rot
     );
     // the human table names the same theory and shows its numbers
-    let out = md_cmd(&[
-        "--impurity-mode",
-        "mixture",
-        "--hosts",
-        "450",
-        "--impurities",
-        "50",
-        "--size-ratio",
-        "1.25",
-        "--mass-ratio",
-        "2",
-        "--collisions-per-particle",
-        "1",
-        "--quiet",
-    ]);
+    let out = md_cmd(&[&MIXTURE_RUN[..], &["--quiet"]].concat());
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
         text.contains("Maxwellian theory (mixture) at x1 = 0.1"),

@@ -83,6 +83,34 @@ fn tails_figure_writes_six_scenes_with_provenance() {
     assert_eq!(refused.status.code(), Some(2));
 }
 
+/// Runs `base` with `--distributions` and returns its JSON; checks that the key is absent
+/// without the flag and that the flag is refused with `--checkpoint` (exit 2, naming it).
+fn distributions_json(base: &[&str]) -> serde_json::Value {
+    let out = roughgas()
+        .args(base)
+        .arg("--distributions")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let plain = roughgas().args(base).output().unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&plain.stdout).unwrap();
+    assert!(v.get("distributions").is_none());
+    let dir = tempfile::tempdir().unwrap();
+    let refused = roughgas()
+        .args(base)
+        .args(["--distributions", "--checkpoint"])
+        .arg(dir.path().join("ck.bin"))
+        .output()
+        .unwrap();
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("--distributions"));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
 #[test]
 fn dsmc_distributions_json_and_refusals() {
     let base = [
@@ -98,17 +126,7 @@ fn dsmc_distributions_json_and_refusals() {
         "--quiet",
         "--json",
     ];
-    let out = roughgas()
-        .args(base)
-        .arg("--distributions")
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = distributions_json(&base);
     let d = &v["distributions"];
     assert_eq!(d["grid"]["edges"].as_array().unwrap().len(), 61);
     for who in ["host", "impurity"] {
@@ -121,18 +139,6 @@ fn dsmc_distributions_json_and_refusals() {
         }
         assert!(d[who]["c2_given_w2"]["mean"].is_array());
     }
-    let plain = roughgas().args(base).output().unwrap();
-    let v: serde_json::Value = serde_json::from_slice(&plain.stdout).unwrap();
-    assert!(v.get("distributions").is_none());
-    let dir = tempfile::tempdir().unwrap();
-    let refused = roughgas()
-        .args(base)
-        .args(["--distributions", "--checkpoint"])
-        .arg(dir.path().join("ck.bin"))
-        .output()
-        .unwrap();
-    assert_eq!(refused.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&refused.stderr).contains("--distributions"));
 }
 
 /// `md --distributions`: the same key from the MD sampler (host only here), absent without
@@ -150,31 +156,9 @@ fn md_distributions_json_and_refusals() {
         "--quiet",
         "--json",
     ];
-    let out = roughgas()
-        .args(base)
-        .arg("--distributions")
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = distributions_json(&base);
     let h = &v["distributions"]["host"];
     assert_eq!(h["w2"]["density"].as_array().unwrap().len(), 60);
     assert!(h["particle_samples"].as_f64().unwrap() >= 500.0);
     assert!(v["distributions"]["impurity"].is_null());
-    let plain = roughgas().args(base).output().unwrap();
-    let v: serde_json::Value = serde_json::from_slice(&plain.stdout).unwrap();
-    assert!(v.get("distributions").is_none());
-    let dir = tempfile::tempdir().unwrap();
-    let refused = roughgas()
-        .args(base)
-        .args(["--distributions", "--checkpoint"])
-        .arg(dir.path().join("ck.bin"))
-        .output()
-        .unwrap();
-    assert_eq!(refused.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&refused.stderr).contains("--distributions"));
 }
