@@ -221,7 +221,10 @@ pub fn mixture_spec(quality: Quality, sims: &Simulators) -> mixture::MixtureSpec
             .dsmc
             .map(|_| crate::dsmc::mixture::MixtureDsmcSettings {
                 particles: if quick { 4000 } else { 10_000 },
-                collisions_per_particle: if quick { 200.0 } else { 600.0 },
+                // full quality: 3000 collisions per particle, enough for the one driver's
+                // pooled verdict at x1 = 0.01-0.1 (few species-1 particles) and for theta1,
+                // which the until-stationary verdict does not cover (dsmc.md §8)
+                collisions_per_particle: if quick { 200.0 } else { 3000.0 },
                 replicas: if quick { 2 } else { 4 },
                 seed: 1,
                 sample_interval: 1.0,
