@@ -27,6 +27,7 @@ pub fn compute(point: &Point) -> Result<Value> {
     }
     match point.method {
         Method::Theory => {
+            p.dimension.require_three("the theory")?;
             let mut doc = match &mixture {
                 Some(m) => {
                     if point.theory != crate::theory::sonine::Theory::Maxwellian {

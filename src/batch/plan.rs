@@ -417,12 +417,15 @@ struct Spec {
     what: String,
 }
 
-/// `mass_ratio = size_ratio^3` under the equal-density law, unless the entry sets the mass.
+/// `mass_ratio = size_ratio^d_t` (^3 spheres, ^2 disks) under the equal-density law, unless the entry sets the mass.
 fn with_mass_law(law: Option<MassLaw>, scene: Scene, sets_mass: bool, what: &str) -> Result<Scene> {
     match law {
         Some(MassLaw::EqualDensity) if !sets_mass => {
             let m = PhysicsSection {
-                mass_ratio: Some(crate::io::format::exact_cube(scene.problem.size_ratio())),
+                mass_ratio: Some(crate::io::format::exact_power(
+                    scene.problem.size_ratio(),
+                    scene.problem.dimension.equal_density_exponent(),
+                )),
                 ..Default::default()
             };
             Ok(Scene {

@@ -84,6 +84,7 @@ fn run_mixture(args: &HcsArgs, m: &MixtureProblem) -> crate::Result<()> {
 /// Run `roughgas hcs`.
 pub fn run(args: &HcsArgs) -> crate::Result<()> {
     let (scene, mixture) = args.mixture.scene(&args.physics)?;
+    scene.problem.dimension.require_three("the theory")?;
     let theory = args.theory.resolve(scene.theory)?;
     let p = scene.problem;
     if let Some(m) = mixture {

@@ -109,7 +109,7 @@ pub fn mimic_json(
         "pair11": m.map(|m| json!({"alpha": m.pair11.alpha, "beta": m.pair11.beta})),
         "common_coefficients_mass_ratio": closed,
         "cross_check": check,
-        "equal_density_mass_ratio": crate::io::format::exact_cube(base.size_ratio()),
+        "equal_density_mass_ratio": crate::io::format::exact_power(base.size_ratio(), base.dimension.equal_density_exponent()),
         "solutions": sols,
         "provenance": mimic_provenance(base, m, &json!({"concentration": m.map(|m| m.x1)}), &["--json"]),
     })
@@ -125,6 +125,7 @@ pub fn run(args: &MimicArgs) -> Result<()> {
         ));
     }
     let (scene, mixture) = args.mixture.scene(&args.physics)?;
+    scene.problem.dimension.require_three("mimicry")?;
     let base = scene.problem;
     let s = setting(mixture.as_ref());
     match (args.from, args.to) {

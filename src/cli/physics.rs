@@ -1,7 +1,7 @@
 //! The physical flags shared by every command (`--alpha22 ... --size-ratio`).
 
 use crate::model::ImpurityProblem;
-use crate::scene::{check_key, PhysicsSection, Scene};
+use crate::scene::{check_key_in, PhysicsSection, Scene};
 use crate::Result;
 use clap::Args;
 use serde::Serialize;
@@ -19,7 +19,8 @@ pub struct PhysicsArgs {
     /// Tangential restitution of both pairs, in [-1, 1] (-1 smooth, +1 perfectly rough). Default -0.5.
     #[arg(long, allow_hyphen_values = true)]
     pub beta: Option<f64>,
-    /// Reduced moment of inertia of both species, in (0, 2/3]. Default 0.4 (uniform sphere).
+    /// Reduced moment of inertia of both species, in (0, 2/3] (disks: (0, 1]). Default 0.4
+    /// (uniform sphere; disks 0.5, uniform disk).
     #[arg(long, allow_hyphen_values = true)]
     pub kappa: Option<f64>,
     /// Host-host normal restitution alpha22, in [0, 1].
@@ -46,6 +47,10 @@ pub struct PhysicsArgs {
     /// Size ratio sigma1/sigma2, > 0. Default 1.
     #[arg(long, allow_hyphen_values = true)]
     pub size_ratio: Option<f64>,
+    /// 2 (hard disks: d_t = 2, d_r = 1, spin along z, kappa in (0, 1], default 1/2) or 3 (hard
+    /// spheres, default). Equal density then means m1/m2 = (sigma1/sigma2)^2.
+    #[arg(long, value_name = "2|3")]
+    pub dimension: Option<u32>,
 }
 
 impl PhysicsArgs {
@@ -63,6 +68,7 @@ impl PhysicsArgs {
             kappa2: self.kappa2,
             mass_ratio: self.mass_ratio,
             size_ratio: self.size_ratio,
+            dimension: self.dimension,
             ..Default::default()
         }
     }
@@ -71,8 +77,9 @@ impl PhysicsArgs {
     /// Each given flag is validated on its own, so errors name the flag (`--alpha`, `--mass-ratio`).
     pub fn resolve_over(&self, base: &ImpurityProblem) -> Result<ImpurityProblem> {
         let section = self.section();
+        let dim = section.dimension_over(base.dimension, "--")?;
         for (key, value) in section.entries() {
-            check_key(&format!("--{}", key.replace('_', "-")), key, value)?;
+            check_key_in(dim, &format!("--{}", key.replace('_', "-")), key, value)?;
         }
         section.resolve_over(base, "--")
     }

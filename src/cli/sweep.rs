@@ -43,7 +43,7 @@ pub enum SweepParam {
 /// How the mass ratio follows the size ratio.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum MassLaw {
-    /// mass-ratio = size-ratio^3 (impurity of the host's material density).
+    /// mass-ratio = size-ratio^3 (impurity of the host's material density; disks: size-ratio^2).
     EqualDensity,
 }
 
@@ -278,7 +278,11 @@ pub fn problem_at(
     }
     if law == Some(MassLaw::EqualDensity) {
         let s = a.size_ratio.unwrap_or(base.size_ratio());
-        a.mass_ratio = Some(crate::io::format::exact_cube(s));
+        let dim = a.section().dimension_over(base.dimension, "--")?;
+        a.mass_ratio = Some(crate::io::format::exact_power(
+            s,
+            dim.equal_density_exponent(),
+        ));
     }
     a.resolve_over(base)
 }
@@ -312,9 +316,20 @@ pub fn vary(
         SweepParam::Concentration => {}
     }
     if law == Some(MassLaw::EqualDensity) {
-        mu = crate::io::format::exact_cube(size);
+        mu = crate::io::format::exact_power(size, fixed.dimension.equal_density_exponent());
     }
-    ImpurityProblem::new(a22, b22, a12, b12, k1, k2, mu, size)
+    crate::model::ImpurityParams {
+        alpha22: a22,
+        beta22: b22,
+        alpha12: a12,
+        beta12: b12,
+        kappa1: k1,
+        kappa2: k2,
+        mass_ratio: mu,
+        size_ratio: size,
+        dimension: fixed.dimension,
+    }
+    .build()
 }
 
 /// The values of the varied parameter.
@@ -442,6 +457,10 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     // the scene is loaded once (`--scene -` reads standard input, which can be read only once);
     // its mixture keys and `[theory]` become the flags they stand for (flags win)
     let scene = crate::scene::load(args.physics.scene.as_deref())?;
+    args.physics
+        .section()
+        .dimension_over(scene.problem.dimension, "--")?
+        .require_three("the theory")?;
     let mut eff = args.clone();
     if let Some(m) = scene.mixture {
         eff.mixture.alpha11 = args.mixture.alpha11.or(m.alpha11);

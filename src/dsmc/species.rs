@@ -80,6 +80,7 @@ impl SpeciesSet {
                 "at least one tracer species",
             ));
         };
+        first.dimension.require_three("DSMC")?;
         for p in &self.problems[1..] {
             if p.host != first.host || p.pair22 != first.pair22 {
                 return Err(Error::invalid(

@@ -119,6 +119,25 @@ pub fn decimal_parts(x: f64) -> Option<(i128, i32)> {
 /// `m1/m2 = (sigma1/sigma2)^3`, of sweeps, batches and figures). Falls back to `x.powi(3)` for
 /// decimals too long to cube in 128 bits.
 pub fn exact_cube(x: f64) -> f64 {
+    exact_power(x, 3)
+}
+
+/// `x^k` (k = 2 or 3: the equal-density mass law m1/m2 = (sigma1/sigma2)^d_t) as the float
+/// nearest to the exact decimal power of the decimal `x` prints as, like [`exact_cube`].
+pub fn exact_power(x: f64, k: i32) -> f64 {
+    if k == 2 {
+        let Some((m, e)) = decimal_parts(x) else {
+            return x * x;
+        };
+        return match m.checked_mul(m) {
+            Some(c) => format!("{c}e{}", 2 * e).parse().unwrap_or(x * x),
+            None => x * x,
+        };
+    }
+    exact_cube_of(x)
+}
+
+fn exact_cube_of(x: f64) -> f64 {
     let Some((m, e)) = decimal_parts(x) else {
         return x.powi(3);
     };
@@ -221,6 +240,9 @@ mod tests {
         assert_eq!(exact_cube(0.5375).to_string(), "0.155287109375");
         assert_eq!(exact_cube(1.25), 1.953125);
         assert_eq!(exact_cube(2.0), 8.0);
+        assert_eq!(exact_power(1.25, 2), 1.5625);
+        assert_eq!(exact_power(0.3, 2).to_string(), "0.09");
+        assert_eq!(exact_power(1.1, 3), exact_cube(1.1));
         assert_eq!(linear_point(-1.0, 1.0, 25, 12).to_string(), "-0.04");
         assert_eq!(linear_point(-1.0, 0.84, 23, 11).to_string(), "-0.12");
         assert_eq!(linear_point(0.6, 1.0, 10, 6).to_string(), "0.84");

@@ -338,6 +338,7 @@ pub fn simulate_sampling(
     distributions: bool,
 ) -> Result<MdReport> {
     settings.validate()?;
+    problem.dimension.require_three("MD")?;
     if distributions && (opts.checkpoint.is_some() || opts.resume.is_some()) {
         return Err(crate::Error::invalid(
             "--distributions",

@@ -60,6 +60,7 @@ impl MixtureProblem {
                 impurity: imp,
                 pair22: self.pair11,
                 pair12: b.pair12,
+                dimension: b.dimension,
             },
             pair11: b.pair22,
             x1: 1.0 - self.x1,

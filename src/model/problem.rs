@@ -1,6 +1,6 @@
 //! The impurity problem: a host gas (species 2) and a tracer impurity (species 1).
 
-use super::{PairCoefficients, Species};
+use super::{Dimension, PairCoefficients, Species};
 use crate::error::{check_positive, Result};
 use serde::{Deserialize, Serialize};
 
@@ -19,6 +19,9 @@ pub struct ImpurityProblem {
     pub pair22: PairCoefficients,
     /// Impurity-host restitution (pair 12).
     pub pair12: PairCoefficients,
+    /// Disks or spheres (default spheres); serialised as 2 or 3.
+    #[serde(default)]
+    pub dimension: Dimension,
 }
 
 /// The reduced parameters of an [`ImpurityProblem`] by name, defaulting to the seed paper's
@@ -55,6 +58,9 @@ pub struct ImpurityParams {
     pub mass_ratio: f64,
     /// sigma1/sigma2 (> 0).
     pub size_ratio: f64,
+    /// Disks (2) or spheres (3, default); kappa's range follows it.
+    #[serde(default)]
+    pub dimension: Dimension,
 }
 
 impl Default for ImpurityParams {
@@ -68,20 +74,39 @@ impl Default for ImpurityParams {
             kappa2: 0.4,
             mass_ratio: 1.0,
             size_ratio: 1.0,
+            dimension: Dimension::Three,
         }
     }
 }
 
 impl ImpurityParams {
+    /// These parameters in dimension `dim`.
+    pub fn with_dimension(mut self, dim: Dimension) -> Self {
+        self.dimension = dim;
+        self
+    }
+
+    /// The seed paper's scene for disks or spheres: kappa = 1/2 (uniform disk) or 2/5.
+    pub fn paper_scene_in(dim: Dimension) -> Self {
+        ImpurityParams {
+            kappa1: dim.kappa_default(),
+            kappa2: dim.kappa_default(),
+            dimension: dim,
+            ..Self::default()
+        }
+    }
+
     /// The validated problem (errors name the parameter as the CLI flag does).
     pub fn build(&self) -> Result<ImpurityProblem> {
         let mass_ratio = check_positive("mass-ratio", self.mass_ratio)?;
         let size_ratio = check_positive("size-ratio", self.size_ratio)?;
+        let d = self.dimension;
         Ok(ImpurityProblem {
-            host: Species::new("2", 1.0, 1.0, self.kappa2)?,
-            impurity: Species::new("1", mass_ratio, size_ratio, self.kappa1)?,
+            host: Species::new_in(d, "2", 1.0, 1.0, self.kappa2)?,
+            impurity: Species::new_in(d, "1", mass_ratio, size_ratio, self.kappa1)?,
             pair22: PairCoefficients::new("22", self.alpha22, self.beta22)?,
             pair12: PairCoefficients::new("12", self.alpha12, self.beta12)?,
+            dimension: d,
         })
     }
 }
@@ -110,8 +135,29 @@ impl ImpurityProblem {
             kappa2,
             mass_ratio,
             size_ratio,
+            dimension: Dimension::Three,
         }
         .build()
+    }
+
+    /// The same problem in dimension `dim`, revalidated (kappa's range follows the dimension).
+    pub fn in_dimension(&self, dim: Dimension) -> Result<Self> {
+        self.params().with_dimension(dim).build()
+    }
+
+    /// The named parameters of this problem (the inverse of [`ImpurityParams::build`]).
+    pub fn params(&self) -> ImpurityParams {
+        ImpurityParams {
+            alpha22: self.pair22.alpha,
+            beta22: self.pair22.beta,
+            alpha12: self.pair12.alpha,
+            beta12: self.pair12.beta,
+            kappa1: self.impurity.kappa,
+            kappa2: self.host.kappa,
+            mass_ratio: self.mass_ratio(),
+            size_ratio: self.size_ratio(),
+            dimension: self.dimension,
+        }
     }
 
     /// The seed paper's scene, the default of every command: alpha = 0.9, beta = -0.5, kappa = 2/5,

@@ -5,8 +5,13 @@
 //! `a11 = <V^2 omega^2>/(<V^2><omega^2>) - 1`, all zero for a Maxwellian (eqs. 1.1-1.5);
 //! `b = (9/5)[<(V.omega)^2> - <V^2 omega^2>/3]/(<V^2><omega^2>)` (eq. 1.6), zero for any
 //! isotropic product distribution.
+//!
+//! Disks (d_t = 2, d_r = 1, conventions.md): `T^tr = m <V^2>/2`, `T^rot = I <omega^2>`,
+//! `a20 = (1/2) <V^4>/<V^2>^2 - 1`, `a02 = (1/3) <omega^4>/<omega^2>^2 - 1`, `a11` as for spheres,
+//! `b = 0` identically (V . omega = 0): eqs. 1.1-1.6 with d_t/(d_t + 2), d_r/(d_r + 2) (eq. 1.7).
 
 use crate::collision::{F64x2, Lane, Vec3, V3};
+use crate::model::Dimension;
 use serde::Serialize;
 
 /// Velocity cumulants of one species.
@@ -45,6 +50,31 @@ impl SpeciesMoments {
     /// [`SpeciesMoments::measure`], and in the same pass `max_k |v_k - u|^2` (0 for no
     /// particles): DSMC's speed bound (derivations/dsmc.md eq. 2.3) at no extra pass.
     pub fn measure_with_max(
+        mass: f64,
+        inertia: f64,
+        v: &[Vec3],
+        omega: &[Vec3],
+        u: &Vec3,
+    ) -> (Self, f64) {
+        Self::measure_with_max_in(Dimension::Three, mass, inertia, v, omega, u)
+    }
+
+    /// [`SpeciesMoments::measure`] in dimension `dim` (disks: eq. 1.7).
+    pub fn measure_in(
+        dim: Dimension,
+        mass: f64,
+        inertia: f64,
+        v: &[Vec3],
+        omega: &[Vec3],
+        u: &Vec3,
+    ) -> Self {
+        Self::measure_with_max_in(dim, mass, inertia, v, omega, u).0
+    }
+
+    /// [`SpeciesMoments::measure_with_max`] in dimension `dim` (disks: eq. 1.7; the sums are
+    /// the same, only their normalisation follows the dimension).
+    pub fn measure_with_max_in(
+        dim: Dimension,
         mass: f64,
         inertia: f64,
         v: &[Vec3],
@@ -104,18 +134,32 @@ impl SpeciesMoments {
         let nf = n as f64;
         let (s2, s4, w2, w4, sw, dd) = (s2 / nf, s4 / nf, w2 / nf, w4 / nf, sw / nf, dd / nf);
         let ratio = |num: f64, den: f64| if den > 0.0 { num / den - 1.0 } else { 0.0 };
-        let moments = SpeciesMoments {
-            n,
-            t_tr: mass * s2 / 3.0,
-            t_rot: inertia * w2 / 3.0,
-            cumulants: Cumulants {
-                a20: ratio(0.6 * s4, s2 * s2),
-                a02: ratio(0.6 * w4, w2 * w2),
-                a11: ratio(sw, s2 * w2),
-                b: if s2 * w2 > 0.0 {
-                    1.8 * (dd - sw / 3.0) / (s2 * w2)
-                } else {
-                    0.0
+        let moments = match dim {
+            Dimension::Three => SpeciesMoments {
+                n,
+                t_tr: mass * s2 / 3.0,
+                t_rot: inertia * w2 / 3.0,
+                cumulants: Cumulants {
+                    a20: ratio(0.6 * s4, s2 * s2),
+                    a02: ratio(0.6 * w4, w2 * w2),
+                    a11: ratio(sw, s2 * w2),
+                    b: if s2 * w2 > 0.0 {
+                        1.8 * (dd - sw / 3.0) / (s2 * w2)
+                    } else {
+                        0.0
+                    },
+                },
+            },
+            // eq. 1.7: d_t/(d_t + 2) = 1/2, d_r/(d_r + 2) = 1/3; no orientation for disks
+            Dimension::Two => SpeciesMoments {
+                n,
+                t_tr: mass * s2 / 2.0,
+                t_rot: inertia * w2,
+                cumulants: Cumulants {
+                    a20: ratio(0.5 * s4, s2 * s2),
+                    a02: ratio(w4 / 3.0, w2 * w2),
+                    a11: ratio(sw, s2 * w2),
+                    b: 0.0,
                 },
             },
         };
@@ -196,11 +240,21 @@ mod tests {
         seed: u64,
         draw: impl Fn(&mut Rng) -> (Vec3, Vec3),
     ) -> [(f64, f64); 4] {
+        batches_in(Dimension::Three, k, n, seed, draw)
+    }
+
+    fn batches_in(
+        dim: Dimension,
+        k: usize,
+        n: usize,
+        seed: u64,
+        draw: impl Fn(&mut Rng) -> (Vec3, Vec3),
+    ) -> [(f64, f64); 4] {
         let mut rng = Rng::seed_from_u64(seed);
         let mut vals: Vec<[f64; 4]> = Vec::new();
         for _ in 0..k {
             let (v, w): (Vec<Vec3>, Vec<Vec3>) = (0..n).map(|_| draw(&mut rng)).unzip();
-            let c = SpeciesMoments::measure(1.0, 1.0, &v, &w, &Vec3::zeros()).cumulants;
+            let c = SpeciesMoments::measure_in(dim, 1.0, 1.0, &v, &w, &Vec3::zeros()).cumulants;
             vals.push([c.a20, c.a02, c.a11, c.b]);
         }
         let kf = k as f64;
@@ -267,6 +321,50 @@ mod tests {
             c[3].1 < 0.005 && c[2].1 < 0.005,
             "too noisy for a 2 % check: {c:?}"
         );
+    }
+
+    /// Disks (eq. 1.7): v in the plane, omega along z. Gaussians give zero cumulants and
+    /// T^tr = m s^2, T^rot = I s^2 (per degree of freedom); a Gaussian of random variance (1 or
+    /// 3, probability 1/2) gives a20 = a02 = <s^4>/<s^2>^2 - 1 = 1/4 in every dimension. With the
+    /// 3D normalisation (3/5 instead of 1/2 and 1/3) a20 would read 0.5 and a02 2.75, and T^tr
+    /// would be 2/3 of its value: each check is 4 standard errors (~0.003) wide.
+    #[test]
+    fn disk_moments_use_the_two_dimensional_normalisation() {
+        let plane = |r: &mut Rng, s: f64| {
+            let g = gauss(r, s);
+            (Vec3::new(g.x, g.y, 0.0), Vec3::new(0.0, 0.0, g.z))
+        };
+        let c = batches_in(Dimension::Two, 20, 20_000, 5, |r| {
+            let (v, _) = plane(r, 1.3);
+            let (_, w) = plane(r, 0.7);
+            (v, w)
+        });
+        for (j, name) in ["a20", "a02", "a11"].iter().enumerate() {
+            check(name, c[j], 0.0);
+        }
+        assert_eq!(c[3], (0.0, 0.0), "b vanishes identically for disks");
+        let mixed = |r: &mut Rng| {
+            let s = |r: &mut Rng| {
+                let u: f64 = rand::RngExt::random(r);
+                if u < 0.5 {
+                    1.0
+                } else {
+                    3f64.sqrt()
+                }
+            };
+            let (a, b) = (s(r), s(r));
+            (plane(r, a).0, plane(r, b).1)
+        };
+        let c = batches_in(Dimension::Two, 20, 50_000, 6, mixed);
+        check("a20", c[0], 0.25);
+        check("a02", c[1], 0.25);
+        check("a11", c[2], 0.0);
+        let mut rng = Rng::seed_from_u64(7);
+        let (v, w): (Vec<Vec3>, Vec<Vec3>) = (0..200_000).map(|_| plane(&mut rng, 1.5)).unzip();
+        let m = SpeciesMoments::measure_in(Dimension::Two, 2.0, 0.5, &v, &w, &Vec3::zeros());
+        // <v^2> = 2 s^2, <omega^2> = s^2: T^tr = m s^2 = 4.5, T^rot = I s^2 = 1.125 (rel. s.e. 0.3 %)
+        assert!((m.t_tr / 4.5 - 1.0).abs() < 0.01, "{}", m.t_tr);
+        assert!((m.t_rot / 1.125 - 1.0).abs() < 0.013, "{}", m.t_rot);
     }
 
     /// The two-lane loop and its odd tail against a plain loop, for even and odd counts.

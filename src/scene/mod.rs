@@ -27,7 +27,7 @@ mod diagnose;
 mod physics;
 
 pub use diagnose::line_of;
-pub use physics::{check_key, PhysicsSection, SceneMixture};
+pub use physics::{check_key, check_key_in, PhysicsSection, SceneMixture};
 
 use crate::dsmc::DsmcSettings;
 use crate::md::MdSettings;
@@ -385,7 +385,8 @@ pub fn load(path: Option<&Path>) -> Result<Scene> {
 pub const PRINT_HEADER: &str = "# roughgas scene (TOML). Every key is optional; flags override the file.\n\
 # [physics]: alpha22, beta22, alpha12, beta12 (alpha in [0, 1], beta in [-1, 1]: -1 smooth, +1 rough),\n\
 # kappa1, kappa2 in (0, 2/3], mass_ratio = m1/m2 > 0, size_ratio = sigma1/sigma2 > 0;\n\
-# shorthands alpha, beta, kappa set both pairs / both species. Species 1 = impurity, 2 = host.\n";
+# shorthands alpha, beta, kappa set both pairs / both species. Species 1 = impurity, 2 = host.\n\
+# dimension = 2 for hard disks (kappa in (0, 1], default 1/2) or 3 for spheres (the default).\n";
 
 #[cfg(test)]
 mod tests {

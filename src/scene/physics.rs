@@ -3,7 +3,7 @@
 //! plus the binary-mixture keys `concentration`, `alpha11`, `beta11` (derivations/mixture.md).
 
 use crate::error::{check_positive, check_range};
-use crate::model::{ImpurityProblem, MixtureProblem, PairCoefficients};
+use crate::model::{kappa_allowed, Dimension, ImpurityProblem, MixtureProblem, PairCoefficients};
 use crate::{Error, Result};
 
 /// The mixture keys of a resolved scene: species 1 at number fraction `concentration`, with its
@@ -80,6 +80,11 @@ pub struct PhysicsSection {
     /// Species 1 - species 1 tangential restitution, [-1, 1] (default: beta12); needs `concentration`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub beta11: Option<f64>,
+    /// 2 (hard disks) or 3 (hard spheres, default). When it changes the dimension of the base
+    /// scene, a kappa still at the base's default moves to the new dimension's default (2/5 ->
+    /// 1/2 for disks), unless `kappa`/`kappa1`/`kappa2` is set (derivations/production-rates.md §2.10).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dimension: Option<u32>,
 }
 
 /// The allowed range of a physics key, as `(lo, hi, open_lo)`; `None` for "finite and > 0".
@@ -92,14 +97,19 @@ fn range_of(key: &str) -> Option<(f64, f64, bool)> {
     }
 }
 
-/// Validate one physics value; `name` is how the user sees the key (`physics.alpha12`,
-/// `--alpha12`), `key` its bare name (`alpha12`, `mass_ratio`).
+/// Validate one physics value of a sphere scene; `name` is how the user sees the key
+/// (`physics.alpha12`, `--alpha12`), `key` its bare name (`alpha12`, `mass_ratio`).
 pub fn check_key(name: &str, key: &str, value: f64) -> Result<f64> {
+    check_key_in(Dimension::Three, name, key, value)
+}
+
+/// [`check_key`] in dimension `dim` (kappa's range follows the dimension and its error names it).
+pub fn check_key_in(dim: Dimension, name: &str, key: &str, value: f64) -> Result<f64> {
     match range_of(key) {
-        // kappa: allow 2/3 written with a rounding error, as `Species::new` does.
-        Some((lo, hi, open)) if key.starts_with("kappa") => {
-            check_range(name, value, lo, hi + 1e-15, open)
-                .map_err(|_| Error::invalid(name, value, "(0, 2/3]"))
+        // kappa: allow the maximum written with a rounding error, as `Species::new` does.
+        Some((lo, _, open)) if key.starts_with("kappa") => {
+            check_range(name, value, lo, dim.kappa_max() + 1e-15, open)
+                .map_err(|_| Error::invalid(name, value, kappa_allowed(dim)))
         }
         Some((lo, hi, open)) => check_range(name, value, lo, hi, open),
         None if key == "concentration" => {
@@ -125,7 +135,17 @@ impl PhysicsSection {
             kappa2: Some(p.host.kappa),
             mass_ratio: Some(p.mass_ratio()),
             size_ratio: Some(p.size_ratio()),
+            // spheres are the default: a sphere scene prints as it always did
+            dimension: (!p.dimension.is_three()).then_some(p.dimension.number()),
             ..Default::default()
+        }
+    }
+
+    /// The dimension this section selects over `base` (`{prefix}dimension` names errors).
+    pub fn dimension_over(&self, base: Dimension, prefix: &str) -> Result<Dimension> {
+        match self.dimension {
+            Some(d) => Dimension::parse(&format!("{prefix}dimension"), d as f64),
+            None => Ok(base),
         }
     }
 
@@ -205,23 +225,34 @@ impl PhysicsSection {
     /// Validate every set key (errors name `{prefix}{key}` and the allowed range), then resolve
     /// over `base`: specific key, else shorthand, else `base`.
     pub fn resolve_over(&self, base: &ImpurityProblem, prefix: &str) -> Result<ImpurityProblem> {
+        let dim = self.dimension_over(base.dimension, prefix)?;
         for (key, value) in self.entries() {
-            check_key(&format!("{prefix}{key}"), key, value)?;
+            check_key_in(dim, &format!("{prefix}{key}"), key, value)?;
         }
         // the mixture keys are not part of the tracer problem (see `mixture_over`)
         let pick = |specific: Option<f64>, shorthand: Option<f64>, default: f64| {
             specific.or(shorthand).unwrap_or(default)
         };
-        ImpurityProblem::new(
-            pick(self.alpha22, self.alpha, base.pair22.alpha),
-            pick(self.beta22, self.beta, base.pair22.beta),
-            pick(self.alpha12, self.alpha, base.pair12.alpha),
-            pick(self.beta12, self.beta, base.pair12.beta),
-            pick(self.kappa1, self.kappa, base.impurity.kappa),
-            pick(self.kappa2, self.kappa, base.host.kappa),
-            pick(self.mass_ratio, None, base.mass_ratio()),
-            pick(self.size_ratio, None, base.size_ratio()),
-        )
+        // a kappa at the base dimension's default follows a change of dimension (the field doc)
+        let base_kappa = |k: f64| {
+            if dim != base.dimension && k == base.dimension.kappa_default() {
+                dim.kappa_default()
+            } else {
+                k
+            }
+        };
+        crate::model::ImpurityParams {
+            alpha22: pick(self.alpha22, self.alpha, base.pair22.alpha),
+            beta22: pick(self.beta22, self.beta, base.pair22.beta),
+            alpha12: pick(self.alpha12, self.alpha, base.pair12.alpha),
+            beta12: pick(self.beta12, self.beta, base.pair12.beta),
+            kappa1: pick(self.kappa1, self.kappa, base_kappa(base.impurity.kappa)),
+            kappa2: pick(self.kappa2, self.kappa, base_kappa(base.host.kappa)),
+            mass_ratio: pick(self.mass_ratio, None, base.mass_ratio()),
+            size_ratio: pick(self.size_ratio, None, base.size_ratio()),
+            dimension: dim,
+        }
+        .build()
         .map_err(|e| rename_model_error(e, prefix))
     }
 }

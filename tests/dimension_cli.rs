@@ -1,0 +1,98 @@
+//! `--dimension` and `physics.dimension` (issue 20 item 1; derivations/production-rates.md §2.10):
+//! the range, kappa's range and default following the dimension, errors naming both.
+
+use std::io::Write;
+use std::process::{Command, Output, Stdio};
+
+fn run(args: &[&str], stdin: Option<&str>) -> Output {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_roughgas"));
+    c.args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    let mut child = c.spawn().unwrap();
+    if let Some(s) = stdin {
+        child.stdin.take().unwrap().write_all(s.as_bytes()).unwrap();
+    } else {
+        drop(child.stdin.take());
+    }
+    child.wait_with_output().unwrap()
+}
+
+fn failure(args: &[&str], stdin: Option<&str>) -> String {
+    let o = run(args, stdin);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {o:?}");
+    assert!(o.stdout.is_empty(), "{args:?}: output written on error");
+    String::from_utf8(o.stderr).unwrap()
+}
+
+fn success(args: &[&str], stdin: Option<&str>) -> String {
+    let o = run(args, stdin);
+    assert!(o.status.success(), "{args:?}: {o:?}");
+    String::from_utf8(o.stdout).unwrap()
+}
+
+#[test]
+fn dimension_outside_two_and_three_is_refused_naming_it() {
+    for d in ["1", "4", "0"] {
+        let e = failure(&["scene", "--print", "--dimension", d], None);
+        assert!(
+            e.contains("`--dimension`") && e.contains("2 (disks) or 3"),
+            "{e}"
+        );
+    }
+    let e = failure(
+        &["scene", "--print", "--scene", "-"],
+        Some("[physics]\ndimension = 5\n"),
+    );
+    assert!(e.contains("physics.dimension"), "{e}");
+}
+
+#[test]
+fn a_sphere_kappa_above_two_thirds_names_kappa_and_the_dimension() {
+    let e = failure(&["scene", "--print", "--kappa", "0.8"], None);
+    assert!(e.contains("`--kappa`") && e.contains("dimension 3"), "{e}");
+    let e = failure(
+        &["scene", "--print", "--dimension", "3", "--kappa1", "0.8"],
+        None,
+    );
+    assert!(e.contains("`--kappa1`") && e.contains("(0, 2/3]"), "{e}");
+    let e = failure(
+        &["scene", "--print", "--dimension", "2", "--kappa", "1.5"],
+        None,
+    );
+    assert!(
+        e.contains("`--kappa`") && e.contains("(0, 1] for disks"),
+        "{e}"
+    );
+    // a scene file's disk kappa under a sphere flag
+    let e = failure(
+        &["scene", "--print", "--scene", "-", "--dimension", "3"],
+        Some("[physics]\ndimension = 2\nkappa = 0.9\n"),
+    );
+    assert!(e.contains("kappa") && e.contains("dimension 3"), "{e}");
+}
+
+#[test]
+fn disks_default_to_kappa_one_half_and_accept_up_to_one() {
+    let s = success(&["scene", "--print", "--dimension", "2"], None);
+    assert!(s.contains("kappa1 = 0.5\nkappa2 = 0.5\n"), "{s}");
+    assert!(s.contains("dimension = 2\n"), "{s}");
+    let s = success(
+        &["scene", "--print", "--dimension", "2", "--kappa", "1"],
+        None,
+    );
+    assert!(s.contains("kappa1 = 1.0\nkappa2 = 1.0\n"), "{s}");
+    // a sphere scene prints no dimension key (3 is the default) and keeps kappa 2/5
+    let s = success(&["scene", "--print"], None);
+    assert!(
+        !s.contains("\ndimension") && s.contains("kappa1 = 0.4\n"),
+        "{s}"
+    );
+    // a disk scene reprints identically through a scene file
+    let disk = success(&["scene", "--print", "--dimension", "2"], None);
+    assert_eq!(
+        success(&["scene", "--print", "--scene", "-"], Some(&disk)),
+        disk
+    );
+}
