@@ -46,6 +46,7 @@ fn fig2_theory_is_one_for_an_impurity_identical_to_the_host() {
             until_stationary: None,
             sonine: false,
             md_packings: None,
+            dimension: Default::default(),
         };
         let d = fig2::compute(&spec, None, None, true).unwrap();
         for q in fig2::QUANTITIES {
@@ -75,6 +76,7 @@ fn fig2_renders_theory_lines_filled_dsmc_open_md_and_marks_non_stationary_points
         until_stationary: None,
         sonine: false,
         md_packings: None,
+        dimension: Default::default(),
     };
     let dsmc = dsmc_stand_in(1.2); // the size 1.5 point is "not stationary"
     let md = StandIn {
@@ -244,6 +246,7 @@ fn stability_map_smooth_limit_has_no_hcs_and_deviation_bins_follow_the_data() {
         size_min: 0.5,
         size_max: 2.0,
         beta_range: (-1.0, 1.0),
+        dimension: Default::default(),
     };
     let th = stability_map::theory_map(0.9, &grid).unwrap();
     assert_eq!(th.len(), 20);
@@ -266,6 +269,7 @@ fn stability_map_smooth_limit_has_no_hcs_and_deviation_bins_follow_the_data() {
         size_min: 0.5,
         size_max: 2.0,
         beta_range: (-1.0, 1.0),
+        dimension: Default::default(),
     };
     let sim = StandIn {
         source: Source::Dsmc,
@@ -398,6 +402,7 @@ fn accuracy_vs_cost_compute_runs_every_size_and_times_the_theory() {
 fn mixture_figure_theory_joins_the_tracer_limit() {
     use roughgas::figures::mixture;
     let spec = mixture::MixtureSpec {
+        dimension: Default::default(),
         theory_x1: vec![1e-5, 1e-4, 0.5],
         dsmc_x1: vec![],
         md_x1: vec![],
@@ -464,6 +469,7 @@ fn stability_map_sonine_panel_marks_failures_and_deviates_as_the_data_say() {
         size_min: 0.5,
         size_max: 2.0,
         beta_range: (-1.0, 1.0),
+        dimension: Default::default(),
     };
     let sim = StandIn {
         source: Source::Dsmc,

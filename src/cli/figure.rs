@@ -4,7 +4,7 @@
 //! full-quality figures.
 
 use crate::figures::runners::{DsmcRunner, MdRunner};
-use crate::figures::{generate_with, FigureName, FigureTheory, Quality, Simulators};
+use crate::figures::{generate_in, FigureName, FigureTheory, Quality, Simulators};
 use crate::Result;
 use clap::Args;
 use std::path::PathBuf;
@@ -31,6 +31,10 @@ pub struct FigureArgs {
     /// deviation); branches, transient, mixture and mimicry are Maxwellian figures and ignore it.
     #[arg(long, value_enum, default_value_t)]
     pub theory: FigureTheory,
+    /// 2 for hard disks (kappa 1/2, m1/m2 = (sigma1/sigma2)^2; files NAME-2d.svg, data/NAME-2d.csv)
+    /// or 3 for spheres (default). Disks: fig2a, fig2b, stability-map, mixture, mimicry, all.
+    #[arg(long, value_name = "2|3")]
+    pub dimension: Option<u32>,
     /// No progress bars, no summary lines.
     #[arg(long)]
     pub quiet: bool,
@@ -65,7 +69,19 @@ pub fn run(args: &FigureArgs) -> Result<()> {
         .out_dir
         .clone()
         .unwrap_or_else(|| default_out_dir(quality));
-    let written = generate_with(args.name, quality, &sims, &out_dir, args.quiet, args.theory)?;
+    let dimension = match args.dimension {
+        Some(d) => crate::model::Dimension::parse("--dimension", d as f64)?,
+        None => crate::model::Dimension::Three,
+    };
+    let written = generate_in(
+        dimension,
+        args.name,
+        quality,
+        &sims,
+        &out_dir,
+        args.quiet,
+        args.theory,
+    )?;
     if args.quiet {
         return Ok(());
     }

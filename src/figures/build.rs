@@ -3,7 +3,7 @@
 
 use super::chart::Figure;
 use super::plan::{
-    cost_spec, dsmc_size, fig2_dsmc_size, fig2_range, fig2_sizes, fig2_spec, map_dsmc_size,
+    cost_spec, dsmc_size, fig2_dsmc_size, fig2_range, fig2_sizes, fig2_spec_in, map_dsmc_size,
     md_note, mixture_spec, run_json, seed_scene, settings, FigureName, Quality, Simulators, Used,
     FIG2_TARGET_STDERR, SEED_SIZE,
 };
@@ -12,7 +12,7 @@ use super::table::Csv;
 use super::theories::FigureTheory;
 use super::timing::Clock;
 use super::{accuracy_cost, branches, cumulants, fig2, mimicry, mixture, stability_map, transient};
-use crate::model::ImpurityProblem;
+use crate::model::{Dimension, ImpurityProblem};
 use crate::{Error, Result};
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -25,6 +25,7 @@ pub(super) struct Ctx<'a> {
     out_dir: &'a Path,
     quiet: bool,
     theory: FigureTheory,
+    dimension: Dimension,
     t0: Clock,
 }
 
@@ -48,6 +49,7 @@ impl<'a> Ctx<'a> {
         out_dir: &'a Path,
         quiet: bool,
         theory: FigureTheory,
+        dimension: Dimension,
     ) -> Self {
         Ctx {
             name,
@@ -56,6 +58,7 @@ impl<'a> Ctx<'a> {
             out_dir,
             quiet,
             theory,
+            dimension,
             t0: Clock::start(),
         }
     }
@@ -77,7 +80,11 @@ impl<'a> Ctx<'a> {
             ""
         };
         let quick = if self.quick() { " --quick" } else { "" };
-        let command = format!("figure {}{quick}{theory}", self.name.stem());
+        let dim = match self.dimension {
+            Dimension::Three => "",
+            Dimension::Two => " --dimension 2",
+        };
+        let command = format!("figure {}{quick}{theory}{dim}", self.name.stem());
         crate::provenance::provenance(
             &command,
             problem,
@@ -96,7 +103,7 @@ impl<'a> Ctx<'a> {
     }
 
     fn write(&self, fig: &Figure, csv: &Csv) -> Result<Written> {
-        let stem = self.name.stem();
+        let stem = self.name.stem_in(self.dimension);
         let svg = self.out_dir.join(format!("{stem}.svg"));
         let data = self.out_dir.join("data");
         std::fs::create_dir_all(&data).map_err(|e| Error::io(&data, e))?;
@@ -135,7 +142,7 @@ pub(super) fn fig2(c: &Ctx) -> Result<Written> {
     } else {
         0.7
     };
-    let spec = fig2_spec(alpha, c.quality, c.sims, c.theory.sonine());
+    let spec = fig2_spec_in(c.dimension, alpha, c.quality, c.sims, c.theory.sonine());
     let mut data = fig2::compute(&spec, c.sims.dsmc, c.sims.md, c.quiet)?;
     if !c.theory.maxwellian() {
         data.rows.retain(|r| r.source != Source::Theory);
@@ -144,7 +151,7 @@ pub(super) fn fig2(c: &Ctx) -> Result<Written> {
         data.notes.push("DSMC not available in this build".into());
     }
     data.notes.extend(md_note(c.sims, c.quality));
-    let fig = fig2::figure(&data, alpha, c.name.stem());
+    let fig = fig2::figure_in(c.dimension, &data, alpha, c.name.stem());
     let sonine = c
         .theory
         .sonine()
@@ -155,10 +162,10 @@ pub(super) fn fig2(c: &Ctx) -> Result<Written> {
         spec.md_packings,
     );
     let csv = data.to_csv(c.prov(
-        &fig2::scene(alpha, 1.0)?,
+        &fig2::scene_in(c.dimension, alpha, 1.0)?,
         used,
         json!({"alpha": alpha, "sim_sizes": spec.sim_sizes, "md_sizes": spec.md_sizes,
-            "mass_ratio": "size_ratio^3",
+            "mass_ratio": format!("size_ratio^{}", c.dimension.equal_density_exponent()),
             "until_stationary": spec.until_stationary.map(|t| json!({"target_stderr": t})),
             "md_packings_extrapolated_to_zero": spec.md_packings.map(|(a, b)| [a, b]),
             "sonine": sonine}),
@@ -252,7 +259,8 @@ pub(super) fn tails(c: &Ctx) -> Result<Written> {
 
 /// mixture (finite-concentration theory, mixture DSMC and MD).
 pub(super) fn mixture(c: &Ctx) -> Result<Written> {
-    let spec = mixture_spec(c.quality, c.sims);
+    let mut spec = mixture_spec(c.quality, c.sims);
+    spec.dimension = c.dimension;
     let mut data = mixture::compute(&spec, c.quiet)?;
     if spec.dsmc.is_none() {
         data.notes.push("DSMC left out (--theory-only)".into());
@@ -260,10 +268,10 @@ pub(super) fn mixture(c: &Ctx) -> Result<Written> {
     if spec.md.is_none() {
         data.notes.push("MD left out (--theory-only)".into());
     }
-    let fig = mixture::figure(&data);
+    let fig = mixture::figure_in(c.dimension, &data);
     // the mixture's own DSMC and MD settings are in the figure's record
     let csv = data.to_csv(c.prov(
-        &mixture::scene()?,
+        &mixture::scene_in(c.dimension)?,
         Used::default(),
         json!({"dsmc_x1": spec.dsmc_x1, "md_x1": spec.md_x1, "dsmc": spec.dsmc, "md": spec.md,
             "pairs": "alpha = 0.9, beta = -0.5 for 11, 12 and 22"}),
@@ -276,14 +284,14 @@ pub(super) fn mimicry(c: &Ctx) -> Result<Written> {
     let sizes = fig2::log_grid(0.3, 3.0, if c.quick() { 24 } else { 80 });
     let sim_sizes = [0.5, 1.5, 2.0, 3.0];
     let dsmc = c.sims.dsmc.map(|s| (s, dsmc_size(c.quality)));
-    let mut data = mimicry::compute(&sizes, &sim_sizes, dsmc, c.quiet)?;
+    let mut data = mimicry::compute_in(c.dimension, &sizes, &sim_sizes, dsmc, c.quiet)?;
     if dsmc.is_none() {
         data.notes.push("DSMC left out (--theory-only)".into());
     }
-    let fig = mimicry::figure(&data);
+    let fig = mimicry::figure_in(c.dimension, &data);
     let used = Used::default().dsmc(dsmc.map(|d| d.1), None);
     let csv = data.to_csv(c.prov(
-        &mimicry::set_a(1.0, 1.0)?,
+        &mimicry::set_in(c.dimension, 0, 1.0, 1.0)?,
         used,
         json!({"sim_sizes": sim_sizes, "sets": mimicry::SET_LABELS}),
     ));
@@ -291,7 +299,7 @@ pub(super) fn mimicry(c: &Ctx) -> Result<Written> {
 }
 
 /// The fine (theory) and coarse (deviation) grids of the stability map.
-fn map_grids(quality: Quality) -> (stability_map::Grid, stability_map::Grid) {
+fn map_grids(quality: Quality, dimension: Dimension) -> (stability_map::Grid, stability_map::Grid) {
     // no node exactly at sigma1/sigma2 = 1 (ratios exactly 1 sit on a bin edge)
     let (nf, nc) = if quality == Quality::Quick {
         (41, 3)
@@ -304,6 +312,7 @@ fn map_grids(quality: Quality) -> (stability_map::Grid, stability_map::Grid) {
         size_min: 0.1,
         size_max: 100.0,
         beta_range: (-1.0, 1.0),
+        dimension,
     };
     // interior betas only: beta = -1 (no HCS) is shown by the fine theory map
     let coarse = stability_map::Grid {
@@ -312,13 +321,14 @@ fn map_grids(quality: Quality) -> (stability_map::Grid, stability_map::Grid) {
         size_min: 0.3,
         size_max: 3.0,
         beta_range: (-0.8, 1.0),
+        dimension,
     };
     (fine, coarse)
 }
 
 /// stability-map: theory classes; deviation of the Maxwellian and/or Sonine theory from DSMC.
 pub(super) fn stability_map(c: &Ctx) -> Result<Written> {
-    let (fine, coarse) = map_grids(c.quality);
+    let (fine, coarse) = map_grids(c.quality, c.dimension);
     let mut theory = Vec::new();
     let mut deviation = Vec::new();
     for alpha in [0.9, 0.7] {
@@ -341,7 +351,7 @@ pub(super) fn stability_map(c: &Ctx) -> Result<Written> {
         &theory,
         &deviation,
         c.prov(
-            &stability_map::scene(0.9, -0.5, 1.0)?,
+            &stability_map::scene_in(c.dimension, 0.9, -0.5, 1.0)?,
             Used::default().dsmc(c.sims.dsmc.map(|_| map_dsmc_size(c.quality)), None),
             extra,
         ),

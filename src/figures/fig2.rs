@@ -11,7 +11,7 @@
 use super::chart::{auto_range, palette, y_extent, Axis, Cell, Figure, LegendAt, Panel, Series};
 use super::curves::{sim_series, sonine_has_no_answer, sonine_series, theory_series, Curves};
 use super::sim::{RunSize, SimRequest, Simulator, Source, Value};
-use crate::model::{ImpurityParams, ImpurityProblem};
+use crate::model::{Dimension, ImpurityParams, ImpurityProblem};
 use crate::theory::impurity_hcs;
 use crate::Result;
 
@@ -55,18 +55,34 @@ pub struct Fig2Spec {
     /// Tracer MD at two volume fractions, extrapolated to phi -> 0 (md.md §9.7); None: one
     /// run at the MD runner's packing.
     pub md_packings: Option<(f64, f64)>,
+    /// Spheres (the seed paper's) or disks (kappa 1/2, m1/m2 = (sigma1/sigma2)^2).
+    pub dimension: Dimension,
 }
 
 /// The fig2 problem: equal-density impurity of size `size_ratio`, kappa = 2/5, beta = -0.5.
 pub fn scene(alpha: f64, size_ratio: f64) -> Result<ImpurityProblem> {
+    scene_in(Dimension::Three, alpha, size_ratio)
+}
+
+/// [`scene`] for disks or spheres: kappa the dimension's default (1/2 uniform disk, 2/5 uniform
+/// sphere), m1/m2 = (sigma1/sigma2)^d_t (equal areal or volume density), beta = -0.5.
+pub fn scene_in(dim: Dimension, alpha: f64, size_ratio: f64) -> Result<ImpurityProblem> {
     ImpurityParams {
         alpha22: alpha,
         alpha12: alpha,
-        mass_ratio: size_ratio.powi(3),
+        mass_ratio: size_ratio.powi(dim.equal_density_exponent()),
         size_ratio,
-        ..ImpurityParams::default()
+        ..ImpurityParams::paper_scene_in(dim)
     }
     .build()
+}
+
+/// The material of the figure's scenes, for titles.
+pub fn material(dim: Dimension) -> &'static str {
+    match dim {
+        Dimension::Three => "κ = 2/5, m1/m2 = (σ1/σ2)³",
+        Dimension::Two => "disks, κ = 1/2, m1/m2 = (σ1/σ2)²",
+    }
 }
 
 /// `n` points from `a` to `b`, evenly spaced in log.
@@ -88,7 +104,7 @@ pub fn compute(
 ) -> Result<Curves> {
     let mut data = Curves::new("size_ratio");
     for &s in &spec.theory_sizes {
-        let h = impurity_hcs(&scene(spec.alpha, s)?);
+        let h = impurity_hcs(&scene_in(spec.dimension, spec.alpha, s)?);
         data.theory(s, "tau_tr", h.tau_tr());
         data.theory(s, "tau_rot", h.tau_rot());
     }
@@ -112,7 +128,7 @@ pub fn compute(
             _ => None,
         };
         let point = |s: f64| -> Result<super::sim::SimPoint> {
-            let p = scene(spec.alpha, s)?;
+            let p = scene_in(spec.dimension, spec.alpha, s)?;
             let r = sim.run(
                 &p,
                 &SimRequest {
@@ -136,7 +152,7 @@ pub fn compute(
             _ if spec.until_stationary.is_none() && !sizes.is_empty() => {
                 let problems = sizes
                     .iter()
-                    .map(|&s| scene(spec.alpha, s))
+                    .map(|&s| scene_in(spec.dimension, spec.alpha, s))
                     .collect::<Result<Vec<_>>>()?;
                 let r = sim.run_shared(
                     &problems,
@@ -184,7 +200,7 @@ pub fn compute(
 /// where its own trust flag says `poor`, are left as gaps (sonine.md §7).
 fn sonine_rows(data: &mut Curves, spec: &Fig2Spec) -> Result<()> {
     use crate::theory::sonine::{self, Level, SonineImpurityState, Trust};
-    let base = scene(spec.alpha, 1.0)?;
+    let base = scene_in(spec.dimension, spec.alpha, 1.0)?;
     // host solved once, the pair's table interpolated in the mass ratio (sonine.md §9.1)
     let cache = sonine::SweepCache::new(&base, Level::Quadratic, true, false, true);
     let rows: Vec<(f64, Option<(f64, f64)>)> = {
@@ -192,7 +208,7 @@ fn sonine_rows(data: &mut Curves, spec: &Fig2Spec) -> Result<()> {
         spec.theory_sizes
             .par_iter()
             .map(|&s| {
-                let p = scene(spec.alpha, s)?;
+                let p = scene_in(spec.dimension, spec.alpha, s)?;
                 let h = cache.point(&p);
                 let v = match &h.impurity {
                     SonineImpurityState::Hcs(i) if i.trust != Trust::Poor => {
@@ -249,6 +265,11 @@ pub fn no_hcs_ranges(data: &Curves) -> Vec<(f64, f64)> {
 
 /// Render: one panel, log ratio axis.
 pub fn figure(data: &Curves, alpha: f64, panel_name: &str) -> Figure {
+    figure_in(Dimension::Three, data, alpha, panel_name)
+}
+
+/// [`figure`] for disks or spheres (the title names the material).
+pub fn figure_in(dim: Dimension, data: &Curves, alpha: f64, panel_name: &str) -> Figure {
     let mut series: Vec<Series> = Vec::new();
     let colors = [palette::BLUE, palette::RED];
     let labels = ["T1tr/T2tr", "T1rot/T2rot"];
@@ -303,7 +324,7 @@ pub fn figure(data: &Curves, alpha: f64, panel_name: &str) -> Figure {
     }
     Figure {
         panels: vec![Panel {
-            title: format!("{panel_name}: α = {alpha}, β = −0.5, κ = 2/5, m1/m2 = (σ1/σ2)³"),
+            title: format!("{panel_name}: α = {alpha}, β = −0.5, {}", material(dim)),
             x: Axis::linear("σ1/σ2", x_range),
             y: Axis::log("temperature ratio", y_range),
             series,

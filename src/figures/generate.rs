@@ -6,6 +6,7 @@ pub use super::build::Written;
 pub use super::plan::{FigureName, Quality, Simulators};
 use super::sim::{Cached, Simulator};
 pub use super::theories::FigureTheory;
+use crate::model::Dimension;
 use crate::{Error, Result};
 use std::path::Path;
 
@@ -29,6 +30,42 @@ pub fn generate_with(
     quiet: bool,
     theory: FigureTheory,
 ) -> Result<Vec<Written>> {
+    generate_in(
+        Dimension::Three,
+        name,
+        quality,
+        sims,
+        out_dir,
+        quiet,
+        theory,
+    )
+}
+
+/// As [`generate_with`], for disks or spheres: with disks only the figures of
+/// [`FigureName::for_disks`] (file names `NAME-2d.svg`, `data/NAME-2d.csv`); `all` is those.
+pub fn generate_in(
+    dimension: Dimension,
+    name: FigureName,
+    quality: Quality,
+    sims: &Simulators,
+    out_dir: &Path,
+    quiet: bool,
+    theory: FigureTheory,
+) -> Result<Vec<Written>> {
+    if dimension == Dimension::Two
+        && name != FigureName::All
+        && !FigureName::for_disks().contains(&name)
+    {
+        return Err(Error::invalid(
+            "--dimension",
+            2,
+            format!(
+                "3 for figure {} (drawn for disks: {}, all)",
+                name.stem(),
+                FigureName::for_disks().map(|n| n.stem()).join(", ")
+            ),
+        ));
+    }
     std::fs::create_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
     if name == FigureName::All {
         // figures share runs (fig2a and cumulants): compute each once
@@ -39,8 +76,14 @@ pub fn generate_with(
             md: md.as_ref().map(|s| s as &dyn Simulator),
         };
         let mut v = Vec::new();
-        for n in FigureName::every() {
-            v.extend(generate_with(n, quality, &cached, out_dir, quiet, theory)?);
+        let names: Vec<FigureName> = match dimension {
+            Dimension::Three => FigureName::every().to_vec(),
+            Dimension::Two => FigureName::for_disks().to_vec(),
+        };
+        for n in names {
+            v.extend(generate_in(
+                dimension, n, quality, &cached, out_dir, quiet, theory,
+            )?);
         }
         // where the time went, per figure (issue 22 item 5)
         let rows: Vec<_> = v
@@ -49,12 +92,15 @@ pub fn generate_with(
             .collect();
         let threads = rayon::current_num_threads();
         let prov = serde_json::json!({"command": "figure all", "quality": format!("{quality:?}").to_lowercase(),
-            "threads": threads, "version": env!("CARGO_PKG_VERSION")});
-        let path = out_dir.join("data").join("timings.csv");
+            "threads": threads, "version": env!("CARGO_PKG_VERSION"), "dimension": dimension});
+        let path = out_dir.join("data").join(match dimension {
+            Dimension::Three => "timings.csv",
+            Dimension::Two => "timings-2d.csv",
+        });
         super::timing::timings_csv(&rows, prov).write(&path)?;
         return Ok(v);
     }
-    let ctx = build::Ctx::new(name, quality, sims, out_dir, quiet, theory);
+    let ctx = build::Ctx::new(name, quality, sims, out_dir, quiet, theory, dimension);
     let written = match name {
         FigureName::Fig2a | FigureName::Fig2b => build::fig2(&ctx)?,
         FigureName::Branches => build::branches(&ctx)?,

@@ -10,7 +10,7 @@ use super::chart::Series;
 use super::chart::{auto_range, palette, y_extent, Axis, Figure, LegendAt, Mark, Panel, Point};
 use super::curves::{sim_series, Curves};
 use super::sim::{RunSize, SimRequest, Simulator, Source};
-use crate::model::ImpurityProblem;
+use crate::model::{Dimension, ImpurityProblem};
 use crate::theory::mimic::{mimic_mass_ratios, Setting};
 use crate::Result;
 
@@ -27,13 +27,35 @@ pub const QUANTITIES: [&str; 5] = [
 /// Coefficient set A: alpha = 0.9, beta = -0.5 for both pairs, kappa = 2/5 (common
 /// coefficients: both mimicry conditions hold at one mass ratio).
 pub fn set_a(size_ratio: f64, mass_ratio: f64) -> Result<ImpurityProblem> {
-    ImpurityProblem::new(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, mass_ratio, size_ratio)
+    set_in(Dimension::Three, 0, size_ratio, mass_ratio)
+}
+
+/// Set A (`set = 0`) or B (`set = 1`) for disks or spheres (kappa the dimension's default).
+pub fn set_in(
+    dim: Dimension,
+    set: usize,
+    size_ratio: f64,
+    mass_ratio: f64,
+) -> Result<ImpurityProblem> {
+    let (alpha12, beta12) = if set == 0 { (0.9, -0.5) } else { (0.7, 0.5) };
+    crate::model::ImpurityParams {
+        alpha22: 0.9,
+        beta22: -0.5,
+        alpha12,
+        beta12,
+        kappa1: dim.kappa_default(),
+        kappa2: dim.kappa_default(),
+        mass_ratio,
+        size_ratio,
+        dimension: dim,
+    }
+    .build()
 }
 
 /// Coefficient set B: host alpha22 = 0.9, beta22 = -0.5; impurity-host alpha12 = 0.7,
 /// beta12 = 0.5; kappa1 = kappa2 = 2/5 (only T1tr = T2tr can be imposed).
 pub fn set_b(size_ratio: f64, mass_ratio: f64) -> Result<ImpurityProblem> {
-    ImpurityProblem::new(0.9, -0.5, 0.7, 0.5, 0.4, 0.4, mass_ratio, size_ratio)
+    set_in(Dimension::Three, 1, size_ratio, mass_ratio)
 }
 
 /// Labels of the two sets.
@@ -56,11 +78,28 @@ pub fn compute(
     dsmc: Option<(&dyn Simulator, RunSize)>,
     quiet: bool,
 ) -> Result<Curves> {
+    compute_in(Dimension::Three, sizes, sim_sizes, dsmc, quiet)
+}
+
+/// [`compute`] for disks or spheres (the equal-density line is (sigma1/sigma2)^d_t).
+pub fn compute_in(
+    dim: Dimension,
+    sizes: &[f64],
+    sim_sizes: &[f64],
+    dsmc: Option<(&dyn Simulator, RunSize)>,
+    quiet: bool,
+) -> Result<Curves> {
+    let set_a = |s: f64, mu: f64| set_in(dim, 0, s, mu);
+    let set_b = |s: f64, mu: f64| set_in(dim, 1, s, mu);
     let mut data = Curves::new("size_ratio");
     for &s in sizes {
         data.theory(s, "mass_ratio_a", mimic(&set_a(s, 1.0)?));
         data.theory(s, "mass_ratio_b", mimic(&set_b(s, 1.0)?));
-        data.theory(s, "equal_density", Some(s.powi(3)));
+        data.theory(
+            s,
+            "equal_density",
+            Some(s.powi(dim.equal_density_exponent())),
+        );
     }
     if let Some((sim, size)) = dsmc {
         let pb = crate::io::progress_bar(sim_sizes.len() as u64, "mimicry DSMC", quiet);
@@ -98,6 +137,11 @@ pub fn compute(
 
 /// Render: mimic mass ratios (log axis) above, DSMC ratios at the mimic points below.
 pub fn figure(data: &Curves) -> Figure {
+    figure_in(Dimension::Three, data)
+}
+
+/// [`figure`] for disks or spheres (the title names the material).
+pub fn figure_in(dim: Dimension, data: &Curves) -> Figure {
     let x = auto_range(data.rows.iter().map(|r| r.x), false);
     let line = |q: &str, label: &str, color, dashed| {
         let pts = data
@@ -145,7 +189,14 @@ pub fn figure(data: &Curves) -> Figure {
     Figure {
         panels: vec![
             Panel {
-                title: "mimic mass ratio (tracer limit, Maxwellian theory), κ = 2/5".into(),
+                title: match dim {
+                    Dimension::Three => {
+                        "mimic mass ratio (tracer limit, Maxwellian theory), κ = 2/5".into()
+                    }
+                    Dimension::Two => {
+                        "disks: mimic mass ratio (tracer limit, Maxwellian theory), κ = 1/2".into()
+                    }
+                },
                 x: Axis::linear("σ1/σ2", x),
                 y: Axis::log("m1/m2", y_up),
                 series: upper,

@@ -10,7 +10,7 @@ use super::curves::{sim_series, theory_series, Curves};
 use super::sim::{Source, Value};
 use crate::dsmc::mixture::{simulate_mixture, MixtureDsmcSettings};
 use crate::md::{self, ImpurityMode, MdSettings};
-use crate::model::{ImpurityProblem, MixtureProblem};
+use crate::model::{Dimension, ImpurityProblem, MixtureProblem};
 use crate::observe::Estimate;
 use crate::theory::mixture::mixture_hcs;
 use crate::Result;
@@ -20,7 +20,12 @@ pub const QUANTITIES: [&str; 4] = ["tau_tr", "tau_rot", "theta", "theta1"];
 
 /// The figure's scene (fig2a's seed point): sigma1/sigma2 = 1.25, m1/m2 = 1.25^3.
 pub fn scene() -> Result<ImpurityProblem> {
-    super::fig2::scene(0.9, 1.25)
+    scene_in(Dimension::Three)
+}
+
+/// [`scene`] for disks or spheres (m1/m2 = 1.25^d_t, kappa the dimension's default).
+pub fn scene_in(dim: Dimension) -> Result<ImpurityProblem> {
+    super::fig2::scene_in(dim, 0.9, 1.25)
 }
 
 /// What to compute.
@@ -36,6 +41,8 @@ pub struct MixtureSpec {
     pub dsmc: Option<MixtureDsmcSettings>,
     /// MD settings, `concentration` set per point (None: no MD).
     pub md: Option<MdSettings>,
+    /// Disks or spheres.
+    pub dimension: Dimension,
 }
 
 fn value(e: &Estimate) -> Value {
@@ -59,7 +66,7 @@ fn theta1_of(tau_tr: &Estimate, tau_rot: &Estimate, theta: &Estimate) -> Value {
 
 /// Compute the data: theory always, DSMC and MD when given settings.
 pub fn compute(spec: &MixtureSpec, quiet: bool) -> Result<Curves> {
-    let base = scene()?;
+    let base = scene_in(spec.dimension)?;
     let mut data = Curves::new("concentration");
     // the tracer limit at x1 = 0 (impurity-hcs.md), then the mixture theory
     let h = crate::theory::impurity_hcs(&base);
@@ -141,6 +148,15 @@ pub fn compute(spec: &MixtureSpec, quiet: bool) -> Result<Curves> {
 
 /// Render: two panels against x1.
 pub fn figure(data: &Curves) -> Figure {
+    figure_in(Dimension::Three, data)
+}
+
+/// [`figure`] for disks or spheres (the title gives the scene's mass ratio and material).
+pub fn figure_in(dim: Dimension, data: &Curves) -> Figure {
+    let scene = match dim {
+        Dimension::Three => "σ1/σ2 = 1.25, m1/m2 = 1.953125",
+        Dimension::Two => "disks, κ = 1/2, σ1/σ2 = 1.25, m1/m2 = 1.5625",
+    };
     let x = (0.0, 1.0);
     let mut panels = Vec::new();
     for (title, qs, labels) in [
@@ -165,7 +181,7 @@ pub fn figure(data: &Curves) -> Figure {
         }
         let y = auto_range(y_extent(&series), false);
         panels.push(Panel {
-            title: format!("{title}: σ1/σ2 = 1.25, m1/m2 = 1.953125, α = 0.9, β = −0.5"),
+            title: format!("{title}: {scene}, α = 0.9, β = −0.5"),
             x: Axis::linear("x1 = n1/(n1 + n2)", x),
             y: Axis::linear("ratio", y),
             series,

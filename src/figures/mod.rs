@@ -37,6 +37,6 @@ pub mod theories;
 pub mod timing;
 pub mod transient;
 
-pub use generate::{generate, generate_with, Written};
+pub use generate::{generate, generate_in, generate_with, Written};
 pub use plan::{FigureName, Quality, Simulators};
 pub use theories::FigureTheory;

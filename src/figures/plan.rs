@@ -70,6 +70,22 @@ impl FigureName {
     }
 }
 
+impl FigureName {
+    /// Figures drawn for hard disks too (`--dimension 2`; issue 20 item 5).
+    pub fn for_disks() -> [FigureName; 5] {
+        use FigureName::*;
+        [Fig2a, Fig2b, StabilityMap, Mixture, Mimicry]
+    }
+
+    /// The file stem in dimension `dim`: `fig2a` for spheres, `fig2a-2d` for disks.
+    pub fn stem_in(&self, dim: crate::model::Dimension) -> String {
+        match dim {
+            crate::model::Dimension::Three => self.stem().to_string(),
+            crate::model::Dimension::Two => format!("{}-2d", self.stem()),
+        }
+    }
+}
+
 /// Quick (CI-sized, all figures in under a minute) or full (publication) quality.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Quality {
@@ -179,6 +195,18 @@ pub fn fig2_md_size(quality: Quality) -> Option<RunSize> {
 /// until stationary at full quality, Sonine lines if `sonine`, tracer MD extrapolated to
 /// phi -> 0 from [`FIG2_MD_PACKINGS`] (md.md eq. 9.7).
 pub fn fig2_spec(alpha: f64, quality: Quality, sims: &Simulators, sonine: bool) -> fig2::Fig2Spec {
+    fig2_spec_in(crate::model::Dimension::Three, alpha, quality, sims, sonine)
+}
+
+/// [`fig2_spec`] for disks or spheres (the same sizes, runs and packings: area fractions for
+/// disks).
+pub fn fig2_spec_in(
+    dimension: crate::model::Dimension,
+    alpha: f64,
+    quality: Quality,
+    sims: &Simulators,
+    sonine: bool,
+) -> fig2::Fig2Spec {
     let (theory_sizes, sim_sizes) = fig2_sizes(alpha, quality);
     fig2::Fig2Spec {
         alpha,
@@ -201,6 +229,7 @@ pub fn fig2_spec(alpha: f64, quality: Quality, sims: &Simulators, sonine: bool) 
         until_stationary: (quality == Quality::Full).then_some(FIG2_TARGET_STDERR),
         sonine,
         md_packings: Some(FIG2_MD_PACKINGS),
+        dimension,
     }
 }
 
@@ -234,6 +263,7 @@ pub fn mixture_spec(quality: Quality, sims: &Simulators) -> mixture::MixtureSpec
             collisions_per_particle: if quick { 100.0 } else { 500.0 },
             ..Default::default()
         }),
+        dimension: crate::model::Dimension::Three,
     }
 }
 

@@ -9,23 +9,30 @@
 use super::chart::{palette, Axis, Cell, Figure, LegendAt, Panel, Series};
 use super::sim::{RunSize, SimRequest, Simulator};
 use super::table::{flag, num, opt, Csv};
-use crate::model::ImpurityProblem;
+use crate::model::{Dimension, ImpurityProblem};
 use crate::theory::impurity_hcs;
 use crate::Result;
 use plotters::style::RGBColor;
 
 /// The problem at (alpha, beta, size).
 pub fn scene(alpha: f64, beta: f64, size_ratio: f64) -> Result<ImpurityProblem> {
-    ImpurityProblem::new(
-        alpha,
-        beta,
-        alpha,
-        beta,
-        0.4,
-        0.4,
-        size_ratio.powi(3),
+    scene_in(Dimension::Three, alpha, beta, size_ratio)
+}
+
+/// [`scene`] for disks or spheres: kappa the dimension's default, m1/m2 = (sigma1/sigma2)^d_t.
+pub fn scene_in(dim: Dimension, alpha: f64, beta: f64, size_ratio: f64) -> Result<ImpurityProblem> {
+    crate::model::ImpurityParams {
+        alpha22: alpha,
+        beta22: beta,
+        alpha12: alpha,
+        beta12: beta,
+        kappa1: dim.kappa_default(),
+        kappa2: dim.kappa_default(),
+        mass_ratio: size_ratio.powi(dim.equal_density_exponent()),
         size_ratio,
-    )
+        dimension: dim,
+    }
+    .build()
 }
 
 /// A cell of the map, centred at (beta, size_ratio).
@@ -57,6 +64,8 @@ pub struct MapCell {
     pub dsmc_stationary: Option<bool>,
     /// The Sonine theory at this cell, when computed ([`add_sonine`]).
     pub sonine: Option<SonineCell>,
+    /// Disks or spheres (the grid's).
+    pub dimension: Dimension,
 }
 
 /// The Sonine theory (level 2) at a cell.
@@ -119,6 +128,8 @@ pub struct Grid {
     pub size_max: f64,
     /// Smallest and largest beta (nodes include both).
     pub beta_range: (f64, f64),
+    /// Disks or spheres.
+    pub dimension: Dimension,
 }
 
 /// Nodes `a..=b` (`n` of them, log-spaced if `log`) and the cell edges around each.
@@ -168,7 +179,7 @@ pub fn theory_map(alpha: f64, grid: &Grid) -> Result<Vec<MapCell>> {
     grid.cells()
         .into_iter()
         .map(|(br, sr, beta, size)| {
-            let h = impurity_hcs(&scene(alpha, beta, size)?);
+            let h = impurity_hcs(&scene_in(grid.dimension, alpha, beta, size)?);
             Ok(MapCell {
                 alpha,
                 beta,
@@ -183,6 +194,7 @@ pub fn theory_map(alpha: f64, grid: &Grid) -> Result<Vec<MapCell>> {
                 dsmc_tau_rot: None,
                 dsmc_stationary: None,
                 sonine: None,
+                dimension: grid.dimension,
             })
         })
         .collect()
@@ -194,7 +206,7 @@ pub fn add_sonine(cells: &mut [MapCell]) -> Result<()> {
     use crate::theory::sonine::{self, report::impurity_status, Level, SonineImpurityState};
     let mut host: Option<(u64, u64, sonine::SweepCache)> = None;
     for c in cells.iter_mut() {
-        let p = scene(c.alpha, c.beta, c.size_ratio)?;
+        let p = scene_in(c.dimension, c.alpha, c.beta, c.size_ratio)?;
         let key = (c.alpha.to_bits(), c.beta.to_bits());
         if host.as_ref().is_none_or(|h| (h.0, h.1) != key) {
             let cache = sonine::SweepCache::new(&p, Level::Quadratic, true, false, true);
@@ -235,7 +247,7 @@ pub fn deviation_map(
         quiet,
     );
     let runs = super::sim::par_points(&cells, |c| {
-        let p = scene(alpha, c.beta, c.size_ratio)?;
+        let p = scene_in(grid.dimension, alpha, c.beta, c.size_ratio)?;
         let r = sim.run(
             &p,
             &SimRequest {
@@ -417,11 +429,22 @@ fn sonine_panel(alpha: f64, cells: &[MapCell]) -> Panel {
     }
     series.push(Series::note("level 2; max over T1tr/T2tr and T1rot/T2rot"));
     Panel {
-        title: format!("α = {alpha}: relative deviation Sonine theory vs DSMC"),
+        title: format!(
+            "{}α = {alpha}: relative deviation Sonine theory vs DSMC",
+            disks_prefix(cells)
+        ),
         x,
         y,
         series,
         legend: LegendAt::UpperRight,
+    }
+}
+
+/// `disks (κ = 1/2, m1/m2 = (σ1/σ2)²): ` for a map of disks, nothing for spheres.
+fn disks_prefix(cells: &[MapCell]) -> &'static str {
+    match cells.first().map(|c| c.dimension) {
+        Some(Dimension::Two) => "disks (κ = 1/2, m1/m2 = (σ1/σ2)²): ",
+        _ => "",
     }
 }
 
@@ -452,7 +475,10 @@ pub fn figure_with(
             }
         }
         panels.push(Panel {
-            title: format!("theory, α = {alpha}: impurity HCS and its T1rot/T2rot"),
+            title: format!(
+                "{}theory, α = {alpha}: impurity HCS and its T1rot/T2rot",
+                disks_prefix(cells)
+            ),
             x,
             y,
             series,
@@ -487,7 +513,10 @@ pub fn figure_with(
         }
         series.push(Series::note("max over T1tr/T2tr and T1rot/T2rot"));
         panels.push(Panel {
-            title: format!("α = {alpha}: relative deviation Maxwellian theory vs DSMC"),
+            title: format!(
+                "{}α = {alpha}: relative deviation Maxwellian theory vs DSMC",
+                disks_prefix(cells)
+            ),
             x,
             y,
             series,
