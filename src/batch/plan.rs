@@ -122,13 +122,17 @@ pub struct Plan {
     pub theory: Theory,
 }
 
-/// A choice of theory made on the command line, overriding the plan's keys.
+/// Choices made on the command line, overriding the plan's keys: the theory, and the dimension
+/// of every point (`--dimension`, applied over the base scene before `[base.physics]`, so a
+/// plan's own `physics.dimension` still wins where it sets one).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct TheoryOverride {
     /// `--theory`.
     pub theory: Option<TheoryName>,
     /// `--sonine-level`.
     pub level: Option<LevelName>,
+    /// `--dimension`.
+    pub dimension: Option<u32>,
 }
 
 /// The theory of a plan: the command line's choice over the plan's keys. A level without the
@@ -343,10 +347,17 @@ impl Plan {
         })?;
         let in_plan = |e: Error| Error::InvalidInput(format!("{origin}: {e}"));
         let theory = resolve_theory(&file, cli_theory, origin)?;
-        let scene0 = match &file.scene {
+        let mut scene0 = match &file.scene {
             Some(p) => crate::scene::load(Some(&dir.join(p)))?,
             None => Scene::default(),
         };
+        if let Some(d) = cli_theory.dimension {
+            scene0.problem = PhysicsSection {
+                dimension: Some(d),
+                ..Default::default()
+            }
+            .resolve_over(&scene0.problem, "--")?;
+        }
         let base = apply(&scene0, &file.base, "base.", "base.physics.").map_err(in_plan)?;
         let methods = file.methods.clone().unwrap_or_else(|| vec![Method::Theory]);
         if methods.is_empty() {
@@ -560,6 +571,31 @@ mod tests {
         Plan::parse(t, "plan.toml", Path::new("."))
     }
 
+    /// `--dimension 2` puts every point in the plane, kappa at the disk default and the mass
+    /// law at ^2; a plan's own `physics.dimension` wins.
+    #[test]
+    fn command_line_dimension_applies_to_every_point() {
+        let cli = TheoryOverride {
+            dimension: Some(2),
+            ..Default::default()
+        };
+        let text = "mass_law = \"equal-density\"\n[grid]\nsize_ratio = [1.25, 2.0]\n";
+        let p = Plan::parse_with(text, "plan.toml", Path::new("."), cli).unwrap();
+        for pt in &p.points {
+            let q = &pt.scene.problem;
+            assert_eq!(q.dimension, crate::model::Dimension::Two);
+            assert_eq!(q.host.kappa, 0.5);
+            assert_eq!(q.mass_ratio(), q.size_ratio() * q.size_ratio());
+        }
+        let own = "[base.physics]\ndimension = 3\n";
+        let p = Plan::parse_with(own, "plan.toml", Path::new("."), cli).unwrap();
+        assert_eq!(
+            p.points[0].scene.problem.dimension,
+            crate::model::Dimension::Three
+        );
+        assert_eq!(p.points[0].scene.problem.host.kappa, 0.4);
+    }
+
     #[test]
     fn grid_is_the_cartesian_product_with_methods_and_mass_law() {
         let p = parse(
@@ -620,6 +656,7 @@ mod tests {
         let cli = TheoryOverride {
             theory: Some(TheoryName::Maxwellian),
             level: None,
+            dimension: None,
         };
         let back =
             Plan::parse_with("theory = \"sonine\"\n", "plan.toml", Path::new("."), cli).unwrap();

@@ -35,6 +35,10 @@ pub struct BatchArgs {
     /// Level of the Sonine expansion (overrides the plan's `sonine_level`; needs the Sonine theory).
     #[arg(long, value_enum)]
     pub sonine_level: Option<crate::cli::theory::LevelArg>,
+    /// 2 (hard disks) or 3 (spheres) for every point, over the plan's base scene (a plan's own
+    /// `physics.dimension` wins where it sets one).
+    #[arg(long, value_name = "2|3")]
+    pub dimension: Option<u32>,
     /// Test hook: sleep this many milliseconds before each point.
     #[arg(long, hide = true, default_value_t = 0)]
     pub test_delay_ms: u64,
@@ -61,6 +65,7 @@ pub fn run(args: &BatchArgs) -> crate::Result<()> {
             crate::cli::theory::TheoryKind::Sonine => crate::batch::plan::TheoryName::Sonine,
         }),
         level: args.sonine_level.map(Into::into),
+        dimension: args.dimension,
     };
     let plan = Plan::load_with(&args.plan, theory)?;
     let out = match (&args.out, &plan.output) {
