@@ -2,9 +2,10 @@
 //! theory line of a batch) and the classifications the human output and `sweep` share. A
 //! library module, so that `batch` does not import `cli`.
 
-use crate::model::{ImpurityProblem, MixtureProblem};
+use crate::model::{Dimension, ImpurityProblem, MixtureProblem};
 use crate::provenance::{provenance, provenance_full};
 use crate::theory::mixture::MixtureHcs;
+use crate::theory::sonine::Theory;
 use crate::theory::{relax, HostState, ImpurityHcs, NoHcsReason, RatioState};
 use serde_json::{json, Value};
 
@@ -26,22 +27,52 @@ pub fn diverging_ratio(p: &ImpurityProblem, h: &ImpurityHcs) -> Option<&'static 
 }
 
 /// The size of the terms whose sum is the cooling rate zeta of `p`'s host (units
-/// n2 sigma2^2 sqrt(T2tr/m2)): the elastic collision frequency 4 sqrt(pi) of the host.
+/// n2 sigma2^{d_t-1} sqrt(T2tr/m2)): the elastic collision frequency of the host, 4 sqrt(pi) for
+/// spheres, 2 sqrt(pi) for disks (production-rates.md eqs. 3.14, 3.25).
 /// A zeta below the round-off of this scale is printed as 0 (io::format::zero_below_roundoff).
-pub fn zeta_scale() -> f64 {
-    4.0 * std::f64::consts::PI.sqrt()
+pub fn zeta_scale(dim: Dimension) -> f64 {
+    match dim {
+        Dimension::Three => 4.0 * std::f64::consts::PI.sqrt(),
+        Dimension::Two => crate::theory::rates::collision_frequency_in(dim, 1.0, 1.0, 1.0, 1.0),
+    }
 }
 
 /// As [`zeta_scale`] for the mixture: the host's frequency plus that of its collisions with
-/// species 1, `4 sqrt(pi) n1 sigma12^2 sqrt((1 + m2/m1)/2)` (density n1 = x1/x2 in units of n2).
+/// species 1, `nu_22 n1 sigma12^{d_t-1} sqrt((1 + m2/m1)/2)` (density n1 = x1/x2 in units of n2).
 pub fn mixture_zeta_scale(m: &MixtureProblem) -> f64 {
+    let dim = m.base.dimension;
     let s12 = 0.5 * (1.0 + m.base.size_ratio());
-    zeta_scale() * (1.0 + m.n1() * s12 * s12 * (0.5 * (1.0 + 1.0 / m.base.mass_ratio())).sqrt())
+    let s12_area = match dim {
+        Dimension::Three => s12 * s12,
+        Dimension::Two => s12,
+    };
+    zeta_scale(dim) * (1.0 + m.n1() * s12_area * (0.5 * (1.0 + 1.0 / m.base.mass_ratio())).sqrt())
 }
 
-/// The host's zeta as printed: 0 below round-off ([`zeta_scale`]).
+/// The host's zeta of spheres as printed: 0 below round-off ([`zeta_scale`]).
 pub fn shown_zeta(zeta: f64) -> f64 {
-    crate::io::format::zero_below_roundoff(zeta, zeta_scale())
+    shown_zeta_in(Dimension::Three, zeta)
+}
+
+/// The host's zeta as printed in dimension `dim`: 0 below round-off ([`zeta_scale`]).
+pub fn shown_zeta_in(dim: Dimension, zeta: f64) -> f64 {
+    crate::io::format::zero_below_roundoff(zeta, zeta_scale(dim))
+}
+
+/// The unit of zeta in words: `n2 sigma2^2 sqrt(T2tr/m2)` (spheres), `n2 sigma2 sqrt(T2tr/m2)` (disks).
+pub fn zeta_units(dim: Dimension) -> &'static str {
+    match dim {
+        Dimension::Three => "n2 sigma2^2 sqrt(T2tr/m2)",
+        Dimension::Two => "n2 sigma2 sqrt(T2tr/m2)",
+    }
+}
+
+/// Refuse the Sonine theory for disks until the Sonine engine supports them.
+pub fn require_theory_in(dim: Dimension, theory: Theory) -> crate::Result<()> {
+    match theory {
+        Theory::Maxwellian => Ok(()),
+        Theory::Sonine(_) => dim.require_three("the Sonine theory"),
+    }
 }
 
 /// The JSON document of `roughgas hcs --json` (issue shape plus extra keys).
@@ -68,7 +99,7 @@ pub fn hcs_json(p: &ImpurityProblem, h: &ImpurityHcs) -> Value {
         HostState::RotationDecoupled { .. } => (None, "rotation_decoupled"),
     };
     json!({
-        "host": {"theta": theta, "zeta": shown_zeta(h.host.zeta()), "status": host_status},
+        "host": {"theta": theta, "zeta": shown_zeta_in(p.dimension, h.host.zeta()), "status": host_status},
         "impurity": {
             "status": h.status(),
             "reason": h.reason.map(|r| r.describe()),

@@ -27,7 +27,7 @@ pub fn compute(point: &Point) -> Result<Value> {
     }
     match point.method {
         Method::Theory => {
-            p.dimension.require_three("the theory")?;
+            crate::hcs_report::require_theory_in(p.dimension, point.theory)?;
             let mut doc = match &mixture {
                 Some(m) => {
                     if point.theory != crate::theory::sonine::Theory::Maxwellian {

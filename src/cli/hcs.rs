@@ -36,7 +36,7 @@ fn run_mixture(args: &HcsArgs, m: &MixtureProblem) -> crate::Result<()> {
         return Ok(());
     }
     let p = &m.base;
-    println!("roughgas hcs: binary mixture of inelastic rough spheres at x1 = n1/(n1+n2) = {}, multi-temperature Maxwellian theory", num(m.x1));
+    println!("roughgas hcs: binary mixture of inelastic rough {} at x1 = n1/(n1+n2) = {}, multi-temperature Maxwellian theory", p.dimension.particles(), num(m.x1));
     println!(
         "scene: alpha11={} beta11={} alpha12={} beta12={} alpha22={} beta22={} kappa1={} kappa2={} m1/m2={} sigma1/sigma2={}",
         num(m.pair11.alpha), num(m.pair11.beta), num(p.pair12.alpha), num(p.pair12.beta),
@@ -46,10 +46,11 @@ fn run_mixture(args: &HcsArgs, m: &MixtureProblem) -> crate::Result<()> {
     match h.physical_branch() {
         Some(b) => {
             println!(
-                "HCS:      theta2 = T2rot/T2tr = {}   theta1 = T1rot/T1tr = {}   zeta = {} (units n2 sigma2^2 sqrt(T2tr/m2))",
+                "HCS:      theta2 = T2rot/T2tr = {}   theta1 = T1rot/T1tr = {}   zeta = {} (units {})",
                 num(b.theta),
                 num(b.theta1),
-                num(zero_below_roundoff(b.zeta, crate::hcs_report::mixture_zeta_scale(m)))
+                num(zero_below_roundoff(b.zeta, crate::hcs_report::mixture_zeta_scale(m))),
+                crate::hcs_report::zeta_units(p.dimension)
             );
             println!(
                 "          tau_tr = T1tr/T2tr = {}   tau_rot = T1rot/T2rot = {}",
@@ -84,8 +85,8 @@ fn run_mixture(args: &HcsArgs, m: &MixtureProblem) -> crate::Result<()> {
 /// Run `roughgas hcs`.
 pub fn run(args: &HcsArgs) -> crate::Result<()> {
     let (scene, mixture) = args.mixture.scene(&args.physics)?;
-    scene.problem.dimension.require_three("the theory")?;
     let theory = args.theory.resolve(scene.theory)?;
+    crate::hcs_report::require_theory_in(scene.problem.dimension, theory)?;
     let p = scene.problem;
     if let Some(m) = mixture {
         if theory != Theory::Maxwellian {
@@ -134,7 +135,8 @@ fn rotation_decoupled_why(h: &ImpurityHcs) -> &'static str {
 
 fn print_human(p: &ImpurityProblem, h: &ImpurityHcs) {
     use crate::io::format::{num, opt, sig};
-    println!("roughgas hcs: impurity (1) in a host granular gas (2) of inelastic rough spheres, multi-temperature Maxwellian theory");
+    let dim = p.dimension;
+    println!("roughgas hcs: impurity (1) in a host granular gas (2) of inelastic rough {}, multi-temperature Maxwellian theory", dim.particles());
     println!(
         "scene: alpha22={} beta22={} alpha12={} beta12={} kappa1={} kappa2={} m1/m2={} sigma1/sigma2={}",
         num(p.pair22.alpha),
@@ -148,13 +150,15 @@ fn print_human(p: &ImpurityProblem, h: &ImpurityHcs) {
     );
     match h.host {
         HostState::Hcs(hh) => println!(
-            "host:     theta = T2rot/T2tr = {}   zeta = {} (units n2 sigma2^2 sqrt(T2tr/m2))",
+            "host:     theta = T2rot/T2tr = {}   zeta = {} (units {})",
             num(hh.theta),
-            num(crate::hcs_report::shown_zeta(hh.zeta))
+            num(crate::hcs_report::shown_zeta_in(dim, hh.zeta)),
+            crate::hcs_report::zeta_units(dim)
         ),
         HostState::RotationDecoupled { zeta } => println!(
-            "host:     translational HCS, zeta = {} (units n2 sigma2^2 sqrt(T2tr/m2)); theta undefined (beta22 = -1: the host's spin never changes)",
-            num(crate::hcs_report::shown_zeta(zeta))
+            "host:     translational HCS, zeta = {} (units {}); theta undefined (beta22 = -1: the host's spin never changes)",
+            num(crate::hcs_report::shown_zeta_in(dim, zeta)),
+            crate::hcs_report::zeta_units(dim)
         ),
     }
     match (h.tau_tr(), h.tau_rot(), h.status()) {

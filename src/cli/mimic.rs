@@ -7,8 +7,8 @@ use crate::io::format::num;
 use crate::io::AtomicFile;
 use crate::model::{ImpurityProblem, MixtureProblem};
 use crate::theory::mimic::{
-    common_coefficient_mass_ratio, common_coefficients, mimic_checked, CrossCheck, Mimic, Setting,
-    MU_MAX, MU_MIN,
+    common_coefficient_mass_ratio_in, common_coefficients, mimic_checked, CrossCheck, Mimic,
+    Setting, MU_MAX, MU_MIN,
 };
 use crate::{Error, Result};
 use clap::Args;
@@ -91,7 +91,7 @@ pub fn mimic_json(
 ) -> Value {
     let s = setting(m);
     let closed = common_coefficients(base, s)
-        .then(|| common_coefficient_mass_ratio(base.size_ratio(), x1_of(s)));
+        .then(|| common_coefficient_mass_ratio_in(base.dimension, base.size_ratio(), x1_of(s)));
     let first = sols.first();
     json!({
         "status": if first.is_some() { "solved" } else { "no_solution" },
@@ -125,7 +125,6 @@ pub fn run(args: &MimicArgs) -> Result<()> {
         ));
     }
     let (scene, mixture) = args.mixture.scene(&args.physics)?;
-    scene.problem.dimension.require_three("mimicry")?;
     let base = scene.problem;
     let s = setting(mixture.as_ref());
     match (args.from, args.to) {
@@ -218,8 +217,8 @@ fn curve(
         let mut p = *base;
         p.impurity.sigma = size * p.host.sigma;
         let (sols, check) = mimic_checked(&p, s);
-        let closed =
-            common_coefficients(&p, s).then(|| common_coefficient_mass_ratio(size, x1_of(s)));
+        let closed = common_coefficients(&p, s)
+            .then(|| common_coefficient_mass_ratio_in(p.dimension, size, x1_of(s)));
         let mut field = |t: &mut String, v: Option<f64>| {
             if let Some(v) = v {
                 t.push_str(buf.format(v));
@@ -247,7 +246,13 @@ fn curve(
         text.push(',');
         field(&mut text, closed);
         text.push(',');
-        field(&mut text, Some(crate::io::format::exact_cube(size)));
+        field(
+            &mut text,
+            Some(crate::io::format::exact_power(
+                size,
+                p.dimension.equal_density_exponent(),
+            )),
+        );
         text.push(',');
         text.push_str(match check {
             CrossCheck::NotApplicable => "not_applicable",

@@ -393,7 +393,10 @@ pub fn csv_row(out: &mut String, p: &ImpurityProblem) {
     field(Some(p.mass_ratio()));
     field(Some(p.size_ratio()));
     field(host.theta());
-    field(Some(crate::hcs_report::shown_zeta(host.zeta())));
+    field(Some(crate::hcs_report::shown_zeta_in(
+        p.dimension,
+        host.zeta(),
+    )));
     field(h.tau_tr());
     field(h.tau_rot());
     out.push(',');
@@ -457,10 +460,10 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     // the scene is loaded once (`--scene -` reads standard input, which can be read only once);
     // its mixture keys and `[theory]` become the flags they stand for (flags win)
     let scene = crate::scene::load(args.physics.scene.as_deref())?;
-    args.physics
+    let dim = args
+        .physics
         .section()
-        .dimension_over(scene.problem.dimension, "--")?
-        .require_three("the theory")?;
+        .dimension_over(scene.problem.dimension, "--")?;
     let mut eff = args.clone();
     if let Some(m) = scene.mixture {
         eff.mixture.alpha11 = args.mixture.alpha11.or(m.alpha11);
@@ -469,7 +472,9 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             eff.mixture.concentration = args.mixture.concentration.or(Some(m.concentration));
         }
     }
-    eff.theory = match args.theory.resolve(scene.theory)? {
+    let theory = args.theory.resolve(scene.theory)?;
+    crate::hcs_report::require_theory_in(dim, theory)?;
+    eff.theory = match theory {
         crate::theory::sonine::Theory::Maxwellian => crate::cli::theory::TheoryArgs::default(),
         crate::theory::sonine::Theory::Sonine(l) => crate::cli::theory::TheoryArgs {
             theory: Some(crate::cli::theory::TheoryKind::Sonine),

@@ -15,7 +15,7 @@
 
 use super::host::host_rates;
 use super::quartic::impurity_rates;
-use super::rates::{collision_frequency, PairRates, Temperatures};
+use super::rates::{collision_frequency_in, PairRates, Temperatures};
 use crate::model::ImpurityProblem;
 use crate::{Error, Result};
 use serde::Serialize;
@@ -79,7 +79,7 @@ impl ScaledSystem {
         ScaledSystem {
             r22: host_rates(p),
             r12: impurity_rates(p),
-            nu: collision_frequency(1.0, 1.0, 1.0, 1.0),
+            nu: collision_frequency_in(p.dimension, 1.0, 1.0, 1.0, 1.0),
         }
     }
     /// dy/ds (eq. 6.1).

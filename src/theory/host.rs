@@ -53,7 +53,7 @@ impl HostState {
 
 /// Rate forms of the host-host pair at `n2 = 1`.
 pub fn host_rates(p: &ImpurityProblem) -> PairRates {
-    PairRates::new(&p.host, &p.host, &p.pair22, 1.0)
+    PairRates::in_dimension(p.dimension, &p.host, &p.host, &p.pair22, 1.0)
 }
 
 /// The balance polynomial `theta (c . T) - (d . T)` in theta, with `T2tr = 1`, `T2rot = theta` (eq. 4.2).

@@ -8,7 +8,7 @@
 //! Independent check: with common alpha, beta, kappa the two conditions coincide and reduce to
 //! the closed condition (eq. 4.3, tracer) or (eq. 4.4, mixture), [`common_coefficient_mass_ratio`].
 
-use crate::model::{ImpurityProblem, MixtureProblem, PairCoefficients};
+use crate::model::{Dimension, ImpurityProblem, MixtureProblem, PairCoefficients};
 use crate::theory::impurity_hcs;
 use crate::theory::mixture::mixture_hcs;
 use serde::Serialize;
@@ -118,7 +118,8 @@ pub fn mimic_mass_ratios(base: &ImpurityProblem, setting: Setting) -> Vec<Mimic>
         prev = Some((l, vv));
     }
     if common_coefficients(base, setting) {
-        let closed = common_coefficient_mass_ratio(base.size_ratio(), x1_of(setting));
+        let closed =
+            common_coefficient_mass_ratio_in(base.dimension, base.size_ratio(), x1_of(setting));
         if !out.iter().any(|m| agrees(m.mass_ratio, closed)) {
             // bracket the closed form's root by widening steps in ln mu
             let lc = closed.ln();
@@ -269,7 +270,8 @@ pub fn cross_check(base: &ImpurityProblem, setting: Setting, sols: &[Mimic]) -> 
     if !common_coefficients(base, setting) {
         return CrossCheck::NotApplicable;
     }
-    let closed = common_coefficient_mass_ratio(base.size_ratio(), x1_of(setting));
+    let closed =
+        common_coefficient_mass_ratio_in(base.dimension, base.size_ratio(), x1_of(setting));
     let nearest = sols.iter().map(|m| m.mass_ratio).min_by(|a, b| {
         (a / closed - 1.0)
             .abs()
@@ -298,21 +300,36 @@ pub fn common_coefficients(base: &ImpurityProblem, setting: Setting) -> bool {
     base.pair12 == base.pair22 && p11 == base.pair22 && base.impurity.kappa == base.host.kappa
 }
 
-/// The closed mimicry condition for common coefficients (eqs. 4.3-4.4): equal temperatures are
-/// an HCS iff both species' collision-rate factors are equal,
-/// `x1 s1^2 / sqrt(2 mu) + x2 s12^2 / sqrt(mu (1 + mu)) = x2 / sqrt 2 + x1 s12^2 sqrt(mu / (1 + mu))`
-/// (densities x1, x2 = 1 - x1; x1 = 0 gives `mu (1 + mu) = 2 s12^4`), solved for mu = m1/m2
-/// (the left side minus the right falls monotonically in mu, so the root is unique).
+/// The closed mimicry condition of spheres for common coefficients (eqs. 4.3-4.4):
+/// [`common_coefficient_mass_ratio_in`] with [`Dimension::Three`].
 pub fn common_coefficient_mass_ratio(size_ratio: f64, x1: f64) -> f64 {
+    common_coefficient_mass_ratio_in(Dimension::Three, size_ratio, x1)
+}
+
+/// The closed mimicry condition for common coefficients (eqs. 4.3-4.4, 4.7): equal temperatures
+/// are an HCS iff both species' collision-rate factors are equal; with the pair frequency
+/// proportional to `sigma_ij^{d_t-1}` (written `A(s) = s^2` for spheres, `s` for disks),
+/// `x1 A(s1) / sqrt(2 mu) + x2 A(s12) / sqrt(mu (1 + mu)) = x2 / sqrt 2 + x1 A(s12) sqrt(mu / (1 + mu))`
+/// (densities x1, x2 = 1 - x1; x1 = 0 gives `mu (1 + mu) = 2 A(s12)^2`), solved for mu = m1/m2
+/// (the left side minus the right falls monotonically in mu, so the root is unique).
+pub fn common_coefficient_mass_ratio_in(dim: Dimension, size_ratio: f64, x1: f64) -> f64 {
     let s12 = 0.5 * (1.0 + size_ratio);
     let x2 = 1.0 - x1;
+    let (a1, a12) = match dim {
+        Dimension::Three => (size_ratio * size_ratio, s12 * s12),
+        Dimension::Two => (size_ratio, s12),
+    };
     if x1 == 0.0 {
-        return 0.5 * (-1.0 + (1.0 + 8.0 * s12.powi(4)).sqrt());
+        let a12_sq = match dim {
+            Dimension::Three => s12.powi(4),
+            Dimension::Two => s12 * s12,
+        };
+        return 0.5 * (-1.0 + (1.0 + 8.0 * a12_sq).sqrt());
     }
     let g = |mu: f64| {
-        x1 * size_ratio * size_ratio / (2.0 * mu).sqrt() + x2 * s12 * s12 / (mu * (1.0 + mu)).sqrt()
+        x1 * a1 / (2.0 * mu).sqrt() + x2 * a12 / (mu * (1.0 + mu)).sqrt()
             - x2 / 2f64.sqrt()
-            - x1 * s12 * s12 * (mu / (1.0 + mu)).sqrt()
+            - x1 * a12 * (mu / (1.0 + mu)).sqrt()
     };
     let (mut a, mut b) = (1e-12f64.ln(), 1e12f64.ln());
     while b - a > MU_TOL {

@@ -1,6 +1,7 @@
 //! Multi-temperature Maxwellian theory of the host and the impurity (derivations/).
 //!
 //! * [`rates`]: production rates of a pair (production-rates.md §3).
+//! * [`moments`]: the angular and Gaussian moments of the rates in d_t dimensions (production-rates.md §3.2).
 //! * [`host`]: the host's HCS (production-rates.md §4).
 //! * [`poly`], [`quartic`]: the polynomial algebra and the derived impurity quartic (impurity-hcs.md §2).
 //! * [`polyroots`]: all roots, robustly (impurity-hcs.md §4).
@@ -17,6 +18,7 @@ pub mod host;
 pub mod impurity;
 pub mod mimic;
 pub mod mixture;
+pub mod moments;
 pub mod poly;
 pub mod polyroots;
 pub mod quartic;

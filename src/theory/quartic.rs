@@ -56,7 +56,7 @@ fn y_from(l: f64, r: f64) -> Option<f64> {
 
 /// Impurity-host rate forms (i = impurity, j = host, n2 = 1).
 pub fn impurity_rates(p: &ImpurityProblem) -> PairRates {
-    PairRates::new(&p.impurity, &p.host, &p.pair12, 1.0)
+    PairRates::in_dimension(p.dimension, &p.impurity, &p.host, &p.pair12, 1.0)
 }
 
 impl ImpurityBalance {

@@ -15,8 +15,14 @@
 //!
 //! The same forms feed the polynomial algebra that derives the impurity quartic
 //! ([`crate::theory::quartic`]), so a change of model here re-derives it.
+//!
+//! In any dimension (disks: d_t = 2, d_r = 1) the forms are assembled by [`PairRates::derived`]
+//! from the collision moments the code evaluates ([`crate::theory::moments`], eqs. 3.17-3.24);
+//! [`PairRates::in_dimension`] uses the closed 3D forms above for spheres (the derived ones
+//! reproduce them to rounding, tested) and the derived forms for disks.
 
-use crate::model::{PairCoefficients, Species};
+use super::moments::CollisionMoments;
+use crate::model::{Dimension, PairCoefficients, Species};
 use std::f64::consts::PI;
 
 /// Partial temperatures of one species.
@@ -104,6 +110,72 @@ impl PairRates {
         }
     }
 
+    /// The forms in the problem's dimension: the closed 3D forms (eqs. 3.12-3.13) for spheres,
+    /// the derived forms (eqs. 3.23-3.24) for disks.
+    pub fn in_dimension(
+        dim: Dimension,
+        si: &Species,
+        sj: &Species,
+        pair: &PairCoefficients,
+        n_j: f64,
+    ) -> Self {
+        match dim {
+            Dimension::Three => Self::new(si, sj, pair, n_j),
+            Dimension::Two => Self::derived(&CollisionMoments::of(dim), si, sj, pair, n_j),
+        }
+    }
+
+    /// The forms derived from the collision rule's mean energy changes for general dimension
+    /// (eqs. 3.23-3.24): with the moments `p_n` (normal), `p_t` (tangential), `p_0` (flux) and
+    /// n_perp spin components, `r = p_t/p_n`, `r_0 = n_perp p_0/p_n`,
+    ///
+    /// `K = (p_n/d_t) n_j sigma_ij^{d_t-1} M_j`,
+    /// `c = (2(1+alpha + eta r) - q_r M_j, -q_r M_i, -eta^2 r_0 M_j/kappa_i, -eta^2 r_0 M_i/kappa_j)`,
+    /// `d = (d_t/(d_r kappa_i)) (-eta^2 r M_j, -eta^2 r M_i, 2 eta r_0 - eta^2 r_0 M_j/kappa_i, -eta^2 r_0 M_i/kappa_j)`,
+    ///
+    /// `q_r = (1+alpha)^2 + eta^2 r`.
+    pub fn derived(
+        m: &CollisionMoments,
+        si: &Species,
+        sj: &Species,
+        pair: &PairCoefficients,
+        n_j: f64,
+    ) -> Self {
+        let (alpha, beta) = (pair.alpha, pair.beta);
+        let msum = si.mass + sj.mass;
+        let (big_mi, big_mj) = (si.mass / msum, sj.mass / msum);
+        let sigma_ij = 0.5 * (si.sigma + sj.sigma);
+        let (d_t, d_r) = (f64::from(m.d_t), f64::from(m.d_r));
+        let k = m.normal / d_t * n_j * sigma_ij.powi(m.d_t as i32 - 1) * big_mj;
+        let r = m.tangential / m.normal;
+        let r0 = m.n_perp * m.flux / m.normal;
+        let eta = (1.0 + beta) / (1.0 + big_mj / si.kappa + big_mi / sj.kappa);
+        let e2 = eta * eta;
+        let a1 = 1.0 + alpha;
+        let q = a1 * a1 + e2 * r;
+        let tr = [
+            2.0 * (a1 + eta * r) - q * big_mj,
+            -q * big_mi,
+            -e2 * r0 * big_mj / si.kappa,
+            -e2 * r0 * big_mi / sj.kappa,
+        ];
+        let ki = d_t / (d_r * si.kappa);
+        let rot = [
+            -e2 * r * big_mj * ki,
+            -e2 * r * big_mi * ki,
+            (2.0 * eta * r0 - e2 * r0 * big_mj / si.kappa) * ki,
+            -e2 * r0 * big_mi / sj.kappa * ki,
+        ];
+        PairRates {
+            k,
+            inv_m_i: 1.0 / si.mass,
+            inv_m_j: 1.0 / sj.mass,
+            eta,
+            tr,
+            rot,
+        }
+    }
+
     /// Speed factor `v_ij = sqrt(T_i^tr/m_i + T_j^tr/m_j)` (eq. 3.9).
     #[inline]
     pub fn speed(&self, ti: Temperatures, tj: Temperatures) -> f64 {
@@ -140,6 +212,18 @@ fn dot(a: &LinearForm, b: &LinearForm) -> f64 {
 #[inline]
 pub fn collision_frequency(n: f64, sigma: f64, t_tr: f64, mass: f64) -> f64 {
     4.0 * PI.sqrt() * n * sigma * sigma * (t_tr / mass).sqrt()
+}
+
+/// Host-host collision frequency per particle in the problem's dimension: eq. 3.14 for spheres,
+/// `nu = p_0 sqrt(2) n sigma^{d_t-1} sqrt(T^tr/m)` in general (eq. 3.25; disks `2 sqrt(pi) n sigma sqrt(T/m)`).
+pub fn collision_frequency_in(dim: Dimension, n: f64, sigma: f64, t_tr: f64, mass: f64) -> f64 {
+    match dim {
+        Dimension::Three => collision_frequency(n, sigma, t_tr, mass),
+        Dimension::Two => {
+            let m = CollisionMoments::of(dim);
+            m.flux * n * sigma.powi(m.d_t as i32 - 1) * (2.0 * t_tr / mass).sqrt()
+        }
+    }
 }
 
 /// Impurity-host collision frequency per impurity particle (eq. 3.15):

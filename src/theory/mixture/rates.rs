@@ -3,7 +3,7 @@
 //! (production-rates.md eqs. 3.10-3.13) over both partners, with the partner's density.
 
 use crate::model::{MixtureProblem, Species};
-use crate::theory::rates::{collision_frequency, PairRates, Rates, Temperatures};
+use crate::theory::rates::{collision_frequency_in, PairRates, Rates, Temperatures};
 
 /// The four pair forms of a mixture (eq. 1.1): `r_ij` is species i colliding with species j at
 /// density n_j (n2 = 1, n1 = x1/(1 - x1)).
@@ -68,12 +68,13 @@ impl MixtureRates {
     pub fn new(p: &MixtureProblem) -> Self {
         let (s1, s2): (&Species, &Species) = (&p.base.impurity, &p.base.host);
         let n1 = p.n1();
+        let d = p.base.dimension;
         MixtureRates {
-            r11: PairRates::new(s1, s1, &p.pair11, n1),
-            r12: PairRates::new(s1, s2, &p.base.pair12, 1.0),
-            r21: PairRates::new(s2, s1, &p.base.pair12, n1),
-            r22: PairRates::new(s2, s2, &p.base.pair22, 1.0),
-            nu22: collision_frequency(1.0, s2.sigma, 1.0, s2.mass),
+            r11: PairRates::in_dimension(d, s1, s1, &p.pair11, n1),
+            r12: PairRates::in_dimension(d, s1, s2, &p.base.pair12, 1.0),
+            r21: PairRates::in_dimension(d, s2, s1, &p.base.pair12, n1),
+            r22: PairRates::in_dimension(d, s2, s2, &p.base.pair22, 1.0),
+            nu22: collision_frequency_in(d, 1.0, s2.sigma, 1.0, s2.mass),
         }
     }
 
