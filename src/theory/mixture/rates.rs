@@ -112,13 +112,20 @@ impl MixtureRates {
 }
 
 /// Collision frequencies per particle of each pair (eq. 1.4): `[nu_11, nu_12, nu_21, nu_22]`,
-/// nu_ij = collisions of one i particle with j particles per unit time.
+/// nu_ij = collisions of one i particle with j particles per unit time; for disks
+/// `p_0 n_j sigma_ij v_ij` (production-rates.md eq. 3.25).
 pub fn pair_collision_frequencies(p: &MixtureProblem, t: MixtureTemperatures) -> [f64; 4] {
     let (s1, s2) = (&p.base.impurity, &p.base.host);
+    let dim = p.base.dimension;
     let two_sqrt_2pi = 2.0 * (2.0 * std::f64::consts::PI).sqrt();
+    let flux = crate::theory::moments::CollisionMoments::of(dim).flux;
     let nu = |n_j: f64, si: &Species, sj: &Species, ti: f64, tj: f64| {
         let s = 0.5 * (si.sigma + sj.sigma);
-        two_sqrt_2pi * n_j * s * s * (ti / si.mass + tj / sj.mass).sqrt()
+        let v = (ti / si.mass + tj / sj.mass).sqrt();
+        match dim {
+            crate::model::Dimension::Three => two_sqrt_2pi * n_j * s * s * v,
+            crate::model::Dimension::Two => flux * n_j * s * v,
+        }
     };
     let n1 = p.n1();
     [
