@@ -15,6 +15,7 @@ use crate::collision::Vec3;
 use crate::model::Dimension;
 use statrs::function::gamma::gamma;
 use std::f64::consts::PI;
+use std::sync::OnceLock;
 
 /// Half-range angular moment `b_k` over S^{d-1} (eq. 3.17), for a unit vector g_hat.
 pub fn half_range_moment(d: u32, k: u32) -> f64 {
@@ -63,9 +64,12 @@ pub struct CollisionMoments {
 }
 
 impl CollisionMoments {
-    /// The moments of a dimension (eqs. 3.17-3.21).
+    /// The moments of a dimension (eqs. 3.17-3.21), evaluated once per process.
     pub fn of(dim: Dimension) -> Self {
-        Self::general(dim.d_t(), dim.d_r(), tangential_spin_components(dim))
+        static CACHE: [OnceLock<CollisionMoments>; 2] = [OnceLock::new(), OnceLock::new()];
+        let slot = usize::from(dim.is_three());
+        *CACHE[slot]
+            .get_or_init(|| Self::general(dim.d_t(), dim.d_r(), tangential_spin_components(dim)))
     }
 
     /// The moments for any d_t, d_r and number of tangential spin components (so that the
