@@ -51,7 +51,8 @@ pub struct DsmcArgs {
     )]
     pub size_ratios: Option<Vec<f64>>,
     /// How the mass ratio follows the size ratio of each tracer species: `equal-density`,
-    /// m1/m2 = (sigma1/sigma2)^3. Without it every species has the --mass-ratio.
+    /// m1/m2 = (sigma1/sigma2)^3 (disks, --dimension 2: ^2). Without it every species has the
+    /// --mass-ratio.
     #[arg(long, value_enum)]
     pub mass_law: Option<MassLaw>,
     /// Number of host particles N2 (>= 100). Default 10000.
@@ -450,6 +451,8 @@ pub fn run(args: &DsmcArgs) -> Result<()> {
         write_series(path, report, &provenance)?;
     }
     let theories: Vec<Value> = match x1_run.and_then(|x| set.mixture_at(x)) {
+        // the theory of disks is not available here yet: `theory` is null, not the spheres'
+        _ if !set.first().dimension.is_three() => vec![Value::Null; set.len()],
         Some(m) => vec![mixture_theory(&m)],
         None => set.problems.iter().map(theory_values).collect(),
     };
@@ -555,6 +558,9 @@ fn print_human(problem: &ImpurityProblem, s: &DsmcSettings, r: &DsmcReport, theo
         p.mass_ratio(),
         p.size_ratio()
     );
+    if !p.dimension.is_three() {
+        println!("      disks (--dimension 2): rates in units of n2 sigma2 sqrt(T2tr/m2); no theory of disks here yet");
+    }
     println!(
         "      N2={} N1={} replicas={} run={} collisions/particle (reached {}) seed={}",
         s.hosts,

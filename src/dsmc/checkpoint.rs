@@ -14,7 +14,7 @@ use super::species::SpeciesSet;
 use crate::collision::Vec3;
 use crate::counters::Counters;
 use crate::io::checkpoint_file::{self as file, corrupt, Kind, Reader, Writer};
-use crate::model::{ImpurityProblem, PairCoefficients};
+use crate::model::{Dimension, ImpurityProblem, PairCoefficients};
 use crate::observe::record::{get_moments, put_moments};
 use crate::observe::Observation;
 use crate::{Error, Result};
@@ -240,6 +240,16 @@ fn compatible(
             path.display()
         ))
     };
+    if h.problem.dimension != problem.dimension {
+        // named first: kappa's default follows the dimension, so it would differ too
+        return Err(Error::InvalidInput(format!(
+            "{}: checkpoint was written with --dimension {} ({}), this run has --dimension {}; resume in the dimension the run started in",
+            path.display(),
+            h.problem.dimension,
+            h.problem.dimension.particles(),
+            problem.dimension
+        )));
+    }
     if &h.problem != problem {
         return Err(refuse(format!(
             "physical parameters: {}",
@@ -298,7 +308,7 @@ fn get_tally(r: &mut Reader) -> Result<Tally> {
     })
 }
 
-fn get_carry(r: &mut Reader, s: &DsmcSettings, k: usize) -> Result<Carry> {
+fn get_carry(r: &mut Reader, s: &DsmcSettings, k: usize, dim: Dimension) -> Result<Carry> {
     let host = get_particles(r, s.hosts)?;
     let impurity = get_particles(r, s.impurities)?;
     let ln_scale = r.f64()?;
@@ -328,6 +338,7 @@ fn get_carry(r: &mut Reader, s: &DsmcSettings, k: usize) -> Result<Carry> {
             impurity,
             others,
             ln_scale,
+            dimension: dim,
         },
         rng,
         classes: None,
@@ -351,6 +362,7 @@ fn get_replica(
     max_samples: usize,
     k: usize,
     back_reacting: bool,
+    dim: Dimension,
 ) -> Result<ReplicaRun> {
     let hosts = r.u64()? as usize;
     if hosts != s.hosts {
@@ -381,7 +393,7 @@ fn get_replica(
             nu_impurity: r.f64()?,
         });
     }
-    let mut carry = get_carry(r, s, k)?;
+    let mut carry = get_carry(r, s, k, dim)?;
     let mut others = Vec::with_capacity(k);
     for _ in 0..k {
         let tally = get_tally(r)?;
@@ -433,7 +445,7 @@ pub fn load(
     }
     let max_samples = super::settings::MAX_SAMPLES as usize;
     let runs = (0..n)
-        .map(|_| get_replica(&mut r, s, max_samples, k, back))
+        .map(|_| get_replica(&mut r, s, max_samples, k, back, set.first().dimension))
         .collect::<Result<Vec<_>>>()?;
     r.finish()?;
     Ok(Restored {

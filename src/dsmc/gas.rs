@@ -5,7 +5,7 @@
 use super::rng::FastRng;
 use super::settings::InitialState;
 use crate::collision::Vec3;
-use crate::model::Species;
+use crate::model::{Dimension, Species};
 
 /// Velocities and spins of one species, with the running bound on speeds (eq. 2.3).
 #[derive(Debug, Clone, Default)]
@@ -20,12 +20,34 @@ pub struct Particles {
 }
 
 impl Particles {
-    /// `n` Maxwellian particles with `T^tr = t_tr`, `T^rot = t_rot` (before any correction).
-    fn maxwellian(n: usize, sp: &Species, t_tr: f64, t_rot: f64, rng: &mut FastRng) -> Self {
-        let (v, omega) =
-            crate::observe::maxwellian::sample(n, sp.mass, sp.inertia(), t_tr, t_rot, &mut || {
-                rng.standard_normal()
-            });
+    /// `n` Maxwellian particles with `T^tr = t_tr`, `T^rot = t_rot` (before any correction) in
+    /// dimension `dim`: disks (dsmc.md eq. 9.4) draw `v_x, v_y, omega_z` particle by particle
+    /// (`v_z = omega_x = omega_y = 0` exactly), spheres all six components.
+    fn maxwellian(
+        dim: Dimension,
+        n: usize,
+        sp: &Species,
+        t_tr: f64,
+        t_rot: f64,
+        rng: &mut FastRng,
+    ) -> Self {
+        let (v, omega) = match dim {
+            Dimension::Three => {
+                crate::observe::maxwellian::sample(n, sp.mass, sp.inertia(), t_tr, t_rot, &mut || {
+                    rng.standard_normal()
+                })
+            }
+            Dimension::Two => {
+                let (sv, sw) = ((t_tr / sp.mass).sqrt(), (t_rot / sp.inertia()).sqrt());
+                (0..n)
+                    .map(|_| {
+                        let (x, y) = (rng.standard_normal(), rng.standard_normal());
+                        let z = rng.standard_normal();
+                        (Vec3::new(sv * x, sv * y, 0.0), Vec3::new(0.0, 0.0, sw * z))
+                    })
+                    .unzip()
+            }
+        };
         Particles {
             v,
             omega,
@@ -77,20 +99,29 @@ impl Particles {
     }
 
     /// Drift removed (when `remove_drift`), then scaled to exactly `T^tr = t_tr`,
-    /// `T^rot = t_rot` (eq. 3.1), speed bound exact.
-    fn normalised(mut self, sp: &Species, t_tr: f64, t_rot: f64, remove_drift: bool) -> Self {
+    /// `T^rot = t_rot` (eq. 3.1; `T^tr = m <v^2>/d_t`, `T^rot = I <omega^2>/d_r`), speed bound
+    /// exact.
+    fn normalised(
+        mut self,
+        dim: Dimension,
+        sp: &Species,
+        t_tr: f64,
+        t_rot: f64,
+        remove_drift: bool,
+    ) -> Self {
+        let (d_t, d_r) = (dim.d_t() as f64, dim.d_r() as f64);
         if remove_drift {
             let u = self.mean_velocity();
             self.shift(&u);
         }
         let (v2, w2) = self.mean_squares();
         let a = if v2 > 0.0 {
-            (3.0 * t_tr / (sp.mass * v2)).sqrt()
+            (d_t * t_tr / (sp.mass * v2)).sqrt()
         } else {
             1.0
         };
         let b = if w2 > 0.0 {
-            (3.0 * t_rot / (sp.inertia() * w2)).sqrt()
+            (d_r * t_rot / (sp.inertia() * w2)).sqrt()
         } else {
             1.0
         };
@@ -111,13 +142,17 @@ pub struct Gas {
     pub others: Vec<Particles>,
     /// Cumulative ln of the rescaling factor applied so far.
     pub ln_scale: f64,
+    /// Disks or spheres (`T2tr = m2 <v^2>/d_t` in [`Gas::rescale`]).
+    pub dimension: Dimension,
 }
 
 impl Gas {
     /// Maxwellian hosts and tracers at the ratios `init`, normalised exactly (eq. 3.1): zero
     /// host momentum (when `remove_drift`), `T2tr = 1`, `T2rot = theta`, `T1tr = tau_tr`,
-    /// `T1rot = tau_rot theta`.
+    /// `T1rot = tau_rot theta`; disks in the plane z = 0 (dsmc.md eq. 9.4).
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
+        dim: Dimension,
         host: &Species,
         impurity: &Species,
         n2: usize,
@@ -126,11 +161,19 @@ impl Gas {
         remove_drift: bool,
         rng: &mut FastRng,
     ) -> Self {
-        let h = Particles::maxwellian(n2, host, 1.0, init.theta, rng);
-        let imp = Particles::maxwellian(n1, impurity, init.tau_tr, init.tau_rot * init.theta, rng);
+        let h = Particles::maxwellian(dim, n2, host, 1.0, init.theta, rng);
+        let imp = Particles::maxwellian(
+            dim,
+            n1,
+            impurity,
+            init.tau_tr,
+            init.tau_rot * init.theta,
+            rng,
+        );
         Gas {
-            host: h.normalised(host, 1.0, init.theta, remove_drift),
+            host: h.normalised(dim, host, 1.0, init.theta, remove_drift),
             impurity: imp.normalised(
+                dim,
                 impurity,
                 init.tau_tr,
                 init.tau_rot * init.theta,
@@ -138,6 +181,7 @@ impl Gas {
             ),
             others: Vec::new(),
             ln_scale: 0.0,
+            dimension: dim,
         }
     }
 
@@ -153,9 +197,10 @@ impl Gas {
         rng: &mut FastRng,
     ) {
         let (t_tr, t_rot) = (init.tau_tr, init.tau_rot * theta);
-        let p = Particles::maxwellian(n, sp, t_tr, t_rot, rng);
+        let dim = self.dimension;
+        let p = Particles::maxwellian(dim, n, sp, t_tr, t_rot, rng);
         self.others
-            .push(p.normalised(sp, t_tr, t_rot, remove_drift));
+            .push(p.normalised(dim, sp, t_tr, t_rot, remove_drift));
     }
 
     /// Every species besides the host: the first, then the others (eq. 8.4).
@@ -177,6 +222,7 @@ impl Gas {
         remove_drift: bool,
     ) -> (f64, f64) {
         let n2 = self.host.v.len().max(1) as f64;
+        let d_t = self.dimension.d_t() as f64;
         let (mut sum, mut sum2) = (Vec3::zeros(), 0.0);
         for x in &self.host.v {
             sum += x;
@@ -189,7 +235,7 @@ impl Gas {
                 } else {
                     Vec3::zeros()
                 };
-                (u, host_mass * (sum2 / n2 - u.norm_squared()) / 3.0)
+                (u, host_mass * (sum2 / n2 - u.norm_squared()) / d_t)
             }
             Some(m1) => {
                 let n1 = self.impurity.v.len() as f64;
@@ -200,7 +246,7 @@ impl Gas {
                     Vec3::zeros()
                 };
                 let mean = sum / n2;
-                let t = host_mass * (sum2 / n2 - 2.0 * u.dot(&mean) + u.norm_squared()) / 3.0;
+                let t = host_mass * (sum2 / n2 - 2.0 * u.dot(&mean) + u.norm_squared()) / d_t;
                 (u, t)
             }
         };
@@ -228,6 +274,6 @@ impl Gas {
             fix(p);
         });
         self.ln_scale += lambda.ln();
-        (lambda, host_mass * s2 / n2 / 3.0)
+        (lambda, host_mass * s2 / n2 / d_t)
     }
 }

@@ -9,12 +9,26 @@ use super::classes::SpeedClasses;
 use super::gas::Particles;
 use super::rng::FastRng;
 use crate::collision::{PairRule, Vec3};
-use crate::model::ImpurityProblem;
+use crate::model::{Dimension, ImpurityProblem};
 use std::f64::consts::PI;
+
+/// The total cross section of a pair at contact distance `sigma`: `pi sigma^2` for spheres, the
+/// cross length `2 sigma` for disks (dsmc.md eq. 9.1): `int d sigma_hat Theta(g.s)(g.s) =
+/// cross_section |g| / sigma^(d_t - 1)`.
+#[inline]
+pub fn cross_section(dim: Dimension, sigma: f64) -> f64 {
+    match dim {
+        Dimension::Three => PI * sigma * sigma,
+        Dimension::Two => 2.0 * sigma,
+    }
+}
 
 /// A candidate-selection scheme: which candidates collide, and along which `sigma_hat`.
 pub trait Selector {
-    /// Candidate rate per pair in units of `pi sigma_ij^2 G / V` (eq. 2.4 or 2.6).
+    /// The dimension whose `sigma_hat` it draws (on the sphere, or on the circle z = 0).
+    const DIMENSION: Dimension;
+    /// Candidate rate per pair in units of `cross_section(sigma_ij) G / V` (eqs. 2.4, 2.6,
+    /// 9.1).
     const CANDIDATE_FACTOR: f64;
     /// Given the relative velocity `g = v_i - v_j` and the bound `G >= |g|` (`g_bound2 = G^2`),
     /// return `Some((m, r))` with `sigma_hat = r m` (unit vector from i to j with
@@ -23,12 +37,28 @@ pub trait Selector {
     fn select(rng: &mut FastRng, g: &Vec3, g_bound: f64, g_bound2: f64) -> Option<(Vec3, f64)>;
 }
 
-/// No-time-counter selection (eqs. 2.4, 2.5): accept with probability `|g|/G` (tested as
-/// `u^2 G^2 < g^2`, no square root), then draw `sigma_hat` with density `~ Theta(g.s)(g.s)`.
+/// No-time-counter selection (eqs. 2.4, 2.5) in dimension `D` (2 or 3): accept with
+/// probability `|g|/G` (tested as `u^2 G^2 < g^2`, no square root), then draw `sigma_hat` with
+/// density `~ Theta(g.s)(g.s)` on the sphere (eq. 2.5) or on the circle (eq. 9.2).
 #[derive(Debug, Clone, Copy)]
-pub struct Ntc;
+pub struct NtcIn<const D: u32>;
 
-impl Selector for Ntc {
+/// NTC selection of spheres.
+pub type Ntc = NtcIn<3>;
+/// NTC selection of disks (dsmc.md §9).
+pub type NtcDisks = NtcIn<2>;
+
+/// [`Dimension`] of the const parameter `D` (2: disks, anything else: spheres).
+const fn dimension_of(d: u32) -> Dimension {
+    if d == 2 {
+        Dimension::Two
+    } else {
+        Dimension::Three
+    }
+}
+
+impl<const D: u32> Selector for NtcIn<D> {
+    const DIMENSION: Dimension = dimension_of(D);
     const CANDIDATE_FACTOR: f64 = 1.0;
     #[inline(always)]
     fn select(rng: &mut FastRng, g: &Vec3, _g_bound: f64, g_bound2: f64) -> Option<(Vec3, f64)> {
@@ -37,21 +67,36 @@ impl Selector for Ntc {
         if u * u * g_bound2 >= g2 {
             return None;
         }
-        Some(rng.cosine_weighted_unnormalised(g, g2.sqrt()))
+        if D == 2 {
+            Some(rng.cosine_weighted_circle(g, g2.sqrt()))
+        } else {
+            Some(rng.cosine_weighted_unnormalised(g, g2.sqrt()))
+        }
     }
 }
 
-/// Uniform-sphere selection (eq. 2.6): `s` uniform on the sphere, accept with probability
-/// `|g.s|/G`, and use `sigma_hat = sign(g.s) s`.
+/// Uniform-sphere selection (eq. 2.6) in dimension `D`: `s` uniform on the sphere (on the
+/// circle z = 0 for disks, eq. 9.3), accept with probability `|g.s|/G`, and use
+/// `sigma_hat = sign(g.s) s`.
 #[derive(Debug, Clone, Copy)]
-pub struct Sphere;
+pub struct SphereIn<const D: u32>;
 
-impl Selector for Sphere {
+/// Uniform-sphere selection of spheres.
+pub type Sphere = SphereIn<3>;
+/// Uniform-circle selection of disks.
+pub type SphereDisks = SphereIn<2>;
+
+impl<const D: u32> Selector for SphereIn<D> {
+    const DIMENSION: Dimension = dimension_of(D);
     const CANDIDATE_FACTOR: f64 = 2.0;
     #[inline(always)]
     fn select(rng: &mut FastRng, g: &Vec3, g_bound: f64, _g_bound2: f64) -> Option<(Vec3, f64)> {
         let u = rng.open01();
-        let s = rng.unit_vector();
+        let s = if D == 2 {
+            rng.unit_circle()
+        } else {
+            rng.unit_vector()
+        };
         let gs = g.dot(&s);
         if gs.abs() <= u * g_bound {
             None
@@ -92,19 +137,22 @@ pub struct TracerKernel {
 }
 
 impl HostKernel {
-    /// Kernel for `n2` hosts with candidate factor `c` of the selector.
+    /// Kernel for `n2` hosts with candidate factor `c` of the selector, in the problem's
+    /// dimension (eqs. 2.7, 9.1).
     pub fn new(p: &ImpurityProblem, n2: usize, c: f64) -> Self {
         let s = p.host.sigma;
         HostKernel {
             rule: PairRule::new(&p.host, &p.host, &p.pair22),
-            rate_per_bound: c * PI * s * s * n2 as f64 / 2.0,
+            rate_per_bound: c * cross_section(p.dimension, s) * n2 as f64 / 2.0,
         }
     }
 
     /// Kernel for the pairs of a back-reacting species with itself (pair 11 of a mixture,
     /// dsmc.md eq. 8.2): `n` particles of `sp` at number density `density` (units of n2),
-    /// `Lambda11 / G11 = c pi sigma1^2 n density / 2`, the same form as eq. 2.7.
+    /// `Lambda11 / G11 = c pi sigma1^2 n density / 2`, the same form as eq. 2.7 (disks: the
+    /// cross length `2 sigma1`, eq. 9.1).
     pub fn self_pairs(
+        dim: Dimension,
         sp: &crate::model::Species,
         pair: &crate::model::PairCoefficients,
         n: usize,
@@ -113,7 +161,7 @@ impl HostKernel {
     ) -> Self {
         HostKernel {
             rule: PairRule::new(sp, sp, pair),
-            rate_per_bound: c * PI * sp.sigma * sp.sigma * n as f64 * density / 2.0,
+            rate_per_bound: c * cross_section(dim, sp.sigma) * n as f64 * density / 2.0,
         }
     }
 
@@ -256,7 +304,7 @@ impl ClassKernel {
         let s = p.host.sigma;
         ClassKernel {
             rule: PairRule::new(&p.host, &p.host, &p.pair22),
-            rate_per_weight: PI * s * s * n2 as f64 / (n2 as f64 - 1.0),
+            rate_per_weight: cross_section(p.dimension, s) * n2 as f64 / (n2 as f64 - 1.0),
         }
     }
 
@@ -338,7 +386,7 @@ impl TracerKernel {
         let s12 = 0.5 * (p.impurity.sigma + p.host.sigma);
         TracerKernel {
             rule: PairRule::new(&p.impurity, &p.host, &p.pair12),
-            rate_per_bound: c * PI * s12 * s12 * n1 as f64,
+            rate_per_bound: c * cross_section(p.dimension, s12) * n1 as f64,
         }
     }
 

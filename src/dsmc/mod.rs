@@ -92,6 +92,7 @@ pub fn initial_state(
     if !settings.initial_theory {
         return Ok(InitialState::default());
     }
+    theory_available(problem)?;
     let host = crate::theory::host_hcs(problem);
     let imp = crate::theory::impurity_hcs(problem);
     let theta = host.theta().filter(|t| t.is_finite() && *t > 0.0);
@@ -137,6 +138,7 @@ pub fn initial_states(
     if explicit.is_some() || !settings.initial_theory {
         return Ok(vec![explicit.unwrap_or_default()]);
     }
+    theory_available(set.first())?;
     let m = set
         .mixture_at(x1)
         .expect("a back-reacting species has a mixture problem");
@@ -159,6 +161,44 @@ pub fn initial_states(
             "ratios THETA,TAU_TR,TAU_ROT: the mixture theory has no physical HCS here",
         )),
     }
+}
+
+/// What the disks' DSMC (dsmc.md §9) does not do yet, refused naming the flag and the
+/// dimension: the speed classes (their tables are spheres') and `--distributions` (the
+/// Maxwellian references of observe::tails are the spheres' chi-square laws); `--initial
+/// theory` is refused by [`theory_available`].
+fn disks_supported(set: &SpeciesSet, settings: &DsmcSettings, distributions: bool) -> Result<()> {
+    if set.first().dimension.is_three() {
+        return Ok(());
+    }
+    if settings.selection == Selection::Classes {
+        return Err(Error::invalid(
+            "--selection",
+            "classes",
+            "ntc or sphere with --dimension 2 (the speed-class majorant is implemented for spheres only)",
+        ));
+    }
+    if distributions {
+        return Err(Error::invalid(
+            "--distributions",
+            "given",
+            "not with --dimension 2 (the Maxwellian references of the c^2 and w^2 histograms are those of spheres)",
+        ));
+    }
+    Ok(())
+}
+
+/// `--initial theory` needs the theory in the problem's dimension: refused for disks (the
+/// Maxwellian theory of disks is not available to DSMC yet), naming both.
+fn theory_available(problem: &ImpurityProblem) -> Result<()> {
+    if problem.dimension.is_three() {
+        return Ok(());
+    }
+    Err(Error::invalid(
+        "--initial",
+        "theory",
+        "ratios THETA,TAU_TR,TAU_ROT with --dimension 2 (the Maxwellian theory of disks is not available to DSMC yet)",
+    ))
 }
 
 /// Samples of the first chunk of an `until_stationary` run (dsmc.md §5.1): 100 collisions per
@@ -427,6 +467,7 @@ pub fn simulate_species_sampling(
             "ntc or sphere with --checkpoint/--resume (the speed-class tables are not stored)",
         ));
     }
+    disks_supported(set, settings, distributions)?;
     if distributions && (ck.checkpoint.is_some() || ck.resume.is_some()) {
         return Err(Error::invalid(
             "--distributions",

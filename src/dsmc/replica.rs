@@ -4,13 +4,15 @@
 
 use super::classes::SpeedClasses;
 use super::gas::Gas;
-use super::kernel::{ClassKernel, HostKernel, Ntc, Selector, Sphere, Tally, TracerKernel};
+use super::kernel::{
+    ClassKernel, HostKernel, Ntc, NtcDisks, Selector, Sphere, SphereDisks, Tally, TracerKernel,
+};
 use super::rng::{replica_seed, FastRng};
 use super::settings::{DsmcSettings, InitialState, Selection};
 use super::species::SpeciesSet;
 use crate::collision::Vec3;
 use crate::counters::Counters;
-use crate::model::ImpurityProblem;
+use crate::model::{Dimension, ImpurityProblem};
 use crate::observe::{Observation, SpeciesMoments};
 use serde::Serialize;
 use std::time::Instant;
@@ -190,15 +192,18 @@ type Measured = (Observation, f64, f64, Vec<(SpeciesMoments, f64)>);
 
 fn measure(set: &SpeciesSet, gas: &Gas, time: f64) -> Measured {
     let problem = set.first();
+    let dim = problem.dimension;
     let z = Vec3::zeros();
-    let (host, host_vmax2) = SpeciesMoments::measure_with_max(
+    let (host, host_vmax2) = SpeciesMoments::measure_with_max_in(
+        dim,
         problem.host.mass,
         problem.host.inertia(),
         &gas.host.v,
         &gas.host.omega,
         &z,
     );
-    let (impurity, impurity_vmax2) = SpeciesMoments::measure_with_max(
+    let (impurity, impurity_vmax2) = SpeciesMoments::measure_with_max_in(
+        dim,
         problem.impurity.mass,
         problem.impurity.inertia(),
         &gas.impurity.v,
@@ -216,7 +221,8 @@ fn measure(set: &SpeciesSet, gas: &Gas, time: f64) -> Measured {
         .iter()
         .zip(&set.problems[1..])
         .map(|(g, p)| {
-            SpeciesMoments::measure_with_max(
+            SpeciesMoments::measure_with_max_in(
+                dim,
                 p.impurity.mass,
                 p.impurity.inertia(),
                 &g.v,
@@ -390,13 +396,24 @@ pub fn continue_species(
     upto: usize,
 ) -> ReplicaRun {
     assert_eq!(inits.len(), set.len(), "one initial state per species");
-    match settings.selection {
-        Selection::Classes => {
+    // the dimension picks the selector's const parameter (dsmc.md §9): one branch here, none in
+    // the collision loops
+    match (set.first().dimension, settings.selection) {
+        (Dimension::Three, Selection::Classes) => {
             run::<Ntc>(set, settings, inits, r, opts, on_sample, true, prev, upto)
         }
-        Selection::Ntc => run::<Ntc>(set, settings, inits, r, opts, on_sample, false, prev, upto),
-        Selection::Sphere => {
+        (Dimension::Three, Selection::Ntc) => {
+            run::<Ntc>(set, settings, inits, r, opts, on_sample, false, prev, upto)
+        }
+        (Dimension::Three, Selection::Sphere) => {
             run::<Sphere>(set, settings, inits, r, opts, on_sample, false, prev, upto)
+        }
+        (Dimension::Two, Selection::Sphere) => {
+            run::<SphereDisks>(set, settings, inits, r, opts, on_sample, false, prev, upto)
+        }
+        // classes are refused for disks by the driver (SpeciesSet::validate_settings)
+        (Dimension::Two, _) => {
+            run::<NtcDisks>(set, settings, inits, r, opts, on_sample, false, prev, upto)
         }
     }
 }
@@ -416,6 +433,7 @@ fn start(
     let mut rng = FastRng::new(replica_seed(settings.seed, r));
     let init = &inits[0];
     let mut gas = Gas::new(
+        problem.dimension,
         &problem.host,
         &problem.impurity,
         n2,
@@ -788,6 +806,11 @@ fn run<S: Selector>(
 ) -> ReplicaRun {
     let t_start = Instant::now();
     let problem = set.first();
+    assert_eq!(
+        S::DIMENSION,
+        problem.dimension,
+        "the selector draws sigma_hat in the problem's dimension"
+    );
     let (n2, n1) = (settings.hosts, settings.impurities);
     let mut run = match prev {
         Some(p) if p.carry.is_some() => p,
@@ -811,6 +834,7 @@ fn run<S: Selector>(
         coupled: set.pair11.map(|pair11| {
             let density = n1 as f64 / n2 as f64;
             let k11 = HostKernel::self_pairs(
+                problem.dimension,
                 &problem.impurity,
                 &pair11,
                 n1,
@@ -819,7 +843,9 @@ fn run<S: Selector>(
             );
             (k11, problem.impurity.mass)
         }),
-        paired: !opts.sequential && S::CANDIDATE_FACTOR == 1.0,
+        // the paired kernels (eq. 2.16) draw sigma_hat on the sphere: disks run the sequential
+        // NTC kernels (dsmc.md §9.3)
+        paired: !opts.sequential && S::CANDIDATE_FACTOR == 1.0 && S::DIMENSION.is_three(),
         half,
         chunk: (n2 / 16).max(16) as f64,
         maintain_every: ((MAINTENANCE_INTERVAL * half).ceil() as u64).max(1),

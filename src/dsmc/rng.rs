@@ -132,6 +132,39 @@ impl FastRng {
         }
     }
 
+    /// Uniform unit vector on the circle in the plane z = 0 (von Neumann 1951, dsmc.md eq. 9.3):
+    /// `(x1, x2)` uniform in the unit disk, `s = (x1^2 - x2^2, 2 x1 x2)/(x1^2 + x2^2)` (the angle
+    /// doubled, so uniform), `s_z = 0` exactly.
+    #[inline(always)]
+    pub fn unit_circle(&mut self) -> Vec3 {
+        const SCALE: f64 = 1.0 / (1u64 << 31) as f64;
+        loop {
+            let r = self.next_u64();
+            let x1 = ((r as u32 as i32) as f64 + 0.5) * SCALE;
+            let x2 = (((r >> 32) as u32 as i32) as f64 + 0.5) * SCALE;
+            let q = x1 * x1 + x2 * x2;
+            if q < 1.0 && q > 1e-12 {
+                return Vec3::new((x1 * x1 - x2 * x2) / q, 2.0 * x1 * x2 / q, 0.0);
+            }
+        }
+    }
+
+    /// The disks' analogue of [`FastRng::cosine_weighted_unnormalised`] (dsmc.md eq. 9.2): for
+    /// `g` in the plane z = 0 with `gn = |g| > 0`, `sigma_hat` on the half circle around `g`
+    /// with density `cos(phi)/2` (`phi` its angle from `g`): `x = sin(phi)` uniform in (-1, 1),
+    /// `m = sqrt(1 - x^2) g + x (z_hat x g)` (so `|m| = |g|`, no rejection). Returns `m` and
+    /// `1/|m|`.
+    #[inline(always)]
+    pub fn cosine_weighted_circle(&mut self, g: &Vec3, gn: f64) -> (Vec3, f64) {
+        // x in (-1, 1): 2 (k + 1/2) 2^-53 - 1, k in [0, 2^53)
+        let x = ((self.next_u64() >> 11) as f64 + 0.5) * (1.0 / (1u64 << 52) as f64) - 1.0;
+        let c = (1.0 - x * x).sqrt();
+        let m = Vec3::new(c * g.x - x * g.y, c * g.y + x * g.x, 0.0);
+        let m2 = m.norm_squared();
+        let r = if m2 > 0.0 { 1.0 / m2.sqrt() } else { 1.0 / gn };
+        (m, r)
+    }
+
     /// As [`FastRng::cosine_weighted`] around `g/|g|`, given `g` and `gn = |g| > 0`:
     /// `s = normalise(g + gn p)` (no division by `gn`).
     #[inline(always)]

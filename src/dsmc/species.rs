@@ -80,9 +80,8 @@ impl SpeciesSet {
                 "at least one tracer species",
             ));
         };
-        first.dimension.require_three("DSMC")?;
         for p in &self.problems[1..] {
-            if p.host != first.host || p.pair22 != first.pair22 {
+            if p.host != first.host || p.pair22 != first.pair22 || p.dimension != first.dimension {
                 return Err(Error::invalid(
                     "--size-ratios",
                     "species with different hosts",
