@@ -335,7 +335,16 @@ mod tests {
         let p = ImpurityProblem::new(0.6, 0.3, 0.6, 0.3, 0.4, 0.4, 1.0, 1.0).unwrap();
         let mut rng = FastRng::new(5);
         let init = InitialState::default();
-        let mut gas = Gas::new(p.dimension, &p.host, &p.impurity, 300, 0, &init, true, &mut rng);
+        let mut gas = Gas::new(
+            p.dimension,
+            &p.host,
+            &p.impurity,
+            300,
+            0,
+            &init,
+            true,
+            &mut rng,
+        );
         let mut cl = SpeedClasses::new(&gas.host.v);
         cl.check(&gas.host.v).unwrap();
         let start: Vec<usize> = (0..300).map(|i| cl.class(i)).collect();

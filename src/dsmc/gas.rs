@@ -32,11 +32,14 @@ impl Particles {
         rng: &mut FastRng,
     ) -> Self {
         let (v, omega) = match dim {
-            Dimension::Three => {
-                crate::observe::maxwellian::sample(n, sp.mass, sp.inertia(), t_tr, t_rot, &mut || {
-                    rng.standard_normal()
-                })
-            }
+            Dimension::Three => crate::observe::maxwellian::sample(
+                n,
+                sp.mass,
+                sp.inertia(),
+                t_tr,
+                t_rot,
+                &mut || rng.standard_normal(),
+            ),
             Dimension::Two => {
                 let (sv, sw) = ((t_tr / sp.mass).sqrt(), (t_rot / sp.inertia()).sqrt());
                 (0..n)
