@@ -49,12 +49,13 @@ fn quiet(initial: Option<InitialState>) -> RunOptions {
 }
 
 /// `|e - x| <= 4 stderr` (a 4-sigma band: a false alarm once in ~16000 runs), the estimate
-/// stationary, and its stderr at most `resolve / 4` relative to `x`, so that an error of
-/// `resolve` (2 % unless stated) in the quantity lies outside the band.
+/// stationary, and its stderr at most `resolve / 6` relative to `x`, so that an error of
+/// `resolve` (2 % unless stated) in the quantity puts the mean at least 6 sigma away, outside
+/// the band by 2 sigma (caught with probability > 97 %).
 fn assert_exact(name: &str, e: &Estimate, x: f64, resolve: f64) {
     assert!(e.stationary, "{name} not stationary: {:?}", e.reason);
     assert!(
-        e.stderr.is_finite() && e.stderr > 0.0 && e.stderr <= resolve * x.abs() / 4.0,
+        e.stderr.is_finite() && e.stderr > 0.0 && e.stderr <= resolve * x.abs() / 6.0,
         "{name}: stderr {} too large to resolve {resolve} of {x}",
         e.stderr
     );
@@ -131,7 +132,7 @@ fn smooth_elastic_disks_keep_their_spins_and_share_translational_energy() {
 #[test]
 fn identical_impurity_disks_give_ratios_one() {
     let p = disks(0.9, -0.5, 0.5, 1.0, 1.0);
-    let r = run(&p, &settings(2000, 8000, 400.0, 4, 5), None);
+    let r = run(&p, &settings(2000, 8000, 600.0, 4, 5), None);
     assert_exact("tau_tr", &r.tau_tr, 1.0, 0.02);
     assert_exact("tau_rot", &r.tau_rot, 1.0, 0.02);
     assert!(
@@ -215,7 +216,7 @@ fn mixture_of_elastic_rough_disks_reaches_equipartition() {
         x1: 0.3,
     };
     let set = SpeciesSet::mixture(&m);
-    let s = settings(1400, 600, 150.0, 4, 31);
+    let s = settings(2800, 1200, 250.0, 4, 31);
     let r = simulate_species(&set, &s, &quiet(Some(FAR)), &Checkpointing::default()).unwrap();
     let r = &r[0];
     assert_exact("theta", &r.theta, 1.0, 0.02);
