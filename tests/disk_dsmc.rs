@@ -269,3 +269,75 @@ fn long_disk_exact_limits() {
     assert_exact("tau_tr", &r.tau_tr, 1.0, 0.005);
     assert_exact("tau_rot", &r.tau_rot, 1.0, 0.005);
 }
+
+fn roughgas(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_roughgas"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// The CLI: `--mass-law equal-density` means m1/m2 = (sigma1/sigma2)^2 for disks (each tracer
+/// species' problem in the JSON), no theory of spheres is shown for disks, and a checkpoint of
+/// disks cannot be resumed as spheres (exit 2 naming `--dimension`).
+#[test]
+fn disk_dsmc_cli_mass_law_theory_and_checkpoint_dimension() {
+    let small = [
+        "dsmc",
+        "--hosts",
+        "200",
+        "--impurities",
+        "20",
+        "--replicas",
+        "1",
+        "--collisions-per-particle",
+        "4",
+        "--json",
+        "--quiet",
+    ];
+    let mut a = small.to_vec();
+    a.extend([
+        "--dimension",
+        "2",
+        "--size-ratios",
+        "0.5,2",
+        "--mass-law",
+        "equal-density",
+    ]);
+    let out = roughgas(&a);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let masses: Vec<f64> = v["tracers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| {
+            assert!(t["theory"].is_null(), "{}", t["theory"]);
+            let p = &t["provenance"]["problem"];
+            assert_eq!(p["dimension"], 2);
+            p["impurity"]["mass"].as_f64().unwrap() / p["host"]["mass"].as_f64().unwrap()
+        })
+        .collect();
+    assert_eq!(masses, vec![0.25, 4.0]);
+    let dir = std::env::temp_dir().join(format!("disk_dsmc_ck_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let ck = dir.join("disks.ck");
+    let ck = ck.to_str().unwrap();
+    let mut a = small.to_vec();
+    a.extend(["--dimension", "2", "--checkpoint", ck, "--every", "100"]);
+    assert!(roughgas(&a).status.success());
+    let mut a = small.to_vec();
+    a.extend(["--dimension", "3", "--resume", ck]);
+    let out = roughgas(&a);
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("--dimension 2 (disks)") && e.contains("--dimension 3"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -245,6 +245,63 @@ mod tests {
         }
     }
 
+    /// dsmc.md eqs. 9.2-9.3: circle draws stay in the plane; the uniform one has
+    /// `<s_x^2> = 1/2` (sd `sqrt(1/8/n)`, as `s_x^2 = cos^2` has variance 1/8) and mean 0; the
+    /// cosine-weighted one (density `cos(phi)/2`) has `<cos> = pi/4` (variance
+    /// `2/3 - pi^2/16`), `<cos^2> = 2/3` (variance `8/15 - 4/9`), zero mean of `sin`, unit length,
+    /// `g.s > 0`. 5 sd bands; a 2 % error in `<cos>` is 28 sd at this n.
+    #[test]
+    fn circle_draws_have_the_disk_laws() {
+        let mut rng = FastRng::new(3);
+        let n = 400_000;
+        let nf = n as f64;
+        let (mut m, mut xx) = (Vec3::zeros(), 0.0);
+        for _ in 0..n {
+            let s = rng.unit_circle();
+            assert!(s.z == 0.0 && (s.norm() - 1.0).abs() < 1e-12);
+            m += s;
+            xx += s.x * s.x;
+        }
+        assert!(m.norm() / nf < 5.0 * (0.5 / nf).sqrt() * 1.5, "{m}");
+        assert!(
+            (xx / nf - 0.5).abs() < 5.0 * (0.125 / nf).sqrt(),
+            "{}",
+            xx / nf
+        );
+        let g = Vec3::new(0.3, -1.7, 0.0);
+        let (gn, gh) = (g.norm(), g.normalize());
+        let t = Vec3::new(-gh.y, gh.x, 0.0);
+        let (mut c1, mut c2, mut sn) = (0.0, 0.0, 0.0);
+        for _ in 0..n {
+            let (mm, r) = rng.cosine_weighted_circle(&g, gn);
+            let s = mm * r;
+            assert!(s.z == 0.0 && (s.norm() - 1.0).abs() < 1e-12);
+            let c = s.dot(&gh);
+            assert!(c > 0.0);
+            c1 += c;
+            c2 += c * c;
+            sn += s.dot(&t);
+        }
+        let pi = std::f64::consts::PI;
+        let v1 = 2.0 / 3.0 - pi * pi / 16.0;
+        assert!(
+            (c1 / nf - pi / 4.0).abs() < 5.0 * (v1 / nf).sqrt(),
+            "{}",
+            c1 / nf
+        );
+        let v2 = 8.0 / 15.0 - 4.0 / 9.0;
+        assert!(
+            (c2 / nf - 2.0 / 3.0).abs() < 5.0 * (v2 / nf).sqrt(),
+            "{}",
+            c2 / nf
+        );
+        assert!(
+            (sn / nf).abs() < 5.0 * (1.0 / 3.0 / nf).sqrt(),
+            "{}",
+            sn / nf
+        );
+    }
+
     #[test]
     fn unit_vectors_are_isotropic_and_cosine_weighted_ones_have_the_right_moments() {
         let mut rng = FastRng::new(2);
