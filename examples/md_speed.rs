@@ -58,9 +58,10 @@ fn main() {
         let sc = (e0 / e.energy()).sqrt();
         let u = e.momentum() / mtot;
         if (sc - 1.0).abs() > 1e-12 || u.norm() > 1e-12 {
-            e.rescale(sc, u);
+            e.rescale_and_sort(sc, u);
+        } else {
+            e.sort_by_cells();
         }
-        e.sort_by_cells();
     }
     let dt = t0.elapsed().as_secs_f64();
     // fingerprint of the final state (bit patterns of positions, velocities, spins)

@@ -131,11 +131,12 @@ impl RunState {
         let scale = if e > 0.0 { (self.e0 / e).sqrt() } else { 1.0 };
         let vth = (2.0 * self.e0 / mtot).sqrt();
         if (scale - 1.0).abs() > 1e-12 || u.norm() > 1e-12 * vth {
-            self.engine.rescale(scale, u);
+            self.engine.rescale_and_sort(scale, u);
             self.ln_scale += scale.ln();
             self.max_rescale = self.max_rescale.max((scale - 1.0).abs());
+        } else {
+            self.engine.sort_by_cells();
         }
-        self.engine.sort_by_cells();
     }
 }
 

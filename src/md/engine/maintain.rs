@@ -148,6 +148,23 @@ impl Engine {
     /// (applied before scaling), resetting the clock to 0 (eq. 4.3). Pair predictions depend on
     /// relative velocities only and are mapped `t -> (t - t0)/s`; crossings are recomputed.
     pub fn rescale(&mut self, s: f64, u: Vec3) {
+        self.rescale_flights(s, u);
+        self.recross_all();
+    }
+
+    /// [`Engine::rescale`] followed by [`Engine::sort_by_cells`], with one calendar rebuild
+    /// instead of two (the renumbering rebuilds it from the slots anyway): what the HCS driver
+    /// does at every sample (md.md eq. 4.3).
+    pub fn rescale_and_sort(&mut self, s: f64, u: Vec3) {
+        self.rescale_flights(s, u);
+        for i in 0..self.len() {
+            self.predict_crossing(i);
+        }
+        self.sort_by_cells();
+    }
+
+    /// The flights and pair predictions of [`Engine::rescale`]; crossings and calendar stale.
+    fn rescale_flights(&mut self, s: f64, u: Vec3) {
         let t0 = self.t;
         let inv = 1.0 / s;
         for i in 0..self.len() {
@@ -160,6 +177,5 @@ impl Engine {
             self.last_t[i] = (self.last_t[i] - t0) * inv;
         }
         self.t = 0.0;
-        self.recross_all();
     }
 }
