@@ -157,7 +157,7 @@ pub struct Engine {
     /// Tracer mode (md.md §9): impurity-host collisions change only the impurity.
     pub tracer: bool,
     /// Tracer mode with at least one impurity: only then do the scans need the tracer rules
-    /// (hosts alone meet by the same arithmetic either way, md.md eq. 4.8).
+    /// (hosts alone meet by the same arithmetic either way, md.md eq. 4.7).
     pub(crate) tracer_scan: bool,
     /// Impurity contacts found by a host's scan in tracer mode, applied after it.
     offers: Vec<(u32, f64)>,
