@@ -156,9 +156,6 @@ pub struct Engine {
     pub(crate) active: [[bool; 2]; 2],
     /// Tracer mode (md.md §9): impurity-host collisions change only the impurity.
     pub tracer: bool,
-    /// Tracer mode with at least one impurity: only then do the scans need the tracer rules
-    /// (hosts alone meet by the same arithmetic either way, md.md eq. 4.7).
-    pub(crate) tracer_scan: bool,
     /// Impurity contacts found by a host's scan in tracer mode, applied after it.
     offers: Vec<(u32, f64)>,
     /// Masses by internal species.
@@ -289,7 +286,6 @@ impl Engine {
             sig2,
             active,
             tracer,
-            tracer_scan: tracer && species.contains(&IMPURITY),
             offers: Vec::new(),
             mass: [sp[0].mass, sp[1].mass],
             inertia: [sp[0].inertia(), sp[1].inertia()],
@@ -432,7 +428,7 @@ impl Engine {
             self.link(i);
             self.predict_crossing(i);
             Self::lap::<TIMED>(&mut clk, &mut st.cells, self.timer_cost);
-            if self.tracer_scan {
+            if self.tracer {
                 self.predict_slab::<true>(i, &slab);
             } else {
                 self.predict_slab::<false>(i, &slab);
@@ -469,7 +465,7 @@ impl Engine {
             } else {
                 self.collide(i, j);
                 Self::lap::<TIMED>(&mut clk, &mut st.collide, self.timer_cost);
-                if self.tracer_scan {
+                if self.tracer {
                     self.predict_full_offer::<true>(i);
                     self.predict_full_offer::<true>(j);
                 } else {

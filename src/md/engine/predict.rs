@@ -118,7 +118,7 @@ impl Engine {
             let k = k as usize;
             let (kx, ky, kz) = (k % 3, (k / 3) % 3, k / 9);
             let shift = Vec3::new(x[kx].1, y[ky].1, z[kz].1);
-            if self.tracer_scan {
+            if self.tracer {
                 self.scan_list_tracer::<OFFER>(i, &ri, &vi, si, h, &shift, &mut best);
             } else {
                 self.scan_list(i, &ri, &vi, si, h, &shift, &mut best);
@@ -245,7 +245,7 @@ impl Engine {
             shift[d] = slab.sd;
             shift[a] = slab.sa[k / 3];
             shift[b] = slab.sb[k % 3];
-            if self.tracer_scan {
+            if self.tracer {
                 self.scan_list_tracer::<OFFER>(i, &ri, &vi, si, h, &shift, &mut best);
             } else {
                 self.scan_list(i, &ri, &vi, si, h, &shift, &mut best);
