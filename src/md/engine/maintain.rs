@@ -154,7 +154,7 @@ impl Engine {
 
     /// [`Engine::rescale`] followed by [`Engine::sort_by_cells`], with one calendar rebuild
     /// instead of two (the renumbering rebuilds it from the slots anyway): what the HCS driver
-    /// does at every sample (md.md eq. 4.3).
+    /// does at every sample (md.md eq. 4.7).
     pub fn rescale_and_sort(&mut self, s: f64, u: Vec3) {
         self.rescale_flights(s, u);
         for i in 0..self.len() {
