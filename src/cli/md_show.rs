@@ -40,6 +40,17 @@ pub(super) struct Comparison {
 
 impl Comparison {
     pub(super) fn of(problem: &crate::ImpurityProblem, s: &MdSettings) -> Self {
+        if problem.dimension.require_three("the theory").is_err() {
+            // disks: no column until the theory is 2D-capable (issue 20 item 3); remove this
+            // branch when it is
+            return Comparison {
+                name: "Maxwellian theory (not available for disks yet)",
+                concentration: 0.0,
+                theta: None,
+                tau_tr: None,
+                tau_rot: None,
+            };
+        }
         let x1 = s.simulated_concentration();
         if x1 > 0.0 {
             let pair11 = s.pair11(problem);
@@ -136,13 +147,19 @@ fn fmt_opt(x: Option<f64>, digits: usize) -> String {
 
 pub(super) fn print_human(problem: &crate::ImpurityProblem, s: &MdSettings, r: &MdReport) {
     println!(
-        "MD ({} impurities): N2 = {}, N1 = {}, packing = {}, box = {}, {}^3 cells",
+        "MD ({} impurities{}): N2 = {}, N1 = {}, packing = {}, box = {}, {}^{} cells",
         s.impurity_mode.name(),
+        if problem.dimension.is_three() {
+            ""
+        } else {
+            ", disks"
+        },
         r.hosts,
         r.impurities,
         num::num(r.packing),
         num::sig(r.box_length, 4),
-        r.cells_per_side
+        r.cells_per_side,
+        problem.dimension.number()
     );
     let th = Comparison::of(problem, s);
     let mut rows = vec![vec![

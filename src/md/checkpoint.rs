@@ -142,6 +142,18 @@ pub fn read_header(path: &Path) -> Result<Header> {
 
 /// Check that a run with `(problem, s)` may continue a checkpoint written with `h`.
 fn compatible(path: &Path, h: &Header, problem: &ImpurityProblem, s: &MdSettings) -> Result<()> {
+    let (was, now) = (h.problem.dimension, problem.dimension);
+    if was != now {
+        return Err(Error::InvalidInput(format!(
+            "{}: checkpoint was written for {} (--dimension {}), not {} (--dimension {}); resume with --dimension {}",
+            path.display(),
+            was.particles(),
+            was.number(),
+            now.particles(),
+            now.number(),
+            was.number()
+        )));
+    }
     if &h.problem != problem {
         return Err(Error::InvalidInput(format!(
             "{}: checkpoint was written for different physical parameters ({}); resume with the same scene and flags",

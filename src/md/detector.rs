@@ -4,6 +4,7 @@
 
 use super::engine::Engine;
 use crate::collision::Vec3;
+use crate::model::Dimension;
 use serde::Serialize;
 
 /// Coarse-grained homogeneity measures at one instant.
@@ -23,17 +24,28 @@ pub struct Homogeneity {
     pub bins_per_side: usize,
 }
 
-/// Coarse bins per side: about 64 particles per bin, between 2 and 8 per side.
+/// Coarse bins per side: about 64 particles per bin, between 2 and 8 per side (spheres) or
+/// 2 and 16 per side (disks, on a 2D grid: eq. 11.6).
 pub fn bins_per_side(n: usize) -> usize {
     ((n as f64 / 64.0).cbrt().floor() as usize).clamp(2, 8)
+}
+
+/// [`bins_per_side`] in dimension `dim`.
+pub fn bins_per_side_in(n: usize, dim: Dimension) -> usize {
+    match dim {
+        Dimension::Three => bins_per_side(n),
+        Dimension::Two => ((n as f64 / 64.0).sqrt().floor() as usize).clamp(2, 16),
+    }
 }
 
 /// Measure the coarse-grained flow and density fields (eqs. 5.1-5.4).
 /// In tracer mode only the hosts make the fluid (md.md §9), so the tracers are not counted.
 pub fn measure(e: &Engine) -> Homogeneity {
     let fluid = (0..e.len()).filter(|&i| e.in_fluid(i)).count();
-    let g = bins_per_side(fluid);
-    let nb = g * g * g;
+    let dim = e.dimension();
+    let g = bins_per_side_in(fluid, dim);
+    // disks: a g x g grid in the plane (z = 0 is bin 0 along z), eq. 11.6
+    let nb = if dim.is_three() { g * g * g } else { g * g };
     let mut mass = vec![0.0; nb];
     let mut mom = vec![Vec3::zeros(); nb];
     let mut count = vec![0u32; nb];
@@ -62,14 +74,15 @@ pub fn measure(e: &Engine) -> Homogeneity {
             e_flow += 0.5 * mom[k].norm_squared() / mass[k];
         }
     }
-    // homogeneous value: (3/2) T per filled bin, T = (2/3) E_tr / N  (eq. 5.2)
+    // homogeneous value: (d_t/2) T per filled bin, T = (2/d_t) E_tr / N  (eqs. 5.2, 11.6)
     let baseline = filled as f64 * e_tr / n;
     let flow_fraction = if e_tr > 0.0 {
         (e_flow - baseline) / e_tr
     } else {
         0.0
     };
-    let flow_noise = (2.0 * filled as f64 / 3.0).sqrt() / n;
+    // sum over bins of (T/2) chi^2_{d_t}, relative to E_tr = N d_t T/2 (eqs. 5.3, 11.6)
+    let flow_noise = (2.0 * filled as f64 / dim.d_t() as f64).sqrt() / n;
     let mean = n / nb as f64;
     let var = count
         .iter()
@@ -103,20 +116,32 @@ impl Homogeneity {
         }
     }
 
+    /// 2 (disks) or 3 (spheres): the grid's dimension, from the bins' count and side.
+    fn dims(&self) -> u32 {
+        let g = self.bins_per_side as f64;
+        let bins = 2.0 / (self.density_noise * self.density_noise);
+        if (bins - g * g).abs() < (bins - g * g * g).abs() {
+            2
+        } else {
+            3
+        }
+    }
+
     /// Why this state is not homogeneous, if it is not.
     pub fn violation(&self, flow_threshold: f64, density_threshold: f64) -> Option<String> {
         let lim = self.limits(flow_threshold, density_threshold);
         if self.flow_fraction > lim.flow {
             Some(format!(
-                "shear/vortex instability: the coarse-grained flow field holds {:.1}% of the translational energy above its homogeneous value (limit {:.1}%, {}^3 bins); the box is too large for this inelasticity",
+                "shear/vortex instability: the coarse-grained flow field holds {:.1}% of the translational energy above its homogeneous value (limit {:.1}%, {}^{} bins); the box is too large for this inelasticity",
                 100.0 * self.flow_fraction,
                 100.0 * lim.flow,
-                self.bins_per_side
+                self.bins_per_side,
+                self.dims()
             ))
         } else if self.density_ratio > lim.density {
             Some(format!(
-                "clustering instability: coarse-grained density variance/mean = {:.2} (limit {:.2}, homogeneous about 1, {}^3 bins); the box is too large for this inelasticity",
-                self.density_ratio, lim.density, self.bins_per_side
+                "clustering instability: coarse-grained density variance/mean = {:.2} (limit {:.2}, homogeneous about 1, {}^{} bins); the box is too large for this inelasticity",
+                self.density_ratio, lim.density, self.bins_per_side, self.dims()
             ))
         } else {
             None

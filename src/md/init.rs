@@ -1,11 +1,13 @@
 //! Start configuration (derivations/md.md §1): box edge from the volume fraction (eq. 1.1),
 //! spheres on randomly chosen sites of an fcc lattice (non-overlapping by construction),
-//! Maxwellian velocities and spins at T = 1, zero total momentum (eq. 1.2).
+//! Maxwellian velocities and spins at T = 1, zero total momentum (eq. 1.2). Disks (md.md §11):
+//! a square box from the area fraction (eq. 11.1), sites of a square lattice in the plane
+//! z = 0, velocities (v_x, v_y, 0) and spins (0, 0, omega_z) (eq. 11.2).
 
 use super::engine::{Engine, HOST, IMPURITY};
 use super::{ImpurityMode, Initial, MdSettings};
 use crate::collision::Vec3;
-use crate::model::ImpurityProblem;
+use crate::model::{Dimension, ImpurityProblem};
 use crate::observe::maxwellian::Maxwellian;
 use crate::{Error, Result};
 use rand::{RngExt, SeedableRng};
@@ -13,16 +15,42 @@ use rand_distr::StandardNormal;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use std::f64::consts::PI;
 
-/// Box edge L for N2 hosts and N1 impurities at volume fraction phi (eq. 1.1); tracers take
-/// no volume (md.md eq. 9.5).
+/// Box edge L for N2 hosts and N1 impurities at volume fraction phi (eq. 1.1; disks: the area
+/// fraction phi = N pi sigma^2 / (4 L^2), eq. 11.1); tracers take no volume (md.md eq. 9.5).
 pub fn box_length(problem: &ImpurityProblem, s: &MdSettings) -> f64 {
     let n1 = match s.impurity_mode {
         ImpurityMode::Tracer => 0.0,
         ImpurityMode::Mixture => s.impurities as f64,
     };
-    let vol = PI / 6.0
-        * (s.hosts as f64 * problem.host.sigma.powi(3) + n1 * problem.impurity.sigma.powi(3));
-    (vol / s.packing).cbrt()
+    let (s2, s1) = (problem.host.sigma, problem.impurity.sigma);
+    let (n2, dim) = (s.hosts as f64, problem.dimension);
+    match dim {
+        Dimension::Three => {
+            let vol = PI / 6.0 * (n2 * s2.powi(3) + n1 * s1.powi(3));
+            (vol / s.packing).cbrt()
+        }
+        Dimension::Two => {
+            let area = PI / 4.0 * (n2 * s2 * s2 + n1 * s1 * s1);
+            (area / s.packing).sqrt()
+        }
+    }
+}
+
+/// Number density of the fluid, N / L^d_t.
+pub fn number_density(fluid: f64, l: f64, dim: Dimension) -> f64 {
+    match dim {
+        Dimension::Three => fluid / (l * l * l),
+        Dimension::Two => fluid / (l * l),
+    }
+}
+
+/// Host mean free path of an ideal gas of unit-diameter particles at number density `n`:
+/// `1/(sqrt 2 pi n)` for spheres, `1/(2 sqrt 2 n)` for disks (eq. 11.4).
+pub fn mean_free_path(n: f64, dim: Dimension) -> f64 {
+    match dim {
+        Dimension::Three => 1.0 / (std::f64::consts::SQRT_2 * PI * n),
+        Dimension::Two => 1.0 / (2.0 * std::f64::consts::SQRT_2 * n),
+    }
 }
 
 /// Largest diameter of an interacting pair: the cell edge must be at least this (eq. 3.1).
@@ -49,7 +77,10 @@ pub const MAX_CROSSINGS_PER_COLLISION: f64 = 1e4;
 /// number density), so that a dilute gas does not pay ~lambda/sigma crossings per collision;
 /// shrunk towards one diameter when the box is small; at least 3 cells (27 distinct neighbour
 /// cells) and at most `max(27, 16 N)` cells in all (memory bound).
-pub fn cells_per_side(l: f64, contact: f64, s: &MdSettings) -> Result<usize> {
+///
+/// Disks (eq. 11.4): 2 lambda/w crossings against 9 n w^2 / 2 pair checks per collision,
+/// `w* = (2 lambda / (9 n))^(1/3)`, at least 3 x 3 cells and at most `max(9, 16 N)` in all.
+pub fn cells_per_side(l: f64, contact: f64, s: &MdSettings, dim: Dimension) -> Result<usize> {
     let min_cells = (l / contact).floor();
     if min_cells < 3.0 {
         return Err(Error::invalid(
@@ -62,14 +93,17 @@ pub fn cells_per_side(l: f64, contact: f64, s: &MdSettings) -> Result<usize> {
         ImpurityMode::Tracer => s.hosts,
         ImpurityMode::Mixture => s.hosts + s.impurities,
     } as f64;
-    let n = fluid / (l * l * l);
+    let n = number_density(fluid, l, dim);
     // host mean free path in units of the contact diameter scale (sigma2 = 1 in reduced units)
-    let lambda = 1.0 / (std::f64::consts::SQRT_2 * PI * n);
-    let balanced = (lambda / (13.5 * n)).powf(0.25);
+    let lambda = mean_free_path(n, dim);
+    let balanced = match dim {
+        Dimension::Three => (lambda / (13.5 * n)).powf(0.25),
+        Dimension::Two => (2.0 * lambda / (9.0 * n)).cbrt(),
+    };
     let edge = (contact * s.cell_factor).max(balanced);
-    // a Knudsen box: every collision would cost ~3 lambda/w crossings (eq. 3.4)
+    // a Knudsen box: every collision would cost ~d_t lambda/w crossings (eqs. 3.4, 11.4)
     let w_min = l / 3.0;
-    let crossings = 3.0 * lambda / edge.min(w_min);
+    let crossings = dim.d_t() as f64 * lambda / edge.min(w_min);
     if crossings > MAX_CROSSINGS_PER_COLLISION {
         return Err(Error::invalid(
             "packing",
@@ -77,10 +111,11 @@ pub fn cells_per_side(l: f64, contact: f64, s: &MdSettings) -> Result<usize> {
             format!("a higher value: the mean free path ({lambda:.3e}) is {:.0} box edges ({l:.3e}), so each collision would cost ~{crossings:.1e} cell crossings (at most {MAX_CROSSINGS_PER_COLLISION:.0e}); raise --packing or --hosts", lambda / l),
         ));
     }
-    let by_memory = (27f64)
-        .max(16.0 * (s.hosts + s.impurities) as f64)
-        .cbrt()
-        .floor();
+    let per_cell = 16.0 * (s.hosts + s.impurities) as f64;
+    let by_memory = match dim {
+        Dimension::Three => (27f64).max(per_cell).cbrt().floor(),
+        Dimension::Two => (9f64).max(per_cell).sqrt().floor(),
+    };
     let m = (l / edge)
         .floor()
         .clamp(3.0, by_memory.min(1024.0))
@@ -95,7 +130,7 @@ pub fn start(problem: &ImpurityProblem, s: &MdSettings) -> Result<Engine> {
     }
     let l = box_length(problem, s);
     let contact = max_contact(problem, s);
-    let m = cells_per_side(l, contact, s)?;
+    let m = cells_per_side(l, contact, s, problem.dimension)?;
     let (species, r, mut v, mut w) = start_configuration(problem, s)?;
     start_temperatures(problem, s, &species, &mut v, &mut w)?;
     let mut e = Engine::new(problem, l, m, species, r, v, w, s.pair11(problem), false);
@@ -110,10 +145,8 @@ type Configuration = (Vec<u32>, Vec<Vec3>, Vec<Vec3>, Vec<Vec3>);
 fn start_configuration(problem: &ImpurityProblem, s: &MdSettings) -> Result<Configuration> {
     let n = s.hosts + s.impurities;
     let l = box_length(problem, s);
-    // fcc lattice with K^3 unit cells, 4 sites each
-    let k = ((n as f64 / 4.0).cbrt().ceil() as usize).max(1);
-    let a = l / k as f64;
-    let nearest = a / 2f64.sqrt();
+    let lattice = Lattice::new(n, l, problem.dimension);
+    let nearest = lattice.nearest;
     let largest = if s.impurities > 0 {
         problem.impurity.sigma.max(problem.host.sigma)
     } else {
@@ -124,33 +157,18 @@ fn start_configuration(problem: &ImpurityProblem, s: &MdSettings) -> Result<Conf
         return Err(if only_hosts_fit && s.impurities > 0 {
             Error::invalid("impurities", s.impurities, format!("fewer impurities: impurities of size ratio {} do not fit on the start lattice at packing {}", problem.size_ratio(), s.packing))
         } else {
-            Error::invalid("packing", s.packing, format!("a lower packing: {n} spheres do not fit on the fcc start lattice (nearest distance {nearest:.3} < diameter {largest})"))
+            Error::invalid("packing", s.packing, format!("a lower packing: {n} {} do not fit on the {} start lattice (nearest distance {nearest:.3} < diameter {largest})", problem.dimension.particles(), lattice.name()))
         });
     }
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(s.seed);
-    let sites = 4 * k * k * k;
+    let sites = lattice.sites();
     let mut order: Vec<usize> = (0..sites).collect();
     // partial Fisher-Yates: the first n entries are a uniform random subset
     for i in 0..n {
         let j = rng.random_range(i..sites);
         order.swap(i, j);
     }
-    let basis = [
-        [0.0, 0.0, 0.0],
-        [0.5, 0.5, 0.0],
-        [0.5, 0.0, 0.5],
-        [0.0, 0.5, 0.5],
-    ];
-    let site = |idx: usize| -> Vec3 {
-        let b = basis[idx % 4];
-        let c = idx / 4;
-        let (x, y, z) = (c % k, (c / k) % k, c / (k * k));
-        Vec3::new(
-            (x as f64 + b[0] + 0.25) * a,
-            (y as f64 + b[1] + 0.25) * a,
-            (z as f64 + b[2] + 0.25) * a,
-        )
-    };
+    let dim = problem.dimension;
     let mut species = Vec::with_capacity(n);
     let mut r = Vec::with_capacity(n);
     let mut v = Vec::with_capacity(n);
@@ -162,10 +180,13 @@ fn start_configuration(problem: &ImpurityProblem, s: &MdSettings) -> Result<Conf
             (IMPURITY, &problem.impurity)
         };
         species.push(sp);
-        r.push(site(idx));
+        r.push(lattice.site(idx));
         // T = 1 (eq. 1.2): velocity, then spin, particle by particle
-        let (vi, wi) = Maxwellian::new(sc.mass, sc.inertia(), 1.0, 1.0)
-            .particle(&mut || rng.sample(StandardNormal));
+        let (vi, wi) = in_plane(
+            dim,
+            Maxwellian::new(sc.mass, sc.inertia(), 1.0, 1.0)
+                .particle(&mut || rng.sample(StandardNormal)),
+        );
         v.push(vi);
         w.push(wi);
     }
@@ -188,6 +209,85 @@ fn start_configuration(problem: &ImpurityProblem, s: &MdSettings) -> Result<Conf
     Ok((species, r, v, w))
 }
 
+/// A draw of the 3D Maxwellian (velocity or position, spin) as a disk's (eq. 11.2): the
+/// velocity's (or position's) z and the spin's x, y set to 0; spheres unchanged. The z and x, y
+/// components are independent of the kept ones, so the kept ones are the Maxwellian of disks,
+/// and the draws per particle are the same in both dimensions.
+fn in_plane(dim: Dimension, (v, w): (Vec3, Vec3)) -> (Vec3, Vec3) {
+    match dim {
+        Dimension::Three => (v, w),
+        Dimension::Two => (Vec3::new(v.x, v.y, 0.0), Vec3::new(0.0, 0.0, w.z)),
+    }
+}
+
+/// Start lattice: fcc with K^3 unit cells (spheres, eq. 1.1) or square with K^2 sites in the
+/// plane z = 0 (disks, eq. 11.2), filling the box of edge L.
+struct Lattice {
+    dim: Dimension,
+    k: usize,
+    a: f64,
+    /// Nearest-neighbour distance.
+    nearest: f64,
+}
+
+impl Lattice {
+    fn new(n: usize, l: f64, dim: Dimension) -> Self {
+        let nf = n as f64;
+        let (k, cell) = match dim {
+            Dimension::Three => ((nf / 4.0).cbrt().ceil() as usize, 2f64.sqrt()),
+            Dimension::Two => (nf.sqrt().ceil() as usize, 1.0),
+        };
+        let k = k.max(1);
+        let a = l / k as f64;
+        Lattice {
+            dim,
+            k,
+            a,
+            nearest: a / cell,
+        }
+    }
+
+    fn name(&self) -> &'static str {
+        match self.dim {
+            Dimension::Three => "fcc",
+            Dimension::Two => "square",
+        }
+    }
+
+    fn sites(&self) -> usize {
+        match self.dim {
+            Dimension::Three => 4 * self.k.pow(3),
+            Dimension::Two => self.k * self.k,
+        }
+    }
+
+    fn site(&self, idx: usize) -> Vec3 {
+        let (k, a) = (self.k, self.a);
+        match self.dim {
+            Dimension::Three => {
+                const BASIS: [[f64; 3]; 4] = [
+                    [0.0, 0.0, 0.0],
+                    [0.5, 0.5, 0.0],
+                    [0.5, 0.0, 0.5],
+                    [0.0, 0.5, 0.5],
+                ];
+                let b = BASIS[idx % 4];
+                let c = idx / 4;
+                let (x, y, z) = (c % k, (c / k) % k, c / (k * k));
+                Vec3::new(
+                    (x as f64 + b[0] + 0.25) * a,
+                    (y as f64 + b[1] + 0.25) * a,
+                    (z as f64 + b[2] + 0.25) * a,
+                )
+            }
+            Dimension::Two => {
+                let (x, y) = (idx % k, idx / k);
+                Vec3::new((x as f64 + 0.25) * a, (y as f64 + 0.25) * a, 0.0)
+            }
+        }
+    }
+}
+
 /// Tracer-mode start (md.md eq. 9.5): the hosts exactly as a run without impurities (same
 /// lattice, same random numbers), then the tracers from a second stream of the seed, uniform in
 /// the box (they may overlap hosts: an overlapping pair passes through until it separates),
@@ -201,7 +301,7 @@ fn start_tracers(problem: &ImpurityProblem, s: &MdSettings) -> Result<Engine> {
     let host = start_configuration(problem, &hosts_only)?;
     let l = box_length(problem, s);
     let contact = max_contact(problem, s);
-    let m = cells_per_side(l, contact, s)?;
+    let m = cells_per_side(l, contact, s, problem.dimension)?;
     let (mut species, mut r, mut v, mut w) = host;
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(s.seed);
     rng.long_jump();
@@ -210,13 +310,17 @@ fn start_tracers(problem: &ImpurityProblem, s: &MdSettings) -> Result<Engine> {
     let mut tv = Vec::with_capacity(s.impurities);
     for _ in 0..s.impurities {
         species.push(IMPURITY);
-        r.push(Vec3::new(
+        let x = Vec3::new(
             rng.random::<f64>() * l,
             rng.random::<f64>() * l,
             rng.random::<f64>() * l,
-        ));
+        );
+        r.push(in_plane(problem.dimension, (x, Vec3::zeros())).0);
         // per tracer: position (3 uniforms), then velocity and spin (6 normals)
-        let (vi, wi) = maxwellian.particle(&mut || rng.sample(StandardNormal));
+        let (vi, wi) = in_plane(
+            problem.dimension,
+            maxwellian.particle(&mut || rng.sample(StandardNormal)),
+        );
         tv.push(vi);
         w.push(wi);
     }
@@ -242,6 +346,14 @@ fn start_temperatures(
 ) -> Result<()> {
     if s.initial == Initial::Equal {
         return Ok(());
+    }
+    if problem.dimension.require_three("the theory").is_err() {
+        // until the Maxwellian HCS of disks exists (issue 20 item 3); remove this when it does
+        return Err(Error::invalid(
+            "--initial",
+            "theory",
+            "equal with --dimension 2 (the Maxwellian theory of disks is not available yet)",
+        ));
     }
     let no_hcs = |what: &str| {
         Error::InvalidInput(format!(

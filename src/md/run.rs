@@ -60,10 +60,11 @@ fn stops(k: u64, s: &MdSettings) -> Vec<u64> {
 fn expected_events_per_collision(st: &RunState, s: &MdSettings) -> f64 {
     let e = &st.engine;
     let fluid = (0..e.len()).filter(|&i| e.in_fluid(i)).count() as f64;
-    let n = fluid / (e.l * e.l * e.l);
-    let lambda = 1.0 / (std::f64::consts::SQRT_2 * std::f64::consts::PI * n);
+    let dim = e.dimension();
+    let lambda = super::init::mean_free_path(super::init::number_density(fluid, e.l, dim), dim);
     let w = e.l / e.m as f64;
-    (1.0 + 2.0 * s.impurities as f64 / s.hosts as f64) * (3.0 + 3.0 * lambda / w)
+    let d = dim.d_t() as f64;
+    (1.0 + 2.0 * s.impurities as f64 / s.hosts as f64) * (3.0 + d * lambda / w)
 }
 
 /// How a stretch of events ended.
@@ -338,7 +339,6 @@ pub fn simulate_sampling(
     distributions: bool,
 ) -> Result<MdReport> {
     settings.validate()?;
-    problem.dimension.require_three("MD")?;
     if distributions && (opts.checkpoint.is_some() || opts.resume.is_some()) {
         return Err(crate::Error::invalid(
             "--distributions",

@@ -34,15 +34,7 @@ impl RunState {
     /// A fresh run: start configuration, mean free time from Enskog (eq. 2.5), sample 0.
     pub fn new(problem: &ImpurityProblem, s: &MdSettings) -> Result<Self> {
         let mut engine = init::start(problem, s)?;
-        let l = engine.l;
-        let n2 = s.hosts as f64 / (l * l * l);
-        let g = enskog_contact(s.packing);
-        let nu = g * crate::theory::rates::collision_frequency(
-            n2,
-            problem.host.sigma,
-            1.0,
-            problem.host.mass,
-        );
+        let nu = enskog_frequency(problem, s, engine.l);
         engine.set_collapse_guard(s.collapse_gap, 1.0 / nu, s.collapse_streak);
         let e0 = engine.fluid_energy();
         let mut st = RunState {
@@ -74,10 +66,11 @@ impl RunState {
             }
         }
         let u = Vec3::zeros();
+        let dim = e.dimension();
         Observation {
             time: e.n22() as f64 / (s.hosts as f64 / 2.0),
-            host: SpeciesMoments::measure(e.mass[0], e.inertia[0], &hv, &hw, &u),
-            impurity: SpeciesMoments::measure(e.mass[1], e.inertia[1], &iv, &iw, &u),
+            host: SpeciesMoments::measure_in(dim, e.mass[0], e.inertia[0], &hv, &hw, &u),
+            impurity: SpeciesMoments::measure_in(dim, e.mass[1], e.inertia[1], &iv, &iw, &u),
             ln_scale: self.ln_scale,
         }
     }
@@ -160,6 +153,30 @@ fn add_distributions(
         (e.mass[0], e.inertia[0], hv, hw, o2.t_tr, o2.t_rot),
         (e.mass[1], e.inertia[1], iv, iw, o1.t_tr, o1.t_rot),
     );
+}
+
+/// Enskog host-host collision frequency per host at T = 1 (eq. 2.5): spheres
+/// `4 sqrt(pi) n sigma^2 sqrt(T/m) g(phi)`, disks `2 sqrt(pi) n sigma sqrt(T/m) chi(phi)`
+/// (eq. 11.5), `n` the hosts' number density in the box of edge `l`.
+pub fn enskog_frequency(problem: &ImpurityProblem, s: &MdSettings, l: f64) -> f64 {
+    let h = &problem.host;
+    match problem.dimension {
+        crate::model::Dimension::Three => {
+            let n2 = s.hosts as f64 / (l * l * l);
+            enskog_contact(s.packing)
+                * crate::theory::rates::collision_frequency(n2, h.sigma, 1.0, h.mass)
+        }
+        crate::model::Dimension::Two => {
+            let n2 = s.hosts as f64 / (l * l);
+            disk_contact(s.packing) * 2.0 * (std::f64::consts::PI / h.mass).sqrt() * n2 * h.sigma
+        }
+    }
+}
+
+/// Henderson's contact value of the pair correlation of hard disks,
+/// `chi(phi) = (1 - 7 phi/16)/(1 - phi)^2` (eq. 11.5).
+pub fn disk_contact(phi: f64) -> f64 {
+    (1.0 - 7.0 * phi / 16.0) / ((1.0 - phi) * (1.0 - phi))
 }
 
 /// Carnahan-Starling contact value of the pair correlation, `g(sigma) = (1 - phi/2)/(1 - phi)^3` (eq. 2.5).

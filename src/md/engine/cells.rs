@@ -118,6 +118,27 @@ impl Engine {
         ([lo, c, hi], [slo, 0.0, shi])
     }
 
+    /// [`Engine::wrap3`] along axis `d`; for disks the z axis has one cell and no image, so its
+    /// three neighbours are the cell itself with no shift (md.md eq. 10.3; the duplicates are
+    /// masked out of the stencils).
+    #[inline(always)]
+    pub(super) fn wrap_axis(&self, c: u16, d: usize) -> ([usize; 3], [f64; 3]) {
+        if self.planar && d == 2 {
+            ([0; 3], [0.0; 3])
+        } else {
+            self.wrap3(c)
+        }
+    }
+
+    /// Disks or spheres (md.md §10).
+    pub fn dimension(&self) -> crate::model::Dimension {
+        if self.planar {
+            crate::model::Dimension::Two
+        } else {
+            crate::model::Dimension::Three
+        }
+    }
+
     /// The slab of 9 cells that became neighbours when a particle entered cell `c` moving
     /// along `d` (`up`), with their occupancy (eq. 3.3).
     pub(super) fn slab(&self, c: [u16; 3], d: usize, up: bool) -> Slab {
@@ -137,8 +158,8 @@ impl Engine {
         let (a, b) = ((D + 1) % 3, (D + 2) % 3);
         let (cd, sdd) = self.wrap3(c[d]);
         let (xd, sd) = if up { (cd[2], sdd[2]) } else { (cd[0], sdd[0]) };
-        let (ca, sa) = self.wrap3(c[a]);
-        let (cb, sb) = self.wrap3(c[b]);
+        let (ca, sa) = self.wrap_axis(c[a], a);
+        let (cb, sb) = self.wrap_axis(c[b], b);
         let wa = [(ca[0], sa[0]), (ca[1], sa[1]), (ca[2], sa[2])];
         let wb = [(cb[0], sb[0]), (cb[1], sb[1]), (cb[2], sb[2])];
         // cell index strides of the three axes
@@ -173,6 +194,11 @@ impl Engine {
                     mask |= ((r & 1) | ((r & 2) << 2) | ((r & 4) << 4)) << kb;
                 }
             }
+        }
+        if self.planar {
+            // disks cross only along x or y (v_z = 0); keep the z offset 0 of the slab: kb = 1
+            // for d = 0 (b = z), ka = 1 for d = 1 (a = z) (eq. 10.3)
+            mask &= if d == 0 { 0b010_010_010 } else { 0b000_111_000 };
         }
         Slab {
             cells,

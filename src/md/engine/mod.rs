@@ -180,6 +180,9 @@ pub struct Engine {
     pub elapsed: f64,
     /// Measured cost of one `Instant::now()` (subtracted from the sampled stage timers).
     timer_cost: f64,
+    /// Disks (md.md §10): the plane z = 0, an M x M x 1 cell grid whose z neighbours are the
+    /// cell itself (masked out of the 3 x 3 x 3 stencil at set-up, eq. 10.3).
+    pub(crate) planar: bool,
 }
 
 /// Cost of one `Instant::now()` call, measured.
@@ -245,6 +248,9 @@ impl Engine {
         } else {
             [[true, true], [true, impurity_collisions]]
         };
+        let planar = !problem.dimension.is_three();
+        // cells along z: M for spheres, one layer for disks (md.md eq. 10.3)
+        let cells = if planar { m * m } else { m * m * m };
         let w = l / m as f64;
         let mut bnd: Vec<f64> = (0..=m).map(|k| k as f64 * w).collect();
         bnd[m] = l;
@@ -278,8 +284,8 @@ impl Engine {
             ),
             spare_p: Vec::new(),
             spare_slot: Vec::new(),
-            head: pages::huge_vec(m * m * m, NONE),
-            occ: vec![0; (m * m * m).div_ceil(64)],
+            head: pages::huge_vec(cells, NONE),
+            occ: vec![0; cells.div_ceil(64)],
             cal: Calendar::new(n),
             t: 0.0,
             rules,
@@ -300,6 +306,7 @@ impl Engine {
             collapse: None,
             elapsed: 0.0,
             timer_cost: timer_cost(),
+            planar,
         };
         for i in 0..n {
             let mut c = [0u16; 3];

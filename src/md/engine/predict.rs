@@ -89,7 +89,7 @@ impl Engine {
         let c = self.slot[i].cc;
         let m = self.m;
         let [x, y, z] = [0, 1, 2].map(|d| {
-            let (w, s) = self.wrap3(c[d]);
+            let (w, s) = self.wrap_axis(c[d], d);
             [(w[0], s[0]), (w[1], s[1]), (w[2], s[2])]
         });
         let mut rows = [0usize; 9];
@@ -100,6 +100,11 @@ impl Engine {
                 rows[ky + 3 * kz] = row;
                 mask |= self.row3(row, c[0]) << (3 * (ky + 3 * kz));
             }
+        }
+        if self.planar {
+            // disks: the 3 x 3 stencil of the plane, kz = 1 (its z neighbours are the cell
+            // itself, eq. 10.3), so no neighbour is counted three times
+            mask &= 0o777 << 9;
         }
         // gather the heads first (independent loads) and prefetch their particles, so the
         // cache misses of the cells overlap instead of following one another
