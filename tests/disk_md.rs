@@ -96,12 +96,21 @@ fn check_conservation(beta: f64, collisions: u64) {
     let rel = (e.energy() - e0).abs() / e0;
     assert!(rel < 1e-10, "beta = {beta}: relative energy change {rel:e}");
     let dp = (e.momentum() - p0).norm();
-    assert!(dp < 1e-10 * scale, "beta = {beta}: momentum changed by {dp:e}");
-    assert!(worst_l < 1e-10, "beta = {beta}: a collision changed L_z by {worst_l:e}");
+    assert!(
+        dp < 1e-10 * scale,
+        "beta = {beta}: momentum changed by {dp:e}"
+    );
+    assert!(
+        worst_l < 1e-10,
+        "beta = {beta}: a collision changed L_z by {worst_l:e}"
+    );
     if beta == -1.0 {
         assert_eq!(spin_changes, 0, "smooth disks must keep their spins");
     } else {
-        assert!(spin_changes > 1000, "rough disks must exchange spin: {spin_changes}");
+        assert!(
+            spin_changes > 1000,
+            "rough disks must exchange spin: {spin_changes}"
+        );
     }
 }
 
@@ -143,7 +152,11 @@ fn disks_never_overlap_and_stay_in_the_plane() {
         }
         let c = e.counts.collisions;
         // pairs 22 and 12 (and 11 when two-sided; tracers pass through each other)
-        assert!(c[0] > 0 && c[1] > 0 && (tracer || c[2] > 0), "{:?}", e.counts);
+        assert!(
+            c[0] > 0 && c[1] > 0 && (tracer || c[2] > 0),
+            "{:?}",
+            e.counts
+        );
         assert!(
             worst > 1.0 - 1e-9,
             "alpha {alpha} beta {beta} packing {packing}: pair closer than contact: r/sigma = {worst}"
@@ -211,7 +224,10 @@ fn elastic_rough_disks_reach_equipartition() {
     assert_planar(&e);
     for (name, x) in ["theta", "tau_tr", "tau_rot"].iter().zip(&ratios) {
         let (m, se) = batch_mean(x);
-        assert!(se < 0.005, "{name}: standard error {se} too large to resolve 2 %");
+        assert!(
+            se < 0.005,
+            "{name}: standard error {se} too large to resolve 2 %"
+        );
         assert!(
             (m - 1.0).abs() < 4.0 * se,
             "{name} = {m} +- {se}, equipartition gives 1"
@@ -249,7 +265,10 @@ fn disk_collision_frequency_is_enskog_with_henderson_chi() {
         (nu / enskog - 1.0).abs() < 0.01,
         "nu = {nu}, Enskog {enskog}, Boltzmann {boltzmann}"
     );
-    assert!(nu / boltzmann - 1.0 > 0.05, "nu = {nu} must exceed Boltzmann {boltzmann}");
+    assert!(
+        nu / boltzmann - 1.0 > 0.05,
+        "nu = {nu} must exceed Boltzmann {boltzmann}"
+    );
 }
 
 /// The box of disks: the area fraction phi = N pi sigma^2 / (4 L^2) (md.md eq. 11.1), tracers
@@ -302,8 +321,13 @@ fn detector_sees_a_clustered_box_of_disks() {
     assert_eq!(uniform.violation(0.02, 2.0), None);
     let strip = detector::measure(&box_of(l / 4.0));
     assert!(strip.density_ratio > 100.0, "{strip:?}");
-    let why = strip.violation(0.02, 2.0).expect("a cluster must be flagged");
-    assert!(why.contains("clustering instability") && why.contains("8^2 bins"), "{why}");
+    let why = strip
+        .violation(0.02, 2.0)
+        .expect("a cluster must be flagged");
+    assert!(
+        why.contains("clustering instability") && why.contains("8^2 bins"),
+        "{why}"
+    );
 }
 
 /// A real clustering run: inelastic disks (alpha = 0.7) in a box of L ~ 14 mean free paths
@@ -321,7 +345,11 @@ fn inelastic_disks_cluster_and_the_run_says_so() {
         ..mixture(1000, 0, 0.02, 100.0, 1)
     };
     let r = md::simulate(&disks(0.7, -0.5, 1.0, 1.0), &s, &opts).unwrap();
-    assert!(!r.homogeneous, "alpha 0.7 disks must cluster: {:?}", r.instability);
+    assert!(
+        !r.homogeneous,
+        "alpha 0.7 disks must cluster: {:?}",
+        r.instability
+    );
     assert_eq!(r.stopped, md::Stopped::Instability);
     let elastic = md::simulate(&disks(1.0, -0.5, 1.0, 1.0), &s, &opts).unwrap();
     assert!(elastic.homogeneous, "{:?}", elastic.instability);
