@@ -195,9 +195,10 @@ fn batch_mean(x: &[f64]) -> (f64, f64) {
 /// impurities' spins 4 times too hot and the hosts' spins 4 times too cold, theta = T2rot/T2tr,
 /// tau_tr = T1tr/T2tr and tau_rot = T1rot/T2rot all go to 1, for an impurity of other mass
 /// (m1/m2 = 0.25) and size (sigma1/sigma2 = 0.5). Snapshots every collision per particle after 10
-/// of relaxation (measured: the ratios are at 1 within noise after ~3); each ratio within 4
-/// standard errors of 1, and the error below 0.5 % (measured ~0.45 % for N1 = N2 = 4000), so
-/// that a 2 % error fails.
+/// of relaxation (measured: the ratios are at 1 within noise after ~3), 250 snapshots. The
+/// standard error of batch means is ~0.4 % (measured, N1 = N2 = 4000; the test requires it below
+/// 0.5 %); each ratio must be within 1.5 % of 1 (>= 3 standard errors), so that a 2 % error
+/// either way fails.
 #[test]
 fn elastic_rough_disks_reach_equipartition() {
     let p = disks(1.0, 1.0, 0.25, 0.5);
@@ -214,7 +215,7 @@ fn elastic_rough_disks_reach_equipartition() {
     };
     run_to(&mut e, 10 * per);
     let mut ratios = [vec![], vec![], vec![]];
-    for k in 1..=100 {
+    for k in 1..=250 {
         run_to(&mut e, (10 + k) * per);
         let [[t2, r2], [t1, r1]] = temperatures(&e);
         ratios[0].push(r2 / t2);
@@ -229,7 +230,7 @@ fn elastic_rough_disks_reach_equipartition() {
             "{name}: standard error {se} too large to resolve 2 %"
         );
         assert!(
-            (m - 1.0).abs() < 4.0 * se,
+            (m - 1.0).abs() < 0.015,
             "{name} = {m} +- {se}, equipartition gives 1"
         );
     }
