@@ -9,11 +9,11 @@
 //! term of the expansion in the cumulants (eq. 3.9), built once per mechanical parameter set and
 //! evaluated cheaply at any temperatures.
 
+use super::dims::{self, components, has_orientation};
 use super::map::CollisionMap;
 use super::mpoly::{expect_product, MPoly, Moments, ParamPoly, ParamPowers, NP, PAR, RHO, U};
 use crate::collision::PairRule;
-use crate::model::{PairCoefficients, Species};
-use std::f64::consts::PI;
+use crate::model::{Dimension, PairCoefficients, Species};
 use std::sync::Arc;
 
 /// Moments psi whose productions the engine derives (eq. 2.6).
@@ -104,8 +104,10 @@ pub struct MomentTable {
     monomials: Arc<Vec<[i8; NP]>>,
     /// `(monomial index, psi * NTERM + term, coefficient)`: the table as one sparse matrix.
     entries: Arc<Vec<Entry>>,
-    /// `n_j sigma_ij^2 4 pi`.
+    /// `n_j sigma_ij^{d_t - 1} |S^{d_t - 1}|` (eq. 11.3; 3D `n_j sigma_ij^2 4 pi`).
     prefactor: f64,
+    /// Disks or spheres (eq. 11.1): what the table was derived for.
+    dimension: Dimension,
     inv_m_i: f64,
     inv_m_j: f64,
     inv_inertia_i: f64,
@@ -119,43 +121,81 @@ pub struct TermValues {
     pub v: [[f64; NTERM]; NPSI],
 }
 
-fn dot3(a: &[MPoly], b: &[MPoly]) -> MPoly {
+/// Sum of `a_k b_k` over the components `ks` (eq. 11.1; spheres x, y, z).
+fn dot_over(a: &[MPoly], b: &[MPoly], ks: &[usize]) -> MPoly {
     let mut s = MPoly::zero();
-    for k in 0..3 {
+    for &k in ks {
         s.add_scaled(&a[k].mul(&b[k]), 1.0);
     }
     s
 }
 
-/// The six moments (eq. 2.6) of a species from its scaled velocity `c` and spin `w`.
+/// The six moments (eq. 2.6) of a sphere from its scaled velocity `c` and spin `w`.
 pub fn moment_polys(c: &[MPoly], w: &[MPoly]) -> [MPoly; NPSI] {
-    let c2 = dot3(c, c);
-    let w2 = dot3(w, w);
-    let cw = dot3(c, w);
+    moment_polys_in(Dimension::Three, c, w)
+}
+
+/// The moments of eq. 2.6 in dimension `d` (eq. 11.6), sums over the components of eq. 11.1
+/// (disks: x, z of the velocity, y of the spin); the orientation moment B only for spheres
+/// (identically zero for disks, where b vanishes).
+pub fn moment_polys_in(d: Dimension, c: &[MPoly], w: &[MPoly]) -> [MPoly; NPSI] {
+    let k = components(d);
+    let c2 = dot_over(c, c, k.velocity);
+    let w2 = dot_over(w, w, k.spin);
     let c2w2 = c2.mul(&w2);
-    let bb = cw.mul(&cw).sub(&c2w2.scale(1.0 / 3.0));
+    let bb = if has_orientation(d) {
+        let cw = dot_over(c, w, k.velocity);
+        cw.mul(&cw).sub(&c2w2.scale(1.0 / 3.0))
+    } else {
+        MPoly::zero()
+    };
     [c2.clone(), w2.clone(), c2.mul(&c2), w2.mul(&w2), c2w2, bb]
 }
 
-/// The Sonine correction polynomials phi_k (eq. 2.1): S2(c^2), S2(w^2), S1(c^2) S1(w^2),
-/// (c.w)^2 - c^2 w^2/3, with S1(x) = 3/2 - x, S2(x) = x^2/2 - 5x/2 + 15/8.
+/// The Sonine correction polynomials phi_k of spheres (eq. 2.1): S2(c^2), S2(w^2),
+/// S1(c^2) S1(w^2), (c.w)^2 - c^2 w^2/3, with S1(x) = 3/2 - x, S2(x) = x^2/2 - 5x/2 + 15/8.
 pub fn correction_polys(c: &[MPoly], w: &[MPoly]) -> [MPoly; NCUM] {
-    let c2 = dot3(c, c);
-    let w2 = dot3(w, w);
-    let cw = dot3(c, w);
-    let s2 = |x: &MPoly| {
-        x.mul(x)
-            .scale(0.5)
-            .add(&x.scale(-2.5))
-            .add(&MPoly::constant(15.0 / 8.0))
+    correction_polys_in(Dimension::Three, c, w)
+}
+
+/// The corrections phi_k of eq. 2.1 in dimension `d` (eq. 11.4): `S2(c^2)`, `S2(w^2)`,
+/// `S1(c^2) S1(w^2)` with the Sonine polynomials of d_t components for c and of d_r for w, and
+/// B for spheres only (zero for disks).
+pub fn correction_polys_in(d: Dimension, c: &[MPoly], w: &[MPoly]) -> [MPoly; NCUM] {
+    let k = components(d);
+    let (dt, dr) = (d.d_t(), d.d_r());
+    let c2 = dot_over(c, c, k.velocity);
+    let w2 = dot_over(w, w, k.spin);
+    let orientation = if has_orientation(d) {
+        let cw = dot_over(c, w, k.velocity);
+        cw.mul(&cw).sub(&c2.mul(&w2).scale(1.0 / 3.0))
+    } else {
+        MPoly::zero()
     };
-    let s1 = |x: &MPoly| MPoly::constant(1.5).sub(x);
     [
-        s2(&c2),
-        s2(&w2),
-        s1(&c2).mul(&s1(&w2)),
-        cw.mul(&cw).sub(&c2.mul(&w2).scale(1.0 / 3.0)),
+        dims::s2(&c2, dt),
+        dims::s2(&w2, dr),
+        dims::s1(&c2, dt).mul(&dims::s1(&w2, dr)),
+        orientation,
     ]
+}
+
+/// The scaled pre-collision state in dimension `d` (eqs. 3.4, 11.1): [`scaled_state`] with the
+/// components a disk does not have (y of the velocities, x and z of the spins) set to zero.
+pub fn scaled_state_in(d: Dimension) -> [MPoly; 12] {
+    let mut y = scaled_state();
+    if !d.is_three() {
+        let k = components(d);
+        for block in 0..4 {
+            let present = if block < 2 { k.velocity } else { k.spin };
+            for comp in 0..3 {
+                if !present.contains(&comp) {
+                    y[3 * block + comp] = MPoly::zero();
+                }
+            }
+        }
+    }
+    y
 }
 
 /// The scaled pre-collision state `Y` (eq. 3.4): `c_i, c_j, w_i, w_j`, with
@@ -189,7 +229,7 @@ pub fn scaled_state() -> [MPoly; 12] {
 /// physical state over sqrt(2 s) (eq. 3.2), with A the rule at unit diameters (eqs. 3.1, 3.12),
 /// and `c_i' = Z_v_i / p_i`, `w_i' = Z_omega_i / q_i`. Shared by this table and the
 /// sixth-degree one (`sixth::table`).
-pub(crate) fn post_collision_state(
+pub fn post_collision_state(
     si: &Species,
     sj: &Species,
     pair: &PairCoefficients,
@@ -217,15 +257,27 @@ pub(crate) fn post_collision_state(
 }
 
 impl MomentTable {
-    /// Derive the table for species `si` colliding with `sj` at density `n_j` (eqs. 3.1-3.9),
+    /// Derive the table for spheres `si` colliding with `sj` at density `n_j` (eqs. 3.1-3.9),
     /// the rule taken at unit diameters (eq. 3.12: the scaled dynamics do not depend on them).
     pub fn derive(si: &Species, sj: &Species, pair: &PairCoefficients, n_j: f64) -> Self {
-        let y = scaled_state();
+        Self::derive_in(Dimension::Three, si, sj, pair, n_j)
+    }
+
+    /// As [`MomentTable::derive`] in dimension `d` (eqs. 11.1-11.6): the same rule on the state
+    /// of eq. 11.1, the moments and corrections of eqs. 11.4-11.6, the prefactor of eq. 11.3.
+    pub fn derive_in(
+        d: Dimension,
+        si: &Species,
+        sj: &Species,
+        pair: &PairCoefficients,
+        n_j: f64,
+    ) -> Self {
+        let y = scaled_state_in(d);
         let (ci_post, wi_post) = post_collision_state(si, sj, pair, &y);
-        let gain = moment_polys(&ci_post, &wi_post);
-        let loss = moment_polys(&y[0..3], &y[6..9]);
-        let phi_i = correction_polys(&y[0..3], &y[6..9]);
-        let phi_j = correction_polys(&y[3..6], &y[9..12]);
+        let gain = moment_polys_in(d, &ci_post, &wi_post);
+        let loss = moment_polys_in(d, &y[0..3], &y[6..9]);
+        let phi_i = correction_polys_in(d, &y[0..3], &y[6..9]);
+        let phi_j = correction_polys_in(d, &y[3..6], &y[9..12]);
         let mut nmax = 0usize;
         let deg = |p: &MPoly| {
             p.terms
@@ -261,7 +313,17 @@ impl MomentTable {
                 row
             })
             .collect();
-        Self::from_polys(table, si, sj, n_j)
+        let mut t = Self::from_polys(table, si, sj, n_j);
+        if !d.is_three() {
+            t.dimension = d;
+            t = t.for_sizes(si.sigma, sj.sigma, n_j);
+        }
+        t
+    }
+
+    /// Disks or spheres: the dimension the table was derived for.
+    pub fn dimension(&self) -> Dimension {
+        self.dimension
     }
 
     /// The table of species `si` colliding with `sj` at density `n_j` from its polynomials
@@ -279,6 +341,7 @@ impl MomentTable {
             monomials: Arc::new(monomials),
             entries: Arc::new(entries),
             prefactor: 0.0,
+            dimension: Dimension::Three,
             inv_m_i: 1.0 / si.mass,
             inv_m_j: 1.0 / sj.mass,
             // the unit-diameter inertia: q^2 = T^rot / (I(sigma = 1) s), eq. 3.12
@@ -289,11 +352,12 @@ impl MomentTable {
     }
 
     /// The same pair (masses, kappas, alpha, beta) at diameters `sigma_i`, `sigma_j` and density
-    /// `n_j`: the polynomials are shared, only the prefactor `n_j sigma_ij^2 4 pi` changes
-    /// (eq. 3.12). Exact: `derive` at those diameters gives bit for bit the same table.
+    /// `n_j`: the polynomials are shared, only the prefactor `n_j sigma_ij^{d_t-1} |S^{d_t-1}|`
+    /// changes (eqs. 3.12, 11.3). Exact: `derive` at those diameters gives bit for bit the same
+    /// table.
     pub fn for_sizes(&self, sigma_i: f64, sigma_j: f64, n_j: f64) -> Self {
         MomentTable {
-            prefactor: prefactor(sigma_i, sigma_j, n_j),
+            prefactor: dims::prefactor(self.dimension, sigma_i, sigma_j, n_j),
             ..self.clone()
         }
     }
@@ -348,6 +412,7 @@ impl MomentTable {
             monomials,
             entries: Arc::new(entries),
             prefactor: 0.0,
+            dimension: Dimension::Three,
             inv_m_i: 1.0 / si.mass,
             inv_m_j: 1.0 / sj.mass,
             inv_inertia_i: 1.0 / ui.inertia(),
@@ -389,10 +454,10 @@ impl MomentTable {
     }
 }
 
-/// The prefactor `n_j sigma_ij^2 4 pi` of eq. 3.5 (`sigma_ij = (sigma_i + sigma_j)/2`).
+/// The prefactor `n_j sigma_ij^2 4 pi` of eq. 3.5 for spheres (`sigma_ij = (sigma_i +
+/// sigma_j)/2`; eq. 11.3 at d_t = 3, bit for bit).
 pub(crate) fn prefactor(sigma_i: f64, sigma_j: f64, n_j: f64) -> f64 {
-    let sigma_ij = 0.5 * (sigma_i + sigma_j);
-    n_j * sigma_ij * sigma_ij * 4.0 * PI
+    dims::prefactor(Dimension::Three, sigma_i, sigma_j, n_j)
 }
 
 /// One coefficient of the compiled table: (monomial index, psi * NTERM + term, coefficient).

@@ -1,11 +1,11 @@
 //! The host's Sonine HCS (derivations/sonine.md §5): unknowns theta, a20, a02, a11, b; the
 //! second-degree balance `xi^tr = xi^rot` (eq. 5.1) and the four fourth-degree balances (eq. 4.2).
 
-use super::balances::{fourth_degree, Xi};
-use super::engine::{Cumulants, Level, MomentTable, PairTemps, C2, NPSI, W2};
+use super::balances::{fourth_degree_in, Xi};
+use super::engine::{Cumulants, Level, MomentTable, PairTemps, NPSI};
 use super::newton::{continuation, newton, NoConvergence};
 use super::trust::Trust;
-use crate::model::ImpurityProblem;
+use crate::model::{Dimension, ImpurityProblem};
 use crate::theory::host::{host_hcs, HostState};
 use serde::Serialize;
 
@@ -49,9 +49,9 @@ impl SonineHostState {
     }
 }
 
-/// The host's moment table (derived once per host; cache it across a sweep).
+/// The host's moment table in `p`'s dimension (derived once per host; cache it across a sweep).
 pub fn host_table(p: &ImpurityProblem) -> MomentTable {
-    MomentTable::derive(&p.host, &p.host, &p.pair22, 1.0)
+    MomentTable::derive_in(p.dimension, &p.host, &p.host, &p.pair22, 1.0)
 }
 
 fn temps(theta: f64) -> PairTemps {
@@ -81,19 +81,24 @@ fn host_productions(
     )
 }
 
-fn xi_of(p: &[f64; NPSI]) -> Xi {
-    Xi {
-        tr: -2.0 / 3.0 * p[C2],
-        rot: -2.0 / 3.0 * p[W2],
-    }
+fn xi_of(p: &[f64; NPSI], d: Dimension) -> Xi {
+    Xi::of_productions(d, p)
 }
 
-/// Solve the host's Sonine HCS at `level` with a precomputed `table` (eqs. 5.1-5.2).
+/// Solve the host's Sonine HCS at `level` with a precomputed `table` (eqs. 5.1-5.2), in the
+/// table's dimension (eq. 11.7). The start is the Maxwellian host of `theory::host_hcs` (for
+/// disks, until that is dimension-aware, only a guess: the solver's lambda = 0 end is the
+/// engine's own level-0 root, sonine.md §11).
 pub fn sonine_host_with_table(
     p: &ImpurityProblem,
     table: &MomentTable,
     level: Level,
 ) -> SonineHostState {
+    let d = table.dimension();
+    let xi_of = |p: &[f64; NPSI]| xi_of(p, d);
+    let fourth_degree = |pr: &[f64; NPSI], xi, xi0, a: &Cumulants, level| {
+        fourth_degree_in(d, pr, xi, xi0, a, level)
+    };
     let maxwell = host_hcs(p);
     match maxwell {
         HostState::RotationDecoupled { .. } => {

@@ -3,7 +3,7 @@
 //! `ln tau_tr, ln tau_rot, a20, a02, a11, b` of species 1; equations `xi_1^tr = xi_1^rot = zeta`
 //! (eq. 6.1) and the fourth-degree balances (eq. 4.2) with `xi_1 = zeta`.
 
-use super::balances::{fourth_degree, Xi};
+use super::balances::{fourth_degree_in, rate_factors, Xi};
 use super::engine::{Cumulants, Level, MomentTable, PairTemps, C2, NPSI, W2};
 use super::host::{SonineHost, SonineHostState};
 use super::newton::{continuation, NoConvergence};
@@ -40,15 +40,17 @@ pub enum SonineImpurityState {
     NoConvergence(NoConvergence),
 }
 
-/// The impurity-host moment table (derived once per mechanical parameter set).
+/// The impurity-host moment table in `p`'s dimension (derived once per mechanical parameter set).
 pub fn impurity_table(p: &ImpurityProblem) -> MomentTable {
-    MomentTable::derive(&p.impurity, &p.host, &p.pair12, 1.0)
+    MomentTable::derive_in(p.dimension, &p.impurity, &p.host, &p.pair12, 1.0)
 }
 
 /// Solve the impurity's Sonine HCS at `level`, given the host's Sonine solution at the same level
 /// and the impurity table (eqs. 6.1-6.3). Continuation (sonine.md §6): at lambda = 0 the equations
 /// are the Maxwellian ones (host theta, zeta Maxwellian, no corrections), at lambda = 1 the full
-/// Sonine balances.
+/// Sonine balances. In the table's dimension (eq. 11.7); for disks the Maxwellian start of
+/// `theory::impurity_hcs` is only a homotopy start until that theory is dimension-aware: the
+/// lambda = 1 equations are the disks' (sonine.md §11).
 pub fn sonine_impurity_with_table(
     p: &ImpurityProblem,
     host: &SonineHost,
@@ -68,6 +70,8 @@ pub fn sonine_impurity_with_table(
     let zeta0 = maxwell.host.zeta();
     let mu = p.mass_ratio();
     let sigma12 = 0.5 * (p.impurity.sigma + p.host.sigma);
+    let d = table.dimension();
+    let (kt, kr) = rate_factors(d);
     let f = |x: &[f64], lambda: f64| {
         let (tau_tr, tau_rot) = (x[0].exp(), x[1].exp());
         let theta = h0 + lambda * (host.theta - h0);
@@ -89,15 +93,19 @@ pub fn sonine_impurity_with_table(
             rot: zeta,
         };
         let xi0 = Xi {
-            tr: -2.0 / 3.0 * tv.v[C2][0],
-            rot: -2.0 / 3.0 * tv.v[W2][0],
+            tr: kt * tv.v[C2][0],
+            rot: kr * tv.v[W2][0],
         };
-        let r4 = fourth_degree(&pr, xi, xi0, &a1, level);
-        // dimensionless: divide by the impurity's collision frequency (eq. 3.15)
-        let nu = collision_frequency_12(1.0, sigma12, tau_tr, mu, 1.0, 1.0);
+        let r4 = fourth_degree_in(d, &pr, xi, xi0, &a1, level);
+        // dimensionless: divide by the impurity's collision frequency (eq. 3.15; for disks the
+        // same scale with sigma12 in place of sigma12^2, eq. 11.3: only the residuals' unit)
+        let mut nu = collision_frequency_12(1.0, sigma12, tau_tr, mu, 1.0, 1.0);
+        if !d.is_three() {
+            nu /= sigma12;
+        }
         let v: Vec<f64> = [
-            -2.0 / 3.0 * pr[C2] - zeta,
-            -2.0 / 3.0 * pr[W2] - zeta,
+            kt * pr[C2] - zeta,
+            kr * pr[W2] - zeta,
             r4[0],
             r4[1],
             r4[2],

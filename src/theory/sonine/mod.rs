@@ -2,6 +2,7 @@
 //! (derivations/sonine.md).
 //!
 //! * [`mpoly`]: sparse polynomials and Gaussian expectations (§3).
+//! * [`dims`]: the dimension (disks or spheres) as the engine sees it (§11).
 //! * [`map`]: the collision rule as a linear map, derived from [`crate::collision::PairRule`] (eq. 3.1).
 //! * [`engine`]: the collisional-moment tables (§3).
 //! * [`contracted`]: the impurity-host table contracted with a fixed host, with exact
@@ -21,6 +22,7 @@
 
 pub mod balances;
 pub mod contracted;
+pub mod dims;
 pub mod engine;
 pub mod host;
 pub mod impurity;

@@ -4,7 +4,9 @@
 //! changes — contracted with the fixed host straight from its node values (eqs. 9.12-9.14) —
 //! and the impurity solved by the reduced route (eqs. 9.6-9.8). Same outcome as
 //! [`super::sonine_hcs`] per point (tests/sonine_fast.rs, tests/sonine_mass_symbolic.rs,
-//! tests/sonine_sweep_mass.rs).
+//! tests/sonine_sweep_mass.rs). The reduced route and the mass-symbolic tables are written for
+//! spheres; for disks a point takes the general route (cached host and pair tables, the solver
+//! of §6; sonine.md §11).
 
 use super::contracted::HostContracted;
 use super::engine::{Level, MomentTable};
@@ -52,11 +54,12 @@ impl SweepCache {
             (*base, sonine_host_with_table(base, &t, level))
         });
         let pair = pair_fixed.then(|| impurity_table(base));
-        let mass_symbolic = (!pair_fixed && mass_varies)
+        let spheres = base.dimension.is_three();
+        let mass_symbolic = (spheres && !pair_fixed && mass_varies)
             .then(|| MassSymbolicTable::derive(&base.impurity, &base.host, &base.pair12))
             .flatten();
         let contracted = match (&host, &pair) {
-            (Some((_, h)), Some(t)) => h.hcs().map(|h| HostContracted::new(t, h, level)),
+            (Some((_, h)), Some(t)) if spheres => h.hcs().map(|h| HostContracted::new(t, h, level)),
             _ => None,
         };
         let mass_contracted = match (&host, &mass_symbolic) {
@@ -86,8 +89,8 @@ impl SweepCache {
             && b.kappa == q.kappa
             && self.base.host.kappa == p.host.kappa
             && self.base.pair12 == p.pair12;
-        let same_host =
-            matches!(&self.host, Some((b, _)) if b.host == p.host && b.pair22 == p.pair22);
+        let same_host = matches!(&self.host, Some((b, _)) if b.host == p.host && b.pair22 == p.pair22 && b.dimension == p.dimension);
+        let same_pair = same_pair && self.base.dimension == p.dimension;
         if let (true, true, Some(ct), Some((_, h))) =
             (same_host, same_pair, &self.contracted, &self.host)
         {
@@ -134,8 +137,12 @@ impl SweepCache {
                     }
                     _ => impurity_table(p),
                 };
-                let ct = HostContracted::new(&table, h, self.level);
-                sonine_impurity_contracted(p, &ct, None)
+                if p.dimension.is_three() {
+                    let ct = HostContracted::new(&table, h, self.level);
+                    sonine_impurity_contracted(p, &ct, None)
+                } else {
+                    sonine_impurity_with_table(p, h, &table, self.level)
+                }
             }
             None => SonineImpurityState::NoHostHcs,
         };
