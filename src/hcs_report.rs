@@ -149,7 +149,12 @@ pub fn hcs_document(p: &ImpurityProblem, theory: crate::theory::sonine::report::
     if let crate::theory::sonine::report::Theory::Sonine(level) = theory {
         let s = crate::theory::sonine::impurity::sonine_hcs(p, level.into());
         let (obj, cumulants) = crate::theory::sonine::report::sonine_json(&s);
-        let maxwellian = json!({"host": doc["host"].take(), "impurity": doc["impurity"].take()});
+        let mut maxwellian =
+            json!({"host": doc["host"].take(), "impurity": doc["impurity"].take()});
+        if !p.dimension.is_three() {
+            // the Maxwellian theory is not yet dimension-aware: no 3D numbers for disks
+            maxwellian = Value::Null;
+        }
         doc["host"] = obj["host"].clone();
         doc["impurity"] = obj["impurity"].clone();
         doc["sonine_level"] = json!(level.as_str());

@@ -116,8 +116,8 @@ fn smooth_disk_spins_decouple_from_the_collisions() {
         .v;
     let big = v[C4][0].abs();
     assert!(big > 1.0);
-    for term in 0..v[0].len() {
-        assert!(v[W2][term].abs() < 1e-13 * big && v[W4][term].abs() < 1e-13 * big);
+    for (w2, w4) in v[W2].iter().zip(&v[W4]) {
+        assert!(w2.abs() < 1e-13 * big && w4.abs() < 1e-13 * big);
     }
     // the terms of a02 (index 2 for i, 6 for j) and a11 (3, 7) in P[c^2], P[c^4]
     for row in [C2, C4] {
@@ -144,4 +144,31 @@ fn the_disk_state_stays_in_its_plane() {
         assert!(p.terms.values().all(|&x| x == 0.0), "{p:?}");
     }
     assert!(!c[0].terms.is_empty() && !c[2].terms.is_empty() && !w[1].terms.is_empty());
+}
+
+#[test]
+fn level_zero_smooth_disks_cool_at_the_maxwellian_rate() {
+    // the Maxwellian cooling rate of smooth hard particles in d dimensions,
+    // zeta = sqrt(2) pi^{(d-1)/2} / (d Gamma(d/2)) (1 - alpha^2) n sigma^{d-1} sqrt(2T/m)
+    // (3D: (4/3) sqrt(pi)(1 - alpha^2); disks: sqrt(pi)(1 - alpha^2)), in units n sigma^{d-1}
+    // sqrt(T/m): the engine's cumulant-free xi^tr = -P[c^2] at n = sigma = m = T = 1
+    let s = Species::new_in(Dimension::Two, "2", 1.0, 1.0, 0.5).unwrap();
+    for alpha in [0.3, 0.7, 0.9] {
+        let pair = PairCoefficients::new("22", alpha, -1.0).unwrap();
+        let t = MomentTable::derive_in(Dimension::Two, &s, &s, &pair, 1.0);
+        let v = t
+            .terms(&roughgas::theory::sonine::PairTemps {
+                ti_tr: 1.0,
+                ti_rot: 1.0,
+                tj_tr: 1.0,
+                tj_rot: 1.0,
+            })
+            .v;
+        let want = std::f64::consts::PI.sqrt() * (1.0 - alpha * alpha);
+        assert!(
+            (-v[C2][0] - want).abs() < 1e-12 * want,
+            "{} vs {want}",
+            -v[C2][0]
+        );
+    }
 }

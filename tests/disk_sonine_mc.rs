@@ -34,6 +34,9 @@ fn psis(c2: f64, w2: f64) -> [f64; NPSI] {
     [c2, w2, c2 * c2, w2 * w2, c2 * w2, 0.0]
 }
 
+/// (mean, standard error) per moment.
+type Estimates = [(f64, f64); NPSI];
+
 fn normal(rng: &mut Xoshiro256PlusPlus) -> f64 {
     <StandardNormal as Distribution<f64>>::sample(&StandardNormal, rng)
 }
@@ -57,7 +60,7 @@ fn monte_carlo(
     cj: &Cumulants,
     n: usize,
     seed: u64,
-) -> ([(f64, f64); NPSI], [(f64, f64); NPSI]) {
+) -> (Estimates, Estimates) {
     let rule = PairRule::new(si, sj, pair);
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
     let (sv_i, sv_j) = ((t.ti_tr / si.mass).sqrt(), (t.tj_tr / sj.mass).sqrt());
@@ -94,7 +97,7 @@ fn monte_carlo(
     // the 2D prefactor n_j sigma_ij |S^1| = n_j sigma_ij 2 pi, times the 1/2 of the hemispheres
     let sigma_ij = 0.5 * (si.sigma + sj.sigma);
     let f = nj * sigma_ij * 2.0 * PI * 0.5;
-    let stat = |s: &[f64; NPSI], q: &[f64; NPSI]| -> [(f64, f64); NPSI] {
+    let stat = |s: &[f64; NPSI], q: &[f64; NPSI]| -> Estimates {
         std::array::from_fn(|k| {
             let m = s[k] / n as f64;
             let var = q[k] / n as f64 - m * m;
@@ -104,7 +107,7 @@ fn monte_carlo(
     (stat(&acc[0], &acc[1]), stat(&acc[2], &acc[3]))
 }
 
-fn assert_within(label: &str, exact: &[f64; NPSI], mc: &[(f64, f64); NPSI], rows: &[usize]) {
+fn assert_within(label: &str, exact: &[f64; NPSI], mc: &Estimates, rows: &[usize]) {
     for &k in rows {
         let (m, se) = mc[k];
         eprintln!(

@@ -27,7 +27,9 @@ pub fn compute(point: &Point) -> Result<Value> {
     }
     match point.method {
         Method::Theory => {
-            p.dimension.require_three("the theory")?;
+            if point.theory == crate::theory::sonine::Theory::Maxwellian {
+                p.dimension.require_three("the Maxwellian theory")?;
+            }
             let mut doc = match &mixture {
                 Some(m) => {
                     if point.theory != crate::theory::sonine::Theory::Maxwellian {

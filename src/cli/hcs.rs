@@ -84,8 +84,14 @@ fn run_mixture(args: &HcsArgs, m: &MixtureProblem) -> crate::Result<()> {
 /// Run `roughgas hcs`.
 pub fn run(args: &HcsArgs) -> crate::Result<()> {
     let (scene, mixture) = args.mixture.scene(&args.physics)?;
-    scene.problem.dimension.require_three("the theory")?;
     let theory = args.theory.resolve(scene.theory)?;
+    // disks: the Sonine theory is dimension-aware (sonine.md §11); the Maxwellian one not yet
+    if theory == Theory::Maxwellian {
+        scene
+            .problem
+            .dimension
+            .require_three("the Maxwellian theory")?;
+    }
     let p = scene.problem;
     if let Some(m) = mixture {
         if theory != Theory::Maxwellian {
@@ -106,8 +112,9 @@ pub fn run(args: &HcsArgs) -> crate::Result<()> {
         println!("{}", serde_json::to_string_pretty(&doc)?);
         return Ok(());
     }
-    let h = impurity_hcs(&p);
-    print_human(&p, &h);
+    if p.dimension.is_three() {
+        print_human(&p, &impurity_hcs(&p));
+    }
     if let Theory::Sonine(level) = theory {
         let s = crate::theory::sonine::sonine_hcs(&p, level.into());
         for line in crate::cli::theory::sonine_lines(&s) {

@@ -457,10 +457,10 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     // the scene is loaded once (`--scene -` reads standard input, which can be read only once);
     // its mixture keys and `[theory]` become the flags they stand for (flags win)
     let scene = crate::scene::load(args.physics.scene.as_deref())?;
-    args.physics
+    let dimension = args
+        .physics
         .section()
-        .dimension_over(scene.problem.dimension, "--")?
-        .require_three("the theory")?;
+        .dimension_over(scene.problem.dimension, "--")?;
     let mut eff = args.clone();
     if let Some(m) = scene.mixture {
         eff.mixture.alpha11 = args.mixture.alpha11.or(m.alpha11);
@@ -476,6 +476,10 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             sonine_level: Some(l.into()),
         },
     };
+    // disks: the Sonine theory is dimension-aware (sonine.md §11); the Maxwellian one not yet
+    if !is_sonine(&eff) {
+        dimension.require_three("the Maxwellian theory")?;
+    }
     run_resolved(&eff, scene)
 }
 
