@@ -5,7 +5,6 @@
 use crate::model::{Dimension, ImpurityProblem, MixtureProblem};
 use crate::provenance::{provenance, provenance_full};
 use crate::theory::mixture::MixtureHcs;
-use crate::theory::sonine::Theory;
 use crate::theory::{relax, HostState, ImpurityHcs, NoHcsReason, RatioState};
 use serde_json::{json, Value};
 
@@ -64,14 +63,6 @@ pub fn zeta_units(dim: Dimension) -> &'static str {
     match dim {
         Dimension::Three => "n2 sigma2^2 sqrt(T2tr/m2)",
         Dimension::Two => "n2 sigma2 sqrt(T2tr/m2)",
-    }
-}
-
-/// Refuse the Sonine theory for disks until the Sonine engine supports them.
-pub fn require_theory_in(dim: Dimension, theory: Theory) -> crate::Result<()> {
-    match theory {
-        Theory::Maxwellian => Ok(()),
-        Theory::Sonine(_) => dim.require_three("the Sonine theory"),
     }
 }
 

@@ -86,7 +86,6 @@ fn run_mixture(args: &HcsArgs, m: &MixtureProblem) -> crate::Result<()> {
 pub fn run(args: &HcsArgs) -> crate::Result<()> {
     let (scene, mixture) = args.mixture.scene(&args.physics)?;
     let theory = args.theory.resolve(scene.theory)?;
-    crate::hcs_report::require_theory_in(scene.problem.dimension, theory)?;
     let p = scene.problem;
     if let Some(m) = mixture {
         if theory != Theory::Maxwellian {
@@ -107,8 +106,7 @@ pub fn run(args: &HcsArgs) -> crate::Result<()> {
         println!("{}", serde_json::to_string_pretty(&doc)?);
         return Ok(());
     }
-    let h = impurity_hcs(&p);
-    print_human(&p, &h);
+    print_human(&p, &impurity_hcs(&p));
     if let Theory::Sonine(level) = theory {
         let s = crate::theory::sonine::sonine_hcs(&p, level.into());
         for line in crate::cli::theory::sonine_lines(&s) {

@@ -460,10 +460,6 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     // the scene is loaded once (`--scene -` reads standard input, which can be read only once);
     // its mixture keys and `[theory]` become the flags they stand for (flags win)
     let scene = crate::scene::load(args.physics.scene.as_deref())?;
-    let dim = args
-        .physics
-        .section()
-        .dimension_over(scene.problem.dimension, "--")?;
     let mut eff = args.clone();
     if let Some(m) = scene.mixture {
         eff.mixture.alpha11 = args.mixture.alpha11.or(m.alpha11);
@@ -473,7 +469,6 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         }
     }
     let theory = args.theory.resolve(scene.theory)?;
-    crate::hcs_report::require_theory_in(dim, theory)?;
     eff.theory = match theory {
         crate::theory::sonine::Theory::Maxwellian => crate::cli::theory::TheoryArgs::default(),
         crate::theory::sonine::Theory::Sonine(l) => crate::cli::theory::TheoryArgs {
