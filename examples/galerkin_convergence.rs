@@ -13,7 +13,7 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let alpha: f64 = args[0].parse().expect("ALPHA");
     let s: f64 = args[1].parse().expect("SIZE_RATIO");
-    let above: f64 = std::env::var("GALERKIN_ABOVE").map_or(4.0, |v| v.parse().unwrap());
+    let above: f64 = std::env::var("GALERKIN_DECADES").map_or(3.0, |v| v.parse().unwrap());
     let beta: f64 = std::env::var("GALERKIN_BETA").map_or(-0.5, |v| v.parse().unwrap());
     let p = ImpurityProblem::new(
         alpha,
@@ -28,8 +28,8 @@ fn main() {
     .unwrap();
     println!("alpha {alpha}, beta {beta}, kappa 2/5, S {s}, s grid to y = 1e{above}");
     println!(
-        "{:>4} {:>2} {:>7} | {:>10} {:>10} {:>8} {:>8} {:>8} {:>9} {:>8} | {:>10} {:>10} {:>8} {:>8} {:>9} {:>2} {:>8}",
-        "K", "P", "Q", "theta", "zeta", "a20", "a02", "a11", "edge", "host s",
+        "{:>4} {:>2} | {:>10} {:>10} {:>8} {:>8} {:>8} {:>9} {:>8} | {:>10} {:>10} {:>8} {:>8} {:>9} {:>2} {:>8}",
+        "K", "P", "theta", "zeta", "a20", "a02", "a11", "edge", "host s",
         "tau_tr", "tau_rot", "a11_1", "a02_1", "edge_1", "ps", "imp s"
     );
     let tolerance: f64 = std::env::var("GALERKIN_TOL").map_or(5e-3, |v| v.parse().unwrap());
@@ -39,7 +39,6 @@ fn main() {
         let res = Resolution {
             spin_nodes: v[0],
             laguerre: v[1],
-            points: v[2],
             decades: above,
         };
         let t0 = Instant::now();
@@ -54,7 +53,7 @@ fn main() {
             Ok(h) => h,
             Err(e) => {
                 rungs.push(rung);
-                println!("{:>4} {:>2} {:>7} | host: {e:?}", v[0], v[1], v[2]);
+                println!("{:>4} {:>2} | host: {e:?}", v[0], v[1]);
                 continue;
             }
         };
@@ -62,10 +61,9 @@ fn main() {
         rung.theta = Some(host.theta);
         rung.zeta = Some(host.zeta);
         print!(
-            "{:>4} {:>2} {:>7} | {:>10.6} {:>10.6} {:>8.4} {:>8.4} {:>8.4} {:>9.2e} {:>8.3} |",
+            "{:>4} {:>2} | {:>10.6} {:>10.6} {:>8.4} {:>8.4} {:>8.4} {:>9.2e} {:>8.3} |",
             v[0],
             v[1],
-            v[2],
             host.theta,
             host.zeta,
             host.cumulants[0],

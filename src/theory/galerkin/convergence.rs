@@ -121,7 +121,6 @@ mod tests {
             resolution: Resolution {
                 spin_nodes: 8,
                 laguerre: 1,
-                points: 64,
                 decades: 4.0,
             },
             theta: Some(theta),

@@ -1,9 +1,8 @@
 //! The host's HCS in the Galerkin representation: the stationary scaled Boltzmann equation,
-//! quadratic in the trial coefficients, solved by Newton's method (derivations/galerkin.md §3,
-//! eqs. 3.3-3.6).
+//! quadratic in the trial coefficients, solved by Newton's method (derivations/galerkin.md §4,
+//! eqs. 4.1-4.4).
 
 use super::basis::{Basis, Resolution};
-use super::quadrature::Side;
 use super::solve::{lu_solve, max_abs};
 use super::tensor::PairTensor;
 use crate::collision::PairRule;
@@ -14,7 +13,7 @@ use crate::theory::host::{host_hcs, HostState};
 /// The host's solved state.
 #[derive(Debug, Clone)]
 pub struct GalerkinHost {
-    /// Basis (reference temperatures 1 and the Maxwellian theory's theta, eq. 2.1).
+    /// Basis (references 1 and the Maxwellian theory's theta, eq. 4.1).
     pub basis: Basis,
     /// The host-host tensor.
     pub tensor: PairTensor,
@@ -26,7 +25,7 @@ pub struct GalerkinHost {
     pub theta: f64,
     /// Cumulants a20, a02, a11 of the solution (eq. 2.9).
     pub cumulants: [f64; 3],
-    /// Share of the rotational energy carried by the last hat (domain truncation, eq. 2.10).
+    /// Share of the rotational energy carried by the widest rotational temperature (eq. 2.7).
     pub edge_share: f64,
     /// Newton iterations used.
     pub iterations: usize,
@@ -38,7 +37,7 @@ pub struct GalerkinHost {
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 #[serde(rename_all = "snake_case", tag = "reason")]
 pub enum HostFailure {
-    /// beta22 = -1: spins untouched, no stationary spin distribution (eq. 3.7).
+    /// beta22 = -1: spins untouched, no stationary spin distribution (eq. 4.5).
     RotationDecoupled,
     /// Newton's method did not reach the tolerance.
     NoConvergence {
@@ -47,7 +46,7 @@ pub enum HostFailure {
     },
 }
 
-/// Moments of a species' solution: (<x>, <y>, <x^2>, <y^2>, <x y>) in the basis' units (eq. 2.6).
+/// Moments of a species' solution: (<x>, <y>, <x^2>, <y^2>, <x y>), host units (eq. 2.5).
 pub fn moments(b: &Basis, a: &[f64]) -> [f64; 5] {
     let dot = |f: Vec<f64>| f.iter().zip(a).map(|(x, y)| x * y).sum::<f64>();
     [
@@ -59,7 +58,7 @@ pub fn moments(b: &Basis, a: &[f64]) -> [f64; 5] {
     ]
 }
 
-/// a20, a02, a11 from the moments (conventions; eq. 2.9).
+/// a20, a02, a11 from the moments (conventions; eq. 2.8).
 pub fn cumulants(m: &[f64; 5]) -> [f64; 3] {
     let (tx, ty) = (m[0] / 1.5, m[1] / 1.5);
     [
@@ -69,16 +68,7 @@ pub fn cumulants(m: &[f64; 5]) -> [f64; 3] {
     ]
 }
 
-/// Rotational energy share of the last hat (eq. 2.10).
-pub fn edge_share(b: &Basis, a: &[f64]) -> f64 {
-    let f = b.moment_functional(0, 1);
-    let total: f64 = f.iter().zip(a).map(|(x, y)| x * y).sum();
-    let k = b.k() - 1;
-    let edge: f64 = (0..b.np()).map(|p| f[b.idx(k, p)] * a[b.idx(k, p)]).sum();
-    (edge / total).abs()
-}
-
-/// Residual of the host equations (eq. 3.5) and its Jacobian (eq. 3.6) at `(a, zeta)`.
+/// Residual of the host equations (eq. 4.2) and its Jacobian (eq. 4.3) at `(a, zeta)`.
 fn residual(
     b: &Basis,
     t: &PairTensor,
@@ -96,7 +86,7 @@ fn residual(
         let da: f64 = (0..n).map(|c| d[psi * n + c] * a[c]).sum();
         r[psi] = prod[psi] + zeta * da;
     }
-    let fixed = b.idx(0, 0);
+    let fixed = 0; // the test psi = 1: 0 = 0, replaced by the normalisation
     r[fixed] = norm.iter().zip(a).map(|(x, y)| x * y).sum::<f64>() - 1.0;
     r[n] = xm.iter().zip(a).map(|(x, y)| x * y).sum::<f64>() - 1.5;
     if let Some(j) = jac {
@@ -123,8 +113,8 @@ fn residual(
     r
 }
 
-/// Solve the host's HCS at resolution `res` (eqs. 3.5-3.6): Newton's method from the
-/// Maxwellian theory's HCS (eq. 2.8), with backtracking on max |residual|.
+/// Solve the host's HCS at resolution `res` (eqs. 4.1-4.3): Newton's method from the
+/// Maxwellian theory's HCS (eq. 2.6), with backtracking on max |residual|.
 pub fn galerkin_host(
     p: &ImpurityProblem,
     res: Resolution,
@@ -133,17 +123,13 @@ pub fn galerkin_host(
         HostState::Hcs(h) => (h.theta, h.zeta),
         HostState::RotationDecoupled { .. } => return Ok(Err(HostFailure::RotationDecoupled)),
     };
-    let basis = Basis::new(res, 1.0, theta0)?;
+    let basis = Basis::new(res, &p.host, 1.0, theta0)?;
     let rule = PairRule::new(&p.host, &p.host, &p.pair22);
-    let side = Side {
-        basis: &basis,
-        species: &p.host,
-    };
-    let tensor = PairTensor::derive(side, side, &rule, 1.0);
+    let tensor = PairTensor::derive(&basis, &basis, &rule, p.host.sigma, 1.0);
     Ok(solve_host(basis, tensor, zeta0))
 }
 
-/// Newton's method on eqs. 3.5 for a derived tensor (eq. 3.6).
+/// Newton's method on eqs. 4.2 for a derived tensor (eq. 4.3).
 pub fn solve_host(
     basis: Basis,
     tensor: PairTensor,
@@ -151,7 +137,7 @@ pub fn solve_host(
 ) -> std::result::Result<GalerkinHost, HostFailure> {
     let n = basis.n();
     let d = basis.drift_matrix();
-    let mut a = basis.maxwellian(basis.t_rot);
+    let mut a = basis.maxwellian();
     let mut zeta = zeta0;
     let mut jac = Vec::new();
     let mut r = residual(&basis, &tensor, &d, &a, zeta, Some(&mut jac));
@@ -183,10 +169,10 @@ pub fn solve_host(
         return Err(HostFailure::NoConvergence { residual: rn });
     }
     let m = moments(&basis, &a);
-    let theta = m[1] * basis.t_rot / m[0];
+    let theta = m[1] / m[0];
     Ok(GalerkinHost {
         cumulants: cumulants(&m),
-        edge_share: edge_share(&basis, &a),
+        edge_share: basis.edge_share(&a),
         theta,
         zeta,
         a,

@@ -4,10 +4,9 @@
 //! eqs. 5.1-5.4).
 
 use super::basis::{Basis, Resolution};
-use super::host::{cumulants, edge_share, moments, GalerkinHost};
-use super::quadrature::Side;
+use super::host::{cumulants, moments, GalerkinHost};
 use super::solve::lu_solve;
-use super::tensor::contracted_operator;
+use super::tensor::PairTensor;
 use crate::collision::PairRule;
 use crate::error::Result;
 use crate::model::ImpurityProblem;
@@ -22,7 +21,7 @@ pub struct GalerkinImpurity {
     pub tau_rot: f64,
     /// a20, a02, a11 of the impurity.
     pub cumulants: [f64; 3],
-    /// Rotational energy share of the last hat (eq. 2.10).
+    /// Rotational energy share of the widest rotational temperature (eq. 2.7).
     pub edge_share: f64,
     /// Reference-temperature passes used (eq. 5.4).
     pub passes: usize,
@@ -43,18 +42,11 @@ pub enum ImpurityFailure {
     Singular,
 }
 
-/// One solve at fixed reference temperatures (eqs. 5.1-5.3): returns the coefficients.
+/// One solve at fixed references (eqs. 5.1-5.3): returns the coefficients.
 pub fn null_vector(p: &ImpurityProblem, host: &GalerkinHost, basis: &Basis) -> Option<Vec<f64>> {
     let rule = PairRule::new(&p.impurity, &p.host, &p.pair12);
-    let side1 = Side {
-        basis,
-        species: &p.impurity,
-    };
-    let side2 = Side {
-        basis: &host.basis,
-        species: &p.host,
-    };
-    let l = contracted_operator(side1, side2, &rule, 1.0, &host.a);
+    let sigma12 = 0.5 * (p.impurity.sigma + p.host.sigma);
+    let l = PairTensor::derive(basis, &host.basis, &rule, sigma12, 1.0).contract_partner(&host.a);
     let n = basis.n();
     let d = basis.drift_matrix();
     let mut m = vec![0.0; n * n];
@@ -63,17 +55,17 @@ pub fn null_vector(p: &ImpurityProblem, host: &GalerkinHost, basis: &Basis) -> O
             m[psi * n + c] = l[c * n + psi] + host.zeta * d[psi * n + c];
         }
     }
-    let fixed = basis.idx(0, 0);
+    // the test psi = 1 (row 0) gives 0 = 0: replaced by the normalisation
     let norm = basis.moment_functional(0, 0);
-    m[fixed * n..(fixed + 1) * n].copy_from_slice(&norm);
+    m[..n].copy_from_slice(&norm);
     let mut rhs = vec![0.0; n];
-    rhs[fixed] = 1.0;
+    rhs[0] = 1.0;
     lu_solve(&m, n, &rhs)
 }
 
 /// Solve the impurity's HCS at resolution `res` given the solved host (eqs. 5.1-5.4). The
-/// reference temperatures start at the Maxwellian theory's ratios and are moved to the
-/// solution's until they change by less than 1e-3 (at most 6 passes; eq. 5.4).
+/// references start at the Maxwellian theory's ratios times the host's references and move
+/// to the solution's until they change by less than 1e-3 (at most 4 passes; eq. 5.4).
 pub fn galerkin_impurity(
     p: &ImpurityProblem,
     host: &GalerkinHost,
@@ -84,32 +76,38 @@ pub fn galerkin_impurity(
         (Some(a), Some(b)) => (a, b),
         _ => (1.0, 1.0),
     };
+    let (h_tr, h_rot) = (
+        host.basis.temps[host.basis.centre.0],
+        host.basis.rots[host.basis.centre.1],
+    );
     let mut passes = 0;
     loop {
         passes += 1;
-        let basis = Basis::new(res, t_tr, r_rot * host.basis.t_rot)?;
+        let basis = Basis::new(res, &p.impurity, t_tr * h_tr, r_rot * h_rot)?;
         let Some(a) = null_vector(p, host, &basis) else {
             return Ok(Err(ImpurityFailure::Singular));
         };
         let mo = moments(&basis, &a);
-        let tau_tr = 2.0 / 3.0 * mo[0] * basis.t_tr;
-        let tau_rot = 2.0 / 3.0 * mo[1] * basis.t_rot / host.theta;
+        let tau_tr = 2.0 / 3.0 * mo[0];
+        let tau_rot = 2.0 / 3.0 * mo[1] / (host.theta * 1.0);
         if !(tau_tr > 0.0 && tau_rot > 0.0 && tau_tr.is_finite() && tau_rot.is_finite()) {
             return Ok(Err(ImpurityFailure::NoPositiveSolution));
         }
-        let change = ((tau_tr / t_tr).ln().abs()).max((tau_rot / r_rot).ln().abs());
-        if change < 1e-3 || passes >= 6 {
+        // the next references: the solution's temperatures in units of the host's references
+        let (nt, nr) = (tau_tr / h_tr, 2.0 / 3.0 * mo[1] / h_rot);
+        let change = ((nt / t_tr).ln().abs()).max((nr / r_rot).ln().abs());
+        if change < 1e-3 || passes >= 4 {
             return Ok(Ok(GalerkinImpurity {
                 tau_tr,
                 tau_rot,
                 cumulants: cumulants(&mo),
-                edge_share: edge_share(&basis, &a),
+                edge_share: basis.edge_share(&a),
                 passes,
                 basis,
                 a,
             }));
         }
-        t_tr = tau_tr;
-        r_rot = tau_rot;
+        t_tr = nt;
+        r_rot = nr;
     }
 }

@@ -1,16 +1,18 @@
-//! The collision tensor of a pair of species, derived from the one collision rule by the fixed
-//! quadrature of [`super::quadrature`] (derivations/galerkin.md eqs. 3.2, 4.4).
+//! The collision tensor of a pair of species, derived exactly from the one collision rule
+//! (derivations/galerkin.md §3, eqs. 3.1-3.8).
 //!
 //! `T[A][B][psi] = n_j sigma_ij^2 int phi_A(i) phi_B(j) Theta(g.sigma_hat)(g.sigma_hat)
 //! [psi(i') - psi(i)]`, A over species i's trial functions, B over species j's, psi over
 //! species i's test functions: the production of `<psi>_i` is `sum_AB a_A b_B T[A][B][psi]`.
+//! Both factors are Gaussians and the rule is linear, so each element is a closed form
+//! ([`super::gauss::moment`], eq. 3.5).
 
-use super::basis::Basis;
-use super::quadrature::{pair_point, point_set, test_change, Side};
+use super::basis::{Basis, TestFn};
+use super::gauss::{collision_map, moment_blocks, Blocks, M12, V12};
 use crate::collision::PairRule;
 use rayon::prelude::*;
 
-/// The full tensor of a pair (eq. 3.2), stored `[A][B][psi]`.
+/// The full tensor of a pair (eq. 3.1), stored `[A][B][psi]`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PairTensor {
     /// N_i.
@@ -21,48 +23,73 @@ pub struct PairTensor {
     pub data: Vec<f64>,
 }
 
-/// Prefactor `n_j sigma_ij^2 (int Lambda_k)(int Lambda_l) / Q` of the rule's points (eq. 4.4).
-fn prefactor(i: Side, j: Side, k: usize, l: usize, n_j: f64, sigma_ij: f64, q: usize) -> f64 {
-    n_j * sigma_ij * sigma_ij * i.basis.hat_mass(k) * j.basis.hat_mass(l) / q as f64
+/// A test function of species i as Gaussian exponent and quadratic forms in the pair's
+/// coordinates, before (`loss`) and after (`gain`, composed with the map L) the collision
+/// (eq. 3.4).
+struct TestForms {
+    q: [Blocks; 2],
+    forms: [Vec<Blocks>; 2],
+}
+
+fn diag_block(first: usize, value: f64) -> M12 {
+    let mut m = M12::zeros();
+    for a in first..first + 3 {
+        m[(a, a)] = value;
+    }
+    m
+}
+
+impl TestForms {
+    fn new(t: &TestFn, b: &Basis, l: &M12) -> Self {
+        let q = diag_block(0, t.a * b.mass) + diag_block(3, t.b * b.inertia);
+        let mut forms = Vec::new();
+        if t.ex == 1 {
+            forms.push(diag_block(0, 0.5 * b.mass));
+        }
+        if t.ey == 1 {
+            forms.push(diag_block(3, 0.5 * b.inertia));
+        }
+        let after = |m: &M12| l.transpose() * m * l;
+        let blocks = |m: &M12| Blocks::of(m).expect("L keeps the blocks of eq. 3.9");
+        TestForms {
+            q: [blocks(&after(&q)), blocks(&q)],
+            forms: [
+                forms.iter().map(|m| blocks(&after(m))).collect(),
+                forms.iter().map(blocks).collect(),
+            ],
+        }
+    }
 }
 
 impl PairTensor {
-    /// Derive the tensor of species i colliding with j (density `n_j`) by the rule (eq. 4.4),
-    /// with Q = `i.basis.res.points` points per pair of hats. Parallel over i's hats, each
-    /// block summed in a fixed order: independent of the number of threads.
-    pub fn derive(i: Side, j: Side, rule: &PairRule, n_j: f64) -> Self {
-        let (bi, bj) = (i.basis, j.basis);
+    /// Derive the tensor of species i (basis `bi`) colliding with j (basis `bj`, density
+    /// `n_j`) by the rule (eq. 3.5). Parallel over A, each element independent: the same
+    /// numbers for any number of threads.
+    pub fn derive(bi: &Basis, bj: &Basis, rule: &PairRule, sigma_ij: f64, n_j: f64) -> Self {
         let (ni, nj) = (bi.n(), bj.n());
-        let (npi, npj) = (bi.np(), bj.np());
-        let sigma_ij = 0.5 * (i.species.sigma + j.species.sigma);
-        let q = bi.res.points;
+        let l = collision_map(rule);
+        let tests: Vec<TestForms> = bi.tests.iter().map(|t| TestForms::new(t, bi, &l)).collect();
+        let pre = n_j * sigma_ij * sigma_ij * 4.0 * std::f64::consts::PI;
         let mut data = vec![0.0; ni * nj * ni];
-        data.par_chunks_mut(npi * nj * ni)
-            .enumerate()
-            .for_each(|(k, block)| {
-                let mut li = vec![0.0; npi];
-                let mut lj = vec![0.0; npj];
-                let mut dpsi = vec![(0usize, 0.0f64); 4 * npi];
-                for l in 0..bj.k() {
-                    let pre = prefactor(i, j, k, l, n_j, sigma_ij, q);
-                    for cp in &point_set(q, (k * bj.k() + l) * q) {
-                        let pt = pair_point(i, j, rule, k, l, cp);
-                        bi.laguerre_at(pt.xi, &mut li);
-                        bj.laguerre_at(pt.xj, &mut lj);
-                        let m = test_change(bi, &pt, &mut dpsi);
-                        let w = pre * pt.weight;
-                        for (p, lp) in li.iter().enumerate() {
-                            for (qq, lq) in lj.iter().enumerate() {
-                                let c = w * lp * lq;
-                                let base = (p * nj + l * npj + qq) * ni;
-                                for &(s, v) in &dpsi[..m] {
-                                    block[base + s] += c * v;
-                                }
-                            }
-                        }
-                    }
+        data.par_chunks_mut(nj * ni).enumerate().for_each(|(a, block)| {
+            let (ti, ri) = bi.temperatures(a);
+            for bb in 0..nj {
+                let (tj, rj) = bj.temperatures(bb);
+                let var = V12::from_fn(|r, _| match r / 3 {
+                    0 => ti / bi.mass,
+                    1 => ri / bi.inertia,
+                    2 => tj / bj.mass,
+                    _ => rj / bj.inertia,
+                });
+                for (psi, t) in tests.iter().enumerate() {
+                    let f = |s: usize| {
+                        let forms: Vec<&Blocks> = t.forms[s].iter().collect();
+                        moment_blocks(&var, &t.q[s], &forms).expect("Q >= 0 (eq. 3.6)")
+                    };
+                    block[bb * ni + psi] = pre * (f(0) - f(1));
                 }
-            });
+            }
+        });
         PairTensor { ni, nj, data }
     }
 
@@ -113,52 +140,4 @@ impl PairTensor {
         }
         out
     }
-}
-
-/// The operator `L[A][psi]` of species i colliding with a fixed partner j whose trial
-/// coefficients are `b` (eq. 5.1), computed point by point (the partner's Laguerre sum first),
-/// without forming the full tensor: cost K_i K_j Q points instead of the tensor's (P+1)^2-fold
-/// accumulation. Equals `PairTensor::derive(..).contract_partner(b)` up to rounding.
-pub fn contracted_operator(i: Side, j: Side, rule: &PairRule, n_j: f64, b: &[f64]) -> Vec<f64> {
-    let (bi, bj) = (i.basis, j.basis);
-    let ni = bi.n();
-    let (npi, npj) = (bi.np(), bj.np());
-    let sigma_ij = 0.5 * (i.species.sigma + j.species.sigma);
-    let q = bi.res.points;
-    let mut out = vec![0.0; ni * ni];
-    out.par_chunks_mut(npi * ni)
-        .enumerate()
-        .for_each(|(k, block)| {
-            let mut li = vec![0.0; npi];
-            let mut lj = vec![0.0; npj];
-            let mut dpsi = vec![(0usize, 0.0f64); 4 * npi];
-            for l in 0..bj.k() {
-                let bl = &b[l * npj..(l + 1) * npj];
-                if bl.iter().all(|&c| c == 0.0) {
-                    continue;
-                }
-                let pre = prefactor(i, j, k, l, n_j, sigma_ij, q);
-                for cp in &point_set(q, (k * bj.k() + l) * q) {
-                    let pt = pair_point(i, j, rule, k, l, cp);
-                    bi.laguerre_at(pt.xi, &mut li);
-                    bj.laguerre_at(pt.xj, &mut lj);
-                    let wj: f64 = lj.iter().zip(bl).map(|(x, y)| x * y).sum();
-                    let m = test_change(bi, &pt, &mut dpsi);
-                    let w = pre * pt.weight * wj;
-                    for (p, lp) in li.iter().enumerate() {
-                        let c = w * lp;
-                        let base = p * ni;
-                        for &(s, v) in &dpsi[..m] {
-                            block[base + s] += c * v;
-                        }
-                    }
-                }
-            }
-        });
-    out
-}
-
-/// Convenience: the basis of both sides for a one-species (host-host) tensor.
-pub fn self_side<'a>(basis: &'a Basis, species: &'a crate::model::Species) -> Side<'a> {
-    Side { basis, species }
 }
