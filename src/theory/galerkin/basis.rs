@@ -45,11 +45,7 @@ impl Resolution {
             ));
         }
         if !(self.decades.is_finite() && (1.0..=8.0).contains(&self.decades)) {
-            return Err(Error::invalid(
-                "--galerkin-decades",
-                self.decades,
-                "[1, 8]",
-            ));
+            return Err(Error::invalid("--galerkin-decades", self.decades, "[1, 8]"));
         }
         Ok(())
     }

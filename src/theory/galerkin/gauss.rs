@@ -311,7 +311,10 @@ mod tests {
         );
         for (full, blk) in [
             (moment(&var, &q, &[], &e), moment_blocks(&var, &bq, &[])),
-            (moment(&var, &q, &[&ax], &e), moment_blocks(&var, &bq, &[&bx])),
+            (
+                moment(&var, &q, &[&ax], &e),
+                moment_blocks(&var, &bq, &[&bx]),
+            ),
             (
                 moment(&var, &q, &[&ax, &ay], &e),
                 moment_blocks(&var, &bq, &[&bx, &by]),

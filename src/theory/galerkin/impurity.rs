@@ -35,11 +35,21 @@ pub struct GalerkinImpurity {
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 #[serde(rename_all = "snake_case", tag = "reason")]
 pub enum ImpurityFailure {
+    /// beta12 = -1: the impurity's spins are never changed, no stationary spin distribution
+    /// (eq. 5.5).
+    RotationDecoupled,
     /// The projected operator's null vector has no positive temperatures (eq. 5.3): past the
     /// runaway.
     NoPositiveSolution,
     /// The linear system is singular.
     Singular,
+}
+
+/// A reference ratio rounded to 3 significant digits (eq. 5.4): references only place the
+/// grids, and an impurity identical to the host gets exactly the host's grids.
+fn reference(r: f64) -> f64 {
+    let scale = 10f64.powf(r.log10().floor() - 2.0);
+    (r / scale).round() * scale
 }
 
 /// One solve at fixed references (eqs. 5.1-5.3): returns the coefficients.
@@ -65,15 +75,19 @@ pub fn null_vector(p: &ImpurityProblem, host: &GalerkinHost, basis: &Basis) -> O
 
 /// Solve the impurity's HCS at resolution `res` given the solved host (eqs. 5.1-5.4). The
 /// references start at the Maxwellian theory's ratios times the host's references and move
-/// to the solution's until they change by less than 1e-3 (at most 4 passes; eq. 5.4).
+/// to the solution's until they stop changing at 3 significant digits (at most 4 passes;
+/// eq. 5.4).
 pub fn galerkin_impurity(
     p: &ImpurityProblem,
     host: &GalerkinHost,
     res: Resolution,
 ) -> Result<std::result::Result<GalerkinImpurity, ImpurityFailure>> {
+    if p.pair12.beta == -1.0 {
+        return Ok(Err(ImpurityFailure::RotationDecoupled));
+    }
     let m = impurity_hcs(p);
     let (mut t_tr, mut r_rot) = match (m.tau_tr(), m.tau_rot()) {
-        (Some(a), Some(b)) => (a, b),
+        (Some(a), Some(b)) => (reference(a), reference(b)),
         _ => (1.0, 1.0),
     };
     let (h_tr, h_rot) = (
@@ -93,10 +107,10 @@ pub fn galerkin_impurity(
         if !(tau_tr > 0.0 && tau_rot > 0.0 && tau_tr.is_finite() && tau_rot.is_finite()) {
             return Ok(Err(ImpurityFailure::NoPositiveSolution));
         }
-        // the next references: the solution's temperatures in units of the host's references
-        let (nt, nr) = (tau_tr / h_tr, 2.0 / 3.0 * mo[1] / h_rot);
-        let change = ((nt / t_tr).ln().abs()).max((nr / r_rot).ln().abs());
-        if change < 1e-3 || passes >= 4 {
+        // the next references: the solution's ratios times the host's references, so an
+        // impurity identical to the host keeps the host's grids
+        let (nt, nr) = (reference(tau_tr), reference(tau_rot));
+        if (nt == t_tr && nr == r_rot) || passes >= 4 {
             return Ok(Ok(GalerkinImpurity {
                 tau_tr,
                 tau_rot,

@@ -71,25 +71,27 @@ impl PairTensor {
         let tests: Vec<TestForms> = bi.tests.iter().map(|t| TestForms::new(t, bi, &l)).collect();
         let pre = n_j * sigma_ij * sigma_ij * 4.0 * std::f64::consts::PI;
         let mut data = vec![0.0; ni * nj * ni];
-        data.par_chunks_mut(nj * ni).enumerate().for_each(|(a, block)| {
-            let (ti, ri) = bi.temperatures(a);
-            for bb in 0..nj {
-                let (tj, rj) = bj.temperatures(bb);
-                let var = V12::from_fn(|r, _| match r / 3 {
-                    0 => ti / bi.mass,
-                    1 => ri / bi.inertia,
-                    2 => tj / bj.mass,
-                    _ => rj / bj.inertia,
-                });
-                for (psi, t) in tests.iter().enumerate() {
-                    let f = |s: usize| {
-                        let forms: Vec<&Blocks> = t.forms[s].iter().collect();
-                        moment_blocks(&var, &t.q[s], &forms).expect("Q >= 0 (eq. 3.6)")
-                    };
-                    block[bb * ni + psi] = pre * (f(0) - f(1));
+        data.par_chunks_mut(nj * ni)
+            .enumerate()
+            .for_each(|(a, block)| {
+                let (ti, ri) = bi.temperatures(a);
+                for bb in 0..nj {
+                    let (tj, rj) = bj.temperatures(bb);
+                    let var = V12::from_fn(|r, _| match r / 3 {
+                        0 => ti / bi.mass,
+                        1 => ri / bi.inertia,
+                        2 => tj / bj.mass,
+                        _ => rj / bj.inertia,
+                    });
+                    for (psi, t) in tests.iter().enumerate() {
+                        let f = |s: usize| {
+                            let forms: Vec<&Blocks> = t.forms[s].iter().collect();
+                            moment_blocks(&var, &t.q[s], &forms).expect("Q >= 0 (eq. 3.6)")
+                        };
+                        block[bb * ni + psi] = pre * (f(0) - f(1));
+                    }
                 }
-            }
-        });
+            });
         PairTensor { ni, nj, data }
     }
 
