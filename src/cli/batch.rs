@@ -54,12 +54,18 @@ pub fn run(args: &BatchArgs) -> crate::Result<()> {
         ));
     }
     let theory = crate::batch::plan::TheoryOverride {
-        theory: args.theory.map(|t| match t {
-            crate::cli::theory::TheoryKind::Maxwellian => {
-                crate::batch::plan::TheoryName::Maxwellian
+        theory: match args.theory {
+            None => None,
+            Some(crate::cli::theory::TheoryKind::Maxwellian) => {
+                Some(crate::batch::plan::TheoryName::Maxwellian)
             }
-            crate::cli::theory::TheoryKind::Sonine => crate::batch::plan::TheoryName::Sonine,
-        }),
+            Some(crate::cli::theory::TheoryKind::Sonine) => {
+                Some(crate::batch::plan::TheoryName::Sonine)
+            }
+            Some(crate::cli::theory::TheoryKind::Galerkin) => {
+                return Err(crate::cli::theory::galerkin_only_hcs())
+            }
+        },
         level: args.sonine_level.map(Into::into),
     };
     let plan = Plan::load_with(&args.plan, theory)?;

@@ -84,6 +84,16 @@ fn run_mixture(args: &HcsArgs, m: &MixtureProblem) -> crate::Result<()> {
 /// Run `roughgas hcs`.
 pub fn run(args: &HcsArgs) -> crate::Result<()> {
     let (scene, mixture) = args.mixture.scene(&args.physics)?;
+    if args.theory.theory == Some(crate::cli::theory::TheoryKind::Galerkin) {
+        if mixture.is_some() {
+            return Err(crate::Error::invalid(
+                "--theory",
+                "galerkin",
+                "maxwellian with --concentration (the Galerkin theory is built for the tracer limit)",
+            ));
+        }
+        return crate::cli::galerkin::run(&scene.problem, &args.theory, args.json);
+    }
     scene.problem.dimension.require_three("the theory")?;
     let theory = args.theory.resolve(scene.theory)?;
     let p = scene.problem;

@@ -5,6 +5,7 @@ use clap::{Parser, Subcommand};
 pub mod batch;
 pub mod dsmc;
 pub mod figure;
+pub mod galerkin;
 pub mod hcs;
 pub mod md;
 mod md_args;

@@ -474,6 +474,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         crate::theory::sonine::Theory::Sonine(l) => crate::cli::theory::TheoryArgs {
             theory: Some(crate::cli::theory::TheoryKind::Sonine),
             sonine_level: Some(l.into()),
+            ..Default::default()
         },
     };
     run_resolved(&eff, scene)

@@ -13,6 +13,9 @@ pub enum TheoryKind {
     Maxwellian,
     /// Sonine (cumulant) expansion beyond the Maxwellian (derivations/sonine.md).
     Sonine,
+    /// Galerkin theory converging with resolution, with its certificate (derivations/galerkin.md;
+    /// `hcs` only).
+    Galerkin,
 }
 
 /// Level of the Sonine expansion.
@@ -64,6 +67,17 @@ pub struct TheoryArgs {
     /// (or a scene's `[theory] name = "sonine"`).
     #[arg(long, value_enum)]
     pub sonine_level: Option<LevelArg>,
+    /// Galerkin theory: number of rotational temperatures K (default 12). Only with --theory galerkin.
+    #[arg(long)]
+    pub galerkin_spin_nodes: Option<usize>,
+    /// Galerkin theory: P, the number of translational temperatures minus one (default 3).
+    /// Only with --theory galerkin.
+    #[arg(long)]
+    pub galerkin_laguerre: Option<usize>,
+    /// Galerkin theory: decades spanned by the rotational temperatures (default 3). Only with
+    /// --theory galerkin.
+    #[arg(long)]
+    pub galerkin_decades: Option<f64>,
 }
 
 impl TheoryArgs {
@@ -74,7 +88,9 @@ impl TheoryArgs {
         scene: crate::theory::sonine::Theory,
     ) -> crate::Result<crate::theory::sonine::Theory> {
         use crate::theory::sonine::Theory;
+        refuse_galerkin_flags(self)?;
         let sonine = match self.theory {
+            Some(TheoryKind::Galerkin) => return Err(galerkin_only_hcs()),
             Some(TheoryKind::Sonine) => true,
             Some(TheoryKind::Maxwellian) => false,
             None => matches!(scene, Theory::Sonine(_)),
@@ -96,11 +112,55 @@ impl TheoryArgs {
     }
 }
 
-/// The library's [`Theory`](crate::theory::sonine::Theory) of `--theory` and `--sonine-level`.
-pub fn theory_choice(kind: TheoryKind, level: LevelArg) -> crate::theory::sonine::Theory {
+/// The library's [`Theory`](crate::theory::sonine::Theory) of `--theory` and `--sonine-level`
+/// (the Galerkin theory is not one of them: an error).
+pub fn theory_choice(
+    kind: TheoryKind,
+    level: LevelArg,
+) -> crate::Result<crate::theory::sonine::Theory> {
     match kind {
-        TheoryKind::Maxwellian => crate::theory::sonine::Theory::Maxwellian,
-        TheoryKind::Sonine => crate::theory::sonine::Theory::Sonine(level.into()),
+        TheoryKind::Maxwellian => Ok(crate::theory::sonine::Theory::Maxwellian),
+        TheoryKind::Sonine => Ok(crate::theory::sonine::Theory::Sonine(level.into())),
+        TheoryKind::Galerkin => Err(galerkin_only_hcs()),
+    }
+}
+
+/// `hcs --theory galerkin`: see [`crate::cli::galerkin`].
+/// The error for `--theory galerkin` outside `hcs`.
+pub fn galerkin_only_hcs() -> crate::Error {
+    crate::Error::invalid(
+        "--theory",
+        "galerkin",
+        "maxwellian or sonine here (the Galerkin theory is offered by `roughgas hcs` only)",
+    )
+}
+
+/// `--galerkin-*` flags without `--theory galerkin`: an error naming the first one.
+pub fn refuse_galerkin_flags(t: &TheoryArgs) -> crate::Result<()> {
+    if t.theory == Some(TheoryKind::Galerkin) {
+        return Ok(());
+    }
+    let given = [
+        (
+            "--galerkin-spin-nodes",
+            t.galerkin_spin_nodes.map(|v| v.to_string()),
+        ),
+        (
+            "--galerkin-laguerre",
+            t.galerkin_laguerre.map(|v| v.to_string()),
+        ),
+        (
+            "--galerkin-decades",
+            t.galerkin_decades.map(|v| v.to_string()),
+        ),
+    ];
+    match given.into_iter().find_map(|(n, v)| v.map(|v| (n, v))) {
+        Some((name, v)) => Err(crate::Error::invalid(
+            name,
+            v,
+            "only with --theory galerkin",
+        )),
+        None => Ok(()),
     }
 }
 

@@ -120,11 +120,11 @@ impl Basis {
                 1 => (1, 0.0),
                 _ => (0, 1.0 / rots[k - 1]),
             };
-            for p in 0..np {
+            for (p, t) in temps.iter().enumerate() {
                 let (ex, a) = match p {
                     0 => (0, 0.0),
                     1 => (1, 0.0),
-                    _ => (0, 1.0 / temps[p]),
+                    _ => (0, 1.0 / t),
                 };
                 tests.push(TestFn { ex, ey, a, b });
             }

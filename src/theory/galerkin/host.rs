@@ -119,6 +119,13 @@ pub fn galerkin_host(
     p: &ImpurityProblem,
     res: Resolution,
 ) -> Result<std::result::Result<GalerkinHost, HostFailure>> {
+    if p.dimension != crate::model::Dimension::Three {
+        return Err(crate::Error::invalid(
+            "dimension",
+            2,
+            "3 (the Galerkin theory is 3D only)",
+        ));
+    }
     let (theta0, zeta0) = match host_hcs(p) {
         HostState::Hcs(h) => (h.theta, h.zeta),
         HostState::RotationDecoupled { .. } => return Ok(Err(HostFailure::RotationDecoupled)),
