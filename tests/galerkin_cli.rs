@@ -1,0 +1,114 @@
+//! `roughgas hcs --theory galerkin` (derivations/galerkin.md §6): the answer with its
+//! certificate, the Maxwellian beside it, and the refusals.
+
+use std::process::Command;
+
+fn run(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_roughgas"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+fn refused(args: &[&str], names: &str) {
+    let out = run(args);
+    assert_eq!(out.status.code(), Some(2), "{args:?}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains(names), "{args:?}: {err}");
+    assert!(out.stdout.is_empty(), "{args:?}");
+}
+
+/// The identical impurity (the default scene) gives ratios 1 to rounding at both rungs
+/// (eq. 5.2); the top level is the Galerkin answer, the Maxwellian sits under `maxwellian`;
+/// the certificate states its status, last change and tolerance, and matches the rungs.
+#[test]
+fn hcs_galerkin_json_has_answer_certificate_and_maxwellian() {
+    let out = run(&[
+        "hcs",
+        "--theory",
+        "galerkin",
+        "--json",
+        "--galerkin-spin-nodes",
+        "8",
+        "--galerkin-laguerre",
+        "2",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let d: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(d["theory"], "galerkin");
+    assert_eq!(d["host"]["status"], "hcs");
+    for k in ["tau_tr", "tau_rot"] {
+        let v = d["impurity"][k].as_f64().unwrap();
+        assert!((v - 1.0).abs() < 1e-9, "{k} {v}");
+    }
+    assert!(d["maxwellian"]["host"]["theta"].as_f64().unwrap() > 0.3);
+    let rungs = d["convergence"]["rungs"].as_array().unwrap();
+    assert_eq!(rungs.len(), 2);
+    assert_eq!(rungs[0]["spin_nodes"], 4);
+    assert_eq!(rungs[0]["laguerre"], 1);
+    let c = &d["convergence"]["certificate"];
+    let (t0, t1) = (
+        rungs[0]["theta"].as_f64().unwrap(),
+        rungs[1]["theta"].as_f64().unwrap(),
+    );
+    let z = |r: &serde_json::Value| r["zeta"].as_f64().unwrap();
+    let change = ((t1 - t0) / t1)
+        .abs()
+        .max(((z(&rungs[1]) - z(&rungs[0])) / z(&rungs[1])).abs());
+    assert!((c["last_change"].as_f64().unwrap() - change).abs() < 1e-12);
+    assert_eq!(c["tolerance"], 5e-3);
+    let status = if change < 5e-3 {
+        "converged"
+    } else {
+        "not_converged"
+    };
+    assert_eq!(c["status"], status);
+    assert_eq!(
+        d["host"]["theta"].as_f64().unwrap(),
+        rungs[1]["theta"].as_f64().unwrap()
+    );
+}
+
+/// The human report prints the certificate's verdict in words.
+#[test]
+fn hcs_galerkin_human_states_the_certificate() {
+    let out = run(&[
+        "hcs",
+        "--theory",
+        "galerkin",
+        "--galerkin-spin-nodes",
+        "8",
+        "--galerkin-laguerre",
+        "2",
+    ]);
+    assert!(out.status.success());
+    let s = String::from_utf8_lossy(&out.stdout);
+    assert!(s.contains("Galerkin theory"), "{s}");
+    assert!(s.contains("converged"), "{s}");
+}
+
+#[test]
+fn galerkin_refusals_name_the_parameter() {
+    refused(&["hcs", "--galerkin-laguerre", "3"], "--galerkin-laguerre");
+    refused(
+        &["hcs", "--theory", "sonine", "--galerkin-spin-nodes", "12"],
+        "--galerkin-spin-nodes",
+    );
+    refused(
+        &["hcs", "--theory", "galerkin", "--galerkin-spin-nodes", "4"],
+        "--galerkin-spin-nodes",
+    );
+    refused(
+        &["hcs", "--theory", "galerkin", "--galerkin-decades", "0.5"],
+        "--galerkin-decades",
+    );
+    refused(
+        &["hcs", "--theory", "galerkin", "--dimension", "2"],
+        "3 (the Galerkin theory is 3D only)",
+    );
+    refused(&["sweep", "--theory", "galerkin"], "--theory");
+}
