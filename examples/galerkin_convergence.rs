@@ -1,9 +1,11 @@
-//! Convergence table of the Galerkin theory (derivations/galerkin.md §6): host theta, zeta
-//! and the impurity's T1tr/T2tr, T1rot/T2rot against the resolution (K spin hats, Laguerre
-//! degree P, Q points per pair of hats), with the wall time of each step.
+//! Convergence table of the Galerkin theory (derivations/galerkin.md §6): host theta, zeta,
+//! cumulants and the impurity's T1tr/T2tr, T1rot/T2rot against the resolution (K rotational
+//! temperatures, P + 1 translational ones), with the wall time (cost per point) of each step
+//! and the certificate (eq. 6.1) of the last rung.
 //!
-//! `cargo run --release --example galerkin_convergence -- ALPHA SIZE_RATIO K,P,Q [K,P,Q ...]`
-//! (beta = -0.5, kappa = 2/5, equal density m1/m2 = S^3; SIZE_RATIO 0 = host only).
+//! `cargo run --release --example galerkin_convergence -- ALPHA SIZE_RATIO K,P [K,P ...]`
+//! (beta = -0.5, kappa = 2/5, equal density m1/m2 = S^3; SIZE_RATIO 0 = host only;
+//! environment: GALERKIN_DECADES (default 3), GALERKIN_BETA (default -0.5), GALERKIN_TOL).
 
 use roughgas::model::ImpurityProblem;
 use roughgas::theory::galerkin::{certify, galerkin_host, galerkin_impurity, Resolution, Rung};
@@ -26,7 +28,7 @@ fn main() {
         if s > 0.0 { s } else { 1.0 },
     )
     .unwrap();
-    println!("alpha {alpha}, beta {beta}, kappa 2/5, S {s}, s grid to y = 1e{above}");
+    println!("alpha {alpha}, beta {beta}, kappa 2/5, S {s}, rotational grid {above} decades");
     println!(
         "{:>4} {:>2} | {:>10} {:>10} {:>8} {:>8} {:>8} {:>9} {:>8} | {:>10} {:>10} {:>8} {:>8} {:>9} {:>2} {:>8}",
         "K", "P", "theta", "zeta", "a20", "a02", "a11", "edge", "host s",
