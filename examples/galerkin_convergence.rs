@@ -1,9 +1,11 @@
-//! Convergence table of the Galerkin theory (derivations/galerkin.md §6): host theta, zeta
-//! and the impurity's T1tr/T2tr, T1rot/T2rot against the resolution (K spin hats, Laguerre
-//! degree P, Q points per pair of hats), with the wall time of each step.
+//! Convergence table of the Galerkin theory (derivations/galerkin.md §6): host theta, zeta,
+//! cumulants and the impurity's T1tr/T2tr, T1rot/T2rot against the resolution (K rotational
+//! temperatures, P + 1 translational ones), with the wall time (cost per point) of each step
+//! and the certificate (eq. 6.1) of the last rung.
 //!
-//! `cargo run --release --example galerkin_convergence -- ALPHA SIZE_RATIO K,P,Q [K,P,Q ...]`
-//! (beta = -0.5, kappa = 2/5, equal density m1/m2 = S^3; SIZE_RATIO 0 = host only).
+//! `cargo run --release --example galerkin_convergence -- ALPHA SIZE_RATIO K,P [K,P ...]`
+//! (beta = -0.5, kappa = 2/5, equal density m1/m2 = S^3; SIZE_RATIO 0 = host only;
+//! environment: GALERKIN_DECADES (default 3), GALERKIN_BETA (default -0.5), GALERKIN_TOL).
 
 use roughgas::model::ImpurityProblem;
 use roughgas::theory::galerkin::{certify, galerkin_host, galerkin_impurity, Resolution, Rung};
@@ -13,7 +15,7 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let alpha: f64 = args[0].parse().expect("ALPHA");
     let s: f64 = args[1].parse().expect("SIZE_RATIO");
-    let above: f64 = std::env::var("GALERKIN_ABOVE").map_or(4.0, |v| v.parse().unwrap());
+    let above: f64 = std::env::var("GALERKIN_DECADES").map_or(3.0, |v| v.parse().unwrap());
     let beta: f64 = std::env::var("GALERKIN_BETA").map_or(-0.5, |v| v.parse().unwrap());
     let p = ImpurityProblem::new(
         alpha,
@@ -26,10 +28,10 @@ fn main() {
         if s > 0.0 { s } else { 1.0 },
     )
     .unwrap();
-    println!("alpha {alpha}, beta {beta}, kappa 2/5, S {s}, s grid to y = 1e{above}");
+    println!("alpha {alpha}, beta {beta}, kappa 2/5, S {s}, rotational grid {above} decades");
     println!(
-        "{:>4} {:>2} {:>7} | {:>10} {:>10} {:>8} {:>8} {:>8} {:>9} {:>8} | {:>10} {:>10} {:>8} {:>8} {:>9} {:>2} {:>8}",
-        "K", "P", "Q", "theta", "zeta", "a20", "a02", "a11", "edge", "host s",
+        "{:>4} {:>2} | {:>10} {:>10} {:>8} {:>8} {:>8} {:>9} {:>8} | {:>10} {:>10} {:>8} {:>8} {:>9} {:>2} {:>8}",
+        "K", "P", "theta", "zeta", "a20", "a02", "a11", "edge", "host s",
         "tau_tr", "tau_rot", "a11_1", "a02_1", "edge_1", "ps", "imp s"
     );
     let tolerance: f64 = std::env::var("GALERKIN_TOL").map_or(5e-3, |v| v.parse().unwrap());
@@ -39,7 +41,6 @@ fn main() {
         let res = Resolution {
             spin_nodes: v[0],
             laguerre: v[1],
-            points: v[2],
             decades: above,
         };
         let t0 = Instant::now();
@@ -54,7 +55,7 @@ fn main() {
             Ok(h) => h,
             Err(e) => {
                 rungs.push(rung);
-                println!("{:>4} {:>2} {:>7} | host: {e:?}", v[0], v[1], v[2]);
+                println!("{:>4} {:>2} | host: {e:?}", v[0], v[1]);
                 continue;
             }
         };
@@ -62,10 +63,9 @@ fn main() {
         rung.theta = Some(host.theta);
         rung.zeta = Some(host.zeta);
         print!(
-            "{:>4} {:>2} {:>7} | {:>10.6} {:>10.6} {:>8.4} {:>8.4} {:>8.4} {:>9.2e} {:>8.3} |",
+            "{:>4} {:>2} | {:>10.6} {:>10.6} {:>8.4} {:>8.4} {:>8.4} {:>9.2e} {:>8.3} |",
             v[0],
             v[1],
-            v[2],
             host.theta,
             host.zeta,
             host.cumulants[0],
