@@ -53,6 +53,7 @@ LAYERS = {
     "figures": 9,
     "batch": 9,
     "cli": 10,
+    "python": 11,
     "main": 11,
 }
 SUBTREES = ["md", "dsmc", "observe", "theory", "figures", "cli"]

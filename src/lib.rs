@@ -30,7 +30,8 @@
 //! 7. [`provenance`]: the record of a result (holds the resolved scene);
 //! 8. [`hcs_report`]: the JSON of a theory result;
 //! 9. [`figures`], [`batch`] (independent of each other);
-//! 10. [`cli`]: one file per subcommand; then `main.rs`.
+//! 10. [`cli`]: one file per subcommand; then `main.rs`;
+//! 11. `python` (feature `python`): the Python module, over the CLI's argument types.
 //!
 //! Notation follows `derivations/conventions.md`; equations are numbered in `derivations/`.
 //!
@@ -42,7 +43,9 @@
 //! * `cli`: the command line ([`cli`] and the binary; clap); turns on `figures` and `progress`;
 //! * `figures`: the SVG figures ([`figures`]; plotters);
 //! * `progress`: progress bars on a terminal (indicatif); without it [`io::progress_bar`] is
-//!   silent.
+//!   silent;
+//! * `python` (off by default): the Python module `roughgas` (pyo3, numpy), built by
+//!   `pip install .` (pyproject.toml); turns on `cli`.
 //!
 //! ## Example
 //!
@@ -85,6 +88,8 @@ pub mod md;
 pub mod model;
 pub mod observe;
 pub mod provenance;
+#[cfg(feature = "python")]
+mod python;
 pub mod scene;
 pub mod theory;
 mod util;

@@ -403,8 +403,24 @@ fn checkpointing(args: &DsmcArgs) -> Result<dsmc::Checkpointing> {
     })
 }
 
-/// Run `roughgas dsmc`.
-pub fn run(args: &DsmcArgs) -> Result<()> {
+/// A finished (or interrupted) `roughgas dsmc` run: what the JSON, the series file and the
+/// human output are made of (also the Python module's `roughgas.dsmc`).
+pub struct DsmcRun {
+    /// The species simulated.
+    pub set: SpeciesSet,
+    /// The settings run (flags over the scene).
+    pub settings: DsmcSettings,
+    /// One report per tracer species (one for a mixture).
+    pub reports: Vec<DsmcReport>,
+    /// The theory compared with, one per report.
+    pub theories: Vec<Value>,
+    /// The provenance of the run.
+    pub provenance: Value,
+}
+
+/// Resolve the flags over the scene and run the simulation (`keep_series`: fill the report's
+/// series, as `--series` does, when there is one species). Polls [`crate::interrupt::requested`]; installs no handler.
+pub fn simulate(args: &DsmcArgs, keep_series: bool) -> Result<DsmcRun> {
     let scene = crate::scene::load(args.physics.scene.as_deref())?;
     let ck = checkpointing(args)?;
     // on resume, the checkpoint's scene is the base; flags still override it
@@ -435,10 +451,9 @@ pub fn run(args: &DsmcArgs) -> Result<()> {
         }
         crate::io::check_output_path(path, "--series")?;
     }
-    crate::interrupt::install();
     let opts = RunOptions {
         quiet: args.quiet,
-        keep_series: args.series.is_some(),
+        keep_series: keep_series && set.len() == 1,
         initial: None,
     };
     let reports = dsmc::simulate_species_sampling(&set, &settings, &opts, &ck, args.distributions)?;
@@ -446,14 +461,22 @@ pub fn run(args: &DsmcArgs) -> Result<()> {
         .back_reacting()
         .then(|| dsmc::mixture::concentration_of(settings.hosts, settings.impurities));
     let provenance = provenance_of(args, &set, &settings, mixture.map(|m| m.x1));
-    if let (Some(path), Some(report)) = (&args.series, reports.first()) {
-        write_series(path, report, &provenance)?;
-    }
     let theories: Vec<Value> = match x1_run.and_then(|x| set.mixture_at(x)) {
         Some(m) => vec![mixture_theory(&m)],
         None => set.problems.iter().map(theory_values).collect(),
     };
-    if args.json {
+    Ok(DsmcRun {
+        set,
+        settings,
+        reports,
+        theories,
+        provenance,
+    })
+}
+
+impl DsmcRun {
+    /// The document of `roughgas dsmc --json`.
+    pub fn json(&self) -> Result<Value> {
         let entry = |report: &DsmcReport, theory: &Value, provenance: Value| -> Result<Value> {
             let mut v = serde_json::to_value(report)?;
             if let Value::Object(m) = &mut v {
@@ -464,26 +487,49 @@ pub fn run(args: &DsmcArgs) -> Result<()> {
             }
             Ok(v)
         };
-        let v = if reports.len() == 1 {
-            entry(&reports[0], &theories[0], provenance)?
+        let settings = &self.settings;
+        Ok(if self.reports.len() == 1 {
+            entry(&self.reports[0], &self.theories[0], self.provenance.clone())?
         } else {
-            let tracers = reports
+            let tracers = self
+                .reports
                 .iter()
-                .zip(&theories)
-                .zip(&set.problems)
+                .zip(&self.theories)
+                .zip(&self.set.problems)
                 .map(|((r, t), p)| {
                     let prov =
-                        crate::provenance::provenance("dsmc", p, &settings, Some(settings.seed));
+                        crate::provenance::provenance("dsmc", p, settings, Some(settings.seed));
                     entry(r, t, prov)
                 })
                 .collect::<Result<Vec<_>>>()?;
-            json!({ "tracers": tracers, "provenance": provenance })
-        };
-        let out = serde_json::to_string_pretty(&v)?;
+            json!({ "tracers": tracers, "provenance": self.provenance })
+        })
+    }
+
+    /// The `--series` CSV of the first species (provenance comment, header, one row a sample).
+    pub fn series_csv(&self) -> Option<Vec<u8>> {
+        let report = self.reports.first()?;
+        let mut out = Vec::new();
+        write_series(&mut out, report, &self.provenance).ok()?;
+        Some(out)
+    }
+}
+
+/// Run `roughgas dsmc`.
+pub fn run(args: &DsmcArgs) -> Result<()> {
+    crate::interrupt::install();
+    let run = simulate(args, args.series.is_some())?;
+    if let (Some(path), Some(text)) = (&args.series, run.series_csv()) {
+        let mut f = crate::io::AtomicFile::create(path)?;
+        f.write_all(&text).map_err(|e| Error::io(path, e))?;
+        f.commit()?;
+    }
+    if args.json {
+        let out = serde_json::to_string_pretty(&run.json()?)?;
         writeln!(std::io::stdout(), "{out}").map_err(|e| Error::io("<stdout>", e))?;
     } else {
-        for ((report, theory), p) in reports.iter().zip(&theories).zip(&set.problems) {
-            print_human(p, &settings, report, theory);
+        for ((report, theory), p) in run.reports.iter().zip(&run.theories).zip(&run.set.problems) {
+            print_human(p, &run.settings, report, theory);
         }
     }
     Ok(())
@@ -516,12 +562,10 @@ fn theory_values(problem: &ImpurityProblem) -> Value {
     })
 }
 
-fn write_series(path: &std::path::Path, r: &DsmcReport, provenance: &Value) -> Result<()> {
-    let mut f = crate::io::AtomicFile::create(path)?;
-    let io = |e| Error::io(path, e);
-    write!(f, "{}", crate::provenance::csv_comment(provenance)).map_err(io)?;
+fn write_series(f: &mut impl Write, r: &DsmcReport, provenance: &Value) -> std::io::Result<()> {
+    write!(f, "{}", crate::provenance::csv_comment(provenance))?;
     crate::observe::write_series(
-        &mut f,
+        f,
         &r.series,
         &["zeta", "nu_host", "nu_impurity"],
         |k| match k.checked_sub(1).and_then(|k| r.series_rates.get(k)) {
@@ -529,8 +573,6 @@ fn write_series(path: &std::path::Path, r: &DsmcReport, provenance: &Value) -> R
             None => vec![None, None, None],
         },
     )
-    .map_err(io)?;
-    f.commit()
 }
 
 fn fmt_est(e: &crate::observe::Estimate) -> String {

@@ -28,13 +28,9 @@ pub struct HcsArgs {
     pub theory: crate::cli::theory::TheoryArgs,
 }
 
-fn run_mixture(args: &HcsArgs, m: &MixtureProblem) -> crate::Result<()> {
+fn run_mixture(m: &MixtureProblem) -> crate::Result<()> {
     use crate::io::format::{num, sig, zero_below_roundoff};
     let h = mixture_hcs(m);
-    if args.json {
-        println!("{}", serde_json::to_string_pretty(&mixture_json(m, &h))?);
-        return Ok(());
-    }
     let p = &m.base;
     println!("roughgas hcs: binary mixture of inelastic rough spheres at x1 = n1/(n1+n2) = {}, multi-temperature Maxwellian theory", num(m.x1));
     println!(
@@ -81,29 +77,43 @@ fn run_mixture(args: &HcsArgs, m: &MixtureProblem) -> crate::Result<()> {
     Ok(())
 }
 
-/// Run `roughgas hcs`.
-pub fn run(args: &HcsArgs) -> crate::Result<()> {
+/// The problem, the mixture (`None`: tracer) and the theory of `roughgas hcs`, resolved and
+/// checked.
+fn resolve(args: &HcsArgs) -> crate::Result<(ImpurityProblem, Option<MixtureProblem>, Theory)> {
     let (scene, mixture) = args.mixture.scene(&args.physics)?;
     let theory = args.theory.resolve(scene.theory)?;
-    let p = scene.problem;
-    if let Some(m) = mixture {
-        if theory != Theory::Maxwellian {
-            return Err(crate::Error::invalid(
-                if args.theory.theory.is_some() {
-                    "--theory"
-                } else {
-                    "theory.name"
-                },
-                theory.name(),
-                "maxwellian with --concentration (the Sonine theory is built for the tracer limit)",
-            ));
-        }
-        return run_mixture(args, &m);
+    if mixture.is_some() && theory != Theory::Maxwellian {
+        return Err(crate::Error::invalid(
+            if args.theory.theory.is_some() {
+                "--theory"
+            } else {
+                "theory.name"
+            },
+            theory.name(),
+            "maxwellian with --concentration (the Sonine theory is built for the tracer limit)",
+        ));
     }
+    Ok((scene.problem, mixture, theory))
+}
+
+/// The document of `roughgas hcs --json` (also the Python module's `roughgas.hcs`).
+pub fn document(args: &HcsArgs) -> crate::Result<serde_json::Value> {
+    let (p, mixture, theory) = resolve(args)?;
+    Ok(match mixture {
+        Some(m) => mixture_json(&m, &mixture_hcs(&m)),
+        None => hcs_document(&p, theory),
+    })
+}
+
+/// Run `roughgas hcs`.
+pub fn run(args: &HcsArgs) -> crate::Result<()> {
     if args.json {
-        let doc = hcs_document(&p, theory);
-        println!("{}", serde_json::to_string_pretty(&doc)?);
+        println!("{}", serde_json::to_string_pretty(&document(args)?)?);
         return Ok(());
+    }
+    let (p, mixture, theory) = resolve(args)?;
+    if let Some(m) = mixture {
+        return run_mixture(&m);
     }
     let h = impurity_hcs(&p);
     print_human(&p, &h);

@@ -8,15 +8,13 @@ use crate::md::{self, MdReport, RunOptions};
 use crate::{Error, Result};
 use std::io::Write;
 
-/// The sampled series through the one observer writer (the DSMC layout, observables.md §3),
+/// The sampled series (as `--series` writes it) through the one observer writer (the DSMC layout, observables.md §3),
 /// then MD's homogeneity diagnostics and the wall seconds at each sample.
-fn write_series(path: &std::path::Path, r: &MdReport, prov: &serde_json::Value) -> Result<()> {
-    let mut f = crate::io::AtomicFile::create(path)?;
-    let io = |e| Error::io(path, e);
-    write!(f, "{}", crate::provenance::csv_comment(prov)).map_err(io)?;
+fn write_series(f: &mut impl Write, r: &MdReport, prov: &serde_json::Value) -> std::io::Result<()> {
+    write!(f, "{}", crate::provenance::csv_comment(prov))?;
     let obs: Vec<crate::observe::Observation> = r.series.iter().map(|x| x.observation).collect();
     crate::observe::write_series(
-        &mut f,
+        f,
         &obs,
         &["flow_fraction", "density_ratio", "elapsed"],
         |k| {
@@ -28,8 +26,6 @@ fn write_series(path: &std::path::Path, r: &MdReport, prov: &serde_json::Value) 
             ]
         },
     )
-    .map_err(io)?;
-    f.commit()
 }
 
 /// The scene's `[md]` settings with its mixture keys `physics.concentration`,
@@ -60,12 +56,30 @@ fn with_scene_mixture(scene: &crate::scene::Scene) -> Result<md::MdSettings> {
     Ok(s)
 }
 
-/// Run `roughgas md`.
-pub fn run(args: &MdArgs) -> Result<()> {
-    if let Some(path) = &args.series {
-        crate::io::check_output_path(path, "--series")?;
+/// A finished (or interrupted) `roughgas md` run (also the Python module's `roughgas.md`).
+pub struct MdRun {
+    /// The problem simulated (flags over the scene).
+    pub problem: crate::ImpurityProblem,
+    /// The settings run.
+    pub settings: md::MdSettings,
+    /// The report (its `failure`, if any, is the run's error).
+    pub report: MdReport,
+    /// The document of `--json`, with the series (the CLI removes `series` before printing).
+    pub json: serde_json::Value,
+}
+
+impl MdRun {
+    /// The `--series` CSV (provenance comment, header, one row a sample).
+    pub fn series_csv(&self) -> Result<Vec<u8>> {
+        let mut out = Vec::new();
+        write_series(&mut out, &self.report, &self.json["provenance"])
+            .map_err(|e| Error::io("<series>", e))?;
+        Ok(out)
     }
-    crate::interrupt::install();
+}
+
+/// The problem and the settings of `args` over the scene (or over the checkpoint resumed).
+fn resolve(args: &MdArgs) -> Result<(crate::ImpurityProblem, md::MdSettings)> {
     let scene = crate::scene::load(args.physics.scene.as_deref())?;
     // on resume, the checkpoint's scene is the base; flags still override it
     let (base_problem, base_md) = match &args.resume {
@@ -77,9 +91,23 @@ pub fn run(args: &MdArgs) -> Result<()> {
     };
     let problem = args.physics.resolve_over(&base_problem)?;
     let settings = args.settings_over(&base_md)?;
-    if let Some(low) = args.zero_density {
-        return super::md_zero::run(args, &problem, &settings, low);
-    }
+    Ok((problem, settings))
+}
+
+/// Resolve and run one MD simulation (not `--zero-density`, which is a pair of runs).
+/// `keep_series`: keep the sampled series, as `--series` does. Polls
+/// [`crate::interrupt::requested`]; installs no handler.
+pub fn simulate(args: &MdArgs, keep_series: bool) -> Result<MdRun> {
+    let (problem, settings) = resolve(args)?;
+    simulate_resolved(args, problem, settings, keep_series)
+}
+
+fn simulate_resolved(
+    args: &MdArgs,
+    problem: crate::ImpurityProblem,
+    settings: md::MdSettings,
+    keep_series: bool,
+) -> Result<MdRun> {
     let checkpoint = match (&args.checkpoint, args.every) {
         (Some(p), every) => {
             let every = every.unwrap_or(600.0);
@@ -97,29 +125,51 @@ pub fn run(args: &MdArgs) -> Result<()> {
     };
     let opts = RunOptions {
         quiet: args.quiet || args.json,
-        keep_series: args.series.is_some(),
+        keep_series,
         checkpoint,
         resume: args.resume.clone(),
         progress: None,
     };
     let report = md::simulate_sampling(&problem, &settings, &opts, args.distributions)?;
     let json = report_json(&report, &problem, &settings);
+    Ok(MdRun {
+        problem,
+        settings,
+        report,
+        json,
+    })
+}
+
+/// Run `roughgas md`.
+pub fn run(args: &MdArgs) -> Result<()> {
     if let Some(path) = &args.series {
-        write_series(path, &report, &json["provenance"])?;
+        crate::io::check_output_path(path, "--series")?;
+    }
+    crate::interrupt::install();
+    let (problem, settings) = resolve(args)?;
+    if let Some(low) = args.zero_density {
+        return super::md_zero::run(args, &problem, &settings, low);
+    }
+    let run = simulate_resolved(args, problem, settings, args.series.is_some())?;
+    if let Some(path) = &args.series {
+        let mut f = crate::io::AtomicFile::create(path)?;
+        f.write_all(&run.series_csv()?)
+            .map_err(|e| Error::io(path, e))?;
+        f.commit()?;
     }
     if args.json {
-        let mut v = json;
+        let mut v = run.json;
         if let Some(o) = v.as_object_mut() {
             o.remove("series");
         }
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
-        print_human(&problem, &settings, &report);
+        print_human(&run.problem, &run.settings, &run.report);
     }
-    if report.interrupted {
+    if run.report.interrupted {
         eprintln!("roughgas: interrupted: results so far (\"interrupted\": true)");
     }
-    match &report.failure {
+    match &run.report.failure {
         Some(f) => Err(Error::Simulation(f.clone())),
         None => Ok(()),
     }

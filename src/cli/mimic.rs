@@ -115,8 +115,8 @@ pub fn mimic_json(
     })
 }
 
-/// Run `roughgas mimic`.
-pub fn run(args: &MimicArgs) -> Result<()> {
+/// The problem (the scene with the flags) and the mixture (`None`: tracer), checked.
+fn resolve(args: &MimicArgs) -> Result<(ImpurityProblem, Option<MixtureProblem>)> {
     if args.physics.mass_ratio.is_some() {
         return Err(Error::invalid(
             "--mass-ratio",
@@ -125,7 +125,32 @@ pub fn run(args: &MimicArgs) -> Result<()> {
         ));
     }
     let (scene, mixture) = args.mixture.scene(&args.physics)?;
-    let base = scene.problem;
+    Ok((scene.problem, mixture))
+}
+
+/// The document of `roughgas mimic --json` at one size ratio (also the Python module's
+/// `roughgas.mimic`).
+pub fn document(args: &MimicArgs) -> Result<Value> {
+    let (base, mixture) = resolve(args)?;
+    let (sols, check) = mimic_checked(&base, setting(mixture.as_ref()));
+    Ok(mimic_json(&base, mixture.as_ref(), &sols, &check))
+}
+
+/// The CSV of a curve (`--from`, `--to`, `--points`, `--log`): provenance comment, header, one
+/// row a size ratio (also the Python module's `roughgas.mimic(start=..., stop=...)`).
+pub fn curve_csv(args: &MimicArgs) -> Result<String> {
+    let (base, mixture) = resolve(args)?;
+    match (args.from, args.to) {
+        (Some(from), Some(to)) => Ok(curve_text(args, &base, mixture.as_ref(), from, to)?.0),
+        _ => Err(Error::InvalidInput(
+            "--from and --to are required for a curve over sigma1/sigma2".into(),
+        )),
+    }
+}
+
+/// Run `roughgas mimic`.
+pub fn run(args: &MimicArgs) -> Result<()> {
+    let (base, mixture) = resolve(args)?;
     let s = setting(mixture.as_ref());
     match (args.from, args.to) {
         (None, None) => {
@@ -184,6 +209,38 @@ fn curve(
     from: f64,
     to: f64,
 ) -> Result<()> {
+    let (text, disagreements) = curve_text(args, base, mixture, from, to)?;
+    if disagreements > 0 {
+        eprintln!(
+            "mimic: WARNING: at {disagreements} of {} size ratios the HCS route and the closed condition (mixture.md eq. 4.3-4.4) DISAGREE (column cross_check)",
+            args.points
+        );
+    }
+    match &args.out {
+        Some(path) => {
+            let mut f = AtomicFile::create(path)?;
+            f.write_all(text.as_bytes())
+                .map_err(|e| Error::io(path, e))?;
+            f.commit()
+        }
+        None => {
+            let mut o = std::io::stdout().lock();
+            match o.write_all(text.as_bytes()) {
+                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+                r => r.map_err(|e| Error::io("stdout", e)),
+            }
+        }
+    }
+}
+
+/// The curve's CSV text and the number of size ratios whose cross-check disagrees.
+fn curve_text(
+    args: &MimicArgs,
+    base: &ImpurityProblem,
+    mixture: Option<&MixtureProblem>,
+    from: f64,
+    to: f64,
+) -> Result<(String, usize)> {
     let s = setting(mixture);
     for (name, v) in [("--from", from), ("--to", to)] {
         if !(v.is_finite() && v > 0.0) {
@@ -258,27 +315,7 @@ fn curve(
         });
         text.push('\n');
     }
-    if disagreements > 0 {
-        eprintln!(
-            "mimic: WARNING: at {disagreements} of {} size ratios the HCS route and the closed condition (mixture.md eq. 4.3-4.4) DISAGREE (column cross_check)",
-            args.points
-        );
-    }
-    match &args.out {
-        Some(path) => {
-            let mut f = AtomicFile::create(path)?;
-            f.write_all(text.as_bytes())
-                .map_err(|e| Error::io(path, e))?;
-            f.commit()
-        }
-        None => {
-            let mut o = std::io::stdout().lock();
-            match o.write_all(text.as_bytes()) {
-                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-                r => r.map_err(|e| Error::io("stdout", e)),
-            }
-        }
-    }
+    Ok((text, disagreements))
 }
 
 /// Shortest round-trip decimal of `x` (for the reproduce line).

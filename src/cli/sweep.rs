@@ -173,40 +173,61 @@ pub fn csv_row_sonine_cached(
 }
 
 fn sonine_fields(out: &mut String, p: &ImpurityProblem, s: &crate::theory::sonine::SonineHcs) {
+    push_cells(out, &sonine_cells(p, s));
+}
+
+/// One field of a sweep row after the varied value: a number (`None`: empty, NaN in Python)
+/// or a word (the status columns).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Cell {
+    /// A number, or nothing.
+    Num(Option<f64>),
+    /// A word.
+    Text(&'static str),
+}
+
+/// The fields of one row after the varied value (at most 17: the Sonine columns).
+pub type Cells = arrayvec::ArrayVec<Cell, 17>;
+
+/// Append `cells` to a CSV row, each after a comma (numbers as the shortest round-trip text).
+pub fn push_cells(out: &mut String, cells: &[Cell]) {
+    let mut buf = ryu::Buffer::new();
+    for c in cells {
+        out.push(',');
+        match *c {
+            Cell::Num(Some(v)) => out.push_str(buf.format(v)),
+            Cell::Num(None) => {}
+            Cell::Text(t) => out.push_str(t),
+        }
+    }
+}
+
+/// The Sonine fields (see [`csv_row_sonine`]).
+pub fn sonine_cells(p: &ImpurityProblem, s: &crate::theory::sonine::SonineHcs) -> Cells {
     use crate::cli::theory::{host_status, impurity_status};
     use crate::theory::sonine::SonineImpurityState;
-    let mut buf = ryu::Buffer::new();
-    let mut field = |out: &mut String, v: Option<f64>| {
-        out.push(',');
-        if let Some(v) = v {
-            out.push_str(buf.format(v));
-        }
-    };
     let h = s.host.hcs();
     let imp = match &s.impurity {
         SonineImpurityState::Hcs(i) => Some(i),
         _ => None,
     };
-    field(out, Some(p.mass_ratio()));
-    field(out, Some(p.size_ratio()));
-    field(out, h.map(|h| h.theta));
-    field(out, h.map(|h| h.zeta));
-    field(out, imp.map(|i| i.tau_tr));
-    field(out, imp.map(|i| i.tau_rot));
-    out.push(',');
-    out.push_str(impurity_status(&s.impurity));
+    let mut c = Cells::new();
+    c.push(Cell::Num(Some(p.mass_ratio())));
+    c.push(Cell::Num(Some(p.size_ratio())));
+    c.push(Cell::Num(h.map(|h| h.theta)));
+    c.push(Cell::Num(h.map(|h| h.zeta)));
+    c.push(Cell::Num(imp.map(|i| i.tau_tr)));
+    c.push(Cell::Num(imp.map(|i| i.tau_rot)));
+    c.push(Cell::Text(impurity_status(&s.impurity)));
     for k in 0..4 {
-        field(out, h.map(|h| h.cumulants.to_array()[k]));
+        c.push(Cell::Num(h.map(|h| h.cumulants.to_array()[k])));
     }
     for k in 0..4 {
-        field(out, imp.map(|i| i.cumulants.to_array()[k]));
+        c.push(Cell::Num(imp.map(|i| i.cumulants.to_array()[k])));
     }
-    out.push(',');
-    out.push_str(host_status(&s.host));
-    out.push(',');
-    if let Some(i) = imp {
-        out.push_str(i.trust.as_str());
-    }
+    c.push(Cell::Text(host_status(&s.host)));
+    c.push(Cell::Text(imp.map_or("", |i| i.trust.as_str())));
+    c
 }
 
 /// A physical flag the user gave that `--vary param` would silently override.
@@ -352,7 +373,8 @@ pub fn sweep_values(from: f64, to: f64, points: u64, log: bool) -> Result<impl F
     })
 }
 
-fn varied_column(vary: SweepParam) -> String {
+/// The name of the varied column (`alpha`, `varied_size_ratio`, ...).
+pub fn varied_column(vary: SweepParam) -> String {
     let name = flag_name(vary).replace('-', "_");
     if matches!(
         vary,
@@ -366,23 +388,22 @@ fn varied_column(vary: SweepParam) -> String {
 
 /// The CSV fields after the varied value (without newline); empty where a value does not exist.
 pub fn csv_row(out: &mut String, p: &ImpurityProblem) {
+    push_cells(out, &cells(p));
+}
+
+/// The fields of [`csv_row`]: mass_ratio, size_ratio, theta, zeta, tau_tr, tau_rot, status.
+pub fn cells(p: &ImpurityProblem) -> Cells {
     let host = host_hcs(p);
     let h = impurity_hcs_with_host(p, host);
-    let mut buf = ryu::Buffer::new();
-    let mut field = |v: Option<f64>| {
-        out.push(',');
-        if let Some(v) = v {
-            out.push_str(buf.format(v));
-        }
-    };
-    field(Some(p.mass_ratio()));
-    field(Some(p.size_ratio()));
-    field(host.theta());
-    field(Some(crate::hcs_report::shown_zeta(host.zeta())));
-    field(h.tau_tr());
-    field(h.tau_rot());
-    out.push(',');
-    out.push_str(row_status(&h));
+    let mut c = Cells::new();
+    c.push(Cell::Num(Some(p.mass_ratio())));
+    c.push(Cell::Num(Some(p.size_ratio())));
+    c.push(Cell::Num(host.theta()));
+    c.push(Cell::Num(Some(crate::hcs_report::shown_zeta(host.zeta()))));
+    c.push(Cell::Num(h.tau_tr()));
+    c.push(Cell::Num(h.tau_rot()));
+    c.push(Cell::Text(row_status(&h)));
+    c
 }
 
 /// The `status` column: `hcs`; `rotation_decoupled` when beta12 = -1 leaves the impurity's
@@ -404,41 +425,209 @@ pub fn mixture_csv_row(
     pair11: Option<crate::model::PairCoefficients>,
     x1: f64,
 ) {
-    let mut buf = ryu::Buffer::new();
+    push_cells(out, &mixture_cells(p, pair11, x1));
+}
+
+/// The fields of [`mixture_csv_row`] (an invalid mixture: empty numbers, status `invalid`).
+pub fn mixture_cells(
+    p: &ImpurityProblem,
+    pair11: Option<crate::model::PairCoefficients>,
+    x1: f64,
+) -> Cells {
     let Ok(m) = crate::model::MixtureProblem::new(*p, pair11, x1) else {
-        out.push_str(",,,,,,,invalid,,");
-        return;
+        return invalid_cells(Mode::Mixture);
     };
     let h = crate::theory::mixture::mixture_hcs(&m);
     let b = h.physical_branch();
-    let mut field = |out: &mut String, v: Option<f64>| {
-        out.push(',');
-        if let Some(v) = v {
-            out.push_str(buf.format(v));
+    let mut c = Cells::new();
+    c.push(Cell::Num(Some(p.mass_ratio())));
+    c.push(Cell::Num(Some(p.size_ratio())));
+    c.push(Cell::Num(b.map(|b| b.theta)));
+    c.push(Cell::Num(b.map(|b| {
+        crate::io::format::zero_below_roundoff(b.zeta, crate::hcs_report::mixture_zeta_scale(&m))
+    })));
+    c.push(Cell::Num(b.map(|b| b.tau_tr)));
+    c.push(Cell::Num(b.map(|b| b.tau_rot)));
+    c.push(Cell::Text(h.status()));
+    c.push(Cell::Num(b.map(|b| b.theta1)));
+    c.push(Cell::Num(Some(x1)));
+    c
+}
+
+/// Which theory a sweep's rows come from (and so its columns).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// The Maxwellian theory of the tracer.
+    Tracer,
+    /// The binary mixture's Maxwellian theory.
+    Mixture,
+    /// The Sonine theory of the tracer.
+    Sonine,
+}
+
+/// The columns after the varied one, and whether each holds words (else numbers).
+pub fn columns(mode: Mode) -> Vec<(&'static str, bool)> {
+    let mut c: Vec<(&str, bool)> = [
+        "mass_ratio",
+        "size_ratio",
+        "theta",
+        "zeta",
+        "tau_tr",
+        "tau_rot",
+    ]
+    .map(|n| (n, false))
+    .to_vec();
+    c.push(("status", true));
+    match mode {
+        Mode::Tracer => {}
+        Mode::Mixture => c.extend([("theta1", false), ("concentration", false)]),
+        Mode::Sonine => {
+            for n in [
+                "host_a20", "host_a02", "host_a11", "host_b", "a20", "a02", "a11", "b",
+            ] {
+                c.push((n, false));
+            }
+            c.extend([("host_status", true), ("trust", true)]);
         }
-    };
-    field(out, Some(p.mass_ratio()));
-    field(out, Some(p.size_ratio()));
-    field(out, b.map(|b| b.theta));
-    field(
-        out,
-        b.map(|b| {
-            crate::io::format::zero_below_roundoff(
-                b.zeta,
-                crate::hcs_report::mixture_zeta_scale(&m),
+    }
+    c
+}
+
+/// The fields of a point outside the parameters' ranges: status `invalid`, the rest empty.
+pub fn invalid_cells(mode: Mode) -> Cells {
+    columns(mode)
+        .iter()
+        .map(|&(name, text)| match (name, text) {
+            ("status", _) => Cell::Text("invalid"),
+            (_, true) => Cell::Text(""),
+            _ => Cell::Num(None),
+        })
+        .collect()
+}
+
+/// A sweep resolved for evaluation: the values of the varied parameter and the rows' theory
+/// (shared by the CSV of `roughgas sweep` and the Python module's `roughgas.sweep`).
+pub struct Plan {
+    values: Box<dyn Fn(u64) -> f64 + Send + Sync>,
+    base: ImpurityProblem,
+    vary: SweepParam,
+    mass_law: Option<MassLaw>,
+    mixture_x1: Option<f64>,
+    pair11: Option<crate::model::PairCoefficients>,
+    cache: Option<crate::theory::sonine::SweepCache>,
+    /// The theory of the rows (and so the columns).
+    pub mode: Mode,
+    /// Number of points.
+    pub points: u64,
+}
+
+impl Plan {
+    /// The plan of `args` (resolved, see [`prepare`]) over `scene`'s problem.
+    pub fn new(args: &SweepArgs, scene: &ImpurityProblem) -> Result<Plan> {
+        let values = sweep_values(args.from, args.to, args.points, args.log)?;
+        let base = problem_at(scene, &args.physics, args.vary, args.from, args.mass_law)?;
+        let sonine = is_sonine(args);
+        let level: crate::theory::sonine::Level = sonine_level(args).into();
+        let pair11 = args.mixture.pair11(&base)?;
+        let mixture_x1 = match args.vary {
+            SweepParam::Concentration => None,
+            _ => args.mixture.concentration,
+        };
+        let mixture = args.vary == SweepParam::Concentration || mixture_x1.is_some();
+        // sonine.md §9: the host and the pair's table derived once when the varied parameter
+        // leaves them unchanged, the pair's table symbolic in the mass ratio when the mass changes
+        let cache = sonine.then(|| {
+            crate::theory::sonine::SweepCache::new(
+                &base,
+                level,
+                host_fixed(args.vary),
+                pair12_fixed(args.vary, args.mass_law.is_some()),
+                args.mass_law.is_some() || args.vary == SweepParam::MassRatio,
             )
-        }),
-    );
-    field(out, b.map(|b| b.tau_tr));
-    field(out, b.map(|b| b.tau_rot));
-    out.push(',');
-    out.push_str(h.status());
-    field(out, b.map(|b| b.theta1));
-    field(out, Some(x1));
+        });
+        Ok(Plan {
+            values: Box::new(values),
+            base,
+            vary: args.vary,
+            mass_law: args.mass_law,
+            mixture_x1,
+            pair11,
+            cache,
+            mode: if sonine {
+                Mode::Sonine
+            } else if mixture {
+                Mode::Mixture
+            } else {
+                Mode::Tracer
+            },
+            points: args.points,
+        })
+    }
+
+    /// The first point's problem (the scene with every fixed flag).
+    pub fn base(&self) -> &ImpurityProblem {
+        &self.base
+    }
+
+    /// Point `k`: the varied value, and its fields (`Err(())`: outside the ranges, `invalid`).
+    pub fn point(&self, k: u64) -> (f64, std::result::Result<Cells, ()>) {
+        let v = (self.values)(k);
+        let cells = match vary(&self.base, self.vary, v, self.mass_law) {
+            Ok(p) => Ok(if let Some(cache) = &self.cache {
+                sonine_cells(&p, &cache.point(&p))
+            } else if self.mode == Mode::Mixture {
+                let x1 = match self.vary {
+                    SweepParam::Concentration => v,
+                    _ => self.mixture_x1.unwrap_or(v),
+                };
+                mixture_cells(&p, self.pair11, x1)
+            } else {
+                cells(&p)
+            }),
+            Err(_) => Err(()),
+        };
+        (v, cells)
+    }
+
+    /// Append point `k`'s CSV row (with its newline) to `s`.
+    pub fn csv_row(&self, s: &mut String, k: u64) {
+        match self.point(k) {
+            (v, Ok(c)) => {
+                s.push_str(ryu::Buffer::new().format(v));
+                push_cells(s, &c);
+            }
+            (v, Err(())) => {
+                let _ = write!(s, "{v}");
+                push_cells(s, &invalid_cells(self.mode));
+            }
+        }
+        s.push('\n');
+    }
 }
 
 /// Run `roughgas sweep`.
 pub fn run(args: &SweepArgs) -> Result<()> {
+    let (eff, scene) = prepare(args)?;
+    crate::interrupt::install();
+    match &eff.out {
+        Some(path) => {
+            let mut f = AtomicFile::create(path)?;
+            write_sweep(&eff, &scene.problem, &mut f).map_err(|e| Error::io(path, e))?;
+            f.commit()
+        }
+        None => {
+            let mut w = std::io::BufWriter::with_capacity(1 << 20, std::io::stdout().lock());
+            match write_sweep(&eff, &scene.problem, &mut w).and_then(|_| w.flush()) {
+                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+                r => r.map_err(|e| Error::io("stdout", e)),
+            }
+        }
+    }
+}
+
+/// The sweep's arguments with the scene's mixture keys and `[theory]` folded in, and the
+/// scene, every flag validated (nothing is written yet): the input of [`Plan::new`].
+pub fn prepare(args: &SweepArgs) -> Result<(SweepArgs, crate::scene::Scene)> {
     // the scene is loaded once (`--scene -` reads standard input, which can be read only once);
     // its mixture keys and `[theory]` become the flags they stand for (flags win)
     let scene = crate::scene::load(args.physics.scene.as_deref())?;
@@ -457,7 +646,8 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             sonine_level: Some(l.into()),
         },
     };
-    run_resolved(&eff, scene)
+    check(&eff, &scene)?;
+    Ok((eff, scene))
 }
 
 fn sonine_level(args: &SweepArgs) -> crate::cli::theory::LevelArg {
@@ -468,7 +658,7 @@ fn is_sonine(args: &SweepArgs) -> bool {
     args.theory.theory == Some(crate::cli::theory::TheoryKind::Sonine)
 }
 
-fn run_resolved(args: &SweepArgs, scene: crate::scene::Scene) -> Result<()> {
+fn check(args: &SweepArgs, scene: &crate::scene::Scene) -> Result<()> {
     if args.vary == SweepParam::Concentration {
         if args.mixture.concentration.is_some() {
             return Err(Error::invalid(
@@ -550,21 +740,7 @@ fn run_resolved(args: &SweepArgs, scene: crate::scene::Scene) -> Result<()> {
             },
         )?;
     }
-    crate::interrupt::install();
-    match &args.out {
-        Some(path) => {
-            let mut f = AtomicFile::create(path)?;
-            write_sweep(args, &scene.problem, &mut f).map_err(|e| Error::io(path, e))?;
-            f.commit()
-        }
-        None => {
-            let mut w = std::io::BufWriter::with_capacity(1 << 20, std::io::stdout().lock());
-            match write_sweep(args, &scene.problem, &mut w).and_then(|_| w.flush()) {
-                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-                r => r.map_err(|e| Error::io("stdout", e)),
-            }
-        }
-    }
+    Ok(())
 }
 
 /// The arguments that, after `--scene -` with the first point's scene, reproduce the sweep.
@@ -616,18 +792,11 @@ fn write_sweep(
     scene: &ImpurityProblem,
     sink: &mut impl Write,
 ) -> std::io::Result<()> {
-    let values =
-        sweep_values(args.from, args.to, args.points, args.log).map_err(std::io::Error::other)?;
-    let base = problem_at(scene, &args.physics, args.vary, args.from, args.mass_law)
-        .map_err(std::io::Error::other)?;
-    let sonine = is_sonine(args);
+    let plan = Plan::new(args, scene).map_err(std::io::Error::other)?;
+    let base = *plan.base();
+    let sonine = plan.mode == Mode::Sonine;
     let level: crate::theory::sonine::Level = sonine_level(args).into();
-    let mixture_x1 = |v: f64| match args.vary {
-        SweepParam::Concentration => Some(v),
-        _ => args.mixture.concentration,
-    };
-    let pair11 = args.mixture.pair11(&base).map_err(std::io::Error::other)?;
-    let mixture = mixture_x1(args.from).is_some();
+    let mixture = plan.mode == Mode::Mixture;
     let header = format!(
         "{},mass_ratio,size_ratio,theta,zeta,tau_tr,tau_rot,status{}\n",
         varied_column(args.vary),
@@ -639,17 +808,6 @@ fn write_sweep(
             ""
         }
     );
-    // sonine.md §9: the host and the pair's table derived once when the varied parameter leaves
-    // them unchanged, the pair's table symbolic in the mass ratio when the mass changes
-    let cache = sonine.then(|| {
-        crate::theory::sonine::SweepCache::new(
-            &base,
-            level,
-            host_fixed(args.vary),
-            pair12_fixed(args.vary, args.mass_law.is_some()),
-            args.mass_law.is_some() || args.vary == SweepParam::MassRatio,
-        )
-    });
     let mut settings = serde_json::json!({"vary": flag_name(args.vary), "from": args.from, "to": args.to, "points": args.points,
         "log": args.log, "mass_law": args.mass_law.map(|_| "equal-density")});
     if sonine {
@@ -686,28 +844,7 @@ fn write_sweep(
                 let hi = (lo + SUB).min(end);
                 let mut s = String::with_capacity((hi - lo) as usize * 192);
                 for k in lo..hi {
-                    let v = values(k);
-                    match vary(&base, args.vary, v, args.mass_law) {
-                        Ok(p) => {
-                            s.push_str(ryu::Buffer::new().format(v));
-                            if let Some(cache) = &cache {
-                                csv_row_sonine_cached(&mut s, &p, cache);
-                            } else if let Some(x1) = mixture_x1(v) {
-                                mixture_csv_row(&mut s, &p, pair11, x1);
-                            } else {
-                                csv_row(&mut s, &p);
-                            }
-                        }
-                        Err(_) => {
-                            let _ = write!(s, "{v},,,,,,,invalid");
-                            if sonine {
-                                s.push_str(",,,,,,,,,,");
-                            } else if mixture {
-                                s.push_str(",,");
-                            }
-                        }
-                    }
-                    s.push('\n');
+                    plan.csv_row(&mut s, k);
                 }
                 s
             })

@@ -1,0 +1,45 @@
+//! `roughgas.hcs(...)`: the document of `roughgas hcs --json` as dicts and lists.
+
+use crate::cli::hcs::{document, HcsArgs};
+use crate::python::conversions::{argv, parse, to_python};
+use crate::python::errors::to_py;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// hcs(*, alpha=None, beta=None, kappa=None, alpha22=None, beta22=None, alpha12=None,
+///     beta12=None, kappa1=None, kappa2=None, mass_ratio=None, size_ratio=None,
+///     dimension=None, concentration=None, alpha11=None, beta11=None, theory=None,
+///     sonine_level=None, scene=None) -> dict
+///
+/// The homogeneous cooling state of the theory: the host's theta = T2rot/T2tr and cooling
+/// rate zeta, the impurity's tau_tr = T1tr/T2tr and tau_rot = T1rot/T2rot, and every root
+/// of the HCS quartic, classified (stable, unstable, ...) with the physical one marked.
+///
+/// The same dict as `roughgas hcs --json` with the same flags (JSON numbers are the same
+/// floats, null is None). Keywords are the CLI's flags with `_` for `-`, same defaults:
+/// the default scene is alpha = 0.9, beta = -0.5, kappa = 2/5, m1/m2 = sigma1/sigma2 = 1.
+///   alpha, beta, kappa       both pairs' (both species') value (shorthands)
+///   alpha22, beta22          host-host normal [0, 1] and tangential [-1, 1] restitution
+///   alpha12, beta12          impurity-host restitution
+///   kappa1, kappa2           reduced moments of inertia, in (0, 2/3]
+///   mass_ratio, size_ratio   m1/m2 > 0, sigma1/sigma2 > 0
+///   dimension                3 (spheres, default) or 2 (disks) where supported
+///   concentration            x1 = n1/(n1+n2) in (0, 1): the binary mixture (alpha11,
+///                            beta11 default to the 12 values); absent: the tracer limit
+///   theory                   "maxwellian" (default) or "sonine"; sonine_level "linear" or
+///                            "quadratic" (default)
+///   scene                    a scene file (TOML) or a dict from load_scene(); keywords win
+///
+/// Raises ValueError naming the keyword and its allowed range, as the CLI does.
+#[pyfunction]
+#[pyo3(signature = (**kwargs))]
+pub fn hcs(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<PyAny>> {
+    let scene = crate::python::scene::SceneArg::take(kwargs)?;
+    let args: HcsArgs = parse(
+        "hcs",
+        argv("hcs", kwargs, &[], &["json"], &scene.flags())?,
+        &[],
+    )?;
+    let doc = document(&args).map_err(|e| to_py(e, &[]))?;
+    Ok(to_python(py, &doc)?.unbind())
+}

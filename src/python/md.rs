@@ -1,0 +1,61 @@
+//! `roughgas.md(...)`: `roughgas md --json` as a dict, with the sampled series (the
+//! `--series` CSV's columns) as numpy arrays under "series".
+
+use crate::cli::md::{simulate, MdArgs};
+use crate::python::conversions::{argv, csv_columns, parse, to_python};
+use crate::python::errors::to_py;
+use crate::python::interrupt::{watched, with_partial};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// md(*, hosts=None, impurities=None, packing=None, collisions_per_particle=None, seed=None,
+///    replicas=None, impurity_mode=None, no_impurity_collisions=False,
+///    until_stationary=False, target_stderr=None, initial=None, distributions=False,
+///    quiet=False, checkpoint=None, every=None, resume=None, concentration=None,
+///    alpha11=None, beta11=None, scene=None, **physics) -> dict
+///
+/// Event-driven molecular dynamics of rough inelastic spheres in a periodic box
+/// (derivations/md.md): the dict of `roughgas md --json` with the same flags (estimates with
+/// error bars, verdicts, cumulants, homogeneity, "theory"), plus "series": the sampled time
+/// series as float64 arrays, the columns of the CLI's --series CSV (NaN for an empty field).
+/// Keywords are the CLI's flags with `_` for `-`, same defaults (hosts=4000, impurities=40,
+/// packing=0.02, collisions_per_particle=200); physics as in hcs(). `zero_density` (a pair
+/// of runs) is the CLI's only.
+///
+/// The run releases the GIL. Ctrl-C stops it at its next safe point as the CLI's SIGINT
+/// does: KeyboardInterrupt is raised with `.partial`, the dict of the result so far
+/// ("interrupted": True). A run that fails (the CLI prints its report, then exits 1) raises
+/// RuntimeError with the report as `.report`. Bad input raises ValueError naming the keyword.
+#[pyfunction]
+#[pyo3(signature = (**kwargs))]
+pub fn md(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<PyAny>> {
+    let scene = crate::python::scene::SceneArg::take(kwargs)?;
+    let args: MdArgs = parse(
+        "md",
+        argv("md", kwargs, &[], &["json", "series"], &scene.flags())?,
+        &[],
+    )?;
+    if args.zero_density.is_some() {
+        return Err(PyValueError::new_err(
+            "zero_density: not available from Python (a pair of runs: use the CLI's md --zero-density, or run md() at two packings)",
+        ));
+    }
+    let (result, signal) = watched(py, || simulate(&args, true));
+    let run = match (result, signal.is_some()) {
+        (Err(_), true) => return Err(signal.unwrap_or_else(|| PyRuntimeError::new_err(""))),
+        (r, _) => r.map_err(|e| to_py(e, &[]))?,
+    };
+    let out = to_python(py, &run.json)?;
+    let text = run.series_csv().map_err(|e| to_py(e, &[]))?;
+    out.set_item("series", csv_columns(py, &String::from_utf8_lossy(&text))?)?;
+    if let Some(sig) = signal {
+        return Err(with_partial(py, sig, out));
+    }
+    if let Some(f) = &run.report.failure {
+        let e = to_py(crate::Error::Simulation(f.clone()), &[]);
+        let _ = e.value(py).setattr("report", out);
+        return Err(e);
+    }
+    Ok(out.unbind())
+}

@@ -1,0 +1,39 @@
+//! `roughgas.mimic(...)`: `roughgas mimic --json` as a dict, or a curve's CSV columns as
+//! numpy arrays.
+
+use crate::cli::mimic::{curve_csv, document, MimicArgs};
+use crate::python::conversions::{argv, csv_columns, parse, to_python};
+use crate::python::errors::to_py;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// Keyword -> flag renames of mimic (`from` is a Python keyword).
+const RENAMES: &[(&str, &str)] = &[("start", "from"), ("stop", "to")];
+
+/// mimic(*, start=None, stop=None, points=21, log=False, concentration=None, alpha11=None,
+///       beta11=None, scene=None, **physics) -> dict
+///
+/// Mimicry (derivations/mixture.md §4): the mass ratio m1/m2 at which species 1 has the
+/// host's temperatures, tracer or mixture (concentration=x1). Without start/stop: at the
+/// size ratio of the physics keywords, the dict of `roughgas mimic --json` (status,
+/// mass_ratio, tau_tr, tau_rot, condition, cross_check, solutions, ...). With start and
+/// stop (sigma1/sigma2 > 0) and points (>= 2): the curve, a dict of numpy arrays, one per
+/// column of the CLI's CSV (float64, NaN for an empty field; the words "condition" and
+/// "cross_check" as str arrays). mass_ratio is what is solved for: not accepted.
+#[pyfunction]
+#[pyo3(signature = (**kwargs))]
+pub fn mimic(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<PyAny>> {
+    let scene = crate::python::scene::SceneArg::take(kwargs)?;
+    let args: MimicArgs = parse(
+        "mimic",
+        argv("mimic", kwargs, RENAMES, &["json", "out"], &scene.flags())?,
+        RENAMES,
+    )?;
+    let err = |e| to_py(e, RENAMES);
+    if args.from.is_none() && args.to.is_none() {
+        let doc = document(&args).map_err(err)?;
+        return Ok(to_python(py, &doc)?.unbind());
+    }
+    let text = py.detach(|| curve_csv(&args)).map_err(err)?;
+    Ok(csv_columns(py, &text)?.into_any().unbind())
+}

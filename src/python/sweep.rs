@@ -1,0 +1,183 @@
+//! `roughgas.sweep(...)`: the columns of `roughgas sweep` as numpy arrays, computed in
+//! parallel straight into the arrays (no text in between), from the same rows as the CSV
+//! ([`crate::cli::sweep::Plan`]).
+
+use crate::cli::sweep::{columns, invalid_cells, prepare, varied_column, Cell, Plan, SweepArgs};
+use crate::python::conversions::{argv, parse};
+use crate::python::errors::to_py;
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rayon::prelude::*;
+
+/// Keyword -> flag renames of sweep (`from` is a Python keyword).
+pub const RENAMES: &[(&str, &str)] = &[("start", "from"), ("stop", "to")];
+
+/// Points computed between two looks for Ctrl-C (as the CLI's chunk).
+const CHUNK: usize = 1 << 15;
+/// Points of one parallel task.
+const SUB: usize = 1024;
+
+/// The columns being filled: numbers (the varied value first) and words.
+struct Columns {
+    nums: Vec<Vec<f64>>,
+    words: Vec<Vec<&'static str>>,
+}
+
+/// Fill rows `lo..hi` of `cols` from `plan`, in parallel tasks of [`SUB`] rows.
+fn fill(plan: &Plan, cols: &mut Columns, lo: usize, hi: usize) {
+    let nblocks = (hi - lo).div_ceil(SUB);
+    let mut blocks: Vec<(Vec<&mut [f64]>, Vec<&mut [&'static str]>)> =
+        (0..nblocks).map(|_| (Vec::new(), Vec::new())).collect();
+    for col in cols.nums.iter_mut() {
+        for (b, ch) in col[lo..hi].chunks_mut(SUB).enumerate() {
+            blocks[b].0.push(ch);
+        }
+    }
+    for col in cols.words.iter_mut() {
+        for (b, ch) in col[lo..hi].chunks_mut(SUB).enumerate() {
+            blocks[b].1.push(ch);
+        }
+    }
+    let invalid = invalid_cells(plan.mode);
+    blocks
+        .into_par_iter()
+        .enumerate()
+        .for_each(|(b, (mut nums, mut words))| {
+            let len = nums[0].len();
+            for i in 0..len {
+                let k = (lo + b * SUB + i) as u64;
+                let (v, cells) = plan.point(k);
+                nums[0][i] = v;
+                let cells = cells.as_ref().unwrap_or(&invalid);
+                let (mut n, mut w) = (1, 0);
+                for c in cells.iter() {
+                    match *c {
+                        Cell::Num(x) => {
+                            nums[n][i] = x.unwrap_or(f64::NAN);
+                            n += 1;
+                        }
+                        Cell::Text(t) => {
+                            words[w][i] = t;
+                            w += 1;
+                        }
+                    }
+                }
+            }
+        });
+}
+
+/// A column of words as a numpy array of str (dtype `<U{longest word}`).
+fn word_array<'py>(py: Python<'py>, col: &[&'static str]) -> PyResult<Bound<'py, PyAny>> {
+    let mut names: Vec<&'static str> = Vec::new();
+    let codes: Vec<u8> = col
+        .iter()
+        .map(|w| match names.iter().position(|n| n == w) {
+            Some(k) => k as u8,
+            None => {
+                names.push(w);
+                (names.len() - 1) as u8
+            }
+        })
+        .collect();
+    if names.is_empty() {
+        names.push("");
+    }
+    let numpy = py.import("numpy")?;
+    let table = numpy.call_method1("asarray", (names,))?;
+    table.call_method1("take", (PyArray1::from_vec(py, codes),))
+}
+
+/// The dict of arrays of rows `0..n`.
+fn to_dict<'py>(
+    py: Python<'py>,
+    names: &[String],
+    text: &[bool],
+    cols: Columns,
+    n: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    let mut nums = cols.nums.into_iter();
+    let mut words = cols.words.into_iter();
+    for (name, &is_text) in names.iter().zip(text) {
+        if is_text {
+            let w = words.next().unwrap_or_default();
+            out.set_item(name, word_array(py, &w[..n.min(w.len())])?)?;
+        } else {
+            let mut v = nums.next().unwrap_or_default();
+            v.truncate(n);
+            out.set_item(name, PyArray1::from_vec(py, v))?;
+        }
+    }
+    Ok(out)
+}
+
+/// sweep(*, vary, start, stop, points=101, log=False, mass_law=None, theory=None,
+///       sonine_level=None, concentration=None, alpha11=None, beta11=None, force=False,
+///       scene=None, dimension=None, **physics) -> dict[str, numpy.ndarray]
+///
+/// The theory along one parameter: `roughgas sweep` as numpy arrays, one per CSV column,
+/// in the CSV's order, equal to the CSV's numbers bit for bit.
+///
+///   vary      the parameter varied: "alpha", "beta", "kappa" (both pairs / species),
+///             "alpha22", "beta22", "alpha12", "beta12", "kappa1", "kappa2",
+///             "mass_ratio", "size_ratio", or "concentration" (the binary mixture)
+///   start, stop, points   first and last value, number of points (>= 1; >= 2 unless
+///             start == stop); the CLI's --from, --to, --points
+///   log       space the points logarithmically (start, stop > 0)
+///   mass_law  "equal_density": m1/m2 = (sigma1/sigma2)^3 (not with mass_ratio)
+///   theory    "maxwellian" (default) or "sonine" (extra cumulant columns)
+///   physics   the fixed parameters, as in hcs(): alpha22=..., size_ratio=..., ...
+///
+/// Columns: the varied value (named as the CLI's first column, e.g. "alpha" or
+/// "varied_size_ratio"), then mass_ratio, size_ratio, theta, zeta, tau_tr, tau_rot: float64
+/// arrays, NaN where the CSV field is empty (no such value at that point); status: an array
+/// of str (dtype '<U..'): "hcs", "no_hcs", "rotation_decoupled" (beta12 = -1: tau_tr given,
+/// tau_rot NaN) or "invalid" (a point outside the parameters' ranges), for the mixture
+/// "hcs"/"no_hcs". With concentration: theta1, concentration; with theory="sonine":
+/// host_a20 ... b (float64), host_status, trust (str).
+///
+/// Runs on rayon's threads (RAYON_NUM_THREADS, as the CLI). Ctrl-C stops between chunks of
+/// 32768 points: KeyboardInterrupt is raised with `.partial`, the dict of the points done
+/// (as the CLI's CSV keeps the rows written). Raises ValueError naming the keyword and its
+/// range, as the CLI does.
+#[pyfunction]
+#[pyo3(signature = (**kwargs))]
+pub fn sweep(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<PyDict>> {
+    let scene_arg = crate::python::scene::SceneArg::take(kwargs)?;
+    let args: SweepArgs = parse(
+        "sweep",
+        argv("sweep", kwargs, RENAMES, &["out"], &scene_arg.flags())?,
+        RENAMES,
+    )?;
+    let err = |e| to_py(e, RENAMES);
+    let (eff, scene) = prepare(&args).map_err(err)?;
+    let plan = Plan::new(&eff, &scene.problem).map_err(err)?;
+    let n = usize::try_from(plan.points)
+        .map_err(|_| pyo3::exceptions::PyValueError::new_err("points: too many"))?;
+    let cols_of_mode = columns(plan.mode);
+    let mut names = vec![varied_column(eff.vary)];
+    names.extend(cols_of_mode.iter().map(|(c, _)| c.to_string()));
+    let mut text = vec![false];
+    text.extend(cols_of_mode.iter().map(|&(_, t)| t));
+    let nnum = text.iter().filter(|t| !**t).count();
+    let mut cols = py.detach(|| Columns {
+        nums: (0..nnum).map(|_| vec![f64::NAN; n]).collect(),
+        words: (0..text.len() - nnum).map(|_| vec![""; n]).collect(),
+    });
+    let mut done = 0;
+    while done < n {
+        if let Err(e) = py.check_signals() {
+            let partial = to_dict(py, &names, &text, cols, done)?;
+            return Err(crate::python::interrupt::with_partial(
+                py,
+                e,
+                partial.into_any(),
+            ));
+        }
+        let hi = (done + CHUNK).min(n);
+        py.detach(|| fill(&plan, &mut cols, done, hi));
+        done = hi;
+    }
+    Ok(to_dict(py, &names, &text, cols, n)?.unbind())
+}
