@@ -11,7 +11,8 @@ use pyo3::types::PyDict;
 
 /// md(*, hosts=None, impurities=None, packing=None, collisions_per_particle=None, seed=None,
 ///    replicas=None, impurity_mode=None, no_impurity_collisions=False,
-///    until_stationary=False, target_stderr=None, initial=None, distributions=False,
+///    until_stationary=False, target_stderr=None, initial=None, sample_interval=None,
+///    cell_factor=None, distributions=False,
 ///    quiet=False, checkpoint=None, every=None, resume=None, concentration=None,
 ///    alpha11=None, beta11=None, scene=None, **physics) -> dict
 ///

@@ -1,0 +1,406 @@
+"""Tests of the Python module `roughgas` against the CLI binary (issue 23).
+
+Run by .ci/python (after `pip install .`), with ROUGHGAS_BIN naming the CLI binary built from
+the same tree (default: target/release/roughgas). The module and the CLI share their code
+(src/python/ parses the keywords with the CLI's own argument types and returns the CLI's
+reports), so every comparison is exact: the JSON documents equal as parsed values (floats
+bit for bit, the CLI prints the shortest round-trip decimal), the CSV columns equal the
+arrays element by element (NaN where a field is empty). Wall-clock timings inside the
+reports (`timing`, `wall_seconds`, `collisions_per_second`) are the only fields that differ
+between two runs of the same simulation, and they are removed before comparing.
+"""
+
+import csv
+import io
+import json
+import math
+import os
+import signal
+import subprocess
+import threading
+import time
+import unittest
+
+import numpy as np
+
+import roughgas
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+BIN = os.environ.get("ROUGHGAS_BIN", os.path.join(ROOT, "target", "release", "roughgas"))
+
+# report keys that hold wall-clock measurements (they differ between any two runs of the CLI
+# itself; found by diffing two CLI runs of the same simulation)
+TIMING_KEYS = {"timings", "wall_seconds", "collisions_per_second"}
+
+
+def cli(*args, check=True):
+    """Run the CLI; return (stdout, stderr, status)."""
+    p = subprocess.run([BIN, *args], capture_output=True, text=True)
+    if check and p.returncode != 0:
+        raise AssertionError(f"roughgas {' '.join(args)}: {p.returncode}\n{p.stderr}")
+    return p.stdout, p.stderr, p.returncode
+
+
+def cli_json(*args):
+    return json.loads(cli(*args)[0])
+
+
+def without_timings(v):
+    """The document without wall-clock fields (the only run-to-run differences)."""
+    if isinstance(v, dict):
+        return {k: without_timings(x) for k, x in v.items() if k not in TIMING_KEYS}
+    if isinstance(v, list):
+        return [without_timings(x) for x in v]
+    return v
+
+
+def csv_table(text):
+    """Columns of a CLI CSV (comment lines skipped): name -> list of fields (str)."""
+    rows = [line for line in text.splitlines() if not line.startswith("#")]
+    reader = csv.reader(io.StringIO("\n".join(rows)))
+    header = next(reader)
+    cols = {h: [] for h in header}
+    for row in reader:
+        for h, f in zip(header, row):
+            cols[h].append(f)
+    return cols
+
+
+def assert_column_equal(test, name, fields, array):
+    """A CSV column equals an array: numbers bit for bit (empty field = NaN), words equal."""
+    test.assertEqual(len(fields), len(array), name)
+    if array.dtype == np.float64:
+        want = np.array([float(f) if f != "" else math.nan for f in fields])
+        same = (want == array) | (np.isnan(want) & np.isnan(array))
+        bad = np.flatnonzero(~same)
+        test.assertEqual(bad.size, 0, f"{name}: first differing row {bad[:1]}")
+    else:
+        test.assertEqual(list(array), fields, name)
+
+
+def keyword_spelling(message):
+    """The CLI's message as the module words it: `--mass-ratio` -> `mass_ratio`."""
+    import re
+
+    def rename(m):
+        flag = m.group(1)
+        return {"from": "start", "to": "stop"}.get(flag, flag.replace("-", "_"))
+
+    return re.sub(r"--([a-z][a-z0-9-]*)", rename, message)
+
+
+class HcsTest(unittest.TestCase):
+    CASES = [
+        {},
+        {"size_ratio": 2.0, "mass_ratio": 8.0},
+        {"alpha": 0.7, "beta": 0.3, "kappa1": 0.1},
+        {"beta": -1.0},  # rotation decoupled: tau_rot undefined
+        {"alpha12": 0.2, "beta12": 0.95, "mass_ratio": 0.05},
+        {"theory": "sonine"},
+        {"theory": "sonine", "sonine_level": "linear", "size_ratio": 1.5},
+        {"concentration": 0.3, "alpha11": 0.7},
+    ]
+
+    @staticmethod
+    def flags(kw):
+        out = []
+        for k, v in kw.items():
+            out += [f"--{k.replace('_', '-')}", str(v)]
+        return out
+
+    def test_same_document_as_cli_json(self):
+        for kw in self.CASES:
+            with self.subTest(**kw):
+                self.assertEqual(roughgas.hcs(**kw), cli_json("hcs", "--json", *self.flags(kw)))
+
+    def test_every_root_is_there(self):
+        d = roughgas.hcs(size_ratio=2.0, mass_ratio=8.0)
+        cli_roots = cli_json("hcs", "--json", "--size-ratio", "2", "--mass-ratio", "8")
+        self.assertEqual(d["impurity"]["branches"], cli_roots["impurity"]["branches"])
+        self.assertGreaterEqual(len(d["impurity"]["branches"]), 1)
+
+    def test_identical_impurity_has_ratios_one(self):
+        # the default scene's impurity is the host itself: both ratios are 1 (impurity-hcs.md
+        # §5), to the round-off of the quartic's roots (the crate's own bound, 1e-12)
+        for kw in [{}, {"alpha": 0.6, "beta": 0.4, "kappa": 0.25}]:
+            imp = roughgas.hcs(**kw)["impurity"]
+            self.assertAlmostEqual(imp["tau_tr"], 1.0, delta=1e-12)
+            self.assertAlmostEqual(imp["tau_rot"], 1.0, delta=1e-12)
+
+    def test_bad_parameters_raise_the_cli_message(self):
+        for kw, flags in [
+            ({"size_ratio": -1.0}, ["--size-ratio", "-1"]),
+            ({"alpha": 1.5}, ["--alpha", "1.5"]),
+            ({"kappa2": 0.9}, ["--kappa2", "0.9"]),
+            ({"alpha11": 0.5}, ["--alpha11", "0.5"]),
+            ({"concentration": 1.0}, ["--concentration", "1"]),
+        ]:
+            with self.subTest(**kw):
+                _, err, status = cli("hcs", *flags, check=False)
+                self.assertEqual(status, 2)
+                with self.assertRaises(ValueError) as c:
+                    roughgas.hcs(**kw)
+                want = keyword_spelling(err.strip().removeprefix("roughgas: error: ").removeprefix("error: "))
+                self.assertIn(str(c.exception), want)
+                self.assertIn(next(iter(kw)), str(c.exception))
+
+    def test_unknown_keyword_is_a_type_error(self):
+        with self.assertRaises(TypeError) as c:
+            roughgas.hcs(sizeratio=2.0)
+        self.assertIn("sizeratio", str(c.exception))
+        with self.assertRaises(TypeError):
+            roughgas.hcs(json=True)
+
+    def test_bad_word_is_a_value_error(self):
+        with self.assertRaises(ValueError) as c:
+            roughgas.hcs(theory="exact")
+        self.assertIn("exact", str(c.exception))
+
+
+class SweepTest(unittest.TestCase):
+    CASES = [
+        ({"vary": "alpha", "start": 0.5, "stop": 1.0, "points": 3001},
+         ["--vary", "alpha", "--from", "0.5", "--to", "1", "--points", "3001"]),
+        ({"vary": "size_ratio", "start": 0.5, "stop": 4.0, "points": 20001, "mass_law": "equal_density"},
+         ["--vary", "size-ratio", "--from", "0.5", "--to", "4", "--points", "20001", "--mass-law", "equal-density"]),
+        ({"vary": "beta", "start": -1.0, "stop": 1.0, "points": 2001},
+         ["--vary", "beta", "--from", "-1", "--to", "1", "--points", "2001"]),
+        ({"vary": "mass_ratio", "start": 0.01, "stop": 100.0, "points": 301, "log": True},
+         ["--vary", "mass-ratio", "--from", "0.01", "--to", "100", "--points", "301", "--log"]),
+        ({"vary": "concentration", "start": 0.01, "stop": 0.99, "points": 99, "size_ratio": 2.0},
+         ["--vary", "concentration", "--from", "0.01", "--to", "0.99", "--points", "99", "--size-ratio", "2"]),
+        ({"vary": "alpha12", "start": 0.5, "stop": 1.0, "points": 51, "concentration": 0.3, "alpha11": 0.7},
+         ["--vary", "alpha12", "--from", "0.5", "--to", "1", "--points", "51", "--concentration", "0.3", "--alpha11", "0.7"]),
+        ({"vary": "size_ratio", "start": 0.5, "stop": 3.0, "points": 101, "theory": "sonine"},
+         ["--vary", "size-ratio", "--from", "0.5", "--to", "3", "--points", "101", "--theory", "sonine"]),
+        ({"vary": "kappa1", "start": 0.05, "stop": 0.66, "points": 41, "beta12": 0.5},
+         ["--vary", "kappa1", "--from", "0.05", "--to", "0.66", "--points", "41", "--beta12", "0.5"]),
+    ]
+
+    def test_columns_equal_cli_csv_bit_for_bit(self):
+        for kw, flags in self.CASES:
+            with self.subTest(**kw):
+                got = roughgas.sweep(**kw)
+                want = csv_table(cli("sweep", *flags)[0])
+                self.assertEqual(list(got), list(want))
+                for name in want:
+                    assert_column_equal(self, name, want[name], got[name])
+
+    def test_dtypes_and_shapes(self):
+        r = roughgas.sweep(vary="alpha", start=0.5, stop=1.0, points=257)
+        self.assertEqual(list(r), ["alpha", "mass_ratio", "size_ratio", "theta", "zeta", "tau_tr", "tau_rot", "status"])
+        for name, a in r.items():
+            self.assertIsInstance(a, np.ndarray, name)
+            self.assertEqual(a.shape, (257,), name)
+            self.assertEqual(a.dtype.kind, "U" if name == "status" else "f", name)
+            if name != "status":
+                self.assertEqual(a.dtype, np.float64)
+        s = roughgas.sweep(vary="alpha", start=0.5, stop=1.0, points=11, theory="sonine")
+        for name in ["status", "host_status", "trust"]:
+            self.assertEqual(s[name].dtype.kind, "U", name)
+
+    def test_rotation_decoupled_points_have_nan_tau_rot(self):
+        r = roughgas.sweep(vary="beta12", start=-1.0, stop=-0.5, points=3)
+        self.assertEqual(r["status"][0], "rotation_decoupled")
+        self.assertTrue(math.isnan(r["tau_rot"][0]))
+        self.assertFalse(math.isnan(r["tau_tr"][0]))
+
+    def test_bad_ranges_name_the_keyword(self):
+        with self.assertRaises(ValueError) as c:
+            roughgas.sweep(vary="size_ratio", start=-1.0, stop=2.0)
+        self.assertIn("start", str(c.exception))
+        _, err, status = cli("sweep", "--vary", "size-ratio", "--from", "-1", "--to", "2", check=False)
+        self.assertEqual(status, 2)
+        self.assertIn(str(c.exception), keyword_spelling(err))
+        with self.assertRaises(ValueError) as c:
+            roughgas.sweep(vary="alpha", start=0.5, stop=1.0, points=0)
+        self.assertIn("points", str(c.exception))
+        with self.assertRaises(ValueError) as c:
+            roughgas.sweep(vary="alpha", start=0.5, stop=1.0, alpha=0.3)
+        self.assertIn("alpha", str(c.exception))
+        with self.assertRaises(TypeError):
+            roughgas.sweep(vary="alpha", start=0.5, stop=1.0, out="x.csv")
+
+    def test_keyboard_interrupt_keeps_the_points_done(self):
+        # SIGINT from a timer thread while a long sweep runs (about 2 us a point: 3e6 points
+        # take seconds); the sweep stops between chunks of 32768 points
+        timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+        timer.start()
+        try:
+            with self.assertRaises(KeyboardInterrupt) as c:
+                roughgas.sweep(vary="alpha", start=0.5, stop=1.0, points=3_000_000)
+        finally:
+            timer.cancel()
+        part = c.exception.partial
+        n = part["alpha"].shape[0]
+        self.assertGreater(n, 0)
+        self.assertLess(n, 3_000_000)
+        self.assertEqual(n % 32768, 0)
+        full = roughgas.sweep(vary="alpha", start=0.5, stop=1.0, points=3_000_000 if n > 300_000 else n * 10 + 1)
+        if full["alpha"].shape[0] == 3_000_000:
+            np.testing.assert_array_equal(part["tau_tr"], full["tau_tr"][:n])
+
+
+class DsmcTest(unittest.TestCase):
+    SMALL = {"hosts": 500, "impurities": 200, "collisions_per_particle": 20, "replicas": 2, "quiet": True}
+    FLAGS = ["--hosts", "500", "--impurities", "200", "--collisions-per-particle", "20", "--replicas", "2", "--quiet"]
+
+    def test_report_equals_cli_json(self):
+        for extra_kw, extra in [
+            ({}, []),
+            ({"size_ratio": 2.0, "mass_law": "equal_density", "initial": "theory"},
+             ["--size-ratio", "2", "--mass-law", "equal-density", "--initial", "theory"]),
+            ({"initial": (1.0, 2.0, 0.5), "seed": 7}, ["--initial", "1,2,0.5", "--seed", "7"]),
+        ]:
+            with self.subTest(**extra_kw):
+                got = roughgas.dsmc(**self.SMALL, **extra_kw)
+                want = cli_json("dsmc", *self.FLAGS, *extra, "--json")
+                series = got.pop("series")
+                self.assertEqual(without_timings(got), without_timings(want))
+                self.assertEqual(series["time"].dtype, np.float64)
+
+    def test_series_equals_cli_series_csv(self):
+        path = os.path.join(os.environ.get("TMPDIR", "/tmp"), f"roughgas_py_series_{os.getpid()}.csv")
+        cli("dsmc", *self.FLAGS, "--series", path)
+        with open(path) as f:
+            want = csv_table(f.read())
+        os.remove(path)
+        got = roughgas.dsmc(**self.SMALL)["series"]
+        self.assertEqual(list(got), list(want))
+        for name in want:
+            assert_column_equal(self, name, want[name], got[name])
+
+    def test_until_stationary_and_mixture_as_the_cli(self):
+        got = roughgas.dsmc(hosts=500, collisions_per_particle=200, replicas=2, quiet=True,
+                            until_stationary=True, target_stderr=0.05)
+        want = cli_json("dsmc", "--hosts", "500", "--collisions-per-particle", "200", "--replicas", "2",
+                        "--quiet", "--until-stationary", "--target-stderr", "0.05", "--json")
+        got.pop("series")
+        self.assertEqual(without_timings(got), without_timings(want))
+        got = roughgas.dsmc(concentration=0.2, particles=1000, collisions_per_particle=10, replicas=2, quiet=True)
+        want = cli_json("dsmc", "--concentration", "0.2", "--particles", "1000", "--collisions-per-particle", "10",
+                        "--replicas", "2", "--quiet", "--json")
+        got.pop("series")
+        self.assertEqual(without_timings(got), without_timings(want))
+
+    def test_several_tracer_species(self):
+        got = roughgas.dsmc(**self.SMALL, size_ratios=[0.5, 2.0])
+        want = cli_json("dsmc", *self.FLAGS, "--size-ratios", "0.5,2", "--json")
+        self.assertNotIn("series", got)
+        self.assertEqual(without_timings(got), without_timings(want))
+
+    def test_bad_settings_raise_the_cli_message(self):
+        for kw, flags in [({"hosts": 10}, ["--hosts", "10"]), ({"replicas": 0}, ["--replicas", "0"]),
+                          ({"target_stderr": 2.0}, ["--target-stderr", "2"])]:
+            with self.subTest(**kw):
+                _, err, status = cli("dsmc", *flags, "--quiet", check=False)
+                self.assertEqual(status, 2)
+                with self.assertRaises(ValueError) as c:
+                    roughgas.dsmc(quiet=True, **kw)
+                self.assertIn(str(c.exception), keyword_spelling(err))
+                self.assertIn(next(iter(kw)), str(c.exception))
+        with self.assertRaises(ValueError):
+            roughgas.dsmc(hosts=1.5)
+
+    def test_keyboard_interrupt_returns_the_partial_report(self):
+        # a run of about a minute, interrupted after 1 s: the CLI prints the report so far
+        # ("interrupted": true) and exits 3; here KeyboardInterrupt carries that report
+        timer = threading.Timer(1.0, os.kill, (os.getpid(), signal.SIGINT))
+        t0 = time.monotonic()
+        timer.start()
+        try:
+            with self.assertRaises(KeyboardInterrupt) as c:
+                roughgas.dsmc(hosts=20000, impurities=2000, collisions_per_particle=1e5, replicas=2, quiet=True)
+        finally:
+            timer.cancel()
+        self.assertLess(time.monotonic() - t0, 30.0)
+        part = c.exception.partial
+        self.assertIs(part["interrupted"], True)
+        self.assertLess(part["collisions_per_particle"], 1e5)
+        self.assertIn("time", part["series"])
+        # the library's flag is cleared: the next run is not interrupted
+        again = roughgas.dsmc(**self.SMALL)
+        self.assertIs(again["interrupted"], False)
+
+
+class MdTest(unittest.TestCase):
+    SMALL = {"hosts": 200, "impurities": 4, "collisions_per_particle": 10, "quiet": True}
+    FLAGS = ["--hosts", "200", "--impurities", "4", "--collisions-per-particle", "10", "--quiet"]
+
+    def test_report_and_series_equal_the_cli(self):
+        got = roughgas.md(**self.SMALL)
+        want = cli_json("md", *self.FLAGS, "--json")
+        series = got.pop("series")
+        self.assertEqual(without_timings(got), without_timings(want))
+        path = os.path.join(os.environ.get("TMPDIR", "/tmp"), f"roughgas_py_md_{os.getpid()}.csv")
+        cli("md", *self.FLAGS, "--series", path)
+        with open(path) as f:
+            table = csv_table(f.read())
+        os.remove(path)
+        self.assertEqual(list(series), list(table))
+        for name in table:
+            if name != "elapsed":  # wall seconds at each sample
+                assert_column_equal(self, name, table[name], series[name])
+
+    def test_bad_input(self):
+        with self.assertRaises(ValueError) as c:
+            roughgas.md(packing=0.9, quiet=True)
+        self.assertIn("packing", str(c.exception))
+        with self.assertRaises(ValueError) as c:
+            roughgas.md(zero_density=0.005, quiet=True)
+        self.assertIn("zero_density", str(c.exception))
+
+
+class MimicAndSceneTest(unittest.TestCase):
+    def test_mimic_equals_cli(self):
+        self.assertEqual(roughgas.mimic(size_ratio=2.0), cli_json("mimic", "--json", "--size-ratio", "2"))
+        self.assertEqual(roughgas.mimic(size_ratio=1.5, concentration=0.2),
+                         cli_json("mimic", "--json", "--size-ratio", "1.5", "--concentration", "0.2"))
+        got = roughgas.mimic(start=0.5, stop=3.0, points=11)
+        want = csv_table(cli("mimic", "--from", "0.5", "--to", "3", "--points", "11")[0])
+        self.assertEqual(list(got), list(want))
+        for name in want:
+            assert_column_equal(self, name, want[name], got[name])
+        with self.assertRaises(ValueError) as c:
+            roughgas.mimic(mass_ratio=2.0)
+        self.assertIn("mass_ratio", str(c.exception))
+
+    def test_scene_file_and_dict(self):
+        path = os.path.join(os.environ.get("TMPDIR", "/tmp"), f"roughgas_py_scene_{os.getpid()}.toml")
+        with open(path, "w") as f:
+            f.write("[physics]\nalpha = 0.8\nsize_ratio = 1.5\nmass_ratio = 2.0\n")
+        try:
+            want = cli_json("hcs", "--json", "--scene", path)
+            self.assertEqual(roughgas.hcs(scene=path), want)
+            scene = roughgas.load_scene(path)
+            self.assertEqual(scene["physics"]["alpha22"], 0.8)
+            self.assertEqual(roughgas.hcs(scene=scene)["impurity"], want["impurity"])
+            # keywords win over the scene, as flags do
+            self.assertEqual(roughgas.hcs(scene=path, alpha12=0.5),
+                             cli_json("hcs", "--json", "--scene", path, "--alpha12", "0.5"))
+        finally:
+            os.remove(path)
+        with self.assertRaises(ValueError):
+            roughgas.hcs(scene={"physics": {"alpha22": 7.0}})
+
+
+class DocumentationTest(unittest.TestCase):
+    def test_every_function_has_a_docstring(self):
+        for name in roughgas.__all__:
+            if name.startswith("__"):
+                continue
+            doc = getattr(roughgas, name).__doc__ or ""
+            self.assertGreater(len(doc), 200, name)
+        self.assertIn("status", roughgas.sweep.__doc__)
+
+    def test_stubs_ship_with_the_package(self):
+        pkg = os.path.dirname(roughgas.__file__)
+        self.assertTrue(os.path.exists(os.path.join(pkg, "py.typed")))
+        with open(os.path.join(pkg, "__init__.pyi")) as f:
+            stubs = f.read()
+        for name in ["hcs", "sweep", "dsmc", "md", "mimic", "load_scene"]:
+            self.assertIn(f"def {name}(", stubs)
+
+
+if __name__ == "__main__":
+    unittest.main()
