@@ -81,6 +81,7 @@ fn run_mixture(m: &MixtureProblem) -> crate::Result<()> {
 /// checked.
 fn resolve(args: &HcsArgs) -> crate::Result<(ImpurityProblem, Option<MixtureProblem>, Theory)> {
     let (scene, mixture) = args.mixture.scene(&args.physics)?;
+    scene.problem.dimension.require_three("the theory")?;
     let theory = args.theory.resolve(scene.theory)?;
     if mixture.is_some() && theory != Theory::Maxwellian {
         return Err(crate::Error::invalid(
