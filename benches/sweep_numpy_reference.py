@@ -16,7 +16,7 @@ with arrays over the sweep's points (no code of the crate):
     eigenvalues; the physical root: real, x > 1, tau_rot = -L1/R1 > 0 and linearly stable
     (tr J < 0, det J > 0 with J of eq. 3.3).
 
-Usage: python3 benches/sweep_numpy_reference.py [--points N] [--repeat R]
+Usage: python3 benches/sweep_numpy_reference.py [--points N] [--repeat R] [--only roughgas|numpy]
 Times both (side by side, alternated, the median of R runs each) for the equal-density sweep
 sigma1/sigma2 in [0.5, 4], m1/m2 = (sigma1/sigma2)^3 at the seed scene's alpha = 0.9,
 beta = -0.5, kappa = 0.4, and checks that they agree (relative 1e-9; the crate polishes its
@@ -124,8 +124,17 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--points", type=int, default=1_000_000)
     ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--only", choices=["roughgas", "numpy"],
+                    help="run one of the two once (for timing whole processes side by side)")
     a = ap.parse_args()
     import roughgas
+
+    if a.only:
+        if a.only == "roughgas":
+            roughgas.sweep(vary="size_ratio", start=0.5, stop=4.0, points=a.points, mass_law="equal_density")
+        else:
+            sweep_equal_density(0.5, 4.0, a.points)
+        return
 
     times = {"roughgas.sweep": [], "numpy reference": []}
     for _ in range(a.repeat):

@@ -8,12 +8,6 @@ use crate::python::interrupt::{watched, with_partial};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// dsmc(*, hosts=None, impurities=None, collisions_per_particle=None, replicas=None,
-///      seed=None, sample_interval=None, selection=None, initial=None,
-///      until_stationary=False, target_stderr=None, size_ratios=None, mass_law=None,
-///      particles=None, distributions=False, quiet=False, checkpoint=None, every=None,
-///      resume=None, scene=None, **physics) -> dict
-///
 /// DSMC of the host and tracer impurities in the scaled HCS (derivations/dsmc.md), compared
 /// with the Maxwellian theory: the dict of `roughgas dsmc --json` with the same flags
 /// (estimates {"mean", "stderr", "stationary", ...} of theta, zeta, tau_tr, tau_rot, the
@@ -35,7 +29,7 @@ use pyo3::types::PyDict;
 /// ("interrupted": True, estimates from the samples taken). Raises ValueError naming the
 /// keyword and its range, as the CLI does.
 #[pyfunction]
-#[pyo3(signature = (**kwargs))]
+#[pyo3(signature = (**kwargs), text_signature = "(*, hosts=None, impurities=None, collisions_per_particle=None, replicas=None, seed=None, sample_interval=None, selection=None, initial=None, until_stationary=False, target_stderr=None, size_ratios=None, mass_law=None, particles=None, distributions=False, quiet=False, checkpoint=None, every=None, resume=None, scene=None, **physics)")]
 pub fn dsmc(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<PyAny>> {
     let scene = crate::python::scene::SceneArg::take(kwargs)?;
     let args: DsmcArgs = parse(

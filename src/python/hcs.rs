@@ -6,11 +6,6 @@ use crate::python::errors::to_py;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// hcs(*, alpha=None, beta=None, kappa=None, alpha22=None, beta22=None, alpha12=None,
-///     beta12=None, kappa1=None, kappa2=None, mass_ratio=None, size_ratio=None,
-///     dimension=None, concentration=None, alpha11=None, beta11=None, theory=None,
-///     sonine_level=None, scene=None) -> dict
-///
 /// The homogeneous cooling state of the theory: the host's theta = T2rot/T2tr and cooling
 /// rate zeta, the impurity's tau_tr = T1tr/T2tr and tau_rot = T1rot/T2rot, and every root
 /// of the HCS quartic, classified (stable, unstable, ...) with the physical one marked.
@@ -32,7 +27,7 @@ use pyo3::types::PyDict;
 ///
 /// Raises ValueError naming the keyword and its allowed range, as the CLI does.
 #[pyfunction]
-#[pyo3(signature = (**kwargs))]
+#[pyo3(signature = (**kwargs), text_signature = "(*, alpha=None, beta=None, kappa=None, alpha22=None, beta22=None, alpha12=None, beta12=None, kappa1=None, kappa2=None, mass_ratio=None, size_ratio=None, dimension=None, concentration=None, alpha11=None, beta11=None, theory=None, sonine_level=None, scene=None)")]
 pub fn hcs(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<PyAny>> {
     let scene = crate::python::scene::SceneArg::take(kwargs)?;
     let args: HcsArgs = parse(

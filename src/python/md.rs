@@ -9,13 +9,6 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// md(*, hosts=None, impurities=None, packing=None, collisions_per_particle=None, seed=None,
-///    replicas=None, impurity_mode=None, no_impurity_collisions=False,
-///    until_stationary=False, target_stderr=None, initial=None, sample_interval=None,
-///    cell_factor=None, distributions=False,
-///    quiet=False, checkpoint=None, every=None, resume=None, concentration=None,
-///    alpha11=None, beta11=None, scene=None, **physics) -> dict
-///
 /// Event-driven molecular dynamics of rough inelastic spheres in a periodic box
 /// (derivations/md.md): the dict of `roughgas md --json` with the same flags (estimates with
 /// error bars, verdicts, cumulants, homogeneity, "theory"), plus "series": the sampled time
@@ -29,7 +22,7 @@ use pyo3::types::PyDict;
 /// ("interrupted": True). A run that fails (the CLI prints its report, then exits 1) raises
 /// RuntimeError with the report as `.report`. Bad input raises ValueError naming the keyword.
 #[pyfunction]
-#[pyo3(signature = (**kwargs))]
+#[pyo3(signature = (**kwargs), text_signature = "(*, hosts=None, impurities=None, packing=None, collisions_per_particle=None, seed=None, replicas=None, impurity_mode=None, no_impurity_collisions=False, until_stationary=False, target_stderr=None, initial=None, sample_interval=None, cell_factor=None, distributions=False, quiet=False, checkpoint=None, every=None, resume=None, concentration=None, alpha11=None, beta11=None, scene=None, **physics)")]
 pub fn md(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<PyAny>> {
     let scene = crate::python::scene::SceneArg::take(kwargs)?;
     let args: MdArgs = parse(

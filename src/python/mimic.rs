@@ -10,9 +10,6 @@ use pyo3::types::PyDict;
 /// Keyword -> flag renames of mimic (`from` is a Python keyword).
 const RENAMES: &[(&str, &str)] = &[("start", "from"), ("stop", "to")];
 
-/// mimic(*, start=None, stop=None, points=21, log=False, concentration=None, alpha11=None,
-///       beta11=None, scene=None, **physics) -> dict
-///
 /// Mimicry (derivations/mixture.md §4): the mass ratio m1/m2 at which species 1 has the
 /// host's temperatures, tracer or mixture (concentration=x1). Without start/stop: at the
 /// size ratio of the physics keywords, the dict of `roughgas mimic --json` (status,
@@ -21,7 +18,7 @@ const RENAMES: &[(&str, &str)] = &[("start", "from"), ("stop", "to")];
 /// column of the CLI's CSV (float64, NaN for an empty field; the words "condition" and
 /// "cross_check" as str arrays). mass_ratio is what is solved for: not accepted.
 #[pyfunction]
-#[pyo3(signature = (**kwargs))]
+#[pyo3(signature = (**kwargs), text_signature = "(*, start=None, stop=None, points=21, log=False, concentration=None, alpha11=None, beta11=None, scene=None, **physics)")]
 pub fn mimic(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<PyAny>> {
     let scene = crate::python::scene::SceneArg::take(kwargs)?;
     let args: MimicArgs = parse(

@@ -80,14 +80,12 @@ fn without_nulls(v: serde_json::Value) -> serde_json::Value {
     }
 }
 
-/// load_scene(path=None, **physics) -> dict
-///
 /// The scene as a dict: the file at `path` (TOML; None: the built-in default scene, the seed
 /// paper's alpha = 0.9, beta = -0.5, kappa = 2/5) with the physics keywords of hcs() applied
 /// over it, every key spelled out: sections "physics", "theory", "dsmc", "md" as in the file
 /// that `roughgas scene --print` prints. Pass it (changed or not) as `scene=` to any function.
 #[pyfunction]
-#[pyo3(signature = (path=None, **kwargs))]
+#[pyo3(signature = (path=None, **kwargs), text_signature = "(path=None, **physics)")]
 pub fn load_scene(
     py: Python<'_>,
     path: Option<std::path::PathBuf>,

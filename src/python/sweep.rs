@@ -24,11 +24,13 @@ struct Columns {
     words: Vec<Vec<&'static str>>,
 }
 
+/// One parallel task's rows: a slice of each number column and of each word column.
+type Block<'a> = (Vec<&'a mut [f64]>, Vec<&'a mut [&'static str]>);
+
 /// Fill rows `lo..hi` of `cols` from `plan`, in parallel tasks of [`SUB`] rows.
 fn fill(plan: &Plan, cols: &mut Columns, lo: usize, hi: usize) {
     let nblocks = (hi - lo).div_ceil(SUB);
-    let mut blocks: Vec<(Vec<&mut [f64]>, Vec<&mut [&'static str]>)> =
-        (0..nblocks).map(|_| (Vec::new(), Vec::new())).collect();
+    let mut blocks: Vec<Block> = (0..nblocks).map(|_| (Vec::new(), Vec::new())).collect();
     for col in cols.nums.iter_mut() {
         for (b, ch) in col[lo..hi].chunks_mut(SUB).enumerate() {
             blocks[b].0.push(ch);
@@ -112,10 +114,6 @@ fn to_dict<'py>(
     Ok(out)
 }
 
-/// sweep(*, vary, start, stop, points=101, log=False, mass_law=None, theory=None,
-///       sonine_level=None, concentration=None, alpha11=None, beta11=None, force=False,
-///       scene=None, dimension=None, **physics) -> dict[str, numpy.ndarray]
-///
 /// The theory along one parameter: `roughgas sweep` as numpy arrays, one per CSV column,
 /// in the CSV's order, equal to the CSV's numbers bit for bit.
 ///
@@ -142,7 +140,7 @@ fn to_dict<'py>(
 /// (as the CLI's CSV keeps the rows written). Raises ValueError naming the keyword and its
 /// range, as the CLI does.
 #[pyfunction]
-#[pyo3(signature = (**kwargs))]
+#[pyo3(signature = (**kwargs), text_signature = "(*, vary, start, stop, points=101, log=False, mass_law=None, theory=None, sonine_level=None, concentration=None, alpha11=None, beta11=None, force=False, scene=None, dimension=None, **physics)")]
 pub fn sweep(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<PyDict>> {
     let scene_arg = crate::python::scene::SceneArg::take(kwargs)?;
     let args: SweepArgs = parse(

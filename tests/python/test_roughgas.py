@@ -223,22 +223,28 @@ class SweepTest(unittest.TestCase):
 
     def test_keyboard_interrupt_keeps_the_points_done(self):
         # SIGINT from a timer thread while a long sweep runs (about 2 us a point: 3e6 points
-        # take seconds); the sweep stops between chunks of 32768 points
-        timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+        # take seconds); the sweep stops between chunks of 32768 points, and the partial dict
+        # holds the complete rows done (none if the signal came before the first chunk)
+        total = 3_000_000
+        timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
         timer.start()
         try:
             with self.assertRaises(KeyboardInterrupt) as c:
-                roughgas.sweep(vary="alpha", start=0.5, stop=1.0, points=3_000_000)
+                roughgas.sweep(vary="alpha", start=0.5, stop=1.0, points=total)
         finally:
             timer.cancel()
         part = c.exception.partial
         n = part["alpha"].shape[0]
-        self.assertGreater(n, 0)
-        self.assertLess(n, 3_000_000)
+        self.assertLess(n, total)
         self.assertEqual(n % 32768, 0)
-        full = roughgas.sweep(vary="alpha", start=0.5, stop=1.0, points=3_000_000 if n > 300_000 else n * 10 + 1)
-        if full["alpha"].shape[0] == 3_000_000:
-            np.testing.assert_array_equal(part["tau_tr"], full["tau_tr"][:n])
+        self.assertEqual(list(part), ["alpha", "mass_ratio", "size_ratio", "theta", "zeta", "tau_tr", "tau_rot", "status"])
+        for name, a in part.items():
+            self.assertEqual(a.shape, (n,), name)
+        # the rows kept are the theory at their alpha (the host's and impurity's HCS of hcs())
+        for k in range(0, n, max(1, n // 7)):
+            d = roughgas.hcs(alpha=float(part["alpha"][k]))
+            self.assertEqual(part["tau_tr"][k], d["impurity"]["tau_tr"])
+            self.assertEqual(part["theta"][k], d["host"]["theta"])
 
 
 class DsmcTest(unittest.TestCase):
@@ -382,6 +388,38 @@ class MimicAndSceneTest(unittest.TestCase):
             os.remove(path)
         with self.assertRaises(ValueError):
             roughgas.hcs(scene={"physics": {"alpha22": 7.0}})
+
+
+class DimensionTest(unittest.TestCase):
+    def test_dimension_is_passed_to_the_cli_code(self):
+        # dimension=3 is the default; 2 (disks) is refused, or computed, exactly as the CLI does
+        self.assertEqual(roughgas.hcs(dimension=3), roughgas.hcs())
+        for fn, cmd, kw in [
+            (roughgas.hcs, ["hcs"], {}),
+            (roughgas.sweep, ["sweep", "--vary", "alpha", "--from", "0.5", "--to", "1"],
+             {"vary": "alpha", "start": 0.5, "stop": 1.0}),
+            (roughgas.dsmc, ["dsmc", "--quiet", "--hosts", "500", "--collisions-per-particle", "5"],
+             {"quiet": True, "hosts": 500, "collisions_per_particle": 5}),
+            (roughgas.mimic, ["mimic"], {}),
+        ]:
+            for d in [2, 4]:
+                with self.subTest(cmd=cmd[0], dimension=d):
+                    out, err, status = cli(*cmd, "--dimension", str(d), *(["--json"] if cmd[0] in ("hcs", "mimic", "dsmc") else []), check=False)
+                    if status == 0:  # the module is 2D-capable: the same numbers
+                        got = fn(dimension=d, **kw)
+                        if cmd[0] == "sweep":
+                            want = csv_table(out)
+                            for name in want:
+                                assert_column_equal(self, name, want[name], got[name])
+                        else:
+                            got.pop("series", None)
+                            self.assertEqual(without_timings(got), without_timings(json.loads(out)))
+                        continue
+                    self.assertEqual(status, 2)
+                    with self.assertRaises(ValueError) as c:
+                        fn(dimension=d, **kw)
+                    self.assertIn(str(c.exception), keyword_spelling(err))
+                    self.assertIn("dimension", str(c.exception))
 
 
 class DocumentationTest(unittest.TestCase):
