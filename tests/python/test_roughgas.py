@@ -247,6 +247,34 @@ class SweepTest(unittest.TestCase):
             self.assertEqual(part["theta"][k], d["host"]["theta"])
 
 
+class IndependentTheoryTest(unittest.TestCase):
+    """roughgas.sweep against benches/sweep_numpy_reference.py: the tracer's Maxwellian theory
+    written afresh with numpy from the derivations (host quadratic, impurity quartic by
+    companion-matrix eigenvalues, stability by the 2x2 Jacobian), not from the crate's code."""
+
+    def test_equal_density_sweep_agrees_with_the_numpy_theory(self):
+        import importlib.util
+
+        spec = importlib.util.spec_from_file_location(
+            "sweep_numpy_reference", os.path.join(ROOT, "benches", "sweep_numpy_reference.py"))
+        ref_mod = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(ref_mod)
+        for alpha, beta, kappa in [(0.9, -0.5, 0.4), (0.7, -0.5, 0.4), (0.8, 0.3, 0.25)]:
+            with self.subTest(alpha=alpha, beta=beta, kappa=kappa):
+                got = roughgas.sweep(vary="size_ratio", start=0.5, stop=2.5, points=2001,
+                                     mass_law="equal_density", alpha=alpha, beta=beta, kappa=kappa)
+                ref = ref_mod.sweep_equal_density(0.5, 2.5, 2001, alpha, beta, kappa)
+                for k in ["theta", "zeta", "tau_tr", "tau_rot"]:
+                    # where the HCS exists must agree, then the values: the crate polishes its
+                    # roots on the balance equations, numpy's eigenvalues of the companion
+                    # matrix are good to ~1e-12 relative (measured max 9e-12 over 1e6 points);
+                    # 1e-9 leaves room for the conditioning of the quartic near its corners
+                    # and fails any error of 2 % (checked by scaling ref by 1.02: fails)
+                    np.testing.assert_array_equal(np.isnan(got[k]), np.isnan(ref[k]), k)
+                    np.testing.assert_allclose(got[k], ref[k], rtol=1e-9, equal_nan=True, err_msg=k)
+                self.assertTrue((got["status"] == "hcs").sum() > 1000)
+
+
 class DsmcTest(unittest.TestCase):
     SMALL = {"hosts": 500, "impurities": 200, "collisions_per_particle": 20, "replicas": 2, "quiet": True}
     FLAGS = ["--hosts", "500", "--impurities", "200", "--collisions-per-particle", "20", "--replicas", "2", "--quiet"]
