@@ -414,7 +414,10 @@ pub fn cells(p: &ImpurityProblem) -> Cells {
     c.push(Cell::Num(Some(p.mass_ratio())));
     c.push(Cell::Num(Some(p.size_ratio())));
     c.push(Cell::Num(host.theta()));
-    c.push(Cell::Num(Some(crate::hcs_report::shown_zeta(host.zeta()))));
+    c.push(Cell::Num(Some(crate::hcs_report::shown_zeta_in(
+        p.dimension,
+        host.zeta(),
+    ))));
     c.push(Cell::Num(h.tau_tr()));
     c.push(Cell::Num(h.tau_rot()));
     c.push(Cell::Text(row_status(&h)));
@@ -646,10 +649,10 @@ pub fn prepare(args: &SweepArgs) -> Result<(SweepArgs, crate::scene::Scene)> {
     // the scene is loaded once (`--scene -` reads standard input, which can be read only once);
     // its mixture keys and `[theory]` become the flags they stand for (flags win)
     let scene = crate::scene::load(args.physics.scene.as_deref())?;
-    args.physics
+    let dim = args
+        .physics
         .section()
-        .dimension_over(scene.problem.dimension, "--")?
-        .require_three("the theory")?;
+        .dimension_over(scene.problem.dimension, "--")?;
     let mut eff = args.clone();
     if let Some(m) = scene.mixture {
         eff.mixture.alpha11 = args.mixture.alpha11.or(m.alpha11);
@@ -658,7 +661,9 @@ pub fn prepare(args: &SweepArgs) -> Result<(SweepArgs, crate::scene::Scene)> {
             eff.mixture.concentration = args.mixture.concentration.or(Some(m.concentration));
         }
     }
-    eff.theory = match args.theory.resolve(scene.theory)? {
+    let theory = args.theory.resolve(scene.theory)?;
+    crate::hcs_report::require_theory_in(dim, theory)?;
+    eff.theory = match theory {
         crate::theory::sonine::Theory::Maxwellian => crate::cli::theory::TheoryArgs::default(),
         crate::theory::sonine::Theory::Sonine(l) => crate::cli::theory::TheoryArgs {
             theory: Some(crate::cli::theory::TheoryKind::Sonine),

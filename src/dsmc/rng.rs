@@ -132,6 +132,39 @@ impl FastRng {
         }
     }
 
+    /// Uniform unit vector on the circle in the plane z = 0 (von Neumann 1951, dsmc.md eq. 9.3):
+    /// `(x1, x2)` uniform in the unit disk, `s = (x1^2 - x2^2, 2 x1 x2)/(x1^2 + x2^2)` (the angle
+    /// doubled, so uniform), `s_z = 0` exactly.
+    #[inline(always)]
+    pub fn unit_circle(&mut self) -> Vec3 {
+        const SCALE: f64 = 1.0 / (1u64 << 31) as f64;
+        loop {
+            let r = self.next_u64();
+            let x1 = ((r as u32 as i32) as f64 + 0.5) * SCALE;
+            let x2 = (((r >> 32) as u32 as i32) as f64 + 0.5) * SCALE;
+            let q = x1 * x1 + x2 * x2;
+            if q < 1.0 && q > 1e-12 {
+                return Vec3::new((x1 * x1 - x2 * x2) / q, 2.0 * x1 * x2 / q, 0.0);
+            }
+        }
+    }
+
+    /// The disks' analogue of [`FastRng::cosine_weighted_unnormalised`] (dsmc.md eq. 9.2): for
+    /// `g` in the plane z = 0 with `gn = |g| > 0`, `sigma_hat` on the half circle around `g`
+    /// with density `cos(phi)/2` (`phi` its angle from `g`): `x = sin(phi)` uniform in (-1, 1),
+    /// `m = sqrt(1 - x^2) g + x (z_hat x g)` (so `|m| = |g|`, no rejection). Returns `m` and
+    /// `1/|m|`.
+    #[inline(always)]
+    pub fn cosine_weighted_circle(&mut self, g: &Vec3, gn: f64) -> (Vec3, f64) {
+        // x in (-1, 1): 2 (k + 1/2) 2^-53 - 1, k in [0, 2^53)
+        let x = ((self.next_u64() >> 11) as f64 + 0.5) * (1.0 / (1u64 << 52) as f64) - 1.0;
+        let c = (1.0 - x * x).sqrt();
+        let m = Vec3::new(c * g.x - x * g.y, c * g.y + x * g.x, 0.0);
+        let m2 = m.norm_squared();
+        let r = if m2 > 0.0 { 1.0 / m2.sqrt() } else { 1.0 / gn };
+        (m, r)
+    }
+
     /// As [`FastRng::cosine_weighted`] around `g/|g|`, given `g` and `gn = |g| > 0`:
     /// `s = normalise(g + gn p)` (no division by `gn`).
     #[inline(always)]
@@ -210,6 +243,63 @@ mod tests {
             let (i, j) = rng.distinct_pair(2);
             assert!(i < 2 && j < 2 && i != j);
         }
+    }
+
+    /// dsmc.md eqs. 9.2-9.3: circle draws stay in the plane; the uniform one has
+    /// `<s_x^2> = 1/2` (sd `sqrt(1/8/n)`, as `s_x^2 = cos^2` has variance 1/8) and mean 0; the
+    /// cosine-weighted one (density `cos(phi)/2`) has `<cos> = pi/4` (variance
+    /// `2/3 - pi^2/16`), `<cos^2> = 2/3` (variance `8/15 - 4/9`), zero mean of `sin`, unit length,
+    /// `g.s > 0`. 5 sd bands; a 2 % error in `<cos>` is 28 sd at this n.
+    #[test]
+    fn circle_draws_have_the_disk_laws() {
+        let mut rng = FastRng::new(3);
+        let n = 400_000;
+        let nf = n as f64;
+        let (mut m, mut xx) = (Vec3::zeros(), 0.0);
+        for _ in 0..n {
+            let s = rng.unit_circle();
+            assert!(s.z == 0.0 && (s.norm() - 1.0).abs() < 1e-12);
+            m += s;
+            xx += s.x * s.x;
+        }
+        assert!(m.norm() / nf < 5.0 * (0.5 / nf).sqrt() * 1.5, "{m}");
+        assert!(
+            (xx / nf - 0.5).abs() < 5.0 * (0.125 / nf).sqrt(),
+            "{}",
+            xx / nf
+        );
+        let g = Vec3::new(0.3, -1.7, 0.0);
+        let (gn, gh) = (g.norm(), g.normalize());
+        let t = Vec3::new(-gh.y, gh.x, 0.0);
+        let (mut c1, mut c2, mut sn) = (0.0, 0.0, 0.0);
+        for _ in 0..n {
+            let (mm, r) = rng.cosine_weighted_circle(&g, gn);
+            let s = mm * r;
+            assert!(s.z == 0.0 && (s.norm() - 1.0).abs() < 1e-12);
+            let c = s.dot(&gh);
+            assert!(c > 0.0);
+            c1 += c;
+            c2 += c * c;
+            sn += s.dot(&t);
+        }
+        let pi = std::f64::consts::PI;
+        let v1 = 2.0 / 3.0 - pi * pi / 16.0;
+        assert!(
+            (c1 / nf - pi / 4.0).abs() < 5.0 * (v1 / nf).sqrt(),
+            "{}",
+            c1 / nf
+        );
+        let v2 = 8.0 / 15.0 - 4.0 / 9.0;
+        assert!(
+            (c2 / nf - 2.0 / 3.0).abs() < 5.0 * (v2 / nf).sqrt(),
+            "{}",
+            c2 / nf
+        );
+        assert!(
+            (sn / nf).abs() < 5.0 * (1.0 / 3.0 / nf).sqrt(),
+            "{}",
+            sn / nf
+        );
     }
 
     #[test]

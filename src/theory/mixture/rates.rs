@@ -3,7 +3,7 @@
 //! (production-rates.md eqs. 3.10-3.13) over both partners, with the partner's density.
 
 use crate::model::{MixtureProblem, Species};
-use crate::theory::rates::{collision_frequency, PairRates, Rates, Temperatures};
+use crate::theory::rates::{collision_frequency_in, PairRates, Rates, Temperatures};
 
 /// The four pair forms of a mixture (eq. 1.1): `r_ij` is species i colliding with species j at
 /// density n_j (n2 = 1, n1 = x1/(1 - x1)).
@@ -68,12 +68,13 @@ impl MixtureRates {
     pub fn new(p: &MixtureProblem) -> Self {
         let (s1, s2): (&Species, &Species) = (&p.base.impurity, &p.base.host);
         let n1 = p.n1();
+        let d = p.base.dimension;
         MixtureRates {
-            r11: PairRates::new(s1, s1, &p.pair11, n1),
-            r12: PairRates::new(s1, s2, &p.base.pair12, 1.0),
-            r21: PairRates::new(s2, s1, &p.base.pair12, n1),
-            r22: PairRates::new(s2, s2, &p.base.pair22, 1.0),
-            nu22: collision_frequency(1.0, s2.sigma, 1.0, s2.mass),
+            r11: PairRates::in_dimension(d, s1, s1, &p.pair11, n1),
+            r12: PairRates::in_dimension(d, s1, s2, &p.base.pair12, 1.0),
+            r21: PairRates::in_dimension(d, s2, s1, &p.base.pair12, n1),
+            r22: PairRates::in_dimension(d, s2, s2, &p.base.pair22, 1.0),
+            nu22: collision_frequency_in(d, 1.0, s2.sigma, 1.0, s2.mass),
         }
     }
 
@@ -111,13 +112,20 @@ impl MixtureRates {
 }
 
 /// Collision frequencies per particle of each pair (eq. 1.4): `[nu_11, nu_12, nu_21, nu_22]`,
-/// nu_ij = collisions of one i particle with j particles per unit time.
+/// nu_ij = collisions of one i particle with j particles per unit time; for disks
+/// `p_0 n_j sigma_ij v_ij` (production-rates.md eq. 3.25).
 pub fn pair_collision_frequencies(p: &MixtureProblem, t: MixtureTemperatures) -> [f64; 4] {
     let (s1, s2) = (&p.base.impurity, &p.base.host);
+    let dim = p.base.dimension;
     let two_sqrt_2pi = 2.0 * (2.0 * std::f64::consts::PI).sqrt();
+    let flux = crate::theory::moments::CollisionMoments::of(dim).flux;
     let nu = |n_j: f64, si: &Species, sj: &Species, ti: f64, tj: f64| {
         let s = 0.5 * (si.sigma + sj.sigma);
-        two_sqrt_2pi * n_j * s * s * (ti / si.mass + tj / sj.mass).sqrt()
+        let v = (ti / si.mass + tj / sj.mass).sqrt();
+        match dim {
+            crate::model::Dimension::Three => two_sqrt_2pi * n_j * s * s * v,
+            crate::model::Dimension::Two => flux * n_j * s * v,
+        }
     };
     let n1 = p.n1();
     [
