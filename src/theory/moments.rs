@@ -115,12 +115,12 @@ mod tests {
                 assert!((a / q - 1.0).abs() < 1e-9, "d {d} k {k}: {a} vs {q}");
             }
         }
-        // eq. 3.5: the hemisphere integrals of spheres
-        assert!((half_range_moment(3, 1) / PI - 1.0).abs() < 1e-15);
-        assert!((half_range_moment(3, 3) / (PI / 2.0) - 1.0).abs() < 1e-15);
+        // eq. 3.5: the hemisphere integrals of spheres (statrs Gamma: a few ulp, 1e-14)
+        assert!((half_range_moment(3, 1) / PI - 1.0).abs() < 1e-14);
+        assert!((half_range_moment(3, 3) / (PI / 2.0) - 1.0).abs() < 1e-14);
         // disks: int cos = 2, int cos^3 = 4/3 over (-pi/2, pi/2)
-        assert!((half_range_moment(2, 1) / 2.0 - 1.0).abs() < 1e-15);
-        assert!((half_range_moment(2, 3) / (4.0 / 3.0) - 1.0).abs() < 1e-15);
+        assert!((half_range_moment(2, 1) / 2.0 - 1.0).abs() < 1e-14);
+        assert!((half_range_moment(2, 3) / (4.0 / 3.0) - 1.0).abs() < 1e-14);
     }
 
     #[test]
@@ -143,8 +143,8 @@ mod tests {
         }
         // eq. 3.6
         let c = (2.0 / PI).sqrt();
-        assert!((gaussian_speed_moment(3, 1) / (2.0 * c) - 1.0).abs() < 1e-15);
-        assert!((gaussian_speed_moment(3, 3) / (8.0 * c) - 1.0).abs() < 1e-15);
+        assert!((gaussian_speed_moment(3, 1) / (2.0 * c) - 1.0).abs() < 1e-14);
+        assert!((gaussian_speed_moment(3, 3) / (8.0 * c) - 1.0).abs() < 1e-14);
     }
 
     #[test]
