@@ -1,5 +1,7 @@
 //! Event-driven molecular dynamics of rough inelastic hard spheres (hosts and impurities) in a
 //! periodic box, the verifier of the kinetic theory beyond molecular chaos (derivations/md.md).
+//! Disks are the same engine in the plane z = 0 (`problem.dimension`, md.md §11): an M x M x 1
+//! cell grid with the z neighbours masked out of the stencils, set up once in `Engine::new`.
 //!
 //! * [`init`]: box, fcc start, Maxwellian velocities and spins (§1).
 //! * [`engine`]: flights, contact times, the shared collision rule, cells (§2-§4); split into
