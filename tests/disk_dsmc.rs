@@ -237,15 +237,12 @@ fn disk_dsmc_refuses_what_it_does_not_do_naming_it() {
         e.contains("--selection") && e.contains("--dimension 2"),
         "{e}"
     );
+    // --initial theory is available for disks: the 2D Maxwellian theory starts the run
     let s = DsmcSettings {
         initial_theory: true,
         ..settings(200, 10, 5.0, 1, 1)
     };
-    let e = simulate(&p, &s, &quiet(None)).unwrap_err().to_string();
-    assert!(
-        e.contains("--initial") && e.contains("--dimension 2"),
-        "{e}"
-    );
+    assert!(simulate(&p, &s, &quiet(None)).is_ok());
     // kappa 1/2 is allowed for spheres too: the same scene in the other dimension
     let spheres = p.in_dimension(Dimension::Three).unwrap();
     let mixed = SpeciesSet {
@@ -316,8 +313,20 @@ fn disk_dsmc_cli_mass_law_theory_and_checkpoint_dimension() {
         .unwrap()
         .iter()
         .map(|t| {
-            assert!(t["theory"].is_null(), "{}", t["theory"]);
+            // the theory column is the 2D Maxwellian theory of this tracer species
             let p = &t["provenance"]["problem"];
+            let prob: ImpurityProblem = serde_json::from_value(p.clone()).unwrap();
+            let h = roughgas::theory::impurity_hcs(&prob);
+            assert_eq!(
+                t["theory"]["tau_tr"].as_f64(),
+                h.tau_tr(),
+                "{}",
+                t["theory"]
+            );
+            assert_eq!(
+                t["theory"]["theta"].as_f64(),
+                roughgas::theory::host_hcs(&prob).theta()
+            );
             assert_eq!(p["dimension"], 2);
             p["impurity"]["mass"].as_f64().unwrap() / p["host"]["mass"].as_f64().unwrap()
         })

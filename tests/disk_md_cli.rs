@@ -1,6 +1,6 @@
 //! `roughgas md --dimension 2` end to end (derivations/md.md §11): the JSON names the
 //! dimension, a checkpoint of disks resumes bit-identically and refuses spheres (naming the
-//! dimension), `--initial theory` is refused for disks naming both flags.
+//! dimension), `--initial theory` and the theory column are the 2D theory's.
 
 use std::process::Command;
 
@@ -81,16 +81,18 @@ fn disk_checkpoint_resumes_bit_identically_and_refuses_spheres() {
     );
 }
 
+/// `--initial theory` starts disks at the 2D Maxwellian HCS, and the report's theory column is
+/// the 2D theory (host theta of `hcs --dimension 2`, not the spheres').
 #[test]
-fn initial_theory_is_refused_for_disks_naming_both() {
-    let mut a = DISKS.to_vec();
-    a.extend(["--initial", "theory", "--collisions-per-particle", "2"]);
-    let out = md(&a);
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        err.contains("--initial") && err.contains("--dimension 2"),
-        "{err}"
-    );
-    assert!(out.stdout.is_empty());
+fn initial_theory_and_the_theory_column_are_the_disks() {
+    let v = run(&["--initial", "theory", "--collisions-per-particle", "2"]);
+    let p: roughgas::ImpurityProblem =
+        serde_json::from_value(v["provenance"]["problem"].clone()).unwrap();
+    assert_eq!(p.dimension, roughgas::model::Dimension::Two);
+    let theta = roughgas::theory::host_hcs(&p).theta();
+    assert_eq!(v["theory"]["theta"].as_f64(), theta, "{}", v["theory"]);
+    // the disks' theta differs from the spheres' of the same coefficients by far more than 2 %
+    let spheres = p.in_dimension(roughgas::model::Dimension::Three).unwrap();
+    let t3 = roughgas::theory::host_hcs(&spheres).theta().unwrap();
+    assert!((theta.unwrap() / t3 - 1.0).abs() > 0.2);
 }

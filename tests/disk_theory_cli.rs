@@ -139,30 +139,25 @@ fn mimic_of_disks_agrees_with_the_closed_2d_condition() {
     );
 }
 
+/// The Sonine theory of disks through the CLI (sonine.md §11): `hcs --theory sonine
+/// --dimension 2` prints the library's 2D Sonine HCS (full precision), with the 2D Maxwellian
+/// under `maxwellian` (not the spheres': theta differs by far more than 2 %).
 #[test]
-fn sonine_theory_for_disks_is_refused_naming_the_dimension() {
-    for args in [
-        &["hcs", "--dimension", "2", "--theory", "sonine"][..],
-        &[
-            "sweep",
-            "--dimension",
-            "2",
-            "--theory",
-            "sonine",
-            "--vary",
-            "alpha",
-            "--from",
-            "0.5",
-            "--to",
-            "0.9",
-            "--points",
-            "3",
-        ][..],
-    ] {
-        let o = run(args);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {o:?}");
-        assert!(o.stdout.is_empty());
-        let e = String::from_utf8(o.stderr).unwrap();
-        assert!(e.contains("dimension") && e.contains("Sonine"), "{e}");
-    }
+fn sonine_theory_of_disks_through_the_cli_is_the_library_s() {
+    let v = json(&["hcs", "--dimension", "2", "--theory", "sonine", "--json"]);
+    let p: roughgas::ImpurityProblem =
+        serde_json::from_value(v["provenance"]["problem"].clone()).unwrap();
+    assert_eq!(p.dimension, roughgas::model::Dimension::Two);
+    let s = roughgas::theory::sonine::sonine_hcs(&p, roughgas::theory::sonine::Level::Quadratic);
+    let roughgas::theory::sonine::SonineHostState::Hcs(h) = s.host else {
+        panic!("no 2D Sonine host");
+    };
+    assert_eq!(v["host"]["theta"].as_f64(), Some(h.theta));
+    let m = roughgas::theory::host_hcs(&p).theta();
+    assert_eq!(v["maxwellian"]["host"]["theta"].as_f64(), m);
+    let spheres =
+        roughgas::theory::host_hcs(&p.in_dimension(roughgas::model::Dimension::Three).unwrap())
+            .theta()
+            .unwrap();
+    assert!((m.unwrap() / spheres - 1.0).abs() > 0.2);
 }

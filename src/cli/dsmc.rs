@@ -463,8 +463,6 @@ pub fn simulate(args: &DsmcArgs, keep_series: bool) -> Result<DsmcRun> {
         .then(|| dsmc::mixture::concentration_of(settings.hosts, settings.impurities));
     let provenance = provenance_of(args, &set, &settings, mixture.map(|m| m.x1));
     let theories: Vec<Value> = match x1_run.and_then(|x| set.mixture_at(x)) {
-        // the theory of disks is not available here yet: `theory` is null, not the spheres'
-        _ if !set.first().dimension.is_three() => vec![Value::Null; set.len()],
         Some(m) => vec![mixture_theory(&m)],
         None => set.problems.iter().map(theory_values).collect(),
     };
@@ -545,7 +543,8 @@ fn theory_values(problem: &ImpurityProblem) -> Value {
     let p = problem;
     let sigma12 = 0.5 * (p.impurity.sigma + p.host.sigma);
     let nu12 = imp.tau_tr().map(|t| {
-        crate::theory::rates::collision_frequency_12(
+        crate::theory::rates::collision_frequency_12_in(
+            p.dimension,
             1.0,
             sigma12,
             t,
@@ -557,7 +556,7 @@ fn theory_values(problem: &ImpurityProblem) -> Value {
     json!({
         "theta": host.theta(),
         "zeta": host.zeta(),
-        "collision_frequency_host": crate::theory::rates::collision_frequency(1.0, p.host.sigma, 1.0, p.host.mass),
+        "collision_frequency_host": crate::theory::rates::collision_frequency_in(p.dimension, 1.0, p.host.sigma, 1.0, p.host.mass),
         "tau_tr": imp.tau_tr(),
         "tau_rot": imp.tau_rot(),
         "collision_frequency_impurity": nu12,
@@ -601,7 +600,7 @@ fn print_human(problem: &ImpurityProblem, s: &DsmcSettings, r: &DsmcReport, theo
         p.size_ratio()
     );
     if !p.dimension.is_three() {
-        println!("      disks (--dimension 2): rates in units of n2 sigma2 sqrt(T2tr/m2); no theory of disks here yet");
+        println!("      disks (--dimension 2): rates in units of n2 sigma2 sqrt(T2tr/m2)");
     }
     println!(
         "      N2={} N1={} replicas={} run={} collisions/particle (reached {}) seed={}",

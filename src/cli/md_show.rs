@@ -40,17 +40,6 @@ pub(super) struct Comparison {
 
 impl Comparison {
     pub(super) fn of(problem: &crate::ImpurityProblem, s: &MdSettings) -> Self {
-        if problem.dimension.require_three("the theory").is_err() {
-            // disks: no column until the theory is 2D-capable (issue 20 item 3); remove this
-            // branch when it is
-            return Comparison {
-                name: "Maxwellian theory (not available for disks yet)",
-                concentration: 0.0,
-                theta: None,
-                tau_tr: None,
-                tau_rot: None,
-            };
-        }
         let x1 = s.simulated_concentration();
         if x1 > 0.0 {
             let pair11 = s.pair11(problem);

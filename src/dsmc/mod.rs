@@ -188,17 +188,10 @@ fn disks_supported(set: &SpeciesSet, settings: &DsmcSettings, distributions: boo
     Ok(())
 }
 
-/// `--initial theory` needs the theory in the problem's dimension: refused for disks (the
-/// Maxwellian theory of disks is not available to DSMC yet), naming both.
-fn theory_available(problem: &ImpurityProblem) -> Result<()> {
-    if problem.dimension.is_three() {
-        return Ok(());
-    }
-    Err(Error::invalid(
-        "--initial",
-        "theory",
-        "ratios THETA,TAU_TR,TAU_ROT with --dimension 2 (the Maxwellian theory of disks is not available to DSMC yet)",
-    ))
+/// `--initial theory` needs the theory in the problem's dimension: the Maxwellian theory is
+/// dimension-aware (production-rates.md §3.2), so every dimension has it.
+fn theory_available(_problem: &ImpurityProblem) -> Result<()> {
+    Ok(())
 }
 
 /// Samples of the first chunk of an `until_stationary` run (dsmc.md §5.1): 100 collisions per

@@ -347,14 +347,6 @@ fn start_temperatures(
     if s.initial == Initial::Equal {
         return Ok(());
     }
-    if problem.dimension.require_three("the theory").is_err() {
-        // until the Maxwellian HCS of disks exists (issue 20 item 3); remove this when it does
-        return Err(Error::invalid(
-            "--initial",
-            "theory",
-            "equal with --dimension 2 (the Maxwellian theory of disks is not available yet)",
-        ));
-    }
     let no_hcs = |what: &str| {
         Error::InvalidInput(format!(
             "--initial theory: the Maxwellian theory has no {what} for these parameters; use --initial equal"

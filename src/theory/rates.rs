@@ -226,6 +226,27 @@ pub fn collision_frequency_in(dim: Dimension, n: f64, sigma: f64, t_tr: f64, mas
     }
 }
 
+/// Impurity-host collision frequency per impurity particle in the problem's dimension: eq. 3.15
+/// for spheres, `nu_12 = p_0 n_2 sigma_12^{d_t-1} sqrt(T_1^tr/m_1 + T_2^tr/m_2)` in general
+/// (eq. 3.25 with the pair's relative-velocity variance; disks `sqrt(2 pi) n2 sigma12 sqrt(...)`).
+pub fn collision_frequency_12_in(
+    dim: Dimension,
+    n2: f64,
+    sigma12: f64,
+    t1_tr: f64,
+    m1: f64,
+    t2_tr: f64,
+    m2: f64,
+) -> f64 {
+    match dim {
+        Dimension::Three => collision_frequency_12(n2, sigma12, t1_tr, m1, t2_tr, m2),
+        Dimension::Two => {
+            let m = CollisionMoments::of(dim);
+            m.flux * n2 * sigma12.powi(m.d_t as i32 - 1) * (t1_tr / m1 + t2_tr / m2).sqrt()
+        }
+    }
+}
+
 /// Impurity-host collision frequency per impurity particle (eq. 3.15):
 /// `nu_12 = 2 sqrt(2 pi) n_2 sigma_12^2 sqrt(T_1^tr/m_1 + T_2^tr/m_2)`.
 #[inline]
