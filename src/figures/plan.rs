@@ -175,6 +175,11 @@ pub fn fig2_dsmc_size(quality: Quality) -> RunSize {
 /// The two volume fractions of fig2's tracer MD, extrapolated to phi -> 0 (md.md §9.7).
 pub const FIG2_MD_PACKINGS: (f64, f64) = (0.02, 0.005);
 
+/// The area fractions of fig2's tracer MD of disks and their host number: a box of disks
+/// clusters once L exceeds ~14-20 mean free paths (md.md §11; L/lambda = 3.19 sqrt(N phi)), so
+/// 1000 hosts at 0.01 and 0.0025 (10 and 5 mean free paths) instead of 2000 at 0.02 and 0.005.
+pub const FIG2_MD_DISKS: (usize, (f64, f64)) = (1000, (0.01, 0.0025));
+
 /// MD run of a fig2 point (tracer mode, at each of [`FIG2_MD_PACKINGS`]): at full quality until
 /// stationary with this length as cap, the figure's MD budget.
 pub fn fig2_md_size(quality: Quality) -> Option<RunSize> {
@@ -225,10 +230,20 @@ pub fn fig2_spec_in(
         },
         sim_sizes,
         dsmc: sims.dsmc.map(|_| fig2_dsmc_size(quality)),
-        md: sims.md.and(fig2_md_size(quality)),
+        md: sims.md.and(fig2_md_size(quality)).map(|m| match dimension {
+            crate::model::Dimension::Three => m,
+            crate::model::Dimension::Two => RunSize {
+                hosts: m.hosts.min(FIG2_MD_DISKS.0),
+                impurities: m.impurities.min(FIG2_MD_DISKS.0),
+                ..m
+            },
+        }),
         until_stationary: (quality == Quality::Full).then_some(FIG2_TARGET_STDERR),
         sonine,
-        md_packings: Some(FIG2_MD_PACKINGS),
+        md_packings: Some(match dimension {
+            crate::model::Dimension::Three => FIG2_MD_PACKINGS,
+            crate::model::Dimension::Two => FIG2_MD_DISKS.1,
+        }),
         dimension,
     }
 }
