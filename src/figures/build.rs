@@ -261,6 +261,14 @@ pub(super) fn tails(c: &Ctx) -> Result<Written> {
 pub(super) fn mixture(c: &Ctx) -> Result<Written> {
     let mut spec = mixture_spec(c.quality, c.sims);
     spec.dimension = c.dimension;
+    if c.dimension == Dimension::Two {
+        // a box of disks clusters past ~14-20 mean free paths (md.md §11): fig2's disk MD box
+        let (hosts, (packing, _)) = super::plan::FIG2_MD_DISKS;
+        if let Some(md) = spec.md.as_mut() {
+            md.hosts = md.hosts.min(hosts);
+            md.packing = packing;
+        }
+    }
     let mut data = mixture::compute(&spec, c.quiet)?;
     if spec.dsmc.is_none() {
         data.notes.push("DSMC left out (--theory-only)".into());
