@@ -2,6 +2,8 @@
 //! eqs. 3.10-3.13): Maxwellian pairs are sampled, collided with the project's own collision
 //! rule (eq. 2.5) and weighted by the collision rate `Theta(g.sigma_hat) g.sigma_hat` (eq. 3.1).
 
+mod common;
+
 use rand::SeedableRng;
 use rand_distr::{Distribution, Normal, StandardNormal};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -91,34 +93,17 @@ fn check(
     seed: u64,
 ) {
     let exact = PairRates::new(&si, &sj, &pair, 1.0).rates(ti, tj);
-    // Power: a 2 % error of the rates' scale must move z by 2K, so that it fails the |z| < K
-    // test unless the noise goes K sigma the other way (probability 3e-5). The Monte Carlo is
-    // made long enough for that: a pilot of 400 000 samples, then one run sized from its
-    // standard errors (se ~ 1/sqrt(samples)) when the pilot is short.
-    let scale = exact.tr.abs() + exact.rot.abs();
-    let target = 0.02 * scale / (2.0 * K);
-    let pilot = 400_000;
-    let mut mc = mc_rates(&si, &sj, &pair, ti, tj, pilot, seed);
-    let worst = mc.tr.1.max(mc.rot.1);
-    if worst > target {
-        let n = (pilot as f64 * (worst / target).powi(2) * 1.1).ceil() as usize;
-        mc = mc_rates(&si, &sj, &pair, ti, tj, n, seed + 1_000_000);
-    }
-    assert!(
-        mc.tr.1 <= target && mc.rot.1 <= target,
-        "MC too noisy to see a 2 % error: {:?} {:?} (need {target})",
-        mc.tr,
-        mc.rot
-    );
-    let z_tr = (mc.tr.0 - exact.tr) / mc.tr.1;
-    let z_rot = (mc.rot.0 - exact.rot) / mc.rot.1;
-    assert!(
-        z_tr.abs() < K && z_rot.abs() < K,
-        "{si:?} {sj:?} {pair:?} {ti:?} {tj:?}: tr mc {:?} exact {} (z {z_tr:.2}); rot mc {:?} exact {} (z {z_rot:.2})",
-        mc.tr,
-        exact.tr,
-        mc.rot,
-        exact.rot
+    // power: a 2 % error of the rates' scale moves z by 2K (tests/common/mc.rs)
+    common::mc::assert_rates_by_mc(
+        (exact.tr, exact.rot),
+        K,
+        400_000,
+        seed,
+        |n, seed| {
+            let mc = mc_rates(&si, &sj, &pair, ti, tj, n, seed);
+            (mc.tr, mc.rot)
+        },
+        &format!("{si:?} {sj:?} {pair:?} {ti:?} {tj:?}"),
     );
 }
 

@@ -2,6 +2,7 @@
 #![allow(dead_code)] // each binary uses only some of the helpers
 
 pub mod interrupt;
+pub mod mc;
 
 /// A proptest configuration with `cases` cases and a fixed seed, so that a run of the suite is
 /// reproducible (a red CI names a case anyone can re-run). `PROPTEST_RNG_SEED=<u64>` explores
