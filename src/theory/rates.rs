@@ -28,9 +28,9 @@ use std::f64::consts::PI;
 /// Partial temperatures of one species.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Temperatures {
-    /// Translational temperature T^tr = m <v^2>/3.
+    /// Translational temperature T^tr = m <v^2>/d_t (d_t = 3 for spheres, 2 for disks).
     pub tr: f64,
-    /// Rotational temperature T^rot = I <omega^2>/3.
+    /// Rotational temperature T^rot = I <omega^2>/d_r (d_r = 3 for spheres, 1 for disks).
     pub rot: f64,
 }
 

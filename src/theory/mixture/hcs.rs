@@ -46,7 +46,8 @@ pub struct MixtureBranch {
     pub tau_rot: f64,
     /// theta1 = T1rot/T1tr.
     pub theta1: f64,
-    /// The common cooling rate zeta (units n2 sigma2^2 sqrt(T2tr/m2)).
+    /// The common cooling rate zeta (units n2 sigma2^2 sqrt(T2tr/m2) for spheres,
+    /// n2 sigma2 sqrt(T2tr/m2) for disks; conventions.md).
     pub zeta: f64,
     /// Eigenvalues of the 3x3 Jacobian of the scaled evolution (eq. 3.2), per host-host collision.
     pub eigenvalues: [Complex64; 3],
