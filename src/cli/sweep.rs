@@ -374,6 +374,8 @@ pub fn sweep_values(from: f64, to: f64, points: u64, log: bool) -> Result<impl F
         ));
     }
     let n1 = points.max(2) - 1;
+    // the ends' decimals derived once, not at every point
+    let grid = crate::io::decimal::LinearGrid::new(from, to, n1);
     Ok(move |k: u64| {
         if points == 1 || k == 0 {
             from
@@ -383,7 +385,7 @@ pub fn sweep_values(from: f64, to: f64, points: u64, log: bool) -> Result<impl F
             let f = k as f64 / n1 as f64;
             (from.ln() + f * (to.ln() - from.ln())).exp()
         } else {
-            crate::io::format::linear_point(from, to, n1, k)
+            grid.point(k)
         }
     })
 }
@@ -408,7 +410,12 @@ pub fn csv_row(out: &mut String, p: &ImpurityProblem) {
 
 /// The fields of [`csv_row`]: mass_ratio, size_ratio, theta, zeta, tau_tr, tau_rot, status.
 pub fn cells(p: &ImpurityProblem) -> Cells {
-    let host = host_hcs(p);
+    cells_with_host(p, host_hcs(p))
+}
+
+/// The fields of [`cells`] with the host's state given (`host_hcs(p)`: a sweep whose varied
+/// parameter leaves the host unchanged solves it once).
+pub fn cells_with_host(p: &ImpurityProblem, host: crate::theory::HostState) -> Cells {
     let h = impurity_hcs_with_host(p, host);
     let mut c = Cells::new();
     c.push(Cell::Num(Some(p.mass_ratio())));
@@ -533,6 +540,8 @@ pub struct Plan {
     mixture_x1: Option<f64>,
     pair11: Option<crate::model::PairCoefficients>,
     cache: Option<crate::theory::sonine::SweepCache>,
+    /// The host's Maxwellian HCS when the varied parameter leaves it unchanged (solved once).
+    host: Option<crate::theory::HostState>,
     /// The theory of the rows (and so the columns).
     pub mode: Mode,
     /// Number of points.
@@ -563,7 +572,10 @@ impl Plan {
                 args.mass_law.is_some() || args.vary == SweepParam::MassRatio,
             )
         });
+        let tracer = !sonine && !mixture;
+        let host = (tracer && host_fixed(args.vary)).then(|| host_hcs(&base));
         Ok(Plan {
+            host,
             values: Box::new(values),
             base,
             vary: args.vary,
@@ -599,6 +611,8 @@ impl Plan {
                     _ => self.mixture_x1.unwrap_or(v),
                 };
                 mixture_cells(&p, self.pair11, x1)
+            } else if let Some(host) = self.host {
+                cells_with_host(&p, host)
             } else {
                 cells(&p)
             }),
@@ -922,5 +936,39 @@ mod tests {
         let first = problem_at(&scene, &flags, SweepParam::Alpha12, 0.5, None).unwrap();
         assert!(vary(&first, SweepParam::Alpha12, 1.5, None).is_err());
         assert!(problem_at(&scene, &flags, SweepParam::Alpha12, 1.5, None).is_err());
+    }
+}
+
+/// The per-point shortcuts of [`Plan`] change no number.
+#[cfg(test)]
+mod plan_shortcut_tests {
+    use super::*;
+
+    /// Every parameter [`host_fixed`] names leaves the host's HCS unchanged, bit for bit, over
+    /// its whole range (with the equal-density law too): solving the host once is exact.
+    #[test]
+    fn host_solved_once_is_the_hosts_hcs_at_every_point() {
+        let scene = ImpurityProblem::new(0.8, 0.1, 0.7, -0.3, 0.3, 0.5, 2.0, 1.5).unwrap();
+        let params = [
+            (SweepParam::MassRatio, [1e-3, 0.5, 7.0, 1e4]),
+            (SweepParam::SizeRatio, [1e-2, 0.5, 3.0, 50.0]),
+            (SweepParam::Alpha12, [0.0, 0.3, 0.95, 1.0]),
+            (SweepParam::Beta12, [-1.0, -0.2, 0.5, 1.0]),
+            (SweepParam::Kappa1, [0.01, 0.2, 0.4, 2.0 / 3.0]),
+        ];
+        let host = host_hcs(&scene);
+        for (param, values) in params {
+            assert!(host_fixed(param));
+            let law = (param == SweepParam::SizeRatio).then_some(MassLaw::EqualDensity);
+            for v in values {
+                let p = vary(&scene, param, v, law).unwrap();
+                assert_eq!(host_hcs(&p), host, "{param:?} = {v}");
+                assert_eq!(cells_with_host(&p, host), cells(&p), "{param:?} = {v}");
+            }
+        }
+        // and a parameter that moves the host is not among them
+        assert!(!host_fixed(SweepParam::Alpha22));
+        let p = vary(&scene, SweepParam::Alpha22, 0.5, None).unwrap();
+        assert_ne!(host_hcs(&p), host);
     }
 }

@@ -1,10 +1,11 @@
 //! Output helpers: atomic file writes (temporary file in the same folder, then rename), an early
 //! check of output paths ([`check_output_path`]), and
 //! progress bars that stay quiet when piped or with `--quiet`, and number formatting for human
-//! output ([`mod@format`]).
+//! output ([`mod@format`]); grid values as exact decimals ([`decimal`]).
 
 mod atomic;
 pub mod checkpoint_file;
+pub mod decimal;
 pub mod format;
 mod paths;
 mod progress;

@@ -296,7 +296,7 @@ pub fn impurity_hcs_with_host(p: &ImpurityProblem, host: HostState) -> ImpurityH
             (1.0, zeta)
         }
     };
-    let bal = ImpurityBalance::derive(p, theta, zeta);
+    let bal = ImpurityBalance::derive_with_rates(p, r12, theta, zeta);
     if r12.eta == 0.0 {
         rotation_decoupled(&mut out, &bal, &r12, mu, theta);
         return out;

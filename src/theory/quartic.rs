@@ -62,7 +62,12 @@ pub fn impurity_rates(p: &ImpurityProblem) -> PairRates {
 impl ImpurityBalance {
     /// Derive E1, E2 and Q from the rate forms by substitution (eqs. 2.2-2.6).
     pub fn derive(p: &ImpurityProblem, theta: f64, zeta: f64) -> Self {
-        let rates = impurity_rates(p);
+        Self::derive_with_rates(p, impurity_rates(p), theta, zeta)
+    }
+
+    /// As [`ImpurityBalance::derive`] with the pair's rate forms given (`impurity_rates(p)`,
+    /// already at hand on the per-point path).
+    pub fn derive_with_rates(p: &ImpurityProblem, rates: PairRates, theta: f64, zeta: f64) -> Self {
         let mu = p.mass_ratio();
         let x = Poly::x();
         // eq. 2.2: temperatures as affine forms in y with polynomial coefficients in x

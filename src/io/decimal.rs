@@ -1,0 +1,307 @@
+//! Grid values as the decimals people type: the points of a linear sweep and the equal-density
+//! mass law `m1/m2 = (sigma1/sigma2)^d` computed on the shortest decimal of a number, exactly,
+//! then rounded once to the nearest float (`0.5375^3` is `0.155287109375`, not
+//! `0.15528710937499998`; `-1 + 0.92 k/...` gives `-0.08`, not `-0.08000000000000007`).
+//!
+//! On the per-point path of a sweep (10^6 points and more) this allocates nothing: the shortest
+//! decimal is the formatter's `{x:e}` written on the stack, the decimal of a grid's ends is
+//! derived once ([`LinearGrid`]), and a decimal `M 10^E` becomes a float by one
+//! correctly rounded multiplication or division when `M` and `10^|E|` are exact in double
+//! precision (Clinger's fast path), else by the standard library's correctly rounded parser.
+
+use std::fmt::Write as _;
+
+/// The shortest decimal of `x` as an exact integer mantissa and power of ten (`0.5375` ->
+/// `(5375, -4)`, `0` -> `(0, 0)`), if `x` is finite.
+pub fn decimal_parts(x: f64) -> Option<(i128, i32)> {
+    if !x.is_finite() {
+        return None;
+    }
+    // the formatter's shortest scientific notation (`5.375e-1`), written on the stack: ryu's
+    // digits differ from it on ties (1658206780088562.25 -> ...62 vs ...63)
+    let mut buf = arrayvec::ArrayString::<32>::new();
+    write!(buf, "{x:e}").ok()?;
+    let s = buf.as_bytes();
+    let (neg, s) = match s.split_first() {
+        Some((b'-', rest)) => (true, rest),
+        _ => (false, s),
+    };
+    let (mut m, mut frac, mut after_point, mut exp) = (0i128, 0i32, false, 0i32);
+    for (i, &c) in s.iter().enumerate() {
+        match c {
+            b'0'..=b'9' => {
+                m = m * 10 + i128::from(c - b'0');
+                frac += i32::from(after_point);
+            }
+            b'.' => after_point = true,
+            b'e' => {
+                exp = std::str::from_utf8(&s[i + 1..]).ok()?.parse().ok()?;
+                break;
+            }
+            _ => return None,
+        }
+    }
+    Some((if neg { -m } else { m }, exp - frac))
+}
+
+/// The float nearest to `m 10^e` (`m 10^e` must be representable after rounding: the
+/// callers' decimals are grid values and their powers).
+pub fn decimal_to_f64(m: i128, e: i32) -> Option<f64> {
+    /// Powers of ten exact in double precision (5^22 < 2^53, so up to 10^22).
+    const EXACT: [f64; 23] = [
+        1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+        1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+    ];
+    const MAX_EXACT_INT: i128 = 1 << 53;
+    if m.abs() <= MAX_EXACT_INT && e.unsigned_abs() < EXACT.len() as u32 {
+        // both operands exact: one correctly rounded operation, the float the parser gives
+        let (mf, p) = (m as f64, EXACT[e.unsigned_abs() as usize]);
+        return Some(if e >= 0 { mf * p } else { mf / p });
+    }
+    let mut s = arrayvec::ArrayString::<64>::new();
+    write!(s, "{m}e{e}").ok()?;
+    s.parse().ok()
+}
+
+/// `x^3` as the float nearest to the exact cube of `x`'s shortest decimal: `0.5375^3` is
+/// `0.155287109375`, not the `0.15528710937499998` of `x * x * x` (the equal-density mass law,
+/// `m1/m2 = (sigma1/sigma2)^3`, of sweeps, batches and figures). Falls back to `x.powi(3)` for
+/// decimals too long to cube in 128 bits.
+pub fn exact_cube(x: f64) -> f64 {
+    exact_power(x, 3)
+}
+
+/// `x^k` (k = 2 or 3: the equal-density mass law m1/m2 = (sigma1/sigma2)^d_t) as the float
+/// nearest to the exact decimal power of the decimal `x` prints as, like [`exact_cube`]
+/// (falls back to `x * x`, `x.powi(3)` for decimals too long to raise in 128 bits).
+pub fn exact_power(x: f64, k: i32) -> f64 {
+    let fallback = if k == 2 { x * x } else { x.powi(3) };
+    let Some((m, e)) = decimal_parts(x) else {
+        return fallback;
+    };
+    let power = if k == 2 {
+        m.checked_mul(m)
+    } else {
+        m.checked_mul(m).and_then(|mm| mm.checked_mul(m))
+    };
+    match power {
+        Some(c) => decimal_to_f64(c, if k == 2 { 2 * e } else { 3 * e }).unwrap_or(fallback),
+        None => fallback,
+    }
+}
+
+/// Point `k` of `n1 + 1` evenly spaced points from `from` to `to` (both ends exact), as the
+/// float nearest to the exact decimal `(from (n1 - k) + to k) / n1` when that decimal is finite
+/// (`-1 + 0.92 k/... ` gives `-0.08`, not `-0.08000000000000007`), else the float formula.
+pub fn linear_point(from: f64, to: f64, n1: u64, k: u64) -> f64 {
+    LinearGrid::new(from, to, n1).point(k)
+}
+
+/// The grid of [`linear_point`] with its ends' decimals derived once (a sweep's per-point path).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinearGrid {
+    from: f64,
+    to: f64,
+    n1: u64,
+    /// The ends as integers `a`, `b` over a common power of ten `exp`, if they fit.
+    exact: Option<(i128, i128, i32)>,
+    /// `n1` without its factors 2 and 5: `num / n1` is a finite decimal iff it divides `num`.
+    coprime: i128,
+}
+
+impl LinearGrid {
+    /// The grid from `from` to `to` in `n1` steps.
+    pub fn new(from: f64, to: f64, n1: u64) -> LinearGrid {
+        let exact = (|| {
+            let (ma, ea) = decimal_parts(from)?;
+            let (mb, eb) = decimal_parts(to)?;
+            let exp = ea.min(eb);
+            // mantissas have at most 17 digits; keep A n1 within i128 (about 1.7e38)
+            let scale = |m: i128, e: i32| -> Option<i128> {
+                let shift = u32::try_from(e - exp).ok().filter(|&s| s <= 18)?;
+                m.checked_mul(10i128.checked_pow(shift)?)
+            };
+            Some((scale(ma, ea)?, scale(mb, eb)?, exp))
+        })();
+        let mut coprime = i128::from(n1.max(1));
+        for f in [2, 5] {
+            while coprime % f == 0 {
+                coprime /= f;
+            }
+        }
+        LinearGrid {
+            from,
+            to,
+            n1,
+            exact,
+            coprime,
+        }
+    }
+
+    /// Point `k` (0 ..= n1).
+    pub fn point(&self, k: u64) -> f64 {
+        let (from, to, n1) = (self.from, self.to, self.n1);
+        if k == 0 || n1 == 0 {
+            return from;
+        }
+        if k == n1 {
+            return to;
+        }
+        self.exact_point(k)
+            .unwrap_or_else(|| (from * (n1 - k) as f64 + to * k as f64) / n1 as f64)
+    }
+
+    fn exact_point(&self, k: u64) -> Option<f64> {
+        let (a, b, exp) = self.exact?;
+        let (n1, k) = (i128::from(self.n1), i128::from(k));
+        let num = a.checked_mul(n1 - k)?.checked_add(b.checked_mul(k)?)?;
+        // 10^j is coprime to `coprime`: no j makes num 10^j divisible by n1 unless it divides num
+        if num % self.coprime != 0 {
+            return None;
+        }
+        // num / n1 is a finite decimal iff some num 10^j is divisible by n1
+        let mut scaled = num;
+        for j in 0..=24 {
+            if scaled % n1 == 0 {
+                return decimal_to_f64(scaled / n1, exp - j);
+            }
+            scaled = scaled.checked_mul(10)?;
+        }
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The decimal parts as the formatter's shortest scientific notation gives them (the
+    /// definition the fast parts must reproduce).
+    fn parts_by_formatting(x: f64) -> Option<(i128, i32)> {
+        if !x.is_finite() {
+            return None;
+        }
+        let sci = format!("{x:e}");
+        let (mant, exp) = sci.split_once('e')?;
+        let exp: i32 = exp.parse().ok()?;
+        let frac_digits = mant.split_once('.').map_or(0, |(_, f)| f.len()) as i32;
+        let m: i128 = mant.replace('.', "").parse().ok()?;
+        Some((m, exp - frac_digits))
+    }
+
+    /// The digits read off the stack are the formatter's: on every decade's edge cases, a tie
+    /// (where ryu's digits differ), grid values, and 2e5 floats of random bit patterns (every
+    /// exponent, subnormals included).
+    #[test]
+    fn decimal_parts_equal_the_formatters_shortest_digits() {
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            1.0,
+            -2.0,
+            0.5375,
+            100.0,
+            1e16,
+            1e22,
+            1e23,
+            5e-324,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            0.1,
+            0.3,
+            1.0 / 3.0,
+            123456.0,
+            1.5e-7,
+            9007199254740993.0,
+            1658206780088562.25,
+        ];
+        let mut s = 0x9e37_79b9_7f4a_7c15u64;
+        for _ in 0..200_000 {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            xs.push(f64::from_bits(s));
+        }
+        for k in 0..=1000u64 {
+            xs.push(-1.0 + 0.002 * k as f64);
+            xs.push(k as f64 * 0.01);
+        }
+        for x in xs {
+            assert_eq!(decimal_parts(x), parts_by_formatting(x), "{x:e}");
+        }
+        assert_eq!(decimal_parts(f64::NAN), None);
+    }
+
+    /// The fast conversion of `m 10^e` is the parser's correctly rounded float.
+    #[test]
+    fn decimal_to_f64_is_the_parsers_float() {
+        let mut s = 0x2545_f491_4f6c_dd1du64;
+        for _ in 0..100_000 {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            let m = (s >> 8) as i128 * if s & 1 == 0 { 1 } else { -1 };
+            let m = m >> (s % 40);
+            let e = (s % 61) as i32 - 30;
+            let want: f64 = format!("{m}e{e}").parse().unwrap();
+            assert_eq!(decimal_to_f64(m, e), Some(want), "{m}e{e}");
+        }
+    }
+
+    /// The grid gives the old per-point definition's floats (ends re-derived at every point),
+    /// on grids with finite-decimal points, with none, and with ends too long to scale.
+    #[test]
+    fn grid_points_equal_the_per_point_definition() {
+        fn by_definition(from: f64, to: f64, n1: u64, k: u64) -> f64 {
+            let exact = (|| {
+                let (ma, ea) = parts_by_formatting(from)?;
+                let (mb, eb) = parts_by_formatting(to)?;
+                let exp = ea.min(eb);
+                let scale = |m: i128, e: i32| -> Option<i128> {
+                    let shift = u32::try_from(e - exp).ok().filter(|&s| s <= 18)?;
+                    m.checked_mul(10i128.checked_pow(shift)?)
+                };
+                let (a, b, n1, k) = (
+                    scale(ma, ea)?,
+                    scale(mb, eb)?,
+                    i128::from(n1),
+                    i128::from(k),
+                );
+                let num = a.checked_mul(n1 - k)?.checked_add(b.checked_mul(k)?)?;
+                let mut scaled = num;
+                for j in 0..=24 {
+                    if scaled % n1 == 0 {
+                        return format!("{}e{}", scaled / n1, exp - j).parse().ok();
+                    }
+                    scaled = scaled.checked_mul(10)?;
+                }
+                None
+            })();
+            if k == 0 || n1 == 0 {
+                from
+            } else if k == n1 {
+                to
+            } else {
+                exact.unwrap_or_else(|| (from * (n1 - k) as f64 + to * k as f64) / n1 as f64)
+            }
+        }
+        for (from, to, n1) in [
+            (0.5, 4.0, 999_999),
+            (0.5, 4.0, 1000),
+            (-1.0, 0.84, 23),
+            (0.6, 1.0, 10),
+            (0.0, 1.0, 3),
+            (1e-300, 1e300, 640),
+            (0.1, 0.7000000000000001, 96),
+            (-0.99, 0.99, 3_000_000),
+        ] {
+            let grid = LinearGrid::new(from, to, n1);
+            let step = (n1 / 5000).max(1);
+            for k in (0..=n1).step_by(step as usize).chain([1, n1 - 1, n1 / 2]) {
+                let (got, want) = (grid.point(k), by_definition(from, to, n1, k));
+                assert_eq!(got.to_bits(), want.to_bits(), "{from} {to} {n1} {k}");
+            }
+        }
+    }
+}
