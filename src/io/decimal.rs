@@ -4,24 +4,60 @@
 //! `0.15528710937499998`; `-1 + 0.92 k/...` gives `-0.08`, not `-0.08000000000000007`).
 //!
 //! On the per-point path of a sweep (10^6 points and more) this allocates nothing: the shortest
-//! decimal is the formatter's `{x:e}` written on the stack, the decimal of a grid's ends is
-//! derived once ([`LinearGrid`]), and a decimal `M 10^E` becomes a float by one
+//! decimal is ryu's where it is unique (up to 15 digits), else the formatter's `{x:e}` written
+//! on the stack; the decimal of a grid's ends is derived once ([`LinearGrid`]); a decimal
+//! `M 10^E` becomes a float by one
 //! correctly rounded multiplication or division when `M` and `10^|E|` are exact in double
 //! precision (Clinger's fast path), else by the standard library's correctly rounded parser.
 
 use std::fmt::Write as _;
 
 /// The shortest decimal of `x` as an exact integer mantissa and power of ten (`0.5375` ->
-/// `(5375, -4)`, `0` -> `(0, 0)`), if `x` is finite.
+/// `(5375, -4)`, `0` -> `(0, 0)`), if `x` is finite: the digits of `format!("{x:e}")`.
 pub fn decimal_parts(x: f64) -> Option<(i128, i32)> {
+    let (m, e, digits) = shortest_parts(x)?;
+    if digits <= UNIQUE_DIGITS {
+        Some((m, e))
+    } else {
+        formatter_parts(x)
+    }
+}
+
+/// Up to this many significant digits the shortest decimal of a float is unique: two distinct
+/// decimals of at most 15 digits differ by more than 1e-15 of their size, the floats that
+/// round to one double by at most 2^-52 (2.2e-16) of it; so ryu's digits are the formatter's.
+/// From 16 digits on two shortest candidates can tie, and ryu and the formatter break ties
+/// differently (1658206780088562.25: `...62` and `...63`).
+const UNIQUE_DIGITS: u32 = 15;
+
+/// ryu's shortest decimal of `x` as `(mantissa, power of ten, significant digits)`, the
+/// mantissa without trailing zeros (`0`: `(0, 0, 0)`).
+fn shortest_parts(x: f64) -> Option<(i128, i32, u32)> {
     if !x.is_finite() {
         return None;
     }
-    // the formatter's shortest scientific notation (`5.375e-1`), written on the stack: ryu's
-    // digits differ from it on ties (1658206780088562.25 -> ...62 vs ...63)
+    let mut buf = ryu::Buffer::new();
+    let (m, e) = read_decimal(buf.format_finite(x).as_bytes())?;
+    if m == 0 {
+        return Some((0, 0, 0));
+    }
+    let (mut m, mut e) = (m, e);
+    while m % 10 == 0 {
+        m /= 10;
+        e += 1;
+    }
+    Some((m, e, m.unsigned_abs().ilog10() + 1))
+}
+
+/// The formatter's shortest scientific notation (`5.375e-1`), written on the stack.
+fn formatter_parts(x: f64) -> Option<(i128, i32)> {
     let mut buf = arrayvec::ArrayString::<32>::new();
     write!(buf, "{x:e}").ok()?;
-    let s = buf.as_bytes();
+    read_decimal(buf.as_bytes())
+}
+
+/// A decimal as printed (`-0.5375`, `1.5e-7`, `123.0`) as mantissa and power of ten.
+fn read_decimal(s: &[u8]) -> Option<(i128, i32)> {
     let (neg, s) = match s.split_first() {
         Some((b'-', rest)) => (true, rest),
         _ => (false, s),
@@ -30,7 +66,7 @@ pub fn decimal_parts(x: f64) -> Option<(i128, i32)> {
     for (i, &c) in s.iter().enumerate() {
         match c {
             b'0'..=b'9' => {
-                m = m * 10 + i128::from(c - b'0');
+                m = m.checked_mul(10)?.checked_add(i128::from(c - b'0'))?;
                 frac += i32::from(after_point);
             }
             b'.' => after_point = true,
@@ -76,6 +112,11 @@ pub fn exact_cube(x: f64) -> f64 {
 /// (falls back to `x * x`, `x.powi(3)` for decimals too long to raise in 128 bits).
 pub fn exact_power(x: f64, k: i32) -> f64 {
     let fallback = if k == 2 { x * x } else { x.powi(3) };
+    // a decimal of 14 digits or more (m >= 1e13) has a cube above i128::MAX (1.7e38): the
+    // fallback, known from ryu's digit count alone (the formatter's has the same length)
+    if k != 2 && shortest_parts(x).is_some_and(|(_, _, digits)| digits >= 14) {
+        return fallback;
+    }
     let Some((m, e)) = decimal_parts(x) else {
         return fallback;
     };
@@ -215,6 +256,12 @@ mod tests {
             1.5e-7,
             9007199254740993.0,
             1658206780088562.25,
+            1e23,
+            f64::from_bits(1e23f64.to_bits() + 1),
+            f64::from_bits(1e23f64.to_bits() - 1),
+            5.5e12,
+            5541191377756.0,
+            1.25e13,
         ];
         let mut s = 0x9e37_79b9_7f4a_7c15u64;
         for _ in 0..200_000 {
@@ -231,6 +278,55 @@ mod tests {
             assert_eq!(decimal_parts(x), parts_by_formatting(x), "{x:e}");
         }
         assert_eq!(decimal_parts(f64::NAN), None);
+    }
+
+    /// The squares and cubes are those of the old definition (the formatter's digits raised in
+    /// i128, the text of the power parsed), bit for bit: grid values, decimals of 12-15 digits
+    /// around the cube's overflow (m = 5.5e12), and random floats.
+    #[test]
+    fn powers_equal_the_formatting_definition() {
+        fn by_definition(x: f64, k: i32) -> f64 {
+            let fallback = if k == 2 { x * x } else { x.powi(3) };
+            let Some((m, e)) = parts_by_formatting(x) else {
+                return fallback;
+            };
+            let p = if k == 2 {
+                m.checked_mul(m)
+            } else {
+                m.checked_mul(m).and_then(|mm| mm.checked_mul(m))
+            };
+            match p {
+                Some(c) => format!("{c}e{}", k * e).parse().unwrap_or(fallback),
+                None => fallback,
+            }
+        }
+        let mut xs: Vec<f64> = (0..=20_000)
+            .map(|k| linear_point(0.5, 4.0, 20_000, k))
+            .collect();
+        xs.extend((0..=3000).map(|k| linear_point(0.5, 4.0, 2999, k)));
+        for d in 10..=16 {
+            for j in 0..200 {
+                xs.push((5.4e12 + 1.7e9 * j as f64 + 123.0) / 10f64.powi(d - 3));
+                xs.push((5.4e13 + 1.7e10 * j as f64 + 1234.0) / 10f64.powi(d - 3));
+            }
+        }
+        let mut s = 0x1234_5678_9abc_def1u64;
+        for _ in 0..50_000 {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            xs.push(f64::from_bits(s));
+            xs.push((s % 100_000) as f64 / 1e3);
+        }
+        for x in xs {
+            for k in [2, 3] {
+                let (got, want) = (exact_power(x, k), by_definition(x, k));
+                assert!(
+                    got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
+                    "{x:e}^{k}"
+                );
+            }
+        }
     }
 
     /// The fast conversion of `m 10^e` is the parser's correctly rounded float.

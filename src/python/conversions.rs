@@ -98,28 +98,104 @@ pub fn argv(
     Ok(out)
 }
 
-/// Parse `argv` into the CLI's arguments of one subcommand, `T`.
-pub fn parse<T: clap::Args>(
+/// The CLI's argument types of one subcommand, `T`, as a command of their own.
+#[derive(clap::Parser)]
+#[command(no_binary_name = true)]
+struct Wrap<T: clap::Args> {
+    #[command(flatten)]
+    inner: T,
+}
+
+/// Parse `argv` into the CLI's arguments of one subcommand, `T`. The clap command of `T` is
+/// built once per type and kept (building it costs more than parsing a call's keywords).
+pub fn parse<T: clap::Args + 'static>(
     function: &str,
     argv: Vec<String>,
     renames: &[(&str, &str)],
 ) -> PyResult<T> {
-    #[derive(clap::Parser)]
-    #[command(no_binary_name = true)]
-    struct Wrap<T: clap::Args> {
-        #[command(flatten)]
-        inner: T,
-    }
-    use clap::Parser;
-    Wrap::<T>::try_parse_from(argv)
+    use clap::{CommandFactory, FromArgMatches};
+    use std::any::TypeId;
+    use std::collections::HashMap;
+    use std::sync::{Mutex, OnceLock};
+    static COMMANDS: OnceLock<Mutex<HashMap<TypeId, clap::Command>>> = OnceLock::new();
+    let clap_err = |e| crate::python::errors::from_clap(e, function, renames);
+    let matches = {
+        let mut commands = COMMANDS
+            .get_or_init(Default::default)
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        let command = commands.entry(TypeId::of::<T>()).or_insert_with(|| {
+            let mut c = Wrap::<T>::command();
+            c.build();
+            c
+        });
+        command.try_get_matches_from_mut(argv).map_err(clap_err)?
+    };
+    Wrap::<T>::from_arg_matches(&matches)
         .map(|w| w.inner)
-        .map_err(|e| crate::python::errors::from_clap(e, function, renames))
+        .map_err(clap_err)
 }
 
-/// A JSON document as Python objects (objects -> dict, arrays -> list, null -> None).
+/// A JSON document as Python objects (objects -> dict, arrays -> list, null -> None, integers
+/// -> int, other numbers -> float), built directly (as `pythonize` would, without its
+/// serializer's round trip).
 pub fn to_python<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
-    pythonize::pythonize(py, v).map_err(PyErr::from)
+    use pyo3::IntoPyObjectExt;
+    use serde_json::Value;
+    Ok(match v {
+        Value::Null => py.None().into_bound(py),
+        Value::Bool(b) => (*b).into_bound_py_any(py)?,
+        Value::Number(n) => {
+            if let Some(u) = n.as_u64() {
+                u.into_bound_py_any(py)?
+            } else if let Some(i) = n.as_i64() {
+                i.into_bound_py_any(py)?
+            } else {
+                n.as_f64().unwrap_or(f64::NAN).into_bound_py_any(py)?
+            }
+        }
+        Value::String(s) => PyString::new(py, s).into_any(),
+        Value::Array(a) => {
+            let list = PyList::empty(py);
+            for x in a {
+                list.append(to_python(py, x)?)?;
+            }
+            list.into_any()
+        }
+        Value::Object(m) => {
+            let dict = PyDict::new(py);
+            for (k, x) in m {
+                dict.set_item(key(py, k), to_python(py, x)?)?;
+            }
+            dict.into_any()
+        }
+    })
 }
+
+/// A dict key as an interned Python string, made once per distinct key (the documents' keys
+/// are the schema's few hundred names; their hashes are kept, so inserting and looking them
+/// up costs less than fresh strings). At most [`MAX_KEYS`] are kept; beyond, keys are new
+/// strings.
+fn key<'py>(py: Python<'py>, k: &str) -> Bound<'py, PyString> {
+    use std::collections::HashMap;
+    use std::sync::{Mutex, OnceLock};
+    static KEYS: OnceLock<Mutex<HashMap<String, Py<PyString>>>> = OnceLock::new();
+    let mut keys = KEYS
+        .get_or_init(Default::default)
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
+    if let Some(s) = keys.get(k) {
+        return s.bind(py).clone();
+    }
+    let s = PyString::intern(py, k);
+    if keys.len() < MAX_KEYS {
+        keys.insert(k.to_owned(), s.clone().unbind());
+    }
+    s
+}
+
+/// Keys kept by [`key`].
+const MAX_KEYS: usize = 4096;
 
 /// A CSV table (lines starting `#` skipped, then a header) as a dict of numpy arrays, one per
 /// column: float64 where every field is a number or empty (empty -> NaN), else an array of
