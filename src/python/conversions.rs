@@ -115,9 +115,9 @@ pub fn parse<T: clap::Args + 'static>(
 ) -> PyResult<T> {
     use clap::{CommandFactory, FromArgMatches};
     use std::any::TypeId;
-    use std::collections::HashMap;
     use std::sync::{Mutex, OnceLock};
-    static COMMANDS: OnceLock<Mutex<HashMap<TypeId, clap::Command>>> = OnceLock::new();
+    static COMMANDS: OnceLock<Mutex<rustc_hash::FxHashMap<TypeId, clap::Command>>> =
+        OnceLock::new();
     let clap_err = |e| crate::python::errors::from_clap(e, function, renames);
     let matches = {
         let mut commands = COMMANDS
@@ -177,9 +177,8 @@ pub fn to_python<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<
 /// up costs less than fresh strings). At most [`MAX_KEYS`] are kept; beyond, keys are new
 /// strings.
 fn key<'py>(py: Python<'py>, k: &str) -> Bound<'py, PyString> {
-    use std::collections::HashMap;
     use std::sync::{Mutex, OnceLock};
-    static KEYS: OnceLock<Mutex<HashMap<String, Py<PyString>>>> = OnceLock::new();
+    static KEYS: OnceLock<Mutex<rustc_hash::FxHashMap<String, Py<PyString>>>> = OnceLock::new();
     let mut keys = KEYS
         .get_or_init(Default::default)
         .lock()
