@@ -255,7 +255,8 @@ mod tests {
             123456.0,
             1.5e-7,
             9007199254740993.0,
-            1658206780088562.25,
+            // a tie: exactly halfway between the 17-digit ...562.2 and ...562.3
+            1658206780088562.0 + 0.25,
             1e23,
             f64::from_bits(1e23f64.to_bits() + 1),
             f64::from_bits(1e23f64.to_bits() - 1),

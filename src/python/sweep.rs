@@ -69,25 +69,27 @@ fn fill(plan: &Plan, cols: &mut Columns, lo: usize, hi: usize) {
         });
 }
 
-/// A column of words as a numpy array of str (dtype `<U{longest word}`).
+/// A column of words as a numpy array of str, dtype `U{longest word}` (what
+/// `numpy.asarray(words)` gives), its code points written in parallel straight into the
+/// array's buffer (a `uint32` array viewed as str: numpy's str is UCS-4).
 fn word_array<'py>(py: Python<'py>, col: &[&'static str]) -> PyResult<Bound<'py, PyAny>> {
-    let mut names: Vec<&'static str> = Vec::new();
-    let codes: Vec<u8> = col
+    let width = col
         .iter()
-        .map(|w| match names.iter().position(|n| n == w) {
-            Some(k) => k as u8,
-            None => {
-                names.push(w);
-                (names.len() - 1) as u8
-            }
-        })
-        .collect();
-    if names.is_empty() {
-        names.push("");
-    }
-    let numpy = py.import("numpy")?;
-    let table = numpy.call_method1("asarray", (names,))?;
-    table.call_method1("take", (PyArray1::from_vec(py, codes),))
+        .map(|w| w.chars().count())
+        .max()
+        .unwrap_or(0)
+        .max(1);
+    let mut ucs4 = vec![0u32; col.len() * width];
+    py.detach(|| {
+        ucs4.par_chunks_mut(width)
+            .zip(col.par_iter())
+            .for_each(|(cells, w)| {
+                for (cell, ch) in cells.iter_mut().zip(w.chars()) {
+                    *cell = u32::from(ch);
+                }
+            })
+    });
+    PyArray1::from_vec(py, ucs4).call_method1("view", (format!("U{width}"),))
 }
 
 /// The dict of arrays of rows `0..n`.

@@ -5,7 +5,8 @@
 * documents become dicts directly (not through a serializer): the same values with the same
   Python types as `json.loads` of the CLI's JSON (int stays int, float float, null None);
 * sweep grids derive their ends' decimals once: linear grids whose inner points are finite
-  decimals and grids whose points are not, equal to the CLI's CSV bit for bit.
+  decimals and grids whose points are not, equal to the CLI's CSV bit for bit;
+* word columns are written as code points into the array: the dtype numpy gives the words.
 
 Run by .ci/python with the other tests (ROUGHGAS_BIN names the CLI of the same tree).
 """
@@ -98,6 +99,26 @@ class GridTest(unittest.TestCase):
                 self.assertEqual(list(got), list(want))
                 for name in want:
                     assert_column_equal(self, name, want[name], got[name])
+
+
+class WordColumnTest(unittest.TestCase):
+    def test_word_columns_are_what_numpy_makes_of_the_words(self):
+        import numpy as np
+
+        for kw in [
+            {"vary": "beta", "start": -1.0, "stop": 1.0, "points": 41},  # rotation_decoupled at -1
+            {"vary": "alpha", "start": 0.5, "stop": 1.0, "points": 5},  # "hcs" only: <U3
+            {"vary": "size_ratio", "start": 0.5, "stop": 3.0, "points": 11, "theory": "sonine"},
+        ]:
+            r = roughgas.sweep(**kw)
+            for name, a in r.items():
+                if a.dtype.kind == "U":
+                    with self.subTest(name=name, **kw):
+                        want = np.asarray([str(w) for w in a])
+                        self.assertEqual(a.dtype, want.dtype)
+                        self.assertEqual(a.shape, want.shape)
+                        self.assertTrue((a == want).all())
+                        self.assertTrue(a.flags["C_CONTIGUOUS"])
 
 
 if __name__ == "__main__":
