@@ -3,7 +3,9 @@
 //! temperatures, P + 1 translational ones), with the wall time (cost per point) of each step
 //! and the certificate (eq. 6.1) of the last rung.
 //!
-//! `cargo run --release --example galerkin_convergence -- ALPHA SIZE_RATIO K,P [K,P ...]`
+//! `cargo run --release --example galerkin_convergence -- ALPHA SIZE_RATIO K,P[,E] [K,P[,E] ...]`
+//! (E: orientation levels, §8, default 0; the columns b and b_1 are the orientation cumulants of
+//! host and impurity, observables.md eq. 1.6)
 //! (beta = -0.5, kappa = 2/5, equal density m1/m2 = S^3; SIZE_RATIO 0 = host only;
 //! environment: GALERKIN_DECADES (default 3), GALERKIN_BETA (default -0.5), GALERKIN_TOL).
 
@@ -30,9 +32,9 @@ fn main() {
     .unwrap();
     println!("alpha {alpha}, beta {beta}, kappa 2/5, S {s}, rotational grid {above} decades");
     println!(
-        "{:>4} {:>2} | {:>10} {:>10} {:>8} {:>8} {:>8} {:>9} {:>8} | {:>10} {:>10} {:>8} {:>8} {:>9} {:>2} {:>8}",
-        "K", "P", "theta", "zeta", "a20", "a02", "a11", "edge", "host s",
-        "tau_tr", "tau_rot", "a11_1", "a02_1", "edge_1", "ps", "imp s"
+        "{:>4} {:>2} {:>1} | {:>10} {:>10} {:>8} {:>8} {:>8} {:>8} {:>9} {:>8} | {:>10} {:>10} {:>8} {:>8} {:>8} {:>9} {:>2} {:>8}",
+        "K", "P", "E", "theta", "zeta", "a20", "a02", "a11", "b", "edge", "host s",
+        "tau_tr", "tau_rot", "a11_1", "a02_1", "b_1", "edge_1", "ps", "imp s"
     );
     let tolerance: f64 = std::env::var("GALERKIN_TOL").map_or(5e-3, |v| v.parse().unwrap());
     let mut rungs = Vec::new();
@@ -42,6 +44,7 @@ fn main() {
             spin_nodes: v[0],
             laguerre: v[1],
             decades: above,
+            orientation: v.get(2).copied().unwrap_or(0),
         };
         let t0 = Instant::now();
         let mut rung = Rung {
@@ -55,7 +58,10 @@ fn main() {
             Ok(h) => h,
             Err(e) => {
                 rungs.push(rung);
-                println!("{:>4} {:>2} | host: {e:?}", v[0], v[1]);
+                println!(
+                    "{:>4} {:>2} {:>1} | host: {e:?}",
+                    v[0], v[1], res.orientation
+                );
                 continue;
             }
         };
@@ -63,14 +69,16 @@ fn main() {
         rung.theta = Some(host.theta);
         rung.zeta = Some(host.zeta);
         print!(
-            "{:>4} {:>2} | {:>10.6} {:>10.6} {:>8.4} {:>8.4} {:>8.4} {:>9.2e} {:>8.3} |",
+            "{:>4} {:>2} {:>1} | {:>10.6} {:>10.6} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>9.2e} {:>8.3} |",
             v[0],
             v[1],
+            res.orientation,
             host.theta,
             host.zeta,
             host.cumulants[0],
             host.cumulants[1],
             host.cumulants[2],
+            host.basis.orientation_cumulant(&host.a),
             host.edge_share,
             th
         );
@@ -81,11 +89,12 @@ fn main() {
                     rung.tau_tr = Some(i.tau_tr);
                     rung.tau_rot = Some(i.tau_rot);
                     println!(
-                        " {:>10.5} {:>10.4} {:>8.4} {:>8.3} {:>9.2e} {:>2} {:>8.4}",
+                        " {:>10.5} {:>10.4} {:>8.4} {:>8.3} {:>8.4} {:>9.2e} {:>2} {:>8.4}",
                         i.tau_tr,
                         i.tau_rot,
                         i.cumulants[2],
                         i.cumulants[1],
+                        i.basis.orientation_cumulant(&i.a),
                         i.edge_share,
                         i.passes,
                         t1.elapsed().as_secs_f64()

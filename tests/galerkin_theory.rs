@@ -18,6 +18,7 @@ fn res(k: usize, p: usize) -> Resolution {
         spin_nodes: k,
         laguerre: p,
         decades: 3.0,
+        orientation: 0,
     }
 }
 

@@ -17,6 +17,7 @@ pub fn resolutions(t: &TheoryArgs) -> crate::Result<[Resolution; 2]> {
         spin_nodes: t.galerkin_spin_nodes.unwrap_or(12),
         laguerre: t.galerkin_laguerre.unwrap_or(3),
         decades: t.galerkin_decades.unwrap_or(3.0),
+        orientation: t.galerkin_orientation.unwrap_or(0),
     };
     fine.validate()?;
     if fine.spin_nodes < 6 || fine.laguerre < 2 {

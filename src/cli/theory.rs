@@ -78,6 +78,10 @@ pub struct TheoryArgs {
     /// --theory galerkin.
     #[arg(long)]
     pub galerkin_decades: Option<f64>,
+    /// Galerkin theory: E, orientation levels of v-omega cross-covariance (0 to 3, default 0:
+    /// the isotropic representation; derivations/galerkin.md §8). Only with --theory galerkin.
+    #[arg(long)]
+    pub galerkin_orientation: Option<usize>,
 }
 
 impl TheoryArgs {
@@ -152,6 +156,10 @@ pub fn refuse_galerkin_flags(t: &TheoryArgs) -> crate::Result<()> {
         (
             "--galerkin-decades",
             t.galerkin_decades.map(|v| v.to_string()),
+        ),
+        (
+            "--galerkin-orientation",
+            t.galerkin_orientation.map(|v| v.to_string()),
         ),
     ];
     match given.into_iter().find_map(|(n, v)| v.map(|v| (n, v))) {

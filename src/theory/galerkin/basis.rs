@@ -8,6 +8,9 @@
 //! `tau_p(x) rho_k(y)` of `1, x, exp(-x/T_p)` and `1, y, exp(-y/R_{k-1})`, with
 //! `x = m v^2/2`, `y = I omega^2/2` in host temperature units.
 
+use super::orientation::{
+    chi_form, energy_form, level_correlation, species_expectation, species_factor, M6,
+};
 use crate::error::{Error, Result};
 use crate::model::Species;
 
@@ -25,6 +28,15 @@ pub struct Resolution {
     pub laguerre: usize,
     /// Decades spanned by the rotational grid (`--galerkin-decades`).
     pub decades: f64,
+    /// E: orientation levels, trial Gaussians with a v-omega cross-covariance
+    /// (`--galerkin-orientation`, §8, eq. 8.1); 0 (the default) is the isotropic
+    /// representation of §2, and is then left out of the JSON.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub orientation: usize,
+}
+
+fn is_zero(e: &usize) -> bool {
+    *e == 0
 }
 
 impl Resolution {
@@ -47,21 +59,37 @@ impl Resolution {
         if !(self.decades.is_finite() && (1.0..=8.0).contains(&self.decades)) {
             return Err(Error::invalid("--galerkin-decades", self.decades, "[1, 8]"));
         }
+        if self.orientation > MAX_ORIENTATION {
+            return Err(Error::invalid(
+                "--galerkin-orientation",
+                self.orientation,
+                "[0, 3]",
+            ));
+        }
         Ok(())
     }
-    /// Number of trial (and test) functions N = K (P + 1).
+    /// Number of trial (and test) functions N = K (P + 1) (E + 1) (eqs. 2.3, 8.1).
     pub fn n(&self) -> usize {
+        self.isotropic_n() * (self.orientation + 1)
+    }
+    /// K (P + 1): the functions of one orientation level.
+    pub fn isotropic_n(&self) -> usize {
         self.spin_nodes * (self.laguerre + 1)
     }
 }
 
-/// A test function `x^ex y^ey exp(-a x - b y)` (eq. 2.4).
+/// Largest number of orientation levels E (eq. 8.1).
+pub const MAX_ORIENTATION: usize = 3;
+
+/// A test function `x^ex y^ey chi^(2 ec) exp(-a x - b y)` (eqs. 2.4, 8.2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TestFn {
     /// Power of x (0 or 1).
     pub ex: u8,
     /// Power of y (0 or 1).
     pub ey: u8,
+    /// Power of chi^2 = m I (v . omega)^2/4 (0, or 1 for the orientation tests of eq. 8.2).
+    pub ec: u8,
     /// Decay rate in x.
     pub a: f64,
     /// Decay rate in y.
@@ -90,7 +118,9 @@ pub struct Basis {
     pub rots: Vec<f64>,
     /// Index of `T_ref` in `temps` and of `R_ref` in `rots` (the Maxwellian start, eq. 2.6).
     pub centre: (usize, usize),
-    /// Test functions, index `k (P + 1) + p` (eq. 2.4).
+    /// Correlation coefficients rho_e of the orientation levels, `rhos[0] = 0` (eq. 8.1).
+    pub rhos: Vec<f64>,
+    /// Test functions, index `e K (P + 1) + k (P + 1) + p` (eqs. 2.4, 8.2).
     pub tests: Vec<TestFn>,
     /// Mass and moment of inertia.
     pub mass: f64,
@@ -126,14 +156,44 @@ impl Basis {
                     1 => (1, 0.0),
                     _ => (0, 1.0 / t),
                 };
-                tests.push(TestFn { ex, ey, a, b });
+                tests.push(TestFn {
+                    ex,
+                    ey,
+                    ec: 0,
+                    a,
+                    b,
+                });
             }
         }
+        // the orientation tests chi^2 exp(-a x - b y) of level e (eq. 8.2)
+        for e in 1..=res.orientation {
+            let (mu, nu) = (
+                (e - 1) as f64 / (2.0 * t_ref),
+                (e - 1) as f64 / (2.0 * r_ref),
+            );
+            for k in 0..kk {
+                let b = if k == 0 { 0.0 } else { 1.0 / rots[k] };
+                for p in 0..np {
+                    let a = if p == 0 { 0.0 } else { 1.0 / temps[p] };
+                    tests.push(TestFn {
+                        ex: 0,
+                        ey: 0,
+                        ec: 1,
+                        a: a + mu,
+                        b: b + nu,
+                    });
+                }
+            }
+        }
+        let rhos = (0..=res.orientation)
+            .map(|e| level_correlation(e, res.orientation))
+            .collect();
         Ok(Basis {
             res,
             temps,
             rots,
             centre: (p0, k0),
+            rhos,
             tests,
             mass: species.mass,
             inertia: species.kappa * species.mass * species.sigma * species.sigma / 4.0,
@@ -154,18 +214,65 @@ impl Basis {
     }
     /// (T_p, R_k) of trial function A.
     pub fn temperatures(&self, a: usize) -> (f64, f64) {
+        let a = a % self.res.isotropic_n();
         (self.temps[a % self.np()], self.rots[a / self.np()])
     }
+    /// The correlation coefficient rho_e of trial function A (0 for level 0, eq. 8.1).
+    pub fn correlation(&self, a: usize) -> f64 {
+        self.rhos[a / self.res.isotropic_n()]
+    }
+    /// A factor of the covariance of trial function A's `+rho` member (eq. 8.1).
+    pub fn factor(&self, a: usize, sign: f64) -> M6 {
+        let (t, r) = self.temperatures(a);
+        species_factor(t / self.mass, r / self.inertia, sign * self.correlation(a))
+    }
 
-    /// The functional `c -> <x^n y^m>` (n, m <= 2): exact, x and y independent Gamma(3/2)
-    /// under each trial function (eq. 2.5).
+    /// `E_A[x^n y^m chi^(2 ec) exp(-a x - b y)]` with up to three forms (eq. 8.4); for an
+    /// uncorrelated trial and ec = 0 the product of eq. 2.5 (exactly today's numbers).
+    fn expectation(&self, a: usize, n: u8, m: u8, ec: u8, da: f64, db: f64) -> f64 {
+        let (t, r) = self.temperatures(a);
+        if ec == 0 && self.correlation(a) == 0.0 {
+            return gamma_moment(n, da, t) * gamma_moment(m, db, r);
+        }
+        let (x, y) = (energy_form(0, self.mass), energy_form(3, self.inertia));
+        let chi = chi_form(self.mass, self.inertia);
+        let q = energy_form(0, 2.0 * da * self.mass) + energy_form(3, 2.0 * db * self.inertia);
+        let mut forms = Vec::new();
+        forms.extend(std::iter::repeat(&x).take(n as usize));
+        forms.extend(std::iter::repeat(&y).take(m as usize));
+        forms.extend(std::iter::repeat(&chi).take(2 * ec as usize));
+        // the +rho and -rho members have the same expectation (chi enters squared)
+        species_expectation(&self.factor(a, 1.0), &q, &forms)
+    }
+
+    /// The functional `c -> <x^n y^m>` (n + m <= 3): exact; x and y independent Gamma(3/2)
+    /// under each uncorrelated trial function (eq. 2.5), eq. 8.4 under a correlated one.
     pub fn moment_functional(&self, n: u8, m: u8) -> Vec<f64> {
         (0..self.n())
-            .map(|a| {
-                let (t, r) = self.temperatures(a);
-                gamma_moment(n, 0.0, t) * gamma_moment(m, 0.0, r)
-            })
+            .map(|a| self.expectation(a, n, m, 0, 0.0, 0.0))
             .collect()
+    }
+
+    /// The functional `c -> <chi^2>`, `chi^2 = m I (v . omega)^2/4` (eqs. 8.2-8.3).
+    pub fn chi2_functional(&self) -> Vec<f64> {
+        (0..self.n())
+            .map(|a| self.expectation(a, 0, 0, 1, 0.0, 0.0))
+            .collect()
+    }
+
+    /// The orientation cumulant `b = (9/5)(<chi^2> - <x y>/3)/(<x><y>)` of coefficients c
+    /// (observables.md eq. 1.6; galerkin.md eq. 8.3): 0 for every isotropic representation.
+    pub fn orientation_cumulant(&self, c: &[f64]) -> f64 {
+        let dot = |f: Vec<f64>| f.iter().zip(c).map(|(x, y)| x * y).sum::<f64>();
+        let (x, y) = (
+            dot(self.moment_functional(1, 0)),
+            dot(self.moment_functional(0, 1)),
+        );
+        let (xy, c2) = (
+            dot(self.moment_functional(1, 1)),
+            dot(self.chi2_functional()),
+        );
+        1.8 * (c2 - xy / 3.0) / (x * y)
     }
 
     /// `D[psi][A] = E_A[(x d_x + y d_y) psi]` (the rescaling drift, eq. 3.2), row-major.
@@ -174,11 +281,19 @@ impl Basis {
         let mut d = vec![0.0; n * n];
         for (j, t) in self.tests.iter().enumerate() {
             for a in 0..n {
-                let (tt, r) = self.temperatures(a);
-                let (gx, gy) = (gamma_moment(t.ex, t.a, tt), gamma_moment(t.ey, t.b, r));
-                let xg = gamma_moment(t.ex + 1, t.a, tt);
-                let yg = gamma_moment(t.ey + 1, t.b, r);
-                d[j * n + a] = f64::from(t.ex + t.ey) * gx * gy - t.a * xg * gy - t.b * gx * yg;
+                if t.ec == 0 && self.correlation(a) == 0.0 {
+                    let (tt, r) = self.temperatures(a);
+                    let (gx, gy) = (gamma_moment(t.ex, t.a, tt), gamma_moment(t.ey, t.b, r));
+                    let xg = gamma_moment(t.ex + 1, t.a, tt);
+                    let yg = gamma_moment(t.ey + 1, t.b, r);
+                    d[j * n + a] = f64::from(t.ex + t.ey) * gx * gy - t.a * xg * gy - t.b * gx * yg;
+                    continue;
+                }
+                // (x d_x + y d_y) chi^2 = 2 chi^2: chi^2 has degree one in each (eq. 8.5)
+                let e = |n, m| self.expectation(a, n, m, t.ec, t.a, t.b);
+                let deg = f64::from(t.ex + t.ey + 2 * t.ec);
+                d[j * n + a] =
+                    deg * e(t.ex, t.ey) - t.a * e(t.ex + 1, t.ey) - t.b * e(t.ex, t.ey + 1);
             }
         }
         d
@@ -196,8 +311,10 @@ impl Basis {
         let f = self.moment_functional(0, 1);
         let total: f64 = f.iter().zip(c).map(|(x, y)| x * y).sum();
         let k = self.res.spin_nodes - 1;
-        let edge: f64 = (0..self.np())
-            .map(|p| f[self.idx(k, p)] * c[self.idx(k, p)])
+        let level = self.res.isotropic_n();
+        let edge: f64 = (0..=self.res.orientation)
+            .flat_map(|e| (0..self.np()).map(move |p| e * level + self.idx(k, p)))
+            .map(|a| f[a] * c[a])
             .sum();
         (edge / total).abs()
     }
@@ -219,6 +336,7 @@ mod tests {
             spin_nodes: 6,
             laguerre: 2,
             decades: 3.0,
+            orientation: 0,
         };
         let b = Basis::new(res, &s, 1.0, 0.3).unwrap();
         let d = b.drift_matrix();

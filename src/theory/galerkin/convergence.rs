@@ -122,6 +122,7 @@ mod tests {
                 spin_nodes: 8,
                 laguerre: 1,
                 decades: 4.0,
+                orientation: 0,
             },
             theta: Some(theta),
             zeta: Some(1.0),

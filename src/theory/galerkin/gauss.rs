@@ -67,6 +67,18 @@ pub fn moment(var: &V12, q: &M12, forms: &[&M12], e: &V12) -> Option<f64> {
             c[(r, cc)] *= d[r] * d[cc];
         }
     }
+    Some(u_plus_moment(&c, det_sqrt, forms, e))
+}
+
+/// [`moment`] for a full covariance `F F^T` (eq. 3.6 with `Sigma^{1/2}` replaced by the factor
+/// `F`; the correlated trial functions of eq. 8.1).
+pub fn moment_factor(f: &M12, q: &M12, forms: &[&M12], e: &V12) -> Option<f64> {
+    let (c, det_sqrt) = super::orientation::tilted_covariance(f, q)?;
+    Some(u_plus_moment(&c, det_sqrt, forms, e))
+}
+
+/// `E_C[u_+ q_1 q_2] / det_sqrt` (eqs. 3.7-3.8).
+fn u_plus_moment(c: &M12, det_sqrt: f64, forms: &[&M12], e: &V12) -> f64 {
     let ce = c * e;
     let s2 = e.dot(&ce);
     let sd = s2.sqrt();
@@ -95,7 +107,7 @@ pub fn moment(var: &V12, q: &M12, forms: &[&M12], e: &V12) -> Option<f64> {
         }
         _ => unreachable!("at most two quadratic forms (eq. 3.8)"),
     };
-    Some(pre * val)
+    pre * val
 }
 
 /// The pair's coordinates regrouped into the blocks the map L leaves invariant at

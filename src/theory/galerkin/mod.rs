@@ -10,6 +10,7 @@
 //! * [`tensor`]: the collision tensor and its contractions (§3).
 //! * [`host`]: the host's HCS, Newton's method on the quadratic equations (§4).
 //! * [`impurity`]: the impurity's HCS, a null vector (§5).
+//! * [`orientation`]: trial Gaussians with a v-omega cross-covariance (§8).
 //! * [`convergence`]: the ladder of resolutions and the certificate (§6).
 //! * [`solve`]: dense linear algebra helpers.
 
@@ -18,6 +19,7 @@ pub mod convergence;
 pub mod gauss;
 pub mod host;
 pub mod impurity;
+pub mod orientation;
 pub mod solve;
 pub mod tensor;
 

@@ -8,7 +8,10 @@
 //! ([`super::gauss::moment`], eq. 3.5).
 
 use super::basis::{Basis, TestFn};
-use super::gauss::{collision_map, moment_blocks, Blocks, M12, V12};
+use super::gauss::{
+    collision_map, moment_blocks, moment_factor, normal_functional, Blocks, M12, V12,
+};
+use super::orientation::{chi_form, M6};
 use crate::collision::PairRule;
 use rayon::prelude::*;
 
@@ -25,10 +28,12 @@ pub struct PairTensor {
 
 /// A test function of species i as Gaussian exponent and quadratic forms in the pair's
 /// coordinates, before (`loss`) and after (`gain`, composed with the map L) the collision
-/// (eq. 3.4).
+/// (eq. 3.4): in the blocks of eq. 3.9 (`blocks`, `None` for an orientation test, whose form
+/// chi couples v_x with omega_x) and as full matrices (for the correlated trials of eq. 8.1,
+/// whose covariance leaves those blocks too; eq. 8.6).
 struct TestForms {
-    q: [Blocks; 2],
-    forms: [Vec<Blocks>; 2],
+    blocks: Option<[(Blocks, Vec<Blocks>); 2]>,
+    full: [(M12, Vec<M12>); 2],
 }
 
 fn diag_block(first: usize, value: f64) -> M12 {
@@ -36,6 +41,13 @@ fn diag_block(first: usize, value: f64) -> M12 {
     for a in first..first + 3 {
         m[(a, a)] = value;
     }
+    m
+}
+
+/// A form of species i's 6 coordinates as a form of the pair's 12 (species i first).
+fn embed(a: &M6) -> M12 {
+    let mut m = M12::zeros();
+    m.fixed_view_mut::<6, 6>(0, 0).copy_from(a);
     m
 }
 
@@ -49,16 +61,31 @@ impl TestForms {
         if t.ey == 1 {
             forms.push(diag_block(3, 0.5 * b.inertia));
         }
-        let after = |m: &M12| l.transpose() * m * l;
-        let blocks = |m: &M12| Blocks::of(m).expect("L keeps the blocks of eq. 3.9");
-        TestForms {
-            q: [blocks(&after(&q)), blocks(&q)],
-            forms: [
-                forms.iter().map(|m| blocks(&after(m))).collect(),
-                forms.iter().map(blocks).collect(),
-            ],
+        if t.ec == 1 {
+            let chi = embed(&chi_form(b.mass, b.inertia));
+            forms.push(chi);
+            forms.push(chi);
         }
+        let after = |m: &M12| l.transpose() * m * l;
+        let full = [
+            (after(&q), forms.iter().map(after).collect::<Vec<_>>()),
+            (q, forms),
+        ];
+        let blocks = (t.ec == 0).then(|| {
+            let blocks = |m: &M12| Blocks::of(m).expect("L keeps the blocks of eq. 3.9");
+            full.clone()
+                .map(|(q, f)| (blocks(&q), f.iter().map(blocks).collect()))
+        });
+        TestForms { blocks, full }
     }
+}
+
+/// A factor of the pair's covariance: block diagonal in the two species (eq. 8.6).
+fn pair_factor(fi: &M6, fj: &M6) -> M12 {
+    let mut f = M12::zeros();
+    f.fixed_view_mut::<6, 6>(0, 0).copy_from(fi);
+    f.fixed_view_mut::<6, 6>(6, 6).copy_from(fj);
+    f
 }
 
 impl PairTensor {
@@ -71,6 +98,7 @@ impl PairTensor {
         let tests: Vec<TestForms> = bi.tests.iter().map(|t| TestForms::new(t, bi, &l)).collect();
         let pre = n_j * sigma_ij * sigma_ij * 4.0 * std::f64::consts::PI;
         let mut data = vec![0.0; ni * nj * ni];
+        let e = normal_functional();
         data.par_chunks_mut(nj * ni)
             .enumerate()
             .for_each(|(a, block)| {
@@ -83,10 +111,36 @@ impl PairTensor {
                         2 => tj / bj.mass,
                         _ => rj / bj.inertia,
                     });
+                    let correlated = bi.correlation(a) != 0.0 || bj.correlation(bb) != 0.0;
+                    // the +-rho members (eq. 8.1): by the mirror symmetry through a plane
+                    // containing sigma_hat (eq. 8.6) the sign of i's member can be fixed, and
+                    // j's matters only if both are correlated
+                    let factors: Vec<M12> = if bi.correlation(a) != 0.0 && bj.correlation(bb) != 0.0
+                    {
+                        vec![
+                            pair_factor(&bi.factor(a, 1.0), &bj.factor(bb, 1.0)),
+                            pair_factor(&bi.factor(a, 1.0), &bj.factor(bb, -1.0)),
+                        ]
+                    } else {
+                        vec![pair_factor(&bi.factor(a, 1.0), &bj.factor(bb, 1.0))]
+                    };
                     for (psi, t) in tests.iter().enumerate() {
-                        let f = |s: usize| {
-                            let forms: Vec<&Blocks> = t.forms[s].iter().collect();
-                            moment_blocks(&var, &t.q[s], &forms).expect("Q >= 0 (eq. 3.6)")
+                        let f = |s: usize| match (&t.blocks, correlated) {
+                            (Some(blk), false) => {
+                                let forms: Vec<&Blocks> = blk[s].1.iter().collect();
+                                moment_blocks(&var, &blk[s].0, &forms).expect("Q >= 0 (eq. 3.6)")
+                            }
+                            _ => {
+                                let forms: Vec<&M12> = t.full[s].1.iter().collect();
+                                let sum: f64 = factors
+                                    .iter()
+                                    .map(|fac| {
+                                        moment_factor(fac, &t.full[s].0, &forms, &e)
+                                            .expect("Q >= 0 (eq. 3.6)")
+                                    })
+                                    .sum();
+                                sum / factors.len() as f64
+                            }
                         };
                         block[bb * ni + psi] = pre * (f(0) - f(1));
                     }

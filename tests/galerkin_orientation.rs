@@ -1,0 +1,204 @@
+//! The Galerkin theory with orientation levels (derivations/galerkin.md §8): trial Gaussians
+//! with a v-omega cross-covariance and the tests chi^2 exp(-a x - b y). The closed-form
+//! tensor against an independent Monte Carlo of the collision integral, the exact limits, the
+//! orientation cumulant of a correlated trial, and the bad-input error.
+
+use rand::{Rng, SeedableRng};
+use rand_distr::{Distribution, StandardNormal};
+use rand_xoshiro::Xoshiro256PlusPlus;
+use roughgas::collision::{PairRule, Vec3};
+use roughgas::model::ImpurityProblem;
+use roughgas::theory::galerkin::basis::TestFn;
+use roughgas::theory::galerkin::tensor::PairTensor;
+use roughgas::theory::galerkin::{galerkin_host, galerkin_impurity, Basis, Resolution};
+
+fn res(k: usize, p: usize, e: usize) -> Resolution {
+    Resolution {
+        spin_nodes: k,
+        laguerre: p,
+        decades: 3.0,
+        orientation: e,
+    }
+}
+
+fn scene(alpha: f64, beta: f64, s: f64) -> ImpurityProblem {
+    ImpurityProblem::new(alpha, beta, alpha, beta, 0.4, 0.4, s * s * s, s).unwrap()
+}
+
+fn gauss3(rng: &mut Xoshiro256PlusPlus) -> Vec3 {
+    let mut g = || <StandardNormal as Distribution<f64>>::sample(&StandardNormal, rng);
+    Vec3::new(g(), g(), g())
+}
+
+/// A member of the trial pair of eq. 8.1, drawn directly: v = sqrt(T/m) g,
+/// omega = sqrt(R/I) (s rho g + sqrt(1 - rho^2) h), the sign s = +-1 at random (the
+/// parity-even mixture, not the mirror-reduced sum of the code).
+fn draw(rng: &mut Xoshiro256PlusPlus, b: &Basis, a: usize) -> (Vec3, Vec3) {
+    let (t, r) = b.temperatures(a);
+    let rho = b.correlation(a) * if rng.next_u64() & 1 == 0 { 1.0 } else { -1.0 };
+    let (g, h) = (gauss3(rng), gauss3(rng));
+    let v = g * (t / b.mass).sqrt();
+    let w = (g * rho + h * (1.0 - rho * rho).sqrt()) * (r / b.inertia).sqrt();
+    (v, w)
+}
+
+/// A test function evaluated directly (eqs. 2.4, 8.2).
+fn psi(t: &TestFn, b: &Basis, v: &Vec3, w: &Vec3) -> f64 {
+    let (x, y) = (
+        0.5 * b.mass * v.norm_squared(),
+        0.5 * b.inertia * w.norm_squared(),
+    );
+    let chi2 = 0.25 * b.mass * b.inertia * v.dot(w).powi(2);
+    x.powi(t.ex as i32) * y.powi(t.ey as i32) * chi2.powi(t.ec as i32) * (-t.a * x - t.b * y).exp()
+}
+
+/// eq. 3.1 by plain Monte Carlo for trial functions a (species 1) and b (species 2): sigma_hat
+/// uniform on the sphere with weight 4 pi Theta(g.sigma_hat)(g.sigma_hat), the collision by
+/// `PairRule::collide`. Mean and standard error per test function.
+fn mc_row(
+    p: &ImpurityProblem,
+    bi: &Basis,
+    bj: &Basis,
+    a: usize,
+    b: usize,
+    n: usize,
+    seed: u64,
+) -> Vec<(f64, f64)> {
+    let rule = PairRule::new(&p.impurity, &p.host, &p.pair12);
+    let sig = 0.5 * (p.impurity.sigma + p.host.sigma);
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    let nt = bi.tests.len();
+    let (mut s1, mut s2) = (vec![0.0; nt], vec![0.0; nt]);
+    for _ in 0..n {
+        let (mut vi, mut wi) = draw(&mut rng, bi, a);
+        let (mut vj, mut wj) = draw(&mut rng, bj, b);
+        let sh = gauss3(&mut rng).normalize();
+        let gn = sh.dot(&(vi - vj));
+        if gn <= 0.0 {
+            continue;
+        }
+        let before: Vec<f64> = bi.tests.iter().map(|t| psi(t, bi, &vi, &wi)).collect();
+        rule.collide(&sh, &mut vi, &mut wi, &mut vj, &mut wj);
+        let w = 4.0 * std::f64::consts::PI * sig * sig * gn;
+        for (k, t) in bi.tests.iter().enumerate() {
+            let v = w * (psi(t, bi, &vi, &wi) - before[k]);
+            s1[k] += v;
+            s2[k] += v * v;
+        }
+    }
+    (0..nt)
+        .map(|k| {
+            let m = s1[k] / n as f64;
+            (m, ((s2[k] / n as f64 - m * m) / n as f64).sqrt())
+        })
+        .collect()
+}
+
+/// The closed-form tensor (eqs. 3.5, 8.6) against the Monte Carlo of eq. 3.1 for an unequal
+/// pair (masses 2 : 1, sizes 1.3 : 1, kappa 0.5 / 0.4, alpha 0.7, beta 0.4), for every test
+/// function (isotropic and chi^2) of three trial pairs: both correlated (the sum over j's
+/// sign), one correlated each way (the mirror reduction of eq. 8.6 is checked by the random
+/// signs of the Monte Carlo). Within 5 standard errors (the closed form has no error of its
+/// own); the check must also see a 2 % error: asserted for the elements whose 5 standard
+/// errors are below 2 % (at least 8 of them, orientation tests among them).
+#[test]
+fn correlated_tensor_matches_monte_carlo_of_the_collision_integral() {
+    let p = ImpurityProblem::new(0.8, -0.3, 0.7, 0.4, 0.5, 0.4, 2.0, 1.3).unwrap();
+    let bi = Basis::new(res(3, 1, 1), &p.impurity, 1.3, 2.0).unwrap();
+    let bj = Basis::new(res(3, 1, 1), &p.host, 1.0, 0.5).unwrap();
+    let rule = PairRule::new(&p.impurity, &p.host, &p.pair12);
+    let sig = 0.5 * (p.impurity.sigma + p.host.sigma);
+    let t = PairTensor::derive(&bi, &bj, &rule, sig, 1.0);
+    let n = bi.n();
+    let level = n / 2;
+    let (mut resolved, mut resolved_chi) = (0, 0);
+    for (case, (a, b)) in [
+        (level + bi.idx(1, 1), level + bj.idx(2, 0)),
+        (bi.idx(2, 0), level + bj.idx(1, 1)),
+        (level + bi.idx(0, 1), bj.idx(1, 0)),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        assert_eq!(bi.correlation(a) != 0.0, case != 1);
+        let mc = mc_row(&p, &bi, &bj, a, b, 2_000_000, 11 + case as u64);
+        for (psi, (m, se)) in mc.into_iter().enumerate() {
+            let v = t.data[(a * bj.n() + b) * n + psi];
+            assert!(
+                (v - m).abs() < 5.0 * se + 1e-15,
+                "case {case}, test {psi}: exact {v}, MC {m} +- {se}"
+            );
+            if 5.0 * se < 0.02 * v.abs() {
+                resolved += 1;
+                if bi.tests[psi].ec == 1 {
+                    resolved_chi += 1;
+                }
+            }
+        }
+    }
+    assert!(
+        resolved >= 8 && resolved_chi >= 3,
+        "resolved at 2 %: {resolved} ({resolved_chi} orientation tests)"
+    );
+}
+
+/// An impurity identical to the host (eq. 5.2) with orientation levels: the host's grids,
+/// tensor and coefficients, so tau_tr = tau_rot = 1 to the linear solve's rounding, and the
+/// impurity's orientation cumulant is the host's. A 2 % error is 10^7 tolerances.
+#[test]
+fn identical_impurity_has_ratios_exactly_one_with_orientation() {
+    let p = scene(0.8, -0.2, 1.0);
+    let r = res(5, 1, 1);
+    let h = galerkin_host(&p, r).unwrap().unwrap();
+    let imp = galerkin_impurity(&p, &h, r).unwrap().unwrap();
+    assert!((imp.tau_tr - 1.0).abs() < 1e-9, "{}", imp.tau_tr);
+    assert!((imp.tau_rot - 1.0).abs() < 1e-9, "{}", imp.tau_rot);
+    let (bh, bi) = (
+        h.basis.orientation_cumulant(&h.a),
+        imp.basis.orientation_cumulant(&imp.a),
+    );
+    assert!((bh - bi).abs() < 1e-9, "{bh} {bi}");
+    assert!(
+        bh.abs() > 1e-3,
+        "the host has an orientation correlation: {bh}"
+    );
+}
+
+/// alpha = 1, beta = +1 conserves energy and equipartition is exact: the Maxwellian
+/// (uncorrelated, b = 0) at theta = 1 is the HCS with zeta = 0 also with orientation levels
+/// (eq. 4.2 holds at the start). A 2 % error in theta is 10^7 tolerances.
+#[test]
+fn elastic_perfectly_rough_host_is_uncorrelated_maxwellian() {
+    let p = scene(1.0, 1.0, 1.0);
+    let h = galerkin_host(&p, res(4, 1, 1)).unwrap().unwrap();
+    assert!((h.theta - 1.0).abs() < 1e-9, "{}", h.theta);
+    assert!(h.zeta.abs() < 1e-9, "{}", h.zeta);
+    assert!(h.basis.orientation_cumulant(&h.a).abs() < 1e-9);
+}
+
+/// The orientation cumulant of one correlated trial is b = 2 rho^2 (eq. 8.3), of an
+/// uncorrelated one 0, and the level's rho is e/(E+1) (eq. 8.1).
+#[test]
+fn orientation_cumulant_of_a_correlated_trial() {
+    let p = scene(0.9, -0.5, 1.0);
+    let b = Basis::new(res(3, 1, 2), &p.host, 1.0, 0.4).unwrap();
+    let n = b.n();
+    for a in [0, n / 3 + 2, 2 * n / 3 + 5] {
+        let mut c = vec![0.0; n];
+        c[a] = 1.0;
+        let rho = b.correlation(a);
+        assert_eq!(rho, (a / (n / 3)) as f64 / 3.0);
+        let got = b.orientation_cumulant(&c);
+        assert!((got - 2.0 * rho * rho).abs() < 1e-12, "{a}: {got}");
+    }
+}
+
+/// More orientation levels than 3: an error naming the flag and its range.
+#[test]
+fn too_many_orientation_levels_are_refused() {
+    let err = res(8, 2, 4).validate().unwrap_err().to_string();
+    assert!(
+        err.contains("--galerkin-orientation") && err.contains("[0, 3]"),
+        "{err}"
+    );
+}
