@@ -103,12 +103,23 @@ fn u_plus_moment(c: &M12, det_sqrt: f64, forms: &[&M12], e: &V12) -> f64 {
             let (t1, t2) = (aw1.trace(), aw2.trace());
             let cross = ab1.dot(&(w * ab2));
             let tr12 = (aw1 * aw2).trace();
-            m4 * al1 * al2 + m2 * (al1 * t2 + al2 * t1 + 4.0 * cross) + m0 * (t1 * t2 + 2.0 * tr12)
+            two_forms([m0, m2, m4], [al1, al2], [t1, t2], cross, tr12)
         }
         _ => unreachable!("at most two quadratic forms (eq. 3.8)"),
     };
     pre * val
 }
+
+/// The last line of eq. 3.8 from its ingredients: `m = (E[u_+], E[u_+ u^2], E[u_+ u^4])`,
+/// `al_k = b.A_k b`, `t_k = tr(A_k W)`, `cross = b.A_1 W A_2 b`, `tr12 = tr(A_1 W A_2 W)`.
+pub fn two_forms(m: [f64; 3], al: [f64; 2], t: [f64; 2], cross: f64, tr12: f64) -> f64 {
+    m[2] * al[0] * al[1]
+        + m[1] * (al[0] * t[1] + al[1] * t[0] + 4.0 * cross)
+        + m[0] * (t[0] * t[1] + 2.0 * tr12)
+}
+
+/// `1/sqrt(2 pi)`, for the merged blocks (eq. 8.7).
+pub const INV_SQRT_2PI: f64 = K;
 
 /// The pair's coordinates regrouped into the blocks the map L leaves invariant at
 /// `sigma_hat = z` (eq. 3.9): the normal velocities `(v_i,z, v_j,z)`, the two tangential

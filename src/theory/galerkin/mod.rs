@@ -10,6 +10,7 @@
 //! * [`tensor`]: the collision tensor and its contractions (§3).
 //! * [`host`]: the host's HCS, Newton's method on the quadratic equations (§4).
 //! * [`impurity`]: the impurity's HCS, a null vector (§5).
+//! * [`merged`]: the closed form in the two blocks of a correlated pair (§8).
 //! * [`orientation`]: trial Gaussians with a v-omega cross-covariance (§8).
 //! * [`convergence`]: the ladder of resolutions and the certificate (§6).
 //! * [`solve`]: dense linear algebra helpers.
@@ -19,6 +20,7 @@ pub mod convergence;
 pub mod gauss;
 pub mod host;
 pub mod impurity;
+pub mod merged;
 pub mod orientation;
 pub mod solve;
 pub mod tensor;

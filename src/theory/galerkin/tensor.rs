@@ -8,9 +8,8 @@
 //! ([`super::gauss::moment`], eq. 3.5).
 
 use super::basis::{Basis, TestFn};
-use super::gauss::{
-    collision_map, moment_blocks, moment_factor, normal_functional, Blocks, M12, V12,
-};
+use super::gauss::{collision_map, moment_blocks, Blocks, M12, V12};
+use super::merged::{moment_merged, Merged};
 use super::orientation::{chi_form, M6};
 use crate::collision::PairRule;
 use rayon::prelude::*;
@@ -33,7 +32,7 @@ pub struct PairTensor {
 /// whose covariance leaves those blocks too; eq. 8.6).
 struct TestForms {
     blocks: Option<[(Blocks, Vec<Blocks>); 2]>,
-    full: [(M12, Vec<M12>); 2],
+    merged: [(Merged, Vec<Merged>); 2],
 }
 
 fn diag_block(first: usize, value: f64) -> M12 {
@@ -76,16 +75,22 @@ impl TestForms {
             full.clone()
                 .map(|(q, f)| (blocks(&q), f.iter().map(blocks).collect()))
         });
-        TestForms { blocks, full }
+        let merged = full.map(|(q, f)| (merge(&q), f.iter().map(merge).collect()));
+        TestForms { blocks, merged }
     }
 }
 
-/// A factor of the pair's covariance: block diagonal in the two species (eq. 8.6).
-fn pair_factor(fi: &M6, fj: &M6) -> M12 {
+fn merge(m: &M12) -> Merged {
+    Merged::of(m).expect("L, chi and the trials keep the blocks of eq. 8.7")
+}
+
+/// A factor of the pair's covariance: block diagonal in the two species (eq. 8.6), in the
+/// merged blocks of eq. 8.7.
+fn pair_factor(fi: &M6, fj: &M6) -> Merged {
     let mut f = M12::zeros();
     f.fixed_view_mut::<6, 6>(0, 0).copy_from(fi);
     f.fixed_view_mut::<6, 6>(6, 6).copy_from(fj);
-    f
+    merge(&f)
 }
 
 impl PairTensor {
@@ -98,7 +103,6 @@ impl PairTensor {
         let tests: Vec<TestForms> = bi.tests.iter().map(|t| TestForms::new(t, bi, &l)).collect();
         let pre = n_j * sigma_ij * sigma_ij * 4.0 * std::f64::consts::PI;
         let mut data = vec![0.0; ni * nj * ni];
-        let e = normal_functional();
         data.par_chunks_mut(nj * ni)
             .enumerate()
             .for_each(|(a, block)| {
@@ -115,15 +119,15 @@ impl PairTensor {
                     // the +-rho members (eq. 8.1): by the mirror symmetry through a plane
                     // containing sigma_hat (eq. 8.6) the sign of i's member can be fixed, and
                     // j's matters only if both are correlated
-                    let factors: Vec<M12> = if bi.correlation(a) != 0.0 && bj.correlation(bb) != 0.0
-                    {
-                        vec![
-                            pair_factor(&bi.factor(a, 1.0), &bj.factor(bb, 1.0)),
-                            pair_factor(&bi.factor(a, 1.0), &bj.factor(bb, -1.0)),
-                        ]
-                    } else {
-                        vec![pair_factor(&bi.factor(a, 1.0), &bj.factor(bb, 1.0))]
-                    };
+                    let factors: Vec<Merged> =
+                        if bi.correlation(a) != 0.0 && bj.correlation(bb) != 0.0 {
+                            vec![
+                                pair_factor(&bi.factor(a, 1.0), &bj.factor(bb, 1.0)),
+                                pair_factor(&bi.factor(a, 1.0), &bj.factor(bb, -1.0)),
+                            ]
+                        } else {
+                            vec![pair_factor(&bi.factor(a, 1.0), &bj.factor(bb, 1.0))]
+                        };
                     for (psi, t) in tests.iter().enumerate() {
                         let f = |s: usize| match (&t.blocks, correlated) {
                             (Some(blk), false) => {
@@ -131,11 +135,11 @@ impl PairTensor {
                                 moment_blocks(&var, &blk[s].0, &forms).expect("Q >= 0 (eq. 3.6)")
                             }
                             _ => {
-                                let forms: Vec<&M12> = t.full[s].1.iter().collect();
+                                let forms: Vec<&Merged> = t.merged[s].1.iter().collect();
                                 let sum: f64 = factors
                                     .iter()
                                     .map(|fac| {
-                                        moment_factor(fac, &t.full[s].0, &forms, &e)
+                                        moment_merged(fac, &t.merged[s].0, &forms)
                                             .expect("Q >= 0 (eq. 3.6)")
                                     })
                                     .sum();
