@@ -177,17 +177,17 @@ fn elastic_perfectly_rough_host_is_uncorrelated_maxwellian() {
 }
 
 /// The orientation cumulant of one correlated trial is b = 2 rho^2 (eq. 8.3), of an
-/// uncorrelated one 0, and the level's rho is e/(E+1) (eq. 8.1).
+/// uncorrelated one 0, and the level's rho is e/(E+1) = 1/2 (eq. 8.1).
 #[test]
 fn orientation_cumulant_of_a_correlated_trial() {
     let p = scene(0.9, -0.5, 1.0);
-    let b = Basis::new(res(3, 1, 2), &p.host, 1.0, 0.4).unwrap();
+    let b = Basis::new(res(3, 1, 1), &p.host, 1.0, 0.4).unwrap();
     let n = b.n();
-    for a in [0, n / 3 + 2, 2 * n / 3 + 5] {
+    for a in [0, 3, n / 2 + 2, n / 2 + 5] {
         let mut c = vec![0.0; n];
         c[a] = 1.0;
         let rho = b.correlation(a);
-        assert_eq!(rho, (a / (n / 3)) as f64 / 3.0);
+        assert_eq!(rho, if a < n / 2 { 0.0 } else { 0.5 });
         let got = b.orientation_cumulant(&c);
         assert!((got - 2.0 * rho * rho).abs() < 1e-12, "{a}: {got}");
     }
@@ -201,4 +201,22 @@ fn too_many_orientation_levels_are_refused() {
         err.contains("--galerkin-orientation") && err.contains("[0, 3]"),
         "{err}"
     );
+}
+
+/// The CLI: `--galerkin-orientation 2` is refused naming the flag (exit 2), and the flag
+/// without `--theory galerkin` too.
+#[test]
+fn cli_refuses_bad_orientation() {
+    for args in [
+        &["hcs", "--theory", "galerkin", "--galerkin-orientation", "2"][..],
+        &["hcs", "--galerkin-orientation", "1"][..],
+    ] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_roughgas"))
+            .args(args)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("--galerkin-orientation"), "{args:?}: {err}");
+    }
 }

@@ -44,6 +44,14 @@ pub fn resolutions(t: &TheoryArgs) -> crate::Result<[Resolution; 2]> {
 }
 
 fn rung_json(r: &Rung) -> Value {
+    let mut v = rung_isotropic_json(r);
+    if r.resolution.orientation > 0 {
+        v["orientation"] = json!(r.resolution.orientation);
+    }
+    v
+}
+
+fn rung_isotropic_json(r: &Rung) -> Value {
     json!({
         "spin_nodes": r.resolution.spin_nodes,
         "laguerre": r.resolution.laguerre,

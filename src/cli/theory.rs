@@ -78,7 +78,7 @@ pub struct TheoryArgs {
     /// --theory galerkin.
     #[arg(long)]
     pub galerkin_decades: Option<f64>,
-    /// Galerkin theory: E, orientation levels of v-omega cross-covariance (0 to 3, default 0:
+    /// Galerkin theory: E, orientation levels of v-omega cross-covariance (0 or 1, default 0:
     /// the isotropic representation; derivations/galerkin.md §8). Only with --theory galerkin.
     #[arg(long)]
     pub galerkin_orientation: Option<usize>,

@@ -63,7 +63,7 @@ impl Resolution {
             return Err(Error::invalid(
                 "--galerkin-orientation",
                 self.orientation,
-                "[0, 3]",
+                "[0, 1]",
             ));
         }
         Ok(())
@@ -78,8 +78,10 @@ impl Resolution {
     }
 }
 
-/// Largest number of orientation levels E (eq. 8.1).
-pub const MAX_ORIENTATION: usize = 3;
+/// Largest number of orientation levels E (eq. 8.1): a second level needs tests that see
+/// the fourth power of chi (chi^4 exp(-ax-by), four quadratic forms, beyond eq. 3.8); with
+/// chi^2 tests only it has no well-posed solution (galerkin.md §9).
+pub const MAX_ORIENTATION: usize = 1;
 
 /// A test function `x^ex y^ey chi^(2 ec) exp(-a x - b y)` (eqs. 2.4, 8.2).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -165,12 +167,8 @@ impl Basis {
                 });
             }
         }
-        // the orientation tests chi^2 exp(-a x - b y) of level e (eq. 8.2)
-        for e in 1..=res.orientation {
-            let (mu, nu) = (
-                (e - 1) as f64 / (2.0 * t_ref),
-                (e - 1) as f64 / (2.0 * r_ref),
-            );
+        // the orientation tests chi^2 exp(-a x - b y) (eq. 8.2), one set per level
+        for _ in 1..=res.orientation {
             for k in 0..kk {
                 let b = if k == 0 { 0.0 } else { 1.0 / rots[k] };
                 for p in 0..np {
@@ -179,8 +177,8 @@ impl Basis {
                         ex: 0,
                         ey: 0,
                         ec: 1,
-                        a: a + mu,
-                        b: b + nu,
+                        a,
+                        b,
                     });
                 }
             }
