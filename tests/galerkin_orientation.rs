@@ -193,12 +193,12 @@ fn orientation_cumulant_of_a_correlated_trial() {
     }
 }
 
-/// More orientation levels than 3: an error naming the flag and its range.
+/// More orientation levels than 1: an error naming the flag and its range.
 #[test]
 fn too_many_orientation_levels_are_refused() {
-    let err = res(8, 2, 4).validate().unwrap_err().to_string();
+    let err = res(8, 2, 2).validate().unwrap_err().to_string();
     assert!(
-        err.contains("--galerkin-orientation") && err.contains("[0, 3]"),
+        err.contains("--galerkin-orientation") && err.contains("[0, 1]"),
         "{err}"
     );
 }

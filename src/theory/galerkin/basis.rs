@@ -6,7 +6,9 @@
 //! mixture of Gaussians (algebraic spin tails, eq. 2.2) whose translational temperature
 //! depends on the spin (the correlation `<c^2|w^2>`). Test functions (eq. 2.4): products
 //! `tau_p(x) rho_k(y)` of `1, x, exp(-x/T_p)` and `1, y, exp(-y/R_{k-1})`, with
-//! `x = m v^2/2`, `y = I omega^2/2` in host temperature units.
+//! `x = m v^2/2`, `y = I omega^2/2` in host temperature units. With orientation levels
+//! (§8, eqs. 8.1-8.2) each trial Gaussian also comes as a parity-even pair with a v-omega
+//! cross-covariance, tested against `chi^2 exp(-a x - b y)`, `chi = sqrt(m I) v.omega/2`.
 
 use super::orientation::{
     chi_form, energy_form, level_correlation, species_expectation, species_factor, M6,
@@ -169,10 +171,10 @@ impl Basis {
         }
         // the orientation tests chi^2 exp(-a x - b y) (eq. 8.2), one set per level
         for _ in 1..=res.orientation {
-            for k in 0..kk {
-                let b = if k == 0 { 0.0 } else { 1.0 / rots[k] };
-                for p in 0..np {
-                    let a = if p == 0 { 0.0 } else { 1.0 / temps[p] };
+            for (k, r) in rots.iter().enumerate() {
+                let b = if k == 0 { 0.0 } else { 1.0 / r };
+                for (p, t) in temps.iter().enumerate() {
+                    let a = if p == 0 { 0.0 } else { 1.0 / t };
                     tests.push(TestFn {
                         ex: 0,
                         ey: 0,
@@ -236,9 +238,9 @@ impl Basis {
         let chi = chi_form(self.mass, self.inertia);
         let q = energy_form(0, 2.0 * da * self.mass) + energy_form(3, 2.0 * db * self.inertia);
         let mut forms = Vec::new();
-        forms.extend(std::iter::repeat(&x).take(n as usize));
-        forms.extend(std::iter::repeat(&y).take(m as usize));
-        forms.extend(std::iter::repeat(&chi).take(2 * ec as usize));
+        forms.extend(std::iter::repeat_n(&x, n as usize));
+        forms.extend(std::iter::repeat_n(&y, m as usize));
+        forms.extend(std::iter::repeat_n(&chi, 2 * ec as usize));
         // the +rho and -rho members have the same expectation (chi enters squared)
         species_expectation(&self.factor(a, 1.0), &q, &forms)
     }
