@@ -220,3 +220,21 @@ fn cli_refuses_bad_orientation() {
         assert!(err.contains("--galerkin-orientation"), "{args:?}: {err}");
     }
 }
+
+/// The host at alpha 0.7 with one orientation level against long DSMC (issue 19: theta
+/// 3.550 +- 0.005, zeta 1.3973; observables.md §5: b -0.0697 +- 0.0016). Tolerances: the
+/// resolution error of (8, 2, 1) against (16, 3, 1) (theta 0.16 %, zeta 0.02 %, b 0.002;
+/// galerkin.md §10) plus the DSMC error, rounded up: 0.5 %, 0.3 %, 0.005. A 2 % error
+/// either way in theta or zeta fails it (b's bound only catches errors above ~10 %, the DSMC
+/// error bar being 2 % of b). The isotropic representation (E = 0) misses theta by +1.3 %.
+#[test]
+fn orientation_brings_the_host_to_dsmc_at_alpha_07() {
+    let h = galerkin_host(&scene(0.7, -0.5, 1.0), res(8, 2, 1))
+        .unwrap()
+        .unwrap();
+    let rel = |x: f64, y: f64| (x / y - 1.0).abs();
+    assert!(rel(h.theta, 3.550) < 0.005, "{}", h.theta);
+    assert!(rel(h.zeta, 1.3973) < 0.003, "{}", h.zeta);
+    let b = h.basis.orientation_cumulant(&h.a);
+    assert!((b + 0.0697).abs() < 0.005, "{b}");
+}
