@@ -43,10 +43,18 @@ fn win4(g: &Group) -> Entry {
 
 /// 4-ary tournament tree of `n` keys: level 0 holds the keys, level h+1 the winners of groups
 /// of four at level h; each group of siblings is one cache line, so an update touches
-/// log4(N) lines instead of log2(N).
+/// log4(N) lines instead of log2(N). All levels live in one array (`start[h]` is the first
+/// group of level h), so an update walks it without a second indirection or bounds checks
+/// (md.md eq. 4.8).
 #[derive(Debug, Clone)]
 pub struct Calendar {
-    levels: Vec<Vec<Group>>,
+    groups: Vec<Group>,
+    /// First group of each level; `start[levels]` is the end of the array.
+    start: Vec<usize>,
+    /// Number of levels (level 0: the keys; the last: the root alone).
+    levels: usize,
+    /// Keys at level 0 (a power of four, at least 4).
+    width: usize,
 }
 
 impl Calendar {
@@ -56,19 +64,27 @@ impl Calendar {
         while width < n {
             width *= 4;
         }
-        let mut levels = Vec::new();
+        let mut start = vec![0];
         let mut w = width;
         loop {
-            levels.push(super::pages::huge_vec(w.div_ceil(4), Group([EMPTY; 4])));
+            let end = start[start.len() - 1] + w.div_ceil(4);
+            start.push(end);
             if w == 1 {
                 break;
             }
             w /= 4;
         }
+        let levels = start.len() - 1;
+        let mut groups = super::pages::huge_vec(start[levels], Group([EMPTY; 4]));
         for i in 0..width {
-            levels[0][i / 4].0[i % 4].idx = i as u32;
+            groups[i / 4].0[i % 4].idx = i as u32;
         }
-        let mut c = Calendar { levels };
+        let mut c = Calendar {
+            groups,
+            start,
+            levels,
+            width,
+        };
         c.rebuild();
         c
     }
@@ -76,23 +92,22 @@ impl Calendar {
     /// Key of particle `i`.
     #[inline(always)]
     pub fn key(&self, i: usize) -> f64 {
-        self.levels[0][i >> 2].0[i & 3].key
+        self.groups[i >> 2].0[i & 3].key
     }
 
     /// Set the key of `i` without fixing the tree (call [`Calendar::rebuild`] afterwards).
     #[inline(always)]
     pub fn set_unsorted(&mut self, i: usize, key: f64) {
-        self.levels[0][i >> 2].0[i & 3].key = key;
+        self.groups[i >> 2].0[i & 3].key = key;
     }
 
     /// Rebuild all internal levels, O(N).
     pub fn rebuild(&mut self) {
-        for h in 1..self.levels.len() {
-            let (lo, hi) = self.levels.split_at_mut(h);
-            let below = &lo[h - 1];
-            let this = &mut hi[0];
+        for h in 1..self.levels {
+            let (lo, hi) = self.groups.split_at_mut(self.start[h]);
+            let below = &lo[self.start[h - 1]..];
             for (q, g) in below.iter().enumerate() {
-                this[q >> 2].0[q & 3] = win4(g);
+                hi[q >> 2].0[q & 3] = win4(g);
             }
         }
     }
@@ -101,16 +116,25 @@ impl Calendar {
     /// unchanged (then every node above is unchanged too).
     #[inline]
     pub fn update(&mut self, i: usize, key: f64) {
-        self.levels[0][i >> 2].0[i & 3].key = key;
-        let mut q = i;
-        for h in 1..self.levels.len() {
-            let w = win4(&self.levels[h - 1][q >> 2]);
-            q >>= 2;
-            let slot = &mut self.levels[h][q >> 2].0[q & 3];
-            if *slot == w && w.idx != i as u32 {
-                return;
+        assert!(i < self.width, "calendar index {i} out of range");
+        let g = self.groups.as_mut_ptr();
+        // SAFETY: i < width (asserted), so at level h the entry q = i >> 2h is below
+        // width >> 2h, the level's entry count (rounded up to whole groups, at least one), and
+        // its group start[h] + (q >> 2) lies inside `groups`; `start` has `levels + 1` items
+        unsafe {
+            (*g.add(i >> 2)).0[i & 3].key = key;
+            let mut q = i;
+            for h in 1..self.levels {
+                let below = *self.start.get_unchecked(h - 1);
+                let w = win4(&*g.add(below + (q >> 2)));
+                q >>= 2;
+                let here = *self.start.get_unchecked(h);
+                let slot = &mut (*g.add(here + (q >> 2))).0[q & 3];
+                if *slot == w && w.idx != i as u32 {
+                    return;
+                }
+                *slot = w;
             }
-            *slot = w;
         }
     }
 
@@ -118,15 +142,15 @@ impl Calendar {
     /// of an [`Calendar::update`] of `i`.
     #[inline(always)]
     pub fn prefetch_path(&self, i: usize) {
-        let top = self.levels.len().saturating_sub(3);
+        let top = self.levels.saturating_sub(3);
         for h in 0..top {
-            crate::util::prefetch::prefetch(&self.levels[h][i >> (2 * h + 2)]);
+            crate::util::prefetch::prefetch_index(&self.groups, self.start[h] + (i >> (2 * h + 2)));
         }
     }
 
     #[inline(always)]
     fn root(&self) -> Entry {
-        self.levels[self.levels.len() - 1][0].0[0]
+        self.groups[self.groups.len() - 1].0[0]
     }
 
     /// Index with the smallest key.
@@ -176,7 +200,7 @@ mod tests {
             }
             let mut d = c.clone();
             d.rebuild();
-            assert_eq!(d.levels, c.levels);
+            assert_eq!(d.groups, c.groups);
         }
     }
 }

@@ -3,14 +3,16 @@
 use super::{Engine, NONE};
 use crate::util::prefetch::prefetch;
 
-/// The 9 cells that became neighbours after a crossing along axis `d` (eq. 3.3), in scan
-/// order `k = 3 ka + kb`, with their occupancy and image shifts.
+/// The 9 cells that became neighbours after a crossing along axis `d` (eq. 3.3): the heads
+/// of the occupied ones in scan order `k = 3 ka + kb` (gathered, and their first particles
+/// prefetched, before the crossing particle moves between lists, which does not touch them),
+/// with the image shifts.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Slab {
-    pub(super) cells: [usize; 9],
-    pub(super) mask: u32,
-    /// Crossing axis d and the two others a = d+1, b = d+2 (mod 3).
-    pub(super) axes: [usize; 3],
+    /// Heads of the occupied cells and their place `k` in the slab.
+    pub(super) heads: [(u32, u8); 9],
+    /// Number of occupied cells.
+    pub(super) n: usize,
     pub(super) sd: f64,
     pub(super) sa: [f64; 3],
     pub(super) sb: [f64; 3],
@@ -140,17 +142,8 @@ impl Engine {
     }
 
     /// The slab of 9 cells that became neighbours when a particle entered cell `c` moving
-    /// along `d` (`up`), with their occupancy (eq. 3.3).
-    pub(super) fn slab(&self, c: [u16; 3], d: usize, up: bool) -> Slab {
-        match d {
-            0 => self.slab_along::<0>(c, up),
-            1 => self.slab_along::<1>(c, up),
-            _ => self.slab_along::<2>(c, up),
-        }
-    }
-
-    /// [`Engine::slab`] for a crossing along axis `D` (a constant, so that the axis
-    /// bookkeeping folds away).
+    /// along axis `D` (`up`), with the heads of its occupied cells (eq. 3.3); `D` is a constant,
+    /// so that the axis bookkeeping folds away.
     #[inline(always)]
     #[allow(clippy::needless_range_loop)]
     pub(super) fn slab_along<const D: usize>(&self, c: [u16; 3], up: bool) -> Slab {
@@ -200,24 +193,22 @@ impl Engine {
             // for d = 0 (b = z), ka = 1 for d = 1 (a = z) (eq. 10.3)
             mask &= if d == 0 { 0b010_010_010 } else { 0b000_111_000 };
         }
-        Slab {
-            cells,
-            mask,
-            axes: [d, a, b],
-            sd,
-            sa: wa.map(|w| w.1),
-            sb: wb.map(|w| w.1),
-        }
-    }
-
-    /// Prefetch the heads of the occupied cells of a slab (ahead of [`Engine::predict_slab`]).
-    #[inline(always)]
-    pub(super) fn prefetch_slab(&self, slab: &Slab) {
-        let mut mask = slab.mask;
+        let mut heads = [(NONE, 0u8); 9];
+        let mut n = 0;
         while mask != 0 {
             let k = mask.trailing_zeros() as usize;
             mask &= mask - 1;
-            prefetch(&self.head[slab.cells[k]]);
+            let h = self.head[cells[k]];
+            prefetch(&self.p[h as usize]);
+            heads[n] = (h, k as u8);
+            n += 1;
+        }
+        Slab {
+            heads,
+            n,
+            sd,
+            sa: wa.map(|w| w.1),
+            sb: wb.map(|w| w.1),
         }
     }
 }

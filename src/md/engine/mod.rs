@@ -396,6 +396,49 @@ impl Engine {
         }
     }
 
+    /// A crossing of `i` along axis `D` (`up`): move it to the neighbour cell (wrapping at the
+    /// box wall), predict its next crossing and scan the slab that became adjacent (eqs. 3.2-3.3).
+    #[inline(always)]
+    fn cross<const D: usize, const TIMED: bool>(
+        &mut self,
+        i: usize,
+        up: bool,
+        clk: &mut Option<Instant>,
+        st: &mut StageTimes,
+    ) {
+        self.counts.crossings += 1;
+        self.drift(i);
+        let mut c = self.slot[i].cc;
+        // the direction is random (a select, not a branch); wrapping is rare
+        let x = c[D] as i32 + if up { 1 } else { -1 };
+        if x == self.m as i32 {
+            c[D] = 0;
+            self.p[i].r[D] -= self.l;
+        } else if x < 0 {
+            c[D] = self.m as u16 - 1;
+            self.p[i].r[D] += self.l;
+        } else {
+            c[D] = x as u16;
+        }
+        // start fetching the new cell's head and the slab's particles, then move lists
+        prefetch(&self.head[self.cell_index(c)]);
+        let slab = self.slab_along::<D>(c, up);
+        self.unlink(i);
+        self.slot[i].cc = c;
+        self.link(i);
+        self.predict_crossing(i);
+        Self::lap::<TIMED>(clk, &mut st.cells, self.timer_cost);
+        if self.tracer {
+            self.predict_slab::<D, true>(i, &slab);
+        } else {
+            self.predict_slab::<D, false>(i, &slab);
+        }
+        Self::lap::<TIMED>(clk, &mut st.predict, self.timer_cost);
+        let k = self.key(i);
+        self.cal.update(i, k);
+        Self::lap::<TIMED>(clk, &mut st.calendar, self.timer_cost);
+    }
+
     #[inline(always)]
     fn step_impl<const TIMED: bool>(&mut self) -> bool {
         let mut clk: Option<Instant> = if TIMED { Some(Instant::now()) } else { None };
@@ -410,40 +453,14 @@ impl Engine {
         self.elapsed += te - self.t;
         self.t = te;
         if self.slot[i].cross_t <= self.slot[i].coll_t {
-            self.counts.crossings += 1;
-            self.drift(i);
+            // one dispatch on the crossing axis; everything below it has the axis as a constant
             let code = self.slot[i].cross_d;
-            let (d, up) = ((code >> 1) as usize, code & 1 == 1);
-            let mut c = self.slot[i].cc;
-            // the direction is random (a select, not a branch); wrapping is rare
-            let x = c[d] as i32 + if up { 1 } else { -1 };
-            if x == self.m as i32 {
-                c[d] = 0;
-                self.p[i].r[d] -= self.l;
-            } else if x < 0 {
-                c[d] = self.m as u16 - 1;
-                self.p[i].r[d] += self.l;
-            } else {
-                c[d] = x as u16;
+            let up = code & 1 == 1;
+            match code >> 1 {
+                0 => self.cross::<0, TIMED>(i, up, &mut clk, &mut st),
+                1 => self.cross::<1, TIMED>(i, up, &mut clk, &mut st),
+                _ => self.cross::<2, TIMED>(i, up, &mut clk, &mut st),
             }
-            // start fetching the new cell's head and the slab's heads, then move lists
-            prefetch(&self.head[self.cell_index(c)]);
-            let slab = self.slab(c, d, up);
-            self.prefetch_slab(&slab);
-            self.unlink(i);
-            self.slot[i].cc = c;
-            self.link(i);
-            self.predict_crossing(i);
-            Self::lap::<TIMED>(&mut clk, &mut st.cells, self.timer_cost);
-            if self.tracer {
-                self.predict_slab::<true>(i, &slab);
-            } else {
-                self.predict_slab::<false>(i, &slab);
-            }
-            Self::lap::<TIMED>(&mut clk, &mut st.predict, self.timer_cost);
-            let k = self.key(i);
-            self.cal.update(i, k);
-            Self::lap::<TIMED>(&mut clk, &mut st.calendar, self.timer_cost);
         } else {
             let j = self.slot[i].coll_j as usize;
             self.cal.prefetch_path(j);

@@ -85,7 +85,58 @@ impl Engine {
     /// it meets their contact with it (md.md §9, eq. 9.4), since an impurity's slot must learn
     /// of a host whose flight changed.
     pub(super) fn predict_full_offer<const OFFER: bool>(&mut self, i: usize) {
-        let (ri, vi, si) = (self.p[i].r, self.p[i].v, self.p[i].species() as usize);
+        let c = self.slot[i].cc;
+        let m = self.m as u16;
+        let inner = |x: u16| x >= 1 && x + 1 < m;
+        // a cell away from the box walls (most of them) has no wrapped neighbour and no image
+        // shift: fixed offsets (same arithmetic, so the same result as the general path)
+        if inner(c[0]) & inner(c[1]) & (self.planar || inner(c[2])) {
+            self.predict_full_inner::<OFFER>(i);
+        } else {
+            self.predict_full_wrapped::<OFFER>(i);
+        }
+    }
+
+    /// [`Engine::predict_full_offer`] for a cell with no neighbour across a box wall.
+    fn predict_full_inner<const OFFER: bool>(&mut self, i: usize) {
+        let c = self.slot[i].cc;
+        let m = self.m;
+        let (x, y, z) = (c[0] as usize, c[1] as usize, c[2] as usize);
+        let mut mask = 0u32;
+        // the x-rows of the 3 x 3 (y, z) neighbours, starting at x - 1: three adjacent bits
+        let first = x - 1 + m * (y + m * z);
+        let dz = if self.planar { 0 } else { m * m };
+        for kz in 0..3 {
+            for ky in 0..3 {
+                let p = first + ky * m + kz * dz - m - dz;
+                let (w, o) = (p >> 6, p & 63);
+                let mut bits = self.occ[w] >> o;
+                if o > 61 {
+                    bits |= self.occ[w + 1] << (64 - o);
+                }
+                mask |= ((bits & 7) as u32) << (3 * (ky + 3 * kz));
+            }
+        }
+        if self.planar {
+            mask &= 0o777 << 9;
+        }
+        let mut heads = [NONE; 27];
+        let mut n = 0;
+        while mask != 0 {
+            let k = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            let (kx, ky, kz) = (k % 3, (k / 3) % 3, k / 9);
+            let h = self.head[first + kx + ky * m + kz * dz - m - dz];
+            prefetch(&self.p[h as usize]);
+            heads[n] = h;
+            n += 1;
+        }
+        self.scan_heads::<OFFER>(i, &heads[..n], |_| Vec3::zeros());
+    }
+
+    /// [`Engine::predict_full_offer`] for a cell next to a box wall (wrapped neighbours with
+    /// image shifts).
+    fn predict_full_wrapped<const OFFER: bool>(&mut self, i: usize) {
         let c = self.slot[i].cc;
         let m = self.m;
         let [x, y, z] = [0, 1, 2].map(|d| {
@@ -108,21 +159,38 @@ impl Engine {
         }
         // gather the heads first (independent loads) and prefetch their particles, so the
         // cache misses of the cells overlap instead of following one another
-        let mut heads = [(NONE, 0u8); 27];
+        let mut heads = [NONE; 27];
+        let mut ks = [0u8; 27];
         let mut n = 0;
         while mask != 0 {
             let k = mask.trailing_zeros() as usize;
             mask &= mask - 1;
             let h = self.head[rows[k / 3] + x[k % 3].0];
             prefetch(&self.p[h as usize]);
-            heads[n] = (h, k as u8);
+            heads[n] = h;
+            ks[n] = k as u8;
             n += 1;
         }
-        let mut best = (f64::INFINITY, NONE);
-        for &(h, k) in &heads[..n] {
-            let k = k as usize;
+        self.scan_heads::<OFFER>(i, &heads[..n], |q| {
+            let k = ks[q] as usize;
             let (kx, ky, kz) = (k % 3, (k / 3) % 3, k / 9);
-            let shift = Vec3::new(x[kx].1, y[ky].1, z[kz].1);
+            Vec3::new(x[kx].1, y[ky].1, z[kz].1)
+        });
+    }
+
+    /// Scan the lists starting at `heads` (the `q`-th with image shift `shift(q)`) for the
+    /// earliest contact of `i` and store it (and, with `OFFER`, apply the offers).
+    #[inline(always)]
+    fn scan_heads<const OFFER: bool>(
+        &mut self,
+        i: usize,
+        heads: &[u32],
+        shift: impl Fn(usize) -> Vec3,
+    ) {
+        let (ri, vi, si) = (self.p[i].r, self.p[i].v, self.p[i].species() as usize);
+        let mut best = (f64::INFINITY, NONE);
+        for (q, &h) in heads.iter().enumerate() {
+            let shift = shift(q);
             if self.tracer {
                 self.scan_list_tracer::<OFFER>(i, &ri, &vi, si, h, &shift, &mut best);
             } else {
@@ -225,29 +293,23 @@ impl Engine {
     }
 
     /// After `i` entered a new cell, scan the 9 cells of `slab` (eq. 3.3; built by
-    /// [`Engine::slab`] for the new cell before `i` moved between the lists, which does not
-    /// change the slab's occupancy) and keep the earlier of them and the stored prediction.
-    pub(super) fn predict_slab<const OFFER: bool>(&mut self, i: usize, slab: &Slab) {
+    /// [`Engine::slab_along`] for the new cell along axis `D` before `i` moved between the
+    /// lists, which does not change the slab's cells) and keep the earlier of them and the
+    /// stored prediction.
+    pub(super) fn predict_slab<const D: usize, const OFFER: bool>(
+        &mut self,
+        i: usize,
+        slab: &Slab,
+    ) {
         let (ri, vi, si) = (self.p[i].r, self.p[i].v, self.p[i].species() as usize);
         let mut best = (self.slot[i].coll_t, self.slot[i].coll_j);
         let before_t = best.0;
         let before = best.1;
-        let [d, a, b] = slab.axes;
-        let mut mask = slab.mask;
-        let mut heads = [(NONE, 0u8); 9];
-        let mut n = 0;
-        while mask != 0 {
-            let k = mask.trailing_zeros() as usize;
-            mask &= mask - 1;
-            let h = self.head[slab.cells[k]];
-            prefetch(&self.p[h as usize]);
-            heads[n] = (h, k as u8);
-            n += 1;
-        }
-        for &(h, k) in &heads[..n] {
+        let (a, b) = ((D + 1) % 3, (D + 2) % 3);
+        for &(h, k) in &slab.heads[..slab.n] {
             let k = k as usize;
             let mut shift = Vec3::zeros();
-            shift[d] = slab.sd;
+            shift[D] = slab.sd;
             shift[a] = slab.sa[k / 3];
             shift[b] = slab.sb[k % 3];
             if self.tracer {
