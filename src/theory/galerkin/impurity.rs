@@ -4,6 +4,7 @@
 //! eqs. 5.1-5.4).
 
 use super::basis::{Basis, Resolution};
+use super::element::PairElements;
 use super::host::{cumulants, moments, GalerkinHost};
 use super::solve::lu_solve;
 use super::tensor::PairTensor;
@@ -52,11 +53,26 @@ fn reference(r: f64) -> f64 {
     (r / scale).round() * scale
 }
 
-/// One solve at fixed references (eqs. 5.1-5.3): returns the coefficients.
-pub fn null_vector(p: &ImpurityProblem, host: &GalerkinHost, basis: &Basis) -> Option<Vec<f64>> {
+/// The impurity's collision operator at the solved host, `L[A][psi]` row-major (eq. 5.1):
+/// contracted with the host as it is summed (eq. 6.7), no N^3 tensor stored.
+pub fn lorentz_operator(p: &ImpurityProblem, host: &GalerkinHost, basis: &Basis) -> Vec<f64> {
     let rule = PairRule::new(&p.impurity, &p.host, &p.pair12);
     let sigma12 = 0.5 * (p.impurity.sigma + p.host.sigma);
-    let l = PairTensor::derive(basis, &host.basis, &rule, sigma12, 1.0).contract_partner(&host.a);
+    match PairElements::new(basis, &rule, sigma12, 1.0) {
+        Some(el) => el.contract_partner(basis, &host.basis, &host.a),
+        None => {
+            PairTensor::derive(basis, &host.basis, &rule, sigma12, 1.0).contract_partner(&host.a)
+        }
+    }
+}
+
+/// One solve at fixed references (eqs. 5.1-5.3): returns the coefficients.
+pub fn null_vector(p: &ImpurityProblem, host: &GalerkinHost, basis: &Basis) -> Option<Vec<f64>> {
+    null_vector_of(&lorentz_operator(p, host, basis), host, basis)
+}
+
+/// The null vector of eq. 5.2 for a given operator `l` ([`lorentz_operator`]).
+pub fn null_vector_of(l: &[f64], host: &GalerkinHost, basis: &Basis) -> Option<Vec<f64>> {
     let n = basis.n();
     let d = basis.drift_matrix();
     let mut m = vec![0.0; n * n];

@@ -8,6 +8,7 @@
 //! * [`basis`]: trial and test functions of one species (§2).
 //! * [`gauss`]: the exact Gaussian integrals of the pair collision integral (§3).
 //! * [`tensor`]: the collision tensor and its contractions (§3).
+//! * [`element`]: its elements by the marginals of the colliding particle (§6.2).
 //! * [`host`]: the host's HCS, Newton's method on the quadratic equations (§4).
 //! * [`impurity`]: the impurity's HCS, a null vector (§5).
 //! * [`convergence`]: the ladder of resolutions and the certificate (§6).
@@ -15,6 +16,7 @@
 
 pub mod basis;
 pub mod convergence;
+pub mod element;
 pub mod gauss;
 pub mod host;
 pub mod impurity;

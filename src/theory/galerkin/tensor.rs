@@ -8,6 +8,7 @@
 //! ([`super::gauss::moment`], eq. 3.5).
 
 use super::basis::{Basis, TestFn};
+use super::element::PairElements;
 use super::gauss::{collision_map, moment_blocks, Blocks, M12, V12};
 use crate::collision::PairRule;
 use rayon::prelude::*;
@@ -63,9 +64,30 @@ impl TestForms {
 
 impl PairTensor {
     /// Derive the tensor of species i (basis `bi`) colliding with j (basis `bj`, density
-    /// `n_j`) by the rule (eq. 3.5). Parallel over A, each element independent: the same
-    /// numbers for any number of threads.
+    /// `n_j`) by the rule (eq. 3.5): by the marginals of the colliding particle (eqs. 6.2-6.6,
+    /// [`PairElements`]) when the map allows it, else by [`Self::derive_general`]. Parallel
+    /// over A, each element independent: the same numbers for any number of threads.
     pub fn derive(bi: &Basis, bj: &Basis, rule: &PairRule, sigma_ij: f64, n_j: f64) -> Self {
+        let Some(el) = PairElements::new(bi, rule, sigma_ij, n_j) else {
+            return Self::derive_general(bi, bj, rule, sigma_ij, n_j);
+        };
+        let (ni, nj) = (bi.n(), bj.n());
+        let mut data = vec![0.0; ni * nj * ni];
+        data.par_chunks_mut(ni).enumerate().for_each(|(ab, out)| {
+            let g = PairElements::variances(bi, bj, ab / nj, ab % nj);
+            el.elements(&g, out);
+        });
+        PairTensor { ni, nj, data }
+    }
+
+    /// [`Self::derive`] by the general block form (eqs. 3.5-3.9, [`moment_blocks`]).
+    pub fn derive_general(
+        bi: &Basis,
+        bj: &Basis,
+        rule: &PairRule,
+        sigma_ij: f64,
+        n_j: f64,
+    ) -> Self {
         let (ni, nj) = (bi.n(), bj.n());
         let l = collision_map(rule);
         let tests: Vec<TestForms> = bi.tests.iter().map(|t| TestForms::new(t, bi, &l)).collect();

@@ -1,0 +1,182 @@
+//! Cost of the Galerkin theory (derivations/galerkin.md §6.2, table 6.8): per impurity point
+//! with the host solved once, per resolution step (K, P), host included; the element route of
+//! eqs. 6.2-6.6 against the general block form (eqs. 3.6-3.9) on the same tensor; the
+//! floating-point floor of the answer (the projected system's conditioning); and an A/B of
+//! `hcs --theory galerkin --json` against a reference binary, runs alternated.
+//!
+//! `cargo run --release --example galerkin_cost [-- ROUNDS]` (default 5; environment
+//! `GALERKIN_REF_BIN` (default /work/wt/roughgas-ref; skipped if absent), `GALERKIN_NEW_BIN`
+//! (default target/release/roughgas)). Times are medians of ROUNDS on whatever machine load
+//! there is: compare rows, and the A/B ratio, not absolutes.
+
+use rand::SeedableRng;
+use rand_distr::{Distribution, StandardNormal};
+use rand_xoshiro::Xoshiro256PlusPlus;
+use roughgas::collision::PairRule;
+use roughgas::model::ImpurityProblem;
+use roughgas::theory::galerkin::impurity::{lorentz_operator, null_vector_of};
+use roughgas::theory::galerkin::tensor::PairTensor;
+use roughgas::theory::galerkin::{galerkin_host, galerkin_impurity, GalerkinHost, Resolution};
+use std::time::Instant;
+
+fn scene(alpha: f64, s: f64) -> ImpurityProblem {
+    ImpurityProblem::new(alpha, -0.5, alpha, -0.5, 0.4, 0.4, s.powi(3), s).unwrap()
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn timed<T>(rounds: usize, mut f: impl FnMut() -> T) -> (f64, T) {
+    let mut out = None;
+    let t: Vec<f64> = (0..rounds)
+        .map(|_| {
+            let t0 = Instant::now();
+            out = Some(f());
+            t0.elapsed().as_secs_f64()
+        })
+        .collect();
+    (median(t), out.unwrap())
+}
+
+fn tau(host: &GalerkinHost, b: &roughgas::theory::galerkin::Basis, a: &[f64]) -> [f64; 2] {
+    let m = roughgas::theory::galerkin::host::moments(b, a);
+    [2.0 / 3.0 * m[0], 2.0 / 3.0 * m[1] / host.theta]
+}
+
+fn main() {
+    let rounds: usize = std::env::args()
+        .nth(1)
+        .map_or(5, |v| v.parse().expect("ROUNDS"));
+    let res = |k, p| Resolution {
+        spin_nodes: k,
+        laguerre: p,
+        decades: 3.0,
+    };
+    println!("threads {}, rounds {rounds}", rayon::current_num_threads());
+    println!("per point and per resolution step (ms, medians):");
+    println!(
+        "{:>6} {:>5} {:>3} {:>3} {:>4} | {:>9} {:>11} {:>6} {:>14}",
+        "alpha", "S", "K", "P", "N", "host ms", "impurity ms", "passes", "ms per pass"
+    );
+    for (alpha, s) in [(0.9, 1.4), (0.9, 1.5), (0.7, 1.25)] {
+        let p = scene(alpha, s);
+        for (k, pp) in [(8, 2), (12, 2), (12, 3), (16, 3), (12, 4)] {
+            let r = res(k, pp);
+            let (th, host) = timed(rounds, || galerkin_host(&p, r).unwrap().unwrap());
+            let (ti, imp) = timed(rounds, || galerkin_impurity(&p, &host, r).unwrap().unwrap());
+            println!(
+                "{alpha:>6} {s:>5} {k:>3} {pp:>3} {:>4} | {:>9.2} {:>11.2} {:>6} {:>14.2}",
+                r.n(),
+                th * 1e3,
+                ti * 1e3,
+                imp.passes,
+                ti * 1e3 / imp.passes as f64
+            );
+        }
+    }
+
+    // the same operator by the two routes, and the conditioning floor (alpha 0.9, S 1.5, K 12, P 3)
+    let p = scene(0.9, 1.5);
+    let r = res(12, 3);
+    let host = galerkin_host(&p, r).unwrap().unwrap();
+    let imp = galerkin_impurity(&p, &host, r).unwrap().unwrap();
+    let basis = &imp.basis;
+    let rule = PairRule::new(&p.impurity, &p.host, &p.pair12);
+    let sigma12 = 0.5 * (p.impurity.sigma + p.host.sigma);
+    let (t_fast, fast) = timed(rounds, || lorentz_operator(&p, &host, basis));
+    let (t_tensor, _) = timed(rounds, || {
+        PairTensor::derive(basis, &host.basis, &rule, sigma12, 1.0)
+    });
+    let (t_general, general) = timed(rounds, || {
+        PairTensor::derive_general(basis, &host.basis, &rule, sigma12, 1.0)
+            .contract_partner(&host.a)
+    });
+    let solve = |l: &[f64]| tau(&host, basis, &null_vector_of(l, &host, basis).unwrap());
+    let (a, b) = (solve(&fast), solve(&general));
+    println!(
+        "\nimpurity operator at alpha 0.9, S 1.5, K 12, P 3 (one pass): marginal route \
+         (contracted) {:.2} ms, marginal route (full tensor) {:.2} ms, general block form \
+         {:.2} ms: x{:.0}",
+        t_fast * 1e3,
+        t_tensor * 1e3,
+        t_general * 1e3,
+        t_general / t_fast
+    );
+    let rel = |x: [f64; 2], y: [f64; 2]| {
+        ((x[0] - y[0]) / y[0])
+            .abs()
+            .max(((x[1] - y[1]) / y[1]).abs())
+    };
+    println!(
+        "  tau by the two routes: {a:?} {b:?}, largest relative difference {:.1e}",
+        rel(a, b)
+    );
+    // the floor: the general route's operator with every element moved by one rounding
+    // (relative 2^-53 Gaussian noise, three seeds)
+    for seed in 0..3 {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        let noisy: Vec<f64> = general
+            .iter()
+            .map(|x| {
+                let g: f64 = StandardNormal.sample(&mut rng);
+                x * (1.0 + g * f64::EPSILON / 2.0)
+            })
+            .collect();
+        println!(
+            "  floor: operator rounded differently (seed {seed}): relative change of tau {:.1e}",
+            rel(solve(&noisy), b)
+        );
+    }
+
+    // A/B of the whole command against the reference binary, alternated
+    let reference =
+        std::env::var("GALERKIN_REF_BIN").unwrap_or_else(|_| "/work/wt/roughgas-ref".into());
+    let new =
+        std::env::var("GALERKIN_NEW_BIN").unwrap_or_else(|_| "target/release/roughgas".into());
+    if !std::path::Path::new(&reference).exists() {
+        println!("\nno reference binary at {reference}: A/B skipped");
+        return;
+    }
+    println!("\nA/B `hcs --theory galerkin --json` (both rungs, host included; wall s, medians):");
+    for (alpha, s) in [(0.9, 1.4), (0.9, 1.5), (0.7, 1.25)] {
+        let args = [
+            "hcs".to_string(),
+            "--theory".into(),
+            "galerkin".into(),
+            "--json".into(),
+            "--alpha".into(),
+            alpha.to_string(),
+            "--beta".into(),
+            "-0.5".into(),
+            "--kappa".into(),
+            "0.4".into(),
+            "--mass-ratio".into(),
+            (s * s * s).to_string(),
+            "--size-ratio".into(),
+            s.to_string(),
+        ];
+        let (mut ta, mut tb) = (Vec::new(), Vec::new());
+        for _ in 0..rounds {
+            for (bin, t) in [(&reference, &mut ta), (&new, &mut tb)] {
+                let t0 = Instant::now();
+                let out = std::process::Command::new(bin)
+                    .args(&args)
+                    .output()
+                    .unwrap();
+                assert!(
+                    out.status.success(),
+                    "{bin}: {}",
+                    String::from_utf8_lossy(&out.stderr)
+                );
+                t.push(t0.elapsed().as_secs_f64());
+            }
+        }
+        let (ta, tb) = (median(ta), median(tb));
+        println!(
+            "  alpha {alpha}, S {s}: reference {ta:.3} s, this build {tb:.3} s, x{:.1}",
+            ta / tb
+        );
+    }
+}
