@@ -182,3 +182,52 @@ pub fn hcs_document(p: &ImpurityProblem, theory: crate::theory::sonine::report::
     }
     doc
 }
+
+/// The Galerkin answer of one point as the `host`, `impurity` and `convergence` objects of
+/// `hcs --theory galerkin --json` (derivations/galerkin.md §6: the finest rung's numbers, the
+/// rungs and the certificate, eq. 6.1).
+pub fn galerkin_parts(g: &crate::theory::galerkin::GalerkinPoint) -> (Value, Value, Value) {
+    let last = g.finest();
+    let host = match (last.theta, last.zeta) {
+        (Some(theta), Some(zeta)) => json!({"status": "hcs", "theta": theta, "zeta": zeta}),
+        _ => json!({"status": "no_hcs"}),
+    };
+    let impurity = match (last.tau_tr, last.tau_rot) {
+        (Some(a), Some(b)) => json!({"status": "hcs", "tau_tr": a, "tau_rot": b}),
+        _ => json!({"status": "no_hcs"}),
+    };
+    let rung = |r: &crate::theory::galerkin::Rung| {
+        json!({
+            "spin_nodes": r.resolution.spin_nodes,
+            "laguerre": r.resolution.laguerre,
+            "decades": r.resolution.decades,
+            "theta": r.theta,
+            "zeta": r.zeta,
+            "tau_tr": r.tau_tr,
+            "tau_rot": r.tau_rot,
+        })
+    };
+    let convergence = json!({
+        "certificate": g.certificate,
+        "rungs": g.rungs.iter().map(rung).collect::<Vec<_>>(),
+    });
+    (host, impurity, convergence)
+}
+
+/// The document of `hcs --theory galerkin --json`: the top-level keys of the other theories
+/// with the Galerkin answer, `theory`, the `convergence` report and the Maxwellian answer under
+/// `maxwellian`; no provenance (it reproduces Maxwellian runs only).
+pub fn galerkin_document(p: &ImpurityProblem, g: &crate::theory::galerkin::GalerkinPoint) -> Value {
+    let (host, impurity, convergence) = galerkin_parts(g);
+    let mut doc = hcs_json(p, &crate::theory::impurity_hcs(p));
+    let maxwellian = json!({"host": doc["host"].take(), "impurity": doc["impurity"].take()});
+    doc["theory"] = json!("galerkin");
+    doc["host"] = host;
+    doc["impurity"] = impurity;
+    doc["convergence"] = convergence;
+    doc["maxwellian"] = maxwellian;
+    if let Some(o) = doc.as_object_mut() {
+        o.remove("provenance");
+    }
+    doc
+}

@@ -4,99 +4,80 @@
 
 use crate::cli::theory::TheoryArgs;
 use crate::model::ImpurityProblem;
-use crate::theory::galerkin::{certify, ladder, Certificate, Resolution, Rung};
+use crate::theory::galerkin::{Certificate, GalerkinPoint, Resolution};
 use serde_json::{json, Value};
 
-/// The certificate's tolerance on the largest relative change (eq. 6.1).
-pub const TOLERANCE: f64 = 5e-3;
+pub use crate::theory::galerkin::convergence::TOLERANCE;
 
 /// The resolution of the flags (defaults K = 12, P = 3, 3 decades) and the coarser rung
-/// the certificate compares it with (K - 4, P - 1; eq. 6.1).
+/// the certificate compares it with (K - 4, P - 1; eq. 6.1): see
+/// [`crate::theory::galerkin::resolutions`].
 pub fn resolutions(t: &TheoryArgs) -> crate::Result<[Resolution; 2]> {
-    let fine = Resolution {
-        spin_nodes: t.galerkin_spin_nodes.unwrap_or(12),
-        laguerre: t.galerkin_laguerre.unwrap_or(3),
-        decades: t.galerkin_decades.unwrap_or(3.0),
-    };
-    fine.validate()?;
-    if fine.spin_nodes < 6 || fine.laguerre < 2 {
+    crate::theory::galerkin::resolutions(
+        t.galerkin_spin_nodes,
+        t.galerkin_laguerre,
+        t.galerkin_decades,
+    )
+}
+
+/// The theory flags with `--theory galerkin` (any command): the resolution flags in range, no
+/// `--sonine-level`. Errors name the flag and the allowed range (exit 2).
+pub fn check_theory_args(t: &TheoryArgs) -> crate::Result<()> {
+    if let Some(l) = t.sonine_level {
         return Err(crate::Error::invalid(
-            if fine.spin_nodes < 6 {
-                "--galerkin-spin-nodes"
-            } else {
-                "--galerkin-laguerre"
-            },
-            if fine.spin_nodes < 6 {
-                fine.spin_nodes.to_string()
-            } else {
-                fine.laguerre.to_string()
-            },
-            ">= 6 and >= 2 respectively (the certificate needs the rung K - 4, P - 1 below)",
+            "--sonine-level",
+            clap::ValueEnum::to_possible_value(&l)
+                .map_or_else(String::new, |v| v.get_name().to_string()),
+            "only with --theory sonine (the Galerkin theory's resolution is --galerkin-spin-nodes, --galerkin-laguerre, --galerkin-decades)",
         ));
     }
-    let coarse = Resolution {
-        spin_nodes: fine.spin_nodes - 4,
-        laguerre: fine.laguerre - 1,
-        ..fine
-    };
-    Ok([coarse, fine])
+    resolutions(t).map(|_| ())
 }
 
-fn rung_json(r: &Rung) -> Value {
-    json!({
-        "spin_nodes": r.resolution.spin_nodes,
-        "laguerre": r.resolution.laguerre,
-        "decades": r.resolution.decades,
-        "theta": r.theta,
-        "zeta": r.zeta,
-        "tau_tr": r.tau_tr,
-        "tau_rot": r.tau_rot,
-    })
+/// The Galerkin theory is 3D only (derivations/galerkin.md §4): `--dimension 2` is refused.
+pub fn check_dimension(p: &ImpurityProblem) -> crate::Result<()> {
+    if p.dimension != crate::model::Dimension::Three {
+        return Err(crate::Error::invalid(
+            "--dimension",
+            2,
+            "3 with --theory galerkin (the Galerkin theory is 3D only)",
+        ));
+    }
+    Ok(())
 }
 
-/// The Galerkin answer and its certificate: `(host, impurity, convergence)` JSON objects.
-pub fn galerkin_json(
-    p: &ImpurityProblem,
-    t: &TheoryArgs,
-) -> crate::Result<(Value, Value, Value, Certificate)> {
-    let res = resolutions(t)?;
-    let rungs = ladder(p, &res, true)?;
-    let cert = certify(&rungs, TOLERANCE);
-    let last = &rungs[1];
-    let host = match (last.theta, last.zeta) {
-        (Some(theta), Some(zeta)) => json!({"status": "hcs", "theta": theta, "zeta": zeta}),
-        _ => json!({"status": "no_hcs"}),
-    };
-    let impurity = match (last.tau_tr, last.tau_rot) {
-        (Some(a), Some(b)) => json!({"status": "hcs", "tau_tr": a, "tau_rot": b}),
-        _ => json!({"status": "no_hcs"}),
-    };
-    let convergence = json!({
-        "certificate": cert,
-        "rungs": rungs.iter().map(rung_json).collect::<Vec<_>>(),
-    });
-    Ok((host, impurity, convergence, cert))
+/// The flags that reproduce the theory choice (provenance of sweep).
+pub fn reproduce_args(t: &TheoryArgs) -> Vec<String> {
+    let mut out = vec!["--theory".to_string(), "galerkin".to_string()];
+    if let Ok([_, fine]) = resolutions(t) {
+        out.push("--galerkin-spin-nodes".into());
+        out.push(fine.spin_nodes.to_string());
+        out.push("--galerkin-laguerre".into());
+        out.push(fine.laguerre.to_string());
+        out.push("--galerkin-decades".into());
+        out.push(ryu::Buffer::new().format(fine.decades).to_string());
+    }
+    out
 }
 
-/// `hcs --theory galerkin`: JSON (top level = the Galerkin answer, the Maxwellian under
-/// `maxwellian`) or human lines.
+/// The ladder and tolerance as a settings object (provenance).
+pub fn settings_json(t: &TheoryArgs) -> crate::Result<Value> {
+    let [coarse, fine] = resolutions(t)?;
+    Ok(json!({"rungs": [coarse, fine], "tolerance": TOLERANCE}))
+}
+
+/// `hcs --theory galerkin`: JSON ([`crate::hcs_report::galerkin_document`]: the Galerkin
+/// answer on top, the Maxwellian under `maxwellian`) or human lines.
 pub fn run(p: &ImpurityProblem, t: &TheoryArgs, as_json: bool) -> crate::Result<()> {
-    let (host, impurity, convergence, cert) = galerkin_json(p, t)?;
+    let ladder = resolutions(t)?;
+    let point = GalerkinPoint::solve(p, &ladder, None)?;
     if as_json {
-        let mut doc = crate::hcs_report::hcs_json(p, &crate::theory::impurity_hcs(p));
-        let maxwellian = json!({"host": doc["host"].take(), "impurity": doc["impurity"].take()});
-        doc["theory"] = json!("galerkin");
-        doc["host"] = host;
-        doc["impurity"] = impurity;
-        doc["convergence"] = convergence;
-        doc["maxwellian"] = maxwellian;
-        if let Some(o) = doc.as_object_mut() {
-            // the provenance record reproduces Maxwellian runs only
-            o.remove("provenance");
-        }
+        let doc = crate::hcs_report::galerkin_document(p, &point);
         println!("{}", serde_json::to_string_pretty(&doc)?);
         return Ok(());
     }
+    let (host, impurity, _) = crate::hcs_report::galerkin_parts(&point);
+    let cert = point.certificate;
     println!("roughgas hcs: Galerkin theory (derivations/galerkin.md), beside the Maxwellian one");
     let num = |v: &Value, k: &str| v.get(k).and_then(Value::as_f64);
     match (num(&host, "theta"), num(&host, "zeta")) {

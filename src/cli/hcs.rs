@@ -116,6 +116,8 @@ fn run_galerkin(args: &HcsArgs) -> crate::Result<()> {
             "maxwellian with --concentration (the Galerkin theory is built for the tracer limit)",
         ));
     }
+    crate::cli::galerkin::check_theory_args(&args.theory)?;
+    crate::cli::galerkin::check_dimension(&scene.problem)?;
     crate::cli::galerkin::run(&scene.problem, &args.theory, args.json)
 }
 

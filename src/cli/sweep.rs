@@ -481,6 +481,9 @@ pub enum Mode {
     Mixture,
     /// The Sonine theory of the tracer.
     Sonine,
+    /// The Galerkin theory of the tracer, with each point's certificate
+    /// (derivations/galerkin.md §6).
+    Galerkin,
 }
 
 /// The columns after the varied one, and whether each holds words (else numbers).
@@ -507,7 +510,58 @@ pub fn columns(mode: Mode) -> Vec<(&'static str, bool)> {
             }
             c.extend([("host_status", true), ("trust", true)]);
         }
+        Mode::Galerkin => c.extend([("galerkin_status", true), ("galerkin_change", false)]),
     }
+    c
+}
+
+/// Extra CSV columns of `--theory galerkin`.
+const GALERKIN_COLUMNS: &str = ",galerkin_status,galerkin_change";
+
+/// The Galerkin theory of a sweep: the ladder of resolutions and the host solved once at the
+/// sweep's first point (used by every point with that host; derivations/galerkin.md §6).
+pub struct GalerkinSweep {
+    ladder: [crate::theory::galerkin::Resolution; 2],
+    hosts: crate::theory::galerkin::HostLadder,
+}
+
+impl GalerkinSweep {
+    /// The ladder of `--galerkin-*` and the host of `base`.
+    pub fn new(base: &ImpurityProblem, t: &crate::cli::theory::TheoryArgs) -> Result<Self> {
+        let ladder = crate::cli::galerkin::resolutions(t)?;
+        Ok(GalerkinSweep {
+            ladder,
+            hosts: crate::theory::galerkin::HostLadder::solve(base, &ladder)?,
+        })
+    }
+
+    /// The point of `p` (its own host ladder if `p`'s host differs from the first point's).
+    pub fn point(&self, p: &ImpurityProblem) -> Result<crate::theory::galerkin::GalerkinPoint> {
+        crate::theory::galerkin::GalerkinPoint::solve(p, &self.ladder, Some(&self.hosts))
+    }
+}
+
+/// The Galerkin fields: the tracer's columns at the finest rung (status `hcs` or `no_hcs`),
+/// then `galerkin_status` (converged / not_converged / failed, eq. 6.1) and `galerkin_change`
+/// (the certificate's last relative change, empty if it could not be formed).
+pub fn galerkin_cells(p: &ImpurityProblem, g: &crate::theory::galerkin::GalerkinPoint) -> Cells {
+    use crate::theory::galerkin::PointStatus;
+    let f = g.finest();
+    let status = g.status();
+    let mut c = Cells::new();
+    c.push(Cell::Num(Some(p.mass_ratio())));
+    c.push(Cell::Num(Some(p.size_ratio())));
+    c.push(Cell::Num(f.theta));
+    c.push(Cell::Num(f.zeta));
+    c.push(Cell::Num(f.tau_tr));
+    c.push(Cell::Num(f.tau_rot));
+    c.push(Cell::Text(if status == PointStatus::Failed {
+        "no_hcs"
+    } else {
+        "hcs"
+    }));
+    c.push(Cell::Text(status.as_str()));
+    c.push(Cell::Num(g.change()));
     c
 }
 
@@ -533,6 +587,7 @@ pub struct Plan {
     mixture_x1: Option<f64>,
     pair11: Option<crate::model::PairCoefficients>,
     cache: Option<crate::theory::sonine::SweepCache>,
+    galerkin: Option<GalerkinSweep>,
     /// The theory of the rows (and so the columns).
     pub mode: Mode,
     /// Number of points.
@@ -552,6 +607,11 @@ impl Plan {
             _ => args.mixture.concentration,
         };
         let mixture = args.vary == SweepParam::Concentration || mixture_x1.is_some();
+        let galerkin = if is_galerkin(args) {
+            Some(GalerkinSweep::new(&base, &args.theory)?)
+        } else {
+            None
+        };
         // sonine.md §9: the host and the pair's table derived once when the varied parameter
         // leaves them unchanged, the pair's table symbolic in the mass ratio when the mass changes
         let cache = sonine.then(|| {
@@ -571,7 +631,9 @@ impl Plan {
             mixture_x1,
             pair11,
             cache,
-            mode: if sonine {
+            mode: if galerkin.is_some() {
+                Mode::Galerkin
+            } else if sonine {
                 Mode::Sonine
             } else if mixture {
                 Mode::Mixture
@@ -579,6 +641,7 @@ impl Plan {
                 Mode::Tracer
             },
             points: args.points,
+            galerkin,
         })
     }
 
@@ -591,6 +654,10 @@ impl Plan {
     pub fn point(&self, k: u64) -> (f64, std::result::Result<Cells, ()>) {
         let v = (self.values)(k);
         let cells = match vary(&self.base, self.vary, v, self.mass_law) {
+            Ok(p) if self.galerkin.is_some() => match self.galerkin.as_ref().map(|g| g.point(&p)) {
+                Some(Ok(g)) => Ok(galerkin_cells(&p, &g)),
+                _ => Err(()),
+            },
             Ok(p) => Ok(if let Some(cache) = &self.cache {
                 sonine_cells(&p, &cache.point(&p))
             } else if self.mode == Mode::Mixture {
@@ -657,15 +724,20 @@ pub fn prepare(args: &SweepArgs) -> Result<(SweepArgs, crate::scene::Scene)> {
             eff.mixture.concentration = args.mixture.concentration.or(Some(m.concentration));
         }
     }
-    let theory = args.theory.resolve(scene.theory)?;
-    eff.theory = match theory {
-        crate::theory::sonine::Theory::Maxwellian => crate::cli::theory::TheoryArgs::default(),
-        crate::theory::sonine::Theory::Sonine(l) => crate::cli::theory::TheoryArgs {
-            theory: Some(crate::cli::theory::TheoryKind::Sonine),
-            sonine_level: Some(l.into()),
-            ..Default::default()
-        },
-    };
+    if is_galerkin(args) {
+        crate::cli::galerkin::check_theory_args(&args.theory)?;
+        eff.theory = args.theory;
+    } else {
+        let theory = args.theory.resolve(scene.theory)?;
+        eff.theory = match theory {
+            crate::theory::sonine::Theory::Maxwellian => crate::cli::theory::TheoryArgs::default(),
+            crate::theory::sonine::Theory::Sonine(l) => crate::cli::theory::TheoryArgs {
+                theory: Some(crate::cli::theory::TheoryKind::Sonine),
+                sonine_level: Some(l.into()),
+                ..Default::default()
+            },
+        };
+    }
     check(&eff, &scene)?;
     Ok((eff, scene))
 }
@@ -676,6 +748,10 @@ fn sonine_level(args: &SweepArgs) -> crate::cli::theory::LevelArg {
 
 fn is_sonine(args: &SweepArgs) -> bool {
     args.theory.theory == Some(crate::cli::theory::TheoryKind::Sonine)
+}
+
+fn is_galerkin(args: &SweepArgs) -> bool {
+    args.theory.theory == Some(crate::cli::theory::TheoryKind::Galerkin)
 }
 
 fn check(args: &SweepArgs, scene: &crate::scene::Scene) -> Result<()> {
@@ -705,6 +781,18 @@ fn check(args: &SweepArgs, scene: &crate::scene::Scene) -> Result<()> {
             "sonine",
             "maxwellian with --concentration / --vary concentration (the Sonine theory is built for the tracer limit)",
         ));
+    }
+    if is_galerkin(args)
+        && (args.vary == SweepParam::Concentration || args.mixture.concentration.is_some())
+    {
+        return Err(Error::invalid(
+            "--theory",
+            "galerkin",
+            "maxwellian with --concentration / --vary concentration (the Galerkin theory is built for the tracer limit)",
+        ));
+    }
+    if is_galerkin(args) {
+        crate::cli::galerkin::check_dimension(&args.physics.resolve_over(&scene.problem)?)?;
     }
     if args.mass_law.is_some() && args.physics.mass_ratio.is_some() {
         return Err(Error::invalid(
@@ -801,6 +889,9 @@ fn reproduce_args(args: &SweepArgs) -> Vec<String> {
                 .map_or_else(|| "quadratic".to_string(), |v| v.get_name().to_string()),
         );
     }
+    if is_galerkin(args) {
+        out.extend(crate::cli::galerkin::reproduce_args(&args.theory));
+    }
     out
 }
 
@@ -817,10 +908,13 @@ fn write_sweep(
     let sonine = plan.mode == Mode::Sonine;
     let level: crate::theory::sonine::Level = sonine_level(args).into();
     let mixture = plan.mode == Mode::Mixture;
+    let galerkin = plan.mode == Mode::Galerkin;
     let header = format!(
         "{},mass_ratio,size_ratio,theta,zeta,tau_tr,tau_rot,status{}\n",
         varied_column(args.vary),
-        if sonine {
+        if galerkin {
+            GALERKIN_COLUMNS
+        } else if sonine {
             SONINE_COLUMNS
         } else if mixture {
             ",theta1,concentration"
@@ -833,6 +927,11 @@ fn write_sweep(
     if sonine {
         settings["theory"] = serde_json::json!("sonine");
         settings["sonine_level"] = serde_json::json!(level);
+    }
+    if galerkin {
+        settings["theory"] = serde_json::json!("galerkin");
+        settings["galerkin"] =
+            crate::cli::galerkin::settings_json(&args.theory).map_err(std::io::Error::other)?;
     }
     if mixture {
         settings["concentration"] = serde_json::json!(args.mixture.concentration);

@@ -3,7 +3,7 @@
 //! only if it moved by less than the tolerance from the previous resolution.
 
 use super::basis::Resolution;
-use super::host::galerkin_host;
+use super::host::{galerkin_host, GalerkinHost};
 use super::impurity::galerkin_impurity;
 use crate::error::Result;
 use crate::model::ImpurityProblem;
@@ -88,28 +88,183 @@ pub fn certify(rungs: &[Rung], tolerance: f64) -> Certificate {
 
 /// Solve the host (and the impurity when `impurity` is true) at every resolution of `ladder`.
 pub fn ladder(p: &ImpurityProblem, ladder: &[Resolution], impurity: bool) -> Result<Vec<Rung>> {
-    let mut rungs = Vec::with_capacity(ladder.len());
-    for &res in ladder {
-        let mut rung = Rung {
-            resolution: res,
-            theta: None,
-            zeta: None,
-            tau_tr: None,
-            tau_rot: None,
-        };
-        if let Ok(h) = galerkin_host(p, res)? {
-            rung.theta = Some(h.theta);
-            rung.zeta = Some(h.zeta);
-            if impurity {
-                if let Ok(i) = galerkin_impurity(p, &h, res)? {
-                    rung.tau_tr = Some(i.tau_tr);
-                    rung.tau_rot = Some(i.tau_rot);
-                }
-            }
-        }
-        rungs.push(rung);
+    let hosts = HostLadder::solve(p, ladder)?;
+    if impurity {
+        hosts.impurity_rungs(p)
+    } else {
+        Ok(hosts.rungs.iter().map(|(r, _)| r.clone()).collect())
     }
-    Ok(rungs)
+}
+
+/// The tolerance of the certificate on the largest relative change (eq. 6.1).
+pub const TOLERANCE: f64 = 5e-3;
+
+/// The certified resolution of K, P, D (defaults 12, 3, 3 decades) and the coarser rung the
+/// certificate compares it with (K - 4, P - 1; eq. 6.1). The one place where the ladder's
+/// resolutions are built (the CLI's `--galerkin-*` flags, sweep, batch, figures). Errors name
+/// the flags.
+pub fn resolutions(
+    spin_nodes: Option<usize>,
+    laguerre: Option<usize>,
+    decades: Option<f64>,
+) -> Result<[Resolution; 2]> {
+    let fine = Resolution {
+        spin_nodes: spin_nodes.unwrap_or(12),
+        laguerre: laguerre.unwrap_or(3),
+        decades: decades.unwrap_or(3.0),
+    };
+    fine.validate()?;
+    let below = |name: &str, v: usize, min: usize| {
+        crate::Error::invalid(
+            name,
+            v,
+            format!(">= {min} (the certificate needs the rung K - 4, P - 1 below)"),
+        )
+    };
+    if fine.spin_nodes < 6 {
+        return Err(below("--galerkin-spin-nodes", fine.spin_nodes, 6));
+    }
+    if fine.laguerre < 2 {
+        return Err(below("--galerkin-laguerre", fine.laguerre, 2));
+    }
+    let coarse = Resolution {
+        spin_nodes: fine.spin_nodes - 4,
+        laguerre: fine.laguerre - 1,
+        ..fine
+    };
+    Ok([coarse, fine])
+}
+
+/// The host solved at every rung of a ladder (eq. 4.2), kept to serve many impurities.
+#[derive(Debug, Clone)]
+pub struct HostLadder {
+    /// The host problem's parameters (species, pair, dimension) it was solved for.
+    key: (crate::model::Species, crate::model::PairCoefficients),
+    /// Each rung with theta, zeta filled, and its host (`None` where it failed).
+    rungs: Vec<(Rung, Option<GalerkinHost>)>,
+}
+
+impl HostLadder {
+    /// Solve `p`'s host at every resolution of `ladder`.
+    pub fn solve(p: &ImpurityProblem, ladder: &[Resolution]) -> Result<Self> {
+        let mut rungs = Vec::with_capacity(ladder.len());
+        for &res in ladder {
+            let mut rung = Rung {
+                resolution: res,
+                theta: None,
+                zeta: None,
+                tau_tr: None,
+                tau_rot: None,
+            };
+            let host = galerkin_host(p, res)?.ok();
+            if let Some(h) = &host {
+                rung.theta = Some(h.theta);
+                rung.zeta = Some(h.zeta);
+            }
+            rungs.push((rung, host));
+        }
+        Ok(HostLadder {
+            key: (p.host, p.pair22),
+            rungs,
+        })
+    }
+
+    /// Whether `p` has this host (same species and host-host coefficients).
+    pub fn serves(&self, p: &ImpurityProblem) -> bool {
+        self.key == (p.host, p.pair22) && p.dimension == crate::model::Dimension::Three
+    }
+
+    /// The rungs with `p`'s impurity solved on the host of each (eq. 5.2).
+    pub fn impurity_rungs(&self, p: &ImpurityProblem) -> Result<Vec<Rung>> {
+        self.rungs
+            .iter()
+            .map(|(rung, host)| {
+                let mut rung = rung.clone();
+                if let Some(h) = host {
+                    if let Ok(i) = galerkin_impurity(p, h, rung.resolution)? {
+                        rung.tau_tr = Some(i.tau_tr);
+                        rung.tau_rot = Some(i.tau_rot);
+                    }
+                }
+                Ok(rung)
+            })
+            .collect()
+    }
+}
+
+/// A point's status for tables and figures (eq. 6.1): `converged`, `not_converged` (an answer
+/// at the finest rung that moved by more than the tolerance, or whose coarser rung failed),
+/// `failed` (no answer at the finest rung).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PointStatus {
+    /// Certified.
+    Converged,
+    /// An answer, not certified.
+    NotConverged,
+    /// No answer.
+    Failed,
+}
+
+impl PointStatus {
+    /// The CSV word.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            PointStatus::Converged => "converged",
+            PointStatus::NotConverged => "not_converged",
+            PointStatus::Failed => "failed",
+        }
+    }
+}
+
+/// One impurity point of the Galerkin theory: its rungs and certificate (eq. 6.1).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GalerkinPoint {
+    /// The rungs, coarse to fine.
+    pub rungs: Vec<Rung>,
+    /// The certificate of the finest rung.
+    pub certificate: Certificate,
+}
+
+impl GalerkinPoint {
+    /// The point of `p` on `hosts` if it serves `p`'s host, else on its own host ladder.
+    pub fn solve(
+        p: &ImpurityProblem,
+        ladder: &[Resolution],
+        hosts: Option<&HostLadder>,
+    ) -> Result<Self> {
+        let rungs = match hosts {
+            Some(h) if h.serves(p) => h.impurity_rungs(p)?,
+            _ => HostLadder::solve(p, ladder)?.impurity_rungs(p)?,
+        };
+        let certificate = certify(&rungs, TOLERANCE);
+        Ok(GalerkinPoint { rungs, certificate })
+    }
+
+    /// The finest rung.
+    pub fn finest(&self) -> &Rung {
+        self.rungs.last().expect("a ladder has rungs")
+    }
+
+    /// converged / not_converged / failed.
+    pub fn status(&self) -> PointStatus {
+        let f = self.finest();
+        if f.tau_tr.is_none() || f.tau_rot.is_none() || f.theta.is_none() {
+            PointStatus::Failed
+        } else if matches!(self.certificate, Certificate::Converged { .. }) {
+            PointStatus::Converged
+        } else {
+            PointStatus::NotConverged
+        }
+    }
+
+    /// The certificate's last change (`None` if it could not be formed).
+    pub fn change(&self) -> Option<f64> {
+        match self.certificate {
+            Certificate::Converged { last_change, .. } => Some(last_change),
+            Certificate::NotConverged { last_change, .. } => last_change,
+        }
+    }
 }
 
 #[cfg(test)]

@@ -24,6 +24,8 @@ pub mod solve;
 pub mod tensor;
 
 pub use basis::{Basis, Resolution};
-pub use convergence::{certify, ladder, Certificate, Rung};
+pub use convergence::{
+    certify, ladder, resolutions, Certificate, GalerkinPoint, HostLadder, PointStatus, Rung,
+};
 pub use host::{galerkin_host, GalerkinHost, HostFailure};
 pub use impurity::{galerkin_impurity, GalerkinImpurity, ImpurityFailure};
