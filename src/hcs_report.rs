@@ -214,9 +214,39 @@ pub fn galerkin_parts(g: &crate::theory::galerkin::GalerkinPoint) -> (Value, Val
     (host, impurity, convergence)
 }
 
+/// The provenance of a Galerkin run on `ladder` (coarse, fine): the scene, and the flags
+/// `--theory galerkin --galerkin-spin-nodes K --galerkin-laguerre P --galerkin-decades D` that
+/// reproduce it; settings `{theory, rungs}`.
+pub fn galerkin_provenance(
+    p: &ImpurityProblem,
+    ladder: &[crate::theory::galerkin::Resolution],
+) -> Value {
+    let mut args = vec!["--json".to_string(), "--theory".into(), "galerkin".into()];
+    if let Some(fine) = ladder.last() {
+        args.extend([
+            "--galerkin-spin-nodes".into(),
+            fine.spin_nodes.to_string(),
+            "--galerkin-laguerre".into(),
+            fine.laguerre.to_string(),
+            "--galerkin-decades".into(),
+            ryu::Buffer::new().format(fine.decades).to_string(),
+        ]);
+    }
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    provenance_full(
+        "hcs",
+        p,
+        None,
+        crate::theory::sonine::report::Theory::Maxwellian,
+        &json!({"theory": "galerkin", "rungs": ladder}),
+        None,
+        &args,
+    )
+}
+
 /// The document of `hcs --theory galerkin --json`: the top-level keys of the other theories
-/// with the Galerkin answer, `theory`, the `convergence` report and the Maxwellian answer under
-/// `maxwellian`; no provenance (it reproduces Maxwellian runs only).
+/// (`host`, `impurity`, `theory`, `provenance`; the Maxwellian answer under `maxwellian`) with
+/// the Galerkin answer, plus the `convergence` report.
 pub fn galerkin_document(p: &ImpurityProblem, g: &crate::theory::galerkin::GalerkinPoint) -> Value {
     let (host, impurity, convergence) = galerkin_parts(g);
     let mut doc = hcs_json(p, &crate::theory::impurity_hcs(p));
@@ -226,8 +256,7 @@ pub fn galerkin_document(p: &ImpurityProblem, g: &crate::theory::galerkin::Galer
     doc["impurity"] = impurity;
     doc["convergence"] = convergence;
     doc["maxwellian"] = maxwellian;
-    if let Some(o) = doc.as_object_mut() {
-        o.remove("provenance");
-    }
+    let ladder: Vec<_> = g.rungs.iter().map(|r| r.resolution).collect();
+    doc["provenance"] = galerkin_provenance(p, &ladder);
     doc
 }

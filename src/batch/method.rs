@@ -26,6 +26,15 @@ pub fn compute(point: &Point) -> Result<Value> {
         ));
     }
     match point.method {
+        Method::Theory if point.galerkin.is_some() => {
+            let ladder = point.galerkin.expect("checked");
+            let g = crate::theory::galerkin::GalerkinPoint::solve(p, &ladder, None)?;
+            let mut doc = crate::hcs_report::galerkin_document(p, &g);
+            if let Some(o) = doc.as_object_mut() {
+                o.remove("provenance");
+            }
+            Ok(doc)
+        }
         Method::Theory => {
             let mut doc = match &mixture {
                 Some(m) => {
@@ -54,6 +63,9 @@ pub fn compute(point: &Point) -> Result<Value> {
 pub fn provenance(point: &Point) -> Value {
     let s = &point.scene;
     match point.method {
+        Method::Theory if point.galerkin.is_some() => {
+            crate::hcs_report::galerkin_provenance(&s.problem, &point.galerkin.expect("checked"))
+        }
         Method::Theory => match s.mixture_problem() {
             Some(m) => crate::provenance::provenance_mixture(
                 "hcs",

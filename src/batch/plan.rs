@@ -59,6 +59,8 @@ pub enum TheoryName {
     Maxwellian,
     /// Sonine (cumulant) theory (derivations/sonine.md).
     Sonine,
+    /// Galerkin theory with its certificate (derivations/galerkin.md; 3D tracer only).
+    Galerkin,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -104,6 +106,9 @@ struct PlanFile {
     methods: Option<Vec<Method>>,
     theory: Option<TheoryName>,
     sonine_level: Option<LevelName>,
+    galerkin_spin_nodes: Option<usize>,
+    galerkin_laguerre: Option<usize>,
+    galerkin_decades: Option<f64>,
     mass_law: Option<MassLaw>,
     output: Option<PathBuf>,
     base: Overrides,
@@ -125,7 +130,7 @@ pub struct Plan {
 /// Choices made on the command line, overriding the plan's keys: the theory, and the dimension
 /// of every point (`--dimension`, applied over the base scene before `[base.physics]`, so a
 /// plan's own `physics.dimension` still wins where it sets one).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct TheoryOverride {
     /// `--theory`.
     pub theory: Option<TheoryName>,
@@ -133,6 +138,8 @@ pub struct TheoryOverride {
     pub level: Option<LevelName>,
     /// `--dimension`.
     pub dimension: Option<u32>,
+    /// `--galerkin-spin-nodes`, `--galerkin-laguerre`, `--galerkin-decades`.
+    pub galerkin: (Option<usize>, Option<usize>, Option<f64>),
 }
 
 /// The theory of a plan: the command line's choice over the plan's keys. A level without the
@@ -142,8 +149,8 @@ fn resolve_theory(file: &PlanFile, cli: TheoryOverride, origin: &str) -> Result<
     let level = cli.level.or(file.sonine_level);
     match (name, level) {
         (TheoryName::Sonine, l) => Ok(Theory::Sonine(l.unwrap_or_default())),
-        (TheoryName::Maxwellian, None) => Ok(Theory::Maxwellian),
-        (TheoryName::Maxwellian, Some(l)) => {
+        (TheoryName::Maxwellian | TheoryName::Galerkin, None) => Ok(Theory::Maxwellian),
+        (TheoryName::Maxwellian | TheoryName::Galerkin, Some(l)) => {
             let what = if cli.level.is_some() {
                 "--sonine-level".to_string()
             } else {
@@ -347,6 +354,7 @@ impl Plan {
         })?;
         let in_plan = |e: Error| Error::InvalidInput(format!("{origin}: {e}"));
         let theory = resolve_theory(&file, cli_theory, origin)?;
+        let galerkin = resolve_galerkin(&file, cli_theory, origin)?;
         let mut scene0 = match &file.scene {
             Some(p) => crate::scene::load(Some(&dir.join(p)))?,
             None => Scene::default(),
@@ -394,13 +402,20 @@ impl Plan {
                         format!("only with methods = [\"theory\"] (a batch runs {} of the tracer only; run `roughgas {}` on the mixture instead)", m.name(), m.command()),
                     ));
                 }
-                points.push(Point::with_theory(
-                    points.len(),
-                    m,
-                    scene.clone(),
-                    spec.label.clone(),
-                    theory,
-                ));
+                let point =
+                    Point::with_theory(points.len(), m, scene.clone(), spec.label.clone(), theory);
+                points.push(match galerkin {
+                    Some(ladder) if m == Method::Theory => {
+                        let what = match spec.what.as_str() {
+                            "base" => format!("{origin}: base."),
+                            "grid" => format!("{origin}: grid "),
+                            w => format!("{origin}: {w}"),
+                        };
+                        check_galerkin_scene(&scene, &what, cli_theory.dimension.is_some())?;
+                        point.with_galerkin(ladder)
+                    }
+                    _ => point,
+                });
             }
         }
         // Identical work once, at its first position.
@@ -415,6 +430,100 @@ impl Plan {
             theory,
         })
     }
+}
+
+/// The Galerkin ladder of a plan (`theory = "galerkin"` with `galerkin_*` keys, the flags
+/// over the keys; derivations/galerkin.md §6); `None` for another theory, where a `galerkin_*`
+/// key or flag is an error naming it.
+fn resolve_galerkin(
+    file: &PlanFile,
+    cli: TheoryOverride,
+    origin: &str,
+) -> Result<Option<[crate::theory::galerkin::Resolution; 2]>> {
+    let name = cli.theory.or(file.theory).unwrap_or(TheoryName::Maxwellian);
+    let (k, p, d) = cli.galerkin;
+    let given = [
+        (
+            "spin_nodes",
+            k.is_some(),
+            file.galerkin_spin_nodes.map(|v| v.to_string()),
+        ),
+        (
+            "laguerre",
+            p.is_some(),
+            file.galerkin_laguerre.map(|v| v.to_string()),
+        ),
+        (
+            "decades",
+            d.is_some(),
+            file.galerkin_decades.map(|v| v.to_string()),
+        ),
+    ];
+    // the name of a key as the user wrote it: the flag if given, else the plan key
+    let named = |key: &str, flag: bool| {
+        if flag {
+            format!("--galerkin-{}", key.replace('_', "-"))
+        } else {
+            format!("{origin}: galerkin_{key}")
+        }
+    };
+    if name != TheoryName::Galerkin {
+        for (key, flag, v) in given {
+            if flag || v.is_some() {
+                return Err(Error::invalid(
+                    named(key, flag),
+                    v.unwrap_or_else(|| "given".into()),
+                    "only with the Galerkin theory (plan key `theory = \"galerkin\"` or --theory galerkin)",
+                ));
+            }
+        }
+        return Ok(None);
+    }
+    let ladder = crate::theory::galerkin::resolutions(
+        k.or(file.galerkin_spin_nodes),
+        p.or(file.galerkin_laguerre),
+        d.or(file.galerkin_decades),
+    )
+    .map_err(|e| match e {
+        Error::InvalidParameter {
+            name,
+            value,
+            allowed,
+        } => {
+            let key = name.trim_start_matches("--galerkin-").replace('-', "_");
+            let flag = given.iter().any(|(k, f, _)| *k == key && *f);
+            Error::InvalidParameter {
+                name: named(&key, flag),
+                value,
+                allowed,
+            }
+        }
+        other => other,
+    })?;
+    Ok(Some(ladder))
+}
+
+/// A Galerkin theory point's scene: the 3D tracer only (derivations/galerkin.md §4).
+fn check_galerkin_scene(scene: &Scene, what: &str, dimension_flag: bool) -> Result<()> {
+    if scene.problem.dimension != crate::model::Dimension::Three {
+        return Err(Error::invalid(
+            if dimension_flag {
+                "--dimension".to_string()
+            } else {
+                format!("{what}physics.dimension")
+            },
+            2,
+            "3 with theory = \"galerkin\" (the Galerkin theory is 3D only)",
+        ));
+    }
+    if scene.mixture.is_some() {
+        return Err(Error::invalid(
+            format!("{what}physics.concentration"),
+            "given",
+            "not with theory = \"galerkin\" (the Galerkin theory is built for the tracer limit)",
+        ));
+    }
+    Ok(())
 }
 
 /// A resolved scene of the plan before the mass law and the methods make points of it.

@@ -49,6 +49,9 @@ pub struct Point {
     pub scene: Scene,
     /// Which theory a `theory` point solves (plan key `theory`; ignored by dsmc and md).
     pub theory: Theory,
+    /// `theory = "galerkin"`: the ladder of resolutions of the Galerkin theory (coarse, fine;
+    /// derivations/galerkin.md §6), which then gives the point's numbers instead of `theory`.
+    pub galerkin: Option<[crate::theory::galerkin::Resolution; 2]>,
     /// The values that vary between points (grid / list entries), for humans and plots.
     pub label: BTreeMap<String, Value>,
     /// `method-hash`: identical for identical work, whatever the plan's order or sharding.
@@ -89,8 +92,43 @@ impl Point {
             method,
             scene,
             theory,
+            galerkin: None,
             label,
             key,
+        }
+    }
+
+    /// This point solved by the Galerkin theory on `ladder` (a theory point only; dsmc and md
+    /// points are returned unchanged). Its key also hashes the theory and the ladder.
+    pub fn with_galerkin(mut self, ladder: [crate::theory::galerkin::Resolution; 2]) -> Self {
+        if self.method != Method::Theory {
+            return self;
+        }
+        let mut text = format!(
+            "{}\n{}",
+            self.method.name(),
+            Self::scene_text(self.method, &self.scene)
+        );
+        text.push_str("\ntheory = galerkin\n");
+        for r in ladder {
+            text.push_str(&format!(
+                "rung = {} {} {}\n",
+                r.spin_nodes,
+                r.laguerre,
+                ryu::Buffer::new().format(r.decades)
+            ));
+        }
+        self.key = format!("{}-{:016x}", self.method.name(), fnv1a64(text.as_bytes()));
+        self.galerkin = Some(ladder);
+        self
+    }
+
+    /// The theory's name in output lines (`maxwellian`, `sonine`, `galerkin`).
+    pub fn theory_name(&self) -> &'static str {
+        if self.galerkin.is_some() {
+            "galerkin"
+        } else {
+            self.theory.name()
         }
     }
 

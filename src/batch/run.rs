@@ -97,7 +97,7 @@ fn line(point: &Point, plan_hash: &str, outcome: &Result<Value>, seconds: f64) -
         "key": point.key,
         "index": point.index,
         "method": point.method.name(),
-        "theory": (point.method == super::point::Method::Theory).then(|| point.theory.name()),
+        "theory": (point.method == super::point::Method::Theory).then(|| point.theory_name()),
         "point": point.label,
         "status": status,
         "result": result,

@@ -35,6 +35,18 @@ pub struct BatchArgs {
     /// Level of the Sonine expansion (overrides the plan's `sonine_level`; needs the Sonine theory).
     #[arg(long, value_enum)]
     pub sonine_level: Option<crate::cli::theory::LevelArg>,
+    /// Galerkin theory: number of rotational temperatures K (default 12; overrides the plan's
+    /// `galerkin_spin_nodes`). Only with the Galerkin theory.
+    #[arg(long)]
+    pub galerkin_spin_nodes: Option<usize>,
+    /// Galerkin theory: P, translational temperatures minus one (default 3; overrides
+    /// `galerkin_laguerre`). Only with the Galerkin theory.
+    #[arg(long)]
+    pub galerkin_laguerre: Option<usize>,
+    /// Galerkin theory: decades of rotational temperatures (default 3; overrides
+    /// `galerkin_decades`). Only with the Galerkin theory.
+    #[arg(long)]
+    pub galerkin_decades: Option<f64>,
     /// 2 (hard disks) or 3 (spheres) for every point, over the plan's base scene (a plan's own
     /// `physics.dimension` wins where it sets one).
     #[arg(long, value_name = "2|3")]
@@ -67,11 +79,16 @@ pub fn run(args: &BatchArgs) -> crate::Result<()> {
                 Some(crate::batch::plan::TheoryName::Sonine)
             }
             Some(crate::cli::theory::TheoryKind::Galerkin) => {
-                return Err(crate::cli::theory::galerkin_only_hcs())
+                Some(crate::batch::plan::TheoryName::Galerkin)
             }
         },
         level: args.sonine_level.map(Into::into),
         dimension: args.dimension,
+        galerkin: (
+            args.galerkin_spin_nodes,
+            args.galerkin_laguerre,
+            args.galerkin_decades,
+        ),
     };
     let plan = Plan::load_with(&args.plan, theory)?;
     let out = match (&args.out, &plan.output) {
