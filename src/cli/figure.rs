@@ -25,7 +25,9 @@ pub struct FigureArgs {
     /// Theory only: leave out DSMC and MD (figures that need DSMC are refused).
     #[arg(long)]
     pub theory_only: bool,
-    /// Which theory lines to draw: both (default), maxwellian or sonine. Honoured by fig2a,
+    /// Which theory lines to draw: both (default: Maxwellian and Sonine), maxwellian, sonine,
+    /// galerkin (fig2a, fig2b, accuracy-vs-cost only; certified points only,
+    /// derivations/galerkin.md §6) or all (the three). Honoured by fig2a,
     /// fig2b (theory lines), cumulants (Sonine lines), stability-map (the deviation panels of
     /// each theory against DSMC) and accuracy-vs-cost (each theory's point: cost per point and
     /// deviation); branches, transient, mixture and mimicry are Maxwellian figures and ignore it.

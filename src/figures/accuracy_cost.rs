@@ -139,6 +139,36 @@ pub fn theory_rows(
         sweep.role = "sweep point";
         rows.push(sweep);
     }
+    if theory.galerkin() {
+        // galerkin.md §6: the default ladder; a point is drawn only with its certificate
+        use crate::theory::galerkin::{GalerkinPoint, HostLadder, PointStatus};
+        let ladder = super::build::galerkin_ladder();
+        let solve = |hosts: Option<&HostLadder>| {
+            GalerkinPoint::solve(std::hint::black_box(problem), &ladder, hosts).ok()
+        };
+        let (tt, tr) = match solve(None) {
+            Some(g) if g.status() == PointStatus::Converged => {
+                (g.finest().tau_tr, g.finest().tau_rot)
+            }
+            _ => (None, None),
+        };
+        rows.push(row(
+            Source::Galerkin,
+            cost_per_call(|| solve(None), 3, 0.05),
+            tt,
+            tr,
+        ));
+        if let Ok(hosts) = HostLadder::solve(problem, &ladder) {
+            let mut sweep = row(
+                Source::Galerkin,
+                cost_per_call(|| solve(Some(&hosts)), 3, 0.05),
+                tt,
+                tr,
+            );
+            sweep.role = "sweep point";
+            rows.push(sweep);
+        }
+    }
     rows
 }
 
@@ -349,13 +379,32 @@ pub fn figure(rows: &[CostRow], title: &str) -> Figure {
                     palette::PURPLE,
                     Shape::Circle,
                 ),
+                (
+                    Source::Galerkin,
+                    "run",
+                    "Galerkin theory, one point (both rungs)",
+                    palette::ORANGE,
+                    Shape::Square,
+                ),
+                (
+                    Source::Galerkin,
+                    "sweep point",
+                    "Galerkin theory, sweep point (host ladder solved once)",
+                    palette::ORANGE,
+                    Shape::Circle,
+                ),
             ] {
                 let Some(th) = rows.iter().find(|r| r.source == src && r.role == role) else {
                     continue;
                 };
                 let Some((e, _)) = relative_error(&pick(th), &refv) else {
                     series.push(Series::note(format!(
-                        "{label}: no HCS at this scene ({:.1e} s per point)",
+                        "{label}: no HCS{} at this scene ({:.1e} s per point)",
+                        if src == Source::Galerkin {
+                            " or not converged"
+                        } else {
+                            ""
+                        },
                         th.cpu_seconds
                     )));
                     continue;

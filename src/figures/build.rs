@@ -144,6 +144,13 @@ pub(super) fn fig2(c: &Ctx) -> Result<Written> {
     };
     let spec = fig2_spec_in(c.dimension, alpha, c.quality, c.sims, c.theory.sonine());
     let mut data = fig2::compute(&spec, c.sims.dsmc, c.sims.md, c.quiet)?;
+    let galerkin = c.theory.galerkin().then(galerkin_ladder);
+    if let Some(ladder) = &galerkin {
+        if c.dimension != crate::model::Dimension::Three {
+            return Err(galerkin_3d_only());
+        }
+        fig2::galerkin_rows(&mut data, &spec, ladder)?;
+    }
     if !c.theory.maxwellian() {
         data.rows.retain(|r| r.source != Source::Theory);
     }
@@ -161,16 +168,33 @@ pub(super) fn fig2(c: &Ctx) -> Result<Written> {
         spec.until_stationary,
         spec.md_packings,
     );
-    let csv = data.to_csv(c.prov(
-        &fig2::scene_in(c.dimension, alpha, 1.0)?,
-        used,
-        json!({"alpha": alpha, "sim_sizes": spec.sim_sizes, "md_sizes": spec.md_sizes,
-            "mass_ratio": format!("size_ratio^{}", c.dimension.equal_density_exponent()),
-            "until_stationary": spec.until_stationary.map(|t| json!({"target_stderr": t})),
-            "md_packings_extrapolated_to_zero": spec.md_packings.map(|(a, b)| [a, b]),
-            "sonine": sonine}),
-    ));
+    let mut settings = json!({"alpha": alpha, "sim_sizes": spec.sim_sizes, "md_sizes": spec.md_sizes,
+        "mass_ratio": format!("size_ratio^{}", c.dimension.equal_density_exponent()),
+        "until_stationary": spec.until_stationary.map(|t| json!({"target_stderr": t})),
+        "md_packings_extrapolated_to_zero": spec.md_packings.map(|(a, b)| [a, b]),
+        "sonine": sonine});
+    if let Some(l) = galerkin {
+        settings["galerkin"] = json!({"rungs": l,
+            "tolerance": crate::theory::galerkin::convergence::TOLERANCE,
+            "drawn": "certified points only; the CSV's stationary column is the certificate"});
+    }
+    let csv = data.to_csv(c.prov(&fig2::scene_in(c.dimension, alpha, 1.0)?, used, settings));
     c.write(&fig, &csv)
+}
+
+/// The Galerkin ladder of the figures: the default resolution (K 12, P 3, 3 decades) and its
+/// certificate's rung (galerkin.md §6).
+pub(super) fn galerkin_ladder() -> [crate::theory::galerkin::Resolution; 2] {
+    crate::theory::galerkin::resolutions(None, None, None).expect("the defaults are valid")
+}
+
+/// `figure --theory galerkin|all` on disks: the Galerkin theory is 3D only.
+pub(super) fn galerkin_3d_only() -> crate::Error {
+    crate::Error::invalid(
+        "--dimension",
+        2,
+        "3 with --theory galerkin or all (the Galerkin theory is 3D only)",
+    )
 }
 
 /// branches (Maxwellian quartic only).

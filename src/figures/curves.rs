@@ -69,6 +69,26 @@ impl Curves {
         });
     }
 
+    /// Add a Galerkin-theory value with its certificate (galerkin.md eq. 6.1): `converged`
+    /// goes into the `stationary` column of the CSV (false: not converged, never drawn as a
+    /// number); None for "no solution here".
+    pub fn galerkin(
+        &mut self,
+        x: f64,
+        quantity: &'static str,
+        value: Option<f64>,
+        converged: bool,
+    ) {
+        self.rows.push(Row {
+            x,
+            source: Source::Galerkin,
+            quantity,
+            value: value.unwrap_or(f64::NAN),
+            stderr: None,
+            stationary: Some(converged),
+        });
+    }
+
     /// Add a simulation value.
     pub fn sim(&mut self, x: f64, source: Source, quantity: &'static str, v: Value) {
         self.rows.push(Row {
@@ -131,6 +151,7 @@ impl Curves {
             let source = match csv.text(k, "source") {
                 Some("theory") => Source::Theory,
                 Some("sonine") => Source::Sonine,
+                Some("galerkin") => Source::Galerkin,
                 Some("DSMC") => Source::Dsmc,
                 Some("MD") => Source::Md,
                 _ => return Err(bad("source", k)),
@@ -201,6 +222,42 @@ pub fn sonine_series(
         color,
         pts,
     ))
+}
+
+/// The Galerkin theory line of `quantity`: its certified points only (a point whose
+/// certificate fails, galerkin.md eq. 6.1, is a gap, counted by [`galerkin_not_converged`]),
+/// or None when the data hold no certified Galerkin value of it.
+pub fn galerkin_series(
+    data: &Curves,
+    quantity: &str,
+    label: &str,
+    color: RGBColor,
+) -> Option<Series> {
+    let rows = data.select(Source::Galerkin, quantity);
+    let certified = |r: &&Row| r.stationary == Some(true) && r.value.is_finite();
+    if !rows.iter().any(certified) {
+        return None;
+    }
+    let pts = rows
+        .iter()
+        .map(|r| Point::new(r.x, if certified(r) { r.value } else { f64::NAN }))
+        .collect();
+    Some(Series::points(
+        format!("{label} Galerkin theory"),
+        Mark::Line { dashed: false },
+        color,
+        pts,
+    ))
+}
+
+/// The abscissae of `quantity`'s Galerkin rows that are not certified (not converged or no
+/// solution): left out of the line, named in a note.
+pub fn galerkin_not_converged(data: &Curves, quantity: &str) -> Vec<f64> {
+    data.select(Source::Galerkin, quantity)
+        .iter()
+        .filter(|r| !(r.stationary == Some(true) && r.value.is_finite()))
+        .map(|r| r.x)
+        .collect()
 }
 
 /// The data hold Sonine rows of `quantity` but not one value: the Sonine theory was asked for

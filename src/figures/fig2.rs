@@ -9,7 +9,10 @@
 //! logarithmic; sizes where the theory has no HCS are shaded.
 
 use super::chart::{auto_range, palette, y_extent, Axis, Cell, Figure, LegendAt, Panel, Series};
-use super::curves::{sim_series, sonine_has_no_answer, sonine_series, theory_series, Curves};
+use super::curves::{
+    galerkin_not_converged, galerkin_series, sim_series, sonine_has_no_answer, sonine_series,
+    theory_series, Curves,
+};
 use super::sim::{RunSize, SimRequest, Simulator, Source, Value};
 use crate::model::{Dimension, ImpurityParams, ImpurityProblem};
 use crate::theory::impurity_hcs;
@@ -227,6 +230,34 @@ fn sonine_rows(data: &mut Curves, spec: &Fig2Spec) -> Result<()> {
     Ok(())
 }
 
+/// The Galerkin theory's ratios along the theory sizes with each point's certificate
+/// (galerkin.md §6: the host ladder solved once, each size's impurity on it; `ladder` coarse,
+/// fine). 3D only.
+pub fn galerkin_rows(
+    data: &mut Curves,
+    spec: &Fig2Spec,
+    ladder: &[crate::theory::galerkin::Resolution; 2],
+) -> Result<()> {
+    use crate::theory::galerkin::{GalerkinPoint, HostLadder, PointStatus};
+    use rayon::prelude::*;
+    let hosts = HostLadder::solve(&scene_in(spec.dimension, spec.alpha, 1.0)?, ladder)?;
+    let rows: Vec<(f64, GalerkinPoint)> = spec
+        .theory_sizes
+        .par_iter()
+        .map(|&s| {
+            let p = scene_in(spec.dimension, spec.alpha, s)?;
+            Ok((s, GalerkinPoint::solve(&p, ladder, Some(&hosts))?))
+        })
+        .collect::<Result<_>>()?;
+    for (s, g) in rows {
+        let f = g.finest();
+        let ok = g.status() == PointStatus::Converged;
+        data.galerkin(s, "tau_tr", f.tau_tr, ok);
+        data.galerkin(s, "tau_rot", f.tau_rot, ok);
+    }
+    Ok(())
+}
+
 /// Ranges of sizes where the theory has no HCS (from the theory rows of `tau_tr`).
 pub fn no_hcs_ranges(data: &Curves) -> Vec<(f64, f64)> {
     let rows = data.select(super::sim::Source::Theory, "tau_tr");
@@ -285,6 +316,12 @@ pub fn figure_in(dim: Dimension, data: &Curves, alpha: f64, panel_name: &str) ->
             ));
         }
         series.extend(sonine_series(data, QUANTITIES[k], labels[k], colors[k]));
+        series.extend(galerkin_series(
+            data,
+            QUANTITIES[k],
+            labels[k],
+            [palette::SKY, palette::ORANGE][k],
+        ));
     }
     for src in [super::sim::Source::Dsmc, super::sim::Source::Md] {
         for k in 0..2 {
@@ -317,6 +354,18 @@ pub fn figure_in(dim: Dimension, data: &Curves, alpha: f64, panel_name: &str) ->
     if QUANTITIES.iter().any(|q| sonine_has_no_answer(data, q)) {
         series.push(Series::note(format!(
             "Sonine theory: no converged, trusted HCS at α = {alpha} (sonine.md §7)"
+        )));
+    }
+    let uncertified = galerkin_not_converged(data, QUANTITIES[0]);
+    if !uncertified.is_empty() {
+        let lo = uncertified.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = uncertified
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
+        series.push(Series::note(format!(
+            "Galerkin theory: {} sizes not converged (galerkin.md eq. 6.1), left out, σ1/σ2 {lo:.2} to {hi:.2}",
+            uncertified.len()
         )));
     }
     for n in &data.notes {

@@ -41,6 +41,39 @@ pub fn generate_with(
     )
 }
 
+/// The figures that draw the Galerkin theory (derivations/galerkin.md): fig2a, fig2b and
+/// accuracy-vs-cost (`--theory galerkin` or `all`); `--theory galerkin` elsewhere, and the
+/// Galerkin theory for disks, are refused (exit 2). With `all` the other figures draw the
+/// Maxwellian and Sonine theories.
+fn check_galerkin(dimension: Dimension, name: FigureName, theory: FigureTheory) -> Result<()> {
+    if !theory.galerkin() {
+        return Ok(());
+    }
+    if dimension == Dimension::Two {
+        return Err(Error::invalid(
+            "--dimension",
+            2,
+            "3 with --theory galerkin or all (the Galerkin theory is 3D only)",
+        ));
+    }
+    let draws = [
+        FigureName::Fig2a,
+        FigureName::Fig2b,
+        FigureName::AccuracyVsCost,
+    ];
+    if theory == FigureTheory::Galerkin && !draws.contains(&name) {
+        return Err(Error::invalid(
+            "--theory",
+            "galerkin",
+            format!(
+                "maxwellian, sonine, both or all for figure {} (the Galerkin theory is drawn by fig2a, fig2b, accuracy-vs-cost)",
+                name.stem()
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// As [`generate_with`], for disks or spheres: with disks only the figures of
 /// [`FigureName::for_disks`] (file names `NAME-2d.svg`, `data/NAME-2d.csv`); `all` is those.
 pub fn generate_in(
@@ -66,6 +99,7 @@ pub fn generate_in(
             ),
         ));
     }
+    check_galerkin(dimension, name, theory)?;
     std::fs::create_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
     if name == FigureName::All {
         // figures share runs (fig2a and cumulants): compute each once

@@ -15,6 +15,8 @@ pub enum Source {
     Theory,
     /// Sonine (cumulant) theory (derivations/sonine.md).
     Sonine,
+    /// Galerkin theory (derivations/galerkin.md).
+    Galerkin,
     /// Direct simulation Monte Carlo.
     Dsmc,
     /// Event-driven molecular dynamics.
@@ -27,6 +29,7 @@ impl Source {
         match self {
             Source::Theory => "theory",
             Source::Sonine => "sonine",
+            Source::Galerkin => "galerkin",
             Source::Dsmc => "DSMC",
             Source::Md => "MD",
         }

@@ -13,16 +13,30 @@ pub enum FigureTheory {
     /// Both (the default).
     #[default]
     Both,
+    /// The Galerkin theory only (derivations/galerkin.md; fig2a, fig2b, accuracy-vs-cost).
+    Galerkin,
+    /// Maxwellian, Sonine and Galerkin.
+    All,
 }
 
 impl FigureTheory {
     /// Draw the Maxwellian theory.
     pub fn maxwellian(self) -> bool {
-        self != FigureTheory::Sonine
+        matches!(
+            self,
+            FigureTheory::Maxwellian | FigureTheory::Both | FigureTheory::All
+        )
     }
     /// Draw the Sonine theory.
     pub fn sonine(self) -> bool {
-        self != FigureTheory::Maxwellian
+        matches!(
+            self,
+            FigureTheory::Sonine | FigureTheory::Both | FigureTheory::All
+        )
+    }
+    /// Draw the Galerkin theory (each point with its certificate, galerkin.md eq. 6.1).
+    pub fn galerkin(self) -> bool {
+        matches!(self, FigureTheory::Galerkin | FigureTheory::All)
     }
     /// The flag of this choice for a figure that honours it (empty for the default).
     pub fn flag(self) -> &'static str {
@@ -30,6 +44,8 @@ impl FigureTheory {
             FigureTheory::Maxwellian => " --theory maxwellian",
             FigureTheory::Sonine => " --theory sonine",
             FigureTheory::Both => "",
+            FigureTheory::Galerkin => " --theory galerkin",
+            FigureTheory::All => " --theory all",
         }
     }
 }
