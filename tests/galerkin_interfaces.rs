@@ -1,0 +1,447 @@
+//! The Galerkin theory in `sweep`, `batch` and `figure` (issue 19 step 3; derivations/galerkin.md
+//! §6): every route gives the numbers and certificate of `hcs --theory galerkin` at the same
+//! point, the host solved once per sweep only where it is the same host, and bad input is
+//! refused with exit 2 naming the flag or key.
+
+use std::process::Command;
+
+fn run(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_roughgas"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+fn ok(args: &[&str]) -> String {
+    let out = run(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn refused(args: &[&str], names: &[&str]) {
+    let out = run(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    for n in names {
+        assert!(err.contains(n), "{args:?}: {err} lacks {n}");
+    }
+    assert!(!err.contains("panicked"), "{args:?}: {err}");
+}
+
+/// The coarse ladder of the tests (K 8, P 2; rung K 4, P 1): cheap, and not always converged,
+/// so both certificate words occur.
+const RES: [&str; 4] = ["--galerkin-spin-nodes", "8", "--galerkin-laguerre", "2"];
+
+fn hcs(extra: &[&str]) -> serde_json::Value {
+    hcs_at(&RES, extra)
+}
+
+fn hcs_at(res: &[&str], extra: &[&str]) -> serde_json::Value {
+    let mut a = vec!["hcs", "--theory", "galerkin", "--json"];
+    a.extend_from_slice(res);
+    a.extend_from_slice(extra);
+    serde_json::from_str(&ok(&a)).unwrap()
+}
+
+/// The rows of a sweep CSV as maps column -> text.
+fn rows(csv: &str) -> Vec<std::collections::BTreeMap<String, String>> {
+    let mut lines = csv.lines().filter(|l| !l.starts_with('#'));
+    let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    lines
+        .map(|l| {
+            head.iter()
+                .cloned()
+                .zip(l.split(',').map(String::from))
+                .collect()
+        })
+        .collect()
+}
+
+fn num(row: &std::collections::BTreeMap<String, String>, k: &str) -> f64 {
+    row[k]
+        .parse()
+        .unwrap_or_else(|_| panic!("{k}: {:?}", row[k]))
+}
+
+/// Relative agreement of two routes that do the same arithmetic on the same host: the sweep's
+/// cached host ladder is the one `hcs` solves (same parameters), so they agree to rounding;
+/// 1e-12 is 10^10 times below a 2 % error.
+fn same(a: f64, b: f64, what: &str) {
+    assert!((a - b).abs() <= 1e-12 * b.abs(), "{what}: {a} vs {b}");
+}
+
+/// Check one sweep row against `hcs --theory galerkin --json` at its point: the numbers, the
+/// certificate's change and the status words.
+fn row_matches_hcs(r: &std::collections::BTreeMap<String, String>, d: &serde_json::Value) {
+    same(
+        num(r, "theta"),
+        d["host"]["theta"].as_f64().unwrap(),
+        "theta",
+    );
+    same(num(r, "zeta"), d["host"]["zeta"].as_f64().unwrap(), "zeta");
+    same(
+        num(r, "tau_tr"),
+        d["impurity"]["tau_tr"].as_f64().unwrap(),
+        "tau_tr",
+    );
+    same(
+        num(r, "tau_rot"),
+        d["impurity"]["tau_rot"].as_f64().unwrap(),
+        "tau_rot",
+    );
+    let c = &d["convergence"]["certificate"];
+    same(
+        num(r, "galerkin_change"),
+        c["last_change"].as_f64().unwrap(),
+        "galerkin_change",
+    );
+    assert_eq!(r["galerkin_status"], c["status"].as_str().unwrap());
+    assert_eq!(r["status"], "hcs");
+}
+
+/// sweep --vary size-ratio (the host fixed: solved once; default ladder K 12, P 3 against
+/// K 8, P 2): every row equals hcs at its point; the impurity identical to the host (size 1,
+/// mass 1) has ratios exactly 1 (eq. 5.2); the certificate column is converged below the
+/// tolerance and not_converged above it (both occur: galerkin.md §6, near the runaway).
+#[test]
+fn sweep_rows_equal_hcs_with_the_host_solved_once() {
+    let a = vec![
+        "sweep",
+        "--vary",
+        "size-ratio",
+        "--from",
+        "0.6",
+        "--to",
+        "1.4",
+        "--points",
+        "5",
+        "--mass-law",
+        "equal-density",
+        "--theory",
+        "galerkin",
+    ];
+    let csv = ok(&a);
+    let header = csv.lines().find(|l| !l.starts_with('#')).unwrap();
+    assert_eq!(
+        header,
+        "varied_size_ratio,mass_ratio,size_ratio,theta,zeta,tau_tr,tau_rot,status,galerkin_status,galerkin_change"
+    );
+    let rows = rows(&csv);
+    assert_eq!(rows.len(), 5);
+    let mut words = std::collections::BTreeSet::new();
+    for r in &rows {
+        let s = num(r, "size_ratio");
+        let d = hcs_at(
+            &[],
+            &[
+                "--size-ratio",
+                &r["size_ratio"],
+                "--mass-ratio",
+                &r["mass_ratio"],
+            ],
+        );
+        row_matches_hcs(r, &d);
+        let change = num(r, "galerkin_change");
+        let want = if change < 5e-3 {
+            "converged"
+        } else {
+            "not_converged"
+        };
+        assert_eq!(r["galerkin_status"], want, "{s}");
+        words.insert(r["galerkin_status"].clone());
+        if s == 1.0 {
+            // eq. 5.2: the identical impurity; a 2 % error is 10^7 tolerances
+            assert!((num(r, "tau_tr") - 1.0).abs() < 1e-9);
+            assert!((num(r, "tau_rot") - 1.0).abs() < 1e-9);
+        }
+    }
+    assert_eq!(words.len(), 2, "{words:?}");
+}
+
+/// sweep --vary alpha changes the host: each row has its own host (the cached first host does
+/// not serve it), so theta moves with alpha and each row equals hcs at its alpha.
+#[test]
+fn sweep_over_a_host_parameter_solves_each_host() {
+    let mut a = vec![
+        "sweep",
+        "--vary",
+        "alpha",
+        "--from",
+        "0.7",
+        "--to",
+        "0.9",
+        "--points",
+        "3",
+        "--size-ratio",
+        "1.2",
+        "--mass-ratio",
+        "1.728",
+        "--theory",
+        "galerkin",
+    ];
+    a.extend_from_slice(&RES);
+    let rows = rows(&ok(&a));
+    let thetas: Vec<f64> = rows.iter().map(|r| num(r, "theta")).collect();
+    // theta rises steeply as alpha falls (galerkin.md §6: 0.33 at 0.9, 3.6 at 0.7)
+    assert!(thetas[0] > 2.0 * thetas[2], "{thetas:?}");
+    for r in &rows {
+        let d = hcs(&[
+            "--alpha",
+            &r["alpha"],
+            "--size-ratio",
+            "1.2",
+            "--mass-ratio",
+            "1.728",
+        ]);
+        row_matches_hcs(r, &d);
+    }
+}
+
+/// batch with theory = "galerkin": each line's result is the hcs document (the same keys and
+/// numbers, provenance on the line itself, reproducing the run with the resolution flags).
+#[test]
+fn batch_galerkin_lines_equal_hcs() {
+    let dir = tempfile::tempdir().unwrap();
+    let plan = dir.path().join("plan.toml");
+    std::fs::write(
+        &plan,
+        "theory = \"galerkin\"\ngalerkin_spin_nodes = 8\ngalerkin_laguerre = 2\nmass_law = \"equal-density\"\n[grid]\nsize_ratio = [0.8, 1.3]\n",
+    )
+    .unwrap();
+    ok(&["batch", plan.to_str().unwrap(), "--quiet"]);
+    let out = std::fs::read_to_string(dir.path().join("plan.jsonl")).unwrap();
+    let lines: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 2);
+    for l in &lines {
+        assert_eq!(l["theory"], "galerkin");
+        let s = l["point"]["size_ratio"].as_f64().unwrap();
+        let mut d = hcs(&[
+            "--size-ratio",
+            &s.to_string(),
+            "--mass-ratio",
+            &(s * s * s).to_string(),
+        ]);
+        let reproduce = d["provenance"]["reproduce"].as_str().unwrap().to_string();
+        assert!(
+            reproduce.contains("--theory galerkin --galerkin-spin-nodes 8 --galerkin-laguerre 2")
+        );
+        d.as_object_mut().unwrap().remove("provenance");
+        let r = &l["result"];
+        for k in ["theta", "zeta"] {
+            same(
+                r["host"][k].as_f64().unwrap(),
+                d["host"][k].as_f64().unwrap(),
+                k,
+            );
+        }
+        for k in ["tau_tr", "tau_rot"] {
+            same(
+                r["impurity"][k].as_f64().unwrap(),
+                d["impurity"][k].as_f64().unwrap(),
+                k,
+            );
+        }
+        let keys =
+            |v: &serde_json::Value| v.as_object().unwrap().keys().cloned().collect::<Vec<_>>();
+        assert_eq!(keys(r), keys(&d));
+        assert_eq!(
+            r["convergence"]["certificate"]["status"],
+            d["convergence"]["certificate"]["status"]
+        );
+    }
+}
+
+/// hcs --theory galerkin --json has the top-level keys of the other theories plus the
+/// convergence report.
+#[test]
+fn hcs_json_has_the_keys_of_the_other_theories() {
+    let keys = |v: &serde_json::Value| {
+        v.as_object()
+            .unwrap()
+            .keys()
+            .cloned()
+            .collect::<std::collections::BTreeSet<_>>()
+    };
+    let g = keys(&hcs(&[]));
+    let s: serde_json::Value =
+        serde_json::from_str(&ok(&["hcs", "--json", "--theory", "sonine"])).unwrap();
+    let m: serde_json::Value = serde_json::from_str(&ok(&["hcs", "--json"])).unwrap();
+    for k in keys(&m) {
+        assert!(g.contains(&k), "{k} missing: {g:?}");
+    }
+    assert!(g.contains("maxwellian") && keys(&s).contains("maxwellian"));
+    assert!(g.contains("convergence"));
+}
+
+/// fig2a with --theory all: Galerkin rows in the CSV with their certificate, drawn only where
+/// certified; the certified values equal the sweep's at the same sizes (default ladder).
+#[test]
+fn figure_fig2a_draws_certified_galerkin_points() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().to_str().unwrap();
+    ok(&[
+        "figure",
+        "fig2a",
+        "--quick",
+        "--theory-only",
+        "--theory",
+        "all",
+        "--out-dir",
+        d,
+        "--quiet",
+    ]);
+    let csv = std::fs::read_to_string(dir.path().join("data/fig2a.csv")).unwrap();
+    let g: Vec<Vec<String>> = csv
+        .lines()
+        .filter(|l| l.contains(",galerkin,tau_rot,"))
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    assert_eq!(g.len(), 60);
+    let certified = g.iter().filter(|r| r[5] == "true").count();
+    assert!(certified > 20 && certified < 60, "{certified}");
+    let svg = std::fs::read_to_string(dir.path().join("fig2a.svg")).unwrap();
+    assert!(svg.contains("Galerkin theory"));
+    assert!(svg.contains("not converged"));
+    // one certified size against sweep --theory galerkin (default resolution) at that size
+    let row = g.iter().find(|r| r[5] == "true").unwrap();
+    let s: f64 = row[0].parse().unwrap();
+    let sweep = ok(&[
+        "sweep",
+        "--vary",
+        "size-ratio",
+        "--from",
+        &row[0],
+        "--to",
+        &row[0],
+        "--points",
+        "1",
+        "--mass-law",
+        "equal-density",
+        "--theory",
+        "galerkin",
+    ]);
+    let r = &rows(&sweep)[0];
+    assert_eq!(r["galerkin_status"], "converged", "{s}");
+    same(row[3].parse().unwrap(), num(r, "tau_rot"), "tau_rot");
+}
+
+/// Bad input: exit 2 naming the flag (or plan key) and the allowed range; disks refused
+/// everywhere.
+#[test]
+fn bad_galerkin_input_is_refused_naming_it() {
+    let sweep = |extra: &[&str]| {
+        let mut a = vec![
+            "sweep",
+            "--vary",
+            "size-ratio",
+            "--from",
+            "0.5",
+            "--to",
+            "1",
+            "--points",
+            "2",
+            "--theory",
+            "galerkin",
+        ];
+        a.extend_from_slice(extra);
+        a.into_iter().map(String::from).collect::<Vec<_>>()
+    };
+    let cases: Vec<(Vec<String>, Vec<&str>)> = vec![
+        (
+            sweep(&["--galerkin-spin-nodes", "99"]),
+            vec!["--galerkin-spin-nodes", "[2, 64]"],
+        ),
+        (
+            sweep(&["--galerkin-spin-nodes", "5"]),
+            vec!["--galerkin-spin-nodes", ">= 6"],
+        ),
+        (
+            sweep(&["--galerkin-laguerre", "1"]),
+            vec!["--galerkin-laguerre", ">= 2"],
+        ),
+        (
+            sweep(&["--galerkin-decades", "0.5"]),
+            vec!["--galerkin-decades", "[1, 8]"],
+        ),
+        (sweep(&["--dimension", "2"]), vec!["--dimension", "3D only"]),
+        (sweep(&["--sonine-level", "linear"]), vec!["--sonine-level"]),
+        (
+            sweep(&["--concentration", "0.1"]),
+            vec!["--theory", "tracer"],
+        ),
+    ];
+    for (a, names) in &cases {
+        let a: Vec<&str> = a.iter().map(String::as_str).collect();
+        refused(&a, names);
+    }
+    refused(
+        &["hcs", "--theory", "galerkin", "--dimension", "2"],
+        &["--dimension", "3D only"],
+    );
+    refused(
+        &["hcs", "--theory", "galerkin", "--sonine-level", "linear"],
+        &["--sonine-level"],
+    );
+    refused(
+        &[
+            "figure",
+            "fig2a",
+            "--quick",
+            "--theory-only",
+            "--theory",
+            "all",
+            "--dimension",
+            "2",
+        ],
+        &["--dimension", "3D only"],
+    );
+    refused(
+        &["figure", "cumulants", "--quick", "--theory", "galerkin"],
+        &["--theory", "fig2a, fig2b, accuracy-vs-cost"],
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let plan = dir.path().join("p.toml");
+    let batch = |text: &str, extra: &[&str], names: &[&str]| {
+        std::fs::write(&plan, text).unwrap();
+        let mut a = vec!["batch", plan.to_str().unwrap(), "--quiet"];
+        a.extend_from_slice(extra);
+        refused(&a, names);
+    };
+    batch(
+        "galerkin_spin_nodes = 8\n",
+        &[],
+        &["galerkin_spin_nodes", "Galerkin theory"],
+    );
+    batch(
+        "theory = \"galerkin\"\ngalerkin_laguerre = 0\n",
+        &[],
+        &["galerkin_laguerre", "[1, 6]"],
+    );
+    batch(
+        "theory = \"galerkin\"\n",
+        &["--galerkin-spin-nodes", "3"],
+        &["--galerkin-spin-nodes", ">= 6"],
+    );
+    batch(
+        "theory = \"galerkin\"\n",
+        &["--dimension", "2"],
+        &["--dimension", "3D only"],
+    );
+    batch(
+        "theory = \"galerkin\"\n[base.physics]\nconcentration = 0.2\n",
+        &[],
+        &["physics.concentration", "tracer"],
+    );
+    batch(
+        "",
+        &["--galerkin-decades", "2"],
+        &["--galerkin-decades", "Galerkin theory"],
+    );
+}
