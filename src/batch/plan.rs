@@ -766,6 +766,7 @@ mod tests {
             theory: Some(TheoryName::Maxwellian),
             level: None,
             dimension: None,
+            galerkin: (None, None, None),
         };
         let back =
             Plan::parse_with("theory = \"sonine\"\n", "plan.toml", Path::new("."), cli).unwrap();
