@@ -6,6 +6,8 @@
 //! methods = ["theory", "dsmc"]    # methods run at every grid point (default ["theory"])
 //! theory = "sonine"               # theory of the `theory` points: maxwellian (default) or sonine
 //! sonine_level = "quadratic"      # with theory = "sonine": linear or quadratic (default)
+//! # theory = "galerkin" (3D tracer; derivations/galerkin.md §6.3) with, optionally,
+//! # galerkin_spin_nodes = 12, galerkin_laguerre = 3, galerkin_decades = 3.0
 //! mass_law = "equal-density"      # optional: mass_ratio = size_ratio^3 unless a point sets it
 //! output = "fig2.jsonl"           # optional; --out wins; default PLAN.jsonl
 //!

@@ -28,7 +28,8 @@ pub struct BatchArgs {
     #[arg(long, short)]
     pub quiet: bool,
     /// Theory of the plan's `theory` points (overrides the plan's `theory` key): maxwellian
-    /// (default) or sonine (the result is that of `hcs --theory sonine --json`: the Sonine
+    /// (default), galerkin (the result is that of `hcs --theory galerkin --json`, with
+    /// --galerkin-*) or sonine (the result is that of `hcs --theory sonine --json`: the Sonine
     /// `host`/`impurity` on top, the Maxwellian under `maxwellian`; derivations/sonine.md §10).
     #[arg(long, value_enum)]
     pub theory: Option<crate::cli::theory::TheoryKind>,

@@ -14,7 +14,7 @@ pub enum TheoryKind {
     /// Sonine (cumulant) expansion beyond the Maxwellian (derivations/sonine.md).
     Sonine,
     /// Galerkin theory converging with resolution, with its certificate (derivations/galerkin.md;
-    /// `hcs` only).
+    /// `hcs`, `sweep`, `batch`).
     Galerkin,
 }
 
@@ -131,7 +131,7 @@ pub fn galerkin_only_hcs() -> crate::Error {
     crate::Error::invalid(
         "--theory",
         "galerkin",
-        "maxwellian or sonine here (the Galerkin theory is offered by `roughgas hcs` only)",
+        "maxwellian or sonine here (the Galerkin theory is offered by `roughgas hcs`, `sweep`, `batch` and `figure`)",
     )
 }
 

@@ -142,7 +142,7 @@ pub fn theory_rows(
     if theory.galerkin() {
         // galerkin.md §6: the default ladder; a point is drawn only with its certificate
         use crate::theory::galerkin::{GalerkinPoint, HostLadder, PointStatus};
-        let ladder = super::build::galerkin_ladder();
+        let ladder = super::theories::galerkin_ladder();
         let solve = |hosts: Option<&HostLadder>| {
             GalerkinPoint::solve(std::hint::black_box(problem), &ladder, hosts).ok()
         };

@@ -144,7 +144,7 @@ pub(super) fn fig2(c: &Ctx) -> Result<Written> {
     };
     let spec = fig2_spec_in(c.dimension, alpha, c.quality, c.sims, c.theory.sonine());
     let mut data = fig2::compute(&spec, c.sims.dsmc, c.sims.md, c.quiet)?;
-    let galerkin = c.theory.galerkin().then(galerkin_ladder);
+    let galerkin = c.theory.galerkin().then(super::theories::galerkin_ladder);
     if let Some(ladder) = &galerkin {
         if c.dimension != crate::model::Dimension::Three {
             return Err(galerkin_3d_only());
@@ -180,12 +180,6 @@ pub(super) fn fig2(c: &Ctx) -> Result<Written> {
     }
     let csv = data.to_csv(c.prov(&fig2::scene_in(c.dimension, alpha, 1.0)?, used, settings));
     c.write(&fig, &csv)
-}
-
-/// The Galerkin ladder of the figures: the default resolution (K 12, P 3, 3 decades) and its
-/// certificate's rung (galerkin.md §6).
-pub(super) fn galerkin_ladder() -> [crate::theory::galerkin::Resolution; 2] {
-    crate::theory::galerkin::resolutions(None, None, None).expect("the defaults are valid")
 }
 
 /// `figure --theory galerkin|all` on disks: the Galerkin theory is 3D only.

@@ -49,3 +49,9 @@ impl FigureTheory {
         }
     }
 }
+
+/// The Galerkin ladder of the figures: the default resolution (K 12, P 3, 3 decades) and its
+/// certificate's rung (galerkin.md §6).
+pub fn galerkin_ladder() -> [crate::theory::galerkin::Resolution; 2] {
+    crate::theory::galerkin::resolutions(None, None, None).expect("the defaults are valid")
+}
