@@ -108,7 +108,25 @@ fn galerkin_refusals_name_the_parameter() {
     );
     refused(
         &["hcs", "--theory", "galerkin", "--dimension", "2"],
-        "3 (the Galerkin theory is 3D only)",
+        "the Galerkin theory is 3D only",
     );
-    refused(&["sweep", "--theory", "galerkin"], "--theory");
+    // sweep offers the theory now (tests/galerkin_interfaces.rs); disks are refused there too
+    refused(
+        &[
+            "sweep",
+            "--vary",
+            "size-ratio",
+            "--from",
+            "1",
+            "--to",
+            "1",
+            "--points",
+            "1",
+            "--theory",
+            "galerkin",
+            "--dimension",
+            "2",
+        ],
+        "--dimension",
+    );
 }
