@@ -445,3 +445,32 @@ fn bad_galerkin_input_is_refused_naming_it() {
         &["--galerkin-decades", "Galerkin theory"],
     );
 }
+
+/// accuracy-vs-cost's Galerkin rows (one point with both rungs and host; a sweep point on a
+/// host ladder solved once) carry the certified answer of hcs at the scene (their costs are
+/// measured by examples/galerkin_cost.rs, not asserted here).
+#[test]
+fn accuracy_cost_galerkin_rows_equal_hcs() {
+    use roughgas::figures::accuracy_cost::theory_rows;
+    use roughgas::figures::sim::Source;
+    use roughgas::figures::FigureTheory;
+    let p = roughgas::ImpurityProblem::new(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, 0.343, 0.7).unwrap();
+    let rows = theory_rows(&p, FigureTheory::Galerkin);
+    assert_eq!(rows.len(), 2);
+    let d = hcs_at(&[], &["--size-ratio", "0.7", "--mass-ratio", "0.343"]);
+    assert_eq!(d["convergence"]["certificate"]["status"], "converged");
+    for r in &rows {
+        assert_eq!(r.source, Source::Galerkin);
+        same(
+            r.tau_tr.mean,
+            d["impurity"]["tau_tr"].as_f64().unwrap(),
+            "tau_tr",
+        );
+        same(
+            r.tau_rot.mean,
+            d["impurity"]["tau_rot"].as_f64().unwrap(),
+            "tau_rot",
+        );
+    }
+    assert_eq!(rows[1].role, "sweep point");
+}
