@@ -182,3 +182,92 @@ pub fn hcs_document(p: &ImpurityProblem, theory: crate::theory::sonine::report::
     }
     doc
 }
+
+/// The Galerkin answer of one point as the `host`, `impurity` and `convergence` objects of
+/// `hcs --theory galerkin --json` (derivations/galerkin.md §6: the finest rung's numbers, the
+/// rungs and the certificate, eq. 6.1).
+pub fn galerkin_parts(g: &crate::theory::galerkin::GalerkinPoint) -> (Value, Value, Value) {
+    let last = g.finest();
+    let host = match (last.theta, last.zeta) {
+        (Some(theta), Some(zeta)) => json!({"status": "hcs", "theta": theta, "zeta": zeta}),
+        _ => json!({"status": "no_hcs"}),
+    };
+    let impurity = match (last.tau_tr, last.tau_rot) {
+        (Some(a), Some(b)) => json!({"status": "hcs", "tau_tr": a, "tau_rot": b}),
+        _ => json!({"status": "no_hcs"}),
+    };
+    let rung = |r: &crate::theory::galerkin::Rung| {
+        let mut v = json!({
+            "spin_nodes": r.resolution.spin_nodes,
+            "laguerre": r.resolution.laguerre,
+            "decades": r.resolution.decades,
+            "theta": r.theta,
+            "zeta": r.zeta,
+            "tau_tr": r.tau_tr,
+            "tau_rot": r.tau_rot,
+        });
+        // E (galerkin.md §8) only when set: the E = 0 documents are unchanged
+        if r.resolution.orientation > 0 {
+            v["orientation"] = json!(r.resolution.orientation);
+        }
+        v
+    };
+    let convergence = json!({
+        "certificate": g.certificate,
+        "rungs": g.rungs.iter().map(rung).collect::<Vec<_>>(),
+    });
+    (host, impurity, convergence)
+}
+
+/// The provenance of a Galerkin run on `ladder` (coarse, fine): the scene, and the flags
+/// `--theory galerkin --galerkin-spin-nodes K --galerkin-laguerre P --galerkin-decades D` that
+/// reproduce it; settings `{theory, rungs}`.
+pub fn galerkin_provenance(
+    p: &ImpurityProblem,
+    ladder: &[crate::theory::galerkin::Resolution],
+) -> Value {
+    let mut args = vec!["--json".to_string(), "--theory".into(), "galerkin".into()];
+    if let Some(fine) = ladder.last() {
+        args.extend([
+            "--galerkin-spin-nodes".into(),
+            fine.spin_nodes.to_string(),
+            "--galerkin-laguerre".into(),
+            fine.laguerre.to_string(),
+            "--galerkin-decades".into(),
+            ryu::Buffer::new().format(fine.decades).to_string(),
+        ]);
+        if fine.orientation > 0 {
+            args.extend([
+                "--galerkin-orientation".into(),
+                fine.orientation.to_string(),
+            ]);
+        }
+    }
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    provenance_full(
+        "hcs",
+        p,
+        None,
+        crate::theory::sonine::report::Theory::Maxwellian,
+        &json!({"theory": "galerkin", "rungs": ladder}),
+        None,
+        &args,
+    )
+}
+
+/// The document of `hcs --theory galerkin --json`: the top-level keys of the other theories
+/// (`host`, `impurity`, `theory`, `provenance`; the Maxwellian answer under `maxwellian`) with
+/// the Galerkin answer, plus the `convergence` report.
+pub fn galerkin_document(p: &ImpurityProblem, g: &crate::theory::galerkin::GalerkinPoint) -> Value {
+    let (host, impurity, convergence) = galerkin_parts(g);
+    let mut doc = hcs_json(p, &crate::theory::impurity_hcs(p));
+    let maxwellian = json!({"host": doc["host"].take(), "impurity": doc["impurity"].take()});
+    doc["theory"] = json!("galerkin");
+    doc["host"] = host;
+    doc["impurity"] = impurity;
+    doc["convergence"] = convergence;
+    doc["maxwellian"] = maxwellian;
+    let ladder: Vec<_> = g.rungs.iter().map(|r| r.resolution).collect();
+    doc["provenance"] = galerkin_provenance(p, &ladder);
+    doc
+}

@@ -14,7 +14,7 @@ pub enum TheoryKind {
     /// Sonine (cumulant) expansion beyond the Maxwellian (derivations/sonine.md).
     Sonine,
     /// Galerkin theory converging with resolution, with its certificate (derivations/galerkin.md;
-    /// `hcs` only).
+    /// `hcs`, `sweep`, `batch`).
     Galerkin,
 }
 
@@ -79,7 +79,9 @@ pub struct TheoryArgs {
     #[arg(long)]
     pub galerkin_decades: Option<f64>,
     /// Galerkin theory: E, orientation levels of v-omega cross-covariance (0 or 1, default 0:
-    /// the isotropic representation; derivations/galerkin.md §8). Only with --theory galerkin.
+    /// the isotropic representation, ~10 ms a point; 1 adds the v-omega orientation correlation
+    /// the rotational runaway needs, tau_rot within 1 % of DSMC at sigma1/sigma2 1.5, at 10-40 s
+    /// a point; derivations/galerkin.md §8-10). Only with --theory galerkin.
     #[arg(long)]
     pub galerkin_orientation: Option<usize>,
 }
@@ -135,7 +137,7 @@ pub fn galerkin_only_hcs() -> crate::Error {
     crate::Error::invalid(
         "--theory",
         "galerkin",
-        "maxwellian or sonine here (the Galerkin theory is offered by `roughgas hcs` only)",
+        "maxwellian or sonine here (the Galerkin theory is offered by `roughgas hcs`, `sweep`, `batch` and `figure`)",
     )
 }
 

@@ -8,6 +8,7 @@
 //! * [`basis`]: trial and test functions of one species (§2).
 //! * [`gauss`]: the exact Gaussian integrals of the pair collision integral (§3).
 //! * [`tensor`]: the collision tensor and its contractions (§3).
+//! * [`element`]: its elements by the marginals of the colliding particle (§6.2).
 //! * [`host`]: the host's HCS, Newton's method on the quadratic equations (§4).
 //! * [`impurity`]: the impurity's HCS, a null vector (§5).
 //! * [`merged`]: the closed form in the two blocks of a correlated pair (§8).
@@ -17,6 +18,7 @@
 
 pub mod basis;
 pub mod convergence;
+pub mod element;
 pub mod gauss;
 pub mod host;
 pub mod impurity;
@@ -26,6 +28,8 @@ pub mod solve;
 pub mod tensor;
 
 pub use basis::{Basis, Resolution};
-pub use convergence::{certify, ladder, Certificate, Rung};
+pub use convergence::{
+    certify, ladder, resolutions, Certificate, GalerkinPoint, HostLadder, PointStatus, Rung,
+};
 pub use host::{galerkin_host, GalerkinHost, HostFailure};
 pub use impurity::{galerkin_impurity, GalerkinImpurity, ImpurityFailure};
