@@ -53,6 +53,7 @@ fn main() {
         spin_nodes: k,
         laguerre: p,
         decades: 3.0,
+        orientation: 0,
     };
     println!("threads {}, rounds {rounds}", rayon::current_num_threads());
     println!("per point and per resolution step (ms, medians):");

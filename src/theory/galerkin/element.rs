@@ -375,6 +375,7 @@ mod tests {
             spin_nodes: 5,
             laguerre: 2,
             decades: 3.0,
+            orientation: 0,
         };
         let bi = Basis::new(res, &si, 1.2, 0.7).unwrap();
         let bj = Basis::new(res, &sj, 1.0, 0.3).unwrap();
@@ -394,5 +395,46 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// With orientation levels (galerkin.md §8) the isotropic marginals do not apply: the fast
+    /// path must decline, and `PairTensor::derive` must then equal the general (correlated)
+    /// form exactly, for a correlated basis on either side.
+    #[test]
+    fn correlated_bases_take_the_general_form() {
+        let si = Species {
+            mass: 2.1,
+            sigma: 1.3,
+            kappa: 0.5,
+        };
+        let sj = Species {
+            mass: 1.0,
+            sigma: 1.0,
+            kappa: 0.4,
+        };
+        let res = |orientation| Resolution {
+            spin_nodes: 3,
+            laguerre: 1,
+            decades: 2.0,
+            orientation,
+        };
+        let rule = PairRule::new(
+            &si,
+            &sj,
+            &PairCoefficients {
+                alpha: 0.8,
+                beta: 0.2,
+            },
+        );
+        for (ei, ej) in [(1, 1), (1, 0), (0, 1)] {
+            let bi = Basis::new(res(ei), &si, 1.2, 0.7).unwrap();
+            let bj = Basis::new(res(ej), &sj, 1.0, 0.3).unwrap();
+            assert!(PairElements::for_pair(&bi, &bj, &rule, 1.15, 0.8).is_none());
+            let derived = PairTensor::derive(&bi, &bj, &rule, 1.15, 0.8);
+            let general = PairTensor::derive_general(&bi, &bj, &rule, 1.15, 0.8);
+            assert_eq!(derived.data, general.data, "E = ({ei}, {ej})");
+        }
+        let b0 = Basis::new(res(0), &si, 1.2, 0.7).unwrap();
+        assert!(PairElements::for_pair(&b0, &b0, &rule, 1.15, 0.8).is_some());
     }
 }
