@@ -99,6 +99,12 @@ fn resolve(args: &HcsArgs) -> crate::Result<(ImpurityProblem, Option<MixtureProb
 
 /// The document of `roughgas hcs --json` (also the Python module's `roughgas.hcs`).
 pub fn document(args: &HcsArgs) -> crate::Result<serde_json::Value> {
+    if args.theory.theory == Some(crate::cli::theory::TheoryKind::Galerkin) {
+        let p = galerkin_problem(args)?;
+        let ladder = crate::cli::galerkin::resolutions(&args.theory)?;
+        let point = crate::theory::galerkin::GalerkinPoint::solve(&p, &ladder, None)?;
+        return Ok(crate::hcs_report::galerkin_document(&p, &point));
+    }
     let (p, mixture, theory) = resolve(args)?;
     Ok(match mixture {
         Some(m) => mixture_json(&m, &mixture_hcs(&m)),
@@ -106,8 +112,8 @@ pub fn document(args: &HcsArgs) -> crate::Result<serde_json::Value> {
     })
 }
 
-/// `--theory galerkin`: its own report (derivations/galerkin.md), tracer limit only.
-fn run_galerkin(args: &HcsArgs) -> crate::Result<()> {
+/// The problem of `--theory galerkin`, checked: tracer limit, spheres, its own flags only.
+fn galerkin_problem(args: &HcsArgs) -> crate::Result<crate::model::ImpurityProblem> {
     let (scene, mixture) = args.mixture.scene(&args.physics)?;
     if mixture.is_some() {
         return Err(crate::Error::invalid(
@@ -118,7 +124,13 @@ fn run_galerkin(args: &HcsArgs) -> crate::Result<()> {
     }
     crate::cli::galerkin::check_theory_args(&args.theory)?;
     crate::cli::galerkin::check_dimension(&scene.problem)?;
-    crate::cli::galerkin::run(&scene.problem, &args.theory, args.json)
+    Ok(scene.problem)
+}
+
+/// `--theory galerkin`: its own report (derivations/galerkin.md), tracer limit only.
+fn run_galerkin(args: &HcsArgs) -> crate::Result<()> {
+    let p = galerkin_problem(args)?;
+    crate::cli::galerkin::run(&p, &args.theory, args.json)
 }
 
 /// Run `roughgas hcs`.

@@ -21,13 +21,16 @@ use pyo3::types::PyDict;
 ///   dimension                3 (spheres, default) or 2 (disks) where supported
 ///   concentration            x1 = n1/(n1+n2) in (0, 1): the binary mixture (alpha11,
 ///                            beta11 default to the 12 values); absent: the tracer limit
-///   theory                   "maxwellian" (default) or "sonine"; sonine_level "linear" or
-///                            "quadratic" (default)
+///   theory                   "maxwellian" (default), "sonine" or "galerkin"; sonine_level
+///                            "linear" or "quadratic" (default); galerkin_spin_nodes,
+///                            galerkin_laguerre, galerkin_decades, galerkin_orientation (0 or
+///                            1): the Galerkin resolution (derivations/galerkin.md; E = 1 takes
+///                            10-50 s a point and holds the GIL)
 ///   scene                    a scene file (TOML) or a dict from load_scene(); keywords win
 ///
 /// Raises ValueError naming the keyword and its allowed range, as the CLI does.
 #[pyfunction]
-#[pyo3(signature = (**kwargs), text_signature = "(*, alpha=None, beta=None, kappa=None, alpha22=None, beta22=None, alpha12=None, beta12=None, kappa1=None, kappa2=None, mass_ratio=None, size_ratio=None, dimension=None, concentration=None, alpha11=None, beta11=None, theory=None, sonine_level=None, scene=None)")]
+#[pyo3(signature = (**kwargs), text_signature = "(*, alpha=None, beta=None, kappa=None, alpha22=None, beta22=None, alpha12=None, beta12=None, kappa1=None, kappa2=None, mass_ratio=None, size_ratio=None, dimension=None, concentration=None, alpha11=None, beta11=None, theory=None, sonine_level=None, galerkin_spin_nodes=None, galerkin_laguerre=None, galerkin_decades=None, galerkin_orientation=None, scene=None)")]
 pub fn hcs(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<PyAny>> {
     let scene = crate::python::scene::SceneArg::take(kwargs)?;
     let args: HcsArgs = parse(

@@ -99,6 +99,8 @@ class HcsTest(unittest.TestCase):
         {"theory": "sonine"},
         {"theory": "sonine", "sonine_level": "linear", "size_ratio": 1.5},
         {"concentration": 0.3, "alpha11": 0.7},
+        # the Galerkin document (derivations/galerkin.md), at a cheap ladder (K 6, P 2)
+        {"theory": "galerkin", "galerkin_spin_nodes": 6, "galerkin_laguerre": 2, "size_ratio": 1.4, "mass_ratio": 2.744},
     ]
 
     @staticmethod

@@ -36,8 +36,12 @@ def hcs(
     concentration: Optional[float] = None,
     alpha11: Optional[float] = None,
     beta11: Optional[float] = None,
-    theory: Optional[Theory] = None,
+    theory: Optional[Union[Theory, Literal["galerkin"]]] = None,
     sonine_level: Optional[Level] = None,
+    galerkin_spin_nodes: Optional[int] = None,
+    galerkin_laguerre: Optional[int] = None,
+    galerkin_decades: Optional[float] = None,
+    galerkin_orientation: Optional[int] = None,
     scene: Optional[Scene] = None,
 ) -> Dict[str, Any]: ...
 
