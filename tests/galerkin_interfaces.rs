@@ -474,3 +474,77 @@ fn accuracy_cost_galerkin_rows_equal_hcs() {
     }
     assert_eq!(rows[1].role, "sweep point");
 }
+
+/// The orientation level E (galerkin.md §8) reaches the theory through every route that takes
+/// it: a batch plan's `galerkin_orientation` gives the numbers of `hcs --galerkin-orientation 1`
+/// at the same point (which differ from E = 0 by far more than rounding at the runaway,
+/// §10: τ_rot ~15 % at σ1/σ2 1.5), hcs's reproduce line carries the flag and reruns to the same
+/// document, and bad values are refused naming the key.
+#[test]
+fn orientation_level_reaches_batch_and_reproduce() {
+    let res = ["--galerkin-spin-nodes", "6", "--galerkin-laguerre", "2"];
+    let at = ["--size-ratio", "1.5", "--mass-ratio", "3.375"];
+    let e1 = hcs_at(&res, &[&at[..], &["--galerkin-orientation", "1"]].concat());
+    let e0 = hcs_at(&res, &at);
+    let tau = |d: &serde_json::Value| d["impurity"]["tau_rot"].as_f64().unwrap();
+    assert!(
+        (tau(&e1) / tau(&e0) - 1.0).abs() > 0.02,
+        "E changes the answer"
+    );
+    assert_eq!(e1["convergence"]["rungs"][1]["orientation"], 1);
+    assert!(e0["convergence"]["rungs"][1].get("orientation").is_none());
+
+    // the reproduce line reruns to the same document
+    let reproduce = e1["provenance"]["reproduce"].as_str().unwrap();
+    assert!(
+        reproduce.contains("--galerkin-orientation 1"),
+        "{reproduce}"
+    );
+    let bin_dir = std::path::Path::new(env!("CARGO_BIN_EXE_roughgas"))
+        .parent()
+        .unwrap()
+        .to_path_buf();
+    let path = format!(
+        "{}:{}",
+        bin_dir.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    let out = Command::new("sh")
+        .args(["-c", reproduce])
+        .env("PATH", path)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let again: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(again, e1);
+
+    // batch: the plan key gives hcs's numbers at E = 1
+    let dir = tempfile::tempdir().unwrap();
+    let plan = dir.path().join("plan.toml");
+    std::fs::write(
+        &plan,
+        "theory = \"galerkin\"\ngalerkin_spin_nodes = 6\ngalerkin_laguerre = 2\ngalerkin_orientation = 1\n[grid]\nsize_ratio = [1.5]\nmass_ratio = [3.375]\n",
+    )
+    .unwrap();
+    ok(&["batch", plan.to_str().unwrap(), "--quiet"]);
+    let line: serde_json::Value = serde_json::from_str(
+        std::fs::read_to_string(dir.path().join("plan.jsonl"))
+            .unwrap()
+            .lines()
+            .next()
+            .unwrap(),
+    )
+    .unwrap();
+    same(tau(&line["result"]), tau(&e1), "batch tau_rot at E = 1");
+
+    std::fs::write(&plan, "theory = \"galerkin\"\ngalerkin_orientation = 2\n").unwrap();
+    refused(
+        &["batch", plan.to_str().unwrap(), "--quiet"],
+        &["galerkin_orientation", "[0, 1]"],
+    );
+    std::fs::write(&plan, "galerkin_orientation = 1\n").unwrap();
+    refused(
+        &["batch", plan.to_str().unwrap(), "--quiet"],
+        &["galerkin_orientation", "Galerkin theory"],
+    );
+}
