@@ -54,6 +54,29 @@ pub struct PhysicsArgs {
 }
 
 impl PhysicsArgs {
+    /// Set the number flag `--{flag}` (its long name: `size-ratio`) to `v`, the value clap's
+    /// parser gives for it (`f64::from_str` of the flag's text); `false` if `flag` is not one
+    /// of these args' number flags. The Python module's keyword fast path (no clap parse per
+    /// call); that these are exactly the clap command's `f64` flags is tested.
+    pub fn set_number(&mut self, flag: &str, v: f64) -> bool {
+        let slot = match flag {
+            "alpha" => &mut self.alpha,
+            "beta" => &mut self.beta,
+            "kappa" => &mut self.kappa,
+            "alpha22" => &mut self.alpha22,
+            "beta22" => &mut self.beta22,
+            "alpha12" => &mut self.alpha12,
+            "beta12" => &mut self.beta12,
+            "kappa1" => &mut self.kappa1,
+            "kappa2" => &mut self.kappa2,
+            "mass-ratio" => &mut self.mass_ratio,
+            "size-ratio" => &mut self.size_ratio,
+            _ => return false,
+        };
+        *slot = Some(v);
+        true
+    }
+
     /// The flags as a `[physics]` section (shorthands kept as shorthands).
     pub fn section(&self) -> PhysicsSection {
         PhysicsSection {
@@ -115,6 +138,18 @@ pub struct MixtureArgs {
 }
 
 impl MixtureArgs {
+    /// As [`PhysicsArgs::set_number`] for `--concentration`, `--alpha11`, `--beta11`.
+    pub fn set_number(&mut self, flag: &str, v: f64) -> bool {
+        let slot = match flag {
+            "concentration" => &mut self.concentration,
+            "alpha11" => &mut self.alpha11,
+            "beta11" => &mut self.beta11,
+            _ => return false,
+        };
+        *slot = Some(v);
+        true
+    }
+
     /// Apply `--concentration`, `--alpha11`, `--beta11` over the scene's mixture keys
     /// (`physics.concentration`, ...), validated, errors naming the flags.
     pub fn apply(&self, scene: &mut Scene) -> Result<()> {
@@ -191,5 +226,63 @@ impl MixtureArgs {
                     crate::Error::invalid("--concentration", x1, "(0, 1) (open interval)")
                 }),
         }
+    }
+}
+
+/// The number setters are exactly clap's `f64` flags, giving what clap parses.
+#[cfg(test)]
+mod set_number_tests {
+    use super::*;
+    use clap::{CommandFactory, FromArgMatches, Parser};
+
+    #[derive(Parser)]
+    #[command(no_binary_name = true)]
+    struct Both {
+        #[command(flatten)]
+        physics: PhysicsArgs,
+        #[command(flatten)]
+        mixture: MixtureArgs,
+    }
+
+    /// Every long flag of the command whose values are `f64` has a setter, and nothing else
+    /// has one; each setter gives the args clap parses from `--flag=text` (a float, an
+    /// integer, a negative number, an exponent).
+    #[test]
+    fn setters_are_clap_s_number_flags_and_agree_with_its_parse() {
+        let cmd = Both::command();
+        let mut numbers = 0;
+        for arg in cmd.get_arguments() {
+            let Some(flag) = arg.get_long() else { continue };
+            let is_f64 = arg.get_value_parser().type_id() == std::any::TypeId::of::<f64>();
+            let (mut p, mut m) = (PhysicsArgs::default(), MixtureArgs::default());
+            let set = p.set_number(flag, 0.5) | m.set_number(flag, 0.5);
+            assert_eq!(set, is_f64, "--{flag}");
+            if !is_f64 {
+                continue;
+            }
+            numbers += 1;
+            for text in ["0.3", "2", "-1", "1e-3", "0.1234567890123456789"] {
+                let parsed = Both::from_arg_matches(
+                    &Both::command()
+                        .try_get_matches_from([format!("--{flag}={text}")])
+                        .unwrap(),
+                )
+                .unwrap();
+                let (mut p, mut m) = (PhysicsArgs::default(), MixtureArgs::default());
+                let v: f64 = text.parse().unwrap();
+                assert!(p.set_number(flag, v) || m.set_number(flag, v));
+                assert_eq!(
+                    format!("{p:?}"),
+                    format!("{:?}", parsed.physics),
+                    "--{flag}={text}"
+                );
+                assert_eq!(
+                    format!("{m:?}"),
+                    format!("{:?}", parsed.mixture),
+                    "--{flag}={text}"
+                );
+            }
+        }
+        assert_eq!(numbers, 14);
     }
 }

@@ -112,6 +112,27 @@ pub fn exact_cube(x: f64) -> f64 {
 /// (falls back to `x * x`, `x.powi(3)` for decimals too long to raise in 128 bits).
 pub fn exact_power(x: f64, k: i32) -> f64 {
     let fallback = if k == 2 { x * x } else { x.powi(3) };
+    // the per-point path: decided without ryu when x is a plain positive number (the same
+    // answer, tested against the route below)
+    if k == 3 {
+        match short_decimal(x) {
+            Some(None) => return fallback,
+            Some(Some((m, e))) => {
+                return m
+                    .checked_mul(m)
+                    .and_then(|mm| mm.checked_mul(m))
+                    .and_then(|c| decimal_to_f64(c, 3 * e))
+                    .unwrap_or(fallback)
+            }
+            None => {}
+        }
+    }
+    power_of_digits(x, k)
+}
+
+/// [`exact_power`] from the digits ryu (or the formatter) prints.
+fn power_of_digits(x: f64, k: i32) -> f64 {
+    let fallback = if k == 2 { x * x } else { x.powi(3) };
     // a decimal of 14 digits or more (m >= 1e13) has a cube above i128::MAX (1.7e38): the
     // fallback, known from ryu's digit count alone (the formatter's has the same length)
     if k != 2 && shortest_parts(x).is_some_and(|(_, _, digits)| digits >= 14) {
@@ -130,6 +151,52 @@ pub fn exact_power(x: f64, k: i32) -> f64 {
         None => fallback,
     }
 }
+
+/// Significant digits of [`short_decimal`]'s decimals (as [`exact_power`]'s cube limit).
+const SHORT_DIGITS: i32 = 13;
+
+/// Whether the shortest decimal of `x` has at most 13 significant digits, decided with a few
+/// float operations instead of ryu: `Some(Some((m, e)))`, that decimal `m 10^e` (no trailing
+/// zeros: the parts [`decimal_parts`] gives), `Some(None)`: 14 digits or more; `None`: not
+/// decided here (x not a positive normal number, or outside about 1e-10 .. 1e34).
+///
+/// Why it is exact: with `s = 12 - floor(log10 x)`, a 13-digit decimal `S 10^-s` that rounds
+/// to `x` lies within half an ulp of `x` (2^-53 of it), so `x 10^s`, and its float (one more
+/// rounding, at most 2^-9 absolute below 1e13), are within 0.003 of the integer `S`:
+/// `round(x 10^s)` is `S`. Two 13-digit decimals differ by more than an ulp, so at most one
+/// rounds to `x`, and it is the shortest (with its zeros stripped). Whether `D 10^-s` rounds
+/// to `x` is one correctly rounded operation ([`decimal_to_f64`]: D < 2^53, |s| <= 22).
+fn short_decimal(x: f64) -> Option<Option<(i128, i32)>> {
+    if !(x.is_normal() && x > 0.0) {
+        return None;
+    }
+    let s = SHORT_DIGITS - 1 - x.log10().floor() as i32;
+    if !(0..=22).contains(&s.abs()) {
+        return None;
+    }
+    let p = POW10[s.unsigned_abs() as usize];
+    let d = if s >= 0 { x * p } else { x / p }.round();
+    // log10 off by one near a power of ten: a 12- or 14-digit candidate, not decided here
+    if !(1e12..1e13).contains(&d) {
+        return None;
+    }
+    let mut m = d as i128;
+    if decimal_to_f64(m, -s)? != x {
+        return Some(None);
+    }
+    let mut e = -s;
+    while m % 10 == 0 {
+        m /= 10;
+        e += 1;
+    }
+    Some(Some((m, e)))
+}
+
+/// Powers of ten exact in double precision (5^22 < 2^53, so up to 10^22).
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
 
 /// Point `k` of `n1 + 1` evenly spaced points from `from` to `to` (both ends exact), as the
 /// float nearest to the exact decimal `(from (n1 - k) + to k) / n1` when that decimal is finite
@@ -215,6 +282,57 @@ impl LinearGrid {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The cube decided by [`short_decimal`] is the one from ryu's digits, bit for bit: on
+    /// grid values of every decade (short decimals and 16-17 digit ones), decimals of 12-15
+    /// digits, floats next to them, and 2e5 random positive floats of every exponent.
+    #[test]
+    fn fast_cube_equals_the_cube_of_the_printed_digits() {
+        let mut xs = vec![
+            1e-10,
+            9.999999999999e-11,
+            1e12,
+            1e13,
+            9999999999999.0,
+            0.5,
+            4.0,
+        ];
+        let mut state = 0x9e3779b97f4a7c15u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        for decade in -12..36 {
+            let g = LinearGrid::new(0.5 * 10f64.powi(decade), 4.0 * 10f64.powi(decade), 999);
+            xs.extend((0..1000).map(|k| g.point(k)));
+        }
+        for digits in 11..16u32 {
+            for _ in 0..2000 {
+                let m = (next() % 10u64.pow(digits)) as i128;
+                let e = (next() % 40) as i32 - 25;
+                if let Some(x) = decimal_to_f64(m, e) {
+                    xs.extend([
+                        x,
+                        f64::from_bits(x.to_bits() + 1),
+                        f64::from_bits(x.to_bits() - 1),
+                    ]);
+                }
+            }
+        }
+        xs.extend((0..200_000).map(|_| f64::from_bits(next() >> 1)));
+        let mut decided = 0;
+        for x in xs.into_iter().filter(|x| x.is_finite()) {
+            decided += usize::from(short_decimal(x).is_some());
+            assert_eq!(
+                exact_power(x, 3).to_bits(),
+                power_of_digits(x, 3).to_bits(),
+                "{x:e}"
+            );
+        }
+        assert!(decided > 60_000, "{decided}");
+    }
 
     /// The decimal parts as the formatter's shortest scientific notation gives them (the
     /// definition the fast parts must reproduce).

@@ -98,6 +98,53 @@ pub fn argv(
     Ok(out)
 }
 
+/// The keyword fast path: when every keyword is a number flag of the physics or mixture args
+/// (`size_ratio=2.0`, `alpha=0.8`; None: left out) with a float or int value, the args clap
+/// would parse, built without clap: `template` (clap's parse of no flags) with each number set
+/// by [`crate::cli::PhysicsArgs::set_number`] to `f64::from_str` of the flag's text (the
+/// parse clap's `f64` flags use; a float's text is its shortest round-trip decimal, so
+/// that is the float itself). `None` (the caller parses with clap) for anything else: other
+/// keywords, words, lists, bools, numpy scalars. The values are then validated by the same
+/// library checks as the CLI's (ranges, messages naming the flag).
+pub fn number_args(
+    kwargs: Option<&Bound<'_, PyDict>>,
+    physics: &mut crate::cli::PhysicsArgs,
+    mixture: &mut crate::cli::physics::MixtureArgs,
+) -> PyResult<bool> {
+    let Some(kw) = kwargs else {
+        return Ok(true);
+    };
+    let mut flag = String::new();
+    for (k, v) in kw.iter() {
+        if v.is_none() {
+            continue;
+        }
+        let x = if v.is_exact_instance_of::<PyFloat>() {
+            v.extract::<f64>()?
+        } else if v.is_exact_instance_of::<PyInt>() {
+            match v.str()?.to_cow()?.parse::<f64>() {
+                Ok(x) => x,
+                Err(_) => return Ok(false),
+            }
+        } else {
+            return Ok(false);
+        };
+        let Ok(key) = k.cast::<PyString>() else {
+            return Ok(false);
+        };
+        flag.clear();
+        flag.extend(
+            key.to_cow()?
+                .chars()
+                .map(|c| if c == '_' { '-' } else { c }),
+        );
+        if !(physics.set_number(&flag, x) || mixture.set_number(&flag, x)) {
+            return Ok(false);
+        }
+    }
+    Ok(true)
+}
+
 /// The CLI's argument types of one subcommand, `T`, as a command of their own.
 #[derive(clap::Parser)]
 #[command(no_binary_name = true)]

@@ -1,7 +1,7 @@
 //! `roughgas.hcs(...)`: the document of `roughgas hcs --json` as dicts and lists.
 
 use crate::cli::hcs::{document, HcsArgs};
-use crate::python::conversions::{argv, parse, to_python};
+use crate::python::conversions::{argv, number_args, parse, to_python};
 use crate::python::errors::to_py;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -32,12 +32,39 @@ use pyo3::types::PyDict;
 #[pyfunction]
 #[pyo3(signature = (**kwargs), text_signature = "(*, alpha=None, beta=None, kappa=None, alpha22=None, beta22=None, alpha12=None, beta12=None, kappa1=None, kappa2=None, mass_ratio=None, size_ratio=None, dimension=None, concentration=None, alpha11=None, beta11=None, theory=None, sonine_level=None, galerkin_spin_nodes=None, galerkin_laguerre=None, galerkin_decades=None, galerkin_orientation=None, scene=None)")]
 pub fn hcs(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<PyAny>> {
-    let scene = crate::python::scene::SceneArg::take(kwargs)?;
-    let args: HcsArgs = parse(
-        "hcs",
-        argv("hcs", kwargs, &[], &["json"], &scene.flags())?,
-        &[],
-    )?;
+    let args = match number_keywords(kwargs)? {
+        Some(args) => args,
+        None => {
+            let scene = crate::python::scene::SceneArg::take(kwargs)?;
+            parse(
+                "hcs",
+                argv("hcs", kwargs, &[], &["json"], &scene.flags())?,
+                &[],
+            )?
+        }
+    };
     let doc = document(&args).map_err(|e| to_py(e, &[]))?;
     Ok(to_python(py, &doc)?.unbind())
+}
+
+/// The args of a call whose keywords are all physics or mixture numbers, without clap
+/// ([`number_args`] over clap's parse of no flags, made once); `None`: parse with clap.
+fn number_keywords(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Option<HcsArgs>> {
+    static TEMPLATE: std::sync::OnceLock<HcsArgs> = std::sync::OnceLock::new();
+    let t = match TEMPLATE.get() {
+        Some(t) => t,
+        None => {
+            let t: HcsArgs = parse("hcs", Vec::new(), &[])?;
+            TEMPLATE.get_or_init(|| t)
+        }
+    };
+    let (mut physics, mut mixture) = (t.physics.clone(), t.mixture.clone());
+    Ok(
+        number_args(kwargs, &mut physics, &mut mixture)?.then(|| HcsArgs {
+            physics,
+            mixture,
+            json: t.json,
+            theory: t.theory,
+        }),
+    )
 }
