@@ -688,6 +688,34 @@ impl Plan {
         (v, cells)
     }
 
+    /// Point `k` of a tracer sweep ([`Mode::Tracer`]) as the numbers of its row after the
+    /// varied value (NaN where [`Plan::point`] has an empty field) and its status: the same
+    /// values without the [`Cells`] (the Python module's columns). `None` in another mode.
+    pub fn tracer_row(&self, k: u64) -> Option<(f64, [f64; 6], &'static str)> {
+        if self.mode != Mode::Tracer {
+            return None;
+        }
+        let v = (self.values)(k);
+        let Ok(p) = vary(&self.base, self.vary, v, self.mass_law) else {
+            return Some((v, [f64::NAN; 6], "invalid"));
+        };
+        let host = self.host.unwrap_or_else(|| host_hcs(&p));
+        let h = impurity_hcs_with_host(&p, host);
+        let nan = |x: Option<f64>| x.unwrap_or(f64::NAN);
+        Some((
+            v,
+            [
+                p.mass_ratio(),
+                p.size_ratio(),
+                nan(host.theta()),
+                crate::hcs_report::shown_zeta_in(p.dimension, host.zeta()),
+                nan(h.tau_tr()),
+                nan(h.tau_rot()),
+            ],
+            row_status(&h),
+        ))
+    }
+
     /// Append point `k`'s CSV row (with its newline) to `s`.
     pub fn csv_row(&self, s: &mut String, k: u64) {
         match self.point(k) {
@@ -1069,5 +1097,90 @@ mod plan_shortcut_tests {
         assert!(!host_fixed(SweepParam::Alpha22));
         let p = vary(&scene, SweepParam::Alpha22, 0.5, None).unwrap();
         assert_ne!(host_hcs(&p), host);
+    }
+}
+
+/// [`Plan::tracer_row`] is [`Plan::point`] without the cells.
+#[cfg(test)]
+mod tracer_row_tests {
+    use super::*;
+    use clap::{FromArgMatches, Parser};
+
+    #[derive(Parser)]
+    #[command(no_binary_name = true)]
+    struct Wrap {
+        #[command(flatten)]
+        args: SweepArgs,
+    }
+
+    /// Equal bit for bit (NaN for an empty field) over sweeps with the host fixed or not,
+    /// the equal-density law, beta12 = -1 (rotation_decoupled) and no_hcs points.
+    #[test]
+    fn tracer_rows_equal_the_points_cells() {
+        let sweeps: &[&[&str]] = &[
+            &[
+                "--vary",
+                "size-ratio",
+                "--from",
+                "0.3",
+                "--to",
+                "4",
+                "--points",
+                "301",
+                "--mass-law",
+                "equal-density",
+            ],
+            &[
+                "--vary", "alpha", "--from", "0", "--to", "1", "--points", "101",
+            ],
+            &[
+                "--vary",
+                "beta12",
+                "--from",
+                "-1",
+                "--to",
+                "1",
+                "--points",
+                "101",
+                "--size-ratio",
+                "3",
+            ],
+            &[
+                "--vary",
+                "mass-ratio",
+                "--from",
+                "1e-3",
+                "--to",
+                "1e3",
+                "--points",
+                "101",
+                "--log",
+            ],
+        ];
+        for argv in sweeps {
+            let w = Wrap::from_arg_matches(
+                &<Wrap as clap::CommandFactory>::command().get_matches_from(*argv),
+            )
+            .unwrap();
+            let (eff, scene) = prepare(&w.args).unwrap();
+            let plan = Plan::new(&eff, &scene.problem).unwrap();
+            for k in 0..plan.points {
+                let (v, cells) = plan.point(k);
+                let (tv, nums, status) = plan.tracer_row(k).unwrap();
+                assert_eq!(v.to_bits(), tv.to_bits());
+                let cells = cells.unwrap_or_else(|()| invalid_cells(Mode::Tracer));
+                let want: Vec<f64> = cells
+                    .iter()
+                    .filter_map(|c| match c {
+                        Cell::Num(x) => Some(x.unwrap_or(f64::NAN)),
+                        Cell::Text(_) => None,
+                    })
+                    .collect();
+                let got: Vec<u64> = nums.iter().map(|x| x.to_bits()).collect();
+                let want_bits: Vec<u64> = want.iter().map(|x| x.to_bits()).collect();
+                assert_eq!(got, want_bits, "{argv:?} point {k}");
+                assert_eq!(Cell::Text(status), cells[6], "{argv:?} point {k}");
+            }
+        }
     }
 }

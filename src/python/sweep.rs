@@ -2,7 +2,9 @@
 //! parallel straight into the arrays (no text in between), from the same rows as the CSV
 //! ([`crate::cli::sweep::Plan`]).
 
-use crate::cli::sweep::{columns, invalid_cells, prepare, varied_column, Cell, Plan, SweepArgs};
+use crate::cli::sweep::{
+    columns, invalid_cells, prepare, varied_column, Cell, Mode, Plan, SweepArgs,
+};
 use crate::python::conversions::{argv, parse};
 use crate::python::errors::to_py;
 use numpy::PyArray1;
@@ -47,6 +49,19 @@ fn fill(plan: &Plan, cols: &mut Columns, lo: usize, hi: usize) {
         .enumerate()
         .for_each(|(b, (mut nums, mut words))| {
             let len = nums[0].len();
+            if plan.mode == Mode::Tracer {
+                for i in 0..len {
+                    let k = (lo + b * SUB + i) as u64;
+                    if let Some((v, row, status)) = plan.tracer_row(k) {
+                        nums[0][i] = v;
+                        for (col, x) in nums[1..].iter_mut().zip(row) {
+                            col[i] = x;
+                        }
+                        words[0][i] = status;
+                    }
+                }
+                return;
+            }
             for i in 0..len {
                 let k = (lo + b * SUB + i) as u64;
                 let (v, cells) = plan.point(k);
