@@ -59,12 +59,11 @@ fn number_keywords(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Option<HcsArg
         }
     };
     let (mut physics, mut mixture) = (t.physics.clone(), t.mixture.clone());
-    Ok(
-        number_args(kwargs, &mut physics, &mut mixture)?.then(|| HcsArgs {
-            physics,
-            mixture,
-            json: t.json,
-            theory: t.theory,
-        }),
-    )
+    let fast = number_args(kwargs, &mut physics, &mut mixture)?;
+    Ok(fast.then_some(HcsArgs {
+        physics,
+        mixture,
+        json: t.json,
+        theory: t.theory,
+    }))
 }
