@@ -32,18 +32,17 @@ use pyo3::types::PyDict;
 #[pyfunction]
 #[pyo3(signature = (**kwargs), text_signature = "(*, alpha=None, beta=None, kappa=None, alpha22=None, beta22=None, alpha12=None, beta12=None, kappa1=None, kappa2=None, mass_ratio=None, size_ratio=None, dimension=None, concentration=None, alpha11=None, beta11=None, theory=None, sonine_level=None, galerkin_spin_nodes=None, galerkin_laguerre=None, galerkin_decades=None, galerkin_orientation=None, scene=None)")]
 pub fn hcs(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<PyAny>> {
+    // a dict scene's temporary file lives until the document is made
+    let mut scene = None;
     let args = match number_keywords(kwargs)? {
         Some(args) => args,
         None => {
-            let scene = crate::python::scene::SceneArg::take(kwargs)?;
-            parse(
-                "hcs",
-                argv("hcs", kwargs, &[], &["json"], &scene.flags())?,
-                &[],
-            )?
+            let s = scene.insert(crate::python::scene::SceneArg::take(kwargs)?);
+            parse("hcs", argv("hcs", kwargs, &[], &["json"], &s.flags())?, &[])?
         }
     };
     let doc = document(&args).map_err(|e| to_py(e, &[]))?;
+    drop(scene);
     Ok(to_python(py, &doc)?.unbind())
 }
 
