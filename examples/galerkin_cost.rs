@@ -4,7 +4,8 @@
 //! floating-point floor of the answer (the projected system's conditioning); and an A/B of
 //! `hcs --theory galerkin --json` against a reference binary, runs alternated.
 //!
-//! `cargo run --release --example galerkin_cost [-- ROUNDS]` (default 5; environment
+//! `cargo run --release --example galerkin_cost [-- ROUNDS [E]]` (default 5 rounds,
+//! orientation level E = 0; E = 1 times the correlated marginals of §12; environment
 //! `GALERKIN_REF_BIN` (default /work/wt/roughgas-ref; skipped if absent), `GALERKIN_NEW_BIN`
 //! (default target/release/roughgas)). Times are medians of ROUNDS on whatever machine load
 //! there is: compare rows, and the A/B ratio, not absolutes.
@@ -49,21 +50,35 @@ fn main() {
     let rounds: usize = std::env::args()
         .nth(1)
         .map_or(5, |v| v.parse().expect("ROUNDS"));
+    let orientation: usize = std::env::args().nth(2).map_or(0, |v| v.parse().expect("E"));
     let res = |k, p| Resolution {
         spin_nodes: k,
         laguerre: p,
         decades: 3.0,
-        orientation: 0,
+        orientation,
     };
-    println!("threads {}, rounds {rounds}", rayon::current_num_threads());
+    let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+    println!(
+        "threads {}, rounds {rounds}, E {orientation}, load average {}",
+        rayon::current_num_threads(),
+        load.split_whitespace()
+            .take(3)
+            .collect::<Vec<_>>()
+            .join(" ")
+    );
     println!("per point and per resolution step (ms, medians):");
     println!(
         "{:>6} {:>5} {:>3} {:>3} {:>4} | {:>9} {:>11} {:>6} {:>14}",
         "alpha", "S", "K", "P", "N", "host ms", "impurity ms", "passes", "ms per pass"
     );
+    let steps: &[(usize, usize)] = if orientation == 0 {
+        &[(8, 2), (12, 2), (12, 3), (16, 3), (12, 4)]
+    } else {
+        &[(8, 2), (12, 2), (12, 3), (16, 3), (12, 4), (16, 4)]
+    };
     for (alpha, s) in [(0.9, 1.4), (0.9, 1.5), (0.7, 1.25)] {
         let p = scene(alpha, s);
-        for (k, pp) in [(8, 2), (12, 2), (12, 3), (16, 3), (12, 4)] {
+        for &(k, pp) in steps {
             let r = res(k, pp);
             let (th, host) = timed(rounds, || galerkin_host(&p, r).unwrap().unwrap());
             let (ti, imp) = timed(rounds, || galerkin_impurity(&p, &host, r).unwrap().unwrap());
@@ -90,16 +105,18 @@ fn main() {
     let (t_tensor, _) = timed(rounds, || {
         PairTensor::derive(basis, &host.basis, &rule, sigma12, 1.0)
     });
-    let (t_general, general) = timed(rounds, || {
+    // the general form at E = 1 costs seconds a pass: once
+    let general_rounds = if orientation == 0 { rounds } else { 1 };
+    let (t_general, general) = timed(general_rounds, || {
         PairTensor::derive_general(basis, &host.basis, &rule, sigma12, 1.0)
             .contract_partner(&host.a)
     });
     let solve = |l: &[f64]| tau(&host, basis, &null_vector_of(l, &host, basis).unwrap());
     let (a, b) = (solve(&fast), solve(&general));
     println!(
-        "\nimpurity operator at alpha 0.9, S 1.5, K 12, P 3 (one pass): marginal route \
-         (contracted) {:.2} ms, marginal route (full tensor) {:.2} ms, general block form \
-         {:.2} ms: x{:.0}",
+        "\nimpurity operator at alpha 0.9, S 1.5, K 12, P 3, E {orientation} (one pass): \
+         marginal route (contracted) {:.2} ms, marginal route (full tensor) {:.2} ms, general \
+         block form {:.2} ms: x{:.0}",
         t_fast * 1e3,
         t_tensor * 1e3,
         t_general * 1e3,
@@ -157,7 +174,11 @@ fn main() {
             (s * s * s).to_string(),
             "--size-ratio".into(),
             s.to_string(),
+            "--galerkin-orientation".into(),
+            orientation.to_string(),
         ];
+        // the reference at E = 1 takes tens of seconds a call: one alternated pair
+        let rounds = if orientation == 0 { rounds } else { 1 };
         let (mut ta, mut tb) = (Vec::new(), Vec::new());
         for _ in 0..rounds {
             for (bin, t) in [(&reference, &mut ta), (&new, &mut tb)] {

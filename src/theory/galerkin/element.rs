@@ -398,8 +398,8 @@ mod tests {
     }
 
     /// With orientation levels (galerkin.md §8) the isotropic marginals do not apply: the fast
-    /// path must decline, and `PairTensor::derive` must then equal the general (correlated)
-    /// form exactly, for a correlated basis on either side.
+    /// path must decline, and `PairTensor::derive` (then by the correlated marginals of §12)
+    /// must equal the general (merged) form to rounding, for a correlated basis on either side.
     #[test]
     fn correlated_bases_take_the_general_form() {
         let si = Species {
@@ -432,7 +432,11 @@ mod tests {
             assert!(PairElements::for_pair(&bi, &bj, &rule, 1.15, 0.8).is_none());
             let derived = PairTensor::derive(&bi, &bj, &rule, 1.15, 0.8);
             let general = PairTensor::derive_general(&bi, &bj, &rule, 1.15, 0.8);
-            assert_eq!(derived.data, general.data, "E = ({ei}, {ej})");
+            // the correlated marginals of §12 (correlated.rs), equal to rounding
+            let scale = general.data.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            for (x, y) in derived.data.iter().zip(&general.data) {
+                assert!((x - y).abs() < 1e-12 * scale, "E = ({ei}, {ej}): {x} {y}");
+            }
         }
         let b0 = Basis::new(res(0), &si, 1.2, 0.7).unwrap();
         assert!(PairElements::for_pair(&b0, &b0, &rule, 1.15, 0.8).is_some());

@@ -4,6 +4,7 @@
 //! eqs. 5.1-5.4).
 
 use super::basis::{Basis, Resolution};
+use super::correlated::CorrelatedElements;
 use super::element::PairElements;
 use super::host::{cumulants, moments, GalerkinHost};
 use super::solve::lu_solve;
@@ -60,9 +61,12 @@ pub fn lorentz_operator(p: &ImpurityProblem, host: &GalerkinHost, basis: &Basis)
     let sigma12 = 0.5 * (p.impurity.sigma + p.host.sigma);
     match PairElements::for_pair(basis, &host.basis, &rule, sigma12, 1.0) {
         Some(el) => el.contract_partner(basis, &host.basis, &host.a),
-        None => {
-            PairTensor::derive(basis, &host.basis, &rule, sigma12, 1.0).contract_partner(&host.a)
-        }
+        None => match CorrelatedElements::new(basis, &rule, sigma12, 1.0) {
+            // orientation levels: the correlated marginals, contracted as summed (eq. 12.7)
+            Some(el) => el.contract_partner(basis, &host.basis, &host.a),
+            None => PairTensor::derive(basis, &host.basis, &rule, sigma12, 1.0)
+                .contract_partner(&host.a),
+        },
     }
 }
 

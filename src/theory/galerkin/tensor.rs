@@ -8,6 +8,7 @@
 //! ([`super::gauss::moment`], eq. 3.5).
 
 use super::basis::{Basis, TestFn};
+use super::correlated::CorrelatedElements;
 use super::element::PairElements;
 use super::gauss::{collision_map, moment_blocks, Blocks, M12, V12};
 use super::merged::{moment_merged, Merged};
@@ -100,15 +101,34 @@ impl PairTensor {
     /// [`PairElements`]) when the map allows it, else by [`Self::derive_general`]. Parallel
     /// over A, each element independent: the same numbers for any number of threads.
     pub fn derive(bi: &Basis, bj: &Basis, rule: &PairRule, sigma_ij: f64, n_j: f64) -> Self {
-        let Some(el) = PairElements::for_pair(bi, bj, rule, sigma_ij, n_j) else {
-            return Self::derive_general(bi, bj, rule, sigma_ij, n_j);
-        };
         let (ni, nj) = (bi.n(), bj.n());
         let mut data = vec![0.0; ni * nj * ni];
-        data.par_chunks_mut(ni).enumerate().for_each(|(ab, out)| {
-            let g = PairElements::variances(bi, bj, ab / nj, ab % nj);
-            el.elements(&g, out);
-        });
+        if let Some(el) = PairElements::for_pair(bi, bj, rule, sigma_ij, n_j) {
+            data.par_chunks_mut(ni).enumerate().for_each(|(ab, out)| {
+                let g = PairElements::variances(bi, bj, ab / nj, ab % nj);
+                el.elements(&g, out);
+            });
+        } else if let Some(el) = CorrelatedElements::new(bi, rule, sigma_ij, n_j) {
+            // orientation levels (§8): the correlated marginals of eqs. 12.1-12.6; where the
+            // elements do not see the partner's correlation its levels repeat level 0
+            let level = bj.res.isotropic_n();
+            let blind = el.partner_orientation_blind();
+            data.par_chunks_mut(ni).enumerate().for_each(|(ab, out)| {
+                if !(blind && ab % nj >= level) {
+                    el.elements(bi, bj, ab / nj, ab % nj, out);
+                }
+            });
+            if blind {
+                for a in 0..ni {
+                    for b in level..nj {
+                        let from = (a * nj + b % level) * ni;
+                        data.copy_within(from..from + ni, (a * nj + b) * ni);
+                    }
+                }
+            }
+        } else {
+            return Self::derive_general(bi, bj, rule, sigma_ij, n_j);
+        }
         PairTensor { ni, nj, data }
     }
 
