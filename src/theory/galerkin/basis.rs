@@ -10,9 +10,7 @@
 //! (§8, eqs. 8.1-8.2) each trial Gaussian also comes as a parity-even pair with a v-omega
 //! cross-covariance, tested against `chi^2 exp(-a x - b y)`, `chi = sqrt(m I) v.omega/2`.
 
-use super::orientation::{
-    chi_form, energy_form, level_correlation, species_expectation, species_factor, M6,
-};
+use super::orientation::{axis_expectation, level_correlation, species_factor, M2, M6};
 use crate::error::{Error, Result};
 use crate::model::Species;
 
@@ -234,15 +232,20 @@ impl Basis {
         if ec == 0 && self.correlation(a) == 0.0 {
             return gamma_moment(n, da, t) * gamma_moment(m, db, r);
         }
-        let (x, y) = (energy_form(0, self.mass), energy_form(3, self.inertia));
-        let chi = chi_form(self.mass, self.inertia);
-        let q = energy_form(0, 2.0 * da * self.mass) + energy_form(3, 2.0 * db * self.inertia);
+        // axis by axis (eq. 12.8): x, y, chi and the tilt act alike on the three axes
+        let (mm, ii) = (self.mass, self.inertia);
+        let h = 0.25 * (mm * ii).sqrt();
+        let x = M2::new(0.5 * mm, 0.0, 0.0, 0.0);
+        let y = M2::new(0.0, 0.0, 0.0, 0.5 * ii);
+        let chi = M2::new(0.0, h, h, 0.0);
         let mut forms = Vec::new();
         forms.extend(std::iter::repeat_n(&x, n as usize));
         forms.extend(std::iter::repeat_n(&y, m as usize));
         forms.extend(std::iter::repeat_n(&chi, 2 * ec as usize));
         // the +rho and -rho members have the same expectation (chi enters squared)
-        species_expectation(&self.factor(a, 1.0), &q, &forms)
+        let (tv, rv) = (t / mm, r / ii);
+        let c = self.correlation(a) * (tv * rv).sqrt();
+        axis_expectation(tv, rv, c, da * mm, db * ii, &forms)
     }
 
     /// The functional `c -> <x^n y^m>` (n + m <= 3): exact; x and y independent Gamma(3/2)

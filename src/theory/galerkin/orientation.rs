@@ -90,6 +90,36 @@ pub fn tilted_covariance<const N: usize>(
     Some((f * ch.inverse() * f.transpose(), det_sqrt))
 }
 
+/// 2 x 2 matrix of one axis `(v_a, omega_a)`.
+pub type M2 = SMatrix<f64, 2, 2>;
+
+/// [`species_expectation`] for the trial of eq. 8.1 and a tilt and forms that act alike on the
+/// three axes (x, y, chi and `exp(-a x - b y)`), axis by axis (eq. 12.8): each axis
+/// `(v_a, omega_a)` is an independent 2 x 2 Gaussian of covariance `[[tv, c], [c, rv]]`; tilted
+/// by `exp(-(qa v_a^2 + qb omega_a^2)/2)` it has `det = 1 + tv qa + rv qb + qa qb Delta`,
+/// `Delta = tv rv - c^2`, covariance `[[tv + qb Delta, c], [c, rv + qa Delta]]/det`, and every
+/// trace of eq. 8.4 is three times the axis's. `forms` are the per-axis 2 x 2 blocks.
+pub fn axis_expectation(tv: f64, rv: f64, c: f64, qa: f64, qb: f64, forms: &[&M2]) -> f64 {
+    let delta = tv * rv - c * c;
+    let det = 1.0 + tv * qa + rv * qb + qa * qb * delta;
+    let cov = M2::new(tv + qb * delta, c, c, rv + qa * delta) / det;
+    let ac: Vec<M2> = forms.iter().map(|a| *a * cov).collect();
+    let t: Vec<f64> = ac.iter().map(|m| 3.0 * m.trace()).collect();
+    let tr2 = |i: usize, j: usize| 3.0 * (ac[i] * ac[j]).trace();
+    let m = match forms.len() {
+        0 => 1.0,
+        1 => t[0],
+        2 => t[0] * t[1] + 2.0 * tr2(0, 1),
+        3 => {
+            t[0] * t[1] * t[2]
+                + 2.0 * (t[0] * tr2(1, 2) + t[1] * tr2(0, 2) + t[2] * tr2(0, 1))
+                + 8.0 * 3.0 * (ac[0] * ac[1] * ac[2]).trace()
+        }
+        _ => unreachable!("at most three quadratic forms (eq. 8.4)"),
+    };
+    m / (det * det.sqrt())
+}
+
 /// `E_{F F^T}[q_1 ... q_n exp(-z . Q z/2)]` over one species' Gaussian (eqs. 3.6, 8.4).
 pub fn species_expectation(f: &M6, q: &M6, forms: &[&M6]) -> f64 {
     let (c, det_sqrt) = tilted_covariance(f, q).expect("Q >= 0 (eq. 3.6)");
@@ -123,6 +153,37 @@ mod tests {
             let exact = gamma_moment(n, a, t) * gamma_moment(k, b, r);
             let e = species_expectation(&f, &q, &forms);
             assert!((e - exact).abs() < 1e-13 * exact, "{n} {k}: {e} {exact}");
+        }
+    }
+
+    /// The axis-by-axis form (eq. 12.8) equals the 6 x 6 one for every product of up to three
+    /// of x, y, chi under a tilt (a 2 % error would be 10^11 tolerances).
+    #[test]
+    fn axis_expectation_equals_the_full_form() {
+        let (m, i, t, r, rho) = (1.3, 0.45, 0.8, 2.5, 0.6);
+        let (tv, rv) = (t / m, r / i);
+        let f = species_factor(tv, rv, rho);
+        let (a, b) = (0.5, 0.3);
+        let q = energy_form(0, 2.0 * a * m) + energy_form(3, 2.0 * b * i);
+        let (x, y, chi) = (energy_form(0, m), energy_form(3, i), chi_form(m, i));
+        let h = 0.25 * (m * i).sqrt();
+        let (x2, y2, c2) = (
+            M2::new(0.5 * m, 0.0, 0.0, 0.0),
+            M2::new(0.0, 0.0, 0.0, 0.5 * i),
+            M2::new(0.0, h, h, 0.0),
+        );
+        let c = rho * (tv * rv).sqrt();
+        for (full, axis) in [
+            (vec![], vec![]),
+            (vec![&x], vec![&x2]),
+            (vec![&x, &y], vec![&x2, &y2]),
+            (vec![&chi, &chi], vec![&c2, &c2]),
+            (vec![&chi, &chi, &x], vec![&c2, &c2, &x2]),
+            (vec![&x, &y, &y], vec![&x2, &y2, &y2]),
+        ] {
+            let e = species_expectation(&f, &q, &full);
+            let g = axis_expectation(tv, rv, c, a * m, b * i, &axis);
+            assert!((e - g).abs() < 1e-12 * e.abs(), "{e} {g}");
         }
     }
 
