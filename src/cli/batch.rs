@@ -36,11 +36,11 @@ pub struct BatchArgs {
     /// Level of the Sonine expansion (overrides the plan's `sonine_level`; needs the Sonine theory).
     #[arg(long, value_enum)]
     pub sonine_level: Option<crate::cli::theory::LevelArg>,
-    /// Galerkin theory: number of rotational temperatures K (default 12; overrides the plan's
+    /// Galerkin theory: number of rotational temperatures K (default 12, 16 at E = 1; overrides the plan's
     /// `galerkin_spin_nodes`). Only with the Galerkin theory.
     #[arg(long)]
     pub galerkin_spin_nodes: Option<usize>,
-    /// Galerkin theory: P, translational temperatures minus one (default 3; overrides
+    /// Galerkin theory: P, translational temperatures minus one (default 3, 4 at E = 1; overrides
     /// `galerkin_laguerre`). Only with the Galerkin theory.
     #[arg(long)]
     pub galerkin_laguerre: Option<usize>,

@@ -9,7 +9,7 @@ use serde_json::{json, Value};
 
 pub use crate::theory::galerkin::convergence::TOLERANCE;
 
-/// The resolution of the flags (defaults K = 12, P = 3, 3 decades) and the coarser rung
+/// The resolution of the flags (defaults K = 12, P = 3, 3 decades; K = 16, P = 4 at E >= 1) and the coarser rung
 /// the certificate compares it with (K - 4, P - 1; eq. 6.1): see
 /// [`crate::theory::galerkin::resolutions`].
 pub fn resolutions(t: &TheoryArgs) -> crate::Result<[Resolution; 2]> {
@@ -117,7 +117,7 @@ pub fn run(p: &ImpurityProblem, t: &TheoryArgs, as_json: bool) -> crate::Result<
     );
     if fine.orientation == 0 {
         println!(
-            "  note: E = 0 has no v-omega orientation correlation; near the rotational runaway it misses DSMC by up to 16 % (derivations/galerkin.md §7, §10); --galerkin-orientation 1 closes that gap, at 10-40 s a point"
+            "  note: E = 0 has no v-omega orientation correlation; near the rotational runaway it misses DSMC by up to 16 % (derivations/galerkin.md §7, §10); --galerkin-orientation 1 closes that gap, at ~0.1-0.5 s a point (§12)"
         );
     }
     let m = crate::theory::impurity_hcs(p);

@@ -67,10 +67,12 @@ pub struct TheoryArgs {
     /// (or a scene's `[theory] name = "sonine"`).
     #[arg(long, value_enum)]
     pub sonine_level: Option<LevelArg>,
-    /// Galerkin theory: number of rotational temperatures K (default 12). Only with --theory galerkin.
+    /// Galerkin theory: number of rotational temperatures K (default 12; 16 with
+    /// --galerkin-orientation 1). Only with --theory galerkin.
     #[arg(long)]
     pub galerkin_spin_nodes: Option<usize>,
-    /// Galerkin theory: P, the number of translational temperatures minus one (default 3).
+    /// Galerkin theory: P, the number of translational temperatures minus one (default 3; 4 with
+    /// --galerkin-orientation 1).
     /// Only with --theory galerkin.
     #[arg(long)]
     pub galerkin_laguerre: Option<usize>,

@@ -99,22 +99,38 @@ pub fn ladder(p: &ImpurityProblem, ladder: &[Resolution], impurity: bool) -> Res
 /// The tolerance of the certificate on the largest relative change (eq. 6.1).
 pub const TOLERANCE: f64 = 5e-3;
 
-/// The certified resolution of K, P, D, E (defaults 12, 3, 3 decades, E = 0; E is kept on
-/// both rungs, §8) and the coarser rung the
-/// certificate compares it with (K - 4, P - 1; eq. 6.1). The one place where the ladder's
-/// resolutions are built (the CLI's `--galerkin-*` flags, sweep, batch, figures). Errors name
-/// the flags.
+/// Default (K, P) of the certified rung at E = 0 (eq. 6.1, §6).
+pub const ISOTROPIC_DEFAULT: (usize, usize) = (12, 3);
+
+/// Default (K, P) of the certified rung with orientation levels (E >= 1): the certificate
+/// then compares (16, 4, E) with (12, 3, E), which bounds the distance to (16, 5, E) at 22 of
+/// issue 19's 23 scenes and certifies none that is farther than the tolerance from it
+/// (galerkin.md §12.10); (12, 3, E) against (8, 2, E) certified 8 and one falsely.
+pub const ORIENTED_DEFAULT: (usize, usize) = (16, 4);
+
+/// The certified resolution of K, P, D, E and the coarser rung the certificate compares it
+/// with (K - 4, P - 1; eq. 6.1; E kept on both rungs, §8). Defaults: D 3 decades, E 0, and
+/// K, P = 12, 3 at E = 0 but [`ORIENTED_DEFAULT`] = 16, 4 at E >= 1, whose rung (12, 3, E) is
+/// fine enough for the change to bound the distance to the finest affordable resolution
+/// (galerkin.md §12.10). The one place where the ladder's resolutions are built (the CLI's
+/// `--galerkin-*` flags, sweep, batch, figures, Python). Errors name the flags.
 pub fn resolutions(
     spin_nodes: Option<usize>,
     laguerre: Option<usize>,
     decades: Option<f64>,
     orientation: Option<usize>,
 ) -> Result<[Resolution; 2]> {
+    let orientation = orientation.unwrap_or(0);
+    let (k, p) = if orientation == 0 {
+        ISOTROPIC_DEFAULT
+    } else {
+        ORIENTED_DEFAULT
+    };
     let fine = Resolution {
-        spin_nodes: spin_nodes.unwrap_or(12),
-        laguerre: laguerre.unwrap_or(3),
+        spin_nodes: spin_nodes.unwrap_or(k),
+        laguerre: laguerre.unwrap_or(p),
         decades: decades.unwrap_or(3.0),
-        orientation: orientation.unwrap_or(0),
+        orientation,
     };
     fine.validate()?;
     let below = |name: &str, v: usize, min: usize| {
