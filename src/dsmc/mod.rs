@@ -48,7 +48,7 @@ pub use report::{
     CollisionFrequencies, CumulantEstimates, DsmcReport, MixtureResults, SpeciesCumulants, Stopped,
 };
 pub use rng::{replica_seed, splitmix64, FastRng};
-pub use settings::{DsmcSettings, InitialState, Selection, MIN_HOSTS};
+pub use settings::{DsmcSettings, InitialState, Selection, INITIAL_RATIO_RANGE, MIN_HOSTS};
 pub use species::SpeciesSet;
 
 use crate::model::ImpurityProblem;

@@ -13,7 +13,7 @@ use super::curves::{
     galerkin_not_converged, galerkin_series, sim_series, sonine_has_no_answer, sonine_series,
     theory_series, Curves,
 };
-use super::sim::{RunSize, SimRequest, Simulator, Source, Value};
+use super::sim::{RunSize, SimPoint, SimRequest, Simulator, Source, Value};
 use crate::model::{Dimension, ImpurityParams, ImpurityProblem};
 use crate::theory::impurity_hcs;
 use crate::Result;
@@ -114,64 +114,8 @@ pub fn compute(
     if spec.sonine {
         sonine_rows(&mut data, spec)?;
     }
-    for (sim, size, sizes) in [
-        (dsmc, spec.dsmc, &spec.sim_sizes),
-        (md, spec.md, &spec.md_sizes),
-    ] {
-        let (Some(sim), Some(size)) = (sim, size) else {
-            continue;
-        };
-        let pb = crate::io::progress_bar(
-            sizes.len() as u64,
-            &format!("fig2 {}", sim.source().name()),
-            quiet,
-        );
-        let md_packings = match sim.source() {
-            super::sim::Source::Md => spec.md_packings,
-            _ => None,
-        };
-        let point = |s: f64| -> Result<super::sim::SimPoint> {
-            let p = scene_in(spec.dimension, spec.alpha, s)?;
-            let r = sim.run(
-                &p,
-                &SimRequest {
-                    size,
-                    keep_series: false,
-                    initial: Some(super::sim::hcs_start(&p)),
-                    until_stationary: spec.until_stationary,
-                    md_packings,
-                },
-            )?;
-            pb.inc(1);
-            Ok(r)
-        };
-        // the sizes side by side (each run is seeded, so the results do not depend on the
-        // order or the thread count; DSMC's replicas share the same pool); DSMC runs the sizes
-        // of a fixed-length panel as tracer species of one host (dsmc.md §8.3: half the CPU of
-        // separate runs at the same error bars; until stationary the slowest size would set the
-        // length of all, so those stay separate runs)
-        let points: Vec<_> = match sim.source() {
-            super::sim::Source::Md => super::sim::par_points(sizes, |&s| point(s))?,
-            _ if spec.until_stationary.is_none() && !sizes.is_empty() => {
-                let problems = sizes
-                    .iter()
-                    .map(|&s| scene_in(spec.dimension, spec.alpha, s))
-                    .collect::<Result<Vec<_>>>()?;
-                let r = sim.run_shared(
-                    &problems,
-                    &SimRequest {
-                        size,
-                        keep_series: false,
-                        initial: Some(super::sim::hcs_start(&problems[0])),
-                        until_stationary: None,
-                        md_packings,
-                    },
-                )?;
-                pb.inc(sizes.len() as u64);
-                r
-            }
-            _ => super::sim::par_points(sizes, |&s| point(s))?,
-        };
+    let (dsmc_points, md_points) = simulate(spec, dsmc, md, quiet)?;
+    for (points, sizes) in [(dsmc_points, &spec.sim_sizes), (md_points, &spec.md_sizes)] {
         for (&s, r) in sizes.iter().zip(points) {
             data.sim(s, r.source, "tau_tr", r.tau_tr);
             data.sim(s, r.source, "tau_rot", r.tau_rot);
@@ -193,9 +137,151 @@ pub fn compute(
                 );
             }
         }
-        pb.finish_and_clear();
     }
     Ok(data)
+}
+
+/// One unit of a panel's simulation work: a point of one method, or (DSMC at fixed length)
+/// the panel's sizes as tracer species of one host (dsmc.md §8.3).
+pub struct Task<'a> {
+    sim: &'a dyn Simulator,
+    /// The scenes, in size order (one, or the shared panel's).
+    problems: Vec<ImpurityProblem>,
+    request: SimRequest,
+}
+
+impl Task<'_> {
+    /// Run it: one point per scene.
+    fn run(&self) -> Result<Vec<SimPoint>> {
+        match self.problems.as_slice() {
+            [p] => Ok(vec![self.sim.run(p, &self.request)?]),
+            ps => self.sim.run_shared(ps, &self.request),
+        }
+    }
+
+    /// A guess of the task's cost, only to start the long tasks first
+    /// ([`super::sim::longest_first`]; the results do not depend on it): particles times a
+    /// method factor (tracer MD's events cost ~25 DSMC collisions, dsmc.md §8.4, md.md §8.1)
+    /// times the packings, times 1 + sqrt(m1/m2) for the longer runs of heavy impurities
+    /// (fig2's measured lengths: 338 collisions per particle at sigma1/sigma2 0.3 to 5783 at
+    /// 1.5).
+    fn cost(&self) -> f64 {
+        let size = &self.request.size;
+        let method = match self.sim.source() {
+            Source::Md => {
+                25.0 * if self.request.md_packings.is_some() {
+                    2.0
+                } else {
+                    1.0
+                }
+            }
+            _ => size.replicas.max(1) as f64,
+        };
+        let particles = (size.hosts + size.impurities) as f64;
+        self.problems
+            .iter()
+            .map(|p| method * particles * (1.0 + p.mass_ratio().sqrt()))
+            .sum()
+    }
+}
+
+/// The simulation tasks of `spec`: the DSMC points (or the one shared DSMC run of a
+/// fixed-length panel: dsmc.md §8.3, half the CPU of separate runs at the same error bars;
+/// until stationary the slowest size would set the length of all, so those stay separate
+/// runs), then the MD points; each with the request `compute` makes.
+pub fn tasks<'a>(
+    spec: &Fig2Spec,
+    dsmc: Option<&'a dyn Simulator>,
+    md: Option<&'a dyn Simulator>,
+) -> Result<Vec<Task<'a>>> {
+    let mut out = Vec::new();
+    for (sim, size, sizes) in [
+        (dsmc, spec.dsmc, &spec.sim_sizes),
+        (md, spec.md, &spec.md_sizes),
+    ] {
+        let (Some(sim), Some(size)) = (sim, size) else {
+            continue;
+        };
+        if sizes.is_empty() {
+            continue;
+        }
+        let problems = sizes
+            .iter()
+            .map(|&s| scene_in(spec.dimension, spec.alpha, s))
+            .collect::<Result<Vec<_>>>()?;
+        let request = |p: &ImpurityProblem| SimRequest {
+            size,
+            keep_series: false,
+            initial: Some(match sim.source() {
+                Source::Md => super::sim::hcs_start(p),
+                _ => start(spec, p),
+            }),
+            until_stationary: spec.until_stationary,
+            md_packings: match sim.source() {
+                Source::Md => spec.md_packings,
+                _ => None,
+            },
+        };
+        if sim.source() != Source::Md && spec.until_stationary.is_none() {
+            out.push(Task {
+                sim,
+                request: request(&problems[0]),
+                problems,
+            });
+        } else {
+            out.extend(problems.into_iter().map(|p| Task {
+                sim,
+                request: request(&p),
+                problems: vec![p],
+            }));
+        }
+    }
+    Ok(out)
+}
+
+/// The start of a fig2 simulation: until stationary, the theory's HCS
+/// ([`super::sim::theory_start`], dsmc.md eq. 5.4); fixed-length (quick) panels, which share
+/// one host for all sizes, from [`super::sim::hcs_start`]. (MD has no choice of start.)
+pub fn start(spec: &Fig2Spec, p: &ImpurityProblem) -> crate::theory::evolution::RatioState {
+    match spec.until_stationary {
+        Some(_) => super::sim::theory_start(p),
+        None => super::sim::hcs_start(p),
+    }
+}
+
+/// Run `tasks` side by side, longest first ([`super::sim::longest_first`]): each is seeded, so
+/// the results (in the tasks' order, one point per scene) depend neither on the order nor on
+/// the thread count.
+pub fn run_tasks(tasks: &[Task<'_>], quiet: bool) -> Result<Vec<Vec<SimPoint>>> {
+    let n: usize = tasks.iter().map(|t| t.problems.len()).sum();
+    let pb = crate::io::progress_bar(n as u64, "fig2 runs", quiet);
+    let r = super::sim::longest_first(tasks, Task::cost, |t| {
+        let r = t.run();
+        pb.inc(t.problems.len() as u64);
+        r
+    });
+    pb.finish_and_clear();
+    r
+}
+
+/// Run the DSMC and MD points of `spec` in one pool (both methods side by side): the DSMC
+/// points in `sim_sizes` order, the MD points in `md_sizes` order.
+fn simulate(
+    spec: &Fig2Spec,
+    dsmc: Option<&dyn Simulator>,
+    md: Option<&dyn Simulator>,
+    quiet: bool,
+) -> Result<(Vec<SimPoint>, Vec<SimPoint>)> {
+    let tasks = tasks(spec, dsmc, md)?;
+    let done = run_tasks(&tasks, quiet)?;
+    let (mut d, mut m) = (Vec::new(), Vec::new());
+    for (t, points) in tasks.iter().zip(done) {
+        match t.sim.source() {
+            Source::Md => m.extend(points),
+            _ => d.extend(points),
+        }
+    }
+    Ok((d, m))
 }
 
 /// The Sonine theory's ratios along the theory sizes (level 2; the host is solved once, the

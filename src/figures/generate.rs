@@ -114,10 +114,19 @@ pub fn generate_in(
             Dimension::Three => FigureName::every().to_vec(),
             Dimension::Two => FigureName::for_disks().to_vec(),
         };
+        // the runs of both fig2 panels in one longest-first pool (issue 22 item 5: the cores
+        // stay busy to the end instead of idling on each panel's slowest point); the panels
+        // then draw from the cache, and each is charged its share of the pool's time
+        let shares = prefetch_fig2(dimension, quality, &cached, quiet)?;
         for n in names {
-            v.extend(generate_in(
-                dimension, n, quality, &cached, out_dir, quiet, theory,
-            )?);
+            let mut w = generate_in(dimension, n, quality, &cached, out_dir, quiet, theory)?;
+            if let Some((_, wall, cpu)) = shares.iter().find(|s| s.0 == n) {
+                for w in &mut w {
+                    w.seconds += wall;
+                    w.cpu_seconds = w.cpu_seconds.zip(*cpu).map(|(a, b)| a + b);
+                }
+            }
+            v.extend(w);
         }
         // where the time went, per figure (issue 22 item 5)
         let rows: Vec<_> = v
@@ -148,4 +157,43 @@ pub fn generate_in(
         FigureName::All => unreachable!("handled above"),
     };
     Ok(vec![written])
+}
+
+/// Run the simulations of fig2a and fig2b through `sims` (caching simulators) in one pool,
+/// longest first (fig2::run_tasks); returns each panel's share of the pool's wall and CPU
+/// seconds, in proportion to the CPU seconds its points report.
+fn prefetch_fig2(
+    dimension: Dimension,
+    quality: Quality,
+    sims: &Simulators,
+    quiet: bool,
+) -> Result<Vec<(FigureName, f64, Option<f64>)>> {
+    let panels = [(FigureName::Fig2a, 0.9), (FigureName::Fig2b, 0.7)];
+    let specs: Vec<_> = panels
+        .iter()
+        .map(|&(_, alpha)| super::plan::fig2_spec_in(dimension, alpha, quality, sims, false))
+        .collect();
+    let mut tasks = Vec::new();
+    let mut owner = Vec::new();
+    for (k, spec) in specs.iter().enumerate() {
+        let t = super::fig2::tasks(spec, sims.dsmc, sims.md)?;
+        owner.extend(std::iter::repeat(k).take(t.len()));
+        tasks.extend(t);
+    }
+    let clock = super::timing::Clock::start();
+    let done = super::fig2::run_tasks(&tasks, quiet)?;
+    let (wall, cpu) = clock.elapsed();
+    let mut charged = [0.0; 2];
+    for (k, points) in owner.iter().zip(&done) {
+        charged[*k] += points.iter().map(|p| p.cpu_seconds).sum::<f64>();
+    }
+    let all: f64 = charged.iter().sum();
+    Ok(panels
+        .iter()
+        .zip(charged)
+        .map(|(&(name, _), c)| {
+            let f = if all > 0.0 { c / all } else { 0.5 };
+            (name, f * wall, cpu.map(|x| f * x))
+        })
+        .collect())
 }

@@ -172,7 +172,10 @@ impl Simulator for MdRunner {
                     };
                     self.run_one(problem, req, &s)
                 };
-                Ok(zero_packing(&at(pa)?, pa, &at(pb)?, pb))
+                // the two packings are independent seeded runs: side by side (issue 22
+                // item 2), the same numbers as one after the other
+                let (a, b) = rayon::join(|| at(pa), || at(pb));
+                Ok(zero_packing(&a?, pa, &b?, pb))
             }
             _ => self.run_one(problem, req, &settings),
         }

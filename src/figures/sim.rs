@@ -162,6 +162,45 @@ pub fn par_points<T: Sync, R: Send>(
         .collect()
 }
 
+/// `f` at every item on the rayon pool, the items started longest first by `cost` (largest
+/// first, ties in item order: the greedy "longest processing time" rule, so the last item to
+/// finish is a short one and both cores stay busy to the end; issue 22 item 5), results in the
+/// items' order. Each worker takes the next item off one shared queue; nested parallel work
+/// inside `f` (DSMC replicas, MD packings) is stolen by workers whose queue ran dry. As in
+/// [`par_points`], each item is a seeded run independent of the others, so the results depend
+/// neither on `cost`, nor the order, nor the number of threads; the first error (in item
+/// order) is returned.
+pub fn longest_first<T: Sync, R: Send>(
+    items: &[T],
+    cost: impl Fn(&T) -> f64,
+    f: impl Fn(&T) -> Result<R> + Sync + Send,
+) -> Result<Vec<R>> {
+    use rayon::prelude::*;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use std::sync::Mutex;
+    let n = items.len();
+    let costs: Vec<f64> = items.iter().map(cost).collect();
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| costs[b].total_cmp(&costs[a]).then(a.cmp(&b)));
+    let next = AtomicUsize::new(0);
+    let slots: Vec<Mutex<Option<Result<R>>>> = (0..n).map(|_| Mutex::new(None)).collect();
+    let workers = rayon::current_num_threads().clamp(1, n.max(1));
+    (0..workers).into_par_iter().for_each(|_| loop {
+        let k = next.fetch_add(1, Ordering::Relaxed);
+        let Some(&i) = order.get(k) else { break };
+        let r = f(&items[i]);
+        *slots[i].lock().expect("result slot") = Some(r);
+    });
+    slots
+        .into_iter()
+        .map(|s| {
+            s.into_inner()
+                .expect("result slot")
+                .unwrap_or_else(|| Err(crate::Error::Simulation("a figure run did not run".into())))
+        })
+        .collect()
+}
+
 /// Start of the simulations of the stationary figures: the host at its theoretical HCS
 /// T2rot/T2tr (removing the host's slow rotational transient, which is not what the figures
 /// are about) and the impurity at the host's temperatures. The stationary state does not
@@ -172,6 +211,39 @@ pub fn hcs_start(problem: &ImpurityProblem) -> RatioState {
         theta,
         tau_tr: 1.0,
         tau_rot: 1.0,
+    }
+}
+
+/// Start of fig2's until-stationary DSMC runs (and of the cumulants figure, which shares them):
+/// host and impurity at the Galerkin theory's HCS (galerkin.md, the default resolution at
+/// E = 0: ~10 ms a point, 3-18 % from the simulated ratios near the runaway, where the
+/// Maxwellian is off by up to x3.4), so a heavy impurity does not spend thousands of collisions
+/// per particle heating up from tau = 1 (dsmc.md §5.1, eq. 5.4: 2570 -> 338 collisions per
+/// particle at sigma1/sigma2 = 2, alpha 0.9, the same ratios within their error bars). Disks
+/// (the Galerkin theory is 3D only), sizes where it has no HCS, or ratios outside the DSMC's
+/// start range fall back to [`hcs_start`].
+pub fn theory_start(problem: &ImpurityProblem) -> RatioState {
+    use crate::theory::galerkin::{resolutions, GalerkinPoint};
+    let fallback = hcs_start(problem);
+    if problem.dimension != crate::model::Dimension::Three {
+        return fallback;
+    }
+    let Ok(ladder) = resolutions(None, None, None, None) else {
+        return fallback;
+    };
+    let Ok(g) = GalerkinPoint::solve(problem, &ladder, None) else {
+        return fallback;
+    };
+    let f = g.finest();
+    let (lo, hi) = crate::dsmc::INITIAL_RATIO_RANGE;
+    let ok = |x: Option<f64>| x.filter(|x| x.is_finite() && (lo..=hi).contains(x));
+    match (ok(f.theta), ok(f.tau_tr), ok(f.tau_rot)) {
+        (Some(theta), Some(tau_tr), Some(tau_rot)) => RatioState {
+            theta,
+            tau_tr,
+            tau_rot,
+        },
+        _ => fallback,
     }
 }
 
