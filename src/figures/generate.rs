@@ -177,7 +177,7 @@ fn prefetch_fig2(
     let mut owner = Vec::new();
     for (k, spec) in specs.iter().enumerate() {
         let t = super::fig2::tasks(spec, sims.dsmc, sims.md)?;
-        owner.extend(std::iter::repeat(k).take(t.len()));
+        owner.extend(std::iter::repeat_n(k, t.len()));
         tasks.extend(t);
     }
     let clock = super::timing::Clock::start();
