@@ -173,6 +173,9 @@ pub(super) fn fig2(c: &Ctx) -> Result<Written> {
         "until_stationary": spec.until_stationary.map(|t| json!({"target_stderr": t})),
         "md_packings_extrapolated_to_zero": spec.md_packings.map(|(a, b)| [a, b]),
         "sonine": sonine});
+    if spec.until_stationary.and(spec.md).is_some() {
+        settings["md_light_tracers_per_host"] = json!(super::plan::FIG2_MD_LIGHT_TRACERS_PER_HOST);
+    }
     if let Some(l) = galerkin {
         settings["galerkin"] = json!({"rungs": l,
             "tolerance": crate::theory::galerkin::convergence::TOLERANCE,

@@ -210,7 +210,10 @@ pub fn tasks<'a>(
             .map(|&s| scene_in(spec.dimension, spec.alpha, s))
             .collect::<Result<Vec<_>>>()?;
         let request = |p: &ImpurityProblem| SimRequest {
-            size,
+            size: match (sim.source(), spec.until_stationary) {
+                (Source::Md, Some(_)) => super::plan::fig2_md_point_size(size, p),
+                _ => size,
+            },
             keep_series: false,
             initial: Some(match sim.source() {
                 Source::Md => super::sim::hcs_start(p),
