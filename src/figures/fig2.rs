@@ -141,6 +141,31 @@ pub fn compute(
     Ok(data)
 }
 
+/// Tracers of fig2's MD points lighter than the host, per host (the heavier keep the run
+/// size's tracers). A light tracer is fast (thermal speed sqrt(tau_tr m2/m1) times the host's),
+/// so at N1 = N2 its collisions and cell crossings are most of the events (sigma1/sigma2 = 0.3,
+/// phi 0.02: 3.0e6 of the 4.4e6 collisions), while the run's length is set by the host: theta's
+/// 100 correlation times (observables.md 2.7), the same with any number of tracers, which
+/// never act back. With N1 = N2/4 the events fall x0.43 (0.02) and x0.42 (0.005) at 0.3, the
+/// same length, the ratios within their error bars (0.26 % and 0.50 % for tau_tr, tau_rot
+/// against 0.12 % and 0.41 %; md.md §9.9). Heavy tracers are slow and cheap per particle, and
+/// their tau_rot error sets the length: there fewer tracers lengthen the run (1.25 at
+/// alpha 0.7: 7929 collisions per particle at N1 = 500, close to the cap).
+pub const MD_LIGHT_TRACERS_PER_HOST: f64 = 0.25;
+
+/// The MD run size of a fig2 point of `problem` (see [`MD_LIGHT_TRACERS_PER_HOST`]).
+pub fn md_point_size(size: RunSize, problem: &ImpurityProblem) -> RunSize {
+    if problem.mass_ratio() < 1.0 {
+        let light = (MD_LIGHT_TRACERS_PER_HOST * size.hosts as f64).round() as usize;
+        RunSize {
+            impurities: size.impurities.min(light.max(1)),
+            ..size
+        }
+    } else {
+        size
+    }
+}
+
 /// One unit of a panel's simulation work: a point of one method, or (DSMC at fixed length)
 /// the panel's sizes as tracer species of one host (dsmc.md §8.3).
 pub struct Task<'a> {
@@ -211,7 +236,7 @@ pub fn tasks<'a>(
             .collect::<Result<Vec<_>>>()?;
         let request = |p: &ImpurityProblem| SimRequest {
             size: match (sim.source(), spec.until_stationary) {
-                (Source::Md, Some(_)) => super::plan::fig2_md_point_size(size, p),
+                (Source::Md, Some(_)) => md_point_size(size, p),
                 _ => size,
             },
             keep_series: false,

@@ -195,30 +195,10 @@ pub fn fig2_md_size(quality: Quality) -> Option<RunSize> {
     }
 }
 
-/// Tracers of fig2's MD points lighter than the host, per host (the heavier keep the run
-/// size's tracers). A light tracer is fast (thermal speed sqrt(tau_tr m2/m1) times the host's),
-/// so at N1 = N2 its collisions and cell crossings are most of the events (sigma1/sigma2 = 0.3,
-/// phi 0.02: 3.0e6 of the 4.4e6 collisions), while the run's length is set by the host: theta's
-/// 100 correlation times (observables.md 2.7), the same with any number of tracers, which
-/// never act back. With N1 = N2/4 the events fall x0.43 (0.02) and x0.42 (0.005) at 0.3, the
-/// same length, the ratios within their error bars (0.26 % and 0.50 % for tau_tr, tau_rot
-/// against 0.12 % and 0.41 %; md.md §9.9). Heavy tracers are slow and cheap per particle, and
-/// their tau_rot error sets the length: there fewer tracers lengthen the run (1.25 at
-/// alpha 0.7: 7929 collisions per particle at N1 = 500, close to the cap).
-pub const FIG2_MD_LIGHT_TRACERS_PER_HOST: f64 = 0.25;
-
-/// The MD run size of a fig2 point of `problem` (see [`FIG2_MD_LIGHT_TRACERS_PER_HOST`]).
-pub fn fig2_md_point_size(size: RunSize, problem: &ImpurityProblem) -> RunSize {
-    if problem.mass_ratio() < 1.0 {
-        let light = (FIG2_MD_LIGHT_TRACERS_PER_HOST * size.hosts as f64).round() as usize;
-        RunSize {
-            impurities: size.impurities.min(light.max(1)),
-            ..size
-        }
-    } else {
-        size
-    }
-}
+pub use super::fig2::{
+    md_point_size as fig2_md_point_size,
+    MD_LIGHT_TRACERS_PER_HOST as FIG2_MD_LIGHT_TRACERS_PER_HOST,
+};
 
 /// The fig2 panel at `alpha` as `roughgas figure fig2a|fig2b` computes it: theory sizes, DSMC
 /// and MD sizes and run sizes by `quality` (DSMC/MD left out where `sims` lacks them), runs
