@@ -1,5 +1,6 @@
-//! fig2's DSMC starts at the theory's HCS (`figures::sim::theory_start`, dsmc.md eq. 5.4)
-//! instead of tau = 1. That must not bias the answer: near the rotational runaway heavy
+//! A start of fig2's DSMC at the theory's HCS (`figures::sim::theory_start`, dsmc.md eq. 5.4)
+//! instead of tau = 1, measured as a lever (not used by the figures: at 0.3 % it is not proven
+//! unbiased). It must not bias the answer: near the rotational runaway heavy
 //! impurities relax critically slowly, so a run started close to a theory's value could look
 //! stationary while still drifting. Checked at sigma1/sigma2 = 2, alpha = 0.9 (tau_rot ~ 2e4,
 //! 2570 collisions per particle from tau = 1 at fig2's size):

@@ -86,11 +86,7 @@ pub fn compute(
             &SimRequest {
                 size,
                 keep_series: false,
-                // fig2's start, so the runs are fig2a's (shared through the cache)
-                initial: Some(match until_stationary {
-                    Some(_) => super::sim::theory_start(&p),
-                    None => super::sim::hcs_start(&p),
-                }),
+                initial: Some(super::sim::hcs_start(&p)),
                 until_stationary,
                 md_packings: None,
             },

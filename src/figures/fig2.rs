@@ -240,10 +240,7 @@ pub fn tasks<'a>(
                 _ => size,
             },
             keep_series: false,
-            initial: Some(match sim.source() {
-                Source::Md => super::sim::hcs_start(p),
-                _ => start(spec, p),
-            }),
+            initial: Some(super::sim::hcs_start(p)),
             until_stationary: spec.until_stationary,
             md_packings: match sim.source() {
                 Source::Md => spec.md_packings,
@@ -265,16 +262,6 @@ pub fn tasks<'a>(
         }
     }
     Ok(out)
-}
-
-/// The start of a fig2 simulation: until stationary, the theory's HCS
-/// ([`super::sim::theory_start`], dsmc.md eq. 5.4); fixed-length (quick) panels, which share
-/// one host for all sizes, from [`super::sim::hcs_start`]. (MD has no choice of start.)
-pub fn start(spec: &Fig2Spec, p: &ImpurityProblem) -> crate::theory::evolution::RatioState {
-    match spec.until_stationary {
-        Some(_) => super::sim::theory_start(p),
-        None => super::sim::hcs_start(p),
-    }
 }
 
 /// Run `tasks` side by side, longest first ([`super::sim::longest_first`]): each is seeded, so

@@ -214,14 +214,15 @@ pub fn hcs_start(problem: &ImpurityProblem) -> RatioState {
     }
 }
 
-/// Start of fig2's until-stationary DSMC runs (and of the cumulants figure, which shares them):
-/// host and impurity at the Galerkin theory's HCS (galerkin.md, the default resolution at
-/// E = 0: ~10 ms a point, 3-18 % from the simulated ratios near the runaway, where the
-/// Maxwellian is off by up to x3.4), so a heavy impurity does not spend thousands of collisions
-/// per particle heating up from tau = 1 (dsmc.md §5.1, eq. 5.4: 2570 -> 338 collisions per
-/// particle at sigma1/sigma2 = 2, alpha 0.9, the same ratios within their error bars). Disks
-/// (the Galerkin theory is 3D only), sizes where it has no HCS, or ratios outside the DSMC's
-/// start range fall back to [`hcs_start`].
+/// A candidate start for fig2's until-stationary DSMC runs, measured but **not used by the
+/// figures** (dsmc.md eq. 5.4): host and impurity at the Galerkin theory's HCS (galerkin.md,
+/// the default resolution at E = 0: ~10 ms a point, 3-18 % from the simulated ratios near the
+/// runaway, where the Maxwellian is off by up to x3.4). It cuts the ten heavy points of fig2a
+/// and fig2b from 24343 to 11455 collisions per particle, each point within its error bars of
+/// the run from tau = 1, but five seeds at sigma1/sigma2 = 1.5, alpha 0.7 put tau_tr 0.3 % lower
+/// (4 seed-scatter errors), so it is not proven unbiased and the figures keep [`hcs_start`].
+/// Disks (the Galerkin theory is 3D only), sizes where it has no HCS, or ratios outside the
+/// DSMC's start range fall back to [`hcs_start`]. `tests/figtime_start.rs` checks it.
 pub fn theory_start(problem: &ImpurityProblem) -> RatioState {
     use crate::theory::galerkin::{resolutions, GalerkinPoint};
     let fallback = hcs_start(problem);
