@@ -8,6 +8,7 @@
 //!   test has the power to see a 2 % bias (3 combined errors < 2 % of the value, asserted);
 //! - a deliberately wrong start (the theory x1.5) is seen as a transient (a significant
 //!   relaxation mode, observables.md 2.4) and still ends on the same values.
+//!
 //! The default suite runs 1500 hosts + 1500 tracers until stationary with errors <= 0.4 %; the
 //! ignored test runs fig2's own size and target (1 %) at the ten heavy points of fig2a and fig2b.
 
