@@ -195,6 +195,11 @@ pub fn fig2_md_size(quality: Quality) -> Option<RunSize> {
     }
 }
 
+pub use super::fig2::{
+    md_point_size as fig2_md_point_size,
+    MD_LIGHT_TRACERS_PER_HOST as FIG2_MD_LIGHT_TRACERS_PER_HOST,
+};
+
 /// The fig2 panel at `alpha` as `roughgas figure fig2a|fig2b` computes it: theory sizes, DSMC
 /// and MD sizes and run sizes by `quality` (DSMC/MD left out where `sims` lacks them), runs
 /// until stationary at full quality, Sonine lines if `sonine`, tracer MD extrapolated to
