@@ -96,6 +96,10 @@ pub fn run(args: &BatchArgs) -> crate::Result<()> {
             args.galerkin_orientation,
         ),
     };
+    // the whole range of K and P in one message (the plan's keys: the library's check)
+    if args.theory == Some(crate::cli::theory::TheoryKind::Galerkin) {
+        crate::cli::galerkin::check_ranges(args.galerkin_spin_nodes, args.galerkin_laguerre)?;
+    }
     let plan = Plan::load_with(&args.plan, theory)?;
     let out = match (&args.out, &plan.output) {
         (Some(o), _) => o.clone(),

@@ -13,12 +13,39 @@ pub use crate::theory::galerkin::convergence::TOLERANCE;
 /// the certificate compares it with (K - 4, P - 1; eq. 6.1): see
 /// [`crate::theory::galerkin::resolutions`].
 pub fn resolutions(t: &TheoryArgs) -> crate::Result<[Resolution; 2]> {
+    check_ranges(t.galerkin_spin_nodes, t.galerkin_laguerre)?;
     crate::theory::galerkin::resolutions(
         t.galerkin_spin_nodes,
         t.galerkin_laguerre,
         t.galerkin_decades,
         t.galerkin_orientation,
     )
+}
+
+/// The range of `--galerkin-spin-nodes` K: the basis takes K <= 64 (galerkin.md §2) and the
+/// certificate's coarser rung K - 4 needs K - 4 >= 2 (eq. 6.1).
+pub const SPIN_NODES: (usize, usize) = (6, 64);
+/// The range of `--galerkin-laguerre` P: the basis takes P <= 6 and the coarser rung P - 1
+/// needs P - 1 >= 1 (eq. 6.1).
+pub const LAGUERRE: (usize, usize) = (2, 6);
+
+/// K and P in the ranges the certified ladder allows ([`SPIN_NODES`], [`LAGUERRE`]): one
+/// message with the whole range, whichever end is crossed (the library checks the two ends
+/// separately). Errors name the flag (exit 2).
+pub fn check_ranges(spin_nodes: Option<usize>, laguerre: Option<usize>) -> crate::Result<()> {
+    for (flag, v, (lo, hi)) in [
+        ("--galerkin-spin-nodes", spin_nodes, SPIN_NODES),
+        ("--galerkin-laguerre", laguerre, LAGUERRE),
+    ] {
+        if let Some(v) = v.filter(|v| !(lo..=hi).contains(v)) {
+            return Err(crate::Error::invalid(
+                flag,
+                v,
+                format!("[{lo}, {hi}] (the certificate compares with the rung K - 4, P - 1 below)"),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The theory flags with `--theory galerkin` (any command): the resolution flags in range, no

@@ -113,7 +113,7 @@ pub fn document(args: &HcsArgs) -> crate::Result<serde_json::Value> {
 }
 
 /// The problem of `--theory galerkin`, checked: tracer limit, spheres, its own flags only.
-fn galerkin_problem(args: &HcsArgs) -> crate::Result<crate::model::ImpurityProblem> {
+pub fn galerkin_problem(args: &HcsArgs) -> crate::Result<crate::model::ImpurityProblem> {
     let (scene, mixture) = args.mixture.scene(&args.physics)?;
     if mixture.is_some() {
         return Err(crate::Error::invalid(

@@ -326,35 +326,19 @@ pub(super) fn mimicry(c: &Ctx) -> Result<Written> {
 
 /// The fine (theory) and coarse (deviation) grids of the stability map.
 fn map_grids(quality: Quality, dimension: Dimension) -> (stability_map::Grid, stability_map::Grid) {
-    // no node exactly at sigma1/sigma2 = 1 (ratios exactly 1 sit on a bin edge)
-    let (nf, nc) = if quality == Quality::Quick {
-        (41, 3)
-    } else {
-        (120, 6)
-    };
-    let fine = stability_map::Grid {
-        n_beta: nf,
-        n_size: nf,
-        size_min: 0.1,
-        size_max: 100.0,
-        beta_range: (-1.0, 1.0),
-        dimension,
-    };
-    // interior betas only: beta = -1 (no HCS) is shown by the fine theory map
-    let coarse = stability_map::Grid {
-        n_beta: nc,
-        n_size: nc,
-        size_min: 0.3,
-        size_max: 3.0,
-        beta_range: (-0.8, 1.0),
-        dimension,
-    };
-    (fine, coarse)
+    stability_map::grids(quality == Quality::Quick, dimension)
 }
 
-/// stability-map: theory classes; deviation of the Maxwellian and/or Sonine theory from DSMC.
+/// stability-map: theory classes; deviation of the Maxwellian, Sonine and/or Galerkin theory
+/// from DSMC (the Galerkin theory at orientation level [`map_galerkin::MAP_ORIENTATION`]).
 pub(super) fn stability_map(c: &Ctx) -> Result<Written> {
+    use super::map_galerkin;
     let (fine, coarse) = map_grids(c.quality, c.dimension);
+    let galerkin = match c.theory.galerkin() {
+        true if c.dimension != Dimension::Three => return Err(galerkin_3d_only()),
+        true => Some(map_galerkin::map_ladder(map_galerkin::MAP_ORIENTATION)?),
+        false => None,
+    };
     let mut theory = Vec::new();
     let mut deviation = Vec::new();
     for alpha in [0.9, 0.7] {
@@ -365,13 +349,29 @@ pub(super) fn stability_map(c: &Ctx) -> Result<Written> {
             if c.theory.sonine() {
                 stability_map::add_sonine(&mut cells)?;
             }
+            if let Some(l) = &galerkin {
+                map_galerkin::add_galerkin(&mut cells, l)?;
+            }
             deviation.push((alpha, cells));
         }
     }
-    let fig = stability_map::figure_with(&theory, &deviation, c.theory.maxwellian());
+    let notes = galerkin.as_ref().map(map_galerkin::resolution_note);
+    let fig = stability_map::figure_galerkin(
+        &theory,
+        &deviation,
+        c.theory.maxwellian(),
+        notes.as_deref(),
+    );
     let mut extra = json!({"fine": format!("{fine:?}"), "coarse": format!("{coarse:?}")});
     if c.theory.sonine() {
         extra["sonine"] = json!("level 2 (quadratic) on the coarse grid");
+    }
+    if let Some(l) = galerkin {
+        extra["galerkin"] = json!({"rungs": l,
+            "tolerance": crate::theory::galerkin::convergence::TOLERANCE,
+            "grid": "coarse",
+            "note": map_galerkin::resolution_note(&l).join("; "),
+            "drawn": "deviation at certified cells only; not_converged and failed cells as their own classes"});
     }
     let mut csv = stability_map::to_csv(
         &theory,

@@ -41,8 +41,8 @@ pub fn generate_with(
     )
 }
 
-/// The figures that draw the Galerkin theory (derivations/galerkin.md): fig2a, fig2b and
-/// accuracy-vs-cost (`--theory galerkin` or `all`); `--theory galerkin` elsewhere, and the
+/// The figures that draw the Galerkin theory (derivations/galerkin.md): fig2a, fig2b,
+/// stability-map and accuracy-vs-cost (`--theory galerkin` or `all`); `--theory galerkin` elsewhere, and the
 /// Galerkin theory for disks, are refused (exit 2). With `all` the other figures draw the
 /// Maxwellian and Sonine theories.
 fn check_galerkin(dimension: Dimension, name: FigureName, theory: FigureTheory) -> Result<()> {
@@ -59,6 +59,7 @@ fn check_galerkin(dimension: Dimension, name: FigureName, theory: FigureTheory) 
     let draws = [
         FigureName::Fig2a,
         FigureName::Fig2b,
+        FigureName::StabilityMap,
         FigureName::AccuracyVsCost,
     ];
     if theory == FigureTheory::Galerkin && !draws.contains(&name) {
@@ -66,7 +67,7 @@ fn check_galerkin(dimension: Dimension, name: FigureName, theory: FigureTheory) 
             "--theory",
             "galerkin",
             format!(
-                "maxwellian, sonine, both or all for figure {} (the Galerkin theory is drawn by fig2a, fig2b, accuracy-vs-cost)",
+                "maxwellian, sonine, both or all for figure {} (the Galerkin theory is drawn by fig2a, fig2b, stability-map, accuracy-vs-cost)",
                 name.stem()
             ),
         ));

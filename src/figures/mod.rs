@@ -10,6 +10,7 @@
 //! * [`fig2`]: fig2a / fig2b, T1tr/T2tr and T1rot/T2rot against sigma1/sigma2.
 //! * [`accuracy_cost`]: relative error against CPU seconds.
 //! * [`stability_map`]: HCS existence, multiple positive roots, theory-vs-DSMC deviation.
+//! * [`map_galerkin`]: the stability map's Galerkin deviation, with each cell's certificate.
 //! * [`branches`]: the four roots of the quartic.
 //! * [`transient`]: ratios against collisions per particle from equal temperatures.
 //! * [`cumulants`]: a20, a02, a11, b of host and impurity from DSMC, with the Sonine theory's.
@@ -25,6 +26,7 @@ pub mod cumulants;
 pub mod curves;
 pub mod fig2;
 pub mod generate;
+pub mod map_galerkin;
 pub mod mimicry;
 pub mod mixture;
 pub mod plan;

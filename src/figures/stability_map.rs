@@ -4,7 +4,10 @@
 //! root (derivations/impurity-hcs.md §5), and the relative deviation between theory and DSMC on a
 //! coarse grid — so a user sees where the Maxwellian theory can be trusted — and the same
 //! deviation for the Sonine theory (derivations/sonine.md, level 2), with the cells where it does
-//! not converge or its trust is poor (sonine.md §7) marked as such.
+//! not converge or its trust is poor (sonine.md §7) marked as such; with `figure --theory
+//! galerkin|all` the same deviation for the Galerkin theory with its certificate per cell
+//! (solved by [`super::map_galerkin`], galerkin.md §6.3), drawn as a deviation only where the
+//! cell's certificate holds, `not_converged` and `failed` cells in classes of their own.
 
 use super::chart::{palette, Axis, Cell, Figure, LegendAt, Panel, Series};
 use super::sim::{RunSize, SimRequest, Simulator};
@@ -64,6 +67,8 @@ pub struct MapCell {
     pub dsmc_stationary: Option<bool>,
     /// The Sonine theory at this cell, when computed ([`add_sonine`]).
     pub sonine: Option<SonineCell>,
+    /// The Galerkin theory at this cell, when computed ([`super::map_galerkin::add_galerkin`]).
+    pub galerkin: Option<GalerkinCell>,
     /// Disks or spheres (the grid's).
     pub dimension: Dimension,
 }
@@ -80,6 +85,32 @@ pub struct SonineCell {
     pub tau_tr: Option<f64>,
     /// tau_rot.
     pub tau_rot: Option<f64>,
+}
+
+/// The Galerkin theory at a cell: the finest rung's ratios and the certificate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GalerkinCell {
+    /// converged / not_converged / failed (eq. 6.1).
+    pub status: crate::theory::galerkin::PointStatus,
+    /// The certificate's largest relative change from the coarser rung (None: not formed).
+    pub change: Option<f64>,
+    /// T1tr/T2tr at the finest rung.
+    pub tau_tr: Option<f64>,
+    /// T1rot/T2rot at the finest rung.
+    pub tau_rot: Option<f64>,
+}
+
+impl GalerkinCell {
+    /// The cell of a solved point.
+    pub fn of(g: &crate::theory::galerkin::GalerkinPoint) -> Self {
+        let f = g.finest();
+        GalerkinCell {
+            status: g.status(),
+            change: g.change(),
+            tau_tr: f.tau_tr,
+            tau_rot: f.tau_rot,
+        }
+    }
 }
 
 /// Relative deviation `max(|th - DSMC| / DSMC)` over the ratios that exist on both sides.
@@ -158,6 +189,30 @@ fn nodes(a: f64, b: f64, n: usize, log: bool) -> Vec<(f64, f64, f64)> {
         .collect()
 }
 
+/// The fine (theory) and coarse (deviation) grids of the figure (`quick`: `figure --quick`).
+pub fn grids(quick: bool, dimension: Dimension) -> (Grid, Grid) {
+    // no node exactly at sigma1/sigma2 = 1 (ratios exactly 1 sit on a bin edge)
+    let (nf, nc) = if quick { (41, 3) } else { (120, 6) };
+    let fine = Grid {
+        n_beta: nf,
+        n_size: nf,
+        size_min: 0.1,
+        size_max: 100.0,
+        beta_range: (-1.0, 1.0),
+        dimension,
+    };
+    // interior betas only: beta = -1 (no HCS) is shown by the fine theory map
+    let coarse = Grid {
+        n_beta: nc,
+        n_size: nc,
+        size_min: 0.3,
+        size_max: 3.0,
+        beta_range: (-0.8, 1.0),
+        dimension,
+    };
+    (fine, coarse)
+}
+
 /// One cell of the map: `(beta extent, size extent, beta, size)`.
 pub type GridCell = ((f64, f64), (f64, f64), f64, f64);
 
@@ -194,6 +249,7 @@ pub fn theory_map(alpha: f64, grid: &Grid) -> Result<Vec<MapCell>> {
                 dsmc_tau_rot: None,
                 dsmc_stationary: None,
                 sonine: None,
+                galerkin: None,
                 dimension: grid.dimension,
             })
         })
@@ -440,6 +496,85 @@ fn sonine_panel(alpha: f64, cells: &[MapCell]) -> Panel {
     }
 }
 
+impl MapCell {
+    /// max(|Galerkin - DSMC| / DSMC) over tau_tr and tau_rot, at a certified cell only.
+    pub fn galerkin_deviation(&self) -> Option<f64> {
+        let g = self.galerkin.as_ref()?;
+        if g.status != crate::theory::galerkin::PointStatus::Converged {
+            return None;
+        }
+        max_deviation(g.tau_tr, g.tau_rot, self.dsmc_tau_tr, self.dsmc_tau_rot)
+    }
+}
+
+/// Galerkin deviation class: a bin of [`DEVIATION_BINS`] (certified cells), or 5 = DSMC not
+/// stationary, 6 = not simulated / not solved, 7 = failed (no answer at the finest rung),
+/// 8 = not converged (an answer the certificate does not certify).
+pub fn galerkin_class(c: &MapCell) -> usize {
+    let Some(g) = &c.galerkin else { return 6 };
+    if c.dsmc_stationary.is_none() {
+        return 6;
+    }
+    match g.status {
+        crate::theory::galerkin::PointStatus::Failed => return 7,
+        crate::theory::galerkin::PointStatus::NotConverged => return 8,
+        crate::theory::galerkin::PointStatus::Converged => {}
+    }
+    if c.dsmc_stationary == Some(false) {
+        return 5;
+    }
+    match c.galerkin_deviation() {
+        None => 7,
+        Some(d) => DEVIATION_BINS.iter().position(|b| d < b.0).unwrap_or(3),
+    }
+}
+
+/// Colour of the cells where the Galerkin theory has no answer.
+pub const GALERKIN_FAILED: RGBColor = RGBColor(20, 20, 20);
+/// Colour of the cells where it has an answer that is not certified.
+pub const GALERKIN_NOT_CONVERGED: RGBColor = RGBColor(140, 90, 30);
+
+/// The Galerkin theory's deviation panel of one alpha, with `notes` (its resolution).
+pub fn galerkin_panel(alpha: f64, cells: &[MapCell], notes: &[String]) -> Panel {
+    let (x, y) = axes(cells);
+    let mut series = Vec::new();
+    for (k, (_, name, color)) in DEVIATION_BINS.iter().enumerate() {
+        let rects = cells_of(cells, |c| galerkin_class(c) == k);
+        if !rects.is_empty() {
+            series.push(Series::cells(
+                name.replace("theory", "Galerkin (certified)"),
+                *color,
+                rects,
+            ));
+        }
+    }
+    for (k, name, color) in [
+        (
+            8,
+            "Galerkin: not converged (eq. 6.1)",
+            GALERKIN_NOT_CONVERGED,
+        ),
+        (7, "Galerkin: failed (no answer)", GALERKIN_FAILED),
+        (5, "DSMC not stationary", palette::LIGHT_GREY),
+    ] {
+        let rects = cells_of(cells, |c| galerkin_class(c) == k);
+        if !rects.is_empty() {
+            series.push(Series::cells(name, color, rects));
+        }
+    }
+    series.extend(notes.iter().map(Series::note));
+    Panel {
+        title: format!(
+            "{}α = {alpha}: relative deviation Galerkin theory vs DSMC",
+            disks_prefix(cells)
+        ),
+        x,
+        y,
+        series,
+        legend: LegendAt::UpperRight,
+    }
+}
+
 /// `disks (κ = 1/2, m1/m2 = (σ1/σ2)²): ` for a map of disks, nothing for spheres.
 fn disks_prefix(cells: &[MapCell]) -> &'static str {
     match cells.first().map(|c| c.dimension) {
@@ -459,6 +594,17 @@ pub fn figure_with(
     theory: &[(f64, Vec<MapCell>)],
     deviation: &[(f64, Vec<MapCell>)],
     maxwellian: bool,
+) -> Figure {
+    figure_galerkin(theory, deviation, maxwellian, None)
+}
+
+/// As [`figure_with`], and where the cells carry the Galerkin theory, its deviation panels
+/// after the Sonine ones, with `galerkin` as their notes (its resolution).
+pub fn figure_galerkin(
+    theory: &[(f64, Vec<MapCell>)],
+    deviation: &[(f64, Vec<MapCell>)],
+    maxwellian: bool,
+    galerkin: Option<&[String]>,
 ) -> Figure {
     let mut panels = Vec::new();
     for (alpha, cells) in theory {
@@ -528,6 +674,11 @@ pub fn figure_with(
             panels.push(sonine_panel(*alpha, cells));
         }
     }
+    for (alpha, cells) in deviation {
+        if let (Some(l), true) = (galerkin, cells.iter().any(|c| c.galerkin.is_some())) {
+            panels.push(galerkin_panel(*alpha, cells, l));
+        }
+    }
     let columns = theory.len().max(deviation.len()).max(1);
     Figure {
         panels,
@@ -542,34 +693,39 @@ pub fn to_csv(
     deviation: &[(f64, Vec<MapCell>)],
     provenance: serde_json::Value,
 ) -> Csv {
-    let mut c = Csv::new(
-        provenance,
-        &[
-            "grid",
-            "alpha",
-            "beta",
-            "size_ratio",
-            "hcs",
-            "positive_roots",
-            "tau_tr",
-            "tau_rot",
-            "dsmc_tau_tr",
-            "dsmc_tau_tr_stderr",
-            "dsmc_tau_rot",
-            "dsmc_tau_rot_stderr",
-            "dsmc_stationary",
-            "deviation",
-            "sonine_status",
-            "sonine_trust",
-            "sonine_tau_tr",
-            "sonine_tau_rot",
-            "sonine_deviation",
-        ],
-    );
+    // the Galerkin columns only when a cell carries the Galerkin theory (default CSV unchanged)
+    let galerkin = deviation
+        .iter()
+        .any(|(_, cells)| cells.iter().any(|c| c.galerkin.is_some()));
+    let mut columns = vec![
+        "grid",
+        "alpha",
+        "beta",
+        "size_ratio",
+        "hcs",
+        "positive_roots",
+        "tau_tr",
+        "tau_rot",
+        "dsmc_tau_tr",
+        "dsmc_tau_tr_stderr",
+        "dsmc_tau_rot",
+        "dsmc_tau_rot_stderr",
+        "dsmc_stationary",
+        "deviation",
+        "sonine_status",
+        "sonine_trust",
+        "sonine_tau_tr",
+        "sonine_tau_rot",
+        "sonine_deviation",
+    ];
+    if galerkin {
+        columns.extend(GALERKIN_CSV_COLUMNS);
+    }
+    let mut c = Csv::new(provenance, &columns);
     for (grid, maps) in [("theory", theory), ("coarse", deviation)] {
         for (_, cells) in maps {
             for m in cells {
-                c.push(vec![
+                let mut row = vec![
                     grid.into(),
                     num(m.alpha),
                     num(m.beta),
@@ -593,9 +749,35 @@ pub fn to_csv(
                     opt(m.sonine.as_ref().and_then(|s| s.tau_tr)),
                     opt(m.sonine.as_ref().and_then(|s| s.tau_rot)),
                     opt(m.sonine_deviation()),
-                ]);
+                ];
+                if galerkin {
+                    row.extend(galerkin_csv_fields(m));
+                }
+                c.push(row);
             }
         }
     }
     c
+}
+
+/// The Galerkin columns of the map's CSV (after the Sonine ones), present only when the
+/// cells carry the Galerkin theory (so the default CSV is unchanged).
+pub const GALERKIN_CSV_COLUMNS: [&str; 5] = [
+    "galerkin_status",
+    "galerkin_change",
+    "galerkin_tau_tr",
+    "galerkin_tau_rot",
+    "galerkin_deviation",
+];
+
+/// The Galerkin fields of one cell ([`GALERKIN_CSV_COLUMNS`]; empty where not solved).
+pub fn galerkin_csv_fields(m: &MapCell) -> Vec<String> {
+    let g = m.galerkin.as_ref();
+    vec![
+        g.map_or("", |g| g.status.as_str()).into(),
+        opt(g.and_then(|g| g.change)),
+        opt(g.and_then(|g| g.tau_tr)),
+        opt(g.and_then(|g| g.tau_rot)),
+        opt(m.galerkin_deviation()),
+    ]
 }

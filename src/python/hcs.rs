@@ -24,8 +24,11 @@ use pyo3::types::PyDict;
 ///   theory                   "maxwellian" (default), "sonine" or "galerkin"; sonine_level
 ///                            "linear" or "quadratic" (default); galerkin_spin_nodes,
 ///                            galerkin_laguerre, galerkin_decades, galerkin_orientation (0 or
-///                            1): the Galerkin resolution (derivations/galerkin.md; E = 1 takes
-///                            10-50 s a point and holds the GIL)
+///                            1): the Galerkin resolution (derivations/galerkin.md; K in
+///                            [6, 64], P in [2, 6], D in [1, 8]; E = 1 takes 10-50 s a point).
+///                            The solve releases the GIL; Ctrl-C stops it after the rung in
+///                            progress: KeyboardInterrupt with .partial None (no certified
+///                            answer), or the whole dict if the last rung had begun
 ///   scene                    a scene file (TOML) or a dict from load_scene(); keywords win
 ///
 /// Raises ValueError naming the keyword and its allowed range, as the CLI does.
@@ -38,6 +41,9 @@ pub fn hcs(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<Py
         argv("hcs", kwargs, &[], &["json"], &scene.flags())?,
         &[],
     )?;
+    if args.theory.theory == Some(crate::cli::theory::TheoryKind::Galerkin) {
+        return crate::python::galerkin::hcs(py, &args);
+    }
     let doc = document(&args).map_err(|e| to_py(e, &[]))?;
     Ok(to_python(py, &doc)?.unbind())
 }

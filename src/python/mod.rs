@@ -6,12 +6,14 @@
 //! * `conversions`: keywords -> flags, JSON -> dicts, CSV -> arrays;
 //! * `errors`: the library's errors as `ValueError` (and others), named as keywords;
 //! * `interrupt`: long runs without the GIL, Ctrl-C -> the library's interrupt flag;
+//! * `galerkin`: the Galerkin theory's calls (hcs without the GIL, sweep in short chunks);
 //! * `hcs`, `sweep`, `dsmc`, `md`, `mimic`, `scene`: one function each (`scene`: also the
 //!   `scene=` keyword every function takes).
 
 mod conversions;
 mod dsmc;
 mod errors;
+mod galerkin;
 mod hcs;
 mod interrupt;
 mod md;

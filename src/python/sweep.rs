@@ -27,17 +27,17 @@ struct Columns {
 /// One parallel task's rows: a slice of each number column and of each word column.
 type Block<'a> = (Vec<&'a mut [f64]>, Vec<&'a mut [&'static str]>);
 
-/// Fill rows `lo..hi` of `cols` from `plan`, in parallel tasks of [`SUB`] rows.
-fn fill(plan: &Plan, cols: &mut Columns, lo: usize, hi: usize) {
-    let nblocks = (hi - lo).div_ceil(SUB);
+/// Fill rows `lo..hi` of `cols` from `plan`, in parallel tasks of `sub` rows.
+fn fill(plan: &Plan, cols: &mut Columns, lo: usize, hi: usize, sub: usize) {
+    let nblocks = (hi - lo).div_ceil(sub);
     let mut blocks: Vec<Block> = (0..nblocks).map(|_| (Vec::new(), Vec::new())).collect();
     for col in cols.nums.iter_mut() {
-        for (b, ch) in col[lo..hi].chunks_mut(SUB).enumerate() {
+        for (b, ch) in col[lo..hi].chunks_mut(sub).enumerate() {
             blocks[b].0.push(ch);
         }
     }
     for col in cols.words.iter_mut() {
-        for (b, ch) in col[lo..hi].chunks_mut(SUB).enumerate() {
+        for (b, ch) in col[lo..hi].chunks_mut(sub).enumerate() {
             blocks[b].1.push(ch);
         }
     }
@@ -48,7 +48,7 @@ fn fill(plan: &Plan, cols: &mut Columns, lo: usize, hi: usize) {
         .for_each(|(b, (mut nums, mut words))| {
             let len = nums[0].len();
             for i in 0..len {
-                let k = (lo + b * SUB + i) as u64;
+                let k = (lo + b * sub + i) as u64;
                 let (v, cells) = plan.point(k);
                 nums[0][i] = v;
                 let cells = cells.as_ref().unwrap_or(&invalid);
@@ -126,7 +126,10 @@ fn to_dict<'py>(
 ///             start == stop); the CLI's --from, --to, --points
 ///   log       space the points logarithmically (start, stop > 0)
 ///   mass_law  "equal_density": m1/m2 = (sigma1/sigma2)^3 (not with mass_ratio)
-///   theory    "maxwellian" (default) or "sonine" (extra cumulant columns)
+///   theory    "maxwellian" (default), "sonine" (extra cumulant columns) or "galerkin"
+///             (derivations/galerkin.md: galerkin_spin_nodes K in [6, 64], default 12;
+///             galerkin_laguerre P in [2, 6], default 3; galerkin_decades in [1, 8],
+///             default 3; galerkin_orientation E 0 (default, ~10 ms a point) or 1 (10-50 s))
 ///   physics   the fixed parameters, as in hcs(): alpha22=..., size_ratio=..., ...
 ///
 /// Columns: the varied value (named as the CLI's first column, e.g. "alpha" or
@@ -135,14 +138,18 @@ fn to_dict<'py>(
 /// of str (dtype '<U..'): "hcs", "no_hcs", "rotation_decoupled" (beta12 = -1: tau_tr given,
 /// tau_rot NaN) or "invalid" (a point outside the parameters' ranges), for the mixture
 /// "hcs"/"no_hcs". With concentration: theta1, concentration; with theory="sonine":
-/// host_a20 ... b (float64), host_status, trust (str).
+/// host_a20 ... b (float64), host_status, trust (str); with theory="galerkin" (values at the
+/// finest rung, status "hcs" or "no_hcs"): galerkin_status (str: "converged",
+/// "not_converged", "failed", the certificate of eq. 6.1, as the CLI prints it) and
+/// galerkin_change (float64: the largest relative change from the coarser rung, NaN where
+/// it could not be formed). Only a "converged" row is a prediction.
 ///
 /// Runs on rayon's threads (RAYON_NUM_THREADS, as the CLI). Ctrl-C stops between chunks of
-/// 32768 points: KeyboardInterrupt is raised with `.partial`, the dict of the points done
-/// (as the CLI's CSV keeps the rows written). Raises ValueError naming the keyword and its
+/// 32768 points (Galerkin: 2 points a thread): KeyboardInterrupt is raised with `.partial`,
+/// the dict of the points done (as the CLI's CSV keeps the rows written). Raises ValueError naming the keyword and its
 /// range, as the CLI does.
 #[pyfunction]
-#[pyo3(signature = (**kwargs), text_signature = "(*, vary, start, stop, points=101, log=False, mass_law=None, theory=None, sonine_level=None, concentration=None, alpha11=None, beta11=None, force=False, scene=None, dimension=None, **physics)")]
+#[pyo3(signature = (**kwargs), text_signature = "(*, vary, start, stop, points=101, log=False, mass_law=None, theory=None, sonine_level=None, galerkin_spin_nodes=None, galerkin_laguerre=None, galerkin_decades=None, galerkin_orientation=None, concentration=None, alpha11=None, beta11=None, force=False, scene=None, dimension=None, **physics)")]
 pub fn sweep(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<PyDict>> {
     let scene_arg = crate::python::scene::SceneArg::take(kwargs)?;
     let args: SweepArgs = parse(
@@ -165,6 +172,14 @@ pub fn sweep(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<
         nums: (0..nnum).map(|_| vec![f64::NAN; n]).collect(),
         words: (0..text.len() - nnum).map(|_| vec![""; n]).collect(),
     });
+    // a Galerkin point costs milliseconds to seconds: one point a task, a few a thread a chunk
+    let (chunk, sub) = match plan.mode {
+        crate::cli::sweep::Mode::Galerkin => (
+            crate::python::galerkin::SWEEP_POINTS_PER_THREAD * rayon::current_num_threads(),
+            1,
+        ),
+        _ => (CHUNK, SUB),
+    };
     let mut done = 0;
     while done < n {
         if let Err(e) = py.check_signals() {
@@ -175,8 +190,8 @@ pub fn sweep(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<
                 partial.into_any(),
             ));
         }
-        let hi = (done + CHUNK).min(n);
-        py.detach(|| fill(&plan, &mut cols, done, hi));
+        let hi = (done + chunk).min(n);
+        py.detach(|| fill(&plan, &mut cols, done, hi, sub));
         done = hi;
     }
     Ok(to_dict(py, &names, &text, cols, n)?.unbind())

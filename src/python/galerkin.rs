@@ -1,0 +1,62 @@
+//! The Galerkin theory from Python (derivations/galerkin.md §6.3): `roughgas.hcs(theory=
+//! "galerkin")` solved without the GIL and stopped by Ctrl-C between the rungs of its ladder;
+//! `roughgas.sweep(theory="galerkin")` in short chunks (a point costs milliseconds at E = 0,
+//! seconds at E = 1, not the Maxwellian theory's nanoseconds).
+
+use crate::cli::hcs::HcsArgs;
+use crate::python::conversions::to_python;
+use crate::python::errors::to_py;
+use crate::python::interrupt::{watched, with_partial};
+use crate::theory::galerkin::{certify, GalerkinPoint, HostLadder, Resolution, Rung};
+use pyo3::prelude::*;
+
+/// Points of a Galerkin sweep between two looks for Ctrl-C, per rayon thread: each thread
+/// solves this many points (one at a time: a point is one parallel task) per chunk.
+pub const SWEEP_POINTS_PER_THREAD: usize = 2;
+
+/// `p`'s point rung by rung, coarse to fine, looking at the library's interrupt flag before
+/// each rung (`None`: interrupted). The same numbers as [`GalerkinPoint::solve`] without a
+/// shared host: each rung's host is solved from `p` alone (eq. 4.2), its impurity on it
+/// (eq. 5.2), and the certificate compares the last two (eq. 6.1).
+fn interruptible_point(
+    p: &crate::model::ImpurityProblem,
+    ladder: &[Resolution],
+) -> crate::Result<Option<GalerkinPoint>> {
+    let mut rungs: Vec<Rung> = Vec::with_capacity(ladder.len());
+    for r in ladder {
+        if crate::interrupt::requested() {
+            return Ok(None);
+        }
+        rungs.extend(HostLadder::solve(p, std::slice::from_ref(r))?.impurity_rungs(p)?);
+    }
+    let certificate = certify(&rungs, crate::theory::galerkin::convergence::TOLERANCE);
+    Ok(Some(GalerkinPoint { rungs, certificate }))
+}
+
+/// `roughgas.hcs(theory="galerkin", ...)`: the document of `hcs --theory galerkin --json`,
+/// solved on a thread of its own without the GIL. Ctrl-C: the rung being solved runs to its
+/// end (the solver has no safe point inside a rung), the finer rungs are not started, and
+/// `KeyboardInterrupt` is raised with `.partial = None` (one rung without its certificate is
+/// not an answer, eq. 6.1). A Ctrl-C after the last rung began: the document is complete and
+/// comes as `.partial`.
+pub fn hcs(py: Python<'_>, args: &HcsArgs) -> PyResult<Py<PyAny>> {
+    let (result, signal) = watched(py, || -> crate::Result<_> {
+        let p = crate::cli::hcs::galerkin_problem(args)?;
+        let ladder = crate::cli::galerkin::resolutions(&args.theory)?;
+        Ok(interruptible_point(&p, &ladder)?
+            .map(|point| crate::hcs_report::galerkin_document(&p, &point)))
+    });
+    let doc = match (result, signal) {
+        (Err(_), Some(sig)) => return Err(sig),
+        (r, sig) => (r.map_err(|e| to_py(e, &[]))?, sig),
+    };
+    match doc {
+        (Some(doc), None) => Ok(to_python(py, &doc)?.unbind()),
+        (Some(doc), Some(sig)) => Err(with_partial(py, sig, to_python(py, &doc)?.into_any())),
+        (None, Some(sig)) => Err(with_partial(py, sig, py.None().into_bound(py))),
+        // the flag was raised by someone else than this call's watcher: a stop all the same
+        (None, None) => Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(
+            "interrupted before the Galerkin ladder's last rung",
+        )),
+    }
+}
