@@ -356,15 +356,15 @@ fn bad_galerkin_input_is_refused_naming_it() {
     let cases: Vec<(Vec<String>, Vec<&str>)> = vec![
         (
             sweep(&["--galerkin-spin-nodes", "99"]),
-            vec!["--galerkin-spin-nodes", "[2, 64]"],
+            vec!["--galerkin-spin-nodes", "[6, 64]"],
         ),
         (
             sweep(&["--galerkin-spin-nodes", "5"]),
-            vec!["--galerkin-spin-nodes", ">= 6"],
+            vec!["--galerkin-spin-nodes", "[6, 64]"],
         ),
         (
             sweep(&["--galerkin-laguerre", "1"]),
-            vec!["--galerkin-laguerre", ">= 2"],
+            vec!["--galerkin-laguerre", "[2, 6]"],
         ),
         (
             sweep(&["--galerkin-decades", "0.5"]),
@@ -404,7 +404,7 @@ fn bad_galerkin_input_is_refused_naming_it() {
     );
     refused(
         &["figure", "cumulants", "--quick", "--theory", "galerkin"],
-        &["--theory", "fig2a, fig2b, accuracy-vs-cost"],
+        &["--theory", "fig2a, fig2b, stability-map, accuracy-vs-cost"],
     );
     let dir = tempfile::tempdir().unwrap();
     let plan = dir.path().join("p.toml");
@@ -451,11 +451,11 @@ fn bad_galerkin_input_is_refused_naming_it() {
 /// measured by examples/galerkin_cost.rs, not asserted here).
 #[test]
 fn accuracy_cost_galerkin_rows_equal_hcs() {
-    use roughgas::figures::accuracy_cost::theory_rows;
     use roughgas::figures::sim::Source;
     use roughgas::figures::FigureTheory;
     let p = roughgas::ImpurityProblem::new(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, 0.343, 0.7).unwrap();
-    let rows = theory_rows(&p, FigureTheory::Galerkin);
+    // E = 0 only here (E = 1, 12-50 s: tests/gface_stability_map.rs, ignored by default)
+    let rows = roughgas::figures::accuracy_cost::theory_rows_at(&p, FigureTheory::Galerkin, &[0]);
     assert_eq!(rows.len(), 2);
     let d = hcs_at(&[], &["--size-ratio", "0.7", "--mass-ratio", "0.343"]);
     assert_eq!(d["convergence"]["certificate"]["status"], "converged");

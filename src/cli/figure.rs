@@ -26,8 +26,9 @@ pub struct FigureArgs {
     #[arg(long)]
     pub theory_only: bool,
     /// Which theory lines to draw: both (default: Maxwellian and Sonine), maxwellian, sonine,
-    /// galerkin (fig2a, fig2b, accuracy-vs-cost only; certified points only,
-    /// derivations/galerkin.md §6) or all (the three). Honoured by fig2a,
+    /// galerkin (fig2a, fig2b, stability-map, accuracy-vs-cost only; certified points only,
+    /// derivations/galerkin.md §6; the map at E = 0, accuracy-vs-cost at E = 0 and 1) or all
+    /// (the three). Honoured by fig2a,
     /// fig2b (theory lines), cumulants (Sonine lines), stability-map (the deviation panels of
     /// each theory against DSMC) and accuracy-vs-cost (each theory's point: cost per point and
     /// deviation); branches, transient, mixture and mimicry are Maxwellian figures and ignore it.

@@ -103,10 +103,34 @@ fn exact(v: Option<f64>) -> Value {
     }
 }
 
-/// The theory rows: Maxwellian and/or Sonine, each at its cost per point.
+/// The orientation levels E of the Galerkin rows (galerkin.md §8): every level the theory
+/// offers, each with its one-point and sweep-point rows.
+pub const GALERKIN_LEVELS: [usize; 2] = [0, 1];
+
+/// The role of a Galerkin row at level `e` (`run`, `sweep point` at E = 0; with ` (E = 1)`).
+pub fn galerkin_role(sweep: bool, e: usize) -> &'static str {
+    match (sweep, e) {
+        (false, 0) => "run",
+        (true, 0) => "sweep point",
+        (false, _) => "run (E = 1)",
+        (true, _) => "sweep point (E = 1)",
+    }
+}
+
+/// The theory rows: Maxwellian and/or Sonine, each at its cost per point, and the Galerkin
+/// theory at every level of [`GALERKIN_LEVELS`].
 pub fn theory_rows(
     problem: &ImpurityProblem,
     theory: super::theories::FigureTheory,
+) -> Vec<CostRow> {
+    theory_rows_at(problem, theory, &GALERKIN_LEVELS)
+}
+
+/// As [`theory_rows`], the Galerkin theory at the levels `galerkin_levels` only.
+pub fn theory_rows_at(
+    problem: &ImpurityProblem,
+    theory: super::theories::FigureTheory,
+    galerkin_levels: &[usize],
 ) -> Vec<CostRow> {
     let row = |source, cpu_seconds, tau_tr, tau_rot| CostRow {
         source,
@@ -140,36 +164,66 @@ pub fn theory_rows(
         rows.push(sweep);
     }
     if theory.galerkin() {
-        // galerkin.md §6: the default ladder; a point is drawn only with its certificate
-        use crate::theory::galerkin::{GalerkinPoint, HostLadder, PointStatus};
-        let ladder = super::theories::galerkin_ladder();
-        let solve = |hosts: Option<&HostLadder>| {
-            GalerkinPoint::solve(std::hint::black_box(problem), &ladder, hosts).ok()
-        };
-        let (tt, tr) = match solve(None) {
-            Some(g) if g.status() == PointStatus::Converged => {
-                (g.finest().tau_tr, g.finest().tau_rot)
-            }
-            _ => (None, None),
-        };
-        rows.push(row(
-            Source::Galerkin,
-            cost_per_call(|| solve(None), 3, 0.05),
-            tt,
-            tr,
-        ));
-        if let Ok(hosts) = HostLadder::solve(problem, &ladder) {
-            let mut sweep = row(
-                Source::Galerkin,
-                cost_per_call(|| solve(Some(&hosts)), 3, 0.05),
-                tt,
-                tr,
-            );
-            sweep.role = "sweep point";
-            rows.push(sweep);
+        for &e in galerkin_levels {
+            rows.extend(galerkin_rows(problem, e, |c, t, r| {
+                row(Source::Galerkin, c, t, r)
+            }));
         }
     }
     rows
+}
+
+/// The Galerkin rows at level `e` (galerkin.md §6: the default ladder K 12, P 3, 3 decades;
+/// the ratios only where the point is certified): one point with its host ladder, and a sweep
+/// point on a host ladder solved once. E = 0 costs milliseconds and is timed over several
+/// calls; E = 1 costs 12-50 s a point, so its one solve is timed in two parts, the host ladder
+/// and the impurity on it (their sum is the one-point cost, the second the sweep point's).
+fn galerkin_rows(
+    problem: &ImpurityProblem,
+    e: usize,
+    row: impl Fn(f64, Option<f64>, Option<f64>) -> CostRow,
+) -> Vec<CostRow> {
+    use crate::theory::galerkin::{GalerkinPoint, HostLadder, PointStatus};
+    let Ok(ladder) = super::map_galerkin::map_ladder(e) else {
+        return Vec::new();
+    };
+    let ratios = |g: &GalerkinPoint| match g.status() {
+        PointStatus::Converged => (g.finest().tau_tr, g.finest().tau_rot),
+        _ => (None, None),
+    };
+    let solve = |hosts: Option<&HostLadder>| {
+        GalerkinPoint::solve(std::hint::black_box(problem), &ladder, hosts).ok()
+    };
+    let (one, sweep, (tt, tr)) = if e == 0 {
+        let (tt, tr) = solve(None).as_ref().map_or((None, None), ratios);
+        let one = cost_per_call(|| solve(None), 3, 0.05);
+        let sweep = HostLadder::solve(problem, &ladder)
+            .ok()
+            .map(|h| cost_per_call(|| solve(Some(&h)), 3, 0.05));
+        (one, sweep, (tt, tr))
+    } else {
+        let t0 = Instant::now();
+        let Ok(hosts) = HostLadder::solve(problem, &ladder) else {
+            return Vec::new();
+        };
+        let t_host = t0.elapsed().as_secs_f64();
+        let t1 = Instant::now();
+        let g = solve(Some(&hosts));
+        let t_imp = t1.elapsed().as_secs_f64();
+        (
+            t_host + t_imp,
+            Some(t_imp),
+            g.as_ref().map_or((None, None), ratios),
+        )
+    };
+    let mut v = vec![row(one, tt, tr)];
+    v[0].role = galerkin_role(false, e);
+    if let Some(c) = sweep {
+        let mut r = row(c, tt, tr);
+        r.role = galerkin_role(true, e);
+        v.push(r);
+    }
+    v
 }
 
 /// Run everything (reference last among the DSMC rows).
@@ -393,6 +447,20 @@ pub fn figure(rows: &[CostRow], title: &str) -> Figure {
                     palette::ORANGE,
                     Shape::Circle,
                 ),
+                (
+                    Source::Galerkin,
+                    "run (E = 1)",
+                    "Galerkin theory E = 1, one point (both rungs)",
+                    palette::SKY,
+                    Shape::Square,
+                ),
+                (
+                    Source::Galerkin,
+                    "sweep point (E = 1)",
+                    "Galerkin theory E = 1, sweep point (host ladder solved once)",
+                    palette::SKY,
+                    Shape::Circle,
+                ),
             ] {
                 let Some(th) = rows.iter().find(|r| r.source == src && r.role == role) else {
                     continue;
@@ -421,7 +489,7 @@ pub fn figure(rows: &[CostRow], title: &str) -> Figure {
                     color,
                     vec![Point::new(th.cpu_seconds, e.max(FLOOR))],
                 ));
-                if role != "run" {
+                if !role.starts_with("run") {
                     continue; // the same deviation as the one-point row: one line for both
                 }
                 let (lo, hi) = super::chart::auto_range(all_x.iter().copied(), true);

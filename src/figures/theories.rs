@@ -1,7 +1,7 @@
 //! `figure --theory maxwellian|sonine|both`: which theory lines a figure draws.
 
 /// Which theory lines a figure draws (`figure --theory`): fig2a, fig2b, cumulants,
-/// stability-map and accuracy-vs-cost honour it; branches, transient, mixture and mimicry are
+/// stability-map and accuracy-vs-cost honour it (the Galerkin theory: all but cumulants); branches, transient, mixture and mimicry are
 /// Maxwellian-theory figures and draw the same for every choice.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
@@ -13,7 +13,8 @@ pub enum FigureTheory {
     /// Both (the default).
     #[default]
     Both,
-    /// The Galerkin theory only (derivations/galerkin.md; fig2a, fig2b, accuracy-vs-cost).
+    /// The Galerkin theory only (derivations/galerkin.md; fig2a, fig2b, stability-map,
+    /// accuracy-vs-cost).
     Galerkin,
     /// Maxwellian, Sonine and Galerkin.
     All,

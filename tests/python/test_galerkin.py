@@ -161,7 +161,10 @@ class GalerkinHcsTest(unittest.TestCase):
 
     def test_solve_releases_the_gil(self):
         # K 32, P 5: about 1 s (K 28, P 4 then K 32, P 5). A Python thread counts while it
-        # runs: with the GIL held it could not run at all (a few switch intervals at most)
+        # runs. Its rate alone is measured first (the main thread asleep); with the GIL held
+        # through the solve it would count only in the switch intervals around the call (a
+        # few times 5 ms against ~1 s: ~1 % of rate x seconds); released, at a large share of
+        # its rate (two cores shared with the solve). The threshold 10 % lies between.
         count = [0]
         stop = threading.Event()
 
@@ -172,17 +175,20 @@ class GalerkinHcsTest(unittest.TestCase):
         t = threading.Thread(target=spin)
         t.start()
         try:
+            c0 = count[0]
+            time.sleep(0.3)
+            rate = (count[0] - c0) / 0.3
+            a0 = count[0]
             t0 = time.monotonic()
             d = roughgas.hcs(theory="galerkin", galerkin_spin_nodes=32, galerkin_laguerre=5)
             seconds = time.monotonic() - t0
+            a1 = count[0]
         finally:
             stop.set()
             t.join()
         self.assertIn("convergence", d)
-        # a pure-Python loop makes > 1e6 increments a second on any machine; 1e4 over a
-        # solve of >= 0.2 s is two decades below that and far above a GIL-held count
         self.assertGreater(seconds, 0.2)
-        self.assertGreater(count[0], 10_000)
+        self.assertGreater(a1 - a0, 0.1 * rate * seconds, f"rate {rate:.3g}/s over {seconds:.2f} s")
 
     def test_keyboard_interrupt_stops_between_rungs(self):
         # K 36, P 6: the coarse rung (K 32, P 5) takes ~1 s, the fine one ~20 s. SIGINT after
