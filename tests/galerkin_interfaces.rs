@@ -422,12 +422,12 @@ fn bad_galerkin_input_is_refused_naming_it() {
     batch(
         "theory = \"galerkin\"\ngalerkin_laguerre = 0\n",
         &[],
-        &["galerkin_laguerre", "[1, 6]"],
+        &["galerkin_laguerre", "[2, 6]"],
     );
     batch(
         "theory = \"galerkin\"\n",
         &["--galerkin-spin-nodes", "3"],
-        &["--galerkin-spin-nodes", ">= 6"],
+        &["--galerkin-spin-nodes", "[6, 64]"],
     );
     batch(
         "theory = \"galerkin\"\n",

@@ -254,6 +254,28 @@ fn resolution_flags_name_the_true_range() {
             );
         }
     }
+    // a plan's keys: the same ranges, named as the key
+    for (key, v, range) in [
+        ("galerkin_laguerre", 1, "[2, 6]"),
+        ("galerkin_spin_nodes", 70, "[6, 64]"),
+    ] {
+        std::fs::write(
+            &plan,
+            format!("theory = \"galerkin\"\n{key} = {v}\n[grid]\nsize_ratio = [1.0]\n"),
+        )
+        .unwrap();
+        let o = Command::new(bin())
+            .arg("batch")
+            .arg(&plan)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{key}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains(key) && err.contains(&format!("allowed {range}")),
+            "{err}"
+        );
+    }
     // the ends of the ranges are accepted
     for (flag, v) in [("--galerkin-laguerre", "2"), ("--galerkin-spin-nodes", "6")] {
         let o = Command::new(bin())

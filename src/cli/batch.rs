@@ -96,11 +96,9 @@ pub fn run(args: &BatchArgs) -> crate::Result<()> {
             args.galerkin_orientation,
         ),
     };
-    // the whole range of K and P in one message (the plan's keys: the library's check)
-    if args.theory == Some(crate::cli::theory::TheoryKind::Galerkin) {
-        crate::cli::galerkin::check_ranges(args.galerkin_spin_nodes, args.galerkin_laguerre)?;
-    }
-    let plan = Plan::load_with(&args.plan, theory)?;
+    // the whole range of K and P in one message, flag or plan key
+    let plan =
+        Plan::load_with(&args.plan, theory).map_err(crate::cli::galerkin::with_true_range)?;
     let out = match (&args.out, &plan.output) {
         (Some(o), _) => o.clone(),
         (None, Some(o)) if shard == Shard::ALL => o.clone(),
