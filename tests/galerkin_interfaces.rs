@@ -309,9 +309,11 @@ fn figure_fig2a_draws_certified_galerkin_points() {
     let svg = std::fs::read_to_string(dir.path().join("fig2a.svg")).unwrap();
     assert!(svg.contains("Galerkin theory"));
     assert!(svg.contains("not converged"));
-    // one certified size against sweep --theory galerkin (default resolution) at that size
+    // one certified size against sweep --theory galerkin at the figures' orientation level
+    // (figures::theories::FIGURE_ORIENTATION, E = 1, its default resolution) at that size
     let row = g.iter().find(|r| r[5] == "true").unwrap();
     let s: f64 = row[0].parse().unwrap();
+    let e = roughgas::figures::theories::FIGURE_ORIENTATION.to_string();
     let sweep = ok(&[
         "sweep",
         "--vary",
@@ -326,6 +328,8 @@ fn figure_fig2a_draws_certified_galerkin_points() {
         "equal-density",
         "--theory",
         "galerkin",
+        "--galerkin-orientation",
+        &e,
     ]);
     let r = &rows(&sweep)[0];
     assert_eq!(r["galerkin_status"], "converged", "{s}");

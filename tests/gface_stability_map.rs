@@ -289,7 +289,7 @@ fn resolution_flags_name_the_true_range() {
 
 /// accuracy-vs-cost offers a Galerkin point per orientation level (E = 0 and E = 1), each a
 /// one-point and a sweep-point row with its cost, drawn with its own legend entry and
-/// deviation line (rows made by hand here: the E = 1 solve is 12-50 s, see the ignored test).
+/// deviation line (rows made by hand here: the E = 1 rows of a real solve are checked in the test below).
 #[test]
 fn accuracy_vs_cost_draws_a_galerkin_point_per_level() {
     use roughgas::figures::accuracy_cost::{self, galerkin_role, CostRow, GALERKIN_LEVELS};
@@ -331,9 +331,8 @@ fn accuracy_vs_cost_draws_a_galerkin_point_per_level() {
 
 /// The E = 1 rows of accuracy-vs-cost carry hcs --galerkin-orientation 1's certified answer at
 /// the seed scene (or none where it is not certified), the sweep point costing less than the
-/// point with its host. Ignored by default: one E = 1 solve is 12-50 s.
+/// point with its host. One E = 1 solve at the default ladder, ~1 s since galerkin.md §12 (was 12-50 s).
 #[test]
-#[ignore]
 fn accuracy_cost_e1_rows_equal_hcs() {
     use roughgas::figures::accuracy_cost::theory_rows_at;
     use roughgas::figures::sim::Source;

@@ -176,7 +176,7 @@ pub fn theory_rows_at(
 /// The Galerkin rows at level `e` (galerkin.md §6: the default ladder K 12, P 3, 3 decades;
 /// the ratios only where the point is certified): one point with its host ladder, and a sweep
 /// point on a host ladder solved once. E = 0 costs milliseconds and is timed over several
-/// calls; E = 1 costs 12-50 s a point, so its one solve is timed in two parts, the host ladder
+/// calls; E = 1 costs ~0.3-1 s a point (galerkin.md §12.9), so its one solve is timed in two parts, the host ladder
 /// and the impurity on it (their sum is the one-point cost, the second the sweep point's).
 fn galerkin_rows(
     problem: &ImpurityProblem,

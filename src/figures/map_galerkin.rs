@@ -7,10 +7,12 @@ use super::stability_map::{GalerkinCell, MapCell};
 use crate::theory::galerkin::{GalerkinPoint, HostLadder, Resolution};
 use crate::Result;
 
-/// The orientation level E of the map's Galerkin theory (galerkin.md §8): E = 0, about
-/// 10 ms a cell; E = 1 is 12-50 s a point today (§11), 72 cells of the full grid would take
-/// most of an hour, so the map draws E = 0 and says so in its note.
-pub const MAP_ORIENTATION: usize = 0;
+/// The orientation level E of the map's Galerkin theory (galerkin.md §8): E = 1, the level that
+/// holds next to the rotational runaway (§11), at about 0.13 s a cell with the correlated
+/// marginal elements (§12: the full 72-cell grid in 9.6 s wall on 2 threads, quick 3.5 s,
+/// `cargo run --release --example map_galerkin_cost 1`); E = 0 (about 10 ms a cell) misses
+/// DSMC by up to 16 % there.
+pub const MAP_ORIENTATION: usize = super::theories::FIGURE_ORIENTATION;
 
 /// The ladder of the map at orientation level `orientation`: the default resolution
 /// (K 12, P 3, 3 decades) and its certificate's rung (galerkin.md §6).
