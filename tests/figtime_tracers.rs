@@ -52,6 +52,19 @@ fn light_tracers_are_a_quarter_of_the_hosts_and_heavy_ones_keep_the_run_size() {
     assert_eq!(at(0.7).impurities, 100);
     assert_eq!(at(1.0), s);
     assert_eq!(at(1.25), s);
+    // disks keep the run size's tracers (fig2b-2d at 0.7 lost its stationarity at N2/4)
+    let disk = |sigma: f64| {
+        let p = roughgas::figures::stability_map::scene_in(
+            roughgas::model::Dimension::Two,
+            0.7,
+            -0.5,
+            sigma,
+        )
+        .unwrap();
+        fig2_md_point_size(s, &p)
+    };
+    assert_eq!(disk(0.7), s);
+    assert_eq!(disk(0.3), s);
     // never more tracers than the run size has
     let small = RunSize {
         impurities: 20,

@@ -937,6 +937,20 @@ fn reproduce_args(args: &SweepArgs) -> Vec<String> {
     out
 }
 
+/// Points of a Galerkin sweep between two looks for Ctrl-C, per rayon thread (each point one
+/// parallel task): a Galerkin point costs milliseconds (E = 0) to a second (E = 1).
+pub const GALERKIN_POINTS_PER_THREAD: u64 = 2;
+
+/// `(chunk, task)`: points between two looks for Ctrl-C, and points per parallel task, of a
+/// sweep in `mode` on `threads` threads (the CLI's and Python's sweeps share it). The split
+/// changes no number: every point is computed on its own.
+pub fn chunking(mode: Mode, threads: usize) -> (u64, u64) {
+    match mode {
+        Mode::Galerkin => (GALERKIN_POINTS_PER_THREAD * threads.max(1) as u64, 1),
+        _ => (1 << 15, 1024),
+    }
+}
+
 /// Stream the CSV: provenance comment line, header, one row per point (parallel in chunks).
 /// On Ctrl-C/SIGTERM it stops after the current chunk; the rows written are complete and a
 /// last comment line `# interrupted: K of N points written` says where it stopped.
@@ -984,8 +998,9 @@ fn write_sweep(
     let extra: Vec<&str> = extra.iter().map(String::as_str).collect();
     let prov = crate::provenance::provenance_with_args("sweep", &base, &settings, None, &extra);
     write!(sink, "{}{header}", crate::provenance::csv_comment(&prov))?;
-    // a chunk takes well under a second: Ctrl-C is answered promptly
-    const CHUNK: u64 = 1 << 15;
+    // a chunk takes well under a second: Ctrl-C is answered promptly (a Galerkin point costs
+    // milliseconds to a second: one point a task, a few a thread a chunk)
+    let (chunk, sub) = chunking(plan.mode, rayon::current_num_threads());
     let mut start = 0;
     while start < args.points {
         if crate::interrupt::requested() {
@@ -996,13 +1011,12 @@ fn write_sweep(
             )?;
             return Ok(());
         }
-        let end = (start + CHUNK).min(args.points);
-        const SUB: u64 = 1024;
-        let block: Vec<String> = (0..(end - start).div_ceil(SUB) as usize)
+        let end = (start + chunk).min(args.points);
+        let block: Vec<String> = (0..(end - start).div_ceil(sub) as usize)
             .into_par_iter()
             .map(|c| {
-                let lo = start + c as u64 * SUB;
-                let hi = (lo + SUB).min(end);
+                let lo = start + c as u64 * sub;
+                let hi = (lo + sub).min(end);
                 let mut s = String::with_capacity((hi - lo) as usize * 192);
                 for k in lo..hi {
                     plan.csv_row(&mut s, k);

@@ -153,9 +153,13 @@ pub fn compute(
 /// alpha 0.7: 7929 collisions per particle at N1 = 500, close to the cap).
 pub const MD_LIGHT_TRACERS_PER_HOST: f64 = 0.25;
 
-/// The MD run size of a fig2 point of `problem` (see [`MD_LIGHT_TRACERS_PER_HOST`]).
+/// The MD run size of a fig2 point of `problem` (see [`MD_LIGHT_TRACERS_PER_HOST`]): spheres
+/// only. For disks the host does not set the length everywhere: fig2b-2d's MD point at
+/// sigma1/sigma2 0.7 (m1/m2 0.49), stationary at N1 = N2 after 4826 collisions per particle,
+/// reached its cap at N1 = N2/4 (6048, tau_rot's relaxation time 8.3 -> 11.6; `figure all
+/// --dimension 2` on the merged main, md.md §9.9), so disks keep the run size's tracers.
 pub fn md_point_size(size: RunSize, problem: &ImpurityProblem) -> RunSize {
-    if problem.mass_ratio() < 1.0 {
+    if problem.mass_ratio() < 1.0 && problem.dimension == crate::model::Dimension::Three {
         let light = (MD_LIGHT_TRACERS_PER_HOST * size.hosts as f64).round() as usize;
         RunSize {
             impurities: size.impurities.min(light.max(1)),

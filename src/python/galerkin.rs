@@ -10,10 +10,6 @@ use crate::python::interrupt::{watched, with_partial};
 use crate::theory::galerkin::{certify, GalerkinPoint, HostLadder, Resolution, Rung};
 use pyo3::prelude::*;
 
-/// Points of a Galerkin sweep between two looks for Ctrl-C, per rayon thread: each thread
-/// solves this many points (one at a time: a point is one parallel task) per chunk.
-pub const SWEEP_POINTS_PER_THREAD: usize = 2;
-
 /// `p`'s point rung by rung, coarse to fine, looking at the library's interrupt flag before
 /// each rung (`None`: interrupted). The same numbers as [`GalerkinPoint::solve`] without a
 /// shared host: each rung's host is solved from `p` alone (eq. 4.2), its impurity on it

@@ -15,11 +15,6 @@ use rayon::prelude::*;
 /// Keyword -> flag renames of sweep (`from` is a Python keyword).
 pub const RENAMES: &[(&str, &str)] = &[("start", "from"), ("stop", "to")];
 
-/// Points computed between two looks for Ctrl-C (as the CLI's chunk).
-const CHUNK: usize = 1 << 15;
-/// Points of one parallel task.
-const SUB: usize = 1024;
-
 /// The columns being filled: numbers (the varied value first) and words.
 struct Columns {
     nums: Vec<Vec<f64>>,
@@ -51,7 +46,7 @@ fn fill(plan: &Plan, cols: &mut Columns, lo: usize, hi: usize, sub: usize) {
             let len = nums[0].len();
             if plan.mode == Mode::Tracer {
                 for i in 0..len {
-                    let k = (lo + b * SUB + i) as u64;
+                    let k = (lo + b * sub + i) as u64;
                     if let Some((v, row, status)) = plan.tracer_row(k) {
                         nums[0][i] = v;
                         for (col, x) in nums[1..].iter_mut().zip(row) {
@@ -187,14 +182,9 @@ pub fn sweep(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<
         nums: (0..nnum).map(|_| vec![f64::NAN; n]).collect(),
         words: (0..text.len() - nnum).map(|_| vec![""; n]).collect(),
     });
-    // a Galerkin point costs milliseconds to seconds: one point a task, a few a thread a chunk
-    let (chunk, sub) = match plan.mode {
-        crate::cli::sweep::Mode::Galerkin => (
-            crate::python::galerkin::SWEEP_POINTS_PER_THREAD * rayon::current_num_threads(),
-            1,
-        ),
-        _ => (CHUNK, SUB),
-    };
+    // the CLI's chunks (a Galerkin point costs milliseconds to seconds: one point a task)
+    let (chunk, sub) = crate::cli::sweep::chunking(plan.mode, rayon::current_num_threads());
+    let (chunk, sub) = (chunk as usize, sub as usize);
     let mut done = 0;
     while done < n {
         if let Err(e) = py.check_signals() {
