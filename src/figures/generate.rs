@@ -135,7 +135,7 @@ pub fn generate_in(
             .map(|w| (w.name, w.seconds, w.cpu_seconds))
             .collect();
         let threads = rayon::current_num_threads();
-        let prov = serde_json::json!({"command": "figure all", "quality": format!("{quality:?}").to_lowercase(),
+        let prov = serde_json::json!({"command": format!("figure all{}", theory.flag()), "quality": format!("{quality:?}").to_lowercase(),
             "threads": threads, "version": env!("CARGO_PKG_VERSION"), "dimension": dimension});
         let path = out_dir.join("data").join(match dimension {
             Dimension::Three => "timings.csv",
