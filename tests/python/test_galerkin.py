@@ -191,10 +191,16 @@ class GalerkinHcsTest(unittest.TestCase):
         self.assertGreater(a1 - a0, 0.1 * rate * seconds, f"rate {rate:.3g}/s over {seconds:.2f} s")
 
     def test_keyboard_interrupt_stops_between_rungs(self):
-        # K 36, P 6: the coarse rung (K 32, P 5) takes ~1 s, the fine one ~20 s. SIGINT after
-        # 0.3 s falls in the coarse rung: the fine rung is not started, KeyboardInterrupt with
-        # .partial None (no certified answer) comes after the coarse rung, well before 5 s
-        timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+        # K 36, P 6: the coarse rung is (K 32, P 5), the fine one (36, 6) costs ~30x more
+        # (0.2 s and ~10 s on the idle 2-core CI machine). Timed against this machine, not a
+        # constant: t_c = a whole call at (32, 5), i.e. its rungs (28, 4) + (32, 5), bounds the
+        # coarse rung from above. SIGINT at 0.3 t_c falls before the fine rung starts, so the
+        # call must return after at most the coarse rung (< t_c) plus the watcher's latency,
+        # never after the fine rung (~30 t_c): KeyboardInterrupt with .partial None
+        t = time.monotonic()
+        roughgas.hcs(theory="galerkin", galerkin_spin_nodes=32, galerkin_laguerre=5)
+        t_c = time.monotonic() - t
+        timer = threading.Timer(0.3 * t_c, os.kill, (os.getpid(), signal.SIGINT))
         t0 = time.monotonic()
         timer.start()
         try:
@@ -202,7 +208,7 @@ class GalerkinHcsTest(unittest.TestCase):
                 roughgas.hcs(theory="galerkin", galerkin_spin_nodes=36, galerkin_laguerre=6)
         finally:
             timer.cancel()
-        self.assertLess(time.monotonic() - t0, 5.0)
+        self.assertLess(time.monotonic() - t0, 3.0 * t_c + 0.5)
         self.assertIsNone(c.exception.partial)
         # the library's interrupt flag is cleared: the next call answers
         self.assertIn("convergence", roughgas.hcs(theory="galerkin"))
