@@ -428,7 +428,7 @@ impl CorrelatedElements {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{PairCoefficients, Species};
+    use crate::model::PairCoefficients;
     use crate::theory::galerkin::{tensor::PairTensor, Resolution};
 
     /// eqs. 12.1-12.6 reproduce the merged general form (eqs. 3.6-3.8, 8.7; itself checked
@@ -440,16 +440,7 @@ mod tests {
     /// conditioning; a 2 % error in any block term is 10^10 tolerances.
     #[test]
     fn correlated_elements_equal_the_merged_form() {
-        let si = Species {
-            mass: 2.1,
-            sigma: 1.3,
-            kappa: 0.5,
-        };
-        let sj = Species {
-            mass: 1.0,
-            sigma: 1.0,
-            kappa: 0.4,
-        };
+        let (si, sj) = super::super::unequal_pair();
         let res = |orientation| Resolution {
             spin_nodes: 4,
             laguerre: 2,

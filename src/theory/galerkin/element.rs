@@ -353,7 +353,7 @@ impl PairElements {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{PairCoefficients, Species};
+    use crate::model::PairCoefficients;
     use crate::theory::galerkin::{tensor::PairTensor, Resolution};
 
     /// eqs. 6.2-6.6 reproduce the general closed form (eqs. 3.6-3.9) element by element to
@@ -361,16 +361,7 @@ mod tests {
     /// checked against Monte Carlo, gauss.rs and tests/galerkin_theory.rs).
     #[test]
     fn marginal_elements_equal_the_general_form() {
-        let si = Species {
-            mass: 2.1,
-            sigma: 1.3,
-            kappa: 0.5,
-        };
-        let sj = Species {
-            mass: 1.0,
-            sigma: 1.0,
-            kappa: 0.4,
-        };
+        let (si, sj) = super::super::unequal_pair();
         let res = Resolution {
             spin_nodes: 5,
             laguerre: 2,
@@ -402,16 +393,7 @@ mod tests {
     /// must equal the general (merged) form to rounding, for a correlated basis on either side.
     #[test]
     fn correlated_bases_take_the_general_form() {
-        let si = Species {
-            mass: 2.1,
-            sigma: 1.3,
-            kappa: 0.5,
-        };
-        let sj = Species {
-            mass: 1.0,
-            sigma: 1.0,
-            kappa: 0.4,
-        };
+        let (si, sj) = super::super::unequal_pair();
         let res = |orientation| Resolution {
             spin_nodes: 3,
             laguerre: 1,

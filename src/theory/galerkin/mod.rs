@@ -35,3 +35,21 @@ pub use convergence::{
 };
 pub use host::{galerkin_host, GalerkinHost, HostFailure};
 pub use impurity::{galerkin_impurity, GalerkinImpurity, ImpurityFailure};
+
+/// The unequal pair of the element tests (`element.rs`, `correlated.rs`): species i
+/// (m 2.1, sigma 1.3, kappa 0.5) against j (m 1, sigma 1, kappa 0.4), as galerkin.md §6.2 and
+/// §12 quote them.
+#[cfg(test)]
+pub(crate) fn unequal_pair() -> (crate::model::Species, crate::model::Species) {
+    let si = crate::model::Species {
+        mass: 2.1,
+        sigma: 1.3,
+        kappa: 0.5,
+    };
+    let sj = crate::model::Species {
+        mass: 1.0,
+        sigma: 1.0,
+        kappa: 0.4,
+    };
+    (si, sj)
+}
