@@ -62,7 +62,7 @@ fn flag_text(key: &str, v: &Bound<'_, PyAny>) -> PyResult<String> {
 /// `--quiet` (`False` and `None`: the flag is left out, its default applies); `renames` maps
 /// keywords to flags (`start` -> `from`); `refused` keywords raise `TypeError` (`json`, `out`:
 /// the result is returned). `extra` flags are appended (e.g. `--json`).
-pub fn argv(
+pub fn argv<T: clap::Args + 'static>(
     function: &str,
     kwargs: Option<&Bound<'_, PyDict>>,
     renames: &[(&str, &str)],
@@ -86,6 +86,14 @@ pub fn argv(
                 .find(|(kw, _)| *kw == key)
                 .map_or_else(|| key.replace('_', "-"), |(_, f)| f.to_string());
             if v.is_instance_of::<PyBool>() {
+                // a bool is a switch's presence; for a flag that takes a value (`alpha=True`)
+                // it is an error, not a flag without its value or (False) a silent default
+                if with_command::<T, _>(|c| takes_value(c, &flag)) {
+                    return Err(PyTypeError::new_err(format!(
+                        "roughgas.{function}(): {key} takes a value, not {} (True and False are for switches such as quiet=True)",
+                        if v.extract::<bool>()? { "True" } else { "False" }
+                    )));
+                }
                 if v.extract::<bool>()? {
                     out.push(format!("--{flag}"));
                 }
@@ -153,31 +161,46 @@ struct Wrap<T: clap::Args> {
     inner: T,
 }
 
-/// Parse `argv` into the CLI's arguments of one subcommand, `T`. The clap command of `T` is
-/// built once per type and kept (building it costs more than parsing a call's keywords).
+/// `f` on the clap command of `T` (one subcommand's arguments), built once per type and
+/// kept (building it costs more than parsing a call's keywords).
+fn with_command<T: clap::Args + 'static, R>(f: impl FnOnce(&mut clap::Command) -> R) -> R {
+    use clap::CommandFactory;
+    use std::any::TypeId;
+    use std::sync::{Mutex, OnceLock};
+    static COMMANDS: OnceLock<Mutex<rustc_hash::FxHashMap<TypeId, clap::Command>>> =
+        OnceLock::new();
+    let mut commands = COMMANDS
+        .get_or_init(Default::default)
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
+    let command = commands.entry(TypeId::of::<T>()).or_insert_with(|| {
+        let mut c = Wrap::<T>::command();
+        c.build();
+        c
+    });
+    f(command)
+}
+
+/// Whether the long flag `flag` of `command` takes a value (`--alpha 0.8`) rather than being
+/// a switch (`--quiet`). Unknown flags: false (clap then reports them by name).
+fn takes_value(command: &clap::Command, flag: &str) -> bool {
+    command
+        .get_arguments()
+        .find(|a| a.get_long() == Some(flag))
+        .is_some_and(|a| a.get_action().takes_values())
+}
+
+/// Parse `argv` into the CLI's arguments of one subcommand, `T` (its clap command kept, see
+/// [`with_command`]).
 pub fn parse<T: clap::Args + 'static>(
     function: &str,
     argv: Vec<String>,
     renames: &[(&str, &str)],
 ) -> PyResult<T> {
-    use clap::{CommandFactory, FromArgMatches};
-    use std::any::TypeId;
-    use std::sync::{Mutex, OnceLock};
-    static COMMANDS: OnceLock<Mutex<rustc_hash::FxHashMap<TypeId, clap::Command>>> =
-        OnceLock::new();
+    use clap::FromArgMatches;
     let clap_err = |e| crate::python::errors::from_clap(e, function, renames);
-    let matches = {
-        let mut commands = COMMANDS
-            .get_or_init(Default::default)
-            .lock()
-            .unwrap_or_else(|poisoned| poisoned.into_inner());
-        let command = commands.entry(TypeId::of::<T>()).or_insert_with(|| {
-            let mut c = Wrap::<T>::command();
-            c.build();
-            c
-        });
-        command.try_get_matches_from_mut(argv).map_err(clap_err)?
-    };
+    let matches =
+        with_command::<T, _>(|command| command.try_get_matches_from_mut(argv)).map_err(clap_err)?;
     Wrap::<T>::from_arg_matches(&matches)
         .map(|w| w.inner)
         .map_err(clap_err)

@@ -34,7 +34,7 @@ pub fn dsmc(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<P
     let scene = crate::python::scene::SceneArg::take(kwargs)?;
     let args: DsmcArgs = parse(
         "dsmc",
-        argv("dsmc", kwargs, &[], &["json", "series"], &scene.flags())?,
+        argv::<DsmcArgs>("dsmc", kwargs, &[], &["json", "series"], &scene.flags())?,
         &[],
     )?;
     let (result, signal) = watched(py, || simulate(&args, true));

@@ -41,7 +41,11 @@ pub fn hcs(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<Py
         Some(args) => args,
         None => {
             let s = scene.insert(crate::python::scene::SceneArg::take(kwargs)?);
-            parse("hcs", argv("hcs", kwargs, &[], &["json"], &s.flags())?, &[])?
+            parse(
+                "hcs",
+                argv::<HcsArgs>("hcs", kwargs, &[], &["json"], &s.flags())?,
+                &[],
+            )?
         }
     };
     if args.theory.theory == Some(crate::cli::theory::TheoryKind::Galerkin) {

@@ -27,7 +27,7 @@ pub fn md(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<PyA
     let scene = crate::python::scene::SceneArg::take(kwargs)?;
     let args: MdArgs = parse(
         "md",
-        argv("md", kwargs, &[], &["json", "series"], &scene.flags())?,
+        argv::<MdArgs>("md", kwargs, &[], &["json", "series"], &scene.flags())?,
         &[],
     )?;
     if args.zero_density.is_some() {

@@ -23,7 +23,7 @@ pub fn mimic(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<
     let scene = crate::python::scene::SceneArg::take(kwargs)?;
     let args: MimicArgs = parse(
         "mimic",
-        argv("mimic", kwargs, RENAMES, &["json", "out"], &scene.flags())?,
+        argv::<MimicArgs>("mimic", kwargs, RENAMES, &["json", "out"], &scene.flags())?,
         RENAMES,
     )?;
     let err = |e| to_py(e, RENAMES);

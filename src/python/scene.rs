@@ -98,7 +98,7 @@ pub fn load_scene(
     flags.push("--print".to_string());
     let args: SceneArgs = parse(
         "load_scene",
-        argv("load_scene", kwargs, &[], &["print", "scene"], &flags)?,
+        argv::<SceneArgs>("load_scene", kwargs, &[], &["print", "scene"], &flags)?,
         &[],
     )?;
     let (scene, _) = args

@@ -164,7 +164,7 @@ pub fn sweep(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<
     let scene_arg = crate::python::scene::SceneArg::take(kwargs)?;
     let args: SweepArgs = parse(
         "sweep",
-        argv("sweep", kwargs, RENAMES, &["out"], &scene_arg.flags())?,
+        argv::<SweepArgs>("sweep", kwargs, RENAMES, &["out"], &scene_arg.flags())?,
         RENAMES,
     )?;
     let err = |e| to_py(e, RENAMES);
