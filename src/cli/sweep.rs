@@ -86,6 +86,10 @@ pub struct SweepArgs {
     /// Write outputs larger than 1 GB (estimated from --points).
     #[arg(long)]
     pub force: bool,
+    /// No progress bar on stderr (it is drawn only on a terminal, and only for a sweep that
+    /// takes a while: a Galerkin line at E = 1 takes minutes).
+    #[arg(long)]
+    pub quiet: bool,
     /// Theory choice (the main columns are the theory asked for).
     #[command(flatten)]
     pub theory: crate::cli::theory::TheoryArgs,
@@ -1001,9 +1005,13 @@ fn write_sweep(
     // a chunk takes well under a second: Ctrl-C is answered promptly (a Galerkin point costs
     // milliseconds to a second: one point a task, a few a thread a chunk)
     let (chunk, sub) = chunking(plan.mode, rayon::current_num_threads());
+    // progress by chunk (a Maxwellian chunk is 32768 points: a 10^6-point sweep moves it 31
+    // times; a Galerkin chunk a few points)
+    let pb = crate::io::progress_bar(args.points, "sweep", args.quiet);
     let mut start = 0;
     while start < args.points {
         if crate::interrupt::requested() {
+            pb.finish_and_clear();
             writeln!(
                 sink,
                 "# interrupted: {start} of {} points written",
@@ -1027,8 +1035,10 @@ fn write_sweep(
         for part in block {
             sink.write_all(part.as_bytes())?;
         }
+        pb.inc(end - start);
         start = end;
     }
+    pb.finish_and_clear();
     Ok(())
 }
 
