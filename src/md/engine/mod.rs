@@ -450,6 +450,15 @@ impl Engine {
         }
         // i's calendar path is rewritten at the end of the event: start fetching it now
         self.cal.prefetch_path(i);
+        // take i out of the tree now: the root is then the next event unless this one makes
+        // an earlier one, and its data (a cache miss at N >= 1e4) is fetched while this event
+        // runs; i's final update (below) then mostly stops at the first level. The tree is a
+        // function of the keys only, so it ends as before (md.md eq. 8.3b)
+        self.cal.update(i, f64::INFINITY);
+        let next = self.cal.min();
+        prefetch(&self.slot[next]);
+        prefetch(&self.p[next]);
+        self.cal.prefetch_path(next);
         self.elapsed += te - self.t;
         self.t = te;
         if self.slot[i].cross_t <= self.slot[i].coll_t {
