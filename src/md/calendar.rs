@@ -203,4 +203,57 @@ mod tests {
             assert_eq!(d.groups, c.groups);
         }
     }
+
+    /// The event loop takes the popped particle out first (key +inf, md.md eq. 8.3b) and gives
+    /// it its new key at the end of the event, with other updates in between: the tree must
+    /// end exactly as with the one direct update, and the root in between must be the
+    /// runner-up (the smallest of the other keys, ties to the lower index).
+    #[test]
+    fn taking_the_minimum_out_and_back_equals_a_direct_update() {
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(7);
+        for n in [2usize, 5, 64, 1000] {
+            let mut direct = Calendar::new(n);
+            let mut keys = vec![f64::INFINITY; n];
+            for i in 0..n {
+                // a few exact ties, to exercise the index order
+                keys[i] = (rng.random::<f64>() * 50.0).floor();
+                direct.update(i, keys[i]);
+            }
+            let mut staged = direct.clone();
+            for _ in 0..3000 {
+                let i = direct.min();
+                staged.update(i, f64::INFINITY);
+                let others = (0..n).filter(|&k| k != i);
+                let best = others
+                    .clone()
+                    .map(|k| keys[k])
+                    .fold(f64::INFINITY, f64::min);
+                if best.is_finite() {
+                    assert_eq!(staged.min_key(), best);
+                    assert_eq!(
+                        staged.min(),
+                        others.clone().find(|&k| keys[k] == best).unwrap()
+                    );
+                }
+                // the event: a new key for i and, half the time, for a partner
+                let partner = rng.random_range(0..n);
+                let (ki, kp) = (
+                    keys[i] + (rng.random::<f64>() * 20.0).floor(),
+                    keys[partner] + (rng.random::<f64>() * 20.0).floor(),
+                );
+                let with_partner = partner != i && rng.random::<bool>();
+                for c in [&mut direct, &mut staged] {
+                    c.update(i, ki);
+                    if with_partner {
+                        c.update(partner, kp);
+                    }
+                }
+                keys[i] = ki;
+                if with_partner {
+                    keys[partner] = kp;
+                }
+                assert_eq!(staged.groups, direct.groups);
+            }
+        }
+    }
 }
