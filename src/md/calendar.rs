@@ -204,7 +204,7 @@ mod tests {
         }
     }
 
-    /// The event loop takes the popped particle out first (key +inf, md.md eq. 8.3b) and gives
+    /// The event loop takes the popped particle out first (key +inf, md.md eq. 8.3a) and gives
     /// it its new key at the end of the event, with other updates in between: the tree must
     /// end exactly as with the one direct update, and the root in between must be the
     /// runner-up (the smallest of the other keys, ties to the lower index).
@@ -214,10 +214,10 @@ mod tests {
         for n in [2usize, 5, 64, 1000] {
             let mut direct = Calendar::new(n);
             let mut keys = vec![f64::INFINITY; n];
-            for i in 0..n {
+            for (i, k) in keys.iter_mut().enumerate() {
                 // a few exact ties, to exercise the index order
-                keys[i] = (rng.random::<f64>() * 50.0).floor();
-                direct.update(i, keys[i]);
+                *k = (rng.random::<f64>() * 50.0).floor();
+                direct.update(i, *k);
             }
             let mut staged = direct.clone();
             for _ in 0..3000 {

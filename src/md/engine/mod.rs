@@ -453,7 +453,7 @@ impl Engine {
         // take i out of the tree now: the root is then the next event unless this one makes
         // an earlier one, and its data (a cache miss at N >= 1e4) is fetched while this event
         // runs; i's final update (below) then mostly stops at the first level. The tree is a
-        // function of the keys only, so it ends as before (md.md eq. 8.3b)
+        // function of the keys only, so it ends as before (md.md eq. 8.3a)
         self.cal.update(i, f64::INFINITY);
         let next = self.cal.min();
         prefetch(&self.slot[next]);
