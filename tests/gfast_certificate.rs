@@ -1,6 +1,7 @@
 //! The default certificate at orientation level E = 1 (derivations/galerkin.md §12.10): the
-//! ladder built by `resolutions(K, P, D, E)` compares (16, 4, 1) with (12, 3, 1), and its change
-//! must bound the distance of the certified answer to a finer resolution, (16, 5, 1).
+//! ladder built by `resolutions(K, P, D, E)` compares (20, 5, 1) with (16, 4, 1) (§14.3; was
+//! (16, 4, 1) with (12, 3, 1)), and its change must bound the distance of the certified answer
+//! to a finer resolution, (20, 6, 1).
 
 use roughgas::model::ImpurityProblem;
 use roughgas::theory::galerkin::{certify, ladder, resolutions, Certificate, Resolution, Rung};
@@ -22,7 +23,7 @@ fn distance(a: &Rung, b: &Rung) -> f64 {
     .fold(0.0, f64::max)
 }
 
-/// The ladder's defaults: E = 0 keeps (8, 2) -> (12, 3); E = 1 takes (12, 3) -> (16, 4);
+/// The ladder's defaults: E = 0 keeps (8, 2) -> (12, 3); E = 1 takes (16, 4) -> (20, 5);
 /// explicit K, P are honoured at either level.
 #[test]
 fn default_ladder_depends_on_the_orientation_level() {
@@ -30,7 +31,7 @@ fn default_ladder_depends_on_the_orientation_level() {
     let [c, f] = resolutions(None, None, None, None).unwrap();
     assert_eq!((kp(&c), kp(&f)), ((8, 2, 0), (12, 3, 0)));
     let [c, f] = resolutions(None, None, None, Some(1)).unwrap();
-    assert_eq!((kp(&c), kp(&f)), ((12, 3, 1), (16, 4, 1)));
+    assert_eq!((kp(&c), kp(&f)), ((16, 4, 1), (20, 5, 1)));
     let [c, f] = resolutions(Some(12), Some(3), None, Some(1)).unwrap();
     assert_eq!((kp(&c), kp(&f)), ((8, 2, 1), (12, 3, 1)));
 }

@@ -96,9 +96,8 @@ pub fn run(args: &BatchArgs) -> crate::Result<()> {
             args.galerkin_orientation,
         ),
     };
-    // the whole range of K and P in one message, flag or plan key
-    let plan =
-        Plan::load_with(&args.plan, theory).map_err(crate::cli::galerkin::with_true_range)?;
+    // the builder names the whole range of K and P in one message, flag or plan key
+    let plan = Plan::load_with(&args.plan, theory)?;
     let out = match (&args.out, &plan.output) {
         (Some(o), _) => o.clone(),
         (None, Some(o)) if shard == Shard::ALL => o.clone(),

@@ -9,73 +9,17 @@ use serde_json::{json, Value};
 
 pub use crate::theory::galerkin::convergence::TOLERANCE;
 
-/// The resolution of the flags (defaults K = 12, P = 3, 3 decades; K = 16, P = 4 at E >= 1) and the coarser rung
+/// The resolution of the flags (defaults K = 12, P = 3, 3 decades; K = 20, P = 5 at E >= 1) and the coarser rung
 /// the certificate compares it with (K - 4, P - 1; eq. 6.1): see
-/// [`crate::theory::galerkin::resolutions`].
+/// [`crate::theory::galerkin::resolutions`], whose range errors name the flag and the whole
+/// range (exit 2).
 pub fn resolutions(t: &TheoryArgs) -> crate::Result<[Resolution; 2]> {
-    check_ranges(t.galerkin_spin_nodes, t.galerkin_laguerre)?;
     crate::theory::galerkin::resolutions(
         t.galerkin_spin_nodes,
         t.galerkin_laguerre,
         t.galerkin_decades,
         t.galerkin_orientation,
     )
-}
-
-/// The range of `--galerkin-spin-nodes` K: the basis takes K <= 64 (galerkin.md §2) and the
-/// certificate's coarser rung K - 4 needs K - 4 >= 2 (eq. 6.1).
-pub const SPIN_NODES: (usize, usize) = (6, 64);
-/// The range of `--galerkin-laguerre` P: the basis takes P <= 6 and the coarser rung P - 1
-/// needs P - 1 >= 1 (eq. 6.1).
-pub const LAGUERRE: (usize, usize) = (2, 6);
-
-/// The allowed range of K or P as one message (the library checks the basis's bounds and
-/// the coarser rung's separately, with two messages).
-fn range_message((lo, hi): (usize, usize)) -> String {
-    format!("[{lo}, {hi}] (the certificate compares with the rung K - 4, P - 1 below)")
-}
-
-/// K and P in the ranges the certified ladder allows ([`SPIN_NODES`], [`LAGUERRE`]): one
-/// message with the whole range, whichever end is crossed. Errors name the flag (exit 2).
-pub fn check_ranges(spin_nodes: Option<usize>, laguerre: Option<usize>) -> crate::Result<()> {
-    for (flag, v, range) in [
-        ("--galerkin-spin-nodes", spin_nodes, SPIN_NODES),
-        ("--galerkin-laguerre", laguerre, LAGUERRE),
-    ] {
-        if let Some(v) = v.filter(|v| !(range.0..=range.1).contains(v)) {
-            return Err(crate::Error::invalid(flag, v, range_message(range)));
-        }
-    }
-    Ok(())
-}
-
-/// A range error of the library's ladder builder about K or P (named as a flag,
-/// `--galerkin-laguerre`, or a plan key, `PLAN: galerkin_laguerre`) with the whole range
-/// ([`check_ranges`]'s message); any other error unchanged.
-pub fn with_true_range(e: crate::Error) -> crate::Error {
-    match e {
-        crate::Error::InvalidParameter {
-            name,
-            value,
-            allowed,
-        } if allowed.starts_with('[') || allowed.starts_with(">= ") => {
-            let range = if name.ends_with("galerkin-spin-nodes")
-                || name.ends_with("galerkin_spin_nodes")
-            {
-                Some(SPIN_NODES)
-            } else if name.ends_with("galerkin-laguerre") || name.ends_with("galerkin_laguerre") {
-                Some(LAGUERRE)
-            } else {
-                None
-            };
-            crate::Error::InvalidParameter {
-                allowed: range.map_or(allowed, range_message),
-                name,
-                value,
-            }
-        }
-        e => e,
-    }
 }
 
 /// The theory flags with `--theory galerkin` (any command): the resolution flags in range, no

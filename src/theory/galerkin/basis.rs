@@ -16,8 +16,22 @@ use crate::model::Species;
 
 /// Ratio of neighbouring translational temperatures of the trial grid (eq. 2.1).
 pub const TRANSLATION_RATIO: f64 = 1.5;
-/// Decades of the rotational grid below `R_ref` (eq. 2.1).
+/// Decades of the rotational grid below `R_ref` at least (eq. 2.1; more by eq. 14.1).
 pub const DECADES_BELOW: f64 = 1.0;
+
+/// Decades of the rotational grid below `R_ref` (galerkin.md eq. 14.1): down to the species'
+/// own translational temperature `t_ref`, `log10(r_ref/t_ref)`, but at least
+/// [`DECADES_BELOW`] and at most `decades - 1`, so that a decade stays above `R_ref` for the
+/// tail. A species spinning much faster than its translation (a heavy impurity at or past
+/// its rotational runaway, T1rot/T1tr of 40-1000) has the structure of its spin distribution
+/// (the excess of slow spins before the runaway, the hole after it; tails.svg) between the
+/// two temperatures; every species with `r_ref <= 10 t_ref` keeps the grid of eq. 2.1 exactly.
+pub fn decades_below(t_ref: f64, r_ref: f64, decades: f64) -> f64 {
+    (r_ref / t_ref)
+        .log10()
+        .min(decades - 1.0)
+        .max(DECADES_BELOW)
+}
 
 /// Resolution of one species' representation (eq. 2.1).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -131,7 +145,8 @@ pub struct Basis {
 }
 
 impl Basis {
-    /// The grids about `t_ref`, `r_ref` (eq. 2.1) and the tests (eq. 2.4).
+    /// The grids about `t_ref`, `r_ref` (eq. 2.1, the rotational one placed by eq. 14.1) and
+    /// the tests (eq. 2.4).
     pub fn new(res: Resolution, species: &Species, t_ref: f64, r_ref: f64) -> Result<Self> {
         res.validate()?;
         let np = res.laguerre + 1;
@@ -141,7 +156,8 @@ impl Basis {
             .map(|p| t_ref * TRANSLATION_RATIO.powi(p as i32 - p0 as i32))
             .collect();
         let step = res.decades / (kk - 1) as f64;
-        let k0 = ((DECADES_BELOW / step).round() as usize).min(kk - 1);
+        let below = decades_below(t_ref, r_ref, res.decades);
+        let k0 = ((below / step).round() as usize).min(kk - 1);
         let rots: Vec<f64> = (0..kk)
             .map(|k| r_ref * 10f64.powf(step * (k as f64 - k0 as f64)))
             .collect();

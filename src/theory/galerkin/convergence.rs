@@ -103,16 +103,30 @@ pub const TOLERANCE: f64 = 5e-3;
 pub const ISOTROPIC_DEFAULT: (usize, usize) = (12, 3);
 
 /// Default (K, P) of the certified rung with orientation levels (E >= 1): the certificate
-/// then compares (16, 4, E) with (12, 3, E), which bounds the distance to (16, 5, E) at 22 of
-/// issue 19's 23 scenes and certifies none that is farther than the tolerance from it
-/// (galerkin.md §12.10); (12, 3, E) against (8, 2, E) certified 8 and one falsely.
-pub const ORIENTED_DEFAULT: (usize, usize) = (16, 4);
+/// then compares (20, 5, E) with (16, 4, E). With the spin grid placed by eq. 14.1 the
+/// answer converges at every size of fig2 (galerkin.md §14.2), but the former ladder (16, 4, E)
+/// against (12, 3, E) (§12.10) left 8 of its heavy scenes uncertified, its coarse rung's P
+/// error (5e-3 to 1.6e-2) standing in for a fine rung within 1e-3 of (24, 5, E); this one
+/// certifies them and none farther than the tolerance from the finer rungs (§14.3).
+pub const ORIENTED_DEFAULT: (usize, usize) = (20, 5);
+
+/// The range of K (`--galerkin-spin-nodes`) on the certified ladder: the basis takes K <= 64
+/// (galerkin.md §2) and the coarser rung K - 4 needs K - 4 >= 2 (eq. 6.1).
+pub const SPIN_NODES: (usize, usize) = (6, 64);
+/// The range of P (`--galerkin-laguerre`) on the certified ladder: the basis takes P <= 6 and
+/// the coarser rung P - 1 needs P - 1 >= 1 (eq. 6.1).
+pub const LAGUERRE: (usize, usize) = (2, 6);
+
+/// The allowed range of K or P as one message.
+pub fn range_message((lo, hi): (usize, usize)) -> String {
+    format!("[{lo}, {hi}] (the certificate compares with the rung K - 4, P - 1 below)")
+}
 
 /// The certified resolution of K, P, D, E and the coarser rung the certificate compares it
 /// with (K - 4, P - 1; eq. 6.1; E kept on both rungs, §8). Defaults: D 3 decades, E 0, and
-/// K, P = 12, 3 at E = 0 but [`ORIENTED_DEFAULT`] = 16, 4 at E >= 1, whose rung (12, 3, E) is
+/// K, P = 12, 3 at E = 0 but [`ORIENTED_DEFAULT`] = 20, 5 at E >= 1, whose rung (16, 4, E) is
 /// fine enough for the change to bound the distance to the finest affordable resolution
-/// (galerkin.md §12.10). The one place where the ladder's resolutions are built (the CLI's
+/// (galerkin.md §12.10, §14.3). The one place where the ladder's resolutions are built (the CLI's
 /// `--galerkin-*` flags, sweep, batch, figures, Python). Errors name the flags.
 pub fn resolutions(
     spin_nodes: Option<usize>,
@@ -132,20 +146,17 @@ pub fn resolutions(
         decades: decades.unwrap_or(3.0),
         orientation,
     };
+    // K and P in the ladder's ranges, one message with the whole range whichever end is
+    // crossed (the basis's own bounds, 2..=64 and 1..=6, are the coarser rung's)
+    for (flag, v, range) in [
+        ("--galerkin-spin-nodes", fine.spin_nodes, SPIN_NODES),
+        ("--galerkin-laguerre", fine.laguerre, LAGUERRE),
+    ] {
+        if !(range.0..=range.1).contains(&v) {
+            return Err(crate::Error::invalid(flag, v, range_message(range)));
+        }
+    }
     fine.validate()?;
-    let below = |name: &str, v: usize, min: usize| {
-        crate::Error::invalid(
-            name,
-            v,
-            format!(">= {min} (the certificate needs the rung K - 4, P - 1 below)"),
-        )
-    };
-    if fine.spin_nodes < 6 {
-        return Err(below("--galerkin-spin-nodes", fine.spin_nodes, 6));
-    }
-    if fine.laguerre < 2 {
-        return Err(below("--galerkin-laguerre", fine.laguerre, 2));
-    }
     let coarse = Resolution {
         spin_nodes: fine.spin_nodes - 4,
         laguerre: fine.laguerre - 1,
