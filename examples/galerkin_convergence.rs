@@ -6,6 +6,8 @@
 //! `cargo run --release --example galerkin_convergence -- ALPHA SIZE_RATIO K,P[,E] [K,P[,E] ...]`
 //! (E: orientation levels, §8, default 0; the columns b and b_1 are the orientation cumulants of
 //! host and impurity, observables.md eq. 1.6)
+//! (the rotational grid of each species reaches down to its translational temperature,
+//! galerkin.md eq. 14.1; edge, edge_1: the widest node's share of <y>, eq. 2.7)
 //! (beta = -0.5, kappa = 2/5, equal density m1/m2 = S^3; SIZE_RATIO 0 = host only;
 //! environment: GALERKIN_DECADES (default 3), GALERKIN_BETA (default -0.5), GALERKIN_TOL).
 

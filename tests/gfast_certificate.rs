@@ -37,8 +37,9 @@ fn default_ladder_depends_on_the_orientation_level() {
 }
 
 /// At alpha 0.7, sigma1/sigma2 0.7 (fig2b) the default E = 1 certificate converges and its
-/// change (7.1e-4 measured, §12.10) bounds the distance of the certified answer to (16, 5, 1)
-/// (1.5e-4): the bound is asserted, not the numbers. A 2 % error in the certified rung's
+/// change (1.5e-4 measured at (20, 5, 1) against (16, 4, 1), §14.3; 7.1e-4 at the former
+/// (16, 4, 1) against (12, 3, 1), §12.10) bounds the distance of the certified answer to the
+/// finer rung (20, 6, 1): the bound is asserted, not the numbers. A 2 % error in the certified rung's
 /// answer would make the change ~2e-2 > the tolerance 5e-3 and fail the first assertion
 /// (checked by hand: tau_rot of the fine rung x 1.02).
 #[test]
