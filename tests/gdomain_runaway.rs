@@ -140,3 +140,24 @@ fn heaviest_fig2a_size_within_the_targets() {
         "tau_rot {rot} vs DSMC {dsmc_rot}"
     );
 }
+
+/// The evidence table of §14.3 (66 s in release at load 7): at every DSMC size of fig2a
+/// (alpha 0.9) and fig2b (alpha 0.7) the default certificate at E = 1 converges and its answer
+/// is within the tolerance of the finer rung (20, 6, 1) (measured: within 1e-3 everywhere).
+#[test]
+#[ignore]
+fn every_fig2_size_is_certified_within_the_tolerance_of_a_finer_rung() {
+    let [coarse, fine] = resolutions(None, None, None, Some(1)).unwrap();
+    for alpha in [0.9, 0.7] {
+        let hosts = HostLadder::solve(&scene(alpha, 1.0), &[coarse, fine, res(20, 6)]).unwrap();
+        for s in [0.3, 0.5, 0.7, 1.25, 1.4, 1.5, 1.7, 2.0, 2.5] {
+            let rungs = hosts.impurity_rungs(&scene(alpha, s)).unwrap();
+            assert!(
+                matches!(certify(&rungs[..2], 5e-3), Certificate::Converged { .. }),
+                "alpha {alpha} S {s}: {rungs:?}"
+            );
+            let error = distance(&rungs[1], &rungs[2]);
+            assert!(error < 5e-3, "alpha {alpha} S {s}: distance {error:.2e}");
+        }
+    }
+}
