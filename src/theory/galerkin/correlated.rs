@@ -17,6 +17,9 @@
 use super::basis::{Basis, TestFn};
 use super::gauss::{collision_map, normal_functional, two_forms, INV_SQRT_2PI, M12, V12};
 use crate::collision::PairRule;
+use rank_one::PartnerDirection;
+
+mod rank_one;
 
 /// A covariance entry as weights on the six groups (eq. 12.1): `T_i/m_i, R_i/I_i, T_j/m_j,
 /// R_j/I_j, c_i, c_j`.
@@ -289,6 +292,9 @@ impl Covariance {
 pub struct CorrelatedElements {
     gain: Marginals,
     loss: Marginals,
+    /// The partner's share of the gain's tangential block as a rank-one direction (eq. 13.1),
+    /// where the weights have that form.
+    partner: Option<PartnerDirection>,
     tests: Tests,
     mass: f64,
     inertia: f64,
@@ -302,8 +308,10 @@ impl CorrelatedElements {
     /// (eq. 12.3): the caller then uses the merged form ([`super::merged`]).
     pub fn new(bi: &Basis, rule: &PairRule, sigma_ij: f64, n_j: f64) -> Option<Self> {
         let l = collision_map(rule);
+        let gain = Marginals::new(&l)?;
         Some(CorrelatedElements {
-            gain: Marginals::new(&l)?,
+            partner: PartnerDirection::of(&gain),
+            gain,
             loss: Marginals::new(&M12::identity())?,
             tests: Tests::new(&bi.tests, bi.mass, bi.inertia),
             mass: bi.mass,
@@ -371,13 +379,21 @@ impl CorrelatedElements {
         self.side(&self.loss, bi, bj, a, b, -pre, &mut scratch, out);
     }
 
-    /// `L[A][psi] = sum_B T[A][B][psi] c_B` (eq. 5.1) without forming the tensor (eq. 12.7,
-    /// as eq. 6.7): the gain summed over B as it is evaluated; the loss, which sees of the
+    /// `L[A][psi] = sum_B T[A][B][psi] c_B` (eq. 5.1) without forming the tensor: by the
+    /// rank-one form of the partner's share (§13, eqs. 13.1-13.6) where the weights have it
+    /// (checked; every rule of the crate), else [`Self::contract_by_elements`].
+    pub fn contract_partner(&self, bi: &Basis, bj: &Basis, c: &[f64]) -> Vec<f64> {
+        self.contract_rank_one(bi, bj, c)
+            .unwrap_or_else(|| self.contract_by_elements(bi, bj, c))
+    }
+
+    /// [`Self::contract_partner`] element by element (eq. 12.7, as eq. 6.7), without the
+    /// rank-one form of §13: the gain summed over B as it is evaluated; the loss, which sees of the
     /// partner only `T_j/m_j` (checked: no weight on `R_j/I_j` or `c_j`), once per partner
     /// translational temperature with `c` summed over the rest first. Row-major `[A][psi]`;
     /// parallel over A, each row summed sequentially: the same numbers for any number of
     /// threads.
-    pub fn contract_partner(&self, bi: &Basis, bj: &Basis, c: &[f64]) -> Vec<f64> {
+    pub fn contract_by_elements(&self, bi: &Basis, bj: &Basis, c: &[f64]) -> Vec<f64> {
         use rayon::prelude::*;
         let ni = bi.n();
         // the gain: the partner's orientation levels summed first where it does not see c_j
@@ -472,13 +488,21 @@ mod tests {
                         }
                     }
                 }
-                // the contraction (eq. 12.7) equals the tensor's
-                let c: Vec<f64> = (0..bj.n()).map(|b| 0.3 + 0.1 * b as f64).collect();
-                let fast_l = fast.contract_partner(&bi, &bj, &c);
+                // both contractions (eqs. 12.7 and 13.1-13.6) equal the tensor's; coefficients
+                // of either sign, as the host's
+                let c: Vec<f64> = (0..bj.n())
+                    .map(|b| (0.3 + 0.1 * b as f64) * if b % 3 == 1 { -1.0 } else { 1.0 })
+                    .collect();
+                assert!(fast.partner.is_some(), "the rank-one form (eq. 13.1) holds");
                 let full_l = general.contract_partner(&c);
                 let lscale = full_l.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-                for (x, y) in fast_l.iter().zip(&full_l) {
-                    assert!((x - y).abs() < 1e-12 * lscale, "L: {x} {y}");
+                for fast_l in [
+                    fast.contract_rank_one(&bi, &bj, &c).unwrap(),
+                    fast.contract_by_elements(&bi, &bj, &c),
+                ] {
+                    for (x, y) in fast_l.iter().zip(&full_l) {
+                        assert!((x - y).abs() < 1e-12 * lscale, "L: {x} {y}");
+                    }
                 }
             }
         }

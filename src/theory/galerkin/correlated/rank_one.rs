@@ -1,0 +1,218 @@
+//! The impurity's operator with the partner's share of the tangential block as a rank-one
+//! update (derivations/galerkin.md §13, eqs. 13.1-13.6): the contraction of eq. 12.7 with
+//! the partner's spin temperatures summed inside the closed form.
+//!
+//! The partner enters species i's tangential coordinates only through its contact velocity,
+//! `-v_j - (sigma_j/2) sigma_hat x omega_j`, so its share of the Hermitian covariance of
+//! eq. 12.4 is `s w w^H` with one direction `w` and one scalar `s = T_j/m_j + lambda R_j/I_j`
+//! (eq. 13.1; derived from the weights and checked, not assumed). The tilted covariance of
+//! `h0 + s w w^H` is then `h0' + phi(s) y y^H` with `phi = s/(1 + s kappa)` and the
+//! determinant `det0 (1 + s kappa)` (Sherman-Morrison, eq. 13.2), so every tangential block
+//! value is `d (c_0 + c_1 phi + c_2 phi^2)/det0`, `d = 1/(1 + s kappa)` (eq. 13.3), and the
+//! sum over the partner's spin temperatures at fixed `T_j` needs three sums
+//! `mu_n = sum_l c_l d_l phi_l^n` (eq. 13.4). The normal block does not see `R_j` (checked):
+//! evaluated once per partner translational temperature (eq. 13.5). `combine` is bilinear
+//! in the two blocks, so the gain is `sum_q combine(n_q, sum_l c_ql t_ql)` (eq. 13.6).
+
+use super::{combine, Block, CorrelatedElements, Marginals};
+use crate::theory::galerkin::basis::Basis;
+
+/// The partner's share of the tangential block of the gain, `s w w^H` (eq. 13.1): `w =
+/// (w1, w2)`, `w1` real, `w2 = w2r + i w2i`, `s = g_3 + lambda g_4`.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct PartnerDirection {
+    w1: f64,
+    w2r: f64,
+    w2i: f64,
+    lambda: f64,
+}
+
+impl PartnerDirection {
+    /// Derived from the gain's weights (eq. 12.1): `None` unless the partner's groups
+    /// `T_j/m_j` and `R_j/I_j` enter the tangential block as one rank-one Hermitian matrix
+    /// (the same for both groups up to the factor `lambda`), the normal block not through
+    /// `R_j/I_j`, and neither block through `c_j`.
+    pub(super) fn of(gain: &Marginals) -> Option<Self> {
+        let [p, q, r, t] = gain.tangential;
+        let scale = gain
+            .normal
+            .iter()
+            .chain(&gain.tangential)
+            .flatten()
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        let small = |x: f64| x.abs() <= 1e-14 * scale;
+        let (p2, q2, r2, t2) = (p[2], q[2], r[2], t[2]);
+        if !(p2 > 1e-8 * scale) || gain.sees(5) || !gain.normal.iter().all(|w| small(w[3])) {
+            return None;
+        }
+        let lambda = p[3] / p2;
+        let parallel = [(q, q2), (r, r2), (t, t2)]
+            .iter()
+            .all(|(w, w2)| small(w[3] - lambda * w2));
+        // rank one: det of [[p2, r2 - i t2], [r2 + i t2, q2]] vanishes
+        let rank_one = (p2 * q2 - r2 * r2 - t2 * t2).abs() <= 1e-14 * scale * scale;
+        let w1 = p2.sqrt();
+        (parallel && rank_one).then_some(PartnerDirection {
+            w1,
+            w2r: r2 / w1,
+            w2i: t2 / w1,
+            lambda,
+        })
+    }
+}
+
+/// The tangential block of one tilt as the coefficients of eq. 13.3: block value `k` at the
+/// partner's `s` is `d (c[k][0] + c[k][1] phi + c[k][2] phi^2)`, `d = 1/(1 + s kappa)`,
+/// `phi = s d` (the `1/det0` folded into `c`).
+#[derive(Debug, Clone, Copy, Default)]
+struct RankOneTilt {
+    c: [[f64; 3]; 6],
+    kappa: f64,
+}
+
+/// eqs. 13.2-13.3 for species i's own share `h0 = [p, q, r, t]` of the tangential block
+/// (eq. 12.4) tilted by `(qa, qb)`.
+fn rank_one_tilt(
+    h0: [f64; 4],
+    w: &PartnerDirection,
+    qa: f64,
+    qb: f64,
+    mass: f64,
+    inertia: f64,
+) -> RankOneTilt {
+    let [p, q, r, t] = h0;
+    let delta = p * q - r * r - t * t;
+    let inv = 1.0 / (1.0 + p * qa + q * qb + qa * qb * delta);
+    let (pt, qt, rt, tt) = (
+        (p + qb * delta) * inv,
+        (q + qa * delta) * inv,
+        r * inv,
+        t * inv,
+    );
+    // y = (1 + h0 Q)^{-1} w, (1 + h0 Q)^{-1} = inv [[1 + q qb, -(r - i t) qb],
+    // [-(r + i t) qa, 1 + p qa]]
+    let (w1, w2r, w2i) = (w.w1, w.w2r, w.w2i);
+    let y1r = inv * ((1.0 + q * qb) * w1 - qb * (r * w2r + t * w2i));
+    let y1i = -inv * qb * (r * w2i - t * w2r);
+    let y2r = inv * ((1.0 + p * qa) * w2r - qa * r * w1);
+    let y2i = inv * ((1.0 + p * qa) * w2i - qa * t * w1);
+    // kappa = w^H Q y (real: Q >= 0 and h0 Hermitian)
+    let kappa = qa * w1 * y1r + qb * (w2r * y2r + w2i * y2i);
+    // y y^H: |y1|^2, |y2|^2, y2 conj(y1) = yr + i yt
+    let (y11, y22) = (y1r * y1r + y1i * y1i, y2r * y2r + y2i * y2i);
+    let (yr, yt) = (y2r * y1r + y2i * y1i, y2i * y1r - y2r * y1i);
+    let mi = mass * inertia;
+    // p' = pt + phi y11, q' = qt + phi y22, r' = rt + phi yr, t' = tt + phi yt in the block
+    // values of eq. 12.4
+    let pq = [pt * qt, pt * y22 + qt * y11, y11 * y22];
+    let rr = [rt * rt, 2.0 * rt * yr, yr * yr];
+    let ttt = [tt * tt, 2.0 * tt * yt, yt * yt];
+    let c = [
+        [1.0, 0.0, 0.0],
+        [mass * pt, mass * y11, 0.0],
+        [inertia * qt, inertia * y22, 0.0],
+        [0, 1, 2].map(|n| mi * (pq[n] + rr[n] + ttt[n])),
+        [mi.sqrt() * rt, mi.sqrt() * yr, 0.0],
+        [0, 1, 2].map(|n| 0.25 * mi * (2.0 * pq[n] + 6.0 * rr[n] - 2.0 * ttt[n])),
+    ]
+    .map(|row| row.map(|x| inv * x));
+    RankOneTilt { c, kappa }
+}
+
+impl CorrelatedElements {
+    /// `L[A][psi] = sum_B T[A][B][psi] c_B` (eq. 5.1) by eqs. 13.1-13.6, `None` where the
+    /// weights do not have the rank-one form (the caller then contracts element by element,
+    /// eq. 12.7). Row-major `[A][psi]`; parallel over A, each row summed in a fixed order:
+    /// the same numbers for any number of threads.
+    pub(super) fn contract_rank_one(&self, bi: &Basis, bj: &Basis, c: &[f64]) -> Option<Vec<f64>> {
+        use rayon::prelude::*;
+        let w = self.partner.as_ref()?;
+        // the loss sees of the partner only T_j/m_j, and in the normal block only
+        let loss = &self.loss;
+        if loss.sees(3) || loss.sees(5) || loss.tangential.iter().any(|x| x[2] != 0.0) {
+            return None;
+        }
+        let ni = bi.n();
+        let (np, kj, level) = (bj.np(), bj.res.spin_nodes, bj.res.isotropic_n());
+        // the partner's orientation levels summed first (eq. 12.3), by (l, q): b = l np + q
+        let cs: Vec<f64> = (0..level)
+            .map(|b| c.iter().skip(b).step_by(level).sum())
+            .collect();
+        // per partner translational temperature q: (s_l, c_ql) over its spin temperatures
+        // (eq. 13.1) and their sum (the loss)
+        let partners: Vec<(f64, Vec<(f64, f64)>, f64)> = (0..np)
+            .map(|q| {
+                let g3 = bj.temps[q] / bj.mass;
+                let spins: Vec<(f64, f64)> = (0..kj)
+                    .map(|l| (g3 + w.lambda * bj.rots[l] / bj.inertia, cs[l * np + q]))
+                    .filter(|&(_, cw)| cw != 0.0)
+                    .collect();
+                let total = spins.iter().map(|&(_, cw)| cw).sum();
+                (g3, spins, total)
+            })
+            .collect();
+        let (m, i) = (self.mass, self.inertia);
+        let rates = &self.tests.rates;
+        let nt = rates.len();
+        let pre = self.prefactor;
+        let mut out = vec![0.0; ni * ni];
+        out.par_chunks_mut(ni).enumerate().for_each(|(a, dst)| {
+            let (ti, ri) = bi.temperatures(a);
+            let (g1, g2) = (ti / bi.mass, ri / bi.inertia);
+            let group = |g3: f64| [g1, g2, g3, 0.0, bi.correlation(a) * (g1 * g2).sqrt(), 0.0];
+            let own = self.gain.at(&group(0.0)).tangential;
+            let tilts: Vec<RankOneTilt> = rates
+                .iter()
+                .map(|&(qa, qb)| rank_one_tilt(own, w, qa, qb, m, i))
+                .collect();
+            let mut mu = vec![[0.0; 3]; nt];
+            let mut blocks: Vec<(Block, Block)> = vec![([0.0; 6], [0.0; 6]); nt];
+            let mut loss_normal: Vec<Block> = vec![[0.0; 6]; nt];
+            for (g3, spins, total) in &partners {
+                mu.iter_mut().for_each(|x| *x = [0.0; 3]);
+                // eq. 13.4: mu_n = sum_l c_l d_l phi_l^n
+                for &(s, cw) in spins {
+                    for (x, t) in mu.iter_mut().zip(&tilts) {
+                        let d = 1.0 / (1.0 + s * t.kappa);
+                        let phi = s * d;
+                        let w0 = cw * d;
+                        let w1 = w0 * phi;
+                        x[0] += w0;
+                        x[1] += w1;
+                        x[2] += w1 * phi;
+                    }
+                }
+                let gain = self.gain.at(&group(*g3));
+                let loss = self.loss.at(&group(*g3));
+                for (k, &(qa, qb)) in rates.iter().enumerate() {
+                    let (t, x) = (&tilts[k], &mu[k]);
+                    blocks[k] = (
+                        gain.normal(qa, qb, m, i),
+                        t.c.map(|ck| ck[0] * x[0] + ck[1] * x[1] + ck[2] * x[2]),
+                    );
+                    if *total != 0.0 {
+                        let n = loss.normal(qa, qb, m, i);
+                        for (o, v) in loss_normal[k].iter_mut().zip(n) {
+                            *o += total * v;
+                        }
+                    }
+                }
+                // eq. 13.6: the gain at this partner temperature, summed over its spins
+                for (o, &(k, kind)) in dst.iter_mut().zip(&self.tests.index) {
+                    let (n, t) = &blocks[k];
+                    *o += pre * combine(kind, n, t);
+                }
+            }
+            // the loss: species i's own tangential block, the partner's normal ones summed
+            let own_loss = self.loss.at(&group(0.0));
+            let tangential: Vec<Block> = rates
+                .iter()
+                .map(|&(qa, qb)| own_loss.tangential(qa, qb, m, i))
+                .collect();
+            for (o, &(k, kind)) in dst.iter_mut().zip(&self.tests.index) {
+                *o -= pre * combine(kind, &loss_normal[k], &tangential[k]);
+            }
+        });
+        Some(out)
+    }
+}
