@@ -5,6 +5,8 @@
 //! `hcs --theory galerkin --json` against a reference binary, runs alternated.
 //!
 //! `cargo run --release --example galerkin_cost [-- ROUNDS [E]]` (default 5 rounds,
+//! `-- points ROUNDS [E]` only the certified points of the default ladder, host once;
+//! `-- floor K P [E]` the answer's floating-point floor at one resolution;
 //! orientation level E = 0; E = 1 times the correlated marginals of §12; environment
 //! `GALERKIN_REF_BIN` (default /work/wt/roughgas-ref; skipped if absent), `GALERKIN_NEW_BIN`
 //! (default target/release/roughgas)). Times are medians of ROUNDS on whatever machine load
@@ -15,9 +17,13 @@ use rand_distr::{Distribution, StandardNormal};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use roughgas::collision::PairRule;
 use roughgas::model::ImpurityProblem;
-use roughgas::theory::galerkin::impurity::{lorentz_operator, null_vector_of};
+use roughgas::theory::galerkin::impurity::{
+    drift_of, lorentz_operator, null_vector_of, null_vector_with,
+};
 use roughgas::theory::galerkin::tensor::PairTensor;
-use roughgas::theory::galerkin::{galerkin_host, galerkin_impurity, GalerkinHost, Resolution};
+use roughgas::theory::galerkin::{
+    galerkin_host, galerkin_impurity, resolutions, GalerkinHost, HostLadder, Resolution,
+};
 use std::time::Instant;
 
 fn scene(alpha: f64, s: f64) -> ImpurityProblem {
@@ -46,7 +52,93 @@ fn tau(host: &GalerkinHost, b: &roughgas::theory::galerkin::Basis, a: &[f64]) ->
     [2.0 / 3.0 * m[0], 2.0 / 3.0 * m[1] / host.theta]
 }
 
+/// The certified point of the default ladder at E (eq. 6.1, §12.10) with the host ladder
+/// solved once, as `sweep` and `figure` use it: milliseconds per point (median of `rounds`).
+fn certified_points(rounds: usize, orientation: usize) {
+    let ladder = resolutions(None, None, None, Some(orientation)).unwrap();
+    println!(
+        "certified point, ladder {:?} -> {:?}, host once (ms, medians of {rounds}):",
+        (ladder[0].spin_nodes, ladder[0].laguerre, orientation),
+        (ladder[1].spin_nodes, ladder[1].laguerre, orientation)
+    );
+    for (alpha, s) in [(0.9, 1.4), (0.9, 1.5), (0.7, 1.25)] {
+        let p = scene(alpha, s);
+        let hosts = HostLadder::solve(&p, &ladder).unwrap();
+        let (t, rungs) = timed(rounds, || hosts.impurity_rungs(&p).unwrap());
+        let last = rungs.last().unwrap();
+        println!(
+            "  alpha {alpha}, S {s}: {:.2} ms a point (tau_tr {:?}, tau_rot {:?})",
+            t * 1e3,
+            last.tau_tr,
+            last.tau_rot
+        );
+    }
+}
+
+/// The answer's floating-point floor at (K, P, E) for the three scenes (eqs. 6.8, 13.7): tau
+/// with the drift matrix formed directly and from the unit basis, and the change of tau when
+/// every element of the operator L, or of the drift D, is moved by one rounding (relative
+/// 2^-53 Gaussian noise, three seeds).
+fn floor(k: usize, pp: usize, orientation: usize) {
+    let r = Resolution {
+        spin_nodes: k,
+        laguerre: pp,
+        decades: 3.0,
+        orientation,
+    };
+    let rel = |x: [f64; 2], y: [f64; 2]| {
+        ((x[0] - y[0]) / y[0])
+            .abs()
+            .max(((x[1] - y[1]) / y[1]).abs())
+    };
+    let noisy = |v: &[f64], seed: u64| -> Vec<f64> {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        v.iter()
+            .map(|x| {
+                let g: f64 = StandardNormal.sample(&mut rng);
+                x * (1.0 + g * f64::EPSILON / 2.0)
+            })
+            .collect()
+    };
+    println!("floor at (K, P, E) = ({k}, {pp}, {orientation}): relative change of tau");
+    for (alpha, s) in [(0.9, 1.4), (0.9, 1.5), (0.7, 1.25)] {
+        let p = scene(alpha, s);
+        let host = galerkin_host(&p, r).unwrap().unwrap();
+        let imp = galerkin_impurity(&p, &host, r).unwrap().unwrap();
+        let basis = &imp.basis;
+        let l = lorentz_operator(&p, &host, basis);
+        let direct = basis.drift_matrix();
+        let with = |l: &[f64], d: &[f64]| {
+            tau(&host, basis, &null_vector_with(l, d, &host, basis).unwrap())
+        };
+        let base = with(&l, &direct);
+        let unit = rel(with(&l, &drift_of(basis)), base);
+        let fl: Vec<String> = (0..3)
+            .map(|seed| format!("{:.1e}", rel(with(&noisy(&l, seed), &direct), base)))
+            .collect();
+        let fd: Vec<String> = (0..3)
+            .map(|seed| format!("{:.1e}", rel(with(&l, &noisy(&direct, seed)), base)))
+            .collect();
+        println!(
+            "  alpha {alpha}, S {s}: tau {base:?}; unit-basis drift {unit:.1e}; L rounded {}; D rounded {}",
+            fl.join(" "),
+            fd.join(" ")
+        );
+    }
+}
+
 fn main() {
+    let arg = |i: usize, d: usize| std::env::args().nth(i).map_or(d, |v| v.parse().unwrap());
+    // `points ROUNDS [E]`: only the certified points (for profiling)
+    if std::env::args().nth(1).as_deref() == Some("points") {
+        certified_points(arg(2, 5), arg(3, 1));
+        return;
+    }
+    // `floor K P [E]`: the floating-point floor of the answer at one resolution
+    if std::env::args().nth(1).as_deref() == Some("floor") {
+        floor(arg(2, 16), arg(3, 4), arg(4, 1));
+        return;
+    }
     let rounds: usize = std::env::args()
         .nth(1)
         .map_or(5, |v| v.parse().expect("ROUNDS"));
@@ -92,6 +184,9 @@ fn main() {
             );
         }
     }
+
+    println!();
+    certified_points(rounds, orientation);
 
     // the same operator by the two routes, and the conditioning floor (alpha 0.9, S 1.5, K 12, P 3)
     let p = scene(0.9, 1.5);
@@ -145,6 +240,36 @@ fn main() {
         println!(
             "  floor: operator rounded differently (seed {seed}): relative change of tau {:.1e}",
             rel(solve(&noisy), b)
+        );
+    }
+
+    // the drift matrix (eq. 3.2) directly and from the unit basis (eq. 13.7), and its floor:
+    // the direct one with every element moved by one rounding
+    let (direct, unit) = (basis.drift_matrix(), drift_of(basis));
+    let with = |d: &[f64]| {
+        tau(
+            &host,
+            basis,
+            &null_vector_with(&fast, d, &host, basis).unwrap(),
+        )
+    };
+    let dref = with(&direct);
+    println!(
+        "  drift direct vs from the unit basis: relative change of tau {:.1e}",
+        rel(with(&unit), dref)
+    );
+    for seed in 0..3 {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        let noisy: Vec<f64> = direct
+            .iter()
+            .map(|x| {
+                let g: f64 = StandardNormal.sample(&mut rng);
+                x * (1.0 + g * f64::EPSILON / 2.0)
+            })
+            .collect();
+        println!(
+            "  floor: drift rounded differently (seed {seed}): relative change of tau {:.1e}",
+            rel(with(&noisy), dref)
         );
     }
 

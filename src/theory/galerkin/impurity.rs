@@ -75,10 +75,60 @@ pub fn null_vector(p: &ImpurityProblem, host: &GalerkinHost, basis: &Basis) -> O
     null_vector_of(&lorentz_operator(p, host, basis), host, basis)
 }
 
+/// The drift matrix `D[psi][A]` of `basis` (eq. 3.2) from the unit basis of its resolution
+/// (eq. 13.7): `D[psi][A] = E_A[(x d_x + y d_y) psi]` is dimensionless but for the powers of
+/// x, y and chi^2 in psi (the decay rates of the tests are the grid's inverse temperatures),
+/// and it does not see m, I (x, y, chi are energies), so `D = T_ref^(ex + ec) R_ref^(ey + ec)
+/// D_1` with `D_1` the basis at `T_ref = R_ref = 1`, m = I = 1, computed once per resolution
+/// in the process (it was a third of an E = 1 pass, single-threaded).
+pub fn drift_of(basis: &Basis) -> Vec<f64> {
+    use std::sync::{Arc, Mutex};
+    type Cache = Vec<(Resolution, Arc<Vec<f64>>)>;
+    static UNIT: Mutex<Cache> = Mutex::new(Vec::new());
+    let res = basis.res;
+    let cached = UNIT
+        .lock()
+        .ok()
+        .and_then(|c| c.iter().find(|(r, _)| *r == res).map(|(_, d)| d.clone()));
+    let unit = cached.unwrap_or_else(|| {
+        let one = crate::model::Species {
+            mass: 1.0,
+            sigma: 2.0,
+            kappa: 1.0,
+        };
+        let d = Arc::new(
+            Basis::new(res, &one, 1.0, 1.0)
+                .expect("a valid basis has a valid unit basis")
+                .drift_matrix(),
+        );
+        if let Ok(mut c) = UNIT.lock() {
+            c.push((res, d.clone()));
+        }
+        d
+    });
+    let (t_ref, r_ref) = (basis.temps[basis.centre.0], basis.rots[basis.centre.1]);
+    let n = basis.n();
+    let mut d = unit.to_vec();
+    for (row, t) in d.chunks_mut(n).zip(&basis.tests) {
+        let scale = t_ref.powi(i32::from(t.ex + t.ec)) * r_ref.powi(i32::from(t.ey + t.ec));
+        row.iter_mut().for_each(|x| *x *= scale);
+    }
+    d
+}
+
 /// The null vector of eq. 5.2 for a given operator `l` ([`lorentz_operator`]).
 pub fn null_vector_of(l: &[f64], host: &GalerkinHost, basis: &Basis) -> Option<Vec<f64>> {
+    null_vector_with(l, &drift_of(basis), host, basis)
+}
+
+/// The null vector of eq. 5.2 for a given operator `l` and drift matrix `d` (eq. 3.2).
+pub fn null_vector_with(
+    l: &[f64],
+    d: &[f64],
+    host: &GalerkinHost,
+    basis: &Basis,
+) -> Option<Vec<f64>> {
     let n = basis.n();
-    let d = basis.drift_matrix();
     let mut m = vec![0.0; n * n];
     for psi in 0..n {
         for c in 0..n {

@@ -103,8 +103,13 @@ pub fn axis_expectation(tv: f64, rv: f64, c: f64, qa: f64, qb: f64, forms: &[&M2
     let delta = tv * rv - c * c;
     let det = 1.0 + tv * qa + rv * qb + qa * qb * delta;
     let cov = M2::new(tv + qb * delta, c, c, rv + qa * delta) / det;
-    let ac: Vec<M2> = forms.iter().map(|a| *a * cov).collect();
-    let t: Vec<f64> = ac.iter().map(|m| 3.0 * m.trace()).collect();
+    // at most three forms: fixed arrays, no allocation (this runs N^2 times a drift matrix)
+    let mut ac = [M2::zeros(); 3];
+    let mut t = [0.0; 3];
+    for (k, a) in forms.iter().enumerate().take(3) {
+        ac[k] = *a * cov;
+        t[k] = 3.0 * ac[k].trace();
+    }
     let tr2 = |i: usize, j: usize| 3.0 * (ac[i] * ac[j]).trace();
     let m = match forms.len() {
         0 => 1.0,

@@ -16,6 +16,7 @@
 
 use super::{combine, Block, CorrelatedElements, Marginals};
 use crate::theory::galerkin::basis::Basis;
+use crate::theory::galerkin::gauss::INV_SQRT_2PI;
 
 /// The partner's share of the tangential block of the gain, `s w w^H` (eq. 13.1): `w =
 /// (w1, w2)`, `w1` real, `w2 = w2r + i w2i`, `s = g_3 + lambda g_4`.
@@ -119,6 +120,88 @@ fn rank_one_tilt(
     RankOneTilt { c, kappa }
 }
 
+/// The normal block `(u, v'_z, omega'_z)` when `omega'_z` is independent of `(u, v'_z)` (no
+/// cross-covariance: a level-0 row, eq. 13.5): `(u, v)` is eq. 6.4 tilted by `qa`, `w` a
+/// Gaussian tilted by `qb`, and the block values of eq. 12.5 are products,
+/// `[N_1 W_1, N_x W_1, N_1 W_y, N_x W_y, 0, N_x W_y]` (`A_n^2 = x_n y_n`). Returns the
+/// `(u, v)` factors `[N_1, N_x]` per distinct `qa` and the `w` factors `[W_1, W_y]` per
+/// distinct `qb`.
+fn split_normal(
+    normal: &[f64; 6],
+    qas: &[f64],
+    qbs: &[f64],
+    mass: f64,
+    inertia: f64,
+) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
+    let [suu, suv, _, svv, _, sww] = *normal;
+    let k = INV_SQRT_2PI;
+    let uv = qas
+        .iter()
+        .map(|&qa| {
+            let h = 1.0 + qa * svv;
+            let (cuu, cuv, cvv) = (suu - qa * suv * suv / h, suv / h, svv / h);
+            let s = cuu.sqrt();
+            let f = 1.0 / h.sqrt();
+            [f * k * s, f * 0.5 * mass * k * (s * cvv + cuv * cuv / s)]
+        })
+        .collect();
+    let w = qbs
+        .iter()
+        .map(|&qb| {
+            let f = 1.0 / (1.0 + qb * sww);
+            let sf = f.sqrt();
+            [sf, sf * 0.5 * inertia * sww * f]
+        })
+        .collect();
+    (uv, w)
+}
+
+/// The distinct `qa` and `qb` of the tilts and each tilt's pair of indices.
+fn tilt_axes(rates: &[(f64, f64)]) -> (Vec<f64>, Vec<f64>, Vec<(usize, usize)>) {
+    let (mut qas, mut qbs) = (Vec::<f64>::new(), Vec::<f64>::new());
+    let find = |v: &mut Vec<f64>, x: f64| match v.iter().position(|&y| y == x) {
+        Some(i) => i,
+        None => {
+            v.push(x);
+            v.len() - 1
+        }
+    };
+    let index = rates
+        .iter()
+        .map(|&(qa, qb)| (find(&mut qas, qa), find(&mut qbs, qb)))
+        .collect();
+    (qas, qbs, index)
+}
+
+/// The normal blocks of one side at one trial pair for every tilt, into `out` (scaled by
+/// `weight`, added): by [`split_normal`] where `omega'_z` is independent of `(u, v'_z)`, else
+/// by eq. 12.5 tilt by tilt.
+#[allow(clippy::too_many_arguments)]
+fn normal_blocks(
+    normal: &[f64; 6],
+    rates: &[(f64, f64)],
+    axes: &(Vec<f64>, Vec<f64>, Vec<(usize, usize)>),
+    mass: f64,
+    inertia: f64,
+    weight: f64,
+    cov: &super::Covariance,
+    out: &mut [Block],
+) {
+    if normal[2] == 0.0 && normal[4] == 0.0 {
+        let (uv, w) = split_normal(normal, &axes.0, &axes.1, mass, inertia);
+        for (o, &(ia, ib)) in out.iter_mut().zip(&axes.2) {
+            let ([n1, nx], [w1, wy]) = (uv[ia], w[ib]);
+            let b = [n1 * w1, nx * w1, n1 * wy, nx * wy, 0.0, nx * wy];
+            o.iter_mut().zip(b).for_each(|(o, v)| *o += weight * v);
+        }
+    } else {
+        for (o, &(qa, qb)) in out.iter_mut().zip(rates) {
+            let b = cov.normal(qa, qb, mass, inertia);
+            o.iter_mut().zip(b).for_each(|(o, v)| *o += weight * v);
+        }
+    }
+}
+
 impl CorrelatedElements {
     /// `L[A][psi] = sum_B T[A][B][psi] c_B` (eq. 5.1) by eqs. 13.1-13.6, `None` where the
     /// weights do not have the rank-one form (the caller then contracts element by element,
@@ -153,6 +236,7 @@ impl CorrelatedElements {
             .collect();
         let (m, i) = (self.mass, self.inertia);
         let rates = &self.tests.rates;
+        let axes = tilt_axes(rates);
         let nt = rates.len();
         let pre = self.prefactor;
         let mut out = vec![0.0; ni * ni];
@@ -165,42 +249,48 @@ impl CorrelatedElements {
                 .iter()
                 .map(|&(qa, qb)| rank_one_tilt(own, w, qa, qb, m, i))
                 .collect();
-            let mut mu = vec![[0.0; 3]; nt];
-            let mut blocks: Vec<(Block, Block)> = vec![([0.0; 6], [0.0; 6]); nt];
+            let kappa: Vec<f64> = tilts.iter().map(|t| t.kappa).collect();
+            // eq. 13.4's sums, one array per power (contiguous over the tilts)
+            let (mut mu0, mut mu1, mut mu2) = (vec![0.0; nt], vec![0.0; nt], vec![0.0; nt]);
+            let mut normal: Vec<Block> = vec![[0.0; 6]; nt];
             let mut loss_normal: Vec<Block> = vec![[0.0; 6]; nt];
             for (g3, spins, total) in &partners {
-                mu.iter_mut().for_each(|x| *x = [0.0; 3]);
+                mu0.iter_mut().for_each(|x| *x = 0.0);
+                mu1.iter_mut().for_each(|x| *x = 0.0);
+                mu2.iter_mut().for_each(|x| *x = 0.0);
                 // eq. 13.4: mu_n = sum_l c_l d_l phi_l^n
                 for &(s, cw) in spins {
-                    for (x, t) in mu.iter_mut().zip(&tilts) {
-                        let d = 1.0 / (1.0 + s * t.kappa);
+                    for k in 0..nt {
+                        let d = 1.0 / (1.0 + s * kappa[k]);
                         let phi = s * d;
                         let w0 = cw * d;
                         let w1 = w0 * phi;
-                        x[0] += w0;
-                        x[1] += w1;
-                        x[2] += w1 * phi;
+                        mu0[k] += w0;
+                        mu1[k] += w1;
+                        mu2[k] += w1 * phi;
                     }
                 }
                 let gain = self.gain.at(&group(*g3));
-                let loss = self.loss.at(&group(*g3));
-                for (k, &(qa, qb)) in rates.iter().enumerate() {
-                    let (t, x) = (&tilts[k], &mu[k]);
-                    blocks[k] = (
-                        gain.normal(qa, qb, m, i),
-                        t.c.map(|ck| ck[0] * x[0] + ck[1] * x[1] + ck[2] * x[2]),
+                normal.iter_mut().for_each(|x| *x = [0.0; 6]);
+                normal_blocks(&gain.normal, rates, &axes, m, i, 1.0, &gain, &mut normal);
+                if *total != 0.0 {
+                    let loss = self.loss.at(&group(*g3));
+                    normal_blocks(
+                        &loss.normal,
+                        rates,
+                        &axes,
+                        m,
+                        i,
+                        *total,
+                        &loss,
+                        &mut loss_normal,
                     );
-                    if *total != 0.0 {
-                        let n = loss.normal(qa, qb, m, i);
-                        for (o, v) in loss_normal[k].iter_mut().zip(n) {
-                            *o += total * v;
-                        }
-                    }
                 }
                 // eq. 13.6: the gain at this partner temperature, summed over its spins
                 for (o, &(k, kind)) in dst.iter_mut().zip(&self.tests.index) {
-                    let (n, t) = &blocks[k];
-                    *o += pre * combine(kind, n, t);
+                    let (x0, x1, x2) = (mu0[k], mu1[k], mu2[k]);
+                    let t = tilts[k].c.map(|ck| ck[0] * x0 + ck[1] * x1 + ck[2] * x2);
+                    *o += pre * combine(kind, &normal[k], &t);
                 }
             }
             // the loss: species i's own tangential block, the partner's normal ones summed
