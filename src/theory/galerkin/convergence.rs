@@ -4,7 +4,7 @@
 
 use super::basis::Resolution;
 use super::host::{galerkin_host, GalerkinHost};
-use super::impurity::galerkin_impurity;
+use super::impurity::galerkin_impurity_from;
 use crate::error::Result;
 use crate::model::ImpurityProblem;
 use serde::Serialize;
@@ -194,15 +194,18 @@ impl HostLadder {
     }
 
     /// The rungs with `p`'s impurity solved on the host of each (eq. 5.2).
+    /// Each rung's references start at the previous rung's ratios (galerkin.md eq. 13.8).
     pub fn impurity_rungs(&self, p: &ImpurityProblem) -> Result<Vec<Rung>> {
+        let mut start = None;
         self.rungs
             .iter()
             .map(|(rung, host)| {
                 let mut rung = rung.clone();
                 if let Some(h) = host {
-                    if let Ok(i) = galerkin_impurity(p, h, rung.resolution)? {
+                    if let Ok(i) = galerkin_impurity_from(p, h, rung.resolution, start)? {
                         rung.tau_tr = Some(i.tau_tr);
                         rung.tau_rot = Some(i.tau_rot);
+                        start = Some((i.tau_tr, i.tau_rot));
                     }
                 }
                 Ok(rung)

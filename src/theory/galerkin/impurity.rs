@@ -152,11 +152,32 @@ pub fn galerkin_impurity(
     host: &GalerkinHost,
     res: Resolution,
 ) -> Result<std::result::Result<GalerkinImpurity, ImpurityFailure>> {
+    galerkin_impurity_from(p, host, res, None)
+}
+
+/// [`galerkin_impurity`] with the references started at the ratios `start = (tau_tr,
+/// tau_rot)` of a coarser rung of the same point (eq. 13.8) instead of the Maxwellian
+/// theory's: the iteration of eq. 5.4 then needs one pass where the coarser rung's ratios
+/// round as this rung's do. The answer is the same wherever both starts reach the same
+/// fixed point of eq. 5.4.
+pub fn galerkin_impurity_from(
+    p: &ImpurityProblem,
+    host: &GalerkinHost,
+    res: Resolution,
+    start: Option<(f64, f64)>,
+) -> Result<std::result::Result<GalerkinImpurity, ImpurityFailure>> {
     if p.pair12.beta == -1.0 {
         return Ok(Err(ImpurityFailure::RotationDecoupled));
     }
-    let m = impurity_hcs(p);
-    let (mut t_tr, mut r_rot) = match (m.tau_tr(), m.tau_rot()) {
+    let maxwellian = || {
+        let m = impurity_hcs(p);
+        (m.tau_tr(), m.tau_rot())
+    };
+    let start = match start {
+        Some((a, b)) if a > 0.0 && b > 0.0 && a.is_finite() && b.is_finite() => (Some(a), Some(b)),
+        _ => maxwellian(),
+    };
+    let (mut t_tr, mut r_rot) = match start {
         (Some(a), Some(b)) => (reference(a), reference(b)),
         _ => (1.0, 1.0),
     };
