@@ -129,48 +129,8 @@ impl Covariance {
     /// `f = 1, x_n, y_n, x_n y_n, A_n, A_n^2`, `x_n = m v^2/2`, `y_n = I w^2/2`,
     /// `A_n = sqrt(m I) v w/2` (eq. 12.5, the closed form 3.7-3.8 in three dimensions).
     fn normal(&self, qa: f64, qb: f64, mass: f64, inertia: f64) -> Block {
-        let [suu, suv, suw, svv, svw, sww] = self.normal;
-        // K = D (1 + D S D)^{-1} D on (v, w), D = diag(sqrt qa, sqrt qb)
-        let (m11, m22) = (1.0 + qa * svv, 1.0 + qb * sww);
-        let det = m11 * m22 - qa * qb * svw * svw;
-        let (k11, k12, k22) = (qa * m22 / det, -qa * qb * svw / det, qb * m11 / det);
-        // C = S - S_{., vw} K S_{vw, .}
-        let kk = |a: (f64, f64), b: (f64, f64)| {
-            a.0 * (k11 * b.0 + k12 * b.1) + a.1 * (k12 * b.0 + k22 * b.1)
-        };
-        let (su, sv, sw) = ((suv, suw), (svv, svw), (svw, sww));
-        let cuu = suu - kk(su, su);
-        let (cuv, cuw) = (suv - kk(su, sv), suw - kk(su, sw));
-        let (cvv, cvw, cww) = (svv - kk(sv, sv), svw - kk(sv, sw), sww - kk(sw, sw));
-        // u-part b and residual covariance W (eq. 3.7)
-        let (bv, bw) = (cuv / cuu, cuw / cuu);
-        let (wvv, wvw, www) = (cvv - cuv * bv, cvw - cuv * bw, cww - cuw * bw);
-        let s = cuu.sqrt();
-        let k = INV_SQRT_2PI;
-        let m = [k * s, 2.0 * k * s * cuu, 8.0 * k * s * cuu * cuu];
-        let (hx, hy, ha) = (0.5 * mass, 0.5 * inertia, 0.5 * (mass * inertia).sqrt());
-        // b.A b and tr(A W) for x_n = hx v^2, y_n = hy w^2, A_n = ha v w
-        let al = [hx * bv * bv, hy * bw * bw, ha * bv * bw];
-        let tr = [hx * wvv, hy * www, ha * wvw];
-        let one = |i: usize| m[1] * al[i] + m[0] * tr[i];
-        let xy = two_forms(
-            m,
-            [al[0], al[1]],
-            [tr[0], tr[1]],
-            hx * hy * bv * bw * wvw,
-            hx * hy * wvw * wvw,
-        );
-        // A W with A = (ha/2) [[0, 1], [1, 0]]: A b = (ha/2)(bw, bv)
-        let h = 0.5 * ha;
-        let aa = two_forms(
-            m,
-            [al[2], al[2]],
-            [tr[2], tr[2]],
-            h * h * (bw * bw * wvv + 2.0 * bv * bw * wvw + bv * bv * www),
-            2.0 * h * h * (wvw * wvw + wvv * www),
-        );
-        let pre = 1.0 / det.sqrt();
-        [m[0], one(0), one(1), xy, one(2), aa].map(|x| pre * x)
+        let (c, det) = tilt_normal(&self.normal, qa, qb);
+        normal_moments(&c, 1.0 / det.sqrt(), mass, inertia)
     }
 
     /// The tangential block as the Hermitian covariance `[[p, r - i t], [r + i t, q]]` of
@@ -199,6 +159,64 @@ impl Covariance {
         ]
         .map(|x| inv * x)
     }
+}
+
+/// The normal block's covariance `S = [uu, uv, uw, vv, vw, ww]` tilted by
+/// `exp(-(qa v^2 + qb w^2)/2)` (eq. 12.5): `C = S - S_{., vw} K S_{vw, .}`, `K = D (1 + D S D)^{-1}
+/// D`, `D = diag(sqrt qa, sqrt qb)`, and `det(1 + D S_vw D)`.
+fn tilt_normal(normal: &[f64; 6], qa: f64, qb: f64) -> ([f64; 6], f64) {
+    let [suu, suv, suw, svv, svw, sww] = *normal;
+    let (m11, m22) = (1.0 + qa * svv, 1.0 + qb * sww);
+    let det = m11 * m22 - qa * qb * svw * svw;
+    let (k11, k12, k22) = (qa * m22 / det, -qa * qb * svw / det, qb * m11 / det);
+    let kk = |a: (f64, f64), b: (f64, f64)| {
+        a.0 * (k11 * b.0 + k12 * b.1) + a.1 * (k12 * b.0 + k22 * b.1)
+    };
+    let (su, sv, sw) = ((suv, suw), (svv, svw), (svw, sww));
+    let c = [
+        suu - kk(su, su),
+        suv - kk(su, sv),
+        suw - kk(su, sw),
+        svv - kk(sv, sv),
+        svw - kk(sv, sw),
+        sww - kk(sw, sw),
+    ];
+    (c, det)
+}
+
+/// `E[u_+ f]` of the tilted normal block `C` (eq. 12.5, the closed form 3.7-3.8 in three
+/// dimensions) for `f = 1, x_n, y_n, x_n y_n, A_n, A_n^2`, each times `pre` (the determinant
+/// factor).
+fn normal_moments(c: &[f64; 6], pre: f64, mass: f64, inertia: f64) -> Block {
+    let [cuu, cuv, cuw, cvv, cvw, cww] = *c;
+    // u-part b and residual covariance W (eq. 3.7)
+    let (bv, bw) = (cuv / cuu, cuw / cuu);
+    let (wvv, wvw, www) = (cvv - cuv * bv, cvw - cuv * bw, cww - cuw * bw);
+    let s = cuu.sqrt();
+    let k = INV_SQRT_2PI;
+    let m = [k * s, 2.0 * k * s * cuu, 8.0 * k * s * cuu * cuu];
+    let (hx, hy, ha) = (0.5 * mass, 0.5 * inertia, 0.5 * (mass * inertia).sqrt());
+    // b.A b and tr(A W) for x_n = hx v^2, y_n = hy w^2, A_n = ha v w
+    let al = [hx * bv * bv, hy * bw * bw, ha * bv * bw];
+    let tr = [hx * wvv, hy * www, ha * wvw];
+    let one = |i: usize| m[1] * al[i] + m[0] * tr[i];
+    let xy = two_forms(
+        m,
+        [al[0], al[1]],
+        [tr[0], tr[1]],
+        hx * hy * bv * bw * wvw,
+        hx * hy * wvw * wvw,
+    );
+    // A W with A = (ha/2) [[0, 1], [1, 0]]: A b = (ha/2)(bw, bv)
+    let h = 0.5 * ha;
+    let aa = two_forms(
+        m,
+        [al[2], al[2]],
+        [tr[2], tr[2]],
+        h * h * (bw * bw * wvv + 2.0 * bv * bw * wvw + bv * bv * www),
+        2.0 * h * h * (wvw * wvw + wvv * www),
+    );
+    [m[0], one(0), one(1), xy, one(2), aa].map(|x| pre * x)
 }
 
 /// A test by its kind (eq. 12.6).
@@ -309,10 +327,11 @@ impl CorrelatedElements {
     pub fn new(bi: &Basis, rule: &PairRule, sigma_ij: f64, n_j: f64) -> Option<Self> {
         let l = collision_map(rule);
         let gain = Marginals::new(&l)?;
+        let loss = Marginals::new(&M12::identity())?;
         Some(CorrelatedElements {
-            partner: PartnerDirection::of(&gain),
+            partner: PartnerDirection::of(&gain, &loss),
             gain,
-            loss: Marginals::new(&M12::identity())?,
+            loss,
             tests: Tests::new(&bi.tests, bi.mass, bi.inertia),
             mass: bi.mass,
             inertia: bi.inertia,

@@ -26,6 +26,23 @@ pub(super) struct PartnerDirection {
     w2r: f64,
     w2i: f64,
     lambda: f64,
+    /// The partner's share of the normal block `(u, v'_z, omega'_z)` of the gain and of the
+    /// loss, `(T_j/m_j) n n^T` (eq. 13.5).
+    normal: [[f64; 3]; 2],
+}
+
+/// The direction `n` of a rank-one share `n n^T` of the normal block on group `T_j/m_j`
+/// (eq. 13.5; the partner's `v_z` enters u and, in the gain, `v'_z`): `None` unless it is
+/// rank one to rounding.
+fn normal_direction(side: &Marginals, scale: f64) -> Option<[f64; 3]> {
+    let w = side.normal.map(|x| x[2]);
+    if !(w[0] > 1e-8 * scale) {
+        return None;
+    }
+    let u = w[0].sqrt();
+    let (v, z) = (w[1] / u, w[2] / u);
+    let small = |x: f64| x.abs() <= 1e-14 * scale;
+    (small(w[3] - v * v) && small(w[4] - v * z) && small(w[5] - z * z)).then_some([u, v, z])
 }
 
 impl PartnerDirection {
@@ -33,7 +50,7 @@ impl PartnerDirection {
     /// `T_j/m_j` and `R_j/I_j` enter the tangential block as one rank-one Hermitian matrix
     /// (the same for both groups up to the factor `lambda`), the normal block not through
     /// `R_j/I_j`, and neither block through `c_j`.
-    pub(super) fn of(gain: &Marginals) -> Option<Self> {
+    pub(super) fn of(gain: &Marginals, loss: &Marginals) -> Option<Self> {
         let [p, q, r, t] = gain.tangential;
         let scale = gain
             .normal
@@ -53,11 +70,16 @@ impl PartnerDirection {
         // rank one: det of [[p2, r2 - i t2], [r2 + i t2, q2]] vanishes
         let rank_one = (p2 * q2 - r2 * r2 - t2 * t2).abs() <= 1e-14 * scale * scale;
         let w1 = p2.sqrt();
+        let normal = [
+            normal_direction(gain, scale)?,
+            normal_direction(loss, scale)?,
+        ];
         (parallel && rank_one).then_some(PartnerDirection {
             w1,
             w2r: r2 / w1,
             w2i: t2 / w1,
             lambda,
+            normal,
         })
     }
 }
@@ -156,6 +178,47 @@ fn split_normal(
     (uv, w)
 }
 
+/// The normal block of one tilt with the partner's share as a rank-one update (eq. 13.5):
+/// species i's own share `S0` tilted (`C0`, `det0`), `y = (1 + S0 Q)^{-1} n`, `kappa = n.Q y`;
+/// at the partner's `g = T_j/m_j` the tilted covariance is `C0 + phi y y^T`, `phi = g/(1 + g
+/// kappa)`, and the determinant `det0 (1 + g kappa)`.
+#[derive(Debug, Clone, Copy)]
+struct NormalTilt {
+    c0: [f64; 6],
+    y: [f64; 3],
+    kappa: f64,
+    det0: f64,
+}
+
+impl NormalTilt {
+    fn new(own: &[f64; 6], n: &[f64; 3], qa: f64, qb: f64) -> Self {
+        let (c0, det0) = super::tilt_normal(own, qa, qb);
+        let [_, suv, suw, svv, svw, sww] = *own;
+        // (v, w) rows of (1 + S0 Q) y = n, Q = diag(0, qa, qb); then the u row
+        let yv = ((1.0 + sww * qb) * n[1] - svw * qb * n[2]) / det0;
+        let yw = ((1.0 + svv * qa) * n[2] - svw * qa * n[1]) / det0;
+        let yu = n[0] - (suv * qa * yv + suw * qb * yw);
+        NormalTilt {
+            c0,
+            y: [yu, yv, yw],
+            kappa: qa * n[1] * yv + qb * n[2] * yw,
+            det0,
+        }
+    }
+
+    /// The block values at the partner's `g = T_j/m_j`, times `weight`, added into `out`.
+    fn add_at(&self, g: f64, mass: f64, inertia: f64, weight: f64, out: &mut Block) {
+        let d = 1.0 / (1.0 + g * self.kappa);
+        let phi = g * d;
+        let [yu, yv, yw] = self.y;
+        let y2 = [yu * yu, yu * yv, yu * yw, yv * yv, yv * yw, yw * yw];
+        let mut c = self.c0;
+        c.iter_mut().zip(y2).for_each(|(c, y)| *c += phi * y);
+        let b = super::normal_moments(&c, (d / self.det0).sqrt(), mass, inertia);
+        out.iter_mut().zip(b).for_each(|(o, v)| *o += weight * v);
+    }
+}
+
 /// The distinct `qa` and `qb` of the tilts and each tilt's pair of indices.
 fn tilt_axes(rates: &[(f64, f64)]) -> (Vec<f64>, Vec<f64>, Vec<(usize, usize)>) {
     let (mut qas, mut qbs) = (Vec::<f64>::new(), Vec::<f64>::new());
@@ -173,33 +236,50 @@ fn tilt_axes(rates: &[(f64, f64)]) -> (Vec<f64>, Vec<f64>, Vec<(usize, usize)>) 
     (qas, qbs, index)
 }
 
-/// The normal blocks of one side at one trial pair for every tilt, into `out` (scaled by
-/// `weight`, added): by [`split_normal`] where `omega'_z` is independent of `(u, v'_z)`, else
-/// by eq. 12.5 tilt by tilt.
+/// The normal blocks of one side at one trial pair (the partner's `g = T_j/m_j`) for every
+/// tilt, times `weight`, added into `out`: by [`split_normal`] where `omega'_z` is independent
+/// of `(u, v'_z)` (`own`, species i's share, has no cross-covariance), else from the tilts'
+/// rank-one forms (eq. 13.5).
 #[allow(clippy::too_many_arguments)]
 fn normal_blocks(
-    normal: &[f64; 6],
-    rates: &[(f64, f64)],
+    own: &[f64; 6],
+    n: &[f64; 3],
+    g: f64,
+    tilts: &[NormalTilt],
     axes: &(Vec<f64>, Vec<f64>, Vec<(usize, usize)>),
-    mass: f64,
-    inertia: f64,
+    (mass, inertia): (f64, f64),
     weight: f64,
-    cov: &super::Covariance,
     out: &mut [Block],
 ) {
-    if normal[2] == 0.0 && normal[4] == 0.0 {
-        let (uv, w) = split_normal(normal, &axes.0, &axes.1, mass, inertia);
+    if own[2] == 0.0 && own[4] == 0.0 {
+        let mut normal = *own;
+        normal
+            .iter_mut()
+            .zip(n_outer(n))
+            .for_each(|(s, w)| *s += g * w);
+        let (uv, w) = split_normal(&normal, &axes.0, &axes.1, mass, inertia);
         for (o, &(ia, ib)) in out.iter_mut().zip(&axes.2) {
             let ([n1, nx], [w1, wy]) = (uv[ia], w[ib]);
             let b = [n1 * w1, nx * w1, n1 * wy, nx * wy, 0.0, nx * wy];
             o.iter_mut().zip(b).for_each(|(o, v)| *o += weight * v);
         }
     } else {
-        for (o, &(qa, qb)) in out.iter_mut().zip(rates) {
-            let b = cov.normal(qa, qb, mass, inertia);
-            o.iter_mut().zip(b).for_each(|(o, v)| *o += weight * v);
+        for (o, t) in out.iter_mut().zip(tilts) {
+            t.add_at(g, mass, inertia, weight, o);
         }
     }
+}
+
+/// `n n^T` as the six entries `uu, uv, uw, vv, vw, ww`.
+fn n_outer(n: &[f64; 3]) -> [f64; 6] {
+    [
+        n[0] * n[0],
+        n[0] * n[1],
+        n[0] * n[2],
+        n[1] * n[1],
+        n[1] * n[2],
+        n[2] * n[2],
+    ]
 }
 
 impl CorrelatedElements {
@@ -250,6 +330,25 @@ impl CorrelatedElements {
                 .map(|&(qa, qb)| rank_one_tilt(own, w, qa, qb, m, i))
                 .collect();
             let kappa: Vec<f64> = tilts.iter().map(|t| t.kappa).collect();
+            // species i's own shares of the two normal blocks and their tilts (eq. 13.5)
+            let own_normal = [
+                self.gain.at(&group(0.0)).normal,
+                self.loss.at(&group(0.0)).normal,
+            ];
+            let split = own_normal.iter().all(|s| s[2] == 0.0 && s[4] == 0.0);
+            let normal_tilts: [Vec<NormalTilt>; 2] = [0, 1].map(|side| {
+                if split {
+                    Vec::new()
+                } else {
+                    rates
+                        .iter()
+                        .map(|&(qa, qb)| {
+                            NormalTilt::new(&own_normal[side], &w.normal[side], qa, qb)
+                        })
+                        .collect()
+                }
+            });
+            let mi = (m, i);
             // eq. 13.4's sums, one array per power (contiguous over the tilts)
             let (mut mu0, mut mu1, mut mu2) = (vec![0.0; nt], vec![0.0; nt], vec![0.0; nt]);
             let mut normal: Vec<Block> = vec![[0.0; 6]; nt];
@@ -270,21 +369,12 @@ impl CorrelatedElements {
                         mu2[k] += w1 * phi;
                     }
                 }
-                let gain = self.gain.at(&group(*g3));
                 normal.iter_mut().for_each(|x| *x = [0.0; 6]);
-                normal_blocks(&gain.normal, rates, &axes, m, i, 1.0, &gain, &mut normal);
+                let (own, n, nts) = (&own_normal[0], &w.normal[0], &normal_tilts[0]);
+                normal_blocks(own, n, *g3, nts, &axes, mi, 1.0, &mut normal);
                 if *total != 0.0 {
-                    let loss = self.loss.at(&group(*g3));
-                    normal_blocks(
-                        &loss.normal,
-                        rates,
-                        &axes,
-                        m,
-                        i,
-                        *total,
-                        &loss,
-                        &mut loss_normal,
-                    );
+                    let (own, n, nts) = (&own_normal[1], &w.normal[1], &normal_tilts[1]);
+                    normal_blocks(own, n, *g3, nts, &axes, mi, *total, &mut loss_normal);
                 }
                 // eq. 13.6: the gain at this partner temperature, summed over its spins
                 for (o, &(k, kind)) in dst.iter_mut().zip(&self.tests.index) {
