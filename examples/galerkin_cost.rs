@@ -6,7 +6,8 @@
 //!
 //! `cargo run --release --example galerkin_cost [-- ROUNDS [E]]` (default 5 rounds,
 //! `-- points ROUNDS [E]` only the certified points of the default ladder, host once;
-//! `-- floor K P [E]` the answer's floating-point floor at one resolution;
+//! `-- floor K P [E [ALPHA S]]` the answer's floating-point floor at one resolution; `-- warm ALPHA
+//! S1,S2,..` each rung started at the previous rung's ratios (eq. 13.8) against on its own;
 //! orientation level E = 0; E = 1 times the correlated marginals of §12; environment
 //! `GALERKIN_REF_BIN` (default /work/wt/roughgas-ref; skipped if absent), `GALERKIN_NEW_BIN`
 //! (default target/release/roughgas)). Times are medians of ROUNDS on whatever machine load
@@ -18,7 +19,7 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use roughgas::collision::PairRule;
 use roughgas::model::ImpurityProblem;
 use roughgas::theory::galerkin::impurity::{
-    drift_of, lorentz_operator, null_vector_of, null_vector_with,
+    drift_of, galerkin_impurity_from, lorentz_operator, null_vector_of, null_vector_with,
 };
 use roughgas::theory::galerkin::tensor::PairTensor;
 use roughgas::theory::galerkin::{
@@ -79,7 +80,7 @@ fn certified_points(rounds: usize, orientation: usize) {
 /// with the drift matrix formed directly and from the unit basis, and the change of tau when
 /// every element of the operator L, or of the drift D, is moved by one rounding (relative
 /// 2^-53 Gaussian noise, three seeds).
-fn floor(k: usize, pp: usize, orientation: usize) {
+fn floor(k: usize, pp: usize, orientation: usize, scenes: &[(f64, f64)]) {
     let r = Resolution {
         spin_nodes: k,
         laguerre: pp,
@@ -101,7 +102,7 @@ fn floor(k: usize, pp: usize, orientation: usize) {
             .collect()
     };
     println!("floor at (K, P, E) = ({k}, {pp}, {orientation}): relative change of tau");
-    for (alpha, s) in [(0.9, 1.4), (0.9, 1.5), (0.7, 1.25)] {
+    for &(alpha, s) in scenes {
         let p = scene(alpha, s);
         let host = galerkin_host(&p, r).unwrap().unwrap();
         let imp = galerkin_impurity(&p, &host, r).unwrap().unwrap();
@@ -127,7 +128,56 @@ fn floor(k: usize, pp: usize, orientation: usize) {
     }
 }
 
+/// eq. 13.8 against eq. 5.4 alone at the default ladder of E: per size ratio at alpha, each
+/// rung's (tau_tr, tau_rot, passes) started at the Maxwellian theory's ratios and at the
+/// previous rung's, and the largest relative difference.
+fn warm(alpha: f64, orientation: usize, sizes: &[f64]) {
+    let ladder = resolutions(None, None, None, Some(orientation)).unwrap();
+    let hosts = HostLadder::solve(&scene(alpha, 1.0), &ladder).unwrap();
+    println!("alpha {alpha}, E {orientation}: rung | alone (tau_tr, tau_rot, passes) | warm | rel");
+    for &s in sizes {
+        let p = scene(alpha, s);
+        let mut start = None;
+        for &r in &ladder {
+            let host = galerkin_host(&p, r).unwrap().unwrap();
+            let alone = galerkin_impurity(&p, &host, r).unwrap();
+            let warm = galerkin_impurity_from(&p, &host, r, start).unwrap();
+            let show = |x: &Result<roughgas::theory::galerkin::GalerkinImpurity, _>| match x {
+                Ok(i) => format!("({:.7}, {:.7}, {})", i.tau_tr, i.tau_rot, i.passes),
+                Err(e) => format!("{e:?}"),
+            };
+            let rel = match (&alone, &warm) {
+                (Ok(a), Ok(b)) => ((a.tau_tr - b.tau_tr) / a.tau_tr)
+                    .abs()
+                    .max(((a.tau_rot - b.tau_rot) / a.tau_rot).abs()),
+                _ => f64::NAN,
+            };
+            println!(
+                "  S {s:.4} ({}, {}) | {} | {} | {rel:.1e}",
+                r.spin_nodes,
+                r.laguerre,
+                show(&alone),
+                show(&warm)
+            );
+            start = warm.as_ref().ok().map(|i| (i.tau_tr, i.tau_rot));
+        }
+    }
+    drop(hosts);
+}
+
 fn main() {
+    // `warm ALPHA S1,S2,...`: eq. 13.8 against eq. 5.4 alone
+    if std::env::args().nth(1).as_deref() == Some("warm") {
+        let alpha: f64 = std::env::args().nth(2).unwrap().parse().unwrap();
+        let sizes: Vec<f64> = std::env::args()
+            .nth(3)
+            .unwrap()
+            .split(',')
+            .map(|x| x.parse().unwrap())
+            .collect();
+        warm(alpha, 1, &sizes);
+        return;
+    }
     let arg = |i: usize, d: usize| std::env::args().nth(i).map_or(d, |v| v.parse().unwrap());
     // `points ROUNDS [E]`: only the certified points (for profiling)
     if std::env::args().nth(1).as_deref() == Some("points") {
@@ -136,7 +186,12 @@ fn main() {
     }
     // `floor K P [E]`: the floating-point floor of the answer at one resolution
     if std::env::args().nth(1).as_deref() == Some("floor") {
-        floor(arg(2, 16), arg(3, 4), arg(4, 1));
+        let scene: Option<(f64, f64)> = std::env::args()
+            .nth(5)
+            .zip(std::env::args().nth(6))
+            .map(|(a, s)| (a.parse().unwrap(), s.parse().unwrap()));
+        let scenes = scene.map_or(vec![(0.9, 1.4), (0.9, 1.5), (0.7, 1.25)], |x| vec![x]);
+        floor(arg(2, 16), arg(3, 4), arg(4, 1), &scenes);
         return;
     }
     let rounds: usize = std::env::args()
