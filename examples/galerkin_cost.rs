@@ -357,8 +357,6 @@ fn main() {
             "--galerkin-orientation".into(),
             orientation.to_string(),
         ];
-        // the reference at E = 1 takes tens of seconds a call: one alternated pair
-        let rounds = if orientation == 0 { rounds } else { 1 };
         let (mut ta, mut tb) = (Vec::new(), Vec::new());
         for _ in 0..rounds {
             for (bin, t) in [(&reference, &mut ta), (&new, &mut tb)] {
