@@ -36,7 +36,7 @@ pub(super) struct PartnerDirection {
 /// rank one to rounding.
 fn normal_direction(side: &Marginals, scale: f64) -> Option<[f64; 3]> {
     let w = side.normal.map(|x| x[2]);
-    if !(w[0] > 1e-8 * scale) {
+    if w[0] <= 1e-8 * scale || w[0].is_nan() {
         return None;
     }
     let u = w[0].sqrt();
@@ -60,7 +60,11 @@ impl PartnerDirection {
             .fold(0.0f64, |m, x| m.max(x.abs()));
         let small = |x: f64| x.abs() <= 1e-14 * scale;
         let (p2, q2, r2, t2) = (p[2], q[2], r[2], t[2]);
-        if !(p2 > 1e-8 * scale) || gain.sees(5) || !gain.normal.iter().all(|w| small(w[3])) {
+        if p2 <= 1e-8 * scale
+            || p2.is_nan()
+            || gain.sees(5)
+            || !gain.normal.iter().all(|w| small(w[3]))
+        {
             return None;
         }
         let lambda = p[3] / p2;
@@ -282,6 +286,15 @@ fn n_outer(n: &[f64; 3]) -> [f64; 6] {
     ]
 }
 
+/// One partner translational temperature (eq. 13.4): `g3 = T_j/m_j`, its spin temperatures as
+/// `(s_l, c_ql)` (eq. 13.1, zero coefficients left out) and the sum of their coefficients (the
+/// loss).
+struct PartnerTemperature {
+    g3: f64,
+    spins: Vec<(f64, f64)>,
+    total: f64,
+}
+
 impl CorrelatedElements {
     /// `L[A][psi] = sum_B T[A][B][psi] c_B` (eq. 5.1) by eqs. 13.1-13.6, `None` where the
     /// weights do not have the rank-one form (the caller then contracts element by element,
@@ -303,7 +316,7 @@ impl CorrelatedElements {
             .collect();
         // per partner translational temperature q: (s_l, c_ql) over its spin temperatures
         // (eq. 13.1) and their sum (the loss)
-        let partners: Vec<(f64, Vec<(f64, f64)>, f64)> = (0..np)
+        let partners: Vec<PartnerTemperature> = (0..np)
             .map(|q| {
                 let g3 = bj.temps[q] / bj.mass;
                 let spins: Vec<(f64, f64)> = (0..kj)
@@ -311,7 +324,7 @@ impl CorrelatedElements {
                     .filter(|&(_, cw)| cw != 0.0)
                     .collect();
                 let total = spins.iter().map(|&(_, cw)| cw).sum();
-                (g3, spins, total)
+                PartnerTemperature { g3, spins, total }
             })
             .collect();
         let (m, i) = (self.mass, self.inertia);
@@ -353,7 +366,7 @@ impl CorrelatedElements {
             let (mut mu0, mut mu1, mut mu2) = (vec![0.0; nt], vec![0.0; nt], vec![0.0; nt]);
             let mut normal: Vec<Block> = vec![[0.0; 6]; nt];
             let mut loss_normal: Vec<Block> = vec![[0.0; 6]; nt];
-            for (g3, spins, total) in &partners {
+            for PartnerTemperature { g3, spins, total } in &partners {
                 mu0.iter_mut().for_each(|x| *x = 0.0);
                 mu1.iter_mut().for_each(|x| *x = 0.0);
                 mu2.iter_mut().for_each(|x| *x = 0.0);
