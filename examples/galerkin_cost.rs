@@ -5,6 +5,9 @@
 //! `hcs --theory galerkin --json` against a reference binary, runs alternated.
 //!
 //! `cargo run --release --example galerkin_cost [-- ROUNDS [E]]` (default 5 rounds,
+//! `-- points ROUNDS [E]` only the certified points of the default ladder, host once;
+//! `-- floor K P [E [ALPHA S]]` the answer's floating-point floor at one resolution; `-- warm ALPHA
+//! S1,S2,..` each rung started at the previous rung's ratios (eq. 13.8) against on its own;
 //! orientation level E = 0; E = 1 times the correlated marginals of §12; environment
 //! `GALERKIN_REF_BIN` (default /work/wt/roughgas-ref; skipped if absent), `GALERKIN_NEW_BIN`
 //! (default target/release/roughgas)). Times are medians of ROUNDS on whatever machine load
@@ -15,9 +18,13 @@ use rand_distr::{Distribution, StandardNormal};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use roughgas::collision::PairRule;
 use roughgas::model::ImpurityProblem;
-use roughgas::theory::galerkin::impurity::{lorentz_operator, null_vector_of};
+use roughgas::theory::galerkin::impurity::{
+    drift_of, galerkin_impurity_from, lorentz_operator, null_vector_of, null_vector_with,
+};
 use roughgas::theory::galerkin::tensor::PairTensor;
-use roughgas::theory::galerkin::{galerkin_host, galerkin_impurity, GalerkinHost, Resolution};
+use roughgas::theory::galerkin::{
+    galerkin_host, galerkin_impurity, resolutions, GalerkinHost, HostLadder, Resolution,
+};
 use std::time::Instant;
 
 fn scene(alpha: f64, s: f64) -> ImpurityProblem {
@@ -46,7 +53,147 @@ fn tau(host: &GalerkinHost, b: &roughgas::theory::galerkin::Basis, a: &[f64]) ->
     [2.0 / 3.0 * m[0], 2.0 / 3.0 * m[1] / host.theta]
 }
 
+/// The certified point of the default ladder at E (eq. 6.1, §12.10) with the host ladder
+/// solved once, as `sweep` and `figure` use it: milliseconds per point (median of `rounds`).
+fn certified_points(rounds: usize, orientation: usize) {
+    let ladder = resolutions(None, None, None, Some(orientation)).unwrap();
+    println!(
+        "certified point, ladder {:?} -> {:?}, host once (ms, medians of {rounds}):",
+        (ladder[0].spin_nodes, ladder[0].laguerre, orientation),
+        (ladder[1].spin_nodes, ladder[1].laguerre, orientation)
+    );
+    for (alpha, s) in [(0.9, 1.4), (0.9, 1.5), (0.7, 1.25)] {
+        let p = scene(alpha, s);
+        let hosts = HostLadder::solve(&p, &ladder).unwrap();
+        let (t, rungs) = timed(rounds, || hosts.impurity_rungs(&p).unwrap());
+        let last = rungs.last().unwrap();
+        println!(
+            "  alpha {alpha}, S {s}: {:.2} ms a point (tau_tr {:?}, tau_rot {:?})",
+            t * 1e3,
+            last.tau_tr,
+            last.tau_rot
+        );
+    }
+}
+
+/// The answer's floating-point floor at (K, P, E) for the three scenes (eqs. 6.8, 13.7): tau
+/// with the drift matrix formed directly and from the unit basis, and the change of tau when
+/// every element of the operator L, or of the drift D, is moved by one rounding (relative
+/// 2^-53 Gaussian noise, three seeds).
+fn floor(k: usize, pp: usize, orientation: usize, scenes: &[(f64, f64)]) {
+    let r = Resolution {
+        spin_nodes: k,
+        laguerre: pp,
+        decades: 3.0,
+        orientation,
+    };
+    let rel = |x: [f64; 2], y: [f64; 2]| {
+        ((x[0] - y[0]) / y[0])
+            .abs()
+            .max(((x[1] - y[1]) / y[1]).abs())
+    };
+    let noisy = |v: &[f64], seed: u64| -> Vec<f64> {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        v.iter()
+            .map(|x| {
+                let g: f64 = StandardNormal.sample(&mut rng);
+                x * (1.0 + g * f64::EPSILON / 2.0)
+            })
+            .collect()
+    };
+    println!("floor at (K, P, E) = ({k}, {pp}, {orientation}): relative change of tau");
+    for &(alpha, s) in scenes {
+        let p = scene(alpha, s);
+        let host = galerkin_host(&p, r).unwrap().unwrap();
+        let imp = galerkin_impurity(&p, &host, r).unwrap().unwrap();
+        let basis = &imp.basis;
+        let l = lorentz_operator(&p, &host, basis);
+        let direct = basis.drift_matrix();
+        let with = |l: &[f64], d: &[f64]| {
+            tau(&host, basis, &null_vector_with(l, d, &host, basis).unwrap())
+        };
+        let base = with(&l, &direct);
+        let unit = rel(with(&l, &drift_of(basis)), base);
+        let fl: Vec<String> = (0..3)
+            .map(|seed| format!("{:.1e}", rel(with(&noisy(&l, seed), &direct), base)))
+            .collect();
+        let fd: Vec<String> = (0..3)
+            .map(|seed| format!("{:.1e}", rel(with(&l, &noisy(&direct, seed)), base)))
+            .collect();
+        println!(
+            "  alpha {alpha}, S {s}: tau {base:?}; unit-basis drift {unit:.1e}; L rounded {}; D rounded {}",
+            fl.join(" "),
+            fd.join(" ")
+        );
+    }
+}
+
+/// eq. 13.8 against eq. 5.4 alone at the default ladder of E: per size ratio at alpha, each
+/// rung's (tau_tr, tau_rot, passes) started at the Maxwellian theory's ratios and at the
+/// previous rung's, and the largest relative difference.
+fn warm(alpha: f64, orientation: usize, sizes: &[f64]) {
+    let ladder = resolutions(None, None, None, Some(orientation)).unwrap();
+    let hosts = HostLadder::solve(&scene(alpha, 1.0), &ladder).unwrap();
+    println!("alpha {alpha}, E {orientation}: rung | alone (tau_tr, tau_rot, passes) | warm | rel");
+    for &s in sizes {
+        let p = scene(alpha, s);
+        let mut start = None;
+        for &r in &ladder {
+            let host = galerkin_host(&p, r).unwrap().unwrap();
+            let alone = galerkin_impurity(&p, &host, r).unwrap();
+            let warm = galerkin_impurity_from(&p, &host, r, start).unwrap();
+            let show = |x: &Result<roughgas::theory::galerkin::GalerkinImpurity, _>| match x {
+                Ok(i) => format!("({:.7}, {:.7}, {})", i.tau_tr, i.tau_rot, i.passes),
+                Err(e) => format!("{e:?}"),
+            };
+            let rel = match (&alone, &warm) {
+                (Ok(a), Ok(b)) => ((a.tau_tr - b.tau_tr) / a.tau_tr)
+                    .abs()
+                    .max(((a.tau_rot - b.tau_rot) / a.tau_rot).abs()),
+                _ => f64::NAN,
+            };
+            println!(
+                "  S {s:.4} ({}, {}) | {} | {} | {rel:.1e}",
+                r.spin_nodes,
+                r.laguerre,
+                show(&alone),
+                show(&warm)
+            );
+            start = warm.as_ref().ok().map(|i| (i.tau_tr, i.tau_rot));
+        }
+    }
+    drop(hosts);
+}
+
 fn main() {
+    // `warm ALPHA S1,S2,...`: eq. 13.8 against eq. 5.4 alone
+    if std::env::args().nth(1).as_deref() == Some("warm") {
+        let alpha: f64 = std::env::args().nth(2).unwrap().parse().unwrap();
+        let sizes: Vec<f64> = std::env::args()
+            .nth(3)
+            .unwrap()
+            .split(',')
+            .map(|x| x.parse().unwrap())
+            .collect();
+        warm(alpha, 1, &sizes);
+        return;
+    }
+    let arg = |i: usize, d: usize| std::env::args().nth(i).map_or(d, |v| v.parse().unwrap());
+    // `points ROUNDS [E]`: only the certified points (for profiling)
+    if std::env::args().nth(1).as_deref() == Some("points") {
+        certified_points(arg(2, 5), arg(3, 1));
+        return;
+    }
+    // `floor K P [E]`: the floating-point floor of the answer at one resolution
+    if std::env::args().nth(1).as_deref() == Some("floor") {
+        let scene: Option<(f64, f64)> = std::env::args()
+            .nth(5)
+            .zip(std::env::args().nth(6))
+            .map(|(a, s)| (a.parse().unwrap(), s.parse().unwrap()));
+        let scenes = scene.map_or(vec![(0.9, 1.4), (0.9, 1.5), (0.7, 1.25)], |x| vec![x]);
+        floor(arg(2, 16), arg(3, 4), arg(4, 1), &scenes);
+        return;
+    }
     let rounds: usize = std::env::args()
         .nth(1)
         .map_or(5, |v| v.parse().expect("ROUNDS"));
@@ -92,6 +239,9 @@ fn main() {
             );
         }
     }
+
+    println!();
+    certified_points(rounds, orientation);
 
     // the same operator by the two routes, and the conditioning floor (alpha 0.9, S 1.5, K 12, P 3)
     let p = scene(0.9, 1.5);
@@ -148,6 +298,36 @@ fn main() {
         );
     }
 
+    // the drift matrix (eq. 3.2) directly and from the unit basis (eq. 13.7), and its floor:
+    // the direct one with every element moved by one rounding
+    let (direct, unit) = (basis.drift_matrix(), drift_of(basis));
+    let with = |d: &[f64]| {
+        tau(
+            &host,
+            basis,
+            &null_vector_with(&fast, d, &host, basis).unwrap(),
+        )
+    };
+    let dref = with(&direct);
+    println!(
+        "  drift direct vs from the unit basis: relative change of tau {:.1e}",
+        rel(with(&unit), dref)
+    );
+    for seed in 0..3 {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        let noisy: Vec<f64> = direct
+            .iter()
+            .map(|x| {
+                let g: f64 = StandardNormal.sample(&mut rng);
+                x * (1.0 + g * f64::EPSILON / 2.0)
+            })
+            .collect();
+        println!(
+            "  floor: drift rounded differently (seed {seed}): relative change of tau {:.1e}",
+            rel(with(&noisy), dref)
+        );
+    }
+
     // A/B of the whole command against the reference binary, alternated
     let reference =
         std::env::var("GALERKIN_REF_BIN").unwrap_or_else(|_| "/work/wt/roughgas-ref".into());
@@ -177,8 +357,6 @@ fn main() {
             "--galerkin-orientation".into(),
             orientation.to_string(),
         ];
-        // the reference at E = 1 takes tens of seconds a call: one alternated pair
-        let rounds = if orientation == 0 { rounds } else { 1 };
         let (mut ta, mut tb) = (Vec::new(), Vec::new());
         for _ in 0..rounds {
             for (bin, t) in [(&reference, &mut ta), (&new, &mut tb)] {

@@ -17,6 +17,9 @@
 use super::basis::{Basis, TestFn};
 use super::gauss::{collision_map, normal_functional, two_forms, INV_SQRT_2PI, M12, V12};
 use crate::collision::PairRule;
+use rank_one::PartnerDirection;
+
+mod rank_one;
 
 /// A covariance entry as weights on the six groups (eq. 12.1): `T_i/m_i, R_i/I_i, T_j/m_j,
 /// R_j/I_j, c_i, c_j`.
@@ -126,48 +129,8 @@ impl Covariance {
     /// `f = 1, x_n, y_n, x_n y_n, A_n, A_n^2`, `x_n = m v^2/2`, `y_n = I w^2/2`,
     /// `A_n = sqrt(m I) v w/2` (eq. 12.5, the closed form 3.7-3.8 in three dimensions).
     fn normal(&self, qa: f64, qb: f64, mass: f64, inertia: f64) -> Block {
-        let [suu, suv, suw, svv, svw, sww] = self.normal;
-        // K = D (1 + D S D)^{-1} D on (v, w), D = diag(sqrt qa, sqrt qb)
-        let (m11, m22) = (1.0 + qa * svv, 1.0 + qb * sww);
-        let det = m11 * m22 - qa * qb * svw * svw;
-        let (k11, k12, k22) = (qa * m22 / det, -qa * qb * svw / det, qb * m11 / det);
-        // C = S - S_{., vw} K S_{vw, .}
-        let kk = |a: (f64, f64), b: (f64, f64)| {
-            a.0 * (k11 * b.0 + k12 * b.1) + a.1 * (k12 * b.0 + k22 * b.1)
-        };
-        let (su, sv, sw) = ((suv, suw), (svv, svw), (svw, sww));
-        let cuu = suu - kk(su, su);
-        let (cuv, cuw) = (suv - kk(su, sv), suw - kk(su, sw));
-        let (cvv, cvw, cww) = (svv - kk(sv, sv), svw - kk(sv, sw), sww - kk(sw, sw));
-        // u-part b and residual covariance W (eq. 3.7)
-        let (bv, bw) = (cuv / cuu, cuw / cuu);
-        let (wvv, wvw, www) = (cvv - cuv * bv, cvw - cuv * bw, cww - cuw * bw);
-        let s = cuu.sqrt();
-        let k = INV_SQRT_2PI;
-        let m = [k * s, 2.0 * k * s * cuu, 8.0 * k * s * cuu * cuu];
-        let (hx, hy, ha) = (0.5 * mass, 0.5 * inertia, 0.5 * (mass * inertia).sqrt());
-        // b.A b and tr(A W) for x_n = hx v^2, y_n = hy w^2, A_n = ha v w
-        let al = [hx * bv * bv, hy * bw * bw, ha * bv * bw];
-        let tr = [hx * wvv, hy * www, ha * wvw];
-        let one = |i: usize| m[1] * al[i] + m[0] * tr[i];
-        let xy = two_forms(
-            m,
-            [al[0], al[1]],
-            [tr[0], tr[1]],
-            hx * hy * bv * bw * wvw,
-            hx * hy * wvw * wvw,
-        );
-        // A W with A = (ha/2) [[0, 1], [1, 0]]: A b = (ha/2)(bw, bv)
-        let h = 0.5 * ha;
-        let aa = two_forms(
-            m,
-            [al[2], al[2]],
-            [tr[2], tr[2]],
-            h * h * (bw * bw * wvv + 2.0 * bv * bw * wvw + bv * bv * www),
-            2.0 * h * h * (wvw * wvw + wvv * www),
-        );
-        let pre = 1.0 / det.sqrt();
-        [m[0], one(0), one(1), xy, one(2), aa].map(|x| pre * x)
+        let (c, det) = tilt_normal(&self.normal, qa, qb);
+        normal_moments(&c, 1.0 / det.sqrt(), mass, inertia)
     }
 
     /// The tangential block as the Hermitian covariance `[[p, r - i t], [r + i t, q]]` of
@@ -196,6 +159,64 @@ impl Covariance {
         ]
         .map(|x| inv * x)
     }
+}
+
+/// The normal block's covariance `S = [uu, uv, uw, vv, vw, ww]` tilted by
+/// `exp(-(qa v^2 + qb w^2)/2)` (eq. 12.5): `C = S - S_{., vw} K S_{vw, .}`, `K = D (1 + D S D)^{-1}
+/// D`, `D = diag(sqrt qa, sqrt qb)`, and `det(1 + D S_vw D)`.
+fn tilt_normal(normal: &[f64; 6], qa: f64, qb: f64) -> ([f64; 6], f64) {
+    let [suu, suv, suw, svv, svw, sww] = *normal;
+    let (m11, m22) = (1.0 + qa * svv, 1.0 + qb * sww);
+    let det = m11 * m22 - qa * qb * svw * svw;
+    let (k11, k12, k22) = (qa * m22 / det, -qa * qb * svw / det, qb * m11 / det);
+    let kk = |a: (f64, f64), b: (f64, f64)| {
+        a.0 * (k11 * b.0 + k12 * b.1) + a.1 * (k12 * b.0 + k22 * b.1)
+    };
+    let (su, sv, sw) = ((suv, suw), (svv, svw), (svw, sww));
+    let c = [
+        suu - kk(su, su),
+        suv - kk(su, sv),
+        suw - kk(su, sw),
+        svv - kk(sv, sv),
+        svw - kk(sv, sw),
+        sww - kk(sw, sw),
+    ];
+    (c, det)
+}
+
+/// `E[u_+ f]` of the tilted normal block `C` (eq. 12.5, the closed form 3.7-3.8 in three
+/// dimensions) for `f = 1, x_n, y_n, x_n y_n, A_n, A_n^2`, each times `pre` (the determinant
+/// factor).
+fn normal_moments(c: &[f64; 6], pre: f64, mass: f64, inertia: f64) -> Block {
+    let [cuu, cuv, cuw, cvv, cvw, cww] = *c;
+    // u-part b and residual covariance W (eq. 3.7)
+    let (bv, bw) = (cuv / cuu, cuw / cuu);
+    let (wvv, wvw, www) = (cvv - cuv * bv, cvw - cuv * bw, cww - cuw * bw);
+    let s = cuu.sqrt();
+    let k = INV_SQRT_2PI;
+    let m = [k * s, 2.0 * k * s * cuu, 8.0 * k * s * cuu * cuu];
+    let (hx, hy, ha) = (0.5 * mass, 0.5 * inertia, 0.5 * (mass * inertia).sqrt());
+    // b.A b and tr(A W) for x_n = hx v^2, y_n = hy w^2, A_n = ha v w
+    let al = [hx * bv * bv, hy * bw * bw, ha * bv * bw];
+    let tr = [hx * wvv, hy * www, ha * wvw];
+    let one = |i: usize| m[1] * al[i] + m[0] * tr[i];
+    let xy = two_forms(
+        m,
+        [al[0], al[1]],
+        [tr[0], tr[1]],
+        hx * hy * bv * bw * wvw,
+        hx * hy * wvw * wvw,
+    );
+    // A W with A = (ha/2) [[0, 1], [1, 0]]: A b = (ha/2)(bw, bv)
+    let h = 0.5 * ha;
+    let aa = two_forms(
+        m,
+        [al[2], al[2]],
+        [tr[2], tr[2]],
+        h * h * (bw * bw * wvv + 2.0 * bv * bw * wvw + bv * bv * www),
+        2.0 * h * h * (wvw * wvw + wvv * www),
+    );
+    [m[0], one(0), one(1), xy, one(2), aa].map(|x| pre * x)
 }
 
 /// A test by its kind (eq. 12.6).
@@ -289,6 +310,9 @@ impl Covariance {
 pub struct CorrelatedElements {
     gain: Marginals,
     loss: Marginals,
+    /// The partner's share of the gain's tangential block as a rank-one direction (eq. 13.1),
+    /// where the weights have that form.
+    partner: Option<PartnerDirection>,
     tests: Tests,
     mass: f64,
     inertia: f64,
@@ -302,9 +326,12 @@ impl CorrelatedElements {
     /// (eq. 12.3): the caller then uses the merged form ([`super::merged`]).
     pub fn new(bi: &Basis, rule: &PairRule, sigma_ij: f64, n_j: f64) -> Option<Self> {
         let l = collision_map(rule);
+        let gain = Marginals::new(&l)?;
+        let loss = Marginals::new(&M12::identity())?;
         Some(CorrelatedElements {
-            gain: Marginals::new(&l)?,
-            loss: Marginals::new(&M12::identity())?,
+            partner: PartnerDirection::of(&gain, &loss),
+            gain,
+            loss,
             tests: Tests::new(&bi.tests, bi.mass, bi.inertia),
             mass: bi.mass,
             inertia: bi.inertia,
@@ -371,13 +398,21 @@ impl CorrelatedElements {
         self.side(&self.loss, bi, bj, a, b, -pre, &mut scratch, out);
     }
 
-    /// `L[A][psi] = sum_B T[A][B][psi] c_B` (eq. 5.1) without forming the tensor (eq. 12.7,
-    /// as eq. 6.7): the gain summed over B as it is evaluated; the loss, which sees of the
+    /// `L[A][psi] = sum_B T[A][B][psi] c_B` (eq. 5.1) without forming the tensor: by the
+    /// rank-one form of the partner's share (§13, eqs. 13.1-13.6) where the weights have it
+    /// (checked; every rule of the crate), else [`Self::contract_by_elements`].
+    pub fn contract_partner(&self, bi: &Basis, bj: &Basis, c: &[f64]) -> Vec<f64> {
+        self.contract_rank_one(bi, bj, c)
+            .unwrap_or_else(|| self.contract_by_elements(bi, bj, c))
+    }
+
+    /// [`Self::contract_partner`] element by element (eq. 12.7, as eq. 6.7), without the
+    /// rank-one form of §13: the gain summed over B as it is evaluated; the loss, which sees of the
     /// partner only `T_j/m_j` (checked: no weight on `R_j/I_j` or `c_j`), once per partner
     /// translational temperature with `c` summed over the rest first. Row-major `[A][psi]`;
     /// parallel over A, each row summed sequentially: the same numbers for any number of
     /// threads.
-    pub fn contract_partner(&self, bi: &Basis, bj: &Basis, c: &[f64]) -> Vec<f64> {
+    pub fn contract_by_elements(&self, bi: &Basis, bj: &Basis, c: &[f64]) -> Vec<f64> {
         use rayon::prelude::*;
         let ni = bi.n();
         // the gain: the partner's orientation levels summed first where it does not see c_j
@@ -472,13 +507,21 @@ mod tests {
                         }
                     }
                 }
-                // the contraction (eq. 12.7) equals the tensor's
-                let c: Vec<f64> = (0..bj.n()).map(|b| 0.3 + 0.1 * b as f64).collect();
-                let fast_l = fast.contract_partner(&bi, &bj, &c);
+                // both contractions (eqs. 12.7 and 13.1-13.6) equal the tensor's; coefficients
+                // of either sign, as the host's
+                let c: Vec<f64> = (0..bj.n())
+                    .map(|b| (0.3 + 0.1 * b as f64) * if b % 3 == 1 { -1.0 } else { 1.0 })
+                    .collect();
+                assert!(fast.partner.is_some(), "the rank-one form (eq. 13.1) holds");
                 let full_l = general.contract_partner(&c);
                 let lscale = full_l.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-                for (x, y) in fast_l.iter().zip(&full_l) {
-                    assert!((x - y).abs() < 1e-12 * lscale, "L: {x} {y}");
+                for fast_l in [
+                    fast.contract_rank_one(&bi, &bj, &c).unwrap(),
+                    fast.contract_by_elements(&bi, &bj, &c),
+                ] {
+                    for (x, y) in fast_l.iter().zip(&full_l) {
+                        assert!((x - y).abs() < 1e-12 * lscale, "L: {x} {y}");
+                    }
                 }
             }
         }
