@@ -9,8 +9,9 @@ use roughgas::theory::galerkin::{
     galerkin_host, galerkin_impurity, resolutions, Basis, HostLadder, Resolution,
 };
 
-/// eq. 13.7: `D = T_ref^(ex+ec) R_ref^(ey+ec) D_1` reproduces the drift matrix formed
-/// directly, for an unequal species, references far from 1 and orientation levels (every
+/// eq. 13.7: `D = T_ref^(ex+ec) (R_ref/R_1)^(ey+ec) D_1` reproduces the drift matrix formed
+/// directly, for an unequal species, references far from 1 (and grids placed differently by
+/// eq. 14.1) and orientation levels (every
 /// kind of test: 1, x, y, x y, exponentials, chi^2). Tolerance: each entry is a difference of
 /// up to three expectations of size `max |row|` (eq. 8.5), each good to ~1e-15 relative; 1e-12
 /// of the row's largest entry leaves a 10^3 margin, and a 2 % error in a scale factor is
@@ -22,7 +23,15 @@ fn drift_from_the_unit_basis_equals_the_direct_one() {
         sigma: 1.5,
         kappa: 0.4,
     };
-    for (orientation, t_ref, r_ref) in [(1, 1.37, 181.0), (1, 0.3, 0.11), (0, 2.2, 14.1)] {
+    // R_ref/T_ref of 132, 0.37, 6.4 and 40: the spin grid reaches 2, 1, 1 and 1.6 decades below
+    // R_ref (eq. 14.1), so the unit basis must take the same placement
+    for (orientation, t_ref, r_ref) in [
+        (1, 1.37, 181.0),
+        (1, 0.3, 0.11),
+        (0, 2.2, 14.1),
+        (1, 0.5, 20.0),
+        (0, 0.5, 20.0),
+    ] {
         let res = Resolution {
             spin_nodes: 10,
             laguerre: 3,

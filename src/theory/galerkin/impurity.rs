@@ -78,39 +78,51 @@ pub fn null_vector(p: &ImpurityProblem, host: &GalerkinHost, basis: &Basis) -> O
 /// The drift matrix `D[psi][A]` of `basis` (eq. 3.2) from the unit basis of its resolution
 /// (eq. 13.7): `D[psi][A] = E_A[(x d_x + y d_y) psi]` is dimensionless but for the powers of
 /// x, y and chi^2 in psi (the decay rates of the tests are the grid's inverse temperatures),
-/// and it does not see m, I (x, y, chi are energies), so `D = T_ref^(ex + ec) R_ref^(ey + ec)
-/// D_1` with `D_1` the basis at `T_ref = R_ref = 1`, m = I = 1, computed once per resolution
-/// in the process (it was a third of an E = 1 pass, single-threaded).
+/// and it does not see m, I (x, y, chi are energies), so `D = (T_ref/T_1)^(ex + ec)
+/// (R_ref/R_1)^(ey + ec) D_1` with `D_1` the basis of the same resolution and the same grid
+/// placement at `T_1 = 1`, m = I = 1, computed once per (resolution, placement) in the process
+/// (it was a third of an E = 1 pass, single-threaded). The placement is the spin node of
+/// `R_ref`, which eq. 14.1 moves with `R_ref/T_ref`: the unit basis takes `R_1 = 10^(k0 step)`,
+/// which puts its `R_1` at the same node `k0` (checked; else the drift is formed directly).
 pub fn drift_of(basis: &Basis) -> Vec<f64> {
     use std::sync::{Arc, Mutex};
-    type Cache = Vec<(Resolution, Arc<Vec<f64>>)>;
+    type Cache = Vec<((Resolution, usize), (f64, Arc<Vec<f64>>))>;
     static UNIT: Mutex<Cache> = Mutex::new(Vec::new());
     let res = basis.res;
+    let k0 = basis.centre.1;
+    let key = (res, k0);
     let cached = UNIT
         .lock()
         .ok()
-        .and_then(|c| c.iter().find(|(r, _)| *r == res).map(|(_, d)| d.clone()));
-    let unit = cached.unwrap_or_else(|| {
+        .and_then(|c| c.iter().find(|(r, _)| *r == key).map(|(_, d)| d.clone()));
+    let unit = cached.or_else(|| {
         let one = crate::model::Species {
             mass: 1.0,
             sigma: 2.0,
             kappa: 1.0,
         };
-        let d = Arc::new(
-            Basis::new(res, &one, 1.0, 1.0)
-                .expect("a valid basis has a valid unit basis")
-                .drift_matrix(),
-        );
-        if let Ok(mut c) = UNIT.lock() {
-            c.push((res, d.clone()));
+        let step = res.decades / (res.spin_nodes - 1) as f64;
+        let r_1 = 10f64.powf(step * k0 as f64);
+        let b1 = Basis::new(res, &one, 1.0, r_1).ok()?;
+        // the same placement (eq. 14.1 on the unit references), or no cache
+        if b1.centre != basis.centre {
+            return None;
         }
-        d
+        let d = (b1.rots[k0], Arc::new(b1.drift_matrix()));
+        if let Ok(mut c) = UNIT.lock() {
+            c.push((key, d.clone()));
+        }
+        Some(d)
     });
-    let (t_ref, r_ref) = (basis.temps[basis.centre.0], basis.rots[basis.centre.1]);
+    let Some((r_1, unit)) = unit else {
+        return basis.drift_matrix();
+    };
+    let (t_ref, r_ref) = (basis.temps[basis.centre.0], basis.rots[k0]);
+    let r_ratio = r_ref / r_1;
     let n = basis.n();
     let mut d = unit.to_vec();
     for (row, t) in d.chunks_mut(n).zip(&basis.tests) {
-        let scale = t_ref.powi(i32::from(t.ex + t.ec)) * r_ref.powi(i32::from(t.ey + t.ec));
+        let scale = t_ref.powi(i32::from(t.ex + t.ec)) * r_ratio.powi(i32::from(t.ey + t.ec));
         row.iter_mut().for_each(|x| *x *= scale);
     }
     d
