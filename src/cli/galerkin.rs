@@ -118,7 +118,7 @@ pub fn run(p: &ImpurityProblem, t: &TheoryArgs, as_json: bool) -> crate::Result<
     );
     if fine.orientation == 0 {
         println!(
-            "  note: E = 0 has no v-omega orientation correlation; near the rotational runaway it misses DSMC by up to 16 % (derivations/galerkin.md §7, §10); --galerkin-orientation 1 closes that gap, at ~0.1-0.5 s a point (§12)"
+            "  note: E = 0 has no v-omega orientation correlation; near and past the rotational runaway it misses DSMC by up to 20 % (derivations/galerkin.md §7, §11); --galerkin-orientation 1 closes that gap, at ~0.7 s a call (§13-15)"
         );
     }
     let m = crate::theory::impurity_hcs(p);

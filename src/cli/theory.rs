@@ -67,11 +67,11 @@ pub struct TheoryArgs {
     /// (or a scene's `[theory] name = "sonine"`).
     #[arg(long, value_enum)]
     pub sonine_level: Option<LevelArg>,
-    /// Galerkin theory: number of rotational temperatures K (default 12; 16 with
+    /// Galerkin theory: number of rotational temperatures K (default 12; 20 with
     /// --galerkin-orientation 1). Only with --theory galerkin.
     #[arg(long)]
     pub galerkin_spin_nodes: Option<usize>,
-    /// Galerkin theory: P, the number of translational temperatures minus one (default 3; 4 with
+    /// Galerkin theory: P, the number of translational temperatures minus one (default 3; 5 with
     /// --galerkin-orientation 1).
     /// Only with --theory galerkin.
     #[arg(long)]
@@ -81,9 +81,11 @@ pub struct TheoryArgs {
     #[arg(long)]
     pub galerkin_decades: Option<f64>,
     /// Galerkin theory: E, orientation levels of v-omega cross-covariance (0 or 1, default 0:
-    /// the isotropic representation, ~10 ms a point; 1 adds the v-omega orientation correlation
-    /// the rotational runaway needs, tau_rot within 1 % of DSMC at sigma1/sigma2 1.5, at 10-40 s
-    /// a point; derivations/galerkin.md §8-10). Only with --theory galerkin.
+    /// the isotropic representation, ~5-10 ms an impurity point, 3-20 % high next to the
+    /// rotational runaway; 1 adds the v-omega orientation correlation the runaway needs, every
+    /// fig2 size certified and within 1-2 % of DSMC, at 20-40 ms an impurity point with the
+    /// host solved once and ~0.7 s a whole hcs call; derivations/galerkin.md §8-15). Only with
+    /// --theory galerkin.
     #[arg(long)]
     pub galerkin_orientation: Option<usize>,
 }

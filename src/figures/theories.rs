@@ -53,14 +53,14 @@ impl FigureTheory {
 
 /// The orientation level E of the figures' Galerkin lines and cells (galerkin.md §8): 1, the
 /// level that holds next to the rotational runaway (§11; E = 0 misses DSMC there by 3-18 %),
-/// affordable since the correlated marginal elements (§12: ~0.1-0.5 s a point, a fig2 line of
-/// 240 sizes in under a minute on 2 threads). `hcs`, `sweep` and `batch` keep E = 0 as their
+/// affordable since the correlated marginal elements and their rank-one sums (§12-13, §15:
+/// 20-40 ms an impurity point with the host solved once). `hcs`, `sweep` and `batch` keep E = 0 as their
 /// default (`--galerkin-orientation`).
 pub const FIGURE_ORIENTATION: usize = 1;
 
 /// The Galerkin ladder of the figures: the default resolution at [`FIGURE_ORIENTATION`]
-/// (K 16, P 4, 3 decades at E = 1) and its certificate's rung (K 12, P 3; galerkin.md §6,
-/// §12.10), what `hcs --theory galerkin --galerkin-orientation 1` computes.
+/// (K 20, P 5, 3 decades at E = 1) and its certificate's rung (K 16, P 4; galerkin.md §6,
+/// §14.3), what `hcs --theory galerkin --galerkin-orientation 1` computes.
 pub fn galerkin_ladder() -> [crate::theory::galerkin::Resolution; 2] {
     crate::theory::galerkin::resolutions(None, None, None, Some(FIGURE_ORIENTATION))
         .expect("the defaults are valid")

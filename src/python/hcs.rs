@@ -25,7 +25,7 @@ use pyo3::types::PyDict;
 ///                            "linear" or "quadratic" (default); galerkin_spin_nodes,
 ///                            galerkin_laguerre, galerkin_decades, galerkin_orientation (0 or
 ///                            1): the Galerkin resolution (derivations/galerkin.md; K in
-///                            [6, 64], P in [2, 6], D in [1, 8]; E = 1 takes 10-50 s a point).
+///                            [6, 64], P in [2, 6], D in [1, 8]; E = 1 takes ~0.7 s a call).
 ///                            The solve releases the GIL; Ctrl-C stops it after the rung in
 ///                            progress: KeyboardInterrupt with .partial None (no certified
 ///                            answer), or the whole dict if the last rung had begun

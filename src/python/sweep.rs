@@ -137,9 +137,10 @@ fn to_dict<'py>(
 ///   log       space the points logarithmically (start, stop > 0)
 ///   mass_law  "equal_density": m1/m2 = (sigma1/sigma2)^3 (not with mass_ratio)
 ///   theory    "maxwellian" (default), "sonine" (extra cumulant columns) or "galerkin"
-///             (derivations/galerkin.md: galerkin_spin_nodes K in [6, 64], default 12;
-///             galerkin_laguerre P in [2, 6], default 3; galerkin_decades in [1, 8],
-///             default 3; galerkin_orientation E 0 (default, ~10 ms a point) or 1 (10-50 s))
+///             (derivations/galerkin.md: galerkin_spin_nodes K in [6, 64], default 12 (20
+///             at E = 1); galerkin_laguerre P in [2, 6], default 3 (5 at E = 1);
+///             galerkin_decades in [1, 8],
+///             default 3; galerkin_orientation E 0 (default, ~10 ms a point) or 1 (20-40 ms))
 ///   physics   the fixed parameters, as in hcs(): alpha22=..., size_ratio=..., ...
 ///
 /// Columns: the varied value (named as the CLI's first column, e.g. "alpha" or
