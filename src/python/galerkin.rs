@@ -13,17 +13,27 @@ use pyo3::prelude::*;
 /// `p`'s point rung by rung, coarse to fine, looking at the library's interrupt flag before
 /// each rung (`None`: interrupted). The same numbers as [`GalerkinPoint::solve`] without a
 /// shared host: each rung's host is solved from `p` alone (eq. 4.2), its impurity on it
-/// (eq. 5.2), and the certificate compares the last two (eq. 6.1).
+/// (eq. 5.2) from the previous rung's ratios (eq. 13.8), and the certificate compares the
+/// last two (eq. 6.1).
 fn interruptible_point(
     p: &crate::model::ImpurityProblem,
     ladder: &[Resolution],
 ) -> crate::Result<Option<GalerkinPoint>> {
     let mut rungs: Vec<Rung> = Vec::with_capacity(ladder.len());
+    // each rung started at the last solved rung's ratios, as the whole ladder (eq. 13.8)
+    let mut start = None;
     for r in ladder {
         if crate::interrupt::requested() {
             return Ok(None);
         }
-        rungs.extend(HostLadder::solve(p, std::slice::from_ref(r))?.impurity_rungs(p)?);
+        let solved =
+            HostLadder::solve(p, std::slice::from_ref(r))?.impurity_rungs_from(p, start)?;
+        for rung in &solved {
+            if let (Some(a), Some(b)) = (rung.tau_tr, rung.tau_rot) {
+                start = Some((a, b));
+            }
+        }
+        rungs.extend(solved);
     }
     let certificate = certify(&rungs, crate::theory::galerkin::convergence::TOLERANCE);
     Ok(Some(GalerkinPoint { rungs, certificate }))

@@ -207,7 +207,19 @@ impl HostLadder {
     /// The rungs with `p`'s impurity solved on the host of each (eq. 5.2).
     /// Each rung's references start at the previous rung's ratios (galerkin.md eq. 13.8).
     pub fn impurity_rungs(&self, p: &ImpurityProblem) -> Result<Vec<Rung>> {
-        let mut start = None;
+        self.impurity_rungs_from(p, None)
+    }
+
+    /// [`Self::impurity_rungs`] with the first rung's references started at `start = (tau_tr,
+    /// tau_rot)`, the ratios of a coarser rung solved before (eq. 13.8; `None`: the Maxwellian
+    /// theory's), so that a ladder solved rung by rung (Python's interruptible `hcs`) gives
+    /// the numbers of the whole ladder at once.
+    pub fn impurity_rungs_from(
+        &self,
+        p: &ImpurityProblem,
+        start: Option<(f64, f64)>,
+    ) -> Result<Vec<Rung>> {
+        let mut start = start;
         self.rungs
             .iter()
             .map(|(rung, host)| {
