@@ -92,15 +92,7 @@ fn floor(k: usize, pp: usize, orientation: usize, scenes: &[(f64, f64)]) {
             .abs()
             .max(((x[1] - y[1]) / y[1]).abs())
     };
-    let noisy = |v: &[f64], seed: u64| -> Vec<f64> {
-        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-        v.iter()
-            .map(|x| {
-                let g: f64 = StandardNormal.sample(&mut rng);
-                x * (1.0 + g * f64::EPSILON / 2.0)
-            })
-            .collect()
-    };
+    let noisy = rounded_differently;
     println!("floor at (K, P, E) = ({k}, {pp}, {orientation}): relative change of tau");
     for &(alpha, s) in scenes {
         let p = scene(alpha, s);
@@ -284,17 +276,9 @@ fn main() {
     // the floor: the general route's operator with every element moved by one rounding
     // (relative 2^-53 Gaussian noise, three seeds)
     for seed in 0..3 {
-        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-        let noisy: Vec<f64> = general
-            .iter()
-            .map(|x| {
-                let g: f64 = StandardNormal.sample(&mut rng);
-                x * (1.0 + g * f64::EPSILON / 2.0)
-            })
-            .collect();
         println!(
             "  floor: operator rounded differently (seed {seed}): relative change of tau {:.1e}",
-            rel(solve(&noisy), b)
+            rel(solve(&rounded_differently(&general, seed)), b)
         );
     }
 
@@ -314,17 +298,9 @@ fn main() {
         rel(with(&unit), dref)
     );
     for seed in 0..3 {
-        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-        let noisy: Vec<f64> = direct
-            .iter()
-            .map(|x| {
-                let g: f64 = StandardNormal.sample(&mut rng);
-                x * (1.0 + g * f64::EPSILON / 2.0)
-            })
-            .collect();
         println!(
             "  floor: drift rounded differently (seed {seed}): relative change of tau {:.1e}",
-            rel(with(&noisy), dref)
+            rel(with(&rounded_differently(&direct, seed)), dref)
         );
     }
 
@@ -379,4 +355,16 @@ fn main() {
             ta / tb
         );
     }
+}
+
+/// `v` with every element moved by about one rounding (relative 2^-53 Gaussian noise, seeded):
+/// the floating-point floor of a solve (galerkin.md §6.2).
+fn rounded_differently(v: &[f64], seed: u64) -> Vec<f64> {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    v.iter()
+        .map(|x| {
+            let g: f64 = StandardNormal.sample(&mut rng);
+            x * (1.0 + g * f64::EPSILON / 2.0)
+        })
+        .collect()
 }

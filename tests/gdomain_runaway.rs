@@ -7,9 +7,12 @@
 //! One host ladder (alpha 0.9, beta -0.5, kappa 2/5) serves every impurity of a test, solved
 //! once; impurities m1/m2 = S^3.
 
+mod common;
+use common::galerkin::distance;
+
 use roughgas::model::ImpurityProblem;
 use roughgas::theory::galerkin::{
-    certify, resolutions, Basis, Certificate, HostLadder, Resolution, Rung,
+    certify, resolutions, Basis, Certificate, HostLadder, Resolution,
 };
 
 fn scene(alpha: f64, s: f64) -> ImpurityProblem {
@@ -23,19 +26,6 @@ fn res(spin_nodes: usize, laguerre: usize) -> Resolution {
         decades: 3.0,
         orientation: 1,
     }
-}
-
-/// Largest relative change of theta, zeta, tau_tr, tau_rot between two rungs (eq. 6.1).
-fn distance(a: &Rung, b: &Rung) -> f64 {
-    [
-        (a.theta, b.theta),
-        (a.zeta, b.zeta),
-        (a.tau_tr, b.tau_tr),
-        (a.tau_rot, b.tau_rot),
-    ]
-    .iter()
-    .map(|(x, y)| ((y.unwrap() - x.unwrap()) / y.unwrap()).abs())
-    .fold(0.0, f64::max)
 }
 
 /// The rule of eq. 14.1 on the grid itself: a species with `R_ref <= 10 T_ref` keeps the grid

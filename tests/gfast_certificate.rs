@@ -3,24 +3,14 @@
 //! (16, 4, 1) with (12, 3, 1)), and its change must bound the distance of the certified answer
 //! to a finer resolution, (20, 6, 1).
 
+mod common;
+use common::galerkin::distance;
+
 use roughgas::model::ImpurityProblem;
-use roughgas::theory::galerkin::{certify, ladder, resolutions, Certificate, Resolution, Rung};
+use roughgas::theory::galerkin::{certify, ladder, resolutions, Certificate, Resolution};
 
 fn scene(alpha: f64, s: f64) -> ImpurityProblem {
     ImpurityProblem::new(alpha, -0.5, alpha, -0.5, 0.4, 0.4, s * s * s, s).unwrap()
-}
-
-/// Largest relative change of theta, zeta, tau_tr, tau_rot between two rungs (eq. 6.1).
-fn distance(a: &Rung, b: &Rung) -> f64 {
-    [
-        (a.theta, b.theta),
-        (a.zeta, b.zeta),
-        (a.tau_tr, b.tau_tr),
-        (a.tau_rot, b.tau_rot),
-    ]
-    .iter()
-    .map(|(x, y)| ((y.unwrap() - x.unwrap()) / y.unwrap()).abs())
-    .fold(0.0, f64::max)
 }
 
 /// The ladder's defaults: E = 0 keeps (8, 2) -> (12, 3); E = 1 takes (16, 4) -> (20, 5);
