@@ -112,17 +112,24 @@ impl Simulator for DsmcRunner {
     }
 }
 
+/// Core-seconds of a run: its per-stage timers summed over replicas (`Counters::total`), or its
+/// wall time if nothing was timed.
+fn core_seconds(timings: &crate::counters::Counters, wall_seconds: f64) -> f64 {
+    let total = timings.total();
+    if total > 0.0 {
+        total
+    } else {
+        wall_seconds
+    }
+}
+
 /// The figure point of a DSMC report; `share`: the number of points one run's CPU seconds are
 /// divided among (one host for several tracer species).
 fn dsmc_point(r: dsmc::DsmcReport, share: usize) -> SimPoint {
     {
         let c = &r.cumulants;
         // core-seconds summed over replicas; fall back to wall time if nothing was timed
-        let cpu = if r.timings.total() > 0.0 {
-            r.timings.total()
-        } else {
-            r.wall_seconds
-        } / share as f64;
+        let cpu = core_seconds(&r.timings, r.wall_seconds) / share as f64;
         SimPoint {
             source: Source::Dsmc,
             tau_tr: (&r.tau_tr).into(),
@@ -275,7 +282,7 @@ impl MdRunner {
             theta: v(&r.theta),
             host: Some(cumulants(&c.host)),
             impurity: Some(cumulants(&c.impurity)),
-            cpu_seconds: r.wall_seconds,
+            cpu_seconds: core_seconds(&r.timings, r.wall_seconds),
             series: r.series.iter().map(|s| s.observation).collect(),
             collisions_per_particle: r.collisions_per_particle,
             relaxation_time: slower(&r.tau_tr, &r.tau_rot),

@@ -85,7 +85,8 @@ pub struct SimPoint {
     pub host: Option<CumulantValues>,
     /// Impurity cumulants (if measured).
     pub impurity: Option<CumulantValues>,
-    /// CPU seconds spent (wall time times the threads that worked).
+    /// Core-seconds spent: the run's per-stage timers summed over its replicas (wall time if
+    /// nothing was timed); an extrapolated MD point adds its two packings'.
     pub cpu_seconds: f64,
     /// Time series (when asked for).
     pub series: Vec<Observation>,
