@@ -87,6 +87,20 @@ pub fn check_range(name: &str, value: f64, lo: f64, hi: f64, open_lo: bool) -> R
     }
 }
 
+/// Check that a relative standard error `value` lies in the open interval (0, 1) (the target of
+/// `--until-stationary`, the same range for DSMC and MD).
+pub fn check_target_stderr(name: &str, value: f64) -> Result<f64> {
+    if value.is_finite() && value > 0.0 && value < 1.0 {
+        Ok(value)
+    } else {
+        Err(Error::invalid(
+            name,
+            value,
+            "a relative standard error in (0, 1)",
+        ))
+    }
+}
+
 /// Check that `value` is finite and strictly positive.
 pub fn check_positive(name: &str, value: f64) -> Result<f64> {
     if value.is_finite() && value > 0.0 {

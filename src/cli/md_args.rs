@@ -58,8 +58,8 @@ pub struct MdArgs {
     /// then the cap (a capped run is reported not stationary).
     #[arg(long)]
     pub until_stationary: bool,
-    /// Relative standard error --until-stationary waits for, in (0, 1]. Default 0.01.
-    #[arg(long, allow_negative_numbers = true)]
+    /// Relative standard error --until-stationary waits for, in (0, 1). Default 0.01.
+    #[arg(long, value_name = "REL", allow_negative_numbers = true)]
     pub target_stderr: Option<f64>,
     /// Start temperatures: `equal` (default, all 1) or `theory` (the Maxwellian theory's HCS
     /// ratios, a shorter transient for heavy impurities).

@@ -208,14 +208,7 @@ impl DsmcSettings {
         if let Some(init) = &self.initial {
             init.validate()?;
         }
-        if !(self.target_stderr.is_finite() && self.target_stderr > 0.0 && self.target_stderr < 1.0)
-        {
-            return Err(Error::invalid(
-                "target-stderr",
-                self.target_stderr,
-                "a relative standard error in (0, 1)",
-            ));
-        }
+        crate::error::check_target_stderr("target-stderr", self.target_stderr)?;
         Ok(())
     }
 }

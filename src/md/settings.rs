@@ -276,8 +276,10 @@ impl MdSettings {
                 "(0, 1e9]",
             ));
         }
-        check_range("sample-every", self.sample_every, 0.0, 1e6, true)?;
-        check_range("target-stderr", self.target_stderr, 0.0, 1.0, true)?;
+        // named by the flag --help shows (`--sample-interval`, scene key `md.sample_interval`; the
+        // old name `sample_every` is a hidden alias of both)
+        check_range("sample-interval", self.sample_every, 0.0, 1e6, true)?;
+        crate::error::check_target_stderr("target-stderr", self.target_stderr)?;
         check_range("cell-factor", self.cell_factor, 1.0, 100.0, false)?;
         check_positive("flow-threshold", self.flow_threshold)?;
         check_positive("density-threshold", self.density_threshold)?;
@@ -315,7 +317,7 @@ mod tests {
             "collisions-per-particle",
         );
         bad(&|s| s.cell_factor = 0.5, "cell-factor");
-        bad(&|s| s.sample_every = 0.0, "sample-every");
+        bad(&|s| s.sample_every = 0.0, "sample-interval");
         assert!(MdSettings::default().validate().is_ok());
     }
 }
