@@ -220,8 +220,10 @@ pub fn galerkin_parts(g: &crate::theory::galerkin::GalerkinPoint) -> (Value, Val
 }
 
 /// The provenance of a Galerkin run on `ladder` (coarse, fine): the scene, and the flags
-/// `--theory galerkin --galerkin-spin-nodes K --galerkin-laguerre P --galerkin-decades D` that
-/// reproduce it; settings `{theory, rungs}`.
+/// `--theory galerkin --galerkin-spin-nodes K --galerkin-laguerre P --galerkin-decades D
+/// --galerkin-orientation E` that reproduce it (E at every level, galerkin.md §17); settings
+/// `{theory, rungs}` (a rung names `orientation` at E >= 1; absent, as in every earlier
+/// document, it is E = 0).
 pub fn galerkin_provenance(
     p: &ImpurityProblem,
     ladder: &[crate::theory::galerkin::Resolution],
@@ -235,13 +237,11 @@ pub fn galerkin_provenance(
             fine.laguerre.to_string(),
             "--galerkin-decades".into(),
             ryu::Buffer::new().format(fine.decades).to_string(),
+            // E always (galerkin.md §17): without it the line meant E = 0 before the
+            // default became 1
+            "--galerkin-orientation".into(),
+            fine.orientation.to_string(),
         ]);
-        if fine.orientation > 0 {
-            args.extend([
-                "--galerkin-orientation".into(),
-                fine.orientation.to_string(),
-            ]);
-        }
     }
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
     provenance_full(

@@ -126,7 +126,8 @@ fn theory_start_does_not_bias_the_heavy_points_of_fig2() {
 fn theory_start_is_the_galerkin_hcs_in_3d_and_the_host_start_for_disks() {
     let p = roughgas::figures::fig2::scene(0.9, 1.5).unwrap();
     let g = theory_start(&p);
-    let ladder = roughgas::theory::galerkin::resolutions(None, None, None, None).unwrap();
+    // theory_start is E = 0 (its measured level; the default is E = 1 since galerkin.md §17)
+    let ladder = roughgas::theory::galerkin::resolutions(None, None, None, Some(0)).unwrap();
     let f = roughgas::theory::galerkin::GalerkinPoint::solve(&p, &ladder, None).unwrap();
     let f = f.finest();
     assert_eq!(

@@ -32,9 +32,19 @@ fn refused(args: &[&str], names: &[&str]) {
     assert!(!err.contains("panicked"), "{args:?}: {err}");
 }
 
-/// The coarse ladder of the tests (K 8, P 2; rung K 4, P 1): cheap, and not always converged,
-/// so both certificate words occur.
-const RES: [&str; 4] = ["--galerkin-spin-nodes", "8", "--galerkin-laguerre", "2"];
+/// The coarse ladder of the tests (K 8, P 2; rung K 4, P 1) at E = 0 (pinned: the default is
+/// E = 1 since galerkin.md §17): cheap, and not always converged, so both certificate words
+/// occur.
+const RES: [&str; 6] = [
+    "--galerkin-spin-nodes",
+    "8",
+    "--galerkin-laguerre",
+    "2",
+    "--galerkin-orientation",
+    "0",
+];
+/// E = 0 pinned where a test was about the E = 0 default ladder (K 12, P 3 against K 8, P 2).
+const E0: [&str; 2] = ["--galerkin-orientation", "0"];
 
 fn hcs(extra: &[&str]) -> serde_json::Value {
     hcs_at(&RES, extra)
@@ -103,8 +113,8 @@ fn row_matches_hcs(r: &std::collections::BTreeMap<String, String>, d: &serde_jso
     assert_eq!(r["status"], "hcs");
 }
 
-/// sweep --vary size-ratio (the host fixed: solved once; default ladder K 12, P 3 against
-/// K 8, P 2): every row equals hcs at its point; the impurity identical to the host (size 1,
+/// sweep --vary size-ratio (the host fixed: solved once; E = 0's default ladder K 12, P 3
+/// against K 8, P 2, pinned; E = 1's: tests/gdefault_interfaces.rs): every row equals hcs at its point; the impurity identical to the host (size 1,
 /// mass 1) has ratios exactly 1 (eq. 5.2); the certificate column is converged below the
 /// tolerance and not_converged above it (both occur: galerkin.md §6, near the runaway).
 #[test]
@@ -123,6 +133,8 @@ fn sweep_rows_equal_hcs_with_the_host_solved_once() {
         "equal-density",
         "--theory",
         "galerkin",
+        "--galerkin-orientation",
+        "0",
     ];
     let csv = ok(&a);
     let header = csv.lines().find(|l| !l.starts_with('#')).unwrap();
@@ -136,7 +148,7 @@ fn sweep_rows_equal_hcs_with_the_host_solved_once() {
     for r in &rows {
         let s = num(r, "size_ratio");
         let d = hcs_at(
-            &[],
+            &E0,
             &[
                 "--size-ratio",
                 &r["size_ratio"],
@@ -209,7 +221,7 @@ fn batch_galerkin_lines_equal_hcs() {
     let plan = dir.path().join("plan.toml");
     std::fs::write(
         &plan,
-        "theory = \"galerkin\"\ngalerkin_spin_nodes = 8\ngalerkin_laguerre = 2\nmass_law = \"equal-density\"\n[grid]\nsize_ratio = [0.8, 1.3]\n",
+        "theory = \"galerkin\"\ngalerkin_spin_nodes = 8\ngalerkin_laguerre = 2\ngalerkin_orientation = 0\nmass_law = \"equal-density\"\n[grid]\nsize_ratio = [0.8, 1.3]\n",
     )
     .unwrap();
     ok(&["batch", plan.to_str().unwrap(), "--quiet"]);
@@ -461,7 +473,7 @@ fn accuracy_cost_galerkin_rows_equal_hcs() {
     // E = 0 only here (E = 1, 12-50 s: tests/gface_stability_map.rs, ignored by default)
     let rows = roughgas::figures::accuracy_cost::theory_rows_at(&p, FigureTheory::Galerkin, &[0]);
     assert_eq!(rows.len(), 2);
-    let d = hcs_at(&[], &["--size-ratio", "0.7", "--mass-ratio", "0.343"]);
+    let d = hcs_at(&E0, &["--size-ratio", "0.7", "--mass-ratio", "0.343"]);
     assert_eq!(d["convergence"]["certificate"]["status"], "converged");
     for r in &rows {
         assert_eq!(r.source, Source::Galerkin);
@@ -489,7 +501,7 @@ fn orientation_level_reaches_batch_and_reproduce() {
     let res = ["--galerkin-spin-nodes", "6", "--galerkin-laguerre", "2"];
     let at = ["--size-ratio", "1.5", "--mass-ratio", "3.375"];
     let e1 = hcs_at(&res, &[&at[..], &["--galerkin-orientation", "1"]].concat());
-    let e0 = hcs_at(&res, &at);
+    let e0 = hcs_at(&res, &[&at[..], &E0].concat());
     let tau = |d: &serde_json::Value| d["impurity"]["tau_rot"].as_f64().unwrap();
     assert!(
         (tau(&e1) / tau(&e0) - 1.0).abs() > 0.02,

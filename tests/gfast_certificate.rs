@@ -13,13 +13,15 @@ fn scene(alpha: f64, s: f64) -> ImpurityProblem {
     ImpurityProblem::new(alpha, -0.5, alpha, -0.5, 0.4, 0.4, s * s * s, s).unwrap()
 }
 
-/// The ladder's defaults: E = 0 keeps (8, 2) -> (12, 3); E = 1 takes (16, 4) -> (20, 5);
-/// explicit K, P are honoured at either level.
+/// The ladder's defaults: E = 0 keeps (8, 2) -> (12, 3); E = 1 takes (16, 4) -> (20, 5), and
+/// is the level of an unset E (galerkin.md §17); explicit K, P are honoured at either level.
 #[test]
 fn default_ladder_depends_on_the_orientation_level() {
     let kp = |r: &Resolution| (r.spin_nodes, r.laguerre, r.orientation);
-    let [c, f] = resolutions(None, None, None, None).unwrap();
+    let [c, f] = resolutions(None, None, None, Some(0)).unwrap();
     assert_eq!((kp(&c), kp(&f)), ((8, 2, 0), (12, 3, 0)));
+    let [c, f] = resolutions(None, None, None, None).unwrap();
+    assert_eq!((kp(&c), kp(&f)), ((16, 4, 1), (20, 5, 1)));
     let [c, f] = resolutions(None, None, None, Some(1)).unwrap();
     assert_eq!((kp(&c), kp(&f)), ((16, 4, 1), (20, 5, 1)));
     let [c, f] = resolutions(Some(12), Some(3), None, Some(1)).unwrap();

@@ -7,7 +7,9 @@
 //! theory = "sonine"               # theory of the `theory` points: maxwellian (default) or sonine
 //! sonine_level = "quadratic"      # with theory = "sonine": linear or quadratic (default)
 //! # theory = "galerkin" (3D tracer; derivations/galerkin.md §6.3) with, optionally,
-//! # galerkin_spin_nodes = 12, galerkin_laguerre = 3, galerkin_decades = 3.0, galerkin_orientation = 0
+//! # galerkin_orientation = 1 (the default, galerkin.md §17; 0: the isotropic level),
+//! # galerkin_spin_nodes = 20, galerkin_laguerre = 5 (defaults at E = 1; 12, 3 at E = 0),
+//! # galerkin_decades = 3.0
 //! mass_law = "equal-density"      # optional: mass_ratio = size_ratio^3 unless a point sets it
 //! output = "fig2.jsonl"           # optional; --out wins; default PLAN.jsonl
 //!

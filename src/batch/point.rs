@@ -99,7 +99,8 @@ impl Point {
     }
 
     /// This point solved by the Galerkin theory on `ladder` (a theory point only; dsmc and md
-    /// points are returned unchanged). Its key also hashes the theory and the ladder.
+    /// points are returned unchanged). Its key also hashes the theory and the resolved ladder
+    /// (E as resolved, not as written: galerkin.md eq. 17.1).
     pub fn with_galerkin(mut self, ladder: [crate::theory::galerkin::Resolution; 2]) -> Self {
         if self.method != Method::Theory {
             return self;
@@ -117,7 +118,10 @@ impl Point {
                 r.laguerre,
                 ryu::Buffer::new().format(r.decades)
             ));
-            // E enters the key only when set, so the keys of E = 0 plans are unchanged
+            // E enters the key's text at E >= 1 only: a key without it is an E = 0 point, the
+            // key earlier versions wrote, whatever the default (galerkin.md eq. 17.1), so an
+            // old output keeps its meaning; a plan without E now resolves to E = 1 and is
+            // refused on such an output, the plan with `galerkin_orientation = 0` resumes it
             if r.orientation > 0 {
                 text.push_str(&format!("orientation = {}\n", r.orientation));
             }

@@ -27,7 +27,8 @@ pub struct FigureArgs {
     pub theory_only: bool,
     /// Which theory lines to draw: both (default: Maxwellian and Sonine), maxwellian, sonine,
     /// galerkin (fig2a, fig2b, stability-map, accuracy-vs-cost only; certified points only,
-    /// derivations/galerkin.md §6; the map at E = 0, accuracy-vs-cost at E = 0 and 1) or all
+    /// derivations/galerkin.md §6; the lines and the map at E = 1, accuracy-vs-cost at E = 0
+    /// and 1) or all
     /// (the three). Honoured by fig2a,
     /// fig2b (theory lines), cumulants (Sonine lines), stability-map (the deviation panels of
     /// each theory against DSMC) and accuracy-vs-cost (each theory's point: cost per point and

@@ -9,7 +9,8 @@ use serde_json::{json, Value};
 
 pub use crate::theory::galerkin::convergence::TOLERANCE;
 
-/// The resolution of the flags (defaults K = 12, P = 3, 3 decades; K = 20, P = 5 at E >= 1) and the coarser rung
+/// The resolution of the flags (defaults E = 1 with K = 20, P = 5, 3 decades; K = 12, P = 3 at
+/// `--galerkin-orientation 0`; galerkin.md §17) and the coarser rung
 /// the certificate compares it with (K - 4, P - 1; eq. 6.1): see
 /// [`crate::theory::galerkin::resolutions`], whose range errors name the flag and the whole
 /// range (exit 2).
@@ -48,7 +49,8 @@ pub fn check_dimension(p: &ImpurityProblem) -> crate::Result<()> {
     Ok(())
 }
 
-/// The flags that reproduce the theory choice (provenance of sweep).
+/// The flags that reproduce the theory choice (provenance of sweep), E included at every level
+/// (galerkin.md §17).
 pub fn reproduce_args(t: &TheoryArgs) -> Vec<String> {
     let mut out = vec!["--theory".to_string(), "galerkin".to_string()];
     if let Ok([_, fine]) = resolutions(t) {
@@ -58,10 +60,10 @@ pub fn reproduce_args(t: &TheoryArgs) -> Vec<String> {
         out.push(fine.laguerre.to_string());
         out.push("--galerkin-decades".into());
         out.push(ryu::Buffer::new().format(fine.decades).to_string());
-        if fine.orientation > 0 {
-            out.push("--galerkin-orientation".into());
-            out.push(fine.orientation.to_string());
-        }
+        // E always (galerkin.md §17): a line without it meant E = 0 before the default
+        // became 1
+        out.push("--galerkin-orientation".into());
+        out.push(fine.orientation.to_string());
     }
     out
 }

@@ -67,12 +67,12 @@ pub struct TheoryArgs {
     /// (or a scene's `[theory] name = "sonine"`).
     #[arg(long, value_enum)]
     pub sonine_level: Option<LevelArg>,
-    /// Galerkin theory: number of rotational temperatures K (default 12; 20 with
-    /// --galerkin-orientation 1). Only with --theory galerkin.
+    /// Galerkin theory: number of rotational temperatures K (default 20; 12 with
+    /// --galerkin-orientation 0). Only with --theory galerkin.
     #[arg(long)]
     pub galerkin_spin_nodes: Option<usize>,
-    /// Galerkin theory: P, the number of translational temperatures minus one (default 3; 5 with
-    /// --galerkin-orientation 1).
+    /// Galerkin theory: P, the number of translational temperatures minus one (default 5; 3 with
+    /// --galerkin-orientation 0).
     /// Only with --theory galerkin.
     #[arg(long)]
     pub galerkin_laguerre: Option<usize>,
@@ -80,12 +80,13 @@ pub struct TheoryArgs {
     /// --theory galerkin.
     #[arg(long)]
     pub galerkin_decades: Option<f64>,
-    /// Galerkin theory: E, orientation levels of v-omega cross-covariance (0 or 1, default 0:
-    /// the isotropic representation, ~5-10 ms an impurity point, 3-20 % high next to the
-    /// rotational runaway; 1 adds the v-omega orientation correlation the runaway needs, every
-    /// fig2 size certified and within 1-2 % of DSMC, at 20-40 ms an impurity point with the
-    /// host solved once and ~0.7 s a whole hcs call; derivations/galerkin.md §8-15). Only with
-    /// --theory galerkin.
+    /// Galerkin theory: E, orientation levels of v-omega cross-covariance (0 or 1, default 1:
+    /// the v-omega orientation correlation the rotational runaway needs, every fig2 size
+    /// certified and within 1-2 % of DSMC, host theta within 0.22 %, at 18-41 ms an impurity
+    /// point with the host solved once and 0.65-0.8 s a whole hcs call; 0 is the isotropic
+    /// representation, 4-10 ms an impurity point, but 3-20 % high next to the runaway and host
+    /// theta up to +1.8 % although its certificate says converged; derivations/galerkin.md
+    /// §8-15, §17). Only with --theory galerkin.
     #[arg(long)]
     pub galerkin_orientation: Option<usize>,
 }

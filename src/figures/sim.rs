@@ -216,7 +216,7 @@ pub fn hcs_start(problem: &ImpurityProblem) -> RatioState {
 
 /// A candidate start for fig2's until-stationary DSMC runs, measured but **not used by the
 /// figures** (dsmc.md eq. 5.4): host and impurity at the Galerkin theory's HCS (galerkin.md,
-/// the default resolution at E = 0: ~10 ms a point, 3-18 % from the simulated ratios near the
+/// the default K, P at E = 0, pinned: ~10 ms a point, 3-18 % from the simulated ratios near the
 /// runaway, where the Maxwellian is off by up to x3.4). It cuts the ten heavy points of fig2a
 /// and fig2b from 24343 to 11455 collisions per particle, each point within its error bars of
 /// the run from tau = 1, but five seeds at sigma1/sigma2 = 1.5, alpha 0.7 put tau_tr 0.3 % lower
@@ -229,7 +229,8 @@ pub fn theory_start(problem: &ImpurityProblem) -> RatioState {
     if problem.dimension != crate::model::Dimension::Three {
         return fallback;
     }
-    let Ok(ladder) = resolutions(None, None, None, None) else {
+    // E = 0 pinned: the level this start was measured at (the default is E = 1, galerkin.md §17)
+    let Ok(ladder) = resolutions(None, None, None, Some(0)) else {
         return fallback;
     };
     let Ok(g) = GalerkinPoint::solve(problem, &ladder, None) else {

@@ -1,7 +1,7 @@
 //! The Galerkin theory from Python (derivations/galerkin.md §6.3): `roughgas.hcs(theory=
 //! "galerkin")` solved without the GIL and stopped by Ctrl-C between the rungs of its ladder;
-//! `roughgas.sweep(theory="galerkin")` in short chunks (a point costs milliseconds at E = 0,
-//! seconds at E = 1, not the Maxwellian theory's nanoseconds).
+//! `roughgas.sweep(theory="galerkin")` in short chunks (a point costs tens of milliseconds at
+//! E = 1, the default, milliseconds at E = 0, not the Maxwellian theory's nanoseconds).
 
 use crate::cli::hcs::HcsArgs;
 use crate::python::conversions::to_python;

@@ -23,9 +23,11 @@ use pyo3::types::PyDict;
 ///                            beta11 default to the 12 values); absent: the tracer limit
 ///   theory                   "maxwellian" (default), "sonine" or "galerkin"; sonine_level
 ///                            "linear" or "quadratic" (default); galerkin_spin_nodes,
-///                            galerkin_laguerre, galerkin_decades, galerkin_orientation (0 or
-///                            1): the Galerkin resolution (derivations/galerkin.md; K in
-///                            [6, 64], P in [2, 6], D in [1, 8]; E = 1 takes ~0.7 s a call).
+///                            galerkin_laguerre, galerkin_decades, galerkin_orientation: the
+///                            Galerkin resolution (derivations/galerkin.md; K in [6, 64], P in
+///                            [2, 6], D in [1, 8], E 1 (default, §17: within 1-2 % of DSMC,
+///                            ~0.7 s a call, K 20 and P 5 by default) or 0 (isotropic, K 12
+///                            and P 3 by default, but 3-20 % high next to the runaway)).
 ///                            The solve releases the GIL; Ctrl-C stops it after the rung in
 ///                            progress: KeyboardInterrupt with .partial None (no certified
 ///                            answer), or the whole dict if the last rung had begun

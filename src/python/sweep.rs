@@ -137,10 +137,10 @@ fn to_dict<'py>(
 ///   log       space the points logarithmically (start, stop > 0)
 ///   mass_law  "equal_density": m1/m2 = (sigma1/sigma2)^3 (not with mass_ratio)
 ///   theory    "maxwellian" (default), "sonine" (extra cumulant columns) or "galerkin"
-///             (derivations/galerkin.md: galerkin_spin_nodes K in [6, 64], default 12 (20
-///             at E = 1); galerkin_laguerre P in [2, 6], default 3 (5 at E = 1);
-///             galerkin_decades in [1, 8],
-///             default 3; galerkin_orientation E 0 (default, ~10 ms a point) or 1 (20-40 ms))
+///             (derivations/galerkin.md: galerkin_spin_nodes K in [6, 64], default 20 (12
+///             at E = 0); galerkin_laguerre P in [2, 6], default 5 (3 at E = 0);
+///             galerkin_decades in [1, 8], default 3; galerkin_orientation E 1 (default,
+///             §17, 20-40 ms a point) or 0 (~10 ms, 3-20 % high next to the runaway))
 ///   physics   the fixed parameters, as in hcs(): alpha22=..., size_ratio=..., ...
 ///
 /// Columns: the varied value (named as the CLI's first column, e.g. "alpha" or

@@ -25,16 +25,20 @@ STATUS_WORDS = {"converged", "not_converged", "failed"}
 
 
 class GalerkinSweepTest(unittest.TestCase):
-    # fig2a's equal-density line at the default resolution (K 12, P 3, E = 0: ~10 ms a point),
-    # reaching the runaway (sigma1/sigma2 2.5: not converged there), and a coarser ladder
-    # along alpha (the host changes at every point: its ladder solved per point)
+    # fig2a's equal-density line at E = 0's default resolution (K 12, P 3: ~10 ms a point;
+    # E = 0 pinned, the default is E = 1 since galerkin.md §17), reaching the runaway
+    # (sigma1/sigma2 2.5: not converged there), and a coarser ladder along alpha (the host
+    # changes at every point: its ladder solved per point)
     CASES = [
-        ({"vary": "size_ratio", "start": 0.3, "stop": 2.5, "points": 9, "log": True, "mass_law": "equal_density"},
-         ["--vary", "size-ratio", "--from", "0.3", "--to", "2.5", "--points", "9", "--log", "--mass-law", "equal-density"]),
+        ({"vary": "size_ratio", "start": 0.3, "stop": 2.5, "points": 9, "log": True, "mass_law": "equal_density",
+          "galerkin_orientation": 0},
+         ["--vary", "size-ratio", "--from", "0.3", "--to", "2.5", "--points", "9", "--log", "--mass-law", "equal-density",
+          "--galerkin-orientation", "0"]),
         ({"vary": "alpha", "start": 0.6, "stop": 1.0, "points": 5, "size_ratio": 1.3, "mass_ratio": 2.0,
-          "galerkin_spin_nodes": 8, "galerkin_laguerre": 2, "galerkin_decades": 2.5},
+          "galerkin_spin_nodes": 8, "galerkin_laguerre": 2, "galerkin_decades": 2.5, "galerkin_orientation": 0},
          ["--vary", "alpha", "--from", "0.6", "--to", "1", "--points", "5", "--size-ratio", "1.3",
-          "--mass-ratio", "2", "--galerkin-spin-nodes", "8", "--galerkin-laguerre", "2", "--galerkin-decades", "2.5"]),
+          "--mass-ratio", "2", "--galerkin-spin-nodes", "8", "--galerkin-laguerre", "2", "--galerkin-decades", "2.5",
+          "--galerkin-orientation", "0"]),
     ]
 
     def test_columns_equal_the_cli_csv_bit_for_bit(self):
@@ -75,7 +79,7 @@ class GalerkinSweepTest(unittest.TestCase):
         # is computed, not copied, from a projected system whose floating-point floor is
         # ~1e-12 relatively (galerkin.md §6.2); 1e-9 leaves three decades, a 2 % error fails
         got = roughgas.sweep(theory="galerkin", vary="alpha", start=0.6, stop=1.0, points=5,
-                             size_ratio=1.0, mass_ratio=1.0)
+                             size_ratio=1.0, mass_ratio=1.0, galerkin_orientation=0)
         for name in ("tau_tr", "tau_rot"):
             np.testing.assert_allclose(got[name], 1.0, rtol=1e-9, err_msg=name)
         self.assertEqual(list(got["galerkin_status"]), ["converged"] * 5)
@@ -87,13 +91,14 @@ class GalerkinSweepTest(unittest.TestCase):
         got = roughgas.sweep(theory="galerkin", **kw)
         for k in range(3):
             s = float(got["size_ratio"][k])
-            d = roughgas.hcs(theory="galerkin", size_ratio=s, mass_ratio=float(got["mass_ratio"][k]))
+            d = roughgas.hcs(theory="galerkin", size_ratio=s, mass_ratio=float(got["mass_ratio"][k]),
+                             galerkin_orientation=0)
             self.assertEqual(got["tau_tr"][k], d["impurity"]["tau_tr"])
             self.assertEqual(got["tau_rot"][k], d["impurity"]["tau_rot"])
             self.assertEqual(got["theta"][k], d["host"]["theta"])
 
     def test_keyboard_interrupt_keeps_the_points_done(self):
-        # 4000 points at ~10 ms each (tens of seconds on 2 threads); SIGINT after 0.5 s: the
+        # 4000 points at ~10 ms each (E = 0 pinned; tens of seconds on 2 threads); SIGINT after 0.5 s: the
         # sweep stops between chunks of 2 points a thread, the partial dict holds the rows done
         total = 4000
         timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
@@ -102,7 +107,7 @@ class GalerkinSweepTest(unittest.TestCase):
         try:
             with self.assertRaises(KeyboardInterrupt) as c:
                 roughgas.sweep(theory="galerkin", vary="size_ratio", start=0.3, stop=2.5, points=total,
-                               mass_law="equal_density")
+                               mass_law="equal_density", galerkin_orientation=0)
         finally:
             timer.cancel()
         self.assertLess(time.monotonic() - t0, 5.0)
@@ -114,7 +119,7 @@ class GalerkinSweepTest(unittest.TestCase):
         self.assertLessEqual(set(part["galerkin_status"]), STATUS_WORDS)
         if n:
             d = roughgas.hcs(theory="galerkin", size_ratio=float(part["size_ratio"][n - 1]),
-                             mass_ratio=float(part["mass_ratio"][n - 1]))
+                             mass_ratio=float(part["mass_ratio"][n - 1]), galerkin_orientation=0)
             self.assertEqual(part["tau_rot"][n - 1], d["impurity"]["tau_rot"])
 
 
@@ -160,7 +165,7 @@ class GalerkinHcsTest(unittest.TestCase):
         self.assertEqual(got, want)
 
     def test_solve_releases_the_gil(self):
-        # K 32, P 5: about 1 s (K 28, P 4 then K 32, P 5). A Python thread counts while it
+        # K 32, P 5 at E = 0 (pinned, galerkin.md §17): about 1 s (K 28, P 4 then K 32, P 5). A Python thread counts while it
         # runs. Its rate alone is measured first (the main thread asleep); with the GIL held
         # through the solve it would count only in the switch intervals around the call (a
         # few times 5 ms against ~1 s: ~1 % of rate x seconds); released, at a large share of
@@ -180,7 +185,7 @@ class GalerkinHcsTest(unittest.TestCase):
             rate = (count[0] - c0) / 0.3
             a0 = count[0]
             t0 = time.monotonic()
-            d = roughgas.hcs(theory="galerkin", galerkin_spin_nodes=32, galerkin_laguerre=5)
+            d = roughgas.hcs(theory="galerkin", galerkin_spin_nodes=32, galerkin_laguerre=5, galerkin_orientation=0)
             seconds = time.monotonic() - t0
             a1 = count[0]
         finally:
@@ -191,27 +196,27 @@ class GalerkinHcsTest(unittest.TestCase):
         self.assertGreater(a1 - a0, 0.1 * rate * seconds, f"rate {rate:.3g}/s over {seconds:.2f} s")
 
     def test_keyboard_interrupt_stops_between_rungs(self):
-        # K 36, P 6: the coarse rung is (K 32, P 5), the fine one (36, 6) costs ~30x more
+        # K 36, P 6 at E = 0 (pinned, galerkin.md §17): the coarse rung is (K 32, P 5), the fine one (36, 6) costs ~30x more
         # (0.2 s and ~10 s on the idle 2-core CI machine). Timed against this machine, not a
         # constant: t_c = a whole call at (32, 5), i.e. its rungs (28, 4) + (32, 5), bounds the
         # coarse rung from above. SIGINT at 0.3 t_c falls before the fine rung starts, so the
         # call must return after at most the coarse rung (< t_c) plus the watcher's latency,
         # never after the fine rung (~30 t_c): KeyboardInterrupt with .partial None
         t = time.monotonic()
-        roughgas.hcs(theory="galerkin", galerkin_spin_nodes=32, galerkin_laguerre=5)
+        roughgas.hcs(theory="galerkin", galerkin_spin_nodes=32, galerkin_laguerre=5, galerkin_orientation=0)
         t_c = time.monotonic() - t
         timer = threading.Timer(0.3 * t_c, os.kill, (os.getpid(), signal.SIGINT))
         t0 = time.monotonic()
         timer.start()
         try:
             with self.assertRaises(KeyboardInterrupt) as c:
-                roughgas.hcs(theory="galerkin", galerkin_spin_nodes=36, galerkin_laguerre=6)
+                roughgas.hcs(theory="galerkin", galerkin_spin_nodes=36, galerkin_laguerre=6, galerkin_orientation=0)
         finally:
             timer.cancel()
         self.assertLess(time.monotonic() - t0, 3.0 * t_c + 0.5)
         self.assertIsNone(c.exception.partial)
         # the library's interrupt flag is cleared: the next call answers
-        self.assertIn("convergence", roughgas.hcs(theory="galerkin"))
+        self.assertIn("convergence", roughgas.hcs(theory="galerkin", galerkin_orientation=0))
 
 
 if __name__ == "__main__":

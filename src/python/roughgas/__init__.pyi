@@ -41,7 +41,7 @@ def hcs(
     galerkin_spin_nodes: Optional[int] = None,
     galerkin_laguerre: Optional[int] = None,
     galerkin_decades: Optional[float] = None,
-    galerkin_orientation: Optional[int] = None,
+    galerkin_orientation: Optional[int] = None,  # E: 1 (default, galerkin.md §17) or 0
     scene: Optional[Scene] = None,
 ) -> Dict[str, Any]: ...
 
@@ -58,7 +58,7 @@ def sweep(
     galerkin_spin_nodes: Optional[int] = None,
     galerkin_laguerre: Optional[int] = None,
     galerkin_decades: Optional[float] = None,
-    galerkin_orientation: Optional[int] = None,
+    galerkin_orientation: Optional[int] = None,  # E: 1 (default, galerkin.md §17) or 0
     force: bool = False,
     alpha: Optional[float] = None,
     beta: Optional[float] = None,

@@ -43,8 +43,8 @@ pub struct Resolution {
     /// Decades spanned by the rotational grid (`--galerkin-decades`).
     pub decades: f64,
     /// E: orientation levels, trial Gaussians with a v-omega cross-covariance
-    /// (`--galerkin-orientation`, §8, eq. 8.1); 0 (the default) is the isotropic
-    /// representation of §2, and is then left out of the JSON.
+    /// (`--galerkin-orientation`, §8, eq. 8.1, default 1 since §17); 0 is the isotropic
+    /// representation of §2, and is then left out of the JSON (as in every earlier document).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub orientation: usize,
 }

@@ -123,8 +123,9 @@ pub fn range_message((lo, hi): (usize, usize)) -> String {
 }
 
 /// The certified resolution of K, P, D, E and the coarser rung the certificate compares it
-/// with (K - 4, P - 1; eq. 6.1; E kept on both rungs, §8). Defaults: D 3 decades, E 0, and
-/// K, P = 12, 3 at E = 0 but [`ORIENTED_DEFAULT`] = 20, 5 at E >= 1, whose rung (16, 4, E) is
+/// with (K - 4, P - 1; eq. 6.1; E kept on both rungs, §8). Defaults: D 3 decades, E
+/// [`super::DEFAULT_ORIENTATION`] = 1 (galerkin.md §17), and K, P = 12, 3 at E = 0 but
+/// [`ORIENTED_DEFAULT`] = 20, 5 at E >= 1, whose rung (16, 4, E) is
 /// fine enough for the change to bound the distance to the finest affordable resolution
 /// (galerkin.md §12.10, §14.3). The one place where the ladder's resolutions are built (the CLI's
 /// `--galerkin-*` flags, sweep, batch, figures, Python). Errors name the flags.
@@ -134,7 +135,7 @@ pub fn resolutions(
     decades: Option<f64>,
     orientation: Option<usize>,
 ) -> Result<[Resolution; 2]> {
-    let orientation = orientation.unwrap_or(0);
+    let orientation = orientation.unwrap_or(super::DEFAULT_ORIENTATION);
     let (k, p) = if orientation == 0 {
         ISOTROPIC_DEFAULT
     } else {

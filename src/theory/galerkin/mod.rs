@@ -36,6 +36,14 @@ pub use convergence::{
 pub use host::{galerkin_host, GalerkinHost, HostFailure};
 pub use impurity::{galerkin_impurity, GalerkinImpurity, ImpurityFailure};
 
+/// The orientation level E of every ladder whose E is not given (`--galerkin-orientation`,
+/// plan key `galerkin_orientation`, Python `galerkin_orientation`): 1, the level that meets
+/// the accuracy targets (galerkin.md §8, §14.4), since galerkin.md §17 (E = 0 before: it
+/// certifies `converged` 3-20 % high next to the impurity's runaway). Reproduce lines and
+/// provenances name E always; a batch key hashes the resolved E (an E = 0 key is the one
+/// earlier versions wrote, eq. 17.1), so none of them changes meaning with this default.
+pub const DEFAULT_ORIENTATION: usize = 1;
+
 /// The unequal pair of the element tests (`element.rs`, `correlated.rs`): species i
 /// (m 2.1, sigma 1.3, kappa 0.5) against j (m 1, sigma 1, kappa 0.4), as galerkin.md §6.2 and
 /// §12 quote them.
