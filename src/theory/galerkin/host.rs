@@ -39,7 +39,8 @@ pub struct GalerkinHost {
 pub enum HostFailure {
     /// beta22 = -1: spins untouched, no stationary spin distribution (eq. 4.5).
     RotationDecoupled,
-    /// Newton's method did not reach the tolerance.
+    /// Newton's method did not reach the tolerance: 60 iterations, or the third step along
+    /// which no backtracking factor >= 1e-4 decreased the residual (galerkin.md eq. 17.3).
     NoConvergence {
         /// Last max |residual|.
         residual: f64,
@@ -68,15 +69,8 @@ pub fn cumulants(m: &[f64; 5]) -> [f64; 3] {
     ]
 }
 
-/// Residual of the host equations (eq. 4.2) and its Jacobian (eq. 4.3) at `(a, zeta)`.
-fn residual(
-    b: &Basis,
-    t: &PairTensor,
-    d: &[f64],
-    a: &[f64],
-    zeta: f64,
-    jac: Option<&mut Vec<f64>>,
-) -> Vec<f64> {
+/// Residual of the host equations (eq. 4.2) at `(a, zeta)`.
+fn residual(b: &Basis, t: &PairTensor, d: &[f64], a: &[f64], zeta: f64) -> Vec<f64> {
     let n = b.n();
     let norm = b.moment_functional(0, 0);
     let xm = b.moment_functional(1, 0);
@@ -86,31 +80,40 @@ fn residual(
         let da: f64 = (0..n).map(|c| d[psi * n + c] * a[c]).sum();
         r[psi] = prod[psi] + zeta * da;
     }
-    let fixed = 0; // the test psi = 1: 0 = 0, replaced by the normalisation
-    r[fixed] = norm.iter().zip(a).map(|(x, y)| x * y).sum::<f64>() - 1.0;
+    r[FIXED] = norm.iter().zip(a).map(|(x, y)| x * y).sum::<f64>() - 1.0;
     r[n] = xm.iter().zip(a).map(|(x, y)| x * y).sum::<f64>() - 1.5;
-    if let Some(j) = jac {
-        // j row-major (n+1) x (n+1): row = equation, column = unknown (a_C, then zeta)
-        let m = n + 1;
-        j.clear();
-        j.resize(m * m, 0.0);
-        let l1 = t.contract_partner(a); // [C][psi]: sum_B T[C][B][psi] a_B
-        let l2 = t.contract_self(a); // [C][psi]: sum_A a_A T[A][C][psi]
-        for psi in 0..n {
-            if psi == fixed {
-                continue;
-            }
-            for c in 0..n {
-                j[psi * m + c] = l1[c * n + psi] + l2[c * n + psi] + zeta * d[psi * n + c];
-            }
-            j[psi * m + n] = (0..n).map(|c| d[psi * n + c] * a[c]).sum();
+    r
+}
+
+/// The test psi = 1 (0 = 0 in eq. 4.2), whose row is replaced by the normalisation.
+const FIXED: usize = 0;
+
+/// The Jacobian of [`residual`] at `(a, zeta)` (eq. 4.3), row-major (n+1) x (n+1): row =
+/// equation, column = unknown (a_C, then zeta). Its two contractions of the tensor are
+/// independent and formed side by side (rayon::join: each by the same code, so the same
+/// numbers for any number of threads; galerkin.md eq. 17.2).
+fn jacobian(b: &Basis, t: &PairTensor, d: &[f64], a: &[f64], zeta: f64, j: &mut Vec<f64>) {
+    let n = b.n();
+    let norm = b.moment_functional(0, 0);
+    let xm = b.moment_functional(1, 0);
+    let m = n + 1;
+    j.clear();
+    j.resize(m * m, 0.0);
+    // l1[C][psi] = sum_B T[C][B][psi] a_B, l2[C][psi] = sum_A a_A T[A][C][psi]
+    let (l1, l2) = rayon::join(|| t.contract_partner(a), || t.contract_self(a));
+    for psi in 0..n {
+        if psi == FIXED {
+            continue;
         }
         for c in 0..n {
-            j[fixed * m + c] = norm[c];
-            j[n * m + c] = xm[c];
+            j[psi * m + c] = l1[c * n + psi] + l2[c * n + psi] + zeta * d[psi * n + c];
         }
+        j[psi * m + n] = (0..n).map(|c| d[psi * n + c] * a[c]).sum();
     }
-    r
+    for c in 0..n {
+        j[FIXED * m + c] = norm[c];
+        j[n * m + c] = xm[c];
+    }
 }
 
 /// Solve the host's HCS at resolution `res` (eqs. 4.1-4.3): Newton's method from the
@@ -136,7 +139,24 @@ pub fn galerkin_host(
     Ok(solve_host(basis, tensor, zeta0))
 }
 
-/// Newton's method on eqs. 4.2 for a derived tensor (eq. 4.3).
+/// Most Newton iterations of [`solve_host`].
+const MAX_ITERATIONS: usize = 60;
+
+/// Backtracking stops below this factor lambda, taking the step whether or not it decreased
+/// the residual (a stall, eq. 17.3).
+const MIN_STEP: f64 = 1e-4;
+
+/// The stall that ends the solve as [`HostFailure::NoConvergence`] (eq. 17.3): the residual is
+/// then wandering at its floating-point floor above the tolerance 1e-12 (measured at
+/// (24, 5, 1): 1e-12 to 5e-11 at alpha 0.7 and 0.5, where 60 iterations took 15-20 s before
+/// failing; alpha 0.9 stalls twice and then converges, iteration 14; no stall at the default
+/// rungs (16, 4, 1), (20, 5, 1) at alpha 0.9, 0.7, 0.5).
+const MAX_STALLS: usize = 3;
+
+/// Newton's method on eqs. 4.2 for a derived tensor (eq. 4.3), backtracking on max |residual|;
+/// the third step along which no lambda >= 1e-4 decreased the residual ends the solve as
+/// [`HostFailure::NoConvergence`] (galerkin.md eq. 17.3). The Jacobian's contractions run side
+/// by side and the accepted trial's residual is kept (eq. 17.2): the same iterates as before.
 pub fn solve_host(
     basis: Basis,
     tensor: PairTensor,
@@ -147,30 +167,41 @@ pub fn solve_host(
     let mut a = basis.maxwellian();
     let mut zeta = zeta0;
     let mut jac = Vec::new();
-    let mut r = residual(&basis, &tensor, &d, &a, zeta, Some(&mut jac));
+    let mut r = residual(&basis, &tensor, &d, &a, zeta);
     let mut rn = max_abs(&r);
     let mut iterations = 0;
+    let mut stalls = 0;
     let tol = 1e-12;
-    while rn > tol && iterations < 60 {
+    while rn > tol && iterations < MAX_ITERATIONS {
         iterations += 1;
+        jacobian(&basis, &tensor, &d, &a, zeta, &mut jac);
         let Some(step) = lu_solve(&jac, n + 1, &r) else {
             return Err(HostFailure::NoConvergence { residual: rn });
         };
+        // backtracking on max |residual| (halving lambda); the accepted trial's residual is
+        // the next iterate's, kept (the same arithmetic as recomputing it: eq. 17.2)
         let mut lam = 1.0;
         loop {
             let at: Vec<f64> = a.iter().zip(&step).map(|(x, s)| x - lam * s).collect();
             let zt = zeta - lam * step[n];
-            let rt = residual(&basis, &tensor, &d, &at, zt, None);
+            let rt = residual(&basis, &tensor, &d, &at, zt);
             let rtn = max_abs(&rt);
-            if rtn < rn || lam < 1e-4 {
+            if rtn < rn || lam < MIN_STEP {
+                if rtn >= rn {
+                    // eq. 17.3: a stall, no decrease along Newton's direction
+                    stalls += 1;
+                    if stalls >= MAX_STALLS {
+                        return Err(HostFailure::NoConvergence { residual: rn });
+                    }
+                }
                 a = at;
                 zeta = zt;
+                r = rt;
+                rn = rtn;
                 break;
             }
             lam *= 0.5;
         }
-        r = residual(&basis, &tensor, &d, &a, zeta, Some(&mut jac));
-        rn = max_abs(&r);
     }
     if rn > tol || !zeta.is_finite() {
         return Err(HostFailure::NoConvergence { residual: rn });
