@@ -6,6 +6,8 @@
 //!
 //! `cargo run --release --example galerkin_cost [-- ROUNDS [E]]` (default 5 rounds,
 //! `-- points ROUNDS [E]` only the certified points of the default ladder, host once;
+//! `-- line N [E [B,..]]` a fig2-like line of N sizes solved alone and in blocks of B
+//! (galerkin.md §16);
 //! `-- floor K P [E [ALPHA S]]` the answer's floating-point floor at one resolution; `-- warm ALPHA
 //! S1,S2,..` each rung started at the previous rung's ratios (eq. 13.8) against on its own;
 //! orientation level E = 0; E = 1 times the correlated marginals of §12; environment
@@ -21,6 +23,7 @@ use roughgas::model::ImpurityProblem;
 use roughgas::theory::galerkin::impurity::{
     drift_of, galerkin_impurity_from, lorentz_operator, null_vector_of, null_vector_with,
 };
+use roughgas::theory::galerkin::convergence::{GalerkinLine, LINE_BLOCK};
 use roughgas::theory::galerkin::tensor::PairTensor;
 use roughgas::theory::galerkin::{
     galerkin_host, galerkin_impurity, resolutions, GalerkinHost, HostLadder, Resolution,
@@ -157,7 +160,140 @@ fn warm(alpha: f64, orientation: usize, sizes: &[f64]) {
     drop(hosts);
 }
 
+/// One solved line: per point its size, rungs' (tau_tr, tau_rot), status and change, and
+/// passes per rung.
+type LinePoint = (f64, Vec<Option<(f64, f64)>>, &'static str, Option<f64>, Vec<usize>);
+
+/// A fig2-like line of `n` sizes, log-spaced over S 0.3..2.5 at `alpha`, E = `orientation`,
+/// on the host ladder solved once, cut into blocks of `block` points (galerkin.md eq. 16.1;
+/// `block` 1: every point alone, the standalone `hcs` answer): the points and the wall seconds
+/// (blocks one after the other, each pass parallel inside, as `points`).
+fn solve_line(
+    alpha: f64,
+    orientation: usize,
+    n: usize,
+    block: usize,
+    hosts: &HostLadder,
+) -> (Vec<LinePoint>, f64) {
+    let ladder = resolutions(None, None, None, Some(orientation)).unwrap();
+    let sizes: Vec<f64> = (0..n)
+        .map(|k| 0.3 * (2.5f64 / 0.3).powf(k as f64 / (n - 1).max(1) as f64))
+        .collect();
+    let t0 = Instant::now();
+    let mut out = Vec::with_capacity(n);
+    for chunk in sizes.chunks(block) {
+        let mut line = GalerkinLine::new(&ladder, Some(hosts));
+        for &s in chunk {
+            let g = line.point(&scene(alpha, s)).unwrap();
+            let taus = g
+                .rungs
+                .iter()
+                .map(|r| r.tau_tr.zip(r.tau_rot))
+                .collect();
+            out.push((
+                s,
+                taus,
+                g.status().as_str(),
+                g.change(),
+                line.last_passes().to_vec(),
+            ));
+        }
+    }
+    (out, t0.elapsed().as_secs_f64())
+}
+
+/// `line N [E [B,B,..]]`: the line of [`solve_line`] at alpha 0.9 and 0.7 standalone (block 1)
+/// and in blocks of each B (default the library's `LINE_BLOCK`): ms a point, mean passes per
+/// rung, certified points, and each rung's largest relative distance from the standalone
+/// answer (statuses compared point by point).
+fn line_mode(n: usize, orientation: usize, blocks: &[usize]) {
+    let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+    println!(
+        "line of {n} sizes S 0.3..2.5 (log), E {orientation}, host once; threads {}, load {}",
+        rayon::current_num_threads(),
+        load.split_whitespace().take(3).collect::<Vec<_>>().join(" ")
+    );
+    for alpha in [0.9, 0.7] {
+        let hosts = HostLadder::solve(
+            &scene(alpha, 1.0),
+            &resolutions(None, None, None, Some(orientation)).unwrap(),
+        )
+        .unwrap();
+        let (alone, t_alone) = solve_line(alpha, orientation, n, 1, &hosts);
+        let report = |name: &str, pts: &[LinePoint], t: f64| {
+            let rungs = pts[0].4.len();
+            let mean: Vec<String> = (0..rungs)
+                .map(|r| {
+                    let v: Vec<usize> = pts.iter().map(|x| x.4[r]).filter(|&k| k > 0).collect();
+                    format!("{:.2}", v.iter().sum::<usize>() as f64 / v.len().max(1) as f64)
+                })
+                .collect();
+            let ones: Vec<String> = (0..rungs)
+                .map(|r| format!("{}", pts.iter().filter(|x| x.4[r] == 1).count()))
+                .collect();
+            let certified = pts.iter().filter(|x| x.2 == "converged").count();
+            println!(
+                "  alpha {alpha} {name}: {:.2} ms a point ({:.2} s), passes per rung {} (1-pass points {}), certified {certified}/{}",
+                t * 1e3 / pts.len() as f64,
+                t,
+                mean.join(", "),
+                ones.join(", "),
+                pts.len()
+            );
+        };
+        report("standalone (B 1)", &alone, t_alone);
+        for &b in blocks {
+            let (pts, t) = solve_line(alpha, orientation, n, b, &hosts);
+            report(&format!("line B {b}"), &pts, t);
+            // distance from the standalone answer, per rung, and statuses
+            let rel = |x: Option<(f64, f64)>, y: Option<(f64, f64)>| match (x, y) {
+                (Some(x), Some(y)) => ((x.0 - y.0) / y.0).abs().max(((x.1 - y.1) / y.1).abs()),
+                (None, None) => 0.0,
+                _ => f64::INFINITY,
+            };
+            let mut worst = vec![(0.0f64, 0.0f64); pts[0].1.len()];
+            let (mut same, mut status_differs) = (0, Vec::new());
+            for (a, l) in alone.iter().zip(&pts) {
+                let mut identical = true;
+                for (r, (x, y)) in l.1.iter().zip(&a.1).enumerate() {
+                    let d = rel(*x, *y);
+                    identical &= x == y;
+                    if d > worst[r].0 {
+                        worst[r] = (d, a.0);
+                    }
+                }
+                if identical {
+                    same += 1;
+                }
+                if a.2 != l.2 {
+                    status_differs.push(format!("S {:.4} {} -> {}", a.0, a.2, l.2));
+                }
+            }
+            let w: Vec<String> = worst
+                .iter()
+                .map(|(d, s)| format!("{d:.1e} (S {s:.4})"))
+                .collect();
+            println!(
+                "    vs standalone: {same}/{} points bit-identical on every rung; largest relative distance per rung {}; status differs at {} points {:?}",
+                pts.len(),
+                w.join(", "),
+                status_differs.len(),
+                status_differs
+            );
+        }
+    }
+}
+
 fn main() {
+    // `line N [E [B,B,..]]`: a fig2-like line solved in blocks (galerkin.md §16)
+    if std::env::args().nth(1).as_deref() == Some("line") {
+        let arg = |i: usize, d: usize| std::env::args().nth(i).map_or(d, |v| v.parse().unwrap());
+        let blocks: Vec<usize> = std::env::args().nth(4).map_or(vec![LINE_BLOCK], |v| {
+            v.split(',').map(|x| x.parse().unwrap()).collect()
+        });
+        line_mode(arg(2, 400), arg(3, 1), &blocks);
+        return;
+    }
     // `warm ALPHA S1,S2,...`: eq. 13.8 against eq. 5.4 alone
     if std::env::args().nth(1).as_deref() == Some("warm") {
         let alpha: f64 = std::env::args().nth(2).unwrap().parse().unwrap();

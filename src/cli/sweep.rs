@@ -546,9 +546,11 @@ impl GalerkinSweep {
         })
     }
 
-    /// The point of `p` (its own host ladder if `p`'s host differs from the first point's).
-    pub fn point(&self, p: &ImpurityProblem) -> Result<crate::theory::galerkin::GalerkinPoint> {
-        crate::theory::galerkin::GalerkinPoint::solve(p, &self.ladder, Some(&self.hosts))
+    /// A line block on the sweep's host ladder (galerkin.md §16): each point on its own host
+    /// ladder if its host differs from the first point's, its references started from the
+    /// points before it in the block (eq. 16.2).
+    pub fn line(&self) -> crate::theory::galerkin::convergence::GalerkinLine<'_> {
+        crate::theory::galerkin::convergence::GalerkinLine::new(&self.ladder, Some(&self.hosts))
     }
 }
 
@@ -666,14 +668,43 @@ impl Plan {
         &self.base
     }
 
+    /// Points `lo..hi`, each as [`Plan::point`]. A Galerkin sweep solves its points as a line
+    /// in blocks of `LINE_BLOCK` counted from point 0 (galerkin.md eq. 16.1), each block from
+    /// its first point: a point's numbers depend on its block only, not on `lo`, `hi` or the
+    /// number of threads.
+    pub fn points(&self, lo: u64, hi: u64) -> Vec<(f64, std::result::Result<Cells, ()>)> {
+        let Some(g) = &self.galerkin else {
+            return (lo..hi).map(|k| self.point(k)).collect();
+        };
+        let block = crate::theory::galerkin::convergence::LINE_BLOCK as u64;
+        let mut out = Vec::with_capacity((hi - lo) as usize);
+        let mut k = lo - lo % block;
+        while k < hi {
+            let mut line = g.line();
+            for j in k..(k + block).min(hi) {
+                let v = (self.values)(j);
+                // an invalid point is skipped: the block goes on from the points before it
+                let cells = match vary(&self.base, self.vary, v, self.mass_law) {
+                    Ok(p) => line.point(&p).map(|g| galerkin_cells(&p, &g)).map_err(|_| ()),
+                    Err(_) => Err(()),
+                };
+                if j >= lo {
+                    out.push((v, cells));
+                }
+            }
+            k += block;
+        }
+        out
+    }
+
     /// Point `k`: the varied value, and its fields (`Err(())`: outside the ranges, `invalid`).
+    /// A Galerkin point is solved in its line block ([`Plan::points`]).
     pub fn point(&self, k: u64) -> (f64, std::result::Result<Cells, ()>) {
+        if self.galerkin.is_some() {
+            return self.points(k, k + 1).remove(0);
+        }
         let v = (self.values)(k);
         let cells = match vary(&self.base, self.vary, v, self.mass_law) {
-            Ok(p) if self.galerkin.is_some() => match self.galerkin.as_ref().map(|g| g.point(&p)) {
-                Some(Ok(g)) => Ok(galerkin_cells(&p, &g)),
-                _ => Err(()),
-            },
             Ok(p) => Ok(if let Some(cache) = &self.cache {
                 sonine_cells(&p, &cache.point(&p))
             } else if self.mode == Mode::Mixture {
@@ -720,9 +751,24 @@ impl Plan {
         ))
     }
 
+    /// Append the CSV rows of points `lo..hi` (each with its newline) to `s` ([`Plan::points`]).
+    pub fn csv_rows(&self, s: &mut String, lo: u64, hi: u64) {
+        if self.galerkin.is_none() {
+            return (lo..hi).for_each(|k| self.csv_row(s, k));
+        }
+        for point in self.points(lo, hi) {
+            self.push_row(s, point);
+        }
+    }
+
     /// Append point `k`'s CSV row (with its newline) to `s`.
     pub fn csv_row(&self, s: &mut String, k: u64) {
-        match self.point(k) {
+        self.push_row(s, self.point(k));
+    }
+
+    /// Append one point's CSV row (with its newline) to `s`.
+    fn push_row(&self, s: &mut String, point: (f64, std::result::Result<Cells, ()>)) {
+        match point {
             (v, Ok(c)) => {
                 s.push_str(ryu::Buffer::new().format(v));
                 push_cells(s, &c);
@@ -941,16 +987,15 @@ fn reproduce_args(args: &SweepArgs) -> Vec<String> {
     out
 }
 
-/// Points of a Galerkin sweep between two looks for Ctrl-C, per rayon thread (each point one
-/// parallel task): a Galerkin point costs milliseconds (E = 0) to a second (E = 1).
-pub const GALERKIN_POINTS_PER_THREAD: u64 = 2;
-
 /// `(chunk, task)`: points between two looks for Ctrl-C, and points per parallel task, of a
 /// sweep in `mode` on `threads` threads (the CLI's and Python's sweeps share it). The split
-/// changes no number: every point is computed on its own.
+/// changes no number: every point is computed on its own, a Galerkin point in its line block
+/// of `LINE_BLOCK` points counted from point 0 (galerkin.md eq. 16.1), one block a task and
+/// one block a thread a chunk (a block costs ~0.1 s (E = 0) to ~0.5 s (E = 1)).
 pub fn chunking(mode: Mode, threads: usize) -> (u64, u64) {
+    let block = crate::theory::galerkin::convergence::LINE_BLOCK as u64;
     match mode {
-        Mode::Galerkin => (GALERKIN_POINTS_PER_THREAD * threads.max(1) as u64, 1),
+        Mode::Galerkin => (block * threads.max(1) as u64, block),
         _ => (1 << 15, 1024),
     }
 }
@@ -1003,7 +1048,7 @@ fn write_sweep(
     let prov = crate::provenance::provenance_with_args("sweep", &base, &settings, None, &extra);
     write!(sink, "{}{header}", crate::provenance::csv_comment(&prov))?;
     // a chunk takes well under a second: Ctrl-C is answered promptly (a Galerkin point costs
-    // milliseconds to a second: one point a task, a few a thread a chunk)
+    // milliseconds to tens of milliseconds: one line block a task, one a thread a chunk)
     let (chunk, sub) = chunking(plan.mode, rayon::current_num_threads());
     // progress by chunk (a Maxwellian chunk is 32768 points: a 10^6-point sweep moves it 31
     // times; a Galerkin chunk a few points)
@@ -1026,9 +1071,7 @@ fn write_sweep(
                 let lo = start + c as u64 * sub;
                 let hi = (lo + sub).min(end);
                 let mut s = String::with_capacity((hi - lo) as usize * 192);
-                for k in lo..hi {
-                    plan.csv_row(&mut s, k);
-                }
+                plan.csv_rows(&mut s, lo, hi);
                 s
             })
             .collect();

@@ -337,23 +337,28 @@ fn sonine_rows(data: &mut Curves, spec: &Fig2Spec) -> Result<()> {
 
 /// The Galerkin theory's ratios along the theory sizes with each point's certificate
 /// (galerkin.md §6: the host ladder solved once, each size's impurity on it; `ladder` coarse,
-/// fine). 3D only.
+/// fine), solved as a line in blocks of `LINE_BLOCK` sizes (§16, eq. 16.1). 3D only.
 pub fn galerkin_rows(
     data: &mut Curves,
     spec: &Fig2Spec,
     ladder: &[crate::theory::galerkin::Resolution; 2],
 ) -> Result<()> {
+    use crate::theory::galerkin::convergence::{GalerkinLine, LINE_BLOCK};
     use crate::theory::galerkin::{GalerkinPoint, HostLadder, PointStatus};
     use rayon::prelude::*;
     let hosts = HostLadder::solve(&scene_in(spec.dimension, spec.alpha, 1.0)?, ladder)?;
-    let rows: Vec<(f64, GalerkinPoint)> = spec
+    let blocks: Vec<Vec<(f64, GalerkinPoint)>> = spec
         .theory_sizes
-        .par_iter()
-        .map(|&s| {
-            let p = scene_in(spec.dimension, spec.alpha, s)?;
-            Ok((s, GalerkinPoint::solve(&p, ladder, Some(&hosts))?))
+        .par_chunks(LINE_BLOCK)
+        .map(|sizes| {
+            let mut line = GalerkinLine::new(ladder, Some(&hosts));
+            sizes
+                .iter()
+                .map(|&s| Ok((s, line.point(&scene_in(spec.dimension, spec.alpha, s)?)?)))
+                .collect()
         })
         .collect::<Result<_>>()?;
+    let rows = blocks.into_iter().flatten();
     for (s, g) in rows {
         let f = g.finest();
         let ok = g.status() == PointStatus::Converged;

@@ -57,9 +57,8 @@ fn fill(plan: &Plan, cols: &mut Columns, lo: usize, hi: usize, sub: usize) {
                 }
                 return;
             }
-            for i in 0..len {
-                let k = (lo + b * sub + i) as u64;
-                let (v, cells) = plan.point(k);
+            let first = (lo + b * sub) as u64;
+            for (i, (v, cells)) in plan.points(first, first + len as u64).into_iter().enumerate() {
                 nums[0][i] = v;
                 let cells = cells.as_ref().unwrap_or(&invalid);
                 let (mut n, mut w) = (1, 0);
@@ -156,7 +155,7 @@ fn to_dict<'py>(
 /// it could not be formed). Only a "converged" row is a prediction.
 ///
 /// Runs on rayon's threads (RAYON_NUM_THREADS, as the CLI). Ctrl-C stops between chunks of
-/// 32768 points (Galerkin: 2 points a thread): KeyboardInterrupt is raised with `.partial`,
+/// 32768 points (Galerkin: a line block of 8 points a thread): KeyboardInterrupt is raised with `.partial`,
 /// the dict of the points done (as the CLI's CSV keeps the rows written). Raises ValueError naming the keyword and its
 /// range, as the CLI does.
 #[pyfunction]
@@ -183,7 +182,7 @@ pub fn sweep(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<
         nums: (0..nnum).map(|_| vec![f64::NAN; n]).collect(),
         words: (0..text.len() - nnum).map(|_| vec![""; n]).collect(),
     });
-    // the CLI's chunks (a Galerkin point costs milliseconds to seconds: one point a task)
+    // the CLI's chunks (a Galerkin point costs milliseconds: one line block a task)
     let (chunk, sub) = crate::cli::sweep::chunking(plan.mode, rayon::current_num_threads());
     let (chunk, sub) = (chunk as usize, sub as usize);
     let mut done = 0;

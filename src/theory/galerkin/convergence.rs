@@ -219,21 +219,133 @@ impl HostLadder {
         p: &ImpurityProblem,
         start: Option<(f64, f64)>,
     ) -> Result<Vec<Rung>> {
+        Ok(self.rungs_started(p, start, |_, own| own)?.0)
+    }
+
+    /// The rungs with `p`'s impurity solved on each, coarse to fine, the references of rung
+    /// `r` started at `guess(r, own)` (eq. 5.4): `own` the start of eq. 13.8 (the last solved
+    /// rung's ratios, `start` before the first). Only the iteration's path depends on the
+    /// guess (eq. 16.3): where the guess differs from `own` and its iteration stops at the pass
+    /// cap instead of a fixed point, the rung is solved again from `own` (eq. 16.4). Also the
+    /// passes each rung took (0: no answer).
+    fn rungs_started(
+        &self,
+        p: &ImpurityProblem,
+        start: Option<(f64, f64)>,
+        guess: impl Fn(usize, Option<(f64, f64)>) -> Option<(f64, f64)>,
+    ) -> Result<(Vec<Rung>, Vec<usize>)> {
         let mut start = start;
-        self.rungs
-            .iter()
-            .map(|(rung, host)| {
-                let mut rung = rung.clone();
-                if let Some(h) = host {
-                    if let Ok(i) = galerkin_impurity_from(p, h, rung.resolution, start)? {
-                        rung.tau_tr = Some(i.tau_tr);
-                        rung.tau_rot = Some(i.tau_rot);
-                        start = Some((i.tau_tr, i.tau_rot));
+        let mut rungs: Vec<Rung> = Vec::with_capacity(self.rungs.len());
+        let mut passes = Vec::with_capacity(self.rungs.len());
+        for (r, (rung, host)) in self.rungs.iter().enumerate() {
+            let mut rung = rung.clone();
+            if let Some(h) = host {
+                let from = guess(r, start);
+                let mut solved = galerkin_impurity_from(p, h, rung.resolution, from)?;
+                if from != start && !matches!(&solved, Ok(i) if i.settled) {
+                    let spent = solved.as_ref().map_or(0, |i| i.passes);
+                    solved = galerkin_impurity_from(p, h, rung.resolution, start)?;
+                    if let Ok(i) = &mut solved {
+                        i.passes += spent;
                     }
                 }
-                Ok(rung)
-            })
-            .collect()
+                if let Ok(i) = solved {
+                    rung.tau_tr = Some(i.tau_tr);
+                    rung.tau_rot = Some(i.tau_rot);
+                    start = Some((i.tau_tr, i.tau_rot));
+                    passes.push(i.passes);
+                } else {
+                    passes.push(0);
+                }
+            } else {
+                passes.push(0);
+            }
+            rungs.push(rung);
+        }
+        Ok((rungs, passes))
+    }
+}
+
+/// Points of a line solved in sequence, each from its predecessors (galerkin.md eq. 16.1): a
+/// line is cut into blocks of this many consecutive points (from its first point, whatever the
+/// number of threads), the first of each block solved as a point alone.
+pub const LINE_BLOCK: usize = 8;
+
+/// One rung's ratios `(tau_tr, tau_rot)`, where it has them.
+fn ratios(r: &Rung) -> Option<(f64, f64)> {
+    r.tau_tr.zip(r.tau_rot)
+}
+
+/// The geometric extrapolation of eq. 16.2 from the last value `a` and the one before, `b`:
+/// `a^2/b` componentwise, `a` alone without `b`.
+fn extrapolate(a: Option<(f64, f64)>, b: Option<(f64, f64)>) -> Option<(f64, f64)> {
+    match (a, b) {
+        (Some(a), Some(b)) => Some((a.0 * a.0 / b.0, a.1 * a.1 / b.1)),
+        (a, _) => a,
+    }
+}
+
+/// A block of a line of impurity points (galerkin.md §16): each point's references of eq. 5.4
+/// started from the points solved before it in the block (eq. 16.2) instead of the Maxwellian
+/// theory's (rung 0) and the previous rung's (eq. 13.8): only the iteration's path changes,
+/// its stopping rule and so its fixed point do not (eq. 16.3).
+#[derive(Debug, Clone)]
+pub struct GalerkinLine<'a> {
+    ladder: &'a [Resolution],
+    hosts: Option<&'a HostLadder>,
+    /// The rungs of the last two points solved, the latest first.
+    history: [Option<Vec<Rung>>; 2],
+    /// The passes of eq. 5.4 of each rung of the last point (0: no answer).
+    passes: Vec<usize>,
+}
+
+impl<'a> GalerkinLine<'a> {
+    /// A new block on `ladder`, on `hosts` where it serves a point (as [`GalerkinPoint::solve`]).
+    pub fn new(ladder: &'a [Resolution], hosts: Option<&'a HostLadder>) -> Self {
+        GalerkinLine {
+            ladder,
+            hosts,
+            history: [None, None],
+            passes: Vec::new(),
+        }
+    }
+
+    /// The passes of eq. 5.4 each rung of the last point took (0 where it has no answer).
+    pub fn last_passes(&self) -> &[usize] {
+        &self.passes
+    }
+
+    /// The start of rung `r` of the next point (eq. 16.2): at the coarsest rung the
+    /// geometric extrapolation of that rung's ratios over the last two points of the block
+    /// (the last point's alone after the block's first; the Maxwellian theory's at the first);
+    /// at a finer rung `own`, the start of eq. 13.8 (this point's coarser rung), as a point
+    /// alone: the fine rung's path, and so its fixed point, is then the point alone's wherever
+    /// the coarse rung's answer is (eq. 16.3).
+    fn guess(&self, r: usize, own: Option<(f64, f64)>) -> Option<(f64, f64)> {
+        let at = |k: usize| self.history[k].as_ref().and_then(|h| ratios(&h[0]));
+        if r == 0 {
+            extrapolate(at(0), at(1)).or(own)
+        } else {
+            own
+        }
+    }
+
+    /// The next point of the block: `p` with its rungs and certificate (eq. 6.1).
+    pub fn point(&mut self, p: &ImpurityProblem) -> Result<GalerkinPoint> {
+        let own;
+        let hosts = match self.hosts {
+            Some(h) if h.serves(p) => h,
+            _ => {
+                own = HostLadder::solve(p, self.ladder)?;
+                &own
+            }
+        };
+        let (rungs, passes) = hosts.rungs_started(p, None, |r, own| self.guess(r, own))?;
+        self.passes = passes;
+        let certificate = certify(&rungs, TOLERANCE);
+        let [last, _] = std::mem::take(&mut self.history);
+        self.history = [Some(rungs.clone()), last];
+        Ok(GalerkinPoint { rungs, certificate })
     }
 }
 

@@ -27,6 +27,9 @@ pub struct GalerkinImpurity {
     pub edge_share: f64,
     /// Reference-temperature passes used (eq. 5.4).
     pub passes: usize,
+    /// Whether the last pass's references are those its answer rounds to (a fixed point of
+    /// eq. 5.4), not the pass cap.
+    pub settled: bool,
     /// The final basis.
     pub basis: Basis,
     /// Trial coefficients.
@@ -213,8 +216,10 @@ pub fn galerkin_impurity_from(
         // the next references: the solution's ratios times the host's references, so an
         // impurity identical to the host keeps the host's grids
         let (nt, nr) = (reference(tau_tr), reference(tau_rot));
-        if (nt == t_tr && nr == r_rot) || passes >= 4 {
+        let settled = nt == t_tr && nr == r_rot;
+        if settled || passes >= 4 {
             return Ok(Ok(GalerkinImpurity {
+                settled,
                 tau_tr,
                 tau_rot,
                 cumulants: cumulants(&mo),
