@@ -20,10 +20,10 @@ use rand_distr::{Distribution, StandardNormal};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use roughgas::collision::PairRule;
 use roughgas::model::ImpurityProblem;
+use roughgas::theory::galerkin::convergence::{GalerkinLine, LINE_BLOCK};
 use roughgas::theory::galerkin::impurity::{
     drift_of, galerkin_impurity_from, lorentz_operator, null_vector_of, null_vector_with,
 };
-use roughgas::theory::galerkin::convergence::{GalerkinLine, LINE_BLOCK};
 use roughgas::theory::galerkin::tensor::PairTensor;
 use roughgas::theory::galerkin::{
     galerkin_host, galerkin_impurity, resolutions, GalerkinHost, HostLadder, Resolution,
@@ -162,7 +162,13 @@ fn warm(alpha: f64, orientation: usize, sizes: &[f64]) {
 
 /// One solved line: per point its size, rungs' (tau_tr, tau_rot), status and change, and
 /// passes per rung.
-type LinePoint = (f64, Vec<Option<(f64, f64)>>, &'static str, Option<f64>, Vec<usize>);
+type LinePoint = (
+    f64,
+    Vec<Option<(f64, f64)>>,
+    &'static str,
+    Option<f64>,
+    Vec<usize>,
+);
 
 /// A fig2-like line of `n` sizes, log-spaced over S 0.3..2.5 at `alpha`, E = `orientation`,
 /// on the host ladder solved once, cut into blocks of `block` points (galerkin.md eq. 16.1;
@@ -185,11 +191,7 @@ fn solve_line(
         let mut line = GalerkinLine::new(&ladder, Some(hosts));
         for &s in chunk {
             let g = line.point(&scene(alpha, s)).unwrap();
-            let taus = g
-                .rungs
-                .iter()
-                .map(|r| r.tau_tr.zip(r.tau_rot))
-                .collect();
+            let taus = g.rungs.iter().map(|r| r.tau_tr.zip(r.tau_rot)).collect();
             out.push((
                 s,
                 taus,
@@ -211,7 +213,10 @@ fn line_mode(n: usize, orientation: usize, blocks: &[usize]) {
     println!(
         "line of {n} sizes S 0.3..2.5 (log), E {orientation}, host once; threads {}, load {}",
         rayon::current_num_threads(),
-        load.split_whitespace().take(3).collect::<Vec<_>>().join(" ")
+        load.split_whitespace()
+            .take(3)
+            .collect::<Vec<_>>()
+            .join(" ")
     );
     for alpha in [0.9, 0.7] {
         let hosts = HostLadder::solve(
@@ -225,7 +230,10 @@ fn line_mode(n: usize, orientation: usize, blocks: &[usize]) {
             let mean: Vec<String> = (0..rungs)
                 .map(|r| {
                     let v: Vec<usize> = pts.iter().map(|x| x.4[r]).filter(|&k| k > 0).collect();
-                    format!("{:.2}", v.iter().sum::<usize>() as f64 / v.len().max(1) as f64)
+                    format!(
+                        "{:.2}",
+                        v.iter().sum::<usize>() as f64 / v.len().max(1) as f64
+                    )
                 })
                 .collect();
             let ones: Vec<String> = (0..rungs)

@@ -685,7 +685,10 @@ impl Plan {
                 let v = (self.values)(j);
                 // an invalid point is skipped: the block goes on from the points before it
                 let cells = match vary(&self.base, self.vary, v, self.mass_law) {
-                    Ok(p) => line.point(&p).map(|g| galerkin_cells(&p, &g)).map_err(|_| ()),
+                    Ok(p) => line
+                        .point(&p)
+                        .map(|g| galerkin_cells(&p, &g))
+                        .map_err(|_| ()),
                     Err(_) => Err(()),
                 };
                 if j >= lo {

@@ -58,7 +58,11 @@ fn fill(plan: &Plan, cols: &mut Columns, lo: usize, hi: usize, sub: usize) {
                 return;
             }
             let first = (lo + b * sub) as u64;
-            for (i, (v, cells)) in plan.points(first, first + len as u64).into_iter().enumerate() {
+            for (i, (v, cells)) in plan
+                .points(first, first + len as u64)
+                .into_iter()
+                .enumerate()
+            {
                 nums[0][i] = v;
                 let cells = cells.as_ref().unwrap_or(&invalid);
                 let (mut n, mut w) = (1, 0);
