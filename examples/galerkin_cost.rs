@@ -204,6 +204,37 @@ fn solve_line(
     (out, t0.elapsed().as_secs_f64())
 }
 
+/// Milliseconds of one pass of eq. 5.4 (the operator of eq. 5.1, the drift, the null vector of
+/// eq. 5.2 and its moments) at each resolution step (K, P, E) at alpha 0.9, S 1.5 (median of
+/// 5), the host at that step solved once: a point's cost is its passes times these.
+fn pass_costs(orientation: usize) {
+    let p = scene(0.9, 1.5);
+    println!("one pass at alpha 0.9, S 1.5 (ms, median of 5):");
+    for (k, pp) in [(12, 3), (16, 4), (20, 5)] {
+        let r = Resolution {
+            spin_nodes: k,
+            laguerre: pp,
+            decades: 3.0,
+            orientation,
+        };
+        let host = galerkin_host(&p, r).unwrap().unwrap();
+        let imp = galerkin_impurity(&p, &host, r).unwrap().unwrap();
+        let basis = &imp.basis;
+        let (t_l, l) = timed(5, || lorentz_operator(&p, &host, basis));
+        let (t_s, _) = timed(5, || {
+            let a = null_vector_of(&l, &host, basis).unwrap();
+            roughgas::theory::galerkin::host::moments(basis, &a)
+        });
+        println!(
+            "  (K, P, E) = ({k}, {pp}, {orientation}), N {}: {:.2} ms a pass ({:.2} operator, {:.2} drift + null vector + moments)",
+            r.n(),
+            (t_l + t_s) * 1e3,
+            t_l * 1e3,
+            t_s * 1e3
+        );
+    }
+}
+
 /// `line N [E [B,B,..]]`: the line of [`solve_line`] at alpha 0.9 and 0.7 standalone (block 1)
 /// and in blocks of each B (default the library's `LINE_BLOCK`): ms a point, mean passes per
 /// rung, certified points, and each rung's largest relative distance from the standalone
@@ -300,6 +331,7 @@ fn main() {
             v.split(',').map(|x| x.parse().unwrap()).collect()
         });
         line_mode(arg(2, 400), arg(3, 1), &blocks);
+        pass_costs(arg(3, 1));
         return;
     }
     // `warm ALPHA S1,S2,...`: eq. 13.8 against eq. 5.4 alone
