@@ -94,7 +94,8 @@ class GalerkinSweepTest(unittest.TestCase):
 
     def test_keyboard_interrupt_keeps_the_points_done(self):
         # 4000 points at ~10 ms each (tens of seconds on 2 threads); SIGINT after 0.5 s: the
-        # sweep stops between chunks of 2 points a thread, the partial dict holds the rows done
+        # sweep stops between chunks of one line block (8 points) a thread, the partial dict
+        # holds the rows done
         total = 4000
         timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
         t0 = time.monotonic()
