@@ -49,6 +49,38 @@ fn main() {
     time("cells_with_host (theory + cells)", &|k| {
         black_box(cells_with_host(&problems[k as usize], host));
     });
+    // the continued kernel (impurity-hcs.md §8): each point from its neighbour's solution
+    let starts: Vec<Option<roughgas::theory::continuation::Continued>> = problems
+        .iter()
+        .map(|p| {
+            roughgas::theory::continuation::Continued::from_full(&impurity_hcs_with_host(p, host))
+        })
+        .collect();
+    time("continued_hcs (from the previous row)", &|k| {
+        let k = k as usize;
+        if let Some(s) = starts[k.saturating_sub(1)] {
+            black_box(roughgas::theory::continuation::continued_hcs(
+                &problems[k],
+                host,
+                s,
+            ));
+        }
+    });
+    // whole rows as the CLI and Python compute them (value, problem, host, theory)
+    let plan = tracer_plan(n);
+    time("Plan::full_tracer_row (full route)", &|k| {
+        black_box(plan.full_tracer_row(k));
+    });
+    let (t, c) = (Instant::now(), cpu_seconds());
+    let mut sum = 0.0;
+    plan.tracer_rows(0, n, |_, row| sum += row.fields[4].unwrap_or(0.0));
+    black_box(sum);
+    println!(
+        "{:40} {:7.1} ns/point cpu {:7.1} wall",
+        "Plan::tracer_rows (continued, §8)",
+        (cpu_seconds() - c) * 1e9 / n as f64,
+        t.elapsed().as_secs_f64() * 1e9 / n as f64
+    );
     time("quartic derivation", &|k| {
         let p = &problems[k as usize];
         let h = host.theta().unwrap_or(1.0);
@@ -64,6 +96,37 @@ fn main() {
         let b = roughgas::theory::quartic::ImpurityBalance::derive(p, h, host.zeta());
         black_box(roughgas::theory::polyroots::all_roots(&b.quartic));
     });
+}
+
+/// The plan of `roughgas sweep --vary size-ratio --from 0.5 --to 4 --points N --mass-law
+/// equal-density`.
+fn tracer_plan(n: u64) -> roughgas::cli::sweep::Plan {
+    use clap::{FromArgMatches, Parser};
+    #[derive(Parser)]
+    #[command(no_binary_name = true)]
+    struct Wrap {
+        #[command(flatten)]
+        args: roughgas::cli::sweep::SweepArgs,
+    }
+    let n = n.to_string();
+    let argv = [
+        "--vary",
+        "size-ratio",
+        "--from",
+        "0.5",
+        "--to",
+        "4",
+        "--points",
+        &n,
+        "--mass-law",
+        "equal-density",
+        "--force",
+    ];
+    let w =
+        Wrap::from_arg_matches(&<Wrap as clap::CommandFactory>::command().get_matches_from(argv))
+            .expect("arguments");
+    let (eff, scene) = roughgas::cli::sweep::prepare(&w.args).expect("sweep");
+    roughgas::cli::sweep::Plan::new(&eff, &scene.problem).expect("plan")
 }
 
 /// This thread's CPU time (on a loaded machine, less noisy than the wall clock).

@@ -343,18 +343,42 @@ pub fn vary(
     if law == Some(MassLaw::EqualDensity) {
         mu = crate::io::format::exact_power(size, fixed.dimension.equal_density_exponent());
     }
-    crate::model::ImpurityParams {
-        alpha22: a22,
-        beta22: b22,
-        alpha12: a12,
-        beta12: b12,
-        kappa1: k1,
-        kappa2: k2,
-        mass_ratio: mu,
-        size_ratio: size,
-        dimension: fixed.dimension,
+    // `ImpurityParams::build` validates every parameter; those equal (bit for bit) to the
+    // fixed problem's are valid already and build to the same fields, so only the parts that
+    // changed are rebuilt, by the same constructors in build's order (the same problem, or
+    // the same first error)
+    use crate::model::{PairCoefficients, Species};
+    let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+    let d = fixed.dimension;
+    let (h, i) = (&fixed.host, &fixed.impurity);
+    if !(same(mu, i.mass) && same(size, i.sigma)) {
+        crate::error::check_positive("mass-ratio", mu)?;
+        crate::error::check_positive("size-ratio", size)?;
     }
-    .build()
+    let host = if same(k2, h.kappa) {
+        *h
+    } else {
+        Species::new_in(d, "2", 1.0, 1.0, k2)?
+    };
+    let impurity = if same(mu, i.mass) && same(size, i.sigma) && same(k1, i.kappa) {
+        *i
+    } else {
+        Species::new_in(d, "1", mu, size, k1)?
+    };
+    let pair = |label: &str, old: &PairCoefficients, a: f64, b: f64| {
+        if same(a, old.alpha) && same(b, old.beta) {
+            Ok(*old)
+        } else {
+            PairCoefficients::new(label, a, b)
+        }
+    };
+    Ok(ImpurityProblem {
+        host,
+        impurity,
+        pair22: pair("22", &fixed.pair22, a22, b22)?,
+        pair12: pair("12", &fixed.pair12, a12, b12)?,
+        dimension: d,
+    })
 }
 
 /// The values of the varied parameter.
@@ -588,6 +612,92 @@ pub fn invalid_cells(mode: Mode) -> Cells {
         .collect()
 }
 
+/// Rows a tracer sweep continues the physical branch along (derivations/impurity-hcs.md §8):
+/// blocks of this many rows from row 0, each block's first row by the full route; the
+/// parallel tasks of [`chunking`] are such blocks.
+pub const CONTINUATION_BLOCK: u64 = 1024;
+
+/// One row of a tracer sweep: the varied value, the numbers after it (`None`: an empty
+/// field) and the status.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TracerRow {
+    /// The varied parameter's value.
+    pub value: f64,
+    /// mass_ratio, size_ratio, theta, zeta, tau_tr, tau_rot.
+    pub fields: [Option<f64>; 6],
+    /// hcs, no_hcs, rotation_decoupled or invalid.
+    pub status: &'static str,
+    /// Whether the row was continued from the row before it (impurity-hcs.md §8), else
+    /// solved by the full route.
+    pub continued: bool,
+}
+
+impl TracerRow {
+    /// The row of `p` (valid) with the host's state and the impurity's ratios and status.
+    fn of(
+        p: &ImpurityProblem,
+        host: crate::theory::HostState,
+        tau_tr: Option<f64>,
+        tau_rot: Option<f64>,
+        status: &'static str,
+        value: f64,
+    ) -> TracerRow {
+        TracerRow {
+            value,
+            fields: [
+                Some(p.mass_ratio()),
+                Some(p.size_ratio()),
+                host.theta(),
+                Some(crate::hcs_report::shown_zeta_in(p.dimension, host.zeta())),
+                tau_tr,
+                tau_rot,
+            ],
+            status,
+            continued: false,
+        }
+    }
+
+    /// A point outside the parameters' ranges.
+    fn invalid(value: f64) -> TracerRow {
+        TracerRow {
+            value,
+            fields: [None; 6],
+            status: "invalid",
+            continued: false,
+        }
+    }
+
+    /// The numbers, NaN for an empty field (the Python module's columns).
+    pub fn nums(&self) -> [f64; 6] {
+        self.fields.map(|x| x.unwrap_or(f64::NAN))
+    }
+
+    /// The [`Cells`] of [`cells_with_host`] (`Err(())` for an invalid point).
+    fn cells(&self) -> std::result::Result<Cells, ()> {
+        if self.status == "invalid" {
+            return Err(());
+        }
+        let mut c: Cells = self.fields.iter().map(|&x| Cell::Num(x)).collect();
+        c.push(Cell::Text(self.status));
+        Ok(c)
+    }
+
+    /// Append the CSV row (with its newline), as [`Plan::csv_row`] writes it.
+    fn push_csv(&self, s: &mut String) {
+        match self.cells() {
+            Ok(c) => {
+                s.push_str(ryu::Buffer::new().format(self.value));
+                push_cells(s, &c);
+            }
+            Err(()) => {
+                let _ = write!(s, "{}", self.value);
+                push_cells(s, &invalid_cells(Mode::Tracer));
+            }
+        }
+        s.push('\n');
+    }
+}
+
 /// A sweep resolved for evaluation: the values of the varied parameter and the rows' theory
 /// (shared by the CSV of `roughgas sweep` and the Python module's `roughgas.sweep`).
 pub struct Plan {
@@ -682,10 +792,8 @@ impl Plan {
                     _ => self.mixture_x1.unwrap_or(v),
                 };
                 mixture_cells(&p, self.pair11, x1)
-            } else if let Some(host) = self.host {
-                cells_with_host(&p, host)
             } else {
-                cells(&p)
+                return (v, self.tracer_cells(k));
             }),
             Err(_) => Err(()),
         };
@@ -695,29 +803,103 @@ impl Plan {
     /// Point `k` of a tracer sweep ([`Mode::Tracer`]) as the numbers of its row after the
     /// varied value (NaN where [`Plan::point`] has an empty field) and its status: the same
     /// values without the [`Cells`] (the Python module's columns). `None` in another mode.
+    /// The row of [`Plan::tracer_rows`] (its block replayed from the block's first row).
     pub fn tracer_row(&self, k: u64) -> Option<(f64, [f64; 6], &'static str)> {
+        if self.mode != Mode::Tracer {
+            return None;
+        }
+        let mut out = None;
+        self.tracer_rows(k - k % CONTINUATION_BLOCK, k + 1, |j, row| {
+            if j == k {
+                out = Some((row.value, row.nums(), row.status));
+            }
+        });
+        out
+    }
+
+    /// Rows `lo..hi` of a tracer sweep ([`Mode::Tracer`]), each given to `emit` with its index.
+    /// Each row continues the physical branch of the row before it in its block of
+    /// [`CONTINUATION_BLOCK`] rows (derivations/impurity-hcs.md §8), a block's first row and
+    /// any row not certified by the full route: a row's numbers depend on the plan and its
+    /// index only (`lo` is rounded down to its block's start, the rows before `lo` computed
+    /// and not emitted), never on threads or chunks.
+    pub fn tracer_rows(&self, lo: u64, hi: u64, mut emit: impl FnMut(u64, &TracerRow)) {
+        use crate::theory::continuation::{continued_hcs, predict, Continued};
+        let mut prev: Option<Continued> = None;
+        let mut before: Option<Continued> = None;
+        for k in lo - lo % CONTINUATION_BLOCK..hi {
+            if k % CONTINUATION_BLOCK == 0 {
+                (prev, before) = (None, None);
+            }
+            let v = (self.values)(k);
+            let Ok(p) = vary(&self.base, self.vary, v, self.mass_law) else {
+                (prev, before) = (None, None);
+                if k >= lo {
+                    emit(k, &TracerRow::invalid(v));
+                }
+                continue;
+            };
+            let host = self.host.unwrap_or_else(|| host_hcs(&p));
+            let fast = prev.and_then(|c| continued_hcs(&p, host, predict(c, before)));
+            let row = if let Some(c) = fast {
+                (before, prev) = (prev, Some(c));
+                TracerRow {
+                    continued: true,
+                    ..TracerRow::of(&p, host, Some(c.tau_tr), Some(c.tau_rot), "hcs", v)
+                }
+            } else {
+                let h = impurity_hcs_with_host(&p, host);
+                (before, prev) = (None, Continued::from_full(&h));
+                TracerRow::of(&p, host, h.tau_tr(), h.tau_rot(), row_status(&h), v)
+            };
+            if k >= lo {
+                emit(k, &row);
+            }
+        }
+    }
+
+    /// Point `k` of a tracer sweep by the full route alone (every row solved on its own,
+    /// [`impurity_hcs_with_host`]): what [`Plan::tracer_rows`] agrees with (tests, §8).
+    pub fn full_tracer_row(&self, k: u64) -> Option<TracerRow> {
         if self.mode != Mode::Tracer {
             return None;
         }
         let v = (self.values)(k);
         let Ok(p) = vary(&self.base, self.vary, v, self.mass_law) else {
-            return Some((v, [f64::NAN; 6], "invalid"));
+            return Some(TracerRow::invalid(v));
         };
         let host = self.host.unwrap_or_else(|| host_hcs(&p));
         let h = impurity_hcs_with_host(&p, host);
-        let nan = |x: Option<f64>| x.unwrap_or(f64::NAN);
-        Some((
-            v,
-            [
-                p.mass_ratio(),
-                p.size_ratio(),
-                nan(host.theta()),
-                crate::hcs_report::shown_zeta_in(p.dimension, host.zeta()),
-                nan(h.tau_tr()),
-                nan(h.tau_rot()),
-            ],
+        Some(TracerRow::of(
+            &p,
+            host,
+            h.tau_tr(),
+            h.tau_rot(),
             row_status(&h),
+            v,
         ))
+    }
+
+    /// Append rows `lo..hi` of the CSV (each with its newline) to `s`.
+    pub fn csv_rows(&self, s: &mut String, lo: u64, hi: u64) {
+        if self.mode != Mode::Tracer {
+            for k in lo..hi {
+                self.csv_row(s, k);
+            }
+            return;
+        }
+        self.tracer_rows(lo, hi, |_, row| row.push_csv(s));
+    }
+
+    /// The cells of tracer row `k` (that of [`Plan::tracer_rows`]).
+    fn tracer_cells(&self, k: u64) -> std::result::Result<Cells, ()> {
+        let mut out = Err(());
+        self.tracer_rows(k - k % CONTINUATION_BLOCK, k + 1, |j, row| {
+            if j == k {
+                out = row.cells();
+            }
+        });
+        out
     }
 
     /// Append point `k`'s CSV row (with its newline) to `s`.
@@ -947,11 +1129,12 @@ pub const GALERKIN_POINTS_PER_THREAD: u64 = 2;
 
 /// `(chunk, task)`: points between two looks for Ctrl-C, and points per parallel task, of a
 /// sweep in `mode` on `threads` threads (the CLI's and Python's sweeps share it). The split
-/// changes no number: every point is computed on its own.
+/// changes no number: every point is computed on its own, or (a tracer sweep) continued
+/// within its block of [`CONTINUATION_BLOCK`] rows from row 0, whatever the chunks.
 pub fn chunking(mode: Mode, threads: usize) -> (u64, u64) {
     match mode {
         Mode::Galerkin => (GALERKIN_POINTS_PER_THREAD * threads.max(1) as u64, 1),
-        _ => (1 << 15, 1024),
+        _ => (1 << 15, CONTINUATION_BLOCK),
     }
 }
 
@@ -1026,9 +1209,7 @@ fn write_sweep(
                 let lo = start + c as u64 * sub;
                 let hi = (lo + sub).min(end);
                 let mut s = String::with_capacity((hi - lo) as usize * 192);
-                for k in lo..hi {
-                    plan.csv_row(&mut s, k);
-                }
+                plan.csv_rows(&mut s, lo, hi);
                 s
             })
             .collect();

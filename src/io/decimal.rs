@@ -94,9 +94,49 @@ pub fn decimal_to_f64(m: i128, e: i32) -> Option<f64> {
         let (mf, p) = (m as f64, EXACT[e.unsigned_abs() as usize]);
         return Some(if e >= 0 { mf * p } else { mf / p });
     }
+    if let Some(y) = divided_exactly(m, e) {
+        return Some(y);
+    }
     let mut s = arrayvec::ArrayString::<64>::new();
     write!(s, "{m}e{e}").ok()?;
     s.parse().ok()
+}
+
+/// The float nearest to `m 10^e` for `2^53 < |m| < 2^106` and `-22 <= e < 0` (a cube of a
+/// grid value's decimal, e.g. `0.5000035^3`), without text: `m = m_h + m_l` exactly (two
+/// floats), the quotient `y0 = m_h / 10^-e`, its exact remainder `m - y0 10^-e` from an
+/// error-free product (fma), and the correction in units of `y0`'s ulp, `f`; the nearest float
+/// is `y0 + round(f) ulp`. `f` is known to about 1e-15 (three roundings of a remainder of an
+/// ulp or so), so the rounding is decided unless `f` lies within 1e-3 of a midpoint (or `y0`
+/// is a power of two, where the ulp changes): then `None` and the parser decides. Tested
+/// against the parser on random decimals.
+fn divided_exactly(m: i128, e: i32) -> Option<f64> {
+    const POW10_EXACT: [f64; 23] = [
+        1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+        1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+    ];
+    let a = m.unsigned_abs();
+    if !(a < 1u128 << 106 && (-22..0).contains(&e)) {
+        return None;
+    }
+    let p = POW10_EXACT[e.unsigned_abs() as usize];
+    let mh = a as f64; // nearest float; |a - mh| <= 2^52, exact as a float
+    let ml = (a as i128 - mh as i128) as f64;
+    let y0 = mh / p;
+    if !y0.is_normal() || y0.to_bits() & ((1u64 << 52) - 1) == 0 {
+        return None;
+    }
+    let prod = y0 * p;
+    let perr = y0.mul_add(p, -prod); // y0 p = prod + perr exactly
+    let rem = ((mh - prod) - perr) + ml; // mh - prod exact (Sterbenz)
+    let ulp = f64::from_bits(y0.to_bits() + 1) - y0;
+    let f = rem / p / ulp;
+    let j = f.round();
+    if !(j.abs() <= 1.0 && ((f - j).abs() - 0.5).abs() > 1e-3) {
+        return None;
+    }
+    let y = f64::from_bits((y0.to_bits() as i64 + j as i64) as u64);
+    Some(if m < 0 { -y } else { y })
 }
 
 /// `x^3` as the float nearest to the exact cube of `x`'s shortest decimal: `0.5375^3` is
@@ -518,5 +558,41 @@ mod tests {
                 assert_eq!(got.to_bits(), want.to_bits(), "{from} {to} {n1} {k}");
             }
         }
+    }
+
+    /// The text-free division of [`divided_exactly`] gives the parser's float (or declines) on
+    /// random mantissas of 54-106 bits and every exponent -22..-1, and on cubes of 7-digit
+    /// grid decimals (the equal-density sweep's case); a wrong rounding of one ulp fails.
+    #[test]
+    fn division_without_text_is_the_parsers_float() {
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let (mut decided, mut total) = (0, 0);
+        for i in 0..200_000u64 {
+            let bits = 54 + (next() % 52) as u32;
+            let m = if i % 2 == 0 {
+                let raw = (u128::from(next()) << 64 | u128::from(next())) >> (128 - bits);
+                (raw | 1u128 << (bits - 1)) as i128
+            } else {
+                // a 7-digit decimal cubed
+                let d = 1_000_000 + (next() % 9_000_000) as i128;
+                d * d * d
+            };
+            let m = if i % 3 == 0 { -m } else { m };
+            let e = -1 - (next() % 22) as i32;
+            let want: f64 = format!("{m}e{e}").parse().unwrap();
+            total += 1;
+            if let Some(y) = divided_exactly(m, e) {
+                decided += 1;
+                assert_eq!(y.to_bits(), want.to_bits(), "{m}e{e}");
+            }
+        }
+        // the parser is needed only near a midpoint or at a power of two (~0.2 %)
+        assert!(decided * 100 > total * 99, "{decided} of {total}");
     }
 }

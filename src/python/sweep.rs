@@ -45,16 +45,16 @@ fn fill(plan: &Plan, cols: &mut Columns, lo: usize, hi: usize, sub: usize) {
         .for_each(|(b, (mut nums, mut words))| {
             let len = nums[0].len();
             if plan.mode == Mode::Tracer {
-                for i in 0..len {
-                    let k = (lo + b * sub + i) as u64;
-                    if let Some((v, row, status)) = plan.tracer_row(k) {
-                        nums[0][i] = v;
-                        for (col, x) in nums[1..].iter_mut().zip(row) {
-                            col[i] = x;
-                        }
-                        words[0][i] = status;
+                // the block's rows continued along it (derivations/impurity-hcs.md §8), as the CSV
+                let first = (lo + b * sub) as u64;
+                plan.tracer_rows(first, first + len as u64, |k, row| {
+                    let i = (k - first) as usize;
+                    nums[0][i] = row.value;
+                    for (col, x) in nums[1..].iter_mut().zip(row.nums()) {
+                        col[i] = x;
                     }
-                }
+                    words[0][i] = row.status;
+                });
                 return;
             }
             for i in 0..len {

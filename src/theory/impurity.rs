@@ -195,7 +195,7 @@ fn eigen2(j: &[[f64; 2]; 2]) -> [Complex64; 2] {
 
 /// Residual of the balance equations (1.1), each relative to the scale of its own terms,
 /// `K v sum_k |c_k T_k| / T1` (and zeta): the natural rounding floor (impurity-hcs.md §4.3).
-fn balance_residual(r: &PairRates, theta: f64, zeta: f64, tt: f64, tr: f64) -> ([f64; 2], f64) {
+pub fn balance_residual(r: &PairRates, theta: f64, zeta: f64, tt: f64, tr: f64) -> ([f64; 2], f64) {
     let ti = Temperatures {
         tr: tt,
         rot: theta * tr,
@@ -443,7 +443,7 @@ fn on_root(polished_tt: f64, tt: f64) -> bool {
 }
 
 /// Whether both ratios lie in `[1/RATIO_VERIFIED, RATIO_VERIFIED]`.
-fn in_verified_range(p: &ImpurityProblem) -> bool {
+pub fn in_verified_range(p: &ImpurityProblem) -> bool {
     let ok = |r: f64| (1.0 / RATIO_VERIFIED..=RATIO_VERIFIED).contains(&r);
     ok(p.mass_ratio()) && ok(p.size_ratio())
 }

@@ -6,12 +6,14 @@
 //! * [`poly`], [`quartic`]: the polynomial algebra and the derived impurity quartic (impurity-hcs.md §2).
 //! * [`polyroots`]: all roots, robustly (impurity-hcs.md §4).
 //! * [`impurity`]: classification, stability, the physical branch (impurity-hcs.md §3, §5).
+//! * [`continuation`]: the physical branch continued along a sweep, certified (impurity-hcs.md §8).
 //! * [`sonine`]: the Sonine (cumulant) theory beyond the Maxwellian (sonine.md).
 //! * [`galerkin`]: a Galerkin theory converging with resolution (galerkin.md).
 //! * [`evolution`]: time integration of the scaled equations (impurity-hcs.md §6).
 //! * [`mixture`]: a binary mixture at finite concentration (mixture.md §1-§3).
 //! * [`mimic`]: the mass ratio at which an impurity mimics the host (mixture.md §4).
 
+pub mod continuation;
 pub mod evolution;
 pub mod galerkin;
 pub mod host;
