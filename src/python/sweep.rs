@@ -127,7 +127,9 @@ fn to_dict<'py>(
 }
 
 /// The theory along one parameter: `roughgas sweep` as numpy arrays, one per CSV column,
-/// in the CSV's order, equal to the CSV's numbers bit for bit.
+/// in the CSV's order, equal to the CSV's numbers bit for bit. Maxwellian rows continue
+/// their neighbour's branch, certified (derivations/impurity-hcs.md §8): tau_tr, tau_rot
+/// within a few ulp of hcs() (eq. 8.8), the same status.
 ///
 ///   vary      the parameter varied: "alpha", "beta", "kappa" (both pairs / species),
 ///             "alpha22", "beta22", "alpha12", "beta12", "kappa1", "kappa2",

@@ -242,10 +242,13 @@ class SweepTest(unittest.TestCase):
         self.assertEqual(list(part), ["alpha", "mass_ratio", "size_ratio", "theta", "zeta", "tau_tr", "tau_rot", "status"])
         for name, a in part.items():
             self.assertEqual(a.shape, (n,), name)
-        # the rows kept are the theory at their alpha (the host's and impurity's HCS of hcs())
+        # the rows kept are the theory at their alpha (the host's and impurity's HCS of hcs()):
+        # the host bit for bit; tau_tr of a continued row within eq. 8.8 of
+        # derivations/impurity-hcs.md §8, 16 eps kappa + 2 eps, with kappa <= 20 over alpha in
+        # [0, 1] at the seed scene (tests/sweepfast_agreement.rs): 7.5e-14, so 1e-13
         for k in range(0, n, max(1, n // 7)):
             d = roughgas.hcs(alpha=float(part["alpha"][k]))
-            self.assertEqual(part["tau_tr"][k], d["impurity"]["tau_tr"])
+            self.assertLessEqual(abs(part["tau_tr"][k] / d["impurity"]["tau_tr"] - 1), 1e-13)
             self.assertEqual(part["theta"][k], d["host"]["theta"])
 
 
