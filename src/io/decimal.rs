@@ -200,7 +200,7 @@ const SHORT_DIGITS: i32 = 13;
 /// zeros: the parts [`decimal_parts`] gives), `Some(None)`: 14 digits or more; `None`: not
 /// decided here (x not a positive normal number, or outside about 1e-10 .. 1e34).
 ///
-/// Why it is exact: with `s = 12 - floor(log10 x)`, a 13-digit decimal `S 10^-s` that rounds
+/// Why it is exact: with `s = 12 - floor(log10 x)` (found from the binary exponent), a 13-digit decimal `S 10^-s` that rounds
 /// to `x` lies within half an ulp of `x` (2^-53 of it), so `x 10^s`, and its float (one more
 /// rounding, at most 2^-9 absolute below 1e13), are within 0.003 of the integer `S`:
 /// `round(x 10^s)` is `S`. Two 13-digit decimals differ by more than an ulp, so at most one
@@ -210,13 +210,23 @@ fn short_decimal(x: f64) -> Option<Option<(i128, i32)>> {
     if !(x.is_normal() && x > 0.0) {
         return None;
     }
-    let s = SHORT_DIGITS - 1 - x.log10().floor() as i32;
-    if !(0..=22).contains(&s.abs()) {
-        return None;
+    // floor(log10 x) is k0 = floor(e2 log10 2) or k0 + 1 (x in [2^e2, 2^(e2+1)), log10 2 < 1):
+    // try s for k0, and for k0 + 1 if that gives 14 digits (no log10 call on the sweep's path)
+    let e2 = ((x.to_bits() >> 52) as i32) - 1023;
+    let k0 = (e2 * 78913) >> 18; // floor(e2 log10 2) (78913 / 2^18 = 0.30102997)
+    let scaled = |s: i32| {
+        (0..=22).contains(&s.abs()).then(|| {
+            let p = POW10[s.unsigned_abs() as usize];
+            if s >= 0 { x * p } else { x / p }.round()
+        })
+    };
+    let mut s = SHORT_DIGITS - 1 - k0;
+    let mut d = scaled(s)?;
+    if d >= 1e13 {
+        s -= 1;
+        d = scaled(s)?;
     }
-    let p = POW10[s.unsigned_abs() as usize];
-    let d = if s >= 0 { x * p } else { x / p }.round();
-    // log10 off by one near a power of ten: a 12- or 14-digit candidate, not decided here
+    // an estimate off near a power of ten: a 12- or 14-digit candidate, not decided here
     if !(1e12..1e13).contains(&d) {
         return None;
     }
