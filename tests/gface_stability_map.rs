@@ -317,14 +317,14 @@ fn accuracy_vs_cost_draws_a_galerkin_point_per_level() {
     }
     let svg = Svg::parse(&accuracy_cost::figure(&rows, "test").to_svg().unwrap());
     for label in [
-        "Galerkin theory, one point (both rungs): 1.0e-2 s per point, deviation 2.00 %",
+        "Galerkin theory E = 0, one point (both rungs): 1.0e-2 s per point, deviation 2.00 %",
         "Galerkin theory E = 1, one point (both rungs): 2.0e1 s per point, deviation 0.20 %",
         "Galerkin theory E = 1, sweep point (host ladder solved once): 1.0e1 s per point, deviation 0.20 %",
     ] {
         assert!(svg.has_text_containing(label), "{label}: {:?}", svg.texts());
     }
     svg.assert_texts(&[
-        "Galerkin theory deviation from converged DSMC",
+        "Galerkin theory E = 0 deviation from converged DSMC",
         "Galerkin theory E = 1 deviation from converged DSMC",
     ]);
 }

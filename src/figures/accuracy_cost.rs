@@ -436,14 +436,14 @@ pub fn figure(rows: &[CostRow], title: &str) -> Figure {
                 (
                     Source::Galerkin,
                     "run",
-                    "Galerkin theory, one point (both rungs)",
+                    "Galerkin theory E = 0, one point (both rungs)",
                     palette::ORANGE,
                     Shape::Square,
                 ),
                 (
                     Source::Galerkin,
                     "sweep point",
-                    "Galerkin theory, sweep point (host ladder solved once)",
+                    "Galerkin theory E = 0, sweep point (host ladder solved once)",
                     palette::ORANGE,
                     Shape::Circle,
                 ),
