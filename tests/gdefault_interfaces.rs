@@ -257,7 +257,13 @@ fn batch_output_at_level_zero_is_refused_by_the_default_plan() {
     assert!(written.contains("--galerkin-orientation 0"), "{written}");
     let refused = batch("");
     assert_eq!(refused.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&refused.stderr).contains("--out"));
+    let why = String::from_utf8_lossy(&refused.stderr);
+    assert!(why.contains("--out"), "{why}");
+    // the refusal says how to resume (the lead's hint, src/batch/run.rs)
+    assert!(
+        why.contains("`galerkin_orientation = 0` resumes them"),
+        "{why}"
+    );
     assert_eq!(std::fs::read_to_string(&out).unwrap(), written);
     assert!(batch("galerkin_orientation = 0\n").status.success());
     assert_eq!(std::fs::read_to_string(&out).unwrap(), written);

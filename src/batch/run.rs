@@ -59,10 +59,12 @@ pub fn check_output_belongs(plan: &Plan, out: &std::path::Path) -> Result<usize>
         plan.points.iter().map(|p| p.key.as_str()).collect();
     let hash = plan.hash();
     let mut foreign = 0;
+    let mut foreign_galerkin = 0;
     let mut other_plan = 0;
     for l in &lines {
         if !keys.contains(l.value["key"].as_str().unwrap_or_default()) {
             foreign += 1;
+            foreign_galerkin += usize::from(l.value["theory"].as_str() == Some("galerkin"));
         } else if l
             .value
             .get("plan")
@@ -73,13 +75,28 @@ pub fn check_output_belongs(plan: &Plan, out: &std::path::Path) -> Result<usize>
         }
     }
     if foreign > 0 {
+        // Galerkin lines of a plan whose ladder is E >= 1: most likely written with the default
+        // before it became E = 1 (galerkin.md eq. 17.1), i.e. E = 0 results
+        let e1 = plan
+            .points
+            .iter()
+            .any(|p| p.galerkin.is_some_and(|l| l[1].orientation > 0));
+        let hint = if foreign_galerkin > 0 && e1 {
+            format!(
+                "; {foreign_galerkin} of them are Galerkin results: if the plan names no \
+                 galerkin_orientation and they were written before its default became 1, they are \
+                 E = 0 results, and the plan with `galerkin_orientation = 0` resumes them"
+            )
+        } else {
+            String::new()
+        };
         return Err(Error::invalid(
             "--out",
             out.display(),
             format!(
                 "an output of this plan: {foreign} of its {} lines are results of points that are \
                  not in this plan (another plan, or an earlier version of this one, wrote them); \
-                 write to a new --out, or move the old file away",
+                 write to a new --out, or move the old file away{hint}",
                 lines.len()
             ),
         ));
