@@ -1,35 +1,24 @@
 //! `--dimension` and `physics.dimension` (issue 20 item 1; derivations/production-rates.md §2.10):
 //! the range, kappa's range and default following the dimension, errors naming both.
 
-use std::io::Write;
-use std::process::{Command, Output, Stdio};
+mod common;
 
-fn run(args: &[&str], stdin: Option<&str>) -> Output {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_roughgas"));
-    c.args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped());
-    let mut child = c.spawn().unwrap();
-    if let Some(s) = stdin {
-        child.stdin.take().unwrap().write_all(s.as_bytes()).unwrap();
-    } else {
-        drop(child.stdin.take());
+use common::cli::{run, run_with_stdin, Run};
+
+fn run_maybe_stdin(args: &[&str], stdin: Option<&str>) -> Run {
+    match stdin {
+        Some(s) => run_with_stdin(args, s),
+        None => run(args),
     }
-    child.wait_with_output().unwrap()
 }
 
+/// stderr of a refusal (exit 2, nothing on stdout).
 fn failure(args: &[&str], stdin: Option<&str>) -> String {
-    let o = run(args, stdin);
-    assert_eq!(o.status.code(), Some(2), "{args:?}: {o:?}");
-    assert!(o.stdout.is_empty(), "{args:?}: output written on error");
-    String::from_utf8(o.stderr).unwrap()
+    run_maybe_stdin(args, stdin).refused(&[])
 }
 
 fn success(args: &[&str], stdin: Option<&str>) -> String {
-    let o = run(args, stdin);
-    assert!(o.status.success(), "{args:?}: {o:?}");
-    String::from_utf8(o.stdout).unwrap()
+    run_maybe_stdin(args, stdin).ok()
 }
 
 #[test]

@@ -3,14 +3,9 @@
 
 use roughgas::model::{Dimension, ImpurityProblem, Species};
 use roughgas::theory::sonine::{sonine_hcs, Level, SonineImpurityState};
-use std::process::Command;
+mod common;
 
-fn run(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_roughgas"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
+use common::cli::run;
 
 #[test]
 fn hcs_sonine_for_disks_is_the_library_answer() {
@@ -26,12 +21,7 @@ fn hcs_sonine_for_disks_is_the_library_answer() {
         "--mass-ratio",
         "0.25",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let d: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let d = out.json();
     assert_eq!(d["provenance"]["problem"]["dimension"], 2);
     assert_eq!(d["cumulants"]["host"]["b"], 0.0);
     // the library at the same disk problem (kappa 1/2, the uniform disk, is the 2D default)
@@ -70,12 +60,7 @@ fn sweep_sonine_for_disks_uses_the_areal_equal_density() {
         "--mass-law",
         "equal-density",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = out.ok();
     let rows: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
     assert_eq!(rows.len(), 4, "{text}");
     // the identical impurity (S = 1, m1/m2 = 1) is the host: ratios exactly 1

@@ -2,19 +2,12 @@
 //! m1/m2 = (sigma1/sigma2)^2, mimic with its closed 2D route, and the Sonine theory refused
 //! until it supports disks (derivations/production-rates.md §3.2, mixture.md §4.7).
 
-use std::process::{Command, Output};
+mod common;
 
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_roughgas"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+use common::cli::run;
 
 fn json(args: &[&str]) -> serde_json::Value {
-    let o = run(args);
-    assert!(o.status.success(), "{args:?}: {o:?}");
-    serde_json::from_slice(&o.stdout).unwrap()
+    run(args).json()
 }
 
 #[test]
@@ -43,8 +36,7 @@ fn hcs_of_disks_carries_the_dimension_and_the_smooth_disk_zeta() {
     let z = d["host"]["zeta"].as_f64().unwrap();
     let expected = std::f64::consts::PI.sqrt() * (1.0 - 0.64);
     assert!((z / expected - 1.0).abs() < 1e-14, "{z} vs {expected}");
-    let o = run(&["hcs", "--dimension", "2"]);
-    let text = String::from_utf8(o.stdout).unwrap();
+    let text = run(&["hcs", "--dimension", "2"]).ok();
     assert!(
         text.contains("rough disks") && text.contains("units n2 sigma2 sqrt(T2tr/m2)"),
         "{text}"
@@ -83,8 +75,7 @@ fn sweep_of_disks_uses_the_areal_equal_density_law() {
         "--mass-law",
         "equal-density",
     ]);
-    assert!(o.status.success(), "{o:?}");
-    let text = String::from_utf8(o.stdout).unwrap();
+    let text = o.ok();
     assert!(text.contains("\"dimension\":2"), "{text}");
     let rows: Vec<Vec<f64>> = text
         .lines()
@@ -129,8 +120,7 @@ fn mimic_of_disks_agrees_with_the_closed_2d_condition() {
         "--points",
         "3",
     ]);
-    assert!(o.status.success(), "{o:?}");
-    let csv = String::from_utf8(o.stdout).unwrap();
+    let csv = o.ok();
     let last = csv.lines().last().unwrap();
     // equal-density column (sigma1/sigma2)^2 = 4 at the last point, cross-check agrees
     assert!(

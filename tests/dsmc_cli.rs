@@ -1,10 +1,8 @@
 //! The `roughgas dsmc` command line: JSON output, series file, bad flags.
 
-use std::process::Command;
+mod common;
 
-fn roughgas() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_roughgas"))
-}
+use common::cli::{output, roughgas};
 
 const SMALL: [&str; 10] = [
     "--hosts",
@@ -21,19 +19,13 @@ const SMALL: [&str; 10] = [
 
 #[test]
 fn json_stdout_is_only_json_with_the_issue_keys() {
-    let out = roughgas()
-        .arg("dsmc")
-        .args(SMALL)
-        .args(["--json", "--quiet", "--alpha", "0.8"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value =
-        serde_json::from_slice(&out.stdout).expect("stdout must be JSON only");
+    let v = output(
+        roughgas()
+            .arg("dsmc")
+            .args(SMALL)
+            .args(["--json", "--quiet", "--alpha", "0.8"]),
+    )
+    .json();
     for k in ["tau_tr", "tau_rot", "theta", "zeta"] {
         assert!(
             v[k]["mean"].is_f64() && v[k]["stderr"].is_f64(),
@@ -56,13 +48,13 @@ fn json_stdout_is_only_json_with_the_issue_keys() {
     assert_eq!(prov["settings"]["hosts"], 400);
     assert_eq!(prov["problem"]["pair22"]["alpha"], 0.8);
     // same command, same numbers
-    let again = roughgas()
-        .arg("dsmc")
-        .args(SMALL)
-        .args(["--json", "--quiet", "--alpha", "0.8"])
-        .output()
-        .unwrap();
-    let w: serde_json::Value = serde_json::from_slice(&again.stdout).unwrap();
+    let w = output(
+        roughgas()
+            .arg("dsmc")
+            .args(SMALL)
+            .args(["--json", "--quiet", "--alpha", "0.8"]),
+    )
+    .json();
     assert_eq!(v["tau_tr"], w["tau_tr"]);
     assert_eq!(v["collisions"], w["collisions"]);
 }
@@ -71,25 +63,21 @@ fn json_stdout_is_only_json_with_the_issue_keys() {
 fn series_file_has_provenance_header_and_one_row_per_sample() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("s.csv");
-    let out = roughgas()
-        .arg("dsmc")
-        .args(SMALL)
-        .args([
-            "--quiet",
-            "--initial",
-            "2,0.5,1.5",
-            "--sample-interval",
-            "1",
-            "--series",
-        ])
-        .arg(&path)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let stdout = output(
+        roughgas()
+            .arg("dsmc")
+            .args(SMALL)
+            .args([
+                "--quiet",
+                "--initial",
+                "2,0.5,1.5",
+                "--sample-interval",
+                "1",
+                "--series",
+            ])
+            .arg(&path),
+    )
+    .ok();
     let text = std::fs::read_to_string(&path).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     assert!(lines[0].starts_with("# provenance: {") && lines[0].contains("\"command\":\"dsmc\""));
@@ -107,7 +95,6 @@ fn series_file_has_provenance_header_and_one_row_per_sample() {
             && (first[3] - 1.5).abs() < 1e-12
     );
     // human-readable report on stdout compares with theory
-    let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
         stdout.contains("theta") && stdout.contains("Maxwellian theory"),
         "{stdout}"
@@ -163,16 +150,7 @@ fn bad_flags_exit_2_naming_the_flag() {
         (vec!["--target-stderr", "0"], "target-stderr"),
         (vec!["--target-stderr", "1.5"], "target-stderr"),
     ] {
-        let out = roughgas()
-            .arg("dsmc")
-            .args(&args)
-            .arg("--quiet")
-            .output()
-            .unwrap();
-        assert_eq!(out.status.code(), Some(2), "{args:?}");
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert!(err.contains(flag), "{args:?}: {err}");
-        assert!(out.stdout.is_empty(), "{args:?} printed to stdout");
+        output(roughgas().arg("dsmc").args(&args).arg("--quiet")).refused(&[flag]);
     }
 }
 
@@ -181,31 +159,25 @@ fn bad_flags_exit_2_naming_the_flag() {
 /// missing values are `n/a`, never NaN.
 #[test]
 fn human_summary_prints_significant_digits_and_no_nan() {
-    let out = roughgas()
-        .args(["dsmc", "--hosts", "300", "--impurities", "0"])
-        .args([
-            "--collisions-per-particle",
-            "10",
-            "--replicas",
-            "1",
-            "--quiet",
-        ])
-        .args([
-            "--size-ratio",
-            "3",
-            "--mass-ratio",
-            "27",
-            "--beta12",
-            "-0.999",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8_lossy(&out.stdout);
+    let text = common::cli::run(&[
+        "dsmc",
+        "--hosts",
+        "300",
+        "--impurities",
+        "0",
+        "--collisions-per-particle",
+        "10",
+        "--replicas",
+        "1",
+        "--quiet",
+        "--size-ratio",
+        "3",
+        "--mass-ratio",
+        "27",
+        "--beta12",
+        "-0.999",
+    ])
+    .ok();
     assert!(text.contains("stationary: ") && text.contains("Maxwellian theory"));
     for bad in ["NaN", "0.000000", "000000."] {
         assert!(!text.contains(bad), "`{bad}` in:\n{text}");

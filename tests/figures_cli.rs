@@ -1,32 +1,26 @@
 //! `roughgas figure`: writes the SVG and the CSV (with provenance) atomically; refuses figures
 //! it cannot make with a usage error (exit 2) naming the reason.
 
-use std::process::Command;
+mod common;
 
-fn roughgas() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_roughgas"))
-}
+use common::cli::{output, roughgas, run, shell};
 
 #[test]
 fn theory_figure_writes_svg_and_csv_with_provenance() {
     let dir = tempfile::tempdir().unwrap();
-    let out = roughgas()
-        .args([
-            "figure",
-            "branches",
-            "--quick",
-            "--theory-only",
-            "--quiet",
-            "--out-dir",
-        ])
-        .arg(dir.path())
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    output(
+        roughgas()
+            .args([
+                "figure",
+                "branches",
+                "--quick",
+                "--theory-only",
+                "--quiet",
+                "--out-dir",
+            ])
+            .arg(dir.path()),
+    )
+    .ok();
     let svg = std::fs::read_to_string(dir.path().join("branches.svg")).unwrap();
     let doc = roxmltree::Document::parse(&svg).unwrap();
     assert!(doc
@@ -60,27 +54,21 @@ fn theory_figure_writes_svg_and_csv_with_provenance() {
 #[test]
 fn figures_that_need_dsmc_are_refused_in_theory_only_mode_and_bad_names_exit_2() {
     let dir = tempfile::tempdir().unwrap();
-    let out = roughgas()
-        .args([
-            "figure",
-            "cumulants",
-            "--theory-only",
-            "--quiet",
-            "--out-dir",
-        ])
-        .arg(dir.path())
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        err.contains("needs DSMC") && err.contains("--theory-only"),
-        "{err}"
-    );
+    let err = output(
+        roughgas()
+            .args([
+                "figure",
+                "cumulants",
+                "--theory-only",
+                "--quiet",
+                "--out-dir",
+            ])
+            .arg(dir.path()),
+    )
+    .refused(&["needs DSMC", "--theory-only"]);
     assert!(!err.contains("not available in this build"), "{err}");
     assert!(!dir.path().join("cumulants.svg").exists());
-    let out = roughgas().args(["figure", "fig9"]).output().unwrap();
-    assert_eq!(out.status.code(), Some(2));
+    run(&["figure", "fig9"]).refused(&["fig9"]);
 }
 
 /// Without --out-dir, `--quick` writes to plots/quick (never over the shipped full-quality
@@ -89,16 +77,12 @@ fn figures_that_need_dsmc_are_refused_in_theory_only_mode_and_bad_names_exit_2()
 #[test]
 fn quick_figures_go_to_plots_quick_and_the_reproduce_line_reproduces() {
     let dir = tempfile::tempdir().unwrap();
-    let out = roughgas()
-        .current_dir(dir.path())
-        .args(["figure", "branches", "--quick", "--quiet"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    output(
+        roughgas()
+            .current_dir(dir.path())
+            .args(["figure", "branches", "--quick", "--quiet"]),
+    )
+    .ok();
     assert!(!dir.path().join("plots/branches.svg").exists());
     let csv = std::fs::read_to_string(dir.path().join("plots/quick/data/branches.csv")).unwrap();
     let prov: serde_json::Value = serde_json::from_str(
@@ -112,23 +96,7 @@ fn quick_figures_go_to_plots_quick_and_the_reproduce_line_reproduces() {
     let line = prov["reproduce"].as_str().unwrap();
     assert!(!line.contains("--scene"), "{line}");
     let again = tempfile::tempdir().unwrap();
-    let bin = std::path::Path::new(env!("CARGO_BIN_EXE_roughgas"));
-    let path = format!(
-        "{}:{}",
-        bin.parent().unwrap().display(),
-        std::env::var("PATH").unwrap_or_default()
-    );
-    let o = Command::new("sh")
-        .args(["-c", line])
-        .current_dir(again.path())
-        .env("PATH", path)
-        .output()
-        .unwrap();
-    assert!(
-        o.status.success(),
-        "{line}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    shell(line, again.path()).ok();
     let csv2 = std::fs::read_to_string(again.path().join("plots/quick/data/branches.csv")).unwrap();
     assert_eq!(csv2, csv, "{line}");
 }
@@ -141,17 +109,13 @@ fn figure_theory_selects_the_theory_lines_of_fig2() {
     let dir = tempfile::tempdir().unwrap();
     let rows_of = |theory: &str| {
         let d = dir.path().join(theory);
-        let out = roughgas()
-            .args(["figure", "fig2a", "--quick", "--theory-only", "--quiet"])
-            .args(["--theory", theory, "--out-dir"])
-            .arg(&d)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        output(
+            roughgas()
+                .args(["figure", "fig2a", "--quick", "--theory-only", "--quiet"])
+                .args(["--theory", theory, "--out-dir"])
+                .arg(&d),
+        )
+        .ok();
         let csv = std::fs::read_to_string(d.join("data/fig2a.csv")).unwrap();
         let prov: serde_json::Value = serde_json::from_str(
             csv.lines()
@@ -199,19 +163,21 @@ fn figure_theory_selects_the_theory_lines_of_fig2() {
         .find(|r| r.2 == "tau_rot" && !r.3.is_empty() && r.1.parse::<f64>().unwrap() > 0.45)
         .unwrap();
     let s: f64 = r.1.parse().unwrap();
-    let out = roughgas()
-        .args([
-            "hcs", "--theory", "sonine", "--json", "--alpha", "0.9", "--beta", "-0.5",
-        ])
-        .args([
-            "--size-ratio",
-            &r.1,
-            "--mass-ratio",
-            &format!("{}", s.powi(3)),
-        ])
-        .output()
-        .unwrap();
-    let d: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let d = run(&[
+        "hcs",
+        "--theory",
+        "sonine",
+        "--json",
+        "--alpha",
+        "0.9",
+        "--beta",
+        "-0.5",
+        "--size-ratio",
+        &r.1,
+        "--mass-ratio",
+        &format!("{}", s.powi(3)),
+    ])
+    .json();
     let want = d["impurity"]["tau_rot"].as_f64().unwrap();
     let got: f64 = r.3.parse().unwrap();
     // the figure solves the impurity by the sweep route (mass-symbolic table, reduced

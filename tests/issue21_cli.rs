@@ -9,19 +9,9 @@ use roughgas::theory::mimic::{
 use roughgas::theory::mixture::{evolution::relax_mixture, mixture_hcs};
 use roughgas::theory::RatioState;
 use serde_json::Value;
-use std::process::Command;
+mod common;
 
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_roughgas"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
+use common::cli::run_parts as run;
 
 fn json(args: &[&str]) -> Value {
     let (code, out, err) = run(args);

@@ -5,19 +5,9 @@ use roughgas::model::{ImpurityProblem, MixtureProblem};
 use roughgas::theory::mimic::common_coefficient_mass_ratio;
 use roughgas::theory::mixture::mixture_hcs;
 use serde_json::Value;
-use std::process::Command;
+mod common;
 
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_roughgas"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
+use common::cli::run_parts as run;
 
 #[test]
 fn hcs_concentration_json_keeps_the_keys_and_adds_theta_and_concentration() {

@@ -1,13 +1,8 @@
 //! `--theory sonine` on the command line (derivations/sonine.md §10).
 
-use std::process::Command;
+mod common;
 
-fn run(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_roughgas"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
+use common::cli::{output, roughgas, run};
 
 #[test]
 fn hcs_sonine_json_adds_cumulants_status_and_level() {
@@ -21,8 +16,7 @@ fn hcs_sonine_json_adds_cumulants_status_and_level() {
         "--mass-ratio",
         "0.125",
     ]);
-    assert!(out.status.success());
-    let d: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let d = out.json();
     assert_eq!(d["theory"], "sonine");
     assert_eq!(d["sonine_level"], "quadratic");
     assert_eq!(d["impurity"]["status"], "hcs");
@@ -35,18 +29,15 @@ fn hcs_sonine_json_adds_cumulants_status_and_level() {
         }
     }
     // the Maxwellian answer is under `maxwellian`, unchanged
-    let m: serde_json::Value = serde_json::from_slice(
-        &run(&[
-            "hcs",
-            "--json",
-            "--size-ratio",
-            "0.5",
-            "--mass-ratio",
-            "0.125",
-        ])
-        .stdout,
-    )
-    .unwrap();
+    let m: serde_json::Value = run(&[
+        "hcs",
+        "--json",
+        "--size-ratio",
+        "0.5",
+        "--mass-ratio",
+        "0.125",
+    ])
+    .json();
     assert_eq!(
         d["maxwellian"]["impurity"]["tau_rot"],
         m["impurity"]["tau_rot"]
@@ -70,8 +61,7 @@ fn hcs_sonine_non_convergence_is_a_status_not_a_number() {
         "--mass-ratio",
         "3.375",
     ]);
-    assert!(out.status.success());
-    let d: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let d = out.json();
     let st = d["impurity"]["status"].as_str().unwrap();
     if st != "hcs" {
         assert!(d["cumulants"]["impurity"].is_null());
@@ -82,8 +72,7 @@ fn hcs_sonine_non_convergence_is_a_status_not_a_number() {
 #[test]
 fn bad_theory_is_exit_2_naming_the_flag() {
     let out = run(&["hcs", "--theory", "exact"]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--theory"));
+    out.refused(&["--theory"]);
 }
 
 #[test]
@@ -103,8 +92,7 @@ fn sweep_sonine_appends_columns_and_reuses_the_host() {
         "--mass-law",
         "equal-density",
     ]);
-    assert!(out.status.success());
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = out.ok();
     let mut lines = text.lines().filter(|l| !l.starts_with('#'));
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(
@@ -144,13 +132,7 @@ fn sweep_sonine_is_the_same_on_one_and_two_threads() {
     ];
     let mut outs = Vec::new();
     for threads in ["1", "2"] {
-        let out = Command::new(env!("CARGO_BIN_EXE_roughgas"))
-            .args(args)
-            .env("RAYON_NUM_THREADS", threads)
-            .output()
-            .unwrap();
-        assert!(out.status.success());
-        outs.push(out.stdout);
+        outs.push(output(roughgas().args(args).env("RAYON_NUM_THREADS", threads)).ok());
     }
     assert_eq!(outs[0], outs[1]);
 }
@@ -174,8 +156,7 @@ fn sweep_over_alpha22_with_the_cached_pair_table_is_the_per_point_answer() {
         "--mass-ratio",
         "0.125",
     ]);
-    assert!(out.status.success());
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = out.ok();
     let rows: Vec<Vec<String>> = text
         .lines()
         .filter(|l| !l.starts_with('#'))
@@ -183,22 +164,19 @@ fn sweep_over_alpha22_with_the_cached_pair_table_is_the_per_point_answer() {
         .map(|l| l.split(',').map(str::to_string).collect())
         .collect();
     for r in &rows {
-        let d: serde_json::Value = serde_json::from_slice(
-            &run(&[
-                "hcs",
-                "--theory",
-                "sonine",
-                "--json",
-                "--alpha22",
-                &r[0],
-                "--size-ratio",
-                "0.5",
-                "--mass-ratio",
-                "0.125",
-            ])
-            .stdout,
-        )
-        .unwrap();
+        let d: serde_json::Value = run(&[
+            "hcs",
+            "--theory",
+            "sonine",
+            "--json",
+            "--alpha22",
+            &r[0],
+            "--size-ratio",
+            "0.5",
+            "--mass-ratio",
+            "0.125",
+        ])
+        .json();
         let want = d["impurity"]["tau_rot"].as_f64().unwrap();
         let got: f64 = r[6].parse().unwrap();
         assert!(
@@ -229,12 +207,7 @@ fn sweep_over_size_at_fixed_mass_with_the_cached_pair_table_is_the_per_point_ans
         "--mass-ratio",
         "0.5",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = out.ok();
     let rows: Vec<Vec<String>> = text
         .lines()
         .filter(|l| !l.starts_with('#'))
@@ -244,20 +217,17 @@ fn sweep_over_size_at_fixed_mass_with_the_cached_pair_table_is_the_per_point_ans
     assert_eq!(rows.len(), 3);
     let mut seen = Vec::new();
     for r in &rows {
-        let d: serde_json::Value = serde_json::from_slice(
-            &run(&[
-                "hcs",
-                "--theory",
-                "sonine",
-                "--json",
-                "--size-ratio",
-                &r[0],
-                "--mass-ratio",
-                "0.5",
-            ])
-            .stdout,
-        )
-        .unwrap();
+        let d: serde_json::Value = run(&[
+            "hcs",
+            "--theory",
+            "sonine",
+            "--json",
+            "--size-ratio",
+            &r[0],
+            "--mass-ratio",
+            "0.5",
+        ])
+        .json();
         assert_eq!(d["impurity"]["status"], "hcs", "{}", r[0]);
         for (col, key) in [(5, "tau_tr"), (6, "tau_rot")] {
             let want = d["impurity"][key].as_f64().unwrap();

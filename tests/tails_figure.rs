@@ -2,25 +2,19 @@
 //! six scenes) and the CSV with its provenance line; refused with --theory-only (needs DSMC);
 //! `dsmc --distributions` JSON carries the key, refused with --checkpoint.
 
-use std::process::Command;
+mod common;
 
-fn roughgas() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_roughgas"))
-}
+use common::cli::{output, roughgas};
 
 #[test]
 fn tails_figure_writes_six_scenes_with_provenance() {
     let dir = tempfile::tempdir().unwrap();
-    let out = roughgas()
-        .args(["figure", "tails", "--quick", "--quiet", "--out-dir"])
-        .arg(dir.path())
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    output(
+        roughgas()
+            .args(["figure", "tails", "--quick", "--quiet", "--out-dir"])
+            .arg(dir.path()),
+    )
+    .ok();
     let svg = std::fs::read_to_string(dir.path().join("tails.svg")).unwrap();
     let doc = roxmltree::Document::parse(&svg).unwrap();
     let titles = |suffix: &str| {
@@ -68,47 +62,36 @@ fn tails_figure_writes_six_scenes_with_provenance() {
             assert!(csv.lines().any(|l| l.starts_with(&tag)), "{tag}");
         }
     }
-    let refused = roughgas()
-        .args([
-            "figure",
-            "tails",
-            "--quick",
-            "--theory-only",
-            "--quiet",
-            "--out-dir",
-        ])
-        .arg(dir.path())
-        .output()
-        .unwrap();
-    assert_eq!(refused.status.code(), Some(2));
+    output(
+        roughgas()
+            .args([
+                "figure",
+                "tails",
+                "--quick",
+                "--theory-only",
+                "--quiet",
+                "--out-dir",
+            ])
+            .arg(dir.path()),
+    )
+    .refused(&["--theory-only"]);
 }
 
 /// Runs `base` with `--distributions` and returns its JSON; checks that the key is absent
 /// without the flag and that the flag is refused with `--checkpoint` (exit 2, naming it).
 fn distributions_json(base: &[&str]) -> serde_json::Value {
-    let out = roughgas()
-        .args(base)
-        .arg("--distributions")
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let plain = roughgas().args(base).output().unwrap();
-    let v: serde_json::Value = serde_json::from_slice(&plain.stdout).unwrap();
-    assert!(v.get("distributions").is_none());
+    let with = output(roughgas().args(base).arg("--distributions")).json();
+    let plain = output(roughgas().args(base)).json();
+    assert!(plain.get("distributions").is_none());
     let dir = tempfile::tempdir().unwrap();
-    let refused = roughgas()
-        .args(base)
-        .args(["--distributions", "--checkpoint"])
-        .arg(dir.path().join("ck.bin"))
-        .output()
-        .unwrap();
-    assert_eq!(refused.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&refused.stderr).contains("--distributions"));
-    serde_json::from_slice(&out.stdout).unwrap()
+    output(
+        roughgas()
+            .args(base)
+            .args(["--distributions", "--checkpoint"])
+            .arg(dir.path().join("ck.bin")),
+    )
+    .refused(&["--distributions"]);
+    with
 }
 
 #[test]

@@ -1,0 +1,113 @@
+//! Running the `roughgas` binary from an integration test: one place for the spawn, for the
+//! success check that shows the command's stderr, and for the CLI's usage-error contract (exit
+//! status 2 and a message naming the parameter, README "Exit status").
+
+use std::io::Write;
+use std::process::{Command, Output, Stdio};
+
+/// The binary under test.
+pub fn roughgas() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_roughgas"))
+}
+
+/// One finished run: exit code (-1 when killed by a signal), stdout, stderr.
+pub struct Run {
+    pub code: i32,
+    pub stdout: String,
+    pub stderr: String,
+}
+
+impl Run {
+    fn of(out: Output) -> Run {
+        Run {
+            code: out.status.code().unwrap_or(-1),
+            stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+            stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+        }
+    }
+
+    /// stdout, after checking exit status 0 (else panics showing stderr).
+    #[track_caller]
+    pub fn ok(self) -> String {
+        assert_eq!(self.code, 0, "exit {}: {}", self.code, self.stderr);
+        self.stdout
+    }
+
+    /// stdout parsed as one JSON document, after checking exit status 0.
+    #[track_caller]
+    pub fn json(self) -> serde_json::Value {
+        let out = self.ok();
+        serde_json::from_str(&out).unwrap_or_else(|e| panic!("stdout is not JSON ({e}): {out}"))
+    }
+
+    /// stderr, after checking the usage-error contract: exit status 2, nothing on stdout, and
+    /// a message naming each of `names`.
+    #[track_caller]
+    pub fn refused(self, names: &[&str]) -> String {
+        assert_eq!(
+            self.code, 2,
+            "expected exit 2, got {}: {}",
+            self.code, self.stderr
+        );
+        assert!(self.stdout.is_empty(), "stdout on refusal: {}", self.stdout);
+        for n in names {
+            assert!(
+                self.stderr.contains(n),
+                "{n:?} not named in: {}",
+                self.stderr
+            );
+        }
+        self.stderr
+    }
+}
+
+/// Run `roughgas args...` to completion.
+pub fn run(args: &[&str]) -> Run {
+    output(roughgas().args(args))
+}
+
+/// Run `roughgas args...`: (exit code, stdout, stderr), for tests that look at all three.
+pub fn run_parts(args: &[&str]) -> (i32, String, String) {
+    let r = run(args);
+    (r.code, r.stdout, r.stderr)
+}
+
+/// Run a command built on [`roughgas`] (extra arguments, environment, working folder).
+pub fn output(command: &mut Command) -> Run {
+    Run::of(command.output().expect("run roughgas"))
+}
+
+/// Run `roughgas args...` with `stdin` as its standard input.
+pub fn run_with_stdin(args: &[&str], stdin: &str) -> Run {
+    let mut child = roughgas()
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn roughgas");
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(stdin.as_bytes())
+        .unwrap();
+    Run::of(child.wait_with_output().expect("wait for roughgas"))
+}
+
+/// Run a printed reproduce line with `sh -c` in `dir`, the binary under test first on `PATH`
+/// (how a user pastes it into a shell).
+pub fn shell(line: &str, dir: &std::path::Path) -> Run {
+    let bin = std::path::Path::new(env!("CARGO_BIN_EXE_roughgas"));
+    let path = format!(
+        "{}:{}",
+        bin.parent().unwrap().display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    output(
+        Command::new("sh")
+            .args(["-c", line])
+            .current_dir(dir)
+            .env("PATH", path),
+    )
+}
