@@ -6,42 +6,15 @@
 //! Sonine `hcs` the Maxwellian theory, and `mimic --concentration` the tracer.
 
 use serde_json::Value;
-use std::process::Command;
-
-fn bin() -> &'static str {
-    env!("CARGO_BIN_EXE_roughgas")
-}
+mod common;
 
 fn run(args: &[&str]) -> String {
-    let out = Command::new(bin()).args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
+    common::cli::run(args).ok()
 }
 
 /// Run a reproduce line in `sh` with this build's binary as `roughgas`.
 fn rerun(line: &str) -> String {
-    let dir = std::path::Path::new(bin()).parent().unwrap();
-    let path = format!(
-        "{}:{}",
-        dir.display(),
-        std::env::var("PATH").unwrap_or_default()
-    );
-    let out = Command::new("sh")
-        .arg("-c")
-        .arg(line)
-        .env("PATH", path)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{line}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
+    common::cli::shell(line, &std::env::current_dir().unwrap()).ok()
 }
 
 fn reproduce_of(doc: &Value) -> String {

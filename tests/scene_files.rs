@@ -4,27 +4,19 @@
 use roughgas::provenance::provenance;
 use roughgas::scene::{self, Scene};
 use roughgas::theory::{host_hcs, HostState};
-use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::Command;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_roughgas"))
-}
+mod common;
+
+use common::cli::{output, roughgas as bin, run_with_stdin};
 
 fn scenes_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenes")
 }
 
 fn stdout_of(c: &mut Command) -> String {
-    let o = c.output().unwrap();
-    assert!(
-        o.status.success(),
-        "{:?}: {}",
-        c,
-        String::from_utf8_lossy(&o.stderr)
-    );
-    String::from_utf8(o.stdout).unwrap()
+    output(c).ok()
 }
 
 fn load(name: &str) -> Scene {
@@ -129,22 +121,12 @@ fn flags_override_the_file_and_shorthands_yield_to_specific_flags() {
 
 #[test]
 fn scene_from_stdin() {
-    let mut child = bin()
-        .args(["scene", "--print", "--scene", "-"])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(b"[physics]\nsize_ratio = 3\n[md]\npacking = 0.05\n")
-        .unwrap();
-    let o = child.wait_with_output().unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let s = Scene::parse(&String::from_utf8(o.stdout).unwrap(), "out").unwrap();
+    let out = run_with_stdin(
+        &["scene", "--print", "--scene", "-"],
+        "[physics]\nsize_ratio = 3\n[md]\npacking = 0.05\n",
+    )
+    .ok();
+    let s = Scene::parse(&out, "out").unwrap();
     assert_eq!((s.problem.size_ratio(), s.md.packing), (3.0, 0.05));
 }
 
