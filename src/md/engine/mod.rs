@@ -183,6 +183,9 @@ pub struct Engine {
     /// Disks (md.md §10): the plane z = 0, an M x M x 1 cell grid whose z neighbours are the
     /// cell itself (masked out of the 3 x 3 x 3 stencil at set-up, eq. 10.3).
     pub(crate) planar: bool,
+    /// Cell-index offsets of the 27 neighbours of a cell away from the box walls, in scan
+    /// order `k = kx + 3 ky + 9 kz`, from the cell at (-1, -1, -1) (md.md eq. 8.4b).
+    pub(crate) inner_off: [u32; 27],
 }
 
 /// Cost of one `Instant::now()` call, measured.
@@ -307,6 +310,10 @@ impl Engine {
             elapsed: 0.0,
             timer_cost: timer_cost(),
             planar,
+            inner_off: {
+                let dz = if planar { 0 } else { m * m };
+                std::array::from_fn(|k| ((k % 3) + (k / 3 % 3) * m + (k / 9) * dz) as u32)
+            },
         };
         for i in 0..n {
             let mut c = [0u16; 3];

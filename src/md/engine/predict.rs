@@ -125,8 +125,8 @@ impl Engine {
         while mask != 0 {
             let k = mask.trailing_zeros() as usize;
             mask &= mask - 1;
-            let (kx, ky, kz) = (k % 3, (k / 3) % 3, k / 9);
-            let h = self.head[first + kx + ky * m + kz * dz - m - dz];
+            // offsets from a table instead of k % 3, k / 3 % 3, k / 9 (eq. 8.4b)
+            let h = self.head[first - m - dz + self.inner_off[k] as usize];
             prefetch(&self.p[h as usize]);
             heads[n] = h;
             n += 1;
