@@ -77,7 +77,7 @@ impl Resolution {
             return Err(Error::invalid(
                 "--galerkin-orientation",
                 self.orientation,
-                "[0, 1]",
+                "[0, 2]",
             ));
         }
         Ok(())
@@ -93,23 +93,38 @@ impl Resolution {
 }
 
 /// Largest number of orientation levels E (eq. 8.1): a second level needs tests that see
-/// the fourth power of chi (chi^4 exp(-ax-by), four quadratic forms, beyond eq. 3.8); with
-/// chi^2 tests only it has no well-posed solution (galerkin.md §9).
-pub const MAX_ORIENTATION: usize = 1;
+/// the fourth power of chi (galerkin.md §9; with chi^2 tests only it has no well-posed
+/// solution); level 2 is tested by the quartic cosh tests of eq. 18.1, a third level would
+/// need the sixth power (not built).
+pub const MAX_ORIENTATION: usize = 2;
 
-/// A test function `x^ex y^ey chi^(2 ec) exp(-a x - b y)` (eqs. 2.4, 8.2).
+/// A test function `x^ex y^ey chi^(2 ec) exp(-a x - b y)` (eqs. 2.4, 8.2), or for `ec = 2`
+/// the quartic orientation test `(24/lambda^4)[cosh(lambda chi) - 1 - lambda^2 chi^2/2]
+/// exp(-a x - b y)` of level 2 (eq. 18.1), `chi^4 + O(lambda^2 chi^6)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TestFn {
     /// Power of x (0 or 1).
     pub ex: u8,
     /// Power of y (0 or 1).
     pub ey: u8,
-    /// Power of chi^2 = m I (v . omega)^2/4 (0, or 1 for the orientation tests of eq. 8.2).
+    /// Power of chi^2 = m I (v . omega)^2/4 (0, or 1 for the orientation tests of eq. 8.2);
+    /// 2 for the quartic cosh test of eq. 18.1.
     pub ec: u8,
     /// Decay rate in x.
     pub a: f64,
     /// Decay rate in y.
     pub b: f64,
+    /// lambda of the quartic test (eq. 18.1: `sqrt(a b)`); 0 for every other test.
+    pub lambda: f64,
+}
+
+impl TestFn {
+    /// The quartic test's `lambda chi` tilt as the off-diagonal of a per-axis 2 x 2 form on
+    /// `(v_a, omega_a)`: `exp(lambda chi) = exp(l v_a omega_a)` summed over the axes, `l =
+    /// lambda sqrt(m I)/2` (eq. 18.3).
+    pub fn chi_tilt(&self, mass: f64, inertia: f64) -> f64 {
+        0.5 * self.lambda * (mass * inertia).sqrt()
+    }
 }
 
 /// `E[x^n exp(-a x)]` for `x ~ Gamma(3/2, T)` (the energy of a 3D Gaussian, eq. 2.5).
@@ -180,11 +195,12 @@ impl Basis {
                     ec: 0,
                     a,
                     b,
+                    lambda: 0.0,
                 });
             }
         }
-        // the orientation tests chi^2 exp(-a x - b y) (eq. 8.2), one set per level
-        for _ in 1..=res.orientation {
+        // the orientation tests chi^2 exp(-a x - b y) of level 1 (eq. 8.2)
+        if res.orientation >= 1 {
             for (k, r) in rots.iter().enumerate() {
                 let b = if k == 0 { 0.0 } else { 1.0 / r };
                 for (p, t) in temps.iter().enumerate() {
@@ -195,6 +211,24 @@ impl Basis {
                         ec: 1,
                         a,
                         b,
+                        lambda: 0.0,
+                    });
+                }
+            }
+        }
+        // level 2: the quartic cosh tests at a = 1/T_p, b = 1/R_k, lambda = sqrt(a b)
+        // (eq. 18.1)
+        if res.orientation >= 2 {
+            for r in &rots {
+                for t in &temps {
+                    let (a, b) = (1.0 / t, 1.0 / r);
+                    tests.push(TestFn {
+                        ex: 0,
+                        ey: 0,
+                        ec: 2,
+                        a,
+                        b,
+                        lambda: (a * b).sqrt(),
                     });
                 }
             }
@@ -248,7 +282,14 @@ impl Basis {
         if ec == 0 && self.correlation(a) == 0.0 {
             return gamma_moment(n, da, t) * gamma_moment(m, db, r);
         }
-        // axis by axis (eq. 12.8): x, y, chi and the tilt act alike on the three axes
+        self.tilted(a, n, m, 2 * usize::from(ec), da, db, 0.0)
+    }
+
+    /// `E_A[x^n y^m chi^nc exp(-a x - b y + l sum_a v_a omega_a)]` (eqs. 8.4, 18.3), axis by
+    /// axis (eq. 12.8): x, y, chi and the tilt act alike on the three axes; at most three forms.
+    #[allow(clippy::too_many_arguments)]
+    fn tilted(&self, a: usize, n: u8, m: u8, nc: usize, da: f64, db: f64, l: f64) -> f64 {
+        let (t, r) = self.temperatures(a);
         let (mm, ii) = (self.mass, self.inertia);
         let h = 0.25 * (mm * ii).sqrt();
         let x = M2::new(0.5 * mm, 0.0, 0.0, 0.0);
@@ -257,11 +298,29 @@ impl Basis {
         let mut forms = Vec::new();
         forms.extend(std::iter::repeat_n(&x, n as usize));
         forms.extend(std::iter::repeat_n(&y, m as usize));
-        forms.extend(std::iter::repeat_n(&chi, 2 * ec as usize));
-        // the +rho and -rho members have the same expectation (chi enters squared)
+        forms.extend(std::iter::repeat_n(&chi, nc));
+        // the +rho and -rho members have the same expectation of a function even in chi
         let (tv, rv) = (t / mm, r / ii);
         let c = self.correlation(a) * (tv * rv).sqrt();
-        axis_expectation(tv, rv, c, da * mm, db * ii, &forms)
+        axis_expectation(tv, rv, c, da * mm, db * ii, l, &forms)
+    }
+
+    /// `E_A[x^n y^m psi]` for the quartic test `psi` of eq. 18.1 (n + m <= 1): the cosh as
+    /// the two chi tilts `+-l` (eq. 18.3), less its constant and chi^2 terms at `l = 0`.
+    fn quartic(&self, a: usize, n: u8, m: u8, t: &TestFn) -> f64 {
+        let l = t.chi_tilt(self.mass, self.inertia);
+        let lam2 = t.lambda * t.lambda;
+        let e = |nc, l| self.tilted(a, n, m, nc, t.a, t.b, l);
+        24.0 / (lam2 * lam2) * (0.5 * (e(0, l) + e(0, -l)) - e(0, 0.0) - 0.5 * lam2 * e(2, 0.0))
+    }
+
+    /// `E_A[psi]` for a test function `psi` of any kind (eqs. 2.5, 8.4, 18.3).
+    pub fn test_expectation(&self, a: usize, t: &TestFn) -> f64 {
+        if t.ec == 2 {
+            self.quartic(a, t.ex, t.ey, t)
+        } else {
+            self.expectation(a, t.ex, t.ey, t.ec, t.a, t.b)
+        }
     }
 
     /// The functional `c -> <x^n y^m>` (n + m <= 3): exact; x and y independent Gamma(3/2)
@@ -306,6 +365,17 @@ impl Basis {
                     let xg = gamma_moment(t.ex + 1, t.a, tt);
                     let yg = gamma_moment(t.ey + 1, t.b, r);
                     d[j * n + a] = f64::from(t.ex + t.ey) * gx * gy - t.a * xg * gy - t.b * gx * yg;
+                    continue;
+                }
+                if t.ec == 2 {
+                    // eq. 18.4: (x d_x + y d_y) acts on chi as chi d_chi
+                    let l = t.chi_tilt(self.mass, self.inertia);
+                    let lam2 = t.lambda * t.lambda;
+                    let e = |nc, l| self.tilted(a, 0, 0, nc, t.a, t.b, l);
+                    let own = 24.0 / (lam2 * lam2)
+                        * (0.5 * t.lambda * (e(1, l) - e(1, -l)) - lam2 * e(2, 0.0));
+                    d[j * n + a] =
+                        own - t.a * self.quartic(a, 1, 0, t) - t.b * self.quartic(a, 0, 1, t);
                     continue;
                 }
                 // (x d_x + y d_y) chi^2 = 2 chi^2: chi^2 has degree one in each (eq. 8.5)

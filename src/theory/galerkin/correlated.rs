@@ -161,6 +161,71 @@ impl Covariance {
     }
 }
 
+impl Covariance {
+    /// [`Self::normal`] tilted also by the quartic test's `exp(l v w)` (eq. 18.5): the 2 x 2
+    /// tilt `Q = [[qa, -l], [-l, qb]]` on `(v, w)`, indefinite (the test is bounded, so the
+    /// tilted covariance stays positive definite).
+    fn normal_chi(&self, qa: f64, qb: f64, l: f64, mass: f64, inertia: f64) -> Block {
+        let (c, det) = tilt_normal_chi(&self.normal, qa, qb, l);
+        normal_moments(&c, 1.0 / det.sqrt(), mass, inertia)
+    }
+
+    /// [`Self::tangential`] tilted also by `exp(l Re(P conj W))` (eq. 18.5): the Hermitian
+    /// tilt `[[qa, -l], [-l, qb]]`, so `det = 1 + p qa + q qb + (qa qb - l^2) Delta - 2 r l` and
+    /// the tilted `r` is `(r + l Delta)/det`.
+    fn tangential_chi(&self, qa: f64, qb: f64, l: f64, mass: f64, inertia: f64) -> Block {
+        let [p, q, r, t] = self.tangential;
+        let delta = p * q - r * r - t * t;
+        let det = 1.0 + p * qa + q * qb + (qa * qb - l * l) * delta - 2.0 * r * l;
+        let inv = 1.0 / det;
+        let (pt, qt, rt, tt) = (
+            (p + qb * delta) * inv,
+            (q + qa * delta) * inv,
+            (r + l * delta) * inv,
+            t * inv,
+        );
+        let mi = mass * inertia;
+        [
+            1.0,
+            mass * pt,
+            inertia * qt,
+            mi * (pt * qt + rt * rt + tt * tt),
+            mi.sqrt() * rt,
+            0.25 * mi * (2.0 * pt * qt + 6.0 * rt * rt - 2.0 * tt * tt),
+        ]
+        .map(|x| inv * x)
+    }
+}
+
+/// [`tilt_normal`] for the general symmetric tilt `Q = [[qa, -l], [-l, qb]]` on `(v, w)`
+/// (eq. 18.5): `C = S - S_{., vw} K S_{vw, .}`, `K = (1 + Q S_vw)^{-1} Q`, and `det(1 + Q S_vw)`.
+fn tilt_normal_chi(normal: &[f64; 6], qa: f64, qb: f64, l: f64) -> ([f64; 6], f64) {
+    let [suu, suv, suw, svv, svw, sww] = *normal;
+    // M = 1 + Q S_vw
+    let (m11, m12) = (1.0 + qa * svv - l * svw, qa * svw - l * sww);
+    let (m21, m22) = (qb * svw - l * svv, 1.0 + qb * sww - l * svw);
+    let det = m11 * m22 - m12 * m21;
+    // K = M^{-1} Q (symmetric)
+    let (k11, k12, k22) = (
+        (m22 * qa + m12 * l) / det,
+        (-m22 * l - m12 * qb) / det,
+        (m21 * l + m11 * qb) / det,
+    );
+    let kk = |a: (f64, f64), b: (f64, f64)| {
+        a.0 * (k11 * b.0 + k12 * b.1) + a.1 * (k12 * b.0 + k22 * b.1)
+    };
+    let (su, sv, sw) = ((suv, suw), (svv, svw), (svw, sww));
+    let c = [
+        suu - kk(su, su),
+        suv - kk(su, sv),
+        suw - kk(su, sw),
+        svv - kk(sv, sv),
+        svw - kk(sv, sw),
+        sww - kk(sw, sw),
+    ];
+    (c, det)
+}
+
 /// The normal block's covariance `S = [uu, uv, uw, vv, vw, ww]` tilted by
 /// `exp(-(qa v^2 + qb w^2)/2)` (eq. 12.5): `C = S - S_{., vw} K S_{vw, .}`, `K = D (1 + D S D)^{-1}
 /// D`, `D = diag(sqrt qa, sqrt qb)`, and `det(1 + D S_vw D)`.
@@ -227,6 +292,8 @@ enum Kind {
     Y,
     Xy,
     Chi2,
+    /// The quartic test of eq. 18.1 with its `(lambda, l)` (eqs. 18.1, 18.3).
+    Quartic(f64, f64),
 }
 
 /// The tests of species i by their distinct tilts `(a m_i, b I_i)`: both blocks depend on a
@@ -258,12 +325,19 @@ impl Tests {
                     (0, 1, 0) => Kind::Y,
                     (1, 1, 0) => Kind::Xy,
                     (0, 0, 1) => Kind::Chi2,
-                    _ => unreachable!("the tests of eqs. 2.4, 8.2"),
+                    (0, 0, 2) => Kind::Quartic(t.lambda, t.chi_tilt(mass, inertia)),
+                    _ => unreachable!("the tests of eqs. 2.4, 8.2, 18.1"),
                 };
                 (i, kind)
             })
             .collect();
         Tests { rates, index }
+    }
+
+    /// Whether a quartic test (eq. 18.1) is among them: its chi tilt leaves the diagonal
+    /// tilts the rank-one form of §13 is written for.
+    fn has_quartic(&self) -> bool {
+        self.index.iter().any(|(_, k)| matches!(k, Kind::Quartic(..)))
     }
 }
 
@@ -276,6 +350,7 @@ fn combine(kind: Kind, n: &Block, t: &Block) -> f64 {
         Kind::Y => n[2] * t[0] + n[0] * t[2],
         Kind::Xy => n[3] * t[0] + n[1] * t[2] + n[2] * t[1] + n[0] * t[3],
         Kind::Chi2 => n[5] * t[0] + 2.0 * n[4] * t[4] + n[0] * t[5],
+        Kind::Quartic(..) => unreachable!("the quartic test needs its chi tilts (eq. 18.5)"),
     }
 }
 
@@ -299,6 +374,20 @@ impl Covariance {
         }));
         for (o, &(i, kind)) in out.iter_mut().zip(&tests.index) {
             let (n, t) = &scratch[i];
+            if let Kind::Quartic(lambda, l) = kind {
+                // eq. 18.5: the cosh by its two chi tilts, less the l = 0 terms
+                let (qa, qb) = tests.rates[i];
+                let tilt = |l: f64| {
+                    self.normal_chi(qa, qb, l, mass, inertia)[0]
+                        * self.tangential_chi(qa, qb, l, mass, inertia)[0]
+                };
+                let lam2 = lambda * lambda;
+                let v = 0.5 * (tilt(l) + tilt(-l))
+                    - combine(Kind::One, n, t)
+                    - 0.5 * lam2 * combine(Kind::Chi2, n, t);
+                *o += weight * 24.0 / (lam2 * lam2) * v;
+                continue;
+            }
             *o += weight * combine(kind, n, t);
         }
     }

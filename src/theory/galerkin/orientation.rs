@@ -99,10 +99,24 @@ pub type M2 = SMatrix<f64, 2, 2>;
 /// by `exp(-(qa v_a^2 + qb omega_a^2)/2)` it has `det = 1 + tv qa + rv qb + qa qb Delta`,
 /// `Delta = tv rv - c^2`, covariance `[[tv + qb Delta, c], [c, rv + qa Delta]]/det`, and every
 /// trace of eq. 8.4 is three times the axis's. `forms` are the per-axis 2 x 2 blocks.
-pub fn axis_expectation(tv: f64, rv: f64, c: f64, qa: f64, qb: f64, forms: &[&M2]) -> f64 {
+/// With the quartic test's chi tilt `exp(l v_a omega_a)` (`l != 0`, an indefinite form,
+/// eq. 18.3) `det = 1 + tv qa + rv qb + (qa qb - l^2) Delta - 2 l c` and the covariance's
+/// off-diagonal is `(c + l Delta)/det`; `l = 0` is the expression above bit for bit.
+#[allow(clippy::too_many_arguments)]
+pub fn axis_expectation(
+    tv: f64,
+    rv: f64,
+    c: f64,
+    qa: f64,
+    qb: f64,
+    l: f64,
+    forms: &[&M2],
+) -> f64 {
     let delta = tv * rv - c * c;
-    let det = 1.0 + tv * qa + rv * qb + qa * qb * delta;
-    let cov = M2::new(tv + qb * delta, c, c, rv + qa * delta) / det;
+    let det = 1.0 + tv * qa + rv * qb + qa * qb * delta - l * (2.0 * c + l * delta);
+    assert!(det > 0.0, "the tilted trial is a Gaussian (eq. 18.3)");
+    let off = c + l * delta;
+    let cov = M2::new(tv + qb * delta, off, off, rv + qa * delta) / det;
     // at most three forms: fixed arrays, no allocation (this runs N^2 times a drift matrix)
     let mut ac = [M2::zeros(); 3];
     let mut t = [0.0; 3];
@@ -187,7 +201,7 @@ mod tests {
             (vec![&x, &y, &y], vec![&x2, &y2, &y2]),
         ] {
             let e = species_expectation(&f, &q, &full);
-            let g = axis_expectation(tv, rv, c, a * m, b * i, &axis);
+            let g = axis_expectation(tv, rv, c, a * m, b * i, 0.0, &axis);
             assert!((e - g).abs() < 1e-12 * e.abs(), "{e} {g}");
         }
     }

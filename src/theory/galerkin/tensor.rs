@@ -31,10 +31,11 @@ pub struct PairTensor {
 /// coordinates, before (`loss`) and after (`gain`, composed with the map L) the collision
 /// (eq. 3.4): in the blocks of eq. 3.9 (`blocks`, `None` for an orientation test, whose form
 /// chi couples v_x with omega_x) and as full matrices (for the correlated trials of eq. 8.1,
-/// whose covariance leaves those blocks too; eq. 8.6).
+/// whose covariance leaves those blocks too; eq. 8.6). The quartic test of eq. 18.1 is a sum
+/// of four such terms (eq. 18.5), each `(coefficient, exponent, forms)`.
 struct TestForms {
     blocks: Option<[(Blocks, Vec<Blocks>); 2]>,
-    merged: [(Merged, Vec<Merged>); 2],
+    merged: [Vec<(f64, Merged, Vec<Merged>)>; 2],
 }
 
 fn diag_block(first: usize, value: f64) -> M12 {
@@ -55,6 +56,7 @@ fn embed(a: &M6) -> M12 {
 impl TestForms {
     fn new(t: &TestFn, b: &Basis, l: &M12) -> Self {
         let q = diag_block(0, t.a * b.mass) + diag_block(3, t.b * b.inertia);
+        let chi = embed(&chi_form(b.mass, b.inertia));
         let mut forms = Vec::new();
         if t.ex == 1 {
             forms.push(diag_block(0, 0.5 * b.mass));
@@ -63,21 +65,41 @@ impl TestForms {
             forms.push(diag_block(3, 0.5 * b.inertia));
         }
         if t.ec == 1 {
-            let chi = embed(&chi_form(b.mass, b.inertia));
             forms.push(chi);
             forms.push(chi);
         }
+        let terms: Vec<(f64, M12, Vec<M12>)> = if t.ec == 2 {
+            // eq. 18.5: exp(+-lambda chi) is the exponent Q -+ 2 lambda A_chi
+            let lam2 = t.lambda * t.lambda;
+            let k = 24.0 / (lam2 * lam2);
+            vec![
+                (0.5 * k, q - chi * (2.0 * t.lambda), vec![]),
+                (0.5 * k, q + chi * (2.0 * t.lambda), vec![]),
+                (-k, q, vec![]),
+                (-0.5 * k * lam2, q, vec![chi, chi]),
+            ]
+        } else {
+            vec![(1.0, q, forms)]
+        };
         let after = |m: &M12| l.transpose() * m * l;
-        let full = [
-            (after(&q), forms.iter().map(after).collect::<Vec<_>>()),
-            (q, forms),
-        ];
+        let side = |gain: bool| -> Vec<(f64, Merged, Vec<Merged>)> {
+            terms
+                .iter()
+                .map(|(k, q, f)| {
+                    let map = |m: &M12| merge(&if gain { after(m) } else { *m });
+                    (*k, map(q), f.iter().map(map).collect())
+                })
+                .collect()
+        };
+        let merged = [side(true), side(false)];
         let blocks = (t.ec == 0).then(|| {
             let blocks = |m: &M12| Blocks::of(m).expect("L keeps the blocks of eq. 3.9");
-            full.clone()
-                .map(|(q, f)| (blocks(&q), f.iter().map(blocks).collect()))
+            let (q, f) = (&terms[0].1, &terms[0].2);
+            [
+                (blocks(&after(q)), f.iter().map(|m| blocks(&after(m))).collect()),
+                (blocks(q), f.iter().map(blocks).collect()),
+            ]
         });
-        let merged = full.map(|(q, f)| (merge(&q), f.iter().map(merge).collect()));
         TestForms { blocks, merged }
     }
 }
@@ -177,15 +199,18 @@ impl PairTensor {
                                 moment_blocks(&var, &blk[s].0, &forms).expect("Q >= 0 (eq. 3.6)")
                             }
                             _ => {
-                                let forms: Vec<&Merged> = t.merged[s].1.iter().collect();
-                                let sum: f64 = factors
-                                    .iter()
-                                    .map(|fac| {
-                                        moment_merged(fac, &t.merged[s].0, &forms)
-                                            .expect("Q >= 0 (eq. 3.6)")
-                                    })
-                                    .sum();
-                                sum / factors.len() as f64
+                                let term = |(k, q, f): &(f64, Merged, Vec<Merged>)| {
+                                    let forms: Vec<&Merged> = f.iter().collect();
+                                    let sum: f64 = factors
+                                        .iter()
+                                        .map(|fac| {
+                                            moment_merged(fac, q, &forms)
+                                                .expect("1 + F^T Q F > 0 (eqs. 3.6, 18.3)")
+                                        })
+                                        .sum();
+                                    k * (sum / factors.len() as f64)
+                                };
+                                t.merged[s].iter().map(term).sum()
                             }
                         };
                         block[bb * ni + psi] = pre * (f(0) - f(1));

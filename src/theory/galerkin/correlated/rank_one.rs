@@ -303,6 +303,9 @@ impl CorrelatedElements {
     pub(super) fn contract_rank_one(&self, bi: &Basis, bj: &Basis, c: &[f64]) -> Option<Vec<f64>> {
         use rayon::prelude::*;
         let w = self.partner.as_ref()?;
+        if self.tests.has_quartic() {
+            return None;
+        }
         // the loss sees of the partner only T_j/m_j, and in the normal block only
         let loss = &self.loss;
         if loss.sees(3) || loss.sees(5) || loss.tangential.iter().any(|x| x[2] != 0.0) {

@@ -1,0 +1,281 @@
+//! The second orientation level E = 2 (derivations/galerkin.md §18): the quartic cosh tests
+//! `(24/lambda^4)[cosh(lambda chi) - 1 - lambda^2 chi^2/2] exp(-a x - b y)` (eq. 18.1). The
+//! closed-form elements (eqs. 18.3-18.5) against an independent Monte Carlo of the collision
+//! integral and against the general merged form, the drift (eq. 18.4) against a finite
+//! difference of the scaling, the exact limits at E = 2, and the CLI's range.
+
+use rand::{Rng, SeedableRng};
+use rand_distr::{Distribution, StandardNormal};
+use rand_xoshiro::Xoshiro256PlusPlus;
+use roughgas::collision::{PairRule, Vec3};
+use roughgas::model::ImpurityProblem;
+use roughgas::theory::galerkin::basis::TestFn;
+use roughgas::theory::galerkin::tensor::PairTensor;
+use roughgas::theory::galerkin::{galerkin_host, galerkin_impurity, Basis, Resolution};
+
+fn res(k: usize, p: usize, e: usize) -> Resolution {
+    Resolution {
+        spin_nodes: k,
+        laguerre: p,
+        decades: 3.0,
+        orientation: e,
+    }
+}
+
+fn scene(alpha: f64, beta: f64, s: f64) -> ImpurityProblem {
+    ImpurityProblem::new(alpha, beta, alpha, beta, 0.4, 0.4, s * s * s, s).unwrap()
+}
+
+fn gauss3(rng: &mut Xoshiro256PlusPlus) -> Vec3 {
+    let mut g = || <StandardNormal as Distribution<f64>>::sample(&StandardNormal, rng);
+    Vec3::new(g(), g(), g())
+}
+
+/// A member of the trial pair of eq. 8.1, drawn directly, the sign of rho at random (the
+/// parity-even mixture, not the mirror-reduced sum of the code).
+fn draw(rng: &mut Xoshiro256PlusPlus, b: &Basis, a: usize) -> (Vec3, Vec3) {
+    let (t, r) = b.temperatures(a);
+    let rho = b.correlation(a) * if rng.next_u64() & 1 == 0 { 1.0 } else { -1.0 };
+    let (g, h) = (gauss3(rng), gauss3(rng));
+    let v = g * (t / b.mass).sqrt();
+    let w = (g * rho + h * (1.0 - rho * rho).sqrt()) * (r / b.inertia).sqrt();
+    (v, w)
+}
+
+/// `(24/lambda^4)[cosh(s) - 1 - s^2/2]` at `s = lambda chi`, as `chi^4` times its series
+/// where the difference would cancel (`|s| < 0.1`: truncation below 1e-13 relative).
+fn quartic_factor(lambda: f64, chi: f64) -> f64 {
+    let s = lambda * chi;
+    if s.abs() < 0.1 {
+        let s2 = s * s;
+        chi.powi(4) * (1.0 + s2 / 30.0 + s2 * s2 / 1680.0 + s2 * s2 * s2 / 151_200.0)
+    } else {
+        24.0 / lambda.powi(4) * (s.cosh() - 1.0 - 0.5 * s * s)
+    }
+}
+
+/// A test function evaluated directly from its definition (eqs. 2.4, 8.2, 18.1).
+fn psi(t: &TestFn, b: &Basis, v: &Vec3, w: &Vec3) -> f64 {
+    let (x, y) = (
+        0.5 * b.mass * v.norm_squared(),
+        0.5 * b.inertia * w.norm_squared(),
+    );
+    let chi = 0.5 * (b.mass * b.inertia).sqrt() * v.dot(w);
+    let f = match t.ec {
+        0 => x.powi(t.ex as i32) * y.powi(t.ey as i32),
+        1 => chi * chi,
+        _ => quartic_factor(t.lambda, chi),
+    };
+    f * (-t.a * x - t.b * y).exp()
+}
+
+/// eq. 3.1 by plain Monte Carlo for trial functions a (species 1) and b (species 2): sigma_hat
+/// uniform on the sphere, weight 4 pi sigma^2 Theta(g.sigma_hat)(g.sigma_hat), the collision
+/// by `PairRule::collide`. Mean and standard error per test function.
+#[allow(clippy::too_many_arguments)]
+fn mc_row(
+    p: &ImpurityProblem,
+    bi: &Basis,
+    bj: &Basis,
+    a: usize,
+    b: usize,
+    n: usize,
+    seed: u64,
+) -> Vec<(f64, f64)> {
+    let rule = PairRule::new(&p.impurity, &p.host, &p.pair12);
+    let sig = 0.5 * (p.impurity.sigma + p.host.sigma);
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    let nt = bi.tests.len();
+    let (mut s1, mut s2) = (vec![0.0; nt], vec![0.0; nt]);
+    for _ in 0..n {
+        let (mut vi, mut wi) = draw(&mut rng, bi, a);
+        let (mut vj, mut wj) = draw(&mut rng, bj, b);
+        let sh = gauss3(&mut rng).normalize();
+        let gn = sh.dot(&(vi - vj));
+        if gn <= 0.0 {
+            continue;
+        }
+        let before: Vec<f64> = bi.tests.iter().map(|t| psi(t, bi, &vi, &wi)).collect();
+        rule.collide(&sh, &mut vi, &mut wi, &mut vj, &mut wj);
+        let w = 4.0 * std::f64::consts::PI * sig * sig * gn;
+        for (k, t) in bi.tests.iter().enumerate() {
+            let v = w * (psi(t, bi, &vi, &wi) - before[k]);
+            s1[k] += v;
+            s2[k] += v * v;
+        }
+    }
+    (0..nt)
+        .map(|k| {
+            let m = s1[k] / n as f64;
+            (m, ((s2[k] / n as f64 - m * m) / n as f64).sqrt())
+        })
+        .collect()
+}
+
+/// The unequal pair of galerkin.md §3 (masses 2 : 1, sizes 1.3 : 1, kappa 0.5 / 0.4, alpha
+/// 0.7, beta 0.4) with E = 2 on both sides.
+fn unequal() -> (ImpurityProblem, Basis, Basis, PairRule, f64) {
+    let p = ImpurityProblem::new(0.8, -0.3, 0.7, 0.4, 0.5, 0.4, 2.0, 1.3).unwrap();
+    let bi = Basis::new(res(3, 1, 2), &p.impurity, 1.3, 2.0).unwrap();
+    let bj = Basis::new(res(3, 1, 2), &p.host, 1.0, 0.5).unwrap();
+    let rule = PairRule::new(&p.impurity, &p.host, &p.pair12);
+    let sig = 0.5 * (p.impurity.sigma + p.host.sigma);
+    (p, bi, bj, rule, sig)
+}
+
+/// The production tensor at E = 2 (the correlated marginals with the chi tilts of eq. 18.5)
+/// against an independent Monte Carlo of the collision integral (3.1) for every test
+/// (isotropic, chi^2 and quartic) of three trial pairs: both at level 2 (the sum over j's
+/// sign), level 2 against level 1, level 0 against level 2 (the mirror reduction checked by
+/// the Monte Carlo's random signs). Within 5 standard errors (the closed form has no error of
+/// its own); the check must also see a 2 % error: asserted for the elements whose 5 standard
+/// errors are below 2 % (at least 8 of them, 3 quartic).
+#[test]
+fn level_two_tensor_matches_monte_carlo_of_the_collision_integral() {
+    let (p, bi, bj, rule, sig) = unequal();
+    let t = PairTensor::derive(&bi, &bj, &rule, sig, 1.0);
+    let n = bi.n();
+    let level = bi.res.isotropic_n();
+    let (mut resolved, mut resolved_quartic) = (0, 0);
+    for (case, (a, b)) in [
+        (2 * level + bi.idx(1, 1), 2 * level + bj.idx(2, 0)),
+        (2 * level + bi.idx(2, 0), level + bj.idx(1, 1)),
+        (bi.idx(0, 1), 2 * level + bj.idx(1, 0)),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let mc = mc_row(&p, &bi, &bj, a, b, 2_000_000, 41 + case as u64);
+        for (psi, (m, se)) in mc.into_iter().enumerate() {
+            let v = t.data[(a * bj.n() + b) * n + psi];
+            assert!(
+                (v - m).abs() < 5.0 * se + 1e-15,
+                "case {case}, test {psi}: exact {v}, MC {m} +- {se}"
+            );
+            if 5.0 * se < 0.02 * v.abs() {
+                resolved += 1;
+                if bi.tests[psi].ec == 2 {
+                    resolved_quartic += 1;
+                }
+            }
+        }
+    }
+    assert!(
+        resolved >= 8 && resolved_quartic >= 3,
+        "resolved at 2 %: {resolved} ({resolved_quartic} quartic tests)"
+    );
+}
+
+/// Two independent closed-form routes to the same elements: the correlated marginals (eq.
+/// 18.5, `derive`) and the general merged 4 x 4 + 8 x 8 form with the chi tilt as an
+/// indefinite exponent (eqs. 3.6, 8.7, 18.3; `derive_general`), at three (alpha, beta) and
+/// with E = 2 on either side. Tolerance 1e-11 of the largest element: rounding in ~10^2
+/// operations, times the cancellation of the quartic combination (its value is ~1e-2 of
+/// the cosh term); a 2 % error in any quartic element is 10^8 tolerances.
+#[test]
+fn level_two_elements_agree_between_the_two_closed_forms() {
+    let (p, _, _, _, sig) = unequal();
+    for (ei, ej) in [(2, 2), (2, 0), (1, 2)] {
+        let bi = Basis::new(res(3, 1, ei), &p.impurity, 1.3, 2.0).unwrap();
+        let bj = Basis::new(res(3, 1, ej), &p.host, 1.0, 0.5).unwrap();
+        for (alpha, beta) in [(0.7, 0.4), (0.9, -0.5), (1.0, 1.0)] {
+            let pp = ImpurityProblem::new(0.8, -0.3, alpha, beta, 0.5, 0.4, 2.0, 1.3).unwrap();
+            let rule = PairRule::new(&pp.impurity, &pp.host, &pp.pair12);
+            let fast = PairTensor::derive(&bi, &bj, &rule, sig, 1.0);
+            let general = PairTensor::derive_general(&bi, &bj, &rule, sig, 1.0);
+            let scale = general.data.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            for (k, (x, y)) in fast.data.iter().zip(&general.data).enumerate() {
+                assert!(
+                    (x - y).abs() < 1e-11 * scale,
+                    "E ({ei}, {ej}) alpha {alpha} beta {beta} element {k}: {x} {y}"
+                );
+            }
+        }
+    }
+}
+
+/// The drift of the quartic tests (eq. 18.4) against its definition, `D[psi][A] =
+/// d/ds E_A[psi(e^{s/2} v, e^{s/2} omega)]` at s = 0 (the generator of `x, y -> e^s x, e^s
+/// y`), by a central difference of the closed-form test expectation over rescaled trials
+/// (`T, R -> e^s T, e^s R` is the same Gaussian rescaled): the difference's error h^2 ~ 1e-6
+/// relative, tolerance 1e-5; a 2 % error is 2000 tolerances.
+#[test]
+fn quartic_drift_is_the_scaling_derivative() {
+    let p = scene(0.8, -0.5, 1.0);
+    let b = Basis::new(res(3, 2, 2), &p.host, 1.0, 0.4).unwrap();
+    let d = b.drift_matrix();
+    let n = b.n();
+    let h = 1e-3;
+    // E_A[psi] for A's temperatures scaled by e^s (the grid is placed relative to the
+    // references, eq. 2.1, so every trial's T and R scale together, rho kept)
+    let value = |s: f64, a: usize, t: &TestFn| {
+        Basis::new(res(3, 2, 2), &p.host, s.exp(), 0.4 * s.exp())
+            .unwrap()
+            .test_expectation(a, t)
+    };
+    let mut checked = 0;
+    for (j, t) in b.tests.iter().enumerate().filter(|(_, t)| t.ec == 2) {
+        for a in [0, n / 3 + 4, 2 * n / 3 + 1, n - 1] {
+            let fd = (value(h, a, t) - value(-h, a, t)) / (2.0 * h);
+            let got = d[j * n + a];
+            assert!(
+                (got - fd).abs() < 1e-5 * fd.abs().max(1e-3 * value(0.0, a, t).abs()),
+                "test {j} trial {a}: {got} {fd}"
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 12);
+}
+
+/// An impurity identical to the host at E = 2 (eq. 5.2): the host's grids, tensor and
+/// coefficients, so tau_tr = tau_rot = 1 to the linear solve's rounding (~1e-12 at N = 36,
+/// bound 1e-9), and the host's orientation cumulant. A 2 % error is 10^7 tolerances.
+#[test]
+fn identical_impurity_has_ratios_exactly_one_at_level_two() {
+    let p = scene(0.8, -0.2, 1.0);
+    let r = res(4, 2, 2);
+    let h = galerkin_host(&p, r).unwrap().unwrap();
+    let imp = galerkin_impurity(&p, &h, r).unwrap().unwrap();
+    assert!((imp.tau_tr - 1.0).abs() < 1e-9, "{}", imp.tau_tr);
+    assert!((imp.tau_rot - 1.0).abs() < 1e-9, "{}", imp.tau_rot);
+    let (bh, bi) = (
+        h.basis.orientation_cumulant(&h.a),
+        imp.basis.orientation_cumulant(&imp.a),
+    );
+    assert!((bh - bi).abs() < 1e-9, "{bh} {bi}");
+    assert!(bh.abs() > 1e-3, "the host is correlated: {bh}");
+}
+
+/// alpha = 1, beta = +1 at E = 2: energy conserved, equipartition exact, the uncorrelated
+/// Maxwellian at theta = 1 solves eq. 4.2 at the start: theta = 1, zeta = 0, b = 0 (Newton's
+/// tolerance 1e-12; bound 1e-9). A 2 % error in theta is 10^7 tolerances.
+#[test]
+fn elastic_perfectly_rough_host_at_level_two() {
+    let p = scene(1.0, 1.0, 1.0);
+    let h = galerkin_host(&p, res(4, 1, 2)).unwrap().unwrap();
+    assert!((h.theta - 1.0).abs() < 1e-9, "{}", h.theta);
+    assert!(h.zeta.abs() < 1e-9, "{}", h.zeta);
+    assert!(h.basis.orientation_cumulant(&h.a).abs() < 1e-9);
+}
+
+/// E = 3: an error naming the flag and the range [0, 2], in the library and on the CLI
+/// (exit status 2).
+#[test]
+fn three_orientation_levels_are_refused() {
+    let err = res(8, 2, 3).validate().unwrap_err().to_string();
+    assert!(
+        err.contains("--galerkin-orientation") && err.contains("[0, 2]"),
+        "{err}"
+    );
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_roughgas"))
+        .args(["hcs", "--theory", "galerkin", "--galerkin-orientation", "3"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--galerkin-orientation") && err.contains("[0, 2]"),
+        "{err}"
+    );
+}
