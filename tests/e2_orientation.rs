@@ -1,8 +1,9 @@
 //! The second orientation level E = 2 (derivations/galerkin.md §18): the quartic cosh tests
-//! `(24/lambda^4)[cosh(lambda chi) - 1 - lambda^2 chi^2/2] exp(-a x - b y)` (eq. 18.1). The
+//! `24 [cosh(lambda chi) - 1 - lambda^2 chi^2/2] exp(-a x - b y)` (eq. 18.1). The
 //! closed-form elements (eqs. 18.3-18.5) against an independent Monte Carlo of the collision
 //! integral and against the general merged form, the drift (eq. 18.4) against a finite
-//! difference of the scaling, the exact limits at E = 2, and the CLI's range.
+//! difference of the scaling, the exact limits at E = 2, the host's convergence in E, and the
+//! ranges (built E <= 2, offered E <= 1: the impurity at E = 2 is nearly singular, §18.7).
 
 use rand::{Rng, SeedableRng};
 use rand_distr::{Distribution, StandardNormal};
@@ -42,15 +43,15 @@ fn draw(rng: &mut Xoshiro256PlusPlus, b: &Basis, a: usize) -> (Vec3, Vec3) {
     (v, w)
 }
 
-/// `(24/lambda^4)[cosh(s) - 1 - s^2/2]` at `s = lambda chi`, as `chi^4` times its series
-/// where the difference would cancel (`|s| < 0.1`: truncation below 1e-13 relative).
+/// `24 [cosh(s) - 1 - s^2/2]` at `s = lambda chi`, as `s^4` times its series where the
+/// difference would cancel (`|s| < 0.1`: truncation below 1e-13 relative).
 fn quartic_factor(lambda: f64, chi: f64) -> f64 {
     let s = lambda * chi;
+    let s2 = s * s;
     if s.abs() < 0.1 {
-        let s2 = s * s;
-        chi.powi(4) * (1.0 + s2 / 30.0 + s2 * s2 / 1680.0 + s2 * s2 * s2 / 151_200.0)
+        s2 * s2 * (1.0 + s2 / 30.0 + s2 * s2 / 1680.0 + s2 * s2 * s2 / 151_200.0)
     } else {
-        24.0 / lambda.powi(4) * (s.cosh() - 1.0 - 0.5 * s * s)
+        24.0 * (s.cosh() - 1.0 - 0.5 * s2)
     }
 }
 
@@ -229,22 +230,31 @@ fn quartic_drift_is_the_scaling_derivative() {
 }
 
 /// An impurity identical to the host at E = 2 (eq. 5.2): the host's grids, tensor and
-/// coefficients, so tau_tr = tau_rot = 1 to the linear solve's rounding (~1e-12 at N = 36,
-/// bound 1e-9), and the host's orientation cumulant. A 2 % error is 10^7 tolerances.
+/// coefficients solve its equations to the host's Newton residual (1e-12), so tau_tr = tau_rot
+/// = 1 and the host's orientation cumulant, to that residual times the condition of the
+/// impurity's linear system. At E = 2 that condition is ~1e8-1e9 (measured at (4, 2, 2):
+/// tau_tr - 1 = 1.8e-5, tau_rot - 1 = 6.5e-4; < 1e-9 at E = 1, tests/galerkin_orientation.rs):
+/// the near-singularity of galerkin.md §18.7, which is why E = 2 is not offered. Bound 2e-3
+/// (3x the measured floor): a 2 % error is 10 tolerances.
 #[test]
-fn identical_impurity_has_ratios_exactly_one_at_level_two() {
+fn identical_impurity_has_ratios_one_at_level_two() {
     let p = scene(0.8, -0.2, 1.0);
     let r = res(4, 2, 2);
     let h = galerkin_host(&p, r).unwrap().unwrap();
     let imp = galerkin_impurity(&p, &h, r).unwrap().unwrap();
-    assert!((imp.tau_tr - 1.0).abs() < 1e-9, "{}", imp.tau_tr);
-    assert!((imp.tau_rot - 1.0).abs() < 1e-9, "{}", imp.tau_rot);
     let (bh, bi) = (
         h.basis.orientation_cumulant(&h.a),
         imp.basis.orientation_cumulant(&imp.a),
     );
-    assert!((bh - bi).abs() < 1e-9, "{bh} {bi}");
-    assert!(bh.abs() > 1e-3, "the host is correlated: {bh}");
+    eprintln!(
+        "identical impurity at (4, 2, 2): tau_tr - 1 = {:.2e}, tau_rot - 1 = {:.2e}, b {bh} {bi}",
+        imp.tau_tr - 1.0,
+        imp.tau_rot - 1.0
+    );
+    assert!((imp.tau_tr - 1.0).abs() < 2e-3, "{}", imp.tau_tr);
+    assert!((imp.tau_rot - 1.0).abs() < 2e-3, "{}", imp.tau_rot);
+    assert!((bh - bi).abs() < 2e-3, "{bh} {bi}");
+    assert!(bh.abs() > 1e-2, "the host is correlated: {bh}");
 }
 
 /// alpha = 1, beta = +1 at E = 2: energy conserved, equipartition exact, the uncorrelated
@@ -259,23 +269,51 @@ fn elastic_perfectly_rough_host_at_level_two() {
     assert!(h.basis.orientation_cumulant(&h.a).abs() < 1e-9);
 }
 
-/// E = 3: an error naming the flag and the range [0, 2], in the library and on the CLI
-/// (exit status 2).
+/// The host converges in E (galerkin.md §18.6): at alpha 0.7, (8, 2), theta moves by
+/// 6.8e-5 from E = 1 to E = 2 (measured) against 1.6 % from E = 0 to E = 1, and zeta by
+/// 2e-5. Bounds: 5e-4 for E 1 -> 2 (7x the measured change, 30x below a 2 % error, which
+/// fails it) and E 0 -> 1 above 1 % (the orientation correlation's share, galerkin.md §10).
 #[test]
-fn three_orientation_levels_are_refused() {
-    let err = res(8, 2, 3).validate().unwrap_err().to_string();
+fn host_converges_in_orientation_level() {
+    let p = scene(0.7, -0.5, 1.0);
+    let theta = |e| galerkin_host(&p, res(8, 2, e)).unwrap().unwrap();
+    let (h0, h1, h2) = (theta(0), theta(1), theta(2));
+    let rel = |x: f64, y: f64| (x / y - 1.0).abs();
+    assert!(rel(h2.theta, h1.theta) < 5e-4, "{} {}", h2.theta, h1.theta);
+    assert!(rel(h2.zeta, h1.zeta) < 5e-4, "{} {}", h2.zeta, h1.zeta);
+    assert!(rel(h1.theta, h0.theta) > 1e-2, "{} {}", h1.theta, h0.theta);
+    let (b1, b2) = (
+        h1.basis.orientation_cumulant(&h1.a),
+        h2.basis.orientation_cumulant(&h2.a),
+    );
+    assert!((b2 - b1).abs() < 2e-3, "{b1} {b2}");
+}
+
+/// The ranges: a basis takes E <= 2 (the built level, eq. 18.1) and refuses 3 naming
+/// `--galerkin-orientation` and [0, 2]; the offered range (the ladder, the CLI) stays [0, 1]
+/// (galerkin.md §18.7): `hcs --galerkin-orientation 2` exits with status 2 naming the flag and
+/// [0, 1].
+#[test]
+fn orientation_ranges_built_and_offered() {
+    let host = scene(0.9, -0.5, 1.0).host;
+    assert!(Basis::new(res(8, 2, 2), &host, 1.0, 0.3).is_ok());
+    let err = Basis::new(res(8, 2, 3), &host, 1.0, 0.3)
+        .unwrap_err()
+        .to_string();
     assert!(
         err.contains("--galerkin-orientation") && err.contains("[0, 2]"),
         "{err}"
     );
+    let err = res(8, 2, 2).validate().unwrap_err().to_string();
+    assert!(err.contains("[0, 1]"), "{err}");
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_roughgas"))
-        .args(["hcs", "--theory", "galerkin", "--galerkin-orientation", "3"])
+        .args(["hcs", "--theory", "galerkin", "--galerkin-orientation", "2"])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains("--galerkin-orientation") && err.contains("[0, 2]"),
+        err.contains("--galerkin-orientation") && err.contains("[0, 1]"),
         "{err}"
     );
 }

@@ -73,14 +73,30 @@ impl Resolution {
         if !(self.decades.is_finite() && (1.0..=8.0).contains(&self.decades)) {
             return Err(Error::invalid("--galerkin-decades", self.decades, "[1, 8]"));
         }
-        if self.orientation > MAX_ORIENTATION {
+        self.check_orientation(MAX_ORIENTATION)
+    }
+
+    /// [`Self::validate`] with E up to `max` (eq. 8.1).
+    fn check_orientation(&self, max: usize) -> Result<()> {
+        if self.orientation > max {
             return Err(Error::invalid(
                 "--galerkin-orientation",
                 self.orientation,
-                "[0, 2]",
+                format!("[0, {max}]"),
             ));
         }
         Ok(())
+    }
+
+    /// [`Self::validate`] but with E up to [`BUILT_ORIENTATION`] = 2: the range of a basis
+    /// (the library, examples and tests), wider than the offered one (galerkin.md §18.7).
+    pub fn validate_built(&self) -> Result<()> {
+        let offered = Resolution {
+            orientation: self.orientation.min(MAX_ORIENTATION),
+            ..*self
+        };
+        offered.validate()?;
+        self.check_orientation(BUILT_ORIENTATION)
     }
     /// Number of trial (and test) functions N = K (P + 1) (E + 1) (eqs. 2.3, 8.1).
     pub fn n(&self) -> usize {
@@ -92,15 +108,20 @@ impl Resolution {
     }
 }
 
-/// Largest number of orientation levels E (eq. 8.1): a second level needs tests that see
-/// the fourth power of chi (galerkin.md §9; with chi^2 tests only it has no well-posed
-/// solution); level 2 is tested by the quartic cosh tests of eq. 18.1, a third level would
-/// need the sixth power (not built).
-pub const MAX_ORIENTATION: usize = 2;
+/// Largest number of orientation levels E offered (`--galerkin-orientation`, the ladder,
+/// eq. 8.1): 1. A second level needs tests that see the fourth power of chi (galerkin.md §9);
+/// with the quartic cosh tests of eq. 18.1 it is built ([`BUILT_ORIENTATION`]) and the host
+/// converges in E, but the impurity's equations at E = 2 are nearly singular (their answer
+/// moves by 10x under a rescaling of the quartic rows, galerkin.md §18.7): not offered.
+pub const MAX_ORIENTATION: usize = 1;
+
+/// Largest number of orientation levels a [`Basis`] takes (eq. 18.1; galerkin.md §18): E = 2
+/// for the library, examples and tests, the CLI refusing it ([`MAX_ORIENTATION`]).
+pub const BUILT_ORIENTATION: usize = 2;
 
 /// A test function `x^ex y^ey chi^(2 ec) exp(-a x - b y)` (eqs. 2.4, 8.2), or for `ec = 2`
-/// the quartic orientation test `(24/lambda^4)[cosh(lambda chi) - 1 - lambda^2 chi^2/2]
-/// exp(-a x - b y)` of level 2 (eq. 18.1), `chi^4 + O(lambda^2 chi^6)`.
+/// the quartic orientation test `24 [cosh(lambda chi) - 1 - lambda^2 chi^2/2] exp(-a x - b y)`
+/// of level 2 (eq. 18.1), `(lambda chi)^4 + O((lambda chi)^6)`: dimensionless, O(1).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TestFn {
     /// Power of x (0 or 1).
@@ -163,7 +184,7 @@ impl Basis {
     /// The grids about `t_ref`, `r_ref` (eq. 2.1, the rotational one placed by eq. 14.1) and
     /// the tests (eq. 2.4).
     pub fn new(res: Resolution, species: &Species, t_ref: f64, r_ref: f64) -> Result<Self> {
-        res.validate()?;
+        res.validate_built()?;
         let np = res.laguerre + 1;
         let kk = res.spin_nodes;
         let p0 = res.laguerre / 2;
@@ -311,7 +332,7 @@ impl Basis {
         let l = t.chi_tilt(self.mass, self.inertia);
         let lam2 = t.lambda * t.lambda;
         let e = |nc, l| self.tilted(a, n, m, nc, t.a, t.b, l);
-        24.0 / (lam2 * lam2) * (0.5 * (e(0, l) + e(0, -l)) - e(0, 0.0) - 0.5 * lam2 * e(2, 0.0))
+        24.0 * (0.5 * (e(0, l) + e(0, -l)) - e(0, 0.0) - 0.5 * lam2 * e(2, 0.0))
     }
 
     /// `E_A[psi]` for a test function `psi` of any kind (eqs. 2.5, 8.4, 18.3).
@@ -372,8 +393,7 @@ impl Basis {
                     let l = t.chi_tilt(self.mass, self.inertia);
                     let lam2 = t.lambda * t.lambda;
                     let e = |nc, l| self.tilted(a, 0, 0, nc, t.a, t.b, l);
-                    let own = 24.0 / (lam2 * lam2)
-                        * (0.5 * t.lambda * (e(1, l) - e(1, -l)) - lam2 * e(2, 0.0));
+                    let own = 24.0 * (0.5 * t.lambda * (e(1, l) - e(1, -l)) - lam2 * e(2, 0.0));
                     d[j * n + a] =
                         own - t.a * self.quartic(a, 1, 0, t) - t.b * self.quartic(a, 0, 1, t);
                     continue;

@@ -12,7 +12,8 @@
 //! covariance of `(v'_x + i v'_y, omega'_x + i omega'_y)` with a closed-form tilt (eq. 12.4);
 //! `chi = A_n + A_t` splits across the blocks, so every test is a sum of products of block
 //! expectations (eq. 12.6). The mirror reduction of eq. 8.6 is kept: i's member at `+rho`,
-//! j's summed over both signs only where the side's covariance sees it.
+//! j's summed over both signs only where the side's covariance sees it. The quartic tests of
+//! the second orientation level add the chi tilt `exp(+-lambda chi)` to both blocks (eq. 18.5).
 
 use super::basis::{Basis, TestFn};
 use super::gauss::{collision_map, normal_functional, two_forms, INV_SQRT_2PI, M12, V12};
@@ -337,7 +338,9 @@ impl Tests {
     /// Whether a quartic test (eq. 18.1) is among them: its chi tilt leaves the diagonal
     /// tilts the rank-one form of §13 is written for.
     fn has_quartic(&self) -> bool {
-        self.index.iter().any(|(_, k)| matches!(k, Kind::Quartic(..)))
+        self.index
+            .iter()
+            .any(|(_, k)| matches!(k, Kind::Quartic(..)))
     }
 }
 
@@ -385,7 +388,7 @@ impl Covariance {
                 let v = 0.5 * (tilt(l) + tilt(-l))
                     - combine(Kind::One, n, t)
                     - 0.5 * lam2 * combine(Kind::Chi2, n, t);
-                *o += weight * 24.0 / (lam2 * lam2) * v;
+                *o += weight * 24.0 * v;
                 continue;
             }
             *o += weight * combine(kind, n, t);

@@ -9,7 +9,8 @@
 //! * [`gauss`]: the exact Gaussian integrals of the pair collision integral (§3).
 //! * [`tensor`]: the collision tensor and its contractions (§3).
 //! * [`element`]: its elements by the marginals of the colliding particle (§6.2).
-//! * [`correlated`]: the same for correlated trials and chi^2 tests (§12).
+//! * [`correlated`]: the same for correlated trials and chi^2 tests (§12), and the quartic
+//!   cosh tests of the second orientation level (§18).
 //! * [`host`]: the host's HCS, Newton's method on the quadratic equations (§4).
 //! * [`impurity`]: the impurity's HCS, a null vector (§5).
 //! * [`merged`]: the closed form in the two blocks of a correlated pair (§8).

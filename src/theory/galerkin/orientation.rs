@@ -103,15 +103,7 @@ pub type M2 = SMatrix<f64, 2, 2>;
 /// eq. 18.3) `det = 1 + tv qa + rv qb + (qa qb - l^2) Delta - 2 l c` and the covariance's
 /// off-diagonal is `(c + l Delta)/det`; `l = 0` is the expression above bit for bit.
 #[allow(clippy::too_many_arguments)]
-pub fn axis_expectation(
-    tv: f64,
-    rv: f64,
-    c: f64,
-    qa: f64,
-    qb: f64,
-    l: f64,
-    forms: &[&M2],
-) -> f64 {
+pub fn axis_expectation(tv: f64, rv: f64, c: f64, qa: f64, qb: f64, l: f64, forms: &[&M2]) -> f64 {
     let delta = tv * rv - c * c;
     let det = 1.0 + tv * qa + rv * qb + qa * qb * delta - l * (2.0 * c + l * delta);
     assert!(det > 0.0, "the tilted trial is a Gaussian (eq. 18.3)");

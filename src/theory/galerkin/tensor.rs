@@ -71,7 +71,7 @@ impl TestForms {
         let terms: Vec<(f64, M12, Vec<M12>)> = if t.ec == 2 {
             // eq. 18.5: exp(+-lambda chi) is the exponent Q -+ 2 lambda A_chi
             let lam2 = t.lambda * t.lambda;
-            let k = 24.0 / (lam2 * lam2);
+            let k = 24.0;
             vec![
                 (0.5 * k, q - chi * (2.0 * t.lambda), vec![]),
                 (0.5 * k, q + chi * (2.0 * t.lambda), vec![]),
@@ -96,7 +96,10 @@ impl TestForms {
             let blocks = |m: &M12| Blocks::of(m).expect("L keeps the blocks of eq. 3.9");
             let (q, f) = (&terms[0].1, &terms[0].2);
             [
-                (blocks(&after(q)), f.iter().map(|m| blocks(&after(m))).collect()),
+                (
+                    blocks(&after(q)),
+                    f.iter().map(|m| blocks(&after(m))).collect(),
+                ),
                 (blocks(q), f.iter().map(blocks).collect()),
             ]
         });

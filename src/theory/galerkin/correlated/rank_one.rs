@@ -297,8 +297,8 @@ struct PartnerTemperature {
 
 impl CorrelatedElements {
     /// `L[A][psi] = sum_B T[A][B][psi] c_B` (eq. 5.1) by eqs. 13.1-13.6, `None` where the
-    /// weights do not have the rank-one form (the caller then contracts element by element,
-    /// eq. 12.7). Row-major `[A][psi]`; parallel over A, each row summed in a fixed order:
+    /// weights do not have the rank-one form or a quartic test's chi tilt is among the tests
+    /// (eq. 18.5; the caller then contracts element by element, eq. 12.7). Row-major `[A][psi]`; parallel over A, each row summed in a fixed order:
     /// the same numbers for any number of threads.
     pub(super) fn contract_rank_one(&self, bi: &Basis, bj: &Basis, c: &[f64]) -> Option<Vec<f64>> {
         use rayon::prelude::*;
