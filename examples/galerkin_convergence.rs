@@ -4,7 +4,7 @@
 //! and the certificate (eq. 6.1) of the last rung.
 //!
 //! `cargo run --release --example galerkin_convergence -- ALPHA SIZE_RATIO K,P[,E] [K,P[,E] ...]`
-//! (E: orientation levels, §8, default 0; the columns b and b_1 are the orientation cumulants of
+//! (E: orientation levels, §8, default 0; 2 is the library-only level of §18; the columns b and b_1 are the orientation cumulants of
 //! host and impurity, observables.md eq. 1.6)
 //! (the rotational grid of each species reaches down to its translational temperature,
 //! galerkin.md eq. 14.1; edge, edge_1: the widest node's share of <y>, eq. 2.7)
