@@ -5,11 +5,13 @@
 
 use super::host::HostState;
 use super::impurity::{
-    balance_residual, in_verified_range, jacobian, ImpurityHcs, RootKind, REAL_TOL,
+    balance_and_jacobian, balance_residual, in_verified_range, jacobian, ImpurityHcs, RootKind,
+    REAL_TOL,
 };
 use super::poly::Poly;
 use super::polyroots::{modulus, quadratic};
-use super::quartic::{impurity_rates, ImpurityBalance};
+use super::quartic::{impurity_rates, ImpurityBalance, TAU_ROT_RELIABLE};
+use super::quartic_closed::closed_balance;
 use crate::model::ImpurityProblem;
 use num_complex::Complex64;
 
@@ -36,6 +38,15 @@ pub const REAL_BAND: f64 = 10.0;
 /// route's 1e-6 (`classify`).
 pub const Y_NEGATIVE_AGREEMENT: f64 = 1e-7;
 
+/// The condition §4.4's reliability test may reach at another real root with x > 1 for the
+/// certificate (eq. 8.12): ten times below the full route's [`TAU_ROT_RELIABLE`], so that the
+/// full route, with its own coefficients (eq. 8.10) and its own root, finds it reliable too.
+pub const RELIABLE_MARGIN: f64 = 10.0;
+
+/// A Newton step in `ln tau` below which `exp` is replaced by its Taylor polynomial of degree
+/// 4 (eq. 8.11): the remainder `du^5/120 < 1e-22` is far below an ulp.
+pub const SHORT_STEP: f64 = 1e-4;
+
 /// A row's continued HCS (eq. 8.1): the physical branch's `(tau_tr, tau_rot)` and a real
 /// root of the quartic deflated by the physical one (the next row's Newton start for it).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -46,6 +57,9 @@ pub struct Continued {
     pub tau_rot: f64,
     /// A real root x of the deflated quartic (eq. 8.4), another branch than the physical one.
     pub spare: f64,
+    /// The Jacobian (eq. 3.3) at this solution, the next row's first (chord) Newton step
+    /// (eq. 8.11); `None` from the full route.
+    pub jacobian: Option<[[f64; 2]; 2]>,
 }
 
 impl Continued {
@@ -66,18 +80,21 @@ impl Continued {
             tau_tr: b.tau_tr?,
             tau_rot: b.tau_rot?,
             spare,
+            jacobian: None,
         })
     }
 }
 
 /// The start of a row's Newton iteration from the rows before it in its block (eq. 8.1):
-/// the previous solution, or the line through the two previous ones in log variables.
+/// the previous solution, or the line through the two previous ones in log variables (with
+/// the previous row's Jacobian for the first step, eq. 8.11).
 pub fn predict(prev: Continued, before: Option<Continued>) -> Continued {
     match before {
         Some(b) => Continued {
             tau_tr: prev.tau_tr * (prev.tau_tr / b.tau_tr),
             tau_rot: prev.tau_rot * (prev.tau_rot / b.tau_rot),
             spare: 2.0 * prev.spare - b.spare,
+            jacobian: prev.jacobian,
         },
         None => prev,
     }
@@ -102,7 +119,15 @@ pub fn continued_hcs(p: &ImpurityProblem, host: HostState, start: Continued) -> 
     }
     let mu = p.mass_ratio();
     // eq. 8.1: Newton on the balance equations (1.1), to the full route's stopping residual
-    let (tt, tr, j) = newton(&r12, mu, theta, zeta, start.tau_tr, start.tau_rot)?;
+    let (tt, tr, j) = newton(
+        &r12,
+        mu,
+        theta,
+        zeta,
+        start.tau_tr,
+        start.tau_rot,
+        start.jacobian,
+    )?;
     let x = (1.0 + tt / mu).sqrt();
     // eq. 8.3: linearly stable (the Jacobian at the solution), with a margin
     let (trace, det) = (j[0][0] + j[1][1], j[0][0] * j[1][1] - j[0][1] * j[1][0]);
@@ -110,7 +135,8 @@ pub fn continued_hcs(p: &ImpurityProblem, host: HostState, start: Continued) -> 
     if !(trace < 0.0 && det > STABLE_MARGIN * trace * trace) {
         return None;
     }
-    let bal = ImpurityBalance::derive_with_rates(p, r12, theta, zeta);
+    // eq. 8.10: E1, E2, Q in closed form (the full route derives them by the generic algebra)
+    let bal = closed_balance(mu, r12, theta, zeta);
     // eq. 8.2: both determinations of tau_rot (eq. 2.7) at this root agree with it, so the
     // full route's (the better of the two) does
     let agrees = |y: Option<f64>| y.is_some_and(|y| (y / tr - 1.0).abs() < Y_AGREEMENT);
@@ -126,6 +152,7 @@ pub fn continued_hcs(p: &ImpurityProblem, host: HostState, start: Continued) -> 
             tau_tr: tt,
             tau_rot: tr,
             spare,
+            jacobian: Some(j),
         },
     )
 }
@@ -138,10 +165,11 @@ pub const NEWTON_STEPS: usize = 4;
 pub const NEWTON_REACH: f64 = 0.1;
 
 /// Newton on the balance equations (1.1) in `u = (ln tau_tr, ln tau_rot)` from `(tt, tr)`
-/// (eq. 8.1): full steps `du = J^-1 g` (the step of `polish_on_balance`, without its
-/// backtracking), at most [`NEWTON_STEPS`], each below [`NEWTON_REACH`], until the relative
-/// residual is at most 2 eps, the full route's stopping test; with the Jacobian (eq. 3.3)
-/// there. `None` if it is not reached.
+/// (eqs. 8.1, 8.11): steps `du = J^-1 g` (the step of `polish_on_balance`, without its
+/// backtracking), the first with `chord` (the previous row's Jacobian) when given, the
+/// others with the Jacobian at the step's start; at most [`NEWTON_STEPS`], each below
+/// [`NEWTON_REACH`], until the relative residual is at most 2 eps, the full route's stopping
+/// test; with the Jacobian (eq. 3.3) there. `None` if it is not reached.
 pub fn newton(
     r: &super::rates::PairRates,
     mu: f64,
@@ -149,12 +177,23 @@ pub fn newton(
     zeta: f64,
     mut tt: f64,
     mut tr: f64,
+    chord: Option<[[f64; 2]; 2]>,
 ) -> Option<(f64, f64, [[f64; 2]; 2])> {
-    let (mut g, mut rel) = balance_residual(r, theta, zeta, tt, tr);
+    // eq. 8.11: the residual alone where a chord Jacobian is at hand, else with the Jacobian
+    let (mut g, mut rel, mut j) = match chord {
+        Some(j) => {
+            let (g, rel) = balance_residual(r, theta, zeta, tt, tr);
+            (g, rel, j)
+        }
+        None => balance_and_jacobian(r, mu, theta, zeta, tt, tr),
+    };
+    let mut fresh = chord.is_none();
     for step in 0..=NEWTON_STEPS {
-        let j = jacobian(r, mu, theta, tt, tr);
         if rel <= 2.0 * f64::EPSILON {
             let ok = tt.is_finite() && tr.is_finite() && tt > 0.0 && tr > 0.0;
+            if !fresh {
+                j = jacobian(r, mu, theta, tt, tr);
+            }
             return ok.then_some((tt, tr, j));
         }
         let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
@@ -164,10 +203,22 @@ pub fn newton(
         if step == NEWTON_STEPS || !(du0.abs() <= NEWTON_REACH && du1.abs() <= NEWTON_REACH) {
             return None;
         }
-        (tt, tr) = (tt * du0.exp(), tr * du1.exp());
-        (g, rel) = balance_residual(r, theta, zeta, tt, tr);
+        (tt, tr) = (tt * step_exp(du0), tr * step_exp(du1));
+        (g, rel, j) = balance_and_jacobian(r, mu, theta, zeta, tt, tr);
+        fresh = true;
     }
     None
+}
+
+/// `exp(du)` for a Newton step in `ln tau` (eq. 8.11): below [`SHORT_STEP`] its Taylor
+/// polynomial of degree 4 (remainder below 1e-22 relative), else `exp`.
+#[inline]
+fn step_exp(du: f64) -> f64 {
+    if du.abs() < SHORT_STEP {
+        1.0 + du * (1.0 + du * (0.5 + du * (1.0 / 6.0 + du * (1.0 / 24.0))))
+    } else {
+        du.exp()
+    }
 }
 
 /// The roots of `q / (x - r)` (the quartic deflated by its root `r`, eq. 8.4): a real root of
@@ -232,7 +283,7 @@ fn other_not_physical(bal: &ImpurityBalance, z: Complex64) -> bool {
             y1 < 0.0
                 && y2 < 0.0
                 && (y1 - y2).abs() <= Y_NEGATIVE_AGREEMENT * y1.abs().max(y2.abs())
-                && bal.tau_rot_reliable(x)
+                && bal.tau_rot_condition(x) < TAU_ROT_RELIABLE / RELIABLE_MARGIN
         }
         _ => false,
     }

@@ -175,6 +175,21 @@ pub fn jacobian(r: &PairRates, mu: f64, theta: f64, tau_tr: f64, tau_rot: f64) -
     let t = [tau_tr, 1.0, theta * tau_rot, theta];
     let s_t: f64 = (0..4).map(|k| r.tr[k] * t[k]).sum();
     let s_r: f64 = (0..4).map(|k| r.rot[k] * t[k]).sum();
+    jacobian_from_forms(r, mu, theta, tau_tr, tau_rot, s_t, s_r)
+}
+
+/// [`jacobian`] given the forms `S_t = c.T`, `S_r = d.T` at the point (eq. 3.3), as
+/// [`balance_and_jacobian`] has them from the residual (the same operations: bit-identical).
+#[inline]
+fn jacobian_from_forms(
+    r: &PairRates,
+    mu: f64,
+    theta: f64,
+    tau_tr: f64,
+    tau_rot: f64,
+    s_t: f64,
+    s_r: f64,
+) -> [[f64; 2]; 2] {
     let x = (1.0 + tau_tr / mu).sqrt();
     let k = r.k;
     let t1r = theta * tau_rot;
@@ -196,6 +211,33 @@ fn eigen2(j: &[[f64; 2]; 2]) -> [Complex64; 2] {
 /// Residual of the balance equations (1.1), each relative to the scale of its own terms,
 /// `K v sum_k |c_k T_k| / T1` (and zeta): the natural rounding floor (impurity-hcs.md §4.3).
 pub fn balance_residual(r: &PairRates, theta: f64, zeta: f64, tt: f64, tr: f64) -> ([f64; 2], f64) {
+    let (g, rel, _) = balance_terms(r, theta, zeta, tt, tr);
+    (g, rel)
+}
+
+/// [`balance_residual`] and [`jacobian`] at one point from one evaluation of the forms
+/// `c.T`, `d.T` (bit-identical to the two calls; impurity-hcs.md eq. 8.11).
+pub fn balance_and_jacobian(
+    r: &PairRates,
+    mu: f64,
+    theta: f64,
+    zeta: f64,
+    tt: f64,
+    tr: f64,
+) -> ([f64; 2], f64, [[f64; 2]; 2]) {
+    let (g, rel, [st, sr]) = balance_terms(r, theta, zeta, tt, tr);
+    (g, rel, jacobian_from_forms(r, mu, theta, tt, tr, st, sr))
+}
+
+/// The residual of [`balance_residual`], its relative size, and the forms `[c.T, d.T]`.
+#[inline]
+fn balance_terms(
+    r: &PairRates,
+    theta: f64,
+    zeta: f64,
+    tt: f64,
+    tr: f64,
+) -> ([f64; 2], f64, [f64; 2]) {
     let ti = Temperatures {
         tr: tt,
         rot: theta * tr,
@@ -216,7 +258,7 @@ pub fn balance_residual(r: &PairRates, theta: f64, zeta: f64, tt: f64, tr: f64) 
     let g = [kv * st / ti.tr - zeta, kv * sr / ti.rot - zeta];
     let rel = (g[0].abs() / (kv * at / ti.tr + zeta.abs()))
         .max(g[1].abs() / (kv * ar / ti.rot + zeta.abs()));
-    (g, rel)
+    (g, rel, [st, sr])
 }
 
 /// Newton polish of (tau_tr, tau_rot) on the original balance equations, in log variables,

@@ -24,6 +24,7 @@ pub mod moments;
 pub mod poly;
 pub mod polyroots;
 pub mod quartic;
+pub mod quartic_closed;
 pub mod rates;
 pub mod sonine;
 

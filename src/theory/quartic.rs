@@ -38,6 +38,10 @@ pub struct ImpurityBalance {
     pub quartic: Poly,
 }
 
+/// Largest condition of a determination of y (eq. 2.7) that keeps about 4 significant digits
+/// (impurity-hcs.md §4.4, [`ImpurityBalance::tau_rot_reliable`]).
+pub const TAU_ROT_RELIABLE: f64 = 1e12;
+
 /// The determinations of tau_rot = y at a root (eq. 2.7).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TauRot {
@@ -153,12 +157,20 @@ impl ImpurityBalance {
     /// (|x p'(x)| / |p(x)|) stays below 1e12. Only called when a root's tau_rot is in doubt.
     #[inline(never)]
     pub fn tau_rot_reliable(&self, x: f64) -> bool {
+        self.tau_rot_condition(x) < TAU_ROT_RELIABLE
+    }
+
+    /// The condition of the better determination of y at x that [`Self::tau_rot_reliable`]
+    /// compares with [`TAU_ROT_RELIABLE`] (§4.4): `min` over the two balances of the `max`
+    /// over its L and R of `max(scale, |x p'(x)|) / |p(x)|`.
+    #[inline]
+    pub fn tau_rot_condition(&self, x: f64) -> f64 {
         let cond = |p: &Poly| {
             let (v, d, scale) = p.eval_with_derivative(x);
             scale.max((x * d).abs()) / v.abs()
         };
         let c1 = cond(&self.e1.l).max(cond(&self.e1.r));
         let c2 = cond(&self.e2.l).max(cond(&self.e2.r));
-        c1.min(c2) < 1e12
+        c1.min(c2)
     }
 }
