@@ -3,6 +3,7 @@
 //! `cargo run --release --example sweep_stage_cost [-- POINTS]`: one thread, the sweep
 //! `--vary size-ratio --from 0.5 --to 4 --mass-law equal-density` (benches/
 //! sweep_numpy_reference.py's), each stage run alone over every point, nanoseconds a point.
+//! `-- POINTS continued`: only the continued rows (`Plan::tracer_rows`), five times.
 
 use roughgas::cli::sweep::{cells_with_host, sweep_values, vary, MassLaw, SweepParam};
 use roughgas::model::ImpurityProblem;
@@ -15,6 +16,23 @@ fn main() {
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(1_000_000);
+    // `-- POINTS continued`: only the continued rows, five times (for a profiler)
+    if std::env::args().nth(2).as_deref() == Some("continued") {
+        let plan = tracer_plan(n);
+        for _ in 0..5 {
+            let (t, c) = (Instant::now(), cpu_seconds());
+            let mut sum = 0.0;
+            plan.tracer_rows(0, n, |_, row| sum += row.fields[4].unwrap_or(0.0));
+            black_box(sum);
+            println!(
+                "{:40} {:7.1} ns/point cpu {:7.1} wall",
+                "Plan::tracer_rows (continued, §8)",
+                (cpu_seconds() - c) * 1e9 / n as f64,
+                t.elapsed().as_secs_f64() * 1e9 / n as f64
+            );
+        }
+        return;
+    }
     let base = ImpurityProblem::new(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, 0.125, 0.5).expect("base");
     let values = sweep_values(0.5, 4.0, n, false).expect("grid");
     let law = Some(MassLaw::EqualDensity);

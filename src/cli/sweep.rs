@@ -864,32 +864,31 @@ impl Plan {
     /// index only (`lo` is rounded down to its block's start, the rows before `lo` computed
     /// and not emitted), never on threads or chunks.
     pub fn tracer_rows(&self, lo: u64, hi: u64, mut emit: impl FnMut(u64, &TracerRow)) {
-        use crate::theory::continuation::{continued_hcs, predict, Continued};
-        let mut prev: Option<Continued> = None;
-        let mut before: Option<Continued> = None;
+        use crate::theory::continuation::{continued_hcs, Continued, Trail};
+        let mut trail = Trail::default();
         for k in lo - lo % CONTINUATION_BLOCK..hi {
             if k % CONTINUATION_BLOCK == 0 {
-                (prev, before) = (None, None);
+                trail.clear();
             }
             let v = (self.values)(k);
             let Ok(p) = vary(&self.base, self.vary, v, self.mass_law) else {
-                (prev, before) = (None, None);
+                trail.clear();
                 if k >= lo {
                     emit(k, &TracerRow::invalid(v));
                 }
                 continue;
             };
             let host = self.host.unwrap_or_else(|| host_hcs(&p));
-            let fast = prev.and_then(|c| continued_hcs(&p, host, predict(c, before)));
+            let fast = trail.start().and_then(|c| continued_hcs(&p, host, c));
             let row = if let Some(c) = fast {
-                (before, prev) = (prev, Some(c));
+                trail.continued(c);
                 TracerRow {
                     continued: true,
                     ..TracerRow::of(&p, host, Some(c.tau_tr), Some(c.tau_rot), "hcs", v)
                 }
             } else {
                 let h = impurity_hcs_with_host(&p, host);
-                (before, prev) = (None, Continued::from_full(&h));
+                trail.full(Continued::from_full(&h));
                 TracerRow::of(&p, host, h.tau_tr(), h.tau_rot(), row_status(&h), v)
             };
             if k >= lo {

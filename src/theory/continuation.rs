@@ -5,8 +5,7 @@
 
 use super::host::HostState;
 use super::impurity::{
-    balance_and_jacobian, balance_residual, in_verified_range, jacobian, ImpurityHcs, RootKind,
-    REAL_TOL,
+    balance_and_jacobian, in_verified_range, jacobian, ImpurityHcs, RootKind, REAL_TOL,
 };
 use super::poly::Poly;
 use super::polyroots::{modulus, quadratic};
@@ -57,9 +56,6 @@ pub struct Continued {
     pub tau_rot: f64,
     /// A real root x of the deflated quartic (eq. 8.4), another branch than the physical one.
     pub spare: f64,
-    /// The Jacobian (eq. 3.3) at this solution, the next row's first (chord) Newton step
-    /// (eq. 8.11); `None` from the full route.
-    pub jacobian: Option<[[f64; 2]; 2]>,
 }
 
 impl Continued {
@@ -80,23 +76,61 @@ impl Continued {
             tau_tr: b.tau_tr?,
             tau_rot: b.tau_rot?,
             spare,
-            jacobian: None,
         })
     }
 }
 
-/// The start of a row's Newton iteration from the rows before it in its block (eq. 8.1):
-/// the previous solution, or the line through the two previous ones in log variables (with
-/// the previous row's Jacobian for the first step, eq. 8.11).
-pub fn predict(prev: Continued, before: Option<Continued>) -> Continued {
+/// The start of a row's Newton iteration from the rows before it in its block (eqs. 8.1,
+/// 8.11): the previous solution, the line through the two previous ones in log variables, or
+/// the parabola through the three previous ones when all of `before` are given
+/// (`before = [row k - 1, row k - 2]` for row k + 1, `prev` = row k).
+pub fn predict(prev: Continued, before: [Option<Continued>; 2]) -> Continued {
     match before {
-        Some(b) => Continued {
+        [Some(b), Some(b2)] => {
+            // u_{k+1} = 3 u_k - 3 u_{k-1} + u_{k-2}, error O(h^3)
+            let cube = |r: f64| r * r * r;
+            Continued {
+                tau_tr: b2.tau_tr * cube(prev.tau_tr / b.tau_tr),
+                tau_rot: b2.tau_rot * cube(prev.tau_rot / b.tau_rot),
+                spare: 3.0 * (prev.spare - b.spare) + b2.spare,
+            }
+        }
+        [Some(b), None] => Continued {
             tau_tr: prev.tau_tr * (prev.tau_tr / b.tau_tr),
             tau_rot: prev.tau_rot * (prev.tau_rot / b.tau_rot),
             spare: 2.0 * prev.spare - b.spare,
-            jacobian: prev.jacobian,
         },
-        None => prev,
+        _ => prev,
+    }
+}
+
+/// The rows a block's next row is continued from (eq. 8.1): the last three rows' solutions,
+/// newest first, as far back as the last row the full route solved (included).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Trail {
+    rows: [Option<Continued>; 3],
+}
+
+impl Trail {
+    /// Nothing to continue from (a block's start, an invalid point).
+    pub fn clear(&mut self) {
+        self.rows = [None; 3];
+    }
+
+    /// The start predicted for the next row ([`predict`]), `None`: take the full route.
+    pub fn start(&self) -> Option<Continued> {
+        let [prev, b, b2] = self.rows;
+        prev.map(|p| predict(p, [b, b.and(b2)]))
+    }
+
+    /// After a continued row.
+    pub fn continued(&mut self, c: Continued) {
+        self.rows = [Some(c), self.rows[0], self.rows[1]];
+    }
+
+    /// After a row the full route solved (its state, [`Continued::from_full`]).
+    pub fn full(&mut self, c: Option<Continued>) {
+        self.rows = [c, None, None];
     }
 }
 
@@ -119,15 +153,7 @@ pub fn continued_hcs(p: &ImpurityProblem, host: HostState, start: Continued) -> 
     }
     let mu = p.mass_ratio();
     // eq. 8.1: Newton on the balance equations (1.1), to the full route's stopping residual
-    let (tt, tr, j) = newton(
-        &r12,
-        mu,
-        theta,
-        zeta,
-        start.tau_tr,
-        start.tau_rot,
-        start.jacobian,
-    )?;
+    let (tt, tr, j) = newton(&r12, mu, theta, zeta, start.tau_tr, start.tau_rot)?;
     let x = (1.0 + tt / mu).sqrt();
     // eq. 8.3: linearly stable (the Jacobian at the solution), with a margin
     let (trace, det) = (j[0][0] + j[1][1], j[0][0] * j[1][1] - j[0][1] * j[1][0]);
@@ -152,7 +178,6 @@ pub fn continued_hcs(p: &ImpurityProblem, host: HostState, start: Continued) -> 
             tau_tr: tt,
             tau_rot: tr,
             spare,
-            jacobian: Some(j),
         },
     )
 }
@@ -165,11 +190,11 @@ pub const NEWTON_STEPS: usize = 4;
 pub const NEWTON_REACH: f64 = 0.1;
 
 /// Newton on the balance equations (1.1) in `u = (ln tau_tr, ln tau_rot)` from `(tt, tr)`
-/// (eqs. 8.1, 8.11): steps `du = J^-1 g` (the step of `polish_on_balance`, without its
-/// backtracking), the first with `chord` (the previous row's Jacobian) when given, the
-/// others with the Jacobian at the step's start; at most [`NEWTON_STEPS`], each below
-/// [`NEWTON_REACH`], until the relative residual is at most 2 eps, the full route's stopping
-/// test; with the Jacobian (eq. 3.3) there. `None` if it is not reached.
+/// (eqs. 8.1, 8.11): full steps `du = J^-1 g` (the step of `polish_on_balance`, without its
+/// backtracking), at most [`NEWTON_STEPS`], each below [`NEWTON_REACH`], until the relative
+/// residual is at most 2 eps, the full route's stopping test; with the Jacobian (eq. 3.3)
+/// there, each point's residual and Jacobian from one evaluation of the rate forms. `None`
+/// if it is not reached.
 pub fn newton(
     r: &super::rates::PairRates,
     mu: f64,
@@ -177,23 +202,11 @@ pub fn newton(
     zeta: f64,
     mut tt: f64,
     mut tr: f64,
-    chord: Option<[[f64; 2]; 2]>,
 ) -> Option<(f64, f64, [[f64; 2]; 2])> {
-    // eq. 8.11: the residual alone where a chord Jacobian is at hand, else with the Jacobian
-    let (mut g, mut rel, mut j) = match chord {
-        Some(j) => {
-            let (g, rel) = balance_residual(r, theta, zeta, tt, tr);
-            (g, rel, j)
-        }
-        None => balance_and_jacobian(r, mu, theta, zeta, tt, tr),
-    };
-    let mut fresh = chord.is_none();
+    let (mut g, mut rel, mut j) = balance_and_jacobian(r, mu, theta, zeta, tt, tr);
     for step in 0..=NEWTON_STEPS {
         if rel <= 2.0 * f64::EPSILON {
             let ok = tt.is_finite() && tr.is_finite() && tt > 0.0 && tr > 0.0;
-            if !fresh {
-                j = jacobian(r, mu, theta, tt, tr);
-            }
             return ok.then_some((tt, tr, j));
         }
         let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
@@ -205,7 +218,6 @@ pub fn newton(
         }
         (tt, tr) = (tt * step_exp(du0), tr * step_exp(du1));
         (g, rel, j) = balance_and_jacobian(r, mu, theta, zeta, tt, tr);
-        fresh = true;
     }
     None
 }
