@@ -15,6 +15,11 @@ use rayon::prelude::*;
 /// Keyword -> flag renames of sweep (`from` is a Python keyword).
 pub const RENAMES: &[(&str, &str)] = &[("start", "from"), ("stop", "to")];
 
+/// Rows of a tracer sweep between two checks for Ctrl-C (0.02-0.1 s of rows on 2 threads):
+/// 128 of the continuation's blocks, so the chunks' tails (one block a thread waiting for the
+/// last) are a quarter of those of the CLI's 32768 (impurity-hcs.md eq. 8.13).
+pub const TRACER_CHUNK: u64 = 1 << 17;
+
 /// The columns being filled: numbers (the varied value first) and words.
 struct Columns {
     nums: Vec<Vec<f64>>,
@@ -161,7 +166,8 @@ fn to_dict<'py>(
 /// it could not be formed). Only a "converged" row is a prediction.
 ///
 /// Runs on rayon's threads (RAYON_NUM_THREADS, as the CLI). Ctrl-C stops between chunks of
-/// 32768 points (Galerkin: a line block of 8 points a thread): KeyboardInterrupt is raised with `.partial`,
+/// 131072 points (theory="sonine" and mixtures: 32768; Galerkin: a line block of 8 points a
+/// thread): KeyboardInterrupt is raised with `.partial`,
 /// the dict of the points done (as the CLI's CSV keeps the rows written). Raises ValueError naming the keyword and its
 /// range, as the CLI does.
 #[pyfunction]
@@ -184,12 +190,26 @@ pub fn sweep(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<
     let mut text = vec![false];
     text.extend(cols_of_mode.iter().map(|&(_, t)| t));
     let nnum = text.iter().filter(|t| !**t).count();
+    // a tracer row writes every number column (`TracerRow::nums`), so those start zeroed
+    // (fresh pages from the allocator, first touched by the parallel fill: no serial pass
+    // over them, impurity-hcs.md eq. 8.13); the other modes' start as NaN
+    let blank = if plan.mode == Mode::Tracer {
+        0.0
+    } else {
+        f64::NAN
+    };
     let mut cols = py.detach(|| Columns {
-        nums: (0..nnum).map(|_| vec![f64::NAN; n]).collect(),
+        nums: (0..nnum).map(|_| vec![blank; n]).collect(),
         words: (0..text.len() - nnum).map(|_| vec![""; n]).collect(),
     });
-    // the CLI's chunks (a Galerkin point costs milliseconds: one line block a task)
+    // the CLI's tasks (a Galerkin point costs milliseconds: one line block a task); a tracer
+    // sweep's chunks TRACER_CHUNK rows (fewer waits for a chunk's last task, eq. 8.13)
     let (chunk, sub) = crate::cli::sweep::chunking(plan.mode, rayon::current_num_threads());
+    let chunk = if plan.mode == Mode::Tracer {
+        TRACER_CHUNK
+    } else {
+        chunk
+    };
     let (chunk, sub) = (chunk as usize, sub as usize);
     let mut done = 0;
     while done < n {

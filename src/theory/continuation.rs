@@ -290,12 +290,13 @@ fn other_not_physical(bal: &ImpurityBalance, z: Complex64) -> bool {
     if x <= 1.0 + X_MARGIN {
         return false;
     }
-    match bal.tau_rot_both(x) {
-        (Some(y1), Some(y2)) => {
+    // eq. 8.12: reliable with a margin
+    match bal.tau_rot_both_and_condition(x) {
+        ((Some(y1), Some(y2)), condition) => {
             y1 < 0.0
                 && y2 < 0.0
                 && (y1 - y2).abs() <= Y_NEGATIVE_AGREEMENT * y1.abs().max(y2.abs())
-                && bal.tau_rot_condition(x) < TAU_ROT_RELIABLE / RELIABLE_MARGIN
+                && condition < TAU_ROT_RELIABLE / RELIABLE_MARGIN
         }
         _ => false,
     }
