@@ -99,6 +99,35 @@ fn main() {
         (cpu_seconds() - c) * 1e9 / n as f64,
         t.elapsed().as_secs_f64() * 1e9 / n as f64
     );
+    // how often the predicted start (eq. 8.11) already passes the stopping test: then Newton
+    // is one evaluation, else two or more
+    {
+        use roughgas::theory::continuation::{continued_hcs, Continued, Trail};
+        use roughgas::theory::impurity::balance_residual;
+        let (mut trail, mut at_start, mut continued) = (Trail::default(), 0u64, 0u64);
+        for (k, p) in problems.iter().enumerate() {
+            if k % 1024 == 0 {
+                trail.clear();
+            }
+            let start = trail.start();
+            match start.and_then(|c| continued_hcs(p, host, c)) {
+                Some(c) => {
+                    let s = start.expect("a start");
+                    let (theta, zeta) = (host.theta().unwrap_or(1.0), host.zeta());
+                    let r = roughgas::theory::quartic::impurity_rates(p);
+                    let (_, rel) = balance_residual(&r, theta, zeta, s.tau_tr, s.tau_rot);
+                    at_start += u64::from(rel <= 2.0 * f64::EPSILON);
+                    continued += 1;
+                    trail.continued(c);
+                }
+                None => trail.full(Continued::from_full(&impurity_hcs_with_host(p, host))),
+            }
+        }
+        println!(
+            "continued rows {continued} of {n}; Newton start already converged in {at_start} ({:.1} %)",
+            100.0 * at_start as f64 / continued.max(1) as f64
+        );
+    }
     time("quartic derivation", &|k| {
         let p = &problems[k as usize];
         let h = host.theta().unwrap_or(1.0);
