@@ -3,6 +3,7 @@
 //! `cargo run --release --example sweep_stage_cost [-- POINTS]`: one thread, the sweep
 //! `--vary size-ratio --from 0.5 --to 4 --mass-law equal-density` (benches/
 //! sweep_numpy_reference.py's), each stage run alone over every point, nanoseconds a point.
+//! `-- POINTS continued`: only the continued rows (`Plan::tracer_rows`), five times.
 
 use roughgas::cli::sweep::{cells_with_host, sweep_values, vary, MassLaw, SweepParam};
 use roughgas::model::ImpurityProblem;
@@ -15,6 +16,23 @@ fn main() {
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(1_000_000);
+    // `-- POINTS continued`: only the continued rows, five times (for a profiler)
+    if std::env::args().nth(2).as_deref() == Some("continued") {
+        let plan = tracer_plan(n);
+        for _ in 0..5 {
+            let (t, c) = (Instant::now(), cpu_seconds());
+            let mut sum = 0.0;
+            plan.tracer_rows(0, n, |_, row| sum += row.fields[4].unwrap_or(0.0));
+            black_box(sum);
+            println!(
+                "{:40} {:7.1} ns/point cpu {:7.1} wall",
+                "Plan::tracer_rows (continued, §8)",
+                (cpu_seconds() - c) * 1e9 / n as f64,
+                t.elapsed().as_secs_f64() * 1e9 / n as f64
+            );
+        }
+        return;
+    }
     let base = ImpurityProblem::new(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, 0.125, 0.5).expect("base");
     let values = sweep_values(0.5, 4.0, n, false).expect("grid");
     let law = Some(MassLaw::EqualDensity);
@@ -81,6 +99,35 @@ fn main() {
         (cpu_seconds() - c) * 1e9 / n as f64,
         t.elapsed().as_secs_f64() * 1e9 / n as f64
     );
+    // how often the predicted start (eq. 8.11) already passes the stopping test: then Newton
+    // is one evaluation, else two or more
+    {
+        use roughgas::theory::continuation::{continued_hcs, Continued, Trail};
+        use roughgas::theory::impurity::balance_residual;
+        let (mut trail, mut at_start, mut continued) = (Trail::default(), 0u64, 0u64);
+        for (k, p) in problems.iter().enumerate() {
+            if k % 1024 == 0 {
+                trail.clear();
+            }
+            let start = trail.start();
+            match start.and_then(|c| continued_hcs(p, host, c)) {
+                Some(c) => {
+                    let s = start.expect("a start");
+                    let (theta, zeta) = (host.theta().unwrap_or(1.0), host.zeta());
+                    let r = roughgas::theory::quartic::impurity_rates(p);
+                    let (_, rel) = balance_residual(&r, theta, zeta, s.tau_tr, s.tau_rot);
+                    at_start += u64::from(rel <= 2.0 * f64::EPSILON);
+                    continued += 1;
+                    trail.continued(c);
+                }
+                None => trail.full(Continued::from_full(&impurity_hcs_with_host(p, host))),
+            }
+        }
+        println!(
+            "continued rows {continued} of {n}; Newton start already converged in {at_start} ({:.1} %)",
+            100.0 * at_start as f64 / continued.max(1) as f64
+        );
+    }
     time("quartic derivation", &|k| {
         let p = &problems[k as usize];
         let h = host.theta().unwrap_or(1.0);

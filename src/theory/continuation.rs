@@ -5,11 +5,12 @@
 
 use super::host::HostState;
 use super::impurity::{
-    balance_residual, in_verified_range, jacobian, ImpurityHcs, RootKind, REAL_TOL,
+    balance_and_jacobian, in_verified_range, jacobian, ImpurityHcs, RootKind, REAL_TOL,
 };
 use super::poly::Poly;
 use super::polyroots::{modulus, quadratic};
-use super::quartic::{impurity_rates, ImpurityBalance};
+use super::quartic::{impurity_rates, ImpurityBalance, TAU_ROT_RELIABLE};
+use super::quartic_closed::closed_balance;
 use crate::model::ImpurityProblem;
 use num_complex::Complex64;
 
@@ -35,6 +36,15 @@ pub const REAL_BAND: f64 = 10.0;
 /// with x > 1 for it to count as not positive (eq. 8.5): ten times tighter than the full
 /// route's 1e-6 (`classify`).
 pub const Y_NEGATIVE_AGREEMENT: f64 = 1e-7;
+
+/// The condition §4.4's reliability test may reach at another real root with x > 1 for the
+/// certificate (eq. 8.12): ten times below the full route's [`TAU_ROT_RELIABLE`], so that the
+/// full route, with its own coefficients (eq. 8.10) and its own root, finds it reliable too.
+pub const RELIABLE_MARGIN: f64 = 10.0;
+
+/// A Newton step in `ln tau` below which `exp` is replaced by its Taylor polynomial of degree
+/// 4 (eq. 8.11): the remainder `du^5/120 < 1e-22` is far below an ulp.
+pub const SHORT_STEP: f64 = 1e-4;
 
 /// A row's continued HCS (eq. 8.1): the physical branch's `(tau_tr, tau_rot)` and a real
 /// root of the quartic deflated by the physical one (the next row's Newton start for it).
@@ -70,16 +80,57 @@ impl Continued {
     }
 }
 
-/// The start of a row's Newton iteration from the rows before it in its block (eq. 8.1):
-/// the previous solution, or the line through the two previous ones in log variables.
-pub fn predict(prev: Continued, before: Option<Continued>) -> Continued {
+/// The start of a row's Newton iteration from the rows before it in its block (eqs. 8.1,
+/// 8.11): the previous solution, the line through the two previous ones in log variables, or
+/// the parabola through the three previous ones when all of `before` are given
+/// (`before = [row k - 1, row k - 2]` for row k + 1, `prev` = row k).
+pub fn predict(prev: Continued, before: [Option<Continued>; 2]) -> Continued {
     match before {
-        Some(b) => Continued {
+        [Some(b), Some(b2)] => {
+            // u_{k+1} = 3 u_k - 3 u_{k-1} + u_{k-2}, error O(h^3)
+            let cube = |r: f64| r * r * r;
+            Continued {
+                tau_tr: b2.tau_tr * cube(prev.tau_tr / b.tau_tr),
+                tau_rot: b2.tau_rot * cube(prev.tau_rot / b.tau_rot),
+                spare: 3.0 * (prev.spare - b.spare) + b2.spare,
+            }
+        }
+        [Some(b), None] => Continued {
             tau_tr: prev.tau_tr * (prev.tau_tr / b.tau_tr),
             tau_rot: prev.tau_rot * (prev.tau_rot / b.tau_rot),
             spare: 2.0 * prev.spare - b.spare,
         },
-        None => prev,
+        _ => prev,
+    }
+}
+
+/// The rows a block's next row is continued from (eq. 8.1): the last three rows' solutions,
+/// newest first, as far back as the last row the full route solved (included).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Trail {
+    rows: [Option<Continued>; 3],
+}
+
+impl Trail {
+    /// Nothing to continue from (a block's start, an invalid point).
+    pub fn clear(&mut self) {
+        self.rows = [None; 3];
+    }
+
+    /// The start predicted for the next row ([`predict`]), `None`: take the full route.
+    pub fn start(&self) -> Option<Continued> {
+        let [prev, b, b2] = self.rows;
+        prev.map(|p| predict(p, [b, b.and(b2)]))
+    }
+
+    /// After a continued row.
+    pub fn continued(&mut self, c: Continued) {
+        self.rows = [Some(c), self.rows[0], self.rows[1]];
+    }
+
+    /// After a row the full route solved (its state, [`Continued::from_full`]).
+    pub fn full(&mut self, c: Option<Continued>) {
+        self.rows = [c, None, None];
     }
 }
 
@@ -110,7 +161,8 @@ pub fn continued_hcs(p: &ImpurityProblem, host: HostState, start: Continued) -> 
     if !(trace < 0.0 && det > STABLE_MARGIN * trace * trace) {
         return None;
     }
-    let bal = ImpurityBalance::derive_with_rates(p, r12, theta, zeta);
+    // eq. 8.10: E1, E2, Q in closed form (the full route derives them by the generic algebra)
+    let bal = closed_balance(mu, r12, theta, zeta);
     // eq. 8.2: both determinations of tau_rot (eq. 2.7) at this root agree with it, so the
     // full route's (the better of the two) does
     let agrees = |y: Option<f64>| y.is_some_and(|y| (y / tr - 1.0).abs() < Y_AGREEMENT);
@@ -138,10 +190,11 @@ pub const NEWTON_STEPS: usize = 4;
 pub const NEWTON_REACH: f64 = 0.1;
 
 /// Newton on the balance equations (1.1) in `u = (ln tau_tr, ln tau_rot)` from `(tt, tr)`
-/// (eq. 8.1): full steps `du = J^-1 g` (the step of `polish_on_balance`, without its
+/// (eqs. 8.1, 8.11): full steps `du = J^-1 g` (the step of `polish_on_balance`, without its
 /// backtracking), at most [`NEWTON_STEPS`], each below [`NEWTON_REACH`], until the relative
 /// residual is at most 2 eps, the full route's stopping test; with the Jacobian (eq. 3.3)
-/// there. `None` if it is not reached.
+/// there, each point's residual and Jacobian from one evaluation of the rate forms. `None`
+/// if it is not reached.
 pub fn newton(
     r: &super::rates::PairRates,
     mu: f64,
@@ -150,9 +203,8 @@ pub fn newton(
     mut tt: f64,
     mut tr: f64,
 ) -> Option<(f64, f64, [[f64; 2]; 2])> {
-    let (mut g, mut rel) = balance_residual(r, theta, zeta, tt, tr);
+    let (mut g, mut rel, mut j) = balance_and_jacobian(r, mu, theta, zeta, tt, tr);
     for step in 0..=NEWTON_STEPS {
-        let j = jacobian(r, mu, theta, tt, tr);
         if rel <= 2.0 * f64::EPSILON {
             let ok = tt.is_finite() && tr.is_finite() && tt > 0.0 && tr > 0.0;
             return ok.then_some((tt, tr, j));
@@ -164,10 +216,21 @@ pub fn newton(
         if step == NEWTON_STEPS || !(du0.abs() <= NEWTON_REACH && du1.abs() <= NEWTON_REACH) {
             return None;
         }
-        (tt, tr) = (tt * du0.exp(), tr * du1.exp());
-        (g, rel) = balance_residual(r, theta, zeta, tt, tr);
+        (tt, tr) = (tt * step_exp(du0), tr * step_exp(du1));
+        (g, rel, j) = balance_and_jacobian(r, mu, theta, zeta, tt, tr);
     }
     None
+}
+
+/// `exp(du)` for a Newton step in `ln tau` (eq. 8.11): below [`SHORT_STEP`] its Taylor
+/// polynomial of degree 4 (remainder below 1e-22 relative), else `exp`.
+#[inline]
+fn step_exp(du: f64) -> f64 {
+    if du.abs() < SHORT_STEP {
+        1.0 + du * (1.0 + du * (0.5 + du * (1.0 / 6.0 + du * (1.0 / 24.0))))
+    } else {
+        du.exp()
+    }
 }
 
 /// The roots of `q / (x - r)` (the quartic deflated by its root `r`, eq. 8.4): a real root of
@@ -227,12 +290,13 @@ fn other_not_physical(bal: &ImpurityBalance, z: Complex64) -> bool {
     if x <= 1.0 + X_MARGIN {
         return false;
     }
-    match bal.tau_rot_both(x) {
-        (Some(y1), Some(y2)) => {
+    // eq. 8.12: reliable with a margin
+    match bal.tau_rot_both_and_condition(x) {
+        ((Some(y1), Some(y2)), condition) => {
             y1 < 0.0
                 && y2 < 0.0
                 && (y1 - y2).abs() <= Y_NEGATIVE_AGREEMENT * y1.abs().max(y2.abs())
-                && bal.tau_rot_reliable(x)
+                && condition < TAU_ROT_RELIABLE / RELIABLE_MARGIN
         }
         _ => false,
     }

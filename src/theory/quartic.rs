@@ -38,6 +38,10 @@ pub struct ImpurityBalance {
     pub quartic: Poly,
 }
 
+/// Largest condition of a determination of y (eq. 2.7) that keeps about 4 significant digits
+/// (impurity-hcs.md §4.4, [`ImpurityBalance::tau_rot_reliable`]).
+pub const TAU_ROT_RELIABLE: f64 = 1e12;
+
 /// The determinations of tau_rot = y at a root (eq. 2.7).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TauRot {
@@ -153,12 +157,33 @@ impl ImpurityBalance {
     /// (|x p'(x)| / |p(x)|) stays below 1e12. Only called when a root's tau_rot is in doubt.
     #[inline(never)]
     pub fn tau_rot_reliable(&self, x: f64) -> bool {
+        self.tau_rot_condition(x) < TAU_ROT_RELIABLE
+    }
+
+    /// [`Self::tau_rot_both`] and [`Self::tau_rot_condition`] at x from one Horner pass over
+    /// each of L1, R1, L2, R2 (the same values, bit for bit: `eval_with_derivative`'s value is
+    /// `eval`'s), for the continued row's test of another root (impurity-hcs.md eq. 8.12).
+    #[inline]
+    pub fn tau_rot_both_and_condition(&self, x: f64) -> ((Option<f64>, Option<f64>), f64) {
+        let cond = |v: f64, d: f64, scale: f64| scale.max((x * d).abs()) / v.abs();
+        let [l1, r1, l2, r2] =
+            [&self.e1.l, &self.e1.r, &self.e2.l, &self.e2.r].map(|p| p.eval_with_derivative(x));
+        let c1 = cond(l1.0, l1.1, l1.2).max(cond(r1.0, r1.1, r1.2));
+        let c2 = cond(l2.0, l2.1, l2.2).max(cond(r2.0, r2.1, r2.2));
+        ((y_from(l1.0, r1.0), y_from(l2.0, r2.0)), c1.min(c2))
+    }
+
+    /// The condition of the better determination of y at x that [`Self::tau_rot_reliable`]
+    /// compares with [`TAU_ROT_RELIABLE`] (§4.4): `min` over the two balances of the `max`
+    /// over its L and R of `max(scale, |x p'(x)|) / |p(x)|`.
+    #[inline]
+    pub fn tau_rot_condition(&self, x: f64) -> f64 {
         let cond = |p: &Poly| {
             let (v, d, scale) = p.eval_with_derivative(x);
             scale.max((x * d).abs()) / v.abs()
         };
         let c1 = cond(&self.e1.l).max(cond(&self.e1.r));
         let c2 = cond(&self.e2.l).max(cond(&self.e2.r));
-        c1.min(c2) < 1e12
+        c1.min(c2)
     }
 }
