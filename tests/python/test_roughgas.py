@@ -224,11 +224,13 @@ class SweepTest(unittest.TestCase):
             roughgas.sweep(vary="alpha", start=0.5, stop=1.0, out="x.csv")
 
     def test_keyboard_interrupt_keeps_the_points_done(self):
-        # SIGINT from a timer thread while a long sweep runs (about 2 us a point: 3e6 points
-        # take seconds); the sweep stops between chunks of 32768 points, and the partial dict
-        # holds the complete rows done (none if the signal came before the first chunk)
-        total = 3_000_000
-        timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
+        # SIGINT from a timer thread while a long sweep runs (a Maxwellian tracer row costs
+        # ~0.5 us of CPU, impurity-hcs.md eq. 8.13: 4e6 points take ~1 s on 2 threads, several
+        # times the 0.15 s before the signal); the sweep stops between chunks of 2^17 points
+        # (TRACER_CHUNK, src/python/sweep.rs), and the partial dict holds the complete rows
+        # done (none if the signal came before the first chunk)
+        total = 4_000_000
+        timer = threading.Timer(0.15, os.kill, (os.getpid(), signal.SIGINT))
         timer.start()
         try:
             with self.assertRaises(KeyboardInterrupt) as c:
@@ -238,7 +240,7 @@ class SweepTest(unittest.TestCase):
         part = c.exception.partial
         n = part["alpha"].shape[0]
         self.assertLess(n, total)
-        self.assertEqual(n % 32768, 0)
+        self.assertEqual(n % 131072, 0)
         self.assertEqual(list(part), ["alpha", "mass_ratio", "size_ratio", "theta", "zeta", "tau_tr", "tau_rot", "status"])
         for name, a in part.items():
             self.assertEqual(a.shape, (n,), name)
