@@ -9,9 +9,9 @@ use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_roughgas"))
-}
+mod common;
+
+use common::cli::{output, roughgas as bin, shell};
 
 const PLAN: &str = r#"
 mass_law = "equal-density"
@@ -29,10 +29,11 @@ fn lines(p: &Path) -> Vec<Value> {
         .collect()
 }
 
+/// stderr of a successful run (the progress and summary lines), checked for panics.
 fn run_ok(c: &mut Command) -> String {
-    let o = c.output().unwrap();
-    let err = String::from_utf8_lossy(&o.stderr).to_string();
-    assert!(o.status.success(), "{c:?}: {err}");
+    let r = output(c);
+    let err = r.stderr.clone();
+    r.ok();
     assert!(!err.contains("panicked"));
     err
 }
@@ -111,22 +112,10 @@ fn every_line_reproduces_from_its_own_provenance() {
     assert_eq!(equipartition, 3, "three size ratios at alpha = 1, beta = 1");
     assert_eq!(identical, 6, "size ratio 1 at beta = 0 and 1, three alphas");
     // The reproduce line, run by a shell, prints the same result (the theory is deterministic).
-    let bin_dir = Path::new(env!("CARGO_BIN_EXE_roughgas")).parent().unwrap();
-    let path = format!(
-        "{}:{}",
-        bin_dir.display(),
-        std::env::var("PATH").unwrap_or_default()
-    );
+    let here = std::env::current_dir().unwrap();
     for l in out.iter().step_by(4) {
         let line = l["provenance"]["reproduce"].as_str().unwrap();
-        let o = Command::new("sh")
-            .arg("-c")
-            .arg(line)
-            .env("PATH", &path)
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let mut again: Value = serde_json::from_slice(&o.stdout).unwrap();
+        let mut again = shell(line, &here).json();
         assert_eq!(again["provenance"]["scene"], l["provenance"]["scene"]);
         again.as_object_mut().unwrap().remove("provenance");
         assert_eq!(again, l["result"], "reproduced result differs");
@@ -317,23 +306,11 @@ fn simulation_points_reproduce_bit_for_bit() {
     assert!(o.status.success(), "{err}");
     let got = lines(&out);
     assert_eq!(got.len(), 4);
-    let bin_dir = Path::new(env!("CARGO_BIN_EXE_roughgas")).parent().unwrap();
-    let path = format!(
-        "{}:{}",
-        bin_dir.display(),
-        std::env::var("PATH").unwrap_or_default()
-    );
+    let here = std::env::current_dir().unwrap();
     for l in &got {
         assert_eq!(l["status"], "ok", "{l}");
         let line = l["provenance"]["reproduce"].as_str().unwrap();
-        let o = Command::new("sh")
-            .arg("-c")
-            .arg(line)
-            .env("PATH", &path)
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let again: Value = serde_json::from_slice(&o.stdout).unwrap();
+        let again = shell(line, &here).json();
         for k in ["tau_tr", "tau_rot", "theta"] {
             assert_eq!(
                 again[k]["mean"], l["result"][k]["mean"],
@@ -446,12 +423,7 @@ fn sonine_plan_lines_are_hcs_theory_sonine_bit_for_bit() {
     run_ok(bin().arg("batch").arg(&plan).arg("--quiet"));
     let out = lines(&dir.path().join("s.jsonl"));
     assert_eq!(out.len(), 2);
-    let bin_dir = Path::new(env!("CARGO_BIN_EXE_roughgas")).parent().unwrap();
-    let path = format!(
-        "{}:{}",
-        bin_dir.display(),
-        std::env::var("PATH").unwrap_or_default()
-    );
+    let here = std::env::current_dir().unwrap();
     for l in &out {
         assert_eq!(l["status"], "ok", "{l}");
         assert_eq!(l["theory"], "sonine");
@@ -464,14 +436,7 @@ fn sonine_plan_lines_are_hcs_theory_sonine_bit_for_bit() {
                 && reproduce.ends_with("--json"),
             "{reproduce}"
         );
-        let o = Command::new("sh")
-            .arg("-c")
-            .arg(reproduce)
-            .env("PATH", &path)
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let mut again: Value = serde_json::from_slice(&o.stdout).unwrap();
+        let mut again = shell(reproduce, &here).json();
         again.as_object_mut().unwrap().remove("provenance");
         assert_eq!(
             &again, r,
@@ -515,22 +480,20 @@ fn changed_theory_is_a_changed_plan() {
     let first = lines(&dir.path().join("p.jsonl"));
     assert_eq!(first[0]["theory"], "maxwellian");
     assert!(first[0]["result"].get("cumulants").is_none());
-    let o = bin()
-        .arg("batch")
-        .arg(&plan)
-        .args(["--quiet", "--theory", "sonine"])
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("--out"));
-    let o = bin()
-        .arg("batch")
-        .arg(&plan)
-        .args(["--quiet", "--sonine-level", "linear"])
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("--sonine-level"));
+    output(
+        bin()
+            .arg("batch")
+            .arg(&plan)
+            .args(["--quiet", "--theory", "sonine"]),
+    )
+    .refused(&["--out"]);
+    output(
+        bin()
+            .arg("batch")
+            .arg(&plan)
+            .args(["--quiet", "--sonine-level", "linear"]),
+    )
+    .refused(&["--sonine-level"]);
     // the level chosen on the command line reaches the result
     let out2 = dir.path().join("l1.jsonl");
     run_ok(

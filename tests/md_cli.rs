@@ -1,14 +1,12 @@
 //! `roughgas md` end to end: JSON keys, exit status 2 naming the flag for bad input,
 //! series CSV with provenance, checkpoint + resume through the command line.
 
-use std::process::Command;
+mod common;
 
-fn md(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_roughgas"))
-        .arg("md")
-        .args(args)
-        .output()
-        .expect("run roughgas")
+use common::cli::{output, roughgas, Run};
+
+fn md(args: &[&str]) -> Run {
+    output(roughgas().arg("md").args(args))
 }
 
 const SMALL: &[&str] = &[
@@ -28,12 +26,7 @@ fn json_has_the_dsmc_keys_and_the_md_keys() {
     let mut args = SMALL.to_vec();
     args.extend(["--json", "--seed", "3", "--series", csv.to_str().unwrap()]);
     let out = md(&args);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("stdout is only JSON");
+    let v = out.json();
     for k in ["tau_tr", "tau_rot", "theta"] {
         assert!(
             v[k]["mean"].is_number() && v[k]["stderr"].is_number(),
@@ -146,14 +139,8 @@ fn bad_input_exits_2_naming_the_flag() {
     ] {
         let mut args = vec!["--quiet"];
         args.extend(flags.iter());
-        let out = md(&args);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{flags:?}: {err}");
-        assert!(
-            err.contains(name),
-            "{flags:?}: message should name {name}: {err}"
-        );
-        assert!(!err.contains("panicked"), "{err}");
+        let err = md(&args).refused(&[name]);
+        assert!(!err.contains("panicked"), "{flags:?}: {err}");
     }
 }
 
@@ -175,13 +162,7 @@ fn checkpoint_and_resume_from_the_command_line() {
     let run = |extra: &[&str]| {
         let mut a = base.to_vec();
         a.extend(extra);
-        let out = md(&a);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
+        md(&a).json()
     };
     let straight = run(&["--collisions-per-particle", "6"]);
     run(&[
@@ -207,7 +188,8 @@ fn checkpoint_and_resume_from_the_command_line() {
         "--alpha",
         "0.5",
     ]);
-    assert_eq!(md(&a).status.code(), Some(2));
+    // --alpha sets both pairs; the first differing key in sorted order is pair12
+    md(&a).refused(&["--resume", "pair12.alpha (checkpoint: 0.9, now: 0.5)"]);
 }
 
 /// Robustness (issue 14): a sampling interval longer than the run ends the run at its length
@@ -227,12 +209,7 @@ fn runs_end_at_their_length_and_print_no_nan() {
         "5",
         "--json",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = out.json();
     assert_eq!(v["collisions_per_particle"], 5.0);
     assert!(v["crossings"].as_f64().unwrap() < 20.0 * v["collisions"].as_f64().unwrap());
     let out = md(&[
@@ -244,12 +221,7 @@ fn runs_end_at_their_length_and_print_no_nan() {
         "--collisions-per-particle",
         "5",
     ]);
-    let text = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let text = out.ok();
     for bad in ["NaN", "inf"] {
         assert!(!text.contains(bad), "{text}");
     }
@@ -278,12 +250,7 @@ fn mixture_concentration_sets_the_impurities() {
         "--collisions-per-particle",
         "2",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = out.json();
     assert_eq!(v["impurities"], 100);
     assert_eq!(v["impurity_mode"], "mixture");
     assert_eq!(v["concentration"], 0.2);
@@ -303,8 +270,7 @@ fn human_summary_has_theory_stationary_line_and_no_nan() {
         "4",
         "--quiet",
     ]);
-    assert!(out.status.success());
-    let text = String::from_utf8_lossy(&out.stdout);
+    let text = out.ok();
     assert!(text.contains("Maxwellian theory"), "{text}");
     assert!(text.contains("stationary: "), "{text}");
     let tau = text.lines().find(|l| l.starts_with("tau_tr")).unwrap();

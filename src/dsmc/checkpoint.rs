@@ -13,7 +13,7 @@ use super::settings::{DsmcSettings, InitialState, MAX_PARTICLES};
 use super::species::SpeciesSet;
 use crate::collision::Vec3;
 use crate::counters::Counters;
-use crate::io::checkpoint_file::{self as file, corrupt, Kind, Reader, Writer};
+use crate::io::checkpoint_file::{self as file, corrupt, first_difference, Kind, Reader, Writer};
 use crate::model::{Dimension, ImpurityProblem, PairCoefficients};
 use crate::observe::record::{get_moments, put_moments};
 use crate::observe::Observation;
@@ -208,22 +208,6 @@ pub fn read_header(path: &Path) -> Result<Header> {
     header_of(&mut Reader::new(&body, path))
 }
 
-/// The first key whose value differs between two JSON objects, as `key (checkpoint: v)`.
-fn first_difference(a: &impl Serialize, b: &impl Serialize) -> String {
-    let va = serde_json::to_value(a).unwrap_or_default();
-    let vb = serde_json::to_value(b).unwrap_or_default();
-    va.as_object()
-        .and_then(|o| {
-            o.iter()
-                .find(|(k, v)| vb.get(k.as_str()) != Some(v))
-                .map(|(k, v)| {
-                    let now = vb.get(k.as_str()).cloned().unwrap_or_default();
-                    format!("{k} (checkpoint: {v}, now: {now})")
-                })
-        })
-        .unwrap_or_else(|| "a value".into())
-}
-
 /// A run with `(problem, s, init)` may continue a checkpoint written with `h`: the same
 /// physics, initial state and settings, except a changed `collisions_per_particle`.
 fn compatible(
@@ -236,7 +220,7 @@ fn compatible(
     let (problem, init) = (set.first(), &inits[0]);
     let refuse = |what: String| {
         Error::InvalidInput(format!(
-            "{}: checkpoint was written with different {what}; resume with the same scene and flags (only --collisions-per-particle may change)",
+            "--resume {}: checkpoint was written with different {what}; resume with the same scene and flags (only --collisions-per-particle may change)",
             path.display()
         ))
     };

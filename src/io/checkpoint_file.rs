@@ -206,3 +206,68 @@ impl<'a> Reader<'a> {
         Ok(())
     }
 }
+
+/// Why a checkpoint cannot be resumed, for the refusal message: the first value that differs
+/// between what the checkpoint stored (`was`) and this run (`now`), as
+/// `path.to.key (checkpoint: v, now: w)`, nested objects followed to the differing leaf, keys
+/// in sorted order (serde_json's map; so a changed `--alpha12` reads `pair12.alpha
+/// (checkpoint: 0.9, now: 0.5)`). `"a value"` when the two serialise alike.
+pub fn first_difference(was: &impl serde::Serialize, now: &impl serde::Serialize) -> String {
+    fn walk(prefix: &str, a: &serde_json::Value, b: &serde_json::Value) -> Option<String> {
+        if a == b {
+            return None;
+        }
+        if let (Some(oa), Some(ob)) = (a.as_object(), b.as_object()) {
+            for (k, va) in oa {
+                let vb = ob.get(k.as_str()).unwrap_or(&serde_json::Value::Null);
+                let key = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
+                if let Some(d) = walk(&key, va, vb) {
+                    return Some(d);
+                }
+            }
+            if let Some((k, vb)) = ob.iter().find(|(k, _)| !oa.contains_key(k.as_str())) {
+                let key = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
+                return Some(format!("{key} (checkpoint: none, now: {vb})"));
+            }
+        }
+        let key = if prefix.is_empty() { "value" } else { prefix };
+        Some(format!("{key} (checkpoint: {a}, now: {b})"))
+    }
+    let va = serde_json::to_value(was).unwrap_or_default();
+    let vb = serde_json::to_value(now).unwrap_or_default();
+    walk("", &va, &vb).unwrap_or_else(|| "a value".into())
+}
+
+#[cfg(test)]
+mod difference_tests {
+    use super::first_difference;
+    use serde_json::json;
+
+    #[test]
+    fn names_the_first_differing_leaf_with_both_values() {
+        let was = json!({"host": {"kappa": 0.4}, "pair12": {"alpha": 0.9, "beta": -0.5}});
+        let now = json!({"host": {"kappa": 0.4}, "pair12": {"alpha": 0.5, "beta": -0.5}});
+        assert_eq!(
+            first_difference(&was, &now),
+            "pair12.alpha (checkpoint: 0.9, now: 0.5)"
+        );
+        let added = json!({"host": {"kappa": 0.4}, "pair12": {"alpha": 0.9, "beta": -0.5}, "x": 1});
+        assert_eq!(
+            first_difference(&was, &added),
+            "x (checkpoint: none, now: 1)"
+        );
+        assert_eq!(first_difference(&was, &was), "a value");
+        assert_eq!(
+            first_difference(&json!(1), &json!(2)),
+            "value (checkpoint: 1, now: 2)"
+        );
+    }
+}

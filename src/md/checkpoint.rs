@@ -9,7 +9,7 @@ use super::report::{Failure, Sample};
 use super::state::RunState;
 use super::{ImpurityMode, MdSettings};
 use crate::collision::Vec3;
-use crate::io::checkpoint_file::{self, corrupt, Kind, Reader, Writer};
+use crate::io::checkpoint_file::{self, corrupt, first_difference, Kind, Reader, Writer};
 use crate::model::ImpurityProblem;
 use crate::observe::record::{get_moments, put_moments};
 use crate::observe::Observation;
@@ -145,7 +145,7 @@ fn compatible(path: &Path, h: &Header, problem: &ImpurityProblem, s: &MdSettings
     let (was, now) = (h.problem.dimension, problem.dimension);
     if was != now {
         return Err(Error::InvalidInput(format!(
-            "{}: checkpoint was written for {} (--dimension {}), not {} (--dimension {}); resume with --dimension {}",
+            "--resume {}: checkpoint was written for {} (--dimension {}), not {} (--dimension {}); resume with --dimension {}",
             path.display(),
             was.particles(),
             was.number(),
@@ -156,27 +156,18 @@ fn compatible(path: &Path, h: &Header, problem: &ImpurityProblem, s: &MdSettings
     }
     if &h.problem != problem {
         return Err(Error::InvalidInput(format!(
-            "{}: checkpoint was written for different physical parameters ({}); resume with the same scene and flags",
+            "--resume {}: checkpoint was written for different physical parameters: {}; resume with the same scene and flags",
             path.display(),
-            serde_json::to_string(&h.problem).unwrap_or_default()
+            first_difference(&h.problem, problem)
         )));
     }
     let mut a = h.settings.clone();
     a.collisions_per_particle = s.collisions_per_particle;
     if &a != s {
-        let va = serde_json::to_value(&a).unwrap_or_default();
-        let vb = serde_json::to_value(s).unwrap_or_default();
-        let key = va
-            .as_object()
-            .and_then(|o| {
-                o.iter()
-                    .find(|(k, v)| vb.get(k.as_str()) != Some(v))
-                    .map(|(k, v)| format!("{k} (checkpoint: {v})"))
-            })
-            .unwrap_or_default();
         return Err(Error::InvalidInput(format!(
-            "{}: checkpoint was written with different MD settings: {key}; only collisions-per-particle may change on resume",
-            path.display()
+            "--resume {}: checkpoint was written with different MD settings: {}; only collisions-per-particle may change on resume",
+            path.display(),
+            first_difference(&a, s)
         )));
     }
     Ok(())
