@@ -3,6 +3,7 @@
 
 pub mod cli;
 pub mod galerkin;
+pub mod galerkin_mc;
 pub mod interrupt;
 pub mod mc;
 
