@@ -1,21 +1,12 @@
 //! `roughgas hcs --theory galerkin` (derivations/galerkin.md §6): the answer with its
 //! certificate, the Maxwellian beside it, and the refusals.
 
-use std::process::Command;
+mod common;
 
-fn run(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_roughgas"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
+use common::cli::run;
 
 fn refused(args: &[&str], names: &str) {
-    let out = run(args);
-    assert_eq!(out.status.code(), Some(2), "{args:?}");
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains(names), "{args:?}: {err}");
-    assert!(out.stdout.is_empty(), "{args:?}");
+    run(args).refused(&[names]);
 }
 
 /// The identical impurity (the default scene) gives ratios 1 to rounding at both rungs
@@ -33,12 +24,7 @@ fn hcs_galerkin_json_has_answer_certificate_and_maxwellian() {
         "--galerkin-laguerre",
         "2",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let d: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let d = out.json();
     assert_eq!(d["theory"], "galerkin");
     assert_eq!(d["host"]["status"], "hcs");
     for k in ["tau_tr", "tau_rot"] {
@@ -85,8 +71,7 @@ fn hcs_galerkin_human_states_the_certificate() {
         "--galerkin-laguerre",
         "2",
     ]);
-    assert!(out.status.success());
-    let s = String::from_utf8_lossy(&out.stdout);
+    let s = out.ok();
     assert!(s.contains("Galerkin theory"), "{s}");
     assert!(s.contains("converged"), "{s}");
 }

@@ -3,32 +3,16 @@
 //! point, the host solved once per sweep only where it is the same host, and bad input is
 //! refused with exit 2 naming the flag or key.
 
-use std::process::Command;
+mod common;
 
-fn run(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_roughgas"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
+use common::cli::{run, shell};
 
 fn ok(args: &[&str]) -> String {
-    let out = run(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
+    run(args).ok()
 }
 
 fn refused(args: &[&str], names: &[&str]) {
-    let out = run(args);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-    for n in names {
-        assert!(err.contains(n), "{args:?}: {err} lacks {n}");
-    }
+    let err = run(args).refused(names);
     assert!(!err.contains("panicked"), "{args:?}: {err}");
 }
 
@@ -516,22 +500,7 @@ fn orientation_level_reaches_batch_and_reproduce() {
         reproduce.contains("--galerkin-orientation 1"),
         "{reproduce}"
     );
-    let bin_dir = std::path::Path::new(env!("CARGO_BIN_EXE_roughgas"))
-        .parent()
-        .unwrap()
-        .to_path_buf();
-    let path = format!(
-        "{}:{}",
-        bin_dir.display(),
-        std::env::var("PATH").unwrap_or_default()
-    );
-    let out = Command::new("sh")
-        .args(["-c", reproduce])
-        .env("PATH", path)
-        .output()
-        .unwrap();
-    assert!(out.status.success());
-    let again: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let again = shell(reproduce, &std::env::current_dir().unwrap()).json();
     assert_eq!(again, e1);
 
     // batch: the plan key gives hcs's numbers at E = 1

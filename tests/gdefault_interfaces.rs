@@ -7,20 +7,13 @@
 
 use roughgas::batch::point::fnv1a64;
 use roughgas::batch::{Method, Plan, Point};
-use std::process::Command;
 
-fn bin() -> &'static str {
-    env!("CARGO_BIN_EXE_roughgas")
-}
+mod common;
+
+use common::cli::{output, roughgas, run, shell};
 
 fn ok(args: &[&str]) -> String {
-    let out = Command::new(bin()).args(args).output().expect("runs");
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
+    run(args).ok()
 }
 
 fn hcs(extra: &[&str]) -> serde_json::Value {
@@ -100,11 +93,7 @@ fn identical_impurity_has_ratios_one_at_the_default_level() {
 /// document; the default's carries `--galerkin-orientation 1`.
 #[test]
 fn reproduce_lines_name_the_orientation_level_always() {
-    let path = format!(
-        "{}:{}",
-        std::path::Path::new(bin()).parent().unwrap().display(),
-        std::env::var("PATH").unwrap_or_default()
-    );
+    let here = std::env::current_dir().unwrap();
     for (extra, flag) in [
         (
             &["--galerkin-orientation", "0"][..],
@@ -115,13 +104,7 @@ fn reproduce_lines_name_the_orientation_level_always() {
         let d = hcs(&[&CHEAP[..], &RUNAWAY[..], extra].concat());
         let reproduce = d["provenance"]["reproduce"].as_str().unwrap();
         assert!(reproduce.contains(flag), "{reproduce}");
-        let out = Command::new("sh")
-            .args(["-c", reproduce])
-            .env("PATH", &path)
-            .output()
-            .unwrap();
-        assert!(out.status.success());
-        let again: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let again = shell(reproduce, &here).json();
         assert_eq!(again, d, "{reproduce}");
     }
 }
@@ -244,27 +227,24 @@ fn batch_output_at_level_zero_is_refused_by_the_default_plan() {
     let plan = dir.path().join("plan.toml");
     let batch = |extra: &str| {
         std::fs::write(&plan, plan_text(extra)).unwrap();
-        Command::new(bin())
-            .args(["batch", plan.to_str().unwrap(), "--quiet", "--out"])
-            .arg(&out)
-            .output()
-            .unwrap()
+        output(
+            roughgas()
+                .args(["batch", plan.to_str().unwrap(), "--quiet", "--out"])
+                .arg(&out),
+        )
     };
-    assert!(batch("galerkin_orientation = 0\n").status.success());
+    batch("galerkin_orientation = 0\n").ok();
     let written = std::fs::read_to_string(&out).unwrap();
     assert_eq!(written.lines().count(), 1);
     // the line's provenance (its reproduce line) names E = 0
     assert!(written.contains("--galerkin-orientation 0"), "{written}");
-    let refused = batch("");
-    assert_eq!(refused.status.code(), Some(2));
-    let why = String::from_utf8_lossy(&refused.stderr);
-    assert!(why.contains("--out"), "{why}");
+    let why = batch("").refused(&["--out"]);
     // the refusal says how to resume (the lead's hint, src/batch/run.rs)
     assert!(
         why.contains("`galerkin_orientation = 0` resumes them"),
         "{why}"
     );
     assert_eq!(std::fs::read_to_string(&out).unwrap(), written);
-    assert!(batch("galerkin_orientation = 0\n").status.success());
+    batch("galerkin_orientation = 0\n").ok();
     assert_eq!(std::fs::read_to_string(&out).unwrap(), written);
 }
