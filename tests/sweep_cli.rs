@@ -4,19 +4,17 @@
 use std::collections::HashSet;
 use std::process::Command;
 
+mod common;
+
+use common::cli::{output, roughgas, shell};
+
 fn sweep(args: &[&str], threads: Option<&str>) -> String {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_roughgas"));
+    let mut c = roughgas();
     c.arg("sweep").args(args);
     if let Some(t) = threads {
         c.env("RAYON_NUM_THREADS", t);
     }
-    let out = c.output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
+    output(&mut c).ok()
 }
 
 /// (header columns, rows as fields) after the provenance comment.
@@ -262,23 +260,8 @@ fn reproduce_line_reproduces_the_whole_sweep() {
         )
         .unwrap();
         let line = prov["reproduce"].as_str().unwrap();
-        let bin = std::path::Path::new(env!("CARGO_BIN_EXE_roughgas"));
-        let path = format!(
-            "{}:{}",
-            bin.parent().unwrap().display(),
-            std::env::var("PATH").unwrap_or_default()
-        );
-        let out = Command::new("sh")
-            .args(["-c", line])
-            .env("PATH", path)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{line}: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        assert_eq!(String::from_utf8(out.stdout).unwrap(), csv, "{line}");
+        let again = shell(line, &std::env::current_dir().unwrap()).ok();
+        assert_eq!(again, csv, "{line}");
     }
 }
 
@@ -324,7 +307,7 @@ fn linear_grid_values_are_exact_decimals() {
 fn interrupted_sweep_keeps_complete_rows_and_exits_3() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("big.csv");
-    let child = Command::new(env!("CARGO_BIN_EXE_roughgas"))
+    let child = roughgas()
         .args([
             "sweep", "--vary", "alpha", "--from", "0", "--to", "1", "--points", "2e8", "--force",
             "--out",
@@ -388,16 +371,14 @@ fn interrupted_sweep_keeps_complete_rows_and_exits_3() {
 fn huge_sweeps_need_force_and_counts_accept_integral_floats() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("x.csv");
-    let o = Command::new(env!("CARGO_BIN_EXE_roughgas"))
-        .args([
-            "sweep", "--vary", "alpha", "--from", "0", "--to", "1", "--points", "1e9", "--out",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("--points") && err.contains("--force") && err.contains("GB"));
+    output(
+        roughgas()
+            .args([
+                "sweep", "--vary", "alpha", "--from", "0", "--to", "1", "--points", "1e9", "--out",
+            ])
+            .arg(&out),
+    )
+    .refused(&["--points", "--force", "GB"]);
     assert!(!out.exists());
     let (_, rows) = parse(&sweep(
         &[
