@@ -36,32 +36,13 @@ fn unequal() -> (ImpurityProblem, Basis, Basis, PairRule, f64) {
 fn level_two_tensor_matches_monte_carlo_of_the_collision_integral() {
     let (p, bi, bj, rule, sig) = unequal();
     let t = PairTensor::derive(&bi, &bj, &rule, sig, 1.0);
-    let n = bi.n();
     let level = bi.res.isotropic_n();
-    let (mut resolved, mut resolved_quartic) = (0, 0);
-    for (case, (a, b)) in [
+    let cases = [
         (2 * level + bi.idx(1, 1), 2 * level + bj.idx(2, 0)),
         (2 * level + bi.idx(2, 0), level + bj.idx(1, 1)),
         (bi.idx(0, 1), 2 * level + bj.idx(1, 0)),
-    ]
-    .into_iter()
-    .enumerate()
-    {
-        let mc = mc_row(&p, &bi, &bj, a, b, 2_000_000, 41 + case as u64);
-        for (psi, (m, se)) in mc.into_iter().enumerate() {
-            let v = t.data[(a * bj.n() + b) * n + psi];
-            assert!(
-                (v - m).abs() < 5.0 * se + 1e-15,
-                "case {case}, test {psi}: exact {v}, MC {m} +- {se}"
-            );
-            if 5.0 * se < 0.02 * v.abs() {
-                resolved += 1;
-                if bi.tests[psi].ec == 2 {
-                    resolved_quartic += 1;
-                }
-            }
-        }
-    }
+    ];
+    let (resolved, resolved_quartic) = assert_tensor_matches_mc(&p, &bi, &bj, &t, &cases, 41, 2);
     assert!(
         resolved >= 8 && resolved_quartic >= 3,
         "resolved at 2 %: {resolved} ({resolved_quartic} quartic tests)"

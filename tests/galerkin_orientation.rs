@@ -28,31 +28,15 @@ fn correlated_tensor_matches_monte_carlo_of_the_collision_integral() {
     let t = PairTensor::derive(&bi, &bj, &rule, sig, 1.0);
     let n = bi.n();
     let level = n / 2;
-    let (mut resolved, mut resolved_chi) = (0, 0);
-    for (case, (a, b)) in [
+    let cases = [
         (level + bi.idx(1, 1), level + bj.idx(2, 0)),
         (bi.idx(2, 0), level + bj.idx(1, 1)),
         (level + bi.idx(0, 1), bj.idx(1, 0)),
-    ]
-    .into_iter()
-    .enumerate()
-    {
+    ];
+    for (case, &(a, _)) in cases.iter().enumerate() {
         assert_eq!(bi.correlation(a) != 0.0, case != 1);
-        let mc = mc_row(&p, &bi, &bj, a, b, 2_000_000, 11 + case as u64);
-        for (psi, (m, se)) in mc.into_iter().enumerate() {
-            let v = t.data[(a * bj.n() + b) * n + psi];
-            assert!(
-                (v - m).abs() < 5.0 * se + 1e-15,
-                "case {case}, test {psi}: exact {v}, MC {m} +- {se}"
-            );
-            if 5.0 * se < 0.02 * v.abs() {
-                resolved += 1;
-                if bi.tests[psi].ec == 1 {
-                    resolved_chi += 1;
-                }
-            }
-        }
     }
+    let (resolved, resolved_chi) = assert_tensor_matches_mc(&p, &bi, &bj, &t, &cases, 11, 1);
     assert!(
         resolved >= 8 && resolved_chi >= 3,
         "resolved at 2 %: {resolved} ({resolved_chi} orientation tests)"

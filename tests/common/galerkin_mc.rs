@@ -10,6 +10,7 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use roughgas::collision::{PairRule, Vec3};
 use roughgas::model::ImpurityProblem;
 use roughgas::theory::galerkin::basis::TestFn;
+use roughgas::theory::galerkin::tensor::PairTensor;
 use roughgas::theory::galerkin::{Basis, Resolution};
 
 pub fn res(k: usize, p: usize, e: usize) -> Resolution {
@@ -109,4 +110,39 @@ pub fn mc_row(
             (m, ((s2[k] / n as f64 - m * m) / n as f64).sqrt())
         })
         .collect()
+}
+
+/// The closed-form tensor `t` against [`mc_row`] for the trial pairs `(a, b)` of `cases` (2·10⁶
+/// samples each, seeds `seed + case`): every element within 5 standard errors (the closed form
+/// has no error of its own). Returns how many elements the Monte Carlo resolves to 2 % (5
+/// standard errors below 2 % of the value: those would see a 2 % error), in all and among the
+/// tests of orientation power `ec`.
+pub fn assert_tensor_matches_mc(
+    p: &ImpurityProblem,
+    bi: &Basis,
+    bj: &Basis,
+    t: &PairTensor,
+    cases: &[(usize, usize)],
+    seed: u64,
+    ec: u8,
+) -> (usize, usize) {
+    let n = bi.n();
+    let (mut resolved, mut resolved_ec) = (0, 0);
+    for (case, &(a, b)) in cases.iter().enumerate() {
+        let mc = mc_row(p, bi, bj, a, b, 2_000_000, seed + case as u64);
+        for (psi, (m, se)) in mc.into_iter().enumerate() {
+            let v = t.data[(a * bj.n() + b) * n + psi];
+            assert!(
+                (v - m).abs() < 5.0 * se + 1e-15,
+                "case {case}, test {psi}: exact {v}, MC {m} +- {se}"
+            );
+            if 5.0 * se < 0.02 * v.abs() {
+                resolved += 1;
+                if bi.tests[psi].ec == ec {
+                    resolved_ec += 1;
+                }
+            }
+        }
+    }
+    (resolved, resolved_ec)
 }
