@@ -201,7 +201,7 @@ impl Covariance {
 /// [`tilt_normal`] for the general symmetric tilt `Q = [[qa, -l], [-l, qb]]` on `(v, w)`
 /// (eq. 18.5): `C = S - S_{., vw} K S_{vw, .}`, `K = (1 + Q S_vw)^{-1} Q`, and `det(1 + Q S_vw)`.
 fn tilt_normal_chi(normal: &[f64; 6], qa: f64, qb: f64, l: f64) -> ([f64; 6], f64) {
-    let [suu, suv, suw, svv, svw, sww] = *normal;
+    let [_, _, _, svv, svw, sww] = *normal;
     // M = 1 + Q S_vw
     let (m11, m12) = (1.0 + qa * svv - l * svw, qa * svw - l * sww);
     let (m21, m22) = (qb * svw - l * svv, 1.0 + qb * sww - l * svw);
@@ -212,42 +212,37 @@ fn tilt_normal_chi(normal: &[f64; 6], qa: f64, qb: f64, l: f64) -> ([f64; 6], f6
         (-m22 * l - m12 * qb) / det,
         (m21 * l + m11 * qb) / det,
     );
+    (schur(normal, k11, k12, k22), det)
+}
+
+/// The tilted normal block `C = S - S_{., vw} K S_{vw, .}` for the symmetric 2 x 2 `K =
+/// [[k11, k12], [k12, k22]]` on (v, w) (eqs. 12.5, 18.5), `S = [uu, uv, uw, vv, vw, ww]`.
+#[inline(always)]
+fn schur(normal: &[f64; 6], k11: f64, k12: f64, k22: f64) -> [f64; 6] {
+    let [suu, suv, suw, svv, svw, sww] = *normal;
     let kk = |a: (f64, f64), b: (f64, f64)| {
         a.0 * (k11 * b.0 + k12 * b.1) + a.1 * (k12 * b.0 + k22 * b.1)
     };
     let (su, sv, sw) = ((suv, suw), (svv, svw), (svw, sww));
-    let c = [
+    [
         suu - kk(su, su),
         suv - kk(su, sv),
         suw - kk(su, sw),
         svv - kk(sv, sv),
         svw - kk(sv, sw),
         sww - kk(sw, sw),
-    ];
-    (c, det)
+    ]
 }
 
 /// The normal block's covariance `S = [uu, uv, uw, vv, vw, ww]` tilted by
 /// `exp(-(qa v^2 + qb w^2)/2)` (eq. 12.5): `C = S - S_{., vw} K S_{vw, .}`, `K = D (1 + D S D)^{-1}
 /// D`, `D = diag(sqrt qa, sqrt qb)`, and `det(1 + D S_vw D)`.
 fn tilt_normal(normal: &[f64; 6], qa: f64, qb: f64) -> ([f64; 6], f64) {
-    let [suu, suv, suw, svv, svw, sww] = *normal;
+    let [_, _, _, svv, svw, sww] = *normal;
     let (m11, m22) = (1.0 + qa * svv, 1.0 + qb * sww);
     let det = m11 * m22 - qa * qb * svw * svw;
     let (k11, k12, k22) = (qa * m22 / det, -qa * qb * svw / det, qb * m11 / det);
-    let kk = |a: (f64, f64), b: (f64, f64)| {
-        a.0 * (k11 * b.0 + k12 * b.1) + a.1 * (k12 * b.0 + k22 * b.1)
-    };
-    let (su, sv, sw) = ((suv, suw), (svv, svw), (svw, sww));
-    let c = [
-        suu - kk(su, su),
-        suv - kk(su, sv),
-        suw - kk(su, sw),
-        svv - kk(sv, sv),
-        svw - kk(sv, sw),
-        sww - kk(sw, sw),
-    ];
-    (c, det)
+    (schur(normal, k11, k12, k22), det)
 }
 
 /// `E[u_+ f]` of the tilted normal block `C` (eq. 12.5, the closed form 3.7-3.8 in three
