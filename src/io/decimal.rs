@@ -230,16 +230,19 @@ fn short_decimal(x: f64) -> Option<Option<(i128, i32)>> {
     if !(1e12..1e13).contains(&d) {
         return None;
     }
-    let mut m = d as i128;
-    if decimal_to_f64(m, -s)? != x {
+    // `decimal_to_f64(d, -s)` without its i128 conversions (impurity-hcs.md eq. 8.14): `d` is
+    // an integer below 1e13 < 2^53 and |s| <= 22, so that function's exact-operands branch,
+    // `d * 10^-s` or `d / 10^s`, the same correctly rounded operation
+    let p = POW10[s.unsigned_abs() as usize];
+    if (if s <= 0 { d * p } else { d / p }) != x {
         return Some(None);
     }
-    let mut e = -s;
+    let (mut m, mut e) = (d as i64, -s);
     while m % 10 == 0 {
         m /= 10;
         e += 1;
     }
-    Some(Some((m, e)))
+    Some(Some((i128::from(m), e)))
 }
 
 /// Powers of ten exact in double precision (5^22 < 2^53, so up to 10^22).
@@ -265,6 +268,56 @@ pub struct LinearGrid {
     exact: Option<(i128, i128, i32)>,
     /// `n1` without its factors 2 and 5: `num / n1` is a finite decimal iff it divides `num`.
     coprime: i128,
+    /// The ends' integers in 64 bits with `coprime`'s inverse modulo 2^64, when every `num` of
+    /// the grid fits (impurity-hcs.md eq. 8.14): the divisibility test without i128 division.
+    narrow: Option<Narrow>,
+}
+
+/// [`LinearGrid`]'s divisibility test in 64-bit words (impurity-hcs.md eq. 8.14): for odd `c`,
+/// `n` (0 <= n < 2^64) is a multiple of `c` iff `n c^-1 mod 2^64 <= (2^64 - 1)/c`
+/// (multiplication by `c^-1` maps the multiples `0, c, .., floor((2^64-1)/c) c` onto
+/// `0..=floor((2^64-1)/c)`, a bijection of Z/2^64, so nothing else lands there).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Narrow {
+    a: i64,
+    b: i64,
+    inverse: u64,
+    limit: u64,
+}
+
+impl Narrow {
+    /// The 64-bit form of a grid's ends `a`, `b` over `n1` steps with odd `coprime`, if
+    /// `|a| n1 + |b| n1 < 2^62` (then `a (n1 - k) + b k` cannot overflow).
+    fn new(a: i128, b: i128, n1: u64, coprime: i128) -> Option<Narrow> {
+        let bound = (a.unsigned_abs() + b.unsigned_abs()).checked_mul(u128::from(n1))?;
+        if bound >= 1 << 62 || coprime % 2 == 0 || coprime <= 0 {
+            return None;
+        }
+        let c = u64::try_from(coprime).ok()?;
+        // Newton's iteration for the inverse modulo 2^64: each step doubles the correct bits
+        // (c c = 1 mod 8 for odd c: 3 bits to start)
+        let mut inverse = c;
+        for _ in 0..5 {
+            inverse = inverse.wrapping_mul(2u64.wrapping_sub(c.wrapping_mul(inverse)));
+        }
+        debug_assert_eq!(c.wrapping_mul(inverse), 1);
+        Some(Narrow {
+            a: i64::try_from(a).ok()?,
+            b: i64::try_from(b).ok()?,
+            inverse,
+            limit: u64::MAX / c,
+        })
+    }
+
+    /// Whether `a (n1 - k) + b k` is a multiple of the grid's `coprime`.
+    #[inline]
+    fn divisible(&self, n1: u64, k: u64) -> bool {
+        if k > n1 {
+            return true; // not a grid point: the general route decides
+        }
+        let num = self.a * (n1 - k) as i64 + self.b * k as i64;
+        num.unsigned_abs().wrapping_mul(self.inverse) <= self.limit
+    }
 }
 
 impl LinearGrid {
@@ -287,12 +340,14 @@ impl LinearGrid {
                 coprime /= f;
             }
         }
+        let narrow = exact.and_then(|(a, b, _)| Narrow::new(a, b, n1, coprime));
         LinearGrid {
             from,
             to,
             n1,
             exact,
             coprime,
+            narrow,
         }
     }
 
@@ -310,6 +365,12 @@ impl LinearGrid {
     }
 
     fn exact_point(&self, k: u64) -> Option<f64> {
+        // the common answer (not a finite decimal) decided in 64 bits, eq. 8.14
+        if let Some(w) = &self.narrow {
+            if !w.divisible(self.n1, k) {
+                return None;
+            }
+        }
         let (a, b, exp) = self.exact?;
         let (n1, k) = (i128::from(self.n1), i128::from(k));
         let num = a.checked_mul(n1 - k)?.checked_add(b.checked_mul(k)?)?;
@@ -496,6 +557,62 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// The 64-bit divisibility test (eq. 8.14) is `num % coprime == 0` in i128, on grids of
+    /// every odd part (n1 = 999999, 3^k, 7 11 13, 2^k 5^j: coprime 1) and random k; a test
+    /// off by one (`<` for `<=`) fails on the multiples `num = limit c`.
+    #[test]
+    fn narrow_divisibility_is_the_i128_remainder() {
+        let mut state = 0x5DEE_CE66_D1CE_4E5Bu64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let (mut multiples, mut checked) = (0, 0);
+        for n1 in [
+            999_999u64,
+            3,
+            27,
+            1001,
+            1024,
+            1000,
+            7 * 11 * 13 * 37,
+            123_456_789,
+        ] {
+            for (a, b) in [(5i128, 40i128), (-1, 84), (0, 1), (-99, 99), (3, 7_000_000)] {
+                let mut coprime = i128::from(n1);
+                for f in [2, 5] {
+                    while coprime % f == 0 {
+                        coprime /= f;
+                    }
+                }
+                let w = Narrow::new(a, b, n1, coprime).expect("fits");
+                for i in 0..20_000u64 {
+                    let k = if i < 2000 {
+                        i.min(n1)
+                    } else {
+                        next() % (n1 + 1)
+                    };
+                    let num = a * i128::from(n1 - k) + b * i128::from(k);
+                    let want = num % coprime == 0;
+                    assert_eq!(w.divisible(n1, k), want, "{a} {b} {n1} {k}");
+                    multiples += usize::from(want);
+                    checked += 1;
+                }
+            }
+        }
+        assert!(
+            multiples > 1000 && multiples < checked,
+            "{multiples} of {checked}"
+        );
+        // the largest multiple of c below 2^64 maps to the limit exactly
+        let w = Narrow::new(1, 0, 1, 999_999).expect("fits");
+        let top = (u64::MAX / 999_999) * 999_999;
+        assert!(top.wrapping_mul(w.inverse) <= w.limit);
+        assert!((top - 1).wrapping_mul(w.inverse) > w.limit);
     }
 
     /// The fast conversion of `m 10^e` is the parser's correctly rounded float.
