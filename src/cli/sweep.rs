@@ -857,6 +857,38 @@ impl Plan {
         out
     }
 
+    /// The problem of a tracer row at the varied value `v`: [`vary`]'s (the same problem, or
+    /// `None` where it errs), without its general rebuild when only the impurity's mass and
+    /// size move (`--vary size-ratio` or `mass-ratio`, impurity-hcs.md eq. 8.15): then `vary`
+    /// validates both as finite and > 0 and rebuilds the impurity with the fixed problem's
+    /// (valid) kappa, so a finite positive pair gives the fixed problem with that impurity;
+    /// anything else goes through `vary`.
+    fn row_problem(&self, v: f64) -> Option<ImpurityProblem> {
+        let b = &self.base;
+        let (mu, size) = match self.vary {
+            SweepParam::SizeRatio => (b.mass_ratio(), v),
+            SweepParam::MassRatio => (v, b.size_ratio()),
+            _ => return vary(b, self.vary, v, self.mass_law).ok(),
+        };
+        let mu = if self.mass_law == Some(MassLaw::EqualDensity) {
+            crate::io::format::exact_power(size, b.dimension.equal_density_exponent())
+        } else {
+            mu
+        };
+        let ok = |x: f64| x.is_finite() && x > 0.0;
+        if !(ok(mu) && ok(size)) {
+            return vary(b, self.vary, v, self.mass_law).ok();
+        }
+        Some(ImpurityProblem {
+            impurity: crate::model::Species {
+                mass: mu,
+                sigma: size,
+                kappa: b.impurity.kappa,
+            },
+            ..*b
+        })
+    }
+
     /// Rows `lo..hi` of a tracer sweep ([`Mode::Tracer`]), each given to `emit` with its index.
     /// Each row continues the physical branch of the row before it in its block of
     /// [`CONTINUATION_BLOCK`] rows (derivations/impurity-hcs.md §8), a block's first row and
@@ -871,7 +903,7 @@ impl Plan {
                 trail.clear();
             }
             let v = (self.values)(k);
-            let Ok(p) = vary(&self.base, self.vary, v, self.mass_law) else {
+            let Some(p) = self.row_problem(v) else {
                 trail.clear();
                 if k >= lo {
                     emit(k, &TracerRow::invalid(v));
@@ -1433,6 +1465,62 @@ mod tracer_row_tests {
                 let want_bits: Vec<u64> = want.iter().map(|x| x.to_bits()).collect();
                 assert_eq!(got, want_bits, "{argv:?} point {k}");
                 assert_eq!(Cell::Text(status), cells[6], "{argv:?} point {k}");
+            }
+        }
+    }
+
+    /// A tracer row's problem ([`Plan::row_problem`], eq. 8.15) is [`vary`]'s, field for field
+    /// (or both refuse), for size-ratio and mass-ratio sweeps with and without the
+    /// equal-density law, spheres and disks, at grid values and at values `vary` refuses
+    /// (0, negative, NaN, infinite, a cube that overflows); a wrong kappa or mass fails it.
+    #[test]
+    fn row_problem_is_varys_problem() {
+        let values = [
+            0.5,
+            1.0,
+            3.999,
+            1e-3,
+            7.25,
+            0.0,
+            -1.0,
+            f64::NAN,
+            f64::INFINITY,
+            1e120,
+            1e-320,
+        ];
+        for dim in ["3", "2"] {
+            for (param, law) in [
+                ("size-ratio", Some("equal-density")),
+                ("size-ratio", None),
+                ("mass-ratio", None),
+            ] {
+                let mut argv = vec![
+                    "--vary",
+                    param,
+                    "--from",
+                    "0.5",
+                    "--to",
+                    "4",
+                    "--points",
+                    "11",
+                    "--dimension",
+                    dim,
+                    "--kappa1",
+                    "0.3",
+                ];
+                if let Some(l) = law {
+                    argv.extend(["--mass-law", l]);
+                }
+                let w = Wrap::from_arg_matches(
+                    &<Wrap as clap::CommandFactory>::command().get_matches_from(argv.clone()),
+                )
+                .unwrap();
+                let (eff, scene) = prepare(&w.args).unwrap();
+                let plan = Plan::new(&eff, &scene.problem).unwrap();
+                for v in values {
+                    let want = vary(plan.base(), plan.vary, v, plan.mass_law).ok();
+                    assert_eq!(plan.row_problem(v), want, "{argv:?} {v}");
+                }
             }
         }
     }
