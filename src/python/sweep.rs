@@ -91,10 +91,15 @@ fn fill(plan: &Plan, cols: &mut Columns, lo: usize, hi: usize, sub: usize) {
 /// `numpy.asarray(words)` gives), its code points written in parallel straight into the
 /// array's buffer (a `uint32` array viewed as str: numpy's str is UCS-4).
 fn word_array<'py>(py: Python<'py>, col: &[&'static str]) -> PyResult<Bound<'py, PyAny>> {
-    let width = col
-        .iter()
-        .map(|w| w.chars().count())
-        .max()
+    // the longest word found in parallel (a serial pass over 10^6 rows is ~1 % of the wall
+    // time of a tracer sweep on 2 threads, impurity-hcs.md eq. 8.19)
+    let width = py
+        .detach(|| {
+            col.par_iter()
+                .with_min_len(1 << 14)
+                .map(|w| w.chars().count())
+                .max()
+        })
         .unwrap_or(0)
         .max(1);
     let mut ucs4 = vec![0u32; col.len() * width];
@@ -198,9 +203,16 @@ pub fn sweep(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<
     } else {
         f64::NAN
     };
+    // the word columns (not zero bits: an empty &str) written in parallel, eq. 8.19
     let mut cols = py.detach(|| Columns {
         nums: (0..nnum).map(|_| vec![blank; n]).collect(),
-        words: (0..text.len() - nnum).map(|_| vec![""; n]).collect(),
+        words: (0..text.len() - nnum)
+            .map(|_| {
+                let mut w = Vec::with_capacity(n);
+                w.par_extend(rayon::iter::repeat_n("", n));
+                w
+            })
+            .collect(),
     });
     // the CLI's tasks (a Galerkin point costs milliseconds: one line block a task); a tracer
     // sweep's chunks TRACER_CHUNK rows (fewer waits for a chunk's last task, eq. 8.13)

@@ -153,8 +153,8 @@ pub fn continued_hcs(p: &ImpurityProblem, host: HostState, start: Continued) -> 
     }
     let mu = p.mass_ratio();
     // eq. 8.1: Newton on the balance equations (1.1), to the full route's stopping residual
-    let (tt, tr, j) = newton(&r12, mu, theta, zeta, start.tau_tr, start.tau_rot)?;
-    let x = (1.0 + tt / mu).sqrt();
+    // x = (1 + tt/mu)^(1/2) as the Jacobian at the solution computed it (eq. 8.17)
+    let (tt, tr, j, x) = newton(&r12, mu, theta, zeta, start.tau_tr, start.tau_rot)?;
     // eq. 8.3: linearly stable (the Jacobian at the solution), with a margin
     let (trace, det) = (j[0][0] + j[1][1], j[0][0] * j[1][1] - j[0][1] * j[1][0]);
     #[allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -193,8 +193,8 @@ pub const NEWTON_REACH: f64 = 0.1;
 /// (eqs. 8.1, 8.11): full steps `du = J^-1 g` (the step of `polish_on_balance`, without its
 /// backtracking), at most [`NEWTON_STEPS`], each below [`NEWTON_REACH`], until the relative
 /// residual is at most 2 eps, the full route's stopping test; with the Jacobian (eq. 3.3)
-/// there, each point's residual and Jacobian from one evaluation of the rate forms. `None`
-/// if it is not reached.
+/// there, each point's residual and Jacobian from one evaluation of the rate forms, and
+/// `x = (1 + tau_tr/mu)^(1/2)` at the solution (eq. 8.17). `None` if it is not reached.
 pub fn newton(
     r: &super::rates::PairRates,
     mu: f64,
@@ -202,12 +202,12 @@ pub fn newton(
     zeta: f64,
     mut tt: f64,
     mut tr: f64,
-) -> Option<(f64, f64, [[f64; 2]; 2])> {
-    let (mut g, mut rel, mut j) = balance_and_jacobian(r, mu, theta, zeta, tt, tr);
+) -> Option<(f64, f64, [[f64; 2]; 2], f64)> {
+    let (mut g, mut rel, mut j, mut x) = balance_and_jacobian(r, mu, theta, zeta, tt, tr);
     for step in 0..=NEWTON_STEPS {
         if rel <= 2.0 * f64::EPSILON {
             let ok = tt.is_finite() && tr.is_finite() && tt > 0.0 && tr > 0.0;
-            return ok.then_some((tt, tr, j));
+            return ok.then_some((tt, tr, j, x));
         }
         let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
         let du0 = (g[0] * j[1][1] - g[1] * j[0][1]) / det;
@@ -217,7 +217,7 @@ pub fn newton(
             return None;
         }
         (tt, tr) = (tt * step_exp(du0), tr * step_exp(du1));
-        (g, rel, j) = balance_and_jacobian(r, mu, theta, zeta, tt, tr);
+        (g, rel, j, x) = balance_and_jacobian(r, mu, theta, zeta, tt, tr);
     }
     None
 }
@@ -247,22 +247,27 @@ pub fn other_roots(q: &Poly, r: f64, guess: f64) -> Option<(f64, [Complex64; 2])
     let b1 = a[2] + r * b2;
     let b0 = a[1] + r * b1;
     let cubic = Poly::from_coeffs(&[b0, b1, b2, b3]);
+    // Newton until its next step would be at most 4 ulps: then z itself is taken, with the
+    // backward error of the evaluation already made there (eq. 8.18: no evaluation after the
+    // last step; eq. 8.4's test is at the z returned)
     let mut z = guess;
     let mut converged = false;
     for _ in 0..12 {
-        let (v, d, _) = cubic.eval_with_derivative(z);
+        let (v, d, scale) = cubic.eval_with_derivative(z);
         let step = v / d;
         if !step.is_finite() {
             return None;
         }
-        z -= step;
         if step.abs() <= 4.0 * f64::EPSILON * z.abs() {
+            if v.abs() > 1e-12 * scale {
+                return None;
+            }
             converged = true;
             break;
         }
+        z -= step;
     }
-    let (v, _, scale) = cubic.eval_with_derivative(z);
-    if !converged || v.abs() > 1e-12 * scale {
+    if !converged {
         return None;
     }
     // and the quadratic b3 x^2 + c1 x + c0 = cubic / (x - z)

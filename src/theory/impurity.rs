@@ -175,7 +175,7 @@ pub fn jacobian(r: &PairRates, mu: f64, theta: f64, tau_tr: f64, tau_rot: f64) -
     let t = [tau_tr, 1.0, theta * tau_rot, theta];
     let s_t: f64 = (0..4).map(|k| r.tr[k] * t[k]).sum();
     let s_r: f64 = (0..4).map(|k| r.rot[k] * t[k]).sum();
-    jacobian_from_forms(r, mu, theta, tau_tr, tau_rot, s_t, s_r)
+    jacobian_from_forms(r, mu, theta, tau_tr, tau_rot, s_t, s_r).0
 }
 
 /// [`jacobian`] given the forms `S_t = c.T`, `S_r = d.T` at the point (eq. 3.3), as
@@ -189,7 +189,7 @@ fn jacobian_from_forms(
     tau_rot: f64,
     s_t: f64,
     s_r: f64,
-) -> [[f64; 2]; 2] {
+) -> ([[f64; 2]; 2], f64) {
     let x = (1.0 + tau_tr / mu).sqrt();
     let k = r.k;
     let t1r = theta * tau_rot;
@@ -197,7 +197,7 @@ fn jacobian_from_forms(
     let j12 = -k * x * r.tr[2] * t1r / tau_tr;
     let j21 = -k * (tau_tr * s_r / (2.0 * mu * x * t1r) + x * r.rot[0] * tau_tr / t1r);
     let j22 = -k * x * (r.rot[2] - s_r / t1r);
-    [[j11, j12], [j21, j22]]
+    ([[j11, j12], [j21, j22]], x)
 }
 
 fn eigen2(j: &[[f64; 2]; 2]) -> [Complex64; 2] {
@@ -216,7 +216,9 @@ pub fn balance_residual(r: &PairRates, theta: f64, zeta: f64, tt: f64, tr: f64) 
 }
 
 /// [`balance_residual`] and [`jacobian`] at one point from one evaluation of the forms
-/// `c.T`, `d.T` (bit-identical to the two calls; impurity-hcs.md eq. 8.11).
+/// `c.T`, `d.T` (bit-identical to the two calls; impurity-hcs.md eq. 8.11), and the speed
+/// variable `x = (1 + tau_tr/mu)^(1/2)` of eq. 2.2 the Jacobian uses (the same float as that
+/// expression evaluated anew, eq. 8.17).
 pub fn balance_and_jacobian(
     r: &PairRates,
     mu: f64,
@@ -224,9 +226,10 @@ pub fn balance_and_jacobian(
     zeta: f64,
     tt: f64,
     tr: f64,
-) -> ([f64; 2], f64, [[f64; 2]; 2]) {
+) -> ([f64; 2], f64, [[f64; 2]; 2], f64) {
     let (g, rel, [st, sr]) = balance_terms(r, theta, zeta, tt, tr);
-    (g, rel, jacobian_from_forms(r, mu, theta, tt, tr, st, sr))
+    let (j, x) = jacobian_from_forms(r, mu, theta, tt, tr, st, sr);
+    (g, rel, j, x)
 }
 
 /// The residual of [`balance_residual`], its relative size, and the forms `[c.T, d.T]`.
