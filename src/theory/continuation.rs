@@ -247,27 +247,22 @@ pub fn other_roots(q: &Poly, r: f64, guess: f64) -> Option<(f64, [Complex64; 2])
     let b1 = a[2] + r * b2;
     let b0 = a[1] + r * b1;
     let cubic = Poly::from_coeffs(&[b0, b1, b2, b3]);
-    // Newton until its next step would be at most 4 ulps: then z itself is taken, with the
-    // backward error of the evaluation already made there (eq. 8.18: no evaluation after the
-    // last step; eq. 8.4's test is at the z returned)
     let mut z = guess;
     let mut converged = false;
     for _ in 0..12 {
-        let (v, d, scale) = cubic.eval_with_derivative(z);
+        let (v, d, _) = cubic.eval_with_derivative(z);
         let step = v / d;
         if !step.is_finite() {
             return None;
         }
+        z -= step;
         if step.abs() <= 4.0 * f64::EPSILON * z.abs() {
-            if v.abs() > 1e-12 * scale {
-                return None;
-            }
             converged = true;
             break;
         }
-        z -= step;
     }
-    if !converged {
+    let (v, _, scale) = cubic.eval_with_derivative(z);
+    if !converged || v.abs() > 1e-12 * scale {
         return None;
     }
     // and the quadratic b3 x^2 + c1 x + c0 = cubic / (x - z)
