@@ -92,7 +92,7 @@ fn fill(plan: &Plan, cols: &mut Columns, lo: usize, hi: usize, sub: usize) {
 /// array's buffer (a `uint32` array viewed as str: numpy's str is UCS-4).
 fn word_array<'py>(py: Python<'py>, col: &[&'static str]) -> PyResult<Bound<'py, PyAny>> {
     // the longest word found in parallel (a serial pass over 10^6 rows is ~1 % of the wall
-    // time of a tracer sweep on 2 threads, impurity-hcs.md eq. 8.19)
+    // time of a tracer sweep on 2 threads, impurity-hcs.md eq. 8.17)
     let width = py
         .detach(|| {
             col.par_iter()
@@ -203,7 +203,7 @@ pub fn sweep(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<
     } else {
         f64::NAN
     };
-    // the word columns (not zero bits: an empty &str) written in parallel, eq. 8.19
+    // the word columns (not zero bits: an empty &str) written in parallel, eq. 8.17
     let mut cols = py.detach(|| Columns {
         nums: (0..nnum).map(|_| vec![blank; n]).collect(),
         words: (0..text.len() - nnum)

@@ -153,7 +153,7 @@ pub fn continued_hcs(p: &ImpurityProblem, host: HostState, start: Continued) -> 
     }
     let mu = p.mass_ratio();
     // eq. 8.1: Newton on the balance equations (1.1), to the full route's stopping residual
-    // x = (1 + tt/mu)^(1/2) as the Jacobian at the solution computed it (eq. 8.17)
+    // x = (1 + tt/mu)^(1/2) as the Jacobian at the solution computed it (eq. 8.16)
     let (tt, tr, j, x) = newton(&r12, mu, theta, zeta, start.tau_tr, start.tau_rot)?;
     // eq. 8.3: linearly stable (the Jacobian at the solution), with a margin
     let (trace, det) = (j[0][0] + j[1][1], j[0][0] * j[1][1] - j[0][1] * j[1][0]);
@@ -194,7 +194,7 @@ pub const NEWTON_REACH: f64 = 0.1;
 /// backtracking), at most [`NEWTON_STEPS`], each below [`NEWTON_REACH`], until the relative
 /// residual is at most 2 eps, the full route's stopping test; with the Jacobian (eq. 3.3)
 /// there, each point's residual and Jacobian from one evaluation of the rate forms, and
-/// `x = (1 + tau_tr/mu)^(1/2)` at the solution (eq. 8.17). `None` if it is not reached.
+/// `x = (1 + tau_tr/mu)^(1/2)` at the solution (eq. 8.16). `None` if it is not reached.
 pub fn newton(
     r: &super::rates::PairRates,
     mu: f64,

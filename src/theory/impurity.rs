@@ -218,7 +218,7 @@ pub fn balance_residual(r: &PairRates, theta: f64, zeta: f64, tt: f64, tr: f64) 
 /// [`balance_residual`] and [`jacobian`] at one point from one evaluation of the forms
 /// `c.T`, `d.T` (bit-identical to the two calls; impurity-hcs.md eq. 8.11), and the speed
 /// variable `x = (1 + tau_tr/mu)^(1/2)` of eq. 2.2 the Jacobian uses (the same float as that
-/// expression evaluated anew, eq. 8.17).
+/// expression evaluated anew, eq. 8.16).
 pub fn balance_and_jacobian(
     r: &PairRates,
     mu: f64,
