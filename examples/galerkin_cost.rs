@@ -8,6 +8,9 @@
 //! `-- points ROUNDS [E]` only the certified points of the default ladder, host once;
 //! `-- line N [E [B,..]]` a fig2-like line of N sizes solved alone and in blocks of B
 //! (galerkin.md §16);
+//! `-- passes [E]` one pass per resolution step alone; `-- operator K P E ROUNDS` the
+//! impurity's operator alone at alpha 0.9, S 1.5 (for profiling); `-- lcheck ALPHA S` the
+//! operator's two contractions compared (galerkin.md §19);
 //! `-- floor K P [E [ALPHA S]]` the answer's floating-point floor at one resolution; `-- warm ALPHA
 //! S1,S2,..` each rung started at the previous rung's ratios (eq. 13.8) against on its own;
 //! orientation level E = 0; E = 1 times the correlated marginals of §12; environment
@@ -204,6 +207,39 @@ fn solve_line(
     (out, t0.elapsed().as_secs_f64())
 }
 
+/// The impurity's operator at the default fine rung by the rank-one sums (eqs. 13.1-13.6,
+/// 19.1-19.4) against element by element (eq. 12.7): the largest difference relative to the
+/// element and to its row's largest, and tau from each on the same basis.
+fn lcheck(alpha: f64, s: f64) {
+    let p = scene(alpha, s);
+    let r = resolutions(None, None, None, Some(1)).unwrap()[1];
+    let host = galerkin_host(&p, r).unwrap().unwrap();
+    let imp = galerkin_impurity(&p, &host, r).unwrap().unwrap();
+    let b = &imp.basis;
+    let rule = PairRule::new(&p.impurity, &p.host, &p.pair12);
+    let sig = 0.5 * (p.impurity.sigma + p.host.sigma);
+    let el = roughgas::theory::galerkin::correlated::CorrelatedElements::new(b, &rule, sig, 1.0)
+        .unwrap();
+    let fast = lorentz_operator(&p, &host, b);
+    let slow = el.contract_by_elements(b, &host.basis, &host.a);
+    let n = b.n();
+    let (mut worst_el, mut worst_row) = (0.0f64, 0.0f64);
+    for (rf, rs) in fast.chunks(n).zip(slow.chunks(n)) {
+        let m = rs.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for (x, y) in rf.iter().zip(rs) {
+            worst_row = worst_row.max((x - y).abs() / m);
+            worst_el = worst_el.max((x - y).abs() / y.abs().max(1e-300));
+        }
+    }
+    let t = |l: &[f64]| tau(&host, b, &null_vector_of(l, &host, b).unwrap());
+    println!(
+        "alpha {alpha} S {s}, passes {}: L rank-one vs by elements: max rel to element {worst_el:.2e}, to row max {worst_row:.2e}; tau {:?} vs {:?}",
+        imp.passes,
+        t(&fast),
+        t(&slow)
+    );
+}
+
 /// Milliseconds of one pass of eq. 5.4 (the operator of eq. 5.1, the drift, the null vector of
 /// eq. 5.2 and its moments) at each resolution step (K, P, E) at alpha 0.9, S 1.5 (median of
 /// 5), the host at that step solved once: a point's cost is its passes times these.
@@ -332,6 +368,35 @@ fn main() {
         });
         line_mode(arg(2, 400), arg(3, 1), &blocks);
         pass_costs(arg(3, 1));
+        return;
+    }
+    // `passes [E]`: the cost of one pass per resolution step alone (galerkin.md §19)
+    if std::env::args().nth(1).as_deref() == Some("passes") {
+        let e = std::env::args().nth(2).map_or(1, |v| v.parse().unwrap());
+        pass_costs(e);
+        return;
+    }
+    // `operator K P E ROUNDS`: the impurity's operator alone at alpha 0.9, S 1.5 (profiling)
+    if std::env::args().nth(1).as_deref() == Some("operator") {
+        let arg = |i: usize, d: usize| std::env::args().nth(i).map_or(d, |v| v.parse().unwrap());
+        let r = Resolution {
+            spin_nodes: arg(2, 20),
+            laguerre: arg(3, 5),
+            decades: 3.0,
+            orientation: arg(4, 1),
+        };
+        let p = scene(0.9, 1.5);
+        let host = galerkin_host(&p, r).unwrap().unwrap();
+        let imp = galerkin_impurity(&p, &host, r).unwrap().unwrap();
+        let (t, _) = timed(arg(5, 50), || lorentz_operator(&p, &host, &imp.basis));
+        println!("operator at N {}: {:.3} ms (median)", r.n(), t * 1e3);
+        return;
+    }
+    // `lcheck ALPHA S`: the operator by the rank-one sums (eqs. 13.1-13.6, 19.1-19.4) against
+    // element by element (eq. 12.7) at the default fine rung, and tau from each on one basis
+    if std::env::args().nth(1).as_deref() == Some("lcheck") {
+        let f = |i: usize| -> f64 { std::env::args().nth(i).unwrap().parse().unwrap() };
+        lcheck(f(2), f(3));
         return;
     }
     // `warm ALPHA S1,S2,...`: eq. 13.8 against eq. 5.4 alone
