@@ -207,6 +207,21 @@ fn solve_line(
     (out, t0.elapsed().as_secs_f64())
 }
 
+/// The process's CPU seconds (user + system, every thread) from /proc/self/stat (clock ticks
+/// of 10 ms: use over seconds of work), 0 where it cannot be read.
+fn process_cpu_seconds() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    // the fields after the command name (which is in parentheses): utime, stime are 14, 15
+    let rest = stat.rsplit(')').next().unwrap_or("");
+    let f: Vec<f64> = rest
+        .split_whitespace()
+        .skip(11)
+        .take(2)
+        .filter_map(|x| x.parse().ok())
+        .collect();
+    f.iter().sum::<f64>() / 100.0
+}
+
 /// The impurity's operator at the default fine rung by the rank-one sums (eqs. 13.1-13.6,
 /// 19.1-19.4) against element by element (eq. 12.7): the largest difference relative to the
 /// element and to its row's largest, and tau from each on the same basis.
@@ -388,8 +403,16 @@ fn main() {
         let p = scene(0.9, 1.5);
         let host = galerkin_host(&p, r).unwrap().unwrap();
         let imp = galerkin_impurity(&p, &host, r).unwrap().unwrap();
-        let (t, _) = timed(arg(5, 50), || lorentz_operator(&p, &host, &imp.basis));
-        println!("operator at N {}: {:.3} ms (median)", r.n(), t * 1e3);
+        let rounds = arg(5, 50);
+        let cpu0 = process_cpu_seconds();
+        let (t, _) = timed(rounds, || lorentz_operator(&p, &host, &imp.basis));
+        let cpu = (process_cpu_seconds() - cpu0) / rounds as f64;
+        println!(
+            "operator at N {}: {:.3} ms (median wall), {:.3} ms CPU a call (all threads)",
+            r.n(),
+            t * 1e3,
+            cpu * 1e3
+        );
         return;
     }
     // `lcheck ALPHA S`: the operator by the rank-one sums (eqs. 13.1-13.6, 19.1-19.4) against
