@@ -28,7 +28,11 @@ fn operator_by_powers_matches_monte_carlo_of_the_collision_integral() {
     let rule = PairRule::new(&p.impurity, &p.host, &p.pair12);
     let sig = 0.5 * (p.impurity.sigma + p.host.sigma);
     let el = CorrelatedElements::new(&bi, &rule, sig, 1.0).unwrap();
-    let partners = [(bj.idx(2, 0), 0.7), (bj.idx(1, 1), 0.5), (bj.idx(0, 1), -0.2)];
+    let partners = [
+        (bj.idx(2, 0), 0.7),
+        (bj.idx(1, 1), 0.5),
+        (bj.idx(0, 1), -0.2),
+    ];
     let mut c = vec![0.0; bj.n()];
     for &(b, w) in &partners {
         c[b] = w;
