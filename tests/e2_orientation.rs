@@ -17,12 +17,7 @@ use roughgas::theory::galerkin::{galerkin_host, galerkin_impurity, Basis};
 /// The unequal pair of galerkin.md §3 (masses 2 : 1, sizes 1.3 : 1, kappa 0.5 / 0.4, alpha
 /// 0.7, beta 0.4) with E = 2 on both sides.
 fn unequal() -> (ImpurityProblem, Basis, Basis, PairRule, f64) {
-    let p = ImpurityProblem::new(0.8, -0.3, 0.7, 0.4, 0.5, 0.4, 2.0, 1.3).unwrap();
-    let bi = Basis::new(res(3, 1, 2), &p.impurity, 1.3, 2.0).unwrap();
-    let bj = Basis::new(res(3, 1, 2), &p.host, 1.0, 0.5).unwrap();
-    let rule = PairRule::new(&p.impurity, &p.host, &p.pair12);
-    let sig = 0.5 * (p.impurity.sigma + p.host.sigma);
-    (p, bi, bj, rule, sig)
+    unequal_pair(res(3, 1, 2))
 }
 
 /// The production tensor at E = 2 (the correlated marginals with the chi tilts of eq. 18.5)

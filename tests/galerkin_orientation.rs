@@ -6,8 +6,6 @@
 mod common;
 
 use common::galerkin_mc::*;
-use roughgas::collision::PairRule;
-use roughgas::model::ImpurityProblem;
 use roughgas::theory::galerkin::tensor::PairTensor;
 use roughgas::theory::galerkin::{galerkin_host, galerkin_impurity, Basis};
 
@@ -20,11 +18,7 @@ use roughgas::theory::galerkin::{galerkin_host, galerkin_impurity, Basis};
 /// errors are below 2 % (at least 8 of them, orientation tests among them).
 #[test]
 fn correlated_tensor_matches_monte_carlo_of_the_collision_integral() {
-    let p = ImpurityProblem::new(0.8, -0.3, 0.7, 0.4, 0.5, 0.4, 2.0, 1.3).unwrap();
-    let bi = Basis::new(res(3, 1, 1), &p.impurity, 1.3, 2.0).unwrap();
-    let bj = Basis::new(res(3, 1, 1), &p.host, 1.0, 0.5).unwrap();
-    let rule = PairRule::new(&p.impurity, &p.host, &p.pair12);
-    let sig = 0.5 * (p.impurity.sigma + p.host.sigma);
+    let (p, bi, bj, rule, sig) = unequal_pair(res(3, 1, 1));
     let t = PairTensor::derive(&bi, &bj, &rule, sig, 1.0);
     let n = bi.n();
     let level = n / 2;

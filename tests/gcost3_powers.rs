@@ -6,10 +6,9 @@ mod common;
 
 use common::galerkin_mc::*;
 use roughgas::collision::PairRule;
-use roughgas::model::ImpurityProblem;
 use roughgas::theory::galerkin::correlated::CorrelatedElements;
 use roughgas::theory::galerkin::impurity::lorentz_operator;
-use roughgas::theory::galerkin::{galerkin_host, galerkin_impurity, Basis};
+use roughgas::theory::galerkin::{galerkin_host, galerkin_impurity};
 
 /// `L[A][psi] = sum_B T[A][B][psi] c_B` (eq. 5.1) by the rank-one sums with the power forms of
 /// eqs. 19.1-19.4, for partner coefficients on two partner translational temperatures (one
@@ -22,11 +21,7 @@ use roughgas::theory::galerkin::{galerkin_host, galerkin_impurity, Basis};
 /// errors below 2 % of the value), so a 2 % error in the new forms is seen.
 #[test]
 fn operator_by_powers_matches_monte_carlo_of_the_collision_integral() {
-    let p = ImpurityProblem::new(0.8, -0.3, 0.7, 0.4, 0.5, 0.4, 2.0, 1.3).unwrap();
-    let bi = Basis::new(res(3, 1, 1), &p.impurity, 1.3, 2.0).unwrap();
-    let bj = Basis::new(res(3, 1, 1), &p.host, 1.0, 0.5).unwrap();
-    let rule = PairRule::new(&p.impurity, &p.host, &p.pair12);
-    let sig = 0.5 * (p.impurity.sigma + p.host.sigma);
+    let (p, bi, bj, rule, sig) = unequal_pair(res(3, 1, 1));
     let el = CorrelatedElements::new(&bi, &rule, sig, 1.0).unwrap();
     let partners = [
         (bj.idx(2, 0), 0.7),

@@ -22,6 +22,18 @@ pub fn res(k: usize, p: usize, e: usize) -> Resolution {
     }
 }
 
+/// The unequal pair of the Monte Carlo checks of the collision tensor (masses 2 : 1, sizes
+/// 1.3 : 1, kappa 0.5 / 0.4, alpha 0.7, beta 0.4) at resolution `r`: the problem, the
+/// impurity's and the host's bases, their rule and the contact distance sigma_12.
+pub fn unequal_pair(r: Resolution) -> (ImpurityProblem, Basis, Basis, PairRule, f64) {
+    let p = ImpurityProblem::new(0.8, -0.3, 0.7, 0.4, 0.5, 0.4, 2.0, 1.3).unwrap();
+    let bi = Basis::new(r, &p.impurity, 1.3, 2.0).unwrap();
+    let bj = Basis::new(r, &p.host, 1.0, 0.5).unwrap();
+    let rule = PairRule::new(&p.impurity, &p.host, &p.pair12);
+    let sig = 0.5 * (p.impurity.sigma + p.host.sigma);
+    (p, bi, bj, rule, sig)
+}
+
 pub fn scene(alpha: f64, beta: f64, s: f64) -> ImpurityProblem {
     ImpurityProblem::new(alpha, beta, alpha, beta, 0.4, 0.4, s * s * s, s).unwrap()
 }
