@@ -38,15 +38,15 @@ fn main() {
     if std::env::args().nth(2).as_deref() == Some("lanes") {
         let plan = tracer_plan(n);
         for _ in 0..5 {
-            for lanes in [1, roughgas::theory::continuation::LANES] {
+            for lanes in [1, 2, 4] {
                 let (t, c) = (Instant::now(), cpu_seconds());
                 let mut sum = 0.0;
                 let add =
                     |_, row: &roughgas::cli::sweep::TracerRow| sum += row.fields[4].unwrap_or(0.0);
-                if lanes == 1 {
-                    plan.tracer_rows_in_lanes::<1>(0, n, add);
-                } else {
-                    plan.tracer_rows(0, n, add);
+                match lanes {
+                    1 => plan.tracer_rows_in_lanes::<1>(0, n, add),
+                    2 => plan.tracer_rows_in_lanes::<2>(0, n, add),
+                    _ => plan.tracer_rows_in_lanes::<4>(0, n, add),
                 }
                 black_box(sum);
                 println!(

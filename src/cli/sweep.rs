@@ -946,7 +946,7 @@ impl Plan {
     ) {
         const B: u64 = CONTINUATION_BLOCK;
         // the rows of lanes 1.. of a group, emitted after lane 0's
-        let mut later: Vec<(u64, TracerRow)> = Vec::new();
+        let mut later: [Vec<(u64, TracerRow)>; N] = std::array::from_fn(|_| Vec::new());
         let mut group = lo - lo % B;
         while group < hi {
             let mut lanes = [Lane::default(); N];
@@ -985,13 +985,12 @@ impl Plan {
                     if l == 0 {
                         emit(*k, &row);
                     } else {
-                        later.push((*k, row));
+                        later[l].push((*k, row));
                     }
                 }
             }
             // lanes 1.. in order after lane 0
-            later.sort_by_key(|(k, _)| *k);
-            for (k, row) in later.drain(..) {
+            for (k, row) in later.iter_mut().flat_map(|v| v.drain(..)) {
                 emit(k, &row);
             }
             group += N as u64 * B;

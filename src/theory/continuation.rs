@@ -144,7 +144,7 @@ pub fn continued_hcs(p: &ImpurityProblem, host: HostState, start: Continued) -> 
 
 /// The lane width of the tracer sweep's kernel (eq. 8.19): this many blocks continued in
 /// lockstep, their dependency chains (divisions, square roots) in flight together.
-pub const LANES: usize = 4;
+pub const LANES: usize = 1;
 
 /// [`continued_hcs`] of up to `N` independent rows at once (eq. 8.19), each lane `None` for
 /// no row: every stage runs over the lanes in turn (Newton's steps and the cubic's in
@@ -171,34 +171,25 @@ pub fn continued_lanes<const N: usize>(
             }
         }
     }
-    // eqs. 8.2, 8.3, 8.10: stable, the balance polynomials, tau_rot's two determinations
-    let bal: [Option<ImpurityBalance>; N] = std::array::from_fn(|l| match (&prep[l], sol[l]) {
-        (Some(q), Some(s)) => certified_root(q, s),
-        _ => None,
-    });
-    // eq. 8.4: the cubic's real root, Newton's steps in lockstep
-    let mut cubic: [Option<CubicNewton>; N] = std::array::from_fn(|l| match (&bal[l], sol[l]) {
-        (Some(b), Some(s)) => CubicNewton::new(&b.quartic, s.3, prep[l].as_ref()?.start.spare),
-        _ => None,
-    });
-    for _ in 0..CUBIC_STEPS {
-        for c in cubic.iter_mut().flatten() {
-            c.step();
-        }
-    }
-    // eq. 8.5: the other three roots, each certified not physical
-    std::array::from_fn(|l| {
-        let (b, s) = (bal[l].as_ref()?, sol[l]?);
-        let (spare, pair) = cubic[l].as_ref()?.roots()?;
-        let not_physical = |z: Complex64| other_not_physical(b, z);
-        (not_physical(Complex64::new(spare, 0.0)) && pair.into_iter().all(not_physical)).then_some(
-            Continued {
-                tau_tr: s.0,
-                tau_rot: s.1,
-                spare,
-            },
-        )
-    })
+    // eqs. 8.2-8.5, 8.10: the certificate, lane by lane
+    std::array::from_fn(|l| certified(prep[l].as_ref()?, sol[l]?))
+}
+
+/// The certificate of Newton's solution `s` (eqs. 8.2-8.5, 8.10): stable, both determinations
+/// of `tau_rot` agreeing with it, and the other three roots (eq. 8.4) each not physical.
+fn certified(q: &Prep, s: NewtonSolution) -> Option<Continued> {
+    let b = certified_root(q, s)?;
+    let mut c = CubicNewton::new(&b.quartic, s.3, q.start.spare)?;
+    (0..CUBIC_STEPS).for_each(|_| c.step());
+    let (spare, pair) = c.roots()?;
+    let not_physical = |z: Complex64| other_not_physical(&b, z);
+    (not_physical(Complex64::new(spare, 0.0)) && pair.into_iter().all(not_physical)).then_some(
+        Continued {
+            tau_tr: s.0,
+            tau_rot: s.1,
+            spare,
+        },
+    )
 }
 
 /// A row's data for the kernel: the pair's forms, the host's state and the start.
