@@ -4,8 +4,6 @@
 //! `--vary size-ratio --from 0.5 --to 4 --mass-law equal-density` (benches/
 //! sweep_numpy_reference.py's), each stage run alone over every point, nanoseconds a point.
 //! `-- POINTS continued`: only the continued rows (`Plan::tracer_rows`), five times.
-//! `-- POINTS lanes`: the whole rows one block at a time (`tracer_rows_in_lanes::<1>`) and
-//! in the kernel's lanes (`Plan::tracer_rows`, impurity-hcs.md eq. 8.19), alternated 5 times.
 
 use roughgas::cli::sweep::{cells_with_host, sweep_values, vary, MassLaw, SweepParam};
 use roughgas::model::ImpurityProblem;
@@ -32,30 +30,6 @@ fn main() {
                 (cpu_seconds() - c) * 1e9 / n as f64,
                 t.elapsed().as_secs_f64() * 1e9 / n as f64
             );
-        }
-        return;
-    }
-    if std::env::args().nth(2).as_deref() == Some("lanes") {
-        let plan = tracer_plan(n);
-        for _ in 0..5 {
-            for lanes in [1, 2, 4] {
-                let (t, c) = (Instant::now(), cpu_seconds());
-                let mut sum = 0.0;
-                let add =
-                    |_, row: &roughgas::cli::sweep::TracerRow| sum += row.fields[4].unwrap_or(0.0);
-                match lanes {
-                    1 => plan.tracer_rows_in_lanes::<1>(0, n, add),
-                    2 => plan.tracer_rows_in_lanes::<2>(0, n, add),
-                    _ => plan.tracer_rows_in_lanes::<4>(0, n, add),
-                }
-                black_box(sum);
-                println!(
-                    "{:40} {:7.1} ns/point cpu {:7.1} wall",
-                    format!("whole rows, {lanes} lane(s)"),
-                    (cpu_seconds() - c) * 1e9 / n as f64,
-                    t.elapsed().as_secs_f64() * 1e9 / n as f64
-                );
-            }
         }
         return;
     }

@@ -3,8 +3,6 @@
 use crate::cli::PhysicsArgs;
 use crate::io::AtomicFile;
 use crate::model::ImpurityProblem;
-use crate::theory::continuation::{continued_lanes, Continued, Trail, LANES};
-use crate::theory::HostState;
 use crate::theory::{host_hcs, impurity::impurity_hcs_with_host};
 use crate::{Error, Result};
 use clap::{Args, ValueEnum};
@@ -621,40 +619,6 @@ pub fn invalid_cells(mode: Mode) -> Cells {
 /// parallel tasks of [`chunking`] are such blocks.
 pub const CONTINUATION_BLOCK: u64 = 1024;
 
-/// A lane of [`Plan::tracer_rows_in_lanes`]: its block's trail (eq. 8.1).
-#[derive(Debug, Clone, Copy, Default)]
-struct Lane {
-    trail: Trail,
-}
-
-impl Lane {
-    /// The next row's start, `None`: the full route.
-    fn start(&self) -> Option<Continued> {
-        self.trail.start()
-    }
-
-    /// The row of `p` at value `v`: continued (`fast`, the kernel's answer) or the full route's.
-    fn row(
-        &mut self,
-        p: &ImpurityProblem,
-        host: HostState,
-        fast: Option<Continued>,
-        v: f64,
-    ) -> TracerRow {
-        if let Some(c) = fast {
-            self.trail.continued(c);
-            TracerRow {
-                continued: true,
-                ..TracerRow::of(p, host, Some(c.tau_tr), Some(c.tau_rot), "hcs", v)
-            }
-        } else {
-            let h = impurity_hcs_with_host(p, host);
-            self.trail.full(Continued::from_full(&h));
-            TracerRow::of(p, host, h.tau_tr(), h.tau_rot(), row_status(&h), v)
-        }
-    }
-}
-
 /// One row of a tracer sweep: the varied value, the numbers after it (`None`: an empty
 /// field) and the status.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -925,75 +889,43 @@ impl Plan {
         })
     }
 
-    /// Rows `lo..hi` of a tracer sweep ([`Mode::Tracer`]), each given to `emit` with its index,
-    /// in order. Each row continues the physical branch of the row before it in its block of
+    /// Rows `lo..hi` of a tracer sweep ([`Mode::Tracer`]), each given to `emit` with its index.
+    /// Each row continues the physical branch of the row before it in its block of
     /// [`CONTINUATION_BLOCK`] rows (derivations/impurity-hcs.md §8), a block's first row and
     /// any row not certified by the full route: a row's numbers depend on the plan and its
     /// index only (`lo` is rounded down to its block's start, the rows before `lo` computed
-    /// and not emitted), never on threads or chunks. [`LANES`] blocks go through the kernel
-    /// in lockstep (eq. 8.19), which changes no number.
-    pub fn tracer_rows(&self, lo: u64, hi: u64, emit: impl FnMut(u64, &TracerRow)) {
-        self.tracer_rows_in_lanes::<LANES>(lo, hi, emit)
-    }
-
-    /// [`Plan::tracer_rows`] with `N` blocks in lockstep (eq. 8.19): the same rows for every
-    /// `N >= 1` (tests/sweep4_lanes.rs compares `N = 1` with [`LANES`]).
-    pub fn tracer_rows_in_lanes<const N: usize>(
-        &self,
-        lo: u64,
-        hi: u64,
-        mut emit: impl FnMut(u64, &TracerRow),
-    ) {
-        const B: u64 = CONTINUATION_BLOCK;
-        // the rows of lanes 1.. of a group, emitted after lane 0's
-        let mut later: [Vec<(u64, TracerRow)>; N] = std::array::from_fn(|_| Vec::new());
-        let mut group = lo - lo % B;
-        while group < hi {
-            let mut lanes = [Lane::default(); N];
-            for i in 0..B {
-                let rows: [Option<(u64, f64, Option<ImpurityProblem>)>; N] =
-                    std::array::from_fn(|l| {
-                        let k = group + l as u64 * B + i;
-                        (k < hi).then(|| {
-                            let v = (self.values)(k);
-                            (k, v, self.row_problem(v))
-                        })
-                    });
-                if rows[0].is_none() {
-                    break;
-                }
-                let hosts: [Option<HostState>; N] = std::array::from_fn(|l| {
-                    let p = rows[l].as_ref()?.2.as_ref()?;
-                    Some(self.host.unwrap_or_else(|| host_hcs(p)))
-                });
-                let fast = continued_lanes::<N>(std::array::from_fn(|l| {
-                    let p = rows[l].as_ref()?.2.as_ref()?;
-                    Some((p, hosts[l]?, lanes[l].start()?))
-                }));
-                for l in 0..N {
-                    let Some((k, v, p)) = &rows[l] else { continue };
-                    let row = match (p, hosts[l]) {
-                        (Some(p), Some(host)) => lanes[l].row(p, host, fast[l], *v),
-                        _ => {
-                            lanes[l] = Lane::default();
-                            TracerRow::invalid(*v)
-                        }
-                    };
-                    if *k < lo {
-                        continue;
-                    }
-                    if l == 0 {
-                        emit(*k, &row);
-                    } else {
-                        later[l].push((*k, row));
-                    }
-                }
+    /// and not emitted), never on threads or chunks.
+    pub fn tracer_rows(&self, lo: u64, hi: u64, mut emit: impl FnMut(u64, &TracerRow)) {
+        use crate::theory::continuation::{continued_hcs, Continued, Trail};
+        let mut trail = Trail::default();
+        for k in lo - lo % CONTINUATION_BLOCK..hi {
+            if k % CONTINUATION_BLOCK == 0 {
+                trail.clear();
             }
-            // lanes 1.. in order after lane 0
-            for (k, row) in later.iter_mut().flat_map(|v| v.drain(..)) {
+            let v = (self.values)(k);
+            let Some(p) = self.row_problem(v) else {
+                trail.clear();
+                if k >= lo {
+                    emit(k, &TracerRow::invalid(v));
+                }
+                continue;
+            };
+            let host = self.host.unwrap_or_else(|| host_hcs(&p));
+            let fast = trail.start().and_then(|c| continued_hcs(&p, host, c));
+            let row = if let Some(c) = fast {
+                trail.continued(c);
+                TracerRow {
+                    continued: true,
+                    ..TracerRow::of(&p, host, Some(c.tau_tr), Some(c.tau_rot), "hcs", v)
+                }
+            } else {
+                let h = impurity_hcs_with_host(&p, host);
+                trail.full(Continued::from_full(&h));
+                TracerRow::of(&p, host, h.tau_tr(), h.tau_rot(), row_status(&h), v)
+            };
+            if k >= lo {
                 emit(k, &row);
             }
-            group += N as u64 * B;
         }
     }
 

@@ -136,102 +136,25 @@ impl Trail {
 
 /// The HCS of `p` continued from `start` (eqs. 8.1-8.5): `Some` only when the polished
 /// solution is certified to be the physical branch of §5, else `None` (the caller takes the
-/// full route). One lane of [`continued_lanes`] (eq. 8.19): the same operations.
+/// full route).
 pub fn continued_hcs(p: &ImpurityProblem, host: HostState, start: Continued) -> Option<Continued> {
-    let [c] = continued_lanes([Some((p, host, start))]);
-    c
-}
-
-/// The lane width of the tracer sweep's kernel (eq. 8.19): this many blocks continued in
-/// lockstep, their dependency chains (divisions, square roots) in flight together.
-pub const LANES: usize = 1;
-
-/// [`continued_hcs`] of up to `N` independent rows at once (eq. 8.19), each lane `None` for
-/// no row: every stage runs over the lanes in turn (Newton's steps and the cubic's in
-/// lockstep), each lane through exactly the scalar stage's operations, so each lane's answer
-/// is [`continued_hcs`]'s bit for bit.
-pub fn continued_lanes<const N: usize>(
-    rows: [Option<(&ImpurityProblem, HostState, Continued)>; N],
-) -> [Option<Continued>; N] {
-    let prep: [Option<Prep>; N] = rows.map(|r| r.and_then(|(p, h, s)| Prep::new(p, h, s)));
-    // eq. 8.1: Newton on the balance equations (1.1), the lanes' steps in lockstep
-    let mut state: [Option<NewtonState>; N] = std::array::from_fn(|l| {
-        prep[l]
-            .as_ref()
-            .map(|q| NewtonState::at(q, q.start.tau_tr, q.start.tau_rot))
-    });
-    let mut sol: [Option<NewtonSolution>; N] = [None; N];
-    for step in 0..=NEWTON_STEPS {
-        for l in 0..N {
-            if let (Some(s), Some(q)) = (&mut state[l], &prep[l]) {
-                if let Some(out) = s.advance(q, step) {
-                    sol[l] = out;
-                    state[l] = None;
-                }
-            }
-        }
+    // outside the verified ratios (§4.4) the full route's roots lose digits and it may say
+    // unresolved: never continued there
+    let HostState::Hcs(h) = host else {
+        return None;
+    };
+    if !in_verified_range(p) {
+        return None;
     }
-    // eqs. 8.2-8.5, 8.10: the certificate, lane by lane
-    std::array::from_fn(|l| certified(prep[l].as_ref()?, sol[l]?))
-}
-
-/// The certificate of Newton's solution `s` (eqs. 8.2-8.5, 8.10): stable, both determinations
-/// of `tau_rot` agreeing with it, and the other three roots (eq. 8.4) each not physical.
-fn certified(q: &Prep, s: NewtonSolution) -> Option<Continued> {
-    let b = certified_root(q, s)?;
-    let mut c = CubicNewton::new(&b.quartic, s.3, q.start.spare)?;
-    (0..CUBIC_STEPS).for_each(|_| c.step());
-    let (spare, pair) = c.roots()?;
-    let not_physical = |z: Complex64| other_not_physical(&b, z);
-    (not_physical(Complex64::new(spare, 0.0)) && pair.into_iter().all(not_physical)).then_some(
-        Continued {
-            tau_tr: s.0,
-            tau_rot: s.1,
-            spare,
-        },
-    )
-}
-
-/// A row's data for the kernel: the pair's forms, the host's state and the start.
-struct Prep {
-    r12: super::rates::PairRates,
-    mu: f64,
-    theta: f64,
-    zeta: f64,
-    start: Continued,
-}
-
-impl Prep {
-    /// `None` where the row is never continued.
-    fn new(p: &ImpurityProblem, host: HostState, start: Continued) -> Option<Prep> {
-        // outside the verified ratios (§4.4) the full route's roots lose digits and it may say
-        // unresolved: never continued there
-        let HostState::Hcs(h) = host else {
-            return None;
-        };
-        if !in_verified_range(p) {
-            return None;
-        }
-        let r12 = impurity_rates(p);
-        if r12.eta == 0.0 {
-            return None;
-        }
-        Some(Prep {
-            r12,
-            mu: p.mass_ratio(),
-            theta: h.theta,
-            zeta: h.zeta,
-            start,
-        })
+    let (theta, zeta) = (h.theta, h.zeta);
+    let r12 = impurity_rates(p);
+    if r12.eta == 0.0 {
+        return None;
     }
-}
-
-/// Newton's answer: `(tau_tr, tau_rot, J, x)` at the solution (eq. 8.16).
-type NewtonSolution = (f64, f64, [[f64; 2]; 2], f64);
-
-/// eqs. 8.2, 8.3, 8.10 at Newton's solution: `None` unless stable with a margin and both
-/// determinations of `tau_rot` agree with it; else the balance polynomials in closed form.
-fn certified_root(q: &Prep, (_, tr, j, x): NewtonSolution) -> Option<ImpurityBalance> {
+    let mu = p.mass_ratio();
+    // eq. 8.1: Newton on the balance equations (1.1), to the full route's stopping residual
+    // x = (1 + tt/mu)^(1/2) as the Jacobian at the solution computed it (eq. 8.16)
+    let (tt, tr, j, x) = newton(&r12, mu, theta, zeta, start.tau_tr, start.tau_rot)?;
     // eq. 8.3: linearly stable (the Jacobian at the solution), with a margin
     let (trace, det) = (j[0][0] + j[1][1], j[0][0] * j[1][1] - j[0][1] * j[1][0]);
     #[allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -239,12 +162,24 @@ fn certified_root(q: &Prep, (_, tr, j, x): NewtonSolution) -> Option<ImpurityBal
         return None;
     }
     // eq. 8.10: E1, E2, Q in closed form (the full route derives them by the generic algebra)
-    let bal = closed_balance(q.mu, q.r12, q.theta, q.zeta);
+    let bal = closed_balance(mu, r12, theta, zeta);
     // eq. 8.2: both determinations of tau_rot (eq. 2.7) at this root agree with it, so the
     // full route's (the better of the two) does
     let agrees = |y: Option<f64>| y.is_some_and(|y| (y / tr - 1.0).abs() < Y_AGREEMENT);
     let (y1, y2) = bal.tau_rot_both(x);
-    (agrees(y1) && agrees(y2)).then_some(bal)
+    if !(agrees(y1) && agrees(y2)) {
+        return None;
+    }
+    // eqs. 8.4-8.5: the other three roots, each certified not physical
+    let (spare, pair) = other_roots(&bal.quartic, x, start.spare)?;
+    let not_physical = |z: Complex64| other_not_physical(&bal, z);
+    (not_physical(Complex64::new(spare, 0.0)) && pair.into_iter().all(not_physical)).then_some(
+        Continued {
+            tau_tr: tt,
+            tau_rot: tr,
+            spare,
+        },
+    )
 }
 
 /// Newton steps allowed from the predicted start (eq. 8.1): from a neighbour's solution one or
@@ -265,67 +200,26 @@ pub fn newton(
     mu: f64,
     theta: f64,
     zeta: f64,
-    tt: f64,
-    tr: f64,
+    mut tt: f64,
+    mut tr: f64,
 ) -> Option<(f64, f64, [[f64; 2]; 2], f64)> {
-    let q = Prep {
-        r12: *r,
-        mu,
-        theta,
-        zeta,
-        start: Continued {
-            tau_tr: tt,
-            tau_rot: tr,
-            spare: 0.0,
-        },
-    };
-    let mut s = NewtonState::at(&q, tt, tr);
-    (0..=NEWTON_STEPS).find_map(|step| s.advance(&q, step))?
-}
-
-/// Newton's iterate with its residual, relative residual, Jacobian and x (eq. 8.11).
-struct NewtonState {
-    tt: f64,
-    tr: f64,
-    g: [f64; 2],
-    rel: f64,
-    j: [[f64; 2]; 2],
-    x: f64,
-}
-
-impl NewtonState {
-    /// The iterate at `(tt, tr)`.
-    #[inline]
-    fn at(q: &Prep, tt: f64, tr: f64) -> NewtonState {
-        let (g, rel, j, x) = balance_and_jacobian(&q.r12, q.mu, q.theta, q.zeta, tt, tr);
-        NewtonState {
-            tt,
-            tr,
-            g,
-            rel,
-            j,
-            x,
-        }
-    }
-
-    /// Step number `step` of [`newton`]: `Some(answer)` when it stops, else the next iterate.
-    #[inline]
-    fn advance(&mut self, q: &Prep, step: usize) -> Option<Option<NewtonSolution>> {
-        let (tt, tr, g, j) = (self.tt, self.tr, self.g, self.j);
-        if self.rel <= 2.0 * f64::EPSILON {
+    let (mut g, mut rel, mut j, mut x) = balance_and_jacobian(r, mu, theta, zeta, tt, tr);
+    for step in 0..=NEWTON_STEPS {
+        if rel <= 2.0 * f64::EPSILON {
             let ok = tt.is_finite() && tr.is_finite() && tt > 0.0 && tr > 0.0;
-            return Some(ok.then_some((tt, tr, j, self.x)));
+            return ok.then_some((tt, tr, j, x));
         }
         let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
         let du0 = (g[0] * j[1][1] - g[1] * j[0][1]) / det;
         let du1 = (j[0][0] * g[1] - j[1][0] * g[0]) / det;
         #[allow(clippy::neg_cmp_op_on_partial_ord)]
         if step == NEWTON_STEPS || !(du0.abs() <= NEWTON_REACH && du1.abs() <= NEWTON_REACH) {
-            return Some(None);
+            return None;
         }
-        *self = NewtonState::at(q, tt * step_exp(du0), tr * step_exp(du1));
-        None
+        (tt, tr) = (tt * step_exp(du0), tr * step_exp(du1));
+        (g, rel, j, x) = balance_and_jacobian(r, mu, theta, zeta, tt, tr);
     }
+    None
 }
 
 /// `exp(du)` for a Newton step in `ln tau` (eq. 8.11): below [`SHORT_STEP`] its Taylor
@@ -339,78 +233,42 @@ fn step_exp(du: f64) -> f64 {
     }
 }
 
-/// Newton steps allowed on the deflated cubic (eq. 8.4).
-const CUBIC_STEPS: usize = 12;
-
 /// The roots of `q / (x - r)` (the quartic deflated by its root `r`, eq. 8.4): a real root of
 /// the cubic by Newton from `guess`, and the two roots of the quadratic left after it.
 /// `None` if Newton does not converge or the cubic's backward error exceeds 1e-12.
 pub fn other_roots(q: &Poly, r: f64, guess: f64) -> Option<(f64, [Complex64; 2])> {
-    let mut c = CubicNewton::new(q, r, guess)?;
-    (0..CUBIC_STEPS).for_each(|_| c.step());
-    c.roots()
-}
-
-/// Newton on the deflated cubic of eq. 8.4 ([`other_roots`]), one step at a time.
-struct CubicNewton {
-    cubic: Poly,
-    b: [f64; 4],
-    z: f64,
-    /// Converged (`Some(true)`), failed (`Some(false)`) or iterating.
-    done: Option<bool>,
-}
-
-impl CubicNewton {
-    /// The cubic of `q / (x - r)` and the start `guess` (`None` for a degenerate quartic).
-    fn new(q: &Poly, r: f64, guess: f64) -> Option<CubicNewton> {
-        let a = q.coeffs();
-        if a[4] == 0.0 || !a.iter().all(|c| c.is_finite()) || !guess.is_finite() {
-            return None;
-        }
-        // synthetic division: q = (x - r) (b3 x^3 + b2 x^2 + b1 x + b0) + remainder
-        let b3 = a[4];
-        let b2 = a[3] + r * b3;
-        let b1 = a[2] + r * b2;
-        let b0 = a[1] + r * b1;
-        Some(CubicNewton {
-            cubic: Poly::from_coeffs(&[b0, b1, b2, b3]),
-            b: [b0, b1, b2, b3],
-            z: guess,
-            done: None,
-        })
+    let a = q.coeffs();
+    if a[4] == 0.0 || !a.iter().all(|c| c.is_finite()) || !guess.is_finite() {
+        return None;
     }
-
-    /// One Newton step, unless it has stopped.
-    #[inline]
-    fn step(&mut self) {
-        if self.done.is_some() {
-            return;
-        }
-        let (v, d, _) = self.cubic.eval_with_derivative(self.z);
+    // synthetic division: q = (x - r) (b3 x^3 + b2 x^2 + b1 x + b0) + remainder
+    let b3 = a[4];
+    let b2 = a[3] + r * b3;
+    let b1 = a[2] + r * b2;
+    let b0 = a[1] + r * b1;
+    let cubic = Poly::from_coeffs(&[b0, b1, b2, b3]);
+    let mut z = guess;
+    let mut converged = false;
+    for _ in 0..12 {
+        let (v, d, _) = cubic.eval_with_derivative(z);
         let step = v / d;
         if !step.is_finite() {
-            self.done = Some(false);
-            return;
-        }
-        self.z -= step;
-        if step.abs() <= 4.0 * f64::EPSILON * self.z.abs() {
-            self.done = Some(true);
-        }
-    }
-
-    /// The cubic's root and the quadratic's two, if it converged with a backward error
-    /// below 1e-12.
-    fn roots(&self) -> Option<(f64, [Complex64; 2])> {
-        let (z, [_, b1, b2, b3]) = (self.z, self.b);
-        let (v, _, scale) = self.cubic.eval_with_derivative(z);
-        if self.done != Some(true) || v.abs() > 1e-12 * scale {
             return None;
         }
-        // and the quadratic b3 x^2 + c1 x + c0 = cubic / (x - z)
-        let c1 = b2 + z * b3;
-        let c0 = b1 + z * c1;
-        Some((z, quadratic(b3, c1, c0)))
+        z -= step;
+        if step.abs() <= 4.0 * f64::EPSILON * z.abs() {
+            converged = true;
+            break;
+        }
     }
+    let (v, _, scale) = cubic.eval_with_derivative(z);
+    if !converged || v.abs() > 1e-12 * scale {
+        return None;
+    }
+    // and the quadratic b3 x^2 + c1 x + c0 = cubic / (x - z)
+    let c1 = b2 + z * b3;
+    let c0 = b1 + z * c1;
+    Some((z, quadratic(b3, c1, c0)))
 }
 
 /// Whether the full route classifies the root `z` of the deflated quartic as not physical
