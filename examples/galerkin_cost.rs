@@ -227,15 +227,33 @@ fn process_cpu_seconds() -> f64 {
 /// element and to its row's largest, and tau from each on the same basis.
 fn lcheck(alpha: f64, s: f64) {
     let p = scene(alpha, s);
-    let r = resolutions(None, None, None, Some(1)).unwrap()[1];
+    let ladder = resolutions(None, None, None, Some(1)).unwrap();
+    // the ladder as `hcs` climbs it: the fine rung started at the coarse rung's ratios (eq. 13.8)
+    let coarse_host = galerkin_host(&p, ladder[0]).unwrap().unwrap();
+    let coarse = galerkin_impurity(&p, &coarse_host, ladder[0])
+        .unwrap()
+        .unwrap();
+    lcheck_at(&p, &coarse_host, &coarse);
+    let r = ladder[1];
     let host = galerkin_host(&p, r).unwrap().unwrap();
-    let imp = galerkin_impurity(&p, &host, r).unwrap().unwrap();
+    let imp = galerkin_impurity_from(&p, &host, r, Some((coarse.tau_tr, coarse.tau_rot)))
+        .unwrap()
+        .unwrap();
+    lcheck_at(&p, &host, &imp);
+}
+
+fn lcheck_at(
+    p: &ImpurityProblem,
+    host: &GalerkinHost,
+    imp: &roughgas::theory::galerkin::impurity::GalerkinImpurity,
+) {
+    let (alpha, s) = (p.pair12.alpha, p.impurity.sigma / p.host.sigma);
     let b = &imp.basis;
     let rule = PairRule::new(&p.impurity, &p.host, &p.pair12);
     let sig = 0.5 * (p.impurity.sigma + p.host.sigma);
     let el = roughgas::theory::galerkin::correlated::CorrelatedElements::new(b, &rule, sig, 1.0)
         .unwrap();
-    let fast = lorentz_operator(&p, &host, b);
+    let fast = lorentz_operator(p, host, b);
     let slow = el.contract_by_elements(b, &host.basis, &host.a);
     let n = b.n();
     let (mut worst_el, mut worst_row) = (0.0f64, 0.0f64);
@@ -246,9 +264,10 @@ fn lcheck(alpha: f64, s: f64) {
             worst_el = worst_el.max((x - y).abs() / y.abs().max(1e-300));
         }
     }
-    let t = |l: &[f64]| tau(&host, b, &null_vector_of(l, &host, b).unwrap());
+    let t = |l: &[f64]| tau(host, b, &null_vector_of(l, host, b).unwrap());
     println!(
-        "alpha {alpha} S {s}, passes {}: L rank-one vs by elements: max rel to element {worst_el:.2e}, to row max {worst_row:.2e}; tau {:?} vs {:?}",
+        "alpha {alpha} S {s}, N {n}, refs {:?}, passes {}: L rank-one vs by elements: max rel to element {worst_el:.2e}, to row max {worst_row:.2e}; tau {:?} vs {:?}",
+        (b.temps[b.centre.0], b.rots[b.centre.1]),
         imp.passes,
         t(&fast),
         t(&slow)

@@ -20,6 +20,8 @@ use super::gauss::{collision_map, normal_functional, two_forms, INV_SQRT_2PI, M1
 use crate::collision::PairRule;
 use rank_one::PartnerDirection;
 
+// the power forms of eqs. 19.2-19.3, kept with their check but not used (galerkin.md §19.9)
+#[cfg(test)]
 mod powers;
 mod rank_one;
 

@@ -14,7 +14,6 @@
 //! evaluated once per partner translational temperature (eq. 13.5). `combine` is bilinear
 //! in the two blocks, so the gain is `sum_q combine(n_q, sum_l c_ql t_ql)` (eq. 13.6).
 
-use super::powers::{add_powers, from_powers, normal_powers};
 use super::{combine, Block, CorrelatedElements, Marginals};
 use crate::theory::galerkin::basis::Basis;
 use crate::theory::galerkin::gauss::INV_SQRT_2PI;
@@ -193,19 +192,9 @@ struct NormalTilt {
     y: [f64; 3],
     kappa: f64,
     det0: f64,
-    inv_det0: f64,
 }
 
 impl NormalTilt {
-    /// On the loss side (`n = e_u` up to scale: `y = (y_u, 0, 0)`, `kappa = 0`) the partner
-    /// enters only `C_uu = C0_uu + g y_u^2` and the determinant not at all: the coefficients
-    /// of eq. 19.2 and `y_u^2`, else `None`.
-    fn loss_powers(&self, mass: f64, inertia: f64) -> Option<([[f64; 3]; 6], f64)> {
-        let [yu, yv, yw] = self.y;
-        (self.kappa == 0.0 && yv == 0.0 && yw == 0.0)
-            .then(|| (normal_powers(&self.c0, mass, inertia), yu * yu))
-    }
-
     fn new(own: &[f64; 6], n: &[f64; 3], qa: f64, qb: f64) -> Self {
         let (c0, det0) = super::tilt_normal(own, qa, qb);
         let [_, suv, suw, svv, svw, sww] = *own;
@@ -218,34 +207,21 @@ impl NormalTilt {
             y: [yu, yv, yw],
             kappa: qa * n[1] * yv + qb * n[2] * yw,
             det0,
-            inv_det0: 1.0 / det0,
         }
     }
 
     /// The block values at the partner's `g = T_j/m_j`, times `weight`, added into `out`: the
-    /// closed form of eq. 12.5 through the powers of eq. 19.2 (`C_uu` and the determinant
-    /// factor by one division and one square root, eq. 19.4).
+    /// closed form of eq. 12.5 at the tilted block `C0 + phi y y^T` (the power forms of eqs.
+    /// 19.2-19.4 are not used: galerkin.md §19.9).
     fn add_at(&self, g: f64, mass: f64, inertia: f64, weight: f64, out: &mut Block) {
-        let e = 1.0 + g * self.kappa;
+        let d = 1.0 / (1.0 + g * self.kappa);
+        let phi = g * d;
         let [yu, yv, yw] = self.y;
-        // e C_uu, and t = 1/(e^2 C_uu): 1/e = (e C_uu) t, 1/C_uu = e^2 t
-        let ecuu = self.c0[0] * e + g * yu * yu;
-        let t = 1.0 / (e * ecuu);
-        let inv_e = ecuu * t;
-        let phi = g * inv_e;
         let y2 = [yu * yu, yu * yv, yu * yw, yv * yv, yv * yw, yw * yw];
         let mut c = self.c0;
         c.iter_mut().zip(y2).for_each(|(c, y)| *c += phi * y);
-        // the determinant factor sqrt(d/det0) times s, 1/s, 1/s^3 (eq. 19.4)
-        let inv_cuu = e * e * t;
-        let p1 = inv_e * (ecuu * self.inv_det0).sqrt();
-        let pm1 = p1 * inv_cuu;
-        let b = from_powers(
-            &normal_powers(&c, mass, inertia),
-            &[p1, pm1, pm1 * inv_cuu],
-            weight,
-        );
-        out.iter_mut().zip(b).for_each(|(o, v)| *o += v);
+        let b = super::normal_moments(&c, (d / self.det0).sqrt(), mass, inertia);
+        out.iter_mut().zip(b).for_each(|(o, v)| *o += weight * v);
     }
 }
 
@@ -391,20 +367,8 @@ impl CorrelatedElements {
                 }
             });
             let mi = (m, i);
-            // the loss's normal blocks by eqs. 19.1-19.3 (three power sums over the partner's
-            // temperatures per tilt) where every tilt has the form, else per temperature
-            let loss_powers: Option<Vec<([[f64; 3]; 6], f64)>> = if split {
-                None
-            } else {
-                normal_tilts[1]
-                    .iter()
-                    .map(|t| t.loss_powers(m, i))
-                    .collect()
-            };
-            let mut loss_sums: Vec<[f64; 3]> = vec![[0.0; 3]; nt];
             // eq. 13.4's sums, one array per power (contiguous over the tilts)
             let (mut mu0, mut mu1, mut mu2) = (vec![0.0; nt], vec![0.0; nt], vec![0.0; nt]);
-            let nts_loss = &normal_tilts[1];
             let mut normal: Vec<Block> = vec![[0.0; 6]; nt];
             let mut loss_normal: Vec<Block> = vec![[0.0; 6]; nt];
             let mut tangential_sums: Vec<Block> = vec![[0.0; 6]; nt];
@@ -428,15 +392,8 @@ impl CorrelatedElements {
                 let (own, n, nts) = (&own_normal[0], &w.normal[0], &normal_tilts[0]);
                 normal_blocks(own, n, *g3, nts, &axes, mi, 1.0, &mut normal);
                 if *total != 0.0 {
-                    if let Some(lp) = &loss_powers {
-                        // eq. 19.3: C_uu = C0_uu + g y_u^2 at this partner temperature
-                        for ((sums, t), (_, yu2)) in loss_sums.iter_mut().zip(nts_loss).zip(lp) {
-                            add_powers(sums, t.c0[0] + g3 * yu2, *total);
-                        }
-                    } else {
-                        let (own, n, nts) = (&own_normal[1], &w.normal[1], &normal_tilts[1]);
-                        normal_blocks(own, n, *g3, nts, &axes, mi, *total, &mut loss_normal);
-                    }
+                    let (own, n, nts) = (&own_normal[1], &w.normal[1], &normal_tilts[1]);
+                    normal_blocks(own, n, *g3, nts, &axes, mi, *total, &mut loss_normal);
                 }
                 // eq. 13.6: the gain at this partner temperature, summed over its spins
                 // each tilt's tangential block once (two tests share a tilt)
@@ -446,13 +403,6 @@ impl CorrelatedElements {
                 }
                 for (o, &(k, kind)) in dst.iter_mut().zip(&self.tests.index) {
                     *o += pre * combine(kind, &normal[k], &tangential_sums[k]);
-                }
-            }
-            if let Some(lp) = &loss_powers {
-                for (((o, t), (coef, _)), sums) in
-                    loss_normal.iter_mut().zip(nts_loss).zip(lp).zip(&loss_sums)
-                {
-                    *o = from_powers(coef, sums, (1.0 / t.det0).sqrt());
                 }
             }
             // the loss: species i's own tangential block, the partner's normal ones summed
