@@ -70,7 +70,8 @@ fn operator_by_powers_matches_monte_carlo_of_the_collision_integral() {
     );
 }
 
-/// At a real fine-rung basis (alpha 0.9, S 1.5, the host solved at (8, 2, 1); impurity
+/// (The power forms are withdrawn from the operator, galerkin.md §19.9: this now checks the
+/// rank-one sums with the closed form of eq. 12.5.) At a real fine-rung basis (alpha 0.9, S 1.5, the host solved at (8, 2, 1); impurity
 /// references from its own iteration, eq. 5.4) the operator by the power forms equals the
 /// element-by-element contraction of eq. 12.7 (the normal block by eq. 12.5 directly, per
 /// trial pair) to 1e-12 of each row's largest element: rounding in sums of ~10^3 terms of
