@@ -20,16 +20,7 @@ fn main() {
     if std::env::args().nth(2).as_deref() == Some("continued") {
         let plan = tracer_plan(n);
         for _ in 0..5 {
-            let (t, c) = (Instant::now(), cpu_seconds());
-            let mut sum = 0.0;
-            plan.tracer_rows(0, n, |_, row| sum += row.fields[4].unwrap_or(0.0));
-            black_box(sum);
-            println!(
-                "{:40} {:7.1} ns/point cpu {:7.1} wall",
-                "Plan::tracer_rows (continued, §8)",
-                (cpu_seconds() - c) * 1e9 / n as f64,
-                t.elapsed().as_secs_f64() * 1e9 / n as f64
-            );
+            continued_rows(&plan, n);
         }
         return;
     }
@@ -89,16 +80,7 @@ fn main() {
     time("Plan::full_tracer_row (full route)", &|k| {
         black_box(plan.full_tracer_row(k));
     });
-    let (t, c) = (Instant::now(), cpu_seconds());
-    let mut sum = 0.0;
-    plan.tracer_rows(0, n, |_, row| sum += row.fields[4].unwrap_or(0.0));
-    black_box(sum);
-    println!(
-        "{:40} {:7.1} ns/point cpu {:7.1} wall",
-        "Plan::tracer_rows (continued, §8)",
-        (cpu_seconds() - c) * 1e9 / n as f64,
-        t.elapsed().as_secs_f64() * 1e9 / n as f64
-    );
+    continued_rows(&plan, n);
     // how often the predicted start (eq. 8.11) already passes the stopping test: then Newton
     // is one evaluation, else two or more
     {
@@ -147,6 +129,21 @@ fn main() {
 
 /// The plan of `roughgas sweep --vary size-ratio --from 0.5 --to 4 --points N --mass-law
 /// equal-density`.
+/// One pass of the sweep's own kernel over all `n` rows (`Plan::tracer_rows`, continued rows
+/// of §8), its CPU and wall nanoseconds a row printed.
+fn continued_rows(plan: &roughgas::cli::sweep::Plan, n: u64) {
+    let (t, c) = (Instant::now(), cpu_seconds());
+    let mut sum = 0.0;
+    plan.tracer_rows(0, n, |_, row| sum += row.fields[4].unwrap_or(0.0));
+    black_box(sum);
+    println!(
+        "{:40} {:7.1} ns/point cpu {:7.1} wall",
+        "Plan::tracer_rows (continued, §8)",
+        (cpu_seconds() - c) * 1e9 / n as f64,
+        t.elapsed().as_secs_f64() * 1e9 / n as f64
+    );
+}
+
 fn tracer_plan(n: u64) -> roughgas::cli::sweep::Plan {
     use clap::{FromArgMatches, Parser};
     #[derive(Parser)]

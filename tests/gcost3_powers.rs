@@ -5,9 +5,7 @@
 mod common;
 
 use common::galerkin_mc::*;
-use roughgas::collision::PairRule;
 use roughgas::theory::galerkin::correlated::CorrelatedElements;
-use roughgas::theory::galerkin::impurity::lorentz_operator;
 use roughgas::theory::galerkin::{galerkin_host, galerkin_impurity};
 
 /// `L[A][psi] = sum_B T[A][B][psi] c_B` (eq. 5.1) by the rank-one sums with the power forms of
@@ -84,21 +82,6 @@ fn operator_by_powers_equals_the_element_contraction() {
         let r = res(8, 2, 1);
         let host = galerkin_host(&p, r).unwrap().unwrap();
         let imp = galerkin_impurity(&p, &host, r).unwrap().unwrap();
-        let b = &imp.basis;
-        let rule = PairRule::new(&p.impurity, &p.host, &p.pair12);
-        let sig = 0.5 * (p.impurity.sigma + p.host.sigma);
-        let el = CorrelatedElements::new(b, &rule, sig, 1.0).unwrap();
-        let fast = lorentz_operator(&p, &host, b);
-        let slow = el.contract_by_elements(b, &host.basis, &host.a);
-        let n = b.n();
-        for (a, (rf, rs)) in fast.chunks(n).zip(slow.chunks(n)).enumerate() {
-            let m = rs.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            for (psi, (x, y)) in rf.iter().zip(rs).enumerate() {
-                assert!(
-                    (x - y).abs() <= 1e-12 * m,
-                    "alpha {alpha} S {s}, row {a}, test {psi}: {x} {y}"
-                );
-            }
-        }
+        operator_both_ways(&p, &host, &imp.basis, &format!("alpha {alpha} S {s}"));
     }
 }

@@ -7,12 +7,8 @@
 mod common;
 
 use common::galerkin_mc::*;
-use roughgas::collision::PairRule;
-use roughgas::theory::galerkin::correlated::CorrelatedElements;
 use roughgas::theory::galerkin::host::moments;
-use roughgas::theory::galerkin::impurity::{
-    galerkin_impurity_from, lorentz_operator, null_vector_of,
-};
+use roughgas::theory::galerkin::impurity::{galerkin_impurity_from, null_vector_of};
 use roughgas::theory::galerkin::{galerkin_host, galerkin_impurity};
 
 /// alpha 0.9, S 2.54 (mass S^3, equal density), the default ladder climbed as `hcs` climbs it
@@ -38,18 +34,7 @@ fn fine_rung_ratios_equal_the_element_contraction_for_a_heavy_impurity() {
         .unwrap()
         .unwrap();
     let b = &imp.basis;
-    let rule = PairRule::new(&p.impurity, &p.host, &p.pair12);
-    let sig = 0.5 * (p.impurity.sigma + p.host.sigma);
-    let el = CorrelatedElements::new(b, &rule, sig, 1.0).unwrap();
-    let fast = lorentz_operator(&p, &host, b);
-    let slow = el.contract_by_elements(b, &host.basis, &host.a);
-    let n = b.n();
-    for (a, (rf, rs)) in fast.chunks(n).zip(slow.chunks(n)).enumerate() {
-        let m = rs.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        for (psi, (x, y)) in rf.iter().zip(rs).enumerate() {
-            assert!((x - y).abs() <= 1e-12 * m, "row {a}, test {psi}: {x} {y}");
-        }
-    }
+    let (fast, slow) = operator_both_ways(&p, &host, b, "alpha 0.9 S 2.54");
     let ratios = |l: &[f64]| {
         let m = moments(b, &null_vector_of(l, &host, b).unwrap());
         [2.0 / 3.0 * m[0], 2.0 / 3.0 * m[1] / host.theta]

@@ -158,3 +158,31 @@ pub fn assert_tensor_matches_mc(
     }
     (resolved, resolved_ec)
 }
+
+/// The impurity's operator (eq. 5.1) at basis `b` by the rank-one sums of §13 and by the
+/// element-by-element contraction of eq. 12.7, rows of length `b.n()`, asserted equal to 1e-12
+/// of each row's largest element; `(rank-one, elements)` for further checks.
+pub fn operator_both_ways(
+    p: &ImpurityProblem,
+    host: &roughgas::theory::galerkin::GalerkinHost,
+    b: &Basis,
+    label: &str,
+) -> (Vec<f64>, Vec<f64>) {
+    use roughgas::theory::galerkin::correlated::CorrelatedElements;
+    let rule = PairRule::new(&p.impurity, &p.host, &p.pair12);
+    let sig = 0.5 * (p.impurity.sigma + p.host.sigma);
+    let el = CorrelatedElements::new(b, &rule, sig, 1.0).unwrap();
+    let fast = roughgas::theory::galerkin::impurity::lorentz_operator(p, host, b);
+    let slow = el.contract_by_elements(b, &host.basis, &host.a);
+    let n = b.n();
+    for (a, (rf, rs)) in fast.chunks(n).zip(slow.chunks(n)).enumerate() {
+        let m = rs.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for (psi, (x, y)) in rf.iter().zip(rs).enumerate() {
+            assert!(
+                (x - y).abs() <= 1e-12 * m,
+                "{label}, row {a}, test {psi}: {x} {y}"
+            );
+        }
+    }
+    (fast, slow)
+}
