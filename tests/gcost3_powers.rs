@@ -1,6 +1,7 @@
-//! The impurity's operator with the normal block by powers of `sqrt(C_uu)`
-//! (derivations/galerkin.md §19, eqs. 19.1-19.4) against an independent Monte Carlo of the
-//! collision integral, and against the element-by-element contraction it replaces (eq. 12.7).
+//! The impurity's operator by the rank-one sums of §13 (normal blocks by the closed form of
+//! eq. 12.5; the power forms of eqs. 19.1-19.4 this file was written for are withdrawn,
+//! derivations/galerkin.md §19.9) against an independent Monte Carlo of the collision
+//! integral, and against the element-by-element contraction (eq. 12.7).
 
 mod common;
 
@@ -8,17 +9,15 @@ use common::galerkin_mc::*;
 use roughgas::theory::galerkin::correlated::CorrelatedElements;
 use roughgas::theory::galerkin::{galerkin_host, galerkin_impurity};
 
-/// `L[A][psi] = sum_B T[A][B][psi] c_B` (eq. 5.1) by the rank-one sums with the power forms of
-/// eqs. 19.1-19.4, for partner coefficients on two partner translational temperatures (one
+/// `L[A][psi] = sum_B T[A][B][psi] c_B` (eq. 5.1) by the rank-one sums of §13, for partner coefficients on two partner translational temperatures (one
 /// of them with two spin temperatures, one coefficient negative, as a host's can be), against
 /// the same sum of plain Monte Carlo rows of eq. 3.1 (`PairRule::collide`, sigma_hat uniform,
 /// trials drawn with a random sign of rho, tests evaluated directly; 2·10⁶ samples per pair).
-/// Rows of orientation level 1, the ones whose normal block goes through eqs. 19.2-19.4 on
-/// both sides. Every element within 5 combined standard errors (the closed form has no error
+/// Rows of orientation level 1 (correlated normal blocks on both sides). Every element within 5 combined standard errors (the closed form has no error
 /// of its own); at least 8 elements, 3 of them chi^2 tests, resolved to 2 % (5 standard
-/// errors below 2 % of the value), so a 2 % error in the new forms is seen.
+/// errors below 2 % of the value), so a 2 % error in the operator's forms is seen.
 #[test]
-fn operator_by_powers_matches_monte_carlo_of_the_collision_integral() {
+fn rank_one_operator_matches_monte_carlo_of_the_collision_integral() {
     let (p, bi, bj, rule, sig) = unequal_pair(res(3, 1, 1));
     let el = CorrelatedElements::new(&bi, &rule, sig, 1.0).unwrap();
     let partners = [
@@ -68,15 +67,16 @@ fn operator_by_powers_matches_monte_carlo_of_the_collision_integral() {
     );
 }
 
-/// (The power forms are withdrawn from the operator, galerkin.md §19.9: this now checks the
-/// rank-one sums with the closed form of eq. 12.5.) At a real fine-rung basis (alpha 0.9, S 1.5, the host solved at (8, 2, 1); impurity
-/// references from its own iteration, eq. 5.4) the operator by the power forms equals the
-/// element-by-element contraction of eq. 12.7 (the normal block by eq. 12.5 directly, per
-/// trial pair) to 1e-12 of each row's largest element: rounding in sums of ~10^3 terms of
-/// either sign (measured 2·10⁻¹⁴ at (20, 5, 1), `galerkin_cost lcheck`); a 2 % error in any
-/// coefficient of eq. 19.2 is >= 10^-4 of a row's largest element.
+/// At real bases (alpha 0.9 S 1.5 and alpha 0.7 S 2.0, the host solved at (8, 2, 1); impurity
+/// references from its own iteration, eq. 5.4) the operator by the rank-one sums of §13 (the
+/// closed form of eq. 12.5 per partner temperature) equals the element-by-element
+/// contraction of eq. 12.7 (eq. 12.5 per trial pair) to 1e-12 of each row's largest element:
+/// rounding in sums of ~10^3 terms of either sign (measured 2·10⁻¹⁴ at (20, 5, 1),
+/// `galerkin_cost lcheck`); a 2 % error in a normal block is >= 10^-4 of a row's largest
+/// element. (Written for the power forms of eqs. 19.2-19.4, withdrawn, galerkin.md §19.9;
+/// this row check alone did not see their fault: tests/gfix_ladder.rs does.)
 #[test]
-fn operator_by_powers_equals_the_element_contraction() {
+fn rank_one_operator_equals_the_element_contraction() {
     for (alpha, s) in [(0.9, 1.5), (0.7, 2.0)] {
         let p = scene(alpha, -0.5, s);
         let r = res(8, 2, 1);

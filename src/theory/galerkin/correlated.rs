@@ -20,9 +20,6 @@ use super::gauss::{collision_map, normal_functional, two_forms, INV_SQRT_2PI, M1
 use crate::collision::PairRule;
 use rank_one::PartnerDirection;
 
-// the power forms of eqs. 19.2-19.3, kept with their check but not used (galerkin.md §19.9)
-#[cfg(test)]
-mod powers;
 mod rank_one;
 
 /// A covariance entry as weights on the six groups (eq. 12.1): `T_i/m_i, R_i/I_i, T_j/m_j,
