@@ -2,6 +2,10 @@
 //! tensor against an independent Monte Carlo of the collision integral, convergence with the
 //! resolution, and agreement with the long DSMC runs of issue 19.
 
+mod common;
+
+use common::galerkin_mc::unequal_pair;
+use common::mc::mean_and_stderr;
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -151,12 +155,7 @@ fn mc_row(
             s2[k] += v * v;
         }
     }
-    (0..nt)
-        .map(|k| {
-            let m = s1[k] / n as f64;
-            (m, ((s2[k] / n as f64 - m * m) / n as f64).sqrt())
-        })
-        .collect()
+    mean_and_stderr(&s1, &s2, n)
 }
 
 /// The closed-form tensor (eq. 3.5) against the Monte Carlo of eq. 3.1 for an unequal
@@ -166,11 +165,7 @@ fn mc_row(
 /// are below 2 % of the element (at least 6 of them; 4 10^6 samples per pair).
 #[test]
 fn tensor_matches_monte_carlo_of_the_collision_integral() {
-    let p = ImpurityProblem::new(0.8, -0.3, 0.7, 0.4, 0.5, 0.4, 2.0, 1.3).unwrap();
-    let bi = Basis::new(res(4, 2), &p.impurity, 1.3, 2.0).unwrap();
-    let bj = Basis::new(res(4, 2), &p.host, 1.0, 0.5).unwrap();
-    let rule = PairRule::new(&p.impurity, &p.host, &p.pair12);
-    let sig = 0.5 * (p.impurity.sigma + p.host.sigma);
+    let (p, bi, bj, rule, sig) = unequal_pair(res(4, 2));
     let t = PairTensor::derive(&bi, &bj, &rule, sig, 1.0);
     let n = bi.n();
     let mut resolved = 0;

@@ -104,16 +104,12 @@ fn closed_form_equals_the_generic_derivation_along_the_equal_density_sweep() {
     for (d, power) in [(Dimension::Three, 3), (Dimension::Two, 2)] {
         for i in 0..=700 {
             let s = 0.5 + 3.5 * i as f64 / 700.0;
+            // the default scene's coefficients (alpha 0.9, beta -0.5, kappa 0.4)
             let p = ImpurityParams {
-                alpha22: 0.9,
-                beta22: -0.5,
-                alpha12: 0.9,
-                beta12: -0.5,
-                kappa1: 0.4,
-                kappa2: 0.4,
                 mass_ratio: s.powi(power),
                 size_ratio: s,
                 dimension: d,
+                ..ImpurityParams::default()
             }
             .build()
             .expect("valid");

@@ -4,6 +4,7 @@
 //! one rule `PairRule::collide`. Shared by tests/galerkin_orientation.rs (levels 0-1) and
 //! tests/e2_orientation.rs (level 2).
 
+use super::mc::mean_and_stderr;
 use rand::{Rng, SeedableRng};
 use rand_distr::{Distribution, StandardNormal};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -116,12 +117,7 @@ pub fn mc_row(
             s2[k] += v * v;
         }
     }
-    (0..nt)
-        .map(|k| {
-            let m = s1[k] / n as f64;
-            (m, ((s2[k] / n as f64 - m * m) / n as f64).sqrt())
-        })
-        .collect()
+    mean_and_stderr(&s1, &s2, n)
 }
 
 /// The closed-form tensor `t` against [`mc_row`] for the trial pairs `(a, b)` of `cases` (2·10⁶

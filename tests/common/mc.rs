@@ -36,3 +36,16 @@ pub fn assert_rates_by_mc(
         "{what}: tr mc {mtr} +- {str_} exact {tr} (z {z_tr:.2}); rot mc {mrot} +- {srot} exact {rot} (z {z_rot:.2})"
     );
 }
+
+/// Sample means and their standard errors from running sums `s1 = sum x`, `s2 = sum x^2`
+/// of `n` independent samples per entry.
+pub fn mean_and_stderr(s1: &[f64], s2: &[f64], n: usize) -> Vec<(f64, f64)> {
+    let nf = n as f64;
+    s1.iter()
+        .zip(s2)
+        .map(|(a, b)| {
+            let m = a / nf;
+            (m, ((b / nf - m * m) / nf).sqrt())
+        })
+        .collect()
+}
