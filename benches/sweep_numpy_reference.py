@@ -21,6 +21,14 @@ Times both (side by side, alternated, the median of R runs each) for the equal-d
 sigma1/sigma2 in [0.5, 4], m1/m2 = (sigma1/sigma2)^3 at the seed scene's alpha = 0.9,
 beta = -0.5, kappa = 0.4, and checks that they agree (relative 1e-9; the crate polishes its
 roots on the balance equations, the eigenvalues here are good to about 1e-12).
+
+Both run in this one process under the same conditions. Before the timed runs each is called
+once, untimed, on 1,000 points, and the script then waits 0.2 s (since 2026-12-24,
+impurity-hcs.md §8.24): importing numpy starts OpenBLAS's worker threads, which spin for
+about 0.1 s (perf: ~40 ms of CPU in `blas_thread_server` right after the import, none later:
+the reference's batched 4x4 eigenproblems and elementwise algebra never wake them) on the
+cores the first timed run uses, whichever implementation that is. Without the pause only the
+first of the R runs is affected (the medians move by less than the machine's noise).
 """
 
 import argparse
@@ -136,6 +144,10 @@ def main():
             sweep_equal_density(0.5, 4.0, a.points)
         return
 
+    # untimed warm-up of both, then let OpenBLAS's start-up spin end (see the docstring)
+    roughgas.sweep(vary="size_ratio", start=0.5, stop=4.0, points=1000, mass_law="equal_density")
+    sweep_equal_density(0.5, 4.0, 1000)
+    time.sleep(0.2)
     times = {"roughgas.sweep": [], "numpy reference": []}
     for _ in range(a.repeat):
         t = time.perf_counter()

@@ -4,6 +4,8 @@
 //! `--vary size-ratio --from 0.5 --to 4 --mass-law equal-density` (benches/
 //! sweep_numpy_reference.py's), each stage run alone over every point, nanoseconds a point.
 //! `-- POINTS continued`: only the continued rows (`Plan::tracer_rows`), five times.
+//! `-- POINTS branches`: how many Newton steps the continued rows take from the predicted
+//! start, and which test of eq. 8.5 each of the three other roots meets (impurity-hcs.md §8.21).
 
 use roughgas::cli::sweep::{cells_with_host, sweep_values, vary, MassLaw, SweepParam};
 use roughgas::model::ImpurityProblem;
@@ -22,6 +24,10 @@ fn main() {
         for _ in 0..5 {
             continued_rows(&plan, n);
         }
+        return;
+    }
+    if std::env::args().nth(2).as_deref() == Some("branches") {
+        branches(n);
         return;
     }
     let base = ImpurityProblem::new(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, 0.125, 0.5).expect("base");
@@ -125,6 +131,73 @@ fn main() {
         let b = roughgas::theory::quartic::ImpurityBalance::derive(p, h, host.zeta());
         black_box(roughgas::theory::polyroots::all_roots(&b.quartic));
     });
+}
+
+/// The continued rows' Newton steps from the predicted start (eqs. 8.1, 8.11) and the test of
+/// eq. 8.5 each other root meets, counted over the benchmark's sweep of `n` rows.
+fn branches(n: u64) {
+    use roughgas::theory::continuation::{continued_hcs, other_roots, Continued, Trail};
+    use roughgas::theory::impurity::balance_and_jacobian;
+    use roughgas::theory::quartic::impurity_rates;
+    use roughgas::theory::quartic_closed::closed_balance;
+    let base = ImpurityProblem::new(0.9, -0.5, 0.9, -0.5, 0.4, 0.4, 0.125, 0.5).expect("base");
+    let values = sweep_values(0.5, 4.0, n, false).expect("grid");
+    let host = host_hcs(&base);
+    let (theta, zeta) = (host.theta().unwrap_or(1.0), host.zeta());
+    let mut trail = Trail::default();
+    let (mut steps, mut kinds) = ([0u64; 6], [0u64; 4]);
+    for k in 0..n {
+        if k % 1024 == 0 {
+            trail.clear();
+        }
+        let p = vary(
+            &base,
+            SweepParam::SizeRatio,
+            values(k),
+            Some(MassLaw::EqualDensity),
+        )
+        .expect("valid");
+        let start = trail.start();
+        let Some(c) = start.and_then(|s| continued_hcs(&p, host, s)) else {
+            trail.full(Continued::from_full(&impurity_hcs_with_host(&p, host)));
+            continue;
+        };
+        let s = start.expect("a start");
+        let (r, mu) = (impurity_rates(&p), p.mass_ratio());
+        let (mut tt, mut tr, mut count) = (s.tau_tr, s.tau_rot, 0);
+        loop {
+            let (g, rel, j, _) = balance_and_jacobian(&r, mu, theta, zeta, tt, tr);
+            if rel <= 2.0 * f64::EPSILON || count == 5 {
+                break;
+            }
+            let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+            tt *= ((g[0] * j[1][1] - g[1] * j[0][1]) / det).exp();
+            tr *= ((j[0][0] * g[1] - j[1][0] * g[0]) / det).exp();
+            count += 1;
+        }
+        steps[count] += 1;
+        let bal = closed_balance(mu, r, theta, zeta);
+        let x = (1.0 + c.tau_tr / mu).sqrt();
+        let (spare, pair) = other_roots(&bal.quartic, x, s.spare).expect("certified");
+        for z in [num_complex::Complex64::new(spare, 0.0), pair[0], pair[1]] {
+            let m = z.norm().max(1.0);
+            kinds[if z.im.abs() > 1e-6 * m {
+                0
+            } else if z.re < 1.0 {
+                1
+            } else if z.re > 1.0 {
+                2
+            } else {
+                3
+            }] += 1;
+        }
+        trail.continued(c);
+    }
+    println!("Newton steps from the start (0..5) of the continued rows: {steps:?}");
+    println!(
+        "other roots: complex {}, real x < 1 {}, real x > 1 {}, else {}",
+        kinds[0], kinds[1], kinds[2], kinds[3]
+    );
 }
 
 /// The plan of `roughgas sweep --vary size-ratio --from 0.5 --to 4 --points N --mass-law

@@ -20,6 +20,45 @@ pub const RENAMES: &[(&str, &str)] = &[("start", "from"), ("stop", "to")];
 /// last) are a quarter of those of the CLI's 32768 (impurity-hcs.md eq. 8.13).
 pub const TRACER_CHUNK: u64 = 1 << 17;
 
+/// Ask the kernel for transparent huge pages (2 MiB) behind the whole 2 MiB-aligned part of
+/// `v`'s buffer before its pages are first touched (Linux `madvise(MADV_HUGEPAGE)`, a hint:
+/// nothing changes where it is refused). A 10^6-row sweep's columns are ~80 MB of fresh
+/// pages; with 4 KiB pages their ~20,000 first-touch faults were ~9 % of the filling threads'
+/// time (impurity-hcs.md §8.23).
+fn huge_pages<T>(v: &mut Vec<T>) {
+    #[cfg(target_os = "linux")]
+    {
+        const HUGE: usize = 2 << 20;
+        let start = v.as_mut_ptr() as usize;
+        let end = start + v.capacity() * std::mem::size_of::<T>();
+        let (lo, hi) = (start.next_multiple_of(HUGE), end / HUGE * HUGE);
+        if hi > lo {
+            // SAFETY: [lo, hi) lies inside the live allocation of `v`; MADV_HUGEPAGE only
+            // changes how its not yet present pages are backed, never their contents
+            unsafe { libc::madvise(lo as *mut libc::c_void, hi - lo, libc::MADV_HUGEPAGE) };
+        }
+    }
+    #[cfg(not(target_os = "linux"))]
+    let _ = v;
+}
+
+/// A column of `n` copies of `x` written in parallel, its buffer on huge pages where the
+/// kernel allows.
+fn column<T: Clone + Send + Sync>(n: usize, x: T) -> Vec<T> {
+    let mut v = Vec::with_capacity(n);
+    huge_pages(&mut v);
+    v.par_extend(rayon::iter::repeat_n(x, n));
+    v
+}
+
+/// A zeroed column of `n` (`vec!`'s zeroed allocation: fresh pages are not touched here but
+/// by the parallel fill), on huge pages where the kernel allows.
+fn zeroed<T: Clone + Default>(n: usize) -> Vec<T> {
+    let mut v = vec![T::default(); n];
+    huge_pages(&mut v);
+    v
+}
+
 /// The columns being filled: numbers (the varied value first) and words.
 struct Columns {
     nums: Vec<Vec<f64>>,
@@ -102,7 +141,7 @@ fn word_array<'py>(py: Python<'py>, col: &[&'static str]) -> PyResult<Bound<'py,
         })
         .unwrap_or(0)
         .max(1);
-    let mut ucs4 = vec![0u32; col.len() * width];
+    let mut ucs4 = zeroed::<u32>(col.len() * width);
     py.detach(|| {
         ucs4.par_chunks_mut(width)
             .zip(col.par_iter())
@@ -198,21 +237,19 @@ pub fn sweep(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<
     // a tracer row writes every number column (`TracerRow::nums`), so those start zeroed
     // (fresh pages from the allocator, first touched by the parallel fill: no serial pass
     // over them, impurity-hcs.md eq. 8.13); the other modes' start as NaN
-    let blank = if plan.mode == Mode::Tracer {
-        0.0
-    } else {
-        f64::NAN
-    };
+    let tracer = plan.mode == Mode::Tracer;
     // the word columns (not zero bits: an empty &str) written in parallel, eq. 8.17
     let mut cols = py.detach(|| Columns {
-        nums: (0..nnum).map(|_| vec![blank; n]).collect(),
-        words: (0..text.len() - nnum)
+        nums: (0..nnum)
             .map(|_| {
-                let mut w = Vec::with_capacity(n);
-                w.par_extend(rayon::iter::repeat_n("", n));
-                w
+                if tracer {
+                    zeroed(n)
+                } else {
+                    column(n, f64::NAN)
+                }
             })
             .collect(),
+        words: (0..text.len() - nnum).map(|_| column(n, "")).collect(),
     });
     // the CLI's tasks (a Galerkin point costs milliseconds: one line block a task); a tracer
     // sweep's chunks TRACER_CHUNK rows (fewer waits for a chunk's last task, eq. 8.13)

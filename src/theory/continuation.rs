@@ -5,7 +5,8 @@
 
 use super::host::HostState;
 use super::impurity::{
-    balance_and_jacobian, in_verified_range, jacobian, ImpurityHcs, RootKind, REAL_TOL,
+    balance_parts, in_verified_range, jacobian, jacobian_from_forms, BalanceParts, ImpurityHcs,
+    RootKind, REAL_TOL,
 };
 use super::poly::Poly;
 use super::polyroots::{modulus, quadratic};
@@ -203,12 +204,21 @@ pub fn newton(
     mut tt: f64,
     mut tr: f64,
 ) -> Option<(f64, f64, [[f64; 2]; 2], f64)> {
-    let (mut g, mut rel, mut j, mut x) = balance_and_jacobian(r, mu, theta, zeta, tt, tr);
+    let mut b = balance_parts(r, theta, zeta, tt, tr);
+    // the Jacobian where the last step was taken from, stands for the solution's (eq. 8.21)
+    let mut last_j = None;
     for step in 0..=NEWTON_STEPS {
-        if rel <= 2.0 * f64::EPSILON {
+        if converged(&b) {
             let ok = tt.is_finite() && tr.is_finite() && tt > 0.0 && tr > 0.0;
+            let (j, x) = match last_j {
+                // x as jacobian_from_forms computes it (eq. 8.16)
+                Some(j) => (j, (1.0 + tt / mu).sqrt()),
+                None => jacobian_from_forms(r, mu, theta, tt, tr, b.forms[0], b.forms[1]),
+            };
             return ok.then_some((tt, tr, j, x));
         }
+        let (j, _) = jacobian_from_forms(r, mu, theta, tt, tr, b.forms[0], b.forms[1]);
+        let g = b.g;
         let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
         let du0 = (g[0] * j[1][1] - g[1] * j[0][1]) / det;
         let du1 = (j[0][0] * g[1] - j[1][0] * g[0]) / det;
@@ -217,9 +227,41 @@ pub fn newton(
             return None;
         }
         (tt, tr) = (tt * step_exp(du0), tr * step_exp(du1));
-        (g, rel, j, x) = balance_and_jacobian(r, mu, theta, zeta, tt, tr);
+        last_j = Some(j);
+        b = balance_parts(r, theta, zeta, tt, tr);
     }
     None
+}
+
+/// Half-width of the band around `2 eps scale` in which [`converged`] divides (eq. 8.22).
+const CONVERGED_BAND: f64 = 1.0 / (1u64 << 40) as f64;
+
+/// The full route's stopping test `max_i |g_i| / scale_i <= 2 eps` ([`BalanceParts::rel`]),
+/// the same decision without the divisions (eq. 8.22): with `c = 2 eps` a power of two,
+/// `c scale` is exact, and `|g| <= c scale (1 - 2^-40)` (computed) implies the rounded
+/// quotient is at most c, `|g| > c scale (1 + 2^-40)` that it exceeds c; in the band between,
+/// or for a scale that is not normal and finite, the quotient itself decides.
+#[inline]
+pub fn converged(b: &BalanceParts) -> bool {
+    const C: f64 = 2.0 * f64::EPSILON;
+    let decide = |g: f64, s: f64| {
+        let a = g.abs();
+        if !(a.is_finite() && s.is_finite() && s >= 1e-290) {
+            return None;
+        }
+        let cs = C * s;
+        if a <= cs * (1.0 - CONVERGED_BAND) {
+            Some(true)
+        } else if a > cs * (1.0 + CONVERGED_BAND) {
+            Some(false)
+        } else {
+            None
+        }
+    };
+    match (decide(b.g[0], b.scale[0]), decide(b.g[1], b.scale[1])) {
+        (Some(d0), Some(d1)) => d0 && d1,
+        _ => b.rel() <= C,
+    }
 }
 
 /// `exp(du)` for a Newton step in `ln tau` (eq. 8.11): below [`SHORT_STEP`] its Taylor
@@ -276,12 +318,15 @@ pub fn other_roots(q: &Poly, r: f64, guess: f64) -> Option<(f64, [Complex64; 2])
 /// below 1 (`tau_tr < 0`), or real with x well above 1 and both determinations of `tau_rot`
 /// (eq. 2.7) negative, agreeing and reliable (§4.4), so the full route does not polish it.
 fn other_not_physical(bal: &ImpurityBalance, z: Complex64) -> bool {
-    let m = modulus(z).max(1.0);
-    if z.im.abs() > REAL_BAND * REAL_TOL * m {
-        return true;
-    }
-    if z.im.abs() >= REAL_TOL / REAL_BAND * m {
-        return false;
+    // a root with Im z = 0 exactly passes neither band test whatever its modulus (eq. 8.22)
+    if z.im != 0.0 {
+        let m = modulus(z).max(1.0);
+        if z.im.abs() > REAL_BAND * REAL_TOL * m {
+            return true;
+        }
+        if z.im.abs() >= REAL_TOL / REAL_BAND * m {
+            return false;
+        }
     }
     let x = z.re;
     if x < 1.0 - X_MARGIN {
@@ -290,13 +335,13 @@ fn other_not_physical(bal: &ImpurityBalance, z: Complex64) -> bool {
     if x <= 1.0 + X_MARGIN {
         return false;
     }
-    // eq. 8.12: reliable with a margin
-    match bal.tau_rot_both_and_condition(x) {
-        ((Some(y1), Some(y2)), condition) => {
+    // eq. 8.12: reliable with a margin (the condition last: eq. 8.22)
+    match bal.tau_rot_both(x) {
+        (Some(y1), Some(y2)) => {
             y1 < 0.0
                 && y2 < 0.0
                 && (y1 - y2).abs() <= Y_NEGATIVE_AGREEMENT * y1.abs().max(y2.abs())
-                && condition < TAU_ROT_RELIABLE / RELIABLE_MARGIN
+                && bal.tau_rot_condition_below(x, TAU_ROT_RELIABLE / RELIABLE_MARGIN)
         }
         _ => false,
     }

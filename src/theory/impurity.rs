@@ -181,7 +181,7 @@ pub fn jacobian(r: &PairRates, mu: f64, theta: f64, tau_tr: f64, tau_rot: f64) -
 /// [`jacobian`] given the forms `S_t = c.T`, `S_r = d.T` at the point (eq. 3.3), as
 /// [`balance_and_jacobian`] has them from the residual (the same operations: bit-identical).
 #[inline]
-fn jacobian_from_forms(
+pub fn jacobian_from_forms(
     r: &PairRates,
     mu: f64,
     theta: f64,
@@ -241,6 +241,34 @@ fn balance_terms(
     tt: f64,
     tr: f64,
 ) -> ([f64; 2], f64, [f64; 2]) {
+    let b = balance_parts(r, theta, zeta, tt, tr);
+    (b.g, b.rel(), b.forms)
+}
+
+/// The balance equations (1.1) at one point before the division of the relative residual:
+/// the residual `g`, the scales it is relative to, and the forms `[c.T, d.T]` (what
+/// [`balance_residual`] computes, the same operations).
+#[derive(Debug, Clone, Copy)]
+pub struct BalanceParts {
+    /// `xi_12^tr - zeta`, `xi_12^rot - zeta`.
+    pub g: [f64; 2],
+    /// `K v sum_k |c_k T_k| / T1tr + |zeta|` and the same with d over T1rot (§4.3).
+    pub scale: [f64; 2],
+    /// `S_t = c.T`, `S_r = d.T`.
+    pub forms: [f64; 2],
+}
+
+impl BalanceParts {
+    /// The relative residual `max_i |g_i| / scale_i` of [`balance_residual`].
+    #[inline]
+    pub fn rel(&self) -> f64 {
+        (self.g[0].abs() / self.scale[0]).max(self.g[1].abs() / self.scale[1])
+    }
+}
+
+/// The parts of [`balance_residual`] at `(tt, tr)` ([`BalanceParts`]).
+#[inline]
+pub fn balance_parts(r: &PairRates, theta: f64, zeta: f64, tt: f64, tr: f64) -> BalanceParts {
     let ti = Temperatures {
         tr: tt,
         rot: theta * tr,
@@ -258,10 +286,11 @@ fn balance_terms(
         at += (ctr * tk).abs();
         ar += (crot * tk).abs();
     }
-    let g = [kv * st / ti.tr - zeta, kv * sr / ti.rot - zeta];
-    let rel = (g[0].abs() / (kv * at / ti.tr + zeta.abs()))
-        .max(g[1].abs() / (kv * ar / ti.rot + zeta.abs()));
-    (g, rel, [st, sr])
+    BalanceParts {
+        g: [kv * st / ti.tr - zeta, kv * sr / ti.rot - zeta],
+        scale: [kv * at / ti.tr + zeta.abs(), kv * ar / ti.rot + zeta.abs()],
+        forms: [st, sr],
+    }
 }
 
 /// Newton polish of (tau_tr, tau_rot) on the original balance equations, in log variables,

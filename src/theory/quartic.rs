@@ -160,17 +160,18 @@ impl ImpurityBalance {
         self.tau_rot_condition(x) < TAU_ROT_RELIABLE
     }
 
-    /// [`Self::tau_rot_both`] and [`Self::tau_rot_condition`] at x from one Horner pass over
-    /// each of L1, R1, L2, R2 (the same values, bit for bit: `eval_with_derivative`'s value is
-    /// `eval`'s), for the continued row's test of another root (impurity-hcs.md eq. 8.12).
+    /// Whether [`Self::tau_rot_condition`] at x is below `limit`: the same decision (also
+    /// for NaN conditions: `min(c1, c2) < limit` iff `c1 < limit` or `c2 < limit`), with the
+    /// second balance's condition evaluated only when the first's does not pass (the continued
+    /// row's test of another root, impurity-hcs.md eqs. 8.12, 8.22).
     #[inline]
-    pub fn tau_rot_both_and_condition(&self, x: f64) -> ((Option<f64>, Option<f64>), f64) {
-        let cond = |v: f64, d: f64, scale: f64| scale.max((x * d).abs()) / v.abs();
-        let [l1, r1, l2, r2] =
-            [&self.e1.l, &self.e1.r, &self.e2.l, &self.e2.r].map(|p| p.eval_with_derivative(x));
-        let c1 = cond(l1.0, l1.1, l1.2).max(cond(r1.0, r1.1, r1.2));
-        let c2 = cond(l2.0, l2.1, l2.2).max(cond(r2.0, r2.1, r2.2));
-        ((y_from(l1.0, r1.0), y_from(l2.0, r2.0)), c1.min(c2))
+    pub fn tau_rot_condition_below(&self, x: f64, limit: f64) -> bool {
+        let cond = |p: &Poly| {
+            let (v, d, scale) = p.eval_with_derivative(x);
+            scale.max((x * d).abs()) / v.abs()
+        };
+        cond(&self.e1.l).max(cond(&self.e1.r)) < limit
+            || cond(&self.e2.l).max(cond(&self.e2.r)) < limit
     }
 
     /// The condition of the better determination of y at x that [`Self::tau_rot_reliable`]
