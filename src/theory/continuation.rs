@@ -227,11 +227,16 @@ pub fn newton(
             return None;
         }
         (tt, tr) = (tt * step_exp(du0), tr * step_exp(du1));
-        last_j = Some(j);
+        last_j = (du0.abs().max(du1.abs()) <= JACOBIAN_REUSE).then_some(j);
         b = balance_parts(r, theta, zeta, tt, tr);
     }
     None
 }
+
+/// The largest last Newton step after which the Jacobian where it started stands for the
+/// solution's in the stability test (eq. 8.21): `J` moves by ~1e-12 of its terms, a thousandth
+/// of the test's margin [`STABLE_MARGIN`].
+pub const JACOBIAN_REUSE: f64 = 1e-12;
 
 /// Half-width of the band around `2 eps scale` in which [`converged`] divides (eq. 8.22).
 const CONVERGED_BAND: f64 = 1.0 / (1u64 << 40) as f64;
