@@ -37,7 +37,7 @@ fn equal_density(s: f64, dim: Dimension) -> ImpurityProblem {
 /// magnitudes, and on the non-finite and tiny scales where it must fall back to the quotient.
 #[test]
 fn stopping_test_without_divisions_is_the_quotients() {
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(23_5);
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(235);
     let mut parts = Vec::new();
     let deltas: Vec<f64> = (-8..=8)
         .map(|k| f64::from(k) * f64::EPSILON)
