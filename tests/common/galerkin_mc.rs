@@ -95,14 +95,34 @@ pub fn mc_row(
     n: usize,
     seed: u64,
 ) -> Vec<(f64, f64)> {
+    mc_row_drawn(
+        p,
+        bi,
+        |rng| draw(rng, bi, a),
+        |rng| draw(rng, bj, b),
+        n,
+        seed,
+    )
+}
+
+/// [`mc_row`] with the members of species i and j drawn by `draw_i`, `draw_j` (e.g. the
+/// uniaxial trials of galerkin.md eq. 20.1 at a random axis).
+pub fn mc_row_drawn(
+    p: &ImpurityProblem,
+    bi: &Basis,
+    mut draw_i: impl FnMut(&mut Xoshiro256PlusPlus) -> (Vec3, Vec3),
+    mut draw_j: impl FnMut(&mut Xoshiro256PlusPlus) -> (Vec3, Vec3),
+    n: usize,
+    seed: u64,
+) -> Vec<(f64, f64)> {
     let rule = PairRule::new(&p.impurity, &p.host, &p.pair12);
     let sig = 0.5 * (p.impurity.sigma + p.host.sigma);
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
     let nt = bi.tests.len();
     let (mut s1, mut s2) = (vec![0.0; nt], vec![0.0; nt]);
     for _ in 0..n {
-        let (mut vi, mut wi) = draw(&mut rng, bi, a);
-        let (mut vj, mut wj) = draw(&mut rng, bj, b);
+        let (mut vi, mut wi) = draw_i(&mut rng);
+        let (mut vj, mut wj) = draw_j(&mut rng);
         let sh = gauss3(&mut rng).normalize();
         let gn = sh.dot(&(vi - vj));
         if gn <= 0.0 {

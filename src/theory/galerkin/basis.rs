@@ -10,6 +10,7 @@
 //! (§8, eqs. 8.1-8.2) each trial Gaussian also comes as a parity-even pair with a v-omega
 //! cross-covariance, tested against `chi^2 exp(-a x - b y)`, `chi = sqrt(m I) v.omega/2`.
 
+use super::axial::Axial;
 use super::orientation::{axis_expectation, level_correlation, species_factor, M2, M6};
 use crate::error::{Error, Result};
 use crate::model::Species;
@@ -172,6 +173,9 @@ pub struct Basis {
     pub centre: (usize, usize),
     /// Correlation coefficients rho_e of the orientation levels, `rhos[0] = 0` (eq. 8.1).
     pub rhos: Vec<f64>,
+    /// The axial trials of the last level (galerkin.md eqs. 20.1, 20.8,
+    /// [`Basis::with_axial`]); `None` for every other basis.
+    pub axial: Option<Axial>,
     /// Test functions, index `e K (P + 1) + k (P + 1) + p` (eqs. 2.4, 8.2).
     pub tests: Vec<TestFn>,
     /// Mass and moment of inertia.
@@ -263,10 +267,55 @@ impl Basis {
             rots,
             centre: (p0, k0),
             rhos,
+            axial: None,
             tests,
             mass: species.mass,
             inertia: species.kappa * species.mass * species.sigma * species.sigma / 4.0,
         })
+    }
+
+    /// An impurity basis of orientation level E = 1 (`res.orientation` 1) plus a third level
+    /// of axial trials `kind` (uniaxial or chiral, galerkin.md §20, eqs. 20.1, 20.8), tested
+    /// against the quartic cosh tests of eq. 18.1 (eq. 20.6): levels 0 and 1 are those of
+    /// E = 1 (rho_1 = 1/2), the tests those of E = 2.
+    pub fn with_axial(
+        res: Resolution,
+        species: &Species,
+        t_ref: f64,
+        r_ref: f64,
+        kind: Axial,
+    ) -> Result<Self> {
+        if res.orientation != 1 {
+            return Err(Error::invalid(
+                "orientation",
+                res.orientation,
+                "1 (eq. 20.1)",
+            ));
+        }
+        if !kind.valid() {
+            return Err(Error::invalid(
+                "axial level",
+                format!("{kind:?}"),
+                "eta in (0, 1/2), c in (0, 1) (eqs. 20.1, 20.8)",
+            ));
+        }
+        let mut b = Basis::new(
+            Resolution {
+                orientation: 2,
+                ..res
+            },
+            species,
+            t_ref,
+            r_ref,
+        )?;
+        b.rhos = vec![0.0, level_correlation(1, 1), 0.0];
+        b.axial = Some(kind);
+        Ok(b)
+    }
+
+    /// Whether trial function A is an axial trial (eqs. 20.1, 20.8).
+    pub fn is_axial(&self, a: usize) -> bool {
+        self.axial.is_some() && a / self.res.isotropic_n() == 2
     }
 
     /// P + 1.
@@ -292,6 +341,10 @@ impl Basis {
     }
     /// A factor of the covariance of trial function A's `+rho` member (eq. 8.1).
     pub fn factor(&self, a: usize, sign: f64) -> M6 {
+        assert!(
+            !self.is_axial(a),
+            "an axial trial has no isotropic factor (eq. 20.1)"
+        );
         let (t, r) = self.temperatures(a);
         species_factor(t / self.mass, r / self.inertia, sign * self.correlation(a))
     }
@@ -300,7 +353,7 @@ impl Basis {
     /// uncorrelated trial and ec = 0 the product of eq. 2.5 (exactly today's numbers).
     fn expectation(&self, a: usize, n: u8, m: u8, ec: u8, da: f64, db: f64) -> f64 {
         let (t, r) = self.temperatures(a);
-        if ec == 0 && self.correlation(a) == 0.0 {
+        if ec == 0 && self.correlation(a) == 0.0 && !self.is_axial(a) {
             return gamma_moment(n, da, t) * gamma_moment(m, db, r);
         }
         self.tilted(a, n, m, 2 * usize::from(ec), da, db, 0.0)
@@ -312,6 +365,10 @@ impl Basis {
     fn tilted(&self, a: usize, n: u8, m: u8, nc: usize, da: f64, db: f64, l: f64) -> f64 {
         let (t, r) = self.temperatures(a);
         let (mm, ii) = (self.mass, self.inertia);
+        if let (true, Some(kind)) = (self.is_axial(a), self.axial) {
+            let member = super::axial::Member::new(t / mm, r / ii, kind);
+            return member.tilted(mm, ii, n, m, nc, da, db, l);
+        }
         let h = 0.25 * (mm * ii).sqrt();
         let x = M2::new(0.5 * mm, 0.0, 0.0, 0.0);
         let y = M2::new(0.0, 0.0, 0.0, 0.5 * ii);
@@ -380,7 +437,7 @@ impl Basis {
         let mut d = vec![0.0; n * n];
         for (j, t) in self.tests.iter().enumerate() {
             for a in 0..n {
-                if t.ec == 0 && self.correlation(a) == 0.0 {
+                if t.ec == 0 && self.correlation(a) == 0.0 && !self.is_axial(a) {
                     let (tt, r) = self.temperatures(a);
                     let (gx, gy) = (gamma_moment(t.ex, t.a, tt), gamma_moment(t.ey, t.b, r));
                     let xg = gamma_moment(t.ex + 1, t.a, tt);

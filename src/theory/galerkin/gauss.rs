@@ -77,8 +77,14 @@ pub fn moment_factor(f: &M12, q: &M12, forms: &[&M12], e: &V12) -> Option<f64> {
     Some(u_plus_moment(&c, det_sqrt, forms, e))
 }
 
-/// `E_C[u_+ q_1 q_2] / det_sqrt` (eqs. 3.7-3.8).
-fn u_plus_moment(c: &M12, det_sqrt: f64, forms: &[&M12], e: &V12) -> f64 {
+/// `E_C[u_+ q_1 q_2] / det_sqrt` (eqs. 3.7-3.8), in any dimension N (12 for the pair;
+/// 7 for the marginal `(u, v'_i, omega'_i)` of the uniaxial trials, eq. 20.5).
+pub fn u_plus_moment<const N: usize>(
+    c: &SMatrix<f64, N, N>,
+    det_sqrt: f64,
+    forms: &[&SMatrix<f64, N, N>],
+    e: &SVector<f64, N>,
+) -> f64 {
     let ce = c * e;
     let s2 = e.dot(&ce);
     let sd = s2.sqrt();

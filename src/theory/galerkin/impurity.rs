@@ -3,6 +3,7 @@
 //! operator with the rescaling drift at the host's zeta (derivations/galerkin.md §5,
 //! eqs. 5.1-5.4).
 
+use super::axial::{AxialElements, AXIS_NODES};
 use super::basis::{Basis, Resolution};
 use super::correlated::CorrelatedElements;
 use super::element::PairElements;
@@ -62,6 +63,20 @@ fn reference(r: f64) -> f64 {
 pub fn lorentz_operator(p: &ImpurityProblem, host: &GalerkinHost, basis: &Basis) -> Vec<f64> {
     let rule = PairRule::new(&p.impurity, &p.host, &p.pair12);
     let sigma12 = 0.5 * (p.impurity.sigma + p.host.sigma);
+    if basis.axial.is_some() {
+        // uniaxial trials (§20): levels 0-1 by the correlated marginals element by element
+        // (eq. 12.7; the quartic tests leave the rank-one form), the uniaxial rows by
+        // eqs. 20.3-20.5
+        let el = CorrelatedElements::new(basis, &rule, sigma12, 1.0)
+            .expect("the rule keeps the blocks of eq. 12.2");
+        let others = el.contract_by_elements(basis, &host.basis, &host.a);
+        return AxialElements::new(basis, &rule, sigma12, 1.0, AXIS_NODES).operator(
+            basis,
+            &host.basis,
+            &host.a,
+            others,
+        );
+    }
     match PairElements::for_pair(basis, &host.basis, &rule, sigma12, 1.0) {
         Some(el) => el.contract_partner(basis, &host.basis, &host.a),
         None => match CorrelatedElements::new(basis, &rule, sigma12, 1.0) {
@@ -89,6 +104,10 @@ pub fn null_vector(p: &ImpurityProblem, host: &GalerkinHost, basis: &Basis) -> O
 /// which puts its `R_1` at the same node `k0` (checked; else the drift is formed directly).
 pub fn drift_of(basis: &Basis) -> Vec<f64> {
     use std::sync::{Arc, Mutex};
+    if basis.axial.is_some() {
+        // a uniaxial level shares its resolution with E = 2 but not its trials (eq. 20.1)
+        return basis.drift_matrix();
+    }
     type Cache = Vec<((Resolution, usize), (f64, Arc<Vec<f64>>))>;
     static UNIT: Mutex<Cache> = Mutex::new(Vec::new());
     let res = basis.res;
@@ -136,13 +155,9 @@ pub fn null_vector_of(l: &[f64], host: &GalerkinHost, basis: &Basis) -> Option<V
     null_vector_with(l, &drift_of(basis), host, basis)
 }
 
-/// The null vector of eq. 5.2 for a given operator `l` and drift matrix `d` (eq. 3.2).
-pub fn null_vector_with(
-    l: &[f64],
-    d: &[f64],
-    host: &GalerkinHost,
-    basis: &Basis,
-) -> Option<Vec<f64>> {
+/// The matrix of eq. 5.2, `(L^T + zeta D)` with the row psi = 1 replaced by the
+/// normalisation, row-major (for [`null_vector_with`] and a measured condition).
+pub fn system_matrix(l: &[f64], d: &[f64], host: &GalerkinHost, basis: &Basis) -> Vec<f64> {
     let n = basis.n();
     let mut m = vec![0.0; n * n];
     for psi in 0..n {
@@ -153,6 +168,18 @@ pub fn null_vector_with(
     // the test psi = 1 (row 0) gives 0 = 0: replaced by the normalisation
     let norm = basis.moment_functional(0, 0);
     m[..n].copy_from_slice(&norm);
+    m
+}
+
+/// The null vector of eq. 5.2 for a given operator `l` and drift matrix `d` (eq. 3.2).
+pub fn null_vector_with(
+    l: &[f64],
+    d: &[f64],
+    host: &GalerkinHost,
+    basis: &Basis,
+) -> Option<Vec<f64>> {
+    let n = basis.n();
+    let m = system_matrix(l, d, host, basis);
     let mut rhs = vec![0.0; n];
     rhs[0] = 1.0;
     lu_solve(&m, n, &rhs)
@@ -181,6 +208,18 @@ pub fn galerkin_impurity_from(
     res: Resolution,
     start: Option<(f64, f64)>,
 ) -> Result<std::result::Result<GalerkinImpurity, ImpurityFailure>> {
+    galerkin_impurity_with(p, host, start, |t, r| Basis::new(res, &p.impurity, t, r))
+}
+
+/// [`galerkin_impurity_from`] with the basis at references `(T_ref, R_ref)` built by `basis`
+/// (e.g. [`Basis::with_axial`], galerkin.md §20): the passes of eq. 5.4 unchanged.
+pub fn galerkin_impurity_with(
+    p: &ImpurityProblem,
+    host: &GalerkinHost,
+    start: Option<(f64, f64)>,
+    basis: impl Fn(f64, f64) -> Result<Basis>,
+) -> Result<std::result::Result<GalerkinImpurity, ImpurityFailure>> {
+    let make = basis;
     if p.pair12.beta == -1.0 {
         return Ok(Err(ImpurityFailure::RotationDecoupled));
     }
@@ -203,7 +242,7 @@ pub fn galerkin_impurity_from(
     let mut passes = 0;
     loop {
         passes += 1;
-        let basis = Basis::new(res, &p.impurity, t_tr * h_tr, r_rot * h_rot)?;
+        let basis = make(t_tr * h_tr, r_rot * h_rot)?;
         let Some(a) = null_vector(p, host, &basis) else {
             return Ok(Err(ImpurityFailure::Singular));
         };
