@@ -123,7 +123,7 @@ fn elements_match_monte_carlo(kind: Axial, seed: u64, quartic_resolved: usize) {
 /// [`AXIS_NODES`] (a 2 % error is 10^5 of it).
 #[test]
 fn axis_quadrature_converges() {
-    assert!(AXIS_NODES >= 8);
+    const { assert!(AXIS_NODES >= 8) };
     for kind in KINDS {
         quadrature_converges(kind);
     }

@@ -10,7 +10,7 @@
 //! (§8, eqs. 8.1-8.2) each trial Gaussian also comes as a parity-even pair with a v-omega
 //! cross-covariance, tested against `chi^2 exp(-a x - b y)`, `chi = sqrt(m I) v.omega/2`.
 
-use super::axial::Axial;
+use super::axial_trial::Axial;
 use super::orientation::{axis_expectation, level_correlation, species_factor, M2, M6};
 use crate::error::{Error, Result};
 use crate::model::Species;
@@ -366,7 +366,7 @@ impl Basis {
         let (t, r) = self.temperatures(a);
         let (mm, ii) = (self.mass, self.inertia);
         if let (true, Some(kind)) = (self.is_axial(a), self.axial) {
-            let member = super::axial::Member::new(t / mm, r / ii, kind);
+            let member = super::axial_trial::Member::new(t / mm, r / ii, kind);
             return member.tilted(mm, ii, n, m, nc, da, db, l);
         }
         let h = 0.25 * (mm * ii).sqrt();

@@ -15,11 +15,13 @@
 //! * [`impurity`]: the impurity's HCS, a null vector (§5).
 //! * [`merged`]: the closed form in the two blocks of a correlated pair (§8).
 //! * [`orientation`]: trial Gaussians with a v-omega cross-covariance (§8).
-//! * [`axial`]: trial Gaussians with an axis, anti-aligned by construction (uniaxial, chiral; §20).
+//! * [`axial_trial`]: trial Gaussians with an axis, anti-aligned by construction (uniaxial,
+//!   chiral; §20), and [`axial`]: their elements in the impurity's operator.
 //! * [`convergence`]: the ladder of resolutions and the certificate (§6).
 //! * [`solve`]: dense linear algebra helpers.
 
 pub mod axial;
+pub mod axial_trial;
 pub mod basis;
 pub mod convergence;
 pub mod correlated;
