@@ -362,6 +362,7 @@ fn reports(
             settings.sample_interval,
             keep_series,
             0.0,
+            set.back_reacting(),
         )
     };
     if set.len() == 1 {

@@ -5,7 +5,9 @@
 
 use super::replica::{IntervalRates, ReplicaRun};
 use crate::counters::Counters;
-use crate::observe::{analyze_replicas, Cumulants, Estimate, Observation, SpeciesMoments};
+use crate::observe::{
+    analyze_coupled, analyze_replicas, Cumulants, Estimate, Observation, SpeciesMoments,
+};
 pub use crate::observe::{CumulantEstimates, SpeciesCumulants};
 use serde::Serialize;
 
@@ -271,39 +273,47 @@ fn nonstationary(named: &[(&str, &Estimate)]) -> Vec<String> {
         .collect()
 }
 
-/// Analyse the replicas of a finished (or interrupted) run.
+/// Analyse the replicas of a finished (or interrupted) run; the ratios and zeta together as
+/// one run's coupled series (observables.md eq. 2.5b), the impurity acting back on the host
+/// when `acts_back` (the binary mixture).
 pub fn build(
     all_runs: &[ReplicaRun],
     impurities: usize,
     interval: f64,
     keep_series: bool,
     wall_seconds: f64,
+    acts_back: bool,
 ) -> DsmcReport {
     let t0 = std::time::Instant::now();
     let has_imp = impurities > 0;
     let runs = poolable(all_runs);
     let runs = runs.as_slice();
-    let of_series = |f: fn(&Observation) -> f64| {
-        estimate(runs, interval, move |r| r.series.iter().map(f).collect())
+    let series = |f: fn(&Observation) -> f64| -> Vec<Vec<f64>> {
+        runs.iter()
+            .map(|r| r.series.iter().map(f).collect())
+            .collect()
     };
     let of_rates = |f: fn(&IntervalRates) -> f64| {
         estimate(runs, interval, move |r| r.rates.iter().map(f).collect())
     };
-    let theta = of_series(|o| o.theta());
+    // zeta is not coupled (eq. 2.5b): a rate over one sampling interval, its noise is white
+    let host = [series(|o| o.theta())];
+    let imp = if has_imp {
+        vec![series(|o| o.tau_tr()), series(|o| o.tau_rot())]
+    } else {
+        Vec::new()
+    };
+    let (h, i) = analyze_coupled(&host, &imp, interval, acts_back);
+    let theta = h.into_iter().next().expect("theta");
     let zeta = of_rates(|x| x.zeta);
     let nu_host = of_rates(|x| x.nu_host);
-    let (tau_tr, tau_rot, nu_imp) = if has_imp {
-        (
-            of_series(|o| o.tau_tr()),
-            of_series(|o| o.tau_rot()),
-            of_rates(|x| x.nu_impurity),
-        )
-    } else {
-        (
+    let (tau_tr, tau_rot, nu_imp) = match <[Estimate; 2]>::try_from(i) {
+        Ok([tr, rot]) => (tr, rot, of_rates(|x| x.nu_impurity)),
+        Err(_) => (
             missing("no impurities"),
             missing("no impurities"),
             missing("no impurities"),
-        )
+        ),
     };
     let host_c = cumulants(runs, interval, |o| &o.host);
     let imp_c = if has_imp {
@@ -552,7 +562,7 @@ mod tests {
     fn each_quantity_is_the_estimate_of_its_own_series() {
         let all: Vec<ReplicaRun> = (0..3).map(|s| replica(s, 400, 0.0, true)).collect();
         let runs: Vec<&ReplicaRun> = all.iter().collect();
-        let rep = build(&all, 10, 0.5, false, 1.0);
+        let rep = build(&all, 10, 0.5, false, 1.0, false);
         let d = |f| direct(&runs, f);
         let n = NOISE;
         let r = |name, e, f, truth: f64| check(name, e, &d(f), truth, n * truth);
@@ -595,7 +605,7 @@ mod tests {
             .enumerate()
             .map(|(s, &len)| replica(s as u64, len, 0.0, true))
             .collect();
-        let rep = build(&all, 10, 0.5, true, 1.0);
+        let rep = build(&all, 10, 0.5, true, 1.0, false);
         assert_eq!(
             (rep.replicas, rep.replicas_pooled, rep.short_replicas),
             (5, 3, 2)
@@ -651,7 +661,7 @@ mod tests {
     #[test]
     fn replicas_of_one_sample_are_not_pooled() {
         let all = vec![replica(0, 1, 0.0, true)];
-        let rep = build(&all, 10, 0.5, true, 1.0);
+        let rep = build(&all, 10, 0.5, true, 1.0, false);
         assert_eq!((rep.replicas_pooled, rep.short_replicas), (0, 1));
         assert!(rep.theta.mean.is_nan() && rep.series.is_empty());
     }
@@ -662,7 +672,7 @@ mod tests {
     #[test]
     fn verdict_lists_the_flagged_quantities() {
         let all: Vec<ReplicaRun> = (0..2).map(|s| replica(s, 300, 0.0, false)).collect();
-        let rep = build(&all, 0, 0.5, false, 1.0);
+        let rep = build(&all, 0, 0.5, false, 1.0, false);
         for e in [&rep.tau_tr, &rep.tau_rot, &rep.collision_frequency.impurity] {
             assert!(e.mean.is_nan() && !e.stationary);
             assert_eq!(e.reason.as_deref(), Some("no impurities"));
@@ -681,7 +691,7 @@ mod tests {
         assert_eq!(rep.stationary, want.is_empty());
 
         let all: Vec<ReplicaRun> = (0..2).map(|s| replica(s, 300, 0.2, true)).collect();
-        let rep = build(&all, 10, 0.5, false, 1.0);
+        let rep = build(&all, 10, 0.5, false, 1.0, false);
         assert!(!rep.theta.stationary && !rep.stationary);
         assert!(rep.nonstationary[0].starts_with("theta: "));
         let want = flagged(&[
@@ -709,7 +719,7 @@ mod tests {
                 r
             })
             .collect();
-        let rep = build(&all, 10, 0.5, false, 1.0);
+        let rep = build(&all, 10, 0.5, false, 1.0, false);
         assert_eq!((rep.replicas_pooled, rep.short_replicas), (3, 2));
         // 25 * 20 host collisions over 100/2 hosts: the shortest pooled replica's length
         assert_eq!(rep.collisions_per_particle, 10.0);

@@ -8,7 +8,7 @@ use super::report::*;
 use super::state::RunState;
 use super::MdSettings;
 use crate::counters::Counters;
-use crate::observe::{analyze_replicas, Estimate, Observation};
+use crate::observe::{analyze_coupled, analyze_replicas, Estimate, Observation};
 
 /// What the sampling loop did.
 #[derive(Default)]
@@ -91,6 +91,25 @@ fn estimates(
             no_impurities()
         }
     };
+    let series = |f: &dyn Fn(&Observation) -> f64| -> Vec<Vec<f64>> {
+        states
+            .iter()
+            .map(|st| st.samples.iter().map(|x| f(&x.observation)).collect())
+            .collect()
+    };
+    // the ratios as one run's coupled series (observables.md eq. 2.5b)
+    let imp = if s.impurities > 0 {
+        vec![series(&|o| o.tau_tr()), series(&|o| o.tau_rot())]
+    } else {
+        Vec::new()
+    };
+    let acts_back = s.impurity_mode == super::ImpurityMode::Mixture;
+    let (h, i) = analyze_coupled(&[series(&|o| o.theta())], &imp, s.sample_every, acts_back);
+    let theta = spoil(h.into_iter().next().expect("theta"), fail);
+    let (tau_tr, tau_rot) = match <[Estimate; 2]>::try_from(i) {
+        Ok([tr, rot]) => (spoil(tr, fail), spoil(rot, fail)),
+        Err(_) => (no_impurities(), no_impurities()),
+    };
     let cumulants = SpeciesCumulants {
         host: CumulantEstimates {
             a20: host(&|o| o.host.cumulants.a20),
@@ -105,12 +124,7 @@ fn estimates(
             b: est(&|o| o.impurity.cumulants.b),
         },
     };
-    (
-        host(&|o| o.theta()),
-        est(&|o| o.tau_tr()),
-        est(&|o| o.tau_rot()),
-        cumulants,
-    )
+    (theta, tau_tr, tau_rot, cumulants)
 }
 
 /// Whether every fluid sample of every replica passed the homogeneity test, and the

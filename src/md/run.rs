@@ -7,7 +7,7 @@ use super::state::RunState;
 use super::{checkpoint, MdSettings};
 use crate::counters::Counters;
 use crate::model::ImpurityProblem;
-use crate::observe::{analyze_replicas, Estimate, Observation};
+use crate::observe::{analyze_coupled, Observation};
 use crate::{interrupt, Result};
 use std::time::Instant;
 
@@ -133,18 +133,16 @@ fn converged(st: &RunState, s: &MdSettings) -> bool {
             .violation(s.flow_threshold, s.density_threshold)
             .is_some()
     });
+    // the same coupled analysis as the report's (observables.md eq. 2.5b, md/pool.rs)
+    let mut ratios = ratio_series(st, s).into_iter().map(|x| vec![x]);
+    let host: Vec<Vec<Vec<f64>>> = ratios.next().into_iter().collect();
+    let imp: Vec<Vec<Vec<f64>>> = ratios.collect();
+    let acts_back = s.impurity_mode == super::ImpurityMode::Mixture;
+    let (h, i) = analyze_coupled(&host, &imp, s.sample_every, acts_back);
     homogeneous
-        && ratio_series(st, s).iter().all(|x| {
-            let e = analyze_series(x, s);
+        && h.iter().chain(&i).all(|e| {
             e.stationary && e.mean.is_finite() && e.stderr <= s.target_stderr * e.mean.abs()
         })
-}
-
-/// The observer's verdict on one MD series sampled every `sample_every` collisions per
-/// particle, so relaxation and correlation times come out in collisions per particle
-/// (observables.md §2).
-pub(super) fn analyze_series(x: &[f64], s: &MdSettings) -> Estimate {
-    analyze_replicas(&[x], s.sample_every)
 }
 
 /// How the stretch of events up to one sample ended.

@@ -2,6 +2,7 @@
 //! correlation-aware error bars. Definitions follow `../shared/conventions.md` (see also
 //! derivations/observables.md).
 
+mod coupled;
 pub mod distributions;
 mod estimate;
 pub mod histogram;
@@ -15,12 +16,16 @@ mod stationarity;
 pub mod tails;
 mod trend;
 
+pub use coupled::analyze_coupled;
 pub use distributions::Distributions;
 pub use estimate::{CumulantEstimates, Estimate, SpeciesCumulants};
 pub use histogram::BlockedHistograms;
 pub use moments::{Cumulants, Observation, SpeciesMoments};
 pub use relaxation::{fit as fit_relaxation, Relaxation};
-pub use series::{autocorrelation_stderr, blocking_stderr, integrated_time, mser_truncation};
+pub use series::{
+    autocorrelation_stderr, blocking_stderr, integrated_time, integrated_time_window,
+    mser_truncation,
+};
 pub use series_csv::{write_series, OBSERVATION_COLUMNS};
 /// [`analyze`] (which includes the trend test, observables.md eq. 2.11), kept under this name
 /// for callers; an alias here so that `trend` (a leaf) does not import `stationarity`.

@@ -32,6 +32,13 @@ pub fn blocking_stderr(x: &[f64]) -> f64 {
 /// series; `tau = 1/2 + sum_{t=1..W} C(t)/C(0)` with Sokal's window, the first `W >= 5 tau`.
 /// Returns `(tau, C(0))`; `tau >= 1/2`. Series shorter than 2 give `(0.5, 0)`.
 pub fn integrated_time(series: &[&[f64]]) -> (f64, f64) {
+    integrated_time_window(series, 0)
+}
+
+/// [`integrated_time`] with the window at least `min_window` lags (eq. 2.5b: `5 tau*`, the
+/// slowest integrated time among the coupled series), at most `n - 1`; `min_window = 0` is
+/// Sokal's window (eq. 2.5) exactly.
+pub fn integrated_time_window(series: &[&[f64]], min_window: usize) -> (f64, f64) {
     let n = series.iter().map(|s| s.len()).min().unwrap_or(0);
     if n < 2 {
         return (0.5, 0.0);
@@ -64,7 +71,7 @@ pub fn integrated_time(series: &[&[f64]]) -> (f64, f64) {
     let mut tau = 0.5;
     for t in 1..n {
         tau += cov(t) / c0;
-        if t as f64 >= 5.0 * tau {
+        if t as f64 >= 5.0 * tau && t >= min_window {
             break;
         }
     }

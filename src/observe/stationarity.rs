@@ -18,7 +18,7 @@
 use super::estimate::Estimate;
 use super::relaxation::{self, Relaxation};
 use super::series::{
-    block_means, blocking_stderr, integrated_time, mean, mser_truncation, stderr_of_mean,
+    block_means, blocking_stderr, integrated_time_window, mean, mser_truncation, stderr_of_mean,
 };
 use statrs::distribution::{ContinuousCDF, Normal, StudentsT};
 
@@ -63,61 +63,126 @@ pub fn analyze(x: &[f64]) -> Estimate {
 /// Analyse independent replicas of one quantity sampled every `interval` time units
 /// (collisions per particle); series are cut to the shortest one (eqs. 2.1-2.11).
 pub fn analyze_replicas(series: &[&[f64]], interval: f64) -> Estimate {
-    let r = series.len();
-    let n = series.iter().map(|s| s.len()).min().unwrap_or(0);
-    if r == 0 || n == 0 {
-        return Estimate::missing("no samples");
+    match Stationary::of(series, interval) {
+        Ok(s) => s.estimate(0.0),
+        Err(e) => e,
     }
-    if series.iter().any(|s| s[..n].iter().any(|v| !v.is_finite())) {
-        return Estimate::missing("non-finite samples");
+}
+
+/// One quantity after eqs. 2.1-2.5: its replicas (block-averaged), the transient cut and fit,
+/// and the pooled statistics of the stationary part at Sokal's window. [`Stationary::estimate`]
+/// then makes the error bar and the verdict, given the slowest integrated time of the series
+/// coupled to it (eq. 2.5b, `observe/coupled.rs`).
+pub(crate) struct Stationary {
+    /// Replicas, block-averaged, cut to the shortest.
+    xs: Vec<Vec<f64>>,
+    /// Their average.
+    y: Vec<f64>,
+    /// Samples per block (eq. 2.1).
+    block: usize,
+    /// Time between (blocked) samples.
+    dt: f64,
+    /// The cut (eqs. 2.1-2.2), in blocked samples.
+    d: usize,
+    fit: Relaxation,
+    /// `(tau, c0, mean, stderr)` at Sokal's window (eqs. 2.5-2.6).
+    stats: (f64, f64, f64, f64),
+}
+
+impl Stationary {
+    /// Eqs. 2.1-2.6 of the replicas `series` sampled every `interval`; an estimate of nothing
+    /// (`Err`) without samples or with non-finite ones.
+    pub(crate) fn of(series: &[&[f64]], interval: f64) -> Result<Stationary, Estimate> {
+        let r = series.len();
+        let n = series.iter().map(|s| s.len()).min().unwrap_or(0);
+        if r == 0 || n == 0 {
+            return Err(Estimate::missing("no samples"));
+        }
+        if series.iter().any(|s| s[..n].iter().any(|v| !v.is_finite())) {
+            return Err(Estimate::missing("non-finite samples"));
+        }
+        let b = n.div_ceil(MAX_POINTS);
+        let xs: Vec<Vec<f64>> = series.iter().map(|s| block_means(&s[..n], b)).collect();
+        let nb = xs[0].len();
+        let rf = r as f64;
+        let y: Vec<f64> = (0..nb)
+            .map(|k| xs.iter().map(|x| x[k]).sum::<f64>() / rf)
+            .collect();
+        let d0 = mser_truncation(&y);
+        let stats0 = pooled_stats(&xs, &y, d0, 0);
+        let (tau0, c00, _, se0) = stats0;
+        // eq. 2.4: the transient, from the whole averaged series
+        let fit = relaxation::fit(&y, c00 / rf, tau0, FALSE_ALARM / 3.0);
+        // eq. 2.2: cut on until the fitted mode has fallen below the error bar
+        let d = if fit.significant && !fit.growing && fit.amplitude.abs() > se0 && se0 > 0.0 {
+            let k = (fit.time * (fit.amplitude.abs() / se0).ln()).ceil() as usize;
+            d0.max(k.min(nb / 2))
+        } else {
+            d0
+        };
+        let stats = if d == d0 {
+            (tau0, c00, mean(&y[d..]), se0)
+        } else {
+            pooled_stats(&xs, &y, d, 0)
+        };
+        Ok(Stationary {
+            xs,
+            y,
+            block: b,
+            dt: interval * b as f64,
+            d,
+            fit,
+            stats,
+        })
     }
-    let b = n.div_ceil(MAX_POINTS);
-    let xs: Vec<Vec<f64>> = series.iter().map(|s| block_means(&s[..n], b)).collect();
-    let nb = xs[0].len();
-    let dt = interval * b as f64;
-    let rf = r as f64;
-    let y: Vec<f64> = (0..nb)
-        .map(|k| xs.iter().map(|x| x[k]).sum::<f64>() / rf)
-        .collect();
-    let d0 = mser_truncation(&y);
-    let (tau0, c00, _, se0) = pooled_stats(&xs, &y, d0);
-    // eq. 2.4: the transient, from the whole averaged series
-    let fit = relaxation::fit(&y, c00 / rf, tau0, FALSE_ALARM / 3.0);
-    // eq. 2.2: cut on until the fitted mode has fallen below the error bar
-    let d = if fit.significant && !fit.growing && fit.amplitude.abs() > se0 && se0 > 0.0 {
-        let k = (fit.time * (fit.amplitude.abs() / se0).ln()).ceil() as usize;
-        d0.max(k.min(nb / 2))
-    } else {
-        d0
-    };
-    let (tau, c0, m, se) = if d == d0 {
-        (tau0, c00, mean(&y[d..]), se0)
-    } else {
-        pooled_stats(&xs, &y, d)
-    };
-    let len = nb - d;
-    let reason = verdict(&y, d, len, r, tau, c0, se, &fit);
-    Estimate {
-        mean: m,
-        stderr: se,
-        start: d * b,
-        samples: r * len * b,
-        stationary: reason.is_none(),
-        reason,
-        relaxation_time: if fit.significant { fit.time * dt } else { 0.0 },
-        correlation_time: tau * dt,
-        replicas: r,
+
+    /// The integrated correlation time at Sokal's window (eq. 2.5), in time units.
+    pub(crate) fn correlation_time(&self) -> f64 {
+        self.stats.0 * self.dt
+    }
+
+    /// The estimate (eqs. 2.6-2.11) when the slowest integrated time among the series coupled
+    /// to this one is `slowest` time units (eq. 2.5b; 0 or this series' own time: eq. 2.5).
+    /// A slower partner widens the window of the autocorrelation bar (2.6b) to `5 slowest`,
+    /// and the span test (2.7) counts `slowest` (at least).
+    pub(crate) fn estimate(&self, slowest: f64) -> Estimate {
+        let (xs, y, d, fit) = (&self.xs, &self.y, self.d, &self.fit);
+        let r = xs.len();
+        let len = y.len() - d;
+        let slow = slowest / self.dt;
+        let (tau, c0, m, se) = if slow > self.stats.0 {
+            pooled_stats(xs, y, d, (5.0 * slow).ceil() as usize)
+        } else {
+            self.stats
+        };
+        let reason = verdict(y, d, len, r, (tau, tau.max(slow)), c0, se, fit);
+        Estimate {
+            mean: m,
+            stderr: se,
+            start: d * self.block,
+            samples: r * len * self.block,
+            stationary: reason.is_none(),
+            reason,
+            relaxation_time: if fit.significant {
+                fit.time * self.dt
+            } else {
+                0.0
+            },
+            correlation_time: tau * self.dt,
+            replicas: r,
+        }
     }
 }
 
 /// `(tau, c0, mean, stderr)` of the stationary parts `[d, n)` of the replicas `xs` and of
-/// their average `y` (eqs. 2.5-2.6).
-fn pooled_stats(xs: &[Vec<f64>], y: &[f64], d: usize) -> (f64, f64, f64, f64) {
+/// their average `y` (eqs. 2.5-2.6), the window at least `min_window` lags (eq. 2.5b; 0:
+/// Sokal's, eq. 2.5).
+fn pooled_stats(xs: &[Vec<f64>], y: &[f64], d: usize, min_window: usize) -> (f64, f64, f64, f64) {
     let r = xs.len();
     let rf = r as f64;
     let tails: Vec<&[f64]> = xs.iter().map(|x| &x[d..]).collect();
     let len = y.len() - d;
-    let (tau, c0) = integrated_time(&tails);
+    let (tau, c0) = integrated_time_window(&tails, min_window);
     let m = mean(&y[d..]);
     let se_ac = (2.0 * tau * c0 / (rf * (len as f64 - 2.0 * tau).max(1.0))).sqrt();
     let se_block = if r == 1 {
@@ -142,7 +207,7 @@ fn verdict(
     d: usize,
     len: usize,
     r: usize,
-    tau: f64,
+    (tau, span_tau): (f64, f64),
     c0: f64,
     se: f64,
     fit: &Relaxation,
@@ -163,11 +228,16 @@ fn verdict(
             fit.time, fit.statistic
         ));
     }
-    // eq. 2.7
-    let (span, pooled) = (len as f64 / tau, (r * len) as f64 / tau);
+    // eq. 2.7, on the slowest integrated time of the coupled series (eq. 2.5b)
+    let (span, pooled) = (len as f64 / span_tau, (r * len) as f64 / span_tau);
     if span < MIN_CORRELATION_TIMES || pooled < MIN_CORRELATION_TIMES_POOLED {
+        let of = if span_tau > tau {
+            " (the slowest of its coupled series', eq. 2.5b)"
+        } else {
+            ""
+        };
         return Some(format!(
-            "too short for its correlation time: the stationary part spans {span:.1} correlation times per replica and {pooled:.1} pooled (need {MIN_CORRELATION_TIMES} and {MIN_CORRELATION_TIMES_POOLED})"
+            "too short for its correlation time{of}: the stationary part spans {span:.1} correlation times per replica and {pooled:.1} pooled (need {MIN_CORRELATION_TIMES} and {MIN_CORRELATION_TIMES_POOLED})"
         ));
     }
     // eq. 2.8-2.9
