@@ -32,16 +32,17 @@ pub fn blocking_stderr(x: &[f64]) -> f64 {
 /// series; `tau = 1/2 + sum_{t=1..W} C(t)/C(0)` with Sokal's window, the first `W >= 5 tau`.
 /// Returns `(tau, C(0))`; `tau >= 1/2`. Series shorter than 2 give `(0.5, 0)`.
 pub fn integrated_time(series: &[&[f64]]) -> (f64, f64) {
-    integrated_time_window(series, 0)
+    let (tau, c0, _) = integrated_time_window(series, 0);
+    (tau, c0)
 }
 
 /// [`integrated_time`] with the window at least `min_window` lags (eq. 2.5b: `5 tau*`, the
 /// slowest integrated time among the coupled series), at most `n - 1`; `min_window = 0` is
-/// Sokal's window (eq. 2.5) exactly.
-pub fn integrated_time_window(series: &[&[f64]], min_window: usize) -> (f64, f64) {
+/// Sokal's window (eq. 2.5) exactly. Returns `(tau, C(0), W)`, `W` the window used.
+pub fn integrated_time_window(series: &[&[f64]], min_window: usize) -> (f64, f64, usize) {
     let n = series.iter().map(|s| s.len()).min().unwrap_or(0);
     if n < 2 {
-        return (0.5, 0.0);
+        return (0.5, 0.0, 0);
     }
     let dev: Vec<Vec<f64>> = series
         .iter()
@@ -66,16 +67,18 @@ pub fn integrated_time_window(series: &[&[f64]], min_window: usize) -> (f64, f64
     };
     let c0 = cov(0);
     if c0 <= 0.0 || !c0.is_finite() {
-        return (0.5, c0.max(0.0));
+        return (0.5, c0.max(0.0), 0);
     }
     let mut tau = 0.5;
+    let mut window = n - 1;
     for t in 1..n {
         tau += cov(t) / c0;
         if t as f64 >= 5.0 * tau && t >= min_window {
+            window = t;
             break;
         }
     }
-    (tau.max(0.5), c0)
+    (tau.max(0.5), c0, window)
 }
 
 /// Standard error of the mean of `x` from its integrated autocorrelation time (eq. 2.6b):

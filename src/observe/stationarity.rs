@@ -182,10 +182,24 @@ fn pooled_stats(xs: &[Vec<f64>], y: &[f64], d: usize, min_window: usize) -> (f64
     let rf = r as f64;
     let tails: Vec<&[f64]> = xs.iter().map(|x| &x[d..]).collect();
     let len = y.len() - d;
-    let (tau, c0) = integrated_time_window(&tails, min_window);
+    let (tau, c0, w) = integrated_time_window(&tails, min_window);
+    // eq. 2.5b: each lag's covariance about the replica's own mean is low by the variance of
+    // that mean, 2 tau c0 / L, so the sum over a window of W lags is low by a relative
+    // (2W + 1 - 2 tau) / L beyond what L - 2 tau undoes (eq. 2.6b); at a window widened to 5x
+    // a slow partner's time this is no longer small (17 % of tau at W = 750, L = 8675), and
+    // it is undone to first order. At Sokal's own window (eq. 2.5, W ~ 5 tau) it is ~8 tau / L
+    // (<= 8 % at the span bound of eq. 2.7) and left as it was.
+    let tau = if min_window > 0 {
+        let low = (2.0 * w as f64 + 1.0 - 2.0 * tau) / len as f64;
+        tau / (1.0 - low).max(0.5)
+    } else {
+        tau
+    };
     let m = mean(&y[d..]);
     let se_ac = (2.0 * tau * c0 / (rf * (len as f64 - 2.0 * tau).max(1.0))).sqrt();
-    let se_block = if r == 1 {
+    // one replica at Sokal's window: (a) and (b) of the single series too; at a window widened
+    // by eq. 2.5b the own window's (b) is the bar known to be short, so only blocking is (a)
+    let se_block = if r == 1 && min_window == 0 {
         stderr_of_mean(&y[d..])
     } else {
         blocking_stderr(&y[d..])
