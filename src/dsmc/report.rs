@@ -1,6 +1,7 @@
 //! From replica time series to estimates (derivations/dsmc.md §5): the replicas' series of
 //! each quantity are analysed together by `observe::analyze_replicas` (pooled transient cut,
-//! relaxation and correlation times, error bar and verdict, observables.md §2). Replicas an
+//! relaxation and correlation times, error bar and verdict, observables.md §2; theta, tau_tr
+//! and tau_rot as one run's coupled series, `observe::analyze_coupled`, eq. 2.5b). Replicas an
 //! interruption left with fewer than half the samples of the longest are not pooled (§5).
 
 use super::replica::{IntervalRates, ReplicaRun};

@@ -1,7 +1,8 @@
 //! From the trajectories of a run (one, or several replicas) to its report (derivations/md.md
 //! §6.1): each quantity's sample series of all replicas go together through the observer's
 //! pooled analysis (`observe::analyze_replicas`: pooled transient cut, correlation time,
-//! Student-t error of the replica means, verdict), as DSMC's replicas do; counts are summed,
+//! Student-t error of the replica means, verdict; the ratios as one run's coupled series,
+//! `observe::analyze_coupled`, eq. 2.5b), as DSMC's replicas do; counts are summed,
 //! the run length is the shortest replica's.
 
 use super::report::*;

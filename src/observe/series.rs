@@ -33,12 +33,13 @@ pub fn blocking_stderr(x: &[f64]) -> f64 {
 /// Returns `(tau, C(0))`; `tau >= 1/2`. Series shorter than 2 give `(0.5, 0)`.
 pub fn integrated_time(series: &[&[f64]]) -> (f64, f64) {
     let (tau, c0, _) = integrated_time_window(series, 0);
-    (tau, c0)
+    (tau.max(0.5), c0)
 }
 
 /// [`integrated_time`] with the window at least `min_window` lags (eq. 2.5b: `5 tau*`, the
 /// slowest integrated time among the coupled series), at most `n - 1`; `min_window = 0` is
-/// Sokal's window (eq. 2.5) exactly. Returns `(tau, C(0), W)`, `W` the window used.
+/// Sokal's window (eq. 2.5) exactly. Returns `(tau, C(0), W)`, `W` the window used, `tau`
+/// not floored at 1/2 (a wide window's sum is corrected before it is floored, eq. 2.5b).
 pub fn integrated_time_window(series: &[&[f64]], min_window: usize) -> (f64, f64, usize) {
     let n = series.iter().map(|s| s.len()).min().unwrap_or(0);
     if n < 2 {
@@ -78,7 +79,7 @@ pub fn integrated_time_window(series: &[&[f64]], min_window: usize) -> (f64, f64
             break;
         }
     }
-    (tau.max(0.5), c0, window)
+    (tau, c0, window)
 }
 
 /// Standard error of the mean of `x` from its integrated autocorrelation time (eq. 2.6b):

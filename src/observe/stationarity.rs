@@ -6,7 +6,8 @@
 //! * Relaxation time: the e-folding time of an exponential fitted to the replica-averaged
 //!   series, when significant (eq. 2.4, `observe/relaxation.rs`).
 //! * Correlation time: integrated autocorrelation time of the stationary part, pooled over
-//!   replicas (eq. 2.5).
+//!   replicas (eq. 2.5); for one run's coupled series, the window and the span test at the
+//!   slowest of their times (eq. 2.5b, `observe/coupled.rs` through `Stationary`).
 //! * Error bar: the largest of blocking of the averaged series, the pooled autocorrelation
 //!   estimate, and (two or more replicas) the Student-t-scaled spread of replica means (eq. 2.6).
 //! * Verdict (eqs. 2.7-2.11): enough samples; the transient ended in the first half; the
@@ -194,7 +195,8 @@ fn pooled_stats(xs: &[Vec<f64>], y: &[f64], d: usize, min_window: usize) -> (f64
         tau / (1.0 - low).max(0.5)
     } else {
         tau
-    };
+    }
+    .max(0.5);
     let m = mean(&y[d..]);
     let se_ac = (2.0 * tau * c0 / (rf * (len as f64 - 2.0 * tau).max(1.0))).sqrt();
     // one replica at Sokal's window: (a) and (b) of the single series too; at a window widened
