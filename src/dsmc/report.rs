@@ -274,9 +274,9 @@ fn nonstationary(named: &[(&str, &Estimate)]) -> Vec<String> {
         .collect()
 }
 
-/// Analyse the replicas of a finished (or interrupted) run; the ratios and zeta together as
-/// one run's coupled series (observables.md eq. 2.5b), the impurity acting back on the host
-/// when `acts_back` (the binary mixture).
+/// Analyse the replicas of a finished (or interrupted) run; theta, tau_tr and tau_rot as one
+/// run's coupled series (observables.md eq. 2.5b; zeta is not coupled), the impurity acting
+/// back on the host when `acts_back` (the binary mixture).
 pub fn build(
     all_runs: &[ReplicaRun],
     impurities: usize,
