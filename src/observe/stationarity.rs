@@ -137,9 +137,18 @@ impl Stationary {
         })
     }
 
-    /// The integrated correlation time at Sokal's window (eq. 2.5), in time units.
+    /// The integrated correlation time at Sokal's window (eq. 2.5), in time units, as a
+    /// partner of coupled series (eq. 2.5b): 0 for a series constant to rounding (standard
+    /// deviation at most 1e-12 of its mean, the floor of the halves test 2.10), which has no
+    /// fluctuations to pass on (the spins of smooth elastic spheres, beta = -1: theta and tau_rot
+    /// move only by rounding, with an arbitrary correlation time).
     pub(crate) fn correlation_time(&self) -> f64 {
-        self.stats.0 * self.dt
+        let (tau, c0, m, _) = self.stats;
+        if c0.sqrt() <= 1e-12 * m.abs() {
+            0.0
+        } else {
+            tau * self.dt
+        }
     }
 
     /// The estimate (eqs. 2.6-2.11) when the slowest integrated time among the series coupled
