@@ -62,7 +62,9 @@ fn agree(what: &str, a: &Estimate, b: &Estimate) {
 /// the default suite checks tau_tr (and the host), the long version (`--ignored`) tau_rot too.
 #[test]
 fn identical_tracer_among_others_has_ratios_one_and_twins_agree() {
-    identical_tracer_case(800.0, false);
+    // 1500 (was 800): tau_tr is stationary only once the run spans 100 of its slowest coupled
+    // series' times pooled (observables.md eq. 2.5b), here the host's theta (~18 cpp)
+    identical_tracer_case(1500.0, false);
 }
 
 #[test]
@@ -110,7 +112,9 @@ fn identical_tracer_case(c: f64, rot: bool) {
 /// The default suite checks tau_tr and the collision frequency; `--ignored`, tau_rot too.
 #[test]
 fn each_species_of_a_shared_host_equals_its_single_run() {
-    shared_vs_single_case(300.0, false);
+    // 2000 (was 300): tau_tr is stationary only once the run spans 100 of its slowest coupled
+    // series' times pooled (observables.md eq. 2.5b): theta's, and tau_rot's at 1.25
+    shared_vs_single_case(2000.0, false);
 }
 
 #[test]
@@ -171,7 +175,9 @@ fn shared_host_runs_until_every_species_is_stationary() {
 /// The default suite checks tau_tr; `--ignored`, theta and tau_rot too (3000 collisions).
 #[test]
 fn mixture_at_small_concentration_is_the_tracer_dsmc() {
-    small_concentration_case(300.0, false);
+    // 2000 (was 300): tau_tr is stationary only once the run spans 100 of its slowest coupled
+    // series' times pooled (observables.md eq. 2.5b), tau_rot's at 1.25 (~30 cpp)
+    small_concentration_case(2000.0, false);
 }
 
 #[test]

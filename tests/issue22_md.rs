@@ -63,8 +63,21 @@ fn replicas_pool_the_single_runs_with_their_seeds() {
         analyze_replicas(&refs, 0.5)
     };
     assert_eq!(pooled.theta, of(&|o| o.theta()));
-    assert_eq!(pooled.tau_tr, of(&|o| o.tau_tr()));
-    assert_eq!(pooled.tau_rot, of(&|o| o.tau_rot()));
+    // the ratios as one run's coupled series (observables.md eq. 2.5b)
+    let series = |f: &dyn Fn(&Observation) -> f64| -> Vec<Vec<f64>> {
+        singles
+            .iter()
+            .map(|r| r.series.iter().map(|x| f(&x.observation)).collect())
+            .collect()
+    };
+    let (_, imp) = roughgas::observe::analyze_coupled(
+        &[series(&|o| o.theta())],
+        &[series(&|o| o.tau_tr()), series(&|o| o.tau_rot())],
+        0.5,
+        false,
+    );
+    assert_eq!(pooled.tau_tr, imp[0]);
+    assert_eq!(pooled.tau_rot, imp[1]);
     assert_eq!(pooled.cumulants.host.a20, of(&|o| o.host.cumulants.a20));
     assert_eq!(pooled.theta.replicas, 3);
     let sum = |f: fn(&md::MdReport) -> u64| singles.iter().map(f).sum::<u64>();

@@ -57,9 +57,27 @@ fn identical_impurity_report_is_consistent_and_has_unit_ratios() {
         assert!((e.mean - 1.0).abs() < 4.0 * e.stderr, "{name}: {e:?}");
     }
     // each estimate is that of its own series (not of a neighbour's)
-    assert_eq!(r.theta, of(&r, &s, |o| o.host.t_rot / o.host.t_tr));
-    assert_eq!(r.tau_tr, of(&r, &s, |o| o.impurity.t_tr / o.host.t_tr));
-    assert_eq!(r.tau_rot, of(&r, &s, |o| o.impurity.t_rot / o.host.t_rot));
+    // the ratios as one run's coupled series (observables.md eq. 2.5b; a mixture: the host's
+    // theta coupled to the impurity's ratios too)
+    let series = |f: fn(&Observation) -> f64| {
+        vec![r
+            .series
+            .iter()
+            .map(|x| f(&x.observation))
+            .collect::<Vec<f64>>()]
+    };
+    let (host, imp) = roughgas::observe::analyze_coupled(
+        &[series(|o| o.host.t_rot / o.host.t_tr)],
+        &[
+            series(|o| o.impurity.t_tr / o.host.t_tr),
+            series(|o| o.impurity.t_rot / o.host.t_rot),
+        ],
+        s.sample_every,
+        true,
+    );
+    assert_eq!(r.theta, host[0]);
+    assert_eq!(r.tau_tr, imp[0]);
+    assert_eq!(r.tau_rot, imp[1]);
     let (h, i) = (&r.cumulants.host, &r.cumulants.impurity);
     assert_eq!(h.a20, of(&r, &s, |o| o.host.cumulants.a20));
     assert_eq!(h.a02, of(&r, &s, |o| o.host.cumulants.a02));
