@@ -231,18 +231,28 @@ mod tests {
         }
     }
 
+    /// A member's moments the tests read (mass 1.7, inertia 0.3, T 1.2, R 4.0): the closure
+    /// `e(n, m, nc) = E[x^n y^m chi^nc]`, then `<x>, <y>, <xy>, <chi^2>` and b of eq. 8.3,
+    /// after asserting the marginal means 3T/2, 3R/2.
+    fn member_moments(axial: Axial) -> (Member, impl Fn(u8, u8, usize) -> f64, [f64; 5]) {
+        let (mass, inertia, t, r) = (1.7, 0.3, 1.2, 4.0);
+        let mb = Member::new(t / mass, r / inertia, axial);
+        let m2 = mb;
+        let e = move |n, m, nc| m2.tilted(mass, inertia, n, m, nc, 0.0, 0.0, 0.0);
+        let (x, y, xy, c2) = (e(1, 0, 0), e(0, 1, 0), e(1, 1, 0), e(0, 0, 2));
+        assert!((x - 1.5 * t).abs() < 1e-12 && (y - 1.5 * r).abs() < 1e-12);
+        let b = 1.8 * (c2 - xy / 3.0) / (x * y);
+        (mb, e, [x, y, xy, c2, b])
+    }
+
     /// One member: `<chi^2> = (3/4) T R (1 - 4 eta^2)`, `<x y> = <x><y>`, so `b = -(12/5)
     /// eta^2` (eq. 20.2), `a20 = (4/5) eta^2`, `a02 = (16/5) eta^2` (eq. 20.2), at any axis
     /// (a 2 % error in any is > 10^9 tolerances).
     #[test]
     fn member_moments_are_the_closed_forms() {
-        let (mass, inertia, t, r, eta) = (1.7, 0.3, 1.2, 4.0, 0.45);
-        let mb = Member::new(t / mass, r / inertia, Axial::Uniaxial(eta));
-        let e = |n, m, nc| mb.tilted(mass, inertia, n, m, nc, 0.0, 0.0, 0.0);
-        let (x, y, xy, c2) = (e(1, 0, 0), e(0, 1, 0), e(1, 1, 0), e(0, 0, 2));
-        assert!((x - 1.5 * t).abs() < 1e-13 && (y - 1.5 * r).abs() < 1e-12);
+        let (t, r, eta) = (1.2, 4.0, 0.45);
+        let (mb, e, [x, y, xy, _, b]) = member_moments(Axial::Uniaxial(eta));
         assert!((xy - x * y).abs() < 1e-12 * xy);
-        let b = 1.8 * (c2 - xy / 3.0) / (x * y);
         assert!((b + 2.4 * eta * eta).abs() < 1e-12, "{b}");
         let a20 = 4.0 / 15.0 * e(2, 0, 0) / (t * t) - 1.0;
         let a02 = 4.0 / 15.0 * e(0, 2, 0) / (r * r) - 1.0;
@@ -262,14 +272,10 @@ mod tests {
     /// tolerances).
     #[test]
     fn chiral_member_moments_are_the_closed_forms() {
-        let (mass, inertia, t, r, cc) = (1.7, 0.3, 1.2, 4.0, 0.9);
-        let mb = Member::new(t / mass, r / inertia, Axial::Chiral(cc));
-        let e = |n, m, nc| mb.tilted(mass, inertia, n, m, nc, 0.0, 0.0, 0.0);
-        let (x, y, xy, c2) = (e(1, 0, 0), e(0, 1, 0), e(1, 1, 0), e(0, 0, 2));
-        assert!((x - 1.5 * t).abs() < 1e-12 && (y - 1.5 * r).abs() < 1e-12);
+        let (t, r, cc) = (1.2, 4.0, 0.9);
+        let (mb, e, [x, y, xy, c2, b]) = member_moments(Axial::Chiral(cc));
         assert!((c2 - 0.25 * t * r * (3.0 - 2.0 * cc * cc)).abs() < 1e-12 * c2);
         assert!((xy - 0.25 * t * r * (9.0 + 4.0 * cc * cc)).abs() < 1e-12 * xy);
-        let b = 1.8 * (c2 - xy / 3.0) / (x * y);
         assert!((b + 2.0 / 3.0 * cc * cc).abs() < 1e-12, "{b}");
         assert!((xy / (x * y) - 1.0 - 4.0 * cc * cc / 9.0).abs() < 1e-12);
         let a20 = 4.0 / 15.0 * e(2, 0, 0) / (t * t) - 1.0;
