@@ -636,6 +636,7 @@ pub struct TracerRow {
 
 impl TracerRow {
     /// The row of `p` (valid) with the host's state and the impurity's ratios and status.
+    #[inline(always)]
     fn of(
         p: &ImpurityProblem,
         host: crate::theory::HostState,
@@ -698,6 +699,23 @@ impl TracerRow {
         }
         s.push('\n');
     }
+}
+
+/// Whether the CPU has the features [`Plan::tracer_rows`]'s x86-64-v3 version is compiled for
+/// (std caches the detection: after the first call an atomic load and tests of its bits).
+#[cfg(target_arch = "x86_64")]
+fn x86_64_v3() -> bool {
+    is_x86_feature_detected!("avx")
+        && is_x86_feature_detected!("avx2")
+        && is_x86_feature_detected!("bmi1")
+        && is_x86_feature_detected!("bmi2")
+        && is_x86_feature_detected!("fma")
+        && is_x86_feature_detected!("lzcnt")
+        && is_x86_feature_detected!("popcnt")
+        && is_x86_feature_detected!("sse3")
+        && is_x86_feature_detected!("ssse3")
+        && is_x86_feature_detected!("sse4.1")
+        && is_x86_feature_detected!("sse4.2")
 }
 
 /// A sweep resolved for evaluation: the values of the varied parameter and the rows' theory
@@ -863,6 +881,7 @@ impl Plan {
     /// validates both as finite and > 0 and rebuilds the impurity with the fixed problem's
     /// (valid) kappa, so a finite positive pair gives the fixed problem with that impurity;
     /// anything else goes through `vary`.
+    #[inline(always)]
     fn row_problem(&self, v: f64) -> Option<ImpurityProblem> {
         let b = &self.base;
         let (mu, size) = match self.vary {
@@ -895,7 +914,35 @@ impl Plan {
     /// any row not certified by the full route: a row's numbers depend on the plan and its
     /// index only (`lo` is rounded down to its block's start, the rows before `lo` computed
     /// and not emitted), never on threads or chunks.
-    pub fn tracer_rows(&self, lo: u64, hi: u64, mut emit: impl FnMut(u64, &TracerRow)) {
+    ///
+    /// The kernel is compiled twice, for baseline x86-64 and for x86-64-v3 (AVX2, BMI, FMA,
+    /// SSE4.1's `roundsd`), and the second runs where the CPU has them, detected at run time
+    /// (impurity-hcs.md eq. 8.26): the same floating-point operations in the same order
+    /// (Rust never fuses `a * b + c`; `mul_add` is the correctly rounded fma either way), so
+    /// the same rows bit for bit.
+    pub fn tracer_rows(&self, lo: u64, hi: u64, emit: impl FnMut(u64, &TracerRow)) {
+        #[cfg(target_arch = "x86_64")]
+        if x86_64_v3() {
+            // SAFETY: the CPU has every feature `tracer_rows_v3` is compiled for
+            return unsafe { self.tracer_rows_v3(lo, hi, emit) };
+        }
+        self.tracer_rows_body(lo, hi, emit)
+    }
+
+    /// [`Plan::tracer_rows`] compiled for x86-64-v3 (eq. 8.26).
+    ///
+    /// # Safety
+    /// The CPU must have the features enabled here ([`x86_64_v3`]).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx,avx2,bmi1,bmi2,fma,lzcnt,popcnt,sse3,ssse3,sse4.1,sse4.2")]
+    unsafe fn tracer_rows_v3(&self, lo: u64, hi: u64, emit: impl FnMut(u64, &TracerRow)) {
+        self.tracer_rows_body(lo, hi, emit)
+    }
+
+    /// The body of [`Plan::tracer_rows`], inlined into each of its versions with the hot
+    /// kernel it calls (`continued_hcs` and its stages are `#[inline(always)]`).
+    #[inline(always)]
+    fn tracer_rows_body(&self, lo: u64, hi: u64, mut emit: impl FnMut(u64, &TracerRow)) {
         use crate::theory::continuation::{continued_hcs, Continued, Trail};
         let mut trail = Trail::default();
         for k in lo - lo % CONTINUATION_BLOCK..hi {
@@ -911,7 +958,12 @@ impl Plan {
                 continue;
             };
             let host = self.host.unwrap_or_else(|| host_hcs(&p));
-            let fast = trail.start().and_then(|c| continued_hcs(&p, host, c));
+            // a `match`, not `and_then`: a closure would be a function of its own, outside
+            // the version being compiled (eq. 8.26)
+            let fast = match trail.start() {
+                Some(c) => continued_hcs(&p, host, c),
+                None => None,
+            };
             let row = if let Some(c) = fast {
                 trail.continued(c);
                 TracerRow {
@@ -1466,6 +1518,55 @@ mod tracer_row_tests {
                 assert_eq!(got, want_bits, "{argv:?} point {k}");
                 assert_eq!(Cell::Text(status), cells[6], "{argv:?} point {k}");
             }
+        }
+    }
+
+    /// The kernel's two versions (eq. 8.26: baseline x86-64 and x86-64-v3, chosen at run time)
+    /// give the same rows bit for bit — value, every number, status and which rows were
+    /// continued — along the benchmark's equal-density sweep through the runaway (3D and 2D),
+    /// a log mass-ratio sweep into no_hcs and beta12 from -1 (rotation_decoupled); and over a
+    /// third of each sweep's rows are continued, so the versions' kernels are what is compared. Skipped (passes)
+    /// on a CPU without x86-64-v3.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn tracer_rows_versions_are_bit_identical() {
+        if !x86_64_v3() {
+            return;
+        }
+        let sweeps: &[&str] = &[
+            "--vary size-ratio --from 0.3 --to 4.2 --points 40000 --mass-law equal-density",
+            "--dimension 2 --vary size-ratio --from 0.3 --to 4.2 --points 40000 --mass-law equal-density",
+            "--vary mass-ratio --log --from 1e-3 --to 1e6 --points 20000",
+            "--vary beta12 --from -1 --to 1 --points 20000 --size-ratio 3",
+        ];
+        for argv in sweeps {
+            let w = Wrap::from_arg_matches(
+                &<Wrap as clap::CommandFactory>::command()
+                    .try_get_matches_from(argv.split(' '))
+                    .unwrap(),
+            )
+            .unwrap();
+            let (eff, scene) = prepare(&w.args).unwrap();
+            let plan = Plan::new(&eff, &scene.problem).unwrap();
+            let bits = |r: &TracerRow| {
+                let mut b: Vec<u64> = r.nums().iter().map(|x| x.to_bits()).collect();
+                b.push(r.value.to_bits());
+                (b, r.status, r.continued)
+            };
+            let mut base = Vec::new();
+            plan.tracer_rows_body(0, plan.points, |_, r| base.push(bits(r)));
+            let mut v3 = Vec::new();
+            // SAFETY: x86_64_v3() holds
+            unsafe { plan.tracer_rows_v3(0, plan.points, |_, r| v3.push(bits(r))) };
+            assert_eq!(base.len() as u64, plan.points);
+            for (k, (a, b)) in base.iter().zip(&v3).enumerate() {
+                assert_eq!(a, b, "{argv}: row {k}");
+            }
+            let continued = base.iter().filter(|r| r.2).count();
+            assert!(
+                continued * 3 > base.len(),
+                "{argv}: {continued} rows continued"
+            );
         }
     }
 

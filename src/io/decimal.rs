@@ -150,6 +150,7 @@ pub fn exact_cube(x: f64) -> f64 {
 /// `x^k` (k = 2 or 3: the equal-density mass law m1/m2 = (sigma1/sigma2)^d_t) as the float
 /// nearest to the exact decimal power of the decimal `x` prints as, like [`exact_cube`]
 /// (falls back to `x * x`, `x.powi(3)` for decimals too long to raise in 128 bits).
+#[inline(always)]
 pub fn exact_power(x: f64, k: i32) -> f64 {
     let fallback = if k == 2 { x * x } else { x.powi(3) };
     // the per-point path: decided without ryu when x is a plain positive number (the same
@@ -206,6 +207,7 @@ const SHORT_DIGITS: i32 = 13;
 /// `round(x 10^s)` is `S`. Two 13-digit decimals differ by more than an ulp, so at most one
 /// rounds to `x`, and it is the shortest (with its zeros stripped). Whether `D 10^-s` rounds
 /// to `x` is one correctly rounded operation ([`decimal_to_f64`]: D < 2^53, |s| <= 22).
+#[inline(always)]
 fn short_decimal(x: f64) -> Option<Option<(i128, i32)>> {
     if !(x.is_normal() && x > 0.0) {
         return None;

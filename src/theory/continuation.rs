@@ -85,6 +85,7 @@ impl Continued {
 /// 8.11): the previous solution, the line through the two previous ones in log variables, or
 /// the parabola through the three previous ones when all of `before` are given
 /// (`before = [row k - 1, row k - 2]` for row k + 1, `prev` = row k).
+#[inline(always)]
 pub fn predict(prev: Continued, before: [Option<Continued>; 2]) -> Continued {
     match before {
         [Some(b), Some(b2)] => {
@@ -119,6 +120,7 @@ impl Trail {
     }
 
     /// The start predicted for the next row ([`predict`]), `None`: take the full route.
+    #[inline(always)]
     pub fn start(&self) -> Option<Continued> {
         let [prev, b, b2] = self.rows;
         prev.map(|p| predict(p, [b, b.and(b2)]))
@@ -138,6 +140,9 @@ impl Trail {
 /// The HCS of `p` continued from `start` (eqs. 8.1-8.5): `Some` only when the polished
 /// solution is certified to be the physical branch of §5, else `None` (the caller takes the
 /// full route).
+// `inline(always)`, as its stages: into each version of `Plan::tracer_rows` (baseline and
+// x86-64-v3), whose target features reach inlined code only (impurity-hcs.md eq. 8.26)
+#[inline(always)]
 pub fn continued_hcs(p: &ImpurityProblem, host: HostState, start: Continued) -> Option<Continued> {
     // outside the verified ratios (§4.4) the full route's roots lose digits and it may say
     // unresolved: never continued there
@@ -173,14 +178,16 @@ pub fn continued_hcs(p: &ImpurityProblem, host: HostState, start: Continued) -> 
     }
     // eqs. 8.4-8.5: the other three roots, each certified not physical
     let (spare, pair) = other_roots(&bal.quartic, x, start.spare)?;
-    let not_physical = |z: Complex64| other_not_physical(&bal, z);
-    (not_physical(Complex64::new(spare, 0.0)) && pair.into_iter().all(not_physical)).then_some(
-        Continued {
-            tau_tr: tt,
-            tau_rot: tr,
-            spare,
-        },
-    )
+    // the three in turn as `all` would test them, with no closure or iterator (functions of
+    // their own, outside the version of the kernel being compiled, eq. 8.26)
+    let certified = other_not_physical(&bal, Complex64::new(spare, 0.0))
+        && other_not_physical(&bal, pair[0])
+        && other_not_physical(&bal, pair[1]);
+    certified.then_some(Continued {
+        tau_tr: tt,
+        tau_rot: tr,
+        spare,
+    })
 }
 
 /// Newton steps allowed from the predicted start (eq. 8.1): from a neighbour's solution one or
@@ -196,6 +203,7 @@ pub const NEWTON_REACH: f64 = 0.1;
 /// residual is at most 2 eps, the full route's stopping test; with the Jacobian (eq. 3.3)
 /// there, each point's residual and Jacobian from one evaluation of the rate forms, and
 /// `x = (1 + tau_tr/mu)^(1/2)` at the solution (eq. 8.16). `None` if it is not reached.
+#[inline(always)]
 pub fn newton(
     r: &super::rates::PairRates,
     mu: f64,
@@ -283,6 +291,7 @@ fn step_exp(du: f64) -> f64 {
 /// The roots of `q / (x - r)` (the quartic deflated by its root `r`, eq. 8.4): a real root of
 /// the cubic by Newton from `guess`, and the two roots of the quadratic left after it.
 /// `None` if Newton does not converge or the cubic's backward error exceeds 1e-12.
+#[inline(always)]
 pub fn other_roots(q: &Poly, r: f64, guess: f64) -> Option<(f64, [Complex64; 2])> {
     let a = q.coeffs();
     if a[4] == 0.0 || !a.iter().all(|c| c.is_finite()) || !guess.is_finite() {
@@ -322,6 +331,7 @@ pub fn other_roots(q: &Poly, r: f64, guess: f64) -> Option<(f64, [Complex64; 2])
 /// (eq. 8.5), with margins: complex (|Im z| well above §4.3's tolerance), real with x well
 /// below 1 (`tau_tr < 0`), or real with x well above 1 and both determinations of `tau_rot`
 /// (eq. 2.7) negative, agreeing and reliable (§4.4), so the full route does not polish it.
+#[inline(always)]
 fn other_not_physical(bal: &ImpurityBalance, z: Complex64) -> bool {
     // a root with Im z = 0 exactly passes neither band test whatever its modulus (eq. 8.22)
     if z.im != 0.0 {

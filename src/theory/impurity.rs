@@ -517,6 +517,7 @@ fn on_root(polished_tt: f64, tt: f64) -> bool {
 }
 
 /// Whether both ratios lie in `[1/RATIO_VERIFIED, RATIO_VERIFIED]`.
+#[inline(always)]
 pub fn in_verified_range(p: &ImpurityProblem) -> bool {
     let ok = |r: f64| (1.0 / RATIO_VERIFIED..=RATIO_VERIFIED).contains(&r);
     ok(p.mass_ratio()) && ok(p.size_ratio())

@@ -33,6 +33,7 @@ impl Poly {
         Self::from_coeffs(&[0.0, 1.0])
     }
     /// From coefficients, lowest degree first (at most [`CAP`]).
+    #[inline(always)]
     pub fn from_coeffs(c: &[f64]) -> Self {
         assert!(c.len() <= CAP, "polynomial capacity exceeded");
         let mut p = Self::zero();
@@ -63,7 +64,7 @@ impl Poly {
         self.c.iter().rev().fold(0.0, |acc, &a| acc * x + a)
     }
     /// `(p(x), p'(x), sum_k |c_k| |x|^k)` in one Horner pass (finite x).
-    #[inline]
+    #[inline(always)]
     pub fn eval_with_derivative(&self, x: f64) -> (f64, f64, f64) {
         let (mut p, mut d, mut a) = (0.0, 0.0, 0.0);
         let ax = x.abs();

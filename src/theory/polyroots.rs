@@ -183,6 +183,7 @@ fn direct(p: &Poly, deg: usize) -> Roots {
 }
 
 /// Roots of `a x^2 + b x + c` (a != 0), stable in both the real and complex cases.
+#[inline(always)]
 pub fn quadratic(a: f64, b: f64, c: f64) -> [Complex64; 2] {
     let disc = b * b - 4.0 * a * c;
     if disc >= 0.0 {

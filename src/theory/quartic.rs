@@ -59,6 +59,7 @@ fn y_from(l: f64, r: f64) -> Option<f64> {
 }
 
 /// Impurity-host rate forms (i = impurity, j = host, n2 = 1).
+#[inline(always)]
 pub fn impurity_rates(p: &ImpurityProblem) -> PairRates {
     PairRates::in_dimension(p.dimension, &p.impurity, &p.host, &p.pair12, 1.0)
 }
@@ -105,6 +106,7 @@ impl ImpurityBalance {
     }
 
     /// Both determinations of y (eq. 2.7): `-L1/R1` and `-L2/R2` (`None` where R vanishes).
+    #[inline(always)]
     pub fn tau_rot_both(&self, x: f64) -> (Option<f64>, Option<f64>) {
         (
             y_from(self.e1.l.eval(x), self.e1.r.eval(x)),
@@ -164,7 +166,7 @@ impl ImpurityBalance {
     /// for NaN conditions: `min(c1, c2) < limit` iff `c1 < limit` or `c2 < limit`), with the
     /// second balance's condition evaluated only when the first's does not pass (the continued
     /// row's test of another root, impurity-hcs.md eqs. 8.12, 8.22).
-    #[inline]
+    #[inline(always)]
     pub fn tau_rot_condition_below(&self, x: f64, limit: f64) -> bool {
         let cond = |p: &Poly| {
             let (v, d, scale) = p.eval_with_derivative(x);

@@ -12,6 +12,7 @@ use super::rates::PairRates;
 /// E1, E2 and Q of eqs. 2.4-2.6 from the pair's rate forms (eq. 8.10), at `mu = m1/m2` and
 /// the host's `theta`, `zeta`; the same fields as [`ImpurityBalance::derive_with_rates`]
 /// (equal to rounding: the sums are grouped differently).
+#[inline(always)]
 pub fn closed_balance(mu: f64, rates: PairRates, theta: f64, zeta: f64) -> ImpurityBalance {
     let (k, c, d) = (rates.k, rates.tr, rates.rot);
     // eq. 8.10: with T1tr = mu (x^2 - 1), T2tr = 1, T1rot = theta y, T2rot = theta

@@ -112,6 +112,7 @@ impl PairRates {
 
     /// The forms in the problem's dimension: the closed 3D forms (eqs. 3.12-3.13) for spheres,
     /// the derived forms (eqs. 3.23-3.24) for disks.
+    #[inline(always)]
     pub fn in_dimension(
         dim: Dimension,
         si: &Species,
