@@ -4,8 +4,8 @@
 use super::chart::Figure;
 use super::plan::{
     cost_spec, dsmc_size, fig2_dsmc_size, fig2_range, fig2_sizes, fig2_spec_in, map_dsmc_size,
-    md_note, mixture_spec, run_json, seed_scene, settings, FigureName, Quality, Simulators, Used,
-    FIG2_TARGET_STDERR, SEED_SIZE,
+    map_until_stationary, md_note, mixture_spec, run_json, seed_scene, settings, FigureName,
+    Quality, Simulators, Used, FIG2_TARGET_STDERR, SEED_SIZE,
 };
 use super::sim::{Simulator, Source};
 use super::table::Csv;
@@ -348,7 +348,9 @@ pub(super) fn stability_map(c: &Ctx) -> Result<Written> {
         theory.push((alpha, stability_map::theory_map(alpha, &fine)?));
         if let Some(d) = c.sims.dsmc {
             let size = map_dsmc_size(c.quality);
-            let mut cells = stability_map::deviation_map(alpha, &coarse, size, d, c.quiet)?;
+            let until = map_until_stationary(c.quality);
+            let mut cells =
+                stability_map::deviation_map_until(alpha, &coarse, size, until, d, c.quiet)?;
             if c.theory.sonine() {
                 stability_map::add_sonine(&mut cells)?;
             }
@@ -381,7 +383,10 @@ pub(super) fn stability_map(c: &Ctx) -> Result<Written> {
         &deviation,
         c.prov(
             &stability_map::scene_in(c.dimension, 0.9, -0.5, 1.0)?,
-            Used::default().dsmc(c.sims.dsmc.map(|_| map_dsmc_size(c.quality)), None),
+            Used::default().dsmc(
+                c.sims.dsmc.map(|_| map_dsmc_size(c.quality)),
+                map_until_stationary(c.quality),
+            ),
             extra,
         ),
     );

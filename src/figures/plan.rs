@@ -287,18 +287,31 @@ pub fn mixture_spec(quality: Quality, sims: &Simulators) -> mixture::MixtureSpec
     }
 }
 
-/// DSMC run size of the coarse deviation grid of the stability map (many points: smaller runs).
+/// DSMC run size of the coarse deviation grid of the stability map: at full quality the cap of
+/// its until-stationary runs ([`map_until_stationary`]), `impurities` tracers of each size in
+/// one host per beta (`stability_map::deviation_map_until`; dsmc.md §8.5 has the measured
+/// lengths, the tracer number and the host's finite-N bias).
 pub fn map_dsmc_size(quality: Quality) -> RunSize {
     match quality {
         Quality::Quick => dsmc_size(quality),
         Quality::Full => RunSize {
-            hosts: 4000,
-            impurities: 2000,
-            collisions_per_particle: 300.0,
-            replicas: 2,
+            hosts: 1000,
+            impurities: 100,
+            collisions_per_particle: 6000.0,
+            replicas: 4,
             seed: 1,
         },
     }
+}
+
+/// Relative standard error asked of every cell of the stability map's coarse grid at full
+/// quality (run until stationary, [`map_dsmc_size`] the cap): the deviation bins' smallest
+/// edge is 2 %.
+pub const MAP_TARGET_STDERR: f64 = 0.01;
+
+/// The stability map's until-stationary target at `quality` (quick: fixed length).
+pub fn map_until_stationary(quality: Quality) -> Option<f64> {
+    (quality == Quality::Full).then_some(MAP_TARGET_STDERR)
 }
 
 /// MD run size at `quality` (None: skipped, with a note in the figure).

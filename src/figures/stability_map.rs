@@ -7,7 +7,9 @@
 //! not converge or its trust is poor (sonine.md §7) marked as such; with `figure --theory
 //! galerkin|all` the same deviation for the Galerkin theory with its certificate per cell
 //! (solved by [`super::map_galerkin`], galerkin.md §6.3), drawn as a deviation only where the
-//! cell's certificate holds, `not_converged` and `failed` cells in classes of their own.
+//! cell's certificate holds, `not_converged` and `failed` cells in classes of their own. The
+//! coarse grid's DSMC runs the cells of one beta as tracer species of one host, at full quality
+//! until every cell's verdict has passed, with a cap ([`deviation_map_until`], dsmc.md §8.5).
 
 use super::chart::{palette, Axis, Cell, Figure, LegendAt, Panel, Series};
 use super::sim::{RunSize, SimRequest, Simulator};
@@ -65,6 +67,10 @@ pub struct MapCell {
     pub dsmc_tau_rot: Option<(f64, f64)>,
     /// DSMC runs were stationary.
     pub dsmc_stationary: Option<bool>,
+    /// Why the cell's DSMC run stopped (`stationary`, `cap`, `length`), when simulated.
+    pub dsmc_stopped: Option<String>,
+    /// Length of the cell's DSMC run, collisions per host particle, when simulated.
+    pub dsmc_collisions_per_particle: Option<f64>,
     /// The Sonine theory at this cell, when computed ([`add_sonine`]).
     pub sonine: Option<SonineCell>,
     /// The Galerkin theory at this cell, when computed ([`super::map_galerkin::add_galerkin`]).
@@ -248,6 +254,8 @@ pub fn theory_map(alpha: f64, grid: &Grid) -> Result<Vec<MapCell>> {
                 dsmc_tau_tr: None,
                 dsmc_tau_rot: None,
                 dsmc_stationary: None,
+                dsmc_stopped: None,
+                dsmc_collisions_per_particle: None,
                 sonine: None,
                 galerkin: None,
                 dimension: grid.dimension,
@@ -288,11 +296,31 @@ pub fn add_sonine(cells: &mut [MapCell]) -> Result<()> {
     Ok(())
 }
 
-/// The coarse map with theory and DSMC at every cell centre.
+/// The coarse map with theory and DSMC at every cell centre, each DSMC run of the fixed
+/// length `size` ([`deviation_map_until`] without a target).
 pub fn deviation_map(
     alpha: f64,
     grid: &Grid,
     size: RunSize,
+    sim: &dyn Simulator,
+    quiet: bool,
+) -> Result<Vec<MapCell>> {
+    deviation_map_until(alpha, grid, size, None, sim, quiet)
+}
+
+/// The coarse map with theory and DSMC at every cell centre. The tracers never act on the host,
+/// so the cells of one beta (one host: alpha22, beta22 and kappa2 are the row's) are tracer
+/// species of ONE host gas (`Simulator::run_shared`, dsmc.md §8.3), `size.impurities` tracers
+/// of each; with `until_stationary` the row runs in chunks until every cell's verdict has
+/// passed at that relative standard error, `size.collisions_per_particle` the cap (dsmc.md
+/// eq. 8.5): a cell that passed is latched stationary, a cell that did not by the cap is
+/// reported `cap`, not stationary (dsmc.md §8.5). A row whose shared run fails (a degenerate
+/// state) is run cell by cell, and a cell whose own run fails is recorded not stationary.
+pub fn deviation_map_until(
+    alpha: f64,
+    grid: &Grid,
+    size: RunSize,
+    until_stationary: Option<f64>,
     sim: &dyn Simulator,
     quiet: bool,
 ) -> Result<Vec<MapCell>> {
@@ -302,36 +330,69 @@ pub fn deviation_map(
         &format!("stability map α={alpha} DSMC"),
         quiet,
     );
-    let runs = super::sim::par_points(&cells, |c| {
-        let p = scene_in(grid.dimension, alpha, c.beta, c.size_ratio)?;
-        let r = sim.run(
-            &p,
-            &SimRequest {
-                size,
-                keep_series: false,
-                initial: Some(super::sim::hcs_start(&p)),
-                until_stationary: None,
-                md_packings: None,
-            },
-        );
-        pb.inc(1);
+    // the rows: the cells of each beta, in size order
+    let mut rows: Vec<Vec<usize>> = Vec::new();
+    for (k, c) in cells.iter().enumerate() {
+        match rows.iter_mut().find(|r| cells[r[0]].beta == c.beta) {
+            Some(r) => r.push(k),
+            None => rows.push(vec![k]),
+        }
+    }
+    let runs = super::sim::par_points(&rows, |row| {
+        let problems = row
+            .iter()
+            .map(|&k| scene_in(grid.dimension, alpha, cells[k].beta, cells[k].size_ratio))
+            .collect::<Result<Vec<_>>>()?;
+        let req = SimRequest {
+            size,
+            keep_series: false,
+            // the row's host, at its theoretical theta; every tracer from the host's temperatures
+            initial: Some(super::sim::hcs_start(&problems[0])),
+            until_stationary,
+            md_packings: None,
+        };
+        let r = match sim.run_shared(&problems, &req) {
+            Ok(points) => points.into_iter().map(Some).collect(),
+            // a run that cannot reach a steady state (e.g. a ratio running away) is recorded
+            // as not stationary, not as a failure of the figure: each cell on its own
+            Err(crate::Error::Simulation(_)) => problems
+                .iter()
+                .map(|p| match sim.run(p, &req) {
+                    Ok(r) => Ok(Some(r)),
+                    Err(crate::Error::Simulation(_)) => Ok(None),
+                    Err(e) => Err(e),
+                })
+                .collect::<Result<Vec<_>>>()?,
+            Err(e) => return Err(e),
+        };
+        pb.inc(row.len() as u64);
         Ok(r)
     })?;
-    for (c, r) in cells.iter_mut().zip(runs) {
-        match r {
-            Ok(r) => {
-                c.dsmc_tau_tr = Some((r.tau_tr.mean, r.tau_tr.stderr));
-                c.dsmc_tau_rot = Some((r.tau_rot.mean, r.tau_rot.stderr));
-                c.dsmc_stationary = Some(r.tau_tr.stationary && r.tau_rot.stationary);
+    for (row, points) in rows.iter().zip(runs) {
+        for (&k, r) in row.iter().zip(points) {
+            let c = &mut cells[k];
+            match r {
+                Some(r) => {
+                    c.dsmc_tau_tr = Some((r.tau_tr.mean, r.tau_tr.stderr));
+                    c.dsmc_tau_rot = Some((r.tau_rot.mean, r.tau_rot.stderr));
+                    c.dsmc_stationary = Some(cell_stationary(&r));
+                    c.dsmc_collisions_per_particle = Some(r.collisions_per_particle);
+                    c.dsmc_stopped = r.stopped;
+                }
+                None => c.dsmc_stationary = Some(false),
             }
-            // A run that cannot reach a steady state (e.g. a ratio running away) is recorded
-            // as not stationary, not as a failure of the figure.
-            Err(crate::Error::Simulation(_)) => c.dsmc_stationary = Some(false),
-            Err(e) => return Err(e),
         }
     }
     pb.finish_and_clear();
     Ok(cells)
+}
+
+/// A cell's DSMC verdict: its species passed the until-stationary verdict (`stationary`,
+/// latched by the driver at the chunk where it passed, dsmc.md eq. 8.5), or else both its
+/// ratios are stationary by eq. 2.5b (a fixed-length run, or a cell at the cap whose ratios are
+/// stationary with bars wider than the target).
+fn cell_stationary(r: &super::sim::SimPoint) -> bool {
+    r.stopped.as_deref() == Some("stationary") || (r.tau_tr.stationary && r.tau_rot.stationary)
 }
 
 /// Theory classes of the map: no HCS, several positive roots, else the HCS value of
@@ -412,6 +473,23 @@ pub fn sonine_class(c: &MapCell) -> usize {
     }
 }
 
+/// The note of a deviation panel whose grey cells include runs stopped by the until-stationary
+/// cap (a cell that did not pass its verdict within the cap is said to be such, not only grey).
+fn cap_note(cells: &[MapCell]) -> Option<String> {
+    let caps: Vec<f64> = cells
+        .iter()
+        .filter(|c| c.dsmc_stationary == Some(false) && c.dsmc_stopped.as_deref() == Some("cap"))
+        .filter_map(|c| c.dsmc_collisions_per_particle)
+        .collect();
+    let cap = caps.iter().copied().fold(0.0, f64::max);
+    (!caps.is_empty()).then(|| {
+        format!(
+            "{} cell(s) not stationary by the cap of {cap:.0} collisions per particle",
+            caps.len()
+        )
+    })
+}
+
 /// Colours of the Sonine theory's own failure classes.
 pub const SONINE_NO_CONVERGENCE: RGBColor = RGBColor(60, 30, 90);
 /// Trust poor.
@@ -484,6 +562,7 @@ fn sonine_panel(alpha: f64, cells: &[MapCell]) -> Panel {
         }
     }
     series.push(Series::note("level 2; max over T1tr/T2tr and T1rot/T2rot"));
+    series.extend(cap_note(cells).map(Series::note));
     Panel {
         title: format!(
             "{}α = {alpha}: relative deviation Sonine theory vs DSMC",
@@ -563,6 +642,7 @@ pub fn galerkin_panel(alpha: f64, cells: &[MapCell], notes: &[String]) -> Panel 
         }
     }
     series.extend(notes.iter().map(Series::note));
+    series.extend(cap_note(cells).map(Series::note));
     Panel {
         title: format!(
             "{}α = {alpha}: relative deviation Galerkin theory vs DSMC",
@@ -658,6 +738,7 @@ pub fn figure_galerkin(
             }
         }
         series.push(Series::note("max over T1tr/T2tr and T1rot/T2rot"));
+        series.extend(cap_note(cells).map(Series::note));
         panels.push(Panel {
             title: format!(
                 "{}α = {alpha}: relative deviation Maxwellian theory vs DSMC",
@@ -711,6 +792,8 @@ pub fn to_csv(
         "dsmc_tau_rot",
         "dsmc_tau_rot_stderr",
         "dsmc_stationary",
+        "dsmc_stopped",
+        "dsmc_collisions_per_particle",
         "deviation",
         "sonine_status",
         "sonine_trust",
@@ -739,6 +822,8 @@ pub fn to_csv(
                     opt(m.dsmc_tau_rot.map(|v| v.0)),
                     opt(m.dsmc_tau_rot.map(|v| v.1)),
                     flag(m.dsmc_stationary),
+                    m.dsmc_stopped.clone().unwrap_or_default(),
+                    opt(m.dsmc_collisions_per_particle),
                     opt(m.deviation()),
                     m.sonine.as_ref().map_or("", |s| s.status).into(),
                     m.sonine
