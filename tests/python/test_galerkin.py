@@ -166,7 +166,10 @@ class GalerkinHcsTest(unittest.TestCase):
         self.assertEqual(got, want)
 
     def test_solve_releases_the_gil(self):
-        # K 32, P 5 at E = 0 (pinned, galerkin.md §17): about 1 s (K 28, P 4 then K 32, P 5). A Python thread counts while it
+        # K 32, P 5 at E = 0 (pinned, galerkin.md §17): 0.1-1 s (K 28, P 4 then K 32, P 5) as the
+        # machine's speed goes; below 0.3 s the next rung up is taken (K 36, then 40; ~0.6 s on
+        # a fast phase of the 2-core machine), so that the call is long against the switch
+        # interval whatever the machine. A Python thread counts while it
         # runs. Its rate alone is measured first (the main thread asleep); with the GIL held
         # through the solve it would count only in the switch intervals around the call (a
         # few times 5 ms against ~1 s: ~1 % of rate x seconds); released, at a large share of
@@ -184,11 +187,15 @@ class GalerkinHcsTest(unittest.TestCase):
             c0 = count[0]
             time.sleep(0.3)
             rate = (count[0] - c0) / 0.3
-            a0 = count[0]
-            t0 = time.monotonic()
-            d = roughgas.hcs(theory="galerkin", galerkin_spin_nodes=32, galerkin_laguerre=5, galerkin_orientation=0)
-            seconds = time.monotonic() - t0
-            a1 = count[0]
+            for spin_nodes in (32, 36, 40):
+                a0 = count[0]
+                t0 = time.monotonic()
+                d = roughgas.hcs(theory="galerkin", galerkin_spin_nodes=spin_nodes, galerkin_laguerre=5,
+                                 galerkin_orientation=0)
+                seconds = time.monotonic() - t0
+                a1 = count[0]
+                if seconds >= 0.3:
+                    break
         finally:
             stop.set()
             t.join()
