@@ -81,3 +81,34 @@ fn figures_not_drawn_for_disks_are_refused_naming_the_dimension() {
         "nothing written"
     );
 }
+
+/// A disk figure's labels give the disks' mass law, m1/m2 = (σ1/σ2)² (the law its numbers use,
+/// `Dimension::equal_density_exponent`), never the spheres' (σ1/σ2)³: the stability map's size
+/// axis and the mimicry figure's equal-density line, which both said ³ for disks before.
+#[test]
+fn disk_figures_label_the_disks_mass_law() {
+    for name in ["stability-map", "mimicry"] {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().to_str().unwrap();
+        let o = figure(&[
+            name,
+            "--dimension",
+            "2",
+            "--quick",
+            "--theory-only",
+            "--out-dir",
+            out,
+            "--quiet",
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let svg = std::fs::read_to_string(dir.path().join(format!("{name}-2d.svg"))).unwrap();
+        assert!(
+            svg.contains("m1/m2 = (σ1/σ2)²"),
+            "{name}: no disks' mass law"
+        );
+        assert!(
+            !svg.contains("(σ1/σ2)³"),
+            "{name}: the spheres' mass law on a disk figure"
+        );
+    }
+}

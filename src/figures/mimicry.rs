@@ -156,7 +156,7 @@ pub fn figure_in(dim: Dimension, data: &Curves) -> Figure {
         line("mass_ratio_b", SET_LABELS[1], palette::RED, false),
         line(
             "equal_density",
-            "equal density m1/m2 = (σ1/σ2)³",
+            &format!("equal density {}", dim.equal_density_label()),
             palette::GREY,
             true,
         ),

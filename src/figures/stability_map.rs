@@ -529,7 +529,17 @@ fn axes(grid_cells: &[MapCell]) -> (Axis, Axis) {
     };
     (
         Axis::linear("β = β22 = β12", (b0, b1)),
-        Axis::log("σ1/σ2, m1/m2 = (σ1/σ2)³", (lo, hi)),
+        // the mass law of the cells' dimension (disks: (σ1/σ2)², not ³)
+        Axis::log(
+            format!(
+                "σ1/σ2, {}",
+                grid_cells
+                    .first()
+                    .map_or(Dimension::Three, |c| c.dimension)
+                    .equal_density_label()
+            ),
+            (lo, hi),
+        ),
     )
 }
 

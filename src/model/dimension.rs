@@ -110,6 +110,15 @@ impl Dimension {
         self.number() as i32
     }
 
+    /// The equal-density mass law as figures label it: `m1/m2 = (σ1/σ2)³` for spheres,
+    /// `m1/m2 = (σ1/σ2)²` for disks (exponent [`Dimension::equal_density_exponent`]).
+    pub const fn equal_density_label(self) -> &'static str {
+        match self {
+            Dimension::Two => "m1/m2 = (σ1/σ2)²",
+            Dimension::Three => "m1/m2 = (σ1/σ2)³",
+        }
+    }
+
     /// Refuse disks in a module that does not support them yet (an error naming `dimension`).
     pub fn require_three(self, what: &str) -> Result<()> {
         match self {
