@@ -12,21 +12,25 @@ fn figure(args: &[&str]) -> std::process::Output {
         .unwrap()
 }
 
-#[test]
-fn fig2a_for_disks_is_the_2d_theory_under_its_own_name() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().to_str().unwrap();
+/// `roughgas figure NAME --dimension 2 --quick --theory-only` into `out`, asserted to succeed.
+fn quick_disk_theory_figure(name: &str, out: &std::path::Path) {
     let o = figure(&[
-        "fig2a",
+        name,
         "--dimension",
         "2",
         "--quick",
         "--theory-only",
         "--out-dir",
-        out,
+        out.to_str().unwrap(),
         "--quiet",
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+#[test]
+fn fig2a_for_disks_is_the_2d_theory_under_its_own_name() {
+    let dir = tempfile::tempdir().unwrap();
+    quick_disk_theory_figure("fig2a", dir.path());
     assert!(dir.path().join("fig2a-2d.svg").exists());
     assert!(
         !dir.path().join("fig2a.svg").exists(),
@@ -89,18 +93,7 @@ fn figures_not_drawn_for_disks_are_refused_naming_the_dimension() {
 fn disk_figures_label_the_disks_mass_law() {
     for name in ["stability-map", "mimicry"] {
         let dir = tempfile::tempdir().unwrap();
-        let out = dir.path().to_str().unwrap();
-        let o = figure(&[
-            name,
-            "--dimension",
-            "2",
-            "--quick",
-            "--theory-only",
-            "--out-dir",
-            out,
-            "--quiet",
-        ]);
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        quick_disk_theory_figure(name, dir.path());
         let svg = std::fs::read_to_string(dir.path().join(format!("{name}-2d.svg"))).unwrap();
         assert!(
             svg.contains("m1/m2 = (σ1/σ2)²"),
