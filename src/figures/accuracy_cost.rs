@@ -523,6 +523,8 @@ pub fn figure(rows: &[CostRow], title: &str) -> Figure {
     Figure {
         panels,
         columns: 2,
-        panel_size: (640, 500),
+        // tall: the legend below the plot takes ~17 lines, and at 500 px the plot left was
+        // shorter than its y label, which was cut at both ends
+        panel_size: (640, 760),
     }
 }
