@@ -181,14 +181,17 @@ pub const FIG2_MD_PACKINGS: (f64, f64) = (0.02, 0.005);
 pub const FIG2_MD_DISKS: (usize, (f64, f64)) = (1000, (0.01, 0.0025));
 
 /// MD run of a fig2 point (tracer mode, at each of [`FIG2_MD_PACKINGS`]): at full quality until
-/// stationary with this length as cap, the figure's MD budget.
+/// stationary with this length as cap, the figure's MD budget. 16000: at the cap of 8000 the
+/// point at sigma1/sigma2 = 1.5, alpha 0.9 stayed non-stationary at phi = 0.005 (tau_rot's
+/// stationary part 71 of the 100 correlation times of observables.md eq. 2.7, its correlation
+/// time 90 collisions per particle against 23 at phi = 0.02; md.md §9.9b).
 pub fn fig2_md_size(quality: Quality) -> Option<RunSize> {
     match quality {
         Quality::Quick => md_size(quality),
         Quality::Full => Some(RunSize {
             hosts: 2000,
             impurities: 2000,
-            collisions_per_particle: 8000.0,
+            collisions_per_particle: 16_000.0,
             replicas: 1,
             seed: 1,
         }),
@@ -253,6 +256,10 @@ pub fn fig2_spec_in(
     }
 }
 
+/// Cap of the mixture figure's until-stationary MD points at full quality (collisions per
+/// particle; md.md eq. 9.8a).
+pub const MIXTURE_MD_CAP: f64 = 8000.0;
+
 /// The mixture figure's concentrations and runs (mixture.rs): DSMC at six, MD at two
 /// concentrations; the total particle number and length by quality.
 pub fn mixture_spec(quality: Quality, sims: &Simulators) -> mixture::MixtureSpec {
@@ -278,9 +285,14 @@ pub fn mixture_spec(quality: Quality, sims: &Simulators) -> mixture::MixtureSpec
                 seed: 1,
                 sample_interval: 1.0,
             }),
+        // full quality: until stationary at FIG2_TARGET_STDERR, this length the cap (a fixed
+        // 500 collisions per particle left both points non-stationary; measured: x1 = 0.1
+        // stationary after 2780, x1 = 0.5 after 667, md.md eq. 9.8a)
         md: sims.md.map(|_| crate::md::MdSettings {
             hosts: if quick { 1000 } else { 4000 },
-            collisions_per_particle: if quick { 100.0 } else { 500.0 },
+            collisions_per_particle: if quick { 100.0 } else { MIXTURE_MD_CAP },
+            until_stationary: !quick,
+            target_stderr: FIG2_TARGET_STDERR,
             ..Default::default()
         }),
         dimension: crate::model::Dimension::Three,
