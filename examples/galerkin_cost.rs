@@ -6,8 +6,9 @@
 //!
 //! `cargo run --release --example galerkin_cost [-- ROUNDS [E]]` (default 5 rounds,
 //! `-- points ROUNDS [E]` only the certified points of the default ladder, host once;
-//! `-- line N [E [B,..]]` a fig2-like line of N sizes solved alone and in blocks of B
-//! (galerkin.md §16);
+//! `-- line N [E [B,..]]` a fig2-like line of N sizes solved alone and in blocks of B, one
+//! block after the other (galerkin.md §16); `-- throughput N [E]` the line as `sweep` and
+//! `figure` solve it, blocks in parallel (§21);
 //! `-- passes [E]` one pass per resolution step alone; `-- operator K P E ROUNDS` the
 //! impurity's operator alone at alpha 0.9, S 1.5 (for profiling); `-- lcheck ALPHA S` the
 //! operator's two contractions compared (galerkin.md §19);
@@ -23,7 +24,7 @@ use rand_distr::{Distribution, StandardNormal};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use roughgas::collision::PairRule;
 use roughgas::model::ImpurityProblem;
-use roughgas::theory::galerkin::convergence::{GalerkinLine, LINE_BLOCK};
+use roughgas::theory::galerkin::convergence::{line_points, GalerkinLine, LINE_BLOCK};
 use roughgas::theory::galerkin::impurity::{
     drift_of, galerkin_impurity_from, lorentz_operator, null_vector_of, null_vector_with,
 };
@@ -393,7 +394,63 @@ fn line_mode(n: usize, orientation: usize, blocks: &[usize]) {
     }
 }
 
+/// `throughput N [E]`: what `sweep --theory galerkin` and `figure` do with a line (galerkin.md
+/// §16, §21): the host ladder solved once, then `n` sizes log-spaced over S 0.3..2.5 as a line
+/// in blocks of `LINE_BLOCK`, the blocks in parallel (`convergence::line_points`, fig2's
+/// route), at alpha 0.9 and 0.7: wall and process CPU (every thread, /proc/self/stat, 10 ms
+/// ticks) for the host ladder and per point, passes per rung, certified points.
+fn throughput(n: usize, orientation: usize) {
+    let ladder = resolutions(None, None, None, Some(orientation)).unwrap();
+    let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+    println!(
+        "throughput: {n} sizes S 0.3..2.5 (log), E {orientation}, blocks of {LINE_BLOCK} in parallel; threads {}, load {}",
+        rayon::current_num_threads(),
+        load.split_whitespace()
+            .take(3)
+            .collect::<Vec<_>>()
+            .join(" ")
+    );
+    for alpha in [0.9, 0.7] {
+        let (t0, c0) = (Instant::now(), process_cpu_seconds());
+        let hosts = HostLadder::solve(&scene(alpha, 1.0), &ladder).unwrap();
+        let (t1, c1) = (Instant::now(), process_cpu_seconds());
+        let problems: Vec<ImpurityProblem> = (0..n)
+            .map(|k| scene(alpha, 0.3 * (2.5f64 / 0.3).powf(k as f64 / (n - 1).max(1) as f64)))
+            .collect();
+        let points = line_points(&ladder, &hosts, &problems).unwrap();
+        let (wall, cpu) = (t1.elapsed().as_secs_f64(), process_cpu_seconds() - c1);
+        let rungs = ladder.len();
+        let mean: Vec<String> = (0..rungs)
+            .map(|r| {
+                let v: Vec<usize> = points.iter().map(|x| x.1[r]).filter(|&k| k > 0).collect();
+                format!(
+                    "{:.2}",
+                    v.iter().sum::<usize>() as f64 / v.len().max(1) as f64
+                )
+            })
+            .collect();
+        let certified = points
+            .iter()
+            .filter(|(g, _)| g.status().as_str() == "converged")
+            .count();
+        println!(
+            "  alpha {alpha}: host ladder {:.0} ms wall ({:.2} CPU-s); line {:.2} ms wall, {:.2} ms CPU a point ({wall:.2} s, {cpu:.2} CPU-s); passes per rung {}; certified {certified}/{n}",
+            (t1 - t0).as_secs_f64() * 1e3,
+            c1 - c0,
+            wall * 1e3 / n as f64,
+            cpu * 1e3 / n as f64,
+            mean.join(", ")
+        );
+    }
+}
+
 fn main() {
+    // `throughput N [E]`: a line as sweep and figure solve it, blocks in parallel (§21)
+    if std::env::args().nth(1).as_deref() == Some("throughput") {
+        let arg = |i: usize, d: usize| std::env::args().nth(i).map_or(d, |v| v.parse().unwrap());
+        throughput(arg(2, 400), arg(3, 1));
+        return;
+    }
     // `line N [E [B,B,..]]`: a fig2-like line solved in blocks (galerkin.md §16)
     if std::env::args().nth(1).as_deref() == Some("line") {
         let arg = |i: usize, d: usize| std::env::args().nth(i).map_or(d, |v| v.parse().unwrap());

@@ -343,23 +343,17 @@ pub fn galerkin_rows(
     spec: &Fig2Spec,
     ladder: &[crate::theory::galerkin::Resolution; 2],
 ) -> Result<()> {
-    use crate::theory::galerkin::convergence::{GalerkinLine, LINE_BLOCK};
-    use crate::theory::galerkin::{GalerkinPoint, HostLadder, PointStatus};
-    use rayon::prelude::*;
+    use crate::theory::galerkin::convergence::line_points;
+    use crate::theory::galerkin::{HostLadder, PointStatus};
     let hosts = HostLadder::solve(&scene_in(spec.dimension, spec.alpha, 1.0)?, ladder)?;
-    let blocks: Vec<Vec<(f64, GalerkinPoint)>> = spec
+    let problems: Vec<ImpurityProblem> = spec
         .theory_sizes
-        .par_chunks(LINE_BLOCK)
-        .map(|sizes| {
-            let mut line = GalerkinLine::new(ladder, Some(&hosts));
-            sizes
-                .iter()
-                .map(|&s| Ok((s, line.point(&scene_in(spec.dimension, spec.alpha, s)?)?)))
-                .collect()
-        })
+        .iter()
+        .map(|&s| scene_in(spec.dimension, spec.alpha, s))
         .collect::<Result<_>>()?;
-    let rows = blocks.into_iter().flatten();
-    for (s, g) in rows {
+    let points = line_points(ladder, &hosts, &problems)?;
+    let rows = spec.theory_sizes.iter().zip(points.iter().map(|(g, _)| g));
+    for (&s, g) in rows {
         let f = g.finest();
         let ok = g.status() == PointStatus::Converged;
         data.galerkin(s, "tau_tr", f.tau_tr, ok);

@@ -350,6 +350,30 @@ impl<'a> GalerkinLine<'a> {
     }
 }
 
+/// The points of a line (galerkin.md §16, eq. 16.1): `problems` cut into blocks of
+/// [`LINE_BLOCK`] counted from the first, each block solved in order by a [`GalerkinLine`] on
+/// `hosts`, the blocks in parallel (rayon; `figure`'s fig2 lines): each point with the passes
+/// of eq. 5.4 its rungs took (0: no answer). A point depends on its block only, not on the
+/// number of threads.
+pub fn line_points(
+    ladder: &[Resolution],
+    hosts: &HostLadder,
+    problems: &[ImpurityProblem],
+) -> Result<Vec<(GalerkinPoint, Vec<usize>)>> {
+    use rayon::prelude::*;
+    let blocks: Vec<Vec<(GalerkinPoint, Vec<usize>)>> = problems
+        .par_chunks(LINE_BLOCK)
+        .map(|block| {
+            let mut line = GalerkinLine::new(ladder, Some(hosts));
+            block
+                .iter()
+                .map(|p| Ok((line.point(p)?, line.last_passes().to_vec())))
+                .collect()
+        })
+        .collect::<Result<_>>()?;
+    Ok(blocks.into_iter().flatten().collect())
+}
+
 /// A point's status for tables and figures (eq. 6.1): `converged`, `not_converged` (an answer
 /// at the finest rung that moved by more than the tolerance, or whose coarser rung failed),
 /// `failed` (no answer at the finest rung).

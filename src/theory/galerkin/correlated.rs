@@ -16,10 +16,11 @@
 //! the second orientation level add the chi tilt `exp(+-lambda chi)` to both blocks (eq. 18.5).
 
 use super::basis::{Basis, TestFn};
-use super::gauss::{collision_map, normal_functional, two_forms, INV_SQRT_2PI, M12, V12};
+use super::gauss::{collision_map, normal_functional, INV_SQRT_2PI, M12, V12};
 use crate::collision::PairRule;
 use rank_one::PartnerDirection;
 
+mod lanes;
 mod rank_one;
 
 /// A covariance entry as weights on the six groups (eq. 12.1): `T_i/m_i, R_i/I_i, T_j/m_j,
@@ -249,35 +250,12 @@ fn tilt_normal(normal: &[f64; 6], qa: f64, qb: f64) -> ([f64; 6], f64) {
 /// dimensions) for `f = 1, x_n, y_n, x_n y_n, A_n, A_n^2`, each times `pre` (the determinant
 /// factor).
 fn normal_moments(c: &[f64; 6], pre: f64, mass: f64, inertia: f64) -> Block {
-    let [cuu, cuv, cuw, cvv, cvw, cww] = *c;
-    // u-part b and residual covariance W (eq. 3.7)
-    let (bv, bw) = (cuv / cuu, cuw / cuu);
-    let (wvv, wvw, www) = (cvv - cuv * bv, cvw - cuv * bw, cww - cuw * bw);
-    let s = cuu.sqrt();
-    let k = INV_SQRT_2PI;
-    let m = [k * s, 2.0 * k * s * cuu, 8.0 * k * s * cuu * cuu];
-    let (hx, hy, ha) = (0.5 * mass, 0.5 * inertia, 0.5 * (mass * inertia).sqrt());
-    // b.A b and tr(A W) for x_n = hx v^2, y_n = hy w^2, A_n = ha v w
-    let al = [hx * bv * bv, hy * bw * bw, ha * bv * bw];
-    let tr = [hx * wvv, hy * www, ha * wvw];
-    let one = |i: usize| m[1] * al[i] + m[0] * tr[i];
-    let xy = two_forms(
-        m,
-        [al[0], al[1]],
-        [tr[0], tr[1]],
-        hx * hy * bv * bw * wvw,
-        hx * hy * wvw * wvw,
-    );
-    // A W with A = (ha/2) [[0, 1], [1, 0]]: A b = (ha/2)(bw, bv)
-    let h = 0.5 * ha;
-    let aa = two_forms(
-        m,
-        [al[2], al[2]],
-        [tr[2], tr[2]],
-        h * h * (bw * bw * wvv + 2.0 * bv * bw * wvw + bv * bv * www),
-        2.0 * h * h * (wvw * wvw + wvv * www),
-    );
-    [m[0], one(0), one(1), xy, one(2), aa].map(|x| pre * x)
+    lanes::normal_moments(c, pre, halves(mass, inertia))
+}
+
+/// `(m/2, I/2, sqrt(m I)/2)`: the forms' factors of eq. 12.5.
+fn halves(mass: f64, inertia: f64) -> (f64, f64, f64) {
+    (0.5 * mass, 0.5 * inertia, 0.5 * (mass * inertia).sqrt())
 }
 
 /// A test by its kind (eq. 12.6).

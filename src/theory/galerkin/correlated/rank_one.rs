@@ -14,6 +14,7 @@
 //! evaluated once per partner translational temperature (eq. 13.5). `combine` is bilinear
 //! in the two blocks, so the gain is `sum_q combine(n_q, sum_l c_ql t_ql)` (eq. 13.6).
 
+use super::lanes::{self, Lane, L4};
 use super::{combine, Block, CorrelatedElements, Marginals};
 use crate::theory::galerkin::basis::Basis;
 use crate::theory::galerkin::gauss::INV_SQRT_2PI;
@@ -150,19 +151,12 @@ fn rank_one_tilt(
 /// cross-covariance: a level-0 row, eq. 13.5): `(u, v)` is eq. 6.4 tilted by `qa`, `w` a
 /// Gaussian tilted by `qb`, and the block values of eq. 12.5 are products,
 /// `[N_1 W_1, N_x W_1, N_1 W_y, N_x W_y, 0, N_x W_y]` (`A_n^2 = x_n y_n`). Returns the
-/// `(u, v)` factors `[N_1, N_x]` per distinct `qa` and the `w` factors `[W_1, W_y]` per
-/// distinct `qb`.
-fn split_normal(
-    normal: &[f64; 6],
-    qas: &[f64],
-    qbs: &[f64],
-    mass: f64,
-    inertia: f64,
-) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
-    let [suu, suv, _, svv, _, sww] = *normal;
+/// `(u, v)` factors `[N_1, N_x]` per distinct `qa`; the `w` factors `[W_1, W_y]` per distinct
+/// `qb` are [`SpinZFactors`].
+fn split_normal(normal: &[f64; 6], qas: &[f64], mass: f64) -> Vec<[f64; 2]> {
+    let [suu, suv, _, svv, _, _] = *normal;
     let k = INV_SQRT_2PI;
-    let uv = qas
-        .iter()
+    qas.iter()
         .map(|&qa| {
             let h = 1.0 + qa * svv;
             let (cuu, cuv, cvv) = (suu - qa * suv * suv / h, suv / h, svv / h);
@@ -170,16 +164,35 @@ fn split_normal(
             let f = 1.0 / h.sqrt();
             [f * k * s, f * 0.5 * mass * k * (s * cvv + cuv * cuv / s)]
         })
-        .collect();
-    let w = qbs
-        .iter()
-        .map(|&qb| {
-            let f = 1.0 / (1.0 + qb * sww);
-            let sf = f.sqrt();
-            [sf, sf * 0.5 * inertia * sww * f]
-        })
-        .collect();
-    (uv, w)
+        .collect()
+}
+
+/// The `omega'_z` factors `[W_1, W_y]` of [`split_normal`] per distinct `qb` at the variance
+/// `sww`, kept for the last `sww` it was asked for: where the partner does not enter
+/// `omega'_z` (the gain's weight on `T_j/m_j` there is 0) every partner temperature asks for
+/// the same `sww` to the bit and gets the same factors without recomputing them (galerkin.md
+/// §21).
+#[derive(Debug, Default)]
+struct SpinZFactors {
+    sww: Option<u64>,
+    w: Vec<[f64; 2]>,
+}
+
+impl SpinZFactors {
+    fn at(&mut self, sww: f64, qbs: &[f64], inertia: f64) -> &[[f64; 2]] {
+        if self.sww != Some(sww.to_bits()) {
+            self.w = qbs
+                .iter()
+                .map(|&qb| {
+                    let f = 1.0 / (1.0 + qb * sww);
+                    let sf = f.sqrt();
+                    [sf, sf * 0.5 * inertia * sww * f]
+                })
+                .collect();
+            self.sww = Some(sww.to_bits());
+        }
+        &self.w
+    }
 }
 
 /// The normal block of one tilt with the partner's share as a rank-one update (eq. 13.5):
@@ -210,18 +223,73 @@ impl NormalTilt {
         }
     }
 
-    /// The block values at the partner's `g = T_j/m_j`, times `weight`, added into `out`: the
-    /// closed form of eq. 12.5 at the tilted block `C0 + phi y y^T` (the power forms of eqs.
-    /// 19.2-19.4 are not used: galerkin.md §19.9).
-    fn add_at(&self, g: f64, mass: f64, inertia: f64, weight: f64, out: &mut Block) {
-        let d = 1.0 / (1.0 + g * self.kappa);
-        let phi = g * d;
-        let [yu, yv, yw] = self.y;
-        let y2 = [yu * yu, yu * yv, yu * yw, yv * yv, yv * yw, yw * yw];
-        let mut c = self.c0;
-        c.iter_mut().zip(y2).for_each(|(c, y)| *c += phi * y);
-        let b = super::normal_moments(&c, (d / self.det0).sqrt(), mass, inertia);
-        out.iter_mut().zip(b).for_each(|(o, v)| *o += weight * v);
+}
+
+/// The [`NormalTilt`]s of one side of a row, four tilts a lane group (the last group padded
+/// with copies of the last tilt, whose values are not used), with `y y^T` formed once.
+#[derive(Debug, Default)]
+struct NormalTilts {
+    c0: Vec<[L4; 6]>,
+    yy: Vec<[L4; 6]>,
+    kappa: Vec<L4>,
+    det0: Vec<L4>,
+    n: usize,
+}
+
+impl NormalTilts {
+    fn new(tilts: &[NormalTilt]) -> Self {
+        let n = tilts.len();
+        let groups = n.div_ceil(4);
+        let zero = [L4::splat(0.0); 6];
+        let mut t = NormalTilts {
+            c0: vec![zero; groups],
+            yy: vec![zero; groups],
+            kappa: vec![L4::splat(0.0); groups],
+            det0: vec![L4::splat(0.0); groups],
+            n,
+        };
+        for k in 0..4 * groups {
+            let x = &tilts[k.min(n - 1)];
+            let (g, l) = (k / 4, k % 4);
+            let [yu, yv, yw] = x.y;
+            let yy = [yu * yu, yu * yv, yu * yw, yv * yv, yv * yw, yw * yw];
+            for j in 0..6 {
+                t.c0[g][j].0[l] = x.c0[j];
+                t.yy[g][j].0[l] = yy[j];
+            }
+            t.kappa[g].0[l] = x.kappa;
+            t.det0[g].0[l] = x.det0;
+        }
+        t
+    }
+
+    /// The block values of every tilt at the partner's `g = T_j/m_j`, times `weight`, added
+    /// into `out`: the closed form of eq. 12.5 at the tilted block `C0 + phi y y^T` (the power
+    /// forms of eqs. 19.2-19.4 are not used: galerkin.md §19.9), four tilts at a time, each
+    /// lane the scalar's operations (lanes.rs).
+    #[inline(always)]
+    fn add_at(&self, g: f64, h: (f64, f64, f64), weight: f64, out: &mut [Block]) {
+        let (one, gl) = (L4::splat(1.0), L4::splat(g));
+        for (grp, o4) in out.chunks_mut(4).enumerate() {
+            let d = one / (one + gl * self.kappa[grp]);
+            let phi = gl * d;
+            let (c0, yy) = (&self.c0[grp], &self.yy[grp]);
+            let c = [
+                c0[0] + phi * yy[0],
+                c0[1] + phi * yy[1],
+                c0[2] + phi * yy[2],
+                c0[3] + phi * yy[3],
+                c0[4] + phi * yy[4],
+                c0[5] + phi * yy[5],
+            ];
+            let b = lanes::normal_moments(&c, (d / self.det0[grp]).sqrt(), h);
+            for (l, o) in o4.iter_mut().enumerate() {
+                for (o, v) in o.iter_mut().zip(&b) {
+                    *o += weight * v.0[l];
+                }
+            }
+        }
+        debug_assert!(out.len() <= 4 * self.c0.len() && out.len() == self.n);
     }
 }
 
@@ -247,12 +315,14 @@ fn tilt_axes(rates: &[(f64, f64)]) -> (Vec<f64>, Vec<f64>, Vec<(usize, usize)>) 
 /// of `(u, v'_z)` (`own`, species i's share, has no cross-covariance), else from the tilts'
 /// rank-one forms (eq. 13.5).
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 fn normal_blocks(
     own: &[f64; 6],
     n: &[f64; 3],
     g: f64,
-    tilts: &[NormalTilt],
+    tilts: &NormalTilts,
     axes: &(Vec<f64>, Vec<f64>, Vec<(usize, usize)>),
+    spin_z: &mut SpinZFactors,
     (mass, inertia): (f64, f64),
     weight: f64,
     out: &mut [Block],
@@ -263,16 +333,15 @@ fn normal_blocks(
             .iter_mut()
             .zip(n_outer(n))
             .for_each(|(s, w)| *s += g * w);
-        let (uv, w) = split_normal(&normal, &axes.0, &axes.1, mass, inertia);
+        let uv = split_normal(&normal, &axes.0, mass);
+        let w = spin_z.at(normal[5], &axes.1, inertia);
         for (o, &(ia, ib)) in out.iter_mut().zip(&axes.2) {
             let ([n1, nx], [w1, wy]) = (uv[ia], w[ib]);
             let b = [n1 * w1, nx * w1, n1 * wy, nx * wy, 0.0, nx * wy];
             o.iter_mut().zip(b).for_each(|(o, v)| *o += weight * v);
         }
     } else {
-        for (o, t) in out.iter_mut().zip(tilts) {
-            t.add_at(g, mass, inertia, weight, o);
-        }
+        tilts.add_at(g, super::halves(mass, inertia), weight, out);
     }
 }
 
@@ -332,89 +401,157 @@ impl CorrelatedElements {
                 PartnerTemperature { g3, spins, total }
             })
             .collect();
-        let (m, i) = (self.mass, self.inertia);
-        let rates = &self.tests.rates;
-        let axes = tilt_axes(rates);
-        let nt = rates.len();
-        let pre = self.prefactor;
+        let axes = tilt_axes(&self.tests.rates);
+        let row = Row {
+            el: self,
+            bi,
+            w,
+            partners: &partners,
+            axes: &axes,
+        };
+        // the same operations with AVX's four-wide registers where the processor has them
+        // (no fused multiply-add: each lane's numbers are the two-wide SSE2 path's to the
+        // bit, galerkin.md §21)
+        #[cfg(target_arch = "x86_64")]
+        let avx = std::arch::is_x86_feature_detected!("avx");
+        #[cfg(not(target_arch = "x86_64"))]
+        let avx = false;
         let mut out = vec![0.0; ni * ni];
         out.par_chunks_mut(ni).enumerate().for_each(|(a, dst)| {
-            let (ti, ri) = bi.temperatures(a);
-            let (g1, g2) = (ti / bi.mass, ri / bi.inertia);
-            let group = |g3: f64| [g1, g2, g3, 0.0, bi.correlation(a) * (g1 * g2).sqrt(), 0.0];
-            let own = self.gain.at(&group(0.0)).tangential;
-            let tilts: Vec<RankOneTilt> = rates
-                .iter()
-                .map(|&(qa, qb)| rank_one_tilt(own, w, qa, qb, m, i))
-                .collect();
-            let kappa: Vec<f64> = tilts.iter().map(|t| t.kappa).collect();
-            // species i's own shares of the two normal blocks and their tilts (eq. 13.5)
-            let own_normal = [
-                self.gain.at(&group(0.0)).normal,
-                self.loss.at(&group(0.0)).normal,
-            ];
-            let split = own_normal.iter().all(|s| s[2] == 0.0 && s[4] == 0.0);
-            let normal_tilts: [Vec<NormalTilt>; 2] = [0, 1].map(|side| {
-                if split {
-                    Vec::new()
-                } else {
-                    rates
-                        .iter()
-                        .map(|&(qa, qb)| {
-                            NormalTilt::new(&own_normal[side], &w.normal[side], qa, qb)
-                        })
-                        .collect()
+            if avx {
+                #[cfg(target_arch = "x86_64")]
+                // SAFETY: the processor has AVX (checked above)
+                unsafe {
+                    rank_one_row_avx(&row, a, dst)
                 }
-            });
-            let mi = (m, i);
-            // eq. 13.4's sums, one array per power (contiguous over the tilts)
-            let (mut mu0, mut mu1, mut mu2) = (vec![0.0; nt], vec![0.0; nt], vec![0.0; nt]);
-            let mut normal: Vec<Block> = vec![[0.0; 6]; nt];
-            let mut loss_normal: Vec<Block> = vec![[0.0; 6]; nt];
-            let mut tangential_sums: Vec<Block> = vec![[0.0; 6]; nt];
-            for PartnerTemperature { g3, spins, total } in &partners {
-                mu0.iter_mut().for_each(|x| *x = 0.0);
-                mu1.iter_mut().for_each(|x| *x = 0.0);
-                mu2.iter_mut().for_each(|x| *x = 0.0);
-                // eq. 13.4: mu_n = sum_l c_l d_l phi_l^n
-                for &(s, cw) in spins {
-                    for k in 0..nt {
-                        let d = 1.0 / (1.0 + s * kappa[k]);
-                        let phi = s * d;
-                        let w0 = cw * d;
-                        let w1 = w0 * phi;
-                        mu0[k] += w0;
-                        mu1[k] += w1;
-                        mu2[k] += w1 * phi;
-                    }
-                }
-                normal.iter_mut().for_each(|x| *x = [0.0; 6]);
-                let (own, n, nts) = (&own_normal[0], &w.normal[0], &normal_tilts[0]);
-                normal_blocks(own, n, *g3, nts, &axes, mi, 1.0, &mut normal);
-                if *total != 0.0 {
-                    let (own, n, nts) = (&own_normal[1], &w.normal[1], &normal_tilts[1]);
-                    normal_blocks(own, n, *g3, nts, &axes, mi, *total, &mut loss_normal);
-                }
-                // eq. 13.6: the gain at this partner temperature, summed over its spins
-                // each tilt's tangential block once (two tests share a tilt)
-                for (k, t) in tangential_sums.iter_mut().enumerate() {
-                    let (x0, x1, x2) = (mu0[k], mu1[k], mu2[k]);
-                    *t = tilts[k].c.map(|ck| ck[0] * x0 + ck[1] * x1 + ck[2] * x2);
-                }
-                for (o, &(k, kind)) in dst.iter_mut().zip(&self.tests.index) {
-                    *o += pre * combine(kind, &normal[k], &tangential_sums[k]);
-                }
-            }
-            // the loss: species i's own tangential block, the partner's normal ones summed
-            let own_loss = self.loss.at(&group(0.0));
-            let tangential: Vec<Block> = rates
-                .iter()
-                .map(|&(qa, qb)| own_loss.tangential(qa, qb, m, i))
-                .collect();
-            for (o, &(k, kind)) in dst.iter_mut().zip(&self.tests.index) {
-                *o -= pre * combine(kind, &loss_normal[k], &tangential[k]);
+            } else {
+                rank_one_row(&row, a, dst)
             }
         });
         Some(out)
+    }
+}
+
+/// What every row of [`CorrelatedElements::contract_rank_one`] reads.
+struct Row<'a> {
+    el: &'a CorrelatedElements,
+    bi: &'a Basis,
+    w: &'a PartnerDirection,
+    partners: &'a [PartnerTemperature],
+    axes: &'a (Vec<f64>, Vec<f64>, Vec<(usize, usize)>),
+}
+
+/// [`rank_one_row`] compiled for AVX: the same operations, four lanes a register.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn rank_one_row_avx(row: &Row, a: usize, dst: &mut [f64]) {
+    rank_one_row(row, a, dst)
+}
+
+/// Row `a` of eqs. 13.1-13.6 (`dst`, zeroed on entry), summed in a fixed order.
+#[inline(always)]
+fn rank_one_row(row: &Row, a: usize, dst: &mut [f64]) {
+    let Row {
+        el,
+        bi,
+        w,
+        partners,
+        axes,
+    } = *row;
+    let (m, i) = (el.mass, el.inertia);
+    let rates = &el.tests.rates;
+    let nt = rates.len();
+    let pre = el.prefactor;
+    let (ti, ri) = bi.temperatures(a);
+    let (g1, g2) = (ti / bi.mass, ri / bi.inertia);
+    let group = |g3: f64| [g1, g2, g3, 0.0, bi.correlation(a) * (g1 * g2).sqrt(), 0.0];
+    let own = el.gain.at(&group(0.0)).tangential;
+    let tilts: Vec<RankOneTilt> = rates
+        .iter()
+        .map(|&(qa, qb)| rank_one_tilt(own, w, qa, qb, m, i))
+        .collect();
+    // the tilts' kappa four at a time (the last group padded with the last kappa)
+    let kappa: Vec<L4> = (0..nt.div_ceil(4))
+        .map(|g| L4([0, 1, 2, 3].map(|l| tilts[(4 * g + l).min(nt - 1)].kappa)))
+        .collect();
+    // species i's own shares of the two normal blocks and their tilts (eq. 13.5)
+    let own_normal = [
+        el.gain.at(&group(0.0)).normal,
+        el.loss.at(&group(0.0)).normal,
+    ];
+    let split = own_normal.iter().all(|s| s[2] == 0.0 && s[4] == 0.0);
+    let normal_tilts: [NormalTilts; 2] = [0, 1].map(|side| {
+        if split {
+            NormalTilts::default()
+        } else {
+            let t: Vec<NormalTilt> = rates
+                .iter()
+                .map(|&(qa, qb)| {
+                    NormalTilt::new(&own_normal[side], &w.normal[side], qa, qb)
+                })
+                .collect();
+            NormalTilts::new(&t)
+        }
+    });
+    let mut spin_z = [SpinZFactors::default(), SpinZFactors::default()];
+    let mi = (m, i);
+    // eq. 13.4's sums, one array per power (contiguous over the tilts)
+    let nt4 = 4 * nt.div_ceil(4);
+    let (mut mu0, mut mu1, mut mu2) = (vec![0.0; nt4], vec![0.0; nt4], vec![0.0; nt4]);
+    let mut normal: Vec<Block> = vec![[0.0; 6]; nt];
+    let mut loss_normal: Vec<Block> = vec![[0.0; 6]; nt];
+    let mut tangential_sums: Vec<Block> = vec![[0.0; 6]; nt];
+    for PartnerTemperature { g3, spins, total } in partners {
+        mu0.iter_mut().for_each(|x| *x = 0.0);
+        mu1.iter_mut().for_each(|x| *x = 0.0);
+        mu2.iter_mut().for_each(|x| *x = 0.0);
+        // eq. 13.4: mu_n = sum_l c_l d_l phi_l^n, four tilts at a time with the sums
+        // in registers, each summed over l in order (as one tilt at a time)
+        let one = L4::splat(1.0);
+        for (grp, kap) in kappa.iter().enumerate() {
+            let zero = L4::splat(0.0);
+            let (mut m0, mut m1, mut m2) = (zero, zero, zero);
+            for &(s, cw) in spins {
+                let s = L4::splat(s);
+                let d = one / (one + s * *kap);
+                let phi = s * d;
+                let w0 = L4::splat(cw) * d;
+                let w1 = w0 * phi;
+                m0 = m0 + w0;
+                m1 = m1 + w1;
+                m2 = m2 + w1 * phi;
+            }
+            let k = 4 * grp;
+            mu0[k..k + 4].copy_from_slice(&m0.0);
+            mu1[k..k + 4].copy_from_slice(&m1.0);
+            mu2[k..k + 4].copy_from_slice(&m2.0);
+        }
+        normal.iter_mut().for_each(|x| *x = [0.0; 6]);
+        let (own, n, nts) = (&own_normal[0], &w.normal[0], &normal_tilts[0]);
+        let sz = &mut spin_z[0];
+        normal_blocks(own, n, *g3, nts, axes, sz, mi, 1.0, &mut normal);
+        if *total != 0.0 {
+            let (own, n, nts) = (&own_normal[1], &w.normal[1], &normal_tilts[1]);
+            let sz = &mut spin_z[1];
+            normal_blocks(own, n, *g3, nts, axes, sz, mi, *total, &mut loss_normal);
+        }
+        // eq. 13.6: the gain at this partner temperature, summed over its spins
+        // each tilt's tangential block once (two tests share a tilt)
+        for (k, t) in tangential_sums.iter_mut().enumerate() {
+            let (x0, x1, x2) = (mu0[k], mu1[k], mu2[k]);
+            *t = tilts[k].c.map(|ck| ck[0] * x0 + ck[1] * x1 + ck[2] * x2);
+        }
+        for (o, &(k, kind)) in dst.iter_mut().zip(&el.tests.index) {
+            *o += pre * combine(kind, &normal[k], &tangential_sums[k]);
+        }
+    }
+    // the loss: species i's own tangential block, the partner's normal ones summed
+    let own_loss = el.loss.at(&group(0.0));
+    let tangential: Vec<Block> = rates
+        .iter()
+        .map(|&(qa, qb)| own_loss.tangential(qa, qb, m, i))
+        .collect();
+    for (o, &(k, kind)) in dst.iter_mut().zip(&el.tests.index) {
+        *o -= pre * combine(kind, &loss_normal[k], &tangential[k]);
     }
 }

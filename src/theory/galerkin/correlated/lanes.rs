@@ -1,0 +1,134 @@
+//! The normal block's closed form (eq. 12.5) written once for a scalar and for four tilts at
+//! a time (derivations/galerkin.md §21): [`Lane`] is `f64` or [`L4`], four independent
+//! `f64`s with every operation elementwise, so each lane evaluates the same expression tree
+//! with the same IEEE operations (+, -, *, /, sqrt, each correctly rounded; no fused
+//! multiply-add) as the scalar: the numbers are the scalar's to the bit, only the compiler
+//! may now use two-wide SSE2 (`sqrtpd`, `divpd`) across tilts.
+
+use std::ops::{Add, Div, Mul, Sub};
+
+/// `f64` or four of them: the operations of eq. 12.5's closed form.
+pub(super) trait Lane:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self>
+where
+    f64: Mul<Self, Output = Self>,
+{
+    /// The correctly rounded square root of every lane.
+    fn sqrt(self) -> Self;
+}
+
+impl Lane for f64 {
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
+    }
+}
+
+/// Four independent lanes (four tilts of one row, eq. 12.5).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct L4(pub [f64; 4]);
+
+macro_rules! lanewise {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl $tr for L4 {
+            type Output = L4;
+            #[inline(always)]
+            fn $f(self, o: L4) -> L4 {
+                let (a, b) = (self.0, o.0);
+                L4([a[0] $op b[0], a[1] $op b[1], a[2] $op b[2], a[3] $op b[3]])
+            }
+        }
+    };
+}
+lanewise!(Add, add, +);
+lanewise!(Sub, sub, -);
+lanewise!(Mul, mul, *);
+lanewise!(Div, div, /);
+
+impl Mul<L4> for f64 {
+    type Output = L4;
+    #[inline(always)]
+    fn mul(self, o: L4) -> L4 {
+        let b = o.0;
+        L4([self * b[0], self * b[1], self * b[2], self * b[3]])
+    }
+}
+
+impl Lane for L4 {
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        let a = self.0;
+        L4([a[0].sqrt(), a[1].sqrt(), a[2].sqrt(), a[3].sqrt()])
+    }
+}
+
+impl L4 {
+    /// Every lane `x`.
+    #[inline(always)]
+    pub(super) fn splat(x: f64) -> Self {
+        L4([x; 4])
+    }
+}
+
+/// The last line of eq. 3.8 from its ingredients (`gauss::two_forms`, the same expression).
+#[inline(always)]
+fn two_forms<T: Lane>(m: [T; 3], al: [T; 2], t: [T; 2], cross: T, tr12: T) -> T
+where
+    f64: Mul<T, Output = T>,
+{
+    m[2] * al[0] * al[1]
+        + m[1] * (al[0] * t[1] + al[1] * t[0] + 4.0 * cross)
+        + m[0] * (t[0] * t[1] + 2.0 * tr12)
+}
+
+/// `E[u_+ f]` of the tilted normal block `C` (eq. 12.5, the closed form 3.7-3.8 in three
+/// dimensions) for `f = 1, x_n, y_n, x_n y_n, A_n, A_n^2`, each times `pre` (the determinant
+/// factor); `(hx, hy, ha) = (m/2, I/2, sqrt(m I)/2)`.
+/// The scalar factors of [`normal_moments`], each formed as the scalar expression forms it
+/// (left to right): `k, 2k, 8k` (k = 1/sqrt(2 pi)), `hx hy`, `h h`, `2 h h` (`h = ha/2`).
+fn factors(hx: f64, hy: f64, ha: f64) -> [f64; 6] {
+    let k = super::INV_SQRT_2PI;
+    let h = 0.5 * ha;
+    [k, 2.0 * k, 8.0 * k, hx * hy, h * h, 2.0 * h * h]
+}
+
+#[inline(always)]
+pub(super) fn normal_moments<T: Lane>(c: &[T; 6], pre: T, (hx, hy, ha): (f64, f64, f64)) -> [T; 6]
+where
+    f64: Mul<T, Output = T>,
+{
+    let [k, k2, k8, hxhy, hh, hh2] = factors(hx, hy, ha);
+    let [cuu, cuv, cuw, cvv, cvw, cww] = *c;
+    // u-part b and residual covariance W (eq. 3.7)
+    let (bv, bw) = (cuv / cuu, cuw / cuu);
+    let (wvv, wvw, www) = (cvv - cuv * bv, cvw - cuv * bw, cww - cuw * bw);
+    let s = cuu.sqrt();
+    let m = [k * s, k2 * s * cuu, k8 * s * cuu * cuu];
+    // b.A b and tr(A W) for x_n = hx v^2, y_n = hy w^2, A_n = ha v w
+    let al = [hx * bv * bv, hy * bw * bw, ha * bv * bw];
+    let tr = [hx * wvv, hy * www, ha * wvw];
+    let one = |i: usize| m[1] * al[i] + m[0] * tr[i];
+    let xy = two_forms(
+        m,
+        [al[0], al[1]],
+        [tr[0], tr[1]],
+        hxhy * bv * bw * wvw,
+        hxhy * wvw * wvw,
+    );
+    // A W with A = (ha/2) [[0, 1], [1, 0]]: A b = (ha/2)(bw, bv)
+    let aa = two_forms(
+        m,
+        [al[2], al[2]],
+        [tr[2], tr[2]],
+        hh * (bw * bw * wvv + 2.0 * bv * bw * wvw + bv * bv * www),
+        hh2 * (wvw * wvw + wvv * www),
+    );
+    [
+        pre * m[0],
+        pre * one(0),
+        pre * one(1),
+        pre * xy,
+        pre * one(2),
+        pre * aa,
+    ]
+}
