@@ -415,7 +415,12 @@ fn throughput(n: usize, orientation: usize) {
         let hosts = HostLadder::solve(&scene(alpha, 1.0), &ladder).unwrap();
         let (t1, c1) = (Instant::now(), process_cpu_seconds());
         let problems: Vec<ImpurityProblem> = (0..n)
-            .map(|k| scene(alpha, 0.3 * (2.5f64 / 0.3).powf(k as f64 / (n - 1).max(1) as f64)))
+            .map(|k| {
+                scene(
+                    alpha,
+                    0.3 * (2.5f64 / 0.3).powf(k as f64 / (n - 1).max(1) as f64),
+                )
+            })
             .collect();
         let points = line_points(&ladder, &hosts, &problems).unwrap();
         let (wall, cpu) = (t1.elapsed().as_secs_f64(), process_cpu_seconds() - c1);

@@ -160,7 +160,10 @@ mod tests {
         for (m, n) in &cases {
             let r: Vec<f64> = (0..*n).map(|k| (k as f64 * 0.37).sin() + 0.1).collect();
             let want = by_nalgebra(m, *n, &r);
-            let bits = |x: &Option<Vec<f64>>| x.as_ref().map(|v| v.iter().map(|y| y.to_bits()).collect::<Vec<_>>());
+            let bits = |x: &Option<Vec<f64>>| {
+                x.as_ref()
+                    .map(|v| v.iter().map(|y| y.to_bits()).collect::<Vec<_>>())
+            };
             assert_eq!(bits(&lu_solve(m, *n, &r)), bits(&want), "n {n}");
             assert_eq!(bits(&lu_solve_in(m, *n, &r)), bits(&want), "n {n}, plain");
         }

@@ -222,7 +222,6 @@ impl NormalTilt {
             det0,
         }
     }
-
 }
 
 /// The [`NormalTilt`]s of one side of a row, four tilts a lane group (the last group padded
@@ -369,9 +368,29 @@ struct PartnerTemperature {
 impl CorrelatedElements {
     /// `L[A][psi] = sum_B T[A][B][psi] c_B` (eq. 5.1) by eqs. 13.1-13.6, `None` where the
     /// weights do not have the rank-one form or a quartic test's chi tilt is among the tests
-    /// (eq. 18.5; the caller then contracts element by element, eq. 12.7). Row-major `[A][psi]`; parallel over A, each row summed in a fixed order:
-    /// the same numbers for any number of threads.
+    /// (eq. 18.5; the caller then contracts element by element, eq. 12.7). Row-major
+    /// `[A][psi]`; parallel over A, each row summed in a fixed order: the same numbers for any
+    /// number of threads.
     pub(super) fn contract_rank_one(&self, bi: &Basis, bj: &Basis, c: &[f64]) -> Option<Vec<f64>> {
+        // the same operations with AVX's four-wide registers where the processor has them
+        // (no fused multiply-add: each lane's numbers are the two-wide SSE2 path's to the
+        // bit, galerkin.md §21)
+        #[cfg(target_arch = "x86_64")]
+        let avx = std::arch::is_x86_feature_detected!("avx");
+        #[cfg(not(target_arch = "x86_64"))]
+        let avx = false;
+        self.contract_rank_one_with(bi, bj, c, avx)
+    }
+
+    /// [`Self::contract_rank_one`] with the rows compiled for AVX (`avx`, only where the
+    /// processor has it) or not: the same numbers (`avx_rows_equal_the_plain_rows`).
+    pub(super) fn contract_rank_one_with(
+        &self,
+        bi: &Basis,
+        bj: &Basis,
+        c: &[f64],
+        avx: bool,
+    ) -> Option<Vec<f64>> {
         use rayon::prelude::*;
         let w = self.partner.as_ref()?;
         if self.tests.has_quartic() {
@@ -409,24 +428,15 @@ impl CorrelatedElements {
             partners: &partners,
             axes: &axes,
         };
-        // the same operations with AVX's four-wide registers where the processor has them
-        // (no fused multiply-add: each lane's numbers are the two-wide SSE2 path's to the
-        // bit, galerkin.md §21)
-        #[cfg(target_arch = "x86_64")]
-        let avx = std::arch::is_x86_feature_detected!("avx");
-        #[cfg(not(target_arch = "x86_64"))]
-        let avx = false;
         let mut out = vec![0.0; ni * ni];
         out.par_chunks_mut(ni).enumerate().for_each(|(a, dst)| {
+            #[cfg(target_arch = "x86_64")]
             if avx {
-                #[cfg(target_arch = "x86_64")]
-                // SAFETY: the processor has AVX (checked above)
-                unsafe {
-                    rank_one_row_avx(&row, a, dst)
-                }
-            } else {
-                rank_one_row(&row, a, dst)
+                // SAFETY: the caller asks for AVX only where the processor has it
+                unsafe { rank_one_row_avx(&row, a, dst) };
+                return;
             }
+            rank_one_row(&row, a, dst)
         });
         Some(out)
     }
@@ -486,9 +496,7 @@ fn rank_one_row(row: &Row, a: usize, dst: &mut [f64]) {
         } else {
             let t: Vec<NormalTilt> = rates
                 .iter()
-                .map(|&(qa, qb)| {
-                    NormalTilt::new(&own_normal[side], &w.normal[side], qa, qb)
-                })
+                .map(|&(qa, qb)| NormalTilt::new(&own_normal[side], &w.normal[side], qa, qb))
                 .collect();
             NormalTilts::new(&t)
         }
@@ -553,5 +561,92 @@ fn rank_one_row(row: &Row, a: usize, dst: &mut [f64]) {
         .collect();
     for (o, &(k, kind)) in dst.iter_mut().zip(&el.tests.index) {
         *o -= pre * combine(kind, &loss_normal[k], &tangential[k]);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::collision::PairRule;
+    use crate::model::PairCoefficients;
+    use crate::theory::galerkin::Resolution;
+
+    /// The four-lane normal blocks (galerkin.md §21) equal the one-tilt closed form of eq.
+    /// 12.5 (`normal_moments`, as the operator formed them before) to the bit, on both sides
+    /// of level-1 rows at three partner temperatures; and the operator's rows compiled for
+    /// AVX equal the plain rows to the bit (where the processor has AVX), for host
+    /// coefficients of either sign.
+    #[test]
+    fn avx_rows_equal_the_plain_rows() {
+        let (imp, host) = crate::theory::galerkin::unequal_pair();
+        let res = Resolution {
+            spin_nodes: 8,
+            laguerre: 2,
+            decades: 3.0,
+            orientation: 1,
+        };
+        let bi = Basis::new(res, &imp, 1.3, 7.0).unwrap();
+        let bj = Basis::new(res, &host, 1.0, 0.4).unwrap();
+        let pair = PairCoefficients {
+            alpha: 0.7,
+            beta: -0.5,
+        };
+        let rule = PairRule::new(&imp, &host, &pair);
+        let el = CorrelatedElements::new(&bi, &rule, 1.15, 1.0).unwrap();
+        let w = el.partner.unwrap();
+        // the blocks: every level-1 row's own share, both sides
+        let (m, i) = (el.mass, el.inertia);
+        let mut rows = 0;
+        for a in (0..bi.n()).filter(|&a| bi.correlation(a) != 0.0) {
+            let (ti, ri) = bi.temperatures(a);
+            let (g1, g2) = (ti / bi.mass, ri / bi.inertia);
+            let g = [g1, g2, 0.0, 0.0, bi.correlation(a) * (g1 * g2).sqrt(), 0.0];
+            for (side, marg) in [&el.gain, &el.loss].into_iter().enumerate() {
+                let own = marg.at(&g).normal;
+                let tilts: Vec<NormalTilt> = el
+                    .tests
+                    .rates
+                    .iter()
+                    .map(|&(qa, qb)| NormalTilt::new(&own, &w.normal[side], qa, qb))
+                    .collect();
+                let four = NormalTilts::new(&tilts);
+                for g3 in [0.3, 1.0, 4.5] {
+                    let mut got = vec![[0.0; 6]; tilts.len()];
+                    four.add_at(g3, super::super::halves(m, i), 0.7, &mut got);
+                    for (t, got) in tilts.iter().zip(&got) {
+                        // the one-tilt form of eq. 13.5 with eq. 12.5, as before §21
+                        let d = 1.0 / (1.0 + g3 * t.kappa);
+                        let phi = g3 * d;
+                        let [yu, yv, yw] = t.y;
+                        let y2 = [yu * yu, yu * yv, yu * yw, yv * yv, yv * yw, yw * yw];
+                        let mut c = t.c0;
+                        c.iter_mut().zip(y2).for_each(|(c, y)| *c += phi * y);
+                        let b = super::super::normal_moments(&c, (d / t.det0).sqrt(), m, i);
+                        let want = b.map(|v| 0.0 + 0.7 * v);
+                        assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "row {a}");
+                    }
+                }
+            }
+            rows += 1;
+        }
+        assert!(rows > 0);
+        // the whole operator, AVX rows against plain rows
+        let c: Vec<f64> = (0..bj.n())
+            .map(|k| {
+                if k % 3 == 0 {
+                    -0.2
+                } else {
+                    1.0 / (1.0 + k as f64)
+                }
+            })
+            .collect();
+        let plain = el.contract_rank_one_with(&bi, &bj, &c, false).unwrap();
+        assert!(plain.iter().all(|x| x.is_finite()) && plain.iter().any(|&x| x != 0.0));
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            let avx = el.contract_rank_one_with(&bi, &bj, &c, true).unwrap();
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&avx), bits(&plain));
+        }
     }
 }
