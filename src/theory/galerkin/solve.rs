@@ -24,12 +24,12 @@ fn lu_solve_avx(j: &[f64], n: usize, r: &[f64]) -> Option<Vec<f64>> {
 }
 
 /// `y = (-u) x + y` elementwise (nalgebra's `axpy(-u, x, 1)`: `(a x) 1 + 1 y`, the factors 1
-/// exact).
+/// exact; `y + a x` is the same correctly rounded sum).
 #[inline(always)]
 fn axpy(u: f64, x: &[f64], y: &mut [f64]) {
     let a = -u;
     for (y, x) in y.iter_mut().zip(x) {
-        *y = a * *x + *y;
+        *y += a * *x;
     }
 }
 

@@ -252,9 +252,9 @@ impl NormalTilts {
             let (g, l) = (k / 4, k % 4);
             let [yu, yv, yw] = x.y;
             let yy = [yu * yu, yu * yv, yu * yw, yv * yv, yv * yw, yw * yw];
-            for j in 0..6 {
+            for (j, &v) in yy.iter().enumerate() {
                 t.c0[g][j].0[l] = x.c0[j];
-                t.yy[g][j].0[l] = yy[j];
+                t.yy[g][j].0[l] = v;
             }
             t.kappa[g].0[l] = x.kappa;
             t.det0[g].0[l] = x.det0;
