@@ -13,6 +13,10 @@
 //! `mu_n = sum_l c_l d_l phi_l^n` (eq. 13.4). The normal block does not see `R_j` (checked):
 //! evaluated once per partner translational temperature (eq. 13.5). `combine` is bilinear
 //! in the two blocks, so the gain is `sum_q combine(n_q, sum_l c_ql t_ql)` (eq. 13.6).
+//!
+//! The normal blocks and the `mu` sums of a row run four tilts at a time ([`super::lanes`]),
+//! the row compiled also for AVX and chosen where the processor has it: the same operations in
+//! the same order, so the same numbers to the bit (galerkin.md §21).
 
 use super::lanes::{self, Lane, L4};
 use super::{combine, Block, CorrelatedElements, Marginals};
