@@ -331,7 +331,36 @@ fn combine(kind: Kind, n: &Block, t: &Block) -> f64 {
 }
 
 impl Covariance {
+    /// Both blocks of every distinct tilt into `scratch` (eqs. 12.4-12.5): the normal block four
+    /// tilts at a time ([`lanes`], galerkin.md §21; the numbers of [`Self::normal`] to the bit),
+    /// the remainder and the tangential block one tilt at a time.
+    #[inline(always)]
+    fn blocks(&self, tests: &Tests, mass: f64, inertia: f64, scratch: &mut Vec<(Block, Block)>) {
+        scratch.clear();
+        let h = halves(mass, inertia);
+        for chunk in tests.rates.chunks(4) {
+            if let [r0, r1, r2, r3] = *chunk {
+                let qa = lanes::L4([r0.0, r1.0, r2.0, r3.0]);
+                let qb = lanes::L4([r0.1, r1.1, r2.1, r3.1]);
+                let (c, det) = lanes::tilt_normal(&self.normal, qa, qb);
+                let one = lanes::L4([1.0; 4]);
+                let n = lanes::normal_moments(&c, one / lanes::Lane::sqrt(det), h);
+                for (l, &(qa, qb)) in chunk.iter().enumerate() {
+                    scratch.push((n.map(|x| x.0[l]), self.tangential(qa, qb, mass, inertia)));
+                }
+            } else {
+                scratch.extend(chunk.iter().map(|&(qa, qb)| {
+                    (
+                        self.normal(qa, qb, mass, inertia),
+                        self.tangential(qa, qb, mass, inertia),
+                    )
+                }));
+            }
+        }
+    }
+
     /// `E[u_+ psi]` for every test, `+=` into `out` scaled by `weight` (eqs. 12.4-12.6).
+    #[inline(always)]
     fn moments(
         &self,
         tests: &Tests,
@@ -341,13 +370,7 @@ impl Covariance {
         scratch: &mut Vec<(Block, Block)>,
         out: &mut [f64],
     ) {
-        scratch.clear();
-        scratch.extend(tests.rates.iter().map(|&(qa, qb)| {
-            (
-                self.normal(qa, qb, mass, inertia),
-                self.tangential(qa, qb, mass, inertia),
-            )
-        }));
+        self.blocks(tests, mass, inertia, scratch);
         for (o, &(i, kind)) in out.iter_mut().zip(&tests.index) {
             let (n, t) = &scratch[i];
             if let Kind::Quartic(lambda, l) = kind {
@@ -429,6 +452,7 @@ impl CorrelatedElements {
     /// One side at the trial pair, summed over j's members where the side sees them (the
     /// mirror reduction of eq. 8.6: i's member fixed at `+rho`), `+=` `weight` times it.
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     fn side(
         &self,
         side: &Marginals,
@@ -454,7 +478,27 @@ impl CorrelatedElements {
         }
     }
 
+    /// [`Self::elements`], compiled also for AVX and run so where the processor has it (the
+    /// same operations: the same numbers to the bit, galerkin.md §21).
+    pub fn elements_dispatched(&self, bi: &Basis, bj: &Basis, a: usize, b: usize, out: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the processor has AVX (checked)
+            unsafe { self.elements_avx(bi, bj, a, b, out) };
+            return;
+        }
+        self.elements(bi, bj, a, b, out)
+    }
+
+    /// [`Self::elements`] compiled for AVX.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    fn elements_avx(&self, bi: &Basis, bj: &Basis, a: usize, b: usize, out: &mut [f64]) {
+        self.elements(bi, bj, a, b, out)
+    }
+
     /// `T[A][B][psi]` for every test (eq. 3.5), into `out`.
+    #[inline(always)]
     pub fn elements(&self, bi: &Basis, bj: &Basis, a: usize, b: usize, out: &mut [f64]) {
         let mut scratch = Vec::new();
         out.iter_mut().for_each(|o| *o = 0.0);
@@ -530,6 +574,53 @@ mod tests {
     use super::*;
     use crate::model::PairCoefficients;
     use crate::theory::galerkin::{tensor::PairTensor, Resolution};
+
+    /// The normal blocks four tilts at a time (`Covariance::blocks`, galerkin.md §21) equal the
+    /// one-tilt closed form (`Covariance::normal`) to the bit, on both sides, for every trial
+    /// pair of two correlated bases and a tilt count that leaves a remainder group; and the
+    /// elements compiled for AVX equal the plain ones to the bit.
+    #[test]
+    fn four_tilt_blocks_equal_the_one_tilt_form() {
+        let (si, sj) = super::super::unequal_pair();
+        let mut remainder = false;
+        for (k, p) in [(4, 2), (5, 2), (3, 1)] {
+            let res = Resolution {
+                spin_nodes: k,
+                laguerre: p,
+                decades: 3.0,
+                orientation: 1,
+            };
+            let bi = Basis::new(res, &si, 1.2, 0.7).unwrap();
+            let bj = Basis::new(res, &sj, 1.0, 0.3).unwrap();
+            let pair = PairCoefficients {
+                alpha: 0.7,
+                beta: 0.4,
+            };
+            let rule = PairRule::new(&si, &sj, &pair);
+            let el = CorrelatedElements::new(&bi, &rule, 1.15, 0.8).unwrap();
+            remainder |= el.tests.rates.len() % 4 != 0;
+            let (m, i) = (el.mass, el.inertia);
+            let mut scratch = Vec::new();
+            let (mut plain, mut fast) = (vec![0.0; bi.n()], vec![0.0; bi.n()]);
+            for a in 0..bi.n() {
+                for b in 0..bj.n() {
+                    for side in [&el.gain, &el.loss] {
+                        let cov = side.at(&CorrelatedElements::groups(&bi, &bj, a, b, 1.0));
+                        cov.blocks(&el.tests, m, i, &mut scratch);
+                        for (&(qa, qb), (n, _)) in el.tests.rates.iter().zip(&scratch) {
+                            let want = cov.normal(qa, qb, m, i);
+                            assert_eq!(n.map(f64::to_bits), want.map(f64::to_bits), "A {a} B {b}");
+                        }
+                    }
+                    el.elements(&bi, &bj, a, b, &mut plain);
+                    el.elements_dispatched(&bi, &bj, a, b, &mut fast);
+                    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(bits(&plain), bits(&fast), "A {a} B {b}");
+                }
+            }
+        }
+        assert!(remainder, "a tilt count that leaves a remainder group");
+    }
 
     /// eqs. 12.1-12.6 reproduce the merged general form (eqs. 3.6-3.8, 8.7; itself checked
     /// against the 12 x 12 form and a Monte Carlo of the collision integral) element by

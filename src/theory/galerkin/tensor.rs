@@ -140,7 +140,7 @@ impl PairTensor {
             let blind = el.partner_orientation_blind();
             data.par_chunks_mut(ni).enumerate().for_each(|(ab, out)| {
                 if !(blind && ab % nj >= level) {
-                    el.elements(bi, bj, ab / nj, ab % nj, out);
+                    el.elements_dispatched(bi, bj, ab / nj, ab % nj, out);
                 }
             });
             if blind {

@@ -5,22 +5,33 @@
 //! multiply-add) as the scalar: the numbers are the scalar's to the bit, only the compiler
 //! may now use two-wide SSE2 (`sqrtpd`, `divpd`) across tilts.
 
-use std::ops::{Add, Div, Mul, Sub};
+use std::ops::{Add, Div, Mul, Neg, Sub};
 
 /// `f64` or four of them: the operations of eq. 12.5's closed form.
 pub(super) trait Lane:
-    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self>
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
 where
     f64: Mul<Self, Output = Self>,
 {
     /// The correctly rounded square root of every lane.
     fn sqrt(self) -> Self;
+    /// Every lane `x`.
+    fn splat(x: f64) -> Self;
 }
 
 impl Lane for f64 {
     #[inline(always)]
     fn sqrt(self) -> Self {
         f64::sqrt(self)
+    }
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        x
     }
 }
 
@@ -54,11 +65,24 @@ impl Mul<L4> for f64 {
     }
 }
 
+impl Neg for L4 {
+    type Output = L4;
+    #[inline(always)]
+    fn neg(self) -> L4 {
+        let a = self.0;
+        L4([-a[0], -a[1], -a[2], -a[3]])
+    }
+}
+
 impl Lane for L4 {
     #[inline(always)]
     fn sqrt(self) -> Self {
         let a = self.0;
         L4([a[0].sqrt(), a[1].sqrt(), a[2].sqrt(), a[3].sqrt()])
+    }
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        L4([x; 4])
     }
 }
 
@@ -131,4 +155,32 @@ where
         pre * one(2),
         pre * aa,
     ]
+}
+
+/// `correlated::tilt_normal` (eq. 12.5) at tilts `(qa, qb)` given lane by lane, the covariance
+/// `S` the same for every lane: the same expression, the same operations.
+#[inline(always)]
+pub(super) fn tilt_normal<T: Lane>(normal: &[f64; 6], qa: T, qb: T) -> ([T; 6], T)
+where
+    f64: Mul<T, Output = T>,
+{
+    let one = T::splat(1.0);
+    let [suu, suv, suw, svv, svw, sww] = normal.map(T::splat);
+    let (m11, m22) = (one + qa * svv, one + qb * sww);
+    let det = m11 * m22 - qa * qb * svw * svw;
+    let (k11, k12, k22) = (qa * m22 / det, -qa * qb * svw / det, qb * m11 / det);
+    // `correlated::schur`
+    let kk = |a: (T, T), b: (T, T)| a.0 * (k11 * b.0 + k12 * b.1) + a.1 * (k12 * b.0 + k22 * b.1);
+    let (su, sv, sw) = ((suv, suw), (svv, svw), (svw, sww));
+    (
+        [
+            suu - kk(su, su),
+            suv - kk(su, sv),
+            suw - kk(su, sw),
+            svv - kk(sv, sv),
+            svw - kk(sv, sw),
+            sww - kk(sw, sw),
+        ],
+        det,
+    )
 }
