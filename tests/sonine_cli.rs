@@ -245,3 +245,71 @@ fn sweep_over_size_at_fixed_mass_with_the_cached_pair_table_is_the_per_point_ans
     // the size matters (it is not one table value repeated)
     assert!((seen[0] / seen[2] - 1.0).abs() > 0.02, "{seen:?}");
 }
+
+/// README "Human output": numbers with 6 significant digits, never fixed notation. The Sonine
+/// lines printed `tau_tr = 994003820942694144.000000` for a very heavy impurity and
+/// `tau_tr = 0.000000` for a very light one.
+#[test]
+fn hcs_sonine_human_lines_print_significant_digits() {
+    for (mass, size) in [("1e6", "0.3"), ("1e-8", "1")] {
+        let out = run(&[
+            "hcs",
+            "--theory",
+            "sonine",
+            "--mass-ratio",
+            mass,
+            "--size-ratio",
+            size,
+        ])
+        .ok();
+        let line = out
+            .lines()
+            .find(|l| l.starts_with("impurity: tau_tr"))
+            .unwrap_or_else(|| panic!("no Sonine impurity line in {out}"));
+        assert!(!line.contains("0.000000"), "fixed notation: {line}");
+        assert!(
+            most_significant_digits(line) <= 6,
+            "more than 6 significant digits: {line}"
+        );
+        // the numbers parse back and are the JSON's to 6 significant digits
+        let d = run(&[
+            "hcs",
+            "--theory",
+            "sonine",
+            "--json",
+            "--mass-ratio",
+            mass,
+            "--size-ratio",
+            size,
+        ])
+        .json();
+        let printed: f64 = line
+            .split("tau_tr = ")
+            .nth(1)
+            .and_then(|s| s.split_whitespace().next())
+            .and_then(|s| s.parse().ok())
+            .unwrap_or_else(|| panic!("tau_tr not a number in {line}"));
+        let exact = d["impurity"]["tau_tr"].as_f64().unwrap();
+        assert!(
+            ((printed - exact) / exact).abs() < 1e-5,
+            "{printed} vs {exact}"
+        );
+    }
+}
+
+/// The most significant digits of any number in `line` (`20309.354693` has 11, `2.03094e4` 6).
+fn most_significant_digits(line: &str) -> usize {
+    line.split(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-'))
+        .filter(|t| {
+            t.chars()
+                .next()
+                .is_some_and(|c| c.is_ascii_digit() || c == '-')
+        })
+        .map(|t| {
+            let mantissa = t.trim_start_matches('-').split('e').next().unwrap_or("");
+            let digits: String = mantissa.chars().filter(char::is_ascii_digit).collect();
+            digits.trim_start_matches('0').len()
+        })
+        .max()
+        .unwrap_or(0)
+}

@@ -183,29 +183,35 @@ pub use crate::theory::sonine::report::{host_status, impurity_status, sonine_jso
 
 /// Human-readable lines of the Sonine result.
 pub fn sonine_lines(s: &SonineHcs) -> Vec<String> {
+    use crate::io::format::{num, sig};
     let level = match s.level {
         Level::Linear => "level 1, linearised",
         Level::Quadratic => "level 2, quadratic terms kept",
     };
     let cum = |c: &Cumulants| {
         format!(
-            "a20 = {:.5}  a02 = {:.5}  a11 = {:.5}  b = {:.5}",
-            c.a20, c.a02, c.a11, c.b
+            "a20 = {}  a02 = {}  a11 = {}  b = {}",
+            sig(c.a20, 4),
+            sig(c.a02, 4),
+            sig(c.a11, 4),
+            sig(c.b, 4)
         )
     };
     let mut out = vec![format!("Sonine theory ({level}; derivations/sonine.md):")];
     match &s.host {
         SonineHostState::Hcs(h) => {
             out.push(format!(
-                "host:     theta = {:.6}   zeta = {:.6}   trust: {}",
-                h.theta,
-                h.zeta,
+                "host:     theta = {}   zeta = {}   trust: {}",
+                num(h.theta),
+                num(h.zeta),
                 h.trust.as_str()
             ));
             out.push(format!("          {}", cum(&h.cumulants)));
         }
         SonineHostState::RotationDecoupled { zeta, a20 } => out.push(format!(
-            "host:     spin decoupled (beta22 = -1): zeta = {zeta:.6}, a20 = {a20:.6}"
+            "host:     spin decoupled (beta22 = -1): zeta = {}, a20 = {}",
+            num(*zeta),
+            sig(*a20, 4)
         )),
         SonineHostState::NoConvergence(e) => out.push(format!(
             "host:     NO CONVERGENCE (best residual {:.2e}, continuation reached {:.3})",
@@ -215,9 +221,9 @@ pub fn sonine_lines(s: &SonineHcs) -> Vec<String> {
     match &s.impurity {
         SonineImpurityState::Hcs(i) => {
             out.push(format!(
-                "impurity: tau_tr = {:.6}   tau_rot = {:.6}   trust: {}",
-                i.tau_tr,
-                i.tau_rot,
+                "impurity: tau_tr = {}   tau_rot = {}   trust: {}",
+                num(i.tau_tr),
+                num(i.tau_rot),
                 i.trust.as_str()
             ));
             out.push(format!("          {}", cum(&i.cumulants)));
