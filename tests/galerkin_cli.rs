@@ -115,3 +115,63 @@ fn galerkin_refusals_name_the_parameter() {
         "--dimension",
     );
 }
+
+/// README "Human output": 6 significant digits. The Galerkin lines printed fixed decimals
+/// (`T1rot/T2rot = 20309.354693`, eleven digits of a number certified to 6e-4, and the
+/// Maxwellian `24479.297271`).
+#[test]
+fn hcs_galerkin_human_lines_print_significant_digits() {
+    let args = [
+        "hcs",
+        "--theory",
+        "galerkin",
+        "--size-ratio",
+        "2",
+        "--mass-ratio",
+        "8",
+        "--galerkin-spin-nodes",
+        "8",
+        "--galerkin-laguerre",
+        "2",
+    ];
+    let s = run(&args).ok();
+    for key in ["  host: theta", "  impurity: T1tr", "  (Maxwellian theory"] {
+        let line = s
+            .lines()
+            .find(|l| l.starts_with(key))
+            .unwrap_or_else(|| panic!("no {key:?} line in {s}"));
+        assert!(
+            most_significant_digits(line) <= 6,
+            "more than 6 significant digits: {line}"
+        );
+    }
+    let d = run(&[&args[..], &["--json"]].concat()).json();
+    let line = s.lines().find(|l| l.starts_with("  impurity:")).unwrap();
+    let printed: f64 = line
+        .rsplit("T1rot/T2rot = ")
+        .next()
+        .and_then(|v| v.trim().parse().ok())
+        .unwrap_or_else(|| panic!("no number in {line}"));
+    let exact = d["impurity"]["tau_rot"].as_f64().unwrap();
+    assert!(
+        ((printed - exact) / exact).abs() < 1e-5,
+        "{printed} vs {exact}"
+    );
+}
+
+/// The most significant digits of any number in `line` (`20309.354693` has 11, `2.03094e4` 6).
+fn most_significant_digits(line: &str) -> usize {
+    line.split(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-'))
+        .filter(|t| {
+            t.chars()
+                .next()
+                .is_some_and(|c| c.is_ascii_digit() || c == '-')
+        })
+        .map(|t| {
+            let mantissa = t.trim_start_matches('-').split('e').next().unwrap_or("");
+            let digits: String = mantissa.chars().filter(char::is_ascii_digit).collect();
+            digits.trim_start_matches('0').len()
+        })
+        .max()
+        .unwrap_or(0)
+}

@@ -84,17 +84,26 @@ pub fn run(p: &ImpurityProblem, t: &TheoryArgs, as_json: bool) -> crate::Result<
         println!("{}", serde_json::to_string_pretty(&doc)?);
         return Ok(());
     }
+    use crate::io::format as fmt;
     let (host, impurity, _) = crate::hcs_report::galerkin_parts(&point);
     let cert = point.certificate;
     println!("roughgas hcs: Galerkin theory (derivations/galerkin.md), beside the Maxwellian one");
     let num = |v: &Value, k: &str| v.get(k).and_then(Value::as_f64);
     match (num(&host, "theta"), num(&host, "zeta")) {
-        (Some(th), Some(z)) => println!("  host: theta = T2rot/T2tr = {th:.6}, zeta = {z:.6}"),
+        (Some(th), Some(z)) => println!(
+            "  host: theta = T2rot/T2tr = {}, zeta = {}",
+            fmt::num(th),
+            fmt::num(z)
+        ),
         _ => println!("  host: no Galerkin HCS"),
     }
     match (num(&impurity, "tau_tr"), num(&impurity, "tau_rot")) {
         (Some(a), Some(b)) => {
-            println!("  impurity: T1tr/T2tr = {a:.6}, T1rot/T2rot = {b:.6}")
+            println!(
+                "  impurity: T1tr/T2tr = {}, T1rot/T2rot = {}",
+                fmt::num(a),
+                fmt::num(b)
+            )
         }
         _ => println!("  impurity: no Galerkin HCS"),
     }
@@ -125,7 +134,11 @@ pub fn run(p: &ImpurityProblem, t: &TheoryArgs, as_json: bool) -> crate::Result<
     }
     let m = crate::theory::impurity_hcs(p);
     if let (Some(a), Some(b)) = (m.tau_tr(), m.tau_rot()) {
-        println!("  (Maxwellian theory: T1tr/T2tr = {a:.6}, T1rot/T2rot = {b:.6})");
+        println!(
+            "  (Maxwellian theory: T1tr/T2tr = {}, T1rot/T2rot = {})",
+            fmt::num(a),
+            fmt::num(b)
+        );
     }
     Ok(())
 }
