@@ -203,3 +203,57 @@ fn human_summary_prints_significant_digits_and_no_nan() {
         }
     }
 }
+
+/// A sampling interval longer than the run: the run went on to the first sample (`--sample-interval
+/// 50 --collisions-per-particle 5` ran 50 collisions per particle and reported `"stopped":
+/// "length"`; with `--sample-interval 1e6` it ran for hours). Refused, naming the flag, and
+/// the scene key from a scene file.
+#[test]
+fn sample_interval_longer_than_the_run_is_refused() {
+    let small = ["--hosts", "200", "--impurities", "10", "--quiet", "--json"];
+    output(
+        roughgas()
+            .args([
+                "dsmc",
+                "--sample-interval",
+                "50",
+                "--collisions-per-particle",
+                "5",
+            ])
+            .args(small),
+    )
+    .refused(&["--sample-interval", "collisions-per-particle"]);
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("s.toml");
+    std::fs::write(
+        &scene,
+        "[dsmc]\nsample_interval = 50.0\ncollisions_per_particle = 5.0\n",
+    )
+    .unwrap();
+    output(
+        roughgas()
+            .arg("dsmc")
+            .arg("--scene")
+            .arg(&scene)
+            .args(small),
+    )
+    .refused(&["dsmc.sample_interval"]);
+    // equal to the run length is one sample at the end: allowed
+    let d: serde_json::Value = serde_json::from_str(
+        &output(
+            roughgas()
+                .args([
+                    "dsmc",
+                    "--sample-interval",
+                    "5",
+                    "--collisions-per-particle",
+                    "5",
+                ])
+                .args(small),
+        )
+        .ok(),
+    )
+    .unwrap();
+    let c = d["collisions_per_particle"].as_f64().unwrap();
+    assert!((5.0..5.1).contains(&c), "{c}");
+}

@@ -173,6 +173,17 @@ impl DsmcSettings {
             ));
         }
         crate::error::check_positive("sample-interval", self.sample_interval)?;
+        if self.sample_interval > self.collisions_per_particle {
+            // the run would go on to its first sample, far past its length
+            return Err(Error::invalid(
+                "sample-interval",
+                self.sample_interval,
+                format!(
+                    "at most collisions-per-particle = {} (the run's length, or with until-stationary its cap)",
+                    crate::io::format::num(self.collisions_per_particle)
+                ),
+            ));
+        }
         if self.collisions_per_particle / self.sample_interval > MAX_SAMPLES {
             return Err(Error::invalid(
                 "sample-interval",
