@@ -514,3 +514,24 @@ fn changed_theory_is_a_changed_plan() {
     assert_eq!(l[0]["result"]["sonine_level"], "linear");
     assert_ne!(l[0]["key"], first[0]["key"]);
 }
+
+/// A plan's `scene = "..."` that does not exist is named as the plan key, not as a `--scene`
+/// flag the user never gave (it said `--scene nonexist.toml: No such file or directory`).
+#[test]
+fn missing_plan_scene_names_the_plan_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let plan = dir.path().join("p.toml");
+    std::fs::write(&plan, "scene = \"nonexist.toml\"\n").unwrap();
+    let out = dir.path().join("p.jsonl");
+    let err = output(
+        bin()
+            .arg("batch")
+            .arg(&plan)
+            .arg("--out")
+            .arg(&out)
+            .arg("--quiet"),
+    )
+    .refused(&["p.toml", "`scene`", "nonexist.toml"]);
+    assert!(!err.contains("--scene"), "{err}");
+    assert!(!out.exists());
+}

@@ -362,7 +362,18 @@ impl Plan {
         let theory = resolve_theory(&file, cli_theory, origin)?;
         let galerkin = resolve_galerkin(&file, cli_theory, origin)?;
         let mut scene0 = match &file.scene {
-            Some(p) => crate::scene::load(Some(&dir.join(p)))?,
+            Some(p) => {
+                let path = dir.join(p);
+                // a file that cannot be read is the plan's key, not a `--scene` flag
+                std::fs::metadata(&path).map_err(|e| {
+                    Error::InvalidInput(format!(
+                        "{origin}: `scene` = \"{}\": cannot read {}: {e}",
+                        p.display(),
+                        path.display()
+                    ))
+                })?;
+                crate::scene::load(Some(&path))?
+            }
             None => Scene::default(),
         };
         if let Some(d) = cli_theory.dimension {
