@@ -535,3 +535,25 @@ fn missing_plan_scene_names_the_plan_key() {
     assert!(!err.contains("--scene"), "{err}");
     assert!(!out.exists());
 }
+
+/// A mixture dsmc/md point is refused naming its key as written: `point[0].physics.concentration`
+/// (it said ``for `p.toml: point[0]. physics.concentration` ``, the file inside the key).
+#[test]
+fn mixture_simulation_point_names_its_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let plan = dir.path().join("p.toml");
+    std::fs::write(
+        &plan,
+        "[[point]]\nmethod = \"dsmc\"\nphysics = { concentration = 0.5 }\n",
+    )
+    .unwrap();
+    let err = output(bin().arg("batch").arg(&plan).arg("--quiet"))
+        .refused(&["p.toml: ", "`point[0].physics.concentration`"]);
+    assert!(!err.contains("`p.toml"), "{err}");
+    std::fs::write(
+        &plan,
+        "methods = [\"md\"]\n[base.physics]\nconcentration = 0.5\n",
+    )
+    .unwrap();
+    output(bin().arg("batch").arg(&plan).arg("--quiet")).refused(&["`base.physics.concentration`"]);
+}

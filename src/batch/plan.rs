@@ -413,11 +413,18 @@ impl Plan {
                 .map_err(|e| if spec.what == "grid" { e } else { in_plan(e) })?;
             for &m in &spec.methods {
                 if m != Method::Theory && scene.mixture.is_some() {
-                    return Err(Error::invalid(
-                        format!("{origin}: {}physics.concentration", if spec.what == "base" { "base.".to_string() } else { format!("{} ", spec.what) }),
+                    // the key as the plan spells it (a grid has no concentration axis: a
+                    // grid point's comes from the base)
+                    let key = match spec.what.as_str() {
+                        "grid" | "base" => "base.physics.concentration".to_string(),
+                        point => format!("{point}physics.concentration"),
+                    };
+                    let e = Error::invalid(
+                        key,
                         "given",
                         format!("only with methods = [\"theory\"] (a batch runs {} of the tracer only; run `roughgas {}` on the mixture instead)", m.name(), m.command()),
-                    ));
+                    );
+                    return Err(Error::InvalidInput(format!("{origin}: {e}")));
                 }
                 let point =
                     Point::with_theory(points.len(), m, scene.clone(), spec.label.clone(), theory);
