@@ -103,7 +103,7 @@ fn quick_figures_go_to_plots_quick_and_the_reproduce_line_reproduces() {
 
 /// `figure fig2a --theory maxwellian|sonine`: the CSV holds only the chosen theory's rows (the
 /// Sonine rows are the level-2 `hcs --theory sonine` values), and the provenance command
-/// carries the flag so the reproduce line makes the same figure.
+/// carries the flags so the reproduce line makes the same figure.
 #[test]
 fn figure_theory_selects_the_theory_lines_of_fig2() {
     let dir = tempfile::tempdir().unwrap();
@@ -127,7 +127,7 @@ fn figure_theory_selects_the_theory_lines_of_fig2() {
         .unwrap();
         assert_eq!(
             prov["command"],
-            format!("figure fig2a --quick --theory {theory}")
+            format!("figure fig2a --quick --theory {theory} --theory-only")
         );
         let mut body = csv.lines().filter(|l| !l.starts_with('#'));
         let header: Vec<String> = body.next().unwrap().split(',').map(String::from).collect();
@@ -194,4 +194,47 @@ fn figure_theory_selects_the_theory_lines_of_fig2() {
         ((got - mxv) / mxv).abs() > 0.02,
         "Sonine {got} vs Maxwellian {mxv}"
     );
+}
+
+/// `--theory-only` figures: the provenance command and reproduce line carry the flag (they
+/// said `figure fig2a --quick`, which reruns DSMC and MD and writes another CSV), and the
+/// CSV's notes say the simulations were left out, not "DSMC not available in this build".
+#[test]
+fn theory_only_figures_say_so_in_provenance_and_notes() {
+    let dir = tempfile::tempdir().unwrap();
+    for name in ["fig2a", "transient"] {
+        output(
+            roughgas()
+                .args(["figure", name, "--quick", "--theory-only", "--quiet"])
+                .arg("--out-dir")
+                .arg(dir.path()),
+        )
+        .ok();
+        let csv = std::fs::read_to_string(dir.path().join(format!("data/{name}.csv"))).unwrap();
+        let prov: serde_json::Value = serde_json::from_str(
+            csv.lines()
+                .next()
+                .unwrap()
+                .strip_prefix("# provenance: ")
+                .unwrap(),
+        )
+        .unwrap();
+        assert_eq!(
+            prov["command"],
+            format!("figure {name} --quick --theory-only"),
+            "{name}"
+        );
+        assert!(
+            prov["reproduce"]
+                .as_str()
+                .unwrap()
+                .ends_with(&format!("figure {name} --quick --theory-only")),
+            "{prov}"
+        );
+        assert!(!csv.contains("not available in this build"), "{name}");
+        assert!(
+            csv.contains("# note: DSMC left out (--theory-only)"),
+            "{name}"
+        );
+    }
 }

@@ -84,7 +84,12 @@ impl<'a> Ctx<'a> {
             Dimension::Three => "",
             Dimension::Two => " --dimension 2",
         };
-        let command = format!("figure {}{quick}{theory}{dim}", self.name.stem());
+        // a figure drawn without the simulations it has (not branches) says so, or its
+        // reproduce line would run them and write another file
+        let sims_left_out =
+            self.sims.dsmc.is_none() && self.sims.md.is_none() && self.name != FigureName::Branches;
+        let only = if sims_left_out { " --theory-only" } else { "" };
+        let command = format!("figure {}{quick}{theory}{dim}{only}", self.name.stem());
         crate::provenance::provenance(
             &command,
             problem,
@@ -155,7 +160,7 @@ pub(super) fn fig2(c: &Ctx) -> Result<Written> {
         data.rows.retain(|r| r.source != Source::Theory);
     }
     if c.sims.dsmc.is_none() {
-        data.notes.push("DSMC not available in this build".into());
+        data.notes.push("DSMC left out (--theory-only)".into());
     }
     data.notes.extend(md_note(c.sims, c.quality));
     let fig = fig2::figure_in(c.dimension, &data, alpha, c.name.stem());
@@ -223,7 +228,7 @@ pub(super) fn transient(c: &Ctx) -> Result<Written> {
     };
     let mut data = transient::compute(&spec, c.sims.dsmc)?;
     if c.sims.dsmc.is_none() {
-        data.notes.push("DSMC not available in this build".into());
+        data.notes.push("DSMC left out (--theory-only)".into());
     }
     let fig = transient::figure(
         &data,
@@ -392,7 +397,7 @@ pub(super) fn stability_map(c: &Ctx) -> Result<Written> {
     );
     if c.sims.dsmc.is_none() {
         csv.notes
-            .push("DSMC not available in this build: deviation map left out".into());
+            .push("DSMC left out (--theory-only): deviation map left out".into());
     }
     c.write(&fig, &csv)
 }

@@ -399,7 +399,7 @@ pub(super) fn run_json(r: &RunSize) -> serde_json::Value {
 
 pub(super) fn md_note(sims: &Simulators, quality: Quality) -> Option<String> {
     match (sims.md.is_some(), md_size(quality).is_some()) {
-        (false, _) => Some("MD not available in this build".into()),
+        (false, _) => Some("MD left out (--theory-only)".into()),
         (true, false) => Some("MD skipped at this quality".into()),
         _ => None,
     }
