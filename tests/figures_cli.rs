@@ -238,3 +238,49 @@ fn theory_only_figures_say_so_in_provenance_and_notes() {
         );
     }
 }
+
+/// Every figure `figure --help` offers is listed in the top-level help and has its program in
+/// `examples/`, named in README's list (both lists left out `tails`).
+#[test]
+fn every_figure_is_listed_in_the_top_help_and_the_readme() {
+    let figure_help = run(&["figure", "--help"]).ok();
+    // the NAME argument's values, before the options' own lists
+    let arguments = figure_help.split("\nOptions:").next().unwrap();
+    let names: Vec<String> = arguments
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("- "))
+        .filter_map(|l| l.split_once(':').map(|(n, _)| n.trim().to_string()))
+        .filter(|n| n != "all" && !n.contains(' '))
+        .collect();
+    assert!(
+        names.len() >= 10 && names.iter().any(|n| n == "fig2a"),
+        "{names:?}"
+    );
+    let top = run(&["--help"]).ok();
+    let figure_line: String = top
+        .split("figure ")
+        .nth(1)
+        .and_then(|s| s.split("\n  scene").next())
+        .unwrap_or_default()
+        .to_string();
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let list = readme
+        .split("Each figure has a matching program in `examples/` (")
+        .nth(1)
+        .and_then(|s| s.split(')').next())
+        .expect("README's list of figure programs");
+    for n in &names {
+        assert!(
+            figure_line.contains(n.as_str()),
+            "{n} not in: {figure_line}"
+        );
+        let program = n.replace('-', "_");
+        assert!(
+            list.contains(&format!("`{program}`")),
+            "{program} not in README: {list}"
+        );
+        let path = format!("{}/examples/{program}.rs", env!("CARGO_MANIFEST_DIR"));
+        assert!(std::path::Path::new(&path).exists(), "{path}");
+    }
+}

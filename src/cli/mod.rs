@@ -58,7 +58,7 @@ pub enum Command {
     #[command(after_help = EXIT_STATUS_HELP)]
     Md(md::MdArgs),
     /// Figures: SVG plus the CSV behind it (fig2a, fig2b, accuracy-vs-cost, stability-map,
-    /// branches, transient, cumulants, mixture, mimicry, all).
+    /// branches, transient, cumulants, mixture, mimicry, tails, all).
     #[command(after_help = EXIT_STATUS_HELP)]
     Figure(figure::FigureArgs),
     /// Print the default (or resolved) scene as TOML, or check a scene file.
