@@ -388,3 +388,30 @@ fn huge_sweeps_need_force_and_counts_accept_integral_floats() {
     ));
     assert_eq!(rows.len(), 10);
 }
+
+/// `sweep --help` states the point count above which `--force` is needed, and it is the one
+/// enforced (the help said "about 7 million points"; the limit is 6.25 million, README ~6).
+#[test]
+fn help_states_the_force_limit_that_is_enforced() {
+    let help = common::cli::run(&["sweep", "--help"]).ok();
+    let stated: f64 = help
+        .split(" million points")
+        .next()
+        .and_then(|s| s.rsplit(' ').next())
+        .and_then(|s| s.trim_start_matches('(').parse().ok())
+        .unwrap_or_else(|| panic!("no `N million points` in sweep --help: {help}"));
+    let err = common::cli::run(&[
+        "sweep", "--vary", "alpha", "--from", "0", "--to", "1", "--points", "1e9",
+    ])
+    .refused(&["--points", "--force"]);
+    let limit: f64 = err
+        .split("at most ")
+        .nth(1)
+        .and_then(|s| s.split_whitespace().next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no limit in {err}"));
+    assert!(
+        (stated * 1e6 - limit).abs() <= 0.05 * limit,
+        "help says {stated} million, enforced {limit}"
+    );
+}

@@ -66,7 +66,7 @@ pub struct SweepArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub to: f64,
     /// Number of points, >= 1 (>= 2 unless from = to); `1e4` is accepted. Outputs estimated
-    /// above 1 GB (about 7 million points) are refused unless --force.
+    /// above 1 GB (6.25 million points) are refused unless --force.
     #[arg(long, default_value_t = 101, allow_hyphen_values = true,
           value_parser = crate::cli::whole_number::<u64>)]
     pub points: u64,
