@@ -280,3 +280,37 @@ fn human_summary_has_theory_stationary_line_and_no_nan() {
     }
     assert!(!text.contains("tau_tr: no impurities"), "{text}");
 }
+
+/// README's words for `"stopped"` are what each simulator prints for a fixed-length run: DSMC
+/// `"length"`, MD `"cap"` (README said `"length"` for any fixed-length run).
+#[test]
+fn readme_names_the_stopped_value_of_each_simulator() {
+    let small = ["--hosts", "200", "--impurities", "10", "--json", "--quiet"];
+    let word = |sim: &str| {
+        let out = output(
+            roughgas()
+                .args([sim, "--collisions-per-particle", "4"])
+                .args(small),
+        )
+        .ok();
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        v["stopped"].as_str().unwrap().to_string()
+    };
+    let (dsmc, md) = (word("dsmc"), word("md"));
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let sentence = readme
+        .split("The JSON says\nwhy it stopped:")
+        .nth(1)
+        .and_then(|s| s.split("; a capped run").next())
+        .expect("README's `stopped` sentence")
+        .replace('\n', " ");
+    assert!(
+        sentence.contains(&format!("`\"{dsmc}\"` for a fixed-length DSMC run")),
+        "{sentence}"
+    );
+    assert!(
+        sentence.contains(&format!("MD says `\"{md}\"`")),
+        "{sentence}"
+    );
+}
