@@ -127,3 +127,39 @@ fn sweep_varies_the_concentration() {
         assert_eq!(f[7], "hcs");
     }
 }
+
+/// Flags of the other mode were silently ignored: `--size-ratio` and `--json` with a curve
+/// (`--size-ratio 3 --from 0.5 --to 1` printed the curve), `--out` and `--log` at one size
+/// ratio (`--size-ratio 2 --out x.csv` wrote no file and exited 0). Each is refused, named.
+#[test]
+fn flags_of_the_other_mode_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.csv");
+    let out = out.to_str().unwrap();
+    let curve = ["mimic", "--from", "0.5", "--to", "1", "--points", "2"];
+    for (extra, flag) in [
+        (vec!["--size-ratio", "3"], "--size-ratio"),
+        (vec!["--json"], "--json"),
+    ] {
+        let args = [&curve[..], &extra[..]].concat();
+        let (code, stdout, stderr) = run(&args);
+        assert_eq!(code, 2, "{args:?}: {stdout}{stderr}");
+        assert!(
+            stdout.is_empty() && stderr.contains(flag),
+            "{args:?}: {stderr}"
+        );
+    }
+    for (extra, flag) in [(vec!["--out", out], "--out"), (vec!["--log"], "--log")] {
+        let args = [&["mimic", "--size-ratio", "2"][..], &extra[..]].concat();
+        let (code, stdout, stderr) = run(&args);
+        assert_eq!(code, 2, "{args:?}: {stdout}{stderr}");
+        assert!(
+            stdout.is_empty() && stderr.contains(flag),
+            "{args:?}: {stderr}"
+        );
+    }
+    assert!(!std::path::Path::new(out).exists());
+    // the modes themselves still work
+    assert_eq!(run(&curve).0, 0);
+    assert_eq!(run(&["mimic", "--size-ratio", "2", "--json"]).0, 0);
+}

@@ -124,6 +124,38 @@ fn resolve(args: &MimicArgs) -> Result<(ImpurityProblem, Option<MixtureProblem>)
             "not accepted: mimic solves for m1/m2",
         ));
     }
+    // a flag of the other mode would be ignored silently
+    if args.from.is_some() || args.to.is_some() {
+        if let Some(s) = args.physics.size_ratio {
+            return Err(Error::invalid(
+                "--size-ratio",
+                s,
+                "not together with --from/--to (the curve sets sigma1/sigma2)",
+            ));
+        }
+        if args.json {
+            return Err(Error::invalid(
+                "--json",
+                "given",
+                "at one size ratio only (a curve, --from/--to, is CSV)",
+            ));
+        }
+    } else {
+        if let Some(out) = &args.out {
+            return Err(Error::invalid(
+                "--out",
+                out.display(),
+                "only with a curve (--from, --to); at one size ratio use --json",
+            ));
+        }
+        if args.log {
+            return Err(Error::invalid(
+                "--log",
+                "given",
+                "only with a curve (--from, --to)",
+            ));
+        }
+    }
     let (scene, mixture) = args.mixture.scene(&args.physics)?;
     Ok((scene.problem, mixture))
 }
