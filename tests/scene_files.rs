@@ -167,3 +167,24 @@ fn reproduce_line_feeds_the_exact_scene_to_the_command() {
         roughgas::provenance::scene_toml("dsmc", &p, &settings)
     );
 }
+
+/// `md.sample_interval` and its alias `md.sample_every` both given: the error names both (it
+/// said "unknown field `sample_interval`, expected one of ... `sample_every` ...", a key the
+/// README documents).
+#[test]
+fn both_names_of_the_md_sample_interval_are_refused_naming_both() {
+    let err = roughgas::scene::Scene::parse(
+        "[md]\nsample_every = 0.5\nsample_interval = 0.3\n",
+        "s.toml",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(err.contains("`md.sample_interval`"), "{err}");
+    assert!(err.contains("`md.sample_every`"), "{err}");
+    assert!(err.contains("line 3"), "{err}");
+    assert!(!err.contains("unknown field"), "{err}");
+    // either name alone is the same scene
+    let a = roughgas::scene::Scene::parse("[md]\nsample_interval = 0.3\n", "a").unwrap();
+    let b = roughgas::scene::Scene::parse("[md]\nsample_every = 0.3\n", "b").unwrap();
+    assert_eq!(a.to_toml(), b.to_toml());
+}

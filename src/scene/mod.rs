@@ -210,6 +210,7 @@ impl Scene {
                     Ok(t) => t,
                     Err(_) => return Err(describe(&e)),
                 };
+                both_names_given(&table, text, origin)?;
                 let aliased = normalise_scene_table(&mut table);
                 let Some(aliased) = aliased else {
                     return Err(describe(&e));
@@ -295,6 +296,33 @@ fn normalise_scene_table(t: &mut toml::Table) -> Option<BTreeMap<(String, String
 /// applies only to a settings type that has `key` and not `alias` (`[dsmc]` stores
 /// `sample_interval` itself, so there it is no alias).
 const ALIASES: [(&str, &str); 1] = [("sample_interval", "sample_every")];
+
+/// A settings section that gives a key under both its names (`md.sample_interval` and
+/// `md.sample_every`): an error naming both, instead of the deserialiser's "unknown field"
+/// for the alias.
+fn both_names_given(t: &toml::Table, text: &str, origin: &str) -> Result<()> {
+    for (section, defaults) in [
+        ("dsmc", toml::Value::try_from(DsmcSettings::default())),
+        ("md", toml::Value::try_from(MdSettings::default())),
+    ] {
+        let (Some(toml::Value::Table(d)), Ok(toml::Value::Table(defaults))) =
+            (t.get(section), defaults)
+        else {
+            continue;
+        };
+        for (alias, key) in ALIASES {
+            let applies = defaults.contains_key(key) && !defaults.contains_key(alias);
+            if applies && d.contains_key(alias) && d.contains_key(key) {
+                let line = diagnose::line_of_key(text, Some(section), alias)
+                    .map_or(String::new(), |l| format!("line {l}: "));
+                return Err(Error::InvalidInput(format!(
+                    "{origin}: {line}`{section}.{alias}`: the same setting as `{section}.{key}`, which is given too: give one of them"
+                )));
+            }
+        }
+    }
+    Ok(())
+}
 
 /// The aliases that `table` uses and the settings type with `defaults` resolves.
 fn applicable_aliases(
