@@ -35,7 +35,7 @@ pub fn keyword_spelling(text: &str, renames: &[(&str, &str)]) -> String {
 /// The Python exception of a library error raised by a call whose keywords rename `renames`.
 pub fn to_py(e: Error, renames: &[(&str, &str)]) -> PyErr {
     let e = crate::cli::as_flags(e);
-    let msg = keyword_spelling(&e.to_string(), renames);
+    let msg = crate::python::scene::dict_origin(&keyword_spelling(&e.to_string(), renames));
     match e {
         Error::InvalidParameter { .. } | Error::InvalidInput(_) => PyValueError::new_err(msg),
         Error::Io { .. } => PyOSError::new_err(msg),

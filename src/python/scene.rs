@@ -11,6 +11,23 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::atomic::{AtomicU64, Ordering};
 
+/// File-name prefix of the temporary file a dict scene is written to.
+const TEMP_PREFIX: &str = "roughgas-scene-";
+
+/// An error message with the temporary file of a dict scene (`/tmp/roughgas-scene-PID-N.toml`)
+/// named as what the caller gave: `scene (dict)`.
+pub fn dict_origin(msg: &str) -> String {
+    let dir = std::env::temp_dir().join(TEMP_PREFIX);
+    let dir = dir.display().to_string();
+    let Some(start) = msg.find(&dir) else {
+        return msg.to_string();
+    };
+    let Some(len) = msg[start..].find(".toml").map(|i| i + ".toml".len()) else {
+        return msg.to_string();
+    };
+    format!("{}scene (dict){}", &msg[..start], &msg[start + len..])
+}
+
 /// The `scene=` keyword of a call: nothing, a path (left in the keywords, it becomes
 /// `--scene PATH`), or a dict taken out of them and written to a temporary file (removed
 /// when this is dropped).
@@ -36,7 +53,7 @@ impl SceneArg {
             .map_err(|e| PyValueError::new_err(format!("scene: not a scene table: {e}")))?;
         static COUNT: AtomicU64 = AtomicU64::new(0);
         let path = std::env::temp_dir().join(format!(
-            "roughgas-scene-{}-{}.toml",
+            "{TEMP_PREFIX}{}-{}.toml",
             std::process::id(),
             COUNT.fetch_add(1, Ordering::Relaxed)
         ));

@@ -421,8 +421,13 @@ class MimicAndSceneTest(unittest.TestCase):
                              cli_json("hcs", "--json", "--scene", path, "--alpha12", "0.5"))
         finally:
             os.remove(path)
-        with self.assertRaises(ValueError):
+        with self.assertRaises(ValueError) as c:
             roughgas.hcs(scene={"physics": {"alpha22": 7.0}})
+        # the key of the dict is named; not the temporary file the dict was written to (the
+        # message began `/tmp/roughgas-scene-PID-N.toml: invalid value 7 ...`)
+        self.assertIn("`physics.alpha22`", str(c.exception))
+        self.assertTrue(str(c.exception).startswith("scene (dict): "), str(c.exception))
+        self.assertNotIn("roughgas-scene-", str(c.exception))
 
 
 class DimensionTest(unittest.TestCase):
