@@ -85,3 +85,20 @@ fn disks_default_to_kappa_one_half_and_accept_up_to_one() {
         disk
     );
 }
+
+/// `--kappa1`/`--kappa2` help states the range each dimension accepts (it said `(0, 2/3]`
+/// only, while `--kappa1 0.8 --dimension 2` is accepted).
+#[test]
+fn kappa_help_states_the_disks_range() {
+    let help = common::cli::run(&["hcs", "--help"]).ok();
+    for flag in ["--kappa1 <KAPPA1>", "--kappa2 <KAPPA2>"] {
+        let text = help
+            .split(flag)
+            .nth(1)
+            .and_then(|s| s.split("\n      --").next())
+            .unwrap_or_else(|| panic!("{flag} not in hcs --help"));
+        assert!(text.contains("disks: (0, 1]"), "{flag}: {text}");
+    }
+    common::cli::run(&["hcs", "--kappa1", "0.8", "--dimension", "2"]).ok();
+    common::cli::run(&["hcs", "--kappa1", "0.8"]).refused(&["--kappa1"]);
+}

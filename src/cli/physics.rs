@@ -35,10 +35,10 @@ pub struct PhysicsArgs {
     /// Impurity-host tangential restitution beta12, in [-1, 1].
     #[arg(long, allow_hyphen_values = true)]
     pub beta12: Option<f64>,
-    /// Impurity reduced moment of inertia kappa1, in (0, 2/3].
+    /// Impurity reduced moment of inertia kappa1, in (0, 2/3] (disks: (0, 1]).
     #[arg(long, allow_hyphen_values = true)]
     pub kappa1: Option<f64>,
-    /// Host reduced moment of inertia kappa2, in (0, 2/3].
+    /// Host reduced moment of inertia kappa2, in (0, 2/3] (disks: (0, 1]).
     #[arg(long, allow_hyphen_values = true)]
     pub kappa2: Option<f64>,
     /// Mass ratio m1/m2, > 0. Default 1.
