@@ -415,3 +415,44 @@ fn help_states_the_force_limit_that_is_enforced() {
         "help says {stated} million, enforced {limit}"
     );
 }
+
+/// Logarithmic grids land on the decimals they pass through: `--from 0.01 --to 100 --points 5
+/// --log` gives 0.1, 1, 10 (it gave 0.10000000000000006, 1.0000000000000009,
+/// 10.00000000000001); points between decades stay the exact geometric values (within 8 ulp).
+#[test]
+fn log_grid_values_land_on_decades() {
+    let csv = sweep(
+        &[
+            "--vary",
+            "mass-ratio",
+            "--from",
+            "0.001",
+            "--to",
+            "1000",
+            "--points",
+            "13",
+            "--log",
+        ],
+        None,
+    );
+    let first: Vec<String> = csv
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().to_string())
+        .collect();
+    assert_eq!(first.len(), 13);
+    for (k, v) in first.iter().enumerate() {
+        let exact = 10f64.powf(-3.0 + 0.5 * k as f64);
+        let x: f64 = v.parse().unwrap();
+        if k % 2 == 0 {
+            let want = ["0.001", "0.01", "0.1", "1.0", "10.0", "100.0", "1000.0"][k / 2];
+            assert_eq!(v, want, "row {k}");
+        } else {
+            assert!(
+                ((x - exact) / exact).abs() < 8.0 * f64::EPSILON,
+                "row {k}: {v}"
+            );
+        }
+    }
+}

@@ -411,11 +411,37 @@ pub fn sweep_values(from: f64, to: f64, points: u64, log: bool) -> Result<impl F
             to
         } else if log {
             let f = k as f64 / n1 as f64;
-            (from.ln() + f * (to.ln() - from.ln())).exp()
+            near_decimal((from.ln() + f * (to.ln() - from.ln())).exp())
         } else {
             grid.point(k)
         }
     })
+}
+
+/// A logarithmic grid point `x` (from `exp`, a few ulp off) snapped to the decimal of 12
+/// significant digits it lies within 8 ulp of, if any: a decade grid gives 0.1, 1, 10 instead
+/// of 0.10000000000000006, 1.0000000000000009, 10.00000000000001. Other points are `x`.
+fn near_decimal(x: f64) -> f64 {
+    const DIGITS: i32 = 12;
+    if !(x.is_finite() && x > 0.0) {
+        return x;
+    }
+    // x = n 10^shift with n < 10^12 an integer, the power exact (|shift| <= 22)
+    let shift = x.log10().floor() as i32 + 1 - DIGITS;
+    if !(-22..=22).contains(&shift) {
+        return x;
+    }
+    let p = 10f64.powi(shift.abs());
+    let y = if shift >= 0 {
+        (x / p).round() * p
+    } else {
+        (x * p).round() / p
+    };
+    if (y - x).abs() <= 8.0 * f64::EPSILON * x {
+        y
+    } else {
+        x
+    }
 }
 
 /// The name of the varied column (`alpha`, `varied_size_ratio`, ...).
