@@ -102,3 +102,17 @@ fn kappa_help_states_the_disks_range() {
     common::cli::run(&["hcs", "--kappa1", "0.8", "--dimension", "2"]).ok();
     common::cli::run(&["hcs", "--kappa1", "0.8"]).refused(&["--kappa1"]);
 }
+
+/// `md --help` (and the command list) says what it simulates: spheres, or disks with
+/// `--dimension 2` (it said "rough inelastic spheres" only).
+#[test]
+fn md_help_names_disks_too() {
+    let help = common::cli::run(&["md", "--help"]).ok();
+    assert!(help.lines().next().unwrap().contains("disks"), "{help}");
+    let top = common::cli::run(&["--help"]).ok();
+    let md = top
+        .lines()
+        .find(|l| l.trim_start().starts_with("md "))
+        .unwrap();
+    assert!(md.contains("disks"), "{md}");
+}

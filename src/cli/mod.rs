@@ -54,7 +54,7 @@ pub enum Command {
     /// DSMC of the Boltzmann / Boltzmann-Lorentz equations in the scaled HCS.
     #[command(after_help = EXIT_STATUS_HELP)]
     Dsmc(dsmc::DsmcArgs),
-    /// Event-driven molecular dynamics of rough inelastic spheres in a periodic box.
+    /// Event-driven molecular dynamics of rough inelastic spheres (disks: --dimension 2) in a periodic box.
     #[command(after_help = EXIT_STATUS_HELP)]
     Md(md::MdArgs),
     /// Figures: SVG plus the CSV behind it (fig2a, fig2b, accuracy-vs-cost, stability-map,
