@@ -388,3 +388,71 @@ fn huge_sweeps_need_force_and_counts_accept_integral_floats() {
     ));
     assert_eq!(rows.len(), 10);
 }
+
+/// `sweep --help` states the point count above which `--force` is needed, and it is the one
+/// enforced (the help said "about 7 million points"; the limit is 6.25 million, README ~6).
+#[test]
+fn help_states_the_force_limit_that_is_enforced() {
+    let help = common::cli::run(&["sweep", "--help"]).ok();
+    let stated: f64 = help
+        .split(" million points")
+        .next()
+        .and_then(|s| s.rsplit(' ').next())
+        .and_then(|s| s.trim_start_matches('(').parse().ok())
+        .unwrap_or_else(|| panic!("no `N million points` in sweep --help: {help}"));
+    let err = common::cli::run(&[
+        "sweep", "--vary", "alpha", "--from", "0", "--to", "1", "--points", "1e9",
+    ])
+    .refused(&["--points", "--force"]);
+    let limit: f64 = err
+        .split("at most ")
+        .nth(1)
+        .and_then(|s| s.split_whitespace().next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no limit in {err}"));
+    assert!(
+        (stated * 1e6 - limit).abs() <= 0.05 * limit,
+        "help says {stated} million, enforced {limit}"
+    );
+}
+
+/// Logarithmic grids land on the decimals they pass through: `--from 0.01 --to 100 --points 5
+/// --log` gives 0.1, 1, 10 (it gave 0.10000000000000006, 1.0000000000000009,
+/// 10.00000000000001); points between decades stay the exact geometric values (within 8 ulp).
+#[test]
+fn log_grid_values_land_on_decades() {
+    let csv = sweep(
+        &[
+            "--vary",
+            "mass-ratio",
+            "--from",
+            "0.001",
+            "--to",
+            "1000",
+            "--points",
+            "13",
+            "--log",
+        ],
+        None,
+    );
+    let first: Vec<String> = csv
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().to_string())
+        .collect();
+    assert_eq!(first.len(), 13);
+    for (k, v) in first.iter().enumerate() {
+        let exact = 10f64.powf(-3.0 + 0.5 * k as f64);
+        let x: f64 = v.parse().unwrap();
+        if k % 2 == 0 {
+            let want = ["0.001", "0.01", "0.1", "1.0", "10.0", "100.0", "1000.0"][k / 2];
+            assert_eq!(v, want, "row {k}");
+        } else {
+            assert!(
+                ((x - exact) / exact).abs() < 8.0 * f64::EPSILON,
+                "row {k}: {v}"
+            );
+        }
+    }
+}

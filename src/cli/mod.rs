@@ -54,11 +54,11 @@ pub enum Command {
     /// DSMC of the Boltzmann / Boltzmann-Lorentz equations in the scaled HCS.
     #[command(after_help = EXIT_STATUS_HELP)]
     Dsmc(dsmc::DsmcArgs),
-    /// Event-driven molecular dynamics of rough inelastic spheres in a periodic box.
+    /// Event-driven molecular dynamics of rough inelastic spheres (disks: --dimension 2) in a periodic box.
     #[command(after_help = EXIT_STATUS_HELP)]
     Md(md::MdArgs),
     /// Figures: SVG plus the CSV behind it (fig2a, fig2b, accuracy-vs-cost, stability-map,
-    /// branches, transient, cumulants, mixture, mimicry, all).
+    /// branches, transient, cumulants, mixture, mimicry, tails, all).
     #[command(after_help = EXIT_STATUS_HELP)]
     Figure(figure::FigureArgs),
     /// Print the default (or resolved) scene as TOML, or check a scene file.
