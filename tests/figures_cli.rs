@@ -85,14 +85,7 @@ fn quick_figures_go_to_plots_quick_and_the_reproduce_line_reproduces() {
     .ok();
     assert!(!dir.path().join("plots/branches.svg").exists());
     let csv = std::fs::read_to_string(dir.path().join("plots/quick/data/branches.csv")).unwrap();
-    let prov: serde_json::Value = serde_json::from_str(
-        csv.lines()
-            .next()
-            .unwrap()
-            .strip_prefix("# provenance: ")
-            .unwrap(),
-    )
-    .unwrap();
+    let prov: serde_json::Value = common::cli::csv_provenance(&csv);
     let line = prov["reproduce"].as_str().unwrap();
     assert!(!line.contains("--scene"), "{line}");
     let again = tempfile::tempdir().unwrap();
@@ -117,14 +110,7 @@ fn figure_theory_selects_the_theory_lines_of_fig2() {
         )
         .ok();
         let csv = std::fs::read_to_string(d.join("data/fig2a.csv")).unwrap();
-        let prov: serde_json::Value = serde_json::from_str(
-            csv.lines()
-                .next()
-                .unwrap()
-                .strip_prefix("# provenance: ")
-                .unwrap(),
-        )
-        .unwrap();
+        let prov: serde_json::Value = common::cli::csv_provenance(&csv);
         assert_eq!(
             prov["command"],
             format!("figure fig2a --quick --theory {theory} --theory-only")
@@ -211,14 +197,7 @@ fn theory_only_figures_say_so_in_provenance_and_notes() {
         )
         .ok();
         let csv = std::fs::read_to_string(dir.path().join(format!("data/{name}.csv"))).unwrap();
-        let prov: serde_json::Value = serde_json::from_str(
-            csv.lines()
-                .next()
-                .unwrap()
-                .strip_prefix("# provenance: ")
-                .unwrap(),
-        )
-        .unwrap();
+        let prov: serde_json::Value = common::cli::csv_provenance(&csv);
         assert_eq!(
             prov["command"],
             format!("figure {name} --quick --theory-only"),

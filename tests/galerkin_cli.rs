@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::cli::run;
+use common::cli::{most_significant_digits, run};
 
 fn refused(args: &[&str], names: &str) {
     run(args).refused(&[names]);
@@ -157,21 +157,4 @@ fn hcs_galerkin_human_lines_print_significant_digits() {
         ((printed - exact) / exact).abs() < 1e-5,
         "{printed} vs {exact}"
     );
-}
-
-/// The most significant digits of any number in `line` (`20309.354693` has 11, `2.03094e4` 6).
-fn most_significant_digits(line: &str) -> usize {
-    line.split(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-'))
-        .filter(|t| {
-            t.chars()
-                .next()
-                .is_some_and(|c| c.is_ascii_digit() || c == '-')
-        })
-        .map(|t| {
-            let mantissa = t.trim_start_matches('-').split('e').next().unwrap_or("");
-            let digits: String = mantissa.chars().filter(char::is_ascii_digit).collect();
-            digits.trim_start_matches('0').len()
-        })
-        .max()
-        .unwrap_or(0)
 }

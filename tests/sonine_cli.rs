@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::cli::{output, roughgas, run};
+use common::cli::{most_significant_digits, output, roughgas, run};
 
 #[test]
 fn hcs_sonine_json_adds_cumulants_status_and_level() {
@@ -295,21 +295,4 @@ fn hcs_sonine_human_lines_print_significant_digits() {
             "{printed} vs {exact}"
         );
     }
-}
-
-/// The most significant digits of any number in `line` (`20309.354693` has 11, `2.03094e4` 6).
-fn most_significant_digits(line: &str) -> usize {
-    line.split(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-'))
-        .filter(|t| {
-            t.chars()
-                .next()
-                .is_some_and(|c| c.is_ascii_digit() || c == '-')
-        })
-        .map(|t| {
-            let mantissa = t.trim_start_matches('-').split('e').next().unwrap_or("");
-            let digits: String = mantissa.chars().filter(char::is_ascii_digit).collect();
-            digits.trim_start_matches('0').len()
-        })
-        .max()
-        .unwrap_or(0)
 }

@@ -251,14 +251,7 @@ fn reproduce_line_reproduces_the_whole_sweep() {
         ][..],
     ] {
         let csv = sweep(args, None);
-        let prov: serde_json::Value = serde_json::from_str(
-            csv.lines()
-                .next()
-                .unwrap()
-                .strip_prefix("# provenance: ")
-                .unwrap(),
-        )
-        .unwrap();
+        let prov: serde_json::Value = common::cli::csv_provenance(&csv);
         let line = prov["reproduce"].as_str().unwrap();
         let again = shell(line, &std::env::current_dir().unwrap()).ok();
         assert_eq!(again, csv, "{line}");

@@ -111,3 +111,29 @@ pub fn shell(line: &str, dir: &std::path::Path) -> Run {
             .env("PATH", path),
     )
 }
+
+/// The provenance record of a CSV written by the CLI: its first line, `# provenance: {json}`.
+pub fn csv_provenance(csv: &str) -> serde_json::Value {
+    let first = csv.lines().next().unwrap_or("");
+    let json = first
+        .strip_prefix("# provenance: ")
+        .unwrap_or_else(|| panic!("no provenance line first: {first}"));
+    serde_json::from_str(json).unwrap_or_else(|e| panic!("provenance not JSON ({e}): {json}"))
+}
+
+/// The most significant digits of any number in `line` (`20309.354693` has 11, `2.03094e4` 6).
+pub fn most_significant_digits(line: &str) -> usize {
+    line.split(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-'))
+        .filter(|t| {
+            t.chars()
+                .next()
+                .is_some_and(|c| c.is_ascii_digit() || c == '-')
+        })
+        .map(|t| {
+            let mantissa = t.trim_start_matches('-').split('e').next().unwrap_or("");
+            let digits: String = mantissa.chars().filter(char::is_ascii_digit).collect();
+            digits.trim_start_matches('0').len()
+        })
+        .max()
+        .unwrap_or(0)
+}

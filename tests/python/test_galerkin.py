@@ -19,6 +19,12 @@ import numpy as np
 import roughgas
 from test_roughgas import assert_column_equal, cli, cli_json, csv_table, keyword_spelling
 
+# The interrupt tests deliver Ctrl-C as SIGINT. A shell that starts the suite in the background
+# without job control leaves SIGINT ignored, and Python then installs no handler for it: the
+# tests install Python's own (what an interactive session has), so that they test the module,
+# not how the suite was launched.
+signal.signal(signal.SIGINT, signal.default_int_handler)
+
 # the certificate's tolerance on the largest relative change from the coarser rung (eq. 6.1)
 TOLERANCE = 5e-3
 STATUS_WORDS = {"converged", "not_converged", "failed"}

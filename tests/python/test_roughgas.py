@@ -25,6 +25,12 @@ import numpy as np
 
 import roughgas
 
+# The interrupt tests deliver Ctrl-C as SIGINT. A shell that starts the suite in the background
+# without job control leaves SIGINT ignored, and Python then installs no handler for it: the
+# tests install Python's own (what an interactive session has), so that they test the module,
+# not how the suite was launched.
+signal.signal(signal.SIGINT, signal.default_int_handler)
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 BIN = os.environ.get("ROUGHGAS_BIN", os.path.join(ROOT, "target", "release", "roughgas"))
 

@@ -220,19 +220,7 @@ fn tilt_normal_chi(normal: &[f64; 6], qa: f64, qb: f64, l: f64) -> ([f64; 6], f6
 /// [[k11, k12], [k12, k22]]` on (v, w) (eqs. 12.5, 18.5), `S = [uu, uv, uw, vv, vw, ww]`.
 #[inline(always)]
 fn schur(normal: &[f64; 6], k11: f64, k12: f64, k22: f64) -> [f64; 6] {
-    let [suu, suv, suw, svv, svw, sww] = *normal;
-    let kk = |a: (f64, f64), b: (f64, f64)| {
-        a.0 * (k11 * b.0 + k12 * b.1) + a.1 * (k12 * b.0 + k22 * b.1)
-    };
-    let (su, sv, sw) = ((suv, suw), (svv, svw), (svw, sww));
-    [
-        suu - kk(su, su),
-        suv - kk(su, sv),
-        suw - kk(su, sw),
-        svv - kk(sv, sv),
-        svw - kk(sv, sw),
-        sww - kk(sw, sw),
-    ]
+    lanes::schur(*normal, k11, k12, k22)
 }
 
 /// The normal block's covariance `S = [uu, uv, uw, vv, vw, ww]` tilted by

@@ -169,18 +169,26 @@ where
     let (m11, m22) = (one + qa * svv, one + qb * sww);
     let det = m11 * m22 - qa * qb * svw * svw;
     let (k11, k12, k22) = (qa * m22 / det, -qa * qb * svw / det, qb * m11 / det);
-    // `correlated::schur`
+    (schur([suu, suv, suw, svv, svw, sww], k11, k12, k22), det)
+}
+
+/// The Schur complement of the tilted (v, w) block (eq. 12.5), lane by lane: the six entries
+/// of `normal` less `a K bᵀ`, `K = [[k11, k12], [k12, k22]]` (`correlated::schur` is this at
+/// `f64`).
+#[inline(always)]
+pub(super) fn schur<T: Lane>(normal: [T; 6], k11: T, k12: T, k22: T) -> [T; 6]
+where
+    f64: Mul<T, Output = T>,
+{
+    let [suu, suv, suw, svv, svw, sww] = normal;
     let kk = |a: (T, T), b: (T, T)| a.0 * (k11 * b.0 + k12 * b.1) + a.1 * (k12 * b.0 + k22 * b.1);
     let (su, sv, sw) = ((suv, suw), (svv, svw), (svw, sww));
-    (
-        [
-            suu - kk(su, su),
-            suv - kk(su, sv),
-            suw - kk(su, sw),
-            svv - kk(sv, sv),
-            svw - kk(sv, sw),
-            sww - kk(sw, sw),
-        ],
-        det,
-    )
+    [
+        suu - kk(su, su),
+        suv - kk(su, sv),
+        suw - kk(su, sw),
+        svv - kk(sv, sv),
+        svw - kk(sv, sw),
+        sww - kk(sw, sw),
+    ]
 }
