@@ -174,6 +174,25 @@ type LinePoint = (
     Vec<usize>,
 );
 
+/// Size `k` of a fig2-like line of `n` sizes, log-spaced over S 0.3..2.5.
+fn line_size(k: usize, n: usize) -> f64 {
+    0.3 * (2.5f64 / 0.3).powf(k as f64 / (n - 1).max(1) as f64)
+}
+
+/// The mean passes of eq. 5.4 per rung over the points that reached the rung (0: no answer),
+/// two decimals each.
+fn mean_passes<'a>(passes: impl Iterator<Item = &'a [usize]> + Clone, rungs: usize) -> Vec<String> {
+    (0..rungs)
+        .map(|r| {
+            let v: Vec<usize> = passes.clone().map(|p| p[r]).filter(|&k| k > 0).collect();
+            format!(
+                "{:.2}",
+                v.iter().sum::<usize>() as f64 / v.len().max(1) as f64
+            )
+        })
+        .collect()
+}
+
 /// A fig2-like line of `n` sizes, log-spaced over S 0.3..2.5 at `alpha`, E = `orientation`,
 /// on the host ladder solved once, cut into blocks of `block` points (galerkin.md eq. 16.1;
 /// `block` 1: every point alone, the standalone `hcs` answer): the points and the wall seconds
@@ -186,9 +205,7 @@ fn solve_line(
     hosts: &HostLadder,
 ) -> (Vec<LinePoint>, f64) {
     let ladder = resolutions(None, None, None, Some(orientation)).unwrap();
-    let sizes: Vec<f64> = (0..n)
-        .map(|k| 0.3 * (2.5f64 / 0.3).powf(k as f64 / (n - 1).max(1) as f64))
-        .collect();
+    let sizes: Vec<f64> = (0..n).map(|k| line_size(k, n)).collect();
     let t0 = Instant::now();
     let mut out = Vec::with_capacity(n);
     for chunk in sizes.chunks(block) {
@@ -329,15 +346,7 @@ fn line_mode(n: usize, orientation: usize, blocks: &[usize]) {
         let (alone, t_alone) = solve_line(alpha, orientation, n, 1, &hosts);
         let report = |name: &str, pts: &[LinePoint], t: f64| {
             let rungs = pts[0].4.len();
-            let mean: Vec<String> = (0..rungs)
-                .map(|r| {
-                    let v: Vec<usize> = pts.iter().map(|x| x.4[r]).filter(|&k| k > 0).collect();
-                    format!(
-                        "{:.2}",
-                        v.iter().sum::<usize>() as f64 / v.len().max(1) as f64
-                    )
-                })
-                .collect();
+            let mean = mean_passes(pts.iter().map(|x| x.4.as_slice()), rungs);
             let ones: Vec<String> = (0..rungs)
                 .map(|r| format!("{}", pts.iter().filter(|x| x.4[r] == 1).count()))
                 .collect();
@@ -414,26 +423,12 @@ fn throughput(n: usize, orientation: usize) {
         let (t0, c0) = (Instant::now(), process_cpu_seconds());
         let hosts = HostLadder::solve(&scene(alpha, 1.0), &ladder).unwrap();
         let (t1, c1) = (Instant::now(), process_cpu_seconds());
-        let problems: Vec<ImpurityProblem> = (0..n)
-            .map(|k| {
-                scene(
-                    alpha,
-                    0.3 * (2.5f64 / 0.3).powf(k as f64 / (n - 1).max(1) as f64),
-                )
-            })
-            .collect();
+        let problems: Vec<ImpurityProblem> =
+            (0..n).map(|k| scene(alpha, line_size(k, n))).collect();
         let points = line_points(&ladder, &hosts, &problems).unwrap();
         let (wall, cpu) = (t1.elapsed().as_secs_f64(), process_cpu_seconds() - c1);
         let rungs = ladder.len();
-        let mean: Vec<String> = (0..rungs)
-            .map(|r| {
-                let v: Vec<usize> = points.iter().map(|x| x.1[r]).filter(|&k| k > 0).collect();
-                format!(
-                    "{:.2}",
-                    v.iter().sum::<usize>() as f64 / v.len().max(1) as f64
-                )
-            })
-            .collect();
+        let mean = mean_passes(points.iter().map(|x| x.1.as_slice()), rungs);
         let certified = points
             .iter()
             .filter(|(g, _)| g.status().as_str() == "converged")
