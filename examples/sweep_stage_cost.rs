@@ -3,7 +3,8 @@
 //! `cargo run --release --example sweep_stage_cost [-- POINTS]`: one thread, the sweep
 //! `--vary size-ratio --from 0.5 --to 4 --mass-law equal-density` (benches/
 //! sweep_numpy_reference.py's), each stage run alone over every point, nanoseconds a point.
-//! `-- POINTS continued`: only the continued rows (`Plan::tracer_rows`), five times.
+//! `-- POINTS continued`: only the continued rows (`Plan::tracer_rows`, then
+//! `Plan::tracer_rows_lanes`), five times each.
 //! `-- POINTS branches`: how many Newton steps the continued rows take from the predicted
 //! start, and which test of eq. 8.5 each of the three other roots meets (impurity-hcs.md §8.21).
 
@@ -212,6 +213,17 @@ fn continued_rows(plan: &roughgas::cli::sweep::Plan, n: u64) {
     println!(
         "{:40} {:7.1} ns/point cpu {:7.1} wall",
         "Plan::tracer_rows (continued, §8)",
+        (cpu_seconds() - c) * 1e9 / n as f64,
+        t.elapsed().as_secs_f64() * 1e9 / n as f64
+    );
+    // the same rows with four blocks in lockstep (eq. 8.27: what the CSV and Python use)
+    let (t, c) = (Instant::now(), cpu_seconds());
+    let mut sum = 0.0;
+    plan.tracer_rows_lanes(0, n, |_, row| sum += row.fields[4].unwrap_or(0.0));
+    black_box(sum);
+    println!(
+        "{:40} {:7.1} ns/point cpu {:7.1} wall",
+        "Plan::tracer_rows_lanes (4 lanes, §8.27)",
         (cpu_seconds() - c) * 1e9 / n as f64,
         t.elapsed().as_secs_f64() * 1e9 / n as f64
     );

@@ -645,6 +645,10 @@ pub fn invalid_cells(mode: Mode) -> Cells {
 /// parallel tasks of [`chunking`] are such blocks.
 pub const CONTINUATION_BLOCK: u64 = 1024;
 
+/// Blocks of [`CONTINUATION_BLOCK`] rows [`Plan::tracer_rows_lanes`] advances in lockstep
+/// (impurity-hcs.md §8.27); a tracer sweep's parallel tasks are groups of this many blocks.
+pub const LANES: usize = 4;
+
 /// One row of a tracer sweep: the varied value, the numbers after it (`None`: an empty
 /// field) and the status.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -1007,6 +1011,139 @@ impl Plan {
         }
     }
 
+    /// Rows `lo..hi` of a tracer sweep as [`Plan::tracer_rows`] computes them, bit for bit,
+    /// with [`LANES`] blocks of [`CONTINUATION_BLOCK`] rows advanced in lockstep (blocks from
+    /// `lo`'s block start, in groups of [`LANES`]): row i of the group's blocks goes through
+    /// the continued kernel as one structure of arrays (`continuation_lanes`,
+    /// derivations/impurity-hcs.md §8.27), a lane it does not accept through the scalar kernel
+    /// ([`continued_hcs`](crate::theory::continuation::continued_hcs)), then the full route
+    /// as before. `emit` gets each block's rows in order, but the group's blocks interleaved
+    /// (row i of every block of the group before row i + 1 of any).
+    pub fn tracer_rows_lanes(&self, lo: u64, hi: u64, emit: impl FnMut(u64, &TracerRow)) {
+        #[cfg(target_arch = "x86_64")]
+        if x86_64_v3() {
+            // SAFETY: the CPU has every feature `tracer_rows_lanes_v3` is compiled for
+            return unsafe { self.tracer_rows_lanes_v3(lo, hi, emit) };
+        }
+        self.tracer_rows_lanes_body(lo, hi, emit)
+    }
+
+    /// [`Plan::tracer_rows_lanes`] compiled for x86-64-v3 (eq. 8.26).
+    ///
+    /// # Safety
+    /// The CPU must have the features enabled here ([`x86_64_v3`]).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx,avx2,bmi1,bmi2,fma,lzcnt,popcnt,sse3,ssse3,sse4.1,sse4.2")]
+    unsafe fn tracer_rows_lanes_v3(&self, lo: u64, hi: u64, emit: impl FnMut(u64, &TracerRow)) {
+        self.tracer_rows_lanes_body(lo, hi, emit)
+    }
+
+    /// The body of [`Plan::tracer_rows_lanes`] (inlined into each version, eq. 8.26).
+    #[inline(always)]
+    #[allow(clippy::needless_range_loop)] // lane l of several per-lane arrays
+    fn tracer_rows_lanes_body(&self, lo: u64, hi: u64, mut emit: impl FnMut(u64, &TracerRow)) {
+        use crate::theory::continuation::{continued_hcs, Continued, Trail};
+        use crate::theory::continuation_lanes::{continued_lanes, LaneRows};
+        use crate::theory::impurity::in_verified_range;
+        use crate::theory::quartic::impurity_rates;
+        use crate::theory::HostState;
+        use crate::util::lanes::M4;
+        const B: u64 = CONTINUATION_BLOCK;
+        // what a lane's row is this round
+        const PAST: u8 = 0; // past its block's end (or hi)
+        const INVALID: u8 = 1;
+        const FULL: u8 = 2; // the full route (no start, or continued_hcs's first tests fail)
+        const LANE: u8 = 3; // through the lanes' kernel
+        let mut g = lo - lo % B;
+        while g < hi {
+            let mut trails = [Trail::default(); LANES];
+            let starts: [u64; LANES] = std::array::from_fn(|l| g + l as u64 * B);
+            let ends: [u64; LANES] = std::array::from_fn(|l| (starts[l] + B).min(hi));
+            let mut ps = [self.base; LANES];
+            let mut hosts = [crate::theory::HostState::RotationDecoupled { zeta: 0.0 }; LANES];
+            let mut vs = [0.0; LANES];
+            let mut from = [Continued {
+                tau_tr: 1.0,
+                tau_rot: 1.0,
+                spare: 1.0,
+            }; LANES];
+            let mut rows = LaneRows::new();
+            for i in 0..B {
+                let mut kinds = [PAST; LANES];
+                let mut live = M4::splat(false);
+                for l in 0..LANES {
+                    let k = starts[l] + i;
+                    if k >= ends[l] {
+                        continue;
+                    }
+                    let v = (self.values)(k);
+                    vs[l] = v;
+                    let Some(p) = self.row_problem(v) else {
+                        trails[l].clear();
+                        kinds[l] = INVALID;
+                        continue;
+                    };
+                    let host = self.host.unwrap_or_else(|| host_hcs(&p));
+                    kinds[l] = FULL;
+                    // `continued_hcs`'s first tests, then its kernel in the lanes (the rate
+                    // forms of spheres formed there too)
+                    if let (Some(s), HostState::Hcs(h)) = (trails[l].start(), host) {
+                        if in_verified_range(&p) {
+                            if p.dimension == crate::model::Dimension::Three {
+                                let sp = (&p.impurity, &p.host, &p.pair12);
+                                rows.set_species(l, sp, h.theta, h.zeta, s);
+                            } else {
+                                let r12 = impurity_rates(&p);
+                                rows.set(l, &r12, p.mass_ratio(), h.theta, h.zeta, s);
+                            }
+                            from[l] = s;
+                            live.set(l, true);
+                            kinds[l] = LANE;
+                        }
+                    }
+                    ps[l] = p;
+                    hosts[l] = host;
+                }
+                let (ok, redo, fast) = if live.any() {
+                    continued_lanes(&mut rows, live)
+                } else {
+                    (live, live, from)
+                };
+                for l in 0..LANES {
+                    let k = starts[l] + i;
+                    let (p, host, v) = (&ps[l], hosts[l], vs[l]);
+                    let c = match kinds[l] {
+                        PAST => continue,
+                        INVALID => {
+                            if k >= lo {
+                                emit(k, &TracerRow::invalid(v));
+                            }
+                            continue;
+                        }
+                        LANE if ok.get(l) => Some(fast[l]),
+                        LANE if redo.get(l) => continued_hcs(p, host, from[l]),
+                        _ => None,
+                    };
+                    let row = if let Some(c) = c {
+                        trails[l].continued(c);
+                        TracerRow {
+                            continued: true,
+                            ..TracerRow::of(p, host, Some(c.tau_tr), Some(c.tau_rot), "hcs", v)
+                        }
+                    } else {
+                        let h = impurity_hcs_with_host(p, host);
+                        trails[l].full(Continued::from_full(&h));
+                        TracerRow::of(p, host, h.tau_tr(), h.tau_rot(), row_status(&h), v)
+                    };
+                    if k >= lo {
+                        emit(k, &row);
+                    }
+                }
+            }
+            g += LANES as u64 * B;
+        }
+    }
+
     /// Point `k` of a tracer sweep by the full route alone (every row solved on its own,
     /// [`impurity_hcs_with_host`]): what [`Plan::tracer_rows`] agrees with (tests, §8).
     pub fn full_tracer_row(&self, k: u64) -> Option<TracerRow> {
@@ -1034,7 +1171,22 @@ impl Plan {
     /// others point by point.
     pub fn csv_rows(&self, s: &mut String, lo: u64, hi: u64) {
         if self.mode == Mode::Tracer {
-            return self.tracer_rows(lo, hi, |_, row| row.push_csv(s));
+            // a group of LANES blocks at a time, its blocks' rows in order (eq. 8.27)
+            const B: u64 = CONTINUATION_BLOCK;
+            let mut g = lo - lo % B;
+            while g < hi {
+                let end = (g + LANES as u64 * B).min(hi);
+                let mut rest: [String; LANES - 1] = Default::default();
+                self.tracer_rows_lanes(g.max(lo), end, |k, row| match ((k - g) / B) as usize {
+                    0 => row.push_csv(s),
+                    l => row.push_csv(&mut rest[l - 1]),
+                });
+                for part in &rest {
+                    s.push_str(part);
+                }
+                g = end;
+            }
+            return;
         }
         if self.galerkin.is_none() {
             return (lo..hi).for_each(|k| self.csv_row(s, k));
@@ -1292,6 +1444,8 @@ pub fn chunking(mode: Mode, threads: usize) -> (u64, u64) {
     let block = crate::theory::galerkin::convergence::LINE_BLOCK as u64;
     match mode {
         Mode::Galerkin => (block * threads.max(1) as u64, block),
+        // a tracer task is a group of the lanes' blocks (eq. 8.27)
+        Mode::Tracer => (1 << 15, LANES as u64 * CONTINUATION_BLOCK),
         _ => (1 << 15, CONTINUATION_BLOCK),
     }
 }
@@ -1592,6 +1746,107 @@ mod tracer_row_tests {
             assert!(
                 continued * 3 > base.len(),
                 "{argv}: {continued} rows continued"
+            );
+        }
+    }
+
+    /// The lanes' rows (eq. 8.27: four blocks in lockstep, the continued kernel over
+    /// `[f64; 4]`) are the scalar rows bit for bit — value, every number, status and which
+    /// rows were continued (so the lanes' kernel accepts exactly the rows the scalar kernel
+    /// continues, with its numbers) — along the benchmark's equal-density sweep through the
+    /// runaway (3D and 2D), a log mass-ratio sweep into no_hcs and beta12 from -1
+    /// (rotation_decoupled), over the whole sweep and over ranges not aligned on blocks or
+    /// groups (a last group of fewer than four blocks, a block cut short); and the comparison
+    /// sees a 2 % change of one number in one row of a lane other than the first.
+    #[test]
+    fn tracer_rows_lanes_are_the_scalar_rows() {
+        let sweeps: &[&str] = &[
+            "--vary size-ratio --from 0.3 --to 4.2 --points 40000 --mass-law equal-density",
+            "--dimension 2 --vary size-ratio --from 0.3 --to 4.2 --points 40000 --mass-law equal-density",
+            "--vary mass-ratio --log --from 1e-3 --to 1e6 --points 20000",
+            "--dimension 2 --vary mass-ratio --log --from 1e-3 --to 1e4 --points 20000",
+            "--vary beta12 --from -1 --to 1 --points 20000 --size-ratio 3",
+        ];
+        type Bits = (Vec<u64>, &'static str, bool);
+        let bits = |r: &TracerRow| -> Bits {
+            let mut b: Vec<u64> = r.nums().iter().map(|x| x.to_bits()).collect();
+            b.push(r.value.to_bits());
+            (b, r.status, r.continued)
+        };
+        for argv in sweeps {
+            let w = Wrap::from_arg_matches(
+                &<Wrap as clap::CommandFactory>::command()
+                    .try_get_matches_from(argv.split(' '))
+                    .unwrap(),
+            )
+            .unwrap();
+            let (eff, scene) = prepare(&w.args).unwrap();
+            let plan = Plan::new(&eff, &scene.problem).unwrap();
+            let n = plan.points;
+            let mut scalar = Vec::new();
+            plan.tracer_rows(0, n, |_, r| scalar.push(bits(r)));
+            assert_eq!(scalar.len() as u64, n);
+            let continued = scalar.iter().filter(|r| r.2).count();
+            assert!(
+                continued * 3 > scalar.len(),
+                "{argv}: {continued} continued"
+            );
+            for (lo, hi) in [(0, n), (1500, 9000), (4096, 4096 * 3 + 17), (n - 5000, n)] {
+                let mut lanes: Vec<Option<Bits>> = vec![None; (hi - lo) as usize];
+                plan.tracer_rows_lanes(lo, hi, |k, r| {
+                    let slot = &mut lanes[(k - lo) as usize];
+                    assert!(slot.is_none(), "{argv}: row {k} twice");
+                    *slot = Some(bits(r));
+                });
+                let same = |lanes: &[Option<Bits>]| {
+                    lanes
+                        .iter()
+                        .zip(&scalar[lo as usize..hi as usize])
+                        .position(|(a, b)| a.as_ref() != Some(b))
+                };
+                assert_eq!(
+                    same(&lanes),
+                    None,
+                    "{argv}: rows {lo}..{hi}, first difference"
+                );
+                // a 2 % change of tau_tr in one continued row of the third lane is seen
+                if (lo, hi) == (0, n) {
+                    let k = (2 * CONTINUATION_BLOCK + 500..3 * CONTINUATION_BLOCK)
+                        .find(|&k| scalar[k as usize].2)
+                        .expect("a continued row in the third block")
+                        as usize;
+                    let mut bad = lanes.clone();
+                    let row = bad[k].as_mut().unwrap();
+                    row.0[4] = (f64::from_bits(row.0[4]) * 1.02).to_bits();
+                    assert_eq!(same(&bad), Some(k), "{argv}");
+                }
+            }
+        }
+        // and the CSV of a tracer sweep (groups of four blocks, each block's rows in order)
+        // is the scalar rows' CSV
+        let argv = "--vary size-ratio --from 0.5 --to 4 --points 9000 --mass-law equal-density";
+        let w = Wrap::from_arg_matches(
+            &<Wrap as clap::CommandFactory>::command()
+                .try_get_matches_from(argv.split(' '))
+                .unwrap(),
+        )
+        .unwrap();
+        let (eff, scene) = prepare(&w.args).unwrap();
+        let plan = Plan::new(&eff, &scene.problem).unwrap();
+        let mut want = String::new();
+        plan.tracer_rows(0, plan.points, |_, r| r.push_csv(&mut want));
+        for (lo, hi) in [(0, plan.points), (1000, 8300)] {
+            let mut got = String::new();
+            plan.csv_rows(&mut got, lo, hi);
+            let lines: Vec<&str> = want
+                .lines()
+                .skip(lo as usize)
+                .take((hi - lo) as usize)
+                .collect();
+            assert_eq!(
+                got.lines().collect::<Vec<_>>(),
+                lines,
+                "csv rows {lo}..{hi}"
             );
         }
     }

@@ -91,7 +91,8 @@ fn fill(plan: &Plan, cols: &mut Columns, lo: usize, hi: usize, sub: usize) {
             if plan.mode == Mode::Tracer {
                 // the block's rows continued along it (derivations/impurity-hcs.md §8), as the CSV
                 let first = (lo + b * sub) as u64;
-                plan.tracer_rows(first, first + len as u64, |k, row| {
+                // (the lanes' blocks interleaved: each row written at its index, eq. 8.27)
+                plan.tracer_rows_lanes(first, first + len as u64, |k, row| {
                     let i = (k - first) as usize;
                     nums[0][i] = row.value;
                     for (col, x) in nums[1..].iter_mut().zip(row.nums()) {

@@ -14,6 +14,7 @@
 //! * [`mimic`]: the mass ratio at which an impurity mimics the host (mixture.md §4).
 
 pub mod continuation;
+pub mod continuation_lanes;
 pub mod evolution;
 pub mod galerkin;
 pub mod host;
