@@ -1015,10 +1015,12 @@ impl Plan {
     /// with [`LANES`] blocks of [`CONTINUATION_BLOCK`] rows advanced in lockstep (blocks from
     /// `lo`'s block start, in groups of [`LANES`]): row i of the group's blocks goes through
     /// the continued kernel as one structure of arrays (`continuation_lanes`,
-    /// derivations/impurity-hcs.md §8.27), a lane it does not accept through the scalar kernel
-    /// ([`continued_hcs`](crate::theory::continuation::continued_hcs)), then the full route
-    /// as before. `emit` gets each block's rows in order, but the group's blocks interleaved
-    /// (row i of every block of the group before row i + 1 of any).
+    /// derivations/impurity-hcs.md §8.27); a lane it rejects (by the scalar kernel's own test
+    /// on the same numbers) goes to the full route, one it does not follow (complex other
+    /// roots) through the scalar kernel
+    /// ([`continued_hcs`](crate::theory::continuation::continued_hcs)) first. `emit` gets each
+    /// block's rows in order, but the group's blocks interleaved (row i of every block of the
+    /// group before row i + 1 of any).
     pub fn tracer_rows_lanes(&self, lo: u64, hi: u64, emit: impl FnMut(u64, &TracerRow)) {
         #[cfg(target_arch = "x86_64")]
         if x86_64_v3() {
