@@ -163,3 +163,38 @@ fn flags_of_the_other_mode_are_refused() {
     assert_eq!(run(&curve).0, 0);
     assert_eq!(run(&["mimic", "--size-ratio", "2", "--json"]).0, 0);
 }
+
+#[test]
+fn mimic_human_lines_print_six_significant_digits() {
+    // README "Human output": 6 significant digits, like hcs and sweep (it printed
+    // `m1/m2 = 2.7210246817   tau_tr = 1.0000000000`); the JSON keeps every digit
+    for args in [
+        &["mimic", "--size-ratio", "2"][..],
+        &["mimic", "--size-ratio", "30"],
+        &["mimic", "--size-ratio", "2", "--concentration", "0.3"],
+        &["mimic", "--size-ratio", "2", "--kappa1", "0.6"],
+    ] {
+        let (code, out, err) = run(args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        let lines: Vec<&str> = out
+            .lines()
+            .filter(|l| l.starts_with("m1/m2 =") || l.starts_with("check:"))
+            .collect();
+        assert!(!lines.is_empty(), "{args:?}: {out}");
+        for l in lines {
+            // the relative difference is printed as 1.0e-15 and the tolerance as 1e-8
+            let numbers = l.split("(relative difference").next().unwrap();
+            assert!(
+                common::cli::most_significant_digits(numbers) <= 6,
+                "{args:?}: {l}"
+            );
+        }
+    }
+    let v: Value = serde_json::from_str(&run(&["mimic", "--size-ratio", "2", "--json"]).1).unwrap();
+    let mu = v["mass_ratio"].as_f64().unwrap();
+    let out = run(&["mimic", "--size-ratio", "2"]).1;
+    assert!(
+        out.contains(&format!("m1/m2 = {}", roughgas::io::format::num(mu))),
+        "{out}"
+    );
+}

@@ -212,10 +212,10 @@ pub fn run(args: &MimicArgs) -> Result<()> {
             }
             for m in &sols {
                 println!(
-                    "m1/m2 = {:.10}   tau_tr = {:.10}   tau_rot = {:.10}   ({})",
-                    m.mass_ratio,
-                    m.tau_tr,
-                    m.tau_rot,
+                    "m1/m2 = {}   tau_tr = {}   tau_rot = {}   ({})",
+                    num(m.mass_ratio),
+                    num(m.tau_tr),
+                    num(m.tau_rot),
                     m.condition.describe()
                 );
             }

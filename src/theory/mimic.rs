@@ -249,11 +249,13 @@ impl CrossCheck {
         match *self {
             CrossCheck::NotApplicable => "closed condition (mixture.md eq. 4.3-4.4) not applicable: coefficients differ between pairs or species".into(),
             CrossCheck::Agree { closed_form, relative_difference } => format!(
-                "check: closed condition (mixture.md eq. 4.3-4.4) gives m1/m2 = {closed_form:.10}, agrees with the HCS route (relative difference {relative_difference:.1e} < {CHECK_TOL:e})"
+                "check: closed condition (mixture.md eq. 4.3-4.4) gives m1/m2 = {}, agrees with the HCS route (relative difference {relative_difference:.1e} < {CHECK_TOL:e})",
+                crate::io::format::num(closed_form)
             ),
             CrossCheck::Disagree { closed_form, nearest } => format!(
-                "WARNING: the two routes DISAGREE: closed condition (mixture.md eq. 4.3-4.4) gives m1/m2 = {closed_form:.10}, the HCS route {}",
-                nearest.map_or("found no root".to_string(), |m| format!("m1/m2 = {m:.10}"))
+                "WARNING: the two routes DISAGREE: closed condition (mixture.md eq. 4.3-4.4) gives m1/m2 = {}, the HCS route {}",
+                crate::io::format::sig(closed_form, 10),
+                nearest.map_or("found no root".to_string(), |m| format!("m1/m2 = {}", crate::io::format::sig(m, 10)))
             ),
         }
     }
