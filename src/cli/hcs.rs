@@ -255,7 +255,7 @@ fn print_human(p: &ImpurityProblem, h: &ImpurityHcs) {
                 negative_x = true;
                 "x < 0".to_string()
             }
-            k => format!("{k:?}").to_lowercase(),
+            k => k.name().to_string(),
         };
         let physical = if b.physical {
             "yes"

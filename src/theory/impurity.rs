@@ -43,6 +43,18 @@ pub enum RootKind {
     Stable,
 }
 
+impl RootKind {
+    /// The name the JSON uses (`"non_positive"`), for the human roots table too.
+    pub fn name(self) -> &'static str {
+        match self {
+            RootKind::Complex => "complex",
+            RootKind::NonPositive => "non_positive",
+            RootKind::Unstable => "unstable",
+            RootKind::Stable => "stable",
+        }
+    }
+}
+
 /// One root of the impurity polynomial with what it means.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Branch {
