@@ -557,3 +557,24 @@ fn mixture_simulation_point_names_its_key() {
     .unwrap();
     output(bin().arg("batch").arg(&plan).arg("--quiet")).refused(&["`base.physics.concentration`"]);
 }
+
+/// The opening line names a shard only when there is one (it said "shard 0/1" without
+/// `--shard`).
+#[test]
+fn opening_line_names_a_shard_only_with_shard() {
+    let dir = tempfile::tempdir().unwrap();
+    let plan = dir.path().join("p.toml");
+    std::fs::write(&plan, "[grid]\nalpha = [0.9, 0.8, 0.7]\n").unwrap();
+    let err = run_ok(bin().arg("batch").arg(&plan));
+    let first = err.lines().next().unwrap();
+    assert!(first.starts_with("batch: 3 points, 0 already in "), "{err}");
+    assert!(!err.contains("shard"), "{err}");
+    let err = run_ok(bin().arg("batch").arg(&plan).args(["--shard", "1/2"]));
+    assert!(
+        err.lines()
+            .next()
+            .unwrap()
+            .starts_with("batch: 1 points in shard 1/2, 0 already in "),
+        "{err}"
+    );
+}

@@ -166,11 +166,15 @@ pub fn run_plan(plan: &Plan, opts: &BatchOptions) -> Result<BatchSummary> {
 /// The opening summary line on stderr: points in the shard, already done, to run, and what
 /// the scan of the output repaired or ignored.
 fn announce(opts: &BatchOptions, summary: &BatchSummary, scan: &log::Scan, pending: usize) {
+    // the whole plan (no --shard) is not called "shard 0/1"
+    let shard = if opts.shard.n > 1 {
+        format!(" in shard {}/{}", opts.shard.k, opts.shard.n)
+    } else {
+        String::new()
+    };
     eprintln!(
-        "batch: {} points in shard {}/{}, {} already in {}, {} to run{}",
+        "batch: {} points{shard}, {} already in {}, {} to run{}",
         summary.in_shard,
-        opts.shard.k,
-        opts.shard.n,
         summary.already_done,
         opts.out.display(),
         pending,
