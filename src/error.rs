@@ -6,11 +6,12 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum Error {
     /// A physical or numerical parameter is outside its allowed range (or not finite).
-    #[error("invalid value {value} for `{name}`: allowed {allowed}")]
+    #[error("{}", invalid_text(.name, .value, .allowed))]
     InvalidParameter {
         /// Name of the parameter as the user sees it (flag or scene key, e.g. `alpha12`).
         name: String,
-        /// The offending value, as text.
+        /// The offending value, as text; [`GIVEN`] for a flag or key that is refused whatever
+        /// its value (it is not allowed in this combination).
         value: String,
         /// The allowed range, e.g. `[0, 1]`.
         allowed: String,
@@ -38,7 +39,26 @@ pub enum Error {
     Json(#[from] serde_json::Error),
 }
 
+/// The value of an [`Error::InvalidParameter`] whose parameter is refused whatever its value
+/// (`--alpha11` without `--concentration`): it reads "invalid use of `--alpha11`: only
+/// together with --concentration (...)", not "invalid value given for ...: allowed only ...".
+pub const GIVEN: &str = "given";
+
+fn invalid_text(name: &str, value: &str, allowed: &str) -> String {
+    if value == GIVEN {
+        format!("invalid use of `{name}`: {allowed}")
+    } else {
+        format!("invalid value {value} for `{name}`: allowed {allowed}")
+    }
+}
+
 impl Error {
+    /// An [`Error::InvalidParameter`] for a parameter that is not allowed in this combination
+    /// whatever its value; `why` says when it is (`only together with --concentration`).
+    pub fn given(name: impl Into<String>, why: impl Into<String>) -> Self {
+        Error::invalid(name, GIVEN, why)
+    }
+
     /// Build an [`Error::InvalidParameter`].
     pub fn invalid(
         name: impl Into<String>,

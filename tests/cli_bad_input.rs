@@ -860,3 +860,52 @@ fn edge_cases_behave_as_chosen() {
         }
     }
 }
+
+/// (args, must contain, must not contain) of a refusal (exit status 2, nothing on stdout).
+type Refusal<'a> = (&'a [&'a str], &'a [&'a str], &'a [&'a str]);
+
+fn check_refusals(cases: &[Refusal]) {
+    for (args, has, hasnt) in cases {
+        let o = Command::new(env!("CARGO_BIN_EXE_roughgas"))
+            .args(*args)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(o.stdout.is_empty(), "{args:?}");
+        for h in *has {
+            assert!(err.contains(h), "{args:?}: no `{h}` in:\n{err}");
+        }
+        for h in *hasnt {
+            assert!(!err.contains(h), "{args:?}: `{h}` in:\n{err}");
+        }
+    }
+}
+
+/// A flag refused whatever its value says "invalid use of" (it said "invalid value given for
+/// `--alpha11`: allowed only together with ...").
+#[test]
+fn flags_refused_whatever_their_value_say_invalid_use() {
+    check_refusals(&[
+        (
+            &["hcs", "--alpha11", "0.5"],
+            &["invalid use of `--alpha11`: only together with --concentration"],
+            &["value given", "allowed only"],
+        ),
+        (
+            &["dsmc", "--particles", "100"],
+            &["invalid use of `--particles`: only together with --concentration"],
+            &["value given"],
+        ),
+        (
+            &["mimic", "--mass-ratio", "2"],
+            &["invalid use of `--mass-ratio`: not accepted"],
+            &["value given"],
+        ),
+        (
+            &["hcs", "--alpha", "2"],
+            &["invalid value 2 for `--alpha`: allowed [0, 1]"],
+            &[],
+        ),
+    ]);
+}

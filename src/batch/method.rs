@@ -16,9 +16,8 @@ pub fn compute(point: &Point) -> Result<Value> {
     let p = &point.scene.problem;
     let mixture = point.scene.mixture_problem();
     if let (Some(_), Method::Dsmc | Method::Md) = (&mixture, point.method) {
-        return Err(crate::Error::invalid(
+        return Err(crate::Error::given(
             "physics.concentration",
-            "given",
             format!(
                 "only for theory points in a batch (run `roughgas {}` on the mixture's scene instead)",
                 point.method.command()

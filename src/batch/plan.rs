@@ -419,9 +419,8 @@ impl Plan {
                         "grid" | "base" => "base.physics.concentration".to_string(),
                         point => format!("{point}physics.concentration"),
                     };
-                    let e = Error::invalid(
+                    let e = Error::given(
                         key,
-                        "given",
                         format!("only with methods = [\"theory\"] (a batch runs {} of the tracer only; run `roughgas {}` on the mixture instead)", m.name(), m.command()),
                     );
                     return Err(Error::InvalidInput(format!("{origin}: {e}")));
@@ -501,7 +500,7 @@ fn resolve_galerkin(
             if flag || v.is_some() {
                 return Err(Error::invalid(
                     named(key, flag),
-                    v.unwrap_or_else(|| "given".into()),
+                    v.unwrap_or_else(|| crate::error::GIVEN.into()),
                     "only with the Galerkin theory (plan key `theory = \"galerkin\"` or --theory galerkin)",
                 ));
             }
@@ -547,9 +546,8 @@ fn check_galerkin_scene(scene: &Scene, what: &str, dimension_flag: bool) -> Resu
         ));
     }
     if scene.mixture.is_some() {
-        return Err(Error::invalid(
+        return Err(Error::given(
             format!("{what}physics.concentration"),
-            "given",
             "not with theory = \"galerkin\" (the Galerkin theory is built for the tracer limit)",
         ));
     }

@@ -213,13 +213,12 @@ fn mixture_settings(
     settings: &mut DsmcSettings,
 ) -> Result<()> {
     if args.hosts.is_some() || args.impurities.is_some() {
-        return Err(Error::invalid(
+        return Err(Error::given(
             if args.hosts.is_some() {
                 "--hosts"
             } else {
                 "--impurities"
             },
-            "given",
             "not with --concentration: the mixture takes --particles N (N1 = round(x1 N))",
         ));
     }
@@ -228,9 +227,8 @@ fn mixture_settings(
         ("--mass-law", args.mass_law.is_some()),
     ] {
         if given {
-            return Err(Error::invalid(
+            return Err(Error::given(
                 flag,
-                "given",
                 "not with --concentration: several species share a host only in the tracer limit",
             ));
         }
@@ -257,16 +255,14 @@ fn mixture_settings(
 /// problem (with `--mass-law` applied to its size ratio).
 fn tracer_species(args: &DsmcArgs, problem: &ImpurityProblem) -> Result<SpeciesSet> {
     if args.particles.is_some() {
-        return Err(Error::invalid(
+        return Err(Error::given(
             "--particles",
-            "given",
             "only together with --concentration (the tracer mode takes --hosts and --impurities)",
         ));
     }
     if args.mass_law.is_some() && args.physics.mass_ratio.is_some() {
-        return Err(Error::invalid(
+        return Err(Error::given(
             "--mass-law",
-            "given",
             "not with --mass-ratio (the law sets the mass ratio)",
         ));
     }
@@ -283,9 +279,8 @@ fn tracer_species(args: &DsmcArgs, problem: &ImpurityProblem) -> Result<SpeciesS
         return Ok(SpeciesSet::tracer(&p));
     };
     if args.physics.size_ratio.is_some() {
-        return Err(Error::invalid(
+        return Err(Error::given(
             "--size-ratios",
-            "given",
             "not with --size-ratio (give every size in the list)",
         ));
     }

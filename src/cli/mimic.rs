@@ -118,9 +118,8 @@ pub fn mimic_json(
 /// The problem (the scene with the flags) and the mixture (`None`: tracer), checked.
 fn resolve(args: &MimicArgs) -> Result<(ImpurityProblem, Option<MixtureProblem>)> {
     if args.physics.mass_ratio.is_some() {
-        return Err(Error::invalid(
+        return Err(Error::given(
             "--mass-ratio",
-            "given",
             "not accepted: mimic solves for m1/m2",
         ));
     }
@@ -134,9 +133,8 @@ fn resolve(args: &MimicArgs) -> Result<(ImpurityProblem, Option<MixtureProblem>)
             ));
         }
         if args.json {
-            return Err(Error::invalid(
+            return Err(Error::given(
                 "--json",
-                "given",
                 "at one size ratio only (a curve, --from/--to, is CSV)",
             ));
         }
@@ -149,11 +147,7 @@ fn resolve(args: &MimicArgs) -> Result<(ImpurityProblem, Option<MixtureProblem>)
             ));
         }
         if args.log {
-            return Err(Error::invalid(
-                "--log",
-                "given",
-                "only with a curve (--from, --to)",
-            ));
+            return Err(Error::given("--log", "only with a curve (--from, --to)"));
         }
     }
     let (scene, mixture) = args.mixture.scene(&args.physics)?;

@@ -208,13 +208,12 @@ impl MixtureArgs {
         match self.concentration {
             None => {
                 if pair11.is_some() {
-                    return Err(crate::Error::invalid(
+                    return Err(crate::Error::given(
                         if self.alpha11.is_some() {
                             "--alpha11"
                         } else {
                             "--beta11"
                         },
-                        "given",
                         "only together with --concentration (the tracer has no 11 collisions)",
                     ));
                 }

@@ -179,9 +179,8 @@ fn disks_supported(set: &SpeciesSet, settings: &DsmcSettings, distributions: boo
         ));
     }
     if distributions {
-        return Err(Error::invalid(
+        return Err(Error::given(
             "--distributions",
-            "given",
             "not with --dimension 2 (the Maxwellian references of the c^2 and w^2 histograms are those of spheres)",
         ));
     }
@@ -463,17 +462,15 @@ pub fn simulate_species_sampling(
     }
     disks_supported(set, settings, distributions)?;
     if distributions && (ck.checkpoint.is_some() || ck.resume.is_some()) {
-        return Err(Error::invalid(
+        return Err(Error::given(
             "--distributions",
-            "given",
             "not with --checkpoint/--resume (the histograms are not stored in checkpoints)",
         ));
     }
     if distributions && (set.len() > 1 || set.back_reacting()) {
-        return Err(Error::invalid(
+        return Err(Error::given(
             "--distributions",
-            "given",
-            "one tracer species (not with --size-ratios or --concentration)",
+            "only with one tracer species (not with --size-ratios or --concentration)",
         ));
     }
     if set.back_reacting() {

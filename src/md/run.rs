@@ -338,9 +338,8 @@ pub fn simulate_sampling(
 ) -> Result<MdReport> {
     settings.validate()?;
     if distributions && (opts.checkpoint.is_some() || opts.resume.is_some()) {
-        return Err(crate::Error::invalid(
+        return Err(crate::Error::given(
             "--distributions",
-            "given",
             "not with --checkpoint/--resume (the histograms are not stored in checkpoints)",
         ));
     }

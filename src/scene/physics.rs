@@ -184,9 +184,8 @@ impl PhysicsSection {
                 } else {
                     "beta11"
                 };
-                return Err(Error::invalid(
+                return Err(Error::given(
                     format!("{prefix}{key}"),
-                    "given",
                     format!("only together with {prefix}concentration (the tracer has no 11 collisions)"),
                 ));
             }
