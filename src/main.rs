@@ -17,7 +17,10 @@ fn main() -> ExitCode {
         Ok(c) => c,
         Err(e) if !e.use_stderr() || e.exit_code() == 0 => e.exit(),
         Err(e) => {
-            eprint!("roughgas: {}", e.render());
+            match value_error(&e) {
+                Some(msg) => eprintln!("roughgas: error: {msg}"),
+                None => eprint!("roughgas: {}", e.render()),
+            }
             return ExitCode::from(2);
         }
     };
@@ -32,4 +35,14 @@ fn main() -> ExitCode {
             }
         }
     }
+}
+
+/// A refused flag value in the project's own form ([`roughgas::cli::clap_value_error`]), the
+/// flag looked up in the subcommand the command line names.
+fn value_error(e: &clap::Error) -> Option<String> {
+    use clap::CommandFactory as _;
+    let mut top = roughgas::cli::Cli::command();
+    top.build();
+    let sub = std::env::args().nth(1)?;
+    roughgas::cli::clap_value_error(e, top.find_subcommand(&sub)?)
 }

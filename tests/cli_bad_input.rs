@@ -909,3 +909,42 @@ fn flags_refused_whatever_their_value_say_invalid_use() {
         ),
     ]);
 }
+
+/// A value clap refuses reads like the project's own refusals: the flag as `--alpha` (clap
+/// wrote `'--alpha <ALPHA>'`) and what is allowed (the choices, or the flag's help with its
+/// range).
+#[test]
+fn refused_values_name_the_flag_and_what_is_allowed() {
+    check_refusals(&[
+        (
+            &["hcs", "--alpha", "x"],
+            &[
+                "roughgas: error: invalid value 'x' for `--alpha`: invalid float literal",
+                "in [0, 1]",
+            ],
+            &["<ALPHA>", "For more information"],
+        ),
+        (
+            &["hcs", "--theory", "foo"],
+            &["invalid value 'foo' for `--theory`: allowed maxwellian, sonine, galerkin"],
+            &["<THEORY>"],
+        ),
+        (
+            &[
+                "sweep", "--vary", "alpha", "--from", "0", "--to", "1", "--points", "1.5",
+            ],
+            &["invalid value '1.5' for `--points`: `1.5` is not a whole number >= 0"],
+            &["<POINTS>"],
+        ),
+        (
+            &["dsmc", "--hosts", "x"],
+            &["for `--hosts`: `x` is not a whole number", "(`--hosts`: "],
+            &["<N2>"],
+        ),
+        (
+            &["figure", "nosuch"],
+            &["invalid value 'nosuch' for `NAME`: allowed fig2a, fig2b,"],
+            &["'<NAME>'"],
+        ),
+    ]);
+}

@@ -142,6 +142,64 @@ where
     T::try_from(x as u64).map_err(|_| too_large())
 }
 
+/// clap's refusal of a flag's value in the project's own form (README "Exit status"): the
+/// flag as `--alpha` (not clap's `'--alpha <ALPHA>'`) and what is allowed: the choices of a
+/// word flag, or clap's reason and the flag's help (which states its range:
+/// ``invalid value 'x' for `--alpha`: invalid float literal (`--alpha`: Normal restitution of
+/// both pairs (22 and 12), in [0, 1]. Default 0.9.)``). `command` is the subcommand whose
+/// arguments were parsed. `None` for other clap errors (rendered by clap).
+pub fn clap_value_error(e: &clap::Error, command: &clap::Command) -> Option<String> {
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
+    if !matches!(
+        e.kind(),
+        ErrorKind::ValueValidation | ErrorKind::InvalidValue
+    ) {
+        return None;
+    }
+    let (Some(ContextValue::String(arg)), Some(ContextValue::String(value))) = (
+        e.get(ContextKind::InvalidArg),
+        e.get(ContextKind::InvalidValue),
+    ) else {
+        return None;
+    };
+    // clap names a flag `--alpha <ALPHA>` and a positional argument `<NAME>`
+    let head = arg.split(' ').next().unwrap_or(arg);
+    let (name, found) = match head.strip_prefix("--") {
+        Some(long) => (
+            head.to_string(),
+            command.get_arguments().find(|a| a.get_long() == Some(long)),
+        ),
+        None => {
+            let id = head.trim_start_matches('<').trim_end_matches('>');
+            (
+                id.to_string(),
+                command.get_arguments().find(|a| {
+                    a.is_positional()
+                        && a.get_value_names()
+                            .is_some_and(|v| v.iter().any(|n| n.as_str() == id))
+                }),
+            )
+        }
+    };
+    let choices: Vec<String> = found.map_or_else(Vec::new, |a| {
+        a.get_possible_values()
+            .iter()
+            .filter(|v| !v.is_hide_set())
+            .map(|v| v.get_name().to_string())
+            .collect()
+    });
+    let reason = std::error::Error::source(e).map(|s| s.to_string());
+    let help = found.and_then(|a| a.get_help()).map(|h| h.to_string());
+    let allowed = match (reason, help) {
+        _ if !choices.is_empty() => format!("allowed {}", choices.join(", ")),
+        (Some(r), Some(h)) => format!("{r} (`{name}`: {h})"),
+        (Some(r), None) => r,
+        (None, Some(h)) => format!("`{name}`: {h}"),
+        (None, None) => return None,
+    };
+    Some(format!("invalid value '{value}' for `{name}`: {allowed}"))
+}
+
 #[cfg(test)]
 mod tests {
     use super::whole_number;

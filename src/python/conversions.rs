@@ -198,12 +198,17 @@ pub fn parse<T: clap::Args + 'static>(
     renames: &[(&str, &str)],
 ) -> PyResult<T> {
     use clap::FromArgMatches;
-    let clap_err = |e| crate::python::errors::from_clap(e, function, renames);
-    let matches =
-        with_command::<T, _>(|command| command.try_get_matches_from_mut(argv)).map_err(clap_err)?;
+    // a refused value is named as the project's own errors name it (the flag, its range),
+    // found in the subcommand's command while it is at hand
+    let matches = with_command::<T, _>(|command| {
+        command.try_get_matches_from_mut(argv).map_err(|e| {
+            let own = crate::cli::clap_value_error(&e, command);
+            crate::python::errors::from_clap(e, own, function, renames)
+        })
+    })?;
     Wrap::<T>::from_arg_matches(&matches)
         .map(|w| w.inner)
-        .map_err(clap_err)
+        .map_err(|e| crate::python::errors::from_clap(e, None, function, renames))
 }
 
 /// A JSON document as Python objects (objects -> dict, arrays -> list, null -> None, integers

@@ -44,16 +44,24 @@ pub fn to_py(e: Error, renames: &[(&str, &str)]) -> PyErr {
 }
 
 /// The Python exception of a keyword clap refused: an unknown keyword is a `TypeError`, a bad
-/// value (a word outside the choices, a count that is not whole) a `ValueError`.
-pub fn from_clap(e: clap::Error, function: &str, renames: &[(&str, &str)]) -> PyErr {
+/// value (a word outside the choices, a count that is not whole) a `ValueError`. `own`: the
+/// message in the project's form ([`crate::cli::clap_value_error`]), when there is one.
+pub fn from_clap(
+    e: clap::Error,
+    own: Option<String>,
+    function: &str,
+    renames: &[(&str, &str)],
+) -> PyErr {
     use clap::error::ErrorKind;
-    let text = e.render().to_string();
-    let first = text
-        .lines()
-        .filter(|l| !l.trim().is_empty() && !l.starts_with("Usage:") && !l.contains("--help"))
-        .map(|l| l.trim().trim_start_matches("error: ").to_string())
-        .collect::<Vec<_>>()
-        .join(" ");
+    let first = own.unwrap_or_else(|| {
+        e.render()
+            .to_string()
+            .lines()
+            .filter(|l| !l.trim().is_empty() && !l.starts_with("Usage:") && !l.contains("--help"))
+            .map(|l| l.trim().trim_start_matches("error: ").to_string())
+            .collect::<Vec<_>>()
+            .join(" ")
+    });
     let msg = format!(
         "roughgas.{function}(): {}",
         keyword_spelling(&first, renames)

@@ -163,6 +163,23 @@ class HcsTest(unittest.TestCase):
         with self.assertRaises(ValueError) as c:
             roughgas.hcs(theory="exact")
         self.assertIn("exact", str(c.exception))
+        self.assertIn("`theory`: allowed maxwellian, sonine, galerkin", str(c.exception))
+
+    def test_value_clap_refuses_names_the_keyword_and_its_range(self):
+        # it named clap's value name: "invalid value 'x' for 'alpha <ALPHA>'"
+        with self.assertRaises(ValueError) as c:
+            roughgas.hcs(alpha="x")
+        msg = str(c.exception)
+        self.assertIn("invalid value 'x' for `alpha`", msg)
+        self.assertIn("[0, 1]", msg)
+        self.assertNotIn("<ALPHA>", msg)
+        _, err, status = cli("hcs", "--alpha", "x", check=False)
+        self.assertEqual(status, 2)
+        self.assertIn(msg.removeprefix("roughgas.hcs(): "), keyword_spelling(err))
+        with self.assertRaises(ValueError) as c:
+            roughgas.sweep(vary="alpha", start=0.5, stop=1.0, points=1.5)
+        self.assertIn("for `points`: `1.5` is not a whole number", str(c.exception))
+        self.assertNotIn("<POINTS>", str(c.exception))
 
 
 class SweepTest(unittest.TestCase):
