@@ -948,3 +948,87 @@ fn refused_values_name_the_flag_and_what_is_allowed() {
         ),
     ]);
 }
+
+/// A negative number given to a number flag is refused naming the flag and its range (clap
+/// said "unexpected argument '-1' found" for `--dimension`, the `--galerkin-*` flags and
+/// mimic's `--from`, `--to`, `--points`, which lacked `allow_hyphen_values`).
+#[test]
+fn negative_numbers_are_values_of_every_number_flag() {
+    check_refusals(&[
+        (
+            &["hcs", "--dimension", "-1"],
+            &["for `--dimension`"],
+            &["unexpected argument"],
+        ),
+        (
+            &["md", "--dimension", "-2"],
+            &["for `--dimension`"],
+            &["unexpected argument"],
+        ),
+        (
+            &["figure", "fig2a", "--dimension", "-1"],
+            &["for `--dimension`"],
+            &["unexpected argument"],
+        ),
+        (
+            &["hcs", "--theory", "galerkin", "--galerkin-decades", "-1"],
+            &["invalid value -1 for `--galerkin-decades`: allowed [1, 8]"],
+            &[],
+        ),
+        (
+            &[
+                "sweep",
+                "--vary",
+                "alpha",
+                "--from",
+                "0.5",
+                "--to",
+                "1",
+                "--theory",
+                "galerkin",
+                "--galerkin-spin-nodes",
+                "-4",
+            ],
+            &["for `--galerkin-spin-nodes`"],
+            &["unexpected argument"],
+        ),
+        (
+            &[
+                "hcs",
+                "--theory",
+                "galerkin",
+                "--galerkin-orientation",
+                "-1",
+            ],
+            &["for `--galerkin-orientation`"],
+            &["unexpected argument"],
+        ),
+        (
+            &["batch", "p.toml", "--galerkin-laguerre", "-1"],
+            &["for `--galerkin-laguerre`"],
+            &["unexpected argument"],
+        ),
+        (
+            &["mimic", "--from", "-1", "--to", "2"],
+            &["for `--from`"],
+            &["unexpected argument"],
+        ),
+        (
+            &["mimic", "--from", "0.5", "--to", "2", "--points", "-3"],
+            &["for `--points`"],
+            &["unexpected argument"],
+        ),
+    ]);
+    // counts accept integral floats (README), like sweep's --points
+    let o = Command::new(env!("CARGO_BIN_EXE_roughgas"))
+        .args(["mimic", "--from", "0.5", "--to", "2", "--points", "1e1"])
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert_eq!(String::from_utf8_lossy(&o.stdout).lines().count(), 2 + 10);
+}

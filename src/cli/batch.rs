@@ -38,26 +38,26 @@ pub struct BatchArgs {
     pub sonine_level: Option<crate::cli::theory::LevelArg>,
     /// Galerkin theory: number of rotational temperatures K (default 20, 12 at E = 0; overrides
     /// the plan's `galerkin_spin_nodes`). Only with the Galerkin theory.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::cli::whole_number::<usize>)]
     pub galerkin_spin_nodes: Option<usize>,
     /// Galerkin theory: P, translational temperatures minus one (default 5, 3 at E = 0; overrides
     /// `galerkin_laguerre`). Only with the Galerkin theory.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::cli::whole_number::<usize>)]
     pub galerkin_laguerre: Option<usize>,
     /// Galerkin theory: decades of rotational temperatures (default 3; overrides
     /// `galerkin_decades`). Only with the Galerkin theory.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub galerkin_decades: Option<f64>,
     /// Galerkin theory: orientation levels E, 0 or 1 (default 1, galerkin.md §17: 18-41 ms a
     /// point, within 1-2 % of DSMC; 0 is 4-10 ms a point but 3-20 % high next to the
     /// rotational runaway; overrides `galerkin_orientation`; derivations/galerkin.md §8). Only
     /// with the Galerkin theory. An output written by a plan without E before the default
     /// became 1 holds E = 0 points: resume it with `galerkin_orientation = 0`.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::cli::whole_number::<usize>)]
     pub galerkin_orientation: Option<usize>,
     /// 2 (hard disks) or 3 (spheres) for every point, over the plan's base scene (a plan's own
     /// `physics.dimension` wins where it sets one).
-    #[arg(long, value_name = "2|3")]
+    #[arg(long, value_name = "2|3", allow_hyphen_values = true)]
     pub dimension: Option<u32>,
     /// Test hook: sleep this many milliseconds before each point.
     #[arg(long, hide = true, default_value_t = 0)]

@@ -37,7 +37,7 @@ pub struct FigureArgs {
     pub theory: FigureTheory,
     /// 2 for hard disks (kappa 1/2, m1/m2 = (sigma1/sigma2)^2; files NAME-2d.svg, data/NAME-2d.csv)
     /// or 3 for spheres (default). Disks: fig2a, fig2b, stability-map, mixture, mimicry, all.
-    #[arg(long, value_name = "2|3")]
+    #[arg(long, value_name = "2|3", allow_hyphen_values = true)]
     pub dimension: Option<u32>,
     /// No progress bars, no summary lines.
     #[arg(long)]

@@ -29,13 +29,14 @@ pub struct MimicArgs {
     #[arg(long)]
     pub json: bool,
     /// Curve: first sigma1/sigma2 (> 0); with --to and --points, CSV like `sweep`.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub from: Option<f64>,
     /// Curve: last sigma1/sigma2 (> 0).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub to: Option<f64>,
     /// Curve: number of points, >= 2.
-    #[arg(long, default_value_t = 21)]
+    #[arg(long, default_value_t = 21, allow_hyphen_values = true,
+          value_parser = crate::cli::whole_number::<u64>)]
     pub points: u64,
     /// Curve: space the size ratios logarithmically.
     #[arg(long)]

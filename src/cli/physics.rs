@@ -49,7 +49,7 @@ pub struct PhysicsArgs {
     pub size_ratio: Option<f64>,
     /// 2 (hard disks: d_t = 2, d_r = 1, spin along z, kappa in (0, 1], default 1/2) or 3 (hard
     /// spheres, default). Equal density then means m1/m2 = (sigma1/sigma2)^2.
-    #[arg(long, value_name = "2|3")]
+    #[arg(long, value_name = "2|3", allow_hyphen_values = true)]
     pub dimension: Option<u32>,
 }
 

@@ -69,16 +69,16 @@ pub struct TheoryArgs {
     pub sonine_level: Option<LevelArg>,
     /// Galerkin theory: number of rotational temperatures K (default 20; 12 with
     /// --galerkin-orientation 0). Only with --theory galerkin.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::cli::whole_number::<usize>)]
     pub galerkin_spin_nodes: Option<usize>,
     /// Galerkin theory: P, the number of translational temperatures minus one (default 5; 3 with
     /// --galerkin-orientation 0).
     /// Only with --theory galerkin.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::cli::whole_number::<usize>)]
     pub galerkin_laguerre: Option<usize>,
     /// Galerkin theory: decades spanned by the rotational temperatures (default 3). Only with
     /// --theory galerkin.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub galerkin_decades: Option<f64>,
     /// Galerkin theory: E, orientation levels of v-omega cross-covariance (0 or 1, default 1:
     /// the v-omega orientation correlation the rotational runaway needs, every fig2 size
@@ -87,7 +87,7 @@ pub struct TheoryArgs {
     /// representation, 4-10 ms an impurity point, but 3-20 % high next to the runaway and host
     /// theta up to +1.8 % although its certificate says converged; derivations/galerkin.md
     /// §8-15, §17). Only with --theory galerkin.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::cli::whole_number::<usize>)]
     pub galerkin_orientation: Option<usize>,
 }
 
