@@ -65,9 +65,16 @@ impl Error {
         value: impl std::fmt::Display,
         allowed: impl Into<String>,
     ) -> Self {
+        // a number whose plain form is long (Rust prints 1e300 with 301 digits, 1e-320 with
+        // 320 zeros) is written in scientific form, the same value
+        let value = value.to_string();
+        let value = match value.parse::<f64>() {
+            Ok(x) if value.len() > 24 => format!("{x:e}"),
+            _ => value,
+        };
         Error::InvalidParameter {
             name: name.into(),
-            value: value.to_string(),
+            value,
             allowed: allowed.into(),
         }
     }

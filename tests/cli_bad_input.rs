@@ -1032,3 +1032,26 @@ fn negative_numbers_are_values_of_every_number_flag() {
     );
     assert_eq!(String::from_utf8_lossy(&o.stdout).lines().count(), 2 + 10);
 }
+
+/// A huge or tiny value is written in scientific form in a refusal (`--alpha 1e300` was
+/// printed with 301 digits).
+#[test]
+fn refused_huge_values_print_in_scientific_form() {
+    check_refusals(&[
+        (
+            &["hcs", "--alpha", "1e300"],
+            &["invalid value 1e300 for `--alpha`: allowed [0, 1]"],
+            &["0000000000"],
+        ),
+        (
+            &["hcs", "--theory", "galerkin", "--galerkin-decades", "1e300"],
+            &["invalid value 1e300 for `--galerkin-decades`"],
+            &["0000000000"],
+        ),
+        (
+            &["hcs", "--mass-ratio", "-1e-320"],
+            &["invalid value -1e-320 for `--mass-ratio`"],
+            &["0000000000"],
+        ),
+    ]);
+}
