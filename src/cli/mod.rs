@@ -189,7 +189,9 @@ pub fn clap_value_error(e: &clap::Error, command: &clap::Command) -> Option<Stri
             .collect()
     });
     let reason = std::error::Error::source(e).map(|s| s.to_string());
-    let help = found.and_then(|a| a.get_help()).map(|h| h.to_string());
+    let help = found
+        .and_then(|a| a.get_help())
+        .map(|h| first_sentence(&h.to_string()).to_string());
     let allowed = match (reason, help) {
         _ if !choices.is_empty() => format!("allowed {}", choices.join(", ")),
         (Some(r), Some(h)) => format!("{r} (`{name}`: {h})"),
@@ -200,9 +202,40 @@ pub fn clap_value_error(e: &clap::Error, command: &clap::Command) -> Option<Stri
     Some(format!("invalid value '{value}' for `{name}`: {allowed}"))
 }
 
+/// The first sentence of a flag's help, where its range is stated ("Normal restitution of
+/// both pairs (22 and 12), in [0, 1]" of "... in [0, 1]. Default 0.9."): up to the first
+/// ". " before a capital letter (so "e.g. `1,1,1`" does not end it), without the full stop.
+fn first_sentence(help: &str) -> &str {
+    let mut from = 0;
+    while let Some(i) = help[from..].find(". ") {
+        let end = from + i;
+        if help[end + 2..].starts_with(|c: char| c.is_ascii_uppercase()) {
+            return &help[..end];
+        }
+        from = end + 2;
+    }
+    help.trim_end_matches('.')
+}
+
 #[cfg(test)]
 mod tests {
-    use super::whole_number;
+    use super::{first_sentence, whole_number};
+
+    #[test]
+    fn first_sentence_keeps_the_range_and_drops_the_rest() {
+        assert_eq!(
+            first_sentence("Normal restitution of both pairs (22 and 12), in [0, 1]. Default 0.9."),
+            "Normal restitution of both pairs (22 and 12), in [0, 1]"
+        );
+        assert_eq!(
+            first_sentence("Ratios, e.g. `1,1,1` (equal). That shortens the run"),
+            "Ratios, e.g. `1,1,1` (equal)"
+        );
+        assert_eq!(
+            first_sentence("Curve: number of points, >= 2."),
+            "Curve: number of points, >= 2"
+        );
+    }
 
     #[test]
     fn whole_numbers_accept_integral_floats_and_refuse_fractions() {
