@@ -263,3 +263,32 @@ fn every_figure_is_listed_in_the_top_help_and_the_readme() {
         assert!(std::path::Path::new(&path).exists(), "{path}");
     }
 }
+
+/// The stability map's provenance records its grids as JSON objects (they were Rust Debug
+/// text, `"Grid { n_beta: 3, n_size: 3, ... dimension: Three }"`).
+#[test]
+fn stability_map_provenance_grids_are_json_objects() {
+    let dir = tempfile::tempdir().unwrap();
+    output(roughgas().current_dir(dir.path()).args([
+        "figure",
+        "stability-map",
+        "--quick",
+        "--quiet",
+        "--theory-only",
+        "--dimension",
+        "2",
+        "--out-dir",
+        "out",
+    ]))
+    .ok();
+    let csv = std::fs::read_to_string(dir.path().join("out/data/stability-map-2d.csv")).unwrap();
+    let prov = common::cli::csv_provenance(&csv);
+    for grid in ["fine", "coarse"] {
+        let g = &prov["settings"]["figure"][grid];
+        assert!(g.is_object(), "{grid}: {g}");
+        assert!(g["n_beta"].as_u64().unwrap() >= 2, "{g}");
+        assert!(g["size_min"].as_f64().unwrap() > 0.0, "{g}");
+        assert_eq!(g["dimension"], 2, "{g}");
+        assert_eq!(g["beta_range"].as_array().unwrap().len(), 2, "{g}");
+    }
+}

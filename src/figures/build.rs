@@ -372,7 +372,7 @@ pub(super) fn stability_map(c: &Ctx) -> Result<Written> {
         c.theory.maxwellian(),
         notes.as_deref(),
     );
-    let mut extra = json!({"fine": format!("{fine:?}"), "coarse": format!("{coarse:?}")});
+    let mut extra = json!({"fine": fine, "coarse": coarse});
     if c.theory.sonine() {
         extra["sonine"] = json!("level 2 (quadratic) on the coarse grid");
     }

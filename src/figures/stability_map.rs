@@ -153,7 +153,7 @@ impl MapCell {
 /// Grid of the map: `n_beta` x `n_size` nodes over `beta_range` (both ends included, so with
 /// [-1, 1] the smooth limit beta = -1 has its own column) and sizes in [size_min, size_max] (log-spaced);
 /// each node stands for the cell reaching half-way to its neighbours.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Grid {
     /// Nodes along beta (>= 2).
     pub n_beta: usize,
