@@ -578,3 +578,38 @@ fn opening_line_names_a_shard_only_with_shard() {
         "{err}"
     );
 }
+
+/// merge replaces OUT, but not a file that is not a batch output: `merge p.toml
+/// p.shard-0-of-2.jsonl` overwrote the plan with JSON lines. An existing batch output as OUT
+/// (the README's merge run again) is still replaced.
+#[test]
+fn merge_refuses_to_overwrite_a_file_that_is_not_a_batch_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let plan_text = "[grid]\nalpha = [0.9, 0.8]\n";
+    std::fs::write(d.join("p.toml"), plan_text).unwrap();
+    for k in 0..2 {
+        run_ok(bin().arg("batch").arg(d.join("p.toml")).args([
+            "--quiet",
+            "--shard",
+            &format!("{k}/2"),
+        ]));
+    }
+    let shard = d.join("p.shard-0-of-2.jsonl");
+    output(bin().arg("merge").arg(d.join("p.toml")).arg(&shard)).refused(&["p.toml", "OUT"]);
+    assert_eq!(
+        std::fs::read_to_string(d.join("p.toml")).unwrap(),
+        plan_text
+    );
+    let merged = d.join("all.jsonl");
+    run_ok(bin().arg("merge").arg(&merged).arg(&shard));
+    assert_eq!(lines(&merged).len(), 1);
+    run_ok(
+        bin()
+            .arg("merge")
+            .arg(&merged)
+            .arg(&shard)
+            .arg(d.join("p.shard-1-of-2.jsonl")),
+    );
+    assert_eq!(lines(&merged).len(), 2);
+}

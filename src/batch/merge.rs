@@ -27,6 +27,17 @@ pub struct MergeSummary {
 /// Merge `inputs` into `out`.
 pub fn merge(out: &Path, inputs: &[&Path]) -> Result<MergeSummary> {
     crate::io::check_output_path(out, "OUT")?;
+    // OUT is replaced: refuse to replace a file that is not a batch output (`merge p.toml
+    // p.shard-0-of-2.jsonl` overwrote the plan)
+    if out.is_file() && std::fs::metadata(out).is_ok_and(|m| m.len() > 0) {
+        let (lines, _) = log::read(out)?;
+        if lines.is_empty() {
+            return Err(Error::InvalidInput(format!(
+                "OUT {}: exists and is not a batch output (no result lines); merge replaces OUT,                  so it refuses to overwrite it: name a new file (`roughgas merge OUT.jsonl SHARD.jsonl...`)",
+                out.display()
+            )));
+        }
+    }
     let mut by_key: BTreeMap<String, log::Line> = BTreeMap::new();
     let mut s = MergeSummary::default();
     for input in inputs {
