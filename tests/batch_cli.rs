@@ -613,3 +613,24 @@ fn merge_refuses_to_overwrite_a_file_that_is_not_a_batch_output() {
     );
     assert_eq!(lines(&merged).len(), 2);
 }
+
+/// The output is never the plan itself: `batch q.toml --out q.toml` appended JSON lines to the
+/// plan (exit 0), and a plan's `output` naming the plan did the same.
+#[test]
+fn output_that_is_the_plan_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let plan = dir.path().join("q.toml");
+    let text = "[grid]\nalpha = [0.9, 0.8]\n";
+    std::fs::write(&plan, text).unwrap();
+    output(
+        bin()
+            .current_dir(dir.path())
+            .args(["batch", "q.toml", "--quiet", "--out", "./q.toml"]),
+    )
+    .refused(&["q.toml", "--out", "the plan file itself"]);
+    assert_eq!(std::fs::read_to_string(&plan).unwrap(), text);
+    let text = "output = \"q.toml\"\n[grid]\nalpha = [0.9, 0.8]\n";
+    std::fs::write(&plan, text).unwrap();
+    output(bin().arg("batch").arg(&plan).arg("--quiet")).refused(&["`output`"]);
+    assert_eq!(std::fs::read_to_string(&plan).unwrap(), text);
+}

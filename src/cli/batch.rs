@@ -114,6 +114,20 @@ pub fn run(args: &BatchArgs) -> crate::Result<()> {
             }
         }
     };
+    // the output is appended to: never the plan itself (`batch p.toml --out p.toml` appended
+    // JSON lines to the plan)
+    let same = |a: &std::path::Path, b: &std::path::Path| matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y);
+    if same(&out, &args.plan) {
+        return Err(crate::Error::InvalidInput(format!(
+            "{}: the output is the plan file itself ({}); name another file",
+            out.display(),
+            match (&args.out, &plan.output) {
+                (Some(_), _) => "--out",
+                (None, Some(_)) => "the plan's `output`",
+                (None, None) => "the default output PLAN.jsonl",
+            }
+        )));
+    }
     let opts = BatchOptions {
         out: out.clone(),
         shard,
