@@ -16,7 +16,7 @@ use pyo3::types::PyDict;
 ///   alpha, beta, kappa       both pairs' (both species') value (shorthands)
 ///   alpha22, beta22          host-host normal [0, 1] and tangential [-1, 1] restitution
 ///   alpha12, beta12          impurity-host restitution
-///   kappa1, kappa2           reduced moments of inertia, in (0, 2/3]
+///   kappa1, kappa2           reduced moments of inertia, in (0, 2/3] (disks: (0, 1])
 ///   mass_ratio, size_ratio   m1/m2 > 0, sigma1/sigma2 > 0
 ///   dimension                3 (spheres, default) or 2 (disks) where supported
 ///   concentration            x1 = n1/(n1+n2) in (0, 1): the binary mixture (alpha11,

@@ -494,6 +494,13 @@ class DocumentationTest(unittest.TestCase):
             self.assertGreater(len(doc), 200, name)
         self.assertIn("status", roughgas.sweep.__doc__)
 
+    def test_kappa_range_names_the_disks_range_too(self):
+        # it said only "in (0, 2/3]", which refuses nothing of dimension=2's (0, 1]
+        self.assertIn("(0, 2/3] (disks: (0, 1])", roughgas.hcs.__doc__)
+        roughgas.hcs(kappa1=0.8, dimension=2)
+        with self.assertRaises(ValueError):
+            roughgas.hcs(kappa1=0.8)
+
     def test_stubs_ship_with_the_package(self):
         pkg = os.path.dirname(roughgas.__file__)
         self.assertTrue(os.path.exists(os.path.join(pkg, "py.typed")))
