@@ -60,3 +60,40 @@ fn two_bins_per_side_carry_a_warning_and_three_do_not() {
     assert_eq!(large.instability.bins_per_side, 3);
     assert_eq!(large.instability.warning, None);
 }
+
+/// Disks: the coarse grid is 2D, so 3 bins per side need 576 = 64 x 3^2 hosts; the warning
+/// quoted the spheres' 1728 = 64 x 3^3 for disks too.
+#[test]
+fn disks_warning_quotes_the_disks_threshold() {
+    let p = ImpurityProblem::new(0.9, -0.5, 0.9, -0.5, 0.5, 0.5, 1.0, 1.0)
+        .unwrap()
+        .in_dimension(roughgas::model::Dimension::Two)
+        .unwrap();
+    let run2 = |hosts| {
+        let s = MdSettings {
+            hosts,
+            impurities: 0,
+            collisions_per_particle: 5.0,
+            seed: 3,
+            ..MdSettings::default()
+        };
+        md::simulate(
+            &p,
+            &s,
+            &RunOptions {
+                quiet: true,
+                ..Default::default()
+            },
+        )
+        .unwrap()
+    };
+    let w = run2(400)
+        .instability
+        .warning
+        .expect("2 bins per side must warn");
+    assert!(w.contains("576 = 64 x 3^2"), "{w}");
+    assert!(!w.contains("1728"), "{w}");
+    assert_eq!(run2(600).instability.warning, None);
+    let w3 = run(400).instability.warning.unwrap();
+    assert!(w3.contains("1728 = 64 x 3^3"), "{w3}");
+}

@@ -152,9 +152,14 @@ fn instability(states: &[&RunState], s: &MdSettings) -> (bool, Instability) {
         limits: last.limits(s.flow_threshold, s.density_threshold),
         bins_per_side: last.bins_per_side,
         warning: (last.bins_per_side <= 2).then(|| {
+            // 3 bins per side need 64 x 3^d fluid particles (disks: a 2D grid, eq. 11.6)
+            let d = states
+                .first()
+                .map_or(3, |st| st.engine.dimension().d_t());
             format!(
-                "only {} coarse bins per side (fewer than 1728 = 64 x 3^3 fluid particles, md.md eq. 5.1): the instability detector cannot tell a homogeneous gas from a flow; use more --hosts",
-                last.bins_per_side
+                "only {} coarse bins per side (fewer than {} = 64 x 3^{d} fluid particles, md.md eq. 5.1): the instability detector cannot tell a homogeneous gas from a flow; use more --hosts",
+                last.bins_per_side,
+                64 * 3u32.pow(d)
             )
         }),
     };

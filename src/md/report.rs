@@ -141,7 +141,8 @@ pub struct Instability {
     pub limits: Limits,
     /// Coarse bins per side.
     pub bins_per_side: usize,
-    /// Set when the detector is too coarse to prove homogeneity (2 bins per side, N < 1728 = 64 x 3^3).
+    /// Set when the detector is too coarse to prove homogeneity (2 bins per side, N < 1728 =
+    /// 64 x 3^3; disks N < 576 = 64 x 3^2).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub warning: Option<String>,
 }
