@@ -255,11 +255,29 @@ pub fn galerkin_provenance(
     )
 }
 
+/// Why a Galerkin `no_hcs` has none, where the scene alone says (galerkin.md eqs. 4.5, 5.5):
+/// `"reason": "rotation_decoupled"` for beta22 = -1 (host) or beta12 = -1 (impurity), and
+/// `"no_host_hcs"` for an impurity whose host has none. Other failures keep no reason.
+pub fn galerkin_reasons(p: &ImpurityProblem, host: &mut Value, impurity: &mut Value) {
+    let none = |v: &Value| v["status"] == "no_hcs";
+    if none(host) && p.pair22.beta == -1.0 {
+        host["reason"] = json!("rotation_decoupled");
+    }
+    if none(impurity) {
+        if none(host) {
+            impurity["reason"] = json!("no_host_hcs");
+        } else if p.pair12.beta == -1.0 {
+            impurity["reason"] = json!("rotation_decoupled");
+        }
+    }
+}
+
 /// The document of `hcs --theory galerkin --json`: the top-level keys of the other theories
 /// (`host`, `impurity`, `theory`, `provenance`; the Maxwellian answer under `maxwellian`) with
 /// the Galerkin answer, plus the `convergence` report.
 pub fn galerkin_document(p: &ImpurityProblem, g: &crate::theory::galerkin::GalerkinPoint) -> Value {
-    let (host, impurity, convergence) = galerkin_parts(g);
+    let (mut host, mut impurity, convergence) = galerkin_parts(g);
+    galerkin_reasons(p, &mut host, &mut impurity);
     let mut doc = hcs_json(p, &crate::theory::impurity_hcs(p));
     let maxwellian = json!({"host": doc["host"].take(), "impurity": doc["impurity"].take()});
     doc["theory"] = json!("galerkin");

@@ -158,3 +158,30 @@ fn hcs_galerkin_human_lines_print_significant_digits() {
         "{printed} vs {exact}"
     );
 }
+
+/// A Galerkin `no_hcs` says why where the scene does (galerkin.md eqs. 4.5, 5.5): a smooth
+/// host (beta22 = -1) is `rotation_decoupled` and its impurity `no_host_hcs`; a smooth
+/// impurity pair (beta12 = -1) makes the impurity `rotation_decoupled`. It printed "no
+/// Galerkin HCS" with no reason and the JSON had only `"status": "no_hcs"`.
+#[test]
+fn galerkin_no_hcs_names_its_reason() {
+    let v = run(&["hcs", "--theory", "galerkin", "--beta", "-1", "--json"]).json();
+    assert_eq!(v["host"]["status"], "no_hcs");
+    assert_eq!(v["host"]["reason"], "rotation_decoupled");
+    assert_eq!(v["impurity"]["reason"], "no_host_hcs");
+    let out = run(&["hcs", "--theory", "galerkin", "--beta", "-1"]).ok();
+    assert!(out.contains("host: no Galerkin HCS (beta22 = -1"), "{out}");
+    assert!(
+        out.contains("impurity: no Galerkin HCS (the host has none)"),
+        "{out}"
+    );
+    let v = run(&["hcs", "--theory", "galerkin", "--beta12", "-1", "--json"]).json();
+    assert_eq!(v["host"]["status"], "hcs");
+    assert!(v["host"].get("reason").is_none());
+    assert_eq!(v["impurity"]["reason"], "rotation_decoupled");
+    let out = run(&["hcs", "--theory", "galerkin", "--beta12", "-1"]).ok();
+    assert!(
+        out.contains("impurity: no Galerkin HCS (beta12 = -1"),
+        "{out}"
+    );
+}

@@ -85,7 +85,16 @@ pub fn run(p: &ImpurityProblem, t: &TheoryArgs, as_json: bool) -> crate::Result<
         return Ok(());
     }
     use crate::io::format as fmt;
-    let (host, impurity, _) = crate::hcs_report::galerkin_parts(&point);
+    let (mut host, mut impurity, _) = crate::hcs_report::galerkin_parts(&point);
+    crate::hcs_report::galerkin_reasons(p, &mut host, &mut impurity);
+    // the reason, where the scene gives one (galerkin.md eqs. 4.5, 5.5)
+    let why = |v: &Value, pair: &str, species: &str| match v["reason"].as_str() {
+        Some("rotation_decoupled") => format!(
+            " (beta{pair} = -1: the {species}'s spin is decoupled, no stationary spin distribution)"
+        ),
+        Some("no_host_hcs") => " (the host has none)".to_string(),
+        _ => String::new(),
+    };
     let cert = point.certificate;
     println!("roughgas hcs: Galerkin theory (derivations/galerkin.md), beside the Maxwellian one");
     let num = |v: &Value, k: &str| v.get(k).and_then(Value::as_f64);
@@ -95,7 +104,7 @@ pub fn run(p: &ImpurityProblem, t: &TheoryArgs, as_json: bool) -> crate::Result<
             fmt::num(th),
             fmt::num(z)
         ),
-        _ => println!("  host: no Galerkin HCS"),
+        _ => println!("  host: no Galerkin HCS{}", why(&host, "22", "host")),
     }
     match (num(&impurity, "tau_tr"), num(&impurity, "tau_rot")) {
         (Some(a), Some(b)) => {
@@ -105,7 +114,10 @@ pub fn run(p: &ImpurityProblem, t: &TheoryArgs, as_json: bool) -> crate::Result<
                 fmt::num(b)
             )
         }
-        _ => println!("  impurity: no Galerkin HCS"),
+        _ => println!(
+            "  impurity: no Galerkin HCS{}",
+            why(&impurity, "12", "impurity")
+        ),
     }
     match cert {
         Certificate::Converged {
