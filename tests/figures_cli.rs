@@ -292,3 +292,26 @@ fn stability_map_provenance_grids_are_json_objects() {
         assert_eq!(g["beta_range"].as_array().unwrap().len(), 2, "{g}");
     }
 }
+
+/// `--out-dir` naming a file (or a path under one) is refused naming the flag, exit 2 (it
+/// failed at the first write: "File exists (os error 17)", exit 1).
+#[test]
+fn out_dir_that_is_a_file_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("f.txt"), "x").unwrap();
+    for out in ["f.txt", "f.txt/sub"] {
+        output(roughgas().current_dir(dir.path()).args([
+            "figure",
+            "tails",
+            "--quick",
+            "--quiet",
+            "--out-dir",
+            out,
+        ]))
+        .refused(&["--out-dir", "f.txt"]);
+    }
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("f.txt")).unwrap(),
+        "x"
+    );
+}

@@ -73,6 +73,22 @@ pub fn run(args: &FigureArgs) -> Result<()> {
         .out_dir
         .clone()
         .unwrap_or_else(|| default_out_dir(quality));
+    // a folder, or a path whose nearest existing part is a folder (it is created): a file
+    // there failed at the first write with "File exists (os error 17)", exit 1
+    if let Some(file) = out_dir
+        .ancestors()
+        .find(|a| !a.as_os_str().is_empty() && a.exists())
+        .filter(|a| !a.is_dir())
+    {
+        return Err(crate::Error::invalid(
+            "--out-dir",
+            out_dir.display(),
+            format!(
+                "a folder (or one to create), not inside the file {}",
+                file.display()
+            ),
+        ));
+    }
     let dimension = match args.dimension {
         Some(d) => crate::model::Dimension::parse("--dimension", d as f64)?,
         None => crate::model::Dimension::Three,
