@@ -144,9 +144,9 @@ where
 
 /// clap's refusal of a flag's value in the project's own form (README "Exit status"): the
 /// flag as `--alpha` (not clap's `'--alpha <ALPHA>'`) and what is allowed: the choices of a
-/// word flag, or clap's reason and the flag's help (which states its range:
-/// ``invalid value 'x' for `--alpha`: invalid float literal (`--alpha`: Normal restitution of
-/// both pairs (22 and 12), in [0, 1]. Default 0.9.)``). `command` is the subcommand whose
+/// word flag, or clap's reason and the first sentence of the flag's help (which states its
+/// range: ``invalid value 'x' for `--alpha`: invalid float literal (`--alpha`: Normal
+/// restitution of both pairs (22 and 12), in [0, 1])``). `command` is the subcommand whose
 /// arguments were parsed. `None` for other clap errors (rendered by clap).
 pub fn clap_value_error(e: &clap::Error, command: &clap::Command) -> Option<String> {
     use clap::error::{ContextKind, ContextValue, ErrorKind};
