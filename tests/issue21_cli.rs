@@ -90,7 +90,7 @@ fn mimic_cli_reports_the_root_and_the_cross_check() {
     let (code, out, err) = run(&["mimic", "--size-ratio", "2", "--concentration", "0.5"]);
     assert_eq!(code, 0, "{err}");
     assert!(!out.contains("NO SOLUTION"), "{out}");
-    assert!(out.contains("m1/m2 = 2.4206455276"), "{out}");
+    assert!(out.contains("m1/m2 = 2.42065   "), "{out}");
     assert!(out.contains("agrees with the HCS route"), "{out}");
     let d = json(&[
         "mimic",
