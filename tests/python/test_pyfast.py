@@ -67,7 +67,11 @@ class HcsNumberKeywordsTest(unittest.TestCase):
                 self.assertEqual(str(fast.exception), str(slow.exception))
                 name = next(iter(kw))
                 self.assertIn(f"`{name}`", str(fast.exception))
-                self.assertIn("allowed", str(fast.exception))
+                # a range, or (a keyword refused whatever its value) when it is allowed
+                if name == "alpha11":
+                    self.assertIn("invalid use of `alpha11`: only together with", str(fast.exception))
+                else:
+                    self.assertIn("allowed", str(fast.exception))
                 _, err, status = cli("hcs", *[f"--{k.replace('_', '-')}={v}" for k, v in kw.items()], check=False)
                 self.assertEqual(status, 2)
                 self.assertIn(str(fast.exception), keyword_spelling(err))
