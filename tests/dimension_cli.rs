@@ -116,3 +116,44 @@ fn md_help_names_disks_too() {
         .unwrap();
     assert!(md.contains("disks"), "{md}");
 }
+
+/// Disks: the orientation cumulant b vanishes identically (V . omega = 0), so the DSMC table
+/// says so instead of "0 +- 0  (NOT STATIONARY)".
+#[test]
+fn dsmc_table_says_b_is_identically_zero_for_disks() {
+    let out = common::cli::run(&[
+        "dsmc",
+        "--dimension",
+        "2",
+        "--hosts",
+        "200",
+        "--impurities",
+        "20",
+        "--collisions-per-particle",
+        "5",
+        "--replicas",
+        "1",
+    ])
+    .ok();
+    for name in ["host b", "impurity b"] {
+        let line = out
+            .lines()
+            .find(|l| l.starts_with(&format!("{name} ")))
+            .unwrap_or_else(|| panic!("no {name} line: {out}"));
+        assert!(line.contains("identically zero for disks"), "{line}");
+        assert!(!line.contains("NOT STATIONARY"), "{line}");
+    }
+    let out3 = common::cli::run(&[
+        "dsmc",
+        "--hosts",
+        "200",
+        "--impurities",
+        "20",
+        "--collisions-per-particle",
+        "5",
+        "--replicas",
+        "1",
+    ])
+    .ok();
+    assert!(!out3.contains("identically zero"), "{out3}");
+}

@@ -647,6 +647,11 @@ fn print_human(problem: &ImpurityProblem, s: &DsmcSettings, r: &DsmcReport, theo
         ("impurity a11", &c.impurity.a11),
         ("impurity b", &c.impurity.b),
     ] {
+        if name.ends_with(" b") && !p.dimension.is_three() {
+            // not an estimate: V . omega = 0 for disks (it printed "0 +- 0 (NOT STATIONARY)")
+            println!("{name:<28} 0 (identically zero for disks: V . omega = 0)");
+            continue;
+        }
         println!("{:<28} {}", name, fmt_est(e));
     }
     println!(
