@@ -557,3 +557,80 @@ fn mixture_simulation_point_names_its_key() {
     .unwrap();
     output(bin().arg("batch").arg(&plan).arg("--quiet")).refused(&["`base.physics.concentration`"]);
 }
+
+/// The opening line names a shard only when there is one (it said "shard 0/1" without
+/// `--shard`).
+#[test]
+fn opening_line_names_a_shard_only_with_shard() {
+    let dir = tempfile::tempdir().unwrap();
+    let plan = dir.path().join("p.toml");
+    std::fs::write(&plan, "[grid]\nalpha = [0.9, 0.8, 0.7]\n").unwrap();
+    let err = run_ok(bin().arg("batch").arg(&plan));
+    let first = err.lines().next().unwrap();
+    assert!(first.starts_with("batch: 3 points, 0 already in "), "{err}");
+    assert!(!err.contains("shard"), "{err}");
+    let err = run_ok(bin().arg("batch").arg(&plan).args(["--shard", "1/2"]));
+    assert!(
+        err.lines()
+            .next()
+            .unwrap()
+            .starts_with("batch: 1 points in shard 1/2, 0 already in "),
+        "{err}"
+    );
+}
+
+/// merge replaces OUT, but not a file that is not a batch output: `merge p.toml
+/// p.shard-0-of-2.jsonl` overwrote the plan with JSON lines. An existing batch output as OUT
+/// (the README's merge run again) is still replaced.
+#[test]
+fn merge_refuses_to_overwrite_a_file_that_is_not_a_batch_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let plan_text = "[grid]\nalpha = [0.9, 0.8]\n";
+    std::fs::write(d.join("p.toml"), plan_text).unwrap();
+    for k in 0..2 {
+        run_ok(bin().arg("batch").arg(d.join("p.toml")).args([
+            "--quiet",
+            "--shard",
+            &format!("{k}/2"),
+        ]));
+    }
+    let shard = d.join("p.shard-0-of-2.jsonl");
+    output(bin().arg("merge").arg(d.join("p.toml")).arg(&shard)).refused(&["p.toml", "OUT"]);
+    assert_eq!(
+        std::fs::read_to_string(d.join("p.toml")).unwrap(),
+        plan_text
+    );
+    let merged = d.join("all.jsonl");
+    run_ok(bin().arg("merge").arg(&merged).arg(&shard));
+    assert_eq!(lines(&merged).len(), 1);
+    run_ok(
+        bin()
+            .arg("merge")
+            .arg(&merged)
+            .arg(&shard)
+            .arg(d.join("p.shard-1-of-2.jsonl")),
+    );
+    assert_eq!(lines(&merged).len(), 2);
+}
+
+/// The output is never the plan itself: `batch q.toml --out q.toml` appended JSON lines to the
+/// plan (exit 0), and a plan's `output` naming the plan did the same.
+#[test]
+fn output_that_is_the_plan_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let plan = dir.path().join("q.toml");
+    let text = "[grid]\nalpha = [0.9, 0.8]\n";
+    std::fs::write(&plan, text).unwrap();
+    output(
+        bin()
+            .current_dir(dir.path())
+            .args(["batch", "q.toml", "--quiet", "--out", "./q.toml"]),
+    )
+    .refused(&["q.toml", "--out", "the plan file itself"]);
+    assert_eq!(std::fs::read_to_string(&plan).unwrap(), text);
+    let text = "output = \"q.toml\"\n[grid]\nalpha = [0.9, 0.8]\n";
+    std::fs::write(&plan, text).unwrap();
+    output(bin().arg("batch").arg(&plan).arg("--quiet")).refused(&["`output`"]);
+    assert_eq!(std::fs::read_to_string(&plan).unwrap(), text);
+}

@@ -860,3 +860,198 @@ fn edge_cases_behave_as_chosen() {
         }
     }
 }
+
+/// (args, must contain, must not contain) of a refusal (exit status 2, nothing on stdout).
+type Refusal<'a> = (&'a [&'a str], &'a [&'a str], &'a [&'a str]);
+
+fn check_refusals(cases: &[Refusal]) {
+    for (args, has, hasnt) in cases {
+        let o = Command::new(env!("CARGO_BIN_EXE_roughgas"))
+            .args(*args)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(o.stdout.is_empty(), "{args:?}");
+        for h in *has {
+            assert!(err.contains(h), "{args:?}: no `{h}` in:\n{err}");
+        }
+        for h in *hasnt {
+            assert!(!err.contains(h), "{args:?}: `{h}` in:\n{err}");
+        }
+    }
+}
+
+/// A flag refused whatever its value says "invalid use of" (it said "invalid value given for
+/// `--alpha11`: allowed only together with ...").
+#[test]
+fn flags_refused_whatever_their_value_say_invalid_use() {
+    check_refusals(&[
+        (
+            &["hcs", "--alpha11", "0.5"],
+            &["invalid use of `--alpha11`: only together with --concentration"],
+            &["value given", "allowed only"],
+        ),
+        (
+            &["dsmc", "--particles", "100"],
+            &["invalid use of `--particles`: only together with --concentration"],
+            &["value given"],
+        ),
+        (
+            &["mimic", "--mass-ratio", "2"],
+            &["invalid use of `--mass-ratio`: not accepted"],
+            &["value given"],
+        ),
+        (
+            &["hcs", "--alpha", "2"],
+            &["invalid value 2 for `--alpha`: allowed [0, 1]"],
+            &[],
+        ),
+    ]);
+}
+
+/// A value clap refuses reads like the project's own refusals: the flag as `--alpha` (clap
+/// wrote `'--alpha <ALPHA>'`) and what is allowed (the choices, or the flag's help with its
+/// range).
+#[test]
+fn refused_values_name_the_flag_and_what_is_allowed() {
+    check_refusals(&[
+        (
+            &["hcs", "--alpha", "x"],
+            &[
+                "roughgas: error: invalid value 'x' for `--alpha`: invalid float literal",
+                "in [0, 1]",
+            ],
+            &["<ALPHA>", "For more information"],
+        ),
+        (
+            &["hcs", "--theory", "foo"],
+            &["invalid value 'foo' for `--theory`: allowed maxwellian, sonine, galerkin"],
+            &["<THEORY>"],
+        ),
+        (
+            &[
+                "sweep", "--vary", "alpha", "--from", "0", "--to", "1", "--points", "1.5",
+            ],
+            &["invalid value '1.5' for `--points`: `1.5` is not a whole number >= 0"],
+            &["<POINTS>"],
+        ),
+        (
+            &["dsmc", "--hosts", "x"],
+            &["for `--hosts`: `x` is not a whole number", "(`--hosts`: "],
+            &["<N2>"],
+        ),
+        (
+            &["figure", "nosuch"],
+            &["invalid value 'nosuch' for `NAME`: allowed fig2a, fig2b,"],
+            &["'<NAME>'"],
+        ),
+    ]);
+}
+
+/// A negative number given to a number flag is refused naming the flag and its range (clap
+/// said "unexpected argument '-1' found" for `--dimension`, the `--galerkin-*` flags and
+/// mimic's `--from`, `--to`, `--points`, which lacked `allow_hyphen_values`).
+#[test]
+fn negative_numbers_are_values_of_every_number_flag() {
+    check_refusals(&[
+        (
+            &["hcs", "--dimension", "-1"],
+            &["for `--dimension`"],
+            &["unexpected argument"],
+        ),
+        (
+            &["md", "--dimension", "-2"],
+            &["for `--dimension`"],
+            &["unexpected argument"],
+        ),
+        (
+            &["figure", "fig2a", "--dimension", "-1"],
+            &["for `--dimension`"],
+            &["unexpected argument"],
+        ),
+        (
+            &["hcs", "--theory", "galerkin", "--galerkin-decades", "-1"],
+            &["invalid value -1 for `--galerkin-decades`: allowed [1, 8]"],
+            &[],
+        ),
+        (
+            &[
+                "sweep",
+                "--vary",
+                "alpha",
+                "--from",
+                "0.5",
+                "--to",
+                "1",
+                "--theory",
+                "galerkin",
+                "--galerkin-spin-nodes",
+                "-4",
+            ],
+            &["for `--galerkin-spin-nodes`"],
+            &["unexpected argument"],
+        ),
+        (
+            &[
+                "hcs",
+                "--theory",
+                "galerkin",
+                "--galerkin-orientation",
+                "-1",
+            ],
+            &["for `--galerkin-orientation`"],
+            &["unexpected argument"],
+        ),
+        (
+            &["batch", "p.toml", "--galerkin-laguerre", "-1"],
+            &["for `--galerkin-laguerre`"],
+            &["unexpected argument"],
+        ),
+        (
+            &["mimic", "--from", "-1", "--to", "2"],
+            &["for `--from`"],
+            &["unexpected argument"],
+        ),
+        (
+            &["mimic", "--from", "0.5", "--to", "2", "--points", "-3"],
+            &["for `--points`"],
+            &["unexpected argument"],
+        ),
+    ]);
+    // counts accept integral floats (README), like sweep's --points
+    let o = Command::new(env!("CARGO_BIN_EXE_roughgas"))
+        .args(["mimic", "--from", "0.5", "--to", "2", "--points", "1e1"])
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert_eq!(String::from_utf8_lossy(&o.stdout).lines().count(), 2 + 10);
+}
+
+/// A huge or tiny value is written in scientific form in a refusal (`--alpha 1e300` was
+/// printed with 301 digits).
+#[test]
+fn refused_huge_values_print_in_scientific_form() {
+    check_refusals(&[
+        (
+            &["hcs", "--alpha", "1e300"],
+            &["invalid value 1e300 for `--alpha`: allowed [0, 1]"],
+            &["0000000000"],
+        ),
+        (
+            &["hcs", "--theory", "galerkin", "--galerkin-decades", "1e300"],
+            &["invalid value 1e300 for `--galerkin-decades`"],
+            &["0000000000"],
+        ),
+        (
+            &["hcs", "--mass-ratio", "-1e-320"],
+            &["invalid value -1e-320 for `--mass-ratio`"],
+            &["0000000000"],
+        ),
+    ]);
+}

@@ -37,7 +37,7 @@ pub struct FigureArgs {
     pub theory: FigureTheory,
     /// 2 for hard disks (kappa 1/2, m1/m2 = (sigma1/sigma2)^2; files NAME-2d.svg, data/NAME-2d.csv)
     /// or 3 for spheres (default). Disks: fig2a, fig2b, stability-map, mixture, mimicry, all.
-    #[arg(long, value_name = "2|3")]
+    #[arg(long, value_name = "2|3", allow_hyphen_values = true)]
     pub dimension: Option<u32>,
     /// No progress bars, no summary lines.
     #[arg(long)]
@@ -73,6 +73,22 @@ pub fn run(args: &FigureArgs) -> Result<()> {
         .out_dir
         .clone()
         .unwrap_or_else(|| default_out_dir(quality));
+    // a folder, or a path whose nearest existing part is a folder (it is created): a file
+    // there failed at the first write with "File exists (os error 17)", exit 1
+    if let Some(file) = out_dir
+        .ancestors()
+        .find(|a| !a.as_os_str().is_empty() && a.exists())
+        .filter(|a| !a.is_dir())
+    {
+        return Err(crate::Error::invalid(
+            "--out-dir",
+            out_dir.display(),
+            format!(
+                "a folder (or one to create), not inside the file {}",
+                file.display()
+            ),
+        ));
+    }
     let dimension = match args.dimension {
         Some(d) => crate::model::Dimension::parse("--dimension", d as f64)?,
         None => crate::model::Dimension::Three,

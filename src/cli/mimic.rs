@@ -29,13 +29,14 @@ pub struct MimicArgs {
     #[arg(long)]
     pub json: bool,
     /// Curve: first sigma1/sigma2 (> 0); with --to and --points, CSV like `sweep`.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub from: Option<f64>,
     /// Curve: last sigma1/sigma2 (> 0).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub to: Option<f64>,
     /// Curve: number of points, >= 2.
-    #[arg(long, default_value_t = 21)]
+    #[arg(long, default_value_t = 21, allow_hyphen_values = true,
+          value_parser = crate::cli::whole_number::<u64>)]
     pub points: u64,
     /// Curve: space the size ratios logarithmically.
     #[arg(long)]
@@ -118,9 +119,8 @@ pub fn mimic_json(
 /// The problem (the scene with the flags) and the mixture (`None`: tracer), checked.
 fn resolve(args: &MimicArgs) -> Result<(ImpurityProblem, Option<MixtureProblem>)> {
     if args.physics.mass_ratio.is_some() {
-        return Err(Error::invalid(
+        return Err(Error::given(
             "--mass-ratio",
-            "given",
             "not accepted: mimic solves for m1/m2",
         ));
     }
@@ -134,9 +134,8 @@ fn resolve(args: &MimicArgs) -> Result<(ImpurityProblem, Option<MixtureProblem>)
             ));
         }
         if args.json {
-            return Err(Error::invalid(
+            return Err(Error::given(
                 "--json",
-                "given",
                 "at one size ratio only (a curve, --from/--to, is CSV)",
             ));
         }
@@ -149,11 +148,7 @@ fn resolve(args: &MimicArgs) -> Result<(ImpurityProblem, Option<MixtureProblem>)
             ));
         }
         if args.log {
-            return Err(Error::invalid(
-                "--log",
-                "given",
-                "only with a curve (--from, --to)",
-            ));
+            return Err(Error::given("--log", "only with a curve (--from, --to)"));
         }
     }
     let (scene, mixture) = args.mixture.scene(&args.physics)?;
@@ -212,10 +207,10 @@ pub fn run(args: &MimicArgs) -> Result<()> {
             }
             for m in &sols {
                 println!(
-                    "m1/m2 = {:.10}   tau_tr = {:.10}   tau_rot = {:.10}   ({})",
-                    m.mass_ratio,
-                    m.tau_tr,
-                    m.tau_rot,
+                    "m1/m2 = {}   tau_tr = {}   tau_rot = {}   ({})",
+                    num(m.mass_ratio),
+                    num(m.tau_tr),
+                    num(m.tau_rot),
                     m.condition.describe()
                 );
             }

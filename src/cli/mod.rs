@@ -142,9 +142,100 @@ where
     T::try_from(x as u64).map_err(|_| too_large())
 }
 
+/// clap's refusal of a flag's value in the project's own form (README "Exit status"): the
+/// flag as `--alpha` (not clap's `'--alpha <ALPHA>'`) and what is allowed: the choices of a
+/// word flag, or clap's reason and the first sentence of the flag's help (which states its
+/// range: ``invalid value 'x' for `--alpha`: invalid float literal (`--alpha`: Normal
+/// restitution of both pairs (22 and 12), in [0, 1])``). `command` is the subcommand whose
+/// arguments were parsed. `None` for other clap errors (rendered by clap).
+pub fn clap_value_error(e: &clap::Error, command: &clap::Command) -> Option<String> {
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
+    if !matches!(
+        e.kind(),
+        ErrorKind::ValueValidation | ErrorKind::InvalidValue
+    ) {
+        return None;
+    }
+    let (Some(ContextValue::String(arg)), Some(ContextValue::String(value))) = (
+        e.get(ContextKind::InvalidArg),
+        e.get(ContextKind::InvalidValue),
+    ) else {
+        return None;
+    };
+    // clap names a flag `--alpha <ALPHA>` and a positional argument `<NAME>`
+    let head = arg.split(' ').next().unwrap_or(arg);
+    let (name, found) = match head.strip_prefix("--") {
+        Some(long) => (
+            head.to_string(),
+            command.get_arguments().find(|a| a.get_long() == Some(long)),
+        ),
+        None => {
+            let id = head.trim_start_matches('<').trim_end_matches('>');
+            (
+                id.to_string(),
+                command.get_arguments().find(|a| {
+                    a.is_positional()
+                        && a.get_value_names()
+                            .is_some_and(|v| v.iter().any(|n| n.as_str() == id))
+                }),
+            )
+        }
+    };
+    let choices: Vec<String> = found.map_or_else(Vec::new, |a| {
+        a.get_possible_values()
+            .iter()
+            .filter(|v| !v.is_hide_set())
+            .map(|v| v.get_name().to_string())
+            .collect()
+    });
+    let reason = std::error::Error::source(e).map(|s| s.to_string());
+    let help = found
+        .and_then(|a| a.get_help())
+        .map(|h| first_sentence(&h.to_string()).to_string());
+    let allowed = match (reason, help) {
+        _ if !choices.is_empty() => format!("allowed {}", choices.join(", ")),
+        (Some(r), Some(h)) => format!("{r} (`{name}`: {h})"),
+        (Some(r), None) => r,
+        (None, Some(h)) => format!("`{name}`: {h}"),
+        (None, None) => return None,
+    };
+    Some(format!("invalid value '{value}' for `{name}`: {allowed}"))
+}
+
+/// The first sentence of a flag's help, where its range is stated ("Normal restitution of
+/// both pairs (22 and 12), in [0, 1]" of "... in [0, 1]. Default 0.9."): up to the first
+/// ". " before a capital letter (so "e.g. `1,1,1`" does not end it), without the full stop.
+fn first_sentence(help: &str) -> &str {
+    let mut from = 0;
+    while let Some(i) = help[from..].find(". ") {
+        let end = from + i;
+        if help[end + 2..].starts_with(|c: char| c.is_ascii_uppercase()) {
+            return &help[..end];
+        }
+        from = end + 2;
+    }
+    help.trim_end_matches('.')
+}
+
 #[cfg(test)]
 mod tests {
-    use super::whole_number;
+    use super::{first_sentence, whole_number};
+
+    #[test]
+    fn first_sentence_keeps_the_range_and_drops_the_rest() {
+        assert_eq!(
+            first_sentence("Normal restitution of both pairs (22 and 12), in [0, 1]. Default 0.9."),
+            "Normal restitution of both pairs (22 and 12), in [0, 1]"
+        );
+        assert_eq!(
+            first_sentence("Ratios, e.g. `1,1,1` (equal). That shortens the run"),
+            "Ratios, e.g. `1,1,1` (equal)"
+        );
+        assert_eq!(
+            first_sentence("Curve: number of points, >= 2."),
+            "Curve: number of points, >= 2"
+        );
+    }
 
     #[test]
     fn whole_numbers_accept_integral_floats_and_refuse_fractions() {

@@ -49,7 +49,7 @@ pub struct PhysicsArgs {
     pub size_ratio: Option<f64>,
     /// 2 (hard disks: d_t = 2, d_r = 1, spin along z, kappa in (0, 1], default 1/2) or 3 (hard
     /// spheres, default). Equal density then means m1/m2 = (sigma1/sigma2)^2.
-    #[arg(long, value_name = "2|3")]
+    #[arg(long, value_name = "2|3", allow_hyphen_values = true)]
     pub dimension: Option<u32>,
 }
 
@@ -208,13 +208,12 @@ impl MixtureArgs {
         match self.concentration {
             None => {
                 if pair11.is_some() {
-                    return Err(crate::Error::invalid(
+                    return Err(crate::Error::given(
                         if self.alpha11.is_some() {
                             "--alpha11"
                         } else {
                             "--beta11"
                         },
-                        "given",
                         "only together with --concentration (the tracer has no 11 collisions)",
                     ));
                 }

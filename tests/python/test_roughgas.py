@@ -163,6 +163,23 @@ class HcsTest(unittest.TestCase):
         with self.assertRaises(ValueError) as c:
             roughgas.hcs(theory="exact")
         self.assertIn("exact", str(c.exception))
+        self.assertIn("`theory`: allowed maxwellian, sonine, galerkin", str(c.exception))
+
+    def test_value_clap_refuses_names_the_keyword_and_its_range(self):
+        # it named clap's value name: "invalid value 'x' for 'alpha <ALPHA>'"
+        with self.assertRaises(ValueError) as c:
+            roughgas.hcs(alpha="x")
+        msg = str(c.exception)
+        self.assertIn("invalid value 'x' for `alpha`", msg)
+        self.assertIn("[0, 1]", msg)
+        self.assertNotIn("<ALPHA>", msg)
+        _, err, status = cli("hcs", "--alpha", "x", check=False)
+        self.assertEqual(status, 2)
+        self.assertIn(msg.removeprefix("roughgas.hcs(): "), keyword_spelling(err))
+        with self.assertRaises(ValueError) as c:
+            roughgas.sweep(vary="alpha", start=0.5, stop=1.0, points=1.5)
+        self.assertIn("for `points`: `1.5` is not a whole number", str(c.exception))
+        self.assertNotIn("<POINTS>", str(c.exception))
 
 
 class SweepTest(unittest.TestCase):
@@ -476,6 +493,13 @@ class DocumentationTest(unittest.TestCase):
             doc = getattr(roughgas, name).__doc__ or ""
             self.assertGreater(len(doc), 200, name)
         self.assertIn("status", roughgas.sweep.__doc__)
+
+    def test_kappa_range_names_the_disks_range_too(self):
+        # it said only "in (0, 2/3]", which refuses nothing of dimension=2's (0, 1]
+        self.assertIn("(0, 2/3] (disks: (0, 1])", roughgas.hcs.__doc__)
+        roughgas.hcs(kappa1=0.8, dimension=2)
+        with self.assertRaises(ValueError):
+            roughgas.hcs(kappa1=0.8)
 
     def test_stubs_ship_with_the_package(self):
         pkg = os.path.dirname(roughgas.__file__)
