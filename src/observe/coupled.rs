@@ -3,7 +3,9 @@
 //! partner (the impurity's tau_tr following its tau_rot near the rotational runaway) gets its
 //! autocorrelation bar (eq. 2.6b) from a window of at least five times the slowest
 //! integrated time among the series it is coupled to, and the span test (eq. 2.7) on that
-//! time. Each series' own integrated time is Sokal's (eq. 2.5); the rest is eqs. 2.1-2.11.
+//! time. Each series' own integrated time is Sokal's (eq. 2.5); the window is at least three
+//! times the largest significant relaxation time among them, and the span test counts a
+//! fifth of that window (eq. 2.5c); the rest is eqs. 2.1-2.11.
 //!
 //! Coupled (eq. 2.5b): the host's series (theta, and the cooling rate zeta where it is
 //! reported) are functions of the host's state only, so they are coupled to one another; the
@@ -41,16 +43,28 @@ pub fn analyze_coupled(
             .map(Stationary::correlation_time)
             .fold(0.0, f64::max)
     };
+    // eq. 2.5c: the widest window floor (3 relaxation times) among them
+    let floor = |qs: &[Result<Stationary, Estimate>]| {
+        qs.iter()
+            .filter_map(|q| q.as_ref().ok())
+            .map(Stationary::relaxation_window)
+            .fold(0.0, f64::max)
+    };
     let (slow_h, slow_i) = (slowest(&h), slowest(&i));
-    let slow_all = slow_h.max(slow_i);
-    let finish = |qs: Vec<Result<Stationary, Estimate>>, slow: f64| -> Vec<Estimate> {
+    let (floor_h, floor_i) = (floor(&h), floor(&i));
+    let (slow_all, floor_all) = (slow_h.max(slow_i), floor_h.max(floor_i));
+    let finish = |qs: Vec<Result<Stationary, Estimate>>, (slow, floor): (f64, f64)| {
         qs.into_iter()
             .map(|q| match q {
-                Ok(s) => s.estimate(slow),
+                Ok(s) => s.estimate(slow, floor),
                 Err(e) => e,
             })
-            .collect()
+            .collect::<Vec<Estimate>>()
     };
-    let host_slow = if impurity_acts_back { slow_all } else { slow_h };
-    (finish(h, host_slow), finish(i, slow_all))
+    let host = if impurity_acts_back {
+        (slow_all, floor_all)
+    } else {
+        (slow_h, floor_h)
+    };
+    (finish(h, host), finish(i, (slow_all, floor_all)))
 }

@@ -7,7 +7,9 @@
 //!   series, when significant (eq. 2.4, `observe/relaxation.rs`).
 //! * Correlation time: integrated autocorrelation time of the stationary part, pooled over
 //!   replicas (eq. 2.5); for one run's coupled series, the window and the span test at the
-//!   slowest of their times (eq. 2.5b, `observe/coupled.rs` through `Stationary`).
+//!   slowest of their times (eq. 2.5b, `observe/coupled.rs` through `Stationary`); the window
+//!   at least three relaxation times of a significant transient, and the span test on that
+//!   window (eq. 2.5c).
 //! * Error bar: the largest of blocking of the averaged series, the pooled autocorrelation
 //!   estimate, and (two or more replicas) the Student-t-scaled spread of replica means (eq. 2.6).
 //! * Verdict (eqs. 2.7-2.11): enough samples; the transient ended in the first half; the
@@ -34,6 +36,9 @@ pub const MIN_CORRELATION_TIMES: f64 = 10.0;
 /// The stationary part must span this many relaxation times of a significant transient
 /// (eq. 2.8): its amplitude has then decayed by `e^-3 = 5 %` within the part itself.
 pub const MIN_RELAXATION_TIMES: f64 = 3.0;
+/// The autocorrelation window spans at least this many relaxation times of a significant
+/// decaying mode (eq. 2.5c): the mode's autocorrelation beyond is `e^-3 = 5 %` of its integral.
+pub const RELAXATION_WINDOW: f64 = 3.0;
 /// Minimum samples after the transient.
 pub const MIN_SAMPLES: usize = 32;
 /// Long series are block-averaged to at most this many points before analysis.
@@ -65,7 +70,7 @@ pub fn analyze(x: &[f64]) -> Estimate {
 /// (collisions per particle); series are cut to the shortest one (eqs. 2.1-2.11).
 pub fn analyze_replicas(series: &[&[f64]], interval: f64) -> Estimate {
     match Stationary::of(series, interval) {
-        Ok(s) => s.estimate(0.0),
+        Ok(s) => s.estimate(0.0, 0.0),
         Err(e) => e,
     }
 }
@@ -88,6 +93,8 @@ pub(crate) struct Stationary {
     fit: Relaxation,
     /// `(tau, c0, mean, stderr)` at Sokal's window (eqs. 2.5-2.6).
     stats: (f64, f64, f64, f64),
+    /// Sokal's window of `stats`, in (blocked) samples.
+    window: usize,
 }
 
 impl Stationary {
@@ -110,7 +117,7 @@ impl Stationary {
             .map(|k| xs.iter().map(|x| x[k]).sum::<f64>() / rf)
             .collect();
         let d0 = mser_truncation(&y);
-        let stats0 = pooled_stats(&xs, &y, d0, 0);
+        let (stats0, w0) = pooled_stats(&xs, &y, d0, 0);
         let (tau0, c00, _, se0) = stats0;
         // eq. 2.4: the transient, from the whole averaged series
         let fit = relaxation::fit(&y, c00 / rf, tau0, FALSE_ALARM / 3.0);
@@ -121,8 +128,8 @@ impl Stationary {
         } else {
             d0
         };
-        let stats = if d == d0 {
-            (tau0, c00, mean(&y[d..]), se0)
+        let (stats, window) = if d == d0 {
+            ((tau0, c00, mean(&y[d..]), se0), w0)
         } else {
             pooled_stats(&xs, &y, d, 0)
         };
@@ -134,7 +141,21 @@ impl Stationary {
             d,
             fit,
             stats,
+            window,
         })
+    }
+
+    /// The window floor this series' own transient sets (eq. 2.5c), in time units: three
+    /// times the fitted relaxation time T of a significant decaying mode (the part of that
+    /// mode's autocorrelation beyond 3T is e^-3 = 5 % of its integral), 0 without one.
+    /// Stationary fluctuations relax by the modes the transient shows, so a window shorter
+    /// than 3T cuts the slow end of the autocorrelation off (measured in 2.13c).
+    pub(crate) fn relaxation_window(&self) -> f64 {
+        if self.fit.significant && !self.fit.growing && self.correlation_time() > 0.0 {
+            RELAXATION_WINDOW * self.fit.time * self.dt
+        } else {
+            0.0
+        }
     }
 
     /// The integrated correlation time at Sokal's window (eq. 2.5), in time units, as a
@@ -154,18 +175,33 @@ impl Stationary {
     /// The estimate (eqs. 2.6-2.11) when the slowest integrated time among the series coupled
     /// to this one is `slowest` time units (eq. 2.5b; 0 or this series' own time: eq. 2.5).
     /// A slower partner widens the window of the autocorrelation bar (2.6b) to `5 slowest`,
-    /// and the span test (2.7) counts `slowest` (at least).
-    pub(crate) fn estimate(&self, slowest: f64) -> Estimate {
+    /// and the span test (2.7) counts `slowest` (at least). `floor` (time units) is the
+    /// largest [`Stationary::relaxation_window`] among the coupled series, this one included
+    /// (eq. 2.5c): the window is at least `floor`, and the span test counts at least
+    /// `floor / 5` (the stationary part spans 20 windows pooled, as 100 tau at Sokal's W = 5 tau).
+    pub(crate) fn estimate(&self, slowest: f64, floor: f64) -> Estimate {
         let (xs, y, d, fit) = (&self.xs, &self.y, self.d, &self.fit);
         let r = xs.len();
         let len = y.len() - d;
         let slow = slowest / self.dt;
-        let (tau, c0, m, se) = if slow > self.stats.0 {
-            pooled_stats(xs, y, d, (5.0 * slow).ceil() as usize)
+        let floor = (floor.max(self.relaxation_window()) / self.dt).ceil() as usize;
+        let floor = floor.min(len.saturating_sub(1));
+        let widened = slow > self.stats.0;
+        // the floor binds only beyond Sokal's own window (else eq. 2.5 or 2.5b exactly)
+        let floor = if floor > self.window { floor } else { 0 };
+        let (tau, c0, m, se) = if widened || floor > 0 {
+            let by_partner = if widened {
+                (5.0 * slow).ceil() as usize
+            } else {
+                0
+            };
+            pooled_stats(xs, y, d, by_partner.max(floor)).0
         } else {
             self.stats
         };
-        let reason = verdict(y, d, len, r, (tau, tau.max(slow)), c0, se, fit);
+        let span_tau = tau.max(slow).max(floor as f64 / 5.0);
+        let by_floor = floor as f64 / 5.0 > tau.max(slow);
+        let reason = verdict(y, d, len, r, (tau, span_tau, by_floor), c0, se, fit);
         Estimate {
             mean: m,
             stderr: se,
@@ -187,7 +223,12 @@ impl Stationary {
 /// `(tau, c0, mean, stderr)` of the stationary parts `[d, n)` of the replicas `xs` and of
 /// their average `y` (eqs. 2.5-2.6), the window at least `min_window` lags (eq. 2.5b; 0:
 /// Sokal's, eq. 2.5).
-fn pooled_stats(xs: &[Vec<f64>], y: &[f64], d: usize, min_window: usize) -> (f64, f64, f64, f64) {
+fn pooled_stats(
+    xs: &[Vec<f64>],
+    y: &[f64],
+    d: usize,
+    min_window: usize,
+) -> ((f64, f64, f64, f64), usize) {
     let r = xs.len();
     let rf = r as f64;
     let tails: Vec<&[f64]> = xs.iter().map(|x| &x[d..]).collect();
@@ -222,7 +263,7 @@ fn pooled_stats(xs: &[Vec<f64>], y: &[f64], d: usize, min_window: usize) -> (f64
     } else {
         0.0
     };
-    (tau, c0, m, se_ac.max(se_block).max(se_spread))
+    ((tau, c0, m, se_ac.max(se_block).max(se_spread)), w)
 }
 
 /// The first failed condition of eqs. 2.7-2.11, in samples of the (blocked) series.
@@ -232,7 +273,7 @@ fn verdict(
     d: usize,
     len: usize,
     r: usize,
-    (tau, span_tau): (f64, f64),
+    (tau, span_tau, by_floor): (f64, f64, bool),
     c0: f64,
     se: f64,
     fit: &Relaxation,
@@ -256,7 +297,9 @@ fn verdict(
     // eq. 2.7, on the slowest integrated time of the coupled series (eq. 2.5b)
     let (span, pooled) = (len as f64 / span_tau, (r * len) as f64 / span_tau);
     if span < MIN_CORRELATION_TIMES || pooled < MIN_CORRELATION_TIMES_POOLED {
-        let of = if span_tau > tau {
+        let of = if by_floor {
+            " (a fifth of its window of three relaxation times, eq. 2.5c)"
+        } else if span_tau > tau {
             " (the slowest of its coupled series', eq. 2.5b)"
         } else {
             ""
@@ -531,6 +574,42 @@ mod tests {
             );
             assert!(rms > 0.75 && rms < 1.25, "{r} replicas: rms z {rms}");
         }
+    }
+
+    /// Eq. 2.5c on a two-timescale autocorrelation (observables.md 2.13c): a fast AR(1)
+    /// (phi 0.6, 90 % of the variance) plus a small slow AR(1) of time T = 100 samples (10 %),
+    /// seen relaxing from 2 (17 slow sd) in a transient, 8000 samples (~75 T after the cut).
+    /// tau_int = 1.85 + 9.95 = 11.8 samples; Sokal's window (eq. 2.5) stops at W ~ 18 with
+    /// tau ~ 3.5 (a bar 1.8x short alone); blocking (the largest level with >= 16 blocks,
+    /// <= 2.6 T) makes up part, and main's bar is still short: rms z 1.28 measured, outside
+    /// the bound. The window floored at 3 T with the bias correction of 2.5b(i): 1.14, within
+    /// rms z = 1 +- 3 / sqrt(2 M) for M = 200 series (the sd of an rms of M standard normals is
+    /// ~ 1 / sqrt(2 M), 0.05). Injecting a 2 % error (the truth 1.02 for 1, ~1 standard error)
+    /// gives 1.53 and fails.
+    #[test]
+    fn a_slow_mode_seen_in_the_transient_widens_the_window() {
+        let (m, n, slow_t) = (200u64, 8000usize, 100.0f64);
+        let (phi_f, phi_s) = (0.6f64, (-1.0 / slow_t).exp());
+        let mut z2 = 0.0;
+        for seed in 0..m {
+            let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(7000 + seed);
+            let (mut f, mut s) = (0.0f64, 2.0f64);
+            for _ in 0..50 {
+                f = phi_f * f + rng.random::<f64>() - 0.5;
+            }
+            let x: Vec<f64> = (0..n)
+                .map(|_| {
+                    f = phi_f * f + rng.random::<f64>() - 0.5;
+                    s = phi_s * s + 0.0588 * (rng.random::<f64>() - 0.5);
+                    1.0 + f + s
+                })
+                .collect();
+            let e = analyze(&x);
+            z2 += ((e.mean - 1.0) / e.stderr).powi(2);
+        }
+        let rms = (z2 / m as f64).sqrt();
+        let tol = 3.0 / (2.0 * m as f64).sqrt();
+        assert!((rms - 1.0).abs() < tol, "rms z {rms} (tolerance {tol})");
     }
 
     /// Issue 11 item 3 (MD, sigma1/sigma2 = 1.2): a ratio still rising from 1.5 towards 1.98
