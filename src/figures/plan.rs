@@ -181,17 +181,20 @@ pub const FIG2_MD_PACKINGS: (f64, f64) = (0.02, 0.005);
 pub const FIG2_MD_DISKS: (usize, (f64, f64)) = (1000, (0.01, 0.0025));
 
 /// MD run of a fig2 point (tracer mode, at each of [`FIG2_MD_PACKINGS`]): at full quality until
-/// stationary with this length as cap, the figure's MD budget. 16000: at the cap of 8000 the
+/// stationary with this length as cap, the figure's MD budget. 32000: at the cap of 8000 the
 /// point at sigma1/sigma2 = 1.5, alpha 0.9 stayed non-stationary at phi = 0.005 (tau_rot's
 /// stationary part 71 of the 100 correlation times of observables.md eq. 2.7, its correlation
-/// time 90 collisions per particle against 23 at phi = 0.02; md.md §9.9b).
+/// time 90 collisions per particle against 23 at phi = 0.02; md.md §9.9b); at 16000 it did
+/// again once eq. 2.5c floored the window at three relaxation times (T = 333 collisions per
+/// particle there: a stationary part of >= 60 T = 20000 after a cut of ~3500; md.md §9.9c).
+/// Only points that do not pass earlier run longer.
 pub fn fig2_md_size(quality: Quality) -> Option<RunSize> {
     match quality {
         Quality::Quick => md_size(quality),
         Quality::Full => Some(RunSize {
             hosts: 2000,
             impurities: 2000,
-            collisions_per_particle: 16_000.0,
+            collisions_per_particle: 32_000.0,
             replicas: 1,
             seed: 1,
         }),
