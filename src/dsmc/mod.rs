@@ -445,6 +445,11 @@ pub fn simulate_species_sampling(
 ) -> Result<Vec<DsmcReport>> {
     settings.validate()?;
     set.validate()?;
+    if settings.impurities > 0 && !set.back_reacting() {
+        for p in &set.problems {
+            p.check_tracers_have_a_host_hcs()?;
+        }
+    }
     if set.len() > 1 {
         DsmcSettings {
             impurities: settings.impurities * set.len(),

@@ -337,6 +337,9 @@ pub fn simulate_sampling(
     distributions: bool,
 ) -> Result<MdReport> {
     settings.validate()?;
+    if settings.impurities > 0 && settings.impurity_mode == super::ImpurityMode::Tracer {
+        problem.check_tracers_have_a_host_hcs()?;
+    }
     if distributions && (opts.checkpoint.is_some() || opts.resume.is_some()) {
         return Err(crate::Error::given(
             "--distributions",

@@ -179,6 +179,31 @@ impl ImpurityProblem {
     pub fn size_ratio(&self) -> f64 {
         self.impurity.sigma / self.host.sigma
     }
+
+    /// Whether a simulation of tracers in this host can run: `Err` naming `beta22` for a
+    /// smooth host (beta22 = -1) with rough tracers (beta12 > -1). A smooth host's spins keep
+    /// their energy while its translation cools, so theta = T2rot/T2tr grows without bound
+    /// (impurity-hcs.md: no HCS), a rough tracer takes ever more energy from those spins, and
+    /// in the HCS's rescaled units its collisions per host collision grow without bound: a
+    /// run's cost has no bound (DSMC at its defaults ran over ten minutes; MD at 1000 hosts
+    /// took 77 s to 400 collisions per particle, theta 3.6e9). Hosts alone, smooth tracers
+    /// (beta12 = -1) and a back-reacting mixture are not refused.
+    pub fn check_tracers_have_a_host_hcs(&self) -> Result<()> {
+        if self.pair22.beta == -1.0 && self.pair12.beta > -1.0 {
+            return Err(crate::Error::invalid(
+                "beta22",
+                self.pair22.beta,
+                format!(
+                    "> -1 for a run with rough tracers (beta12 = {} > -1): a smooth host's spins \
+                     keep their energy while its translation cools, so theta and the tracers it \
+                     heats grow without bound (no HCS) and so does the run's work; use \
+                     --beta12 -1, --impurities 0 or a mixture (--concentration)",
+                    self.pair12.beta
+                ),
+            ));
+        }
+        Ok(())
+    }
 }
 
 impl Default for ImpurityProblem {

@@ -387,6 +387,16 @@ class DsmcTest(unittest.TestCase):
         self.assertIs(again["interrupted"], False)
 
 
+    def test_smooth_host_with_rough_tracers_is_refused(self):
+        # no HCS (theta and the tracers grow without bound): the CLI's exit 2, here ValueError
+        for run in (roughgas.dsmc, roughgas.md):
+            with self.subTest(run=run.__name__):
+                with self.assertRaises(ValueError) as c:
+                    run(beta22=-1, hosts=200, impurities=20, collisions_per_particle=5, quiet=True)
+                self.assertIn("beta22", str(c.exception))
+                self.assertIn("without bound", str(c.exception))
+
+
 class MdTest(unittest.TestCase):
     SMALL = {"hosts": 200, "impurities": 4, "collisions_per_particle": 10, "quiet": True}
     FLAGS = ["--hosts", "200", "--impurities", "4", "--collisions-per-particle", "10", "--quiet"]
