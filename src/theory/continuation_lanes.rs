@@ -18,6 +18,7 @@ use super::continuation::{
 };
 use super::impurity::BalanceParts;
 use super::quartic::TAU_ROT_RELIABLE;
+use super::quartic_closed::{closed_coefficients, ClosedCoefficients};
 use super::rates::PairRates;
 use crate::model::{PairCoefficients, Species};
 use crate::util::lanes::{L4, M4};
@@ -316,29 +317,23 @@ struct Balance {
 
 #[inline(always)]
 fn closed_balance(r: &LaneRows) -> Balance {
-    let (k, c, d, mu, theta, zeta) = (r.k, r.c, r.d, r.mu, r.theta, r.zeta);
-    let a = [
-        zeta * mu,
-        k * (c[1] + c[3] * theta - c[0] * mu),
-        -zeta * mu,
-        k * c[0] * mu,
-    ];
-    let r1 = k * c[2] * theta;
-    let (b1, b3) = (k * (d[1] + d[3] * theta - d[0] * mu), k * d[0] * mu);
-    let (s0, s1) = (-zeta * theta, k * d[2] * theta);
+    // the scalar kernel's closed form (quartic_closed.rs), over lanes
+    let ClosedCoefficients {
+        a,
+        r1,
+        b1,
+        b3,
+        s0,
+        s1,
+        q,
+    } = closed_coefficients(r.k, r.c, r.d, r.mu, r.theta, r.zeta);
     let zero = L4::splat(0.0);
     Balance {
         l1: [a[0], a[1], a[2], a[3], zero],
         r1: [zero, r1, zero, zero, zero],
         l2: [zero, b1, zero, b3, zero],
         r2: [s0, s1, zero, zero, zero],
-        q: [
-            a[0] * s0,
-            a[0] * s1 + a[1] * s0,
-            a[1] * s1 + a[2] * s0 - b1 * r1,
-            a[2] * s1 + a[3] * s0,
-            a[3] * s1 - b3 * r1,
-        ],
+        q,
     }
 }
 
