@@ -7,6 +7,47 @@
 
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
+/// `f64` or [`L4`]: the arithmetic a closed form needs, so one generic function is both the
+/// scalar form and the four-lane form (the Galerkin normal block, derivations/galerkin.md §21;
+/// the closed balance of impurity-hcs.md eq. 8.10 needs only the operators).
+pub trait LaneArith:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+where
+    f64: Mul<Self, Output = Self>,
+{
+    /// The correctly rounded square root of every lane.
+    fn sqrt(self) -> Self;
+    /// Every lane `x`.
+    fn splat(x: f64) -> Self;
+}
+
+impl LaneArith for f64 {
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
+    }
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        x
+    }
+}
+
+impl LaneArith for L4 {
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        L4::sqrt(self)
+    }
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        L4::splat(x)
+    }
+}
+
 /// Four independent `f64` lanes (aligned as one 256-bit vector).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[repr(C, align(32))]

@@ -1,98 +1,13 @@
 //! The normal block's closed form (eq. 12.5) written once for a scalar and for four tilts at
-//! a time (derivations/galerkin.md §21): [`Lane`] is `f64` or [`L4`], four independent
-//! `f64`s with every operation elementwise, so each lane evaluates the same expression tree
+//! a time (derivations/galerkin.md §21): [`Lane`] is `f64` or [`L4`] (both from
+//! `util::lanes`, shared with the sweep's kernel), four independent `f64`s with every
+//! operation elementwise, so each lane evaluates the same expression tree
 //! with the same IEEE operations (+, -, *, /, sqrt, each correctly rounded; no fused
 //! multiply-add) as the scalar: the numbers are the scalar's to the bit, only the compiler
 //! may now use two-wide SSE2 (`sqrtpd`, `divpd`) across tilts.
 
-use std::ops::{Add, Div, Mul, Neg, Sub};
-
-/// `f64` or four of them: the operations of eq. 12.5's closed form.
-pub(super) trait Lane:
-    Copy
-    + Add<Output = Self>
-    + Sub<Output = Self>
-    + Mul<Output = Self>
-    + Div<Output = Self>
-    + Neg<Output = Self>
-where
-    f64: Mul<Self, Output = Self>,
-{
-    /// The correctly rounded square root of every lane.
-    fn sqrt(self) -> Self;
-    /// Every lane `x`.
-    fn splat(x: f64) -> Self;
-}
-
-impl Lane for f64 {
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        f64::sqrt(self)
-    }
-    #[inline(always)]
-    fn splat(x: f64) -> Self {
-        x
-    }
-}
-
-/// Four independent lanes (four tilts of one row, eq. 12.5).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct L4(pub [f64; 4]);
-
-macro_rules! lanewise {
-    ($tr:ident, $f:ident, $op:tt) => {
-        impl $tr for L4 {
-            type Output = L4;
-            #[inline(always)]
-            fn $f(self, o: L4) -> L4 {
-                let (a, b) = (self.0, o.0);
-                L4([a[0] $op b[0], a[1] $op b[1], a[2] $op b[2], a[3] $op b[3]])
-            }
-        }
-    };
-}
-lanewise!(Add, add, +);
-lanewise!(Sub, sub, -);
-lanewise!(Mul, mul, *);
-lanewise!(Div, div, /);
-
-impl Mul<L4> for f64 {
-    type Output = L4;
-    #[inline(always)]
-    fn mul(self, o: L4) -> L4 {
-        let b = o.0;
-        L4([self * b[0], self * b[1], self * b[2], self * b[3]])
-    }
-}
-
-impl Neg for L4 {
-    type Output = L4;
-    #[inline(always)]
-    fn neg(self) -> L4 {
-        let a = self.0;
-        L4([-a[0], -a[1], -a[2], -a[3]])
-    }
-}
-
-impl Lane for L4 {
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        let a = self.0;
-        L4([a[0].sqrt(), a[1].sqrt(), a[2].sqrt(), a[3].sqrt()])
-    }
-    #[inline(always)]
-    fn splat(x: f64) -> Self {
-        L4([x; 4])
-    }
-}
-
-impl L4 {
-    /// Every lane `x`.
-    #[inline(always)]
-    pub(super) fn splat(x: f64) -> Self {
-        L4([x; 4])
-    }
-}
+pub(super) use crate::util::lanes::{LaneArith as Lane, L4};
+use std::ops::Mul;
 
 /// The last line of eq. 3.8 from its ingredients (`gauss::two_forms`, the same expression).
 #[inline(always)]

@@ -18,7 +18,7 @@
 //! the row compiled also for AVX and chosen where the processor has it: the same operations in
 //! the same order, so the same numbers to the bit (galerkin.md §21).
 
-use super::lanes::{self, Lane, L4};
+use super::lanes::{self, L4};
 use super::{combine, Block, CorrelatedElements, Marginals};
 use crate::theory::galerkin::basis::Basis;
 use crate::theory::galerkin::gauss::INV_SQRT_2PI;
