@@ -21,7 +21,6 @@ use roughgas::theory::galerkin::basis::Basis;
 use roughgas::theory::galerkin::host::moments;
 use roughgas::theory::galerkin::impurity::{drift_of, lorentz_operator, system_matrix};
 use roughgas::theory::galerkin::solve::lu_solve;
-use roughgas::theory::galerkin::tensor::PairTensor;
 use roughgas::theory::galerkin::{galerkin_host, galerkin_impurity, GalerkinHost, Resolution};
 use roughgas::theory::host::{host_hcs, HostState};
 use std::time::Instant;
@@ -33,34 +32,6 @@ fn res(spec: &str) -> Resolution {
         laguerre: v[1],
         decades: 3.0,
         orientation: v[2],
-    }
-}
-
-/// A Gaussian host at theta, zeta (a one-function scale mixture: all weight on the centre).
-fn gaussian(p: &ImpurityProblem, theta: f64, zeta: f64) -> GalerkinHost {
-    let r = Resolution {
-        spin_nodes: 2,
-        laguerre: 1,
-        decades: 3.0,
-        orientation: 0,
-    };
-    let basis = Basis::new(r, &p.host, 1.0, theta).unwrap();
-    let a = basis.maxwellian();
-    GalerkinHost {
-        edge_share: basis.edge_share(&a),
-        basis,
-        // the impurity never reads the host-host tensor (eq. 5.1)
-        tensor: PairTensor {
-            ni: 0,
-            nj: 0,
-            data: Vec::new(),
-        },
-        a,
-        zeta,
-        theta,
-        cumulants: [0.0; 3],
-        iterations: 0,
-        residual: 0.0,
     }
 }
 
@@ -123,12 +94,18 @@ fn main() {
         let t0 = Instant::now();
         let (name, h) = match spec.as_str() {
             "M" => match host_hcs(&p0) {
-                HostState::Hcs(m) => ("M".to_string(), gaussian(&p0, m.theta, m.zeta)),
+                HostState::Hcs(m) => (
+                    "M".to_string(),
+                    GalerkinHost::gaussian(&p0, m.theta, m.zeta).unwrap(),
+                ),
                 _ => panic!("no Maxwellian HCS"),
             },
             "G" | "G1" => {
                 let l = last.as_ref().expect("G follows a Galerkin host");
-                (spec.clone(), gaussian(&p0, l.theta, l.zeta))
+                (
+                    spec.clone(),
+                    GalerkinHost::gaussian(&p0, l.theta, l.zeta).unwrap(),
+                )
             }
             s => match galerkin_host(&p0, res(s)).unwrap() {
                 Ok(h) => (s.to_string(), h),
@@ -291,8 +268,8 @@ fn main() {
                 1e-3,
             );
             let gt = gain(
-                mean(&gaussian(&p, th * (1.0 - 1e-2), ze)),
-                mean(&gaussian(&p, th * (1.0 + 1e-2), ze)),
+                mean(&GalerkinHost::gaussian(&p, th * (1.0 - 1e-2), ze).unwrap()),
+                mean(&GalerkinHost::gaussian(&p, th * (1.0 + 1e-2), ze).unwrap()),
                 1e-2,
             );
             println!(

@@ -11,7 +11,6 @@ use roughgas::model::ImpurityProblem;
 use roughgas::theory::galerkin::correlated::CorrelatedElements;
 use roughgas::theory::galerkin::host::moments;
 use roughgas::theory::galerkin::impurity::{lorentz_operator, null_vector};
-use roughgas::theory::galerkin::tensor::PairTensor;
 use roughgas::theory::galerkin::{
     galerkin_host, galerkin_impurity, Basis, GalerkinHost, Resolution,
 };
@@ -26,28 +25,6 @@ fn res(spin_nodes: usize, laguerre: usize, orientation: usize) -> Resolution {
         laguerre,
         decades: 3.0,
         orientation,
-    }
-}
-
-/// A Gaussian host at theta, zeta: all weight on one trial function (the impurity never reads
-/// the host-host tensor).
-fn gaussian(p: &ImpurityProblem, theta: f64, zeta: f64) -> GalerkinHost {
-    let basis = Basis::new(res(2, 1, 0), &p.host, 1.0, theta).unwrap();
-    let a = basis.maxwellian();
-    GalerkinHost {
-        edge_share: basis.edge_share(&a),
-        basis,
-        tensor: PairTensor {
-            ni: 0,
-            nj: 0,
-            data: Vec::new(),
-        },
-        a,
-        zeta,
-        theta,
-        cumulants: [0.0; 3],
-        iterations: 0,
-        residual: 0.0,
     }
 }
 
@@ -136,7 +113,11 @@ fn the_heavy_impurity_sees_the_host_through_its_cooling_rate() {
     let t2 = taus(&p, &h2, b);
     assert!(rel(t2.0, t1.0) < 2e-4, "E = 2 host: {t2:?} against {t1:?}");
     assert!(rel(t2.1, t1.1) < 2e-4, "E = 2 host: {t2:?} against {t1:?}");
-    let g = taus(&p, &gaussian(&p, h1.theta, h1.zeta), b);
+    let g = taus(
+        &p,
+        &GalerkinHost::gaussian(&p, h1.theta, h1.zeta).unwrap(),
+        b,
+    );
     assert!(rel(g.0, t1.0) < 1e-3, "Gaussian host: {g:?} against {t1:?}");
     assert!(rel(g.1, t1.1) < 1e-3, "Gaussian host: {g:?} against {t1:?}");
     let at_zeta = |f: f64| {
@@ -149,8 +130,16 @@ fn the_heavy_impurity_sees_the_host_through_its_cooling_rate() {
     assert!((2.0..3.0).contains(&gain), "d ln tau_tr / d ln zeta {gain}");
     // and theta alone (a Gaussian host at +-1 % of theta, the same zeta) barely moves T1tr
     let (glo, ghi) = (
-        taus(&p, &gaussian(&p, 0.99 * h1.theta, h1.zeta), b),
-        taus(&p, &gaussian(&p, 1.01 * h1.theta, h1.zeta), b),
+        taus(
+            &p,
+            &GalerkinHost::gaussian(&p, 0.99 * h1.theta, h1.zeta).unwrap(),
+            b,
+        ),
+        taus(
+            &p,
+            &GalerkinHost::gaussian(&p, 1.01 * h1.theta, h1.zeta).unwrap(),
+            b,
+        ),
     );
     let gain_theta = (ghi.0 / glo.0).ln() / 2e-2;
     eprintln!(

@@ -33,6 +33,38 @@ pub struct GalerkinHost {
     pub residual: f64,
 }
 
+impl GalerkinHost {
+    /// A Gaussian host at `theta`, `zeta`: all weight on the one trial function of a (2, 1, 0)
+    /// basis at references 1 and `theta`, not a solved HCS. The impurity never reads the
+    /// host-host tensor (eq. 5.1), which is left empty; galerkin.md §22 uses it to measure how
+    /// much of the impurity's answer depends on the host's shape (eq. 22.1).
+    pub fn gaussian(p: &ImpurityProblem, theta: f64, zeta: f64) -> Result<GalerkinHost> {
+        let r = Resolution {
+            spin_nodes: 2,
+            laguerre: 1,
+            decades: 3.0,
+            orientation: 0,
+        };
+        let basis = Basis::new(r, &p.host, 1.0, theta)?;
+        let a = basis.maxwellian();
+        Ok(GalerkinHost {
+            edge_share: basis.edge_share(&a),
+            basis,
+            tensor: PairTensor {
+                ni: 0,
+                nj: 0,
+                data: Vec::new(),
+            },
+            a,
+            zeta,
+            theta,
+            cumulants: [0.0; 3],
+            iterations: 0,
+            residual: 0.0,
+        })
+    }
+}
+
 /// Why the host has no Galerkin HCS.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 #[serde(rename_all = "snake_case", tag = "reason")]
