@@ -64,7 +64,7 @@ pub struct DsmcArgs {
     /// Run length in collisions per host particle (> 0). Default 1000.
     #[arg(long, value_name = "C", allow_negative_numbers = true)]
     pub collisions_per_particle: Option<f64>,
-    /// Independent replicas, run in parallel (>= 1). Default 4.
+    /// Independent replicas, run in parallel: 1 to 1024 (the cap of md's). Default 4.
     #[arg(long, value_parser = crate::cli::whole_number::<usize>, value_name = "R", allow_negative_numbers = true)]
     pub replicas: Option<usize>,
     /// Run seed (replica seeds are derived from it). Default 1.

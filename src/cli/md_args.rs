@@ -34,9 +34,9 @@ pub struct MdArgs {
     #[arg(long, value_parser = crate::cli::whole_number::<u64>, allow_negative_numbers = true)]
     pub seed: Option<u64>,
     /// Independent replicas, run in parallel and pooled (as DSMC's: one stationarity verdict,
-    /// Student-t error of the replica means); replica r of R >= 2 is seeded like a DSMC
-    /// replica and equals a single run with that seed. Not with --until-stationary,
-    /// --checkpoint, --resume, --series. Default 1.
+    /// Student-t error of the replica means); 1 to 1024 (the cap of dsmc's); replica r of
+    /// R >= 2 is seeded like a DSMC replica and equals a single run with that seed. Not with
+    /// --until-stationary, --checkpoint, --resume, --series. Default 1.
     #[arg(long, value_parser = crate::cli::whole_number::<usize>, allow_negative_numbers = true)]
     pub replicas: Option<usize>,
     /// How impurities act: `tracer` (default; an impurity-host collision changes only the

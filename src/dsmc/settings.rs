@@ -165,11 +165,14 @@ impl DsmcSettings {
                 "(0, 1e9]",
             ));
         }
-        if self.replicas < 1 || self.replicas > 100_000 {
+        if !(1..=crate::observe::MAX_REPLICAS).contains(&self.replicas) {
             return Err(Error::invalid(
                 "replicas",
                 self.replicas,
-                "an integer in [1, 100000]",
+                format!(
+                    "an integer in [1, {}]",
+                    crate::observe::MAX_REPLICAS
+                ),
             ));
         }
         crate::error::check_positive("sample-interval", self.sample_interval)?;

@@ -129,8 +129,8 @@ impl Default for MdSettings {
 /// flow fraction of 0.13 (issue 14).
 pub const MIN_HOSTS: usize = 100;
 
-/// Most replicas of one MD run.
-pub const MAX_REPLICAS: usize = 1024;
+/// Most replicas of one MD run (the same cap as DSMC's).
+pub use crate::observe::MAX_REPLICAS;
 
 /// Most impurities per host (md.md §9.4).
 pub const MAX_IMPURITIES_PER_HOST: usize = 10;

@@ -66,6 +66,10 @@ pub fn analyze(x: &[f64]) -> Estimate {
     analyze_replicas(&[x], 1.0)
 }
 
+/// Most independent replicas of one DSMC or MD run (`--replicas`, both pooled here): one cap for
+/// both, since a replica means the same in each (md's was 1024, dsmc's 100000: newuser19).
+pub const MAX_REPLICAS: usize = 1024;
+
 /// Analyse independent replicas of one quantity sampled every `interval` time units
 /// (collisions per particle); series are cut to the shortest one (eqs. 2.1-2.11).
 pub fn analyze_replicas(series: &[&[f64]], interval: f64) -> Estimate {
