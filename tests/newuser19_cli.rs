@@ -25,3 +25,29 @@ fn dsmc_and_md_replicas_share_one_cap() {
     let err = run(&["dsmc", "--scene", scene.to_str().unwrap(), "--quiet"]).refused(&["replicas"]);
     assert!(err.contains("[1, 1024]"), "{err}");
 }
+
+/// With --concentration the DSMC table's theory column said n/a for zeta* (and the JSON theory
+/// had no zeta) although the mixture theory (`hcs --concentration`) has one: the common
+/// cooling rate of the mixture's HCS, which the host's zeta* estimates.
+#[test]
+fn dsmc_mixture_theory_has_the_mixture_zeta() {
+    let hcs = run(&["hcs", "--concentration", "0.3", "--json"]).json();
+    let zeta = hcs["host"]["zeta"].as_f64().unwrap();
+    let args = [
+        "dsmc", "--concentration", "0.3", "--particles", "2000", "--collisions-per-particle",
+        "30", "--quiet",
+    ];
+    let mut with_json = args.to_vec();
+    with_json.push("--json");
+    let v = run(&with_json).json();
+    assert_eq!(v["theory"]["zeta"].as_f64(), Some(zeta), "{}", v["theory"]);
+    // and the DSMC measures it (a short run: within 5 %)
+    let measured = v["zeta"]["mean"].as_f64().unwrap();
+    assert!((measured / zeta - 1.0).abs() < 0.05, "{measured} vs {zeta}");
+    let table = run(&args).ok();
+    let row = table
+        .lines()
+        .find(|l| l.starts_with("zeta*"))
+        .unwrap_or_else(|| panic!("no zeta* row: {table}"));
+    assert!(row.trim_end().ends_with("1.47814"), "{row}");
+}

@@ -371,6 +371,8 @@ fn mixture_theory(m: &crate::model::MixtureProblem) -> Value {
         "theta1": tb.map(|b| b.theta1),
         "tau_tr": tb.map(|b| b.tau_tr),
         "tau_rot": tb.map(|b| b.tau_rot),
+        // the common cooling rate, so the table's zeta* row has its theory (it said n/a)
+        "zeta": tb.map(|b| b.zeta),
         "status": th.status(),
     })
 }
