@@ -574,7 +574,7 @@ fn opening_line_names_a_shard_only_with_shard() {
         err.lines()
             .next()
             .unwrap()
-            .starts_with("batch: 1 points in shard 1/2, 0 already in "),
+            .starts_with("batch: 1 point in shard 1/2, 0 already in "),
         "{err}"
     );
 }

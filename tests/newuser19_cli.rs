@@ -51,3 +51,34 @@ fn dsmc_mixture_theory_has_the_mixture_zeta() {
         .unwrap_or_else(|| panic!("no zeta* row: {table}"));
     assert!(row.trim_end().ends_with("1.47814"), "{row}");
 }
+
+/// `roughgas batch p.toml --shard 1/2` said "1 points" (and "1 points ran (1 errors)",
+/// merge "1 lines read, 1 distinct points"): the counts agree with their nouns.
+#[test]
+fn batch_and_merge_counts_agree_with_their_nouns() {
+    let dir = tempfile::tempdir().unwrap();
+    let plan = dir.path().join("p.toml");
+    std::fs::write(&plan, "[grid]\nalpha = [0.9, 0.8]\n").unwrap();
+    let p = plan.to_str().unwrap();
+    let err = run(&["batch", p, "--shard", "1/2"]);
+    assert_eq!(err.code, 0, "{}", err.stderr);
+    assert!(
+        err.stderr.starts_with("batch: 1 point in shard 1/2, 0 already in "),
+        "{}",
+        err.stderr
+    );
+    assert!(
+        err.stderr.contains("batch: done: 1 point ran (0 errors), 1 total in "),
+        "{}",
+        err.stderr
+    );
+    let shard = dir.path().join("p.shard-1-of-2.jsonl");
+    let out = dir.path().join("all.jsonl");
+    let m = run(&["merge", out.to_str().unwrap(), shard.to_str().unwrap()]);
+    assert_eq!(m.code, 0, "{}", m.stderr);
+    assert!(
+        m.stderr.contains("merge: 1 line read, 1 distinct point written to "),
+        "{}",
+        m.stderr
+    );
+}

@@ -173,8 +173,8 @@ fn announce(opts: &BatchOptions, summary: &BatchSummary, scan: &log::Scan, pendi
         String::new()
     };
     eprintln!(
-        "batch: {} points{shard}, {} already in {}, {} to run{}",
-        summary.in_shard,
+        "batch: {}{shard}, {} already in {}, {} to run{}",
+        crate::io::format::count(summary.in_shard, "point"),
         summary.already_done,
         opts.out.display(),
         pending,
@@ -186,8 +186,8 @@ fn announce(opts: &BatchOptions, summary: &BatchSummary, scan: &log::Scan, pendi
     );
     if scan.bad > 0 {
         eprintln!(
-            "batch: warning: {} unreadable lines in {} ignored",
-            scan.bad,
+            "batch: warning: {} in {} ignored",
+            crate::io::format::count(scan.bad, "unreadable line"),
             opts.out.display()
         );
     }

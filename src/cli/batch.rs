@@ -140,18 +140,18 @@ pub fn run(args: &BatchArgs) -> crate::Result<()> {
     if s.interrupted {
         // exit status 3 (main): every finished point is in the output, the rest resumes
         eprintln!(
-            "roughgas: interrupted: {} of {} points of this shard are in {}; rerun the same command to resume",
+            "roughgas: interrupted: {} of {} of this shard are in {}; rerun the same command to resume",
             s.already_done + s.ran,
-            s.in_shard,
+            crate::io::format::count(s.in_shard, "point"),
             out.display()
         );
         return Ok(());
     }
     if !args.quiet {
         eprintln!(
-            "batch: done: {} points ran ({} errors), {} total in {}",
-            s.ran,
-            s.errors,
+            "batch: done: {} ran ({}), {} total in {}",
+            crate::io::format::count(s.ran, "point"),
+            crate::io::format::count(s.errors, "error"),
             s.already_done + s.ran,
             out.display()
         );

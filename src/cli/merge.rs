@@ -30,17 +30,17 @@ pub fn run(args: &MergeArgs) -> crate::Result<()> {
     }
     if !args.quiet {
         eprintln!(
-            "merge: {} lines read, {} distinct points written to {}{}{}",
-            s.read,
-            s.written,
+            "merge: {} read, {} written to {}{}{}",
+            crate::io::format::count(s.read, "line"),
+            crate::io::format::count(s.written, "distinct point"),
             args.out.display(),
             if s.torn > 0 {
-                format!(", {} incomplete last lines skipped", s.torn)
+                format!(", {} skipped", crate::io::format::count(s.torn, "incomplete last line"))
             } else {
                 String::new()
             },
             if s.bad > 0 {
-                format!(", {} unreadable lines skipped", s.bad)
+                format!(", {} skipped", crate::io::format::count(s.bad, "unreadable line"))
             } else {
                 String::new()
             }

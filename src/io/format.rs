@@ -53,6 +53,16 @@ pub fn or_na(x: Option<f64>) -> String {
         .map_or_else(|| "n/a".into(), num)
 }
 
+/// A count and its noun for messages: `1 point`, `0 points`, `3 points` (`batch` said
+/// "1 points"). `noun` is the singular; the plural adds `s`.
+pub fn count(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
 /// A byte count for messages: `1.6 GB`, `512 kB`, `12 B` (decimal units).
 pub fn bytes(n: u64) -> String {
     const UNITS: [&str; 6] = ["B", "kB", "MB", "GB", "TB", "PB"];
