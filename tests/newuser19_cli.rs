@@ -82,3 +82,42 @@ fn batch_and_merge_counts_agree_with_their_nouns() {
         m.stderr
     );
 }
+
+/// `roughgas figure --help` said branches, transient, mixture and mimicry "ignore" --theory,
+/// but `figure branches --theory galerkin` is refused: the help now says what they do (draw
+/// the same for maxwellian/sonine/both/all, refuse galerkin), which this checks for branches.
+#[test]
+fn figure_help_says_what_the_maxwellian_figures_do_with_theory() {
+    let help = run(&["figure", "--help"]).ok();
+    let flat = help.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(!flat.contains("ignore it"), "{help}");
+    assert!(
+        flat.contains("branches, transient, mixture, mimicry and tails draw the same whatever maxwellian, sonine, both or all says, and refuse galerkin"),
+        "{help}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let csv_of = |theory: &str| {
+        let d = dir.path().join(theory);
+        let r = run(&[
+            "figure", "branches", "--quick", "--theory-only", "--quiet", "--theory", theory,
+            "--out-dir", d.to_str().unwrap(),
+        ]);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        let text = std::fs::read_to_string(d.join("data/branches.csv")).unwrap();
+        // the rows, without the provenance comment line(s)
+        text.lines()
+            .filter(|l| !l.starts_with('#'))
+            .map(str::to_string)
+            .collect::<Vec<_>>()
+    };
+    let m = csv_of("maxwellian");
+    assert!(m.len() > 5, "{m:?}");
+    for t in ["sonine", "both", "all"] {
+        assert_eq!(csv_of(t), m, "--theory {t}");
+    }
+    run(&[
+        "figure", "branches", "--quick", "--theory-only", "--theory", "galerkin", "--out-dir",
+        dir.path().join("g").to_str().unwrap(),
+    ])
+    .refused(&["--theory", "galerkin"]);
+}

@@ -32,7 +32,8 @@ pub struct FigureArgs {
     /// (the three). Honoured by fig2a,
     /// fig2b (theory lines), cumulants (Sonine lines), stability-map (the deviation panels of
     /// each theory against DSMC) and accuracy-vs-cost (each theory's point: cost per point and
-    /// deviation); branches, transient, mixture and mimicry are Maxwellian figures and ignore it.
+    /// deviation); branches, transient, mixture, mimicry and tails draw the same whatever
+    /// maxwellian, sonine, both or all says, and refuse galerkin (exit 2).
     #[arg(long, value_enum, default_value_t)]
     pub theory: FigureTheory,
     /// 2 for hard disks (kappa 1/2, m1/m2 = (sigma1/sigma2)^2; files NAME-2d.svg, data/NAME-2d.csv)
