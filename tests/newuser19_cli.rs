@@ -121,3 +121,40 @@ fn figure_help_says_what_the_maxwellian_figures_do_with_theory() {
     ])
     .refused(&["--theory", "galerkin"]);
 }
+
+/// `roughgas merge a.jsonl b.jsonl` (OUT forgotten) replaced the batch output a.jsonl with b's
+/// points. An existing OUT is now replaced only by a merge that keeps all its points, so
+/// README's `roughgas merge fig2.jsonl fig2.shard-*-of-8.jsonl` still runs again.
+#[test]
+fn merge_refuses_an_out_whose_points_the_inputs_lack() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(d.join("p.toml"), "[grid]\nalpha = [0.9, 0.8, 0.7]\n").unwrap();
+    for k in 0..2 {
+        let r = run(&[
+            "batch", d.join("p.toml").to_str().unwrap(), "--quiet", "--shard", &format!("{k}/2"),
+        ]);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+    }
+    let s0 = d.join("p.shard-0-of-2.jsonl");
+    let s1 = d.join("p.shard-1-of-2.jsonl");
+    let all = d.join("all.jsonl");
+    let (s0, s1, all) = (s0.to_str().unwrap(), s1.to_str().unwrap(), all.to_str().unwrap());
+    let before = std::fs::read(s0).unwrap();
+    // OUT forgotten: shard 0's two points are not in shard 1
+    run(&["merge", s0, s1]).refused(&["OUT", "p.shard-0-of-2.jsonl", "2 points"]);
+    assert_eq!(std::fs::read(s0).unwrap(), before, "shard 0 was replaced");
+    // the README's merge, and the same merge again
+    for _ in 0..2 {
+        let r = run(&["merge", all, s0, s1]);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        assert_eq!(std::fs::read_to_string(all).unwrap().lines().count(), 3);
+    }
+    // with OUT among the inputs too (a glob that matches it)
+    let r = run(&["merge", all, all, s0, s1]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    // a merge that would drop shard 1's point from the merged output
+    let merged = std::fs::read(all).unwrap();
+    run(&["merge", all, s0]).refused(&["OUT", "all.jsonl", "1 point"]);
+    assert_eq!(std::fs::read(all).unwrap(), merged);
+}

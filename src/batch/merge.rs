@@ -29,14 +29,23 @@ pub fn merge(out: &Path, inputs: &[&Path]) -> Result<MergeSummary> {
     crate::io::check_output_path(out, "OUT")?;
     // OUT is replaced: refuse to replace a file that is not a batch output (`merge p.toml
     // p.shard-0-of-2.jsonl` overwrote the plan)
+    let ok = |x: &Value| x.get("status").and_then(Value::as_str) == Some("ok");
+    let key_of = |x: &Value| x["key"].as_str().unwrap_or_default().to_string();
+    // the points of an existing OUT (key, finished), checked against the merge below
+    let mut existing: Vec<(String, bool)> = Vec::new();
     if out.is_file() && std::fs::metadata(out).is_ok_and(|m| m.len() > 0) {
         let (lines, _) = log::read(out)?;
         if lines.is_empty() {
             return Err(Error::InvalidInput(format!(
-                "OUT {}: exists and is not a batch output (no result lines); merge replaces OUT,                  so it refuses to overwrite it: name a new file (`roughgas merge OUT.jsonl SHARD.jsonl...`)",
+                "OUT {}: exists and is not a batch output (no result lines); merge replaces OUT, \
+                 so it refuses to overwrite it: name a new file (`roughgas merge OUT.jsonl SHARD.jsonl...`)",
                 out.display()
             )));
         }
+        existing = lines
+            .iter()
+            .map(|l| (key_of(&l.value), ok(&l.value)))
+            .collect();
     }
     let mut by_key: BTreeMap<String, log::Line> = BTreeMap::new();
     let mut s = MergeSummary::default();
@@ -64,8 +73,7 @@ pub fn merge(out: &Path, inputs: &[&Path]) -> Result<MergeSummary> {
         s.torn += usize::from(scan.torn);
         s.bad += scan.bad;
         for l in lines {
-            let key = l.value["key"].as_str().unwrap_or_default().to_string();
-            let ok = |x: &Value| x.get("status").and_then(Value::as_str) == Some("ok");
+            let key = key_of(&l.value);
             match by_key.get(&key) {
                 Some(old) if ok(&old.value) || !ok(&l.value) => {}
                 _ => {
@@ -88,6 +96,24 @@ pub fn merge(out: &Path, inputs: &[&Path]) -> Result<MergeSummary> {
                 .map(|p| p.display().to_string())
                 .collect::<Vec<_>>()
                 .join(", ")
+        )));
+    }
+    // An existing OUT is replaced only by a merge that keeps every point of it (README's
+    // `roughgas merge fig2.jsonl fig2.shard-*-of-8.jsonl` run again): `merge a.jsonl b.jsonl`
+    // with OUT forgotten replaced the batch output a.jsonl by b's points.
+    let lost: Vec<&str> = existing
+        .iter()
+        .filter(|(k, was_ok)| by_key.get(k).is_none_or(|l| *was_ok && !ok(&l.value)))
+        .map(|(k, _)| k.as_str())
+        .collect();
+    if let Some(first) = lost.first() {
+        return Err(Error::InvalidInput(format!(
+            "OUT {}: is a batch output holding {} that the inputs do not have, or have only \
+             as an error (first: {first}); merge replaces OUT, so it refuses to lose them: name OUT first \
+             (`roughgas merge OUT.jsonl SHARD.jsonl...`), add {} to the inputs, or remove it first",
+            out.display(),
+            crate::io::format::count(lost.len(), "point"),
+            out.display()
         )));
     }
     let mut lines: Vec<(u64, String, log::Line)> =

@@ -6,7 +6,8 @@ use std::path::PathBuf;
 /// Arguments of `roughgas merge`.
 #[derive(Debug, Args)]
 pub struct MergeArgs {
-    /// Merged output (JSON lines, sorted by plan index; written atomically).
+    /// Merged output (JSON lines, sorted by plan index; written atomically). An existing OUT is
+    /// replaced only when the inputs hold every point of it (finished points finished).
     #[arg(value_name = "OUT.jsonl")]
     pub out: PathBuf,
     /// Shard outputs of `roughgas batch --shard K/N`.
