@@ -158,3 +158,43 @@ fn merge_refuses_an_out_whose_points_the_inputs_lack() {
     run(&["merge", all, s0]).refused(&["OUT", "all.jsonl", "1 point"]);
     assert_eq!(std::fs::read(all).unwrap(), merged);
 }
+
+/// `sweep --help` listed the columns as `<varied>`,...,status only (the mixture's theta1 and
+/// concentration, Sonine's and Galerkin's columns unnamed), and its --theory text spoke of
+/// "the JSON's top level" (sweep writes CSV) and left galerkin out: every header column of
+/// each kind of sweep is named in the help, and so is galerkin.
+#[test]
+fn sweep_help_names_every_column_it_writes() {
+    let help = run(&["sweep", "--help"]).ok();
+    let flat = help.split_whitespace().collect::<Vec<_>>().join(" ");
+    let theory = flat
+        .split("--theory <THEORY>")
+        .nth(1)
+        .and_then(|t| t.split("Possible values").next())
+        .unwrap_or_else(|| panic!("{help}"));
+    assert!(theory.contains("galerkin"), "{theory}");
+    assert!(theory.contains("hcs --json"), "{theory}");
+    let base = ["sweep", "--from", "0.5", "--to", "0.6", "--points", "2"];
+    let kinds: [&[&str]; 6] = [
+        &["--vary", "alpha"],
+        &["--vary", "size-ratio"],
+        &["--vary", "concentration"],
+        &["--vary", "size-ratio", "--concentration", "0.3"],
+        &["--vary", "size-ratio", "--theory", "sonine"],
+        &["--vary", "mass-ratio", "--theory", "galerkin", "--quiet"],
+    ];
+    for k in kinds {
+        let mut args = base.to_vec();
+        args.extend_from_slice(k);
+        let csv = run(&args).ok();
+        let header = csv.lines().find(|l| !l.starts_with('#')).unwrap();
+        for col in header.split(',') {
+            let named = if col == "alpha" {
+                flat.contains("is the --vary name")
+            } else {
+                flat.contains(col)
+            };
+            assert!(named, "column {col} of {k:?} not in sweep --help");
+        }
+    }
+}

@@ -78,9 +78,14 @@ pub struct SweepArgs {
     pub mass_law: Option<MassLaw>,
     /// Write the CSV here (atomically) instead of stdout.
     ///
-    /// Columns: `<varied>`,mass_ratio,size_ratio,theta,zeta,tau_tr,tau_rot,status, where status is
-    /// `hcs`, `no_hcs`, `rotation_decoupled` (beta12 = -1: tau_tr given, tau_rot undefined) or
+    /// Columns: `<varied>`,mass_ratio,size_ratio,theta,zeta,tau_tr,tau_rot,status, where
+    /// `<varied>` is the --vary name (`varied_mass_ratio`, `varied_size_ratio`,
+    /// `varied_concentration` for those, so no two columns share a name) and status is `hcs`,
+    /// `no_hcs`, `rotation_decoupled` (beta12 = -1: tau_tr given, tau_rot undefined) or
     /// `invalid` (a point outside the parameters' ranges); a missing value is an empty field.
+    /// Then the theory's own: theta1,concentration for the mixture (--concentration or --vary
+    /// concentration); host_a20,host_a02,host_a11,host_b,a20,a02,a11,b,host_status,trust for
+    /// --theory sonine; galerkin_status,galerkin_change for --theory galerkin.
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
     /// Write outputs larger than 1 GB (estimated from --points).

@@ -58,9 +58,10 @@ impl From<LevelArg> for crate::theory::sonine::LevelName {
 /// `--theory` and `--sonine-level` (hcs, sweep): over the scene's `[theory]`.
 #[derive(Debug, Clone, Copy, Default, clap::Args)]
 pub struct TheoryArgs {
-    /// Theory: maxwellian (default, or the scene's `[theory] name`) or sonine (the cumulant
-    /// theory, derivations/sonine.md; the JSON's top level is then the Sonine answer, the
-    /// Maxwellian one under `maxwellian`).
+    /// Theory: maxwellian (default, or the scene's `[theory] name`), sonine (the cumulant
+    /// theory, derivations/sonine.md) or galerkin (derivations/galerkin.md). `hcs --json`'s top
+    /// level is then that theory's answer, the Maxwellian one under `maxwellian`; `sweep`'s
+    /// main columns are that theory's, followed by its own (see --out).
     #[arg(long, value_enum)]
     pub theory: Option<TheoryKind>,
     /// Level of the Sonine expansion: linear or quadratic (default). Only with --theory sonine
