@@ -198,3 +198,40 @@ fn sweep_help_names_every_column_it_writes() {
         }
     }
 }
+
+/// `roughgas dsmc --beta22 -1` (rough tracers in a smooth host) is refused with exit 2 naming
+/// beta22, but a batch plan with such a DSMC or MD point recorded an error line for it and
+/// exited 0: the plan is refused up front, as a grid point out of range is; theory points and
+/// hosts alone still run.
+#[test]
+fn batch_refuses_tracer_runs_in_a_smooth_host_up_front() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    for method in ["dsmc", "md"] {
+        let plan = d.join(format!("{method}.toml"));
+        std::fs::write(
+            &plan,
+            format!(
+                "methods = [\"{method}\"]\n[base.{method}]\nhosts = 200\nimpurities = 20\n\
+                 collisions_per_particle = 2\n[grid]\nbeta22 = [-0.5, -1.0]\n"
+            ),
+        )
+        .unwrap();
+        let err = run(&["batch", plan.to_str().unwrap(), "--quiet"])
+            .refused(&["beta22", "grid point (beta22 = -1", method]);
+        assert!(err.contains("rough tracers"), "{err}");
+        assert!(!d.join(format!("{method}.jsonl")).exists(), "{method}: output written");
+    }
+    let plan = d.join("ok.toml");
+    std::fs::write(
+        &plan,
+        "methods = [\"theory\", \"dsmc\"]\n[base.dsmc]\nhosts = 200\nimpurities = 0\n\
+         collisions_per_particle = 2\nsample_interval = 1\n[grid]\nbeta22 = [-1.0]\n",
+    )
+    .unwrap();
+    let r = run(&["batch", plan.to_str().unwrap(), "--quiet"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let out = std::fs::read_to_string(d.join("ok.jsonl")).unwrap();
+    assert_eq!(out.lines().count(), 2, "{out}");
+    assert!(!out.contains("\"status\":\"error\""), "{out}");
+}

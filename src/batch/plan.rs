@@ -425,6 +425,32 @@ impl Plan {
                     );
                     return Err(Error::InvalidInput(format!("{origin}: {e}")));
                 }
+                // as `roughgas dsmc` / `md` refuse it (exit 2 naming beta22): a batch recorded
+                // every such point as an error line and exited 0
+                let tracers = match m {
+                    Method::Dsmc => scene.dsmc.impurities > 0,
+                    Method::Md => {
+                        scene.md.impurities > 0
+                            && scene.md.impurity_mode == crate::md::ImpurityMode::Tracer
+                    }
+                    Method::Theory => false,
+                };
+                if tracers {
+                    scene.problem.check_tracers_have_a_host_hcs().map_err(|e| {
+                        let at = match spec.what.as_str() {
+                            "grid" => format!(
+                                "grid point ({})",
+                                spec.label
+                                    .iter()
+                                    .map(|(k, v)| format!("{k} = {v}"))
+                                    .collect::<Vec<_>>()
+                                    .join(", ")
+                            ),
+                            w => w.trim_end_matches('.').to_string(),
+                        };
+                        Error::InvalidInput(format!("{origin}: {at}, method {}: {e}", m.name()))
+                    })?;
+                }
                 let point =
                     Point::with_theory(points.len(), m, scene.clone(), spec.label.clone(), theory);
                 points.push(match galerkin {
