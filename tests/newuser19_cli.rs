@@ -235,3 +235,38 @@ fn batch_refuses_tracer_runs_in_a_smooth_host_up_front() {
     assert_eq!(out.lines().count(), 2, "{out}");
     assert!(!out.contains("\"status\":\"error\""), "{out}");
 }
+
+/// A ratio not stationary because the window floor of eq. 2.5c binds said "too short for its
+/// correlation time (a fifth of its window of three relaxation times, eq. 2.5c): ... spans
+/// 10.5 correlation times" while the report's correlation time was another (Sokal's, 2.76):
+/// the reason names the time it counts, in collisions per particle, and that time times the
+/// span it states is the stationary part's length per replica.
+#[test]
+fn not_stationary_reasons_name_the_time_they_count() {
+    let v = run(&[
+        "dsmc", "--size-ratio", "1.5", "--mass-ratio", "3.375", "--hosts", "1000",
+        "--impurities", "1000", "--collisions-per-particle", "100", "--sample-interval", "1",
+        "--quiet", "--json",
+    ])
+    .json();
+    let tau_tr = &v["tau_tr"];
+    let why = tau_tr["reason"].as_str().unwrap_or_else(|| panic!("{tau_tr}"));
+    assert!(why.contains("eq. 2.5c"), "{why}");
+    let number = |after: &str, before: &str| -> f64 {
+        why.split(after)
+            .nth(1)
+            .and_then(|t| t.split(before).next())
+            .and_then(|t| t.parse().ok())
+            .unwrap_or_else(|| panic!("no number between {after:?} and {before:?} in {why}"))
+    };
+    let t = number("2.5c), ", " collisions per particle");
+    let span = number("spans ", " correlation times per replica");
+    let per_replica = tau_tr["samples"].as_f64().unwrap() / tau_tr["replicas"].as_f64().unwrap();
+    assert!(
+        (t * span / per_replica - 1.0).abs() < 0.02,
+        "{t} x {span} vs {per_replica} samples 1 apart: {why}"
+    );
+    // not Sokal's time, which the report prints
+    let sokal = tau_tr["correlation_time"].as_f64().unwrap();
+    assert!(t > 2.0 * sokal, "{t} vs {sokal}");
+}

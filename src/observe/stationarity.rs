@@ -205,7 +205,7 @@ impl Stationary {
         };
         let span_tau = tau.max(slow).max(floor as f64 / 5.0);
         let by_floor = floor as f64 / 5.0 > tau.max(slow);
-        let reason = verdict(y, d, len, r, (tau, span_tau, by_floor), c0, se, fit);
+        let reason = verdict(y, d, len, r, (tau, span_tau, by_floor), c0, se, fit, self.dt);
         Estimate {
             mean: m,
             stderr: se,
@@ -270,7 +270,9 @@ fn pooled_stats(
     ((tau, c0, m, se_ac.max(se_block).max(se_spread)), w)
 }
 
-/// The first failed condition of eqs. 2.7-2.11, in samples of the (blocked) series.
+/// The first failed condition of eqs. 2.7-2.11, in samples of the (blocked) series, `dt` time
+/// units (collisions per particle for DSMC and MD) apart: the reason names its times in those
+/// units, the unit of the report's `relaxation_time` and `correlation_time`.
 #[allow(clippy::too_many_arguments)]
 fn verdict(
     y: &[f64],
@@ -281,8 +283,10 @@ fn verdict(
     c0: f64,
     se: f64,
     fit: &Relaxation,
+    dt: f64,
 ) -> Option<String> {
     let n = y.len();
+    let time = |samples: f64| crate::io::format::num(samples * dt);
     if len < MIN_SAMPLES {
         return Some(format!(
             "only {len} samples after the transient (need {MIN_SAMPLES})"
@@ -294,8 +298,8 @@ fn verdict(
     // eq. 2.8: a runaway is the most telling reason, so it comes first
     if fit.significant && fit.growing {
         return Some(format!(
-            "still changing: fitted best by a growing exponential exp(t/T), T = {:.3e} samples (a runaway, or a transient much longer than the run; fit statistic {:.1})",
-            fit.time, fit.statistic
+            "still changing: fitted best by a growing exponential exp(t/T), T = {} collisions per particle (a runaway, or a transient much longer than the run; fit statistic {:.1})",
+            time(fit.time), fit.statistic
         ));
     }
     // eq. 2.7, on the slowest integrated time of the coupled series (eq. 2.5b)
@@ -309,7 +313,8 @@ fn verdict(
             ""
         };
         return Some(format!(
-            "too short for its correlation time{of}: the stationary part spans {span:.1} correlation times per replica and {pooled:.1} pooled (need {MIN_CORRELATION_TIMES} and {MIN_CORRELATION_TIMES_POOLED})"
+            "too short for its correlation time{of}, {} collisions per particle: the stationary part spans {span:.1} correlation times per replica and {pooled:.1} pooled (need {MIN_CORRELATION_TIMES} and {MIN_CORRELATION_TIMES_POOLED})",
+            time(span_tau)
         ));
     }
     // eq. 2.8-2.9
@@ -317,7 +322,8 @@ fn verdict(
         let spans = len as f64 / fit.time;
         if spans < MIN_RELAXATION_TIMES {
             return Some(format!(
-                "too short for its relaxation time: the stationary part spans {spans:.2} relaxation times (need {MIN_RELAXATION_TIMES})"
+                "too short for its relaxation time, {} collisions per particle: the stationary part spans {spans:.2} relaxation times (need {MIN_RELAXATION_TIMES})",
+                time(fit.time)
             ));
         }
         let bias = fit.bias_over(d, n);
@@ -712,6 +718,17 @@ mod tests {
         let why = e.reason.as_deref().unwrap_or_default();
         assert!(why.starts_with("still changing"), "{e:?}");
         assert_eq!(e.start, mser_truncation(&g), "{e:?}");
+        // its growth time in the series' time unit, as relaxation_time is (it was in samples
+        // of the blocked series): samples 0.5 apart, exp(k/50) grows by e in 25 units
+        let e = analyze_replicas(&[&g], 0.5);
+        let why = e.reason.as_deref().unwrap_or_default();
+        let t: f64 = why
+            .split("T = ")
+            .nth(1)
+            .and_then(|t| t.split(" collisions per particle").next())
+            .and_then(|t| t.parse().ok())
+            .unwrap_or_else(|| panic!("no T in {why}"));
+        assert!((t / 25.0 - 1.0).abs() < 0.25, "{why}");
     }
 
     fn est(mean: f64, stderr: f64, stationary: bool) -> Estimate {
