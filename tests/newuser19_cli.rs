@@ -270,3 +270,43 @@ fn not_stationary_reasons_name_the_time_they_count() {
     let sokal = tau_tr["correlation_time"].as_f64().unwrap();
     assert!(t > 2.0 * sokal, "{t} vs {sokal}");
 }
+
+/// The DSMC table printed "relaxation time 0" for a series without a significant transient
+/// (the JSON's documented 0), and MD's table printed no relaxation or correlation times at
+/// all, though its verdict rests on them: both print the times, `none` for no transient.
+#[test]
+fn dsmc_and_md_tables_print_the_times_their_verdicts_rest_on() {
+    // equal species in a mixture: tau_tr = 1 from the start, no transient
+    let dsmc = run(&[
+        "dsmc", "--concentration", "0.3", "--particles", "2000", "--collisions-per-particle",
+        "30", "--quiet",
+    ])
+    .ok();
+    let line = dsmc
+        .lines()
+        .find(|l| l.starts_with("tau_tr ") && l.contains("relaxation time"))
+        .unwrap_or_else(|| panic!("{dsmc}"));
+    assert!(line.contains("relaxation time none (no significant transient)"), "{line}");
+    assert!(!dsmc.contains("relaxation time 0,"), "{dsmc}");
+    let args = [
+        "md", "--hosts", "500", "--impurities", "5", "--collisions-per-particle", "50", "--quiet",
+    ];
+    let md = run(&args).ok();
+    let mut with_json = args.to_vec();
+    with_json.push("--json");
+    let v = run(&with_json).json();
+    for name in ["theta", "tau_tr", "tau_rot"] {
+        let line = md
+            .lines()
+            .find(|l| l.starts_with(&format!("{name:<8} relaxation time")))
+            .unwrap_or_else(|| panic!("no {name} times in {md}"));
+        let corr = v[name]["correlation_time"].as_f64().unwrap();
+        let shown: f64 = line
+            .split("correlation time ")
+            .nth(1)
+            .and_then(|t| t.split(' ').next())
+            .and_then(|t| t.parse().ok())
+            .unwrap();
+        assert!((shown / corr - 1.0).abs() < 1e-5, "{line} vs {corr}");
+    }
+}

@@ -671,11 +671,7 @@ fn print_human(problem: &ImpurityProblem, s: &DsmcSettings, r: &DsmcReport, theo
         ("tau_rot", &r.tau_rot),
     ] {
         if e.mean.is_finite() {
-            println!(
-                "{name:<8} relaxation time {}, correlation time {} collisions/particle",
-                num::or_na(Some(e.relaxation_time)),
-                num::or_na(Some(e.correlation_time))
-            );
+            println!("{name:<8} {}", e.times_text());
         }
     }
     let stopped = serde_json::to_value(r.stopped).unwrap_or(Value::Null);

@@ -183,6 +183,20 @@ pub(super) fn print_human(problem: &crate::ImpurityProblem, s: &MdSettings, r: &
     if let Some(w) = &r.instability.warning {
         println!("warning: {w}");
     }
+    // the times the verdict and the bars rest on, as DSMC's table prints them (MD printed none)
+    let reported = if r.impurities > 0 { 3 } else { 1 };
+    for (name, e) in [
+        ("theta", &r.theta),
+        ("tau_tr", &r.tau_tr),
+        ("tau_rot", &r.tau_rot),
+    ]
+    .into_iter()
+    .take(reported)
+    {
+        if e.mean.is_finite() {
+            println!("{name:<8} {}", e.times_text());
+        }
+    }
     if r.stationary {
         println!("stationary: yes");
     } else {

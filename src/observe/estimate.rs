@@ -44,6 +44,22 @@ impl Estimate {
         }
     }
 
+    /// The times of the estimate for people: `relaxation time 14.0158, correlation time 1.15788
+    /// collisions/particle`; a relaxation time of 0 (no significant transient) is `none` (the
+    /// DSMC table printed "relaxation time 0").
+    pub fn times_text(&self) -> String {
+        use crate::io::format::or_na;
+        let relaxation = if self.relaxation_time == 0.0 {
+            "none (no significant transient)".to_string()
+        } else {
+            or_na(Some(self.relaxation_time))
+        };
+        format!(
+            "relaxation time {relaxation}, correlation time {} collisions/particle",
+            or_na(Some(self.correlation_time))
+        )
+    }
+
     /// `stderr / |mean|` (infinite for a zero or non-finite mean).
     pub fn relative_stderr(&self) -> f64 {
         if self.mean.is_finite() && self.mean != 0.0 {
