@@ -310,3 +310,37 @@ fn dsmc_and_md_tables_print_the_times_their_verdicts_rest_on() {
         assert!((shown / corr - 1.0).abs() < 1e-5, "{line} vs {corr}");
     }
 }
+
+/// README: "a `--log` grid lands on the decades it passes". It did on narrow grids only:
+/// `sweep --vary mass-ratio --from 1e-4 --to 1e4 --points 9 --log` gave 10.000000000000028 and
+/// 100.00000000000023 (exp of the interpolated log is off by ~|ln x| ulp, beyond the 8-ulp snap).
+#[test]
+fn wide_log_grids_land_on_their_decades() {
+    for (from, to, points, step) in [
+        (-4, 4, 9, 1),
+        (-20, 20, 41, 1),
+        (0, 30, 31, 1),
+        (-300, 300, 21, 30),
+    ] {
+        let (f, t) = (format!("1e{from}"), format!("1e{to}"));
+        let p = points.to_string();
+        let csv = run(&[
+            "sweep", "--vary", "mass-ratio", "--from", &f, "--to", &t, "--points", &p, "--log",
+        ])
+        .ok();
+        let xs: Vec<f64> = csv
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .skip(1)
+            .map(|l| l.split(',').next().unwrap().parse().unwrap())
+            .collect();
+        assert_eq!(xs.len(), points);
+        for (k, x) in xs.iter().enumerate() {
+            let want: f64 = format!("1e{}", from + step * k as i32).parse().unwrap();
+            assert_eq!(*x, want, "{f}..{t}: row {k}");
+        }
+    }
+    // a mimic --log curve shares the grid
+    let csv = run(&["mimic", "--from", "1e-4", "--to", "1e4", "--points", "9", "--log"]).ok();
+    assert!(csv.lines().any(|l| l.starts_with("10.0,") || l.starts_with("10,")), "{csv}");
+}

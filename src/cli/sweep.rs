@@ -409,6 +409,7 @@ pub fn sweep_values(from: f64, to: f64, points: u64, log: bool) -> Result<impl F
     let n1 = points.max(2) - 1;
     // the ends' decimals derived once, not at every point
     let grid = crate::io::decimal::LinearGrid::new(from, to, n1);
+    let decades = (from.log10(), to.log10());
     Ok(move |k: u64| {
         if points == 1 || k == 0 {
             from
@@ -416,11 +417,29 @@ pub fn sweep_values(from: f64, to: f64, points: u64, log: bool) -> Result<impl F
             to
         } else if log {
             let f = k as f64 / n1 as f64;
-            near_decimal((from.ln() + f * (to.ln() - from.ln())).exp())
+            let x = (from.ln() + f * (to.ln() - from.ln())).exp();
+            log_decade(decades, k, n1, x).unwrap_or_else(|| near_decimal(x))
         } else {
             grid.point(k)
         }
     })
+}
+
+/// The power of ten that point `k` of `n1` of a logarithmic grid is, when it is one: its
+/// exponent (log10 of the ends interpolated, exact for decade ends) within rounding of an
+/// integer j, and `x` (the grid's `exp` value) within 1e-12 of 10^j. `exp` of the interpolated
+/// natural log is off by ~|ln x| ulp, more than [`near_decimal`]'s 8 ulp on wide grids:
+/// `--from 1e-4 --to 1e4 --points 9 --log` gave 10.000000000000028. Other points: `None`
+/// (and the grid's value unchanged).
+fn log_decade((lf, lt): (f64, f64), k: u64, n1: u64, x: f64) -> Option<f64> {
+    let e = (lf * (n1 - k) as f64 + lt * k as f64) / n1 as f64;
+    let j = e.round();
+    let tol = 64.0 * f64::EPSILON * lf.abs().max(lt.abs()).max(1.0);
+    if (e - j).abs() > tol {
+        return None;
+    }
+    let y: f64 = format!("1e{}", j as i32).parse().ok()?;
+    (y.is_finite() && y > 0.0 && (x / y - 1.0).abs() <= 1e-12).then_some(y)
 }
 
 /// A logarithmic grid point `x` (from `exp`, a few ulp off) snapped to the decimal of 12
