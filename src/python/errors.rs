@@ -52,7 +52,25 @@ pub fn from_clap(
     function: &str,
     renames: &[(&str, &str)],
 ) -> PyErr {
-    use clap::error::ErrorKind;
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
+    // a missing keyword: its name, not clap's `stop <TO>` (the flag and its value name)
+    let missing = match (e.kind(), e.get(ContextKind::InvalidArg)) {
+        (ErrorKind::MissingRequiredArgument, Some(ContextValue::Strings(args))) => Some(
+            args.iter()
+                .map(|a| {
+                    let flag = a.split_whitespace().next().unwrap_or(a);
+                    format!("`{}`", keyword_spelling(flag, renames))
+                })
+                .collect::<Vec<_>>()
+                .join(", "),
+        ),
+        _ => None,
+    };
+    if let Some(names) = missing {
+        return PyTypeError::new_err(format!(
+            "roughgas.{function}(): missing required keyword argument {names}"
+        ));
+    }
     let first = own.unwrap_or_else(|| {
         e.render()
             .to_string()

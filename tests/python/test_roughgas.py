@@ -181,6 +181,17 @@ class HcsTest(unittest.TestCase):
         self.assertIn("for `points`: `1.5` is not a whole number", str(c.exception))
         self.assertNotIn("<POINTS>", str(c.exception))
 
+    def test_missing_keyword_is_named_as_the_keyword(self):
+        # it said "the following required arguments were not provided: stop <TO>" (a ValueError
+        # naming clap's value name); a missing keyword is a TypeError, as Python's own
+        with self.assertRaises(TypeError) as c:
+            roughgas.sweep(vary="size_ratio", start=0.5)
+        msg = str(c.exception)
+        self.assertEqual(msg, "roughgas.sweep(): missing required keyword argument `stop`")
+        with self.assertRaises(TypeError) as c:
+            roughgas.sweep(vary="size_ratio")
+        self.assertIn("`start`, `stop`", str(c.exception))
+
 
 class SweepTest(unittest.TestCase):
     CASES = [

@@ -13,7 +13,8 @@ arrays (the same floats, bit for bit):
     mimic(**physics)          the mass ratio at which species 1 has the host's temperatures
     load_scene(path)          a scene file as a dict; pass it back as scene=
 
-Bad input raises ValueError naming the keyword and its allowed range. Long runs release the
+Bad input raises ValueError naming the keyword and its allowed range; an unknown or missing
+keyword raises TypeError naming it, as Python's own calls do. Long runs release the
 GIL and stop on Ctrl-C with KeyboardInterrupt carrying the result so far as `.partial`.
 """
 
