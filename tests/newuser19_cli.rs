@@ -12,8 +12,18 @@ fn dsmc_and_md_replicas_share_one_cap() {
     for cmd in ["dsmc", "md"] {
         // small runs, so that the binary before the fix (which ran dsmc's) finished quickly
         let err = run(&[
-            cmd, "--replicas", "1025", "--hosts", "100", "--impurities", "10",
-            "--collisions-per-particle", "2", "--sample-interval", "1", "--quiet",
+            cmd,
+            "--replicas",
+            "1025",
+            "--hosts",
+            "100",
+            "--impurities",
+            "10",
+            "--collisions-per-particle",
+            "2",
+            "--sample-interval",
+            "1",
+            "--quiet",
         ])
         .refused(&["--replicas"]);
         assert!(err.contains("[1, 1024]"), "{cmd}: {err}");
@@ -34,8 +44,14 @@ fn dsmc_mixture_theory_has_the_mixture_zeta() {
     let hcs = run(&["hcs", "--concentration", "0.3", "--json"]).json();
     let zeta = hcs["host"]["zeta"].as_f64().unwrap();
     let args = [
-        "dsmc", "--concentration", "0.3", "--particles", "2000", "--collisions-per-particle",
-        "30", "--quiet",
+        "dsmc",
+        "--concentration",
+        "0.3",
+        "--particles",
+        "2000",
+        "--collisions-per-particle",
+        "30",
+        "--quiet",
     ];
     let mut with_json = args.to_vec();
     with_json.push("--json");
@@ -63,12 +79,14 @@ fn batch_and_merge_counts_agree_with_their_nouns() {
     let err = run(&["batch", p, "--shard", "1/2"]);
     assert_eq!(err.code, 0, "{}", err.stderr);
     assert!(
-        err.stderr.starts_with("batch: 1 point in shard 1/2, 0 already in "),
+        err.stderr
+            .starts_with("batch: 1 point in shard 1/2, 0 already in "),
         "{}",
         err.stderr
     );
     assert!(
-        err.stderr.contains("batch: done: 1 point ran (0 errors), 1 total in "),
+        err.stderr
+            .contains("batch: done: 1 point ran (0 errors), 1 total in "),
         "{}",
         err.stderr
     );
@@ -77,7 +95,8 @@ fn batch_and_merge_counts_agree_with_their_nouns() {
     let m = run(&["merge", out.to_str().unwrap(), shard.to_str().unwrap()]);
     assert_eq!(m.code, 0, "{}", m.stderr);
     assert!(
-        m.stderr.contains("merge: 1 line read, 1 distinct point written to "),
+        m.stderr
+            .contains("merge: 1 line read, 1 distinct point written to "),
         "{}",
         m.stderr
     );
@@ -99,8 +118,15 @@ fn figure_help_says_what_the_maxwellian_figures_do_with_theory() {
     let csv_of = |theory: &str| {
         let d = dir.path().join(theory);
         let r = run(&[
-            "figure", "branches", "--quick", "--theory-only", "--quiet", "--theory", theory,
-            "--out-dir", d.to_str().unwrap(),
+            "figure",
+            "branches",
+            "--quick",
+            "--theory-only",
+            "--quiet",
+            "--theory",
+            theory,
+            "--out-dir",
+            d.to_str().unwrap(),
         ]);
         assert_eq!(r.code, 0, "{}", r.stderr);
         let text = std::fs::read_to_string(d.join("data/branches.csv")).unwrap();
@@ -116,7 +142,13 @@ fn figure_help_says_what_the_maxwellian_figures_do_with_theory() {
         assert_eq!(csv_of(t), m, "--theory {t}");
     }
     run(&[
-        "figure", "branches", "--quick", "--theory-only", "--theory", "galerkin", "--out-dir",
+        "figure",
+        "branches",
+        "--quick",
+        "--theory-only",
+        "--theory",
+        "galerkin",
+        "--out-dir",
         dir.path().join("g").to_str().unwrap(),
     ])
     .refused(&["--theory", "galerkin"]);
@@ -132,14 +164,22 @@ fn merge_refuses_an_out_whose_points_the_inputs_lack() {
     std::fs::write(d.join("p.toml"), "[grid]\nalpha = [0.9, 0.8, 0.7]\n").unwrap();
     for k in 0..2 {
         let r = run(&[
-            "batch", d.join("p.toml").to_str().unwrap(), "--quiet", "--shard", &format!("{k}/2"),
+            "batch",
+            d.join("p.toml").to_str().unwrap(),
+            "--quiet",
+            "--shard",
+            &format!("{k}/2"),
         ]);
         assert_eq!(r.code, 0, "{}", r.stderr);
     }
     let s0 = d.join("p.shard-0-of-2.jsonl");
     let s1 = d.join("p.shard-1-of-2.jsonl");
     let all = d.join("all.jsonl");
-    let (s0, s1, all) = (s0.to_str().unwrap(), s1.to_str().unwrap(), all.to_str().unwrap());
+    let (s0, s1, all) = (
+        s0.to_str().unwrap(),
+        s1.to_str().unwrap(),
+        all.to_str().unwrap(),
+    );
     let before = std::fs::read(s0).unwrap();
     // OUT forgotten: shard 0's two points are not in shard 1
     run(&["merge", s0, s1]).refused(&["OUT", "p.shard-0-of-2.jsonl", "2 points"]);
@@ -217,10 +257,16 @@ fn batch_refuses_tracer_runs_in_a_smooth_host_up_front() {
             ),
         )
         .unwrap();
-        let err = run(&["batch", plan.to_str().unwrap(), "--quiet"])
-            .refused(&["beta22", "grid point (beta22 = -1", method]);
+        let err = run(&["batch", plan.to_str().unwrap(), "--quiet"]).refused(&[
+            "beta22",
+            "grid point (beta22 = -1",
+            method,
+        ]);
         assert!(err.contains("rough tracers"), "{err}");
-        assert!(!d.join(format!("{method}.jsonl")).exists(), "{method}: output written");
+        assert!(
+            !d.join(format!("{method}.jsonl")).exists(),
+            "{method}: output written"
+        );
     }
     let plan = d.join("ok.toml");
     std::fs::write(
@@ -244,13 +290,27 @@ fn batch_refuses_tracer_runs_in_a_smooth_host_up_front() {
 #[test]
 fn not_stationary_reasons_name_the_time_they_count() {
     let v = run(&[
-        "dsmc", "--size-ratio", "1.5", "--mass-ratio", "3.375", "--hosts", "1000",
-        "--impurities", "1000", "--collisions-per-particle", "100", "--sample-interval", "1",
-        "--quiet", "--json",
+        "dsmc",
+        "--size-ratio",
+        "1.5",
+        "--mass-ratio",
+        "3.375",
+        "--hosts",
+        "1000",
+        "--impurities",
+        "1000",
+        "--collisions-per-particle",
+        "100",
+        "--sample-interval",
+        "1",
+        "--quiet",
+        "--json",
     ])
     .json();
     let tau_tr = &v["tau_tr"];
-    let why = tau_tr["reason"].as_str().unwrap_or_else(|| panic!("{tau_tr}"));
+    let why = tau_tr["reason"]
+        .as_str()
+        .unwrap_or_else(|| panic!("{tau_tr}"));
     assert!(why.contains("eq. 2.5c"), "{why}");
     let number = |after: &str, before: &str| -> f64 {
         why.split(after)
@@ -278,18 +338,34 @@ fn not_stationary_reasons_name_the_time_they_count() {
 fn dsmc_and_md_tables_print_the_times_their_verdicts_rest_on() {
     // equal species in a mixture: tau_tr = 1 from the start, no transient
     let dsmc = run(&[
-        "dsmc", "--concentration", "0.3", "--particles", "2000", "--collisions-per-particle",
-        "30", "--quiet",
+        "dsmc",
+        "--concentration",
+        "0.3",
+        "--particles",
+        "2000",
+        "--collisions-per-particle",
+        "30",
+        "--quiet",
     ])
     .ok();
     let line = dsmc
         .lines()
         .find(|l| l.starts_with("tau_tr ") && l.contains("relaxation time"))
         .unwrap_or_else(|| panic!("{dsmc}"));
-    assert!(line.contains("relaxation time none (no significant transient)"), "{line}");
+    assert!(
+        line.contains("relaxation time none (no significant transient)"),
+        "{line}"
+    );
     assert!(!dsmc.contains("relaxation time 0,"), "{dsmc}");
     let args = [
-        "md", "--hosts", "500", "--impurities", "5", "--collisions-per-particle", "50", "--quiet",
+        "md",
+        "--hosts",
+        "500",
+        "--impurities",
+        "5",
+        "--collisions-per-particle",
+        "50",
+        "--quiet",
     ];
     let md = run(&args).ok();
     let mut with_json = args.to_vec();
@@ -325,7 +401,16 @@ fn wide_log_grids_land_on_their_decades() {
         let (f, t) = (format!("1e{from}"), format!("1e{to}"));
         let p = points.to_string();
         let csv = run(&[
-            "sweep", "--vary", "mass-ratio", "--from", &f, "--to", &t, "--points", &p, "--log",
+            "sweep",
+            "--vary",
+            "mass-ratio",
+            "--from",
+            &f,
+            "--to",
+            &t,
+            "--points",
+            &p,
+            "--log",
         ])
         .ok();
         let xs: Vec<f64> = csv
@@ -341,6 +426,13 @@ fn wide_log_grids_land_on_their_decades() {
         }
     }
     // a mimic --log curve shares the grid
-    let csv = run(&["mimic", "--from", "1e-4", "--to", "1e4", "--points", "9", "--log"]).ok();
-    assert!(csv.lines().any(|l| l.starts_with("10.0,") || l.starts_with("10,")), "{csv}");
+    let csv = run(&[
+        "mimic", "--from", "1e-4", "--to", "1e4", "--points", "9", "--log",
+    ])
+    .ok();
+    assert!(
+        csv.lines()
+            .any(|l| l.starts_with("10.0,") || l.starts_with("10,")),
+        "{csv}"
+    );
 }

@@ -36,12 +36,18 @@ pub fn run(args: &MergeArgs) -> crate::Result<()> {
             crate::io::format::count(s.written, "distinct point"),
             args.out.display(),
             if s.torn > 0 {
-                format!(", {} skipped", crate::io::format::count(s.torn, "incomplete last line"))
+                format!(
+                    ", {} skipped",
+                    crate::io::format::count(s.torn, "incomplete last line")
+                )
             } else {
                 String::new()
             },
             if s.bad > 0 {
-                format!(", {} skipped", crate::io::format::count(s.bad, "unreadable line"))
+                format!(
+                    ", {} skipped",
+                    crate::io::format::count(s.bad, "unreadable line")
+                )
             } else {
                 String::new()
             }

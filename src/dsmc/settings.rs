@@ -169,10 +169,7 @@ impl DsmcSettings {
             return Err(Error::invalid(
                 "replicas",
                 self.replicas,
-                format!(
-                    "an integer in [1, {}]",
-                    crate::observe::MAX_REPLICAS
-                ),
+                format!("an integer in [1, {}]", crate::observe::MAX_REPLICAS),
             ));
         }
         crate::error::check_positive("sample-interval", self.sample_interval)?;

@@ -31,7 +31,8 @@ pub use series_csv::{write_series, OBSERVATION_COLUMNS};
 /// for callers; an alias here so that `trend` (a leaf) does not import `stationarity`.
 pub use stationarity::analyze as analyze_with_trend;
 pub use stationarity::{
-    analyze, analyze_replicas, MAX_REPLICAS, combine_replicas, critical_z, student_factor, FALSE_ALARM,
-    MIN_CORRELATION_TIMES, MIN_CORRELATION_TIMES_POOLED, MIN_RELAXATION_TIMES, MIN_SAMPLES,
+    analyze, analyze_replicas, combine_replicas, critical_z, student_factor, FALSE_ALARM,
+    MAX_REPLICAS, MIN_CORRELATION_TIMES, MIN_CORRELATION_TIMES_POOLED, MIN_RELAXATION_TIMES,
+    MIN_SAMPLES,
 };
 pub use trend::trend_z;

@@ -205,7 +205,17 @@ impl Stationary {
         };
         let span_tau = tau.max(slow).max(floor as f64 / 5.0);
         let by_floor = floor as f64 / 5.0 > tau.max(slow);
-        let reason = verdict(y, d, len, r, (tau, span_tau, by_floor), c0, se, fit, self.dt);
+        let reason = verdict(
+            y,
+            d,
+            len,
+            r,
+            (tau, span_tau, by_floor),
+            c0,
+            se,
+            fit,
+            self.dt,
+        );
         Estimate {
             mean: m,
             stderr: se,
