@@ -1005,7 +1005,7 @@ fn negative_numbers_are_values_of_every_number_flag() {
         ),
         (
             &["batch", "p.toml", "--galerkin-laguerre", "-1"],
-            &["for `--galerkin-laguerre`"],
+            &["`--galerkin-laguerre`"],
             &["unexpected argument"],
         ),
         (

@@ -436,3 +436,72 @@ fn wide_log_grids_land_on_their_decades() {
         "{csv}"
     );
 }
+
+/// Flags refused whatever their value said "invalid value 3 for `--galerkin-laguerre`: allowed
+/// only with --theory galerkin" (`roughgas sweep ... --galerkin-laguerre 3`), the form newuser18
+/// replaced for --alpha11 and the like: "invalid use of `--galerkin-laguerre`: only with ...";
+/// likewise --sonine-level without --theory sonine, in hcs, sweep, batch and scene keys.
+#[test]
+fn theory_flags_refused_whatever_their_value_say_invalid_use() {
+    let sweep = [
+        "sweep",
+        "--vary",
+        "size-ratio",
+        "--from",
+        "0.5",
+        "--to",
+        "1",
+        "--points",
+        "3",
+    ];
+    fn with(sweep: &[&'static str], extra: &[&'static str]) -> Vec<&'static str> {
+        let mut a = sweep.to_vec();
+        a.extend_from_slice(extra);
+        a
+    }
+    for (args, flag) in [
+        (
+            with(&sweep, &["--galerkin-laguerre", "3"]),
+            "--galerkin-laguerre",
+        ),
+        (
+            with(&sweep, &["--galerkin-decades", "2"]),
+            "--galerkin-decades",
+        ),
+        (
+            with(&sweep, &["--sonine-level", "linear"]),
+            "--sonine-level",
+        ),
+        (
+            with(
+                &sweep,
+                &["--theory", "galerkin", "--sonine-level", "linear"],
+            ),
+            "--sonine-level",
+        ),
+        (vec!["hcs", "--sonine-level", "linear"], "--sonine-level"),
+        (
+            vec!["hcs", "--galerkin-spin-nodes", "12"],
+            "--galerkin-spin-nodes",
+        ),
+    ] {
+        let err = run(&args).refused(&[flag]);
+        assert!(
+            err.contains(&format!("invalid use of `{flag}`: only with")),
+            "{args:?}: {err}"
+        );
+        assert!(!err.contains("invalid value"), "{err}");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let plan = dir.path().join("p.toml");
+    std::fs::write(&plan, "galerkin_laguerre = 4\n[grid]\nalpha = [0.9]\n").unwrap();
+    let err = run(&["batch", plan.to_str().unwrap()]).refused(&["galerkin_laguerre"]);
+    assert!(err.contains("invalid use of"), "{err}");
+    std::fs::write(&plan, "sonine_level = \"linear\"\n[grid]\nalpha = [0.9]\n").unwrap();
+    let err = run(&["batch", plan.to_str().unwrap()]).refused(&["sonine_level"]);
+    assert!(err.contains("invalid use of"), "{err}");
+    let scene = dir.path().join("s.toml");
+    std::fs::write(&scene, "[theory]\nsonine_level = \"linear\"\n").unwrap();
+    let err = run(&["hcs", "--scene", scene.to_str().unwrap()]).refused(&["theory.sonine_level"]);
+    assert!(err.contains("invalid use of"), "{err}");
+}

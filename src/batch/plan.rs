@@ -156,15 +156,14 @@ fn resolve_theory(file: &PlanFile, cli: TheoryOverride, origin: &str) -> Result<
     match (name, level) {
         (TheoryName::Sonine, l) => Ok(Theory::Sonine(l.unwrap_or_default())),
         (TheoryName::Maxwellian | TheoryName::Galerkin, None) => Ok(Theory::Maxwellian),
-        (TheoryName::Maxwellian | TheoryName::Galerkin, Some(l)) => {
+        (TheoryName::Maxwellian | TheoryName::Galerkin, Some(_)) => {
             let what = if cli.level.is_some() {
                 "--sonine-level".to_string()
             } else {
                 format!("{origin}: sonine_level")
             };
-            Err(Error::invalid(
+            Err(Error::given(
                 what,
-                l.as_str(),
                 "only with the Sonine theory (plan key `theory = \"sonine\"` or --theory sonine)",
             ))
         }
@@ -524,9 +523,8 @@ fn resolve_galerkin(
     if name != TheoryName::Galerkin {
         for (key, flag, v) in given {
             if flag || v.is_some() {
-                return Err(Error::invalid(
+                return Err(Error::given(
                     named(key, flag),
-                    v.unwrap_or_else(|| crate::error::GIVEN.into()),
                     "only with the Galerkin theory (plan key `theory = \"galerkin\"` or --theory galerkin)",
                 ));
             }

@@ -26,11 +26,9 @@ pub fn resolutions(t: &TheoryArgs) -> crate::Result<[Resolution; 2]> {
 /// The theory flags with `--theory galerkin` (any command): the resolution flags in range, no
 /// `--sonine-level`. Errors name the flag and the allowed range (exit 2).
 pub fn check_theory_args(t: &TheoryArgs) -> crate::Result<()> {
-    if let Some(l) = t.sonine_level {
-        return Err(crate::Error::invalid(
+    if t.sonine_level.is_some() {
+        return Err(crate::Error::given(
             "--sonine-level",
-            clap::ValueEnum::to_possible_value(&l)
-                .map_or_else(String::new, |v| v.get_name().to_string()),
             "only with --theory sonine (the Galerkin theory's resolution is --galerkin-spin-nodes, --galerkin-laguerre, --galerkin-decades)",
         ));
     }

@@ -114,10 +114,8 @@ impl TheoryArgs {
                 _ => Theory::Sonine(Default::default()),
             }),
             (false, None) => Ok(Theory::Maxwellian),
-            (false, Some(l)) => Err(crate::Error::invalid(
+            (false, Some(_)) => Err(crate::Error::given(
                 "--sonine-level",
-                clap::ValueEnum::to_possible_value(&l)
-                    .map_or_else(String::new, |v| v.get_name().to_string()),
                 "only with --theory sonine (the Maxwellian theory has no levels)",
             )),
         }
@@ -171,11 +169,7 @@ pub fn refuse_galerkin_flags(t: &TheoryArgs) -> crate::Result<()> {
         ),
     ];
     match given.into_iter().find_map(|(n, v)| v.map(|v| (n, v))) {
-        Some((name, v)) => Err(crate::Error::invalid(
-            name,
-            v,
-            "only with --theory galerkin",
-        )),
+        Some((name, _)) => Err(crate::Error::given(name, "only with --theory galerkin")),
         None => Ok(()),
     }
 }

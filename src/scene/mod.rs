@@ -84,9 +84,8 @@ impl TheorySection {
         match (self.name.as_deref(), self.sonine_level) {
             (None | Some("maxwellian"), None) => Ok(Theory::Maxwellian),
             (Some("sonine"), l) => Ok(Theory::Sonine(l.unwrap_or_default())),
-            (None | Some("maxwellian"), Some(l)) => Err(Error::invalid(
+            (None | Some("maxwellian"), Some(_)) => Err(Error::given(
                 "theory.sonine_level",
-                l.as_str(),
                 "only with theory.name = \"sonine\"",
             )),
             (Some(other), _) => Err(Error::invalid("theory.name", other, "maxwellian or sonine")),
