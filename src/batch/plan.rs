@@ -156,15 +156,14 @@ fn resolve_theory(file: &PlanFile, cli: TheoryOverride, origin: &str) -> Result<
     match (name, level) {
         (TheoryName::Sonine, l) => Ok(Theory::Sonine(l.unwrap_or_default())),
         (TheoryName::Maxwellian | TheoryName::Galerkin, None) => Ok(Theory::Maxwellian),
-        (TheoryName::Maxwellian | TheoryName::Galerkin, Some(l)) => {
+        (TheoryName::Maxwellian | TheoryName::Galerkin, Some(_)) => {
             let what = if cli.level.is_some() {
                 "--sonine-level".to_string()
             } else {
                 format!("{origin}: sonine_level")
             };
-            Err(Error::invalid(
+            Err(Error::given(
                 what,
-                l.as_str(),
                 "only with the Sonine theory (plan key `theory = \"sonine\"` or --theory sonine)",
             ))
         }
@@ -425,6 +424,32 @@ impl Plan {
                     );
                     return Err(Error::InvalidInput(format!("{origin}: {e}")));
                 }
+                // as `roughgas dsmc` / `md` refuse it (exit 2 naming beta22): a batch recorded
+                // every such point as an error line and exited 0
+                let tracers = match m {
+                    Method::Dsmc => scene.dsmc.impurities > 0,
+                    Method::Md => {
+                        scene.md.impurities > 0
+                            && scene.md.impurity_mode == crate::md::ImpurityMode::Tracer
+                    }
+                    Method::Theory => false,
+                };
+                if tracers {
+                    scene.problem.check_tracers_have_a_host_hcs().map_err(|e| {
+                        let at = match spec.what.as_str() {
+                            "grid" => format!(
+                                "grid point ({})",
+                                spec.label
+                                    .iter()
+                                    .map(|(k, v)| format!("{k} = {v}"))
+                                    .collect::<Vec<_>>()
+                                    .join(", ")
+                            ),
+                            w => w.trim_end_matches('.').to_string(),
+                        };
+                        Error::InvalidInput(format!("{origin}: {at}, method {}: {e}", m.name()))
+                    })?;
+                }
                 let point =
                     Point::with_theory(points.len(), m, scene.clone(), spec.label.clone(), theory);
                 points.push(match galerkin {
@@ -498,9 +523,8 @@ fn resolve_galerkin(
     if name != TheoryName::Galerkin {
         for (key, flag, v) in given {
             if flag || v.is_some() {
-                return Err(Error::invalid(
+                return Err(Error::given(
                     named(key, flag),
-                    v.unwrap_or_else(|| crate::error::GIVEN.into()),
                     "only with the Galerkin theory (plan key `theory = \"galerkin\"` or --theory galerkin)",
                 ));
             }

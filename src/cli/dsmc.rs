@@ -64,7 +64,7 @@ pub struct DsmcArgs {
     /// Run length in collisions per host particle (> 0). Default 1000.
     #[arg(long, value_name = "C", allow_negative_numbers = true)]
     pub collisions_per_particle: Option<f64>,
-    /// Independent replicas, run in parallel (>= 1). Default 4.
+    /// Independent replicas, run in parallel: 1 to 1024 (the cap of md's). Default 4.
     #[arg(long, value_parser = crate::cli::whole_number::<usize>, value_name = "R", allow_negative_numbers = true)]
     pub replicas: Option<usize>,
     /// Run seed (replica seeds are derived from it). Default 1.
@@ -371,6 +371,8 @@ fn mixture_theory(m: &crate::model::MixtureProblem) -> Value {
         "theta1": tb.map(|b| b.theta1),
         "tau_tr": tb.map(|b| b.tau_tr),
         "tau_rot": tb.map(|b| b.tau_rot),
+        // the common cooling rate, so the table's zeta* row has its theory (it said n/a)
+        "zeta": tb.map(|b| b.zeta),
         "status": th.status(),
     })
 }
@@ -669,11 +671,7 @@ fn print_human(problem: &ImpurityProblem, s: &DsmcSettings, r: &DsmcReport, theo
         ("tau_rot", &r.tau_rot),
     ] {
         if e.mean.is_finite() {
-            println!(
-                "{name:<8} relaxation time {}, correlation time {} collisions/particle",
-                num::or_na(Some(e.relaxation_time)),
-                num::or_na(Some(e.correlation_time))
-            );
+            println!("{name:<8} {}", e.times_text());
         }
     }
     let stopped = serde_json::to_value(r.stopped).unwrap_or(Value::Null);

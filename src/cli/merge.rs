@@ -6,7 +6,8 @@ use std::path::PathBuf;
 /// Arguments of `roughgas merge`.
 #[derive(Debug, Args)]
 pub struct MergeArgs {
-    /// Merged output (JSON lines, sorted by plan index; written atomically).
+    /// Merged output (JSON lines, sorted by plan index; written atomically). An existing OUT is
+    /// replaced only when the inputs hold every point of it (finished points finished).
     #[arg(value_name = "OUT.jsonl")]
     pub out: PathBuf,
     /// Shard outputs of `roughgas batch --shard K/N`.
@@ -30,17 +31,23 @@ pub fn run(args: &MergeArgs) -> crate::Result<()> {
     }
     if !args.quiet {
         eprintln!(
-            "merge: {} lines read, {} distinct points written to {}{}{}",
-            s.read,
-            s.written,
+            "merge: {} read, {} written to {}{}{}",
+            crate::io::format::count(s.read, "line"),
+            crate::io::format::count(s.written, "distinct point"),
             args.out.display(),
             if s.torn > 0 {
-                format!(", {} incomplete last lines skipped", s.torn)
+                format!(
+                    ", {} skipped",
+                    crate::io::format::count(s.torn, "incomplete last line")
+                )
             } else {
                 String::new()
             },
             if s.bad > 0 {
-                format!(", {} unreadable lines skipped", s.bad)
+                format!(
+                    ", {} skipped",
+                    crate::io::format::count(s.bad, "unreadable line")
+                )
             } else {
                 String::new()
             }

@@ -58,9 +58,10 @@ impl From<LevelArg> for crate::theory::sonine::LevelName {
 /// `--theory` and `--sonine-level` (hcs, sweep): over the scene's `[theory]`.
 #[derive(Debug, Clone, Copy, Default, clap::Args)]
 pub struct TheoryArgs {
-    /// Theory: maxwellian (default, or the scene's `[theory] name`) or sonine (the cumulant
-    /// theory, derivations/sonine.md; the JSON's top level is then the Sonine answer, the
-    /// Maxwellian one under `maxwellian`).
+    /// Theory: maxwellian (default, or the scene's `[theory] name`), sonine (the cumulant
+    /// theory, derivations/sonine.md) or galerkin (derivations/galerkin.md). `hcs --json`'s top
+    /// level is then that theory's answer, the Maxwellian one under `maxwellian`; `sweep`'s
+    /// main columns are that theory's, followed by its own (see --out).
     #[arg(long, value_enum)]
     pub theory: Option<TheoryKind>,
     /// Level of the Sonine expansion: linear or quadratic (default). Only with --theory sonine
@@ -113,10 +114,8 @@ impl TheoryArgs {
                 _ => Theory::Sonine(Default::default()),
             }),
             (false, None) => Ok(Theory::Maxwellian),
-            (false, Some(l)) => Err(crate::Error::invalid(
+            (false, Some(_)) => Err(crate::Error::given(
                 "--sonine-level",
-                clap::ValueEnum::to_possible_value(&l)
-                    .map_or_else(String::new, |v| v.get_name().to_string()),
                 "only with --theory sonine (the Maxwellian theory has no levels)",
             )),
         }
@@ -170,11 +169,7 @@ pub fn refuse_galerkin_flags(t: &TheoryArgs) -> crate::Result<()> {
         ),
     ];
     match given.into_iter().find_map(|(n, v)| v.map(|v| (n, v))) {
-        Some((name, v)) => Err(crate::Error::invalid(
-            name,
-            v,
-            "only with --theory galerkin",
-        )),
+        Some((name, _)) => Err(crate::Error::given(name, "only with --theory galerkin")),
         None => Ok(()),
     }
 }

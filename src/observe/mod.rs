@@ -32,6 +32,7 @@ pub use series_csv::{write_series, OBSERVATION_COLUMNS};
 pub use stationarity::analyze as analyze_with_trend;
 pub use stationarity::{
     analyze, analyze_replicas, combine_replicas, critical_z, student_factor, FALSE_ALARM,
-    MIN_CORRELATION_TIMES, MIN_CORRELATION_TIMES_POOLED, MIN_RELAXATION_TIMES, MIN_SAMPLES,
+    MAX_REPLICAS, MIN_CORRELATION_TIMES, MIN_CORRELATION_TIMES_POOLED, MIN_RELAXATION_TIMES,
+    MIN_SAMPLES,
 };
 pub use trend::trend_z;
