@@ -18,7 +18,7 @@
 //! the row compiled also for AVX and chosen where the processor has it: the same operations in
 //! the same order, so the same numbers to the bit (galerkin.md §21).
 
-use super::lanes::{self, L4};
+use super::lanes::{self, Lane, L4};
 use super::{combine, Block, CorrelatedElements, Marginals};
 use crate::theory::galerkin::basis::Basis;
 use crate::theory::galerkin::gauss::INV_SQRT_2PI;
@@ -96,6 +96,7 @@ impl PartnerDirection {
 /// The tangential block of one tilt as the coefficients of eq. 13.3: block value `k` at the
 /// partner's `s` is `d (c[k][0] + c[k][1] phi + c[k][2] phi^2)`, `d = 1/(1 + s kappa)`,
 /// `phi = s d` (the `1/det0` folded into `c`).
+#[cfg(test)]
 #[derive(Debug, Clone, Copy, Default)]
 struct RankOneTilt {
     c: [[f64; 3]; 6],
@@ -104,6 +105,7 @@ struct RankOneTilt {
 
 /// eqs. 13.2-13.3 for species i's own share `h0 = [p, q, r, t]` of the tangential block
 /// (eq. 12.4) tilted by `(qa, qb)`.
+#[cfg(test)]
 fn rank_one_tilt(
     h0: [f64; 4],
     w: &PartnerDirection,
@@ -112,43 +114,91 @@ fn rank_one_tilt(
     mass: f64,
     inertia: f64,
 ) -> RankOneTilt {
+    let (c, kappa) = rank_one_tilt_lanes(h0, w, qa, qb, mass, inertia);
+    RankOneTilt { c, kappa }
+}
+
+/// [`rank_one_tilt`] over [`Lane`]s (`f64`, or four tilts at a time, galerkin.md §23.3): the
+/// coefficients `c` and `kappa`, every lane the same expression tree with the same IEEE
+/// operations (row scalars splatted; `delta`, `mi` and `sqrt(mi)` formed as scalars as
+/// before), so the numbers of one tilt at a time to the bit
+/// (`four_tilt_rank_one_coefficients_equal_the_scalar_ones`).
+#[inline(always)]
+fn rank_one_tilt_lanes<T: Lane>(
+    h0: [f64; 4],
+    w: &PartnerDirection,
+    qa: T,
+    qb: T,
+    mass: f64,
+    inertia: f64,
+) -> ([[T; 3]; 6], T)
+where
+    f64: std::ops::Mul<T, Output = T>,
+{
     let [p, q, r, t] = h0;
-    let delta = p * q - r * r - t * t;
-    let inv = 1.0 / (1.0 + p * qa + q * qb + qa * qb * delta);
+    let (delta, mi, quarter_mi) = tilt_scalars(h0, mass, inertia);
+    let one = T::splat(1.0);
+    let (p_, q_, r_, t_, delta_) = (
+        T::splat(p),
+        T::splat(q),
+        T::splat(r),
+        T::splat(t),
+        T::splat(delta),
+    );
+    let inv = one / (one + p_ * qa + q_ * qb + qa * qb * delta_);
     let (pt, qt, rt, tt) = (
-        (p + qb * delta) * inv,
-        (q + qa * delta) * inv,
-        r * inv,
-        t * inv,
+        (p_ + qb * delta_) * inv,
+        (q_ + qa * delta_) * inv,
+        r_ * inv,
+        t_ * inv,
     );
     // y = (1 + h0 Q)^{-1} w, (1 + h0 Q)^{-1} = inv [[1 + q qb, -(r - i t) qb],
     // [-(r + i t) qa, 1 + p qa]]
-    let (w1, w2r, w2i) = (w.w1, w.w2r, w.w2i);
-    let y1r = inv * ((1.0 + q * qb) * w1 - qb * (r * w2r + t * w2i));
-    let y1i = -inv * qb * (r * w2i - t * w2r);
-    let y2r = inv * ((1.0 + p * qa) * w2r - qa * r * w1);
-    let y2i = inv * ((1.0 + p * qa) * w2i - qa * t * w1);
+    let (w1, w2r, w2i) = (T::splat(w.w1), T::splat(w.w2r), T::splat(w.w2i));
+    let y1r = inv * ((one + q_ * qb) * w1 - qb * (r_ * w2r + t_ * w2i));
+    let y1i = -inv * qb * (r_ * w2i - t_ * w2r);
+    let y2r = inv * ((one + p_ * qa) * w2r - qa * r_ * w1);
+    let y2i = inv * ((one + p_ * qa) * w2i - qa * t_ * w1);
     // kappa = w^H Q y (real: Q >= 0 and h0 Hermitian)
     let kappa = qa * w1 * y1r + qb * (w2r * y2r + w2i * y2i);
     // y y^H: |y1|^2, |y2|^2, y2 conj(y1) = yr + i yt
     let (y11, y22) = (y1r * y1r + y1i * y1i, y2r * y2r + y2i * y2i);
     let (yr, yt) = (y2r * y1r + y2i * y1i, y2i * y1r - y2r * y1i);
-    let mi = mass * inertia;
     // p' = pt + phi y11, q' = qt + phi y22, r' = rt + phi yr, t' = tt + phi yt in the block
     // values of eq. 12.4
     let pq = [pt * qt, pt * y22 + qt * y11, y11 * y22];
     let rr = [rt * rt, 2.0 * rt * yr, yr * yr];
     let ttt = [tt * tt, 2.0 * tt * yt, yt * yt];
+    let zero = T::splat(0.0);
+    let xy = |n: usize| mi * (pq[n] + rr[n] + ttt[n]);
+    let chi2 = |n: usize| quarter_mi * (2.0 * pq[n] + 6.0 * rr[n] - 2.0 * ttt[n]);
     let c = [
-        [1.0, 0.0, 0.0],
-        [mass * pt, mass * y11, 0.0],
-        [inertia * qt, inertia * y22, 0.0],
-        [0, 1, 2].map(|n| mi * (pq[n] + rr[n] + ttt[n])),
-        [mi.sqrt() * rt, mi.sqrt() * yr, 0.0],
-        [0, 1, 2].map(|n| 0.25 * mi * (2.0 * pq[n] + 6.0 * rr[n] - 2.0 * ttt[n])),
-    ]
-    .map(|row| row.map(|x| inv * x));
-    RankOneTilt { c, kappa }
+        [one, zero, zero],
+        [mass * pt, mass * y11, zero],
+        [inertia * qt, inertia * y22, zero],
+        [xy(0), xy(1), xy(2)],
+        [mi.sqrt() * rt, mi.sqrt() * yr, zero],
+        [chi2(0), chi2(1), chi2(2)],
+    ];
+    // every coefficient times inv (written out: no array map, which the compiler left as a
+    // call outside the AVX row)
+    let scaled = |r: [T; 3]| [inv * r[0], inv * r[1], inv * r[2]];
+    let c = [
+        scaled(c[0]),
+        scaled(c[1]),
+        scaled(c[2]),
+        scaled(c[3]),
+        scaled(c[4]),
+        scaled(c[5]),
+    ];
+    (c, kappa)
+}
+
+/// The row's scalars of [`rank_one_tilt_lanes`], formed as the scalar expression formed them:
+/// `delta = p q - r^2 - t^2`, `mi = m I`, `0.25 mi` (the left factor of `0.25 mi (..)`).
+fn tilt_scalars([p, q, r, t]: [f64; 4], mass: f64, inertia: f64) -> (f64, f64, f64) {
+    let mi = mass * inertia;
+    (p * q - r * r - t * t, mi, 0.25 * mi)
 }
 
 /// The normal block `(u, v'_z, omega'_z)` when `omega'_z` is independent of `(u, v'_z)` (no
@@ -480,31 +530,47 @@ fn rank_one_row(row: &Row, a: usize, dst: &mut [f64]) {
     let (g1, g2) = (ti / bi.mass, ri / bi.inertia);
     let group = |g3: f64| [g1, g2, g3, 0.0, bi.correlation(a) * (g1 * g2).sqrt(), 0.0];
     let own = el.gain.at(&group(0.0)).tangential;
-    let tilts: Vec<RankOneTilt> = rates
-        .iter()
-        .map(|&(qa, qb)| rank_one_tilt(own, w, qa, qb, m, i))
-        .collect();
-    // the tilts' kappa four at a time (the last group padded with the last kappa)
-    let kappa: Vec<L4> = (0..nt.div_ceil(4))
-        .map(|g| L4([0, 1, 2, 3].map(|l| tilts[(4 * g + l).min(nt - 1)].kappa)))
-        .collect();
+    // eqs. 13.2-13.3 four tilts at a time (the last group padded with copies of the last
+    // tilt, whose values are not used; galerkin.md §23.3)
+    // (a loop, not an iterator's map: the compiler left the map's fold outside the AVX row)
+    let mut tilts: Vec<([[f64; 3]; 6], f64)> = Vec::with_capacity(nt);
+    let mut kappa: Vec<L4> = Vec::with_capacity(nt.div_ceil(4));
+    for g in 0..nt.div_ceil(4) {
+        let rate = |l: usize| rates[(4 * g + l).min(nt - 1)];
+        let qa = L4([rate(0).0, rate(1).0, rate(2).0, rate(3).0]);
+        let qb = L4([rate(0).1, rate(1).1, rate(2).1, rate(3).1]);
+        let (c, k) = rank_one_tilt_lanes(own, w, qa, qb, m, i);
+        for l in 0..(nt - 4 * g).min(4) {
+            let lane = |r: [L4; 3]| [r[0].0[l], r[1].0[l], r[2].0[l]];
+            let c = [
+                lane(c[0]),
+                lane(c[1]),
+                lane(c[2]),
+                lane(c[3]),
+                lane(c[4]),
+                lane(c[5]),
+            ];
+            tilts.push((c, k.0[l]));
+        }
+        kappa.push(k);
+    }
     // species i's own shares of the two normal blocks and their tilts (eq. 13.5)
     let own_normal = [
         el.gain.at(&group(0.0)).normal,
         el.loss.at(&group(0.0)).normal,
     ];
     let split = own_normal.iter().all(|s| s[2] == 0.0 && s[4] == 0.0);
-    let normal_tilts: [NormalTilts; 2] = [0, 1].map(|side| {
-        if split {
-            NormalTilts::default()
-        } else {
-            let t: Vec<NormalTilt> = rates
-                .iter()
-                .map(|&(qa, qb)| NormalTilt::new(&own_normal[side], &w.normal[side], qa, qb))
-                .collect();
-            NormalTilts::new(&t)
+    // (loops, not an array's map, whose closure the compiler left outside the AVX row)
+    let mut normal_tilts = [NormalTilts::default(), NormalTilts::default()];
+    if !split {
+        for (side, nts) in normal_tilts.iter_mut().enumerate() {
+            let mut t: Vec<NormalTilt> = Vec::with_capacity(nt);
+            for &(qa, qb) in rates {
+                t.push(NormalTilt::new(&own_normal[side], &w.normal[side], qa, qb));
+            }
+            *nts = NormalTilts::new(&t);
         }
-    });
+    }
     let mut spin_z = [SpinZFactors::default(), SpinZFactors::default()];
     let mi = (m, i);
     // eq. 13.4's sums, one array per power (contiguous over the tilts)
@@ -514,11 +580,12 @@ fn rank_one_row(row: &Row, a: usize, dst: &mut [f64]) {
     let mut loss_normal: Vec<Block> = vec![[0.0; 6]; nt];
     let mut tangential_sums: Vec<Block> = vec![[0.0; 6]; nt];
     for PartnerTemperature { g3, spins, total } in partners {
+        // eq. 13.4: mu_n = sum_l c_l d_l phi_l^n, four tilts at a time with the sums
+        // in registers, each summed over l in order (as one tilt at a time); then eq. 13.6's
+        // tangential block of each tilt from its mu, four tilts at a time (§23.3)
         mu0.iter_mut().for_each(|x| *x = 0.0);
         mu1.iter_mut().for_each(|x| *x = 0.0);
         mu2.iter_mut().for_each(|x| *x = 0.0);
-        // eq. 13.4: mu_n = sum_l c_l d_l phi_l^n, four tilts at a time with the sums
-        // in registers, each summed over l in order (as one tilt at a time)
         let one = L4::splat(1.0);
         for (grp, kap) in kappa.iter().enumerate() {
             let zero = L4::splat(0.0);
@@ -551,7 +618,7 @@ fn rank_one_row(row: &Row, a: usize, dst: &mut [f64]) {
         // each tilt's tangential block once (two tests share a tilt)
         for (k, t) in tangential_sums.iter_mut().enumerate() {
             let (x0, x1, x2) = (mu0[k], mu1[k], mu2[k]);
-            *t = tilts[k].c.map(|ck| ck[0] * x0 + ck[1] * x1 + ck[2] * x2);
+            *t = tilts[k].0.map(|ck| ck[0] * x0 + ck[1] * x1 + ck[2] * x2);
         }
         for (o, &(k, kind)) in dst.iter_mut().zip(&el.tests.index) {
             *o += pre * combine(kind, &normal[k], &tangential_sums[k]);
@@ -559,10 +626,10 @@ fn rank_one_row(row: &Row, a: usize, dst: &mut [f64]) {
     }
     // the loss: species i's own tangential block, the partner's normal ones summed
     let own_loss = el.loss.at(&group(0.0));
-    let tangential: Vec<Block> = rates
-        .iter()
-        .map(|&(qa, qb)| own_loss.tangential(qa, qb, m, i))
-        .collect();
+    let mut tangential: Vec<Block> = Vec::with_capacity(nt);
+    for &(qa, qb) in rates {
+        tangential.push(own_loss.tangential(qa, qb, m, i));
+    }
     for (o, &(k, kind)) in dst.iter_mut().zip(&el.tests.index) {
         *o -= pre * combine(kind, &loss_normal[k], &tangential[k]);
     }
@@ -652,5 +719,109 @@ mod tests {
             let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits(&avx), bits(&plain));
         }
+    }
+    /// The scalar form of eqs. 13.2-13.3 as the operator evaluated it before galerkin.md §23.3
+    /// (kept as the reference): species i's own share `h0 = [p, q, r, t]` of the tangential block
+    /// (eq. 12.4) tilted by `(qa, qb)`.
+    fn rank_one_tilt_before(
+        h0: [f64; 4],
+        w: &PartnerDirection,
+        qa: f64,
+        qb: f64,
+        mass: f64,
+        inertia: f64,
+    ) -> RankOneTilt {
+        let [p, q, r, t] = h0;
+        let delta = p * q - r * r - t * t;
+        let inv = 1.0 / (1.0 + p * qa + q * qb + qa * qb * delta);
+        let (pt, qt, rt, tt) = (
+            (p + qb * delta) * inv,
+            (q + qa * delta) * inv,
+            r * inv,
+            t * inv,
+        );
+        // y = (1 + h0 Q)^{-1} w, (1 + h0 Q)^{-1} = inv [[1 + q qb, -(r - i t) qb],
+        // [-(r + i t) qa, 1 + p qa]]
+        let (w1, w2r, w2i) = (w.w1, w.w2r, w.w2i);
+        let y1r = inv * ((1.0 + q * qb) * w1 - qb * (r * w2r + t * w2i));
+        let y1i = -inv * qb * (r * w2i - t * w2r);
+        let y2r = inv * ((1.0 + p * qa) * w2r - qa * r * w1);
+        let y2i = inv * ((1.0 + p * qa) * w2i - qa * t * w1);
+        // kappa = w^H Q y (real: Q >= 0 and h0 Hermitian)
+        let kappa = qa * w1 * y1r + qb * (w2r * y2r + w2i * y2i);
+        // y y^H: |y1|^2, |y2|^2, y2 conj(y1) = yr + i yt
+        let (y11, y22) = (y1r * y1r + y1i * y1i, y2r * y2r + y2i * y2i);
+        let (yr, yt) = (y2r * y1r + y2i * y1i, y2i * y1r - y2r * y1i);
+        let mi = mass * inertia;
+        // p' = pt + phi y11, q' = qt + phi y22, r' = rt + phi yr, t' = tt + phi yt in the block
+        // values of eq. 12.4
+        let pq = [pt * qt, pt * y22 + qt * y11, y11 * y22];
+        let rr = [rt * rt, 2.0 * rt * yr, yr * yr];
+        let ttt = [tt * tt, 2.0 * tt * yt, yt * yt];
+        let c = [
+            [1.0, 0.0, 0.0],
+            [mass * pt, mass * y11, 0.0],
+            [inertia * qt, inertia * y22, 0.0],
+            [0, 1, 2].map(|n| mi * (pq[n] + rr[n] + ttt[n])),
+            [mi.sqrt() * rt, mi.sqrt() * yr, 0.0],
+            [0, 1, 2].map(|n| 0.25 * mi * (2.0 * pq[n] + 6.0 * rr[n] - 2.0 * ttt[n])),
+        ]
+        .map(|row| row.map(|x| inv * x));
+        RankOneTilt { c, kappa }
+    }
+
+    /// The four-tilt coefficients of eqs. 13.2-13.3 (galerkin.md §23.3) equal the scalar form
+    /// the operator used before, tilt by tilt, to the bit: own shares with and without the
+    /// cross-covariance (level-1 and level-0 rows), the tilts of a basis's tests (so a 2 %
+    /// error in any coefficient fails).
+    #[test]
+    fn four_tilt_rank_one_coefficients_equal_the_scalar_ones() {
+        let (imp, host) = crate::theory::galerkin::unequal_pair();
+        let res = Resolution {
+            spin_nodes: 7,
+            laguerre: 3,
+            decades: 3.0,
+            orientation: 1,
+        };
+        let bi = Basis::new(res, &imp, 1.3, 7.0).unwrap();
+        let pair = PairCoefficients {
+            alpha: 0.9,
+            beta: -0.5,
+        };
+        let rule = PairRule::new(&imp, &host, &pair);
+        let el = CorrelatedElements::new(&bi, &rule, 1.15, 1.0).unwrap();
+        let w = el.partner.unwrap();
+        let (m, i) = (el.mass, el.inertia);
+        let rates = &el.tests.rates;
+        assert!(rates.len() > 8);
+        let (mut checked, mut nonzero) = (0, 0);
+        for a in [0, 5, bi.n() / 2 + 3, bi.n() - 1] {
+            let (ti, ri) = bi.temperatures(a);
+            let (g1, g2) = (ti / bi.mass, ri / bi.inertia);
+            let g = [g1, g2, 0.0, 0.0, bi.correlation(a) * (g1 * g2).sqrt(), 0.0];
+            let own = el.gain.at(&g).tangential;
+            for chunk in rates.chunks(4) {
+                let rate = |l: usize| chunk[l.min(chunk.len() - 1)];
+                let qa = L4([0, 1, 2, 3].map(|l| rate(l).0));
+                let qb = L4([0, 1, 2, 3].map(|l| rate(l).1));
+                let (c4, k4) = rank_one_tilt_lanes(own, &w, qa, qb, m, i);
+                for (l, &(qa, qb)) in chunk.iter().enumerate() {
+                    let want = rank_one_tilt_before(own, &w, qa, qb, m, i);
+                    let got = rank_one_tilt(own, &w, qa, qb, m, i);
+                    let lane = c4.map(|r| r.map(|x| x.0[l].to_bits()));
+                    let bits = |t: &RankOneTilt| t.c.map(|r| r.map(f64::to_bits));
+                    assert_eq!(lane, bits(&want), "row {a}");
+                    assert_eq!(bits(&got), bits(&want), "row {a}");
+                    assert_eq!(k4.0[l].to_bits(), want.kappa.to_bits());
+                    if want.c[3][0] != 0.0 && want.kappa != 0.0 {
+                        nonzero += 1;
+                    }
+                    checked += 1;
+                }
+            }
+        }
+        assert_eq!(checked, 4 * rates.len());
+        // the tilts are not trivial: kappa and the x y coefficient seen at most of them
+        assert!(2 * nonzero > checked, "{nonzero} of {checked}");
     }
 }
