@@ -642,6 +642,29 @@ mod tests {
     use crate::model::PairCoefficients;
     use crate::theory::galerkin::Resolution;
 
+    /// The tests' pair: the impurity's level-1 basis of (K, P) = (`spin_nodes`, `laguerre`)
+    /// at references 1.3, 7.0, the host's at 1.0, 0.4 (`unequal_pair`), and the impurity's
+    /// correlated elements against the host at alpha, beta -0.5.
+    fn level_one_pair(
+        spin_nodes: usize,
+        laguerre: usize,
+        alpha: f64,
+    ) -> (Basis, Basis, CorrelatedElements) {
+        let (imp, host) = crate::theory::galerkin::unequal_pair();
+        let res = Resolution {
+            spin_nodes,
+            laguerre,
+            decades: 3.0,
+            orientation: 1,
+        };
+        let bi = Basis::new(res, &imp, 1.3, 7.0).unwrap();
+        let bj = Basis::new(res, &host, 1.0, 0.4).unwrap();
+        let pair = PairCoefficients { alpha, beta: -0.5 };
+        let rule = PairRule::new(&imp, &host, &pair);
+        let el = CorrelatedElements::new(&bi, &rule, 1.15, 1.0).unwrap();
+        (bi, bj, el)
+    }
+
     /// The four-lane normal blocks (galerkin.md §21) equal the one-tilt closed form of eq.
     /// 12.5 (`normal_moments`, as the operator formed them before) to the bit, on both sides
     /// of level-1 rows at three partner temperatures; and the operator's rows compiled for
@@ -649,21 +672,7 @@ mod tests {
     /// coefficients of either sign.
     #[test]
     fn avx_rows_equal_the_plain_rows() {
-        let (imp, host) = crate::theory::galerkin::unequal_pair();
-        let res = Resolution {
-            spin_nodes: 8,
-            laguerre: 2,
-            decades: 3.0,
-            orientation: 1,
-        };
-        let bi = Basis::new(res, &imp, 1.3, 7.0).unwrap();
-        let bj = Basis::new(res, &host, 1.0, 0.4).unwrap();
-        let pair = PairCoefficients {
-            alpha: 0.7,
-            beta: -0.5,
-        };
-        let rule = PairRule::new(&imp, &host, &pair);
-        let el = CorrelatedElements::new(&bi, &rule, 1.15, 1.0).unwrap();
+        let (bi, bj, el) = level_one_pair(8, 2, 0.7);
         let w = el.partner.unwrap();
         // the blocks: every level-1 row's own share, both sides
         let (m, i) = (el.mass, el.inertia);
@@ -776,20 +785,7 @@ mod tests {
     /// error in any coefficient fails).
     #[test]
     fn four_tilt_rank_one_coefficients_equal_the_scalar_ones() {
-        let (imp, host) = crate::theory::galerkin::unequal_pair();
-        let res = Resolution {
-            spin_nodes: 7,
-            laguerre: 3,
-            decades: 3.0,
-            orientation: 1,
-        };
-        let bi = Basis::new(res, &imp, 1.3, 7.0).unwrap();
-        let pair = PairCoefficients {
-            alpha: 0.9,
-            beta: -0.5,
-        };
-        let rule = PairRule::new(&imp, &host, &pair);
-        let el = CorrelatedElements::new(&bi, &rule, 1.15, 1.0).unwrap();
+        let (bi, _, el) = level_one_pair(7, 3, 0.9);
         let w = el.partner.unwrap();
         let (m, i) = (el.mass, el.inertia);
         let rates = &el.tests.rates;
