@@ -46,6 +46,7 @@ fn fig2_theory_is_one_for_an_impurity_identical_to_the_host() {
             until_stationary: None,
             sonine: false,
             md_packings: None,
+            md_runaway: None,
             dimension: Default::default(),
         };
         let d = fig2::compute(&spec, None, None, true).unwrap();
@@ -76,6 +77,7 @@ fn fig2_renders_theory_lines_filled_dsmc_open_md_and_marks_non_stationary_points
         until_stationary: None,
         sonine: false,
         md_packings: None,
+        md_runaway: None,
         dimension: Default::default(),
     };
     let dsmc = dsmc_stand_in(1.2); // the size 1.5 point is "not stationary"

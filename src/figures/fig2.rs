@@ -58,8 +58,34 @@ pub struct Fig2Spec {
     /// Tracer MD at two volume fractions, extrapolated to phi -> 0 (md.md §9.7); None: one
     /// run at the MD runner's packing.
     pub md_packings: Option<(f64, f64)>,
+    /// The runaway region's lower packing (md.md §9.9e): from `from_size_ratio` up, the MD
+    /// point's second packing is `low_packing` instead of `md_packings.1`; None: the same
+    /// packings at every size.
+    pub md_runaway: Option<RunawayPacking>,
     /// Spheres (the seed paper's) or disks (kappa 1/2, m1/m2 = (sigma1/sigma2)^2).
     pub dimension: Dimension,
+}
+
+/// Where tau_rot(phi) stops being linear (md.md §9.9e): near the rotational runaway it bends
+/// below phi ~ 0.0025, so the line of eq. 9.7 must reach down to `low_packing` there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunawayPacking {
+    /// The smallest sigma1/sigma2 of the runaway region.
+    pub from_size_ratio: f64,
+    /// The lower of the two packings there (the upper stays `md_packings.0`).
+    pub low_packing: f64,
+}
+
+impl Fig2Spec {
+    /// The two packings of the MD point at `size_ratio` ([`Fig2Spec::md_packings`], with the
+    /// lower one moved down in the runaway region, [`Fig2Spec::md_runaway`]).
+    pub fn md_packings_at(&self, size_ratio: f64) -> Option<(f64, f64)> {
+        let (hi, lo) = self.md_packings?;
+        Some(match self.md_runaway {
+            Some(r) if size_ratio >= r.from_size_ratio => (hi, r.low_packing),
+            _ => (hi, lo),
+        })
+    }
 }
 
 /// The fig2 problem: equal-density impurity of size `size_ratio`, kappa = 2/5, beta = -0.5.
@@ -191,17 +217,18 @@ impl Task<'_> {
     /// A guess of the task's cost, only to start the long tasks first
     /// ([`super::sim::longest_first`]; the results do not depend on it): particles times a
     /// method factor (tracer MD's events cost ~25 DSMC collisions, dsmc.md §8.4, md.md §8.1)
-    /// times the packings, times 1 + sqrt(m1/m2) for the longer runs of heavy impurities
-    /// (fig2's measured lengths: 338 collisions per particle at sigma1/sigma2 0.3 to 5783 at
-    /// 1.5).
+    /// times the packings (each by (0.01/phi)^0.7: an MD collision per particle cost 7.0, 18.9
+    /// and 33 ms at phi 0.01, 0.0025 and 0.001, md.md §9.9e), times 1 + sqrt(m1/m2) for the
+    /// longer runs of heavy impurities (fig2's measured lengths: 338 collisions per particle at
+    /// sigma1/sigma2 0.3 to 5783 at 1.5).
     fn cost(&self) -> f64 {
         let size = &self.request.size;
+        let by_packing = |phi: f64| (0.01 / phi).powf(0.7);
         let method = match self.sim.source() {
             Source::Md => {
-                25.0 * if self.request.md_packings.is_some() {
-                    2.0
-                } else {
-                    1.0
+                25.0 * match self.request.md_packings {
+                    Some((a, b)) => by_packing(a) + by_packing(b),
+                    None => 1.0,
                 }
             }
             _ => size.replicas.max(1) as f64,
@@ -247,7 +274,7 @@ pub fn tasks<'a>(
             initial: Some(super::sim::hcs_start(p)),
             until_stationary: spec.until_stationary,
             md_packings: match sim.source() {
-                Source::Md => spec.md_packings,
+                Source::Md => spec.md_packings_at(p.size_ratio()),
                 _ => None,
             },
         };

@@ -175,6 +175,20 @@ pub fn fig2_dsmc_size(quality: Quality) -> RunSize {
 /// The two volume fractions of fig2's tracer MD, extrapolated to phi -> 0 (md.md §9.7).
 pub const FIG2_MD_PACKINGS: (f64, f64) = (0.02, 0.005);
 
+/// The runaway region of fig2's spheres (sigma1/sigma2 >= 1.4, the 1.4-1.7, where a
+/// heavy impurity's tau_rot runs away), whose tracer MD extrapolates from (0.02, 0.001)
+/// instead of [`FIG2_MD_PACKINGS`]: there tau_rot(phi) is a straight line from 0.02 down to
+/// 0.0025 but bends below it, so the line through 0.02 and 0.005 lands 4 % low at
+/// sigma1/sigma2 1.5, alpha 0.9 (175.6 +- 1.2 against DSMC's 183.6 +- 0.5 at the same 2000
+/// hosts), the line through 0.02 and 0.001 about 1.5 % low (180.9 +- 0.9; md.md §9.9d-e). It
+/// doubles that point's CPU (the run at 0.001 costs 816 CPU-s against ~350 at 0.005). Below
+/// 1.4 the two lines agree within errors (fig2's points at 1.25, alpha 0.9 and 0.7: MD within
+/// 0.3 % and 0.3 combined errors of DSMC).
+pub const FIG2_MD_RUNAWAY: fig2::RunawayPacking = fig2::RunawayPacking {
+    from_size_ratio: 1.4,
+    low_packing: 0.001,
+};
+
 /// The area fractions of fig2's tracer MD of disks and their host number: a box of disks
 /// clusters once L exceeds ~14-20 mean free paths (md.md §11; L/lambda = 3.19 sqrt(N phi)), so
 /// 1000 hosts at 0.01 and 0.0025 (10 and 5 mean free paths) instead of 2000 at 0.02 and 0.005.
@@ -255,6 +269,8 @@ pub fn fig2_spec_in(
             crate::model::Dimension::Three => FIG2_MD_PACKINGS,
             crate::model::Dimension::Two => FIG2_MD_DISKS.1,
         }),
+        // disks: their area fractions already reach 0.0025 (md.md §11)
+        md_runaway: (dimension == crate::model::Dimension::Three).then_some(FIG2_MD_RUNAWAY),
         dimension,
     }
 }
