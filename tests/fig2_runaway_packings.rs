@@ -89,7 +89,11 @@ fn disks_keep_their_area_fractions_at_every_size() {
         let a = asked(Dimension::Two, alpha);
         assert!(a.iter().any(|p| p.0 >= FIG2_MD_RUNAWAY.from_size_ratio));
         for (s, packings) in a {
-            assert_eq!(packings, Some(FIG2_MD_DISKS.1), "alpha {alpha}, sigma1/sigma2 {s}");
+            assert_eq!(
+                packings,
+                Some(FIG2_MD_DISKS.1),
+                "alpha {alpha}, sigma1/sigma2 {s}"
+            );
         }
     }
 }

@@ -3,7 +3,8 @@
 //! beta22 = beta12 = -0.5, alpha22 = alpha12 = 0.9 (a) or 0.7 (b).
 //!
 //! Theory (derivations/impurity-hcs.md §5: the physical branch) as lines, DSMC filled and MD
-//! (tracer MD at volume fractions 0.02 and 0.005 extrapolated to zero density, md.md §9.7) open
+//! (tracer MD at volume fractions 0.02 and 0.005, or 0.02 and 0.001 in the runaway region
+//! [`RunawayPacking`], extrapolated to zero density, md.md §9.7, §9.9f) open
 //! symbols with one-standard-error bars; non-stationary runs as grey
 //! crosses. The ratios grow very fast with the impurity's size, so the ratio axis is
 //! logarithmic; sizes where the theory has no HCS are shaded.
