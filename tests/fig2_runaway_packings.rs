@@ -10,10 +10,13 @@ use roughgas::figures::{Quality, Simulators};
 use roughgas::model::{Dimension, ImpurityProblem};
 use std::sync::Mutex;
 
+/// (size ratio, packings) of an MD point.
+type Asked = (f64, Option<(f64, f64)>);
+
 /// A simulator that records (size ratio, packings) of every point it is asked for.
 #[derive(Default)]
 struct Recorder {
-    asked: Mutex<Vec<(f64, Option<(f64, f64)>)>>,
+    asked: Mutex<Vec<Asked>>,
 }
 
 impl Simulator for Recorder {
@@ -50,7 +53,7 @@ impl Simulator for Recorder {
 }
 
 /// The (size ratio, packings) the full-quality panel at `alpha` asks MD for, in size order.
-fn asked(dimension: Dimension, alpha: f64) -> Vec<(f64, Option<(f64, f64)>)> {
+fn asked(dimension: Dimension, alpha: f64) -> Vec<Asked> {
     let md = Recorder::default();
     let sims = Simulators {
         dsmc: None,
