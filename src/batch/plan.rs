@@ -157,15 +157,13 @@ fn resolve_theory(file: &PlanFile, cli: TheoryOverride, origin: &str) -> Result<
         (TheoryName::Sonine, l) => Ok(Theory::Sonine(l.unwrap_or_default())),
         (TheoryName::Maxwellian | TheoryName::Galerkin, None) => Ok(Theory::Maxwellian),
         (TheoryName::Maxwellian | TheoryName::Galerkin, Some(_)) => {
-            let what = if cli.level.is_some() {
-                "--sonine-level".to_string()
+            let why =
+                "only with the Sonine theory (plan key `theory = \"sonine\"` or --theory sonine)";
+            if cli.level.is_some() {
+                Err(Error::given("--sonine-level", why))
             } else {
-                format!("{origin}: sonine_level")
-            };
-            Err(Error::given(
-                what,
-                "only with the Sonine theory (plan key `theory = \"sonine\"` or --theory sonine)",
-            ))
+                Err(in_file(origin, Error::given("sonine_level", why)))
+            }
         }
     }
 }
@@ -385,10 +383,9 @@ impl Plan {
         let base = apply(&scene0, &file.base, "base.", "base.physics.").map_err(in_plan)?;
         let methods = file.methods.clone().unwrap_or_else(|| vec![Method::Theory]);
         if methods.is_empty() {
-            return Err(Error::invalid(
-                format!("{origin}: methods"),
-                "[]",
-                "a non-empty list of theory, dsmc, md",
+            return Err(in_file(
+                origin,
+                Error::invalid("methods", "[]", "a non-empty list of theory, dsmc, md"),
             ));
         }
         let has_grid = file.grid.is_some();
@@ -455,11 +452,16 @@ impl Plan {
                 points.push(match galerkin {
                     Some(ladder) if m == Method::Theory => {
                         let what = match spec.what.as_str() {
-                            "base" => format!("{origin}: base."),
-                            "grid" => format!("{origin}: grid "),
-                            w => format!("{origin}: {w}"),
+                            "base" => "base.",
+                            "grid" => "grid ",
+                            w => w,
                         };
-                        check_galerkin_scene(&scene, &what, cli_theory.dimension.is_some())?;
+                        let flag = cli_theory.dimension.is_some();
+                        check_galerkin_scene(&scene, what, flag).map_err(|e| match e {
+                            // a flag is the command line's, not the file's
+                            Error::InvalidParameter { ref name, .. } if name.starts_with("--") => e,
+                            e => in_file(origin, e),
+                        })?;
                         point.with_galerkin(ladder)
                     }
                     _ => point,
@@ -478,6 +480,12 @@ impl Plan {
             theory,
         })
     }
+}
+
+/// An error of a plan key, the file named before it ("p.toml: invalid use of `sonine_level`:
+/// ..."), outside the key's backticks, as a scene file's errors are.
+fn in_file(origin: &str, e: Error) -> Error {
+    Error::InvalidInput(format!("{origin}: {e}"))
 }
 
 /// The Galerkin ladder of a plan (`theory = "galerkin"` with `galerkin_*` keys, the flags
@@ -513,20 +521,24 @@ fn resolve_galerkin(
         ),
     ];
     // the name of a key as the user wrote it: the flag if given, else the plan key
-    let named = |key: &str, flag: bool| {
+    // the name of a key as the user wrote it: the flag if given, else the plan key (whose
+    // error then names the file before it, outside the backticks)
+    let named = |key: &str, flag: bool, e: fn(String) -> Error| {
         if flag {
-            format!("--galerkin-{}", key.replace('_', "-"))
+            e(format!("--galerkin-{}", key.replace('_', "-")))
         } else {
-            format!("{origin}: galerkin_{key}")
+            in_file(origin, e(format!("galerkin_{key}")))
         }
     };
     if name != TheoryName::Galerkin {
         for (key, flag, v) in given {
             if flag || v.is_some() {
-                return Err(Error::given(
-                    named(key, flag),
-                    "only with the Galerkin theory (plan key `theory = \"galerkin\"` or --theory galerkin)",
-                ));
+                return Err(named(key, flag, |n| {
+                    Error::given(
+                        n,
+                        "only with the Galerkin theory (plan key `theory = \"galerkin\"` or --theory galerkin)",
+                    )
+                }));
             }
         }
         return Ok(None);
@@ -545,10 +557,19 @@ fn resolve_galerkin(
         } => {
             let key = name.trim_start_matches("--galerkin-").replace('-', "_");
             let flag = given.iter().any(|(k, f, _)| *k == key && *f);
-            Error::InvalidParameter {
-                name: named(&key, flag),
+            let e = Error::InvalidParameter {
+                name: if flag {
+                    name
+                } else {
+                    format!("galerkin_{key}")
+                },
                 value,
                 allowed,
+            };
+            if flag {
+                e
+            } else {
+                in_file(origin, e)
             }
         }
         other => other,
@@ -623,11 +644,11 @@ fn grid_scenes(
         .try_fold(1usize, |n, a| n.checked_mul(a.values.len()))
         .unwrap_or(usize::MAX);
     if total.saturating_mul(methods.len()) > MAX_POINTS {
-        return Err(Error::invalid(
-            format!("{origin}: grid"),
+        return Err(in_plan(Error::invalid(
+            "grid",
             format!("{total} scenes x {} methods", methods.len()),
             format!("at most {MAX_POINTS} points per plan (split it into several plans)"),
-        ));
+        )));
     }
     let mut specs = Vec::with_capacity(total);
     for flat in 0..total {
