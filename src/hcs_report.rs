@@ -212,8 +212,12 @@ pub fn galerkin_parts(g: &crate::theory::galerkin::GalerkinPoint) -> (Value, Val
         }
         v
     };
+    // the certificate, with the quantity its change is of (`largest_change_in`: theta, zeta,
+    // tau_tr, tau_rot; null where no change was formed)
+    let mut certificate = json!(g.certificate);
+    certificate["largest_change_in"] = json!(g.changed_most());
     let convergence = json!({
-        "certificate": g.certificate,
+        "certificate": certificate,
         "rungs": g.rungs.iter().map(rung).collect::<Vec<_>>(),
     });
     (host, impurity, convergence)

@@ -46,3 +46,55 @@ fn batch_plan_key_errors_name_the_file_outside_the_backticks() {
         );
     }
 }
+
+/// `hcs --theory galerkin` said "converged: largest relative change from the coarser rung
+/// 2.98e-4 < 5e-3" without naming the quantity that changed most: it names it (human line, and
+/// the JSON certificate's new key `largest_change_in`, the keys before unchanged), and that is
+/// the quantity whose relative change between the two rungs is `last_change`.
+#[test]
+fn galerkin_certificate_names_the_quantity_that_changed_most() {
+    let label = |k: &str| match k {
+        "theta" => "theta = T2rot/T2tr",
+        "zeta" => "zeta",
+        "tau_tr" => "T1tr/T2tr",
+        "tau_rot" => "T1rot/T2rot",
+        _ => unreachable!(),
+    };
+    let mut seen = Vec::new();
+    for extra in [
+        &[][..],
+        &["--size-ratio", "1.5", "--mass-ratio", "3.375"][..],
+    ] {
+        let mut args = vec!["hcs", "--theory", "galerkin", "--galerkin-orientation", "0"];
+        args.extend_from_slice(extra);
+        let human = run(&args).ok();
+        args.push("--json");
+        let v = run(&args).json();
+        let cert = &v["convergence"]["certificate"];
+        for key in ["last_change", "status", "tolerance"] {
+            assert!(cert.get(key).is_some(), "{key} dropped: {cert}");
+        }
+        let rungs = v["convergence"]["rungs"].as_array().unwrap();
+        let (a, b) = (&rungs[0], &rungs[1]);
+        let (mut best, mut max) = ("", -1.0);
+        for k in ["theta", "zeta", "tau_tr", "tau_rot"] {
+            let (x, y) = (a[k].as_f64().unwrap(), b[k].as_f64().unwrap());
+            let c = ((y - x) / y).abs();
+            if c > max {
+                (best, max) = (k, c);
+            }
+        }
+        // (serde_json's default parse of the rungs is within an ulp or so, not exact)
+        let last = cert["last_change"].as_f64().unwrap();
+        assert!((last / max - 1.0).abs() < 1e-9, "{cert}: {max}");
+        assert_eq!(cert["largest_change_in"].as_str(), Some(best), "{cert}");
+        let line = human
+            .lines()
+            .find(|l| l.contains("converged"))
+            .unwrap_or_else(|| panic!("{human}"));
+        assert!(line.contains(&format!("(of {})", label(best))), "{line}");
+        seen.push(best);
+    }
+    // the two scenes' largest changes are of different quantities (the name is not fixed text)
+    assert_ne!(seen[0], seen[1], "{seen:?}");
+}

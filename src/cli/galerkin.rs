@@ -93,7 +93,7 @@ pub fn run(p: &ImpurityProblem, t: &TheoryArgs, as_json: bool) -> crate::Result<
         Some("no_host_hcs") => " (the host has none)".to_string(),
         _ => String::new(),
     };
-    let cert = point.certificate;
+    let cert = point.certificate.clone();
     println!("roughgas hcs: Galerkin theory (derivations/galerkin.md), beside the Maxwellian one");
     let num = |v: &Value, k: &str| v.get(k).and_then(Value::as_f64);
     match (num(&host, "theta"), num(&host, "zeta")) {
@@ -117,18 +117,31 @@ pub fn run(p: &ImpurityProblem, t: &TheoryArgs, as_json: bool) -> crate::Result<
             why(&impurity, "12", "impurity")
         ),
     }
+    // the quantity that moved most, as the lines above name it
+    let of = match point.changed_most() {
+        Some("theta") => "theta = T2rot/T2tr",
+        Some("zeta") => "zeta",
+        Some("tau_tr") => "T1tr/T2tr",
+        Some("tau_rot") => "T1rot/T2rot",
+        _ => "",
+    };
+    let of = if of.is_empty() {
+        String::new()
+    } else {
+        format!(" (of {of})")
+    };
     match cert {
         Certificate::Converged {
             last_change,
             tolerance,
         } => println!(
-            "  converged: largest relative change from the coarser rung {last_change:.2e} < {tolerance:.0e}"
+            "  converged: largest relative change from the coarser rung {last_change:.2e}{of} < {tolerance:.0e}"
         ),
         Certificate::NotConverged {
             last_change,
             tolerance,
         } => println!(
-            "  NOT converged: last change {} (tolerance {tolerance:.0e}); these numbers are not a prediction",
+            "  NOT converged: last change {}{of}, tolerance {tolerance:.0e}; these numbers are not a prediction",
             last_change.map_or("unavailable".into(), |c| format!("{c:.2e}"))
         ),
     }

@@ -68,6 +68,29 @@ fn change(a: &Rung, b: &Rung) -> Option<f64> {
     any.then_some(m)
 }
 
+/// Which of θ, ζ, τ_tr, τ_rot (their JSON names `theta`, `zeta`, `tau_tr`, `tau_rot`) moved
+/// most between two rungs: the quantity whose relative change [`change`] reports (the first of
+/// equal ones); `None` where `change` is `None`. Reporting only: the certificate is `change`'s.
+pub fn changed_most(a: &Rung, b: &Rung) -> Option<&'static str> {
+    change(a, b)?;
+    let pairs = [
+        ("theta", a.theta, b.theta),
+        ("zeta", a.zeta, b.zeta),
+        ("tau_tr", a.tau_tr, b.tau_tr),
+        ("tau_rot", a.tau_rot, b.tau_rot),
+    ];
+    let mut best: Option<(&'static str, f64)> = None;
+    for (name, x, y) in pairs {
+        if let (Some(x), Some(y)) = (x, y) {
+            let c = ((y - x) / y).abs();
+            if best.is_none_or(|(_, m)| c > m) {
+                best = Some((name, c));
+            }
+        }
+    }
+    best.map(|(name, _)| name)
+}
+
 /// Certify the last rung of a ladder against the previous one (eq. 6.1).
 pub fn certify(rungs: &[Rung], tolerance: f64) -> Certificate {
     let last_change = match rungs {
@@ -421,6 +444,15 @@ impl GalerkinPoint {
         };
         let certificate = certify(&rungs, TOLERANCE);
         Ok(GalerkinPoint { rungs, certificate })
+    }
+
+    /// The quantity (`theta`, `zeta`, `tau_tr`, `tau_rot`) whose change from the coarser rung
+    /// the certificate reports ([`changed_most`]); `None` where no change could be formed.
+    pub fn changed_most(&self) -> Option<&'static str> {
+        match self.rungs.as_slice() {
+            [.., a, b] => changed_most(a, b),
+            _ => None,
+        }
     }
 
     /// The finest rung.
