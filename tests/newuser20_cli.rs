@@ -98,3 +98,44 @@ fn galerkin_certificate_names_the_quantity_that_changed_most() {
     // the two scenes' largest changes are of different quantities (the name is not fixed text)
     assert_ne!(seen[0], seen[1], "{seen:?}");
 }
+
+/// `md --dimension 2 --distributions` ran and reported the disks' c^2 and w^2 histograms beside
+/// the spheres' Maxwellian references (Gamma(3/2): survival 0.57 at c^2 = 1 where the disks'
+/// Gamma(1) is e^-1 = 0.37 and the MD measured 0.376), tail exponents compared with the wrong
+/// law; `dsmc --dimension 2 --distributions` refuses it (exit 2): md refuses it the same way.
+#[test]
+fn md_distributions_of_disks_are_refused_as_dsmcs_are() {
+    for cmd in ["dsmc", "md"] {
+        let err = run(&[
+            cmd,
+            "--dimension",
+            "2",
+            "--hosts",
+            "400",
+            "--impurities",
+            "0",
+            "--collisions-per-particle",
+            "2",
+            "--distributions",
+            "--json",
+            "--quiet",
+        ])
+        .refused(&["--distributions", "--dimension 2"]);
+        assert!(err.contains("invalid use of"), "{cmd}: {err}");
+    }
+    // spheres keep it
+    let v = run(&[
+        "md",
+        "--hosts",
+        "400",
+        "--impurities",
+        "0",
+        "--collisions-per-particle",
+        "2",
+        "--distributions",
+        "--json",
+        "--quiet",
+    ])
+    .json();
+    assert!(v["distributions"]["host"].is_object(), "{v}");
+}

@@ -118,7 +118,7 @@ pub struct DsmcArgs {
     /// Add the distributions of c^2 = m v^2/(2 T_tr) and w^2 = I omega^2/(2 T_rot) of each
     /// species to the JSON (key "distributions": densities on a log grid, survival functions,
     /// tail exponents, <c^2|w^2>; derivations/observables.md §4). Tracer mode only; not with
-    /// --checkpoint/--resume.
+    /// --checkpoint/--resume, nor --dimension 2 (the references are the spheres' law).
     #[arg(long)]
     pub distributions: bool,
 }

@@ -96,7 +96,7 @@ pub struct MdArgs {
     pub resume: Option<PathBuf>,
     /// Add the distributions of c^2 and w^2 of each species to the JSON (key
     /// "distributions", as `dsmc --distributions`; derivations/observables.md §4). Not with
-    /// --checkpoint/--resume.
+    /// --checkpoint/--resume, nor --dimension 2 (the references are the spheres' law).
     #[arg(long)]
     pub distributions: bool,
 }

@@ -346,6 +346,13 @@ pub fn simulate_sampling(
             "not with --checkpoint/--resume (the histograms are not stored in checkpoints)",
         ));
     }
+    if distributions && !problem.dimension.is_three() {
+        // as dsmc (observables.md §4.4): the references are Gamma(3/2), the spheres' law
+        return Err(crate::Error::given(
+            "--distributions",
+            "not with --dimension 2 (the Maxwellian references of the c^2 and w^2 histograms are those of spheres)",
+        ));
+    }
     let wall = Instant::now();
     let runs: Vec<Trajectory> = if settings.replicas <= 1 {
         vec![trajectory(problem, settings, opts, distributions)?]
