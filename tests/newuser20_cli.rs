@@ -139,3 +139,32 @@ fn md_distributions_of_disks_are_refused_as_dsmcs_are() {
     .json();
     assert!(v["distributions"]["host"].is_object(), "{v}");
 }
+
+/// A disks scene with kappa = 0.9 (in the disks' (0, 1]) run with `--dimension 3` was refused
+/// naming `--kappa2`, a flag the user never gave: the refusal names `--dimension`, the kappa
+/// the scene gave and the spheres' range, and says which flag would set it.
+#[test]
+fn a_dimension_flag_that_puts_the_scenes_kappa_out_of_range_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("s.toml");
+    std::fs::write(&scene, "[physics]\ndimension = 2\nkappa = 0.9\n").unwrap();
+    let s = scene.to_str().unwrap();
+    for cmd in ["hcs", "scene"] {
+        let err = run(&[cmd, "--scene", s, "--dimension", "3"]).refused(&[
+            "`--dimension`",
+            "kappa1 = 0.9",
+            "(0, 2/3]",
+            "--kappa1",
+        ]);
+        assert!(!err.contains("`--kappa"), "{cmd}: {err}");
+    }
+    // a kappa flag in range makes it valid, a scene kappa in both ranges too
+    assert_eq!(
+        run(&["hcs", "--scene", s, "--dimension", "3", "--kappa", "0.5"]).code,
+        0
+    );
+    std::fs::write(&scene, "[physics]\ndimension = 2\nkappa2 = 0.6\n").unwrap();
+    assert_eq!(run(&["hcs", "--scene", s, "--dimension", "3"]).code, 0);
+    // a kappa flag out of range is still named as itself
+    run(&["hcs", "--dimension", "3", "--kappa1", "0.9"]).refused(&["`--kappa1`"]);
+}

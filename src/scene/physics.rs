@@ -240,13 +240,37 @@ impl PhysicsSection {
                 k
             }
         };
+        let kappa1 = pick(self.kappa1, self.kappa, base_kappa(base.impurity.kappa));
+        let kappa2 = pick(self.kappa2, self.kappa, base_kappa(base.host.kappa));
+        // a change of dimension that puts a kappa set before (the scene's) out of range is
+        // the dimension's error: the kappa flag or key was not given here
+        if dim != base.dimension {
+            for (key, own, v) in [
+                ("kappa1", self.kappa1.or(self.kappa), kappa1),
+                ("kappa2", self.kappa2.or(self.kappa), kappa2),
+            ] {
+                if own.is_none() && check_key_in(dim, key, key, v).is_err() {
+                    return Err(Error::invalid(
+                        format!("{prefix}dimension"),
+                        dim.number(),
+                        format!(
+                            "{} with the {key} = {v} set before it (the scene's); for {} (dimension {}) give {prefix}{key} (or {prefix}kappa) in {} too",
+                            base.dimension.number(),
+                            dim.particles(),
+                            dim.number(),
+                            dim.kappa_range()
+                        ),
+                    ));
+                }
+            }
+        }
         crate::model::ImpurityParams {
             alpha22: pick(self.alpha22, self.alpha, base.pair22.alpha),
             beta22: pick(self.beta22, self.beta, base.pair22.beta),
             alpha12: pick(self.alpha12, self.alpha, base.pair12.alpha),
             beta12: pick(self.beta12, self.beta, base.pair12.beta),
-            kappa1: pick(self.kappa1, self.kappa, base_kappa(base.impurity.kappa)),
-            kappa2: pick(self.kappa2, self.kappa, base_kappa(base.host.kappa)),
+            kappa1,
+            kappa2,
             mass_ratio: pick(self.mass_ratio, None, base.mass_ratio()),
             size_ratio: pick(self.size_ratio, None, base.size_ratio()),
             dimension: dim,
