@@ -168,3 +168,29 @@ fn a_dimension_flag_that_puts_the_scenes_kappa_out_of_range_is_named() {
     // a kappa flag out of range is still named as itself
     run(&["hcs", "--dimension", "3", "--kappa1", "0.9"]).refused(&["`--kappa1`"]);
 }
+
+/// `md --replicas 3` printed a table without a word of its replicas: the header gave N2 = 400
+/// and the collisions line 13293 collisions at 20 per host particle (the three replicas' sum,
+/// three times one run's). The table says how many replicas were pooled and that the counts
+/// are their sum; one replica says nothing of it.
+#[test]
+fn md_table_says_its_replicas_are_pooled() {
+    let args = [
+        "md",
+        "--hosts",
+        "400",
+        "--impurities",
+        "20",
+        "--collisions-per-particle",
+        "10",
+        "--quiet",
+    ];
+    let mut three = args.to_vec();
+    three.extend(["--replicas", "3"]);
+    let out = run(&three).ok();
+    assert!(out.contains("3 independent replicas pooled"), "{out}");
+    let line = out.lines().find(|l| l.starts_with("collisions ")).unwrap();
+    assert!(line.contains(" in 3 replicas ("), "{line}");
+    let one = run(&args).ok();
+    assert!(!one.contains("replica"), "{one}");
+}

@@ -150,6 +150,13 @@ pub(super) fn print_human(problem: &crate::ImpurityProblem, s: &MdSettings, r: &
         r.cells_per_side,
         problem.dimension.number()
     );
+    // the pooling of replicas (md.md §6.1), which the counts below sum over
+    if r.replicas > 1 {
+        println!(
+            "{} independent replicas pooled (one verdict, Student-t error of the replica means; counts summed over them)",
+            r.replicas
+        );
+    }
     let th = Comparison::of(problem, s);
     let mut rows = vec![vec![
         "quantity".to_string(),
@@ -166,8 +173,13 @@ pub(super) fn print_human(problem: &crate::ImpurityProblem, s: &MdSettings, r: &
     }
     print_table(&rows);
     println!(
-        "collisions {} ({} per host particle), events {}, crossings {}, {} collisions/s, {} s",
+        "collisions {}{} ({} per host particle), events {}, crossings {}, {} collisions/s, {} s",
         r.collisions,
+        if r.replicas > 1 {
+            format!(" in {} replicas", r.replicas)
+        } else {
+            String::new()
+        },
         num::sig(r.collisions_per_particle, 6),
         r.events,
         r.crossings,
