@@ -194,3 +194,27 @@ fn md_table_says_its_replicas_are_pooled() {
     let one = run(&args).ok();
     assert!(!one.contains("replica"), "{one}");
 }
+
+/// `--galerkin-spin-nodes`, `--galerkin-laguerre` and `--galerkin-decades` gave their defaults
+/// but not their ranges in --help ([6, 64], [2, 6], [1, 8], which the refusals quote): hcs,
+/// sweep and batch now say them, and the ranges are those the refusals give.
+#[test]
+fn galerkin_resolution_flags_give_their_ranges_in_help() {
+    for (flag, bad, range) in [
+        ("--galerkin-spin-nodes", "5", "[6, 64]"),
+        ("--galerkin-laguerre", "7", "[2, 6]"),
+        ("--galerkin-decades", "9", "[1, 8]"),
+    ] {
+        let err = run(&["hcs", "--theory", "galerkin", flag, bad]).refused(&[flag]);
+        assert!(err.contains(range), "{err}");
+        for cmd in ["hcs", "sweep", "batch"] {
+            let help = run(&[cmd, "--help"]).ok();
+            // the flag's paragraph: from its line to the next blank line
+            let start = help
+                .find(&format!("      {flag} <"))
+                .unwrap_or_else(|| panic!("{cmd}: {flag} not in help"));
+            let para = help[start..].split("\n\n").next().unwrap();
+            assert!(para.contains(range), "{cmd} {flag}: {para}");
+        }
+    }
+}

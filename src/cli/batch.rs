@@ -36,15 +36,15 @@ pub struct BatchArgs {
     /// Level of the Sonine expansion (overrides the plan's `sonine_level`; needs the Sonine theory).
     #[arg(long, value_enum)]
     pub sonine_level: Option<crate::cli::theory::LevelArg>,
-    /// Galerkin theory: number of rotational temperatures K (default 20, 12 at E = 0; overrides
-    /// the plan's `galerkin_spin_nodes`). Only with the Galerkin theory.
+    /// Galerkin theory: number of rotational temperatures K, in [6, 64] (default 20, 12 at
+    /// E = 0; overrides the plan's `galerkin_spin_nodes`). Only with the Galerkin theory.
     #[arg(long, allow_hyphen_values = true, value_parser = crate::cli::whole_number::<usize>)]
     pub galerkin_spin_nodes: Option<usize>,
-    /// Galerkin theory: P, translational temperatures minus one (default 5, 3 at E = 0; overrides
-    /// `galerkin_laguerre`). Only with the Galerkin theory.
+    /// Galerkin theory: P, translational temperatures minus one, in [2, 6] (default 5, 3 at
+    /// E = 0; overrides `galerkin_laguerre`). Only with the Galerkin theory.
     #[arg(long, allow_hyphen_values = true, value_parser = crate::cli::whole_number::<usize>)]
     pub galerkin_laguerre: Option<usize>,
-    /// Galerkin theory: decades of rotational temperatures (default 3; overrides
+    /// Galerkin theory: decades of rotational temperatures, in [1, 8] (default 3; overrides
     /// `galerkin_decades`). Only with the Galerkin theory.
     #[arg(long, allow_hyphen_values = true)]
     pub galerkin_decades: Option<f64>,

@@ -68,17 +68,18 @@ pub struct TheoryArgs {
     /// (or a scene's `[theory] name = "sonine"`).
     #[arg(long, value_enum)]
     pub sonine_level: Option<LevelArg>,
-    /// Galerkin theory: number of rotational temperatures K (default 20; 12 with
-    /// --galerkin-orientation 0). Only with --theory galerkin.
+    /// Galerkin theory: number of rotational temperatures K, in [6, 64] (default 20; 12 with
+    /// --galerkin-orientation 0; the certificate's coarser rung has K - 4). Only with --theory
+    /// galerkin.
     #[arg(long, allow_hyphen_values = true, value_parser = crate::cli::whole_number::<usize>)]
     pub galerkin_spin_nodes: Option<usize>,
-    /// Galerkin theory: P, the number of translational temperatures minus one (default 5; 3 with
-    /// --galerkin-orientation 0).
-    /// Only with --theory galerkin.
+    /// Galerkin theory: P, the number of translational temperatures minus one, in [2, 6]
+    /// (default 5; 3 with --galerkin-orientation 0; the coarser rung has P - 1). Only with
+    /// --theory galerkin.
     #[arg(long, allow_hyphen_values = true, value_parser = crate::cli::whole_number::<usize>)]
     pub galerkin_laguerre: Option<usize>,
-    /// Galerkin theory: decades spanned by the rotational temperatures (default 3). Only with
-    /// --theory galerkin.
+    /// Galerkin theory: decades spanned by the rotational temperatures, in [1, 8] (default 3).
+    /// Only with --theory galerkin.
     #[arg(long, allow_hyphen_values = true)]
     pub galerkin_decades: Option<f64>,
     /// Galerkin theory: E, orientation levels of v-omega cross-covariance (0 or 1, default 1:
