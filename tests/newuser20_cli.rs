@@ -218,3 +218,42 @@ fn galerkin_resolution_flags_give_their_ranges_in_help() {
         }
     }
 }
+
+/// `md --help` said its checkpoint is written "every --every seconds and at the end", but an
+/// interrupted run writes it too (Ctrl-C: exit 3, the partial result, and a checkpoint that
+/// `--resume` continues from where the signal came, as dsmc's help says of dsmc): the help
+/// says so, and the checkpoint of an interrupted run holds the interrupted state.
+#[test]
+fn md_help_says_an_interrupt_writes_the_checkpoint() {
+    let help = run(&["md", "--help"]).ok();
+    let start = help.find("      --checkpoint <FILE>").unwrap();
+    let para = help[start..].split("\n\n").next().unwrap();
+    assert!(
+        para.contains("Ctrl-C") && para.contains("exits 3"),
+        "{para}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let ck = dir.path().join("run.ck");
+    let ck = ck.to_str().unwrap();
+    let base = [
+        "md",
+        "--hosts",
+        "2000",
+        "--impurities",
+        "100",
+        "--seed",
+        "3",
+        "--json",
+        "--quiet",
+    ];
+    let mut args = base.to_vec();
+    args.extend(["--collisions-per-particle", "100000", "--checkpoint", ck]);
+    let v = common::interrupt::cli_interrupted_twice(&args, 700);
+    let at = v["collisions_per_particle"].as_f64().unwrap();
+    assert!(at > 0.0 && at < 100000.0, "{at}");
+    // resumed with a shorter target, it stops at once: the checkpoint is the interrupted state
+    let mut again = base.to_vec();
+    again.extend(["--collisions-per-particle", "1", "--resume", ck]);
+    let r = run(&again).json();
+    assert_eq!(r["collisions_per_particle"].as_f64(), Some(at), "{r}");
+}

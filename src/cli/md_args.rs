@@ -84,7 +84,9 @@ pub struct MdArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
-    /// Write checkpoints of the full state to this file (every --every seconds and at the end).
+    /// Write checkpoints of the full state to this file (atomically): every --every seconds, on
+    /// Ctrl-C/SIGTERM (the run then exits 3 with its partial result) and at the end.
+    /// `--resume FILE` continues it.
     #[arg(long, value_name = "FILE")]
     pub checkpoint: Option<PathBuf>,
     /// Seconds of wall time between checkpoints. Default 600.
