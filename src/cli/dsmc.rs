@@ -530,6 +530,10 @@ pub fn run(args: &DsmcArgs) -> Result<()> {
             print_human(p, &run.settings, report, theory);
         }
     }
+    // as md says it (a --json run's stdout is the document only: the notice is on stderr)
+    if run.reports.iter().any(|r| r.interrupted) {
+        eprintln!("roughgas: interrupted: results so far (\"interrupted\": true)");
+    }
     Ok(())
 }
 
