@@ -292,3 +292,29 @@ fn interrupted_dsmc_and_md_say_so_on_stderr() {
         );
     }
 }
+
+/// `md --zero-density 0.005 --distributions --json` ran and printed no distributions (neither
+/// run samples them): refused now naming both flags, as --series is.
+#[test]
+fn md_zero_density_refuses_distributions_it_would_drop() {
+    let err = run(&[
+        "md",
+        "--hosts",
+        "400",
+        "--impurities",
+        "20",
+        "--collisions-per-particle",
+        "2",
+        "--zero-density",
+        "0.005",
+        "--distributions",
+        "--json",
+        "--quiet",
+    ])
+    .refused(&["--zero-density", "--distributions"]);
+    assert!(!err.is_empty());
+    let help = run(&["md", "--help"]).ok();
+    let start = help.find("      --zero-density <PHI>").unwrap();
+    let para = help[start..].split("\n\n").next().unwrap();
+    assert!(para.contains("--distributions"), "{para}");
+}

@@ -24,7 +24,8 @@ pub struct MdArgs {
     pub packing: Option<f64>,
     /// Tracer mode: also run at this lower volume fraction and report the ratios extrapolated
     /// linearly to phi -> 0 (md.md §9.7; tracer MD is exact only there), e.g. 0.005 with the
-    /// default --packing 0.02. Not with --resume, --checkpoint or --series.
+    /// default --packing 0.02. Not with --resume, --checkpoint, --series or
+    /// --distributions.
     #[arg(long, value_name = "PHI", allow_negative_numbers = true)]
     pub zero_density: Option<f64>,
     /// Run length in collisions per host particle. Default 200.

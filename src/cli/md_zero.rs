@@ -32,6 +32,8 @@ pub(super) fn run(
         ("--resume", args.resume.is_some()),
         ("--checkpoint", args.checkpoint.is_some()),
         ("--series", args.series.is_some()),
+        // it ran and dropped the histograms: the pair's runs do not sample them
+        ("--distributions", args.distributions),
     ] {
         if set {
             return Err(Error::InvalidInput(format!(
