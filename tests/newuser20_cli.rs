@@ -318,3 +318,41 @@ fn md_zero_density_refuses_distributions_it_would_drop() {
     let para = help[start..].split("\n\n").next().unwrap();
     assert!(para.contains("--distributions"), "{para}");
 }
+
+/// `md --zero-density` printed "stationary: NO" without a reason (the single run's table
+/// gives one per ratio; the JSON had them) and no word of --replicas: the table now says how
+/// many replicas were pooled at each packing and why each ratio is not stationary, naming the
+/// packing, as the JSON's `zero_density` reasons do.
+#[test]
+fn md_zero_density_table_says_why_and_its_replicas() {
+    let args = [
+        "md",
+        "--hosts",
+        "400",
+        "--impurities",
+        "20",
+        "--collisions-per-particle",
+        "10",
+        "--zero-density",
+        "0.005",
+        "--quiet",
+    ];
+    let mut two = args.to_vec();
+    two.extend(["--replicas", "2"]);
+    let out = run(&two).ok();
+    assert!(out.contains("stationary: NO"), "{out}");
+    assert!(
+        out.contains("2 independent replicas pooled at each packing"),
+        "{out}"
+    );
+    let mut json = two.clone();
+    json.push("--json");
+    let v = run(&json).json();
+    for k in ["theta", "tau_tr", "tau_rot"] {
+        if let Some(why) = v["zero_density"][k]["reason"].as_str() {
+            assert!(why.contains("at packing 0.0"), "{why}");
+            assert!(out.contains(&format!("  {k}: {why}")), "{k}: {out}");
+        }
+    }
+    assert!(!run(&args).ok().contains("replicas"));
+}

@@ -138,6 +138,13 @@ fn print_human(
             "tracer MD at packings {high} and {low}: a run did not finish, no extrapolation"
         ),
     }
+    // the pooling of replicas (md.md §6.1) at each packing
+    if a.replicas > 1 {
+        println!(
+            "{} independent replicas pooled at each packing (one verdict, Student-t error of the replica means)",
+            a.replicas
+        );
+    }
     let mut rows = vec![vec![
         "quantity".to_string(),
         format!("packing {high}"),
@@ -172,6 +179,17 @@ fn print_human(
     for (p, r) in [(high, a), (low, b)] {
         if let Some(f) = &r.failure {
             println!("packing {p} stopped early ({}): {f}", r.stopped.name());
+        }
+        if !r.homogeneous {
+            println!("  packing {p}: the gas did not stay homogeneous");
+        }
+    }
+    // why not, as the single run's table says it (the reasons name their packing, eq. 9.7)
+    if let Some(z) = zero.filter(|_| !stationary) {
+        for (name, e) in ["theta", "tau_tr", "tau_rot"].into_iter().zip(z) {
+            if let Some(why) = &e.reason {
+                println!("  {name}: {why}");
+            }
         }
     }
 }
