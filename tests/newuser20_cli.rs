@@ -356,3 +356,33 @@ fn md_zero_density_table_says_why_and_its_replicas() {
     }
     assert!(!run(&args).ok().contains("replicas"));
 }
+
+/// The single run's table prints the detector's small-box warning ("only 2 coarse bins per
+/// side ..."); `md --zero-density`'s table dropped it (only its JSON runs had it): printed
+/// now, naming the packing.
+#[test]
+fn md_zero_density_table_prints_the_detector_warning() {
+    let out = run(&[
+        "md",
+        "--dimension",
+        "2",
+        "--hosts",
+        "400",
+        "--impurities",
+        "20",
+        "--collisions-per-particle",
+        "5",
+        "--zero-density",
+        "0.005",
+        "--quiet",
+    ])
+    .ok();
+    for p in ["0.02", "0.005"] {
+        assert!(
+            out.contains(&format!(
+                "warning (packing {p}): only 2 coarse bins per side"
+            )),
+            "{out}"
+        );
+    }
+}

@@ -183,6 +183,9 @@ fn print_human(
         if !r.homogeneous {
             println!("  packing {p}: the gas did not stay homogeneous");
         }
+        if let Some(w) = &r.instability.warning {
+            println!("warning (packing {p}): {w}");
+        }
     }
     // why not, as the single run's table says it (the reasons name their packing, eq. 9.7)
     if let Some(z) = zero.filter(|_| !stationary) {
