@@ -435,6 +435,16 @@ class MdTest(unittest.TestCase):
             roughgas.md(zero_density=0.005, quiet=True)
         self.assertIn("zero_density", str(c.exception))
 
+    def test_distributions_of_disks_are_refused_as_the_cli_refuses_them(self):
+        # newuser20: md(dimension=2, distributions=True) compared disks with the spheres'
+        # Maxwellian references; refused now (the CLI too, exit 2), as dsmc refuses it
+        for fn in (roughgas.md, roughgas.dsmc):
+            with self.subTest(fn=fn.__name__):
+                with self.assertRaises(ValueError) as c:
+                    fn(dimension=2, distributions=True, **self.SMALL)
+                self.assertIn("distributions", str(c.exception))
+                self.assertIn("dimension 2", str(c.exception))
+
 
 class MimicAndSceneTest(unittest.TestCase):
     def test_mimic_equals_cli(self):
