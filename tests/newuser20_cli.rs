@@ -386,3 +386,15 @@ fn md_zero_density_table_prints_the_detector_warning() {
         );
     }
 }
+
+/// `roughgas --help` described "a granular gas of inelastic rough hard spheres" only, though
+/// every physical command takes `--dimension 2` (hard disks): it names the disks and the flag.
+#[test]
+fn top_level_help_names_the_disks() {
+    let help = run(&["--help"]).ok();
+    let intro = help.split("Usage:").next().unwrap();
+    assert!(
+        intro.contains("disks") && intro.contains("--dimension 2"),
+        "{intro}"
+    );
+}

@@ -23,7 +23,7 @@ pub use physics::PhysicsArgs;
 use crate::interrupt::EXIT_STATUS_HELP;
 
 /// roughgas: kinetic theory and simulation of an impurity in a granular gas of inelastic rough
-/// hard spheres in the homogeneous cooling state (HCS).
+/// hard spheres (or disks: --dimension 2) in the homogeneous cooling state (HCS).
 ///
 /// Species 1 is the impurity (tracer), species 2 the host.
 #[derive(Debug, Parser)]
