@@ -24,7 +24,8 @@ pub struct MdArgs {
     pub packing: Option<f64>,
     /// Tracer mode: also run at this lower volume fraction and report the ratios extrapolated
     /// linearly to phi -> 0 (md.md §9.7; tracer MD is exact only there), e.g. 0.005 with the
-    /// default --packing 0.02. Not with --resume, --checkpoint or --series.
+    /// default --packing 0.02. Not with --resume, --checkpoint, --series or
+    /// --distributions.
     #[arg(long, value_name = "PHI", allow_negative_numbers = true)]
     pub zero_density: Option<f64>,
     /// Run length in collisions per host particle. Default 200.
@@ -84,7 +85,9 @@ pub struct MdArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
-    /// Write checkpoints of the full state to this file (every --every seconds and at the end).
+    /// Write checkpoints of the full state to this file (atomically): every --every seconds, on
+    /// Ctrl-C/SIGTERM (the run then exits 3 with its partial result) and at the end.
+    /// `--resume FILE` continues it.
     #[arg(long, value_name = "FILE")]
     pub checkpoint: Option<PathBuf>,
     /// Seconds of wall time between checkpoints. Default 600.
@@ -96,7 +99,7 @@ pub struct MdArgs {
     pub resume: Option<PathBuf>,
     /// Add the distributions of c^2 and w^2 of each species to the JSON (key
     /// "distributions", as `dsmc --distributions`; derivations/observables.md §4). Not with
-    /// --checkpoint/--resume.
+    /// --checkpoint/--resume, nor --dimension 2 (the references are the spheres' law).
     #[arg(long)]
     pub distributions: bool,
 }
