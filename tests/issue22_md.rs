@@ -160,10 +160,6 @@ fn replicas_flag_scene_key_and_refusals() {
     for (extra, needle) in [
         (vec!["--replicas", "0"], "replicas"),
         (
-            vec!["--replicas", "2", "--until-stationary"],
-            "--until-stationary",
-        ),
-        (
             vec!["--replicas", "2", "--series", "/tmp/x_issue22.csv"],
             "--series",
         ),

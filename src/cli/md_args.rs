@@ -35,8 +35,9 @@ pub struct MdArgs {
     pub seed: Option<u64>,
     /// Independent replicas, run in parallel and pooled (as DSMC's: one stationarity verdict,
     /// Student-t error of the replica means); 1 to 1024 (the cap of dsmc's); replica r of
-    /// R >= 2 is seeded like a DSMC replica and equals a single run with that seed. Not with
-    /// --until-stationary, --checkpoint, --resume, --series. Default 1.
+    /// R >= 2 is seeded like a DSMC replica and equals a single run with that seed. With
+    /// --until-stationary the replicas run in lockstep chunks and one pooled verdict stops them
+    /// all (md.md eq. 6.1a). Not with --checkpoint, --resume, --series. Default 1.
     #[arg(long, value_parser = crate::cli::whole_number::<usize>, allow_negative_numbers = true)]
     pub replicas: Option<usize>,
     /// How impurities act: `tracer` (default; an impurity-host collision changes only the
@@ -55,7 +56,8 @@ pub struct MdArgs {
     pub no_impurity_collisions: bool,
     /// Run in chunks until every reported ratio (theta, tau_tr, tau_rot where defined) is
     /// stationary with relative standard error <= --target-stderr; --collisions-per-particle is
-    /// then the cap (a capped run is reported not stationary).
+    /// then the cap (a capped run is reported not stationary). With --replicas R >= 2 the
+    /// verdict is on the replicas pooled, after chunks all replicas run to the same length.
     #[arg(long)]
     pub until_stationary: bool,
     /// Relative standard error --until-stationary waits for, in (0, 1). Default 0.01.

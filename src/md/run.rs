@@ -6,6 +6,7 @@ use super::report::*;
 use super::state::RunState;
 use super::{checkpoint, MdSettings};
 use crate::counters::Counters;
+use crate::io::ProgressBar;
 use crate::model::ImpurityProblem;
 use crate::observe::{analyze_coupled, Observation};
 use crate::{interrupt, Result};
@@ -125,16 +126,30 @@ fn ratio_series(st: &RunState, s: &MdSettings) -> Vec<Vec<f64>> {
 /// Every reported ratio stationary (the observer's verdict on the whole series) with
 /// relative standard error <= target, the gas homogeneous (md.md §4, eq. 4.6).
 fn converged(st: &RunState, s: &MdSettings) -> bool {
-    if st.failure.is_some() {
+    converged_pooled(&[st], s)
+}
+
+/// [`converged`] of replicas pooled (md.md eq. 6.1a): no replica failed, every fluid sample of
+/// every replica homogeneous, and the replicas' ratio series, pooled by the report's own
+/// analysis (`analyze_coupled` over the replicas, md/pool.rs), every one stationary with
+/// relative standard error <= target (tau_rot only where finite in every replica). One
+/// replica is exactly the single trajectory's check.
+fn converged_pooled(states: &[&RunState], s: &MdSettings) -> bool {
+    if states.iter().any(|st| st.failure.is_some()) {
         return false;
     }
-    let homogeneous = !st.samples.iter().skip(1).any(|x| {
-        x.homogeneity
-            .violation(s.flow_threshold, s.density_threshold)
-            .is_some()
+    let homogeneous = !states.iter().any(|st| {
+        st.samples.iter().skip(1).any(|x| {
+            x.homogeneity
+                .violation(s.flow_threshold, s.density_threshold)
+                .is_some()
+        })
     });
-    // the same coupled analysis as the report's (observables.md eq. 2.5b, md/pool.rs)
-    let mut ratios = ratio_series(st, s).into_iter().map(|x| vec![x]);
+    // the same coupled analysis as the report's (observables.md eq. 2.5b, md/pool.rs):
+    // per ratio, the series of every replica
+    let per: Vec<Vec<Vec<f64>>> = states.iter().map(|st| ratio_series(st, s)).collect();
+    let n = per.iter().map(|x| x.len()).min().unwrap_or(0);
+    let mut ratios = (0..n).map(|j| per.iter().map(|x| x[j].clone()).collect::<Vec<_>>());
     let host: Vec<Vec<Vec<f64>>> = ratios.next().into_iter().collect();
     let imp: Vec<Vec<Vec<f64>>> = ratios.collect();
     let acts_back = s.impurity_mode == super::ImpurityMode::Mixture;
@@ -143,6 +158,12 @@ fn converged(st: &RunState, s: &MdSettings) -> bool {
         && h.iter().chain(&i).all(|e| {
             e.stationary && e.mean.is_finite() && e.stderr <= s.target_stderr * e.mean.abs()
         })
+}
+
+/// Sample count at which the until-stationary check after the one at `k` samples comes
+/// (md.md §4): 10 collisions per particle or 10 % of the run later, whichever is more.
+fn following_check(k: u64, s: &MdSettings) -> u64 {
+    (k + (10.0 / s.sample_every).ceil() as u64).max(k + k / 10)
 }
 
 /// How the stretch of events up to one sample ended.
@@ -189,6 +210,36 @@ fn run_stops(
     Stretch::Reached
 }
 
+/// Events to sample `k` and the sample (md.md §4): false when the stretch was interrupted
+/// (`end.interrupted` set) or failed (`st.failure` set), no sample taken then.
+fn step_sample(
+    st: &mut RunState,
+    s: &MdSettings,
+    k: u64,
+    expected: f64,
+    counters: &mut Counters,
+    end: &mut LoopEnd,
+) -> bool {
+    let t0 = Instant::now();
+    let c0 = st.engine.collisions();
+    let stretch = run_stops(st, s, k, expected, counters);
+    end.loop_seconds += t0.elapsed().as_secs_f64();
+    end.loop_collisions += st.engine.collisions() - c0;
+    match stretch {
+        Stretch::Reached => {}
+        Stretch::Interrupted => {
+            end.interrupted = true;
+            return false;
+        }
+        Stretch::Failed => return false,
+    }
+    let (a, b, c) = st.sample(s);
+    counters.add("observe", a);
+    counters.add("detector", b);
+    counters.add("rescale", c);
+    true
+}
+
 /// Samples until the last (or stationary, interrupted, failed): events to each sample,
 /// measure, the until-stationary check, periodic checkpoints (md.md §4-§6).
 fn sample_loop(
@@ -215,27 +266,13 @@ fn sample_loop(
             end.interrupted = true;
             break;
         }
-        let t0 = Instant::now();
-        let c0 = st.engine.collisions();
-        let stretch = run_stops(st, s, k, expected, counters);
-        end.loop_seconds += t0.elapsed().as_secs_f64();
-        end.loop_collisions += st.engine.collisions() - c0;
-        match stretch {
-            Stretch::Reached => {}
-            Stretch::Interrupted => {
-                end.interrupted = true;
-                break;
-            }
-            Stretch::Failed => break,
+        if !step_sample(st, s, k, expected, counters, &mut end) {
+            break;
         }
-        let (a, b, c) = st.sample(s);
-        counters.add("observe", a);
-        counters.add("detector", b);
-        counters.add("rescale", c);
         k += 1;
         pb.set_position(k - 1);
         if s.until_stationary && k >= next_check {
-            next_check = (k + (10.0 / s.sample_every).ceil() as u64).max(k + k / 10);
+            next_check = following_check(k, s);
             if converged(st, s) {
                 end.reached_stationary = true;
                 break;
@@ -300,6 +337,124 @@ fn trajectory(
     })
 }
 
+/// One replica of a lockstep run (md.md eq. 6.1a): its own trajectory, bookkeeping and timing.
+struct Lockstep {
+    st: RunState,
+    end: LoopEnd,
+    counters: Counters,
+    expected: f64,
+}
+
+impl Lockstep {
+    /// Samples until `upto` samples (or the last, an interruption, a failure); replica 0
+    /// moves the progress bar.
+    fn advance(&mut self, s: &MdSettings, upto: u64, last: u64, pb: Option<&ProgressBar>) {
+        let mut k = self.st.samples.len() as u64;
+        while k < upto
+            && k <= last
+            && self.st.failure.is_none()
+            && self.st.engine.collapse.is_none()
+        {
+            if interrupt::requested() {
+                self.end.interrupted = true;
+                return;
+            }
+            let (st, counters, end) = (&mut self.st, &mut self.counters, &mut self.end);
+            if !step_sample(st, s, k, self.expected, counters, end) {
+                return;
+            }
+            k += 1;
+            if let Some(pb) = pb {
+                pb.set_position(k - 1);
+            }
+        }
+    }
+}
+
+/// `--replicas R --until-stationary` (md.md eq. 6.1a): the R replicas (seeds as in
+/// [`replica_settings`]) advance in parallel in lockstep chunks to the same sample count, the
+/// chunk ends those of the single-trajectory check ([`following_check`]); after each chunk
+/// one pooled verdict ([`converged_pooled`]) stops them all. The chunk ends depend on the
+/// sample count only, so the result does not depend on the thread count.
+fn lockstep(
+    problem: &ImpurityProblem,
+    settings: &MdSettings,
+    opts: &RunOptions,
+    distributions: bool,
+) -> Result<Vec<Trajectory>> {
+    use rayon::prelude::*;
+    let mut reps = (0..settings.replicas)
+        .into_par_iter()
+        .map(|r| -> Result<Lockstep> {
+            let s = replica_settings(settings, r);
+            let mut counters = Counters::default();
+            let mut st = counters.time("init", || RunState::new(problem, &s))?;
+            if distributions {
+                st.distributions = Some(Box::default());
+            }
+            let expected = expected_events_per_collision(&st, &s);
+            Ok(Lockstep {
+                st,
+                end: LoopEnd::default(),
+                counters,
+                expected,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let seeds: Vec<MdSettings> = (0..settings.replicas)
+        .map(|r| replica_settings(settings, r))
+        .collect();
+    let last = last_sample(settings);
+    let label = opts.progress.as_ref().map_or("md", |(_, l)| l.as_str());
+    let mut pb = crate::io::progress_bar(last, label, opts.quiet);
+    if let (Some((group, _)), false) = (&opts.progress, pb.is_hidden()) {
+        pb = group.add(pb);
+    }
+    // the first check after the first sample, as the single trajectory's
+    let mut upto = reps[0].st.samples.len() as u64 + 1;
+    loop {
+        reps.par_iter_mut()
+            .zip(&seeds)
+            .enumerate()
+            .for_each(|(r, (rep, s))| rep.advance(s, upto, last, (r == 0).then_some(&pb)));
+        let stopped = reps
+            .iter()
+            .any(|x| x.end.interrupted || x.st.failure.is_some() || x.st.engine.collapse.is_some());
+        let k = reps
+            .iter()
+            .map(|x| x.st.samples.len() as u64)
+            .min()
+            .unwrap_or(0);
+        if stopped || k < upto {
+            break; // interrupted, failed, or at the cap before the next check
+        }
+        let states: Vec<&RunState> = reps.iter().map(|x| &x.st).collect();
+        if converged_pooled(&states, settings) {
+            for x in &mut reps {
+                x.end.reached_stationary = true;
+            }
+            break;
+        }
+        if k > last {
+            break;
+        }
+        upto = following_check(k, settings);
+    }
+    pb.finish_and_clear();
+    Ok(reps
+        .into_iter()
+        .map(|mut x| {
+            x.counters.add("events", x.end.loop_seconds);
+            add_stage_timings(&x.st, x.end.loop_seconds, &mut x.counters);
+            Trajectory {
+                state: x.st,
+                end: x.end,
+                counters: x.counters,
+            }
+        })
+        .collect())
+}
+
 /// The settings of replica `r` of `settings` (md.md §6.1): one replica runs with the run's
 /// seed itself; of two or more, replica `r` runs with `replica_seed(seed, r)` as DSMC's do
 /// (dsmc.md eq. 4.1), so it equals a single run with that seed.
@@ -356,17 +511,21 @@ pub fn simulate_sampling(
             ));
         }
         use rayon::prelude::*;
-        (0..settings.replicas)
-            .into_par_iter()
-            .map(|r| {
-                // one progress bar: replica 0's
-                let o = RunOptions {
-                    quiet: opts.quiet || r > 0,
-                    ..opts.clone()
-                };
-                trajectory(problem, &replica_settings(settings, r), &o, distributions)
-            })
-            .collect::<Result<Vec<_>>>()?
+        if settings.until_stationary {
+            lockstep(problem, settings, opts, distributions)?
+        } else {
+            (0..settings.replicas)
+                .into_par_iter()
+                .map(|r| {
+                    // one progress bar: replica 0's
+                    let o = RunOptions {
+                        quiet: opts.quiet || r > 0,
+                        ..opts.clone()
+                    };
+                    trajectory(problem, &replica_settings(settings, r), &o, distributions)
+                })
+                .collect::<Result<Vec<_>>>()?
+        }
     };
     Ok(super::pool::report(
         &runs,

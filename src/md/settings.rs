@@ -236,12 +236,6 @@ impl MdSettings {
                 format!("an integer in [1, {MAX_REPLICAS}]"),
             ));
         }
-        if self.replicas > 1 && self.until_stationary {
-            return Err(Error::InvalidInput(
-                "--until-stationary runs one trajectory: give --replicas 1 (or leave it out)"
-                    .into(),
-            ));
-        }
         if self.hosts < MIN_HOSTS {
             return Err(Error::invalid(
                 "hosts",
