@@ -175,3 +175,39 @@ fn interruption_stops_every_replica() {
     assert_eq!(r.stopped, Stopped::Interrupted);
     assert!(r.collisions_per_particle < 1e5);
 }
+
+/// The command line takes `--replicas 2 --until-stationary` (refused before, md.md eq. 6.1)
+/// and says where it stopped.
+#[test]
+fn cli_runs_replicas_until_stationary() {
+    let _g = lock();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_roughgas"))
+        .args([
+            "md",
+            "--hosts",
+            "400",
+            "--impurities",
+            "0",
+            "--replicas",
+            "2",
+            "--until-stationary",
+            "--target-stderr",
+            "0.03",
+            "--collisions-per-particle",
+            "2000",
+            "--json",
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["replicas"], 2);
+    assert_eq!(v["stopped"], "stationary");
+    assert_eq!(v["stationary"], true);
+    assert!(v["collisions_per_particle"].as_f64().unwrap() < 2000.0);
+}
