@@ -37,7 +37,8 @@ pub struct MdArgs {
     /// Student-t error of the replica means); 1 to 1024 (the cap of dsmc's); replica r of
     /// R >= 2 is seeded like a DSMC replica and equals a single run with that seed. With
     /// --until-stationary the replicas run in lockstep chunks and one pooled verdict stops them
-    /// all (md.md eq. 6.1a). Not with --checkpoint, --resume, --series. Default 1.
+    /// all (md.md eq. 6.1a; at R = 2 the spread of two means in the bar makes the stop later
+    /// than one trajectory's, md.md 6.1b). Not with --checkpoint, --resume, --series. Default 1.
     #[arg(long, value_parser = crate::cli::whole_number::<usize>, allow_negative_numbers = true)]
     pub replicas: Option<usize>,
     /// How impurities act: `tracer` (default; an impurity-host collision changes only the
