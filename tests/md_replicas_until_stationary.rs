@@ -181,31 +181,23 @@ fn interruption_stops_every_replica() {
 #[test]
 fn cli_runs_replicas_until_stationary() {
     let _g = lock();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_roughgas"))
-        .args([
-            "md",
-            "--hosts",
-            "400",
-            "--impurities",
-            "0",
-            "--replicas",
-            "2",
-            "--until-stationary",
-            "--target-stderr",
-            "0.03",
-            "--collisions-per-particle",
-            "2000",
-            "--json",
-            "--quiet",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = common::cli::run(&[
+        "md",
+        "--hosts",
+        "400",
+        "--impurities",
+        "0",
+        "--replicas",
+        "2",
+        "--until-stationary",
+        "--target-stderr",
+        "0.03",
+        "--collisions-per-particle",
+        "2000",
+        "--json",
+        "--quiet",
+    ])
+    .json();
     assert_eq!(v["replicas"], 2);
     assert_eq!(v["stopped"], "stationary");
     assert_eq!(v["stationary"], true);

@@ -263,29 +263,13 @@ fn md_help_says_an_interrupt_writes_the_checkpoint() {
 /// only the exit status. Both say it now, and stdout stays one JSON document.
 #[test]
 fn interrupted_dsmc_and_md_say_so_on_stderr() {
-    use std::process::{Command, Stdio};
     for args in [
         &["dsmc", "--hosts", "5000", "--impurities", "500"][..],
         &["md", "--hosts", "2000", "--impurities", "100"][..],
     ] {
-        let child = Command::new(env!("CARGO_BIN_EXE_roughgas"))
-            .args(args)
-            .args(["--collisions-per-particle", "100000", "--json", "--quiet"])
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        std::thread::sleep(std::time::Duration::from_millis(700));
-        let kill = Command::new("kill")
-            .args(["-INT", &child.id().to_string()])
-            .status()
-            .unwrap();
-        assert!(kill.success());
-        let o = child.wait_with_output().unwrap();
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(3), "{args:?}: {err}");
-        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-        assert_eq!(v["interrupted"], true, "{args:?}");
+        let mut full = args.to_vec();
+        full.extend(["--collisions-per-particle", "100000", "--json", "--quiet"]);
+        let (_, err) = common::interrupt::cli_interrupted(&full, 700, 1);
         assert!(
             err.contains("interrupted: results so far"),
             "{args:?}: {err:?}"

@@ -28,6 +28,12 @@ pub fn request_after(ms: u64) -> JoinHandle<()> {
 /// after `ms` milliseconds, and checks what every interrupted command must do: exit status 3
 /// and stdout one complete JSON document marked `"interrupted": true`. Returns that document.
 pub fn cli_interrupted_twice(args: &[&str], ms: u64) -> serde_json::Value {
+    cli_interrupted(args, ms, 2).0
+}
+
+/// [`cli_interrupted_twice`] with `signals` SIGINTs: the checks, then the JSON document and
+/// the command's stderr.
+pub fn cli_interrupted(args: &[&str], ms: u64, signals: usize) -> (serde_json::Value, String) {
     let child = Command::new(env!("CARGO_BIN_EXE_roughgas"))
         .args(args)
         .stdout(Stdio::piped())
@@ -35,7 +41,7 @@ pub fn cli_interrupted_twice(args: &[&str], ms: u64) -> serde_json::Value {
         .spawn()
         .unwrap();
     std::thread::sleep(Duration::from_millis(ms));
-    for _ in 0..2 {
+    for _ in 0..signals {
         let kill = Command::new("kill")
             .args(["-INT", &child.id().to_string()])
             .status()
@@ -43,10 +49,10 @@ pub fn cli_interrupted_twice(args: &[&str], ms: u64) -> serde_json::Value {
         assert!(kill.success());
     }
     let o = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(3), "{err}");
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(o.status.code(), Some(3), "{args:?}: {err}");
     let v: serde_json::Value = serde_json::from_slice(&o.stdout)
         .unwrap_or_else(|e| panic!("stdout is not one JSON document ({e}): {err}"));
-    assert_eq!(v["interrupted"], true, "{err}");
-    v
+    assert_eq!(v["interrupted"], true, "{args:?}: {err}");
+    (v, err)
 }
