@@ -37,6 +37,11 @@ pub enum Error {
     /// JSON (de)serialisation error.
     #[error("JSON: {0}")]
     Json(#[from] serde_json::Error),
+    /// Stopped by Ctrl-C/SIGTERM before a result could be written whole (a figure drawn from
+    /// interrupted runs is not written, so an existing file is not replaced by one); the
+    /// message says what was and was not written. The CLI exits with status 3.
+    #[error("interrupted: {0}")]
+    Interrupted(String),
 }
 
 /// The value of an [`Error::InvalidParameter`] whose parameter is refused whatever its value

@@ -27,6 +27,10 @@ fn main() -> ExitCode {
     match roughgas::cli::run(cli) {
         Ok(()) => ExitCode::from(roughgas::interrupt::exit_status()),
         Err(e) => {
+            if let roughgas::Error::Interrupted(what) = &e {
+                eprintln!("roughgas: interrupted: {what}");
+                return ExitCode::from(roughgas::interrupt::EXIT_INTERRUPTED);
+            }
             eprintln!("roughgas: error: {e}");
             if e.is_usage() {
                 ExitCode::from(2)

@@ -107,9 +107,18 @@ impl<'a> Ctx<'a> {
         })
     }
 
+    /// Writes the figure and its CSV (each atomically), unless an interruption was requested:
+    /// then the runs behind it stopped early and it is not written, so that an existing file
+    /// is not replaced by a figure of unfinished runs ([`Error::Interrupted`], exit 3).
     fn write(&self, fig: &Figure, csv: &Csv) -> Result<Written> {
         let stem = self.name.stem_in(self.dimension);
         let svg = self.out_dir.join(format!("{stem}.svg"));
+        if crate::interrupt::requested() {
+            return Err(Error::Interrupted(format!(
+                "{stem} not written (its runs stopped early; {} and its CSV left as they were)",
+                svg.display()
+            )));
+        }
         let data = self.out_dir.join("data");
         std::fs::create_dir_all(&data).map_err(|e| Error::io(&data, e))?;
         let csvp = data.join(format!("{stem}.csv"));

@@ -119,8 +119,11 @@ pub fn generate_in(
         // stay busy to the end instead of idling on each panel's slowest point); the panels
         // then draw from the cache, and each is charged its share of the pool's time
         let shares = prefetch_fig2(dimension, quality, &cached, quiet)?;
-        for n in names {
-            let mut w = generate_in(dimension, n, quality, &cached, out_dir, quiet, theory)?;
+        for (k, &n) in names.iter().enumerate() {
+            let mut w = match generate_in(dimension, n, quality, &cached, out_dir, quiet, theory) {
+                Err(Error::Interrupted(why)) => return Err(interrupted_all(&v, &names[k..], why)),
+                r => r?,
+            };
             if let Some((_, wall, cpu)) = shares.iter().find(|s| s.0 == n) {
                 for w in &mut w {
                     w.seconds += wall;
@@ -158,6 +161,23 @@ pub fn generate_in(
         FigureName::All => unreachable!("handled above"),
     };
     Ok(vec![written])
+}
+
+/// The error of an interrupted `figure all`: which figures were written whole before the
+/// signal, and which were not (their files left as they were; no timings.csv).
+fn interrupted_all(written: &[Written], left: &[FigureName], why: String) -> Error {
+    let list = |v: Vec<&str>| {
+        if v.is_empty() {
+            "none".to_string()
+        } else {
+            v.join(", ")
+        }
+    };
+    let done = list(written.iter().map(|w| w.name.stem()).collect());
+    let rest = list(left.iter().map(|n| n.stem()).collect());
+    Error::Interrupted(format!(
+        "{why}; written before the signal: {done}; not written: {rest} (no timings.csv)"
+    ))
 }
 
 /// Run the simulations of fig2a and fig2b through `sims` (caching simulators) in one pool,

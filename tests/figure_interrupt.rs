@@ -1,0 +1,151 @@
+//! An interrupted `figure` writes no figure drawn from its stopped runs: an existing SVG or
+//! CSV is left as it was (README "Exit status": status 3), and `figure all` keeps the figures
+//! finished before the signal and says which were not written. Before this, a Ctrl-C during
+//! `figure all` replaced every file in plots/ with figures of runs stopped after about one
+//! collision per particle (found by the lead, session 21).
+
+mod common;
+
+use roughgas::figures::runners::default_runners;
+use roughgas::figures::{generate_in, FigureName, FigureTheory, Quality, Simulators};
+use roughgas::model::Dimension;
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::Duration;
+
+const OLD_SVG: &str = "<svg>the figure from an earlier, finished run</svg>";
+const OLD_CSV: &str = "size_ratio,source,quantity,value,stderr,stationary\n";
+
+/// A folder holding an earlier run's fig2a.svg and data/fig2a.csv.
+fn folder_with_old_fig2a(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("roughgas-figint-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("data")).unwrap();
+    std::fs::write(dir.join("fig2a.svg"), OLD_SVG).unwrap();
+    std::fs::write(dir.join("data/fig2a.csv"), OLD_CSV).unwrap();
+    dir
+}
+
+fn assert_old_fig2a_untouched(dir: &Path) {
+    assert_eq!(
+        std::fs::read_to_string(dir.join("fig2a.svg")).unwrap(),
+        OLD_SVG
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.join("data/fig2a.csv")).unwrap(),
+        OLD_CSV
+    );
+}
+
+#[test]
+fn an_interrupted_figure_leaves_the_earlier_files_as_they_were() {
+    let _g = common::interrupt::lock();
+    let dir = folder_with_old_fig2a("one");
+    let (dsmc, md) = default_runners();
+    let sims = Simulators {
+        dsmc: Some(&dsmc),
+        md: Some(&md),
+    };
+    roughgas::interrupt::reset();
+    roughgas::interrupt::request();
+    let r = generate_in(
+        Dimension::Three,
+        FigureName::Fig2a,
+        Quality::Quick,
+        &sims,
+        &dir,
+        true,
+        FigureTheory::Both,
+    );
+    roughgas::interrupt::reset();
+    match r {
+        Err(roughgas::Error::Interrupted(why)) => {
+            assert!(why.contains("fig2a not written"), "{why}")
+        }
+        other => panic!("expected an interruption, got {other:?}"),
+    }
+    assert_old_fig2a_untouched(&dir);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn an_interrupted_figure_all_writes_nothing_it_did_not_finish_and_no_timings() {
+    let _g = common::interrupt::lock();
+    let dir = folder_with_old_fig2a("all");
+    roughgas::interrupt::reset();
+    roughgas::interrupt::request();
+    // theory only: every figure that can be drawn without DSMC is computed, none is written
+    let r = generate_in(
+        Dimension::Three,
+        FigureName::Branches,
+        Quality::Quick,
+        &Simulators::default(),
+        &dir,
+        true,
+        FigureTheory::Both,
+    );
+    roughgas::interrupt::reset();
+    assert!(matches!(r, Err(roughgas::Error::Interrupted(_))), "{r:?}");
+    assert!(!dir.join("branches.svg").exists());
+    assert!(!dir.join("data/branches.csv").exists());
+    // `all` with the simulators: the fig2 pool stops at once, fig2a is refused, and the
+    // message lists what was and was not written
+    let (dsmc, md) = default_runners();
+    let sims = Simulators {
+        dsmc: Some(&dsmc),
+        md: Some(&md),
+    };
+    roughgas::interrupt::request();
+    let r = generate_in(
+        Dimension::Three,
+        FigureName::All,
+        Quality::Quick,
+        &sims,
+        &dir,
+        true,
+        FigureTheory::Both,
+    );
+    roughgas::interrupt::reset();
+    match r {
+        Err(roughgas::Error::Interrupted(why)) => {
+            assert!(why.contains("written before the signal: none"), "{why}");
+            assert!(why.contains("not written: fig2a, fig2b"), "{why}");
+        }
+        other => panic!("expected an interruption, got {other:?}"),
+    }
+    assert_old_fig2a_untouched(&dir);
+    assert!(!dir.join("data/timings.csv").exists());
+    assert!(!dir.join("fig2b.svg").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The CLI: SIGINT (twice, as `timeout -s INT` delivers it) during `figure all --quick` (33 s
+/// idle; the signal comes during its first stage, the fig2 runs) gives exit status 3, says
+/// which figures were not written, and leaves the earlier files.
+#[test]
+fn cli_figure_interrupted_exits_3_and_keeps_the_earlier_figure() {
+    let dir = folder_with_old_fig2a("cli");
+    let child = Command::new(env!("CARGO_BIN_EXE_roughgas"))
+        .args(["figure", "all", "--quick", "--out-dir"])
+        .arg(&dir)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(700));
+    for _ in 0..2 {
+        let kill = Command::new("kill")
+            .args(["-INT", &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(kill.success());
+    }
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert!(err.contains("interrupted: fig2a not written"), "{err}");
+    assert!(err.contains("not written: fig2a, fig2b, branches"), "{err}");
+    assert_old_fig2a_untouched(&dir);
+    assert!(!dir.join("data/timings.csv").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
