@@ -180,8 +180,18 @@ impl Simulator for MdRunner {
                     self.run_one(problem, req, &s)
                 };
                 // the two packings are independent seeded runs: side by side (issue 22
-                // item 2), the same numbers as one after the other
-                let (a, b) = rayon::join(|| at(pa), || at(pb));
+                // item 2), the same numbers as one after the other. The lower packing, the
+                // longer run (cost ~ phi^-0.7 a collision, md.md §9.9f), goes first: join runs
+                // its first closure on this thread at once and leaves the second to be
+                // stolen, and inside the figures' pool (`fig2::run_tasks`) the other worker
+                // steals only when its own tasks are done, so the long run now starts at once
+                // instead of after the short one (md.md §9.9g)
+                let (a, b) = if pb < pa {
+                    let (b, a) = rayon::join(|| at(pb), || at(pa));
+                    (a, b)
+                } else {
+                    rayon::join(|| at(pa), || at(pb))
+                };
                 Ok(zero_packing(&a?, pa, &b?, pb))
             }
             _ => self.run_one(problem, req, &settings),
