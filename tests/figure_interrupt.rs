@@ -10,8 +10,6 @@ use roughgas::figures::runners::default_runners;
 use roughgas::figures::{generate_in, FigureName, FigureTheory, Quality, Simulators};
 use roughgas::model::Dimension;
 use std::path::Path;
-use std::process::{Command, Stdio};
-use std::time::Duration;
 
 const OLD_SVG: &str = "<svg>the figure from an earlier, finished run</svg>";
 const OLD_CSV: &str = "size_ratio,source,quantity,value,stderr,stationary\n";
@@ -24,6 +22,37 @@ fn folder_with_old_fig2a(name: &str) -> std::path::PathBuf {
     std::fs::write(dir.join("fig2a.svg"), OLD_SVG).unwrap();
     std::fs::write(dir.join("data/fig2a.csv"), OLD_CSV).unwrap();
     dir
+}
+
+/// `generate_in` for spheres at quick quality, with the DSMC and MD runners or theory only,
+/// and an interruption requested before it starts (the flag cleared afterwards): the
+/// simulators stop at once.
+fn interrupted_figure(
+    name: FigureName,
+    simulate: bool,
+    dir: &Path,
+) -> roughgas::Result<Vec<roughgas::figures::Written>> {
+    let (dsmc, md) = default_runners();
+    let sims = match simulate {
+        true => Simulators {
+            dsmc: Some(&dsmc),
+            md: Some(&md),
+        },
+        false => Simulators::default(),
+    };
+    roughgas::interrupt::reset();
+    roughgas::interrupt::request();
+    let r = generate_in(
+        Dimension::Three,
+        name,
+        Quality::Quick,
+        &sims,
+        dir,
+        true,
+        FigureTheory::Both,
+    );
+    roughgas::interrupt::reset();
+    r
 }
 
 fn assert_old_fig2a_untouched(dir: &Path) {
@@ -41,23 +70,7 @@ fn assert_old_fig2a_untouched(dir: &Path) {
 fn an_interrupted_figure_leaves_the_earlier_files_as_they_were() {
     let _g = common::interrupt::lock();
     let dir = folder_with_old_fig2a("one");
-    let (dsmc, md) = default_runners();
-    let sims = Simulators {
-        dsmc: Some(&dsmc),
-        md: Some(&md),
-    };
-    roughgas::interrupt::reset();
-    roughgas::interrupt::request();
-    let r = generate_in(
-        Dimension::Three,
-        FigureName::Fig2a,
-        Quality::Quick,
-        &sims,
-        &dir,
-        true,
-        FigureTheory::Both,
-    );
-    roughgas::interrupt::reset();
+    let r = interrupted_figure(FigureName::Fig2a, true, &dir);
     match r {
         Err(roughgas::Error::Interrupted(why)) => {
             assert!(why.contains("fig2a not written"), "{why}")
@@ -72,40 +85,13 @@ fn an_interrupted_figure_leaves_the_earlier_files_as_they_were() {
 fn an_interrupted_figure_all_writes_nothing_it_did_not_finish_and_no_timings() {
     let _g = common::interrupt::lock();
     let dir = folder_with_old_fig2a("all");
-    roughgas::interrupt::reset();
-    roughgas::interrupt::request();
-    // theory only: every figure that can be drawn without DSMC is computed, none is written
-    let r = generate_in(
-        Dimension::Three,
-        FigureName::Branches,
-        Quality::Quick,
-        &Simulators::default(),
-        &dir,
-        true,
-        FigureTheory::Both,
-    );
-    roughgas::interrupt::reset();
+    let r = interrupted_figure(FigureName::Branches, false, &dir);
     assert!(matches!(r, Err(roughgas::Error::Interrupted(_))), "{r:?}");
     assert!(!dir.join("branches.svg").exists());
     assert!(!dir.join("data/branches.csv").exists());
     // `all` with the simulators: the fig2 pool stops at once, fig2a is refused, and the
     // message lists what was and was not written
-    let (dsmc, md) = default_runners();
-    let sims = Simulators {
-        dsmc: Some(&dsmc),
-        md: Some(&md),
-    };
-    roughgas::interrupt::request();
-    let r = generate_in(
-        Dimension::Three,
-        FigureName::All,
-        Quality::Quick,
-        &sims,
-        &dir,
-        true,
-        FigureTheory::Both,
-    );
-    roughgas::interrupt::reset();
+    let r = interrupted_figure(FigureName::All, true, &dir);
     match r {
         Err(roughgas::Error::Interrupted(why)) => {
             assert!(why.contains("written before the signal: none"), "{why}");
@@ -125,22 +111,12 @@ fn an_interrupted_figure_all_writes_nothing_it_did_not_finish_and_no_timings() {
 #[test]
 fn cli_figure_interrupted_exits_3_and_keeps_the_earlier_figure() {
     let dir = folder_with_old_fig2a("cli");
-    let child = Command::new(env!("CARGO_BIN_EXE_roughgas"))
-        .args(["figure", "all", "--quick", "--out-dir"])
-        .arg(&dir)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(Duration::from_millis(700));
-    for _ in 0..2 {
-        let kill = Command::new("kill")
-            .args(["-INT", &child.id().to_string()])
-            .status()
-            .unwrap();
-        assert!(kill.success());
-    }
-    let o = child.wait_with_output().unwrap();
+    let d = dir.to_str().unwrap();
+    let o = common::interrupt::interrupted_output(
+        &["figure", "all", "--quick", "--out-dir", d],
+        700,
+        2,
+    );
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(3), "{err}");
     assert!(err.contains("interrupted: fig2a not written"), "{err}");

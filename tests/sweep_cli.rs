@@ -2,7 +2,6 @@
 //! obeys the exact limits, and does not depend on the thread count.
 
 use std::collections::HashSet;
-use std::process::Command;
 
 mod common;
 
@@ -322,13 +321,7 @@ fn interrupted_sweep_keeps_complete_rows_and_exits_3() {
         assert!(t0.elapsed().as_secs() < 60, "sweep did not start");
         std::thread::sleep(std::time::Duration::from_millis(10));
     }
-    for _ in 0..2 {
-        let kill = Command::new("kill")
-            .args(["-INT", &child.id().to_string()])
-            .status()
-            .unwrap();
-        assert!(kill.success());
-    }
+    common::interrupt::sigint(&child, 2);
     let o = child.wait_with_output().unwrap();
     assert_eq!(
         o.status.code(),

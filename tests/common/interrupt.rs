@@ -2,7 +2,8 @@
 //! CLI interrupted by SIGINT delivered twice (as `timeout -s INT` delivers it: to the process
 //! and to its group).
 
-use std::process::{Command, Stdio};
+use std::ffi::OsStr;
+use std::process::{Child, Command, Output, Stdio};
 use std::thread::JoinHandle;
 use std::time::Duration;
 
@@ -34,6 +35,30 @@ pub fn cli_interrupted_twice(args: &[&str], ms: u64) -> serde_json::Value {
 /// [`cli_interrupted_twice`] with `signals` SIGINTs: the checks, then the JSON document and
 /// the command's stderr.
 pub fn cli_interrupted(args: &[&str], ms: u64, signals: usize) -> (serde_json::Value, String) {
+    let o = interrupted_output(args, ms, signals);
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(o.status.code(), Some(3), "{args:?}: {err}");
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout)
+        .unwrap_or_else(|e| panic!("stdout is not one JSON document ({e}): {err}"));
+    assert_eq!(v["interrupted"], true, "{args:?}: {err}");
+    (v, err)
+}
+
+/// Sends SIGINT to `child` `times` times (twice within a millisecond is what `timeout -s INT`
+/// delivers: to the process and to its group).
+pub fn sigint(child: &Child, times: usize) {
+    for _ in 0..times {
+        let kill = Command::new("kill")
+            .args(["-INT", &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(kill.success());
+    }
+}
+
+/// Runs `roughgas ARGS` with piped output, sends `signals` SIGINTs after `ms` milliseconds and
+/// returns what it printed and its status (no checks).
+pub fn interrupted_output<S: AsRef<OsStr>>(args: &[S], ms: u64, signals: usize) -> Output {
     let child = Command::new(env!("CARGO_BIN_EXE_roughgas"))
         .args(args)
         .stdout(Stdio::piped())
@@ -41,18 +66,6 @@ pub fn cli_interrupted(args: &[&str], ms: u64, signals: usize) -> (serde_json::V
         .spawn()
         .unwrap();
     std::thread::sleep(Duration::from_millis(ms));
-    for _ in 0..signals {
-        let kill = Command::new("kill")
-            .args(["-INT", &child.id().to_string()])
-            .status()
-            .unwrap();
-        assert!(kill.success());
-    }
-    let o = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&o.stderr).into_owned();
-    assert_eq!(o.status.code(), Some(3), "{args:?}: {err}");
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout)
-        .unwrap_or_else(|e| panic!("stdout is not one JSON document ({e}): {err}"));
-    assert_eq!(v["interrupted"], true, "{args:?}: {err}");
-    (v, err)
+    sigint(&child, signals);
+    child.wait_with_output().unwrap()
 }
