@@ -431,10 +431,11 @@ impl Basis {
         1.8 * (c2 - xy / 3.0) / (x * y)
     }
 
-    /// `D[psi][A] = E_A[(x d_x + y d_y) psi]` (the rescaling drift, eq. 3.2), row-major.
+    /// `D[psi][A] = E_A[(x d_x + y d_y) psi]` (the rescaling drift, eq. 3.2), row-major: one
+    /// row per test (N, or more for the over-determined tests of galerkin.md §24).
     pub fn drift_matrix(&self) -> Vec<f64> {
         let n = self.n();
-        let mut d = vec![0.0; n * n];
+        let mut d = vec![0.0; n * self.tests.len()];
         for (j, t) in self.tests.iter().enumerate() {
             for a in 0..n {
                 if t.ec == 0 && self.correlation(a) == 0.0 && !self.is_axial(a) {

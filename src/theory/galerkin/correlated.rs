@@ -538,8 +538,11 @@ impl CorrelatedElements {
             groups.extend(c.iter().copied().enumerate());
         }
         let pre = self.prefactor;
-        let mut out = vec![0.0; ni * ni];
-        out.par_chunks_mut(ni).enumerate().for_each(|(a, dst)| {
+        // one row per trial A, one column per test (N of them, or more for the
+        // over-determined tests of galerkin.md §24)
+        let nt = bi.tests.len();
+        let mut out = vec![0.0; ni * nt];
+        out.par_chunks_mut(nt).enumerate().for_each(|(a, dst)| {
             let mut scratch = Vec::new();
             for &(b, cb) in &gains {
                 if cb != 0.0 {

@@ -13,6 +13,8 @@
 //!   cosh tests of the second orientation level (§18).
 //! * [`host`]: the host's HCS, Newton's method on the quadratic equations (§4).
 //! * [`impurity`]: the impurity's HCS, a null vector (§5).
+//! * [`lsq`]: the same over more tests than trials, a least-squares null vector (§24; library
+//!   only, a negative result).
 //! * [`merged`]: the closed form in the two blocks of a correlated pair (§8).
 //! * [`orientation`]: trial Gaussians with a v-omega cross-covariance (§8).
 //! * [`axial_trial`]: trial Gaussians with an axis, anti-aligned by construction (uniaxial,
@@ -29,6 +31,7 @@ pub mod element;
 pub mod gauss;
 pub mod host;
 pub mod impurity;
+pub mod lsq;
 pub mod merged;
 pub mod orientation;
 pub mod solve;
