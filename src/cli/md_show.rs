@@ -209,10 +209,16 @@ pub(super) fn print_human(problem: &crate::ImpurityProblem, s: &MdSettings, r: &
             println!("{name:<8} {}", e.times_text());
         }
     }
+    // how the run ended, as DSMC's table says it (md.md §5.1): the table said nothing of it,
+    // so a capped --until-stationary run printed "stationary: NO" with every ratio stationary
+    println!("{}", stopped_line(r));
     if r.stationary {
         println!("stationary: yes");
     } else {
         println!("stationary: NO");
+        if let Some(why) = capped_reason(r, s) {
+            println!("  {why}");
+        }
         let ratios = [
             ("theta", &r.theta),
             ("tau_tr", &r.tau_tr),
@@ -229,4 +235,34 @@ pub(super) fn print_human(problem: &crate::ImpurityProblem, s: &MdSettings, r: &
             println!("  the gas did not stay homogeneous");
         }
     }
+}
+
+/// "stopped: KIND at N collisions/particle" (the JSON's `stopped` and `collisions_per_particle`,
+/// md.md §5.1), with replicas whose length it is.
+pub(super) fn stopped_line(r: &MdReport) -> String {
+    let whose = match (r.replicas, r.stopped) {
+        (1, _) => String::new(),
+        (n, crate::md::Stopped::Stationary | crate::md::Stopped::Cap) => {
+            format!(" (each of the {n} replicas)")
+        }
+        // an interrupted or failed replica set: the report's length is the shortest replica's
+        (n, _) => format!(" (the shortest of the {n} replicas)"),
+    };
+    format!(
+        "stopped: {} at {} collisions/particle{whose}",
+        r.stopped.name(),
+        num::sig(r.collisions_per_particle, 6)
+    )
+}
+
+/// Why a run told to last `--until-stationary` is not stationary when its ratios may all be:
+/// it reached the cap before a check passed (md.md §10: a capped run is not stationary).
+pub(super) fn capped_reason(r: &MdReport, s: &MdSettings) -> Option<String> {
+    (s.until_stationary && r.stopped == crate::md::Stopped::Cap && r.failure.is_none()).then(|| {
+        format!(
+            "reached the cap (--collisions-per-particle {}) before an --until-stationary check passed (target stderr {}; a capped run is not stationary, md.md §10)",
+            num::num(s.collisions_per_particle),
+            num::num(s.target_stderr)
+        )
+    })
 }

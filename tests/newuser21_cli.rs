@@ -1,0 +1,95 @@
+//! Defects found by the newuser21 pass (a demanding user of `md --replicas R --until-stationary`,
+//! fig2's runaway packings, the Galerkin certificate's `largest_change_in` and `md
+//! --zero-density`), one test each: every test failed on the binary before its fix.
+
+mod common;
+
+use common::cli::run;
+
+/// A small tracer box; with 1000 collisions per particle, 2 replicas and a 10 % target it
+/// reaches the cap with every ratio stationary within the target (the last sample, the cap,
+/// is not a check: md.md §10), about a CPU-second.
+const CAPPED: [&str; 13] = [
+    "md",
+    "--hosts",
+    "300",
+    "--impurities",
+    "30",
+    "--collisions-per-particle",
+    "1000",
+    "--replicas",
+    "2",
+    "--until-stationary",
+    "--target-stderr",
+    "0.1",
+    "--quiet",
+];
+
+/// `md`'s table never said how a run ended (DSMC's says "stopped: cap at N
+/// collisions/particle"): `md ... --replicas 2 --until-stationary` that reached its cap with
+/// every ratio stationary printed "stationary: NO" and no reason at all. It prints the JSON's
+/// `stopped` and length (of each replica) and, for a capped --until-stationary run, why NO.
+#[test]
+fn md_table_says_how_the_run_stopped_and_why_a_capped_run_is_not_stationary() {
+    let v = run(&[&CAPPED[..], &["--json"]].concat()).json();
+    assert_eq!(v["stopped"], "cap");
+    assert_eq!(v["stationary"], false);
+    for k in ["theta", "tau_tr", "tau_rot"] {
+        // the case the table left unexplained: no ratio gives a reason
+        assert_eq!(v[k]["stationary"], true, "{k}: {}", v[k]);
+    }
+    let out = run(&CAPPED).ok();
+    assert!(
+        out.contains("stopped: cap at 1000 collisions/particle (each of the 2 replicas)"),
+        "{out}"
+    );
+    let tail = out.split("stationary: NO").nth(1).expect("stationary: NO");
+    assert!(
+        tail.contains("reached the cap (--collisions-per-particle 1000) before an --until-stationary check passed"),
+        "{out}"
+    );
+    // stopped by the pooled verdict: the length of every replica (lockstep, md.md eq. 6.1a)
+    let args = [
+        "md",
+        "--hosts",
+        "300",
+        "--impurities",
+        "30",
+        "--collisions-per-particle",
+        "3000",
+        "--replicas",
+        "3",
+        "--until-stationary",
+        "--target-stderr",
+        "0.05",
+        "--seed",
+        "4",
+        "--quiet",
+    ];
+    let v = run(&[&args[..], &["--json"]].concat()).json();
+    assert_eq!(v["stopped"], "stationary");
+    let cpp = v["collisions_per_particle"].as_f64().unwrap();
+    let out = run(&args).ok();
+    let want = format!(
+        "stopped: stationary at {} collisions/particle (each of the 3 replicas)",
+        roughgas::io::format::sig(cpp, 6)
+    );
+    assert!(out.contains(&want), "{want} not in {out}");
+    assert!(out.contains("stationary: yes"), "{out}");
+    // one trajectory of fixed length
+    let out = run(&[
+        "md",
+        "--hosts",
+        "200",
+        "--impurities",
+        "4",
+        "--collisions-per-particle",
+        "10",
+        "--quiet",
+    ])
+    .ok();
+    assert!(
+        out.contains("stopped: cap at 10 collisions/particle\n"),
+        "{out}"
+    );
+}
