@@ -102,6 +102,15 @@ pub fn simulate(args: &MdArgs, keep_series: bool) -> Result<MdRun> {
     simulate_resolved(args, problem, settings, keep_series)
 }
 
+/// [`simulate`] keeping the sampled series only when the run is one trajectory (with
+/// `--replicas` above 1 there is no one series, and the series is refused, md.md eq. 6.1):
+/// the Python module's `md(...)`, which returns the series of a single run.
+pub fn simulate_with_series_of_one(args: &MdArgs) -> Result<MdRun> {
+    let (problem, settings) = resolve(args)?;
+    let keep_series = settings.replicas <= 1;
+    simulate_resolved(args, problem, settings, keep_series)
+}
+
 fn simulate_resolved(
     args: &MdArgs,
     problem: crate::ImpurityProblem,

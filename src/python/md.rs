@@ -1,7 +1,7 @@
 //! `roughgas.md(...)`: `roughgas md --json` as a dict, with the sampled series (the
 //! `--series` CSV's columns) as numpy arrays under "series".
 
-use crate::cli::md::{simulate, MdArgs};
+use crate::cli::md::{simulate_with_series_of_one, MdArgs};
 use crate::python::conversions::{argv, csv_columns, parse, to_python};
 use crate::python::errors::to_py;
 use crate::python::interrupt::{watched, with_partial};
@@ -12,7 +12,9 @@ use pyo3::types::PyDict;
 /// Event-driven molecular dynamics of rough inelastic spheres in a periodic box
 /// (derivations/md.md): the dict of `roughgas md --json` with the same flags (estimates with
 /// error bars, verdicts, cumulants, homogeneity, "theory"), plus "series": the sampled time
-/// series as float64 arrays, the columns of the CLI's --series CSV (NaN for an empty field).
+/// series as float64 arrays, the columns of the CLI's --series CSV (NaN for an empty field);
+/// with replicas >= 2 (independent trajectories pooled, as the CLI's --replicas, also with
+/// until_stationary) there is no "series", as the CLI's --series needs one replica.
 /// Keywords are the CLI's flags with `_` for `-`, same defaults (hosts=4000, impurities=40,
 /// packing=0.02, collisions_per_particle=200); physics as in hcs(). `zero_density` (a pair
 /// of runs) is the CLI's only.
@@ -35,14 +37,18 @@ pub fn md(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<PyA
             "zero_density: not available from Python (a pair of runs: use the CLI's md --zero-density, or run md() at two packings)",
         ));
     }
-    let (result, signal) = watched(py, || simulate(&args, true));
+    // the series of a single run; with replicas (R >= 2) none: asking for it made every
+    // md(replicas=2) a ValueError ("replicas above 1 does not take ... series")
+    let (result, signal) = watched(py, || simulate_with_series_of_one(&args));
     let run = match (result, signal.is_some()) {
         (Err(_), true) => return Err(signal.unwrap_or_else(|| PyRuntimeError::new_err(""))),
         (r, _) => r.map_err(|e| to_py(e, &[]))?,
     };
     let out = to_python(py, &run.json)?;
-    let text = run.series_csv().map_err(|e| to_py(e, &[]))?;
-    out.set_item("series", csv_columns(py, &String::from_utf8_lossy(&text))?)?;
+    if run.settings.replicas <= 1 {
+        let text = run.series_csv().map_err(|e| to_py(e, &[]))?;
+        out.set_item("series", csv_columns(py, &String::from_utf8_lossy(&text))?)?;
+    }
     if let Some(sig) = signal {
         return Err(with_partial(py, sig, out));
     }

@@ -435,6 +435,26 @@ class MdTest(unittest.TestCase):
             roughgas.md(zero_density=0.005, quiet=True)
         self.assertIn("zero_density", str(c.exception))
 
+    def test_replicas_until_stationary_equal_the_cli(self):
+        # newuser21: md(replicas=2) raised ValueError "replicas above 1 does not take
+        # checkpoint, resume or series" (the module always asked for the series); now the
+        # CLI's --json document, without "series" (one series needs one trajectory)
+        for extra_kw, extra in [
+            ({}, []),
+            ({"until_stationary": True, "target_stderr": 0.05, "collisions_per_particle": 3000, "seed": 4},
+             ["--until-stationary", "--target-stderr", "0.05", "--collisions-per-particle", "3000", "--seed", "4"]),
+        ]:
+            with self.subTest(**extra_kw):
+                kw = {"hosts": 300, "impurities": 30, "collisions_per_particle": 20, "replicas": 2, "quiet": True}
+                kw.update(extra_kw)
+                got = roughgas.md(**kw)
+                want = cli_json("md", "--hosts", "300", "--impurities", "30", "--collisions-per-particle", "20",
+                                "--replicas", "2", "--quiet", *extra, "--json")
+                self.assertNotIn("series", got)
+                self.assertEqual(got["replicas"], 2)
+                self.assertEqual(without_timings(got), without_timings(want))
+        self.assertEqual(got["stopped"], "stationary")
+
     def test_distributions_of_disks_are_refused_as_the_cli_refuses_them(self):
         # newuser20: md(dimension=2, distributions=True) compared disks with the spheres'
         # Maxwellian references; refused now (the CLI too, exit 2), as dsmc refuses it
