@@ -93,3 +93,83 @@ fn md_table_says_how_the_run_stopped_and_why_a_capped_run_is_not_stationary() {
         "{out}"
     );
 }
+
+/// `md --replicas 2 --checkpoint c` (also --resume, --series, and a scene's `md.replicas = 2`
+/// with --series) said "--replicas above 1 does not take --checkpoint, --resume or --series":
+/// all three, whichever was given, and `--replicas` when the scene set it. The refusal names
+/// the flag given, the replicas and where they may come from; nothing is written.
+#[test]
+fn md_replicas_refusals_name_the_flag_given() {
+    let dir = tempfile::tempdir().unwrap();
+    let ck = dir.path().join("c.ckpt");
+    let series = dir.path().join("s.csv");
+    let scene = dir.path().join("s.toml");
+    let (ck_s, series_s, scene_s) = (
+        ck.to_str().unwrap(),
+        series.to_str().unwrap(),
+        scene.to_str().unwrap(),
+    );
+    let small = [
+        "md",
+        "--hosts",
+        "200",
+        "--impurities",
+        "4",
+        "--collisions-per-particle",
+        "5",
+        "--quiet",
+    ];
+    for (extra, flag, others) in [
+        (
+            vec!["--replicas", "2", "--checkpoint", ck_s],
+            "--checkpoint",
+            ["--resume", "--series"],
+        ),
+        (
+            vec![
+                "--replicas",
+                "2",
+                "--series",
+                series_s,
+                "--until-stationary",
+            ],
+            "--series",
+            ["--checkpoint", "--resume"],
+        ),
+    ] {
+        let err = run(&[&small[..], &extra[..]].concat())
+            .refused(&[&format!("invalid use of `{flag}`"), "replicas = 2"]);
+        for o in others {
+            assert!(!err.contains(o), "{flag}: names {o}: {err}");
+        }
+        assert!(
+            !ck.exists() && !series.exists(),
+            "{flag}: a file was written"
+        );
+    }
+    // a real checkpoint resumed with two replicas
+    run(&[&small[..], &["--checkpoint", ck_s]].concat()).ok();
+    let err = run(&[
+        "md",
+        "--resume",
+        ck_s,
+        "--collisions-per-particle",
+        "10",
+        "--replicas",
+        "2",
+    ])
+    .refused(&["invalid use of `--resume`", "replicas = 2"]);
+    assert!(!err.contains("--series"), "{err}");
+    // the scene's replicas: the message says where they may come from
+    std::fs::write(
+        &scene,
+        "[md]\nreplicas = 2\nhosts = 200\nimpurities = 4\ncollisions_per_particle = 5\n",
+    )
+    .unwrap();
+    run(&["md", "--scene", scene_s, "--series", series_s]).refused(&[
+        "invalid use of `--series`",
+        "replicas = 2",
+        "md.replicas",
+    ]);
+    assert!(!series.exists());
+}

@@ -512,9 +512,22 @@ pub fn simulate_sampling(
     let runs: Vec<Trajectory> = if settings.replicas <= 1 {
         vec![trajectory(problem, settings, opts, distributions)?]
     } else {
-        if opts.checkpoint.is_some() || opts.resume.is_some() || opts.keep_series {
-            return Err(crate::Error::InvalidInput(
-                "--replicas above 1 does not take --checkpoint, --resume or --series (each replica is its own trajectory; run one replica per seed for those)".into(),
+        // the flag given, by name (the message named all three, and `--replicas` when the
+        // scene's md.replicas set it)
+        let given = [
+            ("--checkpoint", opts.checkpoint.is_some()),
+            ("--resume", opts.resume.is_some()),
+            ("--series", opts.keep_series),
+        ]
+        .into_iter()
+        .find(|&(_, set)| set);
+        if let Some((flag, _)) = given {
+            return Err(crate::Error::given(
+                flag,
+                format!(
+                    "only with one replica (md.md eq. 6.1), and replicas = {} here (--replicas, or the scene's md.replicas): each replica is its own trajectory; run one replica per seed for {flag}",
+                    settings.replicas
+                ),
             ));
         }
         use rayon::prelude::*;
