@@ -173,3 +173,39 @@ fn md_replicas_refusals_name_the_flag_given() {
     ]);
     assert!(!series.exists());
 }
+
+/// `md --zero-density 0.005 --replicas 2 --until-stationary` whose run at 0.02 reached the cap
+/// ("stopped": "cap", "stationary": false in its JSON) printed "stationary: yes" and
+/// `"zero_density": {"stationary": true}`, and rounded the other run's 733.5 collisions per
+/// particle to 734. The extrapolation is not stationary when a run is not; the table says why
+/// and each run's length and end.
+#[test]
+fn md_zero_density_is_not_stationary_when_a_run_was_capped() {
+    let args = [&CAPPED[..], &["--zero-density", "0.005"]].concat();
+    let v = run(&[&args[..], &["--json"]].concat()).json();
+    let runs = v["runs"].as_array().unwrap();
+    let capped: Vec<bool> = runs.iter().map(|r| r["stopped"] == "cap").collect();
+    assert!(capped.iter().any(|&c| c), "no run was capped: {runs:?}");
+    let all_runs = runs.iter().all(|r| r["stationary"] == true);
+    assert_eq!(
+        v["zero_density"]["stationary"], all_runs,
+        "{}",
+        v["zero_density"]
+    );
+    assert_eq!(v["zero_density"]["stationary"], false);
+    let out = run(&args).ok();
+    assert!(out.contains("stationary: NO"), "{out}");
+    for (r, c) in runs.iter().zip(&capped) {
+        let len = roughgas::io::format::sig(r["collisions_per_particle"].as_f64().unwrap(), 6);
+        let stopped = r["stopped"].as_str().unwrap();
+        assert!(
+            out.contains(&format!("{len} ({stopped})")),
+            "{len} ({stopped}) not in {out}"
+        );
+        let why = format!(
+            "packing {}: reached the cap (--collisions-per-particle 1000)",
+            r["packing"]
+        );
+        assert_eq!(out.contains(&why), *c, "{why}: {out}");
+    }
+}

@@ -2,7 +2,7 @@
 //! (derivations/md.md §9.7, eq. 9.7).
 
 use super::md_args::MdArgs;
-use super::md_show::{fmt_est, print_table, report_json, Comparison, RATIO_NAMES};
+use super::md_show::{capped_reason, fmt_est, print_table, report_json, Comparison, RATIO_NAMES};
 use crate::io::format as num;
 use crate::md::{self, extrapolate::to_zero_packing, ImpurityMode, MdSettings, RunOptions};
 use crate::{Error, ImpurityProblem, Result};
@@ -98,7 +98,10 @@ pub(super) fn run(
             json!({
                 "packings": [high, low],
                 "theta": theta, "tau_tr": tau_tr, "tau_rot": tau_rot,
-                "stationary": theta.stationary && tau_tr.stationary && tau_rot.stationary,
+                // a run capped before --until-stationary's check passed is not stationary
+                // (md.md §10), nor then is the extrapolation from it
+                "stationary": theta.stationary && tau_tr.stationary && tau_rot.stationary
+                    && a.stationary && b.stationary,
                 "method": "linear extrapolation in the packing to 0 (md.md eq. 9.7)",
             })
         });
@@ -110,7 +113,13 @@ pub(super) fn run(
         });
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
-        print_human(&a, &b, extrapolated.as_ref(), &theory, (high, low));
+        print_human(
+            &a,
+            &b,
+            extrapolated.as_ref(),
+            &theory,
+            (settings, &low_settings),
+        );
     }
     if a.interrupted || b.interrupted {
         eprintln!("roughgas: interrupted: results so far (\"interrupted\": true)");
@@ -128,8 +137,9 @@ fn print_human(
     b: &md::MdReport,
     zero: Option<&[crate::observe::Estimate; 3]>,
     theory: &Comparison,
-    (high, low): (f64, f64),
+    (sa, sb): (&MdSettings, &MdSettings),
 ) {
+    let (high, low) = (sa.packing, sb.packing);
     match zero {
         Some(_) => println!(
             "tracer MD at packings {high} and {low}, extrapolated to zero density (md.md eq. 9.7)"
@@ -167,11 +177,16 @@ fn print_human(
         ]);
     }
     print_table(&rows);
-    let stationary = zero.is_some_and(|z| z.iter().all(|e| e.stationary));
+    // both runs' own verdicts too: a run capped before --until-stationary's check passed is
+    // not stationary (md.md §10) although its ratios may be
+    let stationary =
+        zero.is_some_and(|z| z.iter().all(|e| e.stationary)) && a.stationary && b.stationary;
     println!(
-        "collisions per particle {:.0} and {:.0}; {:.1} s and {:.1} s (side by side); stationary: {}",
-        a.collisions_per_particle,
-        b.collisions_per_particle,
+        "collisions per particle {} ({}) and {} ({}); {:.1} s and {:.1} s (side by side); stationary: {}",
+        num::sig(a.collisions_per_particle, 6),
+        a.stopped.name(),
+        num::sig(b.collisions_per_particle, 6),
+        b.stopped.name(),
         a.wall_seconds,
         b.wall_seconds,
         if stationary { "yes" } else { "NO" }
@@ -188,6 +203,11 @@ fn print_human(
         }
     }
     // why not, as the single run's table says it (the reasons name their packing, eq. 9.7)
+    for (p, r, s) in [(high, a, sa), (low, b, sb)] {
+        if let Some(why) = capped_reason(r, s) {
+            println!("  packing {p}: {why}");
+        }
+    }
     if let Some(z) = zero.filter(|_| !stationary) {
         for (name, e) in ["theta", "tau_tr", "tau_rot"].into_iter().zip(z) {
             if let Some(why) = &e.reason {
