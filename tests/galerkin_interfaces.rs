@@ -94,6 +94,10 @@ fn row_matches_hcs(r: &std::collections::BTreeMap<String, String>, d: &serde_jso
         "galerkin_change",
     );
     assert_eq!(r["galerkin_status"], c["status"].as_str().unwrap());
+    assert_eq!(
+        r["galerkin_change_in"],
+        c["largest_change_in"].as_str().unwrap()
+    );
     assert_eq!(r["status"], "hcs");
 }
 
@@ -124,7 +128,7 @@ fn sweep_rows_equal_hcs_with_the_host_solved_once() {
     let header = csv.lines().find(|l| !l.starts_with('#')).unwrap();
     assert_eq!(
         header,
-        "varied_size_ratio,mass_ratio,size_ratio,theta,zeta,tau_tr,tau_rot,status,galerkin_status,galerkin_change"
+        "varied_size_ratio,mass_ratio,size_ratio,theta,zeta,tau_tr,tau_rot,status,galerkin_status,galerkin_change,galerkin_change_in"
     );
     let rows = rows(&csv);
     assert_eq!(rows.len(), 5);

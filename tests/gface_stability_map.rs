@@ -170,7 +170,7 @@ fn only_certified_cells_are_binned_and_the_figure_says_so() {
     assert!(!plain.has_text_containing("Galerkin"));
     let csv = stability_map::to_csv(&theory, &dev, serde_json::json!({}));
     let csv0 = stability_map::to_csv(&theory, &[(0.7, without)], serde_json::json!({}));
-    assert_eq!(csv.header.len(), csv0.header.len() + 5);
+    assert_eq!(csv.header.len(), csv0.header.len() + 6);
     assert_eq!(&csv.header[csv0.header.len()..][..1], ["galerkin_status"]);
     let status_col = csv0.header.len();
     let words: std::collections::BTreeSet<&str> = csv.rows[csv.rows.len() - cells.len()..]

@@ -209,3 +209,63 @@ fn md_zero_density_is_not_stationary_when_a_run_was_capped() {
         assert_eq!(out.contains(&why), *c, "{why}: {out}");
     }
 }
+
+/// The sweep CSV (and so Python's sweep) carried the Galerkin certificate as
+/// `galerkin_status,galerkin_change` without the quantity that change is of, which `hcs
+/// --json` gives as `largest_change_in`: column `galerkin_change_in`, equal to hcs's at each
+/// point (and the quantity whose relative change between the rungs is `galerkin_change`).
+#[test]
+fn sweep_galerkin_csv_names_the_quantity_that_changed_most() {
+    let csv = run(&[
+        "sweep",
+        "--vary",
+        "size-ratio",
+        "--from",
+        "1.4",
+        "--to",
+        "1.6",
+        "--points",
+        "3",
+        "--theory",
+        "galerkin",
+        "--mass-law",
+        "equal-density",
+        "--quiet",
+    ])
+    .ok();
+    let mut lines = csv.lines().filter(|l| !l.starts_with('#'));
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| {
+        header
+            .iter()
+            .position(|h| *h == n)
+            .unwrap_or_else(|| panic!("no {n}: {header:?}"))
+    };
+    let (s, m, ch, chin) = (
+        col("size_ratio"),
+        col("mass_ratio"),
+        col("galerkin_change"),
+        col("galerkin_change_in"),
+    );
+    let mut n = 0;
+    for l in lines {
+        let f: Vec<&str> = l.split(',').collect();
+        let h = run(&[
+            "hcs",
+            "--theory",
+            "galerkin",
+            "--json",
+            "--size-ratio",
+            f[s],
+            "--mass-ratio",
+            f[m],
+        ])
+        .json();
+        let cert = &h["convergence"]["certificate"];
+        assert_eq!(f[chin], cert["largest_change_in"].as_str().unwrap(), "{l}");
+        let change: f64 = f[ch].parse().unwrap();
+        assert_eq!(change, cert["last_change"].as_f64().unwrap(), "{l}");
+        n += 1;
+    }
+    assert_eq!(n, 3);
+}

@@ -85,7 +85,9 @@ pub struct SweepArgs {
     /// `invalid` (a point outside the parameters' ranges); a missing value is an empty field.
     /// Then the theory's own: theta1,concentration for the mixture (--concentration or --vary
     /// concentration); host_a20,host_a02,host_a11,host_b,a20,a02,a11,b,host_status,trust for
-    /// --theory sonine; galerkin_status,galerkin_change for --theory galerkin.
+    /// --theory sonine; galerkin_status,galerkin_change,galerkin_change_in for --theory galerkin
+    /// (galerkin_change_in: the quantity that change is of, theta, zeta, tau_tr or tau_rot, as
+    /// hcs --json's largest_change_in).
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
     /// Write outputs larger than 1 GB (estimated from --points).
@@ -595,13 +597,17 @@ pub fn columns(mode: Mode) -> Vec<(&'static str, bool)> {
             }
             c.extend([("host_status", true), ("trust", true)]);
         }
-        Mode::Galerkin => c.extend([("galerkin_status", true), ("galerkin_change", false)]),
+        Mode::Galerkin => c.extend([
+            ("galerkin_status", true),
+            ("galerkin_change", false),
+            ("galerkin_change_in", true),
+        ]),
     }
     c
 }
 
 /// Extra CSV columns of `--theory galerkin`.
-const GALERKIN_COLUMNS: &str = ",galerkin_status,galerkin_change";
+const GALERKIN_COLUMNS: &str = ",galerkin_status,galerkin_change,galerkin_change_in";
 
 /// The Galerkin theory of a sweep: the ladder of resolutions and the host solved once at the
 /// sweep's first point (used by every point with that host; derivations/galerkin.md §6).
@@ -630,7 +636,9 @@ impl GalerkinSweep {
 
 /// The Galerkin fields: the tracer's columns at the finest rung (status `hcs` or `no_hcs`),
 /// then `galerkin_status` (converged / not_converged / failed, eq. 6.1) and `galerkin_change`
-/// (the certificate's last relative change, empty if it could not be formed).
+/// (the certificate's last relative change, empty if it could not be formed) and
+/// `galerkin_change_in` (the quantity that change is of, hcs --json's `largest_change_in`;
+/// empty likewise).
 pub fn galerkin_cells(p: &ImpurityProblem, g: &crate::theory::galerkin::GalerkinPoint) -> Cells {
     use crate::theory::galerkin::PointStatus;
     let f = g.finest();
@@ -649,6 +657,7 @@ pub fn galerkin_cells(p: &ImpurityProblem, g: &crate::theory::galerkin::Galerkin
     }));
     c.push(Cell::Text(status.as_str()));
     c.push(Cell::Num(g.change()));
+    c.push(Cell::Text(g.changed_most().unwrap_or("")));
     c
 }
 

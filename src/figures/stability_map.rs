@@ -100,6 +100,9 @@ pub struct GalerkinCell {
     pub status: crate::theory::galerkin::PointStatus,
     /// The certificate's largest relative change from the coarser rung (None: not formed).
     pub change: Option<f64>,
+    /// The quantity that change is of (`theta`, `zeta`, `tau_tr`, `tau_rot`; hcs --json's
+    /// `largest_change_in`; None: not formed).
+    pub change_in: Option<&'static str>,
     /// T1tr/T2tr at the finest rung.
     pub tau_tr: Option<f64>,
     /// T1rot/T2rot at the finest rung.
@@ -113,6 +116,7 @@ impl GalerkinCell {
         GalerkinCell {
             status: g.status(),
             change: g.change(),
+            change_in: g.changed_most(),
             tau_tr: f.tau_tr,
             tau_rot: f.tau_rot,
         }
@@ -857,9 +861,10 @@ pub fn to_csv(
 
 /// The Galerkin columns of the map's CSV (after the Sonine ones), present only when the
 /// cells carry the Galerkin theory (so the default CSV is unchanged).
-pub const GALERKIN_CSV_COLUMNS: [&str; 5] = [
+pub const GALERKIN_CSV_COLUMNS: [&str; 6] = [
     "galerkin_status",
     "galerkin_change",
+    "galerkin_change_in",
     "galerkin_tau_tr",
     "galerkin_tau_rot",
     "galerkin_deviation",
@@ -871,6 +876,7 @@ pub fn galerkin_csv_fields(m: &MapCell) -> Vec<String> {
     vec![
         g.map_or("", |g| g.status.as_str()).into(),
         opt(g.and_then(|g| g.change)),
+        g.and_then(|g| g.change_in).unwrap_or("").into(),
         opt(g.and_then(|g| g.tau_tr)),
         opt(g.and_then(|g| g.tau_rot)),
         opt(m.galerkin_deviation()),

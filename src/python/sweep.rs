@@ -206,9 +206,11 @@ fn to_dict<'py>(
 /// "hcs"/"no_hcs". With concentration: theta1, concentration; with theory="sonine":
 /// host_a20 ... b (float64), host_status, trust (str); with theory="galerkin" (values at the
 /// finest rung, status "hcs" or "no_hcs"): galerkin_status (str: "converged",
-/// "not_converged", "failed", the certificate of eq. 6.1, as the CLI prints it) and
+/// "not_converged", "failed", the certificate of eq. 6.1, as the CLI prints it),
 /// galerkin_change (float64: the largest relative change from the coarser rung, NaN where
-/// it could not be formed). Only a "converged" row is a prediction.
+/// it could not be formed) and galerkin_change_in (str: the quantity that change is of,
+/// "theta", "zeta", "tau_tr" or "tau_rot", as hcs()'s certificate's "largest_change_in"; ""
+/// where none). Only a "converged" row is a prediction.
 ///
 /// Runs on rayon's threads (RAYON_NUM_THREADS, as the CLI). Ctrl-C stops between chunks of
 /// 131072 points (theory="sonine" and mixtures: 32768; Galerkin: a line block of 8 points a

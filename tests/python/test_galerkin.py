@@ -52,14 +52,15 @@ class GalerkinSweepTest(unittest.TestCase):
             with self.subTest(kw=kw):
                 got = roughgas.sweep(theory="galerkin", **kw)
                 want = csv_table(cli("sweep", "--theory", "galerkin", *flags)[0])
-                # the CLI's columns, in its order (galerkin_status, galerkin_change last)
+                # the CLI's columns, in its order (galerkin_status, galerkin_change,
+                # galerkin_change_in last: the quantity that change is of, newuser21)
                 self.assertEqual(list(got), list(want))
-                self.assertEqual(list(got)[-2:], ["galerkin_status", "galerkin_change"])
+                self.assertEqual(list(got)[-3:], ["galerkin_status", "galerkin_change", "galerkin_change_in"])
                 n = kw["points"]
                 for name, fields in want.items():
                     a = got[name]
                     self.assertEqual(a.shape, (n,), name)
-                    if name in ("status", "galerkin_status"):
+                    if name in ("status", "galerkin_status", "galerkin_change_in"):
                         self.assertEqual(a.dtype.kind, "U", name)
                     else:
                         self.assertEqual(a.dtype, np.float64, name)
