@@ -4,7 +4,11 @@
 
 mod common;
 
-use common::cli::run;
+use common::cli::{csv_provenance, run};
+use roughgas::figures::fig2;
+use roughgas::figures::plan::fig2_spec_in;
+use roughgas::figures::{Quality, Simulators};
+use roughgas::model::Dimension;
 
 /// A small tracer box; with 1000 collisions per particle, 2 replicas and a 10 % target it
 /// reaches the cap with every ratio stationary within the target (the last sample, the cap,
@@ -268,4 +272,49 @@ fn sweep_galerkin_csv_names_the_quantity_that_changed_most() {
         n += 1;
     }
     assert_eq!(n, 3);
+}
+
+/// fig2's CSV provenance gave `md.packings_extrapolated_to_zero` [0.02, 0.005] for every MD
+/// point and `md_runaway_packings` {from 1.4, [0.02, 0.001]} as a rule, without saying which
+/// points ran at it (fig2a full: the point at 1.5 only; --quick: none, its MD sizes stop at
+/// 1.25). It lists them (`md_sizes`), checked against the packings each point asks for.
+#[test]
+fn fig2_runaway_packings_name_the_md_sizes_they_are_for() {
+    let sims = Simulators {
+        dsmc: None,
+        md: None,
+    };
+    for (q, want) in [(Quality::Full, vec![1.5]), (Quality::Quick, vec![])] {
+        let spec = fig2_spec_in(Dimension::Three, 0.9, q, &sims, false);
+        let r = fig2::runaway_json(&spec);
+        let sizes: Vec<f64> = r["md_sizes"]
+            .as_array()
+            .unwrap_or_else(|| panic!("{q:?}: {r}"))
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        assert_eq!(sizes, want, "{q:?}");
+        for &s in &spec.md_sizes {
+            let low = spec.md_packings_at(s).unwrap().1;
+            assert_eq!(sizes.contains(&s), low == 0.001, "{q:?} {s}: {low}");
+        }
+    }
+    let disks = fig2_spec_in(Dimension::Two, 0.9, Quality::Full, &sims, false);
+    assert!(fig2::runaway_json(&disks).is_null());
+    // what `figure fig2a --quick` writes
+    let dir = tempfile::tempdir().unwrap();
+    run(&[
+        "figure",
+        "fig2a",
+        "--quick",
+        "--quiet",
+        "--out-dir",
+        dir.path().to_str().unwrap(),
+    ])
+    .ok();
+    let csv = std::fs::read_to_string(dir.path().join("data/fig2a.csv")).unwrap();
+    let p = csv_provenance(&csv);
+    let r = &p["settings"]["figure"]["md_runaway_packings"];
+    assert_eq!(r["md_sizes"], serde_json::json!([]), "{r}");
+    assert_eq!(r["packings"], serde_json::json!([0.02, 0.001]), "{r}");
 }

@@ -177,8 +177,7 @@ pub(super) fn fig2(c: &Ctx) -> Result<Written> {
         "mass_ratio": format!("size_ratio^{}", c.dimension.equal_density_exponent()),
         "until_stationary": spec.until_stationary.map(|t| json!({"target_stderr": t})),
         "md_packings_extrapolated_to_zero": spec.md_packings.map(|(a, b)| [a, b]),
-        "md_runaway_packings": spec.md_packings.zip(spec.md_runaway).map(|((a, _), r)|
-            json!({"from_size_ratio": r.from_size_ratio, "packings": [a, r.low_packing]})),
+        "md_runaway_packings": fig2::runaway_json(&spec),
         "sonine": sonine});
     if spec.until_stationary.and(spec.md).is_some() {
         settings["md_light_tracers_per_host"] = json!(super::plan::FIG2_MD_LIGHT_TRACERS_PER_HOST);

@@ -168,6 +168,26 @@ pub fn compute(
     Ok(data)
 }
 
+/// The provenance record of the runaway packings (md.md §9.9f): the region's lower bound, its
+/// pair of packings and the MD sizes that ran at it (so the CSV says which points its
+/// `md.packings_extrapolated_to_zero` pair is not for; `[]` in --quick, whose MD sizes all lie
+/// below the region); null without a runaway region (disks) or extrapolated MD.
+pub fn runaway_json(spec: &Fig2Spec) -> serde_json::Value {
+    match (spec.md_packings, spec.md_runaway) {
+        (Some(base), Some(r)) => {
+            let at: Vec<f64> = spec
+                .md_sizes
+                .iter()
+                .copied()
+                .filter(|&s| spec.md_packings_at(s) != Some(base))
+                .collect();
+            serde_json::json!({"from_size_ratio": r.from_size_ratio,
+                "packings": [base.0, r.low_packing], "md_sizes": at})
+        }
+        _ => serde_json::Value::Null,
+    }
+}
+
 /// Tracers of fig2's MD points lighter than the host, per host (the heavier keep the run
 /// size's tracers). A light tracer is fast (thermal speed sqrt(tau_tr m2/m1) times the host's),
 /// so at N1 = N2 its collisions and cell crossings are most of the events (sigma1/sigma2 = 0.3,
