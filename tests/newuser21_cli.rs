@@ -318,3 +318,42 @@ fn fig2_runaway_packings_name_the_md_sizes_they_are_for() {
     assert_eq!(r["md_sizes"], serde_json::json!([]), "{r}");
     assert_eq!(r["packings"], serde_json::json!([0.02, 0.001]), "{r}");
 }
+
+/// README said fig2's "CSV records each point's run length (`collisions_per_particle`)" (with
+/// "a cap of 3.2·10⁴ at each packing"), but an MD point's is its two packings' added
+/// (plots/data/fig2a.csv at 1.5: 49767): the README, the CSV's record doc and SimPoint's say
+/// so; --quick runs fixed lengths, so each MD row is twice the MD settings' length.
+#[test]
+fn fig2_md_run_length_is_its_two_packings_added() {
+    let dir = tempfile::tempdir().unwrap();
+    run(&[
+        "figure",
+        "fig2a",
+        "--quick",
+        "--quiet",
+        "--out-dir",
+        dir.path().to_str().unwrap(),
+    ])
+    .ok();
+    let csv = std::fs::read_to_string(dir.path().join("data/fig2a.csv")).unwrap();
+    let p = csv_provenance(&csv);
+    let each = p["settings"]["md"]["collisions_per_particle"]
+        .as_f64()
+        .unwrap();
+    let mut rows = 0;
+    for l in csv
+        .lines()
+        .filter(|l| l.contains(",MD,collisions_per_particle,"))
+    {
+        let v: f64 = l.split(',').nth(3).unwrap().parse().unwrap();
+        assert_eq!(v, 2.0 * each, "{l}");
+        rows += 1;
+    }
+    assert_eq!(rows, 3);
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    assert!(
+        readme.contains("an MD point's\nboth its two packings' added"),
+        "README does not say an MD point's run length is its two packings' added"
+    );
+}

@@ -24,7 +24,8 @@ pub const QUANTITIES: [&str; 2] = ["tau_tr", "tau_rot"];
 
 /// Per-point run records of the simulations (CSV only, not drawn): the run length reached in
 /// collisions per host particle, the CPU seconds it took and the measured relaxation time of
-/// the slower ratio (collisions per host particle).
+/// the slower ratio (collisions per host particle). An MD point extrapolated to zero density
+/// records its two packings' lengths and CPU seconds added, the longer relaxation time.
 pub const RUN_RECORDS: [&str; 3] = ["collisions_per_particle", "cpu_seconds", "relaxation_time"];
 
 /// Every quantity of the CSV (the drawn ratios, then the run records).

@@ -90,7 +90,8 @@ pub struct SimPoint {
     pub cpu_seconds: f64,
     /// Time series (when asked for).
     pub series: Vec<Observation>,
-    /// Run length reached, collisions per host particle.
+    /// Run length reached, collisions per host particle; an extrapolated MD point adds its two
+    /// packings' (as `cpu_seconds`).
     pub collisions_per_particle: f64,
     /// Measured relaxation time of the slower impurity ratio (observables.md eq. 2.4), in
     /// collisions per host particle; 0 when the data show no significant transient.
