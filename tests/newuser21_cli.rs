@@ -5,6 +5,7 @@
 mod common;
 
 use common::cli::{csv_provenance, run};
+use roughgas::figures::curves::Curves;
 use roughgas::figures::fig2;
 use roughgas::figures::plan::fig2_spec_in;
 use roughgas::figures::{Quality, Simulators};
@@ -356,4 +357,57 @@ fn fig2_md_run_length_is_its_two_packings_added() {
         readme.contains("an MD point's\nboth its two packings' added"),
         "README does not say an MD point's run length is its two packings' added"
     );
+}
+
+/// fig2b's legend said "Galerkin theory: 21 sizes not converged (galerkin.md eq. 6.1), left out,
+/// σ1/σ2 1.82 to 3.00", which reads as the whole range left out, though the certified sizes
+/// 1.88 to 2.49 between are drawn. The note lists the runs left out (with their counts), or,
+/// with more than three, says how many of the sizes between.
+#[test]
+fn fig2_galerkin_note_says_which_sizes_are_left_out() {
+    // fig2b's pattern: 1.80 certified, 1.82-1.86 not (3), 1.88-2.49 certified, 2.51-3.00 not (18)
+    let mut sizes = vec![1.80, 1.82, 1.84, 1.86];
+    sizes.extend((0..31).map(|k| 1.88 + 0.02 * k as f64));
+    sizes.extend((0..18).map(|k| 2.51 + (3.0 - 2.51) * k as f64 / 17.0));
+    let ok = |s: f64| !((1.81..1.87).contains(&s) || s > 2.50);
+    let note = |data: &Curves| -> Vec<String> {
+        let f = fig2::figure(data, 0.7, "fig2b");
+        f.panels[0]
+            .series
+            .iter()
+            .map(|s| s.label.clone())
+            .filter(|l| l.starts_with("Galerkin theory:"))
+            .collect()
+    };
+    let curves = |certified: &dyn Fn(usize, f64) -> bool| {
+        let mut d = Curves::new("size_ratio");
+        for (i, &s) in sizes.iter().enumerate() {
+            for q in ["tau_tr", "tau_rot"] {
+                d.theory(s, q, Some(1.0 + s));
+                d.galerkin(s, q, Some(1.0 + s), certified(i, s));
+            }
+        }
+        d
+    };
+    let got = note(&curves(&|_, s| ok(s)));
+    assert_eq!(
+        got,
+        ["Galerkin theory: 21 sizes not converged (galerkin.md eq. 6.1), left out: σ1/σ2 1.82 to 1.86 (3) and 2.51 to 3.00 (18)"],
+    );
+    // one run: its ends (fig2a's "2.70 to 3.00")
+    let got = note(&curves(&|_, s| s < 2.7));
+    let n = sizes.iter().filter(|&&s| s >= 2.7).count();
+    assert_eq!(
+        got,
+        [format!("Galerkin theory: {n} sizes not converged (galerkin.md eq. 6.1), left out: σ1/σ2 2.71 to 3.00")]
+    );
+    // many runs: how many of the sizes between
+    let got = note(&curves(&|i, s| s < 1.87 || i % 3 != 0));
+    assert_eq!(got.len(), 1);
+    assert!(
+        got[0].contains(" of the ") && got[0].contains(" sizes between σ1/σ2 "),
+        "{got:?}"
+    );
+    // none left out: no note
+    assert!(note(&curves(&|_, _| true)).is_empty());
 }

@@ -411,6 +411,69 @@ pub fn galerkin_rows(
     Ok(())
 }
 
+/// The legend's note on the Galerkin sizes left out (not certified, galerkin.md eq. 6.1), or
+/// None: their runs of consecutive sizes, "σ1/σ2 1.82 to 1.86 (3) and 2.51 to 3.00 (18)", so
+/// the certified sizes between them, which are drawn, are not read as left out (the note said
+/// "21 sizes ..., σ1/σ2 1.82 to 3.00" of fig2b, whose 1.88-2.49 are certified); more than
+/// three runs: "N of the M sizes between σ1/σ2 A and B".
+pub fn galerkin_note(data: &Curves) -> Option<String> {
+    let rows = data.select(Source::Galerkin, QUANTITIES[0]);
+    let left_out = galerkin_not_converged(data, QUANTITIES[0]);
+    if left_out.is_empty() {
+        return None;
+    }
+    // runs of consecutive rows (in the line's order) that are left out: (first, last, count)
+    let mut runs: Vec<(f64, f64, usize)> = Vec::new();
+    let mut open = false;
+    for r in &rows {
+        if left_out.contains(&r.x) {
+            match runs.last_mut() {
+                Some(run) if open => {
+                    run.1 = r.x;
+                    run.2 += 1;
+                }
+                _ => runs.push((r.x, r.x, 1)),
+            }
+            open = true;
+        } else {
+            open = false;
+        }
+    }
+    let n = left_out.len();
+    let head = format!(
+        "Galerkin theory: {} not converged (galerkin.md eq. 6.1), left out",
+        crate::io::format::count(n, "size")
+    );
+    let run_text = |&(a, b, k): &(f64, f64, usize)| {
+        if k == 1 {
+            format!("{a:.2}")
+        } else {
+            format!("{a:.2} to {b:.2} ({k})")
+        }
+    };
+    Some(match runs.as_slice() {
+        [] => head,
+        [one] if one.2 == 1 => format!("{head}: σ1/σ2 {}", run_text(one)),
+        [one] => format!("{head}: σ1/σ2 {:.2} to {:.2}", one.0, one.1),
+        few if few.len() <= 3 => {
+            let parts: Vec<String> = few.iter().map(run_text).collect();
+            let text = match parts.as_slice() {
+                [a, b] => format!("{a} and {b}"),
+                [a, b, c] => format!("{a}, {b} and {c}"),
+                _ => parts.join(", "),
+            };
+            format!("{head}: σ1/σ2 {text}")
+        }
+        many => {
+            let (lo, hi) = (many[0].0, many[many.len() - 1].1);
+            let between = rows.iter().filter(|r| r.x >= lo && r.x <= hi).count();
+            format!(
+                "Galerkin theory: {n} of the {between} sizes between σ1/σ2 {lo:.2} and {hi:.2} not converged (galerkin.md eq. 6.1), left out"
+            )
+        }
+    })
+}
+
 /// Ranges of sizes where the theory has no HCS (from the theory rows of `tau_tr`).
 pub fn no_hcs_ranges(data: &Curves) -> Vec<(f64, f64)> {
     let rows = data.select(super::sim::Source::Theory, "tau_tr");
@@ -509,17 +572,8 @@ pub fn figure_in(dim: Dimension, data: &Curves, alpha: f64, panel_name: &str) ->
             "Sonine theory: no converged, trusted HCS at α = {alpha} (sonine.md §7)"
         )));
     }
-    let uncertified = galerkin_not_converged(data, QUANTITIES[0]);
-    if !uncertified.is_empty() {
-        let lo = uncertified.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = uncertified
-            .iter()
-            .copied()
-            .fold(f64::NEG_INFINITY, f64::max);
-        series.push(Series::note(format!(
-            "Galerkin theory: {} sizes not converged (galerkin.md eq. 6.1), left out, σ1/σ2 {lo:.2} to {hi:.2}",
-            uncertified.len()
-        )));
+    if let Some(note) = galerkin_note(data) {
+        series.push(Series::note(note));
     }
     for n in &data.notes {
         series.push(Series::note(n.clone()));
