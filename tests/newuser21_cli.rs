@@ -411,3 +411,32 @@ fn fig2_galerkin_note_says_which_sizes_are_left_out() {
     // none left out: no note
     assert!(note(&curves(&|_, _| true)).is_empty());
 }
+
+/// `md --dimension 2 --zero-density 0.005` headed its table "tracer MD at packings 0.02 and
+/// 0.005": nothing said disks, where the single run's header says "MD (tracer impurities,
+/// disks)".
+#[test]
+fn md_zero_density_table_names_the_disks() {
+    let args = [
+        "md",
+        "--hosts",
+        "400",
+        "--impurities",
+        "20",
+        "--collisions-per-particle",
+        "5",
+        "--zero-density",
+        "0.005",
+        "--quiet",
+    ];
+    let out = run(&[&args[..], &["--dimension", "2"]].concat()).ok();
+    assert!(
+        out.starts_with("tracer MD (disks) at packings 0.02 and 0.005"),
+        "{out}"
+    );
+    let out = run(&args).ok();
+    assert!(
+        out.starts_with("tracer MD at packings 0.02 and 0.005"),
+        "{out}"
+    );
+}

@@ -119,6 +119,7 @@ pub(super) fn run(
             extrapolated.as_ref(),
             &theory,
             (settings, &low_settings),
+            problem.dimension.is_three(),
         );
     }
     if a.interrupted || b.interrupted {
@@ -138,14 +139,17 @@ fn print_human(
     zero: Option<&[crate::observe::Estimate; 3]>,
     theory: &Comparison,
     (sa, sb): (&MdSettings, &MdSettings),
+    spheres: bool,
 ) {
     let (high, low) = (sa.packing, sb.packing);
+    // as the single run's header names the disks (area fractions, md.md §11)
+    let disks = if spheres { "" } else { " (disks)" };
     match zero {
         Some(_) => println!(
-            "tracer MD at packings {high} and {low}, extrapolated to zero density (md.md eq. 9.7)"
+            "tracer MD{disks} at packings {high} and {low}, extrapolated to zero density (md.md eq. 9.7)"
         ),
         None => println!(
-            "tracer MD at packings {high} and {low}: a run did not finish, no extrapolation"
+            "tracer MD{disks} at packings {high} and {low}: a run did not finish, no extrapolation"
         ),
     }
     // the pooling of replicas (md.md §6.1) at each packing
