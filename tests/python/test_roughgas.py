@@ -439,17 +439,19 @@ class MdTest(unittest.TestCase):
         # newuser21: md(replicas=2) raised ValueError "replicas above 1 does not take
         # checkpoint, resume or series" (the module always asked for the series); now the
         # CLI's --json document, without "series" (one series needs one trajectory)
-        for extra_kw, extra in [
-            ({}, []),
-            ({"until_stationary": True, "target_stderr": 0.05, "collisions_per_particle": 3000, "seed": 4},
-             ["--until-stationary", "--target-stderr", "0.05", "--collisions-per-particle", "3000", "--seed", "4"]),
+        base = {"hosts": 300, "impurities": 30, "replicas": 2, "quiet": True}
+        for extra_kw in [
+            {"collisions_per_particle": 20},
+            {"collisions_per_particle": 3000, "until_stationary": True, "target_stderr": 0.05, "seed": 4},
         ]:
             with self.subTest(**extra_kw):
-                kw = {"hosts": 300, "impurities": 30, "collisions_per_particle": 20, "replicas": 2, "quiet": True}
-                kw.update(extra_kw)
+                kw = {**base, **extra_kw}
+                flags = []
+                for k, v in kw.items():
+                    flag = "--" + k.replace("_", "-")
+                    flags += [flag] if v is True else [flag, str(v)]
                 got = roughgas.md(**kw)
-                want = cli_json("md", "--hosts", "300", "--impurities", "30", "--collisions-per-particle", "20",
-                                "--replicas", "2", "--quiet", *extra, "--json")
+                want = cli_json("md", *flags, "--json")
                 self.assertNotIn("series", got)
                 self.assertEqual(got["replicas"], 2)
                 self.assertEqual(without_timings(got), without_timings(want))
