@@ -435,6 +435,28 @@ class MdTest(unittest.TestCase):
             roughgas.md(zero_density=0.005, quiet=True)
         self.assertIn("zero_density", str(c.exception))
 
+    def test_replicas_until_stationary_equal_the_cli(self):
+        # newuser21: md(replicas=2) raised ValueError "replicas above 1 does not take
+        # checkpoint, resume or series" (the module always asked for the series); now the
+        # CLI's --json document, without "series" (one series needs one trajectory)
+        base = {"hosts": 300, "impurities": 30, "replicas": 2, "quiet": True}
+        for extra_kw in [
+            {"collisions_per_particle": 20},
+            {"collisions_per_particle": 3000, "until_stationary": True, "target_stderr": 0.05, "seed": 4},
+        ]:
+            with self.subTest(**extra_kw):
+                kw = {**base, **extra_kw}
+                flags = []
+                for k, v in kw.items():
+                    flag = "--" + k.replace("_", "-")
+                    flags += [flag] if v is True else [flag, str(v)]
+                got = roughgas.md(**kw)
+                want = cli_json("md", *flags, "--json")
+                self.assertNotIn("series", got)
+                self.assertEqual(got["replicas"], 2)
+                self.assertEqual(without_timings(got), without_timings(want))
+        self.assertEqual(got["stopped"], "stationary")
+
     def test_distributions_of_disks_are_refused_as_the_cli_refuses_them(self):
         # newuser20: md(dimension=2, distributions=True) compared disks with the spheres'
         # Maxwellian references; refused now (the CLI too, exit 2), as dsmc refuses it
