@@ -346,21 +346,7 @@ fn md_zero_density_table_says_why_and_its_replicas() {
 /// now, naming the packing.
 #[test]
 fn md_zero_density_table_prints_the_detector_warning() {
-    let out = run(&[
-        "md",
-        "--dimension",
-        "2",
-        "--hosts",
-        "400",
-        "--impurities",
-        "20",
-        "--collisions-per-particle",
-        "5",
-        "--zero-density",
-        "0.005",
-        "--quiet",
-    ])
-    .ok();
+    let out = common::cli::small_md_zero_density(&["--dimension", "2"]).ok();
     for p in ["0.02", "0.005"] {
         assert!(
             out.contains(&format!(

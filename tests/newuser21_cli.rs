@@ -303,17 +303,7 @@ fn fig2_runaway_packings_name_the_md_sizes_they_are_for() {
     let disks = fig2_spec_in(Dimension::Two, 0.9, Quality::Full, &sims, false);
     assert!(fig2::runaway_json(&disks).is_null());
     // what `figure fig2a --quick` writes
-    let dir = tempfile::tempdir().unwrap();
-    run(&[
-        "figure",
-        "fig2a",
-        "--quick",
-        "--quiet",
-        "--out-dir",
-        dir.path().to_str().unwrap(),
-    ])
-    .ok();
-    let csv = std::fs::read_to_string(dir.path().join("data/fig2a.csv")).unwrap();
+    let csv = common::cli::quick_fig2a_csv();
     let p = csv_provenance(&csv);
     let r = &p["settings"]["figure"]["md_runaway_packings"];
     assert_eq!(r["md_sizes"], serde_json::json!([]), "{r}");
@@ -326,17 +316,7 @@ fn fig2_runaway_packings_name_the_md_sizes_they_are_for() {
 /// so; --quick runs fixed lengths, so each MD row is twice the MD settings' length.
 #[test]
 fn fig2_md_run_length_is_its_two_packings_added() {
-    let dir = tempfile::tempdir().unwrap();
-    run(&[
-        "figure",
-        "fig2a",
-        "--quick",
-        "--quiet",
-        "--out-dir",
-        dir.path().to_str().unwrap(),
-    ])
-    .ok();
-    let csv = std::fs::read_to_string(dir.path().join("data/fig2a.csv")).unwrap();
+    let csv = common::cli::quick_fig2a_csv();
     let p = csv_provenance(&csv);
     let each = p["settings"]["md"]["collisions_per_particle"]
         .as_f64()
@@ -417,24 +397,12 @@ fn fig2_galerkin_note_says_which_sizes_are_left_out() {
 /// disks)".
 #[test]
 fn md_zero_density_table_names_the_disks() {
-    let args = [
-        "md",
-        "--hosts",
-        "400",
-        "--impurities",
-        "20",
-        "--collisions-per-particle",
-        "5",
-        "--zero-density",
-        "0.005",
-        "--quiet",
-    ];
-    let out = run(&[&args[..], &["--dimension", "2"]].concat()).ok();
+    let out = common::cli::small_md_zero_density(&["--dimension", "2"]).ok();
     assert!(
         out.starts_with("tracer MD (disks) at packings 0.02 and 0.005"),
         "{out}"
     );
-    let out = run(&args).ok();
+    let out = common::cli::small_md_zero_density(&[]).ok();
     assert!(
         out.starts_with("tracer MD at packings 0.02 and 0.005"),
         "{out}"

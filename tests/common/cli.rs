@@ -137,3 +137,36 @@ pub fn most_significant_digits(line: &str) -> usize {
         .max()
         .unwrap_or(0)
 }
+
+/// A small tracer MD pair of packings (400 hosts, 20 tracers, 5 collisions per particle at
+/// 0.02 and 0.005: `md --zero-density 0.005`), human table, with `extra` flags appended.
+pub fn small_md_zero_density(extra: &[&str]) -> Run {
+    let args = [
+        "md",
+        "--hosts",
+        "400",
+        "--impurities",
+        "20",
+        "--collisions-per-particle",
+        "5",
+        "--zero-density",
+        "0.005",
+        "--quiet",
+    ];
+    run(&[&args[..], extra].concat())
+}
+
+/// `roughgas figure fig2a --quick --quiet` into a fresh folder: the text of its CSV.
+pub fn quick_fig2a_csv() -> String {
+    let dir = tempfile::tempdir().unwrap();
+    run(&[
+        "figure",
+        "fig2a",
+        "--quick",
+        "--quiet",
+        "--out-dir",
+        dir.path().to_str().unwrap(),
+    ])
+    .ok();
+    std::fs::read_to_string(dir.path().join("data/fig2a.csv")).unwrap()
+}

@@ -151,6 +151,31 @@ pub struct LsqSolution {
     pub shape: (usize, usize),
 }
 
+/// The rows `row(psi)` of the tests `rows`, each scaled to unit max or 2-norm (eq. 24.2; a zero
+/// row stays zero), in an `m x n` matrix (`m >= rows.len()`, zero rows past them).
+fn weighted_rows(
+    rows: &[usize],
+    m: usize,
+    n: usize,
+    weighting: Rows,
+    row: impl Fn(usize) -> Vec<f64>,
+) -> nalgebra::DMatrix<f64> {
+    let mut a = nalgebra::DMatrix::<f64>::zeros(m, n);
+    for (i, &psi) in rows.iter().enumerate() {
+        let r = row(psi);
+        let scale = match weighting {
+            Rows::MaxNorm => r.iter().fold(0.0f64, |s, x| s.max(x.abs())),
+            Rows::TwoNorm => r.iter().map(|x| x * x).sum::<f64>().sqrt(),
+        };
+        if scale > 0.0 {
+            for (c, x) in r.iter().enumerate() {
+                a[(i, c)] = x / scale;
+            }
+        }
+    }
+    a
+}
+
 /// The least-squares null vector (eqs. 24.2-24.3) of `(L^T + zeta D)` over the tests `rows`,
 /// each row weighted by `weighting`. `None` if the SVD does not converge or the normalisation
 /// vanishes.
@@ -162,27 +187,16 @@ pub fn lsq_null_vector(
     rows: &[usize],
     weighting: Rows,
 ) -> Option<LsqSolution> {
-    use nalgebra::DMatrix;
     let n = basis.n();
     let nt = basis.tests.len();
     // at least n rows: a square-plus-one-dependent system is padded by zero rows, so that the
     // SVD gives all n right singular vectors
     let m = rows.len().max(n);
-    let mut a = DMatrix::<f64>::zeros(m, n);
-    for (i, &psi) in rows.iter().enumerate() {
-        let row: Vec<f64> = (0..n)
+    let a = weighted_rows(rows, m, n, weighting, |psi| {
+        (0..n)
             .map(|c| l[c * nt + psi] + zeta * d[psi * n + c])
-            .collect();
-        let scale = match weighting {
-            Rows::MaxNorm => row.iter().fold(0.0f64, |s, x| s.max(x.abs())),
-            Rows::TwoNorm => row.iter().map(|x| x * x).sum::<f64>().sqrt(),
-        };
-        if scale > 0.0 {
-            for (c, x) in row.iter().enumerate() {
-                a[(i, c)] = x / scale;
-            }
-        }
-    }
+            .collect()
+    });
     let svd = a.try_svd(false, true, f64::EPSILON, 0)?;
     let v_t = svd.v_t.as_ref()?;
     let s = &svd.singular_values;
@@ -296,19 +310,7 @@ pub fn lsq_balances_exact(
         .filter(|&r| r != ix && r != iy)
         .collect();
     let m = rest.len();
-    let mut a = DMatrix::<f64>::zeros(m, n);
-    for (i, &psi) in rest.iter().enumerate() {
-        let r = row(psi);
-        let scale = match weighting {
-            Rows::MaxNorm => r.iter().fold(0.0f64, |s, x| s.max(x.abs())),
-            Rows::TwoNorm => r.iter().map(|x| x * x).sum::<f64>().sqrt(),
-        };
-        if scale > 0.0 {
-            for (c, x) in r.iter().enumerate() {
-                a[(i, c)] = x / scale;
-            }
-        }
-    }
+    let a = weighted_rows(&rest, m, n, weighting, row);
     let b = &a * &z;
     let rhs = -(&a * &cp);
     let svd = b.svd(true, true);
