@@ -175,23 +175,11 @@ fn a_dimension_flag_that_puts_the_scenes_kappa_out_of_range_is_named() {
 /// are their sum; one replica says nothing of it.
 #[test]
 fn md_table_says_its_replicas_are_pooled() {
-    let args = [
-        "md",
-        "--hosts",
-        "400",
-        "--impurities",
-        "20",
-        "--collisions-per-particle",
-        "10",
-        "--quiet",
-    ];
-    let mut three = args.to_vec();
-    three.extend(["--replicas", "3"]);
-    let out = run(&three).ok();
+    let out = common::cli::small_md("10", &["--replicas", "3"]).ok();
     assert!(out.contains("3 independent replicas pooled"), "{out}");
     let line = out.lines().find(|l| l.starts_with("collisions ")).unwrap();
     assert!(line.contains(" in 3 replicas ("), "{line}");
-    let one = run(&args).ok();
+    let one = common::cli::small_md("10", &[]).ok();
     assert!(!one.contains("replica"), "{one}");
 }
 
@@ -281,20 +269,10 @@ fn interrupted_dsmc_and_md_say_so_on_stderr() {
 /// run samples them): refused now naming both flags, as --series is.
 #[test]
 fn md_zero_density_refuses_distributions_it_would_drop() {
-    let err = run(&[
-        "md",
-        "--hosts",
-        "400",
-        "--impurities",
-        "20",
-        "--collisions-per-particle",
+    let err = common::cli::small_md(
         "2",
-        "--zero-density",
-        "0.005",
-        "--distributions",
-        "--json",
-        "--quiet",
-    ])
+        &["--zero-density", "0.005", "--distributions", "--json"],
+    )
     .refused(&["--zero-density", "--distributions"]);
     assert!(!err.is_empty());
     let help = run(&["md", "--help"]).ok();
@@ -309,36 +287,22 @@ fn md_zero_density_refuses_distributions_it_would_drop() {
 /// packing, as the JSON's `zero_density` reasons do.
 #[test]
 fn md_zero_density_table_says_why_and_its_replicas() {
-    let args = [
-        "md",
-        "--hosts",
-        "400",
-        "--impurities",
-        "20",
-        "--collisions-per-particle",
-        "10",
-        "--zero-density",
-        "0.005",
-        "--quiet",
-    ];
-    let mut two = args.to_vec();
-    two.extend(["--replicas", "2"]);
-    let out = run(&two).ok();
+    let pair = ["--zero-density", "0.005"];
+    let two = [&pair[..], &["--replicas", "2"]].concat();
+    let out = common::cli::small_md("10", &two).ok();
     assert!(out.contains("stationary: NO"), "{out}");
     assert!(
         out.contains("2 independent replicas pooled at each packing"),
         "{out}"
     );
-    let mut json = two.clone();
-    json.push("--json");
-    let v = run(&json).json();
+    let v = common::cli::small_md("10", &[&two[..], &["--json"]].concat()).json();
     for k in ["theta", "tau_tr", "tau_rot"] {
         if let Some(why) = v["zero_density"][k]["reason"].as_str() {
             assert!(why.contains("at packing 0.0"), "{why}");
             assert!(out.contains(&format!("  {k}: {why}")), "{k}: {out}");
         }
     }
-    assert!(!run(&args).ok().contains("replicas"));
+    assert!(!common::cli::small_md("10", &pair).ok().contains("replicas"));
 }
 
 /// The single run's table prints the detector's small-box warning ("only 2 coarse bins per

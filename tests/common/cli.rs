@@ -138,9 +138,9 @@ pub fn most_significant_digits(line: &str) -> usize {
         .unwrap_or(0)
 }
 
-/// A small tracer MD pair of packings (400 hosts, 20 tracers, 5 collisions per particle at
-/// 0.02 and 0.005: `md --zero-density 0.005`), human table, with `extra` flags appended.
-pub fn small_md_zero_density(extra: &[&str]) -> Run {
+/// A small tracer MD run (400 hosts, 20 tracers, `cpp` collisions per particle), human table,
+/// with `extra` flags appended.
+pub fn small_md(cpp: &str, extra: &[&str]) -> Run {
     let args = [
         "md",
         "--hosts",
@@ -148,12 +148,16 @@ pub fn small_md_zero_density(extra: &[&str]) -> Run {
         "--impurities",
         "20",
         "--collisions-per-particle",
-        "5",
-        "--zero-density",
-        "0.005",
+        cpp,
         "--quiet",
     ];
     run(&[&args[..], extra].concat())
+}
+
+/// [`small_md`] at 5 collisions per particle as a pair of packings, 0.02 and 0.005
+/// (`md --zero-density 0.005`), with `extra` flags appended.
+pub fn small_md_zero_density(extra: &[&str]) -> Run {
+    small_md("5", &[&["--zero-density", "0.005"][..], extra].concat())
 }
 
 /// `roughgas figure fig2a --quick --quiet` into a fresh folder: the text of its CSV.
