@@ -11,9 +11,10 @@ use roughgas::figures::plan::fig2_spec_in;
 use roughgas::figures::{Quality, Simulators};
 use roughgas::model::Dimension;
 
-/// A small tracer box; with 1000 collisions per particle, 2 replicas and a 10 % target it
-/// reaches the cap with every ratio stationary within the target (the last sample, the cap,
-/// is not a check: md.md §10), about a CPU-second.
+/// A small tracer box; with 1000 collisions per particle, 2 replicas and a 2 % target it
+/// reaches the cap with every ratio stationary but tau_rot's error above the target (3.3 %;
+/// at a 10 % target it passes at the cap, the last check since md.md eq. 4.6b:
+/// tests/md_check_at_cap.rs), about a CPU-second.
 const CAPPED: [&str; 13] = [
     "md",
     "--hosts",
@@ -26,7 +27,7 @@ const CAPPED: [&str; 13] = [
     "2",
     "--until-stationary",
     "--target-stderr",
-    "0.1",
+    "0.02",
     "--quiet",
 ];
 

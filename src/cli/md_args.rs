@@ -58,7 +58,8 @@ pub struct MdArgs {
     pub no_impurity_collisions: bool,
     /// Run in chunks until every reported ratio (theta, tau_tr, tau_rot where defined) is
     /// stationary with relative standard error <= --target-stderr; --collisions-per-particle is
-    /// then the cap (a capped run is reported not stationary). With --replicas R >= 2 the
+    /// then the cap, where the last check runs (a run that does not pass there is reported not
+    /// stationary, md.md eq. 4.6b). With --replicas R >= 2 the
     /// verdict is on the replicas pooled, after chunks all replicas run to the same length.
     #[arg(long)]
     pub until_stationary: bool,

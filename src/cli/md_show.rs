@@ -256,11 +256,11 @@ pub(super) fn stopped_line(r: &MdReport) -> String {
 }
 
 /// Why a run told to last `--until-stationary` is not stationary when its ratios may all be:
-/// it reached the cap before a check passed (md.md §10: a capped run is not stationary).
+/// it reached the cap without a check passing, the cap's included (md.md §10, eq. 4.6b).
 pub(super) fn capped_reason(r: &MdReport, s: &MdSettings) -> Option<String> {
     (s.until_stationary && r.stopped == crate::md::Stopped::Cap && r.failure.is_none()).then(|| {
         format!(
-            "reached the cap (--collisions-per-particle {}) before an --until-stationary check passed (target stderr {}; a capped run is not stationary, md.md §10)",
+            "reached the cap (--collisions-per-particle {}) before an --until-stationary check passed (target stderr {}; the last check is at the cap, md.md eq. 4.6b)",
             num::num(s.collisions_per_particle),
             num::num(s.target_stderr)
         )

@@ -271,7 +271,9 @@ fn sample_loop(
         }
         k += 1;
         pb.set_position(k - 1);
-        if s.until_stationary && k >= next_check {
+        // the check also runs at the last sample, the cap (md.md §10, eq. 4.6b; as DSMC's
+        // last chunk, dsmc.md §5.1)
+        if s.until_stationary && (k >= next_check || k > last) {
             next_check = following_check(k, s);
             if converged(st, s) {
                 end.reached_stationary = true;
@@ -373,7 +375,8 @@ impl Lockstep {
 
 /// `--replicas R --until-stationary` (md.md eq. 6.1a): the R replicas (seeds as in
 /// [`replica_settings`]) advance in parallel in lockstep chunks to the same sample count, the
-/// chunk ends those of the single-trajectory check ([`following_check`]); after each chunk
+/// chunk ends those of the single-trajectory check ([`following_check`], and the cap, eq.
+/// 4.6b); after each chunk
 /// one pooled verdict ([`converged_pooled`]) stops them all. The chunk ends depend on the
 /// sample count only, so the result does not depend on the thread count.
 fn lockstep(
@@ -426,7 +429,7 @@ fn lockstep(
             .min()
             .unwrap_or(0);
         if stopped || k < upto {
-            break; // interrupted, failed, or at the cap before the next check
+            break; // interrupted or failed (the chunks end at the cap, eq. 4.6b)
         }
         let states: Vec<&RunState> = reps.iter().map(|x| &x.st).collect();
         if converged_pooled(&states, settings) {
@@ -438,7 +441,8 @@ fn lockstep(
         if k > last {
             break;
         }
-        upto = following_check(k, settings);
+        // the next check, or the cap's (md.md eq. 4.6b)
+        upto = following_check(k, settings).min(last + 1);
     }
     pb.finish_and_clear();
     Ok(reps
