@@ -153,7 +153,7 @@ pub struct LsqSolution {
 
 /// The rows `row(psi)` of the tests `rows`, each scaled to unit max or 2-norm (eq. 24.2; a zero
 /// row stays zero), in an `m x n` matrix (`m >= rows.len()`, zero rows past them).
-fn weighted_rows(
+pub fn weighted_rows(
     rows: &[usize],
     m: usize,
     n: usize,
@@ -193,17 +193,32 @@ pub fn lsq_null_vector(
     // SVD gives all n right singular vectors
     let m = rows.len().max(n);
     let a = weighted_rows(rows, m, n, weighting, |psi| {
-        (0..n)
-            .map(|c| l[c * nt + psi] + zeta * d[psi * n + c])
-            .collect()
+        operator_row(l, d, zeta, n, nt, psi)
     });
+    null_vectors_of(a, &basis.moment_functional(0, 0), rows.len())
+}
+
+/// The row `psi` of `(L^T + zeta D)` (eq. 5.2): `l` is N x tests (row-major, eq. 5.1), `d`
+/// tests x N (eq. 3.2).
+pub fn operator_row(l: &[f64], d: &[f64], zeta: f64, n: usize, nt: usize, psi: usize) -> Vec<f64> {
+    (0..n)
+        .map(|c| l[c * nt + psi] + zeta * d[psi * n + c])
+        .collect()
+}
+
+/// Both null vectors of eq. 24.3 of a weighted operator `a` (at least as many rows as
+/// columns, `rows` of them selected, the rest zero padding) normalised by the functional
+/// `nu` (`nu . c = 1`): the right singular vector of the smallest singular value, and the
+/// constrained least-squares solution. `None` if the SVD does not converge or the
+/// normalisation vanishes.
+pub fn null_vectors_of(a: nalgebra::DMatrix<f64>, nu: &[f64], rows: usize) -> Option<LsqSolution> {
+    let n = a.ncols();
     let svd = a.try_svd(false, true, f64::EPSILON, 0)?;
     let v_t = svd.v_t.as_ref()?;
     let s = &svd.singular_values;
     let mut order: Vec<usize> = (0..s.len()).collect();
     order.sort_by(|&i, &j| s[i].total_cmp(&s[j]));
     let smax = s[order[s.len() - 1]];
-    let nu = basis.moment_functional(0, 0);
     let dot = |i: usize| (0..n).map(|c| v_t[(i, c)] * nu[c]).sum::<f64>();
     let i0 = order[0];
     let norm0 = dot(i0);
@@ -221,7 +236,7 @@ pub fn lsq_null_vector(
             *x += w * v_t[(i, k)];
         }
     }
-    let total: f64 = c.iter().zip(&nu).map(|(x, y)| x * y).sum();
+    let total: f64 = c.iter().zip(nu).map(|(x, y)| x * y).sum();
     if total == 0.0 || !total.is_finite() {
         return None;
     }
@@ -230,8 +245,29 @@ pub fn lsq_null_vector(
         svd: svd_c,
         constrained: c,
         sigma: [s[order[0]] / smax, s[order[1]] / smax],
-        shape: (rows.len(), n),
+        shape: (rows, n),
     })
+}
+
+/// The trials' expectations of the tests `tests`, `G[psi][A] = E_A[psi]` (eq. 24.9), each row
+/// divided by its largest |entry| (a zero row stays zero); returns G and the row divisors.
+pub fn expectation_matrix(basis: &Basis, tests: &[usize]) -> (nalgebra::DMatrix<f64>, Vec<f64>) {
+    let n = basis.n();
+    let mut g = nalgebra::DMatrix::<f64>::zeros(tests.len(), n);
+    let mut scale = vec![1.0; tests.len()];
+    for (i, &psi) in tests.iter().enumerate() {
+        let row: Vec<f64> = (0..n)
+            .map(|a| basis.test_expectation(a, &basis.tests[psi]))
+            .collect();
+        let m = row.iter().fold(0.0f64, |s, x| s.max(x.abs()));
+        if m > 0.0 {
+            scale[i] = m;
+        }
+        for (a, x) in row.iter().enumerate() {
+            g[(i, a)] = x / scale[i];
+        }
+    }
+    (g, scale)
 }
 
 /// What a solution says of the impurity (eqs. 5.3, 2.7, 2.8, observables.md eq. 1.6).
@@ -281,11 +317,7 @@ pub fn lsq_balances_exact(
     use nalgebra::{DMatrix, DVector};
     let n = basis.n();
     let nt = basis.tests.len();
-    let row = |psi: usize| -> Vec<f64> {
-        (0..n)
-            .map(|c| l[c * nt + psi] + zeta * d[psi * n + c])
-            .collect()
-    };
+    let row = |psi: usize| operator_row(l, d, zeta, n, nt, psi);
     // psi = x is test (k 0, p 1), psi = y is test (k 1, p 0) (eq. 2.4)
     let (ix, iy) = (basis.idx(0, 1), basis.idx(1, 0));
     let nu = basis.moment_functional(0, 0);
