@@ -6,6 +6,8 @@
 //! (the rule sqrt(machine eps)) and a decade either side.
 //!
 //! `cargo run --release --example e2orth_convergence -- ALPHA S K,P [K,P ...]`
+//! (`E2ORTH_EXTRA=1` adds the tests of eq. 24.1 and the solve "(b+)": least squares over all of
+//! them, the span from G over all of them.)
 //! (beta -0.5, kappa 2/5, m1/m2 = S^3, D 3; nothing from DSMC enters: the DSMC column is the
 //! yardstick of galerkin.md eq. 18.8 / fig2a, printed where known.)
 //! Columns: label, r (kept trials), rows x cols of the solved operator, tau_tr, tau_rot (and
@@ -216,7 +218,13 @@ fn main() {
             orientation: e,
         };
         let t0 = Instant::now();
-        let host = galerkin_host(&p, res(1)).unwrap().unwrap();
+        let host = match galerkin_host(&p, res(1)) {
+            Ok(Ok(h)) => h,
+            other => {
+                println!("K {} P {}: no host (K, P, 1): {other:?}", v[0], v[1]);
+                continue;
+            }
+        };
         let th = t0.elapsed().as_secs_f64();
         let t1 = Instant::now();
         let i1 = galerkin_impurity(&p, &host, res(1)).unwrap().unwrap();

@@ -227,3 +227,47 @@ fn the_heavy_answer_moves_with_the_cut_the_control_does_not() {
         "the control moves with the cut: {ca:e} {cb:e}"
     );
 }
+
+/// The same identical impurity (alpha 0.8, beta -0.2, host at (12, 3, 2)) in the least-squares
+/// reduced solve over the basis's tests and the three extra families of eq. 24.1 ("(b+)" of
+/// galerkin.md §25.4, the span from G over all 6K(P + 1) tests): the host was solved without
+/// the extra rows, so its coefficients do not satisfy them (§24.6), and at the rule's cut the
+/// answer misses tau = 1 by |tau_tr - 1| 3.6e-5, |tau_rot - 1| 7.5e-3 (measured: galerkin.md
+/// §25.3), asserted 5e-3 < |tau_rot - 1| < 1e-2 (a 2 % error either way fails it).
+#[test]
+fn identical_impurity_with_the_extra_tests() {
+    use roughgas::theory::galerkin::lsq::Family;
+    let p = scene(0.8, -0.2, 1.0);
+    let host = galerkin_host(&p, res(12, 3, 2)).unwrap().unwrap();
+    let all = [
+        Family::ShiftedChi2,
+        Family::ShiftedQuartic,
+        Family::ShiftedIsotropic,
+    ];
+    let (t, rr) = (
+        host.basis.temps[host.basis.centre.0],
+        host.basis.rots[host.basis.centre.1],
+    );
+    let ext = ExtendedBasis::new(res(12, 3, 2), &p.impurity, t, rr, &all).unwrap();
+    let (l, d) = operator_and_drift(&p, &host, &ext);
+    let op = Operator {
+        l: &l,
+        d: &d,
+        zeta: host.zeta,
+        basis: &ext.basis,
+    };
+    let tests: Vec<usize> = (0..ext.basis.tests.len()).collect();
+    let span = TrialSpan::new(&ext.basis, &tests).unwrap();
+    let b = reduced_lsq(&op, &span, EPS_RULE, &ext.rows(&all), Rows::MaxNorm).unwrap();
+    let s = summary(&ext.basis, &host, &b.constrained);
+    eprintln!(
+        "(b+) r {}: tau_tr-1 {:.2e} tau_rot-1 {:.2e} b {:.3} edge {:.2e}",
+        span.kept(EPS_RULE),
+        s.tau_tr - 1.0,
+        s.tau_rot - 1.0,
+        s.b,
+        s.edge
+    );
+    let dev = (s.tau_rot - 1.0).abs();
+    assert!(dev > 5e-3 && dev < 1e-2, "{s:?}");
+}
