@@ -16,7 +16,7 @@
 //! * [`lsq`]: the same over more tests than trials, a least-squares null vector (§24; library
 //!   only, a negative result).
 //! * [`reduced`]: the same on the trial span with the tests' near-null combinations removed
-//!   (an SVD of the trials' expectations of the tests, §25; library only).
+//!   (an SVD of the trials' expectations of the tests, §25; library only, a negative result).
 //! * [`merged`]: the closed form in the two blocks of a correlated pair (§8).
 //! * [`orientation`]: trial Gaussians with a v-omega cross-covariance (§8).
 //! * [`axial_trial`]: trial Gaussians with an axis, anti-aligned by construction (uniaxial,

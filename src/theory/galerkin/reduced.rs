@@ -6,7 +6,8 @@
 //! coordinates `c = V_r y`: square, with the tests reduced the same way (`U_r^T W A V_r`,
 //! r x r, eq. 25.2), or in the least-squares sense over all the tests (`A V_r`, eq. 25.3).
 //! The operator, the row weighting and the two null vectors are those of [`super::lsq`].
-//! Library only: no CLI, the default theory unchanged.
+//! Library only: no CLI, the default theory unchanged. Measured a negative result (§25.7): the
+//! heavy impurity's answer moves with the cut, and the cut costs the exact limits.
 
 use super::basis::Basis;
 use super::lsq::{
