@@ -5,6 +5,7 @@ use super::md_args::MdArgs;
 use super::md_show::{capped_reason, fmt_est, print_table, report_json, Comparison, RATIO_NAMES};
 use crate::io::format as num;
 use crate::md::{self, extrapolate::to_zero_packing, ImpurityMode, MdSettings, RunOptions};
+use crate::observe::Estimate;
 use crate::{Error, ImpurityProblem, Result};
 use serde_json::json;
 
@@ -47,21 +48,36 @@ pub(super) fn run(
         progress: Some((group.clone(), format!("md phi={packing}"))),
         ..Default::default()
     };
-    let at = |packing: f64| {
+    let at_target = |packing: f64, target_stderr: f64| {
         md::simulate(
             problem,
             &MdSettings {
                 packing,
+                target_stderr,
                 ..settings.clone()
             },
             &opts(packing),
         )
     };
+    let at = |packing: f64| at_target(packing, settings.target_stderr);
     // the two packings are independent trajectories: run them side by side (md.md §9.7)
     let (a, b) = rayon::join(|| at(high), || at(low));
     let (a, b) = (a?, b?);
+    let complete = |r: &md::MdReport| !r.interrupted && r.failure.is_none();
+    let ((a, ta), (b, tb)) = if settings.until_stationary && complete(&a) && complete(&b) {
+        within_target(&at_target, (a, high), (b, low), settings.target_stderr)?
+    } else {
+        let t = settings.target_stderr;
+        ((a, t), (b, t))
+    };
+    let (target, until) = (settings.target_stderr, settings.until_stationary);
+    let settings = &MdSettings {
+        target_stderr: ta,
+        ..settings.clone()
+    };
     let low_settings = MdSettings {
         packing: low,
+        target_stderr: tb,
         ..settings.clone()
     };
     let low_text = low.to_string();
@@ -72,7 +88,6 @@ pub(super) fn run(
         Some(settings.seed),
         &["--zero-density", &low_text, "--json"],
     );
-    let complete = |r: &md::MdReport| !r.interrupted && r.failure.is_none();
     let mut runs = [
         report_json(&a, problem, settings),
         report_json(&b, problem, &low_settings),
@@ -87,11 +102,23 @@ pub(super) fn run(
         let z = |x: &crate::observe::Estimate, y: &crate::observe::Estimate| {
             to_zero_packing(x, high, y, low)
         };
-        [
+        let mut zs = [
             z(&a.theta, &b.theta),
             z(&a.tau_tr, &b.tau_tr),
             z(&a.tau_rot, &b.tau_rot),
-        ]
+        ];
+        // --until-stationary asks its target of the point, not only of each run (eq. 9.7c)
+        for e in zs.iter_mut().filter(|e| until && e.mean.is_finite()) {
+            if e.stationary && e.stderr > target * e.mean.abs() {
+                e.stationary = false;
+                e.reason = Some(format!(
+                    "the extrapolation's standard error {} is above --target-stderr {target} of its mean (at most {} re-runs to tighter targets, or fewer if one failed or a run reached its cap; md.md eq. 9.7c)",
+                    num::sig(e.stderr, 3),
+                    md::extrapolate::MAX_TIGHTENINGS
+                ));
+            }
+        }
+        zs
     });
     if args.json {
         let zero = extrapolated.as_ref().map(|[theta, tau_tr, tau_rot]| {
@@ -129,6 +156,66 @@ pub(super) fn run(
         (Some(f), _) | (_, Some(f)) => Err(Error::Simulation(f.clone())),
         _ => Ok(()),
     }
+}
+
+/// The ratios `--until-stationary` judges (md.md eq. 4.6: theta, tau_tr, tau_rot where finite)
+/// of the two runs, paired.
+fn verdict_pairs(a: &md::MdReport, b: &md::MdReport) -> Vec<(Estimate, Estimate)> {
+    [
+        (&a.theta, &b.theta),
+        (&a.tau_tr, &b.tau_tr),
+        (&a.tau_rot, &b.tau_rot),
+    ]
+    .into_iter()
+    .filter(|(x, y)| x.mean.is_finite() && y.mean.is_finite())
+    .map(|(x, y)| (x.clone(), y.clone()))
+    .collect()
+}
+
+/// md.md eq. 9.7c: while eq. 9.7's error of a ratio is above `target`, the run(s)
+/// [`md::extrapolate::tightened_targets`] names again (the same seed: the same trajectory,
+/// further on) to their tighter targets, at most [`md::extrapolate::MAX_TIGHTENINGS`] times
+/// (a re-run that fails ends it, the runs before it kept). Returns both runs with the targets
+/// they ran to.
+type Run = (md::MdReport, f64);
+fn within_target(
+    at: &(dyn Fn(f64, f64) -> Result<md::MdReport> + Sync),
+    (mut a, high): (md::MdReport, f64),
+    (mut b, low): (md::MdReport, f64),
+    target: f64,
+) -> Result<(Run, Run)> {
+    use md::extrapolate::{tightened_targets, MAX_TIGHTENINGS};
+    let (mut ta, mut tb) = (target, target);
+    for _ in 0..MAX_TIGHTENINGS {
+        let p = verdict_pairs(&a, &b);
+        let p: Vec<(&Estimate, &Estimate)> = p.iter().map(|(x, y)| (x, y)).collect();
+        let Some((na, nb)) = tightened_targets(&p, high, low, target, (ta, tb)) else {
+            break;
+        };
+        // a re-run that fails (e.g. a longer run in a small box tripping the detector, md.md
+        // §5) leaves the runs before it, their point above the target (reported so); one
+        // interrupted is kept (the results so far) and ends it
+        let good = |r: &Result<md::MdReport>| r.as_ref().is_ok_and(|r| r.failure.is_none());
+        match (na < ta, nb < tb) {
+            (true, true) => match rayon::join(|| at(high, na), || at(low, nb)) {
+                (x, y) if good(&x) && good(&y) => (a, b) = (x?, y?),
+                _ => break,
+            },
+            (true, false) => match at(high, na) {
+                x if good(&x) => a = x?,
+                _ => break,
+            },
+            _ => match at(low, nb) {
+                y if good(&y) => b = y?,
+                _ => break,
+            },
+        }
+        (ta, tb) = (na, nb);
+        if a.interrupted || b.interrupted {
+            break;
+        }
+    }
+    Ok(((a, ta), (b, tb)))
 }
 
 /// The table: both packings, the extrapolation (when both runs finished) and the tracer

@@ -192,7 +192,12 @@ impl Simulator for MdRunner {
                 } else {
                     rayon::join(|| at(pa), || at(pb))
                 };
-                Ok(zero_packing(&a?, pa, &b?, pb))
+                let (a, b) = (a?, b?);
+                if settings.until_stationary {
+                    self.zero_packing_within_target(problem, req, &settings, (a, pa), (b, pb))
+                } else {
+                    Ok(zero_packing(&a, pa, &b, pb))
+                }
             }
             _ => self.run_one(problem, req, &settings),
         }
@@ -260,7 +265,109 @@ fn est(v: &Value) -> Estimate {
     }
 }
 
+/// The ratios of a point whose phi -> 0 estimates the until-stationary target is asked of (the
+/// run's own verdict, md.md eq. 4.6: theta, tau_tr, tau_rot where finite), as estimates.
+fn verdict_ratios(p: &SimPoint) -> [Estimate; 3] {
+    [est(&p.theta), est(&p.tau_tr), est(&p.tau_rot)]
+}
+
 impl MdRunner {
+    /// The phi -> 0 point of the two until-stationary runs `a` at `pa` and `b` at `pb` with its
+    /// extrapolated error within the target (md.md eq. 9.7c): while eq. 9.7's error of a
+    /// ratio is above it, the run(s) [`md::extrapolate::tightened_targets`] names are run again
+    /// (the same seed, so the same trajectory further on) to the tighter target, at most
+    /// [`md::extrapolate::MAX_TIGHTENINGS`] times; a ratio still above it is reported not
+    /// stationary. The CPU seconds count every run made.
+    fn zero_packing_within_target(
+        &self,
+        problem: &ImpurityProblem,
+        req: &SimRequest,
+        settings: &MdSettings,
+        (mut a, pa): (SimPoint, f64),
+        (mut b, pb): (SimPoint, f64),
+    ) -> Result<SimPoint> {
+        use md::extrapolate::{tightened_targets, within_target, MAX_TIGHTENINGS};
+        let target = settings.target_stderr;
+        let pairs = |a: &SimPoint, b: &SimPoint| -> Vec<(Estimate, Estimate)> {
+            verdict_ratios(a)
+                .into_iter()
+                .zip(verdict_ratios(b))
+                .filter(|(x, y)| x.mean.is_finite() && y.mean.is_finite())
+                .collect()
+        };
+        let (mut ta, mut tb) = (target, target);
+        let mut discarded_cpu = 0.0;
+        for _ in 0..MAX_TIGHTENINGS {
+            let p = pairs(&a, &b);
+            let p: Vec<(&Estimate, &Estimate)> = p.iter().map(|(x, y)| (x, y)).collect();
+            let Some((na, nb)) = tightened_targets(&p, pa, pb, target, (ta, tb)) else {
+                break;
+            };
+            let at = |packing: f64, t: f64| {
+                let s = MdSettings {
+                    packing,
+                    target_stderr: t,
+                    ..settings.clone()
+                };
+                self.run_one(problem, req, &s)
+            };
+            // a re-run that fails (a longer run tripping the detector, md.md §5: stopped
+            // neither stationary nor at the cap) ends it with the runs before it, their point
+            // above the target and so not stationary; its CPU is counted
+            let good = |r: &Result<SimPoint>| {
+                r.as_ref()
+                    .is_ok_and(|p| matches!(p.stopped.as_deref(), Some("stationary") | Some("cap")))
+            };
+            let cpu = |r: &Result<SimPoint>| r.as_ref().map_or(0.0, |p| p.cpu_seconds);
+            match (na < ta, nb < tb) {
+                (true, true) => match rayon::join(|| at(pb, nb), || at(pa, na)) {
+                    (x, y) if good(&x) && good(&y) => {
+                        discarded_cpu += a.cpu_seconds + b.cpu_seconds;
+                        (a, b) = (y?, x?);
+                    }
+                    (x, y) => {
+                        discarded_cpu += cpu(&x) + cpu(&y);
+                        break;
+                    }
+                },
+                (true, false) => match at(pa, na) {
+                    y if good(&y) => {
+                        discarded_cpu += a.cpu_seconds;
+                        a = y?;
+                    }
+                    y => {
+                        discarded_cpu += cpu(&y);
+                        break;
+                    }
+                },
+                _ => match at(pb, nb) {
+                    x if good(&x) => {
+                        discarded_cpu += b.cpu_seconds;
+                        b = x?;
+                    }
+                    x => {
+                        discarded_cpu += cpu(&x);
+                        break;
+                    }
+                },
+            }
+            (ta, tb) = (na, nb);
+        }
+        let mut z = zero_packing(&a, pa, &b, pb);
+        z.cpu_seconds += discarded_cpu;
+        let within = |x: &Value, y: &Value| within_target(&[(&est(x), &est(y))], pa, pb, target);
+        if !within(&a.theta, &b.theta) {
+            z.theta.stationary = false;
+        }
+        if !within(&a.tau_tr, &b.tau_tr) {
+            z.tau_tr.stationary = false;
+        }
+        if a.tau_rot.mean.is_finite() && !within(&a.tau_rot, &b.tau_rot) {
+            z.tau_rot.stationary = false;
+        }
+        Ok(z)
+    }
+
     /// One MD run of `req` with `settings`.
     fn run_one(
         &self,
