@@ -182,12 +182,20 @@ pub(super) fn fig2(c: &Ctx) -> Result<Written> {
         spec.until_stationary,
         spec.md_packings,
     );
-    let mut settings = json!({"alpha": alpha, "sim_sizes": spec.sim_sizes, "md_sizes": spec.md_sizes,
+    // the record names only what ran: `--theory-only` has no DSMC sizes and no MD keys
+    let ran = spec.dsmc.is_some() || spec.md.is_some();
+    let mut settings = json!({"alpha": alpha,
         "mass_ratio": format!("size_ratio^{}", c.dimension.equal_density_exponent()),
-        "until_stationary": spec.until_stationary.map(|t| json!({"target_stderr": t})),
-        "md_packings_extrapolated_to_zero": spec.md_packings.map(|(a, b)| [a, b]),
-        "md_runaway_packings": fig2::runaway_json(&spec),
+        "until_stationary": spec.until_stationary.filter(|_| ran).map(|t| json!({"target_stderr": t})),
         "sonine": sonine});
+    if spec.dsmc.is_some() {
+        settings["sim_sizes"] = json!(spec.sim_sizes);
+    }
+    if spec.md.is_some() {
+        settings["md_sizes"] = json!(spec.md_sizes);
+        settings["md_packings_extrapolated_to_zero"] = json!(spec.md_packings.map(|(a, b)| [a, b]));
+        settings["md_runaway_packings"] = fig2::runaway_json(&spec);
+    }
     if spec.until_stationary.and(spec.md).is_some() {
         settings["md_light_tracers_per_host"] = json!(super::plan::FIG2_MD_LIGHT_TRACERS_PER_HOST);
     }
@@ -317,10 +325,23 @@ pub(super) fn mixture(c: &Ctx) -> Result<Written> {
     let csv = data.to_csv(c.prov(
         &mixture::scene_in(c.dimension)?,
         Used::default(),
-        json!({"dsmc_x1": spec.dsmc_x1, "md_x1": spec.md_x1, "dsmc": spec.dsmc, "md": spec.md,
-            "pairs": "alpha = 0.9, beta = -0.5 for 11, 12 and 22"}),
+        mixture_settings(&spec),
     ));
     c.write(&fig, &csv)
+}
+
+/// The mixture figure's record: its own DSMC and MD settings, and the concentrations of only
+/// the simulations that ran (`--theory-only`: neither).
+fn mixture_settings(spec: &mixture::MixtureSpec) -> serde_json::Value {
+    let mut s = json!({"dsmc": spec.dsmc, "md": spec.md,
+        "pairs": "alpha = 0.9, beta = -0.5 for 11, 12 and 22"});
+    if spec.dsmc.is_some() {
+        s["dsmc_x1"] = json!(spec.dsmc_x1);
+    }
+    if spec.md.is_some() {
+        s["md_x1"] = json!(spec.md_x1);
+    }
+    s
 }
 
 /// mimicry (mimic mass ratio; DSMC at mimic points).
@@ -334,11 +355,11 @@ pub(super) fn mimicry(c: &Ctx) -> Result<Written> {
     }
     let fig = mimicry::figure_in(c.dimension, &data);
     let used = Used::default().dsmc(dsmc.map(|d| d.1), None);
-    let csv = data.to_csv(c.prov(
-        &mimicry::set_in(c.dimension, 0, 1.0, 1.0)?,
-        used,
-        json!({"sim_sizes": sim_sizes, "sets": mimicry::SET_LABELS}),
-    ));
+    let mut settings = json!({"sets": mimicry::SET_LABELS});
+    if dsmc.is_some() {
+        settings["sim_sizes"] = json!(sim_sizes);
+    }
+    let csv = data.to_csv(c.prov(&mimicry::set_in(c.dimension, 0, 1.0, 1.0)?, used, settings));
     c.write(&fig, &csv)
 }
 

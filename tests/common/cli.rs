@@ -162,15 +162,21 @@ pub fn small_md_zero_density(extra: &[&str]) -> Run {
 
 /// `roughgas figure fig2a --quick --quiet` into a fresh folder: the text of its CSV.
 pub fn quick_fig2a_csv() -> String {
+    quick_figure_csv("fig2a", &[])
+}
+
+/// `roughgas figure NAME --quick --quiet EXTRA...` into a fresh folder: the text of its CSV
+/// (`data/NAME.csv`).
+pub fn quick_figure_csv(name: &str, extra: &[&str]) -> String {
     let dir = tempfile::tempdir().unwrap();
-    run(&[
+    let args = [
         "figure",
-        "fig2a",
+        name,
         "--quick",
         "--quiet",
         "--out-dir",
         dir.path().to_str().unwrap(),
-    ])
-    .ok();
-    std::fs::read_to_string(dir.path().join("data/fig2a.csv")).unwrap()
+    ];
+    run(&[&args[..], extra].concat()).ok();
+    std::fs::read_to_string(dir.path().join(format!("data/{name}.csv"))).unwrap()
 }
