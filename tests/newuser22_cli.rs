@@ -3,6 +3,9 @@
 mod common;
 
 use common::cli::{csv_provenance, quick_figure_csv};
+use roughgas::figures::runners::default_runners;
+use roughgas::figures::{generate_in, FigureName, FigureTheory, Quality, Simulators};
+use roughgas::model::Dimension;
 
 /// `figure fig2a --quick --theory-only` ran no DSMC and no MD ("dsmc": null, "md": null), yet
 /// its provenance listed `sim_sizes`, `md_sizes`, `md_packings_extrapolated_to_zero` and
@@ -47,4 +50,62 @@ fn theory_only_provenance_names_no_runs_that_did_not_run() {
         "{f}"
     );
     assert_eq!(f["md_runaway_packings"]["from_size_ratio"], 1.4, "{f}");
+}
+
+/// `generate_in` (spheres, quick, both theories) with the simulators or theory only, an
+/// interruption requested before it starts (cleared afterwards): the error's text.
+fn interrupted_message(name: FigureName, simulate: bool, dir: &std::path::Path) -> String {
+    let _g = common::interrupt::lock();
+    let (dsmc, md) = default_runners();
+    let sims = match simulate {
+        true => Simulators {
+            dsmc: Some(&dsmc),
+            md: Some(&md),
+        },
+        false => Simulators::default(),
+    };
+    roughgas::interrupt::reset();
+    roughgas::interrupt::request();
+    let r = generate_in(
+        Dimension::Three,
+        name,
+        Quality::Quick,
+        &sims,
+        dir,
+        true,
+        FigureTheory::Both,
+    );
+    roughgas::interrupt::reset();
+    match r {
+        Err(roughgas::Error::Interrupted(why)) => why,
+        other => panic!("expected an interruption, got {other:?}"),
+    }
+}
+
+/// An interrupted figure said "DIR/NAME.svg and its CSV left as they were" into a fresh
+/// folder, where there were none (`roughgas figure fig2a --quick --out-dir NEW`, SIGINT at
+/// 0.5 s): it now says none was there and none was written, and names the earlier files only
+/// when they are there.
+#[test]
+fn an_interrupted_figure_says_left_as_they_were_only_of_files_that_are_there() {
+    let dir = tempfile::tempdir().unwrap();
+    let why = interrupted_message(FigureName::Branches, false, dir.path());
+    assert!(!why.contains("left as"), "{why}");
+    assert!(
+        why.contains("no earlier branches.svg or branches.csv there, none written"),
+        "{why}"
+    );
+    std::fs::create_dir_all(dir.path().join("data")).unwrap();
+    std::fs::write(dir.path().join("data/branches.csv"), "x\n").unwrap();
+    let why = interrupted_message(FigureName::Branches, false, dir.path());
+    assert!(why.contains("data/branches.csv left as it was"), "{why}");
+    assert!(!why.contains("branches.svg"), "{why}");
+    std::fs::write(dir.path().join("branches.svg"), "<svg/>").unwrap();
+    let why = interrupted_message(FigureName::Branches, false, dir.path());
+    assert!(why.contains("branches.svg and "), "{why}");
+    assert!(why.contains("data/branches.csv left as they were"), "{why}");
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("data/branches.csv")).unwrap(),
+        "x\n"
+    );
 }

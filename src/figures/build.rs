@@ -113,13 +113,13 @@ impl<'a> Ctx<'a> {
     fn write(&self, fig: &Figure, csv: &Csv) -> Result<Written> {
         let stem = self.name.stem_in(self.dimension);
         let svg = self.out_dir.join(format!("{stem}.svg"));
+        let data = self.out_dir.join("data");
         if crate::interrupt::requested() {
+            let earlier = left_as_they_were(&[svg, data.join(format!("{stem}.csv"))]);
             return Err(Error::Interrupted(format!(
-                "{stem} not written (its runs stopped early; {} and its CSV left as they were)",
-                svg.display()
+                "{stem} not written (its runs stopped early; {earlier})"
             )));
         }
-        let data = self.out_dir.join("data");
         std::fs::create_dir_all(&data).map_err(|e| Error::io(&data, e))?;
         let csvp = data.join(format!("{stem}.csv"));
         csv.write(&csvp)?;
@@ -131,6 +131,29 @@ impl<'a> Ctx<'a> {
             seconds: self.t0.elapsed().0,
             cpu_seconds: self.t0.elapsed().1,
         })
+    }
+}
+
+/// What an interrupted figure left of `paths`: the earlier files that are there ("X and Y left
+/// as they were"), or that none was (a fresh folder holds no figure of an earlier run).
+pub(super) fn left_as_they_were(paths: &[PathBuf]) -> String {
+    let there: Vec<String> = paths
+        .iter()
+        .filter(|p| p.exists())
+        .map(|p| p.display().to_string())
+        .collect();
+    match there.len() {
+        0 => format!(
+            "no earlier {} there, none written",
+            paths
+                .iter()
+                .filter_map(|p| p.file_name())
+                .map(|n| n.to_string_lossy())
+                .collect::<Vec<_>>()
+                .join(" or ")
+        ),
+        1 => format!("the earlier {} left as it was", there[0]),
+        _ => format!("the earlier {} left as they were", there.join(" and ")),
     }
 }
 
