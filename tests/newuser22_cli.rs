@@ -109,3 +109,28 @@ fn an_interrupted_figure_says_left_as_they_were_only_of_files_that_are_there() {
         "x\n"
     );
 }
+
+/// `figure all --quick --out-dir plots-copy` interrupted (SIGINT at 8 s, in stability-map)
+/// rewrote fig2a to cumulants, left the earlier stability-map to tails, and said "(no
+/// timings.csv)" beside the earlier run's data/timings.csv, which stays and times the earlier
+/// files: now it says that file is an earlier run's, left as it was.
+#[test]
+fn an_interrupted_figure_all_says_an_earlier_timings_csv_is_not_this_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let why = interrupted_message(FigureName::All, true, dir.path());
+    assert!(why.contains("(no timings.csv)"), "{why}");
+    let old = "# an earlier run's\nfigure,wall_seconds,cpu_seconds\n";
+    std::fs::create_dir_all(dir.path().join("data")).unwrap();
+    std::fs::write(dir.path().join("data/timings.csv"), old).unwrap();
+    let why = interrupted_message(FigureName::All, true, dir.path());
+    assert!(
+        why.contains("timings.csv not written: ")
+            && why.contains("data/timings.csv is an earlier run's, left as it was"),
+        "{why}"
+    );
+    assert!(!why.contains("no timings.csv"), "{why}");
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("data/timings.csv")).unwrap(),
+        old
+    );
+}

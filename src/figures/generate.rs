@@ -121,7 +121,14 @@ pub fn generate_in(
         let shares = prefetch_fig2(dimension, quality, &cached, quiet)?;
         for (k, &n) in names.iter().enumerate() {
             let mut w = match generate_in(dimension, n, quality, &cached, out_dir, quiet, theory) {
-                Err(Error::Interrupted(why)) => return Err(interrupted_all(&v, &names[k..], why)),
+                Err(Error::Interrupted(why)) => {
+                    return Err(interrupted_all(
+                        &v,
+                        &names[k..],
+                        why,
+                        &timings_path(out_dir, dimension),
+                    ))
+                }
                 r => r?,
             };
             if let Some((_, wall, cpu)) = shares.iter().find(|s| s.0 == n) {
@@ -140,11 +147,7 @@ pub fn generate_in(
         let threads = rayon::current_num_threads();
         let prov = serde_json::json!({"command": format!("figure all{}", theory.flag()), "quality": format!("{quality:?}").to_lowercase(),
             "threads": threads, "version": env!("CARGO_PKG_VERSION"), "dimension": dimension});
-        let path = out_dir.join("data").join(match dimension {
-            Dimension::Three => "timings.csv",
-            Dimension::Two => "timings-2d.csv",
-        });
-        super::timing::timings_csv(&rows, prov).write(&path)?;
+        super::timing::timings_csv(&rows, prov).write(&timings_path(out_dir, dimension))?;
         return Ok(v);
     }
     let ctx = build::Ctx::new(name, quality, sims, out_dir, quiet, theory, dimension);
@@ -163,9 +166,18 @@ pub fn generate_in(
     Ok(vec![written])
 }
 
+/// `figure all`'s per-figure times: OUT/data/timings.csv (timings-2d.csv for disks).
+fn timings_path(out_dir: &Path, dimension: Dimension) -> std::path::PathBuf {
+    out_dir.join("data").join(match dimension {
+        Dimension::Three => "timings.csv",
+        Dimension::Two => "timings-2d.csv",
+    })
+}
+
 /// The error of an interrupted `figure all`: which figures were written whole before the
-/// signal, and which were not (their files left as they were; no timings.csv).
-fn interrupted_all(written: &[Written], left: &[FigureName], why: String) -> Error {
+/// signal, and which were not (their files left as they were), and that `timings` was not
+/// written (an earlier run's, if there, is left: it is not this run's).
+fn interrupted_all(written: &[Written], left: &[FigureName], why: String, timings: &Path) -> Error {
     let list = |v: Vec<&str>| {
         if v.is_empty() {
             "none".to_string()
@@ -175,8 +187,16 @@ fn interrupted_all(written: &[Written], left: &[FigureName], why: String) -> Err
     };
     let done = list(written.iter().map(|w| w.name.stem()).collect());
     let rest = list(left.iter().map(|n| n.stem()).collect());
+    let name = timings.file_name().unwrap_or_default().to_string_lossy();
+    let timings = match timings.exists() {
+        true => format!(
+            "{name} not written: {} is an earlier run's, left as it was",
+            timings.display()
+        ),
+        false => format!("no {name}"),
+    };
     Error::Interrupted(format!(
-        "{why}; written before the signal: {done}; not written: {rest} (no timings.csv)"
+        "{why}; written before the signal: {done}; not written: {rest} ({timings})"
     ))
 }
 
