@@ -134,3 +134,54 @@ fn an_interrupted_figure_all_says_an_earlier_timings_csv_is_not_this_runs() {
         old
     );
 }
+
+/// The `total` row of a shipped timings file: (wall seconds, CPU seconds).
+fn shipped_total(file: &str) -> (f64, f64) {
+    let text = std::fs::read_to_string(format!("{}/plots/data/{file}", env!("CARGO_MANIFEST_DIR")))
+        .unwrap();
+    let row = text.lines().find(|l| l.starts_with("total,")).unwrap();
+    let v: Vec<f64> = row.split(',').skip(1).map(|x| x.parse().unwrap()).collect();
+    (v[0], v[1])
+}
+
+/// The "M min S s wall, C CPU-s" README states for the command line starting with `command`.
+fn readme_times(command: &str) -> (f64, f64) {
+    let readme =
+        std::fs::read_to_string(format!("{}/README.md", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let line = readme
+        .lines()
+        .find(|l| l.starts_with(command))
+        .unwrap_or_else(|| panic!("no README line `{command}`"));
+    let words: Vec<&str> = line.split_whitespace().collect();
+    let k = words.iter().position(|w| *w == "min").unwrap();
+    let wall = 60.0 * words[k - 1].parse::<f64>().unwrap() + words[k + 1].parse::<f64>().unwrap();
+    assert_eq!((words[k + 2], words[k + 3]), ("s", "wall,"), "{line}");
+    let cpu = words[k + 4].parse::<f64>().unwrap();
+    assert_eq!(words[k + 5].trim_end_matches([',', ';']), "CPU-s", "{line}");
+    (wall, cpu)
+}
+
+/// README said `figure all --dimension 2` took "3 min 20 s wall, 386 CPU-s
+/// (plots/data/timings-2d.csv ...)", but that file's total is 227.3 s and 433.8 CPU-s (the 2-D
+/// figures were regenerated with the final code): each README figure-all time is now its
+/// shipped file's total, to the second.
+#[test]
+fn readme_figure_all_times_are_the_shipped_timings() {
+    for (command, file) in [
+        (
+            "cargo run --release -- figure all --theory all",
+            "timings.csv",
+        ),
+        (
+            "cargo run --release -- figure all --dimension 2",
+            "timings-2d.csv",
+        ),
+    ] {
+        let (wall, cpu) = shipped_total(file);
+        let (rwall, rcpu) = readme_times(command);
+        assert!(
+            (wall - rwall).abs() <= 0.5 && (cpu - rcpu).abs() <= 0.5,
+            "README `{command}`: {rwall} s wall, {rcpu} CPU-s; {file}: {wall:.1}, {cpu:.1}"
+        );
+    }
+}
