@@ -105,8 +105,8 @@ fn an_interrupted_figure_all_writes_nothing_it_did_not_finish_and_no_timings() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// The CLI: SIGINT (twice, as `timeout -s INT` delivers it) during `figure all --quick` (33 s
-/// idle; the signal comes during its first stage, the fig2 runs) gives exit status 3, says
+/// The CLI: SIGINT (twice, as `timeout -s INT` delivers it) during `figure all --quick` (8 s
+/// idle, session 22; the signal comes during its first stage, the fig2 runs) gives exit status 3, says
 /// which figures were not written, and leaves the earlier files.
 #[test]
 fn cli_figure_interrupted_exits_3_and_keeps_the_earlier_figure() {

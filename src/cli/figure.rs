@@ -16,7 +16,8 @@ pub struct FigureArgs {
     #[arg(value_enum)]
     pub name: FigureName,
     /// CI-sized runs: fewer points, small and short DSMC and MD runs (the quick figures do
-    /// contain MD points). `figure all --quick` took 33 s on an idle machine (issue 21).
+    /// contain MD points). `figure all --quick` takes about 8 s wall, 10 CPU-s on the idle
+    /// 2-core machine (session 22; 33 s in issue 21).
     #[arg(long)]
     pub quick: bool,
     /// Output folder (SVGs; CSVs go to OUT/data). Default: plots, or plots/quick with --quick.
