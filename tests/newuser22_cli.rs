@@ -185,3 +185,37 @@ fn readme_figure_all_times_are_the_shipped_timings() {
         );
     }
 }
+
+/// `hcs --help` (and sweep's) said the default Galerkin level E = 1 costs "18-41 ms an impurity
+/// point with the host solved once and 0.65-0.8 s a whole hcs call", batch's "18-41 ms a
+/// point": galerkin.md §17's figures, before §21 (README: 6.4 ms wall a point in a line,
+/// 12-21 ms a standalone point, 0.40-0.44 CPU-s a whole `hcs` call; measured now 0.28-0.42 s
+/// wall for `hcs --theory galerkin`). The help texts now quote README's.
+#[test]
+fn galerkin_cost_in_help_is_the_readmes() {
+    let readme =
+        std::fs::read_to_string(format!("{}/README.md", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    for claim in [
+        "6.4 ms wall",
+        "12–21 ms",
+        "0.40–0.44 CPU-s a whole `hcs` call",
+    ] {
+        assert!(readme.contains(claim), "README lost {claim:?}");
+    }
+    for cmd in ["hcs", "sweep", "batch"] {
+        let help = common::cli::run(&[cmd, "--help"]).ok();
+        let help = help.split_whitespace().collect::<Vec<_>>().join(" ");
+        assert!(
+            !help.contains("18-41 ms") && !help.contains("0.65-0.8 s"),
+            "{cmd} --help: {help}"
+        );
+        assert!(help.contains("0.40-0.44 CPU-s"), "{cmd} --help: {help}");
+        if cmd != "batch" {
+            assert!(
+                help.contains("6.4 ms wall an impurity point in a line")
+                    && help.contains("12-21 ms a standalone point"),
+                "{cmd} --help: {help}"
+            );
+        }
+    }
+}

@@ -84,8 +84,9 @@ pub struct TheoryArgs {
     pub galerkin_decades: Option<f64>,
     /// Galerkin theory: E, orientation levels of v-omega cross-covariance (0 or 1, default 1:
     /// the v-omega orientation correlation the rotational runaway needs, every fig2 size
-    /// certified and within 1-2 % of DSMC, host theta within 0.22 %, at 18-41 ms an impurity
-    /// point with the host solved once and 0.65-0.8 s a whole hcs call; 0 is the isotropic
+    /// certified and within 1-2 % of DSMC, host theta within 0.22 %, at 6.4 ms wall an impurity
+    /// point in a line with the host solved once (as sweep and figure solve it), 12-21 ms a
+    /// standalone point and 0.40-0.44 CPU-s a whole hcs call (galerkin.md §21); 0 is the isotropic
     /// representation, 4-10 ms an impurity point, but 3-20 % high next to the runaway and host
     /// theta up to +1.8 % although its certificate says converged; derivations/galerkin.md
     /// §8-15, §17). Only with --theory galerkin.
