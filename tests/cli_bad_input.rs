@@ -642,7 +642,8 @@ fn every_bad_input_exits_2_names_the_flag_and_writes_nothing() {
     let rows = rows();
     let (live, pending): (Vec<&Row>, Vec<&Row>) =
         rows.iter().partition(|r| !PENDING.contains(&r.tag));
-    assert!(live.len() > 250, "table shrank: {} live rows", live.len());
+    // README ("Tests"): "a table of over 800 bad inputs"
+    assert!(live.len() > 800, "table shrank: {} live rows", live.len());
     let failures: Vec<String> = std::thread::scope(|s| {
         let chunks: Vec<_> = live.chunks(live.len().div_ceil(4)).collect();
         let handles: Vec<_> = chunks
