@@ -219,3 +219,43 @@ fn galerkin_cost_in_help_is_the_readmes() {
         }
     }
 }
+
+/// `roughgas md --hosts 10000000 --impurities 100000000 --collisions-per-particle 1` was
+/// accepted and then killed by the system for want of memory (~40 GB; no message, status
+/// 137), where DSMC refuses a run above 8 GiB. MD now refuses it too (~384 B a particle of a
+/// replica), naming the larger count, before anything is allocated or printed.
+#[test]
+fn md_refuses_a_run_that_cannot_fit_in_memory() {
+    let err = common::cli::run(&[
+        "md",
+        "--hosts",
+        "10000000",
+        "--impurities",
+        "100000000",
+        "--collisions-per-particle",
+        "1",
+    ])
+    .refused(&["`--impurities`", "8 GiB", "would need 39.3 GiB"]);
+    assert!(
+        err.contains("--replicas x (--hosts + --impurities)"),
+        "{err}"
+    );
+    common::cli::run(&[
+        "md",
+        "--hosts",
+        "30000000",
+        "--collisions-per-particle",
+        "1",
+    ])
+    .refused(&["invalid value 30000000 for `--hosts`", "10.7 GiB"]);
+    common::cli::run(&[
+        "md",
+        "--hosts",
+        "100000",
+        "--replicas",
+        "300",
+        "--collisions-per-particle",
+        "1",
+    ])
+    .refused(&["`--hosts`", "--replicas x", "10.7 GiB"]);
+}
