@@ -259,3 +259,31 @@ fn md_refuses_a_run_that_cannot_fit_in_memory() {
     ])
     .refused(&["`--hosts`", "--replicas x", "10.7 GiB"]);
 }
+
+/// `roughgas dsmc --hosts 100 --impurities 100000000` said "invalid value 100 for `--hosts`:
+/// allowed a size that fits in 8 GiB ..." (100 hosts are the minimum; the tracers are what does
+/// not fit): the larger count is named now, as md's bound does.
+#[test]
+fn dsmc_memory_refusal_names_the_count_that_does_not_fit() {
+    let err = common::cli::run(&[
+        "dsmc",
+        "--hosts",
+        "100",
+        "--impurities",
+        "100000000",
+        "--collisions-per-particle",
+        "1",
+    ])
+    .refused(&["invalid value 100000000 for `--impurities`", "8 GiB"]);
+    assert!(!err.contains("`--hosts`"), "{err}");
+    common::cli::run(&[
+        "dsmc",
+        "--hosts",
+        "100000000",
+        "--impurities",
+        "0",
+        "--collisions-per-particle",
+        "1",
+    ])
+    .refused(&["invalid value 100000000 for `--hosts`", "8 GiB"]);
+}

@@ -206,9 +206,14 @@ impl DsmcSettings {
             * ((self.hosts + self.impurities) as f64 * BYTES_PER_PARTICLE as f64
                 + (samples + 1.0) * BYTES_PER_SAMPLE as f64);
         if bytes > MAX_MEMORY_BYTES {
+            // the larger count named: `--impurities 100000000` is not `--hosts 100`'s fault
+            let (flag, value) = match self.impurities > self.hosts {
+                true => ("impurities", self.impurities),
+                false => ("hosts", self.hosts),
+            };
             return Err(Error::invalid(
-                "hosts",
-                self.hosts,
+                flag,
+                value,
                 format!(
                     "a size that fits in {:.0} GiB: --replicas x ((--hosts + --impurities) x {BYTES_PER_PARTICLE} B + samples x {BYTES_PER_SAMPLE} B) would need {:.1} GiB",
                     MAX_MEMORY_BYTES / 1073741824.0,
