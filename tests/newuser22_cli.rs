@@ -287,3 +287,35 @@ fn dsmc_memory_refusal_names_the_count_that_does_not_fit() {
     ])
     .refused(&["invalid value 100000000 for `--hosts`", "8 GiB"]);
 }
+
+/// `roughgas dsmc --hosts 1000 --impurities 10 --collisions-per-particle 1 --replicas 1`: zeta's
+/// not-stationary reason said "only 1 samples after the transient (need 32)" (table and JSON
+/// `reason`); now "only 1 sample", the plural for any other count.
+#[test]
+fn a_single_sample_is_not_samples() {
+    let run = |cpp: &str| {
+        common::cli::run(&[
+            "dsmc",
+            "--hosts",
+            "1000",
+            "--impurities",
+            "10",
+            "--collisions-per-particle",
+            cpp,
+            "--replicas",
+            "1",
+            "--quiet",
+            "--json",
+        ])
+        .json()
+    };
+    let v = run("1");
+    assert_eq!(
+        v["zeta"]["reason"],
+        "only 1 sample after the transient (need 32)"
+    );
+    assert_eq!(
+        v["theta"]["reason"],
+        "only 2 samples after the transient (need 32)"
+    );
+}

@@ -299,7 +299,8 @@ fn verdict(
     let time = |samples: f64| crate::io::format::num(samples * dt);
     if len < MIN_SAMPLES {
         return Some(format!(
-            "only {len} samples after the transient (need {MIN_SAMPLES})"
+            "only {} after the transient (need {MIN_SAMPLES})",
+            crate::io::format::count(len, "sample")
         ));
     }
     if d >= n / 2 && n >= 8 {
