@@ -55,6 +55,16 @@ fn theory_only_provenance_names_no_runs_that_did_not_run() {
 /// `generate_in` (spheres, quick, both theories) with the simulators or theory only, an
 /// interruption requested before it starts (cleared afterwards): the error's text.
 fn interrupted_message(name: FigureName, simulate: bool, dir: &std::path::Path) -> String {
+    interrupted_message_with(name, simulate, dir, FigureTheory::Both)
+}
+
+/// [`interrupted_message`] drawing `theory`.
+fn interrupted_message_with(
+    name: FigureName,
+    simulate: bool,
+    dir: &std::path::Path,
+    theory: FigureTheory,
+) -> String {
     let _g = common::interrupt::lock();
     let (dsmc, md) = default_runners();
     let sims = match simulate {
@@ -73,7 +83,7 @@ fn interrupted_message(name: FigureName, simulate: bool, dir: &std::path::Path) 
         &sims,
         dir,
         true,
-        FigureTheory::Both,
+        theory,
     );
     roughgas::interrupt::reset();
     match r {
@@ -318,4 +328,23 @@ fn a_single_sample_is_not_samples() {
         v["theta"]["reason"],
         "only 2 samples after the transient (need 32)"
     );
+}
+
+/// `roughgas figure stability-map --quick --theory all`, SIGINT at 2 s (in its DSMC runs):
+/// exit 3 only 6.1 s later, after the Sonine and Galerkin cells of both panels, which the
+/// figure then did not write. Each stage now polls the interrupt: asked before the start it
+/// stops at once (before: the whole theory, about 6 s on the idle machine).
+#[test]
+fn an_interrupted_stability_map_skips_its_remaining_theories() {
+    let dir = tempfile::tempdir().unwrap();
+    let t0 = std::time::Instant::now();
+    let why = interrupted_message_with(
+        FigureName::StabilityMap,
+        true,
+        dir.path(),
+        FigureTheory::All,
+    );
+    let s = t0.elapsed().as_secs_f64();
+    assert!(why.contains("stability-map not written"), "{why}");
+    assert!(s < 2.0, "{s} s from the request to the refusal");
 }

@@ -107,19 +107,30 @@ impl<'a> Ctx<'a> {
         })
     }
 
+    /// [`Error::Interrupted`] once an interruption was requested: the figure will not be
+    /// written ([`Ctx::write`]), so a builder with stages left (the stability map's theories)
+    /// stops at the next one instead of computing them for nothing.
+    fn stop_if_interrupted(&self) -> Result<()> {
+        if !crate::interrupt::requested() {
+            return Ok(());
+        }
+        let stem = self.name.stem_in(self.dimension);
+        let svg = self.out_dir.join(format!("{stem}.svg"));
+        let csv = self.out_dir.join("data").join(format!("{stem}.csv"));
+        Err(Error::Interrupted(format!(
+            "{stem} not written (its runs stopped early; {})",
+            left_as_they_were(&[svg, csv])
+        )))
+    }
+
     /// Writes the figure and its CSV (each atomically), unless an interruption was requested:
     /// then the runs behind it stopped early and it is not written, so that an existing file
     /// is not replaced by a figure of unfinished runs ([`Error::Interrupted`], exit 3).
     fn write(&self, fig: &Figure, csv: &Csv) -> Result<Written> {
+        self.stop_if_interrupted()?;
         let stem = self.name.stem_in(self.dimension);
         let svg = self.out_dir.join(format!("{stem}.svg"));
         let data = self.out_dir.join("data");
-        if crate::interrupt::requested() {
-            let earlier = left_as_they_were(&[svg, data.join(format!("{stem}.csv"))]);
-            return Err(Error::Interrupted(format!(
-                "{stem} not written (its runs stopped early; {earlier})"
-            )));
-        }
         std::fs::create_dir_all(&data).map_err(|e| Error::io(&data, e))?;
         let csvp = data.join(format!("{stem}.csv"));
         csv.write(&csvp)?;
@@ -403,7 +414,11 @@ pub(super) fn stability_map(c: &Ctx) -> Result<Written> {
     };
     let mut theory = Vec::new();
     let mut deviation = Vec::new();
+    // each stage polls the interrupt: the theories do not, and a signal during the DSMC runs
+    // otherwise waited for the Sonine and Galerkin cells of both panels (`figure
+    // stability-map --quick --theory all`, SIGINT at 2 s: 6.1 s to exit)
     for alpha in [0.9, 0.7] {
+        c.stop_if_interrupted()?;
         theory.push((alpha, stability_map::theory_map(alpha, &fine)?));
         if let Some(d) = c.sims.dsmc {
             let size = map_dsmc_size(c.quality);
@@ -411,9 +426,11 @@ pub(super) fn stability_map(c: &Ctx) -> Result<Written> {
             let mut cells =
                 stability_map::deviation_map_until(alpha, &coarse, size, until, d, c.quiet)?;
             if c.theory.sonine() {
+                c.stop_if_interrupted()?;
                 stability_map::add_sonine(&mut cells)?;
             }
             if let Some(l) = &galerkin {
+                c.stop_if_interrupted()?;
                 map_galerkin::add_galerkin(&mut cells, l)?;
             }
             deviation.push((alpha, cells));
