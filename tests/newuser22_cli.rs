@@ -348,3 +348,23 @@ fn an_interrupted_stability_map_skips_its_remaining_theories() {
     assert!(why.contains("stability-map not written"), "{why}");
     assert!(s < 2.0, "{s} s from the request to the refusal");
 }
+
+/// `roughgas figure branches --out-dir DIR` where DIR/data is a file: "DIR/data: File exists
+/// (os error 17)", exit 1, after the figure was computed; now refused up front (exit 2) naming
+/// --out-dir and the file, as an --out-dir inside a file is.
+#[test]
+fn figure_out_dir_whose_data_is_a_file_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("data"), "not a folder").unwrap();
+    let d = dir.path().to_str().unwrap();
+    common::cli::run(&["figure", "branches", "--out-dir", d]).refused(&[
+        "`--out-dir`",
+        "data/ (the CSVs)",
+        "not the file",
+    ]);
+    assert!(!dir.path().join("branches.svg").exists());
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("data")).unwrap(),
+        "not a folder"
+    );
+}

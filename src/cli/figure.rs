@@ -91,6 +91,19 @@ pub fn run(args: &FigureArgs) -> Result<()> {
             ),
         ));
     }
+    // the CSVs go to OUT/data: a file there failed at the first CSV with "File exists (os error
+    // 17)", exit 1
+    let data = out_dir.join("data");
+    if data.exists() && !data.is_dir() {
+        return Err(crate::Error::invalid(
+            "--out-dir",
+            out_dir.display(),
+            format!(
+                "a folder whose data/ (the CSVs) is a folder or absent, not the file {}",
+                data.display()
+            ),
+        ));
+    }
     let dimension = match args.dimension {
         Some(d) => crate::model::Dimension::parse("--dimension", d as f64)?,
         None => crate::model::Dimension::Three,
