@@ -368,3 +368,25 @@ fn figure_out_dir_whose_data_is_a_file_is_refused() {
         "not a folder"
     );
 }
+
+/// An interrupted theory figure said "branches not written (its runs stopped early; ...)"
+/// though branches runs no simulation (nor does any figure under --theory-only): it now says
+/// the signal came while it was computed; a figure with simulators keeps "its runs stopped
+/// early".
+#[test]
+fn an_interrupted_theory_figure_does_not_speak_of_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, simulate) in [(FigureName::Branches, true), (FigureName::Mimicry, false)] {
+        let why = interrupted_message(name, simulate, dir.path());
+        assert!(!why.contains("runs"), "{why}");
+        assert!(
+            why.contains("the signal came while it was computed"),
+            "{why}"
+        );
+    }
+    let why = interrupted_message(FigureName::Fig2a, true, dir.path());
+    assert!(
+        why.contains("fig2a not written (its runs stopped early;"),
+        "{why}"
+    );
+}

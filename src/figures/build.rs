@@ -117,8 +117,15 @@ impl<'a> Ctx<'a> {
         let stem = self.name.stem_in(self.dimension);
         let svg = self.out_dir.join(format!("{stem}.svg"));
         let csv = self.out_dir.join("data").join(format!("{stem}.csv"));
+        // branches runs nothing, nor does any figure under --theory-only
+        let ran = self.name != FigureName::Branches
+            && (self.sims.dsmc.is_some() || self.sims.md.is_some());
+        let why = match ran {
+            true => "its runs stopped early",
+            false => "the signal came while it was computed",
+        };
         Err(Error::Interrupted(format!(
-            "{stem} not written (its runs stopped early; {})",
+            "{stem} not written ({why}; {})",
             left_as_they_were(&[svg, csv])
         )))
     }
