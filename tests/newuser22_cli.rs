@@ -390,3 +390,34 @@ fn an_interrupted_theory_figure_does_not_speak_of_runs() {
         "{why}"
     );
 }
+
+/// `roughgas figure all --quick --dimension 2` interrupted (SIGINT at 3 s) said "mixture-2d
+/// not written (...); written before the signal: fig2a, fig2b, stability-map; not written:
+/// mixture, mimicry": the lists named the spheres' stems of files that are fig2a-2d.svg, ...
+/// Both lists now name the files' stems.
+#[test]
+fn an_interrupted_figure_all_of_disks_names_the_disks_files() {
+    let _g = common::interrupt::lock();
+    let dir = tempfile::tempdir().unwrap();
+    roughgas::interrupt::reset();
+    roughgas::interrupt::request();
+    let r = generate_in(
+        Dimension::Two,
+        FigureName::All,
+        Quality::Quick,
+        &Simulators::default(),
+        dir.path(),
+        true,
+        FigureTheory::Both,
+    );
+    roughgas::interrupt::reset();
+    let why = match r {
+        Err(roughgas::Error::Interrupted(why)) => why,
+        other => panic!("expected an interruption, got {other:?}"),
+    };
+    assert!(
+        why.contains("not written: fig2a-2d, fig2b-2d, stability-map-2d, mixture-2d, mimicry-2d"),
+        "{why}"
+    );
+    assert!(why.contains("(no timings-2d.csv)"), "{why}");
+}

@@ -122,12 +122,7 @@ pub fn generate_in(
         for (k, &n) in names.iter().enumerate() {
             let mut w = match generate_in(dimension, n, quality, &cached, out_dir, quiet, theory) {
                 Err(Error::Interrupted(why)) => {
-                    return Err(interrupted_all(
-                        &v,
-                        &names[k..],
-                        why,
-                        &timings_path(out_dir, dimension),
-                    ))
+                    return Err(interrupted_all(&v, &names[k..], why, out_dir, dimension))
                 }
                 r => r?,
             };
@@ -177,16 +172,24 @@ fn timings_path(out_dir: &Path, dimension: Dimension) -> std::path::PathBuf {
 /// The error of an interrupted `figure all`: which figures were written whole before the
 /// signal, and which were not (their files left as they were), and that `timings` was not
 /// written (an earlier run's, if there, is left: it is not this run's).
-fn interrupted_all(written: &[Written], left: &[FigureName], why: String, timings: &Path) -> Error {
-    let list = |v: Vec<&str>| {
+fn interrupted_all(
+    written: &[Written],
+    left: &[FigureName],
+    why: String,
+    out_dir: &Path,
+    dimension: Dimension,
+) -> Error {
+    let timings = &timings_path(out_dir, dimension);
+    let list = |v: Vec<String>| {
         if v.is_empty() {
             "none".to_string()
         } else {
             v.join(", ")
         }
     };
-    let done = list(written.iter().map(|w| w.name.stem()).collect());
-    let rest = list(left.iter().map(|n| n.stem()).collect());
+    // the files' stems (`fig2a-2d` for disks), as the first part of the message names them
+    let done = list(written.iter().map(|w| w.name.stem_in(dimension)).collect());
+    let rest = list(left.iter().map(|n| n.stem_in(dimension)).collect());
     let name = timings.file_name().unwrap_or_default().to_string_lossy();
     let timings = match timings.exists() {
         true => format!(
