@@ -16,7 +16,8 @@ pub struct FigureArgs {
     #[arg(value_enum)]
     pub name: FigureName,
     /// CI-sized runs: fewer points, small and short DSMC and MD runs (the quick figures do
-    /// contain MD points). `figure all --quick` took 33 s on an idle machine (issue 21).
+    /// contain MD points). `figure all --quick` takes about 8 s wall, 10 CPU-s on the idle
+    /// 2-core machine (session 22; 33 s in issue 21).
     #[arg(long)]
     pub quick: bool,
     /// Output folder (SVGs; CSVs go to OUT/data). Default: plots, or plots/quick with --quick.
@@ -87,6 +88,19 @@ pub fn run(args: &FigureArgs) -> Result<()> {
             format!(
                 "a folder (or one to create), not inside the file {}",
                 file.display()
+            ),
+        ));
+    }
+    // the CSVs go to OUT/data: a file there failed at the first CSV with "File exists (os error
+    // 17)", exit 1
+    let data = out_dir.join("data");
+    if data.exists() && !data.is_dir() {
+        return Err(crate::Error::invalid(
+            "--out-dir",
+            out_dir.display(),
+            format!(
+                "a folder whose data/ (the CSVs) is a folder or absent, not the file {}",
+                data.display()
             ),
         ));
     }

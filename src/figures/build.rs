@@ -107,18 +107,36 @@ impl<'a> Ctx<'a> {
         })
     }
 
+    /// [`Error::Interrupted`] once an interruption was requested: the figure will not be
+    /// written ([`Ctx::write`]), so a builder with stages left (the stability map's theories)
+    /// stops at the next one instead of computing them for nothing.
+    fn stop_if_interrupted(&self) -> Result<()> {
+        if !crate::interrupt::requested() {
+            return Ok(());
+        }
+        let stem = self.name.stem_in(self.dimension);
+        let svg = self.out_dir.join(format!("{stem}.svg"));
+        let csv = self.out_dir.join("data").join(format!("{stem}.csv"));
+        // branches runs nothing, nor does any figure under --theory-only
+        let ran = self.name != FigureName::Branches
+            && (self.sims.dsmc.is_some() || self.sims.md.is_some());
+        let why = match ran {
+            true => "its runs stopped early",
+            false => "the signal came while it was computed",
+        };
+        Err(Error::Interrupted(format!(
+            "{stem} not written ({why}; {})",
+            left_as_they_were(&[svg, csv])
+        )))
+    }
+
     /// Writes the figure and its CSV (each atomically), unless an interruption was requested:
     /// then the runs behind it stopped early and it is not written, so that an existing file
     /// is not replaced by a figure of unfinished runs ([`Error::Interrupted`], exit 3).
     fn write(&self, fig: &Figure, csv: &Csv) -> Result<Written> {
+        self.stop_if_interrupted()?;
         let stem = self.name.stem_in(self.dimension);
         let svg = self.out_dir.join(format!("{stem}.svg"));
-        if crate::interrupt::requested() {
-            return Err(Error::Interrupted(format!(
-                "{stem} not written (its runs stopped early; {} and its CSV left as they were)",
-                svg.display()
-            )));
-        }
         let data = self.out_dir.join("data");
         std::fs::create_dir_all(&data).map_err(|e| Error::io(&data, e))?;
         let csvp = data.join(format!("{stem}.csv"));
@@ -131,6 +149,29 @@ impl<'a> Ctx<'a> {
             seconds: self.t0.elapsed().0,
             cpu_seconds: self.t0.elapsed().1,
         })
+    }
+}
+
+/// What an interrupted figure left of `paths`: the earlier files that are there ("X and Y left
+/// as they were"), or that none was (a fresh folder holds no figure of an earlier run).
+pub(super) fn left_as_they_were(paths: &[PathBuf]) -> String {
+    let there: Vec<String> = paths
+        .iter()
+        .filter(|p| p.exists())
+        .map(|p| p.display().to_string())
+        .collect();
+    match there.len() {
+        0 => format!(
+            "no earlier {} there, none written",
+            paths
+                .iter()
+                .filter_map(|p| p.file_name())
+                .map(|n| n.to_string_lossy())
+                .collect::<Vec<_>>()
+                .join(" or ")
+        ),
+        1 => format!("the earlier {} left as it was", there[0]),
+        _ => format!("the earlier {} left as they were", there.join(" and ")),
     }
 }
 
@@ -182,12 +223,20 @@ pub(super) fn fig2(c: &Ctx) -> Result<Written> {
         spec.until_stationary,
         spec.md_packings,
     );
-    let mut settings = json!({"alpha": alpha, "sim_sizes": spec.sim_sizes, "md_sizes": spec.md_sizes,
+    // the record names only what ran: `--theory-only` has no DSMC sizes and no MD keys
+    let ran = spec.dsmc.is_some() || spec.md.is_some();
+    let mut settings = json!({"alpha": alpha,
         "mass_ratio": format!("size_ratio^{}", c.dimension.equal_density_exponent()),
-        "until_stationary": spec.until_stationary.map(|t| json!({"target_stderr": t})),
-        "md_packings_extrapolated_to_zero": spec.md_packings.map(|(a, b)| [a, b]),
-        "md_runaway_packings": fig2::runaway_json(&spec),
+        "until_stationary": spec.until_stationary.filter(|_| ran).map(|t| json!({"target_stderr": t})),
         "sonine": sonine});
+    if spec.dsmc.is_some() {
+        settings["sim_sizes"] = json!(spec.sim_sizes);
+    }
+    if spec.md.is_some() {
+        settings["md_sizes"] = json!(spec.md_sizes);
+        settings["md_packings_extrapolated_to_zero"] = json!(spec.md_packings.map(|(a, b)| [a, b]));
+        settings["md_runaway_packings"] = fig2::runaway_json(&spec);
+    }
     if spec.until_stationary.and(spec.md).is_some() {
         settings["md_light_tracers_per_host"] = json!(super::plan::FIG2_MD_LIGHT_TRACERS_PER_HOST);
     }
@@ -317,10 +366,23 @@ pub(super) fn mixture(c: &Ctx) -> Result<Written> {
     let csv = data.to_csv(c.prov(
         &mixture::scene_in(c.dimension)?,
         Used::default(),
-        json!({"dsmc_x1": spec.dsmc_x1, "md_x1": spec.md_x1, "dsmc": spec.dsmc, "md": spec.md,
-            "pairs": "alpha = 0.9, beta = -0.5 for 11, 12 and 22"}),
+        mixture_settings(&spec),
     ));
     c.write(&fig, &csv)
+}
+
+/// The mixture figure's record: its own DSMC and MD settings, and the concentrations of only
+/// the simulations that ran (`--theory-only`: neither).
+fn mixture_settings(spec: &mixture::MixtureSpec) -> serde_json::Value {
+    let mut s = json!({"dsmc": spec.dsmc, "md": spec.md,
+        "pairs": "alpha = 0.9, beta = -0.5 for 11, 12 and 22"});
+    if spec.dsmc.is_some() {
+        s["dsmc_x1"] = json!(spec.dsmc_x1);
+    }
+    if spec.md.is_some() {
+        s["md_x1"] = json!(spec.md_x1);
+    }
+    s
 }
 
 /// mimicry (mimic mass ratio; DSMC at mimic points).
@@ -334,11 +396,11 @@ pub(super) fn mimicry(c: &Ctx) -> Result<Written> {
     }
     let fig = mimicry::figure_in(c.dimension, &data);
     let used = Used::default().dsmc(dsmc.map(|d| d.1), None);
-    let csv = data.to_csv(c.prov(
-        &mimicry::set_in(c.dimension, 0, 1.0, 1.0)?,
-        used,
-        json!({"sim_sizes": sim_sizes, "sets": mimicry::SET_LABELS}),
-    ));
+    let mut settings = json!({"sets": mimicry::SET_LABELS});
+    if dsmc.is_some() {
+        settings["sim_sizes"] = json!(sim_sizes);
+    }
+    let csv = data.to_csv(c.prov(&mimicry::set_in(c.dimension, 0, 1.0, 1.0)?, used, settings));
     c.write(&fig, &csv)
 }
 
@@ -359,7 +421,11 @@ pub(super) fn stability_map(c: &Ctx) -> Result<Written> {
     };
     let mut theory = Vec::new();
     let mut deviation = Vec::new();
+    // each stage polls the interrupt: the theories do not, and a signal during the DSMC runs
+    // otherwise waited for the Sonine and Galerkin cells of both panels (`figure
+    // stability-map --quick --theory all`, SIGINT at 2 s: 6.1 s to exit)
     for alpha in [0.9, 0.7] {
+        c.stop_if_interrupted()?;
         theory.push((alpha, stability_map::theory_map(alpha, &fine)?));
         if let Some(d) = c.sims.dsmc {
             let size = map_dsmc_size(c.quality);
@@ -367,9 +433,11 @@ pub(super) fn stability_map(c: &Ctx) -> Result<Written> {
             let mut cells =
                 stability_map::deviation_map_until(alpha, &coarse, size, until, d, c.quiet)?;
             if c.theory.sonine() {
+                c.stop_if_interrupted()?;
                 stability_map::add_sonine(&mut cells)?;
             }
             if let Some(l) = &galerkin {
+                c.stop_if_interrupted()?;
                 map_galerkin::add_galerkin(&mut cells, l)?;
             }
             deviation.push((alpha, cells));
