@@ -24,8 +24,9 @@ pub struct MdArgs {
     pub packing: Option<f64>,
     /// Tracer mode: also run at this lower volume fraction and report the ratios extrapolated
     /// linearly to phi -> 0 (md.md §9.7; tracer MD is exact only there), e.g. 0.005 with the
-    /// default --packing 0.02. Not with --resume, --checkpoint, --series or
-    /// --distributions.
+    /// default --packing 0.02. With --until-stationary the target is the extrapolated
+    /// point's: a run whose share of its error leaves it above runs again, longer (md.md eq.
+    /// 9.7c). Not with --resume, --checkpoint, --series or --distributions.
     #[arg(long, value_name = "PHI", allow_negative_numbers = true)]
     pub zero_density: Option<f64>,
     /// Run length in collisions per host particle. Default 200.
