@@ -141,3 +141,28 @@ pub fn check_positive(name: &str, value: f64) -> Result<f64> {
         Err(Error::invalid(name, value, "a finite number > 0"))
     }
 }
+
+/// Memory all replicas of a simulation together may hold, 8 GiB (DSMC's and MD's bound).
+pub const MAX_MEMORY_BYTES: f64 = 8.0 * 1024.0 * 1024.0 * 1024.0;
+
+/// Check that a simulation's `bytes` fit in [`MAX_MEMORY_BYTES`]; the refusal names the larger
+/// of `--hosts` and `--impurities` (`--impurities 100000000` is not `--hosts 100`'s fault),
+/// with `formula` saying how `bytes` were counted.
+pub fn check_memory(bytes: f64, hosts: usize, impurities: usize, formula: &str) -> Result<()> {
+    if bytes <= MAX_MEMORY_BYTES {
+        return Ok(());
+    }
+    let (flag, value) = match impurities > hosts {
+        true => ("impurities", impurities),
+        false => ("hosts", hosts),
+    };
+    Err(Error::invalid(
+        flag,
+        value,
+        format!(
+            "a size that fits in {:.0} GiB: {formula} would need {:.1} GiB",
+            MAX_MEMORY_BYTES / 1073741824.0,
+            bytes / 1073741824.0
+        ),
+    ))
+}

@@ -6,9 +6,7 @@
 
 mod common;
 
-use roughgas::figures::runners::default_runners;
-use roughgas::figures::{generate_in, FigureName, FigureTheory, Quality, Simulators};
-use roughgas::model::Dimension;
+use roughgas::figures::{FigureName, FigureTheory};
 use std::path::Path;
 
 const OLD_SVG: &str = "<svg>the figure from an earlier, finished run</svg>";
@@ -24,35 +22,13 @@ fn folder_with_old_fig2a(name: &str) -> std::path::PathBuf {
     dir
 }
 
-/// `generate_in` for spheres at quick quality, with the DSMC and MD runners or theory only,
-/// and an interruption requested before it starts (the flag cleared afterwards): the
-/// simulators stop at once.
+/// [`common::interrupt::interrupted_figure`] drawing both theories.
 fn interrupted_figure(
     name: FigureName,
     simulate: bool,
     dir: &Path,
 ) -> roughgas::Result<Vec<roughgas::figures::Written>> {
-    let (dsmc, md) = default_runners();
-    let sims = match simulate {
-        true => Simulators {
-            dsmc: Some(&dsmc),
-            md: Some(&md),
-        },
-        false => Simulators::default(),
-    };
-    roughgas::interrupt::reset();
-    roughgas::interrupt::request();
-    let r = generate_in(
-        Dimension::Three,
-        name,
-        Quality::Quick,
-        &sims,
-        dir,
-        true,
-        FigureTheory::Both,
-    );
-    roughgas::interrupt::reset();
-    r
+    common::interrupt::interrupted_figure(name, simulate, dir, FigureTheory::Both)
 }
 
 fn assert_old_fig2a_untouched(dir: &Path) {
@@ -68,7 +44,6 @@ fn assert_old_fig2a_untouched(dir: &Path) {
 
 #[test]
 fn an_interrupted_figure_leaves_the_earlier_files_as_they_were() {
-    let _g = common::interrupt::lock();
     let dir = folder_with_old_fig2a("one");
     let r = interrupted_figure(FigureName::Fig2a, true, &dir);
     match r {
@@ -83,7 +58,6 @@ fn an_interrupted_figure_leaves_the_earlier_files_as_they_were() {
 
 #[test]
 fn an_interrupted_figure_all_writes_nothing_it_did_not_finish_and_no_timings() {
-    let _g = common::interrupt::lock();
     let dir = folder_with_old_fig2a("all");
     let r = interrupted_figure(FigureName::Branches, false, &dir);
     assert!(matches!(r, Err(roughgas::Error::Interrupted(_))), "{r:?}");

@@ -3,7 +3,6 @@
 mod common;
 
 use common::cli::{csv_provenance, quick_figure_csv};
-use roughgas::figures::runners::default_runners;
 use roughgas::figures::{generate_in, FigureName, FigureTheory, Quality, Simulators};
 use roughgas::model::Dimension;
 
@@ -65,27 +64,7 @@ fn interrupted_message_with(
     dir: &std::path::Path,
     theory: FigureTheory,
 ) -> String {
-    let _g = common::interrupt::lock();
-    let (dsmc, md) = default_runners();
-    let sims = match simulate {
-        true => Simulators {
-            dsmc: Some(&dsmc),
-            md: Some(&md),
-        },
-        false => Simulators::default(),
-    };
-    roughgas::interrupt::reset();
-    roughgas::interrupt::request();
-    let r = generate_in(
-        Dimension::Three,
-        name,
-        Quality::Quick,
-        &sims,
-        dir,
-        true,
-        theory,
-    );
-    roughgas::interrupt::reset();
+    let r = common::interrupt::interrupted_figure(name, simulate, dir, theory);
     match r {
         Err(roughgas::Error::Interrupted(why)) => why,
         other => panic!("expected an interruption, got {other:?}"),

@@ -131,8 +131,6 @@ pub const MAX_SAMPLES: f64 = 1e6;
 pub const BYTES_PER_PARTICLE: usize = 56;
 /// Bytes per sample of a replica (observation and interval rates).
 pub const BYTES_PER_SAMPLE: usize = 160;
-/// Memory all replicas together may hold (particles and samples), 8 GiB.
-pub const MAX_MEMORY_BYTES: f64 = 8.0 * 1024.0 * 1024.0 * 1024.0;
 /// Range of each initial ratio (dsmc.md §3.2): the first collisions change the temperature
 /// scale by about the ratio, and beyond 1e6 a single step (sized at the initial rate) holds
 /// more collisions than the clock can follow (runs with 1e20 did not end).
@@ -205,22 +203,12 @@ impl DsmcSettings {
         let bytes = self.replicas as f64
             * ((self.hosts + self.impurities) as f64 * BYTES_PER_PARTICLE as f64
                 + (samples + 1.0) * BYTES_PER_SAMPLE as f64);
-        if bytes > MAX_MEMORY_BYTES {
-            // the larger count named: `--impurities 100000000` is not `--hosts 100`'s fault
-            let (flag, value) = match self.impurities > self.hosts {
-                true => ("impurities", self.impurities),
-                false => ("hosts", self.hosts),
-            };
-            return Err(Error::invalid(
-                flag,
-                value,
-                format!(
-                    "a size that fits in {:.0} GiB: --replicas x ((--hosts + --impurities) x {BYTES_PER_PARTICLE} B + samples x {BYTES_PER_SAMPLE} B) would need {:.1} GiB",
-                    MAX_MEMORY_BYTES / 1073741824.0,
-                    bytes / 1073741824.0
-                ),
-            ));
-        }
+        crate::error::check_memory(
+            bytes,
+            self.hosts,
+            self.impurities,
+            &format!("--replicas x ((--hosts + --impurities) x {BYTES_PER_PARTICLE} B + samples x {BYTES_PER_SAMPLE} B)"),
+        )?;
         if let Some(init) = &self.initial {
             init.validate()?;
         }

@@ -139,12 +139,11 @@ pub const MAX_IMPURITIES_PER_HOST: usize = 10;
 pub const MAX_PACKING: f64 = 0.5;
 /// Bytes a particle of one replica holds (state, events, cell lists): the resident size grew by
 /// 303 B a host (10^5 -> 2·10^5 hosts) and 358 B a tracer (10^6 tracers beside 10^5 hosts),
-/// measured with `/usr/bin/time -f %M` on `roughgas md ... --collisions-per-particle 0.5`.
+/// measured with `/usr/bin/time -f %M` on `roughgas md ... --collisions-per-particle 0.5`. The
+/// replicas together may hold [`crate::error::MAX_MEMORY_BYTES`] (as DSMC's): a larger run was
+/// killed by the system for want of memory (`--hosts 10000000 --impurities 100000000`), with no
+/// message.
 pub const BYTES_PER_PARTICLE: usize = 384;
-/// Memory the replicas' particles together may hold, 8 GiB (as DSMC's): a larger run was
-/// killed by the system for want of memory (`--hosts 10000000 --impurities 100000000`), with
-/// no message.
-pub const MAX_MEMORY_BYTES: f64 = 8.0 * 1024.0 * 1024.0 * 1024.0;
 
 impl MdSettings {
     /// With a `concentration`, set `impurities = round(x1 N2 / (1 - x1))` (at least 1).
@@ -264,21 +263,12 @@ impl MdSettings {
         let bytes = self.replicas as f64
             * (self.hosts + self.impurities) as f64
             * BYTES_PER_PARTICLE as f64;
-        if bytes > MAX_MEMORY_BYTES {
-            let (flag, value) = match self.impurities > self.hosts {
-                true => ("impurities", self.impurities),
-                false => ("hosts", self.hosts),
-            };
-            return Err(Error::invalid(
-                flag,
-                value,
-                format!(
-                    "a size that fits in {:.0} GiB: --replicas x (--hosts + --impurities) x {BYTES_PER_PARTICLE} B would need {:.1} GiB",
-                    MAX_MEMORY_BYTES / 1073741824.0,
-                    bytes / 1073741824.0
-                ),
-            ));
-        }
+        crate::error::check_memory(
+            bytes,
+            self.hosts,
+            self.impurities,
+            &format!("--replicas x (--hosts + --impurities) x {BYTES_PER_PARTICLE} B"),
+        )?;
         if !(self.packing.is_finite() && self.packing > 0.0 && self.packing <= MAX_PACKING) {
             return Err(Error::invalid(
                 "packing",

@@ -69,3 +69,37 @@ pub fn interrupted_output<S: AsRef<OsStr>>(args: &[S], ms: u64, signals: usize) 
     sigint(&child, signals);
     child.wait_with_output().unwrap()
 }
+
+/// `generate_in` for spheres at quick quality into `dir`, drawing `theory`, with the DSMC and
+/// MD runners (`simulate`) or theory only, and an interruption requested before it starts (the
+/// flag cleared afterwards, under [`lock`]): the simulators stop at once.
+pub fn interrupted_figure(
+    name: roughgas::figures::FigureName,
+    simulate: bool,
+    dir: &std::path::Path,
+    theory: roughgas::figures::FigureTheory,
+) -> roughgas::Result<Vec<roughgas::figures::Written>> {
+    use roughgas::figures::{generate_in, runners::default_runners, Quality, Simulators};
+    let _g = lock();
+    let (dsmc, md) = default_runners();
+    let sims = match simulate {
+        true => Simulators {
+            dsmc: Some(&dsmc),
+            md: Some(&md),
+        },
+        false => Simulators::default(),
+    };
+    roughgas::interrupt::reset();
+    roughgas::interrupt::request();
+    let r = generate_in(
+        roughgas::model::Dimension::Three,
+        name,
+        Quality::Quick,
+        &sims,
+        dir,
+        true,
+        theory,
+    );
+    roughgas::interrupt::reset();
+    r
+}
