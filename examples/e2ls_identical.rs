@@ -11,15 +11,18 @@ use roughgas::theory::galerkin::lsq::{
 };
 use roughgas::theory::galerkin::{galerkin_host, Resolution};
 
+#[path = "common/galerkin_experiment.rs"]
+mod galerkin_experiment;
+
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let alpha: f64 = args[0].parse().expect("ALPHA");
-    let beta: f64 = args[1].parse().expect("BETA");
+    let (alpha, beta, rungs) = galerkin_experiment::args(
+        "cargo run --release --example e2ls_identical -- ALPHA BETA K,P,E_HOST [K,P,E_HOST ...]",
+        3,
+    );
     let p = ImpurityProblem::new(alpha, beta, alpha, beta, 0.4, 0.4, 1.0, 1.0).unwrap();
     use Family::*;
     let all = [ShiftedChi2, ShiftedQuartic, ShiftedIsotropic];
-    for spec in &args[2..] {
-        let v: Vec<usize> = spec.split(',').map(|x| x.parse().unwrap()).collect();
+    for v in &rungs {
         let res = |e| Resolution {
             spin_nodes: v[0],
             laguerre: v[1],

@@ -25,21 +25,6 @@ use roughgas::theory::galerkin::reduced::{
 use roughgas::theory::galerkin::{galerkin_host, galerkin_impurity, GalerkinHost, Resolution};
 use std::time::Instant;
 
-fn dsmc(alpha: f64, s: f64) -> Option<(f64, f64)> {
-    let at = |a: f64, b: f64| (alpha - a).abs() < 1e-9 && (s - b).abs() < 1e-9;
-    if at(0.9, 2.5) {
-        Some((59.4378, 183681.0))
-    } else if at(0.7, 2.0) {
-        Some((30.2552, 3875.0))
-    } else if at(0.7, 2.5) {
-        Some((119.2485, 29938.0))
-    } else if at(0.9, 1.5) {
-        Some((1.3716, 182.18))
-    } else {
-        None
-    }
-}
-
 struct Row<'a> {
     label: String,
     r: usize,
@@ -47,6 +32,10 @@ struct Row<'a> {
     sol: Option<&'a LsqSolution>,
     secs: f64,
 }
+
+#[path = "common/galerkin_experiment.rs"]
+mod galerkin_experiment;
+use galerkin_experiment::dsmc;
 
 fn line(ext: &ExtendedBasis, host: &GalerkinHost, row: Row, d: Option<(f64, f64)>) {
     let s = summary(&ext.basis, host, row.c);
@@ -202,15 +191,15 @@ fn variants(
 }
 
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let alpha: f64 = args[0].parse().expect("ALPHA");
-    let s: f64 = args[1].parse().expect("S");
+    let (alpha, s, rungs) = galerkin_experiment::args(
+        "cargo run --release --example e2orth_convergence -- ALPHA S K,P [K,P ...]",
+        2,
+    );
     let extra = std::env::var("E2ORTH_EXTRA").is_ok_and(|v| v == "1");
     let p = ImpurityProblem::new(alpha, -0.5, alpha, -0.5, 0.4, 0.4, s.powi(3), s).unwrap();
     let d = dsmc(alpha, s);
     println!("alpha {alpha}, beta -0.5, kappa 2/5, S {s}, m1/m2 S^3, D 3; DSMC {d:?}; eps {EPS_RULE:.3e}");
-    for spec in &args[2..] {
-        let v: Vec<usize> = spec.split(',').map(|x| x.parse().unwrap()).collect();
+    for v in &rungs {
         let res = |e| Resolution {
             spin_nodes: v[0],
             laguerre: v[1],

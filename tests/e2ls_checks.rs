@@ -11,7 +11,7 @@ use common::galerkin_mc::{res, scene};
 use roughgas::model::ImpurityProblem;
 use roughgas::theory::galerkin::impurity::null_vector_with;
 use roughgas::theory::galerkin::lsq::{
-    lsq_null_vector, operator_and_drift, summary, ExtendedBasis, Family, Rows, Summary,
+    lsq_null_vector, summary, ExtendedBasis, Family, Rows, Summary,
 };
 use roughgas::theory::galerkin::{galerkin_host, Basis, GalerkinHost, Resolution};
 
@@ -21,21 +21,14 @@ const ALL: [Family; 3] = [
     Family::ShiftedIsotropic,
 ];
 
-/// The impurity on the grid at the host's references times `(tau_tr, tau_rot)`, with the
-/// families `ALL` appended: its operator and drift over every test.
+/// The impurity with the families `ALL` appended ([`common::galerkin::extended_setup`]).
 fn setup(
     p: &ImpurityProblem,
     host: &GalerkinHost,
     r: Resolution,
     taus: (f64, f64),
 ) -> (ExtendedBasis, Vec<f64>, Vec<f64>) {
-    let (t, rr) = (
-        host.basis.temps[host.basis.centre.0] * taus.0,
-        host.basis.rots[host.basis.centre.1] * taus.1,
-    );
-    let ext = ExtendedBasis::new(r, &p.impurity, t, rr, &ALL).unwrap();
-    let (l, d) = operator_and_drift(p, host, &ext);
-    (ext, l, d)
+    common::galerkin::extended_setup(p, host, r, taus, &ALL)
 }
 
 /// Both least-squares answers (SVD, constrained) at both row weightings over `fams`.

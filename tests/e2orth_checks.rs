@@ -18,21 +18,14 @@ use roughgas::theory::galerkin::reduced::{
 };
 use roughgas::theory::galerkin::{galerkin_host, GalerkinHost, Resolution};
 
-/// The impurity on the grid at the host's references times `(tau_tr, tau_rot)`, the basis's
-/// own tests only: its operator and drift.
+/// The impurity with the basis's own tests only ([`common::galerkin::extended_setup`]).
 fn setup(
     p: &ImpurityProblem,
     host: &GalerkinHost,
     r: Resolution,
     taus: (f64, f64),
 ) -> (ExtendedBasis, Vec<f64>, Vec<f64>) {
-    let (t, rr) = (
-        host.basis.temps[host.basis.centre.0] * taus.0,
-        host.basis.rots[host.basis.centre.1] * taus.1,
-    );
-    let ext = ExtendedBasis::new(r, &p.impurity, t, rr, &[]).unwrap();
-    let (l, d) = operator_and_drift(p, host, &ext);
-    (ext, l, d)
+    common::galerkin::extended_setup(p, host, r, taus, &[])
 }
 
 /// The reduced answers at the cut `eps`: (a) square, (b) least squares over the basis's tests
