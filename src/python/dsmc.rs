@@ -4,7 +4,7 @@
 use crate::cli::dsmc::{simulate, DsmcArgs};
 use crate::python::conversions::{argv, csv_columns, parse, to_python};
 use crate::python::errors::to_py;
-use crate::python::interrupt::{watched, with_partial};
+use crate::python::interrupt::{stopped_by_another, watched, with_partial};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -26,8 +26,9 @@ use pyo3::types::PyDict;
 ///
 /// The run releases the GIL. Ctrl-C stops it at its next safe point as the CLI's SIGINT
 /// does: KeyboardInterrupt is raised with `.partial`, the dict of the result so far
-/// ("interrupted": True, estimates from the samples taken). Raises ValueError naming the
-/// keyword and its range, as the CLI does.
+/// ("interrupted": True, estimates from the samples taken); runs in other Python threads
+/// stop too and raise the same (only the main thread receives Ctrl-C). Raises ValueError
+/// naming the keyword and its range, as the CLI does.
 #[pyfunction]
 #[pyo3(signature = (**kwargs), text_signature = "(*, hosts=None, impurities=None, collisions_per_particle=None, replicas=None, seed=None, sample_interval=None, selection=None, initial=None, until_stationary=False, target_stderr=None, size_ratios=None, mass_law=None, particles=None, distributions=False, quiet=False, checkpoint=None, every=None, resume=None, scene=None, **physics)")]
 pub fn dsmc(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<PyAny>> {
@@ -51,6 +52,8 @@ pub fn dsmc(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<P
     }
     match signal {
         Some(sig) => Err(with_partial(py, sig, out)),
+        // stopped by a Ctrl-C another thread's call received: not a whole run
+        None if run.reports.iter().any(|r| r.interrupted) => Err(stopped_by_another(py, out)),
         None => Ok(out.unbind()),
     }
 }

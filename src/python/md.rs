@@ -4,7 +4,7 @@
 use crate::cli::md::{simulate_with_series_of_one, MdArgs};
 use crate::python::conversions::{argv, csv_columns, parse, to_python};
 use crate::python::errors::to_py;
-use crate::python::interrupt::{watched, with_partial};
+use crate::python::interrupt::{stopped_by_another, watched, with_partial};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -21,7 +21,8 @@ use pyo3::types::PyDict;
 ///
 /// The run releases the GIL. Ctrl-C stops it at its next safe point as the CLI's SIGINT
 /// does: KeyboardInterrupt is raised with `.partial`, the dict of the result so far
-/// ("interrupted": True). A run that fails (the CLI prints its report, then exits 1) raises
+/// ("interrupted": True); runs in other Python threads stop too and raise the same (only
+/// the main thread receives Ctrl-C). A run that fails (the CLI prints its report, then exits 1) raises
 /// RuntimeError with the report as `.report`. Bad input raises ValueError naming the keyword.
 #[pyfunction]
 #[pyo3(signature = (**kwargs), text_signature = "(*, hosts=None, impurities=None, packing=None, collisions_per_particle=None, seed=None, replicas=None, impurity_mode=None, no_impurity_collisions=False, until_stationary=False, target_stderr=None, initial=None, sample_interval=None, cell_factor=None, distributions=False, quiet=False, checkpoint=None, every=None, resume=None, concentration=None, alpha11=None, beta11=None, scene=None, **physics)")]
@@ -51,6 +52,10 @@ pub fn md(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<PyA
     }
     if let Some(sig) = signal {
         return Err(with_partial(py, sig, out));
+    }
+    if run.report.interrupted {
+        // stopped by a Ctrl-C another thread's call received: not a whole run
+        return Err(stopped_by_another(py, out));
     }
     if let Some(f) = &run.report.failure {
         let e = to_py(crate::Error::Simulation(f.clone()), &[]);

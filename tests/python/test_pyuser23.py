@@ -1,0 +1,115 @@
+"""Session 23's new-user pass over the Python module (findings: each test failed before its fix).
+
+Run by .ci/python with the other tests (ROUGHGAS_BIN: the CLI of the same tree). Ctrl-C is
+delivered as SIGINT to the process from a timer thread, as a user's Ctrl-C reaches the main
+thread; the runs it stops are long enough (seconds to minutes) that an unstopped run fails the
+time bound by a wide margin.
+"""
+
+import os
+import signal
+import subprocess
+import threading
+import time
+import unittest
+
+import numpy as np
+
+import roughgas
+
+# as test_roughgas.py: Python's own SIGINT handler, whatever the suite was started from
+signal.signal(signal.SIGINT, signal.default_int_handler)
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+BIN = os.environ.get("ROUGHGAS_BIN", os.path.join(ROOT, "target", "release", "roughgas"))
+
+
+def cli_csv(*args):
+    """The CLI's CSV (comment lines dropped) as (header, rows of fields)."""
+    out = subprocess.run([BIN, *args], capture_output=True, text=True, check=True).stdout
+    lines = [l for l in out.splitlines() if not l.startswith("#")]
+    return lines[0].split(","), [l.split(",") for l in lines[1:]]
+
+
+def assert_rows_equal(test, cols, header, rows):
+    """`cols` (a dict of arrays) equal to the CLI's `rows` bit for bit (NaN: empty field)."""
+    test.assertEqual(list(cols), header)
+    for j, name in enumerate(header):
+        a = cols[name]
+        test.assertEqual(len(a), len(rows), name)
+        if a.dtype.kind == "f":
+            b = np.array([float(r[j]) if r[j] else np.nan for r in rows])
+            np.testing.assert_array_equal(a, b, err_msg=name)
+        else:
+            test.assertEqual(list(a), [r[j] for r in rows], name)
+
+
+def sigint_after(seconds):
+    t = threading.Timer(seconds, lambda: os.kill(os.getpid(), signal.SIGINT))
+    t.start()
+    return t
+
+
+class CtrlCWithTwoThreads(unittest.TestCase):
+    """Finding 1: the library's interrupt flag is the process's one. A Ctrl-C (received by the
+    main thread's call) stopped a run in another thread too, which then returned its partial
+    result as if it were the whole run; and the other run's end cleared the flag before the
+    main thread's run had seen it, which then ran on to its end (minutes)."""
+
+    def test_both_runs_stop_and_both_raise_with_their_partial_results(self):
+        worker = {}
+
+        def work():
+            try:
+                worker["returned"] = roughgas.dsmc(
+                    hosts=2000, impurities=200, collisions_per_particle=200000,
+                    replicas=1, quiet=True)
+            except KeyboardInterrupt as e:
+                worker["raised"] = e
+            worker["t"] = time.monotonic()
+
+        th = threading.Thread(target=work)
+        th.start()
+        time.sleep(0.3)
+        sigint_after(0.5)
+        t0 = time.monotonic()
+        with self.assertRaises(KeyboardInterrupt) as main:
+            # ~10^2 s unstopped
+            roughgas.md(hosts=2000, impurities=20, collisions_per_particle=100000, quiet=True)
+        t_main = time.monotonic() - t0
+        th.join(120)
+        self.assertFalse(th.is_alive(), "the other thread's run did not stop")
+        self.assertLess(t_main, 10.0, "the main thread's run did not stop on Ctrl-C")
+        self.assertTrue(main.exception.partial["interrupted"])
+        self.assertFalse("returned" in worker, "a partial run came back as a whole one")
+        e = worker["raised"]
+        self.assertTrue(e.partial["interrupted"])
+        self.assertIn("another thread", str(e))
+        self.assertLess(worker["t"] - t0, 10.0)
+        # the next call is not stopped by the old request
+        r = roughgas.dsmc(hosts=200, impurities=20, collisions_per_particle=5, replicas=1,
+                          quiet=True)
+        self.assertFalse(r.get("interrupted", False))
+
+    def test_same_seed_same_numbers_from_two_threads(self):
+        kw = dict(hosts=500, impurities=100, collisions_per_particle=50, replicas=2, seed=11,
+                  quiet=True)
+        alone = roughgas.dsmc(**kw)
+        out = [None, None]
+
+        def run(i):
+            out[i] = roughgas.dsmc(**kw)
+
+        ths = [threading.Thread(target=run, args=(i,)) for i in range(2)]
+        for t in ths:
+            t.start()
+        for t in ths:
+            t.join()
+        for o in out:
+            for k in ("theta", "tau_tr", "tau_rot"):
+                self.assertEqual(o[k], alone[k])
+            np.testing.assert_array_equal(o["series"]["theta"], alone["series"]["theta"])
+
+
+if __name__ == "__main__":
+    unittest.main()
