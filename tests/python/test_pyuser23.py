@@ -111,5 +111,48 @@ class CtrlCWithTwoThreads(unittest.TestCase):
             np.testing.assert_array_equal(o["series"]["theta"], alone["series"]["theta"])
 
 
+class SonineSweepCtrlC(unittest.TestCase):
+    """Finding 2: a Sonine sweep (5-30 ms a point) ran in the CLI's chunks of 32768 points in
+    tasks of 1024: below 1024 points one task on one thread, and Ctrl-C waited for the whole
+    sweep and then raised KeyboardInterrupt without `.partial` (the points lost)."""
+
+    def test_stops_within_a_second_with_the_points_done(self):
+        sigint_after(0.5)
+        t0 = time.monotonic()
+        with self.assertRaises(KeyboardInterrupt) as cm:
+            # 600 points: 15-20 s of work on one thread
+            roughgas.sweep(vary="alpha", start=0.1, stop=1, points=600, theory="sonine")
+        self.assertLess(time.monotonic() - t0, 3.0)
+        part = cm.exception.partial
+        k = len(part["alpha"])
+        self.assertGreater(k, 0)
+        self.assertLess(k, 600)
+        # the grid's first k values (a Maxwellian sweep's, milliseconds), and three rows
+        # against hcs() at their alpha (the CLI's whole Sonine sweep takes 15-20 s)
+        grid = roughgas.sweep(vary="alpha", start=0.1, stop=1, points=600)["alpha"]
+        np.testing.assert_array_equal(part["alpha"], grid[:k])
+        for i in (0, k // 2, k - 1):
+            d = roughgas.hcs(theory="sonine", alpha=float(part["alpha"][i]))
+            self.assertEqual(part["status"][i], d["impurity"]["status"])
+            for col, (who, key) in {"theta": ("host", "theta"), "zeta": ("host", "zeta"),
+                                    "tau_tr": ("impurity", "tau_tr"),
+                                    "tau_rot": ("impurity", "tau_rot")}.items():
+                want = d[who].get(key)
+                # (a row and hcs() agree to the solver tolerance, not bit for bit: 2e-12 seen;
+                # the arrays equal the CLI's CSV bit for bit: the test below)
+                np.testing.assert_allclose(part[col][i], np.nan if want is None else want,
+                                           rtol=1e-9, atol=0)
+
+    def test_arrays_equal_the_cli_in_the_new_tasks(self):
+        for extra in ([], ["--dimension", "2"], ["--sonine-level", "linear"]):
+            kw = {}
+            if extra:
+                kw[extra[0][2:].replace("-", "_")] = int(extra[1]) if extra[1].isdigit() else extra[1]
+            s = roughgas.sweep(vary="size_ratio", start=0.5, stop=2, points=37, theory="sonine", **kw)
+            header, rows = cli_csv("sweep", "--vary", "size-ratio", "--from", "0.5", "--to", "2",
+                                   "--points", "37", "--theory", "sonine", *extra)
+            assert_rows_equal(self, s, header, rows)
+
+
 if __name__ == "__main__":
     unittest.main()
