@@ -297,6 +297,12 @@ fn curve_text(
     let mut disagreements = 0;
     let mut buf = ryu::Buffer::new();
     for k in 0..args.points {
+        // the rows so far on the library's interrupt flag (raised by the Python module's
+        // Ctrl-C; the CLI's mimic installs no handler, SIGINT ends it): a curve of 10^5
+        // points takes tens of seconds
+        if crate::interrupt::requested() {
+            break;
+        }
         let size = sizes(k);
         let mut p = *base;
         p.impurity.sigma = size * p.host.sigma;

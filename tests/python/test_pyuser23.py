@@ -154,5 +154,33 @@ class SonineSweepCtrlC(unittest.TestCase):
             assert_rows_equal(self, s, header, rows)
 
 
+class MimicCurveCtrlC(unittest.TestCase):
+    """Finding 3: a mimic curve (up to 10^5 points, ~0.15 ms each: 15-25 s) ignored Ctrl-C to
+    its end, then raised KeyboardInterrupt without `.partial`."""
+
+    def test_stops_promptly_with_the_points_done(self):
+        sigint_after(0.5)
+        t0 = time.monotonic()
+        with self.assertRaises(KeyboardInterrupt) as cm:
+            roughgas.mimic(start=0.5, stop=3, points=100000)
+        self.assertLess(time.monotonic() - t0, 2.0)
+        part = cm.exception.partial
+        k = len(part["size_ratio"])
+        self.assertGreater(k, 0)
+        self.assertLess(k, 100000)
+        # the rows done are the curve's (the CLI's whole curve takes 15-25 s: three rows
+        # checked against the one-point documents at their size ratios)
+        for i in (0, k // 2, k - 1):
+            d = roughgas.mimic(size_ratio=float(part["size_ratio"][i]))
+            for key in ("mass_ratio", "tau_tr", "tau_rot"):
+                self.assertEqual(part[key][i], d[key], (i, key))
+
+    def test_whole_curve_still_equals_the_cli(self):
+        c = roughgas.mimic(start=0.5, stop=3, points=300, dimension=2)
+        header, rows = cli_csv("mimic", "--from", "0.5", "--to", "3", "--points", "300",
+                               "--dimension", "2")
+        assert_rows_equal(self, c, header, rows)
+
+
 if __name__ == "__main__":
     unittest.main()
