@@ -214,7 +214,10 @@ fn to_dict<'py>(
 /// of str (dtype '<U..'): "hcs", "no_hcs", "rotation_decoupled" (beta12 = -1: tau_tr given,
 /// tau_rot NaN) or "invalid" (a point outside the parameters' ranges), for the mixture
 /// "hcs"/"no_hcs". With concentration: theta1, concentration; with theory="sonine":
-/// host_a20 ... b (float64), host_status, trust (str); with theory="galerkin" (values at the
+/// host_a20 ... b (float64), host_status, trust (str), and status the Sonine impurity's:
+/// "hcs", "no_maxwellian_hcs", "no_host_hcs", "no_convergence" (or "invalid"), host_status
+/// "hcs", "rotation_decoupled", "no_convergence", trust "good", "marginal", "poor" ("" where
+/// there is no state); with theory="galerkin" (values at the
 /// finest rung, status "hcs" or "no_hcs"): galerkin_status (str: "converged",
 /// "not_converged", "failed", the certificate of eq. 6.1, as the CLI prints it),
 /// galerkin_change (float64: the largest relative change from the coarser rung, NaN where

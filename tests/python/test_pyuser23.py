@@ -182,5 +182,25 @@ class MimicCurveCtrlC(unittest.TestCase):
         assert_rows_equal(self, c, header, rows)
 
 
+class SonineStatusWordsDocumented(unittest.TestCase):
+    """Finding 4: help(roughgas.sweep) and the README listed the status words hcs, no_hcs,
+    rotation_decoupled, invalid; a Sonine sweep's status is the Sonine impurity's
+    (no_host_hcs, no_maxwellian_hcs, no_convergence), its host_status and trust words were
+    not listed either."""
+
+    def test_every_word_a_sonine_sweep_gives_is_in_the_docstring(self):
+        doc = roughgas.sweep.__doc__
+        # alpha from 0.05 (no host Sonine HCS) to 1; size ratios into the runaway
+        seen = set()
+        for kw in (dict(vary="alpha", start=0.05, stop=1, points=12),
+                   dict(vary="size_ratio", start=0.3, stop=3, points=12)):
+            s = roughgas.sweep(theory="sonine", **kw)
+            for col in ("status", "host_status", "trust"):
+                seen |= {(col, w) for w in s[col] if w}
+        self.assertIn(("status", "no_host_hcs"), seen)
+        for col, w in sorted(seen):
+            self.assertIn(f'"{w}"', doc, (col, w))
+
+
 if __name__ == "__main__":
     unittest.main()
