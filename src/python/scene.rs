@@ -45,6 +45,14 @@ impl SceneArg {
             return Ok(SceneArg { temp: None });
         };
         let Ok(d) = v.cast::<PyDict>() else {
+            // a path stays for the CLI's loader; anything else (`scene=123` was read as the
+            // file "123": "No such file") is the wrong type
+            if !v.is_none() && v.extract::<std::path::PathBuf>().is_err() {
+                return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                    "scene: a path (str or os.PathLike) to a scene file or a dict (load_scene()), not {}",
+                    v.get_type().name()?
+                )));
+            }
             return Ok(SceneArg { temp: None });
         };
         let value: serde_json::Value = pythonize::depythonize(d.as_any())

@@ -202,5 +202,23 @@ class SonineStatusWordsDocumented(unittest.TestCase):
             self.assertIn(f'"{w}"', doc, (col, w))
 
 
+class SceneOfTheWrongType(unittest.TestCase):
+    """Finding 5: scene=123 was taken as the file name "123" (ValueError "No such file")."""
+
+    def test_a_number_is_a_type_error_naming_scene(self):
+        for bad in (123, 1.5, [1, 2]):
+            with self.assertRaises(TypeError) as cm:
+                roughgas.hcs(scene=bad)
+            self.assertIn("scene", str(cm.exception))
+            self.assertIn("path", str(cm.exception))
+        with self.assertRaises(TypeError):
+            roughgas.sweep(vary="alpha", start=0, stop=1, points=3, scene=7)
+        # a path and a dict still work (a missing file: the CLI's ValueError)
+        self.assertEqual(roughgas.hcs(scene=roughgas.load_scene())["host"],
+                         roughgas.hcs()["host"])
+        with self.assertRaises(ValueError):
+            roughgas.hcs(scene="/nonexistent/scene.toml")
+
+
 if __name__ == "__main__":
     unittest.main()
