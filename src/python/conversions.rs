@@ -48,14 +48,36 @@ fn flag_text(key: &str, v: &Bound<'_, PyAny>) -> PyResult<String> {
     if let Ok(p) = v.extract::<std::path::PathBuf>() {
         return Ok(p.to_string_lossy().into_owned());
     }
+    if let Some(i) = index(key, v)? {
+        // numpy integers and other integer types (`operator.index`): their exact digits, not
+        // the float below (`dimension=np.int64(2)` was "2.0", refused; `seed=np.int64(2**62
+        // + 1)` was rounded to 2**62 without a word)
+        return Ok(i);
+    }
     if let Ok(x) = v.extract::<f64>() {
-        // numpy scalars and other numbers
+        // numpy floats and other numbers
         return Ok(ryu::Buffer::new().format(x).to_string());
     }
     Err(PyTypeError::new_err(format!(
         "{key}: a number, a word, a list or a path, not {}",
         v.get_type().name()?
     )))
+}
+
+/// The digits of an integer that is not a Python `int` (a numpy integer): `operator.index(v)`
+/// where the type defines `__index__`; numpy's bool (which is not Python's) is refused as a
+/// bool is. `None` for anything else.
+fn index(key: &str, v: &Bound<'_, PyAny>) -> PyResult<Option<String>> {
+    if v.get_type().name()?.to_cow()?.starts_with("bool") {
+        return Err(PyTypeError::new_err(format!("{key}: a number, not a bool")));
+    }
+    if !v.hasattr("__index__")? {
+        return Ok(None);
+    }
+    match v.call_method0("__index__") {
+        Ok(i) if i.is_instance_of::<PyInt>() => Ok(Some(i.str()?.to_string())),
+        _ => Ok(None),
+    }
 }
 
 /// The command line of `kwargs`: `size_ratio=2.0` -> `--size-ratio=2`, `quiet=True` ->

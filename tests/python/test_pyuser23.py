@@ -220,5 +220,34 @@ class SceneOfTheWrongType(unittest.TestCase):
             roughgas.hcs(scene="/nonexistent/scene.toml")
 
 
+class NumpyIntegers(unittest.TestCase):
+    """Finding 6: a numpy integer keyword went through float: dimension=np.int64(2) became
+    "2.0" and was refused ("invalid digit"), and seed=np.int64(2**62 + 1) was rounded to
+    2**62 without a word (another run than asked for)."""
+
+    def test_dimension_and_counts_from_numpy(self):
+        self.assertEqual(roughgas.hcs(dimension=np.int64(2))["impurity"],
+                         roughgas.hcs(dimension=2)["impurity"])
+        self.assertEqual(roughgas.hcs(dimension=np.int32(2))["host"],
+                         roughgas.hcs(dimension=2)["host"])
+        s = roughgas.sweep(vary="alpha", start=0.5, stop=1, points=np.uint16(5), dimension=np.int8(2))
+        t = roughgas.sweep(vary="alpha", start=0.5, stop=1, points=5, dimension=2)
+        for k in t:
+            np.testing.assert_array_equal(s[k], t[k])
+
+    def test_seed_keeps_every_digit(self):
+        kw = dict(hosts=100, impurities=10, collisions_per_particle=2, replicas=1, quiet=True)
+        for seed in (2**62 + 1, 2**64 - 1):
+            a = roughgas.dsmc(seed=np.uint64(seed), **kw)
+            b = roughgas.dsmc(seed=seed, **kw)
+            self.assertEqual(a["provenance"]["seed"], seed)
+            self.assertEqual(a["theta"], b["theta"])
+
+    def test_numpy_bool_is_refused_as_a_bool(self):
+        with self.assertRaises(TypeError) as cm:
+            roughgas.hcs(dimension=np.True_)
+        self.assertIn("dimension", str(cm.exception))
+
+
 if __name__ == "__main__":
     unittest.main()
