@@ -189,6 +189,28 @@ fn to_dict<'py>(
     Ok(out)
 }
 
+/// Whether `points` exceed the CLI's size limit without `force`
+/// ([`crate::cli::sweep::check_output_size`]: 1 GB of CSV), to be said of what Python makes:
+/// arrays, not a file (the CLI's text, "this sweep would write about 160 GB of CSV", was
+/// untrue here). A point's arrays hold 60-300 B (7-15 float64 columns, 1-3 str columns of
+/// 3-18 UCS-4 characters).
+fn too_large(points: u64, force: bool) -> bool {
+    use crate::cli::sweep::{MAX_BYTES_WITHOUT_FORCE, ROW_BYTES_ESTIMATE};
+    !force && points > MAX_BYTES_WITHOUT_FORCE / ROW_BYTES_ESTIMATE
+}
+
+/// The refusal of [`too_large`] `points`.
+fn array_size_error(points: u64) -> PyErr {
+    use crate::cli::sweep::{MAX_BYTES_WITHOUT_FORCE, ROW_BYTES_ESTIMATE};
+    let bytes = |b: u64| crate::io::format::bytes(points.saturating_mul(b));
+    pyo3::exceptions::PyValueError::new_err(format!(
+        "invalid value {points} for `points`: allowed at most {} without force=True (the CLI's 1 GB of CSV; this sweep's arrays would take about {} to {} of memory)",
+        MAX_BYTES_WITHOUT_FORCE / ROW_BYTES_ESTIMATE,
+        bytes(60),
+        bytes(300)
+    ))
+}
+
 /// The theory along one parameter: `roughgas sweep` as numpy arrays, one per CSV column,
 /// in the CSV's order, equal to the CSV's numbers bit for bit. Maxwellian rows continue
 /// their neighbour's branch, certified (derivations/impurity-hcs.md §8): tau_tr, tau_rot
@@ -206,6 +228,8 @@ fn to_dict<'py>(
 ///             at E = 0); galerkin_laguerre P in [2, 6], default 5 (3 at E = 0);
 ///             galerkin_decades in [1, 8], default 3; galerkin_orientation E 1 (default,
 ///             §17, 20-40 ms a point) or 0 (~10 ms, 3-20 % high next to the runaway))
+///   force     allow more than 6250000 points (the CLI's 1 GB of CSV; the arrays take
+///             60-300 B a point)
 ///   physics   the fixed parameters, as in hcs(): alpha22=..., size_ratio=..., ...
 ///
 /// Columns: the varied value (named as the CLI's first column, e.g. "alpha" or
@@ -240,7 +264,19 @@ pub fn sweep(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<
         RENAMES,
     )?;
     let err = |e| to_py(e, RENAMES);
-    let (eff, scene) = prepare(&args).map_err(err)?;
+    let (eff, scene) = match prepare(&args) {
+        // past the size limit: the other checks first, in the CLI's order, then the limit
+        // said of arrays
+        Err(_) if too_large(args.points, args.force) => {
+            let forced = SweepArgs {
+                force: true,
+                ..args.clone()
+            };
+            prepare(&forced).map_err(err)?;
+            return Err(array_size_error(args.points));
+        }
+        r => r.map_err(err)?,
+    };
     let plan = Plan::new(&eff, &scene.problem).map_err(err)?;
     let n = usize::try_from(plan.points)
         .map_err(|_| pyo3::exceptions::PyValueError::new_err("points: too many"))?;

@@ -249,5 +249,27 @@ class NumpyIntegers(unittest.TestCase):
         self.assertIn("dimension", str(cm.exception))
 
 
+class SweepSizeLimitInPythonTerms(unittest.TestCase):
+    """Finding 7: past 6250000 points without force the refusal said "this sweep would write
+    about 160 GB of CSV": Python writes no CSV."""
+
+    def test_refusal_speaks_of_arrays_and_force(self):
+        with self.assertRaises(ValueError) as cm:
+            roughgas.sweep(vary="alpha", start=0, stop=1, points=10**9)
+        msg = str(cm.exception)
+        self.assertNotIn("would write", msg)
+        self.assertIn("`points`", msg)
+        self.assertIn("6250000", msg)
+        self.assertIn("force=True", msg)
+        self.assertIn("arrays", msg)
+        # the other checks come first, as the CLI's: a range error is still the range error
+        with self.assertRaises(ValueError) as cm:
+            roughgas.sweep(vary="alpha", start=0, stop=1, points=10**12)
+        self.assertIn("[1, 1e9]", str(cm.exception))
+        with self.assertRaises(ValueError) as cm:
+            roughgas.sweep(vary="alpha", start=0, stop=2, points=10**9)
+        self.assertIn("`stop", str(cm.exception))
+
+
 if __name__ == "__main__":
     unittest.main()
