@@ -20,6 +20,16 @@ pub const RENAMES: &[(&str, &str)] = &[("start", "from"), ("stop", "to")];
 /// last) are a quarter of those of the CLI's 32768 (impurity-hcs.md eq. 8.13).
 pub const TRACER_CHUNK: u64 = 1 << 17;
 
+/// Points of a Sonine sweep a parallel task (a point costs 5-30 ms, each solved on its own:
+/// the tasks change no number) and tasks a thread between two checks for Ctrl-C: a chunk is
+/// 0.1-0.5 s of work. The CLI's 32768-point chunks in tasks of 1024 points made every Sonine
+/// sweep below 1024 points one task on one thread, and a Ctrl-C wait for the whole sweep
+/// (minutes) and then lose it (the `KeyboardInterrupt` came after the last point, without
+/// `.partial`).
+pub const SONINE_TASK: u64 = 4;
+/// Tasks a thread in a chunk of a Sonine sweep (see [`SONINE_TASK`]).
+pub const SONINE_TASKS_PER_THREAD: u64 = 4;
+
 /// Ask the kernel for transparent huge pages (2 MiB) behind the whole 2 MiB-aligned part of
 /// `v`'s buffer before its pages are first touched (Linux `madvise(MADV_HUGEPAGE)`, a hint:
 /// nothing changes where it is refused). A 10^6-row sweep's columns are ~80 MB of fresh
@@ -179,6 +189,28 @@ fn to_dict<'py>(
     Ok(out)
 }
 
+/// Whether `points` exceed the CLI's size limit without `force`
+/// ([`crate::cli::sweep::check_output_size`]: 1 GB of CSV), to be said of what Python makes:
+/// arrays, not a file (the CLI's text, "this sweep would write about 160 GB of CSV", was
+/// untrue here). A point's arrays hold 60-300 B (7-15 float64 columns, 1-3 str columns of
+/// 3-18 UCS-4 characters).
+fn too_large(points: u64, force: bool) -> bool {
+    use crate::cli::sweep::{MAX_BYTES_WITHOUT_FORCE, ROW_BYTES_ESTIMATE};
+    !force && points > MAX_BYTES_WITHOUT_FORCE / ROW_BYTES_ESTIMATE
+}
+
+/// The refusal of [`too_large`] `points`.
+fn array_size_error(points: u64) -> PyErr {
+    use crate::cli::sweep::{MAX_BYTES_WITHOUT_FORCE, ROW_BYTES_ESTIMATE};
+    let bytes = |b: u64| crate::io::format::bytes(points.saturating_mul(b));
+    pyo3::exceptions::PyValueError::new_err(format!(
+        "invalid value {points} for `points`: allowed at most {} without force=True (the CLI's 1 GB of CSV; this sweep's arrays would take about {} to {} of memory)",
+        MAX_BYTES_WITHOUT_FORCE / ROW_BYTES_ESTIMATE,
+        bytes(60),
+        bytes(300)
+    ))
+}
+
 /// The theory along one parameter: `roughgas sweep` as numpy arrays, one per CSV column,
 /// in the CSV's order, equal to the CSV's numbers bit for bit. Maxwellian rows continue
 /// their neighbour's branch, certified (derivations/impurity-hcs.md §8): tau_tr, tau_rot
@@ -196,6 +228,8 @@ fn to_dict<'py>(
 ///             at E = 0); galerkin_laguerre P in [2, 6], default 5 (3 at E = 0);
 ///             galerkin_decades in [1, 8], default 3; galerkin_orientation E 1 (default,
 ///             §17, 20-40 ms a point) or 0 (~10 ms, 3-20 % high next to the runaway))
+///   force     allow more than 6250000 points (the CLI's 1 GB of CSV; the arrays take
+///             60-300 B a point)
 ///   physics   the fixed parameters, as in hcs(): alpha22=..., size_ratio=..., ...
 ///
 /// Columns: the varied value (named as the CLI's first column, e.g. "alpha" or
@@ -204,7 +238,10 @@ fn to_dict<'py>(
 /// of str (dtype '<U..'): "hcs", "no_hcs", "rotation_decoupled" (beta12 = -1: tau_tr given,
 /// tau_rot NaN) or "invalid" (a point outside the parameters' ranges), for the mixture
 /// "hcs"/"no_hcs". With concentration: theta1, concentration; with theory="sonine":
-/// host_a20 ... b (float64), host_status, trust (str); with theory="galerkin" (values at the
+/// host_a20 ... b (float64), host_status, trust (str), and status the Sonine impurity's:
+/// "hcs", "no_maxwellian_hcs", "no_host_hcs", "no_convergence" (or "invalid"), host_status
+/// "hcs", "rotation_decoupled", "no_convergence", trust "good", "marginal", "poor" ("" where
+/// there is no state); with theory="galerkin" (values at the
 /// finest rung, status "hcs" or "no_hcs"): galerkin_status (str: "converged",
 /// "not_converged", "failed", the certificate of eq. 6.1, as the CLI prints it),
 /// galerkin_change (float64: the largest relative change from the coarser rung, NaN where
@@ -213,8 +250,8 @@ fn to_dict<'py>(
 /// where none). Only a "converged" row is a prediction.
 ///
 /// Runs on rayon's threads (RAYON_NUM_THREADS, as the CLI). Ctrl-C stops between chunks of
-/// 131072 points (theory="sonine" and mixtures: 32768; Galerkin: a line block of 8 points a
-/// thread): KeyboardInterrupt is raised with `.partial`,
+/// 131072 points (mixtures: 32768; theory="sonine": 16 points a thread, 0.1-0.5 s;
+/// Galerkin: a line block of 8 points a thread): KeyboardInterrupt is raised with `.partial`,
 /// the dict of the points done (as the CLI's CSV keeps the rows written). Raises ValueError naming the keyword and its
 /// range, as the CLI does.
 #[pyfunction]
@@ -227,7 +264,19 @@ pub fn sweep(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<
         RENAMES,
     )?;
     let err = |e| to_py(e, RENAMES);
-    let (eff, scene) = prepare(&args).map_err(err)?;
+    let (eff, scene) = match prepare(&args) {
+        // past the size limit: the other checks first, in the CLI's order, then the limit
+        // said of arrays
+        Err(_) if too_large(args.points, args.force) => {
+            let forced = SweepArgs {
+                force: true,
+                ..args.clone()
+            };
+            prepare(&forced).map_err(err)?;
+            return Err(array_size_error(args.points));
+        }
+        r => r.map_err(err)?,
+    };
     let plan = Plan::new(&eff, &scene.problem).map_err(err)?;
     let n = usize::try_from(plan.points)
         .map_err(|_| pyo3::exceptions::PyValueError::new_err("points: too many"))?;
@@ -257,10 +306,13 @@ pub fn sweep(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<
     // the CLI's tasks (a Galerkin point costs milliseconds: one line block a task); a tracer
     // sweep's chunks TRACER_CHUNK rows (fewer waits for a chunk's last task, eq. 8.13)
     let (chunk, sub) = crate::cli::sweep::chunking(plan.mode, rayon::current_num_threads());
-    let chunk = if plan.mode == Mode::Tracer {
-        TRACER_CHUNK
-    } else {
-        chunk
+    let (chunk, sub) = match plan.mode {
+        Mode::Tracer => (TRACER_CHUNK, sub),
+        Mode::Sonine => {
+            let threads = rayon::current_num_threads().max(1) as u64;
+            (SONINE_TASK * SONINE_TASKS_PER_THREAD * threads, SONINE_TASK)
+        }
+        _ => (chunk, sub),
     };
     let (chunk, sub) = (chunk as usize, sub as usize);
     let mut done = 0;
