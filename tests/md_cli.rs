@@ -127,7 +127,7 @@ fn bad_input_exits_2_naming_the_flag() {
         (vec!["--impurity-mode", "both"], "impurity-mode"),
         // tiny systems and empty boxes (issue 14): refused up front, naming the flag
         (vec!["--hosts", "2"], "hosts"),
-        (vec!["--hosts", "99"], "[100, 67108864]"),
+        (vec!["--hosts", "99"], "[100, 22369581]"),
         (vec!["--packing", "1e-9", "--hosts", "100"], "packing"),
         (
             vec!["--hosts", "100", "--impurities", "100000"],

@@ -137,13 +137,35 @@ pub const BYTES_PER_SAMPLE: usize = 160;
 pub const INITIAL_RATIO_RANGE: (f64, f64) = (1e-6, 1e6);
 
 impl DsmcSettings {
+    /// The allowed `--hosts`, as the refusal states it: [`MIN_HOSTS`] to [`MAX_PARTICLES`], and
+    /// no more than fit in [`crate::error::MAX_MEMORY_BYTES`] beside these `--replicas`,
+    /// `--impurities` and samples (the tighter bound above about 1.5e8 particles a replica).
+    fn hosts_range(&self) -> String {
+        let samples = self.collisions_per_particle / self.sample_interval;
+        let sample_bytes = match samples.is_finite() && samples >= 0.0 {
+            true => (samples.min(MAX_SAMPLES) + 1.0) * BYTES_PER_SAMPLE as f64,
+            false => 0.0,
+        };
+        let per_replica = (crate::error::MAX_MEMORY_BYTES / self.replicas.max(1) as f64
+            - sample_bytes)
+            / BYTES_PER_PARTICLE as f64;
+        let fit = (per_replica.max(0.0).floor() as usize).saturating_sub(self.impurities);
+        let gib = crate::error::MAX_MEMORY_BYTES / 1073741824.0;
+        let memory = format!("the run must fit in {gib:.0} GiB: --replicas x ((--hosts + --impurities) x {BYTES_PER_PARTICLE} B + samples x {BYTES_PER_SAMPLE} B)");
+        match fit {
+            f if f >= MAX_PARTICLES => format!("an integer in [{MIN_HOSTS}, {MAX_PARTICLES}] ({memory})"),
+            f if f >= MIN_HOSTS => format!("an integer in [{MIN_HOSTS}, {f}] (at most {MAX_PARTICLES}, and at most {f} beside these --replicas, --impurities and samples: {memory})"),
+            _ => format!("an integer in [{MIN_HOSTS}, {MAX_PARTICLES}], but none fits beside these --replicas, --impurities and samples ({memory})"),
+        }
+    }
+
     /// Validate ranges (errors name the flag).
     pub fn validate(&self) -> Result<()> {
         if self.hosts < MIN_HOSTS || self.hosts > MAX_PARTICLES {
             return Err(Error::invalid(
                 "hosts",
                 self.hosts,
-                format!("an integer in [{MIN_HOSTS}, {MAX_PARTICLES}] (below {MIN_HOSTS} the finite-N bias exceeds 5 % and tiny gases are degenerate)"),
+                format!("{} (below {MIN_HOSTS} the finite-N bias exceeds 5 % and tiny gases are degenerate)", self.hosts_range()),
             ));
         }
         if self.impurities > MAX_PARTICLES {

@@ -145,7 +145,27 @@ pub const MAX_PACKING: f64 = 0.5;
 /// message.
 pub const BYTES_PER_PARTICLE: usize = 384;
 
+/// Most hosts of an MD run (and most impurities, `--concentration`); the memory bound
+/// ([`BYTES_PER_PARTICLE`]) is the tighter one above about 2.2e7 particles a replica.
+pub const MAX_HOSTS: usize = 1 << 26;
+
 impl MdSettings {
+    /// The allowed `--hosts`, as the refusals state it: [`MIN_HOSTS`] to [`MAX_HOSTS`], and no
+    /// more than fit in [`crate::error::MAX_MEMORY_BYTES`] beside these `--replicas` and
+    /// `--impurities` (the tighter bound above about 2.2e7 particles a replica).
+    fn hosts_range(&self) -> String {
+        let per_replica = crate::error::MAX_MEMORY_BYTES
+            / (self.replicas.max(1) as f64 * BYTES_PER_PARTICLE as f64);
+        let fit = (per_replica.floor() as usize).saturating_sub(self.impurities);
+        let gib = crate::error::MAX_MEMORY_BYTES / 1073741824.0;
+        let memory = format!("the run must fit in {gib:.0} GiB: --replicas x (--hosts + --impurities) x {BYTES_PER_PARTICLE} B");
+        match fit {
+            f if f >= MAX_HOSTS => format!("an integer in [{MIN_HOSTS}, {MAX_HOSTS}] ({memory})"),
+            f if f >= MIN_HOSTS => format!("an integer in [{MIN_HOSTS}, {f}] (at most {MAX_HOSTS}, and at most {f} beside these --replicas and --impurities: {memory})"),
+            _ => format!("an integer in [{MIN_HOSTS}, {MAX_HOSTS}], but none fits beside these --replicas and --impurities ({memory})"),
+        }
+    }
+
     /// With a `concentration`, set `impurities = round(x1 N2 / (1 - x1))` (at least 1).
     pub fn resolve_concentration(&mut self) -> Result<()> {
         if let Some(x) = self.concentration {
@@ -247,11 +267,11 @@ impl MdSettings {
             return Err(Error::invalid(
                 "hosts",
                 self.hosts,
-                format!("an integer in [{MIN_HOSTS}, 67108864]: fewer hosts make a box of a few mean free paths whose flow and density the instability detector cannot judge (md.md §5)"),
+                format!("{}: fewer hosts make a box of a few mean free paths whose flow and density the instability detector cannot judge (md.md §5)", self.hosts_range()),
             ));
         }
-        if self.hosts > 1 << 26 {
-            return Err(Error::invalid("hosts", self.hosts, "<= 67108864"));
+        if self.hosts > MAX_HOSTS {
+            return Err(Error::invalid("hosts", self.hosts, self.hosts_range()));
         }
         if self.impurities > MAX_IMPURITIES_PER_HOST * self.hosts {
             return Err(Error::invalid(

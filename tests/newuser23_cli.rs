@@ -1,0 +1,52 @@
+//! Findings of the newuser23 pass (session 23): each test failed before its fix.
+
+mod common;
+
+use common::cli::run;
+
+/// `md --hosts 99` said "allowed an integer in [100, 67108864]" and `dsmc --hosts 99` "[100,
+/// 4294967295]", though a run above about 2.2e7 (MD) or 1.5e8 (DSMC) particles a replica is
+/// refused for memory (8 GiB): `md --hosts 30000000` is in the stated range and refused. The
+/// range now states the memory bound of these replicas and impurities, and a count in it runs
+/// the memory check's way (accepted below, refused above).
+#[test]
+fn the_hosts_range_in_a_refusal_is_the_one_that_is_enforced() {
+    for (cmd, extra, per_particle) in [
+        ("md", vec!["--impurities", "40", "--replicas", "1"], 384.0),
+        ("md", vec!["--impurities", "40", "--replicas", "4"], 384.0),
+        (
+            "dsmc",
+            vec![
+                "--impurities",
+                "1000",
+                "--replicas",
+                "2",
+                "--collisions-per-particle",
+                "100",
+            ],
+            56.0,
+        ),
+    ] {
+        let mut args = vec![cmd, "--quiet", "--hosts", "99"];
+        args.extend(&extra);
+        let err = run(&args).refused(&["--hosts"]);
+        let upper: usize = err
+            .split("[100, ")
+            .nth(1)
+            .and_then(|r| r.split(']').next())
+            .and_then(|u| u.parse().ok())
+            .unwrap_or_else(|| panic!("{args:?}: no range [100, N] in: {err}"));
+        let replicas: f64 = extra[3].parse().unwrap();
+        let impurities: f64 = extra[1].parse().unwrap();
+        let samples = if cmd == "dsmc" { (100.0 + 1.0) * 160.0 } else { 0.0 };
+        let fit = ((8.0 * 1073741824.0 / replicas - samples) / per_particle).floor() - impurities;
+        assert_eq!(upper as f64, fit, "{args:?}: {err}");
+        // one above the stated upper end is refused for memory, naming --hosts (the check
+        // runs before anything is allocated, so this is instant)
+        let above = (upper + 1).to_string();
+        let mut args = vec![cmd, "--quiet", "--hosts", &above];
+        args.extend(&extra);
+        let err = run(&args).refused(&["--hosts", "8 GiB"]);
+        assert!(err.contains(&format!("[100, {upper}]")) || err.contains("would need"), "{err}");
+    }
+}
