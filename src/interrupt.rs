@@ -90,14 +90,32 @@ pub fn request() {
 /// Clear the flag (tests).
 pub fn reset() {
     STATE.requested.store(false, Ordering::SeqCst);
+    COMPLETE.store(false, Ordering::SeqCst);
     STATE.first_ns.store(0, Ordering::SeqCst);
 }
 
+/// Set by [`complete_despite_request`]: the command's output is whole although a signal came.
+static COMPLETE: AtomicBool = AtomicBool::new(false);
+
+/// For a command whose output was finished when it looked (e.g. `figure`, once its files are
+/// written): if an interruption was requested meanwhile, the signal stopped nothing, so the
+/// exit status is 0 and not [`EXIT_INTERRUPTED`]. Returns whether a request had come (the
+/// caller says so on stderr).
+pub fn complete_despite_request() -> bool {
+    let came = requested();
+    if came {
+        COMPLETE.store(true, Ordering::SeqCst);
+    }
+    came
+}
+
 /// The process exit status for a command that returned successfully: [`EXIT_INTERRUPTED`] if
-/// an interruption was requested (its output is the result so far), else 0. Commands whose
-/// partial result was printed need not do anything else: `main` calls this.
+/// an interruption was requested (its output is the result so far), else 0 (also when the
+/// command said with [`complete_despite_request`] that its output was whole before the
+/// request). Commands whose partial result was printed need not do anything else: `main`
+/// calls this.
 pub fn exit_status() -> u8 {
-    if requested() {
+    if requested() && !COMPLETE.load(Ordering::SeqCst) {
         EXIT_INTERRUPTED
     } else {
         0

@@ -50,3 +50,48 @@ fn the_hosts_range_in_a_refusal_is_the_one_that_is_enforced() {
         assert!(err.contains(&format!("[100, {upper}]")) || err.contains("would need"), "{err}");
     }
 }
+
+/// A signal that came after `figure` wrote its files gave exit status 3 and not a word of why
+/// (main: `Ok` -> `interrupt::exit_status()`), though the files were whole and nothing was
+/// stopped. Now exit status 0 and a line on stderr saying so (README "Exit status"). The
+/// window is too narrow for a real signal: `ROUGHGAS_TEST_SIGNAL_AFTER_WRITE` raises the
+/// interrupt flag right after the write.
+#[test]
+fn a_signal_after_the_figure_is_written_stops_nothing_and_says_so() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().to_str().unwrap();
+    for quiet in [false, true] {
+        let mut args = vec!["figure", "branches", "--quick", "--out-dir", d];
+        if quiet {
+            args.push("--quiet");
+        }
+        let r = common::cli::output(
+            common::cli::roughgas()
+                .args(&args)
+                .env("ROUGHGAS_TEST_SIGNAL_AFTER_WRITE", "1"),
+        );
+        assert_eq!(r.code, 0, "{args:?}: {}", r.stderr);
+        assert!(
+            r.stderr
+                .contains("a signal came after every file was written: they are complete"),
+            "{args:?}: {}",
+            r.stderr
+        );
+        let csv = std::fs::read_to_string(dir.path().join("data/branches.csv")).unwrap();
+        assert!(csv.starts_with("# provenance: "), "{csv}");
+        assert!(dir.path().join("branches.svg").exists());
+    }
+    // without the late signal: no such line
+    let r = run(&["figure", "branches", "--quick", "--out-dir", d]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(!r.stderr.contains("a signal came"), "{}", r.stderr);
+    let readme = std::fs::read_to_string(format!("{}/README.md", env!("CARGO_MANIFEST_DIR")))
+        .unwrap()
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    assert!(
+        readme.contains("a signal that comes after `figure` wrote every file stopped nothing: exit status 0"),
+        "README's exit-status paragraph does not say it"
+    );
+}
