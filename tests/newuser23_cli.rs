@@ -95,3 +95,87 @@ fn a_signal_after_the_figure_is_written_stops_nothing_and_says_so() {
         "README's exit-status paragraph does not say it"
     );
 }
+
+/// The impurity's (tau_tr, tau_rot) of the shipped CSV `plots/data/NAME.csv` for `source` at
+/// `size`.
+fn shipped(name: &str, source: &str, size: f64) -> (f64, f64) {
+    let path = format!("{}/plots/data/{name}.csv", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut found = (f64::NAN, f64::NAN);
+    for line in text.lines().filter(|l| !l.starts_with('#')).skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        if f[1] == source && f[0].parse::<f64>().unwrap() == size {
+            match f[2] {
+                "tau_tr" => found.0 = f[3].parse().unwrap(),
+                "tau_rot" => found.1 = f[3].parse().unwrap(),
+                _ => {}
+            }
+        }
+    }
+    assert!(found.0.is_finite() && found.1.is_finite(), "{path}: no {source} at {size}");
+    found
+}
+
+/// The Galerkin answer (tau_tr, tau_rot, certificate status) at an equal-density size of fig2a
+/// (alpha 0.9) or fig2b (alpha 0.7), orientation level `e`.
+fn galerkin(size: f64, alpha: &str, e: &str) -> (f64, f64, String) {
+    let v = run(&[
+        "hcs",
+        "--theory",
+        "galerkin",
+        "--galerkin-orientation",
+        e,
+        "--size-ratio",
+        &size.to_string(),
+        "--mass-ratio",
+        &(size * size * size).to_string(),
+        "--alpha",
+        alpha,
+        "--json",
+    ])
+    .json();
+    let st = v["convergence"]["certificate"]["status"].as_str().unwrap().to_string();
+    let i = &v["impurity"];
+    (i["tau_tr"].as_f64().unwrap(), i["tau_rot"].as_f64().unwrap(), st)
+}
+
+/// README said the E = 1 Galerkin impurity is "+1.7 %" from DSMC at fig2b's sigma1/sigma2 2.5
+/// (galerkin.md §14.4's reference run); against the shipped plots/data/fig2b.csv it is +1.62 %
+/// (tau_tr) and +1.38 % (tau_rot). And README and `hcs --help` said E = 0 is "3-20 % high next
+/// to the runaway ... with a `converged` certificate": at the fig2 DSMC sizes next to the
+/// runaway the code's E = 0 certificate says `not_converged` (and 21 % at fig2a 2.5). The
+/// README now states the shipped CSV's numbers, each checked here to its printed digits.
+#[test]
+fn readme_galerkin_percentages_are_the_shipped_csvs() {
+    let readme = std::fs::read_to_string(format!("{}/README.md", env!("CARGO_MANIFEST_DIR")))
+        .unwrap()
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    let pct = |g: f64, d: f64| format!("{:+.2} %", 100.0 * (g / d - 1.0));
+    // E = 1 at fig2b 2.5 (alpha 0.7) and fig2a 2.5 (alpha 0.9, the largest elsewhere)
+    let (dt, dr) = shipped("fig2b", "DSMC", 2.5);
+    let (gt, gr, st) = galerkin(2.5, "0.7", "1");
+    assert_eq!(st, "converged");
+    let claim = format!("fig2b's σ1/σ2 2.5: τ_tr {}, τ_rot {}", pct(gt, dt), pct(gr, dr));
+    assert!(readme.contains(&claim), "README lacks `{claim}`");
+    let (dt, dr) = shipped("fig2a", "DSMC", 2.5);
+    let (gt, gr, _) = galerkin(2.5, "0.9", "1");
+    let claim = format!("(largest {} and {}, fig2a's σ1/σ2 2.5)", pct(gt, dt), pct(gr, dr));
+    assert!(readme.contains(&claim), "README lacks `{claim}`");
+    // E = 0 next to the runaway: not converged, 3-21 % high
+    for (name, alpha, size) in [("fig2a", "0.9", 1.4), ("fig2a", "0.9", 2.5), ("fig2b", "0.7", 1.25)] {
+        let (dt, dr) = shipped(name, "DSMC", size);
+        let (gt, gr, st) = galerkin(size, alpha, "0");
+        assert_eq!(st, "not_converged", "{name} {size}");
+        let high = 100.0 * (gt / dt - 1.0).max(gr / dr - 1.0);
+        assert!((3.0..21.5).contains(&high), "{name} {size}: {high:.2} %");
+    }
+    assert!(readme.contains("impurity next to its runaway 3–21 % high against the shipped DSMC"));
+    assert!(readme.contains("where its certificate says `not_converged`"));
+    let help = run(&["hcs", "--help"]).ok().split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(
+        help.contains("3-21 % high next to the runaway (not_converged there)"),
+        "hcs --help: {help}"
+    );
+}

@@ -87,9 +87,9 @@ pub struct TheoryArgs {
     /// certified and within 1-2 % of DSMC, host theta within 0.22 %, at 6.4 ms wall an impurity
     /// point in a line with the host solved once (as sweep and figure solve it), 12-21 ms a
     /// standalone point and 0.40-0.44 CPU-s a whole hcs call (galerkin.md §21); 0 is the isotropic
-    /// representation, 4-10 ms an impurity point, but 3-20 % high next to the runaway and host
-    /// theta up to +1.8 % although its certificate says converged; derivations/galerkin.md
-    /// §8-15, §17). Only with --theory galerkin.
+    /// representation, 4-10 ms an impurity point, but host theta up to +1.8 % although its
+    /// certificate says converged, and 3-21 % high next to the runaway (not_converged there);
+    /// derivations/galerkin.md §8-15, §17). Only with --theory galerkin.
     #[arg(long, allow_hyphen_values = true, value_parser = crate::cli::whole_number::<usize>)]
     pub galerkin_orientation: Option<usize>,
 }
