@@ -179,3 +179,37 @@ fn readme_galerkin_percentages_are_the_shipped_csvs() {
         "hcs --help: {help}"
     );
 }
+
+/// A batch plan of disks' DSMC points with `selection = "classes"` ran, recorded each point as
+/// an error line ("invalid value classes for `--selection`", a flag the plan does not have)
+/// and exited 0, where `roughgas dsmc --dimension 2 --selection classes` is refused (exit 2)
+/// and README says the whole plan is validated before anything runs. Refused up front now,
+/// naming the plan key, and no output is created.
+#[test]
+fn a_batch_plan_of_disks_with_speed_classes_is_refused_before_it_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    for (plan, key) in [
+        (
+            "methods = [\"dsmc\"]\n[base.physics]\ndimension = 2\n[base.dsmc]\nselection = \"classes\"\nhosts = 100\nimpurities = 0\ncollisions_per_particle = 1\n",
+            "`base.dsmc.selection`",
+        ),
+        (
+            "methods = [\"dsmc\"]\n[base.physics]\ndimension = 2\n[grid]\nalpha = [0.9]\n[grid.dsmc]\nselection = [\"ntc\", \"classes\"]\n",
+            "`grid.dsmc.selection",
+        ),
+        (
+            "[base.dsmc]\nselection = \"classes\"\n[[point]]\nmethod = \"dsmc\"\nphysics = { dimension = 2 }\n",
+            "`point[0].dsmc.selection",
+        ),
+    ] {
+        let p = dir.path().join("p.toml");
+        std::fs::write(&p, plan).unwrap();
+        let out = dir.path().join("o.jsonl");
+        let r = run(&["batch", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        r.refused(&[key, "classes", "ntc or sphere", "dimension = 2"]);
+        assert!(!out.exists(), "{plan}: output written");
+    }
+    // as the command line refuses the same
+    let r = run(&["dsmc", "--selection", "classes", "--dimension", "2", "--quiet"]);
+    r.refused(&["--selection"]);
+}

@@ -421,6 +421,37 @@ impl Plan {
                     );
                     return Err(Error::InvalidInput(format!("{origin}: {e}")));
                 }
+                // as `roughgas dsmc --dimension 2 --selection classes` refuses it (exit 2): a
+                // batch ran the plan and recorded every such point as an error line, exit 0
+                if m == Method::Dsmc {
+                    scene
+                        .dsmc
+                        .check_dimension(scene.problem.dimension)
+                        .map_err(|e| match e {
+                            Error::InvalidParameter { value, allowed, .. } => {
+                                // the layers a point's dsmc.selection can come from
+                                let name = match spec.what.as_str() {
+                                    "base" => "base.dsmc.selection".to_string(),
+                                    "grid" => {
+                                        "grid.dsmc.selection (or base.dsmc.selection)".to_string()
+                                    }
+                                    point => format!(
+                                        "{point}dsmc.selection (or base.dsmc.selection)"
+                                    ),
+                                };
+                                let allowed = allowed.replace("--dimension 2", "dimension = 2");
+                                in_file(
+                                    origin,
+                                    Error::InvalidParameter {
+                                        name,
+                                        value,
+                                        allowed,
+                                    },
+                                )
+                            }
+                            e => in_file(origin, e),
+                        })?;
+                }
                 // as `roughgas dsmc` / `md` refuse it (exit 2 naming beta22): a batch recorded
                 // every such point as an error line and exited 0
                 let tracers = match m {

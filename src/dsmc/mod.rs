@@ -171,13 +171,7 @@ fn disks_supported(set: &SpeciesSet, settings: &DsmcSettings, distributions: boo
     if set.first().dimension.is_three() {
         return Ok(());
     }
-    if settings.selection == Selection::Classes {
-        return Err(Error::invalid(
-            "--selection",
-            "classes",
-            "ntc or sphere with --dimension 2 (the speed-class majorant is implemented for spheres only)",
-        ));
-    }
+    settings.check_dimension(set.first().dimension)?;
     if distributions {
         return Err(Error::given(
             "--distributions",

@@ -137,6 +137,20 @@ pub const BYTES_PER_SAMPLE: usize = 160;
 pub const INITIAL_RATIO_RANGE: (f64, f64) = (1e-6, 1e6);
 
 impl DsmcSettings {
+    /// What the disks' DSMC (dsmc.md §9) cannot run with these settings, refused naming the
+    /// flag: the speed classes (their tables are the spheres'). `roughgas dsmc` and a batch
+    /// plan's DSMC points (before anything runs) ask it.
+    pub fn check_dimension(&self, dimension: crate::model::Dimension) -> Result<()> {
+        if !dimension.is_three() && self.selection == Selection::Classes {
+            return Err(Error::invalid(
+                "--selection",
+                "classes",
+                "ntc or sphere with --dimension 2 (the speed-class majorant is implemented for spheres only)",
+            ));
+        }
+        Ok(())
+    }
+
     /// The allowed `--hosts`, as the refusal states it: [`MIN_HOSTS`] to [`MAX_PARTICLES`], and
     /// no more than fit in [`crate::error::MAX_MEMORY_BYTES`] beside these `--replicas`,
     /// `--impurities` and samples (the tighter bound above about 1.5e8 particles a replica).
