@@ -19,12 +19,15 @@ fn md(extra: &[&str]) -> serde_json::Value {
         "300",
         "--impurities",
         "30",
-        "--target-stderr",
-        "0.1",
         "--json",
         "--quiet",
     ];
-    run(&[&base[..], extra].concat()).json()
+    // the target only where there is one (a fixed-length run refuses --target-stderr)
+    let target: &[&str] = match extra.contains(&"--until-stationary") {
+        true => &["--target-stderr", "0.1"],
+        false => &[],
+    };
+    run(&[&base[..], target, extra].concat()).json()
 }
 
 /// One trajectory capped at 1950 collisions per particle: uncapped it stops at 2089.5, its

@@ -213,3 +213,45 @@ fn a_batch_plan_of_disks_with_speed_classes_is_refused_before_it_runs() {
     let r = run(&["dsmc", "--selection", "classes", "--dimension", "2", "--quiet"]);
     r.refused(&["--selection"]);
 }
+
+/// `md --target-stderr 0.001` and `dsmc --target-stderr 0.001` without `--until-stationary`
+/// ran to --collisions-per-particle as if the flag were not there (the JSON identical but the
+/// provenance's target_stderr): a run of fixed length has no error target. Refused now, as
+/// `--sonine-level` without the Sonine theory is; with --until-stationary, or a bad value
+/// (the range first), as before.
+#[test]
+fn target_stderr_without_until_stationary_is_refused() {
+    for cmd in ["md", "dsmc"] {
+        let err = run(&[
+            cmd,
+            "--quiet",
+            "--hosts",
+            "100",
+            "--impurities",
+            "0",
+            "--collisions-per-particle",
+            "1",
+            "--target-stderr",
+            "0.05",
+        ])
+        .refused(&["--target-stderr", "--until-stationary"]);
+        assert!(err.contains("only with --until-stationary"), "{cmd}: {err}");
+        run(&[cmd, "--quiet", "--target-stderr", "2"]).refused(&["--target-stderr", "(0, 1)"]);
+        let v = run(&[
+            cmd,
+            "--quiet",
+            "--json",
+            "--hosts",
+            "100",
+            "--impurities",
+            "0",
+            "--collisions-per-particle",
+            "2",
+            "--until-stationary",
+            "--target-stderr",
+            "0.05",
+        ])
+        .json();
+        assert_eq!(v["provenance"]["settings"]["target_stderr"], 0.05, "{cmd}");
+    }
+}

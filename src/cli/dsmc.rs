@@ -89,7 +89,8 @@ pub struct DsmcArgs {
     /// relative standard error <= --target-stderr; --collisions-per-particle is the cap.
     #[arg(long)]
     pub until_stationary: bool,
-    /// Relative standard error asked by --until-stationary (in (0, 1)). Default 0.01.
+    /// Relative standard error asked by --until-stationary (in (0, 1)). Default 0.01. Only with
+    /// --until-stationary.
     #[arg(long, value_name = "REL", allow_negative_numbers = true)]
     pub target_stderr: Option<f64>,
     /// Write the replica-averaged time series to this CSV file.
@@ -201,6 +202,14 @@ impl DsmcArgs {
             s.target_stderr = v;
         }
         s.validate()?;
+        // a fixed-length run has no error target: the flag was recorded in the provenance and
+        // changed nothing
+        if self.target_stderr.is_some() && !s.until_stationary {
+            return Err(Error::given(
+                "--target-stderr",
+                "only with --until-stationary (or a scene's until_stationary = true): a run of fixed length has no error target",
+            ));
+        }
         Ok(s)
     }
 }

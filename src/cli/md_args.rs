@@ -64,7 +64,8 @@ pub struct MdArgs {
     /// verdict is on the replicas pooled, after chunks all replicas run to the same length.
     #[arg(long)]
     pub until_stationary: bool,
-    /// Relative standard error --until-stationary waits for, in (0, 1). Default 0.01.
+    /// Relative standard error --until-stationary waits for, in (0, 1). Default 0.01. Only with
+    /// --until-stationary.
     #[arg(long, value_name = "REL", allow_negative_numbers = true)]
     pub target_stderr: Option<f64>,
     /// Start temperatures: `equal` (default, all 1) or `theory` (the Maxwellian theory's HCS
@@ -168,6 +169,14 @@ impl MdArgs {
         }
         s.resolve_concentration()?;
         s.validate()?;
+        // a fixed-length run has no error target: the flag was recorded in the provenance and
+        // changed nothing
+        if self.target_stderr.is_some() && !s.until_stationary {
+            return Err(Error::given(
+                "--target-stderr",
+                "only with --until-stationary (or a scene's until_stationary = true): a run of fixed length has no error target",
+            ));
+        }
         Ok(s)
     }
 }
