@@ -179,12 +179,14 @@ fn variants(
     }
 }
 
+const USAGE: &str = "cargo run --release --example e2ls_convergence -- ALPHA S K,P [K,P ...]";
+
 fn main() {
-    let (alpha, s, rungs) = galerkin_experiment::args(
-        "cargo run --release --example e2ls_convergence -- ALPHA S K,P [K,P ...]",
-        2,
+    let (alpha, s, rungs) = galerkin_experiment::args(USAGE, 2);
+    let p = galerkin_experiment::or_usage(
+        ImpurityProblem::new(alpha, -0.5, alpha, -0.5, 0.4, 0.4, s.powi(3), s),
+        USAGE,
     );
-    let p = ImpurityProblem::new(alpha, -0.5, alpha, -0.5, 0.4, 0.4, s.powi(3), s).unwrap();
     let d = dsmc(alpha, s);
     println!("alpha {alpha}, beta -0.5, kappa 2/5, S {s}, m1/m2 S^3, D 3; DSMC {d:?}");
     for v in &rungs {

@@ -14,12 +14,15 @@ use roughgas::theory::galerkin::{galerkin_host, Resolution};
 #[path = "common/galerkin_experiment.rs"]
 mod galerkin_experiment;
 
+const USAGE: &str =
+    "cargo run --release --example e2ls_identical -- ALPHA BETA K,P,E_HOST [K,P,E_HOST ...]";
+
 fn main() {
-    let (alpha, beta, rungs) = galerkin_experiment::args(
-        "cargo run --release --example e2ls_identical -- ALPHA BETA K,P,E_HOST [K,P,E_HOST ...]",
-        3,
+    let (alpha, beta, rungs) = galerkin_experiment::args(USAGE, 3);
+    let p = galerkin_experiment::or_usage(
+        ImpurityProblem::new(alpha, beta, alpha, beta, 0.4, 0.4, 1.0, 1.0),
+        USAGE,
     );
-    let p = ImpurityProblem::new(alpha, beta, alpha, beta, 0.4, 0.4, 1.0, 1.0).unwrap();
     use Family::*;
     let all = [ShiftedChi2, ShiftedQuartic, ShiftedIsotropic];
     for v in &rungs {

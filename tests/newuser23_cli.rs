@@ -38,7 +38,11 @@ fn the_hosts_range_in_a_refusal_is_the_one_that_is_enforced() {
             .unwrap_or_else(|| panic!("{args:?}: no range [100, N] in: {err}"));
         let replicas: f64 = extra[3].parse().unwrap();
         let impurities: f64 = extra[1].parse().unwrap();
-        let samples = if cmd == "dsmc" { (100.0 + 1.0) * 160.0 } else { 0.0 };
+        let samples = if cmd == "dsmc" {
+            (100.0 + 1.0) * 160.0
+        } else {
+            0.0
+        };
         let fit = ((8.0 * 1073741824.0 / replicas - samples) / per_particle).floor() - impurities;
         assert_eq!(upper as f64, fit, "{args:?}: {err}");
         // one above the stated upper end is refused for memory, naming --hosts (the check
@@ -47,7 +51,10 @@ fn the_hosts_range_in_a_refusal_is_the_one_that_is_enforced() {
         let mut args = vec![cmd, "--quiet", "--hosts", &above];
         args.extend(&extra);
         let err = run(&args).refused(&["--hosts", "8 GiB"]);
-        assert!(err.contains(&format!("[100, {upper}]")) || err.contains("would need"), "{err}");
+        assert!(
+            err.contains(&format!("[100, {upper}]")) || err.contains("would need"),
+            "{err}"
+        );
     }
 }
 
@@ -91,7 +98,9 @@ fn a_signal_after_the_figure_is_written_stops_nothing_and_says_so() {
         .collect::<Vec<_>>()
         .join(" ");
     assert!(
-        readme.contains("a signal that comes after `figure` wrote every file stopped nothing: exit status 0"),
+        readme.contains(
+            "a signal that comes after `figure` wrote every file stopped nothing: exit status 0"
+        ),
         "README's exit-status paragraph does not say it"
     );
 }
@@ -112,7 +121,10 @@ fn shipped(name: &str, source: &str, size: f64) -> (f64, f64) {
             }
         }
     }
-    assert!(found.0.is_finite() && found.1.is_finite(), "{path}: no {source} at {size}");
+    assert!(
+        found.0.is_finite() && found.1.is_finite(),
+        "{path}: no {source} at {size}"
+    );
     found
 }
 
@@ -134,9 +146,16 @@ fn galerkin(size: f64, alpha: &str, e: &str) -> (f64, f64, String) {
         "--json",
     ])
     .json();
-    let st = v["convergence"]["certificate"]["status"].as_str().unwrap().to_string();
+    let st = v["convergence"]["certificate"]["status"]
+        .as_str()
+        .unwrap()
+        .to_string();
     let i = &v["impurity"];
-    (i["tau_tr"].as_f64().unwrap(), i["tau_rot"].as_f64().unwrap(), st)
+    (
+        i["tau_tr"].as_f64().unwrap(),
+        i["tau_rot"].as_f64().unwrap(),
+        st,
+    )
 }
 
 /// README said the E = 1 Galerkin impurity is "+1.7 %" from DSMC at fig2b's sigma1/sigma2 2.5
@@ -157,14 +176,26 @@ fn readme_galerkin_percentages_are_the_shipped_csvs() {
     let (dt, dr) = shipped("fig2b", "DSMC", 2.5);
     let (gt, gr, st) = galerkin(2.5, "0.7", "1");
     assert_eq!(st, "converged");
-    let claim = format!("fig2b's σ1/σ2 2.5: τ_tr {}, τ_rot {}", pct(gt, dt), pct(gr, dr));
+    let claim = format!(
+        "fig2b's σ1/σ2 2.5: τ_tr {}, τ_rot {}",
+        pct(gt, dt),
+        pct(gr, dr)
+    );
     assert!(readme.contains(&claim), "README lacks `{claim}`");
     let (dt, dr) = shipped("fig2a", "DSMC", 2.5);
     let (gt, gr, _) = galerkin(2.5, "0.9", "1");
-    let claim = format!("(largest {} and {}, fig2a's σ1/σ2 2.5)", pct(gt, dt), pct(gr, dr));
+    let claim = format!(
+        "(largest {} and {}, fig2a's σ1/σ2 2.5)",
+        pct(gt, dt),
+        pct(gr, dr)
+    );
     assert!(readme.contains(&claim), "README lacks `{claim}`");
     // E = 0 next to the runaway: not converged, 3-21 % high
-    for (name, alpha, size) in [("fig2a", "0.9", 1.4), ("fig2a", "0.9", 2.5), ("fig2b", "0.7", 1.25)] {
+    for (name, alpha, size) in [
+        ("fig2a", "0.9", 1.4),
+        ("fig2a", "0.9", 2.5),
+        ("fig2b", "0.7", 1.25),
+    ] {
         let (dt, dr) = shipped(name, "DSMC", size);
         let (gt, gr, st) = galerkin(size, alpha, "0");
         assert_eq!(st, "not_converged", "{name} {size}");
@@ -173,7 +204,11 @@ fn readme_galerkin_percentages_are_the_shipped_csvs() {
     }
     assert!(readme.contains("impurity next to its runaway 3–21 % high against the shipped DSMC"));
     assert!(readme.contains("where its certificate says `not_converged`"));
-    let help = run(&["hcs", "--help"]).ok().split_whitespace().collect::<Vec<_>>().join(" ");
+    let help = run(&["hcs", "--help"])
+        .ok()
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
     assert!(
         help.contains("3-21 % high next to the runaway (not_converged there)"),
         "hcs --help: {help}"
@@ -210,7 +245,14 @@ fn a_batch_plan_of_disks_with_speed_classes_is_refused_before_it_runs() {
         assert!(!out.exists(), "{plan}: output written");
     }
     // as the command line refuses the same
-    let r = run(&["dsmc", "--selection", "classes", "--dimension", "2", "--quiet"]);
+    let r = run(&[
+        "dsmc",
+        "--selection",
+        "classes",
+        "--dimension",
+        "2",
+        "--quiet",
+    ]);
     r.refused(&["--selection"]);
 }
 
@@ -253,5 +295,60 @@ fn target_stderr_without_until_stationary_is_refused() {
         ])
         .json();
         assert_eq!(v["provenance"]["settings"]["target_stderr"], 0.05, "{cmd}");
+    }
+}
+
+/// The Galerkin experiments' examples (examples/common/galerkin_experiment.rs): `-- --help`
+/// said "argument 1 must be a number" (exit 2); an out-of-range ALPHA or S panicked in
+/// `ImpurityProblem::new(..).unwrap()` (exit 101); a rung out of the library's range (`100,5`)
+/// printed a debug `Err(InvalidParameter { .. })` and exited 0. Now the usage on stdout with
+/// exit 0 for --help, and the message with the usage, exit 2, for the others (each refused
+/// before any solve, so this runs in the time of the examples' build).
+#[test]
+fn the_galerkin_experiment_examples_give_usage_not_panics() {
+    let example = |name: &str, args: &[&str]| {
+        let mut c = std::process::Command::new(env!("CARGO"));
+        c.args(["run", "--quiet", "--release", "--example", name, "--"])
+            .args(args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"));
+        common::cli::output(&mut c)
+    };
+    for (name, scene) in [
+        ("e2orth_convergence", ["1.5", "2"]),
+        ("e2ls_convergence", ["1.5", "2"]),
+        ("e2ls_identical", ["1.5", "-0.5"]),
+    ] {
+        let rung = if name == "e2ls_identical" {
+            "20,5,1"
+        } else {
+            "20,5"
+        };
+        let r = example(name, &["--help"]);
+        assert_eq!(r.code, 0, "{name} --help: {}", r.stderr);
+        assert!(
+            r.stdout.starts_with("usage: cargo run --release --example"),
+            "{name}: {}",
+            r.stdout
+        );
+        let r = example(name, &[scene[0], scene[1], rung]);
+        assert_eq!(r.code, 2, "{name} {scene:?}: {}", r.stderr);
+        assert!(
+            r.stderr.contains("alpha22") && r.stderr.contains("[0, 1]"),
+            "{}",
+            r.stderr
+        );
+        assert!(r.stderr.contains("usage:"), "{}", r.stderr);
+        let bad = if name == "e2ls_identical" {
+            "100,5,1"
+        } else {
+            "100,5"
+        };
+        let r = example(name, &["0.9", "-0.5", bad]);
+        assert_eq!(r.code, 2, "{name} {bad}: {}", r.stdout);
+        assert!(
+            r.stderr.contains("--galerkin-spin-nodes") && r.stderr.contains("[2, 64]"),
+            "{}",
+            r.stderr
+        );
     }
 }
