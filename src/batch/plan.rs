@@ -435,9 +435,9 @@ impl Plan {
                                     "grid" => {
                                         "grid.dsmc.selection (or base.dsmc.selection)".to_string()
                                     }
-                                    point => format!(
-                                        "{point}dsmc.selection (or base.dsmc.selection)"
-                                    ),
+                                    point => {
+                                        format!("{point}dsmc.selection (or base.dsmc.selection)")
+                                    }
                                 };
                                 let allowed = allowed.replace("--dimension 2", "dimension = 2");
                                 in_file(
