@@ -352,3 +352,36 @@ fn the_galerkin_experiment_examples_give_usage_not_panics() {
         );
     }
 }
+
+/// `md --zero-density 0.005 --hosts 15000000` was accepted: each run fits in 8 GiB (5.4 GiB at
+/// 384 B a particle) but the two run side by side (`/usr/bin/time -f %M`: 150 MB for one run
+/// of 400000 hosts, 274 MB for the pair), 10.7 GiB together. The memory check is now on the
+/// pair; a pair that fits runs as before.
+#[test]
+fn md_zero_density_checks_the_memory_of_both_runs() {
+    let err = run(&[
+        "md",
+        "--quiet",
+        "--hosts",
+        "15000000",
+        "--impurities",
+        "1",
+        "--zero-density",
+        "0.005",
+    ])
+    .refused(&["--hosts", "8 GiB", "2 runs side by side"]);
+    assert!(err.contains("would need 10.7 GiB"), "{err}");
+    // the single run of the same size is within the bound (refused here only for its
+    // --collisions-per-particle 0, before any allocation)
+    run(&[
+        "md",
+        "--quiet",
+        "--hosts",
+        "15000000",
+        "--impurities",
+        "1",
+        "--collisions-per-particle",
+        "0",
+    ])
+    .refused(&["--collisions-per-particle"]);
+}

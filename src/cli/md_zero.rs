@@ -42,6 +42,20 @@ pub(super) fn run(
             )));
         }
     }
+    // both runs are held at once (side by side): the bound of md.md's memory check is on
+    // the pair (a pair of 1.5e7-host runs, each within 8 GiB, needed 11 GiB together)
+    let per_run = settings.replicas as f64
+        * (settings.hosts + settings.impurities) as f64
+        * md::BYTES_PER_PARTICLE as f64;
+    crate::error::check_memory(
+        2.0 * per_run,
+        settings.hosts,
+        settings.impurities,
+        &format!(
+            "--zero-density's 2 runs side by side x --replicas x (--hosts + --impurities) x {} B",
+            md::BYTES_PER_PARTICLE
+        ),
+    )?;
     let group = crate::io::MultiProgress::new();
     let opts = |packing: f64| RunOptions {
         quiet: args.quiet || args.json,

@@ -36,5 +36,5 @@ pub use report::{
     SpeciesCumulants, Stopped,
 };
 pub use run::{simulate, simulate_sampling};
-pub use settings::{ImpurityMode, Initial, MdSettings, MAX_PACKING};
+pub use settings::{ImpurityMode, Initial, MdSettings, BYTES_PER_PARTICLE, MAX_PACKING};
 pub use state::RunState;
