@@ -385,3 +385,23 @@ fn md_zero_density_checks_the_memory_of_both_runs() {
     ])
     .refused(&["--collisions-per-particle"]);
 }
+
+/// `hcs --kappa 1e-200` (spheres; disks alike) printed "host: theta = T2rot/T2tr = 0   zeta =
+/// NaN" (the JSON's zeta is null): the table now says the host is undecided in double
+/// precision, and prints no NaN; a small kappa that the host's equation keeps prints as before.
+#[test]
+fn hcs_table_prints_no_nan_for_a_host_lost_in_double_precision() {
+    for dim in ["3", "2"] {
+        let out = run(&["hcs", "--kappa", "1e-200", "--dimension", dim]).ok();
+        assert!(!out.contains("NaN") && !out.contains("inf"), "{out}");
+        assert!(
+            out.contains("host:     undecided in double precision"),
+            "{out}"
+        );
+        let out = run(&["hcs", "--kappa", "1e-100", "--dimension", dim]).ok();
+        assert!(
+            out.contains("host:     theta = T2rot/T2tr = 4.46429e-101"),
+            "{out}"
+        );
+    }
+}

@@ -188,6 +188,12 @@ fn print_human(p: &ImpurityProblem, h: &ImpurityHcs) {
         num(p.size_ratio())
     );
     match h.host {
+        // κ2 = 1e-200: the host's θ underflows to 0 and ζ is NaN (JSON null); the table
+        // printed "zeta = NaN"
+        HostState::Hcs(hh) if !hh.zeta.is_finite() => println!(
+            "host:     undecided in double precision: zeta is not finite (theta = T2rot/T2tr = {}); the parameters are so extreme that the host's HCS equation loses them (this says nothing about the physics)",
+            num(hh.theta)
+        ),
         HostState::Hcs(hh) => println!(
             "host:     theta = T2rot/T2tr = {}   zeta = {} (units {})",
             num(hh.theta),
