@@ -50,7 +50,7 @@ pub struct BatchArgs {
     pub galerkin_decades: Option<f64>,
     /// Galerkin theory: orientation levels E, 0 or 1 (default 1, galerkin.md §17, §21: within
     /// 1-2 % of DSMC, 0.40-0.44 CPU-s a point, an hcs call with its host; 0 is 4-10 ms an
-    /// impurity point but 3-20 % high next to the
+    /// impurity point but 3-21 % high (not_converged) next to the
     /// rotational runaway; overrides `galerkin_orientation`; derivations/galerkin.md §8). Only
     /// with the Galerkin theory. An output written by a plan without E before the default
     /// became 1 holds E = 0 points: resume it with `galerkin_orientation = 0`.

@@ -27,7 +27,7 @@ use pyo3::types::PyDict;
 ///                            Galerkin resolution (derivations/galerkin.md; K in [6, 64], P in
 ///                            [2, 6], D in [1, 8], E 1 (default, §17: within 1-2 % of DSMC,
 ///                            ~0.7 s a call, K 20 and P 5 by default) or 0 (isotropic, K 12
-///                            and P 3 by default, but 3-20 % high next to the runaway)).
+///                            and P 3 by default, but 3-21 % high next to the runaway, not_converged there)).
 ///                            The solve releases the GIL; Ctrl-C stops it after the rung in
 ///                            progress: KeyboardInterrupt with .partial None (no certified
 ///                            answer), or the whole dict if the last rung had begun

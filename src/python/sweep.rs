@@ -195,7 +195,7 @@ fn to_dict<'py>(
 ///             (derivations/galerkin.md: galerkin_spin_nodes K in [6, 64], default 20 (12
 ///             at E = 0); galerkin_laguerre P in [2, 6], default 5 (3 at E = 0);
 ///             galerkin_decades in [1, 8], default 3; galerkin_orientation E 1 (default,
-///             §17, 20-40 ms a point) or 0 (~10 ms, 3-20 % high next to the runaway))
+///             §17, 20-40 ms a point) or 0 (~10 ms, 3-21 % high next to the runaway, not_converged there))
 ///   physics   the fixed parameters, as in hcs(): alpha22=..., size_ratio=..., ...
 ///
 /// Columns: the varied value (named as the CLI's first column, e.g. "alpha" or

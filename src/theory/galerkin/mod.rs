@@ -49,8 +49,8 @@ pub use impurity::{galerkin_impurity, GalerkinImpurity, ImpurityFailure};
 
 /// The orientation level E of every ladder whose E is not given (`--galerkin-orientation`,
 /// plan key `galerkin_orientation`, Python `galerkin_orientation`): 1, the level that meets
-/// the accuracy targets (galerkin.md §8, §14.4), since galerkin.md §17 (E = 0 before: it
-/// certifies `converged` 3-20 % high next to the impurity's runaway). Reproduce lines and
+/// the accuracy targets (galerkin.md §8, §14.4), since galerkin.md §17 (E = 0 before: it is
+/// 3-21 % high next to the impurity's runaway, where its certificate says `not_converged`). Reproduce lines and
 /// provenances name E always; a batch key hashes the resolved E (an E = 0 key is the one
 /// earlier versions wrote, eq. 17.1), so none of them changes meaning with this default.
 pub const DEFAULT_ORIENTATION: usize = 1;
