@@ -227,7 +227,8 @@ fn array_size_error(points: u64) -> PyErr {
 ///             (derivations/galerkin.md: galerkin_spin_nodes K in [6, 64], default 20 (12
 ///             at E = 0); galerkin_laguerre P in [2, 6], default 5 (3 at E = 0);
 ///             galerkin_decades in [1, 8], default 3; galerkin_orientation E 1 (default,
-///             §17, 20-40 ms a point) or 0 (~10 ms, 3-20 % high next to the runaway))
+///             §17, 20-40 ms a point) or 0 (~10 ms, 3-21 % high next to the runaway,
+///             not_converged there))
 ///   force     allow more than 6250000 points (the CLI's 1 GB of CSV; the arrays take
 ///             60-300 B a point)
 ///   physics   the fixed parameters, as in hcs(): alpha22=..., size_ratio=..., ...
