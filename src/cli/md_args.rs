@@ -78,7 +78,8 @@ pub struct MdArgs {
         allow_negative_numbers = true
     )]
     pub sample_every: Option<f64>,
-    /// Cell edge in units of the largest contact diameter, >= 1. Default 2.
+    /// Smallest cell edge in host diameters, >= 1. Default 2. The edge is also at least the
+    /// largest contact diameter and, in a dilute gas, the edge of least cost (md.md eq. 3.4b).
     #[arg(long, allow_negative_numbers = true)]
     pub cell_factor: Option<f64>,
     /// Write the sampled time series to this CSV file.

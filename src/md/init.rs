@@ -71,16 +71,54 @@ pub fn max_contact(problem: &ImpurityProblem, s: &MdSettings) -> f64 {
 /// time flying across an almost empty box.
 pub const MAX_CROSSINGS_PER_COLLISION: f64 = 1e4;
 
-/// Cells per side (eqs. 3.1, 3.4): the edge is the larger of `cell_factor` contact diameters
-/// and the edge that balances cell crossings against pair checks at low density,
-/// `w* = (lambda / (13.5 n))^(1/4)` (eq. 3.4; `lambda` the host mean free path, `n` the fluid's
-/// number density), so that a dilute gas does not pay ~lambda/sigma crossings per collision;
-/// shrunk towards one diameter when the box is small; at least 3 cells (27 distinct neighbour
-/// cells) and at most `max(27, 16 N)` cells in all (memory bound).
-///
-/// Disks (eq. 11.4): 2 lambda/w crossings against 9 n w^2 / 2 pair checks per collision,
-/// `w* = (2 lambda / (9 n))^(1/3)`, at least 3 x 3 cells and at most `max(9, 16 N)` in all.
-pub fn cells_per_side(l: f64, contact: f64, s: &MdSettings, dim: Dimension) -> Result<usize> {
+/// A cell crossing's fixed cost (slab indices and occupancy, two list moves, the calendar
+/// walks, the crossing time) in units of one pair check of the cells it opens (eq. 3.4b):
+/// ~530 against ~120 instructions, the per-line counts of md.md §8.4.
+pub const CROSSING_COST_IN_PAIR_CHECKS: f64 = 4.5;
+
+/// The cell edge `w` at which a collision's cost is least in a gas of `n` partners per
+/// unit volume (area) and host mean free path `lambda` (eq. 3.4b): the root of
+/// `3^(d-1) n w^d [(d - 1) + 3 d w / (c_d lambda)] = r`, `r` =
+/// [`CROSSING_COST_IN_PAIR_CHECKS`], `c_d = d <|v_x|>/|v|` (3/2 for spheres, 4/pi for disks).
+/// The left side grows with `w`, so the root is found by bisection in `ln w`.
+pub fn balanced_edge(n: f64, lambda: f64, dim: Dimension) -> f64 {
+    let (d, c_d) = match dim {
+        Dimension::Three => (3, 1.5),
+        Dimension::Two => (2, 4.0 / PI),
+    };
+    let lhs = |w: f64| {
+        3f64.powi(d - 1) * n * w.powi(d) * ((d - 1) as f64 + 3.0 * d as f64 * w / (c_d * lambda))
+    };
+    let (mut lo, mut hi) = (1e-6f64, 1e9f64);
+    for _ in 0..200 {
+        let mid = (lo * hi).sqrt();
+        if lhs(mid) < CROSSING_COST_IN_PAIR_CHECKS {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        if hi / lo < 1.0 + 1e-12 {
+            break;
+        }
+    }
+    (lo * hi).sqrt()
+}
+
+/// Cells per side (eqs. 3.1, 3.4, 3.4b): the edge is the largest of `cell_factor` host
+/// diameters, the largest contact diameter `contact` (two touching particles in the same or
+/// adjacent cells) and the edge of least cost [`balanced_edge`] at the fluid's density (eq.
+/// 3.4b: the hosts in tracer mode, whose trajectory must not depend on how many tracers ride
+/// along, md.md §9.9; everyone in a mixture), so that a dilute gas pays neither ~lambda/sigma
+/// crossings per collision nor a slab crowded with pair checks; shrunk towards one contact
+/// diameter when the box is small; at least 3 cells (27 distinct neighbour cells) and at most
+/// `max(27, 16 N)` cells in all (memory bound). Disks (eq. 11.4): the same rule with d = 2.
+pub fn cells_per_side(
+    l: f64,
+    contact: f64,
+    host_sigma: f64,
+    s: &MdSettings,
+    dim: Dimension,
+) -> Result<usize> {
     let min_cells = (l / contact).floor();
     if min_cells < 3.0 {
         return Err(Error::invalid(
@@ -96,11 +134,8 @@ pub fn cells_per_side(l: f64, contact: f64, s: &MdSettings, dim: Dimension) -> R
     let n = number_density(fluid, l, dim);
     // host mean free path in units of the contact diameter scale (sigma2 = 1 in reduced units)
     let lambda = mean_free_path(n, dim);
-    let balanced = match dim {
-        Dimension::Three => (lambda / (13.5 * n)).powf(0.25),
-        Dimension::Two => (2.0 * lambda / (9.0 * n)).cbrt(),
-    };
-    let edge = (contact * s.cell_factor).max(balanced);
+    let balanced = balanced_edge(n, lambda, dim);
+    let edge = (host_sigma * s.cell_factor).max(contact).max(balanced);
     // a Knudsen box: every collision would cost ~d_t lambda/w crossings (eqs. 3.4, 11.4)
     let w_min = l / 3.0;
     let crossings = dim.d_t() as f64 * lambda / edge.min(w_min);
@@ -130,7 +165,7 @@ pub fn start(problem: &ImpurityProblem, s: &MdSettings) -> Result<Engine> {
     }
     let l = box_length(problem, s);
     let contact = max_contact(problem, s);
-    let m = cells_per_side(l, contact, s, problem.dimension)?;
+    let m = cells_per_side(l, contact, problem.host.sigma, s, problem.dimension)?;
     let (species, r, mut v, mut w) = start_configuration(problem, s)?;
     start_temperatures(problem, s, &species, &mut v, &mut w)?;
     let mut e = Engine::new(problem, l, m, species, r, v, w, s.pair11(problem), false);
@@ -301,7 +336,7 @@ fn start_tracers(problem: &ImpurityProblem, s: &MdSettings) -> Result<Engine> {
     let host = start_configuration(problem, &hosts_only)?;
     let l = box_length(problem, s);
     let contact = max_contact(problem, s);
-    let m = cells_per_side(l, contact, s, problem.dimension)?;
+    let m = cells_per_side(l, contact, problem.host.sigma, s, problem.dimension)?;
     let (mut species, mut r, mut v, mut w) = host;
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(s.seed);
     rng.long_jump();
@@ -376,4 +411,103 @@ fn start_temperatures(
         *wi *= sw[k];
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The cost per collision of eq. 3.4b, in pair checks.
+    fn cost(w: f64, n: f64, lambda: f64, dim: Dimension) -> f64 {
+        let (d, c_d) = match dim {
+            Dimension::Three => (3, 1.5),
+            Dimension::Two => (2, 4.0 / PI),
+        };
+        let cells = 3f64.powi(d - 1) * n * w.powi(d);
+        2.0 * lambda * c_d / w * (CROSSING_COST_IN_PAIR_CHECKS + cells) + 2.0 * 3.0 * cells
+    }
+
+    /// Eq. 3.4b's edge is the minimum of the cost it balances: 2 % either side costs more, in
+    /// dense and dilute gases of spheres and disks.
+    #[test]
+    fn the_balanced_edge_minimises_the_cost_per_collision() {
+        for dim in [Dimension::Three, Dimension::Two] {
+            for n in [0.3, 0.038, 0.0095, 0.0019, 1e-4] {
+                let lambda = mean_free_path(n, dim);
+                let w = balanced_edge(n, lambda, dim);
+                let c = cost(w, n, lambda, dim);
+                for f in [0.98, 1.02] {
+                    assert!(
+                        cost(f * w, n, lambda, dim) > c,
+                        "{dim:?} n {n}: w {w}, x{f}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// Dilute spheres: the edge grows as n^(-1/3) (w^3 -> r / (18 n)), not as eq. 3.4's
+    /// (lambda / n)^(1/4) ~ n^(-1/2).
+    #[test]
+    fn the_dilute_edge_scales_as_the_interparticle_distance() {
+        let dim = Dimension::Three;
+        let w = |n: f64| balanced_edge(n, mean_free_path(n, dim), dim);
+        let n = 1e-6;
+        let want = (CROSSING_COST_IN_PAIR_CHECKS / (18.0 * n)).cbrt();
+        assert!((w(n) / want - 1.0).abs() < 0.02, "{} vs {want}", w(n));
+        let slope = (w(n / 8.0) / w(n)).log2() / 3.0;
+        assert!(
+            (slope - 1.0 / 3.0).abs() < 0.01,
+            "d ln w / d ln(1/n) = {slope}"
+        );
+    }
+
+    fn m_for(
+        size_ratio: f64,
+        hosts: usize,
+        impurities: usize,
+        packing: f64,
+        dim: Dimension,
+    ) -> usize {
+        let p = ImpurityProblem::new(
+            0.9,
+            -0.5,
+            0.9,
+            -0.5,
+            0.4,
+            0.4,
+            size_ratio.powi(3),
+            size_ratio,
+        )
+        .unwrap()
+        .in_dimension(dim)
+        .unwrap();
+        let s = MdSettings {
+            hosts,
+            impurities,
+            packing,
+            ..MdSettings::default()
+        };
+        let l = box_length(&p, &s);
+        cells_per_side(l, max_contact(&p, &s), p.host.sigma, &s, dim).unwrap()
+    }
+
+    /// Eq. 3.4c: the grid of the default scene (2000 hosts at phi 0.02, w = 2 host diameters,
+    /// 18 cells per side) is the one before eq. 3.4b, so those trajectories keep their bits; a
+    /// tracer larger than the host no longer widens the cells to 2 d_max; and tracers never
+    /// change the grid, so the hosts' trajectory is the same with any number of them.
+    #[test]
+    fn the_grid_keeps_the_default_scene_and_ignores_the_tracers() {
+        let three = Dimension::Three;
+        assert_eq!(m_for(1.0, 2000, 0, 0.02, three), 18);
+        assert_eq!(m_for(1.0, 2000, 2000, 0.02, three), 18);
+        assert_eq!(m_for(1.5, 2000, 2000, 0.02, three), 18);
+        assert_eq!(
+            m_for(1.5, 2000, 1, 0.001, three),
+            m_for(1.5, 2000, 4000, 0.001, three)
+        );
+        // dilute: eq. 3.4b's edge, ~ (r / (18 n))^(1/3) = 5.1 host diameters at phi 0.001
+        let l = (2000.0 * PI / 6.0 / 0.001f64).cbrt();
+        assert_eq!(m_for(1.5, 2000, 2000, 0.001, three), 20, "box {l}");
+    }
 }
