@@ -145,6 +145,19 @@ pub fn check_positive(name: &str, value: f64) -> Result<f64> {
 /// Memory all replicas of a simulation together may hold, 8 GiB (DSMC's and MD's bound).
 pub const MAX_MEMORY_BYTES: f64 = 8.0 * 1024.0 * 1024.0 * 1024.0;
 
+/// The allowed `--hosts` of a simulation as its refusal states it: `[min, max]`, and at most
+/// `fit` (the hosts that fit in [`MAX_MEMORY_BYTES`] beside `beside`, e.g. "these --replicas
+/// and --impurities"), with `memory` saying how the bytes are counted. DSMC's and MD's one text.
+pub fn hosts_range(min: usize, max: usize, fit: usize, beside: &str, memory: &str) -> String {
+    match fit {
+        f if f >= max => format!("an integer in [{min}, {max}] ({memory})"),
+        f if f >= min => format!(
+            "an integer in [{min}, {f}] (at most {max}, and at most {f} beside {beside}: {memory})"
+        ),
+        _ => format!("an integer in [{min}, {max}], but none fits beside {beside} ({memory})"),
+    }
+}
+
 /// Check that a simulation's `bytes` fit in [`MAX_MEMORY_BYTES`]; the refusal names the larger
 /// of `--hosts` and `--impurities` (`--impurities 100000000` is not `--hosts 100`'s fault),
 /// with `formula` saying how `bytes` were counted.

@@ -166,11 +166,8 @@ impl DsmcSettings {
         let fit = (per_replica.max(0.0).floor() as usize).saturating_sub(self.impurities);
         let gib = crate::error::MAX_MEMORY_BYTES / 1073741824.0;
         let memory = format!("the run must fit in {gib:.0} GiB: --replicas x ((--hosts + --impurities) x {BYTES_PER_PARTICLE} B + samples x {BYTES_PER_SAMPLE} B)");
-        match fit {
-            f if f >= MAX_PARTICLES => format!("an integer in [{MIN_HOSTS}, {MAX_PARTICLES}] ({memory})"),
-            f if f >= MIN_HOSTS => format!("an integer in [{MIN_HOSTS}, {f}] (at most {MAX_PARTICLES}, and at most {f} beside these --replicas, --impurities and samples: {memory})"),
-            _ => format!("an integer in [{MIN_HOSTS}, {MAX_PARTICLES}], but none fits beside these --replicas, --impurities and samples ({memory})"),
-        }
+        let beside = "these --replicas, --impurities and samples";
+        crate::error::hosts_range(MIN_HOSTS, MAX_PARTICLES, fit, beside, &memory)
     }
 
     /// Validate ranges (errors name the flag).

@@ -159,11 +159,8 @@ impl MdSettings {
         let fit = (per_replica.floor() as usize).saturating_sub(self.impurities);
         let gib = crate::error::MAX_MEMORY_BYTES / 1073741824.0;
         let memory = format!("the run must fit in {gib:.0} GiB: --replicas x (--hosts + --impurities) x {BYTES_PER_PARTICLE} B");
-        match fit {
-            f if f >= MAX_HOSTS => format!("an integer in [{MIN_HOSTS}, {MAX_HOSTS}] ({memory})"),
-            f if f >= MIN_HOSTS => format!("an integer in [{MIN_HOSTS}, {f}] (at most {MAX_HOSTS}, and at most {f} beside these --replicas and --impurities: {memory})"),
-            _ => format!("an integer in [{MIN_HOSTS}, {MAX_HOSTS}], but none fits beside these --replicas and --impurities ({memory})"),
-        }
+        let beside = "these --replicas and --impurities";
+        crate::error::hosts_range(MIN_HOSTS, MAX_HOSTS, fit, beside, &memory)
     }
 
     /// With a `concentration`, set `impurities = round(x1 N2 / (1 - x1))` (at least 1).
