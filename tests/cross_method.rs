@@ -76,6 +76,8 @@ struct Sizes {
     hosts: usize,
     md_tracers: usize,
     md_cpp: f64,
+    /// MD runs until every ratio is stationary at 1 % (md.md §6), `md_cpp` the cap.
+    md_until_stationary: bool,
     dsmc_replicas: usize,
     dsmc_cpp: f64,
 }
@@ -105,6 +107,7 @@ fn run(z: &Sizes) -> (dsmc::DsmcReport, md::MdReport) {
         impurities: z.md_tracers,
         packing: 0.02,
         collisions_per_particle: z.md_cpp,
+        until_stationary: z.md_until_stationary,
         seed: 7,
         initial: Initial::Theory,
         ..Default::default()
@@ -133,15 +136,20 @@ fn run(z: &Sizes) -> (dsmc::DsmcReport, md::MdReport) {
 }
 
 /// The default-suite version. MD's theta is correlated over ~20 collisions per particle
-/// (measured, beta = -0.5: slow spin relaxation), so a stationary verdict (100 correlation
-/// times, observables.md eq. 2.7) needs ~2000 collisions per particle of a single MD box (3000 here, for margin): the
-/// cost of a comparison that can see 2 % (~12 s of CPU).
+/// (measured, beta = -0.5: slow spin relaxation) and tau_tr inherits tau_rot's 30-55 (the
+/// slowest of its coupled series, observables.md eq. 2.5b), so a stationary verdict (100
+/// correlation times, eq. 2.7) needs 3000-5500 collisions per particle of a single MD box:
+/// a fixed 3000 passed or failed with the seed (seed 7 failed once md.md eq. 3.4b changed the
+/// cell grid, 16 -> 18 cells a side: tau_tr's stationary part spanned 57 of its 100 pooled
+/// correlation times). The box runs until stationary (capped at 8000; seed 7 stops at 6554):
+/// ~20 s of CPU for a comparison that can see 2 %.
 #[test]
 fn dsmc_md_and_theory_agree_on_the_seed_scene_short() {
     let (d, m) = run(&Sizes {
         hosts: 2000,
         md_tracers: 200,
-        md_cpp: 3000.0,
+        md_cpp: 8000.0,
+        md_until_stationary: true,
         dsmc_replicas: 8,
         dsmc_cpp: 1500.0,
     });
@@ -165,6 +173,7 @@ fn dsmc_md_and_theory_agree_on_the_seed_scene_long() {
         hosts: 2000,
         md_tracers: 2000,
         md_cpp: 8000.0,
+        md_until_stationary: false,
         dsmc_replicas: 8,
         dsmc_cpp: 3000.0,
     });
