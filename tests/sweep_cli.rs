@@ -351,6 +351,62 @@ fn interrupted_sweep_keeps_complete_rows_and_exits_3() {
         .all(|l| l.split(',').count() == 8));
 }
 
+/// A Sonine sweep whose every point solves its host (`--vary alpha`: 40-50 ms a point) stops
+/// at its first chunks' end on Ctrl-C. Its chunks were the Maxwellian's 32768 points in tasks
+/// of 1024 (sweep::chunking): 1000 points were one task on one thread and one chunk, so the
+/// signal waited ~45 s for the whole sweep. Now 4-point tasks, the first chunk 16 points a
+/// thread, grown to ~0.25 s of work (sweep::CHUNK_SECONDS): the rows end well before 1000.
+#[test]
+fn interrupted_sonine_sweep_stops_after_a_small_chunk() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("sonine.csv");
+    let child = roughgas()
+        .args([
+            "sweep", "--theory", "sonine", "--vary", "alpha", "--from", "0.5", "--to", "1",
+            "--points", "1000", "--quiet", "--out",
+        ])
+        .arg(&out)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // wait for the first data rows (the temporary file holds more than its two comment and
+    // header lines)
+    let t0 = std::time::Instant::now();
+    let lines = || {
+        std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| std::fs::read_to_string(e.unwrap().path()).unwrap_or_default())
+            .map(|t| t.lines().count())
+            .sum::<usize>()
+    };
+    while lines() < 3 {
+        assert!(t0.elapsed().as_secs() < 60, "sweep did not start");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    common::interrupt::sigint(&child, 2);
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let text = std::fs::read_to_string(&out).unwrap();
+    let last = text.lines().last().unwrap();
+    let written: u64 = last
+        .strip_prefix("# interrupted: ")
+        .and_then(|r| r.split_once(' '))
+        .map(|(k, _)| k.parse().unwrap())
+        .unwrap_or_else(|| panic!("last line: {last}"));
+    // a chunk is ~0.25 s of work, ~10-30 points at 40-50 ms a point on 1-2 threads (the first
+    // 16 a thread); 1000 would mean the whole sweep ran before the signal was looked at
+    assert!(
+        written > 0 && written <= 200,
+        "{written} of 1000 points written"
+    );
+    assert_eq!(text.lines().count() as u64, written + 3);
+}
+
 /// A sweep whose output would exceed 1 GB is refused (exit 2, naming --points and --force)
 /// before anything is written; integral floats are accepted as counts, fractions are not.
 #[test]

@@ -1468,6 +1468,20 @@ fn reproduce_args(args: &SweepArgs) -> Vec<String> {
     out
 }
 
+/// Points of a Sonine sweep a parallel task (a point costs ~1 ms on an equal-density line, where
+/// the host is solved once, to 40-50 ms where every point solves its host, e.g. `--vary alpha`;
+/// each is solved on its own: the tasks change no number), and tasks a thread in a sweep's first
+/// chunk. Tasks of [`CONTINUATION_BLOCK`] points made a Sonine sweep below 1024 points one task on
+/// one thread, and its 32768-point chunks kept a Ctrl-C waiting for minutes.
+pub const SONINE_TASK: u64 = 4;
+/// Tasks a thread in the first chunk of a Sonine sweep (see [`SONINE_TASK`]): 0.1-0.5 s of work
+/// where a point solves its host; the CLI grows a chunk that took under [`CHUNK_SECONDS`] / 2 to
+/// the size that takes [`CHUNK_SECONDS`].
+pub const SONINE_TASKS_PER_THREAD: u64 = 4;
+/// The wall time a chunk of a Sonine sweep aims at in the CLI: a Ctrl-C is answered within about
+/// this, and a chunk's last task (4 points) idles the other threads for a small part of it.
+pub const CHUNK_SECONDS: f64 = 0.25;
+
 /// `(chunk, task)`: points between two looks for Ctrl-C, and points per parallel task, of a
 /// sweep in `mode` on `threads` threads (the CLI's and Python's sweeps share it). The split
 /// changes no number: every point is computed on its own, a Galerkin point in its line block
@@ -1481,6 +1495,10 @@ pub fn chunking(mode: Mode, threads: usize) -> (u64, u64) {
         Mode::Galerkin => (block * threads.max(1) as u64, block),
         // a tracer task is a group of the lanes' blocks (eq. 8.27)
         Mode::Tracer => (1 << 15, LANES as u64 * CONTINUATION_BLOCK),
+        Mode::Sonine => {
+            let first = SONINE_TASK * SONINE_TASKS_PER_THREAD * threads.max(1) as u64;
+            (first, SONINE_TASK)
+        }
         _ => (1 << 15, CONTINUATION_BLOCK),
     }
 }
@@ -1534,7 +1552,8 @@ fn write_sweep(
     write!(sink, "{}{header}", crate::provenance::csv_comment(&prov))?;
     // a chunk takes well under a second: Ctrl-C is answered promptly (a Galerkin point costs
     // milliseconds to tens of milliseconds: one line block a task, one a thread a chunk)
-    let (chunk, sub) = chunking(plan.mode, rayon::current_num_threads());
+    let threads = rayon::current_num_threads().max(1) as u64;
+    let (mut chunk, mut sub) = chunking(plan.mode, threads as usize);
     // progress by chunk (a Maxwellian chunk is 32768 points: a 10^6-point sweep moves it 31
     // times; a Galerkin chunk a few points)
     let pb = crate::io::progress_bar(args.points, "sweep", args.quiet);
@@ -1550,6 +1569,7 @@ fn write_sweep(
             return Ok(());
         }
         let end = (start + chunk).min(args.points);
+        let clock = std::time::Instant::now();
         let block: Vec<String> = (0..(end - start).div_ceil(sub) as usize)
             .into_par_iter()
             .map(|c| {
@@ -1565,6 +1585,16 @@ fn write_sweep(
         }
         pb.inc(end - start);
         start = end;
+        // a Sonine chunk grows to about CHUNK_SECONDS of work, its tasks with it (the points
+        // are independent: no number depends on the chunks or tasks)
+        let seconds = clock.elapsed().as_secs_f64();
+        if sonine && seconds < CHUNK_SECONDS / 2.0 {
+            // to the size that takes CHUNK_SECONDS at this chunk's rate, at most x64 a step
+            let grow = (CHUNK_SECONDS / seconds.max(1e-9)).min(64.0);
+            chunk = ((chunk as f64 * grow) as u64).min(1 << 15);
+            sub = (chunk / (threads * SONINE_TASKS_PER_THREAD))
+                .clamp(SONINE_TASK, CONTINUATION_BLOCK);
+        }
     }
     pb.finish_and_clear();
     Ok(())

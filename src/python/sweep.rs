@@ -20,16 +20,6 @@ pub const RENAMES: &[(&str, &str)] = &[("start", "from"), ("stop", "to")];
 /// last) are a quarter of those of the CLI's 32768 (impurity-hcs.md eq. 8.13).
 pub const TRACER_CHUNK: u64 = 1 << 17;
 
-/// Points of a Sonine sweep a parallel task (a point costs 5-30 ms, each solved on its own:
-/// the tasks change no number) and tasks a thread between two checks for Ctrl-C: a chunk is
-/// 0.1-0.5 s of work. The CLI's 32768-point chunks in tasks of 1024 points made every Sonine
-/// sweep below 1024 points one task on one thread, and a Ctrl-C wait for the whole sweep
-/// (minutes) and then lose it (the `KeyboardInterrupt` came after the last point, without
-/// `.partial`).
-pub const SONINE_TASK: u64 = 4;
-/// Tasks a thread in a chunk of a Sonine sweep (see [`SONINE_TASK`]).
-pub const SONINE_TASKS_PER_THREAD: u64 = 4;
-
 /// Ask the kernel for transparent huge pages (2 MiB) behind the whole 2 MiB-aligned part of
 /// `v`'s buffer before its pages are first touched (Linux `madvise(MADV_HUGEPAGE)`, a hint:
 /// nothing changes where it is refused). A 10^6-row sweep's columns are ~80 MB of fresh
@@ -309,10 +299,6 @@ pub fn sweep(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<
     let (chunk, sub) = crate::cli::sweep::chunking(plan.mode, rayon::current_num_threads());
     let (chunk, sub) = match plan.mode {
         Mode::Tracer => (TRACER_CHUNK, sub),
-        Mode::Sonine => {
-            let threads = rayon::current_num_threads().max(1) as u64;
-            (SONINE_TASK * SONINE_TASKS_PER_THREAD * threads, SONINE_TASK)
-        }
         _ => (chunk, sub),
     };
     let (chunk, sub) = (chunk as usize, sub as usize);
