@@ -182,7 +182,8 @@ pub const FIG2_MD_PACKINGS: (f64, f64) = (0.02, 0.005);
 /// sigma1/sigma2 1.5, alpha 0.9 (175.6 +- 1.2 against DSMC's 183.6 +- 0.5 at the same 2000
 /// hosts), the line through 0.02 and 0.001 about 1.5 % low (180.9 +- 0.9; md.md §9.9d-e); in
 /// fig2 itself -0.6 % of its DSMC (0.7 combined errors, md.md Table 9.2b). It about doubles
-/// that point's CPU (the run at 0.001 costs 816 CPU-s against ~350 at 0.005). Below
+/// that point's CPU (the run at 0.001 costs 816 CPU-s against ~350 at 0.005, measured before
+/// md.md eq. 3.4b cut a phi = 0.001 run's CPU x0.66). Below
 /// 1.4 the two lines agree within errors (fig2's points at 1.25, alpha 0.9 and 0.7: MD within
 /// 0.3 % and 0.3 combined errors of DSMC).
 pub const FIG2_MD_RUNAWAY: fig2::RunawayPacking = fig2::RunawayPacking {
