@@ -365,15 +365,10 @@ fn disk_tracers_do_not_act_on_the_hosts() {
         impurity_mode: md::ImpurityMode::Tracer,
         ..mixture(500, impurities, 0.02, 0.0, 4)
     };
-    // the collapse guard a run sets (md::RunState::new): without it the squeeze rule (md.md
-    // eq. 9.6) never fires and a tracer trapped between two closing hosts bounces forever
-    let start = |s: &MdSettings| {
-        let mut e = init::start(&p, s).unwrap();
-        let nu = md::state::enskog_frequency(&p, s, e.box_edge());
-        e.set_collapse_guard(s.collapse_gap, 1.0 / nu, s.collapse_streak);
-        e
-    };
-    let (mut a, mut b) = (start(&tracer(0)), start(&tracer(50)));
+    // init::start sets the collapse guard: without it the squeeze rule (md.md eq. 9.6) never
+    // fired here and a tracer trapped between two closing hosts bounced forever at one instant
+    let mut a = init::start(&p, &tracer(0)).unwrap();
+    let mut b = init::start(&p, &tracer(50)).unwrap();
     while a.n22() < 5000 {
         assert!(a.step());
     }

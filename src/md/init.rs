@@ -158,11 +158,22 @@ pub fn cells_per_side(
     Ok(m as usize)
 }
 
-/// Build the start configuration and predict all events.
+/// Build the start configuration, predict all events and set the collapse guard (eq. 5.5:
+/// `collapse_gap` Enskog mean free times, eq. 2.5). Every engine gets the guard: an engine
+/// without it has no squeeze rule (md.md eq. 9.6), and a tracer trapped between two closing
+/// hosts bounces forever at one instant (a test built its engines without it and looped).
 pub fn start(problem: &ImpurityProblem, s: &MdSettings) -> Result<Engine> {
-    if s.impurity_mode == ImpurityMode::Tracer {
-        return start_tracers(problem, s);
-    }
+    let mut e = match s.impurity_mode {
+        ImpurityMode::Tracer => start_tracers(problem, s)?,
+        ImpurityMode::Mixture => start_mixture(problem, s)?,
+    };
+    let nu = enskog_frequency(problem, s, e.l);
+    e.set_collapse_guard(s.collapse_gap, 1.0 / nu, s.collapse_streak);
+    Ok(e)
+}
+
+/// The start of a finite-concentration mixture (everyone on the lattice, eqs. 1.1-1.2).
+fn start_mixture(problem: &ImpurityProblem, s: &MdSettings) -> Result<Engine> {
     let l = box_length(problem, s);
     let contact = max_contact(problem, s);
     let m = cells_per_side(l, contact, problem.host.sigma, s, problem.dimension)?;
@@ -171,6 +182,35 @@ pub fn start(problem: &ImpurityProblem, s: &MdSettings) -> Result<Engine> {
     let mut e = Engine::new(problem, l, m, species, r, v, w, s.pair11(problem), false);
     e.predict_all();
     Ok(e)
+}
+
+/// Enskog host-host collision frequency per host at T = 1 (eq. 2.5): spheres
+/// `4 sqrt(pi) n sigma^2 sqrt(T/m) g(phi)`, disks `2 sqrt(pi) n sigma sqrt(T/m) chi(phi)`
+/// (eq. 11.5), `n` the hosts' number density in the box of edge `l`.
+pub fn enskog_frequency(problem: &ImpurityProblem, s: &MdSettings, l: f64) -> f64 {
+    let h = &problem.host;
+    match problem.dimension {
+        crate::model::Dimension::Three => {
+            let n2 = s.hosts as f64 / (l * l * l);
+            enskog_contact(s.packing)
+                * crate::theory::rates::collision_frequency(n2, h.sigma, 1.0, h.mass)
+        }
+        crate::model::Dimension::Two => {
+            let n2 = s.hosts as f64 / (l * l);
+            disk_contact(s.packing) * 2.0 * (std::f64::consts::PI / h.mass).sqrt() * n2 * h.sigma
+        }
+    }
+}
+
+/// Henderson's contact value of the pair correlation of hard disks,
+/// `chi(phi) = (1 - 7 phi/16)/(1 - phi)^2` (eq. 11.5).
+pub fn disk_contact(phi: f64) -> f64 {
+    (1.0 - 7.0 * phi / 16.0) / ((1.0 - phi) * (1.0 - phi))
+}
+
+/// Carnahan-Starling contact value of the pair correlation, `g(sigma) = (1 - phi/2)/(1 - phi)^3` (eq. 2.5).
+pub fn enskog_contact(phi: f64) -> f64 {
+    (1.0 - 0.5 * phi) / (1.0 - phi).powi(3)
 }
 
 /// Species, positions, velocities and spins of a mixture start (eqs. 1.1-1.2).

@@ -31,11 +31,10 @@ pub struct RunState {
 }
 
 impl RunState {
-    /// A fresh run: start configuration, mean free time from Enskog (eq. 2.5), sample 0.
+    /// A fresh run: start configuration (with its collapse guard), sample 0.
     pub fn new(problem: &ImpurityProblem, s: &MdSettings) -> Result<Self> {
-        let mut engine = init::start(problem, s)?;
-        let nu = enskog_frequency(problem, s, engine.l);
-        engine.set_collapse_guard(s.collapse_gap, 1.0 / nu, s.collapse_streak);
+        // the start sets the collapse guard (eq. 5.5) from the Enskog mean free time (eq. 2.5)
+        let engine = init::start(problem, s)?;
         let e0 = engine.fluid_energy();
         let mut st = RunState {
             engine,
@@ -156,31 +155,6 @@ fn add_distributions(
     );
 }
 
-/// Enskog host-host collision frequency per host at T = 1 (eq. 2.5): spheres
-/// `4 sqrt(pi) n sigma^2 sqrt(T/m) g(phi)`, disks `2 sqrt(pi) n sigma sqrt(T/m) chi(phi)`
-/// (eq. 11.5), `n` the hosts' number density in the box of edge `l`.
-pub fn enskog_frequency(problem: &ImpurityProblem, s: &MdSettings, l: f64) -> f64 {
-    let h = &problem.host;
-    match problem.dimension {
-        crate::model::Dimension::Three => {
-            let n2 = s.hosts as f64 / (l * l * l);
-            enskog_contact(s.packing)
-                * crate::theory::rates::collision_frequency(n2, h.sigma, 1.0, h.mass)
-        }
-        crate::model::Dimension::Two => {
-            let n2 = s.hosts as f64 / (l * l);
-            disk_contact(s.packing) * 2.0 * (std::f64::consts::PI / h.mass).sqrt() * n2 * h.sigma
-        }
-    }
-}
-
-/// Henderson's contact value of the pair correlation of hard disks,
-/// `chi(phi) = (1 - 7 phi/16)/(1 - phi)^2` (eq. 11.5).
-pub fn disk_contact(phi: f64) -> f64 {
-    (1.0 - 7.0 * phi / 16.0) / ((1.0 - phi) * (1.0 - phi))
-}
-
-/// Carnahan-Starling contact value of the pair correlation, `g(sigma) = (1 - phi/2)/(1 - phi)^3` (eq. 2.5).
-pub fn enskog_contact(phi: f64) -> f64 {
-    (1.0 - 0.5 * phi) / (1.0 - phi).powi(3)
-}
+// the Enskog frequency and contact values live in `init` (the start sets the collapse guard
+// from them); their paths here stay
+pub use super::init::{disk_contact, enskog_contact, enskog_frequency};
