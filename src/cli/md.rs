@@ -102,6 +102,16 @@ pub fn simulate(args: &MdArgs, keep_series: bool) -> Result<MdRun> {
     simulate_resolved(args, problem, settings, keep_series)
 }
 
+/// `md --zero-density LOW`'s pair of runs and their extrapolation (md.md eq. 9.7), resolved
+/// from the flags as [`run`] resolves them: the route the Python module shares.
+pub fn simulate_zero_density(args: &MdArgs) -> Result<super::md_zero::ZeroDensityRun> {
+    let (problem, settings) = resolve(args)?;
+    let low = args
+        .zero_density
+        .ok_or_else(|| Error::InvalidInput("simulate_zero_density needs --zero-density".into()))?;
+    super::md_zero::simulate_pair(args, &problem, &settings, low)
+}
+
 /// [`simulate`] keeping the sampled series only when the run is one trajectory (with
 /// `--replicas` above 1 there is no one series, and the series is refused, md.md eq. 6.1):
 /// the Python module's `md(...)`, which returns the series of a single run.

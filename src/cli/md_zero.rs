@@ -9,13 +9,70 @@ use crate::observe::Estimate;
 use crate::{Error, ImpurityProblem, Result};
 use serde_json::json;
 
-/// Run `settings` at its packing and at `low`, and report both runs and eq. 9.7.
+/// Run `settings` at its packing and at `low`, and report both runs and eq. 9.7 (`--json`'s
+/// document or the table), the runs' failure as the error.
 pub(super) fn run(
     args: &MdArgs,
     problem: &ImpurityProblem,
     settings: &MdSettings,
     low: f64,
 ) -> Result<()> {
+    let z = simulate_pair(args, problem, settings, low)?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&z.json)?);
+    } else {
+        let (a, b) = (&z.runs[0], &z.runs[1]);
+        print_human(
+            a,
+            b,
+            z.extrapolated.as_ref(),
+            &Comparison::of(problem, &z.settings[0]),
+            (&z.settings[0], &z.settings[1]),
+            problem.dimension.is_three(),
+        );
+    }
+    if z.interrupted() {
+        eprintln!("roughgas: interrupted: results so far (\"interrupted\": true)");
+    }
+    match z.failure() {
+        Some(f) => Err(Error::Simulation(f.clone())),
+        None => Ok(()),
+    }
+}
+
+/// The pair of `--zero-density`: both runs, the settings each ran to (their targets after eq.
+/// 9.7c), the extrapolation (eq. 9.7; `None` unless both runs finished) and `--json`'s document.
+pub struct ZeroDensityRun {
+    /// The runs at `--packing` and at the lower packing.
+    pub runs: [md::MdReport; 2],
+    /// Their settings (packing and the target each ran to).
+    pub settings: [MdSettings; 2],
+    /// theta, tau_tr, tau_rot at phi -> 0 (eq. 9.7), with the point's own verdict (eq. 9.7c).
+    pub extrapolated: Option<[Estimate; 3]>,
+    /// The document `--zero-density --json` prints.
+    pub json: serde_json::Value,
+}
+
+impl ZeroDensityRun {
+    /// Whether a run was interrupted (its results so far are in the document).
+    pub fn interrupted(&self) -> bool {
+        self.runs.iter().any(|r| r.interrupted)
+    }
+
+    /// The first run's failure, if one stopped early (the CLI's error, exit 1).
+    pub fn failure(&self) -> Option<&String> {
+        self.runs.iter().find_map(|r| r.failure.as_ref())
+    }
+}
+
+/// Both runs of `--zero-density LOW` (side by side, then re-run to tighter targets by eq. 9.7c
+/// under `--until-stationary`) and their extrapolation: the CLI's and Python's one route.
+pub fn simulate_pair(
+    args: &MdArgs,
+    problem: &ImpurityProblem,
+    settings: &MdSettings,
+    low: f64,
+) -> Result<ZeroDensityRun> {
     let high = settings.packing;
     if !(low.is_finite() && low > 0.0 && low < high) {
         return Err(Error::invalid(
@@ -134,42 +191,29 @@ pub(super) fn run(
         }
         zs
     });
-    if args.json {
-        let zero = extrapolated.as_ref().map(|[theta, tau_tr, tau_rot]| {
-            json!({
-                "packings": [high, low],
-                "theta": theta, "tau_tr": tau_tr, "tau_rot": tau_rot,
-                // a run capped before --until-stationary's check passed is not stationary
-                // (md.md §10), nor then is the extrapolation from it
-                "stationary": theta.stationary && tau_tr.stationary && tau_rot.stationary
-                    && a.stationary && b.stationary,
-                "method": "linear extrapolation in the packing to 0 (md.md eq. 9.7)",
-            })
-        });
-        let v = json!({
-            "zero_density": zero,
-            "theory": theory.json(),
-            "runs": runs,
-            "provenance": prov,
-        });
-        println!("{}", serde_json::to_string_pretty(&v)?);
-    } else {
-        print_human(
-            &a,
-            &b,
-            extrapolated.as_ref(),
-            &theory,
-            (settings, &low_settings),
-            problem.dimension.is_three(),
-        );
-    }
-    if a.interrupted || b.interrupted {
-        eprintln!("roughgas: interrupted: results so far (\"interrupted\": true)");
-    }
-    match (&a.failure, &b.failure) {
-        (Some(f), _) | (_, Some(f)) => Err(Error::Simulation(f.clone())),
-        _ => Ok(()),
-    }
+    let zero = extrapolated.as_ref().map(|[theta, tau_tr, tau_rot]| {
+        json!({
+            "packings": [high, low],
+            "theta": theta, "tau_tr": tau_tr, "tau_rot": tau_rot,
+            // a run capped before --until-stationary's check passed is not stationary
+            // (md.md §10), nor then is the extrapolation from it
+            "stationary": theta.stationary && tau_tr.stationary && tau_rot.stationary
+                && a.stationary && b.stationary,
+            "method": "linear extrapolation in the packing to 0 (md.md eq. 9.7)",
+        })
+    });
+    let json = json!({
+        "zero_density": zero,
+        "theory": theory.json(),
+        "runs": runs,
+        "provenance": prov,
+    });
+    Ok(ZeroDensityRun {
+        runs: [a, b],
+        settings: [settings.clone(), low_settings],
+        extrapolated,
+        json,
+    })
 }
 
 /// The ratios `--until-stationary` judges (md.md eq. 4.6: theta, tau_tr, tau_rot where finite)

@@ -10,7 +10,7 @@ pub mod hcs;
 pub mod md;
 mod md_args;
 mod md_show;
-mod md_zero;
+pub mod md_zero;
 pub mod merge;
 pub mod mimic;
 pub mod physics;

@@ -1,11 +1,11 @@
 //! `roughgas.md(...)`: `roughgas md --json` as a dict, with the sampled series (the
 //! `--series` CSV's columns) as numpy arrays under "series".
 
-use crate::cli::md::{simulate_with_series_of_one, MdArgs};
+use crate::cli::md::{simulate_with_series_of_one, simulate_zero_density, MdArgs};
 use crate::python::conversions::{argv, csv_columns, parse, to_python};
 use crate::python::errors::to_py;
 use crate::python::interrupt::{stopped_by_another, watched, with_partial};
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -16,8 +16,10 @@ use pyo3::types::PyDict;
 /// with replicas >= 2 (independent trajectories pooled, as the CLI's --replicas, also with
 /// until_stationary) there is no "series", as the CLI's --series needs one replica.
 /// Keywords are the CLI's flags with `_` for `-`, same defaults (hosts=4000, impurities=40,
-/// packing=0.02, collisions_per_particle=200); physics as in hcs(). `zero_density` (a pair
-/// of runs) is the CLI's only.
+/// packing=0.02, collisions_per_particle=200); physics as in hcs(). With `zero_density=LOW`
+/// the dict of `md --zero-density LOW --json`: "zero_density" (theta, tau_tr, tau_rot
+/// extrapolated to phi -> 0 from `packing` and LOW, md.md eq. 9.7, or None unless both runs
+/// finished), "runs" (the two reports), "theory", "provenance"; no "series".
 ///
 /// The run releases the GIL. Ctrl-C stops it at its next safe point as the CLI's SIGINT
 /// does: KeyboardInterrupt is raised with `.partial`, the dict of the result so far
@@ -34,9 +36,7 @@ pub fn md(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<PyA
         &[],
     )?;
     if args.zero_density.is_some() {
-        return Err(PyValueError::new_err(
-            "zero_density: not available from Python (a pair of runs: use the CLI's md --zero-density, or run md() at two packings)",
-        ));
+        return zero_density(py, &args);
     }
     // the series of a single run; with replicas (R >= 2) none: asking for it made every
     // md(replicas=2) a ValueError ("replicas above 1 does not take ... series")
@@ -58,6 +58,29 @@ pub fn md(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<PyA
         return Err(stopped_by_another(py, out));
     }
     if let Some(f) = &run.report.failure {
+        let e = to_py(crate::Error::Simulation(f.clone()), &[]);
+        let _ = e.value(py).setattr("report", out);
+        return Err(e);
+    }
+    Ok(out.unbind())
+}
+
+/// `md(zero_density=LOW)`: the CLI's pair of runs (side by side) and their extrapolation, the
+/// same document; interruption and failure as for one run (`.partial`, `.report`).
+fn zero_density(py: Python<'_>, args: &MdArgs) -> PyResult<Py<PyAny>> {
+    let (result, signal) = watched(py, || simulate_zero_density(args));
+    let run = match (result, signal.is_some()) {
+        (Err(_), true) => return Err(signal.unwrap_or_else(|| PyRuntimeError::new_err(""))),
+        (r, _) => r.map_err(|e| to_py(e, &[]))?,
+    };
+    let out = to_python(py, &run.json)?;
+    if let Some(sig) = signal {
+        return Err(with_partial(py, sig, out));
+    }
+    if run.interrupted() {
+        return Err(stopped_by_another(py, out));
+    }
+    if let Some(f) = run.failure() {
         let e = to_py(crate::Error::Simulation(f.clone()), &[]);
         let _ = e.value(py).setattr("report", out);
         return Err(e);

@@ -432,8 +432,34 @@ class MdTest(unittest.TestCase):
             roughgas.md(packing=0.9, quiet=True)
         self.assertIn("packing", str(c.exception))
         with self.assertRaises(ValueError) as c:
-            roughgas.md(zero_density=0.005, quiet=True)
+            roughgas.md(zero_density=0.03, quiet=True)  # above packing 0.02
         self.assertIn("zero_density", str(c.exception))
+        self.assertIn("(0, packing = 0.02)", str(c.exception))
+
+    def test_zero_density_equals_the_cli_and_eq_9_7(self):
+        # session 23: md(zero_density=...) was refused ("the CLI's only"); now the CLI's pair of
+        # runs and its document. The extrapolation is eq. 9.7's line through the two runs:
+        # x0 = (phi_a x_b - phi_b x_a) / (phi_a - phi_b), its error the same weights' sum in
+        # quadrature; both checked on the numbers the module returns
+        kw = {"hosts": 300, "impurities": 30, "collisions_per_particle": 20, "quiet": True}
+        got = roughgas.md(zero_density=0.005, **kw)
+        want = cli_json(
+            "md", "--hosts", "300", "--impurities", "30", "--collisions-per-particle", "20",
+            "--quiet", "--zero-density", "0.005", "--json",
+        )
+        self.assertNotIn("series", got)
+        self.assertEqual(without_timings(got), without_timings(want))
+        z = got["zero_density"]
+        self.assertEqual(z["packings"], [0.02, 0.005])
+        a, b = got["runs"]
+        self.assertEqual((a["packing"], b["packing"]), (0.02, 0.005))
+        pa, pb = 0.02, 0.005
+        for q in ("theta", "tau_tr", "tau_rot"):
+            xa, xb = a[q]["mean"], b[q]["mean"]
+            line = (pa * xb - pb * xa) / (pa - pb)
+            self.assertAlmostEqual(z[q]["mean"], line, delta=1e-12 * abs(line), msg=q)
+            se = math.hypot(pa * b[q]["stderr"], pb * a[q]["stderr"]) / (pa - pb)
+            self.assertAlmostEqual(z[q]["stderr"], se, delta=1e-9 * se, msg=q)
 
     def test_replicas_until_stationary_equal_the_cli(self):
         # newuser21: md(replicas=2) raised ValueError "replicas above 1 does not take
