@@ -27,7 +27,7 @@ use pyo3::types::PyDict;
 /// the main thread receives Ctrl-C). A run that fails (the CLI prints its report, then exits 1) raises
 /// RuntimeError with the report as `.report`. Bad input raises ValueError naming the keyword.
 #[pyfunction]
-#[pyo3(signature = (**kwargs), text_signature = "(*, hosts=None, impurities=None, packing=None, collisions_per_particle=None, seed=None, replicas=None, impurity_mode=None, no_impurity_collisions=False, until_stationary=False, target_stderr=None, initial=None, sample_interval=None, cell_factor=None, distributions=False, quiet=False, checkpoint=None, every=None, resume=None, concentration=None, alpha11=None, beta11=None, scene=None, **physics)")]
+#[pyo3(signature = (**kwargs), text_signature = "(*, hosts=None, impurities=None, packing=None, collisions_per_particle=None, seed=None, replicas=None, impurity_mode=None, no_impurity_collisions=False, until_stationary=False, target_stderr=None, initial=None, sample_interval=None, cell_factor=None, distributions=False, quiet=False, checkpoint=None, every=None, resume=None, concentration=None, alpha11=None, beta11=None, zero_density=None, scene=None, **physics)")]
 pub fn md(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<PyAny>> {
     let scene = crate::python::scene::SceneArg::take(kwargs)?;
     let args: MdArgs = parse(
