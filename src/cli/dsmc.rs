@@ -542,6 +542,8 @@ pub fn run(args: &DsmcArgs) -> Result<()> {
     // as md says it (a --json run's stdout is the document only: the notice is on stderr)
     if run.reports.iter().any(|r| r.interrupted) {
         eprintln!("roughgas: interrupted: results so far (\"interrupted\": true)");
+    } else {
+        super::whole_despite_late_signal("the run had finished: its report is complete");
     }
     Ok(())
 }

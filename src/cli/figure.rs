@@ -117,18 +117,9 @@ pub fn run(args: &FigureArgs) -> Result<()> {
         args.quiet,
         args.theory,
     )?;
-    // a test hook: the signal that comes after the files are written (a window too narrow to
-    // hit with a real one)
-    if std::env::var_os("ROUGHGAS_TEST_SIGNAL_AFTER_WRITE").is_some() {
-        crate::interrupt::request();
-    }
     // every file is written and whole: a signal that came after the last write stopped
     // nothing, so the exit status is 0 (it was 3 with no word of why)
-    if crate::interrupt::complete_despite_request() {
-        eprintln!(
-            "roughgas: a signal came after every file was written: they are complete, nothing was stopped (exit status 0)"
-        );
-    }
+    super::whole_despite_late_signal("every file was written: they are complete");
     if args.quiet {
         return Ok(());
     }

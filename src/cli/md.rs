@@ -187,6 +187,8 @@ pub fn run(args: &MdArgs) -> Result<()> {
     }
     if run.report.interrupted {
         eprintln!("roughgas: interrupted: results so far (\"interrupted\": true)");
+    } else {
+        super::whole_despite_late_signal("the run had finished: its report is complete");
     }
     match &run.report.failure {
         Some(f) => Err(Error::Simulation(f.clone())),

@@ -33,6 +33,8 @@ pub(super) fn run(
     }
     if z.interrupted() {
         eprintln!("roughgas: interrupted: results so far (\"interrupted\": true)");
+    } else {
+        super::whole_despite_late_signal("both runs had finished: the report is complete");
     }
     match z.failure() {
         Some(f) => Err(Error::Simulation(f.clone())),

@@ -20,6 +20,20 @@ pub mod theory;
 
 pub use physics::PhysicsArgs;
 
+/// For a command whose output is whole (every file written, every point, a run that was not
+/// stopped): a signal that came after its last look stopped nothing, so the exit status is 0
+/// and not 3, and stderr says so (`interrupt::complete_despite_request`; README "Exit
+/// status"). `what` completes "a signal came after ...". The window is too narrow for a real
+/// signal in a test: `ROUGHGAS_TEST_SIGNAL_AFTER_WRITE` raises the flag here.
+pub(crate) fn whole_despite_late_signal(what: &str) {
+    if std::env::var_os("ROUGHGAS_TEST_SIGNAL_AFTER_WRITE").is_some() {
+        crate::interrupt::request();
+    }
+    if crate::interrupt::complete_despite_request() {
+        eprintln!("roughgas: a signal came after {what}, nothing was stopped (exit status 0)");
+    }
+}
+
 use crate::interrupt::EXIT_STATUS_HELP;
 
 /// roughgas: kinetic theory and simulation of an impurity in a granular gas of inelastic rough

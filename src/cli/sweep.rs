@@ -1267,20 +1267,28 @@ impl Plan {
 pub fn run(args: &SweepArgs) -> Result<()> {
     let (eff, scene) = prepare(args)?;
     crate::interrupt::install();
-    match &eff.out {
+    let whole = match &eff.out {
         Some(path) => {
             let mut f = AtomicFile::create(path)?;
-            write_sweep(&eff, &scene.problem, &mut f).map_err(|e| Error::io(path, e))?;
-            f.commit()
+            let whole =
+                write_sweep(&eff, &scene.problem, &mut f).map_err(|e| Error::io(path, e))?;
+            f.commit()?;
+            whole
         }
         None => {
             let mut w = std::io::BufWriter::with_capacity(1 << 20, std::io::stdout().lock());
-            match write_sweep(&eff, &scene.problem, &mut w).and_then(|_| w.flush()) {
-                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-                r => r.map_err(|e| Error::io("stdout", e)),
+            match write_sweep(&eff, &scene.problem, &mut w)
+                .and_then(|whole| w.flush().map(|_| whole))
+            {
+                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => return Ok(()),
+                r => r.map_err(|e| Error::io("stdout", e))?,
             }
         }
+    };
+    if whole {
+        super::whole_despite_late_signal("every point was written: the CSV is complete");
     }
+    Ok(())
 }
 
 /// The sweep's arguments with the scene's mixture keys and `[theory]` folded in, and the
@@ -1506,11 +1514,12 @@ pub fn chunking(mode: Mode, threads: usize) -> (u64, u64) {
 /// Stream the CSV: provenance comment line, header, one row per point (parallel in chunks).
 /// On Ctrl-C/SIGTERM it stops after the current chunk; the rows written are complete and a
 /// last comment line `# interrupted: K of N points written` says where it stopped.
+/// Returns whether every point was written (no such line).
 fn write_sweep(
     args: &SweepArgs,
     scene: &ImpurityProblem,
     sink: &mut impl Write,
-) -> std::io::Result<()> {
+) -> std::io::Result<bool> {
     let plan = Plan::new(args, scene).map_err(std::io::Error::other)?;
     let base = *plan.base();
     let sonine = plan.mode == Mode::Sonine;
@@ -1566,7 +1575,7 @@ fn write_sweep(
                 "# interrupted: {start} of {} points written",
                 args.points
             )?;
-            return Ok(());
+            return Ok(false);
         }
         let end = (start + chunk).min(args.points);
         let clock = std::time::Instant::now();
@@ -1597,7 +1606,7 @@ fn write_sweep(
         }
     }
     pb.finish_and_clear();
-    Ok(())
+    Ok(true)
 }
 
 #[cfg(test)]
