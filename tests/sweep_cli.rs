@@ -293,6 +293,37 @@ fn linear_grid_values_are_exact_decimals() {
     }
 }
 
+/// Once `ready()` (polled for up to 60 s), SIGINT twice (as a process-group signal arrives);
+/// the sweep must exit 3, its `out` end in `# interrupted: K of N points written`: returns the
+/// file's text and K.
+fn interrupt_when(
+    child: std::process::Child,
+    out: &std::path::Path,
+    ready: impl Fn() -> bool,
+) -> (String, u64) {
+    let t0 = std::time::Instant::now();
+    while !ready() {
+        assert!(t0.elapsed().as_secs() < 60, "sweep did not start");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    common::interrupt::sigint(&child, 2);
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let text = std::fs::read_to_string(out).unwrap();
+    let last = text.lines().last().unwrap();
+    let written: u64 = last
+        .strip_prefix("# interrupted: ")
+        .and_then(|r| r.split_once(' '))
+        .map(|(k, _)| k.parse().unwrap())
+        .unwrap_or_else(|| panic!("last line: {last}"));
+    (text, written)
+}
+
 /// A sweep interrupted in the middle (SIGINT twice, as a process-group signal arrives) keeps
 /// the rows written, says where it stopped, leaves no temporary file, and exits 3.
 #[test]
@@ -310,37 +341,18 @@ fn interrupted_sweep_keeps_complete_rows_and_exits_3() {
         .spawn()
         .unwrap();
     // wait until rows are being computed (the temporary file grows)
-    let t0 = std::time::Instant::now();
-    let tmp_len = || {
+    let bytes = || {
         std::fs::read_dir(dir.path())
             .unwrap()
             .map(|e| e.unwrap().metadata().unwrap().len())
             .sum::<u64>()
     };
-    while tmp_len() < 100_000 {
-        assert!(t0.elapsed().as_secs() < 60, "sweep did not start");
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    }
-    common::interrupt::sigint(&child, 2);
-    let o = child.wait_with_output().unwrap();
-    assert_eq!(
-        o.status.code(),
-        Some(3),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let (text, written) = interrupt_when(child, &out, || bytes() >= 100_000);
     let names: Vec<String> = std::fs::read_dir(dir.path())
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into())
         .collect();
     assert_eq!(names, vec!["big.csv"], "temporary file left behind");
-    let text = std::fs::read_to_string(&out).unwrap();
-    let last = text.lines().last().unwrap();
-    let written: u64 = last
-        .strip_prefix("# interrupted: ")
-        .and_then(|r| r.split_once(' '))
-        .map(|(k, _)| k.parse().unwrap())
-        .unwrap_or_else(|| panic!("last line: {last}"));
     assert!(written > 0 && written < 200_000_000);
     // every data row is complete: header + `written` rows + provenance + trailer
     assert_eq!(text.lines().count() as u64, written + 3);
@@ -371,7 +383,6 @@ fn interrupted_sonine_sweep_stops_after_a_small_chunk() {
         .unwrap();
     // wait for the first data rows (the temporary file holds more than its two comment and
     // header lines)
-    let t0 = std::time::Instant::now();
     let lines = || {
         std::fs::read_dir(dir.path())
             .unwrap()
@@ -379,25 +390,7 @@ fn interrupted_sonine_sweep_stops_after_a_small_chunk() {
             .map(|t| t.lines().count())
             .sum::<usize>()
     };
-    while lines() < 3 {
-        assert!(t0.elapsed().as_secs() < 60, "sweep did not start");
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
-    common::interrupt::sigint(&child, 2);
-    let o = child.wait_with_output().unwrap();
-    assert_eq!(
-        o.status.code(),
-        Some(3),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    let text = std::fs::read_to_string(&out).unwrap();
-    let last = text.lines().last().unwrap();
-    let written: u64 = last
-        .strip_prefix("# interrupted: ")
-        .and_then(|r| r.split_once(' '))
-        .map(|(k, _)| k.parse().unwrap())
-        .unwrap_or_else(|| panic!("last line: {last}"));
+    let (text, written) = interrupt_when(child, &out, || lines() >= 3);
     // a chunk is ~0.25 s of work, ~10-30 points at 40-50 ms a point on 1-2 threads (the first
     // 16 a thread); 1000 would mean the whole sweep ran before the signal was looked at
     assert!(
