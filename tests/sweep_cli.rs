@@ -391,10 +391,11 @@ fn interrupted_sonine_sweep_stops_after_a_small_chunk() {
             .sum::<usize>()
     };
     let (text, written) = interrupt_when(child, &out, || lines() >= 3);
-    // a chunk is ~0.25 s of work, ~10-30 points at 40-50 ms a point on 1-2 threads (the first
-    // 16 a thread); 1000 would mean the whole sweep ran before the signal was looked at
+    // a chunk is ~0.25 s of work, the first 16 points a thread (32-96 points written here, at
+    // 40-50 ms a point on 2 threads); 1000 would mean the whole sweep ran before the signal
+    // was looked at. The bound leaves a machine 10x faster room (its chunks grow to 0.25 s)
     assert!(
-        written > 0 && written <= 200,
+        written > 0 && written <= 500,
         "{written} of 1000 points written"
     );
     assert_eq!(text.lines().count() as u64, written + 3);
