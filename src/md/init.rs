@@ -76,16 +76,22 @@ pub const MAX_CROSSINGS_PER_COLLISION: f64 = 1e4;
 /// ~530 against ~120 instructions, the per-line counts of md.md §8.4.
 pub const CROSSING_COST_IN_PAIR_CHECKS: f64 = 4.5;
 
+/// `(d, c_d)` of eq. 3.4b: the dimension and `c_d = d <|v_x|>/|v|`, the cell faces a unit of
+/// path crosses per cell edge (3/2 for spheres, 4/pi for disks).
+fn crossing_geometry(dim: Dimension) -> (i32, f64) {
+    match dim {
+        Dimension::Three => (3, 1.5),
+        Dimension::Two => (2, 4.0 / PI),
+    }
+}
+
 /// The cell edge `w` at which a collision's cost is least in a gas of `n` partners per
 /// unit volume (area) and host mean free path `lambda` (eq. 3.4b): the root of
 /// `3^(d-1) n w^d [(d - 1) + 3 d w / (c_d lambda)] = r`, `r` =
 /// [`CROSSING_COST_IN_PAIR_CHECKS`], `c_d = d <|v_x|>/|v|` (3/2 for spheres, 4/pi for disks).
 /// The left side grows with `w`, so the root is found by bisection in `ln w`.
 pub fn balanced_edge(n: f64, lambda: f64, dim: Dimension) -> f64 {
-    let (d, c_d) = match dim {
-        Dimension::Three => (3, 1.5),
-        Dimension::Two => (2, 4.0 / PI),
-    };
+    let (d, c_d) = crossing_geometry(dim);
     let lhs = |w: f64| {
         3f64.powi(d - 1) * n * w.powi(d) * ((d - 1) as f64 + 3.0 * d as f64 * w / (c_d * lambda))
     };
@@ -459,10 +465,7 @@ mod tests {
 
     /// The cost per collision of eq. 3.4b, in pair checks.
     fn cost(w: f64, n: f64, lambda: f64, dim: Dimension) -> f64 {
-        let (d, c_d) = match dim {
-            Dimension::Three => (3, 1.5),
-            Dimension::Two => (2, 4.0 / PI),
-        };
+        let (d, c_d) = crossing_geometry(dim);
         let cells = 3f64.powi(d - 1) * n * w.powi(d);
         2.0 * lambda * c_d / w * (CROSSING_COST_IN_PAIR_CHECKS + cells) + 2.0 * 3.0 * cells
     }
@@ -483,6 +486,36 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    /// Eq. 3.4b's `c_d = d <|v_x|>/|v|` by Monte Carlo over isotropic directions (Gaussian
+    /// velocities in d dimensions): 10^6 samples, the mean of |v_x|/|v| within 5 standard
+    /// errors (~1.5e-3 relative, so a 2 % error in c_d fails).
+    #[test]
+    fn the_crossing_factor_is_the_mean_face_crossing_of_isotropic_paths() {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
+        for dim in [Dimension::Three, Dimension::Two] {
+            let (d, c_d) = crossing_geometry(dim);
+            let n = 1_000_000;
+            let (mut sum, mut sum2) = (0.0, 0.0);
+            for _ in 0..n {
+                let v: Vec<f64> = (0..d).map(|_| rng.sample(StandardNormal)).collect();
+                let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+                let x = d as f64 * v[0].abs() / norm;
+                sum += x;
+                sum2 += x * x;
+            }
+            let mean = sum / n as f64;
+            let se = ((sum2 / n as f64 - mean * mean) / n as f64).sqrt();
+            assert!(
+                (mean - c_d).abs() < 5.0 * se,
+                "{dim:?}: MC {mean} +- {se}, c_d {c_d}"
+            );
+            assert!(
+                5.0 * se < 0.004 * c_d,
+                "{dim:?}: too few samples to see 2 %"
+            );
         }
     }
 
