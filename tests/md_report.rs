@@ -162,3 +162,96 @@ fn no_impurities_report() {
     assert_eq!(r.instability.bins_per_side, 2);
     assert!(r.instability.warning.is_some());
 }
+
+/// The event loop's time per collision split by event kind (md.md eq. 8.5) adds up: the kinds'
+/// `events_per_collision x ns_per_event` sum to `ns_per_collision` = 1e9 / collisions per
+/// second, the crossings and stale events are the counted ones, the collision events of a
+/// mixture are all two-sided and those of tracer mode split into two-sided (host-host) and
+/// one-sided (tracer) ones with every popped event in one kind; with replicas, over all of
+/// them. A kind's cost off by 2 % breaks the sum by ~2 % of its share (>= 5 % of the total for
+/// each kind checked below, so >= 1e-3 against the 1e-9 allowed).
+#[test]
+fn event_costs_split_the_loop_time_by_kind() {
+    let tracer = MdSettings {
+        impurity_mode: ImpurityMode::Tracer,
+        ..settings(1000, 500, 30.0)
+    };
+    let pooled = MdSettings {
+        replicas: 2,
+        ..tracer.clone()
+    };
+    for (name, s) in [
+        ("mixture", settings(1000, 500, 30.0)),
+        ("tracer", tracer),
+        ("replicas", pooled),
+    ] {
+        let opts = RunOptions {
+            quiet: true,
+            ..Default::default()
+        };
+        let r = md::simulate(&identical(), &s, &opts).unwrap();
+        let c = &r.event_costs;
+        let total = c.ns_per_collision.expect("collisions were made");
+        assert!(
+            (total - 1e9 / r.collisions_per_second).abs() <= 1e-9 * total,
+            "{name}: {c:?}"
+        );
+        let kinds = [c.crossing, c.collision, c.tracer, c.stale];
+        let sum: f64 = kinds
+            .iter()
+            .flatten()
+            .map(|k| k.events_per_collision * k.ns_per_event)
+            .sum();
+        assert!(
+            (sum - total).abs() <= 1e-9 * total,
+            "{name}: {sum} vs {total}"
+        );
+        let n = r.collisions as f64;
+        let cross = c.crossing.unwrap();
+        assert!((cross.events_per_collision - r.crossings as f64 / n).abs() < 1e-12);
+        let stale = c.stale.unwrap();
+        assert!((stale.events_per_collision - r.stale_events as f64 / n).abs() < 1e-12);
+        let popped: f64 = kinds.iter().flatten().map(|k| k.events_per_collision).sum();
+        assert!(
+            (popped - r.events as f64 / n).abs() < 1e-9,
+            "{name}: {popped}"
+        );
+        for k in kinds.iter().flatten() {
+            assert!(
+                k.ns_per_event > 0.0 && k.ns_per_event.is_finite(),
+                "{name}: {c:?}"
+            );
+            assert!(
+                k.events_per_collision * k.ns_per_event > 0.05 * total
+                    || k.events_per_collision < 0.5,
+                "{name}: {c:?}"
+            );
+        }
+        let collision = c.collision.unwrap();
+        if name == "mixture" {
+            assert!(c.tracer.is_none(), "{c:?}");
+            // every collision is a two-sided collision event (plus the rare grazing pops)
+            assert!((collision.events_per_collision - 1.0).abs() < 0.01, "{c:?}");
+        } else {
+            // tracer mode: host-host events are two-sided, impurity-host ones one-sided; the
+            // split follows the timed events, so each within its binomial error of the counts
+            let tr = c.tracer.expect("tracer events");
+            let (n22, n12) = (
+                r.collisions_by_pair.n22 as f64,
+                r.collisions_by_pair.n12 as f64,
+            );
+            let timed = r.events as f64 / md::engine::TIMED_EVERY as f64;
+            for (est, exact) in [
+                (collision.events_per_collision, n22 / n),
+                (tr.events_per_collision, n12 / n),
+            ] {
+                let p = exact * n / r.events as f64;
+                let sd = (p * (1.0 - p) / timed).sqrt() * r.events as f64 / n;
+                assert!(
+                    (est - exact).abs() < 5.0 * sd + 0.01 * exact,
+                    "{name}: {est} vs {exact} (sd {sd})"
+                );
+            }
+        }
+    }
+}

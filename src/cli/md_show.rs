@@ -186,6 +186,9 @@ pub(super) fn print_human(problem: &crate::ImpurityProblem, s: &MdSettings, r: &
         num::sig(r.collisions_per_second, 3),
         num::sig(r.wall_seconds, 3)
     );
+    if let Some(line) = event_costs_line(&r.event_costs) {
+        println!("{line}");
+    }
     println!(
         "homogeneous: {} (max flow fraction {}, max density variance/mean {})",
         r.homogeneous,
@@ -265,4 +268,46 @@ pub(super) fn capped_reason(r: &MdReport, s: &MdSettings) -> Option<String> {
             num::num(s.target_stderr)
         )
     })
+}
+
+/// The event loop's time per collision by event kind (md.md eq. 8.5), e.g. `event loop 3.9 us
+/// a collision = crossing 8.17 x 210 ns + collision 1 x 1.1 us + stale 0.18 x 600 ns`; None
+/// when the loop made no collision or timed no event.
+fn event_costs_line(c: &crate::md::EventCosts) -> Option<String> {
+    let total = c.ns_per_collision?;
+    let parts: Vec<String> = [
+        ("crossing", c.crossing),
+        ("collision", c.collision),
+        ("tracer", c.tracer),
+        ("stale", c.stale),
+    ]
+    .into_iter()
+    .filter_map(|(name, k)| {
+        k.map(|k| {
+            format!(
+                "{name} {} x {}",
+                num::sig(k.events_per_collision, 3),
+                duration_ns(k.ns_per_event)
+            )
+        })
+    })
+    .collect();
+    (!parts.is_empty()).then(|| {
+        format!(
+            "event loop {} a collision = {}",
+            duration_ns(total),
+            parts.join(" + ")
+        )
+    })
+}
+
+/// `ns` nanoseconds as `210 ns`, `3.9 us` or `1.2 ms` (3 significant digits).
+fn duration_ns(ns: f64) -> String {
+    if ns < 1e3 {
+        format!("{} ns", num::sig(ns, 3))
+    } else if ns < 1e6 {
+        format!("{} us", num::sig(ns / 1e3, 3))
+    } else {
+        format!("{} ms", num::sig(ns / 1e6, 3))
+    }
 }

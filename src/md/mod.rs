@@ -32,8 +32,8 @@ pub mod state;
 
 pub use engine::Engine;
 pub use report::{
-    CumulantEstimates, Failure, Instability, MdReport, PairCounts, RunOptions, Sample,
-    SpeciesCumulants, Stopped,
+    CumulantEstimates, EventCost, EventCosts, Failure, Instability, MdReport, PairCounts,
+    RunOptions, Sample, SpeciesCumulants, Stopped,
 };
 pub use run::{simulate, simulate_sampling};
 pub use settings::{ImpurityMode, Initial, MdSettings, BYTES_PER_PARTICLE, MAX_PACKING};

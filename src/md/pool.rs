@@ -19,6 +19,11 @@ pub(super) struct LoopEnd {
     /// Wall seconds and collisions inside the event loop (the collision rate).
     pub(super) loop_seconds: f64,
     pub(super) loop_collisions: u64,
+    /// Events popped inside the event loop, and of them crossings and stale predictions (the
+    /// per-event costs, md.md eq. 8.5).
+    pub(super) loop_events: u64,
+    pub(super) loop_crossings: u64,
+    pub(super) loop_stale: u64,
 }
 
 impl LoopEnd {
@@ -216,6 +221,16 @@ pub(super) fn report(
     for r in runs {
         timings.merge(&r.counters);
     }
+    let event_costs = super::report::EventCosts::of(
+        runs.iter().map(|r| super::report::LoopEvents {
+            stage: &r.state.engine.stage,
+            seconds: r.end.loop_seconds,
+            events: r.end.loop_events,
+            crossings: r.end.loop_crossings,
+            stale: r.end.loop_stale,
+        }),
+        loop_collisions,
+    );
     let e = &states[0].engine;
     MdReport {
         tau_tr,
@@ -252,6 +267,7 @@ pub(super) fn report(
         failure: fail.map(|f| f.message),
         max_rescale: states.iter().map(|st| st.max_rescale).fold(0.0, f64::max),
         timings,
+        event_costs,
         interrupted: ends.iter().any(|e| e.interrupted),
         stopped,
         series: if keep_series && runs.len() == 1 {

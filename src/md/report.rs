@@ -200,6 +200,9 @@ pub struct MdReport {
     /// Where the time went (seconds per stage; `events:*` split the event loop by the shares
     /// of 1 in 64 timed events, md/run.rs `add_stage_timings`).
     pub timings: Counters,
+    /// The event loop's time per collision split by event kind: how many events of each kind
+    /// a collision costs and what one costs (md.md eq. 8.5).
+    pub event_costs: EventCosts,
     /// Stopped by Ctrl-C / SIGTERM.
     pub interrupted: bool,
     /// Why the run ended: `stationary` (`--until-stationary` reached its target), `cap` (ran
@@ -213,4 +216,95 @@ pub struct MdReport {
     /// observables.md §4); absent (not in the JSON) otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub distributions: Option<crate::observe::Distributions>,
+}
+
+/// One kind of event's share of the event loop (md.md eq. 8.5).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EventCost {
+    /// Events of this kind per collision (of all pairs) in the loop.
+    pub events_per_collision: f64,
+    /// Event-loop wall time of one event of this kind, nanoseconds.
+    pub ns_per_event: f64,
+}
+
+/// The event loop's cost per collision split by event kind (md.md eq. 8.5): `ns_per_collision`
+/// = sum over kinds of `events_per_collision x ns_per_event` (to rounding). A kind is null
+/// when none of its events was among the timed ones (e.g. `tracer` in a hosts-only run).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+pub struct EventCosts {
+    /// Event-loop wall time per collision, nanoseconds (1e9 / `collisions_per_second`); null
+    /// when the loop made no collision.
+    pub ns_per_collision: Option<f64>,
+    /// Cell crossings (eqs. 3.2-3.3).
+    pub crossing: Option<EventCost>,
+    /// Collisions changing both partners.
+    pub collision: Option<EventCost>,
+    /// One-sided tracer collisions (md.md §9).
+    pub tracer: Option<EventCost>,
+    /// Invalidated predictions popped (§4).
+    pub stale: Option<EventCost>,
+}
+
+/// One trajectory's event loop, for [`EventCosts::of`].
+pub struct LoopEvents<'a> {
+    /// The engine's sampled stage times (1 event in 64 timed).
+    pub stage: &'a crate::md::engine::StageTimes,
+    /// Event-loop wall seconds.
+    pub seconds: f64,
+    /// Events popped in the loop.
+    pub events: u64,
+    /// Of them, cell crossings.
+    pub crossings: u64,
+    /// Of them, stale predictions.
+    pub stale: u64,
+}
+
+impl EventCosts {
+    /// From each trajectory's event loop and the loop's collisions over all of them (eq. 8.5):
+    /// a kind's seconds are its share of the timed events' seconds times the loop's seconds;
+    /// its events are counted (crossings, stale) or, for the collision events, the rest split
+    /// between two-sided and tracer collisions in the ratio of the timed ones.
+    pub fn of<'a>(runs: impl Iterator<Item = LoopEvents<'a>>, loop_collisions: u64) -> EventCosts {
+        use crate::md::engine::{EventKind, EVENT_KINDS};
+        let mut seconds = [0.0; EVENT_KINDS];
+        let mut events = [0.0; EVENT_KINDS];
+        let mut loop_seconds = 0.0;
+        for r in runs {
+            loop_seconds += r.seconds;
+            let st = r.stage;
+            let sampled = st.sampled();
+            if st.timed == 0 || sampled <= 0.0 {
+                continue;
+            }
+            for (s, b) in seconds.iter_mut().zip(st.by_kind) {
+                *s += b / sampled * r.seconds;
+            }
+            let (c, t) = (
+                st.timed_by_kind[EventKind::Collision as usize] as f64,
+                st.timed_by_kind[EventKind::Tracer as usize] as f64,
+            );
+            let rest = r.events.saturating_sub(r.crossings + r.stale) as f64;
+            events[EventKind::Crossing as usize] += r.crossings as f64;
+            events[EventKind::Stale as usize] += r.stale as f64;
+            if c + t > 0.0 {
+                events[EventKind::Collision as usize] += rest * c / (c + t);
+                events[EventKind::Tracer as usize] += rest * t / (c + t);
+            }
+        }
+        let per = |k: EventKind| {
+            let k = k as usize;
+            (events[k] > 0.0 && seconds[k] > 0.0 && loop_collisions > 0).then(|| EventCost {
+                events_per_collision: events[k] / loop_collisions as f64,
+                ns_per_event: seconds[k] / events[k] * 1e9,
+            })
+        };
+        EventCosts {
+            ns_per_collision: (loop_collisions > 0 && loop_seconds > 0.0)
+                .then(|| loop_seconds / loop_collisions as f64 * 1e9),
+            crossing: per(EventKind::Crossing),
+            collision: per(EventKind::Collision),
+            tracer: per(EventKind::Tracer),
+            stale: per(EventKind::Stale),
+        }
+    }
 }

@@ -222,9 +222,17 @@ fn step_sample(
 ) -> bool {
     let t0 = Instant::now();
     let c0 = st.engine.collisions();
+    let (e0, x0, s0) = (
+        st.engine.counts.events,
+        st.engine.counts.crossings,
+        st.engine.counts.stale,
+    );
     let stretch = run_stops(st, s, k, expected, counters);
     end.loop_seconds += t0.elapsed().as_secs_f64();
     end.loop_collisions += st.engine.collisions() - c0;
+    end.loop_events += st.engine.counts.events - e0;
+    end.loop_crossings += st.engine.counts.crossings - x0;
+    end.loop_stale += st.engine.counts.stale - s0;
     match stretch {
         Stretch::Reached => {}
         Stretch::Interrupted => {

@@ -102,10 +102,62 @@ pub struct StageTimes {
     pub cells: f64,
     /// Number of timed events.
     pub timed: u64,
+    /// The same timed seconds by event kind (md.md eq. 8.5): indexed by [`EventKind`].
+    pub by_kind: [f64; EVENT_KINDS],
+    /// Timed events of each kind.
+    pub timed_by_kind: [u64; EVENT_KINDS],
+}
+
+/// Number of event kinds ([`EventKind`]).
+pub const EVENT_KINDS: usize = 4;
+
+/// What a popped event was (md.md eq. 8.5): the per-kind cost of the sampled events.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EventKind {
+    /// A cell crossing (eqs. 3.2-3.3).
+    Crossing = 0,
+    /// A collision that changes both partners (host-host, or any pair in mixture mode).
+    Collision = 1,
+    /// A one-sided tracer collision (md.md §9): only the impurity changes.
+    Tracer = 2,
+    /// An invalidated prediction popped and re-predicted (lazy invalidation, §4).
+    Stale = 3,
+}
+
+impl EventKind {
+    /// Every kind, in index order.
+    pub const ALL: [EventKind; EVENT_KINDS] = [
+        EventKind::Crossing,
+        EventKind::Collision,
+        EventKind::Tracer,
+        EventKind::Stale,
+    ];
+    /// The name in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            EventKind::Crossing => "crossing",
+            EventKind::Collision => "collision",
+            EventKind::Tracer => "tracer",
+            EventKind::Stale => "stale",
+        }
+    }
+}
+
+impl StageTimes {
+    /// Sum of the sampled stage seconds.
+    pub fn sampled(&self) -> f64 {
+        self.predict + self.calendar + self.collide + self.cells
+    }
 }
 
 /// One event in this many is timed stage by stage (timers cost ~20 ns each).
 pub const TIMED_EVERY: u64 = 64;
+
+/// A timed event longer than this is left out of the samples (md.md eq. 8.5): ~50 times the
+/// slowest event kind measured (~0.4 us, a tracer's 27-cell scan at phi 0.02), far below a
+/// scheduler's time slice (~1-4 ms), whose one preempted sample among ~10^3 of a kind moved
+/// that kind's mean by microseconds.
+pub const TIMED_OUTLIER_SECONDS: f64 = 2e-5;
 
 /// Event counts.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -450,6 +502,8 @@ impl Engine {
     fn step_impl<const TIMED: bool>(&mut self) -> bool {
         let mut clk: Option<Instant> = if TIMED { Some(Instant::now()) } else { None };
         let mut st = self.stage;
+        let before = if TIMED { st.sampled() } else { 0.0 };
+        let kind;
         let i = self.cal.min();
         let te = self.cal.min_key();
         if !te.is_finite() {
@@ -477,6 +531,7 @@ impl Engine {
                 1 => self.cross::<1, TIMED>(i, up, &mut clk, &mut st),
                 _ => self.cross::<2, TIMED>(i, up, &mut clk, &mut st),
             }
+            kind = EventKind::Crossing;
         } else {
             let j = self.slot[i].coll_j as usize;
             self.cal.prefetch_path(j);
@@ -484,6 +539,7 @@ impl Engine {
             prefetch(&self.omega[j]);
             prefetch(&self.slot[j]);
             if self.p[j].tag != self.slot[i].coll_tag {
+                kind = EventKind::Stale;
                 self.counts.stale += 1;
                 self.drift(i);
                 self.predict_full(i);
@@ -493,6 +549,7 @@ impl Engine {
                 Self::lap::<TIMED>(&mut clk, &mut st.calendar, self.timer_cost);
             } else if self.tracer && self.p[i].species() == IMPURITY {
                 // a tracer event: only the impurity changes (md.md §9)
+                kind = EventKind::Tracer;
                 self.collide_tracer(i, j);
                 Self::lap::<TIMED>(&mut clk, &mut st.collide, self.timer_cost);
                 self.predict_full(i);
@@ -503,6 +560,7 @@ impl Engine {
                 self.cal.update(i, ki);
                 Self::lap::<TIMED>(&mut clk, &mut st.calendar, self.timer_cost);
             } else {
+                kind = EventKind::Collision;
                 self.collide(i, j);
                 Self::lap::<TIMED>(&mut clk, &mut st.collide, self.timer_cost);
                 if self.tracer {
@@ -523,8 +581,15 @@ impl Engine {
             }
         }
         if TIMED {
-            st.timed += 1;
-            self.stage = st;
+            let took = st.sampled() - before;
+            // a timed event the thread was preempted in measures the scheduler, not the
+            // engine: dropped whole (md.md eq. 8.5)
+            if took <= TIMED_OUTLIER_SECONDS {
+                st.timed += 1;
+                st.by_kind[kind as usize] += took;
+                st.timed_by_kind[kind as usize] += 1;
+                self.stage = st;
+            }
         }
         true
     }
