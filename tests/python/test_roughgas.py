@@ -6,7 +6,7 @@ the same tree (default: target/release/roughgas). The module and the CLI share t
 reports), so every comparison is exact: the JSON documents equal as parsed values (floats
 bit for bit, the CLI prints the shortest round-trip decimal), the CSV columns equal the
 arrays element by element (NaN where a field is empty). Wall-clock timings inside the
-reports (`timing`, `wall_seconds`, `collisions_per_second`) are the only fields that differ
+reports (`timing`, `wall_seconds`, `collisions_per_second`, `event_costs`) are the only fields that differ
 between two runs of the same simulation, and they are removed before comparing.
 """
 
@@ -36,7 +36,7 @@ BIN = os.environ.get("ROUGHGAS_BIN", os.path.join(ROOT, "target", "release", "ro
 
 # report keys that hold wall-clock measurements (they differ between any two runs of the CLI
 # itself; found by diffing two CLI runs of the same simulation)
-TIMING_KEYS = {"timings", "wall_seconds", "collisions_per_second"}
+TIMING_KEYS = {"timings", "wall_seconds", "collisions_per_second", "event_costs"}
 
 
 def cli(*args, check=True):
