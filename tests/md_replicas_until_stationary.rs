@@ -37,7 +37,12 @@ fn until(replicas: usize, impurities: usize, target: f64, cap: f64) -> MdSetting
 fn numbers(r: &MdReport) -> serde_json::Value {
     let mut v = serde_json::to_value(r).unwrap();
     let o = v.as_object_mut().unwrap();
-    for k in ["timings", "wall_seconds", "collisions_per_second", "event_costs"] {
+    for k in [
+        "timings",
+        "wall_seconds",
+        "collisions_per_second",
+        "event_costs",
+    ] {
         o.remove(k);
     }
     v

@@ -121,7 +121,7 @@ impl Engine {
     }
 
     /// [`Engine::wrap3`] along axis `d`; for disks the z axis has one cell and no image, so its
-    /// three neighbours are the cell itself with no shift (md.md eq. 10.3; the duplicates are
+    /// three neighbours are the cell itself with no shift (md.md eq. 11.3; the duplicates are
     /// masked out of the stencils).
     #[inline(always)]
     pub(super) fn wrap_axis(&self, c: u16, d: usize) -> ([usize; 3], [f64; 3]) {
@@ -132,7 +132,7 @@ impl Engine {
         }
     }
 
-    /// Disks or spheres (md.md §10).
+    /// Disks or spheres (md.md §11).
     pub fn dimension(&self) -> crate::model::Dimension {
         if self.planar {
             crate::model::Dimension::Two
@@ -190,7 +190,7 @@ impl Engine {
         }
         if self.planar {
             // disks cross only along x or y (v_z = 0); keep the z offset 0 of the slab: kb = 1
-            // for d = 0 (b = z), ka = 1 for d = 1 (a = z) (eq. 10.3)
+            // for d = 0 (b = z), ka = 1 for d = 1 (a = z) (eq. 11.3)
             mask &= if d == 0 { 0b010_010_010 } else { 0b000_111_000 };
         }
         let mut heads = [(NONE, 0u8); 9];

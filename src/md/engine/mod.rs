@@ -232,8 +232,8 @@ pub struct Engine {
     pub elapsed: f64,
     /// Measured cost of one `Instant::now()` (subtracted from the sampled stage timers).
     timer_cost: f64,
-    /// Disks (md.md §10): the plane z = 0, an M x M x 1 cell grid whose z neighbours are the
-    /// cell itself (masked out of the 3 x 3 x 3 stencil at set-up, eq. 10.3).
+    /// Disks (md.md §11): the plane z = 0, an M x M x 1 cell grid whose z neighbours are the
+    /// cell itself (masked out of the 3 x 3 x 3 stencil at set-up, eq. 11.3).
     pub(crate) planar: bool,
     /// Cell-index offsets of the 27 neighbours of a cell away from the box walls, in scan
     /// order `k = kx + 3 ky + 9 kz`, from the cell at (-1, -1, -1) (md.md eq. 8.4b).
@@ -304,7 +304,7 @@ impl Engine {
             [[true, true], [true, impurity_collisions]]
         };
         let planar = !problem.dimension.is_three();
-        // cells along z: M for spheres, one layer for disks (md.md eq. 10.3)
+        // cells along z: M for spheres, one layer for disks (md.md eq. 11.3)
         let cells = if planar { m * m } else { m * m * m };
         let w = l / m as f64;
         let mut bnd: Vec<f64> = (0..=m).map(|k| k as f64 * w).collect();

@@ -154,7 +154,7 @@ impl Engine {
         }
         if self.planar {
             // disks: the 3 x 3 stencil of the plane, kz = 1 (its z neighbours are the cell
-            // itself, eq. 10.3), so no neighbour is counted three times
+            // itself, eq. 11.3), so no neighbour is counted three times
             mask &= 0o777 << 9;
         }
         // gather the heads first (independent loads) and prefetch their particles, so the
