@@ -349,11 +349,14 @@ impl Plan {
         dir: &Path,
         cli_theory: TheoryOverride,
     ) -> Result<Plan> {
+        // the line and the plan key (`grid.alpah`, `point[1].physics.alpah`), as a scene's
         let file: PlanFile = toml::from_str(text).map_err(|e| {
-            let line = e.span().map_or(String::new(), |s| {
-                format!("line {}: ", crate::scene::line_of(text, s.start))
-            });
-            Error::InvalidInput(format!("{origin}: {line}{}", e.message().trim()))
+            Error::InvalidInput(crate::scene::describe_toml_error(
+                origin,
+                text,
+                e.span(),
+                e.message(),
+            ))
         })?;
         let in_plan = |e: Error| Error::InvalidInput(format!("{origin}: {e}"));
         let theory = resolve_theory(&file, cli_theory, origin)?;

@@ -12,14 +12,39 @@ pub fn line_of(text: &str, offset: usize) -> usize {
         + 1
 }
 
-/// The `[section]` header in force at line `line` (1-based), if any.
+/// The `[section]` header in force at line `line` (1-based), if any. An array of tables
+/// (a batch plan's `[[point]]`) is named by its element, `point[i]`, also in a sub-table
+/// header of that element (`[point.physics]` is `point[i].physics`).
 pub fn section_at(text: &str, line: usize) -> Option<String> {
     let mut section = None;
+    let mut arrays: Vec<(String, usize)> = Vec::new();
     for l in text.lines().take(line) {
         let t = l.trim();
-        if t.starts_with('[') && !t.starts_with("[[") {
+        if let Some(rest) = t.strip_prefix("[[") {
+            if let Some(end) = rest.find("]]") {
+                let name = rest[..end].trim().to_string();
+                let i = match arrays.iter_mut().find(|(n, _)| *n == name) {
+                    Some((_, count)) => {
+                        *count += 1;
+                        *count - 1
+                    }
+                    None => {
+                        arrays.push((name.clone(), 1));
+                        0
+                    }
+                };
+                section = Some(format!("{name}[{i}]"));
+            }
+        } else if t.starts_with('[') {
             if let Some(end) = t.find(']') {
-                section = Some(t[1..end].trim().to_string());
+                let name = t[1..end].trim();
+                // `[a.b]` after `[[a]]` is a table of a's last element
+                let element = arrays.iter().find_map(|(a, count)| {
+                    name.strip_prefix(a.as_str())
+                        .and_then(|r| r.strip_prefix('.'))
+                        .map(|r| format!("{a}[{}].{r}", count - 1))
+                });
+                section = Some(element.unwrap_or_else(|| name.to_string()));
             }
         }
     }
@@ -68,7 +93,18 @@ pub fn describe(
         return format!("{origin}: {message}");
     };
     let line = line_of(text, span.start);
-    let key = match (section_at(text, line), key_at(text, line)) {
+    // an unknown field inside an inline table (`physics = { alpah = 0.8 }`) is a key of it
+    let inner = text
+        .lines()
+        .nth(line - 1)
+        .filter(|l| l.contains('{'))
+        .and_then(|_| message.strip_prefix("unknown field `"))
+        .and_then(|r| r.split('`').next());
+    let key = key_at(text, line).map(|k| match inner {
+        Some(f) => format!("{k}.{f}"),
+        None => k,
+    });
+    let key = match (section_at(text, line), key) {
         (Some(s), Some(k)) => format!("`{s}.{k}`: "),
         (None, Some(k)) => format!("`{k}`: "),
         _ => String::new(),

@@ -26,7 +26,7 @@
 mod diagnose;
 mod physics;
 
-pub use diagnose::line_of;
+pub use diagnose::{describe as describe_toml_error, line_of};
 pub use physics::{check_key, check_key_in, PhysicsSection, SceneMixture};
 
 use crate::dsmc::DsmcSettings;

@@ -1,0 +1,67 @@
+//! Findings of the newuser24 pass (session 24): each test failed before its fix.
+//!
+//! `NEWUSER24_BIN=/path/to/roughgas` runs these tests against another binary (how each was
+//! seen to fail on the binary before its fix).
+
+mod common;
+
+use common::cli::{output, Run};
+use std::process::Command;
+
+/// The binary under test: `NEWUSER24_BIN` if set, else this crate's.
+fn bin() -> Command {
+    match std::env::var_os("NEWUSER24_BIN") {
+        Some(b) => Command::new(b),
+        None => Command::new(env!("CARGO_BIN_EXE_roughgas")),
+    }
+}
+
+fn run(args: &[&str]) -> Run {
+    output(bin().args(args))
+}
+
+/// A batch plan with an unknown key said `p.toml: line 7: unknown field `colour`` (no plan
+/// key), where README promises errors naming the plan key and a scene file names
+/// `physics.colour`. Now the TOML error of a plan names its key as a scene's does, with the
+/// element of an array of tables (`point[1]`), also in an inline table.
+#[test]
+fn a_plan_with_an_unknown_key_names_the_plan_key_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    for (text, line, key) in [
+        (
+            "methods = [\"theory\"]\n[grid]\nalpha = [0.9]\n[base.physics]\ncolour = 3\n",
+            "line 5",
+            "`base.physics.colour`",
+        ),
+        ("[grid]\nalpah = [0.9]\n", "line 2", "`grid.alpah`"),
+        (
+            "[[point]]\nphysics = { alpha = 0.8 }\n[[point]]\nmethod = \"md\"\nphysics = { alpah = 0.8 }\n",
+            "line 5",
+            "`point[1].physics.alpah`",
+        ),
+        (
+            "[[point]]\nmethod = \"md\"\n[point.physics]\nalpah = 0.8\n",
+            "line 4",
+            "`point[0].physics.alpah`",
+        ),
+        (
+            "[[point]]\nmethod = \"md\"\n[[point]]\nmethdo = \"md\"\n",
+            "line 4",
+            "`point[1].methdo`",
+        ),
+    ] {
+        let plan = dir.path().join("p.toml");
+        std::fs::write(&plan, text).unwrap();
+        let out = dir.path().join("out.jsonl");
+        let err = run(&[
+            "batch",
+            plan.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ])
+        .refused(&[line, key]);
+        assert!(err.contains("unknown field"), "{err}");
+        assert!(!out.exists(), "a refused plan wrote {}", out.display());
+    }
+}
