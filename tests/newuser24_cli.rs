@@ -65,3 +65,19 @@ fn a_plan_with_an_unknown_key_names_the_plan_key_and_line() {
         assert!(!out.exists(), "a refused plan wrote {}", out.display());
     }
 }
+
+/// `roughgas merge /no/such/dir/out.jsonl a b` said "invalid value ... for `--OUT`": merge has
+/// no flag `--OUT` (OUT is its first, positional argument; its other refusals say `OUT`).
+#[test]
+fn merge_names_its_positional_out_not_a_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    let shard = dir.path().join("a.jsonl");
+    std::fs::write(&shard, "").unwrap();
+    let err = run(&[
+        "merge",
+        "/nonexistent-dir-newuser24/out.jsonl",
+        shard.to_str().unwrap(),
+    ])
+    .refused(&["`OUT`", "an existing folder"]);
+    assert!(!err.contains("--OUT"), "{err}");
+}

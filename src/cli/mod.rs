@@ -110,7 +110,8 @@ pub fn run(cli: Cli) -> crate::Result<()> {
 /// `sample_interval` -> `--sample-interval`. The settings types validate themselves with bare
 /// names (a scene names them `dsmc.hosts`, see [`crate::scene::in_section`]); on the command
 /// line the user wrote a flag. Names that already say where they come from (`--x`,
-/// `physics.x`, `plan.toml: methods`, `--from (--vary ...)`) are kept.
+/// `physics.x`, `plan.toml: methods`, `--from (--vary ...)`) are kept, and so are positional
+/// arguments, named by their upper-case value names (`merge`'s `OUT`, never a flag `--OUT`).
 pub fn as_flags(e: crate::Error) -> crate::Error {
     match e {
         crate::Error::InvalidParameter {
@@ -121,7 +122,8 @@ pub fn as_flags(e: crate::Error) -> crate::Error {
             && name
                 .chars()
                 .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
-            && !name.starts_with('-') =>
+            && !name.starts_with('-')
+            && !name.chars().any(|c| c.is_ascii_uppercase()) =>
         {
             crate::Error::InvalidParameter {
                 name: format!("--{}", name.replace('_', "-")),
