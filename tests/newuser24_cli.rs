@@ -81,3 +81,40 @@ fn merge_names_its_positional_out_not_a_flag() {
     .refused(&["`OUT`", "an existing folder"]);
     assert!(!err.contains("--OUT"), "{err}");
 }
+
+/// `roughgas batch plan.toml --theory galerkin --dimension 2` (a plan without a `theory` key)
+/// said "allowed 3 with theory = "galerkin"": the plan has no such key; the theory was the
+/// command line's. The refusal now names what the user wrote, the flag or the plan key; and
+/// a grid point of a plan whose base sets `physics.dimension = 2` was named `grid
+/// physics.dimension`, no key of the plan: it is `base.physics.dimension`.
+#[test]
+fn a_galerkin_batch_of_disks_names_the_theory_where_it_was_given() {
+    let dir = tempfile::tempdir().unwrap();
+    let plan = dir.path().join("p.toml");
+    std::fs::write(&plan, "[grid]\nsize_ratio = [0.5, 1.0]\n").unwrap();
+    let out = dir.path().join("o.jsonl");
+    let (p, o) = (plan.to_str().unwrap(), out.to_str().unwrap());
+    let err = run(&[
+        "batch",
+        p,
+        "--out",
+        o,
+        "--quiet",
+        "--theory",
+        "galerkin",
+        "--dimension",
+        "2",
+    ])
+    .refused(&["--dimension", "--theory galerkin", "3D only"]);
+    assert!(!err.contains("theory = \"galerkin\""), "{err}");
+    // the plan's key, the plan's words
+    std::fs::write(
+        &plan,
+        "theory = \"galerkin\"\n[base.physics]\ndimension = 2\n[grid]\nsize_ratio = [0.5]\n",
+    )
+    .unwrap();
+    let err = run(&["batch", p, "--out", o, "--quiet"])
+        .refused(&["base.physics.dimension", "theory = \"galerkin\""]);
+    assert!(!err.contains("--theory"), "{err}");
+    assert!(!out.exists());
+}

@@ -485,13 +485,15 @@ impl Plan {
                     Point::with_theory(points.len(), m, scene.clone(), spec.label.clone(), theory);
                 points.push(match galerkin {
                     Some(ladder) if m == Method::Theory => {
+                        // a grid has no dimension or concentration axis: a grid point's
+                        // comes from the base (it said `grid physics.dimension`, no key)
                         let what = match spec.what.as_str() {
-                            "base" => "base.",
-                            "grid" => "grid ",
+                            "base" | "grid" => "base.",
                             w => w,
                         };
                         let flag = cli_theory.dimension.is_some();
-                        check_galerkin_scene(&scene, what, flag).map_err(|e| match e {
+                        let theory_flag = cli_theory.theory.is_some();
+                        check_galerkin_scene(&scene, what, flag, theory_flag).map_err(|e| match e {
                             // a flag is the command line's, not the file's
                             Error::InvalidParameter { ref name, .. } if name.starts_with("--") => e,
                             e => in_file(origin, e),
@@ -612,7 +614,18 @@ fn resolve_galerkin(
 }
 
 /// A Galerkin theory point's scene: the 3D tracer only (derivations/galerkin.md §4).
-fn check_galerkin_scene(scene: &Scene, what: &str, dimension_flag: bool) -> Result<()> {
+/// `theory_flag`: the theory is the command line's `--theory galerkin`, not the plan key.
+fn check_galerkin_scene(
+    scene: &Scene,
+    what: &str,
+    dimension_flag: bool,
+    theory_flag: bool,
+) -> Result<()> {
+    let theory = if theory_flag {
+        "--theory galerkin"
+    } else {
+        "theory = \"galerkin\""
+    };
     if scene.problem.dimension != crate::model::Dimension::Three {
         return Err(Error::invalid(
             if dimension_flag {
@@ -621,13 +634,13 @@ fn check_galerkin_scene(scene: &Scene, what: &str, dimension_flag: bool) -> Resu
                 format!("{what}physics.dimension")
             },
             2,
-            "3 with theory = \"galerkin\" (the Galerkin theory is 3D only)",
+            format!("3 with {theory} (the Galerkin theory is 3D only)"),
         ));
     }
     if scene.mixture.is_some() {
         return Err(Error::given(
             format!("{what}physics.concentration"),
-            "not with theory = \"galerkin\" (the Galerkin theory is built for the tracer limit)",
+            format!("not with {theory} (the Galerkin theory is built for the tracer limit)"),
         ));
     }
     Ok(())
