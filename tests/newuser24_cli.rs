@@ -118,3 +118,53 @@ fn a_galerkin_batch_of_disks_names_the_theory_where_it_was_given() {
     assert!(!err.contains("--theory"), "{err}");
     assert!(!out.exists());
 }
+
+/// A file given to `--resume` that is not a checkpoint of this kind, truncated or missing was
+/// refused as "x.json: not a roughgas MD checkpoint ..." (also "... truncated", and DSMC's
+/// other dimension "c.ck: checkpoint was written with --dimension 3"): no flag named, where
+/// the other refusals of the same file say "--resume c.ck: ..." (README: exit status 2 names
+/// the flag). Every refusal of the file now names `--resume FILE`.
+#[test]
+fn every_refused_checkpoint_names_the_resume_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
+    let small = |cmd: &str| -> Vec<String> {
+        [cmd, "--hosts", "200", "--impurities", "10", "--quiet"]
+            .iter()
+            .map(|s| s.to_string())
+            .chain(if cmd == "dsmc" {
+                vec!["--replicas".to_string(), "1".to_string()]
+            } else {
+                vec![]
+            })
+            .collect()
+    };
+    for cmd in ["dsmc", "md"] {
+        let ck = path(&format!("{cmd}.ck"));
+        let mut a = small(cmd);
+        a.extend(["--collisions-per-particle", "2", "--checkpoint", &ck].map(String::from));
+        let args: Vec<&str> = a.iter().map(String::as_str).collect();
+        run(&args).ok();
+        let good = std::fs::read(&ck).unwrap();
+        let truncated = path("truncated.ck");
+        std::fs::write(&truncated, &good[..good.len() / 2]).unwrap();
+        let foreign = path("not-a-checkpoint.json");
+        std::fs::write(&foreign, "{\"box\": 1}\n").unwrap();
+        let missing = path("missing.ck");
+        let mut cases = vec![
+            (truncated.clone(), vec![], "truncated"),
+            (foreign.clone(), vec![], "not a roughgas"),
+            (missing.clone(), vec![], "no such checkpoint"),
+        ];
+        if cmd == "dsmc" {
+            cases.push((ck.clone(), vec!["--dimension", "2"], "--dimension 3"));
+        }
+        for (file, extra, says) in cases {
+            let mut a = small(cmd);
+            a.extend(["--collisions-per-particle", "4", "--resume", &file].map(String::from));
+            a.extend(extra.iter().map(|s| s.to_string()));
+            let args: Vec<&str> = a.iter().map(String::as_str).collect();
+            run(&args).refused(&[&format!("--resume {file}"), says]);
+        }
+    }
+}

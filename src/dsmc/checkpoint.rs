@@ -227,7 +227,7 @@ fn compatible(
     if h.problem.dimension != problem.dimension {
         // named first: kappa's default follows the dimension, so it would differ too
         return Err(Error::InvalidInput(format!(
-            "{}: checkpoint was written with --dimension {} ({}), this run has --dimension {}; resume in the dimension the run started in",
+            "--resume {}: checkpoint was written with --dimension {} ({}), this run has --dimension {}; resume in the dimension the run started in",
             path.display(),
             h.problem.dimension,
             h.problem.dimension.particles(),

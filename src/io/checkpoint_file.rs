@@ -92,7 +92,7 @@ pub struct Reader<'a> {
 /// An `InvalidInput` error (exit 2) saying the checkpoint at `path` is corrupt and why.
 pub fn corrupt(path: &Path, what: &str) -> Error {
     Error::InvalidInput(format!(
-        "{}: checkpoint is corrupt ({what})",
+        "--resume {}: checkpoint is corrupt ({what})",
         path.display()
     ))
 }
@@ -102,12 +102,14 @@ pub fn corrupt(path: &Path, what: &str) -> Error {
 pub fn read(path: &Path, kind: &Kind) -> Result<Vec<u8>> {
     let b = std::fs::read(path).map_err(|e| match e.kind() {
         std::io::ErrorKind::NotFound => Error::InvalidInput(format!(
-            "{}: no such checkpoint file (--resume FILE)",
+            "--resume {}: no such checkpoint file",
             path.display()
         )),
         _ => Error::io(path, e),
     })?;
-    let bad = |what: String| Error::InvalidInput(format!("{}: {what}", path.display()));
+    // every refusal names the flag that gave the file (README: exit status 2 names the flag)
+    let bad =
+        |what: String| Error::InvalidInput(format!("--resume {}: {what}", path.display()));
     if b.len() < 8 || &b[..7] != kind.prefix {
         return Err(bad(format!(
             "not a roughgas {} checkpoint (wrong magic: the file starts with {:?})",
