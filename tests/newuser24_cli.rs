@@ -168,3 +168,20 @@ fn every_refused_checkpoint_names_the_resume_flag() {
         }
     }
 }
+
+/// `roughgas scene --scene disks.toml` (a scene with `physics.dimension = 2`) answered "ok:
+/// disks.toml: alpha22=0.9 ... size_ratio=1", word for word the line of a sphere scene: the
+/// check of a scene said nothing of its dimension (it names the mixture and the theory when
+/// they are set). It now adds `dimension: 2 (disks)`, and a sphere scene's check is unchanged.
+#[test]
+fn checking_a_disks_scene_says_disks() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("disks.toml");
+    std::fs::write(&file, "[physics]\ndimension = 2\nkappa = 0.8\n").unwrap();
+    let disks = run(&["scene", "--scene", file.to_str().unwrap()]).ok();
+    assert!(disks.contains("dimension: 2 (disks)"), "{disks}");
+    assert!(disks.contains("kappa1=0.8"), "{disks}");
+    let spheres = run(&["scene"]).ok();
+    assert!(!spheres.contains("dimension"), "{spheres}");
+    assert_eq!(spheres.lines().count(), 1, "{spheres}");
+}

@@ -38,6 +38,14 @@ pub fn run(args: &SceneArgs) -> crate::Result<()> {
             p.mass_ratio(),
             p.size_ratio()
         );
+        if !p.dimension.is_three() {
+            // the check of a disks scene said nothing of the disks: it read as the spheres'
+            println!(
+                "    dimension: {} ({})",
+                p.dimension,
+                p.dimension.particles()
+            );
+        }
         if let Some(m) = mixture {
             println!(
                 "    mixture: concentration={} alpha11={} beta11={}",
