@@ -185,3 +185,49 @@ fn checking_a_disks_scene_says_disks() {
     assert!(!spheres.contains("dimension"), "{spheres}");
     assert_eq!(spheres.lines().count(), 1, "{spheres}");
 }
+
+/// `roughgas dsmc --concentration 0.5 --json`: `collisions` (and the table's "collisions N",
+/// its acceptance and collisions/s) counted the 22 and 12 collisions only, not the 11 ones
+/// (`collisions_11`), a quarter of all at x1 = 0.5 (dsmc.md §8.4 counts "6.0e6 collisions
+/// (11, 12, 22)" for the run whose `collisions` said 4.5e6). Now `collisions` is every pair's.
+/// Identical species at x1 = 0.5: 22 : 12 : 11 = 1 : 2 : 1 in expectation (pair counts
+/// N2^2/2, N1 N2, N1^2/2); with ~5000 22 collisions the ratios' Poisson error is ~2 %, so
+/// 10 % is five of it.
+#[test]
+fn mixture_dsmc_counts_its_11_collisions_in_the_total() {
+    let args = [
+        "dsmc",
+        "--concentration",
+        "0.5",
+        "--particles",
+        "2000",
+        "--collisions-per-particle",
+        "10",
+        "--replicas",
+        "1",
+        "--quiet",
+    ];
+    let v: serde_json::Value = serde_json::from_str(&run(&[&args[..], &["--json"]].concat()).ok())
+        .expect("JSON");
+    let n = |k: &str| v[k].as_u64().unwrap_or_else(|| panic!("{k}: {v}"));
+    let (c22, c12, c11) = (
+        n("host_collisions"),
+        n("impurity_collisions"),
+        v["mixture"]["collisions_11"]
+            .as_u64()
+            .or_else(|| v["collisions_11"].as_u64())
+            .expect("collisions_11"),
+    );
+    assert!((c11 as f64 / c22 as f64 - 1.0).abs() < 0.1, "{c22} {c12} {c11}");
+    assert!((c12 as f64 / c22 as f64 - 2.0).abs() < 0.2, "{c22} {c12} {c11}");
+    assert_eq!(n("collisions"), c22 + c12 + c11);
+    assert!(n("candidates") >= n("collisions"));
+    let table = run(&args).ok();
+    assert!(
+        table.contains(&format!(
+            "collisions {} (host {c22}, impurity {c12}, 11 pairs {c11})",
+            c22 + c12 + c11
+        )),
+        "{table}"
+    );
+}

@@ -672,10 +672,13 @@ fn print_human(problem: &ImpurityProblem, s: &DsmcSettings, r: &DsmcReport, theo
         println!("{:<28} {}", name, fmt_est(e));
     }
     println!(
-        "collisions {} (host {}, impurity {}), acceptance {}, wall {} s, {} collisions/s",
+        "collisions {} (host {}, impurity {}{}), acceptance {}, wall {} s, {} collisions/s",
         r.collisions,
         r.host_collisions,
         r.impurity_collisions,
+        r.mixture
+            .as_ref()
+            .map_or(String::new(), |m| format!(", 11 pairs {}", m.collisions_11)),
         num::sig(r.collisions as f64 / r.candidates.max(1) as f64, 3),
         num::sig(r.wall_seconds, 3),
         num::sig(r.collisions as f64 / r.wall_seconds.max(1e-12), 3)

@@ -54,13 +54,14 @@ pub struct DsmcReport {
     pub cumulants: SpeciesCumulants,
     /// Measured collision frequencies.
     pub collision_frequency: CollisionFrequencies,
-    /// Accepted collisions, host-host plus tracer-host, over all replicas.
+    /// Accepted collisions of every pair, over all replicas: host-host plus tracer-host (12),
+    /// and in a mixture the 11 collisions too (`mixture.collisions_11`).
     pub collisions: u64,
     /// Accepted host-host collisions.
     pub host_collisions: u64,
     /// Accepted tracer-host collisions.
     pub impurity_collisions: u64,
-    /// Candidate pairs examined.
+    /// Candidate pairs examined (of every pair, as `collisions`).
     pub candidates: u64,
     /// Roll-backs of the paired host kernel (derivations/dsmc.md eq. 2.16): slots redrawn
     /// because a held collision raised the speed bound (candidates counts the kept slots).
@@ -231,6 +232,8 @@ fn averaged_series(runs: &[&ReplicaRun]) -> (Vec<Observation>, Vec<IntervalRates
 struct Totals {
     host_collisions: u64,
     impurity_collisions: u64,
+    /// 11 collisions (a mixture's; 0 for tracers).
+    self_collisions: u64,
     candidates: u64,
     host_rollbacks: u64,
     impurity_rollbacks: u64,
@@ -254,7 +257,9 @@ fn totals(all_runs: &[ReplicaRun]) -> Totals {
     Totals {
         host_collisions: sum(|r| r.host.accepted),
         impurity_collisions: sum(|r| r.tracer.accepted),
-        candidates: sum(|r| r.host.candidates + r.tracer.candidates),
+        self_collisions: sum(|r| r.self_pairs.accepted),
+        // a mixture's 11 pairs too: its `collisions` left out a quarter of them at x1 = 0.5
+        candidates: sum(|r| r.host.candidates + r.tracer.candidates + r.self_pairs.candidates),
         host_rollbacks: sum(|r| r.host.rollbacks),
         impurity_rollbacks: sum(|r| r.tracer.rollbacks),
         reached: if reached.is_finite() { reached } else { 0.0 },
@@ -356,7 +361,7 @@ pub fn build(
             host: nu_host,
             impurity: nu_imp,
         },
-        collisions: t.host_collisions + t.impurity_collisions,
+        collisions: t.host_collisions + t.impurity_collisions + t.self_collisions,
         host_collisions: t.host_collisions,
         impurity_collisions: t.impurity_collisions,
         candidates: t.candidates,
