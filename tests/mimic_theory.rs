@@ -67,7 +67,7 @@ fn mixture_mimicry_is_the_closed_condition() {
         );
         let (tt, tr, _) = ratios_at(&common(s), setting, sol[0].mass_ratio).unwrap();
         assert_relative_eq!(tt, 1.0, max_relative = 1e-10);
-        assert_relative_eq!(tr, 1.0, max_relative = 1e-8);
+        assert_relative_eq!(tr.unwrap(), 1.0, max_relative = 1e-8);
     }
 }
 
@@ -81,6 +81,6 @@ fn unequal_coefficients_solve_the_translational_condition_only() {
     for m in sol {
         assert_eq!(m.condition, MimicCondition::TauTrOnly);
         assert_relative_eq!(m.tau_tr, 1.0, max_relative = 1e-10);
-        assert!((m.tau_rot - 1.0).abs() > 1e-3);
+        assert!((m.tau_rot.unwrap() - 1.0).abs() > 1e-3);
     }
 }

@@ -231,3 +231,44 @@ fn mixture_dsmc_counts_its_11_collisions_in_the_total() {
         "{table}"
     );
 }
+
+/// `roughgas mimic --size-ratio 2 --beta -1` (smooth spheres) said "NO SOLUTION: no m1/m2 in
+/// [1e-4, 1e4] gives T1tr = T2tr" and "WARNING: the two routes DISAGREE: closed condition ...
+/// gives m1/m2 = 2.721024682, the HCS route found no root", though `hcs --beta -1 --mass-ratio
+/// 2.7210246816812815 --size-ratio 2` has the translational HCS with T1tr/T2tr = 1: the HCS
+/// route needed tau_rot, which a smooth impurity-host pair does not have. Now it solves
+/// T1tr = T2tr on the translational HCS, agrees with eq. 4.3 (mu (1 + mu) = 2 sigma_12^4,
+/// sigma_12 = 1.5: mu = 2.72102...) to the cross check's 1e-8, and says tau_rot is undefined.
+#[test]
+fn mimic_of_a_smooth_impurity_solves_the_translational_condition() {
+    let v: serde_json::Value = serde_json::from_str(
+        &run(&["mimic", "--size-ratio", "2", "--beta", "-1", "--json"]).ok(),
+    )
+    .unwrap();
+    assert_eq!(v["status"], "solved", "{v}");
+    let mu = v["mass_ratio"].as_f64().unwrap();
+    let closed = (-1.0 + (1.0f64 + 8.0 * 1.5f64.powi(4)).sqrt()) / 2.0;
+    assert!((mu / closed - 1.0).abs() < 1e-8, "{mu} {closed}");
+    assert!((v["tau_tr"].as_f64().unwrap() - 1.0).abs() < 1e-8, "{v}");
+    assert!(v["tau_rot"].is_null() && v["theta"].is_null(), "{v}");
+    assert_eq!(v["condition_code"], "rotation_undefined");
+    assert_eq!(v["cross_check"]["status"], "agree", "{v}");
+    // beta12 = -1 in a rough host: theta exists, tau_rot does not; the curve's CSV says so
+    let csv = run(&[
+        "mimic", "--from", "0.5", "--to", "2", "--points", "2", "--beta12", "-1",
+    ])
+    .ok();
+    let rows: Vec<&str> = csv.lines().filter(|l| !l.starts_with('#')).collect();
+    assert_eq!(rows.len(), 3, "{csv}");
+    for row in &rows[1..] {
+        let f: Vec<&str> = row.split(',').collect();
+        assert_eq!(f[5], "rotation_undefined", "{row}");
+        assert!((f[2].parse::<f64>().unwrap() - 1.0).abs() < 1e-8, "{row}");
+        assert!(f[3].is_empty() && !f[4].is_empty(), "{row}");
+    }
+    let table = run(&["mimic", "--size-ratio", "2", "--beta", "-1"]).ok();
+    assert!(
+        table.contains("tau_rot = undefined") && !table.contains("DISAGREE"),
+        "{table}"
+    );
+}

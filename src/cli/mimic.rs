@@ -98,8 +98,8 @@ pub fn mimic_json(
         "status": if first.is_some() { "solved" } else { "no_solution" },
         "mass_ratio": first.map(|m| m.mass_ratio),
         "tau_tr": first.map(|m| m.tau_tr),
-        "tau_rot": first.map(|m| m.tau_rot),
-        "theta": first.map(|m| m.theta),
+        "tau_rot": first.and_then(|m| m.tau_rot),
+        "theta": first.and_then(|m| m.theta),
         "condition": first.map_or(
             format!("no m1/m2 in [{MU_MIN:e}, {MU_MAX:e}] gives T1tr = T2tr"),
             |m| m.condition.describe().to_string()
@@ -210,7 +210,7 @@ pub fn run(args: &MimicArgs) -> Result<()> {
                     "m1/m2 = {}   tau_tr = {}   tau_rot = {}   ({})",
                     num(m.mass_ratio),
                     num(m.tau_tr),
-                    num(m.tau_rot),
+                    m.tau_rot.map_or("undefined".to_string(), num),
                     m.condition.describe()
                 );
             }
@@ -319,8 +319,8 @@ fn curve_text(
         for v in [
             m.map(|m| m.mass_ratio),
             m.map(|m| m.tau_tr),
-            m.map(|m| m.tau_rot),
-            m.map(|m| m.theta),
+            m.and_then(|m| m.tau_rot),
+            m.and_then(|m| m.theta),
         ] {
             text.push(',');
             field(&mut text, v);
@@ -331,6 +331,7 @@ fn curve_text(
             Some(m) => match m.condition {
                 crate::theory::mimic::MimicCondition::Both => "both",
                 crate::theory::mimic::MimicCondition::TauTrOnly => "tau_tr_only",
+                crate::theory::mimic::MimicCondition::RotationUndefined => "rotation_undefined",
             },
         });
         text.push(',');

@@ -32,6 +32,9 @@ pub enum MimicCondition {
     Both,
     /// T1tr = T2tr only; T1rot/T2rot is what it is (reported).
     TauTrOnly,
+    /// T1tr = T2tr; T1rot/T2rot does not exist (beta12 = -1: the impurity's spin never
+    /// changes, only translation has an HCS, impurity-hcs.md eq. 2.8).
+    RotationUndefined,
 }
 
 impl MimicCondition {
@@ -41,6 +44,9 @@ impl MimicCondition {
             MimicCondition::Both => "T1tr = T2tr and T1rot = T2rot (both hold at this mass ratio)",
             MimicCondition::TauTrOnly => {
                 "T1tr = T2tr solved; T1rot = T2rot does not hold at the same mass ratio (tau_rot reported)"
+            }
+            MimicCondition::RotationUndefined => {
+                "T1tr = T2tr solved; T1rot/T2rot is undefined (beta12 = -1: the impurity's spin never changes)"
             }
         }
     }
@@ -67,27 +73,38 @@ pub struct Mimic {
     pub mass_ratio: f64,
     /// T1tr/T2tr there (1 up to the bisection tolerance).
     pub tau_tr: f64,
-    /// T1rot/T2rot there.
-    pub tau_rot: f64,
-    /// theta = T2rot/T2tr there.
-    pub theta: f64,
+    /// T1rot/T2rot there (`None` where it does not exist: beta12 = -1).
+    pub tau_rot: Option<f64>,
+    /// theta = T2rot/T2tr there (`None` where it does not exist: beta22 = -1).
+    pub theta: Option<f64>,
     /// Which condition holds.
     pub condition: MimicCondition,
 }
 
-/// (tau_tr, tau_rot, theta) of the physical HCS at mass ratio `mu`, if there is one.
-pub fn ratios_at(base: &ImpurityProblem, setting: Setting, mu: f64) -> Option<(f64, f64, f64)> {
+/// (tau_tr, tau_rot, theta) of the physical HCS at mass ratio `mu`, if there is one; also
+/// the translational HCS of a smooth impurity-host pair (beta12 = -1: tau_rot `None`, and
+/// theta `None` for a smooth host too), where T1tr = T2tr is still a condition (eq. 4.3: the
+/// translational rates factor as the rough ones do). It was `None` there, so `mimic --beta
+/// -1` found no root and said the closed condition disagreed.
+pub fn ratios_at(
+    base: &ImpurityProblem,
+    setting: Setting,
+    mu: f64,
+) -> Option<(f64, Option<f64>, Option<f64>)> {
     let mut p = *base;
     p.impurity.mass = mu * p.host.mass;
     match setting {
         Setting::Tracer => {
             let h = impurity_hcs(&p);
-            Some((h.tau_tr()?, h.tau_rot()?, h.host.theta()?))
+            match h.tau_rot() {
+                Some(tr) => Some((h.tau_tr()?, Some(tr), Some(h.host.theta()?))),
+                None => Some((h.tau_tr_only?, None, h.host.theta())),
+            }
         }
         Setting::Mixture { x1, pair11 } => {
             let m = MixtureProblem::new(p, pair11, x1).ok()?;
             let b = *mixture_hcs(&m).physical_branch()?;
-            Some((b.tau_tr, b.tau_rot, b.theta))
+            Some((b.tau_tr, Some(b.tau_rot), Some(b.theta)))
         }
     }
 }
@@ -172,10 +189,10 @@ fn push_root(
     if tt.ln().abs() >= ROOT_TOL {
         return;
     }
-    let condition = if (tr - 1.0).abs() < BOTH_TOL {
-        MimicCondition::Both
-    } else {
-        MimicCondition::TauTrOnly
+    let condition = match tr {
+        Some(tr) if (tr - 1.0).abs() < BOTH_TOL => MimicCondition::Both,
+        Some(_) => MimicCondition::TauTrOnly,
+        None => MimicCondition::RotationUndefined,
     };
     out.push(Mimic {
         mass_ratio: lm.exp(),
