@@ -121,6 +121,16 @@ pub fn argv<T: clap::Args + 'static>(
                 }
                 continue;
             }
+            if (v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>())
+                && !with_command::<T, _>(|c| takes_list(c, &flag))
+            {
+                // `size_ratio=[2.0]` ran as 2.0 and `size_ratio=[2.0, 3.0]` was "invalid
+                // float literal '2.0,3.0'": only a flag of comma-separated values takes a list
+                return Err(PyTypeError::new_err(format!(
+                    "roughgas.{function}(): {key} takes one value, not a {}",
+                    v.get_type().name()?
+                )));
+            }
             out.push(format!("--{flag}={}", flag_text(&key, &v)?));
         }
     }
@@ -210,6 +220,20 @@ fn takes_value(command: &clap::Command, flag: &str) -> bool {
         .get_arguments()
         .find(|a| a.get_long() == Some(flag))
         .is_some_and(|a| a.get_action().takes_values())
+}
+
+/// Whether the long flag `flag` of `command` takes comma-separated values (`--size-ratios
+/// 0.5,2`, `--initial THETA,TAU_TR,TAU_ROT`), so that a Python list or tuple is its value.
+/// Unknown flags: true (clap then reports them by name).
+fn takes_list(command: &clap::Command, flag: &str) -> bool {
+    command
+        .get_arguments()
+        .find(|a| a.get_long() == Some(flag))
+        .is_none_or(|a| {
+            a.get_value_delimiter().is_some()
+                || a.get_value_names()
+                    .is_some_and(|n| n.iter().any(|n| n.as_str().contains(',')))
+        })
 }
 
 /// Parse `argv` into the CLI's arguments of one subcommand, `T` (its clap command kept, see
