@@ -272,3 +272,28 @@ fn mimic_of_a_smooth_impurity_solves_the_translational_condition() {
         "{table}"
     );
 }
+
+/// README: "Notation, signs and units follow derivations/conventions.md", but that file stopped
+/// before the disks: no d_t, d_r, no disk kappa range, no zeta unit n2 sigma2 sqrt(T2tr/m2),
+/// no cumulant normalisations 4<c^4>/(d_t(d_t+2)) etc., which `--dimension 2` output uses.
+/// It now has the project's dimension conventions, and they are the ones the CLI prints.
+#[test]
+fn the_conventions_readme_links_cover_the_disks() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/derivations/conventions.md"
+    ))
+    .unwrap();
+    for needle in [
+        "d_t = 2, d_r = 1",
+        "kappa = 4 I/(m sigma^2) in (0, 1]",
+        "zeta for disks is in units of n2 sigma2 sqrt(T2tr/m2)",
+        "m1/m2 = (sigma1/sigma2)^d_t",
+        "a20 = 4<c^4>/(d_t(d_t+2)) - 1",
+        "b vanishes identically for disks",
+    ] {
+        assert!(text.contains(needle), "conventions.md lacks {needle:?}");
+    }
+    let hcs = run(&["hcs", "--dimension", "2"]).ok();
+    assert!(hcs.contains("units n2 sigma2 sqrt(T2tr/m2)"), "{hcs}");
+}
