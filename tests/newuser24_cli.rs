@@ -297,3 +297,20 @@ fn the_conventions_readme_links_cover_the_disks() {
     let hcs = run(&["hcs", "--dimension", "2"]).ok();
     assert!(hcs.contains("units n2 sigma2 sqrt(T2tr/m2)"), "{hcs}");
 }
+
+/// `roughgas hcs --theory sonine --kappa 1e-300` printed "host: NO CONVERGENCE (best residual
+/// inf, ...)": an `inf` in the human output (the JSON has null) where no trial point had a
+/// finite residual. It now says so in words; a finite residual is printed as before.
+#[test]
+fn a_sonine_failure_without_a_finite_residual_prints_no_inf() {
+    let out = run(&["hcs", "--theory", "sonine", "--kappa", "1e-300"]).ok();
+    assert!(out.contains("NO CONVERGENCE (no finite residual"), "{out}");
+    for word in ["inf", "NaN", "nan"] {
+        assert!(
+            !out.split(|c: char| !c.is_ascii_alphanumeric()).any(|w| w == word),
+            "{word} in: {out}"
+        );
+    }
+    let finite = run(&["hcs", "--theory", "sonine", "--beta12", "-0.99"]).ok();
+    assert!(finite.contains("best residual 1.97e-1"), "{finite}");
+}

@@ -211,8 +211,9 @@ pub fn sonine_lines(s: &SonineHcs) -> Vec<String> {
             sig(*a20, 4)
         )),
         SonineHostState::NoConvergence(e) => out.push(format!(
-            "host:     NO CONVERGENCE (best residual {:.2e}, continuation reached {:.3})",
-            e.residual, e.lambda
+            "host:     NO CONVERGENCE ({}, continuation reached {:.3})",
+            residual(e.residual),
+            e.lambda
         )),
     }
     match &s.impurity {
@@ -226,12 +227,24 @@ pub fn sonine_lines(s: &SonineHcs) -> Vec<String> {
             out.push(format!("          {}", cum(&i.cumulants)));
         }
         SonineImpurityState::NoConvergence(e) => out.push(format!(
-            "impurity: NO CONVERGENCE from the Maxwellian branch (best residual {:.2e}, continuation reached {:.3})",
-            e.residual, e.lambda
+            "impurity: NO CONVERGENCE from the Maxwellian branch ({}, continuation reached {:.3})",
+            residual(e.residual),
+            e.lambda
         )),
         other => out.push(format!("impurity: no Sonine HCS ({})", impurity_status(other))),
     }
     out
+}
+
+/// A failed solve's best residual for the human lines: "best residual 1.97e-1", or, where no
+/// trial point had a finite one (parameters beyond double precision, `--kappa 1e-300`), that
+/// it had none (it printed "best residual inf"; the JSON has null).
+fn residual(r: f64) -> String {
+    if r.is_finite() {
+        format!("best residual {r:.2e}")
+    } else {
+        "no finite residual: the parameters are beyond double precision".to_string()
+    }
 }
 
 /// Solve the Sonine theory for a problem (the library entry point, re-exported for the CLI).
