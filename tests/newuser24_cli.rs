@@ -314,3 +314,41 @@ fn a_sonine_failure_without_a_finite_residual_prints_no_inf() {
     let finite = run(&["hcs", "--theory", "sonine", "--beta12", "-0.99"]).ok();
     assert!(finite.contains("best residual 1.97e-1"), "{finite}");
 }
+
+/// A plan with `theory = "sonine"` (or `batch --theory sonine`) and a mixture point
+/// (`physics.concentration`) ran, wrote an output of error lines ("invalid value sonine for
+/// `theory`: allowed maxwellian with physics.concentration") and exited 0, where README says
+/// the whole plan is validated first and a bad plan creates no output file (a Galerkin plan
+/// of a mixture is refused so, and `hcs --theory sonine --concentration` exits 2). Now it is
+/// refused up front naming the point's concentration key and where the theory came from.
+#[test]
+fn a_sonine_plan_of_a_mixture_is_refused_before_it_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let plan = dir.path().join("p.toml");
+    let out = dir.path().join("o.jsonl");
+    let (p, o) = (plan.to_str().unwrap(), out.to_str().unwrap());
+    std::fs::write(
+        &plan,
+        "theory = \"sonine\"\n[base.physics]\nconcentration = 0.3\n[grid]\nalpha = [0.9, 0.7]\n",
+    )
+    .unwrap();
+    run(&["batch", p, "--out", o, "--quiet"]).refused(&[
+        "base.physics.concentration",
+        "theory = \"sonine\"",
+        "tracer limit",
+    ]);
+    assert!(!out.exists(), "a refused plan wrote {o}");
+    std::fs::write(
+        &plan,
+        "[grid]\nalpha = [0.9]\n[[point]]\nphysics = { concentration = 0.3 }\n",
+    )
+    .unwrap();
+    run(&["batch", p, "--out", o, "--quiet", "--theory", "sonine"]).refused(&[
+        "point[0].physics.concentration",
+        "--theory sonine",
+    ]);
+    assert!(!out.exists(), "a refused plan wrote {o}");
+    // the Maxwellian theory of the same mixture plan still runs
+    run(&["batch", p, "--out", o, "--quiet"]).ok();
+    assert_eq!(std::fs::read_to_string(&out).unwrap().lines().count(), 2);
+}

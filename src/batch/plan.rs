@@ -481,6 +481,29 @@ impl Plan {
                         Error::InvalidInput(format!("{origin}: {at}, method {}: {e}", m.name()))
                     })?;
                 }
+                // as `roughgas hcs --theory sonine --concentration X` refuses it (exit 2): a
+                // batch recorded every such point as an error line and exited 0
+                if m == Method::Theory
+                    && matches!(theory, Theory::Sonine(_))
+                    && scene.mixture.is_some()
+                {
+                    let key = match spec.what.as_str() {
+                        "grid" | "base" => "base.physics.concentration".to_string(),
+                        point => format!("{point}physics.concentration"),
+                    };
+                    let given = if cli_theory.theory.is_some() {
+                        "--theory sonine"
+                    } else {
+                        "theory = \"sonine\""
+                    };
+                    return Err(in_file(
+                        origin,
+                        Error::given(
+                            key,
+                            format!("not with {given} (the Sonine theory is built for the tracer limit)"),
+                        ),
+                    ));
+                }
                 let point =
                     Point::with_theory(points.len(), m, scene.clone(), spec.label.clone(), theory);
                 points.push(match galerkin {
