@@ -352,3 +352,38 @@ fn a_sonine_plan_of_a_mixture_is_refused_before_it_runs() {
     run(&["batch", p, "--out", o, "--quiet"]).ok();
     assert_eq!(std::fs::read_to_string(&out).unwrap().lines().count(), 2);
 }
+
+/// A scene's `dsmc.initial = [2.0, 3.0]` ran with tau_rot = 1 (the list was read field by
+/// field, missing fields defaulted), `[]` with equal temperatures and `[2, 3, 4, 5]` dropped
+/// the 5, all silently, where `--initial 2,3` is refused ("expected three numbers"). A list is
+/// now exactly three ratios, else refused naming the key; the table form is unchanged.
+#[test]
+fn a_scene_initial_list_must_hold_three_ratios() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("s.toml");
+    let s = scene.to_str().unwrap();
+    let dsmc = |initial: &str| {
+        std::fs::write(
+            &scene,
+            format!("[dsmc]\ninitial = {initial}\nhosts = 100\nimpurities = 10\ncollisions_per_particle = 1\nreplicas = 1\n"),
+        )
+        .unwrap();
+        run(&["dsmc", "--scene", s, "--quiet", "--json"])
+    };
+    for bad in ["[2.0, 3.0]", "[]", "[2.0, 3.0, 4.0, 5.0]"] {
+        dsmc(bad).refused(&["dsmc.initial", "three ratios"]);
+    }
+    for good in ["[2.0, 3.0, 4]", "{ theta = 2.0, tau_tr = 3.0, tau_rot = 4.0 }"] {
+        let v: serde_json::Value = serde_json::from_str(&dsmc(good).ok()).unwrap();
+        let i = &v["provenance"]["settings"]["initial"];
+        assert_eq!(
+            (i["theta"].as_f64(), i["tau_tr"].as_f64(), i["tau_rot"].as_f64()),
+            (Some(2.0), Some(3.0), Some(4.0)),
+            "{good}: {i}"
+        );
+    }
+    // a table may still leave ratios out (they are 1), and names an unknown one
+    let v: serde_json::Value = serde_json::from_str(&dsmc("{ theta = 2.0 }").ok()).unwrap();
+    assert_eq!(v["provenance"]["settings"]["initial"]["tau_rot"], 1.0);
+    dsmc("{ thta = 2.0 }").refused(&["thta"]);
+}

@@ -24,8 +24,9 @@ pub enum Selection {
 
 /// Initial state of a run, as ratios at t = 0 (Maxwellians with these temperatures;
 /// host T2tr = 1): `theta = T2rot/T2tr`, `tau_tr = T1tr/T2tr`, `tau_rot = T1rot/T2rot`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+/// Read from a table (`[dsmc.initial]`, missing ratios 1) or from a list of exactly three
+/// ratios `[THETA, TAU_TR, TAU_ROT]`, as `--initial` takes them.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct InitialState {
     /// T2rot/T2tr at t = 0 (> 0).
     pub theta: f64,
@@ -43,6 +44,70 @@ impl Default for InitialState {
             tau_tr: 1.0,
             tau_rot: 1.0,
         }
+    }
+}
+
+/// The table form of [`InitialState`] (the derived reader, with its unknown-field errors).
+#[derive(Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct InitialTable {
+    theta: f64,
+    tau_tr: f64,
+    tau_rot: f64,
+}
+
+impl Default for InitialTable {
+    fn default() -> Self {
+        let d = InitialState::default();
+        InitialTable {
+            theta: d.theta,
+            tau_tr: d.tau_tr,
+            tau_rot: d.tau_rot,
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for InitialState {
+    /// A table, or a list of exactly three ratios: the derived reader took a list field by
+    /// field, so `initial = [2.0, 3.0]` ran with tau_rot = 1, `[]` with equal temperatures and
+    /// `[2, 3, 4, 5]` dropped the 5, all without a word (`--initial 2,3` is refused).
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = InitialState;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a table {theta, tau_tr, tau_rot} or a list of three ratios [THETA, TAU_TR, TAU_ROT]")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> std::result::Result<InitialState, A::Error> {
+                let t = InitialTable::deserialize(serde::de::value::MapAccessDeserializer::new(map))?;
+                Ok(InitialState {
+                    theta: t.theta,
+                    tau_tr: t.tau_tr,
+                    tau_rot: t.tau_rot,
+                })
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> std::result::Result<InitialState, A::Error> {
+                let mut v = Vec::with_capacity(3);
+                while let Some(x) = seq.next_element::<f64>()? {
+                    v.push(x);
+                }
+                match v[..] {
+                    [theta, tau_tr, tau_rot] => Ok(InitialState {
+                        theta,
+                        tau_tr,
+                        tau_rot,
+                    }),
+                    _ => Err(serde::de::Error::invalid_length(v.len(), &"three ratios [THETA, TAU_TR, TAU_ROT]")),
+                }
+            }
+        }
+        d.deserialize_any(Visitor)
     }
 }
 
