@@ -387,3 +387,33 @@ fn a_scene_initial_list_must_hold_three_ratios() {
     assert_eq!(v["provenance"]["settings"]["initial"]["tau_rot"], 1.0);
     dsmc("{ thta = 2.0 }").refused(&["thta"]);
 }
+
+/// A plan of DSMC points with `dsmc.initial_theory = true` at a scene without a Maxwellian
+/// HCS (beta12 = -1) ran, wrote "invalid value theory for `initial`" error lines and exited 0,
+/// where `roughgas dsmc --initial theory --beta12 -1` is refused (exit 2) and README says a
+/// plan is validated before anything runs. It is now refused up front naming the key.
+#[test]
+fn a_dsmc_plan_starting_at_a_theory_without_an_hcs_is_refused_before_it_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let plan = dir.path().join("p.toml");
+    let out = dir.path().join("o.jsonl");
+    let (p, o) = (plan.to_str().unwrap(), out.to_str().unwrap());
+    let small = "hosts = 100\nimpurities = 10\ncollisions_per_particle = 1\nreplicas = 1\n";
+    std::fs::write(
+        &plan,
+        format!("methods = [\"dsmc\"]\n[base.dsmc]\ninitial_theory = true\n{small}[grid]\nbeta12 = [-0.5, -1.0]\n"),
+    )
+    .unwrap();
+    let err = run(&["batch", p, "--out", o, "--quiet"])
+        .refused(&["base.dsmc.initial_theory", "no physical HCS", "beta12 = -1"]);
+    assert!(!out.exists(), "a refused plan wrote {o}: {err}");
+    // where the theory has an HCS, the plan runs
+    std::fs::write(
+        &plan,
+        format!("methods = [\"dsmc\"]\n[base.dsmc]\ninitial_theory = true\n{small}[grid]\nbeta12 = [-0.5]\n"),
+    )
+    .unwrap();
+    run(&["batch", p, "--out", o, "--quiet"]).ok();
+    let line = std::fs::read_to_string(&out).unwrap();
+    assert!(line.contains("\"status\":\"ok\""), "{line}");
+}

@@ -455,6 +455,40 @@ impl Plan {
                             e => in_file(origin, e),
                         })?;
                 }
+                // as `roughgas dsmc --initial theory` refuses a scene without a Maxwellian HCS
+                // (exit 2): a batch recorded every such point as an error line and exited 0
+                if m == Method::Dsmc && scene.dsmc.initial_theory && scene.dsmc.initial.is_none()
+                {
+                    if let Err(Error::InvalidParameter { allowed, .. }) = crate::dsmc::initial_state(
+                        &scene.problem,
+                        &scene.dsmc,
+                        &crate::dsmc::RunOptions::default(),
+                    ) {
+                        let name = match spec.what.as_str() {
+                            "base" | "grid" => "base.dsmc.initial_theory".to_string(),
+                            point => format!("{point}dsmc.initial_theory (or base.dsmc.initial_theory)"),
+                        };
+                        let at = match spec.what.as_str() {
+                            "grid" => format!(
+                                "grid point ({}), ",
+                                spec.label
+                                    .iter()
+                                    .map(|(k, v)| format!("{k} = {v}"))
+                                    .collect::<Vec<_>>()
+                                    .join(", ")
+                            ),
+                            _ => String::new(),
+                        };
+                        let allowed = allowed.replace(
+                            "ratios THETA,TAU_TR,TAU_ROT",
+                            "false, or ratios in dsmc.initial",
+                        );
+                        return Err(Error::InvalidInput(format!(
+                            "{origin}: {at}{}",
+                            Error::invalid(name, "true", allowed)
+                        )));
+                    }
+                }
                 // as `roughgas dsmc` / `md` refuse it (exit 2 naming beta22): a batch recorded
                 // every such point as an error line and exited 0
                 let tracers = match m {
