@@ -349,11 +349,14 @@ impl Plan {
         dir: &Path,
         cli_theory: TheoryOverride,
     ) -> Result<Plan> {
+        // the line and the plan key (`grid.alpah`, `point[1].physics.alpah`), as a scene's
         let file: PlanFile = toml::from_str(text).map_err(|e| {
-            let line = e.span().map_or(String::new(), |s| {
-                format!("line {}: ", crate::scene::line_of(text, s.start))
-            });
-            Error::InvalidInput(format!("{origin}: {line}{}", e.message().trim()))
+            Error::InvalidInput(crate::scene::describe_toml_error(
+                origin,
+                text,
+                e.span(),
+                e.message(),
+            ))
         })?;
         let in_plan = |e: Error| Error::InvalidInput(format!("{origin}: {e}"));
         let theory = resolve_theory(&file, cli_theory, origin)?;
@@ -452,6 +455,40 @@ impl Plan {
                             e => in_file(origin, e),
                         })?;
                 }
+                // as `roughgas dsmc --initial theory` refuses a scene without a Maxwellian HCS
+                // (exit 2): a batch recorded every such point as an error line and exited 0
+                if m == Method::Dsmc && scene.dsmc.initial_theory && scene.dsmc.initial.is_none()
+                {
+                    if let Err(Error::InvalidParameter { allowed, .. }) = crate::dsmc::initial_state(
+                        &scene.problem,
+                        &scene.dsmc,
+                        &crate::dsmc::RunOptions::default(),
+                    ) {
+                        let name = match spec.what.as_str() {
+                            "base" | "grid" => "base.dsmc.initial_theory".to_string(),
+                            point => format!("{point}dsmc.initial_theory (or base.dsmc.initial_theory)"),
+                        };
+                        let at = match spec.what.as_str() {
+                            "grid" => format!(
+                                "grid point ({}), ",
+                                spec.label
+                                    .iter()
+                                    .map(|(k, v)| format!("{k} = {v}"))
+                                    .collect::<Vec<_>>()
+                                    .join(", ")
+                            ),
+                            _ => String::new(),
+                        };
+                        let allowed = allowed.replace(
+                            "ratios THETA,TAU_TR,TAU_ROT",
+                            "false, or ratios in dsmc.initial",
+                        );
+                        return Err(Error::InvalidInput(format!(
+                            "{origin}: {at}{}",
+                            Error::invalid(name, "true", allowed)
+                        )));
+                    }
+                }
                 // as `roughgas dsmc` / `md` refuse it (exit 2 naming beta22): a batch recorded
                 // every such point as an error line and exited 0
                 let tracers = match m {
@@ -478,17 +515,42 @@ impl Plan {
                         Error::InvalidInput(format!("{origin}: {at}, method {}: {e}", m.name()))
                     })?;
                 }
+                // as `roughgas hcs --theory sonine --concentration X` refuses it (exit 2): a
+                // batch recorded every such point as an error line and exited 0
+                if m == Method::Theory
+                    && matches!(theory, Theory::Sonine(_))
+                    && scene.mixture.is_some()
+                {
+                    let key = match spec.what.as_str() {
+                        "grid" | "base" => "base.physics.concentration".to_string(),
+                        point => format!("{point}physics.concentration"),
+                    };
+                    let given = if cli_theory.theory.is_some() {
+                        "--theory sonine"
+                    } else {
+                        "theory = \"sonine\""
+                    };
+                    return Err(in_file(
+                        origin,
+                        Error::given(
+                            key,
+                            format!("not with {given} (the Sonine theory is built for the tracer limit)"),
+                        ),
+                    ));
+                }
                 let point =
                     Point::with_theory(points.len(), m, scene.clone(), spec.label.clone(), theory);
                 points.push(match galerkin {
                     Some(ladder) if m == Method::Theory => {
+                        // a grid has no dimension or concentration axis: a grid point's
+                        // comes from the base (it said `grid physics.dimension`, no key)
                         let what = match spec.what.as_str() {
-                            "base" => "base.",
-                            "grid" => "grid ",
+                            "base" | "grid" => "base.",
                             w => w,
                         };
                         let flag = cli_theory.dimension.is_some();
-                        check_galerkin_scene(&scene, what, flag).map_err(|e| match e {
+                        let theory_flag = cli_theory.theory.is_some();
+                        check_galerkin_scene(&scene, what, flag, theory_flag).map_err(|e| match e {
                             // a flag is the command line's, not the file's
                             Error::InvalidParameter { ref name, .. } if name.starts_with("--") => e,
                             e => in_file(origin, e),
@@ -609,7 +671,18 @@ fn resolve_galerkin(
 }
 
 /// A Galerkin theory point's scene: the 3D tracer only (derivations/galerkin.md §4).
-fn check_galerkin_scene(scene: &Scene, what: &str, dimension_flag: bool) -> Result<()> {
+/// `theory_flag`: the theory is the command line's `--theory galerkin`, not the plan key.
+fn check_galerkin_scene(
+    scene: &Scene,
+    what: &str,
+    dimension_flag: bool,
+    theory_flag: bool,
+) -> Result<()> {
+    let theory = if theory_flag {
+        "--theory galerkin"
+    } else {
+        "theory = \"galerkin\""
+    };
     if scene.problem.dimension != crate::model::Dimension::Three {
         return Err(Error::invalid(
             if dimension_flag {
@@ -618,13 +691,13 @@ fn check_galerkin_scene(scene: &Scene, what: &str, dimension_flag: bool) -> Resu
                 format!("{what}physics.dimension")
             },
             2,
-            "3 with theory = \"galerkin\" (the Galerkin theory is 3D only)",
+            format!("3 with {theory} (the Galerkin theory is 3D only)"),
         ));
     }
     if scene.mixture.is_some() {
         return Err(Error::given(
             format!("{what}physics.concentration"),
-            "not with theory = \"galerkin\" (the Galerkin theory is built for the tracer limit)",
+            format!("not with {theory} (the Galerkin theory is built for the tracer limit)"),
         ));
     }
     Ok(())
