@@ -207,8 +207,8 @@ fn mixture_dsmc_counts_its_11_collisions_in_the_total() {
         "1",
         "--quiet",
     ];
-    let v: serde_json::Value = serde_json::from_str(&run(&[&args[..], &["--json"]].concat()).ok())
-        .expect("JSON");
+    let v: serde_json::Value =
+        serde_json::from_str(&run(&[&args[..], &["--json"]].concat()).ok()).expect("JSON");
     let n = |k: &str| v[k].as_u64().unwrap_or_else(|| panic!("{k}: {v}"));
     let (c22, c12, c11) = (
         n("host_collisions"),
@@ -218,8 +218,14 @@ fn mixture_dsmc_counts_its_11_collisions_in_the_total() {
             .or_else(|| v["collisions_11"].as_u64())
             .expect("collisions_11"),
     );
-    assert!((c11 as f64 / c22 as f64 - 1.0).abs() < 0.1, "{c22} {c12} {c11}");
-    assert!((c12 as f64 / c22 as f64 - 2.0).abs() < 0.2, "{c22} {c12} {c11}");
+    assert!(
+        (c11 as f64 / c22 as f64 - 1.0).abs() < 0.1,
+        "{c22} {c12} {c11}"
+    );
+    assert!(
+        (c12 as f64 / c22 as f64 - 2.0).abs() < 0.2,
+        "{c22} {c12} {c11}"
+    );
     assert_eq!(n("collisions"), c22 + c12 + c11);
     assert!(n("candidates") >= n("collisions"));
     let table = run(&args).ok();
@@ -241,10 +247,9 @@ fn mixture_dsmc_counts_its_11_collisions_in_the_total() {
 /// sigma_12 = 1.5: mu = 2.72102...) to the cross check's 1e-8, and says tau_rot is undefined.
 #[test]
 fn mimic_of_a_smooth_impurity_solves_the_translational_condition() {
-    let v: serde_json::Value = serde_json::from_str(
-        &run(&["mimic", "--size-ratio", "2", "--beta", "-1", "--json"]).ok(),
-    )
-    .unwrap();
+    let v: serde_json::Value =
+        serde_json::from_str(&run(&["mimic", "--size-ratio", "2", "--beta", "-1", "--json"]).ok())
+            .unwrap();
     assert_eq!(v["status"], "solved", "{v}");
     let mu = v["mass_ratio"].as_f64().unwrap();
     let closed = (-1.0 + (1.0f64 + 8.0 * 1.5f64.powi(4)).sqrt()) / 2.0;
@@ -307,7 +312,8 @@ fn a_sonine_failure_without_a_finite_residual_prints_no_inf() {
     assert!(out.contains("NO CONVERGENCE (no finite residual"), "{out}");
     for word in ["inf", "NaN", "nan"] {
         assert!(
-            !out.split(|c: char| !c.is_ascii_alphanumeric()).any(|w| w == word),
+            !out.split(|c: char| !c.is_ascii_alphanumeric())
+                .any(|w| w == word),
             "{word} in: {out}"
         );
     }
@@ -343,10 +349,8 @@ fn a_sonine_plan_of_a_mixture_is_refused_before_it_runs() {
         "[grid]\nalpha = [0.9]\n[[point]]\nphysics = { concentration = 0.3 }\n",
     )
     .unwrap();
-    run(&["batch", p, "--out", o, "--quiet", "--theory", "sonine"]).refused(&[
-        "point[0].physics.concentration",
-        "--theory sonine",
-    ]);
+    run(&["batch", p, "--out", o, "--quiet", "--theory", "sonine"])
+        .refused(&["point[0].physics.concentration", "--theory sonine"]);
     assert!(!out.exists(), "a refused plan wrote {o}");
     // the Maxwellian theory of the same mixture plan still runs
     run(&["batch", p, "--out", o, "--quiet"]).ok();
@@ -373,11 +377,18 @@ fn a_scene_initial_list_must_hold_three_ratios() {
     for bad in ["[2.0, 3.0]", "[]", "[2.0, 3.0, 4.0, 5.0]"] {
         dsmc(bad).refused(&["dsmc.initial", "three ratios"]);
     }
-    for good in ["[2.0, 3.0, 4]", "{ theta = 2.0, tau_tr = 3.0, tau_rot = 4.0 }"] {
+    for good in [
+        "[2.0, 3.0, 4]",
+        "{ theta = 2.0, tau_tr = 3.0, tau_rot = 4.0 }",
+    ] {
         let v: serde_json::Value = serde_json::from_str(&dsmc(good).ok()).unwrap();
         let i = &v["provenance"]["settings"]["initial"];
         assert_eq!(
-            (i["theta"].as_f64(), i["tau_tr"].as_f64(), i["tau_rot"].as_f64()),
+            (
+                i["theta"].as_f64(),
+                i["tau_tr"].as_f64(),
+                i["tau_rot"].as_f64()
+            ),
             (Some(2.0), Some(3.0), Some(4.0)),
             "{good}: {i}"
         );
@@ -404,8 +415,11 @@ fn a_dsmc_plan_starting_at_a_theory_without_an_hcs_is_refused_before_it_runs() {
         format!("methods = [\"dsmc\"]\n[base.dsmc]\ninitial_theory = true\n{small}[grid]\nbeta12 = [-0.5, -1.0]\n"),
     )
     .unwrap();
-    let err = run(&["batch", p, "--out", o, "--quiet"])
-        .refused(&["base.dsmc.initial_theory", "no physical HCS", "beta12 = -1"]);
+    let err = run(&["batch", p, "--out", o, "--quiet"]).refused(&[
+        "base.dsmc.initial_theory",
+        "no physical HCS",
+        "beta12 = -1",
+    ]);
     assert!(!out.exists(), "a refused plan wrote {o}: {err}");
     // where the theory has an HCS, the plan runs
     std::fs::write(

@@ -457,8 +457,7 @@ impl Plan {
                 }
                 // as `roughgas dsmc --initial theory` refuses a scene without a Maxwellian HCS
                 // (exit 2): a batch recorded every such point as an error line and exited 0
-                if m == Method::Dsmc && scene.dsmc.initial_theory && scene.dsmc.initial.is_none()
-                {
+                if m == Method::Dsmc && scene.dsmc.initial_theory && scene.dsmc.initial.is_none() {
                     if let Err(Error::InvalidParameter { allowed, .. }) = crate::dsmc::initial_state(
                         &scene.problem,
                         &scene.dsmc,
@@ -466,7 +465,9 @@ impl Plan {
                     ) {
                         let name = match spec.what.as_str() {
                             "base" | "grid" => "base.dsmc.initial_theory".to_string(),
-                            point => format!("{point}dsmc.initial_theory (or base.dsmc.initial_theory)"),
+                            point => {
+                                format!("{point}dsmc.initial_theory (or base.dsmc.initial_theory)")
+                            }
                         };
                         let at = match spec.what.as_str() {
                             "grid" => format!(
@@ -550,11 +551,17 @@ impl Plan {
                         };
                         let flag = cli_theory.dimension.is_some();
                         let theory_flag = cli_theory.theory.is_some();
-                        check_galerkin_scene(&scene, what, flag, theory_flag).map_err(|e| match e {
-                            // a flag is the command line's, not the file's
-                            Error::InvalidParameter { ref name, .. } if name.starts_with("--") => e,
-                            e => in_file(origin, e),
-                        })?;
+                        check_galerkin_scene(&scene, what, flag, theory_flag).map_err(
+                            |e| match e {
+                                // a flag is the command line's, not the file's
+                                Error::InvalidParameter { ref name, .. }
+                                    if name.starts_with("--") =>
+                                {
+                                    e
+                                }
+                                e => in_file(origin, e),
+                            },
+                        )?;
                         point.with_galerkin(ladder)
                     }
                     _ => point,

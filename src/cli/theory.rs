@@ -231,7 +231,10 @@ pub fn sonine_lines(s: &SonineHcs) -> Vec<String> {
             residual(e.residual),
             e.lambda
         )),
-        other => out.push(format!("impurity: no Sonine HCS ({})", impurity_status(other))),
+        other => out.push(format!(
+            "impurity: no Sonine HCS ({})",
+            impurity_status(other)
+        )),
     }
     out
 }

@@ -82,7 +82,8 @@ impl<'de> Deserialize<'de> for InitialState {
                 self,
                 map: A,
             ) -> std::result::Result<InitialState, A::Error> {
-                let t = InitialTable::deserialize(serde::de::value::MapAccessDeserializer::new(map))?;
+                let t =
+                    InitialTable::deserialize(serde::de::value::MapAccessDeserializer::new(map))?;
                 Ok(InitialState {
                     theta: t.theta,
                     tau_tr: t.tau_tr,
@@ -103,7 +104,10 @@ impl<'de> Deserialize<'de> for InitialState {
                         tau_tr,
                         tau_rot,
                     }),
-                    _ => Err(serde::de::Error::invalid_length(v.len(), &"three ratios [THETA, TAU_TR, TAU_ROT]")),
+                    _ => Err(serde::de::Error::invalid_length(
+                        v.len(),
+                        &"three ratios [THETA, TAU_TR, TAU_ROT]",
+                    )),
                 }
             }
         }

@@ -108,8 +108,7 @@ pub fn read(path: &Path, kind: &Kind) -> Result<Vec<u8>> {
         _ => Error::io(path, e),
     })?;
     // every refusal names the flag that gave the file (README: exit status 2 names the flag)
-    let bad =
-        |what: String| Error::InvalidInput(format!("--resume {}: {what}", path.display()));
+    let bad = |what: String| Error::InvalidInput(format!("--resume {}: {what}", path.display()));
     if b.len() < 8 || &b[..7] != kind.prefix {
         return Err(bad(format!(
             "not a roughgas {} checkpoint (wrong magic: the file starts with {:?})",
