@@ -216,7 +216,12 @@ pub fn galerkin_parts(g: &crate::theory::galerkin::GalerkinPoint) -> (Value, Val
     // tau_tr, tau_rot; null where no change was formed)
     let mut certificate = json!(g.certificate);
     certificate["largest_change_in"] = json!(g.changed_most());
+    // the point's status, the word of `sweep --theory galerkin`'s `galerkin_status` column
+    // (converged / not_converged / failed, eq. 6.1): the certificate alone said
+    // `not_converged` where there was no answer at all, and `converged` where the host
+    // converged but the impurity has no answer (beta12 = -1)
     let convergence = json!({
+        "status": g.status().as_str(),
         "certificate": certificate,
         "rungs": g.rungs.iter().map(rung).collect::<Vec<_>>(),
     });

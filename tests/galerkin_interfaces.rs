@@ -95,6 +95,10 @@ fn row_matches_hcs(r: &std::collections::BTreeMap<String, String>, d: &serde_jso
     );
     assert_eq!(r["galerkin_status"], c["status"].as_str().unwrap());
     assert_eq!(
+        r["galerkin_status"],
+        d["convergence"]["status"].as_str().unwrap()
+    );
+    assert_eq!(
         r["galerkin_change_in"],
         c["largest_change_in"].as_str().unwrap()
     );
@@ -536,4 +540,38 @@ fn orientation_level_reaches_batch_and_reproduce() {
         &["batch", plan.to_str().unwrap(), "--quiet"],
         &["galerkin_orientation", "Galerkin theory"],
     );
+}
+
+/// hcs's `convergence.status` is the word of sweep's `galerkin_status` column at every scene,
+/// also where there is no answer to certify: beta = -1 (no host HCS: the certificate says
+/// `not_converged`) and beta12 = -1 (the host converged, the impurity has no HCS: the
+/// certificate says `converged`) are `failed` in both; the table says `status: failed` and
+/// no "NOT converged ... these numbers are not a prediction" where it printed no numbers.
+#[test]
+fn hcs_status_is_the_sweep_status_where_nothing_is_certified() {
+    // the default ladder (E = 1, K 20, P 5 against K 16, P 4), where the default scene and
+    // the host at beta12 = -1 converge
+    for (extra, cert, status) in [
+        (vec![], "converged", "converged"),
+        (vec!["--beta", "-1"], "not_converged", "failed"),
+        (vec!["--beta12", "-1"], "converged", "failed"),
+    ] {
+        let d = hcs_at(&[], &extra);
+        assert_eq!(d["convergence"]["certificate"]["status"], cert, "{extra:?}");
+        assert_eq!(d["convergence"]["status"], status, "{extra:?}");
+        let mut a = vec![
+            "sweep", "--theory", "galerkin", "--vary", "alpha", "--from", "0.9", "--to", "0.9",
+            "--points", "1",
+        ];
+        a.extend_from_slice(&extra);
+        let r = rows(&ok(&a));
+        assert_eq!(r[0]["galerkin_status"], status, "{extra:?}");
+        let mut t = vec!["hcs", "--theory", "galerkin"];
+        t.extend_from_slice(&extra);
+        let text = ok(&t);
+        assert!(text.contains(&format!("  status: {status}\n")), "{text}");
+        if status == "failed" {
+            assert!(!text.contains("not a prediction"), "{text}");
+        }
+    }
 }

@@ -130,13 +130,18 @@ pub fn run(p: &ImpurityProblem, t: &TheoryArgs, as_json: bool) -> crate::Result<
     } else {
         format!(" (of {of})")
     };
+    let failed = point.status() == crate::theory::galerkin::PointStatus::Failed;
     match cert {
         Certificate::Converged {
             last_change,
             tolerance,
         } => println!(
-            "  converged: largest relative change from the coarser rung {last_change:.2e}{of} < {tolerance:.0e}"
+            "  {}converged: largest relative change from the coarser rung {last_change:.2e}{of} < {tolerance:.0e}",
+            if failed { "host " } else { "" }
         ),
+        Certificate::NotConverged { .. } if failed => {
+            println!("  nothing to certify: no Galerkin answer at the finest rung")
+        }
         Certificate::NotConverged {
             last_change,
             tolerance,
@@ -145,6 +150,8 @@ pub fn run(p: &ImpurityProblem, t: &TheoryArgs, as_json: bool) -> crate::Result<
             last_change.map_or("unavailable".into(), |c| format!("{c:.2e}"))
         ),
     }
+    // the point's status word, as `sweep --theory galerkin` prints it (eq. 6.1)
+    println!("  status: {}", point.status().as_str());
     let [coarse, fine] = ladder;
     println!(
         "  resolution: K = {}, P = {}, D = {} decades, E = {} orientation levels (against K = {}, P = {})",
