@@ -470,14 +470,7 @@ impl Plan {
                             }
                         };
                         let at = match spec.what.as_str() {
-                            "grid" => format!(
-                                "grid point ({}), ",
-                                spec.label
-                                    .iter()
-                                    .map(|(k, v)| format!("{k} = {v}"))
-                                    .collect::<Vec<_>>()
-                                    .join(", ")
-                            ),
+                            "grid" => format!("grid point ({}), ", label_text(&spec.label)),
                             _ => String::new(),
                         };
                         let allowed = allowed.replace(
@@ -503,14 +496,7 @@ impl Plan {
                 if tracers {
                     scene.problem.check_tracers_have_a_host_hcs().map_err(|e| {
                         let at = match spec.what.as_str() {
-                            "grid" => format!(
-                                "grid point ({})",
-                                spec.label
-                                    .iter()
-                                    .map(|(k, v)| format!("{k} = {v}"))
-                                    .collect::<Vec<_>>()
-                                    .join(", ")
-                            ),
+                            "grid" => format!("grid point ({})", label_text(&spec.label)),
                             w => w.trim_end_matches('.').to_string(),
                         };
                         Error::InvalidInput(format!("{origin}: {at}, method {}: {e}", m.name()))
@@ -719,6 +705,15 @@ struct Spec {
     methods: Vec<Method>,
     /// `grid`, `point[i].`, `base`: names the entry in errors.
     what: String,
+}
+
+/// A grid point's values as errors name them: `alpha = 0.9, size_ratio = 2`.
+fn label_text(label: &BTreeMap<String, Value>) -> String {
+    label
+        .iter()
+        .map(|(k, v)| format!("{k} = {v}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// `mass_ratio = size_ratio^d_t` (^3 spheres, ^2 disks) under the equal-density law, unless the entry sets the mass.
