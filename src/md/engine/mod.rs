@@ -124,25 +124,6 @@ pub enum EventKind {
     Stale = 3,
 }
 
-impl EventKind {
-    /// Every kind, in index order.
-    pub const ALL: [EventKind; EVENT_KINDS] = [
-        EventKind::Crossing,
-        EventKind::Collision,
-        EventKind::Tracer,
-        EventKind::Stale,
-    ];
-    /// The name in reports.
-    pub fn name(self) -> &'static str {
-        match self {
-            EventKind::Crossing => "crossing",
-            EventKind::Collision => "collision",
-            EventKind::Tracer => "tracer",
-            EventKind::Stale => "stale",
-        }
-    }
-}
-
 impl StageTimes {
     /// Sum of the sampled stage seconds.
     pub fn sampled(&self) -> f64 {
@@ -153,11 +134,11 @@ impl StageTimes {
 /// One event in this many is timed stage by stage (timers cost ~20 ns each).
 pub const TIMED_EVERY: u64 = 64;
 
-/// A timed event longer than this is left out of the samples (md.md eq. 8.5): ~50 times the
-/// slowest event kind measured (~0.4 us, a tracer's 27-cell scan at phi 0.02), far below a
-/// scheduler's time slice (~1-4 ms), whose one preempted sample among ~10^3 of a kind moved
-/// that kind's mean by microseconds.
-pub const TIMED_OUTLIER_SECONDS: f64 = 2e-5;
+/// A timed event longer than this is left out of the samples (md.md eq. 8.5): 60-170 times
+/// the slowest kind's mean (a two-sided collision, 0.6-1.7 us at N2 = 1e4-1e5, md.md §8.5),
+/// below a scheduler's time slice (~1-4 ms), whose one preempted sample among ~10^3 of a kind
+/// moved that kind's mean by microseconds.
+pub const TIMED_OUTLIER_SECONDS: f64 = 1e-4;
 
 /// Event counts.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
